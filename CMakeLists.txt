@@ -1,0 +1,96 @@
+# Build of the delayswarm library, command line, tests, examples and benchmarks.
+cmake_minimum_required(VERSION 3.18)
+project(delayswarm VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(DS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DS_WERROR "Treat warnings as errors" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS C)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+find_path(RANDOM123_INCLUDE Random123/philox.h REQUIRED)
+
+# Bit-reproducibility: no contraction of a*b+c into FMA (whose rounding differs), no fast-math.
+# The ISA baseline stays generic x86-64 so a binary gives the same bits on every machine.
+set(DS_WARN -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+            -Wno-unknown-pragmas)
+if(DS_WERROR)
+  list(APPEND DS_WARN -Werror)
+endif()
+set(DS_FP -ffp-contract=off -fno-fast-math)
+add_compile_options(${DS_WARN} ${DS_FP})
+if(DS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_definitions(_POSIX_C_SOURCE=200809L DS_VERSION_STRING="${PROJECT_VERSION}")
+
+file(GLOB DS_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+add_library(ds_objects OBJECT ${DS_LIB_SOURCES})
+set_target_properties(ds_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
+target_include_directories(ds_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src
+                           ${RANDOM123_INCLUDE})
+target_link_libraries(ds_objects PUBLIC PkgConfig::HDF5 PkgConfig::PLPLOT PkgConfig::CERF
+                      PkgConfig::LAPACKE OpenMP::OpenMP_C m)
+
+# The shared library exports only ds_* (checked by scripts/check-exports.sh); the static one
+# lets tests reach internal functions.
+add_library(delayswarm SHARED $<TARGET_OBJECTS:ds_objects>)
+target_link_libraries(delayswarm PUBLIC ds_objects)
+add_library(delayswarm_static STATIC $<TARGET_OBJECTS:ds_objects>)
+target_link_libraries(delayswarm_static PUBLIC ds_objects)
+
+file(GLOB DS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
+add_executable(delayswarm_cli ${DS_CLI_SOURCES})
+set_target_properties(delayswarm_cli PROPERTIES OUTPUT_NAME delayswarm
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(delayswarm_cli PRIVATE delayswarm_static)
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+  target_link_libraries(delayswarm_cli PRIVATE MPI::MPI_C)
+  target_compile_definitions(delayswarm_cli PRIVATE DS_HAVE_MPI=1)
+endif()
+
+enable_testing()
+file(GLOB DS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
+foreach(src ${DS_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} ${CMAKE_SOURCE_DIR}/tests/testutil.c)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE delayswarm_static)
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+                       "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()
+file(GLOB DS_SHELL_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.sh)
+foreach(sh ${DS_SHELL_TESTS})
+  get_filename_component(name ${sh} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${sh} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+                       "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR};DS_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endforeach()
+
+file(GLOB DS_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.c)
+foreach(src ${DS_EXAMPLES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  target_link_libraries(example_${name} PRIVATE delayswarm)
+endforeach()
+
+file(GLOB DS_BENCH CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c)
+foreach(src ${DS_BENCH})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE delayswarm_static)
+endforeach()

@@ -1,0 +1,10 @@
+/*
+ * commands.h - the subcommands of the delayswarm command line. Each takes the arguments after
+ * its name (argv[0] is the subcommand) and returns an exit code (util.h).
+ */
+#ifndef DS_CLI_COMMANDS_H
+#define DS_CLI_COMMANDS_H
+
+int cmd_simulate(int argc, char **argv);
+
+#endif /* DS_CLI_COMMANDS_H */

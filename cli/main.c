@@ -1,0 +1,48 @@
+/*
+ * main.c - entry point of the delayswarm command line: dispatches to the subcommands.
+ */
+#include "commands.h"
+#include "util.h"
+
+#include <stdio.h>
+#include <string.h>
+
+typedef struct {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command;
+
+static const command commands[] = {
+    {"simulate", cmd_simulate, "integrate the swarm DDE, Eq. (1), and report its state"},
+};
+
+static void usage(FILE *f) {
+    fprintf(f, "usage: delayswarm COMMAND [options]\n"
+               "       delayswarm COMMAND --help\n"
+               "       delayswarm --version\n\n"
+               "Swarms of self-propelled agents with randomly distributed delayed attraction\n"
+               "(Lindley, Mier-y-Teran-Romero, Schwartz).\n\ncommands:\n");
+    for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
+        fprintf(f, "  %-16s %s\n", commands[c].name, commands[c].summary);
+    fprintf(f, "\nexit codes: 0 success, 1 run-time failure (divergence, I/O), 2 bad usage or input\n");
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        usage(stderr);
+        return DS_EXIT_USAGE;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        usage(stdout);
+        return DS_EXIT_OK;
+    }
+    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) {
+        printf("delayswarm %s (H5MD output format %d)\n", ds_version_string(), DS_FORMAT_VERSION);
+        return DS_EXIT_OK;
+    }
+    for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
+        if (!strcmp(argv[1], commands[c].name))
+            return commands[c].run(argc - 1, argv + 1);
+    return cli_usage_error(argv[1], "unknown command (see delayswarm --help)");
+}

@@ -1,0 +1,290 @@
+/*
+ * util.c - shared helpers of the command line (see util.h).
+ */
+#include "util.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+int cli_usage_error(const char *option, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    if (option)
+        fprintf(stderr, "delayswarm: %s: ", option);
+    else
+        fprintf(stderr, "delayswarm: ");
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    return DS_EXIT_USAGE;
+}
+
+int cli_runtime_error(const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "delayswarm: ");
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    return DS_EXIT_RUNTIME;
+}
+
+int cli_exit_code(ds_status st) {
+    switch (st) {
+    case DS_OK:
+        return DS_EXIT_OK;
+    case DS_ERR_INVALID:
+    case DS_ERR_FORMAT:
+    case DS_ERR_TOO_BIG:
+        return DS_EXIT_USAGE;
+    default:
+        return DS_EXIT_RUNTIME;
+    }
+}
+
+int cli_parse_double(const char *option, const char *text, int allow_inf, double *out) {
+    if (!text || !*text)
+        return cli_usage_error(option, "expected a number, got an empty value");
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0')
+        return cli_usage_error(option, "'%s' is not a number", text);
+    if (isnan(v) || (!allow_inf && isinf(v)) || (errno == ERANGE && isinf(v) && !allow_inf))
+        return cli_usage_error(option, "'%s' is not a finite number", text);
+    *out = v;
+    return 0;
+}
+
+int cli_parse_size(const char *option, const char *text, size_t min, size_t *out) {
+    if (!text || !*text)
+        return cli_usage_error(option, "expected a whole number, got an empty value");
+    for (const char *c = text; *c; c++)
+        if (!isdigit((unsigned char)*c))
+            return cli_usage_error(option, "'%s' is not a non-negative whole number", text);
+    errno = 0;
+    unsigned long long v = strtoull(text, NULL, 10);
+    if (errno == ERANGE || v > (unsigned long long)SIZE_MAX)
+        return cli_usage_error(option, "'%s' is too large", text);
+    if ((size_t)v < min)
+        return cli_usage_error(option, "must be at least %zu, got %s", min, text);
+    *out = (size_t)v;
+    return 0;
+}
+
+int cli_parse_u64(const char *option, const char *text, uint64_t *out) {
+    if (!text || !*text)
+        return cli_usage_error(option, "expected a whole number, got an empty value");
+    for (const char *c = text; *c; c++)
+        if (!isdigit((unsigned char)*c))
+            return cli_usage_error(option, "'%s' is not a non-negative whole number", text);
+    errno = 0;
+    unsigned long long v = strtoull(text, NULL, 10);
+    if (errno == ERANGE)
+        return cli_usage_error(option, "'%s' does not fit in 64 bits", text);
+    *out = (uint64_t)v;
+    return 0;
+}
+
+int cli_parse_int(const char *option, const char *text, int min, int max, int *out) {
+    size_t v;
+    int rc = cli_parse_size(option, text, 0, &v);
+    if (rc)
+        return rc;
+    if (v < (size_t)(min < 0 ? 0 : min) || v > (size_t)max)
+        return cli_usage_error(option, "must be between %d and %d, got %s", min, max, text);
+    *out = (int)v;
+    return 0;
+}
+
+int cli_parse_pair(const char *option, const char *text, double *a, double *b) {
+    const char *colon = text ? strchr(text, ':') : NULL;
+    if (!colon)
+        return cli_usage_error(option, "expected T1:T2, got '%s'", text ? text : "");
+    char left[128];
+    size_t len = (size_t)(colon - text);
+    if (len >= sizeof left)
+        return cli_usage_error(option, "value too long");
+    memcpy(left, text, len);
+    left[len] = '\0';
+    if (cli_parse_double(option, left, 0, a) || cli_parse_double(option, colon + 1, 0, b))
+        return DS_EXIT_USAGE;
+    if (*a > *b)
+        return cli_usage_error(option, "the first value (%g) exceeds the second (%g)", *a, *b);
+    return 0;
+}
+
+int cli_parse_values(const char *option, const char *text, double **out, size_t *count) {
+    *out = NULL;
+    *count = 0;
+    if (!text || !*text)
+        return cli_usage_error(option, "expected a value, a list x,y,... or a range A:B:n");
+    char *copy = strdup(text);
+    double *vals = NULL;
+    int rc = DS_EXIT_USAGE;
+    if (!copy)
+        goto cleanup;
+    if (strchr(copy, ':')) {
+        char *p1 = strchr(copy, ':');
+        *p1 = '\0';
+        char *p2 = strchr(p1 + 1, ':');
+        if (!p2) {
+            cli_usage_error(option, "a range is A:B:n, got '%s'", text);
+            goto cleanup;
+        }
+        *p2 = '\0';
+        double a, b;
+        size_t n;
+        if (cli_parse_double(option, copy, 0, &a) || cli_parse_double(option, p1 + 1, 0, &b) ||
+            cli_parse_size(option, p2 + 1, 1, &n))
+            goto cleanup;
+        if (a > b) {
+            cli_usage_error(option, "empty range: %g > %g", a, b);
+            goto cleanup;
+        }
+        if (n == 1 && a != b) {
+            cli_usage_error(option, "a range of 1 value needs A == B");
+            goto cleanup;
+        }
+        if (n > 100000000) {
+            cli_usage_error(option, "%zu values is too many", n);
+            goto cleanup;
+        }
+        vals = malloc(n * sizeof *vals);
+        if (!vals)
+            goto cleanup;
+        for (size_t q = 0; q < n; q++)
+            vals[q] = n == 1 ? a : a + (b - a) * (double)q / (double)(n - 1);
+        if (n > 1)
+            vals[n - 1] = b;
+        *count = n;
+    } else {
+        size_t n = 1;
+        for (const char *c = copy; *c; c++)
+            n += *c == ',';
+        vals = malloc(n * sizeof *vals);
+        if (!vals)
+            goto cleanup;
+        char *save = NULL, *tok = copy;
+        size_t q = 0;
+        for (char *c = copy;; c++) {
+            if (*c == ',' || *c == '\0') {
+                int last = *c == '\0';
+                *c = '\0';
+                if (cli_parse_double(option, tok, 0, &vals[q++]))
+                    goto cleanup;
+                if (last)
+                    break;
+                tok = c + 1;
+            }
+        }
+        (void)save;
+        *count = n;
+    }
+    *out = vals;
+    vals = NULL;
+    rc = 0;
+cleanup:
+    free(vals);
+    free(copy);
+    return rc;
+}
+
+static void json_sep(cli_json *j, const char *key) {
+    if (!j->first[j->depth])
+        fputc(',', j->f);
+    j->first[j->depth] = 0;
+    if (key) {
+        fputc('"', j->f);
+        for (const char *c = key; *c; c++) {
+            if (*c == '"' || *c == '\\')
+                fputc('\\', j->f);
+            fputc(*c, j->f);
+        }
+        fputs("\":", j->f);
+    }
+}
+
+static void json_push(cli_json *j, char c) {
+    fputc(c, j->f);
+    if (j->depth < 15)
+        j->depth++;
+    j->first[j->depth] = 1;
+}
+
+void cli_json_begin(cli_json *j, FILE *f) {
+    j->f = f;
+    j->depth = 0;
+    j->first[0] = 1;
+    json_push(j, '{');
+}
+
+void cli_json_end(cli_json *j) {
+    fputs("}\n", j->f);
+    j->depth = 0;
+    fflush(j->f);
+}
+
+void cli_json_object(cli_json *j, const char *key) {
+    json_sep(j, key);
+    json_push(j, '{');
+}
+
+void cli_json_object_end(cli_json *j) {
+    fputc('}', j->f);
+    if (j->depth > 0)
+        j->depth--;
+}
+
+void cli_json_array(cli_json *j, const char *key) {
+    json_sep(j, key);
+    json_push(j, '[');
+}
+
+void cli_json_array_end(cli_json *j) {
+    fputc(']', j->f);
+    if (j->depth > 0)
+        j->depth--;
+}
+
+void cli_json_num(cli_json *j, const char *key, double v) {
+    json_sep(j, key);
+    if (isfinite(v))
+        fprintf(j->f, "%.17g", v);
+    else
+        fputs("null", j->f);
+}
+
+void cli_json_int(cli_json *j, const char *key, long long v) {
+    json_sep(j, key);
+    fprintf(j->f, "%lld", v);
+}
+
+void cli_json_str(cli_json *j, const char *key, const char *v) {
+    json_sep(j, key);
+    fputc('"', j->f);
+    for (const unsigned char *c = (const unsigned char *)v; *c; c++) {
+        if (*c == '"' || *c == '\\')
+            fprintf(j->f, "\\%c", *c);
+        else if (*c < 0x20)
+            fprintf(j->f, "\\u%04x", *c);
+        else
+            fputc(*c, j->f);
+    }
+    fputc('"', j->f);
+}
+
+void cli_json_bool(cli_json *j, const char *key, int v) {
+    json_sep(j, key);
+    fputs(v ? "true" : "false", j->f);
+}
+
+int cli_has_ext(const char *path, const char *ext) {
+    size_t lp = strlen(path), le = strlen(ext);
+    return lp > le && strcasecmp(path + lp - le, ext) == 0;
+}

@@ -1,0 +1,272 @@
+/*
+ * delayswarm.h - public API of the delayswarm library.
+ *
+ * Simulates N self-propelled agents in 2D with linear attraction through one symmetric random
+ * delay per pair (Lindley, Mier-y-Teran-Romero, Schwartz, Eq. (1)):
+ *
+ *   r_i' = v_i
+ *   v_i' = (1 - |v_i|^2) v_i - (a/N) sum_{j != i} (r_i(t) - r_j(t - tau_ij))
+ *
+ * integrated by Heun's method with quadratic Lagrange interpolation of the stored history.
+ *
+ * Conventions: every function returns a ds_status (DS_OK on success) unless it cannot fail;
+ * nothing here exits, aborts or prints. Heap objects are made by *_create and released by *_free;
+ * *_free(NULL) does nothing. Pointers passed in are borrowed for the call only unless a field
+ * says otherwise; the library copies what it keeps. No function keeps global mutable state, so
+ * distinct objects may be used from distinct threads at once (the plotting functions excepted:
+ * PLplot itself is not thread-safe).
+ */
+#ifndef DELAYSWARM_H
+#define DELAYSWARM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(__GNUC__)
+#define DS_API __attribute__((visibility("default")))
+#else
+#define DS_API
+#endif
+
+#define DS_VERSION_MAJOR 0
+#define DS_VERSION_MINOR 1
+#define DS_VERSION_PATCH 0
+/* Version of the HDF5 layout written by ds_h5md_*; bumped on any incompatible change. */
+#define DS_FORMAT_VERSION 1
+
+/* ---------------------------------------------------------------- status codes */
+
+typedef enum {
+    DS_OK = 0,
+    DS_ERR_INVALID,  /* a parameter is out of range or inconsistent */
+    DS_ERR_NOMEM,    /* an allocation failed */
+    DS_ERR_TOO_BIG,  /* the run would need more memory than allowed (see ds_params.max_memory) */
+    DS_ERR_IO,       /* a file could not be opened, written or renamed */
+    DS_ERR_FORMAT,   /* an input file is malformed */
+    DS_ERR_STATE,    /* the object is not in a state that allows the call */
+    DS_ERR_EXTERNAL, /* a dependency (HDF5, PLplot, LAPACK) reported a failure */
+    DS_ERR_NOT_FOUND /* a requested item does not exist (no root, no such dataset) */
+} ds_status;
+
+/* A static English sentence for a status code; never NULL. */
+DS_API const char *ds_strerror(ds_status status);
+
+/* Why a run stopped. Separate from ds_status: a diverged run is a result, not an error. */
+typedef enum {
+    DS_STOP_NONE = 0,    /* still running, or never started */
+    DS_STOP_FINISHED,    /* reached the requested time */
+    DS_STOP_DIVERGED,    /* a position or velocity became NaN or infinite */
+    DS_STOP_INTERRUPTED  /* the caller's callback asked to stop */
+} ds_stop_reason;
+
+/* "none", "finished", "diverged", "interrupted". */
+DS_API const char *ds_stop_reason_name(ds_stop_reason reason);
+
+DS_API const char *ds_version_string(void);
+
+/* ---------------------------------------------------------------- delay distributions */
+
+typedef enum {
+    DS_DELAY_FIXED = 0,   /* every pair has tau = mu */
+    DS_DELAY_TRUNC_GAUSS, /* Gaussian (mu = tau_0, sigma = tau_1) truncated to [lower, upper] */
+    DS_DELAY_MATRIX       /* an explicit N x N matrix (ds_params.delay_matrix) */
+} ds_delay_kind;
+
+typedef struct {
+    ds_delay_kind kind; /* default DS_DELAY_TRUNC_GAUSS */
+    double mu;          /* tau_0, location of the Gaussian; default 2 */
+    double sigma;       /* tau_1, scale of the Gaussian; default 0 (then tau = mu exactly) */
+    double lower;       /* truncation interval [lower, upper]; default [0, +inf) */
+    double upper;
+} ds_delay_dist;
+
+DS_API ds_delay_dist ds_delay_dist_default(void);
+/* DS_ERR_INVALID if the parameters are non-finite, sigma < 0, lower < 0, lower >= upper with
+ * sigma > 0, or mu outside [lower, upper] with sigma = 0. */
+DS_API ds_status ds_delay_dist_check(const ds_delay_dist *d);
+/* Exact moments of the (truncated) distribution. */
+DS_API double ds_delay_dist_mean(const ds_delay_dist *d);
+DS_API double ds_delay_dist_variance(const ds_delay_dist *d);
+/* Density and distribution function at tau (0 density for DS_DELAY_FIXED except at mu). */
+DS_API double ds_delay_dist_pdf(const ds_delay_dist *d, double tau);
+DS_API double ds_delay_dist_cdf(const ds_delay_dist *d, double tau);
+/* Quantile: the tau with cdf(tau) = u, for u in (0, 1). */
+DS_API double ds_delay_dist_quantile(const ds_delay_dist *d, double u);
+/* The delay of pair (i, j), i != j: a pure function of (seed, min(i,j), max(i,j)). */
+DS_API double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, size_t i, size_t j);
+
+/* ---------------------------------------------------------------- simulation parameters */
+
+typedef enum {
+    DS_HISTORY_CONSTANT = 0, /* r_i(t) = r_i(0) for t < 0: the paper's agents start at rest */
+    DS_HISTORY_LINEAR,       /* r_i(t) = r_i(0) + t v_i(0) for t < 0 */
+    DS_HISTORY_CALLBACK      /* r_i(t) from ds_params.history_fn */
+} ds_history_kind;
+
+/* Writes r_i(t) for t <= 0 into out[0..1]. Called at create time only. */
+typedef void (*ds_history_fn)(void *ctx, size_t i, double t, double out[2]);
+
+typedef struct {
+    size_t n;               /* number of agents, >= 2; default 50 */
+    double a;               /* coupling; default 2 */
+    ds_delay_dist delay;    /* default: truncated Gaussian mu = 2, sigma = 0 on [0, inf) */
+    const double *delay_matrix; /* n*n row-major, borrowed during create; only with
+                                   delay.kind == DS_DELAY_MATRIX. Diagonal ignored. */
+    int allow_asymmetric;   /* accept delay_matrix with tau_ij != tau_ji; default 0 */
+    double dt;              /* step; default 0.01 */
+    uint64_t seed;          /* initial-condition seed; default 1 */
+    uint64_t delay_seed;    /* delay seed; default 1 */
+    double box;             /* initial positions uniform in [0, box]^2 at rest; default 1 */
+    const double *initial;  /* n*4 (x, y, vx, vy) row-major, borrowed during create; NULL:
+                               uniform in the box at rest (default) */
+    ds_history_kind history; /* default DS_HISTORY_CONSTANT */
+    ds_history_fn history_fn; /* with DS_HISTORY_CALLBACK */
+    void *history_ctx;
+    double window_t1;       /* averaging window for <dr> and the classification; */
+    double window_t2;       /* default both negative: the last 20% of the run (see ds_swarm_summary) */
+    int threads;            /* OpenMP threads inside one run; default 1; 0 = OpenMP's default */
+    size_t max_memory;      /* bytes the run may use; default 0 = the machine's physical memory */
+} ds_params;
+
+DS_API ds_params ds_params_default(void);
+
+/* DS_OK, or DS_ERR_INVALID with a one-line reason in msg (if not NULL) that starts with the
+ * name of the offending field ("n: ...", "sigma: ...", "delays: ..."). */
+DS_API ds_status ds_params_check(const ds_params *p, char *msg, size_t msg_len);
+
+/* Bytes a run with these parameters will allocate (an estimate within a few percent). */
+DS_API size_t ds_params_memory_estimate(const ds_params *p);
+
+/* ---------------------------------------------------------------- the swarm */
+
+typedef struct ds_swarm ds_swarm; /* opaque */
+
+typedef struct {
+    double time;
+    double com[2];          /* centre of mass R */
+    double com_vel[2];      /* its velocity */
+    double mean_distance;   /* (1/N) sum |r_i - R| at this instant */
+    double polarization;    /* |sum v_i / |v_i|| / N: alignment of headings, 1 = all parallel
+                               (agents at rest count as 0); |sum v_i| / N is |com_vel| */
+    double angular_momentum; /* (1/N) sum (r_i - R) x (v_i - V), z component */
+    double mean_speed;      /* (1/N) sum |v_i| */
+    size_t n_ccw;           /* agents with (r_i - R) x (v_i - V) > 0 */
+    size_t n_cw;            /* ... < 0 */
+} ds_observables;
+
+typedef enum {
+    DS_STATE_UNCLASSIFIED = 0,
+    DS_STATE_RING,
+    DS_STATE_ROTATING,
+    DS_STATE_TRANSLATING,
+    DS_STATE_STATIONARY
+} ds_state;
+
+DS_API const char *ds_state_name(ds_state s); /* "ring", "rotating", ... */
+
+/* Thresholds of the classification rule (docs/model.md, "Classification"). */
+typedef struct {
+    double ring_fraction;    /* ring if <dr> >= ring_fraction / sqrt(a); default 0.5 */
+    double speed_tol;        /* COM speed / agent speed below this counts as at rest; default 0.05 */
+    double alignment;        /* translating if |<V>| / <|V|> >= alignment; default 0.9 */
+} ds_classify_params;
+
+DS_API ds_classify_params ds_classify_params_default(void);
+
+typedef struct {
+    double t1, t2;           /* the window actually used */
+    size_t samples;          /* steps inside the window */
+    double mean_distance;    /* <dr>_(t1,t2): Eq. (time_avg_j) averaged over agents */
+    double com_speed;        /* time average of |V| */
+    double com_vel_mean[2];  /* time average of V */
+    double polarization;     /* time average of |sum v| / N */
+    double angular_momentum; /* time average */
+    double mean_speed;       /* time average of (1/N) sum |v_i| */
+    ds_state state;          /* from ds_classify */
+} ds_summary;
+
+DS_API ds_status ds_swarm_create(const ds_params *p, ds_swarm **out);
+DS_API void ds_swarm_free(ds_swarm *s);
+
+/* One Heun step. DS_ERR_STATE after divergence. */
+DS_API ds_status ds_swarm_step(ds_swarm *s);
+
+/* Called after every step by ds_swarm_integrate; a nonzero return interrupts the run. */
+typedef int (*ds_step_fn)(void *ctx, const ds_swarm *s);
+
+/* Steps until the time reaches t_end (to within dt/2), divergence or interruption. */
+DS_API ds_status ds_swarm_integrate(ds_swarm *s, double t_end, ds_step_fn on_step, void *ctx,
+                                    ds_stop_reason *reason);
+
+DS_API size_t ds_swarm_n(const ds_swarm *s);
+DS_API double ds_swarm_time(const ds_swarm *s);
+DS_API uint64_t ds_swarm_step_count(const ds_swarm *s);
+DS_API const ds_params *ds_swarm_params(const ds_swarm *s); /* resolved; pointers inside NULL */
+DS_API ds_stop_reason ds_swarm_stop_reason(const ds_swarm *s);
+/* Positions / velocities now, n*2 doubles (x, y) each. */
+DS_API void ds_swarm_positions(const ds_swarm *s, double *out);
+DS_API void ds_swarm_velocities(const ds_swarm *s, double *out);
+/* The delay tau_ij (0 for i == j). */
+DS_API double ds_swarm_delay(const ds_swarm *s, size_t i, size_t j);
+/* Sample mean of tau_ij over the pairs i != j. */
+DS_API double ds_swarm_delay_mean(const ds_swarm *s);
+DS_API void ds_swarm_observe(const ds_swarm *s, ds_observables *out);
+/* Window averages accumulated while stepping, classified with cp (NULL: defaults). A window
+ * left negative in the params is resolved by the first ds_swarm_integrate call to the last 20%
+ * of [0, t_end]; before that (stepping by hand without a window) this returns DS_ERR_STATE. */
+DS_API ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp,
+                                  ds_summary *out);
+
+/* The classification rule on its own, so that users can re-classify stored numbers. */
+DS_API ds_state ds_classify(const ds_summary *sm, double a, const ds_classify_params *cp);
+
+/* ---------------------------------------------------------------- CSV input */
+
+/* Reads a numeric CSV (no header, or a header line that starts with a letter) with exactly
+ * `cols` values per row (cols == 0: as many as the first row has). On success *out is a
+ * malloc'ed rows*cols array that the caller frees. On DS_ERR_FORMAT, msg (if not NULL) holds
+ * a one-line reason naming the line. */
+DS_API ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows,
+                             size_t *ncols, char *msg, size_t msg_len);
+
+/* ---------------------------------------------------------------- H5MD output */
+
+typedef struct ds_h5md ds_h5md; /* opaque writer */
+
+/* Opens `path`.tmp for writing and records the resolved parameters, both seeds, the code
+ * version and the delay matrix of s. Nothing appears under `path` until ds_h5md_close. */
+DS_API ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out);
+/* Appends the current positions, velocities and observables of s as one frame. */
+DS_API ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s);
+/* Writes the summary and stop reason, closes and renames the file to its final name.
+ * With keep == 0 the temporary file is removed instead (interrupted runs). */
+DS_API ds_status ds_h5md_close(ds_h5md *w, const ds_summary *sm, ds_stop_reason reason, int keep);
+/* Frees the writer without renaming (leaves nothing under the final name). */
+DS_API void ds_h5md_free(ds_h5md *w);
+
+/* ---------------------------------------------------------------- figures */
+
+typedef struct {
+    size_t n;               /* agents */
+    size_t nsnap;           /* snapshots, oldest first, >= 1 */
+    const double *pos;      /* nsnap*n*2 */
+    const double *vel;      /* n*2: velocities at the last snapshot (arrows) */
+    const double *times;    /* nsnap */
+    const char *title;      /* may be NULL */
+    int width, height;      /* pixels; default 800 x 800 when 0 */
+} ds_snapshot_plot;
+
+/* Draws the snapshots (red, green, blue, ... oldest first) and velocity arrows on the last one,
+ * like Fig. 1 of the paper. Format from the extension: .png, .svg or .pdf. Writes under a
+ * temporary name and renames. */
+DS_API ds_status ds_plot_snapshots(const char *path, const ds_snapshot_plot *plot);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DELAYSWARM_H */

@@ -1,0 +1,224 @@
+/*
+ * distribution.c - the delay distributions: fixed, and the paper's Gaussian truncated to
+ * [lower, upper]; exact moments, density, distribution function, quantile and per-pair sampling.
+ *
+ * Sampling is by inversion (one uniform per pair), so tau_ij is a smooth, monotone function of a
+ * single counter-based draw and is exact in the far tails. Tail masses are formed from the upper
+ * tail function and the scaled complementary error function (libcerf's erfcx), so a truncation
+ * interval far out in one tail keeps full relative precision.
+ */
+#include "internal.h"
+
+#include <cerf.h>
+#include <math.h>
+
+#define DS_SQRT1_2 0.70710678118654752440
+#define DS_SQRT_2_PI 0.79788456080286535588 /* sqrt(2/pi) */
+
+double ds__norm_pdf(double x) {
+    return 0.39894228040143267794 * exp(-0.5 * x * x);
+}
+
+double ds__norm_sf(double x) {
+    return 0.5 * erfc(x * DS_SQRT1_2);
+}
+
+double ds__norm_cdf(double x) {
+    return 0.5 * erfc(-x * DS_SQRT1_2);
+}
+
+double ds__norm_isf(double p) {
+    if (!(p > 0.0 && p < 1.0))
+        return NAN;
+    if (p > 0.5)
+        return -ds__norm_isf(1.0 - p);
+    /* Starting value: the rational approximation of Abramowitz & Stegun 26.2.23 (|error| <
+     * 4.5e-4), then Halley steps on Q(x) - p, which converge cubically to full precision. */
+    double t = sqrt(-2.0 * log(p));
+    double x = t - (2.515517 + t * (0.802853 + t * 0.010328)) /
+                       (1.0 + t * (1.432788 + t * (0.189269 + t * 0.001308)));
+    for (int it = 0; it < 6; it++) {
+        double phi = ds__norm_pdf(x);
+        if (phi == 0.0)
+            break;
+        double e = (ds__norm_sf(x) - p) / phi;
+        double step = e / (1.0 - 0.5 * x * e);
+        x += step;
+        if (fabs(step) <= 1e-16 * (1.0 + fabs(x)))
+            break;
+    }
+    return x;
+}
+
+ds_delay_dist ds_delay_dist_default(void) {
+    ds_delay_dist d = {
+        .kind = DS_DELAY_TRUNC_GAUSS, .mu = 2.0, .sigma = 0.0, .lower = 0.0, .upper = INFINITY};
+    return d;
+}
+
+static int degenerate(const ds_delay_dist *d) {
+    return d->kind == DS_DELAY_FIXED || (d->kind == DS_DELAY_TRUNC_GAUSS && d->sigma == 0.0);
+}
+
+/* Upper-tail ratios for 0 <= x <= y: q(y)/q(x) with q = Q, formed without underflow. */
+static double sf_ratio(double x, double y) {
+    if (isinf(y))
+        return 0.0;
+    return erfcx(y * DS_SQRT1_2) / erfcx(x * DS_SQRT1_2) * exp(-0.5 * (y - x) * (y + x));
+}
+
+/*
+ * For standardised bounds al < be: mass Z = Phi(be) - Phi(al) (returned) and the ratios
+ * ra = phi(al)/Z, rb = phi(be)/Z, accurate when both bounds lie far in one tail.
+ */
+static double trunc_mass(double al, double be, double *ra, double *rb) {
+    if (al >= 0.0 || be <= 0.0) {
+        int mirror = be <= 0.0;
+        double x = mirror ? -be : al, y = mirror ? -al : be; /* 0 <= x < y */
+        double ex = erfcx(x * DS_SQRT1_2);
+        double r = sf_ratio(x, y);
+        double den = 1.0 - r; /* Z / Q(x) */
+        double phix_over_z = DS_SQRT_2_PI / (ex * den);
+        double phiy_over_z = isinf(y) ? 0.0 : phix_over_z * exp(-0.5 * (y - x) * (y + x));
+        if (mirror) {
+            *ra = phiy_over_z;
+            *rb = phix_over_z;
+        } else {
+            *ra = phix_over_z;
+            *rb = phiy_over_z;
+        }
+        return 0.5 * ex * exp(-0.5 * x * x) * den;
+    }
+    double z = 1.0 - ds__norm_sf(be) - ds__norm_sf(-al);
+    *ra = ds__norm_pdf(al) / z;
+    *rb = isinf(be) ? 0.0 : ds__norm_pdf(be) / z;
+    return z;
+}
+
+static void std_bounds(const ds_delay_dist *d, double *al, double *be) {
+    *al = (d->lower - d->mu) / d->sigma;
+    *be = isinf(d->upper) ? INFINITY : (d->upper - d->mu) / d->sigma;
+}
+
+ds_status ds_delay_dist_check(const ds_delay_dist *d) {
+    if (!d)
+        return DS_ERR_INVALID;
+    switch (d->kind) {
+    case DS_DELAY_FIXED:
+        return (isfinite(d->mu) && d->mu >= 0.0) ? DS_OK : DS_ERR_INVALID;
+    case DS_DELAY_MATRIX:
+        return DS_OK;
+    case DS_DELAY_TRUNC_GAUSS:
+        break;
+    default:
+        return DS_ERR_INVALID;
+    }
+    if (!isfinite(d->mu) || !isfinite(d->sigma) || d->sigma < 0.0 || !isfinite(d->lower) ||
+        d->lower < 0.0 || isnan(d->upper) || d->upper < d->lower)
+        return DS_ERR_INVALID;
+    if (d->sigma == 0.0)
+        return (d->mu >= d->lower && d->mu <= d->upper) ? DS_OK : DS_ERR_INVALID;
+    if (!(d->upper > d->lower))
+        return DS_ERR_INVALID;
+    double al, be, ra, rb;
+    std_bounds(d, &al, &be);
+    double z = trunc_mass(al, be, &ra, &rb);
+    return (z > 0.0 && isfinite(ra) && isfinite(rb)) ? DS_OK : DS_ERR_INVALID;
+}
+
+double ds_delay_dist_mean(const ds_delay_dist *d) {
+    if (d->kind == DS_DELAY_MATRIX)
+        return NAN;
+    if (degenerate(d))
+        return d->mu;
+    double al, be, ra, rb;
+    std_bounds(d, &al, &be);
+    trunc_mass(al, be, &ra, &rb);
+    return d->mu + d->sigma * (ra - rb);
+}
+
+double ds_delay_dist_variance(const ds_delay_dist *d) {
+    if (d->kind == DS_DELAY_MATRIX)
+        return NAN;
+    if (degenerate(d))
+        return 0.0;
+    double al, be, ra, rb;
+    std_bounds(d, &al, &be);
+    trunc_mass(al, be, &ra, &rb);
+    double bterm = isinf(be) ? 0.0 : be * rb;
+    double v = 1.0 + al * ra - bterm - (ra - rb) * (ra - rb);
+    return d->sigma * d->sigma * (v > 0.0 ? v : 0.0);
+}
+
+double ds_delay_dist_pdf(const ds_delay_dist *d, double tau) {
+    if (d->kind == DS_DELAY_MATRIX)
+        return NAN;
+    if (degenerate(d))
+        return tau == d->mu ? INFINITY : 0.0;
+    if (tau < d->lower || tau > d->upper)
+        return 0.0;
+    double al, be, ra, rb;
+    std_bounds(d, &al, &be);
+    trunc_mass(al, be, &ra, &rb);
+    double x = (tau - d->mu) / d->sigma;
+    /* phi(x)/Z = ra * phi(x)/phi(al), formed in the exponent to survive far tails. */
+    return ra * exp(-0.5 * (x - al) * (x + al)) / d->sigma;
+}
+
+double ds_delay_dist_cdf(const ds_delay_dist *d, double tau) {
+    if (d->kind == DS_DELAY_MATRIX)
+        return NAN;
+    if (degenerate(d))
+        return tau >= d->mu ? 1.0 : 0.0;
+    if (tau <= d->lower)
+        return 0.0;
+    if (tau >= d->upper)
+        return 1.0;
+    double al, be, ra, rb, sa, sb;
+    std_bounds(d, &al, &be);
+    double x = (tau - d->mu) / d->sigma;
+    double z = trunc_mass(al, be, &ra, &rb);
+    double zx = trunc_mass(al, x, &sa, &sb);
+    (void)sa;
+    (void)sb;
+    double c = zx / z;
+    return c < 1.0 ? c : 1.0;
+}
+
+double ds_delay_dist_quantile(const ds_delay_dist *d, double u) {
+    if (d->kind == DS_DELAY_MATRIX || !(u > 0.0 && u < 1.0))
+        return NAN;
+    if (degenerate(d))
+        return d->mu;
+    double al, be, x;
+    std_bounds(d, &al, &be);
+    if (al >= 0.0) {
+        double qa = ds__norm_sf(al), qb = isinf(be) ? 0.0 : ds__norm_sf(be);
+        x = ds__norm_isf(qa - u * (qa - qb));
+    } else if (be <= 0.0) {
+        double qa = ds__norm_sf(-al), qb = ds__norm_sf(-be);
+        x = -ds__norm_isf(qa + u * (qb - qa));
+    } else {
+        double pa = ds__norm_sf(-al), z = 1.0 - ds__norm_sf(be) - pa;
+        double c = pa + u * z;
+        x = c < 0.5 ? -ds__norm_isf(c) : ds__norm_isf(1.0 - c);
+    }
+    double tau = d->mu + d->sigma * x;
+    if (tau < d->lower)
+        tau = d->lower;
+    if (tau > d->upper)
+        tau = d->upper;
+    return tau;
+}
+
+double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, size_t i, size_t j) {
+    if (d->kind == DS_DELAY_MATRIX || i == j)
+        return i == j ? 0.0 : NAN;
+    if (degenerate(d))
+        return d->mu;
+    uint64_t lo = i < j ? i : j, hi = i < j ? j : i;
+    uint32_t ctr[4] = {(uint32_t)lo, (uint32_t)(lo >> 32), (uint32_t)hi, (uint32_t)(hi >> 32)};
+    double u[2];
+    ds__uniform2(seed, DS__TAG_DELAY, ctr, u);
+    return ds_delay_dist_quantile(d, u[0]);
+}

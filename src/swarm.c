@@ -1,0 +1,609 @@
+/*
+ * swarm.c - the driver: parameters and their validation, the swarm object (state, history ring,
+ * delays), Heun's step, integration to a time, observables and the window averages behind the
+ * classification.
+ *
+ * One Heun step needs the delayed sum at t_n (predictor) and at t_{n+1} (corrector). With the
+ * stencil nodes k-m-2, k-m-1, k-m (see internal.h), a pair with m >= 1 (tau >= dt) reads only
+ * committed history at t_{n+1}, so the corrector's sum is exactly the next predictor's sum and one
+ * O(N^2) sum per step suffices. A pair with m = 0 (tau < dt) also reads index n+1: the predicted
+ * positions are written there for the corrector, and after the step the node-0 term of those few
+ * pairs is corrected to the committed positions, so no unwritten history is ever read.
+ */
+#include "internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
+
+struct ds_swarm {
+    ds_params p; /* resolved copy; its pointer fields are NULL */
+    size_t n;
+    double a_n;    /* a / N */
+    double a_self; /* a (N - 1) / N: the sum skips j = i */
+    double *delay_matrix; /* n * n, owned, only for DS_DELAY_MATRIX */
+    double delay_mean;
+    ds__pairs pairs;
+    double *hist; /* n * 4L */
+    double *r, *v, *D;        /* state at t_k and the delayed sum at t_k, n * 2 each */
+    double *acc, *rp, *vp, *Dp; /* scratch of one step */
+    uint64_t k;
+    ds_stop_reason stop;
+    /* window averages */
+    int window_resolved;
+    double w1, w2;
+    int have_prev;
+    double prev_t, prev[NOBS];
+    double integral[NOBS], covered;
+    size_t samples;
+};
+
+ds_params ds_params_default(void) {
+    ds_params p = {
+        .n = 50,
+        .a = 2.0,
+        .delay = ds_delay_dist_default(),
+        .delay_matrix = NULL,
+        .allow_asymmetric = 0,
+        .dt = 0.01,
+        .seed = 1,
+        .delay_seed = 1,
+        .box = 1.0,
+        .initial = NULL,
+        .history = DS_HISTORY_CONSTANT,
+        .history_fn = NULL,
+        .history_ctx = NULL,
+        .window_t1 = -1.0,
+        .window_t2 = -1.0,
+        .threads = 1,
+        .max_memory = 0,
+    };
+    return p;
+}
+
+ds_classify_params ds_classify_params_default(void) {
+    ds_classify_params c = {.ring_fraction = 0.5, .speed_tol = 0.05, .alignment = 0.9};
+    return c;
+}
+
+/* Largest delay the run can see, for the memory estimate (the run itself uses the sample's). */
+static double tau_bound(const ds_params *p) {
+    const ds_delay_dist *d = &p->delay;
+    if (d->kind == DS_DELAY_MATRIX) {
+        double mx = 0.0;
+        if (p->delay_matrix)
+            for (size_t q = 0; q < p->n * p->n; q++)
+                mx = p->delay_matrix[q] > mx ? p->delay_matrix[q] : mx;
+        return mx;
+    }
+    if (d->kind == DS_DELAY_FIXED || d->sigma == 0.0)
+        return d->mu;
+    double hi = d->mu + 9.0 * d->sigma;
+    return hi < d->upper ? hi : d->upper;
+}
+
+size_t ds_params_memory_estimate(const ds_params *p) {
+    if (!p || p->n < 2 || !(p->dt > 0.0))
+        return 0;
+    double n = (double)p->n;
+    double L = floor(tau_bound(p) / p->dt) + 3.0;
+    int sym = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
+    double np = n * (n - 1.0) / 2.0;
+    double bytes = np * (sizeof(int32_t) + sizeof(double)) * (sym ? 1.0 : 2.0);
+    bytes += n * 4.0 * L * sizeof(double); /* history ring */
+    bytes += 8.0 * n * 2.0 * sizeof(double); /* state and scratch */
+    bytes += 16.0 * n * 2.0 * sizeof(double); /* chunk partial sums (at most 16 chunks) */
+    if (p->delay.kind == DS_DELAY_MATRIX)
+        bytes += n * n * sizeof(double);
+    bytes += sizeof(struct ds_swarm) + 4096.0;
+    return bytes >= (double)SIZE_MAX ? SIZE_MAX : (size_t)bytes;
+}
+
+static size_t physical_memory(void) {
+    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page <= 0)
+        return SIZE_MAX;
+    return (size_t)pages * (size_t)page;
+}
+
+static ds_status fail(char *msg, size_t len, const char *fmt, double v) {
+    if (msg && len)
+        snprintf(msg, len, fmt, v);
+    return DS_ERR_INVALID;
+}
+
+ds_status ds_params_check(const ds_params *p, char *msg, size_t len) {
+    if (msg && len)
+        msg[0] = '\0';
+    if (!p)
+        return fail(msg, len, "no parameters%.0f", 0.0);
+    if (p->n < 2)
+        return fail(msg, len, "n: at least 2 agents are needed, got %.0f", (double)p->n);
+    if (p->n > UINT32_MAX)
+        return fail(msg, len, "n: at most 4294967295 agents, got %.0f", (double)p->n);
+    if (!isfinite(p->a) || p->a < 0.0)
+        return fail(msg, len, "a: the coupling must be finite and >= 0, got %g", p->a);
+    if (!isfinite(p->dt) || p->dt <= 0.0)
+        return fail(msg, len, "dt: the step must be finite and > 0, got %g", p->dt);
+    if (!isfinite(p->box) || p->box <= 0.0)
+        return fail(msg, len, "box: the box size must be finite and > 0, got %g", p->box);
+    if (p->threads < 0)
+        return fail(msg, len, "threads: must be >= 0, got %g", (double)p->threads);
+    const ds_delay_dist *d = &p->delay;
+    if (d->kind != DS_DELAY_FIXED && d->kind != DS_DELAY_TRUNC_GAUSS && d->kind != DS_DELAY_MATRIX)
+        return fail(msg, len, "delay: unknown distribution kind %g", (double)d->kind);
+    if (d->kind == DS_DELAY_FIXED && !(isfinite(d->mu) && d->mu >= 0.0))
+        return fail(msg, len, "mu: the delay must be finite and >= 0, got %g", d->mu);
+    if (d->kind == DS_DELAY_TRUNC_GAUSS) {
+        if (!isfinite(d->mu))
+            return fail(msg, len, "mu: must be finite, got %g", d->mu);
+        if (!isfinite(d->sigma) || d->sigma < 0.0)
+            return fail(msg, len, "sigma: must be finite and >= 0, got %g", d->sigma);
+        if (!isfinite(d->lower) || d->lower < 0.0)
+            return fail(msg, len, "delay-min: must be finite and >= 0, got %g", d->lower);
+        if (isnan(d->upper) || d->upper < d->lower || (d->sigma > 0.0 && d->upper == d->lower))
+            return fail(msg, len, "delay-max: the truncation interval is empty (delay-max %g)",
+                        d->upper);
+        if (ds_delay_dist_check(d) != DS_OK)
+            return fail(msg, len,
+                        "mu: the truncation interval holds no probability for mu = %g (with "
+                        "sigma = 0, mu must lie inside [delay-min, delay-max])",
+                        d->mu);
+    }
+    if (d->kind == DS_DELAY_MATRIX) {
+        if (!p->delay_matrix)
+            return fail(msg, len, "delays: no delay matrix given%.0f", 0.0);
+        for (size_t i = 0; i < p->n; i++)
+            for (size_t j = 0; j < p->n; j++) {
+                double t = p->delay_matrix[i * p->n + j];
+                if (i == j)
+                    continue;
+                if (!isfinite(t) || t < 0.0)
+                    return fail(msg, len, "delays: every delay must be finite and >= 0, got %g",
+                                t);
+                if (!p->allow_asymmetric && t != p->delay_matrix[j * p->n + i])
+                    return fail(msg, len,
+                                "delays: the matrix is not symmetric (tau_ij = %g differs from "
+                                "tau_ji); the model's delays are symmetric",
+                                t);
+            }
+    }
+    if (p->initial)
+        for (size_t q = 0; q < 4 * p->n; q++)
+            if (!isfinite(p->initial[q]))
+                return fail(msg, len, "initial: non-finite value %g", p->initial[q]);
+    if (p->history != DS_HISTORY_CONSTANT && p->history != DS_HISTORY_LINEAR &&
+        p->history != DS_HISTORY_CALLBACK)
+        return fail(msg, len, "history: unknown kind %g", (double)p->history);
+    if (p->history == DS_HISTORY_CALLBACK && !p->history_fn)
+        return fail(msg, len, "history: a callback history needs history_fn%.0f", 0.0);
+    int w1 = p->window_t1 >= 0.0, w2 = p->window_t2 >= 0.0;
+    if (isnan(p->window_t1) || isnan(p->window_t2) || w1 != w2 ||
+        (w1 && (!isfinite(p->window_t2) || p->window_t1 > p->window_t2)))
+        return fail(msg, len, "window: needs 0 <= t1 <= t2 (or both negative), got t1 = %g",
+                    p->window_t1);
+    if (tau_bound(p) / p->dt > 1e9)
+        return fail(msg, len, "dt: the largest delay spans more than 1e9 steps of %g", p->dt);
+    return DS_OK;
+}
+
+typedef struct {
+    const ds_params *p;
+    const double *matrix;
+} tau_ctx;
+
+static double tau_of(const void *vctx, size_t i, size_t j) {
+    const tau_ctx *c = vctx;
+    if (c->matrix)
+        return c->matrix[i * c->p->n + j];
+    return ds_delay_dist_sample_pair(&c->p->delay, c->p->delay_seed, i, j);
+}
+
+void ds_swarm_free(ds_swarm *s) {
+    if (!s)
+        return;
+    ds__pairs_release(&s->pairs);
+    free(s->delay_matrix);
+    free(s->hist);
+    free(s->r);
+    free(s->v);
+    free(s->D);
+    free(s->acc);
+    free(s->rp);
+    free(s->vp);
+    free(s->Dp);
+    free(s);
+}
+
+static void observe_vec(const ds_swarm *s, double o[NOBS], ds_observables *full);
+
+static void window_resolve(ds_swarm *s, double t1, double t2) {
+    s->w1 = t1;
+    s->w2 = t2;
+    s->window_resolved = 1;
+}
+
+/* Accumulates the trapezoid integral of the observables over the window, segment by segment. */
+static void window_update(ds_swarm *s) {
+    if (!s->window_resolved)
+        return;
+    double t = (double)s->k * s->p.dt;
+    if (t < s->w1 - 2.0 * s->p.dt || (s->have_prev && s->prev_t >= s->w2)) {
+        s->have_prev = 0;
+        return;
+    }
+    double o[NOBS];
+    observe_vec(s, o, NULL);
+    if (s->have_prev) {
+        double ta = s->prev_t, tb = t;
+        double lo = ta > s->w1 ? ta : s->w1, hi = tb < s->w2 ? tb : s->w2;
+        if (hi > lo) {
+            double fa = (lo - ta) / (tb - ta), fb = (hi - ta) / (tb - ta);
+            for (int q = 0; q < NOBS; q++) {
+                double ya = s->prev[q] + fa * (o[q] - s->prev[q]);
+                double yb = s->prev[q] + fb * (o[q] - s->prev[q]);
+                s->integral[q] += 0.5 * (hi - lo) * (ya + yb);
+            }
+            s->covered += hi - lo;
+            s->samples++;
+        }
+    }
+    memcpy(s->prev, o, sizeof o);
+    s->prev_t = t;
+    s->have_prev = 1;
+}
+
+static void fill_history(ds_swarm *s, const ds_params *p) {
+    const size_t n = s->n, L = s->pairs.L, stride = 4 * L;
+    for (size_t i = 0; i < n; i++) {
+        double *h = s->hist + i * stride;
+        for (size_t back = 0; back < L; back++) {
+            /* Index -back lives in slot (-back) mod L. */
+            size_t slot = (L - back % L) % L;
+            double t = -(double)back * p->dt, xy[2];
+            if (back == 0 || p->history == DS_HISTORY_CONSTANT) {
+                xy[0] = s->r[2 * i];
+                xy[1] = s->r[2 * i + 1];
+            } else if (p->history == DS_HISTORY_LINEAR) {
+                xy[0] = s->r[2 * i] + t * s->v[2 * i];
+                xy[1] = s->r[2 * i + 1] + t * s->v[2 * i + 1];
+            } else {
+                p->history_fn(p->history_ctx, i, t, xy);
+            }
+            h[2 * slot] = h[2 * (slot + L)] = xy[0];
+            h[2 * slot + 1] = h[2 * (slot + L) + 1] = xy[1];
+        }
+    }
+}
+
+ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
+    ds_status st = DS_ERR_INVALID;
+    ds_swarm *s = NULL;
+    if (!out)
+        return DS_ERR_INVALID;
+    *out = NULL;
+    if (ds_params_check(p, NULL, 0) != DS_OK)
+        goto cleanup;
+    size_t limit = p->max_memory ? p->max_memory : physical_memory();
+    if (ds_params_memory_estimate(p) > limit) {
+        st = DS_ERR_TOO_BIG;
+        goto cleanup;
+    }
+    st = DS_ERR_NOMEM;
+    s = calloc(1, sizeof *s);
+    if (!s)
+        goto cleanup;
+    const size_t n = p->n;
+    s->p = *p;
+    s->p.delay_matrix = NULL;
+    s->p.initial = NULL;
+    s->p.history_fn = NULL;
+    s->p.history_ctx = NULL;
+    s->n = n;
+    s->a_n = p->a / (double)n;
+    s->a_self = p->a * (double)(n - 1) / (double)n;
+    if (p->delay.kind == DS_DELAY_MATRIX) {
+        s->delay_matrix = malloc(n * n * sizeof *s->delay_matrix);
+        if (!s->delay_matrix)
+            goto cleanup;
+        memcpy(s->delay_matrix, p->delay_matrix, n * n * sizeof *s->delay_matrix);
+        for (size_t i = 0; i < n; i++)
+            s->delay_matrix[i * n + i] = 0.0;
+    }
+    int symmetric = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
+    tau_ctx tc = {.p = p, .matrix = s->delay_matrix};
+    if ((st = ds__pairs_init(&s->pairs, n, p->dt, symmetric, tau_of, &tc)) != DS_OK)
+        goto cleanup;
+    st = DS_ERR_NOMEM;
+    const size_t L = s->pairs.L;
+    s->hist = malloc(n * 4 * L * sizeof *s->hist);
+    s->r = malloc(n * 2 * sizeof *s->r);
+    s->v = malloc(n * 2 * sizeof *s->v);
+    s->D = malloc(n * 2 * sizeof *s->D);
+    s->acc = malloc(n * 2 * sizeof *s->acc);
+    s->rp = malloc(n * 2 * sizeof *s->rp);
+    s->vp = malloc(n * 2 * sizeof *s->vp);
+    s->Dp = malloc(n * 2 * sizeof *s->Dp);
+    if (!s->hist || !s->r || !s->v || !s->D || !s->acc || !s->rp || !s->vp || !s->Dp)
+        goto cleanup;
+
+    /* Sample mean of the delays over ordered pairs, summed in a fixed order. */
+    double sum = 0.0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++)
+            if (i != j)
+                sum += tau_of(&tc, i, j);
+    s->delay_mean = sum / ((double)n * (double)(n - 1));
+
+    for (size_t i = 0; i < n; i++) {
+        if (p->initial) {
+            s->r[2 * i] = p->initial[4 * i];
+            s->r[2 * i + 1] = p->initial[4 * i + 1];
+            s->v[2 * i] = p->initial[4 * i + 2];
+            s->v[2 * i + 1] = p->initial[4 * i + 3];
+        } else {
+            uint32_t ctr[4] = {(uint32_t)i, (uint32_t)((uint64_t)i >> 32), 0, 0};
+            double u[2];
+            ds__uniform2(p->seed, DS__TAG_INITIAL, ctr, u);
+            s->r[2 * i] = p->box * u[0];
+            s->r[2 * i + 1] = p->box * u[1];
+            s->v[2 * i] = s->v[2 * i + 1] = 0.0;
+        }
+    }
+    fill_history(s, p);
+    ds__pairsum(&s->pairs, s->hist, 0, s->D, p->threads);
+    if (p->window_t1 >= 0.0)
+        window_resolve(s, p->window_t1, p->window_t2);
+    window_update(s);
+    *out = s;
+    s = NULL;
+    st = DS_OK;
+cleanup:
+    ds_swarm_free(s);
+    return st;
+}
+
+static void accel(const ds_swarm *s, const double *r, const double *v, const double *D,
+                  double *acc) {
+    for (size_t q = 0; q < s->n; q++) {
+        double vx = v[2 * q], vy = v[2 * q + 1];
+        double prop = 1.0 - (vx * vx + vy * vy);
+        acc[2 * q] = prop * vx - s->a_self * r[2 * q] + s->a_n * D[2 * q];
+        acc[2 * q + 1] = prop * vy - s->a_self * r[2 * q + 1] + s->a_n * D[2 * q + 1];
+    }
+}
+
+static void write_slot(ds_swarm *s, size_t slot, const double *r) {
+    const size_t L = s->pairs.L, stride = 4 * L;
+    for (size_t i = 0; i < s->n; i++) {
+        double *h = s->hist + i * stride;
+        h[2 * slot] = h[2 * (slot + L)] = r[2 * i];
+        h[2 * slot + 1] = h[2 * (slot + L) + 1] = r[2 * i + 1];
+    }
+}
+
+ds_status ds_swarm_step(ds_swarm *s) {
+    if (!s)
+        return DS_ERR_INVALID;
+    if (s->stop == DS_STOP_DIVERGED)
+        return DS_ERR_STATE;
+    const size_t n = s->n, L = s->pairs.L;
+    const double dt = s->p.dt;
+    accel(s, s->r, s->v, s->D, s->acc);
+    for (size_t q = 0; q < 2 * n; q++) {
+        s->rp[q] = s->r[q] + dt * s->v[q];
+        s->vp[q] = s->v[q] + dt * s->acc[q];
+    }
+    const size_t head = (size_t)((s->k + 1) % L);
+    write_slot(s, head, s->rp);
+    ds__pairsum(&s->pairs, s->hist, head, s->Dp, s->p.threads);
+    /* acc of the predicted state goes into vp's place after use: keep it in a local pass. */
+    int finite = 1;
+    for (size_t q = 0; q < n; q++) {
+        double vx = s->vp[2 * q], vy = s->vp[2 * q + 1];
+        double prop = 1.0 - (vx * vx + vy * vy);
+        double ax = prop * vx - s->a_self * s->rp[2 * q] + s->a_n * s->Dp[2 * q];
+        double ay = prop * vy - s->a_self * s->rp[2 * q + 1] + s->a_n * s->Dp[2 * q + 1];
+        double *r = s->r + 2 * q, *v = s->v + 2 * q;
+        r[0] += 0.5 * dt * (v[0] + vx);
+        r[1] += 0.5 * dt * (v[1] + vy);
+        v[0] += 0.5 * dt * (s->acc[2 * q] + ax);
+        v[1] += 0.5 * dt * (s->acc[2 * q + 1] + ay);
+        finite &= isfinite(r[0] + r[1] + v[0] + v[1]);
+    }
+    write_slot(s, head, s->r);
+    for (size_t e = 0; e < s->pairs.nshort; e++) {
+        size_t i = s->pairs.short_recv[e], j = s->pairs.short_src[e];
+        double w = s->pairs.short_w[e];
+        s->Dp[2 * i] += w * (s->r[2 * j] - s->rp[2 * j]);
+        s->Dp[2 * i + 1] += w * (s->r[2 * j + 1] - s->rp[2 * j + 1]);
+    }
+    double *tmp = s->D;
+    s->D = s->Dp;
+    s->Dp = tmp;
+    s->k++;
+    if (!finite) {
+        s->stop = DS_STOP_DIVERGED;
+        return DS_OK;
+    }
+    window_update(s);
+    return DS_OK;
+}
+
+ds_status ds_swarm_integrate(ds_swarm *s, double t_end, ds_step_fn on_step, void *ctx,
+                             ds_stop_reason *reason) {
+    if (!s || !isfinite(t_end) || t_end < 0.0)
+        return DS_ERR_INVALID;
+    if (s->stop == DS_STOP_DIVERGED)
+        return DS_ERR_STATE;
+    if (!s->window_resolved) {
+        window_resolve(s, 0.8 * t_end, t_end);
+        if (s->k == 0)
+            window_update(s);
+    }
+    const uint64_t k_end = (uint64_t)floor(t_end / s->p.dt + 0.5);
+    s->stop = DS_STOP_NONE;
+    while (s->k < k_end) {
+        ds_status st = ds_swarm_step(s);
+        if (st != DS_OK)
+            return st;
+        if (s->stop == DS_STOP_DIVERGED)
+            break;
+        if (on_step && on_step(ctx, s)) {
+            s->stop = DS_STOP_INTERRUPTED;
+            break;
+        }
+    }
+    if (s->stop == DS_STOP_NONE)
+        s->stop = DS_STOP_FINISHED;
+    if (reason)
+        *reason = s->stop;
+    return DS_OK;
+}
+
+size_t ds_swarm_n(const ds_swarm *s) {
+    return s->n;
+}
+
+double ds_swarm_time(const ds_swarm *s) {
+    return (double)s->k * s->p.dt;
+}
+
+uint64_t ds_swarm_step_count(const ds_swarm *s) {
+    return s->k;
+}
+
+const ds_params *ds_swarm_params(const ds_swarm *s) {
+    return &s->p;
+}
+
+ds_stop_reason ds_swarm_stop_reason(const ds_swarm *s) {
+    return s->stop;
+}
+
+void ds_swarm_positions(const ds_swarm *s, double *out) {
+    memcpy(out, s->r, s->n * 2 * sizeof *out);
+}
+
+void ds_swarm_velocities(const ds_swarm *s, double *out) {
+    memcpy(out, s->v, s->n * 2 * sizeof *out);
+}
+
+double ds_swarm_delay(const ds_swarm *s, size_t i, size_t j) {
+    if (i == j || i >= s->n || j >= s->n)
+        return 0.0;
+    tau_ctx tc = {.p = &s->p, .matrix = s->delay_matrix};
+    return tau_of(&tc, i, j);
+}
+
+double ds_swarm_delay_mean(const ds_swarm *s) {
+    return s->delay_mean;
+}
+
+static void observe_vec(const ds_swarm *s, double o[NOBS], ds_observables *full) {
+    const size_t n = s->n;
+    const double *r = s->r, *v = s->v;
+    double cx = 0, cy = 0, vx = 0, vy = 0;
+    for (size_t i = 0; i < n; i++) {
+        cx += r[2 * i];
+        cy += r[2 * i + 1];
+        vx += v[2 * i];
+        vy += v[2 * i + 1];
+    }
+    cx /= (double)n;
+    cy /= (double)n;
+    vx /= (double)n;
+    vy /= (double)n;
+    double dist = 0, ang = 0, speed = 0, hx = 0, hy = 0;
+    size_t ccw = 0, cw = 0;
+    for (size_t i = 0; i < n; i++) {
+        double dx = r[2 * i] - cx, dy = r[2 * i + 1] - cy;
+        double ux = v[2 * i] - vx, uy = v[2 * i + 1] - vy;
+        double sp = hypot(v[2 * i], v[2 * i + 1]);
+        double cross = dx * uy - dy * ux;
+        dist += hypot(dx, dy);
+        ang += cross;
+        speed += sp;
+        if (sp > 0.0) {
+            hx += v[2 * i] / sp;
+            hy += v[2 * i + 1] / sp;
+        }
+        ccw += cross > 0.0;
+        cw += cross < 0.0;
+    }
+    o[OBS_DIST] = dist / (double)n;
+    o[OBS_SPEED] = hypot(vx, vy);
+    o[OBS_VX] = vx;
+    o[OBS_VY] = vy;
+    o[OBS_POL] = hypot(hx, hy) / (double)n;
+    o[OBS_ANG] = ang / (double)n;
+    o[OBS_MSPEED] = speed / (double)n;
+    if (full) {
+        full->time = ds_swarm_time(s);
+        full->com[0] = cx;
+        full->com[1] = cy;
+        full->com_vel[0] = vx;
+        full->com_vel[1] = vy;
+        full->mean_distance = o[OBS_DIST];
+        full->polarization = o[OBS_POL];
+        full->angular_momentum = o[OBS_ANG];
+        full->mean_speed = o[OBS_MSPEED];
+        full->n_ccw = ccw;
+        full->n_cw = cw;
+    }
+}
+
+void ds_swarm_observe(const ds_swarm *s, ds_observables *out) {
+    double o[NOBS];
+    observe_vec(s, o, out);
+}
+
+ds_state ds_classify(const ds_summary *sm, double a, const ds_classify_params *cp) {
+    ds_classify_params def = ds_classify_params_default();
+    if (!cp)
+        cp = &def;
+    if (!sm || !isfinite(sm->mean_distance) || !isfinite(sm->com_speed) || !(a > 0.0))
+        return DS_STATE_UNCLASSIFIED;
+    if (sm->mean_speed < cp->speed_tol)
+        return DS_STATE_STATIONARY;
+    double vbar = hypot(sm->com_vel_mean[0], sm->com_vel_mean[1]);
+    if (sm->com_speed >= cp->speed_tol && vbar >= cp->alignment * sm->com_speed)
+        return DS_STATE_TRANSLATING;
+    if (sm->mean_distance >= cp->ring_fraction / sqrt(a))
+        return DS_STATE_RING;
+    if (sm->com_speed >= cp->speed_tol)
+        return DS_STATE_ROTATING;
+    return DS_STATE_UNCLASSIFIED;
+}
+
+ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp, ds_summary *out) {
+    if (!s || !out)
+        return DS_ERR_INVALID;
+    if (!s->window_resolved)
+        return DS_ERR_STATE;
+    memset(out, 0, sizeof *out);
+    out->t1 = s->w1;
+    out->t2 = s->w2;
+    out->samples = s->samples;
+    double o[NOBS];
+    if (s->covered > 0.0) {
+        for (int q = 0; q < NOBS; q++)
+            o[q] = s->integral[q] / s->covered;
+    } else {
+        /* Empty window (t1 == t2, or the run stopped before t1): the instantaneous values. */
+        observe_vec(s, o, NULL);
+    }
+    out->mean_distance = o[OBS_DIST];
+    out->com_speed = o[OBS_SPEED];
+    out->com_vel_mean[0] = o[OBS_VX];
+    out->com_vel_mean[1] = o[OBS_VY];
+    out->polarization = o[OBS_POL];
+    out->angular_momentum = o[OBS_ANG];
+    out->mean_speed = o[OBS_MSPEED];
+    out->state = s->stop == DS_STOP_DIVERGED ? DS_STATE_UNCLASSIFIED : ds_classify(out, s->p.a, cp);
+    return DS_OK;
+}

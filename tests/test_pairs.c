@@ -1,0 +1,141 @@
+/*
+ * test_pairs.c - the production pair sum against the plain reference kernel, on random stencils
+ * of every size class, symmetric and asymmetric delays, short delays (tau < dt) and delays on the
+ * grid, and bit-identity across thread counts.
+ */
+#include "internal.h"
+#include "testutil.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    const char *name;
+    size_t n;
+    int symmetric;
+    double dt;
+    double short_fraction; /* share of delays below dt */
+    double grid_fraction;  /* share of delays exactly on the step grid */
+} pcase;
+
+static const pcase cases[] = {
+    {"n=2 symmetric", 2, 1, 0.01, 0.0, 0.0},
+    {"n=3 symmetric short", 3, 1, 0.01, 0.5, 0.0},
+    {"n=5 asymmetric", 5, 0, 0.01, 0.2, 0.2},
+    {"n=17 symmetric grid", 17, 1, 0.05, 0.1, 0.5},
+    {"n=50 symmetric", 50, 1, 0.01, 0.02, 0.0},
+    {"n=64 asymmetric", 64, 0, 0.02, 0.05, 0.1},
+    {"n=150 symmetric", 150, 1, 0.01, 0.01, 0.01},
+    {"n=400 symmetric (several chunks)", 400, 1, 0.01, 0.0, 0.0},
+    {"n=500 asymmetric (several chunks)", 500, 0, 0.03, 0.01, 0.0},
+};
+
+static double tau_matrix(const void *ctx, size_t i, size_t j) {
+    const double *m = ((const double *const *)ctx)[0];
+    size_t n = (size_t)((const double *const *)ctx)[1][0];
+    return m[i * n + j];
+}
+
+static void run_case(const pcase *c, uint64_t *rng) {
+    const size_t n = c->n;
+    double *tau = calloc(n * n, sizeof *tau);
+    double nd = (double)n;
+    const double *ctx[2] = {tau, &nd};
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < i; j++) {
+            for (int dir = 0; dir < (c->symmetric ? 1 : 2); dir++) {
+                double u = tu_uniform(rng), t;
+                if (u < c->short_fraction)
+                    t = c->dt * tu_uniform(rng);
+                else if (u < c->short_fraction + c->grid_fraction)
+                    t = c->dt * floor(1.0 + 300.0 * tu_uniform(rng));
+                else
+                    t = 4.0 * tu_uniform(rng);
+                if (dir == 0) {
+                    tau[i * n + j] = t;
+                    if (c->symmetric)
+                        tau[j * n + i] = t;
+                } else {
+                    tau[j * n + i] = t;
+                }
+            }
+        }
+    ds__pairs pp;
+    ds_status st = ds__pairs_init(&pp, n, c->dt, c->symmetric, tau_matrix, ctx);
+    if (!tu_check(st == DS_OK, c->name, "init failed: %s", ds_strerror(st))) {
+        free(tau);
+        return;
+    }
+    const size_t L = pp.L;
+    double *hist = malloc(n * 4 * L * sizeof *hist);
+    for (size_t i = 0; i < n; i++)
+        for (size_t s = 0; s < L; s++)
+            for (int q = 0; q < 2; q++) {
+                double v = 10.0 * (tu_uniform(rng) - 0.5);
+                hist[i * 4 * L + 2 * s + q] = hist[i * 4 * L + 2 * (s + L) + q] = v;
+            }
+    uint64_t k = 1000003 + (uint64_t)(tu_uniform(rng) * 1e6);
+    size_t head = (size_t)(k % L);
+    double *fast = malloc(n * 2 * sizeof *fast), *ref = malloc(n * 2 * sizeof *ref);
+    double *fast2 = malloc(n * 2 * sizeof *fast2);
+    ds__pairsum(&pp, hist, head, fast, 1);
+    ds__pairsum_ref(n, tau, c->dt, hist, L, k, ref);
+    /* Both sums add the same 3(n-1) products in different orders: each differs from the exact
+     * sum by at most 3n eps sum|w h| (standard bound for recursive summation), so the two
+     * differ by at most twice that. */
+    double worst = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double mag[2] = {0, 0};
+        for (size_t j = 0; j < n; j++) {
+            if (j == i)
+                continue;
+            double s = tau[i * n + j] / c->dt, m = floor(s), w[3];
+            ds__lagrange3(s - m, w);
+            for (int node = 0; node < 3; node++) {
+                int64_t idx = (int64_t)k - (int64_t)m - 2 + node;
+                size_t slot = (size_t)(((idx % (int64_t)L) + (int64_t)L) % (int64_t)L);
+                for (int q = 0; q < 2; q++)
+                    mag[q] += fabs(w[node] * hist[j * 4 * L + 2 * slot + q]);
+            }
+        }
+        for (int q = 0; q < 2; q++) {
+            double bound = 6.0 * (double)n * DBL_EPSILON * mag[q];
+            double err = fabs(fast[2 * i + q] - ref[2 * i + q]);
+            double ratio = bound > 0 ? err / bound : (err > 0 ? INFINITY : 0.0);
+            if (ratio > worst)
+                worst = ratio;
+        }
+    }
+    tu_check(worst <= 1.0, c->name, "fast and reference kernels differ by %.3g x the bound",
+             worst);
+    ds__pairsum(&pp, hist, head, fast2, 2);
+    char name[128];
+    snprintf(name, sizeof name, "%s: 2 threads bit-identical", c->name);
+    tu_check(memcmp(fast, fast2, n * 2 * sizeof *fast) == 0, name, "results differ");
+    free(fast);
+    free(fast2);
+    free(ref);
+    free(hist);
+    free(tau);
+    ds__pairs_release(&pp);
+}
+
+int main(void) {
+    uint64_t rng = tu_seed();
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
+        run_case(&cases[c], &rng);
+    /* Lagrange weights reproduce quadratics exactly: nodes -2, -1, 0 at position -f. */
+    double worst = 0.0;
+    for (int q = 0; q <= 100; q++) {
+        double f = q / 100.0, w[3];
+        ds__lagrange3(f, w);
+        double x = -f, p = 0.3 - 1.7 * x + 0.9 * x * x;
+        double interp = w[0] * (0.3 + 3.4 + 3.6) + w[1] * (0.3 + 1.7 + 0.9) + w[2] * 0.3;
+        worst = fmax(worst, fabs(interp - p));
+    }
+    tu_check(worst < 1e-14, "lagrange weights exact on quadratics", "error %g", worst);
+    return tu_finish();
+}

@@ -1,0 +1,324 @@
+/*
+ * test_swarm.c - the simulator against closed-form states of the finite-N swarm, its measured
+ * order of convergence, and reproducibility (threads, seeds).
+ *
+ * Closed forms (derived in docs/model.md, "Exact states of the finite swarm"):
+ *  - collapsed rotating state, fixed delay tau, A = a(N-1)/N: R = rho e^{i w t} with
+ *    w^2 = A (1 - cos w tau) and w^2 rho^2 = 1 - A sin(w tau) / w;
+ *  - ring state, fixed delay, COM at rest, each half of the agents equally spaced turning one
+ *    way: w^2 = (a/N)(N - 1 + cos w tau), w^2 rho^2 = 1 + (a/N) sin(w tau) / w;
+ *  - translating state, any symmetric delays: all v_i = V with |V|^2 = 1 - a (N-1)/N tbar
+ *    (tbar the sample mean over pairs), offsets r_i - V t = V [(1-|V|^2)/a - T_i/N],
+ *    T_i = sum_{j != i} tau_ij. It is linear in t, which Heun's method and quadratic
+ *    interpolation reproduce exactly, so it is held to rounding.
+ */
+#include "internal.h"
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    double w, rho;
+    size_t n;
+    const double *phase; /* per agent, NULL: all at phase 0 */
+    const int *sense;    /* +1 / -1 per agent, NULL: all +1 */
+} circle_ctx;
+
+static void circle_history(void *vctx, size_t i, double t, double out[2]) {
+    const circle_ctx *c = vctx;
+    double ph = (c->phase ? c->phase[i] : 0.0) + (c->sense ? c->sense[i] : 1) * c->w * t;
+    out[0] = c->rho * cos(ph);
+    out[1] = c->rho * sin(ph);
+}
+
+/* Root of g on [lo, hi] by bisection (g(lo), g(hi) of opposite signs). */
+static double bisect(double (*g)(double, const double *), const double *par, double lo, double hi) {
+    double glo = g(lo, par);
+    for (int it = 0; it < 200; it++) {
+        double mid = 0.5 * (lo + hi), gm = g(mid, par);
+        if ((gm < 0) == (glo < 0)) {
+            lo = mid;
+            glo = gm;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+static double rot_g(double w, const double *par) { /* par: A, tau */
+    return w * w - par[0] * (1.0 - cos(w * par[1]));
+}
+
+/* Speed and angular velocity of agent i from its velocity over the last step. */
+static void measure_rotation(const ds_swarm *s, size_t i, const double *vprev, double dt,
+                             double *speed, double *omega) {
+    double v[2 * 200];
+    ds_swarm_velocities(s, v);
+    *speed = hypot(v[2 * i], v[2 * i + 1]);
+    double cross = vprev[2 * i] * v[2 * i + 1] - vprev[2 * i + 1] * v[2 * i];
+    double dot = vprev[2 * i] * v[2 * i] + vprev[2 * i + 1] * v[2 * i + 1];
+    *omega = atan2(cross, dot) / dt;
+}
+
+static void test_rotating(double dt, double tol) {
+    const size_t n = 50;
+    const double a = 2.0, tau = 2.0, A = a * (double)(n - 1) / (double)n;
+    double par[2] = {A, tau};
+    double w = bisect(rot_g, par, 1.0, 1.98);
+    double rho = sqrt((1.0 - A * sin(w * tau) / w) / (w * w));
+    circle_ctx cc = {.w = w, .rho = rho, .n = n};
+    ds_params p = ds_params_default();
+    p.n = n;
+    p.a = a;
+    p.delay.mu = tau;
+    p.dt = dt;
+    p.history = DS_HISTORY_CALLBACK;
+    p.history_fn = circle_history;
+    p.history_ctx = &cc;
+    double init[4 * 50];
+    for (size_t i = 0; i < n; i++) {
+        init[4 * i] = rho;
+        init[4 * i + 1] = 0.0;
+        init[4 * i + 2] = 0.0;
+        init[4 * i + 3] = rho * w;
+    }
+    p.initial = init;
+    ds_swarm *s = NULL;
+    ds_status st = ds_swarm_create(&p, &s);
+    char name[128];
+    snprintf(name, sizeof name, "rotating state N=50 dt=%g", dt);
+    if (!tu_check(st == DS_OK, name, "create: %s", ds_strerror(st)))
+        return;
+    ds_swarm_integrate(s, 20.0 - dt, NULL, NULL, NULL);
+    double vprev[100];
+    ds_swarm_velocities(s, vprev);
+    ds_swarm_step(s);
+    double speed, omega;
+    measure_rotation(s, 7, vprev, dt, &speed, &omega);
+    ds_observables ob;
+    ds_swarm_observe(s, &ob);
+    double e_speed = fabs(speed - w * rho) / (w * rho), e_w = fabs(omega - w) / w;
+    printf("# %s: relative errors speed %.3g omega %.3g\n", name, e_speed, e_w);
+    tu_check(e_speed < tol && e_w < tol && ob.mean_distance < 1e-9, name,
+             "speed %.9f vs %.9f, omega %.9f vs %.9f, spread %g (tol %g)", speed, w * rho, omega,
+             w, ob.mean_distance, tol);
+    ds_swarm_free(s);
+}
+
+static double ring_w(size_t n, double a, double tau) {
+    double w = sqrt(a);
+    for (int it = 0; it < 200; it++)
+        w = sqrt(a / (double)n * ((double)n - 1.0 + cos(w * tau)));
+    return w;
+}
+
+static void test_ring(double dt, double tol) {
+    const size_t n = 50, half = 25;
+    const double a = 2.0, tau = 2.0;
+    double w = ring_w(n, a, tau);
+    double rho = sqrt((1.0 + a / (double)n * sin(w * tau) / w) / (w * w));
+    double phase[50];
+    int sense[50];
+    for (size_t i = 0; i < n; i++) {
+        sense[i] = i < half ? 1 : -1;
+        phase[i] = 6.283185307179586 * (double)(i % half) / (double)half + (i < half ? 0.0 : 0.1);
+    }
+    circle_ctx cc = {.w = w, .rho = rho, .n = n, .phase = phase, .sense = sense};
+    ds_params p = ds_params_default();
+    p.n = n;
+    p.a = a;
+    p.delay.mu = tau;
+    p.dt = dt;
+    p.history = DS_HISTORY_CALLBACK;
+    p.history_fn = circle_history;
+    p.history_ctx = &cc;
+    double init[4 * 50];
+    for (size_t i = 0; i < n; i++) {
+        init[4 * i] = rho * cos(phase[i]);
+        init[4 * i + 1] = rho * sin(phase[i]);
+        init[4 * i + 2] = -sense[i] * rho * w * sin(phase[i]);
+        init[4 * i + 3] = sense[i] * rho * w * cos(phase[i]);
+    }
+    p.initial = init;
+    ds_swarm *s = NULL;
+    char name[128];
+    snprintf(name, sizeof name, "ring state N=50 dt=%g", dt);
+    if (!tu_check(ds_swarm_create(&p, &s) == DS_OK, name, "create failed"))
+        return;
+    ds_swarm_integrate(s, 20.0 - dt, NULL, NULL, NULL);
+    double vprev[100], r[100];
+    ds_swarm_velocities(s, vprev);
+    ds_swarm_step(s);
+    ds_swarm_positions(s, r);
+    double worst = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double speed, omega;
+        measure_rotation(s, i, vprev, dt, &speed, &omega);
+        double rad = hypot(r[2 * i], r[2 * i + 1]);
+        worst = fmax(worst, fabs(rad - rho) / rho);
+        worst = fmax(worst, fabs(speed - w * rho) / (w * rho));
+        worst = fmax(worst, fabs(fabs(omega) - w) / w);
+    }
+    ds_observables ob;
+    ds_swarm_observe(s, &ob);
+    printf("# %s: worst relative deviation %.3g\n", name, worst);
+    tu_check(worst < tol && ob.n_ccw == half && ob.n_cw == half, name,
+             "worst relative deviation %.3g (tol %g); radius %.6f speed %.6f omega %.6f; ccw %zu",
+             worst, tol, rho, w * rho, w, ob.n_ccw);
+    ds_swarm_free(s);
+}
+
+static void test_translating_exact(void) {
+    enum { n = 60 };
+    ds_params p = ds_params_default();
+    p.n = n;
+    p.a = 0.5;
+    p.delay.mu = 1.0;
+    p.delay.sigma = 0.3;
+    p.delay_seed = 77;
+    p.dt = 0.01;
+    p.history = DS_HISTORY_LINEAR;
+    /* First a swarm only to read the sampled delays (a pure function of the delay seed). */
+    ds_swarm *probe = NULL;
+    ds_swarm_create(&p, &probe);
+    double tbar = ds_swarm_delay_mean(probe);
+    double A = p.a * (double)(n - 1) / (double)n;
+    double speed = sqrt(1.0 - A * tbar);
+    double V[2] = {speed * 0.6, speed * 0.8};
+    double init[4 * n];
+    for (size_t i = 0; i < n; i++) {
+        double Ti = 0.0;
+        for (size_t j = 0; j < n; j++)
+            Ti += ds_swarm_delay(probe, i, j);
+        double c = (1.0 - speed * speed) / p.a - Ti / (double)n;
+        init[4 * i] = V[0] * c;
+        init[4 * i + 1] = V[1] * c;
+        init[4 * i + 2] = V[0];
+        init[4 * i + 3] = V[1];
+    }
+    ds_swarm_free(probe);
+    p.initial = init;
+    ds_swarm *s = NULL;
+    ds_swarm_create(&p, &s);
+    ds_swarm_integrate(s, 30.0, NULL, NULL, NULL);
+    double v[2 * n], r[2 * n];
+    ds_swarm_velocities(s, v);
+    ds_swarm_positions(s, r);
+    double worst = 0.0, t = ds_swarm_time(s);
+    for (size_t i = 0; i < n; i++) {
+        worst = fmax(worst, fabs(v[2 * i] - V[0]) + fabs(v[2 * i + 1] - V[1]));
+        worst = fmax(worst, fabs(r[2 * i] - init[4 * i] - V[0] * t) / t);
+    }
+    /* Rounding only: 3000 steps, each adding O(N eps) relative error to O(1) quantities. */
+    tu_check(worst < 1e-10, "translating state exact (random delays, linear history)",
+             "deviation %.3g", worst);
+    /* The same speed against the distribution's exact truncated mean: tbar differs from E[tau]
+     * by sampling noise of sd sigma_tau / sqrt(pairs) (pairs are independent draws), which moves
+     * the speed by A sd / (2 speed); allow five of those. */
+    double et = ds_delay_dist_mean(&p.delay), sd = sqrt(ds_delay_dist_variance(&p.delay));
+    double pairs = (double)n * (double)(n - 1) / 2.0;
+    double expect = sqrt(1.0 - A * et);
+    double allowed = 5.0 * A * sd / sqrt(pairs) / (2.0 * expect);
+    double measured = hypot(v[0], v[1]);
+    tu_check(fabs(measured - expect) < allowed, "translating speed vs sqrt(1 - a(N-1)/N E[tau])",
+             "speed %.6f, closed form with E[tau] %.6f, allowed %.3g", measured, expect, allowed);
+    ds_swarm_free(s);
+}
+
+/* Final positions of a short run. */
+static void final_state(ds_params p, double t_end, double *out) {
+    ds_swarm *s = NULL;
+    ds_swarm_create(&p, &s);
+    ds_swarm_integrate(s, t_end, NULL, NULL, NULL);
+    size_t n = ds_swarm_n(s);
+    ds_swarm_positions(s, out);
+    ds_swarm_velocities(s, out + 2 * n);
+    ds_swarm_free(s);
+}
+
+static double maxdiff(const double *x, const double *y, size_t m) {
+    double d = 0.0;
+    for (size_t q = 0; q < m; q++)
+        d = fmax(d, fabs(x[q] - y[q]));
+    return d;
+}
+
+static void test_convergence(const char *name, ds_params p, double h0, double tol) {
+    const size_t n = p.n, m = 4 * n;
+    double *y[5];
+    for (int lev = 0; lev < 5; lev++) {
+        y[lev] = malloc(m * sizeof(double));
+        p.dt = h0 / (double)(1 << lev);
+        final_state(p, 6.0, y[lev]);
+    }
+    double e[4], ratio[3];
+    for (int lev = 0; lev < 4; lev++)
+        e[lev] = maxdiff(y[lev], y[lev + 1], m);
+    for (int lev = 0; lev < 3; lev++)
+        ratio[lev] = e[lev] / e[lev + 1];
+    /* Second order: e(h) = C h^2 (3/4) + O(h^3), so e(h)/e(h/2) = 4 (1 + O(h)); the O(h) term
+     * must shrink by halves along the sequence, and the finest ratio lies within tol of 4. */
+    tu_check(fabs(ratio[2] - 4.0) < tol && fabs(ratio[2] - 4.0) <= fabs(ratio[0] - 4.0) + 0.05,
+             name, "ratios %.4f %.4f %.4f (errors %.3g %.3g %.3g %.3g)", ratio[0], ratio[1],
+             ratio[2], e[0], e[1], e[2], e[3]);
+    for (int lev = 0; lev < 5; lev++)
+        free(y[lev]);
+}
+
+static void test_reproducible(void) {
+    ds_params p = ds_params_default();
+    p.n = 400;
+    p.delay.sigma = 0.3;
+    p.threads = 1;
+    const size_t m = 4 * p.n;
+    double *a = malloc(m * sizeof *a), *b = malloc(m * sizeof *b), *c = malloc(m * sizeof *c);
+    final_state(p, 1.0, a);
+    p.threads = 2;
+    final_state(p, 1.0, b);
+    tu_check(memcmp(a, b, m * sizeof *a) == 0, "N=400: 1 and 2 threads bit-identical",
+             "max difference %g", maxdiff(a, b, m));
+    p.delay_seed = 2;
+    final_state(p, 1.0, c);
+    tu_check(maxdiff(a, c, m) > 1e-6, "different delay seed gives a different run",
+             "difference %g", maxdiff(a, c, m));
+    p.delay_seed = 1;
+    p.seed = 2;
+    final_state(p, 1.0, c);
+    tu_check(maxdiff(a, c, m) > 1e-3, "different initial seed gives a different run",
+             "difference %g", maxdiff(a, c, m));
+    free(a);
+    free(b);
+    free(c);
+}
+
+int main(void) {
+    /* Heun's global error here is ~1e-5 at dt = 0.01 (measured ratio 4 per halving below);
+     * 1e-4 leaves a factor of ten for the phase-independent quantities compared. */
+    test_rotating(0.01, 1e-4);
+    test_rotating(0.005, 2.5e-5);
+    test_ring(0.01, 1e-4);
+    test_ring(0.005, 2.5e-5);
+    test_translating_exact();
+    ds_params p = ds_params_default();
+    p.n = 6;
+    p.a = 1.5;
+    p.delay.mu = 0.7;
+    p.delay.sigma = 0.3;
+    p.delay_seed = 3;
+    test_convergence("second order, truncated Gaussian delays", p, 0.04, 0.25);
+    /* Delays below dt at every level (all < 0.0025, the finest step), so that no pair changes
+     * branch between levels: the predicted-state branch must keep second order. */
+    double tau[36];
+    for (size_t i = 0; i < 6; i++)
+        for (size_t j = 0; j < 6; j++)
+            tau[i * 6 + j] = i == j ? 0.0 : ((i + j) % 3 == 0 ? 0.0002 * (double)(i + j) : 0.37 + 0.1 * (double)(i + j));
+    p.delay.kind = DS_DELAY_MATRIX;
+    p.delay_matrix = tau;
+    test_convergence("second order with delays < dt (predicted state used)", p, 0.04, 0.25);
+    test_reproducible();
+    return tu_finish();
+}

@@ -1,0 +1,65 @@
+/*
+ * testutil.c - the shared test harness (see testutil.h).
+ */
+#include "testutil.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static int passed, failed;
+
+int tu_check(int cond, const char *name, const char *fmt, ...) {
+    if (cond) {
+        passed++;
+        printf("ok   %s\n", name);
+    } else {
+        failed++;
+        printf("FAIL %s: ", name);
+        va_list ap;
+        va_start(ap, fmt);
+        vprintf(fmt, ap);
+        va_end(ap);
+        printf("\n");
+    }
+    fflush(stdout);
+    return cond;
+}
+
+int tu_finish(void) {
+    printf("%d passed, %d failed\n", passed, failed);
+    return failed ? 1 : 0;
+}
+
+uint64_t tu_seed(void) {
+    static uint64_t seed;
+    static int done;
+    if (!done) {
+        const char *e = getenv("DS_TEST_SEED");
+        seed = e ? strtoull(e, NULL, 10) : (uint64_t)time(NULL) ^ ((uint64_t)clock() << 32);
+        printf("# random inputs from DS_TEST_SEED=%llu\n", (unsigned long long)seed);
+        done = 1;
+    }
+    return seed;
+}
+
+double tu_uniform(uint64_t *state) {
+    uint64_t z = (*state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * 0x1p-53;
+}
+
+const char *tu_tmpdir(void) {
+    static char path[512];
+    if (!path[0]) {
+        const char *base = getenv("TMPDIR");
+        snprintf(path, sizeof path, "%s/dstest-XXXXXX", base ? base : "/tmp");
+        if (!mkdtemp(path))
+            path[0] = '\0';
+    }
+    return path;
+}

@@ -1,0 +1,23 @@
+/*
+ * testutil.h - the tiny harness every test program shares: checks that count, a closing line
+ * "N passed, M failed" that CI reads, and helpers for fresh random inputs and temp directories.
+ */
+#ifndef DS_TESTUTIL_H
+#define DS_TESTUTIL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* Records one case; prints "ok   name" or "FAIL name: detail". Returns cond. */
+int tu_check(int cond, const char *name, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* Prints the closing line and returns the process exit code. */
+int tu_finish(void);
+/* A seed for fresh random inputs: $DS_TEST_SEED if set, else from the clock; printed once so a
+ * failure can be replayed. */
+uint64_t tu_seed(void);
+/* Uniform in [0, 1) from a splitmix64 state (test inputs only, not the library's generator). */
+double tu_uniform(uint64_t *state);
+/* mkdtemp under $TMPDIR or /tmp; the path lives until exit. */
+const char *tu_tmpdir(void);
+
+#endif /* DS_TESTUTIL_H */
