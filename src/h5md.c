@@ -1,0 +1,676 @@
+/*
+ * h5md.c - the HDF5 writer: a run's parameters, delay matrix, trajectory, observables and summary
+ * in the H5MD 1.0 layout (https://www.nongnu.org/h5md/), under `path`.tmp until ds_h5md_close.
+ *
+ * Layout, for N agents and F frames:
+ *
+ *   /h5md                          version = int[2] {1, 0}
+ *        author                    name
+ *        creator                   name = "delayswarm", version
+ *   /particles/swarm/box           dimension = 2, boundary = {"none", "none"} (no edges: open
+ * space) /particles/swarm/position      step int64[F], time double[F], value double[F][N][2]
+ *   /particles/swarm/velocity      step, time (hard links to position's), value double[F][N][2]
+ *   /observables/<name>            step, time (hard links to position's), value double[F] or [F][2]
+ *   /parameters                    one attribute per field of the resolved ds_params, the format
+ *                                  and code versions, delays double[N][N]
+ *   /summary                       attributes, written by ds_h5md_close
+ *
+ * Every element is sampled at the same instants, so one step and one time dataset serve them all
+ * through hard links, as H5MD 1.0 allows ("Time-dependent data"); extending the one dataset
+ * extends it under every name.
+ *
+ * HDF5 prints its error stack to stderr by default, and this library must never print. Switching
+ * the printing off once for the process would also silence it for an application's own HDF5
+ * calls, so each public function here saves the handler of the calling thread's default error
+ * stack, clears it, and puts it back before returning. Debian's libhdf5 is built thread-safe,
+ * where that stack and its handler belong to the calling thread only.
+ */
+#include "delayswarm.h"
+
+#include <hdf5.h>
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Frames per chunk of step, time and the observables: a chunk per frame would make the chunk
+ * index outweigh the data of a long run. */
+#define SERIES_CHUNK 64
+/* Agents per chunk of position and velocity, one frame per chunk: a frame is written whole, and
+ * the cap (1 MiB chunks) keeps huge swarms inside HDF5's chunk size limit and chunk cache. */
+#define AGENT_CHUNK 65536
+/* Bytes of the delay matrix held in memory at once while it is written. */
+#define DELAY_BLOCK_BYTES ((size_t)4 << 20)
+/* Up to this size the delay matrix goes into the object header (compact layout), as the H5MD
+ * implementation notes advise for small time-independent data. */
+#define DELAY_COMPACT_BYTES ((size_t)16 << 10)
+
+enum { N_OBS = 6 };
+
+static const struct {
+    const char *name;
+    int dim; /* 1: scalar per frame, 2: 2-vector per frame */
+} obs_table[N_OBS] = {{"center_of_mass", 2}, {"center_of_mass_velocity", 2}, {"mean_distance", 1},
+                      {"polarization", 1},   {"angular_momentum", 1},        {"mean_speed", 1}};
+
+struct ds_h5md {
+    char *path;
+    char *tmp;
+    size_t n;
+    double *buf; /* n * 2: one frame of positions or velocities */
+    hid_t file;
+    hid_t step, time; /* shared by every element */
+    hid_t pos, vel;
+    hid_t obs[N_OBS];
+    hsize_t frames;
+    uint64_t last_step; /* of the last frame, or of the swarm at create while frames == 0 */
+    double last_time;
+    int broken; /* a frame failed part-way: the datasets may disagree in length */
+};
+
+/* ---------------------------------------------------------------- error printing */
+
+typedef struct {
+    H5E_auto2_t fn;
+    void *data;
+    int saved;
+} quiet_guard;
+
+static void quiet_begin(quiet_guard *g) {
+    /* H5Eget_auto2 fails only when the application installed an old-style (H5Eset_auto1)
+     * handler, which cannot be put back through this API; that handler is then left alone. */
+    g->saved = H5Eget_auto2(H5E_DEFAULT, &g->fn, &g->data) >= 0;
+    if (g->saved)
+        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+static void quiet_end(const quiet_guard *g) {
+    if (g->saved)
+        H5Eset_auto2(H5E_DEFAULT, g->fn, g->data);
+}
+
+/* ---------------------------------------------------------------- attributes */
+
+/* Each put_* does nothing once *st holds an error, so that a run of them needs one check. */
+
+static void put_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                     const hsize_t *dims, const void *buf, ds_status *st) {
+    hid_t space = H5I_INVALID_HID, attr = H5I_INVALID_HID;
+    if (*st != DS_OK)
+        return;
+    *st = DS_ERR_EXTERNAL;
+    space = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, NULL);
+    if (space < 0)
+        goto cleanup;
+    attr = H5Acreate2(loc, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT);
+    if (attr < 0 || H5Awrite(attr, mtype, buf) < 0)
+        goto cleanup;
+    *st = DS_OK;
+cleanup:
+    if (attr >= 0)
+        H5Aclose(attr);
+    if (space >= 0)
+        H5Sclose(space);
+}
+
+static void put_double(hid_t loc, const char *name, double v, ds_status *st) {
+    put_attr(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0, NULL, &v, st);
+}
+
+static void put_int(hid_t loc, const char *name, int v, ds_status *st) {
+    put_attr(loc, name, H5T_STD_I32LE, H5T_NATIVE_INT, 0, NULL, &v, st);
+}
+
+static void put_u64(hid_t loc, const char *name, uint64_t v, ds_status *st) {
+    put_attr(loc, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, 0, NULL, &v, st);
+}
+
+/* H5MD asks for fixed-length strings. Each is null-terminated inside its fixed size, so that a C
+ * reader can use the stored bytes as they are. HDF5 converts no string between character sets,
+ * so ASCII, which plain readers ask for, unless a string (such as $USER) is not ASCII. */
+static hid_t string_type(size_t len, int utf8) {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    if (t < 0)
+        return t;
+    if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
+        H5Tset_cset(t, utf8 ? H5T_CSET_UTF8 : H5T_CSET_ASCII) < 0) {
+        H5Tclose(t);
+        return H5I_INVALID_HID;
+    }
+    return t;
+}
+
+/* count strings as one fixed-length string array (count == 0: a scalar attribute of v[0]). */
+static void put_strings(hid_t loc, const char *name, const char *const *v, size_t count,
+                        ds_status *st) {
+    size_t len = 0, k, nv = count ? count : 1;
+    int utf8 = 0;
+    char *buf = NULL;
+    hid_t t = H5I_INVALID_HID;
+    hsize_t dims[1] = {count};
+    if (*st != DS_OK)
+        return;
+    for (k = 0; k < nv; k++) {
+        if (strlen(v[k]) > len)
+            len = strlen(v[k]);
+        for (const unsigned char *c = (const unsigned char *)v[k]; *c; c++)
+            utf8 |= *c >= 0x80;
+    }
+    buf = calloc(nv, len + 1);
+    if (!buf) {
+        *st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    for (k = 0; k < nv; k++)
+        memcpy(buf + k * (len + 1), v[k], strlen(v[k]));
+    t = string_type(len, utf8);
+    if (t < 0) {
+        *st = DS_ERR_EXTERNAL;
+        goto cleanup;
+    }
+    put_attr(loc, name, t, t, count ? 1 : 0, dims, buf, st);
+cleanup:
+    if (t >= 0)
+        H5Tclose(t);
+    free(buf);
+}
+
+static void put_string(hid_t loc, const char *name, const char *v, ds_status *st) {
+    put_strings(loc, name, &v, 0, st);
+}
+
+/* A group made (and closed) only to hold attributes. */
+static void put_group(hid_t loc, const char *name, hid_t *out, ds_status *st) {
+    *out = H5I_INVALID_HID;
+    if (*st != DS_OK)
+        return;
+    *out = H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (*out < 0)
+        *st = DS_ERR_EXTERNAL;
+}
+
+static void close_group(hid_t *g, ds_status *st) {
+    if (*g >= 0 && H5Gclose(*g) < 0 && *st == DS_OK)
+        *st = DS_ERR_EXTERNAL;
+    *g = H5I_INVALID_HID;
+}
+
+/* ---------------------------------------------------------------- time series */
+
+/* An extendible dataset of rank 1 + (rank - 1) item dimensions, empty at first. shape[0] and
+ * chunk[0] are ignored and the frames per chunk respectively. */
+static hid_t series_create(hid_t loc, const char *name, hid_t ftype, int rank, const hsize_t *shape,
+                           const hsize_t *chunk) {
+    hsize_t dims[3], maxdims[3];
+    hid_t space = H5I_INVALID_HID, dcpl = H5I_INVALID_HID, dset = H5I_INVALID_HID;
+    for (int k = 0; k < rank; k++)
+        dims[k] = maxdims[k] = shape[k];
+    dims[0] = 0;
+    maxdims[0] = H5S_UNLIMITED;
+    space = H5Screate_simple(rank, dims, maxdims);
+    dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    if (space < 0 || dcpl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0)
+        goto cleanup;
+    dset = H5Dcreate2(loc, name, ftype, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+cleanup:
+    if (dcpl >= 0)
+        H5Pclose(dcpl);
+    if (space >= 0)
+        H5Sclose(space);
+    return dset;
+}
+
+/* Writes buf as item number `frame` of dset, growing it to frame + 1 items. */
+static ds_status series_append(hid_t dset, int rank, const hsize_t *shape, hsize_t frame,
+                               hid_t mtype, const void *buf) {
+    ds_status st = DS_ERR_EXTERNAL;
+    hsize_t dims[3], start[3] = {0, 0, 0}, count[3];
+    hid_t fspace = H5I_INVALID_HID, mspace = H5I_INVALID_HID;
+    for (int k = 0; k < rank; k++)
+        dims[k] = count[k] = shape[k];
+    dims[0] = frame + 1;
+    count[0] = 1;
+    start[0] = frame;
+    if (H5Dset_extent(dset, dims) < 0)
+        goto cleanup;
+    fspace = H5Dget_space(dset);
+    mspace = H5Screate_simple(rank, count, NULL);
+    if (fspace < 0 || mspace < 0 ||
+        H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+        H5Dwrite(dset, mtype, mspace, fspace, H5P_DEFAULT, buf) < 0)
+        goto cleanup;
+    st = DS_OK;
+cleanup:
+    if (mspace >= 0)
+        H5Sclose(mspace);
+    if (fspace >= 0)
+        H5Sclose(fspace);
+    return st;
+}
+
+/* Hard links `name`/step and `name`/time of group g to the shared datasets. */
+static void link_clock(const ds_h5md *w, hid_t g, ds_status *st) {
+    if (*st != DS_OK)
+        return;
+    if (H5Lcreate_hard(w->step, ".", g, "step", H5P_DEFAULT, H5P_DEFAULT) < 0 ||
+        H5Lcreate_hard(w->time, ".", g, "time", H5P_DEFAULT, H5P_DEFAULT) < 0)
+        *st = DS_ERR_EXTERNAL;
+}
+
+/* ---------------------------------------------------------------- the file's sections */
+
+static ds_status write_metadata(hid_t file) {
+    ds_status st = DS_OK;
+    hid_t h5md, g;
+    const int version[2] = {1, 0};
+    const hsize_t two[1] = {2};
+    const char *user = getenv("USER");
+    put_group(file, "h5md", &h5md, &st);
+    put_attr(h5md, "version", H5T_STD_I32LE, H5T_NATIVE_INT, 1, two, version, &st);
+    put_group(h5md, "author", &g, &st);
+    put_string(g, "name", user && *user ? user : "delayswarm user", &st);
+    close_group(&g, &st);
+    put_group(h5md, "creator", &g, &st);
+    put_string(g, "name", "delayswarm", &st);
+    put_string(g, "version", ds_version_string(), &st);
+    close_group(&g, &st);
+    close_group(&h5md, &st);
+    return st;
+}
+
+static ds_status write_particles(ds_h5md *w) {
+    ds_status st = DS_OK;
+    hid_t particles, swarm, box, g;
+    const char *const boundary[2] = {"none", "none"};
+    const hsize_t clock_shape[1] = {0}, clock_chunk[1] = {SERIES_CHUNK};
+    const hsize_t shape[3] = {0, w->n, 2};
+    const hsize_t chunk[3] = {1, w->n < AGENT_CHUNK ? w->n : AGENT_CHUNK, 2};
+    put_group(w->file, "particles", &particles, &st);
+    put_group(particles, "swarm", &swarm, &st);
+    put_group(swarm, "box", &box, &st);
+    put_int(box, "dimension", 2, &st);
+    put_strings(box, "boundary", boundary, 2, &st);
+    close_group(&box, &st);
+
+    put_group(swarm, "position", &g, &st);
+    if (st == DS_OK) {
+        w->step = series_create(g, "step", H5T_STD_I64LE, 1, clock_shape, clock_chunk);
+        w->time = series_create(g, "time", H5T_IEEE_F64LE, 1, clock_shape, clock_chunk);
+        w->pos = series_create(g, "value", H5T_IEEE_F64LE, 3, shape, chunk);
+        if (w->step < 0 || w->time < 0 || w->pos < 0)
+            st = DS_ERR_EXTERNAL;
+    }
+    close_group(&g, &st);
+
+    put_group(swarm, "velocity", &g, &st);
+    link_clock(w, g, &st);
+    if (st == DS_OK) {
+        w->vel = series_create(g, "value", H5T_IEEE_F64LE, 3, shape, chunk);
+        if (w->vel < 0)
+            st = DS_ERR_EXTERNAL;
+    }
+    close_group(&g, &st);
+    close_group(&swarm, &st);
+    close_group(&particles, &st);
+    return st;
+}
+
+static ds_status write_observables(ds_h5md *w) {
+    ds_status st = DS_OK;
+    hid_t obs, g;
+    put_group(w->file, "observables", &obs, &st);
+    for (int k = 0; k < N_OBS && st == DS_OK; k++) {
+        const hsize_t shape[2] = {0, 2}, chunk[2] = {SERIES_CHUNK, 2};
+        put_group(obs, obs_table[k].name, &g, &st);
+        link_clock(w, g, &st);
+        if (st == DS_OK) {
+            w->obs[k] = series_create(g, "value", H5T_IEEE_F64LE, obs_table[k].dim, shape, chunk);
+            if (w->obs[k] < 0)
+                st = DS_ERR_EXTERNAL;
+        }
+        close_group(&g, &st);
+    }
+    close_group(&obs, &st);
+    return st;
+}
+
+static const char *delay_kind_name(ds_delay_kind k) {
+    switch (k) {
+    case DS_DELAY_FIXED:
+        return "fixed";
+    case DS_DELAY_TRUNC_GAUSS:
+        return "truncated_gaussian";
+    case DS_DELAY_MATRIX:
+        return "matrix";
+    }
+    return "unknown";
+}
+
+static const char *history_name(ds_history_kind k) {
+    switch (k) {
+    case DS_HISTORY_CONSTANT:
+        return "constant";
+    case DS_HISTORY_LINEAR:
+        return "linear";
+    case DS_HISTORY_CALLBACK:
+        return "callback";
+    }
+    return "unknown";
+}
+
+/* The matrix goes out in blocks of whole rows so that memory stays bounded for any N. */
+static ds_status write_delays(hid_t loc, const ds_swarm *s, size_t n) {
+    ds_status st = DS_ERR_EXTERNAL;
+    const hsize_t dims[2] = {n, n};
+    size_t rows = n ? DELAY_BLOCK_BYTES / (n * sizeof(double)) : 1;
+    double *buf = NULL;
+    hid_t space = H5I_INVALID_HID, dcpl = H5I_INVALID_HID, dset = H5I_INVALID_HID;
+    hid_t mspace = H5I_INVALID_HID;
+    if (rows < 1)
+        rows = 1;
+    if (rows > n)
+        rows = n;
+    buf = malloc(rows * n * sizeof(double));
+    if (!buf) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    space = H5Screate_simple(2, dims, NULL);
+    dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    if (space < 0 || dcpl < 0)
+        goto cleanup;
+    if (n > 0 && n <= DELAY_COMPACT_BYTES / sizeof(double) / n &&
+        H5Pset_layout(dcpl, H5D_COMPACT) < 0)
+        goto cleanup;
+    dset = H5Dcreate2(loc, "delays", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    if (dset < 0)
+        goto cleanup;
+    for (size_t r0 = 0; r0 < n; r0 += rows) {
+        size_t nr = n - r0 < rows ? n - r0 : rows;
+        const hsize_t start[2] = {r0, 0}, count[2] = {nr, n};
+        for (size_t i = 0; i < nr; i++)
+            for (size_t j = 0; j < n; j++)
+                buf[i * n + j] = ds_swarm_delay(s, r0 + i, j);
+        mspace = H5Screate_simple(2, count, NULL);
+        if (mspace < 0 ||
+            H5Sselect_hyperslab(space, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+            H5Dwrite(dset, H5T_NATIVE_DOUBLE, mspace, space, H5P_DEFAULT, buf) < 0)
+            goto cleanup;
+        H5Sclose(mspace);
+        mspace = H5I_INVALID_HID;
+    }
+    st = DS_OK;
+cleanup:
+    if (mspace >= 0)
+        H5Sclose(mspace);
+    if (dset >= 0 && H5Dclose(dset) < 0 && st == DS_OK)
+        st = DS_ERR_EXTERNAL;
+    if (dcpl >= 0)
+        H5Pclose(dcpl);
+    if (space >= 0)
+        H5Sclose(space);
+    free(buf);
+    return st;
+}
+
+static ds_status write_parameters(hid_t file, const ds_swarm *s) {
+    ds_status st = DS_OK;
+    const ds_params *p = ds_swarm_params(s);
+    hid_t g;
+    put_group(file, "parameters", &g, &st);
+    put_u64(g, "n", p->n, &st);
+    put_double(g, "a", p->a, &st);
+    put_string(g, "delay_kind", delay_kind_name(p->delay.kind), &st);
+    put_double(g, "mu", p->delay.mu, &st);
+    put_double(g, "sigma", p->delay.sigma, &st);
+    put_double(g, "delay_min", p->delay.lower, &st);
+    put_double(g, "delay_max", p->delay.upper, &st);
+    put_int(g, "allow_asymmetric", p->allow_asymmetric, &st);
+    put_double(g, "dt", p->dt, &st);
+    put_u64(g, "seed", p->seed, &st);
+    put_u64(g, "delay_seed", p->delay_seed, &st);
+    put_double(g, "box", p->box, &st);
+    put_string(g, "history", history_name(p->history), &st);
+    put_double(g, "window_t1", p->window_t1, &st);
+    put_double(g, "window_t2", p->window_t2, &st);
+    put_int(g, "threads", p->threads, &st);
+    put_u64(g, "max_memory", p->max_memory, &st);
+    put_int(g, "format_version", DS_FORMAT_VERSION, &st);
+    put_string(g, "code_version", ds_version_string(), &st);
+    put_double(g, "delay_mean_sample", ds_swarm_delay_mean(s), &st);
+    if (st == DS_OK)
+        st = write_delays(g, s, ds_swarm_n(s));
+    close_group(&g, &st);
+    return st;
+}
+
+static ds_status write_summary(const ds_h5md *w, const ds_summary *sm, ds_stop_reason reason) {
+    ds_status st = DS_OK;
+    hid_t g;
+    const hsize_t two[1] = {2};
+    put_group(w->file, "summary", &g, &st);
+    put_string(g, "stop_reason", ds_stop_reason_name(reason), &st);
+    put_double(g, "final_time", w->last_time, &st);
+    put_u64(g, "steps", w->last_step, &st);
+    put_u64(g, "frames", (uint64_t)w->frames, &st);
+    if (sm) {
+        put_double(g, "window_t1", sm->t1, &st);
+        put_double(g, "window_t2", sm->t2, &st);
+        put_u64(g, "samples", sm->samples, &st);
+        put_double(g, "mean_distance", sm->mean_distance, &st);
+        put_double(g, "com_speed", sm->com_speed, &st);
+        put_attr(g, "com_vel_mean", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, two, sm->com_vel_mean,
+                 &st);
+        put_double(g, "polarization", sm->polarization, &st);
+        put_double(g, "angular_momentum", sm->angular_momentum, &st);
+        put_double(g, "mean_speed", sm->mean_speed, &st);
+        put_string(g, "state", ds_state_name(sm->state), &st);
+    }
+    close_group(&g, &st);
+    return st;
+}
+
+/* ---------------------------------------------------------------- writer lifetime */
+
+static void close_id(hid_t *id, herr_t (*fn)(hid_t), ds_status *st) {
+    if (*id >= 0 && fn(*id) < 0 && *st == DS_OK)
+        *st = DS_ERR_EXTERNAL;
+    *id = H5I_INVALID_HID;
+}
+
+/* Closes every HDF5 id of w, the file last since closing it writes out what is cached. */
+static ds_status close_all(ds_h5md *w) {
+    ds_status st = DS_OK;
+    close_id(&w->step, H5Dclose, &st);
+    close_id(&w->time, H5Dclose, &st);
+    close_id(&w->pos, H5Dclose, &st);
+    close_id(&w->vel, H5Dclose, &st);
+    for (int k = 0; k < N_OBS; k++)
+        close_id(&w->obs[k], H5Dclose, &st);
+    close_id(&w->file, H5Fclose, &st);
+    return st;
+}
+
+/* Releases w; the temporary file is removed unless it has been renamed already. */
+static ds_status destroy(ds_h5md *w, int remove_tmp) {
+    ds_status st = close_all(w);
+    if (remove_tmp)
+        remove(w->tmp);
+    free(w->path);
+    free(w->tmp);
+    free(w->buf);
+    free(w);
+    return st;
+}
+
+static char *dup_cat(const char *a, const char *b) {
+    size_t la = strlen(a), lb = strlen(b);
+    char *r = malloc(la + lb + 1);
+    if (r) {
+        memcpy(r, a, la);
+        memcpy(r + la, b, lb + 1);
+    }
+    return r;
+}
+
+ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out) {
+    ds_status st = DS_OK;
+    quiet_guard g;
+    ds_h5md *w = NULL;
+    hid_t fapl = H5I_INVALID_HID;
+    if (out)
+        *out = NULL;
+    if (!path || !*path || !s || !out)
+        return DS_ERR_INVALID;
+    quiet_begin(&g);
+    w = calloc(1, sizeof *w);
+    if (!w) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    w->file = w->step = w->time = w->pos = w->vel = H5I_INVALID_HID;
+    for (int k = 0; k < N_OBS; k++)
+        w->obs[k] = H5I_INVALID_HID;
+    w->n = ds_swarm_n(s);
+    w->last_step = ds_swarm_step_count(s);
+    w->last_time = ds_swarm_time(s);
+    w->path = dup_cat(path, "");
+    w->tmp = dup_cat(path, ".tmp");
+    w->buf = w->n <= SIZE_MAX / (2 * sizeof(double)) ? malloc(w->n * 2 * sizeof(double)) : NULL;
+    if (!w->path || !w->tmp || !w->buf) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    /* File format version 2 as H5MD recommends, and nothing newer, so that HDF5 1.8 reads it.
+     * A strong close degree makes H5Fclose release anything an error path left open. */
+    fapl = H5Pcreate(H5P_FILE_ACCESS);
+    if (fapl < 0 || H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0 ||
+        H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0) {
+        st = DS_ERR_EXTERNAL;
+        goto cleanup;
+    }
+    w->file = H5Fcreate(w->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    if (w->file < 0) {
+        st = DS_ERR_IO;
+        goto cleanup;
+    }
+    st = write_metadata(w->file);
+    if (st == DS_OK)
+        st = write_particles(w);
+    if (st == DS_OK)
+        st = write_observables(w);
+    if (st == DS_OK)
+        st = write_parameters(w->file, s);
+cleanup:
+    if (fapl >= 0)
+        H5Pclose(fapl);
+    if (st == DS_OK)
+        *out = w;
+    else if (w)
+        destroy(w, w->file >= 0);
+    quiet_end(&g);
+    return st;
+}
+
+/*
+ * A frame at the step of the previous one is skipped: the state is a function of the step, and
+ * H5MD's step datasets must increase, so a caller that writes a final frame right after a
+ * periodic one needs no bookkeeping of its own.
+ */
+ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s) {
+    ds_status st = DS_OK;
+    quiet_guard g;
+    ds_observables ob;
+    uint64_t step;
+    int64_t step64;
+    double t;
+    const double *obs_val[N_OBS];
+    const hsize_t clock_shape[1] = {0};
+    hsize_t shape[3];
+    if (!w || !s || ds_swarm_n(s) != w->n)
+        return DS_ERR_INVALID;
+    if (w->broken)
+        return DS_ERR_STATE;
+    step = ds_swarm_step_count(s);
+    if (w->frames > 0 && step <= w->last_step)
+        return step == w->last_step ? DS_OK : DS_ERR_STATE;
+    quiet_begin(&g);
+    t = ds_swarm_time(s);
+    step64 = (int64_t)step;
+    ds_swarm_observe(s, &ob);
+    obs_val[0] = ob.com;
+    obs_val[1] = ob.com_vel;
+    obs_val[2] = &ob.mean_distance;
+    obs_val[3] = &ob.polarization;
+    obs_val[4] = &ob.angular_momentum;
+    obs_val[5] = &ob.mean_speed;
+    shape[0] = 0;
+    shape[1] = w->n;
+    shape[2] = 2;
+    st = series_append(w->step, 1, clock_shape, w->frames, H5T_NATIVE_INT64, &step64);
+    if (st == DS_OK)
+        st = series_append(w->time, 1, clock_shape, w->frames, H5T_NATIVE_DOUBLE, &t);
+    if (st == DS_OK) {
+        ds_swarm_positions(s, w->buf);
+        st = series_append(w->pos, 3, shape, w->frames, H5T_NATIVE_DOUBLE, w->buf);
+    }
+    if (st == DS_OK) {
+        ds_swarm_velocities(s, w->buf);
+        st = series_append(w->vel, 3, shape, w->frames, H5T_NATIVE_DOUBLE, w->buf);
+    }
+    for (int k = 0; k < N_OBS && st == DS_OK; k++) {
+        const hsize_t oshape[2] = {0, 2};
+        st = series_append(w->obs[k], obs_table[k].dim, oshape, w->frames, H5T_NATIVE_DOUBLE,
+                           obs_val[k]);
+    }
+    if (st != DS_OK) {
+        w->broken = 1;
+        goto cleanup;
+    }
+    w->frames++;
+    w->last_step = step;
+    w->last_time = t;
+cleanup:
+    quiet_end(&g);
+    return st;
+}
+
+/*
+ * Always releases w, whatever it returns. On any failure the temporary file is removed, so that
+ * the caller finds either a complete file under `path` or nothing new.
+ */
+ds_status ds_h5md_close(ds_h5md *w, const ds_summary *sm, ds_stop_reason reason, int keep) {
+    ds_status st = DS_OK, cst;
+    quiet_guard g;
+    int renamed = 0;
+    if (!w)
+        return DS_ERR_INVALID;
+    quiet_begin(&g);
+    if (keep) {
+        st = w->broken ? DS_ERR_STATE : write_summary(w, sm, reason);
+        if (st == DS_OK && H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
+            st = DS_ERR_EXTERNAL;
+    }
+    cst = close_all(w);
+    if (st == DS_OK)
+        st = cst;
+    if (keep && st == DS_OK) {
+        if (rename(w->tmp, w->path) == 0)
+            renamed = 1;
+        else
+            st = DS_ERR_IO;
+    }
+    destroy(w, !renamed);
+    quiet_end(&g);
+    return st;
+}
+
+void ds_h5md_free(ds_h5md *w) {
+    quiet_guard g;
+    if (!w)
+        return;
+    quiet_begin(&g);
+    destroy(w, 1);
+    quiet_end(&g);
+}
