@@ -1,0 +1,136 @@
+/*
+ * bench_kernel.c - prints ns per pair-step of the production pair sum and the plain reference
+ * kernel in the same run, full Heun steps, simulations per second for the paper's N = 50 case,
+ * and peak memory. A benchmark, not a test: it asserts nothing.
+ *
+ * A pair-step is one unordered pair {i, j} (one delay tau_ij) in one evaluation of the delayed
+ * sum; each pair-step serves both directions i <- j and j <- i.
+ * Usage: bench_kernel [N ...]   (default 50 150 1000); delays 2 +- 0.5, dt = 0.01.
+ */
+#include "internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+
+static double now(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double tau_fn(const void *ctx, size_t i, size_t j) {
+    const double *m = ((const double *const *)ctx)[0];
+    size_t n = (size_t)((const double *const *)ctx)[1][0];
+    return m[i * n + j];
+}
+
+static void cpu_model(char *buf, size_t len) {
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    snprintf(buf, len, "unknown");
+    if (!f)
+        return;
+    char line[512];
+    while (fgets(line, sizeof line, f))
+        if (!strncmp(line, "model name", 10)) {
+            char *c = strchr(line, ':');
+            if (c) {
+                snprintf(buf, len, "%s", c + 2);
+                buf[strcspn(buf, "\n")] = '\0';
+            }
+            break;
+        }
+    fclose(f);
+}
+
+static void bench(size_t n) {
+    ds_delay_dist d = ds_delay_dist_default();
+    d.sigma = 0.5;
+    double *tau = malloc(n * n * sizeof *tau);
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++)
+            tau[i * n + j] = ds_delay_dist_sample_pair(&d, 1, i, j);
+    double nd = (double)n;
+    const double *ctx[2] = {tau, &nd};
+    ds__pairs pp;
+    ds__pairs_init(&pp, n, 0.01, 1, tau_fn, ctx);
+    size_t L = pp.L;
+    double *hist = malloc(n * 4 * L * sizeof *hist), *out = malloc(2 * n * sizeof *out);
+    for (size_t q = 0; q < n * 4 * L; q++)
+        hist[q] = sin((double)q);
+    double pairs = (double)n * (double)(n - 1) / 2.0;
+    /* Enough calls for ~0.3 s per kernel. */
+    size_t reps = (size_t)(3e8 / pairs / 2.0) + 1;
+    double t0 = now(), sink = 0.0;
+    for (size_t r = 0; r < reps; r++) {
+        ds__pairsum(&pp, hist, r % L, out, 1);
+        sink += out[r % (2 * n)];
+    }
+    double fast = (now() - t0) / (double)reps / pairs * 1e9;
+    size_t rreps = reps / 8 + 1;
+    t0 = now();
+    for (size_t r = 0; r < rreps; r++) {
+        ds__pairsum_ref(n, tau, 0.01, hist, L, 1000 + r, out);
+        sink += out[r % (2 * n)];
+    }
+    double ref = (now() - t0) / (double)rreps / pairs * 1e9;
+    /* Full Heun steps through the public API, 1 thread and 2 threads. */
+    double step_ns[2];
+    for (int th = 1; th <= 2; th++) {
+        ds_params p = ds_params_default();
+        p.n = n;
+        p.delay.sigma = 0.5;
+        p.threads = th;
+        ds_swarm *s = NULL;
+        ds_swarm_create(&p, &s);
+        size_t steps = (size_t)(3e8 / pairs / 4.0) + 10;
+        t0 = now();
+        for (size_t q = 0; q < steps; q++)
+            ds_swarm_step(s);
+        step_ns[th - 1] = (now() - t0) / (double)steps / pairs * 1e9;
+        ds_swarm_free(s);
+    }
+    printf("%6zu  %10.3f  %10.3f  %7.1fx  %10.3f  %10.3f  %6.2fx\n", n, fast, ref, ref / fast,
+           step_ns[0], step_ns[1], step_ns[0] / step_ns[1]);
+    if (sink == 12345.678)
+        printf("#\n");
+    ds__pairs_release(&pp);
+    free(hist);
+    free(out);
+    free(tau);
+}
+
+int main(int argc, char **argv) {
+    char cpu[256];
+    cpu_model(cpu, sizeof cpu);
+    printf("# cpu: %s\n# kernel: portable C (scalar, -O2, -ffp-contract=off), 1 thread unless "
+           "stated\n",
+           cpu);
+    printf("#     N  fast ns/ps   ref ns/ps    ratio  step 1T ns  step 2T ns  2T/1T\n");
+    if (argc > 1)
+        for (int q = 1; q < argc; q++)
+            bench((size_t)strtoul(argv[q], NULL, 10));
+    else {
+        bench(50);
+        bench(150);
+        bench(1000);
+    }
+    /* The paper's Monte Carlo case: N = 50, T = 300, dt = 0.01. */
+    ds_params p = ds_params_default();
+    p.delay.sigma = 0.3;
+    ds_swarm *s = NULL;
+    ds_swarm_create(&p, &s);
+    double t0 = now();
+    ds_swarm_integrate(s, 300.0, NULL, NULL, NULL);
+    double wall = now() - t0;
+    ds_swarm_free(s);
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    printf("# paper case N=50 T=300 dt=0.01: %.3f s per simulation, %.2f simulations/s per core\n",
+           wall, 1.0 / wall);
+    printf("# peak memory (max RSS): %.1f MB\n", (double)ru.ru_maxrss / 1024.0);
+    return 0;
+}

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# setup.sh - the two commands of the README: install what is missing (Debian packages), build,
+# then run the main job (`./setup.sh run`) or every test (`./setup.sh test`).
+#
+#   ./setup.sh run     install, build, run the main job (writes out/)
+#   ./setup.sh test    install, build, run the whole test suite (ctest)
+#   ./setup.sh build   install and build only
+#   ./setup.sh deps [PKG...]  install the packages above plus extra ones (CI: clang-format valgrind)
+set -euo pipefail
+cd "$(dirname "$0")"
+
+# Debian 12 packages the build, the tests and the figures need.
+PACKAGES=(build-essential cmake pkg-config libhdf5-dev hdf5-tools librandom123-dev
+  libplplot-dev plplot-driver-cairo libcerf-dev liblapacke-dev libopenmpi-dev openmpi-bin
+  ffmpeg libpng-dev python3 python3-numpy python3-h5py)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}" "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "setup: installing ${missing[*]}" >&2
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+    sudo=sudo
+  fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+build() {
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j"$(nproc)"
+}
+
+case "${1:-run}" in
+  run)
+    install_missing
+    build
+    mkdir -p out
+    # The main job: Fig. 1's parameters (a = 2, mu = 2, sigma = 0.15, N = 150, t = 300).
+    ./build/delayswarm simulate -N 150 -a 2 --mu 2 --sigma 0.15 --t-end 300 \
+      --output out/fig1.h5 --plot out/fig1.png --final out/fig1_final.csv --json | tee out/fig1.json
+    echo "setup: wrote out/fig1.png, out/fig1.h5, out/fig1_final.csv, out/fig1.json" >&2
+    ;;
+  test)
+    install_missing
+    build
+    ctest --test-dir build --output-on-failure -j"$(nproc)"
+    ;;
+  build)
+    install_missing
+    build
+    ;;
+  deps)
+    # Extra packages for development and CI (e.g. clang-format valgrind), with the above.
+    shift
+    install_missing "$@"
+    ;;
+  *)
+    echo "usage: ./setup.sh [run|test|build]" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,123 @@
+#!/usr/bin/env bash
+# cli_simulate.sh - the `delayswarm simulate` contract: every bad input gets exit 2 and one line
+# on stderr naming the option; results, files and exit codes of good runs; interruption.
+set -u
+CLI=${DS_CLI:-build/delayswarm}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+
+# expect_usage NAME OPTION-NAMED ARGS...: exit 2, exactly one stderr line, naming OPTION.
+expect_usage() {
+  local name=$1 opt=$2
+  shift 2
+  "$CLI" simulate --quiet "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$? lines
+  lines=$(wc -l <"$tmp/err")
+  if [ $rc -eq 2 ] && [ "$lines" -eq 1 ] && grep -q -- "$opt" "$tmp/err"; then
+    ok "$name"
+  else
+    bad "$name" "rc=$rc lines=$lines stderr: $(head -c 300 "$tmp/err")"
+  fi
+}
+
+printf '0,1\n1,0\n' >"$tmp/d2.csv"
+printf '0,1,2\n1,0,3\n2,3,0\n' >"$tmp/d3.csv"
+printf '0,1,2\n1,0,3\n2,4,0\n' >"$tmp/asym.csv"
+printf '0,1,2\n1,0,-3\n2,-3,0\n' >"$tmp/neg.csv"
+printf '0,1,2\n1,0\n2,3,0\n' >"$tmp/ragged.csv"
+printf '0,1,x\n1,0,3\n2,3,0\n' >"$tmp/text.csv"
+printf '0,1,2\n1,0,3\n' >"$tmp/rect.csv"
+printf '0.1,0.2\n0.3,0.4\n' >"$tmp/init2.csv"
+
+expect_usage "N < 2" --agents -N 1
+expect_usage "N not a number" --agents -N abc
+expect_usage "negative coupling" --coupling -a -1
+expect_usage "non-finite coupling" --coupling -a nan
+expect_usage "infinite mu" --mu --mu inf
+expect_usage "negative sigma" --sigma --sigma -0.1
+expect_usage "dt = 0" --dt --dt 0
+expect_usage "dt < 0" --dt --dt -0.01
+expect_usage "t-end < 0" --t-end --t-end -1
+expect_usage "window beyond t-end" --window --t-end 10 --window 5:20
+expect_usage "window reversed" --window --window 5:1
+expect_usage "window negative" --window --window -1:5
+expect_usage "empty truncation interval" --delay-max --delay-min 3 --delay-max 1 --sigma 0.2
+expect_usage "fixed delay outside truncation" --mu --mu 2 --delay-min 3 --delay-max 4
+expect_usage "negative delay-min" --delay-min --delay-min -1 --sigma 0.1
+expect_usage "asymmetric delay matrix" --delays --delays "$tmp/asym.csv"
+expect_usage "negative delay in matrix" --delays --delays "$tmp/neg.csv"
+expect_usage "ragged delay matrix" --delays --delays "$tmp/ragged.csv"
+expect_usage "non-numeric delay matrix" --delays --delays "$tmp/text.csv"
+expect_usage "non-square delay matrix" --delays --delays "$tmp/rect.csv"
+expect_usage "delay matrix of the wrong size" --delays -N 5 --delays "$tmp/d3.csv"
+expect_usage "missing delay file" --delays --delays "$tmp/none.csv"
+expect_usage "initial file of the wrong size" --initial -N 3 --initial "$tmp/init2.csv"
+expect_usage "unknown option" --bogus --bogus
+expect_usage "option without value" --dt --dt
+expect_usage "unwritable output" --output --output /nonexistent/dir/x.h5 --t-end 1
+expect_usage "unwritable final" --final --final /nonexistent/dir/x.csv --t-end 1
+expect_usage "plot format" --plot --plot "$tmp/x.gif" --t-end 1
+expect_usage "memory beyond the machine" --agents -N 3000000 --t-end 1
+expect_usage "memory beyond --max-memory" --max-memory -N 2000 --max-memory 0.001
+
+# A good run: JSON keys, exit 0, files.
+"$CLI" simulate -N 12 --sigma 0.2 --t-end 20 --json --quiet --output "$tmp/r.h5" \
+  --final "$tmp/f.csv" --plot "$tmp/p.png" >"$tmp/j" 2>"$tmp/err"
+rc=$?
+keys_ok=1
+for k in mean_distance state com_speed polarization final_time stop_reason; do
+  grep -q "\"$k\"" "$tmp/j" || keys_ok=0
+done
+[ $rc -eq 0 ] && [ $keys_ok -eq 1 ] && ok "good run: exit 0 and JSON keys" || bad "good run" "rc=$rc $(cat "$tmp/j" "$tmp/err")"
+[ -s "$tmp/r.h5" ] && [ -s "$tmp/p.png" ] && [ "$(wc -l <"$tmp/f.csv")" -eq 12 ] &&
+  ! ls "$tmp"/*.tmp >/dev/null 2>&1 && ok "good run: output files complete, no temporaries" ||
+  bad "good run files" "$(ls -la "$tmp")"
+grep -q '"final_time":20' "$tmp/j" && grep -q '"stop_reason":"finished"' "$tmp/j" &&
+  ok "good run: final time and stop reason" || bad "final time" "$(cat "$tmp/j")"
+
+# The final state reads back as an initial state, bit for bit (%.17g round-trips).
+"$CLI" simulate -N 12 --sigma 0.2 --t-end 0 --initial "$tmp/f.csv" --history linear \
+  --final "$tmp/f2.csv" --quiet 2>"$tmp/err" && cmp -s "$tmp/f.csv" "$tmp/f2.csv" &&
+  ok "final CSV round-trips through --initial" || bad "final round trip" "$(cat "$tmp/err")"
+
+# Explicit matrices: symmetric accepted; asymmetric accepted only on request.
+"$CLI" simulate --delays "$tmp/d3.csv" --t-end 5 --quiet 2>"$tmp/err" &&
+  ok "symmetric delay matrix accepted (N from the file)" || bad "matrix" "$(cat "$tmp/err")"
+"$CLI" simulate --delays "$tmp/asym.csv" --allow-asymmetric --t-end 5 --quiet 2>"$tmp/err" &&
+  ok "asymmetric matrix with --allow-asymmetric" || bad "asym" "$(cat "$tmp/err")"
+
+# Same seeds: identical results with 1 and 2 threads; a different seed differs.
+"$CLI" simulate -N 400 --sigma 0.3 --t-end 0.5 --threads 1 --final "$tmp/t1.csv" --quiet
+"$CLI" simulate -N 400 --sigma 0.3 --t-end 0.5 --threads 2 --final "$tmp/t2.csv" --quiet
+"$CLI" simulate -N 400 --sigma 0.3 --t-end 0.5 --delay-seed 9 --final "$tmp/t3.csv" --quiet
+cmp -s "$tmp/t1.csv" "$tmp/t2.csv" && ok "1 and 2 threads give identical files" || bad "threads" "differ"
+cmp -s "$tmp/t1.csv" "$tmp/t3.csv" && bad "seeds" "a different delay seed gave the same run" || ok "different delay seed differs"
+
+# Divergence: exit 1, stop reason diverged, the HDF5 file still complete and readable.
+"$CLI" simulate -N 5 -a 1e8 --dt 0.5 --t-end 100 --json --quiet --output "$tmp/div.h5" >"$tmp/j" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 1 ] && grep -q '"stop_reason":"diverged"' "$tmp/j" && [ -s "$tmp/div.h5" ] &&
+  h5dump -a /summary/stop_reason "$tmp/div.h5" 2>/dev/null | grep -q diverged &&
+  ok "divergence: exit 1, stop reason, valid file" || bad "divergence" "rc=$rc $(cat "$tmp/j" "$tmp/err")"
+
+# Interruption: SIGINT stops the run; no file appears under the output name.
+"$CLI" simulate -N 300 --t-end 100000 --quiet --output "$tmp/int.h5" 2>"$tmp/err" &
+pid=$!
+sleep 1.5
+kill -INT $pid
+wait $pid
+rc=$?
+[ $rc -eq 1 ] && [ ! -e "$tmp/int.h5" ] && ! ls "$tmp"/int.h5* >/dev/null 2>&1 &&
+  grep -q interrupted "$tmp/err" && ok "SIGINT: exit 1, no output file" || bad "interrupt" "rc=$rc $(cat "$tmp/err"; ls "$tmp")"
+
+"$CLI" --help >/dev/null && "$CLI" simulate --help | grep -q -- --delay-seed && "$CLI" --version | grep -q delayswarm &&
+  ok "--help, simulate --help, --version" || bad "help" "failed"
+"$CLI" frobnicate >/dev/null 2>&1
+[ $? -eq 2 ] && ok "unknown command: exit 2" || bad "unknown command" "wrong exit code"
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
