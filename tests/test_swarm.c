@@ -109,6 +109,50 @@ static void test_rotating(double dt, double tol) {
     ds_swarm_free(s);
 }
 
+/* sigma = 0, a = 2, mu = 2, N = 50 from a spread cluster: the agents collapse and the centre of
+ * mass settles on the closed-form rotating orbit. */
+static void test_collapse(void) {
+    const size_t n = 50;
+    const double a = 2.0, tau = 2.0, A = a * (double)(n - 1) / (double)n;
+    double par[2] = {A, tau};
+    double w = bisect(rot_g, par, 1.0, 1.98);
+    double rho = sqrt((1.0 - A * sin(w * tau) / w) / (w * w));
+    circle_ctx cc = {.w = w, .rho = rho, .n = n};
+    ds_params p = ds_params_default();
+    p.n = n;
+    p.dt = 0.01;
+    p.history = DS_HISTORY_CALLBACK;
+    p.history_fn = circle_history;
+    p.history_ctx = &cc;
+    p.window_t1 = 150.0;
+    p.window_t2 = 200.0;
+    double init[4 * 50];
+    uint64_t rng = tu_seed() ^ 0x636f6c6cull;
+    for (size_t i = 0; i < n; i++) {
+        init[4 * i] = rho + 0.1 * (tu_uniform(&rng) - 0.5);
+        init[4 * i + 1] = 0.1 * (tu_uniform(&rng) - 0.5);
+        init[4 * i + 2] = 0.1 * (tu_uniform(&rng) - 0.5);
+        init[4 * i + 3] = rho * w + 0.1 * (tu_uniform(&rng) - 0.5);
+    }
+    p.initial = init;
+    ds_swarm *s = NULL;
+    ds_swarm_create(&p, &s);
+    ds_swarm_integrate(s, 200.0, NULL, NULL, NULL);
+    ds_summary sm;
+    ds_swarm_summary(s, NULL, &sm);
+    ds_observables ob;
+    ds_swarm_observe(s, &ob);
+    /* The COM speed of the collapsed state is w rho; the spread decays to rounding. */
+    double e = fabs(sm.com_speed - w * rho) / (w * rho);
+    printf("# collapse: final spread %.3g, COM speed %.9f vs %.9f\n", ob.mean_distance,
+           sm.com_speed, w * rho);
+    tu_check(ob.mean_distance < 1e-6 && e < 1e-4 && sm.state == DS_STATE_ROTATING,
+             "sigma=0 a=2 mu=2 N=50: collapse onto the rotating state",
+             "spread %.3g, speed error %.3g, state %s", ob.mean_distance, e,
+             ds_state_name(sm.state));
+    ds_swarm_free(s);
+}
+
 static double ring_w(size_t n, double a, double tau) {
     double w = sqrt(a);
     for (int it = 0; it < 200; it++)
@@ -300,6 +344,7 @@ int main(void) {
      * 1e-4 leaves a factor of ten for the phase-independent quantities compared. */
     test_rotating(0.01, 1e-4);
     test_rotating(0.005, 2.5e-5);
+    test_collapse();
     test_ring(0.01, 1e-4);
     test_ring(0.005, 2.5e-5);
     test_translating_exact();
