@@ -94,3 +94,12 @@ foreach(src ${DS_BENCH})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE delayswarm_static)
 endforeach()
+
+# --- test_plot extras
+# test_plot decodes the PNGs it writes; libpng is a test-only dependency, optional so that a
+# machine without it still configures (test_plot then fails its decoding cases, saying why).
+pkg_check_modules(PNG IMPORTED_TARGET libpng)
+if(TARGET test_plot AND PNG_FOUND)
+  target_link_libraries(test_plot PRIVATE PkgConfig::PNG)
+  target_compile_definitions(test_plot PRIVATE DS_TEST_HAVE_PNG=1)
+endif()

@@ -1,0 +1,110 @@
+/*
+ * plot.h - the library's small figure layer on top of PLplot.
+ *
+ * Every figure the library draws (snapshots, bifurcation diagrams, scatter plots with error bars,
+ * coloured maps, movie frames) goes through these calls, so that the rules PLplot does not keep by
+ * itself are kept in one place:
+ *   - PLplot calls exit() on some errors (plexit). Every call here runs PLplot under a guard that
+ *     turns such an exit into DS_ERR_EXTERNAL; the figure is then unusable except for
+ *     ds__fig_close. PLplot's non-fatal errors (plabort) are collected instead of printed and
+ *     also give DS_ERR_EXTERNAL. Nothing here prints, exits or aborts.
+ *   - Each figure has its own PLplot stream, and every call restores whatever stream was current
+ *     before it, so figures may be interleaved with each other and with other PLplot users.
+ *   - File figures are written under path + ".tmp" and renamed by ds__fig_close, so the final
+ *     name only ever holds a complete figure.
+ * PLplot is not thread-safe: these functions must not run in two threads at once.
+ *
+ * Coordinates are world coordinates of the current panel unless a function says otherwise.
+ * Labels and text may use PLplot's escapes (#gm = mu, #gs = sigma, #gt = tau, #u/#d super- and
+ * subscripts); a literal '#' is written "##".
+ */
+#ifndef DS_PLOT_H
+#define DS_PLOT_H
+
+#include "delayswarm.h"
+
+#include <stddef.h>
+
+/* An 8-bit RGB colour. */
+typedef struct {
+    unsigned char r, g, b;
+} ds__colour;
+
+#define DS__BLACK ((ds__colour){0, 0, 0})
+#define DS__GREY ((ds__colour){110, 110, 110})
+
+/* Colour of data series i: red, green, blue, then further colours; the first 30 are clearly
+ * distinct, later ones only roughly (every i gives a colour). */
+ds__colour ds__colour_series(size_t i);
+
+typedef struct ds__fig ds__fig; /* opaque */
+
+/* Largest width or height accepted, in pixels (points for vector formats). */
+#define DS__FIG_MAX_SIZE 16384
+/* Largest number of panels in either direction. */
+#define DS__FIG_MAX_PANELS 32
+
+/* Opens a figure of width x height pixels (points for SVG/PDF) with nx_panels x ny_panels panels,
+ * filled row by row by ds__fig_panel. The device follows the extension of path, case-insensitive:
+ * .png (pngcairo), .svg (svgcairo), .pdf (pdfcairo); any other -> DS_ERR_INVALID.
+ * DS_ERR_IO if path + ".tmp" cannot be created; DS_ERR_EXTERNAL if PLplot fails. */
+ds_status ds__fig_open(ds__fig **out, const char *path, int width, int height, int nx_panels,
+                       int ny_panels);
+
+/* Like ds__fig_open, but renders into rgb: width * height * 3 bytes, rows top to bottom, each
+ * pixel R, G, B. The buffer is set to white here and holds the picture after ds__fig_close; it
+ * must stay valid until then. For movie frames: one figure per frame. */
+ds_status ds__fig_open_rgb(ds__fig **out, unsigned char *rgb, int width, int height, int nx_panels,
+                           int ny_panels);
+
+/* Starts the next panel with the window [xmin, xmax] x [ymin, ymax] (xmin < xmax, ymin < ymax),
+ * draws its box with ticks and numbers, and the labels (each may be NULL). With equal_aspect the
+ * panel is shrunk (centred) so that one unit has the same length along x and y. DS_ERR_STATE once
+ * all panels are used. */
+ds_status ds__fig_panel(ds__fig *fig, double xmin, double xmax, double ymin, double ymax,
+                        const char *xlabel, const char *ylabel, const char *title,
+                        int equal_aspect);
+
+/* Size in pixels of the box the next panel gets without equal_aspect (with it, the largest box of
+ * the window's shape inside this one), and the height of a line of text, so that a caller can fit
+ * its window, or room for a legend, to the box before drawing it. DS_ERR_STATE once all panels
+ * are used. */
+ds_status ds__fig_next_panel_size(ds__fig *fig, double *box_w, double *box_h, double *line_h);
+
+/* A polyline through n >= 1 points, solid or dashed. */
+ds_status ds__fig_line(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c,
+                       int dashed);
+
+/* Filled discs of diameter symbol_size pixels (points), round whatever the panel's aspect. */
+ds_status ds__fig_points(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c,
+                         double symbol_size);
+
+/* Vertical error bars from (x[i], ylo[i]) to (x[i], yhi[i]) with end caps. */
+ds_status ds__fig_errorbars_y(ds__fig *fig, size_t n, const double *x, const double *ylo,
+                              const double *yhi, ds__colour c);
+
+/* Arrows from (x[i], y[i]) to (x[i] + scale u[i], y[i] + scale v[i]) with a head proportional to
+ * their drawn length; zero-length arrows are skipped. scale >= 0 is in world units per unit of
+ * (u, v). */
+ds_status ds__fig_arrows(ds__fig *fig, size_t n, const double *x, const double *y, const double *u,
+                         const double *v, double scale, ds__colour c);
+
+typedef enum {
+    DS__COORD_WORLD = 0, /* world coordinates of the current panel */
+    DS__COORD_PANEL      /* fractions of the current panel's box: (0, 0) lower left, (1, 1) upper
+                            right */
+} ds__coord;
+
+/* Horizontal text whose reference point (x, y) is at fraction just of its length (0 = left end,
+ * 0.5 = centre, 1 = right end), vertically centred. */
+ds_status ds__fig_text(ds__fig *fig, ds__coord coord, double x, double y, double just,
+                       const char *text, ds__colour c);
+
+/* Finishes and frees the figure (fig NULL: DS_OK). For a file figure with keep != 0 renames
+ * path.tmp to path; otherwise removes path.tmp and leaves path as it was. A figure on which PLplot
+ * failed earlier (any call that returned DS_ERR_EXTERNAL) is never kept: its tmp file is removed
+ * and that error returned. Calls rejected for their arguments (DS_ERR_INVALID, DS_ERR_STATE) drew
+ * nothing and do not spoil the figure. */
+ds_status ds__fig_close(ds__fig *fig, int keep);
+
+#endif /* DS_PLOT_H */
