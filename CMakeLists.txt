@@ -69,14 +69,14 @@ foreach(src ${DS_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE delayswarm_static)
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+  set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
                        "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
 file(GLOB DS_SHELL_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.sh)
 foreach(sh ${DS_SHELL_TESTS})
   get_filename_component(name ${sh} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${sh} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+  set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
                        "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR};DS_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
 
