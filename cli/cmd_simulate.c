@@ -47,7 +47,8 @@ static void help(FILE *f) {
             "      --every K          write a frame every K steps (default 10)\n"
             "      --final FILE.csv   final state x,y,vx,vy per agent (%%.17g)\n"
             "      --json             one JSON object with the results on stdout\n"
-            "      --plot FILE        final positions, velocity arrows, last snapshots (.png .svg .pdf)\n"
+            "      --plot FILE        final positions, velocity arrows, last snapshots (.png .svg "
+            ".pdf)\n"
             "      --snapshots K      snapshots in the plot (default 3)\n"
             "      --snapshot-spacing T  time between them (default 1.2: t = 297.6, 298.8, 300)\n"
             "  -q, --quiet            no progress on stderr\n"
@@ -239,7 +240,8 @@ int cmd_simulate(int argc, char **argv) {
         case ':':
             return cli_usage_error(argv[optind - 1], "needs a value");
         default:
-            return cli_usage_error(argv[optind - 1], "unknown option (see delayswarm simulate --help)");
+            return cli_usage_error(argv[optind - 1],
+                                   "unknown option (see delayswarm simulate --help)");
         }
         if (e)
             return e;

@@ -25,7 +25,8 @@ static void usage(FILE *f) {
                "(Lindley, Mier-y-Teran-Romero, Schwartz).\n\ncommands:\n");
     for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
         fprintf(f, "  %-16s %s\n", commands[c].name, commands[c].summary);
-    fprintf(f, "\nexit codes: 0 success, 1 run-time failure (divergence, I/O), 2 bad usage or input\n");
+    fprintf(
+        f, "\nexit codes: 0 success, 1 run-time failure (divergence, I/O), 2 bad usage or input\n");
 }
 
 int main(int argc, char **argv) {

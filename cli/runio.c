@@ -131,11 +131,12 @@ void run_options_default(run_options *o) {
 static const char *option_of(const char *msg) {
     static const struct {
         const char *field, *option;
-    } map[] = {{"n:", "--agents"},         {"a:", "--coupling"},   {"dt:", "--dt"},
-               {"box:", "--box"},          {"threads:", "--threads"}, {"mu:", "--mu"},
-               {"sigma:", "--sigma"},      {"delay-min:", "--delay-min"},
-               {"delay-max:", "--delay-max"}, {"delays:", "--delays"}, {"initial:", "--initial"},
-               {"window:", "--window"},    {"history:", "--history"}};
+    } map[] = {
+        {"n:", "--agents"},       {"a:", "--coupling"},          {"dt:", "--dt"},
+        {"box:", "--box"},        {"threads:", "--threads"},     {"mu:", "--mu"},
+        {"sigma:", "--sigma"},    {"delay-min:", "--delay-min"}, {"delay-max:", "--delay-max"},
+        {"delays:", "--delays"},  {"initial:", "--initial"},     {"window:", "--window"},
+        {"history:", "--history"}};
     for (size_t q = 0; q < sizeof map / sizeof map[0]; q++)
         if (!strncmp(msg, map[q].field, strlen(map[q].field)))
             return map[q].option;
@@ -338,8 +339,8 @@ int run_simulation(const run_options *o) {
     }
     if (o->plot && !cli_has_ext(o->plot, ".png") && !cli_has_ext(o->plot, ".svg") &&
         !cli_has_ext(o->plot, ".pdf")) {
-        cli_usage_error("--plot", "'%s': the format is taken from the extension: .png, .svg or .pdf",
-                        o->plot);
+        cli_usage_error(
+            "--plot", "'%s': the format is taken from the extension: .png, .svg or .pdf", o->plot);
         goto cleanup;
     }
     if (o->output && !cli_has_ext(o->output, ".h5")) {
@@ -420,8 +421,7 @@ int run_simulation(const run_options *o) {
         }
     }
     if (reason == DS_STOP_INTERRUPTED) {
-        cli_runtime_error("interrupted at t = %g; no output files were written",
-                          ds_swarm_time(s));
+        cli_runtime_error("interrupted at t = %g; no output files were written", ds_swarm_time(s));
         goto cleanup;
     }
     double *r = malloc(n * 2 * sizeof *r), *v = malloc(n * 2 * sizeof *v);

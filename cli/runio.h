@@ -13,7 +13,7 @@
 typedef struct {
     ds_params p;
     ds_classify_params cp;
-    double t_end;             /* default 300 */
+    double t_end; /* default 300 */
     int window_given;
     int n_given;              /* -N was on the command line */
     const char *delays_path;  /* --delays */

@@ -15,8 +15,7 @@
 enum { DS_EXIT_OK = 0, DS_EXIT_RUNTIME = 1, DS_EXIT_USAGE = 2 };
 
 /* Prints "delayswarm: OPTION: MESSAGE" on one line to stderr; returns DS_EXIT_USAGE. */
-int cli_usage_error(const char *option, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
+int cli_usage_error(const char *option, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Prints "delayswarm: MESSAGE" to stderr; returns DS_EXIT_RUNTIME. */
 int cli_runtime_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* Exit code for a library status: bad input -> 2, anything else -> 1. */

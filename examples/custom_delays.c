@@ -19,9 +19,9 @@ int main(void) {
     }
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
-            tau[i * n + j] = i == j ? 0.0
-                                    : 1.5 + hypot(init[4 * i] - init[4 * j],
-                                                  init[4 * i + 1] - init[4 * j + 1]);
+            tau[i * n + j] =
+                i == j ? 0.0
+                       : 1.5 + hypot(init[4 * i] - init[4 * j], init[4 * i + 1] - init[4 * j + 1]);
     ds_params p = ds_params_default();
     p.n = n;
     p.delay.kind = DS_DELAY_MATRIX;

@@ -57,10 +57,10 @@ DS_API const char *ds_strerror(ds_status status);
 
 /* Why a run stopped. Separate from ds_status: a diverged run is a result, not an error. */
 typedef enum {
-    DS_STOP_NONE = 0,    /* still running, or never started */
-    DS_STOP_FINISHED,    /* reached the requested time */
-    DS_STOP_DIVERGED,    /* a position or velocity became NaN or infinite */
-    DS_STOP_INTERRUPTED  /* the caller's callback asked to stop */
+    DS_STOP_NONE = 0,   /* still running, or never started */
+    DS_STOP_FINISHED,   /* reached the requested time */
+    DS_STOP_DIVERGED,   /* a position or velocity became NaN or infinite */
+    DS_STOP_INTERRUPTED /* the caller's callback asked to stop */
 } ds_stop_reason;
 
 /* "none", "finished", "diverged", "interrupted". */
@@ -111,25 +111,25 @@ typedef enum {
 typedef void (*ds_history_fn)(void *ctx, size_t i, double t, double out[2]);
 
 typedef struct {
-    size_t n;               /* number of agents, >= 2; default 50 */
-    double a;               /* coupling; default 2 */
-    ds_delay_dist delay;    /* default: truncated Gaussian mu = 2, sigma = 0 on [0, inf) */
+    size_t n;                   /* number of agents, >= 2; default 50 */
+    double a;                   /* coupling; default 2 */
+    ds_delay_dist delay;        /* default: truncated Gaussian mu = 2, sigma = 0 on [0, inf) */
     const double *delay_matrix; /* n*n row-major, borrowed during create; only with
                                    delay.kind == DS_DELAY_MATRIX. Diagonal ignored. */
-    int allow_asymmetric;   /* accept delay_matrix with tau_ij != tau_ji; default 0 */
-    double dt;              /* step; default 0.01 */
-    uint64_t seed;          /* initial-condition seed; default 1 */
-    uint64_t delay_seed;    /* delay seed; default 1 */
-    double box;             /* initial positions uniform in [0, box]^2 at rest; default 1 */
-    const double *initial;  /* n*4 (x, y, vx, vy) row-major, borrowed during create; NULL:
-                               uniform in the box at rest (default) */
-    ds_history_kind history; /* default DS_HISTORY_CONSTANT */
-    ds_history_fn history_fn; /* with DS_HISTORY_CALLBACK */
+    int allow_asymmetric;       /* accept delay_matrix with tau_ij != tau_ji; default 0 */
+    double dt;                  /* step; default 0.01 */
+    uint64_t seed;              /* initial-condition seed; default 1 */
+    uint64_t delay_seed;        /* delay seed; default 1 */
+    double box;                 /* initial positions uniform in [0, box]^2 at rest; default 1 */
+    const double *initial;      /* n*4 (x, y, vx, vy) row-major, borrowed during create; NULL:
+                                   uniform in the box at rest (default) */
+    ds_history_kind history;    /* default DS_HISTORY_CONSTANT */
+    ds_history_fn history_fn;   /* with DS_HISTORY_CALLBACK */
     void *history_ctx;
-    double window_t1;       /* averaging window for <dr> and the classification; */
-    double window_t2;       /* default both negative: the last 20% of the run (see ds_swarm_summary) */
-    int threads;            /* OpenMP threads inside one run; default 1; 0 = OpenMP's default */
-    size_t max_memory;      /* bytes the run may use; default 0 = the machine's physical memory */
+    double window_t1;  /* averaging window for <dr> and the classification; */
+    double window_t2;  /* default both negative: the last 20% of the run (see ds_swarm_summary) */
+    int threads;       /* OpenMP threads inside one run; default 1; 0 = OpenMP's default */
+    size_t max_memory; /* bytes the run may use; default 0 = the machine's physical memory */
 } ds_params;
 
 DS_API ds_params ds_params_default(void);
@@ -147,15 +147,15 @@ typedef struct ds_swarm ds_swarm; /* opaque */
 
 typedef struct {
     double time;
-    double com[2];          /* centre of mass R */
-    double com_vel[2];      /* its velocity */
-    double mean_distance;   /* (1/N) sum |r_i - R| at this instant */
-    double polarization;    /* |sum v_i / |v_i|| / N: alignment of headings, 1 = all parallel
-                               (agents at rest count as 0); |sum v_i| / N is |com_vel| */
+    double com[2];           /* centre of mass R */
+    double com_vel[2];       /* its velocity */
+    double mean_distance;    /* (1/N) sum |r_i - R| at this instant */
+    double polarization;     /* |sum v_i / |v_i|| / N: alignment of headings, 1 = all parallel
+                                (agents at rest count as 0); |sum v_i| / N is |com_vel| */
     double angular_momentum; /* (1/N) sum (r_i - R) x (v_i - V), z component */
-    double mean_speed;      /* (1/N) sum |v_i| */
-    size_t n_ccw;           /* agents with (r_i - R) x (v_i - V) > 0 */
-    size_t n_cw;            /* ... < 0 */
+    double mean_speed;       /* (1/N) sum |v_i| */
+    size_t n_ccw;            /* agents with (r_i - R) x (v_i - V) > 0 */
+    size_t n_cw;             /* ... < 0 */
 } ds_observables;
 
 typedef enum {
@@ -170,9 +170,9 @@ DS_API const char *ds_state_name(ds_state s); /* "ring", "rotating", ... */
 
 /* Thresholds of the classification rule (docs/model.md, "Classification"). */
 typedef struct {
-    double ring_fraction;    /* ring if <dr> >= ring_fraction / sqrt(a); default 0.5 */
-    double speed_tol;        /* COM speed / agent speed below this counts as at rest; default 0.05 */
-    double alignment;        /* translating if |<V>| / <|V|> >= alignment; default 0.9 */
+    double ring_fraction; /* ring if <dr> >= ring_fraction / sqrt(a); default 0.5 */
+    double speed_tol;     /* COM speed / agent speed below this counts as at rest; default 0.05 */
+    double alignment;     /* translating if |<V>| / <|V|> >= alignment; default 0.9 */
 } ds_classify_params;
 
 DS_API ds_classify_params ds_classify_params_default(void);
@@ -218,8 +218,7 @@ DS_API void ds_swarm_observe(const ds_swarm *s, ds_observables *out);
 /* Window averages accumulated while stepping, classified with cp (NULL: defaults). A window
  * left negative in the params is resolved by the first ds_swarm_integrate call to the last 20%
  * of [0, t_end]; before that (stepping by hand without a window) this returns DS_ERR_STATE. */
-DS_API ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp,
-                                  ds_summary *out);
+DS_API ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp, ds_summary *out);
 
 /* The classification rule on its own, so that users can re-classify stored numbers. */
 DS_API ds_state ds_classify(const ds_summary *sm, double a, const ds_classify_params *cp);
@@ -251,13 +250,13 @@ DS_API void ds_h5md_free(ds_h5md *w);
 /* ---------------------------------------------------------------- figures */
 
 typedef struct {
-    size_t n;               /* agents */
-    size_t nsnap;           /* snapshots, oldest first, >= 1 */
-    const double *pos;      /* nsnap*n*2 */
-    const double *vel;      /* n*2: velocities at the last snapshot (arrows) */
-    const double *times;    /* nsnap */
-    const char *title;      /* may be NULL */
-    int width, height;      /* pixels; default 800 x 800 when 0 */
+    size_t n;            /* agents */
+    size_t nsnap;        /* snapshots, oldest first, >= 1 */
+    const double *pos;   /* nsnap*n*2 */
+    const double *vel;   /* n*2: velocities at the last snapshot (arrows) */
+    const double *times; /* nsnap */
+    const char *title;   /* may be NULL */
+    int width, height;   /* pixels; default 800 x 800 when 0 */
 } ds_snapshot_plot;
 
 /* Draws the snapshots (red, green, blue, ... oldest first) and velocity arrows on the last one,

@@ -62,8 +62,8 @@ ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows,
         char *c = line;
         while (isspace((unsigned char)*c))
             c++;
-        if (lineno == 1 && (isalpha((unsigned char)*c) || *c == '#') &&
-            strncmp(c, "nan", 3) != 0 && strncmp(c, "inf", 3) != 0)
+        if (lineno == 1 && (isalpha((unsigned char)*c) || *c == '#') && strncmp(c, "nan", 3) != 0 &&
+            strncmp(c, "inf", 3) != 0)
             continue; /* a header line */
         size_t fields = 0;
         for (;;) {
@@ -101,15 +101,15 @@ ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows,
             }
             if (*c == '\n' || *c == '\r' || *c == '\0')
                 break;
-            st = say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: unexpected character '%c'", path,
-                     lineno, *c);
+            st = say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: unexpected character '%c'", path, lineno,
+                     *c);
             goto cleanup;
         }
         if (want == 0)
             want = fields;
         if (fields != want) {
-            st = say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: %zu values, expected %zu", path,
-                     lineno, fields, want);
+            st = say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: %zu values, expected %zu", path, lineno,
+                     fields, want);
             goto cleanup;
         }
         nrow++;

@@ -25,10 +25,10 @@ void ds__uniform2(uint64_t seed, uint32_t tag, const uint32_t ctr[4], double u[2
 
 /* ---------------------------------------------------------------- normal distribution */
 
-double ds__norm_cdf(double x);  /* Phi(x) */
-double ds__norm_sf(double x);   /* 1 - Phi(x), accurate in the upper tail */
+double ds__norm_cdf(double x); /* Phi(x) */
+double ds__norm_sf(double x);  /* 1 - Phi(x), accurate in the upper tail */
 double ds__norm_pdf(double x);
-double ds__norm_isf(double p);  /* x with 1 - Phi(x) = p, p in (0, 1) */
+double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
 
 /* ---------------------------------------------------------------- pair stencils and pair sum */
 
@@ -41,17 +41,17 @@ double ds__norm_isf(double p);  /* x with 1 - Phi(x) = p, p in (0, 1) */
  * off = L - 2 - m, always inside [0, 2L - 3].
  */
 typedef struct {
-    size_t n;         /* agents */
-    size_t L;         /* ring slots */
-    size_t npairs;    /* n (n - 1) / 2 */
-    int32_t *off;     /* per pair (j < i, row j, i ascending): stencil offset for i <- j */
-    double *frac;     /* fraction f for i <- j */
-    int32_t *off_t;   /* for j <- i when delays are asymmetric; NULL when symmetric */
+    size_t n;       /* agents */
+    size_t L;       /* ring slots */
+    size_t npairs;  /* n (n - 1) / 2 */
+    int32_t *off;   /* per pair (j < i, row j, i ascending): stencil offset for i <- j */
+    double *frac;   /* fraction f for i <- j */
+    int32_t *off_t; /* for j <- i when delays are asymmetric; NULL when symmetric */
     double *frac_t;
     size_t *row_start; /* n + 1: first pair index of row j */
-    size_t nchunks;   /* fixed by n alone, so sums are grouped identically for any thread count */
+    size_t nchunks;    /* fixed by n alone, so sums are grouped identically for any thread count */
     size_t *chunk_row; /* nchunks + 1: rows [chunk_row[c], chunk_row[c + 1]) */
-    double *partial;  /* nchunks * n * 2 */
+    double *partial;   /* nchunks * n * 2 */
     /* Directed pairs with m = 0, whose stencil reads index k itself (see swarm.c). */
     size_t nshort;
     uint32_t *short_recv; /* receiver */

@@ -23,13 +23,13 @@ enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS }
 struct ds_swarm {
     ds_params p; /* resolved copy; its pointer fields are NULL */
     size_t n;
-    double a_n;    /* a / N */
-    double a_self; /* a (N - 1) / N: the sum skips j = i */
+    double a_n;           /* a / N */
+    double a_self;        /* a (N - 1) / N: the sum skips j = i */
     double *delay_matrix; /* n * n, owned, only for DS_DELAY_MATRIX */
     double delay_mean;
     ds__pairs pairs;
-    double *hist; /* n * 4L */
-    double *r, *v, *D;        /* state at t_k and the delayed sum at t_k, n * 2 each */
+    double *hist;               /* n * 4L */
+    double *r, *v, *D;          /* state at t_k and the delayed sum at t_k, n * 2 each */
     double *acc, *rp, *vp, *Dp; /* scratch of one step */
     uint64_t k;
     ds_stop_reason stop;
@@ -94,8 +94,8 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     int sym = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
     double np = n * (n - 1.0) / 2.0;
     double bytes = np * (sizeof(int32_t) + sizeof(double)) * (sym ? 1.0 : 2.0);
-    bytes += n * 4.0 * L * sizeof(double); /* history ring */
-    bytes += 8.0 * n * 2.0 * sizeof(double); /* state and scratch */
+    bytes += n * 4.0 * L * sizeof(double);    /* history ring */
+    bytes += 8.0 * n * 2.0 * sizeof(double);  /* state and scratch */
     bytes += 16.0 * n * 2.0 * sizeof(double); /* chunk partial sums (at most 16 chunks) */
     if (p->delay.kind == DS_DELAY_MATRIX)
         bytes += n * n * sizeof(double);
@@ -163,8 +163,7 @@ ds_status ds_params_check(const ds_params *p, char *msg, size_t len) {
                 if (i == j)
                     continue;
                 if (!isfinite(t) || t < 0.0)
-                    return fail(msg, len, "delays: every delay must be finite and >= 0, got %g",
-                                t);
+                    return fail(msg, len, "delays: every delay must be finite and >= 0, got %g", t);
                 if (!p->allow_asymmetric && t != p->delay_matrix[j * p->n + i])
                     return fail(msg, len,
                                 "delays: the matrix is not symmetric (tau_ij = %g differs from "

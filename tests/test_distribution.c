@@ -98,8 +98,10 @@ int main(void) {
         for (size_t j = 0; j < 30; j++) {
             if (i == j)
                 continue;
-            sym &= ds_delay_dist_sample_pair(&d, 42, i, j) == ds_delay_dist_sample_pair(&d, 42, j, i);
-            pure &= ds_delay_dist_sample_pair(&d, 42, i, j) != ds_delay_dist_sample_pair(&d, 43, i, j);
+            sym &=
+                ds_delay_dist_sample_pair(&d, 42, i, j) == ds_delay_dist_sample_pair(&d, 42, j, i);
+            pure &=
+                ds_delay_dist_sample_pair(&d, 42, i, j) != ds_delay_dist_sample_pair(&d, 43, i, j);
         }
     tu_check(sym, "tau_ij = tau_ji", "asymmetric sample");
     tu_check(pure, "delay seed changes every pair", "some pair did not change");

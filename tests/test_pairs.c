@@ -109,8 +109,7 @@ static void run_case(const pcase *c, uint64_t *rng) {
                 worst = ratio;
         }
     }
-    tu_check(worst <= 1.0, c->name, "fast and reference kernels differ by %.3g x the bound",
-             worst);
+    tu_check(worst <= 1.0, c->name, "fast and reference kernels differ by %.3g x the bound", worst);
     ds__pairsum(&pp, hist, head, fast2, 2);
     char name[128];
     snprintf(name, sizeof name, "%s: 2 threads bit-identical", c->name);

@@ -104,8 +104,8 @@ static void test_rotating(double dt, double tol) {
     double e_speed = fabs(speed - w * rho) / (w * rho), e_w = fabs(omega - w) / w;
     printf("# %s: relative errors speed %.3g omega %.3g\n", name, e_speed, e_w);
     tu_check(e_speed < tol && e_w < tol && ob.mean_distance < 1e-9, name,
-             "speed %.9f vs %.9f, omega %.9f vs %.9f, spread %g (tol %g)", speed, w * rho, omega,
-             w, ob.mean_distance, tol);
+             "speed %.9f vs %.9f, omega %.9f vs %.9f, spread %g (tol %g)", speed, w * rho, omega, w,
+             ob.mean_distance, tol);
     ds_swarm_free(s);
 }
 
@@ -327,8 +327,8 @@ static void test_reproducible(void) {
              "max difference %g", maxdiff(a, b, m));
     p.delay_seed = 2;
     final_state(p, 1.0, c);
-    tu_check(maxdiff(a, c, m) > 1e-6, "different delay seed gives a different run",
-             "difference %g", maxdiff(a, c, m));
+    tu_check(maxdiff(a, c, m) > 1e-6, "different delay seed gives a different run", "difference %g",
+             maxdiff(a, c, m));
     p.delay_seed = 1;
     p.seed = 2;
     final_state(p, 1.0, c);
@@ -360,7 +360,9 @@ int main(void) {
     double tau[36];
     for (size_t i = 0; i < 6; i++)
         for (size_t j = 0; j < 6; j++)
-            tau[i * 6 + j] = i == j ? 0.0 : ((i + j) % 3 == 0 ? 0.0002 * (double)(i + j) : 0.37 + 0.1 * (double)(i + j));
+            tau[i * 6 + j] = i == j ? 0.0
+                                    : ((i + j) % 3 == 0 ? 0.0002 * (double)(i + j)
+                                                        : 0.37 + 0.1 * (double)(i + j));
     p.delay.kind = DS_DELAY_MATRIX;
     p.delay_matrix = tau;
     test_convergence("second order with delays < dt (predicted state used)", p, 0.04, 0.25);

@@ -9,7 +9,8 @@
 #include <stdint.h>
 
 /* Records one case; prints "ok   name" or "FAIL name: detail". Returns cond. */
-int tu_check(int cond, const char *name, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int tu_check(int cond, const char *name, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 /* Prints the closing line and returns the process exit code. */
 int tu_finish(void);
 /* A seed for fresh random inputs: $DS_TEST_SEED if set, else from the clock; printed once so a
