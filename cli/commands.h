@@ -6,5 +6,9 @@
 #define DS_CLI_COMMANDS_H
 
 int cmd_simulate(int argc, char **argv);
+int cmd_meanfield(int argc, char **argv);
+int cmd_bifurcation(int argc, char **argv);
+int cmd_stability(int argc, char **argv);
+int cmd_stability_map(int argc, char **argv);
 
 #endif /* DS_CLI_COMMANDS_H */

@@ -15,6 +15,10 @@ typedef struct {
 
 static const command commands[] = {
     {"simulate", cmd_simulate, "integrate the swarm DDE, Eq. (1), and report its state"},
+    {"meanfield", cmd_meanfield, "integrate the mean-field DDE of the centre of mass"},
+    {"bifurcation", cmd_bifurcation, "pitchfork, Hopf and global curves and ZFH points"},
+    {"stability", cmd_stability, "rightmost roots of the characteristic equation"},
+    {"stability-map", cmd_stability_map, "unstable-root counts over an (a, mu) grid"},
 };
 
 static void usage(FILE *f) {

@@ -1,0 +1,208 @@
+/*
+ * cmd_stability.c - `delayswarm stability` (rightmost roots of the characteristic equation at
+ * one (a, mu, sigma)) and `delayswarm stability-map` (the number of unstable roots over a grid).
+ * mu is tau_0, the location of the truncated Gaussian, throughout.
+ */
+#include "commands.h"
+#include "delayswarm_analysis.h"
+#include "util.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int check_sigma(double s) {
+    if (s < 0.0)
+        return cli_usage_error("--sigma", "must be >= 0, got %g", s);
+    return 0;
+}
+
+static ds_delay_dist make_dist(double mu, double sigma) {
+    ds_delay_dist d = ds_delay_dist_default();
+    d.mu = mu;
+    d.sigma = sigma;
+    return d;
+}
+
+int cmd_stability(int argc, char **argv) {
+    static const struct option longopts[] = {
+        {"coupling", required_argument, NULL, 'a'}, {"mu", required_argument, NULL, 'm'},
+        {"sigma", required_argument, NULL, 's'},    {"json", no_argument, NULL, 'j'},
+        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
+    double a = 2.0, mu = 2.0, sigma = 0.0;
+    int json = 0, c;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":a:h", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'a':
+            if (cli_parse_double("--coupling", optarg, 0, &a))
+                return DS_EXIT_USAGE;
+            break;
+        case 'm':
+            if (cli_parse_double("--mu", optarg, 0, &mu))
+                return DS_EXIT_USAGE;
+            break;
+        case 's':
+            if (cli_parse_double("--sigma", optarg, 0, &sigma) || check_sigma(sigma))
+                return DS_EXIT_USAGE;
+            break;
+        case 'j':
+            json = 1;
+            break;
+        case 'h':
+            printf(
+                "usage: delayswarm stability [-a A] [--mu M] [--sigma S] [--json]\n\n"
+                "Rightmost roots of D(lambda) = a (1 - L(lambda)) - lambda + lambda^2 for the\n"
+                "Gaussian delay (location mu = tau_0, scale sigma) truncated to tau >= 0; the\n"
+                "trivial root lambda = 0 is reported apart. Defaults a = 2, mu = 2, sigma = 0.\n");
+            return DS_EXIT_OK;
+        case ':':
+            return cli_usage_error(argv[optind - 1], "needs a value");
+        default:
+            return cli_usage_error(argv[optind - 1],
+                                   "unknown option (see delayswarm stability --help)");
+        }
+    }
+    if (optind < argc)
+        return cli_usage_error(argv[optind], "unexpected argument");
+    ds_stability_params p = ds_stability_params_default();
+    p.a = a;
+    p.delay = make_dist(mu, sigma);
+    if (ds_delay_dist_check(&p.delay) != DS_OK)
+        return cli_usage_error("--mu", "mu = %g with sigma = %g is not a valid delay distribution",
+                               mu, sigma);
+    ds_stability_result r;
+    ds_status st = ds_stability_compute(&p, &r);
+    if (st != DS_OK) {
+        cli_runtime_error("stability: %s", ds_strerror(st));
+        return cli_exit_code(st);
+    }
+    if (json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_num(&j, "a", a);
+        cli_json_num(&j, "mu", mu);
+        cli_json_str(&j, "mu_is", "tau_0 (location of the truncated Gaussian)");
+        cli_json_num(&j, "sigma", sigma);
+        cli_json_num(&j, "mean_delay", ds_delay_dist_mean(&p.delay));
+        cli_json_int(&j, "unstable_roots", r.unstable);
+        cli_json_array(&j, "rightmost");
+        for (size_t k = 0; k < r.count; k++) {
+            cli_json_object(&j, NULL);
+            cli_json_num(&j, "re", creal(r.root[k]));
+            cli_json_num(&j, "im", cimag(r.root[k]));
+            cli_json_num(&j, "residual", r.residual[k]);
+            cli_json_object_end(&j);
+        }
+        cli_json_array_end(&j);
+        cli_json_object(&j, "trivial_root");
+        cli_json_num(&j, "re", creal(r.trivial));
+        cli_json_num(&j, "im", cimag(r.trivial));
+        cli_json_object_end(&j);
+        cli_json_num(&j, "root_bound", r.bound);
+        cli_json_int(&j, "nodes", r.nodes);
+        cli_json_end(&j);
+    } else {
+        printf("a = %g, mu (tau_0) = %g, sigma = %g: %d unstable root(s)\n", a, mu, sigma,
+               r.unstable);
+        printf("trivial root removed: %.3g%+.3gi\n", creal(r.trivial), cimag(r.trivial));
+        for (size_t k = 0; k < r.count; k++)
+            printf("  %.12f %+.12fi\n", creal(r.root[k]), cimag(r.root[k]));
+    }
+    return DS_EXIT_OK;
+}
+
+int cmd_stability_map(int argc, char **argv) {
+    static const struct option longopts[] = {
+        {"coupling", required_argument, NULL, 'a'}, {"mu", required_argument, NULL, 'm'},
+        {"sigma", required_argument, NULL, 's'},    {"csv", required_argument, NULL, 'c'},
+        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
+    double *av = NULL, *mv = NULL, sigma = 0.0;
+    size_t na = 0, nm = 0;
+    const char *csv = NULL;
+    int c, rc = DS_EXIT_OK;
+    FILE *f = NULL;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":a:h", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'a':
+            free(av);
+            if ((rc = cli_parse_values("--coupling", optarg, &av, &na)))
+                goto cleanup;
+            break;
+        case 'm':
+            free(mv);
+            if ((rc = cli_parse_values("--mu", optarg, &mv, &nm)))
+                goto cleanup;
+            break;
+        case 's':
+            if ((rc = cli_parse_double("--sigma", optarg, 0, &sigma)) || (rc = check_sigma(sigma)))
+                goto cleanup;
+            break;
+        case 'c':
+            csv = optarg;
+            break;
+        case 'h':
+            printf(
+                "usage: delayswarm stability-map --sigma S -a A0:A1:n --mu M0:M1:m [--csv FILE]\n\n"
+                "Number of unstable roots of the characteristic equation over the grid; mu is\n"
+                "tau_0. CSV columns sigma,a,mu,unstable_roots,max_re (stdout without --csv).\n");
+            goto cleanup;
+        case ':':
+            rc = cli_usage_error(argv[optind - 1], "needs a value");
+            goto cleanup;
+        default:
+            rc = cli_usage_error(argv[optind - 1],
+                                 "unknown option (see delayswarm stability-map --help)");
+            goto cleanup;
+        }
+    }
+    if (!av || !mv) {
+        rc = cli_usage_error(!av ? "--coupling" : "--mu", "is required (A0:A1:n or a list)");
+        goto cleanup;
+    }
+    if (na * nm > 4000000) {
+        rc = cli_usage_error("--coupling", "a grid of %zu x %zu cells is too large (limit 4e6)", na,
+                             nm);
+        goto cleanup;
+    }
+    for (size_t i = 0; i < nm; i++) {
+        ds_delay_dist d = make_dist(mv[i], sigma);
+        if (ds_delay_dist_check(&d) != DS_OK) {
+            rc = cli_usage_error(
+                "--mu", "mu = %g with sigma = %g is not a valid delay distribution", mv[i], sigma);
+            goto cleanup;
+        }
+    }
+    f = csv ? fopen(csv, "w") : stdout;
+    if (!f) {
+        rc = cli_runtime_error("%s: cannot open for writing", csv);
+        goto cleanup;
+    }
+    fprintf(f, "sigma,a,mu,unstable_roots,max_re\n");
+    for (size_t i = 0; i < nm; i++)
+        for (size_t k = 0; k < na; k++) {
+            ds_stability_params p = ds_stability_params_default();
+            p.a = av[k];
+            p.delay = make_dist(mv[i], sigma);
+            ds_stability_result r;
+            ds_status st = ds_stability_compute(&p, &r);
+            if (st != DS_OK) {
+                rc = cli_runtime_error("stability-map at a = %g, mu = %g: %s", av[k], mv[i],
+                                       ds_strerror(st));
+                goto cleanup;
+            }
+            fprintf(f, "%.17g,%.17g,%.17g,%d,%.17g\n", sigma, av[k], mv[i], r.unstable,
+                    r.count ? creal(r.root[0]) : NAN);
+        }
+cleanup:
+    if (f && f != stdout && fclose(f) && rc == DS_EXIT_OK)
+        rc = cli_runtime_error("%s: write failed", csv);
+    free(av);
+    free(mv);
+    return rc;
+}

@@ -1,0 +1,224 @@
+/*
+ * delayswarm_analysis.h - mean-field analysis of the delayswarm model (paper items P3 to P9).
+ *
+ * The mean field of the centre of mass R(t) (Eq. (mean_field) of the paper),
+ *
+ *   R'' = (1 - |R'|^2) R' - a (R(t) - int rho(tau) R(t - tau) dtau),
+ *
+ * its characteristic equation D(lambda) = a (1 - L(lambda)) - lambda + lambda^2 with L the
+ * Laplace transform of the delay density, the pitchfork, Hopf and global-bifurcation curves in
+ * the (a, mu) plane, the zero-frequency-Hopf (ZFH) points, the rightmost roots of D, and a
+ * Heun integrator of the mean field itself. docs/analysis.md derives every formula.
+ *
+ * Throughout, "mu" is tau_0, the location parameter of the truncated Gaussian (the paper's
+ * mu_tau ~ tau_0), and "sigma" is tau_1; the exact mean E[tau] differs from mu by truncation.
+ * Every function returns a ds_status unless it cannot fail; nothing exits or prints.
+ */
+#ifndef DELAYSWARM_ANALYSIS_H
+#define DELAYSWARM_ANALYSIS_H
+
+#include "delayswarm.h"
+
+#include <complex.h>
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- Laplace transform */
+
+typedef enum {
+    DS_LAPLACE_EXACT = 0, /* the transform of the truncated density, through libcerf */
+    DS_LAPLACE_APPROX     /* the paper's exp(-lambda mu + lambda^2 sigma^2 / 2) */
+} ds_laplace_kind;
+
+/* L(lambda) = int rho(tau) exp(-lambda tau) dtau, exact. NaN for an invalid distribution. */
+DS_API double _Complex ds_delay_dist_laplace(const ds_delay_dist *d, double _Complex lambda);
+/* The paper's Gaussian approximation (equal to the exact transform for a fixed delay). */
+DS_API double _Complex ds_delay_dist_laplace_approx(const ds_delay_dist *d, double _Complex lambda);
+/* L and dL/dlambda (either pointer may be NULL). DS_ERR_INVALID for DS_DELAY_MATRIX or a
+ * distribution that fails ds_delay_dist_check. */
+DS_API ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kind,
+                                            double _Complex lambda, double _Complex *L,
+                                            double _Complex *dL);
+/* D(lambda) and D'(lambda) of the characteristic equation (either pointer may be NULL). */
+DS_API ds_status ds_char_eq_eval(const ds_delay_dist *d, ds_laplace_kind kind, double a,
+                                 double _Complex lambda, double _Complex *D, double _Complex *dD);
+
+/* ---------------------------------------------------------------- ZFH points and Hopf formula */
+
+typedef struct {
+    int count;    /* 0, 1 or 2 points; index 0 has the smaller a */
+    double a[2];  /* coupling */
+    double mu[2]; /* tau_0 */
+} ds_zfh;
+
+/* (a±, 1/a±) with a± = (1 ± sqrt(1 - sigma^2)) / sigma^2; one point (1/2, 2) at sigma = 0.
+ * DS_ERR_NOT_FOUND (count 0) for sigma >= 1, DS_ERR_INVALID for sigma < 0 or non-finite. */
+DS_API ds_status ds_zfh_approx(double sigma, ds_zfh *out);
+/* The exact ZFH points of a truncated Gaussian with scale sigma on [lower, upper]: where
+ * a E[tau] = 1 and a E[tau^2] = 2, i.e. E[tau^2] = 2 E[tau], as a function of tau_0.
+ * DS_ERR_NOT_FOUND when there is none in tau_0 in [lower - 10 sigma, lower + 10]. */
+DS_API ds_status ds_zfh_exact(double sigma, double lower, double upper, ds_zfh *out);
+
+/* Largest Hopf frequency of the approximation: the positive root of log(1 + w^2) = sigma^2 w^2;
+ * +inf at sigma = 0, NaN for sigma >= 1 (no Hopf curves). */
+DS_API double ds_hopf_omega_max(double sigma);
+/* Eq. (hopf) of the paper at frequency omega > 0, branch -1 (the one that ends at the ZFH point
+ * with the smaller a) or +1, family member n >= 0, arctan branch in (0, pi).
+ * DS_ERR_NOT_FOUND where the square root is imaginary (omega > omega_max) or, at sigma = 0,
+ * for branch +1 (it lies at a = inf). */
+DS_API ds_status ds_hopf_approx_point(double sigma, double omega, int branch, int n, double *a,
+                                      double *mu);
+/* Newton on D(i omega) = 0 for (a, mu) at fixed omega and sigma, from (*a, *mu); the exact
+ * transform of the Gaussian truncated to [lower, upper]. DS_ERR_NOT_FOUND without convergence. */
+DS_API ds_status ds_hopf_exact_point(double sigma, double lower, double upper, double omega,
+                                     double *a, double *mu);
+
+/* ---------------------------------------------------------------- bifurcation curves */
+
+typedef enum {
+    DS_CURVE_PITCHFORK = 0,    /* a E[tau] = 1, exact truncated mean */
+    DS_CURVE_PITCHFORK_APPROX, /* a mu = 1 */
+    DS_CURVE_HOPF,             /* Eq. (hopf), the Gaussian approximation */
+    DS_CURVE_HOPF_EXACT,       /* D(i omega) = 0 with the exact transform */
+    DS_CURVE_GLOBAL,           /* a E[tau^2] = 2 with a E[tau] < 1: rotating radius diverges */
+    DS_CURVE_GLOBAL_APPROX     /* a (mu^2 + sigma^2) = 2 with a mu < 1 */
+} ds_curve_kind;
+
+/* "pitchfork", "pitchfork_approx", "hopf", "hopf_exact", "global", "global_approx". */
+DS_API const char *ds_curve_kind_name(ds_curve_kind kind);
+
+typedef struct {
+    double omega; /* Hopf frequency; 0 on the pitchfork and global curves */
+    double a;
+    double mu; /* tau_0 */
+} ds_curve_point;
+
+typedef struct {
+    ds_curve_kind kind;
+    int n; /* Hopf family member; 0 for the other curves */
+    size_t count;
+    ds_curve_point *pts; /* owned by the ds_bifurcation */
+    /* DS_CURVE_HOPF_EXACT only: largest relative distance to the approximate curve of the same
+     * n, and the parting point: the exact point of largest mu whose relative distance to the
+     * approximate curve exceeds part_tol (count 0 parting points: omega = a = mu = NaN). */
+    double max_deviation;
+    ds_curve_point part;
+} ds_curve;
+
+typedef struct {
+    double sigma; /* tau_1 >= 0; default 0 */
+    double lower; /* truncation interval of the Gaussian; default [0, inf) */
+    double upper;
+    int n_max;       /* Hopf members 0..n_max; default 3 */
+    double a_max;    /* the box (0, a_max] x [0, mu_max]; a_max 0 = automatic: 5 at sigma = 0, */
+    double mu_max;   /* 1.15 a+ of the ZFH formula for 0 < sigma < 1, 10 otherwise; mu_max 8 */
+    size_t points;   /* samples per approximate curve; default 600 */
+    double part_tol; /* relative distance for the parting point; default 1e-3 */
+    int exact;       /* also compute the exact Hopf family; default 1 */
+} ds_bifurcation_params;
+
+DS_API ds_bifurcation_params ds_bifurcation_params_default(void);
+
+typedef struct ds_bifurcation ds_bifurcation; /* opaque: the curves of one sigma */
+
+DS_API ds_status ds_bifurcation_create(const ds_bifurcation_params *p, ds_bifurcation **out);
+DS_API void ds_bifurcation_free(ds_bifurcation *b);
+DS_API size_t ds_bifurcation_curve_count(const ds_bifurcation *b);
+DS_API const ds_curve *ds_bifurcation_curve(const ds_bifurcation *b, size_t i);
+/* The box actually used. */
+DS_API void ds_bifurcation_box(const ds_bifurcation *b, double *a_max, double *mu_max);
+
+/* ---------------------------------------------------------------- stability of the stationary
+ * state */
+
+#define DS_STABILITY_MAX_ROOTS 24
+
+typedef struct {
+    double a;            /* coupling */
+    ds_delay_dist delay; /* DS_DELAY_FIXED or DS_DELAY_TRUNC_GAUSS */
+    int nodes;           /* Chebyshev nodes of the generator's discretisation; 0 = automatic */
+    double tail;         /* support of the Gaussian truncated at quantiles tail, 1 - tail;
+                            default 1e-13 */
+} ds_stability_params;
+
+DS_API ds_stability_params ds_stability_params_default(void);
+
+typedef struct {
+    size_t count; /* roots stored, rightmost first (then Im >= 0) */
+    double _Complex root[DS_STABILITY_MAX_ROOTS];
+    double residual[DS_STABILITY_MAX_ROOTS]; /* |D(root)| of the exact D after Newton */
+    int unstable;                            /* nontrivial roots with Re > 1e-10 (both members of a
+                                                conjugate pair count) */
+    double _Complex trivial;                 /* the removed root lambda = 0 as computed */
+    double bound;                            /* every root with Re >= 0 has |lambda| <= bound */
+    int nodes;                               /* Chebyshev nodes used */
+} ds_stability_result;
+
+/* Rightmost roots of D(lambda) = 0 (scalar equation; each root is double for the 2D R):
+ * eigenvalues of a Chebyshev collocation of the DDE's infinitesimal generator, each refined by
+ * Newton on the exact D. The discretisation is repeated with more nodes until the roots in
+ * |lambda| <= bound agree (DS_ERR_EXTERNAL if they never do, or if LAPACK fails). */
+DS_API ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result *out);
+
+/* ---------------------------------------------------------------- closed-form mean-field states */
+
+/* sqrt(1 - a E[tau]) of the translating state; NaN when a E[tau] >= 1 (none). */
+DS_API double ds_meanfield_translating_speed(double a, const ds_delay_dist *d);
+/* Rotating states R = r (cos W t, sin W t): W^2 = a (1 - C(W)), r^2 = (1 - a S(W) / W) / W^2 with
+ * C - i S = L(i W). Writes up to max states with r^2 > 0, ascending W, and their number to
+ * *count. */
+DS_API ds_status ds_meanfield_rotating_states(double a, const ds_delay_dist *d, size_t max,
+                                              double *freq, double *radius, size_t *count);
+/* The coupling 2 / E[tau^2] of the global bifurcation (radius -> inf); valid where a E[tau] < 1. */
+DS_API double ds_meanfield_global_coupling(const ds_delay_dist *d);
+
+/* ---------------------------------------------------------------- mean-field integrator */
+
+typedef struct {
+    double a;                /* default 2 */
+    ds_delay_dist delay;     /* default: ds_delay_dist_default() */
+    double dt;               /* default 0.01 */
+    double r0[2], v0[2];     /* R(0), R'(0); default (0, 0) and (0.1, 0) */
+    ds_history_kind history; /* DS_HISTORY_CONSTANT (R(t) = r0, the default) or DS_HISTORY_LINEAR
+                                (R(t) = r0 + t v0) for t < 0 */
+    double swirl;      /* adds swirl (sin t, 1 - cos t) to the history for t < 0, a perturbation
+                          off the line of r0 and v0 (on which R would stay); default 0 */
+    double tail;       /* Gaussian support cut at quantiles tail, 1 - tail; default 1e-13 */
+    double window_t1;  /* window of the asymptotic-state report; default both negative: */
+    double window_t2;  /* the last 20% of the run */
+    size_t max_memory; /* bytes the stored trajectory may take; default 1 GiB */
+} ds_meanfield_params;
+
+DS_API ds_meanfield_params ds_meanfield_params_default(void);
+
+typedef struct ds_meanfield ds_meanfield; /* opaque */
+
+typedef struct {
+    double t1, t2;      /* window used */
+    ds_state state;     /* DS_STATE_STATIONARY, _TRANSLATING, _ROTATING or _UNCLASSIFIED */
+    double speed;       /* window mean of |R'| */
+    double radius;      /* window mean of |R - Rc|, Rc the window mean of R */
+    double frequency;   /* window mean of the angular velocity about Rc (signed) */
+    double center[2];   /* Rc */
+    double velocity[2]; /* window mean of R' */
+} ds_meanfield_summary;
+
+/* t_end bounds the trajectory storage (DS_ERR_TOO_BIG beyond max_memory). */
+DS_API ds_status ds_meanfield_create(const ds_meanfield_params *p, double t_end,
+                                     ds_meanfield **out);
+DS_API void ds_meanfield_free(ds_meanfield *m);
+/* Heun steps to t_end; *reason is DS_STOP_FINISHED or DS_STOP_DIVERGED. */
+DS_API ds_status ds_meanfield_integrate(ds_meanfield *m, ds_stop_reason *reason);
+/* The stored trajectory: count samples t_k = k dt, R and R' as count*2 doubles each. */
+DS_API size_t ds_meanfield_samples(const ds_meanfield *m, const double **R, const double **V);
+DS_API double ds_meanfield_dt(const ds_meanfield *m);
+DS_API ds_status ds_meanfield_summarize(const ds_meanfield *m, ds_meanfield_summary *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DELAYSWARM_ANALYSIS_H */

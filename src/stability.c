@@ -1,0 +1,268 @@
+/*
+ * stability.c - rightmost roots of the characteristic equation D(lambda) = a (1 - L(lambda)) -
+ * lambda + lambda^2 of the mean field's stationary state.
+ *
+ * A root finder started from guesses can miss roots without noticing; the eigenvalues of a
+ * discretised infinitesimal generator cannot, because every root of D in a disc of radius
+ * ~ nodes / tau_max is approximated by an eigenvalue (Breda, Maset, Vermiglio). The linearised
+ * mean field x'' = x' - a (x - int rho(tau) x(t - tau) dtau), as a first-order system for
+ * (x, v), acts on histories on [-T, 0]; its generator is d/dtheta inside, and at theta = 0 the
+ * right-hand side of the DDE. Collocation at M + 1 Chebyshev points gives a 2(M+1) matrix whose
+ * eigenvalues (LAPACK dgeev) are refined by Newton on the exact D. The distributed delay is a
+ * Gauss-Legendre rule over the density's support cut at quantiles (tail, 1 - tail), weights
+ * renormalised to 1 so that lambda = 0 stays an exact eigenvalue (translation invariance).
+ * The whole computation is repeated with more nodes; the refined roots must agree.
+ */
+#include "analysis.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DS_PI 3.14159265358979323846
+
+ds_stability_params ds_stability_params_default(void) {
+    ds_stability_params p = {.a = 1.0, .delay = ds_delay_dist_default(), .nodes = 0, .tail = 1e-13};
+    return p;
+}
+
+/* Builds the collocation matrix (n = 2(M+1), row-major) for history length T. */
+static ds_status build_generator(double a, size_t M, double T, size_t nq, const double *tq,
+                                 const double *wq, double *A) {
+    size_t n = 2 * (M + 1);
+    memset(A, 0, n * n * sizeof *A);
+    double *x = malloc((M + 1) * sizeof *x), *bw = malloc((M + 1) * sizeof *bw);
+    double *row = calloc(M + 1, sizeof *row);
+    ds_status st = DS_OK;
+    if (!x || !bw || !row) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    for (size_t j = 0; j <= M; j++) {
+        x[j] = M ? cos(DS_PI * (double)j / (double)M) : 1.0;
+        bw[j] = (j % 2 ? -1.0 : 1.0) * ((j == 0 || j == M) ? 0.5 : 1.0);
+    }
+    /* Rows 1..M: the Chebyshev differentiation matrix, scaled from [-1, 1] to [-T, 0]. */
+    for (size_t i = 1; i <= M; i++) {
+        double diag = 0.0;
+        for (size_t j = 0; j <= M; j++) {
+            if (j == i)
+                continue;
+            double ci = (i == M) ? 2.0 : 1.0, cj = (j == 0 || j == M) ? 2.0 : 1.0;
+            double sgn = ((i + j) % 2) ? -1.0 : 1.0;
+            double dij = (ci / cj) * sgn / (x[i] - x[j]) * (2.0 / T);
+            diag -= dij; /* rows of a differentiation matrix sum to 0 */
+            for (size_t c = 0; c < 2; c++)
+                A[(2 * i + c) * n + 2 * j + c] = dij;
+        }
+        for (size_t c = 0; c < 2; c++)
+            A[(2 * i + c) * n + 2 * i + c] = diag;
+    }
+    /* Row 0: x' = v, v' = -a x + v + a int rho(tau) x(-tau), x(-tau) by barycentric
+     * interpolation of the nodal values. */
+    for (size_t q = 0; q < nq; q++) {
+        double xs = M ? 1.0 - 2.0 * tq[q] / T : 1.0, den = 0.0;
+        size_t hit = M + 1;
+        for (size_t j = 0; j <= M; j++) {
+            if (xs == x[j]) {
+                hit = j;
+                break;
+            }
+            den += bw[j] / (xs - x[j]);
+        }
+        for (size_t j = 0; j <= M; j++) {
+            double lj = hit <= M ? (j == hit ? 1.0 : 0.0) : bw[j] / (xs - x[j]) / den;
+            row[j] += wq[q] * lj;
+        }
+    }
+    A[0 * n + 1] = 1.0;
+    A[1 * n + 0] = -a;
+    A[1 * n + 1] = 1.0;
+    for (size_t j = 0; j <= M; j++)
+        A[1 * n + 2 * j] += a * row[j];
+cleanup:
+    free(x);
+    free(bw);
+    free(row);
+    return st;
+}
+
+static int newton_root(const ds_stability_params *p, double _Complex *lam, double *res) {
+    double _Complex z = *lam;
+    for (int it = 0; it < 40; it++) {
+        double _Complex D, dD;
+        if (ds_char_eq_eval(&p->delay, DS_LAPLACE_EXACT, p->a, z, &D, &dD) != DS_OK || dD == 0.0)
+            return -1;
+        double _Complex step = D / dD;
+        z -= step;
+        if (!isfinite(creal(z)) || !isfinite(cimag(z)))
+            return -1;
+        if (cabs(step) <= 1e-14 * (1.0 + cabs(z))) {
+            ds_char_eq_eval(&p->delay, DS_LAPLACE_EXACT, p->a, z, &D, NULL);
+            *lam = z;
+            *res = cabs(D);
+            return 0;
+        }
+    }
+    return -1;
+}
+
+static int by_real_desc(const void *pa, const void *pb) {
+    const double _Complex *x = pa, *y = pb;
+    if (creal(*x) != creal(*y))
+        return creal(*x) > creal(*y) ? -1 : 1;
+    return cimag(*x) > cimag(*y) ? -1 : (cimag(*x) < cimag(*y) ? 1 : 0);
+}
+
+/* Eigenvalues at M nodes, refined; writes up to cap roots with Im >= 0 (deduplicated). */
+static ds_status roots_at(const ds_stability_params *p, size_t M, double T, size_t nq,
+                          const double *tq, const double *wq, double _Complex *out, size_t cap,
+                          size_t *count) {
+    size_t n = 2 * (M + 1);
+    double *A = malloc(n * n * sizeof *A), *wr = malloc(n * sizeof *wr),
+           *wi = malloc(n * sizeof *wi);
+    double _Complex *ev = malloc(n * sizeof *ev);
+    ds_status st = DS_OK;
+    *count = 0;
+    if (!A || !wr || !wi || !ev) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    st = build_generator(p->a, M, T, nq, tq, wq, A);
+    if (st != DS_OK)
+        goto cleanup;
+    if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', (lapack_int)n, A, (lapack_int)n, wr, wi, NULL, 1,
+                      NULL, 1) != 0) {
+        st = DS_ERR_EXTERNAL;
+        goto cleanup;
+    }
+    size_t ne = 0;
+    for (size_t k = 0; k < n; k++)
+        if (wi[k] >= 0.0)
+            ev[ne++] = wr[k] + I * wi[k];
+    qsort(ev, ne, sizeof *ev, by_real_desc);
+    for (size_t k = 0; k < ne && *count < cap; k++) {
+        double _Complex z = ev[k];
+        double res;
+        if (newton_root(p, &z, &res))
+            continue;
+        if (cimag(z) < 0.0)
+            z = conj(z);
+        if (fabs(cimag(z)) < 1e-12 * (1.0 + cabs(z)))
+            z = creal(z);
+        int dup = 0;
+        for (size_t j = 0; j < *count && !dup; j++)
+            dup = cabs(out[j] - z) <= 1e-8 * (1.0 + cabs(z));
+        if (!dup)
+            out[(*count)++] = z;
+    }
+    qsort(out, *count, sizeof *out, by_real_desc);
+cleanup:
+    free(A);
+    free(wr);
+    free(wi);
+    free(ev);
+    return st;
+}
+
+ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result *out) {
+    ds_status st = DS_OK;
+    double *tq = NULL, *wq = NULL;
+    if (!p || !out || !isfinite(p->a) || p->delay.kind == DS_DELAY_MATRIX ||
+        ds_delay_dist_check(&p->delay) != DS_OK || p->nodes < 0 || p->nodes > 2000 ||
+        !(p->tail > 0.0 && p->tail < 0.01))
+        return DS_ERR_INVALID;
+    memset(out, 0, sizeof *out);
+    double lo, hi;
+    ds__support(&p->delay, p->tail, &lo, &hi);
+    double T = hi;
+    /* For Re lambda >= 0, |L| <= 1, so |lambda^2 - lambda| <= 2|a| bounds every unstable root. */
+    double R = 0.5 * (1.0 + sqrt(1.0 + 8.0 * fabs(p->a)));
+    out->bound = R;
+    size_t nq = 1;
+    int point = lo == hi;
+    size_t M0 = p->nodes ? (size_t)p->nodes : (size_t)(24.0 + ceil(1.5 * R * T));
+    if (T == 0.0)
+        M0 = 0;
+    size_t qmax = point ? 1 : 64 + 2 * (M0 * 3 + 64);
+    tq = malloc(qmax * sizeof *tq);
+    wq = malloc(qmax * sizeof *wq);
+    if (!tq || !wq) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    double _Complex r1[DS_STABILITY_MAX_ROOTS * 2], r2[DS_STABILITY_MAX_ROOTS * 2];
+    size_t c1 = 0, c2 = 0, M = M0;
+    int agreed = 0;
+    for (int round = 0; round < 4 && !agreed; round++) {
+        size_t Mb = M0 == 0 ? 0 : M + M / 2 + 8;
+        /* The quadrature must integrate rho times a degree-Mb polynomial: Mb/2 + 32 nodes. */
+        nq = point ? 1 : Mb / 2 + 48;
+        if (point) {
+            tq[0] = p->delay.mu;
+            wq[0] = 1.0;
+        } else {
+            ds__gauss_legendre(nq, lo, hi, tq, wq);
+            double sum = 0.0;
+            for (size_t q = 0; q < nq; q++) {
+                wq[q] *= ds_delay_dist_pdf(&p->delay, tq[q]);
+                sum += wq[q];
+            }
+            for (size_t q = 0; q < nq; q++)
+                wq[q] /= sum;
+        }
+        st = roots_at(p, M, T, nq, tq, wq, r1, DS_STABILITY_MAX_ROOTS * 2, &c1);
+        if (st == DS_OK)
+            st = roots_at(p, Mb, T, nq, tq, wq, r2, DS_STABILITY_MAX_ROOTS * 2, &c2);
+        if (st != DS_OK)
+            goto cleanup;
+        /* Agreement: every refined root in the disc |lambda| <= R with Re >= -1 found at one
+         * resolution is found at the other. */
+        agreed = 1;
+        for (int pass = 0; pass < 2 && agreed; pass++) {
+            const double _Complex *x = pass ? r2 : r1, *y = pass ? r1 : r2;
+            size_t cx = pass ? c2 : c1, cy = pass ? c1 : c2;
+            for (size_t i = 0; i < cx && agreed; i++) {
+                if (cabs(x[i]) > R || creal(x[i]) < -1.0)
+                    continue;
+                int f = 0;
+                for (size_t j = 0; j < cy && !f; j++)
+                    f = cabs(x[i] - y[j]) <= 1e-7 * (1.0 + cabs(x[i]));
+                agreed = f;
+            }
+        }
+        out->nodes = (int)Mb;
+        M = Mb + Mb / 2;
+    }
+    if (!agreed) {
+        st = DS_ERR_EXTERNAL;
+        goto cleanup;
+    }
+    /* Remove the root nearest 0 (lambda = 0 solves D exactly), then expand conjugates. */
+    size_t iz = 0;
+    for (size_t i = 1; i < c2; i++)
+        if (cabs(r2[i]) < cabs(r2[iz]))
+            iz = i;
+    out->trivial = c2 ? r2[iz] : 0.0;
+    for (size_t i = 0; i < c2 && out->count < DS_STABILITY_MAX_ROOTS; i++) {
+        if (i == iz)
+            continue;
+        double _Complex z = r2[i];
+        double _Complex D;
+        ds_char_eq_eval(&p->delay, DS_LAPLACE_EXACT, p->a, z, &D, NULL);
+        out->root[out->count] = z;
+        out->residual[out->count++] = cabs(D);
+        if (cimag(z) != 0.0 && out->count < DS_STABILITY_MAX_ROOTS) {
+            out->root[out->count] = conj(z);
+            out->residual[out->count++] = cabs(D);
+        }
+    }
+    for (size_t i = 0; i < c2; i++)
+        if (i != iz && creal(r2[i]) > 1e-10)
+            out->unstable += cimag(r2[i]) != 0.0 ? 2 : 1;
+cleanup:
+    free(tq);
+    free(wq);
+    return st;
+}

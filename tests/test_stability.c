@@ -1,0 +1,112 @@
+/*
+ * test_stability.c - rightmost roots of D (stability.c) against an argument-principle count of
+ * the zeros of D in a rectangle, and the unstable-root count across exact Hopf curves.
+ */
+#include "analysis.h"
+#include "testutil.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#define PI 3.14159265358979323846
+
+/* Winding number of D along the rectangle [x0, x1] x [-y1, y1]; the step is halved until the
+ * argument changes by less than 0.3 rad between samples, so no turn is missed. */
+static int winding(const ds_delay_dist *d, double a, double x0, double x1, double y1) {
+    double _Complex c[5] = {x0 - I * y1, x1 - I * y1, x1 + I * y1, x0 + I * y1, x0 - I * y1};
+    double total = 0;
+    for (int s = 0; s < 4; s++) {
+        double t = 0, h = 1e-3;
+        double _Complex Dp;
+        ds_char_eq_eval(d, DS_LAPLACE_EXACT, a, c[s], &Dp, NULL);
+        while (t < 1) {
+            double tn = fmin(1, t + h);
+            double _Complex Dn;
+            ds_char_eq_eval(d, DS_LAPLACE_EXACT, a, c[s] + tn * (c[s + 1] - c[s]), &Dn, NULL);
+            double da = carg(Dn / Dp);
+            if (fabs(da) > 0.3 && h > 1e-9) {
+                h /= 2;
+                continue;
+            }
+            total += da;
+            Dp = Dn;
+            t = tn;
+            h *= 1.5;
+        }
+    }
+    return (int)lround(total / (2 * PI));
+}
+
+int main(void) {
+    char name[160];
+    const double cases[][3] = {{2, 2, 0},     {1, 0.5, 0},   {0.8, 1, 0}, {2, 2, 0.2},
+                               {1, 1.5, 0.6}, {0.4, 2, 0.4}, {5, 1, 0.3}, {1, 1.2, 0}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ds_stability_params p = ds_stability_params_default();
+        p.a = cases[i][0];
+        p.delay.mu = cases[i][1];
+        p.delay.sigma = cases[i][2];
+        ds_stability_result r;
+        ds_status st = ds_stability_compute(&p, &r);
+        /* The rectangle Re in [-0.37, R + 1], |Im| <= R + 1 holds every root with Re >= -0.37 and
+         * |Im| <= R + 1; -0.37 is an arbitrary abscissa that no root of these cases lies on. */
+        double x0 = -0.37, y1 = r.bound + 1;
+        int inside = 1; /* the trivial root */
+        double worst = 0;
+        for (size_t k = 0; k < r.count; k++) {
+            if (creal(r.root[k]) > x0 && fabs(cimag(r.root[k])) < y1)
+                inside++;
+            /* D has terms of size |lambda|^2: relative residual. */
+            worst = fmax(worst, r.residual[k] / (1 + cabs(r.root[k]) * cabs(r.root[k])));
+        }
+        int w = winding(&p.delay, p.a, x0, r.bound + 1, y1);
+        snprintf(name, sizeof name, "a=%g mu=%g sigma=%g: %d roots inside, winding %d, %d unstable",
+                 p.a, p.delay.mu, p.delay.sigma, inside, w, r.unstable);
+        tu_check(st == DS_OK && w == inside && cabs(r.trivial) < 1e-10 && worst < 1e-13, name,
+                 "st %d residual %.3g trivial %.3g", st, worst, cabs(r.trivial));
+    }
+    /* Crossing an exact Hopf curve at fixed a changes the count by two (a conjugate pair); the
+     * step 2e-3 mu is far below the distance to other curves at the sampled points. */
+    const double sig[] = {0.0, 0.4};
+    for (size_t i = 0; i < 2; i++) {
+        ds_bifurcation_params bp = ds_bifurcation_params_default();
+        bp.sigma = sig[i];
+        bp.n_max = 1;
+        ds_bifurcation *b;
+        ds_bifurcation_create(&bp, &b);
+        int ok = 1, tried = 0;
+        for (size_t k = 0; k < ds_bifurcation_curve_count(b); k++) {
+            const ds_curve *c = ds_bifurcation_curve(b, k);
+            if (c->kind != DS_CURVE_HOPF_EXACT)
+                continue;
+            for (size_t q = c->count / 10; q < c->count; q += c->count / 5 + 1) {
+                const ds_curve_point *pt = &c->pts[q];
+                int n[2];
+                for (int side = 0; side < 2; side++) {
+                    ds_stability_params p = ds_stability_params_default();
+                    p.a = pt->a;
+                    p.delay = ds__gauss(pt->mu * (side ? 1.002 : 0.998), sig[i], 0, INFINITY);
+                    ds_stability_result r;
+                    ds_stability_compute(&p, &r);
+                    n[side] = r.unstable;
+                }
+                tried++;
+                if (abs(n[1] - n[0]) != 2) {
+                    ok = 0;
+                    printf("  at a %g mu %g: %d vs %d\n", pt->a, pt->mu, n[0], n[1]);
+                }
+            }
+        }
+        snprintf(name, sizeof name, "unstable count changes by 2 across %d Hopf points, sigma = %g",
+                 tried, sig[i]);
+        tu_check(ok && tried > 5, name, "mismatch");
+        ds_bifurcation_free(b);
+    }
+    ds_stability_params bad = ds_stability_params_default();
+    bad.a = NAN;
+    ds_stability_result r;
+    tu_check(ds_stability_compute(&bad, &r) == DS_ERR_INVALID, "non-finite a rejected", "accepted");
+    return tu_finish();
+}
