@@ -106,7 +106,8 @@ static void bench(size_t n) {
 int main(int argc, char **argv) {
     char cpu[256];
     cpu_model(cpu, sizeof cpu);
-    printf("# cpu: %s\n# kernel: portable C (scalar, CMake Release -O3, -ffp-contract=off), 1 thread unless "
+    printf("# cpu: %s\n# kernel: portable C (scalar, CMake Release -O3, -ffp-contract=off), 1 "
+           "thread unless "
            "stated\n",
            cpu);
     printf("#     N  fast ns/ps   ref ns/ps    ratio  step 1T ns  step 2T ns  2T/1T\n");
