@@ -223,6 +223,32 @@ DS_API ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *c
 /* The classification rule on its own, so that users can re-classify stored numbers. */
 DS_API ds_state ds_classify(const ds_summary *sm, double a, const ds_classify_params *cp);
 
+/* Threads for the pair sum from now on (0 = OpenMP's default); results do not depend on it. */
+DS_API ds_status ds_swarm_set_threads(ds_swarm *s, int threads);
+
+/* ---------------------------------------------------------------- checkpoints and continuation */
+
+/* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit
+ * matrices), state, the whole history ring, the delayed sums and the window accumulators.
+ * Written to path.tmp and renamed. Continuing a loaded checkpoint gives the bit-identical result
+ * of the uninterrupted run. */
+DS_API ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path);
+/* DS_ERR_IO if unreadable, DS_ERR_FORMAT if not a delayswarm checkpoint, truncated, corrupted
+ * (checksum) or of another format version. */
+DS_API ds_status ds_swarm_checkpoint_load(const char *path, ds_swarm **out);
+
+/* A snapshot of a swarm's state and stored past, to start a new run (other delays, other
+ * parameters, same N) where an old one stopped: set ds_params.initial = ds_history_state(h),
+ * history = DS_HISTORY_CALLBACK, history_fn = ds_history_eval, history_ctx = h. Times before the
+ * stored past (older than the old run's largest delay) get the oldest stored positions. */
+typedef struct ds_history ds_history; /* opaque */
+DS_API ds_status ds_history_create(const ds_swarm *s, ds_history **out);
+DS_API void ds_history_free(ds_history *h);
+DS_API const double *ds_history_state(const ds_history *h); /* n*4: x, y, vx, vy */
+DS_API size_t ds_history_n(const ds_history *h);
+/* A ds_history_fn: positions at snapshot time + t, t <= 0 (quadratic interpolation). */
+DS_API void ds_history_eval(void *h, size_t i, double t, double out[2]);
+
 /* ---------------------------------------------------------------- CSV input */
 
 /* Reads a numeric CSV (no header, or a header line that starts with a letter) with exactly

@@ -11,36 +11,13 @@
  * pairs is corrected to the committed positions, so no unwritten history is ever read.
  */
 #include "internal.h"
+#include "swarm_internal.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-
-enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
-
-struct ds_swarm {
-    ds_params p; /* resolved copy; its pointer fields are NULL */
-    size_t n;
-    double a_n;           /* a / N */
-    double a_self;        /* a (N - 1) / N: the sum skips j = i */
-    double *delay_matrix; /* n * n, owned, only for DS_DELAY_MATRIX */
-    double delay_mean;
-    ds__pairs pairs;
-    double *hist;               /* n * 4L */
-    double *r, *v, *D;          /* state at t_k and the delayed sum at t_k, n * 2 each */
-    double *acc, *rp, *vp, *Dp; /* scratch of one step */
-    uint64_t k;
-    ds_stop_reason stop;
-    /* window averages */
-    int window_resolved;
-    double w1, w2;
-    int have_prev;
-    double prev_t, prev[NOBS];
-    double integral[NOBS], covered;
-    size_t samples;
-};
 
 ds_params ds_params_default(void) {
     ds_params p = {

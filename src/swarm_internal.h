@@ -1,0 +1,34 @@
+/*
+ * swarm_internal.h - the layout of the swarm object, shared by the driver (swarm.c) and the
+ * checkpoint and history-snapshot code (checkpoint.c), which must save and restore all of it.
+ */
+#ifndef DS_SWARM_INTERNAL_H
+#define DS_SWARM_INTERNAL_H
+
+#include "internal.h"
+
+enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
+
+struct ds_swarm {
+    ds_params p; /* resolved copy; its pointer fields are NULL */
+    size_t n;
+    double a_n;           /* a / N */
+    double a_self;        /* a (N - 1) / N: the sum skips j = i */
+    double *delay_matrix; /* n * n, owned, only for DS_DELAY_MATRIX */
+    double delay_mean;
+    ds__pairs pairs;
+    double *hist;               /* n * 4L */
+    double *r, *v, *D;          /* state at t_k and the delayed sum at t_k, n * 2 each */
+    double *acc, *rp, *vp, *Dp; /* scratch of one step */
+    uint64_t k;
+    ds_stop_reason stop;
+    /* window averages */
+    int window_resolved;
+    double w1, w2;
+    int have_prev;
+    double prev_t, prev[NOBS];
+    double integral[NOBS], covered;
+    size_t samples;
+};
+
+#endif /* DS_SWARM_INTERNAL_H */
