@@ -6,6 +6,8 @@
 #define DS_CLI_COMMANDS_H
 
 int cmd_simulate(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 int cmd_meanfield(int argc, char **argv);
 int cmd_bifurcation(int argc, char **argv);
 int cmd_stability(int argc, char **argv);
