@@ -17,6 +17,7 @@ static const command commands[] = {
     {"simulate", cmd_simulate, "integrate the swarm DDE, Eq. (1), and report its state"},
     {"sweep", cmd_sweep, "Monte Carlo over parameters x delay realisations (Fig. 2)"},
     {"merge", cmd_merge, "join the results files of a sweep's shards"},
+    {"continue", cmd_continue, "continuation in sigma from near the rotating / ring state"},
     {"meanfield", cmd_meanfield, "integrate the mean-field DDE of the centre of mass"},
     {"bifurcation", cmd_bifurcation, "pitchfork, Hopf and global curves and ZFH points"},
     {"stability", cmd_stability, "rightmost roots of the characteristic equation"},

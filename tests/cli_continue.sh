@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# cli_continue.sh - `delayswarm continue`: the prepared states are the closed-form ones, each
+# step continues the previous one, the CSV feeds Fig. 2a of a sweep, bad input exits 2.
+set -u
+CLI=${DS_CLI:-build/delayswarm}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+
+"$CLI" continue --sigma 0,0.2 --t-step 40 --csv "$tmp/c.csv" --direction both --quiet 2>"$tmp/err"
+rc=$?
+[ $rc -eq 0 ] && [ "$(wc -l <"$tmp/c.csv")" -eq 7 ] && ok "continue: 2 starts x (2 up + 1 down) steps" ||
+  bad "continue" "rc=$rc $(cat "$tmp/err")"
+# At sigma = 0 the ring branch sits on the finite-N ring: radius 0.72492 (docs/model.md; a = 2,
+# tau = 2, N = 50); the 1% perturbation of the phases moves <dr> by O(1e-4).
+awk -F, '$1 == "ring-up" && $4 == 0 { d = $5 - 0.72492; if (d < 0) d = -d; exit !(d < 2e-3 && $6 == "ring") }' "$tmp/c.csv" &&
+  ok "ring branch at sigma=0: <dr> = closed-form radius" || bad "ring radius" "$(grep ring-up "$tmp/c.csv")"
+awk -F, '$1 == "rotating-up" && $4 == 0 { exit !($5 < 1e-3 && $6 == "rotating") }' "$tmp/c.csv" &&
+  ok "rotating branch at sigma=0: collapsed" || bad "rotating" "$(grep rotating-up "$tmp/c.csv")"
+awk -F, '$1 == "rotating-down" { n++ } END { exit !(n == 1) }' "$tmp/c.csv" &&
+  ok "down retraces from the last up step" || bad "down" "$(cat "$tmp/c.csv")"
+"$CLI" sweep -N 50 --sigma 0,0.2 -R 1 --t-end 20 --output "$tmp/s.h5" --plot-dir "$tmp/plots" \
+  --continuation "$tmp/c.csv" --quiet 2>"$tmp/err" && [ -s "$tmp/plots/fig2a.png" ] &&
+  ok "continuation curves drawn in Fig. 2a" || bad "overlay" "$(cat "$tmp/err")"
+for args in "--sigma 0,-1" "--start sideways" "--t-step 0" "--coupling 0" "--window-fraction 2" "--bogus"; do
+  "$CLI" continue $args --quiet >/dev/null 2>"$tmp/err"
+  r=$?
+  opt=${args%% *}
+  [ $r -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "$opt" "$tmp/err" &&
+    ok "bad input $args: exit 2" || bad "bad input $args" "rc=$r $(cat "$tmp/err")"
+done
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
