@@ -51,6 +51,9 @@ static void help(FILE *f) {
             ".pdf)\n"
             "      --snapshots K      snapshots in the plot (default 3)\n"
             "      --snapshot-spacing T  time between them (default 1.2: t = 297.6, 298.8, 300)\n"
+            "      --checkpoint FILE  save the whole state at the end (history included)\n"
+            "      --restart FILE     continue a checkpoint to --t-end; the model comes from the\n"
+            "                         file (model options are ignored); bit-identical to one run\n"
             "  -q, --quiet            no progress on stderr\n"
             "  -h, --help             this text\n\n"
             "exit codes: 0 success, 1 run-time failure (divergence, I/O), 2 bad usage or input\n");
@@ -82,7 +85,9 @@ enum {
     OPT_JSON,
     OPT_PLOT,
     OPT_NSNAP,
-    OPT_SSPACE
+    OPT_SSPACE,
+    OPT_CKPT,
+    OPT_RESTART
 };
 
 static const struct option longopts[] = {
@@ -114,6 +119,8 @@ static const struct option longopts[] = {
     {"plot", required_argument, NULL, OPT_PLOT},
     {"snapshots", required_argument, NULL, OPT_NSNAP},
     {"snapshot-spacing", required_argument, NULL, OPT_SSPACE},
+    {"checkpoint", required_argument, NULL, OPT_CKPT},
+    {"restart", required_argument, NULL, OPT_RESTART},
     {"quiet", no_argument, NULL, 'q'},
     {"help", no_argument, NULL, 'h'},
     {NULL, 0, NULL, 0},
@@ -230,6 +237,12 @@ int cmd_simulate(int argc, char **argv) {
             e = cli_parse_double("--snapshot-spacing", optarg, 0, &o.snap_spacing);
             if (!e && o.snap_spacing <= 0.0)
                 e = cli_usage_error("--snapshot-spacing", "must be > 0, got %s", optarg);
+            break;
+        case OPT_CKPT:
+            o.checkpoint = optarg;
+            break;
+        case OPT_RESTART:
+            o.restart = optarg;
             break;
         case 'q':
             o.quiet = 1;

@@ -352,8 +352,28 @@ int run_simulation(const run_options *o) {
         (o->plot && cli_check_writable("--plot", o->plot)))
         goto cleanup;
 
+    if (o->checkpoint && cli_check_writable("--checkpoint", o->checkpoint))
+        goto cleanup;
     rc = DS_EXIT_RUNTIME;
-    st = ds_swarm_create(&p, &s);
+    if (o->restart) {
+        st = ds_swarm_checkpoint_load(o->restart, &s);
+        if (st != DS_OK) {
+            rc = DS_EXIT_USAGE;
+            cli_usage_error("--restart", "cannot continue from '%s': %s", o->restart,
+                            st == DS_ERR_FORMAT ? "not a delayswarm checkpoint, or damaged"
+                                                : ds_strerror(st));
+            goto cleanup;
+        }
+        if (ds_swarm_time(s) > o->t_end + 0.5 * ds_swarm_params(s)->dt) {
+            rc = cli_usage_error("--t-end", "%g is before the checkpoint's time %g", o->t_end,
+                                 ds_swarm_time(s));
+            goto cleanup;
+        }
+        ds_swarm_set_threads(s, o->p.threads);
+        p = *ds_swarm_params(s);
+    } else {
+        st = ds_swarm_create(&p, &s);
+    }
     if (st != DS_OK) {
         rc = cli_exit_code(st);
         fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", ds_strerror(st));
@@ -422,6 +442,10 @@ int run_simulation(const run_options *o) {
     }
     if (reason == DS_STOP_INTERRUPTED) {
         cli_runtime_error("interrupted at t = %g; no output files were written", ds_swarm_time(s));
+        goto cleanup;
+    }
+    if (o->checkpoint && (st = ds_swarm_checkpoint_save(s, o->checkpoint)) != DS_OK) {
+        cli_runtime_error("--checkpoint: cannot write '%s': %s", o->checkpoint, ds_strerror(st));
         goto cleanup;
     }
     double *r = malloc(n * 2 * sizeof *r), *v = malloc(n * 2 * sizeof *v);

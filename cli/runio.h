@@ -26,6 +26,8 @@ typedef struct {
     double snap_spacing;      /* default 1.2 */
     int json;
     int quiet;
+    const char *checkpoint; /* --checkpoint: save the run's full state at the end */
+    const char *restart;    /* --restart: continue a saved run (its parameters) to t_end */
 } run_options;
 
 void run_options_default(run_options *o);

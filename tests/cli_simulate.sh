@@ -114,6 +114,17 @@ rc=$?
 [ $rc -eq 1 ] && [ ! -e "$tmp/int.h5" ] && ! ls "$tmp"/int.h5* >/dev/null 2>&1 &&
   grep -q interrupted "$tmp/err" && ok "SIGINT: exit 1, no output file" || bad "interrupt" "rc=$rc $(cat "$tmp/err"; ls "$tmp")"
 
+# Checkpoint at t = 5, restart to t = 12: the same final state as one run to t = 12.
+"$CLI" simulate -N 30 --sigma 0.3 --t-end 5 --checkpoint "$tmp/c.ckpt" --quiet &&
+  "$CLI" simulate --restart "$tmp/c.ckpt" --t-end 12 --final "$tmp/r1.csv" --quiet &&
+  "$CLI" simulate -N 30 --sigma 0.3 --t-end 12 --final "$tmp/r2.csv" --quiet &&
+  cmp -s "$tmp/r1.csv" "$tmp/r2.csv" && ok "checkpoint + restart = one run, bit for bit" ||
+  bad "checkpoint restart" "differ"
+printf 'not a checkpoint' >"$tmp/junk.ckpt"
+expect_usage "unreadable checkpoint" --restart --restart "$tmp/junk.ckpt"
+expect_usage "missing checkpoint" --restart --restart "$tmp/none.ckpt"
+expect_usage "restart to a time before the checkpoint" --t-end --restart "$tmp/c.ckpt" --t-end 1
+
 "$CLI" --help >/dev/null && "$CLI" simulate --help | grep -q -- --delay-seed && "$CLI" --version | grep -q delayswarm &&
   ok "--help, simulate --help, --version" || bad "help" "failed"
 "$CLI" frobnicate >/dev/null 2>&1

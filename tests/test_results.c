@@ -1,0 +1,94 @@
+/*
+ * test_results.c - sweep results: Wilson intervals against published values, per-point
+ * aggregates against hand-computed ones, and the HDF5 results file round trip.
+ */
+#include "delayswarm.h"
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    uint64_t k, n;
+    double lo, hi; /* 95% Wilson interval, computed independently to 4 decimals */
+} wcase;
+
+/* Values of the closed form (p + z^2/2n +- z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n),
+ * z = 1.96, evaluated separately (python3, rounded to 4 decimals; tolerance half a unit of the
+ * last decimal plus the z rounding). */
+static const wcase wcases[] = {
+    {0, 10, 0.0, 0.2775},    {10, 10, 0.7225, 1.0},     {5, 10, 0.2366, 0.7634},
+    {1, 29, 0.0061, 0.1718}, {50, 100, 0.4038, 0.5962}, {0, 100, 0.0, 0.0370},
+};
+
+int main(void) {
+    for (size_t c = 0; c < sizeof wcases / sizeof wcases[0]; c++) {
+        double lo, hi;
+        ds_wilson_interval(wcases[c].k, wcases[c].n, 1.959963984540054, &lo, &hi);
+        char name[64];
+        snprintf(name, sizeof name, "Wilson %llu/%llu", (unsigned long long)wcases[c].k,
+                 (unsigned long long)wcases[c].n);
+        tu_check(fabs(lo - wcases[c].lo) < 6e-5 && fabs(hi - wcases[c].hi) < 6e-5, name,
+                 "[%.5f, %.5f] vs [%.4f, %.4f]", lo, hi, wcases[c].lo, wcases[c].hi);
+    }
+    /* Two points, 4 runs each, out of order. */
+    ds_run_record runs[8];
+    memset(runs, 0, sizeof runs);
+    const int states[8] = {DS_STATE_RING,     DS_STATE_ROTATING,    DS_STATE_RING,
+                           DS_STATE_RING,     DS_STATE_ROTATING,    DS_STATE_ROTATING,
+                           DS_STATE_ROTATING, DS_STATE_UNCLASSIFIED};
+    const double md[8] = {0.7, 0.01, 0.72, 0.71, 0.02, 0.03, 0.01, 0.4};
+    for (int q = 0; q < 8; q++) {
+        int r = (q * 5) % 8; /* shuffled storage order */
+        runs[r].run = q;
+        runs[r].point = q / 4;
+        runs[r].realization = q % 4;
+        runs[r].n = 50;
+        runs[r].a = 2;
+        runs[r].mu = 2;
+        runs[r].sigma = 0.1 * (q / 4);
+        runs[r].state = states[q];
+        runs[r].mean_distance = md[q];
+        runs[r].wall_time = 0.1 * q;
+    }
+    ds_point_summary *ps = NULL;
+    size_t np = 0;
+    ds_point_summaries(runs, 8, &ps, &np);
+    double m0 = (0.7 + 0.01 + 0.72 + 0.71) / 4.0;
+    double sd0 = sqrt(((0.7 - m0) * (0.7 - m0) + (0.01 - m0) * (0.01 - m0) +
+                       (0.72 - m0) * (0.72 - m0) + (0.71 - m0) * (0.71 - m0)) /
+                      3.0);
+    tu_check(np == 2 && ps[0].runs == 4 && ps[0].count[DS_STATE_RING] == 3 &&
+                 ps[1].count[DS_STATE_ROTATING] == 3 && ps[1].count[DS_STATE_UNCLASSIFIED] == 1 &&
+                 fabs(ps[0].p_ring - 0.75) < 1e-15 && fabs(ps[0].md_mean - m0) < 1e-15 &&
+                 fabs(ps[0].md_sd - sd0) < 1e-14,
+             "point aggregates by hand", "np %zu ring %llu mean %.17g vs %.17g", np,
+             (unsigned long long)(np ? ps[0].count[DS_STATE_RING] : 0), np ? ps[0].md_mean : 0, m0);
+    free(ps);
+    char path[600];
+    snprintf(path, sizeof path, "%s/r.h5", tu_tmpdir());
+    ds_status st = ds_results_write(path, runs, 8, "abc123", "test sweep", 16, "0/2");
+    ds_run_record *back = NULL;
+    size_t nb = 0;
+    char sig[32], desc[64];
+    uint64_t total = 0;
+    ds_status rt = ds_results_read(path, &back, &nb, sig, sizeof sig, desc, sizeof desc, &total);
+    int sorted = nb == 8;
+    for (size_t q = 0; sorted && q < nb; q++)
+        sorted = back[q].run == (int64_t)q && back[q].mean_distance == md[q] &&
+                 back[q].state == states[q];
+    tu_check(st == DS_OK && rt == DS_OK && sorted && !strcmp(sig, "abc123") &&
+                 !strcmp(desc, "test sweep") && total == 16,
+             "results file round trip (sorted by run)", "write %s read %s n %zu sig '%s'",
+             ds_strerror(st), ds_strerror(rt), nb, sig);
+    free(back);
+    tu_check(ds_results_read("/nonexistent/r.h5", &back, &nb, NULL, 0, NULL, 0, NULL) == DS_ERR_IO,
+             "missing results file", "wrong status");
+    tu_check(ds_results_write("/nonexistent/dir/r.h5", runs, 8, "x", "", 8, NULL) == DS_ERR_IO,
+             "unwritable results file", "wrong status");
+    remove(path);
+    remove(tu_tmpdir());
+    return tu_finish();
+}
