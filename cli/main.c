@@ -22,6 +22,8 @@ static const command commands[] = {
     {"bifurcation", cmd_bifurcation, "pitchfork, Hopf and global curves and ZFH points"},
     {"stability", cmd_stability, "rightmost roots of the characteristic equation"},
     {"stability-map", cmd_stability_map, "unstable-root counts over an (a, mu) grid"},
+    {"movie", cmd_movie, "the appendix movie: panels side by side, MP4 or GIF via ffmpeg"},
+    {"attractors", cmd_attractors, "Fig. 1: search delay seeds for the rotating and ring states"},
 };
 
 static void usage(FILE *f) {

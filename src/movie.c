@@ -1,0 +1,492 @@
+/*
+ * movie.c - movie frames (ds_frame_render), the two-panel figure of Fig. 1 (ds_plot_attractors)
+ * and the H5MD trajectory reader (ds_trajectory_*), see delayswarm_movie.h. Drawing goes through
+ * the ds__fig layer of plot.h; reading through the HDF5 C API with HDF5's error printing off.
+ */
+#include "delayswarm_movie.h"
+#include "plot.h"
+
+#include <hdf5.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Empty border around the data, as a fraction of its larger span. */
+#define FRAME_MARGIN 0.06
+/* Band at the top of each box kept free of data for the time / legend, in text lines. */
+#define FRAME_BAND_LINES 2.0
+#define FRAME_BAND_MAX 0.3
+/* Agent dots: diameter as a fraction of the smaller box side, and its floor in pixels. */
+#define FRAME_DOT_FRACTION 0.011
+#define FRAME_DOT_MIN 3.0
+/* Fig. 1: arrows per unit speed as a fraction of the span of the positions (as in
+ * ds_plot_snapshots but shorter, so that a ring of 150 arrows stays readable), legend row height in
+ * text lines. */
+#define ATTR_ARROW_FRACTION 0.08
+#define ATTR_LEGEND_ROW 1.5
+#define ATTR_DEFAULT_SIZE 800
+
+static const ds__colour DOT_COLOUR = {20, 60, 200};
+static const ds__colour ARROW_COLOUR = {0, 0, 0};
+
+/* ---------------------------------------------------------------- extents and windows */
+
+void ds_frame_extent_init(double extent[4]) {
+    if (extent == NULL)
+        return;
+    extent[0] = HUGE_VAL;
+    extent[1] = -HUGE_VAL;
+    extent[2] = HUGE_VAL;
+    extent[3] = -HUGE_VAL;
+}
+
+static void extent_point(double e[4], double x, double y) {
+    if (!isfinite(x) || !isfinite(y))
+        return;
+    e[0] = fmin(e[0], x);
+    e[1] = fmax(e[1], x);
+    e[2] = fmin(e[2], y);
+    e[3] = fmax(e[3], y);
+}
+
+void ds_frame_extent_add(double extent[4], size_t n, const double *pos, const double *vel,
+                         double arrow_scale) {
+    if (extent == NULL || pos == NULL)
+        return;
+    for (size_t i = 0; i < n; i++) {
+        extent_point(extent, pos[2 * i], pos[2 * i + 1]);
+        if (vel != NULL && isfinite(arrow_scale))
+            extent_point(extent, pos[2 * i] + arrow_scale * vel[2 * i],
+                         pos[2 * i + 1] + arrow_scale * vel[2 * i + 1]);
+    }
+}
+
+/* Pads the extent and gives it the box's shape, leaving a free band of the given fraction of the
+ * height at the top: win = xmin, xmax, ymin, ymax for an equal-aspect panel that fills the box. */
+static ds_status fit_window(const double ext[4], double box_w, double box_h, double band,
+                            double win[4]) {
+    double x0 = ext[0], x1 = ext[1], y0 = ext[2], y1 = ext[3], span, pad, aspect, xs, ys, cx, cy;
+
+    if (!(x0 <= x1) || !(y0 <= y1) || !isfinite(x0) || !isfinite(x1) || !isfinite(y0) ||
+        !isfinite(y1))
+        return DS_ERR_INVALID;
+    span = fmax(x1 - x0, y1 - y0);
+    if (!(span > 1e-12 * (1.0 + fmax(fmax(fabs(x0), fabs(x1)), fmax(fabs(y0), fabs(y1)))))) {
+        cx = 0.5 * (x0 + x1);
+        cy = 0.5 * (y0 + y1);
+        x0 = cx - 0.5;
+        x1 = cx + 0.5;
+        y0 = cy - 0.5;
+        y1 = cy + 0.5;
+        span = 1.0;
+    }
+    pad = FRAME_MARGIN * span;
+    x0 -= pad;
+    x1 += pad;
+    y0 -= pad;
+    y1 += pad;
+    if (!(box_w > 0.0) || !(box_h > 0.0) || !(band >= 0.0 && band < 1.0))
+        return DS_ERR_INVALID;
+    aspect = box_h / box_w;
+    ys = fmax((y1 - y0) / (1.0 - band), (x1 - x0) * aspect);
+    xs = ys / aspect;
+    cx = 0.5 * (x0 + x1);
+    win[0] = cx - 0.5 * xs;
+    win[1] = cx + 0.5 * xs;
+    /* The data sits centred in the part of the box below the band. */
+    cy = 0.5 * (y0 + y1);
+    win[2] = cy - 0.5 * ys * (1.0 - band);
+    win[3] = win[2] + ys;
+    for (int k = 0; k < 4; k++)
+        if (!isfinite(win[k]))
+            return DS_ERR_INVALID;
+    return win[0] < win[1] && win[2] < win[3] ? DS_OK : DS_ERR_INVALID;
+}
+
+static int finite_array(size_t n, const double *v) {
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+/* Splits interleaved (x, y) pairs into xs, ys. */
+static void split_xy(size_t n, const double *xy, double *xs, double *ys) {
+    for (size_t i = 0; i < n; i++) {
+        xs[i] = xy[2 * i];
+        ys[i] = xy[2 * i + 1];
+    }
+}
+
+/* ---------------------------------------------------------------- movie frames */
+
+static ds_status check_frame_panel(const ds_frame_panel *p) {
+    if (p->n == 0 || p->n > INT32_MAX || p->pos == NULL || !(p->arrow_scale >= 0.0) ||
+        !isfinite(p->arrow_scale) || !finite_array(2 * p->n, p->pos) ||
+        (p->vel != NULL && !finite_array(2 * p->n, p->vel)))
+        return DS_ERR_INVALID;
+    return DS_OK;
+}
+
+/* One panel of a frame; buf holds 4 n doubles. */
+static ds_status frame_panel(ds__fig *fig, const ds_frame_panel *p, double time, double dot,
+                             double *buf) {
+    double ext[4], win[4], box_w, box_h, line, band;
+    double *xs = buf, *ys = buf + p->n, *us = buf + 2 * p->n, *vs = buf + 3 * p->n;
+    char label[64];
+    ds_status st;
+
+    memcpy(ext, p->extent, sizeof ext);
+    /* An extent the caller left empty or too small still shows every agent. */
+    ds_frame_extent_add(ext, p->n, p->pos, p->vel, p->arrow_scale);
+    st = ds__fig_next_panel_size(fig, &box_w, &box_h, &line);
+    if (st != DS_OK)
+        return st;
+    band = fmin(FRAME_BAND_MAX, FRAME_BAND_LINES * line / box_h);
+    st = fit_window(ext, box_w, box_h, band, win);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, win[0], win[1], win[2], win[3], "x", "y", p->title, 0);
+    split_xy(p->n, p->pos, xs, ys);
+    if (st == DS_OK && p->vel != NULL) {
+        split_xy(p->n, p->vel, us, vs);
+        st = ds__fig_arrows(fig, p->n, xs, ys, us, vs, p->arrow_scale, ARROW_COLOUR);
+    }
+    if (st == DS_OK)
+        st = ds__fig_points(fig, p->n, xs, ys, DOT_COLOUR, dot);
+    snprintf(label, sizeof label, "t = %.2f", time);
+    if (st == DS_OK)
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.03, 1.0 - 0.5 * band, 0.0, label, DS__BLACK);
+    return st;
+}
+
+ds_status ds_frame_render(unsigned char *rgb, int width, int height, const ds_frame_panel *panels,
+                          size_t npanels, double time) {
+    ds__fig *fig = NULL;
+    double *buf = NULL, dot;
+    size_t nmax = 0;
+    ds_status st = DS_OK;
+
+    if (rgb == NULL || panels == NULL || npanels == 0 || npanels > DS_FRAME_MAX_PANELS ||
+        !isfinite(time) || width < 32 || height < 32 || width > DS__FIG_MAX_SIZE ||
+        height > DS__FIG_MAX_SIZE) {
+        st = DS_ERR_INVALID;
+        goto cleanup;
+    }
+    for (size_t k = 0; k < npanels && st == DS_OK; k++) {
+        st = check_frame_panel(&panels[k]);
+        if (panels[k].n > nmax)
+            nmax = panels[k].n;
+    }
+    if (st != DS_OK)
+        goto cleanup;
+    buf = malloc(4 * nmax * sizeof *buf);
+    if (buf == NULL) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    st = ds__fig_open_rgb(&fig, rgb, width, height, (int)npanels, 1);
+    dot = fmax(FRAME_DOT_MIN,
+               FRAME_DOT_FRACTION * fmin((double)width / (double)npanels, (double)height));
+    for (size_t k = 0; k < npanels && st == DS_OK; k++)
+        st = frame_panel(fig, &panels[k], time, dot, buf);
+    if (st != DS_OK)
+        goto cleanup;
+    st = ds__fig_close(fig, 1);
+    fig = NULL;
+cleanup:
+    (void)ds__fig_close(fig, 0);
+    free(buf);
+    return st;
+}
+
+/* ---------------------------------------------------------------- Fig. 1 */
+
+static ds_status check_snapshot_panel(const ds_snapshot_plot *p) {
+    if (p->n == 0 || p->nsnap == 0 || p->nsnap > 64 || p->n > INT32_MAX || p->pos == NULL ||
+        p->vel == NULL || p->times == NULL || p->nsnap > SIZE_MAX / 2 / p->n)
+        return DS_ERR_INVALID;
+    if (!finite_array(p->nsnap * p->n * 2, p->pos) || !finite_array(p->n * 2, p->vel) ||
+        !finite_array(p->nsnap, p->times))
+        return DS_ERR_INVALID;
+    return DS_OK;
+}
+
+/* Snapshot s of nsnap: red, green, blue with the last one always blue when nsnap <= 3 (as in
+ * Fig. 1, where t = 300 is blue), then the further series colours. */
+static ds__colour colour_of(size_t nsnap, size_t s) {
+    return ds__colour_series(nsnap <= 3 ? s + 3 - nsnap : s);
+}
+
+static ds_status attractor_panel(ds__fig *fig, const ds_snapshot_plot *p, double dot, double *buf) {
+    const double *last = p->pos + (p->nsnap - 1) * p->n * 2;
+    double ext[4], win[4], box_w, box_h, line, band, row, scale;
+    double *xs = buf, *ys = buf + p->n, *us = buf + 2 * p->n, *vs = buf + 3 * p->n;
+    char label[64];
+    ds_status st;
+
+    ds_frame_extent_init(ext);
+    ds_frame_extent_add(ext, p->n * p->nsnap, p->pos, NULL, 0.0);
+    scale = ATTR_ARROW_FRACTION * fmax(fmax(ext[1] - ext[0], ext[3] - ext[2]), 1e-3);
+    ds_frame_extent_add(ext, p->n, last, p->vel, scale);
+    st = ds__fig_next_panel_size(fig, &box_w, &box_h, &line);
+    if (st != DS_OK)
+        return st;
+    row = ATTR_LEGEND_ROW * line / box_h;
+    band = fmin(FRAME_BAND_MAX + 0.2, 0.6 * row + row * (double)p->nsnap);
+    st = fit_window(ext, box_w, box_h, band, win);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, win[0], win[1], win[2], win[3], "x", "y", p->title, 0);
+    for (size_t s = 0; s < p->nsnap && st == DS_OK; s++) {
+        split_xy(p->n, p->pos + s * p->n * 2, xs, ys);
+        st = ds__fig_points(fig, p->n, xs, ys, colour_of(p->nsnap, s), dot);
+    }
+    /* xs, ys hold the last snapshot. */
+    split_xy(p->n, p->vel, us, vs);
+    if (st == DS_OK)
+        st = ds__fig_arrows(fig, p->n, xs, ys, us, vs, scale, DS__BLACK);
+    for (size_t s = 0; s < p->nsnap && st == DS_OK; s++) {
+        snprintf(label, sizeof label, "t = %.6g", p->times[s]);
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.04, 1.0 - row * (0.8 + (double)s), 0.0, label,
+                          colour_of(p->nsnap, s));
+    }
+    return st;
+}
+
+ds_status ds_plot_attractors(const char *path, const ds_snapshot_plot *panels, size_t npanels,
+                             int width, int height) {
+    ds__fig *fig = NULL;
+    double *buf = NULL, dot;
+    size_t nmax = 0;
+    ds_status st = DS_OK;
+
+    if (path == NULL || panels == NULL || npanels == 0 || npanels > DS_FRAME_MAX_PANELS ||
+        width < 0 || height < 0) {
+        st = DS_ERR_INVALID;
+        goto cleanup;
+    }
+    for (size_t k = 0; k < npanels && st == DS_OK; k++) {
+        st = check_snapshot_panel(&panels[k]);
+        if (panels[k].n > nmax)
+            nmax = panels[k].n;
+    }
+    if (st != DS_OK)
+        goto cleanup;
+    if (width == 0)
+        width = ATTR_DEFAULT_SIZE * (int)npanels;
+    if (height == 0)
+        height = ATTR_DEFAULT_SIZE;
+    buf = malloc(4 * nmax * sizeof *buf);
+    if (buf == NULL) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    st = ds__fig_open(&fig, path, width, height, (int)npanels, 1);
+    dot = fmax(4.0, 0.011 * fmin((double)width / (double)npanels, (double)height));
+    for (size_t k = 0; k < npanels && st == DS_OK; k++)
+        st = attractor_panel(fig, &panels[k], dot, buf);
+    if (st != DS_OK)
+        goto cleanup;
+    st = ds__fig_close(fig, 1);
+    fig = NULL;
+cleanup:
+    (void)ds__fig_close(fig, 0);
+    free(buf);
+    return st;
+}
+
+/* ---------------------------------------------------------------- reading trajectories */
+
+struct ds_trajectory {
+    hid_t file, pos, vel;
+    size_t n, frames;
+    double *times;
+};
+
+typedef struct {
+    H5E_auto2_t fn;
+    void *data;
+    int saved;
+} quiet_guard;
+
+static void quiet_begin(quiet_guard *g) {
+    g->saved = H5Eget_auto2(H5E_DEFAULT, &g->fn, &g->data) >= 0;
+    if (g->saved)
+        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+static void quiet_end(const quiet_guard *g) {
+    if (g->saved)
+        H5Eset_auto2(H5E_DEFAULT, g->fn, g->data);
+}
+
+/* Opens a rank-`rank` dataset and reads its dimensions; -1 if missing or of another rank. */
+static hid_t open_series(hid_t file, const char *name, int rank, hsize_t *dims) {
+    hid_t d, sp;
+    int ok;
+
+    if (H5Lexists(file, name, H5P_DEFAULT) <= 0)
+        return -1;
+    d = H5Dopen2(file, name, H5P_DEFAULT);
+    if (d < 0)
+        return -1;
+    sp = H5Dget_space(d);
+    ok = sp >= 0 && H5Sget_simple_extent_ndims(sp) == rank &&
+         H5Sget_simple_extent_dims(sp, dims, NULL) == rank;
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (!ok) {
+        H5Dclose(d);
+        return -1;
+    }
+    return d;
+}
+
+void ds_trajectory_free(ds_trajectory *t) {
+    quiet_guard g;
+
+    if (t == NULL)
+        return;
+    quiet_begin(&g);
+    if (t->pos >= 0)
+        H5Dclose(t->pos);
+    if (t->vel >= 0)
+        H5Dclose(t->vel);
+    if (t->file >= 0)
+        H5Fclose(t->file);
+    quiet_end(&g);
+    free(t->times);
+    free(t);
+}
+
+ds_status ds_trajectory_open(const char *path, ds_trajectory **out) {
+    ds_trajectory *t = NULL;
+    hsize_t dp[3], dv[3], dt[1];
+    hid_t time = -1;
+    quiet_guard g;
+    ds_status st = DS_OK;
+
+    if (out == NULL || path == NULL)
+        return DS_ERR_INVALID;
+    *out = NULL;
+    quiet_begin(&g);
+    t = calloc(1, sizeof *t);
+    if (t == NULL) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    t->file = t->pos = t->vel = -1;
+    if (H5Fis_hdf5(path) <= 0 || (t->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) {
+        st = DS_ERR_IO;
+        goto cleanup;
+    }
+    t->pos = open_series(t->file, "/particles/swarm/position/value", 3, dp);
+    t->vel = open_series(t->file, "/particles/swarm/velocity/value", 3, dv);
+    time = open_series(t->file, "/particles/swarm/position/time", 1, dt);
+    if (t->pos < 0 || t->vel < 0 || time < 0 || dp[2] != 2 || dp[0] != dv[0] || dp[1] != dv[1] ||
+        dv[2] != 2 || dt[0] != dp[0] || dp[1] == 0 || dp[0] == 0) {
+        st = DS_ERR_FORMAT;
+        goto cleanup;
+    }
+    t->n = (size_t)dp[1];
+    t->frames = (size_t)dp[0];
+    t->times = malloc(t->frames * sizeof *t->times);
+    if (t->times == NULL) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    if (H5Dread(time, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t->times) < 0) {
+        st = DS_ERR_FORMAT;
+        goto cleanup;
+    }
+    *out = t;
+    t = NULL;
+cleanup:
+    if (time >= 0)
+        H5Dclose(time);
+    quiet_end(&g);
+    ds_trajectory_free(t);
+    return st;
+}
+
+size_t ds_trajectory_n(const ds_trajectory *t) {
+    return t ? t->n : 0;
+}
+
+size_t ds_trajectory_frames(const ds_trajectory *t) {
+    return t ? t->frames : 0;
+}
+
+double ds_trajectory_time(const ds_trajectory *t, size_t frame) {
+    return t && frame < t->frames ? t->times[frame] : NAN;
+}
+
+static ds_status read_frame(hid_t d, size_t frame, size_t n, double *out) {
+    const hsize_t start[3] = {frame, 0, 0}, count[3] = {1, n, 2}, mdims[1] = {2 * n};
+    hid_t fs = -1, ms = -1;
+    ds_status st = DS_OK;
+
+    fs = H5Dget_space(d);
+    ms = H5Screate_simple(1, mdims, NULL);
+    if (fs < 0 || ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+        H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out) < 0)
+        st = DS_ERR_FORMAT;
+    if (fs >= 0)
+        H5Sclose(fs);
+    if (ms >= 0)
+        H5Sclose(ms);
+    return st;
+}
+
+ds_status ds_trajectory_read(const ds_trajectory *t, size_t frame, double *pos, double *vel) {
+    quiet_guard g;
+    ds_status st = DS_OK;
+
+    if (t == NULL || frame >= t->frames)
+        return DS_ERR_INVALID;
+    quiet_begin(&g);
+    if (pos != NULL)
+        st = read_frame(t->pos, frame, t->n, pos);
+    if (st == DS_OK && vel != NULL)
+        st = read_frame(t->vel, frame, t->n, vel);
+    quiet_end(&g);
+    return st;
+}
+
+ds_status ds_trajectory_param(const ds_trajectory *t, const char *name, double *out) {
+    hid_t a = -1, sp = -1, ty = -1;
+    H5T_class_t cls;
+    quiet_guard g;
+    ds_status st = DS_OK;
+
+    if (t == NULL || name == NULL || out == NULL)
+        return DS_ERR_INVALID;
+    quiet_begin(&g);
+    if (H5Lexists(t->file, "/parameters", H5P_DEFAULT) <= 0 ||
+        H5Aexists_by_name(t->file, "/parameters", name, H5P_DEFAULT) <= 0 ||
+        (a = H5Aopen_by_name(t->file, "/parameters", name, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
+        st = DS_ERR_NOT_FOUND;
+        goto cleanup;
+    }
+    sp = H5Aget_space(a);
+    ty = H5Aget_type(a);
+    cls = ty >= 0 ? H5Tget_class(ty) : H5T_NO_CLASS;
+    if (sp < 0 || H5Sget_simple_extent_type(sp) != H5S_SCALAR ||
+        (cls != H5T_INTEGER && cls != H5T_FLOAT)) {
+        st = DS_ERR_NOT_FOUND;
+        goto cleanup;
+    }
+    if (H5Aread(a, H5T_NATIVE_DOUBLE, out) < 0)
+        st = DS_ERR_FORMAT;
+cleanup:
+    if (ty >= 0)
+        H5Tclose(ty);
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (a >= 0)
+        H5Aclose(a);
+    quiet_end(&g);
+    return st;
+}

@@ -1,0 +1,181 @@
+#!/usr/bin/env bash
+# cli_movie.sh - `delayswarm movie` and `delayswarm attractors`: bad options exit 2 with one line
+# naming the option; a missing ffmpeg exits 1 with one clear line; the MP4 has the stated frame
+# count, duration, frame rate and size (ffprobe) and its first and last frames differ; the GIF is
+# valid; a movie from H5MD files works; attractors finds both states with the default budget,
+# reports them in JSON and draws a non-blank PNG of the stated size; the budget message; results
+# independent of the thread count. Small runs keep it to about 15 s.
+set -u
+CLI=${DS_CLI:-build/delayswarm}
+CLI=$(cd "$(dirname "$CLI")" && pwd)/$(basename "$CLI")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+
+# expect_usage NAME OPTION-NAMED COMMAND ARGS...: exit 2, exactly one stderr line, naming OPTION.
+expect_usage() {
+  local name=$1 opt=$2
+  shift 2
+  "$CLI" "$@" --quiet >"$tmp/out" 2>"$tmp/err"
+  local rc=$? lines
+  lines=$(wc -l <"$tmp/err")
+  if [ $rc -eq 2 ] && [ "$lines" -eq 1 ] && grep -q -- "$opt" "$tmp/err"; then
+    ok "$name"
+  else
+    bad "$name" "rc=$rc lines=$lines stderr: $(head -c 300 "$tmp/err")"
+  fi
+}
+
+have_ffmpeg=1
+command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null || have_ffmpeg=0
+
+expect_usage "movie: fps 0" --fps movie --fps 0 --output "$tmp/x.mp4"
+expect_usage "movie: size not WxH" --size movie --size 100 --output "$tmp/x.mp4"
+expect_usage "movie: odd size for MP4" --size movie --size 321x160 --output "$tmp/x.mp4"
+expect_usage "movie: unknown format" --output movie --output "$tmp/x.avi"
+expect_usage "movie: negative sigma" --sigma movie --sigma 0.1,-1 --output "$tmp/x.mp4"
+expect_usage "movie: too many panels" --sigma movie --sigma 0,1,2,3,4,5,6,7,8 --output "$tmp/x.mp4"
+expect_usage "movie: frame-every not a whole number of steps" --frame-every movie \
+  --frame-every 0.015 --output "$tmp/x.mp4"
+expect_usage "movie: N < 2" --agents movie -N 1 --output "$tmp/x.mp4"
+expect_usage "movie: dt 0" --dt movie --dt 0 --output "$tmp/x.mp4"
+expect_usage "movie: t-end 0" --t-end movie --t-end 0 --output "$tmp/x.mp4"
+expect_usage "movie: --from with a model option" --sigma movie --from "$tmp/a.h5" --sigma 0.2 \
+  --output "$tmp/x.mp4"
+expect_usage "movie: --from a missing file" --from movie --from "$tmp/none.h5" --output "$tmp/x.mp4"
+expect_usage "movie: unwritable output" --output movie --output /nonexistent/dir/x.mp4
+expect_usage "movie: unknown option" --bogus movie --bogus
+expect_usage "movie: option without value" --fps movie --fps
+expect_usage "attractors: max-seeds 0" --max-seeds attractors --max-seeds 0
+expect_usage "attractors: plot format" --plot attractors --plot "$tmp/x.gif"
+expect_usage "attractors: N < 2" --agents attractors -N 1
+expect_usage "attractors: negative sigma" --sigma attractors --sigma -0.1
+expect_usage "attractors: threads 0" --threads attractors --threads 0
+expect_usage "attractors: unknown option" --bogus attractors --bogus
+
+# ffmpeg missing: PATH holds only an empty directory.
+mkdir -p "$tmp/empty"
+PATH="$tmp/empty" "$CLI" movie -N 5 --t-end 1 --output "$tmp/nf.mp4" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "ffmpeg not found" "$tmp/err" &&
+  [ ! -e "$tmp/nf.mp4" ]; then
+  ok "movie: ffmpeg missing -> exit 1, one clear line, no file"
+else
+  bad "movie: ffmpeg missing" "rc=$rc $(cat "$tmp/err")"
+fi
+
+probe() { ffprobe -v error -select_streams v:0 -show_entries "$2" -of default=nw=1:nk=1 "$1"; }
+
+if [ $have_ffmpeg -eq 0 ]; then
+  bad "movie: ffmpeg and ffprobe" "not installed; the encoding cases cannot run"
+else
+  # MP4: 2 panels, t = 0..3 every 0.1 -> 31 frames at 10 fps = 3.1 s, 320x160.
+  "$CLI" movie -N 10 --sigma 0.1,0.3 --t-end 3 --frame-every 0.1 --fps 10 --size 320x160 \
+    --output "$tmp/m.mp4" 2>"$tmp/err"
+  rc=$?
+  [ $rc -eq 0 ] && [ -s "$tmp/m.mp4" ] && ! ls "$tmp"/m.mp4.* >/dev/null 2>&1 &&
+    ok "movie: MP4 written, no temporaries left" || bad "movie: MP4" "rc=$rc $(cat "$tmp/err")"
+  grep -q "wrote .*31 frames at 10 fps (3.10 s), 320x160" "$tmp/err" &&
+    ok "movie: summary line states frames, fps, duration, size" || bad "movie: summary" "$(cat "$tmp/err")"
+  codec=$(probe "$tmp/m.mp4" stream=codec_name)
+  pix=$(probe "$tmp/m.mp4" stream=pix_fmt)
+  [ "$codec" = h264 ] && [ "$pix" = yuv420p ] && ok "movie: H.264 yuv420p" ||
+    bad "movie: codec" "$codec $pix"
+  w=$(probe "$tmp/m.mp4" stream=width)
+  h=$(probe "$tmp/m.mp4" stream=height)
+  [ "$w" = 320 ] && [ "$h" = 160 ] && ok "movie: stated size" || bad "movie: size" "${w}x$h"
+  fr=$(probe "$tmp/m.mp4" stream=r_frame_rate)
+  [ "$fr" = 10/1 ] && ok "movie: stated frame rate" || bad "movie: frame rate" "$fr"
+  nf=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames \
+    -of default=nw=1:nk=1 "$tmp/m.mp4")
+  [ "$nf" = 31 ] && ok "movie: 31 frames" || bad "movie: frames" "$nf"
+  dur=$(ffprobe -v error -show_entries format=duration -of default=nw=1:nk=1 "$tmp/m.mp4")
+  awk -v d="$dur" 'BEGIN { exit !(d > 3.05 && d < 3.15) }' && ok "movie: stated duration 3.1 s" ||
+    bad "movie: duration" "$dur"
+  ffmpeg -v error -i "$tmp/m.mp4" -vf 'select=eq(n\,0)' -frames:v 1 -f rawvideo -pix_fmt rgb24 \
+    "$tmp/first.raw" && ffmpeg -v error -i "$tmp/m.mp4" -vf 'select=eq(n\,30)' -frames:v 1 \
+    -f rawvideo -pix_fmt rgb24 "$tmp/last.raw"
+  [ "$(stat -c %s "$tmp/first.raw" 2>/dev/null)" = 153600 ] &&
+    [ "$(stat -c %s "$tmp/last.raw" 2>/dev/null)" = 153600 ] &&
+    ! cmp -s "$tmp/first.raw" "$tmp/last.raw" && ok "movie: first and last frames differ" ||
+    bad "movie: first/last frame" "$(ls -la "$tmp"/*.raw 2>&1)"
+
+  # GIF.
+  "$CLI" movie -N 8 --sigma 0.2 --t-end 1 --frame-every 0.1 --fps 10 --size 200x150 \
+    --output "$tmp/m.gif" --quiet 2>"$tmp/err"
+  rc=$?
+  [ $rc -eq 0 ] && [ "$(head -c 6 "$tmp/m.gif")" = GIF89a ] &&
+    [ "$(probe "$tmp/m.gif" stream=codec_name)" = gif ] &&
+    [ "$(probe "$tmp/m.gif" stream=width),$(probe "$tmp/m.gif" stream=height)" = 200,150 ] &&
+    ok "movie: GIF valid, stated size (odd sizes allowed)" || bad "movie: GIF" "rc=$rc $(cat "$tmp/err")"
+
+  # From H5MD files: frames every stored frame (every 10 steps of 0.01 -> 0.1), 0..2 -> 21.
+  "$CLI" simulate -N 8 --sigma 0.2 --t-end 2 --output "$tmp/a.h5" --quiet &&
+    "$CLI" simulate -N 12 --sigma 0.4 --t-end 3 --output "$tmp/b.h5" --quiet
+  "$CLI" movie --from "$tmp/a.h5,$tmp/b.h5" --size 320x160 --output "$tmp/f.mp4" 2>"$tmp/err"
+  rc=$?
+  nf=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames \
+    -of default=nw=1:nk=1 "$tmp/f.mp4" 2>/dev/null)
+  [ $rc -eq 0 ] && [ "$nf" = 21 ] && grep -q "t = 0 to 2" "$tmp/err" &&
+    ok "movie: from two H5MD files, their common span" || bad "movie: --from" "rc=$rc nf=$nf $(cat "$tmp/err")"
+  "$CLI" movie --from "$tmp/a.h5" --frame-every 0.5 --size 320x160 --output "$tmp/g.mp4" \
+    --quiet 2>"$tmp/err"
+  nf=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames \
+    -of default=nw=1:nk=1 "$tmp/g.mp4" 2>/dev/null)
+  [ "$nf" = 5 ] && ok "movie: from H5MD with --frame-every" || bad "movie: --from --frame-every" "nf=$nf"
+  printf 'not hdf5\n' >"$tmp/junk.h5"
+  expect_usage "movie: --from a file that is not HDF5" --from movie --from "$tmp/junk.h5" \
+    --output "$tmp/x.mp4"
+fi
+
+# gray_variance FILE W H: luminance variance of an image, via ffmpeg raw extraction.
+gray_variance() {
+  ffmpeg -v error -i "$1" -f rawvideo -pix_fmt gray - | od -An -tu1 -v |
+    awk '{ for (i = 1; i <= NF; i++) { s += $i; s2 += $i * $i; n++ } }
+         END { if (n == 0) print -1; else printf "%.3f\n", s2 / n - (s / n) ^ 2 }'
+}
+
+# Attractors with the defaults (Fig. 1, N = 150, t = 300).
+"$CLI" attractors --json --plot "$tmp/fig1.png" --size 1000x500 >"$tmp/j" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 0 ] && grep -q '"rotating_seed":1' "$tmp/j" && grep -q '"ring_seed":3' "$tmp/j" &&
+  grep -q '"found_both":true' "$tmp/j" &&
+  grep -q '"runs":\[{"seed":1,"state":"rotating"' "$tmp/j" &&
+  grep -q '{"seed":3,"state":"ring","mean_distance"' "$tmp/j" &&
+  ok "attractors: both states with the default budget (rotating 1, ring 3)" ||
+  bad "attractors: defaults" "rc=$rc $(cat "$tmp/j" "$tmp/err")"
+[ "$(grep -o '"seed":[0-9]*' "$tmp/j" | wc -l)" -eq 4 ] &&
+  ok "attractors: the runs stop at the seed that completes the pair" || bad "attractors: runs" "$(cat "$tmp/j")"
+if [ $have_ffmpeg -eq 1 ]; then
+  sz="$(probe "$tmp/fig1.png" stream=width)x$(probe "$tmp/fig1.png" stream=height)"
+  var=$(gray_variance "$tmp/fig1.png")
+  [ "$sz" = 1000x500 ] && awk -v v="$var" 'BEGIN { exit !(v > 10) }' &&
+    ok "attractors: PNG of the stated size, not blank (variance $var)" ||
+    bad "attractors: PNG" "size $sz variance $var"
+fi
+
+# Budget too small for both states: said plainly, figure still drawn.
+"$CLI" attractors -N 20 --t-end 20 --max-seeds 2 --json --quiet --plot "$tmp/one.png" \
+  >"$tmp/j" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 0 ] && grep -q '"found_both":false' "$tmp/j" && grep -q '"message":"only the' "$tmp/j" &&
+  grep -q "only the .* state appeared in 2 runs" "$tmp/err" && [ -s "$tmp/one.png" ] &&
+  ok "attractors: one state within the budget is said on stderr and in JSON" ||
+  bad "attractors: budget" "rc=$rc $(cat "$tmp/j" "$tmp/err")"
+
+# The thread count does not change the result.
+"$CLI" attractors -N 20 --t-end 20 --max-seeds 5 --threads 1 --json --quiet 2>/dev/null |
+  sed 's/"wall_time":[^,]*,//' >"$tmp/t1"
+"$CLI" attractors -N 20 --t-end 20 --max-seeds 5 --threads 3 --json --quiet 2>/dev/null |
+  sed 's/"wall_time":[^,]*,//' >"$tmp/t3"
+[ -s "$tmp/t1" ] && cmp -s "$tmp/t1" "$tmp/t3" && ok "attractors: same JSON with 1 and 3 threads" ||
+  bad "attractors: threads" "$(diff "$tmp/t1" "$tmp/t3")"
+
+"$CLI" movie --help >/dev/null && "$CLI" attractors --help >/dev/null && "$CLI" --help | grep -q movie &&
+  ok "help texts" || bad "help" "missing"
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
