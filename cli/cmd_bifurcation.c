@@ -1,7 +1,7 @@
 /*
  * cmd_bifurcation.c - `delayswarm bifurcation`: the pitchfork, Hopf (approximate and exact) and
  * global-bifurcation curves and the ZFH points in the (a, mu) plane, mu = tau_0, for one or more
- * sigma, as CSV (sigma,curve,n,omega,a,mu) and JSON.
+ * sigma, as CSV (sigma,curve,n,omega,a,mu) and JSON, and the paper's figure (--plot).
  */
 #include "commands.h"
 #include "delayswarm_analysis.h"
@@ -12,6 +12,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* 0 if path names a figure format (.png, .svg, .pdf), else the usage error. */
+static int check_plot_path(const char *option, const char *path) {
+    if (cli_has_ext(path, ".png") || cli_has_ext(path, ".svg") || cli_has_ext(path, ".pdf"))
+        return 0;
+    return cli_usage_error(
+        option, "'%s': the format is taken from the extension: .png, .svg or .pdf", path);
+}
 
 static void zfh_json(cli_json *j, const char *key, ds_status st, const ds_zfh *z) {
     cli_json_object(j, key);
@@ -31,15 +39,19 @@ static void zfh_json(cli_json *j, const char *key, ds_status st, const ds_zfh *z
 }
 
 int cmd_bifurcation(int argc, char **argv) {
-    static const struct option longopts[] = {
-        {"sigma", required_argument, NULL, 's'}, {"csv", required_argument, NULL, 'c'},
-        {"json", no_argument, NULL, 'j'},        {"n-max", required_argument, NULL, 'n'},
-        {"a-max", required_argument, NULL, 'A'}, {"mu-max", required_argument, NULL, 'M'},
-        {"help", no_argument, NULL, 'h'},        {NULL, 0, NULL, 0}};
+    static const struct option longopts[] = {{"sigma", required_argument, NULL, 's'},
+                                             {"csv", required_argument, NULL, 'c'},
+                                             {"json", no_argument, NULL, 'j'},
+                                             {"n-max", required_argument, NULL, 'n'},
+                                             {"a-max", required_argument, NULL, 'A'},
+                                             {"mu-max", required_argument, NULL, 'M'},
+                                             {"plot", required_argument, NULL, 'p'},
+                                             {"help", no_argument, NULL, 'h'},
+                                             {NULL, 0, NULL, 0}};
     static const double def_sigma[] = {0.0, 0.2, 0.4, 0.6};
     double *sig = NULL;
     size_t ns = 0;
-    const char *csv = NULL;
+    const char *csv = NULL, *plot = NULL;
     int json = 0, c, rc = DS_EXIT_OK;
     ds_bifurcation_params bp = ds_bifurcation_params_default();
     FILE *f = NULL;
@@ -58,6 +70,11 @@ int cmd_bifurcation(int argc, char **argv) {
             break;
         case 'j':
             json = 1;
+            break;
+        case 'p':
+            if ((rc = check_plot_path("--plot", optarg)))
+                goto cleanup;
+            plot = optarg;
             break;
         case 'n':
             if ((rc = cli_parse_int("--n-max", optarg, 0, 100, &bp.n_max)))
@@ -81,12 +98,15 @@ int cmd_bifurcation(int argc, char **argv) {
             break;
         case 'h':
             printf("usage: delayswarm bifurcation [--sigma S[,S...]] [--csv FILE] [--json]\n"
+                   "                              [--plot FILE.png|svg|pdf]\n"
                    "                              [--n-max K] [--a-max A] [--mu-max M]\n\n"
                    "Curves in the (a, mu) plane, mu = tau_0 (the location of the truncated\n"
                    "Gaussian; the paper's mu_tau ~ tau_0). CSV columns sigma,curve,n,omega,a,mu\n"
                    "with curve in pitchfork (a E[tau] = 1), pitchfork_approx (a mu = 1), hopf\n"
                    "(Eq. (hopf)), hopf_exact (D(i omega) = 0, exact transform), global\n"
-                   "(a E[tau^2] = 2) and global_approx. Default sigma 0,0.2,0.4,0.6.\n");
+                   "(a E[tau^2] = 2) and global_approx. Default sigma 0,0.2,0.4,0.6.\n"
+                   "--plot draws the paper's figure, one panel per sigma: Hopf blue (exact\n"
+                   "dashed), pitchfork red, global green, ZFH points as discs.\n");
             goto cleanup;
         case ':':
             rc = cli_usage_error(argv[optind - 1], "needs a value");
@@ -144,7 +164,14 @@ int cmd_bifurcation(int argc, char **argv) {
                             cv->pts[q].mu);
             }
     }
-    if (json || !csv) {
+    if (plot) {
+        ds_status st = ds_plot_bifurcation(plot, (const ds_bifurcation *const *)bf, ns, 0, 0);
+        if (st != DS_OK) {
+            rc = cli_runtime_error("%s: %s", plot, ds_strerror(st));
+            goto cleanup;
+        }
+    }
+    if (json || (!csv && !plot)) {
         cli_json j;
         cli_json_begin(&j, stdout);
         cli_json_str(&j, "mu_is",

@@ -1,7 +1,8 @@
 /*
  * cmd_meanfield.c - `delayswarm meanfield`: integrates the mean-field DDE of the centre of mass
  * (Eq. (mean_field) of the paper), reports its asymptotic state beside the closed-form
- * translating and rotating states, and writes R(t) as CSV.
+ * translating and rotating states, and writes R(t) as CSV (--csv), HDF5 (--output) and a figure
+ * (--plot).
  */
 #include "commands.h"
 #include "delayswarm_analysis.h"
@@ -12,6 +13,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* 0 if path names a figure format (.png, .svg, .pdf), else the usage error. */
+static int check_plot_path(const char *option, const char *path) {
+    if (cli_has_ext(path, ".png") || cli_has_ext(path, ".svg") || cli_has_ext(path, ".pdf"))
+        return 0;
+    return cli_usage_error(
+        option, "'%s': the format is taken from the extension: .png, .svg or .pdf", path);
+}
 
 static const char *state_name(ds_state s) {
     switch (s) {
@@ -43,18 +52,28 @@ static int parse_vec(const char *opt, const char *text, double v[2]) {
 }
 
 int cmd_meanfield(int argc, char **argv) {
-    static const struct option longopts[] = {
-        {"coupling", required_argument, NULL, 'a'}, {"mu", required_argument, NULL, 'm'},
-        {"sigma", required_argument, NULL, 's'},    {"dt", required_argument, NULL, 'd'},
-        {"t-end", required_argument, NULL, 'T'},    {"r0", required_argument, NULL, 'r'},
-        {"v0", required_argument, NULL, 'v'},       {"history", required_argument, NULL, 'H'},
-        {"window", required_argument, NULL, 'w'},   {"swirl", required_argument, NULL, 'S'},
-        {"csv", required_argument, NULL, 'c'},      {"json", no_argument, NULL, 'j'},
-        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
+    static const struct option longopts[] = {{"coupling", required_argument, NULL, 'a'},
+                                             {"mu", required_argument, NULL, 'm'},
+                                             {"sigma", required_argument, NULL, 's'},
+                                             {"dt", required_argument, NULL, 'd'},
+                                             {"t-end", required_argument, NULL, 'T'},
+                                             {"r0", required_argument, NULL, 'r'},
+                                             {"v0", required_argument, NULL, 'v'},
+                                             {"history", required_argument, NULL, 'H'},
+                                             {"window", required_argument, NULL, 'w'},
+                                             {"swirl", required_argument, NULL, 'S'},
+                                             {"csv", required_argument, NULL, 'c'},
+                                             {"json", no_argument, NULL, 'j'},
+                                             {"plot", required_argument, NULL, 'p'},
+                                             {"output", required_argument, NULL, 'o'},
+                                             {"every", required_argument, NULL, 'e'},
+                                             {"help", no_argument, NULL, 'h'},
+                                             {NULL, 0, NULL, 0}};
     ds_meanfield_params p = ds_meanfield_params_default();
     p.swirl = 0.01; /* off the line of r0 and v0, so that a rotation can develop */
     double t_end = 300.0;
-    const char *csv = NULL;
+    const char *csv = NULL, *plot = NULL, *output = NULL;
+    size_t every = 1;
     int json = 0, c, rc = DS_EXIT_OK;
     ds_meanfield *m = NULL;
     FILE *f = NULL;
@@ -121,19 +140,36 @@ int cmd_meanfield(int argc, char **argv) {
         case 'j':
             json = 1;
             break;
+        case 'p':
+            if (check_plot_path("--plot", optarg))
+                return DS_EXIT_USAGE;
+            plot = optarg;
+            break;
+        case 'o':
+            if (!cli_has_ext(optarg, ".h5") && !cli_has_ext(optarg, ".hdf5"))
+                return cli_usage_error("--output", "'%s': expected a .h5 or .hdf5 file", optarg);
+            output = optarg;
+            break;
+        case 'e':
+            if (cli_parse_size("--every", optarg, 1, &every))
+                return DS_EXIT_USAGE;
+            break;
         case 'h':
             printf(
                 "usage: delayswarm meanfield [-a A] [--mu M] [--sigma S] [--dt DT] [--t-end T]\n"
                 "       [--r0 X,Y] [--v0 X,Y] [--history constant|linear] [--window T1:T2]\n"
-                "       [--swirl E]"
-                " [--csv FILE] [--json]\n\n"
+                "       [--swirl E] [--csv FILE] [--output FILE.h5 [--every K]]\n"
+                "       [--plot FILE.png|svg|pdf] [--json]\n\n"
                 "Heun integration of R'' = (1 - |R'|^2) R' - a (R - int rho(tau) R(t - tau) dtau)\n"
                 "with the Gaussian delay (location mu = tau_0, scale sigma) truncated to tau >= "
                 "0.\n"
                 "History for t < 0: R = r0 (constant, default) or r0 + t v0 (linear), plus\n"
                 "E (sin t, 1 - cos t) (default E = 0.01). The state is\n"
                 "classified over the window (default: the last 20%%). Defaults a = 2, mu = 2,\n"
-                "sigma = 0, dt = 0.01, t-end = 300, r0 = 0,0, v0 = 0.1,0.\n");
+                "sigma = 0, dt = 0.01, t-end = 300, r0 = 0,0, v0 = 0.1,0.\n"
+                "--output writes /meanfield/{time,position,velocity} (every K-th step and the\n"
+                "last) with /parameters and /summary attributes; --plot draws R(t) in the\n"
+                "plane and |R'(t)| against t.\n");
             return DS_EXIT_OK;
         case ':':
             return cli_usage_error(argv[optind - 1], "needs a value");
@@ -180,6 +216,20 @@ int cmd_meanfield(int argc, char **argv) {
         for (size_t k = 0; k < n; k++)
             fprintf(f, "%.10g,%.17g,%.17g,%.17g,%.17g\n", (double)k * p.dt, R[2 * k], R[2 * k + 1],
                     V[2 * k], V[2 * k + 1]);
+    }
+    if (output) {
+        st = ds_meanfield_write_h5(m, output, every);
+        if (st != DS_OK) {
+            rc = cli_runtime_error("%s: %s", output, ds_strerror(st));
+            goto cleanup;
+        }
+    }
+    if (plot) {
+        st = ds_plot_meanfield(plot, m, 0, 0);
+        if (st != DS_OK) {
+            rc = cli_runtime_error("%s: %s", plot, ds_strerror(st));
+            goto cleanup;
+        }
     }
     double freq[8], rad[8];
     size_t nrot = 0;

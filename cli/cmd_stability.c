@@ -1,7 +1,9 @@
 /*
  * cmd_stability.c - `delayswarm stability` (rightmost roots of the characteristic equation at
- * one (a, mu, sigma)) and `delayswarm stability-map` (the number of unstable roots over a grid).
- * mu is tau_0, the location of the truncated Gaussian, throughout.
+ * one (a, mu, sigma), with --verify an argument-principle count beside it) and `delayswarm
+ * stability-map` (the number of unstable roots over a grid, as CSV and as a coloured map with
+ * the Hopf and pitchfork curves over it). mu is tau_0, the location of the truncated Gaussian,
+ * throughout.
  */
 #include "commands.h"
 #include "delayswarm_analysis.h"
@@ -12,6 +14,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* 0 if path names a figure format (.png, .svg, .pdf), else the usage error. */
+static int check_plot_path(const char *option, const char *path) {
+    if (cli_has_ext(path, ".png") || cli_has_ext(path, ".svg") || cli_has_ext(path, ".pdf"))
+        return 0;
+    return cli_usage_error(
+        option, "'%s': the format is taken from the extension: .png, .svg or .pdf", path);
+}
 
 static int check_sigma(double s) {
     if (s < 0.0)
@@ -27,12 +37,15 @@ static ds_delay_dist make_dist(double mu, double sigma) {
 }
 
 int cmd_stability(int argc, char **argv) {
-    static const struct option longopts[] = {
-        {"coupling", required_argument, NULL, 'a'}, {"mu", required_argument, NULL, 'm'},
-        {"sigma", required_argument, NULL, 's'},    {"json", no_argument, NULL, 'j'},
-        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
+    static const struct option longopts[] = {{"coupling", required_argument, NULL, 'a'},
+                                             {"mu", required_argument, NULL, 'm'},
+                                             {"sigma", required_argument, NULL, 's'},
+                                             {"json", no_argument, NULL, 'j'},
+                                             {"verify", no_argument, NULL, 'V'},
+                                             {"help", no_argument, NULL, 'h'},
+                                             {NULL, 0, NULL, 0}};
     double a = 2.0, mu = 2.0, sigma = 0.0;
-    int json = 0, c;
+    int json = 0, verify = 0, c;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":a:h", longopts, NULL)) != -1) {
@@ -52,12 +65,17 @@ int cmd_stability(int argc, char **argv) {
         case 'j':
             json = 1;
             break;
+        case 'V':
+            verify = 1;
+            break;
         case 'h':
-            printf(
-                "usage: delayswarm stability [-a A] [--mu M] [--sigma S] [--json]\n\n"
-                "Rightmost roots of D(lambda) = a (1 - L(lambda)) - lambda + lambda^2 for the\n"
-                "Gaussian delay (location mu = tau_0, scale sigma) truncated to tau >= 0; the\n"
-                "trivial root lambda = 0 is reported apart. Defaults a = 2, mu = 2, sigma = 0.\n");
+            printf("usage: delayswarm stability [-a A] [--mu M] [--sigma S] [--verify] [--json]\n\n"
+                   "Rightmost roots of D(lambda) = a (1 - L(lambda)) - lambda + lambda^2 for the\n"
+                   "Gaussian delay (location mu = tau_0, scale sigma) truncated to tau >= 0; the\n"
+                   "trivial root lambda = 0 is reported apart. Defaults a = 2, mu = 2, sigma = 0.\n"
+                   "--verify also counts the zeros with Re > 1e-7 by the argument principle\n"
+                   "(winding number of D around the rectangle that holds every unstable root)\n"
+                   "and exits 1 if the two counts differ.\n");
             return DS_EXIT_OK;
         case ':':
             return cli_usage_error(argv[optind - 1], "needs a value");
@@ -79,6 +97,19 @@ int cmd_stability(int argc, char **argv) {
     if (st != DS_OK) {
         cli_runtime_error("stability: %s", ds_strerror(st));
         return cli_exit_code(st);
+    }
+    int wound = -1, agree = 1;
+    if (verify) {
+        /* Every unstable root has |lambda| <= r.bound; 1e-7 keeps the trivial root outside. */
+        st = ds_char_eq_count_zeros(&p.delay, a, 1e-7, r.bound + 1.0, r.bound + 1.0, &wound);
+        if (st != DS_OK) {
+            cli_runtime_error("stability --verify: %s",
+                              st == DS_ERR_NOT_FOUND
+                                  ? "a root lies on the contour Re = 1e-7 (on a bifurcation curve)"
+                                  : ds_strerror(st));
+            return cli_exit_code(st);
+        }
+        agree = wound == r.unstable;
     }
     if (json) {
         cli_json j;
@@ -104,6 +135,12 @@ int cmd_stability(int argc, char **argv) {
         cli_json_object_end(&j);
         cli_json_num(&j, "root_bound", r.bound);
         cli_json_int(&j, "nodes", r.nodes);
+        if (verify) {
+            cli_json_object(&j, "verify");
+            cli_json_int(&j, "argument_principle_count", wound);
+            cli_json_bool(&j, "agrees", agree);
+            cli_json_object_end(&j);
+        }
         cli_json_end(&j);
     } else {
         printf("a = %g, mu (tau_0) = %g, sigma = %g: %d unstable root(s)\n", a, mu, sigma,
@@ -111,20 +148,31 @@ int cmd_stability(int argc, char **argv) {
         printf("trivial root removed: %.3g%+.3gi\n", creal(r.trivial), cimag(r.trivial));
         for (size_t k = 0; k < r.count; k++)
             printf("  %.12f %+.12fi\n", creal(r.root[k]), cimag(r.root[k]));
+        if (verify)
+            printf("argument principle: %d zero(s) with Re > 1e-7 (%s)\n", wound,
+                   agree ? "agrees" : "DISAGREES");
     }
+    if (!agree)
+        return cli_runtime_error("stability --verify: %d unstable roots but the argument "
+                                 "principle counts %d",
+                                 r.unstable, wound);
     return DS_EXIT_OK;
 }
 
 int cmd_stability_map(int argc, char **argv) {
-    static const struct option longopts[] = {
-        {"coupling", required_argument, NULL, 'a'}, {"mu", required_argument, NULL, 'm'},
-        {"sigma", required_argument, NULL, 's'},    {"csv", required_argument, NULL, 'c'},
-        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
+    static const struct option longopts[] = {{"coupling", required_argument, NULL, 'a'},
+                                             {"mu", required_argument, NULL, 'm'},
+                                             {"sigma", required_argument, NULL, 's'},
+                                             {"csv", required_argument, NULL, 'c'},
+                                             {"plot", required_argument, NULL, 'p'},
+                                             {"help", no_argument, NULL, 'h'},
+                                             {NULL, 0, NULL, 0}};
     double *av = NULL, *mv = NULL, sigma = 0.0;
     size_t na = 0, nm = 0;
-    const char *csv = NULL;
-    int c, rc = DS_EXIT_OK;
+    const char *csv = NULL, *plot = NULL;
+    int c, rc = DS_EXIT_OK, *counts = NULL;
     FILE *f = NULL;
+    ds_bifurcation *bif = NULL;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":a:h", longopts, NULL)) != -1) {
@@ -146,11 +194,19 @@ int cmd_stability_map(int argc, char **argv) {
         case 'c':
             csv = optarg;
             break;
+        case 'p':
+            if ((rc = check_plot_path("--plot", optarg)))
+                goto cleanup;
+            plot = optarg;
+            break;
         case 'h':
             printf(
-                "usage: delayswarm stability-map --sigma S -a A0:A1:n --mu M0:M1:m [--csv FILE]\n\n"
+                "usage: delayswarm stability-map --sigma S -a A0:A1:n --mu M0:M1:m [--csv FILE]\n"
+                "                                [--plot FILE.png|svg|pdf]\n\n"
                 "Number of unstable roots of the characteristic equation over the grid; mu is\n"
-                "tau_0. CSV columns sigma,a,mu,unstable_roots,max_re (stdout without --csv).\n");
+                "tau_0. CSV columns sigma,a,mu,unstable_roots,max_re (stdout without --csv\n"
+                "and --plot). --plot: the counts as a coloured map with the exact Hopf (blue)\n"
+                "and pitchfork (red) curves over it; the grid values must ascend.\n");
             goto cleanup;
         case ':':
             rc = cli_usage_error(argv[optind - 1], "needs a value");
@@ -178,12 +234,30 @@ int cmd_stability_map(int argc, char **argv) {
             goto cleanup;
         }
     }
-    f = csv ? fopen(csv, "w") : stdout;
-    if (!f) {
+    if (plot) {
+        for (size_t k = 1; k < na; k++)
+            if (!(av[k] > av[k - 1])) {
+                rc = cli_usage_error("--coupling", "--plot needs ascending values");
+                goto cleanup;
+            }
+        for (size_t i = 1; i < nm; i++)
+            if (!(mv[i] > mv[i - 1])) {
+                rc = cli_usage_error("--mu", "--plot needs ascending values");
+                goto cleanup;
+            }
+        counts = malloc(na * nm * sizeof *counts);
+        if (!counts) {
+            rc = cli_runtime_error("out of memory");
+            goto cleanup;
+        }
+    }
+    f = csv ? fopen(csv, "w") : plot ? NULL : stdout;
+    if (csv && !f) {
         rc = cli_runtime_error("%s: cannot open for writing", csv);
         goto cleanup;
     }
-    fprintf(f, "sigma,a,mu,unstable_roots,max_re\n");
+    if (f)
+        fprintf(f, "sigma,a,mu,unstable_roots,max_re\n");
     for (size_t i = 0; i < nm; i++)
         for (size_t k = 0; k < na; k++) {
             ds_stability_params p = ds_stability_params_default();
@@ -196,12 +270,37 @@ int cmd_stability_map(int argc, char **argv) {
                                        ds_strerror(st));
                 goto cleanup;
             }
-            fprintf(f, "%.17g,%.17g,%.17g,%d,%.17g\n", sigma, av[k], mv[i], r.unstable,
-                    r.count ? creal(r.root[0]) : NAN);
+            if (f)
+                fprintf(f, "%.17g,%.17g,%.17g,%d,%.17g\n", sigma, av[k], mv[i], r.unstable,
+                        r.count ? creal(r.root[0]) : NAN);
+            if (counts)
+                counts[i * na + k] = r.unstable;
         }
+    if (plot) {
+        /* The curves over the grid's box, every Hopf member that can reach it. */
+        ds_bifurcation_params bp = ds_bifurcation_params_default();
+        bp.sigma = sigma;
+        bp.a_max = av[na - 1] > 0.0 ? av[na - 1] : 1.0;
+        bp.mu_max = mv[nm - 1] > 0.0 ? mv[nm - 1] : 1.0;
+        bp.n_max = 8;
+        ds_status st = ds_bifurcation_create(&bp, &bif);
+        if (st != DS_OK) {
+            rc = cli_runtime_error("stability-map: curves: %s", ds_strerror(st));
+            goto cleanup;
+        }
+        ds_stability_map_plot mp = {
+            .sigma = sigma, .na = na, .nmu = nm, .a = av, .mu = mv, .unstable = counts, .bif = bif};
+        st = ds_plot_stability_map(plot, &mp);
+        if (st != DS_OK) {
+            rc = cli_runtime_error("%s: %s", plot, ds_strerror(st));
+            goto cleanup;
+        }
+    }
 cleanup:
     if (f && f != stdout && fclose(f) && rc == DS_EXIT_OK)
         rc = cli_runtime_error("%s: write failed", csv);
+    ds_bifurcation_free(bif);
+    free(counts);
     free(av);
     free(mv);
     return rc;

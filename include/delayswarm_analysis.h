@@ -130,6 +130,8 @@ DS_API size_t ds_bifurcation_curve_count(const ds_bifurcation *b);
 DS_API const ds_curve *ds_bifurcation_curve(const ds_bifurcation *b, size_t i);
 /* The box actually used. */
 DS_API void ds_bifurcation_box(const ds_bifurcation *b, double *a_max, double *mu_max);
+/* The parameters as resolved (the automatic a_max filled in). */
+DS_API void ds_bifurcation_get_params(const ds_bifurcation *b, ds_bifurcation_params *out);
 
 /* ---------------------------------------------------------------- stability of the stationary
  * state */
@@ -162,6 +164,16 @@ typedef struct {
  * Newton on the exact D. The discretisation is repeated with more nodes until the roots in
  * |lambda| <= bound agree (DS_ERR_EXTERNAL if they never do, or if LAPACK fails). */
 DS_API ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result *out);
+
+/* An independent count of the zeros of D (exact transform) inside the rectangle
+ * re_min < Re lambda < re_max, |Im lambda| < im_max, by the argument principle: the winding
+ * number of D along the boundary, sampled with a step that is halved until the argument of D
+ * turns by less than 0.3 rad between samples. With re_min a little above 0 (say 1e-7) and
+ * re_max, im_max above ds_stability_result.bound it counts the unstable roots (the trivial root
+ * lambda = 0 lies outside). DS_ERR_NOT_FOUND when a zero lies on (within 1e-12 of) the contour,
+ * so that the count would be ambiguous. */
+DS_API ds_status ds_char_eq_count_zeros(const ds_delay_dist *d, double a, double re_min,
+                                        double re_max, double im_max, int *count);
 
 /* ---------------------------------------------------------------- closed-form mean-field states */
 
@@ -200,8 +212,9 @@ typedef struct {
     double t1, t2;      /* window used */
     ds_state state;     /* DS_STATE_STATIONARY, _TRANSLATING, _ROTATING or _UNCLASSIFIED */
     double speed;       /* window mean of |R'| */
-    double radius;      /* window mean of |R - Rc|, Rc the window mean of R */
-    double frequency;   /* window mean of the angular velocity about Rc (signed) */
+    double radius;      /* rotating: speed / |frequency|; otherwise the window mean of
+                           |R - Rc|, Rc the window mean of R; NaN when translating or at rest */
+    double frequency;   /* mean turning rate of the heading of R' over the window (signed) */
     double center[2];   /* Rc */
     double velocity[2]; /* window mean of R' */
 } ds_meanfield_summary;
@@ -216,6 +229,57 @@ DS_API ds_status ds_meanfield_integrate(ds_meanfield *m, ds_stop_reason *reason)
 DS_API size_t ds_meanfield_samples(const ds_meanfield *m, const double **R, const double **V);
 DS_API double ds_meanfield_dt(const ds_meanfield *m);
 DS_API ds_status ds_meanfield_summarize(const ds_meanfield *m, ds_meanfield_summary *out);
+/* The parameters the integrator was created with. */
+DS_API void ds_meanfield_get_params(const ds_meanfield *m, ds_meanfield_params *out);
+
+/* Writes the stored trajectory to an HDF5 file, every `every`-th sample (every >= 1) and always
+ * the last one, under path.tmp, renamed to path when complete (on failure nothing new is left
+ * under path). Layout:
+ *   /meanfield   time double[F], position double[F][2] (R), velocity double[F][2] (R');
+ *                attributes dt, every, stop_reason ("finished" or "diverged")
+ *   /parameters  attributes a, mu (tau_0), mu_is, sigma, delay_kind, delay_min, delay_max,
+ *                mean_delay, dt, t_end, r0[2], v0[2], history, swirl, tail, format_version
+ *                (DS_FORMAT_VERSION), code_version
+ *   /summary     attributes state, speed, radius, frequency, window_t1, window_t2 (when the
+ *                trajectory can be summarised)
+ * HDF5's own error printing is silenced for the calling thread during the call. */
+DS_API ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t every);
+
+/* ---------------------------------------------------------------- figures
+ *
+ * PNG, SVG or PDF after the extension of path, written under path.tmp and renamed when complete.
+ * width, height 0 = the default size of the figure. PLplot is not thread-safe: no two figures may
+ * be drawn at once. DS_ERR_INVALID for bad arguments, DS_ERR_EXTERNAL if PLplot fails, DS_ERR_IO
+ * if the file cannot be written. */
+
+/* The paper's bifurcation figure: one panel per ds_bifurcation (one sigma each) in the
+ * (a, mu = tau_0) plane, each panel's abscissa scaled to its own curves; one or two panels side
+ * by side, more in a grid of about as many columns as rows (four: 2 x 2), filled row by row. Hopf
+ * curves of the paper's approximation solid blue and of the exact transform dashed light blue,
+ * pitchfork red (a mu = 1 solid, a E[tau] = 1 dashed), global bifurcation green (likewise), the ZFH
+ * points of the approximation as black discs and the exact ones as orange discs, the legend in
+ * the first two panels. Default size 680 x 640 per panel. */
+DS_API ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *panels,
+                                     size_t count, int width, int height);
+
+typedef struct {
+    double sigma;              /* tau_1 of the map */
+    size_t na, nmu;            /* grid: na values of a (ascending), nmu of mu (ascending) */
+    const double *a, *mu;      /* na and nmu values */
+    const int *unstable;       /* nmu * na counts, row i for mu[i]: unstable[i * na + k] */
+    const ds_bifurcation *bif; /* curves drawn over the map (NULL: none); the same sigma */
+    int width, height;         /* 0: 760 x 640 */
+} ds_stability_map_plot;
+
+/* The unstable-root counts as a coloured map (each grid value in a cell reaching halfway to
+ * its neighbours) with the exact Hopf (blue) and pitchfork (red) curves of bif over it, and a
+ * legend of the colours above the map. */
+DS_API ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *plot);
+
+/* Two panels: the trajectory R(t) in the plane (equal aspect; start and end marked) and the
+ * speed |R'(t)| against t, with the closed-form translating or rotating speed of the final
+ * state as a dashed line where one exists. Default size 1100 x 520. */
+DS_API ds_status ds_plot_meanfield(const char *path, const ds_meanfield *m, int width, int height);
 
 #ifdef __cplusplus
 }

@@ -721,3 +721,7 @@ void ds_bifurcation_box(const ds_bifurcation *b, double *a_max, double *mu_max) 
     *a_max = b->p.a_max;
     *mu_max = b->p.mu_max;
 }
+
+void ds_bifurcation_get_params(const ds_bifurcation *b, ds_bifurcation_params *out) {
+    *out = b->p;
+}

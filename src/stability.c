@@ -266,3 +266,63 @@ cleanup:
     free(wq);
     return st;
 }
+
+/* ---------------------------------------------------------------- argument principle */
+
+/* The change of arg D along the segment from z0 to z1, in steps that keep each change below
+ * 0.3 rad (halved until they do). DS_ERR_NOT_FOUND when |D| vanishes on the segment or the
+ * step has to shrink below 1e-12 of the segment: a zero on or next to the contour. */
+static ds_status winding_segment(const ds_delay_dist *d, double a, double _Complex z0,
+                                 double _Complex z1, double *turn) {
+    double t = 0.0, h = 1e-3, total = 0.0;
+    double _Complex Dp, Dn;
+    ds_status st = ds_char_eq_eval(d, DS_LAPLACE_EXACT, a, z0, &Dp, NULL);
+    while (st == DS_OK && t < 1.0) {
+        double tn = fmin(1.0, t + h);
+        st = ds_char_eq_eval(d, DS_LAPLACE_EXACT, a, z0 + tn * (z1 - z0), &Dn, NULL);
+        if (st != DS_OK)
+            break;
+        if (Dn == 0.0 || Dp == 0.0 || !isfinite(cabs(Dn))) {
+            st = DS_ERR_NOT_FOUND;
+            break;
+        }
+        double da = carg(Dn / Dp);
+        if (fabs(da) > 0.3) {
+            h *= 0.5;
+            if (h < 1e-12)
+                st = DS_ERR_NOT_FOUND;
+            continue;
+        }
+        total += da;
+        Dp = Dn;
+        t = tn;
+        h = fmin(1.5 * h, 0.05);
+    }
+    *turn = total;
+    return st;
+}
+
+ds_status ds_char_eq_count_zeros(const ds_delay_dist *d, double a, double re_min, double re_max,
+                                 double im_max, int *count) {
+    ds_status st = DS_OK;
+    double total = 0.0;
+    if (count)
+        *count = 0;
+    if (!d || !count || !isfinite(a) || !isfinite(re_min) || !isfinite(re_max) ||
+        !isfinite(im_max) || !(re_min < re_max) || !(im_max > 0.0) || d->kind == DS_DELAY_MATRIX ||
+        ds_delay_dist_check(d) != DS_OK) {
+        st = DS_ERR_INVALID;
+        goto cleanup;
+    }
+    const double _Complex c[5] = {re_min - I * im_max, re_max - I * im_max, re_max + I * im_max,
+                                  re_min + I * im_max, re_min - I * im_max};
+    for (int s = 0; s < 4 && st == DS_OK; s++) {
+        double turn = 0.0;
+        st = winding_segment(d, a, c[s], c[s + 1], &turn);
+        total += turn;
+    }
+    if (st == DS_OK)
+        *count = (int)lround(total / (2.0 * DS_PI));
+cleanup:
+    return st;
+}

@@ -37,5 +37,37 @@ if head -1 "$tmp/b.csv" | grep -qx "sigma,curve,n,omega,a,mu" && grep -q ",hopf_
    && grep -q ",pitchfork," "$tmp/b.csv" && grep -q ",global," "$tmp/b.csv" && grep -q ",hopf," "$tmp/b.csv"; then
     echo "ok   bifurcation CSV columns and curves"; pass=$((pass+1))
 else echo "FAIL bifurcation CSV"; fail=$((fail+1)); fi
+# --plot: a PNG of the stated default size (width and height from the IHDR chunk), with no .tmp
+png_wh() { od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'; }
+plot() { # name file want_wh args...
+    local name=$1 file=$2 want=$3; shift 3
+    rm -f "$file"
+    if "$cli" "$@" >"$tmp/out" 2>"$tmp/err" && [ -s "$file" ] && [ ! -e "$file.tmp" ] \
+       && [ "$(head -c 8 "$file" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] && [ "$(png_wh "$file")" = "$want" ]; then
+        echo "ok   $name"; pass=$((pass+1))
+    else echo "FAIL $name: rc $?, size '$(png_wh "$file" 2>/dev/null)', stderr: $(head -c 300 "$tmp/err")"; fail=$((fail+1)); fi
+}
+plot "bifurcation --plot (4 panels, 2 x 2)" "$tmp/bif.png" "1360 1280" bifurcation --n-max 1 --plot "$tmp/bif.png"
+plot "bifurcation --plot (1 panel)" "$tmp/bif1.png" "680 640" bifurcation --sigma 0.3 --n-max 1 --plot "$tmp/bif1.png"
+plot "stability-map --plot" "$tmp/map.png" "760 640" stability-map --sigma 0.2 -a 0.2:4:6 --mu 0.2:4:5 --plot "$tmp/map.png"
+plot "meanfield --plot" "$tmp/mf.png" "1100 520" meanfield --t-end 50 --plot "$tmp/mf.png"
+bad "bifurcation: --plot with an unknown format" --plot bifurcation --plot "$tmp/x.gif"
+bad "stability-map: --plot needs ascending values" --coupling stability-map --sigma 0 -a 2,1 --mu 1 --plot "$tmp/x.png"
+bad "meanfield: --output not .h5" --output meanfield --output "$tmp/x.csv"
+bad "meanfield: --every 0" --every meanfield --every 0
+if "$cli" meanfield --t-end 10 --every 10 --output "$tmp/mf.h5" >/dev/null 2>"$tmp/err" && [ ! -e "$tmp/mf.h5.tmp" ] \
+   && h5dump -H "$tmp/mf.h5" >"$tmp/h5" 2>&1 && grep -q 'DATASET "position"' "$tmp/h5" && grep -q 'DATASET "velocity"' "$tmp/h5" \
+   && grep -q 'DATASET "time"' "$tmp/h5" && grep -q 'ATTRIBUTE "code_version"' "$tmp/h5" \
+   && grep -q 'DATASET "time"' "$tmp/h5" && h5dump -d /meanfield/time "$tmp/mf.h5" | grep -q "( 101 )"; then
+    echo "ok   meanfield --output: /meanfield time[101], position, velocity, /parameters"; pass=$((pass+1))
+else echo "FAIL meanfield --output: $(cat "$tmp/err")"; fail=$((fail+1)); fi
+if "$cli" meanfield --t-end 10 --output /nonexistent/dir/mf.h5 >/dev/null 2>"$tmp/err"; then rc=0; else rc=$?; fi
+if [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ]; then
+    echo "ok   meanfield --output to a missing directory: exit 1, one line"; pass=$((pass+1))
+else echo "FAIL meanfield --output missing dir: rc $rc, stderr: $(cat "$tmp/err")"; fail=$((fail+1)); fi
+keys "stability --verify JSON" verify argument_principle_count agrees -- stability -a 2 --mu 2 --sigma 0.2 --verify --json
+if "$cli" stability -a 5 --mu 1 --sigma 0.3 --verify --json | grep -q '"argument_principle_count":2,"agrees":true'; then
+    echo "ok   stability --verify agrees (a=5 mu=1 sigma=0.3: 2)"; pass=$((pass+1))
+else echo "FAIL stability --verify"; fail=$((fail+1)); fi
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

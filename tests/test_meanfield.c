@@ -5,9 +5,14 @@
 #include "analysis.h"
 #include "testutil.h"
 
+#include <hdf5.h>
+
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
 
 static ds_meanfield *run(double a, double mu, double sigma, double dt, double t_end,
                          const double v0[2], double swirl) {
@@ -37,32 +42,240 @@ static double envelope(const ds_meanfield *m, double t, double len) {
     return best;
 }
 
+#define PI 3.14159265358979323846
+
+/* Unwrapped turning of the centre-of-mass velocity of a swarm from t1 on. */
+typedef struct {
+    double t1, turn, last[2];
+    size_t steps;
+    int have;
+} heading_acc;
+
+static int on_step(void *ctx, const ds_swarm *s) {
+    heading_acc *h = ctx;
+    ds_observables o;
+    if (ds_swarm_time(s) < h->t1 - 1e-9)
+        return 0;
+    ds_swarm_observe(s, &o);
+    if (h->have) {
+        h->turn += atan2(h->last[0] * o.com_vel[1] - h->last[1] * o.com_vel[0],
+                         h->last[0] * o.com_vel[0] + h->last[1] * o.com_vel[1]);
+        h->steps++;
+    }
+    h->last[0] = o.com_vel[0];
+    h->last[1] = o.com_vel[1];
+    h->have = 1;
+    return 0;
+}
+
+/* The collapsed rotating swarm at sigma = 0 (every pair tau = 2), N = 50, a = 2, from the
+ * default initial condition: its centre-of-mass speed and frequency over [240, 300]. */
+static int swarm_rotation(double dt, double *speed, double *freq, double *spread) {
+    ds_params p = ds_params_default();
+    ds_swarm *s = NULL;
+    heading_acc h = {240.0, 0.0, {0, 0}, 0, 0};
+    ds_summary sm;
+    ds_stop_reason why;
+    p.n = 50;
+    p.a = 2.0;
+    p.delay.mu = 2.0;
+    p.delay.sigma = 0.0;
+    p.dt = dt;
+    if (ds_swarm_create(&p, &s) != DS_OK)
+        return 0;
+    int ok = ds_swarm_integrate(s, 300.0, on_step, &h, &why) == DS_OK &&
+             ds_swarm_summary(s, NULL, &sm) == DS_OK && sm.state == DS_STATE_ROTATING;
+    *speed = sm.com_speed;
+    *freq = fabs(h.turn) / ((double)h.steps * dt);
+    *spread = sm.mean_distance;
+    ds_swarm_free(s);
+    return ok;
+}
+
+/* Reads dataset name (n doubles expected) of file into buf; 1 on success. */
+static int read_doubles(hid_t file, const char *name, size_t n, double *buf) {
+    hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+    if (set < 0)
+        return 0;
+    hid_t space = H5Dget_space(set);
+    hssize_t got = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
+    int ok = got == (hssize_t)n &&
+             H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0;
+    if (space >= 0)
+        H5Sclose(space);
+    H5Dclose(set);
+    return ok;
+}
+
+static double read_attr(hid_t file, const char *obj, const char *name) {
+    double v = NAN;
+    hid_t at = H5Aopen_by_name(file, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+    if (at >= 0) {
+        if (H5Aread(at, H5T_NATIVE_DOUBLE, &v) < 0)
+            v = NAN;
+        H5Aclose(at);
+    }
+    return v;
+}
+
+static int read_string(hid_t file, const char *obj, const char *name, char *out, size_t len) {
+    hid_t at = H5Aopen_by_name(file, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+    int ok = 0;
+    if (at >= 0) {
+        hid_t t = H5Aget_type(at);
+        size_t sz = t >= 0 ? H5Tget_size(t) : 0;
+        if (sz > 0 && sz <= len)
+            ok = H5Aread(at, t, out) >= 0;
+        if (t >= 0)
+            H5Tclose(t);
+        H5Aclose(at);
+    }
+    return ok;
+}
+
+/* ds_meanfield_write_h5 of a short run, every 7th sample plus the last, read back. */
+static void h5_case(void) {
+    const double v0[2] = {0.1, 0};
+    ds_meanfield *m = run(2, 2, 0.2, 0.01, 20.5, v0, 0.01);
+    const char *dir = tu_tmpdir();
+    char path[600], tmp[640], kind[64] = "", code[64] = "", state[32] = "";
+    snprintf(path, sizeof path, "%s/mf.h5", dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    const double *R, *V;
+    size_t n = m ? ds_meanfield_samples(m, &R, &V) : 0;
+    size_t every = 7, frames = (n - 1) / every + 1 + ((n - 1) % every != 0);
+    int ok = m && ds_meanfield_write_h5(m, path, every) == DS_OK;
+    struct stat sb;
+    ok &= stat(tmp, &sb) != 0;
+    double *t = malloc(frames * sizeof *t), *pos = malloc(2 * frames * sizeof *pos);
+    double *vel = malloc(2 * frames * sizeof *vel);
+    double maxerr = ok ? 0 : 1;
+    hid_t f = ok ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+    if (f >= 0 && t && pos && vel) {
+        ok &= read_doubles(f, "meanfield/time", frames, t) &&
+              read_doubles(f, "meanfield/position", 2 * frames, pos) &&
+              read_doubles(f, "meanfield/velocity", 2 * frames, vel);
+        for (size_t q = 0; ok && q < frames; q++) {
+            size_t k = q + 1 == frames ? n - 1 : q * every;
+            maxerr = fmax(maxerr, fabs(t[q] - (double)k * 0.01));
+            for (int c = 0; c < 2; c++)
+                maxerr = fmax(maxerr, fmax(fabs(pos[2 * q + c] - R[2 * k + c]),
+                                           fabs(vel[2 * q + c] - V[2 * k + c])));
+        }
+        ok &= read_attr(f, "parameters", "a") == 2 && read_attr(f, "parameters", "sigma") == 0.2 &&
+              read_attr(f, "parameters", "mu") == 2 && read_attr(f, "parameters", "dt") == 0.01 &&
+              read_attr(f, "meanfield", "dt") == 0.01;
+        ok &= read_string(f, "parameters", "delay_kind", kind, sizeof kind) &&
+              !strcmp(kind, "truncated_gaussian");
+        ok &= read_string(f, "parameters", "code_version", code, sizeof code) &&
+              !strcmp(code, ds_version_string());
+        ok &= read_string(f, "summary", "state", state, sizeof state) && state[0] != '\0';
+        hid_t at = H5Aopen_by_name(f, "parameters", "format_version", H5P_DEFAULT, H5P_DEFAULT);
+        int fv = -1;
+        ok &= at >= 0 && H5Aread(at, H5T_NATIVE_INT, &fv) >= 0 && fv == DS_FORMAT_VERSION;
+        if (at >= 0)
+            H5Aclose(at);
+        H5Fclose(f);
+    } else {
+        ok = 0;
+    }
+    tu_check(ok && maxerr == 0.0,
+             "HDF5 output: /meanfield time, position, velocity (every 7th + last), /parameters, "
+             "/summary read back exactly",
+             "ok %d, largest difference %.3g, kind '%s', code '%s', state '%s'", ok, maxerr, kind,
+             code, state);
+    /* A directory that does not exist: DS_ERR_IO, nothing left, and nothing printed by HDF5
+     * (stderr is not captured here; the CLI test checks for one line). */
+    snprintf(path, sizeof path, "%s/missing/mf.h5", dir);
+    ds_status st = m ? ds_meanfield_write_h5(m, path, 1) : DS_ERR_INVALID;
+    int bad_ok = st == DS_ERR_IO && stat(path, &sb) != 0;
+    bad_ok &= m && ds_meanfield_write_h5(m, path, 0) == DS_ERR_INVALID;
+    tu_check(bad_ok, "HDF5 output: unwritable path is DS_ERR_IO, every = 0 invalid", "status %s",
+             ds_strerror(st));
+    remove(path);
+    snprintf(path, sizeof path, "%s/mf.h5", dir);
+    remove(path);
+    free(t);
+    free(pos);
+    free(vel);
+    ds_meanfield_free(m);
+}
+
 int main(void) {
     char name[160];
-    /* Rotating state: Heun with linear history interpolation is second order, so the error is
-     * C dt^2 with C of the size of the solution's third derivative (W^3 r ~ 5): at dt = 0.01,
-     * 5e-4 relative; halving dt must reduce it. */
+    /* Rotating state, second order. The discrete scheme's rotating orbit differs from the
+     * closed form by C dt^2 + O(dt^3). Measured (frequency from the heading's turning rate,
+     * radius = speed / frequency; both exact on a circle, so the window adds nothing): errors
+     * 1.57e-4, 3.92e-5, 9.79e-6, 2.44e-6 in W at dt = 0.02 .. 0.0025, ratios 4.01, 4.007, 4.003.
+     * The ratio is 4 (1 + c dt) with c dt ~ 1e-3 at dt = 0.01; [3.6, 4.4] leaves room for that,
+     * while a first-order error (ratio 2) or a dt-independent bias of a tenth of the dt = 0.005
+     * error (the window-centre estimate the summary used before gave one of 2.5e-5, ratio 2.8)
+     * fails. The transient has decayed to 1e-15 in the speed by t = 240. */
     {
         const double v0[2] = {0.1, 0};
-        double e[2];
+        const double dts[3] = {0.02, 0.01, 0.005};
+        double eW[3], er[3];
         int ok = 1;
-        for (int h = 0; h < 2; h++) {
-            ds_meanfield *m = run(2, 2, 0.2, h ? 0.005 : 0.01, 300, v0, 0.01);
+        ds_delay_dist d = ds__gauss(2, 0.2, 0, INFINITY);
+        double W[4], r[4];
+        size_t n;
+        ds_meanfield_rotating_states(2, &d, 4, W, r, &n);
+        ok &= n == 1;
+        for (int h = 0; h < 3; h++) {
+            ds_meanfield *m = run(2, 2, 0.2, dts[h], 300, v0, 0.01);
             ds_meanfield_summary s;
-            ds_meanfield_summarize(m, &s);
-            ds_delay_dist d = ds__gauss(2, 0.2, 0, INFINITY);
-            double W[4], r[4];
-            size_t n;
-            ds_meanfield_rotating_states(2, &d, 4, W, r, &n);
-            ok &= s.state == DS_STATE_ROTATING && n == 1;
-            e[h] = fabs(s.radius - r[0]) / r[0] + fabs(fabs(s.frequency) - W[0]) / W[0];
-            printf("  dt %g: radius %.9f (closed %.9f) frequency %.9f (closed %.9f)\n",
-                   h ? 0.005 : 0.01, s.radius, r[0], s.frequency, W[0]);
+            ok &= m && ds_meanfield_summarize(m, &s) == DS_OK && s.state == DS_STATE_ROTATING;
+            eW[h] = fabs(fabs(s.frequency) - W[0]);
+            er[h] = fabs(s.radius - r[0]);
+            printf("  dt %g: radius %.10f (closed %.10f) frequency %.10f (closed %.10f)\n", dts[h],
+                   s.radius, r[0], s.frequency, W[0]);
             ds_meanfield_free(m);
         }
-        tu_check(ok && e[0] < 5e-4 && e[1] < e[0],
-                 "rotating state a=2 mu=2 sigma=0.2 vs closed form, second order",
-                 "errors %.3g %.3g", e[0], e[1]);
+        for (int h = 0; h < 2; h++) {
+            double qW = eW[h] / eW[h + 1], qr = er[h] / er[h + 1];
+            snprintf(name, sizeof name,
+                     "rotating a=2 mu=2 sigma=0.2: error ratio dt %g -> %g is 4 (W %.3f, r %.3f)",
+                     dts[h], dts[h + 1], qW, qr);
+            tu_check(ok && qW > 3.6 && qW < 4.4 && qr > 3.6 && qr < 4.4, name,
+                     "errors W %.3g %.3g, r %.3g %.3g", eW[h], eW[h + 1], er[h], er[h + 1]);
+        }
+        /* The constant C: |C| dt^2 at dt = 0.01 is 4e-5 in W (measured); 1e-4 bounds it. */
+        tu_check(ok && eW[1] < 1e-4 && er[1] < 1e-4,
+                 "rotating state at dt = 0.01 within 1e-4 of the closed form", "errors %.3g %.3g",
+                 eW[1], er[1]);
+    }
+    /* At sigma = 0 the full swarm collapses (mean distance 1e-15): every agent is at R and obeys
+     * R'' = (1 - |R'|^2) R' - a (N-1)/N (R(t) - R(t - tau)), the mean field with coupling
+     * a (N-1)/N. Measured: the swarm's speed and frequency differ from that closed form by
+     * 9.6e-5 and 4.6e-5 at dt = 0.01 and by 2.4e-5 and 1.2e-5 at dt = 0.005 (ratios 4.0: the
+     * swarm integrator's O(dt^2)), while the closed form at coupling a is 1.1e-2 away. So: at
+     * dt = 0.01 within 3e-4 (relative) of a (N-1)/N, and the Richardson extrapolation
+     * (4 e(dt/2) - e(dt)) / 3 within 3e-6; and farther than 5e-3 from coupling a. */
+    {
+        double sp[2], fr[2], spread[2];
+        int ok = swarm_rotation(0.01, &sp[0], &fr[0], &spread[0]) &&
+                 swarm_rotation(0.005, &sp[1], &fr[1], &spread[1]);
+        ds_delay_dist d = ds_delay_dist_default();
+        d.kind = DS_DELAY_FIXED;
+        d.mu = 2.0;
+        double Wn[4], rn[4], Wa[4], ra[4];
+        size_t nn = 0, na = 0;
+        ds_meanfield_rotating_states(2.0 * 49.0 / 50.0, &d, 4, Wn, rn, &nn);
+        ds_meanfield_rotating_states(2.0, &d, 4, Wa, ra, &na);
+        ok &= nn == 1 && na == 1 && spread[0] < 1e-9;
+        double vN = Wn[0] * rn[0], vA = Wa[0] * ra[0];
+        double xs = (4.0 * sp[1] - sp[0]) / 3.0, xf = (4.0 * fr[1] - fr[0]) / 3.0;
+        snprintf(name, sizeof name,
+                 "sigma=0 swarm N=50 a=2 tau=2 collapsed: speed %.6f freq %.6f vs mean field "
+                 "a(N-1)/N %.6f %.6f",
+                 sp[0], fr[0], vN, Wn[0]);
+        tu_check(ok && fabs(sp[0] - vN) < 3e-4 * vN && fabs(fr[0] - Wn[0]) < 3e-4 * Wn[0] &&
+                     fabs(xs - vN) < 3e-6 && fabs(xf - Wn[0]) < 3e-6,
+                 name, "dt 0.01: %.3g %.3g; extrapolated %.3g %.3g", sp[0] - vN, fr[0] - Wn[0],
+                 xs - vN, xf - Wn[0]);
+        tu_check(ok && fabs(sp[0] - vA) > 5e-3 && fabs(fr[0] - Wa[0]) > 5e-3,
+                 "the same swarm is not the mean field with coupling a (N-1)/N -> 1",
+                 "speed %.6f vs %.6f, freq %.6f vs %.6f", sp[0], vA, fr[0], Wa[0]);
     }
     /* Translating: linear R is reproduced exactly by the scheme (hats integrate linear functions
      * exactly, Heun is exact for constant V), so only the decay of the transient remains. */
@@ -106,6 +319,7 @@ int main(void) {
         tu_check(fabs(rate - re) < 2e-3, name, "difference %.3g", rate - re);
         ds_meanfield_free(m);
     }
+    h5_case();
     {
         ds_meanfield_params p = ds_meanfield_params_default();
         ds_meanfield *m = (ds_meanfield *)&p;

@@ -62,10 +62,16 @@ int main(void) {
             worst = fmax(worst, r.residual[k] / (1 + cabs(r.root[k]) * cabs(r.root[k])));
         }
         int w = winding(&p.delay, p.a, x0, r.bound + 1, y1);
-        snprintf(name, sizeof name, "a=%g mu=%g sigma=%g: %d roots inside, winding %d, %d unstable",
-                 p.a, p.delay.mu, p.delay.sigma, inside, w, r.unstable);
-        tu_check(st == DS_OK && w == inside && cabs(r.trivial) < 1e-10 && worst < 1e-13, name,
-                 "st %d residual %.3g trivial %.3g", st, worst, cabs(r.trivial));
+        /* The unstable count itself, by the library's argument-principle count on the rectangle
+         * Re in (1e-7, R + 1), |Im| < R + 1 (every unstable root lies in |lambda| <= R). */
+        int wu = -1;
+        ds_status sw = ds_char_eq_count_zeros(&p.delay, p.a, 1e-7, r.bound + 1, y1, &wu);
+        snprintf(name, sizeof name,
+                 "a=%g mu=%g sigma=%g: %d roots inside, winding %d; %d unstable, winding %d", p.a,
+                 p.delay.mu, p.delay.sigma, inside, w, r.unstable, wu);
+        tu_check(st == DS_OK && w == inside && sw == DS_OK && wu == r.unstable &&
+                     cabs(r.trivial) < 1e-10 && worst < 1e-13,
+                 name, "st %d residual %.3g trivial %.3g", st, worst, cabs(r.trivial));
     }
     /* Crossing an exact Hopf curve at fixed a changes the count by two (a conjugate pair); the
      * step 2e-3 mu is far below the distance to other curves at the sampled points. */
@@ -103,6 +109,30 @@ int main(void) {
                  tried, sig[i]);
         tu_check(ok && tried > 5, name, "mismatch");
         ds_bifurcation_free(b);
+    }
+    /* The count can tell: a = 0.8, tau = 1 fixed has one real unstable root (a E[tau] < 1, so
+     * D'(0) < 0 and D -> +inf); a rectangle around it counts 1, one beside it 0, one through the
+     * trivial root lambda = 0 is refused as ambiguous, and bad arguments are refused. */
+    {
+        ds_delay_dist d = ds__gauss(1, 0, 0, INFINITY);
+        ds_stability_params p = ds_stability_params_default();
+        p.a = 0.8;
+        p.delay = d;
+        ds_stability_result r;
+        ds_stability_compute(&p, &r);
+        double x = creal(r.root[0]);
+        int in = -1, out = -1, on = -1, bad = -1;
+        ds_status s1 = ds_char_eq_count_zeros(&d, 0.8, x - 0.05, x + 0.05, 0.05, &in);
+        ds_status s2 = ds_char_eq_count_zeros(&d, 0.8, x + 0.05, x + 0.5, 0.5, &out);
+        ds_status s3 = ds_char_eq_count_zeros(&d, 0.8, 0.0, 1.0, 1.0, &on);
+        ds_status s4 = ds_char_eq_count_zeros(&d, 0.8, 1.0, 0.5, 1.0, &bad);
+        snprintf(name, sizeof name,
+                 "argument principle: root %.4f counted 1 (%d), 0 beside it (%d), contour through "
+                 "0 refused",
+                 x, in, out);
+        tu_check(r.unstable == 1 && fabs(cimag(r.root[0])) < 1e-12 && s1 == DS_OK && in == 1 &&
+                     s2 == DS_OK && out == 0 && s3 == DS_ERR_NOT_FOUND && s4 == DS_ERR_INVALID,
+                 name, "statuses %d %d %d %d", s1, s2, s3, s4);
     }
     ds_stability_params bad = ds_stability_params_default();
     bad.a = NAN;

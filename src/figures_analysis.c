@@ -1,0 +1,605 @@
+/*
+ * figures_analysis.c - the figures of the mean-field analysis, drawn through the ds__fig layer
+ * (plot.h): the paper's bifurcation figure (ds_plot_bifurcation), the coloured map of
+ * unstable-root counts with the curves over it (ds_plot_stability_map), and a mean-field run
+ * (ds_plot_meanfield).
+ *
+ * plot.h has no filled rectangle, so the cells of the map (and the swatches of its legend) are
+ * filled by a zigzag polyline whose rows are one pixel apart, narrower than the line width; the
+ * rows overlap into a solid area in PNG, SVG and PDF alike.
+ */
+#include "analysis.h"
+#include "plot.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Line styles of the curves: the paper's approximation solid and dark, the exact transform
+ * dashed and lighter, one hue per kind of bifurcation. */
+#define C_HOPF ((ds__colour){0, 40, 210})
+#define C_HOPF_EXACT ((ds__colour){70, 150, 255})
+#define C_PITCH ((ds__colour){215, 0, 0})
+#define C_PITCH_EXACT ((ds__colour){255, 120, 110})
+#define C_GLOBAL ((ds__colour){0, 140, 0})
+#define C_GLOBAL_EXACT ((ds__colour){100, 200, 100})
+#define C_ZFH DS__BLACK
+#define C_ZFH_EXACT ((ds__colour){255, 140, 0})
+#define C_LIGHT ((ds__colour){160, 175, 200})
+
+#define BIF_PANEL_W 680
+#define BIF_PANEL_H 640
+#define MAP_W 760
+#define MAP_H 640
+#define MF_W 1100
+#define MF_H 520
+/* Legend rows, in text line heights. */
+#define LEG_ROW 1.45
+/* Most of a panel's height kept free of data at the top for the legend. */
+#define BIF_BAND 0.30
+/* Most points of a polyline drawn for a mean-field run (longer runs are thinned). */
+#define MF_MAX_POINTS 200000
+
+static const char *const MU_LABEL = "#gm#d#gt#u  (= #gt#d0#u)";
+
+/* ---------------------------------------------------------------- helpers */
+
+/* The current panel's window and its size in pixels, to place things in pixels. */
+typedef struct {
+    double x0, x1, y0, y1; /* window */
+    double w, h, line;     /* box in pixels, text line height in pixels */
+} panel_geom;
+
+static double gx(const panel_geom *g, double fx) {
+    return g->x0 + fx * (g->x1 - g->x0);
+}
+
+static double gy(const panel_geom *g, double fy) {
+    return g->y0 + fy * (g->y1 - g->y0);
+}
+
+/* Fills the rectangle [x0, x1] x [y0, y1] (world) with c: a zigzag of horizontal rows half a
+ * pixel apart (antialiased rows one pixel apart leave faint stripes). The stroke reaches half a
+ * line width (under a pixel) beyond the rectangle; neighbouring cells drawn later cover it. */
+static ds_status fill_rect(ds__fig *fig, const panel_geom *g, double x0, double x1, double y0,
+                           double y1, ds__colour c) {
+    const double px = (g->x1 - g->x0) / g->w, py = (g->y1 - g->y0) / g->h;
+    double ix0 = x0 + 0.5 * px, ix1 = x1 - 0.5 * px, iy0 = y0 + 0.5 * py, iy1 = y1 - 0.5 * py;
+    double *buf = NULL;
+    ds_status st = DS_OK;
+    if (ix1 < ix0)
+        ix0 = ix1 = 0.5 * (x0 + x1);
+    if (iy1 < iy0)
+        iy0 = iy1 = 0.5 * (y0 + y1);
+    size_t rows = (size_t)ceil((iy1 - iy0) / (0.5 * py)) + 1;
+    buf = malloc(4 * rows * sizeof *buf);
+    if (!buf) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    double *xs = buf, *ys = buf + 2 * rows;
+    for (size_t r = 0; r < rows; r++) {
+        double y = rows > 1 ? iy0 + (iy1 - iy0) * (double)r / (double)(rows - 1) : iy0;
+        int flip = r % 2;
+        xs[2 * r] = flip ? ix1 : ix0;
+        xs[2 * r + 1] = flip ? ix0 : ix1;
+        ys[2 * r] = ys[2 * r + 1] = y;
+    }
+    st = ds__fig_line(fig, 2 * rows, xs, ys, c, 0);
+cleanup:
+    free(buf);
+    return st;
+}
+
+/* A legend entry at panel fractions (fx, fy): a short line (or a disc when disc > 0, or a filled
+ * square when swatch) and its label to the right. */
+typedef enum { KEY_LINE, KEY_DASHED, KEY_DISC, KEY_SWATCH } key_kind;
+
+static ds_status legend_entry(ds__fig *fig, const panel_geom *g, double fx, double fy,
+                              key_kind kind, ds__colour c, double size, const char *label) {
+    const double len = 2.4 * g->line / g->w; /* key length as a fraction of the box */
+    double x[2] = {gx(g, fx), gx(g, fx + len)}, y[2] = {gy(g, fy), gy(g, fy)};
+    ds_status st = DS_OK;
+    if (kind == KEY_LINE || kind == KEY_DASHED) {
+        st = ds__fig_line(fig, 2, x, y, c, kind == KEY_DASHED);
+    } else if (kind == KEY_DISC) {
+        double cx = 0.5 * (x[0] + x[1]);
+        st = ds__fig_points(fig, 1, &cx, y, c, size);
+    } else {
+        double hx = 0.45 * g->line / g->w, hy = 0.45 * g->line / g->h, cx = fx + 0.5 * len;
+        st = fill_rect(fig, g, gx(g, cx - hx), gx(g, cx + hx), gy(g, fy - hy), gy(g, fy + hy), c);
+        if (st == DS_OK) {
+            double bx[5] = {gx(g, cx - hx), gx(g, cx + hx), gx(g, cx + hx), gx(g, cx - hx),
+                            gx(g, cx - hx)};
+            double by[5] = {gy(g, fy - hy), gy(g, fy - hy), gy(g, fy + hy), gy(g, fy + hy),
+                            gy(g, fy - hy)};
+            st = ds__fig_line(fig, 5, bx, by, DS__GREY, 0);
+        }
+    }
+    if (st == DS_OK)
+        st = ds__fig_text(fig, DS__COORD_PANEL, fx + len + 0.6 * g->line / g->w, fy, 0.0, label,
+                          DS__BLACK);
+    return st;
+}
+
+static ds_status draw_curve(ds__fig *fig, const ds_curve *c, ds__colour col, int dashed, double *xs,
+                            double *ys) {
+    for (size_t q = 0; q < c->count; q++) {
+        xs[q] = c->pts[q].a;
+        ys[q] = c->pts[q].mu;
+    }
+    return ds__fig_line(fig, c->count, xs, ys, col, dashed);
+}
+
+/* Scratch for the largest curve of the given bifurcations. */
+static ds_status curve_scratch(const ds_bifurcation *const *b, size_t count, double **buf,
+                               size_t *cap) {
+    size_t most = 2;
+    for (size_t i = 0; i < count; i++)
+        for (size_t k = 0; k < ds_bifurcation_curve_count(b[i]); k++)
+            if (ds_bifurcation_curve(b[i], k)->count > most)
+                most = ds_bifurcation_curve(b[i], k)->count;
+    *buf = malloc(2 * most * sizeof **buf);
+    *cap = most;
+    return *buf ? DS_OK : DS_ERR_NOMEM;
+}
+
+static int size_ok(int w, int h) {
+    return w >= 0 && h >= 0 && w <= DS__FIG_MAX_SIZE && h <= DS__FIG_MAX_SIZE;
+}
+
+/* ---------------------------------------------------------------- bifurcation figure */
+
+/* Draws every curve of b of the kinds in kinds[] with the given styles. */
+static ds_status draw_kinds(ds__fig *fig, const ds_bifurcation *b, ds_curve_kind kind,
+                            ds__colour col, int dashed, double *xs, double *ys) {
+    ds_status st = DS_OK;
+    for (size_t k = 0; k < ds_bifurcation_curve_count(b) && st == DS_OK; k++) {
+        const ds_curve *c = ds_bifurcation_curve(b, k);
+        if (c->kind == kind)
+            st = draw_curve(fig, c, col, dashed, xs, ys);
+    }
+    return st;
+}
+
+static ds_status zfh_marks(ds__fig *fig, const ds_bifurcation_params *bp, double xmax, double ymax,
+                           double dot) {
+    ds_zfh za, ze;
+    ds_status st = DS_OK;
+    if (ds_zfh_exact(bp->sigma, bp->lower, bp->upper, &ze) == DS_OK)
+        for (int k = 0; k < ze.count && st == DS_OK; k++)
+            if (ze.a[k] <= xmax && ze.mu[k] <= ymax)
+                st = ds__fig_points(fig, 1, &ze.a[k], &ze.mu[k], C_ZFH_EXACT, dot * 1.5);
+    if (st == DS_OK && ds_zfh_approx(bp->sigma, &za) == DS_OK)
+        for (int k = 0; k < za.count && st == DS_OK; k++)
+            if (za.a[k] <= xmax && za.mu[k] <= ymax)
+                st = ds__fig_points(fig, 1, &za.a[k], &za.mu[k], C_ZFH, dot);
+    return st;
+}
+
+/* The legend: which 0 lists the paper's approximation (solid), 1 the exact transform (dashed),
+ * each in one column of a panel's band; 2 both, side by side with shorter labels (a figure of
+ * one panel). */
+static ds_status bif_legend(ds__fig *fig, const panel_geom *g, double dot, int which) {
+    const struct {
+        key_kind kind;
+        ds__colour c;
+        const char *label, *brief;
+    } rows[2][4] = {
+        {{KEY_LINE, C_HOPF, "Hopf, Eq. (hopf)", "Hopf, Eq. (hopf)"},
+         {KEY_LINE, C_PITCH, "pitchfork a#gm = 1", "a#gm = 1"},
+         {KEY_LINE, C_GLOBAL, "global a(#gm#u2#d + #gs#u2#d) = 2", "a(#gm#u2#d + #gs#u2#d) = 2"},
+         {KEY_DISC, C_ZFH, "ZFH points (a#d±#u, 1/a#d±#u)", "ZFH"}},
+        {{KEY_DASHED, C_HOPF_EXACT, "Hopf, exact transform", "Hopf, exact"},
+         {KEY_DASHED, C_PITCH_EXACT, "pitchfork aE[#gt] = 1", "aE[#gt] = 1"},
+         {KEY_DASHED, C_GLOBAL_EXACT, "global aE[#gt#u2#d] = 2", "aE[#gt#u2#d] = 2"},
+         {KEY_DISC, C_ZFH_EXACT, "ZFH points, exact", "ZFH, exact"}}};
+    ds_status st = DS_OK;
+    for (int col = 0; col < 2 && st == DS_OK; col++) {
+        if (which != 2 && which != col)
+            continue;
+        double fx = which == 2 && col == 1 ? 0.55 : 0.03;
+        for (int i = 0; i < 4 && st == DS_OK; i++) {
+            double fy = 1.0 - (0.8 + LEG_ROW * (double)i) * g->line / g->h;
+            st = legend_entry(fig, g, fx, fy, rows[col][i].kind, rows[col][i].c,
+                              col == 1 ? 1.5 * dot : dot,
+                              which == 2 ? rows[col][i].brief : rows[col][i].label);
+        }
+    }
+    return st;
+}
+
+ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *panels, size_t count,
+                              int width, int height) {
+    ds__fig *fig = NULL;
+    double *buf = NULL;
+    size_t cap = 0;
+    ds_status st = DS_OK;
+    if (!path || !panels || count == 0 || count > DS__FIG_MAX_PANELS || !size_ok(width, height)) {
+        st = DS_ERR_INVALID;
+        goto cleanup;
+    }
+    for (size_t i = 0; i < count; i++)
+        if (!panels[i]) {
+            st = DS_ERR_INVALID;
+            goto cleanup;
+        }
+    /* PLplot sizes text by the page, not by the panel: four panels in one row would leave each
+     * a sliver between its labels, so more than two panels go into a grid of about as many
+     * columns as rows, filled row by row. */
+    int cols = count <= 2 ? (int)count : (int)ceil(sqrt((double)count));
+    int rows = ((int)count + cols - 1) / cols;
+    if (width == 0)
+        width = BIF_PANEL_W * cols;
+    if (height == 0)
+        height = BIF_PANEL_H * rows;
+    st = curve_scratch(panels, count, &buf, &cap);
+    if (st == DS_OK)
+        st = ds__fig_open(&fig, path, width, height, cols, rows);
+    double *xs = buf, *ys = buf + cap;
+    for (size_t i = 0; i < count && st == DS_OK; i++) {
+        const ds_bifurcation *b = panels[i];
+        ds_bifurcation_params bp;
+        double amax, mumax, xmax = 0.0;
+        panel_geom g;
+        char title[96];
+        ds_bifurcation_get_params(b, &bp);
+        ds_bifurcation_box(b, &amax, &mumax);
+        /* The abscissa ends where this panel's curves and ZFH points end (the paper's "change of
+         * scale in the abscissae"), the ordinate at the box; the band above holds the legend. */
+        for (size_t k = 0; k < ds_bifurcation_curve_count(b); k++) {
+            const ds_curve *c = ds_bifurcation_curve(b, k);
+            for (size_t q = 0; q < c->count; q++)
+                xmax = fmax(xmax, c->pts[q].a);
+        }
+        ds_zfh z;
+        if (ds_zfh_approx(bp.sigma, &z) == DS_OK)
+            for (int k = 0; k < z.count; k++)
+                if (z.a[k] <= amax)
+                    xmax = fmax(xmax, z.a[k]);
+        if (!(xmax > 0.0))
+            xmax = amax;
+        xmax = fmin(amax, 1.02 * xmax);
+        if (bp.sigma == 0.0)
+            snprintf(title, sizeof title, "(%c)  #gs#d#gt#u = 0", (int)('a' + i % 26));
+        else
+            snprintf(title, sizeof title, "(%c)  #gs#d#gt#u = %g", (int)('a' + i % 26), bp.sigma);
+        st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
+        g.x0 = 0.0;
+        g.x1 = xmax;
+        g.y0 = 0.0;
+        g.y1 = mumax / (1.0 - fmin(BIF_BAND, (1.0 + 4.0 * LEG_ROW) * g.line / g.h));
+        if (st == DS_OK)
+            st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a", MU_LABEL, title, 0);
+        /* Faint line under the legend band: the top of the computed box. */
+        double bx[2] = {0.0, xmax}, by[2] = {mumax, mumax};
+        if (st == DS_OK)
+            st = ds__fig_line(fig, 2, bx, by, (ds__colour){215, 215, 215}, 0);
+        if (st == DS_OK)
+            st = draw_kinds(fig, b, DS_CURVE_GLOBAL_APPROX, C_GLOBAL, 0, xs, ys);
+        if (st == DS_OK)
+            st = draw_kinds(fig, b, DS_CURVE_GLOBAL, C_GLOBAL_EXACT, 1, xs, ys);
+        if (st == DS_OK)
+            st = draw_kinds(fig, b, DS_CURVE_PITCHFORK_APPROX, C_PITCH, 0, xs, ys);
+        if (st == DS_OK)
+            st = draw_kinds(fig, b, DS_CURVE_PITCHFORK, C_PITCH_EXACT, 1, xs, ys);
+        if (st == DS_OK)
+            st = draw_kinds(fig, b, DS_CURVE_HOPF, C_HOPF, 0, xs, ys);
+        if (st == DS_OK)
+            st = draw_kinds(fig, b, DS_CURVE_HOPF_EXACT, C_HOPF_EXACT, 1, xs, ys);
+        double dot = fmax(6.0, 0.018 * fmin(g.w, g.h));
+        if (st == DS_OK)
+            st = zfh_marks(fig, &bp, xmax, mumax, dot);
+        if (st == DS_OK && bp.sigma >= 1.0)
+            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5 * mumax / g.y1, 0.5,
+                              "Eq. (hopf) has no curves for #gs#d#gt#u ≥ 1", DS__BLACK);
+        /* The two halves of the legend in the first two panels' bands, or both in the one. */
+        if (st == DS_OK && i < 2)
+            st = bif_legend(fig, &g, dot, count == 1 ? 2 : (int)i);
+    }
+    if (st == DS_OK) {
+        st = ds__fig_close(fig, 1);
+        fig = NULL;
+    }
+cleanup:
+    (void)ds__fig_close(fig, 0);
+    free(buf);
+    return st;
+}
+
+/* ---------------------------------------------------------------- stability map */
+
+/* Colours of 0, 1, ..., 7+ unstable roots: a light sequential scale without blue or red, so
+ * that the curves drawn over it stand out. */
+static const ds__colour MAP_COLOURS[] = {{255, 255, 255}, {222, 222, 222}, {254, 227, 130},
+                                         {250, 190, 90},  {235, 150, 95},  {205, 160, 200},
+                                         {165, 125, 190}, {125, 95, 160}};
+#define MAP_NCOL ((int)(sizeof MAP_COLOURS / sizeof MAP_COLOURS[0]))
+
+/* Cell edges of grid values v[0..n-1] (ascending): halfway to each neighbour, and half a spacing
+ * beyond the ends (a unit cell around a single value). */
+static void cell_edges(size_t n, const double *v, double *e) {
+    for (size_t k = 1; k < n; k++)
+        e[k] = 0.5 * (v[k - 1] + v[k]);
+    if (n == 1) {
+        double h = fabs(v[0]) > 0.0 ? 0.5 * fabs(v[0]) : 0.5;
+        e[0] = v[0] - h;
+        e[1] = v[0] + h;
+        return;
+    }
+    e[0] = v[0] - 0.5 * (v[1] - v[0]);
+    e[n] = v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]);
+}
+
+static ds_status check_map(const char *path, const ds_stability_map_plot *p) {
+    if (!path || !p || p->na == 0 || p->nmu == 0 || !p->a || !p->mu || !p->unstable ||
+        p->na > 100000 || p->nmu > 100000 || !size_ok(p->width, p->height) || !isfinite(p->sigma))
+        return DS_ERR_INVALID;
+    for (size_t k = 0; k < p->na; k++)
+        if (!isfinite(p->a[k]) || (k > 0 && !(p->a[k] > p->a[k - 1])))
+            return DS_ERR_INVALID;
+    for (size_t i = 0; i < p->nmu; i++)
+        if (!isfinite(p->mu[i]) || (i > 0 && !(p->mu[i] > p->mu[i - 1])))
+            return DS_ERR_INVALID;
+    for (size_t q = 0; q < p->na * p->nmu; q++)
+        if (p->unstable[q] < 0)
+            return DS_ERR_INVALID;
+    return DS_OK;
+}
+
+static ds_status map_legend(ds__fig *fig, const panel_geom *g, const int *present) {
+    char label[32];
+    double fy = 1.0 - 0.9 * g->line / g->h, fx = 0.02;
+    ds_status st = ds__fig_text(fig, DS__COORD_PANEL, fx, fy, 0.0, "unstable roots:", DS__BLACK);
+    fx += 10.5 * g->line / g->w;
+    for (int c = 0; c < MAP_NCOL && st == DS_OK; c++) {
+        if (!present[c])
+            continue;
+        snprintf(label, sizeof label, c == MAP_NCOL - 1 ? "≥%d" : "%d", c);
+        st = legend_entry(fig, g, fx, fy, KEY_SWATCH, MAP_COLOURS[c], 0.0, label);
+        fx += (c == MAP_NCOL - 1 ? 5.6 : 4.6) * g->line / g->w;
+    }
+    if (st == DS_OK) {
+        double fy2 = fy - LEG_ROW * g->line / g->h;
+        st = legend_entry(fig, g, 0.02, fy2, KEY_LINE, C_HOPF, 0.0, "Hopf, exact transform");
+        if (st == DS_OK)
+            st = legend_entry(fig, g, 0.50, fy2, KEY_LINE, C_PITCH, 0.0, "pitchfork aE[#gt] = 1");
+    }
+    return st;
+}
+
+ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *plot) {
+    ds__fig *fig = NULL;
+    double *ea = NULL, *em = NULL, *buf = NULL;
+    size_t cap = 0;
+    int present[MAP_NCOL] = {0};
+    panel_geom g;
+    char title[96];
+    ds_status st = check_map(path, plot);
+    if (st != DS_OK)
+        goto cleanup;
+    const size_t na = plot->na, nm = plot->nmu;
+    ea = malloc((na + 1) * sizeof *ea);
+    em = malloc((nm + 1) * sizeof *em);
+    if (!ea || !em) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    cell_edges(na, plot->a, ea);
+    cell_edges(nm, plot->mu, em);
+    for (size_t q = 0; q < na * nm; q++)
+        present[plot->unstable[q] < MAP_NCOL ? plot->unstable[q] : MAP_NCOL - 1] = 1;
+    if (plot->bif)
+        st = curve_scratch(&plot->bif, 1, &buf, &cap);
+    if (st == DS_OK)
+        st = ds__fig_open(&fig, path, plot->width ? plot->width : MAP_W,
+                          plot->height ? plot->height : MAP_H, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
+    if (st != DS_OK)
+        goto cleanup;
+    /* Two legend rows above the map. */
+    double band = fmin(0.4, (0.9 + 2.2 * LEG_ROW) * g.line / g.h);
+    g.x0 = ea[0];
+    g.x1 = ea[na];
+    g.y0 = em[0];
+    g.y1 = em[0] + (em[nm] - em[0]) / (1.0 - band);
+    snprintf(title, sizeof title, "Unstable roots of D(#gl),  #gs#d#gt#u = %g", plot->sigma);
+    st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a", MU_LABEL, title, 0);
+    /* Runs of equal counts along each row of cells, each filled at once. */
+    for (size_t i = 0; i < nm && st == DS_OK; i++) {
+        size_t k = 0;
+        while (k < na && st == DS_OK) {
+            int c = plot->unstable[i * na + k];
+            size_t e = k + 1;
+            while (e < na && plot->unstable[i * na + e] == c)
+                e++;
+            st = fill_rect(fig, &g, ea[k], ea[e], em[i], em[i + 1],
+                           MAP_COLOURS[c < MAP_NCOL ? c : MAP_NCOL - 1]);
+            k = e;
+        }
+    }
+    if (st == DS_OK) {
+        double bx[2] = {g.x0, g.x1}, by[2] = {em[nm], em[nm]};
+        st = ds__fig_line(fig, 2, bx, by, DS__GREY, 0);
+    }
+    if (plot->bif) {
+        double *xs = buf, *ys = buf + cap;
+        if (st == DS_OK)
+            st = draw_kinds(fig, plot->bif, DS_CURVE_HOPF_EXACT, C_HOPF, 0, xs, ys);
+        if (st == DS_OK)
+            st = draw_kinds(fig, plot->bif, DS_CURVE_PITCHFORK, C_PITCH, 0, xs, ys);
+    }
+    if (st == DS_OK)
+        st = map_legend(fig, &g, present);
+    if (st == DS_OK) {
+        st = ds__fig_close(fig, 1);
+        fig = NULL;
+    }
+cleanup:
+    (void)ds__fig_close(fig, 0);
+    free(ea);
+    free(em);
+    free(buf);
+    return st;
+}
+
+/* ---------------------------------------------------------------- mean-field run */
+
+/* The closed-form speed of the state the run ended in (translating: sqrt(1 - a E[tau]);
+ * rotating: r W of the closed-form state nearest the measured frequency), NaN if none. */
+static double closed_speed(const ds_meanfield_params *p, const ds_meanfield_summary *sm) {
+    if (sm->state == DS_STATE_TRANSLATING)
+        return ds_meanfield_translating_speed(p->a, &p->delay);
+    if (sm->state != DS_STATE_ROTATING)
+        return NAN;
+    double W[8], r[8], best = NAN, gap = HUGE_VAL;
+    size_t n = 0;
+    if (ds_meanfield_rotating_states(p->a, &p->delay, 8, W, r, &n) != DS_OK)
+        return NAN;
+    for (size_t k = 0; k < n; k++)
+        if (fabs(W[k] - fabs(sm->frequency)) < gap) {
+            gap = fabs(W[k] - fabs(sm->frequency));
+            best = W[k] * r[k];
+        }
+    return best;
+}
+
+static const char *state_word(ds_state s) {
+    return s == DS_STATE_UNCLASSIFIED ? "unclassified" : ds_state_name(s);
+}
+
+ds_status ds_plot_meanfield(const char *path, const ds_meanfield *m, int width, int height) {
+    ds__fig *fig = NULL;
+    double *buf = NULL;
+    const double *R, *V;
+    ds_meanfield_params p;
+    ds_meanfield_summary sm;
+    panel_geom g;
+    char title[160], label[96];
+    ds_status st = DS_OK;
+    if (!path || !m || !size_ok(width, height)) {
+        st = DS_ERR_INVALID;
+        goto cleanup;
+    }
+    size_t n = ds_meanfield_samples(m, &R, &V);
+    double dt = ds_meanfield_dt(m);
+    ds_meanfield_get_params(m, &p);
+    st = ds_meanfield_summarize(m, &sm);
+    if (st != DS_OK)
+        goto cleanup; /* too short to draw */
+    size_t stride = (n + MF_MAX_POINTS - 1) / MF_MAX_POINTS, np = (n - 1) / stride + 2;
+    buf = malloc(4 * np * sizeof *buf);
+    if (!buf) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    double *xs = buf, *ys = buf + np, *ts = buf + 2 * np, *vs = buf + 3 * np;
+    size_t cnt = 0, kw = (size_t)ceil(sm.t1 / dt - 1e-9), cw = 0;
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL, vmax = 0.0;
+    for (size_t k = 0; k < n; k += stride) {
+        if (cw == 0 && k >= kw)
+            cw = cnt;
+        xs[cnt] = R[2 * k];
+        ys[cnt] = R[2 * k + 1];
+        ts[cnt] = (double)k * dt;
+        vs[cnt] = hypot(V[2 * k], V[2 * k + 1]);
+        cnt++;
+    }
+    if ((n - 1) % stride != 0) { /* always end on the last sample */
+        xs[cnt] = R[2 * (n - 1)];
+        ys[cnt] = R[2 * (n - 1) + 1];
+        ts[cnt] = (double)(n - 1) * dt;
+        vs[cnt] = hypot(V[2 * (n - 1)], V[2 * (n - 1) + 1]);
+        cnt++;
+    }
+    for (size_t q = 0; q < cnt; q++) {
+        if (!isfinite(xs[q]) || !isfinite(ys[q]) || !isfinite(vs[q])) {
+            cnt = q; /* a diverged run: draw what is finite */
+            break;
+        }
+        x0 = fmin(x0, xs[q]);
+        x1 = fmax(x1, xs[q]);
+        y0 = fmin(y0, ys[q]);
+        y1 = fmax(y1, ys[q]);
+        vmax = fmax(vmax, vs[q]);
+    }
+    if (cnt < 2) {
+        st = DS_ERR_STATE;
+        goto cleanup;
+    }
+    if (cw == 0 || cw >= cnt)
+        cw = cnt - 1;
+    double span = fmax(fmax(x1 - x0, y1 - y0), 1e-6 * (1.0 + fmax(fabs(x0), fabs(y0))));
+    double pad = 0.08 * span, cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), half = 0.5 * span + pad;
+    int w = width ? width : MF_W, h = height ? height : MF_H;
+    st = ds__fig_open(&fig, path, w, h, 2, 1);
+    if (st == DS_OK)
+        st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
+    if (st != DS_OK)
+        goto cleanup;
+    /* Left: the path in the plane. The window has the box's shape, so that equal aspect fills
+     * the box, and holds the square around the path below a band for the legend. */
+    double aspect = g.h / g.w, band = fmin(0.3, (0.9 + 2.0 * LEG_ROW) * g.line / g.h);
+    double ht = fmax(2.0 * half / (1.0 - band), 2.0 * half * aspect), wt = ht / aspect;
+    g.x0 = cx - 0.5 * wt;
+    g.x1 = cx + 0.5 * wt;
+    g.y0 = cy - 0.5 * ht * (1.0 - band);
+    g.y1 = g.y0 + ht;
+    snprintf(title, sizeof title, "R(t):  a = %g, #gm = %g, #gs = %g  (%s)", p.a, p.delay.mu,
+             p.delay.sigma, state_word(sm.state));
+    st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "x", "y", title, 1);
+    if (st == DS_OK)
+        st = ds__fig_line(fig, cw + 1, xs, ys, C_LIGHT, 0);
+    if (st == DS_OK)
+        st = ds__fig_line(fig, cnt - cw, xs + cw, ys + cw, C_HOPF, 0);
+    double dot = fmax(6.0, 0.016 * fmin(g.w, g.h));
+    if (st == DS_OK)
+        st = ds__fig_points(fig, 1, xs, ys, (ds__colour){0, 160, 0}, dot);
+    if (st == DS_OK)
+        st = ds__fig_points(fig, 1, xs + cnt - 1, ys + cnt - 1, C_PITCH, dot);
+    if (st == DS_OK) {
+        double fy = 1.0 - 0.9 * g.line / g.h;
+        st = legend_entry(fig, &g, 0.03, fy, KEY_DISC, (ds__colour){0, 160, 0}, dot, "R(0)");
+        if (st == DS_OK)
+            st = legend_entry(fig, &g, 0.36, fy, KEY_DISC, C_PITCH, dot, "R(t#dend#u)");
+        snprintf(label, sizeof label, "t ∈ [%g, %g]", sm.t1, sm.t2);
+        if (st == DS_OK)
+            st = legend_entry(fig, &g, 0.03, fy - LEG_ROW * g.line / g.h, KEY_LINE, C_HOPF, 0.0,
+                              label);
+    }
+    /* Right: the speed against t, with the closed form of the final state. */
+    double vc = closed_speed(&p, &sm), top = fmax(vmax, isfinite(vc) ? vc : 0.0);
+    if (!(top > 0.0))
+        top = 1.0;
+    panel_geom g2;
+    if (st == DS_OK)
+        st = ds__fig_next_panel_size(fig, &g2.w, &g2.h, &g2.line);
+    g2.x0 = 0.0;
+    g2.x1 = ts[cnt - 1] > 0.0 ? ts[cnt - 1] : 1.0;
+    g2.y0 = 0.0;
+    g2.y1 = 1.12 * top / (1.0 - fmin(0.3, (0.9 + LEG_ROW) * g2.line / g2.h));
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, g2.x0, g2.x1, g2.y0, g2.y1, "t", "|R'(t)|",
+                           "speed of the mean field", 0);
+    if (st == DS_OK)
+        st = ds__fig_line(fig, cnt, ts, vs, C_HOPF, 0);
+    if (st == DS_OK && isfinite(vc)) {
+        double lx[2] = {g2.x0, g2.x1}, ly[2] = {vc, vc};
+        st = ds__fig_line(fig, 2, lx, ly, C_PITCH, 1);
+        snprintf(label, sizeof label, "closed form %s = %.5g",
+                 sm.state == DS_STATE_ROTATING ? "r#gW" : "(1 - aE[#gt])#u1/2#d", vc);
+        if (st == DS_OK)
+            st = legend_entry(fig, &g2, 0.03, 1.0 - 0.9 * g2.line / g2.h, KEY_DASHED, C_PITCH, 0.0,
+                              label);
+    }
+    if (st == DS_OK) {
+        st = ds__fig_close(fig, 1);
+        fig = NULL;
+    }
+cleanup:
+    (void)ds__fig_close(fig, 0);
+    free(buf);
+    return st;
+}
