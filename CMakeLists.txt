@@ -78,6 +78,10 @@ foreach(sh ${DS_SHELL_TESTS})
   add_test(NAME ${name} COMMAND bash ${sh} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
                        "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR};DS_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  # The report test measures the paper's time budget: it must not share the cores.
+  if(name STREQUAL "report_paper")
+    set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endforeach()
 
 file(GLOB DS_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.c)

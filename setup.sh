@@ -39,14 +39,13 @@ case "${1:-run}" in
   run)
     install_missing
     build
-    mkdir -p out
-    # The main job: Fig. 1's parameters (a = 2, mu = 2, sigma = 0.15, N = 150, t = 300).
-    ./build/delayswarm simulate -N 150 -a 2 --mu 2 --sigma 0.15 --t-end 300 \
-      --output out/fig1.h5 --plot out/fig1.png --final out/fig1_final.csv --json | tee out/fig1.json
-    echo "setup: wrote out/fig1.png, out/fig1.h5, out/fig1_final.csv, out/fig1.json" >&2
+    # The main job: the paper's results in one command, quick scale (at most ~3 minutes).
+    ./build/delayswarm paper --quick --out out/
+    echo "setup: open out/index.html (every figure, the movie, the paper's results next to ours)" >&2
     ;;
   test)
-    install_missing
+    # The report test opens the generated page in Debian's headless Chromium.
+    install_missing chromium
     build
     ctest --test-dir build --output-on-failure -j"$(nproc)"
     ;;

@@ -9,6 +9,7 @@ int cmd_simulate(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
 int cmd_continue(int argc, char **argv);
+int cmd_paper(int argc, char **argv);
 int cmd_meanfield(int argc, char **argv);
 int cmd_bifurcation(int argc, char **argv);
 int cmd_stability(int argc, char **argv);

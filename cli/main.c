@@ -18,6 +18,7 @@ static const command commands[] = {
     {"sweep", cmd_sweep, "Monte Carlo over parameters x delay realisations (Fig. 2)"},
     {"merge", cmd_merge, "join the results files of a sweep's shards"},
     {"continue", cmd_continue, "continuation in sigma from near the rotating / ring state"},
+    {"paper", cmd_paper, "every figure of the paper and a report page, in one command"},
     {"meanfield", cmd_meanfield, "integrate the mean-field DDE of the centre of mass"},
     {"bifurcation", cmd_bifurcation, "pitchfork, Hopf and global curves and ZFH points"},
     {"stability", cmd_stability, "rightmost roots of the characteristic equation"},

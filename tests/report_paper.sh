@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# report_paper.sh - `delayswarm paper --quick`: finishes within its 3-minute budget, writes every
+# figure (valid PNG/PDF of the stated size, not blank), a movie, and an index.html whose table has
+# every row filled; headless Chromium loads the page with every image and the video, no console
+# errors, and saves screenshots (desktop and phone) next to the build.
+set -u
+CLI=${DS_CLI:-build/delayswarm}
+BUILD=${DS_BUILD_DIR:-build}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+out="$tmp/out"
+
+start=$(date +%s)
+"$CLI" paper --quick --out "$out" 2>"$tmp/err"
+rc=$?
+secs=$(($(date +%s) - start))
+[ $rc -eq 0 ] && ok "paper --quick exits 0 ($secs s)" || bad "paper --quick" "rc=$rc $(tail -5 "$tmp/err")"
+[ $secs -le 180 ] && ok "paper --quick within 3 minutes ($secs s)" || bad "budget" "$secs s"
+
+# PNG: signature and IHDR size; not blank: grey-level variance through ffmpeg and numpy.
+png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'; }
+check_png() {
+  local f=$1 w=$2 h=$3
+  [ -s "$f" ] || { bad "$(basename "$f")" "missing"; return; }
+  [ "$(head -c 8 "$f" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { bad "$(basename "$f")" "not a PNG"; return; }
+  local size var
+  size=$(png_size "$f")
+  var=$(ffmpeg -v error -i "$f" -f rawvideo -pix_fmt gray - 2>/dev/null |
+    /usr/bin/python3 -c 'import sys, numpy; a = numpy.frombuffer(sys.stdin.buffer.read(), numpy.uint8); print(int(a.astype(float).var()))')
+  # A white page has variance 0; one thin line across 800 px already gives ~80.
+  if [ "$size" = "$w $h" ] && [ "${var:-0}" -gt 50 ]; then ok "$(basename "$f"): PNG ${w}x${h}, variance $var"; else
+    bad "$(basename "$f")" "size $size (want $w $h), variance $var"; fi
+}
+check_png "$out/fig1.png" 1600 800
+check_png "$out/fig2a.png" 900 650
+check_png "$out/fig2b.png" 900 650
+check_png "$out/bifurcation.png" "$(png_size "$out/bifurcation.png" | cut -d' ' -f1)" "$(png_size "$out/bifurcation.png" | cut -d' ' -f2)"
+for f in fig2a.pdf fig2b.pdf; do
+  [ "$(head -c 4 "$out/$f")" = "%PDF" ] && ok "$f is a PDF" || bad "$f" "not a PDF"
+done
+dur=$(ffprobe -v error -show_entries format=duration -of csv=p=0 "$out/movie.mp4" 2>/dev/null)
+awk -v d="${dur:-0}" 'BEGIN { exit !(d > 14 && d < 16) }' && ok "movie.mp4: $dur s" || bad "movie" "duration '$dur'"
+
+# The table: one row per stated result, every cell filled.
+rows=$(grep -c '^<tr><td>' "$out/index.html")
+empty=$(grep '^<tr><td>' "$out/index.html" | grep -c '<td></td>\|<td class="[a-z]*"></td>')
+unmeasured=$(grep '^<tr><td>' "$out/index.html" | grep -c 'not measured\|not run')
+[ "$rows" -ge 11 ] && [ "$empty" -eq 0 ] && [ "$unmeasured" -eq 0 ] &&
+  ok "table: $rows rows, all filled" || bad "table" "rows $rows empty $empty unmeasured $unmeasured"
+grep -o 'src="[^"]*"\|href="[^"]*"' "$out/index.html" | sed 's/.*="\(.*\)"/\1/' | while read -r link; do
+  case "$link" in http*|/*) echo "absolute $link" ;; *) [ -e "$out/$link" ] || echo "missing $link" ;; esac
+done >"$tmp/links"
+[ ! -s "$tmp/links" ] && ok "every link is relative and exists" || bad "links" "$(cat "$tmp/links")"
+
+# Headless Chromium: every image and the video load, no console errors, screenshots.
+CHROME=$(command -v chromium || command -v chromium-browser || true)
+if [ -z "$CHROME" ]; then
+  bad "chromium" "not installed (./setup.sh test installs Debian's chromium)"
+else
+  flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run
+    --disable-background-networking --disable-component-update --disable-sync
+    --user-data-dir="$tmp/profile" --enable-logging=stderr --v=0)
+  timeout 120 "$CHROME" "${flags[@]}" --virtual-time-budget=10000 --dump-dom \
+    "file://$out/index.html?check" >"$tmp/dom" 2>"$tmp/chrome.err"
+  grep -q '<p id="check">REPORT-OK</p>' "$tmp/dom" && ok "Chromium: every image and the video load" ||
+    bad "chromium load" "$(grep -o 'REPORT-[^<]*' "$tmp/dom" | head -3) $(tail -3 "$tmp/chrome.err")"
+  if grep -i 'CONSOLE' "$tmp/chrome.err" | grep -qi 'error\|uncaught'; then
+    bad "console" "$(grep -i CONSOLE "$tmp/chrome.err" | head -3)"
+  else
+    ok "Chromium: no console errors"
+  fi
+  timeout 120 "$CHROME" "${flags[@]}" --window-size=1280,2400 --screenshot="$BUILD/report_desktop.png" \
+    "file://$out/index.html" >/dev/null 2>&1
+  timeout 120 "$CHROME" "${flags[@]}" --window-size=390,1600 --screenshot="$BUILD/report_phone.png" \
+    "file://$out/index.html" >/dev/null 2>&1
+  [ -s "$BUILD/report_desktop.png" ] && [ -s "$BUILD/report_phone.png" ] &&
+    ok "screenshots saved: $BUILD/report_desktop.png, report_phone.png" || bad "screenshots" "missing"
+fi
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
