@@ -225,10 +225,10 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
             st = DS_ERR_INVALID;
             goto cleanup;
         }
-    /* PLplot sizes text by the page, not by the panel: four panels in one row would leave each
-     * a sliver between its labels, so more than two panels go into a grid of about as many
-     * columns as rows, filled row by row. */
-    int cols = count <= 2 ? (int)count : (int)ceil(sqrt((double)count));
+    /* Side by side as in the paper. PLplot sizes text by the page, not by the panel, so the
+     * text is scaled down with the number of panels (ds__fig_text_scale) to leave each panel
+     * its plot box; beyond four panels a second row starts. */
+    int cols = count <= 4 ? (int)count : (int)ceil(sqrt((double)count));
     int rows = ((int)count + cols - 1) / cols;
     if (width == 0)
         width = BIF_PANEL_W * cols;
@@ -237,6 +237,8 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
     st = curve_scratch(panels, count, &buf, &cap);
     if (st == DS_OK)
         st = ds__fig_open(&fig, path, width, height, cols, rows);
+    if (st == DS_OK && cols > rows)
+        st = ds__fig_text_scale(fig, sqrt((double)rows / (double)cols));
     double *xs = buf, *ys = buf + cap;
     for (size_t i = 0; i < count && st == DS_OK; i++) {
         const ds_bifurcation *b = panels[i];

@@ -406,6 +406,20 @@ ds_status ds__fig_panel(ds__fig *fig, double xmin, double xmax, double ymin, dou
     return st;
 }
 
+static ds_status text_scale_body(ds__fig *fig, const void *args) {
+    (void)fig;
+    plschr(0.0, *(const double *)args);
+    return DS_OK;
+}
+
+ds_status ds__fig_text_scale(ds__fig *fig, double factor) {
+    if (fig == NULL || !isfinite(factor) || !(factor > 0.0))
+        return DS_ERR_INVALID;
+    if (fig->failed != DS_OK)
+        return DS_ERR_STATE;
+    return guarded(fig, text_scale_body, &factor);
+}
+
 struct size_args {
     double *box_w, *box_h, *line_h;
 };

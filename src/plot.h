@@ -95,6 +95,11 @@ typedef enum {
                             right */
 } ds__coord;
 
+/* Scales all later text of the figure (labels, numbers, titles, ds__fig_text) by factor (> 0;
+ * 1 = PLplot's default). PLplot sizes text by the page, not the panel, so a row of many panels
+ * needs a factor below 1 to leave each panel its plot box. */
+ds_status ds__fig_text_scale(ds__fig *fig, double factor);
+
 /* Horizontal text whose reference point (x, y) is at fraction just of its length (0 = left end,
  * 0.5 = centre, 1 = right end), vertically centred. */
 ds_status ds__fig_text(ds__fig *fig, ds__coord coord, double x, double y, double just,

@@ -47,7 +47,7 @@ plot() { # name file want_wh args...
         echo "ok   $name"; pass=$((pass+1))
     else echo "FAIL $name: rc $?, size '$(png_wh "$file" 2>/dev/null)', stderr: $(head -c 300 "$tmp/err")"; fail=$((fail+1)); fi
 }
-plot "bifurcation --plot (4 panels, 2 x 2)" "$tmp/bif.png" "1360 1280" bifurcation --n-max 1 --plot "$tmp/bif.png"
+plot "bifurcation --plot (4 panels side by side)" "$tmp/bif.png" "2720 640" bifurcation --n-max 1 --plot "$tmp/bif.png"
 plot "bifurcation --plot (1 panel)" "$tmp/bif1.png" "680 640" bifurcation --sigma 0.3 --n-max 1 --plot "$tmp/bif1.png"
 plot "stability-map --plot" "$tmp/map.png" "760 640" stability-map --sigma 0.2 -a 0.2:4:6 --mu 0.2:4:5 --plot "$tmp/map.png"
 plot "meanfield --plot" "$tmp/mf.png" "1100 520" meanfield --t-end 50 --plot "$tmp/mf.png"

@@ -180,8 +180,8 @@ static int case_bif_png(void) {
     ds_status st = ds_plot_bifurcation(p, (const ds_bifurcation *const *)bif, 4, 0, 0);
     if (st != DS_OK)
         return fail("status %s", ds_strerror(st));
-    /* Four panels: a 2 x 2 grid of 680 x 640. */
-    int ok = check_png(p, 1360, 1280, BIF_NEED, sizeof BIF_NEED / sizeof BIF_NEED[0]);
+    /* Four panels side by side, 680 x 640 each, as in the paper. */
+    int ok = check_png(p, 2720, 640, BIF_NEED, sizeof BIF_NEED / sizeof BIF_NEED[0]);
     remove(p);
     return ok;
 }
@@ -325,7 +325,8 @@ static const struct {
     const char *name;
     int (*run)(void);
 } cases[] = {
-    {"bifurcation figure: 4 panels PNG 1360 x 1280, curves and ZFH drawn", case_bif_png},
+    {"bifurcation figure: 4 panels side by side, PNG 2720 x 640, curves and ZFH drawn",
+     case_bif_png},
     {"bifurcation figure: stated size 1000 x 500, 2 panels", case_bif_stated_size},
     {"bifurcation figure: SVG", case_bif_svg},
     {"bifurcation figure: PDF", case_bif_pdf},
