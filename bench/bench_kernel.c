@@ -5,7 +5,8 @@
  *
  * A pair-step is one unordered pair {i, j} (one delay tau_ij) in one evaluation of the delayed
  * sum; each pair-step serves both directions i <- j and j <- i.
- * Usage: bench_kernel [N ...]   (default 50 150 1000); delays 2 +- 0.5, dt = 0.01.
+ * Usage: bench_kernel [N ...]   (default 50 150 1000); delays 2 +- 0.5, dt = 0.01. The last
+ * columns time every instruction-set path this CPU supports (0: not supported).
  */
 #include "internal.h"
 
@@ -64,12 +65,19 @@ static void bench(size_t n) {
     double pairs = (double)n * (double)(n - 1) / 2.0;
     /* Enough calls for ~0.3 s per kernel. */
     size_t reps = (size_t)(3e8 / pairs / 2.0) + 1;
-    double t0 = now(), sink = 0.0;
-    for (size_t r = 0; r < reps; r++) {
-        ds__pairsum(&pp, hist, r % L, out, 1);
-        sink += out[r % (2 * n)];
+    double t0, sink = 0.0, fast = 0.0, path_ns[DS__ISA_COUNT] = {0};
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__pairs_force_isa(isa))
+            continue;
+        t0 = now();
+        for (size_t r = 0; r < reps; r++) {
+            ds__pairsum(&pp, hist, r % L, out, 1);
+            sink += out[r % (2 * n)];
+        }
+        path_ns[isa] = (now() - t0) / (double)reps / pairs * 1e9;
     }
-    double fast = (now() - t0) / (double)reps / pairs * 1e9;
+    ds__pairs_force_isa(-1);
+    fast = path_ns[ds__pairs_isa()];
     size_t rreps = reps / 8 + 1;
     t0 = now();
     for (size_t r = 0; r < rreps; r++) {
@@ -93,8 +101,11 @@ static void bench(size_t n) {
         step_ns[th - 1] = (now() - t0) / (double)steps / pairs * 1e9;
         ds_swarm_free(s);
     }
-    printf("%6zu  %10.3f  %10.3f  %7.1fx  %10.3f  %10.3f  %6.2fx\n", n, fast, ref, ref / fast,
+    printf("%6zu  %10.3f  %10.3f  %7.1fx  %10.3f  %10.3f  %6.2fx", n, fast, ref, ref / fast,
            step_ns[0], step_ns[1], step_ns[0] / step_ns[1]);
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++)
+        printf("  %8.3f", path_ns[isa]);
+    printf("\n");
     if (sink == 12345.678)
         printf("#\n");
     ds__pairs_release(&pp);
@@ -106,11 +117,11 @@ static void bench(size_t n) {
 int main(int argc, char **argv) {
     char cpu[256];
     cpu_model(cpu, sizeof cpu);
-    printf("# cpu: %s\n# kernel: portable C (scalar, CMake Release -O3, -ffp-contract=off), 1 "
-           "thread unless "
-           "stated\n",
-           cpu);
-    printf("#     N  fast ns/ps   ref ns/ps    ratio  step 1T ns  step 2T ns  2T/1T\n");
+    printf("# cpu: %s\n# kernel path: %s (CMake Release -O3, -ffp-contract=off), 1 thread unless "
+           "stated; ns/ps = ns per pair-step\n",
+           cpu, ds__pairs_isa_name(ds__pairs_isa()));
+    printf("#     N  fast ns/ps   ref ns/ps    ratio  step 1T ns  step 2T ns  2T/1T  portable"
+           "      AVX2   AVX-512\n");
     if (argc > 1)
         for (int q = 1; q < argc; q++)
             bench((size_t)strtoul(argv[q], NULL, 10));

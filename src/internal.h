@@ -39,19 +39,29 @@ double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
  * interpolated through the indices k-m-2, k-m-1, k-m (nodes -2, -1, 0 relative to k-m), so the
  * stencil of evaluation index k starts at ring position head + off with head = k mod L and
  * off = L - 2 - m, always inside [0, 2L - 3].
+ *
+ * Per pair only s = tau/dt is stored (8 bytes): m = (int32)s and f = s - m are recovered exactly
+ * (s >= 0, so truncation is floor and the subtraction is exact), the same bits as storing them.
  */
+/* Below this many agents the pair sum uses a plain row kernel (see pairs.c). */
+#define DS__SMALL_N 128
+
 typedef struct {
-    size_t n;       /* agents */
-    size_t L;       /* ring slots */
-    size_t npairs;  /* n (n - 1) / 2 */
-    int32_t *off;   /* per pair (j < i, row j, i ascending): stencil offset for i <- j */
-    double *frac;   /* fraction f for i <- j */
-    int32_t *off_t; /* for j <- i when delays are asymmetric; NULL when symmetric */
-    double *frac_t;
+    size_t n;      /* agents */
+    size_t npad;   /* n rounded up to a multiple of 8: the SoA accumulators' length */
+    size_t L;      /* ring slots */
+    size_t npairs; /* n (n - 1) / 2 */
+    double *s;     /* per pair (j < i, row j, i ascending): tau_ij / dt; zero padding either side */
+    double *s_t;   /* tau_ji / dt when delays are asymmetric; NULL when symmetric */
     size_t *row_start; /* n + 1: first pair index of row j */
     size_t nchunks;    /* fixed by n alone, so sums are grouped identically for any thread count */
     size_t *chunk_row; /* nchunks + 1: rows [chunk_row[c], chunk_row[c + 1]) */
-    double *partial;   /* nchunks * n * 2 */
+    double *partial;   /* nchunks * 2 * npad: per chunk interleaved (x, y) sums */
+    double *lanes;     /* n * 32, 32-byte aligned: the SIMD kernels' row lane sums between tiles */
+    /* Small swarms only (n < DS__SMALL_N): the stencils decoded once, ring offset L - 2 - m and
+     * fraction f per pair (and for j <- i when asymmetric), for the plain row kernel. */
+    int32_t *off_small, *off_small_t;
+    double *frac_small, *frac_small_t;
     /* Directed pairs with m = 0, whose stencil reads index k itself (see swarm.c). */
     size_t nshort;
     uint32_t *short_recv; /* receiver */
@@ -69,7 +79,8 @@ static inline void ds__lagrange3(double f, double w[3]) {
 /* Ring slots needed for a largest delay tau_max at step dt. */
 size_t ds__ring_slots(double tau_max, double dt);
 /* Fills pp from a delay function; tau(ctx, i, j) is the delay with which i receives from j.
- * Sets pp->L = ds__ring_slots(largest delay, dt). Delays must be finite and >= 0. */
+ * Sets pp->L = ds__ring_slots(largest delay, dt). Delays must be finite and >= 0. tau is called
+ * from several OpenMP threads at once and must be safe for that (a pure function of i, j). */
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx);
 void ds__pairs_release(ds__pairs *pp);
@@ -82,5 +93,25 @@ void ds__pairsum(ds__pairs *pp, const double *hist, size_t head, double *out, in
 /* The plain reference: per pair, stencil from tau and modulo indexing of absolute index k. */
 void ds__pairsum_ref(size_t n, const double *tau, double dt, const double *hist, size_t L,
                      uint64_t k, double *out);
+
+/*
+ * Instruction-set paths of the kernel. Every path performs the same floating-point operations in
+ * the same order for every output (receiver sums lane-parallel, row sums in 8 lanes i mod 8
+ * reduced by a fixed tree), so all paths give identical bits.
+ */
+enum { DS__ISA_SCALAR = 0, DS__ISA_AVX2 = 1, DS__ISA_AVX512 = 2, DS__ISA_COUNT = 3 };
+/* The best path this CPU supports, or the forced one. */
+int ds__pairs_isa(void);
+/* Tests and benchmarks: force a path (-1: automatic). Returns 0 if the CPU lacks it. */
+int ds__pairs_force_isa(int isa);
+int ds__pairs_isa_supported(int isa);
+const char *ds__pairs_isa_name(int isa);
+/* One chunk of rows [r0, r1) into acc (2 * npad, interleaved (x, y), zeroed by the kernel). */
+void ds__rows_scalar(const ds__pairs *pp, const double *hist, size_t head, size_t r0, size_t r1,
+                     double *acc);
+void ds__rows_avx2(const ds__pairs *pp, const double *hist, size_t head, size_t r0, size_t r1,
+                   double *acc);
+void ds__rows_avx512(const ds__pairs *pp, const double *hist, size_t head, size_t r0, size_t r1,
+                     double *acc);
 
 #endif /* DS_INTERNAL_H */

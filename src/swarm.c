@@ -19,6 +19,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 ds_params ds_params_default(void) {
     ds_params p = {
         .n = 50,
@@ -69,11 +73,14 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     double n = (double)p->n;
     double L = floor(tau_bound(p) / p->dt) + 3.0;
     int sym = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
+    /* The pair stencils (one double per pair and direction) and the pair sum's buffers (up to 64
+     * chunk partial sums and the lane buffer), as ds__pairs_init allocates them; in floating point
+     * so that an absurd n cannot overflow before it is refused. */
     double np = n * (n - 1.0) / 2.0;
-    double bytes = np * (sizeof(int32_t) + sizeof(double)) * (sym ? 1.0 : 2.0);
-    bytes += n * 4.0 * L * sizeof(double);    /* history ring */
-    bytes += 8.0 * n * 2.0 * sizeof(double);  /* state and scratch */
-    bytes += 16.0 * n * 2.0 * sizeof(double); /* chunk partial sums (at most 16 chunks) */
+    double bytes = np * sizeof(double) * (sym ? 1.0 : 2.0) + 66.0 * 2.0 * n * sizeof(double) +
+                   34.0 * n * sizeof(double);
+    bytes += n * 4.0 * L * sizeof(double);   /* history ring */
+    bytes += 8.0 * n * 2.0 * sizeof(double); /* state and scratch */
     if (p->delay.kind == DS_DELAY_MATRIX)
         bytes += n * n * sizeof(double);
     bytes += sizeof(struct ds_swarm) + 4096.0;
@@ -307,13 +314,29 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     if (!s->hist || !s->r || !s->v || !s->D || !s->acc || !s->rp || !s->vp || !s->Dp)
         goto cleanup;
 
-    /* Sample mean of the delays over ordered pairs, summed in a fixed order. */
-    double sum = 0.0;
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = 0; j < n; j++)
+    /* Sample mean of the delays: one partial sum per row, rows in parallel (sampling is the
+     * cost at large N), then the rows added in order, so the bits do not depend on threads.
+     * Symmetric delays need each unordered pair once. */
+    double *rowsum = malloc(n * sizeof *rowsum);
+    if (!rowsum)
+        goto cleanup;
+#ifdef _OPENMP
+    int nt = p->threads > 0 ? p->threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 16) num_threads(nt) if (n > 1000)
+#endif
+    for (size_t j = 0; j < n; j++) {
+        double r = 0.0;
+        for (size_t i = symmetric ? j + 1 : 0; i < n; i++)
             if (i != j)
-                sum += tau_of(&tc, i, j);
-    s->delay_mean = sum / ((double)n * (double)(n - 1));
+                r += tau_of(&tc, i, j);
+        rowsum[j] = r;
+    }
+    double sum = 0.0;
+    for (size_t j = 0; j < n; j++)
+        sum += rowsum[j];
+    free(rowsum);
+    s->delay_mean =
+        sum / (symmetric ? 0.5 * (double)n * (double)(n - 1) : (double)n * (double)(n - 1));
 
     for (size_t i = 0; i < n; i++) {
         if (p->initial) {

@@ -1,7 +1,8 @@
 /*
  * test_pairs.c - the production pair sum against the plain reference kernel, on random stencils
  * of every size class, symmetric and asymmetric delays, short delays (tau < dt) and delays on the
- * grid, and bit-identity across thread counts.
+ * grid, and bit-identity across thread counts; every instruction-set path the CPU supports is
+ * forced in turn and must give the portable path's bits.
  */
 #include "internal.h"
 #include "testutil.h"
@@ -31,6 +32,7 @@ static const pcase cases[] = {
     {"n=150 symmetric", 150, 1, 0.01, 0.01, 0.01},
     {"n=400 symmetric (several chunks)", 400, 1, 0.01, 0.0, 0.0},
     {"n=500 asymmetric (several chunks)", 500, 0, 0.03, 0.01, 0.0},
+    {"n=1203 symmetric (many chunks, ragged blocks)", 1203, 1, 0.01, 0.001, 0.01},
 };
 
 static double tau_matrix(const void *ctx, size_t i, size_t j) {
@@ -80,42 +82,60 @@ static void run_case(const pcase *c, uint64_t *rng) {
     uint64_t k = 1000003 + (uint64_t)(tu_uniform(rng) * 1e6);
     size_t head = (size_t)(k % L);
     double *fast = malloc(n * 2 * sizeof *fast), *ref = malloc(n * 2 * sizeof *ref);
-    double *fast2 = malloc(n * 2 * sizeof *fast2);
-    ds__pairsum(&pp, hist, head, fast, 1);
+    double *fast2 = malloc(n * 2 * sizeof *fast2), *portable = malloc(n * 2 * sizeof *portable);
     ds__pairsum_ref(n, tau, c->dt, hist, L, k, ref);
-    /* Both sums add the same 3(n-1) products in different orders: each differs from the exact
-     * sum by at most 3n eps sum|w h| (standard bound for recursive summation), so the two
-     * differ by at most twice that. */
-    double worst = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        double mag[2] = {0, 0};
-        for (size_t j = 0; j < n; j++) {
-            if (j == i)
-                continue;
-            double s = tau[i * n + j] / c->dt, m = floor(s), w[3];
-            ds__lagrange3(s - m, w);
-            for (int node = 0; node < 3; node++) {
-                int64_t idx = (int64_t)k - (int64_t)m - 2 + node;
-                size_t slot = (size_t)(((idx % (int64_t)L) + (int64_t)L) % (int64_t)L);
-                for (int q = 0; q < 2; q++)
-                    mag[q] += fabs(w[node] * hist[j * 4 * L + 2 * slot + q]);
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        char name[160];
+        if (!ds__pairs_force_isa(isa)) {
+            printf("skip %s: %s not supported by this CPU\n", c->name, ds__pairs_isa_name(isa));
+            continue;
+        }
+        ds__pairsum(&pp, hist, head, fast, 1);
+        if (isa == DS__ISA_SCALAR)
+            memcpy(portable, fast, n * 2 * sizeof *fast);
+        /* Both sums add the same 3(n-1) products in different orders: each differs from the
+         * exact sum by at most 3n eps sum|w h| (standard bound for recursive summation), so the
+         * two differ by at most twice that. */
+        double worst = 0.0;
+        for (size_t i = 0; i < n; i++) {
+            double mag[2] = {0, 0};
+            for (size_t j = 0; j < n; j++) {
+                if (j == i)
+                    continue;
+                double s = tau[i * n + j] / c->dt, m = floor(s), w[3];
+                ds__lagrange3(s - m, w);
+                for (int node = 0; node < 3; node++) {
+                    int64_t idx = (int64_t)k - (int64_t)m - 2 + node;
+                    size_t slot = (size_t)(((idx % (int64_t)L) + (int64_t)L) % (int64_t)L);
+                    for (int q = 0; q < 2; q++)
+                        mag[q] += fabs(w[node] * hist[j * 4 * L + 2 * slot + q]);
+                }
+            }
+            for (int q = 0; q < 2; q++) {
+                double bound = 6.0 * (double)n * DBL_EPSILON * mag[q];
+                double err = fabs(fast[2 * i + q] - ref[2 * i + q]);
+                double ratio = bound > 0 ? err / bound : (err > 0 ? INFINITY : 0.0);
+                if (ratio > worst)
+                    worst = ratio;
             }
         }
-        for (int q = 0; q < 2; q++) {
-            double bound = 6.0 * (double)n * DBL_EPSILON * mag[q];
-            double err = fabs(fast[2 * i + q] - ref[2 * i + q]);
-            double ratio = bound > 0 ? err / bound : (err > 0 ? INFINITY : 0.0);
-            if (ratio > worst)
-                worst = ratio;
+        snprintf(name, sizeof name, "%s [%s]", c->name, ds__pairs_isa_name(isa));
+        tu_check(worst <= 1.0, name, "fast and reference kernels differ by %.3g x the bound",
+                 worst);
+        snprintf(name, sizeof name, "%s [%s]: bit-identical to the portable path", c->name,
+                 ds__pairs_isa_name(isa));
+        tu_check(memcmp(fast, portable, n * 2 * sizeof *fast) == 0, name, "results differ");
+        for (int th = 2; th <= 3; th++) {
+            ds__pairsum(&pp, hist, head, fast2, th);
+            snprintf(name, sizeof name, "%s [%s]: %d threads bit-identical", c->name,
+                     ds__pairs_isa_name(isa), th);
+            tu_check(memcmp(fast, fast2, n * 2 * sizeof *fast) == 0, name, "results differ");
         }
     }
-    tu_check(worst <= 1.0, c->name, "fast and reference kernels differ by %.3g x the bound", worst);
-    ds__pairsum(&pp, hist, head, fast2, 2);
-    char name[128];
-    snprintf(name, sizeof name, "%s: 2 threads bit-identical", c->name);
-    tu_check(memcmp(fast, fast2, n * 2 * sizeof *fast) == 0, name, "results differ");
+    ds__pairs_force_isa(-1);
     free(fast);
     free(fast2);
+    free(portable);
     free(ref);
     free(hist);
     free(tau);

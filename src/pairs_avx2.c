@@ -1,0 +1,13 @@
+/*
+ * pairs_avx2.c - the pair-sum kernel for CPUs with AVX2 (body in pairs_simd.h). Enabled per
+ * function with a target attribute, so the library's baseline stays generic x86-64; chosen at
+ * run time by ds__pairs_isa (pairs.c).
+ */
+#include "internal.h"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define DS__SIMD_TARGET "avx2"
+#define DS__SIMD_NAME ds__rows_avx2
+#define DS__SIMD_W512 0
+#include "pairs_simd.h"
+#endif

@@ -1,0 +1,13 @@
+/*
+ * pairs_avx512.c - the pair-sum kernel for CPUs with AVX-512F (body in pairs_simd.h): stencils
+ * are decoded eight at a time in zmm registers. Enabled per function with a target attribute, so
+ * the library's baseline stays generic x86-64; chosen at run time by ds__pairs_isa (pairs.c).
+ */
+#include "internal.h"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define DS__SIMD_TARGET "avx512f"
+#define DS__SIMD_NAME ds__rows_avx512
+#define DS__SIMD_W512 1
+#include "pairs_simd.h"
+#endif
