@@ -26,6 +26,7 @@
  * where that stack and its handler belong to the calling thread only.
  */
 #include "delayswarm.h"
+#include "h5util.h"
 
 #include <hdf5.h>
 
@@ -68,127 +69,6 @@ struct ds_h5md {
     double last_time;
     int broken; /* a frame failed part-way: the datasets may disagree in length */
 };
-
-/* ---------------------------------------------------------------- error printing */
-
-typedef struct {
-    H5E_auto2_t fn;
-    void *data;
-    int saved;
-} quiet_guard;
-
-static void quiet_begin(quiet_guard *g) {
-    /* H5Eget_auto2 fails only when the application installed an old-style (H5Eset_auto1)
-     * handler, which cannot be put back through this API; that handler is then left alone. */
-    g->saved = H5Eget_auto2(H5E_DEFAULT, &g->fn, &g->data) >= 0;
-    if (g->saved)
-        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-}
-
-static void quiet_end(const quiet_guard *g) {
-    if (g->saved)
-        H5Eset_auto2(H5E_DEFAULT, g->fn, g->data);
-}
-
-/* ---------------------------------------------------------------- attributes */
-
-/* Each put_* does nothing once *st holds an error, so that a run of them needs one check. */
-
-static void put_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
-                     const hsize_t *dims, const void *buf, ds_status *st) {
-    hid_t space = H5I_INVALID_HID, attr = H5I_INVALID_HID;
-    if (*st != DS_OK)
-        return;
-    *st = DS_ERR_EXTERNAL;
-    space = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, NULL);
-    if (space < 0)
-        goto cleanup;
-    attr = H5Acreate2(loc, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT);
-    if (attr < 0 || H5Awrite(attr, mtype, buf) < 0)
-        goto cleanup;
-    *st = DS_OK;
-cleanup:
-    if (attr >= 0)
-        H5Aclose(attr);
-    if (space >= 0)
-        H5Sclose(space);
-}
-
-static void put_double(hid_t loc, const char *name, double v, ds_status *st) {
-    put_attr(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0, NULL, &v, st);
-}
-
-static void put_int(hid_t loc, const char *name, int v, ds_status *st) {
-    put_attr(loc, name, H5T_STD_I32LE, H5T_NATIVE_INT, 0, NULL, &v, st);
-}
-
-static void put_u64(hid_t loc, const char *name, uint64_t v, ds_status *st) {
-    put_attr(loc, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, 0, NULL, &v, st);
-}
-
-/* H5MD asks for fixed-length strings. Each is null-terminated inside its fixed size, so that a C
- * reader can use the stored bytes as they are. HDF5 converts no string between character sets,
- * so ASCII, which plain readers ask for, unless a string (such as $USER) is not ASCII. */
-static hid_t string_type(size_t len, int utf8) {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    if (t < 0)
-        return t;
-    if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
-        H5Tset_cset(t, utf8 ? H5T_CSET_UTF8 : H5T_CSET_ASCII) < 0) {
-        H5Tclose(t);
-        return H5I_INVALID_HID;
-    }
-    return t;
-}
-
-/* count strings as one fixed-length string array (count == 0: a scalar attribute of v[0]). */
-static void put_strings(hid_t loc, const char *name, const char *const *v, size_t count,
-                        ds_status *st) {
-    size_t len = 0, k, nv = count ? count : 1;
-    int utf8 = 0;
-    char *buf = NULL;
-    hid_t t = H5I_INVALID_HID;
-    hsize_t dims[1] = {count};
-    if (*st != DS_OK)
-        return;
-    for (k = 0; k < nv; k++) {
-        if (strlen(v[k]) > len)
-            len = strlen(v[k]);
-        for (const unsigned char *c = (const unsigned char *)v[k]; *c; c++)
-            utf8 |= *c >= 0x80;
-    }
-    buf = calloc(nv, len + 1);
-    if (!buf) {
-        *st = DS_ERR_NOMEM;
-        goto cleanup;
-    }
-    for (k = 0; k < nv; k++)
-        memcpy(buf + k * (len + 1), v[k], strlen(v[k]));
-    t = string_type(len, utf8);
-    if (t < 0) {
-        *st = DS_ERR_EXTERNAL;
-        goto cleanup;
-    }
-    put_attr(loc, name, t, t, count ? 1 : 0, dims, buf, st);
-cleanup:
-    if (t >= 0)
-        H5Tclose(t);
-    free(buf);
-}
-
-static void put_string(hid_t loc, const char *name, const char *v, ds_status *st) {
-    put_strings(loc, name, &v, 0, st);
-}
-
-/* A group made (and closed) only to hold attributes. */
-static void put_group(hid_t loc, const char *name, hid_t *out, ds_status *st) {
-    *out = H5I_INVALID_HID;
-    if (*st != DS_OK)
-        return;
-    *out = H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (*out < 0)
-        *st = DS_ERR_EXTERNAL;
-}
 
 static void close_group(hid_t *g, ds_status *st) {
     if (*g >= 0 && H5Gclose(*g) < 0 && *st == DS_OK)
@@ -266,14 +146,14 @@ static ds_status write_metadata(hid_t file) {
     const int version[2] = {1, 0};
     const hsize_t two[1] = {2};
     const char *user = getenv("USER");
-    put_group(file, "h5md", &h5md, &st);
-    put_attr(h5md, "version", H5T_STD_I32LE, H5T_NATIVE_INT, 1, two, version, &st);
-    put_group(h5md, "author", &g, &st);
-    put_string(g, "name", user && *user ? user : "delayswarm user", &st);
+    ds__h5_put_group(file, "h5md", &h5md, &st);
+    ds__h5_put_attr(h5md, "version", H5T_STD_I32LE, H5T_NATIVE_INT, 1, two, version, &st);
+    ds__h5_put_group(h5md, "author", &g, &st);
+    ds__h5_put_string(g, "name", user && *user ? user : "delayswarm user", &st);
     close_group(&g, &st);
-    put_group(h5md, "creator", &g, &st);
-    put_string(g, "name", "delayswarm", &st);
-    put_string(g, "version", ds_version_string(), &st);
+    ds__h5_put_group(h5md, "creator", &g, &st);
+    ds__h5_put_string(g, "name", "delayswarm", &st);
+    ds__h5_put_string(g, "version", ds_version_string(), &st);
     close_group(&g, &st);
     close_group(&h5md, &st);
     return st;
@@ -286,14 +166,14 @@ static ds_status write_particles(ds_h5md *w) {
     const hsize_t clock_shape[1] = {0}, clock_chunk[1] = {SERIES_CHUNK};
     const hsize_t shape[3] = {0, w->n, 2};
     const hsize_t chunk[3] = {1, w->n < AGENT_CHUNK ? w->n : AGENT_CHUNK, 2};
-    put_group(w->file, "particles", &particles, &st);
-    put_group(particles, "swarm", &swarm, &st);
-    put_group(swarm, "box", &box, &st);
-    put_int(box, "dimension", 2, &st);
-    put_strings(box, "boundary", boundary, 2, &st);
+    ds__h5_put_group(w->file, "particles", &particles, &st);
+    ds__h5_put_group(particles, "swarm", &swarm, &st);
+    ds__h5_put_group(swarm, "box", &box, &st);
+    ds__h5_put_int(box, "dimension", 2, &st);
+    ds__h5_put_strings(box, "boundary", boundary, 2, &st);
     close_group(&box, &st);
 
-    put_group(swarm, "position", &g, &st);
+    ds__h5_put_group(swarm, "position", &g, &st);
     if (st == DS_OK) {
         w->step = series_create(g, "step", H5T_STD_I64LE, 1, clock_shape, clock_chunk);
         w->time = series_create(g, "time", H5T_IEEE_F64LE, 1, clock_shape, clock_chunk);
@@ -303,7 +183,7 @@ static ds_status write_particles(ds_h5md *w) {
     }
     close_group(&g, &st);
 
-    put_group(swarm, "velocity", &g, &st);
+    ds__h5_put_group(swarm, "velocity", &g, &st);
     link_clock(w, g, &st);
     if (st == DS_OK) {
         w->vel = series_create(g, "value", H5T_IEEE_F64LE, 3, shape, chunk);
@@ -319,10 +199,10 @@ static ds_status write_particles(ds_h5md *w) {
 static ds_status write_observables(ds_h5md *w) {
     ds_status st = DS_OK;
     hid_t obs, g;
-    put_group(w->file, "observables", &obs, &st);
+    ds__h5_put_group(w->file, "observables", &obs, &st);
     for (int k = 0; k < N_OBS && st == DS_OK; k++) {
         const hsize_t shape[2] = {0, 2}, chunk[2] = {SERIES_CHUNK, 2};
-        put_group(obs, obs_table[k].name, &g, &st);
+        ds__h5_put_group(obs, obs_table[k].name, &g, &st);
         link_clock(w, g, &st);
         if (st == DS_OK) {
             w->obs[k] = series_create(g, "value", H5T_IEEE_F64LE, obs_table[k].dim, shape, chunk);
@@ -418,27 +298,27 @@ static ds_status write_parameters(hid_t file, const ds_swarm *s) {
     ds_status st = DS_OK;
     const ds_params *p = ds_swarm_params(s);
     hid_t g;
-    put_group(file, "parameters", &g, &st);
-    put_u64(g, "n", p->n, &st);
-    put_double(g, "a", p->a, &st);
-    put_string(g, "delay_kind", delay_kind_name(p->delay.kind), &st);
-    put_double(g, "mu", p->delay.mu, &st);
-    put_double(g, "sigma", p->delay.sigma, &st);
-    put_double(g, "delay_min", p->delay.lower, &st);
-    put_double(g, "delay_max", p->delay.upper, &st);
-    put_int(g, "allow_asymmetric", p->allow_asymmetric, &st);
-    put_double(g, "dt", p->dt, &st);
-    put_u64(g, "seed", p->seed, &st);
-    put_u64(g, "delay_seed", p->delay_seed, &st);
-    put_double(g, "box", p->box, &st);
-    put_string(g, "history", history_name(p->history), &st);
-    put_double(g, "window_t1", p->window_t1, &st);
-    put_double(g, "window_t2", p->window_t2, &st);
-    put_int(g, "threads", p->threads, &st);
-    put_u64(g, "max_memory", p->max_memory, &st);
-    put_int(g, "format_version", DS_FORMAT_VERSION, &st);
-    put_string(g, "code_version", ds_version_string(), &st);
-    put_double(g, "delay_mean_sample", ds_swarm_delay_mean(s), &st);
+    ds__h5_put_group(file, "parameters", &g, &st);
+    ds__h5_put_u64(g, "n", p->n, &st);
+    ds__h5_put_double(g, "a", p->a, &st);
+    ds__h5_put_string(g, "delay_kind", delay_kind_name(p->delay.kind), &st);
+    ds__h5_put_double(g, "mu", p->delay.mu, &st);
+    ds__h5_put_double(g, "sigma", p->delay.sigma, &st);
+    ds__h5_put_double(g, "delay_min", p->delay.lower, &st);
+    ds__h5_put_double(g, "delay_max", p->delay.upper, &st);
+    ds__h5_put_int(g, "allow_asymmetric", p->allow_asymmetric, &st);
+    ds__h5_put_double(g, "dt", p->dt, &st);
+    ds__h5_put_u64(g, "seed", p->seed, &st);
+    ds__h5_put_u64(g, "delay_seed", p->delay_seed, &st);
+    ds__h5_put_double(g, "box", p->box, &st);
+    ds__h5_put_string(g, "history", history_name(p->history), &st);
+    ds__h5_put_double(g, "window_t1", p->window_t1, &st);
+    ds__h5_put_double(g, "window_t2", p->window_t2, &st);
+    ds__h5_put_int(g, "threads", p->threads, &st);
+    ds__h5_put_u64(g, "max_memory", p->max_memory, &st);
+    ds__h5_put_int(g, "format_version", DS_FORMAT_VERSION, &st);
+    ds__h5_put_string(g, "code_version", ds_version_string(), &st);
+    ds__h5_put_double(g, "delay_mean_sample", ds_swarm_delay_mean(s), &st);
     if (st == DS_OK)
         st = write_delays(g, s, ds_swarm_n(s));
     close_group(&g, &st);
@@ -449,23 +329,23 @@ static ds_status write_summary(const ds_h5md *w, const ds_summary *sm, ds_stop_r
     ds_status st = DS_OK;
     hid_t g;
     const hsize_t two[1] = {2};
-    put_group(w->file, "summary", &g, &st);
-    put_string(g, "stop_reason", ds_stop_reason_name(reason), &st);
-    put_double(g, "final_time", w->last_time, &st);
-    put_u64(g, "steps", w->last_step, &st);
-    put_u64(g, "frames", (uint64_t)w->frames, &st);
+    ds__h5_put_group(w->file, "summary", &g, &st);
+    ds__h5_put_string(g, "stop_reason", ds_stop_reason_name(reason), &st);
+    ds__h5_put_double(g, "final_time", w->last_time, &st);
+    ds__h5_put_u64(g, "steps", w->last_step, &st);
+    ds__h5_put_u64(g, "frames", (uint64_t)w->frames, &st);
     if (sm) {
-        put_double(g, "window_t1", sm->t1, &st);
-        put_double(g, "window_t2", sm->t2, &st);
-        put_u64(g, "samples", sm->samples, &st);
-        put_double(g, "mean_distance", sm->mean_distance, &st);
-        put_double(g, "com_speed", sm->com_speed, &st);
-        put_attr(g, "com_vel_mean", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, two, sm->com_vel_mean,
-                 &st);
-        put_double(g, "polarization", sm->polarization, &st);
-        put_double(g, "angular_momentum", sm->angular_momentum, &st);
-        put_double(g, "mean_speed", sm->mean_speed, &st);
-        put_string(g, "state", ds_state_name(sm->state), &st);
+        ds__h5_put_double(g, "window_t1", sm->t1, &st);
+        ds__h5_put_double(g, "window_t2", sm->t2, &st);
+        ds__h5_put_u64(g, "samples", sm->samples, &st);
+        ds__h5_put_double(g, "mean_distance", sm->mean_distance, &st);
+        ds__h5_put_double(g, "com_speed", sm->com_speed, &st);
+        ds__h5_put_attr(g, "com_vel_mean", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, two,
+                        sm->com_vel_mean, &st);
+        ds__h5_put_double(g, "polarization", sm->polarization, &st);
+        ds__h5_put_double(g, "angular_momentum", sm->angular_momentum, &st);
+        ds__h5_put_double(g, "mean_speed", sm->mean_speed, &st);
+        ds__h5_put_string(g, "state", ds_state_name(sm->state), &st);
     }
     close_group(&g, &st);
     return st;
@@ -516,14 +396,14 @@ static char *dup_cat(const char *a, const char *b) {
 
 ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out) {
     ds_status st = DS_OK;
-    quiet_guard g;
+    ds__h5_quiet g;
     ds_h5md *w = NULL;
     hid_t fapl = H5I_INVALID_HID;
     if (out)
         *out = NULL;
     if (!path || !*path || !s || !out)
         return DS_ERR_INVALID;
-    quiet_begin(&g);
+    ds__h5_quiet_begin(&g);
     w = calloc(1, sizeof *w);
     if (!w) {
         st = DS_ERR_NOMEM;
@@ -569,7 +449,7 @@ cleanup:
         *out = w;
     else if (w)
         destroy(w, w->file >= 0);
-    quiet_end(&g);
+    ds__h5_quiet_end(&g);
     return st;
 }
 
@@ -580,7 +460,7 @@ cleanup:
  */
 ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s) {
     ds_status st = DS_OK;
-    quiet_guard g;
+    ds__h5_quiet g;
     ds_observables ob;
     uint64_t step;
     int64_t step64;
@@ -595,7 +475,7 @@ ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s) {
     step = ds_swarm_step_count(s);
     if (w->frames > 0 && step <= w->last_step)
         return step == w->last_step ? DS_OK : DS_ERR_STATE;
-    quiet_begin(&g);
+    ds__h5_quiet_begin(&g);
     t = ds_swarm_time(s);
     step64 = (int64_t)step;
     ds_swarm_observe(s, &ob);
@@ -632,7 +512,7 @@ ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s) {
     w->last_step = step;
     w->last_time = t;
 cleanup:
-    quiet_end(&g);
+    ds__h5_quiet_end(&g);
     return st;
 }
 
@@ -642,11 +522,11 @@ cleanup:
  */
 ds_status ds_h5md_close(ds_h5md *w, const ds_summary *sm, ds_stop_reason reason, int keep) {
     ds_status st = DS_OK, cst;
-    quiet_guard g;
+    ds__h5_quiet g;
     int renamed = 0;
     if (!w)
         return DS_ERR_INVALID;
-    quiet_begin(&g);
+    ds__h5_quiet_begin(&g);
     if (keep) {
         st = w->broken ? DS_ERR_STATE : write_summary(w, sm, reason);
         if (st == DS_OK && H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
@@ -662,15 +542,15 @@ ds_status ds_h5md_close(ds_h5md *w, const ds_summary *sm, ds_stop_reason reason,
             st = DS_ERR_IO;
     }
     destroy(w, !renamed);
-    quiet_end(&g);
+    ds__h5_quiet_end(&g);
     return st;
 }
 
 void ds_h5md_free(ds_h5md *w) {
-    quiet_guard g;
+    ds__h5_quiet g;
     if (!w)
         return;
-    quiet_begin(&g);
+    ds__h5_quiet_begin(&g);
     destroy(w, 1);
-    quiet_end(&g);
+    ds__h5_quiet_end(&g);
 }

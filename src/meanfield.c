@@ -18,6 +18,7 @@
  * HDF5's error printing silenced for the calling thread during the call, as in h5md.c).
  */
 #include "analysis.h"
+#include "h5util.h"
 
 #include <hdf5.h>
 
@@ -362,79 +363,9 @@ ds_status ds_meanfield_rotating_states(double a, const ds_delay_dist *d, size_t 
 
 /* ---------------------------------------------------------------- HDF5 output */
 
-/* Each put_* does nothing once *st holds an error, so that a run of them needs one check. */
-
-static void h5_put(hid_t loc, const char *name, int rank, const hsize_t *dims, const double *v,
-                   ds_status *st) {
-    hid_t space = H5I_INVALID_HID, attr = H5I_INVALID_HID;
-    if (*st != DS_OK)
-        return;
-    *st = DS_ERR_EXTERNAL;
-    space = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, NULL);
-    if (space < 0)
-        goto cleanup;
-    attr = H5Acreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
-    if (attr < 0 || H5Awrite(attr, H5T_NATIVE_DOUBLE, v) < 0)
-        goto cleanup;
-    *st = DS_OK;
-cleanup:
-    if (attr >= 0)
-        H5Aclose(attr);
-    if (space >= 0)
-        H5Sclose(space);
-}
-
-static void h5_put_double(hid_t loc, const char *name, double v, ds_status *st) {
-    h5_put(loc, name, 0, NULL, &v, st);
-}
-
 static void h5_put_vec2(hid_t loc, const char *name, const double v[2], ds_status *st) {
     const hsize_t dims[1] = {2};
-    h5_put(loc, name, 1, dims, v, st);
-}
-
-static void h5_put_int(hid_t loc, const char *name, int v, ds_status *st) {
-    hid_t space = H5I_INVALID_HID, attr = H5I_INVALID_HID;
-    if (*st != DS_OK)
-        return;
-    *st = DS_ERR_EXTERNAL;
-    space = H5Screate(H5S_SCALAR);
-    if (space < 0)
-        goto cleanup;
-    attr = H5Acreate2(loc, name, H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT);
-    if (attr < 0 || H5Awrite(attr, H5T_NATIVE_INT, &v) < 0)
-        goto cleanup;
-    *st = DS_OK;
-cleanup:
-    if (attr >= 0)
-        H5Aclose(attr);
-    if (space >= 0)
-        H5Sclose(space);
-}
-
-/* A fixed-length, null-terminated ASCII string, as h5md.c writes them. */
-static void h5_put_string(hid_t loc, const char *name, const char *v, ds_status *st) {
-    hid_t t = H5I_INVALID_HID, space = H5I_INVALID_HID, attr = H5I_INVALID_HID;
-    if (*st != DS_OK)
-        return;
-    *st = DS_ERR_EXTERNAL;
-    t = H5Tcopy(H5T_C_S1);
-    if (t < 0 || H5Tset_size(t, strlen(v) + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0)
-        goto cleanup;
-    space = H5Screate(H5S_SCALAR);
-    if (space < 0)
-        goto cleanup;
-    attr = H5Acreate2(loc, name, t, space, H5P_DEFAULT, H5P_DEFAULT);
-    if (attr < 0 || H5Awrite(attr, t, v) < 0)
-        goto cleanup;
-    *st = DS_OK;
-cleanup:
-    if (attr >= 0)
-        H5Aclose(attr);
-    if (space >= 0)
-        H5Sclose(space);
-    if (t >= 0)
-        H5Tclose(t);
+    ds__h5_put_attr(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, dims, v, st);
 }
 
 /* A dataset double[rows] (cols 0) or double[rows][cols]. */
@@ -469,24 +400,24 @@ static void h5_group(hid_t file, const char *name, hid_t *g, ds_status *st) {
 
 static void h5_parameters(hid_t g, const ds_meanfield *m, ds_status *st) {
     const ds_meanfield_params *p = &m->p;
-    h5_put_double(g, "a", p->a, st);
-    h5_put_double(g, "mu", p->delay.mu, st);
-    h5_put_string(g, "mu_is", "tau_0 (location of the truncated Gaussian)", st);
-    h5_put_double(g, "sigma", p->delay.sigma, st);
-    h5_put_string(g, "delay_kind", p->delay.kind == DS_DELAY_FIXED ? "fixed" : "truncated_gaussian",
-                  st);
-    h5_put_double(g, "delay_min", p->delay.lower, st);
-    h5_put_double(g, "delay_max", p->delay.upper, st);
-    h5_put_double(g, "mean_delay", ds_delay_dist_mean(&p->delay), st);
-    h5_put_double(g, "dt", p->dt, st);
-    h5_put_double(g, "t_end", (double)(m->cap - 1) * p->dt, st);
+    ds__h5_put_double(g, "a", p->a, st);
+    ds__h5_put_double(g, "mu", p->delay.mu, st);
+    ds__h5_put_string(g, "mu_is", "tau_0 (location of the truncated Gaussian)", st);
+    ds__h5_put_double(g, "sigma", p->delay.sigma, st);
+    ds__h5_put_string(g, "delay_kind",
+                      p->delay.kind == DS_DELAY_FIXED ? "fixed" : "truncated_gaussian", st);
+    ds__h5_put_double(g, "delay_min", p->delay.lower, st);
+    ds__h5_put_double(g, "delay_max", p->delay.upper, st);
+    ds__h5_put_double(g, "mean_delay", ds_delay_dist_mean(&p->delay), st);
+    ds__h5_put_double(g, "dt", p->dt, st);
+    ds__h5_put_double(g, "t_end", (double)(m->cap - 1) * p->dt, st);
     h5_put_vec2(g, "r0", p->r0, st);
     h5_put_vec2(g, "v0", p->v0, st);
-    h5_put_string(g, "history", p->history == DS_HISTORY_LINEAR ? "linear" : "constant", st);
-    h5_put_double(g, "swirl", p->swirl, st);
-    h5_put_double(g, "tail", p->tail, st);
-    h5_put_int(g, "format_version", DS_FORMAT_VERSION, st);
-    h5_put_string(g, "code_version", ds_version_string(), st);
+    ds__h5_put_string(g, "history", p->history == DS_HISTORY_LINEAR ? "linear" : "constant", st);
+    ds__h5_put_double(g, "swirl", p->swirl, st);
+    ds__h5_put_double(g, "tail", p->tail, st);
+    ds__h5_put_int(g, "format_version", DS_FORMAT_VERSION, st);
+    ds__h5_put_string(g, "code_version", ds_version_string(), st);
 }
 
 static void h5_summary(hid_t file, const ds_meanfield *m, ds_status *st) {
@@ -495,21 +426,20 @@ static void h5_summary(hid_t file, const ds_meanfield *m, ds_status *st) {
     if (*st != DS_OK || ds_meanfield_summarize(m, &sm) != DS_OK)
         return; /* too short to summarise: no /summary */
     h5_group(file, "summary", &g, st);
-    h5_put_string(g, "state", ds_state_name(sm.state), st);
-    h5_put_double(g, "speed", sm.speed, st);
-    h5_put_double(g, "radius", sm.radius, st);
-    h5_put_double(g, "frequency", sm.frequency, st);
-    h5_put_double(g, "window_t1", sm.t1, st);
-    h5_put_double(g, "window_t2", sm.t2, st);
+    ds__h5_put_string(g, "state", ds_state_name(sm.state), st);
+    ds__h5_put_double(g, "speed", sm.speed, st);
+    ds__h5_put_double(g, "radius", sm.radius, st);
+    ds__h5_put_double(g, "frequency", sm.frequency, st);
+    ds__h5_put_double(g, "window_t1", sm.t1, st);
+    ds__h5_put_double(g, "window_t2", sm.t2, st);
     if (g >= 0 && H5Gclose(g) < 0 && *st == DS_OK)
         *st = DS_ERR_EXTERNAL;
 }
 
 ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t every) {
     ds_status st = DS_OK;
-    H5E_auto2_t efn = NULL;
-    void *edata = NULL;
-    int quiet = 0, made = 0;
+    ds__h5_quiet quiet = {.saved = 0};
+    int made = 0;
     hid_t fapl = H5I_INVALID_HID, file = H5I_INVALID_HID, g = H5I_INVALID_HID;
     hid_t gp = H5I_INVALID_HID;
     char *tmp = NULL;
@@ -518,10 +448,7 @@ ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t 
         st = DS_ERR_INVALID;
         goto cleanup;
     }
-    /* Silence HDF5's error printing for this thread only, and put the handler back after. */
-    quiet = H5Eget_auto2(H5E_DEFAULT, &efn, &edata) >= 0;
-    if (quiet)
-        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    ds__h5_quiet_begin(&quiet);
     size_t len = strlen(path), nf = (m->count - 1) / every + 1;
     /* The last sample is always written, after the regular ones if it is not one of them. */
     size_t frames = nf + ((m->count - 1) % every != 0);
@@ -556,9 +483,9 @@ ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t 
     h5_put_dataset(g, "time", frames, 0, t, &st);
     h5_put_dataset(g, "position", frames, 2, R, &st);
     h5_put_dataset(g, "velocity", frames, 2, V, &st);
-    h5_put_double(g, "dt", m->p.dt, &st);
-    h5_put_int(g, "every", every > 2147483647u ? 2147483647 : (int)every, &st);
-    h5_put_string(g, "stop_reason", m->diverged ? "diverged" : "finished", &st);
+    ds__h5_put_double(g, "dt", m->p.dt, &st);
+    ds__h5_put_int(g, "every", every > 2147483647u ? 2147483647 : (int)every, &st);
+    ds__h5_put_string(g, "stop_reason", m->diverged ? "diverged" : "finished", &st);
     h5_group(file, "parameters", &gp, &st);
     h5_parameters(gp, m, &st);
     h5_summary(file, m, &st);
@@ -577,8 +504,7 @@ cleanup:
         st = DS_ERR_IO;
     if (made && st != DS_OK)
         remove(tmp);
-    if (quiet)
-        H5Eset_auto2(H5E_DEFAULT, efn, edata);
+    ds__h5_quiet_end(&quiet);
     free(tmp);
     free(buf);
     return st;

@@ -6,6 +6,8 @@
 #include "delayswarm_movie.h"
 #include "plot.h"
 
+#include "h5util.h"
+
 #include <hdf5.h>
 
 #include <math.h>
@@ -305,23 +307,6 @@ struct ds_trajectory {
     double *times;
 };
 
-typedef struct {
-    H5E_auto2_t fn;
-    void *data;
-    int saved;
-} quiet_guard;
-
-static void quiet_begin(quiet_guard *g) {
-    g->saved = H5Eget_auto2(H5E_DEFAULT, &g->fn, &g->data) >= 0;
-    if (g->saved)
-        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-}
-
-static void quiet_end(const quiet_guard *g) {
-    if (g->saved)
-        H5Eset_auto2(H5E_DEFAULT, g->fn, g->data);
-}
-
 /* Opens a rank-`rank` dataset and reads its dimensions; -1 if missing or of another rank. */
 static hid_t open_series(hid_t file, const char *name, int rank, hsize_t *dims) {
     hid_t d, sp;
@@ -345,18 +330,18 @@ static hid_t open_series(hid_t file, const char *name, int rank, hsize_t *dims) 
 }
 
 void ds_trajectory_free(ds_trajectory *t) {
-    quiet_guard g;
+    ds__h5_quiet g;
 
     if (t == NULL)
         return;
-    quiet_begin(&g);
+    ds__h5_quiet_begin(&g);
     if (t->pos >= 0)
         H5Dclose(t->pos);
     if (t->vel >= 0)
         H5Dclose(t->vel);
     if (t->file >= 0)
         H5Fclose(t->file);
-    quiet_end(&g);
+    ds__h5_quiet_end(&g);
     free(t->times);
     free(t);
 }
@@ -365,13 +350,13 @@ ds_status ds_trajectory_open(const char *path, ds_trajectory **out) {
     ds_trajectory *t = NULL;
     hsize_t dp[3], dv[3], dt[1];
     hid_t time = -1;
-    quiet_guard g;
+    ds__h5_quiet g;
     ds_status st = DS_OK;
 
     if (out == NULL || path == NULL)
         return DS_ERR_INVALID;
     *out = NULL;
-    quiet_begin(&g);
+    ds__h5_quiet_begin(&g);
     t = calloc(1, sizeof *t);
     if (t == NULL) {
         st = DS_ERR_NOMEM;
@@ -406,7 +391,7 @@ ds_status ds_trajectory_open(const char *path, ds_trajectory **out) {
 cleanup:
     if (time >= 0)
         H5Dclose(time);
-    quiet_end(&g);
+    ds__h5_quiet_end(&g);
     ds_trajectory_free(t);
     return st;
 }
@@ -441,29 +426,29 @@ static ds_status read_frame(hid_t d, size_t frame, size_t n, double *out) {
 }
 
 ds_status ds_trajectory_read(const ds_trajectory *t, size_t frame, double *pos, double *vel) {
-    quiet_guard g;
+    ds__h5_quiet g;
     ds_status st = DS_OK;
 
     if (t == NULL || frame >= t->frames)
         return DS_ERR_INVALID;
-    quiet_begin(&g);
+    ds__h5_quiet_begin(&g);
     if (pos != NULL)
         st = read_frame(t->pos, frame, t->n, pos);
     if (st == DS_OK && vel != NULL)
         st = read_frame(t->vel, frame, t->n, vel);
-    quiet_end(&g);
+    ds__h5_quiet_end(&g);
     return st;
 }
 
 ds_status ds_trajectory_param(const ds_trajectory *t, const char *name, double *out) {
     hid_t a = -1, sp = -1, ty = -1;
     H5T_class_t cls;
-    quiet_guard g;
+    ds__h5_quiet g;
     ds_status st = DS_OK;
 
     if (t == NULL || name == NULL || out == NULL)
         return DS_ERR_INVALID;
-    quiet_begin(&g);
+    ds__h5_quiet_begin(&g);
     if (H5Lexists(t->file, "/parameters", H5P_DEFAULT) <= 0 ||
         H5Aexists_by_name(t->file, "/parameters", name, H5P_DEFAULT) <= 0 ||
         (a = H5Aopen_by_name(t->file, "/parameters", name, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
@@ -487,6 +472,6 @@ cleanup:
         H5Sclose(sp);
     if (a >= 0)
         H5Aclose(a);
-    quiet_end(&g);
+    ds__h5_quiet_end(&g);
     return st;
 }

@@ -5,6 +5,8 @@
  */
 #include "delayswarm.h"
 
+#include "h5util.h"
+
 #include <hdf5.h>
 #include <math.h>
 #include <stdio.h>
@@ -153,29 +155,6 @@ static hid_t point_type(void) {
     return t;
 }
 
-static herr_t str_attr(hid_t obj, const char *name, const char *value) {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(value) + 1);
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t rc = a >= 0 ? H5Awrite(a, t, value) : -1;
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(sp);
-    H5Tclose(t);
-    return rc;
-}
-
-static herr_t u64_attr(hid_t obj, const char *name, uint64_t v) {
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(obj, name, H5T_NATIVE_UINT64, sp, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t rc = a >= 0 ? H5Awrite(a, H5T_NATIVE_UINT64, &v) : -1;
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(sp);
-    return rc;
-}
-
 static herr_t write_table(hid_t file, const char *name, hid_t type, const void *data,
                           size_t count) {
     hsize_t dim = count;
@@ -188,25 +167,6 @@ static herr_t write_table(hid_t file, const char *name, hid_t type, const void *
     return rc;
 }
 
-typedef struct {
-    H5E_auto2_t fn;
-    void *data;
-    int saved;
-} quiet_h5;
-
-/* HDF5 prints its error stack by default; the library never prints, so switch it off around
- * our calls and restore the caller's handler. */
-static void quiet_begin(quiet_h5 *q) {
-    q->saved = H5Eget_auto2(H5E_DEFAULT, &q->fn, &q->data) >= 0;
-    if (q->saved)
-        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-}
-
-static void quiet_end(quiet_h5 *q) {
-    if (q->saved)
-        H5Eset_auto2(H5E_DEFAULT, q->fn, q->data);
-}
-
 ds_status ds_results_write(const char *path, const ds_run_record *runs, size_t nruns,
                            const char *signature, const char *description, uint64_t total_runs,
                            const char *shard) {
@@ -216,10 +176,10 @@ ds_status ds_results_write(const char *path, const ds_run_record *runs, size_t n
     size_t np = 0;
     char *tmp = NULL;
     hid_t file = -1, rt = -1, pt = -1;
-    quiet_h5 q;
+    ds__h5_quiet q;
     if (!path || (!runs && nruns) || !signature)
         return DS_ERR_INVALID;
-    quiet_begin(&q);
+    ds__h5_quiet_begin(&q);
     sorted = malloc((nruns ? nruns : 1) * sizeof *sorted);
     tmp = malloc(strlen(path) + 8);
     if (!sorted || !tmp)
@@ -246,13 +206,17 @@ ds_status ds_results_write(const char *path, const ds_run_record *runs, size_t n
     char stops[128];
     snprintf(stops, sizeof stops, "0=%s 1=%s 2=%s 3=%s", ds_stop_reason_name(0),
              ds_stop_reason_name(1), ds_stop_reason_name(2), ds_stop_reason_name(3));
-    if (str_attr(file, "signature", signature) < 0 ||
-        str_attr(file, "description", description ? description : "") < 0 ||
-        str_attr(file, "shard", shard ? shard : "0/1") < 0 ||
-        str_attr(file, "code_version", ds_version_string()) < 0 ||
-        str_attr(file, "state_codes", states) < 0 || str_attr(file, "stop_codes", stops) < 0 ||
-        u64_attr(file, "format_version", DS_FORMAT_VERSION) < 0 ||
-        u64_attr(file, "total_runs", total_runs) < 0 || u64_attr(file, "runs_in_file", nruns) < 0)
+    ds_status ast = DS_OK;
+    ds__h5_put_string(file, "signature", signature, &ast);
+    ds__h5_put_string(file, "description", description ? description : "", &ast);
+    ds__h5_put_string(file, "shard", shard ? shard : "0/1", &ast);
+    ds__h5_put_string(file, "code_version", ds_version_string(), &ast);
+    ds__h5_put_string(file, "state_codes", states, &ast);
+    ds__h5_put_string(file, "stop_codes", stops, &ast);
+    ds__h5_put_u64(file, "format_version", DS_FORMAT_VERSION, &ast);
+    ds__h5_put_u64(file, "total_runs", total_runs, &ast);
+    ds__h5_put_u64(file, "runs_in_file", nruns, &ast);
+    if (ast != DS_OK)
         goto cleanup;
     herr_t closed = H5Fclose(file);
     file = -1;
@@ -271,7 +235,7 @@ cleanup:
         H5Fclose(file);
     if (st != DS_OK && tmp)
         remove(tmp);
-    quiet_end(&q);
+    ds__h5_quiet_end(&q);
     free(tmp);
     free(sorted);
     free(ps);
@@ -305,12 +269,12 @@ ds_status ds_results_read(const char *path, ds_run_record **runs, size_t *nruns,
     ds_status st = DS_ERR_IO;
     hid_t file = -1, d = -1, sp = -1, rt = -1;
     ds_run_record *buf = NULL;
-    quiet_h5 q;
+    ds__h5_quiet q;
     if (!path || !runs || !nruns)
         return DS_ERR_INVALID;
     *runs = NULL;
     *nruns = 0;
-    quiet_begin(&q);
+    ds__h5_quiet_begin(&q);
     if (H5Fis_hdf5(path) <= 0)
         goto cleanup;
     file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -355,7 +319,7 @@ cleanup:
         H5Dclose(d);
     if (file >= 0)
         H5Fclose(file);
-    quiet_end(&q);
+    ds__h5_quiet_end(&q);
     free(buf);
     return st;
 }

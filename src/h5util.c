@@ -1,0 +1,122 @@
+/*
+ * h5util.c - the HDF5 helpers shared by the library's writers and readers (see h5util.h).
+ */
+#include "h5util.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* ---------------------------------------------------------------- error printing */
+
+void ds__h5_quiet_begin(ds__h5_quiet *g) {
+    /* H5Eget_auto2 fails only when the application installed an old-style (H5Eset_auto1)
+     * handler, which cannot be put back through this API; that handler is then left alone. */
+    g->saved = H5Eget_auto2(H5E_DEFAULT, &g->fn, &g->data) >= 0;
+    if (g->saved)
+        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+void ds__h5_quiet_end(const ds__h5_quiet *g) {
+    if (g->saved)
+        H5Eset_auto2(H5E_DEFAULT, g->fn, g->data);
+}
+
+/* ---------------------------------------------------------------- attributes */
+
+/* Each put_* does nothing once *st holds an error, so that a run of them needs one check. */
+
+void ds__h5_put_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                     const hsize_t *dims, const void *buf, ds_status *st) {
+    hid_t space = H5I_INVALID_HID, attr = H5I_INVALID_HID;
+    if (*st != DS_OK)
+        return;
+    *st = DS_ERR_EXTERNAL;
+    space = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, NULL);
+    if (space < 0)
+        goto cleanup;
+    attr = H5Acreate2(loc, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT);
+    if (attr < 0 || H5Awrite(attr, mtype, buf) < 0)
+        goto cleanup;
+    *st = DS_OK;
+cleanup:
+    if (attr >= 0)
+        H5Aclose(attr);
+    if (space >= 0)
+        H5Sclose(space);
+}
+
+void ds__h5_put_double(hid_t loc, const char *name, double v, ds_status *st) {
+    ds__h5_put_attr(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0, NULL, &v, st);
+}
+
+void ds__h5_put_int(hid_t loc, const char *name, int v, ds_status *st) {
+    ds__h5_put_attr(loc, name, H5T_STD_I32LE, H5T_NATIVE_INT, 0, NULL, &v, st);
+}
+
+void ds__h5_put_u64(hid_t loc, const char *name, uint64_t v, ds_status *st) {
+    ds__h5_put_attr(loc, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, 0, NULL, &v, st);
+}
+
+/* H5MD asks for fixed-length strings. Each is null-terminated inside its fixed size, so that a C
+ * reader can use the stored bytes as they are. HDF5 converts no string between character sets,
+ * so ASCII, which plain readers ask for, unless a string (such as $USER) is not ASCII. */
+static hid_t string_type(size_t len, int utf8) {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    if (t < 0)
+        return t;
+    if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
+        H5Tset_cset(t, utf8 ? H5T_CSET_UTF8 : H5T_CSET_ASCII) < 0) {
+        H5Tclose(t);
+        return H5I_INVALID_HID;
+    }
+    return t;
+}
+
+/* count strings as one fixed-length string array (count == 0: a scalar attribute of v[0]). */
+void ds__h5_put_strings(hid_t loc, const char *name, const char *const *v, size_t count,
+                        ds_status *st) {
+    size_t len = 0, k, nv = count ? count : 1;
+    int utf8 = 0;
+    char *buf = NULL;
+    hid_t t = H5I_INVALID_HID;
+    hsize_t dims[1] = {count};
+    if (*st != DS_OK)
+        return;
+    for (k = 0; k < nv; k++) {
+        if (strlen(v[k]) > len)
+            len = strlen(v[k]);
+        for (const unsigned char *c = (const unsigned char *)v[k]; *c; c++)
+            utf8 |= *c >= 0x80;
+    }
+    buf = calloc(nv, len + 1);
+    if (!buf) {
+        *st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    for (k = 0; k < nv; k++)
+        memcpy(buf + k * (len + 1), v[k], strlen(v[k]));
+    t = string_type(len, utf8);
+    if (t < 0) {
+        *st = DS_ERR_EXTERNAL;
+        goto cleanup;
+    }
+    ds__h5_put_attr(loc, name, t, t, count ? 1 : 0, dims, buf, st);
+cleanup:
+    if (t >= 0)
+        H5Tclose(t);
+    free(buf);
+}
+
+void ds__h5_put_string(hid_t loc, const char *name, const char *v, ds_status *st) {
+    ds__h5_put_strings(loc, name, &v, 0, st);
+}
+
+/* A group made (and closed) only to hold attributes. */
+void ds__h5_put_group(hid_t loc, const char *name, hid_t *out, ds_status *st) {
+    *out = H5I_INVALID_HID;
+    if (*st != DS_OK)
+        return;
+    *out = H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (*out < 0)
+        *st = DS_ERR_EXTERNAL;
+}

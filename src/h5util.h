@@ -1,0 +1,40 @@
+/*
+ * h5util.h - the HDF5 helpers every writer of the library shares (trajectories, mean-field
+ * output, sweep results, trajectory reading): silencing HDF5's error printing around our calls,
+ * and attributes written in the H5MD conventions (fixed-length null-terminated strings, little-
+ * endian numbers). Each ds__h5_put_* does nothing once *st holds an error, so that a run of them
+ * needs one check at the end.
+ */
+#ifndef DS_H5UTIL_H
+#define DS_H5UTIL_H
+
+#include "delayswarm.h"
+
+#include <hdf5.h>
+#include <stddef.h>
+#include <stdint.h>
+
+/* HDF5 prints its error stack by default and the library never prints: every public function
+ * that calls HDF5 switches the calling thread's printing off and restores the caller's handler. */
+typedef struct {
+    H5E_auto2_t fn;
+    void *data;
+    int saved;
+} ds__h5_quiet;
+
+void ds__h5_quiet_begin(ds__h5_quiet *g);
+void ds__h5_quiet_end(const ds__h5_quiet *g);
+
+void ds__h5_put_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                     const hsize_t *dims, const void *buf, ds_status *st);
+void ds__h5_put_double(hid_t loc, const char *name, double v, ds_status *st);
+void ds__h5_put_int(hid_t loc, const char *name, int v, ds_status *st);
+void ds__h5_put_u64(hid_t loc, const char *name, uint64_t v, ds_status *st);
+/* count strings as one fixed-length string array (count == 0: a scalar attribute of v[0]). */
+void ds__h5_put_strings(hid_t loc, const char *name, const char *const *v, size_t count,
+                        ds_status *st);
+void ds__h5_put_string(hid_t loc, const char *name, const char *v, ds_status *st);
+/* A group, left open in *out for the caller to fill and close. */
+void ds__h5_put_group(hid_t loc, const char *name, hid_t *out, ds_status *st);
+
+#endif /* DS_H5UTIL_H */
