@@ -61,7 +61,7 @@ ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *sp) {
     double lx[2] = {x0, x1}, ly[2] = {1.0 / sqrt(sp->a), 1.0 / sqrt(sp->a)};
     ds__colour blue = {30, 70, 200}, black = DS__BLACK;
     if ((st = ds__fig_line(fig, 2, lx, ly, DS__GREY, 0)) != DS_OK ||
-        (st = ds__fig_text(fig, DS__COORD_WORLD, x1 - 0.01 * (x1 - x0), 1.05 / sqrt(sp->a), 1.0,
+        (st = ds__fig_text(fig, DS__COORD_WORLD, x1 - 0.01 * (x1 - x0), 0.95 / sqrt(sp->a), 1.0,
                            "1/#[0x221A]a", DS__GREY)) != DS_OK ||
         (st = ds__fig_points(fig, m, x, y, blue, 5.0)) != DS_OK)
         goto cleanup;
