@@ -166,10 +166,12 @@ static int stop_cb(void *ctx, const ds_swarm *s) {
     return cli_interrupted();
 }
 
-/* Returns 0 and fills rec, or 1 if interrupted, -1 on error. */
-static int run_one(const sweep_opts *o, int64_t run, ds_run_record *rec) {
+/* Returns 0 and fills rec, or 1 if interrupted, -1 on error. `inner` threads work inside the run
+ * (results do not depend on it). */
+static int run_one(const sweep_opts *o, int64_t run, int inner, ds_run_record *rec) {
     ds_params p;
     run_params(o, run, &p, rec);
+    p.threads = inner;
     ds_swarm *s = NULL;
     double t0 = cli_wall_time();
     if (ds_swarm_create(&p, &s) != DS_OK)
@@ -861,15 +863,21 @@ static int run_local(const sweep_opts *o, ds_run_record *recs, unsigned char *do
     size_t finished = 0;
     int failed = 0, io_failed = 0;
     double t0 = cli_wall_time();
+    int nt = 1;
 #ifdef _OPENMP
-    int nt = o->threads > 0 ? o->threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    nt = o->threads > 0 ? o->threads : omp_get_max_threads();
+#endif
+    /* Fewer runs than threads (few large swarms): the threads go inside each run instead. */
+    int inner = ntodo < (size_t)nt ? nt : 1, outer = inner > 1 ? 1 : nt;
+    (void)outer;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(outer)
 #endif
     for (size_t q = 0; q < ntodo; q++) {
         if (cli_interrupted() || failed || io_failed)
             continue;
         ds_run_record rec;
-        int rc = run_one(o, todo[q], &rec);
+        int rc = run_one(o, todo[q], inner, &rec);
 #ifdef _OPENMP
 #pragma omp critical(sweep_journal)
 #endif
@@ -961,7 +969,7 @@ static void mpi_worker(const sweep_opts *o) {
         MPI_Recv(&work, 1, MPI_INT64_T, 0, TAG_WORK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         if (work < 0)
             return;
-        int rc = run_one(o, work, &rec);
+        int rc = run_one(o, work, 1, &rec);
         if (rc != 0) {
             memset(&rec, 0, sizeof rec);
             rec.run = rc < 0 ? -2 : -1;
