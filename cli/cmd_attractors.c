@@ -161,19 +161,6 @@ static void run_release(att_run *r) {
     r->snap = r->vel = NULL;
 }
 
-static int parse_size(const char *text, int *w, int *h) {
-    char *end;
-    long a = strtol(text, &end, 10), b;
-    if (end == text || (*end != 'x' && *end != 'X'))
-        return cli_usage_error("--size", "expected WxH in pixels, got '%s'", text);
-    b = strtol(end + 1, &end, 10);
-    if (*end != '\0' || a < 64 || b < 64 || a > 16384 || b > 16384)
-        return cli_usage_error("--size", "expected WxH with 64 <= W, H <= 16384, got '%s'", text);
-    *w = (int)a;
-    *h = (int)b;
-    return 0;
-}
-
 static int parse_options(int argc, char **argv, att_options *o) {
     int c;
     optind = 1;
@@ -225,7 +212,7 @@ static int parse_options(int argc, char **argv, att_options *o) {
                                     optarg);
             break;
         case OPT_SIZE:
-            e = parse_size(optarg, &o->width, &o->height);
+            e = cli_parse_geometry("--size", optarg, 64, 16384, &o->width, &o->height);
             break;
         case OPT_JSON:
             o->json = 1;

@@ -127,21 +127,6 @@ static void frames_free(movie_frames *m) {
 
 /* ---------------------------------------------------------------- options */
 
-static int parse_size(const char *text, int *w, int *h) {
-    char *end;
-    long a, b;
-    errno = 0;
-    a = strtol(text, &end, 10);
-    if (end == text || (*end != 'x' && *end != 'X'))
-        return cli_usage_error("--size", "expected WxH in pixels, got '%s'", text);
-    b = strtol(end + 1, &end, 10);
-    if (*end != '\0' || errno != 0 || a < 64 || b < 64 || a > 8192 || b > 8192)
-        return cli_usage_error("--size", "expected WxH with 64 <= W, H <= 8192, got '%s'", text);
-    *w = (int)a;
-    *h = (int)b;
-    return 0;
-}
-
 static int parse_options(int argc, char **argv, movie_options *o) {
     int c;
     optind = 1;
@@ -210,7 +195,7 @@ static int parse_options(int argc, char **argv, movie_options *o) {
             e = cli_parse_int("--fps", optarg, 1, 120, &o->fps);
             break;
         case OPT_SIZE:
-            e = parse_size(optarg, &o->width, &o->height);
+            e = cli_parse_geometry("--size", optarg, 64, 8192, &o->width, &o->height);
             break;
         case OPT_OUTPUT:
             o->output = optarg;

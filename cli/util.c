@@ -195,6 +195,21 @@ cleanup:
     return rc;
 }
 
+int cli_parse_geometry(const char *option, const char *text, int lo, int hi, int *w, int *h) {
+    char *end;
+    errno = 0;
+    long a = strtol(text, &end, 10), b;
+    if (end == text || (*end != 'x' && *end != 'X'))
+        return cli_usage_error(option, "expected WxH in pixels, got '%s'", text);
+    b = strtol(end + 1, &end, 10);
+    if (*end != '\0' || errno != 0 || a < lo || b < lo || a > hi || b > hi)
+        return cli_usage_error(option, "expected WxH with %d <= W, H <= %d, got '%s'", lo, hi,
+                               text);
+    *w = (int)a;
+    *h = (int)b;
+    return 0;
+}
+
 static void json_sep(cli_json *j, const char *key) {
     if (!j->first[j->depth])
         fputc(',', j->f);

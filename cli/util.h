@@ -33,6 +33,9 @@ int cli_parse_pair(const char *option, const char *text, double *a, double *b);
  * "x[,y...]" (a list). *out is malloc'ed. */
 int cli_parse_values(const char *option, const char *text, double **out, size_t *count);
 
+/* "WxH" in pixels with lo <= W, H <= hi. */
+int cli_parse_geometry(const char *option, const char *text, int lo, int hi, int *w, int *h);
+
 /* Minimal JSON writer for one flat or nested object on a stream. */
 typedef struct {
     FILE *f;
