@@ -55,6 +55,7 @@ int cmd_bifurcation(int argc, char **argv) {
     int json = 0, c, rc = DS_EXIT_OK;
     ds_bifurcation_params bp = ds_bifurcation_params_default();
     FILE *f = NULL;
+    char *csv_tmp = NULL;
     ds_bifurcation **bf = NULL;
     optind = 1;
     opterr = 0;
@@ -149,9 +150,9 @@ int cmd_bifurcation(int argc, char **argv) {
         }
     }
     if (csv) {
-        f = fopen(csv, "w");
+        f = cli_atomic_open("--csv", csv, &csv_tmp);
         if (!f) {
-            rc = cli_runtime_error("%s: cannot open for writing", csv);
+            rc = DS_EXIT_RUNTIME;
             goto cleanup;
         }
         fprintf(f, "sigma,curve,n,omega,a,mu\n");
@@ -214,8 +215,10 @@ int cmd_bifurcation(int argc, char **argv) {
         cli_json_end(&j);
     }
 cleanup:
-    if (f && fclose(f) && rc == DS_EXIT_OK)
-        rc = cli_runtime_error("%s: write failed", csv);
+    if (f) {
+        int crc = cli_atomic_close(f, "--csv", csv, csv_tmp, rc == DS_EXIT_OK);
+        rc = rc ? rc : crc;
+    }
     for (size_t i = 0; bf && i < ns; i++)
         ds_bifurcation_free(bf[i]);
     free(bf);

@@ -359,23 +359,17 @@ int cmd_continue(int argc, char **argv) {
         ds_history_free(h);
     }
     if (csv) {
-        char tmp[4200];
-        snprintf(tmp, sizeof tmp, "%s.tmp", csv);
-        FILE *f = fopen(tmp, "w");
-        if (!f) {
-            cli_runtime_error("--csv: cannot write '%s'", csv);
+        char *tmp = NULL;
+        FILE *f = cli_atomic_open("--csv", csv, &tmp);
+        if (!f)
             goto cleanup;
-        }
         fprintf(f, "branch,direction,step,sigma,mean_distance,state,com_speed,polarization\n");
         for (size_t q = 0; q < nrows; q++)
             fprintf(f, "%s,%s,%zu,%.17g,%.17g,%s,%.17g,%.17g\n", rows[q].branch, rows[q].direction,
                     rows[q].step, rows[q].sigma, rows[q].sm.mean_distance,
                     ds_state_name(rows[q].sm.state), rows[q].sm.com_speed, rows[q].sm.polarization);
-        if (fclose(f) != 0 || rename(tmp, csv) != 0) {
-            remove(tmp);
-            cli_runtime_error("--csv: cannot write '%s'", csv);
+        if (cli_atomic_close(f, "--csv", csv, tmp, 1) != 0)
             goto cleanup;
-        }
     }
     if (json) {
         cli_json j;

@@ -77,6 +77,7 @@ int cmd_meanfield(int argc, char **argv) {
     int json = 0, c, rc = DS_EXIT_OK;
     ds_meanfield *m = NULL;
     FILE *f = NULL;
+    char *csv_tmp = NULL;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":a:h", longopts, NULL)) != -1) {
@@ -205,9 +206,9 @@ int cmd_meanfield(int argc, char **argv) {
         goto cleanup;
     }
     if (csv) {
-        f = fopen(csv, "w");
+        f = cli_atomic_open("--csv", csv, &csv_tmp);
         if (!f) {
-            rc = cli_runtime_error("%s: cannot open for writing", csv);
+            rc = DS_EXIT_RUNTIME;
             goto cleanup;
         }
         const double *R, *V;
@@ -271,8 +272,10 @@ int cmd_meanfield(int argc, char **argv) {
     if (reason == DS_STOP_DIVERGED)
         rc = cli_runtime_error("meanfield: the solution diverged");
 cleanup:
-    if (f && fclose(f) && rc == DS_EXIT_OK)
-        rc = cli_runtime_error("%s: write failed", csv);
+    if (f) {
+        int crc = cli_atomic_close(f, "--csv", csv, csv_tmp, rc == DS_EXIT_OK);
+        rc = rc ? rc : crc;
+    }
     ds_meanfield_free(m);
     return rc;
 }

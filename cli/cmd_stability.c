@@ -172,6 +172,7 @@ int cmd_stability_map(int argc, char **argv) {
     const char *csv = NULL, *plot = NULL;
     int c, rc = DS_EXIT_OK, *counts = NULL;
     FILE *f = NULL;
+    char *csv_tmp = NULL;
     ds_bifurcation *bif = NULL;
     optind = 1;
     opterr = 0;
@@ -251,9 +252,9 @@ int cmd_stability_map(int argc, char **argv) {
             goto cleanup;
         }
     }
-    f = csv ? fopen(csv, "w") : plot ? NULL : stdout;
+    f = csv ? cli_atomic_open("--csv", csv, &csv_tmp) : plot ? NULL : stdout;
     if (csv && !f) {
-        rc = cli_runtime_error("%s: cannot open for writing", csv);
+        rc = DS_EXIT_RUNTIME;
         goto cleanup;
     }
     if (f)
@@ -297,8 +298,10 @@ int cmd_stability_map(int argc, char **argv) {
         }
     }
 cleanup:
-    if (f && f != stdout && fclose(f) && rc == DS_EXIT_OK)
-        rc = cli_runtime_error("%s: write failed", csv);
+    if (f && f != stdout) {
+        int crc = cli_atomic_close(f, "--csv", csv, csv_tmp, rc == DS_EXIT_OK);
+        rc = rc ? rc : crc;
+    }
     ds_bifurcation_free(bif);
     free(counts);
     free(av);

@@ -314,11 +314,10 @@ cleanup:
 
 static int write_csv(const char *path, const ds_run_record *recs, const unsigned char *done,
                      size_t total) {
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
+    char *tmp = NULL;
+    FILE *f = cli_atomic_open("--csv", path, &tmp);
     if (!f)
-        return cli_runtime_error("--csv: cannot write '%s': %s", path, strerror(errno));
+        return DS_EXIT_RUNTIME;
     fprintf(f, "run,point,realization,N,a,mu,sigma,seed,delay_seed,mean_distance,state,com_"
                "speed,polarization,angular_momentum,mean_speed,final_time,stop_reason,wall_time\n");
     for (size_t q = 0; q < total; q++) {
@@ -334,19 +333,14 @@ static int write_csv(const char *path, const ds_run_record *recs, const unsigned
                 r->com_speed, r->polarization, r->angular_momentum, r->mean_speed, r->final_time,
                 ds_stop_reason_name(r->stop_reason), r->wall_time);
     }
-    if (fclose(f) != 0 || rename(tmp, path) != 0) {
-        remove(tmp);
-        return cli_runtime_error("--csv: cannot write '%s'", path);
-    }
-    return 0;
+    return cli_atomic_close(f, "--csv", path, tmp, 1);
 }
 
 static int write_points_csv(const char *path, const ds_point_summary *ps, size_t np) {
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
+    char *tmp = NULL;
+    FILE *f = cli_atomic_open("--points-csv", path, &tmp);
     if (!f)
-        return cli_runtime_error("--points-csv: cannot write '%s': %s", path, strerror(errno));
+        return DS_EXIT_RUNTIME;
     fprintf(f, "point,N,a,mu,sigma,runs,ring,rotating,translating,stationary,unclassified,"
                "p_ring,p_ring_lo,p_ring_hi,p_rotating,p_rotating_lo,p_rotating_hi,"
                "mean_distance_mean,mean_distance_sd\n");
@@ -363,11 +357,7 @@ static int write_points_csv(const char *path, const ds_point_summary *ps, size_t
                 (unsigned long long)p->count[DS_STATE_UNCLASSIFIED], p->p_ring, p->p_ring_lo,
                 p->p_ring_hi, p->p_rot, p->p_rot_lo, p->p_rot_hi, p->md_mean, p->md_sd);
     }
-    if (fclose(f) != 0 || rename(tmp, path) != 0) {
-        remove(tmp);
-        return cli_runtime_error("--points-csv: cannot write '%s'", path);
-    }
-    return 0;
+    return cli_atomic_close(f, "--points-csv", path, tmp, 1);
 }
 
 /* Reads continuation curves: CSV with header containing sigma, branch, mean_distance. */

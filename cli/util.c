@@ -210,6 +210,43 @@ int cli_parse_geometry(const char *option, const char *text, int lo, int hi, int
     return 0;
 }
 
+FILE *cli_atomic_open(const char *option, const char *path, char **tmp) {
+    size_t len = strlen(path) + 8;
+    *tmp = malloc(len);
+    if (!*tmp) {
+        cli_runtime_error("out of memory");
+        return NULL;
+    }
+    snprintf(*tmp, len, "%s.tmp", path);
+    FILE *f = fopen(*tmp, "w");
+    if (!f) {
+        cli_runtime_error("%s: cannot write '%s': %s", option, path, strerror(errno));
+        free(*tmp);
+        *tmp = NULL;
+    }
+    return f;
+}
+
+int cli_atomic_close(FILE *f, const char *option, const char *path, char *tmp, int ok) {
+    int rc = 0;
+    if (!f) {
+        free(tmp);
+        return 0;
+    }
+    if (fclose(f) != 0 && ok) {
+        rc = cli_runtime_error("%s: writing '%s' failed", option, path);
+        ok = 0;
+    }
+    if (ok && rename(tmp, path) != 0) {
+        rc = cli_runtime_error("%s: cannot rename to '%s': %s", option, path, strerror(errno));
+        ok = 0;
+    }
+    if (!ok)
+        remove(tmp);
+    free(tmp);
+    return rc;
+}
+
 static void json_sep(cli_json *j, const char *key) {
     if (!j->first[j->depth])
         fputc(',', j->f);

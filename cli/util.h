@@ -36,6 +36,12 @@ int cli_parse_values(const char *option, const char *text, double **out, size_t 
 /* "WxH" in pixels with lo <= W, H <= hi. */
 int cli_parse_geometry(const char *option, const char *text, int lo, int hi, int *w, int *h);
 
+/* Output files appear only when complete: cli_atomic_open opens path.tmp (*tmp gets its
+ * malloc'ed name; NULL and a one-line error naming option on failure); cli_atomic_close closes it
+ * and, with ok, renames it to path, otherwise removes it. Returns 0 or a runtime exit code. */
+FILE *cli_atomic_open(const char *option, const char *path, char **tmp);
+int cli_atomic_close(FILE *f, const char *option, const char *path, char *tmp, int ok);
+
 /* Minimal JSON writer for one flat or nested object on a stream. */
 typedef struct {
     FILE *f;

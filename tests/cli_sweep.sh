@@ -57,7 +57,8 @@ else
 fi
 
 # Kill -9 part way, resume, compare.
-L=(-N 30 --sigma 0:0.3:4 -R 4 --t-end 40 --quiet --threads 2 --output "$tmp/k.h5" --csv "$tmp/k.csv")
+# Long enough (30 runs of ~0.15 s) that the kill lands part way on a fast machine.
+L=(-N 40 --sigma 0:0.3:6 -R 5 --t-end 150 --quiet --threads 2 --output "$tmp/k.h5" --csv "$tmp/k.csv")
 "$CLI" sweep "${L[@]}" &
 pid=$!
 for _ in $(seq 1 100); do
