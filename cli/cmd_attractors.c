@@ -204,12 +204,7 @@ static int parse_options(int argc, char **argv, att_options *o) {
             break;
         case OPT_PLOT:
             o->plot = optarg;
-            if (!cli_has_ext(optarg, ".png") && !cli_has_ext(optarg, ".svg") &&
-                !cli_has_ext(optarg, ".pdf"))
-                e = cli_usage_error("--plot",
-                                    "'%s': the format is taken from the extension: "
-                                    ".png, .svg or .pdf",
-                                    optarg);
+            e = cli_check_figure_path("--plot", optarg);
             break;
         case OPT_SIZE:
             e = cli_parse_geometry("--size", optarg, 64, 16384, &o->width, &o->height);

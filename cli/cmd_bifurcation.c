@@ -13,14 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* 0 if path names a figure format (.png, .svg, .pdf), else the usage error. */
-static int check_plot_path(const char *option, const char *path) {
-    if (cli_has_ext(path, ".png") || cli_has_ext(path, ".svg") || cli_has_ext(path, ".pdf"))
-        return 0;
-    return cli_usage_error(
-        option, "'%s': the format is taken from the extension: .png, .svg or .pdf", path);
-}
-
 static void zfh_json(cli_json *j, const char *key, ds_status st, const ds_zfh *z) {
     cli_json_object(j, key);
     cli_json_str(j, "status", st == DS_OK ? "ok" : st == DS_ERR_NOT_FOUND ? "none" : "invalid");
@@ -73,7 +65,7 @@ int cmd_bifurcation(int argc, char **argv) {
             json = 1;
             break;
         case 'p':
-            if ((rc = check_plot_path("--plot", optarg)))
+            if ((rc = cli_check_figure_path("--plot", optarg)))
                 goto cleanup;
             plot = optarg;
             break;

@@ -14,27 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* 0 if path names a figure format (.png, .svg, .pdf), else the usage error. */
-static int check_plot_path(const char *option, const char *path) {
-    if (cli_has_ext(path, ".png") || cli_has_ext(path, ".svg") || cli_has_ext(path, ".pdf"))
-        return 0;
-    return cli_usage_error(
-        option, "'%s': the format is taken from the extension: .png, .svg or .pdf", path);
-}
-
-static const char *state_name(ds_state s) {
-    switch (s) {
-    case DS_STATE_STATIONARY:
-        return "stationary";
-    case DS_STATE_TRANSLATING:
-        return "translating";
-    case DS_STATE_ROTATING:
-        return "rotating";
-    default:
-        return "unclassified";
-    }
-}
-
 static int parse_vec(const char *opt, const char *text, double v[2]) {
     double *vals = NULL;
     size_t n = 0;
@@ -142,7 +121,7 @@ int cmd_meanfield(int argc, char **argv) {
             json = 1;
             break;
         case 'p':
-            if (check_plot_path("--plot", optarg))
+            if (cli_check_figure_path("--plot", optarg))
                 return DS_EXIT_USAGE;
             plot = optarg;
             break;
@@ -248,7 +227,7 @@ int cmd_meanfield(int argc, char **argv) {
         cli_json_str(&j, "stop_reason", reason == DS_STOP_DIVERGED ? "diverged" : "finished");
         cli_json_num(&j, "window_t1", sm.t1);
         cli_json_num(&j, "window_t2", sm.t2);
-        cli_json_str(&j, "state", state_name(sm.state));
+        cli_json_str(&j, "state", ds_state_name(sm.state));
         cli_json_num(&j, "speed", sm.speed);
         cli_json_num(&j, "radius", sm.radius);
         cli_json_num(&j, "frequency", sm.frequency);
@@ -267,7 +246,7 @@ int cmd_meanfield(int argc, char **argv) {
         cli_json_end(&j);
     } else {
         printf("state %s: speed %.6g, radius %.6g, frequency %.6g (window %g..%g)\n",
-               state_name(sm.state), sm.speed, sm.radius, sm.frequency, sm.t1, sm.t2);
+               ds_state_name(sm.state), sm.speed, sm.radius, sm.frequency, sm.t1, sm.t2);
     }
     if (reason == DS_STOP_DIVERGED)
         rc = cli_runtime_error("meanfield: the solution diverged");

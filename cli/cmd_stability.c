@@ -15,14 +15,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* 0 if path names a figure format (.png, .svg, .pdf), else the usage error. */
-static int check_plot_path(const char *option, const char *path) {
-    if (cli_has_ext(path, ".png") || cli_has_ext(path, ".svg") || cli_has_ext(path, ".pdf"))
-        return 0;
-    return cli_usage_error(
-        option, "'%s': the format is taken from the extension: .png, .svg or .pdf", path);
-}
-
 static int check_sigma(double s) {
     if (s < 0.0)
         return cli_usage_error("--sigma", "must be >= 0, got %g", s);
@@ -196,7 +188,7 @@ int cmd_stability_map(int argc, char **argv) {
             csv = optarg;
             break;
         case 'p':
-            if ((rc = check_plot_path("--plot", optarg)))
+            if ((rc = cli_check_figure_path("--plot", optarg)))
                 goto cleanup;
             plot = optarg;
             break;

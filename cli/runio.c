@@ -337,12 +337,8 @@ int run_simulation(const run_options *o) {
                         (double)need / 1073741824.0, (double)p.max_memory / 1073741824.0);
         goto cleanup;
     }
-    if (o->plot && !cli_has_ext(o->plot, ".png") && !cli_has_ext(o->plot, ".svg") &&
-        !cli_has_ext(o->plot, ".pdf")) {
-        cli_usage_error(
-            "--plot", "'%s': the format is taken from the extension: .png, .svg or .pdf", o->plot);
+    if (o->plot && cli_check_figure_path("--plot", o->plot))
         goto cleanup;
-    }
     if (o->output && !cli_has_ext(o->output, ".h5")) {
         cli_usage_error("--output", "'%s': the trajectory file must end in .h5", o->output);
         goto cleanup;

@@ -336,6 +336,13 @@ void cli_json_bool(cli_json *j, const char *key, int v) {
     fputs(v ? "true" : "false", j->f);
 }
 
+int cli_check_figure_path(const char *option, const char *path) {
+    if (cli_has_ext(path, ".png") || cli_has_ext(path, ".svg") || cli_has_ext(path, ".pdf"))
+        return 0;
+    return cli_usage_error(
+        option, "'%s': the format is taken from the extension: .png, .svg or .pdf", path);
+}
+
 int cli_has_ext(const char *path, const char *ext) {
     size_t lp = strlen(path), le = strlen(ext);
     return lp > le && strcasecmp(path + lp - le, ext) == 0;

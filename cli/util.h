@@ -59,6 +59,9 @@ void cli_json_int(cli_json *j, const char *key, long long v);
 void cli_json_str(cli_json *j, const char *key, const char *v);
 void cli_json_bool(cli_json *j, const char *key, int v);
 
+/* 0 if path names a figure format (.png, .svg, .pdf), else the usage error naming option. */
+int cli_check_figure_path(const char *option, const char *path);
+
 /* 1 if `path` ends with `ext` (case-insensitive, ext includes the dot). */
 int cli_has_ext(const char *path, const char *ext);
 
