@@ -57,28 +57,31 @@ static void bench(size_t n) {
     double nd = (double)n;
     const double *ctx[2] = {tau, &nd};
     ds__pairs pp;
-    ds__pairs_init(&pp, n, 0.01, 1, tau_fn, ctx);
+    ds__pairs_init(&pp, n, 0.01, 1, tau_fn, ctx, NULL);
     size_t L = pp.L;
     double *hist = malloc(n * 4 * L * sizeof *hist), *out = malloc(2 * n * sizeof *out);
     for (size_t q = 0; q < n * 4 * L; q++)
         hist[q] = sin((double)q);
     double pairs = (double)n * (double)(n - 1) / 2.0;
-    /* Enough calls for ~0.3 s per kernel. */
-    size_t reps = (size_t)(3e8 / pairs / 2.0) + 1;
+    /* Enough blocks for ~0.3 s per kernel. As in a run: one long-pair block per DS__BLOCK steps
+     * plus the short pairs at every step. */
+    size_t reps = (size_t)(3e8 / pairs / DS__BLOCK / 2.0) + 1;
     double t0, sink = 0.0, fast = 0.0, path_ns[DS__ISA_COUNT] = {0};
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
         if (!ds__pairs_force_isa(isa))
             continue;
         t0 = now();
         for (size_t r = 0; r < reps; r++) {
-            ds__pairsum(&pp, hist, r % L, out, 1);
-            sink += out[r % (2 * n)];
+            ds__pairs_long(&pp, hist, (DS__BLOCK * r) % L, 1);
+            for (size_t t = 0; t < DS__BLOCK; t++)
+                ds__pairs_short(&pp, hist, (DS__BLOCK * r + t) % L, out, 1);
+            sink += pp.block[r % (2 * n)];
         }
-        path_ns[isa] = (now() - t0) / (double)reps / pairs * 1e9;
+        path_ns[isa] = (now() - t0) / (double)(reps * DS__BLOCK) / pairs * 1e9;
     }
     ds__pairs_force_isa(-1);
     fast = path_ns[ds__pairs_isa()];
-    size_t rreps = reps / 8 + 1;
+    size_t rreps = reps + 1;
     t0 = now();
     for (size_t r = 0; r < rreps; r++) {
         ds__pairsum_ref(n, tau, 0.01, hist, L, 1000 + r, out);

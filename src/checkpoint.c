@@ -15,7 +15,7 @@
 #include <string.h>
 
 #define CKPT_MAGIC "DSWCKPT"
-#define CKPT_VERSION 1u
+#define CKPT_VERSION 2u /* 2: ring of floor(max tau/dt) + 3 + DS__BLOCK slots */
 #define CKPT_ENDIAN 0x01020304u
 
 typedef struct {

@@ -34,21 +34,27 @@ double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
 
 /*
  * The history of agent j is a ring of L slots of (x, y), stored twice (slots s and s + L hold the
- * same value), so the three consecutive slots a stencil reads never wrap. Index k of the step grid
- * lives in slot k mod L. A delay tau = (m + f) dt with m = floor(tau/dt) and f in [0, 1) is
- * interpolated through the indices k-m-2, k-m-1, k-m (nodes -2, -1, 0 relative to k-m), so the
- * stencil of evaluation index k starts at ring position head + off with head = k mod L and
- * off = L - 2 - m, always inside [0, 2L - 3].
+ * same value), so consecutive slots never wrap. Index k of the step grid lives in slot k mod L.
+ * A delay tau = (m + f) dt with m = floor(tau/dt) and f in [0, 1) is interpolated through the
+ * indices k-m-2, k-m-1, k-m (nodes -2, -1, 0 relative to k-m), so the stencil of evaluation index
+ * k starts at ring position head + off with head = k mod L and off = L - 2 - m.
+ *
+ * Time blocks. A pair with m >= DS__BLOCK ("long") reads, for the DS__BLOCK evaluation indices
+ * e0 .. e0 + B - 1, only indices <= e0 + B - 1 - m < e0: its terms for a whole block are known
+ * once index e0 - 1 is committed, and they are computed together, vectorised over the block's
+ * time steps (one pair's stencil is the same at every step, so the B steps read B + 2
+ * consecutive slots with the same three weights). The few "short" directed pairs (m < B) are
+ * summed step by step from a list. L = floor(max tau/dt) + 3 + B, so a block can be recomputed
+ * from the ring at any step inside it (restart from a checkpoint).
  *
  * Per pair only s = tau/dt is stored (8 bytes): m = (int32)s and f = s - m are recovered exactly
  * (s >= 0, so truncation is floor and the subtraction is exact), the same bits as storing them.
  */
-/* Below this many agents the pair sum uses a plain row kernel (see pairs.c). */
-#define DS__SMALL_N 128
+#define DS__BLOCK 8
 
 typedef struct {
     size_t n;      /* agents */
-    size_t npad;   /* n rounded up to a multiple of 8: the SoA accumulators' length */
+    size_t npad;   /* n rounded up to a multiple of 8 */
     size_t L;      /* ring slots */
     size_t npairs; /* n (n - 1) / 2 */
     double *s;     /* per pair (j < i, row j, i ascending): tau_ij / dt; zero padding either side */
@@ -56,17 +62,20 @@ typedef struct {
     size_t *row_start; /* n + 1: first pair index of row j */
     size_t nchunks;    /* fixed by n alone, so sums are grouped identically for any thread count */
     size_t *chunk_row; /* nchunks + 1: rows [chunk_row[c], chunk_row[c + 1]) */
-    double *partial;   /* nchunks * 2 * npad: per chunk interleaved (x, y) sums */
-    double *lanes;     /* n * 32, 32-byte aligned: the SIMD kernels' row lane sums between tiles */
-    /* Small swarms only (n < DS__SMALL_N): the stencils decoded once, ring offset L - 2 - m and
-     * fraction f per pair (and for j <- i when asymmetric), for the plain row kernel. */
-    int32_t *off_small, *off_small_t;
-    double *frac_small, *frac_small_t;
-    /* Directed pairs with m = 0, whose stencil reads index k itself (see swarm.c). */
+    double *partial;   /* nchunks * npad * 2B when nchunks > 1: per chunk block sums */
+    double *block;     /* npad * 2B, 64-byte aligned: block[2B i + 2t + c], the long pairs' sum
+                          for receiver i at index e0 + t, component c */
+    double *lanes;     /* n * 2B, 64-byte aligned: row sums between column tiles */
+    /* Short directed pairs (m < B), by receiver (short_start, n + 1), sources ascending. */
     size_t nshort;
-    uint32_t *short_recv; /* receiver */
-    uint32_t *short_src;  /* source */
-    double *short_w;      /* weight of node 0 */
+    size_t *short_start;
+    uint32_t *short_src;
+    int64_t *short_off; /* doubled ring offset 2 (L - 2 - m) */
+    double *short_w;    /* 3 per entry: Lagrange weights of nodes -2, -1, 0 */
+    /* Those with m = 0, whose stencil reads index k itself (see swarm.c). */
+    size_t nzero;
+    uint32_t *zero_recv, *zero_src;
+    double *zero_w; /* weight of node 0 */
 } ds__pairs;
 
 /* Quadratic Lagrange weights for nodes -2, -1, 0 at position -f. */
@@ -80,14 +89,22 @@ static inline void ds__lagrange3(double f, double w[3]) {
 size_t ds__ring_slots(double tau_max, double dt);
 /* Fills pp from a delay function; tau(ctx, i, j) is the delay with which i receives from j.
  * Sets pp->L = ds__ring_slots(largest delay, dt). Delays must be finite and >= 0. tau is called
- * from several OpenMP threads at once and must be safe for that (a pure function of i, j). */
+ * from several OpenMP threads at once and must be safe for that (a pure function of i, j). If
+ * rowsum is not NULL (n doubles), rowsum[j] = sum of tau(i, j) over i = j+1 .. n-1 in that
+ * order, so a caller gets the delay mean without sampling again. */
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
-                         double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx);
+                         double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
+                         double *rowsum);
 void ds__pairs_release(ds__pairs *pp);
-/* Bytes ds__pairs_init allocates. */
-size_t ds__pairs_bytes(size_t n, int symmetric);
 
-/* out[2i..2i+1] = sum_{j != i} r_j(t_k - tau_ij), from the ring hist (n * 4L doubles). */
+/* Long pairs' sums for the indices e0 .. e0 + B - 1 into pp->block; head0 = e0 mod L. Reads the
+ * ring at indices <= e0 - 1 only. */
+void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads);
+/* out[2i..2i+1] += the short pairs' terms at the index in slot head. */
+void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, double *out,
+                     int threads);
+/* out[2i..2i+1] = sum_{j != i} r_j(t_k - tau_ij) at the index in slot head: the long block
+ * starting there (its first step) plus the short terms, the same bits as the stepping sum. */
 void ds__pairsum(ds__pairs *pp, const double *hist, size_t head, double *out, int threads);
 
 /* The plain reference: per pair, stencil from tau and modulo indexing of absolute index k. */
@@ -95,9 +112,10 @@ void ds__pairsum_ref(size_t n, const double *tau, double dt, const double *hist,
                      uint64_t k, double *out);
 
 /*
- * Instruction-set paths of the kernel. Every path performs the same floating-point operations in
- * the same order for every output (receiver sums lane-parallel, row sums in 8 lanes i mod 8
- * reduced by a fixed tree), so all paths give identical bits.
+ * Instruction-set paths of the long-pair kernel. Every path performs the same floating-point
+ * operations in the same order for every output (per receiver: rows j < i in increasing j, then
+ * its own row's sum over i > j in increasing i; each term (w0 h0 + w1 h1) + w2 h2; time steps
+ * are independent lanes), so all paths give identical bits.
  */
 enum { DS__ISA_SCALAR = 0, DS__ISA_AVX2 = 1, DS__ISA_AVX512 = 2, DS__ISA_COUNT = 3 };
 /* The best path this CPU supports, or the forced one. */
@@ -106,12 +124,12 @@ int ds__pairs_isa(void);
 int ds__pairs_force_isa(int isa);
 int ds__pairs_isa_supported(int isa);
 const char *ds__pairs_isa_name(int isa);
-/* One chunk of rows [r0, r1) into acc (2 * npad, interleaved (x, y), zeroed by the kernel). */
-void ds__rows_scalar(const ds__pairs *pp, const double *hist, size_t head, size_t r0, size_t r1,
+/* One chunk of rows [r0, r1) into acc (npad * 2B, receiver-major, zeroed by the kernel). */
+void ds__rows_scalar(const ds__pairs *pp, const double *hist, size_t head0, size_t r0, size_t r1,
                      double *acc);
-void ds__rows_avx2(const ds__pairs *pp, const double *hist, size_t head, size_t r0, size_t r1,
+void ds__rows_avx2(const ds__pairs *pp, const double *hist, size_t head0, size_t r0, size_t r1,
                    double *acc);
-void ds__rows_avx512(const ds__pairs *pp, const double *hist, size_t head, size_t r0, size_t r1,
+void ds__rows_avx512(const ds__pairs *pp, const double *hist, size_t head0, size_t r0, size_t r1,
                      double *acc);
 
 #endif /* DS_INTERNAL_H */

@@ -1,15 +1,16 @@
 /*
  * pairs.c - the delayed pair sum, the hot loop of everything: per-pair stencils computed once,
- * the dispatch between the kernel's instruction-set paths, the portable path, and the plain
- * reference kernel that tests and benchmarks compare with.
+ * the list of short pairs, the dispatch between the kernel's instruction-set paths, the portable
+ * path, and the plain reference kernel that tests and benchmarks compare with.
  *
- * Production kernel: pairs are visited once each (j < i), row j outermost, so agent j's history
- * window stays in cache while the receivers' sums stream; the stencil (s = tau/dt) of the pair is
- * read once and serves both directions when delays are symmetric. Rows are grouped in chunks
- * fixed by n alone, each with its own partial sums reduced in chunk order, so the result is
- * bit-identical for any number of threads. Within a chunk the order of operations per output is
- * fixed too (see internal.h): the SIMD paths (pairs_avx2.c, pairs_avx512.c) and the portable path
- * below produce the same bits.
+ * Production kernel (see internal.h for the time blocks): pairs are visited once each (j < i),
+ * row j outermost, so agent j's history window stays in cache while the receivers' sums stream;
+ * the stencil (s = tau/dt) of the pair is read once per block of DS__BLOCK steps and serves both
+ * directions when delays are symmetric; the block's steps are the vector lanes, so no gather and
+ * no horizontal sum is needed. Rows are grouped in chunks fixed by n alone, each with its own
+ * partial sums reduced in chunk order, so the result is bit-identical for any number of threads.
+ * Within a chunk the order of operations per output is fixed too (see internal.h): the SIMD
+ * paths (pairs_avx2.c, pairs_avx512.c) and the portable path below produce the same bits.
  */
 #include "internal.h"
 
@@ -21,32 +22,31 @@
 #include <omp.h>
 #endif
 
-size_t ds__ring_slots(double tau_max, double dt) {
-    return (size_t)floor(tau_max / dt) + 3;
-}
+enum { BW = 2 * DS__BLOCK /* doubles per receiver in a block: B steps of (x, y) */ };
 
-static size_t nchunks_for(size_t npairs) {
-    /* Enough pairs per chunk that the reduction (nchunks * 2n per step) stays small, and enough
-     * chunks that two threads balance to a few percent. */
-    size_t c = npairs / 16384;
-    if (c < 1)
-        c = 1;
-    if (c > 64)
-        c = 64;
-    return c;
+size_t ds__ring_slots(double tau_max, double dt) {
+    return (size_t)floor(tau_max / dt) + 3 + DS__BLOCK;
 }
 
 static size_t pad8(size_t n) {
     return (n + 7) & ~(size_t)7;
 }
 
-size_t ds__pairs_bytes(size_t n, int symmetric) {
-    size_t np = n * (n - 1) / 2;
-    size_t b = (np + 80) * sizeof(double) * (symmetric ? 1 : 2);
-    b += (n + 1) * sizeof(size_t) + 65 * sizeof(size_t);
-    b += nchunks_for(np) * 2 * pad8(n) * sizeof(double);
-    b += n * 32 * sizeof(double);
-    return b;
+static size_t nchunks_for(size_t npairs, size_t npad) {
+    /* Enough pairs per chunk that the reduction (nchunks * npad * 2B per block) stays a few
+     * percent of the block's work; a multiple of 4 from 4 up, so two or four threads balance;
+     * the partial sums capped at 32 MB. */
+    size_t c = npairs / 32768;
+    if (c >= 4)
+        c &= ~(size_t)3;
+    if (c > 32)
+        c = 32;
+    size_t cap = ((size_t)1 << 22) / (npad * BW);
+    if (cap >= 4)
+        cap &= ~(size_t)3;
+    if (c > cap)
+        c = cap;
+    return c < 1 ? 1 : c;
 }
 
 void ds__pairs_release(ds__pairs *pp) {
@@ -57,54 +57,100 @@ void ds__pairs_release(ds__pairs *pp) {
     free(pp->row_start);
     free(pp->chunk_row);
     free(pp->partial);
+    free(pp->block);
     free(pp->lanes);
-    free(pp->short_recv);
+    free(pp->short_start);
     free(pp->short_src);
+    free(pp->short_off);
     free(pp->short_w);
-    free(pp->off_small);
-    free(pp->off_small_t);
-    free(pp->frac_small);
-    free(pp->frac_small_t);
+    free(pp->zero_recv);
+    free(pp->zero_src);
+    free(pp->zero_w);
     memset(pp, 0, sizeof *pp);
 }
 
-/* The kernels decode stencils in blocks of 64 starting at 8-aligned receivers; zeros before and
- * after keep those reads inside the allocation. */
+/* The kernels decode stencils in vectors of 8 from any receiver; zeros before and after keep
+ * those reads inside the allocation. */
 static double *alloc_stencils(size_t np) {
     double *b = calloc(np + 80, sizeof *b);
     return b ? b + 8 : NULL;
 }
 
-static ds_status add_short(ds__pairs *pp, size_t *cap, size_t recv, size_t src, double s) {
-    if (pp->nshort == *cap) {
-        size_t nc = *cap ? 2 * *cap : 16;
-        uint32_t *a = realloc(pp->short_recv, nc * sizeof *a);
-        if (!a)
-            return DS_ERR_NOMEM;
-        pp->short_recv = a;
-        uint32_t *b = realloc(pp->short_src, nc * sizeof *b);
-        if (!b)
-            return DS_ERR_NOMEM;
-        pp->short_src = b;
-        double *w = realloc(pp->short_w, nc * sizeof *w);
-        if (!w)
-            return DS_ERR_NOMEM;
-        pp->short_w = w;
-        *cap = nc;
+static void *alloc64(size_t bytes) {
+    return aligned_alloc(64, (bytes + 63) & ~(size_t)63);
+}
+
+/* Short directed pairs, by receiver, sources ascending: one pass counts, one fills. Pairs are
+ * visited in row order (row j, i ascending): receiver r first meets sources j < r (rows j < r, in
+ * row order), then its own row's sources i > r (ascending), so each list comes out sorted. */
+static ds_status build_short(ds__pairs *pp) {
+    const size_t n = pp->n;
+    const int32_t lm2 = (int32_t)pp->L - 2;
+    size_t *fill = NULL;
+    ds_status st = DS_ERR_NOMEM;
+    pp->short_start = calloc(n + 1, sizeof *pp->short_start);
+    fill = calloc(n + 1, sizeof *fill);
+    if (!pp->short_start || !fill)
+        goto cleanup;
+    for (int pass = 0; pass < 2; pass++) {
+        for (size_t j = 0, q = 0; j < n; j++)
+            for (size_t i = j + 1; i < n; i++, q++) {
+                double s = pp->s[q], s2 = pp->s_t ? pp->s_t[q] : s;
+                for (int dir = 0; dir < 2; dir++) {
+                    double sv = dir ? s2 : s;
+                    size_t recv = dir ? j : i, src = dir ? i : j;
+                    int32_t m = (int32_t)sv;
+                    if (m >= DS__BLOCK)
+                        continue;
+                    if (pass == 0) {
+                        pp->short_start[recv + 1]++;
+                        pp->nzero += m == 0;
+                        continue;
+                    }
+                    size_t e = fill[recv]++;
+                    double w[3];
+                    ds__lagrange3(sv - (double)m, w);
+                    pp->short_src[e] = (uint32_t)src;
+                    pp->short_off[e] = 2 * (int64_t)(lm2 - m);
+                    memcpy(pp->short_w + 3 * e, w, sizeof w);
+                }
+            }
+        if (pass == 0) {
+            for (size_t r = 0; r < n; r++)
+                pp->short_start[r + 1] += pp->short_start[r];
+            memcpy(fill, pp->short_start, n * sizeof *fill);
+            pp->nshort = pp->short_start[n];
+            size_t ns = pp->nshort ? pp->nshort : 1, nz = pp->nzero ? pp->nzero : 1;
+            pp->short_src = malloc(ns * sizeof *pp->short_src);
+            pp->short_off = malloc(ns * sizeof *pp->short_off);
+            pp->short_w = malloc(3 * ns * sizeof *pp->short_w);
+            pp->zero_recv = malloc(nz * sizeof *pp->zero_recv);
+            pp->zero_src = malloc(nz * sizeof *pp->zero_src);
+            pp->zero_w = malloc(nz * sizeof *pp->zero_w);
+            if (!pp->short_src || !pp->short_off || !pp->short_w || !pp->zero_recv ||
+                !pp->zero_src || !pp->zero_w)
+                goto cleanup;
+        }
     }
-    double w[3];
-    ds__lagrange3(s, w); /* m = 0: the fraction is s itself */
-    pp->short_recv[pp->nshort] = (uint32_t)recv;
-    pp->short_src[pp->nshort] = (uint32_t)src;
-    pp->short_w[pp->nshort] = w[2];
-    pp->nshort++;
-    return DS_OK;
+    /* The m = 0 entries, by receiver: their node-0 weight corrects the predicted positions. */
+    for (size_t r = 0, z = 0; r < n; r++)
+        for (size_t e = pp->short_start[r]; e < pp->short_start[r + 1]; e++)
+            if (pp->short_off[e] == 2 * (int64_t)lm2) {
+                pp->zero_recv[z] = (uint32_t)r;
+                pp->zero_src[z] = pp->short_src[e];
+                pp->zero_w[z] = pp->short_w[3 * e + 2];
+                z++;
+            }
+    st = DS_OK;
+cleanup:
+    free(fill);
+    return st;
 }
 
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
-                         double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx) {
+                         double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
+                         double *rowsum) {
     ds_status st = DS_ERR_NOMEM;
-    size_t cap = 0;
     double smax = 0.0;
     memset(pp, 0, sizeof *pp);
     pp->n = n;
@@ -121,57 +167,36 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
         pp->row_start[j] = p;
         p += n - 1 - j;
     }
-    /* Sampling a delay costs far more than a pair-step (about 0.3 us), so rows are filled in
-     * parallel; each stencil depends only on its pair, and the short pairs are listed in a fixed
-     * order afterwards. */
-#pragma omp parallel for schedule(dynamic, 16)
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = j + 1, q = pp->row_start[j]; i < n; i++, q++) {
-            pp->s[q] = tau(ctx, i, j) / dt;
-            if (!symmetric)
-                pp->s_t[q] = tau(ctx, j, i) / dt;
-        }
-    for (size_t j = 0, q = 0; j < n; j++)
-        for (size_t i = j + 1; i < n; i++, q++) {
-            double s = pp->s[q], s2 = symmetric ? s : pp->s_t[q];
-            smax = s > smax ? s : smax;
-            smax = s2 > smax ? s2 : smax;
-            if (s < 1.0 && (st = add_short(pp, &cap, i, j, s)) != DS_OK)
-                goto cleanup;
-            if (s2 < 1.0 && (st = add_short(pp, &cap, j, i, s2)) != DS_OK)
-                goto cleanup;
-        }
     pp->row_start[n] = p;
-    pp->L = (size_t)(int32_t)smax + 3;
-    if (n < DS__SMALL_N) {
-        size_t np1 = pp->npairs ? pp->npairs : 1;
-        pp->off_small = malloc(np1 * sizeof *pp->off_small);
-        pp->frac_small = malloc(np1 * sizeof *pp->frac_small);
-        if (!symmetric) {
-            pp->off_small_t = malloc(np1 * sizeof *pp->off_small_t);
-            pp->frac_small_t = malloc(np1 * sizeof *pp->frac_small_t);
-        }
-        st = DS_ERR_NOMEM;
-        if (!pp->off_small || !pp->frac_small ||
-            (!symmetric && (!pp->off_small_t || !pp->frac_small_t)))
-            goto cleanup;
-        for (size_t q = 0; q < pp->npairs; q++) {
-            int32_t m = (int32_t)pp->s[q];
-            pp->off_small[q] = (int32_t)pp->L - 2 - m;
-            pp->frac_small[q] = pp->s[q] - (double)m;
+    /* Sampling a delay costs far more than a pair-step (about 0.3 us), so rows are filled in
+     * parallel; each stencil depends only on its pair. */
+#pragma omp parallel for schedule(dynamic, 16) reduction(max : smax)
+    for (size_t j = 0; j < n; j++) {
+        double r = 0.0;
+        for (size_t i = j + 1, q = pp->row_start[j]; i < n; i++, q++) {
+            double t = tau(ctx, i, j);
+            r += t;
+            pp->s[q] = t / dt;
+            smax = pp->s[q] > smax ? pp->s[q] : smax;
             if (!symmetric) {
-                m = (int32_t)pp->s_t[q];
-                pp->off_small_t[q] = (int32_t)pp->L - 2 - m;
-                pp->frac_small_t[q] = pp->s_t[q] - (double)m;
+                pp->s_t[q] = tau(ctx, j, i) / dt;
+                smax = pp->s_t[q] > smax ? pp->s_t[q] : smax;
             }
         }
+        if (rowsum)
+            rowsum[j] = r;
     }
+    pp->L = (size_t)(int32_t)smax + 3 + DS__BLOCK;
+    if ((st = build_short(pp)) != DS_OK)
+        goto cleanup;
     st = DS_ERR_NOMEM;
-    pp->nchunks = nchunks_for(pp->npairs);
+    pp->nchunks = nchunks_for(pp->npairs, pp->npad);
     pp->chunk_row = malloc((pp->nchunks + 1) * sizeof *pp->chunk_row);
-    pp->partial = malloc(pp->nchunks * 2 * pp->npad * sizeof *pp->partial);
-    pp->lanes = aligned_alloc(32, (n * 32 + 4) * sizeof *pp->lanes);
-    if (!pp->chunk_row || !pp->partial || !pp->lanes)
+    pp->block = alloc64(pp->npad * BW * sizeof *pp->block);
+    pp->lanes = alloc64(n * BW * sizeof *pp->lanes);
+    if (pp->nchunks > 1)
+        pp->partial = alloc64(pp->nchunks * pp->npad * BW * sizeof *pp->partial);
+    if (!pp->chunk_row || !pp->block || !pp->lanes || (pp->nchunks > 1 && !pp->partial))
         goto cleanup;
     /* Chunk boundaries at equal shares of the pairs (row j holds n - 1 - j of them). */
     pp->chunk_row[0] = 0;
@@ -231,101 +256,64 @@ const char *ds__pairs_isa_name(int isa) {
 
 /* ---------------------------------------------------------------- portable path */
 
-/* One pair (j, i): both directions, lane l of the row sums. */
-static inline void scalar_pair(const ds__pairs *pp, const double *hj, const double *hh,
-                               size_t stride, int32_t lm2, const double *s, const double *st,
-                               size_t i, double *acc, double *px, double *py) {
-    double si = s[i];
-    int32_t m = (int32_t)si; /* s >= 0: truncation is floor */
-    double f = si - (double)m;
-    size_t o = 2 * (size_t)(lm2 - m);
-    double w0 = -0.5 * f * (1.0 - f), w1 = f * (2.0 - f), w2 = 0.5 * (1.0 - f) * (2.0 - f);
-    const double *a = hj + o;
-    acc[2 * i] += w0 * a[0] + w1 * a[2] + w2 * a[4];
-    acc[2 * i + 1] += w0 * a[1] + w1 * a[3] + w2 * a[5];
-    if (st) {
-        si = st[i];
-        m = (int32_t)si;
-        f = si - (double)m;
-        o = 2 * (size_t)(lm2 - m);
-        w0 = -0.5 * f * (1.0 - f);
-        w1 = f * (2.0 - f);
-        w2 = 0.5 * (1.0 - f) * (2.0 - f);
+/* Weights and doubled ring offset of a long stencil; a short one (m < B) gets zero weights at
+ * offset 0, which is inside the ring, so the kernels need no branch. */
+static inline void decode_long(double s, int32_t lm2, double w[3], int64_t *o2) {
+    int32_t m = (int32_t)s; /* s >= 0: truncation is floor */
+    if (m < DS__BLOCK) {
+        w[0] = w[1] = w[2] = 0.0;
+        *o2 = 0;
+        return;
     }
-    const double *b = hh + i * stride + o;
-    *px += w0 * b[0] + w1 * b[2] + w2 * b[4];
-    *py += w0 * b[1] + w1 * b[3] + w2 * b[5];
-    (void)pp;
+    ds__lagrange3(s - (double)m, w);
+    *o2 = 2 * (int64_t)(lm2 - m);
 }
 
-void ds__rows_scalar(const ds__pairs *pp, const double *hist, size_t head, size_t r0, size_t r1,
+/* The B steps of one direction: out[v] += (w0 h[v] + w1 h[v + 2]) + w2 h[v + 4]. */
+static inline void block_terms(const double *h, const double w[3], double *out) {
+    for (int v = 0; v < BW; v++)
+        out[v] += (w[0] * h[v] + w[1] * h[v + 2]) + w[2] * h[v + 4];
+}
+
+/* Receivers per column tile: their ring windows (about 6 KB each for delays 2 +- 0.5 at
+ * dt = 0.01) stay in L2 while the rows of a chunk pass over them. Tiling changes no output's
+ * order of operations. */
+enum { TILE = 128 };
+
+void ds__rows_scalar(const ds__pairs *pp, const double *hist, size_t head0, size_t r0, size_t r1,
                      double *acc) {
-    const size_t n = pp->n, npad = pp->npad, stride = 4 * pp->L;
-    const int32_t lm2 = (int32_t)pp->L - 2;
-    memset(acc, 0, 2 * npad * sizeof *acc);
-    const double *hh = hist + 2 * head;
-    for (size_t j = r0; j < r1; j++) {
-        const double *hj = hh + j * stride;
-        /* s[i] is the stencil of pair (j, i), i > j. */
-        const double *s = pp->s + pp->row_start[j] - j - 1;
-        const double *st = pp->s_t ? pp->s_t + pp->row_start[j] - j - 1 : NULL;
-        double px[8] = {0}, py[8] = {0};
-        size_t i = j + 1;
-        /* Up to the next multiple of 8, then whole blocks whose lanes are compile-time
-         * constants, so the eight partial sums stay in registers. */
-        for (; i < n && (i & 7); i++)
-            scalar_pair(pp, hj, hh, stride, lm2, s, st, i, acc, &px[i & 7], &py[i & 7]);
-        for (; i + 8 <= n; i += 8)
-            for (int l = 0; l < 8; l++)
-                scalar_pair(pp, hj, hh, stride, lm2, s, st, i + (size_t)l, acc, &px[l], &py[l]);
-        for (; i < n; i++)
-            scalar_pair(pp, hj, hh, stride, lm2, s, st, i, acc, &px[i & 7], &py[i & 7]);
-        /* The fixed tree every path reduces its 8 lanes with. */
-        double qx[4], qy[4];
-        for (int l = 0; l < 4; l++) {
-            qx[l] = px[l] + px[l + 4];
-            qy[l] = py[l] + py[l + 4];
-        }
-        acc[2 * j] += (qx[0] + qx[2]) + (qx[1] + qx[3]);
-        acc[2 * j + 1] += (qy[0] + qy[2]) + (qy[1] + qy[3]);
-    }
-}
-
-/*
- * Small swarms (the paper's N = 50 and ensembles of them): rows are too short for the lane
- * blocks and tiles to pay off, so a plain row-outer loop over pre-decoded stencils with one
- * running sum per row does better (measured in docs/benchmarks.md). Chosen by n alone, so the
- * bits still depend only on the input, never on the machine or the thread count.
- */
-static void rows_small(const ds__pairs *pp, const double *hist, size_t head, double *out) {
     const size_t n = pp->n, stride = 4 * pp->L;
-    memset(out, 0, 2 * n * sizeof *out);
-    const double *hh = hist + 2 * head;
-    for (size_t j = 0; j < n; j++) {
-        const double *hj = hh + j * stride;
-        const size_t p0 = pp->row_start[j];
-        const int32_t *off = pp->off_small + p0;
-        const double *frac = pp->frac_small + p0;
-        const int32_t *offt = pp->off_small_t ? pp->off_small_t + p0 : off;
-        const double *fract = pp->frac_small_t ? pp->frac_small_t + p0 : frac;
-        double *ai = out + 2 * (j + 1);
-        double sx = 0.0, sy = 0.0;
-        const size_t cnt = n - 1 - j;
-        for (size_t q = 0; q < cnt; q++) {
-            double f = frac[q];
-            double w0 = -0.5 * f * (1.0 - f), w1 = f * (2.0 - f), w2 = 0.5 * (1.0 - f) * (2.0 - f);
-            const double *a = hj + 2 * off[q];
-            ai[2 * q] += w0 * a[0] + w1 * a[2] + w2 * a[4];
-            ai[2 * q + 1] += w0 * a[1] + w1 * a[3] + w2 * a[5];
-            double g = fract[q];
-            double v0 = -0.5 * g * (1.0 - g), v1 = g * (2.0 - g), v2 = 0.5 * (1.0 - g) * (2.0 - g);
-            const double *b = hh + (j + 1 + q) * stride + 2 * offt[q];
-            sx += v0 * b[0] + v1 * b[2] + v2 * b[4];
-            sy += v0 * b[1] + v1 * b[3] + v2 * b[5];
+    const int32_t lm2 = (int32_t)pp->L - 2;
+    const double *hh = hist + 2 * head0;
+    memset(acc, 0, pp->npad * BW * sizeof *acc);
+    double *lanes = pp->lanes + BW * r0;
+    memset(lanes, 0, (r1 - r0) * BW * sizeof *lanes);
+    for (size_t c0 = r0 + 1; c0 < n; c0 += TILE) {
+        const size_t c1 = c0 + TILE < n ? c0 + TILE : n;
+        for (size_t j = r0; j < r1 && j + 1 < c1; j++) {
+            const double *hj = hh + j * stride;
+            /* s[i] is the stencil of pair (j, i), i > j. */
+            const double *s = pp->s + pp->row_start[j] - j - 1;
+            const double *st = pp->s_t ? pp->s_t + pp->row_start[j] - j - 1 : NULL;
+            double *row = lanes + BW * (j - r0);
+            for (size_t i = j + 1 > c0 ? j + 1 : c0; i < c1; i++) {
+                double w[3], wt[3];
+                int64_t o2, o2t;
+                decode_long(s[i], lm2, w, &o2);
+                block_terms(hj + o2, w, acc + BW * i);
+                if (st) {
+                    decode_long(st[i], lm2, wt, &o2t);
+                    block_terms(hh + i * stride + o2t, wt, row);
+                } else {
+                    block_terms(hh + i * stride + o2, w, row);
+                }
+            }
         }
-        out[2 * j] += sx;
-        out[2 * j + 1] += sy;
     }
+    /* Row j's own sum goes in after every row j' < j of the chunk has added to receiver j. */
+    for (size_t j = r0; j < r1; j++)
+        for (int v = 0; v < BW; v++)
+            acc[BW * j + v] += lanes[BW * (j - r0) + v];
 }
 
 typedef void rows_fn(const ds__pairs *, const double *, size_t, size_t, size_t, double *);
@@ -343,13 +331,13 @@ static rows_fn *kernel_for(int isa) {
     }
 }
 
-void ds__pairsum(ds__pairs *pp, const double *hist, size_t head, double *out, int threads) {
+void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads) {
     const size_t n = pp->n, nc = pp->nchunks, npad = pp->npad;
-    if (n < DS__SMALL_N) {
-        rows_small(pp, hist, head, out);
+    rows_fn *rows = kernel_for(ds__pairs_isa());
+    if (nc == 1) {
+        rows(pp, hist, head0, 0, n, pp->block);
         return;
     }
-    rows_fn *rows = kernel_for(ds__pairs_isa());
 #ifdef _OPENMP
     int nt = threads > 0 ? threads : omp_get_max_threads();
     if (nt > (int)nc)
@@ -361,20 +349,53 @@ void ds__pairsum(ds__pairs *pp, const double *hist, size_t head, double *out, in
     {
 #pragma omp for schedule(dynamic, 1)
         for (size_t c = 0; c < nc; c++)
-            rows(pp, hist, head, pp->chunk_row[c], pp->chunk_row[c + 1],
-                 pp->partial + c * 2 * npad);
+            rows(pp, hist, head0, pp->chunk_row[c], pp->chunk_row[c + 1],
+                 pp->partial + c * npad * BW);
             /* Chunk order per output, whichever thread reduces it. */
 #pragma omp for schedule(static)
-        for (size_t i = 0; i < n; i++) {
-            double sx = 0.0, sy = 0.0;
-            for (size_t c = 0; c < nc; c++) {
-                sx += pp->partial[c * 2 * npad + 2 * i];
-                sy += pp->partial[c * 2 * npad + 2 * i + 1];
+        for (size_t i = 0; i < n; i++)
+            for (int v = 0; v < BW; v++) {
+                double sum = pp->partial[BW * i + (size_t)v];
+                for (size_t c = 1; c < nc; c++)
+                    sum += pp->partial[c * npad * BW + BW * i + (size_t)v];
+                pp->block[BW * i + (size_t)v] = sum;
             }
-            out[2 * i] = sx;
-            out[2 * i + 1] = sy;
-        }
     }
+}
+
+void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, double *out,
+                     int threads) {
+    if (!pp->nshort)
+        return;
+    const size_t n = pp->n, stride = 4 * pp->L;
+    const double *hh = hist + 2 * head;
+#ifdef _OPENMP
+    int nt = threads > 0 ? threads : omp_get_max_threads();
+#else
+    (void)threads;
+#endif
+    /* Each receiver's list in order, so the bits do not depend on how receivers are shared. */
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1 && pp->nshort > 65536)
+    for (size_t r = 0; r < n; r++) {
+        double sx = out[2 * r], sy = out[2 * r + 1];
+        for (size_t e = pp->short_start[r]; e < pp->short_start[r + 1]; e++) {
+            const double *h = hh + pp->short_src[e] * stride + pp->short_off[e];
+            const double *w = pp->short_w + 3 * e;
+            sx += (w[0] * h[0] + w[1] * h[2]) + w[2] * h[4];
+            sy += (w[0] * h[1] + w[1] * h[3]) + w[2] * h[5];
+        }
+        out[2 * r] = sx;
+        out[2 * r + 1] = sy;
+    }
+}
+
+void ds__pairsum(ds__pairs *pp, const double *hist, size_t head, double *out, int threads) {
+    ds__pairs_long(pp, hist, head, threads);
+    for (size_t i = 0; i < pp->n; i++) {
+        out[2 * i] = pp->block[BW * i];
+        out[2 * i + 1] = pp->block[BW * i + 1];
+    }
+    ds__pairs_short(pp, hist, head, out, threads);
 }
 
 void ds__pairsum_ref(size_t n, const double *tau, double dt, const double *hist, size_t L,

@@ -67,18 +67,39 @@ static double tau_bound(const ds_params *p) {
     return hi < d->upper ? hi : d->upper;
 }
 
+static int d_kind_fixed(const ds_params *p) {
+    return p->delay.kind == DS_DELAY_FIXED ||
+           (p->delay.kind == DS_DELAY_TRUNC_GAUSS && p->delay.sigma == 0.0);
+}
+
 size_t ds_params_memory_estimate(const ds_params *p) {
     if (!p || p->n < 2 || !(p->dt > 0.0))
         return 0;
     double n = (double)p->n;
-    double L = floor(tau_bound(p) / p->dt) + 3.0;
+    double L = floor(tau_bound(p) / p->dt) + 3.0 + DS__BLOCK;
     int sym = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
     /* The pair stencils (one double per pair and direction) and the pair sum's buffers (up to 64
      * chunk partial sums and the lane buffer), as ds__pairs_init allocates them; in floating point
      * so that an absurd n cannot overflow before it is refused. */
     double np = n * (n - 1.0) / 2.0;
-    double bytes = np * sizeof(double) * (sym ? 1.0 : 2.0) + 66.0 * 2.0 * n * sizeof(double) +
-                   34.0 * n * sizeof(double);
+    double npad = n + 8.0, bw = 2.0 * DS__BLOCK;
+    double chunks = fmin(32.0, fmax(1.0, floor(np / 32768.0)));
+    chunks = fmin(chunks, fmax(1.0, floor(4194304.0 / (npad * bw))));
+    double bytes = np * sizeof(double) * (sym ? 1.0 : 2.0) +
+                   (chunks > 1.0 ? chunks + 2.0 : 2.0) * npad * bw * sizeof(double);
+    /* Short directed pairs (tau < B dt), listed with their weights: 52 bytes each at most. */
+    double bdt = DS__BLOCK * p->dt, share = 0.0;
+    if (d_kind_fixed(p))
+        share = p->delay.mu < bdt ? 1.0 : 0.0;
+    else if (p->delay.kind == DS_DELAY_TRUNC_GAUSS)
+        share = fmin(1.0, 1.1 * ds_delay_dist_cdf(&p->delay, bdt) + 1e-3);
+    else if (p->delay_matrix) {
+        double cnt = 0.0;
+        for (size_t q = 0; q < p->n * p->n; q++)
+            cnt += p->delay_matrix[q] < bdt;
+        share = cnt / (n * n);
+    }
+    bytes += 2.0 * np * share * 52.0;
     bytes += n * 4.0 * L * sizeof(double);   /* history ring */
     bytes += 8.0 * n * 2.0 * sizeof(double); /* state and scratch */
     if (p->delay.kind == DS_DELAY_MATRIX)
@@ -266,6 +287,7 @@ static void fill_history(ds_swarm *s, const ds_params *p) {
 ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     ds_status st = DS_ERR_INVALID;
     ds_swarm *s = NULL;
+    double *rowsum = NULL;
     if (!out)
         return DS_ERR_INVALID;
     *out = NULL;
@@ -299,9 +321,13 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     }
     int symmetric = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
     tau_ctx tc = {.p = p, .matrix = s->delay_matrix};
-    if ((st = ds__pairs_init(&s->pairs, n, p->dt, symmetric, tau_of, &tc)) != DS_OK)
+    rowsum = malloc(n * sizeof *rowsum);
+    if (!rowsum)
+        goto cleanup;
+    if ((st = ds__pairs_init(&s->pairs, n, p->dt, symmetric, tau_of, &tc, rowsum)) != DS_OK)
         goto cleanup;
     st = DS_ERR_NOMEM;
+    s->block_k = UINT64_MAX;
     const size_t L = s->pairs.L;
     s->hist = malloc(n * 4 * L * sizeof *s->hist);
     s->r = malloc(n * 2 * sizeof *s->r);
@@ -314,27 +340,20 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     if (!s->hist || !s->r || !s->v || !s->D || !s->acc || !s->rp || !s->vp || !s->Dp)
         goto cleanup;
 
-    /* Sample mean of the delays: one partial sum per row, rows in parallel (sampling is the
-     * cost at large N), then the rows added in order, so the bits do not depend on threads.
-     * Symmetric delays need each unordered pair once. */
-    double *rowsum = malloc(n * sizeof *rowsum);
-    if (!rowsum)
-        goto cleanup;
-#ifdef _OPENMP
-    int nt = p->threads > 0 ? p->threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 16) num_threads(nt) if (n > 1000)
-#endif
-    for (size_t j = 0; j < n; j++) {
-        double r = 0.0;
-        for (size_t i = symmetric ? j + 1 : 0; i < n; i++)
-            if (i != j)
-                r += tau_of(&tc, i, j);
-        rowsum[j] = r;
-    }
+    /* Sample mean of the delays: one partial sum per row, then the rows added in order, so the
+     * bits do not depend on threads. Symmetric delays need each unordered pair once, and
+     * ds__pairs_init summed those rows while sampling; asymmetric ones come from the matrix. */
+    if (!symmetric)
+        for (size_t j = 0; j < n; j++) {
+            double r = 0.0;
+            for (size_t i = 0; i < n; i++)
+                if (i != j)
+                    r += tau_of(&tc, i, j);
+            rowsum[j] = r;
+        }
     double sum = 0.0;
     for (size_t j = 0; j < n; j++)
         sum += rowsum[j];
-    free(rowsum);
     s->delay_mean =
         sum / (symmetric ? 0.5 * (double)n * (double)(n - 1) : (double)n * (double)(n - 1));
 
@@ -362,6 +381,7 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     s = NULL;
     st = DS_OK;
 cleanup:
+    free(rowsum);
     ds_swarm_free(s);
     return st;
 }
@@ -397,9 +417,22 @@ ds_status ds_swarm_step(ds_swarm *s) {
         s->rp[q] = s->r[q] + dt * s->v[q];
         s->vp[q] = s->v[q] + dt * s->acc[q];
     }
+    /* The long pairs' sums of the block holding index k + 1 are computed at its start from
+     * committed history (internal.h); after a restart inside a block they are recomputed from
+     * the same ring slots, so the bits are those of an uninterrupted run. */
+    const uint64_t kb = s->k - s->k % DS__BLOCK;
+    if (s->block_k != kb) {
+        ds__pairs_long(&s->pairs, s->hist, (size_t)((kb + 1) % L), s->p.threads);
+        s->block_k = kb;
+    }
+    const double *blk = s->pairs.block + 2 * (size_t)(s->k - kb);
     const size_t head = (size_t)((s->k + 1) % L);
     write_slot(s, head, s->rp);
-    ds__pairsum(&s->pairs, s->hist, head, s->Dp, s->p.threads);
+    for (size_t q = 0; q < n; q++) {
+        s->Dp[2 * q] = blk[2 * DS__BLOCK * q];
+        s->Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
+    }
+    ds__pairs_short(&s->pairs, s->hist, head, s->Dp, s->p.threads);
     /* acc of the predicted state goes into vp's place after use: keep it in a local pass. */
     int finite = 1;
     for (size_t q = 0; q < n; q++) {
@@ -415,9 +448,9 @@ ds_status ds_swarm_step(ds_swarm *s) {
         finite &= isfinite(r[0] + r[1] + v[0] + v[1]);
     }
     write_slot(s, head, s->r);
-    for (size_t e = 0; e < s->pairs.nshort; e++) {
-        size_t i = s->pairs.short_recv[e], j = s->pairs.short_src[e];
-        double w = s->pairs.short_w[e];
+    for (size_t e = 0; e < s->pairs.nzero; e++) {
+        size_t i = s->pairs.zero_recv[e], j = s->pairs.zero_src[e];
+        double w = s->pairs.zero_w[e];
         s->Dp[2 * i] += w * (s->r[2 * j] - s->rp[2 * j]);
         s->Dp[2 * i + 1] += w * (s->r[2 * j + 1] - s->rp[2 * j + 1]);
     }

@@ -21,6 +21,7 @@ struct ds_swarm {
     double *r, *v, *D;          /* state at t_k and the delayed sum at t_k, n * 2 each */
     double *acc, *rp, *vp, *Dp; /* scratch of one step */
     uint64_t k;
+    uint64_t block_k; /* start kb of the block in pairs.block (indices kb+1 ..), or UINT64_MAX */
     ds_stop_reason stop;
     /* window averages */
     int window_resolved;

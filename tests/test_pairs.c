@@ -1,8 +1,9 @@
 /*
  * test_pairs.c - the production pair sum against the plain reference kernel, on random stencils
- * of every size class, symmetric and asymmetric delays, short delays (tau < dt) and delays on the
- * grid, and bit-identity across thread counts; every instruction-set path the CPU supports is
- * forced in turn and must give the portable path's bits.
+ * of every size class, symmetric and asymmetric delays, short delays (tau < B dt, including
+ * tau < dt) and delays on the grid, at every step of a time block, and bit-identity across thread
+ * counts; every instruction-set path the CPU supports is forced in turn and must give the
+ * portable path's bits.
  */
 #include "internal.h"
 #include "testutil.h"
@@ -18,7 +19,7 @@ typedef struct {
     size_t n;
     int symmetric;
     double dt;
-    double short_fraction; /* share of delays below dt */
+    double short_fraction; /* share of delays below B dt (an eighth of them below dt) */
     double grid_fraction;  /* share of delays exactly on the step grid */
 } pcase;
 
@@ -32,7 +33,8 @@ static const pcase cases[] = {
     {"n=150 symmetric", 150, 1, 0.01, 0.01, 0.01},
     {"n=400 symmetric (several chunks)", 400, 1, 0.01, 0.0, 0.0},
     {"n=500 asymmetric (several chunks)", 500, 0, 0.03, 0.01, 0.0},
-    {"n=1203 symmetric (many chunks, ragged blocks)", 1203, 1, 0.01, 0.001, 0.01},
+    {"n=1203 symmetric (many chunks, ragged tiles)", 1203, 1, 0.01, 0.001, 0.01},
+    {"n=40 all short", 40, 1, 0.01, 1.0, 0.0},
 };
 
 static double tau_matrix(const void *ctx, size_t i, size_t j) {
@@ -51,7 +53,7 @@ static void run_case(const pcase *c, uint64_t *rng) {
             for (int dir = 0; dir < (c->symmetric ? 1 : 2); dir++) {
                 double u = tu_uniform(rng), t;
                 if (u < c->short_fraction)
-                    t = c->dt * tu_uniform(rng);
+                    t = DS__BLOCK * c->dt * tu_uniform(rng);
                 else if (u < c->short_fraction + c->grid_fraction)
                     t = c->dt * floor(1.0 + 300.0 * tu_uniform(rng));
                 else
@@ -66,7 +68,7 @@ static void run_case(const pcase *c, uint64_t *rng) {
             }
         }
     ds__pairs pp;
-    ds_status st = ds__pairs_init(&pp, n, c->dt, c->symmetric, tau_matrix, ctx);
+    ds_status st = ds__pairs_init(&pp, n, c->dt, c->symmetric, tau_matrix, ctx, NULL);
     if (!tu_check(st == DS_OK, c->name, "init failed: %s", ds_strerror(st))) {
         free(tau);
         return;
@@ -80,59 +82,80 @@ static void run_case(const pcase *c, uint64_t *rng) {
                 hist[i * 4 * L + 2 * s + q] = hist[i * 4 * L + 2 * (s + L) + q] = v;
             }
     uint64_t k = 1000003 + (uint64_t)(tu_uniform(rng) * 1e6);
-    size_t head = (size_t)(k % L);
+    const size_t B = DS__BLOCK, bw = 2 * B, nb = pp.npad * bw;
     double *fast = malloc(n * 2 * sizeof *fast), *ref = malloc(n * 2 * sizeof *ref);
     double *fast2 = malloc(n * 2 * sizeof *fast2), *portable = malloc(n * 2 * sizeof *portable);
-    ds__pairsum_ref(n, tau, c->dt, hist, L, k, ref);
+    double *blk = malloc(nb * sizeof *blk), *blk_portable = malloc(nb * sizeof *blk);
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
         char name[160];
         if (!ds__pairs_force_isa(isa)) {
             printf("skip %s: %s not supported by this CPU\n", c->name, ds__pairs_isa_name(isa));
             continue;
         }
-        ds__pairsum(&pp, hist, head, fast, 1);
+        /* One block starting at index k, then every step t of it: the block's long sums plus the
+         * short terms at k + t against the reference at k + t. */
+        ds__pairs_long(&pp, hist, (size_t)(k % L), 1);
+        memcpy(blk, pp.block, nb * sizeof *blk);
         if (isa == DS__ISA_SCALAR)
-            memcpy(portable, fast, n * 2 * sizeof *fast);
-        /* Both sums add the same 3(n-1) products in different orders: each differs from the
-         * exact sum by at most 3n eps sum|w h| (standard bound for recursive summation), so the
-         * two differ by at most twice that. */
+            memcpy(blk_portable, blk, nb * sizeof *blk);
         double worst = 0.0;
-        for (size_t i = 0; i < n; i++) {
-            double mag[2] = {0, 0};
-            for (size_t j = 0; j < n; j++) {
-                if (j == i)
-                    continue;
-                double s = tau[i * n + j] / c->dt, m = floor(s), w[3];
-                ds__lagrange3(s - m, w);
-                for (int node = 0; node < 3; node++) {
-                    int64_t idx = (int64_t)k - (int64_t)m - 2 + node;
-                    size_t slot = (size_t)(((idx % (int64_t)L) + (int64_t)L) % (int64_t)L);
-                    for (int q = 0; q < 2; q++)
-                        mag[q] += fabs(w[node] * hist[j * 4 * L + 2 * slot + q]);
+        for (size_t t = 0; t < B; t++) {
+            uint64_t e = k + t;
+            for (size_t i = 0; i < n; i++)
+                for (int q = 0; q < 2; q++)
+                    fast[2 * i + (size_t)q] = blk[bw * i + 2 * t + (size_t)q];
+            ds__pairs_short(&pp, hist, (size_t)(e % L), fast, 1);
+            ds__pairsum_ref(n, tau, c->dt, hist, L, e, ref);
+            /* Both sums add the same 3(n-1) products in different orders: each differs from the
+             * exact sum by at most 3n eps sum|w h| (standard bound for recursive summation), so
+             * the two differ by at most twice that. */
+            for (size_t i = 0; i < n; i++) {
+                double mag[2] = {0, 0};
+                for (size_t j = 0; j < n; j++) {
+                    if (j == i)
+                        continue;
+                    double s = tau[i * n + j] / c->dt, m = floor(s), w[3];
+                    ds__lagrange3(s - m, w);
+                    for (int node = 0; node < 3; node++) {
+                        int64_t idx = (int64_t)e - (int64_t)m - 2 + node;
+                        size_t slot = (size_t)(((idx % (int64_t)L) + (int64_t)L) % (int64_t)L);
+                        for (int q = 0; q < 2; q++)
+                            mag[q] += fabs(w[node] * hist[j * 4 * L + 2 * slot + q]);
+                    }
+                }
+                for (int q = 0; q < 2; q++) {
+                    double bound = 6.0 * (double)n * DBL_EPSILON * mag[q];
+                    double err = fabs(fast[2 * i + q] - ref[2 * i + q]);
+                    double ratio = bound > 0 ? err / bound : (err > 0 ? INFINITY : 0.0);
+                    if (ratio > worst)
+                        worst = ratio;
                 }
             }
-            for (int q = 0; q < 2; q++) {
-                double bound = 6.0 * (double)n * DBL_EPSILON * mag[q];
-                double err = fabs(fast[2 * i + q] - ref[2 * i + q]);
-                double ratio = bound > 0 ? err / bound : (err > 0 ? INFINITY : 0.0);
-                if (ratio > worst)
-                    worst = ratio;
-            }
+            if (t == 0)
+                memcpy(portable, fast, n * 2 * sizeof *fast);
         }
-        snprintf(name, sizeof name, "%s [%s]", c->name, ds__pairs_isa_name(isa));
+        snprintf(name, sizeof name, "%s [%s]: all %zu steps of a block", c->name,
+                 ds__pairs_isa_name(isa), B);
         tu_check(worst <= 1.0, name, "fast and reference kernels differ by %.3g x the bound",
                  worst);
-        snprintf(name, sizeof name, "%s [%s]: bit-identical to the portable path", c->name,
+        snprintf(name, sizeof name, "%s [%s]: block bit-identical to the portable path", c->name,
                  ds__pairs_isa_name(isa));
-        tu_check(memcmp(fast, portable, n * 2 * sizeof *fast) == 0, name, "results differ");
+        tu_check(memcmp(blk, blk_portable, nb * sizeof *blk) == 0, name, "results differ");
+        /* The single-index sum is the block's first step plus the short terms, bit for bit. */
+        ds__pairsum(&pp, hist, (size_t)(k % L), fast2, 1);
+        snprintf(name, sizeof name, "%s [%s]: pairsum equals the block's first step", c->name,
+                 ds__pairs_isa_name(isa));
+        tu_check(memcmp(fast2, portable, n * 2 * sizeof *fast) == 0, name, "results differ");
         for (int th = 2; th <= 3; th++) {
-            ds__pairsum(&pp, hist, head, fast2, th);
+            ds__pairs_long(&pp, hist, (size_t)(k % L), th);
             snprintf(name, sizeof name, "%s [%s]: %d threads bit-identical", c->name,
                      ds__pairs_isa_name(isa), th);
-            tu_check(memcmp(fast, fast2, n * 2 * sizeof *fast) == 0, name, "results differ");
+            tu_check(memcmp(pp.block, blk, nb * sizeof *blk) == 0, name, "results differ");
         }
     }
     ds__pairs_force_isa(-1);
+    free(blk);
+    free(blk_portable);
     free(fast);
     free(fast2);
     free(portable);
