@@ -27,7 +27,7 @@ set(DS_WARN -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prot
 if(DS_WERROR)
   list(APPEND DS_WARN -Werror)
 endif()
-set(DS_FP -ffp-contract=off -fno-fast-math)
+set(DS_FP -ffp-contract=off -fno-fast-math -fno-math-errno)
 add_compile_options(${DS_WARN} ${DS_FP})
 if(DS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -50,7 +50,7 @@ double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
  * Per pair only s = tau/dt is stored (8 bytes): m = (int32)s and f = s - m are recovered exactly
  * (s >= 0, so truncation is floor and the subtraction is exact), the same bits as storing them.
  */
-#define DS__BLOCK 8
+#define DS__BLOCK 16
 
 typedef struct {
     size_t n;      /* agents */

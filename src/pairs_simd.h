@@ -62,7 +62,7 @@ DS__T static inline void simd_decode(const double *s, size_t ib, size_t cnt, int
 
 #if DS__SIMD_W512
 typedef __m512d ds__vec;
-#define DS__NV 2 /* vectors per block of 16 doubles */
+#define DS__NV (DS__BLOCK / 4) /* vectors per receiver's block of 2B doubles */
 #define DS__VW 8
 #define DS__LD _mm512_loadu_pd
 #define DS__ST _mm512_storeu_pd
@@ -71,7 +71,7 @@ typedef __m512d ds__vec;
 #define DS__SET1 _mm512_set1_pd
 #else
 typedef __m256d ds__vec;
-#define DS__NV 4
+#define DS__NV (DS__BLOCK / 2)
 #define DS__VW 4
 #define DS__LD _mm256_loadu_pd
 #define DS__ST _mm256_storeu_pd
@@ -84,6 +84,11 @@ typedef __m256d ds__vec;
 #define DS__TERM(h, v)                                                                             \
     DS__ADD(DS__ADD(DS__MUL(W0, DS__LD((h) + (v))), DS__MUL(W1, DS__LD((h) + (v) + 2))),           \
             DS__MUL(W2, DS__LD((h) + (v) + 4)))
+
+/* (w0 x + w1 y) + w2 z, and the concatenation hi:lo shifted down by k doubles. */
+#define DS__TERM3(x, y, z) DS__ADD(DS__ADD(DS__MUL(W0, x), DS__MUL(W1, y)), DS__MUL(W2, z))
+#define DS__SHIFT(hi, lo, k)                                                                       \
+    _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(hi), _mm512_castpd_si512(lo), k))
 
 DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, size_t row0,
                          size_t row1, double *acc) {
@@ -119,11 +124,36 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
                 for (size_t q = 0; q < cnt; q++, hi += stride, ai += BW) {
                     const ds__vec W0 = DS__SET1(w0[q]), W1 = DS__SET1(w1[q]), W2 = DS__SET1(w2[q]);
                     const double *pj = hj + o2[q], *pi = hi + o2[q];
+#if DS__SIMD_W512
+                    /* The 2B + 4 doubles a direction reads, as B/4 + 1 loads (the last masked
+                     * to the 4 doubles needed) and shifts between neighbours. */
+                    {
+                        __m512d a[DS__NV + 1];
+                        for (int v = 0; v < DS__NV; v++)
+                            a[v] = _mm512_loadu_pd(pj + 8 * v);
+                        a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pj + 8 * DS__NV);
+                        for (int v = 0; v < DS__NV; v++)
+                            DS__ST(ai + 8 * v,
+                                   DS__ADD(DS__LD(ai + 8 * v),
+                                           DS__TERM3(a[v], DS__SHIFT(a[v + 1], a[v], 2),
+                                                     DS__SHIFT(a[v + 1], a[v], 4))));
+                    }
+                    {
+                        __m512d a[DS__NV + 1];
+                        for (int v = 0; v < DS__NV; v++)
+                            a[v] = _mm512_loadu_pd(pi + 8 * v);
+                        a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pi + 8 * DS__NV);
+                        for (int v = 0; v < DS__NV; v++)
+                            rs[v] = DS__ADD(rs[v], DS__TERM3(a[v], DS__SHIFT(a[v + 1], a[v], 2),
+                                                             DS__SHIFT(a[v + 1], a[v], 4)));
+                    }
+#else
                     for (int v = 0; v < DS__NV; v++) {
                         DS__ST(ai + DS__VW * v,
                                DS__ADD(DS__LD(ai + DS__VW * v), DS__TERM(pj, DS__VW * v)));
                         rs[v] = DS__ADD(rs[v], DS__TERM(pi, DS__VW * v));
                     }
+#endif
                 }
             }
             for (int v = 0; v < DS__NV; v++)
@@ -138,6 +168,8 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
 }
 
 #undef DS__TERM
+#undef DS__TERM3
+#undef DS__SHIFT
 #undef DS__NV
 #undef DS__VW
 #undef DS__LD

@@ -555,9 +555,9 @@ static void observe_vec(const ds_swarm *s, double o[NOBS], ds_observables *full)
     for (size_t i = 0; i < n; i++) {
         double dx = r[2 * i] - cx, dy = r[2 * i + 1] - cy;
         double ux = v[2 * i] - vx, uy = v[2 * i + 1] - vy;
-        double sp = hypot(v[2 * i], v[2 * i + 1]);
+        double sp = sqrt(v[2 * i] * v[2 * i] + v[2 * i + 1] * v[2 * i + 1]);
         double cross = dx * uy - dy * ux;
-        dist += hypot(dx, dy);
+        dist += sqrt(dx * dx + dy * dy);
         ang += cross;
         speed += sp;
         if (sp > 0.0) {
