@@ -224,9 +224,9 @@ int ds__pairs_isa_supported(int isa) {
         return 1;
 #if defined(__x86_64__) && defined(__GNUC__)
     case DS__ISA_AVX2:
-        return __builtin_cpu_supports("avx2");
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     case DS__ISA_AVX512:
-        return __builtin_cpu_supports("avx512f");
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma");
 #endif
     default:
         return 0;
@@ -250,7 +250,7 @@ int ds__pairs_isa(void) {
 }
 
 const char *ds__pairs_isa_name(int isa) {
-    static const char *const names[] = {"portable C", "AVX2", "AVX-512F"};
+    static const char *const names[] = {"portable C", "AVX2+FMA", "AVX-512F"};
     return isa >= 0 && isa < DS__ISA_COUNT ? names[isa] : "unknown";
 }
 
@@ -269,10 +269,12 @@ static inline void decode_long(double s, int32_t lm2, double w[3], int64_t *o2) 
     *o2 = 2 * (int64_t)(lm2 - m);
 }
 
-/* The B steps of one direction: out[v] += (w0 h[v] + w1 h[v + 2]) + w2 h[v + 4]. */
+/* The B steps of one direction: out[v] += fma(w2, h[v + 4], fma(w1, h[v + 2], w0 h[v])). C's fma
+ * rounds once, like the SIMD paths' fused multiply-adds, so the bits agree on every machine (on
+ * a CPU without FMA, libm computes it exactly in software: slow, but that path is a fallback). */
 static inline void block_terms(const double *h, const double w[3], double *out) {
     for (int v = 0; v < BW; v++)
-        out[v] += (w[0] * h[v] + w[1] * h[v + 2]) + w[2] * h[v + 4];
+        out[v] += fma(w[2], h[v + 4], fma(w[1], h[v + 2], w[0] * h[v]));
 }
 
 /* Receivers per column tile: their ring windows (about 6 KB each for delays 2 +- 0.5 at

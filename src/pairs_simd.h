@@ -69,6 +69,7 @@ typedef __m512d ds__vec;
 #define DS__ADD _mm512_add_pd
 #define DS__MUL _mm512_mul_pd
 #define DS__SET1 _mm512_set1_pd
+#define DS__FMA _mm512_fmadd_pd
 #else
 typedef __m256d ds__vec;
 #define DS__NV (DS__BLOCK / 2)
@@ -78,17 +79,17 @@ typedef __m256d ds__vec;
 #define DS__ADD _mm256_add_pd
 #define DS__MUL _mm256_mul_pd
 #define DS__SET1 _mm256_set1_pd
+#define DS__FMA _mm256_fmadd_pd
 #endif
 
-/* (w0 h[v] + w1 h[v + 2]) + w2 h[v + 4] for the vector at v. */
-#define DS__TERM(h, v)                                                                             \
-    DS__ADD(DS__ADD(DS__MUL(W0, DS__LD((h) + (v))), DS__MUL(W1, DS__LD((h) + (v) + 2))),           \
-            DS__MUL(W2, DS__LD((h) + (v) + 4)))
-
-/* (w0 x + w1 y) + w2 z, and the concatenation hi:lo shifted down by k doubles. */
-#define DS__TERM3(x, y, z) DS__ADD(DS__ADD(DS__MUL(W0, x), DS__MUL(W1, y)), DS__MUL(W2, z))
+/* fma(w2, z, fma(w1, y, w0 x)): the term of one vector of steps, as the portable path forms it
+ * (fused multiply-adds round once, so every path gets the same bits); and the concatenation
+ * hi:lo shifted down by k doubles. */
+#define DS__TERM3(x, y, z) DS__FMA(W2, z, DS__FMA(W1, y, DS__MUL(W0, x)))
+#if DS__SIMD_W512
 #define DS__SHIFT(hi, lo, k)                                                                       \
     _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(hi), _mm512_castpd_si512(lo), k))
+#endif
 
 DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, size_t row0,
                          size_t row1, double *acc) {
@@ -148,10 +149,25 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
                                                              DS__SHIFT(a[v + 1], a[v], 4)));
                     }
 #else
-                    for (int v = 0; v < DS__NV; v++) {
-                        DS__ST(ai + DS__VW * v,
-                               DS__ADD(DS__LD(ai + DS__VW * v), DS__TERM(pj, DS__VW * v)));
-                        rs[v] = DS__ADD(rs[v], DS__TERM(pi, DS__VW * v));
+                    /* 4 doubles per vector: node 0 of vector v is vector v + 1 itself, node 1
+                     * the middle of the two. */
+                    {
+                        __m256d a[DS__NV + 1];
+                        for (int v = 0; v <= DS__NV; v++)
+                            a[v] = _mm256_loadu_pd(pj + 4 * v);
+                        for (int v = 0; v < DS__NV; v++)
+                            DS__ST(ai + 4 * v,
+                                   DS__ADD(DS__LD(ai + 4 * v),
+                                           DS__TERM3(a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
+                                                     a[v + 1])));
+                    }
+                    {
+                        __m256d a[DS__NV + 1];
+                        for (int v = 0; v <= DS__NV; v++)
+                            a[v] = _mm256_loadu_pd(pi + 4 * v);
+                        for (int v = 0; v < DS__NV; v++)
+                            rs[v] = DS__ADD(rs[v], DS__TERM3(a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
+                                                             a[v + 1]));
                     }
 #endif
                 }
@@ -167,8 +183,8 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
                    DS__ADD(DS__LD(acc + BW * j + DS__VW * v), DS__LD(lanes + BW * (j - row0) + DS__VW * v)));
 }
 
-#undef DS__TERM
 #undef DS__TERM3
+#undef DS__FMA
 #undef DS__SHIFT
 #undef DS__NV
 #undef DS__VW
