@@ -91,6 +91,80 @@ typedef __m256d ds__vec;
     _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(hi), _mm512_castpd_si512(lo), k))
 #endif
 
+/* Row j's pairs with the receivers [i0, c1): the receivers' block sums in acc, row j's own in rs.
+ * Specialised at compile time on prefetch. */
+DS__T static inline __attribute__((always_inline)) void
+simd_row(const double *hj, const double *hh, size_t stride, const double *s, size_t i0, size_t c1,
+         int32_t lm2, double *acc, ds__vec *rs, const int prefetch) {
+    enum { BW = 2 * DS__BLOCK };
+    double w0[DS__SIMD_DEC], w1[DS__SIMD_DEC], w2[DS__SIMD_DEC];
+    int64_t o2[DS__SIMD_DEC + 8]; /* + 8: the prefetch looks 4 ahead, decoding fills up to 7 */
+    memset(o2 + DS__SIMD_DEC, 0, 8 * sizeof *o2);
+    for (size_t bb = i0; bb < c1; bb += DS__SIMD_DEC) {
+        const size_t cnt = c1 - bb < DS__SIMD_DEC ? c1 - bb : DS__SIMD_DEC;
+        simd_decode(s, bb, cnt, lm2, w0, w1, w2, o2);
+        const double *hi = hh + bb * stride;
+        double *ai = acc + BW * bb;
+        for (size_t q = 0; q < cnt; q++, hi += stride, ai += BW) {
+            const ds__vec W0 = DS__SET1(w0[q]), W1 = DS__SET1(w1[q]), W2 = DS__SET1(w2[q]);
+            const double *pj = hj + o2[q], *pi = hi + o2[q];
+            if (prefetch) {
+                /* The window of the receiver 4 ahead (2B + 4 doubles, up to 6 lines)
+                 * comes from L2 at best: ask for it early. Prefetches never fault. */
+                const double *pf = hi + 4 * stride + o2[q + 4];
+                for (int l = 0; l < BW + 4; l += 8)
+                    _mm_prefetch((const char *)(pf + l), _MM_HINT_T0);
+                _mm_prefetch((const char *)(pf + BW + 3), _MM_HINT_T0);
+            }
+#if DS__SIMD_W512
+            /* The 2B + 4 doubles a direction reads, as B/4 + 1 loads (the last masked
+             * to the 4 doubles needed) and shifts between neighbours. */
+            {
+                __m512d a[DS__NV + 1];
+                for (int v = 0; v < DS__NV; v++)
+                    a[v] = _mm512_loadu_pd(pj + 8 * v);
+                a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pj + 8 * DS__NV);
+                for (int v = 0; v < DS__NV; v++)
+                    DS__ST(ai + 8 * v,
+                           DS__ADD(DS__LD(ai + 8 * v), DS__TERM3(a[v], DS__SHIFT(a[v + 1], a[v], 2),
+                                                                 DS__SHIFT(a[v + 1], a[v], 4))));
+            }
+            {
+                __m512d a[DS__NV + 1];
+                for (int v = 0; v < DS__NV; v++)
+                    a[v] = _mm512_loadu_pd(pi + 8 * v);
+                a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pi + 8 * DS__NV);
+                for (int v = 0; v < DS__NV; v++)
+                    rs[v] = DS__ADD(rs[v], DS__TERM3(a[v], DS__SHIFT(a[v + 1], a[v], 2),
+                                                     DS__SHIFT(a[v + 1], a[v], 4)));
+            }
+#else
+            /* 4 doubles per vector: node 0 of vector v is vector v + 1 itself, node 1
+             * the middle of the two. */
+            {
+                __m256d a[DS__NV + 1];
+                for (int v = 0; v <= DS__NV; v++)
+                    a[v] = _mm256_loadu_pd(pj + 4 * v);
+                for (int v = 0; v < DS__NV; v++)
+                    DS__ST(ai + 4 * v,
+                           DS__ADD(DS__LD(ai + 4 * v),
+                                   DS__TERM3(a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
+                                             a[v + 1])));
+            }
+            {
+                __m256d a[DS__NV + 1];
+                for (int v = 0; v <= DS__NV; v++)
+                    a[v] = _mm256_loadu_pd(pi + 4 * v);
+                for (int v = 0; v < DS__NV; v++)
+                    rs[v] =
+                        DS__ADD(rs[v], DS__TERM3(a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
+                                                 a[v + 1]));
+            }
+#endif
+        }
+    }
+}
+
 DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, size_t row0,
                          size_t row1, double *acc) {
     enum { BW = 2 * DS__BLOCK };
@@ -101,12 +175,13 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
     }
     const size_t n = pp->n, stride = 4 * pp->L;
     const int32_t lm2 = (int32_t)pp->L - 2;
-    double w0[DS__SIMD_DEC], w1[DS__SIMD_DEC], w2[DS__SIMD_DEC];
-    int64_t o2[DS__SIMD_DEC];
     memset(acc, 0, pp->npad * BW * sizeof *acc);
     const double *hh = hist + 2 * head0;
     double *lanes = pp->lanes + BW * row0;
     memset(lanes, 0, (row1 - row0) * BW * sizeof *lanes);
+    /* Below about 128 agents all receivers' windows sit in L2 and prefetching only costs
+     * (measured in docs/benchmarks.md); it never changes the bits. */
+    const int prefetch = n >= 128;
     for (size_t c0 = row0 + 1; c0 < n; c0 += DS__SIMD_TILE) {
         const size_t c1 = c0 + DS__SIMD_TILE < n ? c0 + DS__SIMD_TILE : n;
         for (size_t j = row0; j < row1 && j + 1 < c1; j++) {
@@ -117,61 +192,10 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
             ds__vec rs[DS__NV];
             for (int v = 0; v < DS__NV; v++)
                 rs[v] = DS__LD(rowp + DS__VW * v);
-            for (size_t bb = j + 1 > c0 ? j + 1 : c0; bb < c1; bb += DS__SIMD_DEC) {
-                const size_t cnt = c1 - bb < DS__SIMD_DEC ? c1 - bb : DS__SIMD_DEC;
-                simd_decode(s, bb, cnt, lm2, w0, w1, w2, o2);
-                const double *hi = hh + bb * stride;
-                double *ai = acc + BW * bb;
-                for (size_t q = 0; q < cnt; q++, hi += stride, ai += BW) {
-                    const ds__vec W0 = DS__SET1(w0[q]), W1 = DS__SET1(w1[q]), W2 = DS__SET1(w2[q]);
-                    const double *pj = hj + o2[q], *pi = hi + o2[q];
-#if DS__SIMD_W512
-                    /* The 2B + 4 doubles a direction reads, as B/4 + 1 loads (the last masked
-                     * to the 4 doubles needed) and shifts between neighbours. */
-                    {
-                        __m512d a[DS__NV + 1];
-                        for (int v = 0; v < DS__NV; v++)
-                            a[v] = _mm512_loadu_pd(pj + 8 * v);
-                        a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pj + 8 * DS__NV);
-                        for (int v = 0; v < DS__NV; v++)
-                            DS__ST(ai + 8 * v,
-                                   DS__ADD(DS__LD(ai + 8 * v),
-                                           DS__TERM3(a[v], DS__SHIFT(a[v + 1], a[v], 2),
-                                                     DS__SHIFT(a[v + 1], a[v], 4))));
-                    }
-                    {
-                        __m512d a[DS__NV + 1];
-                        for (int v = 0; v < DS__NV; v++)
-                            a[v] = _mm512_loadu_pd(pi + 8 * v);
-                        a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pi + 8 * DS__NV);
-                        for (int v = 0; v < DS__NV; v++)
-                            rs[v] = DS__ADD(rs[v], DS__TERM3(a[v], DS__SHIFT(a[v + 1], a[v], 2),
-                                                             DS__SHIFT(a[v + 1], a[v], 4)));
-                    }
-#else
-                    /* 4 doubles per vector: node 0 of vector v is vector v + 1 itself, node 1
-                     * the middle of the two. */
-                    {
-                        __m256d a[DS__NV + 1];
-                        for (int v = 0; v <= DS__NV; v++)
-                            a[v] = _mm256_loadu_pd(pj + 4 * v);
-                        for (int v = 0; v < DS__NV; v++)
-                            DS__ST(ai + 4 * v,
-                                   DS__ADD(DS__LD(ai + 4 * v),
-                                           DS__TERM3(a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
-                                                     a[v + 1])));
-                    }
-                    {
-                        __m256d a[DS__NV + 1];
-                        for (int v = 0; v <= DS__NV; v++)
-                            a[v] = _mm256_loadu_pd(pi + 4 * v);
-                        for (int v = 0; v < DS__NV; v++)
-                            rs[v] = DS__ADD(rs[v], DS__TERM3(a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
-                                                             a[v + 1]));
-                    }
-#endif
-                }
-            }
+            if (prefetch)
+                simd_row(hj, hh, stride, s, j + 1 > c0 ? j + 1 : c0, c1, lm2, acc, rs, 1);
+            else
+                simd_row(hj, hh, stride, s, j + 1 > c0 ? j + 1 : c0, c1, lm2, acc, rs, 0);
             for (int v = 0; v < DS__NV; v++)
                 DS__ST(rowp + DS__VW * v, rs[v]);
         }
@@ -180,7 +204,8 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
     for (size_t j = row0; j < row1; j++)
         for (int v = 0; v < DS__NV; v++)
             DS__ST(acc + BW * j + DS__VW * v,
-                   DS__ADD(DS__LD(acc + BW * j + DS__VW * v), DS__LD(lanes + BW * (j - row0) + DS__VW * v)));
+                   DS__ADD(DS__LD(acc + BW * j + DS__VW * v),
+                           DS__LD(lanes + BW * (j - row0) + DS__VW * v)));
 }
 
 #undef DS__TERM3
