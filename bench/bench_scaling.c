@@ -6,7 +6,8 @@
  *
  * Usage: bench_scaling [-t threads] [-s steps] [-o plot.png] [N ...]
  *   (default N: 50 150 500 1000 2000 5000 10000 20000; steps: enough for about a second, at
- *   least 100 for N <= 10000 so that one time unit is covered). Delays 2 +- 0.5, dt = 0.01.
+ *   least 100 for N <= 10000 so that one time unit is covered, rounded up to whole time blocks
+ *   of DS__BLOCK steps, at least two). Delays 2 +- 0.5, dt = 0.01.
  * For the peak memory of one size run it alone under /usr/bin/time -v.
  */
 #include "internal.h"
@@ -59,6 +60,10 @@ static int measure(size_t n, int threads, size_t steps, row *out) {
         steps = (size_t)(1.5e9 / pairs) + 1;
         if (n <= 10000 && steps < 100)
             steps = 100;
+        /* Whole time blocks (the long pairs are summed once per DS__BLOCK steps), at least 2. */
+        steps = (steps + DS__BLOCK - 1) / DS__BLOCK * DS__BLOCK;
+        if (steps < 2 * DS__BLOCK)
+            steps = 2 * DS__BLOCK;
     }
     for (size_t q = 0; q < steps; q++)
         ds_swarm_step(s);

@@ -386,37 +386,13 @@ cleanup:
     return st;
 }
 
-static void accel(const ds_swarm *s, const double *r, const double *v, const double *D,
-                  double *acc) {
-    for (size_t q = 0; q < s->n; q++) {
-        double vx = v[2 * q], vy = v[2 * q + 1];
-        double prop = 1.0 - (vx * vx + vy * vy);
-        acc[2 * q] = prop * vx - s->a_self * r[2 * q] + s->a_n * D[2 * q];
-        acc[2 * q + 1] = prop * vy - s->a_self * r[2 * q + 1] + s->a_n * D[2 * q + 1];
-    }
-}
-
-static void write_slot(ds_swarm *s, size_t slot, const double *r) {
-    const size_t L = s->pairs.L, stride = 4 * L;
-    for (size_t i = 0; i < s->n; i++) {
-        double *h = s->hist + i * stride;
-        h[2 * slot] = h[2 * (slot + L)] = r[2 * i];
-        h[2 * slot + 1] = h[2 * (slot + L) + 1] = r[2 * i + 1];
-    }
-}
-
 ds_status ds_swarm_step(ds_swarm *s) {
     if (!s)
         return DS_ERR_INVALID;
     if (s->stop == DS_STOP_DIVERGED)
         return DS_ERR_STATE;
-    const size_t n = s->n, L = s->pairs.L;
-    const double dt = s->p.dt;
-    accel(s, s->r, s->v, s->D, s->acc);
-    for (size_t q = 0; q < 2 * n; q++) {
-        s->rp[q] = s->r[q] + dt * s->v[q];
-        s->vp[q] = s->v[q] + dt * s->acc[q];
-    }
+    const size_t n = s->n, L = s->pairs.L, stride = 4 * L;
+    const double dt = s->p.dt, a_self = s->a_self, a_n = s->a_n;
     /* The long pairs' sums of the block holding index k + 1 are computed at its start from
      * committed history (internal.h); after a restart inside a block they are recomputed from
      * the same ring slots, so the bits are those of an uninterrupted run. */
@@ -427,36 +403,55 @@ ds_status ds_swarm_step(ds_swarm *s) {
     }
     const double *blk = s->pairs.block + 2 * (size_t)(s->k - kb);
     const size_t head = (size_t)((s->k + 1) % L);
-    write_slot(s, head, s->rp);
+    /* One pass per half step over the agents (the O(N) work matters at the paper's N = 50):
+     * acceleration, predictor and its history slot; then the corrector and the committed slot. */
+    double *restrict r = s->r, *restrict v = s->v, *restrict acc = s->acc;
+    double *restrict rp = s->rp, *restrict vp = s->vp, *restrict Dp = s->Dp;
+    const double *restrict D = s->D;
+    double *restrict hist = s->hist;
     for (size_t q = 0; q < n; q++) {
-        s->Dp[2 * q] = blk[2 * DS__BLOCK * q];
-        s->Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
+        double vx = v[2 * q], vy = v[2 * q + 1];
+        double prop = 1.0 - (vx * vx + vy * vy);
+        double ax = prop * vx - a_self * r[2 * q] + a_n * D[2 * q];
+        double ay = prop * vy - a_self * r[2 * q + 1] + a_n * D[2 * q + 1];
+        acc[2 * q] = ax;
+        acc[2 * q + 1] = ay;
+        double px = r[2 * q] + dt * vx, py = r[2 * q + 1] + dt * vy;
+        rp[2 * q] = px;
+        rp[2 * q + 1] = py;
+        vp[2 * q] = vx + dt * ax;
+        vp[2 * q + 1] = vy + dt * ay;
+        double *h = hist + q * stride;
+        h[2 * head] = h[2 * (head + L)] = px;
+        h[2 * head + 1] = h[2 * (head + L) + 1] = py;
+        Dp[2 * q] = blk[2 * DS__BLOCK * q];
+        Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
     }
-    ds__pairs_short(&s->pairs, s->hist, head, s->Dp, s->p.threads);
-    /* acc of the predicted state goes into vp's place after use: keep it in a local pass. */
+    ds__pairs_short(&s->pairs, hist, head, Dp, s->p.threads);
     int finite = 1;
     for (size_t q = 0; q < n; q++) {
-        double vx = s->vp[2 * q], vy = s->vp[2 * q + 1];
+        double vx = vp[2 * q], vy = vp[2 * q + 1];
         double prop = 1.0 - (vx * vx + vy * vy);
-        double ax = prop * vx - s->a_self * s->rp[2 * q] + s->a_n * s->Dp[2 * q];
-        double ay = prop * vy - s->a_self * s->rp[2 * q + 1] + s->a_n * s->Dp[2 * q + 1];
-        double *r = s->r + 2 * q, *v = s->v + 2 * q;
-        r[0] += 0.5 * dt * (v[0] + vx);
-        r[1] += 0.5 * dt * (v[1] + vy);
-        v[0] += 0.5 * dt * (s->acc[2 * q] + ax);
-        v[1] += 0.5 * dt * (s->acc[2 * q + 1] + ay);
-        finite &= isfinite(r[0] + r[1] + v[0] + v[1]);
+        double ax = prop * vx - a_self * rp[2 * q] + a_n * Dp[2 * q];
+        double ay = prop * vy - a_self * rp[2 * q + 1] + a_n * Dp[2 * q + 1];
+        double *rq = r + 2 * q, *vq = v + 2 * q;
+        rq[0] += 0.5 * dt * (vq[0] + vx);
+        rq[1] += 0.5 * dt * (vq[1] + vy);
+        vq[0] += 0.5 * dt * (acc[2 * q] + ax);
+        vq[1] += 0.5 * dt * (acc[2 * q + 1] + ay);
+        double *h = hist + q * stride;
+        h[2 * head] = h[2 * (head + L)] = rq[0];
+        h[2 * head + 1] = h[2 * (head + L) + 1] = rq[1];
+        finite &= isfinite(rq[0] + rq[1] + vq[0] + vq[1]);
     }
-    write_slot(s, head, s->r);
     for (size_t e = 0; e < s->pairs.nzero; e++) {
         size_t i = s->pairs.zero_recv[e], j = s->pairs.zero_src[e];
         double w = s->pairs.zero_w[e];
-        s->Dp[2 * i] += w * (s->r[2 * j] - s->rp[2 * j]);
-        s->Dp[2 * i + 1] += w * (s->r[2 * j + 1] - s->rp[2 * j + 1]);
+        Dp[2 * i] += w * (r[2 * j] - rp[2 * j]);
+        Dp[2 * i + 1] += w * (r[2 * j + 1] - rp[2 * j + 1]);
     }
-    double *tmp = s->D;
-    s->D = s->Dp;
-    s->Dp = tmp;
+    s->D = Dp;
+    s->Dp = (double *)D;
     s->k++;
     if (!finite) {
         s->stop = DS_STOP_DIVERGED;
