@@ -59,7 +59,7 @@ static void bench(size_t n) {
     ds__pairs pp;
     ds__pairs_init(&pp, n, 0.01, 1, tau_fn, ctx, NULL);
     size_t L = pp.L;
-    double *hist = malloc(n * 4 * L * sizeof *hist), *out = malloc(2 * n * sizeof *out);
+    double *hist = calloc(n * 4 * L + 8, sizeof *hist), *out = malloc(2 * n * sizeof *out);
     for (size_t q = 0; q < n * 4 * L; q++)
         hist[q] = sin((double)q);
     double pairs = (double)n * (double)(n - 1) / 2.0;
@@ -97,7 +97,8 @@ static void bench(size_t n) {
         p.threads = th;
         ds_swarm *s = NULL;
         ds_swarm_create(&p, &s);
-        size_t steps = (size_t)(3e8 / pairs / 4.0) + 10;
+        /* About a second per thread count, whole time blocks: short runs are too noisy here. */
+        size_t steps = ((size_t)(1e9 / pairs) / DS__BLOCK + 2) * DS__BLOCK;
         t0 = now();
         for (size_t q = 0; q < steps; q++)
             ds_swarm_step(s);

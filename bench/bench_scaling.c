@@ -81,7 +81,9 @@ static int measure(size_t n, int threads, size_t steps, row *out) {
     return 0;
 }
 
-static void plot(const char *path, const row *r, size_t m) {
+static void plot(const char *path, const row *r, size_t m, int threads) {
+    char title[64];
+    snprintf(title, sizeof title, "time, %d thread%s", threads, threads == 1 ? "" : "s");
     ds__fig *fig = NULL;
     if (ds__fig_open(&fig, path, 1200, 500, 2, 1) != DS_OK)
         return;
@@ -98,7 +100,7 @@ static void plot(const char *path, const row *r, size_t m) {
         mmax = fmax(mmax, fmax(y2[q], y3[q]));
     }
     ds__fig_panel(fig, x[0] - 0.1, x[m - 1] + 0.1, ymin - 0.3, ymax + 0.3, "log#d10#u N",
-                  "log#d10#u seconds per time unit (100 steps)", "time", 0);
+                  "log#d10#u seconds per time unit (100 steps)", title, 0);
     ds__fig_line(fig, m, x, y1, ds__colour_series(0), 0);
     ds__fig_points(fig, m, x, y1, ds__colour_series(0), 6);
     ds__fig_text(fig, DS__COORD_PANEL, 0.05, 0.9, 0.0, "measured (slope 2 = O(N#u2#d))",
@@ -146,6 +148,6 @@ int main(int argc, char **argv) {
         if (measure(ns[q], threads, steps, &r[got]) == 0)
             got++;
     if (png && got > 1)
-        plot(png, r, got);
+        plot(png, r, got, threads);
     return 0;
 }

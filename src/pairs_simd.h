@@ -98,8 +98,7 @@ simd_row(const double *hj, const double *hh, size_t stride, const double *s, siz
          int32_t lm2, double *acc, ds__vec *rs, const int prefetch) {
     enum { BW = 2 * DS__BLOCK };
     double w0[DS__SIMD_DEC], w1[DS__SIMD_DEC], w2[DS__SIMD_DEC];
-    int64_t o2[DS__SIMD_DEC + 8]; /* + 8: the prefetch looks 4 ahead, decoding fills up to 7 */
-    memset(o2 + DS__SIMD_DEC, 0, 8 * sizeof *o2);
+    int64_t o2[DS__SIMD_DEC];
     for (size_t bb = i0; bb < c1; bb += DS__SIMD_DEC) {
         const size_t cnt = c1 - bb < DS__SIMD_DEC ? c1 - bb : DS__SIMD_DEC;
         simd_decode(s, bb, cnt, lm2, w0, w1, w2, o2);
@@ -108,7 +107,7 @@ simd_row(const double *hj, const double *hh, size_t stride, const double *s, siz
         for (size_t q = 0; q < cnt; q++, hi += stride, ai += BW) {
             const ds__vec W0 = DS__SET1(w0[q]), W1 = DS__SET1(w1[q]), W2 = DS__SET1(w2[q]);
             const double *pj = hj + o2[q], *pi = hi + o2[q];
-            if (prefetch) {
+            if (prefetch && q + 4 < cnt) {
                 /* The window of the receiver 4 ahead (2B + 4 doubles, up to 6 lines)
                  * comes from L2 at best: ask for it early. Prefetches never fault. */
                 const double *pf = hi + 4 * stride + o2[q + 4];

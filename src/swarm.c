@@ -329,7 +329,9 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     st = DS_ERR_NOMEM;
     s->block_k = UINT64_MAX;
     const size_t L = s->pairs.L;
-    s->hist = malloc(n * 4 * L * sizeof *s->hist);
+    /* 8 doubles of slack: the AVX-512 kernel's masked loads span past the last agent's ring
+     * (the masked lanes are never read, but a checker may count the whole vector). */
+    s->hist = calloc(n * 4 * L + 8, sizeof *s->hist);
     s->r = malloc(n * 2 * sizeof *s->r);
     s->v = malloc(n * 2 * sizeof *s->v);
     s->D = malloc(n * 2 * sizeof *s->D);

@@ -74,7 +74,7 @@ static void run_case(const pcase *c, uint64_t *rng) {
         return;
     }
     const size_t L = pp.L;
-    double *hist = malloc(n * 4 * L * sizeof *hist);
+    double *hist = calloc(n * 4 * L + 8, sizeof *hist); /* + 8: as in swarm.c */
     for (size_t i = 0; i < n; i++)
         for (size_t s = 0; s < L; s++)
             for (int q = 0; q < 2; q++) {
