@@ -82,6 +82,7 @@ static void run_case(const pcase *c, uint64_t *rng) {
                 hist[i * 4 * L + 2 * s + q] = hist[i * 4 * L + 2 * (s + L) + q] = v;
             }
     uint64_t k = 1000003 + (uint64_t)(tu_uniform(rng) * 1e6);
+    /* The block holds npad receivers; only the first n are outputs. */
     const size_t B = DS__BLOCK, bw = 2 * B, nb = pp.npad * bw;
     double *fast = malloc(n * 2 * sizeof *fast), *ref = malloc(n * 2 * sizeof *ref);
     double *fast2 = malloc(n * 2 * sizeof *fast2), *portable = malloc(n * 2 * sizeof *portable);
@@ -140,7 +141,7 @@ static void run_case(const pcase *c, uint64_t *rng) {
                  worst);
         snprintf(name, sizeof name, "%s [%s]: block bit-identical to the portable path", c->name,
                  ds__pairs_isa_name(isa));
-        tu_check(memcmp(blk, blk_portable, nb * sizeof *blk) == 0, name, "results differ");
+        tu_check(memcmp(blk, blk_portable, n * bw * sizeof *blk) == 0, name, "results differ");
         /* The single-index sum is the block's first step plus the short terms, bit for bit. */
         ds__pairsum(&pp, hist, (size_t)(k % L), fast2, 1);
         snprintf(name, sizeof name, "%s [%s]: pairsum equals the block's first step", c->name,
@@ -150,7 +151,7 @@ static void run_case(const pcase *c, uint64_t *rng) {
             ds__pairs_long(&pp, hist, (size_t)(k % L), th);
             snprintf(name, sizeof name, "%s [%s]: %d threads bit-identical", c->name,
                      ds__pairs_isa_name(isa), th);
-            tu_check(memcmp(pp.block, blk, nb * sizeof *blk) == 0, name, "results differ");
+            tu_check(memcmp(pp.block, blk, n * bw * sizeof *blk) == 0, name, "results differ");
         }
     }
     ds__pairs_force_isa(-1);
