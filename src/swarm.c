@@ -446,11 +446,19 @@ ds_status ds_swarm_step(ds_swarm *s) {
         h[2 * head + 1] = h[2 * (head + L) + 1] = rq[1];
         finite &= isfinite(rq[0] + rq[1] + vq[0] + vq[1]);
     }
-    for (size_t e = 0; e < s->pairs.nzero; e++) {
-        size_t i = s->pairs.zero_recv[e], j = s->pairs.zero_src[e];
-        double w = s->pairs.zero_w[e];
-        Dp[2 * i] += w * (r[2 * j] - rp[2 * j]);
-        Dp[2 * i + 1] += w * (r[2 * j + 1] - rp[2 * j + 1]);
+    /* The list is sorted by receiver: each receiver's corrections are summed in registers and
+     * added once (a chain through memory would cost a store-forwarding delay per entry). */
+    for (size_t e = 0; e < s->pairs.nzero;) {
+        const size_t i = s->pairs.zero_recv[e];
+        double cx = 0.0, cy = 0.0;
+        do {
+            size_t j = s->pairs.zero_src[e];
+            double w = s->pairs.zero_w[e];
+            cx += w * (r[2 * j] - rp[2 * j]);
+            cy += w * (r[2 * j + 1] - rp[2 * j + 1]);
+        } while (++e < s->pairs.nzero && s->pairs.zero_recv[e] == i);
+        Dp[2 * i] += cx;
+        Dp[2 * i + 1] += cy;
     }
     s->D = Dp;
     s->Dp = (double *)D;
