@@ -114,8 +114,9 @@ void ds__pairsum_ref(size_t n, const double *tau, double dt, const double *hist,
 /*
  * Instruction-set paths of the long-pair kernel. Every path performs the same floating-point
  * operations in the same order for every output (per receiver: rows j < i in increasing j, then
- * its own row's sum over i > j in increasing i; each term (w0 h0 + w1 h1) + w2 h2; time steps
- * are independent lanes), so all paths give identical bits.
+ * its own row's sum over i > j in increasing i; each pair's nodes added as s = fma(w2, h2,
+ * fma(w1, h1, fma(w0, h0, s))); time steps are independent lanes), so all paths give identical
+ * bits.
  */
 enum { DS__ISA_SCALAR = 0, DS__ISA_AVX2 = 1, DS__ISA_AVX512 = 2, DS__ISA_COUNT = 3 };
 /* The best path this CPU supports, or the forced one. */

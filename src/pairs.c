@@ -269,12 +269,13 @@ static inline void decode_long(double s, int32_t lm2, double w[3], int64_t *o2) 
     *o2 = 2 * (int64_t)(lm2 - m);
 }
 
-/* The B steps of one direction: out[v] += fma(w2, h[v + 4], fma(w1, h[v + 2], w0 h[v])). C's fma
- * rounds once, like the SIMD paths' fused multiply-adds, so the bits agree on every machine (on
- * a CPU without FMA, libm computes it exactly in software: slow, but that path is a fallback). */
+/* The B steps of one direction: out[v] = fma(w2, h[v + 4], fma(w1, h[v + 2], fma(w0, h[v],
+ * out[v]))). C's fma rounds once, like the SIMD paths' fused multiply-adds, so the bits agree on
+ * every machine (on a CPU without FMA, libm computes it exactly in software: slow, but that path is
+ * a fallback). */
 static inline void block_terms(const double *h, const double w[3], double *out) {
     for (int v = 0; v < BW; v++)
-        out[v] += fma(w[2], h[v + 4], fma(w[1], h[v + 2], w[0] * h[v]));
+        out[v] = fma(w[2], h[v + 4], fma(w[1], h[v + 2], fma(w[0], h[v], out[v])));
 }
 
 /* Receivers per column tile: their ring windows (about 6 KB each for delays 2 +- 0.5 at

@@ -82,10 +82,10 @@ typedef __m256d ds__vec;
 #define DS__FMA _mm256_fmadd_pd
 #endif
 
-/* fma(w2, z, fma(w1, y, w0 x)): the term of one vector of steps, as the portable path forms it
- * (fused multiply-adds round once, so every path gets the same bits); and the concatenation
- * hi:lo shifted down by k doubles. */
-#define DS__TERM3(x, y, z) DS__FMA(W2, z, DS__FMA(W1, y, DS__MUL(W0, x)))
+/* s + w0 x + w1 y + w2 z for one vector of steps, as three fused multiply-adds in the portable
+ * path's order (each rounds once, so every path gets the same bits); and the concatenation hi:lo
+ * shifted down by k doubles. */
+#define DS__ACC3(s, x, y, z) DS__FMA(W2, z, DS__FMA(W1, y, DS__FMA(W0, x, s)))
 #if DS__SIMD_W512
 #define DS__SHIFT(hi, lo, k)                                                                       \
     _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(hi), _mm512_castpd_si512(lo), k))
@@ -125,8 +125,8 @@ simd_row(const double *hj, const double *hh, size_t stride, const double *s, siz
                 a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pj + 8 * DS__NV);
                 for (int v = 0; v < DS__NV; v++)
                     DS__ST(ai + 8 * v,
-                           DS__ADD(DS__LD(ai + 8 * v), DS__TERM3(a[v], DS__SHIFT(a[v + 1], a[v], 2),
-                                                                 DS__SHIFT(a[v + 1], a[v], 4))));
+                           DS__ACC3(DS__LD(ai + 8 * v), a[v], DS__SHIFT(a[v + 1], a[v], 2),
+                                    DS__SHIFT(a[v + 1], a[v], 4)));
             }
             {
                 __m512d a[DS__NV + 1];
@@ -134,8 +134,8 @@ simd_row(const double *hj, const double *hh, size_t stride, const double *s, siz
                     a[v] = _mm512_loadu_pd(pi + 8 * v);
                 a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pi + 8 * DS__NV);
                 for (int v = 0; v < DS__NV; v++)
-                    rs[v] = DS__ADD(rs[v], DS__TERM3(a[v], DS__SHIFT(a[v + 1], a[v], 2),
-                                                     DS__SHIFT(a[v + 1], a[v], 4)));
+                    rs[v] = DS__ACC3(rs[v], a[v], DS__SHIFT(a[v + 1], a[v], 2),
+                                     DS__SHIFT(a[v + 1], a[v], 4));
             }
 #else
             /* 4 doubles per vector: node 0 of vector v is vector v + 1 itself, node 1
@@ -146,18 +146,16 @@ simd_row(const double *hj, const double *hh, size_t stride, const double *s, siz
                     a[v] = _mm256_loadu_pd(pj + 4 * v);
                 for (int v = 0; v < DS__NV; v++)
                     DS__ST(ai + 4 * v,
-                           DS__ADD(DS__LD(ai + 4 * v),
-                                   DS__TERM3(a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
-                                             a[v + 1])));
+                           DS__ACC3(DS__LD(ai + 4 * v), a[v],
+                                    _mm256_permute2f128_pd(a[v], a[v + 1], 0x21), a[v + 1]));
             }
             {
                 __m256d a[DS__NV + 1];
                 for (int v = 0; v <= DS__NV; v++)
                     a[v] = _mm256_loadu_pd(pi + 4 * v);
                 for (int v = 0; v < DS__NV; v++)
-                    rs[v] =
-                        DS__ADD(rs[v], DS__TERM3(a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
-                                                 a[v + 1]));
+                    rs[v] = DS__ACC3(rs[v], a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
+                                     a[v + 1]);
             }
 #endif
         }
@@ -207,7 +205,7 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
                            DS__LD(lanes + BW * (j - row0) + DS__VW * v)));
 }
 
-#undef DS__TERM3
+#undef DS__ACC3
 #undef DS__FMA
 #undef DS__SHIFT
 #undef DS__NV
