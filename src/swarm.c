@@ -436,15 +436,19 @@ ds_status ds_swarm_step(ds_swarm *s) {
         double prop = 1.0 - (vx * vx + vy * vy);
         double ax = prop * vx - a_self * rp[2 * q] + a_n * Dp[2 * q];
         double ay = prop * vy - a_self * rp[2 * q + 1] + a_n * Dp[2 * q + 1];
-        double *rq = r + 2 * q, *vq = v + 2 * q;
-        rq[0] += 0.5 * dt * (vq[0] + vx);
-        rq[1] += 0.5 * dt * (vq[1] + vy);
-        vq[0] += 0.5 * dt * (acc[2 * q] + ax);
-        vq[1] += 0.5 * dt * (acc[2 * q + 1] + ay);
+        /* Locals, so nothing is reloaded from memory the compiler cannot prove unaliased. */
+        const double nrx = r[2 * q] + 0.5 * dt * (v[2 * q] + vx);
+        const double nry = r[2 * q + 1] + 0.5 * dt * (v[2 * q + 1] + vy);
+        const double nvx = v[2 * q] + 0.5 * dt * (acc[2 * q] + ax);
+        const double nvy = v[2 * q + 1] + 0.5 * dt * (acc[2 * q + 1] + ay);
+        r[2 * q] = nrx;
+        r[2 * q + 1] = nry;
+        v[2 * q] = nvx;
+        v[2 * q + 1] = nvy;
         double *h = hist + q * stride;
-        h[2 * head] = h[2 * (head + L)] = rq[0];
-        h[2 * head + 1] = h[2 * (head + L) + 1] = rq[1];
-        finite &= isfinite(rq[0] + rq[1] + vq[0] + vq[1]);
+        h[2 * head] = h[2 * (head + L)] = nrx;
+        h[2 * head + 1] = h[2 * (head + L) + 1] = nry;
+        finite &= isfinite(nrx + nry + nvx + nvy);
     }
     /* The list is sorted by receiver: each receiver's corrections are summed in registers and
      * added once (a chain through memory would cost a store-forwarding delay per entry). */
