@@ -36,15 +36,16 @@ static size_t nchunks_for(size_t npairs, size_t npad) {
     /* Enough pairs per chunk that the reduction (nchunks * npad * 2B per block) stays a few
      * percent of the block's work, and a multiple of 4 from 4 up, so two or four threads
      * balance. The partial sums are capped at 8 MB (more chunks than that measured slower at
-     * N = 2000, docs/benchmarks.md) but never below 4 chunks once there are 4. */
+     * N = 2000, docs/benchmarks.md), but at least 8 chunks are kept (fewer balanced worse at
+     * N = 5000 and 10,000). */
     size_t c = npairs / 32768;
     if (c >= 4)
         c &= ~(size_t)3;
     if (c > 32)
         c = 32;
     size_t cap = (((size_t)1 << 20) / (npad * BW)) & ~(size_t)3;
-    if (cap < 4)
-        cap = 4;
+    if (cap < 8)
+        cap = 8;
     if (c > cap)
         c = cap;
     return c < 1 ? 1 : c;

@@ -84,7 +84,7 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     double np = n * (n - 1.0) / 2.0;
     double npad = n + 8.0, bw = 2.0 * DS__BLOCK;
     double chunks = fmin(32.0, fmax(1.0, floor(np / 32768.0)));
-    chunks = fmin(chunks, fmax(4.0, floor(1048576.0 / (npad * bw))));
+    chunks = fmin(chunks, fmax(8.0, floor(1048576.0 / (npad * bw))));
     double bytes = np * sizeof(double) * (sym ? 1.0 : 2.0) +
                    (chunks > 1.0 ? chunks + 2.0 : 2.0) * npad * bw * sizeof(double);
     /* Short directed pairs (tau < B dt), listed with their weights: 52 bytes each at most. */
