@@ -10,6 +10,9 @@
 #include "util.h"
 
 #include <getopt.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -152,17 +155,16 @@ int cmd_stability(int argc, char **argv) {
 }
 
 int cmd_stability_map(int argc, char **argv) {
-    static const struct option longopts[] = {{"coupling", required_argument, NULL, 'a'},
-                                             {"mu", required_argument, NULL, 'm'},
-                                             {"sigma", required_argument, NULL, 's'},
-                                             {"csv", required_argument, NULL, 'c'},
-                                             {"plot", required_argument, NULL, 'p'},
-                                             {"help", no_argument, NULL, 'h'},
-                                             {NULL, 0, NULL, 0}};
-    double *av = NULL, *mv = NULL, sigma = 0.0;
+    static const struct option longopts[] = {
+        {"coupling", required_argument, NULL, 'a'}, {"mu", required_argument, NULL, 'm'},
+        {"sigma", required_argument, NULL, 's'},    {"csv", required_argument, NULL, 'c'},
+        {"plot", required_argument, NULL, 'p'},     {"threads", required_argument, NULL, 't'},
+        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
+    double *av = NULL, *mv = NULL, sigma = 0.0, *maxre = NULL;
     size_t na = 0, nm = 0;
     const char *csv = NULL, *plot = NULL;
-    int c, rc = DS_EXIT_OK, *counts = NULL;
+    int c, rc = DS_EXIT_OK, *counts = NULL, threads = 0;
+    ds_status *cell_st = NULL;
     FILE *f = NULL;
     char *csv_tmp = NULL;
     ds_bifurcation *bif = NULL;
@@ -192,14 +194,19 @@ int cmd_stability_map(int argc, char **argv) {
                 goto cleanup;
             plot = optarg;
             break;
+        case 't':
+            if ((rc = cli_parse_int("--threads", optarg, 0, 1024, &threads)))
+                goto cleanup;
+            break;
         case 'h':
             printf(
                 "usage: delayswarm stability-map --sigma S -a A0:A1:n --mu M0:M1:m [--csv FILE]\n"
-                "                                [--plot FILE.png|svg|pdf]\n\n"
+                "                                [--plot FILE.png|svg|pdf] [--threads K]\n\n"
                 "Number of unstable roots of the characteristic equation over the grid; mu is\n"
                 "tau_0. CSV columns sigma,a,mu,unstable_roots,max_re (stdout without --csv\n"
                 "and --plot). --plot: the counts as a coloured map with the exact Hopf (blue)\n"
-                "and pitchfork (red) curves over it; the grid values must ascend.\n");
+                "and pitchfork (red) curves over it; the grid values must ascend. --threads:\n"
+                "grid cells in parallel (default: all cores); the output does not depend on it.\n");
             goto cleanup;
         case ':':
             rc = cli_usage_error(argv[optind - 1], "needs a value");
@@ -238,36 +245,45 @@ int cmd_stability_map(int argc, char **argv) {
                 rc = cli_usage_error("--mu", "--plot needs ascending values");
                 goto cleanup;
             }
-        counts = malloc(na * nm * sizeof *counts);
-        if (!counts) {
-            rc = cli_runtime_error("out of memory");
-            goto cleanup;
-        }
+    }
+    counts = malloc(na * nm * sizeof *counts);
+    maxre = malloc(na * nm * sizeof *maxre);
+    cell_st = malloc(na * nm * sizeof *cell_st);
+    if (!counts || !maxre || !cell_st) {
+        rc = cli_runtime_error("out of memory");
+        goto cleanup;
     }
     f = csv ? cli_atomic_open("--csv", csv, &csv_tmp) : plot ? NULL : stdout;
     if (csv && !f) {
         rc = DS_EXIT_RUNTIME;
         goto cleanup;
     }
+    /* Cells are independent (one pseudospectral solve each, the cost of this command): solved
+     * in parallel, then written in grid order, so the output is the same for any --threads. */
+    int nt = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    for (size_t q = 0; q < na * nm; q++) {
+        ds_stability_params p = ds_stability_params_default();
+        p.a = av[q % na];
+        p.delay = make_dist(mv[q / na], sigma);
+        ds_stability_result r;
+        cell_st[q] = ds_stability_compute(&p, &r);
+        counts[q] = cell_st[q] == DS_OK ? r.unstable : 0;
+        maxre[q] = cell_st[q] == DS_OK && r.count ? creal(r.root[0]) : NAN;
+    }
     if (f)
         fprintf(f, "sigma,a,mu,unstable_roots,max_re\n");
     for (size_t i = 0; i < nm; i++)
         for (size_t k = 0; k < na; k++) {
-            ds_stability_params p = ds_stability_params_default();
-            p.a = av[k];
-            p.delay = make_dist(mv[i], sigma);
-            ds_stability_result r;
-            ds_status st = ds_stability_compute(&p, &r);
-            if (st != DS_OK) {
+            size_t q = i * na + k;
+            if (cell_st[q] != DS_OK) {
                 rc = cli_runtime_error("stability-map at a = %g, mu = %g: %s", av[k], mv[i],
-                                       ds_strerror(st));
+                                       ds_strerror(cell_st[q]));
                 goto cleanup;
             }
             if (f)
-                fprintf(f, "%.17g,%.17g,%.17g,%d,%.17g\n", sigma, av[k], mv[i], r.unstable,
-                        r.count ? creal(r.root[0]) : NAN);
-            if (counts)
-                counts[i * na + k] = r.unstable;
+                fprintf(f, "%.17g,%.17g,%.17g,%d,%.17g\n", sigma, av[k], mv[i], counts[q],
+                        maxre[q]);
         }
     if (plot) {
         /* The curves over the grid's box, every Hopf member that can reach it. */
@@ -296,6 +312,8 @@ cleanup:
     }
     ds_bifurcation_free(bif);
     free(counts);
+    free(maxre);
+    free(cell_st);
     free(av);
     free(mv);
     return rc;

@@ -29,6 +29,13 @@ bad "bifurcation: empty list" --sigma bifurcation --sigma ""
 bad "stability-map: empty range" --coupling stability-map --sigma 0 -a 2:1:3 --mu 1:2:2
 bad "stability-map: grid too large" --coupling stability-map --sigma 0 -a 0.1:5:10000 --mu 0.1:5:10000
 bad "stability-map: missing --mu" --mu stability-map --sigma 0 -a 1:2:2
+bad "stability-map: threads < 0" --threads stability-map --sigma 0 -a 1:2:2 --mu 1 --threads -1
+# Cells are solved in parallel but written in grid order: the CSV must not depend on --threads.
+if "$cli" stability-map --sigma 0.2 -a 0.2:4:5 --mu 0.2:3:4 --threads 1 --csv "$tmp/sm1.csv" &&
+    "$cli" stability-map --sigma 0.2 -a 0.2:4:5 --mu 0.2:3:4 --threads 2 --csv "$tmp/sm2.csv" &&
+    [ "$(wc -l <"$tmp/sm1.csv")" -eq 21 ] && cmp -s "$tmp/sm1.csv" "$tmp/sm2.csv"; then
+    echo "ok   stability-map: same CSV with 1 and 2 threads"; pass=$((pass+1))
+else echo "FAIL stability-map: CSV differs between 1 and 2 threads (or a run failed)"; fail=$((fail+1)); fi
 keys "stability JSON" unstable_roots rightmost re im -- stability -a 2 --mu 2 --sigma 0.2 --json
 keys "meanfield JSON" state speed radius frequency closed_form -- meanfield -a 2 --mu 2 --sigma 0.2 --t-end 100 --json
 keys "bifurcation JSON" zfh approximate exact a mu -- bifurcation --sigma 0,0.6 --json
