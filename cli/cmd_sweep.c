@@ -884,7 +884,7 @@ static int run_local(const sweep_opts *o, ds_run_record *recs, unsigned char *do
                             finished + ndone_before, ntodo + ndone_before, ndone_before,
                             finished / el, (double)(ntodo - finished) * el / (double)finished);
                 else
-                    cli_progress_update(&pr, (double)finished / (double)ntodo);
+                    cli_progress_items(&pr, finished, ntodo, "runs");
             } else if (rc < 0) {
                 failed = 1;
             }
@@ -925,7 +925,7 @@ static int mpi_master(const sweep_opts *o, ds_run_record *recs, unsigned char *d
             if (journal_append(j, &rec) != 0 && !rc)
                 rc = cli_runtime_error("cannot append to the journal '%s'", j->path);
             finished++;
-            cli_progress_update(&pr, (double)finished / (double)total);
+            cli_progress_items(&pr, finished, total, "runs");
         } else if (rec.run == -2 && !rc) {
             rc = cli_runtime_error("a run on rank %d could not be set up", ms.MPI_SOURCE);
         }

@@ -44,6 +44,15 @@ void cli_progress_begin(cli_progress *pr, const char *label, int quiet) {
     pr->start = pr->last = cli_wall_time();
     pr->last_decile = 0;
     pr->label = label;
+    pr->unit = NULL;
+    pr->done = pr->total = 0;
+}
+
+void cli_progress_items(cli_progress *pr, size_t done, size_t total, const char *unit) {
+    pr->unit = unit;
+    pr->done = done;
+    pr->total = total;
+    cli_progress_update(pr, total ? (double)done / (double)total : 1.0);
 }
 
 void cli_progress_update(cli_progress *pr, double fraction) {
@@ -60,7 +69,11 @@ void cli_progress_update(cli_progress *pr, double fraction) {
         fprintf(stderr, "\r%s [", pr->label);
         for (int q = 0; q < w; q++)
             fputc(q < filled ? '#' : '.', stderr);
-        fprintf(stderr, "] %5.1f%%  %.0fs left ", 100.0 * fraction, left);
+        fprintf(stderr, "] %5.1f%%", 100.0 * fraction);
+        if (pr->unit && el > 0.0)
+            fprintf(stderr, "  %zu/%zu %s, %.1f %s/s", pr->done, pr->total, pr->unit,
+                    (double)pr->done / el, pr->unit);
+        fprintf(stderr, "  %.0fs left ", left);
         fflush(stderr);
     } else {
         int dec = (int)(fraction * 10.0);

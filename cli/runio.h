@@ -44,9 +44,14 @@ typedef struct {
     double start, last;
     int last_decile;
     const char *label;
+    const char *unit; /* set by cli_progress_items: the bar then shows the count and rate */
+    size_t done, total;
 } cli_progress;
 void cli_progress_begin(cli_progress *pr, const char *label, int quiet);
 void cli_progress_update(cli_progress *pr, double fraction);
+/* done of total items ("runs") finished: the fraction, and on a terminal also the count and
+ * the items per second since the start. */
+void cli_progress_items(cli_progress *pr, size_t done, size_t total, const char *unit);
 void cli_progress_end(cli_progress *pr);
 double cli_wall_time(void);
 

@@ -110,5 +110,12 @@ printf 'garbage\n' >"$tmp/g.h5.journal"
 expect_usage "unreadable journal passed to --resume" --resume "${S[@]}" --resume --output "$tmp/g.h5"
 cmp -s "$tmp/t1.h5" "$tmp/keep.h5" && ok "nothing overwritten by refused runs" || bad "overwrite" "changed"
 
+# On a terminal the progress bar shows the count and the rate (script(1), from Debian's essential
+# bsdutils, gives the sweep a pseudo-terminal).
+script -qc "$CLI sweep -N 8 --sigma 0,0.2 -R 3 --t-end 12 --dt 0.02 --output $tmp/tty.h5" /dev/null \
+  >"$tmp/tty" 2>&1 </dev/null
+tr '\r' '\n' <"$tmp/tty" | grep -Eq '^sweep \[#+\] 100\.0%  6/6 runs, [0-9.]+ runs/s' &&
+  ok "terminal progress bar: count and runs/s" || bad "terminal progress bar" "$(tr '\r' '\n' <"$tmp/tty" | head -3)"
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
