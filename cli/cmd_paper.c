@@ -219,7 +219,7 @@ int cmd_paper(int argc, char **argv) {
                    "Regenerates the paper's results: the bifurcation figure, Fig. 1, Fig. 2a and\n"
                    "2b with the continuation curves, the movie, and DIR/index.html (every figure\n"
                    "with its command, and the paper's stated results next to this run's).\n"
-                   "--quick (default): 21 sigma x 10 realisations, a few minutes at most.\n"
+                   "--quick (default): 21 sigma x 10 realisations, about 10 s on 2 cores.\n"
                    "--full: the paper's 100 x 100 runs (about 3 minutes on 2 cores).\n"
                    "Default DIR: out\n");
             return 0;
