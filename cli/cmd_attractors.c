@@ -219,10 +219,8 @@ static int parse_options(int argc, char **argv, att_options *o) {
             help(stdout);
             return -1;
         case ':':
-            return cli_usage_error(argv[optind - 1], "needs a value");
         default:
-            return cli_usage_error(argv[optind - 1],
-                                   "unknown option (see delayswarm attractors --help)");
+            return cli_getopt_error(argv, c, "attractors");
         }
         if (e)
             return e;

@@ -102,11 +102,8 @@ int cmd_bifurcation(int argc, char **argv) {
                    "dashed), pitchfork red, global green, ZFH points as discs.\n");
             goto cleanup;
         case ':':
-            rc = cli_usage_error(argv[optind - 1], "needs a value");
-            goto cleanup;
         default:
-            rc = cli_usage_error(argv[optind - 1],
-                                 "unknown option (see delayswarm bifurcation --help)");
+            rc = cli_getopt_error(argv, c, "bifurcation");
             goto cleanup;
         }
     }

@@ -252,11 +252,8 @@ int cmd_continue(int argc, char **argv) {
             free(sig);
             return 0;
         case ':':
-            e = cli_usage_error(argv[optind - 1], "needs a value");
-            break;
         default:
-            e = cli_usage_error(argv[optind - 1],
-                                "unknown option (see delayswarm continue --help)");
+            e = cli_getopt_error(argv, c, "continue");
         }
     }
     if (e)

@@ -152,10 +152,8 @@ int cmd_meanfield(int argc, char **argv) {
                 "plane and |R'(t)| against t.\n");
             return DS_EXIT_OK;
         case ':':
-            return cli_usage_error(argv[optind - 1], "needs a value");
         default:
-            return cli_usage_error(argv[optind - 1],
-                                   "unknown option (see delayswarm meanfield --help)");
+            return cli_getopt_error(argv, c, "meanfield");
         }
     }
     if (optind < argc)

@@ -207,10 +207,8 @@ static int parse_options(int argc, char **argv, movie_options *o) {
             help(stdout);
             return -1;
         case ':':
-            return cli_usage_error(argv[optind - 1], "needs a value");
         default:
-            return cli_usage_error(argv[optind - 1],
-                                   "unknown option (see delayswarm movie --help)");
+            return cli_getopt_error(argv, c, "movie");
         }
         if (e)
             return e;

@@ -224,10 +224,8 @@ int cmd_paper(int argc, char **argv) {
                    "Default DIR: out\n");
             return 0;
         case ':':
-            return cli_usage_error(argv[optind - 1], "needs a value");
         default:
-            return cli_usage_error(argv[optind - 1],
-                                   "unknown option (see delayswarm paper --help)");
+            return cli_getopt_error(argv, c, "paper");
         }
     }
     if (optind < argc)

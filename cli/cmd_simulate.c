@@ -251,10 +251,8 @@ int cmd_simulate(int argc, char **argv) {
             help(stdout);
             return DS_EXIT_OK;
         case ':':
-            return cli_usage_error(argv[optind - 1], "needs a value");
         default:
-            return cli_usage_error(argv[optind - 1],
-                                   "unknown option (see delayswarm simulate --help)");
+            return cli_getopt_error(argv, c, "simulate");
         }
         if (e)
             return e;

@@ -73,10 +73,8 @@ int cmd_stability(int argc, char **argv) {
                    "and exits 1 if the two counts differ.\n");
             return DS_EXIT_OK;
         case ':':
-            return cli_usage_error(argv[optind - 1], "needs a value");
         default:
-            return cli_usage_error(argv[optind - 1],
-                                   "unknown option (see delayswarm stability --help)");
+            return cli_getopt_error(argv, c, "stability");
         }
     }
     if (optind < argc)
@@ -209,11 +207,8 @@ int cmd_stability_map(int argc, char **argv) {
                 "grid cells in parallel (default: all cores); the output does not depend on it.\n");
             goto cleanup;
         case ':':
-            rc = cli_usage_error(argv[optind - 1], "needs a value");
-            goto cleanup;
         default:
-            rc = cli_usage_error(argv[optind - 1],
-                                 "unknown option (see delayswarm stability-map --help)");
+            rc = cli_getopt_error(argv, c, "stability-map");
             goto cleanup;
         }
     }

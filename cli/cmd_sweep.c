@@ -703,10 +703,8 @@ static int parse_sweep(int argc, char **argv, sweep_opts *o, int *help) {
             *help = 1;
             return 0;
         case ':':
-            return cli_usage_error(argv[optind - 1], "needs a value");
         default:
-            return cli_usage_error(argv[optind - 1],
-                                   "unknown option (see delayswarm sweep --help)");
+            return cli_getopt_error(argv, c, "sweep");
         }
     }
     if (e)

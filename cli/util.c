@@ -5,11 +5,18 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+
+int cli_getopt_error(char *const argv[], int c, const char *command) {
+    if (c == ':')
+        return cli_usage_error(argv[optind - 1], "needs a value");
+    return cli_usage_error(argv[optind - 1], "unknown option (see delayswarm %s --help)", command);
+}
 
 int cli_usage_error(const char *option, const char *fmt, ...) {
     va_list ap;

@@ -16,6 +16,9 @@ enum { DS_EXIT_OK = 0, DS_EXIT_RUNTIME = 1, DS_EXIT_USAGE = 2 };
 
 /* Prints "delayswarm: OPTION: MESSAGE" on one line to stderr; returns DS_EXIT_USAGE. */
 int cli_usage_error(const char *option, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* The usage error for getopt_long's ':' (missing value) or '?' (unknown option) result c, for the
+ * option at argv[optind - 1]; command names the --help to see. */
+int cli_getopt_error(char *const argv[], int c, const char *command);
 /* Prints "delayswarm: MESSAGE" to stderr; returns DS_EXIT_RUNTIME. */
 int cli_runtime_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* Exit code for a library status: bad input -> 2, anything else -> 1. */

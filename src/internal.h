@@ -96,6 +96,8 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
                          double *rowsum);
 void ds__pairs_release(ds__pairs *pp);
+/* The number of chunks of rows ds__pairs_init uses for n agents (for memory estimates). */
+size_t ds__pairs_nchunks(size_t n);
 
 /* Long pairs' sums for the indices e0 .. e0 + B - 1 into pp->block; head0 = e0 mod L. Reads the
  * ring at indices <= e0 - 1 only. */

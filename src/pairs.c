@@ -51,6 +51,10 @@ static size_t nchunks_for(size_t npairs, size_t npad) {
     return c < 1 ? 1 : c;
 }
 
+size_t ds__pairs_nchunks(size_t n) {
+    return n < 2 ? 1 : nchunks_for(n * (n - 1) / 2, pad8(n));
+}
+
 void ds__pairs_release(ds__pairs *pp) {
     if (!pp)
         return;

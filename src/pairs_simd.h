@@ -67,7 +67,6 @@ typedef __m512d ds__vec;
 #define DS__LD _mm512_loadu_pd
 #define DS__ST _mm512_storeu_pd
 #define DS__ADD _mm512_add_pd
-#define DS__MUL _mm512_mul_pd
 #define DS__SET1 _mm512_set1_pd
 #define DS__FMA _mm512_fmadd_pd
 #else
@@ -77,7 +76,6 @@ typedef __m256d ds__vec;
 #define DS__LD _mm256_loadu_pd
 #define DS__ST _mm256_storeu_pd
 #define DS__ADD _mm256_add_pd
-#define DS__MUL _mm256_mul_pd
 #define DS__SET1 _mm256_set1_pd
 #define DS__FMA _mm256_fmadd_pd
 #endif
@@ -90,6 +88,28 @@ typedef __m256d ds__vec;
 #define DS__SHIFT(hi, lo, k)                                                                       \
     _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(hi), _mm512_castpd_si512(lo), k))
 #endif
+
+/* One direction of one pair: s[v] += the block's steps of the window at p (2B + 4 doubles). */
+DS__T static inline __attribute__((always_inline)) void
+simd_window(const double *p, const ds__vec W0, const ds__vec W1, const ds__vec W2, ds__vec *s) {
+#if DS__SIMD_W512
+    /* B/4 + 1 loads (the last masked to the 4 doubles needed) and shifts between neighbours. */
+    __m512d a[DS__NV + 1];
+    for (int v = 0; v < DS__NV; v++)
+        a[v] = _mm512_loadu_pd(p + 8 * v);
+    a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, p + 8 * DS__NV);
+    for (int v = 0; v < DS__NV; v++)
+        s[v] = DS__ACC3(s[v], a[v], DS__SHIFT(a[v + 1], a[v], 2), DS__SHIFT(a[v + 1], a[v], 4));
+#else
+    /* 4 doubles per vector: node 0 of vector v is vector v + 1 itself, node 1 the middle of the
+     * two. */
+    __m256d a[DS__NV + 1];
+    for (int v = 0; v <= DS__NV; v++)
+        a[v] = _mm256_loadu_pd(p + 4 * v);
+    for (int v = 0; v < DS__NV; v++)
+        s[v] = DS__ACC3(s[v], a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21), a[v + 1]);
+#endif
+}
 
 /* Row j's pairs with the receivers [i0, c1): the receivers' block sums in acc, row j's own in rs.
  * Specialised at compile time on prefetch. */
@@ -115,49 +135,14 @@ simd_row(const double *hj, const double *hh, size_t stride, const double *s, siz
                     _mm_prefetch((const char *)(pf + l), _MM_HINT_T0);
                 _mm_prefetch((const char *)(pf + BW + 3), _MM_HINT_T0);
             }
-#if DS__SIMD_W512
-            /* The 2B + 4 doubles a direction reads, as B/4 + 1 loads (the last masked
-             * to the 4 doubles needed) and shifts between neighbours. */
-            {
-                __m512d a[DS__NV + 1];
-                for (int v = 0; v < DS__NV; v++)
-                    a[v] = _mm512_loadu_pd(pj + 8 * v);
-                a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pj + 8 * DS__NV);
-                for (int v = 0; v < DS__NV; v++)
-                    DS__ST(ai + 8 * v,
-                           DS__ACC3(DS__LD(ai + 8 * v), a[v], DS__SHIFT(a[v + 1], a[v], 2),
-                                    DS__SHIFT(a[v + 1], a[v], 4)));
-            }
-            {
-                __m512d a[DS__NV + 1];
-                for (int v = 0; v < DS__NV; v++)
-                    a[v] = _mm512_loadu_pd(pi + 8 * v);
-                a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, pi + 8 * DS__NV);
-                for (int v = 0; v < DS__NV; v++)
-                    rs[v] = DS__ACC3(rs[v], a[v], DS__SHIFT(a[v + 1], a[v], 2),
-                                     DS__SHIFT(a[v + 1], a[v], 4));
-            }
-#else
-            /* 4 doubles per vector: node 0 of vector v is vector v + 1 itself, node 1
-             * the middle of the two. */
-            {
-                __m256d a[DS__NV + 1];
-                for (int v = 0; v <= DS__NV; v++)
-                    a[v] = _mm256_loadu_pd(pj + 4 * v);
-                for (int v = 0; v < DS__NV; v++)
-                    DS__ST(ai + 4 * v,
-                           DS__ACC3(DS__LD(ai + 4 * v), a[v],
-                                    _mm256_permute2f128_pd(a[v], a[v + 1], 0x21), a[v + 1]));
-            }
-            {
-                __m256d a[DS__NV + 1];
-                for (int v = 0; v <= DS__NV; v++)
-                    a[v] = _mm256_loadu_pd(pi + 4 * v);
-                for (int v = 0; v < DS__NV; v++)
-                    rs[v] = DS__ACC3(rs[v], a[v], _mm256_permute2f128_pd(a[v], a[v + 1], 0x21),
-                                     a[v + 1]);
-            }
-#endif
+            /* j -> i into the receiver's block sum, i -> j into the row's. */
+            ds__vec blk[DS__NV];
+            for (int v = 0; v < DS__NV; v++)
+                blk[v] = DS__LD(ai + DS__VW * v);
+            simd_window(pj, W0, W1, W2, blk);
+            for (int v = 0; v < DS__NV; v++)
+                DS__ST(ai + DS__VW * v, blk[v]);
+            simd_window(pi, W0, W1, W2, rs);
         }
     }
 }
@@ -213,6 +198,5 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
 #undef DS__LD
 #undef DS__ST
 #undef DS__ADD
-#undef DS__MUL
 #undef DS__SET1
 #undef DS__T

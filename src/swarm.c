@@ -51,6 +51,12 @@ ds_classify_params ds_classify_params_default(void) {
     return c;
 }
 
+/* One delay for every pair. */
+static int d_kind_fixed(const ds_params *p) {
+    return p->delay.kind == DS_DELAY_FIXED ||
+           (p->delay.kind == DS_DELAY_TRUNC_GAUSS && p->delay.sigma == 0.0);
+}
+
 /* Largest delay the run can see, for the memory estimate (the run itself uses the sample's). */
 static double tau_bound(const ds_params *p) {
     const ds_delay_dist *d = &p->delay;
@@ -61,15 +67,10 @@ static double tau_bound(const ds_params *p) {
                 mx = p->delay_matrix[q] > mx ? p->delay_matrix[q] : mx;
         return mx;
     }
-    if (d->kind == DS_DELAY_FIXED || d->sigma == 0.0)
+    if (d_kind_fixed(p))
         return d->mu;
     double hi = d->mu + 9.0 * d->sigma;
     return hi < d->upper ? hi : d->upper;
-}
-
-static int d_kind_fixed(const ds_params *p) {
-    return p->delay.kind == DS_DELAY_FIXED ||
-           (p->delay.kind == DS_DELAY_TRUNC_GAUSS && p->delay.sigma == 0.0);
 }
 
 size_t ds_params_memory_estimate(const ds_params *p) {
@@ -78,13 +79,13 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     double n = (double)p->n;
     double L = floor(tau_bound(p) / p->dt) + 3.0 + DS__BLOCK;
     int sym = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
-    /* The pair stencils (one double per pair and direction) and the pair sum's buffers (up to 64
-     * chunk partial sums and the lane buffer), as ds__pairs_init allocates them; in floating point
-     * so that an absurd n cannot overflow before it is refused. */
+    /* The pair stencils (one double per pair and direction) and the pair sum's buffers (the
+     * block, the lane buffer and, with several chunks, their partial sums), as ds__pairs_init
+     * allocates them; in floating point so that an absurd n cannot overflow before it is
+     * refused. */
     double np = n * (n - 1.0) / 2.0;
     double npad = n + 8.0, bw = 2.0 * DS__BLOCK;
-    double chunks = fmin(32.0, fmax(1.0, floor(np / 32768.0)));
-    chunks = fmin(chunks, fmax(8.0, floor(1048576.0 / (npad * bw))));
+    double chunks = p->n <= UINT32_MAX ? (double)ds__pairs_nchunks(p->n) : 32.0;
     double bytes = np * sizeof(double) * (sym ? 1.0 : 2.0) +
                    (chunks > 1.0 ? chunks + 2.0 : 2.0) * npad * bw * sizeof(double);
     /* Short directed pairs (tau < B dt), listed with their weights: 52 bytes each at most. */
@@ -464,8 +465,8 @@ ds_status ds_swarm_step(ds_swarm *s) {
         Dp[2 * i] += cx;
         Dp[2 * i + 1] += cy;
     }
+    s->Dp = s->D; /* the two sums swap roles: the corrector's becomes the next predictor's */
     s->D = Dp;
-    s->Dp = (double *)D;
     s->k++;
     if (!finite) {
         s->stop = DS_STOP_DIVERGED;

@@ -11,10 +11,6 @@
 #include "delayswarm_analysis.h"
 #include "testutil.h"
 
-#ifdef DS_TEST_HAVE_PNG
-#include <png.h>
-#endif
-
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -57,31 +53,8 @@ typedef struct {
 } image;
 
 static int load_png(const char *path, image *im) {
-    im->px = NULL;
-#ifdef DS_TEST_HAVE_PNG
-    png_image pi;
-    memset(&pi, 0, sizeof pi);
-    pi.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&pi, path))
-        return fail("libpng cannot read %s: %s", path, pi.message);
-    pi.format = PNG_FORMAT_RGB;
-    im->px = malloc(PNG_IMAGE_SIZE(pi));
-    if (!im->px) {
-        png_image_free(&pi);
-        return fail("out of memory");
-    }
-    if (!png_image_finish_read(&pi, NULL, im->px, 0, NULL)) {
-        free(im->px);
-        im->px = NULL;
-        return fail("libpng cannot decode %s: %s", path, pi.message);
-    }
-    im->w = (int)pi.width;
-    im->h = (int)pi.height;
-    return 1;
-#else
-    (void)path;
-    return fail("built without libpng (pkg-config libpng not found)");
-#endif
+    im->px = tu_png_read(path, &im->w, &im->h, why, sizeof why);
+    return im->px != NULL;
 }
 
 static double variance(const image *im) {

@@ -12,10 +12,6 @@
 #include "delayswarm_movie.h"
 #include "testutil.h"
 
-#ifdef DS_TEST_HAVE_PNG
-#include <png.h>
-#endif
-
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -137,35 +133,19 @@ static void case_extent(void) {
 }
 
 static int png_stats(const char *path, int *w, int *h, double *var, size_t *red, size_t *blue) {
-#ifdef DS_TEST_HAVE_PNG
-    png_image pi;
-    unsigned char *px;
-    memset(&pi, 0, sizeof pi);
-    pi.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&pi, path))
+    char why[512];
+    unsigned char *px = tu_png_read(path, w, h, why, sizeof why);
+    if (!px)
         return 0;
-    pi.format = PNG_FORMAT_RGB;
-    px = malloc(PNG_IMAGE_SIZE(pi));
-    if (!px || !png_image_finish_read(&pi, NULL, px, 0, NULL)) {
-        free(px);
-        png_image_free(&pi);
-        return 0;
-    }
-    *w = (int)pi.width;
-    *h = (int)pi.height;
-    *var = variance(px, pi.width, pi.height, 0, pi.width);
+    *var = variance(px, (size_t)*w, (size_t)*h, 0, (size_t)*w);
     *red = *blue = 0;
-    for (size_t k = 0; k < (size_t)pi.width * pi.height; k++) {
+    for (size_t k = 0; k < (size_t)*w * (size_t)*h; k++) {
         const unsigned char *p = px + 3 * k;
         *red += p[0] > 180 && p[1] < 80 && p[2] < 80;
         *blue += p[2] > 180 && p[0] < 80 && p[1] < 80;
     }
     free(px);
     return 1;
-#else
-    (void)path, (void)w, (void)h, (void)var, (void)red, (void)blue;
-    return 0;
-#endif
 }
 
 static void case_attractors_plot(void) {

@@ -13,9 +13,6 @@
 #include "testutil.h"
 
 #include <plplot.h>
-#ifdef DS_TEST_HAVE_PNG
-#include <png.h>
-#endif
 
 #include <math.h>
 #include <stdarg.h>
@@ -101,32 +98,8 @@ typedef struct {
 } image;
 
 static int load_png(const char *path, image *im) {
-#ifdef DS_TEST_HAVE_PNG
-    png_image pi;
-    memset(&pi, 0, sizeof pi);
-    pi.version = PNG_IMAGE_VERSION;
-    im->px = NULL;
-    if (!png_image_begin_read_from_file(&pi, path))
-        return fail("libpng cannot read %s: %s", path, pi.message);
-    pi.format = PNG_FORMAT_RGB;
-    im->px = malloc(PNG_IMAGE_SIZE(pi));
-    if (im->px == NULL) {
-        png_image_free(&pi);
-        return fail("out of memory");
-    }
-    if (!png_image_finish_read(&pi, NULL, im->px, 0, NULL)) {
-        free(im->px);
-        im->px = NULL;
-        return fail("libpng cannot decode %s: %s", path, pi.message);
-    }
-    im->w = (int)pi.width;
-    im->h = (int)pi.height;
-    return 1;
-#else
-    (void)path;
-    im->px = NULL;
-    return fail("built without libpng (pkg-config libpng not found)");
-#endif
+    im->px = tu_png_read(path, &im->w, &im->h, why, sizeof why);
+    return im->px != NULL;
 }
 
 /* Luminance variance over columns [x0, x1). */

@@ -3,6 +3,9 @@
  */
 #include "testutil.h"
 
+#ifdef DS_TEST_HAVE_PNG
+#include <png.h>
+#endif
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -62,4 +65,35 @@ const char *tu_tmpdir(void) {
             path[0] = '\0';
     }
     return path;
+}
+
+unsigned char *tu_png_read(const char *path, int *w, int *h, char *why, size_t len) {
+#ifdef DS_TEST_HAVE_PNG
+    png_image pi;
+    memset(&pi, 0, sizeof pi);
+    pi.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&pi, path)) {
+        snprintf(why, len, "libpng cannot read %s: %s", path, pi.message);
+        return NULL;
+    }
+    pi.format = PNG_FORMAT_RGB;
+    unsigned char *px = malloc(PNG_IMAGE_SIZE(pi));
+    if (!px) {
+        png_image_free(&pi);
+        snprintf(why, len, "out of memory");
+        return NULL;
+    }
+    if (!png_image_finish_read(&pi, NULL, px, 0, NULL)) {
+        free(px);
+        snprintf(why, len, "libpng cannot decode %s: %s", path, pi.message);
+        return NULL;
+    }
+    *w = (int)pi.width;
+    *h = (int)pi.height;
+    return px;
+#else
+    (void)path, (void)w, (void)h;
+    snprintf(why, len, "built without libpng (pkg-config libpng not found)");
+    return NULL;
+#endif
 }

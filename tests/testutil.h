@@ -1,6 +1,7 @@
 /*
  * testutil.h - the tiny harness every test program shares: checks that count, a closing line
- * "N passed, M failed" that CI reads, and helpers for fresh random inputs and temp directories.
+ * "N passed, M failed" that CI reads, and helpers for fresh random inputs, temp directories and
+ * decoding the PNGs the figure tests write.
  */
 #ifndef DS_TESTUTIL_H
 #define DS_TESTUTIL_H
@@ -20,5 +21,9 @@ uint64_t tu_seed(void);
 double tu_uniform(uint64_t *state);
 /* mkdtemp under $TMPDIR or /tmp; the path lives until exit. */
 const char *tu_tmpdir(void);
+/* The PNG at path as RGB rows, top to bottom (malloc'd; the caller frees), its size in *w, *h;
+ * NULL with the reason in why when it cannot be read, or when the test was built without libpng
+ * (targets that link it define DS_TEST_HAVE_PNG). */
+unsigned char *tu_png_read(const char *path, int *w, int *h, char *why, size_t len);
 
 #endif /* DS_TESTUTIL_H */
