@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# record.sh - the reference outputs that tests/golden_outputs.sh compares against. Recorded with
+# the build before the restructuring of issue 10 (2026-12-15) and never re-recorded for a change
+# that must not alter results: `bash tests/golden/record.sh build/delayswarm tests/golden`.
+# Each command is a default-model output whose bits must not change; wall times are dropped.
+set -euo pipefail
+CLI=${1:-build/delayswarm}
+OUT=${2:-tests/golden}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+# simulate --final, 1 and 2 threads (the two must be equal too), Gaussian delays
+"$CLI" simulate -N 40 --sigma 0.15 --t-end 30 --final "$OUT/simulate_final.csv" --threads 1 -q
+# a fixed delay, a linear history, short delays and a window
+"$CLI" simulate -N 20 --mu 0.05 --t-end 10 --history linear --window 5:10 --seed 3 \
+  --final "$OUT/simulate_short.csv" -q
+# the JSON summary without the wall time
+"$CLI" simulate -N 30 --sigma 0.2 --delay-seed 3 --t-end 40 --json -q |
+  sed -e 's/"wall_time":[^,}]*,\{0,1\}//' -e 's/,"version":"[^"]*"//' >"$OUT/simulate.json"
+# a sweep: CSV columns and values without the wall-time column, and the per-point CSV
+"$CLI" sweep -N 12 -a 1.5,2 --sigma 0,0.1,0.3 -R 3 --t-end 15 --output "$tmp/s.h5" \
+  --csv "$tmp/s.csv" --points-csv "$OUT/sweep_points.csv" --threads 2 -q
+cut -d, -f1-17 "$tmp/s.csv" >"$OUT/sweep_runs.csv"
+# stability roots, bifurcation curves, the mean field, continuation
+"$CLI" stability -a 2 --mu 2 --sigma 0.2 --json | sed 's/"wall_time":[^,}]*,\{0,1\}//' \
+  >"$OUT/stability.json"
+"$CLI" bifurcation --sigma 0,0.3 --csv "$OUT/bifurcation.csv" >/dev/null
+"$CLI" meanfield -a 2 --mu 2 --sigma 0.2 --t-end 30 --json | sed 's/"wall_time":[^,}]*,\{0,1\}//' \
+  >"$OUT/meanfield.json"
+"$CLI" continue -N 20 --sigma 0,0.1 --t-step 10 --csv "$OUT/continue.csv" -q
