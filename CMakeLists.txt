@@ -35,20 +35,50 @@ if(DS_SANITIZE)
 endif()
 add_compile_definitions(_POSIX_C_SOURCE=200809L DS_VERSION_STRING="${PROJECT_VERSION}")
 
-file(GLOB DS_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
-add_library(ds_objects OBJECT ${DS_LIB_SOURCES})
-set_target_properties(ds_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
-target_include_directories(ds_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src
-                           ${RANDOM123_INCLUDE})
-target_link_libraries(ds_objects PUBLIC PkgConfig::HDF5 PkgConfig::PLPLOT PkgConfig::CERF
-                      PkgConfig::LAPACKE OpenMP::OpenMP_C m)
+# The library, one object library per layer (docs/architecture.md). Each layer sees only its own
+# headers, those of the layers below it and its own dependencies, so the build enforces the
+# layering: the model compiles without the HDF5, PLplot or LAPACK headers on its include path.
+#   model    params, delay laws, RNG, the swarm, the pair-sum kernels     (libcerf, Random123)
+#   analysis Laplace transform, Hopf/pitchfork curves, stability, mean field (+ LAPACKE)
+#   io       H5MD, checkpoints, results files, CSV                       (+ HDF5)
+#   figures  PLplot figures and movie frames                             (+ PLplot)
+set(DS_LAYERS model analysis io figures)
+set(DS_DEPS_model PkgConfig::CERF OpenMP::OpenMP_C m)
+set(DS_DEPS_analysis PkgConfig::CERF PkgConfig::LAPACKE m)
+set(DS_DEPS_io PkgConfig::HDF5 m)
+set(DS_DEPS_figures PkgConfig::PLPLOT m)
+set(DS_BELOW_model "")
+set(DS_BELOW_analysis model)
+set(DS_BELOW_io model analysis)
+set(DS_BELOW_figures model analysis io)
+set(DS_LAYER_OBJECTS "")
+set(DS_SRC_DIRS "")
+foreach(layer ${DS_LAYERS})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.c)
+  add_library(ds_${layer} OBJECT ${srcs})
+  set_target_properties(ds_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON
+                        C_VISIBILITY_PRESET hidden)
+  set(dirs ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src/${layer})
+  foreach(below ${DS_BELOW_${layer}})
+    list(APPEND dirs ${CMAKE_SOURCE_DIR}/src/${below})
+  endforeach()
+  target_include_directories(ds_${layer} PRIVATE ${dirs} ${RANDOM123_INCLUDE})
+  # The layer's own dependencies only (include paths and flags); the libraries link them all.
+  target_link_libraries(ds_${layer} PRIVATE ${DS_DEPS_${layer}})
+  list(APPEND DS_LAYER_OBJECTS $<TARGET_OBJECTS:ds_${layer}>)
+  list(APPEND DS_SRC_DIRS ${CMAKE_SOURCE_DIR}/src/${layer})
+endforeach()
+set(DS_ALL_DEPS PkgConfig::HDF5 PkgConfig::PLPLOT PkgConfig::CERF PkgConfig::LAPACKE OpenMP::OpenMP_C m)
 
 # The shared library exports only ds_* (checked by scripts/check-exports.sh); the static one
 # lets tests reach internal functions.
-add_library(delayswarm SHARED $<TARGET_OBJECTS:ds_objects>)
-target_link_libraries(delayswarm PUBLIC ds_objects)
-add_library(delayswarm_static STATIC $<TARGET_OBJECTS:ds_objects>)
-target_link_libraries(delayswarm_static PUBLIC ds_objects)
+add_library(delayswarm SHARED ${DS_LAYER_OBJECTS})
+target_include_directories(delayswarm PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(delayswarm PUBLIC ${DS_ALL_DEPS})
+add_library(delayswarm_static STATIC ${DS_LAYER_OBJECTS})
+target_include_directories(delayswarm_static PUBLIC ${CMAKE_SOURCE_DIR}/include
+                           INTERFACE ${DS_SRC_DIRS} ${RANDOM123_INCLUDE})
+target_link_libraries(delayswarm_static PUBLIC ${DS_ALL_DEPS})
 
 file(GLOB DS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(delayswarm_cli ${DS_CLI_SOURCES})
@@ -66,7 +96,7 @@ file(GLOB DS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
 foreach(src ${DS_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_SOURCE_DIR}/tests/testutil.c)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE delayswarm_static)
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
@@ -95,7 +125,6 @@ file(GLOB DS_BENCH CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c)
 foreach(src ${DS_BENCH})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE delayswarm_static)
 endforeach()
 

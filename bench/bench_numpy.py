@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """bench_numpy.py - the delayed pair sum in vectorised NumPy, for comparison with bench_kernel.
 
-The same algorithm as the C kernel (src/pairs.c): per agent a ring of L slots of (x, y) written
+The same algorithm as the C kernel (src/model/pairs.c): per agent a ring of L slots of (x, y) written
 twice so a stencil never wraps, per pair s = tau/dt, m = floor(s), f = s - m, quadratic Lagrange
 weights on the nodes k-m-2, k-m-1, k-m, and the sum over sources j != i. Everything is
 whole-array NumPy (fancy indexing and reductions), no Python loop over pairs. Two variants: one
@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-B = 16  # steps per time block, as DS__BLOCK in src/internal.h
+B = 16  # steps per time block, as DS__BLOCK in src/model/internal.h
 
 
 def setup(n, dt=0.01, seed=1):

@@ -3,11 +3,11 @@
  * pairs_avx512.c with DS__SIMD_TARGET (the target attribute's string), DS__SIMD_NAME (the
  * function) and DS__SIMD_W512 (1: 512-bit vectors).
  *
- * The vector lanes are the block's time steps: for one pair and direction the B = 8 steps of
- * (x, y) are 16 consecutive doubles of the receiver's block sum, and the three stencil nodes of
- * those steps are 16 consecutive doubles of the source's ring at offsets 0, 2 and 4. So a pair
- * costs plain unaligned loads, three broadcast weights, and no gather, shuffle or horizontal sum
- * (gathers cost about 2 cycles per element on this class of CPU, measured). Every output sees
+ * The vector lanes are the block's time steps: for one pair and direction the B = DS__BLOCK = 16
+ * steps of (x, y) are 32 consecutive doubles of the receiver's block sum, and the three stencil
+ * nodes of those steps are 32 consecutive doubles of the source's ring at offsets 0, 2 and 4. So a
+ * pair costs plain unaligned loads, three broadcast weights, and no gather, shuffle or horizontal
+ * sum (gathers cost about 2 cycles per element on this class of CPU, measured). Every output sees
  * the operations of the portable path (pairs.c) in the same order, so the bits are the same.
  */
 #include <immintrin.h>

@@ -24,10 +24,6 @@
 
 enum { BW = 2 * DS__BLOCK /* doubles per receiver in a block: B steps of (x, y) */ };
 
-size_t ds__ring_slots(double tau_max, double dt) {
-    return (size_t)floor(tau_max / dt) + 3 + DS__BLOCK;
-}
-
 static size_t pad8(size_t n) {
     return (n + 7) & ~(size_t)7;
 }

@@ -23,10 +23,6 @@ double ds__norm_sf(double x) {
     return 0.5 * erfc(x * DS_SQRT1_2);
 }
 
-double ds__norm_cdf(double x) {
-    return 0.5 * erfc(-x * DS_SQRT1_2);
-}
-
 double ds__norm_isf(double p) {
     if (!(p > 0.0 && p < 1.0))
         return NAN;

@@ -323,10 +323,3 @@ void ds_history_eval(void *vh, size_t i, double t, double out[2]) {
             w[0] * p[(b0 + 2) * h->n * 2] + w[1] * p[(b0 + 1) * h->n * 2] + w[2] * p[b0 * h->n * 2];
     }
 }
-
-ds_status ds_swarm_set_threads(ds_swarm *s, int threads) {
-    if (!s || threads < 0)
-        return DS_ERR_INVALID;
-    s->p.threads = threads;
-    return DS_OK;
-}

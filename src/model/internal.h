@@ -25,8 +25,7 @@ void ds__uniform2(uint64_t seed, uint32_t tag, const uint32_t ctr[4], double u[2
 
 /* ---------------------------------------------------------------- normal distribution */
 
-double ds__norm_cdf(double x); /* Phi(x) */
-double ds__norm_sf(double x);  /* 1 - Phi(x), accurate in the upper tail */
+double ds__norm_sf(double x); /* 1 - Phi(x), accurate in the upper tail */
 double ds__norm_pdf(double x);
 double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
 
@@ -85,13 +84,11 @@ static inline void ds__lagrange3(double f, double w[3]) {
     w[2] = 0.5 * (1.0 - f) * (2.0 - f);
 }
 
-/* Ring slots needed for a largest delay tau_max at step dt. */
-size_t ds__ring_slots(double tau_max, double dt);
 /* Fills pp from a delay function; tau(ctx, i, j) is the delay with which i receives from j.
- * Sets pp->L = ds__ring_slots(largest delay, dt). Delays must be finite and >= 0. tau is called
- * from several OpenMP threads at once and must be safe for that (a pure function of i, j). If
- * rowsum is not NULL (n doubles), rowsum[j] = sum of tau(i, j) over i = j+1 .. n-1 in that
- * order, so a caller gets the delay mean without sampling again. */
+ * Sets pp->L = (largest delay in steps) + 3 + DS__BLOCK ring slots. Delays must be finite and >= 0.
+ * tau is called from several OpenMP threads at once and must be safe for that (a pure function of
+ * i, j). If rowsum is not NULL (n doubles), rowsum[j] = sum of tau(i, j) over i = j+1 .. n-1 in
+ * that order, so a caller gets the delay mean without sampling again. */
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
                          double *rowsum);

@@ -649,3 +649,10 @@ ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp, ds_s
     out->state = s->stop == DS_STOP_DIVERGED ? DS_STATE_UNCLASSIFIED : ds_classify(out, s->p.a, cp);
     return DS_OK;
 }
+
+ds_status ds_swarm_set_threads(ds_swarm *s, int threads) {
+    if (!s || threads < 0)
+        return DS_ERR_INVALID;
+    s->p.threads = threads;
+    return DS_OK;
+}

@@ -1,0 +1,191 @@
+/*
+ * h5md_read.c - the reader of the H5MD trajectories that h5md.c writes (ds_trajectory_*, see
+ * delayswarm_movie.h), through the HDF5 C API with HDF5's error printing off.
+ */
+#include "delayswarm_movie.h"
+#include "h5util.h"
+
+#include <hdf5.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---------------------------------------------------------------- reading trajectories */
+
+struct ds_trajectory {
+    hid_t file, pos, vel;
+    size_t n, frames;
+    double *times;
+};
+
+/* Opens a rank-`rank` dataset and reads its dimensions; -1 if missing or of another rank. */
+static hid_t open_series(hid_t file, const char *name, int rank, hsize_t *dims) {
+    hid_t d, sp;
+    int ok;
+
+    if (H5Lexists(file, name, H5P_DEFAULT) <= 0)
+        return -1;
+    d = H5Dopen2(file, name, H5P_DEFAULT);
+    if (d < 0)
+        return -1;
+    sp = H5Dget_space(d);
+    ok = sp >= 0 && H5Sget_simple_extent_ndims(sp) == rank &&
+         H5Sget_simple_extent_dims(sp, dims, NULL) == rank;
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (!ok) {
+        H5Dclose(d);
+        return -1;
+    }
+    return d;
+}
+
+void ds_trajectory_free(ds_trajectory *t) {
+    ds__h5_quiet g;
+
+    if (t == NULL)
+        return;
+    ds__h5_quiet_begin(&g);
+    if (t->pos >= 0)
+        H5Dclose(t->pos);
+    if (t->vel >= 0)
+        H5Dclose(t->vel);
+    if (t->file >= 0)
+        H5Fclose(t->file);
+    ds__h5_quiet_end(&g);
+    free(t->times);
+    free(t);
+}
+
+ds_status ds_trajectory_open(const char *path, ds_trajectory **out) {
+    ds_trajectory *t = NULL;
+    hsize_t dp[3], dv[3], dt[1];
+    hid_t time = -1;
+    ds__h5_quiet g;
+    ds_status st = DS_OK;
+
+    if (out == NULL || path == NULL)
+        return DS_ERR_INVALID;
+    *out = NULL;
+    ds__h5_quiet_begin(&g);
+    t = calloc(1, sizeof *t);
+    if (t == NULL) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    t->file = t->pos = t->vel = -1;
+    if (H5Fis_hdf5(path) <= 0 || (t->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) {
+        st = DS_ERR_IO;
+        goto cleanup;
+    }
+    t->pos = open_series(t->file, "/particles/swarm/position/value", 3, dp);
+    t->vel = open_series(t->file, "/particles/swarm/velocity/value", 3, dv);
+    time = open_series(t->file, "/particles/swarm/position/time", 1, dt);
+    if (t->pos < 0 || t->vel < 0 || time < 0 || dp[2] != 2 || dp[0] != dv[0] || dp[1] != dv[1] ||
+        dv[2] != 2 || dt[0] != dp[0] || dp[1] == 0 || dp[0] == 0) {
+        st = DS_ERR_FORMAT;
+        goto cleanup;
+    }
+    t->n = (size_t)dp[1];
+    t->frames = (size_t)dp[0];
+    t->times = malloc(t->frames * sizeof *t->times);
+    if (t->times == NULL) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    if (H5Dread(time, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t->times) < 0) {
+        st = DS_ERR_FORMAT;
+        goto cleanup;
+    }
+    *out = t;
+    t = NULL;
+cleanup:
+    if (time >= 0)
+        H5Dclose(time);
+    ds__h5_quiet_end(&g);
+    ds_trajectory_free(t);
+    return st;
+}
+
+size_t ds_trajectory_n(const ds_trajectory *t) {
+    return t ? t->n : 0;
+}
+
+size_t ds_trajectory_frames(const ds_trajectory *t) {
+    return t ? t->frames : 0;
+}
+
+double ds_trajectory_time(const ds_trajectory *t, size_t frame) {
+    return t && frame < t->frames ? t->times[frame] : NAN;
+}
+
+static ds_status read_frame(hid_t d, size_t frame, size_t n, double *out) {
+    const hsize_t start[3] = {frame, 0, 0}, count[3] = {1, n, 2}, mdims[1] = {2 * n};
+    hid_t fs = -1, ms = -1;
+    ds_status st = DS_OK;
+
+    fs = H5Dget_space(d);
+    ms = H5Screate_simple(1, mdims, NULL);
+    if (fs < 0 || ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+        H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out) < 0)
+        st = DS_ERR_FORMAT;
+    if (fs >= 0)
+        H5Sclose(fs);
+    if (ms >= 0)
+        H5Sclose(ms);
+    return st;
+}
+
+ds_status ds_trajectory_read(const ds_trajectory *t, size_t frame, double *pos, double *vel) {
+    ds__h5_quiet g;
+    ds_status st = DS_OK;
+
+    if (t == NULL || frame >= t->frames)
+        return DS_ERR_INVALID;
+    ds__h5_quiet_begin(&g);
+    if (pos != NULL)
+        st = read_frame(t->pos, frame, t->n, pos);
+    if (st == DS_OK && vel != NULL)
+        st = read_frame(t->vel, frame, t->n, vel);
+    ds__h5_quiet_end(&g);
+    return st;
+}
+
+ds_status ds_trajectory_param(const ds_trajectory *t, const char *name, double *out) {
+    hid_t a = -1, sp = -1, ty = -1;
+    H5T_class_t cls;
+    ds__h5_quiet g;
+    ds_status st = DS_OK;
+
+    if (t == NULL || name == NULL || out == NULL)
+        return DS_ERR_INVALID;
+    ds__h5_quiet_begin(&g);
+    if (H5Lexists(t->file, "/parameters", H5P_DEFAULT) <= 0 ||
+        H5Aexists_by_name(t->file, "/parameters", name, H5P_DEFAULT) <= 0 ||
+        (a = H5Aopen_by_name(t->file, "/parameters", name, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
+        st = DS_ERR_NOT_FOUND;
+        goto cleanup;
+    }
+    sp = H5Aget_space(a);
+    ty = H5Aget_type(a);
+    cls = ty >= 0 ? H5Tget_class(ty) : H5T_NO_CLASS;
+    if (sp < 0 || H5Sget_simple_extent_type(sp) != H5S_SCALAR ||
+        (cls != H5T_INTEGER && cls != H5T_FLOAT)) {
+        st = DS_ERR_NOT_FOUND;
+        goto cleanup;
+    }
+    if (H5Aread(a, H5T_NATIVE_DOUBLE, out) < 0)
+        st = DS_ERR_FORMAT;
+cleanup:
+    if (ty >= 0)
+        H5Tclose(ty);
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (a >= 0)
+        H5Aclose(a);
+    ds__h5_quiet_end(&g);
+    return st;
+}
