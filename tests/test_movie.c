@@ -1,9 +1,9 @@
 /*
- * test_movie.c - the library side of the movie and of Fig. 1 (src/figures/movie.c, src/io/h5md_read.c): ds_frame_render draws
- * non-blank, deterministic frames whose panels show their own data and time, refuses bad input;
- * the extent helpers; ds_plot_attractors writes a PNG of the stated size that is not blank and
- * has the snapshot colours; the H5MD reader gives back exactly what ds_h5md_* wrote and refuses
- * what is not a trajectory.
+ * test_movie.c - the library side of the movie and of Fig. 1 (src/figures/movie.c,
+ * src/io/h5md_read.c): ds_frame_render draws non-blank, deterministic frames whose panels show
+ * their own data and time, refuses bad input; the extent helpers; ds_plot_attractors writes a PNG
+ * of the stated size that is not blank and has the snapshot colours; the H5MD reader gives back
+ * exactly what ds_h5md_* wrote and refuses what is not a trajectory.
  *
  * Files go to a fresh temporary directory (tu_tmpdir). PNGs are decoded with libpng when the
  * build found it (DS_TEST_HAVE_PNG); otherwise the decoding case fails, saying why.
