@@ -134,8 +134,39 @@ typedef struct {
 
 DS_API ds_params ds_params_default(void);
 
-/* DS_OK, or DS_ERR_INVALID with a one-line reason in msg (if not NULL) that starts with the
- * name of the offending field ("n: ...", "sigma: ...", "delays: ..."). */
+/* The field of ds_params that a failed check is about (so that a caller maps it to its own
+ * option name without reading the message). */
+typedef enum {
+    DS_PARAM_NONE = 0,     /* no parameters at all */
+    DS_PARAM_N,            /* n */
+    DS_PARAM_A,            /* a */
+    DS_PARAM_DT,           /* dt */
+    DS_PARAM_BOX,          /* box */
+    DS_PARAM_THREADS,      /* threads */
+    DS_PARAM_DELAY_KIND,   /* delay.kind */
+    DS_PARAM_MU,           /* delay.mu */
+    DS_PARAM_SIGMA,        /* delay.sigma */
+    DS_PARAM_DELAY_MIN,    /* delay.lower */
+    DS_PARAM_DELAY_MAX,    /* delay.upper */
+    DS_PARAM_DELAY_MATRIX, /* delay_matrix, allow_asymmetric */
+    DS_PARAM_INITIAL,      /* initial */
+    DS_PARAM_HISTORY,      /* history, history_fn */
+    DS_PARAM_WINDOW,       /* window_t1, window_t2 */
+    DS_PARAM_COUNT
+} ds_param_id;
+
+/* "n", "a", "dt", "box", "threads", "delay", "mu", "sigma", "delay-min", "delay-max", "delays",
+ * "initial", "history", "window" ("parameters" for DS_PARAM_NONE or an unknown id). */
+DS_API const char *ds_param_name(ds_param_id id);
+
+/* DS_OK, or DS_ERR_INVALID with the offending field in *field (if not NULL) and a one-line
+ * reason in msg (if not NULL) that does not repeat the field's name ("at least 2 agents are
+ * needed, got 1"). A delay so long that its history would exceed 1e9 steps is blamed on the
+ * delay (mu, delay-max or the matrix) if it would even at dt = 0.01, else on dt. */
+DS_API ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *msg,
+                                       size_t msg_len);
+/* The same check, with the reason prefixed by the field's name ("n: ...", "sigma: ...",
+ * "delays: ..."). */
 DS_API ds_status ds_params_check(const ds_params *p, char *msg, size_t msg_len);
 
 /* Bytes a run with these parameters will allocate (an estimate within a few percent). */

@@ -339,6 +339,61 @@ static void test_reproducible(void) {
     free(c);
 }
 
+/* ds_params_check_field names the failing field by id, and ds_params_check prefixes its name;
+ * an absurd delay is blamed on the delay, an absurd step on the step. */
+static void test_param_fields(void) {
+    static const struct {
+        const char *what;
+        ds_param_id id;
+    } cases[] = {{"n = 1", DS_PARAM_N},           {"a = -1", DS_PARAM_A},
+                 {"dt = 0", DS_PARAM_DT},         {"sigma = -0.1", DS_PARAM_SIGMA},
+                 {"mu = 1e19", DS_PARAM_MU},      {"dt = 1e-12", DS_PARAM_DT},
+                 {"window 5:1", DS_PARAM_WINDOW}, {"box = 0", DS_PARAM_BOX}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ds_params p = ds_params_default();
+        switch (c) {
+        case 0:
+            p.n = 1;
+            break;
+        case 1:
+            p.a = -1.0;
+            break;
+        case 2:
+            p.dt = 0.0;
+            break;
+        case 3:
+            p.delay.sigma = -0.1;
+            break;
+        case 4:
+            p.delay.mu = 1e19;
+            break;
+        case 5:
+            p.dt = 1e-12;
+            break;
+        case 6:
+            p.window_t1 = 5.0;
+            p.window_t2 = 1.0;
+            break;
+        default:
+            p.box = 0.0;
+            break;
+        }
+        ds_param_id id = DS_PARAM_COUNT;
+        char reason[256], msg[256], want[64];
+        ds_status st = ds_params_check_field(&p, &id, reason, sizeof reason);
+        ds_params_check(&p, msg, sizeof msg);
+        snprintf(want, sizeof want, "%s: ", ds_param_name(cases[c].id));
+        tu_check(st == DS_ERR_INVALID && id == cases[c].id && reason[0] &&
+                     strncmp(msg, want, strlen(want)) == 0 && strstr(msg, reason),
+                 "params check names the field", "%s: id %d (want %d), '%s'", cases[c].what,
+                 (int)id, (int)cases[c].id, msg);
+    }
+    ds_params ok = ds_params_default();
+    ds_param_id id = DS_PARAM_COUNT;
+    tu_check(ds_params_check_field(&ok, &id, NULL, 0) == DS_OK && id == DS_PARAM_NONE,
+             "params check: defaults pass", "id %d", (int)id);
+}
+
 int main(void) {
     /* Heun's global error here is ~1e-5 at dt = 0.01 (measured ratio 4 per halving below);
      * 1e-4 leaves a factor of ten for the phase-independent quantities compared. */
@@ -367,5 +422,6 @@ int main(void) {
     p.delay_matrix = tau;
     test_convergence("second order with delays < dt (predicted state used)", p, 0.04, 0.25);
     test_reproducible();
+    test_param_fields();
     return tu_finish();
 }

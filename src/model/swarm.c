@@ -116,63 +116,111 @@ static size_t physical_memory(void) {
     return (size_t)pages * (size_t)page;
 }
 
-static ds_status fail(char *msg, size_t len, const char *fmt, double v) {
+/* The names of ds_param_id, the prefixes of ds_params_check's messages. */
+static const char *const param_names[DS_PARAM_COUNT] = {[DS_PARAM_NONE] = "parameters",
+                                                        [DS_PARAM_N] = "n",
+                                                        [DS_PARAM_A] = "a",
+                                                        [DS_PARAM_DT] = "dt",
+                                                        [DS_PARAM_BOX] = "box",
+                                                        [DS_PARAM_THREADS] = "threads",
+                                                        [DS_PARAM_DELAY_KIND] = "delay",
+                                                        [DS_PARAM_MU] = "mu",
+                                                        [DS_PARAM_SIGMA] = "sigma",
+                                                        [DS_PARAM_DELAY_MIN] = "delay-min",
+                                                        [DS_PARAM_DELAY_MAX] = "delay-max",
+                                                        [DS_PARAM_DELAY_MATRIX] = "delays",
+                                                        [DS_PARAM_INITIAL] = "initial",
+                                                        [DS_PARAM_HISTORY] = "history",
+                                                        [DS_PARAM_WINDOW] = "window"};
+
+const char *ds_param_name(ds_param_id id) {
+    return id >= 0 && id < DS_PARAM_COUNT ? param_names[id] : "parameters";
+}
+
+/* Records the failing field and its reason (fmt has one double conversion). */
+static ds_status fail(ds_param_id *field, char *msg, size_t len, ds_param_id id, const char *fmt,
+                      double v) {
+    *field = id;
     if (msg && len)
         snprintf(msg, len, fmt, v);
     return DS_ERR_INVALID;
 }
 
 ds_status ds_params_check(const ds_params *p, char *msg, size_t len) {
+    ds_param_id field = DS_PARAM_NONE;
+    char reason[400];
+    ds_status st = ds_params_check_field(p, &field, reason, sizeof reason);
+    if (st != DS_OK && msg && len)
+        snprintf(msg, len, "%s: %s", ds_param_name(field), reason);
+    else if (msg && len)
+        msg[0] = '\0';
+    return st;
+}
+
+ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
+    ds_param_id dummy;
+    if (!field)
+        field = &dummy;
+    *field = DS_PARAM_NONE;
     if (msg && len)
         msg[0] = '\0';
     if (!p)
-        return fail(msg, len, "no parameters%.0f", 0.0);
+        return fail(field, msg, len, DS_PARAM_NONE, "no parameters given%.0f", 0.0);
     if (p->n < 2)
-        return fail(msg, len, "n: at least 2 agents are needed, got %.0f", (double)p->n);
+        return fail(field, msg, len, DS_PARAM_N, "at least 2 agents are needed, got %.0f",
+                    (double)p->n);
     if (p->n > UINT32_MAX)
-        return fail(msg, len, "n: at most 4294967295 agents, got %.0f", (double)p->n);
+        return fail(field, msg, len, DS_PARAM_N, "at most 4294967295 agents, got %.0f",
+                    (double)p->n);
     if (!isfinite(p->a) || p->a < 0.0)
-        return fail(msg, len, "a: the coupling must be finite and >= 0, got %g", p->a);
+        return fail(field, msg, len, DS_PARAM_A, "the coupling must be finite and >= 0, got %g",
+                    p->a);
     if (!isfinite(p->dt) || p->dt <= 0.0)
-        return fail(msg, len, "dt: the step must be finite and > 0, got %g", p->dt);
+        return fail(field, msg, len, DS_PARAM_DT, "the step must be finite and > 0, got %g", p->dt);
     if (!isfinite(p->box) || p->box <= 0.0)
-        return fail(msg, len, "box: the box size must be finite and > 0, got %g", p->box);
+        return fail(field, msg, len, DS_PARAM_BOX, "the box size must be finite and > 0, got %g",
+                    p->box);
     if (p->threads < 0)
-        return fail(msg, len, "threads: must be >= 0, got %g", (double)p->threads);
+        return fail(field, msg, len, DS_PARAM_THREADS, "must be >= 0, got %g", (double)p->threads);
     const ds_delay_dist *d = &p->delay;
     if (d->kind != DS_DELAY_FIXED && d->kind != DS_DELAY_TRUNC_GAUSS && d->kind != DS_DELAY_MATRIX)
-        return fail(msg, len, "delay: unknown distribution kind %g", (double)d->kind);
+        return fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown distribution kind %g",
+                    (double)d->kind);
     if (d->kind == DS_DELAY_FIXED && !(isfinite(d->mu) && d->mu >= 0.0))
-        return fail(msg, len, "mu: the delay must be finite and >= 0, got %g", d->mu);
+        return fail(field, msg, len, DS_PARAM_MU, "the delay must be finite and >= 0, got %g",
+                    d->mu);
     if (d->kind == DS_DELAY_TRUNC_GAUSS) {
         if (!isfinite(d->mu))
-            return fail(msg, len, "mu: must be finite, got %g", d->mu);
+            return fail(field, msg, len, DS_PARAM_MU, "must be finite, got %g", d->mu);
         if (!isfinite(d->sigma) || d->sigma < 0.0)
-            return fail(msg, len, "sigma: must be finite and >= 0, got %g", d->sigma);
+            return fail(field, msg, len, DS_PARAM_SIGMA, "must be finite and >= 0, got %g",
+                        d->sigma);
         if (!isfinite(d->lower) || d->lower < 0.0)
-            return fail(msg, len, "delay-min: must be finite and >= 0, got %g", d->lower);
+            return fail(field, msg, len, DS_PARAM_DELAY_MIN, "must be finite and >= 0, got %g",
+                        d->lower);
         if (isnan(d->upper) || d->upper < d->lower || (d->sigma > 0.0 && d->upper == d->lower))
-            return fail(msg, len, "delay-max: the truncation interval is empty (delay-max %g)",
-                        d->upper);
+            return fail(field, msg, len, DS_PARAM_DELAY_MAX,
+                        "the truncation interval is empty (delay-max %g)", d->upper);
         if (ds_delay_dist_check(d) != DS_OK)
-            return fail(msg, len,
-                        "mu: the truncation interval holds no probability for mu = %g (with "
+            return fail(field, msg, len, DS_PARAM_MU,
+                        "the truncation interval holds no probability for mu = %g (with "
                         "sigma = 0, mu must lie inside [delay-min, delay-max])",
                         d->mu);
     }
     if (d->kind == DS_DELAY_MATRIX) {
         if (!p->delay_matrix)
-            return fail(msg, len, "delays: no delay matrix given%.0f", 0.0);
+            return fail(field, msg, len, DS_PARAM_DELAY_MATRIX, "no delay matrix given%.0f", 0.0);
         for (size_t i = 0; i < p->n; i++)
             for (size_t j = 0; j < p->n; j++) {
                 double t = p->delay_matrix[i * p->n + j];
                 if (i == j)
                     continue;
                 if (!isfinite(t) || t < 0.0)
-                    return fail(msg, len, "delays: every delay must be finite and >= 0, got %g", t);
+                    return fail(field, msg, len, DS_PARAM_DELAY_MATRIX,
+                                "every delay must be finite and >= 0, got %g", t);
                 if (!p->allow_asymmetric && t != p->delay_matrix[j * p->n + i])
-                    return fail(msg, len,
-                                "delays: the matrix is not symmetric (tau_ij = %g differs from "
+                    return fail(field, msg, len, DS_PARAM_DELAY_MATRIX,
+                                "the matrix is not symmetric (tau_ij = %g differs from "
                                 "tau_ji); the model's delays are symmetric",
                                 t);
             }
@@ -180,19 +228,34 @@ ds_status ds_params_check(const ds_params *p, char *msg, size_t len) {
     if (p->initial)
         for (size_t q = 0; q < 4 * p->n; q++)
             if (!isfinite(p->initial[q]))
-                return fail(msg, len, "initial: non-finite value %g", p->initial[q]);
+                return fail(field, msg, len, DS_PARAM_INITIAL, "non-finite value %g",
+                            p->initial[q]);
     if (p->history != DS_HISTORY_CONSTANT && p->history != DS_HISTORY_LINEAR &&
         p->history != DS_HISTORY_CALLBACK)
-        return fail(msg, len, "history: unknown kind %g", (double)p->history);
+        return fail(field, msg, len, DS_PARAM_HISTORY, "unknown kind %g", (double)p->history);
     if (p->history == DS_HISTORY_CALLBACK && !p->history_fn)
-        return fail(msg, len, "history: a callback history needs history_fn%.0f", 0.0);
+        return fail(field, msg, len, DS_PARAM_HISTORY, "a callback history needs history_fn%.0f",
+                    0.0);
     int w1 = p->window_t1 >= 0.0, w2 = p->window_t2 >= 0.0;
     if (isnan(p->window_t1) || isnan(p->window_t2) || w1 != w2 ||
         (w1 && (!isfinite(p->window_t2) || p->window_t1 > p->window_t2)))
-        return fail(msg, len, "window: needs 0 <= t1 <= t2 (or both negative), got t1 = %g",
-                    p->window_t1);
-    if (tau_bound(p) / p->dt > 1e9)
-        return fail(msg, len, "dt: the largest delay spans more than 1e9 steps of %g", p->dt);
+        return fail(field, msg, len, DS_PARAM_WINDOW,
+                    "needs 0 <= t1 <= t2 (or both negative), got t1 = %g", p->window_t1);
+    /* The history ring holds the largest delay in steps. Blamed on the delay when it would be
+     * too long even at the default step 0.01 (--mu 1e19), on the step otherwise (--dt 1e-12). */
+    double tmax = tau_bound(p);
+    if (tmax / p->dt > 1e9) {
+        if (tmax / 0.01 <= 1e9)
+            return fail(field, msg, len, DS_PARAM_DT,
+                        "the largest delay spans more than 1e9 steps of %g", p->dt);
+        ds_param_id culprit = p->delay.kind == DS_DELAY_MATRIX ? DS_PARAM_DELAY_MATRIX
+                              : isfinite(p->delay.upper) && p->delay.sigma > 0.0 &&
+                                      p->delay.upper < p->delay.mu + 9.0 * p->delay.sigma
+                                  ? DS_PARAM_DELAY_MAX
+                                  : DS_PARAM_MU;
+        return fail(field, msg, len, culprit,
+                    "the largest delay %g would need more than 1e9 history steps", tmax);
+    }
     return DS_OK;
 }
 
