@@ -86,16 +86,22 @@ target_include_directories(delayswarm_static PUBLIC ${CMAKE_SOURCE_DIR}/include
                            INTERFACE ${DS_SRC_DIRS} ${RANDOM123_INCLUDE})
 target_link_libraries(delayswarm_static PUBLIC ${DS_ALL_DEPS})
 
+# The command line: everything but main.c in an object library, so that C tests of the CLI
+# layer (tests/test_cli_*.c) link the same code as the executable.
 file(GLOB DS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
-add_executable(delayswarm_cli ${DS_CLI_SOURCES})
-set_target_properties(delayswarm_cli PROPERTIES OUTPUT_NAME delayswarm
-                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(delayswarm_cli PRIVATE delayswarm_static)
+list(REMOVE_ITEM DS_CLI_SOURCES ${CMAKE_SOURCE_DIR}/cli/main.c)
+add_library(ds_cli STATIC ${DS_CLI_SOURCES})
+target_include_directories(ds_cli PUBLIC ${CMAKE_SOURCE_DIR}/cli)
+target_link_libraries(ds_cli PUBLIC delayswarm_static)
 find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)
-  target_link_libraries(delayswarm_cli PRIVATE MPI::MPI_C)
-  target_compile_definitions(delayswarm_cli PRIVATE DS_HAVE_MPI=1)
+  target_link_libraries(ds_cli PUBLIC MPI::MPI_C)
+  target_compile_definitions(ds_cli PUBLIC DS_HAVE_MPI=1)
 endif()
+add_executable(delayswarm_cli ${CMAKE_SOURCE_DIR}/cli/main.c)
+set_target_properties(delayswarm_cli PROPERTIES OUTPUT_NAME delayswarm
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(delayswarm_cli PRIVATE ds_cli)
 
 enable_testing()
 file(GLOB DS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
@@ -103,7 +109,11 @@ foreach(src ${DS_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_SOURCE_DIR}/tests/testutil.c)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-  target_link_libraries(${name} PRIVATE delayswarm_static)
+  if(name MATCHES "^test_cli_")
+    target_link_libraries(${name} PRIVATE ds_cli)
+  else()
+    target_link_libraries(${name} PRIVATE delayswarm_static)
+  endif()
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
                        "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")

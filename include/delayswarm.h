@@ -152,11 +152,12 @@ typedef enum {
     DS_PARAM_INITIAL,      /* initial */
     DS_PARAM_HISTORY,      /* history, history_fn */
     DS_PARAM_WINDOW,       /* window_t1, window_t2 */
+    DS_PARAM_T_END,        /* the final time of a run (ds_params_check_run) */
     DS_PARAM_COUNT
 } ds_param_id;
 
 /* "n", "a", "dt", "box", "threads", "delay", "mu", "sigma", "delay-min", "delay-max", "delays",
- * "initial", "history", "window" ("parameters" for DS_PARAM_NONE or an unknown id). */
+ * "initial", "history", "window", "t-end" ("parameters" for DS_PARAM_NONE or an unknown id). */
 DS_API const char *ds_param_name(ds_param_id id);
 
 /* DS_OK, or DS_ERR_INVALID with the offending field in *field (if not NULL) and a one-line
@@ -168,6 +169,16 @@ DS_API ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, c
 /* The same check, with the reason prefixed by the field's name ("n: ...", "sigma: ...",
  * "delays: ..."). */
 DS_API ds_status ds_params_check(const ds_params *p, char *msg, size_t msg_len);
+
+/* Largest number of steps of one run: step counts and times k * dt stay exact integers and
+ * correctly rounded products in a double, and every conversion to uint64_t is defined. */
+#define DS_MAX_STEPS 4503599627370496.0 /* 2^52 */
+
+/* ds_params_check_field, then the run from t = 0 to t_end: DS_PARAM_T_END unless t_end is
+ * finite, > 0 and gives between 1 and DS_MAX_STEPS steps of dt (round(t_end / dt)), and
+ * DS_PARAM_WINDOW if an explicit window ends after t_end. */
+DS_API ds_status ds_params_check_run(const ds_params *p, double t_end, ds_param_id *field,
+                                     char *msg, size_t msg_len);
 
 /* Bytes a run with these parameters will allocate (an estimate within a few percent). */
 DS_API size_t ds_params_memory_estimate(const ds_params *p);

@@ -341,6 +341,32 @@ static void test_reproducible(void) {
 
 /* ds_params_check_field names the failing field by id, and ds_params_check prefixes its name;
  * an absurd delay is blamed on the delay, an absurd step on the step. */
+static void test_run_check(void) {
+    static const struct {
+        double dt, t_end;
+        ds_param_id id;
+    } cases[] = {{0.01, 300.0, DS_PARAM_NONE},  {0.01, 1e308, DS_PARAM_T_END},
+                 {0.01, 0.004, DS_PARAM_T_END}, {0.01, 0.006, DS_PARAM_NONE},
+                 {0.5, 0.1, DS_PARAM_T_END},    {0.01, -1.0, DS_PARAM_T_END},
+                 {0.01, 0.0, DS_PARAM_T_END},   {1e-300, 1e-250, DS_PARAM_DT}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ds_params p = ds_params_default();
+        p.dt = cases[c].dt;
+        ds_param_id id = DS_PARAM_COUNT;
+        char msg[256];
+        ds_status st = ds_params_check_run(&p, cases[c].t_end, &id, msg, sizeof msg);
+        tu_check((st == DS_OK) == (cases[c].id == DS_PARAM_NONE) && id == cases[c].id,
+                 "run check: step count in range", "dt %g t_end %g: id %d (want %d) '%s'",
+                 cases[c].dt, cases[c].t_end, (int)id, (int)cases[c].id, msg);
+    }
+    ds_params p = ds_params_default();
+    p.window_t1 = 10.0;
+    p.window_t2 = 20.0;
+    ds_param_id id = DS_PARAM_NONE;
+    tu_check(ds_params_check_run(&p, 15.0, &id, NULL, 0) == DS_ERR_INVALID && id == DS_PARAM_WINDOW,
+             "run check: window after t_end", "id %d", (int)id);
+}
+
 static void test_param_fields(void) {
     static const struct {
         const char *what;
@@ -423,5 +449,6 @@ int main(void) {
     test_convergence("second order with delays < dt (predicted state used)", p, 0.04, 0.25);
     test_reproducible();
     test_param_fields();
+    test_run_check();
     return tu_finish();
 }

@@ -131,7 +131,8 @@ static const char *const param_names[DS_PARAM_COUNT] = {[DS_PARAM_NONE] = "param
                                                         [DS_PARAM_DELAY_MATRIX] = "delays",
                                                         [DS_PARAM_INITIAL] = "initial",
                                                         [DS_PARAM_HISTORY] = "history",
-                                                        [DS_PARAM_WINDOW] = "window"};
+                                                        [DS_PARAM_WINDOW] = "window",
+                                                        [DS_PARAM_T_END] = "t-end"};
 
 const char *ds_param_name(ds_param_id id) {
     return id >= 0 && id < DS_PARAM_COUNT ? param_names[id] : "parameters";
@@ -256,6 +257,31 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
         return fail(field, msg, len, culprit,
                     "the largest delay %g would need more than 1e9 history steps", tmax);
     }
+    return DS_OK;
+}
+
+ds_status ds_params_check_run(const ds_params *p, double t_end, ds_param_id *field, char *msg,
+                              size_t len) {
+    ds_param_id dummy;
+    if (!field)
+        field = &dummy;
+    ds_status st = ds_params_check_field(p, field, msg, len);
+    if (st != DS_OK)
+        return st;
+    if (!isfinite(t_end) || t_end <= 0.0)
+        return fail(field, msg, len, DS_PARAM_T_END, "must be finite and > 0, got %g", t_end);
+    /* Compared in floating point before any conversion to an integer (which would be undefined
+     * for an absurd ratio). */
+    double steps = floor(t_end / p->dt + 0.5);
+    if (!(steps <= DS_MAX_STEPS))
+        return fail(field, msg, len, DS_PARAM_T_END,
+                    "the run would take more than 2^52 steps (t-end / dt = %g)", t_end / p->dt);
+    if (steps < 1.0)
+        return fail(field, msg, len, DS_PARAM_T_END,
+                    "the run is shorter than half a step (t-end = %g is below dt / 2)", t_end);
+    if (p->window_t1 >= 0.0 && p->window_t2 > t_end)
+        return fail(field, msg, len, DS_PARAM_WINDOW, "the window ends at %g, after t-end",
+                    p->window_t2);
     return DS_OK;
 }
 
@@ -541,7 +567,7 @@ ds_status ds_swarm_step(ds_swarm *s) {
 
 ds_status ds_swarm_integrate(ds_swarm *s, double t_end, ds_step_fn on_step, void *ctx,
                              ds_stop_reason *reason) {
-    if (!s || !isfinite(t_end) || t_end < 0.0)
+    if (!s || !isfinite(t_end) || t_end < 0.0 || !(floor(t_end / s->p.dt + 0.5) <= DS_MAX_STEPS))
         return DS_ERR_INVALID;
     if (s->stop == DS_STOP_DIVERGED)
         return DS_ERR_STATE;
