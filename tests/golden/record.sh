@@ -27,3 +27,7 @@ cut -d, -f1-17 "$tmp/s.csv" >"$OUT/sweep_runs.csv"
 "$CLI" meanfield -a 2 --mu 2 --sigma 0.2 --t-end 30 --json | sed 's/"wall_time":[^,}]*,\{0,1\}//' \
   >"$OUT/meanfield.json"
 "$CLI" continue -N 20 --sigma 0,0.1 --t-step 10 --csv "$OUT/continue.csv" -q
+# the stability map's grid and the attractor search (seeds and states)
+"$CLI" stability-map --sigma 0.2 -a 0.5:3:6 --mu 0.5:3:5 --csv "$OUT/stability_map.csv" --threads 2
+"$CLI" attractors -N 30 --t-end 40 --max-seeds 4 --json -q | sed 's/"wall_time":[^,}]*,\{0,1\}//g' \
+  >"$OUT/attractors.json"
