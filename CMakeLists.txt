@@ -160,3 +160,27 @@ if(TARGET test_figures_analysis AND PNG_FOUND)
   target_link_libraries(test_figures_analysis PRIVATE PkgConfig::PNG)
   target_compile_definitions(test_figures_analysis PRIVATE DS_TEST_HAVE_PNG=1)
 endif()
+
+# --- fuzzing (docs/testing.md, scripts/fuzz.sh): libFuzzer harnesses of the readers, clang only.
+# The library and the CLI code get coverage instrumentation (fuzzer-no-link) and the sanitizers;
+# each fuzz/*.c becomes an executable with libFuzzer's main.
+option(DS_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
+if(DS_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DS_FUZZ needs clang: CC=clang cmake -DDS_FUZZ=ON ...")
+  endif()
+  set(DS_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  foreach(t ds_model ds_analysis ds_io ds_figures ds_ensemble ds_cli)
+    if(TARGET ${t})
+      target_compile_options(${t} PRIVATE -fsanitize=fuzzer-no-link ${DS_FUZZ_SAN})
+    endif()
+  endforeach()
+  file(GLOB DS_FUZZERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/*.c)
+  foreach(src ${DS_FUZZERS})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${DS_FUZZ_SAN})
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${name} PRIVATE ds_cli) # the CLI layer and, through it, the library
+  endforeach()
+endif()
