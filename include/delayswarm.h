@@ -298,10 +298,17 @@ DS_API void ds_history_eval(void *h, size_t i, double t, double out[2]);
 
 /* ---------------------------------------------------------------- CSV input */
 
-/* Reads a numeric CSV (no header, or a header line that starts with a letter) with exactly
- * `cols` values per row (cols == 0: as many as the first row has). On success *out is a
- * malloc'ed rows*cols array that the caller frees. On DS_ERR_FORMAT, msg (if not NULL) holds
- * a one-line reason naming the line. */
+/* Reads a numeric CSV with exactly `cols` values per row (cols == 0: as many as the first row
+ * has). Lines end in "\n" or "\r\n" (the last may lack it); blank lines are skipped. The first
+ * non-blank line is a header, and skipped, when none of its fields is a number; "nan", "inf"
+ * and "infinity" (any case) are numbers here, so a first row of them is data. Fields are
+ * strtod's numbers with blanks around them, separated by commas. On success *out is a
+ * malloc'ed rows*cols array that the caller frees. DS_ERR_FORMAT, with msg (if not NULL)
+ * holding "path:line: reason", for: a field that is not a number, a NaN or infinite value or
+ * one that overflows a double ("non-finite value"), a row of another length, a carriage return
+ * other than in a "\r\n" line end, a NUL byte, or no data rows at all ("path: no data rows").
+ * A value that underflows reads as the nearest double. DS_ERR_IO if the file cannot be read,
+ * DS_ERR_NOMEM if the values do not fit in memory; *out is NULL on every failure. */
 DS_API ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows,
                              size_t *ncols, char *msg, size_t msg_len);
 

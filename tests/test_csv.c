@@ -28,13 +28,68 @@ static const ccase cases[] = {
     {"ragged row", "1,2\n3\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":2: 1 values, expected 2"},
     {"wrong column count", "1,2,3\n", 2, DS_ERR_FORMAT, 0, 0, 0, "expected 2"},
     {"text field", "1,2\n3,abc\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":2: field 2 is not a number"},
-    {"nan field", "1,nan\n", 0, DS_ERR_FORMAT, 0, 0, 0, "not finite"},
-    {"inf field", "inf,1\n", 0, DS_ERR_FORMAT, 0, 0, 0, "not finite"},
+    {"nan field", "1,nan\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":1: field 2: non-finite"},
+    {"inf field", "inf,1\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":1: field 1: non-finite"},
     {"trailing garbage", "1,2x\n", 0, DS_ERR_FORMAT, 0, 0, 0, "unexpected character"},
     {"empty field", "1,,2\n", 0, DS_ERR_FORMAT, 0, 0, 0, "field 2"},
     {"empty file", "", 0, DS_ERR_FORMAT, 0, 0, 0, "no data rows"},
     {"header only", "x,y\n", 0, DS_ERR_FORMAT, 0, 0, 0, "no data rows"},
+    /* A first row of NaN or Inf is data (and refused), not a header. */
+    {"NaN first row", "NaN,1\n2,3\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":1: field 1: non-finite"},
+    {"Inf first row", "Inf,1\n2,3\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":1: field 1: non-finite"},
+    {"-infinity first row", " -infinity, 1\n", 0, DS_ERR_FORMAT, 0, 0, 0,
+     ":1: field 1: non-finite"},
+    {"nan in a later row", "1,2\n3,nan\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":2: field 2: non-finite"},
+    {"overflow to inf", "1,2\n3,1e400\n", 0, DS_ERR_FORMAT, 0, 0, 0,
+     ":2: field 2: non-finite value (overflows"},
+    {"underflow reads as 0", "2,1e-400\n", 0, DS_OK, 1, 2, 0.0, NULL},
+    {"header after blank lines", "\n  \nx,y\n1,2\n", 0, DS_OK, 1, 2, 2.0, NULL},
+    {"header with a number", "x,1\n2,3\n", 0, DS_ERR_FORMAT, 0, 0, 0,
+     ":1: field 1 is not a number"},
+    {"second text line", "x,y\nz,w\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":2: field 1 is not a number"},
+    /* Line ends: LF or CRLF; a carriage return anywhere else never ends a row. */
+    {"CRLF, no final newline", "1,2\r\n3,4", 0, DS_OK, 2, 2, 4.0, NULL},
+    {"bare CR between rows", "1,2\r3,4\n5,6\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":1: a carriage return"},
+    {"CR line ends only", "1,2\r3,4\r", 0, DS_ERR_FORMAT, 0, 0, 0, ":1: a carriage return"},
+    {"CR before a field", "1,2\n1, \r5\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":2: a carriage return"},
+    {"CR at the end of the file", "1,2\n3,4\r", 0, DS_ERR_FORMAT, 0, 0, 0, ":2: a carriage return"},
+    {"CR CR LF", "1,2\r\r\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":1: a carriage return"},
+    {"longer row later", "1\n2,3\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":2: 2 values, expected 1"},
+    {"blank lines only", "\n \n\t\r\n", 0, DS_ERR_FORMAT, 0, 0, 0, "no data rows"},
+    {"comma at the end", "1,2,\n", 0, DS_ERR_FORMAT, 0, 0, 0, ":1: field 3 is not a number"},
 };
+
+/* Writes len bytes of text (len 0: all of it) to path. */
+static void put_file(const char *path, const char *text, size_t len) {
+    FILE *f = fopen(path, "wb");
+    fwrite(text, 1, len ? len : strlen(text), f);
+    fclose(f);
+}
+
+/* A NUL byte would have cut the line short: refused. A line of 200,000 values is read whole. */
+static void odd_files(const char *path) {
+    double *v = NULL;
+    size_t rows = 0, ncols = 0;
+    char msg[256];
+    put_file(path, "1,2\n3\0,4\n", 9);
+    ds_status st = ds_csv_read(path, 0, &v, &rows, &ncols, msg, sizeof msg);
+    tu_check(st == DS_ERR_FORMAT && v == NULL && strstr(msg, ":2: a NUL byte"), "NUL byte",
+             "status %s msg '%s'", ds_strerror(st), msg);
+    free(v);
+    enum { BIG = 200000 };
+    char *text = malloc(BIG * 8 + 2), *c = text;
+    for (size_t q = 0; q < BIG; q++)
+        c += sprintf(c, "%s%zu", q ? "," : "", q % 1000);
+    strcpy(c, "\n");
+    put_file(path, text, 0);
+    free(text);
+    v = NULL;
+    st = ds_csv_read(path, 0, &v, &rows, &ncols, msg, sizeof msg);
+    tu_check(st == DS_OK && rows == 1 && ncols == BIG && v[BIG - 1] == (double)((BIG - 1) % 1000),
+             "a line of 200000 values", "status %s rows %zu cols %zu", ds_strerror(st), rows,
+             ncols);
+    free(v);
+}
 
 int main(void) {
     const char *dir = tu_tmpdir();
@@ -42,9 +97,7 @@ int main(void) {
     snprintf(path, sizeof path, "%s/in.csv", dir);
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         const ccase *k = &cases[c];
-        FILE *f = fopen(path, "w");
-        fputs(k->text, f);
-        fclose(f);
+        put_file(path, k->text, 0);
         double *v = NULL;
         size_t rows = 0, ncols = 0;
         char msg[256];
@@ -59,6 +112,7 @@ int main(void) {
                      "status %s msg '%s' (wanted '%s')", ds_strerror(st), msg, k->msg);
         free(v);
     }
+    odd_files(path);
     double *v = NULL;
     size_t rows;
     char msg[256];
