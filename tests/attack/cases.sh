@@ -1,0 +1,118 @@
+# cases.sh - the cases of the attack (tests/attack/run.sh), by class. Each promise: exit 2 with one
+# line naming the option or file for bad input; exit 1 with one line for run-time failures;
+# nothing partial under an output name; no input overwritten.
+# shellcheck shell=bash disable=SC2016,SC2034
+
+Q="-q"
+SMALL="-N 6 --t-end 2"
+# A tiny sweep's results file, and a continuation CSV, as inputs of later cases.
+MKSWEEP='"$CLI" sweep -N 5 --sigma 0,0.1 -R 2 --t-end 1 --output s.h5 -q'
+MKCKPT='"$CLI" simulate -N 8 --t-end 2 --checkpoint c.ckpt -q'
+
+# ---------------------------------------------------------------- memory safety
+t memory 2 '--agents' '' '' continue -N 9223372036854775808 --sigma 0,0.1 --t-step 0.05 $Q
+t memory 2 '--agents' '' '' simulate -N 18446744073709551615 $Q
+t memory 2 '--agents' '' 's.h5.journal' sweep -N 4294967296 --sigma 0 -R 1 --output s.h5 $Q
+t memory 2 '--realizations' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 18446744073709551615 --output s.h5 $Q
+pre "$MKSWEEP"
+t memory 2 's\.h5.*(twice|same)' '' 'x.h5' merge s.h5 s.h5 --output x.h5
+LONG=$(for i in 1 2 3 4 5 6 7 8 9 10 11 12; do printf 'q"x'"'"'$;y%s-%s/' "$i" "$(printf 'a%.0s' $(seq 200))"; done)
+needs ffmpeg
+pre 'mkdir -p "$LONG"'
+t memory 0 '' "$LONG/m.gif" '' movie -N 4 --t-end 1 --sigma 0.1 --size 128x64 --output "$LONG/m.gif" $Q
+needs tmpfs
+pre 'mount_full'
+t memory 1 '--output' '' 'full/x.h5' simulate -N 200 --t-end 50 --every 1 --output full/x.h5 $Q
+
+# ---------------------------------------------------------------- silent wrong answers
+t silent 2 '--t-end' '' '' simulate $SMALL --t-end 1e308 $Q
+t silent 2 '--t-end' '' '' simulate $SMALL --dt 10 --t-end 1 $Q
+t silent 2 '--t-end' '' '' simulate $SMALL --t-end 0x10 $Q
+t silent 2 '--t-end' '' '' simulate $SMALL --t-end ' 5' $Q
+t silent 2 '--t-end' '' '' simulate $SMALL --t-end '5 ' $Q
+t silent 2 '--t-end' '' '' simulate $SMALL --t-end 1e-400 $Q
+t silent 2 '--dt' '' '' sweep -N 5 --sigma 0 -R 1 --dt 1e308 --t-end 1 --output s.h5 $Q
+t silent 2 '--mu' '' '' stability -a 2 --mu 1e308 --sigma 0.2
+t silent 2 '--mu' '' 'm.csv' stability-map --sigma 0.2 -a 1:2:2 --mu 1e300:1e301:2 --csv m.csv
+t silent 2 '--coupling' '' '' meanfield -a -1 --t-end 5
+pre 'printf "NaN,0\n0.5,0.5\n1,1\n" > i.csv'
+t silent 2 '--initial' '' 'f.csv' simulate -N 3 --t-end 1 --initial i.csv --final f.csv $Q
+pre 'printf "inf,0\n0.5,0.5\n1,1\n" > i.csv'
+t silent 2 '--initial' '' 'f.csv' simulate -N 3 --t-end 1 --initial i.csv --final f.csv $Q
+pre 'printf "0,0\r0.5,0.5\n1,1\n2,2\n" > i.csv'
+t silent 2 '--initial' '' 'f.csv' simulate -N 3 --t-end 1 --initial i.csv --final f.csv $Q
+pre 'printf "x,y\r\n0,0\r\n0.5,0.5\r\n1,1\r\n" > i.csv'
+t silent 0 '' 'f.csv' '' simulate -N 3 --t-end 1 --initial i.csv --final f.csv $Q
+# HDF5 results edited by h5py (Debian's python3): a field removed, a 2-D /runs.
+DROPFIELD='/usr/bin/python3 -c "
+import h5py, numpy.lib.recfunctions as rf
+f = h5py.File(\"s.h5\", \"r+\"); r = f[\"runs\"][...]
+del f[\"runs\"]; f[\"runs\"] = rf.repack_fields(r[[n for n in r.dtype.names if n != \"mean_distance\"]])"'
+RESHAPE='/usr/bin/python3 -c "
+import h5py
+f = h5py.File(\"s.h5\", \"r+\"); r = f[\"runs\"][...]
+del f[\"runs\"]; f[\"runs\"] = r.reshape(2, 2)"'
+pre "$MKSWEEP && $DROPFIELD"
+t silent 2 's\.h5.*mean_distance' '' 'x.h5' merge s.h5 --output x.h5
+pre "$MKSWEEP && $RESHAPE"
+t silent 2 's\.h5' '' 'x.h5' merge s.h5 --output x.h5
+
+# ---------------------------------------------------------------- data loss and stuck states
+t dataloss 2 '--checkpoint|--output' '' 'x.h5' simulate $SMALL --output x.h5 --checkpoint x.h5 $Q
+t dataloss 2 '--final|--output' '' 'x.h5' simulate $SMALL --output x.h5 --final x.h5 $Q
+pre 'printf "0,0\n1,0\n0,1\n" > i.csv'
+t dataloss 2 '--final|--initial' 'i.csv' '' simulate -N 3 --t-end 1 --initial i.csv --final i.csv $Q
+pre "$MKSWEEP"
+t dataloss 2 '--csv' 's.h5' '' sweep -N 5 --sigma 0,0.1 -R 2 --t-end 1 --output s.h5 --csv s.h5 --force $Q
+t dataloss 2 '--csv' '' 's.h5' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --csv s.h5.journal $Q
+pre 'printf "sigma,branch,mean_distance\n0,ring,0.7\n" > c.csv'
+t dataloss 2 '--csv|--continuation' 'c.csv' 's.h5' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --continuation c.csv --csv c.csv $Q
+pre "$MKSWEEP"
+t dataloss 2 '--output' 's.h5' '' merge s.h5 --output s.h5
+pre ': > s.h5.journal'
+t dataloss 0 '' 's.h5' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 $Q
+pre ': > s.h5.journal'
+t dataloss 0 '' 's.h5' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --resume $Q
+pre "$MKCKPT"' && /usr/bin/python3 -c "
+d = bytearray(open(\"c.ckpt\", \"rb\").read()); d[16:64] = b\"\\xff\" * 48
+open(\"c.ckpt\", \"wb\").write(d)"'
+t dataloss 2 '--restart' '' '' simulate --restart c.ckpt --t-end 4 $Q
+pre "$MKCKPT"
+t dataloss 2 '--max-memory' '' '' simulate --restart c.ckpt --t-end 4 --max-memory 0.000001 $Q
+t dataloss 2 '--max-memory' '' '' simulate $SMALL --max-memory 1e-12 $Q
+t dataloss 2 '--max-memory|--agents' '' 's.h5.journal' sweep -N 100000 --sigma 0 -R 1 --t-end 1 --max-memory 1 --output s.h5 $Q
+t dataloss 2 '--max-memory|--agents' '' '' attractors -N 100000 --max-memory 1 --t-end 1 $Q
+
+# ---------------------------------------------------------------- signals at fixed points
+envs 'DS_TEST_SIGNAL_AT=setup'
+t signals 1 'interrupt' '' 'x.h5 f.csv' simulate $SMALL --output x.h5 --final f.csv $Q
+envs 'DS_TEST_SIGNAL_AT=step:50'
+t signals 1 'interrupt' '' 'x.h5 f.csv' simulate $SMALL --output x.h5 --final f.csv $Q
+envs 'DS_TEST_SIGNAL_AT=setup'
+t signals 1 'interrupt' '' 'm.csv' meanfield -a 2 --sigma 0.2 --t-end 50 --csv m.csv
+envs 'DS_TEST_SIGNAL_AT=setup'
+t signals 1 'interrupt' '' 'b.csv' bifurcation --sigma 0,0.2 --csv b.csv
+envs 'DS_TEST_SIGNAL_AT=setup'
+t signals 1 'interrupt' '' 'm.csv' stability-map --sigma 0.2 -a 0.5:3:6 --mu 0.5:3:5 --csv m.csv
+envs 'DS_TEST_SIGNAL_AT=setup'
+t signals 1 'interrupt' '' 'out/index.html' paper --quick --out out
+
+# ---------------------------------------------------------------- messages and parsing rules
+t messages 2 '--mu' '' '' simulate $SMALL --mu 1e19 $Q
+t messages 2 '--dt' '' '' simulate $SMALL --dt 1e-12 $Q
+t messages 2 '--ring-fraction' '' '' simulate $SMALL --ring-fraction -1 $Q
+t messages 2 '--speed-tol' '' '' simulate $SMALL --speed-tol -1 $Q
+t messages 2 '--alignment' '' '' simulate $SMALL --alignment 2 $Q
+t messages 2 '--seed' '' '' simulate $SMALL --seed 1e3 $Q
+t messages 2 '--threads' '' '' simulate $SMALL --threads 0x2 $Q
+t messages 2 '--agents' '' '' simulate -N ' 6' --t-end 1 $Q
+t messages 2 '--sigma' '' '' continue --sigma 0,-1 $Q
+t messages 2 '--t-step' '' '' continue --t-step 0 $Q
+t messages 2 '--coupling' '' '' continue --coupling -1 $Q
+t messages 2 '--coupling' '' '' sweep -a -1 --sigma 0 -R 1 --output s.h5 $Q
+t messages 2 '--coupling' '' '' stability -a -1 --mu 2 --sigma 0.2
+t messages 2 'bogus' '' '' simulate --bogus
+t messages 2 '--output' '' '' simulate $SMALL --output
+needs ffmpeg
+pre '"$CLI" simulate -N 4 --t-end 1 --output "a,b.h5" -q'
+t messages 0 '' 'm.gif' '' movie --from 'a,b.h5' --size 128x128 --output m.gif $Q

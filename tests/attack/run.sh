@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# run.sh - the hostile-user attack of issue 16, kept: every case of tests/attack/cases.sh runs the
+# CLI in a fresh directory and checks the promise for its class: the exit code, exactly one line
+# on stderr matching a pattern, the files that must exist afterwards and those that must not
+# (nothing partial under an output name, no temporary left, no input overwritten).
+#
+#   bash tests/attack/run.sh [CLI]        (ctest runs it as `attack`)
+#
+# A case line (in cases.sh):  t CLASS EXIT 'STDERR-REGEX' 'MUST-EXIST...' 'MUST-NOT-EXIST...' ARGS...
+# `pre 'shell'` before a case runs that shell code in the case's directory first (input files);
+# `needs root` / `needs tmpfs` skip the following case with a message when that is not available.
+# At the end, one line per class (tried, promised, failed) and the closing "N passed, M failed".
+set -u
+CLI=${1:-${DS_CLI:-build/delayswarm}}
+CLI=$(cd "$(dirname "$CLI")" && pwd)/$(basename "$CLI")
+SRC=${DS_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
+root=$(mktemp -d)
+trap 'cleanup_mounts; rm -rf "$root"' EXIT
+pass=0
+fail=0
+skip=0
+declare -A tried promised failed
+pre_cmd=""
+need=""
+ncase=0
+
+# Mounts are made inside the case subshells: found again by their place under $root.
+cleanup_mounts() {
+  awk -v r="$root" '$2 ~ "^"r {print $2}' /proc/mounts | while read -r m; do umount "$m"; done
+}
+
+pre() { pre_cmd=$1; }
+# Environment for the next case only: envs 'DS_TEST_SIGNAL_AT=setup'.
+envs() { env_cmd=$1; }
+env_cmd=""
+needs() { need=$1; }
+
+have() {
+  case $1 in
+  root) [ "$(id -u)" -eq 0 ] ;;
+  tmpfs) [ "$(id -u)" -eq 0 ] && mkdir -p "$root/probe" && mount -t tmpfs -o size=64k tmpfs "$root/probe" 2>/dev/null &&
+    umount "$root/probe" ;;
+  *) command -v "$1" >/dev/null ;;
+  esac
+}
+
+# A 1 MB tmpfs at ./full in the case directory (for disk-full cases); unmounted at exit.
+mount_full() {
+  mkdir -p full && mount -t tmpfs -o size=1m tmpfs full
+}
+
+t() {
+  local class=$1 want=$2 re=$3 exist=$4 missing=$5
+  shift 5
+  ncase=$((ncase + 1))
+  local dir="$root/c$ncase"
+  mkdir -p "$dir"
+  if [ -n "$need" ] && ! have "$need"; then
+    echo "skip [$class] $* (needs $need)"
+    skip=$((skip + 1))
+    need=""
+    pre_cmd=""
+    env_cmd=""
+    return
+  fi
+  need=""
+  tried[$class]=$((${tried[$class]:-0} + 1))
+  local why=""
+  (
+    cd "$dir" || exit 99
+    if [ -n "$pre_cmd" ]; then eval "$pre_cmd" >/dev/null 2>&1 || exit 98; fi
+    # shellcheck disable=SC2086
+    env $env_cmd timeout 120 "$CLI" "$@" >stdout 2>stderr </dev/null
+    echo $? >rc
+  )
+  pre_cmd=""
+  env_cmd=""
+  local rc
+  rc=$(cat "$dir/rc" 2>/dev/null || echo setup-failed)
+  local nl
+  nl=$(wc -l <"$dir/stderr" 2>/dev/null || echo 0)
+  if [ "$rc" != "$want" ]; then
+    why="exit $rc, want $want"
+  elif [ "$want" != 0 ] && [ "$nl" -ne 1 ]; then
+    why="$nl lines on stderr, want 1"
+  elif [ -n "$re" ] && ! grep -Eq -- "$re" "$dir/stderr"; then
+    why="stderr does not match /$re/"
+  fi
+  for f in $exist; do
+    [ -z "$why" ] && [ ! -s "$dir/$f" ] && why="$f missing or empty"
+  done
+  for f in $missing; do
+    [ -z "$why" ] && [ -e "$dir/$f" ] && why="$f exists"
+  done
+  # Nothing temporary is ever left behind.
+  if [ -z "$why" ] && ls "$dir" | grep -q '\.tmp$'; then
+    why="a .tmp file is left: $(ls "$dir" | grep '\.tmp$' | head -1)"
+  fi
+  if [ -z "$why" ]; then
+    pass=$((pass + 1))
+    promised[$class]=$((${promised[$class]:-0} + 1))
+  else
+    fail=$((fail + 1))
+    failed[$class]=$((${failed[$class]:-0} + 1))
+    echo "FAIL [$class] $*: $why; stderr: $(head -c 300 "$dir/stderr" 2>/dev/null)"
+  fi
+}
+
+# shellcheck source=cases.sh
+source "$SRC/tests/attack/cases.sh"
+
+echo "class                tried promised failed"
+for c in $(printf '%s\n' "${!tried[@]}" | sort); do
+  printf '%-20s %5d %8d %6d\n' "$c" "${tried[$c]}" "${promised[$c]:-0}" "${failed[$c]:-0}"
+done
+[ $skip -gt 0 ] && echo "($skip cases skipped: not root or no tmpfs)"
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
