@@ -472,136 +472,156 @@ static const char *state_word(ds_state s) {
     return s == DS_STATE_UNCLASSIFIED ? "unclassified" : ds_state_name(s);
 }
 
-ds_status ds_plot_meanfield(const char *path, const ds_meanfield *m, int width, int height) {
-    ds__fig *fig = NULL;
-    double *buf = NULL;
+/* The mean-field run thinned to at most MF_MAX_POINTS samples (always ending on the last one),
+ * cut at the first non-finite sample (a diverged run: draw what is finite), with its extent. */
+typedef struct {
+    double *xs, *ys, *ts, *vs; /* position, time, speed; one malloc'ed block at xs */
+    size_t cnt, cw;            /* samples kept; index of the first one in the window */
+    double x0, x1, y0, y1, vmax;
+} mf_series;
+
+static void mf_put(mf_series *ms, const double *R, const double *V, size_t k, double dt) {
+    ms->xs[ms->cnt] = R[2 * k];
+    ms->ys[ms->cnt] = R[2 * k + 1];
+    ms->ts[ms->cnt] = (double)k * dt;
+    ms->vs[ms->cnt] = hypot(V[2 * k], V[2 * k + 1]);
+    ms->cnt++;
+}
+
+static ds_status mf_series_make(const ds_meanfield *m, const ds_meanfield_summary *sm,
+                                mf_series *ms) {
     const double *R, *V;
-    ds_meanfield_params p;
-    ds_meanfield_summary sm;
-    panel_geom g;
-    char title[160], label[96];
-    ds_status st = DS_OK;
-    if (!path || !m || !size_ok(width, height)) {
-        st = DS_ERR_INVALID;
-        goto cleanup;
-    }
     size_t n = ds_meanfield_samples(m, &R, &V);
     double dt = ds_meanfield_dt(m);
-    ds_meanfield_get_params(m, &p);
-    st = ds_meanfield_summarize(m, &sm);
-    if (st != DS_OK)
-        goto cleanup; /* too short to draw */
     size_t stride = (n + MF_MAX_POINTS - 1) / MF_MAX_POINTS, np = (n - 1) / stride + 2;
-    buf = malloc(4 * np * sizeof *buf);
-    if (!buf) {
-        st = DS_ERR_NOMEM;
-        goto cleanup;
-    }
-    double *xs = buf, *ys = buf + np, *ts = buf + 2 * np, *vs = buf + 3 * np;
-    size_t cnt = 0, kw = (size_t)ceil(sm.t1 / dt - 1e-9), cw = 0;
-    double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL, vmax = 0.0;
+    double *buf = malloc(4 * np * sizeof *buf);
+    if (!buf)
+        return DS_ERR_NOMEM;
+    *ms = (mf_series){.xs = buf, .ys = buf + np, .ts = buf + 2 * np, .vs = buf + 3 * np};
+    size_t kw = (size_t)ceil(sm->t1 / dt - 1e-9);
     for (size_t k = 0; k < n; k += stride) {
-        if (cw == 0 && k >= kw)
-            cw = cnt;
-        xs[cnt] = R[2 * k];
-        ys[cnt] = R[2 * k + 1];
-        ts[cnt] = (double)k * dt;
-        vs[cnt] = hypot(V[2 * k], V[2 * k + 1]);
-        cnt++;
+        if (ms->cw == 0 && k >= kw)
+            ms->cw = ms->cnt;
+        mf_put(ms, R, V, k, dt);
     }
-    if ((n - 1) % stride != 0) { /* always end on the last sample */
-        xs[cnt] = R[2 * (n - 1)];
-        ys[cnt] = R[2 * (n - 1) + 1];
-        ts[cnt] = (double)(n - 1) * dt;
-        vs[cnt] = hypot(V[2 * (n - 1)], V[2 * (n - 1) + 1]);
-        cnt++;
-    }
-    for (size_t q = 0; q < cnt; q++) {
-        if (!isfinite(xs[q]) || !isfinite(ys[q]) || !isfinite(vs[q])) {
-            cnt = q; /* a diverged run: draw what is finite */
+    if ((n - 1) % stride != 0) /* always end on the last sample */
+        mf_put(ms, R, V, n - 1, dt);
+    ms->x0 = ms->y0 = HUGE_VAL;
+    ms->x1 = ms->y1 = -HUGE_VAL;
+    for (size_t q = 0; q < ms->cnt; q++) {
+        if (!isfinite(ms->xs[q]) || !isfinite(ms->ys[q]) || !isfinite(ms->vs[q])) {
+            ms->cnt = q;
             break;
         }
-        x0 = fmin(x0, xs[q]);
-        x1 = fmax(x1, xs[q]);
-        y0 = fmin(y0, ys[q]);
-        y1 = fmax(y1, ys[q]);
-        vmax = fmax(vmax, vs[q]);
+        ms->x0 = fmin(ms->x0, ms->xs[q]);
+        ms->x1 = fmax(ms->x1, ms->xs[q]);
+        ms->y0 = fmin(ms->y0, ms->ys[q]);
+        ms->y1 = fmax(ms->y1, ms->ys[q]);
+        ms->vmax = fmax(ms->vmax, ms->vs[q]);
     }
-    if (cnt < 2) {
-        st = DS_ERR_STATE;
-        goto cleanup;
-    }
-    if (cw == 0 || cw >= cnt)
-        cw = cnt - 1;
-    double span = fmax(fmax(x1 - x0, y1 - y0), 1e-6 * (1.0 + fmax(fabs(x0), fabs(y0))));
-    double pad = 0.08 * span, cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), half = 0.5 * span + pad;
-    int w = width ? width : MF_W, h = height ? height : MF_H;
-    st = ds__fig_open(&fig, path, w, h, 2, 1);
-    if (st == DS_OK)
-        st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
+    if (ms->cnt < 2)
+        return DS_ERR_STATE;
+    if (ms->cw == 0 || ms->cw >= ms->cnt)
+        ms->cw = ms->cnt - 1;
+    return DS_OK;
+}
+
+/* Left panel: the path in the plane. The window has the box's shape, so that equal aspect fills
+ * the box, and holds the square around the path below a band for the legend. */
+static ds_status mf_path_panel(ds__fig *fig, const mf_series *ms, const ds_meanfield_params *p,
+                               const ds_meanfield_summary *sm) {
+    panel_geom g;
+    char title[160], label[96];
+    double span = fmax(fmax(ms->x1 - ms->x0, ms->y1 - ms->y0),
+                       1e-6 * (1.0 + fmax(fabs(ms->x0), fabs(ms->y0))));
+    double pad = 0.08 * span, cx = 0.5 * (ms->x0 + ms->x1), cy = 0.5 * (ms->y0 + ms->y1);
+    double half = 0.5 * span + pad;
+    ds_status st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
     if (st != DS_OK)
-        goto cleanup;
-    /* Left: the path in the plane. The window has the box's shape, so that equal aspect fills
-     * the box, and holds the square around the path below a band for the legend. */
+        return st;
     double aspect = g.h / g.w, band = fmin(0.3, (0.9 + 2.0 * LEG_ROW) * g.line / g.h);
     double ht = fmax(2.0 * half / (1.0 - band), 2.0 * half * aspect), wt = ht / aspect;
     g.x0 = cx - 0.5 * wt;
     g.x1 = cx + 0.5 * wt;
     g.y0 = cy - 0.5 * ht * (1.0 - band);
     g.y1 = g.y0 + ht;
-    snprintf(title, sizeof title, "R(t):  a = %g, #gm = %g, #gs = %g  (%s)", p.a, p.delay.mu,
-             p.delay.sigma, state_word(sm.state));
+    snprintf(title, sizeof title, "R(t):  a = %g, #gm = %g, #gs = %g  (%s)", p->a, p->delay.mu,
+             p->delay.sigma, state_word(sm->state));
+    size_t cnt = ms->cnt, cw = ms->cw;
     st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "x", "y", title, 1);
     if (st == DS_OK)
-        st = ds__fig_line(fig, cw + 1, xs, ys, C_LIGHT, 0);
+        st = ds__fig_line(fig, cw + 1, ms->xs, ms->ys, C_LIGHT, 0);
     if (st == DS_OK)
-        st = ds__fig_line(fig, cnt - cw, xs + cw, ys + cw, C_HOPF, 0);
+        st = ds__fig_line(fig, cnt - cw, ms->xs + cw, ms->ys + cw, C_HOPF, 0);
     double dot = fmax(6.0, 0.016 * fmin(g.w, g.h));
     if (st == DS_OK)
-        st = ds__fig_points(fig, 1, xs, ys, (ds__colour){0, 160, 0}, dot);
+        st = ds__fig_points(fig, 1, ms->xs, ms->ys, (ds__colour){0, 160, 0}, dot);
     if (st == DS_OK)
-        st = ds__fig_points(fig, 1, xs + cnt - 1, ys + cnt - 1, C_PITCH, dot);
-    if (st == DS_OK) {
-        double fy = 1.0 - 0.9 * g.line / g.h;
-        st = legend_entry(fig, &g, 0.03, fy, KEY_DISC, (ds__colour){0, 160, 0}, dot, "R(0)");
-        if (st == DS_OK)
-            st = legend_entry(fig, &g, 0.36, fy, KEY_DISC, C_PITCH, dot, "R(t#dend#u)");
-        snprintf(label, sizeof label, "t ∈ [%g, %g]", sm.t1, sm.t2);
-        if (st == DS_OK)
-            st = legend_entry(fig, &g, 0.03, fy - LEG_ROW * g.line / g.h, KEY_LINE, C_HOPF, 0.0,
-                              label);
-    }
-    /* Right: the speed against t, with the closed form of the final state. */
-    double vc = closed_speed(&p, &sm), top = fmax(vmax, isfinite(vc) ? vc : 0.0);
+        st = ds__fig_points(fig, 1, ms->xs + cnt - 1, ms->ys + cnt - 1, C_PITCH, dot);
+    if (st != DS_OK)
+        return st;
+    double fy = 1.0 - 0.9 * g.line / g.h;
+    st = legend_entry(fig, &g, 0.03, fy, KEY_DISC, (ds__colour){0, 160, 0}, dot, "R(0)");
+    if (st == DS_OK)
+        st = legend_entry(fig, &g, 0.36, fy, KEY_DISC, C_PITCH, dot, "R(t#dend#u)");
+    snprintf(label, sizeof label, "t ∈ [%g, %g]", sm->t1, sm->t2);
+    if (st == DS_OK)
+        st = legend_entry(fig, &g, 0.03, fy - LEG_ROW * g.line / g.h, KEY_LINE, C_HOPF, 0.0, label);
+    return st;
+}
+
+/* Right panel: the speed against t, with the closed form of the final state. */
+static ds_status mf_speed_panel(ds__fig *fig, const mf_series *ms, const ds_meanfield_params *p,
+                                const ds_meanfield_summary *sm) {
+    panel_geom g2;
+    char label[96];
+    double vc = closed_speed(p, sm), top = fmax(ms->vmax, isfinite(vc) ? vc : 0.0);
     if (!(top > 0.0))
         top = 1.0;
-    panel_geom g2;
-    if (st == DS_OK)
-        st = ds__fig_next_panel_size(fig, &g2.w, &g2.h, &g2.line);
+    ds_status st = ds__fig_next_panel_size(fig, &g2.w, &g2.h, &g2.line);
     g2.x0 = 0.0;
-    g2.x1 = ts[cnt - 1] > 0.0 ? ts[cnt - 1] : 1.0;
+    g2.x1 = ms->ts[ms->cnt - 1] > 0.0 ? ms->ts[ms->cnt - 1] : 1.0;
     g2.y0 = 0.0;
     g2.y1 = 1.12 * top / (1.0 - fmin(0.3, (0.9 + LEG_ROW) * g2.line / g2.h));
     if (st == DS_OK)
         st = ds__fig_panel(fig, g2.x0, g2.x1, g2.y0, g2.y1, "t", "|R'(t)|",
                            "speed of the mean field", 0);
     if (st == DS_OK)
-        st = ds__fig_line(fig, cnt, ts, vs, C_HOPF, 0);
+        st = ds__fig_line(fig, ms->cnt, ms->ts, ms->vs, C_HOPF, 0);
     if (st == DS_OK && isfinite(vc)) {
         double lx[2] = {g2.x0, g2.x1}, ly[2] = {vc, vc};
         st = ds__fig_line(fig, 2, lx, ly, C_PITCH, 1);
         snprintf(label, sizeof label, "closed form %s = %.5g",
-                 sm.state == DS_STATE_ROTATING ? "r#gW" : "(1 - aE[#gt])#u1/2#d", vc);
+                 sm->state == DS_STATE_ROTATING ? "r#gW" : "(1 - aE[#gt])#u1/2#d", vc);
         if (st == DS_OK)
             st = legend_entry(fig, &g2, 0.03, 1.0 - 0.9 * g2.line / g2.h, KEY_DASHED, C_PITCH, 0.0,
                               label);
     }
+    return st;
+}
+
+ds_status ds_plot_meanfield(const char *path, const ds_meanfield *m, int width, int height) {
+    ds__fig *fig = NULL;
+    ds_meanfield_params p;
+    ds_meanfield_summary sm;
+    mf_series ms = {.xs = NULL};
+    if (!path || !m || !size_ok(width, height))
+        return DS_ERR_INVALID;
+    ds_meanfield_get_params(m, &p);
+    ds_status st = ds_meanfield_summarize(m, &sm);
+    if (st == DS_OK) /* else too short to draw */
+        st = mf_series_make(m, &sm, &ms);
+    if (st == DS_OK)
+        st = ds__fig_open(&fig, path, width ? width : MF_W, height ? height : MF_H, 2, 1);
+    if (st == DS_OK)
+        st = mf_path_panel(fig, &ms, &p, &sm);
+    if (st == DS_OK)
+        st = mf_speed_panel(fig, &ms, &p, &sm);
     if (st == DS_OK) {
         st = ds__fig_close(fig, 1);
         fig = NULL;
     }
-cleanup:
     (void)ds__fig_close(fig, 0);
-    free(buf);
+    free(ms.xs);
     return st;
 }
