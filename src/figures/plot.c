@@ -10,6 +10,7 @@
  * that.
  */
 #include "plot.h"
+#include "atomic.h"
 
 #include <plplot.h>
 
@@ -255,14 +256,12 @@ ds_status ds__fig_open(ds__fig **out, const char *path, int width, int height, i
         goto cleanup;
     len = strlen(path);
     fig->path = malloc(len + 1);
-    fig->tmp = malloc(len + 5);
+    fig->tmp = ds__tmp_name(path);
     if (fig->path == NULL || fig->tmp == NULL) {
         st = DS_ERR_NOMEM;
         goto cleanup;
     }
     memcpy(fig->path, path, len + 1);
-    memcpy(fig->tmp, path, len);
-    memcpy(fig->tmp + len, ".tmp", 5);
     /* PLplot retries a failing fopen() and then exits; find out here, where failing is cheap. */
     fp = fopen(fig->tmp, "wb");
     if (fp == NULL) {
@@ -326,11 +325,11 @@ ds_status ds__fig_close(ds__fig *fig, int keep) {
         st = fig->failed;
     if (fig->tmp_made) {
         /* cairo reports no write errors through PLplot; an empty file is the sign of one. */
-        if (st == DS_OK && keep) {
-            if (stat(fig->tmp, &sb) != 0 || sb.st_size == 0 || rename(fig->tmp, fig->path) != 0)
-                st = DS_ERR_IO;
-        }
-        if (st != DS_OK || !keep)
+        if (st == DS_OK && keep && (stat(fig->tmp, &sb) != 0 || sb.st_size == 0))
+            st = DS_ERR_IO;
+        if (keep)
+            st = ds__commit(fig->tmp, fig->path, st);
+        else
             (void)remove(fig->tmp);
     }
     free(fig->path);
