@@ -181,6 +181,10 @@ if(DS_FUZZ)
     add_executable(${name} ${src})
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${DS_FUZZ_SAN})
     target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(${name} PRIVATE ds_cli) # the CLI layer and, through it, the library
+    if(name STREQUAL "fuzz_options")
+      target_link_libraries(${name} PRIVATE ds_cli) # the option parser of the CLI layer
+    else()
+      target_link_libraries(${name} PRIVATE delayswarm_static)
+    endif()
   endforeach()
 endif()
