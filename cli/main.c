@@ -2,6 +2,7 @@
  * main.c - entry point of the delayswarm command line: dispatches to the subcommands.
  */
 #include "commands.h"
+#include "runio.h"
 #include "util.h"
 
 #include <stdio.h>
@@ -40,6 +41,10 @@ static void usage(FILE *f) {
 }
 
 int main(int argc, char **argv) {
+    /* First thing, for every command: SIGINT/SIGTERM set a flag that long loops poll
+     * (cli_interrupted), so a signal at any moment ends a command with exit 1 and no partial
+     * output. */
+    cli_catch_signals();
     if (argc < 2) {
         usage(stderr);
         return DS_EXIT_USAGE;

@@ -32,6 +32,29 @@ int cli_interrupted(void) {
     return interrupted_flag != 0;
 }
 
+void cli_test_point(const char *point) {
+    const char *at = getenv("DS_TEST_SIGNAL_AT");
+    if (at && !strcmp(at, point))
+        raise(SIGINT);
+}
+
+void cli_test_step(uint64_t k) {
+    static int parsed;
+    static uint64_t target;
+    if (!parsed) {
+        const char *at = getenv("DS_TEST_SIGNAL_AT");
+        char *end = NULL;
+        parsed = 1;
+        if (at && !strncmp(at, "step:", 5)) {
+            target = strtoull(at + 5, &end, 10);
+            if (end == at + 5 || *end)
+                target = 0;
+        }
+    }
+    if (target && k == target)
+        raise(SIGINT);
+}
+
 double cli_wall_time(void) {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -108,70 +131,53 @@ int cli_check_writable(const char *option, const char *path) {
 }
 
 int cli_write_final_csv(const char *path, size_t n, const double *r, const double *v) {
-    size_t len = strlen(path) + 8;
-    char *tmp = malloc(len);
-    if (!tmp)
-        return cli_runtime_error("out of memory");
-    snprintf(tmp, len, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    int rc = 0;
-    if (!f) {
-        rc = cli_runtime_error("--final: cannot write '%s': %s", path, strerror(errno));
-        goto cleanup;
-    }
+    char *tmp = NULL;
+    FILE *f = cli_atomic_open("--final", path, &tmp);
+    if (!f)
+        return DS_EXIT_RUNTIME;
     for (size_t i = 0; i < n; i++)
         fprintf(f, "%.17g,%.17g,%.17g,%.17g\n", r[2 * i], r[2 * i + 1], v[2 * i], v[2 * i + 1]);
-    if (fclose(f) != 0 || rename(tmp, path) != 0) {
-        rc = cli_runtime_error("--final: cannot write '%s': %s", path, strerror(errno));
-        remove(tmp);
-    }
-cleanup:
-    free(tmp);
-    return rc;
+    return cli_atomic_close(f, "--final", path, tmp, !ferror(f));
 }
 
 void run_options_default(run_options *o) {
     memset(o, 0, sizeof *o);
-    o->p = ds_params_default();
-    o->cp = ds_classify_params_default();
-    o->t_end = 300.0;
-    o->every = 10;
+    cli_run_opts_default(&o->r);
     o->nsnap = 3;
     o->snap_spacing = 1.2;
 }
 
-/* Maps the field name that starts a ds_params_check message to the command-line option. */
-static const char *option_of(const char *msg) {
-    static const struct {
-        const char *field, *option;
-    } map[] = {
-        {"n:", "--agents"},       {"a:", "--coupling"},          {"dt:", "--dt"},
-        {"box:", "--box"},        {"threads:", "--threads"},     {"mu:", "--mu"},
-        {"sigma:", "--sigma"},    {"delay-min:", "--delay-min"}, {"delay-max:", "--delay-max"},
-        {"delays:", "--delays"},  {"initial:", "--initial"},     {"window:", "--window"},
-        {"history:", "--history"}};
-    for (size_t q = 0; q < sizeof map / sizeof map[0]; q++)
-        if (!strncmp(msg, map[q].field, strlen(map[q].field)))
-            return map[q].option;
-    return NULL;
-}
-
+/* Everything one run holds, released by run_free. */
 typedef struct {
     const run_options *o;
+    ds_params p; /* resolved: inputs loaded, or the checkpoint's */
+    double *delays, *initial;
+    ds_swarm *s;
     ds_h5md *h5;
     ds_status h5_status;
     cli_progress pr;
-    uint64_t k0, k_end;
+    uint64_t k_end;
     uint64_t snap_k[16];
     double *snap_pos; /* nsnap * n * 2 */
     double snap_t[16];
     size_t nsnap_taken;
+    ds_stop_reason reason;
+    ds_summary sm;
+    double wall;
 } run_ctx;
+
+static void run_free(run_ctx *c) {
+    ds_h5md_free(c->h5);
+    ds_swarm_free(c->s);
+    free(c->snap_pos);
+    free(c->delays);
+    free(c->initial);
+}
 
 static int on_step(void *vctx, const ds_swarm *s) {
     run_ctx *c = vctx;
     uint64_t k = ds_swarm_step_count(s);
-    if (c->h5 && (k % c->o->every == 0 || k == c->k_end)) {
+    if (c->h5 && (k % c->o->r.every == 0 || k == c->k_end)) {
         c->h5_status = ds_h5md_write_frame(c->h5, s);
         if (c->h5_status != DS_OK)
             return 1;
@@ -183,13 +189,14 @@ static int on_step(void *vctx, const ds_swarm *s) {
                 c->snap_t[q] = ds_swarm_time(s);
                 c->nsnap_taken = q + 1;
             }
-    if (c->k_end > c->k0 && (k & 63) == 0)
-        cli_progress_update(&c->pr, (double)(k - c->k0) / (double)(c->k_end - c->k0));
+    if (c->k_end > 0 && (k & 63) == 0)
+        cli_progress_update(&c->pr, (double)k / (double)c->k_end);
+    cli_test_step(k);
     return cli_interrupted();
 }
 
 /* Loads and checks the delay matrix and initial state files into p. */
-static int load_inputs(const run_options *o, ds_params *p, int n_given, double **delays,
+static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double **delays,
                        double **initial) {
     char msg[512];
     size_t rows, cols;
@@ -254,8 +261,8 @@ static int load_inputs(const run_options *o, ds_params *p, int n_given, double *
     return 0;
 }
 
-static void write_json(const run_options *o, const ds_swarm *s, const ds_summary *sm,
-                       ds_stop_reason reason, double wall) {
+static void write_json(double t_end, const ds_swarm *s, const ds_summary *sm, ds_stop_reason reason,
+                       double wall) {
     const ds_params *p = ds_swarm_params(s);
     ds_observables ob;
     ds_swarm_observe(s, &ob);
@@ -298,7 +305,7 @@ static void write_json(const run_options *o, const ds_swarm *s, const ds_summary
     cli_json_num(&j, "delay_mean_expected", ds_delay_dist_mean(&p->delay));
     cli_json_num(&j, "delay_mean_sample", ds_swarm_delay_mean(s));
     cli_json_num(&j, "dt", p->dt);
-    cli_json_num(&j, "t_end", o->t_end);
+    cli_json_num(&j, "t_end", t_end);
     cli_json_int(&j, "seed", (long long)p->seed);
     cli_json_int(&j, "delay_seed", (long long)p->delay_seed);
     cli_json_num(&j, "box", p->box);
@@ -310,209 +317,215 @@ static void write_json(const run_options *o, const ds_swarm *s, const ds_summary
     cli_json_end(&j);
 }
 
-int run_simulation(const run_options *o) {
-    int rc = DS_EXIT_USAGE;
-    ds_params p = o->p;
-    double *delays = NULL, *initial = NULL;
-    ds_swarm *s = NULL;
-    run_ctx ctx;
-    memset(&ctx, 0, sizeof ctx);
-    ctx.o = o;
-    char msg[512];
-    ds_status st;
-
-    if ((rc = load_inputs(o, &p, o->n_given, &delays, &initial)) != 0)
-        goto cleanup;
-    rc = DS_EXIT_USAGE;
-    if (!isfinite(o->t_end) || o->t_end < 0.0) {
-        cli_usage_error("--t-end", "must be finite and >= 0, got %g", o->t_end);
-        goto cleanup;
-    }
-    if (ds_params_check(&p, msg, sizeof msg) != DS_OK) {
-        const char *opt = option_of(msg);
-        const char *colon = strchr(msg, ':');
-        cli_usage_error(opt, "%s", opt && colon ? colon + 2 : msg);
-        goto cleanup;
-    }
-    if (o->window_given && p.window_t2 > o->t_end) {
-        cli_usage_error("--window", "T2 = %g lies beyond --t-end %g", p.window_t2, o->t_end);
-        goto cleanup;
-    }
-    size_t need = ds_params_memory_estimate(&p);
-    if (p.max_memory == 0) {
+/* The memory estimate of p against --max-memory (default: the physical memory). */
+static int check_memory(const cli_run_opts *r, const ds_params *p) {
+    size_t need = ds_params_memory_estimate(p), limit = r->p.max_memory;
+    if (limit == 0) {
         long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-        p.max_memory = pages > 0 && page > 0 ? (size_t)pages * (size_t)page : SIZE_MAX;
+        limit = pages > 0 && page > 0 ? (size_t)pages * (size_t)page : SIZE_MAX;
     }
-    if (need > p.max_memory) {
-        cli_usage_error(o->p.max_memory ? "--max-memory" : "--agents",
-                        "the run needs an estimated %.2f GB, more than the %.2f GB allowed "
-                        "(physical memory, or --max-memory)",
-                        (double)need / 1073741824.0, (double)p.max_memory / 1073741824.0);
-        goto cleanup;
-    }
-    if (o->plot && cli_check_figure_path("--plot", o->plot))
-        goto cleanup;
-    if (o->output && !cli_has_ext(o->output, ".h5")) {
-        cli_usage_error("--output", "'%s': the trajectory file must end in .h5", o->output);
-        goto cleanup;
-    }
-    if ((o->output && cli_check_writable("--output", o->output)) ||
-        (o->final_path && cli_check_writable("--final", o->final_path)) ||
-        (o->plot && cli_check_writable("--plot", o->plot)))
-        goto cleanup;
+    if (need <= limit)
+        return 0;
+    return cli_usage_error(r->max_memory_given ? "--max-memory" : "--agents",
+                           "the run needs an estimated %.2f GB, more than the %.2f GB allowed "
+                           "(physical memory, or --max-memory)",
+                           (double)need / 1073741824.0, (double)limit / 1073741824.0);
+}
 
-    if (o->checkpoint && cli_check_writable("--checkpoint", o->checkpoint))
-        goto cleanup;
-    rc = DS_EXIT_RUNTIME;
-    if (o->restart) {
-        st = ds_swarm_checkpoint_load(o->restart, &s);
-        if (st != DS_OK) {
-            rc = DS_EXIT_USAGE;
-            cli_usage_error("--restart", "cannot continue from '%s': %s", o->restart,
-                            st == DS_ERR_FORMAT ? "not a delayswarm checkpoint, or damaged"
-                                                : ds_strerror(st));
-            goto cleanup;
-        }
-        if (ds_swarm_time(s) > o->t_end + 0.5 * ds_swarm_params(s)->dt) {
-            rc = cli_usage_error("--t-end", "%g is before the checkpoint's time %g", o->t_end,
-                                 ds_swarm_time(s));
-            goto cleanup;
-        }
-        ds_swarm_set_threads(s, o->p.threads);
-        p = *ds_swarm_params(s);
-    } else {
-        st = ds_swarm_create(&p, &s);
-    }
+/* A new run: inputs loaded, every parameter checked (naming its option), the swarm created. */
+static int create_run(run_ctx *c) {
+    const cli_run_opts *r = &c->o->r;
+    c->p = r->p;
+    int rc = load_inputs(r, &c->p, r->n_given, &c->delays, &c->initial);
+    if (rc)
+        return rc;
+    /* --t-end 0 asks for the initial state without steps; any other end needs >= 1 step. */
+    if ((rc = cli_check_params(&c->p, r->t_end > 0.0 ? r->t_end : -1.0, NULL)) != 0)
+        return rc;
+    if (r->window_given && c->p.window_t2 > r->t_end)
+        return cli_usage_error("--window", "T2 = %g lies beyond --t-end %g", c->p.window_t2,
+                               r->t_end);
+    if ((rc = check_memory(r, &c->p)) != 0)
+        return rc;
+    ds_status st = ds_swarm_create(&c->p, &c->s);
     if (st != DS_OK) {
-        rc = cli_exit_code(st);
         fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", ds_strerror(st));
-        goto cleanup;
+        return cli_exit_code(st);
     }
-    const size_t n = p.n;
-    ctx.k0 = 0;
-    ctx.k_end = (uint64_t)floor(o->t_end / p.dt + 0.5);
-    if (o->plot) {
-        ctx.snap_pos = calloc(o->nsnap * n * 2, sizeof *ctx.snap_pos);
-        if (!ctx.snap_pos) {
-            cli_runtime_error("out of memory");
-            goto cleanup;
-        }
+    return 0;
+}
+
+/* A checkpoint continued to --t-end: its model and window, the command's threads and limit. */
+static int restart_run(run_ctx *c) {
+    const run_options *o = c->o;
+    if (o->r.window_given)
+        return cli_usage_error("--window", "a restarted run keeps the checkpoint's window");
+    ds_status st = ds_swarm_checkpoint_load(o->restart, &c->s);
+    if (st != DS_OK)
+        return cli_usage_error("--restart", "cannot continue from '%s': %s", o->restart,
+                               st == DS_ERR_FORMAT ? "not a delayswarm checkpoint, or damaged"
+                                                   : ds_strerror(st));
+    c->p = *ds_swarm_params(c->s);
+    if (ds_swarm_time(c->s) > o->r.t_end + 0.5 * c->p.dt)
+        return cli_usage_error("--t-end", "%g is before the checkpoint's time %g", o->r.t_end,
+                               ds_swarm_time(c->s));
+    int rc = cli_check_params(&c->p, o->r.t_end, NULL);
+    if (!rc)
+        rc = check_memory(&o->r, &c->p);
+    if (!rc && ds_swarm_set_threads(c->s, o->r.p.threads) != DS_OK)
+        rc = cli_usage_error("--threads", "cannot use %d threads", o->r.p.threads);
+    c->p.threads = o->r.p.threads;
+    return rc;
+}
+
+/* The steps of the --plot snapshots (the last one at the end), and the initial frame. */
+static int open_outputs(run_ctx *c) {
+    const run_options *o = c->o;
+    const size_t n = c->p.n;
+    c->k_end = (uint64_t)floor(o->r.t_end / c->p.dt + 0.5);
+    if (o->r.plot) {
+        c->snap_pos = calloc(o->nsnap * n * 2, sizeof *c->snap_pos);
+        if (!c->snap_pos)
+            return cli_runtime_error("out of memory");
         for (size_t q = 0; q < o->nsnap; q++) {
-            double back = (double)(o->nsnap - 1 - q) * o->snap_spacing / p.dt;
+            double back = (double)(o->nsnap - 1 - q) * o->snap_spacing / c->p.dt;
             uint64_t b = (uint64_t)floor(back + 0.5);
-            ctx.snap_k[q] = b > ctx.k_end ? 0 : ctx.k_end - b;
-            if (ctx.snap_k[q] == 0) {
-                ds_swarm_positions(s, ctx.snap_pos + q * n * 2);
-                ctx.nsnap_taken = q + 1;
+            c->snap_k[q] = b > c->k_end ? 0 : c->k_end - b;
+            if (c->snap_k[q] == 0) {
+                ds_swarm_positions(c->s, c->snap_pos + q * n * 2);
+                c->nsnap_taken = q + 1;
             }
         }
     }
-    if (o->output) {
-        st = ds_h5md_create(o->output, s, &ctx.h5);
+    if (o->r.output) {
+        ds_status st = ds_h5md_create(o->r.output, c->s, &c->h5);
         if (st == DS_OK)
-            st = ds_h5md_write_frame(ctx.h5, s);
-        if (st != DS_OK) {
-            cli_runtime_error("--output: cannot write '%s': %s", o->output, ds_strerror(st));
-            goto cleanup;
-        }
-    }
-    cli_catch_signals();
-    cli_progress_begin(&ctx.pr, "simulate", o->quiet);
-    double t0 = cli_wall_time();
-    ds_stop_reason reason = DS_STOP_NONE;
-    st = ds_swarm_integrate(s, o->t_end, on_step, &ctx, &reason);
-    double wall = cli_wall_time() - t0;
-    cli_progress_end(&ctx.pr);
-    if (st != DS_OK) {
-        cli_runtime_error("integration failed: %s", ds_strerror(st));
-        goto cleanup;
-    }
-    if (ctx.h5_status != DS_OK) {
-        cli_runtime_error("--output: writing '%s' failed: %s", o->output,
-                          ds_strerror(ctx.h5_status));
-        goto cleanup;
-    }
-    ds_summary sm;
-    st = ds_swarm_summary(s, &o->cp, &sm);
-    if (st != DS_OK) {
-        cli_runtime_error("summary failed: %s", ds_strerror(st));
-        goto cleanup;
-    }
-    if (ctx.h5) {
-        int keep = reason != DS_STOP_INTERRUPTED;
-        if (keep && ds_swarm_step_count(s) % o->every != 0 && ds_swarm_step_count(s) != ctx.k_end)
-            ds_h5md_write_frame(ctx.h5, s); /* the state at divergence */
-        st = ds_h5md_close(ctx.h5, &sm, reason, keep);
-        ctx.h5 = NULL;
-        if (st != DS_OK) {
-            cli_runtime_error("--output: cannot finish '%s': %s", o->output, ds_strerror(st));
-            goto cleanup;
-        }
-    }
-    if (reason == DS_STOP_INTERRUPTED) {
-        cli_runtime_error("interrupted at t = %g; no output files were written", ds_swarm_time(s));
-        goto cleanup;
-    }
-    if (o->checkpoint && (st = ds_swarm_checkpoint_save(s, o->checkpoint)) != DS_OK) {
-        cli_runtime_error("--checkpoint: cannot write '%s': %s", o->checkpoint, ds_strerror(st));
-        goto cleanup;
-    }
-    double *r = malloc(n * 2 * sizeof *r), *v = malloc(n * 2 * sizeof *v);
-    if (!r || !v) {
-        free(r);
-        free(v);
-        cli_runtime_error("out of memory");
-        goto cleanup;
-    }
-    ds_swarm_positions(s, r);
-    ds_swarm_velocities(s, v);
-    int orc = 0;
-    if (o->final_path)
-        orc = cli_write_final_csv(o->final_path, n, r, v);
-    if (!orc && o->plot) {
-        size_t taken = ctx.nsnap_taken ? ctx.nsnap_taken : 1;
-        if (!ctx.nsnap_taken) {
-            memcpy(ctx.snap_pos, r, n * 2 * sizeof *r);
-            ctx.snap_t[0] = ds_swarm_time(s);
-        }
-        char title[256];
-        snprintf(title, sizeof title, "N=%zu a=%g #gm=%g #gs=%g: %s (<#gdr>=%.3f)", n, p.a,
-                 p.delay.mu, p.delay.sigma, ds_state_name(sm.state), sm.mean_distance);
-        ds_snapshot_plot pl = {.n = n,
-                               .nsnap = taken,
-                               .pos = ctx.snap_pos,
-                               .vel = v,
-                               .times = ctx.snap_t,
-                               .title = title,
-                               .width = 0,
-                               .height = 0};
-        st = ds_plot_snapshots(o->plot, &pl);
+            st = ds_h5md_write_frame(c->h5, c->s);
         if (st != DS_OK)
-            orc = cli_runtime_error("--plot: cannot draw '%s': %s", o->plot, ds_strerror(st));
+            return cli_runtime_error("--output: cannot write '%s': %s", o->r.output,
+                                     ds_strerror(st));
     }
-    if (o->json)
-        write_json(o, s, &sm, reason, wall);
+    return 0;
+}
+
+/* Integrates to --t-end, then the summary and the end of the trajectory file: the frame at
+ * divergence (on_step never sees the diverging step), removal on interruption. */
+static int integrate(run_ctx *c) {
+    const run_options *o = c->o;
+    cli_progress_begin(&c->pr, "simulate", o->r.quiet);
+    double t0 = cli_wall_time();
+    ds_status st = ds_swarm_integrate(c->s, o->r.t_end, on_step, c, &c->reason);
+    c->wall = cli_wall_time() - t0;
+    cli_progress_end(&c->pr);
+    if (st != DS_OK)
+        return cli_runtime_error("integration failed: %s", ds_strerror(st));
+    if (c->h5_status != DS_OK)
+        return cli_runtime_error("--output: writing '%s' failed: %s", o->r.output,
+                                 ds_strerror(c->h5_status));
+    if (cli_interrupted())
+        c->reason = DS_STOP_INTERRUPTED; /* also a signal after the last step */
+    if ((st = ds_swarm_summary(c->s, &o->r.cp, &c->sm)) != DS_OK)
+        return cli_runtime_error("summary failed: %s", ds_strerror(st));
+    if (c->h5) {
+        int keep = c->reason != DS_STOP_INTERRUPTED;
+        if (c->reason == DS_STOP_DIVERGED)
+            st = ds_h5md_write_frame(c->h5, c->s);
+        if (st == DS_OK)
+            st = ds_h5md_close(c->h5, &c->sm, c->reason, keep);
+        else
+            ds_h5md_free(c->h5);
+        c->h5 = NULL;
+        if (st != DS_OK)
+            return cli_runtime_error("--output: cannot finish '%s': %s", o->r.output,
+                                     ds_strerror(st));
+    }
+    if (c->reason == DS_STOP_INTERRUPTED)
+        return cli_runtime_error("interrupted at t = %g; no output files were written",
+                                 ds_swarm_time(c->s));
+    return 0;
+}
+
+static int draw_plot(const run_ctx *c, double *pos_now, const double *vel) {
+    const run_options *o = c->o;
+    size_t taken = c->nsnap_taken ? c->nsnap_taken : 1;
+    double t_now = ds_swarm_time(c->s);
+    char title[256];
+    snprintf(title, sizeof title, "N=%zu a=%g #gm=%g #gs=%g: %s (<#gdr>=%.3f)", c->p.n, c->p.a,
+             c->p.delay.mu, c->p.delay.sigma, ds_state_name(c->sm.state), c->sm.mean_distance);
+    ds_snapshot_plot pl = {.n = c->p.n,
+                           .nsnap = taken,
+                           .pos = c->nsnap_taken ? c->snap_pos : pos_now,
+                           .vel = vel,
+                           .times = c->nsnap_taken ? c->snap_t : &t_now,
+                           .title = title,
+                           .width = 0,
+                           .height = 0};
+    ds_status st = ds_plot_snapshots(o->r.plot, &pl);
+    if (st != DS_OK)
+        return cli_runtime_error("--plot: cannot draw '%s': %s", o->r.plot, ds_strerror(st));
+    return 0;
+}
+
+/* --checkpoint, --final, --plot and --json of a finished run; a diverged run gets only --json
+ * (and its trajectory file) and exit 1 with the divergence message. */
+static int write_results(run_ctx *c) {
+    const run_options *o = c->o;
+    const size_t n = c->p.n;
+    if (c->reason == DS_STOP_DIVERGED) {
+        if (o->r.json)
+            write_json(o->r.t_end, c->s, &c->sm, c->reason, c->wall);
+        return cli_runtime_error("the run diverged at t = %g (a position or velocity became "
+                                 "NaN/inf)%s",
+                                 ds_swarm_time(c->s),
+                                 o->checkpoint || o->r.final_path || o->r.plot
+                                     ? "; --checkpoint, --final and --plot are not written"
+                                     : "");
+    }
+    ds_status st;
+    if (o->checkpoint && (st = ds_swarm_checkpoint_save(c->s, o->checkpoint)) != DS_OK)
+        return cli_runtime_error("--checkpoint: cannot write '%s': %s", o->checkpoint,
+                                 ds_strerror(st));
+    double *r = malloc(n * 2 * sizeof *r), *v = malloc(n * 2 * sizeof *v);
+    int rc = r && v ? 0 : cli_runtime_error("out of memory");
+    if (!rc) {
+        ds_swarm_positions(c->s, r);
+        ds_swarm_velocities(c->s, v);
+    }
+    if (!rc && o->r.final_path)
+        rc = cli_write_final_csv(o->r.final_path, n, r, v);
+    if (!rc && o->r.plot)
+        rc = draw_plot(c, r, v);
     free(r);
     free(v);
-    if (orc) {
-        rc = orc;
-        goto cleanup;
-    }
-    if (reason == DS_STOP_DIVERGED) {
-        cli_runtime_error("the run diverged at t = %g (a position or velocity became NaN/inf)",
-                          ds_swarm_time(s));
-        goto cleanup;
-    }
-    if (!o->quiet && !o->json)
+    if (rc)
+        return rc;
+    if (o->r.json)
+        write_json(o->r.t_end, c->s, &c->sm, c->reason, c->wall);
+    else if (!o->r.quiet)
         fprintf(stderr, "state %s, <dr> = %.6g (1/sqrt(a) = %.6g), COM speed %.6g, t = %g\n",
-                ds_state_name(sm.state), sm.mean_distance, 1.0 / sqrt(p.a), sm.com_speed,
-                ds_swarm_time(s));
-    rc = DS_EXIT_OK;
-cleanup:
-    ds_h5md_free(ctx.h5);
-    ds_swarm_free(s);
-    free(ctx.snap_pos);
-    free(delays);
-    free(initial);
+                ds_state_name(c->sm.state), c->sm.mean_distance, 1.0 / sqrt(c->p.a),
+                c->sm.com_speed, ds_swarm_time(c->s));
+    return 0;
+}
+
+int run_simulation(const run_options *o) {
+    run_ctx c;
+    memset(&c, 0, sizeof c);
+    c.o = o;
+    int rc = o->restart ? restart_run(&c) : create_run(&c);
+    if (!rc) {
+        /* Set up, nothing written yet: a signal so far ends the run here (exit 1). */
+        cli_test_point("setup");
+        if (cli_interrupted())
+            rc = cli_runtime_error("interrupted before the run started; no output files were "
+                                   "written");
+    }
+    if (!rc)
+        rc = open_outputs(&c);
+    if (!rc)
+        rc = integrate(&c);
+    if (!rc)
+        rc = write_results(&c);
+    run_free(&c);
     return rc;
 }

@@ -6,6 +6,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -54,29 +55,94 @@ int cli_exit_code(ds_status st) {
     }
 }
 
+/* The number grammar of every option (options.h, "Number rules"). */
+static int is_inf_or_nan_word(const char *t) {
+    if (*t == '+' || *t == '-')
+        t++;
+    return !strcasecmp(t, "inf") || !strcasecmp(t, "infinity") || !strcasecmp(t, "nan");
+}
+
+/* [+-]digits[.digits][e[+-]digits], or [+-].digits...; sets *nonzero if a mantissa digit != 0. */
+static int is_decimal(const char *t, int *nonzero) {
+    int digits = 0;
+    *nonzero = 0;
+    if (*t == '+' || *t == '-')
+        t++;
+    for (; isdigit((unsigned char)*t); t++, digits++)
+        *nonzero |= *t != '0';
+    if (*t == '.')
+        for (t++; isdigit((unsigned char)*t); t++, digits++)
+            *nonzero |= *t != '0';
+    if (!digits)
+        return 0;
+    if (*t == 'e' || *t == 'E') {
+        t++;
+        if (*t == '+' || *t == '-')
+            t++;
+        if (!isdigit((unsigned char)*t))
+            return 0;
+        while (isdigit((unsigned char)*t))
+            t++;
+    }
+    return *t == '\0';
+}
+
 int cli_parse_double(const char *option, const char *text, int allow_inf, double *out) {
     if (!text || !*text)
         return cli_usage_error(option, "expected a number, got an empty value");
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0')
-        return cli_usage_error(option, "'%s' is not a number", text);
-    if (isnan(v) || (!allow_inf && isinf(v)) || (errno == ERANGE && isinf(v) && !allow_inf))
+    if (is_inf_or_nan_word(text)) {
+        const char *w = text + (*text == '+' || *text == '-');
+        if (allow_inf && !strcmp(w, "inf")) {
+            *out = *text == '-' ? -INFINITY : INFINITY;
+            return 0;
+        }
         return cli_usage_error(option, "'%s' is not a finite number", text);
+    }
+    int nonzero;
+    if (!is_decimal(text, &nonzero))
+        return cli_usage_error(option, "'%s' is not a decimal number", text);
+    errno = 0;
+    double v = strtod(text, NULL);
+    if (isinf(v))
+        return cli_usage_error(option, "'%s' is too large for a double", text);
+    if (nonzero && (v == 0.0 || !isnormal(v)))
+        return cli_usage_error(option, "'%s' is too small for a double (underflow)", text);
     *out = v;
     return 0;
 }
 
-int cli_parse_size(const char *option, const char *text, size_t min, size_t *out) {
+int cli_parse_whole(const char *option, const char *text, int *negative, uint64_t *magnitude) {
     if (!text || !*text)
         return cli_usage_error(option, "expected a whole number, got an empty value");
-    for (const char *c = text; *c; c++)
-        if (!isdigit((unsigned char)*c))
-            return cli_usage_error(option, "'%s' is not a non-negative whole number", text);
-    errno = 0;
-    unsigned long long v = strtoull(text, NULL, 10);
-    if (errno == ERANGE || v > (unsigned long long)SIZE_MAX)
+    const char *t = text;
+    *negative = *t == '-';
+    if (*t == '+' || *t == '-')
+        t++;
+    if (!*t)
+        return cli_usage_error(option, "'%s' is not a whole number", text);
+    uint64_t v = 0;
+    for (; *t; t++) {
+        if (!isdigit((unsigned char)*t))
+            return cli_usage_error(option, "'%s' is not a whole number", text);
+        unsigned d = (unsigned)(*t - '0');
+        if (v > (UINT64_MAX - d) / 10)
+            return cli_usage_error(option, "'%s' does not fit in 64 bits", text);
+        v = v * 10 + d;
+    }
+    if (v == 0)
+        *negative = 0;
+    *magnitude = v;
+    return 0;
+}
+
+int cli_parse_size(const char *option, const char *text, size_t min, size_t *out) {
+    int neg;
+    uint64_t v;
+    if (cli_parse_whole(option, text, &neg, &v))
+        return DS_EXIT_USAGE;
+    if (neg)
+        return cli_usage_error(option, "must be at least %zu, got %s", min, text);
+    if (v > (uint64_t)SIZE_MAX)
         return cli_usage_error(option, "'%s' is too large", text);
     if ((size_t)v < min)
         return cli_usage_error(option, "must be at least %zu, got %s", min, text);
@@ -85,27 +151,26 @@ int cli_parse_size(const char *option, const char *text, size_t min, size_t *out
 }
 
 int cli_parse_u64(const char *option, const char *text, uint64_t *out) {
-    if (!text || !*text)
-        return cli_usage_error(option, "expected a whole number, got an empty value");
-    for (const char *c = text; *c; c++)
-        if (!isdigit((unsigned char)*c))
-            return cli_usage_error(option, "'%s' is not a non-negative whole number", text);
-    errno = 0;
-    unsigned long long v = strtoull(text, NULL, 10);
-    if (errno == ERANGE)
-        return cli_usage_error(option, "'%s' does not fit in 64 bits", text);
-    *out = (uint64_t)v;
+    int neg;
+    uint64_t v;
+    if (cli_parse_whole(option, text, &neg, &v))
+        return DS_EXIT_USAGE;
+    if (neg)
+        return cli_usage_error(option, "must be at least 0, got %s", text);
+    *out = v;
     return 0;
 }
 
 int cli_parse_int(const char *option, const char *text, int min, int max, int *out) {
-    size_t v;
-    int rc = cli_parse_size(option, text, 0, &v);
-    if (rc)
-        return rc;
-    if (v < (size_t)(min < 0 ? 0 : min) || v > (size_t)max)
+    int neg;
+    uint64_t v;
+    if (cli_parse_whole(option, text, &neg, &v))
+        return DS_EXIT_USAGE;
+    long long x = v > (uint64_t)INT_MAX + 1 ? (neg ? LLONG_MIN : LLONG_MAX)
+                                            : (neg ? -(long long)v : (long long)v);
+    if (x < min || x > max)
         return cli_usage_error(option, "must be between %d and %d, got %s", min, max, text);
-    *out = (int)v;
+    *out = (int)x;
     return 0;
 }
 
@@ -145,8 +210,8 @@ int cli_parse_values(const char *option, const char *text, double **out, size_t 
             goto cleanup;
         }
         *p2 = '\0';
-        double a, b;
-        size_t n;
+        double a = 0.0, b = 0.0;
+        size_t n = 0;
         if (cli_parse_double(option, copy, 0, &a) || cli_parse_double(option, p1 + 1, 0, &b) ||
             cli_parse_size(option, p2 + 1, 1, &n))
             goto cleanup;
@@ -203,17 +268,21 @@ cleanup:
 }
 
 int cli_parse_geometry(const char *option, const char *text, int lo, int hi, int *w, int *h) {
-    char *end;
-    errno = 0;
-    long a = strtol(text, &end, 10), b;
-    if (end == text || (*end != 'x' && *end != 'X'))
-        return cli_usage_error(option, "expected WxH in pixels, got '%s'", text);
-    b = strtol(end + 1, &end, 10);
-    if (*end != '\0' || errno != 0 || a < lo || b < lo || a > hi || b > hi)
-        return cli_usage_error(option, "expected WxH with %d <= W, H <= %d, got '%s'", lo, hi,
-                               text);
-    *w = (int)a;
-    *h = (int)b;
+    const char *x = text ? strpbrk(text, "xX") : NULL;
+    char left[32];
+    size_t len = x ? (size_t)(x - text) : 0;
+    if (!x || len == 0 || len >= sizeof left)
+        return cli_usage_error(option, "expected WxH in pixels, got '%s'", text ? text : "");
+    memcpy(left, text, len);
+    left[len] = '\0';
+    int a = 0, b = 0;
+    for (const char *c = text; *c; c++)
+        if (!isdigit((unsigned char)*c) && c != x)
+            return cli_usage_error(option, "expected WxH in pixels, got '%s'", text);
+    if (cli_parse_int(option, left, lo, hi, &a) || cli_parse_int(option, x + 1, lo, hi, &b))
+        return DS_EXIT_USAGE;
+    *w = a;
+    *h = b;
     return 0;
 }
 

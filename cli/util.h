@@ -25,8 +25,11 @@ int cli_runtime_error(const char *fmt, ...) __attribute__((format(printf, 1, 2))
 int cli_exit_code(ds_status st);
 
 /* Each returns 0 on success; on failure it prints the one-line error naming `option` and
- * returns DS_EXIT_USAGE. Values must be finite unless allow_inf. */
+ * returns DS_EXIT_USAGE. The number rules of options.h apply (decimal only, no spaces, '+'
+ * accepted, no overflow or underflow); values must be finite unless allow_inf ("inf" only). */
 int cli_parse_double(const char *option, const char *text, int allow_inf, double *out);
+/* [+-]digits into a sign and a 64-bit magnitude (-0 is 0); the caller checks its type's range. */
+int cli_parse_whole(const char *option, const char *text, int *negative, uint64_t *magnitude);
 int cli_parse_size(const char *option, const char *text, size_t min, size_t *out);
 int cli_parse_u64(const char *option, const char *text, uint64_t *out);
 int cli_parse_int(const char *option, const char *text, int min, int max, int *out);

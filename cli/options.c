@@ -1,0 +1,728 @@
+/*
+ * options.c - the option tables and their one parser (see options.h).
+ *
+ * The parser works on "entries": the options a command takes after its uses' `only` filters
+ * and replacements (an option is dropped when a later use declares the same long name), each
+ * with the base struct its offsets point into. getopt_long's table is built from the entries
+ * (val = 256 + entry index), values go through cli_parse_value, and after the last option the
+ * named files are checked together. --help is generated from the same entries.
+ */
+#include "options.h"
+#include "runio.h"
+#include "util.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define CLI_MAX_ENTRIES 128
+#define HELP_COLUMN 25
+
+/* ---------------------------------------------------------------- the shared groups */
+
+void cli_run_opts_default(cli_run_opts *r) {
+    memset(r, 0, sizeof *r);
+    r->p = ds_params_default();
+    r->cp = ds_classify_params_default();
+    r->t_end = 300.0;
+    r->every = 10;
+}
+
+#define RUN(field) offsetof(cli_run_opts, field)
+
+static const char *const history_names[] = {"constant", "linear", NULL};
+static const int history_values[] = {DS_HISTORY_CONSTANT, DS_HISTORY_LINEAR};
+
+static const cli_option model_opts[] = {
+    {.name = "agents",
+     .letter = 'N',
+     .kind = CLI_SIZE,
+     .range = CLI_R_AGENTS,
+     .off = RUN(p.n),
+     .given = CLI_GIVEN(cli_run_opts, n_given),
+     .metavar = "N",
+     .help = "agents"},
+    {.name = "coupling",
+     .letter = 'a',
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_COUPLING,
+     .off = RUN(p.a),
+     .metavar = "A",
+     .help = "coupling a"},
+    {.name = "mu",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_MU,
+     .off = RUN(p.delay.mu),
+     .metavar = "M",
+     .help = "tau_0, location of the delay Gaussian"},
+    {.name = "sigma",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_SIGMA,
+     .off = RUN(p.delay.sigma),
+     .metavar = "S",
+     .help = "tau_1, its scale; 0 = every pair has tau = mu"},
+    {.name = "delay-min",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_DELAY_MIN,
+     .off = RUN(p.delay.lower),
+     .metavar = "T",
+     .help = "truncation of the delays, lower bound"},
+    {.name = "delay-max",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_DELAY_MAX,
+     .off = RUN(p.delay.upper),
+     .metavar = "T",
+     .help = "upper bound"},
+    {.name = "delays",
+     .kind = CLI_INPUT,
+     .off = RUN(delays_path),
+     .metavar = "FILE.csv",
+     .help = "explicit N x N delay matrix (symmetric, zero diagonal)"},
+    {.name = "allow-asymmetric",
+     .kind = CLI_FLAG,
+     .off = RUN(p.allow_asymmetric),
+     .help = "accept a matrix with tau_ij != tau_ji"},
+    {.name = "initial",
+     .kind = CLI_INPUT,
+     .off = RUN(initial_path),
+     .metavar = "FILE.csv",
+     .help = "initial state, one agent per line: x,y or x,y,vx,vy"},
+    {.name = "box",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_BOX,
+     .off = RUN(p.box),
+     .metavar = "L",
+     .help = "initial positions uniform in [0,L]^2 at rest"},
+    {.name = "history",
+     .kind = CLI_CHOICE,
+     .off = RUN(p.history),
+     .metavar = "KIND",
+     .choices = history_names,
+     .choice_values = history_values,
+     .help = "t < 0: constant (r(0)) or linear (r(0) + t v(0))"},
+    {.name = "seed",
+     .kind = CLI_U64,
+     .off = RUN(p.seed),
+     .metavar = "K",
+     .help = "initial-condition seed"},
+    {.name = "delay-seed",
+     .kind = CLI_U64,
+     .off = RUN(p.delay_seed),
+     .metavar = "K",
+     .help = "delay seed"},
+};
+const cli_group cli_group_model = {"model", model_opts, CLI_COUNT(model_opts)};
+
+static const cli_option integrator_opts[] = {
+    {.name = "dt",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_DT,
+     .off = RUN(p.dt),
+     .metavar = "H",
+     .help = "step"},
+    {.name = "t-end",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_T_END,
+     .off = RUN(t_end),
+     .metavar = "T",
+     .help = "final time"},
+};
+const cli_group cli_group_integrator = {"numerics", integrator_opts, CLI_COUNT(integrator_opts)};
+
+static const cli_option parallel_opts[] = {
+    {.name = "threads",
+     .kind = CLI_INT,
+     .range = CLI_R_THREADS,
+     .off = RUN(p.threads),
+     .given = CLI_GIVEN(cli_run_opts, threads_given),
+     .metavar = "K",
+     .help = "OpenMP threads inside the run (0 = all)"},
+    {.name = "max-memory",
+     .kind = CLI_MEMORY,
+     .range = CLI_R_MAX_MEMORY,
+     .off = RUN(p.max_memory),
+     .given = CLI_GIVEN(cli_run_opts, max_memory_given),
+     .metavar = "GB",
+     .def = "physical memory",
+     .help = "refuse runs estimated above this"},
+};
+const cli_group cli_group_parallel = {"numerics", parallel_opts, CLI_COUNT(parallel_opts)};
+
+static const cli_option window_opts[] = {
+    {.name = "window",
+     .kind = CLI_PAIR,
+     .range = CLI_R_WINDOW,
+     .off = RUN(p.window_t1),
+     .off2 = RUN(p.window_t2),
+     .given = CLI_GIVEN(cli_run_opts, window_given),
+     .metavar = "T1:T2",
+     .def = "last 20% of the run",
+     .help = "averaging window of <dr>"},
+    {.name = "ring-fraction",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_RING_FRACTION,
+     .off = RUN(cp.ring_fraction),
+     .metavar = "F",
+     .help = "ring if <dr> >= F/sqrt(a), F > 0"},
+    {.name = "speed-tol",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_SPEED_TOL,
+     .off = RUN(cp.speed_tol),
+     .metavar = "V",
+     .help = "speeds below V count as rest, V >= 0"},
+    {.name = "alignment",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_ALIGNMENT,
+     .off = RUN(cp.alignment),
+     .metavar = "X",
+     .help = "translating if |<V>|/<|V|> >= X, X in [0, 1]"},
+};
+const cli_group cli_group_window = {"diagnostics", window_opts, CLI_COUNT(window_opts)};
+
+static const cli_option output_opts[] = {
+    {.name = "output",
+     .kind = CLI_OUTPUT,
+     .off = RUN(output),
+     .metavar = "FILE.h5",
+     .ext = ".h5",
+     .help = "H5MD trajectory (positions, velocities, observables)"},
+    {.name = "every",
+     .kind = CLI_SIZE,
+     .range = CLI_GE(1),
+     .off = RUN(every),
+     .metavar = "K",
+     .help = "write a frame every K steps"},
+    {.name = "final",
+     .kind = CLI_OUTPUT,
+     .off = RUN(final_path),
+     .metavar = "FILE.csv",
+     .help = "final state x,y,vx,vy per agent (%.17g)"},
+    {.name = "json",
+     .kind = CLI_FLAG,
+     .off = RUN(json),
+     .help = "one JSON object with the results on stdout"},
+    {.name = "plot",
+     .kind = CLI_OUTPUT,
+     .off = RUN(plot),
+     .metavar = "FILE",
+     .ext = ".png .svg .pdf",
+     .help = "final positions, velocity arrows, last snapshots"},
+    {.name = "quiet",
+     .letter = 'q',
+     .kind = CLI_FLAG,
+     .off = RUN(quiet),
+     .help = "no progress on stderr"},
+};
+const cli_group cli_group_output = {"output", output_opts, CLI_COUNT(output_opts)};
+
+const cli_command *const cli_commands[] = {&cli_cmd_simulate, NULL};
+
+/* ---------------------------------------------------------------- parameter ids */
+
+const char *cli_param_option(ds_param_id id) {
+    static const char *const names[DS_PARAM_COUNT] = {
+        [DS_PARAM_N] = "--agents",
+        [DS_PARAM_A] = "--coupling",
+        [DS_PARAM_DT] = "--dt",
+        [DS_PARAM_BOX] = "--box",
+        [DS_PARAM_THREADS] = "--threads",
+        [DS_PARAM_DELAY_KIND] = "--delays",
+        [DS_PARAM_MU] = "--mu",
+        [DS_PARAM_SIGMA] = "--sigma",
+        [DS_PARAM_DELAY_MIN] = "--delay-min",
+        [DS_PARAM_DELAY_MAX] = "--delay-max",
+        [DS_PARAM_DELAY_MATRIX] = "--delays",
+        [DS_PARAM_INITIAL] = "--initial",
+        [DS_PARAM_HISTORY] = "--history",
+        [DS_PARAM_WINDOW] = "--window",
+        [DS_PARAM_T_END] = "--t-end",
+    };
+    return (unsigned)id < DS_PARAM_COUNT ? names[id] : NULL;
+}
+
+int cli_check_params(const ds_params *p, double t_end, const cli_param_rename *rename) {
+    char msg[512];
+    ds_param_id id = DS_PARAM_NONE;
+    ds_status st = t_end < 0.0 ? ds_params_check_field(p, &id, msg, sizeof msg)
+                               : ds_params_check_run(p, t_end, &id, msg, sizeof msg);
+    if (st == DS_OK)
+        return 0;
+    const char *opt = cli_param_option(id);
+    for (const cli_param_rename *r = rename; r && r->option; r++)
+        if (r->id == id)
+            opt = r->option;
+    if (!opt)
+        return cli_usage_error(NULL, "%s: %s", ds_param_name(id), msg);
+    return cli_usage_error(opt, "%s", msg);
+}
+
+/* ---------------------------------------------------------------- entries */
+
+typedef struct {
+    const cli_option *o;
+    void *base;
+    const char *title;
+} entry;
+
+static int in_list(const char *list, const char *name) {
+    if (!list)
+        return 1;
+    size_t len = strlen(name);
+    for (const char *p = list; *p;) {
+        const char *comma = strchr(p, ',');
+        size_t l = comma ? (size_t)(comma - p) : strlen(p);
+        if (l == len && !strncmp(p, name, len))
+            return 1;
+        p += l + (comma != NULL);
+    }
+    return 0;
+}
+
+/* The command's options in help order; returns the count (at most CLI_MAX_ENTRIES). */
+static size_t entries_of(const cli_command *cmd, void *const bases[], entry *out) {
+    size_t n = 0;
+    for (size_t u = 0; u < cmd->nuses; u++) {
+        const cli_group *g = cmd->uses[u].group;
+        for (size_t q = 0; q < g->n; q++) {
+            const cli_option *o = &g->opts[q];
+            if (!in_list(cmd->uses[u].only, o->name))
+                continue;
+            int replaced = 0;
+            for (size_t v = u + 1; v < cmd->nuses && !replaced; v++)
+                for (size_t r = 0; r < cmd->uses[v].group->n && !replaced; r++)
+                    replaced = !strcmp(cmd->uses[v].group->opts[r].name, o->name) &&
+                               in_list(cmd->uses[v].only, o->name);
+            if (replaced || n == CLI_MAX_ENTRIES)
+                continue;
+            out[n++] = (entry){o, bases ? bases[u] : NULL, g->title};
+        }
+    }
+    return n;
+}
+
+int cli_command_foreach(const cli_command *cmd, cli_option_fn fn, void *ctx) {
+    entry e[CLI_MAX_ENTRIES];
+    size_t n = entries_of(cmd, NULL, e);
+    for (size_t q = 0; q < n; q++) {
+        int r = fn(cmd, e[q].title, e[q].o, ctx);
+        if (r)
+            return r;
+    }
+    return 0;
+}
+
+int cli_foreach_option(cli_option_fn fn, void *ctx) {
+    for (const cli_command *const *c = cli_commands; *c; c++) {
+        int r = cli_command_foreach(*c, fn, ctx);
+        if (r)
+            return r;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- values */
+
+#define AT(base, off, type) ((type *)(void *)((char *)(base) + (off)))
+
+static void fmt_bound(char *buf, size_t cap, double v) {
+    if (v == floor(v) && fabs(v) < 1e15)
+        snprintf(buf, cap, "%.0f", v);
+    else
+        snprintf(buf, cap, "%g", v);
+}
+
+static int in_range(const cli_range *r, double v) {
+    if (isnan(v))
+        return 0;
+    if ((r->flags & CLI_LO) && ((r->flags & CLI_LO_OPEN) ? !(v > r->lo) : !(v >= r->lo)))
+        return 0;
+    if ((r->flags & CLI_HI) && ((r->flags & CLI_HI_OPEN) ? !(v < r->hi) : !(v <= r->hi)))
+        return 0;
+    return 1;
+}
+
+/* "must be >= 0, got -1" / "must be in (0, 1], got 2". */
+static int range_error(const char *opt, const cli_range *r, const char *got) {
+    char lo[32], hi[32];
+    fmt_bound(lo, sizeof lo, r->lo);
+    fmt_bound(hi, sizeof hi, r->hi);
+    if ((r->flags & CLI_LO) && (r->flags & CLI_HI))
+        return cli_usage_error(opt, "must be in %c%s, %s%c, got %s",
+                               (r->flags & CLI_LO_OPEN) ? '(' : '[', lo, hi,
+                               (r->flags & CLI_HI_OPEN) ? ')' : ']', got);
+    if (r->flags & CLI_LO)
+        return cli_usage_error(opt, "must be %s %s, got %s",
+                               (r->flags & CLI_LO_OPEN) ? ">" : ">=", lo, got);
+    return cli_usage_error(opt, "must be %s %s, got %s", (r->flags & CLI_HI_OPEN) ? "<" : "<=", hi,
+                           got);
+}
+
+static int parse_real(const char *opt, const cli_option *o, const char *text, double *v) {
+    if (cli_parse_double(opt, text, (o->range.flags & CLI_INF) != 0, v))
+        return DS_EXIT_USAGE;
+    return in_range(&o->range, *v) ? 0 : range_error(opt, &o->range, text);
+}
+
+/* Whole numbers: the type's limit first ("too large"), then the range. */
+static int parse_whole(const char *opt, const cli_option *o, const char *text, double type_max,
+                       int is_signed, uint64_t *mag, int *neg) {
+    if (cli_parse_whole(opt, text, neg, mag))
+        return DS_EXIT_USAGE;
+    if ((double)*mag > type_max + (*neg && is_signed ? 1.0 : 0.0))
+        return cli_usage_error(opt, "'%s' is too large", text);
+    if (*neg && !is_signed) {
+        cli_range nonneg = CLI_GE(0);
+        return range_error(opt, (o->range.flags & CLI_LO) ? &o->range : &nonneg, text);
+    }
+    double v = *neg ? -(double)*mag : (double)*mag;
+    return in_range(&o->range, v) ? 0 : range_error(opt, &o->range, text);
+}
+
+static int parse_choice(const char *opt, const cli_option *o, const char *text, int *out) {
+    size_t k = 0;
+    for (; o->choices[k]; k++)
+        if (!strcmp(text, o->choices[k])) {
+            *out = o->choice_values ? o->choice_values[k] : (int)k;
+            return 0;
+        }
+    char list[256] = "";
+    for (size_t q = 0; q < k; q++) {
+        size_t len = strlen(list);
+        snprintf(list + len, sizeof list - len, "%s%s",
+                 q == 0       ? ""
+                 : q + 1 == k ? " or "
+                              : ", ",
+                 o->choices[q]);
+    }
+    return cli_usage_error(opt, "expected %s, got '%s'", list, text);
+}
+
+/* 0 if path ends in one of the space-separated extensions of o->ext. */
+static int check_ext(const char *opt, const cli_option *o, const char *path) {
+    if (!o->ext)
+        return 0;
+    char list[128] = "", one[16];
+    size_t count = 0;
+    for (const char *p = o->ext; *p;) {
+        size_t l = strcspn(p, " ");
+        if (l > 0 && l < sizeof one) {
+            memcpy(one, p, l);
+            one[l] = '\0';
+            if (cli_has_ext(path, one))
+                return 0;
+            size_t len = strlen(list);
+            snprintf(list + len, sizeof list - len, "%s%s", count ? ", " : "", one);
+            count++;
+        }
+        p += l + (p[l] == ' ');
+    }
+    if (count > 1)
+        return cli_usage_error(opt, "'%s': the format is taken from the extension: %s", path, list);
+    return cli_usage_error(opt, "'%s': the file name must end in %s", path, list);
+}
+
+static int parse_memory(const char *opt, const cli_option *o, const char *text, size_t *out) {
+    double gb;
+    if (parse_real(opt, o, text, &gb))
+        return DS_EXIT_USAGE;
+    double bytes = gb * 1073741824.0;
+    if (bytes < 1.0)
+        return cli_usage_error(opt, "%s GB is less than one byte", text);
+    if (!(bytes < 18446744073709551616.0) || bytes >= (double)SIZE_MAX)
+        return cli_usage_error(opt, "'%s' GB is too large", text);
+    *out = (size_t)bytes;
+    return 0;
+}
+
+static int parse_values(const char *opt, const cli_option *o, const char *text, void *base) {
+    double *vals = NULL;
+    size_t n = 0;
+    if (cli_parse_values(opt, text, &vals, &n))
+        return DS_EXIT_USAGE;
+    for (size_t q = 0; q < n; q++)
+        if (!in_range(&o->range, vals[q])) {
+            char got[40];
+            snprintf(got, sizeof got, "%g", vals[q]);
+            free(vals);
+            return range_error(opt, &o->range, got);
+        }
+    free(*AT(base, o->off, double *));
+    *AT(base, o->off, double *) = vals;
+    *AT(base, o->off2, size_t) = n;
+    return 0;
+}
+
+static int parse_pair(const char *opt, const cli_option *o, const char *text, void *base) {
+    double a, b;
+    if (cli_parse_pair(opt, text, &a, &b))
+        return DS_EXIT_USAGE;
+    char got[64];
+    snprintf(got, sizeof got, "%g", a);
+    if (!in_range(&o->range, a) || !in_range(&o->range, b))
+        return range_error(opt, &o->range, in_range(&o->range, a) ? strchr(text, ':') + 1 : got);
+    *AT(base, o->off, double) = a;
+    *AT(base, o->off2, double) = b;
+    return 0;
+}
+
+int cli_parse_value(const cli_option *o, const char *text, void *base) {
+    char opt[80];
+    snprintf(opt, sizeof opt, "--%s", o->name);
+    uint64_t mag;
+    int neg, e = 0;
+    double v;
+    switch (o->kind) {
+    case CLI_FLAG:
+        *AT(base, o->off, int) = 1;
+        break;
+    case CLI_DOUBLE:
+        if (!(e = parse_real(opt, o, text, &v)))
+            *AT(base, o->off, double) = v;
+        break;
+    case CLI_SIZE:
+        if (!(e = parse_whole(opt, o, text, (double)SIZE_MAX, 0, &mag, &neg)))
+            *AT(base, o->off, size_t) = (size_t)mag;
+        break;
+    case CLI_U64:
+        if (!(e = parse_whole(opt, o, text, 18446744073709551615.0, 0, &mag, &neg)))
+            *AT(base, o->off, uint64_t) = mag;
+        break;
+    case CLI_INT:
+        if (!(e = parse_whole(opt, o, text, 2147483647.0, 1, &mag, &neg)))
+            *AT(base, o->off, int) = neg ? (int)-(long long)mag : (int)mag;
+        break;
+    case CLI_MEMORY:
+        e = parse_memory(opt, o, text, AT(base, o->off, size_t));
+        break;
+    case CLI_CHOICE:
+        e = parse_choice(opt, o, text, AT(base, o->off, int));
+        break;
+    case CLI_VALUES:
+        e = parse_values(opt, o, text, base);
+        break;
+    case CLI_PAIR:
+        e = parse_pair(opt, o, text, base);
+        break;
+    case CLI_GEOMETRY:
+        e = cli_parse_geometry(opt, text, (int)o->range.lo, (int)o->range.hi, AT(base, o->off, int),
+                               AT(base, o->off2, int));
+        break;
+    case CLI_INPUT:
+    case CLI_OUTPUT:
+        if (!text || !*text)
+            return cli_usage_error(opt, "expected a file name, got an empty value");
+        if ((e = check_ext(opt, o, text)) == 0)
+            *AT(base, o->off, const char *) = text;
+        break;
+    case CLI_STRING:
+        *AT(base, o->off, const char *) = text;
+        break;
+    }
+    if (!e && o->given)
+        *AT(base, o->given - 1, int) = 1;
+    return e;
+}
+
+/* ---------------------------------------------------------------- files */
+
+static const char *path_of(const entry *e) {
+    if (e->o->kind != CLI_INPUT && e->o->kind != CLI_OUTPUT)
+        return NULL;
+    const char *p = *AT(e->base, e->o->off, const char *);
+    return p && *p ? p : NULL;
+}
+
+static const char *output_named(const entry *e, size_t n, const char *name) {
+    for (size_t q = 0; q < n; q++)
+        if (e[q].o->kind == CLI_OUTPUT && !strcmp(e[q].o->name, name))
+            return path_of(&e[q]);
+    return NULL;
+}
+
+/* Collisions between every named file, then whether each output can be created. */
+static int check_files(const entry *e, size_t n, const cli_args *rest, const char *role) {
+    char names[CLI_MAX_ENTRIES][80];
+    size_t nargs = rest ? (size_t)rest->nargs : 0, np = 0;
+    cli_path *paths = calloc(n + nargs + 1, sizeof *paths);
+    if (!paths)
+        return cli_runtime_error("out of memory");
+    for (size_t q = 0; q < n; q++) {
+        const char *p = path_of(&e[q]);
+        if (!p)
+            continue;
+        if (e[q].o->kind == CLI_INPUT && e[q].o->may_rewrite) {
+            const char *out = output_named(e, n, e[q].o->may_rewrite);
+            if (out && cli_same_file(p, out))
+                continue; /* read completely before the output replaces it atomically */
+        }
+        snprintf(names[q], sizeof names[q], "--%s", e[q].o->name);
+        paths[np++] = (cli_path){names[q], p, e[q].o->kind == CLI_INPUT};
+    }
+    for (size_t q = 0; q < nargs; q++)
+        paths[np++] = (cli_path){role, rest->args[q], 1};
+    int rc = cli_check_paths(paths, np);
+    for (size_t q = 0; !rc && q < np; q++)
+        if (!paths[q].is_input)
+            rc = cli_check_writable(paths[q].option, paths[q].path);
+    free(paths);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- parsing */
+
+static int wants_help(int argc, char **argv) {
+    for (int q = 1; q < argc && strcmp(argv[q], "--"); q++)
+        if (!strcmp(argv[q], "--help") || !strcmp(argv[q], "-h"))
+            return 1;
+    return 0;
+}
+
+int cli_parse(const cli_command *cmd, void *const bases[], int argc, char **argv, cli_args *rest) {
+    entry e[CLI_MAX_ENTRIES];
+    size_t n = entries_of(cmd, bases, e);
+    if (wants_help(argc, argv)) {
+        cli_print_help(cmd, bases, stdout);
+        return CLI_HELP_SHOWN;
+    }
+    struct option lo[CLI_MAX_ENTRIES + 2];
+    char shorts[2 * CLI_MAX_ENTRIES + 4] = ":";
+    size_t ns = 1;
+    for (size_t q = 0; q < n; q++) {
+        int arg = e[q].o->kind != CLI_FLAG;
+        lo[q] = (struct option){e[q].o->name, arg ? required_argument : no_argument, NULL,
+                                256 + (int)q};
+        if (e[q].o->letter) {
+            shorts[ns++] = e[q].o->letter;
+            if (arg)
+                shorts[ns++] = ':';
+        }
+    }
+    shorts[ns] = '\0';
+    lo[n] = (struct option){"help", no_argument, NULL, 'h'};
+    lo[n + 1] = (struct option){NULL, 0, NULL, 0};
+    optind = 0; /* glibc: a full re-initialisation (cli_parse may run more than once) */
+    opterr = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, shorts, lo, NULL)) != -1) {
+        size_t q = n;
+        if (c >= 256 && (size_t)(c - 256) < n)
+            q = (size_t)(c - 256);
+        else
+            for (size_t k = 0; k < n && c > 0 && c < 256; k++)
+                if (e[k].o->letter == c)
+                    q = k;
+        if (q == n && c == 'h') { /* in a cluster such as -qh */
+            cli_print_help(cmd, bases, stdout);
+            return CLI_HELP_SHOWN;
+        }
+        if (q == n)
+            return cli_getopt_error(argv, c, cmd->name);
+        int rc = cli_parse_value(e[q].o, optarg, e[q].base);
+        if (rc)
+            return rc;
+    }
+    cli_args none = {0, NULL};
+    if (!cmd->args_role && optind < argc)
+        return cli_usage_error(argv[optind], "unexpected argument");
+    if (rest)
+        *rest = (cli_args){argc - optind, argv + optind};
+    return check_files(e, n, cmd->args_role ? rest : &none, cmd->args_role);
+}
+
+void cli_release(const cli_command *cmd, void *const bases[]) {
+    entry e[CLI_MAX_ENTRIES];
+    size_t n = entries_of(cmd, bases, e);
+    for (size_t q = 0; q < n; q++)
+        if (e[q].o->kind == CLI_VALUES) {
+            free(*AT(e[q].base, e[q].o->off, double *));
+            *AT(e[q].base, e[q].o->off, double *) = NULL;
+        }
+}
+
+/* ---------------------------------------------------------------- help */
+
+/* The default of an option as the text after "default ": from .def or the initial value. */
+static void default_text(const entry *e, char *buf, size_t cap) {
+    const cli_option *o = e->o;
+    buf[0] = '\0';
+    if (o->def) {
+        snprintf(buf, cap, "%s", o->def);
+        return;
+    }
+    if (!e->base)
+        return;
+    switch (o->kind) {
+    case CLI_DOUBLE:
+        snprintf(buf, cap, "%g", *AT(e->base, o->off, double));
+        break;
+    case CLI_SIZE:
+        snprintf(buf, cap, "%zu", *AT(e->base, o->off, size_t));
+        break;
+    case CLI_U64:
+        snprintf(buf, cap, "%llu", (unsigned long long)*AT(e->base, o->off, uint64_t));
+        break;
+    case CLI_INT:
+        snprintf(buf, cap, "%d", *AT(e->base, o->off, int));
+        break;
+    case CLI_CHOICE:
+        for (size_t k = 0; o->choices[k]; k++)
+            if ((o->choice_values ? o->choice_values[k] : (int)k) == *AT(e->base, o->off, int))
+                snprintf(buf, cap, "%s", o->choices[k]);
+        break;
+    case CLI_STRING:
+    case CLI_INPUT:
+    case CLI_OUTPUT: {
+        const char *s = *AT(e->base, o->off, const char *);
+        if (s)
+            snprintf(buf, cap, "%s", s);
+        break;
+    }
+    default:
+        break;
+    }
+}
+
+static void print_option(FILE *f, const entry *e) {
+    const cli_option *o = e->o;
+    char left[128], def[128];
+    int len = snprintf(left, sizeof left, "  %c%c%c --%s%s%s", o->letter ? '-' : ' ',
+                       o->letter ? o->letter : ' ', o->letter ? ',' : ' ', o->name,
+                       o->metavar ? " " : "", o->metavar ? o->metavar : "");
+    fputs(left, f);
+    if (len < HELP_COLUMN)
+        fprintf(f, "%*s", HELP_COLUMN - len, "");
+    else
+        fprintf(f, "\n%*s", HELP_COLUMN, "");
+    for (const char *h = o->help ? o->help : ""; *h; h++) {
+        fputc(*h, f);
+        if (*h == '\n')
+            fprintf(f, "%*s", HELP_COLUMN, "");
+    }
+    if (o->ext && !(o->metavar && strstr(o->metavar, o->ext)))
+        fprintf(f, " (%s)", o->ext);
+    default_text(e, def, sizeof def);
+    if (def[0])
+        fprintf(f, " (default %s)", def);
+    fputc('\n', f);
+}
+
+void cli_print_help(const cli_command *cmd, void *const bases[], FILE *f) {
+    entry e[CLI_MAX_ENTRIES];
+    size_t n = entries_of(cmd, bases, e);
+    fprintf(f, "usage: delayswarm %s %s\n\n", cmd->name, cmd->usage ? cmd->usage : "[options]");
+    if (cmd->description)
+        fprintf(f, "%s\n\n", cmd->description);
+    const char *title = NULL;
+    for (size_t q = 0; q < n; q++) {
+        if (!title || strcmp(title, e[q].title))
+            fprintf(f, "%s:\n", e[q].title);
+        title = e[q].title;
+        print_option(f, &e[q]);
+    }
+    fprintf(f, "  -h, --help%*sthis text\n\n", HELP_COLUMN - 12, "");
+    fprintf(f, "%s\n",
+            cmd->epilog ? cmd->epilog
+                        : "exit codes: 0 success, 1 run-time failure (divergence, "
+                          "I/O), 2 bad usage or input");
+}

@@ -1,0 +1,258 @@
+/*
+ * options.h - the option tables of the delayswarm command line. Every option is declared ONCE, in
+ * a table, with its long and short name, its kind, its range, where its value goes, its metavar,
+ * help and default text. One parser (cli_parse) builds getopt_long's table from it, parses,
+ * range-checks every value the same way, refuses colliding file names, and prints --help
+ * generated from the same tables. Options shared by several commands live in shared groups
+ * (model, integrator, window/classification, output, parallelism) declared here once; a command
+ * lists the groups it takes plus a group of its own.
+ *
+ * Example (a command with the model and integrator groups and one option of its own):
+ *
+ *     typedef struct { cli_run_opts run; size_t max_seeds; } my_opts;
+ *     static const cli_option my_own[] = {
+ *         {.name = "max-seeds", .kind = CLI_SIZE, .range = CLI_BETWEEN(1, 100000),
+ *          .off = offsetof(my_opts, max_seeds), .metavar = "M", .help = "at most M runs"},
+ *     };
+ *     static const cli_group my_group = {"search", my_own, CLI_COUNT(my_own)};
+ *     static const cli_use my_uses[] = {
+ *         {&cli_group_model, "agents,coupling,mu,sigma,seed"}, // NULL: every option of the group
+ *         {&cli_group_integrator, NULL},
+ *         {&my_group, NULL},
+ *     };
+ *     const cli_command cli_cmd_mine = {.name = "mine", .summary = "...", .description = "...",
+ *                                       .uses = my_uses, .nuses = CLI_COUNT(my_uses)};
+ *     ...
+ *     my_opts o = {.max_seeds = 20};
+ *     cli_run_opts_default(&o.run);
+ *     void *bases[] = {&o.run, &o.run, &o};  // one per use: the struct its offsets point into
+ *     int rc = cli_parse(&cli_cmd_mine, bases, argc, argv, NULL);
+ *     if (rc) return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
+ *
+ * Conventions
+ *  - The shared groups' offsets point into a cli_run_opts (below); a command's own group points
+ *    into whatever struct the command passes as that use's base.
+ *  - A command's own option with the long name of a group option replaces it (sweep's lists of
+ *    -a values, a command-specific help text); replacements should use the same CLI_R_* range,
+ *    so that one parameter has one rule everywhere (a VALUES option checks every element).
+ *  - Defaults: the value in the struct before cli_parse is the default; --help prints it
+ *    ("(default 50)") unless .def gives a text ("" prints none).
+ *  - Errors: one line "delayswarm: --option: message" on stderr, return DS_EXIT_USAGE (2).
+ *    Unknown options, missing values, unexpected positional arguments the same way.
+ *  - A given option sets the int at .given (CLI_GIVEN(type, field)), if any. Repeating an option
+ *    keeps the last value (a VALUES list given twice frees the first).
+ *
+ * Number rules (every numeric kind, every command; tested in tests/test_cli_options.c):
+ *  - decimal only: [+-]digits[.digits][e[+-]digits] for real kinds, [+-]digits for whole
+ *    numbers; no hex (0x10), no spaces before or after, no "nan"; "inf" (or "+inf") only where
+ *    the range has CLI_INF, and nothing else that overflows;
+ *  - a leading '+' is accepted by every numeric kind and means the same as no sign ("+3" = 3);
+ *    a '-' is accepted and the range then decides ("-0" = 0 for a size);
+ *  - a real value too large for a double (1e309) or too small for a normal double (1e-400, also
+ *    denormals such as 1e-310) is refused, never rounded to inf, 0 or a denormal;
+ *  - a whole number beyond its C type (size_t, uint64_t, int) is refused before the range check.
+ */
+#ifndef DS_CLI_OPTIONS_H
+#define DS_CLI_OPTIONS_H
+
+#include "delayswarm.h"
+#include "paths.h"
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#define CLI_COUNT(a) (sizeof(a) / sizeof((a)[0]))
+
+typedef enum {
+    CLI_FLAG,     /* no value; int set to 1 */
+    CLI_DOUBLE,   /* double */
+    CLI_SIZE,     /* size_t (counts) */
+    CLI_U64,      /* uint64_t (seeds) */
+    CLI_INT,      /* int */
+    CLI_MEMORY,   /* a decimal number of GB (2^30 bytes) stored as size_t bytes: at least 1 byte,
+                     at most SIZE_MAX; the range applies to the GB value */
+    CLI_STRING,   /* const char * (borrowed from argv) */
+    CLI_CHOICE,   /* int: choice_values[i] (or i) for the name choices[i] */
+    CLI_VALUES,   /* "x[,y...]" or "A:B:n": double * (malloc'ed; NULL before parsing) at off,
+                     size_t count at off2; the range applies to every value */
+    CLI_PAIR,     /* "T1:T2": double at off, double at off2, T1 <= T2, range on both */
+    CLI_GEOMETRY, /* "WxH": int at off, int at off2, range on both */
+    CLI_INPUT,    /* const char *: a file that is read */
+    CLI_OUTPUT    /* const char *: a file that is written (writable, no collision, .ext) */
+} cli_kind;
+
+/* Range flags. Without CLI_LO / CLI_HI the bound is not checked. */
+enum {
+    CLI_LO = 1,      /* value >= lo (> lo with CLI_LO_OPEN) */
+    CLI_HI = 2,      /* value <= hi (< hi with CLI_HI_OPEN) */
+    CLI_LO_OPEN = 4, /* exclusive lower bound */
+    CLI_HI_OPEN = 8, /* exclusive upper bound */
+    CLI_INF = 16     /* "inf" accepted (real kinds): +infinity, then range-checked */
+};
+
+typedef struct {
+    double lo, hi;
+    unsigned flags;
+} cli_range;
+
+#define CLI_ANY                                                                                    \
+    { 0.0, 0.0, 0 }
+#define CLI_GE(x)                                                                                  \
+    { (x), 0.0, CLI_LO }
+#define CLI_GT(x)                                                                                  \
+    { (x), 0.0, CLI_LO | CLI_LO_OPEN }
+#define CLI_GE_INF(x)                                                                              \
+    { (x), 0.0, CLI_LO | CLI_INF }
+#define CLI_BETWEEN(a, b)                                                                          \
+    { (a), (b), CLI_LO | CLI_HI }
+#define CLI_GT_LE(a, b)                                                                            \
+    { (a), (b), CLI_LO | CLI_HI | CLI_LO_OPEN }
+
+/* One rule per model or run parameter, used by every command that takes it (the library's own
+ * rule where the library has one, include/delayswarm.h). */
+#define CLI_R_AGENTS CLI_BETWEEN(2, 1e9) /* n*n*8 bytes must not wrap a size_t */
+#define CLI_R_COUPLING CLI_GE(0)         /* a = 0: free agents (the library accepts it) */
+#define CLI_R_MU CLI_GE(0)
+#define CLI_R_SIGMA CLI_GE(0)
+#define CLI_R_DELAY_MIN CLI_GE(0)
+#define CLI_R_DELAY_MAX CLI_GE_INF(0)
+#define CLI_R_BOX CLI_GT(0)
+#define CLI_R_DT CLI_GT(0)
+#define CLI_R_T_END CLI_GE(0) /* a positive end also needs >= 1 step (ds_params_check_run) */
+#define CLI_R_WINDOW CLI_GE(0)
+#define CLI_R_THREADS CLI_BETWEEN(0, 1024)
+#define CLI_R_MAX_MEMORY CLI_GT(0) /* GB; and at least one byte (CLI_MEMORY) */
+/* Classification thresholds (docs/model.md, "Classification"): ring if <dr> >= F / sqrt(a), so
+ * F > 0 (F = 0 would call every state a ring); a speed tolerance is a speed, >= 0; alignment
+ * compares |<V>| / <|V|>, which lies in [0, 1]. */
+#define CLI_R_RING_FRACTION CLI_GT(0)
+#define CLI_R_SPEED_TOL CLI_GE(0)
+#define CLI_R_ALIGNMENT CLI_BETWEEN(0, 1)
+
+typedef struct cli_option {
+    const char *name; /* long name without "--" */
+    char letter;      /* short option letter, 0 if none */
+    cli_kind kind;
+    cli_range range;     /* numeric kinds only */
+    size_t off, off2;    /* where the value goes in the use's base struct (offsetof) */
+    size_t given;        /* CLI_GIVEN(type, field): offset + 1 of an int set to 1; 0 = none */
+    const char *metavar; /* "N", "FILE.h5"; NULL for flags */
+    const char *help;    /* one line; '\n' starts a continuation line */
+    const char *def;     /* default text; NULL: the initial value; "": none shown */
+    const char *const *choices; /* CLI_CHOICE: NULL-terminated names */
+    const int *choice_values;   /* CLI_CHOICE: stored value per name; NULL: the index */
+    const char *ext;            /* CLI_OUTPUT/CLI_INPUT: accepted extensions ".png .svg .pdf" */
+    const char *may_rewrite;    /* CLI_INPUT: long name of an output that may be the same file
+                                   (read completely first, then replaced atomically) */
+} cli_option;
+
+#define CLI_GIVEN(type, field) (offsetof(type, field) + 1)
+
+typedef struct {
+    const char *title; /* help section: "model", "numerics", ... */
+    const cli_option *opts;
+    size_t n;
+} cli_group;
+
+typedef struct {
+    const cli_group *group;
+    const char *only; /* comma-separated long names taken from the group; NULL: all */
+} cli_use;
+
+typedef struct {
+    const char *name;        /* "simulate" */
+    const char *summary;     /* one line for `delayswarm --help` */
+    const char *usage;       /* after "usage: delayswarm NAME "; NULL: "[options]" */
+    const char *description; /* paragraphs between the usage line and the options */
+    const char *epilog;      /* after the options; NULL: the exit codes line */
+    const cli_use *uses;
+    size_t nuses;
+    const char *args_role; /* positional arguments are input files of this role ("input file");
+                              NULL: no positional arguments */
+} cli_command;
+
+/* What the shared groups fill. Defaults: cli_run_opts_default. */
+typedef struct {
+    ds_params p;           /* model (-N -a --mu ...), --dt, --window, --threads, --max-memory */
+    ds_classify_params cp; /* --ring-fraction, --speed-tol, --alignment */
+    double t_end;          /* --t-end; default 300 */
+    const char *delays_path, *initial_path; /* --delays, --initial */
+    const char *output, *final_path, *plot; /* --output, --final, --plot */
+    size_t every;                           /* --every; default 10 */
+    int json, quiet;
+    int n_given, window_given, max_memory_given, threads_given;
+} cli_run_opts;
+
+void cli_run_opts_default(cli_run_opts *r);
+
+/* Model: -N --agents, -a --coupling, --mu, --sigma, --delay-min, --delay-max, --delays,
+ * --allow-asymmetric, --initial, --box, --history, --seed, --delay-seed. */
+extern const cli_group cli_group_model;
+/* Integrator: --dt, --t-end. */
+extern const cli_group cli_group_integrator;
+/* Window and classification: --window, --ring-fraction, --speed-tol, --alignment. */
+extern const cli_group cli_group_window;
+/* Output: --output (.h5), --every, --final, --json, --plot, -q --quiet. */
+extern const cli_group cli_group_output;
+/* Parallelism and limits: --threads, --max-memory. */
+extern const cli_group cli_group_parallel;
+
+/* cli_parse's result besides 0 and DS_EXIT_USAGE: --help was printed; exit 0. */
+#define CLI_HELP_SHOWN (-1)
+
+typedef struct {
+    int nargs;   /* positional arguments (only with cmd->args_role) */
+    char **args; /* into argv */
+} cli_args;
+
+/* Parses argv (argv[0] is the command's name) into the bases (bases[i] for cmd->uses[i]), then
+ * checks every given output: its extension, that it can be created, and that no two named files
+ * collide (cli_check_paths: outputs against outputs and inputs, positional inputs included).
+ * Returns 0, CLI_HELP_SHOWN after printing help on stdout, or DS_EXIT_USAGE after one line on
+ * stderr. rest may be NULL when cmd->args_role is NULL. */
+int cli_parse(const cli_command *cmd, void *const bases[], int argc, char **argv, cli_args *rest);
+
+/* Frees every CLI_VALUES list of the command in the bases and sets it to NULL. */
+void cli_release(const cli_command *cmd, void *const bases[]);
+
+/* Parses one option's value into base, with every rule above; 0 or DS_EXIT_USAGE (message
+ * printed, naming "--NAME"). What cli_parse does per option; for tests and replacements. */
+int cli_parse_value(const cli_option *o, const char *text, void *base);
+
+/* Writes the command's --help text (generated from its tables) to f. */
+void cli_print_help(const cli_command *cmd, void *const bases[], FILE *f);
+
+/* The options a command takes, in help order, after `only` and replacements: calls fn for each
+ * (with its group's title) until fn returns nonzero; returns that value or 0. --help is not in
+ * the tables and not visited. */
+typedef int (*cli_option_fn)(const cli_command *cmd, const char *group_title, const cli_option *opt,
+                             void *ctx);
+int cli_command_foreach(const cli_command *cmd, cli_option_fn fn, void *ctx);
+
+/* Every command converted to the tables, NULL-terminated (for a man page, bash completion and
+ * the tests that check every table). */
+extern const cli_command *const cli_commands[];
+/* cli_command_foreach over every command of cli_commands. */
+int cli_foreach_option(cli_option_fn fn, void *ctx);
+
+/* The command descriptors (each defined in its cmd_*.c). */
+extern const cli_command cli_cmd_simulate;
+
+/* The option that sets a ds_params field (ds_params_check_field's id): "--agents", "--dt", ...;
+ * NULL for DS_PARAM_NONE / unknown ids. */
+const char *cli_param_option(ds_param_id id);
+
+/* A command's own name for a field ({DS_PARAM_T_END, "--t-step"}), in a list ended by
+ * {DS_PARAM_NONE, NULL}. */
+typedef struct {
+    ds_param_id id;
+    const char *option;
+} cli_param_rename;
+
+/* ds_params_check_run(p, t_end) with its message on one line naming the option of the failing
+ * field (renamed by `rename`, may be NULL; otherwise cli_param_option); 0 or DS_EXIT_USAGE.
+ * t_end < 0 checks the parameters only (ds_params_check_field). */
+int cli_check_params(const ds_params *p, double t_end, const cli_param_rename *rename);
+
+#endif /* DS_CLI_OPTIONS_H */
