@@ -216,7 +216,9 @@ static const cli_option output_opts[] = {
 };
 const cli_group cli_group_output = {"output", output_opts, CLI_COUNT(output_opts)};
 
-const cli_command *const cli_commands[] = {&cli_cmd_simulate, NULL};
+/* Commands converted to the tables; add yours here (and to options.h). */
+const cli_command *const cli_commands[] = {&cli_cmd_simulate, &cli_cmd_continue,
+                                           &cli_cmd_attractors, NULL};
 
 /* ---------------------------------------------------------------- parameter ids */
 

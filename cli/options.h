@@ -237,7 +237,7 @@ extern const cli_command *const cli_commands[];
 int cli_foreach_option(cli_option_fn fn, void *ctx);
 
 /* The command descriptors (each defined in its cmd_*.c). */
-extern const cli_command cli_cmd_simulate;
+extern const cli_command cli_cmd_simulate, cli_cmd_continue, cli_cmd_attractors;
 
 /* The option that sets a ds_params field (ds_params_check_field's id): "--agents", "--dt", ...;
  * NULL for DS_PARAM_NONE / unknown ids. */
