@@ -237,10 +237,19 @@ DS_API void ds_swarm_free(ds_swarm *s);
 /* One Heun step. DS_ERR_STATE after divergence. */
 DS_API ds_status ds_swarm_step(ds_swarm *s);
 
-/* Called after every step by ds_swarm_integrate; a nonzero return interrupts the run. */
+/* Called by ds_swarm_integrate after every step that left the state finite (not after the step
+ * that diverged: a caller that records the final state, for example the last frame of an H5MD
+ * file, writes it after ds_swarm_integrate returns); a nonzero return interrupts the run. */
 typedef int (*ds_step_fn)(void *ctx, const ds_swarm *s);
 
-/* Steps until the time reaches t_end (to within dt/2), divergence or interruption. */
+/* Steps until the step count reaches k_end = round(t_end / dt) (the time t_end to within dt/2),
+ * divergence or interruption; *reason (if not NULL) says which. k_end equal to the current step
+ * count (t_end within dt/2 of now, t_end = 0 on a new swarm) takes no step and reports
+ * DS_STOP_FINISHED. DS_ERR_INVALID, with nothing changed, for a t_end that is not finite, < 0,
+ * more than DS_MAX_STEPS steps of dt, or before now by more than dt/2, and when an automatic
+ * window to be resolved from this t_end (the last 20% of [0, t_end]) starts before now (its
+ * samples are gone; see ds_swarm_set_window); DS_ERR_STATE after divergence. Use
+ * ds_params_check_run up front to get these refusals with the field and a message. */
 DS_API ds_status ds_swarm_integrate(ds_swarm *s, double t_end, ds_step_fn on_step, void *ctx,
                                     ds_stop_reason *reason);
 
@@ -262,6 +271,17 @@ DS_API void ds_swarm_observe(const ds_swarm *s, ds_observables *out);
  * of [0, t_end]; before that (stepping by hand without a window) this returns DS_ERR_STATE. */
 DS_API ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp, ds_summary *out);
 
+/* Sets the averaging window from now on. t1, t2 both negative: automatic, the last 20% of the
+ * t_end of the next ds_swarm_integrate call, as at creation (that call refuses a t_end whose
+ * window starts before now). Otherwise 0 <= t1 <= t2 < inf. The current window (the same t1, t2)
+ * keeps what it accumulated; another one resets the window accumulators and is refused with
+ * DS_ERR_INVALID when it starts before the current time, because the samples before now are
+ * gone. With either, the summary at the end is bit for bit that of a run that had the window
+ * from the start. ds_swarm_params(s)->window_t1/t2 show the window given (-1 when automatic).
+ * DS_ERR_INVALID for NaN or an inverted window, DS_ERR_STATE after divergence; on any error
+ * nothing changes. */
+DS_API ds_status ds_swarm_set_window(ds_swarm *s, double t1, double t2);
+
 /* The classification rule on its own, so that users can re-classify stored numbers. */
 DS_API ds_state ds_classify(const ds_summary *sm, double a, const ds_classify_params *cp);
 
@@ -270,13 +290,34 @@ DS_API ds_status ds_swarm_set_threads(ds_swarm *s, int threads);
 
 /* ---------------------------------------------------------------- checkpoints and continuation */
 
+/* Version of the checkpoint layout (ds_swarm_checkpoint_*); files of other versions are refused.
+ * 3: one table of fields, the window's kind (given or automatic) through window_t1/t2. */
+#define DS_CHECKPOINT_VERSION 3
+
 /* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit
- * matrices), state, the whole history ring, the delayed sums and the window accumulators.
- * Written to path.tmp and renamed. Continuing a loaded checkpoint gives the bit-identical result
- * of the uninterrupted run. */
+ * matrices), state, the whole history ring, the delayed sums, the window (given, or automatic)
+ * and its accumulators; not max_memory (the loader's limit applies). Written to path.tmp and
+ * renamed; on failure (DS_ERR_IO) path.tmp is removed and path left as it was. Continuing a
+ * loaded checkpoint gives the bit-identical result of the uninterrupted run. */
 DS_API ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path);
-/* DS_ERR_IO if unreadable, DS_ERR_FORMAT if not a delayswarm checkpoint, truncated, corrupted
- * (checksum) or of another format version. */
+/* Restores a checkpoint, checking before anything large is allocated that the file's length is
+ * the one its header implies and that its checksum matches (a damaged header cannot drive an
+ * allocation). A run saved with an automatic window gets it back automatic: the next
+ * ds_swarm_integrate re-resolves it from its own t_end (the samples it needs must not lie
+ * before the checkpoint's time; else that call returns DS_ERR_INVALID); call
+ * ds_swarm_set_window for another window. The restored ds_params.max_memory is max_memory.
+ * DS_ERR_IO if unreadable; DS_ERR_FORMAT if not a delayswarm checkpoint, of another version
+ * (DS_CHECKPOINT_VERSION) or byte order, truncated, too long, corrupted (checksum) or holding
+ * values out of range; DS_ERR_TOO_BIG if the restored run's memory estimate
+ * (ds_params_memory_estimate) exceeds max_memory (0 = physical memory, as in ds_params);
+ * DS_ERR_NOMEM. msg (if not NULL) gets a one-line reason on failure that does not name the
+ * file ("checkpoint format version 2; this build reads version 3"). *out is NULL on failure. */
+DS_API ds_status ds_swarm_checkpoint_read(const char *path, size_t max_memory, ds_swarm **out,
+                                          char *msg, size_t msg_len);
+/* ds_swarm_checkpoint_read without the message. */
+DS_API ds_status ds_swarm_checkpoint_load_limited(const char *path, size_t max_memory,
+                                                  ds_swarm **out);
+/* ds_swarm_checkpoint_load_limited with max_memory = 0 (physical memory). */
 DS_API ds_status ds_swarm_checkpoint_load(const char *path, ds_swarm **out);
 
 /* A snapshot of a swarm's state and stored past, to start a new run (other delays, other

@@ -166,6 +166,31 @@ static void run_case(const pcase *c, uint64_t *rng) {
     ds__pairs_release(&pp);
 }
 
+static double tau_nan(const void *ctx, size_t i, size_t j) {
+    (void)ctx;
+    return i == 3 && j == 1 ? NAN : 1.0;
+}
+
+static double tau_huge(const void *ctx, size_t i, size_t j) {
+    (void)ctx;
+    return i == 2 && j == 0 ? 1e300 : 1.0;
+}
+
+/* A delay function that breaks its promise (finite, under 2^31 steps) is refused before any
+ * stencil is converted to an integer (undefined for NaN or 1e300 / dt). */
+static void bad_delays(void) {
+    ds__pairs pp;
+    ds_status a = ds__pairs_init(&pp, 8, 0.01, 1, tau_nan, NULL, NULL);
+    ds__pairs_release(&pp);
+    ds_status b = ds__pairs_init(&pp, 8, 0.01, 0, tau_huge, NULL, NULL);
+    ds__pairs_release(&pp);
+    ds_status c = ds__pairs_init(&pp, 1, 0.01, 1, tau_huge, NULL, NULL);
+    ds__pairs_release(&pp);
+    tu_check(a == DS_ERR_INVALID && b == DS_ERR_INVALID && c == DS_ERR_INVALID,
+             "pair stencils: NaN delay, 1e302 steps, one agent refused", "%s %s %s", ds_strerror(a),
+             ds_strerror(b), ds_strerror(c));
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
@@ -180,5 +205,6 @@ int main(void) {
         worst = fmax(worst, fabs(interp - p));
     }
     tu_check(worst < 1e-14, "lagrange weights exact on quadratics", "error %g", worst);
+    bad_delays();
     return tu_finish();
 }

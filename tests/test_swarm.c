@@ -420,6 +420,56 @@ static void test_param_fields(void) {
              "params check: defaults pass", "id %d", (int)id);
 }
 
+/* Step counts: zero-step runs, absurd or past times refused before any conversion; memory
+ * estimates saturate rather than wrap, and a saturated estimate is never "within the limit". */
+static void test_limits(void) {
+    ds_params p = ds_params_default();
+    p.n = 5;
+    ds_swarm *s = NULL;
+    ds_swarm_create(&p, &s);
+    ds_stop_reason why = DS_STOP_NONE;
+    ds_status st = ds_swarm_integrate(s, 0.004, NULL, NULL, &why);
+    tu_check(st == DS_OK && why == DS_STOP_FINISHED && ds_swarm_step_count(s) == 0,
+             "t_end below dt/2: no step, finished", "status %s steps %llu", ds_strerror(st),
+             (unsigned long long)ds_swarm_step_count(s));
+    const double absurd[] = {1e308, INFINITY, NAN, -1.0, 4.6e13};
+    int refused = 1;
+    for (size_t q = 0; q < sizeof absurd / sizeof absurd[0]; q++)
+        refused &= ds_swarm_integrate(s, absurd[q], NULL, NULL, NULL) == DS_ERR_INVALID &&
+                   ds_swarm_step_count(s) == 0;
+    tu_check(refused, "t_end 1e308, inf, NaN, -1, 4.6e15 steps: DS_ERR_INVALID, no step",
+             "accepted one");
+    ds_swarm_integrate(s, 1.0, NULL, NULL, NULL);
+    st = ds_swarm_integrate(s, 0.996, NULL, NULL, &why);
+    tu_check(st == DS_OK && why == DS_STOP_FINISHED && ds_swarm_step_count(s) == 100,
+             "t_end within dt/2 before now: nothing to do", "status %s", ds_strerror(st));
+    st = ds_swarm_integrate(s, 0.5, NULL, NULL, NULL);
+    tu_check(st == DS_ERR_INVALID && ds_swarm_step_count(s) == 100,
+             "t_end before now: DS_ERR_INVALID", "status %s", ds_strerror(st));
+    ds_swarm_free(s);
+
+    ds_params q = ds_params_default();
+    q.delay.mu = NAN;
+    size_t e_nan = ds_params_memory_estimate(&q);
+    q = ds_params_default();
+    q.delay.mu = 1e300;
+    size_t e_huge = ds_params_memory_estimate(&q);
+    q = ds_params_default();
+    q.n = (size_t)1 << 40;
+    size_t e_n = ds_params_memory_estimate(&q);
+    tu_check(e_nan == SIZE_MAX && e_huge == SIZE_MAX && e_n == SIZE_MAX,
+             "memory estimate saturates (NaN delay, mu 1e300, n 2^40)", "%zu %zu %zu", e_nan,
+             e_huge, e_n);
+    /* 4e9 agents pass the agent check; the pair count would wrap an allocation's size. */
+    q = ds_params_default();
+    q.n = 4000000000u;
+    q.max_memory = SIZE_MAX;
+    s = NULL;
+    st = ds_swarm_create(&q, &s);
+    tu_check(st == DS_ERR_TOO_BIG && s == NULL, "4e9 agents with no memory limit: DS_ERR_TOO_BIG",
+             "status %s", ds_strerror(st));
+}
+
 int main(void) {
     /* Heun's global error here is ~1e-5 at dt = 0.01 (measured ratio 4 per halving below);
      * 1e-4 leaves a factor of ten for the phase-independent quantities compared. */
@@ -450,5 +500,6 @@ int main(void) {
     test_reproducible();
     test_param_fields();
     test_run_check();
+    test_limits();
     return tu_finish();
 }

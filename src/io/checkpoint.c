@@ -2,21 +2,187 @@
  * checkpoint.c - saving a run so that it continues bit for bit, and snapshots of a run's state
  * and past that start a new run (the continuation runs of the paper's Fig. 2a).
  *
- * The checkpoint is a flat binary file: a magic, a format version, an endianness mark, the
- * resolved parameters field by field, the arrays, and an FNV-1a checksum of everything before
- * it. Delays are not stored (they are a pure function of the delay seed) unless they came from
- * an explicit matrix. The file is written under a temporary name and renamed.
+ * The checkpoint is a flat binary file (DS_CHECKPOINT_VERSION 3):
+ *
+ *   magic "DSWCKPT\0", u32 version, u32 endianness mark
+ *   the scalar fields of `fields` below, 8 bytes each, in table order
+ *   the arrays of `arrays` below (doubles), in table order
+ *   u64 FNV-1a checksum of every byte before it
+ *
+ * One table lists the scalar fields (name, type, where, offset) and drives both the writer and
+ * the reader, so a field is added in one place; adding one changes the layout and needs a new
+ * version. Delays are not stored (they are a pure function of the delay seed) unless they came
+ * from an explicit matrix. The file is written under a temporary name and renamed.
+ *
+ * The reader trusts nothing before it has checked it: the header's sizes give the file's
+ * length, which must be the actual length, and the checksum is verified in a streaming pass,
+ * before the matrix, the pair stencils or the ring are allocated; so a damaged header cannot
+ * drive an allocation of its choosing.
  */
 #include "swarm_internal.h"
 
+#include <limits.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define CKPT_MAGIC "DSWCKPT"
-#define CKPT_VERSION 2u /* 2: ring of floor(max tau/dt) + 3 + DS__BLOCK slots */
 #define CKPT_ENDIAN 0x01020304u
+#define CKPT_HEAD 16 /* magic, version, endianness */
+/* Ring slots: the delay of ds_params_check's bound (1e9 steps) plus the stencil and a block. */
+#define CKPT_MAX_L (1000000000ull + 4 + DS__BLOCK)
+#define FNV_OFFSET 0xcbf29ce484222325ull
+
+_Static_assert(sizeof(ds_delay_kind) == sizeof(int) && sizeof(ds_history_kind) == sizeof(int) &&
+                   sizeof(ds_stop_reason) == sizeof(int),
+               "enums are stored as int");
+
+/* ---------------------------------------------------------------- the field table */
+
+enum { T_F64, T_U64, T_SIZE, T_INT }; /* T_INT: int and the enums */
+enum { IN_PARAMS, IN_SWARM };
+
+typedef struct {
+    const char *name;
+    unsigned char type, in;
+    unsigned char verify; /* compared with the restored swarm's value instead of copied */
+    unsigned char count;  /* consecutive values (arrays of NOBS doubles) */
+    size_t off;           /* in ds_params or struct ds_swarm */
+    uint64_t max;         /* integers: the largest valid value (the smallest is 0) */
+} field;
+
+#define FP(name, m, t, mx)                                                                         \
+    { name, t, IN_PARAMS, 0, 1, offsetof(ds_params, m), mx }
+#define FS(name, m, t, c, mx)                                                                      \
+    { name, t, IN_SWARM, 0, c, offsetof(struct ds_swarm, m), mx }
+#define FV(name, m, t, mx)                                                                         \
+    { name, t, IN_SWARM, 1, 1, offsetof(struct ds_swarm, m), mx }
+
+static const field fields[] = {
+    FP("n", n, T_SIZE, UINT32_MAX),
+    FP("a", a, T_F64, 0),
+    FP("delay.kind", delay.kind, T_INT, DS_DELAY_MATRIX),
+    FP("delay.mu", delay.mu, T_F64, 0),
+    FP("delay.sigma", delay.sigma, T_F64, 0),
+    FP("delay.lower", delay.lower, T_F64, 0),
+    FP("delay.upper", delay.upper, T_F64, 0),
+    FP("allow_asymmetric", allow_asymmetric, T_INT, 1),
+    FP("dt", dt, T_F64, 0),
+    FP("seed", seed, T_U64, UINT64_MAX),
+    FP("delay_seed", delay_seed, T_U64, UINT64_MAX),
+    FP("box", box, T_F64, 0),
+    FP("history", history, T_INT, DS_HISTORY_CALLBACK),
+    FP("window_t1", window_t1, T_F64, 0), /* negative: automatic window */
+    FP("window_t2", window_t2, T_F64, 0),
+    FP("threads", threads, T_INT, INT_MAX),
+    FV("ring_slots", pairs.L, T_SIZE, CKPT_MAX_L),
+    FS("k", k, T_U64, 1, 4503599627370496ull /* DS_MAX_STEPS */),
+    FS("stop", stop, T_INT, 1, DS_STOP_INTERRUPTED),
+    FS("window_resolved", window_resolved, T_INT, 1, 1),
+    FS("w1", w1, T_F64, 1, 0),
+    FS("w2", w2, T_F64, 1, 0),
+    FS("have_prev", have_prev, T_INT, 1, 1),
+    FS("prev_t", prev_t, T_F64, 1, 0),
+    FS("prev", prev, T_F64, NOBS, 0),
+    FS("integral", integral, T_F64, NOBS, 0),
+    FS("covered", covered, T_F64, 1, 0),
+    FS("samples", samples, T_SIZE, 1, 4503599627370496ull),
+};
+enum { NFIELDS = sizeof fields / sizeof fields[0] };
+
+/* The arrays after the scalars, by length: n * n (only for an explicit matrix), n * 2, n * 4L. */
+enum { LEN_NN, LEN_N2, LEN_RING };
+static const struct {
+    const char *name;
+    size_t off; /* of the double * in struct ds_swarm */
+    int len;
+} arrays[] = {{"delay_matrix", offsetof(struct ds_swarm, delay_matrix), LEN_NN},
+              {"r", offsetof(struct ds_swarm, r), LEN_N2},
+              {"v", offsetof(struct ds_swarm, v), LEN_N2},
+              {"D", offsetof(struct ds_swarm, D), LEN_N2},
+              {"hist", offsetof(struct ds_swarm, hist), LEN_RING}};
+enum { NARRAYS = sizeof arrays / sizeof arrays[0] };
+
+static size_t scalar_words(void) {
+    size_t w = 0;
+    for (size_t q = 0; q < NFIELDS; q++)
+        w += fields[q].count;
+    return w;
+}
+
+/* Doubles in array a for n agents, L slots and this delay kind; 0 with *overflow set when the
+ * count does not fit. */
+static uint64_t array_len(int a, uint64_t n, uint64_t L, int matrix, int *overflow) {
+    uint64_t r = 0;
+    switch (arrays[a].len) {
+    case LEN_NN:
+        r = matrix ? n * n : 0; /* n <= 2^32 - 1: no wrap */
+        break;
+    case LEN_N2:
+        r = 2 * n;
+        break;
+    default:
+        *overflow |= __builtin_mul_overflow(4 * n, L, &r);
+    }
+    return r;
+}
+
+/* Expected file length, or 0 when the header's sizes overflow (no file can have them). */
+static uint64_t expected_size(uint64_t n, uint64_t L, int matrix) {
+    int overflow = 0;
+    uint64_t bytes = CKPT_HEAD + 8 * (uint64_t)scalar_words() + 8;
+    for (int a = 0; a < NARRAYS; a++) {
+        uint64_t len = array_len(a, n, L, matrix, &overflow), b;
+        overflow |= __builtin_mul_overflow(len, 8, &b) || __builtin_add_overflow(bytes, b, &bytes);
+    }
+    return overflow ? 0 : bytes;
+}
+
+static unsigned char *field_addr(const field *f, ds_params *p, struct ds_swarm *s) {
+    return (f->in == IN_PARAMS ? (unsigned char *)p : (unsigned char *)s) + f->off;
+}
+
+/* Value number e of field f as its 8 stored bytes. */
+static uint64_t encode(const field *f, const unsigned char *at, size_t e) {
+    uint64_t v = 0;
+    if (f->type == T_F64 || f->type == T_U64)
+        memcpy(&v, at + 8 * e, 8);
+    else if (f->type == T_SIZE) {
+        size_t z;
+        memcpy(&z, at + sizeof z * e, sizeof z);
+        v = z;
+    } else {
+        int i;
+        memcpy(&i, at + sizeof i * e, sizeof i);
+        v = (uint64_t)(int64_t)i;
+    }
+    return v;
+}
+
+/* Stores v into value e of field f; 0 if an integer is out of [0, max]. */
+static int decode(const field *f, unsigned char *at, size_t e, uint64_t v) {
+    if (f->type == T_F64 || f->type == T_U64) {
+        memcpy(at + 8 * e, &v, 8);
+        return 1;
+    }
+    if (v > f->max)
+        return 0; /* a negative int, stored sign-extended, is above any max too */
+    if (f->type == T_SIZE) {
+        size_t z = (size_t)v;
+        memcpy(at + sizeof z * e, &z, sizeof z);
+    } else {
+        int i = (int)v;
+        memcpy(at + sizeof i * e, &i, sizeof i);
+    }
+    return 1;
+}
+
+/* ---------------------------------------------------------------- streams */
 
 typedef struct {
     FILE *f;
@@ -24,11 +190,11 @@ typedef struct {
     int ok;
 } stream;
 
-static void hash_bytes(stream *st, const void *p, size_t len) {
+static void hash_bytes(uint64_t *h, const void *p, size_t len) {
     const unsigned char *b = p;
     for (size_t q = 0; q < len; q++) {
-        st->hash ^= b[q];
-        st->hash *= 0x100000001b3ull;
+        *h ^= b[q];
+        *h *= 0x100000001b3ull;
     }
 }
 
@@ -37,41 +203,33 @@ static void put(stream *st, const void *p, size_t len) {
         return;
     if (fwrite(p, 1, len, st->f) != len)
         st->ok = 0;
-    hash_bytes(st, p, len);
+    hash_bytes(&st->hash, p, len);
 }
 
 static void get(stream *st, void *p, size_t len) {
-    if (!st->ok)
-        return;
-    if (fread(p, 1, len, st->f) != len) {
+    if (st->ok && fread(p, 1, len, st->f) != len)
         st->ok = 0;
-        memset(p, 0, len);
-        return;
-    }
-    hash_bytes(st, p, len);
 }
 
-static void put_u64(stream *st, uint64_t v) {
-    put(st, &v, sizeof v);
+static ds_status say(char *msg, size_t len, ds_status st, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+static ds_status say(char *msg, size_t len, ds_status st, const char *fmt, ...) {
+    if (msg && len) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(msg, len, fmt, ap);
+        va_end(ap);
+    }
+    return st;
 }
-static void put_f64(stream *st, double v) {
-    put(st, &v, sizeof v);
-}
-static uint64_t get_u64(stream *st) {
-    uint64_t v = 0;
-    get(st, &v, sizeof v);
-    return v;
-}
-static double get_f64(stream *st) {
-    double v = 0;
-    get(st, &v, sizeof v);
-    return v;
-}
+
+/* ---------------------------------------------------------------- writing */
 
 ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path) {
     ds_status rc = DS_ERR_IO;
     char *tmp = NULL;
-    stream st = {.f = NULL, .hash = 0xcbf29ce484222325ull, .ok = 1};
+    stream st = {.f = NULL, .hash = FNV_OFFSET, .ok = 1};
     if (!s || !path)
         return DS_ERR_INVALID;
     size_t len = strlen(path) + 8;
@@ -82,49 +240,28 @@ ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path) {
     st.f = fopen(tmp, "wb");
     if (!st.f)
         goto cleanup;
-    const ds_params *p = &s->p;
     const size_t n = s->n, L = s->pairs.L;
     put(&st, CKPT_MAGIC, 8);
-    uint32_t hdr[2] = {CKPT_VERSION, CKPT_ENDIAN};
+    const uint32_t hdr[2] = {DS_CHECKPOINT_VERSION, CKPT_ENDIAN};
     put(&st, hdr, sizeof hdr);
-    put_u64(&st, n);
-    put_f64(&st, p->a);
-    put_u64(&st, (uint64_t)p->delay.kind);
-    put_f64(&st, p->delay.mu);
-    put_f64(&st, p->delay.sigma);
-    put_f64(&st, p->delay.lower);
-    put_f64(&st, p->delay.upper);
-    put_u64(&st, (uint64_t)p->allow_asymmetric);
-    put_f64(&st, p->dt);
-    put_u64(&st, p->seed);
-    put_u64(&st, p->delay_seed);
-    put_f64(&st, p->box);
-    put_u64(&st, (uint64_t)p->history);
-    put_f64(&st, p->window_t1);
-    put_f64(&st, p->window_t2);
-    put_u64(&st, (uint64_t)p->threads);
-    put_u64(&st, (uint64_t)p->max_memory);
-    put_u64(&st, s->delay_matrix != NULL);
-    if (s->delay_matrix)
-        put(&st, s->delay_matrix, n * n * sizeof(double));
-    put_u64(&st, L);
-    put_u64(&st, s->k);
-    put_u64(&st, (uint64_t)s->stop);
-    put(&st, s->r, n * 2 * sizeof(double));
-    put(&st, s->v, n * 2 * sizeof(double));
-    put(&st, s->D, n * 2 * sizeof(double));
-    put(&st, s->hist, n * 4 * L * sizeof(double));
-    put_u64(&st, (uint64_t)s->window_resolved);
-    put_f64(&st, s->w1);
-    put_f64(&st, s->w2);
-    put_u64(&st, (uint64_t)s->have_prev);
-    put_f64(&st, s->prev_t);
-    put(&st, s->prev, sizeof s->prev);
-    put(&st, s->integral, sizeof s->integral);
-    put_f64(&st, s->covered);
-    put_u64(&st, s->samples);
+    for (size_t q = 0; q < NFIELDS; q++) {
+        const field *f = &fields[q];
+        const unsigned char *at = field_addr(f, (ds_params *)&s->p, (struct ds_swarm *)s);
+        for (size_t e = 0; e < f->count; e++) {
+            uint64_t v = encode(f, at, e);
+            put(&st, &v, 8);
+        }
+    }
+    for (int a = 0; a < NARRAYS; a++) {
+        int overflow = 0;
+        uint64_t cnt = array_len(a, n, L, s->delay_matrix != NULL, &overflow);
+        const double *arr;
+        memcpy(&arr, (const unsigned char *)s + arrays[a].off, sizeof arr);
+        if (cnt)
+            put(&st, arr, (size_t)cnt * sizeof(double));
+    }
     uint64_t sum = st.hash;
-    put_u64(&st, sum);
+    put(&st, &sum, 8);
     if (!st.ok)
         goto cleanup;
     int closed = fclose(st.f);
@@ -141,95 +278,174 @@ cleanup:
     return rc;
 }
 
-ds_status ds_swarm_checkpoint_load(const char *path, ds_swarm **out) {
-    ds_status rc = DS_ERR_FORMAT;
-    stream st = {.f = NULL, .hash = 0xcbf29ce484222325ull, .ok = 1};
-    double *matrix = NULL;
-    ds_swarm *s = NULL;
-    if (!path || !out)
-        return DS_ERR_INVALID;
-    *out = NULL;
-    st.f = fopen(path, "rb");
-    if (!st.f)
-        return DS_ERR_IO;
+/* ---------------------------------------------------------------- reading */
+
+/* The checksum over the first size - 8 bytes against the last 8, in one streaming pass. */
+static int checksum_ok(FILE *f, uint64_t size) {
+    unsigned char buf[65536];
+    uint64_t h = FNV_OFFSET, left = size - 8, stored;
+    if (fseek(f, 0, SEEK_SET) != 0)
+        return 0;
+    while (left > 0) {
+        size_t chunk = left < sizeof buf ? (size_t)left : sizeof buf;
+        if (fread(buf, 1, chunk, f) != chunk)
+            return 0;
+        hash_bytes(&h, buf, chunk);
+        left -= chunk;
+    }
+    return fread(&stored, 1, 8, f) == 8 && stored == h;
+}
+
+/* Reads and checks everything up to the arrays: the header, the scalars into *p and *tmp (only
+ * the fields of the table), the file's length and its checksum. Leaves f at the arrays. */
+static ds_status read_header(FILE *f, ds_params *p, struct ds_swarm *tmp, char *msg, size_t len) {
+    struct stat sb;
     char magic[8];
     uint32_t hdr[2];
+    stream st = {.f = f, .hash = 0, .ok = 1};
+    if (fstat(fileno(f), &sb) != 0)
+        return say(msg, len, DS_ERR_IO, "cannot determine the file's size");
+    const uint64_t size = (uint64_t)sb.st_size;
     get(&st, magic, 8);
     get(&st, hdr, sizeof hdr);
-    if (!st.ok || memcmp(magic, CKPT_MAGIC, 8) != 0 || hdr[0] != CKPT_VERSION ||
-        hdr[1] != CKPT_ENDIAN)
+    if (!st.ok || memcmp(magic, CKPT_MAGIC, 8) != 0)
+        return say(msg, len, DS_ERR_FORMAT, "not a delayswarm checkpoint");
+    if (hdr[1] != CKPT_ENDIAN)
+        return say(msg, len, DS_ERR_FORMAT, "written on a machine of another byte order");
+    if (hdr[0] != DS_CHECKPOINT_VERSION)
+        return say(msg, len, DS_ERR_FORMAT,
+                   "checkpoint format version %u; this build reads version %d only", hdr[0],
+                   DS_CHECKPOINT_VERSION);
+    for (size_t q = 0; q < NFIELDS; q++) {
+        const field *fd = &fields[q];
+        for (size_t e = 0; e < fd->count; e++) {
+            uint64_t v = 0;
+            get(&st, &v, 8);
+            if (!st.ok)
+                return say(msg, len, DS_ERR_FORMAT, "truncated (%llu bytes)",
+                           (unsigned long long)size);
+            if (!decode(fd, field_addr(fd, p, tmp), e, v))
+                return say(msg, len, DS_ERR_FORMAT, "damaged: field %s = %llu is out of range",
+                           fd->name, (unsigned long long)v);
+        }
+    }
+    uint64_t want = expected_size(p->n, tmp->pairs.L, p->delay.kind == DS_DELAY_MATRIX);
+    if (want != size)
+        return say(msg, len, DS_ERR_FORMAT,
+                   "truncated or damaged: %llu bytes where its header implies %llu",
+                   (unsigned long long)size, (unsigned long long)want);
+    if (!checksum_ok(f, size))
+        return say(msg, len, DS_ERR_FORMAT, "damaged: the checksum does not match");
+    if (fseek(f, (long)(CKPT_HEAD + 8 * scalar_words()), SEEK_SET) != 0)
+        return say(msg, len, DS_ERR_IO, "cannot seek");
+    return DS_OK;
+}
+
+/* The restored swarm from a checked header: the run recreated from its parameters (the delays
+ * sampled again, or the matrix read), then the table's swarm fields and the arrays. */
+static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size_t max_memory,
+                         ds_swarm **out, char *msg, size_t len) {
+    ds_status rc;
+    double *matrix = NULL;
+    ds_swarm *s = NULL;
+    stream st = {.f = f, .hash = 0, .ok = 1};
+    const ds_history_kind hk = p->history;
+    const size_t n = p->n;
+    p->max_memory = max_memory;
+    /* The ring is restored from the file, so the history rule only matters for its record. */
+    p->history = DS_HISTORY_CONSTANT;
+    if (p->delay.kind == DS_DELAY_MATRIX) {
+        /* The matrix is smaller than the file, whose length is checked: bounded by the limit. */
+        long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+        size_t limit = max_memory              ? max_memory
+                       : pages > 0 && page > 0 ? (size_t)pages * (size_t)page
+                                               : SIZE_MAX;
+        if (n * n > limit / sizeof *matrix)
+            return say(msg, len, DS_ERR_TOO_BIG, "the delay matrix alone exceeds the memory limit");
+        if (!(matrix = malloc(n * n * sizeof *matrix)))
+            return say(msg, len, DS_ERR_NOMEM, "out of memory");
+        get(&st, matrix, n * n * sizeof *matrix);
+        p->delay_matrix = matrix;
+    }
+    ds_param_id bad;
+    char why[300];
+    if (!st.ok) {
+        rc = say(msg, len, DS_ERR_IO, "read error");
         goto cleanup;
-    ds_params p = ds_params_default();
-    p.n = (size_t)get_u64(&st);
-    p.a = get_f64(&st);
-    p.delay.kind = (ds_delay_kind)get_u64(&st);
-    p.delay.mu = get_f64(&st);
-    p.delay.sigma = get_f64(&st);
-    p.delay.lower = get_f64(&st);
-    p.delay.upper = get_f64(&st);
-    p.allow_asymmetric = (int)get_u64(&st);
-    p.dt = get_f64(&st);
-    p.seed = get_u64(&st);
-    p.delay_seed = get_u64(&st);
-    p.box = get_f64(&st);
-    ds_history_kind hk = (ds_history_kind)get_u64(&st);
-    p.window_t1 = get_f64(&st);
-    p.window_t2 = get_f64(&st);
-    p.threads = (int)get_u64(&st);
-    p.max_memory = (size_t)get_u64(&st);
-    uint64_t has_matrix = get_u64(&st);
-    if (!st.ok || p.n < 2 || p.n > UINT32_MAX || has_matrix > 1)
+    }
+    if (ds_params_check_field(p, &bad, why, sizeof why) != DS_OK) {
+        rc = say(msg, len, DS_ERR_FORMAT, "damaged: parameter %s: %s", ds_param_name(bad), why);
         goto cleanup;
-    if (has_matrix) {
-        if (p.n > 100000) /* a corrupt header must not trigger a huge allocation */
-            goto cleanup;
-        matrix = malloc(p.n * p.n * sizeof *matrix);
-        if (!matrix) {
-            rc = DS_ERR_NOMEM;
+    }
+    if ((rc = ds_swarm_create(p, &s)) != DS_OK) {
+        say(msg, len, rc, "cannot recreate the run: %s", ds_strerror(rc));
+        goto cleanup;
+    }
+    for (size_t q = 0; q < NFIELDS; q++) {
+        const field *fd = &fields[q];
+        if (fd->in != IN_SWARM)
+            continue;
+        size_t bytes = fd->count * (fd->type == T_F64 || fd->type == T_U64 ? 8
+                                    : fd->type == T_SIZE                   ? sizeof(size_t)
+                                                                           : sizeof(int));
+        const unsigned char *src = (const unsigned char *)tmp + fd->off;
+        unsigned char *dst = (unsigned char *)s + fd->off;
+        if (!fd->verify)
+            memcpy(dst, src, bytes);
+        else if (memcmp(dst, src, bytes) != 0) {
+            rc = say(msg, len, DS_ERR_FORMAT, "damaged: field %s differs from the run's", fd->name);
             goto cleanup;
         }
-        get(&st, matrix, p.n * p.n * sizeof *matrix);
-        p.delay_matrix = matrix;
     }
-    /* The ring is restored from the file, so the history rule only matters for its record. */
-    p.history = DS_HISTORY_CONSTANT;
-    if (!st.ok || ds_params_check(&p, NULL, 0) != DS_OK)
-        goto cleanup;
-    rc = ds_swarm_create(&p, &s);
-    if (rc != DS_OK)
-        goto cleanup;
-    rc = DS_ERR_FORMAT;
     s->p.history = hk;
-    const size_t n = s->n, L = s->pairs.L;
-    if (get_u64(&st) != L)
+    /* An automatic window is resolved again from the next t_end (delayswarm.h). */
+    s->window_pending = s->window_resolved && s->p.window_t1 < 0.0;
+    for (int a = 1; a < NARRAYS; a++) { /* the matrix (a = 0) was read above */
+        int overflow = 0;
+        uint64_t cnt = array_len(a, n, s->pairs.L, 0, &overflow);
+        double *arr;
+        memcpy(&arr, (unsigned char *)s + arrays[a].off, sizeof arr);
+        get(&st, arr, (size_t)cnt * sizeof(double));
+    }
+    if (!st.ok) {
+        rc = say(msg, len, DS_ERR_IO, "read error");
         goto cleanup;
-    s->k = get_u64(&st);
-    s->stop = (ds_stop_reason)get_u64(&st);
-    get(&st, s->r, n * 2 * sizeof(double));
-    get(&st, s->v, n * 2 * sizeof(double));
-    get(&st, s->D, n * 2 * sizeof(double));
-    get(&st, s->hist, n * 4 * L * sizeof(double));
-    s->window_resolved = (int)get_u64(&st);
-    s->w1 = get_f64(&st);
-    s->w2 = get_f64(&st);
-    s->have_prev = (int)get_u64(&st);
-    s->prev_t = get_f64(&st);
-    get(&st, s->prev, sizeof s->prev);
-    get(&st, s->integral, sizeof s->integral);
-    s->covered = get_f64(&st);
-    s->samples = (size_t)get_u64(&st);
-    uint64_t expect = st.hash, sum = get_u64(&st);
-    char extra;
-    if (!st.ok || sum != expect || fread(&extra, 1, 1, st.f) != 0)
-        goto cleanup;
+    }
     *out = s;
     s = NULL;
     rc = DS_OK;
 cleanup:
-    fclose(st.f);
     ds_swarm_free(s);
     free(matrix);
     return rc;
+}
+
+ds_status ds_swarm_checkpoint_read(const char *path, size_t max_memory, ds_swarm **out, char *msg,
+                                   size_t msg_len) {
+    if (msg && msg_len)
+        msg[0] = '\0';
+    if (!path || !out)
+        return say(msg, msg_len, DS_ERR_INVALID, "no file given");
+    *out = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return say(msg, msg_len, DS_ERR_IO, "cannot open it");
+    ds_params p = ds_params_default();
+    struct ds_swarm tmp;
+    memset(&tmp, 0, sizeof tmp);
+    ds_status rc = read_header(f, &p, &tmp, msg, msg_len);
+    if (rc == DS_OK)
+        rc = restore(f, &p, &tmp, max_memory, out, msg, msg_len);
+    fclose(f);
+    return rc;
+}
+
+ds_status ds_swarm_checkpoint_load_limited(const char *path, size_t max_memory, ds_swarm **out) {
+    return ds_swarm_checkpoint_read(path, max_memory, out, NULL, 0);
+}
+
+ds_status ds_swarm_checkpoint_load(const char *path, ds_swarm **out) {
+    return ds_swarm_checkpoint_read(path, 0, out, NULL, 0);
 }
 
 struct ds_history {

@@ -155,6 +155,8 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
     ds_status st = DS_ERR_NOMEM;
     double smax = 0.0;
     memset(pp, 0, sizeof *pp);
+    if (n < 2 || n > UINT32_MAX || !(dt > 0.0)) /* agents are uint32 in the short-pair lists */
+        return DS_ERR_INVALID;
     pp->n = n;
     pp->npad = pad8(n);
     pp->npairs = n * (n - 1) / 2;
@@ -172,7 +174,8 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
     pp->row_start[n] = p;
     /* Sampling a delay costs far more than a pair-step (about 0.3 us), so rows are filled in
      * parallel; each stencil depends only on its pair. */
-#pragma omp parallel for schedule(dynamic, 16) reduction(max : smax)
+    int bad = 0; /* a NaN or negative stencil, which the maximum would not show */
+#pragma omp parallel for schedule(dynamic, 16) reduction(max : smax) reduction(| : bad)
     for (size_t j = 0; j < n; j++) {
         double r = 0.0;
         for (size_t i = j + 1, q = pp->row_start[j]; i < n; i++, q++) {
@@ -180,13 +183,22 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
             r += t;
             pp->s[q] = t / dt;
             smax = pp->s[q] > smax ? pp->s[q] : smax;
+            bad |= !(pp->s[q] >= 0.0);
             if (!symmetric) {
                 pp->s_t[q] = tau(ctx, j, i) / dt;
                 smax = pp->s_t[q] > smax ? pp->s_t[q] : smax;
+                bad |= !(pp->s_t[q] >= 0.0);
             }
         }
         if (rowsum)
             rowsum[j] = r;
+    }
+    /* Every stencil converts its s = tau/dt to int32 (here, in build_short and in the kernels),
+     * defined only below 2^31; the callers' checks keep delays under 1e9 steps, and this keeps
+     * a delay function that breaks that promise (or returns NaN) from undefined behaviour. */
+    if (bad || !(smax <= (double)(INT32_MAX - 4 - DS__BLOCK))) {
+        st = DS_ERR_INVALID;
+        goto cleanup;
     }
     pp->L = (size_t)(int32_t)smax + 3 + DS__BLOCK;
     if ((st = build_short(pp)) != DS_OK)

@@ -76,6 +76,9 @@ static double tau_bound(const ds_params *p) {
 size_t ds_params_memory_estimate(const ds_params *p) {
     if (!p || p->n < 2 || !(p->dt > 0.0))
         return 0;
+    /* More agents than the model allows, or a matrix too big to scan: saturated, not wrapped. */
+    if (p->n > UINT32_MAX)
+        return SIZE_MAX;
     double n = (double)p->n;
     double L = floor(tau_bound(p) / p->dt) + 3.0 + DS__BLOCK;
     int sym = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
@@ -106,7 +109,9 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     if (p->delay.kind == DS_DELAY_MATRIX)
         bytes += n * n * sizeof(double);
     bytes += sizeof(struct ds_swarm) + 4096.0;
-    return bytes >= (double)SIZE_MAX ? SIZE_MAX : (size_t)bytes;
+    /* Saturates (NaN from parameters that fail ds_params_check included), so that the
+     * conversion is defined: (double)SIZE_MAX is 2^64, and anything below it converts. */
+    return !(bytes < (double)SIZE_MAX) ? SIZE_MAX : (size_t)bytes;
 }
 
 static size_t physical_memory(void) {
@@ -319,6 +324,7 @@ static void window_resolve(ds_swarm *s, double t1, double t2) {
     s->w1 = t1;
     s->w2 = t2;
     s->window_resolved = 1;
+    s->window_pending = 0;
 }
 
 /* Accumulates the trapezoid integral of the observables over the window, segment by segment. */
@@ -349,6 +355,50 @@ static void window_update(ds_swarm *s) {
     memcpy(s->prev, o, sizeof o);
     s->prev_t = t;
     s->have_prev = 1;
+}
+
+/*
+ * A new window [t1, t2] from the current step on. The same window as now keeps what has been
+ * accumulated. Another one starts afresh, which gives the bits of a run that had it from the
+ * start only if nothing before now falls inside it: samples before t1 - 2 dt are never used
+ * (window_update), and the segment ending now contributes nothing when now <= t1. Refused
+ * (DS_ERR_INVALID) when t1 is before now, since those samples are gone.
+ */
+static ds_status window_change(ds_swarm *s, double t1, double t2) {
+    if (s->window_resolved && t1 == s->w1 && t2 == s->w2) {
+        s->window_pending = 0;
+        return DS_OK;
+    }
+    if (t1 < ds_swarm_time(s))
+        return DS_ERR_INVALID;
+    window_resolve(s, t1, t2);
+    memset(s->integral, 0, sizeof s->integral);
+    s->covered = 0.0;
+    s->samples = 0;
+    s->have_prev = 0;
+    window_update(s); /* the sample now, if the window needs it */
+    return DS_OK;
+}
+
+ds_status ds_swarm_set_window(ds_swarm *s, double t1, double t2) {
+    if (!s || isnan(t1) || isnan(t2))
+        return DS_ERR_INVALID;
+    if (s->stop == DS_STOP_DIVERGED)
+        return DS_ERR_STATE;
+    if (t1 < 0.0 && t2 < 0.0) {
+        /* Automatic: resolved by the next ds_swarm_integrate from its t_end. */
+        s->p.window_t1 = s->p.window_t2 = -1.0;
+        s->window_pending = 1;
+        return DS_OK;
+    }
+    if (!(t1 >= 0.0 && t1 <= t2 && isfinite(t2)))
+        return DS_ERR_INVALID;
+    ds_status st = window_change(s, t1, t2);
+    if (st == DS_OK) {
+        s->p.window_t1 = t1;
+        s->p.window_t2 = t2;
+    }
+    return st;
 }
 
 static void fill_history(ds_swarm *s, const ds_params *p) {
@@ -384,7 +434,8 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     if (ds_params_check(p, NULL, 0) != DS_OK)
         goto cleanup;
     size_t limit = p->max_memory ? p->max_memory : physical_memory();
-    if (ds_params_memory_estimate(p) > limit) {
+    size_t need = ds_params_memory_estimate(p);
+    if (need > limit || need == SIZE_MAX) { /* SIZE_MAX: saturated, not a real size */
         st = DS_ERR_TOO_BIG;
         goto cleanup;
     }
@@ -416,9 +467,16 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
         goto cleanup;
     if ((st = ds__pairs_init(&s->pairs, n, p->dt, symmetric, tau_of, &tc, rowsum)) != DS_OK)
         goto cleanup;
-    st = DS_ERR_NOMEM;
     s->block_k = UINT64_MAX;
     const size_t L = s->pairs.L;
+    /* The ring's n * 4L doubles: the estimate bounded it already, checked here so that no
+     * limit (max_memory = SIZE_MAX) lets the size wrap. */
+    size_t ring;
+    if (__builtin_mul_overflow(n, 4 * L, &ring) || ring > (SIZE_MAX - 64) / sizeof(double)) {
+        st = DS_ERR_TOO_BIG;
+        goto cleanup;
+    }
+    st = DS_ERR_NOMEM;
     /* 8 doubles of slack: the AVX-512 kernel's masked loads span past the last agent's ring
      * (the masked lanes are never read, but a checker may count the whole vector). */
     s->hist = calloc(n * 4 * L + 8, sizeof *s->hist);
@@ -567,16 +625,21 @@ ds_status ds_swarm_step(ds_swarm *s) {
 
 ds_status ds_swarm_integrate(ds_swarm *s, double t_end, ds_step_fn on_step, void *ctx,
                              ds_stop_reason *reason) {
+    /* Compared in floating point before the conversion, which would be undefined for an
+     * absurd ratio; DS_MAX_STEPS converts exactly. */
     if (!s || !isfinite(t_end) || t_end < 0.0 || !(floor(t_end / s->p.dt + 0.5) <= DS_MAX_STEPS))
         return DS_ERR_INVALID;
     if (s->stop == DS_STOP_DIVERGED)
         return DS_ERR_STATE;
-    if (!s->window_resolved) {
-        window_resolve(s, 0.8 * t_end, t_end);
-        if (s->k == 0)
-            window_update(s);
-    }
     const uint64_t k_end = (uint64_t)floor(t_end / s->p.dt + 0.5);
+    if (k_end < s->k)
+        return DS_ERR_INVALID; /* t_end lies before now by more than dt / 2 */
+    if (!s->window_resolved || s->window_pending) {
+        /* The automatic window; refused, with nothing changed, when it starts before now. */
+        ds_status st = window_change(s, 0.8 * t_end, t_end);
+        if (st != DS_OK)
+            return st;
+    }
     s->stop = DS_STOP_NONE;
     while (s->k < k_end) {
         ds_status st = ds_swarm_step(s);

@@ -24,7 +24,8 @@ struct ds_swarm {
     uint64_t block_k; /* start kb of the block in pairs.block (indices kb+1 ..), or UINT64_MAX */
     ds_stop_reason stop;
     /* window averages */
-    int window_resolved;
+    int window_resolved; /* w1, w2 hold a window */
+    int window_pending;  /* automatic: re-resolved from the next ds_swarm_integrate's t_end */
     double w1, w2;
     int have_prev;
     double prev_t, prev[NOBS];
