@@ -1,0 +1,470 @@
+/*
+ * test_cli_options.c - the option tables and their parser (cli/options.c): every kind, every
+ * range edge, the number rules (table-driven good and bad inputs with the exact message), help
+ * generated with every option, unknown options, missing values, file collisions, and the
+ * tables of every converted command (no duplicate names or letters, help for each).
+ */
+#include "options.h"
+#include "testutil.h"
+#include "util.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Runs cli_parse_value with stderr captured into msg (the one line, without its newline). */
+static int value_msg(const cli_option *o, const char *text, void *base, char *msg, size_t cap) {
+    char path[600];
+    snprintf(path, sizeof path, "%s/stderr", tu_tmpdir());
+    fflush(stderr);
+    FILE *saved = fopen("/dev/null", "r");
+    int fd = dup(2);
+    FILE *f = freopen(path, "w", stderr);
+    int rc = cli_parse_value(o, text, base);
+    fflush(stderr);
+    dup2(fd, 2);
+    close(fd);
+    (void)f;
+    if (saved)
+        fclose(saved);
+    msg[0] = '\0';
+    FILE *r = fopen(path, "r");
+    if (r) {
+        if (!fgets(msg, (int)cap, r))
+            msg[0] = '\0';
+        fclose(r);
+    }
+    msg[strcspn(msg, "\n")] = '\0';
+    return rc;
+}
+
+typedef struct {
+    double d;
+    size_t z;
+    uint64_t u;
+    int i, flag, choice, w, h, given;
+    size_t mem;
+    double *vals;
+    size_t nvals;
+    double p1, p2;
+    const char *in, *out;
+} target;
+
+#define T(field) offsetof(target, field)
+static const char *const colours[] = {"red", "green", "blue", NULL};
+static const int colour_values[] = {10, 20, 30};
+
+static const cli_option o_real = {.name = "real",
+                                  .kind = CLI_DOUBLE,
+                                  .range = CLI_GE(0),
+                                  .off = T(d),
+                                  .given = CLI_GIVEN(target, given)};
+static const cli_option o_inf = {
+    .name = "upper", .kind = CLI_DOUBLE, .range = CLI_GE_INF(0), .off = T(d)};
+static const cli_option o_open = {
+    .name = "frac", .kind = CLI_DOUBLE, .range = CLI_GT_LE(0, 1), .off = T(d)};
+static const cli_option o_size = {
+    .name = "count", .kind = CLI_SIZE, .range = CLI_BETWEEN(2, 1e9), .off = T(z)};
+static const cli_option o_u64 = {.name = "seed", .kind = CLI_U64, .off = T(u)};
+static const cli_option o_int = {
+    .name = "threads", .kind = CLI_INT, .range = CLI_BETWEEN(0, 1024), .off = T(i)};
+static const cli_option o_sint = {.name = "shift", .kind = CLI_INT, .off = T(i)};
+static const cli_option o_mem = {
+    .name = "max-memory", .kind = CLI_MEMORY, .range = CLI_GT(0), .off = T(mem)};
+static const cli_option o_choice = {.name = "colour",
+                                    .kind = CLI_CHOICE,
+                                    .off = T(choice),
+                                    .choices = colours,
+                                    .choice_values = colour_values};
+static const cli_option o_vals = {
+    .name = "sigma", .kind = CLI_VALUES, .range = CLI_GE(0), .off = T(vals), .off2 = T(nvals)};
+static const cli_option o_pair = {
+    .name = "window", .kind = CLI_PAIR, .range = CLI_GE(0), .off = T(p1), .off2 = T(p2)};
+static const cli_option o_geo = {.name = "size",
+                                 .kind = CLI_GEOMETRY,
+                                 .range = CLI_BETWEEN(64, 16384),
+                                 .off = T(w),
+                                 .off2 = T(h)};
+static const cli_option o_out = {
+    .name = "plot", .kind = CLI_OUTPUT, .off = T(out), .ext = ".png .svg .pdf"};
+static const cli_option o_h5 = {.name = "output", .kind = CLI_OUTPUT, .off = T(out), .ext = ".h5"};
+
+typedef struct {
+    const cli_option *o;
+    const char *text;
+    const char *msg; /* NULL: accepted */
+} vcase;
+
+static const vcase cases[] = {
+    /* real numbers: the grammar */
+    {&o_real, "2.5", NULL},
+    {&o_real, "+3", NULL},
+    {&o_real, "1e3", NULL},
+    {&o_real, ".5", NULL},
+    {&o_real, "5.", NULL},
+    {&o_real, "-0", NULL},
+    {&o_real, "", "delayswarm: --real: expected a number, got an empty value"},
+    {&o_real, "0x10", "delayswarm: --real: '0x10' is not a decimal number"},
+    {&o_real, " 3", "delayswarm: --real: ' 3' is not a decimal number"},
+    {&o_real, "3 ", "delayswarm: --real: '3 ' is not a decimal number"},
+    {&o_real, "1e", "delayswarm: --real: '1e' is not a decimal number"},
+    {&o_real, "1,5", "delayswarm: --real: '1,5' is not a decimal number"},
+    {&o_real, "nan", "delayswarm: --real: 'nan' is not a finite number"},
+    {&o_real, "inf", "delayswarm: --real: 'inf' is not a finite number"},
+    {&o_real, "1e309", "delayswarm: --real: '1e309' is too large for a double"},
+    {&o_real, "1e-400", "delayswarm: --real: '1e-400' is too small for a double (underflow)"},
+    {&o_real, "1e-310", "delayswarm: --real: '1e-310' is too small for a double (underflow)"},
+    {&o_real, "0e-400", NULL}, /* zero written small is zero, not an underflow */
+    {&o_real, "-1", "delayswarm: --real: must be >= 0, got -1"},
+    {&o_inf, "inf", NULL},
+    {&o_inf, "+inf", NULL},
+    {&o_inf, "Infinity", "delayswarm: --upper: 'Infinity' is not a finite number"},
+    {&o_inf, "1e309", "delayswarm: --upper: '1e309' is too large for a double"},
+    {&o_inf, "-inf", "delayswarm: --upper: must be >= 0, got -inf"},
+    /* open and closed ends */
+    {&o_open, "1", NULL},
+    {&o_open, "1e-300", NULL},
+    {&o_open, "0", "delayswarm: --frac: must be in (0, 1], got 0"},
+    {&o_open, "1.0000001", "delayswarm: --frac: must be in (0, 1], got 1.0000001"},
+    /* whole numbers */
+    {&o_size, "2", NULL},
+    {&o_size, "+3", NULL},
+    {&o_size, "1000000000", NULL},
+    {&o_size, "1", "delayswarm: --count: must be in [2, 1000000000], got 1"},
+    {&o_size, "1000000001", "delayswarm: --count: must be in [2, 1000000000], got 1000000001"},
+    {&o_size, "9223372036854775808",
+     "delayswarm: --count: must be in [2, 1000000000], got 9223372036854775808"},
+    {&o_size, "-3", "delayswarm: --count: must be in [2, 1000000000], got -3"},
+    {&o_size, "1e3", "delayswarm: --count: '1e3' is not a whole number"},
+    {&o_size, "0x10", "delayswarm: --count: '0x10' is not a whole number"},
+    {&o_size, "2.0", "delayswarm: --count: '2.0' is not a whole number"},
+    {&o_size, " 3", "delayswarm: --count: ' 3' is not a whole number"},
+    {&o_size, "+", "delayswarm: --count: '+' is not a whole number"},
+    {&o_size, "", "delayswarm: --count: expected a whole number, got an empty value"},
+    {&o_u64, "18446744073709551615", NULL},
+    {&o_u64, "+0", NULL},
+    {&o_u64, "18446744073709551616",
+     "delayswarm: --seed: '18446744073709551616' does not fit in 64 bits"},
+    {&o_u64, "-1", "delayswarm: --seed: must be >= 0, got -1"},
+    {&o_u64, "-0", NULL},
+    {&o_int, "1024", NULL},
+    {&o_int, "1025", "delayswarm: --threads: must be in [0, 1024], got 1025"},
+    {&o_int, "-1", "delayswarm: --threads: must be in [0, 1024], got -1"},
+    {&o_sint, "-2147483648", NULL},
+    {&o_sint, "2147483648", "delayswarm: --shift: '2147483648' is too large"},
+    {&o_sint, "9223372036854775808", "delayswarm: --shift: '9223372036854775808' is too large"},
+    /* memory */
+    {&o_mem, "0.5", NULL},
+    {&o_mem, "0", "delayswarm: --max-memory: must be > 0, got 0"},
+    {&o_mem, "1e-12", "delayswarm: --max-memory: 1e-12 GB is less than one byte"},
+    {&o_mem, "1e300", "delayswarm: --max-memory: '1e300' GB is too large"},
+    /* choices, lists, pairs, geometry, files */
+    {&o_choice, "green", NULL},
+    {&o_choice, "Green", "delayswarm: --colour: expected red, green or blue, got 'Green'"},
+    {&o_vals, "0,0.1,0.2", NULL},
+    {&o_vals, "0:1:5", NULL},
+    {&o_vals, "0,-1", "delayswarm: --sigma: must be >= 0, got -1"},
+    {&o_vals, "0,0x1", "delayswarm: --sigma: '0x1' is not a decimal number"},
+    {&o_pair, "5:10", NULL},
+    {&o_pair, "-1:5", "delayswarm: --window: must be >= 0, got -1"},
+    {&o_pair, "5:1", "delayswarm: --window: the first value (5) exceeds the second (1)"},
+    {&o_pair, "5", "delayswarm: --window: expected T1:T2, got '5'"},
+    {&o_geo, "800x600", NULL},
+    {&o_geo, "63x600", "delayswarm: --size: must be between 64 and 16384, got 63"},
+    {&o_geo, "0x10x10", "delayswarm: --size: expected WxH in pixels, got '0x10x10'"},
+    {&o_geo, "+800x600", "delayswarm: --size: expected WxH in pixels, got '+800x600'"},
+    {&o_out, "fig.SVG", NULL},
+    {&o_out, "fig.gif",
+     "delayswarm: --plot: 'fig.gif': the format is taken from the extension: .png, .svg, .pdf"},
+    {&o_h5, "x.csv", "delayswarm: --output: 'x.csv': the file name must end in .h5"},
+    {&o_h5, "", "delayswarm: --output: expected a file name, got an empty value"},
+};
+
+static void test_values(void) {
+    for (size_t q = 0; q < CLI_COUNT(cases); q++) {
+        target t;
+        memset(&t, 0, sizeof t);
+        char msg[512];
+        int rc = value_msg(cases[q].o, cases[q].text, &t, msg, sizeof msg);
+        char name[200];
+        snprintf(name, sizeof name, "--%s '%s' %s", cases[q].o->name, cases[q].text,
+                 cases[q].msg ? "refused" : "accepted");
+        if (cases[q].msg)
+            tu_check(rc == DS_EXIT_USAGE && !strcmp(msg, cases[q].msg), name, "rc %d, '%s'", rc,
+                     msg);
+        else
+            tu_check(rc == 0 && msg[0] == '\0', name, "rc %d, '%s'", rc, msg);
+        free(t.vals);
+    }
+}
+
+/* The values stored, not only the verdicts. */
+static void test_stored(void) {
+    target t;
+    memset(&t, 0, sizeof t);
+    char msg[256];
+    value_msg(&o_real, "+3", &t, msg, sizeof msg);
+    tu_check(t.d == 3.0 && t.given == 1, "'+3' stores 3 and sets given", "%g %d", t.d, t.given);
+    value_msg(&o_size, "+3", &t, msg, sizeof msg);
+    tu_check(t.z == 3, "'+3' as a count is 3 too", "%zu", t.z);
+    value_msg(&o_inf, "inf", &t, msg, sizeof msg);
+    tu_check(isinf(t.d) && t.d > 0, "inf stored as +infinity", "%g", t.d);
+    value_msg(&o_choice, "blue", &t, msg, sizeof msg);
+    tu_check(t.choice == 30, "a choice stores its value", "%d", t.choice);
+    value_msg(&o_mem, "0.5", &t, msg, sizeof msg);
+    tu_check(t.mem == 536870912u, "0.5 GB = 2^29 bytes", "%zu", t.mem);
+    value_msg(&o_vals, "1:2:3", &t, msg, sizeof msg);
+    tu_check(t.nvals == 3 && t.vals[0] == 1.0 && t.vals[1] == 1.5 && t.vals[2] == 2.0,
+             "a range A:B:n", "%zu", t.nvals);
+    value_msg(&o_vals, "7", &t, msg, sizeof msg); /* the second list frees the first */
+    tu_check(t.nvals == 1 && t.vals[0] == 7.0, "a list given twice keeps the last", "%zu", t.nvals);
+    free(t.vals);
+    value_msg(&o_pair, "2:4", &t, msg, sizeof msg);
+    value_msg(&o_geo, "640X480", &t, msg, sizeof msg);
+    tu_check(t.p1 == 2.0 && t.p2 == 4.0 && t.w == 640 && t.h == 480, "pair and geometry",
+             "%g %g %d %d", t.p1, t.p2, t.w, t.h);
+    value_msg(&o_sint, "-7", &t, msg, sizeof msg);
+    tu_check(t.i == -7, "a signed int", "%d", t.i);
+}
+
+/* ---------------------------------------------------------------- whole command lines */
+
+static const cli_option own_opts[] = {
+    {.name = "count",
+     .letter = 'c',
+     .kind = CLI_SIZE,
+     .range = CLI_BETWEEN(1, 9),
+     .off = T(z),
+     .metavar = "K",
+     .help = "how many"},
+    {.name = "output", .kind = CLI_OUTPUT, .off = T(out), .metavar = "FILE", .help = "written"},
+    {.name = "input",
+     .kind = CLI_INPUT,
+     .off = T(in),
+     .metavar = "FILE",
+     .help = "read",
+     .may_rewrite = "output"},
+    {.name = "json", .kind = CLI_FLAG, .off = T(flag), .help = "JSON"},
+};
+static const cli_group own_group = {"own", own_opts, CLI_COUNT(own_opts)};
+/* The command replaces the model group's --agents help and range by its own -N. */
+static const cli_option repl_opts[] = {
+    {.name = "agents",
+     .letter = 'N',
+     .kind = CLI_SIZE,
+     .range = CLI_BETWEEN(2, 100),
+     .off = offsetof(cli_run_opts, p.n),
+     .given = CLI_GIVEN(cli_run_opts, n_given),
+     .metavar = "N",
+     .help = "replaced agents"},
+};
+static const cli_group repl_group = {"replaced", repl_opts, CLI_COUNT(repl_opts)};
+static const cli_use test_uses[] = {
+    {&cli_group_model, "agents,coupling,seed"},
+    {&cli_group_window, NULL},
+    {&repl_group, NULL},
+    {&own_group, NULL},
+};
+static const cli_command test_cmd = {.name = "testcmd",
+                                     .description = "A test command.",
+                                     .uses = test_uses,
+                                     .nuses = CLI_COUNT(test_uses),
+                                     .args_role = "input file"};
+
+static int parse_line(const char *line, cli_run_opts *r, target *t, cli_args *rest, char *msg,
+                      size_t cap) {
+    static char buf[2100];
+    static char *argv[64];
+    snprintf(buf, sizeof buf, "testcmd %s", line);
+    int argc = 0;
+    for (char *tok = strtok(buf, " "); tok && argc < 63; tok = strtok(NULL, " "))
+        argv[argc++] = tok;
+    argv[argc] = NULL;
+    cli_run_opts_default(r);
+    memset(t, 0, sizeof *t);
+    void *bases[] = {r, r, r, t};
+    char path[600];
+    snprintf(path, sizeof path, "%s/stderr", tu_tmpdir());
+    fflush(stderr);
+    int fd = dup(2);
+    FILE *f = freopen(path, "w", stderr);
+    (void)f;
+    int rc = cli_parse(&test_cmd, bases, argc, argv, rest);
+    fflush(stderr);
+    dup2(fd, 2);
+    close(fd);
+    msg[0] = '\0';
+    FILE *rd = fopen(path, "r");
+    if (rd) {
+        if (!fgets(msg, (int)cap, rd))
+            msg[0] = '\0';
+        fclose(rd);
+    }
+    msg[strcspn(msg, "\n")] = '\0';
+    return rc;
+}
+
+static void test_command_lines(void) {
+    cli_run_opts r;
+    target t;
+    cli_args rest;
+    char msg[512], line[2048];
+    const char *d = tu_tmpdir();
+    int rc = parse_line("-N 7 -a 1.5 -c 3 --json --ring-fraction 0.25 a b", &r, &t, &rest, msg,
+                        sizeof msg);
+    tu_check(rc == 0 && r.p.n == 7 && r.n_given && r.p.a == 1.5 && t.z == 3 && t.flag &&
+                 r.cp.ring_fraction == 0.25 && rest.nargs == 2 && !strcmp(rest.args[1], "b"),
+             "a command line: groups, own options, positional arguments", "rc %d %s", rc, msg);
+    rc = parse_line("-N 101", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --agents: must be in [2, 100], got 101"),
+             "a replaced option has the command's range", "%s", msg);
+    rc = parse_line("--mu 3", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --mu: unknown option (see delayswarm testcmd "
+                                     "--help)"),
+             "an option outside `only` is unknown", "%s", msg);
+    rc = parse_line("--bogus", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --bogus: unknown option (see delayswarm "
+                                     "testcmd --help)"),
+             "an unknown option", "%s", msg);
+    rc = parse_line("--ring-fraction", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --ring-fraction: needs a value"),
+             "a missing value", "%s", msg);
+    rc = parse_line("-c", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: -c: needs a value"), "a missing short value",
+             "%s", msg);
+    rc = parse_line("--alignment 1.01", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --alignment: must be in [0, 1], got 1.01"),
+             "--alignment in [0, 1]", "%s", msg);
+    rc = parse_line("--speed-tol -0.1", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --speed-tol: must be >= 0, got -0.1"),
+             "--speed-tol >= 0", "%s", msg);
+    rc = parse_line("--ring-fraction 0", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --ring-fraction: must be > 0, got 0"),
+             "--ring-fraction > 0", "%s", msg);
+    /* files: an output over a positional input, an input rewritten by its allowed output */
+    snprintf(line, sizeof line, "--output %s/x.h5 %s/x.h5", d, d);
+    rc = parse_line(line, &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && strstr(msg, "--output") && strstr(msg, "input file"),
+             "an output over a positional input refused", "%s", msg);
+    char ckpt[600];
+    snprintf(ckpt, sizeof ckpt, "%s/y.ckpt", d);
+    FILE *f = fopen(ckpt, "w");
+    if (f)
+        fclose(f);
+    snprintf(line, sizeof line, "--input %s --output %s", ckpt, ckpt);
+    rc = parse_line(line, &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 0, "an input its may_rewrite output replaces is allowed", "%s", msg);
+    snprintf(line, sizeof line, "--output /nonexistent/dir/x");
+    rc = parse_line(line, &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && strncmp(msg, "delayswarm: --output: cannot write", 34) == 0,
+             "an output that cannot be created", "%s", msg);
+}
+
+/* ---------------------------------------------------------------- help and the tables */
+
+typedef struct {
+    const char *help;
+    int missing;
+    char first_missing[96];
+} help_ctx;
+
+static int in_help(const cli_command *cmd, const char *title, const cli_option *o, void *vctx) {
+    (void)cmd;
+    help_ctx *c = vctx;
+    char want[90];
+    snprintf(want, sizeof want, "--%s", o->name);
+    if (!strstr(c->help, want) || !strstr(c->help, title) || !o->help) {
+        if (!c->missing++)
+            snprintf(c->first_missing, sizeof c->first_missing, "%s", want);
+    }
+    return 0;
+}
+
+typedef struct {
+    const cli_command *cmd;
+    char names[128][40];
+    char letters[128];
+    size_t n;
+    int dup;
+    char which[64];
+} dup_ctx;
+
+static int no_dup(const cli_command *cmd, const char *title, const cli_option *o, void *vctx) {
+    (void)title;
+    dup_ctx *c = vctx;
+    if (c->cmd != cmd) {
+        c->cmd = cmd;
+        c->n = 0;
+    }
+    for (size_t q = 0; q < c->n; q++)
+        if (!strcmp(c->names[q], o->name) || (o->letter && c->letters[q] == o->letter) ||
+            o->letter == 'h') {
+            c->dup++;
+            snprintf(c->which, sizeof c->which, "%s --%s", cmd->name, o->name);
+        }
+    if (c->n < 128) {
+        snprintf(c->names[c->n], sizeof c->names[0], "%s", o->name);
+        c->letters[c->n++] = o->letter;
+    }
+    return 0;
+}
+
+static void test_help(void) {
+    for (const cli_command *const *c = cli_commands; *c; c++) {
+        char *buf = NULL;
+        size_t len = 0;
+        FILE *f = open_memstream(&buf, &len);
+        cli_print_help(*c, NULL, f);
+        fclose(f);
+        help_ctx hc = {buf, 0, ""};
+        cli_command_foreach(*c, in_help, &hc);
+        char name[128];
+        snprintf(name, sizeof name, "%s --help lists every option under its group", (*c)->name);
+        tu_check(hc.missing == 0 && strstr(buf, "--help") && strstr(buf, "exit codes"), name,
+                 "%d missing, first %s", hc.missing, hc.first_missing);
+        free(buf);
+    }
+    dup_ctx dc;
+    memset(&dc, 0, sizeof dc);
+    cli_foreach_option(no_dup, &dc);
+    tu_check(dc.dup == 0, "no command has two options of one name or letter", "%s", dc.which);
+    /* help text: defaults from the initial values, aligned, continuation lines indented */
+    cli_run_opts r;
+    target t;
+    cli_run_opts_default(&r);
+    memset(&t, 0, sizeof t);
+    t.z = 4;
+    void *bases[] = {&r, &r, &r, &t};
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    cli_print_help(&test_cmd, bases, f);
+    fclose(f);
+    tu_check(strstr(buf, "  -c, --count K          how many (default 4)\n") &&
+                 strstr(buf, "      --window T1:T2     averaging window of <dr> (default last "
+                             "20% of the run)\n") &&
+                 strstr(buf, "replaced:\n  -N, --agents N         replaced agents (default 50)") &&
+                 !strstr(buf, "--mu"),
+             "generated help: defaults, alignment, replacement, only", "%s", buf);
+    free(buf);
+}
+
+static void test_param_ids(void) {
+    for (int id = DS_PARAM_N; id < DS_PARAM_COUNT; id++) {
+        char name[64];
+        snprintf(name, sizeof name, "parameter %s has an option", ds_param_name((ds_param_id)id));
+        tu_check(cli_param_option((ds_param_id)id) != NULL, name, "%d", id);
+    }
+    tu_check(cli_param_option(DS_PARAM_NONE) == NULL, "no option for DS_PARAM_NONE", "%s", "");
+}
+
+int main(void) {
+    test_values();
+    test_stored();
+    test_command_lines();
+    test_help();
+    test_param_ids();
+    return tu_finish();
+}
