@@ -25,7 +25,9 @@ awk -F, '$1 == "rotating-down" { n++ } END { exit !(n == 1) }' "$tmp/c.csv" &&
 "$CLI" sweep -N 50 --sigma 0,0.2 -R 1 --t-end 20 --output "$tmp/s.h5" --plot-dir "$tmp/plots" \
   --continuation "$tmp/c.csv" --quiet 2>"$tmp/err" && [ -s "$tmp/plots/fig2a.png" ] &&
   ok "continuation curves drawn in Fig. 2a" || bad "overlay" "$(cat "$tmp/err")"
-for args in "--sigma 0,-1" "--start sideways" "--t-step 0" "--coupling 0" "--window-fraction 2" "--bogus"; do
+for args in "--sigma 0,-1" "--start sideways" "--t-step 0" "--coupling 0" "--window-fraction 2" "--bogus" \
+  "--agents 9223372036854775808 --sigma 0,0.1 --t-step 0.05" "--t-step 0.004" "--dt 0x1" \
+  "--agents 1" "--mu 1e19"; do
   "$CLI" continue $args --quiet >/dev/null 2>"$tmp/err"
   r=$?
   opt=${args%% *}

@@ -125,6 +125,56 @@ expect_usage "unreadable checkpoint" --restart --restart "$tmp/junk.ckpt"
 expect_usage "missing checkpoint" --restart --restart "$tmp/none.ckpt"
 expect_usage "restart to a time before the checkpoint" --t-end --restart "$tmp/c.ckpt" --t-end 1
 
+# Issue 16: numbers, zero-step runs, thresholds, limits, collisions (exit 2, one line, the option).
+expect_usage "t-end beyond 2^52 steps" --t-end --t-end 1e308
+expect_usage "dt longer than the run" --t-end --dt 5 --t-end 1
+expect_usage "absurd delay blamed on mu" --mu --mu 1e19 --t-end 1
+expect_usage "N beyond its range" --agents -N 9223372036854775808 --t-end 1
+expect_usage "hex number" --coupling -a 0x10 --t-end 1
+expect_usage "padded number" --agents -N " 3" --t-end 1
+expect_usage "underflow" --dt --dt 1e-400 --t-end 1
+expect_usage "ring-fraction 0" --ring-fraction --ring-fraction 0 --t-end 1
+expect_usage "speed-tol < 0" --speed-tol --speed-tol -1 --t-end 1
+expect_usage "alignment > 1" --alignment --alignment 1.5 --t-end 1
+expect_usage "max-memory below one byte" --max-memory --max-memory 1e-12 --t-end 1
+expect_usage "output = checkpoint" --output --output "$tmp/x.h5" --checkpoint "$tmp/x.h5" --t-end 1
+expect_usage "output = final" --output --output "$tmp/x.h5" --final "$tmp/x.h5" --t-end 1
+printf '0.1,0.2\n0.3,0.4\n' >"$tmp/in.csv"
+expect_usage "final over initial" --initial --initial "$tmp/in.csv" --final "$tmp/in.csv" --t-end 1
+cmp -s "$tmp/in.csv" <(printf '0.1,0.2\n0.3,0.4\n') && ok "the input is untouched" || bad "input" "overwritten"
+"$CLI" simulate -N +3 --t-end 0.1 --quiet 2>"$tmp/err" && ok "'+3' accepted as 3" || bad "+3" "$(cat "$tmp/err")"
+
+# --restart F --checkpoint F: allowed (read first, replaced atomically), and continues correctly.
+"$CLI" simulate -N 10 --t-end 2 --checkpoint "$tmp/rc.ckpt" --quiet &&
+  "$CLI" simulate --restart "$tmp/rc.ckpt" --checkpoint "$tmp/rc.ckpt" --t-end 4 --quiet &&
+  "$CLI" simulate --restart "$tmp/rc.ckpt" --t-end 5 --final "$tmp/rc1.csv" --quiet &&
+  "$CLI" simulate -N 10 --t-end 5 --final "$tmp/rc2.csv" --quiet && cmp -s "$tmp/rc1.csv" "$tmp/rc2.csv" &&
+  ok "restart and checkpoint in one file" || bad "restart = checkpoint" "$(ls "$tmp")"
+
+# Divergence with --every dividing the divergence step and with --plot: the divergence message,
+# exit 1, the summary's final time is the divergence time.
+"$CLI" simulate -N 5 -a 1e8 --dt 0.5 --t-end 100 --every 1 --json --quiet --output "$tmp/d1.h5" \
+  --plot "$tmp/d1.png" >"$tmp/j" 2>"$tmp/err"
+rc=$?
+tdiv=$(sed -n 's/.*"final_time":\([^,]*\),.*/\1/p' "$tmp/j")
+th5=$(h5dump -a /summary/final_time "$tmp/d1.h5" 2>/dev/null | sed -n 's/^ *(0): *//p')
+[ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q diverged "$tmp/err" && [ ! -e "$tmp/d1.png" ] &&
+  [ -n "$tdiv" ] && awk -v a="$tdiv" -v b="$th5" 'BEGIN { exit !(a == b) }' &&
+  ok "divergence with --every 1 and --plot: message, exit 1, summary time $th5" ||
+  bad "divergence summary" "rc=$rc json=$tdiv h5=$th5 $(cat "$tmp/err")"
+
+# Signals at fixed points (DS_TEST_SIGNAL_AT): after set-up and at step 100; exit 1, one line,
+# nothing under the output names, no temporary file.
+for point in setup step:100; do
+  rm -f "$tmp"/sig*
+  DS_TEST_SIGNAL_AT=$point "$CLI" simulate -N 20 --t-end 50 --quiet --output "$tmp/sig.h5" \
+    --final "$tmp/sig.csv" 2>"$tmp/err"
+  rc=$?
+  [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q interrupted "$tmp/err" &&
+    ! ls "$tmp"/sig* >/dev/null 2>&1 && ok "SIGINT at $point: exit 1, no file" ||
+    bad "signal at $point" "rc=$rc $(cat "$tmp/err"; ls "$tmp")"
+done
+
 "$CLI" --help >/dev/null && "$CLI" simulate --help | grep -q -- --delay-seed && "$CLI" --version | grep -q delayswarm &&
   ok "--help, simulate --help, --version" || bad "help" "failed"
 "$CLI" frobnicate >/dev/null 2>&1
