@@ -87,6 +87,216 @@ DS_API ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *s
 /* Fig. 2b: P(ring | sigma) with 95% Wilson intervals. */
 DS_API ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot *sp);
 
+/* ---------------------------------------------------------------- the sweep engine */
+
+/*
+ * A sweep runs every combination of the axis values (N, a, mu, sigma) times R delay
+ * realisations. The plan: run k has point k / R and realisation r = k % R; points enumerate the
+ * axes with sigma fastest, then mu, a, N; realisation r uses delay seed delay_seed + r at every
+ * point; the initial condition is that of `seed` (or seed + k with per_run_initial). Every run is
+ * a pure function of its parameters and seeds: a sweep's run is bit for bit the ds_swarm run of
+ * the same ds_params, whatever the threads, shards or MPI ranks.
+ *
+ * The signature (16 hex digits) is a hash of a canonical binary serialisation of every resolved
+ * parameter, field by field in the order of ds_sweep_param (each axis value, R, dt, t_end, the
+ * window, box, delay bounds, both seeds, the initial mode, the classification thresholds and
+ * DS_SWEEP_FORMAT_VERSION). The shard and max_memory are not in it: shards of one sweep merge.
+ * Results files (group /sweep) and journals (header) store the parameters themselves, so that a
+ * mismatch is refused naming the first differing parameter, not only a different hash.
+ *
+ * Durability: ds_sweep_open creates OUTPUT.journal atomically (header written to
+ * OUTPUT.journal.tmp, fsync, rename), and ds_sweep_record appends one checksummed line per run
+ * with fsync before returning, so a sweep killed at any moment loses only the runs in flight.
+ * docs/sweeps.md describes the journal's format.
+ *
+ * Threads: a ds_sweep may be read from many threads at once (ds_sweep_run_params,
+ * ds_sweep_run_one); the calls that change it (ds_sweep_open, ds_sweep_record, ds_sweep_run, the
+ * writers) are for one thread at a time.
+ */
+
+/* Bumped on any change of the plan, the signature's serialisation or the journal's format. */
+#define DS_SWEEP_FORMAT_VERSION 2
+/* Largest number of runs of one sweep (the plan keeps one record per run in memory). */
+#define DS_SWEEP_MAX_RUNS 1000000000ull
+
+typedef struct {
+    const double *agents; /* N values: whole numbers >= 2 (borrowed; copied by ds_sweep_create) */
+    size_t n_agents;
+    const double *coupling; /* a values >= 0 */
+    size_t n_coupling;
+    const double *mu; /* tau_0 values */
+    size_t n_mu;
+    const double *sigma; /* tau_1 values >= 0 */
+    size_t n_sigma;
+    uint64_t realizations; /* R >= 1; default 100 */
+    uint64_t seed;         /* initial-condition seed; default 1 */
+    uint64_t delay_seed;   /* delay seed of realisation 0; default 1 */
+    int per_run_initial;   /* 0 (default): every run the initial condition of seed; 1: seed + k */
+    double box, dt, t_end; /* defaults 1, 0.01, 300 */
+    double window_t1, window_t2; /* default both negative: the last 20% of [0, t_end] */
+    double delay_min, delay_max; /* truncation; default 0, +inf */
+    ds_classify_params classify; /* default ds_classify_params_default() */
+    size_t max_memory; /* bytes one run may use; 0 (default) = physical memory; not signed */
+} ds_sweep_spec;
+
+/* The defaults above, with every axis empty (ds_sweep_create needs at least one value each). */
+DS_API ds_sweep_spec ds_sweep_spec_default(void);
+
+/* The resolved parameters, in the order the signature serialises them and merge compares them. */
+typedef enum {
+    DS_SWEEP_P_VERSION = 0,   /* "format_version" */
+    DS_SWEEP_P_AGENTS,        /* "N" */
+    DS_SWEEP_P_COUPLING,      /* "a" */
+    DS_SWEEP_P_MU,            /* "mu" */
+    DS_SWEEP_P_SIGMA,         /* "sigma" */
+    DS_SWEEP_P_REALIZATIONS,  /* "R" */
+    DS_SWEEP_P_DT,            /* "dt" */
+    DS_SWEEP_P_T_END,         /* "t_end" */
+    DS_SWEEP_P_WINDOW_T1,     /* "window_t1" */
+    DS_SWEEP_P_WINDOW_T2,     /* "window_t2" */
+    DS_SWEEP_P_BOX,           /* "box" */
+    DS_SWEEP_P_DELAY_MIN,     /* "delay_min" */
+    DS_SWEEP_P_DELAY_MAX,     /* "delay_max" */
+    DS_SWEEP_P_SEED,          /* "seed" */
+    DS_SWEEP_P_DELAY_SEED,    /* "delay_seed" */
+    DS_SWEEP_P_INITIAL_MODE,  /* "initial_mode": 0 fixed, 1 per-run */
+    DS_SWEEP_P_RING_FRACTION, /* "ring_fraction" */
+    DS_SWEEP_P_SPEED_TOL,     /* "speed_tol" */
+    DS_SWEEP_P_ALIGNMENT,     /* "alignment" */
+    DS_SWEEP_P_COUNT,
+    DS_SWEEP_P_MAX_MEMORY = DS_SWEEP_P_COUNT, /* a check's field only: not a signed parameter */
+    DS_SWEEP_P_NONE
+} ds_sweep_param;
+
+/* The parameter's name in files and messages ("N", "dt", ...; "parameters" if unknown). */
+DS_API const char *ds_sweep_param_name(ds_sweep_param p);
+
+/* The first difference between two specs, both values formatted (%.17g, integers, a list
+ * element "sigma[3]", or the list lengths "sigma has 5 values"). */
+typedef struct {
+    ds_sweep_param param;
+    char name[48]; /* "dt", "sigma[3]", "sigma (length)" */
+    char a[64];    /* its value in the first spec */
+    char b[64];    /* in the second */
+} ds_sweep_difference;
+
+/* 0 if the two specs resolve to the same sweep (every signed parameter equal; windows compared
+ * resolved), else 1 with the first differing parameter in *d (if not NULL). */
+DS_API int ds_sweep_spec_diff(const ds_sweep_spec *a, const ds_sweep_spec *b,
+                              ds_sweep_difference *d);
+
+typedef struct ds_sweep ds_sweep; /* opaque: a resolved spec, its plan and its finished runs */
+
+/* Copies and resolves spec (the default window becomes explicit), then checks it: every axis
+ * non-empty, the total number of runs (product of the axis lengths times R) at most
+ * DS_SWEEP_MAX_RUNS, computed without overflow, every point a valid run (ds_params_check_run) and
+ * its memory estimate within max_memory (or the physical memory). DS_ERR_INVALID (DS_ERR_TOO_BIG
+ * for memory) with the parameter in *field and a reason in msg that does not repeat its name;
+ * DS_ERR_NOMEM. */
+DS_API ds_status ds_sweep_create(const ds_sweep_spec *spec, ds_sweep **out, ds_sweep_param *field,
+                                 char *msg, size_t msg_len);
+/* Closes the journal (leaving it on disk) and frees. */
+DS_API void ds_sweep_free(ds_sweep *sw);
+/* The resolved spec (pointers into sw, valid until ds_sweep_free). */
+DS_API const ds_sweep_spec *ds_sweep_get_spec(const ds_sweep *sw);
+DS_API uint64_t ds_sweep_total_runs(const ds_sweep *sw);
+DS_API uint64_t ds_sweep_points(const ds_sweep *sw);
+DS_API const char *ds_sweep_signature(const ds_sweep *sw); /* 16 lower-case hex digits */
+
+/* The parameters of run `run` (threads 1) and its record with the plan's fields filled
+ * (run, point, realization, n, a, mu, sigma, seed, delay_seed; the rest zero). DS_ERR_INVALID if
+ * run >= total. */
+DS_API ds_status ds_sweep_run_params(const ds_sweep *sw, uint64_t run, ds_params *p,
+                                     ds_run_record *rec);
+/* Performs run `run` with `threads` threads inside it (results do not depend on it), stepping
+ * with on_step (may be NULL; nonzero interrupts). DS_OK with *rec complete, whose stop_reason is
+ * DS_STOP_FINISHED or DS_STOP_DIVERGED, or DS_STOP_INTERRUPTED (then not a result: do not record
+ * it); ds_swarm_create's status otherwise. */
+DS_API ds_status ds_sweep_run_one(const ds_sweep *sw, uint64_t run, int threads, ds_step_fn on_step,
+                                  void *ctx, ds_run_record *rec);
+
+/* Restricts the sweep to shard k of K (runs with index % K == k); default 0 of 1. Before
+ * ds_sweep_open only (DS_ERR_STATE after); DS_ERR_INVALID unless k < K. */
+DS_API ds_status ds_sweep_set_shard(ds_sweep *sw, uint64_t k, uint64_t K);
+
+enum {
+    DS_SWEEP_RESUME = 1, /* continue from OUTPUT.journal, or from a finished OUTPUT */
+    DS_SWEEP_FORCE = 2   /* a fresh sweep may replace an existing OUTPUT */
+};
+
+/* Prepares the sweep's output: without DS_SWEEP_RESUME, refuses an existing OUTPUT.journal
+ * (an unfinished sweep) and, without DS_SWEEP_FORCE, an existing OUTPUT, then creates the
+ * journal; with DS_SWEEP_RESUME, loads OUTPUT.journal (dropping and truncating a torn last line)
+ * or a finished OUTPUT, refusing another sweep (naming the first differing parameter), another
+ * shard, a line whose checksum fails or a run that does not match the plan, and opens the journal
+ * for appending. A journal with no complete header and no runs (left by a sweep killed while
+ * creating it, or by an older version) counts as absent. Errors: DS_ERR_INVALID (a refusal),
+ * DS_ERR_FORMAT (not a journal, not a results file), DS_ERR_IO; the reason in msg names the
+ * file. */
+DS_API ds_status ds_sweep_open(ds_sweep *sw, const char *output, unsigned flags, char *msg,
+                               size_t msg_len);
+/* Runs finished (loaded or recorded) and those of this shard still to do. */
+DS_API uint64_t ds_sweep_done(const ds_sweep *sw);
+DS_API uint64_t ds_sweep_remaining(const ds_sweep *sw);
+/* This shard's runs not yet done, in run order (*runs malloc'ed; the caller frees). */
+DS_API ds_status ds_sweep_todo(const ds_sweep *sw, uint64_t **runs, size_t *n);
+/* Stores a finished run and appends it to the journal (fsync) when one is open. DS_ERR_INVALID
+ * for a run outside the plan or this shard, one already done, or an interrupted one; DS_ERR_IO if
+ * the journal cannot be written (the run is then not counted). */
+DS_API ds_status ds_sweep_record(ds_sweep *sw, const ds_run_record *rec);
+
+typedef struct {
+    int threads; /* 0 = OpenMP's default. Fewer runs left than threads: the threads go inside
+                    each run instead (a few large swarms) */
+    /* Polled between steps of every run; nonzero stops the sweep (runs in flight are dropped). */
+    int (*interrupted)(void *ctx);
+    /* After each recorded run, one call at a time: done and total of this call's runs. */
+    void (*progress)(void *ctx, uint64_t done, uint64_t total);
+    void *ctx;
+} ds_sweep_exec;
+
+/* Performs this shard's remaining runs on OpenMP threads, recording each. DS_OK when all are
+ * done; DS_ERR_STATE if interrupted (finished runs are kept in the journal); DS_ERR_IO (journal);
+ * another status if a run could not be set up. */
+DS_API ds_status ds_sweep_run(ds_sweep *sw, const ds_sweep_exec *ex);
+
+/* The finished runs in run order (*runs malloc'ed) and their per-point aggregates. */
+DS_API ds_status ds_sweep_records(const ds_sweep *sw, ds_run_record **runs, size_t *n);
+DS_API ds_status ds_sweep_summaries(const ds_sweep *sw, ds_point_summary **points, size_t *n);
+
+/* The outputs, each written to PATH.tmp and renamed: the results file (runs, points, signature,
+ * shard "k/K", parameters under /sweep), one CSV row per run (the columns of docs/sweeps.md) and
+ * one per point. DS_ERR_IO naming nothing (the caller knows the path). */
+DS_API ds_status ds_sweep_write_results(const ds_sweep *sw, const char *path);
+DS_API ds_status ds_sweep_write_runs_csv(const ds_sweep *sw, const char *path);
+DS_API ds_status ds_sweep_write_points_csv(const ds_sweep *sw, const char *path);
+/* Closes the journal and removes it (the sweep is complete and its results written). */
+DS_API ds_status ds_sweep_finish(ds_sweep *sw);
+
+/* Reads a results file of a sweep: a ds_sweep with its parameters and runs (every run checked
+ * against the plan). DS_ERR_IO, DS_ERR_FORMAT (msg: "/runs has no field 'state'", "run 7 does
+ * not match the plan", ...). */
+DS_API ds_status ds_sweep_load(const char *path, ds_sweep **out, char *msg, size_t msg_len);
+
+/* Joins the results files of shards of one sweep into output (and, if csv is not NULL, its runs
+ * CSV). Refuses, with DS_ERR_INVALID / DS_ERR_FORMAT / DS_ERR_IO, *bad the index of the file at
+ * fault and msg the reason: unreadable, "belongs to another sweep: dt is 0.005 there, 0.01 in
+ * FIRST" (FIRST = inputs[0]), a run present twice ("run 3 is also in FIRST_FILE_WITH_IT").
+ * *present and *total give the runs merged and the sweep's size (a partial merge is DS_OK). */
+DS_API ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *output,
+                                const char *csv, uint64_t *present, uint64_t *total, size_t *bad,
+                                char *msg, size_t msg_len);
+
+/* Continuation curves for Fig. 2a from a CSV whose header names the columns sigma, branch and
+ * mean_distance (any order, other columns ignored): one curve per branch label, in order of
+ * appearance, at most 1024 points each. DS_ERR_IO, DS_ERR_FORMAT (msg). *curves malloc'ed. */
+DS_API ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t *n,
+                                      char *msg, size_t msg_len);
+/* Fig. 2a and 2b (dir/fig2a.png, .pdf, fig2b.png, .pdf) of the finished runs, with the curves;
+ * DS_ERR_INVALID unless sigma is the only axis with more than one value. */
+DS_API ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir,
+                                       const ds_sweep_curve *curves, size_t ncurves);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,11 +1,16 @@
 /*
  * results.c - results of sweeps: per-point aggregates with Wilson intervals, and the HDF5
- * results file (one compound record per run, one per point, and the sweep's signature) that
- * shards, resumed sweeps and `delayswarm merge` all read and write.
+ * results file (one compound record per run, one per point, the sweep's signature and its
+ * resolved parameters) that shards, resumed sweeps and `delayswarm merge` all read and write.
+ *
+ * Every HDF5 object opened here is closed on every path (a failed write, a full disk), and HDF5's
+ * own error printing is off for the duration of each call (h5util.h), so that a failure is one
+ * status and nothing on stderr.
  */
 #include "delayswarm.h"
 
 #include "h5util.h"
+#include "records.h"
 
 #include <hdf5.h>
 #include <math.h>
@@ -101,83 +106,105 @@ cleanup:
     return st;
 }
 
-static hid_t run_type(void) {
-    hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(ds_run_record));
-    if (t < 0)
-        return t;
-#define F(name, type) H5Tinsert(t, #name, HOFFSET(ds_run_record, name), type)
-    F(run, H5T_NATIVE_INT64);
-    F(point, H5T_NATIVE_INT64);
-    F(realization, H5T_NATIVE_INT64);
-    F(n, H5T_NATIVE_UINT64);
-    F(a, H5T_NATIVE_DOUBLE);
-    F(mu, H5T_NATIVE_DOUBLE);
-    F(sigma, H5T_NATIVE_DOUBLE);
-    F(seed, H5T_NATIVE_UINT64);
-    F(delay_seed, H5T_NATIVE_UINT64);
-    F(mean_distance, H5T_NATIVE_DOUBLE);
-    F(state, H5T_NATIVE_INT32);
-    F(stop_reason, H5T_NATIVE_INT32);
-    F(com_speed, H5T_NATIVE_DOUBLE);
-    F(polarization, H5T_NATIVE_DOUBLE);
-    F(angular_momentum, H5T_NATIVE_DOUBLE);
-    F(mean_speed, H5T_NATIVE_DOUBLE);
-    F(final_time, H5T_NATIVE_DOUBLE);
-    F(wall_time, H5T_NATIVE_DOUBLE);
-#undef F
-    return t;
-}
-
-static hid_t point_type(void) {
-    hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(ds_point_summary));
-    if (t < 0)
-        return t;
-    hsize_t five = 5;
-    hid_t counts = H5Tarray_create2(H5T_NATIVE_UINT64, 1, &five);
-#define F(name, type) H5Tinsert(t, #name, HOFFSET(ds_point_summary, name), type)
-    F(point, H5T_NATIVE_INT64);
-    F(n, H5T_NATIVE_UINT64);
-    F(a, H5T_NATIVE_DOUBLE);
-    F(mu, H5T_NATIVE_DOUBLE);
-    F(sigma, H5T_NATIVE_DOUBLE);
-    F(runs, H5T_NATIVE_UINT64);
-    F(count, counts);
-    F(p_ring, H5T_NATIVE_DOUBLE);
-    F(p_ring_lo, H5T_NATIVE_DOUBLE);
-    F(p_ring_hi, H5T_NATIVE_DOUBLE);
-    F(p_rot, H5T_NATIVE_DOUBLE);
-    F(p_rot_lo, H5T_NATIVE_DOUBLE);
-    F(p_rot_hi, H5T_NATIVE_DOUBLE);
-    F(md_mean, H5T_NATIVE_DOUBLE);
-    F(md_sd, H5T_NATIVE_DOUBLE);
-#undef F
-    H5Tclose(counts);
-    return t;
-}
-
-static herr_t write_table(hid_t file, const char *name, hid_t type, const void *data,
-                          size_t count) {
+/* A one-dimensional dataset `name` of `count` elements of `type` under loc. */
+static ds_status write_table(hid_t loc, const char *name, hid_t ftype, hid_t mtype,
+                             const void *data, size_t count) {
     hsize_t dim = count;
-    hid_t sp = H5Screate_simple(1, &dim, NULL);
-    hid_t d = H5Dcreate2(file, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t rc = d >= 0 ? (count ? H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0) : -1;
-    if (d >= 0)
-        H5Dclose(d);
-    H5Sclose(sp);
-    return rc;
+    ds_status st = DS_ERR_EXTERNAL;
+    hid_t sp = H5Screate_simple(1, &dim, NULL), d = H5I_INVALID_HID;
+    if (sp >= 0)
+        d = H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (d >= 0 && (count == 0 || H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0))
+        st = DS_OK;
+    if (d >= 0 && H5Dclose(d) < 0)
+        st = DS_ERR_EXTERNAL;
+    if (sp >= 0)
+        H5Sclose(sp);
+    return st;
 }
 
-ds_status ds_results_write(const char *path, const ds_run_record *runs, size_t nruns,
-                           const char *signature, const char *description, uint64_t total_runs,
-                           const char *shard) {
+static hid_t pv_type(ds__pv_kind kind, int file) {
+    if (kind == DS__PV_U64)
+        return file ? H5T_STD_U64LE : H5T_NATIVE_UINT64;
+    return file ? H5T_IEEE_F64LE : H5T_NATIVE_DOUBLE;
+}
+
+/* The group /sweep: each parameter as a dataset (axes) or an attribute. */
+static void write_params(hid_t file, const ds__pvalue *params, size_t nparams, ds_status *st) {
+    hid_t g = H5I_INVALID_HID;
+    if (nparams == 0)
+        return;
+    ds__h5_put_group(file, "sweep", &g, st);
+    for (size_t k = 0; k < nparams && *st == DS_OK; k++) {
+        const ds__pvalue *p = &params[k];
+        hsize_t dim = p->count;
+        if (p->axis)
+            *st = write_table(g, p->name, pv_type(p->kind, 1), pv_type(p->kind, 0), p->values,
+                              p->count);
+        else
+            ds__h5_put_attr(g, p->name, pv_type(p->kind, 1), pv_type(p->kind, 0), 1, &dim,
+                            p->values, st);
+    }
+    if (g >= 0 && H5Gclose(g) < 0 && *st == DS_OK)
+        *st = DS_ERR_EXTERNAL;
+}
+
+static void write_meta(hid_t file, const ds__results_meta *m, size_t nruns, ds_status *st) {
+    char states[128], stops[128];
+    snprintf(states, sizeof states, "0=%s 1=%s 2=%s 3=%s 4=%s", ds_state_name(0), ds_state_name(1),
+             ds_state_name(2), ds_state_name(3), ds_state_name(4));
+    snprintf(stops, sizeof stops, "0=%s 1=%s 2=%s 3=%s", ds_stop_reason_name(0),
+             ds_stop_reason_name(1), ds_stop_reason_name(2), ds_stop_reason_name(3));
+    ds__h5_put_string(file, "signature", m->signature, st);
+    ds__h5_put_string(file, "description", m->description, st);
+    ds__h5_put_string(file, "shard", m->shard[0] ? m->shard : "0/1", st);
+    ds__h5_put_string(file, "code_version", ds_version_string(), st);
+    ds__h5_put_string(file, "state_codes", states, st);
+    ds__h5_put_string(file, "stop_codes", stops, st);
+    ds__h5_put_u64(file, "format_version", DS_FORMAT_VERSION, st);
+    ds__h5_put_u64(file, "total_runs", m->total_runs, st);
+    ds__h5_put_u64(file, "runs_in_file", nruns, st);
+}
+
+/* Writes the file under tmp; every object is closed before returning. */
+static ds_status write_file(const char *tmp, const ds_run_record *sorted, size_t nruns,
+                            const ds_point_summary *ps, size_t np, const ds__results_meta *meta,
+                            const ds__pvalue *params, size_t nparams) {
+    ds_status st = DS_ERR_IO;
+    hid_t rt = H5I_INVALID_HID, pt = H5I_INVALID_HID;
+    hid_t file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (file < 0)
+        return DS_ERR_IO;
+    st = DS_ERR_EXTERNAL;
+    rt = ds__record_h5_type(&ds__run_record_type);
+    pt = ds__record_h5_type(&ds__point_record_type);
+    if (rt >= 0 && pt >= 0) {
+        st = write_table(file, "runs", rt, rt, sorted, nruns);
+        if (st == DS_OK)
+            st = write_table(file, "points", pt, pt, ps, np);
+        write_meta(file, meta, nruns, &st);
+        write_params(file, params, nparams, &st);
+    }
+    if (rt >= 0)
+        H5Tclose(rt);
+    if (pt >= 0)
+        H5Tclose(pt);
+    /* The close writes the metadata: a full disk shows here. */
+    if (H5Fclose(file) < 0 && st == DS_OK)
+        st = DS_ERR_IO;
+    return st;
+}
+
+ds_status ds__results_write_params(const char *path, const ds_run_record *runs, size_t nruns,
+                                   const ds__results_meta *meta, const ds__pvalue *params,
+                                   size_t nparams) {
     ds_status st = DS_ERR_NOMEM;
     ds_run_record *sorted = NULL;
     ds_point_summary *ps = NULL;
     size_t np = 0;
     char *tmp = NULL;
-    hid_t file = -1, rt = -1, pt = -1;
     ds__h5_quiet q;
-    if (!path || (!runs && nruns) || !signature)
+    if (!path || (!runs && nruns) || !meta || (!params && nparams))
         return DS_ERR_INVALID;
     ds__h5_quiet_begin(&q);
     sorted = malloc((nruns ? nruns : 1) * sizeof *sorted);
@@ -190,51 +217,12 @@ ds_status ds_results_write(const char *path, const ds_run_record *runs, size_t n
     if ((st = ds_point_summaries(sorted, nruns, &ps, &np)) != DS_OK)
         goto cleanup;
     sprintf(tmp, "%s.tmp", path);
-    st = DS_ERR_IO;
-    file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (file < 0)
-        goto cleanup;
-    st = DS_ERR_EXTERNAL;
-    rt = run_type();
-    pt = point_type();
-    if (rt < 0 || pt < 0 || write_table(file, "runs", rt, sorted, nruns) < 0 ||
-        write_table(file, "points", pt, ps, np) < 0)
-        goto cleanup;
-    char states[128];
-    snprintf(states, sizeof states, "0=%s 1=%s 2=%s 3=%s 4=%s", ds_state_name(0), ds_state_name(1),
-             ds_state_name(2), ds_state_name(3), ds_state_name(4));
-    char stops[128];
-    snprintf(stops, sizeof stops, "0=%s 1=%s 2=%s 3=%s", ds_stop_reason_name(0),
-             ds_stop_reason_name(1), ds_stop_reason_name(2), ds_stop_reason_name(3));
-    ds_status ast = DS_OK;
-    ds__h5_put_string(file, "signature", signature, &ast);
-    ds__h5_put_string(file, "description", description ? description : "", &ast);
-    ds__h5_put_string(file, "shard", shard ? shard : "0/1", &ast);
-    ds__h5_put_string(file, "code_version", ds_version_string(), &ast);
-    ds__h5_put_string(file, "state_codes", states, &ast);
-    ds__h5_put_string(file, "stop_codes", stops, &ast);
-    ds__h5_put_u64(file, "format_version", DS_FORMAT_VERSION, &ast);
-    ds__h5_put_u64(file, "total_runs", total_runs, &ast);
-    ds__h5_put_u64(file, "runs_in_file", nruns, &ast);
-    if (ast != DS_OK)
-        goto cleanup;
-    herr_t closed = H5Fclose(file);
-    file = -1;
-    if (closed < 0)
-        goto cleanup;
-    st = DS_ERR_IO;
-    if (rename(tmp, path) != 0)
-        goto cleanup;
-    st = DS_OK;
-cleanup:
-    if (rt >= 0)
-        H5Tclose(rt);
-    if (pt >= 0)
-        H5Tclose(pt);
-    if (file >= 0)
-        H5Fclose(file);
-    if (st != DS_OK && tmp)
+    st = write_file(tmp, sorted, nruns, ps, np, meta, params, nparams);
+    if (st == DS_OK && rename(tmp, path) != 0)
+        st = DS_ERR_IO;
+    if (st != DS_OK)
         remove(tmp);
+cleanup:
     ds__h5_quiet_end(&q);
     free(tmp);
     free(sorted);
@@ -242,84 +230,255 @@ cleanup:
     return st;
 }
 
+ds_status ds_results_write(const char *path, const ds_run_record *runs, size_t nruns,
+                           const char *signature, const char *description, uint64_t total_runs,
+                           const char *shard) {
+    ds__results_meta m;
+    if (!signature)
+        return DS_ERR_INVALID;
+    memset(&m, 0, sizeof m);
+    snprintf(m.signature, sizeof m.signature, "%s", signature);
+    snprintf(m.description, sizeof m.description, "%s", description ? description : "");
+    snprintf(m.shard, sizeof m.shard, "%s", shard ? shard : "0/1");
+    m.total_runs = total_runs;
+    return ds__results_write_params(path, runs, nruns, &m, NULL, 0);
+}
+
+/* ---------------------------------------------------------------- reading */
+
 static int read_str_attr(hid_t obj, const char *name, char *out, size_t len) {
-    if (!out || !len)
-        return 0;
-    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+    int rc = -1;
+    char *buf = NULL;
+    hid_t a = H5Aopen(obj, name, H5P_DEFAULT), ft = H5I_INVALID_HID, mt = H5I_INVALID_HID;
     if (a < 0)
         return -1;
-    hid_t ft = H5Aget_type(a);
+    ft = H5Aget_type(a);
+    if (ft < 0 || H5Tget_class(ft) != H5T_STRING || H5Tis_variable_str(ft) != 0)
+        goto cleanup;
     size_t sz = H5Tget_size(ft);
-    char *buf = calloc(sz + 1, 1);
-    hid_t mt = H5Tcopy(H5T_C_S1);
-    H5Tset_size(mt, sz);
-    int rc = (buf && H5Aread(a, mt, buf) >= 0) ? 0 : -1;
-    if (!rc)
+    buf = calloc(sz + 1, 1);
+    mt = H5Tcopy(H5T_C_S1);
+    if (buf && mt >= 0 && H5Tset_size(mt, sz) >= 0 && H5Aread(a, mt, buf) >= 0) {
         snprintf(out, len, "%s", buf);
+        rc = 0;
+    }
+cleanup:
     free(buf);
-    H5Tclose(mt);
-    H5Tclose(ft);
+    if (mt >= 0)
+        H5Tclose(mt);
+    if (ft >= 0)
+        H5Tclose(ft);
     H5Aclose(a);
     return rc;
 }
 
-ds_status ds_results_read(const char *path, ds_run_record **runs, size_t *nruns, char *signature,
-                          size_t sig_len, char *description, size_t desc_len,
-                          uint64_t *total_runs) {
-    ds_status st = DS_ERR_IO;
-    hid_t file = -1, d = -1, sp = -1, rt = -1;
+static int read_u64_attr(hid_t obj, const char *name, uint64_t *out) {
+    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+    if (a < 0)
+        return -1;
+    hid_t sp = H5Aget_space(a);
+    int rc =
+        sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1 && H5Aread(a, H5T_NATIVE_UINT64, out) >= 0
+            ? 0
+            : -1;
+    if (sp >= 0)
+        H5Sclose(sp);
+    H5Aclose(a);
+    return rc;
+}
+
+/* The runs of /runs after checking the dataset's rank and every field's presence and type. */
+static ds_status read_runs(hid_t file, ds_run_record **runs, size_t *nruns, char *msg, size_t len) {
+    ds_status st = DS_ERR_FORMAT;
+    hid_t d = H5I_INVALID_HID, sp = H5I_INVALID_HID, ft = H5I_INVALID_HID, rt = H5I_INVALID_HID;
     ds_run_record *buf = NULL;
-    ds__h5_quiet q;
-    if (!path || !runs || !nruns)
-        return DS_ERR_INVALID;
-    *runs = NULL;
-    *nruns = 0;
-    ds__h5_quiet_begin(&q);
-    if (H5Fis_hdf5(path) <= 0)
-        goto cleanup;
-    file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (file < 0)
-        goto cleanup;
-    st = DS_ERR_FORMAT;
-    d = H5Dopen2(file, "runs", H5P_DEFAULT);
-    if (d < 0 || read_str_attr(file, "signature", signature, sig_len) < 0 ||
-        read_str_attr(file, "description", description, desc_len) < 0)
-        goto cleanup;
-    if (total_runs) {
-        hid_t a = H5Aopen(file, "total_runs", H5P_DEFAULT);
-        if (a < 0 || H5Aread(a, H5T_NATIVE_UINT64, total_runs) < 0) {
-            if (a >= 0)
-                H5Aclose(a);
-            goto cleanup;
-        }
-        H5Aclose(a);
+    char why[160] = "";
+    if (H5Lexists(file, "runs", H5P_DEFAULT) <= 0 ||
+        (d = H5Dopen2(file, "runs", H5P_DEFAULT)) < 0) {
+        snprintf(msg, len, "has no dataset /runs");
+        return DS_ERR_FORMAT;
     }
     sp = H5Dget_space(d);
-    hssize_t count = H5Sget_simple_extent_npoints(sp);
-    if (count < 0)
-        goto cleanup;
-    rt = run_type();
-    buf = malloc(((size_t)count ? (size_t)count : 1) * sizeof *buf);
-    if (!buf) {
-        st = DS_ERR_NOMEM;
+    ft = H5Dget_type(d);
+    if (sp < 0 || ft < 0 || H5Sget_simple_extent_ndims(sp) != 1) {
+        snprintf(msg, len, "/runs is not a one-dimensional table");
         goto cleanup;
     }
-    if (count && H5Dread(d, rt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+    if (ds__record_h5_check(&ds__run_record_type, ft, why, sizeof why) != DS_OK) {
+        snprintf(msg, len, "/runs %s", why);
         goto cleanup;
+    }
+    hssize_t count = H5Sget_simple_extent_npoints(sp);
+    rt = ds__record_h5_type(&ds__run_record_type);
+    if (count < 0 || rt < 0) {
+        snprintf(msg, len, "/runs cannot be read");
+        goto cleanup;
+    }
+    buf = calloc((size_t)count ? (size_t)count : 1, sizeof *buf);
+    if (!buf) {
+        st = DS_ERR_NOMEM;
+        snprintf(msg, len, "out of memory for %lld runs", (long long)count);
+        goto cleanup;
+    }
+    if (count && H5Dread(d, rt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
+        snprintf(msg, len, "/runs cannot be read");
+        goto cleanup;
+    }
     *runs = buf;
     *nruns = (size_t)count;
     buf = NULL;
     st = DS_OK;
 cleanup:
+    free(buf);
     if (rt >= 0)
         H5Tclose(rt);
+    if (ft >= 0)
+        H5Tclose(ft);
     if (sp >= 0)
         H5Sclose(sp);
-    if (d >= 0)
-        H5Dclose(d);
+    H5Dclose(d);
+    return st;
+}
+
+/* One parameter of /sweep (g) into p->count and a malloc'ed p->values. */
+static ds_status read_param(hid_t g, ds__pvalue *p) {
+    ds_status st = DS_ERR_FORMAT;
+    int is_ds = H5Lexists(g, p->name, H5P_DEFAULT) > 0,
+        is_attr = !is_ds && H5Aexists(g, p->name) > 0;
+    hid_t obj = is_ds     ? H5Dopen2(g, p->name, H5P_DEFAULT)
+                : is_attr ? H5Aopen(g, p->name, H5P_DEFAULT)
+                          : H5I_INVALID_HID;
+    hid_t sp = H5I_INVALID_HID, ft = H5I_INVALID_HID;
+    if (obj < 0)
+        return DS_ERR_FORMAT;
+    sp = is_ds ? H5Dget_space(obj) : H5Aget_space(obj);
+    ft = is_ds ? H5Dget_type(obj) : H5Aget_type(obj);
+    H5T_class_t want = p->kind == DS__PV_U64 ? H5T_INTEGER : H5T_FLOAT;
+    hssize_t n = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+    if (n < 1 || ft < 0 || H5Tget_class(ft) != want || H5Sget_simple_extent_ndims(sp) > 1)
+        goto cleanup;
+    size_t elem = p->kind == DS__PV_U64 ? sizeof(uint64_t) : sizeof(double);
+    p->values = malloc((size_t)n * elem);
+    if (!p->values) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    hid_t mt = pv_type(p->kind, 0);
+    if ((is_ds ? H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, p->values)
+               : H5Aread(obj, mt, p->values)) < 0) {
+        free(p->values);
+        p->values = NULL;
+        goto cleanup;
+    }
+    p->count = (size_t)n;
+    st = DS_OK;
+cleanup:
+    if (ft >= 0)
+        H5Tclose(ft);
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (is_ds)
+        H5Dclose(obj);
+    else
+        H5Aclose(obj);
+    return st;
+}
+
+static ds_status read_params(hid_t file, ds__pvalue *params, size_t nparams, char *msg,
+                             size_t len) {
+    if (nparams == 0)
+        return DS_OK;
+    if (H5Lexists(file, "sweep", H5P_DEFAULT) <= 0) {
+        snprintf(msg, len, "holds no sweep parameters (/sweep): written by an older version");
+        return DS_ERR_FORMAT;
+    }
+    hid_t g = H5Gopen2(file, "sweep", H5P_DEFAULT);
+    ds_status st = g >= 0 ? DS_OK : DS_ERR_FORMAT;
+    size_t k = 0;
+    for (; k < nparams && st == DS_OK; k++)
+        st = read_param(g, &params[k]);
+    if (g >= 0)
+        H5Gclose(g);
+    if (st != DS_OK) {
+        snprintf(msg, len, "the sweep parameter '%s' is missing or malformed (/sweep)",
+                 g >= 0 ? params[k - 1].name : "sweep");
+        for (size_t j = 0; j < nparams; j++) {
+            free(params[j].values);
+            params[j].values = NULL;
+            params[j].count = 0;
+        }
+    }
+    return st;
+}
+
+ds_status ds__results_read_params(const char *path, ds_run_record **runs, size_t *nruns,
+                                  ds__results_meta *meta, ds__pvalue *params, size_t nparams,
+                                  char *msg, size_t len) {
+    ds_status st = DS_ERR_IO;
+    hid_t file = H5I_INVALID_HID;
+    ds__h5_quiet q;
+    char scratch[8];
+    if (!msg) {
+        msg = scratch;
+        len = sizeof scratch;
+    }
+    msg[0] = '\0';
+    if (!path || !runs || !nruns || !meta || (!params && nparams))
+        return DS_ERR_INVALID;
+    *runs = NULL;
+    *nruns = 0;
+    memset(meta, 0, sizeof *meta);
+    ds__h5_quiet_begin(&q);
+    if (H5Fis_hdf5(path) <= 0) {
+        FILE *f = fopen(path, "rb");
+        if (f)
+            fclose(f);
+        st = f ? DS_ERR_FORMAT : DS_ERR_IO;
+        snprintf(msg, len, f ? "is not an HDF5 file" : "cannot be opened");
+        goto cleanup;
+    }
+    file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0) {
+        snprintf(msg, len, "cannot be opened");
+        goto cleanup;
+    }
+    st = DS_ERR_FORMAT;
+    if (read_str_attr(file, "signature", meta->signature, sizeof meta->signature) < 0 ||
+        read_u64_attr(file, "total_runs", &meta->total_runs) < 0) {
+        snprintf(msg, len, "is not a sweep results file (no signature or total_runs)");
+        goto cleanup;
+    }
+    if (read_str_attr(file, "description", meta->description, sizeof meta->description) < 0)
+        meta->description[0] = '\0';
+    if (read_str_attr(file, "shard", meta->shard, sizeof meta->shard) < 0)
+        meta->shard[0] = '\0';
+    if ((st = read_params(file, params, nparams, msg, len)) != DS_OK)
+        goto cleanup;
+    if ((st = read_runs(file, runs, nruns, msg, len)) != DS_OK) {
+        for (size_t j = 0; j < nparams; j++) {
+            free(params[j].values);
+            params[j].values = NULL;
+        }
+    }
+cleanup:
     if (file >= 0)
         H5Fclose(file);
     ds__h5_quiet_end(&q);
-    free(buf);
     return st;
+}
+
+ds_status ds_results_read(const char *path, ds_run_record **runs, size_t *nruns, char *signature,
+                          size_t sig_len, char *description, size_t desc_len,
+                          uint64_t *total_runs) {
+    ds__results_meta m;
+    ds_status st = ds__results_read_params(path, runs, nruns, &m, NULL, 0, NULL, 0);
+    if (st != DS_OK)
+        return st;
+    if (signature && sig_len)
+        snprintf(signature, sig_len, "%s", m.signature);
+    if (description && desc_len)
+        snprintf(description, desc_len, "%s", m.description);
+    if (total_runs)
+        *total_runs = m.total_runs;
+    return DS_OK;
 }

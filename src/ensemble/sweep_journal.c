@@ -1,0 +1,375 @@
+/*
+ * sweep_journal.c - the journal of a sweep (OUTPUT.journal), text, one line each:
+ *
+ *   # delayswarm sweep journal 2
+ *   # signature 0123456789abcdef
+ *   # shard k/K
+ *   # total_runs T
+ *   # param NAME V1,V2,...        one per resolved parameter (ds_sweep_param order, %.17g)
+ *   # end HHHHHHHHHHHHHHHH        FNV-1a 64 of every header byte before this line
+ *   RUN-RECORD,HHHHHHHHHHHHHHHH   one per finished run (records.h journal form + its FNV-1a)
+ *
+ * The header is written to OUTPUT.journal.tmp, fsync'ed and renamed, so a journal is either
+ * complete with its header or absent; each run line is appended with fflush + fsync. Loading
+ * drops a torn last line (no line end: the write in flight when the process died) and truncates
+ * the file there; a complete line whose checksum fails is damage, and refused.
+ */
+#include "sweep_internal.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+#define MAGIC "# delayswarm sweep journal "
+
+typedef struct {
+    int version;  /* from the first line; 0 if none */
+    int complete; /* the "# end" line was found and its checksum holds */
+    char signature[64];
+    uint64_t shard_k, shard_K, total;
+    ds__pvalue pv[DS_SWEEP_P_COUNT];
+    long end;  /* file offset after the header */
+    long line; /* lines read */
+} header;
+
+/* Parses "V1,V2,..." into a malloc'ed array of p->kind. */
+static int parse_list(const char *s, ds__pvalue *p) {
+    size_t cap = 1;
+    for (const char *c = s; *c; c++)
+        cap += *c == ',';
+    size_t elem = p->kind == DS__PV_U64 ? sizeof(uint64_t) : sizeof(double);
+    char *vals = malloc(cap * elem);
+    size_t n = 0;
+    if (!vals)
+        return -1;
+    for (;;) {
+        char *end = NULL;
+        errno = 0;
+        if (p->kind == DS__PV_U64) {
+            uint64_t u = strtoull(s, &end, 10);
+            memcpy(vals + n * elem, &u, elem);
+        } else {
+            double d = strtod(s, &end);
+            memcpy(vals + n * elem, &d, elem);
+        }
+        if (end == s || errno != 0 || n >= cap)
+            break;
+        n++;
+        if (*end == ',') {
+            s = end + 1;
+            continue;
+        }
+        if (*end == '\n' || *end == '\0') {
+            free(p->values);
+            p->values = vals;
+            p->count = n;
+            return 0;
+        }
+        break;
+    }
+    free(vals);
+    return -1;
+}
+
+/* Interprets one header line (without its "# "); -1 if malformed. */
+static int header_line(header *h, const char *s) {
+    char name[64];
+    int used = 0;
+    unsigned long long k, K;
+    if (sscanf(s, "signature %63s", h->signature) == 1)
+        return 0;
+    if (sscanf(s, "shard %llu/%llu", &k, &K) == 2) {
+        h->shard_k = k;
+        h->shard_K = K;
+        return 0;
+    }
+    if (sscanf(s, "total_runs %" SCNu64, &h->total) == 1)
+        return 0;
+    if (sscanf(s, "param %63s %n", name, &used) == 1 && used > 0) {
+        for (int q = 0; q < DS_SWEEP_P_COUNT; q++)
+            if (!strcmp(h->pv[q].name, name))
+                return parse_list(s + used, &h->pv[q]);
+        return -1;
+    }
+    return -1;
+}
+
+/* Reads the header from the start of f: h->complete if it ends with a valid "# end" line. */
+static void read_header(FILE *f, header *h) {
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t got;
+    uint64_t sum = DS__FNV_START;
+    memset(h, 0, sizeof *h);
+    ds__sweep_pvalue_names(h->pv);
+    while ((got = getline(&line, &cap, f)) > 0) {
+        if (line[got - 1] != '\n' || line[0] != '#')
+            break;
+        h->line++;
+        if (h->line == 1) {
+            if (strncmp(line, MAGIC, strlen(MAGIC)) != 0)
+                break;
+            h->version = atoi(line + strlen(MAGIC));
+        } else {
+            unsigned long long want;
+            if (sscanf(line, "# end %llx", &want) == 1) {
+                h->complete = want == sum;
+                h->end = ftell(f);
+                break;
+            }
+            if (h->version == DS_SWEEP_FORMAT_VERSION && header_line(h, line + 2) != 0)
+                break;
+        }
+        sum = ds__fnv(line, (size_t)got, sum);
+    }
+    free(line);
+}
+
+static int is_prefix_of_magic(const char *s, size_t n) {
+    size_t m = strlen(MAGIC);
+    return !strncmp(s, MAGIC, n < m ? n : m);
+}
+
+ds_status ds__journal_probe(const char *path, ds__journal_kind *kind, char *msg, size_t len) {
+    FILE *f = fopen(path, "r");
+    *kind = DS__JOURNAL_ABSENT;
+    if (!f) {
+        if (errno == ENOENT)
+            return DS_OK;
+        snprintf(msg, len, "cannot read the journal '%s': %s", path, strerror(errno));
+        return DS_ERR_IO;
+    }
+    header h;
+    read_header(f, &h);
+    ds__sweep_pvalues_free(h.pv);
+    ds_status st = DS_OK;
+    if (h.complete && h.version == DS_SWEEP_FORMAT_VERSION) {
+        *kind = DS__JOURNAL_VALID;
+    } else {
+        /* No complete header: absent if it holds no run (only header lines, the last perhaps
+         * torn), so that a sweep killed while creating it (or an older version's empty journal)
+         * blocks nothing. */
+        rewind(f);
+        char *line = NULL;
+        size_t cap = 0;
+        ssize_t got;
+        int runs = 0, first = 1, ours = 1;
+        while ((got = getline(&line, &cap, f)) > 0) {
+            if (first)
+                ours = is_prefix_of_magic(line, (size_t)got);
+            else if (line[0] != '#')
+                runs = 1;
+            first = 0;
+        }
+        free(line);
+        if (!ours) {
+            snprintf(msg, len, "'%s' is not a delayswarm sweep journal", path);
+            st = DS_ERR_FORMAT;
+        } else if (runs) {
+            snprintf(msg, len,
+                     "'%s' is a journal of another version (format %d, this is %d) or its "
+                     "header is damaged; finish it with that version or delete it",
+                     path, h.version, DS_SWEEP_FORMAT_VERSION);
+            st = DS_ERR_FORMAT;
+        }
+    }
+    fclose(f);
+    return st;
+}
+
+/* The directory entry of a rename is durable once the directory is fsync'ed. */
+static void sync_dir(const char *path) {
+    const char *slash = strrchr(path, '/');
+    char dir[4096];
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path) ? (int)(slash - path) : 1, path);
+    int fd = open(dir, O_RDONLY);
+    if (fd >= 0) {
+        fsync(fd);
+        close(fd);
+    }
+}
+
+static int write_header(FILE *f, const ds_sweep *sw) {
+    ds__pvalue pv[DS_SWEEP_P_COUNT];
+    uint64_t scratch[DS_SWEEP_P_COUNT];
+    char *buf = NULL;
+    size_t blen = 0;
+    FILE *m = open_memstream(&buf, &blen);
+    if (!m)
+        return -1;
+    ds__sweep_pvalues(&sw->spec, pv, scratch);
+    fprintf(m,
+            MAGIC "%d\n# signature %s\n# shard %" PRIu64 "/%" PRIu64 "\n# total_runs %" PRIu64 "\n",
+            DS_SWEEP_FORMAT_VERSION, sw->signature, sw->shard_k, sw->shard_K, sw->total);
+    for (int k = 0; k < DS_SWEEP_P_COUNT; k++) {
+        fprintf(m, "# param %s ", pv[k].name);
+        for (size_t i = 0; i < pv[k].count; i++) {
+            if (pv[k].kind == DS__PV_U64)
+                fprintf(m, "%s%" PRIu64, i ? "," : "", ((const uint64_t *)pv[k].values)[i]);
+            else
+                fprintf(m, "%s%.17g", i ? "," : "", ((const double *)pv[k].values)[i]);
+        }
+        fputc('\n', m);
+    }
+    if (fclose(m) != 0) {
+        free(buf);
+        return -1;
+    }
+    int rc = fwrite(buf, 1, blen, f) == blen &&
+                     fprintf(f, "# end %016" PRIx64 "\n", ds__fnv(buf, blen, DS__FNV_START)) > 0
+                 ? 0
+                 : -1;
+    free(buf);
+    return rc;
+}
+
+ds_status ds__journal_create(ds_sweep *sw, char *msg, size_t len) {
+    const char *path = sw->journal_path;
+    char *tmp = malloc(strlen(path) + 8);
+    if (!tmp)
+        return DS_ERR_NOMEM;
+    sprintf(tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "w");
+    int ok = f && write_header(f, sw) == 0 && fflush(f) == 0 && fsync(fileno(f)) == 0;
+    int err = errno;
+    if (f && fclose(f) != 0 && ok) {
+        ok = 0;
+        err = errno;
+    }
+    if (ok && rename(tmp, path) != 0) {
+        ok = 0;
+        err = errno;
+    }
+    if (!ok) {
+        remove(tmp);
+        snprintf(msg, len, "cannot write the journal '%s': %s", path, strerror(err));
+        free(tmp);
+        return DS_ERR_IO;
+    }
+    free(tmp);
+    sync_dir(path);
+    if (!(sw->journal = fopen(path, "a"))) {
+        snprintf(msg, len, "cannot append to the journal '%s': %s", path, strerror(errno));
+        return DS_ERR_IO;
+    }
+    return DS_OK;
+}
+
+ds_status ds__journal_append(ds_sweep *sw, const ds_run_record *rec) {
+    char line[2048];
+    int w = ds__record_journal_format(&ds__run_record_type, rec, line, sizeof line);
+    if (w < 0)
+        return DS_ERR_INVALID;
+    uint64_t h = ds__fnv(line, (size_t)w, DS__FNV_START);
+    if (fprintf(sw->journal, "%s,%016" PRIx64 "\n", line, h) < 0 || fflush(sw->journal) != 0)
+        return DS_ERR_IO;
+    /* On disk before the next run starts: a kill -9 then loses at most the runs in flight. */
+    return fsync(fileno(sw->journal)) == 0 ? DS_OK : DS_ERR_IO;
+}
+
+/* The header against this sweep: same parameters, same shard. */
+static ds_status check_header(const ds_sweep *sw, header *h, char *msg, size_t len) {
+    ds_sweep_spec theirs;
+    char why[256];
+    const char *path = sw->journal_path;
+    if (ds__sweep_spec_from_pvalues(h->pv, &theirs, why, sizeof why) != DS_OK) {
+        snprintf(msg, len, "the journal '%s': %s", path, why);
+        return DS_ERR_FORMAT;
+    }
+    ds_sweep_difference d;
+    if (ds_sweep_spec_diff(&sw->spec, &theirs, &d)) {
+        ds__sweep_diff_message(&d, "this sweep", why, sizeof why);
+        snprintf(msg, len, "the journal '%s' %s", path, why);
+        return DS_ERR_INVALID;
+    }
+    if (h->shard_K != sw->shard_K || h->shard_k != sw->shard_k) {
+        snprintf(msg, len,
+                 "the journal '%s' is that of shard %" PRIu64 "/%" PRIu64 ", this is shard %" PRIu64
+                 "/%" PRIu64,
+                 path, h->shard_k, h->shard_K, sw->shard_k, sw->shard_K);
+        return DS_ERR_INVALID;
+    }
+    return DS_OK;
+}
+
+/* The run lines after the header; *good_end is the offset after the last good line. */
+static ds_status read_runs(ds_sweep *sw, FILE *f, long line_no, long *good_end, char *msg,
+                           size_t len) {
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t got;
+    ds_status st = DS_OK;
+    while ((got = getline(&line, &cap, f)) != -1) {
+        line_no++;
+        if (line[got - 1] != '\n')
+            break; /* torn last line: the append in flight when the sweep died */
+        ds_run_record r;
+        int used = ds__record_journal_parse(&ds__run_record_type, line, &r);
+        unsigned long long h = 0;
+        char end = 0;
+        if (used < 0 || sscanf(line + used, ",%16llx%c", &h, &end) != 2 || end != '\n' ||
+            ds__fnv(line, (size_t)used, DS__FNV_START) != h) {
+            snprintf(msg, len, "the journal '%s' is damaged: line %ld fails its checksum",
+                     sw->journal_path, line_no);
+            st = DS_ERR_FORMAT;
+            break;
+        }
+        if ((uint64_t)r.run % sw->shard_K != sw->shard_k || !ds__sweep_matches_plan(sw, &r) ||
+            r.stop_reason == DS_STOP_INTERRUPTED) {
+            snprintf(msg, len, "the journal '%s', line %ld: run %lld is not a run of this sweep",
+                     sw->journal_path, line_no, (long long)r.run);
+            st = DS_ERR_FORMAT;
+            break;
+        }
+        if (!sw->done[r.run])
+            ds__sweep_store(sw, &r);
+        *good_end = ftell(f);
+    }
+    free(line);
+    return st;
+}
+
+ds_status ds__journal_resume(ds_sweep *sw, char *msg, size_t len) {
+    const char *path = sw->journal_path;
+    FILE *f = fopen(path, "r+");
+    if (!f) {
+        snprintf(msg, len, "cannot open the journal '%s': %s", path, strerror(errno));
+        return DS_ERR_IO;
+    }
+    header h;
+    read_header(f, &h);
+    ds_status st = DS_ERR_FORMAT;
+    if (!h.complete || h.version != DS_SWEEP_FORMAT_VERSION) {
+        snprintf(msg, len, "'%s' is not a delayswarm sweep journal", path);
+    } else if ((st = check_header(sw, &h, msg, len)) != DS_OK) {
+        /* the first differing parameter, or the shard, is named */
+    } else if (strcmp(h.signature, sw->signature) != 0) {
+        snprintf(msg, len, "the journal '%s' has signature %s, this sweep %s", path, h.signature,
+                 sw->signature);
+        st = DS_ERR_INVALID;
+    } else {
+        long good_end = h.end;
+        if (fseek(f, h.end, SEEK_SET) != 0)
+            st = DS_ERR_IO;
+        else
+            st = read_runs(sw, f, h.line, &good_end, msg, len);
+        if (st == DS_OK && (fflush(f) != 0 || ftruncate(fileno(f), good_end) != 0)) {
+            snprintf(msg, len, "cannot repair the journal '%s': %s", path, strerror(errno));
+            st = DS_ERR_IO;
+        }
+    }
+    ds__sweep_pvalues_free(h.pv);
+    fclose(f);
+    if (st == DS_OK && !(sw->journal = fopen(path, "a"))) {
+        snprintf(msg, len, "cannot append to the journal '%s': %s", path, strerror(errno));
+        st = DS_ERR_IO;
+    }
+    return st;
+}
