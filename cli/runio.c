@@ -355,23 +355,33 @@ static int create_run(run_ctx *c) {
     return 0;
 }
 
-/* A checkpoint continued to --t-end: its model and window, the command's threads and limit. */
+/* A checkpoint continued to --t-end: its model, the command's threads, --max-memory (checked by
+ * the loader before it allocates) and --window (ds_swarm_set_window; refused when it starts
+ * before the checkpoint's time, whose samples are gone). */
 static int restart_run(run_ctx *c) {
     const run_options *o = c->o;
-    if (o->r.window_given)
-        return cli_usage_error("--window", "a restarted run keeps the checkpoint's window");
-    ds_status st = ds_swarm_checkpoint_load(o->restart, &c->s);
+    char msg[256];
+    ds_status st = ds_swarm_checkpoint_read(o->restart, o->r.p.max_memory, &c->s, msg, sizeof msg);
+    if (st == DS_ERR_TOO_BIG)
+        return cli_usage_error(o->r.max_memory_given ? "--max-memory" : "--restart", "'%s': %s",
+                               o->restart, msg);
     if (st != DS_OK)
         return cli_usage_error("--restart", "cannot continue from '%s': %s", o->restart,
-                               st == DS_ERR_FORMAT ? "not a delayswarm checkpoint, or damaged"
-                                                   : ds_strerror(st));
+                               st == DS_ERR_FORMAT || st == DS_ERR_IO ? msg : ds_strerror(st));
     c->p = *ds_swarm_params(c->s);
     if (ds_swarm_time(c->s) > o->r.t_end + 0.5 * c->p.dt)
         return cli_usage_error("--t-end", "%g is before the checkpoint's time %g", o->r.t_end,
                                ds_swarm_time(c->s));
+    if (o->r.window_given && ds_swarm_set_window(c->s, o->r.p.window_t1, o->r.p.window_t2) != DS_OK)
+        return cli_usage_error("--window", "%g:%g starts before the checkpoint's time %g",
+                               o->r.p.window_t1, o->r.p.window_t2, ds_swarm_time(c->s));
+    c->p = *ds_swarm_params(c->s);
+    if (c->p.window_t1 < 0.0 && 0.8 * o->r.t_end < ds_swarm_time(c->s) - 0.5 * c->p.dt)
+        return cli_usage_error("--window",
+                               "the automatic window (the last 20%% of --t-end %g) "
+                               "starts before the checkpoint's time %g; give one",
+                               o->r.t_end, ds_swarm_time(c->s));
     int rc = cli_check_params(&c->p, o->r.t_end, NULL);
-    if (!rc)
-        rc = check_memory(&o->r, &c->p);
     if (!rc && ds_swarm_set_threads(c->s, o->r.p.threads) != DS_OK)
         rc = cli_usage_error("--threads", "cannot use %d threads", o->r.p.threads);
     c->p.threads = o->r.p.threads;

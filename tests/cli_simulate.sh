@@ -120,6 +120,16 @@ rc=$?
   "$CLI" simulate -N 30 --sigma 0.3 --t-end 12 --final "$tmp/r2.csv" --quiet &&
   cmp -s "$tmp/r1.csv" "$tmp/r2.csv" && ok "checkpoint + restart = one run, bit for bit" ||
   bad "checkpoint restart" "differ"
+# The split run reports the one-piece summary (automatic window, and an explicit --window).
+"$CLI" simulate --restart "$tmp/c.ckpt" --t-end 12 --json --quiet | sed 's/"wall_time".*//' >"$tmp/js1"
+"$CLI" simulate -N 30 --sigma 0.3 --t-end 12 --json --quiet | sed 's/"wall_time".*//' >"$tmp/js2"
+"$CLI" simulate --restart "$tmp/c.ckpt" --t-end 12 --window 6:12 --json --quiet | sed 's/"wall_time".*//' >"$tmp/js3"
+"$CLI" simulate -N 30 --sigma 0.3 --t-end 12 --window 6:12 --json --quiet | sed 's/"wall_time".*//' >"$tmp/js4"
+cmp -s "$tmp/js1" "$tmp/js2" && cmp -s "$tmp/js3" "$tmp/js4" && ! cmp -s "$tmp/js1" "$tmp/js3" &&
+  ok "restart: the summary of one run, --window applied" || bad "restart summary" "$(cat "$tmp"/js?)"
+expect_usage "restart window before the checkpoint" --window --restart "$tmp/c.ckpt" --t-end 12 --window 1:12
+expect_usage "restart automatic window before the checkpoint" --window --restart "$tmp/c.ckpt" --t-end 6
+expect_usage "restart beyond --max-memory" --max-memory --restart "$tmp/c.ckpt" --t-end 12 --max-memory 1e-6
 printf 'not a checkpoint' >"$tmp/junk.ckpt"
 expect_usage "unreadable checkpoint" --restart --restart "$tmp/junk.ckpt"
 expect_usage "missing checkpoint" --restart --restart "$tmp/none.ckpt"
