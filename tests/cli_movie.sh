@@ -4,7 +4,9 @@
 # count, duration, frame rate and size (ffprobe) and its first and last frames differ; the GIF is
 # valid; a movie from H5MD files works; attractors finds both states with the default budget,
 # reports them in JSON and draws a non-blank PNG of the stated size; the budget message; results
-# independent of the thread count. Small runs keep it to about 15 s.
+# independent of the thread count; the error paths: --from repeated, as arguments and with commas,
+# diverged runs and files, a 3000-character hostile output name, an ffmpeg that dies or exits 0
+# after a truncated write (fakes on PATH), a full disk (1 MB tmpfs, root only).
 set -u
 CLI=${DS_CLI:-build/delayswarm}
 CLI=$(cd "$(dirname "$CLI")" && pwd)/$(basename "$CLI")
@@ -129,6 +131,126 @@ else
   printf 'not hdf5\n' >"$tmp/junk.h5"
   expect_usage "movie: --from a file that is not HDF5" --from movie --from "$tmp/junk.h5" \
     --output "$tmp/x.mp4"
+
+  # --from given several times, files as arguments, a comma in a file name, the comma form.
+  nframes() { ffprobe -v error -count_packets -select_streams v:0 -show_entries \
+    stream=nb_read_packets -of default=nw=1:nk=1 "$1" 2>/dev/null; }
+  "$CLI" movie --from "$tmp/a.h5" --from "$tmp/b.h5" --size 320x160 --output "$tmp/r.gif" \
+    --quiet 2>"$tmp/err" && [ "$(nframes "$tmp/r.gif")" = 21 ] &&
+    ok "movie: --from twice, two panels" || bad "movie: --from twice" "$(cat "$tmp/err")"
+  "$CLI" movie --size 320x160 --output "$tmp/p.gif" --quiet "$tmp/a.h5" "$tmp/b.h5" 2>"$tmp/err" &&
+    [ "$(nframes "$tmp/p.gif")" = 21 ] && ok "movie: trajectory files as arguments" ||
+    bad "movie: positional files" "$(cat "$tmp/err")"
+  cp "$tmp/a.h5" "$tmp/c,d.h5"
+  "$CLI" movie --from "$tmp/c,d.h5" --size 200x100 --output "$tmp/c.gif" --quiet 2>"$tmp/err" &&
+    [ "$(nframes "$tmp/c.gif")" = 21 ] && ok "movie: a file name with a comma is not split" ||
+    bad "movie: comma in a name" "$(cat "$tmp/err")"
+  "$CLI" movie --size 200x100 --output "$tmp/c2.gif" --quiet "$tmp/c,d.h5" 2>"$tmp/err" &&
+    ok "movie: a file argument with a comma" || bad "movie: comma argument" "$(cat "$tmp/err")"
+  expect_usage "movie: --from A,B with B missing names B" "none.h5' exists" movie \
+    --from "$tmp/a.h5,$tmp/none.h5" --output "$tmp/x.mp4"
+  expect_usage "movie: --from with an empty part" --from movie --from "$tmp/a.h5,," --output "$tmp/x.mp4"
+  expect_usage "movie: more than 8 files" --from movie --from "$tmp/a.h5" "$tmp/a.h5" "$tmp/a.h5" \
+    "$tmp/a.h5" "$tmp/a.h5" "$tmp/a.h5" "$tmp/a.h5" "$tmp/a.h5" "$tmp/a.h5" --output "$tmp/x.mp4"
+  expect_usage "movie: a model option with file arguments" --agents movie -N 5 "$tmp/a.h5" \
+    --output "$tmp/x.mp4"
+  expect_usage "movie: --csv with --from" --csv movie --from "$tmp/a.h5" --csv "$tmp/x.csv" \
+    --output "$tmp/x.mp4"
+
+  # Diverged trajectories. dt = 0.4 and a = 10 diverge at t = 14.4; the divergence frame may or
+  # may not be stored (with --every 1 it is not: only the summary knows, see docs/paper.md), so
+  # the file with a = 1e6 (diverges at t = 0.03, its frame 1 holds inf) is the case checked.
+  "$CLI" simulate -N 10 -a 1e6 --t-end 5 --output "$tmp/div.h5" --quiet 2>/dev/null
+  "$CLI" movie --from "$tmp/div.h5" --from "$tmp/a.h5" --size 320x160 --output "$tmp/div.gif" \
+    --quiet 2>"$tmp/err"
+  rc=$?
+  [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+    grep -q "div.h5' diverged at t = 0.03; the movie stops at t = 0," "$tmp/err" &&
+    [ "$(nframes "$tmp/div.gif")" = 1 ] &&
+    ok "movie: --from a diverged file draws the frames before it, exit 1, one line" ||
+    bad "movie: --from diverged" "rc=$rc $(cat "$tmp/err") frames $(nframes "$tmp/div.gif")"
+  # A run that diverges: dt 0.4, a = 10 diverges at t = 19.6; frames every 0.4 up to 19.2 = 49.
+  "$CLI" movie -N 10 -a 10 --dt 0.4 --frame-every 0.4 --t-end 40 --sigma 0.1,0.2 --size 240x120 \
+    --output "$tmp/rd.gif" --csv "$tmp/rd.csv" --quiet 2>"$tmp/err"
+  rc=$?
+  [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+    grep -q "the run with sigma = 0.1 diverged at t = 19.6; the movie stops at t = 19.2" "$tmp/err" &&
+    [ "$(nframes "$tmp/rd.gif")" = 49 ] && grep -q '^1,0.1.*,diverged,' "$tmp/rd.csv" &&
+    ok "movie: a run that diverges: the frames before it, exit 1, one line" ||
+    bad "movie: run diverges" "rc=$rc $(cat "$tmp/err") frames $(nframes "$tmp/rd.gif")"
+
+  # --csv: one row per panel, the state over the last 20%.
+  "$CLI" movie -N 10 --sigma 0.1,0.3 --t-end 3 --frame-every 0.1 --size 240x120 \
+    --output "$tmp/s.gif" --csv "$tmp/s.csv" --quiet 2>"$tmp/err"
+  [ "$(head -1 "$tmp/s.csv")" = "panel,sigma,mu,a,n,state,mean_distance,com_speed" ] &&
+    [ "$(wc -l <"$tmp/s.csv")" -eq 3 ] && grep -q '^2,0.29999999999999999,2,2,10,' "$tmp/s.csv" &&
+    ok "movie: --csv, one row per panel" || bad "movie: --csv" "$(cat "$tmp/s.csv" "$tmp/err")"
+
+  # An output name of 3000 characters full of ' " $ ; in a deep directory: no shell, no buffer.
+  deep="$tmp"
+  part=$(printf "q'\"\$;%.0s" $(seq 1 38))
+  while [ ${#deep} -lt 2960 ]; do deep="$deep/$part"; done
+  mkdir -p "$deep"
+  long="$deep/m'\"\$;x;\$(touch pwned)\`touch pwned\`.gif"
+  (cd "$tmp" && "$CLI" movie -N 5 --sigma 0.1 --t-end 0.5 --frame-every 0.1 --size 120x80 --output "$long" \
+    --quiet 2>"$tmp/err")
+  rc=$?
+  [ $rc -eq 0 ] && [ ${#long} -ge 3000 ] && [ "$(nframes "file:$long")" = 6 ] &&
+    [ ! -e "$tmp/pwned" ] && ! ls "$deep" | grep -q 'tmp$\|log$' &&
+    ok "movie: a ${#long}-character output name full of quotes and \$;" ||
+    bad "movie: hostile name" "rc=$rc len ${#long} $(head -c 300 "$tmp/err")"
+  # A last component too long for the temporary name: refused up front, one line.
+  longname=$(printf 'x%.0s' $(seq 1 252)).gif
+  expect_usage "movie: a name the OS refuses (NAME_MAX)" --output movie -N 5 --t-end 0.5 \
+    --output "$tmp/$longname"
+
+  # ffmpeg that dies early (SIGPIPE must not kill us) and ffmpeg that exits 0 after writing a
+  # truncated file: exit 1, one line, nothing under the output name.
+  mkdir -p "$tmp/fake"
+  cat >"$tmp/fake/ffmpeg" <<'EOS'
+#!/bin/bash
+[ "$3" = -version ] && exit 0
+last=${!#}
+out=${last#file:}
+case "$FAKE" in
+short) exec "$REAL" "${@:1:$#-1}" -vf 'select=lt(n\,3)' "$last" ;;
+die) echo "fake ffmpeg: cannot encode" >&2; exit 1 ;;
+gif) printf 'GIF89a\001\000\001\000\000\000\000\000\054\000' >"$out"; cat >/dev/null; exit 0 ;;
+mp4) printf '\000\000\000\020ftypisom\000\000\000\000\000\000\000\010mdat' >"$out"; cat >/dev/null; exit 0 ;;
+esac
+EOS
+  chmod +x "$tmp/fake/ffmpeg"
+  for kind in die:gif:"stopped reading frames (exit status 1): fake ffmpeg: cannot encode" \
+    gif:gif:"incomplete (no GIF trailer: truncated)" mp4:mp4:"incomplete (no moov box in the MP4)" \
+    short:mp4:"has 3 of 14 frames"; do
+    IFS=: read -r fk ext msg <<<"$kind"
+    REAL=$(command -v ffmpeg) FAKE=$fk PATH="$tmp/fake:$PATH" "$CLI" movie -N 10 --t-end 2 --size 320x160 \
+      --output "$tmp/fake.$ext" --quiet 2>"$tmp/err"
+    rc=$?
+    [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -qF "$msg" "$tmp/err" &&
+      [ ! -e "$tmp/fake.$ext" ] && [ ! -e "$tmp/fake.$ext.tmp" ] &&
+      ok "movie: fake ffmpeg '$fk' -> exit 1, one line ($msg), nothing written" ||
+      bad "movie: fake ffmpeg $fk" "rc=$rc $(cat "$tmp/err")"
+  done
+
+  # A GIF or MP4 on a full disk (a 1 MB tmpfs with 48 kB left, root only): ffmpeg exits 0 and
+  # leaves a truncated file.
+  if [ "$(id -u)" = 0 ] && mkdir -p "$tmp/full" && mount -t tmpfs -o size=1m tmpfs "$tmp/full" 2>/dev/null; then
+    head -c $((976 * 1024)) /dev/zero >"$tmp/full/filler"
+    for ext in gif mp4; do
+      "$CLI" movie -N 20 --t-end 6 --frame-every 0.05 --size 320x320 --output "$tmp/full/m.$ext" \
+        --quiet 2>"$tmp/err"
+      rc=$?
+      left=$(ls -A "$tmp/full")
+      [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && [ "$left" = filler ] &&
+        grep -q "incomplete (.*); is the disk full? Nothing was written" "$tmp/err" &&
+        ok "movie: $ext on a full disk -> exit 1, one line, nothing left" ||
+        bad "movie: $ext full disk" "rc=$rc left '$left' $(cat "$tmp/err")"
+    done
+    umount "$tmp/full"
+  else
+    echo "skip movie: full disk (needs root to mount a 1 MB tmpfs)"
+  fi
 fi
 
 # gray_variance FILE W H: luminance variance of an image, via ffmpeg raw extraction.
