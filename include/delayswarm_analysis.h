@@ -26,6 +26,10 @@
 extern "C" {
 #endif
 
+/* A caller's request to stop a long computation, polled between units of work (steps, grid
+ * cells): nonzero stops it. ctx is the caller's. */
+typedef int (*ds_cancel_fn)(void *ctx);
+
 /* ---------------------------------------------------------------- Laplace transform */
 
 typedef enum {
@@ -138,15 +142,35 @@ DS_API void ds_bifurcation_get_params(const ds_bifurcation *b, ds_bifurcation_pa
 
 #define DS_STABILITY_MAX_ROOTS 24
 
+/* The largest Chebyshev discretisation ds_stability_compute uses: a 2(M+1) square matrix, whose
+ * eigenvalues (dgeev, ~ M^3) are the cost; at M = 600 one solve takes ~7 s on one core, and a
+ * whole call at most ~10 s. docs/analysis.md says why this bounds every input. */
+#define DS_STABILITY_MAX_NODES 600
+/* The shortest history interval [-T, 0] of the discretisation: delays shorter than this (but not
+ * 0) are collocated on [-1e-3, 0], since the differentiation matrix grows as M^2 / T and below
+ * T ~ 1e-12 its rounding swamps the roots (mu = 1e-50 found no unstable root). */
+#define DS_STABILITY_MIN_HISTORY 1e-3
+
 typedef struct {
-    double a;            /* coupling */
+    double a;            /* coupling, finite and >= 0 (as in the model) */
     ds_delay_dist delay; /* DS_DELAY_FIXED or DS_DELAY_TRUNC_GAUSS */
-    int nodes;           /* Chebyshev nodes of the generator's discretisation; 0 = automatic */
+    int nodes;           /* Chebyshev nodes of the first discretisation; 0 = automatic */
     double tail;         /* support of the Gaussian truncated at quantiles tail, 1 - tail;
                             default 1e-13 */
 } ds_stability_params;
 
 DS_API ds_stability_params ds_stability_params_default(void);
+
+/* The domain of ds_stability_compute, before any work: DS_OK, or DS_ERR_INVALID with the field
+ * the failure is about in *field (if not NULL; DS_PARAM_A, DS_PARAM_MU, DS_PARAM_SIGMA,
+ * DS_PARAM_DELAY_KIND, or DS_PARAM_NONE for nodes and tail) and a one-line reason in msg that
+ * does not repeat the field's name. Besides the ranges of each field, the automatic first
+ * discretisation M0 = 24 + ceil(1.5 R T) (R the root bound below, T the history length, the
+ * 1 - tail quantile of the delay) must leave its finer companion 1.5 M0 + 8 within
+ * DS_STABILITY_MAX_NODES, i.e. R T <= ~246; that failure is blamed on a if R >= T, else on
+ * sigma if the support reaches further above mu than mu itself, else on mu. */
+DS_API ds_status ds_stability_check(const ds_stability_params *p, ds_param_id *field, char *msg,
+                                    size_t msg_len);
 
 typedef struct {
     size_t count; /* roots stored, rightmost first (then Im >= 0) */
@@ -156,14 +180,20 @@ typedef struct {
                                                 conjugate pair count) */
     double _Complex trivial;                 /* the removed root lambda = 0 as computed */
     double bound;                            /* every root with Re >= 0 has |lambda| <= bound */
-    int nodes;                               /* Chebyshev nodes used */
+    int nodes;                               /* Chebyshev nodes used (<= DS_STABILITY_MAX_NODES) */
 } ds_stability_result;
 
 /* Rightmost roots of D(lambda) = 0 (scalar equation; each root is double for the 2D R):
  * eigenvalues of a Chebyshev collocation of the DDE's infinitesimal generator, each refined by
- * Newton on the exact D. The discretisation is repeated with more nodes until the roots in
- * |lambda| <= bound agree (DS_ERR_EXTERNAL if they never do, or if LAPACK fails). */
+ * Newton on the exact D. The discretisation is repeated with 1.5 times more nodes, at most four
+ * times and never beyond DS_STABILITY_MAX_NODES, until the roots in |lambda| <= bound agree.
+ * DS_ERR_INVALID where ds_stability_check fails (nothing computed), DS_ERR_NOT_FOUND if the
+ * roots never agree or no nontrivial root is refined, DS_ERR_EXTERNAL if LAPACK fails. */
 DS_API ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result *out);
+
+/* The most evaluations of D along one side of the rectangle of ds_char_eq_count_zeros (about a
+ * second of work): a side that needs more is refused rather than sampled without end. */
+#define DS_COUNT_ZEROS_MAX_EVALS 4000000L
 
 /* An independent count of the zeros of D (exact transform) inside the rectangle
  * re_min < Re lambda < re_max, |Im lambda| < im_max, by the argument principle: the winding
@@ -171,7 +201,8 @@ DS_API ds_status ds_stability_compute(const ds_stability_params *p, ds_stability
  * turns by less than 0.3 rad between samples. With re_min a little above 0 (say 1e-7) and
  * re_max, im_max above ds_stability_result.bound it counts the unstable roots (the trivial root
  * lambda = 0 lies outside). DS_ERR_NOT_FOUND when a zero lies on (within 1e-12 of) the contour,
- * so that the count would be ambiguous. */
+ * so that the count would be ambiguous; DS_ERR_TOO_BIG when a side needs more than
+ * DS_COUNT_ZEROS_MAX_EVALS evaluations. */
 DS_API ds_status ds_char_eq_count_zeros(const ds_delay_dist *d, double a, double re_min,
                                         double re_max, double im_max, int *count);
 
@@ -219,12 +250,28 @@ typedef struct {
     double velocity[2]; /* window mean of R' */
 } ds_meanfield_summary;
 
-/* t_end bounds the trajectory storage (DS_ERR_TOO_BIG beyond max_memory). */
+/* The parameters and the run to t_end, before any work: DS_OK; DS_ERR_INVALID with the field in
+ * *field (if not NULL: DS_PARAM_A for a not finite or < 0, as in the model; DS_PARAM_DT,
+ * DS_PARAM_MU for an invalid distribution, DS_PARAM_DELAY_KIND, DS_PARAM_HISTORY, DS_PARAM_T_END
+ * unless t_end gives 1 to DS_MAX_STEPS steps of dt, DS_PARAM_WINDOW unless t1 < t2 <= t_end
+ * where both are given, DS_PARAM_NONE for r0, v0, swirl, tail) and a one-line reason in msg
+ * that does not repeat the field's name; DS_ERR_TOO_BIG when the storage exceeds max_memory:
+ * DS_PARAM_T_END for the trajectory, and for the delay weights alone (over half the limit)
+ * DS_PARAM_DT if they would fit at dt = 0.01, else DS_PARAM_SIGMA (sigma > mu) or DS_PARAM_MU. */
+DS_API ds_status ds_meanfield_check(const ds_meanfield_params *p, double t_end, ds_param_id *field,
+                                    char *msg, size_t msg_len);
+/* ds_meanfield_check's statuses (without the field), then the allocation. */
 DS_API ds_status ds_meanfield_create(const ds_meanfield_params *p, double t_end,
                                      ds_meanfield **out);
 DS_API void ds_meanfield_free(ds_meanfield *m);
 /* Heun steps to t_end; *reason is DS_STOP_FINISHED or DS_STOP_DIVERGED. */
 DS_API ds_status ds_meanfield_integrate(ds_meanfield *m, ds_stop_reason *reason);
+/* The same, calling cancel(ctx) every DS_MEANFIELD_POLL_STEPS steps (cancel may be NULL); a
+ * nonzero return stops with *reason DS_STOP_INTERRUPTED, the samples so far kept, and a later
+ * call continues from there. */
+#define DS_MEANFIELD_POLL_STEPS 4096
+DS_API ds_status ds_meanfield_integrate_cb(ds_meanfield *m, ds_cancel_fn cancel, void *ctx,
+                                           ds_stop_reason *reason);
 /* The stored trajectory: count samples t_k = k dt, R and R' as count*2 doubles each. */
 DS_API size_t ds_meanfield_samples(const ds_meanfield *m, const double **R, const double **V);
 DS_API double ds_meanfield_dt(const ds_meanfield *m);

@@ -62,7 +62,7 @@ static ds_status make_weights(ds_meanfield *m) {
             continue;
         /* Mass and first moment of the cell: int (tau - mu) rho = s^2 (rho(c) - rho(e)). */
         double mass = ds_delay_dist_cdf(d, e) - ds_delay_dist_cdf(d, c);
-        double m1 = mu * mass + s2 * (ds_delay_dist_pdf(d, c) - ds_delay_dist_pdf(d, e));
+        double m1 = mu * mass + s2 * (ds__pdf(d, c) - ds__pdf(d, e));
         double t0 = (double)j * dt;
         m->w[j] += ((t0 + dt) * mass - m1) / dt;
         m->w[j + 1] += (m1 - t0 * mass) / dt;
@@ -76,26 +76,96 @@ static ds_status make_weights(ds_meanfield *m) {
     return DS_OK;
 }
 
+static ds_status mf_fail(ds_param_id *field, char *msg, size_t len, ds_param_id id, const char *fmt,
+                         double v) {
+    if (field)
+        *field = id;
+    if (msg && len)
+        snprintf(msg, len, fmt, v);
+    return DS_ERR_INVALID;
+}
+
+/* Bytes of the stored trajectory and of the weights, in doubles (nothing converted). */
+static void mf_bytes(const ds_meanfield_params *p, double t_end, double *traj, double *weights) {
+    double lo, hi;
+    ds__support(&p->delay, p->tail, &lo, &hi);
+    *traj = (floor(t_end / p->dt + 0.5) + 1.0) * 4.0 * sizeof(double);
+    *weights = (hi / p->dt + 4.0) * sizeof(double);
+}
+
+ds_status ds_meanfield_check(const ds_meanfield_params *p, double t_end, ds_param_id *field,
+                             char *msg, size_t msg_len) {
+    if (field)
+        *field = DS_PARAM_NONE;
+    if (msg && msg_len)
+        msg[0] = '\0';
+    if (!p)
+        return mf_fail(field, msg, msg_len, DS_PARAM_NONE, "no parameters%.0f", 0.0);
+    if (!isfinite(p->a) || p->a < 0.0)
+        return mf_fail(field, msg, msg_len, DS_PARAM_A,
+                       "the coupling must be finite and >= 0, got %g", p->a);
+    if (!isfinite(p->dt) || !(p->dt > 0.0))
+        return mf_fail(field, msg, msg_len, DS_PARAM_DT, "the step must be finite and > 0, got %g",
+                       p->dt);
+    if (p->delay.kind == DS_DELAY_MATRIX)
+        return mf_fail(field, msg, msg_len, DS_PARAM_DELAY_KIND,
+                       "a delay matrix has no mean field%.0f", 0.0);
+    if (ds_delay_dist_check(&p->delay) != DS_OK)
+        return mf_fail(field, msg, msg_len, DS_PARAM_MU,
+                       "mu = %g does not give a valid delay distribution with this sigma and "
+                       "truncation",
+                       p->delay.mu);
+    if (p->history != DS_HISTORY_CONSTANT && p->history != DS_HISTORY_LINEAR)
+        return mf_fail(field, msg, msg_len, DS_PARAM_HISTORY, "must be constant or linear%.0f",
+                       0.0);
+    if (!isfinite(p->r0[0]) || !isfinite(p->r0[1]) || !isfinite(p->v0[0]) || !isfinite(p->v0[1]) ||
+        !isfinite(p->swirl) || !(p->tail > 0.0 && p->tail < 0.01))
+        return mf_fail(field, msg, msg_len, DS_PARAM_NONE,
+                       "r0, v0 and swirl must be finite and tail in (0, 0.01), got tail %g",
+                       p->tail);
+    /* Between 1 and DS_MAX_STEPS steps, as for a swarm run: every count below converts. */
+    double steps = isfinite(t_end) ? floor(t_end / p->dt + 0.5) : INFINITY;
+    if (!(t_end > 0.0) || !(steps >= 1.0 && steps <= DS_MAX_STEPS))
+        return mf_fail(field, msg, msg_len, DS_PARAM_T_END,
+                       "must be > 0 and give between 1 and 2^52 steps of dt, got %g", t_end);
+    if (isnan(p->window_t1) || isnan(p->window_t2) || p->window_t2 > t_end ||
+        (p->window_t1 >= 0.0 && p->window_t2 >= 0.0 && !(p->window_t1 < p->window_t2)))
+        return mf_fail(field, msg, msg_len, DS_PARAM_WINDOW, "needs 0 <= t1 < t2 <= t_end (%g)",
+                       t_end);
+    double traj, weights;
+    mf_bytes(p, t_end, &traj, &weights);
+    if (weights > (double)p->max_memory / 2.0) {
+        /* The delay itself is too long for its weights at this step: blamed on the delay if it
+         * would be even at the default dt 0.01, else on dt. */
+        double at_default = weights * p->dt / 0.01;
+        ds_param_id id = at_default <= (double)p->max_memory / 2.0              ? DS_PARAM_DT
+                         : p->delay.sigma > 0.0 && p->delay.sigma > p->delay.mu ? DS_PARAM_SIGMA
+                                                                                : DS_PARAM_MU;
+        double v = id == DS_PARAM_DT ? p->dt : id == DS_PARAM_SIGMA ? p->delay.sigma : p->delay.mu;
+        mf_fail(field, msg, msg_len, id,
+                "%g makes the delay weights alone exceed half the memory limit", v);
+        return DS_ERR_TOO_BIG;
+    }
+    if (traj + weights > (double)p->max_memory) {
+        mf_fail(field, msg, msg_len, DS_PARAM_T_END,
+                "%g: the trajectory would exceed the memory limit; raise dt or lower t_end", t_end);
+        return DS_ERR_TOO_BIG;
+    }
+    return DS_OK;
+}
+
 ds_status ds_meanfield_create(const ds_meanfield_params *p, double t_end, ds_meanfield **out) {
     ds_status st = DS_OK;
     ds_meanfield *m = NULL;
-    if (!p || !out || !isfinite(p->a) || !(p->dt > 0.0) || !isfinite(p->dt) || !(t_end >= 0.0) ||
-        !isfinite(t_end) || p->delay.kind == DS_DELAY_MATRIX ||
-        ds_delay_dist_check(&p->delay) != DS_OK || !(p->tail > 0.0 && p->tail < 0.01) ||
-        (p->history != DS_HISTORY_CONSTANT && p->history != DS_HISTORY_LINEAR) ||
-        !isfinite(p->r0[0]) || !isfinite(p->r0[1]) || !isfinite(p->v0[0]) || !isfinite(p->v0[1]) ||
-        !isfinite(p->swirl) || isnan(p->window_t1) || isnan(p->window_t2)) {
+    if (!out || !p) {
         st = DS_ERR_INVALID;
         goto cleanup;
     }
-    double steps = floor(t_end / p->dt + 0.5);
-    double lo, hi;
-    ds__support(&p->delay, p->tail, &lo, &hi);
-    double bytes = (steps + 1.0) * 4.0 * sizeof(double) + (hi / p->dt + 4.0) * sizeof(double);
-    if (bytes > (double)p->max_memory) {
-        st = DS_ERR_TOO_BIG;
+    st = ds_meanfield_check(p, t_end, NULL, NULL, 0);
+    if (st != DS_OK) {
         goto cleanup;
     }
+    double steps = floor(t_end / p->dt + 0.5); /* in [1, DS_MAX_STEPS]: checked */
     m = calloc(1, sizeof *m);
     if (!m) {
         st = DS_ERR_NOMEM;
@@ -169,12 +239,22 @@ static void accel(const ds_meanfield *m, const double R[2], const double V[2], c
 }
 
 ds_status ds_meanfield_integrate(ds_meanfield *m, ds_stop_reason *reason) {
+    return ds_meanfield_integrate_cb(m, NULL, NULL, reason);
+}
+
+ds_status ds_meanfield_integrate_cb(ds_meanfield *m, ds_cancel_fn cancel, void *ctx,
+                                    ds_stop_reason *reason) {
     if (!m)
         return DS_ERR_INVALID;
     if (m->diverged)
         return DS_ERR_STATE;
     double dt = m->p.dt, w0 = m->w[0];
     while (m->count < m->cap) {
+        if (cancel && m->count % DS_MEANFIELD_POLL_STEPS == 0 && cancel(ctx)) {
+            if (reason)
+                *reason = DS_STOP_INTERRUPTED;
+            return DS_OK;
+        }
         long long k = (long long)m->count - 1;
         const double *R = &m->R[2 * k], *V = &m->V[2 * k];
         double S[2], Iq[2], a1[2], Rp[2], Vp[2], a2[2];
@@ -225,7 +305,8 @@ ds_status ds_meanfield_summarize(const ds_meanfield *m, ds_meanfield_summary *ou
         return DS_ERR_INVALID;
     memset(out, 0, sizeof *out);
     double dt = m->p.dt, t_last = (double)(m->count - 1) * dt;
-    double t1 = m->p.window_t1 >= 0.0 ? m->p.window_t1 : 0.8 * t_last;
+    /* Clamped to the stored run, so that the conversions below are defined. */
+    double t1 = m->p.window_t1 >= 0.0 ? fmin(m->p.window_t1, t_last) : 0.8 * t_last;
     double t2 = m->p.window_t2 >= 0.0 ? fmin(m->p.window_t2, t_last) : t_last;
     size_t k1 = (size_t)ceil(t1 / dt - 1e-9), k2 = (size_t)floor(t2 / dt + 1e-9);
     if (k2 >= m->count)

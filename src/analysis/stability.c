@@ -17,6 +17,7 @@
 
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -166,26 +167,127 @@ cleanup:
     return st;
 }
 
+/* ---------------------------------------------------------------- the domain
+ *
+ * The cost is that of dgeev on the 2(M+1) matrix, ~ M^3, and M grows with R T (the disc that
+ * holds the unstable roots times the history length): the node count is the one quantity that
+ * must be bounded, and it is checked in doubles before anything is converted or allocated. */
+
+static double root_bound(double a) {
+    return 0.5 * (1.0 + sqrt(1.0 + 8.0 * fabs(a)));
+}
+
+/* The history length: the delays' support, at least DS_STABILITY_MIN_HISTORY unless every delay
+ * is 0 (then the equation is an ODE and M = 0). */
+static double history_length(double hi) {
+    return hi > 0.0 ? fmax(hi, DS_STABILITY_MIN_HISTORY) : 0.0;
+}
+
+/* Nodes of the first, coarse discretisation (a double, so that nothing overflows). */
+static double first_nodes(const ds_stability_params *p, double T) {
+    if (T == 0.0)
+        return 0.0;
+    return p->nodes ? (double)p->nodes : 24.0 + ceil(1.5 * root_bound(p->a) * T);
+}
+
+/* The finer discretisation compared with M nodes: 1.5 M + 8. */
+static size_t finer(size_t M) {
+    return M == 0 ? 0 : M + M / 2 + 8;
+}
+
+static ds_status check_fail(ds_param_id *field, char *msg, size_t len, ds_param_id id,
+                            const char *fmt, double v) {
+    if (field)
+        *field = id;
+    if (msg && len)
+        snprintf(msg, len, fmt, v);
+    return DS_ERR_INVALID;
+}
+
+ds_status ds_stability_check(const ds_stability_params *p, ds_param_id *field, char *msg,
+                             size_t msg_len) {
+    if (field)
+        *field = DS_PARAM_NONE;
+    if (msg && msg_len)
+        msg[0] = '\0';
+    if (!p)
+        return check_fail(field, msg, msg_len, DS_PARAM_NONE, "no parameters%.0f", 0.0);
+    if (!isfinite(p->a) || p->a < 0.0)
+        return check_fail(field, msg, msg_len, DS_PARAM_A,
+                          "the coupling must be finite and >= 0, got %g", p->a);
+    if (p->delay.kind == DS_DELAY_MATRIX)
+        return check_fail(field, msg, msg_len, DS_PARAM_DELAY_KIND,
+                          "a delay matrix has no characteristic equation%.0f", 0.0);
+    if (ds_delay_dist_check(&p->delay) != DS_OK)
+        return check_fail(field, msg, msg_len, DS_PARAM_MU,
+                          "mu = %g does not give a valid delay distribution with this sigma and "
+                          "truncation",
+                          p->delay.mu);
+    if (p->nodes < 0 || !(p->tail > 0.0 && p->tail < 0.01))
+        return check_fail(field, msg, msg_len, DS_PARAM_NONE,
+                          "nodes must be >= 0 and tail in (0, 0.01), got tail %g", p->tail);
+    double lo, hi;
+    ds__support(&p->delay, p->tail, &lo, &hi);
+    double T = history_length(hi), M0 = first_nodes(p, T);
+    if (M0 + floor(M0 / 2.0) + 8.0 <= DS_STABILITY_MAX_NODES)
+        return DS_OK;
+    if (p->nodes)
+        return check_fail(field, msg, msg_len, DS_PARAM_NONE,
+                          "nodes = %g: the finer discretisation would exceed "
+                          "DS_STABILITY_MAX_NODES",
+                          M0);
+    /* Too many nodes for the product R T: blamed on the larger factor, and within T on the
+     * larger of the location and the spread above it. */
+    double R = root_bound(p->a), spread = hi - p->delay.mu;
+    ds_param_id id = R >= T ? DS_PARAM_A : spread > p->delay.mu ? DS_PARAM_SIGMA : DS_PARAM_MU;
+    double v = id == DS_PARAM_A ? p->a : id == DS_PARAM_SIGMA ? p->delay.sigma : p->delay.mu;
+    char fmt[200];
+    snprintf(fmt, sizeof fmt,
+             "%%g is out of range: root bound %.3g times history length %.3g needs %.3g nodes, "
+             "more than the %d allowed (docs/analysis.md)",
+             R, T, M0 + floor(M0 / 2.0) + 8.0, DS_STABILITY_MAX_NODES);
+    return check_fail(field, msg, msg_len, id, fmt, v);
+}
+
+/* The delay integral as an n-point Gauss-Legendre rule on [lo, hi] with the density's weights,
+ * renormalised to 1 (ds__pdf: also where ds_delay_dist_pdf overflows). */
+static ds_status delay_rule(const ds_delay_dist *d, double lo, double hi, size_t nq, double *tq,
+                            double *wq) {
+    if (lo == hi) {
+        tq[0] = d->mu;
+        wq[0] = 1.0;
+        return DS_OK;
+    }
+    ds__gauss_legendre(nq, lo, hi, tq, wq);
+    double sum = 0.0;
+    for (size_t q = 0; q < nq; q++) {
+        wq[q] *= ds__pdf(d, tq[q]);
+        sum += wq[q];
+    }
+    if (!(sum > 0.0 && isfinite(sum)))
+        return DS_ERR_INVALID;
+    for (size_t q = 0; q < nq; q++)
+        wq[q] /= sum;
+    return DS_OK;
+}
+
 ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result *out) {
     ds_status st = DS_OK;
     double *tq = NULL, *wq = NULL;
-    if (!p || !out || !isfinite(p->a) || p->delay.kind == DS_DELAY_MATRIX ||
-        ds_delay_dist_check(&p->delay) != DS_OK || p->nodes < 0 || p->nodes > 2000 ||
-        !(p->tail > 0.0 && p->tail < 0.01))
+    if (!out || ds_stability_check(p, NULL, NULL, 0) != DS_OK)
         return DS_ERR_INVALID;
     memset(out, 0, sizeof *out);
     double lo, hi;
     ds__support(&p->delay, p->tail, &lo, &hi);
-    double T = hi;
+    double T = history_length(hi);
     /* For Re lambda >= 0, |L| <= 1, so |lambda^2 - lambda| <= 2|a| bounds every unstable root. */
-    double R = 0.5 * (1.0 + sqrt(1.0 + 8.0 * fabs(p->a)));
+    double R = root_bound(p->a);
     out->bound = R;
     size_t nq = 1;
     int point = lo == hi;
-    size_t M0 = p->nodes ? (size_t)p->nodes : (size_t)(24.0 + ceil(1.5 * R * T));
-    if (T == 0.0)
-        M0 = 0;
-    size_t qmax = point ? 1 : 64 + 2 * (M0 * 3 + 64);
+    size_t M0 = (size_t)first_nodes(p, T); /* <= DS_STABILITY_MAX_NODES: checked */
+    /* Every rule has at most DS_STABILITY_MAX_NODES / 2 + 48 nodes (nq below, Mb bounded). */
+    size_t qmax = point ? 1 : DS_STABILITY_MAX_NODES / 2 + 48;
     tq = malloc(qmax * sizeof *tq);
     wq = malloc(qmax * sizeof *wq);
     if (!tq || !wq) {
@@ -195,23 +297,15 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
     double _Complex r1[DS_STABILITY_MAX_ROOTS * 2], r2[DS_STABILITY_MAX_ROOTS * 2];
     size_t c1 = 0, c2 = 0, M = M0;
     int agreed = 0;
-    for (int round = 0; round < 4 && !agreed; round++) {
-        size_t Mb = M0 == 0 ? 0 : M + M / 2 + 8;
+    /* Up to four rounds, each comparing M with 1.5 M + 8 nodes, as long as the finer one stays
+     * within DS_STABILITY_MAX_NODES (the first always does: ds_stability_check). */
+    for (int round = 0; round < 4 && !agreed && finer(M) <= DS_STABILITY_MAX_NODES; round++) {
+        size_t Mb = finer(M);
         /* The quadrature must integrate rho times a degree-Mb polynomial: Mb/2 + 32 nodes. */
         nq = point ? 1 : Mb / 2 + 48;
-        if (point) {
-            tq[0] = p->delay.mu;
-            wq[0] = 1.0;
-        } else {
-            ds__gauss_legendre(nq, lo, hi, tq, wq);
-            double sum = 0.0;
-            for (size_t q = 0; q < nq; q++) {
-                wq[q] *= ds_delay_dist_pdf(&p->delay, tq[q]);
-                sum += wq[q];
-            }
-            for (size_t q = 0; q < nq; q++)
-                wq[q] /= sum;
-        }
+        st = delay_rule(&p->delay, lo, hi, nq, tq, wq);
+        if (st != DS_OK)
+            goto cleanup;
         st = roots_at(p, M, T, nq, tq, wq, r1, DS_STABILITY_MAX_ROOTS * 2, &c1);
         if (st == DS_OK)
             st = roots_at(p, Mb, T, nq, tq, wq, r2, DS_STABILITY_MAX_ROOTS * 2, &c2);
@@ -236,7 +330,7 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
         M = Mb + Mb / 2;
     }
     if (!agreed) {
-        st = DS_ERR_EXTERNAL;
+        st = DS_ERR_NOT_FOUND;
         goto cleanup;
     }
     /* Remove the root nearest 0 (lambda = 0 solves D exactly), then expand conjugates. */
@@ -261,6 +355,10 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
     for (size_t i = 0; i < c2; i++)
         if (i != iz && creal(r2[i]) > 1e-10)
             out->unstable += cimag(r2[i]) != 0.0 ? 2 : 1;
+    /* D always has nontrivial roots (a = 0: lambda = 1; a > 0: infinitely many); none refined
+     * means the discretisation failed, not that the state is stable. */
+    if (out->count == 0)
+        st = DS_ERR_NOT_FOUND;
 cleanup:
     free(tq);
     free(wq);
@@ -271,13 +369,18 @@ cleanup:
 
 /* The change of arg D along the segment from z0 to z1, in steps that keep each change below
  * 0.3 rad (halved until they do). DS_ERR_NOT_FOUND when |D| vanishes on the segment or the
- * step has to shrink below 1e-12 of the segment: a zero on or next to the contour. */
+ * step has to shrink below 1e-12 of the segment: a zero on or next to the contour;
+ * DS_ERR_TOO_BIG after DS_COUNT_ZEROS_MAX_EVALS evaluations of D. */
 static ds_status winding_segment(const ds_delay_dist *d, double a, double _Complex z0,
                                  double _Complex z1, double *turn) {
     double t = 0.0, h = 1e-3, total = 0.0;
     double _Complex Dp, Dn;
     ds_status st = ds_char_eq_eval(d, DS_LAPLACE_EXACT, a, z0, &Dp, NULL);
-    while (st == DS_OK && t < 1.0) {
+    for (long evals = 0; st == DS_OK && t < 1.0; evals++) {
+        if (evals >= DS_COUNT_ZEROS_MAX_EVALS) {
+            st = DS_ERR_TOO_BIG;
+            break;
+        }
         double tn = fmin(1.0, t + h);
         st = ds_char_eq_eval(d, DS_LAPLACE_EXACT, a, z0 + tn * (z1 - z0), &Dn, NULL);
         if (st != DS_OK)
@@ -321,6 +424,8 @@ ds_status ds_char_eq_count_zeros(const ds_delay_dist *d, double a, double re_min
         st = winding_segment(d, a, c[s], c[s + 1], &turn);
         total += turn;
     }
+    /* Each sample turns by at most 0.3 rad, so |total| < 0.3 * 4 DS_COUNT_ZEROS_MAX_EVALS: the
+     * conversion is defined. */
     if (st == DS_OK)
         *count = (int)lround(total / (2.0 * DS_PI));
 cleanup:
