@@ -73,6 +73,9 @@ ds_status ds__journal_resume(ds_sweep *sw, char *msg, size_t len);
 /* One checksummed line, flushed and fsync'ed. */
 ds_status ds__journal_append(ds_sweep *sw, const ds_run_record *rec);
 
+/* The shortest %.Ng (N = 15..17) that reads back as v. */
+void ds__format_double(double v, char *buf, size_t len);
+
 /* Monotonic seconds. */
 double ds__sweep_clock(void);
 

@@ -222,11 +222,20 @@ static void make_signature(const ds_sweep_spec *s, char out[17]) {
     snprintf(out, 17, "%016" PRIx64, h);
 }
 
+void ds__format_double(double v, char *buf, size_t len) {
+    for (int digits = 15; digits < 17; digits++) {
+        snprintf(buf, len, "%.*g", digits, v);
+        if (strtod(buf, NULL) == v)
+            return;
+    }
+    snprintf(buf, len, "%.17g", v);
+}
+
 static void format_value(const ds__pvalue *p, size_t i, char *buf, size_t len) {
     if (p->kind == DS__PV_U64)
         snprintf(buf, len, "%" PRIu64, ((const uint64_t *)p->values)[i]);
     else
-        snprintf(buf, len, "%.17g", ((const double *)p->values)[i]);
+        ds__format_double(((const double *)p->values)[i], buf, len);
 }
 
 int ds_sweep_spec_diff(const ds_sweep_spec *a, const ds_sweep_spec *b, ds_sweep_difference *d) {
@@ -362,7 +371,7 @@ static ds_status check_points(const ds_sweep *sw, ds_sweep_param *field, char *m
         if (need > limit) {
             *field = DS_SWEEP_P_MAX_MEMORY;
             snprintf(msg, len,
-                     "a run (N = %zu) needs an estimated %.2f GB, more than the %.2f GB allowed "
+                     "a run (N = %zu) needs an estimated %.3g GB, more than the %.3g GB allowed "
                      "(physical memory, or --max-memory)",
                      p.n, (double)need / 1073741824.0, (double)limit / 1073741824.0);
             return DS_ERR_TOO_BIG;

@@ -270,14 +270,21 @@ ds_status ds__record_csv_parse(const ds__record_type *t, const char *line, void 
     const char *s = line;
     memset(rec, 0, t->size);
     for (size_t k = 0; k < t->nfields; k++) {
-        int used = get_value(s, &t->fields[k], rec, 1);
-        const char *next = used < 0 ? NULL : s + used;
-        int last = k + 1 == t->nfields;
-        if (!next || (!last && *next != ',') || (last && *next && strcspn(next, "\r\n") != 0)) {
-            snprintf(msg, len, "column %s: malformed or missing value", t->fields[k].csv);
+        const char *col = t->fields[k].csv;
+        if (k > 0 && *s++ != ',') {
+            snprintf(msg, len, "column %s is missing", col);
             return DS_ERR_FORMAT;
         }
-        s = next + (last ? 0 : 1);
+        int used = get_value(s, &t->fields[k], rec, 1);
+        if (used < 0) {
+            snprintf(msg, len, "column %s: malformed or missing value", col);
+            return DS_ERR_FORMAT;
+        }
+        s += used;
+    }
+    if (strspn(s, "\r\n") != strlen(s)) {
+        snprintf(msg, len, "more than %zu columns", t->nfields);
+        return DS_ERR_FORMAT;
     }
     return DS_OK;
 }
