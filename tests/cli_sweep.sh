@@ -2,7 +2,11 @@
 # cli_sweep.sh - `delayswarm sweep` and `merge`: runs equal the same runs made one by one with
 # simulate; 1 thread, 2 threads, 2 MPI ranks and two merged shards give the same results; a sweep
 # killed with SIGKILL resumes to the same results; bad input exits 2 with one line and
-# overwrites nothing; aggregates against hand-computed values.
+# overwrites nothing; aggregates against hand-computed values; merge and --resume refuse another
+# sweep naming the first differing parameter (one case per parameter, and the issue's case whose
+# two sweeps shared a signature), another shard's journal and a duplicated run; colliding paths,
+# oversized points and counts are refused before anything is written; a journal without a
+# complete header blocks nothing.
 set -u
 CLI=${DS_CLI:-build/delayswarm}
 tmp=$(mktemp -d)
@@ -109,6 +113,105 @@ expect_usage "results of another sweep passed to --resume" --resume -N 9 --sigma
 printf 'garbage\n' >"$tmp/g.h5.journal"
 expect_usage "unreadable journal passed to --resume" --resume "${S[@]}" --resume --output "$tmp/g.h5"
 cmp -s "$tmp/t1.h5" "$tmp/keep.h5" && ok "nothing overwritten by refused runs" || bad "overwrite" "changed"
+
+
+# The issue's case: 200 values of a; dt (and seed) differ. The signature used to hash a text cut
+# at 2048 characters, so both shards had one signature and merged with exit 0.
+B=(-N 10 -a 0.1:5:200 --sigma 0.1 -R 1 --t-end 1 --quiet)
+"$CLI" sweep "${B[@]}" --dt 0.01 --shard 0/2 --output "$tmp/i1.h5"
+"$CLI" sweep "${B[@]}" --dt 0.005 --seed 7 --shard 1/2 --output "$tmp/i2.h5"
+cli_abs=$(realpath "$CLI")
+(cd "$tmp" && "$cli_abs" merge i1.h5 i2.h5 --output im.h5 2>err)
+[ $? -eq 2 ] && [ "$(cat "$tmp/err")" = "delayswarm: i2.h5: belongs to another sweep: dt is 0.005 there, 0.01 in i1.h5" ] &&
+  [ ! -e "$tmp/im.h5" ] && ok "issue case: merge refused, dt named" || bad "issue case" "$(cat "$tmp/err")"
+
+# One parameter differs per case: merge refuses naming it.
+T=(-N 8 --sigma 0 -R 1 --t-end 1 --quiet)
+"$CLI" sweep "${T[@]}" --shard 0/2 --output "$tmp/b0.h5"
+while read -r name opts; do
+  rm -f "$tmp/v.h5"
+  # shellcheck disable=SC2086
+  "$CLI" sweep -N 8 --sigma 0 -R 1 --t-end 1 --quiet $opts --shard 1/2 --output "$tmp/v.h5" 2>"$tmp/err" ||
+    { bad "differs: $name" "sweep failed: $(cat "$tmp/err")"; continue; }
+  "$CLI" merge "$tmp/b0.h5" "$tmp/v.h5" --output "$tmp/vm.h5" 2>"$tmp/err"
+  rc=$?
+  [ $rc -eq 2 ] && grep -q "belongs to another sweep: $name is " "$tmp/err" && ok "merge names a different $name" ||
+    bad "differs: $name" "rc=$rc $(cat "$tmp/err")"
+done <<'EOF2'
+N -N 9
+a -a 1.5
+mu --mu 1.5
+sigma --sigma 0.1
+R -R 2
+dt --dt 0.02
+t_end --t-end 1.5 --window 0.8:1
+window_t1 --window 0.5:1
+box --box 2
+delay_min --delay-min 0.5
+delay_max --delay-max 5
+seed --seed 2
+delay_seed --delay-seed 2
+initial_mode --initial-mode per-run
+ring_fraction --ring-fraction 0.4
+speed_tol --speed-tol 0.04
+alignment --alignment 0.8
+EOF2
+
+# merge a.h5 a.h5: the duplicated run is named (the message used to show freed memory).
+"$CLI" merge "$tmp/b0.h5" "$tmp/b0.h5" --output "$tmp/dup.h5" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 2 ] && grep -qx "delayswarm: $tmp/b0.h5: run 0 is also in '$tmp/b0.h5'" "$tmp/err" &&
+  ok "merge a.h5 a.h5: run 0 named" || bad "merge twice" "rc=$rc $(cat "$tmp/err")"
+cp "$tmp/b0.h5" "$tmp/b0copy.h5"
+"$CLI" merge "$tmp/b0.h5" --output "$tmp/b0.h5" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 2 ] && grep -q -- "--output" "$tmp/err" && cmp -s "$tmp/b0.h5" "$tmp/b0copy.h5" &&
+  ok "merge --output equal to an input refused" || bad "merge onto input" "rc=$rc $(cat "$tmp/err")"
+
+# Paths that coincide: refused up front, nothing written.
+printf 'sigma,branch,mean_distance\n0,ring,0.7\n' >"$tmp/cont.csv"
+cp "$tmp/cont.csv" "$tmp/cont.keep"
+expect_usage "--csv over the results file" --csv "${T[@]}" --output "$tmp/pc.h5" --csv "$tmp/pc.h5"
+expect_usage "--csv over the journal" --csv "${T[@]}" --output "$tmp/pc.h5" --csv "$tmp/pc.h5.journal"
+expect_usage "--points-csv over the results file" --points-csv "${T[@]}" --output "$tmp/pc.h5" --points-csv "$tmp/pc.h5"
+expect_usage "--points-csv over --csv" --points-csv "${T[@]}" --output "$tmp/pc.h5" --csv "$tmp/c.csv" --points-csv "$tmp/c.csv"
+expect_usage "--continuation C --csv C" --csv "${T[@]}" --output "$tmp/pc.h5" --continuation "$tmp/cont.csv" --csv "$tmp/cont.csv"
+[ ! -e "$tmp/pc.h5" ] && [ ! -e "$tmp/pc.h5.journal" ] && cmp -s "$tmp/cont.csv" "$tmp/cont.keep" &&
+  ok "colliding paths: nothing written, the input kept" || bad "collisions" "$(ls "$tmp")"
+
+# Oversized runs and counts that size allocations: refused before the journal exists.
+expect_usage "--max-memory below a point's estimate" --max-memory -N 2000 --sigma 0 -R 1 --t-end 1 --max-memory 0.001 --output "$tmp/big.h5"
+expect_usage "--max-memory below one byte" --max-memory -N 8 --sigma 0 -R 1 --t-end 1 --max-memory 1e-12 --output "$tmp/big.h5"
+expect_usage "R = 2^64 - 1" --realizations -N 8 --sigma 0 -R 18446744073709551615 --output "$tmp/big.h5"
+expect_usage "1e10 runs" --realizations -N 8 --sigma 0:1:1000000 -R 10000 --output "$tmp/big.h5"
+[ ! -e "$tmp/big.h5.journal" ] && ok "no journal left by refused sizes" || bad "sizes" "journal left"
+
+# A journal left behind (the points CSV cannot be written): another shard's --resume is refused,
+# the right one finishes.
+"$CLI" sweep -N 8 --sigma 0,0.2 -R 2 --t-end 2 --quiet --shard 0/2 --output "$tmp/sh.h5" \
+  --points-csv "$tmp/nodir/p.csv" 2>/dev/null
+# Created whole (no temporary name left); its header holds the resolved parameters and the shard.
+[ -s "$tmp/sh.h5.journal" ] && [ ! -e "$tmp/sh.h5.journal.tmp" ] &&
+  grep -qx "# param dt 0.01" "$tmp/sh.h5.journal" && grep -qx "# shard 0/2" "$tmp/sh.h5.journal" &&
+  grep -qx "# param sigma 0,0.20000000000000001" "$tmp/sh.h5.journal" &&
+  ok "journal header: parameters and shard" || bad "journal header" "$(head -30 "$tmp/sh.h5.journal")"
+expect_usage "--resume of another shard's journal" "shard 0/2, this is shard 1/2" -N 8 --sigma 0,0.2 -R 2 --t-end 2 --shard 1/2 --output "$tmp/sh.h5" --resume
+expect_usage "--resume with another dt names it" "dt is 0.01 there, 0.02 in this sweep" -N 8 --sigma 0,0.2 -R 2 --t-end 2 --dt 0.02 --shard 0/2 --output "$tmp/sh.h5" --resume
+"$CLI" sweep -N 8 --sigma 0,0.2 -R 2 --t-end 2 --quiet --shard 0/2 --output "$tmp/sh.h5" --resume 2>"$tmp/err" &&
+  [ ! -e "$tmp/sh.h5.journal" ] && ok "--resume of its own shard finishes" || bad "own shard" "$(cat "$tmp/err")"
+
+# A journal without a complete header (killed while creating it; an older version's empty one)
+# blocks neither a fresh run nor --resume.
+for body in "" "# delayswarm swe"; do
+  printf '%s' "$body" >"$tmp/hl.h5.journal"
+  rm -f "$tmp/hl.h5"
+  "$CLI" sweep "${T[@]}" --output "$tmp/hl.h5" 2>"$tmp/err" && [ -s "$tmp/hl.h5" ] &&
+    ok "headerless journal '$body': fresh run proceeds" || bad "headerless '$body'" "$(cat "$tmp/err")"
+  printf '%s' "$body" >"$tmp/hl.h5.journal"
+  rm -f "$tmp/hl.h5"
+  "$CLI" sweep "${T[@]}" --output "$tmp/hl.h5" --resume 2>"$tmp/err" && [ -s "$tmp/hl.h5" ] &&
+    ok "headerless journal '$body': --resume proceeds" || bad "headerless resume '$body'" "$(cat "$tmp/err")"
+done
 
 # On a terminal the progress bar shows the count and the rate (script(1), from Debian's essential
 # bsdutils, gives the sweep a pseudo-terminal).
