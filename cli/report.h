@@ -1,0 +1,117 @@
+/*
+ * report.h - the report page of `delayswarm paper`, built in three steps:
+ *   1. cmd_paper.c plans the child commands (bifurcation, attractors, continue, sweep, movie) and
+ *      runs them through childproc.h, each writing its result files into the output directory;
+ *   2. report_read.c reads those files with proper readers into a report_values: the sweep's
+ *      results file with ds_results_read and ds_point_summaries, the CSVs of continue and movie by
+ *      their header's column names, and a real JSON parser (report_json.c) only for the two results
+ *      that exist only as JSON (the ZFH points of bifurcation --json, the seeds and <dr> of
+ *      attractors --json). Nothing is searched out of text;
+ *   3. report_html.c renders report_values as index.html (no computation there beyond formatting
+ *      and the verdicts' comparisons).
+ *
+ * A value that could not be read is NAN (numbers), 0 (counts) or "" (states), and the page says
+ * "not run" / "not measured" for it.
+ */
+#ifndef DS_CLI_REPORT_H
+#define DS_CLI_REPORT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* ---------------------------------------------------------------- JSON (report_json.c) */
+
+typedef enum { JSON_NULL, JSON_BOOL, JSON_NUMBER, JSON_STRING, JSON_ARRAY, JSON_OBJECT } json_type;
+
+typedef struct json {
+    json_type type;
+    double num;         /* JSON_NUMBER; JSON_BOOL: 0 or 1 */
+    char *str;          /* JSON_STRING */
+    size_t n;           /* JSON_ARRAY / JSON_OBJECT: elements */
+    struct json **item; /* elements */
+    char **key;         /* JSON_OBJECT: their keys */
+} json;
+
+/* Parses one JSON document (RFC 8259; \u escapes outside ASCII become '?', nesting at most 64
+ * deep); NULL on a syntax error (msg gets the offset) or when out of memory. */
+json *json_parse(const char *text, char *msg, size_t msg_len);
+void json_free(json *j);
+/* The member `key` of an object, element i of an array; NULL when absent or of another type. */
+const json *json_get(const json *obj, const char *key);
+const json *json_at(const json *arr, size_t i);
+/* The number (NAN when j is not a number), the string ("" when not a string). */
+double json_num(const json *j);
+const char *json_str(const json *j);
+
+/* ---------------------------------------------------------------- values (report_read.c) */
+
+#define REPORT_ZFH_SIGMAS 4 /* sigma = 0, 0.2, 0.4, 0.6: the bifurcation step's panels */
+#define REPORT_MAX_STEPS 8
+
+typedef struct {
+    const char *id;    /* file stem */
+    const char *title; /* section heading */
+    const char *what;  /* one sentence */
+    char *cmdline;     /* as shown on the page (malloc'ed) */
+    int rc;            /* exit code; -1: could not start */
+    double seconds;
+} report_step;
+
+typedef struct {
+    double sigma;
+    int found;    /* the exact transform's status was "ok" */
+    size_t count; /* ZFH points */
+    double a, mu; /* the first (lower) point */
+} report_zfh;
+
+typedef struct {
+    double sigma, p_ring, p_lo, p_hi;
+} report_point;
+
+typedef struct {
+    int steps;      /* rows of the branch; 0: not run */
+    int same;       /* every row in the state of the first */
+    char state[32]; /* the first row's state */
+    double last_sigma;
+} report_branch;
+
+typedef struct {
+    int full;
+    double wall;
+    report_step steps[REPORT_MAX_STEPS];
+    size_t nsteps;
+    report_zfh zfh[REPORT_ZFH_SIGMAS];
+    double rot_seed, ring_seed, rot_dr, ring_dr; /* Fig. 1 */
+    report_point *points;                        /* Fig. 2 per sigma, malloc'ed */
+    size_t npoints;
+    report_branch br_rot, br_ring; /* continuation branches rotating-up, ring-up */
+    char movie_state[2][32];       /* the movie's panels (sigma = 0.1, 0.3) */
+    double movie_dr[2];
+} report_values;
+
+/* The file names of the steps' results inside the output directory. */
+#define REPORT_BIFURCATION_JSON "bifurcation.json"
+#define REPORT_ATTRACTORS_JSON "fig1.json"
+#define REPORT_CONTINUATION_CSV "continuation.csv"
+#define REPORT_SWEEP_H5 "fig2.h5"
+#define REPORT_MOVIE_CSV "movie.csv"
+
+/* Sets every measured value to "absent". */
+void report_values_init(report_values *v);
+void report_values_free(report_values *v);
+/* Reads every result file present in dir into v (absent or unreadable files leave their values
+ * absent: the page then says so). */
+void report_read(const char *dir, report_values *v);
+/* The parts, for tests: each reads one file. */
+void report_read_zfh(const char *path, report_values *v);
+void report_read_attractors(const char *path, report_values *v);
+void report_read_branch(const char *path, const char *branch, report_branch *b);
+void report_read_sweep(const char *path, report_values *v);
+void report_read_movie(const char *path, report_values *v);
+
+/* ---------------------------------------------------------------- page (report_html.c) */
+
+/* Writes the whole page; returns 0, or -1 when a write failed. */
+int report_html_write(FILE *f, const report_values *v);
+
+#endif /* DS_CLI_REPORT_H */
