@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# clang-sanitize.sh - the clang sanitizer build of the library and the tests (build-clang), next
+# to the GCC one of .ci/run: ASan + UBSan plus the two checks GCC does not have,
+# float-cast-overflow (a double too large for the integer it is converted to, e.g. a step count
+# from --t-end 1e308) and implicit-integer-truncation (an implicit conversion to a narrower
+# integer type that changes the value). Runs every test but report_paper (its 3-minute budget
+# cannot be met under the sanitizers).
+#
+#   scripts/clang-sanitize.sh            build, stop each test at its first finding (CI)
+#   DS_CLANG_RECOVER=1 scripts/clang-sanitize.sh
+#                                        report every UBSan finding and go on; the reports land
+#                                        in build-clang/ubsan/ubsan.PID (a survey of all of them)
+#   DS_CLANG_WERROR=OFF                  clang's warnings not as errors (they are, like GCC's, by
+#                                        default: this step is also the project's clang build)
+#   DS_CLANG_BUILD=dir                   another build directory (relative to the source tree)
+#
+# Suppressions: scripts/clang-ubsan.supp (reviewed false positives only, each with its reason).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+src=$PWD
+build=${DS_CLANG_BUILD:-build-clang}
+checks=address,undefined,float-cast-overflow,implicit-integer-truncation
+if [ "${DS_CLANG_RECOVER:-0}" = 1 ]; then
+  # Recover from the UBSan checks (ASan cannot recover) so that one run lists them all.
+  recover="-fsanitize-recover=undefined,float-cast-overflow,implicit-integer-truncation"
+else
+  recover="-fno-sanitize-recover=all"
+fi
+flags="-fsanitize=$checks $recover -fno-omit-frame-pointer"
+CC=clang cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DDS_WERROR="${DS_CLANG_WERROR:-ON}" -DCMAKE_C_FLAGS="$flags" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$checks" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=$checks" >/dev/null
+cmake --build "$build" -j"$(nproc)"
+build=$(cd "$build" && pwd)
+
+ubsan="print_stacktrace=1:suppressions=$src/scripts/clang-ubsan.supp"
+if [ "${DS_CLANG_RECOVER:-0}" = 1 ]; then
+  rm -rf "$build/ubsan" && mkdir -p "$build/ubsan"
+  ubsan="$ubsan:halt_on_error=0:log_path=$build/ubsan/ubsan"
+fi
+status=0
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=$ubsan LSAN_OPTIONS=suppressions=$src/scripts/lsan.supp \
+  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E report_paper || status=$?
+if [ "${DS_CLANG_RECOVER:-0}" = 1 ]; then
+  n=$(cat "$build"/ubsan/ubsan.* 2>/dev/null | grep -c 'runtime error' || true)
+  echo "clang-sanitize: $n UBSan reports in $build/ubsan/"
+  [ "$n" -eq 0 ] || status=1
+fi
+exit "$status"
