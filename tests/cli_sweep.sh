@@ -213,6 +213,19 @@ for body in "" "# delayswarm swe"; do
     ok "headerless journal '$body': --resume proceeds" || bad "headerless resume '$body'" "$(cat "$tmp/err")"
 done
 
+
+# A full disk (a file-size limit: writes beyond it fail with EFBIG): one line, exit 1, nothing
+# under the output names, no message of HDF5's own and no crash in its exit handler.
+(trap '' XFSZ; ulimit -f 6; exec "$CLI" sweep "${S[@]}" --output "$tmp/full.h5") 2>"$tmp/err"
+rc=$?
+[ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "cannot write '$tmp/full.h5'" "$tmp/err" &&
+  [ ! -e "$tmp/full.h5" ] && [ ! -e "$tmp/full.h5.tmp" ] && ok "sweep on a full disk: one line, exit 1" ||
+  bad "sweep full disk" "rc=$rc $(cat "$tmp/err")"
+(trap '' XFSZ; ulimit -f 4; exec "$CLI" merge "$tmp/s0.h5" "$tmp/s1.h5" --output "$tmp/fullm.h5") 2>"$tmp/err"
+rc=$?
+[ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && [ ! -e "$tmp/fullm.h5" ] && [ ! -e "$tmp/fullm.h5.tmp" ] &&
+  ok "merge on a full disk: one line, exit 1" || bad "merge full disk" "rc=$rc $(cat "$tmp/err")"
+
 # On a terminal the progress bar shows the count and the rate (script(1), from Debian's essential
 # bsdutils, gives the sweep a pseudo-terminal).
 script -qc "$CLI sweep -N 8 --sigma 0,0.2 -R 3 --t-end 12 --dt 0.02 --output $tmp/tty.h5" /dev/null \

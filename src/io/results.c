@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 void ds_wilson_interval(uint64_t k, uint64_t n, double z, double *lo, double *hi) {
     if (n == 0) {
@@ -166,33 +167,68 @@ static void write_meta(hid_t file, const ds__results_meta *m, size_t nruns, ds_s
     ds__h5_put_u64(file, "runs_in_file", nruns, st);
 }
 
-/* Writes the file under tmp; every object is closed before returning. */
-static ds_status write_file(const char *tmp, const ds_run_record *sorted, size_t nruns,
-                            const ds_point_summary *ps, size_t np, const ds__results_meta *meta,
-                            const ds__pvalue *params, size_t nparams) {
-    ds_status st = DS_ERR_IO;
-    hid_t rt = H5I_INVALID_HID, pt = H5I_INVALID_HID;
-    hid_t file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (file < 0)
-        return DS_ERR_IO;
-    st = DS_ERR_EXTERNAL;
+/* The file is built in memory (HDF5's core driver, no backing store) and its image written with
+ * stdio: a full disk then fails an fwrite/fsync/fclose that we check, instead of an H5Fclose that
+ * leaves the file open for HDF5's exit handler to flush again (which crashed the process). */
+static ds_status build_image(const ds_run_record *sorted, size_t nruns, const ds_point_summary *ps,
+                             size_t np, const ds__results_meta *meta, const ds__pvalue *params,
+                             size_t nparams, void **image, size_t *size) {
+    ds_status st = DS_ERR_EXTERNAL;
+    hid_t rt = H5I_INVALID_HID, pt = H5I_INVALID_HID, file = H5I_INVALID_HID;
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    *image = NULL;
+    if (fapl < 0 || H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0 ||
+        (file = H5Fcreate("results.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl)) < 0)
+        goto cleanup;
     rt = ds__record_h5_type(&ds__run_record_type);
     pt = ds__record_h5_type(&ds__point_record_type);
-    if (rt >= 0 && pt >= 0) {
-        st = write_table(file, "runs", rt, rt, sorted, nruns);
-        if (st == DS_OK)
-            st = write_table(file, "points", pt, pt, ps, np);
-        write_meta(file, meta, nruns, &st);
-        write_params(file, params, nparams, &st);
-    }
+    if (rt < 0 || pt < 0)
+        goto cleanup;
+    st = write_table(file, "runs", rt, rt, sorted, nruns);
+    if (st == DS_OK)
+        st = write_table(file, "points", pt, pt, ps, np);
+    write_meta(file, meta, nruns, &st);
+    write_params(file, params, nparams, &st);
+    ssize_t n = st == DS_OK && H5Fflush(file, H5F_SCOPE_GLOBAL) >= 0
+                    ? H5Fget_file_image(file, NULL, 0)
+                    : -1;
+    if (st == DS_OK && n <= 0)
+        st = DS_ERR_EXTERNAL;
+    if (st == DS_OK && !(*image = malloc((size_t)n)))
+        st = DS_ERR_NOMEM;
+    if (st == DS_OK && H5Fget_file_image(file, *image, (size_t)n) != n)
+        st = DS_ERR_EXTERNAL;
+    *size = st == DS_OK ? (size_t)n : 0;
+cleanup:
     if (rt >= 0)
         H5Tclose(rt);
     if (pt >= 0)
         H5Tclose(pt);
-    /* The close writes the metadata: a full disk shows here. */
-    if (H5Fclose(file) < 0 && st == DS_OK)
-        st = DS_ERR_IO;
+    if (file >= 0 && H5Fclose(file) < 0 && st == DS_OK)
+        st = DS_ERR_EXTERNAL;
+    if (fapl >= 0)
+        H5Pclose(fapl);
+    if (st != DS_OK) {
+        free(*image);
+        *image = NULL;
+    }
     return st;
+}
+
+static ds_status write_file(const char *tmp, const ds_run_record *sorted, size_t nruns,
+                            const ds_point_summary *ps, size_t np, const ds__results_meta *meta,
+                            const ds__pvalue *params, size_t nparams) {
+    void *image = NULL;
+    size_t size = 0;
+    ds_status st = build_image(sorted, nruns, ps, np, meta, params, nparams, &image, &size);
+    if (st != DS_OK)
+        return st;
+    FILE *f = fopen(tmp, "wb");
+    int ok = f && fwrite(image, 1, size, f) == size && fflush(f) == 0 && fsync(fileno(f)) == 0;
+    if (f && fclose(f) != 0)
+        ok = 0;
+    free(image);
+    return ok ? DS_OK : DS_ERR_IO;
 }
 
 ds_status ds__results_write_params(const char *path, const ds_run_record *runs, size_t nruns,
