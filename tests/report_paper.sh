@@ -2,7 +2,9 @@
 # report_paper.sh - `delayswarm paper --quick`: finishes within its 3-minute budget, writes every
 # figure (valid PNG/PDF of the stated size, not blank), a movie, and an index.html whose table has
 # every row filled; headless Chromium loads the page with every image and the video, no console
-# errors, and saves screenshots (desktop and phone) next to the build.
+# errors, and saves screenshots (desktop and phone) next to the build; SIGTERM during the sweep
+# (exit 1, one line, no index.html, the journal kept), the next paper resuming it with the same
+# Fig. 2 numbers, an unresumable journal removed; bad usage.
 set -u
 CLI=${DS_CLI:-build/delayswarm}
 BUILD=${DS_BUILD_DIR:-build}
@@ -80,5 +82,47 @@ else
   [ -s "$BUILD/report_desktop.png" ] && [ -s "$BUILD/report_phone.png" ] &&
     ok "screenshots saved: $BUILD/report_desktop.png, report_phone.png" || bad "screenshots" "missing"
 fi
+
+# Interrupted during the sweep (the fixed point: the sweep's journal exists, so its set-up is
+# done): SIGTERM reaches the child, paper exits 1 with one line, no index.html, the journal stays.
+out2="$tmp/out2"
+"$CLI" paper --quick --out "$out2" --quiet 2>"$tmp/err2" &
+pid=$!
+for _ in $(seq 1 1200); do [ -e "$out2/fig2.h5.journal" ] && break; sleep 0.05; done
+kill -TERM $pid
+wait $pid
+rc=$?
+[ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err2")" -eq 1 ] &&
+  grep -q "paper: interrupted during 'sweep'; no index.html was written" "$tmp/err2" &&
+  [ ! -e "$out2/index.html" ] && [ ! -e "$out2/index.html.tmp" ] && [ -e "$out2/fig2.h5.journal" ] &&
+  ! pgrep -f "sweep --sigma 0:0.5:21 -R 10 --output $out2/fig2.h5" >/dev/null &&
+  ok "paper: SIGTERM during the sweep -> exit 1, one line, no index.html, journal kept, no child left" ||
+  bad "paper: interrupted" "rc=$rc $(cat "$tmp/err2") $(ls "$out2")"
+# The next paper resumes that sweep: the same Fig. 2 numbers as the uninterrupted run.
+"$CLI" paper --quick --out "$out2" 2>"$tmp/err3"
+rc=$?
+[ $rc -eq 0 ] && grep -q "resuming the interrupted sweep" "$tmp/err3" && [ -s "$out2/index.html" ] &&
+  grep -q -- "--resume --quiet" "$out2/index.html" && [ ! -e "$out2/fig2.h5.journal" ] &&
+  cmp -s "$out/fig2_points.csv" "$out2/fig2_points.csv" &&
+  ok "paper: the next paper resumes the sweep, same fig2_points.csv" ||
+  bad "paper: resume" "rc=$rc $(tail -3 "$tmp/err3")"
+# A journal that cannot be resumed (not a journal at all) is removed and the sweep restarts.
+printf 'garbage\n' >"$out2/fig2.h5.journal"
+"$CLI" paper --quick --out "$out2" 2>"$tmp/err4"
+rc=$?
+[ $rc -eq 0 ] && grep -q "cannot be resumed; removed" "$tmp/err4" &&
+  grep -q -- "--force --quiet" "$out2/index.html" && cmp -s "$out/fig2_points.csv" "$out2/fig2_points.csv" &&
+  ok "paper: an unresumable journal is removed and the sweep restarts" ||
+  bad "paper: bad journal" "rc=$rc $(tail -3 "$tmp/err4")"
+# Bad usage: one line naming the option.
+"$CLI" paper --quick --full --out "$tmp/o3" 2>"$tmp/err5"
+rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err5")" -eq 1 ] && grep -q -- "--full" "$tmp/err5" &&
+  ok "paper: --quick with --full -> exit 2, one line" || bad "paper: --quick --full" "rc=$rc $(cat "$tmp/err5")"
+"$CLI" paper --out /nonexistent/dir/x 2>"$tmp/err5"
+rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err5")" -eq 1 ] && grep -q -- "--out" "$tmp/err5" &&
+  ok "paper: --out that cannot be created -> exit 2, one line" || bad "paper: --out" "rc=$rc $(cat "$tmp/err5")"
+"$CLI" paper --help | grep -q -- "--full" && ok "paper: --help from the option table" || bad "paper help" ""
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
