@@ -1,14 +1,16 @@
 /*
- * fuzz_checkpoint.c - libFuzzer harness of ds_swarm_checkpoint_load.
+ * fuzz_checkpoint.c - libFuzzer harness of ds_swarm_checkpoint_read (the checkpoint reader with
+ * a memory limit and a reason; ds_swarm_checkpoint_load is it without them).
  *
  * The input's first byte chooses the mode, the rest is the file:
- *   even  the file as it is (almost every mutation then fails the FNV-1a checksum at the end,
- *         but only after the header has been parsed and the swarm allocated: that is the part
- *         a corrupt file reaches in real use);
+ *   even  the file as it is: almost every mutation then fails the FNV-1a checksum, which the
+ *         reader checks, with the length the header implies, before allocating anything large
+ *         (what a damaged file reaches in real use);
  *   odd   the harness first rewrites the last 8 bytes with the checksum of the bytes before
  *         them, so that mutations of the header and the arrays get past the checksum and
  *         reach the checks behind it, and the loaded swarm is used.
- * A loaded swarm must be usable: it is summarised, snapshotted (ds_history), saved, loaded
+ * A refusal is one of the documented statuses with a one-line reason that does not name the
+ * file. A loaded swarm must be usable: it is summarised, snapshotted (ds_history), saved, loaded
  * again (a saved checkpoint always loads), and both copies take the same steps bit for bit.
  */
 #include "fuzz_input.h"
@@ -16,6 +18,11 @@
 #include "delayswarm.h"
 
 #include <math.h>
+
+/* The reader's memory limit: a run estimated above it is DS_ERR_TOO_BIG before allocating, so
+ * with scripts/fuzz.sh's -rss_limit_mb=1024 an estimate far below the real need shows as an
+ * out-of-memory. */
+#define MAX_MEMORY ((size_t)256 << 20)
 
 /* FNV-1a 64, as checkpoint.c computes it over everything before the checksum. */
 static void fix_checksum(uint8_t *b, size_t size) {
@@ -59,7 +66,7 @@ static void use(ds_swarm *s) {
     if (ds_swarm_checkpoint_save(s, path) != DS_OK)
         fuzz_fail("a loaded checkpoint cannot be saved");
     ds_swarm *t = NULL;
-    if (ds_swarm_checkpoint_load(path, &t) != DS_OK)
+    if (ds_swarm_checkpoint_read(path, MAX_MEMORY, &t, NULL, 0) != DS_OK)
         fuzz_fail("a saved checkpoint does not load");
     ds_swarm_set_threads(t, 1);
     size_t n = ds_swarm_n(s);
@@ -88,12 +95,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     const char *path = fuzz_file(file, size - 1);
     free(file);
     ds_swarm *s = NULL;
-    ds_status st = ds_swarm_checkpoint_load(path, &s);
+    char msg[256] = "";
+    ds_status st = ds_swarm_checkpoint_read(path, MAX_MEMORY, &s, msg, sizeof msg);
     if (st != DS_OK) {
         if (s)
             fuzz_fail("a refused checkpoint returns a swarm");
         if (st != DS_ERR_FORMAT && st != DS_ERR_NOMEM && st != DS_ERR_IO && st != DS_ERR_TOO_BIG)
             fuzz_fail("a refused checkpoint gives a status outside its contract");
+        if (!msg[0] || strchr(msg, '\n') || strstr(msg, path))
+            fuzz_fail("a refused checkpoint's reason is empty, not one line, or names the file");
         return 0;
     }
     use(s);
