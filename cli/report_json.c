@@ -85,9 +85,11 @@ static json *number(cursor *c) {
         p++;
     if (!(*p >= '0' && *p <= '9'))
         return NULL;
+    /* The span of the JSON grammar's characters, so that strtod reads no hex, inf or nan. */
+    size_t span = strspn(c->s, "0123456789+-.eE");
     char *end;
     double v = strtod(c->s, &end);
-    json *j = end > c->s ? node(JSON_NUMBER) : NULL;
+    json *j = end > c->s && (size_t)(end - c->s) == span ? node(JSON_NUMBER) : NULL;
     if (j) {
         j->num = v;
         c->s = end;

@@ -1,0 +1,121 @@
+/*
+ * test_cli_report.c - the report page's readers and renderer (cli/report_*.c): the JSON parser on
+ * valid and invalid documents (escapes, nesting, numbers, trailing text), values found by their
+ * path and not by text (a decoy key earlier in the text), CSV columns found by header name in any
+ * order, and the rendered table (rows, verdict classes, "not run" for what is missing).
+ */
+#include "report.h"
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void check_json(void) {
+    char msg[128] = "";
+    json *j = json_parse(" {\"a\": [1, -2.5e3, true, null, \"x\\\"y\\u0041\\n\"], \"b\": {}} ", msg,
+                         sizeof msg);
+    const json *a = json_get(j, "a");
+    tu_check(j && a && a->n == 5 && json_num(json_at(a, 0)) == 1.0 &&
+                 json_num(json_at(a, 1)) == -2500.0 && json_at(a, 2)->type == JSON_BOOL &&
+                 json_at(a, 3)->type == JSON_NULL && !strcmp(json_str(json_at(a, 4)), "x\"yA\n") &&
+                 json_get(j, "b")->type == JSON_OBJECT && json_get(j, "b")->n == 0,
+             "JSON: every kind of value", "%s", msg);
+    tu_check(isnan(json_num(json_get(j, "b"))) && !strcmp(json_str(json_at(a, 0)), "") &&
+                 !json_get(j, "none") && !json_at(a, 5) && !json_get(a, "a"),
+             "JSON: absent or mistyped values are NAN, \"\", NULL", "%s", "");
+    json_free(j);
+    const char *bad[] = {"",        "{",       "[1,]",       "{\"a\" 1}", "[1] x",
+                         "\"\\q\"", "01x",     "[\"a\nb\"]", "{\"a\":-}", "tru",
+                         "0x1A",    "[1e5e5]", "-inf"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        j = json_parse(bad[k], msg, sizeof msg);
+        tu_check(!j && strstr(msg, "not valid JSON"), "JSON: invalid document refused", "'%s'",
+                 bad[k]);
+        json_free(j);
+    }
+    char deep[200];
+    memset(deep, '[', 100);
+    memset(deep + 100, ']', 99);
+    deep[199] = '\0';
+    tu_check(!json_parse(deep, NULL, 0), "JSON: nesting deeper than 64 refused", "%s", "");
+}
+
+static void write_file(const char *path, const char *text) {
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+}
+
+static void check_readers(const char *dir) {
+    char path[512];
+    report_values v;
+    report_values_init(&v);
+    /* A decoy: "seed":3 with a ring state appears in a message before the runs. */
+    snprintf(path, sizeof path, "%s/att.json", dir);
+    write_file(path,
+               "{\"message\":\"{\\\"seed\\\":3,\\\"state\\\":\\\"ring\\\",\\\"mean_distance\\\""
+               ":9}\",\"rotating_seed\":1,\"ring_seed\":3,\"runs\":[{\"seed\":1,"
+               "\"mean_distance\":0.01},{\"seed\":3,\"mean_distance\":0.717}]}");
+    report_read_attractors(path, &v);
+    tu_check(v.rot_seed == 1 && v.ring_seed == 3 && v.rot_dr == 0.01 && v.ring_dr == 0.717,
+             "attractors JSON: values by path, not by text", "%g %g %g %g", v.rot_seed, v.ring_seed,
+             v.rot_dr, v.ring_dr);
+    snprintf(path, sizeof path, "%s/bif.json", dir);
+    write_file(path, "{\"panels\":[{\"sigma\":0,\"zfh\":{\"exact\":{\"status\":\"ok\",\"points\":"
+                     "[{\"a\":0.5,\"mu\":2}]}}},{\"sigma\":0.2,\"zfh\":{\"exact\":{\"status\":"
+                     "\"none\",\"points\":[]}}}]}");
+    report_read_zfh(path, &v);
+    tu_check(v.zfh[0].found && v.zfh[0].count == 1 && v.zfh[0].a == 0.5 && v.zfh[0].mu == 2 &&
+                 !v.zfh[1].found && v.zfh[1].sigma == 0.2 && isnan(v.zfh[2].sigma),
+             "bifurcation JSON: the exact ZFH points per panel", "%s", "");
+    /* Columns in another order than continue writes them, and another branch between. */
+    snprintf(path, sizeof path, "%s/c.csv", dir);
+    write_file(path, "state,sigma,branch\nrotating,0,rotating-up\nring,0,ring-up\n"
+                     "rotating,0.25,rotating-up\nring,0.5,rotating-up\n");
+    report_read_branch(path, "rotating-up", &v.br_rot);
+    report_read_branch(path, "ring-up", &v.br_ring);
+    tu_check(v.br_rot.steps == 3 && !v.br_rot.same && v.br_rot.last_sigma == 0.5 &&
+                 v.br_ring.steps == 1 && v.br_ring.same && !strcmp(v.br_ring.state, "ring"),
+             "continuation CSV: columns by header name", "%d %d %g", v.br_rot.steps, v.br_rot.same,
+             v.br_rot.last_sigma);
+    snprintf(path, sizeof path, "%s/m.csv", dir);
+    write_file(path, "panel,sigma,mu,a,n,state,mean_distance,com_speed\n"
+                     "1,0.1,2,2,50,rotating,0.01,1.2\n2,0.3,2,2,50,ring,0.73,0.01\n");
+    report_read_movie(path, &v);
+    tu_check(!strcmp(v.movie_state[0], "rotating") && !strcmp(v.movie_state[1], "ring") &&
+                 v.movie_dr[1] == 0.73,
+             "movie CSV: state and <dr> per panel", "%s", "");
+
+    snprintf(path, sizeof path, "%s/page.html", dir);
+    FILE *f = fopen(path, "w");
+    int rc = f ? report_html_write(f, &v) : -1;
+    if (f)
+        fclose(f);
+    f = fopen(path, "r");
+    char line[4096];
+    int rows = 0, not_run = 0, movie_ok = 0;
+    while (f && fgets(line, sizeof line, f)) {
+        rows += !strncmp(line, "<tr><td>", 8);
+        not_run += strstr(line, "<tr><td>") && strstr(line, "not run") != NULL;
+        movie_ok += !strncmp(line, "<tr><td>movie</td>", 18) && strstr(line, "class=\"ok\"");
+    }
+    if (f)
+        fclose(f);
+    /* ZFH at 0, ring radius, bistability, two branches, movie: 6 rows (no sweep points given). */
+    tu_check(rc == 0 && rows == 6 && not_run == 0 && movie_ok == 1,
+             "page: one row per measured result, verdict classes",
+             "rc %d rows %d not_run %d "
+             "movie_ok %d",
+             rc, rows, not_run, movie_ok);
+    report_values_free(&v);
+}
+
+int main(void) {
+    check_json();
+    check_readers(tu_tmpdir());
+    return tu_finish();
+}
