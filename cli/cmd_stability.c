@@ -1,147 +1,145 @@
 /*
  * cmd_stability.c - `delayswarm stability` (rightmost roots of the characteristic equation at
  * one (a, mu, sigma), with --verify an argument-principle count beside it) and `delayswarm
- * stability-map` (the number of unstable roots over a grid, as CSV and as a coloured map with
- * the Hopf and pitchfork curves over it). mu is tau_0, the location of the truncated Gaussian,
- * throughout.
+ * stability-map` (the number of unstable roots over a grid, computed by the library's
+ * ds_stability_map_compute, as CSV and as a coloured map with the Hopf and pitchfork curves over
+ * it). mu is tau_0, the location of the truncated Gaussian, throughout. Options come from the
+ * shared tables (cli/options.h): the model group's -a, --mu, --sigma, --delay-min, --delay-max
+ * with the same ranges as simulate, and the library's domain (ds_stability_check) on top.
  */
 #include "commands.h"
 #include "delayswarm_analysis.h"
+#include "options.h"
+#include "runio.h"
 #include "util.h"
 
-#include <getopt.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static int check_sigma(double s) {
-    if (s < 0.0)
-        return cli_usage_error("--sigma", "must be >= 0, got %g", s);
-    return 0;
+/* ---------------------------------------------------------------- stability */
+
+typedef struct {
+    int verify;
+} stability_own;
+
+static const cli_option stability_opts[] = {
+    {.name = "verify",
+     .kind = CLI_FLAG,
+     .off = offsetof(stability_own, verify),
+     .help = "also count the zeros with Re > 1e-7 by the argument principle\n"
+             "and exit 1 if the two counts differ"},
+};
+static const cli_group stability_group = {"analysis", stability_opts, CLI_COUNT(stability_opts)};
+static const cli_use stability_uses[] = {
+    {&cli_group_model, "coupling,mu,sigma,delay-min,delay-max"},
+    {&cli_group_output, "json"},
+    {&stability_group, NULL},
+};
+
+const cli_command cli_cmd_stability = {
+    .name = "stability",
+    .summary = "rightmost roots of the characteristic equation",
+    .description =
+        "Rightmost roots of D(lambda) = a (1 - L(lambda)) - lambda + lambda^2 for the Gaussian\n"
+        "delay (location mu = tau_0, scale sigma) truncated to [delay-min, delay-max]; the\n"
+        "trivial root lambda = 0 is reported apart. The discretisation has at most 600 nodes\n"
+        "(docs/analysis.md): parameters whose root bound times delay support needs more are\n"
+        "refused, naming the option that dominates.",
+    .uses = stability_uses,
+    .nuses = CLI_COUNT(stability_uses),
+};
+
+/* ds_stability_check's failure as one line naming the option; 0 when the point is computable. */
+static int stability_usage(const ds_stability_params *sp, const char *where) {
+    ds_param_id field;
+    char msg[400];
+    if (ds_stability_check(sp, &field, msg, sizeof msg) == DS_OK)
+        return 0;
+    const char *opt = cli_param_option(field);
+    return cli_usage_error(opt ? opt : "--coupling", "%s%s", where, msg);
 }
 
-static ds_delay_dist make_dist(double mu, double sigma) {
-    ds_delay_dist d = ds_delay_dist_default();
-    d.mu = mu;
-    d.sigma = sigma;
-    return d;
+static void stability_json(const ds_stability_params *sp, const ds_stability_result *r, int verify,
+                           int wound, int agree) {
+    cli_json j;
+    cli_json_begin(&j, stdout);
+    cli_json_num(&j, "a", sp->a);
+    cli_json_num(&j, "mu", sp->delay.mu);
+    cli_json_str(&j, "mu_is", "tau_0 (location of the truncated Gaussian)");
+    cli_json_num(&j, "sigma", sp->delay.sigma);
+    cli_json_num(&j, "mean_delay", ds_delay_dist_mean(&sp->delay));
+    cli_json_int(&j, "unstable_roots", r->unstable);
+    cli_json_array(&j, "rightmost");
+    for (size_t k = 0; k < r->count; k++) {
+        cli_json_object(&j, NULL);
+        cli_json_num(&j, "re", creal(r->root[k]));
+        cli_json_num(&j, "im", cimag(r->root[k]));
+        cli_json_num(&j, "residual", r->residual[k]);
+        cli_json_object_end(&j);
+    }
+    cli_json_array_end(&j);
+    cli_json_object(&j, "trivial_root");
+    cli_json_num(&j, "re", creal(r->trivial));
+    cli_json_num(&j, "im", cimag(r->trivial));
+    cli_json_object_end(&j);
+    cli_json_num(&j, "root_bound", r->bound);
+    cli_json_int(&j, "nodes", r->nodes);
+    if (verify) {
+        cli_json_object(&j, "verify");
+        cli_json_int(&j, "argument_principle_count", wound);
+        cli_json_bool(&j, "agrees", agree);
+        cli_json_object_end(&j);
+    }
+    cli_json_end(&j);
+}
+
+static const char *stability_failure(ds_status st) {
+    return st == DS_ERR_NOT_FOUND ? "the roots did not converge within 600 nodes (docs/analysis.md)"
+                                  : ds_strerror(st);
 }
 
 int cmd_stability(int argc, char **argv) {
-    static const struct option longopts[] = {{"coupling", required_argument, NULL, 'a'},
-                                             {"mu", required_argument, NULL, 'm'},
-                                             {"sigma", required_argument, NULL, 's'},
-                                             {"json", no_argument, NULL, 'j'},
-                                             {"verify", no_argument, NULL, 'V'},
-                                             {"help", no_argument, NULL, 'h'},
-                                             {NULL, 0, NULL, 0}};
-    double a = 2.0, mu = 2.0, sigma = 0.0;
-    int json = 0, verify = 0, c;
-    optind = 1;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":a:h", longopts, NULL)) != -1) {
-        switch (c) {
-        case 'a':
-            if (cli_parse_double("--coupling", optarg, 0, &a))
-                return DS_EXIT_USAGE;
-            break;
-        case 'm':
-            if (cli_parse_double("--mu", optarg, 0, &mu))
-                return DS_EXIT_USAGE;
-            break;
-        case 's':
-            if (cli_parse_double("--sigma", optarg, 0, &sigma) || check_sigma(sigma))
-                return DS_EXIT_USAGE;
-            break;
-        case 'j':
-            json = 1;
-            break;
-        case 'V':
-            verify = 1;
-            break;
-        case 'h':
-            printf("usage: delayswarm stability [-a A] [--mu M] [--sigma S] [--verify] [--json]\n\n"
-                   "Rightmost roots of D(lambda) = a (1 - L(lambda)) - lambda + lambda^2 for the\n"
-                   "Gaussian delay (location mu = tau_0, scale sigma) truncated to tau >= 0; the\n"
-                   "trivial root lambda = 0 is reported apart. Defaults a = 2, mu = 2, sigma = 0.\n"
-                   "--verify also counts the zeros with Re > 1e-7 by the argument principle\n"
-                   "(winding number of D around the rectangle that holds every unstable root)\n"
-                   "and exits 1 if the two counts differ.\n");
-            return DS_EXIT_OK;
-        case ':':
-        default:
-            return cli_getopt_error(argv, c, "stability");
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error(argv[optind], "unexpected argument");
+    cli_run_opts o;
+    stability_own own = {0};
+    cli_run_opts_default(&o);
+    void *bases[] = {&o, &o, &own};
+    int rc = cli_parse(&cli_cmd_stability, bases, argc, argv, NULL);
+    if (rc)
+        return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
     ds_stability_params p = ds_stability_params_default();
-    p.a = a;
-    p.delay = make_dist(mu, sigma);
-    if (ds_delay_dist_check(&p.delay) != DS_OK)
-        return cli_usage_error("--mu", "mu = %g with sigma = %g is not a valid delay distribution",
-                               mu, sigma);
+    p.a = o.p.a;
+    p.delay = o.p.delay;
+    if ((rc = stability_usage(&p, "")))
+        return rc;
     ds_stability_result r;
     ds_status st = ds_stability_compute(&p, &r);
-    if (st != DS_OK) {
-        cli_runtime_error("stability: %s", ds_strerror(st));
-        return cli_exit_code(st);
-    }
+    if (st != DS_OK)
+        return cli_runtime_error("stability: %s", stability_failure(st)), cli_exit_code(st);
     int wound = -1, agree = 1;
-    if (verify) {
+    if (own.verify) {
         /* Every unstable root has |lambda| <= r.bound; 1e-7 keeps the trivial root outside. */
-        st = ds_char_eq_count_zeros(&p.delay, a, 1e-7, r.bound + 1.0, r.bound + 1.0, &wound);
+        st = ds_char_eq_count_zeros(&p.delay, p.a, 1e-7, r.bound + 1.0, r.bound + 1.0, &wound);
         if (st != DS_OK) {
             cli_runtime_error("stability --verify: %s",
                               st == DS_ERR_NOT_FOUND
                                   ? "a root lies on the contour Re = 1e-7 (on a bifurcation curve)"
-                                  : ds_strerror(st));
+                              : st == DS_ERR_TOO_BIG ? "the contour needs too many evaluations"
+                                                     : ds_strerror(st));
             return cli_exit_code(st);
         }
         agree = wound == r.unstable;
     }
-    if (json) {
-        cli_json j;
-        cli_json_begin(&j, stdout);
-        cli_json_num(&j, "a", a);
-        cli_json_num(&j, "mu", mu);
-        cli_json_str(&j, "mu_is", "tau_0 (location of the truncated Gaussian)");
-        cli_json_num(&j, "sigma", sigma);
-        cli_json_num(&j, "mean_delay", ds_delay_dist_mean(&p.delay));
-        cli_json_int(&j, "unstable_roots", r.unstable);
-        cli_json_array(&j, "rightmost");
-        for (size_t k = 0; k < r.count; k++) {
-            cli_json_object(&j, NULL);
-            cli_json_num(&j, "re", creal(r.root[k]));
-            cli_json_num(&j, "im", cimag(r.root[k]));
-            cli_json_num(&j, "residual", r.residual[k]);
-            cli_json_object_end(&j);
-        }
-        cli_json_array_end(&j);
-        cli_json_object(&j, "trivial_root");
-        cli_json_num(&j, "re", creal(r.trivial));
-        cli_json_num(&j, "im", cimag(r.trivial));
-        cli_json_object_end(&j);
-        cli_json_num(&j, "root_bound", r.bound);
-        cli_json_int(&j, "nodes", r.nodes);
-        if (verify) {
-            cli_json_object(&j, "verify");
-            cli_json_int(&j, "argument_principle_count", wound);
-            cli_json_bool(&j, "agrees", agree);
-            cli_json_object_end(&j);
-        }
-        cli_json_end(&j);
+    if (o.json) {
+        stability_json(&p, &r, own.verify, wound, agree);
     } else {
-        printf("a = %g, mu (tau_0) = %g, sigma = %g: %d unstable root(s)\n", a, mu, sigma,
-               r.unstable);
+        printf("a = %g, mu (tau_0) = %g, sigma = %g: %d unstable root(s)\n", p.a, p.delay.mu,
+               p.delay.sigma, r.unstable);
         printf("trivial root removed: %.3g%+.3gi\n", creal(r.trivial), cimag(r.trivial));
         for (size_t k = 0; k < r.count; k++)
             printf("  %.12f %+.12fi\n", creal(r.root[k]), cimag(r.root[k]));
-        if (verify)
+        if (own.verify)
             printf("argument principle: %d zero(s) with Re > 1e-7 (%s)\n", wound,
                    agree ? "agrees" : "DISAGREES");
     }
@@ -152,164 +150,179 @@ int cmd_stability(int argc, char **argv) {
     return DS_EXIT_OK;
 }
 
-int cmd_stability_map(int argc, char **argv) {
-    static const struct option longopts[] = {
-        {"coupling", required_argument, NULL, 'a'}, {"mu", required_argument, NULL, 'm'},
-        {"sigma", required_argument, NULL, 's'},    {"csv", required_argument, NULL, 'c'},
-        {"plot", required_argument, NULL, 'p'},     {"threads", required_argument, NULL, 't'},
-        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
-    double *av = NULL, *mv = NULL, sigma = 0.0, *maxre = NULL;
-    size_t na = 0, nm = 0;
-    const char *csv = NULL, *plot = NULL;
-    int c, rc = DS_EXIT_OK, *counts = NULL, threads = 0;
-    ds_status *cell_st = NULL;
-    FILE *f = NULL;
-    char *csv_tmp = NULL;
+/* ---------------------------------------------------------------- stability-map */
+
+typedef struct {
+    double *a, *mu;
+    size_t na, nmu;
+    const char *csv;
+} map_own;
+
+static const cli_option map_opts[] = {
+    {.name = "coupling",
+     .letter = 'a',
+     .kind = CLI_VALUES,
+     .range = CLI_R_COUPLING,
+     .off = offsetof(map_own, a),
+     .off2 = offsetof(map_own, na),
+     .metavar = "A0:A1:n",
+     .def = "",
+     .help = "couplings of the grid (required; a list x,y,... also works)"},
+    {.name = "mu",
+     .kind = CLI_VALUES,
+     .range = CLI_R_MU,
+     .off = offsetof(map_own, mu),
+     .off2 = offsetof(map_own, nmu),
+     .metavar = "M0:M1:m",
+     .def = "",
+     .help = "tau_0 values of the grid (required)"},
+    {.name = "csv",
+     .kind = CLI_OUTPUT,
+     .off = offsetof(map_own, csv),
+     .metavar = "FILE",
+     .help = "sigma,a,mu,unstable_roots,max_re per cell (stdout without --csv and --plot)"},
+};
+static const cli_group map_group = {"grid", map_opts, CLI_COUNT(map_opts)};
+static const cli_use map_uses[] = {
+    {&cli_group_model, "sigma,delay-min,delay-max"},
+    {&map_group, NULL},
+    {&cli_group_output, "plot"},
+    {&cli_group_parallel, "threads"},
+};
+
+const cli_command cli_cmd_stability_map = {
+    .name = "stability-map",
+    .summary = "unstable-root counts over an (a, mu) grid",
+    .usage = "--sigma S -a A0:A1:n --mu M0:M1:m [options]",
+    .description =
+        "Number of unstable roots of the characteristic equation over the grid; mu is tau_0.\n"
+        "--plot: the counts as a coloured map with the exact Hopf (blue) and pitchfork (red)\n"
+        "curves over it; the grid values must ascend. --threads: grid cells in parallel\n"
+        "(0 = all cores); the output does not depend on it. Every cell is checked before any\n"
+        "work; a cell that cannot be computed is an error (exit 1 naming it), never a NaN row.",
+    .uses = map_uses,
+    .nuses = CLI_COUNT(map_uses),
+};
+
+static int map_interrupted(void *ctx) {
+    (void)ctx;
+    return cli_interrupted();
+}
+
+/* Required values, size and (with --plot) ascending order; 0 or the usage exit code. */
+static int map_validate(const map_own *g, const cli_run_opts *o, ds_stability_map_params *mp) {
+    if (!g->a || !g->mu)
+        return cli_usage_error(!g->a ? "--coupling" : "--mu", "is required (A0:A1:n or a list)");
+    if (g->na > DS_STABILITY_MAP_MAX_CELLS / g->nmu)
+        return cli_usage_error("--coupling", "a grid of %zu x %zu cells is too large (limit 4e6)",
+                               g->na, g->nmu);
+    for (size_t k = 1; o->plot && k < g->na; k++)
+        if (!(g->a[k] > g->a[k - 1]))
+            return cli_usage_error("--coupling", "--plot needs ascending values");
+    for (size_t i = 1; o->plot && i < g->nmu; i++)
+        if (!(g->mu[i] > g->mu[i - 1]))
+            return cli_usage_error("--mu", "--plot needs ascending values");
+    *mp = ds_stability_map_params_default();
+    mp->delay = o->p.delay;
+    mp->na = g->na;
+    mp->nmu = g->nmu;
+    mp->a = g->a;
+    mp->mu = g->mu;
+    mp->threads = o->p.threads;
+    mp->cancel = map_interrupted;
+    size_t cell;
+    ds_param_id field;
+    char msg[400];
+    if (ds_stability_map_check(mp, &cell, &field, msg, sizeof msg) == DS_OK)
+        return 0;
+    const char *opt = cli_param_option(field);
+    return cli_usage_error(opt ? opt : "--coupling", "cell a = %g, mu = %g: %s", g->a[cell % g->na],
+                           g->mu[cell / g->na], msg);
+}
+
+/* The map figure with the curves over the grid's box, every Hopf member that can reach it. */
+static int map_plot(const char *plot, const ds_stability_map_params *mp, const int *counts) {
     ds_bifurcation *bif = NULL;
-    optind = 1;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":a:h", longopts, NULL)) != -1) {
-        switch (c) {
-        case 'a':
-            free(av);
-            if ((rc = cli_parse_values("--coupling", optarg, &av, &na)))
-                goto cleanup;
-            break;
-        case 'm':
-            free(mv);
-            if ((rc = cli_parse_values("--mu", optarg, &mv, &nm)))
-                goto cleanup;
-            break;
-        case 's':
-            if ((rc = cli_parse_double("--sigma", optarg, 0, &sigma)) || (rc = check_sigma(sigma)))
-                goto cleanup;
-            break;
-        case 'c':
-            csv = optarg;
-            break;
-        case 'p':
-            if ((rc = cli_check_figure_path("--plot", optarg)))
-                goto cleanup;
-            plot = optarg;
-            break;
-        case 't':
-            if ((rc = cli_parse_int("--threads", optarg, 0, 1024, &threads)))
-                goto cleanup;
-            break;
-        case 'h':
-            printf(
-                "usage: delayswarm stability-map --sigma S -a A0:A1:n --mu M0:M1:m [--csv FILE]\n"
-                "                                [--plot FILE.png|svg|pdf] [--threads K]\n\n"
-                "Number of unstable roots of the characteristic equation over the grid; mu is\n"
-                "tau_0. CSV columns sigma,a,mu,unstable_roots,max_re (stdout without --csv\n"
-                "and --plot). --plot: the counts as a coloured map with the exact Hopf (blue)\n"
-                "and pitchfork (red) curves over it; the grid values must ascend. --threads:\n"
-                "grid cells in parallel (default: all cores); the output does not depend on it.\n");
-            goto cleanup;
-        case ':':
-        default:
-            rc = cli_getopt_error(argv, c, "stability-map");
-            goto cleanup;
-        }
+    ds_bifurcation_params bp = ds_bifurcation_params_default();
+    bp.sigma = mp->delay.sigma;
+    bp.a_max = mp->a[mp->na - 1] > 0.0 ? mp->a[mp->na - 1] : 1.0;
+    bp.mu_max = mp->mu[mp->nmu - 1] > 0.0 ? mp->mu[mp->nmu - 1] : 1.0;
+    bp.n_max = 8;
+    ds_status st = ds_bifurcation_create(&bp, &bif);
+    if (st != DS_OK)
+        return cli_runtime_error("stability-map: curves: %s", ds_strerror(st));
+    ds_stability_map_plot pl = {.sigma = mp->delay.sigma,
+                                .na = mp->na,
+                                .nmu = mp->nmu,
+                                .a = mp->a,
+                                .mu = mp->mu,
+                                .unstable = counts,
+                                .bif = bif};
+    st = ds_plot_stability_map(plot, &pl);
+    ds_bifurcation_free(bif);
+    return st == DS_OK ? 0 : cli_runtime_error("%s: %s", plot, ds_strerror(st));
+}
+
+/* The grid (library), then the CSV in grid order and the figure; 0 or an exit code. */
+static int map_run(const ds_stability_map_params *mp, const cli_run_opts *o, FILE *f) {
+    size_t n = mp->na * mp->nmu, failed = 0;
+    ds_stability_cell *cells = malloc(n * sizeof *cells);
+    int *counts = malloc(n * sizeof *counts), rc = 0;
+    if (!cells || !counts) {
+        free(cells);
+        free(counts);
+        return cli_runtime_error("out of memory");
     }
-    if (!av || !mv) {
-        rc = cli_usage_error(!av ? "--coupling" : "--mu", "is required (A0:A1:n or a list)");
+    ds_stop_reason reason;
+    ds_status st = ds_stability_map_compute(mp, cells, &failed, &reason);
+    if (reason == DS_STOP_INTERRUPTED)
+        rc = cli_runtime_error("stability-map: interrupted; no output files were written");
+    else if (st != DS_OK)
+        rc = cli_runtime_error("stability-map: cell a = %g, mu = %g: %s", mp->a[failed % mp->na],
+                               mp->mu[failed / mp->na], stability_failure(st));
+    if (!rc && f) {
+        fprintf(f, "sigma,a,mu,unstable_roots,max_re\n");
+        for (size_t q = 0; q < n; q++)
+            fprintf(f, "%.17g,%.17g,%.17g,%d,%.17g\n", mp->delay.sigma, mp->a[q % mp->na],
+                    mp->mu[q / mp->na], cells[q].unstable, cells[q].max_re);
+    }
+    for (size_t q = 0; q < n; q++)
+        counts[q] = cells[q].unstable;
+    if (!rc && o->plot)
+        rc = map_plot(o->plot, mp, counts);
+    free(cells);
+    free(counts);
+    return rc;
+}
+
+int cmd_stability_map(int argc, char **argv) {
+    cli_run_opts o;
+    map_own g = {0};
+    cli_run_opts_default(&o);
+    o.p.threads = 0; /* all cores */
+    void *bases[] = {&o, &g, &o, &o};
+    int rc = cli_parse(&cli_cmd_stability_map, bases, argc, argv, NULL);
+    ds_stability_map_params mp;
+    FILE *f = NULL;
+    char *tmp = NULL;
+    if (rc) {
+        rc = rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
         goto cleanup;
     }
-    if (na * nm > 4000000) {
-        rc = cli_usage_error("--coupling", "a grid of %zu x %zu cells is too large (limit 4e6)", na,
-                             nm);
+    if ((rc = map_validate(&g, &o, &mp)))
         goto cleanup;
-    }
-    for (size_t i = 0; i < nm; i++) {
-        ds_delay_dist d = make_dist(mv[i], sigma);
-        if (ds_delay_dist_check(&d) != DS_OK) {
-            rc = cli_usage_error(
-                "--mu", "mu = %g with sigma = %g is not a valid delay distribution", mv[i], sigma);
-            goto cleanup;
-        }
-    }
-    if (plot) {
-        for (size_t k = 1; k < na; k++)
-            if (!(av[k] > av[k - 1])) {
-                rc = cli_usage_error("--coupling", "--plot needs ascending values");
-                goto cleanup;
-            }
-        for (size_t i = 1; i < nm; i++)
-            if (!(mv[i] > mv[i - 1])) {
-                rc = cli_usage_error("--mu", "--plot needs ascending values");
-                goto cleanup;
-            }
-    }
-    counts = malloc(na * nm * sizeof *counts);
-    maxre = malloc(na * nm * sizeof *maxre);
-    cell_st = malloc(na * nm * sizeof *cell_st);
-    if (!counts || !maxre || !cell_st) {
-        rc = cli_runtime_error("out of memory");
-        goto cleanup;
-    }
-    f = csv ? cli_atomic_open("--csv", csv, &csv_tmp) : plot ? NULL : stdout;
-    if (csv && !f) {
+    f = g.csv ? cli_atomic_open("--csv", g.csv, &tmp) : o.plot ? NULL : stdout;
+    if (g.csv && !f) {
         rc = DS_EXIT_RUNTIME;
         goto cleanup;
     }
-    /* Cells are independent (one pseudospectral solve each, the cost of this command): solved
-     * in parallel, then written in grid order, so the output is the same for any --threads. */
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-    for (size_t q = 0; q < na * nm; q++) {
-        ds_stability_params p = ds_stability_params_default();
-        p.a = av[q % na];
-        p.delay = make_dist(mv[q / na], sigma);
-        ds_stability_result r;
-        cell_st[q] = ds_stability_compute(&p, &r);
-        counts[q] = cell_st[q] == DS_OK ? r.unstable : 0;
-        maxre[q] = cell_st[q] == DS_OK && r.count ? creal(r.root[0]) : NAN;
-    }
-    if (f)
-        fprintf(f, "sigma,a,mu,unstable_roots,max_re\n");
-    for (size_t i = 0; i < nm; i++)
-        for (size_t k = 0; k < na; k++) {
-            size_t q = i * na + k;
-            if (cell_st[q] != DS_OK) {
-                rc = cli_runtime_error("stability-map at a = %g, mu = %g: %s", av[k], mv[i],
-                                       ds_strerror(cell_st[q]));
-                goto cleanup;
-            }
-            if (f)
-                fprintf(f, "%.17g,%.17g,%.17g,%d,%.17g\n", sigma, av[k], mv[i], counts[q],
-                        maxre[q]);
-        }
-    if (plot) {
-        /* The curves over the grid's box, every Hopf member that can reach it. */
-        ds_bifurcation_params bp = ds_bifurcation_params_default();
-        bp.sigma = sigma;
-        bp.a_max = av[na - 1] > 0.0 ? av[na - 1] : 1.0;
-        bp.mu_max = mv[nm - 1] > 0.0 ? mv[nm - 1] : 1.0;
-        bp.n_max = 8;
-        ds_status st = ds_bifurcation_create(&bp, &bif);
-        if (st != DS_OK) {
-            rc = cli_runtime_error("stability-map: curves: %s", ds_strerror(st));
-            goto cleanup;
-        }
-        ds_stability_map_plot mp = {
-            .sigma = sigma, .na = na, .nmu = nm, .a = av, .mu = mv, .unstable = counts, .bif = bif};
-        st = ds_plot_stability_map(plot, &mp);
-        if (st != DS_OK) {
-            rc = cli_runtime_error("%s: %s", plot, ds_strerror(st));
-            goto cleanup;
-        }
-    }
+    cli_test_point("stability-map:grid");
+    rc = map_run(&mp, &o, f);
 cleanup:
     if (f && f != stdout) {
-        int crc = cli_atomic_close(f, "--csv", csv, csv_tmp, rc == DS_EXIT_OK);
+        int crc = cli_atomic_close(f, "--csv", g.csv, tmp, rc == DS_EXIT_OK);
         rc = rc ? rc : crc;
     }
-    ds_bifurcation_free(bif);
-    free(counts);
-    free(maxre);
-    free(cell_st);
-    free(av);
-    free(mv);
+    cli_release(&cli_cmd_stability_map, bases);
     return rc;
 }

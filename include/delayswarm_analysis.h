@@ -206,6 +206,54 @@ DS_API ds_status ds_stability_compute(const ds_stability_params *p, ds_stability
 DS_API ds_status ds_char_eq_count_zeros(const ds_delay_dist *d, double a, double re_min,
                                         double re_max, double im_max, int *count);
 
+/* ---------------------------------------------------------------- stability map (ensemble layer)
+ *
+ * ds_stability_compute over a grid of cells (a[k], mu[i]) at one delay law; src/ensemble/
+ * stability_map.c. */
+
+#define DS_STABILITY_MAP_MAX_CELLS 4000000 /* na * nmu at most */
+
+typedef struct {
+    ds_delay_dist delay;  /* the delay law; its mu is replaced by each cell's (default:
+                             ds_delay_dist_default()) */
+    size_t na, nmu;       /* the grid: na couplings by nmu locations, both >= 1 */
+    const double *a, *mu; /* na and nmu values (borrowed; any order) */
+    int threads;          /* OpenMP threads; 0 = OpenMP's default; the result does not depend
+                             on it */
+    ds_cancel_fn cancel;  /* polled before each cell, possibly from several threads at once;
+                             NULL: never */
+    void *cancel_ctx;
+} ds_stability_map_params;
+
+DS_API ds_stability_map_params ds_stability_map_params_default(void);
+
+typedef struct {
+    ds_status status; /* of ds_stability_compute; DS_ERR_STATE for a cell not computed (after
+                         an interruption) */
+    int unstable;     /* ds_stability_result.unstable */
+    double max_re;    /* real part of the rightmost nontrivial root; NaN unless status is DS_OK */
+    int nodes;        /* ds_stability_result.nodes */
+} ds_stability_cell;
+
+/* The ds_stability_params of cell q = i * na + k (a[k], mu[i]), as ds_stability_map_compute
+ * solves it. DS_ERR_INVALID for q >= na * nmu. */
+DS_API ds_status ds_stability_map_cell_params(const ds_stability_map_params *p, size_t q,
+                                              ds_stability_params *out);
+/* Every cell through ds_stability_check before any work: DS_OK, or DS_ERR_INVALID with the first
+ * bad cell in grid order in *cell and ds_stability_check's field and message (DS_PARAM_NONE and
+ * no message for an empty or oversized grid or threads < 0). Any pointer may be NULL. */
+DS_API ds_status ds_stability_map_check(const ds_stability_map_params *p, size_t *cell,
+                                        ds_param_id *field, char *msg, size_t msg_len);
+/* Fills cells[0 .. nmu * na - 1], row i for mu[i]: cells[i * na + k], the same for every thread
+ * count. DS_ERR_INVALID (with *failed) where ds_stability_map_check fails, nothing computed. A
+ * cancel that returns nonzero stops the grid: DS_OK with *reason DS_STOP_INTERRUPTED and the
+ * cells not reached marked DS_ERR_STATE. Otherwise *reason is DS_STOP_FINISHED and the status
+ * is that of the first failed cell in grid order, its index in *failed (a cell that cannot be
+ * computed is an error, never a NaN row), or DS_OK. failed and reason may be NULL. */
+DS_API ds_status ds_stability_map_compute(const ds_stability_map_params *p,
+                                          ds_stability_cell *cells, size_t *failed,
+                                          ds_stop_reason *reason);
+
 /* ---------------------------------------------------------------- closed-form mean-field states */
 
 /* sqrt(1 - a E[tau]) of the translating state; NaN when a E[tau] >= 1 (none). */

@@ -134,6 +134,60 @@ int main(void) {
                      s2 == DS_OK && out == 0 && s3 == DS_ERR_NOT_FOUND && s4 == DS_ERR_INVALID,
                  name, "statuses %d %d %d %d", s1, s2, s3, s4);
     }
+    /* Bounded work for any input (docs/analysis.md): sigma = 20 (once 287 s and a heap overflow)
+     * is refused before any work and blamed on sigma, mu = 1e308 on mu, a = 1e308 on a; a case
+     * that is computable but never converges (a = 1, sigma = 13) stops within
+     * DS_STABILITY_MAX_NODES; tiny delays (history 1e-3) and spreads (NaN density) are exact. */
+    {
+        const double in[][3] = {{2, 2, 20}, {2, 1e308, 0}, {1e308, 2, 0}, {-1, 2, 0}};
+        const ds_param_id want[] = {DS_PARAM_SIGMA, DS_PARAM_MU, DS_PARAM_A, DS_PARAM_A};
+        for (int i = 0; i < 4; i++) {
+            ds_stability_params p = ds_stability_params_default();
+            p.a = in[i][0];
+            p.delay.mu = in[i][1];
+            p.delay.sigma = in[i][2];
+            ds_param_id field = DS_PARAM_NONE;
+            char msg[300] = "";
+            ds_stability_result r;
+            ds_status sc = ds_stability_check(&p, &field, msg, sizeof msg);
+            ds_status st = ds_stability_compute(&p, &r);
+            snprintf(name, sizeof name, "a=%g mu=%g sigma=%g refused up front, field %s", p.a,
+                     p.delay.mu, p.delay.sigma, ds_param_name(want[i]));
+            tu_check(sc == DS_ERR_INVALID && st == DS_ERR_INVALID && field == want[i] && msg[0],
+                     name, "check %d compute %d field %d '%s'", sc, st, field, msg);
+        }
+        ds_stability_params p = ds_stability_params_default();
+        p.a = 1;
+        p.delay.sigma = 13;
+        ds_stability_result r;
+        ds_status st = ds_stability_compute(&p, &r);
+        tu_check(ds_stability_check(&p, NULL, NULL, 0) == DS_OK && st == DS_ERR_NOT_FOUND &&
+                     r.nodes > 300 && r.nodes <= DS_STABILITY_MAX_NODES,
+                 "a=1 sigma=13: no agreement within DS_STABILITY_MAX_NODES, work bounded",
+                 "status %d nodes %d", st, r.nodes);
+        /* mu -> 0: D ~ lambda^2 - (1 - a mu) lambda, one real unstable root 1 - a mu + O(mu^2). */
+        const double tiny[] = {1e-50, 1e-15, 1e-7};
+        for (int i = 0; i < 3; i++) {
+            p = ds_stability_params_default();
+            p.a = 2;
+            p.delay.mu = tiny[i];
+            st = ds_stability_compute(&p, &r);
+            snprintf(name, sizeof name, "mu = %g: one unstable root 1 - a mu", tiny[i]);
+            tu_check(st == DS_OK && r.unstable == 1 &&
+                         fabs(creal(r.root[0]) - (1 - 2 * tiny[i])) < 1e-12,
+                     name, "status %d unstable %d root %.17g", st, r.unstable, creal(r.root[0]));
+        }
+        /* sigma -> 0 at mu = 2: the fixed-delay roots (the density's NaN is worked around). */
+        ds_stability_result r0;
+        p = ds_stability_params_default();
+        p.a = 2;
+        ds_stability_compute(&p, &r0);
+        p.delay.sigma = 1e-3;
+        st = ds_stability_compute(&p, &r);
+        tu_check(st == DS_OK && r.unstable == r0.unstable && cabs(r.root[0] - r0.root[0]) < 1e-5,
+                 "sigma = 1e-3: the roots of the fixed delay to O(sigma^2)",
+                 "status %d unstable %d vs %d", st, r.unstable, r0.unstable);
+    }
     ds_stability_params bad = ds_stability_params_default();
     bad.a = NAN;
     ds_stability_result r;

@@ -1,0 +1,107 @@
+/*
+ * test_stability_map.c - ds_stability_map_compute (src/ensemble/stability_map.c): the grid equals
+ * one ds_stability_compute per cell in grid order, does not depend on the thread count, refuses a
+ * bad cell before any work (naming the cell and the field), reports a cell that cannot be
+ * computed as an error (never a NaN row), and stops when the cancel callback says so.
+ */
+#include "delayswarm_analysis.h"
+#include "testutil.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static int calls_left;
+/* Allows calls_left cells, then asks to stop (one thread at a time in the test: threads 1). */
+static int cancel_after(void *ctx) {
+    (void)ctx;
+    return calls_left-- <= 0;
+}
+
+int main(void) {
+    const double a[] = {0.5, 1.0, 2.0, 3.0}, mu[] = {0.5, 1.25, 2.0};
+    const size_t na = 4, nmu = 3, n = na * nmu;
+    ds_stability_map_params p = ds_stability_map_params_default();
+    p.delay.sigma = 0.2;
+    p.na = na;
+    p.nmu = nmu;
+    p.a = a;
+    p.mu = mu;
+    ds_stability_cell c1[12], c2[12];
+    size_t failed = 99;
+    ds_stop_reason why;
+    p.threads = 1;
+    ds_status s1 = ds_stability_map_compute(&p, c1, &failed, &why);
+    p.threads = 2;
+    ds_status s2 = ds_stability_map_compute(&p, c2, NULL, NULL);
+    int same = 1, direct = 1, counts = 0;
+    for (size_t q = 0; q < n; q++) {
+        ds_stability_params sp = ds_stability_params_default();
+        sp.a = a[q % na];
+        sp.delay = p.delay;
+        sp.delay.mu = mu[q / na];
+        ds_stability_result r;
+        ds_status st = ds_stability_compute(&sp, &r);
+        direct &= st == DS_OK && c1[q].status == DS_OK && c1[q].unstable == r.unstable &&
+                  c1[q].max_re == creal(r.root[0]) && c1[q].nodes == r.nodes;
+        same &= c2[q].status == c1[q].status && c2[q].unstable == c1[q].unstable &&
+                memcmp(&c2[q].max_re, &c1[q].max_re, sizeof(double)) == 0;
+        counts += c1[q].unstable;
+    }
+    tu_check(s1 == DS_OK && why == DS_STOP_FINISHED && direct && counts > 0,
+             "grid equals ds_stability_compute cell by cell, in grid order", "status %d, reason %d",
+             s1, why);
+    tu_check(s2 == DS_OK && same, "the same cells, bit for bit, with 1 and 2 threads", "differ");
+
+    /* A cell outside the domain is refused before any work, with its index and field. */
+    const double mu_bad[] = {0.5, 1e308, 2.0};
+    ds_stability_map_params pb = p;
+    pb.mu = mu_bad;
+    size_t cell = 0;
+    ds_param_id field = DS_PARAM_NONE;
+    char msg[300] = "";
+    ds_status sc = ds_stability_map_check(&pb, &cell, &field, msg, sizeof msg);
+    ds_status sb = ds_stability_map_compute(&pb, c1, &failed, &why);
+    tu_check(sc == DS_ERR_INVALID && cell == na && field == DS_PARAM_MU && strstr(msg, "nodes") &&
+                 sb == DS_ERR_INVALID && failed == na,
+             "a cell with mu = 1e308 is refused up front (cell 4, field mu)",
+             "check %d cell %zu field %d msg '%s'", sc, cell, field, msg);
+
+    /* A computable-looking cell whose roots never agree within DS_STABILITY_MAX_NODES is an
+     * error naming the cell, its max_re NaN and its work bounded. */
+    const double a1[] = {1.0}, mu1[] = {2.0};
+    ds_stability_map_params pf = ds_stability_map_params_default();
+    pf.delay.sigma = 13.0;
+    pf.na = 1;
+    pf.nmu = 1;
+    pf.a = a1;
+    pf.mu = mu1;
+    pf.threads = 2;
+    ds_stability_cell cf[1];
+    ds_status sf = ds_stability_map_compute(&pf, cf, &failed, &why);
+    tu_check(sf == DS_ERR_NOT_FOUND && failed == 0 && cf[0].status == DS_ERR_NOT_FOUND &&
+                 isnan(cf[0].max_re) && cf[0].nodes == 0 && why == DS_STOP_FINISHED,
+             "a cell that cannot be computed (a = 1, sigma = 13) is an error, not a NaN row",
+             "status %d failed %zu cell status %d", sf, failed, cf[0].status);
+
+    /* Cancel after 5 cells: DS_OK, interrupted, cells 0..4 computed, the rest not. */
+    p.threads = 1;
+    p.cancel = cancel_after;
+    calls_left = 5;
+    ds_status si = ds_stability_map_compute(&p, c1, &failed, &why);
+    int done = 0, undone = 0;
+    for (size_t q = 0; q < n; q++) {
+        done += c1[q].status == DS_OK;
+        undone += c1[q].status == DS_ERR_STATE && isnan(c1[q].max_re);
+    }
+    tu_check(si == DS_OK && why == DS_STOP_INTERRUPTED && done == 5 && undone == 7 &&
+                 c1[4].status == DS_OK && c1[5].status == DS_ERR_STATE,
+             "cancel after 5 cells: interrupted, 5 computed, 7 marked not computed",
+             "status %d reason %d done %d undone %d", si, why, done, undone);
+    p.cancel = NULL;
+    p.na = 0;
+    tu_check(ds_stability_map_compute(&p, c1, NULL, NULL) == DS_ERR_INVALID, "empty grid refused",
+             "accepted");
+    return tu_finish();
+}
