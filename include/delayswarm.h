@@ -357,13 +357,33 @@ DS_API ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t
 
 typedef struct ds_h5md ds_h5md; /* opaque writer */
 
+/* Every ds_h5md_* call switches HDF5's automatic error printing off for the calling thread and
+ * restores the caller's handler before returning, and closes every HDF5 object it opened on
+ * every path. A failed writer leaves nothing behind: neither `path`.tmp nor anything new under
+ * `path` (an existing file there stays as it was). A full disk gives an error status from the
+ * write or close that hit it, never a crash (the file is truncated before its last close, which
+ * then has room for HDF5's metadata; HDF5 1.10 may still print one line at exit about blocks
+ * its failed write leaked). */
+
 /* Opens `path`.tmp for writing and records the resolved parameters, both seeds, the code
- * version and the delay matrix of s. Nothing appears under `path` until ds_h5md_close. */
+ * version and the delay matrix of s. Nothing appears under `path` until ds_h5md_close.
+ * DS_ERR_INVALID for NULL or empty arguments, DS_ERR_IO if path.tmp cannot be created,
+ * DS_ERR_EXTERNAL if HDF5 fails to write (disk full), DS_ERR_NOMEM; *out is NULL then. */
 DS_API ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out);
-/* Appends the current positions, velocities and observables of s as one frame. */
+/* Appends the current positions, velocities and observables of s (non-finite ones as they are,
+ * for a diverged run) as one frame; a frame at the step of the last one is skipped (DS_OK).
+ * DS_ERR_INVALID for another swarm size, DS_ERR_STATE for an earlier step or after a failed
+ * frame, DS_ERR_EXTERNAL if HDF5 fails (disk full: the writer is then broken, and
+ * ds_h5md_close discards the file). */
 DS_API ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s);
-/* Writes the summary and stop reason, closes and renames the file to its final name.
- * With keep == 0 the temporary file is removed instead (interrupted runs). */
+/* Writes the summary and stop reason, closes and renames the file to its final name, and
+ * releases w whatever it returns. The summary's final_time and steps are those of the last
+ * frame written: a caller writes the final state with ds_h5md_write_frame first (it is skipped
+ * when already the last frame); ds_swarm_integrate's callback is not called after a step that
+ * diverged, so the state at divergence must be written after ds_swarm_integrate returns.
+ * With keep == 0 the temporary file is removed instead (interrupted runs). DS_ERR_STATE after
+ * a failed frame, DS_ERR_EXTERNAL if HDF5 fails, DS_ERR_IO if the rename fails; on any error
+ * the temporary file is removed and `path` untouched. */
 DS_API ds_status ds_h5md_close(ds_h5md *w, const ds_summary *sm, ds_stop_reason reason, int keep);
 /* Frees the writer without renaming (leaves nothing under the final name). */
 DS_API void ds_h5md_free(ds_h5md *w);

@@ -8,6 +8,8 @@
  * test_h5md_py.sh can read it with h5py.
  */
 #include "delayswarm.h"
+#include "delayswarm_analysis.h"
+#include "delayswarm_movie.h"
 
 #include <hdf5.h>
 
@@ -17,7 +19,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 enum { N = 5, NFRAMES = 4, STRIDE = 3, N_OBS = 6, N_BIG = 1000 };
@@ -826,6 +830,178 @@ static int case_big_delays(void) {
     return r;
 }
 
+/* ---------------------------------------------------------------- diverged runs */
+
+typedef struct {
+    ds_h5md *w;
+    uint64_t every;
+    ds_status st;
+} every_ctx;
+
+/* A frame every `every` steps, as the command line writes them. */
+static int every_frame(void *vctx, const ds_swarm *s) {
+    every_ctx *c = vctx;
+    if (ds_swarm_step_count(s) % c->every == 0)
+        c->st = ds_h5md_write_frame(c->w, s);
+    return c->st != DS_OK;
+}
+
+/* A run that diverges, written with a frame every `every` steps and then the final state: the
+ * summary's time and steps are those of the divergence, whether or not `every` divides the
+ * divergence step (the callback is not called after the diverging step, so the final frame is
+ * the caller's to write), and the reader opens it, non-finite frames included. */
+static int diverged_run(uint64_t every, uint64_t *k_div) {
+    char path[128];
+    join(path, sizeof path, fx.dir, "diverged.h5");
+    ds_params p = small_params();
+    p.a = 1e6; /* a step of 0.05 at this coupling overflows within a few dozen steps */
+    ds_swarm *s = NULL;
+    every_ctx c = {NULL, every, DS_OK};
+    ds_stop_reason stop = DS_STOP_NONE;
+    if (ds_swarm_create(&p, &s) != DS_OK || ds_h5md_create(path, s, &c.w) != DS_OK ||
+        ds_h5md_write_frame(c.w, s) != DS_OK)
+        return fail("set-up");
+    ds_status st = ds_swarm_integrate(s, 100.0, every_frame, &c, &stop);
+    ds_status fst = ds_h5md_write_frame(c.w, s); /* the state at divergence */
+    ds_summary sm;
+    ds_swarm_summary(s, NULL, &sm);
+    ds_status cst = ds_h5md_close(c.w, &sm, stop, 1);
+    *k_div = ds_swarm_step_count(s);
+    double t_div = ds_swarm_time(s);
+    ds_swarm_free(s);
+    if (st != DS_OK || stop != DS_STOP_DIVERGED || c.st != DS_OK || fst != DS_OK || cst != DS_OK)
+        return fail("integrate %s (%s), frames %s/%s, close %s", ds_strerror(st),
+                    ds_stop_reason_name(stop), ds_strerror(c.st), ds_strerror(fst),
+                    ds_strerror(cst));
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT), a;
+    double final_time = NAN;
+    uint64_t steps = 0;
+    if (f < 0)
+        return fail("cannot reopen");
+    a = H5Aopen_by_name(f, "/summary", "final_time", H5P_DEFAULT, H5P_DEFAULT);
+    H5Aread(a, H5T_NATIVE_DOUBLE, &final_time);
+    H5Aclose(a);
+    a = H5Aopen_by_name(f, "/summary", "steps", H5P_DEFAULT, H5P_DEFAULT);
+    H5Aread(a, H5T_NATIVE_UINT64, &steps);
+    H5Aclose(a);
+    H5Fclose(f);
+    if (final_time != t_div || steps != *k_div)
+        return fail("summary final_time %.17g steps %llu, diverged at %.17g step %llu", final_time,
+                    (unsigned long long)steps, t_div, (unsigned long long)*k_div);
+    ds_trajectory *t = NULL;
+    st = ds_trajectory_open(path, &t);
+    if (st != DS_OK)
+        return fail("ds_trajectory_open: %s", ds_strerror(st));
+    size_t nf = ds_trajectory_frames(t), n = ds_trajectory_n(t);
+    double pos[2 * 50], vel[2 * 50];
+    int finite = 1;
+    st = ds_trajectory_read(t, nf - 1, pos, vel);
+    for (size_t q = 0; q < 2 * n; q++)
+        finite &= isfinite(pos[q]) && isfinite(vel[q]);
+    double tl = ds_trajectory_time(t, nf - 1);
+    ds_trajectory_free(t);
+    remove(path);
+    if (st != DS_OK || finite || tl != t_div || nf != *k_div / every + 1 + (*k_div % every != 0))
+        return fail("last frame: %s, finite %d, time %g (want %g), %zu frames", ds_strerror(st),
+                    finite, tl, t_div, nf);
+    return 0;
+}
+
+static int case_diverged(void) {
+    uint64_t k_div = 0;
+    if (diverged_run(1000, &k_div)) /* every > the run: the final frame alone after the first */
+        return 1;
+    /* every = the divergence step itself, and a divisor of it: the cases the command line
+     * got wrong. */
+    if (k_div < 2 || diverged_run(k_div, &k_div) || diverged_run(1, &k_div))
+        return 1;
+    return 0;
+}
+
+/* ---------------------------------------------------------------- disk full */
+
+/* One check of the disk-full child: prints its failure, counts it. */
+static int child_check(int cond, const char *what, ds_status st) {
+    if (!cond)
+        printf("#   disk full: %s (status %s)\n", what, ds_strerror(st));
+    return !cond;
+}
+
+/* Run in a child on a 1 MB tmpfs: writes that do not fit fail with a status, leave nothing
+ * under the final or the temporary name, and the process still exits normally (HDF5 1.10
+ * crashed in its exit handler on a file whose close had failed). Returns the failed checks. */
+static int disk_full_child(const char *dir) {
+    char path[256], tmp[300];
+    int bad = 0;
+    join(path, sizeof path, dir, "traj.h5");
+    tmp_of(tmp, sizeof tmp, path);
+    ds_params p = small_params();
+    p.n = 50;
+    ds_swarm *s = NULL;
+    ds_h5md *w = NULL;
+    ds_swarm_create(&p, &s);
+    ds_status st = ds_h5md_create(path, s, &w), wst = DS_OK;
+    bad += child_check(st == DS_OK, "create on the empty disk", st);
+    for (int f = 0; f < 100000 && st == DS_OK && wst == DS_OK; f++) /* 1.6 kB a frame */
+        if ((wst = ds_swarm_step(s)) == DS_OK)
+            wst = ds_h5md_write_frame(w, s);
+    bad += child_check(wst != DS_OK, "a frame failed to write", wst);
+    ds_summary sm = made_up_summary();
+    st = w ? ds_h5md_close(w, &sm, DS_STOP_FINISHED, 1) : DS_ERR_STATE;
+    bad += child_check(st != DS_OK, "close reports the failure", st);
+    bad += child_check(!exists(path) && !exists(tmp), "nothing left after the trajectory", st);
+    ds_swarm_free(s);
+    /* A delay matrix of 2000^2 doubles (32 MB) cannot fit: create fails, nothing left. */
+    p.n = 2000;
+    ds_swarm_create(&p, &s);
+    w = NULL;
+    st = ds_h5md_create(path, s, &w);
+    bad += child_check(st != DS_OK && w == NULL && !exists(path) && !exists(tmp),
+                       "create with a 32 MB delay matrix fails, nothing left", st);
+    ds_swarm_free(s);
+    /* 50,000 mean-field samples, 2 MB. */
+    ds_meanfield_params mp = ds_meanfield_params_default();
+    ds_meanfield *m = NULL;
+    ds_meanfield_create(&mp, 500.0, &m);
+    ds_meanfield_integrate(m, NULL);
+    join(path, sizeof path, dir, "mf.h5");
+    tmp_of(tmp, sizeof tmp, path);
+    st = ds_meanfield_write_h5(m, path, 1);
+    bad += child_check(st != DS_OK && !exists(path) && !exists(tmp),
+                       "mean-field file fails, nothing left", st);
+    ds_meanfield_free(m);
+    return bad;
+}
+
+static int case_disk_full(void) {
+    char dir[128];
+    if (geteuid() != 0) {
+        printf("#   disk full: skipped, needs root to mount a 1 MB tmpfs\n");
+        return 0;
+    }
+    join(dir, sizeof dir, fx.dir, "full");
+    if (mkdir(dir, 0700) != 0 || mount("tmpfs", dir, "tmpfs", 0, "size=1m") != 0) {
+        printf("#   disk full: skipped, cannot mount a tmpfs on %s\n", dir);
+        rmdir(dir);
+        return 0;
+    }
+    /* A fresh process (libgomp's threads do not survive fork), which returns from main so that
+     * HDF5's exit handler runs. */
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "/proc/%d/exe --disk-full-child %s", (int)getpid(), dir);
+    fflush(stdout);
+    int ws = system(cmd), r = 0;
+    if (ws == -1 || !WIFEXITED(ws))
+        r = fail("the child did not exit normally (wait status %d)", ws);
+    else if (WEXITSTATUS(ws) > 128)
+        r = fail("the child was killed by signal %d", WEXITSTATUS(ws) - 128);
+    else if (WEXITSTATUS(ws) != 0)
+        r = fail("%d checks failed in the child (see above)", WEXITSTATUS(ws));
+    umount2(dir, MNT_DETACH);
+    rmdir(dir);
+    return r;
+}
+
 /* ---------------------------------------------------------------- driver */
 
 static const struct {
@@ -856,9 +1032,13 @@ static const struct {
     {"caller's HDF5 error handler untouched", case_error_handler, 0},
     {"existing file replaced only at close", case_replace_existing, 0},
     {"delay matrix in row blocks (n = 1000)", case_big_delays, 0},
+    {"diverged run: summary time, frames readable", case_diverged, 0},
+    {"disk full: statuses, nothing left, normal exit", case_disk_full, 0},
 };
 
-int main(void) {
+int main(int argc, char **argv) {
+    if (argc == 3 && strcmp(argv[1], "--disk-full-child") == 0)
+        return disk_full_child(argv[2]);
     const char *keep = getenv("DS_H5MD_KEEP");
     const char *const scratch[] = {"run.h5",      "dropped.h5",  "freed.h5", "invalid.h5",
                                    "mismatch.h5", "existing.h5", "big.h5"};

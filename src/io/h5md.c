@@ -84,16 +84,20 @@ static hid_t series_create(hid_t loc, const char *name, hid_t ftype, int rank, c
                            const hsize_t *chunk) {
     hsize_t dims[3], maxdims[3];
     hid_t space = H5I_INVALID_HID, dcpl = H5I_INVALID_HID, dset = H5I_INVALID_HID;
+    hid_t dapl = H5I_INVALID_HID;
     for (int k = 0; k < rank; k++)
         dims[k] = maxdims[k] = shape[k];
     dims[0] = 0;
     maxdims[0] = H5S_UNLIMITED;
     space = H5Screate_simple(rank, dims, maxdims);
     dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    if (space < 0 || dcpl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0)
+    dapl = ds__h5_dataset_access(); /* no chunk cache: a full disk fails the write (h5util.h) */
+    if (space < 0 || dcpl < 0 || dapl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0)
         goto cleanup;
-    dset = H5Dcreate2(loc, name, ftype, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    dset = H5Dcreate2(loc, name, ftype, space, H5P_DEFAULT, dcpl, dapl);
 cleanup:
+    if (dapl >= 0)
+        H5Pclose(dapl);
     if (dcpl >= 0)
         H5Pclose(dcpl);
     if (space >= 0)
@@ -359,24 +363,22 @@ static void close_id(hid_t *id, herr_t (*fn)(hid_t), ds_status *st) {
     *id = H5I_INVALID_HID;
 }
 
-/* Closes every HDF5 id of w, the file last since closing it writes out what is cached. */
-static ds_status close_all(ds_h5md *w) {
-    ds_status st = DS_OK;
-    close_id(&w->step, H5Dclose, &st);
-    close_id(&w->time, H5Dclose, &st);
-    close_id(&w->pos, H5Dclose, &st);
-    close_id(&w->vel, H5Dclose, &st);
+/* Closes the datasets of w (the file stays open for ds__h5_finish_tmp). */
+static void close_datasets(ds_h5md *w, ds_status *st) {
+    close_id(&w->step, H5Dclose, st);
+    close_id(&w->time, H5Dclose, st);
+    close_id(&w->pos, H5Dclose, st);
+    close_id(&w->vel, H5Dclose, st);
     for (int k = 0; k < N_OBS; k++)
-        close_id(&w->obs[k], H5Dclose, &st);
-    close_id(&w->file, H5Fclose, &st);
-    return st;
+        close_id(&w->obs[k], H5Dclose, st);
 }
 
-/* Releases w; the temporary file is removed unless it has been renamed already. */
-static ds_status destroy(ds_h5md *w, int remove_tmp) {
-    ds_status st = close_all(w);
-    if (remove_tmp)
-        remove(w->tmp);
+/* Closes every HDF5 id of w and renames (keep, st == DS_OK) or removes the temporary file
+ * (h5util.h: a failed file is truncated before its close, which then cannot fail for want of
+ * space), then releases w. */
+static ds_status destroy(ds_h5md *w, int keep, ds_status st) {
+    close_datasets(w, &st);
+    st = ds__h5_finish_tmp(&w->file, w->tmp, w->path, keep, st);
     free(w->path);
     free(w->tmp);
     free(w->buf);
@@ -398,7 +400,6 @@ ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out) {
     ds_status st = DS_OK;
     ds__h5_quiet g;
     ds_h5md *w = NULL;
-    hid_t fapl = H5I_INVALID_HID;
     if (out)
         *out = NULL;
     if (!path || !*path || !s || !out)
@@ -422,19 +423,9 @@ ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out) {
         st = DS_ERR_NOMEM;
         goto cleanup;
     }
-    /* File format version 2 as H5MD recommends, and nothing newer, so that HDF5 1.8 reads it.
-     * A strong close degree makes H5Fclose release anything an error path left open. */
-    fapl = H5Pcreate(H5P_FILE_ACCESS);
-    if (fapl < 0 || H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0 ||
-        H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0) {
-        st = DS_ERR_EXTERNAL;
+    w->file = ds__h5_create_tmp(w->tmp, &st);
+    if (st != DS_OK)
         goto cleanup;
-    }
-    w->file = H5Fcreate(w->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-    if (w->file < 0) {
-        st = DS_ERR_IO;
-        goto cleanup;
-    }
     st = write_metadata(w->file);
     if (st == DS_OK)
         st = write_particles(w);
@@ -443,12 +434,10 @@ ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out) {
     if (st == DS_OK)
         st = write_parameters(w->file, s);
 cleanup:
-    if (fapl >= 0)
-        H5Pclose(fapl);
     if (st == DS_OK)
         *out = w;
     else if (w)
-        destroy(w, w->file >= 0);
+        destroy(w, 0, st);
     ds__h5_quiet_end(&g);
     return st;
 }
@@ -521,27 +510,14 @@ cleanup:
  * the caller finds either a complete file under `path` or nothing new.
  */
 ds_status ds_h5md_close(ds_h5md *w, const ds_summary *sm, ds_stop_reason reason, int keep) {
-    ds_status st = DS_OK, cst;
+    ds_status st = DS_OK;
     ds__h5_quiet g;
-    int renamed = 0;
     if (!w)
         return DS_ERR_INVALID;
     ds__h5_quiet_begin(&g);
-    if (keep) {
+    if (keep)
         st = w->broken ? DS_ERR_STATE : write_summary(w, sm, reason);
-        if (st == DS_OK && H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
-            st = DS_ERR_EXTERNAL;
-    }
-    cst = close_all(w);
-    if (st == DS_OK)
-        st = cst;
-    if (keep && st == DS_OK) {
-        if (rename(w->tmp, w->path) == 0)
-            renamed = 1;
-        else
-            st = DS_ERR_IO;
-    }
-    destroy(w, !renamed);
+    st = destroy(w, keep, st);
     ds__h5_quiet_end(&g);
     return st;
 }
@@ -551,6 +527,6 @@ void ds_h5md_free(ds_h5md *w) {
     if (!w)
         return;
     ds__h5_quiet_begin(&g);
-    destroy(w, 1);
+    destroy(w, 0, DS_OK);
     ds__h5_quiet_end(&g);
 }

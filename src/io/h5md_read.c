@@ -89,6 +89,12 @@ ds_status ds_trajectory_open(const char *path, ds_trajectory **out) {
         st = DS_ERR_FORMAT;
         goto cleanup;
     }
+    /* Counts from the file size allocations here and in the callers (frames * n * 2 doubles):
+     * agents as the model allows them, frames as a double array can hold them. */
+    if (dp[1] > UINT32_MAX || dp[0] > SIZE_MAX / (2 * sizeof(double)) / dp[1]) {
+        st = DS_ERR_FORMAT;
+        goto cleanup;
+    }
     t->n = (size_t)dp[1];
     t->frames = (size_t)dp[0];
     t->times = malloc(t->frames * sizeof *t->times);

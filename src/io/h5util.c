@@ -3,8 +3,10 @@
  */
 #include "h5util.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* ---------------------------------------------------------------- error printing */
 
@@ -19,6 +21,64 @@ void ds__h5_quiet_begin(ds__h5_quiet *g) {
 void ds__h5_quiet_end(const ds__h5_quiet *g) {
     if (g->saved)
         H5Eset_auto2(H5E_DEFAULT, g->fn, g->data);
+}
+
+/* ---------------------------------------------------------------- temporary files */
+
+hid_t ds__h5_create_tmp(const char *tmp, ds_status *st) {
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS), file = H5I_INVALID_HID;
+    /* File format version 2 as H5MD recommends, and nothing newer, so that HDF5 1.8 reads it.
+     * A strong close degree makes H5Fclose release anything an error path left open. */
+    if (fapl < 0 || H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0 ||
+        H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0)
+        *st = DS_ERR_EXTERNAL;
+    else if ((file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl)) < 0) {
+        *st = DS_ERR_IO;
+        remove(tmp); /* in case the failure came after the file was made */
+    } else
+        *st = DS_OK;
+    if (fapl >= 0)
+        H5Pclose(fapl);
+    return file;
+}
+
+hid_t ds__h5_dataset_access(void) {
+    hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+    if (dapl >= 0 && H5Pset_chunk_cache(dapl, 0, 0, H5D_CHUNK_CACHE_W0_DEFAULT) < 0) {
+        H5Pclose(dapl);
+        dapl = H5I_INVALID_HID;
+    }
+    return dapl;
+}
+
+/* Truncates the file under HDF5 (default sec2 driver: the handle is an int descriptor) so that
+ * the metadata its close writes, at addresses inside the old length, has room again. */
+static void truncate_under(hid_t file) {
+    hid_t fapl = H5Fget_access_plist(file);
+    void *handle = NULL;
+    if (fapl >= 0 && H5Pget_driver(fapl) == H5FD_SEC2 &&
+        H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) >= 0 && handle)
+        (void)!ftruncate(*(int *)handle, 0);
+    if (fapl >= 0)
+        H5Pclose(fapl);
+}
+
+ds_status ds__h5_finish_tmp(hid_t *file, const char *tmp, const char *path, int keep,
+                            ds_status st) {
+    if (*file >= 0) {
+        if (keep && st == DS_OK && H5Fflush(*file, H5F_SCOPE_GLOBAL) < 0)
+            st = DS_ERR_EXTERNAL;
+        if (!keep || st != DS_OK)
+            truncate_under(*file);
+        if (H5Fclose(*file) < 0 && st == DS_OK)
+            st = DS_ERR_EXTERNAL;
+        *file = H5I_INVALID_HID;
+    }
+    if (keep && st == DS_OK && rename(tmp, path) != 0)
+        st = DS_ERR_IO;
+    if (!keep || st != DS_OK)
+        remove(tmp);
+    return st;
 }
 
 /* ---------------------------------------------------------------- attributes */

@@ -25,6 +25,26 @@ typedef struct {
 void ds__h5_quiet_begin(ds__h5_quiet *g);
 void ds__h5_quiet_end(const ds__h5_quiet *g);
 
+/*
+ * Files under a temporary name. HDF5 1.10 leaves a file whose H5Fclose failed (its cached
+ * metadata could not be written: disk full) half-closed, and its exit handler then crashes on
+ * it (SIGSEGV in H5F__close_cb). So a file is never closed while its writes may fail unseen:
+ *   - ds__h5_create_tmp makes the file with the access properties every writer uses (format of
+ *     HDF5 1.8, strong close degree);
+ *   - ds__h5_dataset_access gives the access list for datasets, without a raw-data chunk cache,
+ *     so that a chunk that does not fit on the disk fails its H5Dwrite rather than the close;
+ *   - ds__h5_finish_tmp flushes (the failure of which is reported) and then closes, or, on
+ *     failure or when the caller discards the file, truncates it to nothing first (which
+ *     frees the space the last flush needs) and closes; then renames path.tmp to path on
+ *     success and removes path.tmp otherwise. *file is closed on every path.
+ */
+hid_t ds__h5_create_tmp(const char *tmp, ds_status *st);
+hid_t ds__h5_dataset_access(void);
+/* keep: rename on success; st: the caller's status so far (a failure discards the file).
+ * Returns the final status: DS_ERR_EXTERNAL if the flush or close failed, DS_ERR_IO if the
+ * rename failed. */
+ds_status ds__h5_finish_tmp(hid_t *file, const char *tmp, const char *path, int keep, ds_status st);
+
 void ds__h5_put_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
                      const hsize_t *dims, const void *buf, ds_status *st);
 void ds__h5_put_double(hid_t loc, const char *name, double v, ds_status *st);

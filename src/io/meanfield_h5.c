@@ -9,6 +9,7 @@
 
 #include <hdf5.h>
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -92,11 +93,11 @@ ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t 
     ds_status st = DS_OK;
     ds__h5_quiet quiet = {.saved = 0};
     int made = 0;
-    hid_t fapl = H5I_INVALID_HID, file = H5I_INVALID_HID, g = H5I_INVALID_HID;
+    hid_t file = H5I_INVALID_HID, g = H5I_INVALID_HID;
     hid_t gp = H5I_INVALID_HID;
     char *tmp = NULL;
     double *buf = NULL;
-    if (!m || !path || !*path || every < 1) {
+    if (!m || !path || !*path || every < 1 || m->count < 1) {
         st = DS_ERR_INVALID;
         goto cleanup;
     }
@@ -105,7 +106,7 @@ ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t 
     /* The last sample is always written, after the regular ones if it is not one of them. */
     size_t frames = nf + ((m->count - 1) % every != 0);
     tmp = malloc(len + 5);
-    buf = malloc(frames * 5 * sizeof *buf);
+    buf = frames <= SIZE_MAX / (5 * sizeof *buf) ? malloc(frames * 5 * sizeof *buf) : NULL;
     if (!tmp || !buf) {
         st = DS_ERR_NOMEM;
         goto cleanup;
@@ -119,17 +120,9 @@ ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t 
         memcpy(&R[2 * f], &m->R[2 * k], 2 * sizeof *R);
         memcpy(&V[2 * f], &m->V[2 * k], 2 * sizeof *V);
     }
-    fapl = H5Pcreate(H5P_FILE_ACCESS);
-    if (fapl < 0 || H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0 ||
-        H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0) {
-        st = DS_ERR_EXTERNAL;
+    file = ds__h5_create_tmp(tmp, &st);
+    if (st != DS_OK)
         goto cleanup;
-    }
-    file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-    if (file < 0) {
-        st = DS_ERR_IO;
-        goto cleanup;
-    }
     made = 1;
     h5_group(file, "meanfield", &g, &st);
     h5_put_dataset(g, "time", frames, 0, t, &st);
@@ -141,21 +134,14 @@ ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t 
     h5_group(file, "parameters", &gp, &st);
     h5_parameters(gp, m, &st);
     h5_summary(file, m, &st);
-    if (st == DS_OK && H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
-        st = DS_ERR_EXTERNAL;
 cleanup:
-    if (gp >= 0)
-        H5Gclose(gp);
-    if (g >= 0)
-        H5Gclose(g);
-    if (file >= 0 && H5Fclose(file) < 0 && st == DS_OK)
-        st = DS_ERR_IO;
-    if (fapl >= 0)
-        H5Pclose(fapl);
-    if (made && st == DS_OK && rename(tmp, path) != 0)
-        st = DS_ERR_IO;
-    if (made && st != DS_OK)
-        remove(tmp);
+    if (gp >= 0 && H5Gclose(gp) < 0 && st == DS_OK)
+        st = DS_ERR_EXTERNAL;
+    if (g >= 0 && H5Gclose(g) < 0 && st == DS_OK)
+        st = DS_ERR_EXTERNAL;
+    /* Flushed, closed and renamed, or truncated, closed and removed (h5util.h). */
+    if (made)
+        st = ds__h5_finish_tmp(&file, tmp, path, 1, st);
     ds__h5_quiet_end(&quiet);
     free(tmp);
     free(buf);
