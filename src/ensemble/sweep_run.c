@@ -127,7 +127,8 @@ ds_status ds_sweep_run(ds_sweep *sw, const ds_sweep_exec *ex) {
         ds_run_record rec;
         ds_status rs = ds_sweep_run_one(sw, todo[q], inner, stop_fn, (void *)ex, &rec);
 #ifdef _OPENMP
-#pragma omp critical(ds_sweep_record)
+/* Unnamed: a named critical section is a global symbol the shared library would export. */
+#pragma omp critical
 #endif
         {
             if (rs == DS_OK && rec.stop_reason != DS_STOP_INTERRUPTED)
