@@ -5,6 +5,7 @@
  */
 #include "commands.h"
 #include "delayswarm_analysis.h"
+#include "runio.h"
 #include "util.h"
 
 #include <getopt.h>
@@ -130,7 +131,14 @@ int cmd_bifurcation(int argc, char **argv) {
         rc = cli_runtime_error("out of memory");
         goto cleanup;
     }
+    cli_test_point("bifurcation:curves");
     for (size_t i = 0; i < ns; i++) {
+        /* The curves of one sigma take under a second (tests/cli_analysis.sh): polled between
+         * them; nothing has been written yet. */
+        if (cli_interrupted()) {
+            rc = cli_runtime_error("bifurcation: interrupted; no output files were written");
+            goto cleanup;
+        }
         bp.sigma = sig[i];
         ds_status st = ds_bifurcation_create(&bp, &bf[i]);
         if (st != DS_OK) {

@@ -69,12 +69,44 @@ if "$cli" meanfield --t-end 10 --every 10 --output "$tmp/mf.h5" >/dev/null 2>"$t
     echo "ok   meanfield --output: /meanfield time[101], position, velocity, /parameters"; pass=$((pass+1))
 else echo "FAIL meanfield --output: $(cat "$tmp/err")"; fail=$((fail+1)); fi
 if "$cli" meanfield --t-end 10 --output /nonexistent/dir/mf.h5 >/dev/null 2>"$tmp/err"; then rc=0; else rc=$?; fi
-if [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ]; then
-    echo "ok   meanfield --output to a missing directory: exit 1, one line"; pass=$((pass+1))
+if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- --output "$tmp/err"; then
+    echo "ok   meanfield --output to a missing directory: refused up front, exit 2 naming --output"; pass=$((pass+1))
 else echo "FAIL meanfield --output missing dir: rc $rc, stderr: $(cat "$tmp/err")"; fail=$((fail+1)); fi
 keys "stability --verify JSON" verify argument_principle_count agrees -- stability -a 2 --mu 2 --sigma 0.2 --verify --json
 if "$cli" stability -a 5 --mu 1 --sigma 0.3 --verify --json | grep -q '"argument_principle_count":2,"agrees":true'; then
     echo "ok   stability --verify agrees (a=5 mu=1 sigma=0.3: 2)"; pass=$((pass+1))
 else echo "FAIL stability --verify"; fail=$((fail+1)); fi
+# issue 16: out-of-domain inputs refused up front with one line naming the option, no output left
+bad "stability: sigma 20 (bounded work)" --sigma stability --sigma 20 --json
+bad "stability: mu 1e308" --mu stability --mu 1e308
+bad "stability: a 1e308" --coupling stability -a 1e308
+bad "stability: a < 0" --coupling stability -a -1
+bad "meanfield: a < 0" --coupling meanfield -a -1
+bad "meanfield: no step" --t-end meanfield --t-end 0.001
+bad "meanfield: delay too long for memory" --mu meanfield --mu 1e300 --t-end 10
+nofile() { # name file: the named file and its temporary must not exist
+    if [ ! -e "$2" ] && [ ! -e "$2.tmp" ]; then echo "ok   $1: no output left"; pass=$((pass+1))
+    else echo "FAIL $1: $2 left behind"; fail=$((fail+1)); fi
+}
+bad "stability-map: a cell outside the domain" --mu stability-map --sigma 0 -a 1,2 --mu 1,1e308 --csv "$tmp/dom.csv"
+nofile "stability-map: a cell outside the domain" "$tmp/dom.csv"
+# A cell that cannot be computed (roots never agree within 600 nodes): exit 1 naming the cell.
+"$cli" stability-map --sigma 13 -a 1 --mu 2 --csv "$tmp/nan.csv" >/dev/null 2>"$tmp/err"; rc=$?
+if [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "cell a = 1, mu = 2" "$tmp/err"; then
+    echo "ok   stability-map: an uncomputable cell is exit 1 naming it, not a NaN row"; pass=$((pass+1))
+else echo "FAIL stability-map uncomputable cell: rc $rc, $(cat "$tmp/err")"; fail=$((fail+1)); fi
+nofile "stability-map: uncomputable cell" "$tmp/nan.csv"
+# Signals at fixed points (DS_TEST_SIGNAL_AT raises SIGINT there): exit 1, one line, no output.
+sig() { # name point file args...
+    local name=$1 point=$2 file=$3; shift 3
+    DS_TEST_SIGNAL_AT=$point "$cli" "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
+    if [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q interrupted "$tmp/err" \
+       && [ ! -e "$file" ] && [ ! -e "$file.tmp" ] && [ ! -s "$tmp/out" ]; then
+        echo "ok   $name: SIGINT -> exit 1, one line, no output"; pass=$((pass+1))
+    else echo "FAIL $name: rc $rc, stderr: $(cat "$tmp/err")"; fail=$((fail+1)); fi
+}
+sig "stability-map" stability-map:grid "$tmp/sig.csv" stability-map --sigma 0.2 -a 0.5:3:4 --mu 0.5:3:3 --csv "$tmp/sig.csv"
+sig "meanfield" meanfield:run "$tmp/sig.h5" meanfield --t-end 50 --output "$tmp/sig.h5" --json
+sig "bifurcation" bifurcation:curves "$tmp/sigb.csv" bifurcation --sigma 0.2 --csv "$tmp/sigb.csv"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
