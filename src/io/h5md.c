@@ -79,7 +79,11 @@ static void close_group(hid_t *g, ds_status *st) {
 /* ---------------------------------------------------------------- time series */
 
 /* An extendible dataset of rank 1 + (rank - 1) item dimensions, empty at first. shape[0] and
- * chunk[0] are ignored and the frames per chunk respectively. */
+ * chunk[0] are ignored and the frames per chunk respectively. The frames of positions and
+ * velocities (one chunk each, written whole) bypass the chunk cache, so that a full disk fails
+ * their H5Dwrite rather than the close (h5util.h); the small series keep the cache, since
+ * without it every one-value append would read and rewrite its chunk (50% slower with a frame
+ * per step), and their dirty chunks at close are a few kB. */
 static hid_t series_create(hid_t loc, const char *name, hid_t ftype, int rank, const hsize_t *shape,
                            const hsize_t *chunk) {
     hsize_t dims[3], maxdims[3];
@@ -91,7 +95,7 @@ static hid_t series_create(hid_t loc, const char *name, hid_t ftype, int rank, c
     maxdims[0] = H5S_UNLIMITED;
     space = H5Screate_simple(rank, dims, maxdims);
     dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    dapl = ds__h5_dataset_access(); /* no chunk cache: a full disk fails the write (h5util.h) */
+    dapl = rank == 3 ? ds__h5_dataset_access() : H5Pcreate(H5P_DATASET_ACCESS);
     if (space < 0 || dcpl < 0 || dapl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0)
         goto cleanup;
     dset = H5Dcreate2(loc, name, ftype, space, H5P_DEFAULT, dcpl, dapl);
