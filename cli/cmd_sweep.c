@@ -4,7 +4,8 @@
  * library's (delayswarm_ensemble.h: the plan, the signature, the journal, the scheduling, the
  * outputs); this file parses the options into a ds_sweep_spec, checks the paths, reports
  * progress and maps statuses to exit codes and one-line messages. The MPI transport is in
- * sweep_mpi.c; `merge` in cmd_merge.c.
+ * sweep_mpi.c; `merge` in cmd_merge.c. About a fifth of the file is the help text and the getopt
+ * table, which the declarative option tables (cli/options.h) are to replace.
  */
 #include "commands.h"
 #include "paths.h"
@@ -313,47 +314,29 @@ static void free_opts(sweep_opts *o) {
 
 /* The option that sets a sweep parameter. */
 static const char *option_of(ds_sweep_param p, const sweep_opts *o) {
-    switch (p) {
-    case DS_SWEEP_P_AGENTS:
-        return "--agents";
-    case DS_SWEEP_P_COUPLING:
-        return "--coupling";
-    case DS_SWEEP_P_MU:
-        return "--mu";
-    case DS_SWEEP_P_SIGMA:
-        return "--sigma";
-    case DS_SWEEP_P_REALIZATIONS:
-        return "--realizations";
-    case DS_SWEEP_P_DT:
-        return "--dt";
-    case DS_SWEEP_P_T_END:
-        return "--t-end";
-    case DS_SWEEP_P_WINDOW_T1:
-    case DS_SWEEP_P_WINDOW_T2:
-        return "--window";
-    case DS_SWEEP_P_BOX:
-        return "--box";
-    case DS_SWEEP_P_DELAY_MIN:
-        return "--delay-min";
-    case DS_SWEEP_P_DELAY_MAX:
-        return "--delay-max";
-    case DS_SWEEP_P_SEED:
-        return "--seed";
-    case DS_SWEEP_P_DELAY_SEED:
-        return "--delay-seed";
-    case DS_SWEEP_P_INITIAL_MODE:
-        return "--initial-mode";
-    case DS_SWEEP_P_RING_FRACTION:
-        return "--ring-fraction";
-    case DS_SWEEP_P_SPEED_TOL:
-        return "--speed-tol";
-    case DS_SWEEP_P_ALIGNMENT:
-        return "--alignment";
-    case DS_SWEEP_P_MAX_MEMORY:
+    static const char *const names[DS_SWEEP_P_COUNT] = {
+        [DS_SWEEP_P_AGENTS] = "--agents",
+        [DS_SWEEP_P_COUPLING] = "--coupling",
+        [DS_SWEEP_P_MU] = "--mu",
+        [DS_SWEEP_P_SIGMA] = "--sigma",
+        [DS_SWEEP_P_REALIZATIONS] = "--realizations",
+        [DS_SWEEP_P_DT] = "--dt",
+        [DS_SWEEP_P_T_END] = "--t-end",
+        [DS_SWEEP_P_WINDOW_T1] = "--window",
+        [DS_SWEEP_P_WINDOW_T2] = "--window",
+        [DS_SWEEP_P_BOX] = "--box",
+        [DS_SWEEP_P_DELAY_MIN] = "--delay-min",
+        [DS_SWEEP_P_DELAY_MAX] = "--delay-max",
+        [DS_SWEEP_P_SEED] = "--seed",
+        [DS_SWEEP_P_DELAY_SEED] = "--delay-seed",
+        [DS_SWEEP_P_INITIAL_MODE] = "--initial-mode",
+        [DS_SWEEP_P_RING_FRACTION] = "--ring-fraction",
+        [DS_SWEEP_P_SPEED_TOL] = "--speed-tol",
+        [DS_SWEEP_P_ALIGNMENT] = "--alignment",
+    };
+    if (p == DS_SWEEP_P_MAX_MEMORY) /* as simulate: the agents, unless a limit was given */
         return o->max_memory_given ? "--max-memory" : "--agents";
-    default:
-        return NULL;
-    }
+    return (int)p >= 0 && p < DS_SWEEP_P_COUNT ? names[p] : NULL;
 }
 
 /* Every file this sweep reads or writes, derived ones included, must be distinct. */
