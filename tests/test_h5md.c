@@ -987,8 +987,18 @@ static int case_disk_full(void) {
     }
     /* A fresh process (libgomp's threads do not survive fork), which returns from main so that
      * HDF5's exit handler runs. */
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "/proc/%d/exe --disk-full-child %s", (int)getpid(), dir);
+    char cmd[600], supp[160];
+    /* HDF5 1.10 leaks the blocks of a write that failed (its own mallocs, about 50 kB): not
+     * ours to fix, so a sanitizer build's leak check is told to ignore them in the child. */
+    join(supp, sizeof supp, fx.dir, "lsan.supp");
+    FILE *sf = fopen(supp, "w");
+    if (sf) {
+        fputs("leak:libhdf5\n", sf);
+        fclose(sf);
+    }
+    snprintf(cmd, sizeof cmd,
+             "LSAN_OPTIONS=\"$LSAN_OPTIONS:suppressions=%s\" /proc/%d/exe --disk-full-child %s",
+             supp, (int)getpid(), dir);
     fflush(stdout);
     int ws = system(cmd), r = 0;
     if (ws == -1 || !WIFEXITED(ws))
@@ -999,6 +1009,7 @@ static int case_disk_full(void) {
         r = fail("%d checks failed in the child (see above)", WEXITSTATUS(ws));
     umount2(dir, MNT_DETACH);
     rmdir(dir);
+    remove(supp);
     return r;
 }
 
