@@ -16,11 +16,11 @@
  */
 #include "commands.h"
 #include "movie.h"
+#include "options.h"
 #include "runio.h"
 #include "util.h"
 
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -29,75 +29,118 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-static void help(FILE *f) {
-    fprintf(f,
-            "usage: delayswarm movie [options]\n"
-            "       delayswarm movie --from FILE.h5 [--from FILE2.h5 ...] [options]\n"
-            "       delayswarm movie [options] FILE.h5 [FILE2.h5 ...]\n\n"
-            "The paper's appendix movie: one panel per sigma, side by side, agents as dots with\n"
-            "velocity arrows, fixed axes per panel, encoded by ffmpeg (H.264 MP4 or GIF).\n\n"
-            "model (one run per panel, the same initial condition in each):\n"
-            "      --sigma LIST       tau_1 of each panel, comma-separated (default 0.1,0.3)\n"
-            "      --mu M             tau_0 (default 2)\n"
-            "  -a, --coupling A       coupling a (default 2)\n"
-            "  -N, --agents N         agents (default 50)\n"
-            "      --seed K           initial-condition seed (default 1)\n"
-            "      --delay-seed K     delay seed (default 1)\n"
-            "      --dt H             step (default 0.01)\n"
-            "      --t-end T          final time (default 45; with --from: the files' end)\n"
-            "input instead of runs (at most 8 files, one panel each, in the order given):\n"
-            "      --from FILE        an H5MD trajectory (simulate --output); repeat it, or\n"
-            "                         give the files as arguments. --from A,B means the files\n"
-            "                         A and B only when no file 'A,B' exists and both A and B\n"
-            "                         do; arguments and other names are never split\n"
-            "movie:\n"
-            "      --frame-every T    time between frames (default 0.15; with --from: every\n"
-            "                         stored frame)\n"
-            "      --fps F            frames per second (default 20)\n"
-            "      --size WxH         pixels (default 640 per panel x 640; even for MP4)\n"
-            "      --output FILE      .mp4 (H.264, yuv420p) or .gif (default movie.mp4)\n"
-            "      --csv FILE         one row per panel: panel,sigma,mu,a,n,state,\n"
-            "                         mean_distance,com_speed (over the last 20%% of the run;\n"
-            "                         runs only, not with --from)\n"
-            "  -q, --quiet            no progress on stderr\n"
-            "  -h, --help             this text\n\n"
-            "exit codes: 0 success, 1 run-time failure (ffmpeg missing or failing, an incomplete\n"
-            "file; a divergence: the movie up to it is written), 2 bad usage or input\n");
-}
+/* ---------------------------------------------------------------- the tables */
 
-enum {
-    OPT_SIGMA = 256,
-    OPT_MU,
-    OPT_SEED,
-    OPT_DSEED,
-    OPT_DT,
-    OPT_TEND,
-    OPT_FROM,
-    OPT_FEVERY,
-    OPT_FPS,
-    OPT_SIZE,
-    OPT_OUTPUT,
-    OPT_CSV
+/* What the movie's own groups fill; the shared groups fill a cli_run_opts. */
+typedef struct {
+    double *sigma; /* NULL: 0.1,0.3 */
+    size_t nsigma;
+    const char **from; /* --from values, before the comma rule */
+    size_t nfrom;
+    double frame_every;
+    int frame_every_given, fps, width, height;
+    const char *output, *csv;
+} movie_own;
+
+#define OWN(field) offsetof(movie_own, field)
+
+static const cli_option panel_opts[] = {
+    {.name = "sigma",
+     .kind = CLI_VALUES,
+     .range = CLI_R_SIGMA,
+     .off = OWN(sigma),
+     .off2 = OWN(nsigma),
+     .metavar = "LIST",
+     .def = "0.1,0.3",
+     .help = "tau_1 of each panel, comma-separated (at most 8)"},
+};
+/* Titled "model" and used right after the model group: one section in --help. */
+static const cli_group panel_group = {"model", panel_opts, CLI_COUNT(panel_opts)};
+
+static const cli_option input_opts[] = {
+    {.name = "from",
+     .kind = CLI_STRINGS,
+     .off = OWN(from),
+     .off2 = OWN(nfrom),
+     .metavar = "FILE",
+     .help = "an H5MD trajectory (simulate --output), one panel each; or\n"
+             "give the files as arguments (--from values come first).\n"
+             "--from A,B means the files A and B only when no file 'A,B'\n"
+             "exists and both A and B do; arguments are never split"},
+};
+static const cli_group input_group = {"input instead of runs (at most 8 files, in the order given)",
+                                      input_opts, CLI_COUNT(input_opts)};
+
+static const cli_option movie_opts[] = {
+    {.name = "frame-every",
+     .kind = CLI_DOUBLE,
+     .range = CLI_GT(0),
+     .off = OWN(frame_every),
+     .given = CLI_GIVEN(movie_own, frame_every_given),
+     .metavar = "T",
+     .def = "0.15; with --from: every stored frame",
+     .help = "time between frames"},
+    {.name = "fps",
+     .kind = CLI_INT,
+     .range = CLI_BETWEEN(1, 120),
+     .off = OWN(fps),
+     .metavar = "F",
+     .help = "frames per second"},
+    {.name = "size",
+     .kind = CLI_GEOMETRY,
+     .range = CLI_BETWEEN(64, 8192),
+     .off = OWN(width),
+     .off2 = OWN(height),
+     .metavar = "WxH",
+     .def = "640 per panel x 640",
+     .help = "pixels (even for MP4)"},
+    {.name = "output",
+     .kind = CLI_OUTPUT,
+     .off = OWN(output),
+     .metavar = "FILE",
+     .ext = ".mp4 .gif",
+     .help = "H.264 (yuv420p) MP4 or GIF, by the extension"},
+    {.name = "csv",
+     .kind = CLI_OUTPUT,
+     .off = OWN(csv),
+     .metavar = "FILE",
+     .help = "one row per panel: panel,sigma,mu,a,n,state,\n"
+             "mean_distance,com_speed (over the last 20% of the run;\n"
+             "runs only, not with --from)"},
+};
+static const cli_group movie_group = {"movie", movie_opts, CLI_COUNT(movie_opts)};
+
+static const cli_use movie_uses[] = {
+    {&cli_group_model, "agents,coupling,mu,seed,delay-seed"},
+    {&panel_group, NULL},
+    {&cli_group_integrator, NULL},
+    {&input_group, NULL},
+    {&movie_group, NULL},
+    {&cli_group_output, "quiet"},
 };
 
-static const struct option longopts[] = {
-    {"sigma", required_argument, NULL, OPT_SIGMA},
-    {"mu", required_argument, NULL, OPT_MU},
-    {"coupling", required_argument, NULL, 'a'},
-    {"agents", required_argument, NULL, 'N'},
-    {"seed", required_argument, NULL, OPT_SEED},
-    {"delay-seed", required_argument, NULL, OPT_DSEED},
-    {"dt", required_argument, NULL, OPT_DT},
-    {"t-end", required_argument, NULL, OPT_TEND},
-    {"from", required_argument, NULL, OPT_FROM},
-    {"frame-every", required_argument, NULL, OPT_FEVERY},
-    {"fps", required_argument, NULL, OPT_FPS},
-    {"size", required_argument, NULL, OPT_SIZE},
-    {"output", required_argument, NULL, OPT_OUTPUT},
-    {"csv", required_argument, NULL, OPT_CSV},
-    {"quiet", no_argument, NULL, 'q'},
-    {"help", no_argument, NULL, 'h'},
-    {NULL, 0, NULL, 0},
+/* The options that describe the runs: refused with input files (they hold their own). */
+#define MOVIE_MODEL_OPTIONS "agents,coupling,mu,sigma,seed,delay-seed,dt"
+
+const cli_command cli_cmd_movie = {
+    .name = "movie",
+    .summary = "the appendix movie: panels side by side, MP4 or GIF via ffmpeg",
+    .usage = "[options]\n"
+             "       delayswarm movie --from FILE.h5 [--from FILE2.h5 ...] [options]\n"
+             "       delayswarm movie [options] FILE.h5 [FILE2.h5 ...]",
+    .description =
+        "The paper's appendix movie: one panel per sigma, side by side, agents as dots with\n"
+        "velocity arrows, fixed axes per panel, encoded by ffmpeg (H.264 MP4 or GIF). One run\n"
+        "per panel, the same initial condition in each; or one panel per H5MD file (--from,\n"
+        "file arguments): the model options are then refused, and --t-end, if given, cuts the\n"
+        "span the files share.",
+    .epilog =
+        "exit codes: 0 success, 1 run-time failure (ffmpeg missing or failing, an incomplete\n"
+        "file; a divergence: the movie up to it is written), 2 bad usage or input",
+    .uses = movie_uses,
+    .nuses = CLI_COUNT(movie_uses),
+    .args_role = "trajectory file",
+    .run = cmd_movie,
 };
 
 /* ---------------------------------------------------------------- options */
@@ -137,125 +180,51 @@ static int add_from(movie_options *o, const char *v) {
     }
 }
 
-/* The model options, each remembered as the first one given (refused with --from). */
-static int parse_model(int c, movie_options *o, const char **model) {
-    int e = 0;
-    switch (c) {
-    case OPT_SIGMA:
-        free(o->sigma);
-        o->sigma = NULL;
-        e = cli_parse_values("--sigma", optarg, &o->sigma, &o->npanels);
-        if (!e && o->npanels > MOVIE_MAX_PANELS)
-            e = cli_usage_error("--sigma", "at most %d panels, got %zu values", MOVIE_MAX_PANELS,
-                                o->npanels);
-        for (size_t k = 0; !e && k < o->npanels; k++)
-            if (!(o->sigma[k] >= 0.0))
-                e = cli_usage_error("--sigma", "must be >= 0, got %g", o->sigma[k]);
-        *model = "--sigma";
-        break;
-    case OPT_MU:
-        e = cli_parse_double("--mu", optarg, 0, &o->p.delay.mu);
-        *model = "--mu";
-        break;
-    case 'a':
-        e = cli_parse_double("--coupling", optarg, 0, &o->p.a);
-        *model = "--coupling";
-        break;
-    case 'N':
-        e = cli_parse_size("--agents", optarg, 2, &o->p.n);
-        *model = "--agents";
-        break;
-    case OPT_SEED:
-        e = cli_parse_u64("--seed", optarg, &o->p.seed);
-        *model = "--seed";
-        break;
-    case OPT_DSEED:
-        e = cli_parse_u64("--delay-seed", optarg, &o->p.delay_seed);
-        *model = "--delay-seed";
-        break;
-    case OPT_DT:
-        e = cli_parse_double("--dt", optarg, 0, &o->p.dt);
-        if (!e && !(o->p.dt > 0.0))
-            e = cli_usage_error("--dt", "must be > 0, got %s", optarg);
-        *model = "--dt";
-        break;
-    default:
-        return -1;
-    }
-    return e;
-}
-
-/* The movie and input options; -1 for an option that is not one of them. */
-static int parse_movie(int c, movie_options *o) {
-    int e = 0;
-    switch (c) {
-    case OPT_TEND:
-        e = cli_parse_double("--t-end", optarg, 0, &o->t_end);
-        if (!e && !(o->t_end > 0.0))
-            e = cli_usage_error("--t-end", "must be > 0, got %s", optarg);
-        o->t_end_given = 1;
-        break;
-    case OPT_FROM:
-        e = add_from(o, optarg);
-        break;
-    case OPT_FEVERY:
-        e = cli_parse_double("--frame-every", optarg, 0, &o->frame_every);
-        if (!e && !(o->frame_every > 0.0))
-            e = cli_usage_error("--frame-every", "must be > 0, got %s", optarg);
-        o->frame_every_given = 1;
-        break;
-    case OPT_FPS:
-        e = cli_parse_int("--fps", optarg, 1, 120, &o->fps);
-        break;
-    case OPT_SIZE:
-        e = cli_parse_geometry("--size", optarg, 64, 8192, &o->width, &o->height);
-        break;
-    case OPT_OUTPUT:
-        o->output = optarg;
-        break;
-    case OPT_CSV:
-        o->csv = optarg;
-        break;
-    case 'q':
-        o->quiet = 1;
-        break;
-    default:
-        return -1;
-    }
-    return e;
-}
-
+/* The tables into o: the values, then the files (--from values by the comma rule, then the
+ * arguments, never split) and the rules between options. 0, CLI_HELP_SHOWN or an exit code. */
 static int parse_options(int argc, char **argv, movie_options *o) {
-    int c;
-    optind = 1;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":N:a:qh", longopts, NULL)) != -1) {
-        const char *model = NULL;
-        if (c == 'h') {
-            help(stdout);
-            return -1;
-        }
-        int e = parse_model(c, o, &model);
-        if (e == -1)
-            e = parse_movie(c, o);
-        if (e == -1)
-            return cli_getopt_error(argv, c, "movie");
-        if (e)
-            return e;
-        if (model && !o->model_option)
-            o->model_option = model;
-    }
-    for (; optind < argc; optind++) /* trajectory files as arguments: never split */
-        if (add_file(o, argv[optind], strlen(argv[optind])))
-            return DS_EXIT_USAGE;
-    if (cli_has_ext(o->output, ".gif"))
-        o->gif = 1;
-    else if (!cli_has_ext(o->output, ".mp4"))
-        return cli_usage_error(
-            "--output", "'%s': the format is taken from the extension: .mp4 or .gif", o->output);
-    if (o->nfiles && o->model_option)
-        return cli_usage_error(o->model_option, "cannot be combined with --from (the files "
-                                                "hold their own parameters)");
+    cli_run_opts r;
+    cli_run_opts_default(&r);
+    r.p.n = 50;
+    r.p.delay.mu = 2.0;
+    r.t_end = 45.0;
+    movie_own own = {.frame_every = 0.15, .fps = 20, .output = "movie.mp4"};
+    void *bases[] = {&r, &own, &r, &own, &own, &r};
+    cli_args rest;
+    int rc = cli_parse(&cli_cmd_movie, bases, argc, argv, &rest);
+    o->p = r.p;
+    o->sigma = own.sigma; /* o owns it now (cmd_movie frees it) */
+    own.sigma = NULL;
+    o->npanels = own.nsigma;
+    o->t_end = r.t_end;
+    o->t_end_given = cli_first_given(&rest, "t-end") != NULL;
+    o->frame_every = own.frame_every;
+    o->frame_every_given = own.frame_every_given;
+    o->fps = own.fps;
+    o->width = own.width;
+    o->height = own.height;
+    o->output = own.output;
+    o->csv = own.csv;
+    o->quiet = r.quiet;
+    o->gif = cli_has_ext(own.output, ".gif");
+    for (size_t k = 0; !rc && k < own.nfrom; k++)
+        rc = add_from(o, own.from[k]);
+    for (int k = 0; !rc && k < rest.nargs; k++)
+        rc = add_file(o, rest.args[k], strlen(rest.args[k]));
+    cli_release(&cli_cmd_movie, bases);
+    if (rc)
+        return rc;
+    if (o->npanels > MOVIE_MAX_PANELS)
+        return cli_usage_error("--sigma", "at most %d panels, got %zu values", MOVIE_MAX_PANELS,
+                               o->npanels);
+    if (!(o->t_end > 0.0))
+        return cli_usage_error("--t-end", "must be > 0 for a movie, got %g", o->t_end);
+    const cli_option *model = cli_first_given(&rest, MOVIE_MODEL_OPTIONS);
+    if (o->nfiles && model)
+        return cli_usage_error(NULL,
+                               "--%s: cannot be combined with --from (the files hold their "
+                               "own parameters)",
+                               model->name);
     if (o->nfiles && o->csv)
         return cli_usage_error("--csv", "the panel summary is written for runs, not with --from");
     return 0;
@@ -289,18 +258,7 @@ static void report(const movie_options *o, const movie_frames *m, int w, int h) 
 
 /* ---------------------------------------------------------------- the command */
 
-static void defaults(movie_options *o) {
-    memset(o, 0, sizeof *o);
-    o->p = ds_params_default();
-    o->p.n = 50;
-    o->p.delay.mu = 2.0;
-    o->t_end = 45.0;
-    o->frame_every = 0.15;
-    o->fps = 20;
-    o->output = "movie.mp4";
-}
-
-/* Size and output checks before any work; the default width is 640 per panel. */
+/* Size checks and ffmpeg before any work; the default width is 640 per panel. */
 static int check_setup(movie_options *o, int *w, int *h) {
     static const double default_sigma[2] = {0.1, 0.3};
     if (!o->sigma) {
@@ -318,11 +276,7 @@ static int check_setup(movie_options *o, int *w, int *h) {
                                "H.264 (yuv420p) needs an even width and height, got %dx%d", *w, *h);
     if ((size_t)*w / npanels < 120)
         return cli_usage_error("--size", "%d pixels are too narrow for %zu panels", *w, npanels);
-    int rc = cli_check_writable("--output", o->output);
-    if (!rc && o->csv)
-        rc = cli_check_writable("--csv", o->csv);
-    if (rc)
-        return rc;
+    /* --output and --csv were checked by cli_parse (writable, no collision). */
     if (!movie_ffmpeg_available())
         return cli_runtime_error("ffmpeg not found on PATH; the movie needs it (Debian: apt-get "
                                  "install ffmpeg)");
@@ -334,10 +288,10 @@ int cmd_movie(int argc, char **argv) {
     movie_frames m;
     int rc, w = 0, h = 0;
 
-    defaults(&o);
+    memset(&o, 0, sizeof o); /* the defaults are parse_options' */
     memset(&m, 0, sizeof m);
     rc = parse_options(argc, argv, &o);
-    if (rc == -1)
+    if (rc == CLI_HELP_SHOWN)
         rc = DS_EXIT_OK;
     else if (!rc && !(rc = check_setup(&o, &w, &h))) {
         cli_catch_signals();

@@ -1,6 +1,8 @@
 /*
- * commands.h - the subcommands of the delayswarm command line. Each takes the arguments after
- * its name (argv[0] is the subcommand) and returns an exit code (util.h).
+ * commands.h - the entry points of the subcommands of the delayswarm command line. Each takes the
+ * arguments after its name (argv[0] is the subcommand) and returns an exit code (util.h). They are
+ * registered, with their names and summaries, once: in cli_commands (options.h), from which
+ * main.c dispatches.
  */
 #ifndef DS_CLI_COMMANDS_H
 #define DS_CLI_COMMANDS_H

@@ -8,6 +8,7 @@
  * named files are checked together. --help is generated from the same entries.
  */
 #include "options.h"
+#include "commands.h"
 #include "runio.h"
 #include "util.h"
 
@@ -16,7 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define CLI_MAX_ENTRIES 128
 #define HELP_COLUMN 25
 
 /* ---------------------------------------------------------------- the shared groups */
@@ -216,9 +216,56 @@ static const cli_option output_opts[] = {
 };
 const cli_group cli_group_output = {"output", output_opts, CLI_COUNT(output_opts)};
 
-/* Commands converted to the tables; add yours here (and to options.h). */
-const cli_command *const cli_commands[] = {&cli_cmd_simulate, &cli_cmd_continue,
-                                           &cli_cmd_attractors, NULL};
+/* ---------------------------------------------------------------- the registry */
+
+/* Temporary: sweep and merge parse their own options (getopt, cli/cmd_sweep.c and
+ * cli/cmd_merge.c); registered here without uses until they are converted, when each
+ * descriptor moves to its cmd_*.c. */
+const cli_command cli_cmd_sweep = {
+    .name = "sweep",
+    .summary = "Monte Carlo over parameters x delay realisations (Fig. 2)",
+    .run = cmd_sweep,
+};
+const cli_command cli_cmd_merge = {
+    .name = "merge",
+    .summary = "join the results files of a sweep's shards",
+    .usage = "FILE.h5 FILE.h5 ... --output FILE.h5",
+    .run = cmd_merge,
+};
+
+/* Every command once, in the order of `delayswarm --help`; add yours here (and to options.h). */
+const cli_command *const cli_commands[] = {
+    &cli_cmd_simulate,      &cli_cmd_sweep,     &cli_cmd_merge,       &cli_cmd_continue,
+    &cli_cmd_paper,         &cli_cmd_meanfield, &cli_cmd_bifurcation, &cli_cmd_stability,
+    &cli_cmd_stability_map, &cli_cmd_movie,     &cli_cmd_attractors,  NULL};
+
+/* Temporary: the entry points of the descriptors whose cmd_*.c does not set .run yet (one line
+ * each, `.run = cmd_NAME,`, then this table goes). */
+static const struct {
+    const cli_command *cmd;
+    int (*run)(int argc, char **argv);
+} pending_runs[] = {
+    {&cli_cmd_simulate, cmd_simulate},           {&cli_cmd_continue, cmd_continue},
+    {&cli_cmd_attractors, cmd_attractors},       {&cli_cmd_paper, cmd_paper},
+    {&cli_cmd_meanfield, cmd_meanfield},         {&cli_cmd_stability, cmd_stability},
+    {&cli_cmd_stability_map, cmd_stability_map},
+};
+
+const cli_command *cli_command_find(const char *name) {
+    for (const cli_command *const *c = cli_commands; name && *c; c++)
+        if (!strcmp((*c)->name, name))
+            return *c;
+    return NULL;
+}
+
+int (*cli_command_run(const cli_command *cmd))(int argc, char **argv) {
+    if (cmd->run)
+        return cmd->run;
+    for (size_t q = 0; q < CLI_COUNT(pending_runs); q++)
+        if (pending_runs[q].cmd == cmd)
+            return pending_runs[q].run;
+    return NULL;
+}
 
 /* ---------------------------------------------------------------- parameter ids */
 
@@ -455,6 +502,18 @@ static int parse_values(const char *opt, const cli_option *o, const char *text, 
     return 0;
 }
 
+/* One more occurrence of a repeatable option: appended, the array grown by one. */
+static int append_string(const cli_option *o, const char *text, void *base) {
+    const char ***list = AT(base, o->off, const char **);
+    size_t *n = AT(base, o->off2, size_t);
+    const char **grown = realloc((void *)*list, (*n + 1) * sizeof *grown);
+    if (!grown)
+        return cli_runtime_error("out of memory");
+    grown[(*n)++] = text;
+    *list = grown;
+    return 0;
+}
+
 static int parse_pair(const char *opt, const cli_option *o, const char *text, void *base) {
     double a, b;
     if (cli_parse_pair(opt, text, &a, &b))
@@ -520,6 +579,9 @@ int cli_parse_value(const cli_option *o, const char *text, void *base) {
     case CLI_STRING:
         *AT(base, o->off, const char *) = text;
         break;
+    case CLI_STRINGS:
+        e = append_string(o, text, base);
+        break;
     }
     if (!e && o->given)
         *AT(base, o->given - 1, int) = 1;
@@ -542,11 +604,32 @@ static const char *output_named(const entry *e, size_t n, const char *name) {
     return NULL;
 }
 
-/* Collisions between every named file, then whether each output can be created. */
+/* Each output's temporary sibling NAME.tmp (cli_atomic_open, the library's writers), as an output
+ * of its own under "--OPTION's temporary", after the named files (so that a collision names the
+ * option the user gave first). Returns the new count, or (size_t)-1 when memory runs out. */
+static size_t add_temporaries(cli_path *paths, size_t np, char (*labels)[96], char **tmps) {
+    size_t nt = 0, total = np;
+    for (size_t q = 0; q < np; q++) {
+        if (paths[q].is_input)
+            continue;
+        size_t len = strlen(paths[q].path) + 5;
+        if (!(tmps[nt] = malloc(len)))
+            return (size_t)-1;
+        snprintf(tmps[nt], len, "%s.tmp", paths[q].path);
+        snprintf(labels[nt], sizeof labels[nt], "%s's temporary", paths[q].option);
+        paths[total++] = (cli_path){labels[nt], tmps[nt], 0};
+        nt++;
+    }
+    return total;
+}
+
+/* Collisions between every named file and the outputs' temporaries, then whether each output
+ * can be created. */
 static int check_files(const entry *e, size_t n, const cli_args *rest, const char *role) {
-    char names[CLI_MAX_ENTRIES][80];
+    char names[CLI_MAX_ENTRIES][80], labels[CLI_MAX_ENTRIES][96];
+    char *tmps[CLI_MAX_ENTRIES] = {NULL};
     size_t nargs = rest ? (size_t)rest->nargs : 0, np = 0;
-    cli_path *paths = calloc(n + nargs + 1, sizeof *paths);
+    cli_path *paths = calloc(2 * n + nargs + 1, sizeof *paths);
     if (!paths)
         return cli_runtime_error("out of memory");
     for (size_t q = 0; q < n; q++) {
@@ -563,10 +646,13 @@ static int check_files(const entry *e, size_t n, const cli_args *rest, const cha
     }
     for (size_t q = 0; q < nargs; q++)
         paths[np++] = (cli_path){role, rest->args[q], 1};
-    int rc = cli_check_paths(paths, np);
-    for (size_t q = 0; !rc && q < np; q++)
+    size_t all = add_temporaries(paths, np, labels, tmps);
+    int rc = all == (size_t)-1 ? cli_runtime_error("out of memory") : cli_check_paths(paths, all);
+    for (size_t q = 0; !rc && q < np; q++) /* the named files only: not their temporaries */
         if (!paths[q].is_input)
             rc = cli_check_writable(paths[q].option, paths[q].path);
+    for (size_t q = 0; q < CLI_MAX_ENTRIES && tmps[q]; q++)
+        free(tmps[q]);
     free(paths);
     return rc;
 }
@@ -580,9 +666,26 @@ static int wants_help(int argc, char **argv) {
     return 0;
 }
 
+static void note_given(cli_args *rest, const cli_option *o) {
+    for (size_t q = 0; q < rest->ngiven; q++)
+        if (rest->given[q] == o)
+            return;
+    if (rest->ngiven < CLI_MAX_ENTRIES)
+        rest->given[rest->ngiven++] = o;
+}
+
+const cli_option *cli_first_given(const cli_args *rest, const char *names) {
+    for (size_t q = 0; rest && q < rest->ngiven; q++)
+        if (in_list(names, rest->given[q]->name))
+            return rest->given[q];
+    return NULL;
+}
+
 int cli_parse(const cli_command *cmd, void *const bases[], int argc, char **argv, cli_args *rest) {
     entry e[CLI_MAX_ENTRIES];
     size_t n = entries_of(cmd, bases, e);
+    if (rest)
+        *rest = (cli_args){0, NULL, {NULL}, 0};
     if (wants_help(argc, argv)) {
         cli_print_help(cmd, bases, stdout);
         return CLI_HELP_SHOWN;
@@ -623,12 +726,16 @@ int cli_parse(const cli_command *cmd, void *const bases[], int argc, char **argv
         int rc = cli_parse_value(e[q].o, optarg, e[q].base);
         if (rc)
             return rc;
+        if (rest)
+            note_given(rest, e[q].o);
     }
-    cli_args none = {0, NULL};
+    cli_args none = {0, NULL, {NULL}, 0};
     if (!cmd->args_role && optind < argc)
         return cli_usage_error(argv[optind], "unexpected argument");
-    if (rest)
-        *rest = (cli_args){argc - optind, argv + optind};
+    if (rest) {
+        rest->nargs = argc - optind;
+        rest->args = argv + optind;
+    }
     return check_files(e, n, cmd->args_role ? rest : &none, cmd->args_role);
 }
 
@@ -639,6 +746,10 @@ void cli_release(const cli_command *cmd, void *const bases[]) {
         if (e[q].o->kind == CLI_VALUES) {
             free(*AT(e[q].base, e[q].o->off, double *));
             *AT(e[q].base, e[q].o->off, double *) = NULL;
+        } else if (e[q].o->kind == CLI_STRINGS) {
+            free((void *)*AT(e[q].base, e[q].o->off, const char **));
+            *AT(e[q].base, e[q].o->off, const char **) = NULL;
+            *AT(e[q].base, e[q].o->off2, size_t) = 0;
         }
 }
 
@@ -703,6 +814,8 @@ static void print_option(FILE *f, const entry *e) {
     }
     if (o->ext && !(o->metavar && strstr(o->metavar, o->ext)))
         fprintf(f, " (%s)", o->ext);
+    if (o->kind == CLI_STRINGS)
+        fputs(" (repeatable)", f);
     default_text(e, def, sizeof def);
     if (def[0])
         fprintf(f, " (default %s)", def);

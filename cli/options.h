@@ -21,7 +21,8 @@
  *         {&my_group, NULL},
  *     };
  *     const cli_command cli_cmd_mine = {.name = "mine", .summary = "...", .description = "...",
- *                                       .uses = my_uses, .nuses = CLI_COUNT(my_uses)};
+ *                                       .uses = my_uses, .nuses = CLI_COUNT(my_uses),
+ *                                       .run = cmd_mine};  // and &cli_cmd_mine in cli_commands
  *     ...
  *     my_opts o = {.max_seeds = 20};
  *     cli_run_opts_default(&o.run);
@@ -40,7 +41,11 @@
  *  - Errors: one line "delayswarm: --option: message" on stderr, return DS_EXIT_USAGE (2).
  *    Unknown options, missing values, unexpected positional arguments the same way.
  *  - A given option sets the int at .given (CLI_GIVEN(type, field)), if any. Repeating an option
- *    keeps the last value (a VALUES list given twice frees the first).
+ *    keeps the last value (a VALUES list given twice frees the first), except CLI_STRINGS,
+ *    which keeps every occurrence in order.
+ *  - Collisions: every output's temporary sibling NAME.tmp (cli_atomic_open, the library's
+ *    writers) is checked as an output of its own, so no output or input may be named like
+ *    another output's temporary.
  *
  * Number rules (every numeric kind, every command; tested in tests/test_cli_options.c):
  *  - decimal only: [+-]digits[.digits][e[+-]digits] for real kinds, [+-]digits for whole
@@ -73,6 +78,9 @@ typedef enum {
     CLI_MEMORY,   /* a decimal number of GB (2^30 bytes) stored as size_t bytes: at least 1 byte,
                      at most SIZE_MAX; the range applies to the GB value */
     CLI_STRING,   /* const char * (borrowed from argv) */
+    CLI_STRINGS,  /* repeatable: each occurrence appended to a const char ** (malloc'ed, NULL
+                     before parsing; the strings are borrowed from argv) at off, size_t count at
+                     off2; freed by cli_release. Help says "(repeatable)". */
     CLI_CHOICE,   /* int: choice_values[i] (or i) for the name choices[i] */
     CLI_VALUES,   /* "x[,y...]" or "A:B:n": double * (malloc'ed; NULL before parsing) at off,
                      size_t count at off2; the range applies to every value */
@@ -160,7 +168,7 @@ typedef struct {
     const char *only; /* comma-separated long names taken from the group; NULL: all */
 } cli_use;
 
-typedef struct {
+typedef struct cli_command {
     const char *name;        /* "simulate" */
     const char *summary;     /* one line for `delayswarm --help` */
     const char *usage;       /* after "usage: delayswarm NAME "; NULL: "[options]" */
@@ -170,6 +178,9 @@ typedef struct {
     size_t nuses;
     const char *args_role; /* positional arguments are input files of this role ("input file");
                               NULL: no positional arguments */
+    /* The command's entry point: argv[0] is the command's name; returns an exit code (util.h).
+     * NULL for the descriptors whose file does not set it yet: cli_command_run finds theirs. */
+    int (*run)(int argc, char **argv);
 } cli_command;
 
 /* What the shared groups fill. Defaults: cli_run_opts_default. */
@@ -201,9 +212,14 @@ extern const cli_group cli_group_parallel;
 /* cli_parse's result besides 0 and DS_EXIT_USAGE: --help was printed; exit 0. */
 #define CLI_HELP_SHOWN (-1)
 
+#define CLI_MAX_ENTRIES 128 /* options one command can take */
+
 typedef struct {
     int nargs;   /* positional arguments (only with cmd->args_role) */
     char **args; /* into argv */
+    /* The options given, each once, in the order of their first occurrence (cli_first_given). */
+    const cli_option *given[CLI_MAX_ENTRIES];
+    size_t ngiven;
 } cli_args;
 
 /* Parses argv (argv[0] is the command's name) into the bases (bases[i] for cmd->uses[i]), then
@@ -213,7 +229,12 @@ typedef struct {
  * stderr. rest may be NULL when cmd->args_role is NULL. */
 int cli_parse(const cli_command *cmd, void *const bases[], int argc, char **argv, cli_args *rest);
 
-/* Frees every CLI_VALUES list of the command in the bases and sets it to NULL. */
+/* The first option given on the command line (in command-line order) among the comma-separated
+ * long names, or NULL: to refuse a group of options with another ("--sigma cannot be combined
+ * with --from"). rest as filled by cli_parse. */
+const cli_option *cli_first_given(const cli_args *rest, const char *names);
+
+/* Frees every CLI_VALUES and CLI_STRINGS list of the command in the bases, sets it to NULL. */
 void cli_release(const cli_command *cmd, void *const bases[]);
 
 /* Parses one option's value into base, with every rule above; 0 or DS_EXIT_USAGE (message
@@ -230,14 +251,28 @@ typedef int (*cli_option_fn)(const cli_command *cmd, const char *group_title, co
                              void *ctx);
 int cli_command_foreach(const cli_command *cmd, cli_option_fn fn, void *ctx);
 
-/* Every command converted to the tables, NULL-terminated (for a man page, bash completion and
- * the tests that check every table). */
+/* THE registry of commands, NULL-terminated, in the order of `delayswarm --help`: every command
+ * exactly once, with its summary in its descriptor. main.c dispatches and lists from it; the
+ * tests, the option fuzzer, a man page or bash completion iterate it.
+ * Temporary: sweep and merge are registered with a name, summary and run but no uses; they
+ * still parse their own options (getopt in cli/cmd_sweep.c and cli/cmd_merge.c) and print
+ * their own --help. Their descriptors live in options.c until those files are converted (then
+ * each moves to its cmd_*.c, with uses). */
 extern const cli_command *const cli_commands[];
+/* The registered command of this name, or NULL. */
+const cli_command *cli_command_find(const char *name);
+/* The entry point of a registered command: cmd->run, or (temporary, for the descriptors whose
+ * cmd_*.c does not set .run yet: simulate, continue, attractors, paper, meanfield, stability,
+ * stability-map) the cmd_* function of commands.h bound to it in options.c. Never NULL for a
+ * command of cli_commands. */
+int (*cli_command_run(const cli_command *cmd))(int argc, char **argv);
 /* cli_command_foreach over every command of cli_commands. */
 int cli_foreach_option(cli_option_fn fn, void *ctx);
 
-/* The command descriptors (each defined in its cmd_*.c). */
-extern const cli_command cli_cmd_simulate, cli_cmd_continue, cli_cmd_attractors;
+/* The command descriptors (each defined in its cmd_*.c; sweep's and merge's in options.c). */
+extern const cli_command cli_cmd_simulate, cli_cmd_sweep, cli_cmd_merge, cli_cmd_continue,
+    cli_cmd_paper, cli_cmd_meanfield, cli_cmd_bifurcation, cli_cmd_stability, cli_cmd_stability_map,
+    cli_cmd_movie, cli_cmd_attractors;
 
 /* The option that sets a ds_params field (ds_params_check_field's id): "--agents", "--dt", ...;
  * NULL for DS_PARAM_NONE / unknown ids. */
