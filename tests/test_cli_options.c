@@ -1,8 +1,9 @@
 /*
  * test_cli_options.c - the option tables and their parser (cli/options.c): every kind, every
  * range edge, the number rules (table-driven good and bad inputs with the exact message), help
- * generated with every option, unknown options, missing values, file collisions, and the
- * tables of every converted command (no duplicate names or letters, help for each).
+ * generated with every option, unknown options, missing values, file collisions (outputs'
+ * temporaries NAME.tmp included), repeatable options, and the registry: every command once, with
+ * an entry point whose --help exits 0 and lists every option of its tables.
  */
 #include "options.h"
 #include "testutil.h"
@@ -49,7 +50,9 @@ typedef struct {
     double *vals;
     size_t nvals;
     double p1, p2;
-    const char *in, *out;
+    const char *in, *out, *log;
+    const char **strs;
+    size_t nstrs;
 } target;
 
 #define T(field) offsetof(target, field)
@@ -247,6 +250,14 @@ static const cli_option own_opts[] = {
      .help = "read",
      .may_rewrite = "output"},
     {.name = "json", .kind = CLI_FLAG, .off = T(flag), .help = "JSON"},
+    {.name = "log", .kind = CLI_OUTPUT, .off = T(log), .metavar = "FILE", .help = "also written"},
+    {.name = "tag",
+     .letter = 't',
+     .kind = CLI_STRINGS,
+     .off = T(strs),
+     .off2 = T(nstrs),
+     .metavar = "S",
+     .help = "a tag"},
 };
 static const cli_group own_group = {"own", own_opts, CLI_COUNT(own_opts)};
 /* The command replaces the model group's --agents help and range by its own -N. */
@@ -362,6 +373,71 @@ static void test_command_lines(void) {
              "an output that cannot be created", "%s", msg);
 }
 
+/* CLI_STRINGS: every occurrence kept in order (long, short, attached forms), freed by
+ * cli_release; cli_first_given in command-line order. */
+static void test_repeatable(void) {
+    cli_run_opts r;
+    target t;
+    cli_args rest;
+    char msg[512];
+    int rc = parse_line("--tag a -t b -N 5 --tag=c,d -tE --tag a", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 0 && t.nstrs == 5 && t.strs && !strcmp(t.strs[0], "a") &&
+                 !strcmp(t.strs[1], "b") && !strcmp(t.strs[2], "c,d") && !strcmp(t.strs[3], "E") &&
+                 !strcmp(t.strs[4], "a"),
+             "a repeatable option keeps every occurrence in order, commas untouched", "rc %d n %zu",
+             rc, t.nstrs);
+    const cli_option *first = cli_first_given(&rest, "seed,agents,tag");
+    const cli_option *none = cli_first_given(&rest, "seed,coupling");
+    tu_check(first && !strcmp(first->name, "tag") && !none && rest.ngiven == 2,
+             "cli_first_given: the first given in command-line order, each option once", "%s %zu",
+             first ? first->name : "NULL", rest.ngiven);
+    void *bases[] = {&r, &r, &r, &t};
+    cli_release(&test_cmd, bases);
+    tu_check(t.strs == NULL && t.nstrs == 0, "cli_release frees a repeatable list", "%zu", t.nstrs);
+    rc = parse_line("--json", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 0 && t.strs == NULL && t.nstrs == 0 && rest.ngiven == 1,
+             "a repeatable option not given: NULL, 0", "%zu", t.nstrs);
+    rc = parse_line("--tag", &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --tag: needs a value"),
+             "a repeatable option without its value", "%s", msg);
+}
+
+/* The temporaries NAME.tmp of the outputs take part in the collision check. */
+static void test_temporaries(void) {
+    cli_run_opts r;
+    target t;
+    cli_args rest;
+    char msg[1024], line[2048];
+    const char *d = tu_tmpdir();
+    snprintf(line, sizeof line, "--output %s/a.dat --log %s/a.dat.tmp", d, d);
+    int rc = parse_line(line, &r, &t, &rest, msg, sizeof msg);
+    char want[1024];
+    snprintf(want, sizeof want,
+             "delayswarm: --log: '%s/a.dat.tmp' is the same file as --output's temporary "
+             "'%s/a.dat.tmp' (two outputs in one file)",
+             d, d);
+    tu_check(rc == 2 && !strcmp(msg, want), "an output named like another output's temporary", "%s",
+             msg);
+    snprintf(line, sizeof line, "--log %s/b.dat.tmp --output %s/b.dat", d, d);
+    rc = parse_line(line, &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && strstr(msg, "delayswarm: --log: ") && strstr(msg, "--output's temporary"),
+             "the same, the other way round", "%s", msg);
+    snprintf(line, sizeof line, "--input %s/c.dat.tmp --output %s/c.dat", d, d);
+    rc = parse_line(line, &r, &t, &rest, msg, sizeof msg);
+    snprintf(want, sizeof want,
+             "delayswarm: --output's temporary: '%s/c.dat.tmp' is the same file as --input "
+             "'%s/c.dat.tmp' (an input would be overwritten)",
+             d, d);
+    tu_check(rc == 2 && !strcmp(msg, want), "an input named X.tmp for an output X", "%s", msg);
+    snprintf(line, sizeof line, "--log %s/d.dat %s/d.dat.tmp", d, d);
+    rc = parse_line(line, &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 2 && strstr(msg, "--log's temporary") && strstr(msg, "input file"),
+             "a positional input named like an output's temporary", "%s", msg);
+    snprintf(line, sizeof line, "--log %s/e.dat --output %s/e.dat.tmp.x %s/e.tmp", d, d, d);
+    rc = parse_line(line, &r, &t, &rest, msg, sizeof msg);
+    tu_check(rc == 0, "names that only look alike are accepted", "%s", msg);
+}
+
 /* ---------------------------------------------------------------- help and the tables */
 
 typedef struct {
@@ -451,6 +527,73 @@ static void test_help(void) {
     free(buf);
 }
 
+/* Runs a registered command's entry point with argv {name, "--help"}, stdout captured into a
+ * malloc'ed text (*out). Returns the exit code. */
+static int run_help(const cli_command *cmd, char **out) {
+    char path[600], *argv[] = {(char *)cmd->name, "--help", NULL};
+    snprintf(path, sizeof path, "%s/stdout", tu_tmpdir());
+    fflush(stdout);
+    int fd = dup(1);
+    FILE *f = freopen(path, "w", stdout);
+    (void)f;
+    int rc = cli_command_run(cmd)(2, argv);
+    fflush(stdout);
+    dup2(fd, 1);
+    close(fd);
+    *out = NULL;
+    FILE *rd = fopen(path, "r");
+    if (rd) {
+        size_t cap = 1 << 16, n = 0;
+        *out = calloc(cap, 1);
+        if (*out)
+            n = fread(*out, 1, cap - 1, rd);
+        (void)n;
+        fclose(rd);
+    }
+    return rc;
+}
+
+/* The one registry: every command of the CLI exactly once, with a summary and an entry point;
+ * `delayswarm NAME --help` through that entry point exits 0 and lists every option of the
+ * command's tables under its group (sweep and merge, not yet on the tables, print their own). */
+static void test_registry(void) {
+    static const char *const expected[] = {"simulate",      "sweep",     "merge",       "continue",
+                                           "paper",         "meanfield", "bifurcation", "stability",
+                                           "stability-map", "movie",     "attractors"};
+    size_t n = 0;
+    for (const cli_command *const *c = cli_commands; *c; c++)
+        n++;
+    int each_once = n == CLI_COUNT(expected);
+    for (size_t q = 0; q < CLI_COUNT(expected); q++) {
+        size_t times = 0;
+        for (const cli_command *const *c = cli_commands; *c; c++)
+            times += !strcmp((*c)->name, expected[q]);
+        each_once &= times == 1 && cli_command_find(expected[q]) &&
+                     !strcmp(cli_command_find(expected[q])->name, expected[q]);
+    }
+    tu_check(each_once && !cli_command_find("bogus") && !cli_command_find(NULL),
+             "the registry has every command exactly once", "%zu commands", n);
+    for (const cli_command *const *c = cli_commands; *c; c++) {
+        char name[160], *out = NULL;
+        snprintf(name, sizeof name, "%s: a summary and an entry point", (*c)->name);
+        int entry = cli_command_run(*c) != NULL;
+        tu_check(entry && (*c)->summary && (*c)->summary[0], name, "%s", "missing");
+        if (!entry)
+            continue;
+        int rc = run_help(*c, &out);
+        help_ctx hc = {out ? out : "", 0, ""};
+        cli_command_foreach(*c, in_help, &hc);
+        char usage[80];
+        snprintf(usage, sizeof usage, "usage: delayswarm %s", (*c)->name);
+        snprintf(name, sizeof name, "delayswarm %s --help: exit 0, %s", (*c)->name,
+                 (*c)->nuses ? "every option of its tables" : "its own help (no tables yet)");
+        tu_check(rc == 0 && out && !strncmp(out, usage, strlen(usage)) && hc.missing == 0 &&
+                     (!(*c)->nuses || strstr(out, "  -h, --help")),
+                 name, "rc %d, %d missing, first %s", rc, hc.missing, hc.first_missing);
+        free(out);
+    }
+}
+
 static void test_param_ids(void) {
     for (int id = DS_PARAM_N; id < DS_PARAM_COUNT; id++) {
         char name[64];
@@ -464,7 +607,10 @@ int main(void) {
     test_values();
     test_stored();
     test_command_lines();
+    test_repeatable();
+    test_temporaries();
     test_help();
+    test_registry();
     test_param_ids();
     return tu_finish();
 }
