@@ -3,8 +3,8 @@
  * (Eq. (mean_field) of the paper), reports its asymptotic state beside the closed-form
  * translating and rotating states, and writes R(t) as CSV (--csv), HDF5 (--output) and a figure
  * (--plot). In three steps: parse (the option tables and ds_meanfield_check, every refusal one
- * line naming the option), run (interruptible), report (outputs through temporaries, then the
- * JSON or the line on stdout).
+ * line naming the option), run (interruptible), report (the outputs all or nothing, mf_files,
+ * then the JSON or the line on stdout).
  */
 #include "commands.h"
 #include "delayswarm_analysis.h"
@@ -12,6 +12,7 @@
 #include "runio.h"
 #include "util.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -163,29 +164,79 @@ static int mf_run(const mf_job *job, ds_meanfield **m, ds_meanfield_summary *sm)
     return rc;
 }
 
-/* --csv, --output and --plot, each under a temporary renamed when complete. */
-static int mf_files(const mf_job *job, const ds_meanfield *m) {
-    if (job->csv) {
-        char *tmp = NULL;
-        FILE *f = cli_atomic_open("--csv", job->csv, &tmp);
-        if (!f)
-            return DS_EXIT_RUNTIME;
-        const double *R, *V;
-        size_t n = ds_meanfield_samples(m, &R, &V);
-        fprintf(f, "t,x,y,vx,vy\n");
-        for (size_t k = 0; k < n; k++)
-            fprintf(f, "%.10g,%.17g,%.17g,%.17g,%.17g\n", (double)k * job->p.dt, R[2 * k],
-                    R[2 * k + 1], V[2 * k], V[2 * k + 1]);
-        int rc = cli_atomic_close(f, "--csv", job->csv, tmp, 1);
-        if (rc)
-            return rc;
-    }
-    ds_status st;
-    if (job->output && (st = ds_meanfield_write_h5(m, job->output, job->every)) != DS_OK)
-        return cli_runtime_error("%s: %s", job->output, ds_strerror(st));
-    if (job->plot && (st = ds_plot_meanfield(job->plot, m, 0, 0)) != DS_OK)
-        return cli_runtime_error("%s: %s", job->plot, ds_strerror(st));
+/* The outputs are all or nothing: --csv and --output are written to their temporaries
+ * (NAME.tmp; the HDF5 writer stages its own NAME.tmp.tmp and renames it to NAME.tmp), then the
+ * figure, which cannot be staged under another name (its format is taken from the extension),
+ * is written last through the library's own temporary. Only when all three succeeded are the
+ * temporaries renamed; if one fails, every temporary is removed and nothing appears under the
+ * outputs' names; if a rename fails, the outputs already in place (the figure included) are
+ * removed too, so no output of a failed run is left as if it had succeeded. */
+typedef struct {
+    const char *option, *path;
+    char *tmp; /* NULL: not staged */
+} mf_staged;
+
+static int mf_stage_csv(const mf_job *job, const ds_meanfield *m, mf_staged *sf) {
+    FILE *f = cli_atomic_open("--csv", job->csv, &sf->tmp);
+    if (!f)
+        return DS_EXIT_RUNTIME;
+    const double *R, *V;
+    size_t n = ds_meanfield_samples(m, &R, &V);
+    fprintf(f, "t,x,y,vx,vy\n");
+    for (size_t k = 0; k < n; k++)
+        fprintf(f, "%.10g,%.17g,%.17g,%.17g,%.17g\n", (double)k * job->p.dt, R[2 * k], R[2 * k + 1],
+                V[2 * k], V[2 * k + 1]);
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad)
+        return cli_runtime_error("--csv: writing '%s' failed", job->csv);
     return 0;
+}
+
+static int mf_stage_h5(const mf_job *job, const ds_meanfield *m, mf_staged *sf) {
+    size_t len = strlen(job->output) + 5;
+    if (!(sf->tmp = malloc(len)))
+        return cli_runtime_error("out of memory");
+    snprintf(sf->tmp, len, "%s.tmp", job->output);
+    ds_status st = ds_meanfield_write_h5(m, sf->tmp, job->every);
+    return st == DS_OK ? 0 : cli_runtime_error("%s: %s", job->output, ds_strerror(st));
+}
+
+/* Renames every staged file (ok) or removes them; 0 or the exit code of the first failure. */
+static int mf_commit(mf_staged *sf, size_t n, const char *plot, int ok) {
+    size_t done = 0;
+    int rc = 0;
+    for (; ok && done < n; done++)
+        if (sf[done].tmp && rename(sf[done].tmp, sf[done].path) != 0) {
+            rc = cli_runtime_error("%s: cannot rename to '%s': %s; no output of this run was "
+                                   "kept",
+                                   sf[done].option, sf[done].path, strerror(errno));
+            break;
+        }
+    for (size_t q = 0; q < n; q++) {
+        if (sf[q].tmp && (q >= done || rc))
+            remove(q < done ? sf[q].path : sf[q].tmp);
+        free(sf[q].tmp);
+    }
+    if (rc && plot)
+        remove(plot);
+    return rc;
+}
+
+static int mf_files(const mf_job *job, const ds_meanfield *m) {
+    mf_staged sf[2] = {{"--csv", job->csv, NULL}, {"--output", job->output, NULL}};
+    int rc = 0;
+    ds_status st;
+    if (job->csv)
+        rc = mf_stage_csv(job, m, &sf[0]);
+    if (!rc && job->output)
+        rc = mf_stage_h5(job, m, &sf[1]);
+    cli_test_point("meanfield:staged");
+    if (!rc && cli_interrupted())
+        rc = cli_runtime_error("meanfield: interrupted; no output files were written");
+    if (!rc && job->plot && (st = ds_plot_meanfield(job->plot, m, 0, 0)) != DS_OK)
+        rc = cli_runtime_error("%s: %s", job->plot, ds_strerror(st));
+    int crc = mf_commit(sf, 2, rc ? NULL : job->plot, rc == 0);
+    return rc ? rc : crc;
 }
 
 static void mf_json(const mf_job *job, const ds_meanfield_summary *sm) {

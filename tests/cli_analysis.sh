@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # cli_analysis.sh - the analysis subcommands: bad input exits 2 with one line naming the option;
-# the JSON keys the issue names are present. Prints one line per case and "N passed, M failed".
+# the JSON keys the issue names are present; outputs appear all together or not at all. Prints one line per case and "N passed, M failed".
 cli=${DS_CLI:?DS_CLI must name the delayswarm binary}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 pass=0; fail=0
@@ -26,6 +26,12 @@ bad "meanfield: non-finite mu" --mu meanfield --mu inf
 bad "meanfield: too long for memory" --t-end meanfield --t-end 1e12
 bad "bifurcation: sigma < 0" --sigma bifurcation --sigma 0.2,-1
 bad "bifurcation: empty list" --sigma bifurcation --sigma ""
+bad "bifurcation: n-max above 100" --n-max bifurcation --n-max 101
+bad "bifurcation: a-max 0" --a-max bifurcation --a-max 0
+bad "bifurcation: mu-max not a number" --mu-max bifurcation --mu-max 0x10
+bad "bifurcation: --csv and --plot one file" --csv bifurcation --csv "$tmp/same.png" --plot "$tmp/same.png"
+bad "bifurcation: --csv named like --plot's temporary" --csv bifurcation --plot "$tmp/t.png" --csv "$tmp/t.png.tmp"
+bad "bifurcation: a stray argument" stray bifurcation stray
 bad "stability-map: empty range" --coupling stability-map --sigma 0 -a 2:1:3 --mu 1:2:2
 bad "stability-map: grid too large" --coupling stability-map --sigma 0 -a 0.1:5:10000 --mu 0.1:5:10000
 bad "stability-map: missing --mu" --mu stability-map --sigma 0 -a 1:2:2
@@ -59,6 +65,13 @@ plot "bifurcation --plot (1 panel)" "$tmp/bif1.png" "680 640" bifurcation --sigm
 plot "stability-map --plot" "$tmp/map.png" "760 640" stability-map --sigma 0.2 -a 0.2:4:6 --mu 0.2:4:5 --plot "$tmp/map.png"
 plot "meanfield --plot" "$tmp/mf.png" "1100 520" meanfield --t-end 50 --plot "$tmp/mf.png"
 bad "bifurcation: --plot with an unknown format" --plot bifurcation --plot "$tmp/x.gif"
+# The CSV is renamed only once the figure is written: a figure that fails leaves neither.
+mkdir -p "$tmp/bf/f.png.tmp" && touch "$tmp/bf/f.png.tmp/x"
+"$cli" bifurcation --sigma 0.3 --n-max 1 --csv "$tmp/bf/b.csv" --plot "$tmp/bf/f.png" >/dev/null 2>"$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && [ "$(ls -A "$tmp/bf")" = f.png.tmp ]; then
+    echo "ok   bifurcation: a figure that fails leaves no CSV"; pass=$((pass+1))
+else echo "FAIL bifurcation: failed figure: rc $rc, left $(ls -A "$tmp/bf"), $(cat "$tmp/err")"; fail=$((fail+1)); fi
 bad "stability-map: --plot needs ascending values" --coupling stability-map --sigma 0 -a 2,1 --mu 1 --plot "$tmp/x.png"
 bad "meanfield: --output not .h5" --output meanfield --output "$tmp/x.csv"
 bad "meanfield: --every 0" --every meanfield --every 0
@@ -108,5 +121,39 @@ sig() { # name point file args...
 sig "stability-map" stability-map:grid "$tmp/sig.csv" stability-map --sigma 0.2 -a 0.5:3:4 --mu 0.5:3:3 --csv "$tmp/sig.csv"
 sig "meanfield" meanfield:run "$tmp/sig.h5" meanfield --t-end 50 --output "$tmp/sig.h5" --json
 sig "bifurcation" bifurcation:curves "$tmp/sigb.csv" bifurcation --sigma 0.2 --csv "$tmp/sigb.csv"
+sig "meanfield (every output staged)" meanfield:staged "$tmp/sig2.csv" meanfield --t-end 20 \
+    --csv "$tmp/sig2.csv" --output "$tmp/sig2.h5" --plot "$tmp/sig2.png"
+# meanfield's outputs are all or nothing: when one fails after the others were written, none of
+# them is left (nor any temporary), exit 1 with one line naming the one that failed.
+allornone() { # name named-in-stderr dir blocker args...: dir holds nothing but blocker after
+    local name=$1 what=$2 d=$3 blocker=$4; shift 4
+    "$cli" meanfield --t-end 20 "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
+    local left; left=$(cd "$d" && ls -A | grep -vx -- "$blocker" | tr '\n' ' ')
+    if [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -qF -- "$what" "$tmp/err" && [ -z "$left" ]; then
+        echo "ok   meanfield: $name -> exit 1, one line, no output left"; pass=$((pass+1))
+    else echo "FAIL meanfield $name: rc $rc, left '$left', stderr: $(cat "$tmp/err")"; fail=$((fail+1)); fi
+}
+# The figure fails last (a directory holds its temporary's name): the CSV and HDF5 file, already
+# written, must not appear.
+mkdir -p "$tmp/ao1/f.png.tmp" && touch "$tmp/ao1/f.png.tmp/x"
+allornone "the figure fails after the CSV and HDF5" "f.png" "$tmp/ao1" f.png.tmp --csv "$tmp/ao1/r.csv" \
+    --output "$tmp/ao1/r.h5" --plot "$tmp/ao1/f.png"
+# The HDF5 file fails (a directory where its temporary is renamed) after the CSV was written.
+mkdir -p "$tmp/ao2" "$tmp/ao2h/r.h5.tmp" && touch "$tmp/ao2h/r.h5.tmp/x"
+allornone "the HDF5 file fails after the CSV" "r.h5" "$tmp/ao2" none --csv "$tmp/ao2/r.csv" \
+    --output "$tmp/ao2h/r.h5" --plot "$tmp/ao2/f.png"
+[ "$(ls -A "$tmp/ao2h")" = r.h5.tmp ] && [ -e "$tmp/ao2h/r.h5.tmp/x" ] &&
+    { echo "ok   meanfield: nothing but the blocking directory in the HDF5 file's directory"; pass=$((pass+1)); } ||
+    { echo "FAIL meanfield: HDF5 directory holds $(ls -A "$tmp/ao2h")"; fail=$((fail+1)); }
+# Every output written, then a rename fails (--output names a directory): the CSV and the figure,
+# already renamed, are removed again.
+mkdir -p "$tmp/ao3/blocker.h5" && touch "$tmp/ao3/blocker.h5/x"
+allornone "a rename fails after the others" "--output: cannot rename" "$tmp/ao3" blocker.h5 \
+    --csv "$tmp/ao3/r.csv" --plot "$tmp/ao3/f.png" --output "$tmp/ao3/blocker.h5"
+if "$cli" meanfield --t-end 20 --csv "$tmp/ao4.csv" --output "$tmp/ao4.h5" --plot "$tmp/ao4.png" \
+    >/dev/null 2>"$tmp/err" && [ -s "$tmp/ao4.csv" ] && [ -s "$tmp/ao4.h5" ] && [ -s "$tmp/ao4.png" ] \
+    && ! ls "$tmp"/ao4.*.tmp* >/dev/null 2>&1; then
+    echo "ok   meanfield: every output renamed when all succeeded, no temporaries"; pass=$((pass+1))
+else echo "FAIL meanfield: outputs $(ls "$tmp"/ao4.*) $(cat "$tmp/err")"; fail=$((fail+1)); fi
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
