@@ -166,8 +166,8 @@ static void ffmpeg_command(ffmpeg_cmd *c, const movie_options *o, int w, int h, 
     static char *const head[] = {"ffmpeg", "-hide_banner", "-nostats", "-loglevel", "error", "-y",
                                  "-f",     "rawvideo",     "-pix_fmt", "rgb24",     "-s"};
     static char *const gif[] = {"-vf",
-                                "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse="
-                                "dither=sierra2_4a",
+                                ("split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse="
+                                 "dither=sierra2_4a"),
                                 "-loop",
                                 "0",
                                 "-f",

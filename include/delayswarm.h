@@ -128,9 +128,14 @@ typedef struct {
     void *history_ctx;
     double window_t1;  /* averaging window for <dr> and the classification; */
     double window_t2;  /* default both negative: the last 20% of the run (see ds_swarm_summary) */
-    int threads;       /* OpenMP threads inside one run; default 1; 0 = OpenMP's default */
+    int threads;       /* OpenMP threads inside one run, 0..DS_MAX_THREADS; default 1;
+                          0 = OpenMP's default */
     size_t max_memory; /* bytes the run may use; default 0 = the machine's physical memory */
 } ds_params;
+
+/* Largest ds_params.threads (a checkpoint or caller asking for more is refused: each OpenMP
+ * thread costs a stack). */
+#define DS_MAX_THREADS 1024
 
 DS_API ds_params ds_params_default(void);
 
@@ -285,7 +290,8 @@ DS_API ds_status ds_swarm_set_window(ds_swarm *s, double t1, double t2);
 /* The classification rule on its own, so that users can re-classify stored numbers. */
 DS_API ds_state ds_classify(const ds_summary *sm, double a, const ds_classify_params *cp);
 
-/* Threads for the pair sum from now on (0 = OpenMP's default); results do not depend on it. */
+/* Threads for the pair sum from now on (0 = OpenMP's default, at most DS_MAX_THREADS, else
+ * DS_ERR_INVALID); results do not depend on it. */
 DS_API ds_status ds_swarm_set_threads(ds_swarm *s, int threads);
 
 /* ---------------------------------------------------------------- checkpoints and continuation */

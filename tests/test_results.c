@@ -23,6 +23,22 @@ static const wcase wcases[] = {
     {1, 29, 0.0061, 0.1718}, {50, 100, 0.4038, 0.5962}, {0, 100, 0.0, 0.0370},
 };
 
+/* Files the fuzzer found (fuzz/corpus/results, tests/attack/data): a compound member whose
+ * offset lies past the end of the record made HDF5 1.10's conversion read out of bounds. */
+static void test_malformed(void) {
+    const char *src = getenv("DS_SOURCE_DIR");
+    char path[4096];
+    snprintf(path, sizeof path, "%s/tests/attack/data/member_offset_past_end.h5res",
+             src ? src : ".");
+    ds_run_record *runs = NULL;
+    size_t n = 0;
+    char sig[64];
+    ds_status st = ds_results_read(path, &runs, &n, sig, sizeof sig, NULL, 0, NULL);
+    tu_check(st == DS_ERR_FORMAT && runs == NULL, "member offset past the record refused",
+             "status %d (%s)", (int)st, path);
+    free(runs);
+}
+
 int main(void) {
     for (size_t c = 0; c < sizeof wcases / sizeof wcases[0]; c++) {
         double lo, hi;
@@ -33,6 +49,7 @@ int main(void) {
         tu_check(fabs(lo - wcases[c].lo) < 6e-5 && fabs(hi - wcases[c].hi) < 6e-5, name,
                  "[%.5f, %.5f] vs [%.4f, %.4f]", lo, hi, wcases[c].lo, wcases[c].hi);
     }
+    test_malformed();
     /* Two points, 4 runs each, out of order. */
     ds_run_record runs[8];
     memset(runs, 0, sizeof runs);

@@ -414,6 +414,13 @@ static void test_param_fields(void) {
                  "params check names the field", "%s: id %d (want %d), '%s'", cases[c].what,
                  (int)id, (int)cases[c].id, msg);
     }
+    ds_params many = ds_params_default();
+    many.threads =
+        DS_MAX_THREADS + 1; /* a checkpoint asking for 100,000 threads ran out of memory */
+    ds_param_id tid = DS_PARAM_NONE;
+    tu_check(ds_params_check_field(&many, &tid, NULL, 0) == DS_ERR_INVALID &&
+                 tid == DS_PARAM_THREADS,
+             "params check: threads bounded", "id %d", (int)tid);
     ds_params ok = ds_params_default();
     ds_param_id id = DS_PARAM_COUNT;
     tu_check(ds_params_check_field(&ok, &id, NULL, 0) == DS_OK && id == DS_PARAM_NONE,

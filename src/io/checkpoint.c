@@ -79,7 +79,7 @@ static const field fields[] = {
     FP("history", history, T_INT, DS_HISTORY_CALLBACK),
     FP("window_t1", window_t1, T_F64, 0), /* negative: automatic window */
     FP("window_t2", window_t2, T_F64, 0),
-    FP("threads", threads, T_INT, INT_MAX),
+    FP("threads", threads, T_INT, DS_MAX_THREADS),
     FV("ring_slots", pairs.L, T_SIZE, CKPT_MAX_L),
     FS("k", k, T_U64, 1, 4503599627370496ull /* DS_MAX_STEPS */),
     FS("stop", stop, T_INT, 1, DS_STOP_INTERRUPTED),

@@ -155,6 +155,20 @@ ds_status ds__record_h5_check(const ds__record_type *t, hid_t ftype, char *msg, 
         snprintf(msg, len, "is not a table of %ss", t->name);
         return DS_ERR_FORMAT;
     }
+    /* HDF5 1.10 does not check that a member lies inside its compound: a file claiming an offset
+     * past the end makes H5Dread's conversion read out of bounds. Every member, ours or not. */
+    size_t total = H5Tget_size(ftype);
+    int nm = H5Tget_nmembers(ftype);
+    for (int i = 0; i < nm; i++) {
+        hid_t mt = H5Tget_member_type(ftype, (unsigned)i);
+        size_t off = H5Tget_member_offset(ftype, (unsigned)i), sz = mt >= 0 ? H5Tget_size(mt) : 0;
+        if (mt >= 0)
+            H5Tclose(mt);
+        if (mt < 0 || sz == 0 || off > total || sz > total - off) {
+            snprintf(msg, len, "member %d of the %s table lies outside the record", i, t->name);
+            return DS_ERR_FORMAT;
+        }
+    }
     for (size_t k = 0; k < t->nfields; k++) {
         const ds__field *f = &t->fields[k];
         if (f->elem > 0)

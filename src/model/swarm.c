@@ -186,8 +186,9 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
     if (!isfinite(p->box) || p->box <= 0.0)
         return fail(field, msg, len, DS_PARAM_BOX, "the box size must be finite and > 0, got %g",
                     p->box);
-    if (p->threads < 0)
-        return fail(field, msg, len, DS_PARAM_THREADS, "must be >= 0, got %g", (double)p->threads);
+    if (p->threads < 0 || p->threads > DS_MAX_THREADS)
+        return fail(field, msg, len, DS_PARAM_THREADS, "must be between 0 and 1024, got %g",
+                    (double)p->threads);
     const ds_delay_dist *d = &p->delay;
     if (d->kind != DS_DELAY_FIXED && d->kind != DS_DELAY_TRUNC_GAUSS && d->kind != DS_DELAY_MATRIX)
         return fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown distribution kind %g",
@@ -803,7 +804,7 @@ ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp, ds_s
 }
 
 ds_status ds_swarm_set_threads(ds_swarm *s, int threads) {
-    if (!s || threads < 0)
+    if (!s || threads < 0 || threads > DS_MAX_THREADS)
         return DS_ERR_INVALID;
     s->p.threads = threads;
     return DS_OK;

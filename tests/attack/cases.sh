@@ -116,3 +116,11 @@ t messages 2 '--output' '' '' simulate $SMALL --output
 needs ffmpeg
 pre '"$CLI" simulate -N 4 --t-end 1 --output "a,b.h5" -q'
 t messages 0 '' 'm.gif' '' movie --from 'a,b.h5' --size 128x128 --output m.gif $Q
+
+# ---------------------------------------------------------------- regressions from the fuzzers
+# A results file whose compound member lies past the end of the record (HDF5 1.10 read out of
+# bounds); a checkpoint asking for 100,000 OpenMP threads (1.6 GB, then out of memory).
+pre 'cp "$SRC/tests/attack/data/member_offset_past_end.h5res" r.h5'
+t memory 2 'r\.h5' '' 'x.h5' merge r.h5 --output x.h5
+pre 'cp "$SRC/tests/attack/data/threads_100000.ckpt" c.ckpt'
+t memory 2 '--restart' '' '' simulate --restart c.ckpt --t-end 4 $Q
