@@ -376,7 +376,8 @@ static int restart_run(run_ctx *c) {
         return cli_usage_error("--window", "%g:%g starts before the checkpoint's time %g",
                                o->r.p.window_t1, o->r.p.window_t2, ds_swarm_time(c->s));
     c->p = *ds_swarm_params(c->s);
-    if (c->p.window_t1 < 0.0 && 0.8 * o->r.t_end < ds_swarm_time(c->s) - 0.5 * c->p.dt)
+    /* The library's rule (ds_swarm_set_window): the window may not start before now. */
+    if (c->p.window_t1 < 0.0 && 0.8 * o->r.t_end < ds_swarm_time(c->s))
         return cli_usage_error("--window",
                                "the automatic window (the last 20%% of --t-end %g) "
                                "starts before the checkpoint's time %g; give one",
@@ -398,9 +399,9 @@ static int open_outputs(run_ctx *c) {
         if (!c->snap_pos)
             return cli_runtime_error("out of memory");
         for (size_t q = 0; q < o->nsnap; q++) {
-            double back = (double)(o->nsnap - 1 - q) * o->snap_spacing / c->p.dt;
-            uint64_t b = (uint64_t)floor(back + 0.5);
-            c->snap_k[q] = b > c->k_end ? 0 : c->k_end - b;
+            /* Compared as doubles before the conversion: an absurd spacing means step 0. */
+            double back = floor((double)(o->nsnap - 1 - q) * o->snap_spacing / c->p.dt + 0.5);
+            c->snap_k[q] = !(back < (double)c->k_end) ? 0 : c->k_end - (uint64_t)back;
             if (c->snap_k[q] == 0) {
                 ds_swarm_positions(c->s, c->snap_pos + q * n * 2);
                 c->nsnap_taken = q + 1;

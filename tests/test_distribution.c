@@ -33,8 +33,32 @@ static double simpson(const ds_delay_dist *d, double lo, double hi, int power, i
     return s * h / 3.0;
 }
 
+/* A narrow Gaussian far from its truncation bound (sigma = 1e-3 at mu = 2, lower = 0: the bound
+ * 2000 standard units out) once gave 0 * inf = NaN; the mass is untruncated there, so the density
+ * is the plain normal density phi(x) / sigma, exact to a few ulps. */
+static void test_narrow_pdf(void) {
+    const double sigmas[] = {1e-3, 1e-6, 1e-12};
+    for (size_t q = 0; q < 3; q++) {
+        double s = sigmas[q];
+        ds_delay_dist d = {DS_DELAY_TRUNC_GAUSS, 2.0, s, 0.0, INFINITY};
+        double worst = 0.0;
+        for (double x = -5.0; x <= 5.0; x += 0.5) {
+            double want = exp(-0.5 * x * x) / (2.5066282746310002 * s) /* sqrt(2 pi) */;
+            double got = ds_delay_dist_pdf(&d, 2.0 + x * s);
+            double rel = fabs(got - want) / want;
+            worst = isfinite(rel) ? fmax(worst, rel) : INFINITY;
+        }
+        /* x * s + 2 rounds the argument by 2^-52 * 2 / s standard units, which moves phi by that
+         * times |x| relatively: 1e-12 at sigma = 1e-3, 0.0004 at 1e-12 (x <= 5). */
+        double tol = 4.0 * 5.0 * 4.5e-16 / s + 1e-13;
+        tu_check(worst <= tol, "narrow Gaussian: density finite and exact", "sigma %g: %.3g > %.3g",
+                 s, worst, tol);
+    }
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
+    test_narrow_pdf();
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         const dcase *k = &cases[c];
         ds_delay_dist d = {DS_DELAY_TRUNC_GAUSS, k->mu, k->sigma, k->lower, k->upper};

@@ -151,19 +151,6 @@ double _Complex ds__laplace_dmu(const ds_delay_dist *d, double _Complex lambda) 
     return -(dl + ds_delay_dist_mean(d) * l) / s2;
 }
 
-double ds__pdf(const ds_delay_dist *d, double tau) {
-    double f = ds_delay_dist_pdf(d, tau);
-    if (isfinite(f) || is_point(d) || tau < d->lower || tau > d->upper)
-        return f;
-    /* ds_delay_dist_pdf forms phi(x)/Z as (phi(al)/Z) exp(...), which is 0 * inf when al lies
-     * far out (sigma = 1e-3 at mu = 2, lower = 0) while the mass is in the middle; then Z is not
-     * small and the direct form is exact enough. */
-    double x = (tau - d->mu) / d->sigma, al = (d->lower - d->mu) / d->sigma;
-    double be = isinf(d->upper) ? INFINITY : (d->upper - d->mu) / d->sigma;
-    double z = 0.5 * (erfc(-be * SQRT1_2) - erfc(-al * SQRT1_2));
-    return z > 0.0 ? INV_SQRT_2PI * exp(-0.5 * x * x) / (d->sigma * z) : f;
-}
-
 double ds__moment2(const ds_delay_dist *d) {
     double m = ds_delay_dist_mean(d);
     return ds_delay_dist_variance(d) + m * m;

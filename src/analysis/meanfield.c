@@ -62,7 +62,7 @@ static ds_status make_weights(ds_meanfield *m) {
             continue;
         /* Mass and first moment of the cell: int (tau - mu) rho = s^2 (rho(c) - rho(e)). */
         double mass = ds_delay_dist_cdf(d, e) - ds_delay_dist_cdf(d, c);
-        double m1 = mu * mass + s2 * (ds__pdf(d, c) - ds__pdf(d, e));
+        double m1 = mu * mass + s2 * (ds_delay_dist_pdf(d, c) - ds_delay_dist_pdf(d, e));
         double t0 = (double)j * dt;
         m->w[j] += ((t0 + dt) * mass - m1) / dt;
         m->w[j + 1] += (m1 - t0 * mass) / dt;

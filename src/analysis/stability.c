@@ -250,7 +250,7 @@ ds_status ds_stability_check(const ds_stability_params *p, ds_param_id *field, c
 }
 
 /* The delay integral as an n-point Gauss-Legendre rule on [lo, hi] with the density's weights,
- * renormalised to 1 (ds__pdf: also where ds_delay_dist_pdf overflows). */
+ * renormalised to 1. */
 static ds_status delay_rule(const ds_delay_dist *d, double lo, double hi, size_t nq, double *tq,
                             double *wq) {
     if (lo == hi) {
@@ -261,7 +261,7 @@ static ds_status delay_rule(const ds_delay_dist *d, double lo, double hi, size_t
     ds__gauss_legendre(nq, lo, hi, tq, wq);
     double sum = 0.0;
     for (size_t q = 0; q < nq; q++) {
-        wq[q] *= ds__pdf(d, tq[q]);
+        wq[q] *= ds_delay_dist_pdf(d, tq[q]);
         sum += wq[q];
     }
     if (!(sum > 0.0 && isfinite(sum)))

@@ -158,7 +158,14 @@ double ds_delay_dist_pdf(const ds_delay_dist *d, double tau) {
     trunc_mass(al, be, &ra, &rb);
     double x = (tau - d->mu) / d->sigma;
     /* phi(x)/Z = ra * phi(x)/phi(al), formed in the exponent to survive far tails. */
-    return ra * exp(-0.5 * (x - al) * (x + al)) / d->sigma;
+    double f = ra * exp(-0.5 * (x - al) * (x + al)) / d->sigma;
+    if (isfinite(f))
+        return f;
+    /* 0 * inf: al lies so far out (sigma = 1e-3 at mu = 2, lower = 0) that phi(al)/Z underflows
+     * while phi(x)/phi(al) overflows, though the mass is in the middle; then Z is not small and
+     * the direct form phi(x) / (sigma Z) is accurate. */
+    double z = 0.5 * (erfc(-be * DS_SQRT1_2) - erfc(-al * DS_SQRT1_2));
+    return z > 0.0 ? 0.5 * DS_SQRT_2_PI * exp(-0.5 * x * x) / (d->sigma * z) : f;
 }
 
 double ds_delay_dist_cdf(const ds_delay_dist *d, double tau) {
