@@ -48,6 +48,20 @@ expect_usage "movie: t-end 0" --t-end movie --t-end 0 --output "$tmp/x.mp4"
 expect_usage "movie: --from with a model option" --sigma movie --from "$tmp/a.h5" --sigma 0.2 \
   --output "$tmp/x.mp4"
 expect_usage "movie: --from a missing file" --from movie --from "$tmp/none.h5" --output "$tmp/x.mp4"
+expect_usage "movie: --from with --dt" "--dt: cannot be combined with --from" movie --dt 0.02 \
+  --from "$tmp/a.h5" --output "$tmp/x.mp4"
+expect_usage "movie: the first model option given is named" "--agents: cannot be combined" movie \
+  -N 5 --sigma 0.2 "$tmp/a.h5" --output "$tmp/x.mp4"
+expect_usage "movie: negative coupling (simulate's rule)" --coupling movie -a -1 --output "$tmp/x.mp4"
+expect_usage "movie: --csv named like the output's temporary" "--csv: .*--output's temporary" movie \
+  --output "$tmp/x.gif" --csv "$tmp/x.gif.tmp"
+"$CLI" movie --help >"$tmp/help" 2>&1
+for o in sigma mu coupling agents seed delay-seed dt t-end from frame-every fps size output csv quiet; do
+  grep -q -- "--$o " "$tmp/help" || echo "--$o" >>"$tmp/missing"
+done
+[ ! -e "$tmp/missing" ] && grep -q -- "--from FILE .*" "$tmp/help" && grep -q "(repeatable)" "$tmp/help" &&
+  grep -q "never split" "$tmp/help" && ok "movie --help: generated, every option, --from repeatable" ||
+  bad "movie --help" "missing $(cat "$tmp/missing" 2>/dev/null)"
 expect_usage "movie: unwritable output" --output movie --output /nonexistent/dir/x.mp4
 expect_usage "movie: unknown option" --bogus movie --bogus
 expect_usage "movie: option without value" --fps movie --fps
