@@ -214,9 +214,12 @@ static void run_sweep(paper *pp, size_t k) {
 static int run_all(paper *pp) {
     double t0 = cli_wall_time();
     for (size_t k = 0; k < pp->v.nsteps; k++) {
-        if (!strcmp(pp->v.steps[k].id, "fig2"))
+        char point[64];
+        snprintf(point, sizeof point, "paper:%s", pp->v.steps[k].id); /* DS_TEST_SIGNAL_AT */
+        cli_test_point(point);
+        if (!cli_interrupted() && !strcmp(pp->v.steps[k].id, "fig2"))
             run_sweep(pp, k);
-        else
+        else if (!cli_interrupted())
             run_step(pp, k);
         if (cli_interrupted())
             return cli_runtime_error("paper: interrupted during '%s'; no index.html was written%s",

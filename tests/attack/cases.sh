@@ -15,7 +15,7 @@ t memory 2 '--agents' '' '' simulate -N 18446744073709551615 $Q
 t memory 2 '--agents' '' 's.h5.journal' sweep -N 4294967296 --sigma 0 -R 1 --output s.h5 $Q
 t memory 2 '--realizations' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 18446744073709551615 --output s.h5 $Q
 pre "$MKSWEEP"
-t memory 2 's\.h5.*(twice|same)' '' 'x.h5' merge s.h5 s.h5 --output x.h5
+t memory 2 's\.h5.*(twice|also in|same)' '' 'x.h5' merge s.h5 s.h5 --output x.h5
 LONG=$(for i in 1 2 3 4 5 6 7 8 9 10 11 12; do printf 'q"x'"'"'$;y%s-%s/' "$i" "$(printf 'a%.0s' $(seq 200))"; done)
 needs ffmpeg
 pre 'mkdir -p "$LONG"'
@@ -31,7 +31,7 @@ t silent 2 '--t-end' '' '' simulate $SMALL --t-end 0x10 $Q
 t silent 2 '--t-end' '' '' simulate $SMALL --t-end ' 5' $Q
 t silent 2 '--t-end' '' '' simulate $SMALL --t-end '5 ' $Q
 t silent 2 '--t-end' '' '' simulate $SMALL --t-end 1e-400 $Q
-t silent 2 '--dt' '' '' sweep -N 5 --sigma 0 -R 1 --dt 1e308 --t-end 1 --output s.h5 $Q
+t silent 2 '--dt|--t-end' '' '' sweep -N 5 --sigma 0 -R 1 --dt 1e308 --t-end 1 --output s.h5 $Q
 t silent 2 '--mu' '' '' stability -a 2 --mu 1e308 --sigma 0.2
 t silent 2 '--mu' '' 'm.csv' stability-map --sigma 0.2 -a 1:2:2 --mu 1e300:1e301:2 --csv m.csv
 t silent 2 '--coupling' '' '' meanfield -a -1 --t-end 5
@@ -88,14 +88,16 @@ envs 'DS_TEST_SIGNAL_AT=setup'
 t signals 1 'interrupt' '' 'x.h5 f.csv' simulate $SMALL --output x.h5 --final f.csv $Q
 envs 'DS_TEST_SIGNAL_AT=step:50'
 t signals 1 'interrupt' '' 'x.h5 f.csv' simulate $SMALL --output x.h5 --final f.csv $Q
-envs 'DS_TEST_SIGNAL_AT=setup'
+envs 'DS_TEST_SIGNAL_AT=meanfield:run'
 t signals 1 'interrupt' '' 'm.csv' meanfield -a 2 --sigma 0.2 --t-end 50 --csv m.csv
-envs 'DS_TEST_SIGNAL_AT=setup'
+envs 'DS_TEST_SIGNAL_AT=bifurcation:curves'
 t signals 1 'interrupt' '' 'b.csv' bifurcation --sigma 0,0.2 --csv b.csv
-envs 'DS_TEST_SIGNAL_AT=setup'
+envs 'DS_TEST_SIGNAL_AT=stability-map:grid'
 t signals 1 'interrupt' '' 'm.csv' stability-map --sigma 0.2 -a 0.5:3:6 --mu 0.5:3:5 --csv m.csv
-envs 'DS_TEST_SIGNAL_AT=setup'
-t signals 1 'interrupt' '' 'out/index.html' paper --quick --out out
+envs 'DS_TEST_SIGNAL_AT=paper:fig1'
+t signals 1 'interrupt' '' 'out/index.html' paper --quick --out out --quiet
+envs 'DS_TEST_SIGNAL_AT=meanfield:staged'
+t signals 1 'interrupt' '' 'm.csv m.h5' meanfield -a 2 --sigma 0.2 --t-end 20 --csv m.csv --output m.h5
 
 # ---------------------------------------------------------------- messages and parsing rules
 t messages 2 '--mu' '' '' simulate $SMALL --mu 1e19 $Q
