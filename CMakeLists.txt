@@ -129,6 +129,12 @@ foreach(sh ${DS_SHELL_TESTS})
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
 endforeach()
+# The hostile-user attack of issue 16 (tests/attack/cases.sh): every class of bad input keeps its
+# promise (exit code, one line naming the option, nothing partial left).
+add_test(NAME attack COMMAND bash ${CMAKE_SOURCE_DIR}/tests/attack/run.sh ${CMAKE_BINARY_DIR}/delayswarm
+         WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(attack PROPERTIES TIMEOUT 900 ENVIRONMENT
+                     "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
 file(GLOB DS_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.c)
 foreach(src ${DS_EXAMPLES})

@@ -7,6 +7,8 @@
 #include "runio.h"
 #include "util.h"
 
+#include <hdf5.h>
+
 #include <stdio.h>
 #include <string.h>
 
@@ -27,6 +29,11 @@ int main(int argc, char **argv) {
      * (cli_interrupted), so a signal at any moment ends a command with exit 1 and no partial
      * output. */
     cli_catch_signals();
+    /* HDF5 1.10 keeps a few objects of a write that failed (a full disk) that nobody can close;
+     * its exit handler then loops over them and prints "HDF5: infinite loop closing library" after
+     * our one-line error. The process is ending anyway: let the OS take HDF5's memory instead.
+     * Must precede every other HDF5 call. */
+    H5dont_atexit();
     if (argc < 2) {
         usage(stderr);
         return DS_EXIT_USAGE;
