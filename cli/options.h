@@ -224,7 +224,9 @@ typedef struct {
 
 /* Parses argv (argv[0] is the command's name) into the bases (bases[i] for cmd->uses[i]), then
  * checks every given output: its extension, that it can be created, and that no two named files
- * collide (cli_check_paths: outputs against outputs and inputs, positional inputs included).
+ * collide (cli_check_paths: outputs against outputs and inputs, positional inputs included, and
+ * every output's temporary NAME.tmp against all of them). Fills rest (when not NULL) with the
+ * positional arguments and the options given.
  * Returns 0, CLI_HELP_SHOWN after printing help on stdout, or DS_EXIT_USAGE after one line on
  * stderr. rest may be NULL when cmd->args_role is NULL. */
 int cli_parse(const cli_command *cmd, void *const bases[], int argc, char **argv, cli_args *rest);
