@@ -190,14 +190,15 @@ static int parse_options(int argc, char **argv, movie_options *o) {
     r.t_end = 45.0;
     movie_own own = {.frame_every = 0.15, .fps = 20, .output = "movie.mp4"};
     void *bases[] = {&r, &own, &r, &own, &own, &r};
-    cli_args rest;
-    int rc = cli_parse(&cli_cmd_movie, bases, argc, argv, &rest);
+    cli_args rest = {0, NULL};
+    cli_given given;
+    int rc = cli_parse_given(&cli_cmd_movie, bases, argc, argv, &rest, &given);
     o->p = r.p;
     o->sigma = own.sigma; /* o owns it now (cmd_movie frees it) */
     own.sigma = NULL;
     o->npanels = own.nsigma;
     o->t_end = r.t_end;
-    o->t_end_given = cli_first_given(&rest, "t-end") != NULL;
+    o->t_end_given = cli_first_given(&given, "t-end") != NULL;
     o->frame_every = own.frame_every;
     o->frame_every_given = own.frame_every_given;
     o->fps = own.fps;
@@ -219,7 +220,7 @@ static int parse_options(int argc, char **argv, movie_options *o) {
                                o->npanels);
     if (!(o->t_end > 0.0))
         return cli_usage_error("--t-end", "must be > 0 for a movie, got %g", o->t_end);
-    const cli_option *model = cli_first_given(&rest, MOVIE_MODEL_OPTIONS);
+    const cli_option *model = cli_first_given(&given, MOVIE_MODEL_OPTIONS);
     if (o->nfiles && model)
         return cli_usage_error(NULL,
                                "--%s: cannot be combined with --from (the files hold their "

@@ -666,26 +666,31 @@ static int wants_help(int argc, char **argv) {
     return 0;
 }
 
-static void note_given(cli_args *rest, const cli_option *o) {
-    for (size_t q = 0; q < rest->ngiven; q++)
-        if (rest->given[q] == o)
+static void note_given(cli_given *g, const cli_option *o) {
+    for (size_t q = 0; q < g->n; q++)
+        if (g->opt[q] == o)
             return;
-    if (rest->ngiven < CLI_MAX_ENTRIES)
-        rest->given[rest->ngiven++] = o;
+    if (g->n < CLI_MAX_ENTRIES)
+        g->opt[g->n++] = o;
 }
 
-const cli_option *cli_first_given(const cli_args *rest, const char *names) {
-    for (size_t q = 0; rest && q < rest->ngiven; q++)
-        if (in_list(names, rest->given[q]->name))
-            return rest->given[q];
+const cli_option *cli_first_given(const cli_given *g, const char *names) {
+    for (size_t q = 0; g && q < g->n; q++)
+        if (in_list(names, g->opt[q]->name))
+            return g->opt[q];
     return NULL;
 }
 
 int cli_parse(const cli_command *cmd, void *const bases[], int argc, char **argv, cli_args *rest) {
+    return cli_parse_given(cmd, bases, argc, argv, rest, NULL);
+}
+
+int cli_parse_given(const cli_command *cmd, void *const bases[], int argc, char **argv,
+                    cli_args *rest, cli_given *given) {
     entry e[CLI_MAX_ENTRIES];
     size_t n = entries_of(cmd, bases, e);
-    if (rest)
-        *rest = (cli_args){0, NULL, {NULL}, 0};
+    if (given)
+        given->n = 0;
     if (wants_help(argc, argv)) {
         cli_print_help(cmd, bases, stdout);
         return CLI_HELP_SHOWN;
@@ -726,16 +731,14 @@ int cli_parse(const cli_command *cmd, void *const bases[], int argc, char **argv
         int rc = cli_parse_value(e[q].o, optarg, e[q].base);
         if (rc)
             return rc;
-        if (rest)
-            note_given(rest, e[q].o);
+        if (given)
+            note_given(given, e[q].o);
     }
-    cli_args none = {0, NULL, {NULL}, 0};
+    cli_args none = {0, NULL};
     if (!cmd->args_role && optind < argc)
         return cli_usage_error(argv[optind], "unexpected argument");
-    if (rest) {
-        rest->nargs = argc - optind;
-        rest->args = argv + optind;
-    }
+    if (rest)
+        *rest = (cli_args){argc - optind, argv + optind};
     return check_files(e, n, cmd->args_role ? rest : &none, cmd->args_role);
 }
 

@@ -217,24 +217,29 @@ extern const cli_group cli_group_parallel;
 typedef struct {
     int nargs;   /* positional arguments (only with cmd->args_role) */
     char **args; /* into argv */
-    /* The options given, each once, in the order of their first occurrence (cli_first_given). */
-    const cli_option *given[CLI_MAX_ENTRIES];
-    size_t ngiven;
 } cli_args;
+
+/* The options given, each once, in the order of their first occurrence (cli_parse_given). */
+typedef struct {
+    const cli_option *opt[CLI_MAX_ENTRIES];
+    size_t n;
+} cli_given;
 
 /* Parses argv (argv[0] is the command's name) into the bases (bases[i] for cmd->uses[i]), then
  * checks every given output: its extension, that it can be created, and that no two named files
  * collide (cli_check_paths: outputs against outputs and inputs, positional inputs included, and
- * every output's temporary NAME.tmp against all of them). Fills rest (when not NULL) with the
- * positional arguments and the options given.
+ * every output's temporary NAME.tmp against all of them).
  * Returns 0, CLI_HELP_SHOWN after printing help on stdout, or DS_EXIT_USAGE after one line on
  * stderr. rest may be NULL when cmd->args_role is NULL. */
 int cli_parse(const cli_command *cmd, void *const bases[], int argc, char **argv, cli_args *rest);
+/* cli_parse that also records, in *given, which options were given in which order. */
+int cli_parse_given(const cli_command *cmd, void *const bases[], int argc, char **argv,
+                    cli_args *rest, cli_given *given);
 
 /* The first option given on the command line (in command-line order) among the comma-separated
  * long names, or NULL: to refuse a group of options with another ("--sigma cannot be combined
- * with --from"). rest as filled by cli_parse. */
-const cli_option *cli_first_given(const cli_args *rest, const char *names);
+ * with --from"). given as filled by cli_parse_given. */
+const cli_option *cli_first_given(const cli_given *given, const char *names);
 
 /* Frees every CLI_VALUES and CLI_STRINGS list of the command in the bases, sets it to NULL. */
 void cli_release(const cli_command *cmd, void *const bases[]);

@@ -284,6 +284,8 @@ static const cli_command test_cmd = {.name = "testcmd",
                                      .nuses = CLI_COUNT(test_uses),
                                      .args_role = "input file"};
 
+static cli_given last_given; /* the options parse_line's command line gave */
+
 static int parse_line(const char *line, cli_run_opts *r, target *t, cli_args *rest, char *msg,
                       size_t cap) {
     static char buf[2100];
@@ -302,7 +304,7 @@ static int parse_line(const char *line, cli_run_opts *r, target *t, cli_args *re
     int fd = dup(2);
     FILE *f = freopen(path, "w", stderr);
     (void)f;
-    int rc = cli_parse(&test_cmd, bases, argc, argv, rest);
+    int rc = cli_parse_given(&test_cmd, bases, argc, argv, rest, &last_given);
     fflush(stderr);
     dup2(fd, 2);
     close(fd);
@@ -386,16 +388,16 @@ static void test_repeatable(void) {
                  !strcmp(t.strs[4], "a"),
              "a repeatable option keeps every occurrence in order, commas untouched", "rc %d n %zu",
              rc, t.nstrs);
-    const cli_option *first = cli_first_given(&rest, "seed,agents,tag");
-    const cli_option *none = cli_first_given(&rest, "seed,coupling");
-    tu_check(first && !strcmp(first->name, "tag") && !none && rest.ngiven == 2,
+    const cli_option *first = cli_first_given(&last_given, "seed,agents,tag");
+    const cli_option *none = cli_first_given(&last_given, "seed,coupling");
+    tu_check(first && !strcmp(first->name, "tag") && !none && last_given.n == 2,
              "cli_first_given: the first given in command-line order, each option once", "%s %zu",
-             first ? first->name : "NULL", rest.ngiven);
+             first ? first->name : "NULL", last_given.n);
     void *bases[] = {&r, &r, &r, &t};
     cli_release(&test_cmd, bases);
     tu_check(t.strs == NULL && t.nstrs == 0, "cli_release frees a repeatable list", "%zu", t.nstrs);
     rc = parse_line("--json", &r, &t, &rest, msg, sizeof msg);
-    tu_check(rc == 0 && t.strs == NULL && t.nstrs == 0 && rest.ngiven == 1,
+    tu_check(rc == 0 && t.strs == NULL && t.nstrs == 0 && last_given.n == 1,
              "a repeatable option not given: NULL, 0", "%zu", t.nstrs);
     rc = parse_line("--tag", &r, &t, &rest, msg, sizeof msg);
     tu_check(rc == 2 && !strcmp(msg, "delayswarm: --tag: needs a value"),
