@@ -263,20 +263,21 @@ int cli_command_foreach(const cli_command *cmd, cli_option_fn fn, void *ctx);
  * tests, the option fuzzer, a man page or bash completion iterate it.
  * Temporary: sweep and merge are registered with a name, summary and run but no uses; they
  * still parse their own options (getopt in cli/cmd_sweep.c and cli/cmd_merge.c) and print
- * their own --help. Their descriptors live in options.c until those files are converted (then
- * each moves to its cmd_*.c, with uses). */
+ * their own --help. Their descriptors live in options_tables.c until those files are converted
+ * (then each moves to its cmd_*.c, with uses). */
 extern const cli_command *const cli_commands[];
 /* The registered command of this name, or NULL. */
 const cli_command *cli_command_find(const char *name);
 /* The entry point of a registered command: cmd->run, or (temporary, for the descriptors whose
  * cmd_*.c does not set .run yet: simulate, continue, attractors, paper, meanfield, stability,
- * stability-map) the cmd_* function of commands.h bound to it in options.c. Never NULL for a
+ * stability-map) the cmd_* function of commands.h bound to it in options_tables.c. Never NULL for a
  * command of cli_commands. */
 int (*cli_command_run(const cli_command *cmd))(int argc, char **argv);
 /* cli_command_foreach over every command of cli_commands. */
 int cli_foreach_option(cli_option_fn fn, void *ctx);
 
-/* The command descriptors (each defined in its cmd_*.c; sweep's and merge's in options.c). */
+/* The command descriptors (each defined in its cmd_*.c; sweep's and merge's in options_tables.c).
+ */
 extern const cli_command cli_cmd_simulate, cli_cmd_sweep, cli_cmd_merge, cli_cmd_continue,
     cli_cmd_paper, cli_cmd_meanfield, cli_cmd_bifurcation, cli_cmd_stability, cli_cmd_stability_map,
     cli_cmd_movie, cli_cmd_attractors;

@@ -1,0 +1,297 @@
+/*
+ * options_tables.c - what the option tables declare (see options.h): the shared option groups
+ * (model, integrator, window/classification, output, parallelism) with their defaults, the one
+ * registry of commands, and the option of each ds_params field. The parser that reads the
+ * tables is options.c.
+ */
+#include "commands.h"
+#include "options.h"
+#include "util.h"
+
+#include <string.h>
+/* ---------------------------------------------------------------- the shared groups */
+
+void cli_run_opts_default(cli_run_opts *r) {
+    memset(r, 0, sizeof *r);
+    r->p = ds_params_default();
+    r->cp = ds_classify_params_default();
+    r->t_end = 300.0;
+    r->every = 10;
+}
+
+#define RUN(field) offsetof(cli_run_opts, field)
+
+static const char *const history_names[] = {"constant", "linear", NULL};
+static const int history_values[] = {DS_HISTORY_CONSTANT, DS_HISTORY_LINEAR};
+
+static const cli_option model_opts[] = {
+    {.name = "agents",
+     .letter = 'N',
+     .kind = CLI_SIZE,
+     .range = CLI_R_AGENTS,
+     .off = RUN(p.n),
+     .given = CLI_GIVEN(cli_run_opts, n_given),
+     .metavar = "N",
+     .help = "agents"},
+    {.name = "coupling",
+     .letter = 'a',
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_COUPLING,
+     .off = RUN(p.a),
+     .metavar = "A",
+     .help = "coupling a"},
+    {.name = "mu",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_MU,
+     .off = RUN(p.delay.mu),
+     .metavar = "M",
+     .help = "tau_0, location of the delay Gaussian"},
+    {.name = "sigma",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_SIGMA,
+     .off = RUN(p.delay.sigma),
+     .metavar = "S",
+     .help = "tau_1, its scale; 0 = every pair has tau = mu"},
+    {.name = "delay-min",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_DELAY_MIN,
+     .off = RUN(p.delay.lower),
+     .metavar = "T",
+     .help = "truncation of the delays, lower bound"},
+    {.name = "delay-max",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_DELAY_MAX,
+     .off = RUN(p.delay.upper),
+     .metavar = "T",
+     .help = "upper bound"},
+    {.name = "delays",
+     .kind = CLI_INPUT,
+     .off = RUN(delays_path),
+     .metavar = "FILE.csv",
+     .help = "explicit N x N delay matrix (symmetric, zero diagonal)"},
+    {.name = "allow-asymmetric",
+     .kind = CLI_FLAG,
+     .off = RUN(p.allow_asymmetric),
+     .help = "accept a matrix with tau_ij != tau_ji"},
+    {.name = "initial",
+     .kind = CLI_INPUT,
+     .off = RUN(initial_path),
+     .metavar = "FILE.csv",
+     .help = "initial state, one agent per line: x,y or x,y,vx,vy"},
+    {.name = "box",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_BOX,
+     .off = RUN(p.box),
+     .metavar = "L",
+     .help = "initial positions uniform in [0,L]^2 at rest"},
+    {.name = "history",
+     .kind = CLI_CHOICE,
+     .off = RUN(p.history),
+     .metavar = "KIND",
+     .choices = history_names,
+     .choice_values = history_values,
+     .help = "t < 0: constant (r(0)) or linear (r(0) + t v(0))"},
+    {.name = "seed",
+     .kind = CLI_U64,
+     .off = RUN(p.seed),
+     .metavar = "K",
+     .help = "initial-condition seed"},
+    {.name = "delay-seed",
+     .kind = CLI_U64,
+     .off = RUN(p.delay_seed),
+     .metavar = "K",
+     .help = "delay seed"},
+};
+const cli_group cli_group_model = {"model", model_opts, CLI_COUNT(model_opts)};
+
+static const cli_option integrator_opts[] = {
+    {.name = "dt",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_DT,
+     .off = RUN(p.dt),
+     .metavar = "H",
+     .help = "step"},
+    {.name = "t-end",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_T_END,
+     .off = RUN(t_end),
+     .metavar = "T",
+     .help = "final time"},
+};
+const cli_group cli_group_integrator = {"numerics", integrator_opts, CLI_COUNT(integrator_opts)};
+
+static const cli_option parallel_opts[] = {
+    {.name = "threads",
+     .kind = CLI_INT,
+     .range = CLI_R_THREADS,
+     .off = RUN(p.threads),
+     .given = CLI_GIVEN(cli_run_opts, threads_given),
+     .metavar = "K",
+     .help = "OpenMP threads inside the run (0 = all)"},
+    {.name = "max-memory",
+     .kind = CLI_MEMORY,
+     .range = CLI_R_MAX_MEMORY,
+     .off = RUN(p.max_memory),
+     .given = CLI_GIVEN(cli_run_opts, max_memory_given),
+     .metavar = "GB",
+     .def = "physical memory",
+     .help = "refuse runs estimated above this"},
+};
+const cli_group cli_group_parallel = {"numerics", parallel_opts, CLI_COUNT(parallel_opts)};
+
+static const cli_option window_opts[] = {
+    {.name = "window",
+     .kind = CLI_PAIR,
+     .range = CLI_R_WINDOW,
+     .off = RUN(p.window_t1),
+     .off2 = RUN(p.window_t2),
+     .given = CLI_GIVEN(cli_run_opts, window_given),
+     .metavar = "T1:T2",
+     .def = "last 20% of the run",
+     .help = "averaging window of <dr>"},
+    {.name = "ring-fraction",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_RING_FRACTION,
+     .off = RUN(cp.ring_fraction),
+     .metavar = "F",
+     .help = "ring if <dr> >= F/sqrt(a), F > 0"},
+    {.name = "speed-tol",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_SPEED_TOL,
+     .off = RUN(cp.speed_tol),
+     .metavar = "V",
+     .help = "speeds below V count as rest, V >= 0"},
+    {.name = "alignment",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_ALIGNMENT,
+     .off = RUN(cp.alignment),
+     .metavar = "X",
+     .help = "translating if |<V>|/<|V|> >= X, X in [0, 1]"},
+};
+const cli_group cli_group_window = {"diagnostics", window_opts, CLI_COUNT(window_opts)};
+
+static const cli_option output_opts[] = {
+    {.name = "output",
+     .kind = CLI_OUTPUT,
+     .off = RUN(output),
+     .metavar = "FILE.h5",
+     .ext = ".h5",
+     .help = "H5MD trajectory (positions, velocities, observables)"},
+    {.name = "every",
+     .kind = CLI_SIZE,
+     .range = CLI_GE(1),
+     .off = RUN(every),
+     .metavar = "K",
+     .help = "write a frame every K steps"},
+    {.name = "final",
+     .kind = CLI_OUTPUT,
+     .off = RUN(final_path),
+     .metavar = "FILE.csv",
+     .help = "final state x,y,vx,vy per agent (%.17g)"},
+    {.name = "json",
+     .kind = CLI_FLAG,
+     .off = RUN(json),
+     .help = "one JSON object with the results on stdout"},
+    {.name = "plot",
+     .kind = CLI_OUTPUT,
+     .off = RUN(plot),
+     .metavar = "FILE",
+     .ext = ".png .svg .pdf",
+     .help = "final positions, velocity arrows, last snapshots"},
+    {.name = "quiet",
+     .letter = 'q',
+     .kind = CLI_FLAG,
+     .off = RUN(quiet),
+     .help = "no progress on stderr"},
+};
+const cli_group cli_group_output = {"output", output_opts, CLI_COUNT(output_opts)};
+
+/* ---------------------------------------------------------------- the registry */
+
+/* Temporary: sweep and merge parse their own options (getopt, cli/cmd_sweep.c and
+ * cli/cmd_merge.c); registered here without uses until they are converted, when each
+ * descriptor moves to its cmd_*.c. */
+const cli_command cli_cmd_sweep = {
+    .name = "sweep",
+    .summary = "Monte Carlo over parameters x delay realisations (Fig. 2)",
+    .run = cmd_sweep,
+};
+const cli_command cli_cmd_merge = {
+    .name = "merge",
+    .summary = "join the results files of a sweep's shards",
+    .usage = "FILE.h5 FILE.h5 ... --output FILE.h5",
+    .run = cmd_merge,
+};
+
+/* Every command once, in the order of `delayswarm --help`; add yours here (and to options.h). */
+const cli_command *const cli_commands[] = {
+    &cli_cmd_simulate,      &cli_cmd_sweep,     &cli_cmd_merge,       &cli_cmd_continue,
+    &cli_cmd_paper,         &cli_cmd_meanfield, &cli_cmd_bifurcation, &cli_cmd_stability,
+    &cli_cmd_stability_map, &cli_cmd_movie,     &cli_cmd_attractors,  NULL};
+
+/* Temporary: the entry points of the descriptors whose cmd_*.c does not set .run yet (one line
+ * each, `.run = cmd_NAME,`, then this table goes). */
+static const struct {
+    const cli_command *cmd;
+    int (*run)(int argc, char **argv);
+} pending_runs[] = {
+    {&cli_cmd_simulate, cmd_simulate},           {&cli_cmd_continue, cmd_continue},
+    {&cli_cmd_attractors, cmd_attractors},       {&cli_cmd_paper, cmd_paper},
+    {&cli_cmd_meanfield, cmd_meanfield},         {&cli_cmd_stability, cmd_stability},
+    {&cli_cmd_stability_map, cmd_stability_map},
+};
+
+const cli_command *cli_command_find(const char *name) {
+    for (const cli_command *const *c = cli_commands; name && *c; c++)
+        if (!strcmp((*c)->name, name))
+            return *c;
+    return NULL;
+}
+
+int (*cli_command_run(const cli_command *cmd))(int argc, char **argv) {
+    if (cmd->run)
+        return cmd->run;
+    for (size_t q = 0; q < CLI_COUNT(pending_runs); q++)
+        if (pending_runs[q].cmd == cmd)
+            return pending_runs[q].run;
+    return NULL;
+}
+
+/* ---------------------------------------------------------------- parameter ids */
+
+const char *cli_param_option(ds_param_id id) {
+    static const char *const names[DS_PARAM_COUNT] = {
+        [DS_PARAM_N] = "--agents",
+        [DS_PARAM_A] = "--coupling",
+        [DS_PARAM_DT] = "--dt",
+        [DS_PARAM_BOX] = "--box",
+        [DS_PARAM_THREADS] = "--threads",
+        [DS_PARAM_DELAY_KIND] = "--delays",
+        [DS_PARAM_MU] = "--mu",
+        [DS_PARAM_SIGMA] = "--sigma",
+        [DS_PARAM_DELAY_MIN] = "--delay-min",
+        [DS_PARAM_DELAY_MAX] = "--delay-max",
+        [DS_PARAM_DELAY_MATRIX] = "--delays",
+        [DS_PARAM_INITIAL] = "--initial",
+        [DS_PARAM_HISTORY] = "--history",
+        [DS_PARAM_WINDOW] = "--window",
+        [DS_PARAM_T_END] = "--t-end",
+    };
+    return (unsigned)id < DS_PARAM_COUNT ? names[id] : NULL;
+}
+
+int cli_check_params(const ds_params *p, double t_end, const cli_param_rename *rename) {
+    char msg[512];
+    ds_param_id id = DS_PARAM_NONE;
+    ds_status st = t_end < 0.0 ? ds_params_check_field(p, &id, msg, sizeof msg)
+                               : ds_params_check_run(p, t_end, &id, msg, sizeof msg);
+    if (st == DS_OK)
+        return 0;
+    const char *opt = cli_param_option(id);
+    for (const cli_param_rename *r = rename; r && r->option; r++)
+        if (r->id == id)
+            opt = r->option;
+    if (!opt)
+        return cli_usage_error(NULL, "%s: %s", ds_param_name(id), msg);
+    return cli_usage_error(opt, "%s", msg);
+}
