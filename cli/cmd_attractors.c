@@ -80,6 +80,7 @@ static const cli_use attractors_uses[] = {
 };
 
 const cli_command cli_cmd_attractors = {
+    .run = cmd_attractors,
     .name = "attractors",
     .summary = "Fig. 1: search delay seeds for the rotating and ring states",
     .description =

@@ -83,6 +83,7 @@ static const cli_use continue_uses[] = {
 };
 
 const cli_command cli_cmd_continue = {
+    .run = cmd_continue,
     .name = "continue",
     .summary = "continuation in sigma from near the rotating / ring state",
     .description =

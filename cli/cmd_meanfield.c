@@ -57,6 +57,7 @@ static const cli_use mf_uses[] = {
 };
 
 const cli_command cli_cmd_meanfield = {
+    .run = cmd_meanfield,
     .name = "meanfield",
     .summary = "integrate the mean-field DDE of the centre of mass",
     .description =

@@ -59,6 +59,7 @@ static const cli_group paper_group = {"report", paper_opts, CLI_COUNT(paper_opts
 static const cli_use paper_uses[] = {{&paper_group, NULL}, {&cli_group_output, "quiet"}};
 
 const cli_command cli_cmd_paper = {
+    .run = cmd_paper,
     .name = "paper",
     .summary = "every figure of the paper and a report page, in one command",
     .usage = "[--out DIR] [--quick | --full]",

@@ -50,6 +50,7 @@ static const cli_use simulate_uses[] = {
 };
 
 const cli_command cli_cmd_simulate = {
+    .run = cmd_simulate,
     .name = "simulate",
     .summary = "integrate the swarm DDE, Eq. (1), and report its state",
     .description =

@@ -39,6 +39,7 @@ static const cli_use stability_uses[] = {
 };
 
 const cli_command cli_cmd_stability = {
+    .run = cmd_stability,
     .name = "stability",
     .summary = "rightmost roots of the characteristic equation",
     .description =
@@ -191,6 +192,7 @@ static const cli_use map_uses[] = {
 };
 
 const cli_command cli_cmd_stability_map = {
+    .run = cmd_stability_map,
     .name = "stability-map",
     .summary = "unstable-root counts over an (a, mu) grid",
     .usage = "--sigma S -a A0:A1:n --mu M0:M1:m [options]",

@@ -23,7 +23,6 @@ typedef struct movie_options {
     size_t npanels;
     double t_end;
     int t_end_given;
-    const char *model_option; /* first model option given, to refuse it with --from */
     char
         *files[MOVIE_MAX_PANELS]; /* --from and argument files, malloc'ed; nfiles > 0: from files */
     size_t nfiles;

@@ -268,10 +268,7 @@ int cli_command_foreach(const cli_command *cmd, cli_option_fn fn, void *ctx);
 extern const cli_command *const cli_commands[];
 /* The registered command of this name, or NULL. */
 const cli_command *cli_command_find(const char *name);
-/* The entry point of a registered command: cmd->run, or (temporary, for the descriptors whose
- * cmd_*.c does not set .run yet: simulate, continue, attractors, paper, meanfield, stability,
- * stability-map) the cmd_* function of commands.h bound to it in options_tables.c. Never NULL for a
- * command of cli_commands. */
+/* The entry point of a registered command (cmd->run; every command of cli_commands sets it). */
 int (*cli_command_run(const cli_command *cmd))(int argc, char **argv);
 /* cli_command_foreach over every command of cli_commands. */
 int cli_foreach_option(cli_option_fn fn, void *ctx);

@@ -229,18 +229,6 @@ const cli_command *const cli_commands[] = {
     &cli_cmd_paper,         &cli_cmd_meanfield, &cli_cmd_bifurcation, &cli_cmd_stability,
     &cli_cmd_stability_map, &cli_cmd_movie,     &cli_cmd_attractors,  NULL};
 
-/* Temporary: the entry points of the descriptors whose cmd_*.c does not set .run yet (one line
- * each, `.run = cmd_NAME,`, then this table goes). */
-static const struct {
-    const cli_command *cmd;
-    int (*run)(int argc, char **argv);
-} pending_runs[] = {
-    {&cli_cmd_simulate, cmd_simulate},           {&cli_cmd_continue, cmd_continue},
-    {&cli_cmd_attractors, cmd_attractors},       {&cli_cmd_paper, cmd_paper},
-    {&cli_cmd_meanfield, cmd_meanfield},         {&cli_cmd_stability, cmd_stability},
-    {&cli_cmd_stability_map, cmd_stability_map},
-};
-
 const cli_command *cli_command_find(const char *name) {
     for (const cli_command *const *c = cli_commands; name && *c; c++)
         if (!strcmp((*c)->name, name))
@@ -249,12 +237,7 @@ const cli_command *cli_command_find(const char *name) {
 }
 
 int (*cli_command_run(const cli_command *cmd))(int argc, char **argv) {
-    if (cmd->run)
-        return cmd->run;
-    for (size_t q = 0; q < CLI_COUNT(pending_runs); q++)
-        if (pending_runs[q].cmd == cmd)
-            return pending_runs[q].run;
-    return NULL;
+    return cmd->run;
 }
 
 /* ---------------------------------------------------------------- parameter ids */
