@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 typedef struct {
     const char *r0, *v0, *csv;
@@ -215,11 +216,11 @@ static int mf_commit(mf_staged *sf, size_t n, const char *plot, int ok) {
         }
     for (size_t q = 0; q < n; q++) {
         if (sf[q].tmp && (q >= done || rc))
-            remove(q < done ? sf[q].path : sf[q].tmp);
+            unlink(q < done ? sf[q].path : sf[q].tmp);
         free(sf[q].tmp);
     }
     if (rc && plot)
-        remove(plot);
+        unlink(plot);
     return rc;
 }
 

@@ -205,7 +205,7 @@ static void run_sweep(paper *pp, size_t k) {
     if (pp->v.steps[k].rc == DS_EXIT_USAGE && !cli_interrupted()) {
         if (!pp->quiet)
             fprintf(stderr, "paper: the journal cannot be resumed; removed, the sweep restarts\n");
-        remove(journal);
+        unlink(journal);
         ps->argv[force] = "--force";
         run_step(pp, k);
     }
@@ -244,7 +244,7 @@ static int write_page(paper *pp) {
         return cli_runtime_error("--out: cannot write '%s': %s", tmp, strerror(errno));
     int bad = report_html_write(f, &pp->v) != 0;
     if (fclose(f) != 0 || bad || cli_interrupted() || rename(tmp, final) != 0) {
-        remove(tmp);
+        unlink(tmp);
         return cli_interrupted()
                    ? cli_runtime_error("paper: interrupted; no index.html was written")
                    : cli_runtime_error("--out: cannot write '%s'", final);

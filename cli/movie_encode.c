@@ -269,7 +269,7 @@ cleanup:
     if (ff.pid > 0)
         cli_child_wait(&ff, 1);
     if (tmp && rc)
-        remove(tmp);
+        unlink(tmp);
     if (log)
         fclose(log);
     free(tmp);

@@ -124,7 +124,7 @@ int cli_check_writable(const char *option, const char *path) {
         rc = cli_usage_error(option, "cannot write '%s': %s", path, strerror(errno));
     else {
         fclose(f);
-        remove(probe);
+        unlink(probe);
     }
     free(probe);
     return rc;

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <unistd.h>
 
 int cli_getopt_error(char *const argv[], int c, const char *command) {
     if (c == ':')
@@ -318,7 +319,7 @@ int cli_atomic_close(FILE *f, const char *option, const char *path, char *tmp, i
         ok = 0;
     }
     if (!ok)
-        remove(tmp);
+        unlink(tmp);
     free(tmp);
     return rc;
 }

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 static int file_exists(const char *path) {
     struct stat sb;
@@ -166,7 +167,7 @@ ds_status ds_sweep_finish(ds_sweep *sw) {
         return DS_ERR_STATE;
     int bad = fclose(sw->journal) != 0;
     sw->journal = NULL;
-    if (bad || remove(sw->journal_path) != 0)
+    if (bad || unlink(sw->journal_path) != 0)
         return DS_ERR_IO;
     return DS_OK;
 }
@@ -233,7 +234,7 @@ static ds_status write_atomic(const char *path, int (*fn)(FILE *, const void *),
     if (ok && rename(tmp, path) != 0)
         ok = 0;
     if (!ok)
-        remove(tmp);
+        unlink(tmp);
     free(tmp);
     return ok ? DS_OK : DS_ERR_IO;
 }

@@ -248,7 +248,7 @@ ds_status ds__journal_create(ds_sweep *sw, char *msg, size_t len) {
         err = errno;
     }
     if (!ok) {
-        remove(tmp);
+        unlink(tmp);
         snprintf(msg, len, "cannot write the journal '%s': %s", path, strerror(err));
         free(tmp);
         return DS_ERR_IO;

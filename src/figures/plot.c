@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 /* cmap0 slots: 0 is PLplot's background, 1 the colour PLplot draws boxes and labels in, and
  * DRAW is rewritten before every coloured primitive. */
@@ -330,7 +331,7 @@ ds_status ds__fig_close(ds__fig *fig, int keep) {
         if (keep)
             st = ds__commit(fig->tmp, fig->path, st);
         else
-            (void)remove(fig->tmp);
+            (void)unlink(fig->tmp);
     }
     free(fig->path);
     free(fig->tmp);

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 char *ds__tmp_name(const char *path) {
     if (!path || !*path)
@@ -25,6 +26,6 @@ ds_status ds__commit(const char *tmp, const char *path, ds_status st) {
     if (st == DS_OK && rename(tmp, path) != 0)
         st = DS_ERR_IO;
     if (st != DS_OK)
-        (void)remove(tmp);
+        (void)unlink(tmp);
     return st;
 }

@@ -15,8 +15,9 @@ char *ds__tmp_name(const char *path);
 
 /* Finishes an output written and closed under tmp: with st == DS_OK renames tmp to path
  * (DS_ERR_IO if the rename fails, for example across file systems); otherwise, or if the
- * rename failed, removes tmp. Returns the final status (st unless the rename failed). Does not
- * free tmp. A NULL tmp (never created) returns st. */
+ * rename failed, unlinks tmp (unlink, not remove: a directory of that name is never deleted).
+ * Returns the final status (st unless the rename failed). Does not free tmp. A NULL tmp (never
+ * created) returns st. */
 ds_status ds__commit(const char *tmp, const char *path, ds_status st);
 
 #endif /* DS_ATOMIC_H */

@@ -273,7 +273,7 @@ cleanup:
     if (st.f)
         fclose(st.f);
     if (rc != DS_OK && tmp)
-        remove(tmp);
+        unlink(tmp);
     free(tmp);
     return rc;
 }

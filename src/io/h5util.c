@@ -34,7 +34,7 @@ hid_t ds__h5_create_tmp(const char *tmp, ds_status *st) {
         *st = DS_ERR_EXTERNAL;
     else if ((file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl)) < 0) {
         *st = DS_ERR_IO;
-        remove(tmp); /* in case the failure came after the file was made */
+        unlink(tmp); /* in case the failure came after the file was made */
     } else
         *st = DS_OK;
     if (fapl >= 0)
@@ -77,7 +77,7 @@ ds_status ds__h5_finish_tmp(hid_t *file, const char *tmp, const char *path, int 
     if (keep && st == DS_OK && rename(tmp, path) != 0)
         st = DS_ERR_IO;
     if (!keep || st != DS_OK)
-        remove(tmp);
+        unlink(tmp);
     return st;
 }
 

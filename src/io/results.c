@@ -257,7 +257,7 @@ ds_status ds__results_write_params(const char *path, const ds_run_record *runs, 
     if (st == DS_OK && rename(tmp, path) != 0)
         st = DS_ERR_IO;
     if (st != DS_OK)
-        remove(tmp);
+        unlink(tmp);
 cleanup:
     ds__h5_quiet_end(&q);
     free(tmp);
