@@ -17,7 +17,6 @@ ds_delay_dist ds__gauss(double mu, double sigma, double lower, double upper);
  * scale and truncation (used by Newton on the Hopf equations). */
 double _Complex ds__laplace_dmu(const ds_delay_dist *d, double _Complex lambda);
 
-
 /* Second raw moment E[tau^2] = variance + mean^2. */
 double ds__moment2(const ds_delay_dist *d);
 
