@@ -49,12 +49,23 @@ static const cli_option mf_opts[] = {
      .help = "R(t) and R'(t): t,x,y,vx,vy"},
 };
 static const cli_group mf_group = {"mean field", mf_opts, CLI_COUNT(mf_opts)};
+/* The output group's --plot describes simulate's figure; this one says what meanfield draws. */
+static const cli_option mf_plot_opt[] = {
+    {.name = "plot",
+     .kind = CLI_OUTPUT,
+     .off = offsetof(cli_run_opts, plot),
+     .metavar = "FILE",
+     .ext = ".png .svg .pdf",
+     .help = "R(t) in the plane and |R'(t)| against t"},
+};
+static const cli_group mf_plot_group = {"output", mf_plot_opt, CLI_COUNT(mf_plot_opt)};
 static const cli_use mf_uses[] = {
     {&cli_group_model, "coupling,mu,sigma,delay-min,delay-max,history"},
     {&cli_group_integrator, NULL},
     {&cli_group_window, "window"},
     {&mf_group, NULL},
-    {&cli_group_output, "output,every,json,plot"},
+    {&cli_group_output, "output,every,json"},
+    {&mf_plot_group, NULL},
 };
 
 const cli_command cli_cmd_meanfield = {
@@ -103,7 +114,7 @@ static int mf_parse(int argc, char **argv, mf_job *job) {
     mf_own own = {.swirl = 0.01}; /* off the line of r0 and v0, so that a rotation can develop */
     cli_run_opts_default(&o);
     o.every = 1;
-    void *bases[] = {&o, &o, &o, &own, &o};
+    void *bases[] = {&o, &o, &o, &own, &o, &o};
     int rc = cli_parse(&cli_cmd_meanfield, bases, argc, argv, NULL);
     if (rc)
         return rc;

@@ -184,10 +184,20 @@ static const cli_option map_opts[] = {
      .help = "sigma,a,mu,unstable_roots,max_re per cell (stdout without --csv and --plot)"},
 };
 static const cli_group map_group = {"grid", map_opts, CLI_COUNT(map_opts)};
+/* The output group's --plot describes simulate's figure; this one says what the map draws. */
+static const cli_option map_plot_opt[] = {
+    {.name = "plot",
+     .kind = CLI_OUTPUT,
+     .off = offsetof(cli_run_opts, plot),
+     .metavar = "FILE",
+     .ext = ".png .svg .pdf",
+     .help = "the counts as a map with the Hopf and pitchfork curves"},
+};
+static const cli_group map_plot_group = {"output", map_plot_opt, CLI_COUNT(map_plot_opt)};
 static const cli_use map_uses[] = {
     {&cli_group_model, "sigma,delay-min,delay-max"},
     {&map_group, NULL},
-    {&cli_group_output, "plot"},
+    {&map_plot_group, NULL},
     {&cli_group_parallel, "threads"},
 };
 
