@@ -163,15 +163,8 @@ ds_status ds_params_check(const ds_params *p, char *msg, size_t len) {
     return st;
 }
 
-ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
-    ds_param_id dummy;
-    if (!field)
-        field = &dummy;
-    *field = DS_PARAM_NONE;
-    if (msg && len)
-        msg[0] = '\0';
-    if (!p)
-        return fail(field, msg, len, DS_PARAM_NONE, "no parameters given%.0f", 0.0);
+/* The scalars: n, a, dt, box, threads. */
+static ds_status check_scalars(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     if (p->n < 2)
         return fail(field, msg, len, DS_PARAM_N, "at least 2 agents are needed, got %.0f",
                     (double)p->n);
@@ -189,6 +182,11 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
     if (p->threads < 0 || p->threads > DS_MAX_THREADS)
         return fail(field, msg, len, DS_PARAM_THREADS, "must be between 0 and 1024, got %g",
                     (double)p->threads);
+    return DS_OK;
+}
+
+/* The delay law, or the explicit matrix. */
+static ds_status check_delays(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     const ds_delay_dist *d = &p->delay;
     if (d->kind != DS_DELAY_FIXED && d->kind != DS_DELAY_TRUNC_GAUSS && d->kind != DS_DELAY_MATRIX)
         return fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown distribution kind %g",
@@ -232,6 +230,11 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
                                 t);
             }
     }
+    return DS_OK;
+}
+
+/* The initial state, the history before t = 0 and the averaging window. */
+static ds_status check_start(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     if (p->initial)
         for (size_t q = 0; q < 4 * p->n; q++)
             if (!isfinite(p->initial[q]))
@@ -248,8 +251,12 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
         (w1 && (!isfinite(p->window_t2) || p->window_t1 > p->window_t2)))
         return fail(field, msg, len, DS_PARAM_WINDOW,
                     "needs 0 <= t1 <= t2 (or both negative), got t1 = %g", p->window_t1);
-    /* The history ring holds the largest delay in steps. Blamed on the delay when it would be
-     * too long even at the default step 0.01 (--mu 1e19), on the step otherwise (--dt 1e-12). */
+    return DS_OK;
+}
+
+/* The history ring holds the largest delay in steps. Blamed on the delay when it would be too
+ * long even at the default step 0.01 (--mu 1e19), on the step otherwise (--dt 1e-12). */
+static ds_status check_ring(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     double tmax = tau_bound(p);
     if (tmax / p->dt > 1e9) {
         if (tmax / 0.01 <= 1e9)
@@ -264,6 +271,25 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
                     "the largest delay %g would need more than 1e9 history steps", tmax);
     }
     return DS_OK;
+}
+
+ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
+    ds_param_id dummy;
+    if (!field)
+        field = &dummy;
+    *field = DS_PARAM_NONE;
+    if (msg && len)
+        msg[0] = '\0';
+    if (!p)
+        return fail(field, msg, len, DS_PARAM_NONE, "no parameters given%.0f", 0.0);
+    ds_status st = check_scalars(p, field, msg, len);
+    if (st == DS_OK)
+        st = check_delays(p, field, msg, len);
+    if (st == DS_OK)
+        st = check_start(p, field, msg, len);
+    if (st == DS_OK)
+        st = check_ring(p, field, msg, len);
+    return st;
 }
 
 ds_status ds_params_check_run(const ds_params *p, double t_end, ds_param_id *field, char *msg,
@@ -425,61 +451,15 @@ static void fill_history(ds_swarm *s, const ds_params *p) {
     }
 }
 
-ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
-    ds_status st = DS_ERR_INVALID;
-    ds_swarm *s = NULL;
-    double *rowsum = NULL;
-    if (!out)
-        return DS_ERR_INVALID;
-    *out = NULL;
-    if (ds_params_check(p, NULL, 0) != DS_OK)
-        goto cleanup;
-    size_t limit = p->max_memory ? p->max_memory : physical_memory();
-    size_t need = ds_params_memory_estimate(p);
-    if (need > limit || need == SIZE_MAX) { /* SIZE_MAX: saturated, not a real size */
-        st = DS_ERR_TOO_BIG;
-        goto cleanup;
-    }
-    st = DS_ERR_NOMEM;
-    s = calloc(1, sizeof *s);
-    if (!s)
-        goto cleanup;
-    const size_t n = p->n;
-    s->p = *p;
-    s->p.delay_matrix = NULL;
-    s->p.initial = NULL;
-    s->p.history_fn = NULL;
-    s->p.history_ctx = NULL;
-    s->n = n;
-    s->a_n = p->a / (double)n;
-    s->a_self = p->a * (double)(n - 1) / (double)n;
-    if (p->delay.kind == DS_DELAY_MATRIX) {
-        s->delay_matrix = malloc(n * n * sizeof *s->delay_matrix);
-        if (!s->delay_matrix)
-            goto cleanup;
-        memcpy(s->delay_matrix, p->delay_matrix, n * n * sizeof *s->delay_matrix);
-        for (size_t i = 0; i < n; i++)
-            s->delay_matrix[i * n + i] = 0.0;
-    }
-    int symmetric = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
-    tau_ctx tc = {.p = p, .matrix = s->delay_matrix};
-    rowsum = malloc(n * sizeof *rowsum);
-    if (!rowsum)
-        goto cleanup;
-    if ((st = ds__pairs_init(&s->pairs, n, p->dt, symmetric, tau_of, &tc, rowsum)) != DS_OK)
-        goto cleanup;
-    s->block_k = UINT64_MAX;
-    const size_t L = s->pairs.L;
-    /* The ring's n * 4L doubles: the estimate bounded it already, checked here so that no
-     * limit (max_memory = SIZE_MAX) lets the size wrap. */
+/* The ring of n * 4L doubles (8 of slack: the AVX-512 kernel's masked loads span past the last
+ * agent's ring; the masked lanes are never read, but a checker may count the whole vector) and
+ * the per-agent state and scratch arrays. The ring's size is checked here too, so that no limit
+ * (max_memory = SIZE_MAX) lets it wrap. */
+static ds_status alloc_state(ds_swarm *s) {
+    const size_t n = s->n, L = s->pairs.L;
     size_t ring;
-    if (__builtin_mul_overflow(n, 4 * L, &ring) || ring > (SIZE_MAX - 64) / sizeof(double)) {
-        st = DS_ERR_TOO_BIG;
-        goto cleanup;
-    }
-    st = DS_ERR_NOMEM;
-    /* 8 doubles of slack: the AVX-512 kernel's masked loads span past the last agent's ring
-     * (the masked lanes are never read, but a checker may count the whole vector). */
+    if (__builtin_mul_overflow(n, 4 * L, &ring) || ring > (SIZE_MAX - 64) / sizeof(double))
+        return DS_ERR_TOO_BIG;
     s->hist = calloc(n * 4 * L + 8, sizeof *s->hist);
     s->r = malloc(n * 2 * sizeof *s->r);
     s->v = malloc(n * 2 * sizeof *s->v);
@@ -489,26 +469,31 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     s->vp = malloc(n * 2 * sizeof *s->vp);
     s->Dp = malloc(n * 2 * sizeof *s->Dp);
     if (!s->hist || !s->r || !s->v || !s->D || !s->acc || !s->rp || !s->vp || !s->Dp)
-        goto cleanup;
+        return DS_ERR_NOMEM;
+    return DS_OK;
+}
 
-    /* Sample mean of the delays: one partial sum per row, then the rows added in order, so the
-     * bits do not depend on threads. Symmetric delays need each unordered pair once, and
-     * ds__pairs_init summed those rows while sampling; asymmetric ones come from the matrix. */
+/* Sample mean of the delays: one partial sum per row, then the rows added in order, so the bits
+ * do not depend on threads. Symmetric delays need each unordered pair once, and ds__pairs_init
+ * summed those rows while sampling; asymmetric ones come from the matrix. */
+static double delay_mean(const tau_ctx *tc, size_t n, int symmetric, double *rowsum) {
     if (!symmetric)
         for (size_t j = 0; j < n; j++) {
             double r = 0.0;
             for (size_t i = 0; i < n; i++)
                 if (i != j)
-                    r += tau_of(&tc, i, j);
+                    r += tau_of(tc, i, j);
             rowsum[j] = r;
         }
     double sum = 0.0;
     for (size_t j = 0; j < n; j++)
         sum += rowsum[j];
-    s->delay_mean =
-        sum / (symmetric ? 0.5 * (double)n * (double)(n - 1) : (double)n * (double)(n - 1));
+    return sum / (symmetric ? 0.5 * (double)n * (double)(n - 1) : (double)n * (double)(n - 1));
+}
 
-    for (size_t i = 0; i < n; i++) {
+/* r(0), v(0): the given initial state, or uniform in the box at rest from the seed. */
+static void initial_state(ds_swarm *s, const ds_params *p) {
+    for (size_t i = 0; i < s->n; i++) {
         if (p->initial) {
             s->r[2 * i] = p->initial[4 * i];
             s->r[2 * i + 1] = p->initial[4 * i + 1];
@@ -523,6 +508,55 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
             s->v[2 * i] = s->v[2 * i + 1] = 0.0;
         }
     }
+}
+
+/* The resolved copy of the parameters (no borrowed pointers kept) and the explicit matrix. */
+static ds_status copy_params(ds_swarm *s, const ds_params *p) {
+    const size_t n = p->n;
+    s->p = *p;
+    s->p.delay_matrix = NULL;
+    s->p.initial = NULL;
+    s->p.history_fn = NULL;
+    s->p.history_ctx = NULL;
+    s->n = n;
+    s->a_n = p->a / (double)n;
+    s->a_self = p->a * (double)(n - 1) / (double)n;
+    s->block_k = UINT64_MAX;
+    if (p->delay.kind != DS_DELAY_MATRIX)
+        return DS_OK;
+    s->delay_matrix = malloc(n * n * sizeof *s->delay_matrix);
+    if (!s->delay_matrix)
+        return DS_ERR_NOMEM;
+    memcpy(s->delay_matrix, p->delay_matrix, n * n * sizeof *s->delay_matrix);
+    for (size_t i = 0; i < n; i++)
+        s->delay_matrix[i * n + i] = 0.0;
+    return DS_OK;
+}
+
+ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
+    ds_swarm *s = NULL;
+    double *rowsum = NULL;
+    if (!out)
+        return DS_ERR_INVALID;
+    *out = NULL;
+    if (ds_params_check(p, NULL, 0) != DS_OK)
+        return DS_ERR_INVALID;
+    size_t limit = p->max_memory ? p->max_memory : physical_memory();
+    size_t need = ds_params_memory_estimate(p);
+    if (need > limit || need == SIZE_MAX) /* SIZE_MAX: saturated, not a real size */
+        return DS_ERR_TOO_BIG;
+    ds_status st = DS_ERR_NOMEM;
+    s = calloc(1, sizeof *s);
+    rowsum = malloc(p->n * sizeof *rowsum);
+    if (!s || !rowsum || (st = copy_params(s, p)) != DS_OK)
+        goto cleanup;
+    int symmetric = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
+    tau_ctx tc = {.p = p, .matrix = s->delay_matrix};
+    if ((st = ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, &tc, rowsum)) != DS_OK ||
+        (st = alloc_state(s)) != DS_OK)
+        goto cleanup;
+    s->delay_mean = delay_mean(&tc, p->n, symmetric, rowsum);
+    initial_state(s, p);
     fill_history(s, p);
     ds__pairsum(&s->pairs, s->hist, 0, s->D, p->threads);
     if (p->window_t1 >= 0.0)
@@ -530,7 +564,6 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     window_update(s);
     *out = s;
     s = NULL;
-    st = DS_OK;
 cleanup:
     free(rowsum);
     ds_swarm_free(s);
