@@ -2,91 +2,78 @@
  * cmd_merge.c - `delayswarm merge`: joins the results files of the shards of one sweep
  * (ds_sweep_merge). Files of another sweep are refused naming the first differing parameter, a
  * run present twice naming both files, and a missing run is reported (the result is partial).
+ * The shards are the positional arguments; cli_parse refuses an output that is one of them, the
+ * other output, or a temporary of either. The inputs may repeat: that is refused by the library
+ * as a duplicated run, naming it.
  */
 #include "commands.h"
-#include "paths.h"
+#include "options.h"
 #include "util.h"
 
-#include <getopt.h>
 #include <inttypes.h>
+#include <stddef.h>
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
-static void merge_help(void) {
-    printf("usage: delayswarm merge SHARD.h5... --output FILE.h5 [--csv FILE]\n\n"
-           "Joins the results files of the shards of one sweep (the same resolved parameters).\n"
-           "  -o, --output FILE.h5   the merged results file (written to FILE.h5.tmp, renamed)\n"
-           "      --csv FILE         one row per run, as sweep --csv writes it\n");
-}
+typedef struct {
+    const char *output, *csv;
+} merge_opts;
 
-/* The inputs may repeat (that is refused as a duplicated run); no output may be an input or
- * the other output, temporary names included. */
-static int check_merge_paths(char **inputs, int ninputs, const char *output, const char *csv) {
-    size_t n = (size_t)ninputs + 4, k = 0;
-    cli_path *paths = calloc(n, sizeof *paths);
-    char *otmp = malloc(strlen(output) + 8), *ctmp = csv ? malloc(strlen(csv) + 8) : NULL;
-    int rc;
-    if (!paths || !otmp || (csv && !ctmp)) {
-        rc = cli_runtime_error("out of memory");
-        goto cleanup;
-    }
-    sprintf(otmp, "%s.tmp", output);
-    if (csv)
-        sprintf(ctmp, "%s.tmp", csv);
-    paths[k++] = (cli_path){"--csv", csv, 0};
-    paths[k++] = (cli_path){"--csv", ctmp, 0};
-    paths[k++] = (cli_path){"--output", output, 0};
-    paths[k++] = (cli_path){"--output", otmp, 0};
-    for (int q = 0; q < ninputs; q++)
-        paths[k++] = (cli_path){"input file", inputs[q], 1};
-    rc = cli_check_paths(paths, k);
-cleanup:
-    free(paths);
-    free(otmp);
-    free(ctmp);
-    return rc;
-}
+static const cli_option merge_opt_table[] = {
+    {.name = "output",
+     .letter = 'o',
+     .kind = CLI_OUTPUT,
+     .off = offsetof(merge_opts, output),
+     .metavar = "FILE.h5",
+     .ext = ".h5",
+     .def = "",
+     .help = "the merged results file, required (written to FILE.h5.tmp,\n"
+             "then renamed)"},
+    {.name = "csv",
+     .kind = CLI_OUTPUT,
+     .off = offsetof(merge_opts, csv),
+     .metavar = "FILE",
+     .help = "one row per run, as sweep --csv writes it"},
+};
+static const cli_group merge_group = {"output", merge_opt_table, CLI_COUNT(merge_opt_table)};
+static const cli_use merge_uses[] = {{&merge_group, NULL}};
+
+const cli_command cli_cmd_merge = {
+    .name = "merge",
+    .summary = "join the results files of a sweep's shards",
+    .usage = "SHARD.h5... --output FILE.h5 [--csv FILE]",
+    .description = "Joins the results files of the shards of one sweep (sweep --shard k/K, the "
+                   "same\nresolved parameters). A file of another sweep is refused naming the "
+                   "first\ndiffering parameter, a run present twice naming both files; missing "
+                   "runs give a\npartial result (exit 0, one line says how many are present).",
+    .uses = merge_uses,
+    .nuses = CLI_COUNT(merge_uses),
+    .epilog = "exit codes: 0 success (a partial result too), 1 run-time failure (I/O), 2 bad "
+              "usage or input\n(a file of another sweep or not a results file, a duplicated run)",
+    .args_role = "input file",
+    .run = cmd_merge,
+};
 
 int cmd_merge(int argc, char **argv) {
-    const char *output = NULL, *csv = NULL;
-    static const struct option lo[] = {{"output", required_argument, NULL, 'o'},
-                                       {"csv", required_argument, NULL, 'c'},
-                                       {"help", no_argument, NULL, 'h'},
-                                       {NULL, 0, NULL, 0}};
-    int c;
-    optind = 1;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":o:h", lo, NULL)) != -1) {
-        if (c == 'o')
-            output = optarg;
-        else if (c == 'c')
-            csv = optarg;
-        else if (c == 'h') {
-            merge_help();
-            return 0;
-        } else
-            return cli_getopt_error(argv, c, "merge");
-    }
-    if (!output)
-        return cli_usage_error("--output", "the merged results file is required");
-    if (!cli_has_ext(output, ".h5"))
-        return cli_usage_error("--output", "'%s': the results file must end in .h5", output);
-    if (optind >= argc)
-        return cli_usage_error(NULL, "merge: no shard files given");
-    int rc = check_merge_paths(argv + optind, argc - optind, output, csv);
+    merge_opts o = {NULL, NULL};
+    void *bases[] = {&o};
+    cli_args in = {0, NULL};
+    int rc = cli_parse(&cli_cmd_merge, bases, argc, argv, &in);
     if (rc)
-        return rc;
+        return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
+    if (!o.output)
+        return cli_usage_error("--output", "the merged results file is required");
+    if (in.nargs < 1)
+        return cli_usage_error(NULL, "merge: no shard files given");
     uint64_t present = 0, total = 0;
-    size_t bad = 0;
+    size_t bad = 0, n = (size_t)in.nargs;
     char msg[1200];
-    const char *const *inputs = (const char *const *)(argv + optind);
-    ds_status st = ds_sweep_merge(inputs, (size_t)(argc - optind), output, csv, &present, &total,
-                                  &bad, msg, sizeof msg);
+    const char *const *inputs = (const char *const *)in.args;
+    ds_status st =
+        ds_sweep_merge(inputs, n, o.output, o.csv, &present, &total, &bad, msg, sizeof msg);
     if (st != DS_OK) {
-        if (bad < (size_t)(argc - optind) && st != DS_ERR_NOMEM)
+        if (bad < n && st != DS_ERR_NOMEM)
             return cli_usage_error(inputs[bad], "%s", msg); /* an input at fault: bad input */
-        return cli_runtime_error("--output: '%s': %s", output, msg);
+        return cli_runtime_error("--output: '%s': %s", o.output, msg);
     }
     if (present < total)
         fprintf(stderr,

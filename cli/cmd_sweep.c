@@ -2,141 +2,223 @@
  * cmd_sweep.c - `delayswarm sweep`: the Monte Carlo experiment of Fig. 2 (parameter points times
  * delay realisations, on threads, across MPI ranks or in shards, resumable). The engine is the
  * library's (delayswarm_ensemble.h: the plan, the signature, the journal, the scheduling, the
- * outputs); this file parses the options into a ds_sweep_spec, checks the paths, reports
- * progress and maps statuses to exit codes and one-line messages. The MPI transport is in
- * sweep_mpi.c; `merge` in cmd_merge.c. About a fifth of the file is the help text and the getopt
- * table, which the declarative option tables (cli/options.h) are to replace.
+ * outputs); this file declares the options (cli/options.h: the shared groups plus the sweep's
+ * own), fills a ds_sweep_spec from them, checks the derived paths, reports progress and maps
+ * statuses to exit codes and one-line messages. The MPI transport is in sweep_mpi.c; `merge` in
+ * cmd_merge.c.
+ *
+ * The parse runs on every MPI rank (each needs the spec); only rank 0 speaks: the others' stdout
+ * and stderr go to /dev/null before it.
  */
 #include "commands.h"
+#include "options.h"
 #include "paths.h"
 #include "runio.h"
 #include "sweep_mpi.h"
 #include "util.h"
 
 #include <fcntl.h>
-#include <getopt.h>
 #include <inttypes.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+/* What the sweep's own groups fill; the shared groups fill r, copied into spec after parsing. */
 typedef struct {
+    cli_run_opts r;             /* --delay-min .. --box, --dt, --t-end, --window .., -q */
     double *N, *a, *mu, *sigma; /* the axes (owned), borrowed by spec */
-    ds_sweep_spec spec;
-    const char *output, *csv, *points_csv, *plot_dir, *continuation;
-    int threads, resume, force, quiet, max_memory_given;
+    size_t nN, na, nmu, nsigma;
+    ds_sweep_spec spec; /* -R and --initial-mode go here directly */
+    const char *output, *csv, *points_csv, *plot_dir, *continuation, *shard;
+    int threads, resume, force;
     uint64_t shard_k, shard_K;
 } sweep_opts;
 
-static void sweep_help(FILE *f) {
-    fprintf(f,
-            "usage: delayswarm sweep [options]\n\n"
-            "Runs every combination of the parameter values, each with R delay realisations,\n"
-            "and records per run <dr>, the state, COM speed, polarization, seeds and wall time.\n"
-            "Values are a list x,y,... or a range A:B:n (n evenly spaced values, both ends).\n"
-            "Defaults are the paper's Monte Carlo experiment (Fig. 2): 100 sigma in [0, 0.5] x\n"
-            "100 realisations, N = 50, a = 2, mu = 2, one fixed initial condition.\n\n"
-            "  -N, --agents LIST      (default 50)\n"
-            "  -a, --coupling LIST    (default 2)\n"
-            "      --mu LIST          tau_0 (default 2)\n"
-            "      --sigma LIST       tau_1 (default 0:0.5:100)\n"
-            "      --delay-min T, --delay-max T   truncation (default 0, inf)\n"
-            "  -R, --realizations R   delay realisations per point (default 100); realisation r\n"
-            "                         uses delay seed DELAY_SEED + r at every point\n"
-            "      --seed K           initial-condition seed (default 1)\n"
-            "      --delay-seed K     first delay seed (default 1)\n"
-            "      --initial-mode M   fixed (one initial condition for all runs, the paper's;\n"
-            "                         default) or per-run (seed K + run index)\n"
-            "      --box L, --dt H, --t-end T   as for simulate (defaults 1, 0.01, 300)\n"
-            "      --window T1:T2     averaging window (default: last 20%% of the run)\n"
-            "      --ring-fraction F, --speed-tol V, --alignment X   classification\n"
-            "      --output FILE.h5   results (default sweep.h5); journal FILE.h5.journal\n"
-            "      --csv FILE         one row per run;  --points-csv FILE  per-point aggregates\n"
-            "      --plot-dir DIR     Fig. 2a and 2b (PNG and PDF) when only sigma varies\n"
-            "      --continuation FILE.csv  curves (sigma,branch,mean_distance) dashed in Fig. 2a\n"
-            "      --threads K        runs in parallel (default: all cores)\n"
-            "      --max-memory GB    refuse points whose runs are estimated above this\n"
-            "                         (default: physical memory), before anything runs\n"
-            "      --shard k/K        only runs with index %% K == k (job arrays); see merge\n"
-            "      --resume           continue an interrupted sweep from its journal\n"
-            "      --force            overwrite an existing results file\n"
-            "  -q, --quiet            no progress\n\n"
-            "With MPI: mpirun -n K delayswarm sweep ... (rank 0 distributes runs and writes).\n"
-            "Results do not depend on threads, ranks or shards (except the wall times).\n");
+/* ---------------------------------------------------------------- the tables */
+
+#define SW(field) offsetof(sweep_opts, field)
+
+static const char *const initial_modes[] = {"fixed", "per-run", NULL}; /* per_run_initial 0, 1 */
+
+/* The four axes: lists of the model group's options (the same names, letters and ranges), listed
+ * in the model section instead of the group's scalars (sweep_uses takes the rest of the group).
+ * The .def texts are also the values used when an axis is not given (default_axes). */
+static const cli_option axis_opts[] = {
+    {.name = "agents",
+     .letter = 'N',
+     .kind = CLI_VALUES,
+     .range = CLI_R_AGENTS,
+     .off = SW(N),
+     .off2 = SW(nN),
+     .metavar = "LIST",
+     .def = "50",
+     .help = "agents (whole numbers)"},
+    {.name = "coupling",
+     .letter = 'a',
+     .kind = CLI_VALUES,
+     .range = CLI_R_COUPLING,
+     .off = SW(a),
+     .off2 = SW(na),
+     .metavar = "LIST",
+     .def = "2",
+     .help = "coupling a"},
+    {.name = "mu",
+     .kind = CLI_VALUES,
+     .range = CLI_R_MU,
+     .off = SW(mu),
+     .off2 = SW(nmu),
+     .metavar = "LIST",
+     .def = "2",
+     .help = "tau_0, location of the delay Gaussian"},
+    {.name = "sigma",
+     .kind = CLI_VALUES,
+     .range = CLI_R_SIGMA,
+     .off = SW(sigma),
+     .off2 = SW(nsigma),
+     .metavar = "LIST",
+     .def = "0:0.5:100",
+     .help = "tau_1, its scale"},
+    {.name = "realizations",
+     .letter = 'R',
+     .kind = CLI_U64,
+     .range = CLI_GE(1),
+     .off = SW(spec.realizations),
+     .metavar = "R",
+     .help = "delay realisations per point; realisation r uses\n"
+             "delay seed DELAY_SEED + r at every point"},
+    {.name = "initial-mode",
+     .kind = CLI_CHOICE,
+     .off = SW(spec.per_run_initial),
+     .metavar = "M",
+     .choices = initial_modes,
+     .help = "fixed: one initial condition for all runs (the\n"
+             "paper's); per-run: seed K + run index"},
+};
+static const cli_group axis_group = {"model", axis_opts, CLI_COUNT(axis_opts)};
+
+static const cli_option file_opts[] = {
+    {.name = "output",
+     .kind = CLI_OUTPUT,
+     .off = SW(output),
+     .metavar = "FILE.h5",
+     .ext = ".h5",
+     .help = "results; the journal is FILE.h5.journal"},
+    {.name = "csv",
+     .kind = CLI_OUTPUT,
+     .off = SW(csv),
+     .metavar = "FILE",
+     .help = "one row per run"},
+    /* Not a CLI_OUTPUT: its writability is found when it is written, after the runs (exit 1, the
+     * journal kept for --resume; tests/cli_sweep.sh leaves a journal that way). Its collisions
+     * are checked by check_sweep_paths. */
+    {.name = "points-csv",
+     .kind = CLI_STRING,
+     .off = SW(points_csv),
+     .metavar = "FILE",
+     .help = "per-point aggregates"},
+    {.name = "plot-dir",
+     .kind = CLI_STRING,
+     .off = SW(plot_dir),
+     .metavar = "DIR",
+     .help = "Fig. 2a and 2b (PNG and PDF) when only sigma varies"},
+    {.name = "continuation",
+     .kind = CLI_INPUT,
+     .off = SW(continuation),
+     .metavar = "FILE.csv",
+     .help = "curves (sigma,branch,mean_distance) dashed in Fig. 2a"},
+};
+static const cli_group file_group = {"output", file_opts, CLI_COUNT(file_opts)};
+
+static const cli_option run_opts[] = {
+    /* Not the shared --threads (threads inside one run): here runs at once (threads go inside
+     * the runs only when fewer runs are left than threads); the same range. */
+    {.name = "threads",
+     .kind = CLI_INT,
+     .range = CLI_R_THREADS,
+     .off = SW(threads),
+     .metavar = "K",
+     .help = "runs in parallel (0 = all cores)"},
+    {.name = "shard",
+     .kind = CLI_STRING,
+     .off = SW(shard),
+     .metavar = "k/K",
+     .def = "0/1",
+     .help = "only runs with index % K == k (job arrays); see merge"},
+    {.name = "resume",
+     .kind = CLI_FLAG,
+     .off = SW(resume),
+     .help = "continue an interrupted sweep from its journal"},
+    {.name = "force",
+     .kind = CLI_FLAG,
+     .off = SW(force),
+     .help = "overwrite an existing results file"},
+};
+static const cli_group run_group = {"running", run_opts, CLI_COUNT(run_opts)};
+
+static const cli_use sweep_uses[] = {
+    {&axis_group, NULL},           {&cli_group_model, "delay-min,delay-max,box,seed,delay-seed"},
+    {&cli_group_integrator, NULL}, {&cli_group_parallel, "max-memory"},
+    {&cli_group_window, NULL},     {&file_group, NULL},
+    {&cli_group_output, "quiet"},  {&run_group, NULL},
+};
+#define SWEEP_NUSES CLI_COUNT(sweep_uses)
+
+const cli_command cli_cmd_sweep = {
+    .name = "sweep",
+    .summary = "Monte Carlo over parameters x delay realisations (Fig. 2)",
+    .description =
+        "Runs every combination of the parameter values, each with R delay realisations,\n"
+        "and records per run <dr>, the state, COM speed, polarization, seeds and wall time.\n"
+        "Values are a list x,y,... or a range A:B:n (n evenly spaced values, both ends).\n"
+        "Defaults are the paper's Monte Carlo experiment (Fig. 2): 100 sigma in [0, 0.5] x\n"
+        "100 realisations, N = 50, a = 2, mu = 2, one fixed initial condition.",
+    .epilog = "With MPI: mpirun -n K delayswarm sweep ... (rank 0 distributes runs and writes).\n"
+              "Results do not depend on threads, ranks or shards (except the wall times).\n\n"
+              "exit codes: 0 success, 1 run-time failure (I/O, interrupted), 2 bad usage or "
+              "input",
+    .uses = sweep_uses,
+    .nuses = SWEEP_NUSES,
+    .run = cmd_sweep,
+};
+
+/* ---------------------------------------------------------------- parsing */
+
+static void bases_of(sweep_opts *o, void *bases[SWEEP_NUSES]) {
+    for (size_t u = 0; u < SWEEP_NUSES; u++) {
+        const cli_group *g = sweep_uses[u].group;
+        int own = g == &axis_group || g == &file_group || g == &run_group;
+        bases[u] = own ? (void *)o : (void *)&o->r;
+    }
 }
 
-/* ---------------------------------------------------------------- options */
-
-enum {
-    O_MU = 256,
-    O_SIGMA,
-    O_DMIN,
-    O_DMAX,
-    O_SEED,
-    O_DSEED,
-    O_IMODE,
-    O_BOX,
-    O_DT,
-    O_TEND,
-    O_WINDOW,
-    O_RINGF,
-    O_STOL,
-    O_ALIGN,
-    O_OUTPUT,
-    O_CSV,
-    O_PCSV,
-    O_PLOTDIR,
-    O_CONT,
-    O_THREADS,
-    O_SHARD,
-    O_RESUME,
-    O_FORCE,
-    O_MAXMEM
-};
-
-static const struct option sweep_longopts[] = {
-    {"agents", required_argument, NULL, 'N'},
-    {"coupling", required_argument, NULL, 'a'},
-    {"mu", required_argument, NULL, O_MU},
-    {"sigma", required_argument, NULL, O_SIGMA},
-    {"delay-min", required_argument, NULL, O_DMIN},
-    {"delay-max", required_argument, NULL, O_DMAX},
-    {"realizations", required_argument, NULL, 'R'},
-    {"seed", required_argument, NULL, O_SEED},
-    {"delay-seed", required_argument, NULL, O_DSEED},
-    {"initial-mode", required_argument, NULL, O_IMODE},
-    {"box", required_argument, NULL, O_BOX},
-    {"dt", required_argument, NULL, O_DT},
-    {"t-end", required_argument, NULL, O_TEND},
-    {"window", required_argument, NULL, O_WINDOW},
-    {"ring-fraction", required_argument, NULL, O_RINGF},
-    {"speed-tol", required_argument, NULL, O_STOL},
-    {"alignment", required_argument, NULL, O_ALIGN},
-    {"output", required_argument, NULL, O_OUTPUT},
-    {"csv", required_argument, NULL, O_CSV},
-    {"points-csv", required_argument, NULL, O_PCSV},
-    {"plot-dir", required_argument, NULL, O_PLOTDIR},
-    {"continuation", required_argument, NULL, O_CONT},
-    {"threads", required_argument, NULL, O_THREADS},
-    {"shard", required_argument, NULL, O_SHARD},
-    {"resume", no_argument, NULL, O_RESUME},
-    {"force", no_argument, NULL, O_FORCE},
-    {"max-memory", required_argument, NULL, O_MAXMEM},
-    {"quiet", no_argument, NULL, 'q'},
-    {"help", no_argument, NULL, 'h'},
-    {NULL, 0, NULL, 0},
-};
-
-static int check_values(const char *opt, const double *v, size_t n, double min, int integer) {
-    for (size_t q = 0; q < n; q++) {
-        if (v[q] < min)
-            return cli_usage_error(opt, "value %g is below %g", v[q], min);
-        if (integer && v[q] != floor(v[q]))
-            return cli_usage_error(opt, "value %g is not a whole number", v[q]);
+/* The shared groups' fields and the spec's: to_spec 0 shows the spec's defaults in r (and so in
+ * --help), 1 copies what was parsed into the spec. The window only when given (the spec's
+ * default is the last 20% of the run, resolved by the library). */
+static void sync_spec(sweep_opts *o, int to_spec) {
+    ds_sweep_spec *s = &o->spec;
+    ds_params *p = &o->r.p;
+    double *d[][2] = {{&p->delay.lower, &s->delay_min},
+                      {&p->delay.upper, &s->delay_max},
+                      {&p->box, &s->box},
+                      {&p->dt, &s->dt},
+                      {&o->r.t_end, &s->t_end}};
+    uint64_t *u[][2] = {{&p->seed, &s->seed}, {&p->delay_seed, &s->delay_seed}};
+    for (size_t k = 0; k < CLI_COUNT(d); k++)
+        *d[k][to_spec] = *d[k][!to_spec];
+    for (size_t k = 0; k < CLI_COUNT(u); k++)
+        *u[k][to_spec] = *u[k][!to_spec];
+    if (!to_spec) {
+        o->r.cp = s->classify;
+        return;
     }
-    return 0;
+    s->classify = o->r.cp;
+    if (o->r.window_given) {
+        s->window_t1 = p->window_t1;
+        s->window_t2 = p->window_t2;
+    }
+    if (o->r.max_memory_given)
+        s->max_memory = p->max_memory;
 }
 
 static int parse_shard(const char *text, sweep_opts *o) {
@@ -151,168 +233,48 @@ static int parse_shard(const char *text, sweep_opts *o) {
     return 0;
 }
 
-static int parse_max_memory(const char *text, sweep_opts *o) {
-    double gb;
-    if (cli_parse_double("--max-memory", text, 0, &gb))
-        return DS_EXIT_USAGE;
-    if (!(gb * 1073741824.0 >= 1.0) || gb * 1073741824.0 >= (double)SIZE_MAX)
-        return cli_usage_error("--max-memory", "must be at least one byte and finite (GB), got %s",
-                               text);
-    o->spec.max_memory = (size_t)(gb * 1073741824.0);
-    o->max_memory_given = 1;
-    return 0;
-}
-
-/* The axes not given: the paper's experiment (N = 50, a = 2, mu = 2, 100 sigma in [0, 0.5]). */
+/* The axes not given take their .def (the paper's experiment); spec borrows them. */
 static int default_axes(sweep_opts *o) {
-    const char *dflt[4] = {"50", "2", "2", "0:0.5:100"};
-    const char *name[4] = {"--agents", "--coupling", "--mu", "--sigma"};
     double **v[4] = {&o->N, &o->a, &o->mu, &o->sigma};
-    size_t *n[4] = {&o->spec.n_agents, &o->spec.n_coupling, &o->spec.n_mu, &o->spec.n_sigma};
     for (int k = 0; k < 4; k++)
-        if (!*v[k] && cli_parse_values(name[k], dflt[k], v[k], n[k]))
+        if (!*v[k] && cli_parse_value(&axis_opts[k], axis_opts[k].def, o))
             return DS_EXIT_RUNTIME;
     o->spec.agents = o->N;
+    o->spec.n_agents = o->nN;
     o->spec.coupling = o->a;
+    o->spec.n_coupling = o->na;
     o->spec.mu = o->mu;
+    o->spec.n_mu = o->nmu;
     o->spec.sigma = o->sigma;
+    o->spec.n_sigma = o->nsigma;
     return 0;
 }
 
-/* One option (getopt's c with optarg); 0 or an exit code. */
-static int parse_one(int c, const char *arg, sweep_opts *o) {
-    ds_sweep_spec *s = &o->spec;
-    size_t R;
-    switch (c) {
-    case 'N':
-        free(o->N);
-        o->N = NULL;
-        return cli_parse_values("--agents", arg, &o->N, &s->n_agents) ||
-               check_values("--agents", o->N, s->n_agents, 2, 1);
-    case 'a':
-        free(o->a);
-        o->a = NULL;
-        return cli_parse_values("--coupling", arg, &o->a, &s->n_coupling) ||
-               check_values("--coupling", o->a, s->n_coupling, 0, 0);
-    case O_MU:
-        free(o->mu);
-        o->mu = NULL;
-        return cli_parse_values("--mu", arg, &o->mu, &s->n_mu);
-    case O_SIGMA:
-        free(o->sigma);
-        o->sigma = NULL;
-        return cli_parse_values("--sigma", arg, &o->sigma, &s->n_sigma) ||
-               check_values("--sigma", o->sigma, s->n_sigma, 0, 0);
-    case O_DMIN:
-        return cli_parse_double("--delay-min", arg, 0, &s->delay_min);
-    case O_DMAX:
-        return cli_parse_double("--delay-max", arg, 1, &s->delay_max);
-    case 'R':
-        if (cli_parse_size("--realizations", arg, 1, &R))
-            return DS_EXIT_USAGE;
-        s->realizations = R;
-        return 0;
-    case O_SEED:
-        return cli_parse_u64("--seed", arg, &s->seed);
-    case O_DSEED:
-        return cli_parse_u64("--delay-seed", arg, &s->delay_seed);
-    case O_IMODE:
-        if (strcmp(arg, "fixed") && strcmp(arg, "per-run"))
-            return cli_usage_error("--initial-mode", "expected fixed or per-run, got '%s'", arg);
-        s->per_run_initial = !strcmp(arg, "per-run");
-        return 0;
-    case O_BOX:
-        return cli_parse_double("--box", arg, 0, &s->box);
-    case O_DT:
-        return cli_parse_double("--dt", arg, 0, &s->dt);
-    case O_TEND:
-        return cli_parse_double("--t-end", arg, 0, &s->t_end);
-    case O_WINDOW:
-        if (cli_parse_pair("--window", arg, &s->window_t1, &s->window_t2))
-            return DS_EXIT_USAGE;
-        if (s->window_t1 < 0.0)
-            return cli_usage_error("--window", "T1 must be >= 0, got %g", s->window_t1);
-        return 0;
-    case O_RINGF:
-        return cli_parse_double("--ring-fraction", arg, 0, &s->classify.ring_fraction);
-    case O_STOL:
-        return cli_parse_double("--speed-tol", arg, 0, &s->classify.speed_tol);
-    case O_ALIGN:
-        return cli_parse_double("--alignment", arg, 0, &s->classify.alignment);
-    case O_THREADS:
-        return cli_parse_int("--threads", arg, 0, 1024, &o->threads);
-    case O_SHARD:
-        return parse_shard(arg, o);
-    case O_MAXMEM:
-        return parse_max_memory(arg, o);
-    }
-    return -1; /* not a value option */
-}
-
-/* Parses the command line into o (defaults: the paper's experiment). 0, or an exit code after
- * the one-line message; *help set for --help. */
-static int parse_sweep(int argc, char **argv, sweep_opts *o, int *help) {
+/* Parses the command line into o (defaults: the paper's experiment). 0, CLI_HELP_SHOWN, or an
+ * exit code after the one-line message. */
+static int parse_sweep(int argc, char **argv, sweep_opts *o) {
+    void *bases[SWEEP_NUSES];
     memset(o, 0, sizeof *o);
-    *help = 0;
+    cli_run_opts_default(&o->r);
     o->spec = ds_sweep_spec_default();
+    sync_spec(o, 0);
     o->output = "sweep.h5";
     o->shard_K = 1;
-    int c;
-    optind = 1;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":N:a:R:qh", sweep_longopts, NULL)) != -1) {
-        int e = parse_one(c, optarg, o);
-        if (e > 0)
-            return DS_EXIT_USAGE;
-        if (e == 0)
-            continue;
-        switch (c) {
-        case O_OUTPUT:
-            o->output = optarg;
-            break;
-        case O_CSV:
-            o->csv = optarg;
-            break;
-        case O_PCSV:
-            o->points_csv = optarg;
-            break;
-        case O_PLOTDIR:
-            o->plot_dir = optarg;
-            break;
-        case O_CONT:
-            o->continuation = optarg;
-            break;
-        case O_RESUME:
-            o->resume = 1;
-            break;
-        case O_FORCE:
-            o->force = 1;
-            break;
-        case 'q':
-            o->quiet = 1;
-            break;
-        case 'h':
-            *help = 1;
-            return 0;
-        default:
-            return cli_getopt_error(argv, c, "sweep");
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error(argv[optind], "unexpected argument");
-    if (!cli_has_ext(o->output, ".h5"))
-        return cli_usage_error("--output", "'%s': the results file must end in .h5", o->output);
+    bases_of(o, bases);
+    int rc = cli_parse(&cli_cmd_sweep, bases, argc, argv, NULL);
+    if (rc || (o->shard && (rc = parse_shard(o->shard, o)) != 0))
+        return rc;
+    sync_spec(o, 1);
     return default_axes(o);
 }
 
 static void free_opts(sweep_opts *o) {
-    free(o->N);
-    free(o->a);
-    free(o->mu);
-    free(o->sigma);
+    void *bases[SWEEP_NUSES];
+    bases_of(o, bases);
+    cli_release(&cli_cmd_sweep, bases);
 }
 
-/* The option that sets a sweep parameter. */
+/* The option that sets a sweep parameter: THE map of ds_sweep_param ids to options. */
 static const char *option_of(ds_sweep_param p, const sweep_opts *o) {
     static const char *const names[DS_SWEEP_P_COUNT] = {
         [DS_SWEEP_P_AGENTS] = "--agents",
@@ -335,40 +297,35 @@ static const char *option_of(ds_sweep_param p, const sweep_opts *o) {
         [DS_SWEEP_P_ALIGNMENT] = "--alignment",
     };
     if (p == DS_SWEEP_P_MAX_MEMORY) /* as simulate: the agents, unless a limit was given */
-        return o->max_memory_given ? "--max-memory" : "--agents";
+        return o->r.max_memory_given ? "--max-memory" : "--agents";
     return (int)p >= 0 && p < DS_SWEEP_P_COUNT ? names[p] : NULL;
 }
 
-/* Every file this sweep reads or writes, derived ones included, must be distinct. */
+/* cli_parse checked the named files and their temporaries; here every file this sweep reads or
+ * writes, the derived ones (the journal and its temporary) and --points-csv included, must be
+ * distinct. */
 static int check_sweep_paths(const sweep_opts *o) {
-    char *d[5] = {NULL, NULL, NULL, NULL, NULL};
-    const char *suffix[5] = {".tmp", ".journal", ".journal.tmp", ".tmp", ".tmp"};
-    const char *base[5] = {o->output, o->output, o->output, o->csv, o->points_csv};
+    enum { NP = 9 };
+    const char *opt[NP] = {"--csv",    "--csv",    "--points-csv", "--points-csv",  "--output",
+                           "--output", "--output", "--output",     "--continuation"};
+    const char *base[NP] = {o->csv,    o->csv,    o->points_csv, o->points_csv,  o->output,
+                            o->output, o->output, o->output,     o->continuation};
+    const char *suffix[NP] = {"", ".tmp", "", ".tmp", "", ".tmp", ".journal", ".journal.tmp", ""};
+    cli_path paths[NP];
+    char *names[NP] = {NULL};
     int rc = 0;
-    for (int k = 0; k < 5; k++) {
-        if (!base[k])
-            continue;
-        if (!(d[k] = malloc(strlen(base[k]) + 16))) {
+    for (size_t k = 0; k < NP && !rc; k++) {
+        size_t len = base[k] ? strlen(base[k]) + 16 : 0;
+        if (len && !(names[k] = malloc(len)))
             rc = cli_runtime_error("out of memory");
-            goto cleanup;
-        }
-        sprintf(d[k], "%s%s", base[k], suffix[k]);
+        else if (len)
+            snprintf(names[k], len, "%s%s", base[k], suffix[k]);
+        paths[k] = (cli_path){opt[k], names[k], k == NP - 1};
     }
-    const cli_path paths[] = {
-        {"--csv", o->csv, 0},
-        {"--csv", d[3], 0},
-        {"--points-csv", o->points_csv, 0},
-        {"--points-csv", d[4], 0},
-        {"--output", o->output, 0},
-        {"--output", d[0], 0},
-        {"--output", d[1], 0},
-        {"--output", d[2], 0},
-        {"--continuation", o->continuation, 1},
-    };
-    rc = cli_check_paths(paths, sizeof paths / sizeof paths[0]);
-cleanup:
-    for (int k = 0; k < 5; k++)
-        free(d[k]);
+    if (!rc)
+        rc = cli_check_paths(paths, NP);
+    for (size_t k = 0; k < NP; k++)
+        free(names[k]);
     return rc;
 }
 
@@ -414,12 +371,14 @@ static int run_status(ds_status st, const ds_sweep *sw, const sweep_opts *o, uin
     return cli_runtime_error("a run could not be set up: %s", ds_strerror(st));
 }
 
-static int run_local(ds_sweep *sw, const sweep_opts *o) {
-    progress_ctx p = {.quiet = o->quiet, .before = ds_sweep_done(sw), .t0 = cli_wall_time()};
+/* Rank 0: the shard's remaining runs, on threads (one process) or handed to the other ranks. */
+static int run_all(ds_sweep *sw, const sweep_opts *o, int size) {
+    progress_ctx p = {.quiet = o->r.quiet, .before = ds_sweep_done(sw), .t0 = cli_wall_time()};
     uint64_t todo = ds_sweep_remaining(sw);
-    cli_progress_begin(&p.pr, "sweep", o->quiet);
     ds_sweep_exec ex = {o->threads, on_interrupted, on_progress, &p};
-    ds_status st = ds_sweep_run(sw, &ex);
+    cli_progress_begin(&p.pr, "sweep", o->r.quiet);
+    ds_status st = size > 1 ? sweep_mpi_master(sw, size, on_interrupted, on_progress, &p)
+                            : ds_sweep_run(sw, &ex);
     cli_progress_end(&p.pr);
     return run_status(st, sw, o, p.before, todo);
 }
@@ -461,7 +420,7 @@ static int write_outputs(ds_sweep *sw, const sweep_opts *o) {
 static void report(const ds_sweep *sw, const sweep_opts *o) {
     ds_point_summary *ps = NULL;
     size_t np = 0;
-    if (o->quiet || ds_sweep_summaries(sw, &ps, &np) != DS_OK)
+    if (o->r.quiet || ds_sweep_summaries(sw, &ps, &np) != DS_OK)
         return;
     fprintf(stderr, "sweep: %" PRIu64 " runs in %s", ds_sweep_done(sw), o->output);
     if (np <= 12)
@@ -497,25 +456,28 @@ static int open_output(ds_sweep *sw, const sweep_opts *o) {
     return cli_runtime_error("--output: %s", msg);
 }
 
+/* Ranks other than 0 keep quiet: their stdout (--help) and stderr go to /dev/null. */
+static void silence_rank(int rank) {
+    int nul = rank != 0 ? open("/dev/null", O_WRONLY) : -1;
+    if (nul < 0)
+        return;
+    fflush(stdout);
+    dup2(nul, STDOUT_FILENO);
+    dup2(nul, STDERR_FILENO);
+    close(nul);
+}
+
 int cmd_sweep(int argc, char **argv) {
     sweep_opts o;
     ds_sweep *sw = NULL;
-    int help = 0, rank = 0, size = 1, rc;
+    int rank = 0, size = 1, rc;
     sweep_mpi_begin(&argc, &argv, &rank, &size);
-    if (rank != 0) { /* only rank 0 speaks */
-        int nul = open("/dev/null", O_WRONLY);
-        if (nul >= 0) {
-            dup2(nul, STDERR_FILENO);
-            close(nul);
-        }
-    }
-    rc = parse_sweep(argc, argv, &o, &help);
-    if (help && !rc && rank == 0)
-        sweep_help(stdout);
-    if (help || rc || (rc = make_sweep(&o, &sw)) != 0 || (rc = check_sweep_paths(&o)) != 0)
+    silence_rank(rank);
+    rc = parse_sweep(argc, argv, &o);
+    if (rc || (rc = make_sweep(&o, &sw)) != 0 || (rc = check_sweep_paths(&o)) != 0)
         goto cleanup;
     if (rank != 0)
-        o.quiet = 1;
+        o.r.quiet = 1;
     cli_catch_signals();
     if (size > 1 && rank != 0) {
         sweep_mpi_worker(sw);
@@ -525,21 +487,12 @@ int cmd_sweep(int argc, char **argv) {
         sweep_mpi_release(size);
         goto cleanup;
     }
-    if (size > 1) {
-        progress_ctx p = {.quiet = o.quiet, .before = ds_sweep_done(sw), .t0 = cli_wall_time()};
-        uint64_t todo = ds_sweep_remaining(sw);
-        cli_progress_begin(&p.pr, "sweep", o.quiet);
-        ds_status st = sweep_mpi_master(sw, size, on_interrupted, on_progress, &p);
-        cli_progress_end(&p.pr);
-        rc = run_status(st, sw, &o, p.before, todo);
-    } else {
-        rc = run_local(sw, &o);
-    }
+    rc = run_all(sw, &o, size);
     if (!rc && !(rc = write_outputs(sw, &o)))
         report(sw, &o);
 cleanup:
     ds_sweep_free(sw);
     free_opts(&o);
     sweep_mpi_end();
-    return rc;
+    return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
 }

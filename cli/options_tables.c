@@ -208,21 +208,6 @@ const cli_group cli_group_output = {"output", output_opts, CLI_COUNT(output_opts
 
 /* ---------------------------------------------------------------- the registry */
 
-/* Temporary: sweep and merge parse their own options (getopt, cli/cmd_sweep.c and
- * cli/cmd_merge.c); registered here without uses until they are converted, when each
- * descriptor moves to its cmd_*.c. */
-const cli_command cli_cmd_sweep = {
-    .name = "sweep",
-    .summary = "Monte Carlo over parameters x delay realisations (Fig. 2)",
-    .run = cmd_sweep,
-};
-const cli_command cli_cmd_merge = {
-    .name = "merge",
-    .summary = "join the results files of a sweep's shards",
-    .usage = "FILE.h5 FILE.h5 ... --output FILE.h5",
-    .run = cmd_merge,
-};
-
 /* Every command once, in the order of `delayswarm --help`; add yours here (and to options.h). */
 const cli_command *const cli_commands[] = {
     &cli_cmd_simulate,      &cli_cmd_sweep,     &cli_cmd_merge,       &cli_cmd_continue,

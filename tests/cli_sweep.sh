@@ -214,6 +214,48 @@ for body in "" "# delayswarm swe"; do
 done
 
 
+# The option tables (cli/options.h): sweep's and merge's --help are generated from them, a value
+# obeys the rule of its parameter everywhere (exact messages), an unwritable --csv is refused
+# before anything runs, and merge takes its shards as arguments.
+expect_msg() {
+  local name=$1 want=$2
+  shift 2
+  "$CLI" "$@" >/dev/null 2>"$tmp/err"
+  local rc=$?
+  [ $rc -eq 2 ] && [ "$(cat "$tmp/err")" = "$want" ] && ok "$name" || bad "$name" "rc=$rc $(cat "$tmp/err")"
+}
+"$CLI" sweep --help >"$tmp/help" 2>&1
+rc=$?
+[ $rc -eq 0 ] && grep -qF -- "      --sigma LIST       tau_1, its scale (default 0:0.5:100)" "$tmp/help" &&
+  grep -qF -- "  -R, --realizations R   delay realisations per point" "$tmp/help" &&
+  grep -qF -- "(default 100)" "$tmp/help" && grep -qF -- "--shard k/K" "$tmp/help" &&
+  grep -qF -- "  -h, --help" "$tmp/help" && grep -q "^exit codes" "$tmp/help" &&
+  ok "sweep --help generated from the tables, with the defaults" || bad "sweep --help" "rc=$rc $(head -3 "$tmp/help")"
+"$CLI" merge --help >"$tmp/help" 2>&1
+rc=$?
+[ $rc -eq 0 ] && grep -qF -- "  -o, --output FILE.h5" "$tmp/help" && grep -qF -- "      --csv FILE" "$tmp/help" &&
+  ok "merge --help generated from the tables" || bad "merge --help" "rc=$rc $(cat "$tmp/help")"
+expect_msg "sweep --mu: the shared rule" "delayswarm: --mu: must be >= 0, got -1" sweep "${T[@]}" --mu 1,-1 --output "$tmp/r.h5"
+expect_msg "sweep --threads: the shared range" "delayswarm: --threads: must be in [0, 1024], got 2000" sweep "${T[@]}" --threads 2000 --output "$tmp/r.h5"
+expect_msg "sweep --initial-mode: the choices" "delayswarm: --initial-mode: expected fixed or per-run, got 'x'" sweep "${T[@]}" --initial-mode x --output "$tmp/r.h5"
+expect_msg "sweep --alignment: in [0, 1]" "delayswarm: --alignment: must be in [0, 1], got 1.5" sweep "${T[@]}" --alignment 1.5 --output "$tmp/r.h5"
+expect_msg "sweep --output: .h5" "delayswarm: --output: '$tmp/r.csv': the file name must end in .h5" sweep "${T[@]}" --output "$tmp/r.csv"
+expect_msg "sweep --csv unwritable: refused before the runs" "delayswarm: --csv: cannot write '$tmp/nodir/r.csv': No such file or directory" sweep "${T[@]}" --output "$tmp/r.h5" --csv "$tmp/nodir/r.csv"
+expect_msg "sweep --points-csv over --output's journal temporary" "delayswarm: --points-csv: '$tmp/r.h5.journal.tmp' is the same file as --output '$tmp/r.h5.journal.tmp' (two outputs in one file)" sweep "${T[@]}" --output "$tmp/r.h5" --points-csv "$tmp/r.h5.journal.tmp"
+[ ! -e "$tmp/r.h5" ] && [ ! -e "$tmp/r.h5.journal" ] && ok "refused options: no results, no journal" || bad "refused options" "$(ls "$tmp")"
+expect_msg "merge without --output" "delayswarm: --output: the merged results file is required" merge "$tmp/s0.h5"
+expect_msg "merge without shards" "delayswarm: merge: no shard files given" merge --output "$tmp/m3.h5"
+expect_msg "merge: an unknown option" "delayswarm: --bogus: unknown option (see delayswarm merge --help)" merge "$tmp/s0.h5" --output "$tmp/m3.h5" --bogus
+"$CLI" merge "$tmp/s0.h5" -o "$tmp/m2.h5" "$tmp/s1.h5" --csv "$tmp/m2.csv" 2>"$tmp/err" &&
+  cmp -s <(strip "$tmp/m.csv") <(strip "$tmp/m2.csv") && ok "merge -o, shards before and after the options" ||
+  bad "merge -o" "$(cat "$tmp/err")"
+if command -v mpirun >/dev/null; then
+  timeout 60 mpirun --oversubscribe -n 2 "$CLI" sweep --help >"$tmp/mpihelp" 2>&1
+  rc=$?
+  [ $rc -eq 0 ] && [ "$(grep -c '^usage: delayswarm sweep' "$tmp/mpihelp")" -eq 1 ] &&
+    ok "2 MPI ranks: --help printed once (rank 0 only)" || bad "mpi help" "rc=$rc $(head -3 "$tmp/mpihelp")"
+fi
+
 # A full disk (a file-size limit: writes beyond it fail with EFBIG): one line, exit 1, nothing
 # under the output names, no message of HDF5's own and no crash in its exit handler.
 (trap '' XFSZ; ulimit -f 6; exec "$CLI" sweep "${S[@]}" --output "$tmp/full.h5") 2>"$tmp/err"

@@ -557,7 +557,7 @@ static int run_help(const cli_command *cmd, char **out) {
 
 /* The one registry: every command of the CLI exactly once, with a summary and an entry point;
  * `delayswarm NAME --help` through that entry point exits 0 and lists every option of the
- * command's tables under its group (sweep and merge, not yet on the tables, print their own). */
+ * command's tables under its group, with the -h line of the generated help. */
 static void test_registry(void) {
     static const char *const expected[] = {"simulate",      "sweep",     "merge",       "continue",
                                            "paper",         "meanfield", "bifurcation", "stability",
@@ -587,10 +587,10 @@ static void test_registry(void) {
         cli_command_foreach(*c, in_help, &hc);
         char usage[80];
         snprintf(usage, sizeof usage, "usage: delayswarm %s", (*c)->name);
-        snprintf(name, sizeof name, "delayswarm %s --help: exit 0, %s", (*c)->name,
-                 (*c)->nuses ? "every option of its tables" : "its own help (no tables yet)");
+        snprintf(name, sizeof name, "delayswarm %s --help: exit 0, every option of its tables",
+                 (*c)->name);
         tu_check(rc == 0 && out && !strncmp(out, usage, strlen(usage)) && hc.missing == 0 &&
-                     (!(*c)->nuses || strstr(out, "  -h, --help")),
+                     (*c)->nuses > 0 && strstr(out, "  -h, --help"),
                  name, "rc %d, %d missing, first %s", rc, hc.missing, hc.first_missing);
         free(out);
     }
