@@ -38,7 +38,7 @@ if [ "${DS_CLANG_RECOVER:-0}" = 1 ]; then
   ubsan="$ubsan:halt_on_error=0:log_path=$build/ubsan/ubsan"
 fi
 status=0
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=$ubsan LSAN_OPTIONS=suppressions=$src/scripts/lsan.supp \
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=$ubsan LSAN_OPTIONS=suppressions=$src/scripts/lsan.supp:print_suppressions=0 \
   ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E report_paper || status=$?
 if [ "${DS_CLANG_RECOVER:-0}" = 1 ]; then
   n=$(cat "$build"/ubsan/ubsan.* 2>/dev/null | grep -c 'runtime error' || true)
