@@ -126,3 +126,45 @@ pre 'cp "$SRC/tests/attack/data/member_offset_past_end.h5res" r.h5'
 t memory 2 'r\.h5' '' 'x.h5' merge r.h5 --output x.h5
 pre 'cp "$SRC/tests/attack/data/threads_100000.ckpt" c.ckpt'
 t memory 2 '--restart' '' '' simulate --restart c.ckpt --t-end 4 $Q
+
+# ---------------------------------------------------------------- every numeric option, bad numbers
+# Every command's numeric options (one rule for all, cli/options.h): hex, spaces, nan, overflow,
+# underflow, junk, an empty value and a negative count are refused with exit 2 and one line
+# naming the option, before anything runs.
+SCALAR_BAD=("0x10" " 1" "1 " "nan" "1e309" "1e-400" "1.5abc" "")
+numeric_options() {
+  case $1 in
+  simulate) echo agents coupling mu sigma delay-min box seed delay-seed dt t-end threads max-memory \
+    ring-fraction speed-tol alignment every snapshots snapshot-spacing ;;
+  sweep) echo realizations delay-min box seed delay-seed dt t-end max-memory ring-fraction \
+    speed-tol alignment threads ;;
+  continue) echo agents coupling mu seed delay-seed dt t-step window-fraction ;;
+  meanfield) echo coupling mu sigma delay-min dt t-end swirl every ;;
+  bifurcation) echo n-max a-max mu-max ;;
+  stability) echo coupling mu sigma delay-min ;;
+  stability-map) echo sigma delay-min threads ;;
+  movie) echo agents coupling mu seed delay-seed dt t-end frame-every fps ;;
+  attractors) echo agents coupling mu sigma seed dt t-end delay-seed-start max-seeds threads ;;
+  esac
+}
+LIST_BAD=("1,,2" "0x1,2" "1:2" "1:2:0" "nan,1" "2:1:3" "1e309")
+list_options() {
+  case $1 in
+  sweep) echo agents coupling mu sigma ;;
+  continue) echo sigma ;;
+  movie) echo sigma ;;
+  stability-map) echo coupling mu ;;
+  esac
+}
+for cmd in simulate sweep continue meanfield bifurcation stability stability-map movie attractors; do
+  for opt in $(numeric_options $cmd); do
+    for v in "${SCALAR_BAD[@]}"; do
+      t numbers 2 "--$opt" '' '' $cmd "--$opt" "$v"
+    done
+  done
+  for opt in $(list_options $cmd); do
+    for v in "${LIST_BAD[@]}"; do
+      t numbers 2 "--$opt" '' '' $cmd "--$opt" "$v"
+    done
+  done
+done
