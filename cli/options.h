@@ -179,7 +179,7 @@ typedef struct cli_command {
     const char *args_role; /* positional arguments are input files of this role ("input file");
                               NULL: no positional arguments */
     /* The command's entry point: argv[0] is the command's name; returns an exit code (util.h).
-     * NULL for the descriptors whose file does not set it yet: cli_command_run finds theirs. */
+     * Every registered command sets it. */
     int (*run)(int argc, char **argv);
 } cli_command;
 
@@ -260,11 +260,7 @@ int cli_command_foreach(const cli_command *cmd, cli_option_fn fn, void *ctx);
 
 /* THE registry of commands, NULL-terminated, in the order of `delayswarm --help`: every command
  * exactly once, with its summary in its descriptor. main.c dispatches and lists from it; the
- * tests, the option fuzzer, a man page or bash completion iterate it.
- * Temporary: sweep and merge are registered with a name, summary and run but no uses; they
- * still parse their own options (getopt in cli/cmd_sweep.c and cli/cmd_merge.c) and print
- * their own --help. Their descriptors live in options_tables.c until those files are converted
- * (then each moves to its cmd_*.c, with uses). */
+ * tests, the option fuzzer, a man page or bash completion iterate it. */
 extern const cli_command *const cli_commands[];
 /* The registered command of this name, or NULL. */
 const cli_command *cli_command_find(const char *name);
@@ -273,8 +269,7 @@ int (*cli_command_run(const cli_command *cmd))(int argc, char **argv);
 /* cli_command_foreach over every command of cli_commands. */
 int cli_foreach_option(cli_option_fn fn, void *ctx);
 
-/* The command descriptors (each defined in its cmd_*.c; sweep's and merge's in options_tables.c).
- */
+/* The command descriptors, each defined in its cmd_*.c. */
 extern const cli_command cli_cmd_simulate, cli_cmd_sweep, cli_cmd_merge, cli_cmd_continue,
     cli_cmd_paper, cli_cmd_meanfield, cli_cmd_bifurcation, cli_cmd_stability, cli_cmd_stability_map,
     cli_cmd_movie, cli_cmd_attractors;
