@@ -4,6 +4,7 @@
  * the results files of shards.
  */
 #include "sweep_internal.h"
+#include "atomic.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -223,20 +224,16 @@ ds_status ds_sweep_write_results(const ds_sweep *sw, const char *path) {
 
 /* path.tmp, written by fn, renamed when complete. */
 static ds_status write_atomic(const char *path, int (*fn)(FILE *, const void *), const void *arg) {
-    char *tmp = malloc(strlen(path) + 8);
+    char *tmp = ds__tmp_name(path);
     if (!tmp)
         return DS_ERR_NOMEM;
-    sprintf(tmp, "%s.tmp", path);
     FILE *f = fopen(tmp, "w");
     int ok = f && fn(f, arg) == 0;
     if (f && fclose(f) != 0)
         ok = 0;
-    if (ok && rename(tmp, path) != 0)
-        ok = 0;
-    if (!ok)
-        unlink(tmp);
+    ds_status st = ds__commit(tmp, path, ok ? DS_OK : DS_ERR_IO);
     free(tmp);
-    return ok ? DS_OK : DS_ERR_IO;
+    return st;
 }
 
 static int runs_csv(FILE *f, const void *arg) {

@@ -15,6 +15,7 @@
  * the file there; a complete line whose checksum fails is damage, and refused.
  */
 #include "sweep_internal.h"
+#include "atomic.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -232,10 +233,9 @@ static int write_header(FILE *f, const ds_sweep *sw) {
 
 ds_status ds__journal_create(ds_sweep *sw, char *msg, size_t len) {
     const char *path = sw->journal_path;
-    char *tmp = malloc(strlen(path) + 8);
+    char *tmp = ds__tmp_name(path);
     if (!tmp)
         return DS_ERR_NOMEM;
-    sprintf(tmp, "%s.tmp", path);
     FILE *f = fopen(tmp, "w");
     int ok = f && write_header(f, sw) == 0 && fflush(f) == 0 && fsync(fileno(f)) == 0;
     int err = errno;
@@ -243,12 +243,10 @@ ds_status ds__journal_create(ds_sweep *sw, char *msg, size_t len) {
         ok = 0;
         err = errno;
     }
-    if (ok && rename(tmp, path) != 0) {
-        ok = 0;
-        err = errno;
-    }
-    if (!ok) {
-        unlink(tmp);
+    errno = 0;
+    if (ds__commit(tmp, path, ok ? DS_OK : DS_ERR_IO) != DS_OK) {
+        if (ok) /* the rename failed */
+            err = errno;
         snprintf(msg, len, "cannot write the journal '%s': %s", path, strerror(err));
         free(tmp);
         return DS_ERR_IO;

@@ -20,6 +20,7 @@
  * drive an allocation of its choosing.
  */
 #include "swarm_internal.h"
+#include "atomic.h"
 
 #include <limits.h>
 #include <math.h>
@@ -232,11 +233,9 @@ ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path) {
     stream st = {.f = NULL, .hash = FNV_OFFSET, .ok = 1};
     if (!s || !path)
         return DS_ERR_INVALID;
-    size_t len = strlen(path) + 8;
-    tmp = malloc(len);
+    tmp = ds__tmp_name(path);
     if (!tmp)
         return DS_ERR_NOMEM;
-    snprintf(tmp, len, "%s.tmp", path);
     st.f = fopen(tmp, "wb");
     if (!st.f)
         goto cleanup;
@@ -266,9 +265,7 @@ ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path) {
         goto cleanup;
     int closed = fclose(st.f);
     st.f = NULL;
-    if (closed != 0 || rename(tmp, path) != 0)
-        goto cleanup;
-    rc = DS_OK;
+    rc = ds__commit(tmp, path, closed == 0 ? DS_OK : DS_ERR_IO);
 cleanup:
     if (st.f)
         fclose(st.f);

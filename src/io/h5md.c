@@ -27,6 +27,7 @@
  */
 #include "delayswarm.h"
 #include "h5util.h"
+#include "atomic.h"
 
 #include <hdf5.h>
 
@@ -421,7 +422,7 @@ ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out) {
     w->last_step = ds_swarm_step_count(s);
     w->last_time = ds_swarm_time(s);
     w->path = dup_cat(path, "");
-    w->tmp = dup_cat(path, ".tmp");
+    w->tmp = ds__tmp_name(path);
     w->buf = w->n <= SIZE_MAX / (2 * sizeof(double)) ? malloc(w->n * 2 * sizeof(double)) : NULL;
     if (!w->path || !w->tmp || !w->buf) {
         st = DS_ERR_NOMEM;

@@ -2,6 +2,7 @@
  * h5util.c - the HDF5 helpers shared by the library's writers and readers (see h5util.h).
  */
 #include "h5util.h"
+#include "atomic.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -74,11 +75,11 @@ ds_status ds__h5_finish_tmp(hid_t *file, const char *tmp, const char *path, int 
             st = DS_ERR_EXTERNAL;
         *file = H5I_INVALID_HID;
     }
-    if (keep && st == DS_OK && rename(tmp, path) != 0)
-        st = DS_ERR_IO;
-    if (!keep || st != DS_OK)
+    if (!keep) {
         unlink(tmp);
-    return st;
+        return st;
+    }
+    return ds__commit(tmp, path, st);
 }
 
 /* ---------------------------------------------------------------- attributes */

@@ -6,6 +6,7 @@
  */
 #include "meanfield_impl.h"
 #include "h5util.h"
+#include "atomic.h"
 
 #include <hdf5.h>
 
@@ -102,17 +103,15 @@ ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t 
         goto cleanup;
     }
     ds__h5_quiet_begin(&quiet);
-    size_t len = strlen(path), nf = (m->count - 1) / every + 1;
+    size_t nf = (m->count - 1) / every + 1;
     /* The last sample is always written, after the regular ones if it is not one of them. */
     size_t frames = nf + ((m->count - 1) % every != 0);
-    tmp = malloc(len + 5);
+    tmp = ds__tmp_name(path);
     buf = frames <= SIZE_MAX / (5 * sizeof *buf) ? malloc(frames * 5 * sizeof *buf) : NULL;
     if (!tmp || !buf) {
         st = DS_ERR_NOMEM;
         goto cleanup;
     }
-    memcpy(tmp, path, len);
-    memcpy(tmp + len, ".tmp", 5);
     double *t = buf, *R = buf + frames, *V = buf + 3 * frames;
     for (size_t f = 0; f < frames; f++) {
         size_t k = f < nf ? f * every : m->count - 1;

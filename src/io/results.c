@@ -10,6 +10,7 @@
 #include "delayswarm.h"
 
 #include "h5util.h"
+#include "atomic.h"
 #include "records.h"
 
 #include <hdf5.h>
@@ -244,7 +245,7 @@ ds_status ds__results_write_params(const char *path, const ds_run_record *runs, 
         return DS_ERR_INVALID;
     ds__h5_quiet_begin(&q);
     sorted = malloc((nruns ? nruns : 1) * sizeof *sorted);
-    tmp = malloc(strlen(path) + 8);
+    tmp = ds__tmp_name(path);
     if (!sorted || !tmp)
         goto cleanup;
     if (nruns)
@@ -252,12 +253,8 @@ ds_status ds__results_write_params(const char *path, const ds_run_record *runs, 
     qsort(sorted, nruns, sizeof *sorted, cmp_run);
     if ((st = ds_point_summaries(sorted, nruns, &ps, &np)) != DS_OK)
         goto cleanup;
-    sprintf(tmp, "%s.tmp", path);
     st = write_file(tmp, sorted, nruns, ps, np, meta, params, nparams);
-    if (st == DS_OK && rename(tmp, path) != 0)
-        st = DS_ERR_IO;
-    if (st != DS_OK)
-        unlink(tmp);
+    st = ds__commit(tmp, path, st);
 cleanup:
     ds__h5_quiet_end(&q);
     free(tmp);
