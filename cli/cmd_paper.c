@@ -235,20 +235,21 @@ static int run_all(paper *pp) {
 
 /* Reads the results and writes index.html through index.html.tmp. */
 static int write_page(paper *pp) {
-    char *final = path_in(pp, "index.html"), *tmp = path_in(pp, "index.html.tmp");
-    if (!final || !tmp)
+    char *final = path_in(pp, "index.html"), *tmp = NULL;
+    if (!final)
         return cli_runtime_error("out of memory");
     report_read(pp->dir, &pp->v);
-    FILE *f = fopen(tmp, "w");
+    FILE *f = cli_atomic_open("--out", final, &tmp);
     if (!f)
-        return cli_runtime_error("--out: cannot write '%s': %s", tmp, strerror(errno));
-    int bad = report_html_write(f, &pp->v) != 0;
-    if (fclose(f) != 0 || bad || cli_interrupted() || rename(tmp, final) != 0) {
-        unlink(tmp);
+        return DS_EXIT_RUNTIME;
+    int ok = report_html_write(f, &pp->v) == 0 && !cli_interrupted();
+    int rc = cli_atomic_close(f, "--out", final, tmp, ok);
+    if (!ok)
         return cli_interrupted()
                    ? cli_runtime_error("paper: interrupted; no index.html was written")
                    : cli_runtime_error("--out: cannot write '%s'", final);
-    }
+    if (rc)
+        return rc;
     size_t failed = 0;
     for (size_t k = 0; k < pp->v.nsteps; k++)
         failed += pp->v.steps[k].rc != 0;

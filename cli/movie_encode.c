@@ -259,12 +259,8 @@ int movie_encode(const movie_options *o, const movie_frames *m, int w, int h) {
     else if (!sent && status != 0)
         cli_runtime_error("ffmpeg failed (exit status %d): %s", status,
                           why[0] ? why : "no message");
-    else if (!sent && check_written(o, tmp, target, m->nframes) == 0) {
-        if (rename(tmp, o->output) == 0)
-            rc = 0;
-        else
-            cli_runtime_error("--output: cannot rename to '%s': %s", o->output, strerror(errno));
-    }
+    else if (!sent && check_written(o, tmp, target, m->nframes) == 0)
+        rc = cli_atomic_commit("--output", o->output, tmp, 1);
 cleanup:
     if (ff.pid > 0)
         cli_child_wait(&ff, 1);

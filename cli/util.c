@@ -304,6 +304,17 @@ FILE *cli_atomic_open(const char *option, const char *path, char **tmp) {
     return f;
 }
 
+int cli_atomic_commit(const char *option, const char *path, const char *tmp, int ok) {
+    int rc = 0;
+    if (ok && rename(tmp, path) != 0) {
+        rc = cli_runtime_error("%s: cannot rename to '%s': %s", option, path, strerror(errno));
+        ok = 0;
+    }
+    if (!ok)
+        unlink(tmp);
+    return rc;
+}
+
 int cli_atomic_close(FILE *f, const char *option, const char *path, char *tmp, int ok) {
     int rc = 0;
     if (!f) {
@@ -314,14 +325,9 @@ int cli_atomic_close(FILE *f, const char *option, const char *path, char *tmp, i
         rc = cli_runtime_error("%s: writing '%s' failed", option, path);
         ok = 0;
     }
-    if (ok && rename(tmp, path) != 0) {
-        rc = cli_runtime_error("%s: cannot rename to '%s': %s", option, path, strerror(errno));
-        ok = 0;
-    }
-    if (!ok)
-        unlink(tmp);
+    int crc = cli_atomic_commit(option, path, tmp, ok);
     free(tmp);
-    return rc;
+    return rc ? rc : crc;
 }
 
 static void json_sep(cli_json *j, const char *key) {

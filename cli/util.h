@@ -47,6 +47,10 @@ int cli_parse_geometry(const char *option, const char *text, int lo, int hi, int
  * and, with ok, renames it to path, otherwise removes it. Returns 0 or a runtime exit code. */
 FILE *cli_atomic_open(const char *option, const char *path, char **tmp);
 int cli_atomic_close(FILE *f, const char *option, const char *path, char *tmp, int ok);
+/* The last step of both, for a temporary written by someone else (ffmpeg): with ok renames tmp
+ * to path (a one-line error naming option if that fails), otherwise or then unlinks tmp.
+ * Returns 0 or a runtime exit code; tmp is not freed. */
+int cli_atomic_commit(const char *option, const char *path, const char *tmp, int ok);
 
 /* Minimal JSON writer for one flat or nested object on a stream. */
 typedef struct {
