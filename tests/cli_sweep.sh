@@ -250,7 +250,10 @@ expect_msg "merge: an unknown option" "delayswarm: --bogus: unknown option (see 
   cmp -s <(strip "$tmp/m.csv") <(strip "$tmp/m2.csv") && ok "merge -o, shards before and after the options" ||
   bad "merge -o" "$(cat "$tmp/err")"
 if command -v mpirun >/dev/null; then
-  timeout 60 mpirun --oversubscribe -n 2 "$CLI" sweep --help >"$tmp/mpihelp" 2>&1
+  # OpenMPI's own allocations outlive MPI_Finalize by design: under a sanitizer build, leak
+  # reports of the ranks would change mpirun's exit status; memory errors are still caught.
+  ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 \
+    timeout 60 mpirun --oversubscribe -n 2 "$CLI" sweep --help >"$tmp/mpihelp" 2>&1
   rc=$?
   [ $rc -eq 0 ] && [ "$(grep -c '^usage: delayswarm sweep' "$tmp/mpihelp")" -eq 1 ] &&
     ok "2 MPI ranks: --help printed once (rank 0 only)" || bad "mpi help" "rc=$rc $(head -3 "$tmp/mpihelp")"
