@@ -22,6 +22,7 @@ skip=0
 declare -A tried promised failed
 pre_cmd=""
 need=""
+jobs_max=$(nproc 2>/dev/null || echo 2)
 ncase=0
 
 # Mounts are made inside the case subshells: found again by their place under $root.
@@ -64,20 +65,29 @@ t() {
     return
   fi
   need=""
-  tried[$class]=$((${tried[$class]:-0} + 1))
+  # Cases run in parallel (as many at once as there are cores): each judges itself into
+  # DIR/result, and the totals are added up at the end.
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n; done
+  run_case "$dir" "$class" "$want" "$re" "$exist" "$missing" "$pre_cmd" "$env_cmd" "$@" &
+  pre_cmd=""
+  env_cmd=""
+}
+
+# run_case DIR CLASS EXIT REGEX EXIST MISSING PRE ENV ARGS...: runs one case, writes
+# "CLASS ok" or "CLASS FAIL reason" to DIR/result.
+run_case() {
+  local dir=$1 class=$2 want=$3 re=$4 exist=$5 missing=$6 pre_c=$7 env_c=$8
+  shift 8
   local why=""
   (
     cd "$dir" || exit 99
-    if [ -n "$pre_cmd" ]; then eval "$pre_cmd" >/dev/null 2>&1 || exit 98; fi
+    if [ -n "$pre_c" ]; then eval "$pre_c" >/dev/null 2>&1 || exit 98; fi
     # shellcheck disable=SC2086
-    env $env_cmd timeout 120 "$CLI" "$@" >stdout 2>stderr </dev/null
+    env $env_c timeout 120 "$CLI" "$@" >stdout 2>stderr </dev/null
     echo $? >rc
   )
-  pre_cmd=""
-  env_cmd=""
-  local rc
+  local rc nl
   rc=$(cat "$dir/rc" 2>/dev/null || echo setup-failed)
-  local nl
   nl=$(wc -l <"$dir/stderr" 2>/dev/null || echo 0)
   if [ "$rc" != "$want" ]; then
     why="exit $rc, want $want"
@@ -97,17 +107,30 @@ t() {
     why="a .tmp file is left: $(ls "$dir" | grep '\.tmp$' | head -1)"
   fi
   if [ -z "$why" ]; then
-    pass=$((pass + 1))
-    promised[$class]=$((${promised[$class]:-0} + 1))
+    echo "$class ok" >"$dir/result"
   else
-    fail=$((fail + 1))
-    failed[$class]=$((${failed[$class]:-0} + 1))
-    echo "FAIL [$class] $*: $why; stderr: $(head -c 300 "$dir/stderr" 2>/dev/null)"
+    printf '%s FAIL [%s] %s: %s; stderr: %s\n' "$class" "$class" "$*" "$why" \
+      "$(head -c 300 "$dir/stderr" 2>/dev/null | tr '\n' ' ')" >"$dir/result"
   fi
 }
 
 # shellcheck source=cases.sh
 source "$SRC/tests/attack/cases.sh"
+
+wait
+for r in "$root"/c*/result; do
+  [ -e "$r" ] || continue
+  read -r class verdict rest <"$r"
+  tried[$class]=$((${tried[$class]:-0} + 1))
+  if [ "$verdict" = ok ]; then
+    pass=$((pass + 1))
+    promised[$class]=$((${promised[$class]:-0} + 1))
+  else
+    fail=$((fail + 1))
+    failed[$class]=$((${failed[$class]:-0} + 1))
+    echo "FAIL $rest"
+  fi
+done
 
 echo "class                tried promised failed"
 for c in $(printf '%s\n' "${!tried[@]}" | sort); do
