@@ -212,19 +212,6 @@ static void get(stream *st, void *p, size_t len) {
         st->ok = 0;
 }
 
-static ds_status say(char *msg, size_t len, ds_status st, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-
-static ds_status say(char *msg, size_t len, ds_status st, const char *fmt, ...) {
-    if (msg && len) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(msg, len, fmt, ap);
-        va_end(ap);
-    }
-    return st;
-}
-
 /* ---------------------------------------------------------------- writing */
 
 ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path) {
@@ -301,40 +288,40 @@ static ds_status read_header(FILE *f, ds_params *p, struct ds_swarm *tmp, char *
     uint32_t hdr[2];
     stream st = {.f = f, .hash = 0, .ok = 1};
     if (fstat(fileno(f), &sb) != 0)
-        return say(msg, len, DS_ERR_IO, "cannot determine the file's size");
+        return ds__say(msg, len, DS_ERR_IO, "cannot determine the file's size");
     const uint64_t size = (uint64_t)sb.st_size;
     get(&st, magic, 8);
     get(&st, hdr, sizeof hdr);
     if (!st.ok || memcmp(magic, CKPT_MAGIC, 8) != 0)
-        return say(msg, len, DS_ERR_FORMAT, "not a delayswarm checkpoint");
+        return ds__say(msg, len, DS_ERR_FORMAT, "not a delayswarm checkpoint");
     if (hdr[1] != CKPT_ENDIAN)
-        return say(msg, len, DS_ERR_FORMAT, "written on a machine of another byte order");
+        return ds__say(msg, len, DS_ERR_FORMAT, "written on a machine of another byte order");
     if (hdr[0] != DS_CHECKPOINT_VERSION)
-        return say(msg, len, DS_ERR_FORMAT,
-                   "checkpoint format version %u; this build reads version %d only", hdr[0],
-                   DS_CHECKPOINT_VERSION);
+        return ds__say(msg, len, DS_ERR_FORMAT,
+                       "checkpoint format version %u; this build reads version %d only", hdr[0],
+                       DS_CHECKPOINT_VERSION);
     for (size_t q = 0; q < NFIELDS; q++) {
         const field *fd = &fields[q];
         for (size_t e = 0; e < fd->count; e++) {
             uint64_t v = 0;
             get(&st, &v, 8);
             if (!st.ok)
-                return say(msg, len, DS_ERR_FORMAT, "truncated (%llu bytes)",
-                           (unsigned long long)size);
+                return ds__say(msg, len, DS_ERR_FORMAT, "truncated (%llu bytes)",
+                               (unsigned long long)size);
             if (!decode(fd, field_addr(fd, p, tmp), e, v))
-                return say(msg, len, DS_ERR_FORMAT, "damaged: field %s = %llu is out of range",
-                           fd->name, (unsigned long long)v);
+                return ds__say(msg, len, DS_ERR_FORMAT, "damaged: field %s = %llu is out of range",
+                               fd->name, (unsigned long long)v);
         }
     }
     uint64_t want = expected_size(p->n, tmp->pairs.L, p->delay.kind == DS_DELAY_MATRIX);
     if (want != size)
-        return say(msg, len, DS_ERR_FORMAT,
-                   "truncated or damaged: %llu bytes where its header implies %llu",
-                   (unsigned long long)size, (unsigned long long)want);
+        return ds__say(msg, len, DS_ERR_FORMAT,
+                       "truncated or damaged: %llu bytes where its header implies %llu",
+                       (unsigned long long)size, (unsigned long long)want);
     if (!checksum_ok(f, size))
-        return say(msg, len, DS_ERR_FORMAT, "damaged: the checksum does not match");
+        return ds__say(msg, len, DS_ERR_FORMAT, "damaged: the checksum does not match");
     if (fseek(f, (long)(CKPT_HEAD + 8 * scalar_words()), SEEK_SET) != 0)
-        return say(msg, len, DS_ERR_IO, "cannot seek");
+        return ds__say(msg, len, DS_ERR_IO, "cannot seek");
     return DS_OK;
 }
 
@@ -358,24 +345,25 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
                        : pages > 0 && page > 0 ? (size_t)pages * (size_t)page
                                                : SIZE_MAX;
         if (n * n > limit / sizeof *matrix)
-            return say(msg, len, DS_ERR_TOO_BIG, "the delay matrix alone exceeds the memory limit");
+            return ds__say(msg, len, DS_ERR_TOO_BIG,
+                           "the delay matrix alone exceeds the memory limit");
         if (!(matrix = malloc(n * n * sizeof *matrix)))
-            return say(msg, len, DS_ERR_NOMEM, "out of memory");
+            return ds__say(msg, len, DS_ERR_NOMEM, "out of memory");
         get(&st, matrix, n * n * sizeof *matrix);
         p->delay_matrix = matrix;
     }
     ds_param_id bad;
     char why[300];
     if (!st.ok) {
-        rc = say(msg, len, DS_ERR_IO, "read error");
+        rc = ds__say(msg, len, DS_ERR_IO, "read error");
         goto cleanup;
     }
     if (ds_params_check_field(p, &bad, why, sizeof why) != DS_OK) {
-        rc = say(msg, len, DS_ERR_FORMAT, "damaged: parameter %s: %s", ds_param_name(bad), why);
+        rc = ds__say(msg, len, DS_ERR_FORMAT, "damaged: parameter %s: %s", ds_param_name(bad), why);
         goto cleanup;
     }
     if ((rc = ds_swarm_create(p, &s)) != DS_OK) {
-        say(msg, len, rc, "cannot recreate the run: %s", ds_strerror(rc));
+        ds__say(msg, len, rc, "cannot recreate the run: %s", ds_strerror(rc));
         goto cleanup;
     }
     for (size_t q = 0; q < NFIELDS; q++) {
@@ -390,7 +378,8 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
         if (!fd->verify)
             memcpy(dst, src, bytes);
         else if (memcmp(dst, src, bytes) != 0) {
-            rc = say(msg, len, DS_ERR_FORMAT, "damaged: field %s differs from the run's", fd->name);
+            rc = ds__say(msg, len, DS_ERR_FORMAT, "damaged: field %s differs from the run's",
+                         fd->name);
             goto cleanup;
         }
     }
@@ -405,7 +394,7 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
         get(&st, arr, (size_t)cnt * sizeof(double));
     }
     if (!st.ok) {
-        rc = say(msg, len, DS_ERR_IO, "read error");
+        rc = ds__say(msg, len, DS_ERR_IO, "read error");
         goto cleanup;
     }
     *out = s;
@@ -422,11 +411,11 @@ ds_status ds_swarm_checkpoint_read(const char *path, size_t max_memory, ds_swarm
     if (msg && msg_len)
         msg[0] = '\0';
     if (!path || !out)
-        return say(msg, msg_len, DS_ERR_INVALID, "no file given");
+        return ds__say(msg, msg_len, DS_ERR_INVALID, "no file given");
     *out = NULL;
     FILE *f = fopen(path, "rb");
     if (!f)
-        return say(msg, msg_len, DS_ERR_IO, "cannot open it");
+        return ds__say(msg, msg_len, DS_ERR_IO, "cannot open it");
     ds_params p = ds_params_default();
     struct ds_swarm tmp;
     memset(&tmp, 0, sizeof tmp);

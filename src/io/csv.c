@@ -13,7 +13,7 @@
  *   - a value that is NaN, infinite or overflows to infinity is refused ("non-finite value");
  *     one that underflows reads as the nearest double (0 or subnormal), as strtod rounds it.
  */
-#include "delayswarm.h"
+#include "internal.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -23,19 +23,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static ds_status say(char *msg, size_t len, ds_status st, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-
-static ds_status say(char *msg, size_t len, ds_status st, const char *fmt, ...) {
-    if (msg && len) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(msg, len, fmt, ap);
-        va_end(ap);
-    }
-    return st;
-}
 
 static int blank(const char *s) {
     for (; *s; s++)
@@ -117,14 +104,14 @@ static ds_status parse_row(const char *path, size_t lineno, const char *c, value
         errno = 0;
         double x = strtod(c, &end);
         if (end == c)
-            return say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: field %zu is not a number", path,
-                       lineno, *fields + 1);
+            return ds__say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: field %zu is not a number", path,
+                           lineno, *fields + 1);
         if (!isfinite(x))
-            return say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: field %zu: non-finite value%s", path,
-                       lineno, *fields + 1,
-                       errno == ERANGE ? " (overflows a double)" : " (NaN or infinity)");
+            return ds__say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: field %zu: non-finite value%s",
+                           path, lineno, *fields + 1,
+                           errno == ERANGE ? " (overflows a double)" : " (NaN or infinity)");
         if (push(v, x) != DS_OK)
-            return say(msg, msg_len, DS_ERR_NOMEM, "%s:%zu: out of memory", path, lineno);
+            return ds__say(msg, msg_len, DS_ERR_NOMEM, "%s:%zu: out of memory", path, lineno);
         ++*fields;
         c = end;
         while (*c == ' ' || *c == '\t')
@@ -135,8 +122,8 @@ static ds_status parse_row(const char *path, size_t lineno, const char *c, value
         }
         if (*c == '\0')
             return DS_OK;
-        return say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: unexpected character '%c'", path, lineno,
-                   *c);
+        return ds__say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: unexpected character '%c'", path,
+                       lineno, *c);
     }
 }
 
@@ -151,12 +138,12 @@ ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows,
     if (msg && msg_len)
         msg[0] = '\0';
     if (!path || !out || !rows)
-        return say(msg, msg_len, DS_ERR_INVALID, "no file given");
+        return ds__say(msg, msg_len, DS_ERR_INVALID, "no file given");
     *out = NULL;
     *rows = 0;
     f = fopen(path, "r");
     if (!f) {
-        st = say(msg, msg_len, DS_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
+        st = ds__say(msg, msg_len, DS_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
         goto cleanup;
     }
     ssize_t got;
@@ -164,7 +151,7 @@ ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows,
         const char *why = NULL;
         lineno++;
         if (!strip_line_end(line, (size_t)got, &why)) {
-            st = say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: %s", path, lineno, why);
+            st = ds__say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: %s", path, lineno, why);
             goto cleanup;
         }
         if (blank(line))
@@ -177,18 +164,18 @@ ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows,
         if (want == 0)
             want = fields;
         if (fields != want) {
-            st = say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: %zu values, expected %zu", path, lineno,
-                     fields, want);
+            st = ds__say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: %zu values, expected %zu", path,
+                         lineno, fields, want);
             goto cleanup;
         }
         nrow++;
     }
     if (ferror(f)) {
-        st = say(msg, msg_len, DS_ERR_IO, "error reading '%s'", path);
+        st = ds__say(msg, msg_len, DS_ERR_IO, "error reading '%s'", path);
         goto cleanup;
     }
     if (nrow == 0) {
-        st = say(msg, msg_len, DS_ERR_FORMAT, "%s: no data rows", path);
+        st = ds__say(msg, msg_len, DS_ERR_FORMAT, "%s: no data rows", path);
         goto cleanup;
     }
     *out = v.vals;

@@ -132,4 +132,9 @@ void ds__rows_avx2(const ds__pairs *pp, const double *hist, size_t head0, size_t
 void ds__rows_avx512(const ds__pairs *pp, const double *hist, size_t head0, size_t r0, size_t r1,
                      double *acc);
 
+/* Formats a one-line reason into msg (if msg and len), returns st: `return ds__say(msg, len,
+ * DS_ERR_FORMAT, "line %zu: ...", line);` */
+ds_status ds__say(char *msg, size_t len, ds_status st, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
 #endif /* DS_INTERNAL_H */

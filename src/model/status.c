@@ -1,7 +1,21 @@
 /*
- * status.c - names of status codes, stop reasons and states, and the version string.
+ * status.c - names of status codes, stop reasons and states, the version string, and the
+ * one-line reasons that go with a failed status (ds__say).
  */
-#include "delayswarm.h"
+#include "internal.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+
+ds_status ds__say(char *msg, size_t len, ds_status st, const char *fmt, ...) {
+    if (msg && len) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(msg, len, fmt, ap);
+        va_end(ap);
+    }
+    return st;
+}
 
 const char *ds_strerror(ds_status status) {
     switch (status) {
