@@ -245,6 +245,8 @@ static void gone_windows(const char *path) {
     ds_swarm_free(r);
 }
 
+/* A list of cases, each a few lines against its oracle, in the order the header documents them:
+ * long as a whole, not split because each case reads alone. */
 int main(void) {
     const char *dir = tu_tmpdir();
     char path[600];

@@ -11,6 +11,8 @@
 
 #define PI 3.14159265358979323846
 
+/* A list of cases, each a few lines against its oracle, in the order the header documents them:
+ * long as a whole, not split because each case reads alone. */
 int main(void) {
     char name[160];
     const double sig[] = {0.0, 0.2, 0.4, 0.6};

@@ -98,6 +98,8 @@ typedef struct {
     ds_delay_dist d;
 } dist_case;
 
+/* A list of cases, each a few lines against its oracle, in the order the header documents them:
+ * long as a whole, not split because each case reads alone. */
 int main(void) {
     const dist_case dists[] = {
         {"mu2_s0.2", {DS_DELAY_TRUNC_GAUSS, 2.0, 0.2, 0.0, INFINITY}},

@@ -201,6 +201,8 @@ static void h5_case(void) {
     ds_meanfield_free(m);
 }
 
+/* A list of cases, each a few lines against its oracle, in the order the header documents them:
+ * long as a whole, not split because each case reads alone. */
 int main(void) {
     char name[160];
     /* Rotating state, second order. The discrete scheme's rotating orbit differs from the

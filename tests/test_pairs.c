@@ -43,6 +43,9 @@ static double tau_matrix(const void *ctx, size_t i, size_t j) {
     return m[i * n + j];
 }
 
+/* One case through every kernel path (reference, portable, AVX2, AVX-512, each thread count),
+ * each compared with the reference: one comparison after another, kept in one function so that a
+ * failure names the case and the path together. */
 static void run_case(const pcase *c, uint64_t *rng) {
     const size_t n = c->n;
     double *tau = calloc(n * n, sizeof *tau);

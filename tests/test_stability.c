@@ -39,6 +39,8 @@ static int winding(const ds_delay_dist *d, double a, double x0, double x1, doubl
     return (int)lround(total / (2 * PI));
 }
 
+/* A list of cases, each a few lines against its oracle, in the order the header documents them:
+ * long as a whole, not split because each case reads alone. */
 int main(void) {
     char name[160];
     const double cases[][3] = {{2, 2, 0},     {1, 0.5, 0},   {0.8, 1, 0}, {2, 2, 0.2},
