@@ -27,7 +27,9 @@ declare -A MAXLEN=([csv]=4096 [options]=1024 [checkpoint]=8192 [results]=8192)
 # results reader only, an impossible allocation returns NULL; one that succeeds above
 # -rss_limit_mb still fails the run. Our own readers keep ASan's default: a too-big request
 # from delayswarm's code is a finding.
-declare -A ASAN_EXTRA=([results]=":allocator_may_return_null=1")
+# HDF5's own out-of-bounds and use-after-free reads on corrupt files, seen through the memcpy
+# interceptor, are suppressed for this harness too (scripts/fuzz-asan.supp says why).
+declare -A ASAN_EXTRA=([results]=":allocator_may_return_null=1:suppressions=$src/scripts/fuzz-asan.supp")
 harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=(csv options checkpoint results)
 
