@@ -114,6 +114,8 @@ foreach(src ${DS_TEST_SOURCES})
   else()
     target_link_libraries(${name} PRIVATE delayswarm_static)
   endif()
+  # The source tree, for test data when a test runs outside ctest (valgrind in .ci/run).
+  target_compile_definitions(${name} PRIVATE DS_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
                        "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")

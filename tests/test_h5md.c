@@ -973,6 +973,9 @@ static int disk_full_child(const char *dir) {
     return bad;
 }
 
+/* argv[0], for the disk-full test to start itself again. */
+static const char *self_path = "./test_h5md";
+
 static int case_disk_full(void) {
     char dir[128];
     if (geteuid() != 0) {
@@ -996,9 +999,11 @@ static int case_disk_full(void) {
         fputs("leak:libhdf5\n", sf);
         fclose(sf);
     }
+    /* This program by the name it was started with (not /proc/self/exe, which under valgrind is
+     * valgrind's tool); the child runs natively. */
     snprintf(cmd, sizeof cmd,
-             "LSAN_OPTIONS=\"$LSAN_OPTIONS:suppressions=%s\" /proc/%d/exe --disk-full-child %s",
-             supp, (int)getpid(), dir);
+             "LSAN_OPTIONS=\"$LSAN_OPTIONS:suppressions=%s\" '%s' --disk-full-child %s", supp,
+             self_path, dir);
     fflush(stdout);
     int ws = system(cmd), r = 0;
     if (ws == -1 || !WIFEXITED(ws))
@@ -1048,6 +1053,7 @@ static const struct {
 };
 
 int main(int argc, char **argv) {
+    self_path = argv[0];
     if (argc == 3 && strcmp(argv[1], "--disk-full-child") == 0)
         return disk_full_child(argv[2]);
     const char *keep = getenv("DS_H5MD_KEEP");

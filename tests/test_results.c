@@ -26,10 +26,11 @@ static const wcase wcases[] = {
 /* Files the fuzzer found (fuzz/corpus/results, tests/attack/data): a compound member whose
  * offset lies past the end of the record made HDF5 1.10's conversion read out of bounds. */
 static void test_malformed(void) {
-    const char *src = getenv("DS_SOURCE_DIR");
+    const char *src = getenv("DS_SOURCE_DIR"); /* ctest sets it; else the configured tree */
+    if (!src)
+        src = DS_TEST_SOURCE_DIR;
     char path[4096];
-    snprintf(path, sizeof path, "%s/tests/attack/data/member_offset_past_end.h5res",
-             src ? src : ".");
+    snprintf(path, sizeof path, "%s/tests/attack/data/member_offset_past_end.h5res", src);
     ds_run_record *runs = NULL;
     size_t n = 0;
     char sig[64];
