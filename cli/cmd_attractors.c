@@ -169,9 +169,7 @@ static int check_options(const att_options *o) {
     if (o->start > UINT64_MAX - o->max_seeds)
         return cli_usage_error("--delay-seed-start", "start + max-seeds overflows 64 bits");
     size_t need = ds_params_memory_estimate(&o->r.p);
-    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    double have = pages > 0 && page > 0 ? (double)pages * (double)page : INFINITY;
-    if ((double)need * (double)o->threads > have)
+    if ((double)need * (double)o->threads > (double)ds_memory_limit(0))
         return cli_usage_error("--agents",
                                "%d runs at once need an estimated %.2f GB, more than the "
                                "physical memory (fewer --threads, or fewer agents)",

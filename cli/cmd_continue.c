@@ -130,8 +130,7 @@ static int check_steps(const cont_opts *o) {
     }
     ds_params p = step_params(o, o->sig[0]);
     size_t need = ds_params_memory_estimate(&p);
-    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    if (pages > 0 && page > 0 && need / (size_t)page > (size_t)pages)
+    if (need > ds_memory_limit(0))
         return cli_usage_error("--agents",
                                "a step needs an estimated %.2f GB, more than the "
                                "physical memory",

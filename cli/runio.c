@@ -198,11 +198,7 @@ static void write_json(double t_end, const ds_swarm *s, const ds_summary *sm, ds
 
 /* The memory estimate of p against --max-memory (default: the physical memory). */
 static int check_memory(const cli_run_opts *r, const ds_params *p) {
-    size_t need = ds_params_memory_estimate(p), limit = r->p.max_memory;
-    if (limit == 0) {
-        long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-        limit = pages > 0 && page > 0 ? (size_t)pages * (size_t)page : SIZE_MAX;
-    }
+    size_t need = ds_params_memory_estimate(p), limit = ds_memory_limit(r->p.max_memory);
     if (need <= limit)
         return 0;
     return cli_usage_error(r->max_memory_given ? "--max-memory" : "--agents",

@@ -185,6 +185,10 @@ DS_API ds_status ds_params_check(const ds_params *p, char *msg, size_t msg_len);
 DS_API ds_status ds_params_check_run(const ds_params *p, double t_end, ds_param_id *field,
                                      char *msg, size_t msg_len);
 
+/* The limit that a max_memory field means: itself, or for 0 the machine's physical memory
+ * (SIZE_MAX where that is unknown). */
+DS_API size_t ds_memory_limit(size_t max_memory);
+
 /* Bytes a run with these parameters will allocate (an estimate within a few percent). */
 DS_API size_t ds_params_memory_estimate(const ds_params *p);
 

@@ -19,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 typedef struct {
     double w, rho;
@@ -421,6 +422,9 @@ static void test_param_fields(void) {
     tu_check(ds_params_check_field(&many, &tid, NULL, 0) == DS_ERR_INVALID &&
                  tid == DS_PARAM_THREADS,
              "params check: threads bounded", "id %d", (int)tid);
+    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    tu_check(ds_memory_limit(12345) == 12345 && ds_memory_limit(0) == (size_t)pages * (size_t)page,
+             "memory limit: max_memory, or the physical memory for 0", "%zu", ds_memory_limit(0));
     ds_params ok = ds_params_default();
     ds_param_id id = DS_PARAM_COUNT;
     tu_check(ds_params_check_field(&ok, &id, NULL, 0) == DS_OK && id == DS_PARAM_NONE,

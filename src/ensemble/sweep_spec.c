@@ -304,13 +304,6 @@ static ds_sweep_param of_param_id(ds_param_id id) {
     }
 }
 
-static size_t physical_memory(void) {
-    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    return pages > 0 && page > 0 && (size_t)pages <= SIZE_MAX / (size_t)page
-               ? (size_t)pages * (size_t)page
-               : SIZE_MAX;
-}
-
 /* The checks that need no plan: axes, counts (without overflow), thresholds. */
 static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_param *field,
                              char *msg, size_t len) {
@@ -357,7 +350,7 @@ static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_p
 
 /* Every point: a valid run, within the memory limit. */
 static ds_status check_points(const ds_sweep *sw, ds_sweep_param *field, char *msg, size_t len) {
-    size_t limit = sw->spec.max_memory ? sw->spec.max_memory : physical_memory();
+    size_t limit = ds_memory_limit(sw->spec.max_memory);
     for (uint64_t run = 0; run < sw->total; run += sw->spec.realizations) {
         ds_params p;
         ds_run_record rec;

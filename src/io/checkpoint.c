@@ -340,10 +340,7 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
     p->history = DS_HISTORY_CONSTANT;
     if (p->delay.kind == DS_DELAY_MATRIX) {
         /* The matrix is smaller than the file, whose length is checked: bounded by the limit. */
-        long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-        size_t limit = max_memory              ? max_memory
-                       : pages > 0 && page > 0 ? (size_t)pages * (size_t)page
-                                               : SIZE_MAX;
+        size_t limit = ds_memory_limit(max_memory);
         if (n * n > limit / sizeof *matrix)
             return ds__say(msg, len, DS_ERR_TOO_BIG,
                            "the delay matrix alone exceeds the memory limit");

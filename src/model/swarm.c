@@ -114,11 +114,13 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     return !(bytes < (double)SIZE_MAX) ? SIZE_MAX : (size_t)bytes;
 }
 
-static size_t physical_memory(void) {
+size_t ds_memory_limit(size_t max_memory) {
+    if (max_memory)
+        return max_memory;
     long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    if (pages <= 0 || page <= 0)
-        return SIZE_MAX;
-    return (size_t)pages * (size_t)page;
+    return pages > 0 && page > 0 && (size_t)pages <= SIZE_MAX / (size_t)page
+               ? (size_t)pages * (size_t)page
+               : SIZE_MAX;
 }
 
 /* The names of ds_param_id, the prefixes of ds_params_check's messages. */
@@ -541,7 +543,7 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     *out = NULL;
     if (ds_params_check(p, NULL, 0) != DS_OK)
         return DS_ERR_INVALID;
-    size_t limit = p->max_memory ? p->max_memory : physical_memory();
+    size_t limit = ds_memory_limit(p->max_memory);
     size_t need = ds_params_memory_estimate(p);
     if (need > limit || need == SIZE_MAX) /* SIZE_MAX: saturated, not a real size */
         return DS_ERR_TOO_BIG;
