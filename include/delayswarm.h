@@ -73,22 +73,54 @@ DS_API const char *ds_version_string(void);
 typedef enum {
     DS_DELAY_FIXED = 0,   /* every pair has tau = mu */
     DS_DELAY_TRUNC_GAUSS, /* Gaussian (mu = tau_0, sigma = tau_1) truncated to [lower, upper] */
-    DS_DELAY_MATRIX       /* an explicit N x N matrix (ds_params.delay_matrix) */
+    DS_DELAY_MATRIX,      /* an explicit N x N matrix (ds_params.delay_matrix) */
+    DS_DELAY_UNIFORM,     /* uniform on [lo, hi] */
+    DS_DELAY_GAMMA,       /* shift + Gamma(shape, scale): density x^(shape-1) e^(-x/scale) */
+    DS_DELAY_LOGNORMAL,   /* shift + exp(X), X ~ N(m, s^2): m, s are parameters of log tau */
+    DS_DELAY_EXPONENTIAL, /* shift + Exp with the given mean (rate 1 / mean) */
+    DS_DELAY_MIXTURE,     /* w N(mu1, sigma1^2) + (1 - w) N(mu2, sigma2^2), each component
+                             truncated to [lower, upper] on its own (a bimodal law: a local link
+                             and a relayed link) */
+    DS_DELAY_EMPIRICAL,   /* measured delays: the continuous empirical law, whose cdf rises
+                             linearly from each sorted sample to the next (docs/model.md) */
+    DS_DELAY_KIND_COUNT
 } ds_delay_kind;
 
+/* A delay law. Only the fields of its kind are read; the others keep their defaults. */
 typedef struct {
     ds_delay_kind kind; /* default DS_DELAY_TRUNC_GAUSS */
-    double mu;          /* tau_0, location of the Gaussian; default 2 */
+    double mu;          /* tau_0, location of the Gaussian (and the fixed delay); default 2 */
     double sigma;       /* tau_1, scale of the Gaussian; default 0 (then tau = mu exactly) */
-    double lower;       /* truncation interval [lower, upper]; default [0, +inf) */
-    double upper;
+    double lower;       /* truncation interval [lower, upper] of the Gaussian and of both */
+    double upper;       /* mixture components; default [0, +inf) */
+    double lo, hi;      /* uniform: 0 <= lo < hi < inf; default 1, 3 */
+    double shape;       /* gamma: shape > 0, default 4 */
+    double scale;       /* gamma: scale > 0, default 0.5 */
+    double m, s;        /* log-normal: log(tau - shift) ~ N(m, s^2), s > 0; default log 2, 0.25 */
+    double mean;        /* exponential: mean > 0 of tau - shift; default 2 */
+    double shift;       /* gamma, log-normal, exponential: >= 0, added to every draw; default 0 */
+    double w;           /* mixture: weight in [0, 1] of component 1; default 0.5 */
+    double mu1, sigma1; /* mixture component 1 (location, scale >= 0); default 1, 0.1 */
+    double mu2, sigma2; /* mixture component 2; default 3, 0.1 */
+    const double *samples; /* empirical: nsamples >= 2 finite delays >= 0, not all equal, in any
+                              order; borrowed for the duration of a call, copied by whatever
+                              keeps the law (a swarm, a sweep) */
+    size_t nsamples;
 } ds_delay_dist;
 
+/* The name stored in files and the JSON summary: "fixed", "truncated_gaussian", "matrix",
+ * "uniform", "gamma", "lognormal", "exponential", "mixture", "empirical"; "unknown" otherwise. */
+DS_API const char *ds_delay_kind_name(ds_delay_kind kind);
+/* The paper's law: DS_DELAY_TRUNC_GAUSS, mu = 2, sigma = 0 on [0, inf); every other kind's
+ * fields at the defaults stated above. */
 DS_API ds_delay_dist ds_delay_dist_default(void);
-/* DS_ERR_INVALID if the parameters are non-finite, sigma < 0, lower < 0, lower >= upper with
- * sigma > 0, or mu outside [lower, upper] with sigma = 0. */
+/* DS_OK if the law's own parameters are valid (every parameter finite where it must be, scales
+ * > 0, weights in [0, 1], a support inside [0, inf) holding probability), else DS_ERR_INVALID;
+ * ds_delay_dist_check_field also names the offending parameter and gives a reason. For the
+ * Gaussian: sigma < 0, lower < 0, lower >= upper with sigma > 0, or mu outside [lower, upper]
+ * with sigma = 0 are refused. DS_DELAY_MATRIX is valid here (the matrix is ds_params'). */
 DS_API ds_status ds_delay_dist_check(const ds_delay_dist *d);
-/* Exact moments of the (truncated) distribution. */
+/* Exact moments of the law (closed forms for every kind). NaN for DS_DELAY_MATRIX. */
 DS_API double ds_delay_dist_mean(const ds_delay_dist *d);
 DS_API double ds_delay_dist_variance(const ds_delay_dist *d);
 /* Density and distribution function at tau (0 density for DS_DELAY_FIXED except at mu). */
@@ -96,8 +128,14 @@ DS_API double ds_delay_dist_pdf(const ds_delay_dist *d, double tau);
 DS_API double ds_delay_dist_cdf(const ds_delay_dist *d, double tau);
 /* Quantile: the tau with cdf(tau) = u, for u in (0, 1). */
 DS_API double ds_delay_dist_quantile(const ds_delay_dist *d, double u);
-/* The delay of pair (i, j), i != j: a pure function of (seed, min(i,j), max(i,j)). */
+/* The delay of pair (i, j), i != j: a pure function of (seed, min(i,j), max(i,j)), by
+ * inversion of one counter-based uniform (ds_delay_dist_quantile). */
 DS_API double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, size_t i, size_t j);
+/* The delay with which i receives from j when the two directions are drawn independently
+ * (ds_params.asymmetric_draws): a pure function of (seed, i, j), tau_ij and tau_ji from
+ * distinct counters. */
+DS_API double ds_delay_dist_sample_directed(const ds_delay_dist *d, uint64_t seed, size_t i,
+                                            size_t j);
 
 /* ---------------------------------------------------------------- simulation parameters */
 
@@ -117,6 +155,19 @@ typedef struct {
     const double *delay_matrix; /* n*n row-major, borrowed during create; only with
                                    delay.kind == DS_DELAY_MATRIX. Diagonal ignored. */
     int allow_asymmetric;       /* accept delay_matrix with tau_ij != tau_ji; default 0 */
+    int asymmetric_draws;       /* 1: tau_ij and tau_ji drawn independently from the law
+                                   (ds_delay_dist_sample_directed); default 0: one draw per
+                                   unordered pair, tau_ij = tau_ji as in the paper */
+    double alpha, beta;         /* self-propulsion (alpha - beta |v|^2) v, free speed
+                                   sqrt(alpha / beta); both finite, alpha >= 0, beta > 0;
+                                   default 1, 1 (the paper) */
+    double repulsion;           /* C_r >= 0: Morse repulsion (C_r / l_r) exp(-|r_ij| / l_r)
+                                   r_ij / |r_ij| on i from j, summed over j and scaled by 1/N
+                                   like the attraction (docs/model.md); default 0 (none) */
+    double repulsion_length;    /* l_r > 0; default 0.5 */
+    int repulsion_delayed;      /* 0: r_ij = r_i(t) - r_j(t), current positions (on-board
+                                   sensing; default); 1: r_i(t) - r_j(t - tau_ij), the delayed
+                                   position received through the same link */
     double dt;                  /* step; default 0.01 */
     uint64_t seed;              /* initial-condition seed; default 1 */
     uint64_t delay_seed;        /* delay seed; default 1 */
@@ -158,11 +209,20 @@ typedef enum {
     DS_PARAM_HISTORY,      /* history, history_fn */
     DS_PARAM_WINDOW,       /* window_t1, window_t2 */
     DS_PARAM_T_END,        /* the final time of a run (ds_params_check_run) */
+    DS_PARAM_DELAY_LAW,    /* a parameter of a delay law other than the Gaussian's (lo, hi,
+                              shape, scale, m, s, mean, shift, w, mu1, sigma1, mu2, sigma2,
+                              samples); the message names the parameter */
+    DS_PARAM_ASYMMETRIC_DRAWS, /* asymmetric_draws */
+    DS_PARAM_ALPHA,        /* alpha */
+    DS_PARAM_BETA,         /* beta */
+    DS_PARAM_REPULSION,    /* repulsion */
+    DS_PARAM_REPULSION_LENGTH, /* repulsion_length */
     DS_PARAM_COUNT
 } ds_param_id;
 
 /* "n", "a", "dt", "box", "threads", "delay", "mu", "sigma", "delay-min", "delay-max", "delays",
- * "initial", "history", "window", "t-end" ("parameters" for DS_PARAM_NONE or an unknown id). */
+ * "initial", "history", "window", "t-end", "delay-law", "asymmetric-draws", "alpha", "beta",
+ * "repulsion", "repulsion-length" ("parameters" for DS_PARAM_NONE or an unknown id). */
 DS_API const char *ds_param_name(ds_param_id id);
 
 /* DS_OK, or DS_ERR_INVALID with the offending field in *field (if not NULL) and a one-line
@@ -171,6 +231,12 @@ DS_API const char *ds_param_name(ds_param_id id);
  * delay (mu, delay-max or the matrix) if it would even at dt = 0.01, else on dt. */
 DS_API ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *msg,
                                        size_t msg_len);
+/* The delay law's part of that check (for callers with a law and no swarm: the analysis,
+ * the sweep): DS_PARAM_DELAY_KIND, DS_PARAM_MU, DS_PARAM_SIGMA, DS_PARAM_DELAY_MIN,
+ * DS_PARAM_DELAY_MAX or DS_PARAM_DELAY_LAW, and a reason that names a DS_PARAM_DELAY_LAW
+ * parameter by its key ("shape: must be finite and > 0, got -1"). */
+DS_API ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *field, char *msg,
+                                           size_t msg_len);
 /* The same check, with the reason prefixed by the field's name ("n: ...", "sigma: ...",
  * "delays: ..."). */
 DS_API ds_status ds_params_check(const ds_params *p, char *msg, size_t msg_len);
@@ -301,8 +367,9 @@ DS_API ds_status ds_swarm_set_threads(ds_swarm *s, int threads);
 /* ---------------------------------------------------------------- checkpoints and continuation */
 
 /* Version of the checkpoint layout (ds_swarm_checkpoint_*); files of other versions are refused.
- * 3: one table of fields, the window's kind (given or automatic) through window_t1/t2. */
-#define DS_CHECKPOINT_VERSION 3
+ * 3: one table of fields, the window's kind (given or automatic) through window_t1/t2.
+ * 4: the delay laws' parameters and samples, asymmetric draws, self-propulsion, repulsion. */
+#define DS_CHECKPOINT_VERSION 4
 
 /* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit
  * matrices), state, the whole history ring, the delayed sums, the window (given, or automatic)

@@ -40,7 +40,7 @@ static void test_narrow_pdf(void) {
     const double sigmas[] = {1e-3, 1e-6, 1e-12};
     for (size_t q = 0; q < 3; q++) {
         double s = sigmas[q];
-        ds_delay_dist d = {DS_DELAY_TRUNC_GAUSS, 2.0, s, 0.0, INFINITY};
+        ds_delay_dist d = TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, s, 0.0, INFINITY);
         double worst = 0.0;
         for (double x = -5.0; x <= 5.0; x += 0.5) {
             double want = exp(-0.5 * x * x) / (2.5066282746310002 * s) /* sqrt(2 pi) */;
@@ -61,7 +61,7 @@ int main(void) {
     test_narrow_pdf();
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         const dcase *k = &cases[c];
-        ds_delay_dist d = {DS_DELAY_TRUNC_GAUSS, k->mu, k->sigma, k->lower, k->upper};
+        ds_delay_dist d = TU_DIST(DS_DELAY_TRUNC_GAUSS, k->mu, k->sigma, k->lower, k->upper);
         char name[160];
         snprintf(name, sizeof name, "%s: valid", k->name);
         tu_check(ds_delay_dist_check(&d) == DS_OK, name, "rejected");
@@ -130,14 +130,14 @@ int main(void) {
     tu_check(sym, "tau_ij = tau_ji", "asymmetric sample");
     tu_check(pure, "delay seed changes every pair", "some pair did not change");
     ds_delay_dist bad[] = {
-        {DS_DELAY_TRUNC_GAUSS, 2.0, -0.1, 0.0, INFINITY},
-        {DS_DELAY_TRUNC_GAUSS, NAN, 0.1, 0.0, INFINITY},
-        {DS_DELAY_TRUNC_GAUSS, 2.0, 0.1, 3.0, 1.0},
-        {DS_DELAY_TRUNC_GAUSS, 2.0, 0.1, 1.0, 1.0},
-        {DS_DELAY_TRUNC_GAUSS, 2.0, 0.0, 3.0, 4.0},
-        {DS_DELAY_TRUNC_GAUSS, 2.0, 0.1, -1.0, 4.0},
-        {DS_DELAY_TRUNC_GAUSS, 0.0, 0.01, 50.0, INFINITY},
-        {DS_DELAY_FIXED, -1.0, 0.0, 0.0, INFINITY},
+        TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, -0.1, 0.0, INFINITY),
+        TU_DIST(DS_DELAY_TRUNC_GAUSS, NAN, 0.1, 0.0, INFINITY),
+        TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, 0.1, 3.0, 1.0),
+        TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, 0.1, 1.0, 1.0),
+        TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, 0.0, 3.0, 4.0),
+        TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, 0.1, -1.0, 4.0),
+        TU_DIST(DS_DELAY_TRUNC_GAUSS, 0.0, 0.01, 50.0, INFINITY),
+        TU_DIST(DS_DELAY_FIXED, -1.0, 0.0, 0.0, INFINITY),
     };
     int rejected = 1;
     for (size_t q = 0; q < sizeof bad / sizeof bad[0]; q++)

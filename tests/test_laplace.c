@@ -102,13 +102,13 @@ typedef struct {
  * long as a whole, not split because each case reads alone. */
 int main(void) {
     const dist_case dists[] = {
-        {"mu2_s0.2", {DS_DELAY_TRUNC_GAUSS, 2.0, 0.2, 0.0, INFINITY}},
-        {"mu2_s0.6", {DS_DELAY_TRUNC_GAUSS, 2.0, 0.6, 0.0, INFINITY}},
-        {"mu0.3_s0.6 (cut near the peak)", {DS_DELAY_TRUNC_GAUSS, 0.3, 0.6, 0.0, INFINITY}},
-        {"mu1_s1.5", {DS_DELAY_TRUNC_GAUSS, 1.0, 1.5, 0.0, INFINITY}},
-        {"two-sided [4.9, 5.05]", {DS_DELAY_TRUNC_GAUSS, 5.0, 0.1, 4.9, 5.05}},
-        {"far upper tail [1, inf) of N(0, 0.1)", {DS_DELAY_TRUNC_GAUSS, 0.0, 0.1, 1.0, INFINITY}},
-        {"far lower tail [0, 0.5] of N(3, 0.1)", {DS_DELAY_TRUNC_GAUSS, 3.0, 0.1, 0.0, 0.5}},
+        {"mu2_s0.2", TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, 0.2, 0.0, INFINITY)},
+        {"mu2_s0.6", TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, 0.6, 0.0, INFINITY)},
+        {"mu0.3_s0.6 (cut near the peak)", TU_DIST(DS_DELAY_TRUNC_GAUSS, 0.3, 0.6, 0.0, INFINITY)},
+        {"mu1_s1.5", TU_DIST(DS_DELAY_TRUNC_GAUSS, 1.0, 1.5, 0.0, INFINITY)},
+        {"two-sided [4.9, 5.05]", TU_DIST(DS_DELAY_TRUNC_GAUSS, 5.0, 0.1, 4.9, 5.05)},
+        {"far upper tail [1, inf) of N(0, 0.1)", TU_DIST(DS_DELAY_TRUNC_GAUSS, 0.0, 0.1, 1.0, INFINITY)},
+        {"far lower tail [0, 0.5] of N(3, 0.1)", TU_DIST(DS_DELAY_TRUNC_GAUSS, 3.0, 0.1, 0.0, 0.5)},
     };
     const double res[] = {-1.0, 0.0, 0.7, 3.0};
     const double ims[] = {0.0, 1.0, -7.5, 30.0, 100.0, -100.0};
@@ -177,7 +177,7 @@ int main(void) {
 
     /* Far from the origin nothing overflows or turns NaN. */
     {
-        ds_delay_dist d = {DS_DELAY_TRUNC_GAUSS, 2.0, 1.0, 0.0, INFINITY};
+        ds_delay_dist d = TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, 1.0, 0.0, INFINITY);
         int ok = 1;
         for (double y = 50.0; y <= 1e4; y *= 2.0) {
             double _Complex l = ds_delay_dist_laplace(&d, 0.5 + I * y);
@@ -191,7 +191,7 @@ int main(void) {
 
     /* Fixed delay: exp(-lambda mu) for both kinds. */
     {
-        ds_delay_dist d = {DS_DELAY_FIXED, 2.0, 0.0, 0.0, INFINITY};
+        ds_delay_dist d = TU_DIST(DS_DELAY_FIXED, 2.0, 0.0, 0.0, INFINITY);
         double _Complex lam = 0.3 + 4.0 * I;
         double _Complex e = cexp(-lam * 2.0);
         tu_check(cabs(ds_delay_dist_laplace(&d, lam) - e) <= 1e-16 &&
@@ -206,7 +206,7 @@ int main(void) {
         const double ratios[] = {0.5, 1.0, 2.0, 3.0, 5.0, 8.0};
         double prev = INFINITY;
         for (size_t r = 0; r < sizeof ratios / sizeof ratios[0]; r++) {
-            ds_delay_dist d = {DS_DELAY_TRUNC_GAUSS, ratios[r], 1.0, 0.0, INFINITY};
+            ds_delay_dist d = TU_DIST(DS_DELAY_TRUNC_GAUSS, ratios[r], 1.0, 0.0, INFINITY);
             double p = 0.5 * erfc(ratios[r] / sqrt(2.0)), bound = 2.0 * p / (1.0 - p);
             double worst = 0.0;
             for (double w = 0.0; w <= 6.0; w += 0.05) {
@@ -224,8 +224,8 @@ int main(void) {
 
     /* Invalid input: a delay matrix has no density, sigma < 0 is rejected. */
     {
-        ds_delay_dist m = {DS_DELAY_MATRIX, 2.0, 0.0, 0.0, INFINITY};
-        ds_delay_dist neg = {DS_DELAY_TRUNC_GAUSS, 2.0, -0.1, 0.0, INFINITY};
+        ds_delay_dist m = TU_DIST(DS_DELAY_MATRIX, 2.0, 0.0, 0.0, INFINITY);
+        ds_delay_dist neg = TU_DIST(DS_DELAY_TRUNC_GAUSS, 2.0, -0.1, 0.0, INFINITY);
         double _Complex l;
         tu_check(ds_delay_dist_laplace_eval(&m, DS_LAPLACE_EXACT, 1.0, &l, NULL) ==
                          DS_ERR_INVALID &&
@@ -240,7 +240,7 @@ int main(void) {
 
     /* D(0) = 0 (translation invariance) and D'(0) = a E[tau] - 1. */
     {
-        ds_delay_dist d = {DS_DELAY_TRUNC_GAUSS, 1.2, 0.5, 0.0, INFINITY};
+        ds_delay_dist d = TU_DIST(DS_DELAY_TRUNC_GAUSS, 1.2, 0.5, 0.0, INFINITY);
         double _Complex D, dD;
         ds_char_eq_eval(&d, DS_LAPLACE_EXACT, 1.7, 0.0, &D, &dD);
         double m = ds_delay_dist_mean(&d);

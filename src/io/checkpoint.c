@@ -37,6 +37,8 @@
 #define CKPT_HEAD 16 /* magic, version, endianness */
 /* Ring slots: the delay of ds_params_check's bound (1e9 steps) plus the stencil and a block. */
 #define CKPT_MAX_L (1000000000ull + 4 + DS__BLOCK)
+/* Measured delays of an empirical law: far more than anyone measures, far less than wraps. */
+#define CKPT_MAX_SAMPLES 1000000000ull
 #define FNV_OFFSET 0xcbf29ce484222325ull
 
 _Static_assert(sizeof(ds_delay_kind) == sizeof(int) && sizeof(ds_history_kind) == sizeof(int) &&
@@ -67,12 +69,32 @@ typedef struct {
 static const field fields[] = {
     FP("n", n, T_SIZE, UINT32_MAX),
     FP("a", a, T_F64, 0),
-    FP("delay.kind", delay.kind, T_INT, DS_DELAY_MATRIX),
+    FP("delay.kind", delay.kind, T_INT, DS_DELAY_KIND_COUNT - 1),
     FP("delay.mu", delay.mu, T_F64, 0),
     FP("delay.sigma", delay.sigma, T_F64, 0),
     FP("delay.lower", delay.lower, T_F64, 0),
     FP("delay.upper", delay.upper, T_F64, 0),
+    FP("delay.lo", delay.lo, T_F64, 0),
+    FP("delay.hi", delay.hi, T_F64, 0),
+    FP("delay.shape", delay.shape, T_F64, 0),
+    FP("delay.scale", delay.scale, T_F64, 0),
+    FP("delay.m", delay.m, T_F64, 0),
+    FP("delay.s", delay.s, T_F64, 0),
+    FP("delay.mean", delay.mean, T_F64, 0),
+    FP("delay.shift", delay.shift, T_F64, 0),
+    FP("delay.w", delay.w, T_F64, 0),
+    FP("delay.mu1", delay.mu1, T_F64, 0),
+    FP("delay.sigma1", delay.sigma1, T_F64, 0),
+    FP("delay.mu2", delay.mu2, T_F64, 0),
+    FP("delay.sigma2", delay.sigma2, T_F64, 0),
+    FP("delay.nsamples", delay.nsamples, T_SIZE, CKPT_MAX_SAMPLES),
     FP("allow_asymmetric", allow_asymmetric, T_INT, 1),
+    FP("asymmetric_draws", asymmetric_draws, T_INT, 1),
+    FP("alpha", alpha, T_F64, 0),
+    FP("beta", beta, T_F64, 0),
+    FP("repulsion", repulsion, T_F64, 0),
+    FP("repulsion_length", repulsion_length, T_F64, 0),
+    FP("repulsion_delayed", repulsion_delayed, T_INT, 1),
     FP("dt", dt, T_F64, 0),
     FP("seed", seed, T_U64, UINT64_MAX),
     FP("delay_seed", delay_seed, T_U64, UINT64_MAX),
@@ -96,13 +118,16 @@ static const field fields[] = {
 };
 enum { NFIELDS = sizeof fields / sizeof fields[0] };
 
-/* The arrays after the scalars, by length: n * n (only for an explicit matrix), n * 2, n * 4L. */
-enum { LEN_NN, LEN_N2, LEN_RING };
+/* The arrays after the scalars, by length: n * n (only for an explicit matrix), the samples of
+ * an empirical law, n * 2, n * 4L. */
+enum { LEN_NN, LEN_SAMPLES, LEN_N2, LEN_RING };
+enum { NINPUTS = 2 }; /* the first arrays are inputs of the run, read before it is recreated */
 static const struct {
     const char *name;
     size_t off; /* of the double * in struct ds_swarm */
     int len;
 } arrays[] = {{"delay_matrix", offsetof(struct ds_swarm, delay_matrix), LEN_NN},
+              {"delay_samples", offsetof(struct ds_swarm, delay_samples), LEN_SAMPLES},
               {"r", offsetof(struct ds_swarm, r), LEN_N2},
               {"v", offsetof(struct ds_swarm, v), LEN_N2},
               {"D", offsetof(struct ds_swarm, D), LEN_N2},
@@ -116,13 +141,16 @@ static size_t scalar_words(void) {
     return w;
 }
 
-/* Doubles in array a for n agents, L slots and this delay kind; 0 with *overflow set when the
- * count does not fit. */
-static uint64_t array_len(int a, uint64_t n, uint64_t L, int matrix, int *overflow) {
-    uint64_t r = 0;
+/* Doubles in array a for the run of p (n agents, its delay kind and samples) and L slots; 0
+ * with *overflow set when the count does not fit. */
+static uint64_t array_len(int a, const ds_params *p, uint64_t L, int *overflow) {
+    uint64_t r = 0, n = p->n;
     switch (arrays[a].len) {
     case LEN_NN:
-        r = matrix ? n * n : 0; /* n <= 2^32 - 1: no wrap */
+        r = p->delay.kind == DS_DELAY_MATRIX ? n * n : 0; /* n <= 2^32 - 1: no wrap */
+        break;
+    case LEN_SAMPLES:
+        r = p->delay.kind == DS_DELAY_EMPIRICAL ? p->delay.nsamples : 0; /* <= 1e9 */
         break;
     case LEN_N2:
         r = 2 * n;
@@ -134,11 +162,11 @@ static uint64_t array_len(int a, uint64_t n, uint64_t L, int matrix, int *overfl
 }
 
 /* Expected file length, or 0 when the header's sizes overflow (no file can have them). */
-static uint64_t expected_size(uint64_t n, uint64_t L, int matrix) {
+static uint64_t expected_size(const ds_params *p, uint64_t L) {
     int overflow = 0;
     uint64_t bytes = CKPT_HEAD + 8 * (uint64_t)scalar_words() + 8;
     for (int a = 0; a < NARRAYS; a++) {
-        uint64_t len = array_len(a, n, L, matrix, &overflow), b;
+        uint64_t len = array_len(a, p, L, &overflow), b;
         overflow |= __builtin_mul_overflow(len, 8, &b) || __builtin_add_overflow(bytes, b, &bytes);
     }
     return overflow ? 0 : bytes;
@@ -226,7 +254,7 @@ ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path) {
     st.f = fopen(tmp, "wb");
     if (!st.f)
         goto cleanup;
-    const size_t n = s->n, L = s->pairs.L;
+    const size_t L = s->pairs.L;
     put(&st, CKPT_MAGIC, 8);
     const uint32_t hdr[2] = {DS_CHECKPOINT_VERSION, CKPT_ENDIAN};
     put(&st, hdr, sizeof hdr);
@@ -240,7 +268,7 @@ ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path) {
     }
     for (int a = 0; a < NARRAYS; a++) {
         int overflow = 0;
-        uint64_t cnt = array_len(a, n, L, s->delay_matrix != NULL, &overflow);
+        uint64_t cnt = array_len(a, &s->p, L, &overflow);
         const double *arr;
         memcpy(&arr, (const unsigned char *)s + arrays[a].off, sizeof arr);
         if (cnt)
@@ -313,7 +341,7 @@ static ds_status read_header(FILE *f, ds_params *p, struct ds_swarm *tmp, char *
                                fd->name, (unsigned long long)v);
         }
     }
-    uint64_t want = expected_size(p->n, tmp->pairs.L, p->delay.kind == DS_DELAY_MATRIX);
+    uint64_t want = expected_size(p, tmp->pairs.L);
     if (want != size)
         return ds__say(msg, len, DS_ERR_FORMAT,
                        "truncated or damaged: %llu bytes where its header implies %llu",
@@ -330,25 +358,30 @@ static ds_status read_header(FILE *f, ds_params *p, struct ds_swarm *tmp, char *
 static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size_t max_memory,
                          ds_swarm **out, char *msg, size_t len) {
     ds_status rc;
-    double *matrix = NULL;
+    double *inputs[NINPUTS] = {NULL, NULL}; /* the matrix, the empirical samples */
     ds_swarm *s = NULL;
     stream st = {.f = f, .hash = 0, .ok = 1};
     const ds_history_kind hk = p->history;
-    const size_t n = p->n;
     p->max_memory = max_memory;
     /* The ring is restored from the file, so the history rule only matters for its record. */
     p->history = DS_HISTORY_CONSTANT;
-    if (p->delay.kind == DS_DELAY_MATRIX) {
-        /* The matrix is smaller than the file, whose length is checked: bounded by the limit. */
-        size_t limit = ds_memory_limit(max_memory);
-        if (n * n > limit / sizeof *matrix)
-            return ds__say(msg, len, DS_ERR_TOO_BIG,
-                           "the delay matrix alone exceeds the memory limit");
-        if (!(matrix = malloc(n * n * sizeof *matrix)))
+    for (int a = 0; a < NINPUTS; a++) {
+        /* Smaller than the file, whose length is checked: bounded by the limit. */
+        int overflow = 0;
+        uint64_t cnt = array_len(a, p, tmp->pairs.L, &overflow);
+        if (!cnt)
+            continue;
+        if (cnt > ds_memory_limit(max_memory) / sizeof(double))
+            return ds__say(msg, len, DS_ERR_TOO_BIG, "the %s alone exceeds the memory limit",
+                           a == 0 ? "delay matrix" : "delay law's samples");
+        if (!(inputs[a] = malloc((size_t)cnt * sizeof(double)))) {
+            free(inputs[0]);
             return ds__say(msg, len, DS_ERR_NOMEM, "out of memory");
-        get(&st, matrix, n * n * sizeof *matrix);
-        p->delay_matrix = matrix;
+        }
+        get(&st, inputs[a], (size_t)cnt * sizeof(double));
     }
+    p->delay_matrix = inputs[0];
+    p->delay.samples = inputs[1];
     ds_param_id bad;
     char why[300];
     if (!st.ok) {
@@ -383,9 +416,9 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
     s->p.history = hk;
     /* An automatic window is resolved again from the next t_end (delayswarm.h). */
     s->window_pending = s->window_resolved && s->p.window_t1 < 0.0;
-    for (int a = 1; a < NARRAYS; a++) { /* the matrix (a = 0) was read above */
+    for (int a = NINPUTS; a < NARRAYS; a++) { /* the inputs were read above */
         int overflow = 0;
-        uint64_t cnt = array_len(a, n, s->pairs.L, 0, &overflow);
+        uint64_t cnt = array_len(a, &s->p, s->pairs.L, &overflow);
         double *arr;
         memcpy(&arr, (unsigned char *)s + arrays[a].off, sizeof arr);
         get(&st, arr, (size_t)cnt * sizeof(double));
@@ -399,7 +432,8 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
     rc = DS_OK;
 cleanup:
     ds_swarm_free(s);
-    free(matrix);
+    free(inputs[0]);
+    free(inputs[1]);
     return rc;
 }
 

@@ -224,18 +224,6 @@ static ds_status write_observables(ds_h5md *w) {
     return st;
 }
 
-static const char *delay_kind_name(ds_delay_kind k) {
-    switch (k) {
-    case DS_DELAY_FIXED:
-        return "fixed";
-    case DS_DELAY_TRUNC_GAUSS:
-        return "truncated_gaussian";
-    case DS_DELAY_MATRIX:
-        return "matrix";
-    }
-    return "unknown";
-}
-
 static const char *history_name(ds_history_kind k) {
     switch (k) {
     case DS_HISTORY_CONSTANT:
@@ -310,7 +298,7 @@ static ds_status write_parameters(hid_t file, const ds_swarm *s) {
     ds__h5_put_group(file, "parameters", &g, &st);
     ds__h5_put_u64(g, "n", p->n, &st);
     ds__h5_put_double(g, "a", p->a, &st);
-    ds__h5_put_string(g, "delay_kind", delay_kind_name(p->delay.kind), &st);
+    ds__h5_put_string(g, "delay_kind", ds_delay_kind_name(p->delay.kind), &st);
     ds__h5_put_double(g, "mu", p->delay.mu, &st);
     ds__h5_put_double(g, "sigma", p->delay.sigma, &st);
     ds__h5_put_double(g, "delay_min", p->delay.lower, &st);

@@ -11,6 +11,7 @@
 
 #include <cerf.h>
 #include <math.h>
+#include <stdio.h>
 
 #define DS_SQRT1_2 0.70710678118654752440
 #define DS_SQRT_2_PI 0.79788456080286535588 /* sqrt(2/pi) */
@@ -46,9 +47,37 @@ double ds__norm_isf(double p) {
     return x;
 }
 
+const char *ds_delay_kind_name(ds_delay_kind kind) {
+    static const char *const names[DS_DELAY_KIND_COUNT] = {
+        [DS_DELAY_FIXED] = "fixed",         [DS_DELAY_TRUNC_GAUSS] = "truncated_gaussian",
+        [DS_DELAY_MATRIX] = "matrix",       [DS_DELAY_UNIFORM] = "uniform",
+        [DS_DELAY_GAMMA] = "gamma",         [DS_DELAY_LOGNORMAL] = "lognormal",
+        [DS_DELAY_EXPONENTIAL] = "exponential", [DS_DELAY_MIXTURE] = "mixture",
+        [DS_DELAY_EMPIRICAL] = "empirical"};
+    return kind >= 0 && kind < DS_DELAY_KIND_COUNT ? names[kind] : "unknown";
+}
+
 ds_delay_dist ds_delay_dist_default(void) {
-    ds_delay_dist d = {
-        .kind = DS_DELAY_TRUNC_GAUSS, .mu = 2.0, .sigma = 0.0, .lower = 0.0, .upper = INFINITY};
+    ds_delay_dist d = {.kind = DS_DELAY_TRUNC_GAUSS,
+                       .mu = 2.0,
+                       .sigma = 0.0,
+                       .lower = 0.0,
+                       .upper = INFINITY,
+                       .lo = 1.0,
+                       .hi = 3.0,
+                       .shape = 4.0,
+                       .scale = 0.5,
+                       .m = 0.69314718055994530942, /* log 2 */
+                       .s = 0.25,
+                       .mean = 2.0,
+                       .shift = 0.0,
+                       .w = 0.5,
+                       .mu1 = 1.0,
+                       .sigma1 = 0.1,
+                       .mu2 = 3.0,
+                       .sigma2 = 0.1,
+                       .samples = NULL,
+                       .nsamples = 0};
     return d;
 }
 
@@ -224,4 +253,85 @@ double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, size_t i
     double u[2];
     ds__uniform2(seed, DS__TAG_DELAY, ctr, u);
     return ds_delay_dist_quantile(d, u[0]);
+}
+
+/* Records the failing parameter and its reason (fmt has one double conversion). */
+static ds_status law_fail(ds_param_id *field, char *msg, size_t len, ds_param_id id,
+                          const char *fmt, double v) {
+    *field = id;
+    if (msg && len)
+        snprintf(msg, len, fmt, v);
+    return DS_ERR_INVALID;
+}
+
+/* The Gaussian's (and the fixed delay's) parameters, with the field to blame. */
+static ds_status check_gauss(const ds_delay_dist *d, ds_param_id *field, char *msg, size_t len) {
+    if (d->kind == DS_DELAY_FIXED)
+        return isfinite(d->mu) && d->mu >= 0.0
+                   ? DS_OK
+                   : law_fail(field, msg, len, DS_PARAM_MU,
+                              "the delay must be finite and >= 0, got %g", d->mu);
+    if (!isfinite(d->mu))
+        return law_fail(field, msg, len, DS_PARAM_MU, "must be finite, got %g", d->mu);
+    if (!isfinite(d->sigma) || d->sigma < 0.0)
+        return law_fail(field, msg, len, DS_PARAM_SIGMA, "must be finite and >= 0, got %g",
+                        d->sigma);
+    if (!isfinite(d->lower) || d->lower < 0.0)
+        return law_fail(field, msg, len, DS_PARAM_DELAY_MIN, "must be finite and >= 0, got %g",
+                        d->lower);
+    if (isnan(d->upper) || d->upper < d->lower || (d->sigma > 0.0 && d->upper == d->lower))
+        return law_fail(field, msg, len, DS_PARAM_DELAY_MAX,
+                        "the truncation interval is empty (delay-max %g)", d->upper);
+    if (ds_delay_dist_check(d) != DS_OK)
+        return law_fail(field, msg, len, DS_PARAM_MU,
+                        "the truncation interval holds no probability for mu = %g (with "
+                        "sigma = 0, mu must lie inside [delay-min, delay-max])",
+                        d->mu);
+    return DS_OK;
+}
+
+ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *field, char *msg,
+                                    size_t len) {
+    ds_param_id dummy;
+    if (!field)
+        field = &dummy;
+    *field = DS_PARAM_NONE;
+    if (msg && len)
+        msg[0] = '\0';
+    if (!d)
+        return law_fail(field, msg, len, DS_PARAM_NONE, "no delay law given%.0f", 0.0);
+    switch (d->kind) {
+    case DS_DELAY_FIXED:
+    case DS_DELAY_TRUNC_GAUSS:
+        return check_gauss(d, field, msg, len);
+    case DS_DELAY_MATRIX:
+        return DS_OK;
+    default:
+        return law_fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown delay law kind %g",
+                        (double)d->kind);
+    }
+}
+
+double ds_delay_dist_sample_directed(const ds_delay_dist *d, uint64_t seed, size_t i, size_t j) {
+    if (d->kind == DS_DELAY_MATRIX || i == j)
+        return i == j ? 0.0 : NAN;
+    if (degenerate(d))
+        return d->mu;
+    /* Receiver and source in the first two counter words, and the top bit of the last word set:
+     * the unordered sampler's last word is max(i, j) >> 32 = 0 (at most 2^32 - 1 agents), so
+     * the two never share a counter. */
+    uint64_t a = i, b = j;
+    uint32_t ctr[4] = {(uint32_t)a, (uint32_t)b, (uint32_t)(a >> 32),
+                       (uint32_t)(b >> 32) | 0x80000000u};
+    double u[2];
+    ds__uniform2(seed, DS__TAG_DELAY, ctr, u);
+    return ds_delay_dist_quantile(d, u[0]);
+}
+
+double ds__delay_upper_bound(const ds_delay_dist *d, double draws) {
+    if (degenerate(d))
+        return d->mu;
+    /* The quantile that all draws stay below with probability about 0.999. */
+    double u = 1.0 - 1e-3 / (draws > 1.0 ? draws : 1.0);
+    return ds_delay_dist_quantile(d, u);
 }

@@ -29,6 +29,13 @@ double ds__norm_sf(double x); /* 1 - Phi(x), accurate in the upper tail */
 double ds__norm_pdf(double x);
 double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
 
+/* ---------------------------------------------------------------- delay laws */
+
+/* The largest delay among `draws` independent draws from d, with high probability (a quantile
+ * near 1 for unbounded laws, the support's end for bounded ones): sizes the memory estimate;
+ * the run itself keeps the sample's largest delay. */
+double ds__delay_upper_bound(const ds_delay_dist *d, double draws);
+
 /* ---------------------------------------------------------------- pair stencils and pair sum */
 
 /*

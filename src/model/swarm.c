@@ -30,6 +30,12 @@ ds_params ds_params_default(void) {
         .delay = ds_delay_dist_default(),
         .delay_matrix = NULL,
         .allow_asymmetric = 0,
+        .asymmetric_draws = 0,
+        .alpha = 1.0,
+        .beta = 1.0,
+        .repulsion = 0.0,
+        .repulsion_length = 0.5,
+        .repulsion_delayed = 0,
         .dt = 0.01,
         .seed = 1,
         .delay_seed = 1,
@@ -57,6 +63,11 @@ static int d_kind_fixed(const ds_params *p) {
            (p->delay.kind == DS_DELAY_TRUNC_GAUSS && p->delay.sigma == 0.0);
 }
 
+/* The delays drawn independently per direction (two per unordered pair). */
+static int asymmetric(const ds_params *p) {
+    return p->delay.kind == DS_DELAY_MATRIX ? p->allow_asymmetric : p->asymmetric_draws;
+}
+
 /* Largest delay the run can see, for the memory estimate (the run itself uses the sample's). */
 static double tau_bound(const ds_params *p) {
     const ds_delay_dist *d = &p->delay;
@@ -69,6 +80,10 @@ static double tau_bound(const ds_params *p) {
     }
     if (d_kind_fixed(p))
         return d->mu;
+    if (d->kind != DS_DELAY_TRUNC_GAUSS) {
+        double n = (double)p->n;
+        return ds__delay_upper_bound(d, n * (n - 1.0) * (asymmetric(p) ? 1.0 : 0.5));
+    }
     double hi = d->mu + 9.0 * d->sigma;
     return hi < d->upper ? hi : d->upper;
 }
@@ -81,7 +96,7 @@ size_t ds_params_memory_estimate(const ds_params *p) {
         return SIZE_MAX;
     double n = (double)p->n;
     double L = floor(tau_bound(p) / p->dt) + 3.0 + DS__BLOCK;
-    int sym = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
+    int sym = !asymmetric(p);
     /* The pair stencils (one double per pair and direction) and the pair sum's buffers (the
      * block, the lane buffer and, with several chunks, their partial sums), as ds__pairs_init
      * allocates them; in floating point so that an absurd n cannot overflow before it is
@@ -95,7 +110,7 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     double bdt = DS__BLOCK * p->dt, share = 0.0;
     if (d_kind_fixed(p))
         share = p->delay.mu < bdt ? 1.0 : 0.0;
-    else if (p->delay.kind == DS_DELAY_TRUNC_GAUSS)
+    else if (p->delay.kind != DS_DELAY_MATRIX)
         share = fmin(1.0, 1.1 * ds_delay_dist_cdf(&p->delay, bdt) + 1e-3);
     else if (p->delay_matrix) {
         double cnt = 0.0;
@@ -108,6 +123,8 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     bytes += 8.0 * n * 2.0 * sizeof(double); /* state and scratch */
     if (p->delay.kind == DS_DELAY_MATRIX)
         bytes += n * n * sizeof(double);
+    if (p->delay.kind == DS_DELAY_EMPIRICAL)
+        bytes += (double)p->delay.nsamples * sizeof(double);
     bytes += sizeof(struct ds_swarm) + 4096.0;
     /* Saturates (NaN from parameters that fail ds_params_check included), so that the
      * conversion is defined: (double)SIZE_MAX is 2^64, and anything below it converts. */
@@ -139,7 +156,15 @@ static const char *const param_names[DS_PARAM_COUNT] = {[DS_PARAM_NONE] = "param
                                                         [DS_PARAM_INITIAL] = "initial",
                                                         [DS_PARAM_HISTORY] = "history",
                                                         [DS_PARAM_WINDOW] = "window",
-                                                        [DS_PARAM_T_END] = "t-end"};
+                                                        [DS_PARAM_T_END] = "t-end",
+                                                        [DS_PARAM_DELAY_LAW] = "delay-law",
+                                                        [DS_PARAM_ASYMMETRIC_DRAWS] =
+                                                            "asymmetric-draws",
+                                                        [DS_PARAM_ALPHA] = "alpha",
+                                                        [DS_PARAM_BETA] = "beta",
+                                                        [DS_PARAM_REPULSION] = "repulsion",
+                                                        [DS_PARAM_REPULSION_LENGTH] =
+                                                            "repulsion-length"};
 
 const char *ds_param_name(ds_param_id id) {
     return id >= 0 && id < DS_PARAM_COUNT ? param_names[id] : "parameters";
@@ -187,33 +212,18 @@ static ds_status check_scalars(const ds_params *p, ds_param_id *field, char *msg
     return DS_OK;
 }
 
-/* The delay law, or the explicit matrix. */
+/* The delay law (ds_delay_dist_check_field), or the explicit matrix. */
 static ds_status check_delays(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     const ds_delay_dist *d = &p->delay;
-    if (d->kind != DS_DELAY_FIXED && d->kind != DS_DELAY_TRUNC_GAUSS && d->kind != DS_DELAY_MATRIX)
-        return fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown distribution kind %g",
-                    (double)d->kind);
-    if (d->kind == DS_DELAY_FIXED && !(isfinite(d->mu) && d->mu >= 0.0))
-        return fail(field, msg, len, DS_PARAM_MU, "the delay must be finite and >= 0, got %g",
-                    d->mu);
-    if (d->kind == DS_DELAY_TRUNC_GAUSS) {
-        if (!isfinite(d->mu))
-            return fail(field, msg, len, DS_PARAM_MU, "must be finite, got %g", d->mu);
-        if (!isfinite(d->sigma) || d->sigma < 0.0)
-            return fail(field, msg, len, DS_PARAM_SIGMA, "must be finite and >= 0, got %g",
-                        d->sigma);
-        if (!isfinite(d->lower) || d->lower < 0.0)
-            return fail(field, msg, len, DS_PARAM_DELAY_MIN, "must be finite and >= 0, got %g",
-                        d->lower);
-        if (isnan(d->upper) || d->upper < d->lower || (d->sigma > 0.0 && d->upper == d->lower))
-            return fail(field, msg, len, DS_PARAM_DELAY_MAX,
-                        "the truncation interval is empty (delay-max %g)", d->upper);
-        if (ds_delay_dist_check(d) != DS_OK)
-            return fail(field, msg, len, DS_PARAM_MU,
-                        "the truncation interval holds no probability for mu = %g (with "
-                        "sigma = 0, mu must lie inside [delay-min, delay-max])",
-                        d->mu);
-    }
+    ds_status st = ds_delay_dist_check_field(d, field, msg, len);
+    if (st != DS_OK)
+        return st;
+    if (p->asymmetric_draws != 0 && p->asymmetric_draws != 1)
+        return fail(field, msg, len, DS_PARAM_ASYMMETRIC_DRAWS, "must be 0 or 1, got %g",
+                    (double)p->asymmetric_draws);
+    if (p->asymmetric_draws && d->kind == DS_DELAY_MATRIX)
+        return fail(field, msg, len, DS_PARAM_ASYMMETRIC_DRAWS,
+                    "draws from a law, not a matrix (use allow_asymmetric for a matrix)%.0f", 0.0);
     if (d->kind == DS_DELAY_MATRIX) {
         if (!p->delay_matrix)
             return fail(field, msg, len, DS_PARAM_DELAY_MATRIX, "no delay matrix given%.0f", 0.0);
@@ -265,6 +275,9 @@ static ds_status check_ring(const ds_params *p, ds_param_id *field, char *msg, s
             return fail(field, msg, len, DS_PARAM_DT,
                         "the largest delay spans more than 1e9 steps of %g", p->dt);
         ds_param_id culprit = p->delay.kind == DS_DELAY_MATRIX ? DS_PARAM_DELAY_MATRIX
+                              : p->delay.kind != DS_DELAY_TRUNC_GAUSS &&
+                                      p->delay.kind != DS_DELAY_FIXED
+                                  ? DS_PARAM_DELAY_LAW
                               : isfinite(p->delay.upper) && p->delay.sigma > 0.0 &&
                                       p->delay.upper < p->delay.mu + 9.0 * p->delay.sigma
                                   ? DS_PARAM_DELAY_MAX
@@ -328,6 +341,8 @@ static double tau_of(const void *vctx, size_t i, size_t j) {
     const tau_ctx *c = vctx;
     if (c->matrix)
         return c->matrix[i * c->p->n + j];
+    if (c->p->asymmetric_draws)
+        return ds_delay_dist_sample_directed(&c->p->delay, c->p->delay_seed, i, j);
     return ds_delay_dist_sample_pair(&c->p->delay, c->p->delay_seed, i, j);
 }
 
@@ -336,6 +351,7 @@ void ds_swarm_free(ds_swarm *s) {
         return;
     ds__pairs_release(&s->pairs);
     free(s->delay_matrix);
+    free(s->delay_samples);
     free(s->hist);
     free(s->r);
     free(s->v);
@@ -524,6 +540,15 @@ static ds_status copy_params(ds_swarm *s, const ds_params *p) {
     s->a_n = p->a / (double)n;
     s->a_self = p->a * (double)(n - 1) / (double)n;
     s->block_k = UINT64_MAX;
+    s->p.delay.samples = NULL;
+    if (p->delay.kind == DS_DELAY_EMPIRICAL) {
+        /* The swarm's own copy of the measured delays; the resolved law points at it. */
+        const size_t ns = p->delay.nsamples;
+        if (!(s->delay_samples = malloc(ns * sizeof *s->delay_samples)))
+            return DS_ERR_NOMEM;
+        memcpy(s->delay_samples, p->delay.samples, ns * sizeof *s->delay_samples);
+        s->p.delay.samples = s->delay_samples;
+    }
     if (p->delay.kind != DS_DELAY_MATRIX)
         return DS_OK;
     s->delay_matrix = malloc(n * n * sizeof *s->delay_matrix);
@@ -552,8 +577,8 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     rowsum = malloc(p->n * sizeof *rowsum);
     if (!s || !rowsum || (st = copy_params(s, p)) != DS_OK)
         goto cleanup;
-    int symmetric = !(p->delay.kind == DS_DELAY_MATRIX && p->allow_asymmetric);
-    tau_ctx tc = {.p = p, .matrix = s->delay_matrix};
+    int symmetric = !asymmetric(p);
+    tau_ctx tc = {.p = &s->p, .matrix = s->delay_matrix};
     if ((st = ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, &tc, rowsum)) != DS_OK ||
         (st = alloc_state(s)) != DS_OK)
         goto cleanup;

@@ -15,6 +15,8 @@ struct ds_swarm {
     double a_n;           /* a / N */
     double a_self;        /* a (N - 1) / N: the sum skips j = i */
     double *delay_matrix; /* n * n, owned, only for DS_DELAY_MATRIX */
+    double *delay_samples; /* p.delay.nsamples, owned, only for DS_DELAY_EMPIRICAL (p.delay.samples
+                              points here) */
     double delay_mean;
     ds__pairs pairs;
     double *hist;               /* n * 4L */
