@@ -12,6 +12,7 @@
  * help generator all work on the private `entry` list and share its helpers (AT, in_list); the
  * tables themselves are in options_tables.c.
  */
+#include "delay_law.h"
 #include "options.h"
 #include "runio.h"
 #include "util.h"
@@ -296,6 +297,10 @@ int cli_parse_value(const cli_option *o, const char *text, void *base) {
     case CLI_STRING:
         *AT(base, o->off, const char *) = text;
         break;
+    case CLI_DELAY_LAW:
+        e = cli_parse_delay_law(opt, text, AT(base, o->off, ds_delay_dist),
+                                AT(base, o->off2, const char *));
+        break;
     case CLI_STRINGS:
         e = append_string(o, text, base);
         break;
@@ -308,6 +313,10 @@ int cli_parse_value(const cli_option *o, const char *text, void *base) {
 /* ---------------------------------------------------------------- files */
 
 static const char *path_of(const entry *e) {
+    if (e->o->kind == CLI_DELAY_LAW) {
+        const char *p = *AT(e->base, e->o->off2, const char *);
+        return p && *p ? p : NULL;
+    }
     if (e->o->kind != CLI_INPUT && e->o->kind != CLI_OUTPUT)
         return NULL;
     const char *p = *AT(e->base, e->o->off, const char *);
@@ -359,7 +368,7 @@ static int check_files(const entry *e, size_t n, const cli_args *rest, const cha
                 continue; /* read completely before the output replaces it atomically */
         }
         snprintf(names[q], sizeof names[q], "--%s", e[q].o->name);
-        paths[np++] = (cli_path){names[q], p, e[q].o->kind == CLI_INPUT};
+        paths[np++] = (cli_path){names[q], p, e[q].o->kind != CLI_OUTPUT};
     }
     for (size_t q = 0; q < nargs; q++)
         paths[np++] = (cli_path){role, rest->args[q], 1};

@@ -87,6 +87,8 @@ typedef enum {
     CLI_PAIR,     /* "T1:T2": double at off, double at off2, T1 <= T2, range on both */
     CLI_GEOMETRY, /* "WxH": int at off, int at off2, range on both */
     CLI_INPUT,    /* const char *: a file that is read */
+    CLI_DELAY_LAW, /* "NAME[:key=value,...]" (delay_law.h) into the ds_delay_dist at off; an
+                      empirical law's file (an input, collision-checked) at off2 */
     CLI_OUTPUT    /* const char *: a file that is written (writable, no collision, .ext) */
 } cli_kind;
 
@@ -130,6 +132,10 @@ typedef struct {
 #define CLI_R_T_END CLI_GE(0) /* a positive end also needs >= 1 step (ds_params_check_run) */
 #define CLI_R_WINDOW CLI_GE(0)
 #define CLI_R_THREADS CLI_BETWEEN(0, 1024)
+#define CLI_R_ALPHA CLI_GE(0)
+#define CLI_R_BETA CLI_GT(0)
+#define CLI_R_REPULSION CLI_GE(0)
+#define CLI_R_REPULSION_LENGTH CLI_GT(0)
 #define CLI_R_MAX_MEMORY CLI_GT(0) /* GB; and at least one byte (CLI_MEMORY) */
 /* Classification thresholds (docs/model.md, "Classification"): ring if <dr> >= F / sqrt(a), so
  * F > 0 (F = 0 would call every state a ring); a speed tolerance is a speed, >= 0; alignment
@@ -189,10 +195,11 @@ typedef struct {
     ds_classify_params cp; /* --ring-fraction, --speed-tol, --alignment */
     double t_end;          /* --t-end; default 300 */
     const char *delays_path, *initial_path; /* --delays, --initial */
+    const char *delay_law_file;             /* --delay-law empirical:file=PATH */
     const char *output, *final_path, *plot; /* --output, --final, --plot */
     size_t every;                           /* --every; default 10 */
     int json, quiet;
-    int n_given, window_given, max_memory_given, threads_given;
+    int n_given, window_given, max_memory_given, threads_given, delay_law_given;
 } cli_run_opts;
 
 void cli_run_opts_default(cli_run_opts *r);

@@ -2,6 +2,8 @@
  * runio.c - one simulation run as the command line performs it (see runio.h).
  */
 #include "runio.h"
+#include "delay_law.h"
+#include "internal.h"
 #include "util.h"
 
 #include <math.h>
@@ -30,7 +32,7 @@ void run_options_default(run_options *o) {
 typedef struct {
     const run_options *o;
     ds_params p; /* resolved: inputs loaded, or the checkpoint's */
-    double *delays, *initial;
+    double *delays, *initial, *samples; /* --delays, --initial, --delay-law empirical's file */
     ds_swarm *s;
     ds_h5md *h5;
     ds_status h5_status;
@@ -51,6 +53,7 @@ static void run_free(run_ctx *c) {
     free(c->snap_pos);
     free(c->delays);
     free(c->initial);
+    free(c->samples);
 }
 
 static int on_step(void *vctx, const ds_swarm *s) {
@@ -140,6 +143,38 @@ static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double 
     return 0;
 }
 
+/* The "parameters" object: every row of the parameter table that applies to the run, then
+ * what follows from them (the law as a SPEC, its exact moments, the sample's mean). */
+static void write_json_parameters(cli_json *j, const ds_swarm *s, double t_end) {
+    const ds_params *p = ds_swarm_params(s);
+    cli_json_object(j, "parameters");
+    for (size_t q = 0; q < ds__nparam_fields; q++) {
+        const ds__param_field *f = &ds__param_fields[q];
+        const char *key = f->json ? f->json : f->name;
+        const void *at = (const unsigned char *)p + f->off;
+        if (!ds__param_applies(f, p))
+            continue;
+        if (f->type == DS__PT_DELAY_KIND)
+            cli_json_str(j, key, ds_delay_kind_name(*(const ds_delay_kind *)at));
+        else if (f->type == DS__PT_HISTORY)
+            cli_json_str(j, key, ds_history_kind_name(*(const ds_history_kind *)at));
+        else if (f->type == DS__PT_F64)
+            cli_json_num(j, key, *(const double *)at);
+        else if (f->type == DS__PT_U64)
+            cli_json_int(j, key, (long long)*(const uint64_t *)at);
+        else
+            cli_json_int(j, key, (long long)ds__param_number(f, p));
+    }
+    char law[512];
+    cli_delay_law_describe(&p->delay, law, sizeof law);
+    cli_json_str(j, "delay_law", law);
+    cli_json_num(j, "t_end", t_end);
+    cli_json_num(j, "delay_mean_expected", ds_delay_dist_mean(&p->delay));
+    cli_json_num(j, "delay_variance_expected", ds_delay_dist_variance(&p->delay));
+    cli_json_num(j, "delay_mean_sample", ds_swarm_delay_mean(s));
+    cli_json_object_end(j);
+}
+
 static void write_json(double t_end, const ds_swarm *s, const ds_summary *sm, ds_stop_reason reason,
                        double wall) {
     const ds_params *p = ds_swarm_params(s);
@@ -173,24 +208,7 @@ static void write_json(double t_end, const ds_swarm *s, const ds_summary *sm, ds
     cli_json_num(&j, NULL, ob.com[1]);
     cli_json_array_end(&j);
     cli_json_object_end(&j);
-    cli_json_object(&j, "parameters");
-    cli_json_int(&j, "N", (long long)p->n);
-    cli_json_num(&j, "a", p->a);
-    cli_json_str(&j, "delays", p->delay.kind == DS_DELAY_MATRIX ? "matrix" : "truncated_gaussian");
-    cli_json_num(&j, "mu", p->delay.mu);
-    cli_json_num(&j, "sigma", p->delay.sigma);
-    cli_json_num(&j, "delay_min", p->delay.lower);
-    cli_json_num(&j, "delay_max", p->delay.upper);
-    cli_json_num(&j, "delay_mean_expected", ds_delay_dist_mean(&p->delay));
-    cli_json_num(&j, "delay_mean_sample", ds_swarm_delay_mean(s));
-    cli_json_num(&j, "dt", p->dt);
-    cli_json_num(&j, "t_end", t_end);
-    cli_json_int(&j, "seed", (long long)p->seed);
-    cli_json_int(&j, "delay_seed", (long long)p->delay_seed);
-    cli_json_num(&j, "box", p->box);
-    cli_json_str(&j, "history", p->history == DS_HISTORY_LINEAR ? "linear" : "constant");
-    cli_json_int(&j, "threads", p->threads);
-    cli_json_object_end(&j);
+    write_json_parameters(&j, s, t_end);
     cli_json_num(&j, "wall_time", wall);
     cli_json_str(&j, "version", ds_version_string());
     cli_json_end(&j);
@@ -211,7 +229,12 @@ static int check_memory(const cli_run_opts *r, const ds_params *p) {
 static int create_run(run_ctx *c) {
     const cli_run_opts *r = &c->o->r;
     c->p = r->p;
+    if (r->delays_path && r->delay_law_given)
+        return cli_usage_error("--delay-law", "a law and a --delays matrix exclude each other");
     int rc = load_inputs(r, &c->p, r->n_given, &c->delays, &c->initial);
+    if (!rc)
+        rc = cli_delay_law_load("--delay-law", &c->p.delay, r->delay_law_file, &c->samples,
+                                r->quiet || r->json);
     if (rc)
         return rc;
     /* --t-end 0 asks for the initial state without steps; any other end needs >= 1 step. */

@@ -111,6 +111,10 @@ typedef struct {
 /* The name stored in files and the JSON summary: "fixed", "truncated_gaussian", "matrix",
  * "uniform", "gamma", "lognormal", "exponential", "mixture", "empirical"; "unknown" otherwise. */
 DS_API const char *ds_delay_kind_name(ds_delay_kind kind);
+/* Statistics of measured delays x[0..n-1] (any order): out = {count, mean, sample standard
+ * deviation (n - 1 in the denominator; 0 for n = 1), min, max}. DS_ERR_INVALID for NULL, n = 0
+ * or a non-finite value. */
+DS_API ds_status ds_delay_samples_stats(const double *x, size_t n, double out[5]);
 /* The paper's law: DS_DELAY_TRUNC_GAUSS, mu = 2, sigma = 0 on [0, inf); every other kind's
  * fields at the defaults stated above. */
 DS_API ds_delay_dist ds_delay_dist_default(void);
@@ -137,6 +141,46 @@ DS_API double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, s
 DS_API double ds_delay_dist_sample_directed(const ds_delay_dist *d, uint64_t seed, size_t i,
                                             size_t j);
 
+/* ---------------------------------------------------------------- communication graphs */
+
+/* Who hears whom (docs/model.md, "Communication graphs"). A_ij >= 0 is the weight with which
+ * agent i hears agent j (A_ii is ignored); the delayed sum becomes sum_j A_ij r_j(t - tau_ij).
+ * Every random graph is a pure function of (graph_seed, n, its parameters), drawn from the
+ * counter-based generator (its own stream), whatever the thread count. */
+typedef enum {
+    DS_GRAPH_ALL = 0, /* every agent hears every other, A_ij = 1 (the paper; default) */
+    DS_GRAPH_ER,      /* Erdos-Renyi G(n, p): each unordered pair linked with probability
+                         graph_p, independently; the draw of pair {i, j} depends on
+                         (graph_seed, min(i,j), max(i,j)) only, so the graph at p' < p (same
+                         seed) is a subgraph of the one at p */
+    DS_GRAPH_WS,      /* Watts-Strogatz: the ring lattice with graph_k neighbours (k/2 on each
+                         side), then every lattice edge (i, i + d), d = 1 .. k/2 (outer loop) and
+                         i = 0 .. n-1 (inner loop), rewired with probability graph_beta to
+                         (i, w), w uniform among the agents not i and not yet linked to i (kept
+                         when i is linked to all); n k / 2 links whatever beta */
+    DS_GRAPH_REGULAR, /* uniform-ish random graph_k-regular graph by the pairing algorithm of
+                         Steger and Wormald (as in NetworkX: the free half-edges shuffled and
+                         paired in rounds, loops and double links put back), at most 100 fresh
+                         tries; for k > (n-1)/2 the complement of a random (n-1-k)-regular
+                         graph. Failure (no try completes; practically unseen) is reported by
+                         ds_params_check_field, which draws the graph to know */
+    DS_GRAPH_MATRIX,  /* graph_matrix: n x n, row-major, A_ij finite and >= 0 (0/1 or weighted),
+                         symmetric unless allow_asymmetric */
+    DS_GRAPH_KIND_COUNT
+} ds_graph_kind;
+
+/* How the coupling is normalised. */
+typedef enum {
+    DS_NORMALIZE_N = 0, /* (a/N) sum_j A_ij (r_i - r_j(t - tau_ij)): the paper's a/N (default) */
+    DS_NORMALIZE_DEGREE /* (a/k_i) sum_j A_ij (...), k_i = sum_j A_ij agent i's weighted
+                           in-degree; an agent with k_i = 0 feels no coupling at all */
+} ds_normalize;
+
+/* "all", "er", "ws", "regular", "matrix" ("unknown" otherwise): the names of files and JSON. */
+DS_API const char *ds_graph_kind_name(ds_graph_kind kind);
+/* "n", "degree" ("unknown" otherwise). */
+DS_API const char *ds_normalize_name(ds_normalize norm);
+
 /* ---------------------------------------------------------------- simulation parameters */
 
 typedef enum {
@@ -144,6 +188,9 @@ typedef enum {
     DS_HISTORY_LINEAR,       /* r_i(t) = r_i(0) + t v_i(0) for t < 0 */
     DS_HISTORY_CALLBACK      /* r_i(t) from ds_params.history_fn */
 } ds_history_kind;
+
+/* "constant", "linear", "callback" ("unknown" otherwise): the name stored in files. */
+DS_API const char *ds_history_kind_name(ds_history_kind kind);
 
 /* Writes r_i(t) for t <= 0 into out[0..1]. Called at create time only. */
 typedef void (*ds_history_fn)(void *ctx, size_t i, double t, double out[2]);
@@ -154,7 +201,8 @@ typedef struct {
     ds_delay_dist delay;        /* default: truncated Gaussian mu = 2, sigma = 0 on [0, inf) */
     const double *delay_matrix; /* n*n row-major, borrowed during create; only with
                                    delay.kind == DS_DELAY_MATRIX. Diagonal ignored. */
-    int allow_asymmetric;       /* accept delay_matrix with tau_ij != tau_ji; default 0 */
+    int allow_asymmetric;       /* accept delay_matrix with tau_ij != tau_ji (and graph_matrix
+                                   with A_ij != A_ji); default 0 */
     int asymmetric_draws;       /* 1: tau_ij and tau_ji drawn independently from the law
                                    (ds_delay_dist_sample_directed); default 0: one draw per
                                    unordered pair, tau_ij = tau_ji as in the paper */
@@ -168,6 +216,15 @@ typedef struct {
     int repulsion_delayed;      /* 0: r_ij = r_i(t) - r_j(t), current positions (on-board
                                    sensing; default); 1: r_i(t) - r_j(t - tau_ij), the delayed
                                    position received through the same link */
+    ds_graph_kind graph;        /* communication graph; default DS_GRAPH_ALL */
+    double graph_p;             /* DS_GRAPH_ER: link probability in [0, 1]; default 0.1 */
+    size_t graph_k;             /* DS_GRAPH_WS: even, 2 <= k <= n - 1; DS_GRAPH_REGULAR:
+                                   1 <= k <= n - 1 with n k even; default 4 */
+    double graph_beta;          /* DS_GRAPH_WS: rewiring probability in [0, 1]; default 0.1 */
+    const double *graph_matrix; /* DS_GRAPH_MATRIX: n*n row-major A_ij (i hears j), borrowed
+                                   during create; diagonal ignored */
+    uint64_t graph_seed;        /* the random graphs' own seed; default 1 */
+    ds_normalize normalize;     /* default DS_NORMALIZE_N */
     double dt;                  /* step; default 0.01 */
     uint64_t seed;              /* initial-condition seed; default 1 */
     uint64_t delay_seed;        /* delay seed; default 1 */
@@ -217,12 +274,16 @@ typedef enum {
     DS_PARAM_BETA,         /* beta */
     DS_PARAM_REPULSION,    /* repulsion */
     DS_PARAM_REPULSION_LENGTH, /* repulsion_length */
+    DS_PARAM_GRAPH,        /* graph, graph_p, graph_k, graph_beta, graph_matrix (and
+                              allow_asymmetric for it); the message names the key ("p: ...") */
+    DS_PARAM_NORMALIZE,    /* normalize */
     DS_PARAM_COUNT
 } ds_param_id;
 
 /* "n", "a", "dt", "box", "threads", "delay", "mu", "sigma", "delay-min", "delay-max", "delays",
  * "initial", "history", "window", "t-end", "delay-law", "asymmetric-draws", "alpha", "beta",
- * "repulsion", "repulsion-length" ("parameters" for DS_PARAM_NONE or an unknown id). */
+ * "repulsion", "repulsion-length", "graph", "normalize" ("parameters" for DS_PARAM_NONE or an
+ * unknown id). */
 DS_API const char *ds_param_name(ds_param_id id);
 
 /* DS_OK, or DS_ERR_INVALID with the offending field in *field (if not NULL) and a one-line
@@ -338,8 +399,13 @@ DS_API void ds_swarm_positions(const ds_swarm *s, double *out);
 DS_API void ds_swarm_velocities(const ds_swarm *s, double *out);
 /* The delay tau_ij (0 for i == j). */
 DS_API double ds_swarm_delay(const ds_swarm *s, size_t i, size_t j);
-/* Sample mean of tau_ij over the pairs i != j. */
+/* Sample mean of tau_ij over the pairs i != j; with a communication graph, over the present
+ * links (each direction i <- j with A_ij > 0 once; NaN for a graph without links). */
 DS_API double ds_swarm_delay_mean(const ds_swarm *s);
+/* Agent i's weighted in-degree k_i = sum_j A_ij (n - 1 for the all-to-all graph); 0 for i >= n. */
+DS_API double ds_swarm_in_degree(const ds_swarm *s, size_t i);
+/* Directed links i <- j with A_ij > 0 (n (n - 1) for the all-to-all graph). */
+DS_API size_t ds_swarm_links(const ds_swarm *s);
 DS_API void ds_swarm_observe(const ds_swarm *s, ds_observables *out);
 /* Window averages accumulated while stepping, classified with cp (NULL: defaults). A window
  * left negative in the params is resolved by the first ds_swarm_integrate call to the last 20%

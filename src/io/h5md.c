@@ -27,6 +27,7 @@
  */
 #include "delayswarm.h"
 #include "h5util.h"
+#include "internal.h"
 #include "atomic.h"
 
 #include <hdf5.h>
@@ -224,18 +225,6 @@ static ds_status write_observables(ds_h5md *w) {
     return st;
 }
 
-static const char *history_name(ds_history_kind k) {
-    switch (k) {
-    case DS_HISTORY_CONSTANT:
-        return "constant";
-    case DS_HISTORY_LINEAR:
-        return "linear";
-    case DS_HISTORY_CALLBACK:
-        return "callback";
-    }
-    return "unknown";
-}
-
 /* The matrix goes out in blocks of whole rows so that memory stays bounded for any N. */
 static ds_status write_delays(hid_t loc, const ds_swarm *s, size_t n) {
     ds_status st = DS_ERR_EXTERNAL;
@@ -291,28 +280,39 @@ cleanup:
     return st;
 }
 
+/* One row of the parameter table (src/model/param_table.c) as an attribute of g. */
+static void put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_status *st) {
+    const unsigned char *at = (const unsigned char *)p + f->off;
+    switch (f->type) {
+    case DS__PT_F64:
+        ds__h5_put_double(g, f->name, *(const double *)at, st);
+        break;
+    case DS__PT_U64:
+        ds__h5_put_u64(g, f->name, *(const uint64_t *)at, st);
+        break;
+    case DS__PT_SIZE:
+        ds__h5_put_u64(g, f->name, *(const size_t *)at, st);
+        break;
+    case DS__PT_INT:
+        ds__h5_put_int(g, f->name, *(const int *)at, st);
+        break;
+    case DS__PT_DELAY_KIND:
+        ds__h5_put_string(g, f->name, ds_delay_kind_name(*(const ds_delay_kind *)at), st);
+        break;
+    case DS__PT_HISTORY:
+        ds__h5_put_string(g, f->name, ds_history_kind_name(*(const ds_history_kind *)at), st);
+        break;
+    }
+}
+
 static ds_status write_parameters(hid_t file, const ds_swarm *s) {
     ds_status st = DS_OK;
     const ds_params *p = ds_swarm_params(s);
     hid_t g;
     ds__h5_put_group(file, "parameters", &g, &st);
-    ds__h5_put_u64(g, "n", p->n, &st);
-    ds__h5_put_double(g, "a", p->a, &st);
-    ds__h5_put_string(g, "delay_kind", ds_delay_kind_name(p->delay.kind), &st);
-    ds__h5_put_double(g, "mu", p->delay.mu, &st);
-    ds__h5_put_double(g, "sigma", p->delay.sigma, &st);
-    ds__h5_put_double(g, "delay_min", p->delay.lower, &st);
-    ds__h5_put_double(g, "delay_max", p->delay.upper, &st);
-    ds__h5_put_int(g, "allow_asymmetric", p->allow_asymmetric, &st);
-    ds__h5_put_double(g, "dt", p->dt, &st);
-    ds__h5_put_u64(g, "seed", p->seed, &st);
-    ds__h5_put_u64(g, "delay_seed", p->delay_seed, &st);
-    ds__h5_put_double(g, "box", p->box, &st);
-    ds__h5_put_string(g, "history", history_name(p->history), &st);
-    ds__h5_put_double(g, "window_t1", p->window_t1, &st);
-    ds__h5_put_double(g, "window_t2", p->window_t2, &st);
-    ds__h5_put_int(g, "threads", p->threads, &st);
-    ds__h5_put_u64(g, "max_memory", p->max_memory, &st);
+    for (size_t q = 0; q < ds__nparam_fields; q++)
+        if (ds__param_applies(&ds__param_fields[q], p))
+            put_param(g, &ds__param_fields[q], p, &st);
     ds__h5_put_int(g, "format_version", DS_FORMAT_VERSION, &st);
     ds__h5_put_string(g, "code_version", ds_version_string(), &st);
     ds__h5_put_double(g, "delay_mean_sample", ds_swarm_delay_mean(s), &st);

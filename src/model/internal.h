@@ -36,6 +36,34 @@ double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
  * the run itself keeps the sample's largest delay. */
 double ds__delay_upper_bound(const ds_delay_dist *d, double draws);
 
+/* ---------------------------------------------------------------- the parameter table */
+
+/* How a ds_params field is stored: a number, or an enum stored as its name. */
+typedef enum {
+    DS__PT_F64,
+    DS__PT_U64,
+    DS__PT_SIZE,
+    DS__PT_INT,
+    DS__PT_DELAY_KIND, /* ds_delay_kind_name */
+    DS__PT_HISTORY     /* ds_history_kind_name */
+} ds__ptype;
+
+typedef struct {
+    const char *name; /* H5MD parameters attribute, and the JSON key unless json says otherwise */
+    const char *json; /* the JSON key where it differs (the summary's older names); NULL: name */
+    ds__ptype type;
+    size_t off;     /* in ds_params */
+    unsigned kinds; /* bit k: a parameter of ds_delay_kind k only; 0: of every run */
+} ds__param_field;
+
+/* Every resolved parameter of a run, in file order (src/model/param_table.c). */
+extern const ds__param_field ds__param_fields[];
+extern const size_t ds__nparam_fields;
+/* Whether row f belongs to the run of p (its law's parameters only). */
+int ds__param_applies(const ds__param_field *f, const ds_params *p);
+/* A numeric row's value as a double (u64 seeds above 2^53 lose bits: use the type). */
+double ds__param_number(const ds__param_field *f, const ds_params *p);
+
 /* ---------------------------------------------------------------- pair stencils and pair sum */
 
 /*

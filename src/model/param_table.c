@@ -1,0 +1,87 @@
+/*
+ * param_table.c - the one list of the resolved parameters of a run (ds_params) as named values:
+ * what the H5MD "parameters" group, the mean field's and the JSON summaries store. A new model
+ * parameter is one row here (and one in the checkpoint's table, src/io/checkpoint.c, which
+ * stores everything needed to continue, not only what is reported).
+ */
+#include "internal.h"
+
+#include <stddef.h>
+
+#define ROW(name, json, type, field, kinds)                                                        \
+    { name, json, type, offsetof(ds_params, field), kinds }
+#define K(kind) (1u << (kind))
+
+/* Rows in the order of the files; kinds 0: every law. */
+const ds__param_field ds__param_fields[] = {
+    ROW("n", "N", DS__PT_SIZE, n, 0),
+    ROW("a", NULL, DS__PT_F64, a, 0),
+    ROW("delay_kind", "delays", DS__PT_DELAY_KIND, delay.kind, 0),
+    ROW("mu", NULL, DS__PT_F64, delay.mu, 0),
+    ROW("sigma", NULL, DS__PT_F64, delay.sigma, 0),
+    ROW("delay_min", NULL, DS__PT_F64, delay.lower, 0),
+    ROW("delay_max", NULL, DS__PT_F64, delay.upper, 0),
+    ROW("lo", NULL, DS__PT_F64, delay.lo, K(DS_DELAY_UNIFORM)),
+    ROW("hi", NULL, DS__PT_F64, delay.hi, K(DS_DELAY_UNIFORM)),
+    ROW("shape", NULL, DS__PT_F64, delay.shape, K(DS_DELAY_GAMMA)),
+    ROW("scale", NULL, DS__PT_F64, delay.scale, K(DS_DELAY_GAMMA)),
+    ROW("m", NULL, DS__PT_F64, delay.m, K(DS_DELAY_LOGNORMAL)),
+    ROW("s", NULL, DS__PT_F64, delay.s, K(DS_DELAY_LOGNORMAL)),
+    ROW("mean", NULL, DS__PT_F64, delay.mean, K(DS_DELAY_EXPONENTIAL)),
+    ROW("shift", NULL, DS__PT_F64, delay.shift,
+        K(DS_DELAY_GAMMA) | K(DS_DELAY_LOGNORMAL) | K(DS_DELAY_EXPONENTIAL)),
+    ROW("w", NULL, DS__PT_F64, delay.w, K(DS_DELAY_MIXTURE)),
+    ROW("mu1", NULL, DS__PT_F64, delay.mu1, K(DS_DELAY_MIXTURE)),
+    ROW("sigma1", NULL, DS__PT_F64, delay.sigma1, K(DS_DELAY_MIXTURE)),
+    ROW("mu2", NULL, DS__PT_F64, delay.mu2, K(DS_DELAY_MIXTURE)),
+    ROW("sigma2", NULL, DS__PT_F64, delay.sigma2, K(DS_DELAY_MIXTURE)),
+    ROW("nsamples", NULL, DS__PT_SIZE, delay.nsamples, K(DS_DELAY_EMPIRICAL)),
+    ROW("allow_asymmetric", NULL, DS__PT_INT, allow_asymmetric, 0),
+    ROW("asymmetric_draws", NULL, DS__PT_INT, asymmetric_draws, 0),
+    ROW("alpha", NULL, DS__PT_F64, alpha, 0),
+    ROW("beta", NULL, DS__PT_F64, beta, 0),
+    ROW("repulsion", NULL, DS__PT_F64, repulsion, 0),
+    ROW("repulsion_length", NULL, DS__PT_F64, repulsion_length, 0),
+    ROW("repulsion_delayed", NULL, DS__PT_INT, repulsion_delayed, 0),
+    ROW("dt", NULL, DS__PT_F64, dt, 0),
+    ROW("seed", NULL, DS__PT_U64, seed, 0),
+    ROW("delay_seed", NULL, DS__PT_U64, delay_seed, 0),
+    ROW("box", NULL, DS__PT_F64, box, 0),
+    ROW("history", NULL, DS__PT_HISTORY, history, 0),
+    ROW("window_t1", NULL, DS__PT_F64, window_t1, 0),
+    ROW("window_t2", NULL, DS__PT_F64, window_t2, 0),
+    ROW("threads", NULL, DS__PT_INT, threads, 0),
+    ROW("max_memory", NULL, DS__PT_SIZE, max_memory, 0),
+};
+const size_t ds__nparam_fields = sizeof ds__param_fields / sizeof ds__param_fields[0];
+
+int ds__param_applies(const ds__param_field *f, const ds_params *p) {
+    return f->kinds == 0 ||
+           ((unsigned)p->delay.kind < 32u && (f->kinds & (1u << (unsigned)p->delay.kind)));
+}
+
+double ds__param_number(const ds__param_field *f, const ds_params *p) {
+    const unsigned char *at = (const unsigned char *)p + f->off;
+    switch (f->type) {
+    case DS__PT_F64:
+        return *(const double *)at;
+    case DS__PT_U64:
+        return (double)*(const uint64_t *)at;
+    case DS__PT_SIZE:
+        return (double)*(const size_t *)at;
+    default:
+        return (double)*(const int *)at;
+    }
+}
+
+const char *ds_history_kind_name(ds_history_kind kind) {
+    switch (kind) {
+    case DS_HISTORY_CONSTANT:
+        return "constant";
+    case DS_HISTORY_LINEAR:
+        return "linear";
+    case DS_HISTORY_CALLBACK:
+        return "callback";
+    }
+    return "unknown";
+}
