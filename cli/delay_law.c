@@ -165,9 +165,9 @@ int cli_delay_law_load(const char *opt, ds_delay_dist *d, const char *file, doub
     size_t rows, cols;
     double *x = NULL;
     ds_status st = ds_csv_read(file, 1, &x, &rows, &cols, msg, sizeof msg);
-    if (st != DS_OK)
-        return st == DS_ERR_IO ? cli_runtime_error("%s: cannot read it", file)
-                               : cli_usage_error(opt, "%s", msg);
+    if (st != DS_OK) /* an unreadable input is bad input, like --delays' */
+        return st == DS_ERR_NOMEM ? cli_runtime_error("%s: out of memory", file)
+                                  : cli_usage_error(opt, "%s", msg);
     qsort(x, rows, sizeof *x, cmp_double);
     d->samples = x;
     d->nsamples = rows;
@@ -201,7 +201,11 @@ void cli_delay_law_describe(const ds_delay_dist *d, char *buf, size_t cap) {
     for (size_t k = 0; k < nkeys(l); k++) {
         double v;
         memcpy(&v, (const unsigned char *)d + l->keys[k].off, sizeof v);
-        snprintf(buf + strlen(buf), cap - strlen(buf), "%c%s=%.17g", k ? ',' : ':',
-                 l->keys[k].key, v);
+        char num[32];
+        snprintf(num, sizeof num, "%.15g", v); /* the shortest of %.15g, %.17g that reads back */
+        if (strtod(num, NULL) != v)
+            snprintf(num, sizeof num, "%.17g", v);
+        snprintf(buf + strlen(buf), cap - strlen(buf), "%c%s=%s", k ? ',' : ':', l->keys[k].key,
+                 num);
     }
 }

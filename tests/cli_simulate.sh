@@ -185,6 +185,50 @@ for point in setup step:100; do
     bad "signal at $point" "rc=$rc $(cat "$tmp/err"; ls "$tmp")"
 done
 
+# Delay laws, asymmetric draws, self-propulsion and repulsion (issue 11): the parser's refusals
+# (a known law, its own keys, decimal numbers) and the library's (the values), each naming the
+# option and, for a law's parameter, its key.
+expect_usage "unknown delay law" "unknown delay law 'cauchy'" --delay-law cauchy
+expect_usage "key of another law" "gamma has no key 'mean'" --delay-law gamma:mean=2
+expect_usage "law value not a number" "--delay-law shape" --delay-law gamma:shape=two
+expect_usage "law value nan" "--delay-law lo" --delay-law uniform:lo=nan,hi=3
+expect_usage "key without value" "expected key=value" --delay-law uniform:lo
+expect_usage "empty key list" "nothing after" --delay-law uniform:
+expect_usage "empirical without file" "file=PATH" --delay-law empirical
+expect_usage "empirical file missing" "--delay-law" --delay-law "empirical:file=$tmp/none.csv"
+expect_usage "gamma shape < 0" "--delay-law: shape" --delay-law gamma:shape=-1
+expect_usage "uniform lo > hi" "--delay-law: " --delay-law uniform:lo=3,hi=1
+expect_usage "mixture weight > 1" "--delay-law: w" --delay-law mixture:w=1.5
+expect_usage "law and matrix" "exclude each other" --delay-law uniform:lo=1,hi=2 --delays "$tmp/d3.csv"
+expect_usage "negative alpha" --alpha --alpha -1
+expect_usage "beta = 0" --beta --beta 0
+expect_usage "negative repulsion" --repulsion --repulsion -0.5
+expect_usage "repulsion length 0" --repulsion-length --repulsion-length 0
+printf '1.5\n2.5\n2\n1.8\n2.2\n' >"$tmp/meas.csv"
+printf '1.5\n-2\n' >"$tmp/measneg.csv"
+expect_usage "negative measured delay" "measneg.csv" --delay-law "empirical:file=$tmp/measneg.csv"
+"$CLI" simulate -N 6 --t-end 1 --delay-law "empirical:file=$tmp/meas.csv" >/dev/null 2>"$tmp/err"
+grep -q "meas.csv: 5 delays, mean 2, sd 0.38" "$tmp/err" &&
+  ok "empirical law: the file's statistics printed back" || bad "empirical stats" "$(cat "$tmp/err")"
+"$CLI" simulate -N 6 --t-end 1 --delay-law "empirical:file=$tmp/meas.csv" --json -q >"$tmp/j" 2>"$tmp/err" &&
+  grep -q '"delays":"empirical"' "$tmp/j" && grep -q '"nsamples":5' "$tmp/j" &&
+  ok "empirical law: kind and sample count in the JSON" || bad "empirical json" "$(cat "$tmp/err" "$tmp/j")"
+"$CLI" simulate -N 20 --t-end 2 --delay-law uniform:lo=1,hi=3 --json -q >"$tmp/j" 2>"$tmp/err" &&
+  python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["parameters"]
+assert p["delays"] == "uniform" and p["lo"] == 1 and p["hi"] == 3, p
+assert 1 <= p["delay_mean_sample"] <= 3 and abs(p["delay_mean_expected"] - 2) < 1e-15, p
+assert p["delay_law"] == "uniform:lo=1,hi=3", p["delay_law"]' "$tmp/j" &&
+  ok "uniform law: parameters, exact mean and sample mean in the JSON" || bad "uniform json" "$(cat "$tmp/err" "$tmp/j")"
+"$CLI" simulate -N 12 --t-end 2 --sigma 0.3 --asymmetric-draws --alpha 2 --beta 0.5 --repulsion 0.2 \
+  --json -q >"$tmp/j" 2>"$tmp/err" &&
+  grep -q '"asymmetric_draws":1' "$tmp/j" && grep -q '"alpha":2' "$tmp/j" && grep -q '"beta":0.5' "$tmp/j" &&
+  grep -q '"repulsion":0.20000000000000001' "$tmp/j" &&
+  ok "asymmetric draws, alpha, beta, repulsion: run and recorded" || bad "new options" "$(cat "$tmp/err" "$tmp/j")"
+"$CLI" simulate -N 12 --t-end 2 --delay-law gamma:shape=3,scale=0.5 --output "$tmp/g.h5" -q 2>"$tmp/err" &&
+  h5dump -a /parameters/delay_kind -a /parameters/shape "$tmp/g.h5" 2>/dev/null | grep -q '"gamma"' &&
+  h5dump -a /parameters/shape "$tmp/g.h5" 2>/dev/null | grep -q '(0): 3$' &&
+  ok "gamma law: kind and shape in the H5MD parameters" || bad "gamma h5" "$(cat "$tmp/err")"
+
 "$CLI" --help >/dev/null && "$CLI" simulate --help | grep -q -- --delay-seed && "$CLI" --version | grep -q delayswarm &&
   ok "--help, simulate --help, --version" || bad "help" "failed"
 "$CLI" frobnicate >/dev/null 2>&1
