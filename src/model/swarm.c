@@ -12,6 +12,7 @@
  */
 #include "internal.h"
 #include "swarm_internal.h"
+#include "graph.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -36,6 +37,13 @@ ds_params ds_params_default(void) {
         .repulsion = 0.0,
         .repulsion_length = 0.5,
         .repulsion_delayed = 0,
+        .graph = DS_GRAPH_ALL,
+        .graph_p = 0.1,
+        .graph_k = 4,
+        .graph_beta = 0.1,
+        .graph_matrix = NULL,
+        .graph_seed = 1,
+        .normalize = DS_NORMALIZE_N,
         .dt = 0.01,
         .seed = 1,
         .delay_seed = 1,
@@ -88,6 +96,20 @@ static double tau_bound(const ds_params *p) {
     return hi < d->upper ? hi : d->upper;
 }
 
+/* The per-agent coupling and, with a graph, its links instead of every pair's stencil (`pairs`
+ * bytes) and its share of the short list (`shorts` bytes for all pairs). */
+static double graph_bytes(const ds_params *p, double pairs, double shorts) {
+    double n = (double)p->n, bytes = 3.0 * n * sizeof(double);
+    if (p->graph == DS_GRAPH_ALL)
+        return bytes;
+    double links = ds__graph_expected_links(p), frac = links / (n * (n - 1.0));
+    int sym = !asymmetric(p) && !(p->graph == DS_GRAPH_MATRIX && p->allow_asymmetric);
+    bytes += ds__links_bytes(p->n, links, sym) - pairs - (1.0 - frac) * shorts;
+    if (p->graph == DS_GRAPH_MATRIX)
+        bytes += n * n * sizeof(double);
+    return bytes;
+}
+
 size_t ds_params_memory_estimate(const ds_params *p) {
     if (!p || p->n < 2 || !(p->dt > 0.0))
         return 0;
@@ -125,6 +147,9 @@ size_t ds_params_memory_estimate(const ds_params *p) {
         bytes += n * n * sizeof(double);
     if (p->delay.kind == DS_DELAY_EMPIRICAL)
         bytes += (double)p->delay.nsamples * sizeof(double);
+    if (p->repulsion > 0.0) /* the kernel's buffers and the force */
+        bytes += ds__repulsion_bytes(p->n) + n * 2.0 * sizeof(double);
+    bytes += graph_bytes(p, np * sizeof(double) * (sym ? 1.0 : 2.0), 2.0 * np * share * 52.0);
     bytes += sizeof(struct ds_swarm) + 4096.0;
     /* Saturates (NaN from parameters that fail ds_params_check included), so that the
      * conversion is defined: (double)SIZE_MAX is 2^64, and anything below it converts. */
@@ -141,30 +166,31 @@ size_t ds_memory_limit(size_t max_memory) {
 }
 
 /* The names of ds_param_id, the prefixes of ds_params_check's messages. */
-static const char *const param_names[DS_PARAM_COUNT] = {[DS_PARAM_NONE] = "parameters",
-                                                        [DS_PARAM_N] = "n",
-                                                        [DS_PARAM_A] = "a",
-                                                        [DS_PARAM_DT] = "dt",
-                                                        [DS_PARAM_BOX] = "box",
-                                                        [DS_PARAM_THREADS] = "threads",
-                                                        [DS_PARAM_DELAY_KIND] = "delay",
-                                                        [DS_PARAM_MU] = "mu",
-                                                        [DS_PARAM_SIGMA] = "sigma",
-                                                        [DS_PARAM_DELAY_MIN] = "delay-min",
-                                                        [DS_PARAM_DELAY_MAX] = "delay-max",
-                                                        [DS_PARAM_DELAY_MATRIX] = "delays",
-                                                        [DS_PARAM_INITIAL] = "initial",
-                                                        [DS_PARAM_HISTORY] = "history",
-                                                        [DS_PARAM_WINDOW] = "window",
-                                                        [DS_PARAM_T_END] = "t-end",
-                                                        [DS_PARAM_DELAY_LAW] = "delay-law",
-                                                        [DS_PARAM_ASYMMETRIC_DRAWS] =
-                                                            "asymmetric-draws",
-                                                        [DS_PARAM_ALPHA] = "alpha",
-                                                        [DS_PARAM_BETA] = "beta",
-                                                        [DS_PARAM_REPULSION] = "repulsion",
-                                                        [DS_PARAM_REPULSION_LENGTH] =
-                                                            "repulsion-length"};
+static const char *const param_names[DS_PARAM_COUNT] = {
+    [DS_PARAM_NONE] = "parameters",
+    [DS_PARAM_N] = "n",
+    [DS_PARAM_A] = "a",
+    [DS_PARAM_DT] = "dt",
+    [DS_PARAM_BOX] = "box",
+    [DS_PARAM_THREADS] = "threads",
+    [DS_PARAM_DELAY_KIND] = "delay",
+    [DS_PARAM_MU] = "mu",
+    [DS_PARAM_SIGMA] = "sigma",
+    [DS_PARAM_DELAY_MIN] = "delay-min",
+    [DS_PARAM_DELAY_MAX] = "delay-max",
+    [DS_PARAM_DELAY_MATRIX] = "delays",
+    [DS_PARAM_INITIAL] = "initial",
+    [DS_PARAM_HISTORY] = "history",
+    [DS_PARAM_WINDOW] = "window",
+    [DS_PARAM_T_END] = "t-end",
+    [DS_PARAM_DELAY_LAW] = "delay-law",
+    [DS_PARAM_ASYMMETRIC_DRAWS] = "asymmetric-draws",
+    [DS_PARAM_ALPHA] = "alpha",
+    [DS_PARAM_BETA] = "beta",
+    [DS_PARAM_REPULSION] = "repulsion",
+    [DS_PARAM_REPULSION_LENGTH] = "repulsion-length",
+    [DS_PARAM_GRAPH] = "graph",
+    [DS_PARAM_NORMALIZE] = "normalize"};
 
 const char *ds_param_name(ds_param_id id) {
     return id >= 0 && id < DS_PARAM_COUNT ? param_names[id] : "parameters";
@@ -212,6 +238,26 @@ static ds_status check_scalars(const ds_params *p, ds_param_id *field, char *msg
     return DS_OK;
 }
 
+/* Self-propulsion and repulsion: alpha >= 0, beta > 0, C_r >= 0, l_r > 0, all finite. */
+static ds_status check_forces(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
+    if (!isfinite(p->alpha) || p->alpha < 0.0)
+        return fail(field, msg, len, DS_PARAM_ALPHA,
+                    "the self-propulsion must be finite and >= 0, got %g", p->alpha);
+    if (!isfinite(p->beta) || p->beta <= 0.0)
+        return fail(field, msg, len, DS_PARAM_BETA,
+                    "the speed saturation must be finite and > 0, got %g", p->beta);
+    if (!isfinite(p->repulsion) || p->repulsion < 0.0)
+        return fail(field, msg, len, DS_PARAM_REPULSION,
+                    "the repulsion strength must be finite and >= 0, got %g", p->repulsion);
+    if (!isfinite(p->repulsion_length) || p->repulsion_length <= 0.0)
+        return fail(field, msg, len, DS_PARAM_REPULSION_LENGTH,
+                    "the repulsion length must be finite and > 0, got %g", p->repulsion_length);
+    if (p->repulsion_delayed != 0 && p->repulsion_delayed != 1)
+        return fail(field, msg, len, DS_PARAM_REPULSION, "repulsion_delayed must be 0 or 1, got %g",
+                    (double)p->repulsion_delayed);
+    return DS_OK;
+}
+
 /* The delay law (ds_delay_dist_check_field), or the explicit matrix. */
 static ds_status check_delays(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     const ds_delay_dist *d = &p->delay;
@@ -245,6 +291,16 @@ static ds_status check_delays(const ds_params *p, ds_param_id *field, char *msg,
     return DS_OK;
 }
 
+/* The communication graph (graph.c). The delayed repulsion reads every pair's stencil, which a
+ * graph run does not keep. */
+static ds_status check_graph(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
+    ds_status st = ds__graph_check(p, field, msg, len);
+    if (st == DS_OK && p->graph != DS_GRAPH_ALL && p->repulsion > 0.0 && p->repulsion_delayed)
+        return fail(field, msg, len, DS_PARAM_GRAPH,
+                    "the delayed repulsion needs the all-to-all graph%.0f", 0.0);
+    return st;
+}
+
 /* The initial state, the history before t = 0 and the averaging window. */
 static ds_status check_start(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     if (p->initial)
@@ -274,14 +330,14 @@ static ds_status check_ring(const ds_params *p, ds_param_id *field, char *msg, s
         if (tmax / 0.01 <= 1e9)
             return fail(field, msg, len, DS_PARAM_DT,
                         "the largest delay spans more than 1e9 steps of %g", p->dt);
-        ds_param_id culprit = p->delay.kind == DS_DELAY_MATRIX ? DS_PARAM_DELAY_MATRIX
-                              : p->delay.kind != DS_DELAY_TRUNC_GAUSS &&
-                                      p->delay.kind != DS_DELAY_FIXED
-                                  ? DS_PARAM_DELAY_LAW
-                              : isfinite(p->delay.upper) && p->delay.sigma > 0.0 &&
-                                      p->delay.upper < p->delay.mu + 9.0 * p->delay.sigma
-                                  ? DS_PARAM_DELAY_MAX
-                                  : DS_PARAM_MU;
+        ds_param_id culprit =
+            p->delay.kind == DS_DELAY_MATRIX ? DS_PARAM_DELAY_MATRIX
+            : p->delay.kind != DS_DELAY_TRUNC_GAUSS && p->delay.kind != DS_DELAY_FIXED
+                ? DS_PARAM_DELAY_LAW
+            : isfinite(p->delay.upper) && p->delay.sigma > 0.0 &&
+                    p->delay.upper < p->delay.mu + 9.0 * p->delay.sigma
+                ? DS_PARAM_DELAY_MAX
+                : DS_PARAM_MU;
         return fail(field, msg, len, culprit,
                     "the largest delay %g would need more than 1e9 history steps", tmax);
     }
@@ -299,7 +355,11 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
         return fail(field, msg, len, DS_PARAM_NONE, "no parameters given%.0f", 0.0);
     ds_status st = check_scalars(p, field, msg, len);
     if (st == DS_OK)
+        st = check_forces(p, field, msg, len);
+    if (st == DS_OK)
         st = check_delays(p, field, msg, len);
+    if (st == DS_OK)
+        st = check_graph(p, field, msg, len);
     if (st == DS_OK)
         st = check_start(p, field, msg, len);
     if (st == DS_OK)
@@ -360,6 +420,8 @@ void ds_swarm_free(ds_swarm *s) {
     free(s->rp);
     free(s->vp);
     free(s->Dp);
+    ds__repulsion_release(&s->rep);
+    free(s->frep);
     free(s);
 }
 
@@ -488,6 +550,13 @@ static ds_status alloc_state(ds_swarm *s) {
     s->Dp = malloc(n * 2 * sizeof *s->Dp);
     if (!s->hist || !s->r || !s->v || !s->D || !s->acc || !s->rp || !s->vp || !s->Dp)
         return DS_ERR_NOMEM;
+    if (s->p.repulsion > 0.0) {
+        ds_status st = ds__repulsion_init(&s->rep, n, s->p.repulsion, s->p.repulsion_length);
+        if (st != DS_OK)
+            return st;
+        if (!(s->frep = malloc(n * 2 * sizeof *s->frep)))
+            return DS_ERR_NOMEM;
+    }
     return DS_OK;
 }
 
@@ -597,6 +666,16 @@ cleanup:
     return st;
 }
 
+/* The repulsion F (s->frep) at the evaluation index in slot head, with the receivers at pos: the
+ * current form from pos alone, the delayed one through the pairs' stencils from the ring (at the
+ * corrector its m = 0 pairs read the predicted slot, as the attraction's do). */
+static void repulsion_at(ds_swarm *s, const double *pos, const double *hist, size_t head) {
+    if (s->p.repulsion_delayed)
+        ds__repulsion_delayed(&s->rep, &s->pairs, hist, head, pos, s->frep, s->p.threads);
+    else
+        ds__repulsion_current(&s->rep, pos, s->frep, s->p.threads);
+}
+
 ds_status ds_swarm_step(ds_swarm *s) {
     if (!s)
         return DS_ERR_INVALID;
@@ -604,6 +683,7 @@ ds_status ds_swarm_step(ds_swarm *s) {
         return DS_ERR_STATE;
     const size_t n = s->n, L = s->pairs.L, stride = 4 * L;
     const double dt = s->p.dt, a_self = s->a_self, a_n = s->a_n;
+    const double alpha = s->p.alpha, beta = s->p.beta;
     /* The long pairs' sums of the block holding index k + 1 are computed at its start from
      * committed history (internal.h); after a restart inside a block they are recomputed from
      * the same ring slots, so the bits are those of an uninterrupted run. */
@@ -620,11 +700,19 @@ ds_status ds_swarm_step(ds_swarm *s) {
     double *restrict rp = s->rp, *restrict vp = s->vp, *restrict Dp = s->Dp;
     const double *restrict D = s->D;
     double *restrict hist = s->hist;
+    /* Without repulsion nothing is computed or added (the paper's bits and cost). */
+    const double *F = s->frep;
+    if (F)
+        repulsion_at(s, r, hist, (size_t)(s->k % L));
     for (size_t q = 0; q < n; q++) {
         double vx = v[2 * q], vy = v[2 * q + 1];
-        double prop = 1.0 - (vx * vx + vy * vy);
+        double prop = alpha - beta * (vx * vx + vy * vy); /* alpha = beta = 1: 1 - |v|^2 */
         double ax = prop * vx - a_self * r[2 * q] + a_n * D[2 * q];
         double ay = prop * vy - a_self * r[2 * q + 1] + a_n * D[2 * q + 1];
+        if (F) {
+            ax += F[2 * q];
+            ay += F[2 * q + 1];
+        }
         acc[2 * q] = ax;
         acc[2 * q + 1] = ay;
         double px = r[2 * q] + dt * vx, py = r[2 * q + 1] + dt * vy;
@@ -639,12 +727,18 @@ ds_status ds_swarm_step(ds_swarm *s) {
         Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
     }
     ds__pairs_short(&s->pairs, hist, head, Dp, s->p.threads);
+    if (F)
+        repulsion_at(s, rp, hist, head);
     int finite = 1;
     for (size_t q = 0; q < n; q++) {
         double vx = vp[2 * q], vy = vp[2 * q + 1];
-        double prop = 1.0 - (vx * vx + vy * vy);
+        double prop = alpha - beta * (vx * vx + vy * vy); /* alpha = beta = 1: 1 - |v|^2 */
         double ax = prop * vx - a_self * rp[2 * q] + a_n * Dp[2 * q];
         double ay = prop * vy - a_self * rp[2 * q + 1] + a_n * Dp[2 * q + 1];
+        if (F) {
+            ax += F[2 * q];
+            ay += F[2 * q + 1];
+        }
         /* Locals, so nothing is reloaded from memory the compiler cannot prove unaliased. */
         const double nrx = r[2 * q] + 0.5 * dt * (v[2 * q] + vx);
         const double nry = r[2 * q + 1] + 0.5 * dt * (v[2 * q + 1] + vy);

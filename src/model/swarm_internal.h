@@ -6,15 +6,16 @@
 #define DS_SWARM_INTERNAL_H
 
 #include "internal.h"
+#include "repulsion.h"
 
 enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
 
 struct ds_swarm {
     ds_params p; /* resolved copy; its pointer fields are NULL */
     size_t n;
-    double a_n;           /* a / N */
-    double a_self;        /* a (N - 1) / N: the sum skips j = i */
-    double *delay_matrix; /* n * n, owned, only for DS_DELAY_MATRIX */
+    double a_n;            /* a / N */
+    double a_self;         /* a (N - 1) / N: the sum skips j = i */
+    double *delay_matrix;  /* n * n, owned, only for DS_DELAY_MATRIX */
     double *delay_samples; /* p.delay.nsamples, owned, only for DS_DELAY_EMPIRICAL (p.delay.samples
                               points here) */
     double delay_mean;
@@ -22,6 +23,10 @@ struct ds_swarm {
     double *hist;               /* n * 4L */
     double *r, *v, *D;          /* state at t_k and the delayed sum at t_k, n * 2 each */
     double *acc, *rp, *vp, *Dp; /* scratch of one step */
+    /* Repulsion (only with p.repulsion > 0; recomputed from the state at every half step, so a
+     * checkpoint needs nothing of it): the kernel's buffers and the force F_i, n * 2. */
+    ds__repulsion rep;
+    double *frep;
     uint64_t k;
     uint64_t block_k; /* start kb of the block in pairs.block (indices kb+1 ..), or UINT64_MAX */
     ds_stop_reason stop;
