@@ -35,6 +35,13 @@ int cli_parse_delay_law(const char *opt, const char *spec, ds_delay_dist *d, con
 int cli_delay_law_load(const char *opt, ds_delay_dist *d, const char *file, double **owned,
                        int quiet);
 
+/* --mu and --sigma with a law other than the Gaussian: the law moved to that mean and standard
+ * deviation (ds_delay_dist_with_moments; the one not given keeps the law's own). Nothing for
+ * the Gaussian (they are its parameters), a matrix, or when neither was given. 0 or the exit
+ * code after one line naming --mu, --sigma or --delay-law. */
+int cli_delay_law_moments(ds_delay_dist *d, int mu_given, double mean, int sigma_given,
+                          double sd);
+
 /* The law as a SPEC ("uniform:lo=1,hi=3", "empirical (200 samples)"), for summaries. */
 void cli_delay_law_describe(const ds_delay_dist *d, char *buf, size_t cap);
 

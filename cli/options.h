@@ -200,6 +200,7 @@ typedef struct {
     size_t every;                           /* --every; default 10 */
     int json, quiet;
     int n_given, window_given, max_memory_given, threads_given, delay_law_given;
+    int mu_given, sigma_given; /* for a law other than the Gaussian: its mean and sd */
 } cli_run_opts;
 
 void cli_run_opts_default(cli_run_opts *r);

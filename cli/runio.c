@@ -235,6 +235,9 @@ static int create_run(run_ctx *c) {
     if (!rc)
         rc = cli_delay_law_load("--delay-law", &c->p.delay, r->delay_law_file, &c->samples,
                                 r->quiet || r->json);
+    if (!rc)
+        rc = cli_delay_law_moments(&c->p.delay, r->mu_given, r->p.delay.mu, r->sigma_given,
+                                   r->p.delay.sigma);
     if (rc)
         return rc;
     /* --t-end 0 asks for the initial state without steps; any other end needs >= 1 step. */

@@ -298,6 +298,23 @@ DS_API ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, c
  * parameter by its key ("shape: must be finite and > 0, got -1"). */
 DS_API ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *field, char *msg,
                                            size_t msg_len);
+/* The law of d's kind with mean `mean` and standard deviation `sd` in *out, for comparing laws
+ * at equal first two moments (a sweep's or a movie's mu and sigma for any law, docs/model.md):
+ *   - Gaussian: mu = mean, sigma = sd, its parameters tau_0 and tau_1 as everywhere (the exact
+ *     moments differ by the truncation, negligibly while mu >> sigma above delay-min);
+ *   - sd = 0, any law: DS_DELAY_FIXED at mean (the common limit);
+ *   - uniform: [mean - sqrt(3) sd, mean + sqrt(3) sd] (refused below 0);
+ *   - gamma, log-normal: the shift kept, shape/scale or m/s set from mean - shift and sd;
+ *   - exponential: mean = sd and shift = mean - sd (refused for sd > mean);
+ *   - mixture: w kept, both components moved and scaled about the untruncated mixture's mean
+ *     (so the separation and the width ratio are kept; the truncation to [lower, upper] is not
+ *     part of the match);
+ *   - fixed with sd > 0, matrix, empirical: refused.
+ * DS_ERR_INVALID with DS_PARAM_MU, DS_PARAM_SIGMA or DS_PARAM_DELAY_KIND and a reason; *out is
+ * written only on success. */
+DS_API ds_status ds_delay_dist_with_moments(const ds_delay_dist *d, double mean, double sd,
+                                            ds_delay_dist *out, ds_param_id *field, char *msg,
+                                            size_t msg_len);
 /* The same check, with the reason prefixed by the field's name ("n: ...", "sigma: ...",
  * "delays: ..."). */
 DS_API ds_status ds_params_check(const ds_params *p, char *msg, size_t msg_len);

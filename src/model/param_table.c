@@ -11,16 +11,17 @@
 #define ROW(name, json, type, field, kinds)                                                        \
     { name, json, type, offsetof(ds_params, field), kinds }
 #define K(kind) (1u << (kind))
+#define GAUSS K(DS_DELAY_TRUNC_GAUSS)
 
 /* Rows in the order of the files; kinds 0: every law. */
 const ds__param_field ds__param_fields[] = {
     ROW("n", "N", DS__PT_SIZE, n, 0),
     ROW("a", NULL, DS__PT_F64, a, 0),
     ROW("delay_kind", "delays", DS__PT_DELAY_KIND, delay.kind, 0),
-    ROW("mu", NULL, DS__PT_F64, delay.mu, 0),
-    ROW("sigma", NULL, DS__PT_F64, delay.sigma, 0),
-    ROW("delay_min", NULL, DS__PT_F64, delay.lower, 0),
-    ROW("delay_max", NULL, DS__PT_F64, delay.upper, 0),
+    ROW("mu", NULL, DS__PT_F64, delay.mu, GAUSS | K(DS_DELAY_FIXED)),
+    ROW("sigma", NULL, DS__PT_F64, delay.sigma, GAUSS),
+    ROW("delay_min", NULL, DS__PT_F64, delay.lower, GAUSS | K(DS_DELAY_MIXTURE)),
+    ROW("delay_max", NULL, DS__PT_F64, delay.upper, GAUSS | K(DS_DELAY_MIXTURE)),
     ROW("lo", NULL, DS__PT_F64, delay.lo, K(DS_DELAY_UNIFORM)),
     ROW("hi", NULL, DS__PT_F64, delay.hi, K(DS_DELAY_UNIFORM)),
     ROW("shape", NULL, DS__PT_F64, delay.shape, K(DS_DELAY_GAMMA)),
