@@ -110,8 +110,13 @@ static const cli_option movie_opts[] = {
 };
 static const cli_group movie_group = {"movie", movie_opts, CLI_COUNT(movie_opts)};
 
+/* The model group's options a movie takes (--sigma is the panels' own). */
+#define MOVIE_MODEL_GROUP                                                                          \
+    "agents,coupling,mu,delay-law,asymmetric-draws,alpha,beta,repulsion,repulsion-length,"         \
+    "repulsion-delayed,seed,delay-seed"
+
 static const cli_use movie_uses[] = {
-    {&cli_group_model, "agents,coupling,mu,seed,delay-seed"},
+    {&cli_group_model, MOVIE_MODEL_GROUP},
     {&panel_group, NULL},
     {&cli_group_integrator, NULL},
     {&input_group, NULL},
@@ -120,7 +125,7 @@ static const cli_use movie_uses[] = {
 };
 
 /* The options that describe the runs: refused with input files (they hold their own). */
-#define MOVIE_MODEL_OPTIONS "agents,coupling,mu,sigma,seed,delay-seed,dt"
+#define MOVIE_MODEL_OPTIONS MOVIE_MODEL_GROUP ",sigma,dt"
 
 const cli_command cli_cmd_movie = {
     .name = "movie",

@@ -9,6 +9,7 @@
  * says so and the command exits 1 after writing the movie.
  */
 #include "delayswarm_movie.h"
+#include "delay_law.h"
 #include "movie.h"
 #include "runio.h"
 #include "util.h"
@@ -46,38 +47,18 @@ static int alloc_panel(movie_frames *m, size_t k, size_t n) {
     return 0;
 }
 
-/* The option of a ds_params field, for messages. */
-static const char *field_option(ds_param_id field) {
-    switch (field) {
-    case DS_PARAM_N:
-        return "--agents";
-    case DS_PARAM_A:
-        return "--coupling";
-    case DS_PARAM_DT:
-        return "--dt";
-    case DS_PARAM_MU:
-        return "--mu";
-    case DS_PARAM_SIGMA:
-        return "--sigma";
-    case DS_PARAM_T_END:
-    case DS_PARAM_WINDOW:
-        return "--t-end";
-    default:
-        return ds_param_name(field);
-    }
-}
-
 /* The parameters of panel k, checked with the run's length; the window is the last 20%. */
 static int panel_params(const movie_options *o, size_t k, ds_params *p) {
-    char msg[512];
-    ds_param_id field = DS_PARAM_NONE;
+    /* The run's length decides the window: its errors are --t-end's. */
+    static const cli_param_rename rename[] = {
+        {DS_PARAM_WINDOW, "--t-end"}, {DS_PARAM_T_END, "--t-end"}, {DS_PARAM_NONE, NULL}};
     *p = o->p;
     p->delay.sigma = o->sigma[k];
     p->window_t1 = 0.8 * o->t_end;
     p->window_t2 = o->t_end;
-    if (ds_params_check_run(p, o->t_end, &field, msg, sizeof msg) == DS_OK)
-        return 0;
-    return cli_usage_error(field_option(field), "%s", msg);
+    /* Another law: the panel's sigma is its standard deviation at mean --mu. */
+    int rc = cli_delay_law_moments(&p->delay, 1, o->p.delay.mu, 1, o->sigma[k]);
+    return rc ? rc : cli_check_params(p, o->t_end, rename);
 }
 
 /* Steps s to `steps`: 0, 1 when it diverged (or failed, with the message printed: 2). */
