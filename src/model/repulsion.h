@@ -54,7 +54,8 @@ void ds__repulsion_delayed(ds__repulsion *rp, const ds__pairs *pp, const double 
 
 /* exp(-x) for x >= 0 (0 for x >= 708 or NaN): Cody-Waite reduction x = k ln2 - r', |r'| <=
  * ln2 / 2, and the degree-13 Taylor polynomial of exp(r') by Horner; maximum error measured at
- * 1.5 ulp against the correctly rounded exponential, bound 4 ulp (tests/test_repulsion.c). The
+ * 1.14 ulp against expl over 2e6 points of [0, 708), tested bound 4 ulp (tests/test_repulsion.c).
+ * The
  * same function the kernels inline, exposed for that test. */
 double ds__exp_neg(double x);
 
