@@ -119,6 +119,27 @@ needs ffmpeg
 pre '"$CLI" simulate -N 4 --t-end 1 --output "a,b.h5" -q'
 t messages 0 '' 'm.gif' '' movie --from 'a,b.h5' --size 128x128 --output m.gif $Q
 
+# ---------------------------------------------------------------- delay laws (issue 11)
+t silent 2 '--delay-law' '' '' simulate $SMALL --delay-law uniform:lo=1,hi=1e400 $Q
+t silent 2 '--delay-law' '' '' simulate $SMALL --delay-law gamma:shape=1e-400 $Q
+t silent 2 '--delay-law' '' '' simulate $SMALL --delay-law gamma:shape=0x10 $Q
+t silent 2 '--delay-law' '' '' simulate $SMALL --delay-law 'uniform:lo= 1,hi=3' $Q
+t silent 2 '--delay-law' '' '' simulate $SMALL --delay-law uniform:lo=1,lo=2,hi=inf $Q
+t memory 2 '--delay-law' '' '' simulate $SMALL --delay-law lognormal:m=1000,s=1 $Q
+t memory 2 '--delay-law' '' '' simulate $SMALL --delay-law uniform:lo=0,hi=1e15 $Q
+t memory 2 '--delay-law' '' '' simulate $SMALL --delay-law exponential:mean=1e300 $Q
+t messages 2 '--delay-law' '' '' simulate $SMALL --delay-law mixture:w=0.5,mu1=-5,sigma1=0 $Q
+t messages 2 '--delay-law' '' '' simulate $SMALL --delay-law 'empirical:file=/dev/null' $Q
+pre 'printf "2.5\n" > one.csv'
+t messages 2 'one\.csv' '' '' simulate $SMALL --delay-law empirical:file=one.csv $Q
+pre 'printf "2\n2\n2\n" > same.csv'
+t messages 2 'same\.csv' '' '' simulate $SMALL --delay-law empirical:file=same.csv $Q
+pre 'printf "1\n2\n3\n" > d.csv'
+t dataloss 2 '--delay-law|--final' 'd.csv' '' simulate $SMALL --delay-law empirical:file=d.csv --final d.csv $Q
+t messages 2 '--delay-law' '' '' simulate $SMALL --delay-law 'gauss:sigma=0.1,' $Q
+t messages 2 '--delay-law' '' '' simulate $SMALL --delay-law ':lo=1' $Q
+t messages 2 '--sigma' '' '' simulate $SMALL --delay-law uniform --mu 0.1 --sigma 1 $Q
+
 # ---------------------------------------------------------------- regressions from the fuzzers
 # A results file whose compound member lies past the end of the record (HDF5 1.10 read out of
 # bounds); a checkpoint asking for 100,000 OpenMP threads (1.6 GB, then out of memory).
