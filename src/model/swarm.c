@@ -295,9 +295,11 @@ static ds_status check_delays(const ds_params *p, ds_param_id *field, char *msg,
  * graph run does not keep. */
 static ds_status check_graph(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     ds_status st = ds__graph_check(p, field, msg, len);
-    if (st == DS_OK && p->graph != DS_GRAPH_ALL && p->repulsion > 0.0 && p->repulsion_delayed)
-        return fail(field, msg, len, DS_PARAM_GRAPH,
-                    "the delayed repulsion needs the all-to-all graph%.0f", 0.0);
+    if (st == DS_OK && p->graph != DS_GRAPH_ALL && p->repulsion > 0.0 && p->repulsion_delayed) {
+        *field = DS_PARAM_GRAPH;
+        return ds__say(msg, len, DS_ERR_INVALID,
+                       "the delayed repulsion needs the all-to-all graph");
+    }
     return st;
 }
 
@@ -410,6 +412,11 @@ void ds_swarm_free(ds_swarm *s) {
     if (!s)
         return;
     ds__pairs_release(&s->pairs);
+    ds__links_release(&s->links);
+    free(s->graph_matrix);
+    free(s->degree);
+    free(s->c_self);
+    free(s->c_d);
     free(s->delay_matrix);
     free(s->delay_samples);
     free(s->hist);
@@ -602,6 +609,7 @@ static ds_status copy_params(ds_swarm *s, const ds_params *p) {
     const size_t n = p->n;
     s->p = *p;
     s->p.delay_matrix = NULL;
+    s->p.graph_matrix = NULL;
     s->p.initial = NULL;
     s->p.history_fn = NULL;
     s->p.history_ctx = NULL;
@@ -629,6 +637,82 @@ static ds_status copy_params(ds_swarm *s, const ds_params *p) {
     return DS_OK;
 }
 
+/* A graph run's links (graph.h) in place of every pair's stencil: the owned adjacency, the graph,
+ * the agents' in-degrees and the link kernel, and the delay mean over the links. */
+static ds_status graph_init(ds_swarm *s, const ds_params *p, const tau_ctx *tc, int symmetric) {
+    const size_t n = p->n;
+    if (p->graph == DS_GRAPH_MATRIX) {
+        if (!(s->graph_matrix = malloc(n * n * sizeof *s->graph_matrix)))
+            return DS_ERR_NOMEM;
+        memcpy(s->graph_matrix, p->graph_matrix, n * n * sizeof *s->graph_matrix);
+        for (size_t i = 0; i < n; i++)
+            s->graph_matrix[i * n + i] = 0.0;
+    }
+    ds__graph g;
+    ds_status st = ds__graph_build(p, &g, NULL, 0);
+    if (st != DS_OK)
+        return st;
+    if ((s->degree = malloc(n * sizeof *s->degree))) {
+        for (size_t i = 0; i < n; i++) {
+            double k = 0.0;
+            for (size_t e = g.start[i]; e < g.start[i + 1]; e++)
+                k += g.w[e];
+            s->degree[i] = k;
+        }
+        s->nlinks = g.start[n];
+        st = ds__links_init(&s->pairs, &s->links, &g, p->dt, symmetric, tau_of, tc, &s->delay_mean);
+    } else {
+        st = DS_ERR_NOMEM;
+    }
+    ds__graph_release(&g);
+    return st;
+}
+
+/* Every agent's coupling coefficients (struct ds_swarm): with a/N, a k_i / N and a / N, which
+ * for the all-to-all graph (k_i = N - 1) are exactly a_self and a_n; with a/k_i, a and a / k_i,
+ * or none at all for an agent without links. */
+static ds_status coupling_init(ds_swarm *s) {
+    const size_t n = s->n;
+    const double a = s->p.a;
+    s->c_self = malloc(n * sizeof *s->c_self);
+    s->c_d = malloc(n * sizeof *s->c_d);
+    if (!s->c_self || !s->c_d)
+        return DS_ERR_NOMEM;
+    for (size_t i = 0; i < n; i++) {
+        double k = s->degree ? s->degree[i] : (double)(n - 1);
+        if (s->p.normalize == DS_NORMALIZE_DEGREE) {
+            s->c_self[i] = k > 0.0 ? a : 0.0;
+            s->c_d[i] = k > 0.0 ? a / k : 0.0;
+        } else {
+            s->c_self[i] = a * k / (double)n;
+            s->c_d[i] = s->a_n;
+        }
+    }
+    return DS_OK;
+}
+
+/* The long pairs' (or links') sums of the block starting in slot head0. */
+static void long_sums(ds_swarm *s, size_t head0) {
+    if (s->p.graph != DS_GRAPH_ALL)
+        ds__links_long(&s->pairs, &s->links, s->hist, head0, s->p.threads);
+    else
+        ds__pairs_long(&s->pairs, s->hist, head0, s->p.threads);
+}
+
+/* D at t = 0: as ds__pairsum, through the kernel of the run's graph. */
+static void initial_sum(ds_swarm *s) {
+    if (s->p.graph == DS_GRAPH_ALL) {
+        ds__pairsum(&s->pairs, s->hist, 0, s->D, s->p.threads);
+        return;
+    }
+    long_sums(s, 0);
+    for (size_t i = 0; i < s->n; i++) {
+        s->D[2 * i] = s->pairs.block[2 * DS__BLOCK * i];
+        s->D[2 * i + 1] = s->pairs.block[2 * DS__BLOCK * i + 1];
+    }
+    ds__pairs_short(&s->pairs, s->hist, 0, s->D, s->p.threads);
+}
+
 ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     ds_swarm *s = NULL;
     double *rowsum = NULL;
@@ -648,13 +732,16 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
         goto cleanup;
     int symmetric = !asymmetric(p);
     tau_ctx tc = {.p = &s->p, .matrix = s->delay_matrix};
-    if ((st = ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, &tc, rowsum)) != DS_OK ||
-        (st = alloc_state(s)) != DS_OK)
+    if ((st = p->graph == DS_GRAPH_ALL
+                  ? ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, &tc, rowsum)
+                  : graph_init(s, p, &tc, symmetric)) != DS_OK ||
+        (st = coupling_init(s)) != DS_OK || (st = alloc_state(s)) != DS_OK)
         goto cleanup;
-    s->delay_mean = delay_mean(&tc, p->n, symmetric, rowsum);
+    if (p->graph == DS_GRAPH_ALL)
+        s->delay_mean = delay_mean(&tc, p->n, symmetric, rowsum);
     initial_state(s, p);
     fill_history(s, p);
-    ds__pairsum(&s->pairs, s->hist, 0, s->D, p->threads);
+    initial_sum(s);
     if (p->window_t1 >= 0.0)
         window_resolve(s, p->window_t1, p->window_t2);
     window_update(s);
@@ -682,14 +769,15 @@ ds_status ds_swarm_step(ds_swarm *s) {
     if (s->stop == DS_STOP_DIVERGED)
         return DS_ERR_STATE;
     const size_t n = s->n, L = s->pairs.L, stride = 4 * L;
-    const double dt = s->p.dt, a_self = s->a_self, a_n = s->a_n;
+    const double dt = s->p.dt;
+    const double *restrict cs = s->c_self, *restrict cd = s->c_d; /* the coupling, per agent */
     const double alpha = s->p.alpha, beta = s->p.beta;
     /* The long pairs' sums of the block holding index k + 1 are computed at its start from
      * committed history (internal.h); after a restart inside a block they are recomputed from
      * the same ring slots, so the bits are those of an uninterrupted run. */
     const uint64_t kb = s->k - s->k % DS__BLOCK;
     if (s->block_k != kb) {
-        ds__pairs_long(&s->pairs, s->hist, (size_t)((kb + 1) % L), s->p.threads);
+        long_sums(s, (size_t)((kb + 1) % L));
         s->block_k = kb;
     }
     const double *blk = s->pairs.block + 2 * (size_t)(s->k - kb);
@@ -707,8 +795,8 @@ ds_status ds_swarm_step(ds_swarm *s) {
     for (size_t q = 0; q < n; q++) {
         double vx = v[2 * q], vy = v[2 * q + 1];
         double prop = alpha - beta * (vx * vx + vy * vy); /* alpha = beta = 1: 1 - |v|^2 */
-        double ax = prop * vx - a_self * r[2 * q] + a_n * D[2 * q];
-        double ay = prop * vy - a_self * r[2 * q + 1] + a_n * D[2 * q + 1];
+        double ax = prop * vx - cs[q] * r[2 * q] + cd[q] * D[2 * q];
+        double ay = prop * vy - cs[q] * r[2 * q + 1] + cd[q] * D[2 * q + 1];
         if (F) {
             ax += F[2 * q];
             ay += F[2 * q + 1];
@@ -733,8 +821,8 @@ ds_status ds_swarm_step(ds_swarm *s) {
     for (size_t q = 0; q < n; q++) {
         double vx = vp[2 * q], vy = vp[2 * q + 1];
         double prop = alpha - beta * (vx * vx + vy * vy); /* alpha = beta = 1: 1 - |v|^2 */
-        double ax = prop * vx - a_self * rp[2 * q] + a_n * Dp[2 * q];
-        double ay = prop * vy - a_self * rp[2 * q + 1] + a_n * Dp[2 * q + 1];
+        double ax = prop * vx - cs[q] * rp[2 * q] + cd[q] * Dp[2 * q];
+        double ay = prop * vy - cs[q] * rp[2 * q + 1] + cd[q] * Dp[2 * q + 1];
         if (F) {
             ax += F[2 * q];
             ay += F[2 * q + 1];
@@ -851,6 +939,18 @@ double ds_swarm_delay(const ds_swarm *s, size_t i, size_t j) {
 
 double ds_swarm_delay_mean(const ds_swarm *s) {
     return s->delay_mean;
+}
+
+double ds_swarm_in_degree(const ds_swarm *s, size_t i) {
+    if (!s || i >= s->n)
+        return 0.0;
+    return s->degree ? s->degree[i] : (double)(s->n - 1);
+}
+
+size_t ds_swarm_links(const ds_swarm *s) {
+    if (!s)
+        return 0;
+    return s->degree ? s->nlinks : s->n * (s->n - 1);
 }
 
 static void observe_vec(const ds_swarm *s, double o[NOBS], ds_observables *full) {

@@ -6,6 +6,7 @@
 #define DS_SWARM_INTERNAL_H
 
 #include "internal.h"
+#include "graph.h"
 #include "repulsion.h"
 
 enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
@@ -20,6 +21,16 @@ struct ds_swarm {
                               points here) */
     double delay_mean;
     ds__pairs pairs;
+    /* Communication graph (p.graph != DS_GRAPH_ALL): the link kernel's entries (pairs then holds
+     * only the block buffers, chunks and short lists, no per-pair stencils: pairs.s is NULL),
+     * the owned adjacency of DS_GRAPH_MATRIX (p.graph_matrix points nowhere) and every agent's
+     * weighted in-degree (NULL for the all-to-all graph: n - 1 each). */
+    ds__links links;
+    double *graph_matrix;
+    double *degree;
+    size_t nlinks; /* directed links */
+    /* Agent i's coupling -c_self[i] r_i + c_d[i] D_i (all-to-all with a/N: a_self and a_n) */
+    double *c_self, *c_d;
     double *hist;               /* n * 4L */
     double *r, *v, *D;          /* state at t_k and the delayed sum at t_k, n * 2 each */
     double *acc, *rp, *vp, *Dp; /* scratch of one step */
