@@ -152,22 +152,16 @@ foreach(src ${DS_BENCH})
   target_link_libraries(${name} PRIVATE delayswarm_static)
 endforeach()
 
-# --- test_plot extras
-# test_plot decodes the PNGs it writes; libpng is a test-only dependency, optional so that a
-# machine without it still configures (test_plot then fails its decoding cases, saying why).
+# --- the figure tests' extras
+# The figure tests decode the PNGs they write; libpng is a test-only dependency, optional so that
+# a machine without it still configures (those tests then fail their decoding cases, saying why).
 pkg_check_modules(PNG IMPORTED_TARGET libpng)
-if(TARGET test_plot AND PNG_FOUND)
-  target_link_libraries(test_plot PRIVATE PkgConfig::PNG)
-  target_compile_definitions(test_plot PRIVATE DS_TEST_HAVE_PNG=1)
-endif()
-if(TARGET test_movie AND PNG_FOUND)
-  target_link_libraries(test_movie PRIVATE PkgConfig::PNG)
-  target_compile_definitions(test_movie PRIVATE DS_TEST_HAVE_PNG=1)
-endif()
-if(TARGET test_figures_analysis AND PNG_FOUND)
-  target_link_libraries(test_figures_analysis PRIVATE PkgConfig::PNG)
-  target_compile_definitions(test_figures_analysis PRIVATE DS_TEST_HAVE_PNG=1)
-endif()
+foreach(t test_plot test_movie test_figures_analysis test_figures_curves)
+  if(TARGET ${t} AND PNG_FOUND)
+    target_link_libraries(${t} PRIVATE PkgConfig::PNG)
+    target_compile_definitions(${t} PRIVATE DS_TEST_HAVE_PNG=1)
+  endif()
+endforeach()
 
 # --- fuzzing (docs/testing.md, scripts/fuzz.sh): libFuzzer harnesses of the readers, clang only.
 # The library and the CLI code get coverage instrumentation (fuzzer-no-link) and the sanitizers;

@@ -565,6 +565,29 @@ typedef struct {
  * temporary name and renames. */
 DS_API ds_status ds_plot_snapshots(const char *path, const ds_snapshot_plot *plot);
 
+/* One curve of ds_plot_probability_curves: P(ring) and its 95% interval at n abscissae. */
+typedef struct {
+    const char *label; /* legend text (PLplot escapes allowed: "#gs" is sigma) */
+    size_t n;
+    const double *x, *p, *lo, *hi; /* borrowed for the call */
+} ds_probability_curve;
+
+typedef struct {
+    const ds_probability_curve *curves; /* 1 to 12 curves */
+    size_t ncurves;
+    const char *xlabel; /* NULL: sigma (tau_1) */
+    const char *title;  /* may be NULL */
+    int width, height;  /* pixels; 0: 900 x 650 */
+} ds_probability_plot;
+
+/* P(ring) against a swept parameter for several sweeps (delay laws of equal mean and variance,
+ * graphs, repulsion strengths) in one panel: a colour and a line style (solid, dashed in turn)
+ * per curve, the intervals as bars, the legend above the probability range so it covers no
+ * point. Format from the extension (.png, .svg, .pdf); written under a temporary name and
+ * renamed. DS_ERR_INVALID for no curves, more than 12, an empty curve, a NULL array or label, a
+ * non-finite abscissa. */
+DS_API ds_status ds_plot_probability_curves(const char *path, const ds_probability_plot *pp);
+
 #ifdef __cplusplus
 }
 #endif

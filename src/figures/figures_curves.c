@@ -1,0 +1,75 @@
+/*
+ * figures_curves.c - P(ring) against a swept parameter for several sweeps in one panel (delay
+ * laws of equal mean and variance, graphs, repulsion strengths): one colour and one line style
+ * per curve, 95% intervals as bars, a legend in the upper left corner of the frame.
+ */
+#include "plot.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+/* The abscissa range of every curve, padded by 3%. */
+static int curves_range(const ds_probability_plot *pp, double *lo, double *hi) {
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (size_t c = 0; c < pp->ncurves; c++) {
+        const ds_probability_curve *cv = &pp->curves[c];
+        if (!cv->x || !cv->p || !cv->lo || !cv->hi || cv->n == 0 || !cv->label)
+            return 0;
+        for (size_t q = 0; q < cv->n; q++) {
+            if (!isfinite(cv->x[q]))
+                return 0;
+            *lo = fmin(*lo, cv->x[q]);
+            *hi = fmax(*hi, cv->x[q]);
+        }
+    }
+    double pad = *hi > *lo ? 0.03 * (*hi - *lo) : 0.05;
+    *lo -= pad;
+    *hi += pad;
+    return 1;
+}
+
+/* Curve c: its bars, its line (style by index: solid, dashed) and points, its legend entry. */
+static ds_status draw_curve(ds__fig *fig, const ds_probability_plot *pp, size_t c, double x0,
+                            double x1) {
+    const ds_probability_curve *cv = &pp->curves[c];
+    ds__colour col = ds__colour_series(c);
+    ds_status st;
+    if ((st = ds__fig_errorbars_y(fig, cv->n, cv->x, cv->lo, cv->hi, col)) != DS_OK ||
+        (cv->n > 1 && (st = ds__fig_line(fig, cv->n, cv->x, cv->p, col, (int)(c % 2))) != DS_OK) ||
+        (st = ds__fig_points(fig, cv->n, cv->x, cv->p, col, 6.0)) != DS_OK)
+        return st;
+    /* The legend sits above the data: P(ring) is plotted in [-0.04, 1.04] and the window runs
+     * to 1.04 + 0.09 per entry, so the entries never cover a point. */
+    double y = 1.04 + 0.09 * (double)(pp->ncurves - c) - 0.045;
+    double lx[2] = {x0 + 0.02 * (x1 - x0), x0 + 0.08 * (x1 - x0)}, ly[2] = {y, y};
+    if ((st = ds__fig_line(fig, 2, lx, ly, col, (int)(c % 2))) != DS_OK)
+        return st;
+    return ds__fig_text(fig, DS__COORD_WORLD, x0 + 0.1 * (x1 - x0), y, 0.0, cv->label, col);
+}
+
+ds_status ds_plot_probability_curves(const char *path, const ds_probability_plot *pp) {
+    double x0, x1;
+    if (!path || !pp || !pp->curves || pp->ncurves == 0 || pp->ncurves > 12 ||
+        !curves_range(pp, &x0, &x1))
+        return DS_ERR_INVALID;
+    ds__fig *fig = NULL;
+    int w = pp->width > 0 ? pp->width : 900, h = pp->height > 0 ? pp->height : 650;
+    ds_status st = ds__fig_open(&fig, path, w, h, 1, 1);
+    if (st != DS_OK)
+        return st;
+    double ytop = 1.04 + 0.09 * (double)pp->ncurves;
+    st = ds__fig_panel(fig, x0, x1, -0.04, ytop, pp->xlabel ? pp->xlabel : "#gs#d#gt#u",
+                       "P(ring)", pp->title, 0);
+    double gx[2] = {x0, x1}, gy[2] = {1.0, 1.0};
+    if (st == DS_OK) /* the top of the probability axis, below the legend */
+        st = ds__fig_line(fig, 2, gx, gy, DS__GREY, 1);
+    for (size_t c = 0; c < pp->ncurves && st == DS_OK; c++)
+        st = draw_curve(fig, pp, c, x0, x1);
+    if (st != DS_OK) {
+        ds__fig_close(fig, 0);
+        return st;
+    }
+    return ds__fig_close(fig, 1);
+}

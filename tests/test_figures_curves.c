@@ -1,0 +1,122 @@
+/*
+ * test_figures_curves.c - ds_plot_probability_curves: every curve is drawn in its own colour
+ * (its pixels are found in the PNG), the picture has the stated size, the legend's band above
+ * P = 1 holds every label colour while the data band below it holds the points, bad input is
+ * refused with nothing written, and the vector formats are written too.
+ */
+#include "testutil.h"
+
+#include "delayswarm.h"
+#include "plot.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Pixels of exactly colour c in rows [r0, r1) of an RGB image w wide. */
+static size_t count_colour(const unsigned char *px, int w, int r0, int r1, ds__colour c) {
+    size_t n = 0;
+    for (int y = r0; y < r1; y++)
+        for (int x = 0; x < w; x++) {
+            const unsigned char *q = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
+            n += q[0] == c.r && q[1] == c.g && q[2] == c.b;
+        }
+    return n;
+}
+
+enum { NC = 3, NP = 6 };
+static double xs[NP] = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5};
+static double ps[NC][NP], los[NC][NP], his[NC][NP];
+
+static ds_probability_plot three(ds_probability_curve cv[NC]) {
+    static const char *labels[NC] = {"Gaussian", "uniform", "gamma"};
+    for (int c = 0; c < NC; c++) {
+        for (int q = 0; q < NP; q++) {
+            ps[c][q] = (double)q / (NP - 1) * (0.5 + 0.2 * c);
+            los[c][q] = ps[c][q] * 0.8;
+            his[c][q] = ps[c][q] * 0.8 + 0.1;
+        }
+        cv[c] = (ds_probability_curve){labels[c], NP, xs, ps[c], los[c], his[c]};
+    }
+    return (ds_probability_plot){.curves = cv, .ncurves = NC, .title = "test", .width = 600,
+                                 .height = 450};
+}
+
+static void png_case(const char *dir) {
+    char path[512], why[200];
+    snprintf(path, sizeof path, "%s/curves.png", dir);
+    ds_probability_curve cv[NC];
+    ds_probability_plot pp = three(cv);
+    ds_status st = ds_plot_probability_curves(path, &pp);
+    tu_check(st == DS_OK, "three curves rendered", "status %d", (int)st);
+    int w = 0, h = 0;
+    unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
+    tu_check(px && w == 600 && h == 450, "PNG of the stated size", "%s %dx%d", px ? "" : why, w,
+             h);
+    if (!px)
+        return;
+    for (int c = 0; c < NC; c++) {
+        ds__colour col = ds__colour_series((size_t)c);
+        size_t top = count_colour(px, w, 0, h / 3, col), all = count_colour(px, w, 0, h, col);
+        char name[80];
+        snprintf(name, sizeof name, "curve %d: its colour in the legend band and below it", c);
+        tu_check(top > 0 && all > top + 20, name, "legend band %zu pixels, whole %zu", top, all);
+    }
+    free(px);
+    tu_check(access(path, F_OK) == 0 && access(strcat(path, ".tmp"), F_OK) != 0,
+             "no temporary left", "%s exists", path);
+}
+
+static void vector_case(const char *dir) {
+    const char *ext[] = {"svg", "pdf"};
+    for (int k = 0; k < 2; k++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/curves.%s", dir, ext[k]);
+        ds_probability_curve cv[NC];
+        ds_probability_plot pp = three(cv);
+        FILE *f = NULL;
+        long size = -1;
+        if (ds_plot_probability_curves(path, &pp) == DS_OK && (f = fopen(path, "rb"))) {
+            fseek(f, 0, SEEK_END);
+            size = ftell(f);
+            fclose(f);
+        }
+        tu_check(size > 1000, ext[k], "size %ld", size);
+    }
+}
+
+static void refusals(const char *dir) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/bad.png", dir);
+    ds_probability_curve cv[NC];
+    ds_probability_plot pp = three(cv), q;
+    q = pp;
+    q.ncurves = 0;
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "no curves refused", "accepted");
+    q = pp;
+    cv[1].n = 0;
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "an empty curve refused", "not refused");
+    cv[1].n = NP;
+    double bad[NP] = {0, 0.1, NAN, 0.3, 0.4, 0.5};
+    cv[2].x = bad;
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "a NaN abscissa refused", "not refused");
+    cv[2].x = xs;
+    cv[0].label = NULL;
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "a NULL label refused", "not refused");
+    cv[0].label = "x";
+    tu_check(ds_plot_probability_curves(path, NULL) == DS_ERR_INVALID, "NULL plot refused", "not refused");
+    snprintf(path, sizeof path, "%s/bad.bmp", dir);
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "unknown format refused", "not refused");
+    snprintf(path, sizeof path, "%s/bad.png", dir);
+    tu_check(access(path, F_OK) != 0, "nothing written on refusal", "a file was left");
+}
+
+int main(void) {
+    const char *dir = tu_tmpdir();
+    png_case(dir);
+    vector_case(dir);
+    refusals(dir);
+    return tu_finish();
+}
