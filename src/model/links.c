@@ -395,6 +395,17 @@ static inline __attribute__((always_inline)) size_t row_tile(const ds__links *lk
     const double *hj = hh + j * stride;
     for (; e < end && lk->recv[e] < c1; e++) {
         const size_t i = lk->recv[e];
+        if (e + 4 < end) {
+            /* The window (2B + 4 doubles) and block sum of the receiver 4 entries ahead come
+             * from L2 at best: ask for them early, as pairs_simd.h does. Never changes bits. */
+            const size_t ia = lk->recv[e + 4];
+            const double *pf = hh + ia * stride + (shared ? lk->o2[e + 4] : lk->o2t[e + 4]);
+            for (int l = 0; l < BW + 4; l += 8)
+                __builtin_prefetch(pf + l);
+            __builtin_prefetch(pf + BW + 3);
+            for (int l = 0; l < BW; l += 8)
+                __builtin_prefetch(acc + BW * ia + l, 1);
+        }
         terms(hj + lk->o2[e], lk->w + 3 * e, acc + BW * i);
         if (shared)
             terms(hh + i * stride + lk->o2[e], lk->w + 3 * e, rs);
