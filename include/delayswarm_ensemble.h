@@ -90,19 +90,40 @@ DS_API ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot
 /* ---------------------------------------------------------------- the sweep engine */
 
 /*
- * A sweep runs every combination of the axis values (N, a, mu, sigma) times R delay
- * realisations. The plan: run k has point k / R and realisation r = k % R; points enumerate the
- * axes with sigma fastest, then mu, a, N; realisation r uses delay seed delay_seed + r at every
- * point; the initial condition is that of `seed` (or seed + k with per_run_initial). Every run is
- * a pure function of its parameters and seeds: a sweep's run is bit for bit the ds_swarm run of
- * the same ds_params, whatever the threads, shards or MPI ranks.
+ * A sweep runs every combination of the axis values (N, a, mu, sigma, then the extra axes) times
+ * R delay realisations. The plan: run k has point k / R and realisation r = k % R; points
+ * enumerate the axes with sigma fastest, then mu, a, N, then the extra axes in the order given
+ * (axes[0] just slower than N, the last one slowest); realisation r uses delay seed
+ * delay_seed + r at every point; the initial condition is that of `seed` (or seed + k with
+ * per_run_initial). Every run is a pure function of its parameters and seeds: a sweep's run is
+ * bit for bit the ds_swarm run of the same ds_params (ds_sweep_run_params), whatever the
+ * threads, shards or MPI ranks. Without extra axes the plan is that of format 2.
+ *
+ * The parameters of run k (ds_sweep_run_params), in this order:
+ *   1. spec.model, every field (the delay law, asymmetric_draws, alpha, beta, repulsion, its
+ *      length and delayed flag, history, allow_asymmetric, and whatever ds_params gains);
+ *   2. from the spec itself, replacing model's: n, a (the N and a axes), delay.lower and
+ *      delay.upper (delay_min, delay_max), dt, box, seed, delay_seed (+ r), window_t1/t2 (the
+ *      resolved window), max_memory, threads = 1;
+ *   3. the extra axes, each setting its ds_params field to the point's value;
+ *   4. mu and sigma: for the Gaussian law delay.mu and delay.sigma; for any other law the law
+ *      moved to mean mu and standard deviation sigma (ds_delay_dist_with_moments; an axis with
+ *      no values keeps the law's own mean or sd, and one law with both axes empty is used as
+ *      it is). The mu and sigma axes may be empty (count 0): the Gaussian then keeps
+ *      model.delay.mu / sigma. The records' mu and sigma are the values used (the law's own
+ *      mean and sd where the axis is empty and the law is not the Gaussian).
+ * spec.model's pointers other than an empirical law's samples must be NULL (no delay matrix,
+ * initial state or history callback: they belong to one N); the samples are copied.
  *
  * The signature (16 hex digits) is a hash of a canonical binary serialisation of every resolved
- * parameter, field by field in the order of ds_sweep_param (each axis value, R, dt, t_end, the
- * window, box, delay bounds, both seeds, the initial mode, the classification thresholds and
- * DS_SWEEP_FORMAT_VERSION). The shard and max_memory are not in it: shards of one sweep merge.
- * Results files (group /sweep) and journals (header) store the parameters themselves, so that a
- * mismatch is refused naming the first differing parameter, not only a different hash.
+ * parameter, in the order of ds_sweep_param (each axis value, R, dt, t_end, the window, box,
+ * delay bounds, both seeds, the initial mode, the classification thresholds and
+ * DS_SWEEP_FORMAT_VERSION), then the extra axes (name and values), then every row of the
+ * parameter table of ds_params (the one list behind the H5MD and JSON parameters) that
+ * applies to the law and is not set by steps 2-4, by name, then an empirical law's samples.
+ * The shard and max_memory are not in it: shards of one sweep merge. Results files (group
+ * /sweep) and journals (header) store the parameters themselves, so that a mismatch is refused
+ * naming the first differing parameter, not only a different hash.
  *
  * Durability: ds_sweep_open creates OUTPUT.journal atomically (header written to
  * OUTPUT.journal.tmp, fsync, rename), and ds_sweep_record appends one checksummed line per run
@@ -114,19 +135,39 @@ DS_API ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot
  * writers) are for one thread at a time.
  */
 
-/* Bumped on any change of the plan, the signature's serialisation or the journal's format. */
-#define DS_SWEEP_FORMAT_VERSION 2
+/* Bumped on any change of the plan, the signature's serialisation or the journal's format.
+ * 3: the model's parameters (spec.model), extra axes, empty mu/sigma axes. */
+#define DS_SWEEP_FORMAT_VERSION 3
 /* Largest number of runs of one sweep (the plan keeps one record per run in memory). */
 #define DS_SWEEP_MAX_RUNS 1000000000ull
+
+/* An extra axis: `param` names a numeric row of the parameter table of ds_params (a double,
+ * or a size_t / int / uint64_t field whose values must then be whole numbers in its range):
+ * "alpha", "beta", "repulsion", "repulsion_length", "repulsion_delayed", "asymmetric_draws",
+ * a law's own parameter ("lo", "shape", "w", ...: only for that law), "dt", "box", "delay_min",
+ * "delay_max", ... (ds_sweep_axis_param lists them). Refused: N, a, mu and sigma (they have
+ * their own axes), the plan's own fields (seed, delay_seed, the window, threads, max_memory),
+ * nsamples, enumerations (delay_kind, history). Borrowed; copied by ds_sweep_create. */
+typedef struct {
+    const char *param;
+    const double *values;
+    size_t count; /* >= 1 */
+} ds_sweep_axis;
+
+/* The k-th name an extra axis may take (k = 0, 1, ... until NULL), with in *kinds (if not NULL)
+ * the delay kinds it belongs to as bits 1 << ds_delay_kind (0: every law). */
+DS_API const char *ds_sweep_axis_param(size_t k, unsigned *kinds);
 
 typedef struct {
     const double *agents; /* N values: whole numbers >= 2 (borrowed; copied by ds_sweep_create) */
     size_t n_agents;
     const double *coupling; /* a values >= 0 */
     size_t n_coupling;
-    const double *mu; /* tau_0 values */
+    const double *mu; /* tau_0 values (the mean for laws other than the Gaussian); count 0:
+                         the model's own (see above) */
     size_t n_mu;
-    const double *sigma; /* tau_1 values >= 0 */
+    const double *sigma; /* tau_1 values >= 0 (the standard deviation for other laws); count 0:
+                            the model's own */
     size_t n_sigma;
     uint64_t realizations; /* R >= 1; default 100 */
     uint64_t seed;         /* initial-condition seed; default 1 */
@@ -137,9 +178,14 @@ typedef struct {
     double delay_min, delay_max; /* truncation; default 0, +inf */
     ds_classify_params classify; /* default ds_classify_params_default() */
     size_t max_memory; /* bytes one run may use; 0 (default) = physical memory; not signed */
+    ds_params model;   /* every run's model (the plan above says which fields the spec sets
+                          instead); default ds_params_default(), the paper's model */
+    const ds_sweep_axis *axes; /* extra axes, outermost; default none */
+    size_t n_axes;
 } ds_sweep_spec;
 
-/* The defaults above, with every axis empty (ds_sweep_create needs at least one value each). */
+/* The defaults above, with every axis empty (ds_sweep_create needs at least one value of N and
+ * a each). */
 DS_API ds_sweep_spec ds_sweep_spec_default(void);
 
 /* The resolved parameters, in the order the signature serialises them and merge compares them. */
@@ -165,17 +211,24 @@ typedef enum {
     DS_SWEEP_P_ALIGNMENT,     /* "alignment" */
     DS_SWEEP_P_COUNT,
     DS_SWEEP_P_MAX_MEMORY = DS_SWEEP_P_COUNT, /* a check's field only: not a signed parameter */
-    DS_SWEEP_P_NONE
+    DS_SWEEP_P_NONE,
+    DS_SWEEP_P_AXIS, /* "axes": an extra axis (the message or difference names it) */
+    DS_SWEEP_P_MODEL /* "model": a parameter of spec.model, named by the message or
+                        difference (ds_sweep_error.model gives its ds_param_id) */
 } ds_sweep_param;
 
-/* The parameter's name in files and messages ("N", "dt", ...; "parameters" if unknown). */
+/* The parameter's name in files and messages ("N", "dt", "axes", "model", ...; "parameters" if
+ * unknown). */
 DS_API const char *ds_sweep_param_name(ds_sweep_param p);
 
-/* The first difference between two specs, both values formatted (%.17g, integers, a list
- * element "sigma[3]", or the list lengths "sigma has 5 values"). */
+/* The first difference between two specs, both values formatted (%.17g, integers, a law's
+ * name, a list element "sigma[3]" or "repulsion[2]", the list lengths "the length of sigma",
+ * an extra axis's name "axis 1", their number "the number of axes"), in the order of the
+ * signature. param is DS_SWEEP_P_AXIS for an extra axis, DS_SWEEP_P_MODEL for a model
+ * parameter ("alpha", "delay_kind", "samples[3]"). */
 typedef struct {
     ds_sweep_param param;
-    char name[48]; /* "dt", "sigma[3]", "sigma (length)" */
+    char name[48]; /* "dt", "sigma[3]", "the length of sigma", "alpha", "repulsion[2]" */
     char a[64];    /* its value in the first spec */
     char b[64];    /* in the second */
 } ds_sweep_difference;
@@ -195,6 +248,21 @@ typedef struct ds_sweep ds_sweep; /* opaque: a resolved spec, its plan and its f
  * DS_ERR_NOMEM. */
 DS_API ds_status ds_sweep_create(const ds_sweep_spec *spec, ds_sweep **out, ds_sweep_param *field,
                                  char *msg, size_t msg_len);
+/* What ds_sweep_create_ex reports about a refused spec. */
+typedef struct {
+    ds_sweep_param field; /* as ds_sweep_create's *field */
+    ds_param_id model;    /* DS_SWEEP_P_MODEL: the ds_params field (ds_params_check_field's id);
+                             DS_PARAM_NONE otherwise */
+    size_t axis;          /* DS_SWEEP_P_AXIS: the index into spec->axes */
+    char msg[512];        /* the reason; for an extra axis it starts with its name
+                             ("alpha: value -1: must be ...") */
+} ds_sweep_error;
+/* ds_sweep_create with the refusal in *err (may be NULL). Extra axes are refused
+ * (DS_SWEEP_P_AXIS) when the name is unknown, not numeric, given twice, N/a/mu/sigma, another
+ * law's parameter or the plan's own, when a value is not finite or not a whole number of an
+ * integer field, when a point is invalid because of the axis's value, and when the axis has no
+ * effect (the mu and sigma axes set what it varies). */
+DS_API ds_status ds_sweep_create_ex(const ds_sweep_spec *spec, ds_sweep **out, ds_sweep_error *err);
 /* Closes the journal (leaving it on disk) and frees. */
 DS_API void ds_sweep_free(ds_sweep *sw);
 /* The resolved spec (pointers into sw, valid until ds_sweep_free). */
@@ -208,6 +276,9 @@ DS_API const char *ds_sweep_signature(const ds_sweep *sw); /* 16 lower-case hex 
  * run >= total. */
 DS_API ds_status ds_sweep_run_params(const ds_sweep *sw, uint64_t run, ds_params *p,
                                      ds_run_record *rec);
+/* The extra axes' values of point `point` (spec order) into values[0 .. n_axes - 1]: what the
+ * CSVs' last columns and /sweep/axis_values hold. DS_ERR_INVALID if point >= points. */
+DS_API ds_status ds_sweep_axis_values(const ds_sweep *sw, uint64_t point, double *values);
 /* Performs run `run` with `threads` threads inside it (results do not depend on it), stepping
  * with on_step (may be NULL; nonzero interrupts). DS_OK with *rec complete, whose stop_reason is
  * DS_STOP_FINISHED or DS_STOP_DIVERGED, or DS_STOP_INTERRUPTED (then not a result: do not record
@@ -265,8 +336,12 @@ DS_API ds_status ds_sweep_records(const ds_sweep *sw, ds_run_record **runs, size
 DS_API ds_status ds_sweep_summaries(const ds_sweep *sw, ds_point_summary **points, size_t *n);
 
 /* The outputs, each written to PATH.tmp and renamed: the results file (runs, points, signature,
- * shard "k/K", parameters under /sweep), one CSV row per run (the columns of docs/sweeps.md) and
- * one per point. DS_ERR_IO naming nothing (the caller knows the path). */
+ * shard "k/K", parameters under /sweep: the fixed ones, the model's rows by name, an empirical
+ * law's samples, and with extra axes /sweep@axes (their names), axis_lengths, axis_lists and
+ * axis_values, points x n_axes, row k for point k, its "columns" attribute the names; see
+ * docs/sweeps.md), one CSV row per run (the columns of docs/sweeps.md, then one per extra axis
+ * named after its parameter) and one per point (the same extra columns). DS_ERR_IO naming
+ * nothing (the caller knows the path). */
 DS_API ds_status ds_sweep_write_results(const ds_sweep *sw, const char *path);
 DS_API ds_status ds_sweep_write_runs_csv(const ds_sweep *sw, const char *path);
 DS_API ds_status ds_sweep_write_points_csv(const ds_sweep *sw, const char *path);

@@ -31,20 +31,96 @@ ds_status ds_sweep_set_shard(ds_sweep *sw, uint64_t k, uint64_t K) {
 
 /* ---------------------------------------------------------------- loading a results file */
 
+/* The extra axes of a results file: /sweep@axes "NAME,NAME", /sweep/axis_lengths (one count
+ * each) and /sweep/axis_lists (the lists one after the other), into r. */
+static ds_status read_axes(ds__sread *r, const ds__pvalue *names, const ds__pvalue *lengths,
+                           const ds__pvalue *lists, char *msg, size_t len) {
+    const uint64_t *n = lengths->values;
+    const double *v = lists->values;
+    size_t used = 0, k = 0;
+    char *text = names->count ? strdup(names->values) : NULL, *save = NULL;
+    if (names->count && !text)
+        return DS_ERR_NOMEM;
+    ds_status st = DS_OK;
+    for (char *tok = text ? strtok_r(text, ",", &save) : NULL; tok && st == DS_OK;
+         tok = strtok_r(NULL, ",", &save), k++) {
+        ds__pvalue *slot = k < lengths->count ? ds__sread_slot(r, tok, 1) : NULL;
+        if (!slot || n[k] > lists->count - used) {
+            st = DS_ERR_FORMAT;
+            break;
+        }
+        slot->values = malloc((n[k] ? n[k] : 1) * sizeof(double));
+        if (!slot->values) {
+            st = DS_ERR_NOMEM;
+            break;
+        }
+        memcpy(slot->values, v + used, n[k] * sizeof(double));
+        slot->count = n[k];
+        used += n[k];
+    }
+    free(text);
+    if (st == DS_OK && (k != lengths->count || used != lists->count))
+        st = DS_ERR_FORMAT;
+    if (st == DS_ERR_FORMAT)
+        snprintf(msg, len, "its extra axes (/sweep: axes, axis_lengths, axis_lists) do not agree");
+    return st;
+}
+
+/* Every parameter of /sweep a reader knows into r: the fixed ones (required), the model's rows
+ * and samples (optional: a row absent is at its default), the extra axes. */
+static ds_status read_sweep_params(const char *path, ds__sread *r, ds_run_record **runs,
+                                   size_t *nruns, ds__results_meta *meta, char *msg, size_t len) {
+    enum { NAX = 3 };
+    size_t n = DS_SWEEP_P_COUNT + ds__nparam_fields + 1 + NAX, m = 0;
+    ds__pvalue *pv = calloc(n, sizeof *pv);
+    if (!pv)
+        return DS_ERR_NOMEM;
+    for (int k = 0; k < DS_SWEEP_P_COUNT; k++)
+        pv[m++] = r->fixed[k];
+    for (size_t q = 0; q < ds__nparam_fields; q++)
+        if (!ds__sweep_spec_sets(&ds__param_fields[q]))
+            pv[m++] = r->model[q];
+    pv[m++] = r->samples;
+    pv[m++] = (ds__pvalue){.name = "axes", .kind = DS__PV_STR, .optional = 1};
+    pv[m++] = (ds__pvalue){.name = "axis_lengths", .kind = DS__PV_U64, .axis = 1, .optional = 1};
+    pv[m++] = (ds__pvalue){.name = "axis_lists", .kind = DS__PV_F64, .axis = 1, .optional = 1};
+    ds_status st = ds__results_read_params(path, runs, nruns, meta, pv, m, msg, len);
+    if (st == DS_OK) {
+        /* Back into r, by name (ds__sread_slot knows where each one goes). */
+        for (size_t k = 0; k < m - NAX; k++) {
+            ds__pvalue *slot = ds__sread_slot(r, pv[k].name, 0);
+            slot->values = pv[k].values;
+            slot->count = pv[k].count;
+            pv[k].values = NULL;
+        }
+        st = read_axes(r, &pv[m - 3], &pv[m - 2], &pv[m - 1], msg, len);
+        if (st != DS_OK) {
+            free(*runs);
+            *runs = NULL;
+        }
+    }
+    for (size_t k = 0; k < m; k++)
+        free(pv[k].values);
+    free(pv);
+    return st;
+}
+
 static ds_status load_file(const char *path, ds_sweep **out, char *msg, size_t len) {
-    ds__pvalue pv[DS_SWEEP_P_COUNT];
+    ds__sread r;
     ds__results_meta meta;
     ds_run_record *runs = NULL;
     size_t nruns = 0;
     ds_sweep_spec spec;
-    char why[256] = "";
+    char why[600] = "";
     *out = NULL;
-    ds__sweep_pvalue_names(pv);
-    ds_status st =
-        ds__results_read_params(path, &runs, &nruns, &meta, pv, DS_SWEEP_P_COUNT, msg, len);
-    if (st != DS_OK)
+    ds_status st = ds__sread_init(&r);
+    if (st == DS_OK)
+        st = read_sweep_params(path, &r, &runs, &nruns, &meta, msg, len);
+    if (st != DS_OK) {
+        ds__sread_free(&r);
         return st;
-    st = ds__sweep_spec_from_pvalues(pv, &spec, msg, len);
+    }
+    st = ds__sread_spec(&r, &spec, msg, len);
     spec.max_memory = SIZE_MAX; /* a stored sweep is read, not run: no memory check */
     if (st == DS_OK && (st = ds_sweep_create(&spec, out, NULL, why, sizeof why)) != DS_OK) {
         snprintf(msg, len, "holds invalid sweep parameters: %s", why);
@@ -73,7 +149,7 @@ static ds_status load_file(const char *path, ds_sweep **out, char *msg, size_t l
         ds_sweep_free(*out);
         *out = NULL;
     }
-    ds__sweep_pvalues_free(pv);
+    ds__sread_free(&r);
     free(runs);
     return st;
 }
@@ -196,22 +272,93 @@ ds_status ds_sweep_summaries(const ds_sweep *sw, ds_point_summary **points, size
     return st;
 }
 
+/* The names of the extra axes joined by commas (the /sweep@axes attribute and the "columns"
+ * of /sweep/axis_values); malloc'ed. */
+static char *axis_names(const ds_sweep_spec *s) {
+    size_t len = 1;
+    for (size_t k = 0; k < s->n_axes; k++)
+        len += strlen(s->axes[k].param) + 1;
+    char *t = malloc(len);
+    if (!t)
+        return NULL;
+    t[0] = '\0';
+    for (size_t k = 0; k < s->n_axes; k++) {
+        if (k)
+            strcat(t, ",");
+        strcat(t, s->axes[k].param);
+    }
+    return t;
+}
+
+/* The extra axes as the results file stores them (read_axes reads them back), and the table
+ * /sweep/axis_values (points x n_axes) of every point's values: pv[0..3], storage malloc'ed in
+ * *store (lengths, lists, table one after the other) and *names. */
+static ds_status axes_pvalues(const ds_sweep *sw, ds__pvalue pv[4], void **store, char **names) {
+    const ds_sweep_spec *s = &sw->spec;
+    size_t total = 0, na = s->n_axes;
+    for (size_t k = 0; k < na; k++)
+        total += s->axes[k].count;
+    *names = axis_names(s);
+    uint64_t *lengths = malloc((na + total + (size_t)sw->points * na + 1) * sizeof(uint64_t));
+    *store = lengths;
+    if (!*names || !lengths)
+        return DS_ERR_NOMEM;
+    double *lists = (double *)(lengths + na), *table = lists + total, *at = lists;
+    for (size_t k = 0; k < na; k++) {
+        lengths[k] = s->axes[k].count;
+        memcpy(at, s->axes[k].values, s->axes[k].count * sizeof(double));
+        at += s->axes[k].count;
+    }
+    for (uint64_t q = 0; q < sw->points; q++)
+        ds_sweep_axis_values(sw, q, table + q * na);
+    pv[0] =
+        (ds__pvalue){.name = "axes", .kind = DS__PV_STR, .count = strlen(*names), .values = *names};
+    pv[1] = (ds__pvalue){
+        .name = "axis_lengths", .kind = DS__PV_U64, .axis = 1, .count = na, .values = lengths};
+    pv[2] = (ds__pvalue){
+        .name = "axis_lists", .kind = DS__PV_F64, .axis = 1, .count = total, .values = lists};
+    pv[3] = (ds__pvalue){.name = "axis_values",
+                         .kind = DS__PV_F64,
+                         .axis = 1,
+                         .count = (size_t)sw->points * na,
+                         .values = table,
+                         .cols = na,
+                         .columns = *names};
+    return DS_OK;
+}
+
 static ds_status write_results_as(const ds_sweep *sw, const char *path, const char *shard) {
-    ds__pvalue pv[DS_SWEEP_P_COUNT];
-    uint64_t scratch[DS_SWEEP_P_COUNT];
+    ds__sparam *e = NULL;
+    ds__pvalue *pv = NULL;
     ds__results_meta meta;
     ds_run_record *runs = NULL;
-    size_t nr = 0;
+    size_t nr = 0, ne = 0, np = 0;
+    void *store = NULL;
+    char *names = NULL;
     ds_status st = ds_sweep_records(sw, &runs, &nr);
-    if (st != DS_OK)
-        return st;
-    memset(&meta, 0, sizeof meta);
-    snprintf(meta.signature, sizeof meta.signature, "%s", sw->signature);
-    ds__sweep_describe(sw, meta.description, sizeof meta.description);
-    snprintf(meta.shard, sizeof meta.shard, "%s", shard);
-    meta.total_runs = sw->total;
-    ds__sweep_pvalues(&sw->spec, pv, scratch);
-    st = ds__results_write_params(path, runs, nr, &meta, pv, DS_SWEEP_P_COUNT);
+    if (st == DS_OK)
+        st = ds__sweep_serialise(&sw->spec, &e, &ne);
+    if (st == DS_OK && !(pv = calloc(ne + 4, sizeof *pv)))
+        st = DS_ERR_NOMEM;
+    /* The fixed parameters, the model's rows and the samples by name; the extra axes as lists. */
+    for (size_t k = 0; st == DS_OK && k < ne; k++)
+        if (e[k].role != DS__PR_AXIS)
+            pv[np++] = e[k].pv;
+    if (st == DS_OK && sw->spec.n_axes > 0 &&
+        (st = axes_pvalues(sw, pv + np, &store, &names)) == DS_OK)
+        np += 4;
+    if (st == DS_OK) {
+        memset(&meta, 0, sizeof meta);
+        snprintf(meta.signature, sizeof meta.signature, "%s", sw->signature);
+        ds__sweep_describe(sw, meta.description, sizeof meta.description);
+        snprintf(meta.shard, sizeof meta.shard, "%s", shard);
+        meta.total_runs = sw->total;
+        st = ds__results_write_params(path, runs, nr, &meta, pv, np);
+    }
+    free(store);
+    free(names);
+    free(pv);
+    free(e);
     free(runs);
     return st;
 }
@@ -236,27 +383,45 @@ static ds_status write_atomic(const char *path, int (*fn)(FILE *, const void *),
     return st;
 }
 
+/* The CSV header: the record's columns, then one per extra axis named after its parameter. */
+static int csv_header(FILE *f, const ds__record_type *t, const ds_sweep *sw) {
+    const char *names[DS__MAX_AXES];
+    for (size_t k = 0; k < sw->spec.n_axes; k++)
+        names[k] = sw->spec.axes[k].param;
+    return ds__record_csv_header_extra(f, t, names, sw->spec.n_axes);
+}
+
+static int csv_row(FILE *f, const ds__record_type *t, const ds_sweep *sw, const void *rec,
+                   int64_t point) {
+    double v[DS__MAX_AXES];
+    if (ds_sweep_axis_values(sw, (uint64_t)point, v) != DS_OK)
+        return -1;
+    return ds__record_csv_row_extra(f, t, rec, v, sw->spec.n_axes);
+}
+
 static int runs_csv(FILE *f, const void *arg) {
     const ds_sweep *sw = arg;
-    if (ds__record_csv_header(f, &ds__run_record_type) != 0)
+    if (csv_header(f, &ds__run_record_type, sw) != 0)
         return -1;
     for (uint64_t q = 0; q < sw->total; q++)
-        if (sw->done[q] && ds__record_csv_row(f, &ds__run_record_type, &sw->recs[q]) != 0)
+        if (sw->done[q] &&
+            csv_row(f, &ds__run_record_type, sw, &sw->recs[q], sw->recs[q].point) != 0)
             return -1;
     return 0;
 }
 
 typedef struct {
+    const ds_sweep *sw;
     const ds_point_summary *ps;
     size_t n;
 } points_arg;
 
 static int points_csv(FILE *f, const void *arg) {
     const points_arg *pa = arg;
-    if (ds__record_csv_header(f, &ds__point_record_type) != 0)
+    if (csv_header(f, &ds__point_record_type, pa->sw) != 0)
         return -1;
     for (size_t q = 0; q < pa->n; q++)
-        if (ds__record_csv_row(f, &ds__point_record_type, &pa->ps[q]) != 0)
+        if (csv_row(f, &ds__point_record_type, pa->sw, &pa->ps[q], pa->ps[q].point) != 0)
             return -1;
     return 0;
 }
@@ -266,7 +431,7 @@ ds_status ds_sweep_write_runs_csv(const ds_sweep *sw, const char *path) {
 }
 
 ds_status ds_sweep_write_points_csv(const ds_sweep *sw, const char *path) {
-    points_arg pa = {NULL, 0};
+    points_arg pa = {sw, NULL, 0};
     ds_point_summary *ps = NULL;
     ds_status st = ds_sweep_summaries(sw, &ps, &pa.n);
     pa.ps = ps;

@@ -1,11 +1,14 @@
 /*
  * sweep_journal.c - the journal of a sweep (OUTPUT.journal), text, one line each:
  *
- *   # delayswarm sweep journal 2
+ *   # delayswarm sweep journal 3
  *   # signature 0123456789abcdef
  *   # shard k/K
  *   # total_runs T
- *   # param NAME V1,V2,...        one per resolved parameter (ds_sweep_param order, %.17g)
+ *   # param NAME V1,V2,...        one per fixed parameter (ds_sweep_param order, %.17g)
+ *   # axis NAME V1,V2,...         one per extra axis, in order
+ *   # param NAME V                one per model row (the signature's order; integers, the
+ *                                 codes of enumerations), then "samples" of an empirical law
  *   # end HHHHHHHHHHHHHHHH        FNV-1a 64 of every header byte before this line
  *   RUN-RECORD,HHHHHHHHHHHHHHHH   one per finished run (records.h journal form + its FNV-1a)
  *
@@ -32,9 +35,9 @@ typedef struct {
     int complete; /* the "# end" line was found and its checksum holds */
     char signature[64];
     uint64_t shard_k, shard_K, total;
-    ds__pvalue pv[DS_SWEEP_P_COUNT];
-    long end;  /* file offset after the header */
-    long line; /* lines read */
+    ds__sread r; /* the parameters */
+    long end;    /* file offset after the header */
+    long line;   /* lines read */
 } header;
 
 /* Parses "V1,V2,..." into a malloc'ed array of p->kind. */
@@ -47,6 +50,12 @@ static int parse_list(const char *s, ds__pvalue *p) {
     size_t n = 0;
     if (!vals)
         return -1;
+    if (*s == '\n' || *s == '\0') { /* an empty list (an empty mu or sigma axis) */
+        free(p->values);
+        p->values = vals;
+        p->count = 0;
+        return 0;
+    }
     for (;;) {
         char *end = NULL;
         errno = 0;
@@ -90,11 +99,11 @@ static int header_line(header *h, const char *s) {
     }
     if (sscanf(s, "total_runs %" SCNu64, &h->total) == 1)
         return 0;
-    if (sscanf(s, "param %63s %n", name, &used) == 1 && used > 0) {
-        for (int q = 0; q < DS_SWEEP_P_COUNT; q++)
-            if (!strcmp(h->pv[q].name, name))
-                return parse_list(s + used, &h->pv[q]);
-        return -1;
+    int axis = strncmp(s, "axis ", 5) == 0;
+    if (sscanf(s, axis ? "axis %63s%n" : "param %63s%n", name, &used) == 1 && used > 0 &&
+        (s[used] == ' ' || s[used] == '\n')) {
+        ds__pvalue *slot = ds__sread_slot(&h->r, name, axis);
+        return slot ? parse_list(s + used + (s[used] == ' '), slot) : -1;
     }
     return -1;
 }
@@ -106,7 +115,8 @@ static void read_header(FILE *f, header *h) {
     ssize_t got;
     uint64_t sum = DS__FNV_START;
     memset(h, 0, sizeof *h);
-    ds__sweep_pvalue_names(h->pv);
+    if (ds__sread_init(&h->r) != DS_OK)
+        return;
     while ((got = getline(&line, &cap, f)) > 0) {
         if (line[got - 1] != '\n' || line[0] != '#')
             break;
@@ -146,7 +156,7 @@ ds_status ds__journal_probe(const char *path, ds__journal_kind *kind, char *msg,
     }
     header h;
     read_header(f, &h);
-    ds__sweep_pvalues_free(h.pv);
+    ds__sread_free(&h.r);
     ds_status st = DS_OK;
     if (h.complete && h.version == DS_SWEEP_FORMAT_VERSION) {
         *kind = DS__JOURNAL_VALID;
@@ -197,28 +207,36 @@ static void sync_dir(const char *path) {
     }
 }
 
+/* One "# param NAME V1,V2,..." (or "# axis ...") line. */
+static void header_list(FILE *m, const ds__sparam *e) {
+    fprintf(m, "# %s %s ", e->role == DS__PR_AXIS ? "axis" : "param", e->pv.name);
+    for (size_t i = 0; i < e->pv.count; i++) {
+        if (e->pv.kind == DS__PV_U64)
+            fprintf(m, "%s%" PRIu64, i ? "," : "", ((const uint64_t *)e->pv.values)[i]);
+        else
+            fprintf(m, "%s%.17g", i ? "," : "", ((const double *)e->pv.values)[i]);
+    }
+    fputc('\n', m);
+}
+
 static int write_header(FILE *f, const ds_sweep *sw) {
-    ds__pvalue pv[DS_SWEEP_P_COUNT];
-    uint64_t scratch[DS_SWEEP_P_COUNT];
+    ds__sparam *e = NULL;
+    size_t n = 0;
     char *buf = NULL;
     size_t blen = 0;
-    FILE *m = open_memstream(&buf, &blen);
-    if (!m)
+    if (ds__sweep_serialise(&sw->spec, &e, &n) != DS_OK)
         return -1;
-    ds__sweep_pvalues(&sw->spec, pv, scratch);
+    FILE *m = open_memstream(&buf, &blen);
+    if (!m) {
+        free(e);
+        return -1;
+    }
     fprintf(m,
             MAGIC "%d\n# signature %s\n# shard %" PRIu64 "/%" PRIu64 "\n# total_runs %" PRIu64 "\n",
             DS_SWEEP_FORMAT_VERSION, sw->signature, sw->shard_k, sw->shard_K, sw->total);
-    for (int k = 0; k < DS_SWEEP_P_COUNT; k++) {
-        fprintf(m, "# param %s ", pv[k].name);
-        for (size_t i = 0; i < pv[k].count; i++) {
-            if (pv[k].kind == DS__PV_U64)
-                fprintf(m, "%s%" PRIu64, i ? "," : "", ((const uint64_t *)pv[k].values)[i]);
-            else
-                fprintf(m, "%s%.17g", i ? "," : "", ((const double *)pv[k].values)[i]);
-        }
-        fputc('\n', m);
-    }
+    for (size_t k = 0; k < n; k++)
+        header_list(m, &e[k]);
+    free(e);
     if (fclose(m) != 0) {
         free(buf);
         return -1;
@@ -277,7 +295,7 @@ static ds_status check_header(const ds_sweep *sw, header *h, char *msg, size_t l
     ds_sweep_spec theirs;
     char why[256];
     const char *path = sw->journal_path;
-    if (ds__sweep_spec_from_pvalues(h->pv, &theirs, why, sizeof why) != DS_OK) {
+    if (ds__sread_spec(&h->r, &theirs, why, sizeof why) != DS_OK) {
         snprintf(msg, len, "the journal '%s': %s", path, why);
         return DS_ERR_FORMAT;
     }
@@ -363,7 +381,7 @@ ds_status ds__journal_resume(ds_sweep *sw, char *msg, size_t len) {
             st = DS_ERR_IO;
         }
     }
-    ds__sweep_pvalues_free(h.pv);
+    ds__sread_free(&h.r);
     fclose(f);
     if (st == DS_OK && !(sw->journal = fopen(path, "a"))) {
         snprintf(msg, len, "cannot append to the journal '%s': %s", path, strerror(errno));

@@ -262,21 +262,37 @@ static int get_value(const char *s, const ds__field *f, void *rec, int csv) {
     return end == s + n && errno == 0 ? (int)n : -1;
 }
 
-int ds__record_csv_header(FILE *f, const ds__record_type *t) {
+int ds__record_csv_header_extra(FILE *f, const ds__record_type *t, const char *const *extra,
+                                size_t nextra) {
     for (size_t k = 0; k < t->nfields; k++)
         if (fprintf(f, "%s%s", k ? "," : "", t->fields[k].csv) < 0)
+            return -1;
+    for (size_t k = 0; k < nextra; k++)
+        if (fprintf(f, ",%s", extra[k]) < 0)
             return -1;
     return fputc('\n', f) == EOF ? -1 : 0;
 }
 
-int ds__record_csv_row(FILE *f, const ds__record_type *t, const void *rec) {
+int ds__record_csv_header(FILE *f, const ds__record_type *t) {
+    return ds__record_csv_header_extra(f, t, NULL, 0);
+}
+
+int ds__record_csv_row_extra(FILE *f, const ds__record_type *t, const void *rec,
+                             const double *extra, size_t nextra) {
     char v[64];
     for (size_t k = 0; k < t->nfields; k++) {
         put_value(v, sizeof v, &t->fields[k], rec, 1);
         if (fprintf(f, "%s%s", k ? "," : "", v) < 0)
             return -1;
     }
+    for (size_t k = 0; k < nextra; k++)
+        if (fprintf(f, ",%.17g", extra[k]) < 0)
+            return -1;
     return fputc('\n', f) == EOF ? -1 : 0;
+}
+
+int ds__record_csv_row(FILE *f, const ds__record_type *t, const void *rec) {
+    return ds__record_csv_row_extra(f, t, rec, NULL, 0);
 }
 
 ds_status ds__record_csv_parse(const ds__record_type *t, const char *line, void *rec, char *msg,

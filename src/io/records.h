@@ -65,6 +65,12 @@ ds_status ds__record_h5_check(const ds__record_type *t, hid_t ftype, char *msg, 
 /* The CSV header line (with '\n') and one row (with '\n'); 0 or -1 on a write error. */
 int ds__record_csv_header(FILE *f, const ds__record_type *t);
 int ds__record_csv_row(FILE *f, const ds__record_type *t, const void *rec);
+/* The same with extra columns after the table's: names in the header, values (%.17g) in the
+ * row (a sweep's extra axes). */
+int ds__record_csv_header_extra(FILE *f, const ds__record_type *t, const char *const *extra,
+                                size_t nextra);
+int ds__record_csv_row_extra(FILE *f, const ds__record_type *t, const void *rec,
+                             const double *extra, size_t nextra);
 /* Parses one CSV row (as written by ds__record_csv_row, line end optional) into rec: DS_OK, or
  * DS_ERR_FORMAT with the column named in msg. */
 ds_status ds__record_csv_parse(const ds__record_type *t, const char *line, void *rec, char *msg,
@@ -79,16 +85,27 @@ int ds__record_journal_parse(const ds__record_type *t, const char *line, void *r
 
 /* ---------------------------------------------------------------- named parameter values */
 
-typedef enum { DS__PV_F64, DS__PV_U64 } ds__pv_kind;
+typedef enum {
+    DS__PV_F64,
+    DS__PV_U64,
+    DS__PV_STR /* a string attribute: count characters at values (no terminator needed when
+                  writing; terminated when read) */
+} ds__pv_kind;
 
 /* One resolved parameter: count values of one kind. In the results file an axis is the dataset
- * /sweep/NAME (any length), any other parameter a one-dimensional attribute of /sweep. */
+ * /sweep/NAME (any length, 0 included; with cols > 0 a two-dimensional count/cols x cols table
+ * whose string attribute "columns" is `columns`), any other parameter a one-dimensional
+ * attribute of /sweep. */
 typedef struct {
     const char *name;
     ds__pv_kind kind;
     int axis;
     size_t count;
-    void *values; /* count doubles or uint64_t; borrowed when writing, malloc'ed when read */
+    void *values;        /* count doubles or uint64_t or chars; borrowed when writing, malloc'ed
+                            when read */
+    int optional;        /* reading: absent is not an error (count 0, values NULL) */
+    size_t cols;         /* writing an axis: 0 one-dimensional, else the table's columns */
+    const char *columns; /* writing a table: its "columns" attribute (may be NULL) */
 } ds__pvalue;
 
 /* What a results file says about itself besides its runs. */
@@ -105,9 +122,9 @@ ds_status ds__results_write_params(const char *path, const ds_run_record *runs, 
                                    size_t nparams);
 /* Reads the runs, checking that /runs is one-dimensional and has every field of a run record
  * (DS_ERR_FORMAT, the reason in msg: "/runs has no field 'state'"), the meta attributes, and,
- * when nparams > 0, each named parameter of params[] (name and kind set by the caller; count and
- * malloc'ed values filled; DS_ERR_FORMAT naming the first one missing). On error nothing is left
- * allocated. */
+ * when nparams > 0, each named parameter of params[] (name, kind and optional set by the
+ * caller; count and malloc'ed values filled, a string terminated; DS_ERR_FORMAT naming the first
+ * one missing and not optional, or of the wrong class). On error nothing is left allocated. */
 ds_status ds__results_read_params(const char *path, ds_run_record **runs, size_t *nruns,
                                   ds__results_meta *meta, ds__pvalue *params, size_t nparams,
                                   char *msg, size_t len);

@@ -131,7 +131,26 @@ static hid_t pv_type(ds__pv_kind kind, int file) {
     return file ? H5T_IEEE_F64LE : H5T_NATIVE_DOUBLE;
 }
 
-/* The group /sweep: each parameter as a dataset (axes) or an attribute. */
+/* A two-dimensional dataset rows x cols of doubles with a string attribute "columns". */
+static ds_status write_matrix(hid_t loc, const ds__pvalue *p) {
+    hsize_t dims[2] = {p->count / p->cols, p->cols};
+    ds_status st = DS_ERR_EXTERNAL;
+    hid_t sp = H5Screate_simple(2, dims, NULL), d = H5I_INVALID_HID;
+    if (sp >= 0)
+        d = H5Dcreate2(loc, p->name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (d >= 0 && (p->count == 0 ||
+                   H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, p->values) >= 0))
+        st = DS_OK;
+    if (d >= 0 && p->columns)
+        ds__h5_put_string(d, "columns", p->columns, &st);
+    if (d >= 0 && H5Dclose(d) < 0)
+        st = DS_ERR_EXTERNAL;
+    if (sp >= 0)
+        H5Sclose(sp);
+    return st;
+}
+
+/* The group /sweep: each parameter as a dataset (axes, tables) or an attribute. */
 static void write_params(hid_t file, const ds__pvalue *params, size_t nparams, ds_status *st) {
     hid_t g = H5I_INVALID_HID;
     if (nparams == 0)
@@ -140,12 +159,25 @@ static void write_params(hid_t file, const ds__pvalue *params, size_t nparams, d
     for (size_t k = 0; k < nparams && *st == DS_OK; k++) {
         const ds__pvalue *p = &params[k];
         hsize_t dim = p->count;
-        if (p->axis)
+        if (p->kind == DS__PV_STR) {
+            char *text = malloc(p->count + 1);
+            if (!text) {
+                *st = DS_ERR_NOMEM;
+                break;
+            }
+            memcpy(text, p->values, p->count);
+            text[p->count] = '\0';
+            ds__h5_put_string(g, p->name, text, st);
+            free(text);
+        } else if (p->axis && p->cols > 0) {
+            *st = write_matrix(g, p);
+        } else if (p->axis) {
             *st = write_table(g, p->name, pv_type(p->kind, 1), pv_type(p->kind, 0), p->values,
                               p->count);
-        else
+        } else {
             ds__h5_put_attr(g, p->name, pv_type(p->kind, 1), pv_type(p->kind, 0), 1, &dim,
                             p->values, st);
+        }
     }
     if (g >= 0 && H5Gclose(g) < 0 && *st == DS_OK)
         *st = DS_ERR_EXTERNAL;
@@ -373,14 +405,49 @@ cleanup:
     return st;
 }
 
-/* One parameter of /sweep (g) into p->count and a malloc'ed p->values. */
+/* A string attribute of /sweep into a malloc'ed, terminated p->values. */
+static ds_status read_string_param(hid_t g, ds__pvalue *p) {
+    hid_t a = H5Aopen(g, p->name, H5P_DEFAULT);
+    if (a < 0)
+        return DS_ERR_FORMAT;
+    hid_t ft = H5Aget_type(a), mt = H5I_INVALID_HID;
+    ds_status st = DS_ERR_FORMAT;
+    size_t sz = ft >= 0 ? H5Tget_size(ft) : 0;
+    if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) == 0 && sz > 0 &&
+        sz < ((size_t)1 << 24)) {
+        char *buf = calloc(sz + 1, 1);
+        mt = H5Tcopy(H5T_C_S1);
+        if (!buf)
+            st = DS_ERR_NOMEM;
+        else if (mt >= 0 && H5Tset_size(mt, sz) >= 0 && H5Aread(a, mt, buf) >= 0) {
+            p->values = buf;
+            p->count = strlen(buf);
+            buf = NULL;
+            st = DS_OK;
+        }
+        free(buf);
+    }
+    if (mt >= 0)
+        H5Tclose(mt);
+    if (ft >= 0)
+        H5Tclose(ft);
+    H5Aclose(a);
+    return st;
+}
+
+/* One parameter of /sweep (g) into p->count and a malloc'ed p->values (a dataset may be empty,
+ * an attribute not). An optional one that is absent is DS_OK with count 0. */
 static ds_status read_param(hid_t g, ds__pvalue *p) {
     ds_status st = DS_ERR_FORMAT;
     int is_ds = H5Lexists(g, p->name, H5P_DEFAULT) > 0,
         is_attr = !is_ds && H5Aexists(g, p->name) > 0;
-    hid_t obj = is_ds     ? H5Dopen2(g, p->name, H5P_DEFAULT)
-                : is_attr ? H5Aopen(g, p->name, H5P_DEFAULT)
-                          : H5I_INVALID_HID;
+    p->count = 0;
+    p->values = NULL;
+    if (!is_ds && !is_attr)
+        return p->optional ? DS_OK : DS_ERR_FORMAT;
+    if (p->kind == DS__PV_STR)
+        return is_attr ? read_string_param(g, p) : DS_ERR_FORMAT;
+    hid_t obj = is_ds ? H5Dopen2(g, p->name, H5P_DEFAULT) : H5Aopen(g, p->name, H5P_DEFAULT);
     hid_t sp = H5I_INVALID_HID, ft = H5I_INVALID_HID;
     if (obj < 0)
         return DS_ERR_FORMAT;
@@ -388,17 +455,18 @@ static ds_status read_param(hid_t g, ds__pvalue *p) {
     ft = is_ds ? H5Dget_type(obj) : H5Aget_type(obj);
     H5T_class_t want = p->kind == DS__PV_U64 ? H5T_INTEGER : H5T_FLOAT;
     hssize_t n = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
-    if (n < 1 || ft < 0 || H5Tget_class(ft) != want || H5Sget_simple_extent_ndims(sp) > 1)
+    if (n < (is_ds ? 0 : 1) || ft < 0 || H5Tget_class(ft) != want ||
+        H5Sget_simple_extent_ndims(sp) > 1)
         goto cleanup;
     size_t elem = p->kind == DS__PV_U64 ? sizeof(uint64_t) : sizeof(double);
-    p->values = malloc((size_t)n * elem);
+    p->values = malloc((n ? (size_t)n : 1) * elem);
     if (!p->values) {
         st = DS_ERR_NOMEM;
         goto cleanup;
     }
     hid_t mt = pv_type(p->kind, 0);
-    if ((is_ds ? H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, p->values)
-               : H5Aread(obj, mt, p->values)) < 0) {
+    if (n > 0 && (is_ds ? H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, p->values)
+                        : H5Aread(obj, mt, p->values)) < 0) {
         free(p->values);
         p->values = NULL;
         goto cleanup;
