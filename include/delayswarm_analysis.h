@@ -10,9 +10,12 @@
  * the (a, mu) plane, the zero-frequency-Hopf (ZFH) points, the rightmost roots of D, and a
  * Heun integrator of the mean field itself. docs/analysis.md derives every formula.
  *
- * Throughout, "mu" is tau_0, the location parameter of the truncated Gaussian (the paper's
- * mu_tau ~ tau_0), and "sigma" is tau_1; the exact mean E[tau] differs from mu by truncation.
- * Every function returns a ds_status unless it cannot fail; nothing exits or prints.
+ * For the truncated Gaussian, "mu" is tau_0, its location parameter (the paper's mu_tau ~ tau_0),
+ * and "sigma" is tau_1; the exact mean E[tau] differs from mu by truncation. For the fixed delay mu
+ * is the delay. Every other law (uniform, gamma, log-normal, exponential, mixture, empirical) is
+ * moved in the (a, mu) plane along its shift family tau -> tau + (mu - E[tau]): there mu is the
+ * law's mean, and a shift that would make delays negative is refused (docs/analysis.md, "Other
+ * delay laws"). Every function returns a ds_status unless it cannot fail; nothing exits or prints.
  */
 #ifndef DELAYSWARM_ANALYSIS_H
 #define DELAYSWARM_ANALYSIS_H
@@ -58,13 +61,21 @@ typedef struct {
     double mu[2]; /* tau_0 */
 } ds_zfh;
 
-/* (a±, 1/a±) with a± = (1 ± sqrt(1 - sigma^2)) / sigma^2; one point (1/2, 2) at sigma = 0.
+/* (a±, 1/a±) with a± = (1 ± sqrt(1 - sigma^2)) / sigma^2; one point (1/2, 2) at sigma = 0. The
+ * paper's Gaussian approximation; for the shift family of any other law it is exact with
+ * sigma^2 = Var[tau] (ds_zfh_law).
  * DS_ERR_NOT_FOUND (count 0) for sigma >= 1, DS_ERR_INVALID for sigma < 0 or non-finite. */
 DS_API ds_status ds_zfh_approx(double sigma, ds_zfh *out);
 /* The exact ZFH points of a truncated Gaussian with scale sigma on [lower, upper]: where
  * a E[tau] = 1 and a E[tau^2] = 2, i.e. E[tau^2] = 2 E[tau], as a function of tau_0.
  * DS_ERR_NOT_FOUND when there is none in tau_0 in [lower - 10 sigma, lower + 10]. */
 DS_API ds_status ds_zfh_exact(double sigma, double lower, double upper, ds_zfh *out);
+/* The exact ZFH points of the (a, mu) plane of any law d (not DS_DELAY_MATRIX): ds_zfh_exact for
+ * the truncated Gaussian (d's sigma, lower, upper) and the fixed delay; for every other law, whose
+ * plane is its shift family (mu = E[tau]), mu = 1 ± sqrt(1 - Var[tau]) and a = 1 / mu, kept
+ * where the shifted law draws no negative delay. DS_ERR_NOT_FOUND (count 0) where there is none
+ * (Var[tau] >= 1, or both shifts inadmissible), DS_ERR_INVALID for an invalid law. */
+DS_API ds_status ds_zfh_law(const ds_delay_dist *d, ds_zfh *out);
 
 /* Largest Hopf frequency of the approximation: the positive root of log(1 + w^2) = sigma^2 w^2;
  * +inf at sigma = 0, NaN for sigma >= 1 (no Hopf curves). */
@@ -76,12 +87,16 @@ DS_API double ds_hopf_omega_max(double sigma);
 DS_API ds_status ds_hopf_approx_point(double sigma, double omega, int branch, int n, double *a,
                                       double *mu);
 /* Newton on D(i omega) = 0 for (a, mu) at fixed omega and sigma, from (*a, *mu); the exact
- * transform of the Gaussian truncated to [lower, upper]. DS_ERR_NOT_FOUND without convergence. */
+ * transform of the Gaussian truncated to [lower, upper]. DS_ERR_NOT_FOUND without convergence.
+ * (The Hopf curves of any other law are closed forms: ds_bifurcation_create.) */
 DS_API ds_status ds_hopf_exact_point(double sigma, double lower, double upper, double omega,
                                      double *a, double *mu);
 
 /* ---------------------------------------------------------------- bifurcation curves */
 
+/* For a law other than the Gaussian (mu = E[tau], sigma its standard deviation) the _APPROX
+ * moment curves coincide with the exact ones, and DS_CURVE_HOPF is Eq. (hopf) with that sigma:
+ * the law replaced by the Gaussian of its first two cumulants. */
 typedef enum {
     DS_CURVE_PITCHFORK = 0,    /* a E[tau] = 1, exact truncated mean */
     DS_CURVE_PITCHFORK_APPROX, /* a mu = 1 */
@@ -102,7 +117,10 @@ typedef struct {
 
 typedef struct {
     ds_curve_kind kind;
-    int n; /* Hopf family member; 0 for the other curves */
+    int n; /* Hopf family member; 0 for the other curves. For a law other than the Gaussian, n
+              counts the turns of the phase in mu = (arg + Phi(omega) + 2 pi n) / omega, Phi the
+              unwrapped phase of the law's centred transform, and may be negative for a skewed
+              law whose Phi grows (docs/analysis.md) */
     size_t count;
     ds_curve_point *pts; /* owned by the ds_bifurcation */
     /* DS_CURVE_HOPF_EXACT only: largest relative distance to the approximate curve of the same
@@ -113,10 +131,17 @@ typedef struct {
 } ds_curve;
 
 typedef struct {
-    double sigma; /* tau_1 >= 0; default 0 */
+    double sigma; /* tau_1 >= 0; default 0. Resolved (ds_bifurcation_get_params) to the law's
+                     standard deviation for a law other than the Gaussian. */
     double lower; /* truncation interval of the Gaussian; default [0, inf) */
     double upper;
-    int n_max;       /* Hopf members 0..n_max; default 3 */
+    ds_delay_dist delay; /* the law of the plane. DS_DELAY_TRUNC_GAUSS (the default): the
+                            Gaussian of scale sigma on [lower, upper], located at mu = tau_0 (the
+                            law's own mu, sigma, lower, upper are not read); DS_DELAY_FIXED: the
+                            same at sigma = 0 on [0, inf); any other kind: its shift family, mu =
+                            E[tau] from the smallest mean with delays >= 0 (sigma, lower, upper
+                            not read). An empirical law's samples are copied by create. */
+    int n_max;           /* Hopf members 0..n_max; default 3 */
     double a_max;    /* the box (0, a_max] x [0, mu_max]; a_max 0 = automatic: 5 at sigma = 0, */
     double mu_max;   /* 1.15 a+ of the ZFH formula for 0 < sigma < 1, 10 otherwise; mu_max 8 */
     size_t points;   /* samples per approximate curve; default 600 */
@@ -128,6 +153,8 @@ DS_API ds_bifurcation_params ds_bifurcation_params_default(void);
 
 typedef struct ds_bifurcation ds_bifurcation; /* opaque: the curves of one sigma */
 
+/* DS_ERR_INVALID for parameters out of range, or a law that is DS_DELAY_MATRIX or fails
+ * ds_delay_dist_check. */
 DS_API ds_status ds_bifurcation_create(const ds_bifurcation_params *p, ds_bifurcation **out);
 DS_API void ds_bifurcation_free(ds_bifurcation *b);
 DS_API size_t ds_bifurcation_curve_count(const ds_bifurcation *b);
@@ -136,6 +163,8 @@ DS_API const ds_curve *ds_bifurcation_curve(const ds_bifurcation *b, size_t i);
 DS_API void ds_bifurcation_box(const ds_bifurcation *b, double *a_max, double *mu_max);
 /* The parameters as resolved (the automatic a_max filled in). */
 DS_API void ds_bifurcation_get_params(const ds_bifurcation *b, ds_bifurcation_params *out);
+/* The exact ZFH points of b's plane: ds_zfh_exact of its Gaussian, or ds_zfh_law of its law. */
+DS_API ds_status ds_bifurcation_zfh(const ds_bifurcation *b, ds_zfh *out);
 
 /* ---------------------------------------------------------------- stability of the stationary
  * state */
@@ -153,22 +182,27 @@ DS_API void ds_bifurcation_get_params(const ds_bifurcation *b, ds_bifurcation_pa
 
 typedef struct {
     double a;            /* coupling, finite and >= 0 (as in the model) */
-    ds_delay_dist delay; /* DS_DELAY_FIXED or DS_DELAY_TRUNC_GAUSS */
+    ds_delay_dist delay; /* any law but DS_DELAY_MATRIX */
+    double shift;        /* added to every delay of the law: the (a, mu) plane of a law other
+                            than the Gaussian (ds_stability_map_cell_params); finite, and the
+                            shifted law must draw no negative delay; default 0 */
     int nodes;           /* Chebyshev nodes of the first discretisation; 0 = automatic */
-    double tail;         /* support of the Gaussian truncated at quantiles tail, 1 - tail;
-                            default 1e-13 */
+    double tail;         /* support of the law cut at quantiles tail, 1 - tail; default 1e-13 */
 } ds_stability_params;
 
 DS_API ds_stability_params ds_stability_params_default(void);
 
 /* The domain of ds_stability_compute, before any work: DS_OK, or DS_ERR_INVALID with the field
  * the failure is about in *field (if not NULL; DS_PARAM_A, DS_PARAM_MU, DS_PARAM_SIGMA,
- * DS_PARAM_DELAY_KIND, or DS_PARAM_NONE for nodes and tail) and a one-line reason in msg that
- * does not repeat the field's name. Besides the ranges of each field, the automatic first
- * discretisation M0 = 24 + ceil(1.5 R T) (R the root bound below, T the history length, the
- * 1 - tail quantile of the delay) must leave its finer companion 1.5 M0 + 8 within
+ * DS_PARAM_DELAY_KIND, a field of ds_delay_dist_check_field for the law, DS_PARAM_MU for a
+ * shift that makes delays negative, or DS_PARAM_NONE for nodes and tail) and a one-line reason
+ * in msg that does not repeat the field's name. Besides the ranges of each field, the automatic
+ * first discretisation M0 = 24 + ceil(1.5 R T) (R the root bound below, T the history length,
+ * the 1 - tail quantile of the shifted delay) must leave its finer companion 1.5 M0 + 8 within
  * DS_STABILITY_MAX_NODES, i.e. R T <= ~246; that failure is blamed on a if R >= T, else on
- * sigma if the support reaches further above mu than mu itself, else on mu. */
+ * sigma if the support reaches further above mu than mu itself, else on mu (for a law other
+ * than the Gaussian: on DS_PARAM_DELAY_LAW if its upper tail reaches further above the mean
+ * than the mean itself, else on DS_PARAM_MU). */
 DS_API ds_status ds_stability_check(const ds_stability_params *p, ds_param_id *field, char *msg,
                                     size_t msg_len);
 
@@ -214,8 +248,10 @@ DS_API ds_status ds_char_eq_count_zeros(const ds_delay_dist *d, double a, double
 #define DS_STABILITY_MAP_MAX_CELLS 4000000 /* na * nmu at most */
 
 typedef struct {
-    ds_delay_dist delay;  /* the delay law; its mu is replaced by each cell's (default:
-                             ds_delay_dist_default()) */
+    ds_delay_dist delay;  /* the delay law (default: ds_delay_dist_default()). The Gaussian's
+                             and the fixed delay's mu is replaced by each cell's; any other law
+                             is shifted to the cell's mu as its mean (ds_stability_params.shift
+                             = mu - E[tau]). An empirical law's samples are borrowed. */
     size_t na, nmu;       /* the grid: na couplings by nmu locations, both >= 1 */
     const double *a, *mu; /* na and nmu values (borrowed; any order) */
     int threads;          /* OpenMP threads; 0 = OpenMP's default; the result does not depend
@@ -270,14 +306,16 @@ DS_API double ds_meanfield_global_coupling(const ds_delay_dist *d);
 
 typedef struct {
     double a;                /* default 2 */
-    ds_delay_dist delay;     /* default: ds_delay_dist_default() */
+    ds_delay_dist delay;     /* any law but DS_DELAY_MATRIX, as given (no shift); an empirical
+                                law's samples are copied by create (ds_meanfield_get_params
+                                returns the copy). Default: ds_delay_dist_default() */
     double dt;               /* default 0.01 */
     double r0[2], v0[2];     /* R(0), R'(0); default (0, 0) and (0.1, 0) */
     ds_history_kind history; /* DS_HISTORY_CONSTANT (R(t) = r0, the default) or DS_HISTORY_LINEAR
                                 (R(t) = r0 + t v0) for t < 0 */
     double swirl;      /* adds swirl (sin t, 1 - cos t) to the history for t < 0, a perturbation
                           off the line of r0 and v0 (on which R would stay); default 0 */
-    double tail;       /* Gaussian support cut at quantiles tail, 1 - tail; default 1e-13 */
+    double tail;       /* the law's support cut at quantiles tail, 1 - tail; default 1e-13 */
     double window_t1;  /* window of the asymptotic-state report; default both negative: */
     double window_t2;  /* the last 20% of the run */
     size_t max_memory; /* bytes the stored trajectory may take; default 1 GiB */

@@ -27,4 +27,25 @@ void ds__support(const ds_delay_dist *d, double tail, double *lo, double *hi);
 /* n-point Gauss-Legendre nodes and weights on [lo, hi]. */
 void ds__gauss_legendre(size_t n, double lo, double hi, double *x, double *w);
 
+/* ---------------------------------------------------------------- the (a, mu) plane of a law
+ *
+ * The truncated Gaussian and the fixed delay have their own plane: mu is the location tau_0 (the
+ * fixed delay itself), the scale and truncation stay. Every other law is moved along its shift
+ * family, tau -> tau + shift: mu is the shifted law's mean E[tau] + shift, the variance and every
+ * other cumulant stay, L_shift(lambda) = exp(-lambda shift) L(lambda), dL/dmu = -lambda L
+ * (docs/analysis.md, "Other delay laws"). A shift that moves the support below 0 is refused. */
+
+/* 1 for DS_DELAY_TRUNC_GAUSS and DS_DELAY_FIXED (mu is the law's location field). */
+int ds__plane_location(const ds_delay_dist *d);
+/* The left end of the law's support: the smallest delay it can draw (lower for the Gaussian and
+ * the mixture, lo for the uniform, shift for gamma, log-normal and exponential, the smallest
+ * sample of an empirical law, mu for a fixed delay). */
+double ds__plane_lower_end(const ds_delay_dist *d);
+/* The smallest mean the shift family of d reaches with delays >= 0: E[tau] - lower end. */
+double ds__plane_min_mean(const ds_delay_dist *d);
+/* L and dL/dlambda of d shifted by shift (either pointer may be NULL); at shift = 0 exactly
+ * ds_delay_dist_laplace_eval's exact transform. */
+ds_status ds__plane_laplace(const ds_delay_dist *d, double shift, double _Complex lambda,
+                            double _Complex *L, double _Complex *dL);
+
 #endif /* DS_ANALYSIS_H */

@@ -7,6 +7,13 @@
  * The exact curves are continued in (a, mu, omega) rather than at fixed omega because the two
  * branches of each Hopf curve meet at a fold in omega (omega_max), which a fixed-omega Newton
  * cannot pass.
+ *
+ * A law other than the truncated Gaussian (and the fixed delay) moves along its shift family,
+ * mu = E[tau] (analysis.h). There the shift changes only the phase of L(i omega), so the Hopf
+ * equation is solved in closed form at every omega (law_hopf below): Eq. (hopf) with
+ * q = |L(i omega)|^2 and the phase of the centred transform added; the ZFH points are the
+ * approximate formula with sigma^2 = Var[tau], exactly; the approximate curves are the paper's
+ * formulas with sigma the law's standard deviation (its first two cumulants).
  */
 #include "analysis.h"
 
@@ -113,6 +120,28 @@ ds_status ds_zfh_exact(double sigma, double lower, double upper, ds_zfh *out) {
         out->a[1] = ta;
         out->mu[1] = tm;
     }
+    return out->count ? DS_OK : DS_ERR_NOT_FOUND;
+}
+
+ds_status ds_zfh_law(const ds_delay_dist *d, ds_zfh *out) {
+    memset(out, 0, sizeof *out);
+    if (!d || d->kind == DS_DELAY_MATRIX || ds_delay_dist_check(d) != DS_OK)
+        return DS_ERR_INVALID;
+    if (d->kind == DS_DELAY_FIXED)
+        return ds_zfh_exact(0.0, 0.0, INFINITY, out);
+    if (d->kind == DS_DELAY_TRUNC_GAUSS)
+        return ds_zfh_exact(d->sigma, d->lower, d->upper, out);
+    /* a E = 1 and a (E^2 + V) = 2 in the shift family: E = 1 -+ sqrt(1 - V), a = 1 / E; only
+     * means the family reaches with delays >= 0 count. */
+    double v = ds_delay_dist_variance(d), lo = fmax(ds__plane_min_mean(d), 0.0);
+    if (!(v < 1.0))
+        return DS_ERR_NOT_FOUND;
+    double r = sqrt(1.0 - v), mean[2] = {1.0 + r, v / (1.0 + r)}; /* 1 - r without cancellation */
+    for (int k = 0; k < (r > 0.0 ? 2 : 1); k++)
+        if (mean[k] >= lo && mean[k] > 0.0) {
+            out->mu[out->count] = mean[k];
+            out->a[out->count++] = 1.0 / mean[k];
+        }
     return out->count ? DS_OK : DS_ERR_NOT_FOUND;
 }
 
@@ -232,6 +261,10 @@ ds_status ds_hopf_exact_point(double sigma, double lower, double upper, double o
 
 struct ds_bifurcation {
     ds_bifurcation_params p;
+    int shifted;     /* 1: the plane of p.delay's shift family (mu = E[tau]); 0: the Gaussian's */
+    double var;      /* shifted: Var[tau] */
+    double mu_lo;    /* the smallest mu of the plane: 0, or the shift family's smallest mean */
+    double *samples; /* an empirical law's samples, copied (p.delay.samples points here) */
     size_t ncurves, cap;
     ds_curve *curves;
 };
@@ -284,7 +317,7 @@ static ds_status add_curve(ds_bifurcation *bf, ds_curve_kind kind, int n, ptbuf 
 }
 
 static int in_box(const ds_bifurcation *bf, double a, double mu) {
-    return a > 0.0 && a <= bf->p.a_max && mu >= 0.0 && mu <= bf->p.mu_max && isfinite(a) &&
+    return a > 0.0 && a <= bf->p.a_max && mu >= bf->mu_lo && mu <= bf->p.mu_max && isfinite(a) &&
            isfinite(mu);
 }
 
@@ -308,7 +341,9 @@ static ds_status moment_curves(ds_bifurcation *bf) {
             double u = (double)k / (double)P, mu = bf->p.mu_max * u * u;
             ds_delay_dist d = ds__gauss(mu, bf->p.sigma, bf->p.lower, bf->p.upper);
             double m1 = mu, m2 = mu * mu + bf->p.sigma * bf->p.sigma, a = NAN;
-            if (kind == 0 || kind == 2) {
+            if (bf->shifted && (kind == 0 || kind == 2)) {
+                m2 = mu * mu + bf->var; /* the shift keeps the variance */
+            } else if (kind == 0 || kind == 2) {
                 if (bf->p.sigma == 0.0)
                     d.kind = DS_DELAY_FIXED;
                 if (ds_delay_dist_check(&d) != DS_OK)
@@ -645,12 +680,164 @@ static ds_status exact_hopf(ds_bifurcation *bf, int n) {
     return st;
 }
 
+/* ---------------------------------------------------------------- exact Hopf of a shift family
+ *
+ * With L(i w) = exp(-i w mu) C(w), C the transform of the law centred on its mean, D(i w) = 0
+ * reads a L = a - w^2 - i w. Its modulus gives a^2 (1 - q) - 2 a w^2 + w^2 (1 + w^2) = 0 with
+ * q = |C|^2, i.e. Eq. (hopf)'s a = w (w -+ sqrt(q (1 + w^2) - 1)) / (1 - q) (the minus branch
+ * rationalised as there); its phase gives mu = (atan2(w, a - w^2) + Phi(w) + 2 pi n) / w, Phi the
+ * phase of C unwrapped along w from Phi(0) = 0. Both hold exactly; every a >= (1 + w^2) / 2, so
+ * w <= sqrt(2 a_max - 1) bounds the box. */
+
+typedef struct {
+    double w, q, phi;
+} law_sample;
+
+/* a on branch br at w with q; NaN where the square root is imaginary. */
+static double law_hopf_a(double w, double q, int br) {
+    double w2 = w * w, disc = q * (1.0 + w2) - 1.0;
+    if (disc < 0.0)
+        return NAN;
+    double r = sqrt(disc);
+    if (br < 0)
+        return w * (1.0 + w2) / (w + r);
+    return q < 1.0 ? w * (w + r) / (1.0 - q) : NAN;
+}
+
+/* |C(w)|^2 and arg C(w) in (-pi, pi]. */
+static int law_centred(const ds_delay_dist *d, double mean, double w, double *q, double *arg) {
+    double _Complex l;
+    if (ds_delay_dist_laplace_eval(d, DS_LAPLACE_EXACT, I * w, &l, NULL) != DS_OK)
+        return -1;
+    double _Complex c = cexp(I * w * mean) * l;
+    *q = fmin(creal(c) * creal(c) + cimag(c) * cimag(c), 1.0);
+    *arg = carg(c);
+    return isfinite(*q) ? 0 : -1;
+}
+
+/* The sample at w continued from prev (its phase unwrapped from prev's). */
+static int law_at(const ds_delay_dist *d, double mean, double w, const law_sample *prev,
+                  law_sample *out) {
+    double arg;
+    if (law_centred(d, mean, w, &out->q, &arg))
+        return -1;
+    out->w = w;
+    double step = remainder(arg - prev->phi, 2.0 * DS_PI);
+    out->phi = prev->phi + step;
+    return 0;
+}
+
+/* The point of member n on branch br at sample x into the curve buffer (split at the box). */
+static ds_status law_point(ds_bifurcation *bf, int n, int br, const law_sample *x, ptbuf *b) {
+    double a = law_hopf_a(x->w, x->q, br);
+    if (isnan(a))
+        return DS_OK;
+    double mu = (atan2(x->w, a - x->w * x->w) + x->phi + 2.0 * DS_PI * n) / x->w;
+    return sample(bf, DS_CURVE_HOPF_EXACT, n, b, x->w, a, mu);
+}
+
+/* The fold between a sample inside (disc >= 0) and one outside, by bisection. */
+static law_sample law_fold(const ds_delay_dist *d, double mean, law_sample in, law_sample out) {
+    for (int it = 0; it < 60; it++) {
+        law_sample m;
+        if (law_at(d, mean, 0.5 * (in.w + out.w), &in, &m))
+            break;
+        if (m.q * (1.0 + m.w * m.w) - 1.0 >= 0.0)
+            in = m;
+        else
+            out = m;
+    }
+    return in;
+}
+
+/* One run xs[0..m-1] of samples with real branches: member n's minus branch up, plus branch
+ * back down (the two meet at a fold), one curve. */
+static ds_status law_run(ds_bifurcation *bf, const law_sample *xs, size_t m, int n) {
+    ptbuf b = {0};
+    ds_status st = DS_OK;
+    for (size_t k = 0; k < m && st == DS_OK; k++)
+        st = law_point(bf, n, -1, &xs[k], &b);
+    for (size_t k = m; k-- > 0 && st == DS_OK;)
+        st = law_point(bf, n, 1, &xs[k], &b);
+    if (st == DS_OK)
+        st = add_curve(bf, DS_CURVE_HOPF_EXACT, n, &b);
+    free(b.pts);
+    return st;
+}
+
+/* The lowest member that reaches mu >= mu_lo at any sample. */
+static int law_lowest_member(const ds_bifurcation *bf, const law_sample *xs, size_t m) {
+    double lowest = 0.0;
+    for (size_t k = 0; k < m; k++)
+        for (int br = -1; br <= 1; br += 2) {
+            double a = law_hopf_a(xs[k].w, xs[k].q, br);
+            if (isnan(a))
+                continue;
+            double th = atan2(xs[k].w, a - xs[k].w * xs[k].w) + xs[k].phi;
+            lowest = fmin(lowest, ceil((xs[k].w * bf->mu_lo - th) / (2.0 * DS_PI)));
+        }
+    return (int)fmax(lowest, -1000.0);
+}
+
+/* Samples of w on (0, sqrt(2 a_max - 1)] (each a run's ends refined to its folds), and every
+ * member n <= n_max of every run. */
+static ds_status law_hopf(ds_bifurcation *bf) {
+    const ds_delay_dist *d = &bf->p.delay;
+    double mean = ds_delay_dist_mean(d), wcap = sqrt(fmax(2.0 * bf->p.a_max - 1.0, 0.0)) * 1.0001;
+    size_t K = 4 * bf->p.points;
+    law_sample *xs = malloc((K + 2) * sizeof *xs), prev = {0.0, 1.0, 0.0};
+    ds_status st = xs ? DS_OK : DS_ERR_NOMEM;
+    size_t m = 0;
+    for (size_t k = 1; k <= K && st == DS_OK && wcap > 0.0; k++) {
+        law_sample x;
+        if (law_at(d, mean, wcap * (double)k / (double)K, &prev, &x))
+            break; /* the transform failed: the curves end here */
+        int inside = x.q * (1.0 + x.w * x.w) - 1.0 >= 0.0;
+        if (inside && m == 0 && k > 1 && !(prev.q * (1.0 + prev.w * prev.w) - 1.0 >= 0.0))
+            xs[m++] = law_fold(d, mean, x, prev);
+        if (inside)
+            xs[m++] = x;
+        if ((!inside || k == K) && m > 0) {
+            if (!inside) {
+                law_sample f = law_fold(d, mean, xs[m - 1], x);
+                xs[m++] = f;
+            }
+            for (int n = law_lowest_member(bf, xs, m); n <= bf->p.n_max && st == DS_OK; n++)
+                st = law_run(bf, xs, m, n);
+            m = 0;
+        }
+        prev = x;
+    }
+    free(xs);
+    return st;
+}
+
+/* The deviation of every exact curve from the approximate one of the same n (the two-cumulant
+ * formula with sigma the law's standard deviation), and its parting point, as exact_piece. */
+static void law_deviation(ds_bifurcation *bf) {
+    for (size_t i = 0; i < bf->ncurves; i++) {
+        ds_curve *ex = &bf->curves[i];
+        if (ex->kind != DS_CURVE_HOPF_EXACT)
+            continue;
+        ex->max_deviation = 0.0;
+        for (size_t k = 0; k < ex->count; k++) {
+            double dmin =
+                approx_distance(bf->p.sigma, ex->n, ex->pts[k].omega, ex->pts[k].a, ex->pts[k].mu);
+            if (dmin > ex->max_deviation)
+                ex->max_deviation = dmin;
+            if (dmin > bf->p.part_tol && !(ex->pts[k].mu <= ex->part.mu))
+                ex->part = ex->pts[k];
+        }
+    }
+}
+
 /* ---------------------------------------------------------------- the object */
 
 ds_bifurcation_params ds_bifurcation_params_default(void) {
     ds_bifurcation_params p = {.sigma = 0.0,
                                .lower = 0.0,
                                .upper = INFINITY,
+                               .delay = ds_delay_dist_default(),
                                .n_max = 3,
                                .a_max = 0.0,
                                .mu_max = 8.0,
@@ -676,11 +863,35 @@ ds_status ds_bifurcation_create(const ds_bifurcation_params *p, ds_bifurcation *
         goto cleanup;
     }
     bf->p = *p;
+    /* The fixed delay's plane is the Gaussian's at sigma = 0 on [0, inf) (mu the delay). */
+    if (p->delay.kind == DS_DELAY_FIXED) {
+        bf->p.sigma = 0.0;
+        bf->p.lower = 0.0;
+        bf->p.upper = INFINITY;
+    } else if (p->delay.kind != DS_DELAY_TRUNC_GAUSS) {
+        if (p->delay.kind == DS_DELAY_MATRIX || ds_delay_dist_check(&p->delay) != DS_OK) {
+            st = DS_ERR_INVALID;
+            goto cleanup;
+        }
+        if (p->delay.kind == DS_DELAY_EMPIRICAL) {
+            /* nsamples >= 2: ds_delay_dist_check; the curves outlive the caller's array. */
+            if (!(bf->samples = malloc(p->delay.nsamples * sizeof *bf->samples))) {
+                st = DS_ERR_NOMEM;
+                goto cleanup;
+            }
+            memcpy(bf->samples, p->delay.samples, p->delay.nsamples * sizeof *bf->samples);
+            bf->p.delay.samples = bf->samples;
+        }
+        bf->shifted = 1;
+        bf->var = ds_delay_dist_variance(&p->delay);
+        bf->mu_lo = fmax(ds__plane_min_mean(&p->delay), 0.0);
+        bf->p.sigma = sqrt(bf->var);
+    }
     if (bf->p.a_max == 0.0) {
         ds_zfh z;
-        if (p->sigma == 0.0)
+        if (bf->p.sigma == 0.0)
             bf->p.a_max = 5.0;
-        else if (ds_zfh_approx(p->sigma, &z) == DS_OK)
+        else if (ds_zfh_approx(bf->p.sigma, &z) == DS_OK)
             bf->p.a_max = 1.15 * z.a[1];
         else
             bf->p.a_max = 10.0;
@@ -688,7 +899,12 @@ ds_status ds_bifurcation_create(const ds_bifurcation_params *p, ds_bifurcation *
     st = moment_curves(bf);
     for (int n = 0; n <= p->n_max && st == DS_OK; n++)
         st = approx_hopf(bf, n);
-    for (int n = 0; n <= p->n_max && st == DS_OK && p->exact; n++)
+    if (bf->shifted && p->exact && st == DS_OK) {
+        st = law_hopf(bf);
+        if (st == DS_OK)
+            law_deviation(bf);
+    }
+    for (int n = 0; n <= p->n_max && st == DS_OK && p->exact && !bf->shifted; n++)
         st = exact_hopf(bf, n);
 cleanup:
     if (st != DS_OK) {
@@ -706,6 +922,7 @@ void ds_bifurcation_free(ds_bifurcation *b) {
     for (size_t i = 0; i < b->ncurves; i++)
         free(b->curves[i].pts);
     free(b->curves);
+    free(b->samples);
     free(b);
 }
 
@@ -724,4 +941,12 @@ void ds_bifurcation_box(const ds_bifurcation *b, double *a_max, double *mu_max) 
 
 void ds_bifurcation_get_params(const ds_bifurcation *b, ds_bifurcation_params *out) {
     *out = b->p;
+}
+
+ds_status ds_bifurcation_zfh(const ds_bifurcation *b, ds_zfh *out) {
+    if (!b || !out)
+        return DS_ERR_INVALID;
+    if (b->shifted)
+        return ds_zfh_law(&b->p.delay, out);
+    return ds_zfh_exact(b->p.sigma, b->p.lower, b->p.upper, out);
 }

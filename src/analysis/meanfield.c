@@ -7,9 +7,10 @@
  *
  * The distributed delay is a product quadrature on the step grid: R is taken piecewise linear
  * between grid points (second order, like Heun), so int rho(tau) R(t_k - tau) dtau =
- * sum_j w_j R_{k-j} with w_j = int rho(tau) hat_j(tau) dtau, computed once from the
- * distribution function and the partial first moment of the density; a jump of the density at a
- * truncation bound inside a cell is then integrated exactly. The weights are renormalised to sum
+ * sum_j w_j R_{k-j} with w_j = int rho(tau) hat_j(tau) dtau, computed once from the mass and
+ * the first moment of the law on each cell (ds__delay_cell, for every law); a jump or a kink of
+ * the density inside a cell (a truncation bound, the ends of a uniform law, an empirical law's
+ * samples) is then integrated exactly. The weights are renormalised to sum
  * to 1 so that every constant R is an exact equilibrium of the discrete scheme, as of the DDE.
  * The j = 0 term at the predicted time uses the predicted position, so short delays need no
  * unwritten history.
@@ -55,14 +56,13 @@ static ds_status make_weights(ds_meanfield *m) {
         m->w[j + 1] += f;
         return DS_OK;
     }
-    double mu = d->mu, s2 = d->sigma * d->sigma, sum = 0.0;
+    double sum = 0.0;
     for (size_t j = (size_t)floor(lo / dt); j < jhi; j++) {
         double c = fmax((double)j * dt, lo), e = fmin((double)(j + 1) * dt, hi);
         if (!(e > c))
             continue;
-        /* Mass and first moment of the cell: int (tau - mu) rho = s^2 (rho(c) - rho(e)). */
-        double mass = ds_delay_dist_cdf(d, e) - ds_delay_dist_cdf(d, c);
-        double m1 = mu * mass + s2 * (ds_delay_dist_pdf(d, c) - ds_delay_dist_pdf(d, e));
+        double mass, m1; /* int_c^e rho, int_c^e tau rho */
+        ds__delay_cell(d, c, e, &mass, &m1);
         double t0 = (double)j * dt;
         m->w[j] += ((t0 + dt) * mass - m1) / dt;
         m->w[j + 1] += (m1 - t0 * mass) / dt;
@@ -110,11 +110,13 @@ ds_status ds_meanfield_check(const ds_meanfield_params *p, double t_end, ds_para
     if (p->delay.kind == DS_DELAY_MATRIX)
         return mf_fail(field, msg, msg_len, DS_PARAM_DELAY_KIND,
                        "a delay matrix has no mean field%.0f", 0.0);
-    if (ds_delay_dist_check(&p->delay) != DS_OK)
+    if (ds__plane_location(&p->delay) && ds_delay_dist_check(&p->delay) != DS_OK)
         return mf_fail(field, msg, msg_len, DS_PARAM_MU,
                        "mu = %g does not give a valid delay distribution with this sigma and "
                        "truncation",
                        p->delay.mu);
+    if (ds_delay_dist_check_field(&p->delay, field, msg, msg_len) != DS_OK)
+        return DS_ERR_INVALID;
     if (p->history != DS_HISTORY_CONSTANT && p->history != DS_HISTORY_LINEAR)
         return mf_fail(field, msg, msg_len, DS_PARAM_HISTORY, "must be constant or linear%.0f",
                        0.0);
@@ -138,10 +140,15 @@ ds_status ds_meanfield_check(const ds_meanfield_params *p, double t_end, ds_para
         /* The delay itself is too long for its weights at this step: blamed on the delay if it
          * would be even at the default dt 0.01, else on dt. */
         double at_default = weights * p->dt / 0.01;
+        int gauss = ds__plane_location(&p->delay);
         ds_param_id id = at_default <= (double)p->max_memory / 2.0              ? DS_PARAM_DT
+                         : !gauss                                               ? DS_PARAM_DELAY_LAW
                          : p->delay.sigma > 0.0 && p->delay.sigma > p->delay.mu ? DS_PARAM_SIGMA
                                                                                 : DS_PARAM_MU;
-        double v = id == DS_PARAM_DT ? p->dt : id == DS_PARAM_SIGMA ? p->delay.sigma : p->delay.mu;
+        double v = id == DS_PARAM_DT      ? p->dt
+                   : id == DS_PARAM_SIGMA ? p->delay.sigma
+                   : id == DS_PARAM_MU    ? p->delay.mu
+                                          : ds_delay_dist_mean(&p->delay);
         mf_fail(field, msg, msg_len, id,
                 "%g makes the delay weights alone exceed half the memory limit", v);
         return DS_ERR_TOO_BIG;
@@ -172,6 +179,16 @@ ds_status ds_meanfield_create(const ds_meanfield_params *p, double t_end, ds_mea
         goto cleanup;
     }
     m->p = *p;
+    if (p->delay.kind == DS_DELAY_EMPIRICAL) {
+        /* nsamples >= 2 finite values: ds_delay_dist_check; the law outlives the caller's. */
+        m->samples = malloc(p->delay.nsamples * sizeof *m->samples);
+        if (!m->samples) {
+            st = DS_ERR_NOMEM;
+            goto cleanup;
+        }
+        memcpy(m->samples, p->delay.samples, p->delay.nsamples * sizeof *m->samples);
+        m->p.delay.samples = m->samples;
+    }
     m->cap = (size_t)steps + 1;
     m->R = malloc(2 * m->cap * sizeof *m->R);
     m->V = malloc(2 * m->cap * sizeof *m->V);
@@ -201,6 +218,7 @@ void ds_meanfield_free(ds_meanfield *m) {
     if (!m)
         return;
     free(m->w);
+    free(m->samples);
     free(m->R);
     free(m->V);
     free(m);

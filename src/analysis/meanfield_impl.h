@@ -11,9 +11,10 @@ struct ds_meanfield {
     ds_meanfield_params p;
     size_t nw; /* weights w_0 .. w_{nw-1} */
     double *w;
-    size_t cap;    /* samples allocated */
-    size_t count;  /* samples written: t_k = k dt, k < count */
-    double *R, *V; /* 2 * cap each */
+    size_t cap;      /* samples allocated */
+    size_t count;    /* samples written: t_k = k dt, k < count */
+    double *R, *V;   /* 2 * cap each */
+    double *samples; /* an empirical law's samples, copied (p.delay.samples points here) */
     int diverged;
 };
 

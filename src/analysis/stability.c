@@ -9,9 +9,13 @@
  * (x, v), acts on histories on [-T, 0]; its generator is d/dtheta inside, and at theta = 0 the
  * right-hand side of the DDE. Collocation at M + 1 Chebyshev points gives a 2(M+1) matrix whose
  * eigenvalues (LAPACK dgeev) are refined by Newton on the exact D. The distributed delay is a
- * Gauss-Legendre rule over the density's support cut at quantiles (tail, 1 - tail), weights
- * renormalised to 1 so that lambda = 0 stays an exact eigenvalue (translation invariance).
- * The whole computation is repeated with more nodes; the refined roots must agree.
+ * Gauss-Legendre rule over the density's support cut at quantiles (tail, 1 - tail) for the
+ * Gaussian (smooth inside its truncation), and for every other law a rule of one node per cell
+ * at the cell's centroid with the cell's mass (ds__delay_cell: exact for linear functions, and
+ * indifferent to jumps, kinks and integrable singularities of the density, which a polynomial
+ * rule is not); weights renormalised to 1 so that lambda = 0 stays an exact eigenvalue
+ * (translation invariance). The whole computation is repeated with more nodes; the refined roots
+ * must agree.
  */
 #include "analysis.h"
 
@@ -24,7 +28,8 @@
 #define DS_PI 3.14159265358979323846
 
 ds_stability_params ds_stability_params_default(void) {
-    ds_stability_params p = {.a = 1.0, .delay = ds_delay_dist_default(), .nodes = 0, .tail = 1e-13};
+    ds_stability_params p = {
+        .a = 1.0, .delay = ds_delay_dist_default(), .shift = 0.0, .nodes = 0, .tail = 1e-13};
     return p;
 }
 
@@ -89,18 +94,34 @@ cleanup:
     return st;
 }
 
+/* D and D' of the law shifted by p->shift (ds_char_eq_eval's exact D at shift 0). */
+static ds_status char_eq(const ds_stability_params *p, double _Complex z, double _Complex *D,
+                         double _Complex *dD) {
+    if (p->shift == 0.0)
+        return ds_char_eq_eval(&p->delay, DS_LAPLACE_EXACT, p->a, z, D, dD);
+    double _Complex l, dl;
+    ds_status st = ds__plane_laplace(&p->delay, p->shift, z, &l, &dl);
+    if (st != DS_OK)
+        return st;
+    if (D)
+        *D = p->a * (1.0 - l) - z + z * z;
+    if (dD)
+        *dD = -p->a * dl - 1.0 + 2.0 * z;
+    return DS_OK;
+}
+
 static int newton_root(const ds_stability_params *p, double _Complex *lam, double *res) {
     double _Complex z = *lam;
     for (int it = 0; it < 40; it++) {
         double _Complex D, dD;
-        if (ds_char_eq_eval(&p->delay, DS_LAPLACE_EXACT, p->a, z, &D, &dD) != DS_OK || dD == 0.0)
+        if (char_eq(p, z, &D, &dD) != DS_OK || dD == 0.0)
             return -1;
         double _Complex step = D / dD;
         z -= step;
         if (!isfinite(creal(z)) || !isfinite(cimag(z)))
             return -1;
         if (cabs(step) <= 1e-14 * (1.0 + cabs(z))) {
-            ds_char_eq_eval(&p->delay, DS_LAPLACE_EXACT, p->a, z, &D, NULL);
+            char_eq(p, z, &D, NULL);
             *lam = z;
             *res = cabs(D);
             return 0;
@@ -218,16 +239,24 @@ ds_status ds_stability_check(const ds_stability_params *p, ds_param_id *field, c
     if (p->delay.kind == DS_DELAY_MATRIX)
         return check_fail(field, msg, msg_len, DS_PARAM_DELAY_KIND,
                           "a delay matrix has no characteristic equation%.0f", 0.0);
-    if (ds_delay_dist_check(&p->delay) != DS_OK)
+    if (ds__plane_location(&p->delay) && ds_delay_dist_check(&p->delay) != DS_OK)
         return check_fail(field, msg, msg_len, DS_PARAM_MU,
                           "mu = %g does not give a valid delay distribution with this sigma and "
                           "truncation",
                           p->delay.mu);
+    if (ds_delay_dist_check_field(&p->delay, field, msg, msg_len) != DS_OK)
+        return DS_ERR_INVALID;
+    if (!isfinite(p->shift) || ds__plane_lower_end(&p->delay) + p->shift < 0.0)
+        return check_fail(field, msg, msg_len, DS_PARAM_MU,
+                          "the delay law moved to mean %g would draw negative delays (docs/"
+                          "analysis.md, \"Other delay laws\")",
+                          ds_delay_dist_mean(&p->delay) + p->shift);
     if (p->nodes < 0 || !(p->tail > 0.0 && p->tail < 0.01))
         return check_fail(field, msg, msg_len, DS_PARAM_NONE,
                           "nodes must be >= 0 and tail in (0, 0.01), got tail %g", p->tail);
     double lo, hi;
     ds__support(&p->delay, p->tail, &lo, &hi);
+    hi += p->shift;
     double T = history_length(hi), M0 = first_nodes(p, T);
     if (M0 + floor(M0 / 2.0) + 8.0 <= DS_STABILITY_MAX_NODES)
         return DS_OK;
@@ -237,10 +266,19 @@ ds_status ds_stability_check(const ds_stability_params *p, ds_param_id *field, c
                           "DS_STABILITY_MAX_NODES",
                           M0);
     /* Too many nodes for the product R T: blamed on the larger factor, and within T on the
-     * larger of the location and the spread above it. */
-    double R = root_bound(p->a), spread = hi - p->delay.mu;
-    ds_param_id id = R >= T ? DS_PARAM_A : spread > p->delay.mu ? DS_PARAM_SIGMA : DS_PARAM_MU;
-    double v = id == DS_PARAM_A ? p->a : id == DS_PARAM_SIGMA ? p->delay.sigma : p->delay.mu;
+     * larger of the location and the spread above it (the law's mean and its upper tail for a
+     * law without a location parameter). */
+    double R = root_bound(p->a), v;
+    ds_param_id id;
+    if (ds__plane_location(&p->delay)) {
+        double spread = hi - p->delay.mu;
+        id = R >= T ? DS_PARAM_A : spread > p->delay.mu ? DS_PARAM_SIGMA : DS_PARAM_MU;
+        v = id == DS_PARAM_A ? p->a : id == DS_PARAM_SIGMA ? p->delay.sigma : p->delay.mu;
+    } else {
+        double mean = ds_delay_dist_mean(&p->delay) + p->shift;
+        id = R >= T ? DS_PARAM_A : hi - mean > mean ? DS_PARAM_DELAY_LAW : DS_PARAM_MU;
+        v = id == DS_PARAM_A ? p->a : id == DS_PARAM_MU ? mean : hi;
+    }
     char fmt[200];
     snprintf(fmt, sizeof fmt,
              "%%g is out of range: root bound %.3g times history length %.3g needs %.3g nodes, "
@@ -249,24 +287,49 @@ ds_status ds_stability_check(const ds_stability_params *p, ds_param_id *field, c
     return check_fail(field, msg, msg_len, id, fmt, v);
 }
 
-/* The delay integral as an n-point Gauss-Legendre rule on [lo, hi] with the density's weights,
- * renormalised to 1. */
-static ds_status delay_rule(const ds_delay_dist *d, double lo, double hi, size_t nq, double *tq,
-                            double *wq) {
+/* Cells of the centroid rule per Gauss-Legendre node the Gaussian would get: a rule exact for
+ * linear functions on cells of width h errs by ~ (|lambda| h)^2 / 24 on exp(-lambda tau), 1e-3
+ * at the largest |lambda| T / cells the node counts allow. */
+#define CELLS_PER_NODE 4
+
+/* The delay integral of d (shifted by shift; [lo, hi] its shifted support), renormalised to 1:
+ * for the Gaussian an n-point Gauss-Legendre rule with the density's weights; for every other
+ * law one node per cell of n CELLS_PER_NODE equal cells, at the cell's centroid with its mass
+ * (cells without mass dropped). *used: the nodes written. */
+static ds_status delay_rule(const ds_delay_dist *d, double shift, double lo, double hi, size_t nq,
+                            double *tq, double *wq, size_t *used) {
+    *used = 1;
     if (lo == hi) {
-        tq[0] = d->mu;
+        tq[0] = d->mu + shift;
         wq[0] = 1.0;
         return DS_OK;
     }
-    ds__gauss_legendre(nq, lo, hi, tq, wq);
     double sum = 0.0;
-    for (size_t q = 0; q < nq; q++) {
-        wq[q] *= ds_delay_dist_pdf(d, tq[q]);
-        sum += wq[q];
+    if (ds__plane_location(d)) {
+        ds__gauss_legendre(nq, lo, hi, tq, wq);
+        for (size_t q = 0; q < nq; q++) {
+            wq[q] *= ds_delay_dist_pdf(d, tq[q]);
+            sum += wq[q];
+        }
+        *used = nq;
+    } else {
+        size_t nc = nq * CELLS_PER_NODE, k = 0;
+        double h = (hi - lo) / (double)nc, l0 = lo - shift;
+        for (size_t c = 0; c < nc; c++) {
+            double mass, m1;
+            double e = c + 1 == nc ? hi - shift : l0 + (double)(c + 1) * h;
+            ds__delay_cell(d, l0 + (double)c * h, e, &mass, &m1);
+            if (!(mass > 0.0))
+                continue;
+            tq[k] = m1 / mass + shift;
+            wq[k++] = mass;
+            sum += mass;
+        }
+        *used = k;
     }
     if (!(sum > 0.0 && isfinite(sum)))
         return DS_ERR_INVALID;
-    for (size_t q = 0; q < nq; q++)
+    for (size_t q = 0; q < *used; q++)
         wq[q] /= sum;
     return DS_OK;
 }
@@ -279,6 +342,8 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
     memset(out, 0, sizeof *out);
     double lo, hi;
     ds__support(&p->delay, p->tail, &lo, &hi);
+    lo += p->shift;
+    hi += p->shift;
     double T = history_length(hi);
     /* For Re lambda >= 0, |L| <= 1, so |lambda^2 - lambda| <= 2|a| bounds every unstable root. */
     double R = root_bound(p->a);
@@ -287,7 +352,7 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
     int point = lo == hi;
     size_t M0 = (size_t)first_nodes(p, T); /* <= DS_STABILITY_MAX_NODES: checked */
     /* Every rule has at most DS_STABILITY_MAX_NODES / 2 + 48 nodes (nq below, Mb bounded). */
-    size_t qmax = point ? 1 : DS_STABILITY_MAX_NODES / 2 + 48;
+    size_t qmax = point ? 1 : (DS_STABILITY_MAX_NODES / 2 + 48) * CELLS_PER_NODE;
     tq = malloc(qmax * sizeof *tq);
     wq = malloc(qmax * sizeof *wq);
     if (!tq || !wq) {
@@ -302,10 +367,12 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
     for (int round = 0; round < 4 && !agreed && finer(M) <= DS_STABILITY_MAX_NODES; round++) {
         size_t Mb = finer(M);
         /* The quadrature must integrate rho times a degree-Mb polynomial: Mb/2 + 32 nodes. */
+        size_t nrule;
         nq = point ? 1 : Mb / 2 + 48;
-        st = delay_rule(&p->delay, lo, hi, nq, tq, wq);
+        st = delay_rule(&p->delay, p->shift, lo, hi, nq, tq, wq, &nrule);
         if (st != DS_OK)
             goto cleanup;
+        nq = nrule;
         st = roots_at(p, M, T, nq, tq, wq, r1, DS_STABILITY_MAX_ROOTS * 2, &c1);
         if (st == DS_OK)
             st = roots_at(p, Mb, T, nq, tq, wq, r2, DS_STABILITY_MAX_ROOTS * 2, &c2);
@@ -344,7 +411,7 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
             continue;
         double _Complex z = r2[i];
         double _Complex D;
-        ds_char_eq_eval(&p->delay, DS_LAPLACE_EXACT, p->a, z, &D, NULL);
+        char_eq(p, z, &D, NULL);
         out->root[out->count] = z;
         out->residual[out->count++] = cabs(D);
         if (cimag(z) != 0.0 && out->count < DS_STABILITY_MAX_ROOTS) {

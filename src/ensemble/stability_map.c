@@ -2,7 +2,9 @@
  * stability_map.c - the number of unstable roots of the characteristic equation over a grid of
  * (a, mu) cells at one delay law (ds_stability_map_compute): one ds_stability_compute per cell,
  * cells solved in parallel on OpenMP threads and stored in grid order, so that the result does
- * not depend on the thread count; a caller's cancel callback is polled before every cell.
+ * not depend on the thread count; a caller's cancel callback is polled before every cell. A law
+ * other than the Gaussian and the fixed delay is moved to each cell's mu as its mean (the shift
+ * family, docs/analysis.md "Other delay laws").
  */
 #include "delayswarm_analysis.h"
 
@@ -25,7 +27,11 @@ ds_status ds_stability_map_cell_params(const ds_stability_map_params *p, size_t 
     *out = ds_stability_params_default();
     out->a = p->a[q % p->na];
     out->delay = p->delay;
-    out->delay.mu = p->mu[q / p->na];
+    double mu = p->mu[q / p->na];
+    if (p->delay.kind == DS_DELAY_FIXED || p->delay.kind == DS_DELAY_TRUNC_GAUSS)
+        out->delay.mu = mu;
+    else
+        out->shift = mu - ds_delay_dist_mean(&p->delay);
     return DS_OK;
 }
 
