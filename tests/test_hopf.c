@@ -8,8 +8,201 @@
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #define PI 3.14159265358979323846
+
+/* ---------------------------------------------------------------- laws other than the Gaussian
+ *
+ * The oracle: for a law whose transform on the imaginary axis is L(i w) = rho(w) e^{-i psi} with
+ * psi = w mu + psi0(w) (rho real, possibly negative; the mean mu moves the law), D(i w) = 0 is
+ * Re: a (1 - rho cos psi) = w^2, Im: a rho sin psi = w; eliminating a,
+ * F(psi) = rho (w sin psi + cos psi) - 1 = 0, a sinusoid in psi whose top lies at
+ * psi_top = pi/2 - atan2(1, w) (+ pi for rho < 0). Each half period around the top holds one root
+ * (one branch), found here by bisection, then a = w / (rho sin psi). */
+typedef struct {
+    double rho, psi0; /* at the w of the point */
+} law_iw;
+
+/* The uniform law of half-width h: L(i w) = e^{-i w mu} sin(w h) / (w h). */
+static law_iw uniform_iw(double w, double h) {
+    law_iw r = {sin(w * h) / (w * h), 0.0};
+    return r;
+}
+
+/* shift + Gamma(k, c) moved to mean mu: L(i w) = e^{-i w (mu - k c)} (1 + i w c)^{-k}. */
+static law_iw gamma_iw(double w, double k, double c) {
+    law_iw r = {pow(1.0 + w * w * c * c, -0.5 * k), k * atan(w * c) - w * k * c};
+    return r;
+}
+
+static double hopf_F(double rho, double w, double psi) {
+    return rho * (w * sin(psi) + cos(psi)) - 1.0;
+}
+
+/* The root of F in the half period from psi_top toward psi_top + dir * pi, bisected. */
+static double hopf_root(double rho, double w, double dir) {
+    double top = PI / 2 - atan2(1.0, w) + (rho < 0 ? PI : 0), x0 = top, x1 = top + dir * PI;
+    for (int it = 0; it < 200; it++) {
+        double xm = 0.5 * (x0 + x1);
+        if (hopf_F(rho, w, xm) > 0)
+            x0 = xm;
+        else
+            x1 = xm;
+    }
+    return 0.5 * (x0 + x1);
+}
+
+/* The oracle's (a, mu) nearest the computed point (both branches, psi moved by 2 pi k to the
+ * point's): relative distance over its tolerance, or inf where F has no root (the top below 0).
+ * The tolerance: 1e-10 for roundings of terms of size a and w mu, and near the fold, where the
+ * two roots merge, an error in F of 1e-16 moves a root by 1e-16 / F' ~ 1e-16 / sqrt(2 F_top)
+ * (relative to the unit curvature of the sinusoid): 1e-14 / sqrt(F_top) with a margin; an
+ * error in psi is one of 1 / (w mu) relative in mu (large at small w). */
+static double hopf_oracle_distance(law_iw L, double w, double a, double mu) {
+    double top = PI / 2 - atan2(1.0, w) + (L.rho < 0 ? PI : 0), best = INFINITY;
+    double ftop = hopf_F(L.rho, w, top);
+    if (ftop < 0)
+        return best;
+    for (int dir = -1; dir <= 1; dir += 2) {
+        double psi = hopf_root(L.rho, w, dir), target = w * mu + L.psi0;
+        psi += 2 * PI * round((target - psi) / (2 * PI));
+        double ao = w / (L.rho * sin(psi)), mo = (psi - L.psi0) / w;
+        best = fmin(best, fabs(ao - a) / a + fabs(mo - mu) / mu);
+    }
+    return best / ((1e-10 + 1e-14 / sqrt(fmax(ftop, 1e-300))) * fmax(1.0, 1.0 / (w * mu)));
+}
+
+/* Every exact Hopf point of the law's plane against the oracle; *checked counts them, and the
+ * members n seen (bit n of *members, n < 31). Worst distance over its tolerance. */
+static double law_hopf_worst(const ds_delay_dist *d, law_iw (*iw)(double, const double *),
+                             const double *par, size_t *checked, unsigned *members) {
+    ds_bifurcation_params p = ds_bifurcation_params_default();
+    p.delay = *d;
+    ds_bifurcation *b = NULL;
+    double worst = 0;
+    *checked = 0;
+    *members = 0;
+    if (ds_bifurcation_create(&p, &b) != DS_OK)
+        return INFINITY;
+    for (size_t k = 0; k < ds_bifurcation_curve_count(b); k++) {
+        const ds_curve *c = ds_bifurcation_curve(b, k);
+        if (c->kind != DS_CURVE_HOPF_EXACT)
+            continue;
+        if (c->n >= 0 && c->n < 31)
+            *members |= 1u << c->n;
+        for (size_t q = 0; q < c->count; q++) {
+            const ds_curve_point *pt = &c->pts[q];
+            worst = fmax(worst, hopf_oracle_distance(iw(pt->omega, par), pt->omega, pt->a, pt->mu));
+            (*checked)++;
+        }
+    }
+    ds_bifurcation_free(b);
+    return worst;
+}
+
+static law_iw uniform_iw_p(double w, const double *par) {
+    return uniform_iw(w, par[0]);
+}
+static law_iw gamma_iw_p(double w, const double *par) {
+    return gamma_iw(w, par[0], par[1]);
+}
+
+/* Uniform and gamma: every exact Hopf point, the ZFH points, the moment curves. */
+static void other_laws(void) {
+    char name[200];
+    ds_delay_dist u = ds_delay_dist_default(), g = ds_delay_dist_default();
+    u.kind = DS_DELAY_UNIFORM;
+    u.lo = 1.5;
+    u.hi = 2.5;
+    g.kind = DS_DELAY_GAMMA;
+    g.shape = 4;
+    g.scale = 0.25;
+    g.shift = 0.5;
+    const double hu[] = {0.5}, pg[] = {4, 0.25};
+    size_t nu, ng;
+    unsigned mu_u, mu_g;
+    /* D(i w) = 0 solved to rounding on both sides (hopf_oracle_distance's tolerance). */
+    double wu = law_hopf_worst(&u, uniform_iw_p, hu, &nu, &mu_u);
+    double wg = law_hopf_worst(&g, gamma_iw_p, pg, &ng, &mu_g);
+    snprintf(name, sizeof name,
+             "uniform [1.5, 2.5] moved: %zu exact Hopf points equal the test's bisection of the "
+             "two real Hopf equations at their omega",
+             nu);
+    tu_check(nu > 1000 && (mu_u & 15u) == 15u && wu <= 1, name,
+             "worst %.3g of the tolerance, members %#x", wu, mu_u);
+    snprintf(name, sizeof name,
+             "gamma(4, 0.25) + 0.5 moved: %zu exact Hopf points equal the test's bisection", ng);
+    tu_check(ng > 1000 && (mu_g & 15u) == 15u && wg <= 1, name,
+             "worst %.3g of the tolerance, members %#x", wg, mu_g);
+
+    /* ZFH points of the shift family: a E = 1, a (E^2 + Var) = 2 with Var = 1/12 (uniform of
+     * width 1): E = 1 +- sqrt(11/12); the smaller mean 0.043 would need delays < 0 (the
+     * family's smallest mean is 0.5), so one point. */
+    ds_zfh z;
+    ds_status st = ds_zfh_law(&u, &z);
+    double e = 1 + sqrt(11.0 / 12.0);
+    tu_check(st == DS_OK && z.count == 1 && fabs(z.mu[0] - e) <= 1e-15 * e &&
+                 fabs(z.a[0] * z.mu[0] - 1) <= 1e-15,
+             "uniform: the one admissible ZFH point of its shift family", "st %d count %d mu %.17g",
+             st, z.count, z.mu[0]);
+    /* Moment curves: a mu = 1 and a (mu^2 + 1/12) = 2, all at mu >= 0.5. */
+    ds_bifurcation_params p = ds_bifurcation_params_default();
+    p.delay = u;
+    ds_bifurcation *b = NULL;
+    st = ds_bifurcation_create(&p, &b);
+    double worst = 0, lowest = INFINITY;
+    size_t seen = 0;
+    for (size_t k = 0; st == DS_OK && k < ds_bifurcation_curve_count(b); k++) {
+        const ds_curve *c = ds_bifurcation_curve(b, k);
+        for (size_t q = 0; q < c->count; q++) {
+            const ds_curve_point *pt = &c->pts[q];
+            lowest = fmin(lowest, pt->mu);
+            if (c->kind == DS_CURVE_PITCHFORK)
+                worst = fmax(worst, fabs(pt->a * pt->mu - 1));
+            else if (c->kind == DS_CURVE_GLOBAL)
+                worst = fmax(worst, fabs(pt->a * (pt->mu * pt->mu + 1.0 / 12) - 2));
+            else
+                continue;
+            seen++;
+        }
+    }
+    ds_bifurcation_params got;
+    if (b)
+        ds_bifurcation_get_params(b, &got);
+    tu_check(st == DS_OK && seen > 500 && worst <= 1e-14 && lowest >= 0.5 &&
+                 fabs(got.sigma - sqrt(1.0 / 12)) <= 1e-15,
+             "uniform: pitchfork a E = 1 and global a E[tau^2] = 2 in its plane, nothing below "
+             "the smallest mean 0.5, sigma resolved to the standard deviation",
+             "st %d seen %zu worst %.3g lowest %g", st, seen, worst, lowest);
+    ds_bifurcation_free(b);
+
+    /* The fixed delay's plane is the Gaussian's at sigma = 0: the same curves, bit for bit. */
+    ds_bifurcation_params pf = ds_bifurcation_params_default(), pz = pf;
+    pf.delay.kind = DS_DELAY_FIXED;
+    pf.delay.mu = 7; /* not read: mu is the plane's coordinate */
+    ds_bifurcation *bf = NULL, *bz = NULL;
+    int same = ds_bifurcation_create(&pf, &bf) == DS_OK &&
+               ds_bifurcation_create(&pz, &bz) == DS_OK &&
+               ds_bifurcation_curve_count(bf) == ds_bifurcation_curve_count(bz);
+    for (size_t k = 0; same && k < ds_bifurcation_curve_count(bf); k++) {
+        const ds_curve *c1 = ds_bifurcation_curve(bf, k), *c2 = ds_bifurcation_curve(bz, k);
+        same = c1->kind == c2->kind && c1->count == c2->count &&
+               memcmp(c1->pts, c2->pts, c1->count * sizeof *c1->pts) == 0;
+    }
+    tu_check(same, "fixed delay: the curves of the Gaussian plane at sigma = 0", "differ");
+    ds_bifurcation_free(bf);
+    ds_bifurcation_free(bz);
+
+    /* Invalid laws are refused before any work. */
+    ds_delay_dist bad = u;
+    bad.hi = 1.0; /* hi < lo */
+    p.delay = bad;
+    b = (ds_bifurcation *)&p;
+    tu_check(ds_bifurcation_create(&p, &b) == DS_ERR_INVALID && b == NULL &&
+                 ds_zfh_law(&bad, &z) == DS_ERR_INVALID,
+             "an invalid uniform law is refused", "accepted");
+}
 
 /* A list of cases, each a few lines against its oracle, in the order the header documents them:
  * long as a whole, not split because each case reads alone. */
@@ -135,5 +328,6 @@ int main(void) {
     ds_bifurcation *b = (ds_bifurcation *)&bad;
     tu_check(ds_bifurcation_create(&bad, &b) == DS_ERR_INVALID && b == NULL, "sigma < 0 rejected",
              "accepted");
+    other_laws();
     return tu_finish();
 }

@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define PI 3.14159265358979323846
 
@@ -37,6 +38,201 @@ static int winding(const ds_delay_dist *d, double a, double x0, double x1, doubl
         }
     }
     return (int)lround(total / (2 * PI));
+}
+
+/* ---------------------------------------------------------------- laws other than the Gaussian
+ *
+ * The test's own D for the uniform law on [lo, hi] and for shift + Gamma(k, c), in closed form
+ * (not the library's transform): an independent argument-principle count and an independent
+ * Newton refinement of each computed root. */
+typedef struct {
+    int gamma;         /* 0: uniform on [p0, p1]; 1: p2 + Gamma(p0, p1) */
+    double p0, p1, p2; /* the law */
+} test_law;
+
+static double _Complex test_D(const test_law *t, double a, double _Complex z, double _Complex *dD) {
+    double _Complex L, dL;
+    if (t->gamma) {
+        double _Complex u = 1 + t->p1 * z;
+        L = cpow(u, -t->p0) * cexp(-z * t->p2);
+        dL = (-t->p0 * t->p1 / u - t->p2) * L;
+    } else if (cabs(z) < 1e-6) {
+        double m = 0.5 * (t->p0 + t->p1), m2 = (t->p0 * t->p0 + t->p0 * t->p1 + t->p1 * t->p1) / 3;
+        L = 1 - m * z + 0.5 * m2 * z * z;
+        dL = -m + m2 * z;
+    } else {
+        double w = t->p1 - t->p0;
+        double _Complex e0 = cexp(-z * t->p0), e1 = cexp(-z * t->p1);
+        L = (e0 - e1) / (z * w);
+        dL = (-t->p0 * e0 + t->p1 * e1) / (z * w) - L / z;
+    }
+    if (dD)
+        *dD = -a * dL - 1 + 2 * z;
+    return a * (1 - L) - z + z * z;
+}
+
+static int test_winding(const test_law *t, double a, double x0, double x1, double y1) {
+    double _Complex c[5] = {x0 - I * y1, x1 - I * y1, x1 + I * y1, x0 + I * y1, x0 - I * y1};
+    double total = 0;
+    for (int s = 0; s < 4; s++) {
+        double u = 0, h = 1e-3;
+        double _Complex Dp = test_D(t, a, c[s], NULL);
+        while (u < 1) {
+            double un = fmin(1, u + h);
+            double _Complex Dn = test_D(t, a, c[s] + un * (c[s + 1] - c[s]), NULL);
+            double da = carg(Dn / Dp);
+            if (fabs(da) > 0.3 && h > 1e-9) {
+                h /= 2;
+                continue;
+            }
+            total += da;
+            Dp = Dn;
+            u = un;
+            h *= 1.5;
+        }
+    }
+    return (int)lround(total / (2 * PI));
+}
+
+/* Newton on the test's D from z; the distance moved (inf without convergence). */
+static double test_newton(const test_law *t, double a, double _Complex z) {
+    double _Complex z0 = z;
+    for (int it = 0; it < 50; it++) {
+        double _Complex dD, D = test_D(t, a, z, &dD), step = D / dD;
+        z -= step;
+        if (cabs(step) < 1e-15 * (1 + cabs(z)))
+            return cabs(z - z0);
+    }
+    return INFINITY;
+}
+
+/* The library's roots of law d (shifted by shift) at a against the test's law t. */
+static void other_law_case(const char *what, const ds_delay_dist *d, double shift,
+                           const test_law *t, double a) {
+    char name[240];
+    ds_stability_params p = ds_stability_params_default();
+    p.a = a;
+    p.delay = *d;
+    p.shift = shift;
+    ds_stability_result r;
+    ds_status st = ds_stability_compute(&p, &r);
+    double moved = 0;
+    int inside = 1; /* the trivial root */
+    double x0 = -0.37, y1 = r.bound + 1;
+    for (size_t k = 0; st == DS_OK && k < r.count; k++) {
+        moved = fmax(moved, test_newton(t, a, r.root[k]) / (1 + cabs(r.root[k])));
+        if (creal(r.root[k]) > x0 && fabs(cimag(r.root[k])) < y1)
+            inside++;
+    }
+    int wu = st == DS_OK ? test_winding(t, a, 1e-7, r.bound + 1, y1) : -1;
+    int wa = st == DS_OK ? test_winding(t, a, x0, r.bound + 1, y1) : -1;
+    snprintf(name, sizeof name,
+             "%s, a = %g: %d unstable, the test's own D winds %d; %d roots in Re > -0.37, winds "
+             "%d; each a root of the test's D",
+             what, a, r.unstable, wu, inside, wa);
+    tu_check(st == DS_OK && r.count >= 4 && wu == r.unstable && wa == inside && moved < 1e-12, name,
+             "status %d count %zu moved %.3g", st, r.count, moved);
+}
+
+/* Crossing the exact Hopf curves of the uniform law's plane at fixed a changes the count by two,
+ * the law shifted to mu (1 -+ 2e-3). */
+static void hopf_crossings(const ds_delay_dist *u) {
+    ds_bifurcation_params bp = ds_bifurcation_params_default();
+    bp.delay = *u;
+    bp.n_max = 1;
+    ds_bifurcation *b = NULL;
+    ds_bifurcation_create(&bp, &b);
+    int ok = b != NULL, tried = 0;
+    double mean = ds_delay_dist_mean(u);
+    for (size_t k = 0; b && k < ds_bifurcation_curve_count(b); k++) {
+        const ds_curve *c = ds_bifurcation_curve(b, k);
+        if (c->kind != DS_CURVE_HOPF_EXACT)
+            continue;
+        for (size_t q = c->count / 10; q < c->count; q += c->count / 5 + 1) {
+            const ds_curve_point *pt = &c->pts[q];
+            int n[2];
+            for (int side = 0; side < 2; side++) {
+                ds_stability_params p = ds_stability_params_default();
+                p.a = pt->a;
+                p.delay = *u;
+                p.shift = pt->mu * (side ? 1.002 : 0.998) - mean;
+                ds_stability_result r;
+                n[side] = ds_stability_compute(&p, &r) == DS_OK ? r.unstable : -99;
+            }
+            tried++;
+            if (abs(n[1] - n[0]) != 2) {
+                ok = 0;
+                printf("  at a %g mu %g: %d vs %d\n", pt->a, pt->mu, n[0], n[1]);
+            }
+        }
+    }
+    char name[160];
+    snprintf(name, sizeof name,
+             "uniform [1.5, 2.5] moved: the count changes by 2 across %d exact Hopf points", tried);
+    tu_check(ok && tried > 5, name, "mismatch");
+    ds_bifurcation_free(b);
+}
+
+/* The uniform and the gamma law (as given and moved along their shift family), the moved
+ * law's roots against the same law written with moved parameters, the refusal of a shift to
+ * negative delays, and the count across the uniform's exact Hopf curves. */
+static void other_laws(void) {
+    ds_delay_dist u = ds_delay_dist_default(), g = ds_delay_dist_default();
+    u.kind = DS_DELAY_UNIFORM;
+    u.lo = 1.5;
+    u.hi = 2.5;
+    g.kind = DS_DELAY_GAMMA;
+    g.shape = 4;
+    g.scale = 0.25;
+    g.shift = 0.5;
+    const test_law tu = {0, 1.5, 2.5, 0}, tu3 = {0, 2.5, 3.5, 0}, tg = {1, 4, 0.25, 0.5},
+                   tg2 = {1, 4, 0.25, 1.3};
+    other_law_case("uniform [1.5, 2.5]", &u, 0, &tu, 2);
+    other_law_case("uniform [1.5, 2.5]", &u, 0, &tu, 0.3);
+    other_law_case("uniform [1.5, 2.5] moved by 1", &u, 1, &tu3, 3);
+    other_law_case("gamma(4, 0.25) + 0.5", &g, 0, &tg, 2);
+    other_law_case("gamma(4, 0.25) + 0.5 moved by 0.8", &g, 0.8, &tg2, 1.5);
+    const test_law tg5 = {1, 4, 0.25, 5.5};
+    other_law_case("gamma(4, 0.25) + 0.5 moved by 5", &g, 5, &tg5, 6);
+    hopf_crossings(&u);
+    /* Moved by 1 equals the law on [2.5, 3.5] given directly (the rules differ only in
+     * rounding; the roots are refined on D). */
+    ds_delay_dist u3 = u;
+    u3.lo = 2.5;
+    u3.hi = 3.5;
+    ds_stability_params p1 = ds_stability_params_default(), p2 = p1;
+    p1.a = p2.a = 3;
+    p1.delay = u;
+    p1.shift = 1;
+    p2.delay = u3;
+    ds_stability_result r1, r2;
+    ds_status s1 = ds_stability_compute(&p1, &r1), s2 = ds_stability_compute(&p2, &r2);
+    double diff = 0;
+    for (size_t k = 0; s1 == DS_OK && s2 == DS_OK && k < r1.count && k < r2.count; k++)
+        diff = fmax(diff, cabs(r1.root[k] - r2.root[k]));
+    tu_check(s1 == DS_OK && s2 == DS_OK && r1.unstable == r2.unstable && diff < 1e-10,
+             "uniform moved by shift 1 = uniform on [2.5, 3.5]", "diff %.3g unstable %d %d", diff,
+             r1.unstable, r2.unstable);
+    /* A shift below the support's start is refused, blamed on mu, before any work. */
+    ds_param_id field = DS_PARAM_NONE;
+    char msg[300] = "";
+    p1.shift = -1.6;
+    ds_status sc = ds_stability_check(&p1, &field, msg, sizeof msg);
+    tu_check(sc == DS_ERR_INVALID && field == DS_PARAM_MU && strstr(msg, "negative delays") &&
+                 ds_stability_compute(&p1, &r1) == DS_ERR_INVALID,
+             "uniform moved to mean 0.4 (delays from -0.1) refused, field mu",
+             "status %d field %d '%s'", sc, field, msg);
+    p1.shift = NAN;
+    tu_check(ds_stability_check(&p1, NULL, NULL, 0) == DS_ERR_INVALID, "a NaN shift is refused",
+             "accepted");
+    /* An invalid law is refused with the law's own field and reason. */
+    ds_stability_params pb = ds_stability_params_default();
+    pb.delay = g;
+    pb.delay.shape = -1;
+    sc = ds_stability_check(&pb, &field, msg, sizeof msg);
+    tu_check(sc == DS_ERR_INVALID && field == DS_PARAM_DELAY_LAW && strstr(msg, "shape"),
+             "gamma with shape -1 refused, field delay-law, the key named",
+             "status %d field %d '%s'", sc, field, msg);
 }
 
 /* A list of cases, each a few lines against its oracle, in the order the header documents them:
@@ -194,5 +390,6 @@ int main(void) {
     bad.a = NAN;
     ds_stability_result r;
     tu_check(ds_stability_compute(&bad, &r) == DS_ERR_INVALID, "non-finite a rejected", "accepted");
+    other_laws();
     return tu_finish();
 }
