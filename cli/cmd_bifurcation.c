@@ -4,9 +4,11 @@
  * sigma, as CSV (sigma,curve,n,omega,a,mu) and JSON, and the paper's figure (--plot). In steps:
  * parse (the option tables: --sigma with the model's rule CLI_R_SIGMA for every value), compute
  * the curves of each sigma (interruptible between them), write the CSV and the figure, print the
- * JSON.
+ * JSON. With --delay-law other than gauss and fixed, one panel: the law's shift family, mu its
+ * mean (docs/analysis.md, "Other delay laws").
  */
 #include "commands.h"
+#include "delay_law.h"
 #include "delayswarm_analysis.h"
 #include "options.h"
 #include "runio.h"
@@ -17,12 +19,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void zfh_json(cli_json *j, const char *key, ds_status st, const ds_zfh *z) {
+static void zfh_json(cli_json *j, const char *key, ds_status st, const ds_zfh *z, int law) {
     cli_json_object(j, key);
     cli_json_str(j, "status", st == DS_OK ? "ok" : st == DS_ERR_NOT_FOUND ? "none" : "invalid");
     if (st == DS_ERR_NOT_FOUND)
         cli_json_str(j, "message",
-                     "no ZFH point exists here (the approximation has none for sigma >= 1)");
+                     law ? "no ZFH point exists here (none for Var[tau] >= 1, and none at a mean "
+                           "the shifted law cannot reach with delays >= 0)"
+                         : "no ZFH point exists here (the approximation has none for sigma >= 1)");
     cli_json_array(j, "points");
     for (int k = 0; k < z->count; k++) {
         cli_json_object(j, NULL);
@@ -39,6 +43,8 @@ typedef struct {
     size_t ns;
     const char *csv, *plot;
     ds_bifurcation_params bp;
+    int law;         /* 1: one panel of bp.delay's shift family (a law other than gauss, fixed) */
+    double *samples; /* an empirical law's (cli_delay_law_load) */
 } bif_own;
 
 #define BIF(field) offsetof(bif_own, field)
@@ -95,6 +101,7 @@ static const cli_use bif_uses[] = {
     {&bif_curve_group, NULL},
     {&bif_output_group, NULL},
     {&cli_group_output, "json"},
+    {&cli_group_model, "delay-law"},
 };
 
 const cli_command cli_cmd_bifurcation = {
@@ -107,24 +114,69 @@ const cli_command cli_cmd_bifurcation = {
         "(D(i omega) = 0, exact transform), global (a E[tau^2] = 2) and global_approx. The JSON\n"
         "(--json, or when neither --csv nor --plot is given) has the ZFH points per sigma.\n"
         "--plot draws the paper's figure, one panel per sigma: Hopf blue (exact dashed),\n"
-        "pitchfork red, global green, ZFH points as discs.",
+        "pitchfork red, global green, ZFH points as discs. --delay-law other than gauss and\n"
+        "fixed: one panel, mu = E[tau] with the law shifted (from its smallest mean with delays\n"
+        ">= 0), the exact curves in closed form, 'approximate' the Gaussian of the law's mean\n"
+        "and variance; --sigma is then refused.",
     .uses = bif_uses,
     .nuses = CLI_COUNT(bif_uses),
     .run = cmd_bifurcation,
 };
 
+/* A law other than the Gaussian: one panel, its sigma column the law's standard deviation;
+ * --sigma refused; an empirical law's file loaded. */
+static int bif_parse_law(bif_own *own, cli_run_opts *o) {
+    if (own->sigma)
+        return cli_usage_error("--sigma",
+                               "applies to the Gaussian only; --delay-law %s gives one "
+                               "panel of its own",
+                               ds_delay_kind_name(o->p.delay.kind));
+    int rc = cli_delay_law_load("--delay-law", &o->p.delay, o->delay_law_file, &own->samples, 0);
+    if (rc)
+        return rc;
+    ds_param_id field;
+    char msg[400];
+    if (ds_delay_dist_check_field(&o->p.delay, &field, msg, sizeof msg) != DS_OK) {
+        const char *opt = cli_param_option(field);
+        return cli_usage_error(opt ? opt : "--delay-law", "%s", msg);
+    }
+    if (!(own->sigma = malloc(sizeof *own->sigma)))
+        return cli_runtime_error("out of memory");
+    own->sigma[0] = sqrt(ds_delay_dist_variance(&o->p.delay));
+    own->ns = 1;
+    own->law = 1;
+    own->bp.delay = o->p.delay;
+    return 0;
+}
+
 /* Options into own and *json; 0, CLI_HELP_SHOWN or DS_EXIT_USAGE. The default sigma list is
  * set here, so that own->sigma is always malloc'ed (cli_release frees it). */
+static int bif_parse_law(bif_own *own, cli_run_opts *o);
+
 static int bif_parse(int argc, char **argv, bif_own *own, int *json) {
     static const double def_sigma[] = {0.0, 0.2, 0.4, 0.6};
     cli_run_opts o;
     cli_run_opts_default(&o);
     *own = (bif_own){.bp = ds_bifurcation_params_default()};
-    void *bases[] = {own, own, &o};
+    void *bases[] = {own, own, &o, &o};
     int rc = cli_parse(&cli_cmd_bifurcation, bases, argc, argv, NULL);
     *json = o.json;
-    if (rc || own->sigma)
+    if (rc)
         return rc;
+    if (o.p.delay.kind != DS_DELAY_TRUNC_GAUSS && o.p.delay.kind != DS_DELAY_FIXED)
+        return bif_parse_law(own, &o);
+    own->bp.delay = o.p.delay; /* the Gaussian plane, or the fixed delay's: sigma 0 */
+    if (o.p.delay.kind == DS_DELAY_FIXED && own->sigma)
+        return cli_usage_error("--sigma", "does not apply to --delay-law fixed (its plane is "
+                                          "sigma = 0)");
+    if (own->sigma)
+        return rc;
+    if (o.p.delay.kind == DS_DELAY_FIXED) {
+        if (!(own->sigma = calloc(1, sizeof *own->sigma)))
+            return cli_runtime_error("out of memory");
+        own->ns = 1;
+        return 0;
+    }
     if (!(own->sigma = malloc(sizeof def_sigma)))
         return cli_runtime_error("out of memory");
     memcpy(own->sigma, def_sigma, sizeof def_sigma);
@@ -168,12 +220,20 @@ static int bif_csv(const bif_own *own, ds_bifurcation *const *bf, FILE **f, char
 static void bif_json(const bif_own *own, ds_bifurcation *const *bf) {
     cli_json j;
     cli_json_begin(&j, stdout);
-    cli_json_str(&j, "mu_is", "tau_0 (location of the truncated Gaussian, truncated to tau >= 0)");
+    if (own->law) {
+        char spec[256];
+        cli_delay_law_describe(&own->bp.delay, spec, sizeof spec);
+        cli_json_str(&j, "mu_is", "E[tau] (the mean of the delay law, moved by shifting it)");
+        cli_json_str(&j, "delay_law", spec);
+    } else {
+        cli_json_str(&j, "mu_is",
+                     "tau_0 (location of the truncated Gaussian, truncated to tau >= 0)");
+    }
     cli_json_array(&j, "panels");
     for (size_t i = 0; i < own->ns; i++) {
         ds_zfh za, ze;
         ds_status sa = ds_zfh_approx(own->sigma[i], &za);
-        ds_status se = ds_zfh_exact(own->sigma[i], 0.0, INFINITY, &ze);
+        ds_status se = ds_bifurcation_zfh(bf[i], &ze);
         double amax, mumax;
         ds_bifurcation_box(bf[i], &amax, &mumax);
         cli_json_object(&j, NULL);
@@ -181,8 +241,8 @@ static void bif_json(const bif_own *own, ds_bifurcation *const *bf) {
         cli_json_num(&j, "a_max", amax);
         cli_json_num(&j, "mu_max", mumax);
         cli_json_object(&j, "zfh");
-        zfh_json(&j, "approximate", sa, &za);
-        zfh_json(&j, "exact", se, &ze);
+        zfh_json(&j, "approximate", sa, &za, own->law);
+        zfh_json(&j, "exact", se, &ze, own->law);
         cli_json_object_end(&j);
         cli_json_array(&j, "hopf_exact");
         for (size_t k = 0; k < ds_bifurcation_curve_count(bf[i]); k++) {
@@ -213,6 +273,7 @@ int cmd_bifurcation(int argc, char **argv) {
     int rc = bif_parse(argc, argv, &own, &json);
     if (rc) {
         free(own.sigma);
+        free(own.samples);
         return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
     }
     FILE *f = NULL;
@@ -238,5 +299,6 @@ int cmd_bifurcation(int argc, char **argv) {
         ds_bifurcation_free(bf[i]);
     free(bf);
     free(own.sigma);
+    free(own.samples);
     return rc;
 }

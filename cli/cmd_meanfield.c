@@ -7,6 +7,7 @@
  * then the JSON or the line on stdout).
  */
 #include "commands.h"
+#include "delay_law.h"
 #include "delayswarm_analysis.h"
 #include "options.h"
 #include "runio.h"
@@ -60,7 +61,7 @@ static const cli_option mf_plot_opt[] = {
 };
 static const cli_group mf_plot_group = {"output", mf_plot_opt, CLI_COUNT(mf_plot_opt)};
 static const cli_use mf_uses[] = {
-    {&cli_group_model, "coupling,mu,sigma,delay-min,delay-max,history"},
+    {&cli_group_model, "coupling,mu,sigma,delay-min,delay-max,delay-law,history"},
     {&cli_group_integrator, NULL},
     {&cli_group_window, "window"},
     {&mf_group, NULL},
@@ -75,7 +76,8 @@ const cli_command cli_cmd_meanfield = {
     .description =
         "Heun integration of R'' = (1 - |R'|^2) R' - a (R - int rho(tau) R(t - tau) dtau) with "
         "the\n"
-        "Gaussian delay (location mu = tau_0, scale sigma) truncated to [delay-min, delay-max].\n"
+        "Gaussian delay (location mu = tau_0, scale sigma) truncated to [delay-min, delay-max],\n"
+        "or the --delay-law as given (--mu and --sigma are the Gaussian's).\n"
         "History for t < 0: R = r0 (constant) or r0 + t v0 (linear), plus the swirl. The state\n"
         "is classified over the window. --output writes /meanfield/{time,position,velocity}\n"
         "(every K-th step and the last) with /parameters and /summary attributes; --plot draws\n"
@@ -86,6 +88,7 @@ const cli_command cli_cmd_meanfield = {
 
 typedef struct {
     ds_meanfield_params p;
+    double *samples; /* an empirical law's (cli_delay_law_load), freed by cmd_meanfield */
     double t_end;
     const char *csv, *plot, *output;
     size_t every;
@@ -129,7 +132,11 @@ static int mf_parse(int argc, char **argv, mf_job *job) {
         p->window_t1 = o.p.window_t1, p->window_t2 = o.p.window_t2;
     if ((rc = parse_vec("--r0", own.r0, p->r0)) || (rc = parse_vec("--v0", own.v0, p->v0)))
         return rc;
+    double *samples = NULL;
+    if ((rc = cli_delay_law_load("--delay-law", &p->delay, o.delay_law_file, &samples, o.quiet)))
+        return rc;
     *job = (mf_job){.p = *p,
+                    .samples = samples,
                     .t_end = o.t_end,
                     .csv = own.csv,
                     .plot = o.plot,
@@ -260,9 +267,19 @@ static void mf_json(const mf_job *job, const ds_meanfield_summary *sm) {
     cli_json j;
     cli_json_begin(&j, stdout);
     cli_json_num(&j, "a", p->a);
-    cli_json_num(&j, "mu", p->delay.mu);
-    cli_json_str(&j, "mu_is", "tau_0 (location of the truncated Gaussian)");
-    cli_json_num(&j, "sigma", p->delay.sigma);
+    if (p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED) {
+        cli_json_num(&j, "mu", p->delay.mu);
+        cli_json_str(&j, "mu_is", "tau_0 (location of the truncated Gaussian)");
+        cli_json_num(&j, "sigma", p->delay.sigma);
+    } else {
+        /* A law as given (no shift): its mean and standard deviation. */
+        cli_json_num(&j, "mu", ds_delay_dist_mean(&p->delay));
+        cli_json_str(&j, "mu_is", "E[tau] (the mean of the delay law)");
+        cli_json_num(&j, "sigma", sqrt(ds_delay_dist_variance(&p->delay)));
+    }
+    char spec[256];
+    cli_delay_law_describe(&p->delay, spec, sizeof spec);
+    cli_json_str(&j, "delay_law", spec);
     cli_json_num(&j, "mean_delay", ds_delay_dist_mean(&p->delay));
     cli_json_num(&j, "dt", p->dt);
     cli_json_num(&j, "t_end", job->t_end);
@@ -289,14 +306,18 @@ static void mf_json(const mf_job *job, const ds_meanfield_summary *sm) {
 }
 
 int cmd_meanfield(int argc, char **argv) {
-    mf_job job;
+    mf_job job = {.samples = NULL};
     int rc = mf_parse(argc, argv, &job);
-    if (rc)
+    if (rc) {
+        free(job.samples);
         return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
+    }
     ds_meanfield *m = NULL;
     ds_meanfield_summary sm;
-    if ((rc = mf_run(&job, &m, &sm)))
+    if ((rc = mf_run(&job, &m, &sm))) {
+        free(job.samples);
         return rc;
+    }
     rc = mf_files(&job, m);
     if (!rc && job.json)
         mf_json(&job, &sm);
@@ -304,5 +325,6 @@ int cmd_meanfield(int argc, char **argv) {
         printf("state %s: speed %.6g, radius %.6g, frequency %.6g (window %g..%g)\n",
                ds_state_name(sm.state), sm.speed, sm.radius, sm.frequency, sm.t1, sm.t2);
     ds_meanfield_free(m);
+    free(job.samples);
     return rc;
 }

@@ -3,11 +3,14 @@
  * one (a, mu, sigma), with --verify an argument-principle count beside it) and `delayswarm
  * stability-map` (the number of unstable roots over a grid, computed by the library's
  * ds_stability_map_compute, as CSV and as a coloured map with the Hopf and pitchfork curves over
- * it). mu is tau_0, the location of the truncated Gaussian, throughout. Options come from the
- * shared tables (cli/options.h): the model group's -a, --mu, --sigma, --delay-min, --delay-max
- * with the same ranges as simulate, and the library's domain (ds_stability_check) on top.
+ * it). mu is tau_0, the location of the truncated Gaussian; with --delay-law another law is used
+ * as given (stability) or moved to each grid mu as its mean (stability-map; docs/analysis.md,
+ * "Other delay laws"). Options come from the shared tables (cli/options.h): the model group's -a,
+ * --mu, --sigma, --delay-min, --delay-max, --delay-law with the same ranges as simulate, and the
+ * library's domain (ds_stability_check) on top.
  */
 #include "commands.h"
+#include "delay_law.h"
 #include "delayswarm_analysis.h"
 #include "options.h"
 #include "runio.h"
@@ -33,7 +36,7 @@ static const cli_option stability_opts[] = {
 };
 static const cli_group stability_group = {"analysis", stability_opts, CLI_COUNT(stability_opts)};
 static const cli_use stability_uses[] = {
-    {&cli_group_model, "coupling,mu,sigma,delay-min,delay-max"},
+    {&cli_group_model, "coupling,mu,sigma,delay-min,delay-max,delay-law"},
     {&cli_group_output, "json"},
     {&stability_group, NULL},
 };
@@ -44,7 +47,8 @@ const cli_command cli_cmd_stability = {
     .summary = "rightmost roots of the characteristic equation",
     .description =
         "Rightmost roots of D(lambda) = a (1 - L(lambda)) - lambda + lambda^2 for the Gaussian\n"
-        "delay (location mu = tau_0, scale sigma) truncated to [delay-min, delay-max]; the\n"
+        "delay (location mu = tau_0, scale sigma) truncated to [delay-min, delay-max], or the\n"
+        "--delay-law as given (--mu and --sigma are the Gaussian's); the\n"
         "trivial root lambda = 0 is reported apart. The discretisation has at most 600 nodes\n"
         "(docs/analysis.md): parameters whose root bound times delay support needs more are\n"
         "refused, naming the option that dominates.",
@@ -62,15 +66,35 @@ static int stability_usage(const ds_stability_params *sp, const char *where) {
     return cli_usage_error(opt ? opt : "--coupling", "%s%s", where, msg);
 }
 
+/* 1 for the laws whose mu is a location field (the Gaussian, the fixed delay). */
+static int location_law(const ds_delay_dist *d) {
+    return d->kind == DS_DELAY_TRUNC_GAUSS || d->kind == DS_DELAY_FIXED;
+}
+
+/* The law's keys of a JSON summary: mu and sigma as the Gaussian's (tau_0, tau_1), or for
+ * another law its mean (moved by shift) and standard deviation; the law as a SPEC. */
+static void cli_law_json(cli_json *j, const ds_delay_dist *d, double shift) {
+    char spec[256];
+    if (location_law(d)) {
+        cli_json_num(j, "mu", d->mu);
+        cli_json_str(j, "mu_is", "tau_0 (location of the truncated Gaussian)");
+        cli_json_num(j, "sigma", d->sigma);
+    } else {
+        cli_json_num(j, "mu", ds_delay_dist_mean(d) + shift);
+        cli_json_str(j, "mu_is", "E[tau] (the mean of the delay law)");
+        cli_json_num(j, "sigma", sqrt(ds_delay_dist_variance(d)));
+    }
+    cli_delay_law_describe(d, spec, sizeof spec);
+    cli_json_str(j, "delay_law", spec);
+    cli_json_num(j, "mean_delay", ds_delay_dist_mean(d) + shift);
+}
+
 static void stability_json(const ds_stability_params *sp, const ds_stability_result *r, int verify,
                            int wound, int agree) {
     cli_json j;
     cli_json_begin(&j, stdout);
     cli_json_num(&j, "a", sp->a);
-    cli_json_num(&j, "mu", sp->delay.mu);
-    cli_json_str(&j, "mu_is", "tau_0 (location of the truncated Gaussian)");
-    cli_json_num(&j, "sigma", sp->delay.sigma);
-    cli_json_num(&j, "mean_delay", ds_delay_dist_mean(&sp->delay));
+    cli_law_json(&j, &sp->delay, sp->shift);
     cli_json_int(&j, "unstable_roots", r->unstable);
     cli_json_array(&j, "rightmost");
     for (size_t k = 0; k < r->count; k++) {
@@ -101,17 +125,30 @@ static const char *stability_failure(ds_status st) {
                                   : ds_strerror(st);
 }
 
+static int stability_run(const cli_run_opts *o, const stability_own *own);
+
 int cmd_stability(int argc, char **argv) {
     cli_run_opts o;
     stability_own own = {0};
     cli_run_opts_default(&o);
     void *bases[] = {&o, &o, &own};
+    double *samples = NULL; /* an empirical law's, freed on every path */
     int rc = cli_parse(&cli_cmd_stability, bases, argc, argv, NULL);
     if (rc)
         return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
+    if ((rc = cli_delay_law_load("--delay-law", &o.p.delay, o.delay_law_file, &samples, 0)))
+        return rc;
+    rc = stability_run(&o, &own);
+    free(samples);
+    return rc;
+}
+
+/* The roots and, with --verify, the count beside them; the JSON or the text. */
+static int stability_run(const cli_run_opts *o, const stability_own *own) {
     ds_stability_params p = ds_stability_params_default();
-    p.a = o.p.a;
-    p.delay = o.p.delay;
+    p.a = o->p.a;
+    p.delay = o->p.delay;
+    int rc;
     if ((rc = stability_usage(&p, "")))
         return rc;
     ds_stability_result r;
@@ -119,7 +156,7 @@ int cmd_stability(int argc, char **argv) {
     if (st != DS_OK)
         return cli_runtime_error("stability: %s", stability_failure(st)), cli_exit_code(st);
     int wound = -1, agree = 1;
-    if (own.verify) {
+    if (own->verify) {
         /* Every unstable root has |lambda| <= r.bound; 1e-7 keeps the trivial root outside. */
         st = ds_char_eq_count_zeros(&p.delay, p.a, 1e-7, r.bound + 1.0, r.bound + 1.0, &wound);
         if (st != DS_OK) {
@@ -132,15 +169,22 @@ int cmd_stability(int argc, char **argv) {
         }
         agree = wound == r.unstable;
     }
-    if (o.json) {
-        stability_json(&p, &r, own.verify, wound, agree);
+    if (o->json) {
+        stability_json(&p, &r, own->verify, wound, agree);
     } else {
-        printf("a = %g, mu (tau_0) = %g, sigma = %g: %d unstable root(s)\n", p.a, p.delay.mu,
-               p.delay.sigma, r.unstable);
+        if (location_law(&p.delay)) {
+            printf("a = %g, mu (tau_0) = %g, sigma = %g: %d unstable root(s)\n", p.a, p.delay.mu,
+                   p.delay.sigma, r.unstable);
+        } else {
+            char spec[256];
+            cli_delay_law_describe(&p.delay, spec, sizeof spec);
+            printf("a = %g, delay law %s (mean %g): %d unstable root(s)\n", p.a, spec,
+                   ds_delay_dist_mean(&p.delay), r.unstable);
+        }
         printf("trivial root removed: %.3g%+.3gi\n", creal(r.trivial), cimag(r.trivial));
         for (size_t k = 0; k < r.count; k++)
             printf("  %.12f %+.12fi\n", creal(r.root[k]), cimag(r.root[k]));
-        if (own.verify)
+        if (own->verify)
             printf("argument principle: %d zero(s) with Re > 1e-7 (%s)\n", wound,
                    agree ? "agrees" : "DISAGREES");
     }
@@ -176,12 +220,14 @@ static const cli_option map_opts[] = {
      .off2 = offsetof(map_own, nmu),
      .metavar = "M0:M1:m",
      .def = "",
-     .help = "tau_0 values of the grid (required)"},
+     .help = "tau_0 values of the grid (required); the mean E[tau] for a\n"
+             "--delay-law other than gauss and fixed, which is shifted to it"},
     {.name = "csv",
      .kind = CLI_OUTPUT,
      .off = offsetof(map_own, csv),
      .metavar = "FILE",
-     .help = "sigma,a,mu,unstable_roots,max_re per cell (stdout without --csv and --plot)"},
+     .help = "sigma,a,mu,unstable_roots,max_re per cell (stdout without --csv and --plot;\n"
+             "sigma is the law's standard deviation for a law other than gauss)"},
 };
 static const cli_group map_group = {"grid", map_opts, CLI_COUNT(map_opts)};
 /* The output group's --plot describes simulate's figure; this one says what the map draws. */
@@ -195,7 +241,7 @@ static const cli_option map_plot_opt[] = {
 };
 static const cli_group map_plot_group = {"output", map_plot_opt, CLI_COUNT(map_plot_opt)};
 static const cli_use map_uses[] = {
-    {&cli_group_model, "sigma,delay-min,delay-max"},
+    {&cli_group_model, "sigma,delay-min,delay-max,delay-law"},
     {&map_group, NULL},
     {&map_plot_group, NULL},
     {&cli_group_parallel, "threads"},
@@ -207,7 +253,9 @@ const cli_command cli_cmd_stability_map = {
     .summary = "unstable-root counts over an (a, mu) grid",
     .usage = "--sigma S -a A0:A1:n --mu M0:M1:m [options]",
     .description =
-        "Number of unstable roots of the characteristic equation over the grid; mu is tau_0.\n"
+        "Number of unstable roots of the characteristic equation over the grid; mu is tau_0,\n"
+        "or for a --delay-law other than gauss and fixed the law's mean: the law is shifted\n"
+        "to each mu (a shift to negative delays is refused, naming the cell).\n"
         "--plot: the counts as a coloured map with the exact Hopf (blue) and pitchfork (red)\n"
         "curves over it; the grid values must ascend. --threads: grid cells in parallel\n"
         "(0 = all cores); the output does not depend on it. Every cell is checked before any\n"
@@ -252,18 +300,24 @@ static int map_validate(const map_own *g, const cli_run_opts *o, ds_stability_ma
                            g->mu[cell / g->na], msg);
 }
 
+/* The sigma of the CSV and the figure: tau_1, or another law's standard deviation. */
+static double map_sigma(const ds_delay_dist *d) {
+    return location_law(d) ? d->sigma : sqrt(ds_delay_dist_variance(d));
+}
+
 /* The map figure with the curves over the grid's box, every Hopf member that can reach it. */
 static int map_plot(const char *plot, const ds_stability_map_params *mp, const int *counts) {
     ds_bifurcation *bif = NULL;
     ds_bifurcation_params bp = ds_bifurcation_params_default();
     bp.sigma = mp->delay.sigma;
+    bp.delay = mp->delay;
     bp.a_max = mp->a[mp->na - 1] > 0.0 ? mp->a[mp->na - 1] : 1.0;
     bp.mu_max = mp->mu[mp->nmu - 1] > 0.0 ? mp->mu[mp->nmu - 1] : 1.0;
     bp.n_max = 8;
     ds_status st = ds_bifurcation_create(&bp, &bif);
     if (st != DS_OK)
         return cli_runtime_error("stability-map: curves: %s", ds_strerror(st));
-    ds_stability_map_plot pl = {.sigma = mp->delay.sigma,
+    ds_stability_map_plot pl = {.sigma = map_sigma(&mp->delay),
                                 .na = mp->na,
                                 .nmu = mp->nmu,
                                 .a = mp->a,
@@ -295,7 +349,7 @@ static int map_run(const ds_stability_map_params *mp, const cli_run_opts *o, FIL
     if (!rc && f) {
         fprintf(f, "sigma,a,mu,unstable_roots,max_re\n");
         for (size_t q = 0; q < n; q++)
-            fprintf(f, "%.17g,%.17g,%.17g,%d,%.17g\n", mp->delay.sigma, mp->a[q % mp->na],
+            fprintf(f, "%.17g,%.17g,%.17g,%d,%.17g\n", map_sigma(&mp->delay), mp->a[q % mp->na],
                     mp->mu[q / mp->na], cells[q].unstable, cells[q].max_re);
     }
     for (size_t q = 0; q < n; q++)
@@ -317,10 +371,13 @@ int cmd_stability_map(int argc, char **argv) {
     ds_stability_map_params mp;
     FILE *f = NULL;
     char *tmp = NULL;
+    double *samples = NULL; /* an empirical law's */
     if (rc) {
         rc = rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
         goto cleanup;
     }
+    if ((rc = cli_delay_law_load("--delay-law", &o.p.delay, o.delay_law_file, &samples, 0)))
+        goto cleanup;
     if ((rc = map_validate(&g, &o, &mp)))
         goto cleanup;
     f = g.csv ? cli_atomic_open("--csv", g.csv, &tmp) : o.plot ? NULL : stdout;
@@ -336,5 +393,6 @@ cleanup:
         rc = rc ? rc : crc;
     }
     cli_release(&cli_cmd_stability_map, bases);
+    free(samples);
     return rc;
 }
