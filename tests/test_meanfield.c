@@ -203,6 +203,127 @@ static void h5_case(void) {
 
 /* A list of cases, each a few lines against its oracle, in the order the header documents them:
  * long as a whole, not split because each case reads alone. */
+
+/* ---------------------------------------------------------------- laws other than the Gaussian
+ *
+ * Oracles written here: the uniform law on [m - h, m + h] has L(i W) = e^{-i W m} sin(W h)/(W h),
+ * so C = cos(W m) s, S = sin(W m) s with s = sin(W h)/(W h); the rotating state solves
+ * W^2 = a (1 - C(W)) (bisected here from a bracket that holds one sign change) and has
+ * r^2 = (1 - a S / W) / W^2. The translating state of any law has speed sqrt(1 - a E[tau]). */
+static double uni_gap(double a, double m, double h, double W) {
+    return W * W - a * (1 - cos(W * m) * sin(W * h) / (W * h));
+}
+
+static void uni_rotation(double a, double m, double h, double lo, double hi, double *W, double *r) {
+    double g0 = uni_gap(a, m, h, lo);
+    for (int it = 0; it < 200; it++) {
+        double x = 0.5 * (lo + hi), g = uni_gap(a, m, h, x);
+        if ((g < 0) == (g0 < 0))
+            lo = x;
+        else
+            hi = x;
+    }
+    *W = 0.5 * (lo + hi);
+    double S = sin(*W * m) * sin(*W * h) / (*W * h);
+    *r = sqrt((1 - a * S / *W) / (*W * *W));
+}
+
+static ds_meanfield *run_law(const ds_delay_dist *d, double a, double dt, double t_end) {
+    ds_meanfield_params p = ds_meanfield_params_default();
+    p.a = a;
+    p.delay = *d;
+    p.dt = dt;
+    p.swirl = 0.01;
+    ds_meanfield *m = NULL;
+    if (ds_meanfield_create(&p, t_end, &m) != DS_OK)
+        return NULL;
+    ds_stop_reason why;
+    if (ds_meanfield_integrate(m, &why) != DS_OK || why != DS_STOP_FINISHED) {
+        ds_meanfield_free(m);
+        return NULL;
+    }
+    return m;
+}
+
+/* The uniform law's rotating state at dt = 0.01 and 0.005 (second order: error ratio ~ 4, as
+ * for the Gaussian, docs/analysis.md; the density's jumps at both ends lie inside cells and are
+ * integrated exactly by the weights), the library's closed form equal to the test's, the
+ * translating state of a gamma law, and an empirical law's samples owned by the mean field. */
+static void other_laws(void) {
+    char name[240];
+    ds_delay_dist u = ds_delay_dist_default();
+    u.kind = DS_DELAY_UNIFORM;
+    u.lo = 1.5;
+    u.hi = 2.5;
+    double W, r, err[2][2] = {{0}};
+    uni_rotation(2, 2, 0.5, 1.5, 2.0, &W, &r); /* the gap is < 0 at 1.5, > 0 at 2 */
+    double fw[4], fr[4];
+    size_t nrot = 0;
+    ds_meanfield_rotating_states(2, &u, 4, fw, fr, &nrot);
+    tu_check(nrot >= 1 && fabs(fw[0] - W) <= 1e-12 && fabs(fr[0] - r) <= 1e-12,
+             "uniform: the library's rotating state equals the test's bisection",
+             "%zu states, W %.17g vs %.17g", nrot, nrot ? fw[0] : NAN, W);
+    int ok = 1;
+    for (int k = 0; k < 2; k++) {
+        ds_meanfield *m = run_law(&u, 2, k ? 0.005 : 0.01, 300);
+        ds_meanfield_summary sm;
+        ok &= m && ds_meanfield_summarize(m, &sm) == DS_OK && sm.state == DS_STATE_ROTATING;
+        if (m) {
+            err[k][0] = fabs(fabs(sm.frequency) - W);
+            err[k][1] = fabs(sm.radius - r);
+        }
+        ds_meanfield_free(m);
+    }
+    double q0 = err[0][0] / err[1][0], q1 = err[0][1] / err[1][1];
+    snprintf(name, sizeof name,
+             "uniform [1.5, 2.5], a = 2: rotating W = %.7f r = %.7f; errors %.2g, %.2g at dt = "
+             "0.01, ratio %.3f, %.3f to dt = 0.005",
+             W, r, err[0][0], err[0][1], q0, q1);
+    tu_check(ok && err[0][0] < 2e-4 && err[0][1] < 4e-4 && q0 > 3.6 && q0 < 4.4 && q1 > 3.6 &&
+                 q1 < 4.4,
+             name, "state or order wrong");
+
+    /* shift 0.5 + Gamma(4, 0.25): E = 1.5; a = 0.3 translates at sqrt(1 - 0.45). The weights
+     * reproduce the mean of a linear history exactly (to the 1e-13 tail), so the discrete
+     * translating state is the closed form. */
+    ds_delay_dist g = ds_delay_dist_default();
+    g.kind = DS_DELAY_GAMMA;
+    g.shape = 4;
+    g.scale = 0.25;
+    g.shift = 0.5;
+    ds_meanfield *m = run_law(&g, 0.3, 0.01, 300);
+    ds_meanfield_summary sm;
+    double want = sqrt(1 - 0.3 * 1.5);
+    ds_status st = m ? ds_meanfield_summarize(m, &sm) : DS_ERR_STATE;
+    tu_check(st == DS_OK && sm.state == DS_STATE_TRANSLATING && fabs(sm.speed - want) < 1e-9 &&
+                 fabs(ds_meanfield_translating_speed(0.3, &g) - want) < 1e-15,
+             "gamma(4, 0.25) + 0.5, a = 0.3: translating at sqrt(1 - a E[tau])",
+             "status %d state %d speed %.17g want %.17g", st, st == DS_OK ? (int)sm.state : -1,
+             st == DS_OK ? sm.speed : NAN, want);
+    ds_meanfield_free(m);
+
+    /* An empirical law: the mean field keeps its own copy of the samples (the caller's array
+     * is overwritten after create; the closed form from the kept parameters is unchanged). */
+    double x[] = {1.2, 1.6, 1.9, 2.0, 2.4, 2.9};
+    ds_delay_dist e = ds_delay_dist_default();
+    e.kind = DS_DELAY_EMPIRICAL;
+    e.samples = x;
+    e.nsamples = 6;
+    ds_meanfield_params p = ds_meanfield_params_default();
+    p.a = 0.3;
+    p.delay = e;
+    double mean = ds_delay_dist_mean(&e);
+    st = ds_meanfield_create(&p, 10, &m);
+    for (int k = 0; k < 6; k++)
+        x[k] = 100;
+    ds_meanfield_params kept;
+    if (st == DS_OK)
+        ds_meanfield_get_params(m, &kept);
+    tu_check(st == DS_OK && kept.delay.samples != x && ds_delay_dist_mean(&kept.delay) == mean,
+             "empirical law: the mean field owns a copy of the samples", "status %d", st);
+    ds_meanfield_free(m);
+}
+
 int main(void) {
     char name[160];
     /* Rotating state, second order. The discrete scheme's rotating orbit differs from the
@@ -333,5 +454,6 @@ int main(void) {
         ds_meanfield_free(NULL);
         tu_check(ok, "bad parameters rejected", "accepted");
     }
+    other_laws();
     return tu_finish();
 }

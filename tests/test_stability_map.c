@@ -19,6 +19,58 @@ static int cancel_after(void *ctx) {
     return calls_left-- <= 0;
 }
 
+/* A gamma law (shift 0.5 + Gamma(4, 0.25), mean 1.5, smallest mean 1) moved to each cell's mu:
+ * the cells equal ds_stability_compute at shift = mu - 1.5, bit for bit with 1 and 2 threads;
+ * a cell below the smallest mean is refused up front naming it and mu. */
+static void other_law(void) {
+    const double a[] = {0.3, 1.0, 2.0}, mu[] = {1.0, 1.5, 2.5, 3.0};
+    const size_t na = 3, nmu = 4, n = na * nmu;
+    ds_stability_map_params p = ds_stability_map_params_default();
+    p.delay.kind = DS_DELAY_GAMMA;
+    p.delay.shape = 4;
+    p.delay.scale = 0.25;
+    p.delay.shift = 0.5;
+    p.na = na;
+    p.nmu = nmu;
+    p.a = a;
+    p.mu = mu;
+    ds_stability_cell c1[12], c2[12];
+    p.threads = 1;
+    ds_status s1 = ds_stability_map_compute(&p, c1, NULL, NULL);
+    p.threads = 2;
+    ds_status s2 = ds_stability_map_compute(&p, c2, NULL, NULL);
+    int same = 1, direct = 1, counts = 0;
+    for (size_t q = 0; q < n; q++) {
+        ds_stability_params sp = ds_stability_params_default();
+        sp.a = a[q % na];
+        sp.delay = p.delay;
+        sp.shift = mu[q / na] - 1.5;
+        ds_stability_result r;
+        ds_status st = ds_stability_compute(&sp, &r);
+        direct &= st == DS_OK && c1[q].status == DS_OK && c1[q].unstable == r.unstable &&
+                  c1[q].max_re == creal(r.root[0]);
+        same &= c2[q].status == c1[q].status && c2[q].unstable == c1[q].unstable &&
+                memcmp(&c2[q].max_re, &c1[q].max_re, sizeof(double)) == 0;
+        counts += c1[q].unstable;
+    }
+    tu_check(
+        s1 == DS_OK && s2 == DS_OK && direct && same && counts > 0,
+        "gamma law moved to each cell's mean: the cells of ds_stability_compute, the same with "
+        "1 and 2 threads",
+        "status %d %d direct %d same %d", s1, s2, direct, same);
+    const double mu_bad[] = {1.5, 0.9};
+    p.mu = mu_bad;
+    p.nmu = 2;
+    size_t cell = 0;
+    ds_param_id field = DS_PARAM_NONE;
+    char msg[300] = "";
+    ds_status sc = ds_stability_map_check(&p, &cell, &field, msg, sizeof msg);
+    tu_check(sc == DS_ERR_INVALID && cell == na && field == DS_PARAM_MU &&
+                 strstr(msg, "negative delays"),
+             "gamma law: a cell at mean 0.9 (delays from -0.1) refused up front, field mu",
+             "check %d cell %zu field %d '%s'", sc, cell, field, msg);
+}
+
 int main(void) {
     const double a[] = {0.5, 1.0, 2.0, 3.0}, mu[] = {0.5, 1.25, 2.0};
     const size_t na = 4, nmu = 3, n = na * nmu;
@@ -103,5 +155,6 @@ int main(void) {
     p.na = 0;
     tu_check(ds_stability_map_compute(&p, c1, NULL, NULL) == DS_ERR_INVALID, "empty grid refused",
              "accepted");
+    other_law();
     return tu_finish();
 }
