@@ -6,6 +6,7 @@
 #include "delay_law.h"
 
 #include "options.h"
+#include "spec.h"
 #include "util.h"
 
 #include <math.h>
@@ -13,140 +14,24 @@
 #include <string.h>
 
 #define LAW(field) offsetof(ds_delay_dist, field)
+#define D(key, field) {key, LAW(field), CLI_KEY_DOUBLE}
 
-typedef struct {
-    const char *key;
-    size_t off; /* of the double in ds_delay_dist */
-} law_key;
-
-typedef struct {
-    const char *name; /* on the command line */
-    ds_delay_kind kind;
-    law_key keys[5];  /* terminated by a NULL key */
-    const char *help; /* how the keys are read */
-} law_row;
-
-static const law_row laws[] = {
-    {"gauss",
-     DS_DELAY_TRUNC_GAUSS,
-     {{"mu", LAW(mu)}, {"sigma", LAW(sigma)}, {NULL, 0}},
-     "the paper's truncated Gaussian (--mu, --sigma, --delay-min, --delay-max)"},
-    {"fixed", DS_DELAY_FIXED, {{"mu", LAW(mu)}, {NULL, 0}}, "tau = mu for every pair"},
-    {"uniform", DS_DELAY_UNIFORM, {{"lo", LAW(lo)}, {"hi", LAW(hi)}, {NULL, 0}}, "on [lo, hi]"},
-    {"gamma",
-     DS_DELAY_GAMMA,
-     {{"shape", LAW(shape)}, {"scale", LAW(scale)}, {"shift", LAW(shift)}, {NULL, 0}},
-     "shift + Gamma(shape, scale)"},
-    {"lognormal",
-     DS_DELAY_LOGNORMAL,
-     {{"m", LAW(m)}, {"s", LAW(s)}, {"shift", LAW(shift)}, {NULL, 0}},
-     "shift + exp(N(m, s^2))"},
-    {"exponential",
-     DS_DELAY_EXPONENTIAL,
-     {{"mean", LAW(mean)}, {"shift", LAW(shift)}, {NULL, 0}},
-     "shift + Exp(mean)"},
+static const cli_spec_row law_rows[] = {
+    {"gauss", DS_DELAY_TRUNC_GAUSS, {D("mu", mu), D("sigma", sigma)}, NULL},
+    {"fixed", DS_DELAY_FIXED, {D("mu", mu)}, NULL},
+    {"uniform", DS_DELAY_UNIFORM, {D("lo", lo), D("hi", hi)}, NULL},
+    {"gamma", DS_DELAY_GAMMA, {D("shape", shape), D("scale", scale), D("shift", shift)}, NULL},
+    {"lognormal", DS_DELAY_LOGNORMAL, {D("m", m), D("s", s), D("shift", shift)}, NULL},
+    {"exponential", DS_DELAY_EXPONENTIAL, {D("mean", mean), D("shift", shift)}, NULL},
     {"mixture",
      DS_DELAY_MIXTURE,
-     {{"w", LAW(w)},
-      {"mu1", LAW(mu1)},
-      {"sigma1", LAW(sigma1)},
-      {"mu2", LAW(mu2)},
-      {"sigma2", LAW(sigma2)}},
-     "w N(mu1, sigma1^2) + (1 - w) N(mu2, sigma2^2), each truncated to [delay-min, delay-max]"},
-    {"empirical", DS_DELAY_EMPIRICAL, {{NULL, 0}}, "file=PATH: measured delays, one per line"},
+     {D("w", w), D("mu1", mu1), D("sigma1", sigma1), D("mu2", mu2), D("sigma2", sigma2)},
+     NULL},
+    {"empirical", DS_DELAY_EMPIRICAL, {{NULL, 0, CLI_KEY_DOUBLE}}, "file="},
 };
-enum { NLAWS = sizeof laws / sizeof laws[0] };
-
-static const law_row *law_named(const char *name, size_t len) {
-    for (size_t q = 0; q < NLAWS; q++)
-        if (strlen(laws[q].name) == len && !strncmp(laws[q].name, name, len))
-            return &laws[q];
-    return NULL;
-}
-
-static const law_row *law_of(ds_delay_kind kind) {
-    for (size_t q = 0; q < NLAWS; q++)
-        if (laws[q].kind == kind)
-            return &laws[q];
-    return NULL;
-}
-
-static size_t nkeys(const law_row *l) {
-    size_t k = 0;
-    while (k < CLI_COUNT(l->keys) && l->keys[k].key)
-        k++;
-    return k;
-}
-
-/* "lo, hi" into buf. */
-static const char *key_list(const law_row *l, char *buf, size_t cap) {
-    buf[0] = '\0';
-    for (size_t k = 0; k < nkeys(l); k++)
-        snprintf(buf + strlen(buf), cap - strlen(buf), "%s%s", k ? ", " : "", l->keys[k].key);
-    if (l->kind == DS_DELAY_EMPIRICAL)
-        snprintf(buf, cap, "file");
-    return buf;
-}
-
-/* One "key=value" of law l into d. */
-static int parse_key(const char *opt, const law_row *l, const char *item, size_t len,
-                     ds_delay_dist *d) {
-    char text[256], keys[96];
-    if (len >= sizeof text)
-        return cli_usage_error(opt, "'%.40s...' is too long", item);
-    memcpy(text, item, len);
-    text[len] = '\0';
-    char *eq = strchr(text, '=');
-    if (!eq)
-        return cli_usage_error(opt, "expected key=value after '%s:', got '%s'", l->name, text);
-    *eq = '\0';
-    for (size_t k = 0; k < nkeys(l); k++)
-        if (!strcmp(text, l->keys[k].key)) {
-            char what[300];
-            snprintf(what, sizeof what, "%s %s", opt, text);
-            double v;
-            if (cli_parse_double(what, eq + 1, 0, &v))
-                return DS_EXIT_USAGE;
-            memcpy((unsigned char *)d + l->keys[k].off, &v, sizeof v);
-            return 0;
-        }
-    return cli_usage_error(opt, "%s has no key '%s' (keys: %s)", l->name, text,
-                           key_list(l, keys, sizeof keys));
-}
-
-int cli_parse_delay_law(const char *opt, const char *spec, ds_delay_dist *d, const char **file) {
-    if (!spec || !*spec)
-        return cli_usage_error(opt, "expected a delay law, got an empty value");
-    size_t nlen = strcspn(spec, ":");
-    const law_row *l = law_named(spec, nlen);
-    if (!l)
-        return cli_usage_error(opt,
-                               "unknown delay law '%.*s' (gauss, fixed, uniform, gamma, lognormal, "
-                               "exponential, mixture, empirical)",
-                               (int)(nlen < 64 ? nlen : 64), spec);
-    const char *rest = spec[nlen] == ':' ? spec + nlen + 1 : NULL;
-    if (l->kind == DS_DELAY_EMPIRICAL) {
-        /* The path is everything after "file=", commas and colons included. */
-        if (!rest || strncmp(rest, "file=", 5) != 0 || !rest[5])
-            return cli_usage_error(opt, "empirical needs file=PATH (a file of measured delays)");
-        d->kind = l->kind;
-        *file = rest + 5;
-        return 0;
-    }
-    if (rest && !*rest)
-        return cli_usage_error(opt, "nothing after '%s:'", l->name);
-    ds_delay_dist t = *d; /* unchanged unless the whole specification is valid */
-    for (const char *item = rest; item;) {
-        size_t len = strcspn(item, ",");
-        if (parse_key(opt, l, item, len, &t))
-            return DS_EXIT_USAGE;
-        item = item[len] == ',' ? item + len + 1 : NULL;
-    }
-    t.kind = l->kind;
-    *d = t;
-    *file = NULL;
-    return 0;
-}
+_Static_assert(sizeof(ds_delay_kind) == sizeof(int), "the kind is read as an int");
+const cli_spec_table cli_delay_law_spec = {"delay law", law_rows, CLI_COUNT(law_rows),
+                                           sizeof(ds_delay_dist), offsetof(ds_delay_dist, kind)};
 
 /* Ascending, for the empirical law's contract. */
 static int cmp_double(const void *a, const void *b) {
@@ -188,26 +73,15 @@ int cli_delay_law_load(const char *opt, ds_delay_dist *d, const char *file, doub
 }
 
 void cli_delay_law_describe(const ds_delay_dist *d, char *buf, size_t cap) {
-    const law_row *l = law_of(d->kind);
-    if (!l || d->kind == DS_DELAY_MATRIX) {
-        snprintf(buf, cap, "%s", ds_delay_kind_name(d->kind));
+    if (d->kind == DS_DELAY_MATRIX) {
+        snprintf(buf, cap, "matrix");
         return;
     }
-    snprintf(buf, cap, "%s", l->name);
     if (d->kind == DS_DELAY_EMPIRICAL) {
-        snprintf(buf + strlen(buf), cap - strlen(buf), " (%zu samples)", d->nsamples);
+        snprintf(buf, cap, "empirical (%zu samples)", d->nsamples);
         return;
     }
-    for (size_t k = 0; k < nkeys(l); k++) {
-        double v;
-        memcpy(&v, (const unsigned char *)d + l->keys[k].off, sizeof v);
-        char num[32];
-        snprintf(num, sizeof num, "%.15g", v); /* the shortest of %.15g, %.17g that reads back */
-        if (strtod(num, NULL) != v)
-            snprintf(num, sizeof num, "%.17g", v);
-        snprintf(buf + strlen(buf), cap - strlen(buf), "%c%s=%s", k ? ',' : ':', l->keys[k].key,
-                 num);
-    }
+    cli_spec_describe(&cli_delay_law_spec, d, buf, cap);
 }
 
 int cli_delay_law_moments(ds_delay_dist *d, int mu_given, double mean, int sigma_given,

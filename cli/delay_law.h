@@ -23,10 +23,9 @@
 
 #include <stddef.h>
 
-/* Parses spec into *d (kind and the keys given; nothing changes on error) and, for an empirical
- * law, points *file at the path inside spec (else NULL). 0, or DS_EXIT_USAGE after one line
- * naming opt ("--delay-law: gamma has no key 'mean' (keys: shape, scale, shift)"). */
-int cli_parse_delay_law(const char *opt, const char *spec, ds_delay_dist *d, const char **file);
+/* The table of the laws (spec.h): the `.spec` of the --delay-law option, whose target is a
+ * ds_delay_dist (kind and the keys given; the others keep their values). */
+extern const struct cli_spec_table cli_delay_law_spec;
 
 /* For an empirical law: reads file (one delay per line; ds_csv_read's rules), sorts it, checks
  * the law and, unless quiet, prints its statistics back on stderr ("FILE: 200 delays, mean ...,

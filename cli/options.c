@@ -12,7 +12,7 @@
  * help generator all work on the private `entry` list and share its helpers (AT, in_list); the
  * tables themselves are in options_tables.c.
  */
-#include "delay_law.h"
+#include "spec.h"
 #include "options.h"
 #include "runio.h"
 #include "util.h"
@@ -297,9 +297,9 @@ int cli_parse_value(const cli_option *o, const char *text, void *base) {
     case CLI_STRING:
         *AT(base, o->off, const char *) = text;
         break;
-    case CLI_DELAY_LAW:
-        e = cli_parse_delay_law(opt, text, AT(base, o->off, ds_delay_dist),
-                                AT(base, o->off2, const char *));
+    case CLI_SPEC:
+        e = cli_spec_parse(opt, o->spec, text, AT(base, o->off, void),
+                           AT(base, o->off2, const char *));
         break;
     case CLI_STRINGS:
         e = append_string(o, text, base);
@@ -313,7 +313,7 @@ int cli_parse_value(const cli_option *o, const char *text, void *base) {
 /* ---------------------------------------------------------------- files */
 
 static const char *path_of(const entry *e) {
-    if (e->o->kind == CLI_DELAY_LAW) {
+    if (e->o->kind == CLI_SPEC) {
         const char *p = *AT(e->base, e->o->off2, const char *);
         return p && *p ? p : NULL;
     }

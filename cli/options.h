@@ -87,8 +87,8 @@ typedef enum {
     CLI_PAIR,     /* "T1:T2": double at off, double at off2, T1 <= T2, range on both */
     CLI_GEOMETRY, /* "WxH": int at off, int at off2, range on both */
     CLI_INPUT,    /* const char *: a file that is read */
-    CLI_DELAY_LAW, /* "NAME[:key=value,...]" (delay_law.h) into the ds_delay_dist at off; an
-                      empirical law's file (an input, collision-checked) at off2 */
+    CLI_SPEC,     /* "NAME[:key=value,...]" read by the table at .spec (spec.h) into the struct
+                     at off; a file form's path (an input, collision-checked) at off2 */
     CLI_OUTPUT    /* const char *: a file that is written (writable, no collision, .ext) */
 } cli_kind;
 
@@ -159,6 +159,7 @@ typedef struct cli_option {
     const char *ext;            /* CLI_OUTPUT/CLI_INPUT: accepted extensions ".png .svg .pdf" */
     const char *may_rewrite;    /* CLI_INPUT: long name of an output that may be the same file
                                    (read completely first, then replaced atomically) */
+    const struct cli_spec_table *spec; /* CLI_SPEC: its names and keys */
 } cli_option;
 
 #define CLI_GIVEN(type, field) (offsetof(type, field) + 1)
@@ -196,6 +197,7 @@ typedef struct {
     double t_end;          /* --t-end; default 300 */
     const char *delays_path, *initial_path; /* --delays, --initial */
     const char *delay_law_file;             /* --delay-law empirical:file=PATH */
+    const char *graph_file;                 /* --graph file:PATH */
     const char *output, *final_path, *plot; /* --output, --final, --plot */
     size_t every;                           /* --every; default 10 */
     int json, quiet;

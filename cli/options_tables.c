@@ -5,6 +5,8 @@
  * tables is options.c.
  */
 #include "commands.h"
+#include "delay_law.h"
+#include "graph_spec.h"
 #include "options.h"
 #include "util.h"
 
@@ -23,6 +25,9 @@ void cli_run_opts_default(cli_run_opts *r) {
 
 static const char *const history_names[] = {"constant", "linear", NULL};
 static const int history_values[] = {DS_HISTORY_CONSTANT, DS_HISTORY_LINEAR};
+
+static const char *const normalize_names[] = {"n", "degree", NULL};
+static const int normalize_values[] = {DS_NORMALIZE_N, DS_NORMALIZE_DEGREE};
 
 static const cli_option model_opts[] = {
     {.name = "agents",
@@ -68,7 +73,8 @@ static const cli_option model_opts[] = {
      .metavar = "T",
      .help = "upper bound"},
     {.name = "delay-law",
-     .kind = CLI_DELAY_LAW,
+     .kind = CLI_SPEC,
+     .spec = &cli_delay_law_spec,
      .off = RUN(p.delay),
      .off2 = RUN(delay_law_file),
      .given = CLI_GIVEN(cli_run_opts, delay_law_given),
@@ -82,6 +88,27 @@ static const cli_option model_opts[] = {
      .kind = CLI_FLAG,
      .off = RUN(p.asymmetric_draws),
      .help = "draw tau_ij and tau_ji independently (default: one per pair)"},
+    {.name = "graph",
+     .kind = CLI_SPEC,
+     .spec = &cli_graph_spec,
+     .off = RUN(p),
+     .off2 = RUN(graph_file),
+     .metavar = "SPEC",
+     .def = "all",
+     .help = "who hears whom: all, er:p=P, ws:k=K,beta=B (Watts-Strogatz),\n"
+             "regular:k=K, file:PATH (N x N adjacency, 0/1 or weighted)"},
+    {.name = "graph-seed",
+     .kind = CLI_U64,
+     .off = RUN(p.graph_seed),
+     .metavar = "K",
+     .help = "the random graph's own seed"},
+    {.name = "normalize",
+     .kind = CLI_CHOICE,
+     .off = RUN(p.normalize),
+     .metavar = "HOW",
+     .choices = normalize_names,
+     .choice_values = normalize_values,
+     .help = "coupling a/N (n, the paper) or a/k_i (degree: each agent's in-degree)"},
     {.name = "delays",
      .kind = CLI_INPUT,
      .off = RUN(delays_path),
@@ -296,6 +323,8 @@ const char *cli_param_option(ds_param_id id) {
         [DS_PARAM_BETA] = "--beta",
         [DS_PARAM_REPULSION] = "--repulsion",
         [DS_PARAM_REPULSION_LENGTH] = "--repulsion-length",
+        [DS_PARAM_GRAPH] = "--graph",
+        [DS_PARAM_NORMALIZE] = "--normalize",
     };
     return (unsigned)id < DS_PARAM_COUNT ? names[id] : NULL;
 }

@@ -3,6 +3,7 @@
  */
 #include "runio.h"
 #include "delay_law.h"
+#include "graph_spec.h"
 #include "internal.h"
 #include "util.h"
 
@@ -32,7 +33,8 @@ void run_options_default(run_options *o) {
 typedef struct {
     const run_options *o;
     ds_params p; /* resolved: inputs loaded, or the checkpoint's */
-    double *delays, *initial, *samples; /* --delays, --initial, --delay-law empirical's file */
+    double *delays, *graph, *initial; /* --delays, --graph file:PATH, --initial */
+    double *samples;                  /* --delay-law empirical's file */
     ds_swarm *s;
     ds_h5md *h5;
     ds_status h5_status;
@@ -54,6 +56,7 @@ static void run_free(run_ctx *c) {
     free(c->delays);
     free(c->initial);
     free(c->samples);
+    free(c->graph);
 }
 
 static int on_step(void *vctx, const ds_swarm *s) {
@@ -77,9 +80,9 @@ static int on_step(void *vctx, const ds_swarm *s) {
     return cli_interrupted();
 }
 
-/* Loads and checks the delay matrix and initial state files into p. */
+/* Loads and checks the delay matrix, the adjacency and initial state files into p. */
 static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double **delays,
-                       double **initial) {
+                       double **graph, double **initial) {
     char msg[512];
     size_t rows, cols;
     if (o->delays_path) {
@@ -113,6 +116,9 @@ static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double 
         p->delay.kind = DS_DELAY_MATRIX;
         p->delay_matrix = *delays;
     }
+    int rc = cli_graph_load(p, o->graph_file, n_given || o->delays_path, graph);
+    if (rc)
+        return rc;
     if (o->initial_path) {
         double *raw = NULL;
         ds_status st = ds_csv_read(o->initial_path, 0, &raw, &rows, &cols, msg, sizeof msg);
@@ -123,7 +129,7 @@ static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double 
             return cli_usage_error("--initial", "%s: %zu columns; expected x,y or x,y,vx,vy",
                                    o->initial_path, cols);
         }
-        if ((n_given || o->delays_path) && rows != p->n) {
+        if ((n_given || o->delays_path || *graph) && rows != p->n) {
             free(raw);
             return cli_usage_error("--initial", "%s: %zu agents, but the run has %zu",
                                    o->initial_path, rows, p->n);
@@ -154,10 +160,8 @@ static void write_json_parameters(cli_json *j, const ds_swarm *s, double t_end) 
         const void *at = (const unsigned char *)p + f->off;
         if (!ds__param_applies(f, p))
             continue;
-        if (f->type == DS__PT_DELAY_KIND)
-            cli_json_str(j, key, ds_delay_kind_name(*(const ds_delay_kind *)at));
-        else if (f->type == DS__PT_HISTORY)
-            cli_json_str(j, key, ds_history_kind_name(*(const ds_history_kind *)at));
+        if (ds__param_text(f, p))
+            cli_json_str(j, key, ds__param_text(f, p));
         else if (f->type == DS__PT_F64)
             cli_json_num(j, key, *(const double *)at);
         else if (f->type == DS__PT_U64)
@@ -231,7 +235,7 @@ static int create_run(run_ctx *c) {
     c->p = r->p;
     if (r->delays_path && r->delay_law_given)
         return cli_usage_error("--delay-law", "a law and a --delays matrix exclude each other");
-    int rc = load_inputs(r, &c->p, r->n_given, &c->delays, &c->initial);
+    int rc = load_inputs(r, &c->p, r->n_given, &c->delays, &c->graph, &c->initial);
     if (!rc)
         rc = cli_delay_law_load("--delay-law", &c->p.delay, r->delay_law_file, &c->samples,
                                 r->quiet || r->json);

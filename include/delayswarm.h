@@ -239,6 +239,24 @@ typedef struct {
     int threads;       /* OpenMP threads inside one run, 0..DS_MAX_THREADS; default 1;
                           0 = OpenMP's default */
     size_t max_memory; /* bytes the run may use; default 0 = the machine's physical memory */
+    /* Time-varying delays (docs/model.md, "Time-varying delays"); both off by default, then the
+     * run is the static one bit for bit. Only with delays drawn from a law (not DS_DELAY_MATRIX),
+     * the all-to-all graph and repulsion_delayed = 0; the two cannot be combined. */
+    double switch_rate;      /* lambda >= 0, finite, lambda dt <= 1: every link (unordered pair;
+                                ordered pair with asymmetric_draws) redraws its delay from the law
+                                at the events of its own Poisson process of rate lambda per time
+                                unit. Events are a pure function of (delay_seed, link, time): in
+                                the window [w, w + 1) / lambda the link has Poisson(1) events at
+                                uniform times, each with its own uniform for the new delay (the
+                                law's quantile, as ds_delay_dist_sample_pair). An event at time T
+                                is in effect from the first step index k with k dt >= T: the step
+                                from t_k to t_{k+1} uses, in both Heun stages, the delays in
+                                effect at t_k. The delay at t = 0 is the static draw. Default 0 */
+    double modulation_eps;   /* eps, |eps| < 1: tau_ij(t) = tau_ij (1 + eps sin(omega t +
+                                phi_ij)), tau_ij the static draw, phi_ij uniform in [0, 2 pi) per
+                                link from the delay seed; every delayed sum at t_k uses the
+                                delays at t_k exactly (second order kept). Default 0 (off) */
+    double modulation_omega; /* omega, finite when eps != 0; default 0 */
 } ds_params;
 
 /* Largest ds_params.threads (a checkpoint or caller asking for more is refused: each OpenMP
@@ -277,12 +295,15 @@ typedef enum {
     DS_PARAM_GRAPH,        /* graph, graph_p, graph_k, graph_beta, graph_matrix (and
                               allow_asymmetric for it); the message names the key ("p: ...") */
     DS_PARAM_NORMALIZE,    /* normalize */
+    DS_PARAM_SWITCH_RATE,  /* switch_rate */
+    DS_PARAM_MODULATION,   /* modulation_eps, modulation_omega */
     DS_PARAM_COUNT
 } ds_param_id;
 
 /* "n", "a", "dt", "box", "threads", "delay", "mu", "sigma", "delay-min", "delay-max", "delays",
  * "initial", "history", "window", "t-end", "delay-law", "asymmetric-draws", "alpha", "beta",
- * "repulsion", "repulsion-length", "graph", "normalize" ("parameters" for DS_PARAM_NONE or an
+ * "repulsion", "repulsion-length", "graph", "normalize", "switch-rate", "modulation"
+ * ("parameters" for DS_PARAM_NONE or an
  * unknown id). */
 DS_API const char *ds_param_name(ds_param_id id);
 
@@ -387,7 +408,9 @@ typedef struct {
 DS_API ds_status ds_swarm_create(const ds_params *p, ds_swarm **out);
 DS_API void ds_swarm_free(ds_swarm *s);
 
-/* One Heun step. DS_ERR_STATE after divergence. */
+/* One Heun step. DS_ERR_STATE after divergence. With switching delays (switch_rate > 0) a time
+ * block whose switches need more buffer than the run holds allocates it, and DS_ERR_NOMEM
+ * reports a failure with nothing changed (the step may be retried). */
 DS_API ds_status ds_swarm_step(ds_swarm *s);
 
 /* Called by ds_swarm_integrate after every step that left the state finite (not after the step
@@ -409,12 +432,16 @@ DS_API ds_status ds_swarm_integrate(ds_swarm *s, double t_end, ds_step_fn on_ste
 DS_API size_t ds_swarm_n(const ds_swarm *s);
 DS_API double ds_swarm_time(const ds_swarm *s);
 DS_API uint64_t ds_swarm_step_count(const ds_swarm *s);
-DS_API const ds_params *ds_swarm_params(const ds_swarm *s); /* resolved; pointers inside NULL */
+/* The resolved parameters. Their arrays point at the swarm's own copies (the delay matrix, the
+ * adjacency, an empirical law's samples; valid while s lives), so they pass ds_params_check and
+ * can create a like swarm; initial, history_fn and history_ctx are NULL. */
+DS_API const ds_params *ds_swarm_params(const ds_swarm *s);
 DS_API ds_stop_reason ds_swarm_stop_reason(const ds_swarm *s);
 /* Positions / velocities now, n*2 doubles (x, y) each. */
 DS_API void ds_swarm_positions(const ds_swarm *s, double *out);
 DS_API void ds_swarm_velocities(const ds_swarm *s, double *out);
-/* The delay tau_ij (0 for i == j). */
+/* The delay tau_ij (0 for i == j); with time-varying delays the static draw, tau_ij at t = 0 of
+ * a switching run and the centre of a modulated one. */
 DS_API double ds_swarm_delay(const ds_swarm *s, size_t i, size_t j);
 /* Sample mean of tau_ij over the pairs i != j; with a communication graph, over the present
  * links (each direction i <- j with A_ij > 0 once; NaN for a graph without links). */

@@ -229,6 +229,37 @@ assert p["delay_law"] == "uniform:lo=1,hi=3", p["delay_law"]' "$tmp/j" &&
   h5dump -a /parameters/shape "$tmp/g.h5" 2>/dev/null | grep -q '(0): 3$' &&
   ok "gamma law: kind and shape in the H5MD parameters" || bad "gamma h5" "$(cat "$tmp/err")"
 
+# Communication graphs: the spec's refusals, the adjacency file, the resolved graph recorded, and
+# a checkpoint of a graph run (the adjacency and the graph's parameters are stored) continued to
+# the uninterrupted run's bits.
+expect_usage "unknown graph" "unknown graph 'tree'" --graph tree
+expect_usage "graph key of another kind" "er has no key 'k'" --graph er:k=3
+expect_usage "ER p > 1" "--graph: p" --graph er:p=2
+expect_usage "WS odd k" "--graph: k" -N 10 --graph ws:k=3
+expect_usage "k not whole" "--graph k" --graph regular:k=2.5
+expect_usage "file without path" "file:PATH" --graph file:
+printf '0,1,0\n1,0,1\n0,1,0\n' >"$tmp/g3.csv"
+printf '0,1,0\n0,0,1\n1,0,0\n' >"$tmp/g3asym.csv"
+expect_usage "adjacency of another size" "3 x 3 adjacency for 4 agents" -N 4 --graph "file:$tmp/g3.csv"
+expect_usage "asymmetric adjacency" "--graph" --graph "file:$tmp/g3asym.csv"
+expect_usage "bad normalize" --normalize --normalize k
+"$CLI" simulate --graph "file:$tmp/g3asym.csv" --allow-asymmetric --t-end 1 -q --json >"$tmp/j" 2>"$tmp/err" &&
+  grep -q '"graph":"matrix"' "$tmp/j" && grep -q '"N":3' "$tmp/j" &&
+  ok "asymmetric adjacency with --allow-asymmetric; N from the file" || bad "asym graph" "$(cat "$tmp/err")"
+"$CLI" simulate -N 30 --graph ws:k=4,beta=0.2 --graph-seed 7 --normalize degree --t-end 2 --json -q \
+  >"$tmp/j" 2>"$tmp/err" && grep -q '"graph":"ws"' "$tmp/j" && grep -q '"graph_k":4' "$tmp/j" &&
+  grep -q '"graph_seed":7' "$tmp/j" && grep -q '"normalize":"degree"' "$tmp/j" &&
+  ok "Watts-Strogatz graph, its seed and the normalisation in the JSON" || bad "ws json" "$(cat "$tmp/err")"
+for g in "er:p=0.3" "file:$tmp/g3.csv"; do
+  n=20
+  [ "${g%%:*}" = file ] && n=3
+  "$CLI" simulate -N $n --sigma 0.2 --graph "$g" --t-end 3 --checkpoint "$tmp/gc.ckpt" -q &&
+    "$CLI" simulate --restart "$tmp/gc.ckpt" --t-end 6 --final "$tmp/gc1.csv" -q &&
+    "$CLI" simulate -N $n --sigma 0.2 --graph "$g" --t-end 6 --final "$tmp/gc2.csv" -q &&
+    cmp -s "$tmp/gc1.csv" "$tmp/gc2.csv" && ok "graph ${g%%:*}: checkpoint and restart equal one run" ||
+    bad "graph restart ${g%%:*}" "differs"
+done
+
 "$CLI" --help >/dev/null && "$CLI" simulate --help | grep -q -- --delay-seed && "$CLI" --version | grep -q delayswarm &&
   ok "--help, simulate --help, --version" || bad "help" "failed"
 "$CLI" frobnicate >/dev/null 2>&1

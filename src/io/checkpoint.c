@@ -95,6 +95,12 @@ static const field fields[] = {
     FP("repulsion", repulsion, T_F64, 0),
     FP("repulsion_length", repulsion_length, T_F64, 0),
     FP("repulsion_delayed", repulsion_delayed, T_INT, 1),
+    FP("graph", graph, T_INT, DS_GRAPH_KIND_COUNT - 1),
+    FP("graph_p", graph_p, T_F64, 0),
+    FP("graph_k", graph_k, T_SIZE, UINT32_MAX),
+    FP("graph_beta", graph_beta, T_F64, 0),
+    FP("graph_seed", graph_seed, T_U64, UINT64_MAX),
+    FP("normalize", normalize, T_INT, DS_NORMALIZE_DEGREE),
     FP("dt", dt, T_F64, 0),
     FP("seed", seed, T_U64, UINT64_MAX),
     FP("delay_seed", delay_seed, T_U64, UINT64_MAX),
@@ -118,15 +124,16 @@ static const field fields[] = {
 };
 enum { NFIELDS = sizeof fields / sizeof fields[0] };
 
-/* The arrays after the scalars, by length: n * n (only for an explicit matrix), the samples of
- * an empirical law, n * 2, n * 4L. */
-enum { LEN_NN, LEN_SAMPLES, LEN_N2, LEN_RING };
-enum { NINPUTS = 2 }; /* the first arrays are inputs of the run, read before it is recreated */
+/* The arrays after the scalars, by length: n * n (only for an explicit delay matrix, and for an
+ * adjacency matrix), the samples of an empirical law, n * 2, n * 4L. */
+enum { LEN_NN, LEN_GRAPH, LEN_SAMPLES, LEN_N2, LEN_RING };
+enum { NINPUTS = 3 }; /* the first arrays are inputs of the run, read before it is recreated */
 static const struct {
     const char *name;
     size_t off; /* of the double * in struct ds_swarm */
     int len;
 } arrays[] = {{"delay_matrix", offsetof(struct ds_swarm, delay_matrix), LEN_NN},
+              {"graph_matrix", offsetof(struct ds_swarm, graph_matrix), LEN_GRAPH},
               {"delay_samples", offsetof(struct ds_swarm, delay_samples), LEN_SAMPLES},
               {"r", offsetof(struct ds_swarm, r), LEN_N2},
               {"v", offsetof(struct ds_swarm, v), LEN_N2},
@@ -148,6 +155,9 @@ static uint64_t array_len(int a, const ds_params *p, uint64_t L, int *overflow) 
     switch (arrays[a].len) {
     case LEN_NN:
         r = p->delay.kind == DS_DELAY_MATRIX ? n * n : 0; /* n <= 2^32 - 1: no wrap */
+        break;
+    case LEN_GRAPH:
+        r = p->graph == DS_GRAPH_MATRIX ? n * n : 0;
         break;
     case LEN_SAMPLES:
         r = p->delay.kind == DS_DELAY_EMPIRICAL ? p->delay.nsamples : 0; /* <= 1e9 */
@@ -358,7 +368,7 @@ static ds_status read_header(FILE *f, ds_params *p, struct ds_swarm *tmp, char *
 static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size_t max_memory,
                          ds_swarm **out, char *msg, size_t len) {
     ds_status rc;
-    double *inputs[NINPUTS] = {NULL, NULL}; /* the matrix, the empirical samples */
+    double *inputs[NINPUTS] = {NULL, NULL, NULL}; /* the matrices, the empirical samples */
     ds_swarm *s = NULL;
     stream st = {.f = f, .hash = 0, .ok = 1};
     const ds_history_kind hk = p->history;
@@ -373,15 +383,17 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
             continue;
         if (cnt > ds_memory_limit(max_memory) / sizeof(double))
             return ds__say(msg, len, DS_ERR_TOO_BIG, "the %s alone exceeds the memory limit",
-                           a == 0 ? "delay matrix" : "delay law's samples");
+                           arrays[a].name);
         if (!(inputs[a] = malloc((size_t)cnt * sizeof(double)))) {
-            free(inputs[0]);
+            for (int b = 0; b < a; b++)
+                free(inputs[b]);
             return ds__say(msg, len, DS_ERR_NOMEM, "out of memory");
         }
         get(&st, inputs[a], (size_t)cnt * sizeof(double));
     }
     p->delay_matrix = inputs[0];
-    p->delay.samples = inputs[1];
+    p->graph_matrix = inputs[1];
+    p->delay.samples = inputs[2];
     ds_param_id bad;
     char why[300];
     if (!st.ok) {
@@ -432,8 +444,8 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
     rc = DS_OK;
 cleanup:
     ds_swarm_free(s);
-    free(inputs[0]);
-    free(inputs[1]);
+    for (int a = 0; a < NINPUTS; a++)
+        free(inputs[a]);
     return rc;
 }
 

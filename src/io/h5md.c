@@ -296,11 +296,8 @@ static void put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_
     case DS__PT_INT:
         ds__h5_put_int(g, f->name, *(const int *)at, st);
         break;
-    case DS__PT_DELAY_KIND:
-        ds__h5_put_string(g, f->name, ds_delay_kind_name(*(const ds_delay_kind *)at), st);
-        break;
-    case DS__PT_HISTORY:
-        ds__h5_put_string(g, f->name, ds_history_kind_name(*(const ds_history_kind *)at), st);
+    default: /* the enums, by name */
+        ds__h5_put_string(g, f->name, ds__param_text(f, p), st);
         break;
     }
 }

@@ -15,8 +15,10 @@
 
 /* ---------------------------------------------------------------- counter-based RNG */
 
-/* Stream tags: different uses of one seed never share Philox keys. */
+/* Stream tags: different uses of one seed never share Philox keys. SWITCH: the delay switching
+ * events and their new delays, MODULATION: the modulation phases (switching.c, modulation.c). */
 enum { DS__TAG_INITIAL = 0x49430001u, DS__TAG_DELAY = 0x444c0001u, DS__TAG_NOISE = 0x4e5a0001u };
+enum { DS__TAG_SWITCH = 0x53570001u, DS__TAG_MODULATION = 0x4d440001u };
 
 /* Four 32-bit words of Philox4x32-10 for counter (c0, c1, c2, c3) under (seed, tag). */
 void ds__philox(uint64_t seed, uint32_t tag, const uint32_t ctr[4], uint32_t out[4]);
@@ -45,7 +47,9 @@ typedef enum {
     DS__PT_SIZE,
     DS__PT_INT,
     DS__PT_DELAY_KIND, /* ds_delay_kind_name */
-    DS__PT_HISTORY     /* ds_history_kind_name */
+    DS__PT_HISTORY,    /* ds_history_kind_name */
+    DS__PT_GRAPH,      /* ds_graph_kind_name */
+    DS__PT_NORMALIZE   /* ds_normalize_name */
 } ds__ptype;
 
 typedef struct {
@@ -61,6 +65,8 @@ extern const ds__param_field ds__param_fields[];
 extern const size_t ds__nparam_fields;
 /* Whether row f belongs to the run of p (its law's parameters only). */
 int ds__param_applies(const ds__param_field *f, const ds_params *p);
+/* An enum row's value as its name (ds_delay_kind_name, ...); NULL for a numeric row. */
+const char *ds__param_text(const ds__param_field *f, const ds_params *p);
 /* A numeric row's value as a double (u64 seeds above 2^53 lose bits: use the type). */
 double ds__param_number(const ds__param_field *f, const ds_params *p);
 

@@ -44,6 +44,12 @@ const ds__param_field ds__param_fields[] = {
     ROW("repulsion", NULL, DS__PT_F64, repulsion, 0),
     ROW("repulsion_length", NULL, DS__PT_F64, repulsion_length, 0),
     ROW("repulsion_delayed", NULL, DS__PT_INT, repulsion_delayed, 0),
+    ROW("graph", NULL, DS__PT_GRAPH, graph, 0),
+    ROW("graph_p", NULL, DS__PT_F64, graph_p, 0),
+    ROW("graph_k", NULL, DS__PT_SIZE, graph_k, 0),
+    ROW("graph_beta", NULL, DS__PT_F64, graph_beta, 0),
+    ROW("graph_seed", NULL, DS__PT_U64, graph_seed, 0),
+    ROW("normalize", NULL, DS__PT_NORMALIZE, normalize, 0),
     ROW("dt", NULL, DS__PT_F64, dt, 0),
     ROW("seed", NULL, DS__PT_U64, seed, 0),
     ROW("delay_seed", NULL, DS__PT_U64, delay_seed, 0),
@@ -85,4 +91,20 @@ const char *ds_history_kind_name(ds_history_kind kind) {
         return "callback";
     }
     return "unknown";
+}
+
+const char *ds__param_text(const ds__param_field *f, const ds_params *p) {
+    const void *at = (const unsigned char *)p + f->off;
+    switch (f->type) {
+    case DS__PT_DELAY_KIND:
+        return ds_delay_kind_name(*(const ds_delay_kind *)at);
+    case DS__PT_HISTORY:
+        return ds_history_kind_name(*(const ds_history_kind *)at);
+    case DS__PT_GRAPH:
+        return ds_graph_kind_name(*(const ds_graph_kind *)at);
+    case DS__PT_NORMALIZE:
+        return ds_normalize_name(*(const ds_normalize *)at);
+    default:
+        return NULL;
+    }
 }
