@@ -14,9 +14,6 @@
 
 #include "internal.h"
 
-/* The graphs' Philox stream, distinct from the tags of internal.h ('G' 'R'). */
-enum { DS__TAG_GRAPH = 0x47520001u };
-
 typedef struct {
     size_t n;
     size_t *start; /* n + 1 */

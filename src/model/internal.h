@@ -17,7 +17,12 @@
 
 /* Stream tags: different uses of one seed never share Philox keys. SWITCH: the delay switching
  * events and their new delays, MODULATION: the modulation phases (switching.c, modulation.c). */
-enum { DS__TAG_INITIAL = 0x49430001u, DS__TAG_DELAY = 0x444c0001u, DS__TAG_NOISE = 0x4e5a0001u };
+enum {
+    DS__TAG_INITIAL = 0x49430001u,
+    DS__TAG_DELAY = 0x444c0001u,
+    DS__TAG_NOISE = 0x4e5a0001u,
+    DS__TAG_GRAPH = 0x47520001u /* the random communication graphs (graph.c) */
+};
 enum { DS__TAG_SWITCH = 0x53570001u, DS__TAG_MODULATION = 0x4d440001u };
 
 /* Four 32-bit words of Philox4x32-10 for counter (c0, c1, c2, c3) under (seed, tag). */
