@@ -11,6 +11,7 @@
  * and stderr go to /dev/null before it.
  */
 #include "commands.h"
+#include "delay_law.h"
 #include "options.h"
 #include "paths.h"
 #include "runio.h"
@@ -19,6 +20,7 @@
 
 #include <fcntl.h>
 #include <inttypes.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,7 +31,13 @@ typedef struct {
     cli_run_opts r;             /* --delay-min .. --box, --dt, --t-end, --window .., -q */
     double *N, *a, *mu, *sigma; /* the axes (owned), borrowed by spec */
     size_t nN, na, nmu, nsigma;
-    ds_sweep_spec spec; /* -R and --initial-mode go here directly */
+    ds_sweep_spec spec;     /* -R and --initial-mode go here directly */
+    const char **axis_args; /* --axis NAME=VALUES, each occurrence */
+    size_t naxis_args;
+    ds_sweep_axis axes[64]; /* parsed from axis_args; values owned */
+    char axis_names[64][64];
+    size_t naxes;
+    double *samples; /* an empirical law's delays (owned) */
     const char *output, *csv, *points_csv, *plot_dir, *continuation, *shard;
     int threads, resume, force;
     uint64_t shard_k, shard_K;
@@ -40,6 +48,10 @@ typedef struct {
 #define SW(field) offsetof(sweep_opts, field)
 
 static const char *const initial_modes[] = {"fixed", "per-run", NULL}; /* per_run_initial 0, 1 */
+
+/* --axis's help, with the accepted names from the library's parameter table (fill_axis_help;
+ * the text before it is what a help printed without it shows). */
+static char axis_help[1024] = "an extra axis over a model parameter (repeatable)";
 
 /* The four axes: lists of the model group's options (the same names, letters and ranges), listed
  * in the model section instead of the group's scalars (sweep_uses takes the rest of the group).
@@ -79,6 +91,12 @@ static const cli_option axis_opts[] = {
      .metavar = "LIST",
      .def = "0:0.5:100",
      .help = "tau_1, its scale"},
+    {.name = "axis",
+     .kind = CLI_STRINGS,
+     .off = SW(axis_args),
+     .off2 = SW(naxis_args),
+     .metavar = "NAME=LIST",
+     .help = axis_help},
     {.name = "realizations",
      .letter = 'R',
      .kind = CLI_U64,
@@ -156,8 +174,15 @@ static const cli_option run_opts[] = {
 };
 static const cli_group run_group = {"running", run_opts, CLI_COUNT(run_opts)};
 
+/* The model group's options that are not axes; not --delays, --allow-asymmetric, --initial (a
+ * matrix or an initial state belongs to one N). The graph options are named ahead of their
+ * arrival in the group (a name the group does not have is ignored). */
+#define MODEL_OPTS                                                                                 \
+    "delay-min,delay-max,delay-law,asymmetric-draws,box,history,alpha,beta,repulsion,"             \
+    "repulsion-length,repulsion-delayed,graph,graph-seed,normalize,seed,delay-seed"
+
 static const cli_use sweep_uses[] = {
-    {&axis_group, NULL},           {&cli_group_model, "delay-min,delay-max,box,seed,delay-seed"},
+    {&axis_group, NULL},           {&cli_group_model, MODEL_OPTS},
     {&cli_group_integrator, NULL}, {&cli_group_parallel, "max-memory"},
     {&cli_group_window, NULL},     {&file_group, NULL},
     {&cli_group_output, "quiet"},  {&run_group, NULL},
@@ -172,7 +197,11 @@ const cli_command cli_cmd_sweep = {
         "and records per run <dr>, the state, COM speed, polarization, seeds and wall time.\n"
         "Values are a list x,y,... or a range A:B:n (n evenly spaced values, both ends).\n"
         "Defaults are the paper's Monte Carlo experiment (Fig. 2): 100 sigma in [0, 0.5] x\n"
-        "100 realisations, N = 50, a = 2, mu = 2, one fixed initial condition.",
+        "100 realisations, N = 50, a = 2, mu = 2, one fixed initial condition.\n"
+        "With a --delay-law other than gauss, --mu and --sigma are the law's mean and\n"
+        "standard deviation (not given: the law's own). --axis NAME=LIST adds an axis over\n"
+        "any numeric model parameter (outermost, in the order given), e.g.\n"
+        "--axis repulsion=0,0.1,0.5 --axis alpha=0.5:2:4.",
     .epilog = "With MPI: mpirun -n K delayswarm sweep ... (rank 0 distributes runs and writes).\n"
               "Results do not depend on threads, ranks or shards (except the wall times).\n\n"
               "exit codes: 0 success, 1 run-time failure (I/O, interrupted), 2 bad usage or "
@@ -213,6 +242,7 @@ static void sync_spec(sweep_opts *o, int to_spec) {
         return;
     }
     s->classify = o->r.cp;
+    s->model = *p; /* the library takes from it what the spec does not set itself */
     if (o->r.window_given) {
         s->window_t1 = p->window_t1;
         s->window_t2 = p->window_t2;
@@ -233,11 +263,13 @@ static int parse_shard(const char *text, sweep_opts *o) {
     return 0;
 }
 
-/* The axes not given take their .def (the paper's experiment); spec borrows them. */
+/* The axes not given take their .def (the paper's experiment), except mu and sigma of a law
+ * other than the Gaussian: empty, the law's own mean and sd. spec borrows them. */
 static int default_axes(sweep_opts *o) {
     double **v[4] = {&o->N, &o->a, &o->mu, &o->sigma};
+    int gauss = o->spec.model.delay.kind == DS_DELAY_TRUNC_GAUSS;
     for (int k = 0; k < 4; k++)
-        if (!*v[k] && cli_parse_value(&axis_opts[k], axis_opts[k].def, o))
+        if (!*v[k] && (gauss || k < 2) && cli_parse_value(&axis_opts[k], axis_opts[k].def, o))
             return DS_EXIT_RUNTIME;
     o->spec.agents = o->N;
     o->spec.n_agents = o->nN;
@@ -247,6 +279,97 @@ static int default_axes(sweep_opts *o) {
     o->spec.n_mu = o->nmu;
     o->spec.sigma = o->sigma;
     o->spec.n_sigma = o->nsigma;
+    return 0;
+}
+
+/* --axis's help: what it takes and the names the library accepts (ds_sweep_axis_param), a
+ * law's own parameters marked with their law. */
+static void fill_axis_help(void) {
+    static int done;
+    const char *name;
+    unsigned kinds;
+    size_t used, line = 0;
+    if (done)
+        return;
+    done = 1;
+    snprintf(axis_help, sizeof axis_help,
+             "an extra axis over a model parameter, LIST as -a's;\nNAME is one of:");
+    used = strlen(axis_help);
+    line = 15;
+    for (size_t k = 0; (name = ds_sweep_axis_param(k, &kinds)) != NULL; k++) {
+        char item[64], law[32] = "";
+        for (int q = 0; kinds && q < DS_DELAY_KIND_COUNT; q++)
+            if (kinds & (1u << q)) { /* the first law it belongs to names it */
+                snprintf(law, sizeof law, " (%s)", ds_delay_kind_name((ds_delay_kind)q));
+                break;
+            }
+        int w = snprintf(item, sizeof item, "%s%s%s", k ? "," : "", line ? " " : "", name);
+        int wl = (int)strlen(law);
+        if (w < 0 || used + (size_t)(w + wl) + 3 >= sizeof axis_help)
+            break;
+        if (line + (size_t)(w + wl) > 54) { /* wrap the help's column */
+            snprintf(item, sizeof item, "%s%s", k ? ",\n" : "", name);
+            w = (int)strlen(item);
+            line = 0;
+        }
+        snprintf(axis_help + used, sizeof axis_help - used, "%s%s", item, law);
+        used += (size_t)(w + wl);
+        line += (size_t)(w + wl);
+    }
+}
+
+typedef struct {
+    double *v;
+    size_t n;
+} axis_list;
+
+/* One --axis NAME=LIST: the name ('-' read as '_', as the options spell it) and its values,
+ * read with -a's rules and, where the model group has an option of that name, its range. */
+static int parse_axis(const char *arg, ds_sweep_axis *ax, char *name, size_t cap) {
+    const char *eq = strchr(arg, '=');
+    if (!eq || eq == arg || !eq[1])
+        return cli_usage_error("--axis", "expected NAME=LIST (e.g. repulsion=0,0.1,0.5), got '%s'",
+                               arg);
+    snprintf(name, cap, "%.*s", (int)(eq - arg), arg);
+    char opt_name[96];
+    for (char *c = name; *c; c++)
+        if (*c == '-')
+            *c = '_';
+    snprintf(opt_name, sizeof opt_name, "axis %.60s", name); /* messages: "--axis NAME: ..." */
+    axis_list got = {NULL, 0};
+    cli_option o = {.name = opt_name,
+                    .kind = CLI_VALUES,
+                    .off = offsetof(axis_list, v),
+                    .off2 = offsetof(axis_list, n)};
+    for (size_t q = 0; q < cli_group_model.n; q++) {
+        const cli_option *m = &cli_group_model.opts[q];
+        char under[64];
+        snprintf(under, sizeof under, "%s", m->name);
+        for (char *c = under; *c; c++)
+            if (*c == '-')
+                *c = '_';
+        if (!strcmp(under, name) && m->kind == CLI_DOUBLE)
+            o.range = m->range;
+    }
+    if (cli_parse_value(&o, eq + 1, &got))
+        return DS_EXIT_USAGE;
+    *ax = (ds_sweep_axis){name, got.v, got.n};
+    return 0;
+}
+
+/* Every --axis into o->axes (spec borrows them). */
+static int parse_axes(sweep_opts *o) {
+    if (o->naxis_args > CLI_COUNT(o->axes))
+        return cli_usage_error("--axis", "at most %zu axes", CLI_COUNT(o->axes));
+    for (size_t k = 0; k < o->naxis_args; k++) {
+        int rc =
+            parse_axis(o->axis_args[k], &o->axes[k], o->axis_names[k], sizeof o->axis_names[k]);
+        if (rc)
+            return rc;
+        o->naxes = k + 1;
+    }
+    o->spec.axes = o->axes;
+    o->spec.n_axes = o->naxes;
     return 0;
 }
 
@@ -261,10 +384,15 @@ static int parse_sweep(int argc, char **argv, sweep_opts *o) {
     o->output = "sweep.h5";
     o->shard_K = 1;
     bases_of(o, bases);
+    fill_axis_help();
     int rc = cli_parse(&cli_cmd_sweep, bases, argc, argv, NULL);
     if (rc || (o->shard && (rc = parse_shard(o->shard, o)) != 0))
         return rc;
     sync_spec(o, 1);
+    if ((rc = cli_delay_law_load("--delay-law", &o->spec.model.delay, o->r.delay_law_file,
+                                 &o->samples, o->r.quiet)) != 0 ||
+        (rc = parse_axes(o)) != 0)
+        return rc;
     return default_axes(o);
 }
 
@@ -272,6 +400,9 @@ static void free_opts(sweep_opts *o) {
     void *bases[SWEEP_NUSES];
     bases_of(o, bases);
     cli_release(&cli_cmd_sweep, bases);
+    for (size_t k = 0; k < o->naxes; k++)
+        free((void *)o->axes[k].values);
+    free(o->samples);
 }
 
 /* The option that sets a sweep parameter: THE map of ds_sweep_param ids to options. */
@@ -433,13 +564,18 @@ static void report(const ds_sweep *sw, const sweep_opts *o) {
 
 /* The sweep from options to a ready ds_sweep (checked, shard set); 0 or an exit code. */
 static int make_sweep(const sweep_opts *o, ds_sweep **sw) {
-    ds_sweep_param field = DS_SWEEP_P_NONE;
-    char msg[600];
-    ds_status st = ds_sweep_create(&o->spec, sw, &field, msg, sizeof msg);
+    ds_sweep_error err;
+    ds_status st = ds_sweep_create_ex(&o->spec, sw, &err);
     if (st == DS_ERR_NOMEM)
         return cli_runtime_error("out of memory for the sweep's runs");
+    if (st != DS_OK && err.field == DS_SWEEP_P_AXIS) /* the message starts with the name */
+        return cli_usage_error("--axis", "%s", err.msg);
+    if (st != DS_OK && err.field == DS_SWEEP_P_MODEL) {
+        const char *opt = cli_param_option(err.model);
+        return cli_usage_error(opt ? opt : "--delay-law", "%s", err.msg);
+    }
     if (st != DS_OK)
-        return cli_usage_error(option_of(field, o), "%s", msg);
+        return cli_usage_error(option_of(err.field, o), "%s", err.msg);
     if (ds_sweep_set_shard(*sw, o->shard_k, o->shard_K) != DS_OK)
         return cli_usage_error("--shard", "invalid shard");
     return 0;
