@@ -7,6 +7,8 @@
  */
 #include "commands.h"
 #include "continuation.h"
+#include "delay_law.h"
+#include "graph_spec.h"
 #include "options.h"
 #include "runio.h"
 #include "util.h"
@@ -76,7 +78,9 @@ static const cli_option continue_opts[] = {
 };
 static const cli_group continue_group = {"continuation", continue_opts, CLI_COUNT(continue_opts)};
 static const cli_use continue_uses[] = {
-    {&cli_group_model, "agents,coupling,mu,seed,delay-seed"},
+    {&cli_group_model, "agents,coupling,mu,delay-law,delay-min,delay-max,asymmetric-draws,alpha,beta,"
+                       "repulsion,repulsion-length,repulsion-delayed,graph,graph-seed,normalize,"
+                       "seed,delay-seed"},
     {&cli_group_integrator, "dt"},
     {&continue_group, NULL},
     {&cli_group_output, "json,quiet"},
@@ -103,18 +107,15 @@ typedef struct {
     ds_summary sm;
 } cont_row;
 
-/* The parameters of the step at sigma (the model of the command line, window from frac). */
-static ds_params step_params(const cont_opts *o, double sigma) {
-    ds_params p = ds_params_default();
-    p.n = o->r.p.n;
-    p.a = o->r.p.a;
-    p.delay.mu = o->r.p.delay.mu;
-    p.delay.sigma = sigma;
-    p.delay_seed = o->r.p.delay_seed;
-    p.dt = o->r.p.dt;
-    p.window_t1 = (1.0 - o->frac) * o->t_step;
-    p.window_t2 = o->t_step;
-    return p;
+/* The parameters of the step at sigma: the model of the command line (another law moved to
+ * mean --mu and standard deviation sigma), the window from frac. 0 or an exit code. */
+static int step_params(const cont_opts *o, double sigma, ds_params *p) {
+    *p = o->r.p;
+    p->delay.sigma = sigma;
+    p->window_t1 = (1.0 - o->frac) * o->t_step;
+    p->window_t2 = o->t_step;
+    p->threads = 1;
+    return cli_delay_law_moments(&p->delay, 1, o->r.p.delay.mu, 1, sigma);
 }
 
 /* Every step's parameters and the memory of one step, before anything is allocated. */
@@ -122,13 +123,13 @@ static int check_steps(const cont_opts *o) {
     static const cli_param_rename rename[] = {{DS_PARAM_T_END, "--t-step"},
                                               {DS_PARAM_WINDOW, "--window-fraction"},
                                               {DS_PARAM_NONE, NULL}};
+    ds_params p;
     for (size_t q = 0; q < o->nsig; q++) {
-        ds_params p = step_params(o, o->sig[q]);
-        int rc = cli_check_params(&p, o->t_step, rename);
-        if (rc)
+        int rc = step_params(o, o->sig[q], &p);
+        if (rc || (rc = cli_check_params(&p, o->t_step, rename)) != 0)
             return rc;
     }
-    ds_params p = step_params(o, o->sig[0]);
+    step_params(o, o->sig[0], &p);
     size_t need = ds_params_memory_estimate(&p);
     if (need > ds_memory_limit(0))
         return cli_usage_error("--agents",
@@ -147,8 +148,8 @@ static int on_step(void *ctx, const ds_swarm *s) {
 /* One start (rotating or ring), up and/or down; appends its rows. */
 static int run_branch(const cont_opts *o, int ring, cont_row *rows, size_t *nrows) {
     ds__cont_prep prep;
-    ds_status st = ds__cont_prepare(ring ? DS__BRANCH_RING : DS__BRANCH_ROTATING, o->r.p.n,
-                                    o->r.p.a, o->r.p.delay.mu, o->r.p.seed, &prep);
+    ds_status st = ds__cont_prepare(ring ? DS__BRANCH_RING : DS__BRANCH_ROTATING, &o->r.p,
+                                    o->r.p.delay.mu, o->r.p.seed, &prep);
     if (st == DS_ERR_NOT_FOUND)
         return cli_usage_error(o->r.p.a == 0.0 ? "--coupling" : "--mu",
                                "no %s state of the fixed-delay swarm at a = %g, mu = %g",
@@ -165,7 +166,8 @@ static int run_branch(const cont_opts *o, int ring, cont_row *rows, size_t *nrow
             size_t idx = dir == 0 ? q : o->nsig - 1 - q;
             if (dir == 1 && (o->dirs & 1) && q == 0)
                 continue; /* down after up starts from the last up step */
-            ds_params p = step_params(o, o->sig[idx]);
+            ds_params p;
+            step_params(o, o->sig[idx], &p); /* checked by check_steps */
             cont_row *row = &rows[(*nrows)++];
             ds_stop_reason why = DS_STOP_NONE;
             st = ds__cont_step(&p, &prep, &h, o->t_step, on_step, NULL, &row->sm, &why);
@@ -257,8 +259,12 @@ int cmd_continue(int argc, char **argv) {
     int rc = cli_parse(&cli_cmd_continue, bases, argc, argv, NULL);
     if (!rc && !o.sig)
         rc = cli_parse_value(&continue_opts[0], "0:0.5:26", &o);
+    double *graph = NULL; /* --graph file:PATH */
+    if (!rc)
+        rc = cli_graph_load(&o.r.p, o.r.graph_file, o.r.n_given, &graph);
     if (!rc)
         rc = run_continuation(&o);
+    free(graph);
     cli_release(&cli_cmd_continue, bases);
     return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
 }

@@ -34,5 +34,26 @@ for args in "--sigma 0,-1" "--start sideways" "--t-step 0" "--coupling 0" "--win
   [ $r -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "$opt" "$tmp/err" &&
     ok "bad input $args: exit 2" || bad "bad input $args" "rc=$r $(cat "$tmp/err")"
 done
+# The model options (issue 11): with alpha = 1.5, beta = 0.7 the prepared ring is the closed form
+# beta w^2 rho^2 = alpha + (a/N) sin(w tau)/w, w^2 = (a/N)(N - 1 + cos w tau) (N = 20, a = 2,
+# tau = 2), and at sigma = 0 the run stays on it: <dr> within the prepared state's 1% phase noise
+# of rho (2% allowed).
+"$CLI" continue -N 20 --sigma 0 --start ring --t-step 20 --alpha 1.5 --beta 0.7 --json -q \
+  >"$tmp/ab.json" 2>"$tmp/err" &&
+  python3 - "$tmp/ab.json" <<'PY' && ok "continue --alpha --beta: the ring of the closed form" ||
+import json, math, sys
+n, a, tau, al, be = 20, 2.0, 2.0, 1.5, 0.7
+w = math.sqrt(a)
+for _ in range(500):
+    w = math.sqrt(a / n * (n - 1 + math.cos(w * tau)))
+rho = math.sqrt((al + a / n * math.sin(w * tau) / w) / (be * w * w))
+d = json.load(open(sys.argv[1]))["steps"][0]
+assert d["state"] == "ring" and abs(d["mean_distance"] - rho) < 0.02 * rho, (d, rho)
+PY
+  bad "continue alpha beta" "$(cat "$tmp/err" "$tmp/ab.json")"
+"$CLI" continue -N 20 --sigma 0,0.1 --delay-law empirical:file=/dev/null -q >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- --delay-law "$tmp/err" && ok "continue: an empirical law is refused, naming --delay-law" ||
+  bad "continue empirical" "$(cat "$tmp/err")"
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

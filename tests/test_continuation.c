@@ -17,30 +17,53 @@ static void test_closed_forms(void) {
     double w, rho;
     const size_t n = 50;
     const double a = 2.0, tau = 2.0, A = a * (double)(n - 1) / (double)n;
-    tu_check(ds__rotating_state(A, tau, &w, &rho) == DS_OK, "rotating state found", "%g", A);
+    tu_check(ds__rotating_state(A, tau, 1.0, 1.0, &w, &rho) == DS_OK, "rotating state found", "%g", A);
     double e1 = w * w - A * (1.0 - cos(w * tau)),
            e2 = w * w * rho * rho - (1.0 - A * sin(w * tau) / w);
     tu_check(fabs(e1) < 1e-12 && fabs(e2) < 1e-12 && rho > 0.0,
              "rotating: w^2 = A(1 - cos w tau), w^2 rho^2 = 1 - A sin(w tau)/w", "%g %g", e1, e2);
-    tu_check(ds__ring_state(n, a, tau, &w, &rho) == DS_OK, "ring state found", "%zu", n);
+    tu_check(ds__ring_state(n, a, tau, 1.0, 1.0, &w, &rho) == DS_OK, "ring state found", "%zu", n);
     e1 = w * w - a / (double)n * ((double)n - 1.0 + cos(w * tau));
     e2 = w * w * rho * rho - (1.0 + a / (double)n * sin(w * tau) / w);
     tu_check(fabs(e1) < 1e-12 && fabs(e2) < 1e-12, "ring: both equations hold", "%g %g", e1, e2);
     tu_check(fabs(rho - 0.72492) < 5e-6, "ring radius 0.72492 (a = 2, tau = 2, N = 50)", "%.7f",
              rho);
     /* tau = 0: the ring is the undelayed one, w^2 = a, rho = 1/sqrt(a) */
-    tu_check(ds__ring_state(n, a, 0.0, &w, &rho) == DS_OK && fabs(w - sqrt(a)) < 1e-12 &&
+    tu_check(ds__ring_state(n, a, 0.0, 1.0, 1.0, &w, &rho) == DS_OK && fabs(w - sqrt(a)) < 1e-12 &&
                  fabs(rho - 1.0 / sqrt(a)) < 1e-12,
              "ring at tau = 0: w = sqrt(a), rho = 1/sqrt(a)", "%g %g", w, rho);
-    tu_check(ds__rotating_state(0.0, tau, &w, &rho) == DS_ERR_NOT_FOUND &&
-                 ds__ring_state(n, 0.0, tau, &w, &rho) == DS_ERR_NOT_FOUND,
+    tu_check(ds__rotating_state(0.0, tau, 1.0, 1.0, &w, &rho) == DS_ERR_NOT_FOUND &&
+                 ds__ring_state(n, 0.0, tau, 1.0, 1.0, &w, &rho) == DS_ERR_NOT_FOUND,
              "no state without coupling", "%s", "a = 0");
+    /* Self-propulsion (alpha - beta |v|^2) v: the frequencies do not depend on it (the radial
+     * balance), the radii do: beta w^2 rho^2 = alpha -/+ ... */
+    const double al = 1.5, be = 0.7;
+    double w1, rho1;
+    tu_check(ds__rotating_state(A, tau, al, be, &w1, &rho1) == DS_OK &&
+                 ds__rotating_state(A, tau, 1.0, 1.0, &w, &rho) == DS_OK && w1 == w &&
+                 fabs(be * w1 * w1 * rho1 * rho1 - (al - A * sin(w1 * tau) / w1)) < 1e-12,
+             "rotating with alpha = 1.5, beta = 0.7: same w, beta w^2 rho^2 = alpha - A sin/w",
+             "w %g vs %g", w1, w);
+    tu_check(ds__ring_state(n, a, tau, al, be, &w1, &rho1) == DS_OK &&
+                 fabs(be * w1 * w1 * rho1 * rho1 - (al + a / (double)n * sin(w1 * tau) / w1)) <
+                     1e-12,
+             "ring with alpha = 1.5, beta = 0.7: beta w^2 rho^2 = alpha + (a/N) sin/w", "rho %g",
+             rho1);
+}
+
+/* The swarm of n agents at coupling a with the paper's self-propulsion. */
+static ds_params model(size_t n, double a) {
+    ds_params p = ds_params_default();
+    p.n = n;
+    p.a = a;
+    return p;
 }
 
 static void test_prepared(void) {
     ds__cont_prep c;
     const size_t n = 50;
-    tu_check(ds__cont_prepare(DS__BRANCH_RING, n, 2.0, 2.0, 1, &c) == DS_OK, "ring prepared", "%zu",
+    ds_params m50 = model(n, 2.0), m1 = model(1, 2.0), mbig = model((size_t)1 << 63, 2.0);
+    tu_check(ds__cont_prepare(DS__BRANCH_RING, &m50, 2.0, 1, &c) == DS_OK, "ring prepared", "%zu",
              n);
     double worst_r = 0.0, worst_v = 0.0, worst_h = 0.0, cx = 0.0, cy = 0.0;
     int ccw = 0;
@@ -67,7 +90,7 @@ static void test_prepared(void) {
              "history: the exact circle in the past", "%g %g", h[0], h[1]);
     ds__cont_prep_free(&c);
 
-    tu_check(ds__cont_prepare(DS__BRANCH_ROTATING, n, 2.0, 2.0, 1, &c) == DS_OK,
+    tu_check(ds__cont_prepare(DS__BRANCH_ROTATING, &m50, 2.0, 1, &c) == DS_OK,
              "rotating prepared", "%zu", n);
     double worst = 0.0;
     for (size_t i = 0; i < n; i++) {
@@ -80,8 +103,8 @@ static void test_prepared(void) {
              "perturbed by at most 0.005",
              "%g", worst);
     ds__cont_prep_free(&c);
-    tu_check(ds__cont_prepare(DS__BRANCH_RING, 1, 2.0, 2.0, 1, &c) == DS_ERR_INVALID &&
-                 ds__cont_prepare(DS__BRANCH_RING, (size_t)1 << 63, 2.0, 2.0, 1, &c) ==
+    tu_check(ds__cont_prepare(DS__BRANCH_RING, &m1, 2.0, 1, &c) == DS_ERR_INVALID &&
+                 ds__cont_prepare(DS__BRANCH_RING, &mbig, 2.0, 1, &c) ==
                      DS_ERR_INVALID,
              "counts that could wrap a size are refused", "%s", "n = 1, 2^63");
     ds__cont_prep_free(&c);
@@ -93,7 +116,7 @@ static void test_step(void) {
     p.n = 20;
     p.window_t1 = 8.0;
     p.window_t2 = 10.0;
-    ds__cont_prepare(DS__BRANCH_RING, p.n, p.a, p.delay.mu, 3, &c);
+    ds__cont_prepare(DS__BRANCH_RING, &p, p.delay.mu, 3, &c);
     ds_history *h = NULL;
     ds_summary sm;
     ds_stop_reason why;

@@ -13,7 +13,8 @@ static double rot_g(double A, double tau, double x) {
     return x * x - A * (1.0 - cos(x * tau));
 }
 
-ds_status ds__rotating_state(double A, double tau, double *w, double *rho) {
+ds_status ds__rotating_state(double A, double tau, double alpha, double beta, double *w,
+                             double *rho) {
     double prev = 0.02, gp = rot_g(A, tau, prev);
     for (double x = 0.03; x < 2.0 * sqrt(2.0 * A) + 1.0; x += 0.01) {
         double g = rot_g(A, tau, x);
@@ -28,7 +29,7 @@ ds_status ds__rotating_state(double A, double tau, double *w, double *rho) {
                     hi = mid;
                 }
             }
-            double r2 = (1.0 - A * sin(lo * tau) / lo) / (lo * lo);
+            double r2 = (alpha - A * sin(lo * tau) / lo) / (beta * (lo * lo));
             if (r2 > 0.0) {
                 *w = lo;
                 *rho = sqrt(r2);
@@ -41,11 +42,12 @@ ds_status ds__rotating_state(double A, double tau, double *w, double *rho) {
     return DS_ERR_NOT_FOUND;
 }
 
-ds_status ds__ring_state(size_t n, double a, double tau, double *w, double *rho) {
+ds_status ds__ring_state(size_t n, double a, double tau, double alpha, double beta, double *w,
+                         double *rho) {
     double x = sqrt(a);
     for (int it = 0; it < 500; it++)
         x = sqrt(a / (double)n * ((double)n - 1.0 + cos(x * tau)));
-    double r2 = (1.0 + a / (double)n * sin(x * tau) / x) / (x * x);
+    double r2 = (alpha + a / (double)n * sin(x * tau) / x) / (beta * (x * x));
     if (!(r2 > 0.0) || !isfinite(x))
         return DS_ERR_NOT_FOUND;
     *w = x;
@@ -72,15 +74,17 @@ void ds__cont_prep_free(ds__cont_prep *p) {
     memset(p, 0, sizeof *p);
 }
 
-ds_status ds__cont_prepare(ds__branch branch, size_t n, double a, double mu, uint64_t seed,
+ds_status ds__cont_prepare(ds__branch branch, const ds_params *p, double tau, uint64_t seed,
                            ds__cont_prep *c) {
     memset(c, 0, sizeof *c);
+    const size_t n = p->n;
+    const double a = p->a;
     if (n < 2 || n > UINT32_MAX)
         return DS_ERR_INVALID;
     const int ring = branch == DS__BRANCH_RING;
     const double A = a * (double)(n - 1) / (double)n;
-    ds_status st =
-        ring ? ds__ring_state(n, a, mu, &c->w, &c->rho) : ds__rotating_state(A, mu, &c->w, &c->rho);
+    ds_status st = ring ? ds__ring_state(n, a, tau, p->alpha, p->beta, &c->w, &c->rho)
+                        : ds__rotating_state(A, tau, p->alpha, p->beta, &c->w, &c->rho);
     if (st != DS_OK)
         return st;
     c->n = n;

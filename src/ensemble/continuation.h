@@ -22,17 +22,20 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Collapsed rotating state, fixed delay tau, A = a (N - 1) / N:
- *   w^2 = A (1 - cos w tau),   w^2 rho^2 = 1 - A sin(w tau) / w.
+/* Collapsed rotating state, fixed delay tau, A = a (N - 1) / N, self-propulsion
+ * (alpha - beta |v|^2) v:
+ *   w^2 = A (1 - cos w tau),   beta w^2 rho^2 = alpha - A sin(w tau) / w.
  * The lowest root w in (0.02, 2 sqrt(2A) + 1) with rho^2 > 0 (a scan in steps of 0.01 for a
  * sign change, then 100 bisections). DS_ERR_NOT_FOUND if there is none (A = 0, for example). */
-ds_status ds__rotating_state(double A, double tau, double *w, double *rho);
+ds_status ds__rotating_state(double A, double tau, double alpha, double beta, double *w,
+                             double *rho);
 
 /* Ring state of n agents, fixed delay tau (half turning each way):
- *   w^2 = (a/N) (N - 1 + cos w tau),   w^2 rho^2 = 1 + (a/N) sin(w tau) / w,
+ *   w^2 = (a/N) (N - 1 + cos w tau),   beta w^2 rho^2 = alpha + (a/N) sin(w tau) / w,
  * by 500 fixed-point iterations from w = sqrt(a). DS_ERR_NOT_FOUND if rho^2 <= 0 or w is not
  * finite (a = 0). */
-ds_status ds__ring_state(size_t n, double a, double tau, double *w, double *rho);
+ds_status ds__ring_state(size_t n, double a, double tau, double alpha, double beta, double *w,
+                         double *rho);
 
 typedef enum { DS__BRANCH_ROTATING = 0, DS__BRANCH_RING = 1 } ds__branch;
 
@@ -46,11 +49,13 @@ typedef struct {
     double *init;   /* 4n: x, y, vx, vy at t = 0 */
 } ds__cont_prep;
 
-/* Prepares the branch's state for n agents at coupling a, delay mu, perturbation seed; every
+/* Prepares the branch's state for the swarm of p (its n, a, alpha, beta; the all-to-all graph,
+ * no repulsion: the closed forms' model) with the fixed delay tau (the law's mean), from the
+ * perturbation seed; every
  * array allocated here (ds__cont_prep_free releases them, also after a failure).
  * DS_ERR_INVALID for n < 2 or n > 2^32 - 1 (the library's limit: the sizes cannot wrap),
  * DS_ERR_NOT_FOUND if the closed-form state does not exist, DS_ERR_NOMEM. */
-ds_status ds__cont_prepare(ds__branch branch, size_t n, double a, double mu, uint64_t seed,
+ds_status ds__cont_prepare(ds__branch branch, const ds_params *p, double tau, uint64_t seed,
                            ds__cont_prep *out);
 void ds__cont_prep_free(ds__cont_prep *p);
 
