@@ -155,5 +155,51 @@ if "$cli" meanfield --t-end 20 --csv "$tmp/ao4.csv" --output "$tmp/ao4.h5" --plo
     && ! ls "$tmp"/ao4.*.tmp* >/dev/null 2>&1; then
     echo "ok   meanfield: every output renamed when all succeeded, no temporaries"; pass=$((pass+1))
 else echo "FAIL meanfield: outputs $(ls "$tmp"/ao4.*) $(cat "$tmp/err")"; fail=$((fail+1)); fi
+# --delay-law in the four analysis commands (docs/analysis.md, "Other delay laws").
+ok_case() { # name condition-command...
+    local name=$1; shift
+    if "$@"; then echo "ok   $name"; pass=$((pass+1)); else echo "FAIL $name: $(head -c 300 "$tmp/err")"; fail=$((fail+1)); fi
+}
+json_num() { # key file: the first number after "key":
+    grep -o "\"$1\":[-0-9.e+]*" "$2" | head -1 | cut -d: -f2
+}
+uni="uniform:lo=1.5,hi=2.5"
+gam="gamma:shape=4,scale=0.25,shift=0.5"
+law_stability() {
+    "$cli" stability -a 2 --delay-law $uni --json --verify >"$tmp/out" 2>"$tmp/err" &&
+        grep -q '"delay_law":"uniform:lo=1.5,hi=2.5"' "$tmp/out" && grep -q '"agrees":true' "$tmp/out" &&
+        [ "$(json_num unstable_roots "$tmp/out")" = 2 ] && [ "$(json_num mu "$tmp/out")" = 2 ]
+}
+ok_case "stability --delay-law uniform: 2 unstable roots, the argument principle agrees, mu the mean" law_stability
+bad "stability: a gamma law with shape -1" --delay-law stability --delay-law gamma:shape=-1
+law_map() {
+    "$cli" stability-map --delay-law $gam -a 0.3:3:4 --mu 1:3:3 --threads 1 --csv "$tmp/g1.csv" 2>"$tmp/err" &&
+        "$cli" stability-map --delay-law $gam -a 0.3:3:4 --mu 1:3:3 --threads 2 --csv "$tmp/g2.csv" 2>>"$tmp/err" &&
+        [ "$(wc -l <"$tmp/g1.csv")" -eq 13 ] && cmp -s "$tmp/g1.csv" "$tmp/g2.csv" &&
+        [ "$(sed -n 2p "$tmp/g1.csv" | cut -d, -f1)" = 0.5 ]
+}
+ok_case "stability-map --delay-law gamma: same CSV with 1 and 2 threads, sigma the law's sd" law_map
+bad "stability-map: the gamma law moved below its smallest mean" "negative delays" stability-map --delay-law $gam -a 1 --mu 0.9
+bad "bifurcation: --sigma with a uniform law" --sigma bifurcation --delay-law $uni --sigma 0.2
+law_bif() {
+    "$cli" bifurcation --delay-law $uni --n-max 1 --csv "$tmp/bu.csv" --json >"$tmp/out" 2>"$tmp/err" &&
+        grep -q ",hopf_exact,0," "$tmp/bu.csv" && grep -q ",hopf_exact,1," "$tmp/bu.csv" &&
+        awk -F, 'NR > 1 && ($6 < 0.5 || $1 != 0.28867513459481287) { bad = 1 } END { exit bad }' "$tmp/bu.csv" &&
+        grep -q '"exact":{"status":"ok","points":\[{"a":0.5108747069239' "$tmp/out"
+}
+ok_case "bifurcation --delay-law uniform: exact Hopf n = 0, 1, nothing below mean 0.5, the ZFH point" law_bif
+law_mf() {
+    "$cli" meanfield -a 2 --delay-law $uni --json >"$tmp/out" 2>"$tmp/err" && grep -q '"state":"rotating"' "$tmp/out" &&
+        awk -v w="$(json_num frequency "$tmp/out")" 'BEGIN { d = w - 1.8572384; exit !(d < 1e-4 && d > -1e-4) }'
+}
+ok_case "meanfield --delay-law uniform: rotating at the closed-form W = 1.8572384" law_mf
+printf '2.0\n1.5\n2.5\n1.8\n2.2\n' >"$tmp/delays.txt"
+law_emp() {
+    "$cli" stability -a 2 --delay-law "empirical:file=$tmp/delays.txt" --json >"$tmp/out" 2>"$tmp/err" &&
+        grep -q '"unstable_roots"' "$tmp/out" && grep -q "5 delays" "$tmp/err" &&
+        "$cli" meanfield -a 2 --t-end 20 --delay-law "empirical:file=$tmp/delays.txt" --json >"$tmp/out" 2>"$tmp/err" &&
+        [ "$(json_num mean_delay "$tmp/out")" = 2 ]
+}
+ok_case "stability and meanfield with an empirical law: the file read, its statistics printed back" law_emp
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
