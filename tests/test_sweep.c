@@ -648,6 +648,403 @@ static void test_sizes(void) {
              ds_sweep_param_name(field), msg);
 }
 
+/* ---------------------------------------------------------------- the model and extra axes */
+
+static const double rep_v[2] = {0, 0.2}, alpha_v[2] = {1, 1.5};
+static const ds_sweep_axis two_axes[2] = {{"repulsion", rep_v, 2}, {"alpha", alpha_v, 2}};
+
+/* N = 8, sigma 0 and 0.2, R = 2, a non-default model, repulsion and alpha as extra axes. */
+static ds_sweep_spec axes_spec(void) {
+    static const double sg[2] = {0, 0.2};
+    ds_sweep_spec s = tiny_spec(sg, 2);
+    s.model.beta = 0.8;
+    s.model.repulsion_length = 0.3;
+    s.model.asymmetric_draws = 1;
+    s.axes = two_axes;
+    s.n_axes = 2;
+    return s;
+}
+
+/* The run of these parameters made with ds_swarm directly. */
+static int swarm_run(const ds_params *p, double t_end, const ds_run_record *rec) {
+    ds_swarm *x = NULL;
+    ds_summary sm;
+    ds_stop_reason why;
+    if (ds_swarm_create(p, &x) != DS_OK)
+        return 0;
+    ds_swarm_integrate(x, t_end, NULL, NULL, &why);
+    ds_swarm_summary(x, NULL, &sm);
+    int same = rec->mean_distance == sm.mean_distance && rec->state == (int)sm.state &&
+               rec->com_speed == sm.com_speed && rec->polarization == sm.polarization &&
+               rec->angular_momentum == sm.angular_momentum && rec->mean_speed == sm.mean_speed &&
+               rec->final_time == ds_swarm_time(x) && rec->stop_reason == (int)why;
+    ds_swarm_free(x);
+    return same;
+}
+
+/* A non-default model (a uniform law with its own moments, asymmetric draws, alpha, beta,
+ * repulsion): the sweep's run is the ds_swarm run of those parameters, written by hand. */
+static void test_model_run(void) {
+    const double none[1] = {0};
+    ds_sweep_spec s = tiny_spec(none, 1);
+    s.n_mu = s.n_sigma = 0; /* the law's own mean and sd */
+    s.model.delay.kind = DS_DELAY_UNIFORM;
+    s.model.delay.lo = 1.0;
+    s.model.delay.hi = 2.5;
+    s.model.asymmetric_draws = 1;
+    s.model.alpha = 1.3;
+    s.model.beta = 0.8;
+    s.model.repulsion = 0.05;
+    s.model.repulsion_length = 0.4;
+    ds_sweep *sw = NULL;
+    ds_run_record rec;
+    ds_status st = ds_sweep_create(&s, &sw, NULL, NULL, 0);
+    ds_status rs = st == DS_OK ? ds_sweep_run_one(sw, 1, 1, NULL, NULL, &rec) : st;
+    ds_params p = ds_params_default();
+    p.n = 8;
+    p.a = 1;
+    p.dt = 0.02;
+    p.delay_seed = 2;
+    p.window_t1 = 0.8 * 4;
+    p.window_t2 = 4;
+    p.delay.kind = DS_DELAY_UNIFORM;
+    p.delay.lo = 1.0;
+    p.delay.hi = 2.5;
+    p.asymmetric_draws = 1;
+    p.alpha = 1.3;
+    p.beta = 0.8;
+    p.repulsion = 0.05;
+    p.repulsion_length = 0.4;
+    tu_check(rs == DS_OK && swarm_run(&p, 4, &rec) && rec.mu == 1.75 &&
+                 fabs(rec.sigma - 1.5 / sqrt(12.0)) < 1e-15,
+             "a sweep run with a non-default model is the ds_swarm run, bit for bit; mu and "
+             "sigma record the law's own mean and sd",
+             "%s %s mu %.17g sigma %.17g", ds_strerror(st), ds_strerror(rs), rec.mu, rec.sigma);
+    ds_sweep_free(sw);
+    /* A gamma law moved to each sigma at its own mean (ds_delay_dist_with_moments). */
+    static const double sg[2] = {0.3, 0.6};
+    s = tiny_spec(sg, 2);
+    s.n_mu = 0;
+    s.model.delay.kind = DS_DELAY_GAMMA;
+    ds_sweep_create(&s, &sw, NULL, NULL, 0);
+    rs = sw ? ds_sweep_run_one(sw, 3, 1, NULL, NULL, &rec) : DS_ERR_INVALID;
+    p.delay = ds_delay_dist_default();
+    p.delay.kind = DS_DELAY_GAMMA;
+    ds_delay_dist moved;
+    ds_param_id id;
+    ds_delay_dist_with_moments(&p.delay, ds_delay_dist_mean(&p.delay), 0.6, &moved, &id, NULL, 0);
+    p.delay = moved;
+    p.asymmetric_draws = 0;
+    p.alpha = p.beta = 1;
+    p.repulsion = 0;
+    p.repulsion_length = 0.5;
+    tu_check(rs == DS_OK && swarm_run(&p, 4, &rec) && rec.sigma == 0.6 && rec.mu == 2.0,
+             "sigma axis of a gamma law: the law moved to that sd at its own mean", "%s mu %g",
+             ds_strerror(rs), rec.mu);
+    ds_sweep_free(sw);
+}
+
+/* Extra axes: the plan (outermost, in order), each run the swarm of its values. */
+static void test_axes_plan(void) {
+    ds_sweep_spec s = axes_spec();
+    ds_sweep *sw = NULL;
+    ds_status st = ds_sweep_create(&s, &sw, NULL, NULL, 0);
+    int ok = st == DS_OK && ds_sweep_total_runs(sw) == 16 && ds_sweep_points(sw) == 8;
+    for (uint64_t k = 0; ok && k < 16; k++) {
+        ds_params p;
+        ds_run_record rec;
+        double v[2];
+        uint64_t point = k / 2;
+        ds_sweep_run_params(sw, k, &p, &rec);
+        ds_sweep_axis_values(sw, point, v);
+        /* sigma fastest (2 values), then mu, a, N (one each), repulsion, alpha */
+        ok = p.delay.sigma == (point % 2 ? 0.2 : 0.0) && p.repulsion == rep_v[(point / 2) % 2] &&
+             p.alpha == alpha_v[point / 4] && v[0] == p.repulsion && v[1] == p.alpha &&
+             p.beta == 0.8 && p.repulsion_length == 0.3 && p.asymmetric_draws == 1 &&
+             p.delay_seed == 1 + k % 2;
+    }
+    tu_check(ok, "extra axes: slowest, in the order given; the model's other fields kept",
+             "status %s", ds_strerror(st));
+    ds_run_record rec;
+    ds_params p;
+    ds_status rs = sw ? ds_sweep_run_one(sw, 13, 1, NULL, NULL, &rec) : DS_ERR_INVALID;
+    if (sw)
+        ds_sweep_run_params(sw, 13, &p, &rec);
+    ds_run_record again = rec;
+    rs = sw && rs == DS_OK ? ds_sweep_run_one(sw, 13, 1, NULL, NULL, &again) : rs;
+    tu_check(rs == DS_OK && p.repulsion == 0.2 && p.alpha == 1.5 && swarm_run(&p, 4, &again),
+             "an extra axis's run is the ds_swarm run at that value", "%s", ds_strerror(rs));
+    ds_sweep_free(sw);
+    /* Without extra axes and with the default model: the plan of format 2 (test_plan) and the
+     * same records as before (tests/golden_outputs.sh). */
+}
+
+static ds_run_record *axes_sweep(int threads, size_t *n) {
+    ds_sweep_spec s = axes_spec();
+    ds_sweep *sw = NULL;
+    ds_sweep_create(&s, &sw, NULL, NULL, 0);
+    ds_sweep_exec ex = {threads, NULL, NULL, NULL};
+    ds_status st = sw ? ds_sweep_run(sw, &ex) : DS_ERR_INVALID;
+    ds_run_record *r = st == DS_OK ? records_of(sw, n) : NULL;
+    ds_sweep_free(sw);
+    return r;
+}
+
+static void test_axes_threads_resume(const char *dir) {
+    size_t n1 = 0, n2 = 0;
+    ds_run_record *r1 = axes_sweep(1, &n1), *r2 = axes_sweep(2, &n2);
+    tu_check(r1 && r2 && n1 == 16 && n2 == 16 && !memcmp(r1, r2, n1 * sizeof *r1),
+             "extra axes: 1 and 2 threads give the same records", "n %zu %zu", n1, n2);
+    char out[600], msg[1200];
+    snprintf(out, sizeof out, "%s/ax.h5", dir);
+    ds_sweep_spec s = axes_spec();
+    ds_status st;
+    ds_sweep *sw = opened(&s, out, 0, 0, 1, &st, msg, sizeof msg);
+    halt h = {5, 0};
+    ds_sweep_exec ex = {1, halt_now, count_run, &h};
+    ds_status rs = sw ? ds_sweep_run(sw, &ex) : DS_ERR_INVALID;
+    ds_sweep_free(sw);
+    sw = opened(&s, out, DS_SWEEP_RESUME, 0, 1, &st, msg, sizeof msg);
+    uint64_t resumed = sw ? ds_sweep_done(sw) : 0;
+    ds_status rs2 = sw && st == DS_OK ? ds_sweep_run(sw, NULL) : st;
+    size_t nr = 0;
+    ds_run_record *res = rs2 == DS_OK ? records_of(sw, &nr) : NULL;
+    tu_check(rs == DS_ERR_STATE && resumed == 5 && res && nr == 16 && r1 &&
+                 !memcmp(res, r1, nr * sizeof *res),
+             "extra axes: resume after an interruption gives the uninterrupted records",
+             "%s %s resumed %llu: %s", ds_strerror(rs), ds_strerror(rs2),
+             (unsigned long long)resumed, msg);
+    ds_sweep_free(sw);
+    free(res);
+    /* Another alpha value, or another model beta: refused naming it. */
+    static const double alpha2[2] = {1, 1.25};
+    const ds_sweep_axis other_axes[2] = {{"repulsion", rep_v, 2}, {"alpha", alpha2, 2}};
+    ds_sweep_spec o = axes_spec();
+    o.axes = other_axes;
+    sw = opened(&o, out, DS_SWEEP_RESUME, 0, 1, &st, msg, sizeof msg);
+    tu_check(st == DS_ERR_INVALID && strstr(msg, "alpha[1] is 1.5 there, 1.25 in this sweep"),
+             "journal of another axis value refused, alpha[1] named", "%s: %s", ds_strerror(st),
+             msg);
+    ds_sweep_free(sw);
+    o = axes_spec();
+    o.model.beta = 0.9;
+    sw = opened(&o, out, DS_SWEEP_RESUME, 0, 1, &st, msg, sizeof msg);
+    tu_check(st == DS_ERR_INVALID && strstr(msg, "beta is 0.8 there, 0.9 in this sweep"),
+             "journal of another model parameter refused, beta named", "%s: %s", ds_strerror(st),
+             msg);
+    ds_sweep_free(sw);
+    free(r1);
+    free(r2);
+    char jpath[640];
+    snprintf(jpath, sizeof jpath, "%s.journal", out);
+    remove(jpath);
+}
+
+/* /sweep/axis_values of a results file: points x n_axes, the names in "columns". */
+static int axis_table_ok(const char *path, const ds_sweep *sw) {
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t d = f >= 0 ? H5Dopen2(f, "sweep/axis_values", H5P_DEFAULT) : -1;
+    hid_t sp = d >= 0 ? H5Dget_space(d) : -1;
+    hsize_t dims[2] = {0, 0};
+    double v[16], want[2];
+    char cols[64] = "";
+    int ok = sp >= 0 && H5Sget_simple_extent_ndims(sp) == 2 &&
+             H5Sget_simple_extent_dims(sp, dims, NULL) == 2 && dims[0] == 8 && dims[1] == 2 &&
+             H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0;
+    hid_t a = d >= 0 ? H5Aopen(d, "columns", H5P_DEFAULT) : -1;
+    hid_t at = a >= 0 ? H5Aget_type(a) : -1;
+    ok = ok && at >= 0 && H5Tget_size(at) < sizeof cols && H5Aread(a, at, cols) >= 0 &&
+         !strcmp(cols, "repulsion,alpha");
+    for (uint64_t q = 0; ok && q < 8; q++)
+        ok = ds_sweep_axis_values(sw, q, want) == DS_OK && v[2 * q] == want[0] &&
+             v[2 * q + 1] == want[1];
+    if (at >= 0)
+        H5Tclose(at);
+    if (a >= 0)
+        H5Aclose(a);
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (d >= 0)
+        H5Dclose(d);
+    if (f >= 0)
+        H5Fclose(f);
+    return ok;
+}
+
+static void test_axes_merge(const char *dir) {
+    char s0[600], s1[600], m[600], t1[600], msg[1200];
+    snprintf(s0, sizeof s0, "%s/a0.h5", dir);
+    snprintf(s1, sizeof s1, "%s/a1.h5", dir);
+    snprintf(m, sizeof m, "%s/am.h5", dir);
+    snprintf(t1, sizeof t1, "%s/at.h5", dir);
+    ds_sweep_spec s = axes_spec(), t = axes_spec();
+    t.model.alpha = 2; /* not an axis's field: a model difference ... */
+    t.model.repulsion_length = 0.35;
+    write_shard(&s, s0, 0, 2);
+    write_shard(&s, s1, 1, 2);
+    write_shard(&t, t1, 1, 2);
+    uint64_t present = 0, total = 0;
+    size_t which = 99;
+    const char *good[2] = {s1, s0};
+    ds_status st = ds_sweep_merge(good, 2, m, NULL, &present, &total, &which, msg, sizeof msg);
+    ds_sweep *back = NULL;
+    ds_status lt = ds_sweep_load(m, &back, msg, sizeof msg);
+    size_t nb = 0, nf = 0;
+    ds_run_record *rb = back ? records_of(back, &nb) : NULL, *full = axes_sweep(1, &nf);
+    tu_check(st == DS_OK && present == 16 && lt == DS_OK &&
+                 !ds_sweep_spec_diff(&s, ds_sweep_get_spec(back), NULL) && rb && full && nb == nf &&
+                 !memcmp(rb, full, nb * sizeof *rb) && axis_table_ok(m, back),
+             "two shards with extra axes merge; the file reads back to the sweep, its records "
+             "and /sweep/axis_values",
+             "%s %s: %s", ds_strerror(st), ds_strerror(lt), msg);
+    free(rb);
+    free(full);
+    ds_sweep_free(back);
+    /* alpha is an axis, so the model's alpha is not signed: repulsion_length is named. */
+    const char *other[2] = {s0, t1};
+    st = ds_sweep_merge(other, 2, m, NULL, &present, &total, &which, msg, sizeof msg);
+    char want[1300];
+    snprintf(want, sizeof want,
+             "belongs to another sweep: repulsion_length is 0.35 there, 0.3 in %s", s0);
+    tu_check(st == DS_ERR_INVALID && which == 1 && !strcmp(msg, want),
+             "merge refuses another model parameter, naming it (an axis's model value is "
+             "not signed)",
+             "%s: %s", ds_strerror(st), msg);
+    remove(s0);
+    remove(s1);
+    remove(m);
+    remove(t1);
+}
+
+typedef struct {
+    const char *name, *want; /* the message starts with want */
+    ds_sweep_axis axis;
+    ds_delay_kind kind;
+} axis_case;
+
+static void test_axis_refusals(void) {
+    static const double one[1] = {1}, half[1] = {0.5}, zero_one[2] = {0, 1}, shapes[2] = {2, 3};
+    const axis_case cases[] = {
+        {"unknown", "foo: not a parameter of the model", {"foo", one, 1}, DS_DELAY_TRUNC_GAUSS},
+        {"N", "n: has an axis of its own", {"n", one, 1}, DS_DELAY_TRUNC_GAUSS},
+        {"sigma", "sigma: has an axis of its own", {"sigma", one, 1}, DS_DELAY_TRUNC_GAUSS},
+        {"seed", "seed: is set by the sweep's plan", {"seed", one, 1}, DS_DELAY_TRUNC_GAUSS},
+        {"enumeration", "history: is not a number", {"history", one, 1}, DS_DELAY_TRUNC_GAUSS},
+        {"other law",
+         "shape: not a parameter of the uniform law",
+         {"shape", one, 1},
+         DS_DELAY_UNIFORM},
+        {"not whole",
+         "repulsion_delayed: value 0.5 is not a whole number",
+         {"repulsion_delayed", half, 1},
+         DS_DELAY_TRUNC_GAUSS},
+        {"empty", "alpha: no values", {"alpha", one, 0}, DS_DELAY_TRUNC_GAUSS},
+        {"invalid point", "beta = 0: ", {"beta", zero_one, 2}, DS_DELAY_TRUNC_GAUSS},
+        {"no effect", "shape: has no effect", {"shape", shapes, 2}, DS_DELAY_GAMMA},
+    };
+    static const double sg[1] = {0.5};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ds_sweep_spec s = tiny_spec(sg, 1);
+        s.model.delay.kind = cases[c].kind;
+        s.n_sigma = cases[c].kind == DS_DELAY_TRUNC_GAUSS || c == 9 ? 1 : 0;
+        s.axes = &cases[c].axis;
+        s.n_axes = 1;
+        ds_sweep *sw = NULL;
+        ds_sweep_error err;
+        ds_status st = ds_sweep_create_ex(&s, &sw, &err);
+        char name[96];
+        snprintf(name, sizeof name, "extra axis refused (%s), naming it", cases[c].name);
+        tu_check(st == DS_ERR_INVALID && !sw && err.field == DS_SWEEP_P_AXIS && err.axis == 0 &&
+                     !strncmp(err.msg, cases[c].want, strlen(cases[c].want)),
+                 name, "%s field %d: %s", ds_strerror(st), err.field, err.msg);
+        ds_sweep_free(sw);
+    }
+    const ds_sweep_axis twice[2] = {{"alpha", one, 1}, {"alpha", zero_one, 2}};
+    ds_sweep_spec s = tiny_spec(sg, 1);
+    s.axes = twice;
+    s.n_axes = 2;
+    ds_sweep_error err;
+    ds_sweep *sw = NULL;
+    ds_status st = ds_sweep_create_ex(&s, &sw, &err);
+    tu_check(st == DS_ERR_INVALID && err.axis == 1 && !strcmp(err.msg, "alpha: given twice"),
+             "an axis given twice refused", "%s", err.msg);
+    /* A model error names its ds_params field. */
+    s = tiny_spec(sg, 1);
+    s.model.beta = -1;
+    st = ds_sweep_create_ex(&s, &sw, &err);
+    tu_check(st == DS_ERR_INVALID && err.field == DS_SWEEP_P_MODEL && err.model == DS_PARAM_BETA,
+             "an invalid model parameter: DS_SWEEP_P_MODEL with its ds_param_id", "%d %d: %s",
+             err.field, err.model, err.msg);
+    s = tiny_spec(sg, 1);
+    s.model.delay.kind = DS_DELAY_MATRIX;
+    st = ds_sweep_create_ex(&s, &sw, &err);
+    tu_check(st == DS_ERR_INVALID && err.model == DS_PARAM_DELAY_MATRIX,
+             "a delay matrix in a sweep's model refused", "%s", err.msg);
+}
+
+/* An empirical law: its samples are copied (the caller's array may go) and signed. */
+static void test_empirical(void) {
+    double x[5] = {1.0, 1.5, 2.0, 2.5, 3.0};
+    const double none[1] = {0};
+    ds_sweep_spec s = tiny_spec(none, 1);
+    s.n_mu = s.n_sigma = 0;
+    s.model.delay.kind = DS_DELAY_EMPIRICAL;
+    s.model.delay.samples = x;
+    s.model.delay.nsamples = 5;
+    ds_sweep *a = NULL, *b = NULL;
+    ds_sweep_create(&s, &a, NULL, NULL, 0);
+    ds_sweep_spec t = s;
+    double y[5] = {1.0, 1.5, 2.0, 2.75, 3.0};
+    t.model.delay.samples = y;
+    ds_sweep_create(&t, &b, NULL, NULL, 0);
+    ds_sweep_difference d;
+    int differ = a && b ? ds_sweep_spec_diff(ds_sweep_get_spec(a), ds_sweep_get_spec(b), &d) : 0;
+    x[0] = 99; /* the sweep keeps its copy */
+    const ds_sweep_spec *ka = a ? ds_sweep_get_spec(a) : NULL;
+    tu_check(a && b && strcmp(ds_sweep_signature(a), ds_sweep_signature(b)) != 0 && differ &&
+                 !strcmp(d.name, "samples[3]") && !strcmp(d.a, "2.5") && !strcmp(d.b, "2.75") &&
+                 d.param == DS_SWEEP_P_MODEL && ka->model.delay.samples[0] == 1.0,
+             "empirical samples copied and signed; a difference names samples[3]",
+             "differ %d '%s' %s %s", differ, differ ? d.name : "", differ ? d.a : "",
+             differ ? d.b : "");
+    ds_sweep_free(a);
+    ds_sweep_free(b);
+}
+
+/* The CSVs: today's columns, then one per extra axis. */
+static void test_axes_csv(const char *dir) {
+    char path[600], pts[600], head[1024] = "", row[1024] = "", phead[1024] = "";
+    snprintf(path, sizeof path, "%s/ax.csv", dir);
+    snprintf(pts, sizeof pts, "%s/axp.csv", dir);
+    ds_sweep_spec s = axes_spec();
+    ds_sweep *sw = NULL;
+    ds_sweep_create(&s, &sw, NULL, NULL, 0);
+    ds_status st = sw ? ds_sweep_run(sw, NULL) : DS_ERR_INVALID;
+    if (st == DS_OK && (st = ds_sweep_write_runs_csv(sw, path)) == DS_OK)
+        st = ds_sweep_write_points_csv(sw, pts);
+    FILE *f = fopen(path, "r");
+    for (int k = 0; f && k < 15; k++) /* row 14: run 13, point 6 */
+        fgets(k ? row : head, sizeof row, f);
+    if (f)
+        fclose(f);
+    f = fopen(pts, "r");
+    if (f) {
+        fgets(phead, sizeof phead, f);
+        fclose(f);
+    }
+    const char *hend = ",wall_time,repulsion,alpha\n", *rend = ",0.20000000000000001,1.5\n";
+    size_t hl = strlen(head), rl = strlen(row);
+    tu_check(st == DS_OK && hl > strlen(hend) && !strcmp(head + hl - strlen(hend), hend) &&
+                 rl > strlen(rend) && !strcmp(row + rl - strlen(rend), rend) &&
+                 strstr(phead, ",mean_distance_sd,repulsion,alpha\n"),
+             "CSVs: the extra axes' columns after today's, named after the parameters",
+             "%s: %s%s%s", ds_strerror(st), head, row, phead);
+    ds_sweep_free(sw);
+    remove(path);
+    remove(pts);
+}
+
 int main(void) {
     const char *dir = tu_tmpdir();
     test_plan();
@@ -660,6 +1057,13 @@ int main(void) {
     test_merge(dir);
     test_records();
     test_sizes();
+    test_model_run();
+    test_axes_plan();
+    test_axes_threads_resume(dir);
+    test_axes_merge(dir);
+    test_axis_refusals();
+    test_empirical();
+    test_axes_csv(dir);
     remove(dir);
     return tu_finish();
 }
