@@ -259,6 +259,77 @@ if command -v mpirun >/dev/null; then
     ok "2 MPI ranks: --help printed once (rank 0 only)" || bad "mpi help" "rc=$rc $(head -3 "$tmp/mpihelp")"
 fi
 
+
+# The model options and --axis (issue 11): every run equals simulate with the same model and the
+# axis values of its point (the CSV's last columns), bit for bit.
+M=(-N 8 -R 2 --t-end 4 --dt 0.02 --quiet --delay-law uniform:lo=1,hi=2.5 --asymmetric-draws
+  --beta 0.8 --repulsion-length 0.3)
+"$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --threads 1 \
+  --output "$tmp/ax1.h5" --csv "$tmp/ax1.csv" --points-csv "$tmp/axp.csv" 2>"$tmp/err"
+rc=$?
+head -1 "$tmp/ax1.csv" | grep -q ',stop_reason,wall_time,repulsion,alpha$' &&
+  head -1 "$tmp/axp.csv" | grep -q ',mean_distance_sd,repulsion,alpha$' && [ "$(wc -l <"$tmp/ax1.csv")" -eq 9 ] &&
+  ok "--axis: 8 runs, the axes' columns after today's in both CSVs" || bad "axis CSV" "rc=$rc $(cat "$tmp/err") $(head -1 "$tmp/ax1.csv")"
+all=1
+while IFS=, read -r run point real N a mu sigma seed dseed md state c1 c2 c3 c4 c5 c6 c7 rep alpha; do
+  [ "$run" = run ] && continue
+  got=$("$CLI" simulate -N "$N" -a "$a" --seed "$seed" --delay-seed "$dseed" --t-end 4 --dt 0.02 \
+    --delay-law uniform:lo=1,hi=2.5 --asymmetric-draws --beta 0.8 --repulsion-length 0.3 \
+    --repulsion "$rep" --alpha "$alpha" --json --quiet | sed 's/^{"mean_distance":\([^,]*\),.*/\1/')
+  [ "$got" = "$md" ] || { all=0; echo "# run $run: sweep $md simulate $got"; }
+  [ "$mu" = 1.75 ] || { all=0; echo "# run $run: mu $mu is not the law's mean"; }
+done <"$tmp/ax1.csv"
+[ $all -eq 1 ] && ok "a non-default model and extra axes: each run equals simulate (bit for bit)" ||
+  bad "axis vs simulate" "differ"
+"$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --threads 2 --output "$tmp/ax2.h5" \
+  --csv "$tmp/ax2.csv"
+cmp -s <(cut -d, -f1-17,19- "$tmp/ax1.csv") <(cut -d, -f1-17,19- "$tmp/ax2.csv") &&
+  ok "--axis: 1 and 2 threads identical" || bad "axis threads" "differ"
+"$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --shard 0/2 --output "$tmp/axs0.h5"
+"$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --shard 1/2 --output "$tmp/axs1.h5"
+"$CLI" merge "$tmp/axs1.h5" "$tmp/axs0.h5" --output "$tmp/axm.h5" --csv "$tmp/axm.csv" 2>"$tmp/err"
+cmp -s <(cut -d, -f1-17,19- "$tmp/ax1.csv") <(cut -d, -f1-17,19- "$tmp/axm.csv") &&
+  ok "--axis: two shards merged identical, axis columns included" || bad "axis merge" "$(cat "$tmp/err")"
+# Shards differing only in a model parameter or an axis value: merge names it.
+"$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --beta 0.9 --shard 1/2 --output "$tmp/axb.h5"
+"$CLI" sweep "${M[@]}" --axis repulsion=0,0.3 --axis alpha=1,1.5 --shard 1/2 --output "$tmp/axr.h5"
+"$CLI" sweep "${M[@]}" --axis alpha=1,1.5 --axis repulsion=0,0.2 --shard 1/2 --output "$tmp/axo.h5"
+(cd "$tmp" && "$cli_abs" merge axs0.h5 axb.h5 --output axx.h5 2>err1; "$cli_abs" merge axs0.h5 axr.h5 --output axx.h5 2>err2
+  "$cli_abs" merge axs0.h5 axo.h5 --output axx.h5 2>err3)
+[ "$(cat "$tmp/err1")" = "delayswarm: axb.h5: belongs to another sweep: beta is 0.9 there, 0.8 in axs0.h5" ] &&
+  [ "$(cat "$tmp/err2")" = "delayswarm: axr.h5: belongs to another sweep: repulsion[1] is 0.3 there, 0.2 in axs0.h5" ] &&
+  [ "$(cat "$tmp/err3")" = "delayswarm: axo.h5: belongs to another sweep: axis 0 is alpha there, repulsion in axs0.h5" ] &&
+  [ ! -e "$tmp/axx.h5" ] && ok "merge names a model parameter, an axis value and the axes' order" ||
+  bad "axis differs" "$(cat "$tmp/err1" "$tmp/err2" "$tmp/err3")"
+# Resume after SIGKILL with extra axes.
+K=(-N 40 --sigma 0:0.3:3 -R 3 --t-end 150 --quiet --threads 2 --axis repulsion=0,0.05 --beta 0.9)
+"$CLI" sweep "${K[@]}" --output "$tmp/ak.h5" --csv "$tmp/ak.csv" &
+pid=$!
+for _ in $(seq 1 100); do
+  [ -s "$tmp/ak.h5.journal" ] && [ "$(grep -vc '^#' "$tmp/ak.h5.journal")" -ge 3 ] && break
+  sleep 0.1
+done
+kill -9 $pid 2>/dev/null
+wait $pid 2>/dev/null
+grep -qx "# axis repulsion 0,0.050000000000000003" "$tmp/ak.h5.journal" && grep -qx "# param beta 0.90000000000000002" "$tmp/ak.h5.journal" &&
+  ok "journal header: the extra axis and the model's rows" || bad "axis journal" "$(grep '^#' "$tmp/ak.h5.journal" | tail -30)"
+"$CLI" sweep "${K[@]}" --output "$tmp/ak.h5" --csv "$tmp/ak.csv" --resume 2>"$tmp/err"
+rc=$?
+"$CLI" sweep "${K[@]}" --output "$tmp/aku.h5" --csv "$tmp/aku.csv"
+[ $rc -eq 0 ] && cmp -s <(cut -d, -f1-17,19- "$tmp/ak.csv") <(cut -d, -f1-17,19- "$tmp/aku.csv") &&
+  ok "--axis: resumed after SIGKILL equals the uninterrupted sweep" || bad "axis resume" "rc=$rc $(cat "$tmp/err")"
+# Refusals name --axis and the parameter (exact messages); the help lists the names.
+expect_msg "--axis: unknown name" "delayswarm: --axis: foo: not a parameter of the model" sweep "${T[@]}" --axis foo=1 --output "$tmp/r.h5"
+expect_msg "--axis: N has its own axis" "delayswarm: --axis: n: has an axis of its own (N, a, mu, sigma)" sweep "${T[@]}" --axis n=8 --output "$tmp/r.h5"
+expect_msg "--axis: twice" "delayswarm: --axis: alpha: given twice" sweep "${T[@]}" --axis alpha=1 --axis alpha=2 --output "$tmp/r.h5"
+expect_msg "--axis: another law's parameter" "delayswarm: --axis: shape: not a parameter of the truncated_gaussian law" sweep "${T[@]}" --axis shape=1,2 --output "$tmp/r.h5"
+expect_msg "--axis: the option's rule" "delayswarm: --axis alpha: must be >= 0, got -1" sweep "${T[@]}" --axis alpha=-1,1 --output "$tmp/r.h5"
+expect_msg "--axis: the option's rule, spelled as the option" "delayswarm: --axis repulsion_length: must be > 0, got 0" sweep "${T[@]}" --axis repulsion-length=0,1 --output "$tmp/r.h5"
+expect_msg "--axis: a point the law refuses" "delayswarm: --axis: lo = 3.5: hi: must be finite and > lo = 3.5, got 3" sweep -N 8 -R 1 --t-end 1 --quiet --delay-law uniform:lo=1,hi=3 --axis lo=0.5,3.5 --output "$tmp/r.h5"
+expect_msg "--axis: no NAME=LIST" "delayswarm: --axis: expected NAME=LIST (e.g. repulsion=0,0.1,0.5), got 'alpha'" sweep "${T[@]}" --axis alpha --output "$tmp/r.h5"
+"$CLI" sweep --help | grep -q "repulsion_delayed" && "$CLI" sweep --help | grep -q -- "--repulsion C_R" &&
+  "$CLI" sweep --help | grep -q -- "--delay-law SPEC" && ok "sweep --help: the model options and the axis names" || bad "axis help" "missing"
+
 # A full disk (a file-size limit: writes beyond it fail with EFBIG): one line, exit 1, nothing
 # under the output names, no message of HDF5's own and no crash in its exit handler.
 (trap '' XFSZ; ulimit -f 6; exec "$CLI" sweep "${S[@]}" --output "$tmp/full.h5") 2>"$tmp/err"
