@@ -102,15 +102,21 @@ typedef struct {
     double w;           /* mixture: weight in [0, 1] of component 1; default 0.5 */
     double mu1, sigma1; /* mixture component 1 (location, scale >= 0); default 1, 0.1 */
     double mu2, sigma2; /* mixture component 2; default 3, 0.1 */
-    const double *samples; /* empirical: nsamples >= 2 finite delays >= 0, not all equal, in any
-                              order; borrowed for the duration of a call, copied by whatever
-                              keeps the law (a swarm, a sweep) */
+    const double *samples; /* empirical: nsamples >= 2 finite delays >= 0, not all equal,
+                              sorted ascending (unsorted samples are refused); the law's cdf is
+                              linear between them, through (x_k, k / (nsamples - 1)) at every
+                              untied sample (ties: docs/model.md); borrowed for the duration of
+                              a call, copied by whatever keeps the law (a swarm, a sweep) */
     size_t nsamples;
 } ds_delay_dist;
 
 /* The name stored in files and the JSON summary: "fixed", "truncated_gaussian", "matrix",
  * "uniform", "gamma", "lognormal", "exponential", "mixture", "empirical"; "unknown" otherwise. */
 DS_API const char *ds_delay_kind_name(ds_delay_kind kind);
+/* Statistics of measured delays x[0..n-1] (any order): out = {count, mean, sample standard
+ * deviation (n - 1 in the denominator; 0 for n = 1), min, max}. DS_ERR_INVALID for NULL, n = 0
+ * or a non-finite value. */
+DS_API ds_status ds_delay_samples_stats(const double *x, size_t n, double out[5]);
 /* Statistics of measured delays x[0..n-1] (any order): out = {count, mean, sample standard
  * deviation (n - 1 in the denominator; 0 for n = 1), min, max}. DS_ERR_INVALID for NULL, n = 0
  * or a non-finite value. */

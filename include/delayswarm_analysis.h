@@ -36,16 +36,25 @@ typedef int (*ds_cancel_fn)(void *ctx);
 /* ---------------------------------------------------------------- Laplace transform */
 
 typedef enum {
-    DS_LAPLACE_EXACT = 0, /* the transform of the truncated density, through libcerf */
-    DS_LAPLACE_APPROX     /* the paper's exp(-lambda mu + lambda^2 sigma^2 / 2) */
+    DS_LAPLACE_EXACT = 0, /* the transform of the law's density: closed forms (the truncated
+                             Gaussian through libcerf, uniform, gamma, exponential, mixture,
+                             empirical), adaptive quadrature for the log-normal (docs/model.md,
+                             "Delay laws": within 1e-12 of int |rho e^{-lambda tau}|) */
+    DS_LAPLACE_APPROX     /* the paper's exp(-lambda mu + lambda^2 sigma^2 / 2); for a law other
+                             than the Gaussian exp(-lambda E[tau] + lambda^2 Var[tau] / 2) */
 } ds_laplace_kind;
 
-/* L(lambda) = int rho(tau) exp(-lambda tau) dtau, exact. NaN for an invalid distribution. */
+/* L(lambda) = int rho(tau) exp(-lambda tau) dtau, exact. NaN for an invalid distribution or a
+ * lambda where the transform does not exist (see ds_delay_dist_laplace_eval). The gamma's and the
+ * exponential's are the analytic continuation (1 + scale lambda)^-shape e^{-lambda shift},
+ * principal branch, also where the integral diverges (Re lambda <= -1 / scale). */
 DS_API double _Complex ds_delay_dist_laplace(const ds_delay_dist *d, double _Complex lambda);
 /* The paper's Gaussian approximation (equal to the exact transform for a fixed delay). */
 DS_API double _Complex ds_delay_dist_laplace_approx(const ds_delay_dist *d, double _Complex lambda);
-/* L and dL/dlambda (either pointer may be NULL). DS_ERR_INVALID for DS_DELAY_MATRIX or a
- * distribution that fails ds_delay_dist_check. */
+/* L and dL/dlambda (either pointer may be NULL). DS_ERR_INVALID for DS_DELAY_MATRIX, a
+ * distribution that fails ds_delay_dist_check, a non-finite lambda, the log-normal at
+ * Re lambda < 0 (its integral diverges there and has no continuation) and the gamma's or the
+ * exponential's singular point lambda = -1 / scale (-1 / mean). */
 DS_API ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kind,
                                             double _Complex lambda, double _Complex *L,
                                             double _Complex *dL);

@@ -21,8 +21,17 @@ double _Complex ds__laplace_dmu(const ds_delay_dist *d, double _Complex lambda);
 double ds__moment2(const ds_delay_dist *d);
 
 /* The interval that holds all but 2 tail of the mass: [lo, hi] = quantiles (tail, 1 - tail),
- * clipped to the truncation; lo = hi = mu for a fixed delay. */
+ * clipped to the truncation; lo = hi = mu for a fixed delay. Every law: the exact support of the
+ * uniform and the empirical law, the shift as lo when the tail's quantile lies within 1e-9 sd of
+ * it (gamma, log-normal, exponential), the union of the components' intervals for a mixture, hi
+ * just above a point mass at the top so that [lo, hi) holds it (lo = hi for a single point). */
 void ds__support(const ds_delay_dist *d, double tail, double *lo, double *hi);
+
+/* The mass and first moment of d on the cell [c, e): *mass = int_c^e rho, *m1 = int_c^e tau rho,
+ * closed forms for every law (a point mass counts in the cell [c, e) that holds it, so cells that
+ * partition [lo, hi) of ds__support count it once). For the Gaussian, inside its truncation,
+ * exactly mass = cdf(e) - cdf(c), m1 = mu mass + sigma^2 (pdf(c) - pdf(e)). */
+void ds__delay_cell(const ds_delay_dist *d, double c, double e, double *mass, double *m1);
 
 /* n-point Gauss-Legendre nodes and weights on [lo, hi]. */
 void ds__gauss_legendre(size_t n, double lo, double hi, double *x, double *w);

@@ -15,8 +15,17 @@
  * Z is the same expression at lambda = 0, which makes L(0) = 1 to rounding. A common factor
  * exp(-g^2/2) (g the bound nearest 0 when both lie in one tail) is removed from numerator and
  * denominator so that far-tail truncations do not underflow.
+ *
+ * The other laws (docs/model.md, "Delay laws"): closed forms for the uniform (e^{-lambda lo}
+ * times g(lambda (hi - lo)), g(z) = (1 - e^{-z}) / z by its series for |z| < 1), the gamma
+ * ((1 + scale lambda)^-shape e^{-lambda shift}, principal branch), the exponential (shape 1), the
+ * mixture (of the truncated Gaussian's transform above) and the empirical law (the sum of its
+ * uniform pieces); the log-normal by adaptive Gauss-Kronrod quadrature in z = (log(tau - shift) -
+ * m) / s (laplace_lognormal). DS_LAPLACE_APPROX of a non-Gaussian law is
+ * exp(-lambda E[tau] + lambda^2 Var[tau] / 2), the Gaussian with the law's two moments.
  */
 #include "analysis.h"
+#include "laws.h"
 
 #include <cerf.h>
 #include <math.h>
@@ -31,8 +40,9 @@ ds_delay_dist ds__gauss(double mu, double sigma, double lower, double upper) {
     return d;
 }
 
+/* The fixed delay, or a Gaussian of scale 0 (a mixture component included). */
 static int is_point(const ds_delay_dist *d) {
-    return d->kind == DS_DELAY_FIXED || d->sigma == 0.0;
+    return d->kind == DS_DELAY_FIXED || (d->kind == DS_DELAY_TRUNC_GAUSS && d->sigma == 0.0);
 }
 
 /* Scaled pieces of one bound; returns the count c of exp(E) terms and adds the w term to *acc
@@ -76,6 +86,226 @@ static void gauss_bounds(const ds_delay_dist *d, double *al, double *be, double 
         *g2 = *be * *be;
 }
 
+/* ---------------------------------------------------------------- the other laws */
+
+/* g(z) = (1 - e^-z) / z and g'(z) = ((1 + z) e^-z - 1) / z^2: their series sum (-z)^n / (n+1)!
+ * and sum n (-1)^n z^(n-1) / (n+1)! for |z| < 1 (26 terms: the next is below 1e-26). */
+static void g_uniform(double _Complex z, double _Complex *g, double _Complex *dg) {
+    if (cabs(z) >= 1.0) {
+        double _Complex e = cexp(-z);
+        *g = (1.0 - e) / z;
+        *dg = ((1.0 + z) * e - 1.0) / (z * z);
+        return;
+    }
+    /* term = (-z)^n / (n+1)!; g' gains -n / (n+1) times the previous term. */
+    double _Complex term = 1.0, sg = 1.0, sd = 0.0;
+    for (int n = 1; n < 26; n++) {
+        sd -= (double)n / (n + 1.0) * term;
+        term *= -z / (n + 1.0);
+        sg += term;
+    }
+    *g = sg;
+    *dg = sd;
+}
+
+/* L and L' of mass * uniform on [a, b], added: e^{-lambda a} g(lambda w) and its derivative
+ * -a L + w e^{-lambda a} g'(lambda w), w = b - a. */
+static void add_uniform(double a, double b, double mass, double _Complex lambda,
+                        double _Complex *l, double _Complex *dl) {
+    double w = b - a;
+    double _Complex g, dg, ea = cexp(-lambda * a);
+    g_uniform(lambda * w, &g, &dg);
+    *l += mass * ea * g;
+    *dl += mass * (-a * ea * g + w * ea * dg);
+}
+
+/* (1 + scale lambda)^-shape e^{-lambda shift} (principal branch) and its derivative;
+ * DS_ERR_INVALID at the branch point lambda = -1 / scale. */
+static ds_status gamma_lt(double shape, double scale, double shift, double _Complex lambda,
+                          double _Complex *l, double _Complex *dl) {
+    double _Complex z = 1.0 + scale * lambda;
+    if (z == 0.0)
+        return DS_ERR_INVALID;
+    *l = cexp(-shape * clog(z) - lambda * shift);
+    *dl = (-shape * scale / z - shift) * *l;
+    return DS_OK;
+}
+
+static ds_status empirical_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
+                              double _Complex *dl) {
+    size_t k = 0;
+    double va, ra, vb, rb, scale = 1.0 / (double)(d->nsamples - 1);
+    *l = *dl = 0.0;
+    ds__emp_next(d, &k, &va, &ra);
+    while (ds__emp_next(d, &k, &vb, &rb)) {
+        add_uniform(va, vb, (rb - ra) * scale, lambda, l, dl);
+        va = vb;
+        ra = rb;
+    }
+    return DS_OK;
+}
+
+static ds_status mixture_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
+                            double _Complex *dl) {
+    *l = *dl = 0.0;
+    for (int k = 1; k <= 2; k++) {
+        double wk = k == 1 ? d->w : 1.0 - d->w;
+        if (!(wk > 0.0))
+            continue;
+        ds_delay_dist c = ds__mix_component(d, k);
+        double _Complex lk, dlk;
+        ds_status st = ds_delay_dist_laplace_eval(&c, DS_LAPLACE_EXACT, lambda, &lk, &dlk);
+        if (st != DS_OK)
+            return st;
+        *l += wk * lk;
+        *dl += wk * dlk;
+    }
+    return DS_OK;
+}
+
+/*
+ * The log-normal: L = e^{-lambda shift} int phi(z) exp(-lambda e^{m + s z}) dz and
+ * L' = -shift L - e^{-lambda shift} int phi(z) e^{m + s z} exp(-lambda e^{m + s z}) dz over
+ * z in [-8.7, 8.7 + s] (the second integrand is e^{m + s^2/2} phi(z - s): both tails beyond hold
+ * less than 1e-17 of their mass, and |exp(-lambda tau)| <= 1 for Re lambda >= 0). Adaptive
+ * Gauss-Kronrod (7-15) with a tolerance of 1e-14 of int |integrand| (measured on a first pass),
+ * spread over the pieces by length, starting from enough pieces for the oscillation of
+ * exp(-i Im(lambda) tau) (about 8 per period over the range). For Re lambda < 0 the integral
+ * diverges (e^{|Re lambda| tau} beats the log-normal tail): DS_ERR_INVALID.
+ */
+static const double gk_x[8] = {
+    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+    0.207784955007898467600689403773245, 0.0};
+static const double gk_wk[8] = {
+    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+static const double gk_wg[4] = {
+    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+
+/* phi(z) exp(-lambda tau) and tau times it, tau = e^{m + s z} (without the shift). */
+static void ln_integrand(const ds_delay_dist *d, double _Complex lambda, double z,
+                         double _Complex f[2]) {
+    double tau = exp(d->m + d->s * z);
+    f[0] = ds__norm_pdf(z) * cexp(-lambda * tau);
+    f[1] = tau * f[0];
+}
+
+/* One G7-K15 panel on [a, b]: Kronrod values, the larger Gauss-Kronrod difference, int |f|. */
+static void ln_panel(const ds_delay_dist *d, double _Complex lambda, double a, double b,
+                     double _Complex v[2], double *err, double *absint) {
+    double c = 0.5 * (a + b), h = 0.5 * (b - a);
+    double _Complex k[2] = {0.0, 0.0}, g[2] = {0.0, 0.0}, f1[2], f2[2];
+    double ab = 0.0;
+    ln_integrand(d, lambda, c, f1);
+    for (int q = 0; q < 2; q++) {
+        k[q] = gk_wk[7] * f1[q];
+        g[q] = gk_wg[3] * f1[q];
+    }
+    ab += gk_wk[7] * (cabs(f1[0]) + cabs(f1[1]));
+    for (int j = 0; j < 7; j++) {
+        ln_integrand(d, lambda, c - h * gk_x[j], f1);
+        ln_integrand(d, lambda, c + h * gk_x[j], f2);
+        for (int q = 0; q < 2; q++) {
+            k[q] += gk_wk[j] * (f1[q] + f2[q]);
+            if (j % 2 == 1)
+                g[q] += gk_wg[j / 2] * (f1[q] + f2[q]);
+        }
+        ab += gk_wk[j] * (cabs(f1[0]) + cabs(f1[1]) + cabs(f2[0]) + cabs(f2[1]));
+    }
+    *err = fmax(cabs(k[0] - g[0]), cabs(k[1] - g[1])) * h;
+    *absint = ab * h;
+    v[0] = k[0] * h;
+    v[1] = k[1] * h;
+}
+
+/* Bisects [a, b] until its error estimate is below tol (its share of the range's tolerance) or
+ * below the rounding floor (the piece's int |f| times floor), within a budget of panels. */
+typedef struct {
+    const ds_delay_dist *d;
+    double _Complex lambda;
+    double floor;
+    long budget;
+    double _Complex acc[2];
+} ln_quad;
+
+static void ln_adapt(ln_quad *q, double a, double b, double tol) {
+    double err, ab;
+    double _Complex v[2];
+    ln_panel(q->d, q->lambda, a, b, v, &err, &ab);
+    q->budget--;
+    if (err <= tol || err <= q->floor * ab || q->budget <= 0) {
+        q->acc[0] += v[0];
+        q->acc[1] += v[1];
+        return;
+    }
+    double mid = 0.5 * (a + b);
+    ln_adapt(q, a, mid, 0.5 * tol);
+    ln_adapt(q, mid, b, 0.5 * tol);
+}
+
+static ds_status laplace_lognormal(const ds_delay_dist *d, double _Complex lambda,
+                                   double _Complex *l, double _Complex *dl) {
+    if (creal(lambda) < 0.0)
+        return DS_ERR_INVALID;
+    double za = -8.7, zb = 8.7 + d->s;
+    /* Pieces: the phase range |Im lambda| (tau(zb) - tau(za)) / 2 pi periods, 8 per period. */
+    double periods = fabs(cimag(lambda)) * (exp(d->m + d->s * zb) - exp(d->m + d->s * za)) /
+                     (2.0 * DS_PI);
+    double np = fmin(fmax(32.0, ceil(8.0 * periods)), 65536.0);
+    size_t n = (size_t)np;
+    double h = (zb - za) / np, scale = 0.0;
+    for (size_t q = 0; q < n; q++) {
+        double err, ab;
+        double _Complex v[2];
+        ln_panel(d, lambda, za + h * (double)q, za + h * (double)(q + 1), v, &err, &ab);
+        scale += ab;
+    }
+    /* exp(-lambda tau) is rounded to about |lambda| tau eps in its phase: error estimates below
+     * that are noise, not truncation. */
+    double tau_hi = exp(d->m + d->s * zb);
+    ln_quad qd = {d, lambda, fmax(1e-15, 8.0 * 2.2e-16 * cabs(lambda) * tau_hi), 4000000, {0, 0}};
+    for (size_t q = 0; q < n; q++)
+        ln_adapt(&qd, za + h * (double)q, za + h * (double)(q + 1), 1e-14 * scale / np);
+    double _Complex *acc = qd.acc;
+    double _Complex es = cexp(-lambda * d->shift);
+    *l = es * acc[0];
+    *dl = -d->shift * *l - es * acc[1];
+    return DS_OK;
+}
+
+static ds_status other_law(const ds_delay_dist *d, ds_laplace_kind kind, double _Complex lambda,
+                           double _Complex *l, double _Complex *dl) {
+    if (kind == DS_LAPLACE_APPROX) {
+        double m = ds_delay_dist_mean(d), v = ds_delay_dist_variance(d);
+        *l = cexp(-lambda * m + 0.5 * lambda * lambda * v);
+        *dl = (-m + lambda * v) * *l;
+        return DS_OK;
+    }
+    switch (d->kind) {
+    case DS_DELAY_UNIFORM:
+        *l = *dl = 0.0;
+        add_uniform(d->lo, d->hi, 1.0, lambda, l, dl);
+        return DS_OK;
+    case DS_DELAY_GAMMA:
+        return gamma_lt(d->shape, d->scale, d->shift, lambda, l, dl);
+    case DS_DELAY_EXPONENTIAL:
+        return gamma_lt(1.0, d->mean, d->shift, lambda, l, dl);
+    case DS_DELAY_MIXTURE:
+        return mixture_lt(d, lambda, l, dl);
+    case DS_DELAY_EMPIRICAL:
+        return empirical_lt(d, lambda, l, dl);
+    case DS_DELAY_LOGNORMAL:
+        return laplace_lognormal(d, lambda, l, dl);
+    default:
+        return DS_ERR_INVALID;
+    }
+}
+
 ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kind,
                                      double _Complex lambda, double _Complex *L,
                                      double _Complex *dL) {
@@ -83,7 +313,11 @@ ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kin
         !isfinite(creal(lambda)) || !isfinite(cimag(lambda)))
         return DS_ERR_INVALID;
     double _Complex l, dl;
-    if (is_point(d)) {
+    if (ds__law_table(d->kind)) {
+        ds_status st = other_law(d, kind, lambda, &l, &dl);
+        if (st != DS_OK)
+            return st;
+    } else if (is_point(d)) {
         l = cexp(-lambda * d->mu);
         dl = -d->mu * l;
     } else if (kind == DS_LAPLACE_APPROX) {
@@ -156,7 +390,8 @@ double ds__moment2(const ds_delay_dist *d) {
     return ds_delay_dist_variance(d) + m * m;
 }
 
-void ds__support(const ds_delay_dist *d, double tail, double *lo, double *hi) {
+/* The Gaussian's (and a point's) interval, as the paper's code has always cut it. */
+static void gauss_support(const ds_delay_dist *d, double tail, double *lo, double *hi) {
     if (is_point(d)) {
         *lo = *hi = d->mu;
         return;
@@ -165,6 +400,78 @@ void ds__support(const ds_delay_dist *d, double tail, double *lo, double *hi) {
     *hi = ds_delay_dist_quantile(d, 1.0 - tail);
     if (*lo - d->lower < 1e-9 * (1.0 + d->sigma))
         *lo = d->lower; /* a cut that close to the edge would only add a tiny sliver */
+}
+
+/* A mixture: the union of its components' intervals; a point mass at the top end is moved just
+ * inside [lo, hi) (cells are half open) unless the whole law is one point. */
+static void mixture_support(const ds_delay_dist *d, double tail, double *lo, double *hi) {
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    int top_point = 0;
+    for (int k = 1; k <= 2; k++) {
+        double wk = k == 1 ? d->w : 1.0 - d->w, a, b;
+        if (!(wk > 0.0))
+            continue;
+        ds_delay_dist c = ds__mix_component(d, k);
+        gauss_support(&c, tail, &a, &b);
+        *lo = fmin(*lo, a);
+        if (b >= *hi) {
+            top_point = b > *hi ? c.sigma == 0.0 : top_point || c.sigma == 0.0;
+            *hi = b;
+        }
+    }
+    if (top_point && *hi > *lo)
+        *hi = nextafter(*hi, INFINITY);
+}
+
+void ds__support(const ds_delay_dist *d, double tail, double *lo, double *hi) {
+    switch (d->kind) {
+    case DS_DELAY_UNIFORM:
+        *lo = d->lo;
+        *hi = d->hi;
+        return;
+    case DS_DELAY_EMPIRICAL:
+        *lo = d->samples[0];
+        *hi = d->samples[d->nsamples - 1];
+        return;
+    case DS_DELAY_MIXTURE:
+        mixture_support(d, tail, lo, hi);
+        return;
+    case DS_DELAY_GAMMA:
+    case DS_DELAY_LOGNORMAL:
+    case DS_DELAY_EXPONENTIAL:
+        *lo = ds_delay_dist_quantile(d, tail);
+        *hi = ds_delay_dist_quantile(d, 1.0 - tail);
+        if (*lo - d->shift < 1e-9 * (1.0 + sqrt(ds_delay_dist_variance(d))))
+            *lo = d->shift;
+        return;
+    default:
+        gauss_support(d, tail, lo, hi);
+    }
+}
+
+void ds__delay_cell(const ds_delay_dist *d, double c, double e, double *mass, double *m1) {
+    const ds__law *law = ds__law_table(d->kind);
+    if (law) {
+        law->cell(d, c, e, mass, m1);
+        return;
+    }
+    if (is_point(d)) {
+        *mass = c <= d->mu && d->mu < e ? 1.0 : 0.0;
+        *m1 = *mass * d->mu;
+        return;
+    }
+    /* Inside the truncation (always so for cells of ds__support) these are the mean field's
+     * formulas of old, bit for bit: int (tau - mu) rho = s^2 (rho(c) - rho(e)). */
+    c = fmax(c, d->lower);
+    e = fmin(e, d->upper);
+    if (!(e > c)) {
+        *mass = *m1 = 0.0;
+        return;
+    }
+    double mu = d->mu, s2 = d->sigma * d->sigma;
+    *mass = ds_delay_dist_cdf(d, e) - ds_delay_dist_cdf(d, c);
+    *m1 = mu * *mass + s2 * (ds_delay_dist_pdf(d, c) - ds_delay_dist_pdf(d, e));
 }
 
 void ds__gauss_legendre(size_t n, double lo, double hi, double *x, double *w) {

@@ -6,8 +6,13 @@
  * single counter-based draw and is exact in the far tails. Tail masses are formed from the upper
  * tail function and the scaled complementary error function (libcerf's erfcx), so a truncation
  * interval far out in one tail keeps full relative precision.
+ *
+ * Every other law (uniform, gamma, log-normal, exponential, mixture, empirical) has its table of
+ * functions in law_*.c (laws.h); the public functions below dispatch to it before touching the
+ * Gaussian's code, which stays the paper's bit for bit.
  */
 #include "internal.h"
+#include "laws.h"
 
 #include <cerf.h>
 #include <math.h>
@@ -135,8 +140,11 @@ ds_status ds_delay_dist_check(const ds_delay_dist *d) {
         return DS_OK;
     case DS_DELAY_TRUNC_GAUSS:
         break;
-    default:
-        return DS_ERR_INVALID;
+    default: {
+        const ds__law *L = ds__law_table(d->kind);
+        ds_param_id field;
+        return L ? L->check(d, &field, NULL, 0) : DS_ERR_INVALID;
+    }
     }
     if (!isfinite(d->mu) || !isfinite(d->sigma) || d->sigma < 0.0 || !isfinite(d->lower) ||
         d->lower < 0.0 || isnan(d->upper) || d->upper < d->lower)
@@ -151,9 +159,14 @@ ds_status ds_delay_dist_check(const ds_delay_dist *d) {
     return (z > 0.0 && isfinite(ra) && isfinite(rb)) ? DS_OK : DS_ERR_INVALID;
 }
 
+/* The table of a law other than the fixed delay, the Gaussian and the matrix, else NULL. */
+#define OTHER_LAW(d) ds__law_table((d)->kind)
+
 double ds_delay_dist_mean(const ds_delay_dist *d) {
     if (d->kind == DS_DELAY_MATRIX)
         return NAN;
+    if (OTHER_LAW(d))
+        return OTHER_LAW(d)->mean(d);
     if (degenerate(d))
         return d->mu;
     double al, be, ra, rb;
@@ -165,6 +178,8 @@ double ds_delay_dist_mean(const ds_delay_dist *d) {
 double ds_delay_dist_variance(const ds_delay_dist *d) {
     if (d->kind == DS_DELAY_MATRIX)
         return NAN;
+    if (OTHER_LAW(d))
+        return OTHER_LAW(d)->variance(d);
     if (degenerate(d))
         return 0.0;
     double al, be, ra, rb;
@@ -178,6 +193,8 @@ double ds_delay_dist_variance(const ds_delay_dist *d) {
 double ds_delay_dist_pdf(const ds_delay_dist *d, double tau) {
     if (d->kind == DS_DELAY_MATRIX)
         return NAN;
+    if (OTHER_LAW(d))
+        return OTHER_LAW(d)->pdf(d, tau);
     if (degenerate(d))
         return tau == d->mu ? INFINITY : 0.0;
     if (tau < d->lower || tau > d->upper)
@@ -200,6 +217,8 @@ double ds_delay_dist_pdf(const ds_delay_dist *d, double tau) {
 double ds_delay_dist_cdf(const ds_delay_dist *d, double tau) {
     if (d->kind == DS_DELAY_MATRIX)
         return NAN;
+    if (OTHER_LAW(d))
+        return OTHER_LAW(d)->cdf(d, tau);
     if (degenerate(d))
         return tau >= d->mu ? 1.0 : 0.0;
     if (tau <= d->lower)
@@ -220,6 +239,8 @@ double ds_delay_dist_cdf(const ds_delay_dist *d, double tau) {
 double ds_delay_dist_quantile(const ds_delay_dist *d, double u) {
     if (d->kind == DS_DELAY_MATRIX || !(u > 0.0 && u < 1.0))
         return NAN;
+    if (OTHER_LAW(d))
+        return OTHER_LAW(d)->quantile(d, u);
     if (degenerate(d))
         return d->mu;
     double al, be, x;
@@ -307,6 +328,8 @@ ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *field, 
     case DS_DELAY_MATRIX:
         return DS_OK;
     default:
+        if (OTHER_LAW(d))
+            return OTHER_LAW(d)->check(d, field, msg, len);
         return law_fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown delay law kind %g",
                         (double)d->kind);
     }
@@ -331,7 +354,33 @@ double ds_delay_dist_sample_directed(const ds_delay_dist *d, uint64_t seed, size
 double ds__delay_upper_bound(const ds_delay_dist *d, double draws) {
     if (degenerate(d))
         return d->mu;
+    if (OTHER_LAW(d))
+        return OTHER_LAW(d)->upper_bound(d, draws);
     /* The quantile that all draws stay below with probability about 0.999. */
     double u = 1.0 - 1e-3 / (draws > 1.0 ? draws : 1.0);
     return ds_delay_dist_quantile(d, u);
+}
+
+/* (Written by the lead for the CLI's print-back; the laws' own code is above.) Two passes: the
+ * mean first, then the centred sum of squares, so a large common offset loses no digits. */
+ds_status ds_delay_samples_stats(const double *x, size_t n, double out[5]) {
+    if (!x || !out || n == 0)
+        return DS_ERR_INVALID;
+    double sum = 0.0, lo = x[0], hi = x[0];
+    for (size_t k = 0; k < n; k++) {
+        if (!isfinite(x[k]))
+            return DS_ERR_INVALID;
+        sum += x[k];
+        lo = x[k] < lo ? x[k] : lo;
+        hi = x[k] > hi ? x[k] : hi;
+    }
+    double mean = sum / (double)n, ss = 0.0;
+    for (size_t k = 0; k < n; k++)
+        ss += (x[k] - mean) * (x[k] - mean);
+    out[0] = (double)n;
+    out[1] = mean;
+    out[2] = n > 1 ? sqrt(ss / (double)(n - 1)) : 0.0;
+    out[3] = lo;
+    out[4] = hi;
+    return DS_OK;
 }

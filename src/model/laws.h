@@ -1,0 +1,75 @@
+/*
+ * laws.h - the delay laws other than the fixed delay and the truncated Gaussian (uniform, gamma,
+ * log-normal, exponential, mixture, empirical): one table of functions per kind, and the special
+ * functions and helpers that the analysis layer (Laplace transforms, quadrature cells) shares.
+ * Hidden like everything in internal.h. docs/model.md, "Delay laws", defines every law.
+ *
+ * The fixed delay and the truncated Gaussian keep their own code in distribution.c (bit for bit
+ * the paper's), which dispatches to these tables for every other kind.
+ */
+#ifndef DS_LAWS_H
+#define DS_LAWS_H
+
+#include "internal.h"
+
+/* One law's functions. Every function assumes d passed its check. */
+typedef struct {
+    double (*pdf)(const ds_delay_dist *d, double tau);
+    double (*cdf)(const ds_delay_dist *d, double tau);
+    double (*quantile)(const ds_delay_dist *d, double u); /* u in (0, 1) */
+    double (*mean)(const ds_delay_dist *d);
+    double (*variance)(const ds_delay_dist *d);
+    /* DS_OK, or DS_ERR_INVALID with *field (never NULL) and a reason in msg (if msg and len)
+     * that starts with the parameter's key ("shape: ..."). */
+    ds_status (*check)(const ds_delay_dist *d, ds_param_id *field, char *msg, size_t len);
+    /* Mass and first moment int_c^e tau rho(tau) dtau over [c, e) (closed forms). */
+    void (*cell)(const ds_delay_dist *d, double c, double e, double *mass, double *m1);
+    /* ds__delay_upper_bound's value. */
+    double (*upper_bound)(const ds_delay_dist *d, double draws);
+} ds__law;
+
+/* The table of a kind; NULL for DS_DELAY_FIXED, DS_DELAY_TRUNC_GAUSS, DS_DELAY_MATRIX and
+ * unknown kinds. */
+const ds__law *ds__law_table(ds_delay_kind kind);
+
+/* The laws' tables (law_basic.c, law_gamma.c, law_mixture.c, law_empirical.c). */
+extern const ds__law ds__law_uniform, ds__law_gamma, ds__law_lognormal, ds__law_exponential,
+    ds__law_mixture, ds__law_empirical;
+
+/* Records the failing parameter and formats the reason; returns DS_ERR_INVALID. */
+ds_status ds__law_fail(ds_param_id *field, char *msg, size_t len, ds_param_id id, const char *fmt,
+                       ...) __attribute__((format(printf, 5, 6)));
+/* The shared tail of every check: mean and variance finite, else blamed on key. */
+ds_status ds__law_check_moments(const ds_delay_dist *d, ds_param_id *field, char *msg, size_t len,
+                                const char *key);
+
+/* The quantile that `draws` independent draws all stay below with probability about 0.999. */
+double ds__law_tail_bound(const ds_delay_dist *d, double draws);
+
+/* ---------------------------------------------------------------- regularised incomplete gamma */
+
+/* x^a e^-x / Gamma(a + 1) for a > 0, x >= 0, with full relative precision for large a (the
+ * exponent is formed as -a (t - log(1 + t)) - stirlerr(a), t = (x - a) / a). */
+double ds__gamma_dfactor(double a, double x);
+/* P(a, x) and Q(a, x) = 1 - P for a > 0, x >= 0: the series of P below x = a + 1, the continued
+ * fraction of Q above (modified Lentz), the other as the complement; the one computed directly
+ * has relative precision of a few ulps times the conditioning of the prefactor. */
+void ds__gamma_pq(double a, double x, double *p, double *q);
+
+/* ---------------------------------------------------------------- mixture and empirical */
+
+/* Component k (1 or 2) of a mixture as a truncated Gaussian on [lower, upper] (sigma = 0: the
+ * point mass at its location). */
+ds_delay_dist ds__mix_component(const ds_delay_dist *d, int k);
+
+/*
+ * The empirical law's knots: the distinct sample values v_0 < ... < v_K with cdf F(v_g) = R_g /
+ * (M - 1), where R_g is the rank of the group of tied samples at v_g: 0 for the smallest value,
+ * M - 1 for the largest, the mean of the group's first and last index otherwise (a value seen
+ * once has its own index). F is linear between knots, so the piece [v_g, v_{g+1}] carries mass
+ * (R_{g+1} - R_g) / (M - 1), uniformly; tied samples form no zero-width piece, their mass goes
+ * half to each neighbouring piece. Iterate with k = 0, then while (ds__emp_next(d, &k, &v, &r)).
+ */
+int ds__emp_next(const ds_delay_dist *d, size_t *k, double *v, double *rank);
+
+#endif /* DS_LAWS_H */
