@@ -13,6 +13,7 @@
 #include "internal.h"
 #include "swarm_internal.h"
 #include "graph.h"
+#include "switching.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -56,6 +57,9 @@ ds_params ds_params_default(void) {
         .window_t2 = -1.0,
         .threads = 1,
         .max_memory = 0,
+        .switch_rate = 0.0,
+        .modulation_eps = 0.0,
+        .modulation_omega = 0.0,
     };
     return p;
 }
@@ -77,7 +81,7 @@ static int asymmetric(const ds_params *p) {
 }
 
 /* Largest delay the run can see, for the memory estimate (the run itself uses the sample's). */
-static double tau_bound(const ds_params *p) {
+static double static_tau_bound(const ds_params *p) {
     const ds_delay_dist *d = &p->delay;
     if (d->kind == DS_DELAY_MATRIX) {
         double mx = 0.0;
@@ -94,6 +98,11 @@ static double tau_bound(const ds_params *p) {
     }
     double hi = d->mu + 9.0 * d->sigma;
     return hi < d->upper ? hi : d->upper;
+}
+
+/* With time-varying delays, the largest delay they can reach (switching.c). */
+static double tau_bound(const ds_params *p) {
+    return ds__tv_tau_bound(p, static_tau_bound(p));
 }
 
 /* The per-agent coupling and, with a graph, its links instead of every pair's stencil (`pairs`
@@ -150,6 +159,7 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     if (p->repulsion > 0.0) /* the kernel's buffers and the force */
         bytes += ds__repulsion_bytes(p->n) + n * 2.0 * sizeof(double);
     bytes += graph_bytes(p, np * sizeof(double) * (sym ? 1.0 : 2.0), 2.0 * np * share * 52.0);
+    bytes += ds__tv_bytes(p);
     bytes += sizeof(struct ds_swarm) + 4096.0;
     /* Saturates (NaN from parameters that fail ds_params_check included), so that the
      * conversion is defined: (double)SIZE_MAX is 2^64, and anything below it converts. */
@@ -190,7 +200,9 @@ static const char *const param_names[DS_PARAM_COUNT] = {
     [DS_PARAM_REPULSION] = "repulsion",
     [DS_PARAM_REPULSION_LENGTH] = "repulsion-length",
     [DS_PARAM_GRAPH] = "graph",
-    [DS_PARAM_NORMALIZE] = "normalize"};
+    [DS_PARAM_NORMALIZE] = "normalize",
+    [DS_PARAM_SWITCH_RATE] = "switch-rate",
+    [DS_PARAM_MODULATION] = "modulation"};
 
 const char *ds_param_name(ds_param_id id) {
     return id >= 0 && id < DS_PARAM_COUNT ? param_names[id] : "parameters";
@@ -365,6 +377,8 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
     if (st == DS_OK)
         st = check_start(p, field, msg, len);
     if (st == DS_OK)
+        st = ds__tv_check(p, field, msg, len);
+    if (st == DS_OK)
         st = check_ring(p, field, msg, len);
     return st;
 }
@@ -428,6 +442,7 @@ void ds_swarm_free(ds_swarm *s) {
     free(s->vp);
     free(s->Dp);
     ds__repulsion_release(&s->rep);
+    ds__tv_free(s->tv);
     free(s->frep);
     free(s);
 }
@@ -634,6 +649,7 @@ static ds_status copy_params(ds_swarm *s, const ds_params *p) {
     memcpy(s->delay_matrix, p->delay_matrix, n * n * sizeof *s->delay_matrix);
     for (size_t i = 0; i < n; i++)
         s->delay_matrix[i * n + i] = 0.0;
+    s->p.delay_matrix = s->delay_matrix; /* resolved: the swarm's own copy */
     return DS_OK;
 }
 
@@ -647,6 +663,7 @@ static ds_status graph_init(ds_swarm *s, const ds_params *p, const tau_ctx *tc, 
         memcpy(s->graph_matrix, p->graph_matrix, n * n * sizeof *s->graph_matrix);
         for (size_t i = 0; i < n; i++)
             s->graph_matrix[i * n + i] = 0.0;
+        s->p.graph_matrix = s->graph_matrix; /* resolved: the swarm's own copy */
     }
     ds__graph g;
     ds_status st = ds__graph_build(p, &g, NULL, 0);
@@ -735,13 +752,15 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     if ((st = p->graph == DS_GRAPH_ALL
                   ? ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, &tc, rowsum)
                   : graph_init(s, p, &tc, symmetric)) != DS_OK ||
-        (st = coupling_init(s)) != DS_OK || (st = alloc_state(s)) != DS_OK)
+        (st = coupling_init(s)) != DS_OK ||
+        (st = ds__tv_create(&s->p, &s->pairs, &s->tv)) != DS_OK || (st = alloc_state(s)) != DS_OK)
         goto cleanup;
     if (p->graph == DS_GRAPH_ALL)
         s->delay_mean = delay_mean(&tc, p->n, symmetric, rowsum);
     initial_state(s, p);
     fill_history(s, p);
-    initial_sum(s);
+    if (!s->tv || !ds__tv_initial_sum(s->tv, &s->pairs, s->hist, s->D, p->threads))
+        initial_sum(s);
     if (p->window_t1 >= 0.0)
         window_resolve(s, p->window_t1, p->window_t2);
     window_update(s);
@@ -777,7 +796,12 @@ ds_status ds_swarm_step(ds_swarm *s) {
      * the same ring slots, so the bits are those of an uninterrupted run. */
     const uint64_t kb = s->k - s->k % DS__BLOCK;
     if (s->block_k != kb) {
-        long_sums(s, (size_t)((kb + 1) % L));
+        int skip = 0; /* time-varying delays: the links that switch in this block (switching.h) */
+        ds_status st = s->tv ? ds__tv_block(s->tv, &s->pairs, s->k, s->p.threads, &skip) : DS_OK;
+        if (st != DS_OK)
+            return st;
+        if (!skip)
+            long_sums(s, (size_t)((kb + 1) % L));
         s->block_k = kb;
     }
     const double *blk = s->pairs.block + 2 * (size_t)(s->k - kb);
@@ -815,6 +839,8 @@ ds_status ds_swarm_step(ds_swarm *s) {
         Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
     }
     ds__pairs_short(&s->pairs, hist, head, Dp, s->p.threads);
+    if (s->tv)
+        ds__tv_step(s->tv, &s->pairs, hist, head, s->k, Dp, s->p.threads);
     if (F)
         repulsion_at(s, rp, hist, head);
     int finite = 1;
@@ -855,6 +881,8 @@ ds_status ds_swarm_step(ds_swarm *s) {
         Dp[2 * i] += cx;
         Dp[2 * i + 1] += cy;
     }
+    if (s->tv) /* switches taking effect at index k + 1 (switching.h) */
+        ds__tv_after(s->tv, &s->pairs, hist, head, s->k, Dp);
     s->Dp = s->D; /* the two sums swap roles: the corrector's becomes the next predictor's */
     s->D = Dp;
     s->k++;

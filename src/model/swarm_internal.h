@@ -8,6 +8,7 @@
 #include "internal.h"
 #include "graph.h"
 #include "repulsion.h"
+#include "switching.h"
 
 enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
 
@@ -38,6 +39,9 @@ struct ds_swarm {
      * checkpoint needs nothing of it): the kernel's buffers and the force F_i, n * 2. */
     ds__repulsion rep;
     double *frep;
+    /* Time-varying delays (switching.h): NULL when off. Its state is a pure function of the
+     * parameters and k, rebuilt after a restart, so a checkpoint needs nothing of it. */
+    ds__tv *tv;
     uint64_t k;
     uint64_t block_k; /* start kb of the block in pairs.block (indices kb+1 ..), or UINT64_MAX */
     ds_stop_reason stop;
