@@ -392,6 +392,8 @@ static void check_laplace(const law_case *c) {
         }
     /* The quadrature's 1e-14 of int |f| and the closed forms' rounding over pieces each bounded
      * by int |f|: 1e-12 of int |f| (the log-normal's own quadrature is held to the same). */
+    printf("  measured, %s: |L - quad| <= %.2g, |dL - quad| <= %.2g of int |f|\n", c->name, worst,
+           worst_d);
     snprintf(name, sizeof name, "%s: L and dL/dlambda vs quadrature", c->name);
     tu_check(worst <= 1e-12 && worst_d <= 1e-12, name,
              "worst |L - quad| %.3g, |dL - quad| %.3g of int |f|", worst, worst_d);
