@@ -15,6 +15,7 @@
  * divergence (whose output file is kept too).
  */
 #include "commands.h"
+#include "graph_spec.h"
 #include "movie.h"
 #include "options.h"
 #include "runio.h"
@@ -112,8 +113,8 @@ static const cli_group movie_group = {"movie", movie_opts, CLI_COUNT(movie_opts)
 
 /* The model group's options a movie takes (--sigma is the panels' own). */
 #define MOVIE_MODEL_GROUP                                                                          \
-    "agents,coupling,mu,delay-law,asymmetric-draws,alpha,beta,repulsion,repulsion-length,"         \
-    "repulsion-delayed,seed,delay-seed"
+    "agents,coupling,mu,delay-law,delay-min,delay-max,asymmetric-draws,alpha,beta,repulsion,"     \
+    "repulsion-length,repulsion-delayed,graph,graph-seed,normalize,seed,delay-seed"
 
 static const cli_use movie_uses[] = {
     {&cli_group_model, MOVIE_MODEL_GROUP},
@@ -199,6 +200,8 @@ static int parse_options(int argc, char **argv, movie_options *o) {
     cli_given given;
     int rc = cli_parse_given(&cli_cmd_movie, bases, argc, argv, &rest, &given);
     o->p = r.p;
+    if (!rc)
+        rc = cli_graph_load(&o->p, r.graph_file, r.n_given, &o->graph);
     o->sigma = own.sigma; /* o owns it now (cmd_movie frees it) */
     own.sigma = NULL;
     o->npanels = own.nsigma;
@@ -319,6 +322,7 @@ int cmd_movie(int argc, char **argv) {
     }
     movie_frames_free(&m);
     free(o.sigma);
+    free(o.graph);
     for (size_t k = 0; k < o.nfiles; k++)
         free(o.files[k]);
     return rc;

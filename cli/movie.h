@@ -19,6 +19,7 @@
 
 typedef struct movie_options {
     ds_params p;
+    double *graph; /* --graph file:PATH's adjacency (p.graph_matrix), owned */
     double *sigma;
     size_t npanels;
     double t_end;

@@ -313,5 +313,27 @@ rc=$?
 "$CLI" movie --help >/dev/null && "$CLI" attractors --help >/dev/null && "$CLI" --help | grep -q movie &&
   ok "help texts" || bad "help" "missing"
 
+# The model options (issue 11): a uniform law's panels at sd 0.1 and 0.3 (mean 2) on a sparse
+# graph; the panel CSV has both, and the panel of sd 0.1 equals simulate's run of that law.
+needs_ffmpeg_ok=1 # (--frame-every 0.25 divides --t-end 5: the last frame is the end of the run)
+command -v ffmpeg >/dev/null || needs_ffmpeg_ok=0
+if [ $needs_ffmpeg_ok = 1 ]; then
+  "$CLI" movie --delay-law uniform --sigma 0.1,0.3 -N 20 --t-end 5 --frame-every 0.25 --graph er:p=0.5 \
+    --normalize degree --output "$tmp/law.gif" --csv "$tmp/law.csv" -q 2>"$tmp/err" &&
+    "$CLI" simulate -N 20 --t-end 5 --delay-law uniform --sigma 0.1 --graph er:p=0.5 \
+      --normalize degree --window 4:5 --json -q >"$tmp/law.json" &&
+    python3 - "$tmp/law.csv" "$tmp/law.json" <<'PY' && ok "movie with a law and a graph: panels = simulate" ||
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+j = json.load(open(sys.argv[2]))
+assert len(rows) == 2 and float(rows[0]["sigma"]) == 0.1, rows
+assert float(rows[0]["mean_distance"]) == j["mean_distance"], (rows[0], j["mean_distance"])
+PY
+    bad "movie law graph" "$(cat "$tmp/err")"
+fi
+"$CLI" movie --delay-law fixed --sigma 0.1 -N 5 --t-end 1 --output "$tmp/f.gif" -q 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- "--sigma" "$tmp/err" && ok "movie: a fixed law with a spread refused, naming --sigma" ||
+  bad "movie fixed sigma" "$(cat "$tmp/err")"
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
