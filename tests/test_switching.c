@@ -311,6 +311,150 @@ static void test_poisson(void) {
     ds_swarm_free(s);
 }
 
+/* ---------------------------------------------------------------- modulation order */
+
+static void test_order(void) {
+    ds_params p = ds_params_default();
+    p.n = 6;
+    p.a = 1.5;
+    p.delay.mu = 0.7;
+    p.delay.sigma = 0.3;
+    p.delay_seed = 3;
+    p.modulation_eps = 0.4;
+    p.modulation_omega = 2.0;
+    const size_t m = 4 * p.n;
+    double y[5][24], e[4], ratio[3];
+    for (int lev = 0; lev < 5; lev++) {
+        p.dt = 0.04 / (double)(1 << lev);
+        run_steps(&p, (uint64_t)llround(6.0 / p.dt), y[lev]);
+    }
+    for (int lev = 0; lev < 4; lev++)
+        e[lev] = maxdiff(y[lev], y[lev + 1], m);
+    for (int lev = 0; lev < 3; lev++)
+        ratio[lev] = e[lev] / e[lev + 1];
+    printf(
+        "     modulation: error ratios per halving %.4f %.4f %.4f (errors %.3g %.3g %.3g %.3g)\n",
+        ratio[0], ratio[1], ratio[2], e[0], e[1], e[2], e[3]);
+    /* Second order: e(h) / e(h/2) = 4 (1 + O(h)), as tests/test_swarm.c for static delays. */
+    tu_check(fabs(ratio[2] - 4.0) < 0.25 && fabs(ratio[2] - 4.0) <= fabs(ratio[0] - 4.0) + 0.05,
+             "modulation: second order (error ratio 4 per halving of dt)", "ratios %.4f %.4f %.4f",
+             ratio[0], ratio[1], ratio[2]);
+}
+
+/* ---------------------------------------------------------------- threads, paths, restart */
+
+static void test_invariance(const char *name, ds_params p, uint64_t steps) {
+    const size_t m = 4 * p.n;
+    double *a = malloc(m * sizeof *a), *b = malloc(m * sizeof *b);
+    p.threads = 1;
+    run_steps(&p, steps, a);
+    for (int th = 2; th <= 3; th++) {
+        p.threads = th;
+        run_steps(&p, steps, b);
+        char nm[200];
+        snprintf(nm, sizeof nm, "%s: %d threads = 1 thread bit for bit", name, th);
+        tu_check(!memcmp(a, b, m * sizeof *a), nm, "max difference %g", maxdiff(a, b, m));
+    }
+    p.threads = 2;
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__pairs_force_isa(isa))
+            continue;
+        run_steps(&p, steps, b);
+        char nm[200];
+        snprintf(nm, sizeof nm, "%s: %s path = automatic bit for bit", name,
+                 ds__pairs_isa_name(isa));
+        tu_check(!memcmp(a, b, m * sizeof *a), nm, "max difference %g", maxdiff(a, b, m));
+    }
+    ds__pairs_force_isa(-1);
+    /* A restart inside a block, as the checkpoint reader makes it: the swarm recreated from the
+     * parameters, then k, the ring, the state and D restored; nothing of the switching state. */
+    ds_swarm *s = NULL, *r = NULL;
+    ds_swarm_create(&p, &s);
+    const uint64_t half = steps / 2 + 5; /* not a block start */
+    for (uint64_t k = 0; k < half; k++)
+        ds_swarm_step(s);
+    ds_swarm_create(&p, &r);
+    const size_t n = p.n, L = s->pairs.L;
+    r->k = s->k;
+    memcpy(r->hist, s->hist, n * 4 * L * sizeof *r->hist);
+    memcpy(r->r, s->r, n * 2 * sizeof *r->r);
+    memcpy(r->v, s->v, n * 2 * sizeof *r->v);
+    memcpy(r->D, s->D, n * 2 * sizeof *r->D);
+    ds_swarm_free(s);
+    for (uint64_t k = half; k < steps; k++)
+        ds_swarm_step(r);
+    state_of(r, b);
+    ds_swarm_free(r);
+    char nm[200];
+    snprintf(nm, sizeof nm, "%s: restart at step %llu = uninterrupted bit for bit", name,
+             (unsigned long long)half);
+    tu_check(half % DS__BLOCK && !memcmp(a, b, m * sizeof *a), nm, "max difference %g",
+             maxdiff(a, b, m));
+    free(a);
+    free(b);
+}
+
+/* ---------------------------------------------------------------- checks */
+
+static void expect(const char *name, ds_params p, ds_param_id want, const char *msg) {
+    ds_param_id f = DS_PARAM_NONE;
+    char m[300];
+    ds_status st = ds_params_check_field(&p, &f, m, sizeof m);
+    tu_check(st == DS_ERR_INVALID && f == want && !strcmp(m, msg), name,
+             "status %s, field %s, message \"%s\"", ds_strerror(st), ds_param_name(f), m);
+}
+
+static void test_checks(void) {
+    ds_params p = ds_params_default();
+    tu_check(p.switch_rate == 0.0 && p.modulation_eps == 0.0 && p.modulation_omega == 0.0 &&
+                 !strcmp(ds_param_name(DS_PARAM_SWITCH_RATE), "switch-rate") &&
+                 !strcmp(ds_param_name(DS_PARAM_MODULATION), "modulation"),
+             "defaults 0 and the names switch-rate, modulation", "%g %g %g", p.switch_rate,
+             p.modulation_eps, p.modulation_omega);
+    ds_params q = p;
+    q.switch_rate = -1.0;
+    expect("switch rate < 0 refused", q, DS_PARAM_SWITCH_RATE, "must be finite and >= 0, got -1");
+    q.switch_rate = NAN;
+    expect("switch rate NaN refused", q, DS_PARAM_SWITCH_RATE, "must be finite and >= 0, got nan");
+    q.switch_rate = 200.0;
+    expect("switch rate x dt > 1 refused", q, DS_PARAM_SWITCH_RATE,
+           "more than one switch per link and step on average (rate x dt = 2 > 1): use a smaller "
+           "dt");
+    q = p;
+    q.modulation_eps = 1.0;
+    expect("|eps| = 1 refused", q, DS_PARAM_MODULATION, "eps must be finite with |eps| < 1, got 1");
+    q.modulation_eps = 0.5;
+    q.modulation_omega = INFINITY;
+    expect("omega infinite refused", q, DS_PARAM_MODULATION, "omega must be finite, got inf");
+    q.modulation_omega = 1.0;
+    q.switch_rate = 0.1;
+    expect("switching with modulation refused", q, DS_PARAM_SWITCH_RATE,
+           "switching and modulation cannot be combined");
+    double tau[4] = {0, 1, 1, 0};
+    q = p;
+    q.n = 2;
+    q.delay.kind = DS_DELAY_MATRIX;
+    q.delay_matrix = tau;
+    q.modulation_eps = 0.1;
+    expect("modulation of an explicit matrix refused", q, DS_PARAM_MODULATION,
+           "an explicit delay matrix is static: time-varying delays need a delay law");
+    q = p;
+    q.switch_rate = 0.1;
+    q.graph = DS_GRAPH_ER;
+    expect("switching on a graph refused", q, DS_PARAM_SWITCH_RATE,
+           "time-varying delays need the all-to-all graph");
+    q = p;
+    q.switch_rate = 0.1;
+    q.repulsion = 0.1;
+    q.repulsion_delayed = 1;
+    expect("switching with the delayed repulsion refused", q, DS_PARAM_SWITCH_RATE,
+           "the delayed repulsion reads the static stencils: not with time-varying delays");
+    q = p;
+    q.modulation_eps = -0.5;
+    q.modulation_omega = 3.0;
+    tu_check(ds_params_check(&q, NULL, 0) == DS_OK, "eps = -0.5, omega = 3 accepted", "refused");
+}
+
 int main(void) {
     test_off();
     ds_params p = ds_params_default();
@@ -328,7 +472,28 @@ int main(void) {
     test_sums("switching: every step's sum = reference at the step's delays", p, 600);
     p.asymmetric_draws = 1;
     test_sums("switching, asymmetric draws: every step's sum = reference", p, 600);
+    p.asymmetric_draws = 0;
+    p.switch_rate = 0.0;
+    p.modulation_eps = 0.6;
+    p.modulation_omega = 5.0;
+    test_sums("modulation: every step's sum = reference at tau(t_k)", p, 600);
+    p.asymmetric_draws = 1;
+    test_sums("modulation, asymmetric draws: every step's sum = reference", p, 600);
     test_piecewise();
     test_poisson();
+    test_order();
+    ds_params q = base(400); /* several chunks of rows */
+    q.switch_rate = 1.0;
+    test_invariance("switching N=400", q, 120);
+    q.delay.lower = 0.0;
+    q.delay.mu = 0.3; /* many short links and some below dt */
+    q.delay.sigma = 0.2;
+    q.asymmetric_draws = 1;
+    test_invariance("switching N=400, short, asymmetric", q, 80);
+    q = base(400);
+    q.modulation_eps = 0.3;
+    q.modulation_omega = 1.0;
+    test_invariance("modulation N=400", q, 50);
+    test_checks();
     return tu_finish();
 }
