@@ -29,6 +29,7 @@ struct ds__mod {
     double *c, *d;        /* per pair, direction i <- j (with s = pp->s) */
     double *ct, *dt_t;    /* direction j <- i with s = pp->s_t; NULL when symmetric */
     double *acc;          /* nchunks * npad * 2 */
+    double *rows;         /* n * 2: the rows' own sums between column tiles */
     size_t *zoff;         /* nchunks + 1: each chunk's room in the m = 0 list */
     size_t *zcnt;         /* nchunks */
 };
@@ -48,6 +49,7 @@ void ds__mod_free(ds__mod *m) {
     free(m->ct);
     free(m->dt_t);
     free(m->acc);
+    free(m->rows);
     free(m->zoff);
     free(m->zcnt);
     free(m);
@@ -100,8 +102,9 @@ ds_status ds__mod_create(const ds_params *p, ds__pairs *pp, ds__mod **out) {
     m->c = malloc(np * sizeof *m->c);
     m->d = malloc(np * sizeof *m->d);
     m->acc = malloc(pp->nchunks * pp->npad * 2 * sizeof *m->acc);
+    m->rows = malloc(n * 2 * sizeof *m->rows);
     ds_status st = DS_ERR_NOMEM;
-    if (!m->c || !m->d || !m->acc)
+    if (!m->c || !m->d || !m->acc || !m->rows)
         goto fail;
     if (pp->s_t &&
         (!(m->ct = malloc(np * sizeof *m->ct)) || !(m->dt_t = malloc(np * sizeof *m->dt_t))))
@@ -155,45 +158,73 @@ double ds__mod_stencil(const ds__mod *m, const ds__pairs *pp, size_t link, uint6
     return stencil(pp->s_t[q], m->ct[q], m->dt_t[q], S, C, m->sb);
 }
 
-/* One chunk of rows [r0, r1) into acc (n * 2, zeroed here); its m = 0 entries from z on. */
+/* One pair's term: the stencil at this step, its weights, the three nodes of the window at
+ * h + offset; *mm gets m. */
+static inline void pair_term(double s, int32_t lm2, const double *h, double t[2], double w[3],
+                             int32_t *mm) {
+    int32_t m = (int32_t)s;
+    ds__lagrange3(s - (double)m, w);
+    h += 2 * (int64_t)(lm2 - m);
+    t[0] = (w[0] * h[0] + w[1] * h[2]) + w[2] * h[4];
+    t[1] = (w[0] * h[1] + w[1] * h[3]) + w[2] * h[5];
+    *mm = m;
+}
+
+/* Receivers per column tile: their history windows stay in L2 while the chunk's rows pass over
+ * them (as in pairs.c); tiling changes no output's order of operations. */
+enum { TILE = 128 };
+
+/* One chunk of rows [r0, r1) into acc (n * 2, zeroed here), the rows' own sums in rows (their
+ * slots); its m = 0 entries from z on. Per receiver i: the rows j < i in increasing j, then its
+ * own row's sum over i' > i in increasing i', as in pairs.c. */
 static size_t mod_rows(const ds__mod *m, ds__pairs *pp, const double *hh, double S, double C,
-                       size_t r0, size_t r1, double *acc, size_t z) {
+                       size_t r0, size_t r1, double *acc, double *rows, size_t z) {
     const size_t n = pp->n, stride = 4 * pp->L;
     const int32_t lm2 = (int32_t)pp->L - 2;
     const size_t z0 = z;
     memset(acc, 0, n * 2 * sizeof *acc);
-    for (size_t j = r0; j < r1; j++) {
-        const double *hj = hh + j * stride;
-        double rx = 0.0, ry = 0.0;
-        for (size_t i = j + 1, q = pp->row_start[j]; i < n; i++, q++) {
-            double s = stencil(pp->s[q], m->c[q], m->d[q], S, C, m->sb), w[3];
-            int32_t mm = (int32_t)s;
-            ds__lagrange3(s - (double)mm, w);
-            const double *h = hj + 2 * (int64_t)(lm2 - mm);
-            acc[2 * i] += (w[0] * h[0] + w[1] * h[2]) + w[2] * h[4];
-            acc[2 * i + 1] += (w[0] * h[1] + w[1] * h[3]) + w[2] * h[5];
-            if (mm == 0) {
-                pp->zero_recv[z] = (uint32_t)i;
-                pp->zero_src[z] = (uint32_t)j;
-                pp->zero_w[z++] = w[2];
+    memset(rows + 2 * r0, 0, (r1 - r0) * 2 * sizeof *rows);
+    for (size_t c0 = r0 + 1; c0 < n; c0 += TILE) {
+        const size_t c1 = c0 + TILE < n ? c0 + TILE : n;
+        for (size_t j = r0; j < r1 && j + 1 < c1; j++) {
+            const double *hj = hh + j * stride;
+            const size_t i0 = j + 1 > c0 ? j + 1 : c0;
+            double rx = rows[2 * j], ry = rows[2 * j + 1];
+            for (size_t i = i0, q = pp->row_start[j] + (i0 - j - 1); i < c1; i++, q++) {
+                double w[3], t[2];
+                int32_t mm;
+                pair_term(stencil(pp->s[q], m->c[q], m->d[q], S, C, m->sb), lm2, hj, t, w, &mm);
+                acc[2 * i] += t[0];
+                acc[2 * i + 1] += t[1];
+                if (mm == 0) {
+                    pp->zero_recv[z] = (uint32_t)i;
+                    pp->zero_src[z] = (uint32_t)j;
+                    pp->zero_w[z++] = w[2];
+                }
+                if (pp->s_t) {
+                    pair_term(stencil(pp->s_t[q], m->ct[q], m->dt_t[q], S, C, m->sb), lm2,
+                              hh + i * stride, t, w, &mm);
+                } else { /* the same stencil and weights both ways */
+                    const double *h = hh + i * stride + 2 * (int64_t)(lm2 - mm);
+                    t[0] = (w[0] * h[0] + w[1] * h[2]) + w[2] * h[4];
+                    t[1] = (w[0] * h[1] + w[1] * h[3]) + w[2] * h[5];
+                }
+                rx += t[0];
+                ry += t[1];
+                if (mm == 0) {
+                    pp->zero_recv[z] = (uint32_t)j;
+                    pp->zero_src[z] = (uint32_t)i;
+                    pp->zero_w[z++] = w[2];
+                }
             }
-            if (pp->s_t) {
-                s = stencil(pp->s_t[q], m->ct[q], m->dt_t[q], S, C, m->sb);
-                mm = (int32_t)s;
-                ds__lagrange3(s - (double)mm, w);
-            }
-            h = hh + i * stride + 2 * (int64_t)(lm2 - mm);
-            rx += (w[0] * h[0] + w[1] * h[2]) + w[2] * h[4];
-            ry += (w[0] * h[1] + w[1] * h[3]) + w[2] * h[5];
-            if (mm == 0) {
-                pp->zero_recv[z] = (uint32_t)j;
-                pp->zero_src[z] = (uint32_t)i;
-                pp->zero_w[z++] = w[2];
-            }
+            rows[2 * j] = rx;
+            rows[2 * j + 1] = ry;
         }
-        /* After every earlier row of the chunk has added to receiver j, as in pairs.c. */
-        acc[2 * j] += rx;
-        acc[2 * j + 1] += ry;
+    }
+    /* Row j's own sum after every earlier row of the chunk has added to receiver j. */
+    for (size_t j = r0; j < r1; j++) {
+        acc[2 * j] += rows[2 * j];
+        acc[2 * j + 1] += rows[2 * j + 1];
     }
     return z - z0;
 }
@@ -215,7 +246,7 @@ void ds__mod_sum(ds__mod *m, ds__pairs *pp, const double *hist, size_t head, uin
 #pragma omp for schedule(dynamic, 1)
         for (size_t c = 0; c < nc; c++)
             m->zcnt[c] = mod_rows(m, pp, hh, S, C, pp->chunk_row[c], pp->chunk_row[c + 1],
-                                  m->acc + c * np2, m->zoff[c]);
+                                  m->acc + c * np2, m->rows, m->zoff[c]);
 #pragma omp for schedule(static)
         for (size_t i = 0; i < 2 * n; i++) { /* chunk order per output */
             double sum = m->acc[i];
