@@ -380,20 +380,10 @@ void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads
     }
 }
 
-void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, double *out,
-                     int threads) {
-    if (!pp->nshort)
-        return;
-    const size_t n = pp->n, stride = 4 * pp->L;
-    const double *hh = hist + 2 * head;
-#ifdef _OPENMP
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-#else
-    (void)threads;
-#endif
-    /* Each receiver's list in order, so the bits do not depend on how receivers are shared. */
-#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1 && pp->nshort > 65536)
-    for (size_t r = 0; r < n; r++) {
+/* Receivers [r0, r1) of the short list, each receiver's list in order. */
+static void short_rows(const ds__pairs *pp, const double *hh, size_t r0, size_t r1, double *out) {
+    const size_t stride = 4 * pp->L;
+    for (size_t r = r0; r < r1; r++) {
         double sx = out[2 * r], sy = out[2 * r + 1];
         for (size_t e = pp->short_start[r]; e < pp->short_start[r + 1]; e++) {
             const double *h = hh + pp->short_src[e] * stride + pp->short_off[e];
@@ -404,6 +394,29 @@ void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, doubl
         out[2 * r] = sx;
         out[2 * r + 1] = sy;
     }
+}
+
+void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, double *out,
+                     int threads) {
+    if (!pp->nshort)
+        return;
+    const size_t n = pp->n;
+    const double *hh = hist + 2 * head;
+#ifdef _OPENMP
+    int nt = threads > 0 ? threads : omp_get_max_threads();
+    /* Each receiver's list in order, so the bits do not depend on how receivers are shared. A
+     * short list too small for threads skips the OpenMP region altogether (entering one, even
+     * with a false if clause, costs about a microsecond: the switching runs' per-step lists). */
+    if (nt > 1 && pp->nshort > 65536) {
+#pragma omp parallel for schedule(static) num_threads(nt)
+        for (size_t r = 0; r < n; r++)
+            short_rows(pp, hh, r, r + 1, out);
+        return;
+    }
+#else
+    (void)threads;
+#endif
+    short_rows(pp, hh, 0, n, out);
 }
 
 void ds__pairsum(ds__pairs *pp, const double *hist, size_t head, double *out, int threads) {
