@@ -81,7 +81,7 @@ typedef struct {
 typedef struct {
     const char *dir, *self;
     int full, quiet;
-    char *paths[16]; /* every malloc'ed path, freed at the end */
+    char *paths[64]; /* every malloc'ed path, freed at the end */
     size_t npaths;
     plan_step plan[REPORT_MAX_STEPS];
     report_values v;
@@ -114,7 +114,25 @@ static void plan(paper *pp, size_t k, const char *id, const char *title, const c
     pp->v.nsteps = k + 1;
 }
 
-/* The five steps; 0, or a runtime exit code when out of memory. */
+/* The sweeps of "Beyond the paper" (report_beyond.c) as steps first .. first + n - 1. */
+static int plan_beyond(paper *pp, size_t first) {
+    for (size_t k = 0; k < report_beyond_nsweeps(); k++) {
+        char name[128];
+        const char *words[MAX_ARGS];
+        report_beyond_file(k, "points.csv", name, sizeof name);
+        char *points = path_in(pp, name);
+        report_beyond_file(k, "results.h5", name, sizeof name);
+        char *output = path_in(pp, name);
+        if (!points || !output || first + k >= REPORT_MAX_STEPS ||
+            report_beyond_words(k, pp->full, points, output, words, MAX_ARGS - 1) >= MAX_ARGS - 1)
+            return cli_runtime_error("out of memory planning the report");
+        plan(pp, first + k, "beyond", "Beyond the paper", "", (char *const *)words, NULL);
+    }
+    return 0;
+}
+
+/* The five steps of the paper, then those beyond it; 0, or a runtime exit code when out of
+ * memory. */
 static int plan_all(paper *pp) {
     char *bif = path_in(pp, "bifurcation.png"), *bifj = path_in(pp, REPORT_BIFURCATION_JSON),
          *fig1 = path_in(pp, "fig1.png"), *fig1j = path_in(pp, REPORT_ATTRACTORS_JSON),
@@ -152,7 +170,7 @@ static int plan_all(paper *pp) {
          "&sigma; = 0.1 (left) and 0.3 (right), &mu; = 2, N = 50, t from 0 to 45, the same "
          "initial condition in both.",
          (char *[]){"movie", "--output", mov, "--csv", movc, "--quiet", NULL}, NULL);
-    return 0;
+    return plan_beyond(pp, 5);
 }
 
 /* Runs step k; its stderr goes to an anonymous file whose last line is shown when it fails. */
@@ -239,6 +257,9 @@ static int write_page(paper *pp) {
     if (!final)
         return cli_runtime_error("out of memory");
     report_read(pp->dir, &pp->v);
+    if (report_beyond_figures(pp->dir, &pp->v) != 0 && !pp->quiet)
+        fprintf(stderr, "paper: a figure of \"Beyond the paper\" could not be drawn (marked on "
+                        "the page)\n");
     FILE *f = cli_atomic_open("--out", final, &tmp);
     if (!f)
         return DS_EXIT_RUNTIME;

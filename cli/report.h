@@ -46,7 +46,10 @@ const char *json_str(const json *j);
 /* ---------------------------------------------------------------- values (report_read.c) */
 
 #define REPORT_ZFH_SIGMAS 4 /* sigma = 0, 0.2, 0.4, 0.6: the bifurcation step's panels */
-#define REPORT_MAX_STEPS 8
+#define REPORT_MAX_STEPS 16
+#define REPORT_BEYOND_EXPS 3    /* delay laws, graphs, repulsion */
+#define REPORT_BEYOND_CURVES 4  /* curves per experiment at most */
+#define REPORT_BEYOND_POINTS 64 /* points per curve at most */
 
 typedef struct {
     const char *id;    /* file stem */
@@ -75,6 +78,13 @@ typedef struct {
     double last_sigma;
 } report_branch;
 
+/* One curve of "Beyond the paper": P(ring) with its interval and the mean <dr> per point. */
+typedef struct {
+    size_t n; /* 0: not run or unreadable */
+    double x[REPORT_BEYOND_POINTS], p[REPORT_BEYOND_POINTS], lo[REPORT_BEYOND_POINTS],
+        hi[REPORT_BEYOND_POINTS], dr[REPORT_BEYOND_POINTS];
+} report_curve;
+
 typedef struct {
     int full;
     double wall;
@@ -87,6 +97,7 @@ typedef struct {
     report_branch br_rot, br_ring; /* continuation branches rotating-up, ring-up */
     char movie_state[2][32];       /* the movie's panels (sigma = 0.1, 0.3) */
     double movie_dr[2];
+    report_curve beyond[REPORT_BEYOND_EXPS][REPORT_BEYOND_CURVES]; /* "Beyond the paper" */
 } report_values;
 
 /* The file names of the steps' results inside the output directory. */
@@ -108,6 +119,24 @@ void report_read_attractors(const char *path, report_values *v);
 void report_read_branch(const char *path, const char *branch, report_branch *b);
 void report_read_sweep(const char *path, report_values *v);
 void report_read_movie(const char *path, report_values *v);
+
+/* ---------------------------------------------------------------- beyond (report_beyond.c) */
+
+/* The sweeps of the section "Beyond the paper", one per curve, numbered 0 .. n - 1. */
+size_t report_beyond_nsweeps(void);
+/* Sweep k's file name inside the output directory: beyond_ID_C_WHAT ("points.csv",
+ * "results.h5"). */
+void report_beyond_file(size_t k, const char *what, char *buf, size_t len);
+/* Sweep k's argument vector (without the program name) into words (NULL-terminated when it
+ * fits in max), with its points CSV and results file at those paths; returns its length. */
+size_t report_beyond_words(size_t k, int full, const char *points, const char *output,
+                           const char **words, size_t max);
+/* Reads every sweep's points CSV present in dir into v->beyond (absent: the curve is empty). */
+void report_beyond_read(const char *dir, report_values *v);
+/* One figure per experiment, dir/beyond_ID.png and .pdf; 0, or -1 if one could not be drawn. */
+int report_beyond_figures(const char *dir, const report_values *v);
+/* The section: per experiment its text, figure, P(ring) = 1/2 crossings and table. */
+void report_beyond_html(FILE *f, const report_values *v);
 
 /* ---------------------------------------------------------------- page (report_html.c) */
 

@@ -243,8 +243,16 @@ int report_html_write(FILE *f, const report_values *v) {
     head(f, v);
     table(f, v);
     for (size_t q = 0; q < v->nsteps; q++)
-        if (strcmp(v->steps[q].id, "continuation") != 0)
+        if (strcmp(v->steps[q].id, "continuation") != 0 && strcmp(v->steps[q].id, "beyond") != 0)
             section(f, v, &v->steps[q]);
+    report_beyond_html(f, v);
+    fprintf(f, "<p>The commands of this section:</p>\n<pre>");
+    for (size_t q = 0; q < v->nsteps; q++)
+        if (!strcmp(v->steps[q].id, "beyond")) {
+            html_escape(f, v->steps[q].cmdline);
+            fprintf(f, "%s\n", v->steps[q].rc ? "   (failed)" : "");
+        }
+    fprintf(f, "</pre>\n");
     fprintf(f, "<h2>Parameters and seeds</h2>\n<p>Initial condition: uniform in the unit box at "
                "rest, seed 1 (Fig. 1, Fig. 2 and the movie); history for t &lt; 0: the initial "
                "positions held constant; dt = 0.01; delays: Gaussian (&tau;<sub>0</sub> = &mu;, "

@@ -1,0 +1,293 @@
+/*
+ * report_beyond.c - the section "Beyond the paper" of the report page (report.h): the model's
+ * extensions measured the way Fig. 2b measures the paper's, P(ring) with 95% Wilson intervals
+ * over delay realisations at N = 50, a = 2, mu = 2 from the paper's initial condition:
+ *   - three delay laws of equal mean and standard deviation against sigma,
+ *   - three communication graphs (each agent's coupling a / k_i) against sigma,
+ *   - Morse repulsion of growing strength at two sigmas.
+ * One table below lists the experiments and their curves; each curve is one `sweep` child run by
+ * cmd_paper.c, whose points CSV this file reads back by column name, draws (one figure per
+ * experiment, ds_plot_probability_curves) and tabulates.
+ */
+#define _GNU_SOURCE /* strsep */
+#include "report.h"
+
+#include "delayswarm.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    const char *label;   /* legend and table heading */
+    const char *args[6]; /* the curve's own sweep options, NULL-terminated */
+} curve_def;
+
+typedef struct {
+    const char *id;     /* file stem: beyond_ID.png, beyond_ID_K_points.csv */
+    const char *title;  /* heading */
+    const char *what;   /* one paragraph (HTML) */
+    const char *xcol;   /* the points CSV's column of the abscissa */
+    const char *xlabel; /* PLplot text */
+    const char *xhtml;  /* the table's heading of the abscissa */
+    int logx;           /* plot log10 of the column */
+    int sigma_axis;     /* the curves sweep --sigma (the quick or full list) */
+    const char *args[4]; /* options every curve shares, NULL-terminated */
+    curve_def curves[REPORT_BEYOND_CURVES];
+    size_t ncurves;
+} exp_def;
+
+static const exp_def exps[REPORT_BEYOND_EXPS] = {
+    {"laws",
+     "Delay laws of equal mean and variance",
+     "The truncated Gaussian of the paper, the uniform law and the gamma law, each with mean 2 "
+     "and standard deviation &sigma; (<code>--delay-law</code>; the uniform law on [2 - "
+     "&radic;3&sigma;, 2 + &radic;3&sigma;], the gamma law of shape (2/&sigma;)<sup>2</sup>). "
+     "At &sigma; = 0 the three are the same fixed delay.",
+     "sigma",
+     "#gs#d#gt#u (standard deviation of the delays)",
+     "&sigma;",
+     0,
+     1,
+     {"--mu", "2", NULL},
+     {{"Gaussian", {"--delay-law", "gauss", NULL}},
+      {"uniform", {"--delay-law", "uniform", NULL}},
+      {"gamma", {"--delay-law", "gamma", NULL}}},
+     3},
+    {"graphs",
+     "Communication graphs",
+     "Who hears whom: every agent hears every other (the paper's graph), a sparse Erd&odot;s-"
+     "R&eacute;nyi graph (p = 0.2, mean degree 9.8) and a small-world Watts-Strogatz graph (ring "
+     "lattice of 10 neighbours, 10% rewired). Each agent's coupling is normalised by its own "
+     "degree (<code>--normalize degree</code>), so every agent is coupled with strength a; the "
+     "delays are the paper's Gaussian.",
+     "sigma",
+     "#gs#d#gt#u",
+     "&sigma;",
+     0,
+     1,
+     {"--normalize", "degree", NULL},
+     {{"all to all", {"--graph", "all", NULL}},
+      {"Erdos-Renyi p = 0.2", {"--graph", "er:p=0.2", NULL}},
+      {"Watts-Strogatz k = 10, beta = 0.1", {"--graph", "ws:k=10,beta=0.1", NULL}}},
+     3},
+    {"repulsion",
+     "Short-range repulsion",
+     "Morse repulsion (C<sub>r</sub>/l<sub>r</sub>) exp(-|r<sub>ij</sub>|/l<sub>r</sub>) "
+     "between every pair, l<sub>r</sub> = 0.5, scaled by 1/N like the attraction, added to the "
+     "paper's model at two delay spreads (<code>--axis repulsion=...</code>). The paper "
+     "conjectures that its patterns persist while the repulsion is weak against the attraction.",
+     "repulsion",
+     "log#d10#u C#dr#u (repulsion strength)",
+     "C<sub>r</sub>",
+     1,
+     0,
+     {"--axis", "repulsion=0.001,0.003,0.01,0.03,0.1,0.3,1", NULL},
+     {{"delay sd 0.05", {"--sigma", "0.05", NULL}}, {"delay sd 0.15", {"--sigma", "0.15", NULL}}},
+     2},
+};
+
+size_t report_beyond_nsweeps(void) {
+    size_t n = 0;
+    for (size_t e = 0; e < REPORT_BEYOND_EXPS; e++)
+        n += exps[e].ncurves;
+    return n;
+}
+
+/* Sweep k as (experiment, curve). */
+static void locate(size_t k, size_t *e, size_t *c) {
+    for (*e = 0; *e < REPORT_BEYOND_EXPS && k >= exps[*e].ncurves; (*e)++)
+        k -= exps[*e].ncurves;
+    *c = k;
+}
+
+void report_beyond_file(size_t k, const char *what, char *buf, size_t len) {
+    size_t e, c;
+    locate(k, &e, &c);
+    snprintf(buf, len, "beyond_%s_%zu_%s", exps[e].id, c + 1, what);
+}
+
+size_t report_beyond_words(size_t k, int full, const char *points, const char *output,
+                           const char **words, size_t max) {
+    size_t e, c, n = 0;
+    locate(k, &e, &c);
+    const exp_def *x = &exps[e];
+    const char *fixed[] = {"sweep", "-N", "50", "-a", "2", "-R", full ? "40" : "6", "--t-end",
+                           full ? "300" : "100"};
+    for (size_t q = 0; q < sizeof fixed / sizeof fixed[0] && n < max; q++)
+        words[n++] = fixed[q];
+    if (x->sigma_axis && n + 2 <= max) {
+        words[n++] = "--sigma";
+        words[n++] = full ? "0:0.3:31" : "0:0.2:11"; /* the transition lies below 0.1 */
+    }
+    for (size_t q = 0; x->args[q] && n < max; q++)
+        words[n++] = x->args[q];
+    for (size_t q = 0; x->curves[c].args[q] && n < max; q++)
+        words[n++] = x->curves[c].args[q];
+    const char *tail[] = {"--output", output, "--points-csv", points, "--force", "--quiet"};
+    for (size_t q = 0; q < sizeof tail / sizeof tail[0] && n < max; q++)
+        words[n++] = tail[q];
+    if (n < max)
+        words[n] = NULL;
+    return n;
+}
+
+/* ---------------------------------------------------------------- reading */
+
+static size_t split(char *line, char **field, size_t max) {
+    size_t n = 0;
+    line[strcspn(line, "\r\n")] = '\0';
+    for (char *tok; n < max && (tok = strsep(&line, ",")) != NULL;)
+        field[n++] = tok;
+    return n;
+}
+
+/* One curve from a points CSV, by column name; an absent or malformed file leaves it empty. */
+static void read_curve(const char *path, const exp_def *x, report_curve *cv) {
+    const char *names[] = {x->xcol, "p_ring", "p_ring_lo", "p_ring_hi", "mean_distance_mean"};
+    int col[5];
+    char line[4096], *field[64];
+    memset(cv, 0, sizeof *cv);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return;
+    if (fgets(line, sizeof line, f)) {
+        size_t n = split(line, field, 64);
+        for (int k = 0; k < 5; k++) {
+            col[k] = -1;
+            for (size_t c = 0; c < n; c++)
+                if (!strcmp(field[c], names[k]))
+                    col[k] = (int)c;
+        }
+        while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && col[3] >= 0 && col[4] >= 0 &&
+               cv->n < REPORT_BEYOND_POINTS && fgets(line, sizeof line, f)) {
+            double v[5];
+            size_t nf = split(line, field, 64);
+            int okrow = 1;
+            for (int k = 0; k < 5 && okrow; k++) {
+                char *end;
+                okrow = (size_t)col[k] < nf &&
+                        (v[k] = strtod(field[col[k]], &end), end != field[col[k]]);
+            }
+            if (!okrow || (x->logx && !(v[0] > 0.0)))
+                continue;
+            cv->x[cv->n] = x->logx ? log10(v[0]) : v[0];
+            cv->p[cv->n] = v[1];
+            cv->lo[cv->n] = v[2];
+            cv->hi[cv->n] = v[3];
+            cv->dr[cv->n] = v[4];
+            cv->n++;
+        }
+    }
+    fclose(f);
+}
+
+void report_beyond_read(const char *dir, report_values *v) {
+    char name[128], path[4096];
+    for (size_t k = 0; k < report_beyond_nsweeps(); k++) {
+        size_t e, c;
+        locate(k, &e, &c);
+        report_beyond_file(k, "points.csv", name, sizeof name);
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        read_curve(path, &exps[e], &v->beyond[e][c]);
+    }
+}
+
+/* ---------------------------------------------------------------- figures */
+
+int report_beyond_figures(const char *dir, const report_values *v) {
+    int failed = 0;
+    for (size_t e = 0; e < REPORT_BEYOND_EXPS; e++) {
+        ds_probability_curve cv[REPORT_BEYOND_CURVES];
+        size_t m = 0;
+        for (size_t c = 0; c < exps[e].ncurves; c++) {
+            const report_curve *r = &v->beyond[e][c];
+            if (r->n)
+                cv[m++] = (ds_probability_curve){exps[e].curves[c].label, r->n, r->x, r->p,
+                                                 r->lo, r->hi};
+        }
+        ds_probability_plot pp = {.curves = cv, .ncurves = m, .xlabel = exps[e].xlabel};
+        char title[200];
+        snprintf(title, sizeof title, "%s: N = 50, a = 2, #gm = 2", exps[e].title);
+        pp.title = title;
+        const char *ext[] = {"png", "pdf"};
+        for (int q = 0; q < 2 && m; q++) {
+            char path[4096];
+            snprintf(path, sizeof path, "%s/beyond_%s.%s", dir, exps[e].id, ext[q]);
+            failed |= ds_plot_probability_curves(path, &pp) != DS_OK;
+        }
+        failed |= m == 0;
+    }
+    return failed ? -1 : 0;
+}
+
+/* ---------------------------------------------------------------- the page */
+
+/* The first abscissa where P(ring) reaches 1/2, linearly interpolated; NaN if it never does. */
+static double crossing(const report_curve *c) {
+    for (size_t q = 0; q < c->n; q++)
+        if (c->p[q] >= 0.5) {
+            if (q == 0)
+                return c->x[0];
+            double t = (0.5 - c->p[q - 1]) / (c->p[q] - c->p[q - 1]);
+            return c->x[q - 1] + t * (c->x[q] - c->x[q - 1]);
+        }
+    return NAN;
+}
+
+static void exp_table(FILE *f, const exp_def *x, const report_curve *cv) {
+    fprintf(f, "<div class=\"tw\"><table>\n<tr><th>%s</th>", x->xhtml);
+    for (size_t c = 0; c < x->ncurves; c++)
+        fprintf(f, "<th>%s: P(ring) [95%%]%s</th>", x->curves[c].label,
+                x->logx ? ", mean &lt;&delta;r&gt;" : "");
+    fprintf(f, "</tr>\n");
+    for (size_t q = 0; q < cv[0].n; q++) {
+        fprintf(f, "<tr><td>%.4g</td>", x->logx ? pow(10.0, cv[0].x[q]) : cv[0].x[q]);
+        for (size_t c = 0; c < x->ncurves; c++) {
+            if (q >= cv[c].n) {
+                fprintf(f, "<td class=\"na\">not run</td>");
+                continue;
+            }
+            fprintf(f, "<td>%.2f [%.2f, %.2f]", cv[c].p[q], cv[c].lo[q], cv[c].hi[q]);
+            if (x->logx)
+                fprintf(f, ", %.4f", cv[c].dr[q]);
+            fprintf(f, "</td>");
+        }
+        fprintf(f, "</tr>\n");
+    }
+    fprintf(f, "</table></div>\n");
+}
+
+static void exp_summary(FILE *f, const exp_def *x, const report_curve *cv) {
+    fprintf(f, "<p>");
+    for (size_t c = 0; c < x->ncurves; c++) {
+        double s = crossing(&cv[c]);
+        fprintf(f, "%s%s: ", c ? "; " : "", x->curves[c].label);
+        if (!cv[c].n)
+            fprintf(f, "not run");
+        else if (isnan(s))
+            fprintf(f, "P(ring) stays below 1/2");
+        else
+            fprintf(f, "P(ring) reaches 1/2 at %s = %.3g", x->xhtml, x->logx ? pow(10.0, s) : s);
+    }
+    fprintf(f, ".</p>\n");
+}
+
+void report_beyond_html(FILE *f, const report_values *v) {
+    fprintf(f, "<h2>Beyond the paper</h2>\n<p>The paper's next steps (its Sec. VI), measured the "
+               "way Fig. 2b is: P(ring) over delay realisations (%s per point, t = %s, the last "
+               "20%% averaged), N = 50, a = 2, mean delay 2, the paper's initial condition.</p>\n",
+            v->full ? "40" : "6", v->full ? "300" : "100");
+    for (size_t e = 0; e < REPORT_BEYOND_EXPS; e++) {
+        const exp_def *x = &exps[e];
+        fprintf(f, "<h3>%s</h3>\n<p>%s</p>\n", x->title, x->what);
+        if (v->beyond[e][0].n)
+            fprintf(f, "<a href=\"beyond_%s.pdf\"><img src=\"beyond_%s.png\" alt=\"%s\"></a>\n",
+                    x->id, x->id, x->title);
+        else
+            fprintf(f, "<p class=\"bad\">Not run (a sweep of this section failed).</p>\n");
+        exp_summary(f, x, v->beyond[e]);
+        exp_table(f, x, v->beyond[e]);
+    }
+}
