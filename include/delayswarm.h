@@ -117,10 +117,6 @@ DS_API const char *ds_delay_kind_name(ds_delay_kind kind);
  * deviation (n - 1 in the denominator; 0 for n = 1), min, max}. DS_ERR_INVALID for NULL, n = 0
  * or a non-finite value. */
 DS_API ds_status ds_delay_samples_stats(const double *x, size_t n, double out[5]);
-/* Statistics of measured delays x[0..n-1] (any order): out = {count, mean, sample standard
- * deviation (n - 1 in the denominator; 0 for n = 1), min, max}. DS_ERR_INVALID for NULL, n = 0
- * or a non-finite value. */
-DS_API ds_status ds_delay_samples_stats(const double *x, size_t n, double out[5]);
 /* The paper's law: DS_DELAY_TRUNC_GAUSS, mu = 2, sigma = 0 on [0, inf); every other kind's
  * fields at the defaults stated above. */
 DS_API ds_delay_dist ds_delay_dist_default(void);

@@ -75,8 +75,9 @@ ds_status ds_delay_dist_with_moments(const ds_delay_dist *d, double mean, double
     if (!isfinite(mean) || mean < 0.0)
         return refuse(field, msg, len, DS_PARAM_MU, "the mean delay must be finite and >= 0");
     if (!isfinite(sd) || sd < 0.0)
-        return refuse(field, msg, len, DS_PARAM_SIGMA, "the standard deviation must be finite "
-                                                       "and >= 0");
+        return refuse(field, msg, len, DS_PARAM_SIGMA,
+                      "the standard deviation must be finite "
+                      "and >= 0");
     ds_delay_dist r = *d;
     ds_status st = DS_OK;
     if (d->kind == DS_DELAY_MATRIX || d->kind == DS_DELAY_EMPIRICAL)
