@@ -78,9 +78,10 @@ static const cli_option continue_opts[] = {
 };
 static const cli_group continue_group = {"continuation", continue_opts, CLI_COUNT(continue_opts)};
 static const cli_use continue_uses[] = {
-    {&cli_group_model, "agents,coupling,mu,delay-law,delay-min,delay-max,asymmetric-draws,alpha,beta,"
-                       "repulsion,repulsion-length,repulsion-delayed,graph,graph-seed,normalize,"
-                       "seed,delay-seed"},
+    {&cli_group_model,
+     "agents,coupling,mu,delay-law,delay-min,delay-max,asymmetric-draws,alpha,beta,"
+     "repulsion,repulsion-length,repulsion-delayed,graph,graph-seed,normalize,"
+     "seed,delay-seed"},
     {&cli_group_integrator, "dt"},
     {&continue_group, NULL},
     {&cli_group_output, "json,quiet"},

@@ -14,7 +14,8 @@
 #include <string.h>
 
 #define LAW(field) offsetof(ds_delay_dist, field)
-#define D(key, field) {key, LAW(field), CLI_KEY_DOUBLE}
+#define D(key, field)                                                                              \
+    { key, LAW(field), CLI_KEY_DOUBLE }
 
 static const cli_spec_row law_rows[] = {
     {"gauss", DS_DELAY_TRUNC_GAUSS, {D("mu", mu), D("sigma", sigma)}, NULL},
@@ -66,9 +67,8 @@ int cli_delay_law_load(const char *opt, ds_delay_dist *d, const char *file, doub
     }
     double stats[5];
     if (!quiet && ds_delay_samples_stats(x, rows, stats) == DS_OK)
-        fprintf(stderr,
-                "delayswarm: %s: %zu delays, mean %.6g, sd %.6g, min %.6g, max %.6g\n", file,
-                rows, stats[1], stats[2], stats[3], stats[4]);
+        fprintf(stderr, "delayswarm: %s: %zu delays, mean %.6g, sd %.6g, min %.6g, max %.6g\n",
+                file, rows, stats[1], stats[2], stats[3], stats[4]);
     return 0;
 }
 
@@ -84,9 +84,9 @@ void cli_delay_law_describe(const ds_delay_dist *d, char *buf, size_t cap) {
     cli_spec_describe(&cli_delay_law_spec, d, buf, cap);
 }
 
-int cli_delay_law_moments(ds_delay_dist *d, int mu_given, double mean, int sigma_given,
-                          double sd) {
-    if (d->kind == DS_DELAY_TRUNC_GAUSS || d->kind == DS_DELAY_MATRIX || (!mu_given && !sigma_given))
+int cli_delay_law_moments(ds_delay_dist *d, int mu_given, double mean, int sigma_given, double sd) {
+    if (d->kind == DS_DELAY_TRUNC_GAUSS || d->kind == DS_DELAY_MATRIX ||
+        (!mu_given && !sigma_given))
         return 0;
     if (d->kind == DS_DELAY_FIXED && !sigma_given) {
         d->mu = mean; /* --mu of a fixed delay is the delay */
@@ -103,7 +103,8 @@ int cli_delay_law_moments(ds_delay_dist *d, int mu_given, double mean, int sigma
         *d = out;
         return 0;
     }
-    return cli_usage_error(id == DS_PARAM_MU ? "--mu" : id == DS_PARAM_SIGMA ? "--sigma"
-                                                                             : "--delay-law",
+    return cli_usage_error(id == DS_PARAM_MU      ? "--mu"
+                           : id == DS_PARAM_SIGMA ? "--sigma"
+                                                  : "--delay-law",
                            "%s", msg);
 }

@@ -38,8 +38,7 @@ int cli_delay_law_load(const char *opt, ds_delay_dist *d, const char *file, doub
  * deviation (ds_delay_dist_with_moments; the one not given keeps the law's own). Nothing for
  * the Gaussian (they are its parameters), a matrix, or when neither was given. 0 or the exit
  * code after one line naming --mu, --sigma or --delay-law. */
-int cli_delay_law_moments(ds_delay_dist *d, int mu_given, double mean, int sigma_given,
-                          double sd);
+int cli_delay_law_moments(ds_delay_dist *d, int mu_given, double mean, int sigma_given, double sd);
 
 /* The law as a SPEC ("uniform:lo=1,hi=3", "empirical (200 samples)"), for summaries. */
 void cli_delay_law_describe(const ds_delay_dist *d, char *buf, size_t cap);

@@ -37,8 +37,8 @@ int cli_graph_load(ds_params *p, const char *file, int n_fixed, double **owned) 
         return st == DS_ERR_NOMEM ? cli_runtime_error("%s: out of memory", file)
                                   : cli_usage_error("--graph", "%s", msg);
     if (rows != cols)
-        return cli_usage_error("--graph", "%s: the adjacency is %zu x %zu, not square", file,
-                               rows, cols);
+        return cli_usage_error("--graph", "%s: the adjacency is %zu x %zu, not square", file, rows,
+                               cols);
     if (n_fixed && rows != p->n)
         return cli_usage_error("--graph", "%s: %zu x %zu adjacency for %zu agents", file, rows,
                                cols, p->n);

@@ -25,14 +25,14 @@ typedef struct {
 } curve_def;
 
 typedef struct {
-    const char *id;     /* file stem: beyond_ID.png, beyond_ID_K_points.csv */
-    const char *title;  /* heading */
-    const char *what;   /* one paragraph (HTML) */
-    const char *xcol;   /* the points CSV's column of the abscissa */
-    const char *xlabel; /* PLplot text */
-    const char *xhtml;  /* the table's heading of the abscissa */
-    int logx;           /* plot log10 of the column */
-    int sigma_axis;     /* the curves sweep --sigma (the quick or full list) */
+    const char *id;      /* file stem: beyond_ID.png, beyond_ID_K_points.csv */
+    const char *title;   /* heading */
+    const char *what;    /* one paragraph (HTML) */
+    const char *xcol;    /* the points CSV's column of the abscissa */
+    const char *xlabel;  /* PLplot text */
+    const char *xhtml;   /* the table's heading of the abscissa */
+    int logx;            /* plot log10 of the column */
+    int sigma_axis;      /* the curves sweep --sigma (the quick or full list) */
     const char *args[4]; /* options every curve shares, NULL-terminated */
     curve_def curves[REPORT_BEYOND_CURVES];
     size_t ncurves;
@@ -113,8 +113,8 @@ size_t report_beyond_words(size_t k, int full, const char *points, const char *o
     size_t e, c, n = 0;
     locate(k, &e, &c);
     const exp_def *x = &exps[e];
-    const char *fixed[] = {"sweep", "-N", "50", "-a", "2", "-R", full ? "40" : "6", "--t-end",
-                           full ? "300" : "100"};
+    const char *fixed[] = {
+        "sweep", "-N", "50", "-a", "2", "-R", full ? "40" : "6", "--t-end", full ? "300" : "100"};
     for (size_t q = 0; q < sizeof fixed / sizeof fixed[0] && n < max; q++)
         words[n++] = fixed[q];
     if (x->sigma_axis && n + 2 <= max) {
@@ -204,8 +204,8 @@ int report_beyond_figures(const char *dir, const report_values *v) {
         for (size_t c = 0; c < exps[e].ncurves; c++) {
             const report_curve *r = &v->beyond[e][c];
             if (r->n)
-                cv[m++] = (ds_probability_curve){exps[e].curves[c].label, r->n, r->x, r->p,
-                                                 r->lo, r->hi};
+                cv[m++] =
+                    (ds_probability_curve){exps[e].curves[c].label, r->n, r->x, r->p, r->lo, r->hi};
         }
         ds_probability_plot pp = {.curves = cv, .ncurves = m, .xlabel = exps[e].xlabel};
         char title[200];
@@ -275,9 +275,10 @@ static void exp_summary(FILE *f, const exp_def *x, const report_curve *cv) {
 }
 
 void report_beyond_html(FILE *f, const report_values *v) {
-    fprintf(f, "<h2>Beyond the paper</h2>\n<p>The paper's next steps (its Sec. VI), measured the "
-               "way Fig. 2b is: P(ring) over delay realisations (%s per point, t = %s, the last "
-               "20%% averaged), N = 50, a = 2, mean delay 2, the paper's initial condition.</p>\n",
+    fprintf(f,
+            "<h2>Beyond the paper</h2>\n<p>The paper's next steps (its Sec. VI), measured the "
+            "way Fig. 2b is: P(ring) over delay realisations (%s per point, t = %s, the last "
+            "20%% averaged), N = 50, a = 2, mean delay 2, the paper's initial condition.</p>\n",
             v->full ? "40" : "6", v->full ? "300" : "100");
     for (size_t e = 0; e < REPORT_BEYOND_EXPS; e++) {
         const exp_def *x = &exps[e];

@@ -32,7 +32,7 @@ void run_options_default(run_options *o) {
 /* Everything one run holds, released by run_free. */
 typedef struct {
     const run_options *o;
-    ds_params p; /* resolved: inputs loaded, or the checkpoint's */
+    ds_params p;                      /* resolved: inputs loaded, or the checkpoint's */
     double *delays, *graph, *initial; /* --delays, --graph file:PATH, --initial */
     double *samples;                  /* --delay-law empirical's file */
     ds_swarm *s;

@@ -100,8 +100,8 @@ int cli_spec_parse(const char *opt, const cli_spec_table *t, const char *spec, v
     size_t nlen = strcspn(spec, ":");
     const cli_spec_row *r = row_named(t, spec, nlen);
     if (!r)
-        return cli_usage_error(opt, "unknown %s '%.*s' (%s)", t->what,
-                               (int)(nlen < 64 ? nlen : 64), spec, list(t, NULL, names, sizeof names));
+        return cli_usage_error(opt, "unknown %s '%.*s' (%s)", t->what, (int)(nlen < 64 ? nlen : 64),
+                               spec, list(t, NULL, names, sizeof names));
     const char *rest = spec[nlen] == ':' ? spec + nlen + 1 : NULL;
     if (r->file)
         return parse_file(opt, t, r, rest, target, file);

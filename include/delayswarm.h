@@ -270,35 +270,35 @@ DS_API ds_params ds_params_default(void);
 /* The field of ds_params that a failed check is about (so that a caller maps it to its own
  * option name without reading the message). */
 typedef enum {
-    DS_PARAM_NONE = 0,     /* no parameters at all */
-    DS_PARAM_N,            /* n */
-    DS_PARAM_A,            /* a */
-    DS_PARAM_DT,           /* dt */
-    DS_PARAM_BOX,          /* box */
-    DS_PARAM_THREADS,      /* threads */
-    DS_PARAM_DELAY_KIND,   /* delay.kind */
-    DS_PARAM_MU,           /* delay.mu */
-    DS_PARAM_SIGMA,        /* delay.sigma */
-    DS_PARAM_DELAY_MIN,    /* delay.lower */
-    DS_PARAM_DELAY_MAX,    /* delay.upper */
-    DS_PARAM_DELAY_MATRIX, /* delay_matrix, allow_asymmetric */
-    DS_PARAM_INITIAL,      /* initial */
-    DS_PARAM_HISTORY,      /* history, history_fn */
-    DS_PARAM_WINDOW,       /* window_t1, window_t2 */
-    DS_PARAM_T_END,        /* the final time of a run (ds_params_check_run) */
-    DS_PARAM_DELAY_LAW,    /* a parameter of a delay law other than the Gaussian's (lo, hi,
-                              shape, scale, m, s, mean, shift, w, mu1, sigma1, mu2, sigma2,
-                              samples); the message names the parameter */
+    DS_PARAM_NONE = 0,         /* no parameters at all */
+    DS_PARAM_N,                /* n */
+    DS_PARAM_A,                /* a */
+    DS_PARAM_DT,               /* dt */
+    DS_PARAM_BOX,              /* box */
+    DS_PARAM_THREADS,          /* threads */
+    DS_PARAM_DELAY_KIND,       /* delay.kind */
+    DS_PARAM_MU,               /* delay.mu */
+    DS_PARAM_SIGMA,            /* delay.sigma */
+    DS_PARAM_DELAY_MIN,        /* delay.lower */
+    DS_PARAM_DELAY_MAX,        /* delay.upper */
+    DS_PARAM_DELAY_MATRIX,     /* delay_matrix, allow_asymmetric */
+    DS_PARAM_INITIAL,          /* initial */
+    DS_PARAM_HISTORY,          /* history, history_fn */
+    DS_PARAM_WINDOW,           /* window_t1, window_t2 */
+    DS_PARAM_T_END,            /* the final time of a run (ds_params_check_run) */
+    DS_PARAM_DELAY_LAW,        /* a parameter of a delay law other than the Gaussian's (lo, hi,
+                                  shape, scale, m, s, mean, shift, w, mu1, sigma1, mu2, sigma2,
+                                  samples); the message names the parameter */
     DS_PARAM_ASYMMETRIC_DRAWS, /* asymmetric_draws */
-    DS_PARAM_ALPHA,        /* alpha */
-    DS_PARAM_BETA,         /* beta */
-    DS_PARAM_REPULSION,    /* repulsion */
+    DS_PARAM_ALPHA,            /* alpha */
+    DS_PARAM_BETA,             /* beta */
+    DS_PARAM_REPULSION,        /* repulsion */
     DS_PARAM_REPULSION_LENGTH, /* repulsion_length */
-    DS_PARAM_GRAPH,        /* graph, graph_p, graph_k, graph_beta, graph_matrix (and
-                              allow_asymmetric for it); the message names the key ("p: ...") */
-    DS_PARAM_NORMALIZE,    /* normalize */
-    DS_PARAM_SWITCH_RATE,  /* switch_rate */
-    DS_PARAM_MODULATION,   /* modulation_eps, modulation_omega */
+    DS_PARAM_GRAPH,            /* graph, graph_p, graph_k, graph_beta, graph_matrix (and
+                                  allow_asymmetric for it); the message names the key ("p: ...") */
+    DS_PARAM_NORMALIZE,        /* normalize */
+    DS_PARAM_SWITCH_RATE,      /* switch_rate */
+    DS_PARAM_MODULATION,       /* modulation_eps, modulation_omega */
     DS_PARAM_COUNT
 } ds_param_id;
 

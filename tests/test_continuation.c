@@ -17,7 +17,8 @@ static void test_closed_forms(void) {
     double w, rho;
     const size_t n = 50;
     const double a = 2.0, tau = 2.0, A = a * (double)(n - 1) / (double)n;
-    tu_check(ds__rotating_state(A, tau, 1.0, 1.0, &w, &rho) == DS_OK, "rotating state found", "%g", A);
+    tu_check(ds__rotating_state(A, tau, 1.0, 1.0, &w, &rho) == DS_OK, "rotating state found", "%g",
+             A);
     double e1 = w * w - A * (1.0 - cos(w * tau)),
            e2 = w * w * rho * rho - (1.0 - A * sin(w * tau) / w);
     tu_check(fabs(e1) < 1e-12 && fabs(e2) < 1e-12 && rho > 0.0,
@@ -44,11 +45,10 @@ static void test_closed_forms(void) {
                  fabs(be * w1 * w1 * rho1 * rho1 - (al - A * sin(w1 * tau) / w1)) < 1e-12,
              "rotating with alpha = 1.5, beta = 0.7: same w, beta w^2 rho^2 = alpha - A sin/w",
              "w %g vs %g", w1, w);
-    tu_check(ds__ring_state(n, a, tau, al, be, &w1, &rho1) == DS_OK &&
-                 fabs(be * w1 * w1 * rho1 * rho1 - (al + a / (double)n * sin(w1 * tau) / w1)) <
-                     1e-12,
-             "ring with alpha = 1.5, beta = 0.7: beta w^2 rho^2 = alpha + (a/N) sin/w", "rho %g",
-             rho1);
+    tu_check(
+        ds__ring_state(n, a, tau, al, be, &w1, &rho1) == DS_OK &&
+            fabs(be * w1 * w1 * rho1 * rho1 - (al + a / (double)n * sin(w1 * tau) / w1)) < 1e-12,
+        "ring with alpha = 1.5, beta = 0.7: beta w^2 rho^2 = alpha + (a/N) sin/w", "rho %g", rho1);
 }
 
 /* The swarm of n agents at coupling a with the paper's self-propulsion. */
@@ -90,8 +90,8 @@ static void test_prepared(void) {
              "history: the exact circle in the past", "%g %g", h[0], h[1]);
     ds__cont_prep_free(&c);
 
-    tu_check(ds__cont_prepare(DS__BRANCH_ROTATING, &m50, 2.0, 1, &c) == DS_OK,
-             "rotating prepared", "%zu", n);
+    tu_check(ds__cont_prepare(DS__BRANCH_ROTATING, &m50, 2.0, 1, &c) == DS_OK, "rotating prepared",
+             "%zu", n);
     double worst = 0.0;
     for (size_t i = 0; i < n; i++) {
         const double *s = c.init + 4 * i;
@@ -104,8 +104,7 @@ static void test_prepared(void) {
              "%g", worst);
     ds__cont_prep_free(&c);
     tu_check(ds__cont_prepare(DS__BRANCH_RING, &m1, 2.0, 1, &c) == DS_ERR_INVALID &&
-                 ds__cont_prepare(DS__BRANCH_RING, &mbig, 2.0, 1, &c) ==
-                     DS_ERR_INVALID,
+                 ds__cont_prepare(DS__BRANCH_RING, &mbig, 2.0, 1, &c) == DS_ERR_INVALID,
              "counts that could wrap a size are refused", "%s", "n = 1, 2^63");
     ds__cont_prep_free(&c);
 }

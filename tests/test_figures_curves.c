@@ -40,8 +40,8 @@ static ds_probability_plot three(ds_probability_curve cv[NC]) {
         }
         cv[c] = (ds_probability_curve){labels[c], NP, xs, ps[c], los[c], his[c]};
     }
-    return (ds_probability_plot){.curves = cv, .ncurves = NC, .title = "test", .width = 600,
-                                 .height = 450};
+    return (ds_probability_plot){
+        .curves = cv, .ncurves = NC, .title = "test", .width = 600, .height = 450};
 }
 
 static void png_case(const char *dir) {
@@ -53,8 +53,7 @@ static void png_case(const char *dir) {
     tu_check(st == DS_OK, "three curves rendered", "status %d", (int)st);
     int w = 0, h = 0;
     unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
-    tu_check(px && w == 600 && h == 450, "PNG of the stated size", "%s %dx%d", px ? "" : why, w,
-             h);
+    tu_check(px && w == 600 && h == 450, "PNG of the stated size", "%s %dx%d", px ? "" : why, w, h);
     if (!px)
         return;
     for (int c = 0; c < NC; c++) {
@@ -94,21 +93,27 @@ static void refusals(const char *dir) {
     ds_probability_plot pp = three(cv), q;
     q = pp;
     q.ncurves = 0;
-    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "no curves refused", "accepted");
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "no curves refused",
+             "accepted");
     q = pp;
     cv[1].n = 0;
-    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "an empty curve refused", "not refused");
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "an empty curve refused",
+             "not refused");
     cv[1].n = NP;
     double bad[NP] = {0, 0.1, NAN, 0.3, 0.4, 0.5};
     cv[2].x = bad;
-    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "a NaN abscissa refused", "not refused");
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "a NaN abscissa refused",
+             "not refused");
     cv[2].x = xs;
     cv[0].label = NULL;
-    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "a NULL label refused", "not refused");
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "a NULL label refused",
+             "not refused");
     cv[0].label = "x";
-    tu_check(ds_plot_probability_curves(path, NULL) == DS_ERR_INVALID, "NULL plot refused", "not refused");
+    tu_check(ds_plot_probability_curves(path, NULL) == DS_ERR_INVALID, "NULL plot refused",
+             "not refused");
     snprintf(path, sizeof path, "%s/bad.bmp", dir);
-    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "unknown format refused", "not refused");
+    tu_check(ds_plot_probability_curves(path, &q) == DS_ERR_INVALID, "unknown format refused",
+             "not refused");
     snprintf(path, sizeof path, "%s/bad.png", dir);
     tu_check(access(path, F_OK) != 0, "nothing written on refusal", "a file was left");
 }

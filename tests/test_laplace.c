@@ -107,7 +107,8 @@ int main(void) {
         {"mu0.3_s0.6 (cut near the peak)", TU_DIST(DS_DELAY_TRUNC_GAUSS, 0.3, 0.6, 0.0, INFINITY)},
         {"mu1_s1.5", TU_DIST(DS_DELAY_TRUNC_GAUSS, 1.0, 1.5, 0.0, INFINITY)},
         {"two-sided [4.9, 5.05]", TU_DIST(DS_DELAY_TRUNC_GAUSS, 5.0, 0.1, 4.9, 5.05)},
-        {"far upper tail [1, inf) of N(0, 0.1)", TU_DIST(DS_DELAY_TRUNC_GAUSS, 0.0, 0.1, 1.0, INFINITY)},
+        {"far upper tail [1, inf) of N(0, 0.1)",
+         TU_DIST(DS_DELAY_TRUNC_GAUSS, 0.0, 0.1, 1.0, INFINITY)},
         {"far lower tail [0, 0.5] of N(3, 0.1)", TU_DIST(DS_DELAY_TRUNC_GAUSS, 3.0, 0.1, 0.0, 0.5)},
     };
     const double res[] = {-1.0, 0.0, 0.7, 3.0};

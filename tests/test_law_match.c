@@ -40,8 +40,8 @@ static void refused(const char *name, ds_delay_dist d, double mean, double sd, d
     ds_param_id f = DS_PARAM_NONE;
     char msg[200] = "";
     ds_status st = ds_delay_dist_with_moments(&d, mean, sd, &out, &f, msg, sizeof msg);
-    tu_check(st == DS_ERR_INVALID && f == want && msg[0] && !memcmp(before, &out, sizeof out),
-             name, "st %d field %d msg '%s'", (int)st, (int)f, msg);
+    tu_check(st == DS_ERR_INVALID && f == want && msg[0] && !memcmp(before, &out, sizeof out), name,
+             "st %d field %d msg '%s'", (int)st, (int)f, msg);
 }
 
 int main(void) {

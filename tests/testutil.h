@@ -10,7 +10,8 @@
 #include <stdint.h>
 
 /* A delay law by its first five fields (kind, mu, sigma, lower, upper), the others zero. */
-#define TU_DIST(k, m, s, lo, up) {.kind = (k), .mu = (m), .sigma = (s), .lower = (lo), .upper = (up)}
+#define TU_DIST(k, m, s, lo, up)                                                                   \
+    { .kind = (k), .mu = (m), .sigma = (s), .lower = (lo), .upper = (up) }
 
 /* Records one case; prints "ok   name" or "FAIL name: detail". Returns cond. */
 int tu_check(int cond, const char *name, const char *fmt, ...)

@@ -110,8 +110,8 @@ static void g_uniform(double _Complex z, double _Complex *g, double _Complex *dg
 
 /* L and L' of mass * uniform on [a, b], added: e^{-lambda a} g(lambda w) and its derivative
  * -a L + w e^{-lambda a} g'(lambda w), w = b - a. */
-static void add_uniform(double a, double b, double mass, double _Complex lambda,
-                        double _Complex *l, double _Complex *dl) {
+static void add_uniform(double a, double b, double mass, double _Complex lambda, double _Complex *l,
+                        double _Complex *dl) {
     double w = b - a;
     double _Complex g, dg, ea = cexp(-lambda * a);
     g_uniform(lambda * w, &g, &dg);
@@ -254,8 +254,8 @@ static ds_status laplace_lognormal(const ds_delay_dist *d, double _Complex lambd
         return DS_ERR_INVALID;
     double za = -8.7, zb = 8.7 + d->s;
     /* Pieces: the phase range |Im lambda| (tau(zb) - tau(za)) / 2 pi periods, 8 per period. */
-    double periods = fabs(cimag(lambda)) * (exp(d->m + d->s * zb) - exp(d->m + d->s * za)) /
-                     (2.0 * DS_PI);
+    double periods =
+        fabs(cimag(lambda)) * (exp(d->m + d->s * zb) - exp(d->m + d->s * za)) / (2.0 * DS_PI);
     double np = fmin(fmax(32.0, ceil(8.0 * periods)), 65536.0);
     size_t n = (size_t)np;
     double h = (zb - za) / np, scale = 0.0;

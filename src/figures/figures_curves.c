@@ -60,8 +60,8 @@ ds_status ds_plot_probability_curves(const char *path, const ds_probability_plot
     if (st != DS_OK)
         return st;
     double ytop = 1.04 + 0.09 * (double)pp->ncurves;
-    st = ds__fig_panel(fig, x0, x1, -0.04, ytop, pp->xlabel ? pp->xlabel : "#gs#d#gt#u",
-                       "P(ring)", pp->title, 0);
+    st = ds__fig_panel(fig, x0, x1, -0.04, ytop, pp->xlabel ? pp->xlabel : "#gs#d#gt#u", "P(ring)",
+                       pp->title, 0);
     double gx[2] = {x0, x1}, gy[2] = {1.0, 1.0};
     if (st == DS_OK) /* the top of the probability axis, below the legend */
         st = ds__fig_line(fig, 2, gx, gy, DS__GREY, 1);

@@ -58,8 +58,7 @@ static void h5_parameters(hid_t g, const ds_meanfield *m, ds_status *st) {
     ds__h5_put_double(g, "mu", p->delay.mu, st);
     ds__h5_put_string(g, "mu_is", "tau_0 (location of the truncated Gaussian)", st);
     ds__h5_put_double(g, "sigma", p->delay.sigma, st);
-    ds__h5_put_string(g, "delay_kind",
-                      ds_delay_kind_name(p->delay.kind), st);
+    ds__h5_put_string(g, "delay_kind", ds_delay_kind_name(p->delay.kind), st);
     ds__h5_put_double(g, "delay_min", p->delay.lower, st);
     ds__h5_put_double(g, "delay_max", p->delay.upper, st);
     ds__h5_put_double(g, "mean_delay", ds_delay_dist_mean(&p->delay), st);

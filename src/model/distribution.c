@@ -53,12 +53,16 @@ double ds__norm_isf(double p) {
 }
 
 const char *ds_delay_kind_name(ds_delay_kind kind) {
-    static const char *const names[DS_DELAY_KIND_COUNT] = {
-        [DS_DELAY_FIXED] = "fixed",         [DS_DELAY_TRUNC_GAUSS] = "truncated_gaussian",
-        [DS_DELAY_MATRIX] = "matrix",       [DS_DELAY_UNIFORM] = "uniform",
-        [DS_DELAY_GAMMA] = "gamma",         [DS_DELAY_LOGNORMAL] = "lognormal",
-        [DS_DELAY_EXPONENTIAL] = "exponential", [DS_DELAY_MIXTURE] = "mixture",
-        [DS_DELAY_EMPIRICAL] = "empirical"};
+    static const char *const names[DS_DELAY_KIND_COUNT] = {[DS_DELAY_FIXED] = "fixed",
+                                                           [DS_DELAY_TRUNC_GAUSS] =
+                                                               "truncated_gaussian",
+                                                           [DS_DELAY_MATRIX] = "matrix",
+                                                           [DS_DELAY_UNIFORM] = "uniform",
+                                                           [DS_DELAY_GAMMA] = "gamma",
+                                                           [DS_DELAY_LOGNORMAL] = "lognormal",
+                                                           [DS_DELAY_EXPONENTIAL] = "exponential",
+                                                           [DS_DELAY_MIXTURE] = "mixture",
+                                                           [DS_DELAY_EMPIRICAL] = "empirical"};
     return kind >= 0 && kind < DS_DELAY_KIND_COUNT ? names[kind] : "unknown";
 }
 
