@@ -349,5 +349,25 @@ script -qc "$CLI sweep -N 8 --sigma 0,0.2 -R 3 --t-end 12 --dt 0.02 --output $tm
 tr '\r' '\n' <"$tmp/tty" | grep -Eq '^sweep \[#+\] 100\.0%  6/6 runs, [0-9.]+ runs/s' &&
   ok "terminal progress bar: count and runs/s" || bad "terminal progress bar" "$(tr '\r' '\n' <"$tmp/tty" | head -3)"
 
+# Communication graphs in a sweep: a random graph and a graph axis (ER's p) give simulate's runs
+# bit for bit; an adjacency file (one N) is refused naming --graph.
+G=(-N 12 -R 2 --t-end 4 --dt 0.02 --sigma 0,0.2 --quiet --graph er:p=0.4 --graph-seed 5 --normalize degree)
+"$CLI" sweep "${G[@]}" --axis graph_p=0.4,0.8 --output "$tmp/gr.h5" --csv "$tmp/gr.csv" 2>"$tmp/err"
+all=1
+while IFS=, read -r run point real N a mu sigma seed dseed md state c1 c2 c3 c4 c5 c6 c7 gp; do
+  [ "$run" = run ] && continue
+  got=$("$CLI" simulate -N "$N" -a "$a" --mu "$mu" --sigma "$sigma" --seed "$seed" --delay-seed "$dseed" \
+    --t-end 4 --dt 0.02 --graph "er:p=$gp" --graph-seed 5 --normalize degree --json --quiet |
+    sed 's/^{"mean_distance":\([^,]*\),.*/\1/')
+  [ "$got" = "$md" ] || { all=0; echo "# run $run: sweep $md simulate $got"; }
+done <"$tmp/gr.csv"
+[ $all -eq 1 ] && [ "$(wc -l <"$tmp/gr.csv")" -eq 9 ] &&
+  ok "graphs: a random graph with a p axis, each run equals simulate (bit for bit)" ||
+  bad "graph sweep" "$(cat "$tmp/err")"
+printf '0,1\n1,0\n' >"$tmp/adj.csv"
+"$CLI" sweep -N 2 -R 1 --t-end 1 --graph "file:$tmp/adj.csv" --output "$tmp/ga.h5" -q 2>"$tmp/err"
+[ $? -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "--graph" "$tmp/err" &&
+  ok "graphs: an adjacency file refused in a sweep, naming --graph" || bad "graph file sweep" "$(cat "$tmp/err")"
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -224,6 +224,9 @@ ds_status ds__sweep_check_model(const ds_sweep_spec *s, ds_sweep_error *err) {
     if (m->delay.kind == DS_DELAY_MATRIX || m->delay_matrix)
         return refuse(err, DS_SWEEP_P_MODEL, DS_PARAM_DELAY_MATRIX, 0, "%s%s",
                       "a sweep draws its delays from a law; a delay matrix belongs to one N", "");
+    if (m->graph == DS_GRAPH_MATRIX || m->graph_matrix)
+        return refuse(err, DS_SWEEP_P_MODEL, DS_PARAM_GRAPH, 0, "%s%s",
+                      "an adjacency matrix belongs to one N; a sweep takes a random graph", "");
     if (m->initial)
         return refuse(err, DS_SWEEP_P_MODEL, DS_PARAM_INITIAL, 0, "%s%s",
                       "an initial state belongs to one N; a sweep starts every run in the box", "");
