@@ -245,6 +245,24 @@ static int parse_pair(const char *opt, const cli_option *o, const char *text, vo
     return 0;
 }
 
+static int parse_two(const char *opt, const cli_option *o, const char *text, void *base) {
+    const char *colon = text ? strchr(text, ':') : NULL;
+    char left[128];
+    double a, b;
+    if (!colon || (size_t)(colon - text) >= sizeof left)
+        return cli_usage_error(opt, "expected %s, got '%s'", o->metavar ? o->metavar : "X:Y",
+                               text ? text : "");
+    memcpy(left, text, (size_t)(colon - text));
+    left[colon - text] = '\0';
+    if (cli_parse_double(opt, left, 0, &a) || cli_parse_double(opt, colon + 1, 0, &b))
+        return DS_EXIT_USAGE;
+    if (!in_range(&o->range, a) || !in_range(&o->range, b))
+        return range_error(opt, &o->range, in_range(&o->range, a) ? colon + 1 : left);
+    *AT(base, o->off, double) = a;
+    *AT(base, o->off2, double) = b;
+    return 0;
+}
+
 int cli_parse_value(const cli_option *o, const char *text, void *base) {
     char opt[80];
     snprintf(opt, sizeof opt, "--%s", o->name);
@@ -282,6 +300,9 @@ int cli_parse_value(const cli_option *o, const char *text, void *base) {
         break;
     case CLI_PAIR:
         e = parse_pair(opt, o, text, base);
+        break;
+    case CLI_TWO:
+        e = parse_two(opt, o, text, base);
         break;
     case CLI_GEOMETRY:
         e = cli_parse_geometry(opt, text, (int)o->range.lo, (int)o->range.hi, AT(base, o->off, int),

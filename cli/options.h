@@ -85,6 +85,8 @@ typedef enum {
     CLI_VALUES,   /* "x[,y...]" or "A:B:n": double * (malloc'ed; NULL before parsing) at off,
                      size_t count at off2; the range applies to every value */
     CLI_PAIR,     /* "T1:T2": double at off, double at off2, T1 <= T2, range on both */
+    CLI_TWO,      /* "X:Y": two numbers in any order (double at off, double at off2); the range
+                     applies to both; for parameters whose library check has the rules */
     CLI_GEOMETRY, /* "WxH": int at off, int at off2, range on both */
     CLI_INPUT,    /* const char *: a file that is read */
     CLI_SPEC,     /* "NAME[:key=value,...]" read by the table at .spec (spec.h) into the struct
@@ -136,6 +138,7 @@ typedef struct {
 #define CLI_R_BETA CLI_GT(0)
 #define CLI_R_REPULSION CLI_GE(0)
 #define CLI_R_REPULSION_LENGTH CLI_GT(0)
+#define CLI_R_SWITCH_RATE CLI_GE(0)
 #define CLI_R_MAX_MEMORY CLI_GT(0) /* GB; and at least one byte (CLI_MEMORY) */
 /* Classification thresholds (docs/model.md, "Classification"): ring if <dr> >= F / sqrt(a), so
  * F > 0 (F = 0 would call every state a ring); a speed tolerance is a speed, >= 0; alignment

@@ -164,6 +164,19 @@ static const cli_option model_opts[] = {
      .kind = CLI_FLAG,
      .off = RUN(p.repulsion_delayed),
      .help = "repel from the delayed positions r_j(t - tau_ij), not the current ones"},
+    {.name = "switch-rate",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_SWITCH_RATE,
+     .off = RUN(p.switch_rate),
+     .metavar = "LAMBDA",
+     .help = "each link redraws its delay at Poisson events of this rate (0 = static)"},
+    {.name = "modulation",
+     .kind = CLI_TWO,
+     .off = RUN(p.modulation_eps),
+     .off2 = RUN(p.modulation_omega),
+     .metavar = "EPS:OMEGA",
+     .def = "0:0",
+     .help = "tau_ij(t) = tau_ij (1 + EPS sin(OMEGA t + phi_ij)), |EPS| < 1 (0 = static)"},
     {.name = "seed",
      .kind = CLI_U64,
      .off = RUN(p.seed),
@@ -325,6 +338,8 @@ const char *cli_param_option(ds_param_id id) {
         [DS_PARAM_REPULSION_LENGTH] = "--repulsion-length",
         [DS_PARAM_GRAPH] = "--graph",
         [DS_PARAM_NORMALIZE] = "--normalize",
+        [DS_PARAM_SWITCH_RATE] = "--switch-rate",
+        [DS_PARAM_MODULATION] = "--modulation",
     };
     return (unsigned)id < DS_PARAM_COUNT ? names[id] : NULL;
 }

@@ -480,8 +480,9 @@ DS_API ds_status ds_swarm_set_threads(ds_swarm *s, int threads);
 
 /* Version of the checkpoint layout (ds_swarm_checkpoint_*); files of other versions are refused.
  * 3: one table of fields, the window's kind (given or automatic) through window_t1/t2.
- * 4: the delay laws' parameters and samples, asymmetric draws, self-propulsion, repulsion. */
-#define DS_CHECKPOINT_VERSION 4
+ * 4: the delay laws' parameters and samples, asymmetric draws, self-propulsion, repulsion.
+ * 5: communication graphs (and an adjacency file's matrix), time-varying delays. */
+#define DS_CHECKPOINT_VERSION 5
 
 /* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit
  * matrices), state, the whole history ring, the delayed sums, the window (given, or automatic)

@@ -260,6 +260,24 @@ for g in "er:p=0.3" "file:$tmp/g3.csv"; do
     bad "graph restart ${g%%:*}" "differs"
 done
 
+# Time-varying delays: the options' refusals, the values recorded, and checkpoint + restart of a
+# switching and of a modulated run equal to the uninterrupted run (the fields are stored).
+expect_usage "negative switch rate" --switch-rate --switch-rate -1
+expect_usage "modulation eps >= 1" "--modulation: eps" --modulation 1.5:2
+expect_usage "modulation without omega" --modulation --modulation 0.5
+expect_usage "switching and modulation together" --switch-rate --switch-rate 0.1 --modulation 0.1:1
+expect_usage "switching with a delay matrix" --switch-rate --switch-rate 0.1 --delays "$tmp/d3.csv"
+for tv in "--switch-rate 0.2" "--modulation 0.3:2"; do
+  # shellcheck disable=SC2086
+  "$CLI" simulate -N 20 --sigma 0.2 $tv --t-end 4 --checkpoint "$tmp/tv.ckpt" -q &&
+    "$CLI" simulate --restart "$tmp/tv.ckpt" --t-end 8 --final "$tmp/tv1.csv" -q &&
+    "$CLI" simulate -N 20 --sigma 0.2 $tv --t-end 8 --final "$tmp/tv2.csv" -q &&
+    cmp -s "$tmp/tv1.csv" "$tmp/tv2.csv" && ok "$tv: checkpoint and restart equal one run" ||
+    bad "restart $tv" "differs"
+done
+"$CLI" simulate -N 10 --modulation 0.3:2 --t-end 1 --json -q | grep -q '"modulation_eps":0.29999999999999999,"modulation_omega":2' &&
+  ok "the modulation's eps and omega in the JSON" || bad "modulation json" "missing"
+
 "$CLI" --help >/dev/null && "$CLI" simulate --help | grep -q -- --delay-seed && "$CLI" --version | grep -q delayswarm &&
   ok "--help, simulate --help, --version" || bad "help" "failed"
 "$CLI" frobnicate >/dev/null 2>&1

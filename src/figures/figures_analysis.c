@@ -163,11 +163,11 @@ static ds_status draw_kinds(ds__fig *fig, const ds_bifurcation *b, ds_curve_kind
     return st;
 }
 
-static ds_status zfh_marks(ds__fig *fig, const ds_bifurcation_params *bp, double xmax, double ymax,
-                           double dot) {
+static ds_status zfh_marks(ds__fig *fig, const ds_bifurcation *b, const ds_bifurcation_params *bp,
+                           double xmax, double ymax, double dot) {
     ds_zfh za, ze;
     ds_status st = DS_OK;
-    if (ds_zfh_exact(bp->sigma, bp->lower, bp->upper, &ze) == DS_OK)
+    if (ds_bifurcation_zfh(b, &ze) == DS_OK) /* the Gaussian's, or the panel law's */
         for (int k = 0; k < ze.count && st == DS_OK; k++)
             if (ze.a[k] <= xmax && ze.mu[k] <= ymax)
                 st = ds__fig_points(fig, 1, &ze.a[k], &ze.mu[k], C_ZFH_EXACT, dot * 1.5);
@@ -263,7 +263,10 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
         if (!(xmax > 0.0))
             xmax = amax;
         xmax = fmin(amax, 1.02 * xmax);
-        if (bp.sigma == 0.0)
+        if (bp.delay.kind != DS_DELAY_TRUNC_GAUSS && bp.delay.kind != DS_DELAY_FIXED)
+            snprintf(title, sizeof title, "(%c)  %s law, sd #gt = %.3g", (int)('a' + i % 26),
+                     ds_delay_kind_name(bp.delay.kind), sqrt(ds_delay_dist_variance(&bp.delay)));
+        else if (bp.sigma == 0.0)
             snprintf(title, sizeof title, "(%c)  #gs#d#gt#u = 0", (int)('a' + i % 26));
         else
             snprintf(title, sizeof title, "(%c)  #gs#d#gt#u = %g", (int)('a' + i % 26), bp.sigma);
@@ -292,7 +295,7 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
             st = draw_kinds(fig, b, DS_CURVE_HOPF_EXACT, C_HOPF_EXACT, 1, xs, ys);
         double dot = fmax(6.0, 0.018 * fmin(g.w, g.h));
         if (st == DS_OK)
-            st = zfh_marks(fig, &bp, xmax, mumax, dot);
+            st = zfh_marks(fig, b, &bp, xmax, mumax, dot);
         if (st == DS_OK && bp.sigma >= 1.0)
             st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5 * mumax / g.y1, 0.5,
                               "Eq. (hopf) has no curves for #gs#d#gt#u ≥ 1", DS__BLACK);
@@ -545,8 +548,12 @@ static ds_status mf_path_panel(ds__fig *fig, const mf_series *ms, const ds_meanf
     g.x1 = cx + 0.5 * wt;
     g.y0 = cy - 0.5 * ht * (1.0 - band);
     g.y1 = g.y0 + ht;
-    snprintf(title, sizeof title, "R(t):  a = %g, #gm = %g, #gs = %g  (%s)", p->a, p->delay.mu,
-             p->delay.sigma, state_word(sm->state));
+    /* The law's mean and standard deviation (the Gaussian's own tau_0 and tau_1). */
+    int gauss = p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED;
+    double m = gauss ? p->delay.mu : ds_delay_dist_mean(&p->delay);
+    double sd = gauss ? p->delay.sigma : sqrt(ds_delay_dist_variance(&p->delay));
+    snprintf(title, sizeof title, "R(t):  a = %g, %s = %g, %s = %g  (%s)", p->a,
+             gauss ? "#gm" : "E[#gt]", m, gauss ? "#gs" : "sd #gt", sd, state_word(sm->state));
     size_t cnt = ms->cnt, cw = ms->cw;
     st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "x", "y", title, 1);
     if (st == DS_OK)

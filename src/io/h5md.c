@@ -280,28 +280,6 @@ cleanup:
     return st;
 }
 
-/* One row of the parameter table (src/model/param_table.c) as an attribute of g. */
-static void put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_status *st) {
-    const unsigned char *at = (const unsigned char *)p + f->off;
-    switch (f->type) {
-    case DS__PT_F64:
-        ds__h5_put_double(g, f->name, *(const double *)at, st);
-        break;
-    case DS__PT_U64:
-        ds__h5_put_u64(g, f->name, *(const uint64_t *)at, st);
-        break;
-    case DS__PT_SIZE:
-        ds__h5_put_u64(g, f->name, *(const size_t *)at, st);
-        break;
-    case DS__PT_INT:
-        ds__h5_put_int(g, f->name, *(const int *)at, st);
-        break;
-    default: /* the enums, by name */
-        ds__h5_put_string(g, f->name, ds__param_text(f, p), st);
-        break;
-    }
-}
-
 static ds_status write_parameters(hid_t file, const ds_swarm *s) {
     ds_status st = DS_OK;
     const ds_params *p = ds_swarm_params(s);
@@ -309,7 +287,7 @@ static ds_status write_parameters(hid_t file, const ds_swarm *s) {
     ds__h5_put_group(file, "parameters", &g, &st);
     for (size_t q = 0; q < ds__nparam_fields; q++)
         if (ds__param_applies(&ds__param_fields[q], p))
-            put_param(g, &ds__param_fields[q], p, &st);
+            ds__h5_put_param(g, &ds__param_fields[q], p, &st);
     ds__h5_put_int(g, "format_version", DS_FORMAT_VERSION, &st);
     ds__h5_put_string(g, "code_version", ds_version_string(), &st);
     ds__h5_put_double(g, "delay_mean_sample", ds_swarm_delay_mean(s), &st);

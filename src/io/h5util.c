@@ -181,3 +181,25 @@ void ds__h5_put_group(hid_t loc, const char *name, hid_t *out, ds_status *st) {
     if (*out < 0)
         *st = DS_ERR_EXTERNAL;
 }
+
+/* One row of the parameter table (src/model/param_table.c) as an attribute of g. */
+void ds__h5_put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_status *st) {
+    const unsigned char *at = (const unsigned char *)p + f->off;
+    switch (f->type) {
+    case DS__PT_F64:
+        ds__h5_put_double(g, f->name, *(const double *)at, st);
+        break;
+    case DS__PT_U64:
+        ds__h5_put_u64(g, f->name, *(const uint64_t *)at, st);
+        break;
+    case DS__PT_SIZE:
+        ds__h5_put_u64(g, f->name, *(const size_t *)at, st);
+        break;
+    case DS__PT_INT:
+        ds__h5_put_int(g, f->name, *(const int *)at, st);
+        break;
+    default: /* the enums, by name */
+        ds__h5_put_string(g, f->name, ds__param_text(f, p), st);
+        break;
+    }
+}

@@ -9,6 +9,7 @@
 #define DS_H5UTIL_H
 
 #include "delayswarm.h"
+#include "internal.h"
 
 #include <hdf5.h>
 #include <stddef.h>
@@ -56,5 +57,8 @@ void ds__h5_put_strings(hid_t loc, const char *name, const char *const *v, size_
 void ds__h5_put_string(hid_t loc, const char *name, const char *v, ds_status *st);
 /* A group, left open in *out for the caller to fill and close. */
 void ds__h5_put_group(hid_t loc, const char *name, hid_t *out, ds_status *st);
+/* Row f of the parameter table (internal.h) of p as an attribute of g: a number, or an enum by
+ * name. */
+void ds__h5_put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_status *st);
 
 #endif /* DS_H5UTIL_H */

@@ -9,6 +9,8 @@
 #include "atomic.h"
 
 #include <hdf5.h>
+#include <math.h>
+#include <stddef.h>
 
 #include <stdint.h>
 #include <stdio.h>
@@ -55,13 +57,20 @@ static void h5_group(hid_t file, const char *name, hid_t *g, ds_status *st) {
 static void h5_parameters(hid_t g, const ds_meanfield *m, ds_status *st) {
     const ds_meanfield_params *p = &m->p;
     ds__h5_put_double(g, "a", p->a, st);
-    ds__h5_put_double(g, "mu", p->delay.mu, st);
-    ds__h5_put_string(g, "mu_is", "tau_0 (location of the truncated Gaussian)", st);
-    ds__h5_put_double(g, "sigma", p->delay.sigma, st);
-    ds__h5_put_string(g, "delay_kind", ds_delay_kind_name(p->delay.kind), st);
-    ds__h5_put_double(g, "delay_min", p->delay.lower, st);
-    ds__h5_put_double(g, "delay_max", p->delay.upper, st);
+    /* The law's rows of the parameter table: the Gaussian's mu (tau_0), sigma and truncation,
+     * or the parameters of another law; then its exact mean and standard deviation. */
+    ds_params law = ds_params_default();
+    law.delay = p->delay;
+    const size_t lo = offsetof(ds_params, delay), hi = lo + sizeof(ds_delay_dist);
+    for (size_t q = 0; q < ds__nparam_fields; q++) {
+        const ds__param_field *f = &ds__param_fields[q];
+        if (f->off >= lo && f->off < hi && ds__param_applies(f, &law))
+            ds__h5_put_param(g, f, &law, st);
+    }
+    if (p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED)
+        ds__h5_put_string(g, "mu_is", "tau_0 (location of the truncated Gaussian)", st);
     ds__h5_put_double(g, "mean_delay", ds_delay_dist_mean(&p->delay), st);
+    ds__h5_put_double(g, "sd_delay", sqrt(ds_delay_dist_variance(&p->delay)), st);
     ds__h5_put_double(g, "dt", p->dt, st);
     ds__h5_put_double(g, "t_end", (double)(m->cap - 1) * p->dt, st);
     h5_put_vec2(g, "r0", p->r0, st);

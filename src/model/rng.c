@@ -22,7 +22,12 @@ void ds__uniform2(uint64_t seed, uint32_t tag, const uint32_t ctr[4], double u[2
     ds__philox(seed, tag, ctr, w);
     for (int q = 0; q < 2; q++) {
         uint64_t bits = ((uint64_t)w[2 * q] << 32 | w[2 * q + 1]) >> 11;
-        /* Midpoint of one of 2^53 equal cells: never 0 or 1, so quantiles stay finite. */
+        /* Midpoint of one of 2^53 equal cells. In the upper half (bits >= 2^52) the midpoint is
+         * not a double and rounds to an end of its cell; for the last cell that end is 1, which
+         * would make an unbounded law's quantile infinite: it becomes the largest double below
+         * 1 (every other draw keeps its bits). So u is never 0 or 1. */
         u[q] = ((double)bits + 0.5) * 0x1p-53;
+        if (u[q] >= 1.0)
+            u[q] = 0x1.fffffffffffffp-1;
     }
 }
