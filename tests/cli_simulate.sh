@@ -278,6 +278,19 @@ done
 "$CLI" simulate -N 10 --modulation 0.3:2 --t-end 1 --json -q | grep -q '"modulation_eps":0.29999999999999999,"modulation_omega":2' &&
   ok "the modulation's eps and omega in the JSON" || bad "modulation json" "missing"
 
+# The inputs behind the parameters in the H5MD file: an empirical law's sorted samples and an
+# adjacency file's matrix, read back exactly.
+"$CLI" simulate -N 3 --t-end 1 --delay-law "empirical:file=$tmp/meas.csv" --graph "file:$tmp/g3.csv" \
+  --output "$tmp/inputs.h5" -q 2>"$tmp/err" &&
+  /usr/bin/python3 - "$tmp/inputs.h5" <<'PY' && ok "H5MD: /parameters/delay_samples (sorted) and graph_matrix" ||
+import sys, h5py
+f = h5py.File(sys.argv[1], "r")
+assert list(f["parameters/delay_samples"][:]) == [1.5, 1.8, 2.0, 2.2, 2.5]
+assert f["parameters/graph_matrix"][:].tolist() == [[0, 1, 0], [1, 0, 1], [0, 1, 0]]
+assert f["parameters"].attrs["graph"] == b"matrix" or f["parameters"].attrs["graph"] == "matrix"
+PY
+  bad "h5 inputs" "$(cat "$tmp/err")"
+
 "$CLI" --help >/dev/null && "$CLI" simulate --help | grep -q -- --delay-seed && "$CLI" --version | grep -q delayswarm &&
   ok "--help, simulate --help, --version" || bad "help" "failed"
 "$CLI" frobnicate >/dev/null 2>&1

@@ -225,6 +225,22 @@ static ds_status write_observables(ds_h5md *w) {
     return st;
 }
 
+/* A dataset of doubles from memory, rank 1 or 2 (contiguous: the caller's array). */
+static ds_status write_array(hid_t loc, const char *name, const double *v, int rank,
+                             const hsize_t *dims) {
+    ds_status st = DS_ERR_EXTERNAL;
+    hid_t space = H5Screate_simple(rank, dims, NULL), dset = H5I_INVALID_HID;
+    if (space >= 0)
+        dset = H5Dcreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (dset >= 0 && H5Dwrite(dset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0)
+        st = DS_OK;
+    if (dset >= 0 && H5Dclose(dset) < 0)
+        st = DS_ERR_EXTERNAL;
+    if (space >= 0)
+        H5Sclose(space);
+    return st;
+}
+
 /* The matrix goes out in blocks of whole rows so that memory stays bounded for any N. */
 static ds_status write_delays(hid_t loc, const ds_swarm *s, size_t n) {
     ds_status st = DS_ERR_EXTERNAL;
@@ -293,6 +309,13 @@ static ds_status write_parameters(hid_t file, const ds_swarm *s) {
     ds__h5_put_double(g, "delay_mean_sample", ds_swarm_delay_mean(s), &st);
     if (st == DS_OK)
         st = write_delays(g, s, ds_swarm_n(s));
+    /* The inputs behind the resolved parameters: an empirical law's sorted samples, an adjacency
+     * file's matrix (a random graph is a function of its parameters and seed). */
+    const hsize_t ns[1] = {p->delay.nsamples}, nn[2] = {p->n, p->n};
+    if (st == DS_OK && p->delay.kind == DS_DELAY_EMPIRICAL && p->delay.samples)
+        st = write_array(g, "delay_samples", p->delay.samples, 1, ns);
+    if (st == DS_OK && p->graph == DS_GRAPH_MATRIX && p->graph_matrix)
+        st = write_array(g, "graph_matrix", p->graph_matrix, 2, nn);
     close_group(&g, &st);
     return st;
 }
