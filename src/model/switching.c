@@ -580,7 +580,8 @@ static ds_status next_block(ds__tv *tv, ds__pairs *pp, uint64_t kb) {
             calendar_push(tv, q);
         q = nx;
     }
-    qsort(tv->ev, tv->nev, sizeof *tv->ev, cmp_size);
+    if (tv->nev > 1) /* ev may be NULL when no link ever switches */
+        qsort(tv->ev, tv->nev, sizeof *tv->ev, cmp_size);
     for (size_t x = 0; x < tv->nev; x++) {
         size_t l = tv->ev[x];
         tv->flag[l] |= F_EVENT;
