@@ -140,6 +140,21 @@ t messages 2 '--delay-law' '' '' simulate $SMALL --delay-law 'gauss:sigma=0.1,' 
 t messages 2 '--delay-law' '' '' simulate $SMALL --delay-law ':lo=1' $Q
 t messages 2 '--sigma' '' '' simulate $SMALL --delay-law uniform --mu 0.1 --sigma 1 $Q
 
+# ---------------------------------------------------------------- graphs and time-varying delays
+pre 'printf "0,nan\n1,0\n" > gnan.csv'
+t silent 2 'gnan\.csv' '' '' simulate -N 2 --t-end 1 --graph file:gnan.csv $Q
+pre 'printf "0,-1\n-1,0\n" > gneg.csv'
+t silent 2 '--graph' '' '' simulate -N 2 --t-end 1 --graph file:gneg.csv $Q
+t messages 2 '--graph' '' '' simulate $SMALL --graph regular:k=0 $Q
+t messages 2 '--graph' '' '' simulate -N 5 --t-end 1 --graph regular:k=3 $Q
+t messages 2 '--graph' '' '' simulate $SMALL --graph ws:k=-2 $Q
+t memory 2 '--graph' '' '' simulate -N 5 --t-end 1 --graph regular:k=18446744073709551615 $Q
+t silent 2 '--switch-rate' '' '' simulate $SMALL --switch-rate 1e300 $Q
+t silent 2 '--modulation' '' '' simulate $SMALL --modulation 0.5:inf $Q
+t silent 2 '--modulation' '' '' simulate $SMALL --modulation 0.5:1:2 $Q
+t messages 2 '--axis' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --axis nosuch=1,2 --output s.h5 $Q
+t messages 2 '--axis' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --axis alpha=-1 --output s.h5 $Q
+
 # ---------------------------------------------------------------- regressions from the fuzzers
 # A results file whose compound member lies past the end of the record (HDF5 1.10 read out of
 # bounds); a checkpoint asking for 100,000 OpenMP threads (1.6 GB, then out of memory).
