@@ -48,12 +48,12 @@ static const cli_option paper_opts[] = {
      .kind = CLI_FLAG,
      .off = offsetof(paper_options, quick),
      .def = "",
-     .help = "21 sigma x 10 realisations, about 10 s on 2 cores (the default)"},
+     .help = "Fig. 2 at 21 sigma x 10 realisations, 'Beyond the paper' at 4 (the default)"},
     {.name = "full",
      .kind = CLI_FLAG,
      .off = offsetof(paper_options, full),
      .def = "",
-     .help = "the paper's 100 x 100 runs (about 3 minutes on 2 cores)"},
+     .help = "the paper's 100 x 100 runs, 'Beyond the paper' at 31 sigma x 40"},
 };
 static const cli_group paper_group = {"report", paper_opts, CLI_COUNT(paper_opts)};
 static const cli_use paper_uses[] = {{&paper_group, NULL}, {&cli_group_output, "quiet"}};
@@ -65,7 +65,9 @@ const cli_command cli_cmd_paper = {
     .usage = "[--out DIR] [--quick | --full]",
     .description = "Regenerates the paper's results: the bifurcation figure, Fig. 1, Fig. 2a and\n"
                    "2b with the continuation curves, the movie, and DIR/index.html (every figure\n"
-                   "with its command, and the paper's stated results next to this run's). An\n"
+                   "with its command, and the paper's stated results next to this run's), and\n"
+                   "the section \"Beyond the paper\": P(ring) for other delay laws, graphs, the\n"
+                   "laws on a sparse graph, self-propulsion, repulsion and switching delays. An\n"
                    "interrupted paper leaves the sweep's journal; the next paper resumes it.",
     .uses = paper_uses,
     .nuses = CLI_COUNT(paper_uses),

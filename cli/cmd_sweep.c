@@ -175,11 +175,11 @@ static const cli_option run_opts[] = {
 static const cli_group run_group = {"running", run_opts, CLI_COUNT(run_opts)};
 
 /* The model group's options that are not axes; not --delays, --allow-asymmetric, --initial (a
- * matrix or an initial state belongs to one N). The graph options are named ahead of their
- * arrival in the group (a name the group does not have is ignored). */
+ * matrix or an initial state belongs to one N). */
 #define MODEL_OPTS                                                                                 \
     "delay-min,delay-max,delay-law,asymmetric-draws,box,history,alpha,beta,repulsion,"             \
-    "repulsion-length,repulsion-delayed,graph,graph-seed,normalize,seed,delay-seed"
+    "repulsion-length,repulsion-delayed,graph,graph-seed,normalize,switch-rate,modulation,seed,"   \
+    "delay-seed"
 
 static const cli_use sweep_uses[] = {
     {&axis_group, NULL},           {&cli_group_model, MODEL_OPTS},

@@ -46,9 +46,9 @@ const char *json_str(const json *j);
 /* ---------------------------------------------------------------- values (report_read.c) */
 
 #define REPORT_ZFH_SIGMAS 4 /* sigma = 0, 0.2, 0.4, 0.6: the bifurcation step's panels */
-#define REPORT_MAX_STEPS 16
-#define REPORT_BEYOND_EXPS 3    /* delay laws, graphs, repulsion */
-#define REPORT_BEYOND_CURVES 4  /* curves per experiment at most */
+#define REPORT_MAX_STEPS 24
+#define REPORT_BEYOND_EXPS 6   /* laws, graphs, laws on a graph, propulsion, repulsion, switching */
+#define REPORT_BEYOND_CURVES 4 /* curves per experiment at most */
 #define REPORT_BEYOND_POINTS 64 /* points per curve at most */
 
 typedef struct {

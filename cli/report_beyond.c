@@ -4,7 +4,10 @@
  * over delay realisations at N = 50, a = 2, mu = 2 from the paper's initial condition:
  *   - three delay laws of equal mean and standard deviation against sigma,
  *   - three communication graphs (each agent's coupling a / k_i) against sigma,
- *   - Morse repulsion of growing strength at two sigmas.
+ *   - the three laws on the sparse graph,
+ *   - three stiffnesses of the self-propulsion at the free speed 1,
+ *   - Morse repulsion of growing strength at two sigmas,
+ *   - delays redrawn at Poisson events of three rates against sigma.
  * One table below lists the experiments and their curves; each curve is one `sweep` child run by
  * cmd_paper.c, whose points CSV this file reads back by column name, draws (one figure per
  * experiment, ds_plot_probability_curves) and tabulates.
@@ -33,7 +36,7 @@ typedef struct {
     const char *xhtml;   /* the table's heading of the abscissa */
     int logx;            /* plot log10 of the column */
     int sigma_axis;      /* the curves sweep --sigma (the quick or full list) */
-    const char *args[4]; /* options every curve shares, NULL-terminated */
+    const char *args[8]; /* options every curve shares, NULL-terminated */
     curve_def curves[REPORT_BEYOND_CURVES];
     size_t ncurves;
 } exp_def;
@@ -72,6 +75,36 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
       {"Erdos-Renyi p = 0.2", {"--graph", "er:p=0.2", NULL}},
       {"Watts-Strogatz k = 10, beta = 0.1", {"--graph", "ws:k=10,beta=0.1", NULL}}},
      3},
+    {"laws_sparse",
+     "The same three laws on a sparse graph",
+     "The three laws of equal mean and standard deviation of the first experiment, on the "
+     "Erd&odot;s-R&eacute;nyi graph p = 0.2 of the second (each agent's coupling a / k<sub>i</sub>"
+     ").",
+     "sigma",
+     "#gs#d#gt#u (standard deviation of the delays)",
+     "&sigma;",
+     0,
+     1,
+     {"--mu", "2", "--graph", "er:p=0.2", "--normalize", "degree", NULL},
+     {{"Gaussian", {"--delay-law", "gauss", NULL}},
+      {"uniform", {"--delay-law", "uniform", NULL}},
+      {"gamma", {"--delay-law", "gamma", NULL}}},
+     3},
+    {"propulsion",
+     "Self-propulsion of another stiffness",
+     "The general self-propulsion (&alpha; - &beta;|v|<sup>2</sup>) v at the paper's free speed "
+     "&radic;(&alpha;/&beta;) = 1 (<code>--alpha</code>, <code>--beta</code>): &alpha; = &beta; "
+     "sets how fast an agent's speed relaxes to 1 (the paper: 1).",
+     "sigma",
+     "#gs#d#gt#u",
+     "&sigma;",
+     0,
+     1,
+     {NULL},
+     {{"alpha = beta = 0.5", {"--alpha", "0.5", "--beta", "0.5", NULL}},
+      {"alpha = beta = 1 (paper)", {"--alpha", "1", "--beta", "1", NULL}},
+      {"alpha = beta = 2", {"--alpha", "2", "--beta", "2", NULL}}},
+     3},
     {"repulsion",
      "Short-range repulsion",
      "Morse repulsion (C<sub>r</sub>/l<sub>r</sub>) exp(-|r<sub>ij</sub>|/l<sub>r</sub>) "
@@ -86,6 +119,22 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      {"--axis", "repulsion=0.001,0.003,0.01,0.03,0.1,0.3,1", NULL},
      {{"delay sd 0.05", {"--sigma", "0.05", NULL}}, {"delay sd 0.15", {"--sigma", "0.15", NULL}}},
      2},
+    {"switching",
+     "Delays that switch in time",
+     "Every link redraws its delay from the paper's Gaussian at the events of its own Poisson "
+     "process of rate &lambda; (<code>--switch-rate</code>): on average every 100 or every 10 "
+     "time units; &lambda; = 0 is the paper's static delays (faster switching costs a redraw "
+     "per event: docs/benchmarks.md).",
+     "sigma",
+     "#gs#d#gt#u",
+     "&sigma;",
+     0,
+     1,
+     {NULL},
+     {{"static", {"--switch-rate", "0", NULL}},
+      {"lambda = 0.01", {"--switch-rate", "0.01", NULL}},
+      {"lambda = 0.1", {"--switch-rate", "0.1", NULL}}},
+     3},
 };
 
 size_t report_beyond_nsweeps(void) {
@@ -114,7 +163,7 @@ size_t report_beyond_words(size_t k, int full, const char *points, const char *o
     locate(k, &e, &c);
     const exp_def *x = &exps[e];
     const char *fixed[] = {
-        "sweep", "-N", "50", "-a", "2", "-R", full ? "40" : "6", "--t-end", full ? "300" : "100"};
+        "sweep", "-N", "50", "-a", "2", "-R", full ? "40" : "4", "--t-end", full ? "300" : "100"};
     for (size_t q = 0; q < sizeof fixed / sizeof fixed[0] && n < max; q++)
         words[n++] = fixed[q];
     if (x->sigma_axis && n + 2 <= max) {
@@ -279,7 +328,7 @@ void report_beyond_html(FILE *f, const report_values *v) {
             "<h2>Beyond the paper</h2>\n<p>The paper's next steps (its Sec. VI), measured the "
             "way Fig. 2b is: P(ring) over delay realisations (%s per point, t = %s, the last "
             "20%% averaged), N = 50, a = 2, mean delay 2, the paper's initial condition.</p>\n",
-            v->full ? "40" : "6", v->full ? "300" : "100");
+            v->full ? "40" : "4", v->full ? "300" : "100");
     for (size_t e = 0; e < REPORT_BEYOND_EXPS; e++) {
         const exp_def *x = &exps[e];
         fprintf(f, "<h3>%s</h3>\n<p>%s</p>\n", x->title, x->what);

@@ -43,14 +43,14 @@ check_png "$out/fig2b.png" 900 650
 check_png "$out/bifurcation.png" "$(png_size "$out/bifurcation.png" | cut -d' ' -f1)" "$(png_size "$out/bifurcation.png" | cut -d' ' -f2)"
 # "Beyond the paper": one figure per experiment, its section filled (no "Not run", a table row
 # per swept value).
-for e in laws graphs repulsion; do
+for e in laws graphs laws_sparse propulsion repulsion switching; do
   check_png "$out/beyond_$e.png" 900 650
 done
 nbeyond=$(sed -n '/<h2>Beyond the paper<\/h2>/,/<h2>Parameters/p' "$out/index.html" | grep -c '^<h3>')
 notrun=$(sed -n '/<h2>Beyond the paper<\/h2>/,/<h2>Parameters/p' "$out/index.html" | grep -c 'Not run\|not run')
 brows=$(sed -n '/<h2>Beyond the paper<\/h2>/,/<h2>Parameters/p' "$out/index.html" | grep -c '^<tr><td>')
-[ "$nbeyond" -eq 3 ] && [ "$notrun" -eq 0 ] && [ "$brows" -eq 29 ] &&
-  ok "Beyond the paper: 3 experiments, $brows table rows, all run" ||
+[ "$nbeyond" -eq 6 ] && [ "$notrun" -eq 0 ] && [ "$brows" -eq 62 ] &&
+  ok "Beyond the paper: 6 experiments, $brows table rows, all run" ||
   bad "beyond" "sections $nbeyond, not run $notrun, rows $brows"
 for f in fig2a.pdf fig2b.pdf; do
   [ "$(head -c 4 "$out/$f")" = "%PDF" ] && ok "$f is a PDF" || bad "$f" "not a PDF"
