@@ -705,6 +705,9 @@ static ds_status coupling_init(ds_swarm *s) {
             s->c_d[i] = s->a_n;
         }
     }
+    s->uniform = 1; /* every agent the same coupling (the all-to-all graph, a regular one) */
+    for (size_t i = 1; i < n; i++)
+        s->uniform &= s->c_self[i] == s->c_self[0] && s->c_d[i] == s->c_d[0];
     return DS_OK;
 }
 
@@ -782,45 +785,27 @@ static void repulsion_at(ds_swarm *s, const double *pos, const double *hist, siz
         ds__repulsion_current(&s->rep, pos, s->frep, s->p.threads);
 }
 
-ds_status ds_swarm_step(ds_swarm *s) {
-    if (!s)
-        return DS_ERR_INVALID;
-    if (s->stop == DS_STOP_DIVERGED)
-        return DS_ERR_STATE;
+/* The predictor half of a Heun step over the agents (the O(N) work matters at the paper's
+ * N = 50): acceleration at t_k, the predicted state, its history slot, and the long pairs' sum
+ * at t_{k+1} from the block. uni: every agent has the coupling of agent 0 (c_self[0], c_d[0]);
+ * F: the repulsion at t_k or NULL. Inlined into each call with its constants. */
+static inline __attribute__((always_inline)) void predictor(ds_swarm *s, const double *blk,
+                                                            size_t head, const int uni,
+                                                            const double alpha, const double beta,
+                                                            const double *F) {
     const size_t n = s->n, L = s->pairs.L, stride = 4 * L;
-    const double dt = s->p.dt;
-    const double *restrict cs = s->c_self, *restrict cd = s->c_d; /* the coupling, per agent */
-    const double alpha = s->p.alpha, beta = s->p.beta;
-    /* The long pairs' sums of the block holding index k + 1 are computed at its start from
-     * committed history (internal.h); after a restart inside a block they are recomputed from
-     * the same ring slots, so the bits are those of an uninterrupted run. */
-    const uint64_t kb = s->k - s->k % DS__BLOCK;
-    if (s->block_k != kb) {
-        int skip = 0; /* time-varying delays: the links that switch in this block (switching.h) */
-        ds_status st = s->tv ? ds__tv_block(s->tv, &s->pairs, s->k, s->p.threads, &skip) : DS_OK;
-        if (st != DS_OK)
-            return st;
-        if (!skip)
-            long_sums(s, (size_t)((kb + 1) % L));
-        s->block_k = kb;
-    }
-    const double *blk = s->pairs.block + 2 * (size_t)(s->k - kb);
-    const size_t head = (size_t)((s->k + 1) % L);
-    /* One pass per half step over the agents (the O(N) work matters at the paper's N = 50):
-     * acceleration, predictor and its history slot; then the corrector and the committed slot. */
+    const double dt = s->p.dt, cs0 = s->c_self[0], cd0 = s->c_d[0];
+    const double *restrict cs = s->c_self, *restrict cd = s->c_d;
     double *restrict r = s->r, *restrict v = s->v, *restrict acc = s->acc;
     double *restrict rp = s->rp, *restrict vp = s->vp, *restrict Dp = s->Dp;
     const double *restrict D = s->D;
     double *restrict hist = s->hist;
-    /* Without repulsion nothing is computed or added (the paper's bits and cost). */
-    const double *F = s->frep;
-    if (F)
-        repulsion_at(s, r, hist, (size_t)(s->k % L));
     for (size_t q = 0; q < n; q++) {
+        const double csq = uni ? cs0 : cs[q], cdq = uni ? cd0 : cd[q];
         double vx = v[2 * q], vy = v[2 * q + 1];
         double prop = alpha - beta * (vx * vx + vy * vy); /* alpha = beta = 1: 1 - |v|^2 */
-        double ax = prop * vx - cs[q] * r[2 * q] + cd[q] * D[2 * q];
-        double ay = prop * vy - cs[q] * r[2 * q + 1] + cd[q] * D[2 * q + 1];
+        double ax = prop * vx - csq * r[2 * q] + cdq * D[2 * q];
+        double ay = prop * vy - csq * r[2 * q + 1] + cdq * D[2 * q + 1];
         if (F) {
             ax += F[2 * q];
             ay += F[2 * q + 1];
@@ -838,17 +823,27 @@ ds_status ds_swarm_step(ds_swarm *s) {
         Dp[2 * q] = blk[2 * DS__BLOCK * q];
         Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
     }
-    ds__pairs_short(&s->pairs, hist, head, Dp, s->p.threads);
-    if (s->tv)
-        ds__tv_step(s->tv, &s->pairs, hist, head, s->k, Dp, s->p.threads);
-    if (F)
-        repulsion_at(s, rp, hist, head);
+}
+
+/* The corrector half: the committed state at t_{k+1} and its history slot; returns whether it
+ * is finite. Parameters as predictor's (F: the repulsion at the predicted positions). */
+static inline __attribute__((always_inline)) int corrector(ds_swarm *s, size_t head, const int uni,
+                                                           const double alpha, const double beta,
+                                                           const double *F) {
+    const size_t n = s->n, L = s->pairs.L, stride = 4 * L;
+    const double dt = s->p.dt, cs0 = s->c_self[0], cd0 = s->c_d[0];
+    const double *restrict cs = s->c_self, *restrict cd = s->c_d;
+    double *restrict r = s->r, *restrict v = s->v;
+    const double *restrict acc = s->acc, *restrict rp = s->rp, *restrict vp = s->vp;
+    const double *restrict Dp = s->Dp;
+    double *restrict hist = s->hist;
     int finite = 1;
     for (size_t q = 0; q < n; q++) {
+        const double csq = uni ? cs0 : cs[q], cdq = uni ? cd0 : cd[q];
         double vx = vp[2 * q], vy = vp[2 * q + 1];
         double prop = alpha - beta * (vx * vx + vy * vy); /* alpha = beta = 1: 1 - |v|^2 */
-        double ax = prop * vx - cs[q] * rp[2 * q] + cd[q] * Dp[2 * q];
-        double ay = prop * vy - cs[q] * rp[2 * q + 1] + cd[q] * Dp[2 * q + 1];
+        double ax = prop * vx - csq * rp[2 * q] + cdq * Dp[2 * q];
+        double ay = prop * vy - csq * rp[2 * q + 1] + cdq * Dp[2 * q + 1];
         if (F) {
             ax += F[2 * q];
             ay += F[2 * q + 1];
@@ -867,6 +862,51 @@ ds_status ds_swarm_step(ds_swarm *s) {
         h[2 * head + 1] = h[2 * (head + L) + 1] = nry;
         finite &= isfinite(nrx + nry + nvx + nvy);
     }
+    return finite;
+}
+
+ds_status ds_swarm_step(ds_swarm *s) {
+    if (!s)
+        return DS_ERR_INVALID;
+    if (s->stop == DS_STOP_DIVERGED)
+        return DS_ERR_STATE;
+    const size_t L = s->pairs.L;
+    /* The long pairs' sums of the block holding index k + 1 are computed at its start from
+     * committed history (internal.h); after a restart inside a block they are recomputed from
+     * the same ring slots, so the bits are those of an uninterrupted run. */
+    const uint64_t kb = s->k - s->k % DS__BLOCK;
+    if (s->block_k != kb) {
+        int skip = 0; /* time-varying delays: the links that switch in this block (switching.h) */
+        ds_status st = s->tv ? ds__tv_block(s->tv, &s->pairs, s->k, s->p.threads, &skip) : DS_OK;
+        if (st != DS_OK)
+            return st;
+        if (!skip)
+            long_sums(s, (size_t)((kb + 1) % L));
+        s->block_k = kb;
+    }
+    const double *blk = s->pairs.block + 2 * (size_t)(s->k - kb);
+    const size_t head = (size_t)((s->k + 1) % L);
+    /* Without repulsion nothing is computed or added (the paper's bits and cost). */
+    const double *F = s->frep;
+    if (F)
+        repulsion_at(s, s->r, s->hist, (size_t)(s->k % L));
+    /* The paper's model (one coupling for every agent, (1 - |v|^2) v, no repulsion) gets the
+     * half steps compiled for it, with its constants in registers: the same values, so the same
+     * bits as the general loops, about 10% less time per step at N = 50. */
+    const int paper = s->uniform && !F && s->p.alpha == 1.0 && s->p.beta == 1.0;
+    if (paper)
+        predictor(s, blk, head, 1, 1.0, 1.0, NULL);
+    else
+        predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F);
+    ds__pairs_short(&s->pairs, s->hist, head, s->Dp, s->p.threads);
+    if (s->tv)
+        ds__tv_step(s->tv, &s->pairs, s->hist, head, s->k, s->Dp, s->p.threads);
+    if (F)
+        repulsion_at(s, s->rp, s->hist, head);
+    int finite = paper ? corrector(s, head, 1, 1.0, 1.0, NULL)
+                       : corrector(s, head, 0, s->p.alpha, s->p.beta, F);
+    double *restrict r = s->r, *restrict rp = s->rp, *restrict Dp = s->Dp;
+    double *restrict hist = s->hist;
     /* The list is sorted by receiver: each receiver's corrections are summed in registers and
      * added once (a chain through memory would cost a store-forwarding delay per entry). */
     for (size_t e = 0; e < s->pairs.nzero;) {

@@ -32,6 +32,7 @@ struct ds_swarm {
     size_t nlinks; /* directed links */
     /* Agent i's coupling -c_self[i] r_i + c_d[i] D_i (all-to-all with a/N: a_self and a_n) */
     double *c_self, *c_d;
+    int uniform;                /* every agent has c_self[0] and c_d[0] (the step's fast loops) */
     double *hist;               /* n * 4L */
     double *r, *v, *D;          /* state at t_k and the delayed sum at t_k, n * 2 each */
     double *acc, *rp, *vp, *Dp; /* scratch of one step */
