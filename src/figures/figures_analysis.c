@@ -42,6 +42,12 @@
 #define MF_MAX_POINTS 200000
 
 static const char *const MU_LABEL = "#gm#d#gt#u  (= #gt#d0#u)";
+/* The plane of a law other than the Gaussian: its shift family, located by its mean. */
+static const char *const MEAN_LABEL = "#gm#d#gt#u  (= E[#gt])";
+
+static int gauss_plane(const ds_bifurcation_params *bp) {
+    return bp->delay.kind == DS_DELAY_TRUNC_GAUSS || bp->delay.kind == DS_DELAY_FIXED;
+}
 
 /* ---------------------------------------------------------------- helpers */
 
@@ -263,7 +269,7 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
         if (!(xmax > 0.0))
             xmax = amax;
         xmax = fmin(amax, 1.02 * xmax);
-        if (bp.delay.kind != DS_DELAY_TRUNC_GAUSS && bp.delay.kind != DS_DELAY_FIXED)
+        if (!gauss_plane(&bp))
             snprintf(title, sizeof title, "(%c)  %s law, sd #gt = %.3g", (int)('a' + i % 26),
                      ds_delay_kind_name(bp.delay.kind), sqrt(ds_delay_dist_variance(&bp.delay)));
         else if (bp.sigma == 0.0)
@@ -276,7 +282,8 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
         g.y0 = 0.0;
         g.y1 = mumax / (1.0 - fmin(BIF_BAND, (1.0 + 4.0 * LEG_ROW) * g.line / g.h));
         if (st == DS_OK)
-            st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a", MU_LABEL, title, 0);
+            st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a",
+                               gauss_plane(&bp) ? MU_LABEL : MEAN_LABEL, title, 0);
         /* Faint line under the legend band: the top of the computed box. */
         double bx[2] = {0.0, xmax}, by[2] = {mumax, mumax};
         if (st == DS_OK)
