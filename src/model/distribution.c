@@ -280,38 +280,29 @@ double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, size_t i
     return ds_delay_dist_quantile(d, u[0]);
 }
 
-/* Records the failing parameter and its reason (fmt has one double conversion). */
-static ds_status law_fail(ds_param_id *field, char *msg, size_t len, ds_param_id id,
-                          const char *fmt, double v) {
-    *field = id;
-    if (msg && len)
-        snprintf(msg, len, fmt, v);
-    return DS_ERR_INVALID;
-}
-
 /* The Gaussian's (and the fixed delay's) parameters, with the field to blame. */
 static ds_status check_gauss(const ds_delay_dist *d, ds_param_id *field, char *msg, size_t len) {
     if (d->kind == DS_DELAY_FIXED)
         return isfinite(d->mu) && d->mu >= 0.0
                    ? DS_OK
-                   : law_fail(field, msg, len, DS_PARAM_MU,
-                              "the delay must be finite and >= 0, got %g", d->mu);
+                   : ds__law_fail(field, msg, len, DS_PARAM_MU,
+                                  "the delay must be finite and >= 0, got %g", d->mu);
     if (!isfinite(d->mu))
-        return law_fail(field, msg, len, DS_PARAM_MU, "must be finite, got %g", d->mu);
+        return ds__law_fail(field, msg, len, DS_PARAM_MU, "must be finite, got %g", d->mu);
     if (!isfinite(d->sigma) || d->sigma < 0.0)
-        return law_fail(field, msg, len, DS_PARAM_SIGMA, "must be finite and >= 0, got %g",
-                        d->sigma);
+        return ds__law_fail(field, msg, len, DS_PARAM_SIGMA, "must be finite and >= 0, got %g",
+                            d->sigma);
     if (!isfinite(d->lower) || d->lower < 0.0)
-        return law_fail(field, msg, len, DS_PARAM_DELAY_MIN, "must be finite and >= 0, got %g",
-                        d->lower);
+        return ds__law_fail(field, msg, len, DS_PARAM_DELAY_MIN, "must be finite and >= 0, got %g",
+                            d->lower);
     if (isnan(d->upper) || d->upper < d->lower || (d->sigma > 0.0 && d->upper == d->lower))
-        return law_fail(field, msg, len, DS_PARAM_DELAY_MAX,
-                        "the truncation interval is empty (delay-max %g)", d->upper);
+        return ds__law_fail(field, msg, len, DS_PARAM_DELAY_MAX,
+                            "the truncation interval is empty (delay-max %g)", d->upper);
     if (ds_delay_dist_check(d) != DS_OK)
-        return law_fail(field, msg, len, DS_PARAM_MU,
-                        "the truncation interval holds no probability for mu = %g (with "
-                        "sigma = 0, mu must lie inside [delay-min, delay-max])",
-                        d->mu);
+        return ds__law_fail(field, msg, len, DS_PARAM_MU,
+                            "the truncation interval holds no probability for mu = %g (with "
+                            "sigma = 0, mu must lie inside [delay-min, delay-max])",
+                            d->mu);
     return DS_OK;
 }
 
@@ -324,7 +315,7 @@ ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *field, 
     if (msg && len)
         msg[0] = '\0';
     if (!d)
-        return law_fail(field, msg, len, DS_PARAM_NONE, "no delay law given%.0f", 0.0);
+        return ds__law_fail(field, msg, len, DS_PARAM_NONE, "no delay law given%.0f", 0.0);
     switch (d->kind) {
     case DS_DELAY_FIXED:
     case DS_DELAY_TRUNC_GAUSS:
@@ -334,8 +325,8 @@ ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *field, 
     default:
         if (OTHER_LAW(d))
             return OTHER_LAW(d)->check(d, field, msg, len);
-        return law_fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown delay law kind %g",
-                        (double)d->kind);
+        return ds__law_fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown delay law kind %g",
+                            (double)d->kind);
     }
 }
 
