@@ -116,6 +116,8 @@ typedef struct {
     { (x), 0.0, CLI_LO | CLI_LO_OPEN }
 #define CLI_GE_INF(x)                                                                              \
     { (x), 0.0, CLI_LO | CLI_INF }
+#define CLI_GT_INF(x)                                                                              \
+    { (x), 0.0, CLI_LO | CLI_LO_OPEN | CLI_INF }
 #define CLI_BETWEEN(a, b)                                                                          \
     { (a), (b), CLI_LO | CLI_HI }
 #define CLI_GT_LE(a, b)                                                                            \
@@ -139,6 +141,9 @@ typedef struct {
 #define CLI_R_REPULSION CLI_GE(0)
 #define CLI_R_REPULSION_LENGTH CLI_GT(0)
 #define CLI_R_SWITCH_RATE CLI_GE(0)
+#define CLI_R_NOISE CLI_GE(0)
+#define CLI_R_SIGNAL_SPEED CLI_GT_INF(0) /* inf: delays independent of distance */
+#define CLI_R_SIGNAL_RANGE CLI_GT(0)
 #define CLI_R_MAX_MEMORY CLI_GT(0) /* GB; and at least one byte (CLI_MEMORY) */
 /* Classification thresholds (docs/model.md, "Classification"): ring if <dr> >= F / sqrt(a), so
  * F > 0 (F = 0 would call every state a ring); a speed tolerance is a speed, >= 0; alignment

@@ -28,6 +28,8 @@ static const int history_values[] = {DS_HISTORY_CONSTANT, DS_HISTORY_LINEAR};
 
 static const char *const normalize_names[] = {"n", "degree", NULL};
 static const int normalize_values[] = {DS_NORMALIZE_N, DS_NORMALIZE_DEGREE};
+static const char *const noise_kind_names[] = {"velocity", "heading", NULL};
+static const int noise_kind_values[] = {DS_NOISE_VELOCITY, DS_NOISE_HEADING};
 
 static const cli_option model_opts[] = {
     {.name = "agents",
@@ -177,6 +179,44 @@ static const cli_option model_opts[] = {
      .metavar = "EPS:OMEGA",
      .def = "0:0",
      .help = "tau_ij(t) = tau_ij (1 + EPS sin(OMEGA t + phi_ij)), |EPS| < 1 (0 = static)"},
+    {.name = "noise",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_NOISE,
+     .off = RUN(p.noise),
+     .metavar = "D",
+     .help = "white noise dv = F dt + sqrt(2D) dW (0 = deterministic)"},
+    {.name = "noise-kind",
+     .kind = CLI_CHOICE,
+     .off = RUN(p.noise_kind),
+     .metavar = "KIND",
+     .choices = noise_kind_names,
+     .choice_values = noise_kind_values,
+     .help = "on each velocity component (velocity) or on the heading only (heading:\n"
+             "turns v at angular diffusion D, keeps |v|)"},
+    {.name = "noise-seed",
+     .kind = CLI_U64,
+     .off = RUN(p.noise_seed),
+     .metavar = "K",
+     .help = "the noise's own seed"},
+    {.name = "signal-speed",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_SIGNAL_SPEED,
+     .off = RUN(p.signal_speed),
+     .metavar = "C",
+     .def = "inf",
+     .help = "finite signal speed: tau_ij = tau0_ij + |r_i(t) - r_j(t - tau_ij)| / C\n"
+             "(inf = delays independent of distance)"},
+    {.name = "signal-explicit",
+     .kind = CLI_FLAG,
+     .off = RUN(p.signal_explicit),
+     .help = "tau_ij = tau0_ij + |r_i(t) - r_j(t)| / C instead (no iteration)"},
+    {.name = "signal-range",
+     .kind = CLI_DOUBLE,
+     .range = CLI_R_SIGNAL_RANGE,
+     .off = RUN(p.signal_range),
+     .metavar = "R",
+     .help = "the farthest a signal may travel (sizes the history; a run that\n"
+             "exceeds it stops with an error)"},
     {.name = "seed",
      .kind = CLI_U64,
      .off = RUN(p.seed),
@@ -340,6 +380,9 @@ const char *cli_param_option(ds_param_id id) {
         [DS_PARAM_NORMALIZE] = "--normalize",
         [DS_PARAM_SWITCH_RATE] = "--switch-rate",
         [DS_PARAM_MODULATION] = "--modulation",
+        [DS_PARAM_NOISE] = "--noise",
+        [DS_PARAM_SIGNAL_SPEED] = "--signal-speed",
+        [DS_PARAM_SIGNAL_RANGE] = "--signal-range",
     };
     return (unsigned)id < DS_PARAM_COUNT ? names[id] : NULL;
 }

@@ -42,14 +42,17 @@ extern "C" {
 
 typedef enum {
     DS_OK = 0,
-    DS_ERR_INVALID,  /* a parameter is out of range or inconsistent */
-    DS_ERR_NOMEM,    /* an allocation failed */
-    DS_ERR_TOO_BIG,  /* the run would need more memory than allowed (see ds_params.max_memory) */
-    DS_ERR_IO,       /* a file could not be opened, written or renamed */
-    DS_ERR_FORMAT,   /* an input file is malformed */
-    DS_ERR_STATE,    /* the object is not in a state that allows the call */
-    DS_ERR_EXTERNAL, /* a dependency (HDF5, PLplot, LAPACK) reported a failure */
-    DS_ERR_NOT_FOUND /* a requested item does not exist (no root, no such dataset) */
+    DS_ERR_INVALID,   /* a parameter is out of range or inconsistent */
+    DS_ERR_NOMEM,     /* an allocation failed */
+    DS_ERR_TOO_BIG,   /* the run would need more memory than allowed (see ds_params.max_memory) */
+    DS_ERR_IO,        /* a file could not be opened, written or renamed */
+    DS_ERR_FORMAT,    /* an input file is malformed */
+    DS_ERR_STATE,     /* the object is not in a state that allows the call */
+    DS_ERR_EXTERNAL,  /* a dependency (HDF5, PLplot, LAPACK) reported a failure */
+    DS_ERR_NOT_FOUND, /* a requested item does not exist (no root, no such dataset) */
+    DS_ERR_RANGE      /* a run left the range it was sized for: a signal travelling farther than
+                         signal_range, or a signal-speed iteration that does not contract (an
+                         agent as fast as the signal); the state is that before the step */
 } ds_status;
 
 /* A static English sentence for a status code; never NULL. */
@@ -185,6 +188,19 @@ DS_API const char *ds_normalize_name(ds_normalize norm);
 
 /* ---------------------------------------------------------------- simulation parameters */
 
+/* Where the noise acts (docs/model.md, "Noise"). */
+typedef enum {
+    DS_NOISE_VELOCITY = 0, /* additive white noise on each velocity component: dv_i = F_i dt +
+                              sqrt(2 D) dW_i, W_i a 2-d Wiener process (default) */
+    DS_NOISE_HEADING       /* on the heading only (Vicsek-like): dv_i = F_i dt + sqrt(2 D) J v_i o
+                              dW_i (Stratonovich), J the rotation by +90 degrees and W_i scalar:
+                              the noise turns v_i at angular diffusion D and keeps |v_i| (an agent
+                              at rest feels none) */
+} ds_noise_kind;
+
+/* "velocity", "heading" ("unknown" otherwise): the names of files and JSON. */
+DS_API const char *ds_noise_kind_name(ds_noise_kind kind);
+
 typedef enum {
     DS_HISTORY_CONSTANT = 0, /* r_i(t) = r_i(0) for t < 0: the paper's agents start at rest */
     DS_HISTORY_LINEAR,       /* r_i(t) = r_i(0) + t v_i(0) for t < 0 */
@@ -259,6 +275,23 @@ typedef struct {
                                 link from the delay seed; every delayed sum at t_k uses the
                                 delays at t_k exactly (second order kept). Default 0 (off) */
     double modulation_omega; /* omega, finite when eps != 0; default 0 */
+    /* Noise (docs/model.md, "Noise"): stochastic Heun with the Wiener increments of agent i,
+     * step k, component c a pure function of (noise_seed, i, k, c); D = 0 is the deterministic
+     * run bit for bit. */
+    double noise;             /* D >= 0, finite; default 0 */
+    ds_noise_kind noise_kind; /* default DS_NOISE_VELOCITY */
+    uint64_t noise_seed;      /* default 1 */
+    /* Distance-dependent delays (docs/model.md, "Finite signal speed"): the delay of link i <- j
+     * at time t is tau_ij(t) = tau0_ij + |r_i(t) - r_j(t - tau_ij(t))| / c (implicit, solved by
+     * fixed-point iteration on the interpolated history at every evaluation), or with
+     * signal_explicit tau0_ij + |r_i(t) - r_j(t)| / c; tau0_ij drawn from the delay law as
+     * always. Only with delays drawn from a law (not DS_DELAY_MATRIX), without time-varying
+     * delays and without the delayed repulsion. */
+    double signal_speed; /* c > 0 (inf: delays independent of distance, the default) */
+    int signal_explicit; /* 0: implicit (default); 1: explicit */
+    double signal_range; /* R > 0, finite: the largest distance a signal may travel, which sizes
+                            the history ring (tau <= max tau0 + R / c); a step whose signal would
+                            travel farther stops with DS_ERR_RANGE. Default 10 */
 } ds_params;
 
 /* Largest ds_params.threads (a checkpoint or caller asking for more is refused: each OpenMP
@@ -299,13 +332,16 @@ typedef enum {
     DS_PARAM_NORMALIZE,        /* normalize */
     DS_PARAM_SWITCH_RATE,      /* switch_rate */
     DS_PARAM_MODULATION,       /* modulation_eps, modulation_omega */
+    DS_PARAM_NOISE,            /* noise, noise_kind */
+    DS_PARAM_SIGNAL_SPEED,     /* signal_speed, signal_explicit */
+    DS_PARAM_SIGNAL_RANGE,     /* signal_range */
     DS_PARAM_COUNT
 } ds_param_id;
 
 /* "n", "a", "dt", "box", "threads", "delay", "mu", "sigma", "delay-min", "delay-max", "delays",
  * "initial", "history", "window", "t-end", "delay-law", "asymmetric-draws", "alpha", "beta",
- * "repulsion", "repulsion-length", "graph", "normalize", "switch-rate", "modulation"
- * ("parameters" for DS_PARAM_NONE or an
+ * "repulsion", "repulsion-length", "graph", "normalize", "switch-rate", "modulation", "noise",
+ * "signal-speed", "signal-range" ("parameters" for DS_PARAM_NONE or an
  * unknown id). */
 DS_API const char *ds_param_name(ds_param_id id);
 
@@ -481,8 +517,9 @@ DS_API ds_status ds_swarm_set_threads(ds_swarm *s, int threads);
 /* Version of the checkpoint layout (ds_swarm_checkpoint_*); files of other versions are refused.
  * 3: one table of fields, the window's kind (given or automatic) through window_t1/t2.
  * 4: the delay laws' parameters and samples, asymmetric draws, self-propulsion, repulsion.
- * 5: communication graphs (and an adjacency file's matrix), time-varying delays. */
-#define DS_CHECKPOINT_VERSION 5
+ * 5: communication graphs (and an adjacency file's matrix), time-varying delays.
+ * 6: noise (strength, kind, seed) and the finite signal speed (speed, explicit, range). */
+#define DS_CHECKPOINT_VERSION 6
 
 /* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit
  * matrices), state, the whole history ring, the delayed sums, the window (given, or automatic)

@@ -53,6 +53,12 @@ const ds__param_field ds__param_fields[] = {
     ROW("switch_rate", NULL, DS__PT_F64, switch_rate, 0),
     ROW("modulation_eps", NULL, DS__PT_F64, modulation_eps, 0),
     ROW("modulation_omega", NULL, DS__PT_F64, modulation_omega, 0),
+    ROW("noise", NULL, DS__PT_F64, noise, 0),
+    ROW("noise_kind", NULL, DS__PT_NOISE_KIND, noise_kind, 0),
+    ROW("noise_seed", NULL, DS__PT_U64, noise_seed, 0),
+    ROW("signal_speed", NULL, DS__PT_F64, signal_speed, 0),
+    ROW("signal_explicit", NULL, DS__PT_INT, signal_explicit, 0),
+    ROW("signal_range", NULL, DS__PT_F64, signal_range, 0),
     ROW("dt", NULL, DS__PT_F64, dt, 0),
     ROW("seed", NULL, DS__PT_U64, seed, 0),
     ROW("delay_seed", NULL, DS__PT_U64, delay_seed, 0),
@@ -96,6 +102,16 @@ const char *ds_history_kind_name(ds_history_kind kind) {
     return "unknown";
 }
 
+const char *ds_noise_kind_name(ds_noise_kind kind) {
+    switch (kind) {
+    case DS_NOISE_VELOCITY:
+        return "velocity";
+    case DS_NOISE_HEADING:
+        return "heading";
+    }
+    return "unknown";
+}
+
 const char *ds__param_text(const ds__param_field *f, const ds_params *p) {
     const void *at = (const unsigned char *)p + f->off;
     switch (f->type) {
@@ -107,6 +123,8 @@ const char *ds__param_text(const ds__param_field *f, const ds_params *p) {
         return ds_graph_kind_name(*(const ds_graph_kind *)at);
     case DS__PT_NORMALIZE:
         return ds_normalize_name(*(const ds_normalize *)at);
+    case DS__PT_NOISE_KIND:
+        return ds_noise_kind_name(*(const ds_noise_kind *)at);
     default:
         return NULL;
     }

@@ -37,6 +37,8 @@ const char *ds_strerror(ds_status status) {
         return "a library dependency reported an error";
     case DS_ERR_NOT_FOUND:
         return "not found";
+    case DS_ERR_RANGE:
+        return "the run left the range it was sized for";
     }
     return "unknown status";
 }

@@ -14,6 +14,7 @@
 #include "swarm_internal.h"
 #include "graph.h"
 #include "switching.h"
+#include "signal_speed.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -60,6 +61,12 @@ ds_params ds_params_default(void) {
         .switch_rate = 0.0,
         .modulation_eps = 0.0,
         .modulation_omega = 0.0,
+        .noise = 0.0,
+        .noise_kind = DS_NOISE_VELOCITY,
+        .noise_seed = 1,
+        .signal_speed = INFINITY,
+        .signal_explicit = 0,
+        .signal_range = 10.0,
     };
     return p;
 }
@@ -100,9 +107,10 @@ static double static_tau_bound(const ds_params *p) {
     return hi < d->upper ? hi : d->upper;
 }
 
-/* With time-varying delays, the largest delay they can reach (switching.c). */
+/* With time-varying or distance-dependent delays, the largest delay they can reach
+ * (switching.c, signal_speed.c). */
 static double tau_bound(const ds_params *p) {
-    return ds__tv_tau_bound(p, static_tau_bound(p));
+    return ds__signal_tau_bound(p, ds__tv_tau_bound(p, static_tau_bound(p)));
 }
 
 /* The per-agent coupling and, with a graph, its links instead of every pair's stencil (`pairs`
@@ -159,7 +167,9 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     if (p->repulsion > 0.0) /* the kernel's buffers and the force */
         bytes += ds__repulsion_bytes(p->n) + n * 2.0 * sizeof(double);
     bytes += graph_bytes(p, np * sizeof(double) * (sym ? 1.0 : 2.0), 2.0 * np * share * 52.0);
-    bytes += ds__tv_bytes(p);
+    bytes += ds__tv_bytes(p) + ds__signal_bytes(p);
+    if (p->noise > 0.0) /* the increments of a step */
+        bytes += n * 2.0 * sizeof(double);
     bytes += sizeof(struct ds_swarm) + 4096.0;
     /* Saturates (NaN from parameters that fail ds_params_check included), so that the
      * conversion is defined: (double)SIZE_MAX is 2^64, and anything below it converts. */
@@ -202,7 +212,10 @@ static const char *const param_names[DS_PARAM_COUNT] = {
     [DS_PARAM_GRAPH] = "graph",
     [DS_PARAM_NORMALIZE] = "normalize",
     [DS_PARAM_SWITCH_RATE] = "switch-rate",
-    [DS_PARAM_MODULATION] = "modulation"};
+    [DS_PARAM_MODULATION] = "modulation",
+    [DS_PARAM_NOISE] = "noise",
+    [DS_PARAM_SIGNAL_SPEED] = "signal-speed",
+    [DS_PARAM_SIGNAL_RANGE] = "signal-range"};
 
 const char *ds_param_name(ds_param_id id) {
     return id >= 0 && id < DS_PARAM_COUNT ? param_names[id] : "parameters";
@@ -267,6 +280,12 @@ static ds_status check_forces(const ds_params *p, ds_param_id *field, char *msg,
     if (p->repulsion_delayed != 0 && p->repulsion_delayed != 1)
         return fail(field, msg, len, DS_PARAM_REPULSION, "repulsion_delayed must be 0 or 1, got %g",
                     (double)p->repulsion_delayed);
+    if (!isfinite(p->noise) || p->noise < 0.0)
+        return fail(field, msg, len, DS_PARAM_NOISE,
+                    "the noise strength must be finite and >= 0, got %g", p->noise);
+    if (p->noise_kind != DS_NOISE_VELOCITY && p->noise_kind != DS_NOISE_HEADING)
+        return fail(field, msg, len, DS_PARAM_NOISE, "unknown noise kind %g",
+                    (double)p->noise_kind);
     return DS_OK;
 }
 
@@ -379,6 +398,8 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
     if (st == DS_OK)
         st = ds__tv_check(p, field, msg, len);
     if (st == DS_OK)
+        st = ds__signal_check(p, field, msg, len);
+    if (st == DS_OK)
         st = check_ring(p, field, msg, len);
     return st;
 }
@@ -444,6 +465,8 @@ void ds_swarm_free(ds_swarm *s) {
     ds__repulsion_release(&s->rep);
     ds__tv_free(s->tv);
     free(s->frep);
+    free(s->dw);
+    ds__signal_free(s->sig);
     free(s);
 }
 
@@ -579,6 +602,8 @@ static ds_status alloc_state(ds_swarm *s) {
         if (!(s->frep = malloc(n * 2 * sizeof *s->frep)))
             return DS_ERR_NOMEM;
     }
+    if (s->p.noise > 0.0 && !(s->dw = malloc(n * 2 * sizeof *s->dw)))
+        return DS_ERR_NOMEM;
     return DS_OK;
 }
 
@@ -756,14 +781,20 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
                   ? ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, &tc, rowsum)
                   : graph_init(s, p, &tc, symmetric)) != DS_OK ||
         (st = coupling_init(s)) != DS_OK ||
-        (st = ds__tv_create(&s->p, &s->pairs, &s->tv)) != DS_OK || (st = alloc_state(s)) != DS_OK)
+        (st = ds__tv_create(&s->p, &s->pairs, &s->tv)) != DS_OK ||
+        (st = ds__signal_create(&s->p, &s->pairs, tau_of, &tc, &s->sig)) != DS_OK ||
+        (st = alloc_state(s)) != DS_OK)
         goto cleanup;
     if (p->graph == DS_GRAPH_ALL)
         s->delay_mean = delay_mean(&tc, p->n, symmetric, rowsum);
     initial_state(s, p);
     fill_history(s, p);
-    if (!s->tv || !ds__tv_initial_sum(s->tv, &s->pairs, s->hist, s->D, p->threads))
+    if (s->sig) { /* DS_ERR_RANGE: the start is already wider than the signal range */
+        if ((st = ds__signal_sum(s->sig, s->r, s->hist, 0, s->D, p->threads)) != DS_OK)
+            goto cleanup;
+    } else if (!s->tv || !ds__tv_initial_sum(s->tv, &s->pairs, s->hist, s->D, p->threads)) {
         initial_sum(s);
+    }
     if (p->window_t1 >= 0.0)
         window_resolve(s, p->window_t1, p->window_t2);
     window_update(s);
@@ -785,14 +816,19 @@ static void repulsion_at(ds_swarm *s, const double *pos, const double *hist, siz
         ds__repulsion_current(&s->rep, pos, s->frep, s->p.threads);
 }
 
+/* Noise in the step: none, sqrt(2 D) dW on the velocity (W: 2 per agent), or on the heading
+ * (W: 1 per agent), docs/model.md "Noise". */
+enum { NOISE_OFF, NOISE_VEL, NOISE_HEAD };
+
 /* The predictor half of a Heun step over the agents (the O(N) work matters at the paper's
  * N = 50): acceleration at t_k, the predicted state, its history slot, and the long pairs' sum
  * at t_{k+1} from the block. uni: every agent has the coupling of agent 0 (c_self[0], c_d[0]);
- * F: the repulsion at t_k or NULL. Inlined into each call with its constants. */
-static inline __attribute__((always_inline)) void predictor(ds_swarm *s, const double *blk,
-                                                            size_t head, const int uni,
-                                                            const double alpha, const double beta,
-                                                            const double *F) {
+ * F: the repulsion at t_k or NULL; nk, W: the noise and its increments. Inlined into each call
+ * with its constants. Stochastic Heun: the predicted velocity gets the increment once,
+ * v~ = v + dt a + sqrt(2D) dW (or + sqrt(2D) dW J v for the heading). */
+static inline __attribute__((always_inline)) void
+predictor(ds_swarm *s, const double *blk, size_t head, const int uni, const double alpha,
+          const double beta, const double *F, const int nk, const double *W) {
     const size_t n = s->n, L = s->pairs.L, stride = 4 * L;
     const double dt = s->p.dt, cs0 = s->c_self[0], cd0 = s->c_d[0];
     const double *restrict cs = s->c_self, *restrict cd = s->c_d;
@@ -815,8 +851,16 @@ static inline __attribute__((always_inline)) void predictor(ds_swarm *s, const d
         double px = r[2 * q] + dt * vx, py = r[2 * q + 1] + dt * vy;
         rp[2 * q] = px;
         rp[2 * q + 1] = py;
-        vp[2 * q] = vx + dt * ax;
-        vp[2 * q + 1] = vy + dt * ay;
+        double nvx = vx + dt * ax, nvy = vy + dt * ay;
+        if (nk == NOISE_VEL) {
+            nvx += W[2 * q];
+            nvy += W[2 * q + 1];
+        } else if (nk == NOISE_HEAD) {
+            nvx -= W[q] * vy;
+            nvy += W[q] * vx;
+        }
+        vp[2 * q] = nvx;
+        vp[2 * q + 1] = nvy;
         double *h = hist + q * stride;
         h[2 * head] = h[2 * (head + L)] = px;
         h[2 * head + 1] = h[2 * (head + L) + 1] = py;
@@ -826,10 +870,13 @@ static inline __attribute__((always_inline)) void predictor(ds_swarm *s, const d
 }
 
 /* The corrector half: the committed state at t_{k+1} and its history slot; returns whether it
- * is finite. Parameters as predictor's (F: the repulsion at the predicted positions). */
+ * is finite. Parameters as predictor's (F: the repulsion at the predicted positions). The noise
+ * enters with the same increment: v + dt/2 (a + a~) + sqrt(2D) dW, or for the heading (the
+ * Stratonovich trapezoid) + sqrt(2D) dW J (v + v~) / 2. */
 static inline __attribute__((always_inline)) int corrector(ds_swarm *s, size_t head, const int uni,
                                                            const double alpha, const double beta,
-                                                           const double *F) {
+                                                           const double *F, const int nk,
+                                                           const double *W) {
     const size_t n = s->n, L = s->pairs.L, stride = 4 * L;
     const double dt = s->p.dt, cs0 = s->c_self[0], cd0 = s->c_d[0];
     const double *restrict cs = s->c_self, *restrict cd = s->c_d;
@@ -851,8 +898,15 @@ static inline __attribute__((always_inline)) int corrector(ds_swarm *s, size_t h
         /* Locals, so nothing is reloaded from memory the compiler cannot prove unaliased. */
         const double nrx = r[2 * q] + 0.5 * dt * (v[2 * q] + vx);
         const double nry = r[2 * q + 1] + 0.5 * dt * (v[2 * q + 1] + vy);
-        const double nvx = v[2 * q] + 0.5 * dt * (acc[2 * q] + ax);
-        const double nvy = v[2 * q + 1] + 0.5 * dt * (acc[2 * q + 1] + ay);
+        double nvx = v[2 * q] + 0.5 * dt * (acc[2 * q] + ax);
+        double nvy = v[2 * q + 1] + 0.5 * dt * (acc[2 * q + 1] + ay);
+        if (nk == NOISE_VEL) {
+            nvx += W[2 * q];
+            nvy += W[2 * q + 1];
+        } else if (nk == NOISE_HEAD) {
+            nvx -= W[q] * (0.5 * (v[2 * q + 1] + vy));
+            nvy += W[q] * (0.5 * (v[2 * q] + vx));
+        }
         r[2 * q] = nrx;
         r[2 * q + 1] = nry;
         v[2 * q] = nvx;
@@ -875,7 +929,7 @@ ds_status ds_swarm_step(ds_swarm *s) {
      * committed history (internal.h); after a restart inside a block they are recomputed from
      * the same ring slots, so the bits are those of an uninterrupted run. */
     const uint64_t kb = s->k - s->k % DS__BLOCK;
-    if (s->block_k != kb) {
+    if (s->block_k != kb && !s->sig) {
         int skip = 0; /* time-varying delays: the links that switch in this block (switching.h) */
         ds_status st = s->tv ? ds__tv_block(s->tv, &s->pairs, s->k, s->p.threads, &skip) : DS_OK;
         if (st != DS_OK)
@@ -893,23 +947,41 @@ ds_status ds_swarm_step(ds_swarm *s) {
     /* The paper's model (one coupling for every agent, (1 - |v|^2) v, no repulsion) gets the
      * half steps compiled for it, with its constants in registers: the same values, so the same
      * bits as the general loops, about 10% less time per step at N = 50. */
-    const int paper = s->uniform && !F && s->p.alpha == 1.0 && s->p.beta == 1.0;
+    const double *W = s->dw;
+    const int nk = !W ? NOISE_OFF : s->p.noise_kind == DS_NOISE_HEADING ? NOISE_HEAD : NOISE_VEL;
+    if (W)
+        ds__noise_fill(s, s->k, s->dw);
+    const int paper = s->uniform && !F && !W && s->p.alpha == 1.0 && s->p.beta == 1.0;
     if (paper)
-        predictor(s, blk, head, 1, 1.0, 1.0, NULL);
+        predictor(s, blk, head, 1, 1.0, 1.0, NULL, NOISE_OFF, NULL);
+    else if (nk == NOISE_VEL)
+        predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F, NOISE_VEL, W);
+    else if (nk == NOISE_HEAD)
+        predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F, NOISE_HEAD, W);
     else
-        predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F);
-    ds__pairs_short(&s->pairs, s->hist, head, s->Dp, s->p.threads);
+        predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F, NOISE_OFF, NULL);
+    if (s->sig) { /* the sum at t_{k+1}, receivers at the predicted positions (signal_speed.h);
+                     a failure leaves the state as it was */
+        ds_status st = ds__signal_sum(s->sig, s->rp, s->hist, head, s->Dp, s->p.threads);
+        if (st != DS_OK)
+            return st;
+    } else {
+        ds__pairs_short(&s->pairs, s->hist, head, s->Dp, s->p.threads);
+    }
     if (s->tv)
         ds__tv_step(s->tv, &s->pairs, s->hist, head, s->k, s->Dp, s->p.threads);
     if (F)
         repulsion_at(s, s->rp, s->hist, head);
-    int finite = paper ? corrector(s, head, 1, 1.0, 1.0, NULL)
-                       : corrector(s, head, 0, s->p.alpha, s->p.beta, F);
+    int finite = paper             ? corrector(s, head, 1, 1.0, 1.0, NULL, NOISE_OFF, NULL)
+                 : nk == NOISE_VEL ? corrector(s, head, 0, s->p.alpha, s->p.beta, F, NOISE_VEL, W)
+                 : nk == NOISE_HEAD
+                     ? corrector(s, head, 0, s->p.alpha, s->p.beta, F, NOISE_HEAD, W)
+                     : corrector(s, head, 0, s->p.alpha, s->p.beta, F, NOISE_OFF, NULL);
     double *restrict r = s->r, *restrict rp = s->rp, *restrict Dp = s->Dp;
     double *restrict hist = s->hist;
     /* The list is sorted by receiver: each receiver's corrections are summed in registers and
      * added once (a chain through memory would cost a store-forwarding delay per entry). */
-    for (size_t e = 0; e < s->pairs.nzero;) {
+    for (size_t e = 0; !s->sig && e < s->pairs.nzero;) {
         const size_t i = s->pairs.zero_recv[e];
         double cx = 0.0, cy = 0.0;
         do {

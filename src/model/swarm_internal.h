@@ -10,6 +10,10 @@
 #include "repulsion.h"
 #include "switching.h"
 
+/* The Wiener increment dW (variance dt) of agent i, component c, over step k: a test's own
+ * Brownian path in place of the noise seed's (ds__swarm_set_noise_source). */
+typedef double (*ds__noise_fn)(void *ctx, size_t agent, uint64_t k, int comp);
+
 enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
 
 struct ds_swarm {
@@ -43,6 +47,14 @@ struct ds_swarm {
     /* Time-varying delays (switching.h): NULL when off. Its state is a pure function of the
      * parameters and k, rebuilt after a restart, so a checkpoint needs nothing of it. */
     ds__tv *tv;
+    /* Noise (p.noise > 0): sqrt(2 D) dW of the current step (n * 2 for velocity noise, n for the
+     * heading's), from noise.c; noise_fn replaces the seed's increments (tests). */
+    double *dw;
+    ds__noise_fn noise_fn;
+    void *noise_ctx;
+    /* Distance-dependent delays (signal_speed.h): NULL at c = inf. Pure function of the state and
+     * the ring, so a checkpoint needs nothing of it. */
+    struct ds__signal *sig;
     uint64_t k;
     uint64_t block_k; /* start kb of the block in pairs.block (indices kb+1 ..), or UINT64_MAX */
     ds_stop_reason stop;
@@ -55,5 +67,14 @@ struct ds_swarm {
     double integral[NOBS], covered;
     size_t samples;
 };
+
+/* ---------------------------------------------------------------- noise (noise.c) */
+
+/* Two standard normals of agent `agent` at step k from the noise seed (Box-Muller of one draw). */
+void ds__noise_normal2(uint64_t seed, size_t agent, uint64_t k, double z[2]);
+/* sqrt(2 D) dW of every agent over step k into w (2 per agent, or 1 for the heading noise). */
+void ds__noise_fill(const ds_swarm *s, uint64_t k, double *w);
+/* Tests: the increments from fn (NULL: the noise seed's again). */
+void ds__swarm_set_noise_source(ds_swarm *s, ds__noise_fn fn, void *ctx);
 
 #endif /* DS_SWARM_INTERNAL_H */
