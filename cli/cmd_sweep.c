@@ -499,7 +499,7 @@ static int run_status(ds_status st, const ds_sweep *sw, const sweep_opts *o, uin
     if (st == DS_ERR_IO)
         return cli_runtime_error("cannot append to the journal '%s.journal': %s", o->output,
                                  ds_strerror(st));
-    return cli_runtime_error("a run could not be set up: %s", ds_strerror(st));
+    return cli_runtime_error("a run failed: %s", cli_strerror(st));
 }
 
 /* Rank 0: the shard's remaining runs, on threads (one process) or handed to the other ranks. */

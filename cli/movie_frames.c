@@ -68,7 +68,7 @@ static int advance(ds_swarm *s, uint64_t steps) {
         if (ds_swarm_stop_reason(s) == DS_STOP_DIVERGED)
             return 1;
         if (st != DS_OK) {
-            cli_runtime_error("the run failed at t = %g: %s", ds_swarm_time(s), ds_strerror(st));
+            cli_runtime_error("the run failed at t = %g: %s", ds_swarm_time(s), cli_strerror(st));
             return 2;
         }
     }
@@ -86,7 +86,7 @@ static int run_panel(const movie_options *o, movie_frames *m, size_t k, uint64_t
         return rc;
     ds_status st = ds_swarm_create(&p, &s);
     if (st != DS_OK)
-        return cli_runtime_error("cannot create the swarm: %s", ds_strerror(st));
+        return cli_runtime_error("cannot create the swarm: %s", cli_strerror(st));
     for (size_t f = 0; f < m->nframes; f++) {
         int a = advance(s, (uint64_t)f * fsteps);
         if (a == 2 || cli_interrupted()) {

@@ -193,6 +193,10 @@ static void write_json(double t_end, const ds_swarm *s, const ds_summary *sm, ds
     cli_json_num(&j, "polarization", sm->polarization);
     cli_json_num(&j, "angular_momentum", sm->angular_momentum);
     cli_json_num(&j, "mean_speed", sm->mean_speed);
+    cli_json_num(&j, "ring_time", sm->ring_time);
+    cli_json_num(&j, "compact_time", sm->compact_time);
+    cli_json_int(&j, "ring_exits", (long long)sm->ring_exits);
+    cli_json_int(&j, "compact_exits", (long long)sm->compact_exits);
     cli_json_num(&j, "final_time", ds_swarm_time(s));
     cli_json_int(&j, "steps", (long long)ds_swarm_step_count(s));
     cli_json_str(&j, "stop_reason", ds_stop_reason_name(reason));
@@ -254,7 +258,7 @@ static int create_run(run_ctx *c) {
         return rc;
     ds_status st = ds_swarm_create(&c->p, &c->s);
     if (st != DS_OK) {
-        fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", ds_strerror(st));
+        fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", cli_strerror(st));
         return cli_exit_code(st);
     }
     return 0;
@@ -334,7 +338,7 @@ static int integrate(run_ctx *c) {
     c->wall = cli_wall_time() - t0;
     cli_progress_end(&c->pr);
     if (st != DS_OK)
-        return cli_runtime_error("integration failed: %s", ds_strerror(st));
+        return cli_runtime_error("integration failed: %s", cli_strerror(st));
     if (c->h5_status != DS_OK)
         return cli_runtime_error("--output: writing '%s' failed: %s", o->r.output,
                                  ds_strerror(c->h5_status));

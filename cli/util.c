@@ -43,6 +43,13 @@ int cli_runtime_error(const char *fmt, ...) {
     return DS_EXIT_RUNTIME;
 }
 
+const char *cli_strerror(ds_status st) {
+    if (st == DS_ERR_RANGE)
+        return "a signal would travel farther than --signal-range, or an agent moves as fast as "
+               "the signal (--signal-speed)";
+    return ds_strerror(st);
+}
+
 int cli_exit_code(ds_status st) {
     switch (st) {
     case DS_OK:

@@ -21,6 +21,9 @@ int cli_usage_error(const char *option, const char *fmt, ...) __attribute__((for
 int cli_getopt_error(char *const argv[], int c, const char *command);
 /* Prints "delayswarm: MESSAGE" to stderr; returns DS_EXIT_RUNTIME. */
 int cli_runtime_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* ds_strerror, with the options named where a status is about them (DS_ERR_RANGE: --signal-range,
+ * --signal-speed). */
+const char *cli_strerror(ds_status st);
 /* Exit code for a library status: bad input -> 2, anything else -> 1. */
 int cli_exit_code(ds_status st);
 

@@ -441,6 +441,13 @@ typedef struct {
     double angular_momentum; /* time average */
     double mean_speed;       /* time average of (1/N) sum |v_i| */
     ds_state state;          /* from ds_classify */
+    /* Residence in the window (docs/model.md, "Residence times"): hysteresis on <dr>(t) with
+     * the ring radius R = sqrt(alpha/beta)/sqrt(a): ring from <dr> >= 2R/3 until <dr> <= R/3,
+     * compact (rotating or translating) otherwise. Time spent in each regime and the number of
+     * exits from it; the mean residence time in a regime is its time over its exits (the
+     * estimate of an exponential residence with the last stay censored). All 0 when a = 0. */
+    double ring_time, compact_time;
+    uint64_t ring_exits, compact_exits;
 } ds_summary;
 
 DS_API ds_status ds_swarm_create(const ds_params *p, ds_swarm **out);

@@ -33,6 +33,9 @@ typedef struct {
     double com_speed, polarization, angular_momentum, mean_speed;
     double final_time;
     double wall_time; /* seconds; the only field that differs between identical sweeps */
+    /* Residence in the window (ds_summary): time in and exits from each regime */
+    double ring_time, compact_time;
+    uint64_t ring_exits, compact_exits;
 } ds_run_record;
 
 /* Per-point aggregates over the runs of one parameter point. */
@@ -45,6 +48,9 @@ typedef struct {
     double p_ring, p_ring_lo, p_ring_hi; /* fraction in the ring state, 95% Wilson interval */
     double p_rot, p_rot_lo, p_rot_hi;    /* ... rotating */
     double md_mean, md_sd;               /* mean and sample standard deviation of <dr> */
+    /* Mean residence times (docs/model.md, "Residence times"): the point's total time in a
+     * regime over its total exits from it (+inf: time there and no exit; NaN: no time there) */
+    double residence_ring, residence_compact;
 } ds_point_summary;
 
 /* Wilson score interval for k successes in n trials at normal quantile z (1.959964 for 95%). */
@@ -137,7 +143,7 @@ DS_API ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot
 
 /* Bumped on any change of the plan, the signature's serialisation or the journal's format.
  * 3: the model's parameters (spec.model), extra axes, empty mu/sigma axes. */
-#define DS_SWEEP_FORMAT_VERSION 3
+#define DS_SWEEP_FORMAT_VERSION 4
 /* Largest number of runs of one sweep (the plan keeps one record per run in memory). */
 #define DS_SWEEP_MAX_RUNS 1000000000ull
 

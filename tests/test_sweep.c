@@ -606,8 +606,9 @@ static void test_records(void) {
     back.wall_time = r.wall_time; /* %.6f in the CSV */
     tu_check(!strcmp(head, "run,point,realization,N,a,mu,sigma,seed,delay_seed,mean_distance,"
                            "state,com_speed,polarization,angular_momentum,mean_speed,final_time,"
-                           "stop_reason,wall_time\n") &&
-                 strstr(row, ",rotating,") && strstr(row, ",diverged,0.123457\n") && st == DS_OK &&
+                           "stop_reason,ring_time,compact_time,ring_exits,compact_exits,"
+                           "wall_time\n") &&
+                 strstr(row, ",rotating,") && strstr(row, ",diverged,0,0,0,0,0.123457\n") && st == DS_OK &&
                  !memcmp(&r, &back, sizeof r),
              "CSV: the documented columns; a row reads back", "%s%s", head, row);
     tu_check(ds__record_csv_parse(&ds__run_record_type, "1,2,3", &back, msg, sizeof msg) ==
@@ -1037,7 +1038,7 @@ static void test_axes_csv(const char *dir) {
     size_t hl = strlen(head), rl = strlen(row);
     tu_check(st == DS_OK && hl > strlen(hend) && !strcmp(head + hl - strlen(hend), hend) &&
                  rl > strlen(rend) && !strcmp(row + rl - strlen(rend), rend) &&
-                 strstr(phead, ",mean_distance_sd,repulsion,alpha\n"),
+                 strstr(phead, ",residence_compact,repulsion,alpha\n"),
              "CSVs: the extra axes' columns after today's, named after the parameters",
              "%s: %s%s%s", ds_strerror(st), head, row, phead);
     ds_sweep_free(sw);

@@ -36,6 +36,10 @@ ds_status ds_sweep_run_one(const ds_sweep *sw, uint64_t run, int threads, ds_ste
             rec->polarization = sm.polarization;
             rec->angular_momentum = sm.angular_momentum;
             rec->mean_speed = sm.mean_speed;
+            rec->ring_time = sm.ring_time;
+            rec->compact_time = sm.compact_time;
+            rec->ring_exits = sm.ring_exits;
+            rec->compact_exits = sm.compact_exits;
             rec->final_time = ds_swarm_time(s);
             rec->wall_time = ds__sweep_clock() - t0;
         }

@@ -130,6 +130,9 @@ static const field fields[] = {
     FS("integral", integral, T_F64, NOBS, 0),
     FS("covered", covered, T_F64, 1, 0),
     FS("samples", samples, T_SIZE, 1, 4503599627370496ull),
+    FS("regime", regime, T_INT, 1, DS__REGIME_RING),
+    FS("regime_time", regime_time, T_F64, 2, 0),
+    FS("regime_exits", regime_exits, T_U64, 2, UINT64_MAX),
 };
 enum { NFIELDS = sizeof fields / sizeof fields[0] };
 

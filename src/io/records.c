@@ -29,6 +29,10 @@ static const ds__field run_fields[] = {
     RUN("mean_speed", mean_speed, DS__FT_F64, DS__CSV_G17),
     RUN("final_time", final_time, DS__FT_F64, DS__CSV_G17),
     RUN("stop_reason", stop_reason, DS__FT_I32, DS__CSV_STOP),
+    RUN("ring_time", ring_time, DS__FT_F64, DS__CSV_G17),
+    RUN("compact_time", compact_time, DS__FT_F64, DS__CSV_G17),
+    RUN("ring_exits", ring_exits, DS__FT_U64, DS__CSV_INT),
+    RUN("compact_exits", compact_exits, DS__FT_U64, DS__CSV_INT),
     RUN("wall_time", wall_time, DS__FT_F64, DS__CSV_F6),
 };
 #undef RUN
@@ -60,6 +64,8 @@ static const ds__field point_fields[] = {
     PT("p_rotating_hi", p_rot_hi, DS__FT_F64, DS__CSV_G17),
     PT("mean_distance_mean", md_mean, DS__FT_F64, DS__CSV_G17),
     PT("mean_distance_sd", md_sd, DS__FT_F64, DS__CSV_G17),
+    PT("residence_ring", residence_ring, DS__FT_F64, DS__CSV_G17),
+    PT("residence_compact", residence_compact, DS__FT_F64, DS__CSV_G17),
 };
 #undef PT
 #undef COUNT

@@ -50,6 +50,19 @@ static int cmp_point(const void *x, const void *y) {
     return (a->run > b->run) - (a->run < b->run);
 }
 
+/* The point's time in a regime over its exits from it, in run order (ds_point_summary). */
+static double residence(const ds_run_record *r, size_t n, int ring) {
+    double t = 0.0;
+    uint64_t exits = 0;
+    for (size_t q = 0; q < n; q++) {
+        t += ring ? r[q].ring_time : r[q].compact_time;
+        exits += ring ? r[q].ring_exits : r[q].compact_exits;
+    }
+    if (exits)
+        return t / (double)exits;
+    return t > 0.0 ? INFINITY : NAN;
+}
+
 ds_status ds_point_summaries(const ds_run_record *runs, size_t nruns, ds_point_summary **out,
                              size_t *npoints) {
     ds_status st = DS_ERR_NOMEM;
@@ -93,6 +106,8 @@ ds_status ds_point_summaries(const ds_run_record *runs, size_t nruns, ds_point_s
         p->p_ring = (double)p->count[DS_STATE_RING] / (double)p->runs;
         ds_wilson_interval(p->count[DS_STATE_RING], p->runs, 1.959963984540054, &p->p_ring_lo,
                            &p->p_ring_hi);
+        p->residence_ring = residence(sorted + q, e - q, 1);
+        p->residence_compact = residence(sorted + q, e - q, 0);
         p->p_rot = (double)p->count[DS_STATE_ROTATING] / (double)p->runs;
         ds_wilson_interval(p->count[DS_STATE_ROTATING], p->runs, 1.959963984540054, &p->p_rot_lo,
                            &p->p_rot_hi);

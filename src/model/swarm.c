@@ -479,6 +479,31 @@ static void window_resolve(ds_swarm *s, double t1, double t2) {
     s->window_pending = 0;
 }
 
+/*
+ * The regimes of the residence count (docs/model.md, "Residence times"): hysteresis on the mean
+ * distance to the centre of mass, in units of the ring state's radius R = sqrt(alpha / beta) /
+ * sqrt(a). A swarm is in the ring regime from a sample with <dr> >= 2R/3 on until one with <dr>
+ * <= R/3, then compact (rotating or translating) until <dr> >= 2R/3 again; the first sample in
+ * the window starts it in the ring regime if <dr> >= R/2 (the classification's default
+ * threshold). Each window segment counts for the regime at its start; a change counts as an exit
+ * from the regime left. Nothing is counted without coupling (a = 0: no ring radius).
+ */
+static void regime_update(ds_swarm *s, double dist, double seg) {
+    const double R = sqrt(s->p.alpha / s->p.beta) / sqrt(s->p.a);
+    if (!(R > 0.0 && isfinite(R)))
+        return;
+    if (s->regime == DS__REGIME_NONE)
+        s->regime = dist >= 0.5 * R ? DS__REGIME_RING : DS__REGIME_COMPACT;
+    s->regime_time[s->regime - 1] += seg;
+    if (s->regime == DS__REGIME_RING && dist <= R / 3.0) {
+        s->regime_exits[DS__REGIME_RING - 1]++;
+        s->regime = DS__REGIME_COMPACT;
+    } else if (s->regime == DS__REGIME_COMPACT && dist >= 2.0 * R / 3.0) {
+        s->regime_exits[DS__REGIME_COMPACT - 1]++;
+        s->regime = DS__REGIME_RING;
+    }
+}
+
 /* Accumulates the trapezoid integral of the observables over the window, segment by segment. */
 static void window_update(ds_swarm *s) {
     if (!s->window_resolved)
@@ -503,6 +528,8 @@ static void window_update(ds_swarm *s) {
             s->covered += hi - lo;
             s->samples++;
         }
+        if (t >= s->w1 && hi >= lo)
+            regime_update(s, o[OBS_DIST], hi > lo ? hi - lo : 0.0);
     }
     memcpy(s->prev, o, sizeof o);
     s->prev_t = t;
@@ -528,6 +555,9 @@ static ds_status window_change(ds_swarm *s, double t1, double t2) {
     s->covered = 0.0;
     s->samples = 0;
     s->have_prev = 0;
+    s->regime = DS__REGIME_NONE;
+    memset(s->regime_time, 0, sizeof s->regime_time);
+    memset(s->regime_exits, 0, sizeof s->regime_exits);
     window_update(s); /* the sample now, if the window needs it */
     return DS_OK;
 }
@@ -1193,6 +1223,10 @@ ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp, ds_s
     out->polarization = o[OBS_POL];
     out->angular_momentum = o[OBS_ANG];
     out->mean_speed = o[OBS_MSPEED];
+    out->ring_time = s->regime_time[DS__REGIME_RING - 1];
+    out->compact_time = s->regime_time[DS__REGIME_COMPACT - 1];
+    out->ring_exits = s->regime_exits[DS__REGIME_RING - 1];
+    out->compact_exits = s->regime_exits[DS__REGIME_COMPACT - 1];
     out->state = s->stop == DS_STOP_DIVERGED ? DS_STATE_UNCLASSIFIED : ds_classify(out, s->p.a, cp);
     return DS_OK;
 }

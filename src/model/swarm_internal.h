@@ -14,6 +14,8 @@
  * Brownian path in place of the noise seed's (ds__swarm_set_noise_source). */
 typedef double (*ds__noise_fn)(void *ctx, size_t agent, uint64_t k, int comp);
 
+enum { DS__REGIME_NONE, DS__REGIME_COMPACT, DS__REGIME_RING };
+
 enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
 
 struct ds_swarm {
@@ -66,6 +68,11 @@ struct ds_swarm {
     double prev_t, prev[NOBS];
     double integral[NOBS], covered;
     size_t samples;
+    /* residence count in the window (swarm.c, regime_update): regime (DS__REGIME_*), time in and
+     * exits from compact [0] and ring [1] */
+    int regime;
+    double regime_time[2];
+    uint64_t regime_exits[2];
 };
 
 /* ---------------------------------------------------------------- noise (noise.c) */

@@ -18,8 +18,10 @@ trap 'rm -rf "$tmp"' EXIT
   sed -e 's/"wall_time":[^,}]*,\{0,1\}//' -e 's/,"version":"[^"]*"//' >"$OUT/simulate.json"
 # a sweep: CSV columns and values without the wall-time column, and the per-point CSV
 "$CLI" sweep -N 12 -a 1.5,2 --sigma 0,0.1,0.3 -R 3 --t-end 15 --output "$tmp/s.h5" \
-  --csv "$tmp/s.csv" --points-csv "$OUT/sweep_points.csv" --threads 2 -q
+  --csv "$tmp/s.csv" --points-csv "$tmp/p.csv" --threads 2 -q
 cut -d, -f1-17 "$tmp/s.csv" >"$OUT/sweep_runs.csv"
+# the columns recorded then (later ones, the residence counts of issue 12, came after them)
+cut -d, -f1-19 "$tmp/p.csv" >"$OUT/sweep_points.csv"
 # stability roots, bifurcation curves, the mean field, continuation
 "$CLI" stability -a 2 --mu 2 --sigma 0.2 --json | sed 's/"wall_time":[^,}]*,\{0,1\}//' \
   >"$OUT/stability.json"
