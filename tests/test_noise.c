@@ -21,7 +21,6 @@
 #include "swarm_internal.h"
 #include "testutil.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -233,6 +232,9 @@ static void test_zero_noise(void) {
     q.noise_kind = DS_NOISE_HEADING;
     ok &= final_state(&q, k, d);
     /* sqrt(2 D) sqrt(t) = 0.32 at t = 5: the noise moves every agent by far more than rounding. */
+    printf("# D = 0.01 against D = 0 after %d steps: max difference %.3g (velocity), %.3g "
+           "(heading)\n",
+           (int)k, maxdiff(a, c, 200), maxdiff(a, d, 200));
     tu_check(ok && maxdiff(a, c, 200) > 1e-3 && maxdiff(a, d, 200) > 1e-3,
              "D = 0.01 changes the run (velocity and heading noise)", "max difference %g %g",
              maxdiff(a, c, 200), maxdiff(a, d, 200));
@@ -305,6 +307,9 @@ static void test_increments(void) {
         }
         ds_swarm_free(s);
         double e = ok ? fmax(maxdiff(r, lr, 2 * N), maxdiff(v, lv, 2 * N)) : INFINITY;
+        printf("# %s noise, %d steps: the library against the test's own step, max difference "
+               "%.3g\n",
+               kind ? "heading" : "velocity", K, e);
         tu_check(e < 1e-13,
                  kind ? "heading noise: the step is Heun with sqrt(2 D dt) z(seed, i, k) J v"
                       : "velocity noise: the step is Heun with sqrt(2 D dt) z(seed, i, k)",
@@ -352,10 +357,13 @@ enum { SO_LB = 8, SO_LMIN = 4, SO_NLEV = 5 }; /* blocks of 2^-8; coarse dt = 2^-
 
 /* The reference: Strang splitting at the fine step dt, drift (Heun, local error O(dt^3)) over
  * dt/2, the noise's exact flow (v += sqrt(2D) dW, or v rotated by the angle sqrt(2D) dW, the
- * Stratonovich heading noise's flow), drift over dt/2. Its strong error is O(dt) (the mean-zero
- * term (I_(1,0) - dt dW / 2) times a commutator, as Heun's), 2^-5 or less of the coarsest
- * errors measured here. Delayed positions by linear interpolation of its own fine grid
- * (error O(dt^1.5) per evaluation: r is C^1 with Hoelder-1/2 velocity). */
+ * Stratonovich heading noise's flow), drift over dt/2: a different scheme from the library's,
+ * converging to the Stratonovich solution. Its strong error is O(dt) (mean-zero terms
+ * (I_(1,0) - dt dW / 2) times a commutator, as Heun's), at most 2^-5 of the finest coarse
+ * step's (2^-6 for the free agents), and mostly the same random variable as the fine-scale part
+ * of the coarse error, so it moves an observed order by less than log2(1 + 2^-5) = 0.04.
+ * Delayed positions by linear interpolation of its own fine grid (error O(dt^1.5) per
+ * evaluation: r is C^1 with a Hoelder-1/2 velocity). */
 typedef struct {
     size_t n;
     double a, alpha, beta, g, dt;
@@ -522,9 +530,12 @@ static double mean_of(const double *x, size_t n) {
  * |v - v_ref| at dt = 2^-4 .. 2^-8 against the reference at 2^-lf on the same Brownian path.
  * Expected order 1 (additive noise; scalar, hence commutative, heading noise). Tolerance: each
  * halving's observed order must not be significantly below 0.9, order + 3 se >= 0.9 with se
- * from order_stats, and se <= 0.1, so that a scheme of strong order 1/2 (noise missing from the
- * predictor: the positions get only half of it) fails (0.5 + 0.3 < 0.9). The 0.1 below 1 allows
- * the higher-order terms (dt^1.5 and dt^2) at the coarse steps. */
+ * from order_stats, and se <= 0.1, so that an order-1/2 scheme fails (0.5 + 0.3 < 0.9), and so
+ * does a scheme that converges to another equation (order ~ 0: a wrong amplitude, the Ito
+ * reading of the heading noise, noise missing from the corrector). The 0.1 below 1 allows the
+ * higher-order terms (dt^1.5 and dt^2) at the coarse steps and the reference's own error.
+ * (Velocity noise dropped from the predictor alone is still strong order 1, the r error
+ * g I_(1,0) instead of g (I_(1,0) - dt dW / 2): test_increments and the stationary law see it.) */
 static void test_strong_case(const so_case *c) {
     const size_t n = c->n, M = c->a > 0.0 ? c->runs : c->runs * n;
     const size_t K = (size_t)(c->T * ldexp(1.0, c->lf)), nb = (size_t)(c->T * ldexp(1.0, SO_LB));
