@@ -80,7 +80,8 @@ static const cli_group continue_group = {"continuation", continue_opts, CLI_COUN
 static const cli_use continue_uses[] = {
     {&cli_group_model,
      "agents,coupling,mu,delay-law,delay-min,delay-max,asymmetric-draws,alpha,beta,"
-     "repulsion,repulsion-length,repulsion-delayed,graph,graph-seed,normalize,"
+     "repulsion,repulsion-length,repulsion-delayed,graph,graph-seed,normalize,noise,noise-kind,"
+     "noise-seed,signal-speed,signal-explicit,signal-range,"
      "seed,delay-seed"},
     {&cli_group_integrator, "dt"},
     {&continue_group, NULL},

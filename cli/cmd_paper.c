@@ -83,7 +83,7 @@ typedef struct {
 typedef struct {
     const char *dir, *self;
     int full, quiet;
-    char *paths[64]; /* every malloc'ed path, freed at the end */
+    char *paths[96]; /* every malloc'ed path, freed at the end */
     size_t npaths;
     plan_step plan[REPORT_MAX_STEPS];
     report_values v;

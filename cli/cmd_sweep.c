@@ -178,7 +178,8 @@ static const cli_group run_group = {"running", run_opts, CLI_COUNT(run_opts)};
  * matrix or an initial state belongs to one N). */
 #define MODEL_OPTS                                                                                 \
     "delay-min,delay-max,delay-law,asymmetric-draws,box,history,alpha,beta,repulsion,"             \
-    "repulsion-length,repulsion-delayed,graph,graph-seed,normalize,switch-rate,modulation,seed,"   \
+    "repulsion-length,repulsion-delayed,graph,graph-seed,normalize,switch-rate,modulation,noise,"  \
+    "noise-kind,noise-seed,signal-speed,signal-explicit,signal-range,seed,"                        \
     "delay-seed"
 
 static const cli_use sweep_uses[] = {

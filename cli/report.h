@@ -46,8 +46,9 @@ const char *json_str(const json *j);
 /* ---------------------------------------------------------------- values (report_read.c) */
 
 #define REPORT_ZFH_SIGMAS 4 /* sigma = 0, 0.2, 0.4, 0.6: the bifurcation step's panels */
-#define REPORT_MAX_STEPS 24
-#define REPORT_BEYOND_EXPS 6   /* laws, graphs, laws on a graph, propulsion, repulsion, switching */
+#define REPORT_MAX_STEPS 32
+#define REPORT_BEYOND_EXPS 8 /* laws, graphs, laws on a graph, propulsion, repulsion, switching,
+                                noise, signal speed */
 #define REPORT_BEYOND_CURVES 4 /* curves per experiment at most */
 #define REPORT_BEYOND_POINTS 64 /* points per curve at most */
 
@@ -78,11 +79,13 @@ typedef struct {
     double last_sigma;
 } report_branch;
 
-/* One curve of "Beyond the paper": P(ring) with its interval and the mean <dr> per point. */
+/* One curve of "Beyond the paper": P(ring) with its interval, the mean <dr> and the mean
+ * residence times in the ring and compact regimes per point. */
 typedef struct {
     size_t n; /* 0: not run or unreadable */
     double x[REPORT_BEYOND_POINTS], p[REPORT_BEYOND_POINTS], lo[REPORT_BEYOND_POINTS],
         hi[REPORT_BEYOND_POINTS], dr[REPORT_BEYOND_POINTS];
+    double res_ring[REPORT_BEYOND_POINTS], res_compact[REPORT_BEYOND_POINTS];
 } report_curve;
 
 typedef struct {

@@ -7,7 +7,9 @@
  *   - the three laws on the sparse graph,
  *   - three stiffnesses of the self-propulsion at the free speed 1,
  *   - Morse repulsion of growing strength at two sigmas,
- *   - delays redrawn at Poisson events of three rates against sigma.
+ *   - delays redrawn at Poisson events of three rates against sigma,
+ *   - noise of growing strength at fixed sigma, with the mean residence times of the regimes,
+ *   - a finite signal speed (distance-dependent delays) against sigma.
  * One table below lists the experiments and their curves; each curve is one `sweep` child run by
  * cmd_paper.c, whose points CSV this file reads back by column name, draws (one figure per
  * experiment, ds_plot_probability_curves) and tabulates.
@@ -39,6 +41,10 @@ typedef struct {
     const char *args[8]; /* options every curve shares, NULL-terminated */
     curve_def curves[REPORT_BEYOND_CURVES];
     size_t ncurves;
+    int residence; /* the table also gives the mean residence times */
+    /* Where the costs call for it: the sigma list, the realisations and more options of
+     * --quick [0] and --full [1] in place of the section's defaults (NULL: the defaults). */
+    const char *sigma_list[2], *reps[2], *mode_args[2][4];
 } exp_def;
 
 static const exp_def exps[REPORT_BEYOND_EXPS] = {
@@ -57,7 +63,11 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      {{"Gaussian", {"--delay-law", "gauss", NULL}},
       {"uniform", {"--delay-law", "uniform", NULL}},
       {"gamma", {"--delay-law", "gamma", NULL}}},
-     3},
+     3,
+     0,
+     {NULL, NULL},
+     {NULL, NULL},
+     {{NULL}, {NULL}}},
     {"graphs",
      "Communication graphs",
      "Who hears whom: every agent hears every other (the paper's graph), a sparse Erd&odot;s-"
@@ -74,7 +84,11 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      {{"all to all", {"--graph", "all", NULL}},
       {"Erdos-Renyi p = 0.2", {"--graph", "er:p=0.2", NULL}},
       {"Watts-Strogatz k = 10, beta = 0.1", {"--graph", "ws:k=10,beta=0.1", NULL}}},
-     3},
+     3,
+     0,
+     {NULL, NULL},
+     {NULL, NULL},
+     {{NULL}, {NULL}}},
     {"laws_sparse",
      "The same three laws on a sparse graph",
      "The three laws of equal mean and standard deviation of the first experiment, on the "
@@ -89,7 +103,11 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      {{"Gaussian", {"--delay-law", "gauss", NULL}},
       {"uniform", {"--delay-law", "uniform", NULL}},
       {"gamma", {"--delay-law", "gamma", NULL}}},
-     3},
+     3,
+     0,
+     {NULL, NULL},
+     {NULL, NULL},
+     {{NULL}, {NULL}}},
     {"propulsion",
      "Self-propulsion of another stiffness",
      "The general self-propulsion (&alpha; - &beta;|v|<sup>2</sup>) v at the paper's free speed "
@@ -104,7 +122,11 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      {{"alpha = beta = 0.5", {"--alpha", "0.5", "--beta", "0.5", NULL}},
       {"alpha = beta = 1 (paper)", {"--alpha", "1", "--beta", "1", NULL}},
       {"alpha = beta = 2", {"--alpha", "2", "--beta", "2", NULL}}},
-     3},
+     3,
+     0,
+     {NULL, NULL},
+     {NULL, NULL},
+     {{NULL}, {NULL}}},
     {"repulsion",
      "Short-range repulsion",
      "Morse repulsion (C<sub>r</sub>/l<sub>r</sub>) exp(-|r<sub>ij</sub>|/l<sub>r</sub>) "
@@ -118,7 +140,11 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      0,
      {"--axis", "repulsion=0.001,0.003,0.01,0.03,0.1,0.3,1", NULL},
      {{"delay sd 0.05", {"--sigma", "0.05", NULL}}, {"delay sd 0.15", {"--sigma", "0.15", NULL}}},
-     2},
+     2,
+     0,
+     {NULL, NULL},
+     {NULL, NULL},
+     {{NULL}, {NULL}}},
     {"switching",
      "Delays that switch in time",
      "Every link redraws its delay from the paper's Gaussian at the events of its own Poisson "
@@ -134,7 +160,60 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      {{"static", {"--switch-rate", "0", NULL}},
       {"lambda = 0.01", {"--switch-rate", "0.01", NULL}},
       {"lambda = 0.1", {"--switch-rate", "0.1", NULL}}},
-     3},
+     3,
+     0,
+     {NULL, NULL},
+     {NULL, NULL},
+     {{NULL}, {NULL}}},
+    {"noise",
+     "Noise: P(ring) and the residence times against D",
+     "White noise of strength D on each velocity component, dv = F dt + &radic;(2D) dW "
+     "(<code>--noise</code>), or on the heading only (<code>--noise-kind heading</code>: the "
+     "velocity turns at angular diffusion D, its length kept), at two delay spreads on the ring "
+     "side of the deterministic transition (<code>--axis noise=...</code>). The window is the "
+     "last two thirds of the run. A switch between the ring and the compact (rotating) regime is "
+     "detected by hysteresis on the mean distance to the centre of mass &lt;&delta;r&gt;(t), in "
+     "units of the ring radius R = 1/&radic;a: ring from &lt;&delta;r&gt; &ge; 2R/3 until "
+     "&lt;&delta;r&gt; &le; R/3, compact from then until &lt;&delta;r&gt; &ge; 2R/3 again. The "
+     "mean residence time in a regime is the time all runs of the point spent in it over their "
+     "exits from it (the estimate for exponential stays with the last one censored; "
+     "&infin;: no exit seen).",
+     "noise",
+     "log#d10#u D (noise strength)",
+     "D",
+     1,
+     0,
+     {"--axis", "noise=0.001,0.003,0.01,0.02,0.03,0.05,0.1", NULL},
+     {{"velocity noise, sd 0.05", {"--sigma", "0.05", NULL}},
+      {"velocity noise, sd 0.1", {"--sigma", "0.1", NULL}},
+      {"heading noise, sd 0.05", {"--sigma", "0.05", "--noise-kind", "heading", NULL}}},
+     3,
+     1,
+     {NULL, NULL},
+     {NULL, NULL},
+     {{"--window", "33:100", NULL}, {"--window", "100:300", NULL}}},
+    {"signal",
+     "A finite signal speed",
+     "Delays that grow with the distance the signal travels, &tau;<sub>ij</sub>(t) = "
+     "&tau;0<sub>ij</sub> + |r<sub>i</sub>(t) - r<sub>j</sub>(t - &tau;<sub>ij</sub>)|/c "
+     "(<code>--signal-speed</code>), &tau;0 the paper's Gaussian, each delay solved at every "
+     "step; c = &infin; is the paper's model. The agents move at speed about 1, so c = 3 makes a "
+     "signal across the ring (diameter 1.4) about 0.5 time units late. Fewer points and "
+     "realisations than the other sections: every step solves N(N-1) delays (docs/benchmarks.md).",
+     "sigma",
+     "#gs#d#gt#u (standard deviation of tau0)",
+     "&sigma;",
+     0,
+     1,
+     {NULL},
+     {{"c = inf (paper)", {"--signal-speed", "inf", NULL}},
+      {"c = 10", {"--signal-speed", "10", NULL}},
+      {"c = 3", {"--signal-speed", "3", NULL}}},
+     3,
+     0,
+     {"0:0.2:3", "0:0.2:11"},
+     {"2", "6"},
+     {{NULL}, {NULL}}},
 };
 
 size_t report_beyond_nsweeps(void) {
@@ -162,16 +241,20 @@ size_t report_beyond_words(size_t k, int full, const char *points, const char *o
     size_t e, c, n = 0;
     locate(k, &e, &c);
     const exp_def *x = &exps[e];
-    const char *fixed[] = {
-        "sweep", "-N", "50", "-a", "2", "-R", full ? "40" : "4", "--t-end", full ? "300" : "100"};
+    const char *reps = x->reps[full] ? x->reps[full] : full ? "40" : "4";
+    const char *fixed[] = {"sweep", "-N", "50", "-a", "2", "-R", reps, "--t-end", full ? "300" : "100"};
     for (size_t q = 0; q < sizeof fixed / sizeof fixed[0] && n < max; q++)
         words[n++] = fixed[q];
     if (x->sigma_axis && n + 2 <= max) {
         words[n++] = "--sigma";
-        words[n++] = full ? "0:0.3:31" : "0:0.2:11"; /* the transition lies below 0.1 */
+        words[n++] = x->sigma_list[full] ? x->sigma_list[full]
+                     : full              ? "0:0.3:31"
+                                         : "0:0.2:11"; /* the transition lies below 0.1 */
     }
     for (size_t q = 0; x->args[q] && n < max; q++)
         words[n++] = x->args[q];
+    for (size_t q = 0; x->mode_args[full][q] && n < max; q++)
+        words[n++] = x->mode_args[full][q];
     for (size_t q = 0; x->curves[c].args[q] && n < max; q++)
         words[n++] = x->curves[c].args[q];
     const char *tail[] = {"--output", output, "--points-csv", points, "--force", "--quiet"};
@@ -194,8 +277,10 @@ static size_t split(char *line, char **field, size_t max) {
 
 /* One curve from a points CSV, by column name; an absent or malformed file leaves it empty. */
 static void read_curve(const char *path, const exp_def *x, report_curve *cv) {
-    const char *names[] = {x->xcol, "p_ring", "p_ring_lo", "p_ring_hi", "mean_distance_mean"};
-    int col[5];
+    const char *names[] = {x->xcol,           "p_ring",         "p_ring_lo",        "p_ring_hi",
+                           "mean_distance_mean", "residence_ring", "residence_compact"};
+    enum { NCOL = sizeof names / sizeof names[0] };
+    int col[NCOL];
     char line[4096], *field[64];
     memset(cv, 0, sizeof *cv);
     FILE *f = fopen(path, "r");
@@ -203,18 +288,19 @@ static void read_curve(const char *path, const exp_def *x, report_curve *cv) {
         return;
     if (fgets(line, sizeof line, f)) {
         size_t n = split(line, field, 64);
-        for (int k = 0; k < 5; k++) {
+        int all = 1;
+        for (int k = 0; k < NCOL; k++) {
             col[k] = -1;
             for (size_t c = 0; c < n; c++)
                 if (!strcmp(field[c], names[k]))
                     col[k] = (int)c;
+            all &= col[k] >= 0;
         }
-        while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && col[3] >= 0 && col[4] >= 0 &&
-               cv->n < REPORT_BEYOND_POINTS && fgets(line, sizeof line, f)) {
-            double v[5];
+        while (all && cv->n < REPORT_BEYOND_POINTS && fgets(line, sizeof line, f)) {
+            double v[NCOL];
             size_t nf = split(line, field, 64);
             int okrow = 1;
-            for (int k = 0; k < 5 && okrow; k++) {
+            for (int k = 0; k < NCOL && okrow; k++) {
                 char *end;
                 okrow = (size_t)col[k] < nf &&
                         (v[k] = strtod(field[col[k]], &end), end != field[col[k]]);
@@ -226,6 +312,8 @@ static void read_curve(const char *path, const exp_def *x, report_curve *cv) {
             cv->lo[cv->n] = v[2];
             cv->hi[cv->n] = v[3];
             cv->dr[cv->n] = v[4];
+            cv->res_ring[cv->n] = v[5];
+            cv->res_compact[cv->n] = v[6];
             cv->n++;
         }
     }
@@ -285,11 +373,22 @@ static double crossing(const report_curve *c) {
     return NAN;
 }
 
+/* A mean residence time: a number, "&infin;" (no exit seen) or "-" (no time in the regime). */
+static void residence_cell(FILE *f, double t) {
+    if (isnan(t))
+        fprintf(f, "-");
+    else if (isinf(t))
+        fprintf(f, "&infin;");
+    else
+        fprintf(f, "%.3g", t);
+}
+
 static void exp_table(FILE *f, const exp_def *x, const report_curve *cv) {
     fprintf(f, "<div class=\"tw\"><table>\n<tr><th>%s</th>", x->xhtml);
     for (size_t c = 0; c < x->ncurves; c++)
-        fprintf(f, "<th>%s: P(ring) [95%%]%s</th>", x->curves[c].label,
-                x->logx ? ", mean &lt;&delta;r&gt;" : "");
+        fprintf(f, "<th>%s: P(ring) [95%%]%s%s</th>", x->curves[c].label,
+                x->logx ? ", mean &lt;&delta;r&gt;" : "",
+                x->residence ? "; mean residence ring / compact" : "");
     fprintf(f, "</tr>\n");
     for (size_t q = 0; q < cv[0].n; q++) {
         fprintf(f, "<tr><td>%.4g</td>", x->logx ? pow(10.0, cv[0].x[q]) : cv[0].x[q]);
@@ -301,6 +400,12 @@ static void exp_table(FILE *f, const exp_def *x, const report_curve *cv) {
             fprintf(f, "<td>%.2f [%.2f, %.2f]", cv[c].p[q], cv[c].lo[q], cv[c].hi[q]);
             if (x->logx)
                 fprintf(f, ", %.4f", cv[c].dr[q]);
+            if (x->residence) {
+                fprintf(f, "; ");
+                residence_cell(f, cv[c].res_ring[q]);
+                fprintf(f, " / ");
+                residence_cell(f, cv[c].res_compact[q]);
+            }
             fprintf(f, "</td>");
         }
         fprintf(f, "</tr>\n");
@@ -326,12 +431,21 @@ static void exp_summary(FILE *f, const exp_def *x, const report_curve *cv) {
 void report_beyond_html(FILE *f, const report_values *v) {
     fprintf(f,
             "<h2>Beyond the paper</h2>\n<p>The paper's next steps (its Sec. VI), measured the "
-            "way Fig. 2b is: P(ring) over delay realisations (%s per point, t = %s, the last "
-            "20%% averaged), N = 50, a = 2, mean delay 2, the paper's initial condition.</p>\n",
+            "way Fig. 2b is: P(ring) over delay realisations (%s per point unless a section says "
+            "otherwise, t = %s, the last 20%% averaged unless a section says otherwise), N = 50, "
+            "a = 2, mean delay 2, the paper's initial condition.</p>\n",
             v->full ? "40" : "4", v->full ? "300" : "100");
     for (size_t e = 0; e < REPORT_BEYOND_EXPS; e++) {
         const exp_def *x = &exps[e];
         fprintf(f, "<h3>%s</h3>\n<p>%s</p>\n", x->title, x->what);
+        if (x->reps[v->full] || x->mode_args[v->full][0]) {
+            const char *const *m = x->mode_args[v->full];
+            fprintf(f, "<p>This section: %s realisations per point",
+                    x->reps[v->full] ? x->reps[v->full] : v->full ? "40" : "4");
+            if (m[0])
+                fprintf(f, ", <code>%s %s</code>", m[0], m[1] ? m[1] : "");
+            fprintf(f, ".</p>\n");
+        }
         if (v->beyond[e][0].n)
             fprintf(f, "<a href=\"beyond_%s.pdf\"><img src=\"beyond_%s.png\" alt=\"%s\"></a>\n",
                     x->id, x->id, x->title);

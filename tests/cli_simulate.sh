@@ -278,6 +278,35 @@ done
 "$CLI" simulate -N 10 --modulation 0.3:2 --t-end 1 --json -q | grep -q '"modulation_eps":0.29999999999999999,"modulation_omega":2' &&
   ok "the modulation's eps and omega in the JSON" || bad "modulation json" "missing"
 
+# Noise and the finite signal speed (issue 12): refusals naming the option, D = 0 the
+# deterministic bits, the values in the JSON, a signal beyond --signal-range stopping with one
+# line that names it, and checkpoint + restart equal to the uninterrupted run.
+expect_usage "negative noise" --noise --noise -0.1
+expect_usage "unknown noise kind" --noise-kind --noise 0.1 --noise-kind spin
+expect_usage "signal speed 0" --signal-speed --signal-speed 0
+expect_usage "signal range 0" --signal-range --signal-speed 3 --signal-range 0
+expect_usage "signal speed with switching" --signal-speed --signal-speed 3 --switch-rate 0.1
+"$CLI" simulate -N 12 --sigma 0.1 --t-end 5 --final "$tmp/nz0.csv" -q &&
+  "$CLI" simulate -N 12 --sigma 0.1 --t-end 5 --noise 0 --noise-kind heading --noise-seed 9 --final "$tmp/nz1.csv" -q &&
+  "$CLI" simulate -N 12 --sigma 0.1 --t-end 5 --signal-speed inf --final "$tmp/nz2.csv" -q &&
+  cmp -s "$tmp/nz0.csv" "$tmp/nz1.csv" && cmp -s "$tmp/nz0.csv" "$tmp/nz2.csv" &&
+  ok "--noise 0 and --signal-speed inf: the deterministic run's bits" || bad "noise 0" "differs"
+"$CLI" simulate -N 10 --noise 0.02 --noise-kind heading --noise-seed 5 --signal-speed 4 --t-end 1 --json -q |
+  grep -q '"noise":0.02,"noise_kind":"heading","noise_seed":5,"signal_speed":4,"signal_explicit":0,"signal_range":10' &&
+  ok "noise and signal speed in the JSON" || bad "noise json" "missing"
+"$CLI" simulate -N 10 --signal-speed 3 --signal-range 0.3 --t-end 1 -q 2>"$tmp/err"
+rc=$?
+[ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "--signal-range" "$tmp/err" &&
+  ok "a signal beyond --signal-range: exit 1, one line naming it" || bad "signal range" "rc=$rc $(cat "$tmp/err")"
+for m in "--noise 0.05" "--noise 0.05 --noise-kind heading" "--signal-speed 3" "--signal-speed 3 --signal-explicit"; do
+  # shellcheck disable=SC2086
+  "$CLI" simulate -N 12 --sigma 0.2 $m --t-end 3 --checkpoint "$tmp/nz.ckpt" -q &&
+    "$CLI" simulate --restart "$tmp/nz.ckpt" --t-end 6 --final "$tmp/nz1.csv" -q &&
+    "$CLI" simulate -N 12 --sigma 0.2 $m --t-end 6 --final "$tmp/nz2.csv" -q &&
+    cmp -s "$tmp/nz1.csv" "$tmp/nz2.csv" && ok "$m: checkpoint and restart equal one run" ||
+    bad "restart $m" "differs"
+done
+
 # The inputs behind the parameters in the H5MD file: an empirical law's sorted samples and an
 # adjacency file's matrix, read back exactly.
 "$CLI" simulate -N 3 --t-end 1 --delay-law "empirical:file=$tmp/meas.csv" --graph "file:$tmp/g3.csv" \

@@ -43,15 +43,20 @@ check_png "$out/fig2b.png" 900 650
 check_png "$out/bifurcation.png" "$(png_size "$out/bifurcation.png" | cut -d' ' -f1)" "$(png_size "$out/bifurcation.png" | cut -d' ' -f2)"
 # "Beyond the paper": one figure per experiment, its section filled (no "Not run", a table row
 # per swept value).
-for e in laws graphs laws_sparse propulsion repulsion switching; do
+for e in laws graphs laws_sparse propulsion repulsion switching noise signal; do
   check_png "$out/beyond_$e.png" 900 650
 done
 nbeyond=$(sed -n '/<h2>Beyond the paper<\/h2>/,/<h2>Parameters/p' "$out/index.html" | grep -c '^<h3>')
 notrun=$(sed -n '/<h2>Beyond the paper<\/h2>/,/<h2>Parameters/p' "$out/index.html" | grep -c 'Not run\|not run')
 brows=$(sed -n '/<h2>Beyond the paper<\/h2>/,/<h2>Parameters/p' "$out/index.html" | grep -c '^<tr><td>')
-[ "$nbeyond" -eq 6 ] && [ "$notrun" -eq 0 ] && [ "$brows" -eq 62 ] &&
-  ok "Beyond the paper: 6 experiments, $brows table rows, all run" ||
+# 62 rows of issue 11's six sections, 7 noise strengths, 3 sigmas of the signal speed (--quick)
+[ "$nbeyond" -eq 8 ] && [ "$notrun" -eq 0 ] && [ "$brows" -eq 72 ] &&
+  ok "Beyond the paper: 8 experiments, $brows table rows, all run" ||
   bad "beyond" "sections $nbeyond, not run $notrun, rows $brows"
+# the noise section's table gives the residence times (a number or infinity in every cell)
+nres=$(sed -n '/<h3>Noise: P(ring)/,/<h3>A finite signal speed/p' "$out/index.html" |
+  grep '^<tr><td>' | grep -c '; [0-9.e+-]*\(&infin;\)\{0,1\} / ')
+[ "$nres" -eq 7 ] && ok "noise: 7 rows with the mean residence times" || bad "residence" "$nres rows"
 for f in fig2a.pdf fig2b.pdf; do
   [ "$(head -c 4 "$out/$f")" = "%PDF" ] && ok "$f is a PDF" || bad "$f" "not a PDF"
 done

@@ -359,6 +359,12 @@ static ds_status check_start(const ds_params *p, ds_param_id *field, char *msg, 
  * long even at the default step 0.01 (--mu 1e19), on the step otherwise (--dt 1e-12). */
 static ds_status check_ring(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     double tmax = tau_bound(p);
+    double travel = tmax - ds__tv_tau_bound(p, static_tau_bound(p)); /* signal_range / c */
+    if (tmax / p->dt > 1e9 && travel > 0.5 * tmax)
+        return fail(field, msg, len, DS_PARAM_SIGNAL_SPEED,
+                    "a signal crossing the signal range would be %g late, more than 1e9 history "
+                    "steps",
+                    travel);
     if (tmax / p->dt > 1e9) {
         if (tmax / 0.01 <= 1e9)
             return fail(field, msg, len, DS_PARAM_DT,

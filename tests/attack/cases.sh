@@ -152,6 +152,12 @@ t memory 2 '--graph' '' '' simulate -N 5 --t-end 1 --graph regular:k=18446744073
 t silent 2 '--switch-rate' '' '' simulate $SMALL --switch-rate 1e300 $Q
 t silent 2 '--modulation' '' '' simulate $SMALL --modulation 0.5:inf $Q
 t silent 2 '--modulation' '' '' simulate $SMALL --modulation 0.5:1:2 $Q
+t silent 2 '--noise' '' '' simulate $SMALL --noise nan $Q
+t silent 2 '--noise' '' '' simulate $SMALL --noise inf $Q
+t silent 2 '--signal-speed' '' '' simulate $SMALL --signal-speed -1 $Q
+t silent 2 '--signal-range' '' '' simulate $SMALL --signal-speed 2 --signal-range inf $Q
+t silent 2 '--signal-speed' '' '' simulate $SMALL --signal-speed 1e-300 $Q
+t messages 2 '--axis' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --axis noise=-1 --output s.h5 $Q
 t messages 2 '--axis' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --axis nosuch=1,2 --output s.h5 $Q
 t messages 2 '--axis' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --axis alpha=-1 --output s.h5 $Q
 
