@@ -47,8 +47,9 @@ const char *json_str(const json *j);
 
 #define REPORT_ZFH_SIGMAS 4 /* sigma = 0, 0.2, 0.4, 0.6: the bifurcation step's panels */
 #define REPORT_MAX_STEPS 32
-#define REPORT_BEYOND_EXPS 8 /* laws, graphs, laws on a graph, propulsion, repulsion, switching,
-                                noise, signal speed */
+#define REPORT_BEYOND_EXPS                                                                         \
+    8                          /* laws, graphs, laws on a graph, propulsion, repulsion, switching, \
+                                  noise, signal speed */
 #define REPORT_BEYOND_CURVES 4 /* curves per experiment at most */
 #define REPORT_BEYOND_POINTS 64 /* points per curve at most */
 

@@ -242,7 +242,8 @@ size_t report_beyond_words(size_t k, int full, const char *points, const char *o
     locate(k, &e, &c);
     const exp_def *x = &exps[e];
     const char *reps = x->reps[full] ? x->reps[full] : full ? "40" : "4";
-    const char *fixed[] = {"sweep", "-N", "50", "-a", "2", "-R", reps, "--t-end", full ? "300" : "100"};
+    const char *fixed[] = {
+        "sweep", "-N", "50", "-a", "2", "-R", reps, "--t-end", full ? "300" : "100"};
     for (size_t q = 0; q < sizeof fixed / sizeof fixed[0] && n < max; q++)
         words[n++] = fixed[q];
     if (x->sigma_axis && n + 2 <= max) {
@@ -277,8 +278,9 @@ static size_t split(char *line, char **field, size_t max) {
 
 /* One curve from a points CSV, by column name; an absent or malformed file leaves it empty. */
 static void read_curve(const char *path, const exp_def *x, report_curve *cv) {
-    const char *names[] = {x->xcol,           "p_ring",         "p_ring_lo",        "p_ring_hi",
-                           "mean_distance_mean", "residence_ring", "residence_compact"};
+    const char *names[] = {
+        x->xcol,          "p_ring",           "p_ring_lo", "p_ring_hi", "mean_distance_mean",
+        "residence_ring", "residence_compact"};
     enum { NCOL = sizeof names / sizeof names[0] };
     int col[NCOL];
     char line[4096], *field[64];
@@ -441,7 +443,9 @@ void report_beyond_html(FILE *f, const report_values *v) {
         if (x->reps[v->full] || x->mode_args[v->full][0]) {
             const char *const *m = x->mode_args[v->full];
             fprintf(f, "<p>This section: %s realisations per point",
-                    x->reps[v->full] ? x->reps[v->full] : v->full ? "40" : "4");
+                    x->reps[v->full] ? x->reps[v->full]
+                    : v->full        ? "40"
+                                     : "4");
             if (m[0])
                 fprintf(f, ", <code>%s %s</code>", m[0], m[1] ? m[1] : "");
             fprintf(f, ".</p>\n");

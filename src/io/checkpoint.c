@@ -119,6 +119,7 @@ static const field fields[] = {
     FP("window_t2", window_t2, T_F64, 0),
     FP("threads", threads, T_INT, DS_MAX_THREADS),
     FV("ring_slots", pairs.L, T_SIZE, CKPT_MAX_L),
+    FV("signal_links", sig_links, T_SIZE, 1ull << 62),
     FS("k", k, T_U64, 1, 4503599627370496ull /* DS_MAX_STEPS */),
     FS("stop", stop, T_INT, 1, DS_STOP_INTERRUPTED),
     FS("window_resolved", window_resolved, T_INT, 1, 1),
@@ -138,7 +139,7 @@ enum { NFIELDS = sizeof fields / sizeof fields[0] };
 
 /* The arrays after the scalars, by length: n * n (only for an explicit delay matrix, and for an
  * adjacency matrix), the samples of an empirical law, n * 2, n * 4L. */
-enum { LEN_NN, LEN_GRAPH, LEN_SAMPLES, LEN_N2, LEN_RING };
+enum { LEN_NN, LEN_GRAPH, LEN_SAMPLES, LEN_N2, LEN_SIGNAL, LEN_RING };
 enum { NINPUTS = 3 }; /* the first arrays are inputs of the run, read before it is recreated */
 static const struct {
     const char *name;
@@ -150,6 +151,7 @@ static const struct {
               {"r", offsetof(struct ds_swarm, r), LEN_N2},
               {"v", offsetof(struct ds_swarm, v), LEN_N2},
               {"D", offsetof(struct ds_swarm, D), LEN_N2},
+              {"signal_delays", offsetof(struct ds_swarm, sig_s), LEN_SIGNAL},
               {"hist", offsetof(struct ds_swarm, hist), LEN_RING}};
 enum { NARRAYS = sizeof arrays / sizeof arrays[0] };
 
@@ -162,7 +164,7 @@ static size_t scalar_words(void) {
 
 /* Doubles in array a for the run of p (n agents, its delay kind and samples) and L slots; 0
  * with *overflow set when the count does not fit. */
-static uint64_t array_len(int a, const ds_params *p, uint64_t L, int *overflow) {
+static uint64_t array_len(int a, const ds_params *p, uint64_t L, uint64_t links, int *overflow) {
     uint64_t r = 0, n = p->n;
     switch (arrays[a].len) {
     case LEN_NN:
@@ -177,6 +179,9 @@ static uint64_t array_len(int a, const ds_params *p, uint64_t L, int *overflow) 
     case LEN_N2:
         r = 2 * n;
         break;
+    case LEN_SIGNAL: /* the finite signal speed's links (signal_speed.h), 0 without it */
+        r = links;
+        break;
     default:
         *overflow |= __builtin_mul_overflow(4 * n, L, &r);
     }
@@ -184,11 +189,11 @@ static uint64_t array_len(int a, const ds_params *p, uint64_t L, int *overflow) 
 }
 
 /* Expected file length, or 0 when the header's sizes overflow (no file can have them). */
-static uint64_t expected_size(const ds_params *p, uint64_t L) {
+static uint64_t expected_size(const ds_params *p, uint64_t L, uint64_t links) {
     int overflow = 0;
     uint64_t bytes = CKPT_HEAD + 8 * (uint64_t)scalar_words() + 8;
     for (int a = 0; a < NARRAYS; a++) {
-        uint64_t len = array_len(a, p, L, &overflow), b;
+        uint64_t len = array_len(a, p, L, links, &overflow), b;
         overflow |= __builtin_mul_overflow(len, 8, &b) || __builtin_add_overflow(bytes, b, &bytes);
     }
     return overflow ? 0 : bytes;
@@ -290,7 +295,7 @@ ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path) {
     }
     for (int a = 0; a < NARRAYS; a++) {
         int overflow = 0;
-        uint64_t cnt = array_len(a, &s->p, L, &overflow);
+        uint64_t cnt = array_len(a, &s->p, L, s->sig_links, &overflow);
         const double *arr;
         memcpy(&arr, (const unsigned char *)s + arrays[a].off, sizeof arr);
         if (cnt)
@@ -363,7 +368,7 @@ static ds_status read_header(FILE *f, ds_params *p, struct ds_swarm *tmp, char *
                                fd->name, (unsigned long long)v);
         }
     }
-    uint64_t want = expected_size(p, tmp->pairs.L);
+    uint64_t want = expected_size(p, tmp->pairs.L, tmp->sig_links);
     if (want != size)
         return ds__say(msg, len, DS_ERR_FORMAT,
                        "truncated or damaged: %llu bytes where its header implies %llu",
@@ -390,7 +395,7 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
     for (int a = 0; a < NINPUTS; a++) {
         /* Smaller than the file, whose length is checked: bounded by the limit. */
         int overflow = 0;
-        uint64_t cnt = array_len(a, p, tmp->pairs.L, &overflow);
+        uint64_t cnt = array_len(a, p, tmp->pairs.L, tmp->sig_links, &overflow);
         if (!cnt)
             continue;
         if (cnt > ds_memory_limit(max_memory) / sizeof(double))
@@ -442,7 +447,7 @@ static ds_status restore(FILE *f, ds_params *p, const struct ds_swarm *tmp, size
     s->window_pending = s->window_resolved && s->p.window_t1 < 0.0;
     for (int a = NINPUTS; a < NARRAYS; a++) { /* the inputs were read above */
         int overflow = 0;
-        uint64_t cnt = array_len(a, &s->p, s->pairs.L, &overflow);
+        uint64_t cnt = array_len(a, &s->p, s->pairs.L, s->sig_links, &overflow);
         double *arr;
         memcpy(&arr, (unsigned char *)s + arrays[a].off, sizeof arr);
         get(&st, arr, (size_t)cnt * sizeof(double));

@@ -6,12 +6,12 @@
  * is the quadratic Lagrange interpolant of the ring (the same stencil as every other delay,
  * internal.h). In steps, s = tau / dt solves s = g(s) = s0 + |r_i - P_j(e - s)| / (c dt), and
  * |g'(s)| <= |dP_j/dt| / c: a contraction while the sources move slower than the signal, with
- * that rate. The iteration starts from the explicit delay (the distance to the source's current
- * position) and stops when no link of the tile changes by more than tol = 2^-33 (1 + s_max) steps
- * (the delayed position then moves by less than that times dt |v|); after SIG_MAXIT iterations
- * without it, or with a delay beyond the ring, the sum reports DS_ERR_RANGE. The delayed
- * position used is the interpolant at the last iterate, so the solved delay is within tol of the
- * fixed point.
+ * that rate. The iteration starts from the link's delay at the previous evaluation (at create,
+ * from the explicit delay, the distance to the source's current position) and stops when no link of
+ * the tile changes by more than tol = 2^-33 (1 + s_max) steps (the delayed position then moves by
+ * less than that times dt |v|); after SIG_MAXIT iterations without it, or with a delay beyond the
+ * ring, the sum reports DS_ERR_RANGE. The delayed position used is the interpolant at the last
+ * iterate, so the solved delay is within tol of the fixed point.
  *
  * Links are held as in-lists (the all-to-all graph as every j != i ascending, a communication
  * graph as its own lists with weights A_ij), each with its tau0 / dt. Receivers are independent
@@ -63,7 +63,7 @@ typedef struct {
 #endif
 
 typedef int tile_fn(const sig_ctx *, double, double, const uint32_t *, const double *, size_t,
-                    double *, double *);
+                    double *, double *, double *, int);
 
 int ds__signal_isa(void) {
 #ifdef DS__SIG_HAVE_AVX2
@@ -207,14 +207,14 @@ static sig_ctx context(const ds__signal *g, const double *hist, size_t head) {
 
 /* Receiver i's sum over its links, tile by tile in list order; the tiles' flags. */
 static int receiver_sum(const ds__signal *g, const sig_ctx *c, tile_fn *tile, size_t i, double xi,
-                        double yi, double out[2]) {
+                        double yi, double out[2], double *s, int cold) {
     const size_t e1 = g->links.start[i + 1];
     const double *w = g->links.w;
     double px[SIG_TILE], py[SIG_TILE], sx = 0.0, sy = 0.0;
     int flags = 0;
     for (size_t e0 = g->links.start[i]; e0 < e1; e0 += SIG_TILE) {
         const size_t cnt = e1 - e0 < SIG_TILE ? e1 - e0 : SIG_TILE;
-        flags |= tile(c, xi, yi, g->links.src + e0, g->s0 + e0, cnt, px, py);
+        flags |= tile(c, xi, yi, g->links.src + e0, g->s0 + e0, cnt, px, py, s + e0, cold);
         for (size_t t = 0; t < cnt; t++) {
             sx += w ? w[e0 + t] * px[t] : px[t];
             sy += w ? w[e0 + t] * py[t] : py[t];
@@ -225,8 +225,12 @@ static int receiver_sum(const ds__signal *g, const sig_ctx *c, tile_fn *tile, si
     return flags;
 }
 
+size_t ds__signal_links(const ds__signal *g) {
+    return g->links.start[g->n];
+}
+
 ds_status ds__signal_sum(const ds__signal *g, const double *pos, const double *hist, size_t head,
-                         double *out, int threads) {
+                         double *out, double *s, int cold, int threads) {
     const sig_ctx c = context(g, hist, head);
     tile_fn *tile = tile_for(ds__signal_isa());
     const size_t n = g->n;
@@ -240,7 +244,7 @@ ds_status ds__signal_sum(const ds__signal *g, const double *pos, const double *h
 #endif
 #pragma omp parallel for num_threads(nt) if (nt > 1) schedule(dynamic, 4) reduction(| : flags)
     for (size_t i = 0; i < n; i++)
-        flags |= receiver_sum(g, &c, tile, i, pos[2 * i], pos[2 * i + 1], out + 2 * i);
+        flags |= receiver_sum(g, &c, tile, i, pos[2 * i], pos[2 * i + 1], out + 2 * i, s, cold);
     return flags ? DS_ERR_RANGE : DS_OK;
 }
 
@@ -250,12 +254,12 @@ double ds__signal_stencil(const ds__signal *g, const double *hist, size_t head, 
     for (size_t e = g->links.start[i]; e < g->links.start[i + 1]; e++) {
         if (g->links.src[e] != j)
             continue;
-        double px, py;
+        double px, py, s;
         if (g->explicit_) { /* the distance to the source's position at the same index */
             px = c.hh[j * c.stride];
             py = c.hh[j * c.stride + 1];
         } else {
-            tile_for(ds__signal_isa())(&c, xi, yi, g->links.src + e, g->s0 + e, 1, &px, &py);
+            tile_for(ds__signal_isa())(&c, xi, yi, g->links.src + e, g->s0 + e, 1, &px, &py, &s, 1);
         }
         const double dx = xi - px, dy = yi - py;
         return g->s0[e] + sqrt(dx * dx + dy * dy) * g->inv;

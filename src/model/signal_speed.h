@@ -10,9 +10,11 @@
  * differs from the committed one by O(dt^2), so the predictor's sum is off by O(dt^2) and the
  * step's local error stays O(dt^3): second order (tests/test_signal.c). A source's index k+1,
  * read by a delay below dt, is its predicted position in the ring, as in the constant-delay
- * corrector; it is not corrected afterwards. Each evaluation solves every link's delay from
- * scratch (the explicit value as the first iterate), so the result is a pure function of the
- * state and the ring, and the sum is kept in D: a checkpoint needs nothing more.
+ * corrector; it is not corrected afterwards. Each evaluation starts every link's iteration from
+ * its delay at the previous evaluation (one step earlier: Newton then needs two or three passes
+ * where the explicit start needs about five), kept per link in the swarm and saved in the
+ * checkpoint, so that a restart iterates from the same starts and gives the same bits; the sum
+ * is kept in D.
  */
 #ifndef DS_SIGNAL_SPEED_H
 #define DS_SIGNAL_SPEED_H
@@ -38,13 +40,17 @@ ds_status ds__signal_create(const ds_params *p, ds__pairs *pp,
                             ds__signal **out);
 void ds__signal_free(ds__signal *g);
 /* out[2i..2i+1] = sum_j A_ij r_j(t_e - tau_ij) at the index e in ring slot head, with receiver i
- * at pos[2i..2i+1] and every delay solved (signal_speed.c). DS_ERR_RANGE when a signal would travel
- * farther than signal_range or an iteration does not converge (out is then unspecified).
- * Bits independent of the thread count and of the instruction-set path. */
+ * at pos[2i..2i+1] and every delay solved (signal_speed.c). s (ds__signal_links doubles, in the
+ * links' order) holds each link's delay / dt of the previous evaluation, the start of this one
+ * (cold: start from the explicit delay instead), and gets this one's. DS_ERR_RANGE when a signal
+ * would travel farther than signal_range or an iteration does not converge (out and s are then
+ * unspecified). Bits independent of the thread count and of the instruction-set path. */
 ds_status ds__signal_sum(const ds__signal *g, const double *pos, const double *hist, size_t head,
-                         double *out, int threads);
-/* Tests: the delay tau_ij / dt that the last-solved evaluation would use for link i <- j, at the
- * index in slot head with receiver i at (xi, yi); -1 for an absent link. */
+                         double *out, double *s, int cold, int threads);
+/* The number of links (every ordered pair, or the graph's directed links). */
+size_t ds__signal_links(const ds__signal *g);
+/* Tests: the delay tau_ij / dt of link i <- j solved alone from the explicit start, at the index
+ * in slot head with receiver i at (xi, yi); -1 for an absent link. */
 double ds__signal_stencil(const ds__signal *g, const double *hist, size_t head, size_t i, size_t j,
                           double xi, double yi);
 /* The instruction-set path the sum uses (ds__pairs_isa's, AVX-512 running the AVX2 body). */

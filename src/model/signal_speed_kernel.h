@@ -12,17 +12,19 @@
  */
 
 DS__SIG_ATTR static int DS__SIG_NAME(const sig_ctx *c, double xi, double yi, const uint32_t *src,
-                                     const double *s0, size_t cnt, double *px, double *py) {
+                                     const double *s0, size_t cnt, double *px, double *py,
+                                     double *sv, int cold) {
     const double *hh = c->hh, inv = c->inv, sb = c->sb;
     const size_t stride = c->stride;
     const int32_t lm2 = c->lm2;
-    double sv[SIG_TILE];
     int over0 = 0;
-    /* The explicit delay tau0 + |r_i(t) - r_j(t)| / c: the answer, or the first iterate. A delay
-     * beyond the ring's bound is flagged and clamped to it, so no read leaves the ring (a NaN
-     * from a diverged state clamps too, and the state's NaN then stops the run as diverged). */
+    /* The explicit delay tau0 + |r_i(t) - r_j(t)| / c: the answer, or the first iterate of a
+     * cold start (else sv holds the previous evaluation's delays). A delay beyond the ring's
+     * bound is flagged and clamped to it, so no read leaves the ring (a NaN from a diverged state
+     * clamps too, and the state's NaN then stops the run as diverged). */
+    const size_t ne = cold || c->explicit_ ? cnt : 0;
 #pragma omp simd reduction(| : over0)
-    for (size_t t = 0; t < cnt; t++) {
+    for (size_t t = 0; t < ne; t++) {
         const double *h = hh + (size_t)src[t] * stride;
         const double dx = xi - h[0], dy = yi - h[1];
         const double s = s0[t] + sqrt(dx * dx + dy * dy) * inv;
@@ -32,28 +34,44 @@ DS__SIG_ATTR static int DS__SIG_NAME(const sig_ctx *c, double xi, double yi, con
     for (int it = 0;; it++) {
         double maxd = 0.0;
         int over = 0, flat = 0; /* of this iterate: only the last one's counts */
+        /* The ring windows first, by plain loads into lane arrays, then the arithmetic over the
+         * lanes: with the one division below, about 10% less time than hardware gathers (AMD
+         * EPYC Zen 4, N = 50: 14.6 against 16.4 ns per link and pass). */
+        double f[SIG_TILE], h0[SIG_TILE], h1[SIG_TILE], h2[SIG_TILE], h3[SIG_TILE], h4[SIG_TILE],
+            h5[SIG_TILE];
+        for (size_t t = 0; t < cnt; t++) {
+            const int32_t m = (int32_t)sv[t]; /* s in [0, sb]: truncation is floor */
+            const double *h = hh + (size_t)src[t] * stride + 2 * (int64_t)(lm2 - m);
+            f[t] = sv[t] - (double)m;
+            h0[t] = h[0];
+            h1[t] = h[1];
+            h2[t] = h[2];
+            h3[t] = h[3];
+            h4[t] = h[4];
+            h5[t] = h[5];
+        }
 #pragma omp simd reduction(max : maxd) reduction(| : over, flat)
         for (size_t t = 0; t < cnt; t++) {
-            const double s = sv[t];
-            const int32_t m = (int32_t)s; /* s in [0, sb]: truncation is floor */
-            const double f = s - (double)m;
-            const double w0 = -0.5 * f * (1.0 - f), w1 = f * (2.0 - f);
-            const double w2 = 0.5 * (1.0 - f) * (2.0 - f);
-            const double *h = hh + (size_t)src[t] * stride + 2 * (int64_t)(lm2 - m);
-            const double x = (w0 * h[0] + w1 * h[2]) + w2 * h[4];
-            const double y = (w0 * h[1] + w1 * h[3]) + w2 * h[5];
+            const double s = sv[t], ft = f[t];
+            const double w0 = -0.5 * ft * (1.0 - ft), w1 = ft * (2.0 - ft);
+            const double w2 = 0.5 * (1.0 - ft) * (2.0 - ft);
+            const double x = (w0 * h0[t] + w1 * h2[t]) + w2 * h4[t];
+            const double y = (w0 * h1[t] + w1 * h3[t]) + w2 * h5[t];
             px[t] = x;
             py[t] = y;
-            /* Newton on s - g(s): g' = -inv (d . dP/ds) / |d|, d = r_i - P(s), with dP/ds from
-             * the weights' derivatives f - 1/2, 2 - 2f, f - 3/2. */
+            /* Newton on s - g(s), g(s) = s0 + |d| inv, d = r_i - P(s): g' = -inv (d . dP/ds) / |d|
+             * = q / |d|, dP/ds from the weights' derivatives f - 1/2, 2 - 2f, f - 3/2; the step
+             * (s - g) / (1 - g') = (s - g) |d| / (|d| - q), one division. g' >= 1 (|d| - q <= 0):
+             * not a contraction, the source as fast as the signal. At |d| = 0, g' = 0. */
             const double dx = xi - x, dy = yi - y, dist = sqrt(dx * dx + dy * dy);
-            const double u0 = f - 0.5, u1 = 2.0 - 2.0 * f, u2 = f - 1.5;
-            const double vx = (u0 * h[0] + u1 * h[2]) + u2 * h[4];
-            const double vy = (u0 * h[1] + u1 * h[3]) + u2 * h[5];
-            const double gp = dist > 0.0 ? -inv * (dx * vx + dy * vy) / dist : 0.0;
+            const double u0 = ft - 0.5, u1 = 2.0 - 2.0 * ft, u2 = ft - 1.5;
+            const double vx = (u0 * h0[t] + u1 * h2[t]) + u2 * h4[t];
+            const double vy = (u0 * h1[t] + u1 * h3[t]) + u2 * h5[t];
+            const double q = -inv * (dx * vx + dy * vy), den = dist - q;
             const double g = s0[t] + dist * inv;
-            flat |= !(gp < 1.0); /* not a contraction: the source as fast as the signal */
-            double sn = gp < 1.0 ? s - (s - g) / (1.0 - gp) : g;
+            const int moving = dist > 0.0, ok = den > 0.0;
+            flat |= moving && !ok;
+            double sn = moving && ok ? s - (s - g) * dist / den : g;
             sn = sn >= 0.0 ? sn : 0.0;
             over |= sn > sb;
             sn = sn <= sb ? sn : sb;

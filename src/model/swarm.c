@@ -473,6 +473,7 @@ void ds_swarm_free(ds_swarm *s) {
     free(s->frep);
     free(s->dw);
     ds__signal_free(s->sig);
+    free(s->sig_s);
     free(s);
 }
 
@@ -826,7 +827,12 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     initial_state(s, p);
     fill_history(s, p);
     if (s->sig) { /* DS_ERR_RANGE: the start is already wider than the signal range */
-        if ((st = ds__signal_sum(s->sig, s->r, s->hist, 0, s->D, p->threads)) != DS_OK)
+        s->sig_links = ds__signal_links(s->sig);
+        if (!(s->sig_s = malloc((s->sig_links ? s->sig_links : 1) * sizeof *s->sig_s))) {
+            st = DS_ERR_NOMEM;
+            goto cleanup;
+        }
+        if ((st = ds__signal_sum(s->sig, s->r, s->hist, 0, s->D, s->sig_s, 1, p->threads)) != DS_OK)
             goto cleanup;
     } else if (!s->tv || !ds__tv_initial_sum(s->tv, &s->pairs, s->hist, s->D, p->threads)) {
         initial_sum(s);
@@ -998,7 +1004,8 @@ ds_status ds_swarm_step(ds_swarm *s) {
         predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F, NOISE_OFF, NULL);
     if (s->sig) { /* the sum at t_{k+1}, receivers at the predicted positions (signal_speed.h);
                      a failure leaves the state as it was */
-        ds_status st = ds__signal_sum(s->sig, s->rp, s->hist, head, s->Dp, s->p.threads);
+        ds_status st =
+            ds__signal_sum(s->sig, s->rp, s->hist, head, s->Dp, s->sig_s, 0, s->p.threads);
         if (st != DS_OK)
             return st;
     } else {

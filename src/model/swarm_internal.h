@@ -57,6 +57,8 @@ struct ds_swarm {
     /* Distance-dependent delays (signal_speed.h): NULL at c = inf. Pure function of the state and
      * the ring, so a checkpoint needs nothing of it. */
     struct ds__signal *sig;
+    size_t sig_links; /* its links, 0 without it */
+    double *sig_s;    /* per link the delay / dt of the last evaluation: the next one's start */
     uint64_t k;
     uint64_t block_k; /* start kb of the block in pairs.block (indices kb+1 ..), or UINT64_MAX */
     ds_stop_reason stop;
