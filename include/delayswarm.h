@@ -282,16 +282,16 @@ typedef struct {
     ds_noise_kind noise_kind; /* default DS_NOISE_VELOCITY */
     uint64_t noise_seed;      /* default 1 */
     /* Distance-dependent delays (docs/model.md, "Finite signal speed"): the delay of link i <- j
-     * at time t is tau_ij(t) = tau0_ij + |r_i(t) - r_j(t - tau_ij(t))| / c (implicit, solved by
-     * fixed-point iteration on the interpolated history at every evaluation), or with
-     * signal_explicit tau0_ij + |r_i(t) - r_j(t)| / c; tau0_ij drawn from the delay law as
-     * always. Only with delays drawn from a law (not DS_DELAY_MATRIX), without time-varying
-     * delays and without the delayed repulsion. */
+     * at time t is tau_ij(t) = tau0_ij + |r_i(t) - r_j(t - tau_ij(t))| / c (implicit, solved at
+     * every step by a bracketed Newton iteration on the interpolated history), or with
+     * signal_explicit tau0_ij + |r_i(t) - r_j(t)| / c; tau0_ij from the delay law or the matrix
+     * as always. Not with time-varying delays nor the delayed repulsion. A step whose signal
+     * would travel farther than signal_range, or whose source moves towards its receiver as
+     * fast as the signal, stops with DS_ERR_RANGE and leaves the state as it was. */
     double signal_speed; /* c > 0 (inf: delays independent of distance, the default) */
     int signal_explicit; /* 0: implicit (default); 1: explicit */
-    double signal_range; /* R > 0, finite: the largest distance a signal may travel, which sizes
-                            the history ring (tau <= max tau0 + R / c); a step whose signal would
-                            travel farther stops with DS_ERR_RANGE. Default 10 */
+    double signal_range; /* R > 0, finite: the largest distance a signal may travel (per link:
+                            tau_ij - tau0_ij <= R / c), which sizes the history ring; default 10 */
 } ds_params;
 
 /* Largest ds_params.threads (a checkpoint or caller asking for more is refused: each OpenMP

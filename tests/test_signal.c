@@ -621,9 +621,7 @@ static ds_status step_until_error(ds_swarm *s, uint64_t steps, const char *what,
 }
 
 static void test_range_errors(void) {
-    /* A start wider than the range: the box's diagonal 1.41 > 0.5. Every tau0 equal (sigma = 0):
-     * the library flags a delay beyond max tau0 + R / c, the ring's bound, which for a link whose
-     * tau0 is below the largest is a travel longer than R (not tested here: it is not flagged). */
+    /* A start wider than the range: the box's diagonal 1.41 > 0.5 (every tau0 equal, sigma = 0). */
     ds_params p = ds_params_default();
     p.n = 20;
     p.signal_speed = 2.0;
@@ -636,6 +634,44 @@ static void test_range_errors(void) {
     st = ds_swarm_create(&p, &s);
     tu_check(st == DS_OK, "the same start inside signal_range is accepted", "status %d", st);
     ds_swarm_free(s);
+    /* The range is per link, not the ring's bound max tau0 + R / c: three agents with tau0 from
+     * the uniform law on [1, 3] (delay seed 1: agents 0 and 1 have tau0 = 1.42, below the largest
+     * 2.11), c = 1, R = 1. Their signals come to travel farther than R (a delay of 2.77, travel
+     * 1.35, was accepted while the check was the ring's bound): every accepted step keeps every
+     * link's travel (the delay solved again from the explicit start) within R, up to the
+     * iteration's tolerance, and the run stops with DS_ERR_RANGE. */
+    ds_params u = ds_params_default();
+    u.n = 3;
+    u.delay.kind = DS_DELAY_UNIFORM;
+    u.delay.lo = 1.0;
+    u.delay.hi = 3.0;
+    u.signal_speed = 1.0;
+    u.signal_range = 1.0;
+    s = make(&u);
+    if (s) {
+        double worst = 0.0;
+        st = DS_OK;
+        while (st == DS_OK && ds_swarm_time(s) < 30.0) {
+            st = ds_swarm_step(s);
+            if (st != DS_OK)
+                break;
+            const size_t head = (size_t)(s->k % s->pairs.L);
+            for (size_t i = 0; i < 3; i++)
+                for (size_t j = 0; j < 3; j++)
+                    if (i != j) {
+                        double sl = ds__signal_stencil(s->sig, s->hist, head, i, j, s->rp[2 * i],
+                                                       s->rp[2 * i + 1]);
+                        worst = fmax(worst, sl * u.dt - ds_swarm_delay(s, i, j));
+                    }
+        }
+        printf("# per-link range: status %d at t = %.2f, largest accepted travel %.6f (R = 1)\n",
+               st, ds_swarm_time(s), worst * u.signal_speed);
+        /* tolerance: the iteration's 2^-33 (1 + s_max) steps of dt, s_max <= 311 */
+        tu_check(st == DS_ERR_RANGE && worst * u.signal_speed <= 1.0 + 1e-9,
+                 "a link whose travel exceeds signal_range below the ring's bound: DS_ERR_RANGE",
+                 "status %d, largest accepted travel %.9g", st, worst * u.signal_speed);
+        ds_swarm_free(s);
+    }
 
     /* Two agents flying apart at unit speed (weak coupling a = 0.1), tau0 = 0.5, c = 2, R = 4:
      * the signal from j reaching i at t left j at t - tau, so it travels
@@ -676,6 +712,12 @@ static void test_range_errors(void) {
         tu_check(st == DS_ERR_RANGE && same_snap(&before, &after, 2),
                  "a run drifting beyond signal_range: DS_ERR_RANGE, the state before the step",
                  "status %d at t %g", st, t_fail);
+        /* ... the iterations' starts included (they are state: the checkpoint saves them) */
+        double keep[2] = {s->sig_s[0], s->sig_s[1]};
+        st = ds_swarm_step(s);
+        tu_check(st == DS_ERR_RANGE && keep[0] == s->sig_s[0] && keep[1] == s->sig_s[1],
+                 "a refused step leaves the delays the next evaluation starts from",
+                 "status %d, %.17g -> %.17g", st, keep[0], s->sig_s[0]);
         tu_check(travel <= q.signal_range && travel > q.signal_range - 4.0 * vmax * q.dt,
                  "... at the first step whose signal would travel farther than R",
                  "travel at the last accepted step %g", travel);

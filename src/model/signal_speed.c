@@ -6,12 +6,13 @@
  * is the quadratic Lagrange interpolant of the ring (the same stencil as every other delay,
  * internal.h). In steps, s = tau / dt solves s = g(s) = s0 + |r_i - P_j(e - s)| / (c dt), and
  * |g'(s)| <= |dP_j/dt| / c: a contraction while the sources move slower than the signal, with
- * that rate. The iteration starts from the link's delay at the previous evaluation (at create,
- * from the explicit delay, the distance to the source's current position) and stops when no link of
- * the tile changes by more than tol = 2^-33 (1 + s_max) steps (the delayed position then moves by
- * less than that times dt |v|); after SIG_MAXIT iterations without it, or with a delay beyond the
- * ring, the sum reports DS_ERR_RANGE. The delayed position used is the interpolant at the last
- * iterate, so the solved delay is within tol of the fixed point.
+ * that rate. The root lies in [s0, s0 + span], span = R / (c dt) (a travel of at most R): Newton
+ * steps inside that bracket, bisecting where a step would leave it (signal_speed_kernel.h), from
+ * the link's delay at the previous evaluation (at create, from the explicit delay, the distance to
+ * the source's current position), until no link of the tile changes by more than tol = 2^-33
+ * (1 + s_max) steps (the delayed position then moves by less than that times dt |v|). A travel
+ * beyond R, g' >= 1 at the solution, or SIG_MAXIT iterations without convergence: DS_ERR_RANGE.
+ * The delayed position used is the interpolant at the last iterate, within tol of the root.
  *
  * Links are held as in-lists (the all-to-all graph as every j != i ascending, a communication
  * graph as its own lists with weights A_ij), each with its tau0 / dt. Receivers are independent
@@ -36,17 +37,18 @@ struct ds__signal {
     ds__graph links; /* in-lists; w NULL for the all-to-all graph (every weight 1) */
     double *s0;      /* per link: tau0_ij / dt */
     double inv;      /* 1 / (c dt): steps per unit of distance */
-    double sb;       /* the largest stencil the ring holds: max s0 + R / (c dt) */
+    double span;     /* R / (c dt): the most a delay exceeds its tau0 / dt */
+    double sb;       /* the largest stencil the ring holds: max s0 + span */
     double tol;
     int explicit_;
     size_t L; /* the ring's slots (pp->L after create) */
 };
 
 typedef struct {
-    const double *hh; /* hist + 2 head */
-    size_t stride;    /* 4 L */
-    int32_t lm2;      /* L - 2 */
-    double inv, sb, tol;
+    const double *hh;      /* hist + 2 head */
+    size_t stride;         /* 4 L */
+    int32_t lm2;           /* L - 2 */
+    double inv, span, tol; /* span: signal_range / (c dt), the most a link's delay exceeds s0 */
     int explicit_, maxit;
 } sig_ctx;
 
@@ -63,7 +65,7 @@ typedef struct {
 #endif
 
 typedef int tile_fn(const sig_ctx *, double, double, const uint32_t *, const double *, size_t,
-                    double *, double *, double *, int);
+                    double *, double *, const double *, double *, int);
 
 int ds__signal_isa(void) {
 #ifdef DS__SIG_HAVE_AVX2
@@ -179,7 +181,8 @@ ds_status ds__signal_create(const ds_params *p, ds__pairs *pp,
             smax = g->s0[e] > smax ? g->s0[e] : smax;
         }
     g->inv = 1.0 / (p->signal_speed * p->dt);
-    g->sb = smax + p->signal_range * g->inv;
+    g->span = p->signal_range * g->inv;
+    g->sb = smax + g->span;
     g->tol = 0x1p-33 * (1.0 + g->sb);
     g->explicit_ = p->signal_explicit;
     if (!(g->sb <= (double)(INT32_MAX - 4 - DS__BLOCK))) {
@@ -198,7 +201,7 @@ static sig_ctx context(const ds__signal *g, const double *hist, size_t head) {
                  .stride = 4 * g->L,
                  .lm2 = (int32_t)g->L - 2,
                  .inv = g->inv,
-                 .sb = g->sb,
+                 .span = g->span,
                  .tol = g->tol,
                  .explicit_ = g->explicit_,
                  .maxit = SIG_MAXIT};
@@ -207,14 +210,15 @@ static sig_ctx context(const ds__signal *g, const double *hist, size_t head) {
 
 /* Receiver i's sum over its links, tile by tile in list order; the tiles' flags. */
 static int receiver_sum(const ds__signal *g, const sig_ctx *c, tile_fn *tile, size_t i, double xi,
-                        double yi, double out[2], double *s, int cold) {
+                        double yi, double out[2], const double *sin, double *sout, int cold) {
     const size_t e1 = g->links.start[i + 1];
     const double *w = g->links.w;
     double px[SIG_TILE], py[SIG_TILE], sx = 0.0, sy = 0.0;
     int flags = 0;
     for (size_t e0 = g->links.start[i]; e0 < e1; e0 += SIG_TILE) {
         const size_t cnt = e1 - e0 < SIG_TILE ? e1 - e0 : SIG_TILE;
-        flags |= tile(c, xi, yi, g->links.src + e0, g->s0 + e0, cnt, px, py, s + e0, cold);
+        flags |=
+            tile(c, xi, yi, g->links.src + e0, g->s0 + e0, cnt, px, py, sin + e0, sout + e0, cold);
         for (size_t t = 0; t < cnt; t++) {
             sx += w ? w[e0 + t] * px[t] : px[t];
             sy += w ? w[e0 + t] * py[t] : py[t];
@@ -230,7 +234,7 @@ size_t ds__signal_links(const ds__signal *g) {
 }
 
 ds_status ds__signal_sum(const ds__signal *g, const double *pos, const double *hist, size_t head,
-                         double *out, double *s, int cold, int threads) {
+                         double *out, const double *sin, double *sout, int cold, int threads) {
     const sig_ctx c = context(g, hist, head);
     tile_fn *tile = tile_for(ds__signal_isa());
     const size_t n = g->n;
@@ -244,7 +248,8 @@ ds_status ds__signal_sum(const ds__signal *g, const double *pos, const double *h
 #endif
 #pragma omp parallel for num_threads(nt) if (nt > 1) schedule(dynamic, 4) reduction(| : flags)
     for (size_t i = 0; i < n; i++)
-        flags |= receiver_sum(g, &c, tile, i, pos[2 * i], pos[2 * i + 1], out + 2 * i, s, cold);
+        flags |=
+            receiver_sum(g, &c, tile, i, pos[2 * i], pos[2 * i + 1], out + 2 * i, sin, sout, cold);
     return flags ? DS_ERR_RANGE : DS_OK;
 }
 
@@ -259,7 +264,8 @@ double ds__signal_stencil(const ds__signal *g, const double *hist, size_t head, 
             px = c.hh[j * c.stride];
             py = c.hh[j * c.stride + 1];
         } else {
-            tile_for(ds__signal_isa())(&c, xi, yi, g->links.src + e, g->s0 + e, 1, &px, &py, &s, 1);
+            tile_for(ds__signal_isa())(&c, xi, yi, g->links.src + e, g->s0 + e, 1, &px, &py, &s, &s,
+                                       1);
         }
         const double dx = xi - px, dy = yi - py;
         return g->s0[e] + sqrt(dx * dx + dy * dy) * g->inv;

@@ -13,23 +13,29 @@
 
 DS__SIG_ATTR static int DS__SIG_NAME(const sig_ctx *c, double xi, double yi, const uint32_t *src,
                                      const double *s0, size_t cnt, double *px, double *py,
-                                     double *sv, int cold) {
-    const double *hh = c->hh, inv = c->inv, sb = c->sb;
+                                     const double *sin, double *sout, int cold) {
+    const double *hh = c->hh, inv = c->inv, span = c->span;
     const size_t stride = c->stride;
     const int32_t lm2 = c->lm2;
+    double sv[SIG_TILE], lo[SIG_TILE], hi[SIG_TILE];
     int over0 = 0;
-    /* The explicit delay tau0 + |r_i(t) - r_j(t)| / c: the answer, or the first iterate of a
-     * cold start (else sv holds the previous evaluation's delays). A delay beyond the ring's
-     * bound is flagged and clamped to it, so no read leaves the ring (a NaN from a diverged state
-     * clamps too, and the state's NaN then stops the run as diverged). */
-    const size_t ne = cold || c->explicit_ ? cnt : 0;
+    /* Each link's root lies in [s0, s0 + span] (span = R / (c dt), a travel of at most
+     * signal_range); that bracket keeps every read inside the ring (its bound is max s0 + span)
+     * and catches a Newton step that leaves it. The start: the explicit delay tau0 + |r_i(t) -
+     * r_j(t)| / c (the answer of the explicit variant, and the first iterate of a cold start), or
+     * the previous evaluation's delay. A travel beyond the range is flagged and clamped, so a NaN
+     * from a diverged state clamps too (the state's NaN then stops the run as diverged). */
+    const int expl = cold || c->explicit_;
 #pragma omp simd reduction(| : over0)
-    for (size_t t = 0; t < ne; t++) {
+    for (size_t t = 0; t < cnt; t++) {
         const double *h = hh + (size_t)src[t] * stride;
         const double dx = xi - h[0], dy = yi - h[1];
-        const double s = s0[t] + sqrt(dx * dx + dy * dy) * inv;
-        over0 |= s > sb;
-        sv[t] = s <= sb ? s : sb;
+        const double travel = sqrt(dx * dx + dy * dy) * inv;
+        over0 |= expl && travel > span;
+        const double s = expl ? s0[t] + travel : sin[t];
+        lo[t] = s0[t];
+        hi[t] = s0[t] + span;
+        sv[t] = s >= lo[t] ? (s <= hi[t] ? s : hi[t]) : lo[t];
     }
     for (int it = 0;; it++) {
         double maxd = 0.0;
@@ -59,32 +65,37 @@ DS__SIG_ATTR static int DS__SIG_NAME(const sig_ctx *c, double xi, double yi, con
             const double y = (w0 * h1[t] + w1 * h3[t]) + w2 * h5[t];
             px[t] = x;
             py[t] = y;
-            /* Newton on s - g(s), g(s) = s0 + |d| inv, d = r_i - P(s): g' = -inv (d . dP/ds) / |d|
-             * = q / |d|, dP/ds from the weights' derivatives f - 1/2, 2 - 2f, f - 3/2; the step
-             * (s - g) / (1 - g') = (s - g) |d| / (|d| - q), one division. g' >= 1 (|d| - q <= 0):
-             * not a contraction, the source as fast as the signal. At |d| = 0, g' = 0. */
+            /* Newton on F(s) = s - g(s), g(s) = s0 + |d| inv, d = r_i - P(s): g' = -inv (d .
+             * dP/ds) / |d| = q / |d|, dP/ds from the weights' derivatives f - 1/2, 2 - 2f,
+             * f - 3/2; the step F / (1 - g') = F |d| / (|d| - q), one division. F(s0) <= 0, so
+             * the sign of F moves one end of the bracket to s; a step outside the bracket (or
+             * with g' >= 1) bisects it instead. At the solution g' >= 1 means the source moves
+             * towards the receiver as fast as the signal: not a contraction, the root not unique.
+             * At |d| = 0, g' = 0. */
             const double dx = xi - x, dy = yi - y, dist = sqrt(dx * dx + dy * dy);
             const double u0 = ft - 0.5, u1 = 2.0 - 2.0 * ft, u2 = ft - 1.5;
             const double vx = (u0 * h0[t] + u1 * h2[t]) + u2 * h4[t];
             const double vy = (u0 * h1[t] + u1 * h3[t]) + u2 * h5[t];
             const double q = -inv * (dx * vx + dy * vy), den = dist - q;
-            const double g = s0[t] + dist * inv;
+            const double travel = dist * inv, F = s - (s0[t] + travel);
             const int moving = dist > 0.0, ok = den > 0.0;
+            lo[t] = F < 0.0 ? s : lo[t];
+            hi[t] = F > 0.0 ? s : hi[t];
+            double sn = !moving ? s - F : ok ? s - F * dist / den : 0.5 * (lo[t] + hi[t]);
+            sn = sn >= lo[t] && sn <= hi[t] ? sn : 0.5 * (lo[t] + hi[t]);
             flat |= moving && !ok;
-            double sn = moving && ok ? s - (s - g) * dist / den : g;
-            sn = sn >= 0.0 ? sn : 0.0;
-            over |= sn > sb;
-            sn = sn <= sb ? sn : sb;
+            over |= travel > span;
             const double d = sn > s ? sn - s : s - sn;
             maxd = d > maxd ? d : maxd;
             sv[t] = sn;
         }
         /* Explicit: one pass (the interpolation at the explicit delay), its update unused. */
-        if (c->explicit_)
-            return over0;
-        if (maxd <= c->tol)
-            return over;
-        if (flat || it == c->maxit)
-            return over | 2;
+        if (c->explicit_ || maxd <= c->tol) {
+            for (size_t t = 0; t < cnt; t++)
+                sout[t] = sv[t];
+            return c->explicit_ ? over0 : over | (flat << 1);
+        }
+        if (it == c->maxit)
+            return 2;
     }
 }

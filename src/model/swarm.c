@@ -474,6 +474,7 @@ void ds_swarm_free(ds_swarm *s) {
     free(s->dw);
     ds__signal_free(s->sig);
     free(s->sig_s);
+    free(s->sig_s2);
     free(s);
 }
 
@@ -828,11 +829,14 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     fill_history(s, p);
     if (s->sig) { /* DS_ERR_RANGE: the start is already wider than the signal range */
         s->sig_links = ds__signal_links(s->sig);
-        if (!(s->sig_s = malloc((s->sig_links ? s->sig_links : 1) * sizeof *s->sig_s))) {
+        const size_t nl = s->sig_links ? s->sig_links : 1;
+        if (!(s->sig_s = malloc(nl * sizeof *s->sig_s)) ||
+            !(s->sig_s2 = malloc(nl * sizeof *s->sig_s2))) {
             st = DS_ERR_NOMEM;
             goto cleanup;
         }
-        if ((st = ds__signal_sum(s->sig, s->r, s->hist, 0, s->D, s->sig_s, 1, p->threads)) != DS_OK)
+        if ((st = ds__signal_sum(s->sig, s->r, s->hist, 0, s->D, NULL, s->sig_s, 1, p->threads)) !=
+            DS_OK)
             goto cleanup;
     } else if (!s->tv || !ds__tv_initial_sum(s->tv, &s->pairs, s->hist, s->D, p->threads)) {
         initial_sum(s);
@@ -1004,10 +1008,13 @@ ds_status ds_swarm_step(ds_swarm *s) {
         predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F, NOISE_OFF, NULL);
     if (s->sig) { /* the sum at t_{k+1}, receivers at the predicted positions (signal_speed.h);
                      a failure leaves the state as it was */
-        ds_status st =
-            ds__signal_sum(s->sig, s->rp, s->hist, head, s->Dp, s->sig_s, 0, s->p.threads);
+        ds_status st = ds__signal_sum(s->sig, s->rp, s->hist, head, s->Dp, s->sig_s, s->sig_s2, 0,
+                                      s->p.threads);
         if (st != DS_OK)
             return st;
+        double *t = s->sig_s; /* the solved delays become the next step's starts */
+        s->sig_s = s->sig_s2;
+        s->sig_s2 = t;
     } else {
         ds__pairs_short(&s->pairs, s->hist, head, s->Dp, s->p.threads);
     }

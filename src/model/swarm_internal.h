@@ -59,6 +59,7 @@ struct ds_swarm {
     struct ds__signal *sig;
     size_t sig_links; /* its links, 0 without it */
     double *sig_s;    /* per link the delay / dt of the last evaluation: the next one's start */
+    double *sig_s2;   /* the evaluation in progress, swapped in when the step succeeds */
     uint64_t k;
     uint64_t block_k; /* start kb of the block in pairs.block (indices kb+1 ..), or UINT64_MAX */
     ds_stop_reason stop;
