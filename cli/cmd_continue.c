@@ -170,6 +170,9 @@ static int run_branch(const cont_opts *o, int ring, cont_row *rows, size_t *nrow
                 continue; /* down after up starts from the last up step */
             ds_params p;
             step_params(o, o->sig[idx], &p); /* checked by check_steps */
+            /* Each step is a new run from step index 0: its own noise path (the row's index
+             * added to --noise-seed), not the previous step's again. */
+            p.noise_seed += (uint64_t)*nrows;
             cont_row *row = &rows[(*nrows)++];
             ds_stop_reason why = DS_STOP_NONE;
             st = ds__cont_step(&p, &prep, &h, o->t_step, on_step, NULL, &row->sm, &why);
