@@ -307,6 +307,40 @@ for m in "--noise 0.05" "--noise 0.05 --noise-kind heading" "--signal-speed 3" "
     bad "restart $m" "differs"
 done
 
+# The residence counts (docs/model.md "Residence times") against the same hysteresis applied here
+# to the <dr>(t) series of the H5MD file (every step): a noisy ring that decays (D = 0.03, window
+# from t = 20) has one exit from the ring and the times in each regime to rounding.
+"$CLI" simulate -N 50 --sigma 0.05 --t-end 120 --noise 0.03 --window 20:120 --every 1 \
+  --output "$tmp/res.h5" --json -q >"$tmp/res.json" &&
+  /usr/bin/python3 - "$tmp/res.h5" "$tmp/res.json" <<'PY' && ok "residence counts = the hysteresis of the <dr>(t) series" ||
+import json, math, sys, h5py
+f = h5py.File(sys.argv[1], "r")
+d = json.load(open(sys.argv[2]))
+md = f["observables/mean_distance"]
+t, x = md["time"][:], md["value"][:]
+w1, w2 = d["window"]
+R = 1.0 / math.sqrt(2.0)  # alpha = beta = 1, a = 2
+regime, time, exits = None, {"ring": 0.0, "compact": 0.0}, {"ring": 0, "compact": 0}
+for k in range(1, len(t)):
+    lo, hi = max(t[k - 1], w1), min(t[k], w2)
+    if t[k] < w1 or hi < lo or t[k - 1] >= w2:
+        continue
+    if regime is None:
+        regime = "ring" if x[k] >= 0.5 * R else "compact"
+    time[regime] += hi - lo
+    if regime == "ring" and x[k] <= R / 3:
+        exits["ring"] += 1
+        regime = "compact"
+    elif regime == "compact" and x[k] >= 2 * R / 3:
+        exits["compact"] += 1
+        regime = "ring"
+assert exits["ring"] == d["ring_exits"] == 1 and exits["compact"] == d["compact_exits"] == 0, (exits, d)
+for k in ("ring", "compact"):
+    assert abs(time[k] - d[k + "_time"]) < 1e-9, (k, time[k], d[k + "_time"])
+assert d["ring_time"] > 1 and d["compact_time"] > 1
+PY
+  bad "residence" "the counts differ from the series' hysteresis"
+
 # The inputs behind the parameters in the H5MD file: an empirical law's sorted samples and an
 # adjacency file's matrix, read back exactly.
 "$CLI" simulate -N 3 --t-end 1 --delay-law "empirical:file=$tmp/meas.csv" --graph "file:$tmp/g3.csv" \

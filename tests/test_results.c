@@ -70,6 +70,11 @@ int main(void) {
         runs[r].state = states[q];
         runs[r].mean_distance = md[q];
         runs[r].wall_time = 0.1 * q;
+        /* residence: point 0 spends 10 + q in the ring with q exits (0 + 1 + 2 + 3 = 6 exits
+         * over 46) and no compact time; point 1 time in both, no exit from compact */
+        runs[r].ring_time = q < 4 ? 10.0 + q : 1.0;
+        runs[r].ring_exits = q < 4 ? (uint64_t)q : 1;
+        runs[r].compact_time = q < 4 ? 0.0 : 5.0;
     }
     ds_point_summary *ps = NULL;
     size_t np = 0;
@@ -84,6 +89,12 @@ int main(void) {
                  fabs(ps[0].md_sd - sd0) < 1e-14,
              "point aggregates by hand", "np %zu ring %llu mean %.17g vs %.17g", np,
              (unsigned long long)(np ? ps[0].count[DS_STATE_RING] : 0), np ? ps[0].md_mean : 0, m0);
+    /* residence = the point's time over its exits: 46 / 6; 4 / 4; no exit: inf; no time: nan */
+    tu_check(np == 2 && fabs(ps[0].residence_ring - 46.0 / 6.0) < 1e-15 &&
+                 isnan(ps[0].residence_compact) && ps[1].residence_ring == 1.0 &&
+                 isinf(ps[1].residence_compact),
+             "mean residence times by hand", "%g %g %g %g", ps[0].residence_ring,
+             ps[0].residence_compact, ps[1].residence_ring, ps[1].residence_compact);
     free(ps);
     char path[600];
     snprintf(path, sizeof path, "%s/r.h5", tu_tmpdir());
