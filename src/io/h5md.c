@@ -341,6 +341,10 @@ static ds_status write_summary(const ds_h5md *w, const ds_summary *sm, ds_stop_r
         ds__h5_put_double(g, "angular_momentum", sm->angular_momentum, &st);
         ds__h5_put_double(g, "mean_speed", sm->mean_speed, &st);
         ds__h5_put_string(g, "state", ds_state_name(sm->state), &st);
+        ds__h5_put_double(g, "ring_time", sm->ring_time, &st);
+        ds__h5_put_double(g, "compact_time", sm->compact_time, &st);
+        ds__h5_put_u64(g, "ring_exits", sm->ring_exits, &st);
+        ds__h5_put_u64(g, "compact_exits", sm->compact_exits, &st);
     }
     close_group(&g, &st);
     return st;
