@@ -170,8 +170,9 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      "White noise of strength D on each velocity component, dv = F dt + &radic;(2D) dW "
      "(<code>--noise</code>), or on the heading only (<code>--noise-kind heading</code>: the "
      "velocity turns at angular diffusion D, its length kept), at two delay spreads on the ring "
-     "side of the deterministic transition (<code>--axis noise=...</code>). The window is the "
-     "last two thirds of the run. A switch between the ring and the compact (rotating) regime is "
+     "side of the deterministic transition (<code>--axis noise=...</code>). The window starts "
+     "at t = 20 (--quick) or 30 (--full), once the state has formed, so that a ring's decay "
+     "counts. A switch between the ring and the compact (rotating) regime is "
      "detected by hysteresis on the mean distance to the centre of mass &lt;&delta;r&gt;(t), in "
      "units of the ring radius R = 1/&radic;a: ring from &lt;&delta;r&gt; &ge; 2R/3 until "
      "&lt;&delta;r&gt; &le; R/3, compact from then until &lt;&delta;r&gt; &ge; 2R/3 again. The "
@@ -191,7 +192,7 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      1,
      {NULL, NULL},
      {NULL, NULL},
-     {{"--window", "33:100", NULL}, {"--window", "100:300", NULL}}},
+     {{"--window", "20:100", NULL}, {"--window", "30:300", NULL}}},
     {"signal",
      "A finite signal speed",
      "Delays that grow with the distance the signal travels, &tau;<sub>ij</sub>(t) = "
