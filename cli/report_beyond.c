@@ -364,12 +364,12 @@ int report_beyond_figures(const char *dir, const report_values *v) {
 
 /* ---------------------------------------------------------------- the page */
 
-/* The first abscissa where P(ring) reaches 1/2, linearly interpolated; NaN if it never does. */
-static double crossing(const report_curve *c) {
-    for (size_t q = 0; q < c->n; q++)
-        if (c->p[q] >= 0.5) {
-            if (q == 0)
-                return c->x[0];
+/* Where P(ring) first crosses 1/2, linearly interpolated: upwards from a curve that starts below
+ * 1/2 (*up = 1), downwards from one that starts at or above it (*up = 0); NaN if it never does. */
+static double crossing(const report_curve *c, int *up) {
+    *up = c->n && c->p[0] < 0.5;
+    for (size_t q = 1; q < c->n; q++)
+        if (*up ? c->p[q] >= 0.5 : c->p[q] < 0.5) {
             double t = (0.5 - c->p[q - 1]) / (c->p[q] - c->p[q - 1]);
             return c->x[q - 1] + t * (c->x[q] - c->x[q - 1]);
         }
@@ -419,14 +419,16 @@ static void exp_table(FILE *f, const exp_def *x, const report_curve *cv) {
 static void exp_summary(FILE *f, const exp_def *x, const report_curve *cv) {
     fprintf(f, "<p>");
     for (size_t c = 0; c < x->ncurves; c++) {
-        double s = crossing(&cv[c]);
+        int up;
+        double s = crossing(&cv[c], &up);
         fprintf(f, "%s%s: ", c ? "; " : "", x->curves[c].label);
         if (!cv[c].n)
             fprintf(f, "not run");
         else if (isnan(s))
-            fprintf(f, "P(ring) stays below 1/2");
+            fprintf(f, "P(ring) stays %s 1/2", up ? "below" : "at or above");
         else
-            fprintf(f, "P(ring) reaches 1/2 at %s = %.3g", x->xhtml, x->logx ? pow(10.0, s) : s);
+            fprintf(f, "P(ring) %s 1/2 at %s = %.3g", up ? "reaches" : "falls below", x->xhtml,
+                    x->logx ? pow(10.0, s) : s);
     }
     fprintf(f, ".</p>\n");
 }
