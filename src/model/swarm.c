@@ -965,49 +965,57 @@ static inline __attribute__((always_inline)) int corrector(ds_swarm *s, size_t h
     return finite;
 }
 
-ds_status ds_swarm_step(ds_swarm *s) {
-    if (!s)
-        return DS_ERR_INVALID;
-    if (s->stop == DS_STOP_DIVERGED)
-        return DS_ERR_STATE;
-    const size_t L = s->pairs.L;
-    /* The long pairs' sums of the block holding index k + 1 are computed at its start from
-     * committed history (internal.h); after a restart inside a block they are recomputed from
-     * the same ring slots, so the bits are those of an uninterrupted run. */
-    const uint64_t kb = s->k - s->k % DS__BLOCK;
-    if (s->block_k != kb && !s->sig) {
-        int skip = 0; /* time-varying delays: the links that switch in this block (switching.h) */
-        ds_status st = s->tv ? ds__tv_block(s->tv, &s->pairs, s->k, s->p.threads, &skip) : DS_OK;
-        if (st != DS_OK)
-            return st;
-        if (!skip)
-            long_sums(s, (size_t)((kb + 1) % L));
-        s->block_k = kb;
-    }
-    const double *blk = s->pairs.block + 2 * (size_t)(s->k - kb);
-    const size_t head = (size_t)((s->k + 1) % L);
-    /* Without repulsion nothing is computed or added (the paper's bits and cost). */
-    const double *F = s->frep;
-    if (F)
-        repulsion_at(s, s->r, s->hist, (size_t)(s->k % L));
-    /* The paper's model (one coupling for every agent, (1 - |v|^2) v, no repulsion) gets the
-     * half steps compiled for it, with its constants in registers: the same values, so the same
-     * bits as the general loops, about 10% less time per step at N = 50. */
-    const double *W = s->dw;
-    const int nk = !W ? NOISE_OFF : s->p.noise_kind == DS_NOISE_HEADING ? NOISE_HEAD : NOISE_VEL;
-    if (W)
-        ds__noise_fill(s, s->k, s->dw);
-    const int paper = s->uniform && !F && !W && s->p.alpha == 1.0 && s->p.beta == 1.0;
+/* The long pairs' sums of the block holding index k + 1, computed at its start from committed
+ * history (internal.h); after a restart inside a block they are recomputed from the same ring
+ * slots, so the bits are those of an uninterrupted run. Not with a finite signal speed, whose
+ * kernel sums every link at every step. */
+static ds_status block_start(ds_swarm *s, uint64_t kb) {
+    if (s->block_k == kb || s->sig)
+        return DS_OK;
+    int skip = 0; /* time-varying delays: the links that switch in this block (switching.h) */
+    ds_status st = s->tv ? ds__tv_block(s->tv, &s->pairs, s->k, s->p.threads, &skip) : DS_OK;
+    if (st != DS_OK)
+        return st;
+    if (!skip)
+        long_sums(s, (size_t)((kb + 1) % s->pairs.L));
+    s->block_k = kb;
+    return DS_OK;
+}
+
+/* The two half steps with their constants: the paper's model (one coupling for every agent,
+ * (1 - |v|^2) v, no repulsion, no noise) gets loops compiled for it, with its constants in
+ * registers: the same values, so the same bits as the general loops, about 10% less time per
+ * step at N = 50; the general loops once per noise kind. */
+static void predict(ds_swarm *s, const double *blk, size_t head, int paper, const double *F,
+                    int nk) {
+    const double *W = s->dw, al = s->p.alpha, be = s->p.beta;
     if (paper)
         predictor(s, blk, head, 1, 1.0, 1.0, NULL, NOISE_OFF, NULL);
     else if (nk == NOISE_VEL)
-        predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F, NOISE_VEL, W);
+        predictor(s, blk, head, 0, al, be, F, NOISE_VEL, W);
     else if (nk == NOISE_HEAD)
-        predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F, NOISE_HEAD, W);
+        predictor(s, blk, head, 0, al, be, F, NOISE_HEAD, W);
     else
-        predictor(s, blk, head, 0, s->p.alpha, s->p.beta, F, NOISE_OFF, NULL);
-    if (s->sig) { /* the sum at t_{k+1}, receivers at the predicted positions (signal_speed.h);
-                     a failure leaves the state as it was */
+        predictor(s, blk, head, 0, al, be, F, NOISE_OFF, NULL);
+}
+
+static int correct(ds_swarm *s, size_t head, int paper, const double *F, int nk) {
+    const double *W = s->dw, al = s->p.alpha, be = s->p.beta;
+    if (paper)
+        return corrector(s, head, 1, 1.0, 1.0, NULL, NOISE_OFF, NULL);
+    if (nk == NOISE_VEL)
+        return corrector(s, head, 0, al, be, F, NOISE_VEL, W);
+    if (nk == NOISE_HEAD)
+        return corrector(s, head, 0, al, be, F, NOISE_HEAD, W);
+    return corrector(s, head, 0, al, be, F, NOISE_OFF, NULL);
+}
+
+/* The rest of the delayed sum at t_{k+1} (slot head) into Dp after the predictor: the short
+ * pairs' terms and the time-varying delays' (the long ones came from the block), or, with a
+ * finite signal speed, the whole sum with the receivers at the predicted positions
+ * (signal_speed.h; a failure leaves the state and the iterations' starts as they were). */
+static ds_status sum_next(ds_swarm *s, size_t head) {
+    if (s->sig) {
         ds_status st = ds__signal_sum(s->sig, s->rp, s->hist, head, s->Dp, s->sig_s, s->sig_s2, 0,
                                       s->p.threads);
         if (st != DS_OK)
@@ -1015,23 +1023,22 @@ ds_status ds_swarm_step(ds_swarm *s) {
         double *t = s->sig_s; /* the solved delays become the next step's starts */
         s->sig_s = s->sig_s2;
         s->sig_s2 = t;
-    } else {
-        ds__pairs_short(&s->pairs, s->hist, head, s->Dp, s->p.threads);
+        return DS_OK;
     }
+    ds__pairs_short(&s->pairs, s->hist, head, s->Dp, s->p.threads);
     if (s->tv)
         ds__tv_step(s->tv, &s->pairs, s->hist, head, s->k, s->Dp, s->p.threads);
-    if (F)
-        repulsion_at(s, s->rp, s->hist, head);
-    int finite = paper             ? corrector(s, head, 1, 1.0, 1.0, NULL, NOISE_OFF, NULL)
-                 : nk == NOISE_VEL ? corrector(s, head, 0, s->p.alpha, s->p.beta, F, NOISE_VEL, W)
-                 : nk == NOISE_HEAD
-                     ? corrector(s, head, 0, s->p.alpha, s->p.beta, F, NOISE_HEAD, W)
-                     : corrector(s, head, 0, s->p.alpha, s->p.beta, F, NOISE_OFF, NULL);
-    double *restrict r = s->r, *restrict rp = s->rp, *restrict Dp = s->Dp;
-    double *restrict hist = s->hist;
-    /* The list is sorted by receiver: each receiver's corrections are summed in registers and
-     * added once (a chain through memory would cost a store-forwarding delay per entry). */
-    for (size_t e = 0; !s->sig && e < s->pairs.nzero;) {
+    return DS_OK;
+}
+
+/* The pairs with m = 0 read index k + 1 in the sum at t_{k+1}, predicted then: their node-0 term
+ * is corrected to the committed positions (swarm.c's header). The list is sorted by receiver:
+ * each receiver's corrections are summed in registers and added once (a chain through memory
+ * would cost a store-forwarding delay per entry). */
+static void zero_correction(ds_swarm *s) {
+    const double *restrict r = s->r, *restrict rp = s->rp;
+    double *restrict Dp = s->Dp;
+    for (size_t e = 0; e < s->pairs.nzero;) {
         const size_t i = s->pairs.zero_recv[e];
         double cx = 0.0, cy = 0.0;
         do {
@@ -1043,9 +1050,42 @@ ds_status ds_swarm_step(ds_swarm *s) {
         Dp[2 * i] += cx;
         Dp[2 * i + 1] += cy;
     }
+}
+
+ds_status ds_swarm_step(ds_swarm *s) {
+    if (!s)
+        return DS_ERR_INVALID;
+    if (s->stop == DS_STOP_DIVERGED)
+        return DS_ERR_STATE;
+    const size_t L = s->pairs.L;
+    const uint64_t kb = s->k - s->k % DS__BLOCK;
+    ds_status st = block_start(s, kb);
+    if (st != DS_OK)
+        return st;
+    const double *blk = s->pairs.block + 2 * (size_t)(s->k - kb);
+    const size_t head = (size_t)((s->k + 1) % L);
+    /* Without repulsion or noise nothing is computed or added (the paper's bits and cost). */
+    const double *F = s->frep;
+    if (F)
+        repulsion_at(s, s->r, s->hist, (size_t)(s->k % L));
+    const int nk = !s->dw                                ? NOISE_OFF
+                   : s->p.noise_kind == DS_NOISE_HEADING ? NOISE_HEAD
+                                                         : NOISE_VEL;
+    if (s->dw)
+        ds__noise_fill(s, s->k, s->dw);
+    const int paper = s->uniform && !F && !s->dw && s->p.alpha == 1.0 && s->p.beta == 1.0;
+    predict(s, blk, head, paper, F, nk);
+    if ((st = sum_next(s, head)) != DS_OK)
+        return st;
+    if (F)
+        repulsion_at(s, s->rp, s->hist, head);
+    int finite = correct(s, head, paper, F, nk);
+    if (!s->sig)
+        zero_correction(s);
     if (s->tv) /* switches taking effect at index k + 1 (switching.h) */
-        ds__tv_after(s->tv, &s->pairs, hist, head, s->k, Dp);
-    s->Dp = s->D; /* the two sums swap roles: the corrector's becomes the next predictor's */
+        ds__tv_after(s->tv, &s->pairs, s->hist, head, s->k, s->Dp);
+    double *Dp = s->Dp; /* the two sums swap roles: the corrector's becomes the next predictor's */
+    s->Dp = s->D;
     s->D = Dp;
     s->k++;
     if (!finite) {
