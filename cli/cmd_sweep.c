@@ -105,6 +105,13 @@ static const cli_option axis_opts[] = {
      .metavar = "R",
      .help = "delay realisations per point; realisation r uses\n"
              "delay seed DELAY_SEED + r at every point"},
+    {.name = "ics",
+     .kind = CLI_U64,
+     .range = CLI_GE(1),
+     .off = SW(spec.ics),
+     .metavar = "K",
+     .help = "initial conditions per point, seeds SEED .. SEED + K - 1,\n"
+             "each paired with every realisation (basins of attraction)"},
     {.name = "initial-mode",
      .kind = CLI_CHOICE,
      .off = SW(spec.per_run_initial),
@@ -427,6 +434,7 @@ static const char *option_of(ds_sweep_param p, const sweep_opts *o) {
         [DS_SWEEP_P_RING_FRACTION] = "--ring-fraction",
         [DS_SWEEP_P_SPEED_TOL] = "--speed-tol",
         [DS_SWEEP_P_ALIGNMENT] = "--alignment",
+        [DS_SWEEP_P_ICS] = "--ics",
     };
     if (p == DS_SWEEP_P_MAX_MEMORY) /* as simulate: the agents, unless a limit was given */
         return o->r.max_memory_given ? "--max-memory" : "--agents";

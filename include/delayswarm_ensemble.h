@@ -24,6 +24,7 @@ typedef struct {
     int64_t run;         /* index in the sweep: point * realizations + realization */
     int64_t point;       /* index of the parameter point */
     int64_t realization; /* 0 .. realizations - 1 */
+    int64_t ic;          /* the initial condition, 0 .. ics - 1 (its seed is `seed`) */
     uint64_t n;
     double a, mu, sigma;
     uint64_t seed, delay_seed;
@@ -97,12 +98,13 @@ DS_API ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot
 
 /*
  * A sweep runs every combination of the axis values (N, a, mu, sigma, then the extra axes) times
- * R delay realisations. The plan: run k has point k / R and realisation r = k % R; points
- * enumerate the axes with sigma fastest, then mu, a, N, then the extra axes in the order given
- * (axes[0] just slower than N, the last one slowest); realisation r uses delay seed
- * delay_seed + r at every point; the initial condition is that of `seed` (or seed + k with
- * per_run_initial). Every run is a pure function of its parameters and seeds: a sweep's run is
- * bit for bit the ds_swarm run of the same ds_params (ds_sweep_run_params), whatever the
+ * K initial conditions times R delay realisations. The plan: run k has point k / (K R), initial
+ * condition c = (k % (K R)) / R and realisation r = k % R; points enumerate the axes with sigma
+ * fastest, then mu, a, N, then the extra axes in the order given (axes[0] just slower than N, the
+ * last one slowest); realisation r uses delay seed delay_seed + r and initial condition c the
+ * seed seed + c at every point (seed + k with per_run_initial, which needs K = 1). With K = 1 the
+ * plan is that of format 3. Every run is a pure function of its parameters and seeds: a sweep's run
+ * is bit for bit the ds_swarm run of the same ds_params (ds_sweep_run_params), whatever the
  * threads, shards or MPI ranks. Without extra axes the plan is that of format 2.
  *
  * The parameters of run k (ds_sweep_run_params), in this order:
@@ -176,6 +178,8 @@ typedef struct {
                             the model's own */
     size_t n_sigma;
     uint64_t realizations; /* R >= 1; default 100 */
+    uint64_t ics;          /* K >= 1 initial conditions per point, each paired with every
+                              realisation (seeds seed .. seed + K - 1); default 1 */
     uint64_t seed;         /* initial-condition seed; default 1 */
     uint64_t delay_seed;   /* delay seed of realisation 0; default 1 */
     int per_run_initial;   /* 0 (default): every run the initial condition of seed; 1: seed + k */
@@ -215,6 +219,7 @@ typedef enum {
     DS_SWEEP_P_RING_FRACTION, /* "ring_fraction" */
     DS_SWEEP_P_SPEED_TOL,     /* "speed_tol" */
     DS_SWEEP_P_ALIGNMENT,     /* "alignment" */
+    DS_SWEEP_P_ICS,           /* "ics": initial conditions per point */
     DS_SWEEP_P_COUNT,
     DS_SWEEP_P_MAX_MEMORY = DS_SWEEP_P_COUNT, /* a check's field only: not a signed parameter */
     DS_SWEEP_P_NONE,

@@ -16,7 +16,7 @@ fail=0
 ok() { pass=$((pass + 1)); echo "ok   $1"; }
 bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
 # The wall time is the last column: the only one allowed to differ.
-strip() { cut -d, -f1-21 "$1"; }
+strip() { cut -d, -f1-22 "$1"; }
 
 S=(-N 8 --sigma 0,0.2,0.4 -R 3 --t-end 12 --dt 0.02 --quiet)
 
@@ -267,11 +267,11 @@ M=(-N 8 -R 2 --t-end 4 --dt 0.02 --quiet --delay-law uniform:lo=1,hi=2.5 --asymm
 "$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --threads 1 \
   --output "$tmp/ax1.h5" --csv "$tmp/ax1.csv" --points-csv "$tmp/axp.csv" 2>"$tmp/err"
 rc=$?
-head -1 "$tmp/ax1.csv" | grep -q ',compact_exits,wall_time,repulsion,alpha$' &&
+head -1 "$tmp/ax1.csv" | grep -q ',compact_exits,ic,wall_time,repulsion,alpha$' &&
   head -1 "$tmp/axp.csv" | grep -q ',residence_compact,repulsion,alpha$' && [ "$(wc -l <"$tmp/ax1.csv")" -eq 9 ] &&
   ok "--axis: 8 runs, the axes' columns after today's in both CSVs" || bad "axis CSV" "rc=$rc $(cat "$tmp/err") $(head -1 "$tmp/ax1.csv")"
 all=1
-while IFS=, read -r run point real N a mu sigma seed dseed md state c1 c2 c3 c4 c5 c6 c7 c8 c9 c10 c11 rep alpha; do
+while IFS=, read -r run point real N a mu sigma seed dseed md state c1 c2 c3 c4 c5 c6 c7 c8 c9 c10 c11 c12 rep alpha; do
   [ "$run" = run ] && continue
   got=$("$CLI" simulate -N "$N" -a "$a" --seed "$seed" --delay-seed "$dseed" --t-end 4 --dt 0.02 \
     --delay-law uniform:lo=1,hi=2.5 --asymmetric-draws --beta 0.8 --repulsion-length 0.3 \
@@ -283,12 +283,12 @@ done <"$tmp/ax1.csv"
   bad "axis vs simulate" "differ"
 "$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --threads 2 --output "$tmp/ax2.h5" \
   --csv "$tmp/ax2.csv"
-cmp -s <(cut -d, -f1-21,23- "$tmp/ax1.csv") <(cut -d, -f1-21,23- "$tmp/ax2.csv") &&
+cmp -s <(cut -d, -f1-22,24- "$tmp/ax1.csv") <(cut -d, -f1-22,24- "$tmp/ax2.csv") &&
   ok "--axis: 1 and 2 threads identical" || bad "axis threads" "differ"
 "$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --shard 0/2 --output "$tmp/axs0.h5"
 "$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --shard 1/2 --output "$tmp/axs1.h5"
 "$CLI" merge "$tmp/axs1.h5" "$tmp/axs0.h5" --output "$tmp/axm.h5" --csv "$tmp/axm.csv" 2>"$tmp/err"
-cmp -s <(cut -d, -f1-21,23- "$tmp/ax1.csv") <(cut -d, -f1-21,23- "$tmp/axm.csv") &&
+cmp -s <(cut -d, -f1-22,24- "$tmp/ax1.csv") <(cut -d, -f1-22,24- "$tmp/axm.csv") &&
   ok "--axis: two shards merged identical, axis columns included" || bad "axis merge" "$(cat "$tmp/err")"
 # Shards differing only in a model parameter or an axis value: merge names it.
 "$CLI" sweep "${M[@]}" --axis repulsion=0,0.2 --axis alpha=1,1.5 --beta 0.9 --shard 1/2 --output "$tmp/axb.h5"
@@ -316,7 +316,7 @@ grep -qx "# axis repulsion 0,0.050000000000000003" "$tmp/ak.h5.journal" && grep 
 "$CLI" sweep "${K[@]}" --output "$tmp/ak.h5" --csv "$tmp/ak.csv" --resume 2>"$tmp/err"
 rc=$?
 "$CLI" sweep "${K[@]}" --output "$tmp/aku.h5" --csv "$tmp/aku.csv"
-[ $rc -eq 0 ] && cmp -s <(cut -d, -f1-21,23- "$tmp/ak.csv") <(cut -d, -f1-21,23- "$tmp/aku.csv") &&
+[ $rc -eq 0 ] && cmp -s <(cut -d, -f1-22,24- "$tmp/ak.csv") <(cut -d, -f1-22,24- "$tmp/aku.csv") &&
   ok "--axis: resumed after SIGKILL equals the uninterrupted sweep" || bad "axis resume" "rc=$rc $(cat "$tmp/err")"
 # Refusals name --axis and the parameter (exact messages); the help lists the names.
 expect_msg "--axis: unknown name" "delayswarm: --axis: foo: not a parameter of the model" sweep "${T[@]}" --axis foo=1 --output "$tmp/r.h5"
@@ -354,7 +354,7 @@ tr '\r' '\n' <"$tmp/tty" | grep -Eq '^sweep \[#+\] 100\.0%  6/6 runs, [0-9.]+ ru
 G=(-N 12 -R 2 --t-end 4 --dt 0.02 --sigma 0,0.2 --quiet --graph er:p=0.4 --graph-seed 5 --normalize degree)
 "$CLI" sweep "${G[@]}" --axis graph_p=0.4,0.8 --output "$tmp/gr.h5" --csv "$tmp/gr.csv" 2>"$tmp/err"
 all=1
-while IFS=, read -r run point real N a mu sigma seed dseed md state c1 c2 c3 c4 c5 c6 c7 c8 c9 c10 c11 gp; do
+while IFS=, read -r run point real N a mu sigma seed dseed md state c1 c2 c3 c4 c5 c6 c7 c8 c9 c10 c11 c12 gp; do
   [ "$run" = run ] && continue
   got=$("$CLI" simulate -N "$N" -a "$a" --mu "$mu" --sigma "$sigma" --seed "$seed" --delay-seed "$dseed" \
     --t-end 4 --dt 0.02 --graph "er:p=$gp" --graph-seed 5 --normalize degree --json --quiet |

@@ -149,6 +149,9 @@ static void v_speed(ds_sweep_spec *s) {
 static void v_align(ds_sweep_spec *s) {
     s->classify.alignment = 0.8;
 }
+static void v_ics(ds_sweep_spec *s) {
+    s->ics = 3;
+}
 
 static const variant variants[] = {
     {"N[1]", DS_SWEEP_P_AGENTS, v_N},
@@ -170,6 +173,7 @@ static const variant variants[] = {
     {"ring_fraction", DS_SWEEP_P_RING_FRACTION, v_ring},
     {"speed_tol", DS_SWEEP_P_SPEED_TOL, v_speed},
     {"alignment", DS_SWEEP_P_ALIGNMENT, v_align},
+    {"ics", DS_SWEEP_P_ICS, v_ics},
 };
 
 static void test_signature(void) {
@@ -606,10 +610,10 @@ static void test_records(void) {
     back.wall_time = r.wall_time; /* %.6f in the CSV */
     tu_check(!strcmp(head, "run,point,realization,N,a,mu,sigma,seed,delay_seed,mean_distance,"
                            "state,com_speed,polarization,angular_momentum,mean_speed,final_time,"
-                           "stop_reason,ring_time,compact_time,ring_exits,compact_exits,"
+                           "stop_reason,ring_time,compact_time,ring_exits,compact_exits,ic,"
                            "wall_time\n") &&
-                 strstr(row, ",rotating,") && strstr(row, ",diverged,0,0,0,0,0.123457\n") && st == DS_OK &&
-                 !memcmp(&r, &back, sizeof r),
+                 strstr(row, ",rotating,") && strstr(row, ",diverged,0,0,0,0,0,0.123457\n") &&
+                 st == DS_OK && !memcmp(&r, &back, sizeof r),
              "CSV: the documented columns; a row reads back", "%s%s", head, row);
     tu_check(ds__record_csv_parse(&ds__run_record_type, "1,2,3", &back, msg, sizeof msg) ==
                      DS_ERR_FORMAT &&

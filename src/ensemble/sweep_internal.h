@@ -133,6 +133,10 @@ void ds__sweep_diff_message(const ds_sweep_difference *d, const char *where, cha
 
 /* The per-point axis indices of a point (N, a, mu, sigma, then the extra axes). */
 void ds__sweep_point_index(const ds_sweep *sw, uint64_t point, uint64_t *idx);
+/* Runs per point: K initial conditions times R realisations. */
+static inline uint64_t ds__sweep_runs_per_point(const ds_sweep *sw) {
+    return sw->spec.ics * sw->spec.realizations;
+}
 /* The number of points along axis q (0..3: N, a, mu, sigma, 1 for an empty one; then the
  * extra axes). */
 uint64_t ds__sweep_axis_len(const ds_sweep *sw, size_t q);

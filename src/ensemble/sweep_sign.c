@@ -41,6 +41,7 @@ static const pdesc params[DS_SWEEP_P_COUNT] = {
     [DS_SWEEP_P_RING_FRACTION] = {"ring_fraction", DS__PV_F64, 0},
     [DS_SWEEP_P_SPEED_TOL] = {"speed_tol", DS__PV_F64, 0},
     [DS_SWEEP_P_ALIGNMENT] = {"alignment", DS__PV_F64, 0},
+    [DS_SWEEP_P_ICS] = {"ics", DS__PV_U64, 0},
 };
 
 const char *ds_sweep_param_name(ds_sweep_param p) {
@@ -102,6 +103,7 @@ void ds__sweep_pvalues(const ds_sweep_spec *s, ds__pvalue pv[DS_SWEEP_P_COUNT],
         [DS_SWEEP_P_SEED] = s->seed,
         [DS_SWEEP_P_DELAY_SEED] = s->delay_seed,
         [DS_SWEEP_P_INITIAL_MODE] = s->per_run_initial ? 1u : 0u,
+        [DS_SWEEP_P_ICS] = s->ics,
     };
     for (int k = 0; k < DS_SWEEP_P_COUNT; k++) {
         if (params[k].axis) {
@@ -278,6 +280,7 @@ static ds_status fixed_spec(const ds__pvalue *pv, ds_sweep_spec *s, char *msg, s
     s->seed = *u[DS_SWEEP_P_SEED];
     s->delay_seed = *u[DS_SWEEP_P_DELAY_SEED];
     s->per_run_initial = *u[DS_SWEEP_P_INITIAL_MODE] != 0;
+    s->ics = *u[DS_SWEEP_P_ICS];
     s->classify.ring_fraction = *d[DS_SWEEP_P_RING_FRACTION];
     s->classify.speed_tol = *d[DS_SWEEP_P_SPEED_TOL];
     s->classify.alignment = *d[DS_SWEEP_P_ALIGNMENT];

@@ -17,6 +17,7 @@ ds_sweep_spec ds_sweep_spec_default(void) {
     ds_sweep_spec s;
     memset(&s, 0, sizeof s);
     s.realizations = 100;
+    s.ics = 1;
     s.seed = 1;
     s.delay_seed = 1;
     s.box = 1.0;
@@ -95,6 +96,18 @@ static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_e
     uint64_t t = s->realizations;
     if (t < 1)
         return refuse(err, DS_SWEEP_P_REALIZATIONS, "at least 1 realisation is needed%.0g", 0);
+    if (s->ics < 1)
+        return refuse(err, DS_SWEEP_P_ICS, "at least 1 initial condition is needed%.0g", 0);
+    if (s->ics > 1 && s->per_run_initial)
+        return refuse(err, DS_SWEEP_P_ICS,
+                      "several initial conditions per point and a per-run initial condition "
+                      "exclude each other%.0g",
+                      0);
+    if (grow(&t, s->ics))
+        return refuse(
+            err, s->realizations > DS_SWEEP_MAX_RUNS ? DS_SWEEP_P_REALIZATIONS : DS_SWEEP_P_ICS,
+            "more than %.0f runs (the product of the list lengths, K and R)",
+            (double)DS_SWEEP_MAX_RUNS);
     for (int k = 0; k < DS__AXES; k++) {
         ds_sweep_param field = (ds_sweep_param)(DS_SWEEP_P_AGENTS + k);
         /* mu and sigma may be empty: the model's own (delayswarm_ensemble.h) */
@@ -109,7 +122,7 @@ static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_e
                               axes[k][i]);
         if (grow(&t, lens[k] ? lens[k] : 1))
             return refuse(err, DS_SWEEP_P_REALIZATIONS,
-                          "more than %.0f runs (the product of the list lengths times R)",
+                          "more than %.0f runs (the product of the list lengths, K and R)",
                           (double)DS_SWEEP_MAX_RUNS);
     }
     if (s->n_axes > DS__MAX_AXES)
@@ -117,7 +130,7 @@ static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_e
     for (size_t k = 0; k < s->n_axes && s->axes; k++)
         if (grow(&t, s->axes[k].count ? s->axes[k].count : 1))
             return refuse(err, DS_SWEEP_P_REALIZATIONS,
-                          "more than %.0f runs (the product of the list lengths times R)",
+                          "more than %.0f runs (the product of the list lengths, K and R)",
                           (double)DS_SWEEP_MAX_RUNS);
     const double th[3] = {s->classify.ring_fraction, s->classify.speed_tol, s->classify.alignment};
     for (int k = 0; k < 3; k++)
@@ -134,7 +147,7 @@ static ds_status point_params(const ds_sweep *sw, uint64_t point, size_t skip, d
     ds_run_record rec;
     uint64_t idx[DS__AXES + DS__MAX_AXES];
     ds__sweep_point_index(sw, point, idx);
-    ds__sweep_base_params(sw, point * sw->spec.realizations, p);
+    ds__sweep_base_params(sw, point * ds__sweep_runs_per_point(sw), p);
     return ds__sweep_apply_checked(sw, idx, skip, p, &rec, id, msg, len);
 }
 
@@ -301,7 +314,7 @@ ds_status ds_sweep_create_ex(const ds_sweep_spec *spec, ds_sweep **out, ds_sweep
     if (!sw)
         return DS_ERR_NOMEM;
     sw->total = total;
-    sw->points = total / spec->realizations;
+    sw->points = total / (spec->realizations * spec->ics);
     sw->shard_K = 1;
     if ((st = copy_spec(sw, spec)) != DS_OK || (st = check_points(sw, err)) != DS_OK)
         goto fail;
@@ -387,8 +400,10 @@ void ds__sweep_point_index(const ds_sweep *sw, uint64_t point, uint64_t *idx) {
 /* Steps 1 and 2 of the plan: the model, then the spec's own fields. */
 void ds__sweep_base_params(const ds_sweep *sw, uint64_t run, ds_params *p) {
     const ds_sweep_spec *o = &sw->spec;
-    uint64_t r = run % o->realizations, idx[DS__AXES + DS__MAX_AXES];
-    ds__sweep_point_index(sw, run / o->realizations, idx);
+    const uint64_t rpp = ds__sweep_runs_per_point(sw);
+    uint64_t r = run % o->realizations, c = run % rpp / o->realizations;
+    uint64_t idx[DS__AXES + DS__MAX_AXES];
+    ds__sweep_point_index(sw, run / rpp, idx);
     *p = o->model;
     p->n = (size_t)o->agents[idx[0]];
     p->a = o->coupling[idx[1]];
@@ -396,7 +411,7 @@ void ds__sweep_base_params(const ds_sweep *sw, uint64_t run, ds_params *p) {
     p->delay.upper = o->delay_max;
     p->dt = o->dt;
     p->box = o->box;
-    p->seed = o->per_run_initial ? o->seed + run : o->seed;
+    p->seed = o->per_run_initial ? o->seed + run : o->seed + c;
     p->delay_seed = o->delay_seed + r;
     p->window_t1 = o->window_t1;
     p->window_t2 = o->window_t2;
@@ -408,13 +423,15 @@ ds_status ds_sweep_run_params(const ds_sweep *sw, uint64_t run, ds_params *p, ds
     const ds_sweep_spec *o = &sw->spec;
     if (run >= sw->total)
         return DS_ERR_INVALID;
-    uint64_t point = run / o->realizations, idx[DS__AXES + DS__MAX_AXES];
+    const uint64_t rpp = ds__sweep_runs_per_point(sw);
+    uint64_t point = run / rpp, idx[DS__AXES + DS__MAX_AXES];
     ds__sweep_point_index(sw, point, idx);
     ds__sweep_base_params(sw, run, p);
     memset(rec, 0, sizeof *rec);
     rec->run = (int64_t)run;
     rec->point = (int64_t)point;
     rec->realization = (int64_t)(run % o->realizations);
+    rec->ic = (int64_t)(run % rpp / o->realizations);
     rec->n = p->n;
     rec->a = p->a;
     rec->seed = p->seed;

@@ -33,6 +33,7 @@ static const ds__field run_fields[] = {
     RUN("compact_time", compact_time, DS__FT_F64, DS__CSV_G17),
     RUN("ring_exits", ring_exits, DS__FT_U64, DS__CSV_INT),
     RUN("compact_exits", compact_exits, DS__FT_U64, DS__CSV_INT),
+    RUN("ic", ic, DS__FT_I64, DS__CSV_INT),
     RUN("wall_time", wall_time, DS__FT_F64, DS__CSV_F6),
 };
 #undef RUN
