@@ -260,6 +260,27 @@ if command -v mpirun >/dev/null; then
 fi
 
 
+# --ics K (issue 14): K initial conditions per point, each paired with every realisation; every
+# run equals simulate with --seed SEED + ic and --delay-seed DELAY_SEED + r, bit for bit.
+"$CLI" sweep -N 8 --sigma 0,0.3 -R 2 --ics 3 --seed 5 --t-end 4 --dt 0.02 --quiet \
+  --output "$tmp/ic.h5" --csv "$tmp/ic.csv" 2>"$tmp/err"
+rc=$?
+all=$([ $rc -eq 0 ] && [ "$(wc -l <"$tmp/ic.csv")" -eq 13 ] && echo 1 || echo 0)
+while IFS=, read -r run point real N a mu sigma seed dseed md rest; do
+  [ "$run" = run ] && continue
+  ic=$(echo "$rest" | cut -d, -f12)
+  [ "$seed" = $((5 + ic)) ] && [ "$point" = $((run / 6)) ] && [ "$real" = $((run % 2)) ] &&
+    [ "$ic" = $((run % 6 / 2)) ] || { all=0; echo "# run $run: point $point ic $ic seed $seed"; }
+  got=$("$CLI" simulate -N "$N" --sigma "$sigma" --seed "$seed" --delay-seed "$dseed" --t-end 4 \
+    --dt 0.02 --json --quiet | sed 's/^{"mean_distance":\([^,]*\),.*/\1/')
+  [ "$got" = "$md" ] || { all=0; echo "# run $run: sweep $md simulate $got"; }
+done <"$tmp/ic.csv"
+[ "$all" -eq 1 ] && ok "--ics 3: the plan (point, ic, realisation, seeds) and every run = simulate" ||
+  bad "ics" "rc=$rc $(cat "$tmp/err")"
+"$CLI" sweep -N 8 --sigma 0 -R 2 --ics 2 --initial-mode per-run --output "$tmp/icx.h5" --quiet 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- "--ics" "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+  ok "--ics with --initial-mode per-run: refused naming --ics" || bad "ics per-run" "$(cat "$tmp/err")"
+
 # The model options and --axis (issue 11): every run equals simulate with the same model and the
 # axis values of its point (the CSV's last columns), bit for bit.
 M=(-N 8 -R 2 --t-end 4 --dt 0.02 --quiet --delay-law uniform:lo=1,hi=2.5 --asymmetric-draws
