@@ -38,7 +38,7 @@ typedef struct {
     char axis_names[64][64];
     size_t naxes;
     double *samples; /* an empirical law's delays (owned) */
-    const char *output, *csv, *points_csv, *plot_dir, *continuation, *shard;
+    const char *output, *csv, *points_csv, *ic_csv, *plot_dir, *continuation, *shard;
     int threads, resume, force;
     uint64_t shard_k, shard_K;
 } sweep_opts;
@@ -142,6 +142,12 @@ static const cli_option file_opts[] = {
      .off = SW(points_csv),
      .metavar = "FILE",
      .help = "per-point aggregates"},
+    {.name = "per-ic-csv",
+     .kind = CLI_STRING,
+     .off = SW(ic_csv),
+     .metavar = "FILE",
+     .help = "per initial condition and point without sigma: its own\n"
+             "sigma_1/2 of P(ring | sigma) (docs/sweeps.md, Basins)"},
     {.name = "plot-dir",
      .kind = CLI_STRING,
      .off = SW(plot_dir),
@@ -445,12 +451,15 @@ static const char *option_of(ds_sweep_param p, const sweep_opts *o) {
  * writes, the derived ones (the journal and its temporary) and --points-csv included, must be
  * distinct. */
 static int check_sweep_paths(const sweep_opts *o) {
-    enum { NP = 9 };
-    const char *opt[NP] = {"--csv",    "--csv",    "--points-csv", "--points-csv",  "--output",
-                           "--output", "--output", "--output",     "--continuation"};
-    const char *base[NP] = {o->csv,    o->csv,    o->points_csv, o->points_csv,  o->output,
-                            o->output, o->output, o->output,     o->continuation};
-    const char *suffix[NP] = {"", ".tmp", "", ".tmp", "", ".tmp", ".journal", ".journal.tmp", ""};
+    enum { NP = 11 };
+    const char *opt[NP] = {"--csv",        "--csv",        "--points-csv",  "--points-csv",
+                           "--per-ic-csv", "--per-ic-csv", "--output",      "--output",
+                           "--output",     "--output",     "--continuation"};
+    const char *base[NP] = {o->csv,    o->csv,    o->points_csv,  o->points_csv,
+                            o->ic_csv, o->ic_csv, o->output,      o->output,
+                            o->output, o->output, o->continuation};
+    const char *suffix[NP] = {"", ".tmp", "",         ".tmp",         "", ".tmp",
+                              "", ".tmp", ".journal", ".journal.tmp", ""};
     cli_path paths[NP];
     char *names[NP] = {NULL};
     int rc = 0;
@@ -533,6 +542,8 @@ static int write_outputs(ds_sweep *sw, const sweep_opts *o) {
     if (o->points_csv && (st = ds_sweep_write_points_csv(sw, o->points_csv)) != DS_OK)
         return cli_runtime_error("--points-csv: cannot write '%s': %s", o->points_csv,
                                  ds_strerror(st));
+    if (o->ic_csv && (st = ds_sweep_write_ic_csv(sw, o->ic_csv)) != DS_OK)
+        return cli_runtime_error("--per-ic-csv: cannot write '%s': %s", o->ic_csv, ds_strerror(st));
     const ds_sweep_spec *s = ds_sweep_get_spec(sw);
     if (o->plot_dir && s->n_agents * s->n_coupling * s->n_mu > 1) {
         fprintf(stderr, "delayswarm: --plot-dir: Fig. 2 needs sigma as the only varied "

@@ -356,6 +356,50 @@ DS_API ds_status ds_sweep_summaries(const ds_sweep *sw, ds_point_summary **point
 DS_API ds_status ds_sweep_write_results(const ds_sweep *sw, const char *path);
 DS_API ds_status ds_sweep_write_runs_csv(const ds_sweep *sw, const char *path);
 DS_API ds_status ds_sweep_write_points_csv(const ds_sweep *sw, const char *path);
+/* ---------------------------------------------------------------- basins (basins.c) */
+
+/* How a crossing of 1/2 was found (ds_crossing_fit). */
+typedef enum {
+    DS_CROSSING_NONE = 0,    /* the curve does not cross 1/2 upwards within the data */
+    DS_CROSSING_LOGISTIC,    /* the maximum-likelihood logistic fit */
+    DS_CROSSING_INTERPOLATED /* the empirical curve's crossing, linearly interpolated */
+} ds_crossing_method;
+
+/* "none", "logistic", "interpolated" ("unknown" otherwise): the names of files. */
+DS_API const char *ds_crossing_method_name(ds_crossing_method m);
+
+/* Where a probability curve crosses 1/2: k[q] successes of n[q] trials at x[q] (any order;
+ * points with n[q] = 0 are ignored). The maximum-likelihood logistic fit p(x) = 1 / (1 +
+ * exp(-(b0 + b1 x))) gives x_half = -b0 / b1 and its standard error (inverse Fisher information,
+ * delta method); separated data (no finite maximum), a fit that does not converge, a falling
+ * curve or a crossing outside the data's range give instead the empirical curve's first upward
+ * crossing, linearly interpolated, with se = its bracket's width / sqrt(12). No upward crossing:
+ * NaN and DS_CROSSING_NONE. DS_ERR_INVALID for NULL, a non-finite x or k > n; DS_ERR_NOMEM. */
+DS_API ds_status ds_crossing_fit(const double *x, const uint64_t *k, const uint64_t *n, size_t m,
+                                 double *x_half, double *se, ds_crossing_method *method);
+
+/* One initial condition's own transition at one point without sigma (every parameter but sigma
+ * fixed): P(ring | sigma) over its realisations and where it crosses 1/2. */
+typedef struct {
+    int64_t point; /* the point of sigma's first value (its N, a, mu and extra axes' values) */
+    uint64_t n;
+    double a, mu;
+    int64_t ic;                       /* 0 .. ics - 1 */
+    uint64_t ic_seed;                 /* its initial-condition seed */
+    uint64_t runs;                    /* finished runs over every sigma and realisation */
+    uint64_t ring;                    /* of them in the ring state */
+    double sigma_half, sigma_half_se; /* ds_crossing_fit of its P(ring | sigma) */
+    int32_t method;                   /* ds_crossing_method */
+} ds_ic_fit;
+
+/* One ds_ic_fit per (point without sigma, initial condition), points in order, initial
+ * conditions fastest; *fits malloc'ed. Over the finished runs (a sweep in progress: what is
+ * done). DS_ERR_NOMEM. */
+DS_API ds_status ds_sweep_ic_fits(const ds_sweep *sw, ds_ic_fit **fits, size_t *n);
+/* Their CSV (docs/sweeps.md, "Basins"), one row per ds_ic_fit and the extra axes' columns,
+ * written to PATH.tmp and renamed. */
+DS_API ds_status ds_sweep_write_ic_csv(const ds_sweep *sw, const char *path);
+
 /* Closes the journal and removes it (the sweep is complete and its results written). */
 DS_API ds_status ds_sweep_finish(ds_sweep *sw);
 

@@ -277,6 +277,25 @@ while IFS=, read -r run point real N a mu sigma seed dseed md rest; do
 done <"$tmp/ic.csv"
 [ "$all" -eq 1 ] && ok "--ics 3: the plan (point, ic, realisation, seeds) and every run = simulate" ||
   bad "ics" "rc=$rc $(cat "$tmp/err")"
+# --per-ic-csv: one row per (point without sigma, initial condition), its runs and ring counts
+# those of the runs CSV, its seed seed + ic, and its own crossing of P(ring | sigma).
+"$CLI" sweep -N 8,10 --sigma 0,0.3 -R 2 --ics 3 --seed 5 --t-end 4 --dt 0.02 --quiet \
+  --output "$tmp/icf.h5" --csv "$tmp/icf.csv" --per-ic-csv "$tmp/icf_ic.csv" 2>"$tmp/err" &&
+  /usr/bin/python3 - "$tmp/icf.csv" "$tmp/icf_ic.csv" <<'PY' && ok "--per-ic-csv: 6 rows, counts and seeds those of the runs" ||
+import csv, sys
+runs = list(csv.DictReader(open(sys.argv[1])))
+fits = list(csv.DictReader(open(sys.argv[2])))
+assert list(fits[0].keys())[:11] == ["point", "N", "a", "mu", "ic", "ic_seed", "sigma_half",
+                                     "sigma_half_se", "method", "runs", "ring"], fits[0].keys()
+assert len(fits) == 6, len(fits)
+for f in fits:
+    mine = [r for r in runs if r["N"] == f["N"] and r["ic"] == f["ic"]]
+    assert int(f["runs"]) == len(mine) == 4, (f, len(mine))
+    assert int(f["ring"]) == sum(r["state"] == "ring" for r in mine), f
+    assert int(f["ic_seed"]) == 5 + int(f["ic"]) and all(r["seed"] == f["ic_seed"] for r in mine)
+    assert f["method"] in ("none", "logistic", "interpolated"), f
+PY
+  bad "per-ic-csv" "$(cat "$tmp/err")"
 "$CLI" sweep -N 8 --sigma 0 -R 2 --ics 2 --initial-mode per-run --output "$tmp/icx.h5" --quiet 2>"$tmp/err"
 [ $? -eq 2 ] && grep -q -- "--ics" "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
   ok "--ics with --initial-mode per-run: refused naming --ics" || bad "ics per-run" "$(cat "$tmp/err")"

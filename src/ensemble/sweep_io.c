@@ -426,6 +426,33 @@ static int points_csv(FILE *f, const void *arg) {
     return 0;
 }
 
+typedef struct {
+    const ds_sweep *sw;
+    const ds_ic_fit *fits;
+    size_t n;
+} fits_arg;
+
+static int fits_csv(FILE *f, const void *arg) {
+    const fits_arg *fa = arg;
+    if (csv_header(f, &ds__ic_fit_type, fa->sw) != 0)
+        return -1;
+    for (size_t q = 0; q < fa->n; q++)
+        if (csv_row(f, &ds__ic_fit_type, fa->sw, &fa->fits[q], fa->fits[q].point) != 0)
+            return -1;
+    return 0;
+}
+
+ds_status ds_sweep_write_ic_csv(const ds_sweep *sw, const char *path) {
+    fits_arg fa = {sw, NULL, 0};
+    ds_ic_fit *fits = NULL;
+    ds_status st = ds_sweep_ic_fits(sw, &fits, &fa.n);
+    fa.fits = fits;
+    if (st == DS_OK)
+        st = write_atomic(path, fits_csv, &fa);
+    free(fits);
+    return st;
+}
+
 ds_status ds_sweep_write_runs_csv(const ds_sweep *sw, const char *path) {
     return write_atomic(path, runs_csv, sw);
 }

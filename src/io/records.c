@@ -71,8 +71,39 @@ static const ds__field point_fields[] = {
 #undef PT
 #undef COUNT
 
+#define FIT(csv, member, type, fmt)                                                                \
+    { csv, #member, -1, type, offsetof(ds_ic_fit, member), fmt }
+static const ds__field fit_fields[] = {
+    FIT("point", point, DS__FT_I64, DS__CSV_INT),
+    FIT("N", n, DS__FT_U64, DS__CSV_INT),
+    FIT("a", a, DS__FT_F64, DS__CSV_G17),
+    FIT("mu", mu, DS__FT_F64, DS__CSV_G17),
+    FIT("ic", ic, DS__FT_I64, DS__CSV_INT),
+    FIT("ic_seed", ic_seed, DS__FT_U64, DS__CSV_INT),
+    FIT("sigma_half", sigma_half, DS__FT_F64, DS__CSV_G17),
+    FIT("sigma_half_se", sigma_half_se, DS__FT_F64, DS__CSV_G17),
+    FIT("method", method, DS__FT_I32, DS__CSV_METHOD),
+    FIT("runs", runs, DS__FT_U64, DS__CSV_INT),
+    FIT("ring", ring, DS__FT_U64, DS__CSV_INT),
+};
+#undef FIT
+
+const char *ds_crossing_method_name(ds_crossing_method m) {
+    switch (m) {
+    case DS_CROSSING_NONE:
+        return "none";
+    case DS_CROSSING_LOGISTIC:
+        return "logistic";
+    case DS_CROSSING_INTERPOLATED:
+        return "interpolated";
+    }
+    return "unknown";
+}
+
 const ds__record_type ds__run_record_type = {"run record", sizeof(ds_run_record), run_fields,
                                              sizeof run_fields / sizeof run_fields[0]};
+const ds__record_type ds__ic_fit_type = {"initial-condition fit", sizeof(ds_ic_fit), fit_fields,
+                                         sizeof fit_fields / sizeof fit_fields[0]};
 const ds__record_type ds__point_record_type = {"point summary", sizeof(ds_point_summary),
                                                point_fields,
                                                sizeof point_fields / sizeof point_fields[0]};
@@ -218,6 +249,8 @@ static int put_value(char *buf, size_t len, const ds__field *f, const void *rec,
             return snprintf(buf, len, "%s", ds_state_name((ds_state)i32));
         if (csv && f->fmt == DS__CSV_STOP)
             return snprintf(buf, len, "%s", ds_stop_reason_name((ds_stop_reason)i32));
+        if (csv && f->fmt == DS__CSV_METHOD)
+            return snprintf(buf, len, "%s", ds_crossing_method_name((ds_crossing_method)i32));
         return snprintf(buf, len, "%" PRId32, i32);
     case DS__FT_F64:
         break;
@@ -234,10 +267,12 @@ static int get_value(const char *s, const ds__field *f, void *rec, int csv) {
     if (n == 0)
         return -1;
     errno = 0;
-    if (csv && (f->fmt == DS__CSV_STATE || f->fmt == DS__CSV_STOP)) {
+    if (csv && (f->fmt == DS__CSV_STATE || f->fmt == DS__CSV_STOP || f->fmt == DS__CSV_METHOD)) {
         for (int32_t v = 0; v < 5; v++) {
             const char *name = f->fmt == DS__CSV_STATE ? ds_state_name((ds_state)v)
-                                                       : ds_stop_reason_name((ds_stop_reason)v);
+                               : f->fmt == DS__CSV_STOP
+                                   ? ds_stop_reason_name((ds_stop_reason)v)
+                                   : ds_crossing_method_name((ds_crossing_method)v);
             if (strlen(name) == n && !strncmp(s, name, n)) {
                 memcpy(p, &v, sizeof v);
                 return (int)n;

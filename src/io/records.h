@@ -33,7 +33,8 @@ typedef enum {
     DS__CSV_G17,   /* %.17g */
     DS__CSV_STATE, /* ds_state_name of an int32 */
     DS__CSV_STOP,  /* ds_stop_reason_name of an int32 */
-    DS__CSV_F6     /* %.6f (wall times) */
+    DS__CSV_F6,    /* %.6f (wall times) */
+    DS__CSV_METHOD /* ds_crossing_method_name of an int32 */
 } ds__csvfmt;
 
 typedef struct {
@@ -54,6 +55,7 @@ typedef struct {
 
 extern const ds__record_type ds__run_record_type;   /* ds_run_record */
 extern const ds__record_type ds__point_record_type; /* ds_point_summary */
+extern const ds__record_type ds__ic_fit_type;       /* ds_ic_fit */
 
 /* The HDF5 memory type of the struct (the caller closes it); negative on failure. */
 hid_t ds__record_h5_type(const ds__record_type *t);
