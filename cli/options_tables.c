@@ -28,6 +28,8 @@ static const int history_values[] = {DS_HISTORY_CONSTANT, DS_HISTORY_LINEAR};
 
 static const char *const normalize_names[] = {"n", "degree", NULL};
 static const int normalize_values[] = {DS_NORMALIZE_N, DS_NORMALIZE_DEGREE};
+static const char *const velocity_names[] = {"rest", "unit", "uniform", NULL};
+static const int velocity_values[] = {DS_VELOCITY_REST, DS_VELOCITY_UNIT, DS_VELOCITY_UNIFORM};
 static const char *const noise_kind_names[] = {"velocity", "heading", NULL};
 static const int noise_kind_values[] = {DS_NOISE_VELOCITY, DS_NOISE_HEADING};
 
@@ -130,7 +132,15 @@ static const cli_option model_opts[] = {
      .range = CLI_R_BOX,
      .off = RUN(p.box),
      .metavar = "L",
-     .help = "initial positions uniform in [0,L]^2 at rest"},
+     .help = "initial positions uniform in [0,L]^2"},
+    {.name = "initial-velocity",
+     .kind = CLI_CHOICE,
+     .off = RUN(p.initial_velocity),
+     .metavar = "V",
+     .choices = velocity_names,
+     .choice_values = velocity_values,
+     .help = "their velocities: rest (the paper), unit (speed 1, random\n"
+             "heading) or uniform (components in [-1, 1])"},
     {.name = "history",
      .kind = CLI_CHOICE,
      .off = RUN(p.history),
@@ -383,6 +393,7 @@ const char *cli_param_option(ds_param_id id) {
         [DS_PARAM_NOISE] = "--noise",
         [DS_PARAM_SIGNAL_SPEED] = "--signal-speed",
         [DS_PARAM_SIGNAL_RANGE] = "--signal-range",
+        [DS_PARAM_INITIAL_VELOCITY] = "--initial-velocity",
     };
     return (unsigned)id < DS_PARAM_COUNT ? names[id] : NULL;
 }

@@ -201,6 +201,17 @@ typedef enum {
 /* "velocity", "heading" ("unknown" otherwise): the names of files and JSON. */
 DS_API const char *ds_noise_kind_name(ds_noise_kind kind);
 
+/* The initial velocities of a start drawn from the seed (without ds_params.initial). */
+typedef enum {
+    DS_VELOCITY_REST = 0, /* v_i(0) = 0: the paper's agents start at rest (default) */
+    DS_VELOCITY_UNIT,     /* |v_i(0)| = 1 (the free speed of the paper's propulsion), heading
+                             uniform in [0, 2 pi) */
+    DS_VELOCITY_UNIFORM   /* each component uniform in [-1, 1] */
+} ds_initial_velocity;
+
+/* "rest", "unit", "uniform" ("unknown" otherwise): the names of files and JSON. */
+DS_API const char *ds_initial_velocity_name(ds_initial_velocity v);
+
 typedef enum {
     DS_HISTORY_CONSTANT = 0, /* r_i(t) = r_i(0) for t < 0: the paper's agents start at rest */
     DS_HISTORY_LINEAR,       /* r_i(t) = r_i(0) + t v_i(0) for t < 0 */
@@ -246,11 +257,14 @@ typedef struct {
     double dt;                  /* step; default 0.01 */
     uint64_t seed;              /* initial-condition seed; default 1 */
     uint64_t delay_seed;        /* delay seed; default 1 */
-    double box;                 /* initial positions uniform in [0, box]^2 at rest; default 1 */
-    const double *initial;      /* n*4 (x, y, vx, vy) row-major, borrowed during create; NULL:
-                                   uniform in the box at rest (default) */
-    ds_history_kind history;    /* default DS_HISTORY_CONSTANT */
-    ds_history_fn history_fn;   /* with DS_HISTORY_CALLBACK */
+    double box;                 /* initial positions uniform in [0, box]^2; default 1 */
+    ds_initial_velocity initial_velocity; /* the velocities of that start, drawn from the seed
+                                             independently of the positions (the positions
+                                             are the same for every choice); default rest */
+    const double *initial;    /* n*4 (x, y, vx, vy) row-major, borrowed during create; NULL:
+                                 uniform in the box at rest (default) */
+    ds_history_kind history;  /* default DS_HISTORY_CONSTANT */
+    ds_history_fn history_fn; /* with DS_HISTORY_CALLBACK */
     void *history_ctx;
     double window_t1;  /* averaging window for <dr> and the classification; */
     double window_t2;  /* default both negative: the last 20% of the run (see ds_swarm_summary) */
@@ -335,6 +349,7 @@ typedef enum {
     DS_PARAM_NOISE,            /* noise, noise_kind */
     DS_PARAM_SIGNAL_SPEED,     /* signal_speed, signal_explicit */
     DS_PARAM_SIGNAL_RANGE,     /* signal_range */
+    DS_PARAM_INITIAL_VELOCITY, /* initial_velocity */
     DS_PARAM_COUNT
 } ds_param_id;
 

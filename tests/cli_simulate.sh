@@ -307,6 +307,32 @@ for m in "--noise 0.05" "--noise 0.05 --noise-kind heading" "--signal-speed 3" "
     bad "restart $m" "differs"
 done
 
+# --initial-velocity: the same positions as at rest; unit speeds with headings uniform (mean of
+# cos and sin within 5 sd = 5 sqrt(1 / (2 N)) of 0), or components uniform in [-1, 1] (mean
+# within 5 sqrt(1 / (3 N)), variance 1/3 within 5 sqrt(4/45 / N)).
+for v in rest unit uniform; do
+  "$CLI" simulate -N 2000 --t-end 0 --initial-velocity $v --final "$tmp/iv_$v.csv" -q || bad "initial-velocity $v" "failed"
+done
+/usr/bin/python3 - "$tmp" <<'PY' && ok "--initial-velocity rest, unit, uniform: positions kept, the laws of the velocities" ||
+import math, sys
+rows = {v: [list(map(float, l.split(","))) for l in open("%s/iv_%s.csv" % (sys.argv[1], v))]
+        for v in ("rest", "unit", "uniform")}
+n = len(rows["rest"])
+assert n == 2000
+for v in ("unit", "uniform"):
+    assert all(a[:2] == b[:2] for a, b in zip(rows["rest"], rows[v])), v
+assert all(r[2] == 0 and r[3] == 0 for r in rows["rest"])
+assert all(abs(math.hypot(r[2], r[3]) - 1) < 4e-16 for r in rows["unit"])
+for c in (2, 3):
+    assert abs(sum(r[c] for r in rows["unit"]) / n) < 5 * math.sqrt(1 / (2 * n))
+    m = sum(r[c] for r in rows["uniform"]) / n
+    var = sum((r[c] - m) ** 2 for r in rows["uniform"]) / (n - 1)
+    assert abs(m) < 5 * math.sqrt(1 / (3 * n)) and abs(var - 1 / 3) < 5 * math.sqrt(4 / 45 / n)
+    assert all(-1 < r[c] < 1 for r in rows["uniform"])
+PY
+  bad "initial-velocity" "a check failed"
+expect_usage "unknown initial velocity" --initial-velocity --initial-velocity fast
+
 # The residence counts (docs/model.md "Residence times") against the same hysteresis applied here
 # to the <dr>(t) series of the H5MD file (every step): a noisy ring that decays (D = 0.03, window
 # from t = 20) has one exit from the ring and the times in each regime to rounding.

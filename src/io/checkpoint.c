@@ -114,6 +114,7 @@ static const field fields[] = {
     FP("seed", seed, T_U64, UINT64_MAX),
     FP("delay_seed", delay_seed, T_U64, UINT64_MAX),
     FP("box", box, T_F64, 0),
+    FP("initial_velocity", initial_velocity, T_INT, DS_VELOCITY_UNIFORM),
     FP("history", history, T_INT, DS_HISTORY_CALLBACK),
     FP("window_t1", window_t1, T_F64, 0), /* negative: automatic window */
     FP("window_t2", window_t2, T_F64, 0),

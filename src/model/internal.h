@@ -55,7 +55,8 @@ typedef enum {
     DS__PT_HISTORY,    /* ds_history_kind_name */
     DS__PT_GRAPH,      /* ds_graph_kind_name */
     DS__PT_NORMALIZE,  /* ds_normalize_name */
-    DS__PT_NOISE_KIND  /* ds_noise_kind_name */
+    DS__PT_NOISE_KIND, /* ds_noise_kind_name */
+    DS__PT_VELOCITY    /* ds_initial_velocity_name */
 } ds__ptype;
 
 typedef struct {

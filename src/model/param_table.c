@@ -63,6 +63,7 @@ const ds__param_field ds__param_fields[] = {
     ROW("seed", NULL, DS__PT_U64, seed, 0),
     ROW("delay_seed", NULL, DS__PT_U64, delay_seed, 0),
     ROW("box", NULL, DS__PT_F64, box, 0),
+    ROW("initial_velocity", NULL, DS__PT_VELOCITY, initial_velocity, 0),
     ROW("history", NULL, DS__PT_HISTORY, history, 0),
     ROW("window_t1", NULL, DS__PT_F64, window_t1, 0),
     ROW("window_t2", NULL, DS__PT_F64, window_t2, 0),
@@ -112,6 +113,18 @@ const char *ds_noise_kind_name(ds_noise_kind kind) {
     return "unknown";
 }
 
+const char *ds_initial_velocity_name(ds_initial_velocity v) {
+    switch (v) {
+    case DS_VELOCITY_REST:
+        return "rest";
+    case DS_VELOCITY_UNIT:
+        return "unit";
+    case DS_VELOCITY_UNIFORM:
+        return "uniform";
+    }
+    return "unknown";
+}
+
 const char *ds__param_text(const ds__param_field *f, const ds_params *p) {
     const void *at = (const unsigned char *)p + f->off;
     switch (f->type) {
@@ -125,6 +138,8 @@ const char *ds__param_text(const ds__param_field *f, const ds_params *p) {
         return ds_normalize_name(*(const ds_normalize *)at);
     case DS__PT_NOISE_KIND:
         return ds_noise_kind_name(*(const ds_noise_kind *)at);
+    case DS__PT_VELOCITY:
+        return ds_initial_velocity_name(*(const ds_initial_velocity *)at);
     default:
         return NULL;
     }

@@ -50,6 +50,7 @@ ds_params ds_params_default(void) {
         .seed = 1,
         .delay_seed = 1,
         .box = 1.0,
+        .initial_velocity = DS_VELOCITY_REST,
         .initial = NULL,
         .history = DS_HISTORY_CONSTANT,
         .history_fn = NULL,
@@ -215,7 +216,8 @@ static const char *const param_names[DS_PARAM_COUNT] = {
     [DS_PARAM_MODULATION] = "modulation",
     [DS_PARAM_NOISE] = "noise",
     [DS_PARAM_SIGNAL_SPEED] = "signal-speed",
-    [DS_PARAM_SIGNAL_RANGE] = "signal-range"};
+    [DS_PARAM_SIGNAL_RANGE] = "signal-range",
+    [DS_PARAM_INITIAL_VELOCITY] = "initial-velocity"};
 
 const char *ds_param_name(ds_param_id id) {
     return id >= 0 && id < DS_PARAM_COUNT ? param_names[id] : "parameters";
@@ -341,6 +343,10 @@ static ds_status check_start(const ds_params *p, ds_param_id *field, char *msg, 
             if (!isfinite(p->initial[q]))
                 return fail(field, msg, len, DS_PARAM_INITIAL, "non-finite value %g",
                             p->initial[q]);
+    if (p->initial_velocity != DS_VELOCITY_REST && p->initial_velocity != DS_VELOCITY_UNIT &&
+        p->initial_velocity != DS_VELOCITY_UNIFORM)
+        return fail(field, msg, len, DS_PARAM_INITIAL_VELOCITY, "unknown kind %g",
+                    (double)p->initial_velocity);
     if (p->history != DS_HISTORY_CONSTANT && p->history != DS_HISTORY_LINEAR &&
         p->history != DS_HISTORY_CALLBACK)
         return fail(field, msg, len, DS_PARAM_HISTORY, "unknown kind %g", (double)p->history);
@@ -663,7 +669,26 @@ static double delay_mean(const tau_ctx *tc, size_t n, int symmetric, double *row
     return sum / (symmetric ? 0.5 * (double)n * (double)(n - 1) : (double)n * (double)(n - 1));
 }
 
-/* r(0), v(0): the given initial state, or uniform in the box at rest from the seed. */
+/* v_i(0) of a start drawn from the seed: a second draw of agent i's counter (component 1), so the
+ * positions (component 0) do not depend on the choice. */
+static void initial_velocity(const ds_params *p, size_t i, double v[2]) {
+    v[0] = v[1] = 0.0;
+    if (p->initial_velocity == DS_VELOCITY_REST)
+        return;
+    uint32_t ctr[4] = {(uint32_t)i, (uint32_t)((uint64_t)i >> 32), 1, 0};
+    double u[2];
+    ds__uniform2(p->seed, DS__TAG_INITIAL, ctr, u);
+    if (p->initial_velocity == DS_VELOCITY_UNIT) {
+        v[0] = cos(6.283185307179586 * u[0]);
+        v[1] = sin(6.283185307179586 * u[0]);
+    } else {
+        v[0] = 2.0 * u[0] - 1.0;
+        v[1] = 2.0 * u[1] - 1.0;
+    }
+}
+
+/* r(0), v(0): the given initial state, or uniform in the box from the seed with the velocities
+ * of p->initial_velocity (at rest by default). */
 static void initial_state(ds_swarm *s, const ds_params *p) {
     for (size_t i = 0; i < s->n; i++) {
         if (p->initial) {
@@ -677,7 +702,7 @@ static void initial_state(ds_swarm *s, const ds_params *p) {
             ds__uniform2(p->seed, DS__TAG_INITIAL, ctr, u);
             s->r[2 * i] = p->box * u[0];
             s->r[2 * i + 1] = p->box * u[1];
-            s->v[2 * i] = s->v[2 * i + 1] = 0.0;
+            initial_velocity(p, i, s->v + 2 * i);
         }
     }
 }
