@@ -677,6 +677,30 @@ typedef struct {
  * non-finite abscissa. */
 DS_API ds_status ds_plot_probability_curves(const char *path, const ds_probability_plot *pp);
 
+/* Fig. 2c, the basins of a sweep with many initial conditions (docs/sweeps.md, "Basins"). Left:
+ * the empirical distribution function of the initial conditions' own sigma_1/2 (NaN entries,
+ * starts that never cross, are counted in the denominator: the curve ends below 1 by their share)
+ * with vertical marks (the paper's ~0.2, the default start's value) labelled; right: P(ring) curves
+ * (the lowest, median and highest start's, and the basin stability over all starts). */
+typedef struct {
+    size_t nics;
+    const double *sigma_half; /* nics values (NaN allowed) */
+    double xmax;              /* the sigma range [0, xmax] of the left panel, > 0 */
+    size_t nmarks;            /* 0 to 4 */
+    const double *marks;
+    const char *const *mark_labels;
+    const ds_probability_curve *curves; /* right panel, 1 to 12 */
+    size_t ncurves;
+    const char *title; /* may be NULL */
+    int width, height; /* pixels; 0: 1500 x 650 */
+} ds_basin_plot;
+
+/* Format from the extension (.png, .svg, .pdf); written under a temporary name and renamed.
+ * A sweep where no start crosses (every sigma_1/2 NaN) gets a flat ECDF saying so.
+ * DS_ERR_INVALID for no starts, xmax not > 0, a non-finite mark, more than
+ * 4 marks or a NULL label, or curves refused as by ds_plot_probability_curves. */
+DS_API ds_status ds_plot_basins(const char *path, const ds_basin_plot *bp);
+
 #ifdef __cplusplus
 }
 #endif

@@ -396,6 +396,13 @@ typedef struct {
  * conditions fastest; *fits malloc'ed. Over the finished runs (a sweep in progress: what is
  * done). DS_ERR_NOMEM. */
 DS_API ds_status ds_sweep_ic_fits(const ds_sweep *sw, ds_ic_fit **fits, size_t *n);
+/* P(ring | sigma) of initial condition ic (0 .. ics - 1; -1: every start, the basin stability)
+ * at the points from `point` (a ds_ic_fit's: sigma's first value) over sigma: x (the sigmas), p
+ * and its 95% Wilson interval lo, hi, each with room for the sigma axis's length (*n gets it;
+ * a sigma without finished runs is left out). DS_ERR_INVALID for a point that is not a sigma
+ * axis's first or an ic out of range. */
+DS_API ds_status ds_sweep_ic_curve(const ds_sweep *sw, int64_t point, int64_t ic, double *x,
+                                   double *p, double *lo, double *hi, size_t *n);
 /* Their CSV (docs/sweeps.md, "Basins"), one row per ds_ic_fit and the extra axes' columns,
  * written to PATH.tmp and renamed. */
 DS_API ds_status ds_sweep_write_ic_csv(const ds_sweep *sw, const char *path);
@@ -422,8 +429,10 @@ DS_API ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const
  * appearance, at most 1024 points each. DS_ERR_IO, DS_ERR_FORMAT (msg). *curves malloc'ed. */
 DS_API ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t *n,
                                       char *msg, size_t msg_len);
-/* Fig. 2a and 2b (dir/fig2a.png, .pdf, fig2b.png, .pdf) of the finished runs, with the curves;
- * DS_ERR_INVALID unless sigma is the only axis with more than one value. */
+/* Fig. 2a and 2b (dir/fig2a.png, .pdf, fig2b.png, .pdf) of the finished runs, with the curves,
+ * and with several initial conditions (ics > 1) Fig. 2c (dir/fig2c.png, .pdf: ds_plot_basins of
+ * the first point's starts, marked at the paper's 0.2 and at seed 1's sigma_1/2 where seed 1 is
+ * one of them); DS_ERR_INVALID unless sigma is the only axis with more than one value. */
 DS_API ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir,
                                        const ds_sweep_curve *curves, size_t ncurves);
 

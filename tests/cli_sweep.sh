@@ -296,6 +296,13 @@ for f in fits:
     assert f["method"] in ("none", "logistic", "interpolated"), f
 PY
   bad "per-ic-csv" "$(cat "$tmp/err")"
+# --plot-dir with several starts: Fig. 2c beside Fig. 2a and 2b
+"$CLI" sweep -N 8 --sigma 0:0.4:5 -R 2 --ics 3 --t-end 4 --dt 0.02 --quiet --output "$tmp/icp.h5" \
+  --plot-dir "$tmp/icfig" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 0 ] && [ -s "$tmp/icfig/fig2c.png" ] && [ "$(head -c 4 "$tmp/icfig/fig2c.pdf")" = "%PDF" ] &&
+  [ -s "$tmp/icfig/fig2b.png" ] && ok "--ics 3 --plot-dir: fig2c.png and .pdf" ||
+  bad "fig2c" "rc=$rc $(cat "$tmp/err")"
 "$CLI" sweep -N 8 --sigma 0 -R 2 --ics 2 --initial-mode per-run --output "$tmp/icx.h5" --quiet 2>"$tmp/err"
 [ $? -eq 2 ] && grep -q -- "--ics" "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
   ok "--ics with --initial-mode per-run: refused naming --ics" || bad "ics per-run" "$(cat "$tmp/err")"

@@ -2,7 +2,8 @@
  * test_figures_curves.c - ds_plot_probability_curves: every curve is drawn in its own colour
  * (its pixels are found in the PNG), the picture has the stated size, the legend's band above
  * P = 1 holds every label colour while the data band below it holds the points, bad input is
- * refused with nothing written, and the vector formats are written too.
+ * refused with nothing written, and the vector formats are written too. ds_plot_basins (Fig. 2c):
+ * the ECDF's colour in the left half, the curves' in the right, the marks' colours; refusals.
  */
 #include "testutil.h"
 
@@ -118,10 +119,75 @@ static void refusals(const char *dir) {
     tu_check(access(path, F_OK) != 0, "nothing written on refusal", "a file was left");
 }
 
+static void basins_case(const char *dir) {
+    char path[512], why[200];
+    snprintf(path, sizeof path, "%s/basins.png", dir);
+    ds_probability_curve cv[NC];
+    (void)three(cv); /* fills the three curves */
+    const double sh[6] = {0.02, 0.05, NAN, 0.1, 0.25, 0.03}, marks[2] = {0.2, 0.05};
+    const char *ml[2] = {"paper", "seed 1"};
+    ds_basin_plot bp = {.nics = 6,
+                        .sigma_half = sh,
+                        .xmax = 0.3,
+                        .nmarks = 2,
+                        .marks = marks,
+                        .mark_labels = ml,
+                        .curves = cv,
+                        .ncurves = NC,
+                        .width = 1000,
+                        .height = 400};
+    tu_check(ds_plot_basins(path, &bp) == DS_OK, "Fig. 2c rendered", "refused");
+    int w = 0, h = 0;
+    unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
+    tu_check(px && w == 1000 && h == 400, "Fig. 2c: PNG of the stated size", "%s", px ? "" : why);
+    if (px) {
+        /* the ECDF (series 2, blue) left of the middle, the third curve's blue on the right,
+         * the marks (red, green) on the left too */
+        size_t left = 0, right = 0;
+        ds__colour blue = ds__colour_series(2), red = ds__colour_series(0);
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++) {
+                const unsigned char *q = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
+                int is = q[0] == blue.r && q[1] == blue.g && q[2] == blue.b;
+                left += is && x < w / 2;
+                right += is && x >= w / 2;
+            }
+        tu_check(left > 50 && right > 50, "Fig. 2c: the ECDF left, the curves right",
+                 "blue %zu / %zu", left, right);
+        size_t marks_red = 0;
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w / 2; x++) {
+                const unsigned char *q = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
+                marks_red += q[0] == red.r && q[1] == red.g && q[2] == red.b;
+            }
+        tu_check(marks_red > 20, "Fig. 2c: the paper's mark drawn", "%zu red pixels", marks_red);
+        free(px);
+    }
+    ds_basin_plot q = bp;
+    const double none[2] = {NAN, NAN};
+    q.sigma_half = none;
+    q.nics = 2;
+    tu_check(ds_plot_basins(path, &q) == DS_OK, "Fig. 2c: no start crossing is drawn (flat)",
+             "refused");
+    q.nics = 0;
+    tu_check(ds_plot_basins(path, &q) == DS_ERR_INVALID, "Fig. 2c: no starts refused", "accepted");
+    q = bp;
+    q.xmax = 0.0;
+    tu_check(ds_plot_basins(path, &q) == DS_ERR_INVALID, "Fig. 2c: xmax 0 refused", "accepted");
+    q = bp;
+    q.mark_labels = NULL;
+    tu_check(ds_plot_basins(path, &q) == DS_ERR_INVALID, "Fig. 2c: marks without labels refused",
+             "accepted");
+    q = bp;
+    q.ncurves = 0;
+    tu_check(ds_plot_basins(path, &q) == DS_ERR_INVALID, "Fig. 2c: no curves refused", "accepted");
+}
+
 int main(void) {
     const char *dir = tu_tmpdir();
     png_case(dir);
     vector_case(dir);
     refusals(dir);
+    basins_case(dir);
     return tu_finish();
 }

@@ -18,6 +18,7 @@
 #include "sweep_internal.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -166,5 +167,127 @@ ds_status ds_sweep_ic_fits(const ds_sweep *sw, ds_ic_fit **out, size_t *n) {
         *out = NULL;
         *n = 0;
     }
+    return st;
+}
+
+ds_status ds_sweep_ic_curve(const ds_sweep *sw, int64_t point, int64_t ic, double *x, double *p,
+                            double *lo, double *hi, size_t *n) {
+    if (!sw || !x || !p || !lo || !hi || !n)
+        return DS_ERR_INVALID;
+    const ds_sweep_spec *o = &sw->spec;
+    const uint64_t ls = ds__sweep_axis_len(sw, 3), R = o->realizations;
+    const uint64_t rpp = ds__sweep_runs_per_point(sw);
+    if (point < 0 || (uint64_t)point >= sw->points || (uint64_t)point % ls != 0 || ic < -1 ||
+        (ic >= 0 && (uint64_t)ic >= o->ics))
+        return DS_ERR_INVALID;
+    *n = 0;
+    for (uint64_t j = 0; j < ls; j++) {
+        uint64_t k = 0, t = 0;
+        const uint64_t c0 = ic < 0 ? 0 : (uint64_t)ic, c1 = ic < 0 ? o->ics : (uint64_t)ic + 1;
+        for (uint64_t c = c0; c < c1; c++)
+            for (uint64_t r = 0; r < R; r++) {
+                const uint64_t run = ((uint64_t)point + j) * rpp + c * R + r;
+                if (!sw->done[run])
+                    continue;
+                x[*n] = sw->recs[run].sigma;
+                t++;
+                k += sw->recs[run].state == DS_STATE_RING;
+            }
+        if (!t)
+            continue;
+        p[*n] = (double)k / (double)t;
+        ds_wilson_interval(k, t, 1.959963984540054, &lo[*n], &hi[*n]);
+        (*n)++;
+    }
+    return DS_OK;
+}
+
+/* ---------------------------------------------------------------- Fig. 2c */
+
+typedef struct {
+    double v;
+    size_t q;
+} ranked;
+
+static int cmp_ranked(const void *a, const void *b) {
+    double d = ((const ranked *)a)->v - ((const ranked *)b)->v;
+    return (d > 0) - (d < 0);
+}
+
+/* The curves of Fig. 2c's right panel: the lowest, median and highest finite sigma_1/2 of the
+ * first point's starts, then the basin stability over all; their arrays in buf (4 curves of 4
+ * arrays of ls). Returns the number of curves. */
+static size_t basin_curves(const ds_sweep *sw, const ds_ic_fit *f, size_t nf, double *buf,
+                           size_t ls, char labels[4][80], ds_probability_curve *cv) {
+    ranked *r = malloc((nf ? nf : 1) * sizeof *r);
+    size_t m = 0, nc = 0;
+    for (size_t q = 0; r && q < nf; q++)
+        if (f[q].point == 0 && isfinite(f[q].sigma_half))
+            r[m++] = (ranked){f[q].sigma_half, q};
+    if (r && m)
+        qsort(r, m, sizeof *r, cmp_ranked);
+    const size_t pick[3] = {0, m / 2, m ? m - 1 : 0};
+    const char *what[3] = {"lowest", "median", "highest"};
+    for (int k = 0; k < 4; k++) {
+        if (k < 3 && (!m || (k > 0 && pick[k] == pick[k - 1])))
+            continue;
+        const ds_ic_fit *g = k < 3 ? &f[r[pick[k]].q] : NULL;
+        double *x = buf + 4 * ls * nc, *p = x + ls, *lo = p + ls, *hi = lo + ls;
+        size_t n = 0;
+        if (ds_sweep_ic_curve(sw, 0, g ? g->ic : -1, x, p, lo, hi, &n) != DS_OK || !n)
+            continue;
+        if (g)
+            snprintf(labels[nc], 80, "%s: seed %llu", what[k], (unsigned long long)g->ic_seed);
+        else
+            snprintf(labels[nc], 80, "all %llu starts", (unsigned long long)sw->spec.ics);
+        cv[nc] = (ds_probability_curve){labels[nc], n, x, p, lo, hi};
+        nc++;
+    }
+    free(r);
+    return nc;
+}
+
+ds_status ds__sweep_draw_basins(const ds_sweep *sw, const char *dir) {
+    const uint64_t ls = ds__sweep_axis_len(sw, 3);
+    ds_ic_fit *f = NULL;
+    size_t nf = 0;
+    ds_status st = ds_sweep_ic_fits(sw, &f, &nf);
+    double *buf = st == DS_OK ? malloc(16 * ls * sizeof *buf) : NULL;
+    double *sh = st == DS_OK ? malloc((nf ? nf : 1) * sizeof *sh) : NULL;
+    size_t plen = strlen(dir) + 16, nics = 0;
+    char *path = malloc(plen), labels[4][80];
+    if (st == DS_OK && (!buf || !sh || !path))
+        st = DS_ERR_NOMEM;
+    double marks[2] = {0.2, 0.0}, xmax = 0.0;
+    const char *mlabels[2] = {"paper ~0.2", "seed 1"};
+    size_t nmarks = 1;
+    for (size_t q = 0; st == DS_OK && q < nf; q++)
+        if (f[q].point == 0) {
+            sh[nics++] = f[q].sigma_half;
+            if (f[q].ic_seed == 1 && isfinite(f[q].sigma_half))
+                marks[nmarks++] = f[q].sigma_half;
+        }
+    for (uint64_t j = 0; j < ls && st == DS_OK; j++)
+        xmax = fmax(xmax, sw->recs[j * ds__sweep_runs_per_point(sw)].sigma);
+    ds_probability_curve cv[4];
+    size_t nc = st == DS_OK ? basin_curves(sw, f, nf, buf, (size_t)ls, labels, cv) : 0;
+    const char *ext[2] = {"png", "pdf"};
+    for (int e = 0; st == DS_OK && e < 2; e++) {
+        snprintf(path, plen, "%s/fig2c.%s", dir, ext[e]);
+        ds_basin_plot bp = {.nics = nics,
+                            .sigma_half = sh,
+                            .xmax = xmax > 0.0 ? xmax : 1.0,
+                            .nmarks = nmarks,
+                            .marks = marks,
+                            .mark_labels = mlabels,
+                            .curves = cv,
+                            .ncurves = nc,
+                            .title = "P(ring | #gs) of single starts and over all of them"};
+        st = ds_plot_basins(path, &bp);
+    }
+    free(f);
+    free(buf);
+    free(sh);
+    free(path);
     return st;
 }

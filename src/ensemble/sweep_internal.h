@@ -133,6 +133,8 @@ void ds__sweep_diff_message(const ds_sweep_difference *d, const char *where, cha
 
 /* The per-point axis indices of a point (N, a, mu, sigma, then the extra axes). */
 void ds__sweep_point_index(const ds_sweep *sw, uint64_t point, uint64_t *idx);
+/* Fig. 2c of a sweep with several initial conditions into dir/fig2c.png and .pdf (basins.c). */
+ds_status ds__sweep_draw_basins(const ds_sweep *sw, const char *dir);
 /* Runs per point: K initial conditions times R realisations. */
 static inline uint64_t ds__sweep_runs_per_point(const ds_sweep *sw) {
     return sw->spec.ics * sw->spec.realizations;

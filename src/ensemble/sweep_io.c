@@ -656,6 +656,8 @@ ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir, const ds_sw
         if ((st = ds_plot_sweep_distance(pa, &sp)) == DS_OK)
             st = ds_plot_sweep_probability(pb, &sp);
     }
+    if (st == DS_OK && s->ics > 1) /* the basins: Fig. 2c */
+        st = ds__sweep_draw_basins(sw, dir);
     free(pa);
     free(pb);
     free(runs);

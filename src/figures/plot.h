@@ -112,4 +112,11 @@ ds_status ds__fig_text(ds__fig *fig, ds__coord coord, double x, double y, double
  * nothing and do not spoil the figure. */
 ds_status ds__fig_close(ds__fig *fig, int keep);
 
+/* ---------------------------------------------------------------- shared panels of figures */
+
+/* The next panel: P(ring) curves (1 to 12) with their bars and a legend above the probability
+ * range (figures_curves.c). DS_ERR_INVALID as ds_plot_probability_curves. */
+ds_status ds__fig_probability_panel(ds__fig *fig, const ds_probability_curve *curves, size_t n,
+                                    const char *xlabel, const char *title);
+
 #endif /* DS_PLOT_H */
