@@ -133,8 +133,42 @@ static int plan_beyond(paper *pp, size_t first) {
     return 0;
 }
 
-/* The five steps of the paper, then those beyond it; 0, or a runtime exit code when out of
- * memory. */
+/* The basins (report_basins.c): the Fig. 2 parameters over many starts, each with every
+ * realisation; --quick 10 starts x 7 sigma x 4 realisations at t = 100, --full 20 x 16 x 10 at
+ * t = 200 (window (150, 200): the transition's cost-accuracy trade-off measured in
+ * docs/sweeps.md). Its figures go to DIR/basins/ (fig2c there), beside the step's CSVs. */
+static int plan_basins(paper *pp, size_t k) {
+    char *out = path_in(pp, "basins.h5"), *ics = path_in(pp, REPORT_BASINS_CSV),
+         *pts = path_in(pp, "basins_points.csv"), *dir = path_in(pp, "basins");
+    if (!out || !ics || !pts || !dir)
+        return cli_runtime_error("out of memory");
+    char *sig = pp->full ? "0:0.3:16" : "0:0.3:7", *reals = pp->full ? "10" : "4";
+    char *nics = pp->full ? "20" : "10", *t = pp->full ? "200" : "100";
+    char *win = pp->full ? "150:200" : "80:100";
+    plan(pp, k, "basins", "Fig. 2c: the basins of the transition",
+         "Fig. 2 over many initial conditions (uniform in the unit box at rest, seeds 1, 2, ...), "
+         "each paired with every delay realisation (<code>sweep --ics</code>): left, the "
+         "distribution of each start's own crossing &sigma;<sub>1/2</sub> (a logistic fit of its "
+         "P(ring | &sigma;), or the interpolated crossing where its runs separate; docs/sweeps.md "
+         "\"Basins\"); right, P(ring | &sigma;) of the lowest, median and highest start and the "
+         "basin stability of the ring over all of them.",
+         (char *[]){"sweep",   "--sigma",
+                    sig,       "-R",
+                    reals,     "--ics",
+                    nics,      "--t-end",
+                    t,         "--window",
+                    win,       "--output",
+                    out,       "--per-ic-csv",
+                    ics,       "--points-csv",
+                    pts,       "--plot-dir",
+                    dir,       "--force",
+                    "--quiet", NULL},
+         NULL);
+    return 0;
+}
+
+/* The five steps of the paper, the basins, then those beyond it; 0, or a runtime exit code when
+ * out of memory. */
 static int plan_all(paper *pp) {
     char *bif = path_in(pp, "bifurcation.png"), *bifj = path_in(pp, REPORT_BIFURCATION_JSON),
          *fig1 = path_in(pp, "fig1.png"), *fig1j = path_in(pp, REPORT_ATTRACTORS_JSON),
@@ -172,7 +206,7 @@ static int plan_all(paper *pp) {
          "&sigma; = 0.1 (left) and 0.3 (right), &mu; = 2, N = 50, t from 0 to 45, the same "
          "initial condition in both.",
          (char *[]){"movie", "--output", mov, "--csv", movc, "--quiet", NULL}, NULL);
-    return plan_beyond(pp, 5);
+    return plan_basins(pp, 5) ? DS_EXIT_RUNTIME : plan_beyond(pp, 6);
 }
 
 /* Runs step k; its stderr goes to an anonymous file whose last line is shown when it fails. */

@@ -18,6 +18,7 @@
 
 #include <stddef.h>
 #include <stdio.h>
+#include <stdint.h>
 
 /* ---------------------------------------------------------------- JSON (report_json.c) */
 
@@ -89,6 +90,16 @@ typedef struct {
     double res_ring[REPORT_BEYOND_POINTS], res_compact[REPORT_BEYOND_POINTS];
 } report_curve;
 
+/* The basins step: every start's own sigma_1/2 (report_basins.c). */
+#define REPORT_BASINS_MAX 64
+typedef struct {
+    size_t n;                             /* starts read; 0: not run or unreadable */
+    double sigma_half[REPORT_BASINS_MAX]; /* NaN: never crosses */
+    uint64_t seed[REPORT_BASINS_MAX];     /* their seeds */
+    double min, median, max;              /* over the finite values */
+    size_t finite;                        /* starts that cross */
+} report_basins;
+
 typedef struct {
     int full;
     double wall;
@@ -102,6 +113,7 @@ typedef struct {
     char movie_state[2][32];       /* the movie's panels (sigma = 0.1, 0.3) */
     double movie_dr[2];
     report_curve beyond[REPORT_BEYOND_EXPS][REPORT_BEYOND_CURVES]; /* "Beyond the paper" */
+    report_basins basins;                                          /* Fig. 2c */
 } report_values;
 
 /* The file names of the steps' results inside the output directory. */
@@ -110,6 +122,7 @@ typedef struct {
 #define REPORT_CONTINUATION_CSV "continuation.csv"
 #define REPORT_SWEEP_H5 "fig2.h5"
 #define REPORT_MOVIE_CSV "movie.csv"
+#define REPORT_BASINS_CSV "basins_ics.csv" /* sweep --per-ic-csv; the figures in basins/ */
 
 /* Sets every measured value to "absent". */
 void report_values_init(report_values *v);
@@ -123,6 +136,15 @@ void report_read_attractors(const char *path, report_values *v);
 void report_read_branch(const char *path, const char *branch, report_branch *b);
 void report_read_sweep(const char *path, report_values *v);
 void report_read_movie(const char *path, report_values *v);
+
+/* ---------------------------------------------------------------- basins (report_basins.c) */
+
+/* The starts' sigma_1/2 from the --per-ic-csv file (columns by name) into v->basins. */
+void report_basins_read(const char *path, report_values *v);
+/* Its paragraph under Fig. 2c, and the measured text and verdict of the transition row. */
+void report_basins_html(FILE *f, const report_values *v);
+void report_basins_verdict(const report_values *v, double cross, char *meas, size_t mlen,
+                           char *verdict, size_t vlen);
 
 /* ---------------------------------------------------------------- beyond (report_beyond.c) */
 

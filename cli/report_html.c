@@ -136,7 +136,8 @@ static void fig1_rows(FILE *f, const report_values *v) {
     }
 }
 
-/* Fig. 2: small sigma and the transition (where P(ring) first reaches 1/2, interpolated). */
+/* Fig. 2: small sigma and the transition (where P(ring) first reaches 1/2, interpolated), with
+ * the basins' spread over starts (report_basins.c). */
 static void fig2_rows(FILE *f, const report_values *v) {
     const report_point *pts = v->points;
     size_t npts = v->npoints;
@@ -156,18 +157,10 @@ static void fig2_rows(FILE *f, const report_values *v) {
              pts[0].p_lo, pts[0].p_hi);
     row(f, "small &sigma;, this initial condition", "converges to the rotating state", meas,
         pts[0].p_ring < 0.5 ? "agrees" : "differs");
-    if (isfinite(cross))
-        snprintf(meas, sizeof meas,
-                 "P(ring) crosses 1/2 at &sigma; &asymp; %.3f (first "
-                 "&sigma; > 0 on the grid: %.3f)",
-                 cross, npts > 1 ? pts[1].sigma : 0.0);
-    else
-        snprintf(meas, sizeof meas, "P(ring) stays below 1/2 on [0, %.2f]", pts[npts - 1].sigma);
+    char verdict[700];
+    report_basins_verdict(v, cross, meas, sizeof meas, verdict, sizeof verdict);
     row(f, "transition of Fig. 2b (N = 50)", "P(ring) rises to 1 near &sigma; &asymp; 0.2", meas,
-        isfinite(cross) && fabs(cross - 0.2) < 0.05
-            ? "agrees"
-            : "differs: the transition depends on the initial condition, which the paper "
-              "does not give (ours: uniform in the unit box, seed 1); nothing was tuned");
+        verdict);
 }
 
 static void branch_row(FILE *f, const char *item, const char *paper, const report_branch *b,
@@ -225,7 +218,16 @@ static void section(FILE *f, const report_values *v, const report_step *s) {
                    "<a href=\"fig2_runs.csv\">fig2_runs.csv</a>, <a "
                    "href=\"fig2_points.csv\">fig2_points.csv</a>, <a "
                    "href=\"continuation.csv\">continuation.csv</a>.</p>\n");
-    else if (!strcmp(s->id, "movie"))
+    else if (!strcmp(s->id, "basins")) {
+        fprintf(f, "<a href=\"basins/fig2c.pdf\"><img src=\"basins/fig2c.png\" alt=\"Fig. "
+                   "2c\"></a>\n");
+        report_basins_html(f, v);
+        fprintf(f,
+                "<p>Data: <a href=\"%s\">%s</a> (one row per start), <a "
+                "href=\"basins_points.csv\">basins_points.csv</a> (the basin stability per "
+                "&sigma;).</p>\n",
+                REPORT_BASINS_CSV, REPORT_BASINS_CSV);
+    } else if (!strcmp(s->id, "movie"))
         fprintf(f, "<video controls muted loop playsinline src=\"movie.mp4\"></video>\n");
     else
         fprintf(f, "<img src=\"%s.png\" alt=\"%s\">\n", s->id, s->title);

@@ -198,6 +198,7 @@ void report_read(const char *dir, report_values *v) {
     report_read_branch(AT(REPORT_CONTINUATION_CSV), "ring-up", &v->br_ring);
     report_read_sweep(AT(REPORT_SWEEP_H5), v);
     report_read_movie(AT(REPORT_MOVIE_CSV), v);
+    report_basins_read(AT(REPORT_BASINS_CSV), v);
     report_beyond_read(dir, v);
 #undef AT
     free(path);

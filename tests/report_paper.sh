@@ -40,6 +40,13 @@ check_png() {
 check_png "$out/fig1.png" 1600 800
 check_png "$out/fig2a.png" 900 650
 check_png "$out/fig2b.png" 900 650
+# Fig. 2c, the basins (issue 14): the figure, a sigma_1/2 per start read back, and the transition
+# row's verdict about the starts
+check_png "$out/basins/fig2c.png" 1500 650
+[ "$(wc -l <"$out/basins_ics.csv")" -eq 11 ] && grep -q 'Over 10 starts (seeds 1 - 10) the crossing' "$out/index.html" &&
+  grep '^<tr><td>transition of Fig. 2b' "$out/index.html" | grep -q 'over 10 starts' &&
+  ok "basins: 10 starts, their spread on the page and in the transition row" ||
+  bad "basins" "$(grep '^<tr><td>transition of Fig. 2b' "$out/index.html" | head -c 400)"
 check_png "$out/bifurcation.png" "$(png_size "$out/bifurcation.png" | cut -d' ' -f1)" "$(png_size "$out/bifurcation.png" | cut -d' ' -f2)"
 # "Beyond the paper": one figure per experiment, its section filled (no "Not run", a table row
 # per swept value).

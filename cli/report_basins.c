@@ -1,0 +1,148 @@
+/*
+ * report_basins.c - the basins of the report page (report.h): the sweep of many starts at the
+ * paper's parameters (`sweep --ics`, planned by cmd_paper.c), each start's own sigma_1/2 read back
+ * from its --per-ic-csv by column name, the paragraph under Fig. 2c, and the verdict of the
+ * table's transition row, which says for which starts the paper's ~0.2 is what the model gives.
+ */
+#define _GNU_SOURCE /* strsep */
+#include "report.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A start is "paper-like" when its sigma_1/2 lies within 0.06 of the paper's 0.2. */
+#define PAPER_SIGMA 0.2
+#define PAPER_TOL 0.06
+
+static int cmp_double(const void *a, const void *b) {
+    double d = *(const double *)a - *(const double *)b;
+    return (d > 0) - (d < 0);
+}
+
+static int column(char **field, size_t n, const char *name) {
+    for (size_t c = 0; c < n; c++)
+        if (!strcmp(field[c], name))
+            return (int)c;
+    return -1;
+}
+
+static size_t split(char *line, char **field, size_t max) {
+    size_t n = 0;
+    line[strcspn(line, "\r\n")] = '\0';
+    for (char *tok; n < max && (tok = strsep(&line, ",")) != NULL;)
+        field[n++] = tok;
+    return n;
+}
+
+/* min, median and max of the finite values */
+static void stats(report_basins *b) {
+    double v[REPORT_BASINS_MAX];
+    b->finite = 0;
+    for (size_t q = 0; q < b->n; q++)
+        if (isfinite(b->sigma_half[q]))
+            v[b->finite++] = b->sigma_half[q];
+    b->min = b->median = b->max = NAN;
+    if (!b->finite)
+        return;
+    qsort(v, b->finite, sizeof *v, cmp_double);
+    b->min = v[0];
+    b->max = v[b->finite - 1];
+    b->median = b->finite % 2 ? v[b->finite / 2] : 0.5 * (v[b->finite / 2 - 1] + v[b->finite / 2]);
+}
+
+void report_basins_read(const char *path, report_values *v) {
+    report_basins *b = &v->basins;
+    char line[4096], *field[64];
+    memset(b, 0, sizeof *b);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return;
+    if (fgets(line, sizeof line, f)) {
+        size_t n = split(line, field, 64);
+        int cs = column(field, n, "ic_seed"), ch = column(field, n, "sigma_half");
+        int cp = column(field, n, "point");
+        while (cs >= 0 && ch >= 0 && cp >= 0 && b->n < REPORT_BASINS_MAX &&
+               fgets(line, sizeof line, f)) {
+            size_t nf = split(line, field, 64);
+            if ((size_t)cs >= nf || (size_t)ch >= nf || (size_t)cp >= nf || strcmp(field[cp], "0"))
+                continue; /* the first point only (the report's sweep has one) */
+            b->seed[b->n] = strtoull(field[cs], NULL, 10);
+            b->sigma_half[b->n] = strtod(field[ch], NULL);
+            b->n++;
+        }
+    }
+    fclose(f);
+    stats(b);
+}
+
+/* The seeds of the paper-like starts, "9, 11, 12", into buf; their count. */
+static size_t paper_like(const report_basins *b, char *buf, size_t len) {
+    size_t k = 0, used = 0;
+    buf[0] = '\0';
+    for (size_t q = 0; q < b->n; q++)
+        if (fabs(b->sigma_half[q] - PAPER_SIGMA) <= PAPER_TOL) {
+            int w = snprintf(buf + used, len - used, "%s%llu", k ? ", " : "",
+                             (unsigned long long)b->seed[q]);
+            if (w > 0 && (size_t)w < len - used)
+                used += (size_t)w;
+            k++;
+        }
+    return k;
+}
+
+void report_basins_verdict(const report_values *v, double cross, char *meas, size_t mlen,
+                           char *verdict, size_t vlen) {
+    const report_basins *b = &v->basins;
+    char seeds[512];
+    size_t k = b->n ? paper_like(b, seeds, sizeof seeds) : 0;
+    int used =
+        isfinite(cross)
+            ? snprintf(meas, mlen, "seed 1: P(ring) crosses 1/2 at &sigma; &asymp; %.3f", cross)
+            : snprintf(meas, mlen, "seed 1: P(ring) stays below 1/2");
+    if (b->finite && used > 0 && (size_t)used < mlen)
+        snprintf(meas + used, mlen - (size_t)used,
+                 "; over %zu starts &sigma;<sub>1/2</sub> runs from %.3f to %.3f (median "
+                 "%.3f)%s",
+                 b->n, b->min, b->max, b->median, b->finite < b->n ? ", some never cross" : "");
+    if (k)
+        snprintf(verdict, vlen,
+                 "agrees for %zu of %zu initial conditions (seed%s %s: &sigma;<sub>1/2</sub> "
+                 "within %.2f of 0.2); the transition depends on the start, which the paper "
+                 "does not give",
+                 k, b->n, k == 1 ? "" : "s", seeds, PAPER_TOL);
+    else if (isfinite(cross) && fabs(cross - PAPER_SIGMA) <= PAPER_TOL)
+        snprintf(verdict, vlen, "agrees");
+    else
+        snprintf(verdict, vlen,
+                 "differs: the transition depends on the initial condition, which the paper "
+                 "does not give (ours: uniform in the unit box, seed 1)%s",
+                 b->n ? "; none of the starts tried crosses near 0.2" : "");
+}
+
+void report_basins_html(FILE *f, const report_values *v) {
+    const report_basins *b = &v->basins;
+    if (!b->n) {
+        fprintf(f, "<p class=\"bad\">No start's crossing could be read.</p>\n");
+        return;
+    }
+    char seeds[512];
+    size_t k = paper_like(b, seeds, sizeof seeds);
+    double s1 = NAN;
+    for (size_t q = 0; q < b->n; q++)
+        if (b->seed[q] == 1)
+            s1 = b->sigma_half[q];
+    fprintf(f,
+            "<p>Over %zu starts (seeds 1 - %zu) the crossing &sigma;<sub>1/2</sub> of a "
+            "single start's P(ring | &sigma;) runs from %.3f to %.3f, median %.3f (%zu cross "
+            "within the range); seed 1, the start of Fig. 2: %.3f. Within %.2f of the paper's "
+            "0.2: %zu start%s%s%s%s. The model reproduces the paper's picture for those starts; "
+            "which start the paper used is not stated.</p>\n",
+            b->n, b->n, b->min, b->max, b->median, b->finite, s1, PAPER_TOL, k, k == 1 ? "" : "s",
+            k ? (k == 1 ? " (seed " : " (seeds ") : "", k ? seeds : "", k ? ")" : "");
+    if (k)
+        fprintf(f,
+                "<p>One of them alone: <code>delayswarm sweep --sigma 0:0.3:16 -R 10 --seed "
+                "%s --t-end 200 --window 150:200 --plot-dir one/</code></p>\n",
+                strtok(seeds, ","));
+}
