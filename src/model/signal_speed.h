@@ -42,12 +42,13 @@ void ds__signal_free(ds__signal *g);
 /* out[2i..2i+1] = sum_j A_ij r_j(t_e - tau_ij) at the index e in ring slot head, with receiver i
  * at pos[2i..2i+1] and every delay solved (signal_speed.c). sin (ds__signal_links doubles, in
  * the links' order) holds each link's delay / dt of the previous evaluation, the start of this
- * one (cold: start from the explicit delay instead, sin unused); sout gets this one's. sout may
- * be sin, but the driver keeps them apart so that a refused step leaves its starts as they were.
- * DS_ERR_RANGE when a signal would travel farther than signal_range, or a delay's fixed point is
- * not attracting (a source moving towards the receiver as fast as the signal), or an iteration
- * does not converge; out and sout are then unspecified. Bits independent of the thread count and
- * of the instruction-set path. */
+ * one (cold: start from the explicit delay instead; sin is still read, its values unused, so it
+ * must point at initialised memory); sout gets this one's. sout may be sin, but the driver keeps
+ * them apart so that a refused step leaves its starts as they were. DS_ERR_RANGE when a signal
+ * would travel farther than signal_range, or a delay's fixed point is not attracting (a source
+ * moving towards the receiver as fast as the signal), or an iteration does not converge; out and
+ * sout are then unspecified. Bits independent of the thread count and of the instruction-set path.
+ */
 ds_status ds__signal_sum(const ds__signal *g, const double *pos, const double *hist, size_t head,
                          double *out, const double *sin, double *sout, int cold, int threads);
 /* The number of links (every ordered pair, or the graph's directed links). */

@@ -855,13 +855,13 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     if (s->sig) { /* DS_ERR_RANGE: the start is already wider than the signal range */
         s->sig_links = ds__signal_links(s->sig);
         const size_t nl = s->sig_links ? s->sig_links : 1;
-        if (!(s->sig_s = malloc(nl * sizeof *s->sig_s)) ||
+        if (!(s->sig_s = calloc(nl, sizeof *s->sig_s)) || /* zeros: the cold start reads none */
             !(s->sig_s2 = malloc(nl * sizeof *s->sig_s2))) {
             st = DS_ERR_NOMEM;
             goto cleanup;
         }
-        if ((st = ds__signal_sum(s->sig, s->r, s->hist, 0, s->D, NULL, s->sig_s, 1, p->threads)) !=
-            DS_OK)
+        if ((st = ds__signal_sum(s->sig, s->r, s->hist, 0, s->D, s->sig_s, s->sig_s, 1,
+                                 p->threads)) != DS_OK)
             goto cleanup;
     } else if (!s->tv || !ds__tv_initial_sum(s->tv, &s->pairs, s->hist, s->D, p->threads)) {
         initial_sum(s);
