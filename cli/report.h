@@ -130,6 +130,12 @@ void report_values_free(report_values *v);
 /* Reads every result file present in dir into v (absent or unreadable files leave their values
  * absent: the page then says so). */
 void report_read(const char *dir, report_values *v);
+/* CSV helpers of the readers: splits a line (changed in place, line end cut) at commas into at
+ * most max fields, returning their number; opens a CSV and finds the named columns in its header
+ * line (col[k] = -1 when missing), NULL when it cannot be opened or has no header. */
+#define REPORT_MAX_FIELDS 64
+size_t report_csv_split(char *line, char **field, size_t max);
+FILE *report_csv_open(const char *path, const char *const *names, size_t nnames, int *col);
 /* The parts, for tests: each reads one file. */
 void report_read_zfh(const char *path, report_values *v);
 void report_read_attractors(const char *path, report_values *v);

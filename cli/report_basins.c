@@ -4,7 +4,6 @@
  * from its --per-ic-csv by column name, the paragraph under Fig. 2c, and the verdict of the
  * table's transition row, which says for which starts the paper's ~0.2 is what the model gives.
  */
-#define _GNU_SOURCE /* strsep */
 #include "report.h"
 
 #include <math.h>
@@ -18,21 +17,6 @@
 static int cmp_double(const void *a, const void *b) {
     double d = *(const double *)a - *(const double *)b;
     return (d > 0) - (d < 0);
-}
-
-static int column(char **field, size_t n, const char *name) {
-    for (size_t c = 0; c < n; c++)
-        if (!strcmp(field[c], name))
-            return (int)c;
-    return -1;
-}
-
-static size_t split(char *line, char **field, size_t max) {
-    size_t n = 0;
-    line[strcspn(line, "\r\n")] = '\0';
-    for (char *tok; n < max && (tok = strsep(&line, ",")) != NULL;)
-        field[n++] = tok;
-    return n;
 }
 
 /* min, median and max of the finite values */
@@ -52,25 +36,23 @@ static void stats(report_basins *b) {
 }
 
 void report_basins_read(const char *path, report_values *v) {
+    static const char *const names[] = {"point", "ic_seed", "sigma_half"};
     report_basins *b = &v->basins;
-    char line[4096], *field[64];
+    char line[4096], *field[REPORT_MAX_FIELDS];
+    int col[3];
     memset(b, 0, sizeof *b);
-    FILE *f = fopen(path, "r");
+    FILE *f = report_csv_open(path, names, 3, col);
     if (!f)
         return;
-    if (fgets(line, sizeof line, f)) {
-        size_t n = split(line, field, 64);
-        int cs = column(field, n, "ic_seed"), ch = column(field, n, "sigma_half");
-        int cp = column(field, n, "point");
-        while (cs >= 0 && ch >= 0 && cp >= 0 && b->n < REPORT_BASINS_MAX &&
-               fgets(line, sizeof line, f)) {
-            size_t nf = split(line, field, 64);
-            if ((size_t)cs >= nf || (size_t)ch >= nf || (size_t)cp >= nf || strcmp(field[cp], "0"))
-                continue; /* the first point only (the report's sweep has one) */
-            b->seed[b->n] = strtoull(field[cs], NULL, 10);
-            b->sigma_half[b->n] = strtod(field[ch], NULL);
-            b->n++;
-        }
+    while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && b->n < REPORT_BASINS_MAX &&
+           fgets(line, sizeof line, f)) {
+        size_t nf = report_csv_split(line, field, REPORT_MAX_FIELDS);
+        if ((size_t)col[0] >= nf || (size_t)col[1] >= nf || (size_t)col[2] >= nf ||
+            strcmp(field[col[0]], "0"))
+            continue; /* the first point only (the report's sweep has one) */
+        b->seed[b->n] = strtoull(field[col[1]], NULL, 10);
+        b->sigma_half[b->n] = strtod(field[col[2]], NULL);
+        b->n++;
     }
     fclose(f);
     stats(b);

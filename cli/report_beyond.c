@@ -14,7 +14,6 @@
  * cmd_paper.c, whose points CSV this file reads back by column name, draws (one figure per
  * experiment, ds_plot_probability_curves) and tabulates.
  */
-#define _GNU_SOURCE /* strsep */
 #include "report.h"
 
 #include "delayswarm.h"
@@ -269,56 +268,39 @@ size_t report_beyond_words(size_t k, int full, const char *points, const char *o
 
 /* ---------------------------------------------------------------- reading */
 
-static size_t split(char *line, char **field, size_t max) {
-    size_t n = 0;
-    line[strcspn(line, "\r\n")] = '\0';
-    for (char *tok; n < max && (tok = strsep(&line, ",")) != NULL;)
-        field[n++] = tok;
-    return n;
-}
-
 /* One curve from a points CSV, by column name; an absent or malformed file leaves it empty. */
 static void read_curve(const char *path, const exp_def *x, report_curve *cv) {
     const char *names[] = {
         x->xcol,          "p_ring",           "p_ring_lo", "p_ring_hi", "mean_distance_mean",
         "residence_ring", "residence_compact"};
     enum { NCOL = sizeof names / sizeof names[0] };
-    int col[NCOL];
-    char line[4096], *field[64];
+    int col[NCOL], all = 1;
+    char line[4096], *field[REPORT_MAX_FIELDS];
     memset(cv, 0, sizeof *cv);
-    FILE *f = fopen(path, "r");
+    FILE *f = report_csv_open(path, names, NCOL, col);
     if (!f)
         return;
-    if (fgets(line, sizeof line, f)) {
-        size_t n = split(line, field, 64);
-        int all = 1;
-        for (int k = 0; k < NCOL; k++) {
-            col[k] = -1;
-            for (size_t c = 0; c < n; c++)
-                if (!strcmp(field[c], names[k]))
-                    col[k] = (int)c;
-            all &= col[k] >= 0;
+    for (int k = 0; k < NCOL; k++)
+        all &= col[k] >= 0;
+    while (all && cv->n < REPORT_BEYOND_POINTS && fgets(line, sizeof line, f)) {
+        double v[NCOL];
+        size_t nf = report_csv_split(line, field, REPORT_MAX_FIELDS);
+        int okrow = 1;
+        for (int k = 0; k < NCOL && okrow; k++) {
+            char *end;
+            okrow =
+                (size_t)col[k] < nf && (v[k] = strtod(field[col[k]], &end), end != field[col[k]]);
         }
-        while (all && cv->n < REPORT_BEYOND_POINTS && fgets(line, sizeof line, f)) {
-            double v[NCOL];
-            size_t nf = split(line, field, 64);
-            int okrow = 1;
-            for (int k = 0; k < NCOL && okrow; k++) {
-                char *end;
-                okrow = (size_t)col[k] < nf &&
-                        (v[k] = strtod(field[col[k]], &end), end != field[col[k]]);
-            }
-            if (!okrow || (x->logx && !(v[0] > 0.0)))
-                continue;
-            cv->x[cv->n] = x->logx ? log10(v[0]) : v[0];
-            cv->p[cv->n] = v[1];
-            cv->lo[cv->n] = v[2];
-            cv->hi[cv->n] = v[3];
-            cv->dr[cv->n] = v[4];
-            cv->res_ring[cv->n] = v[5];
-            cv->res_compact[cv->n] = v[6];
-            cv->n++;
-        }
+        if (!okrow || (x->logx && !(v[0] > 0.0)))
+            continue;
+        cv->x[cv->n] = x->logx ? log10(v[0]) : v[0];
+        cv->p[cv->n] = v[1];
+        cv->lo[cv->n] = v[2];
+        cv->hi[cv->n] = v[3];
+        cv->dr[cv->n] = v[4];
+        cv->res_ring[cv->n] = v[5];
+        cv->res_compact[cv->n] = v[6];
+        cv->n++;
     }
     fclose(f);
 }

@@ -13,8 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define REPORT_MAX_FIELDS 32
-
 void report_values_init(report_values *v) {
     memset(v, 0, sizeof *v);
     v->rot_seed = v->ring_seed = v->rot_dr = v->ring_dr = NAN;
@@ -95,8 +93,7 @@ void report_read_attractors(const char *path, report_values *v) {
 
 /* ---------------------------------------------------------------- CSV results */
 
-/* Splits a line (changed in place) at commas; returns the number of fields. */
-static size_t split(char *line, char **field, size_t max) {
+size_t report_csv_split(char *line, char **field, size_t max) {
     size_t n = 0;
     line[strcspn(line, "\r\n")] = '\0';
     for (char *tok; n < max && (tok = strsep(&line, ",")) != NULL;)
@@ -104,8 +101,7 @@ static size_t split(char *line, char **field, size_t max) {
     return n;
 }
 
-/* Opens a CSV and finds the named columns in its header (col[k] = -1 when missing). */
-static FILE *open_csv(const char *path, const char *const *names, size_t nnames, int *col) {
+FILE *report_csv_open(const char *path, const char *const *names, size_t nnames, int *col) {
     FILE *f = fopen(path, "r");
     char line[2048], *field[REPORT_MAX_FIELDS];
     for (size_t k = 0; k < nnames; k++)
@@ -116,7 +112,7 @@ static FILE *open_csv(const char *path, const char *const *names, size_t nnames,
         fclose(f);
         return NULL;
     }
-    size_t n = split(line, field, REPORT_MAX_FIELDS);
+    size_t n = report_csv_split(line, field, REPORT_MAX_FIELDS);
     for (size_t k = 0; k < nnames; k++)
         for (size_t c = 0; c < n; c++)
             if (!strcmp(field[c], names[k]))
@@ -128,13 +124,13 @@ void report_read_branch(const char *path, const char *branch, report_branch *b) 
     static const char *const names[] = {"branch", "sigma", "state"};
     int col[3];
     char line[2048], *field[REPORT_MAX_FIELDS];
-    FILE *f = open_csv(path, names, 3, col);
+    FILE *f = report_csv_open(path, names, 3, col);
     memset(b, 0, sizeof *b);
     b->last_sigma = NAN;
     if (!f)
         return;
     while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && fgets(line, sizeof line, f)) {
-        size_t n = split(line, field, REPORT_MAX_FIELDS);
+        size_t n = report_csv_split(line, field, REPORT_MAX_FIELDS);
         if (n <= (size_t)col[0] || n <= (size_t)col[1] || n <= (size_t)col[2] ||
             strcmp(field[col[0]], branch) != 0)
             continue;
@@ -154,11 +150,11 @@ void report_read_movie(const char *path, report_values *v) {
     static const char *const names[] = {"panel", "state", "mean_distance"};
     int col[3];
     char line[2048], *field[REPORT_MAX_FIELDS];
-    FILE *f = open_csv(path, names, 3, col);
+    FILE *f = report_csv_open(path, names, 3, col);
     if (!f)
         return;
     while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && fgets(line, sizeof line, f)) {
-        size_t n = split(line, field, REPORT_MAX_FIELDS);
+        size_t n = report_csv_split(line, field, REPORT_MAX_FIELDS);
         long panel = n > (size_t)col[0] ? strtol(field[col[0]], NULL, 10) : 0;
         if (panel < 1 || panel > 2 || n <= (size_t)col[1] || n <= (size_t)col[2])
             continue;
