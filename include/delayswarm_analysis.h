@@ -174,6 +174,14 @@ DS_API void ds_bifurcation_box(const ds_bifurcation *b, double *a_max, double *m
 DS_API void ds_bifurcation_get_params(const ds_bifurcation *b, ds_bifurcation_params *out);
 /* The exact ZFH points of b's plane: ds_zfh_exact of its Gaussian, or ds_zfh_law of its law. */
 DS_API ds_status ds_bifurcation_zfh(const ds_bifurcation *b, ds_zfh *out);
+/* Where curve i of b crosses the line tau_0 = mu (a cut through the (a, mu) plane, e.g. the
+ * (a, sigma) plane of Fig. 2d at the paper's mu = 2): the points (omega, a, mu) of every sign
+ * change of its mu - mu along the curve, in curve order, linearly interpolated between samples
+ * (so exact to the sampling: an eighth of the squared spacing times the curvature). Writes the
+ * first max of them to out and their number to *count (which may exceed max). DS_ERR_INVALID
+ * for i out of range, a non-finite mu, count NULL, or out NULL with max > 0. */
+DS_API ds_status ds_bifurcation_crossings(const ds_bifurcation *b, size_t i, double mu,
+                                          ds_curve_point *out, size_t max, size_t *count);
 
 /* ---------------------------------------------------------------- stability of the stationary
  * state */

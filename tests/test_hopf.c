@@ -204,6 +204,66 @@ static void other_laws(void) {
              "an invalid uniform law is refused", "accepted");
 }
 
+/* ds_bifurcation_crossings at the line mu = 2 of the plane sigma = 0.3 (Fig. 2d's cut): the
+ * pitchfork and global crossings against their closed forms a = 1 / E[tau], a = 2 / E[tau^2]
+ * (moments of the truncated Gaussian), the Hopf crossings by D(i omega) = 0. The tolerance is the
+ * chord error of linear interpolation between the two samples around the crossing, h^2 / 8 times
+ * the curvature, taken as h^2 with h the segment's largest coordinate step (curvatures below 8
+ * in these units, as the curves' samples show). */
+static void crossings(void) {
+    ds_bifurcation_params p = ds_bifurcation_params_default();
+    p.sigma = 0.3;
+    ds_bifurcation *b = NULL;
+    ds_status st = ds_bifurcation_create(&p, &b);
+    ds_delay_dist d = ds__gauss(2.0, 0.3, 0.0, INFINITY);
+    size_t kinds[6] = {0}, bad = 0;
+    double worst = 0.0;
+    for (size_t i = 0; st == DS_OK && i < ds_bifurcation_curve_count(b); i++) {
+        const ds_curve *c = ds_bifurcation_curve(b, i);
+        ds_curve_point x[8];
+        size_t n = 0, n0 = 0;
+        st = ds_bifurcation_crossings(b, i, 2.0, x, 8, &n);
+        if (st == DS_OK)
+            st = ds_bifurcation_crossings(b, i, 2.0, NULL, 0, &n0);
+        bad += n0 != n;
+        for (size_t k = 0; k < n && k < 8; k++) {
+            double h = 0.0; /* the step of the samples around the crossing */
+            for (size_t q = 1; q < c->count; q++)
+                if ((c->pts[q - 1].mu - 2.0) * (c->pts[q].mu - 2.0) <= 0.0)
+                    h = fmax(h, fmax(fabs(c->pts[q].a - c->pts[q - 1].a),
+                                     fmax(fabs(c->pts[q].mu - c->pts[q - 1].mu),
+                                          fabs(c->pts[q].omega - c->pts[q - 1].omega))));
+            double err;
+            if (c->kind == DS_CURVE_PITCHFORK)
+                err = fabs(x[k].a - 1.0 / ds_delay_dist_mean(&d));
+            else if (c->kind == DS_CURVE_GLOBAL)
+                err = fabs(x[k].a - 2.0 / ds__moment2(&d));
+            else if (c->kind == DS_CURVE_HOPF_EXACT) {
+                double _Complex D;
+                ds_char_eq_eval(&d, DS_LAPLACE_EXACT, x[k].a, I * x[k].omega, &D, NULL);
+                err = cabs(D) / (1.0 + x[k].a);
+            } else
+                continue;
+            kinds[c->kind]++;
+            worst = fmax(worst, err / (h * h + 1e-14));
+            bad += x[k].mu != 2.0;
+        }
+    }
+    tu_check(st == DS_OK && bad == 0 && kinds[DS_CURVE_PITCHFORK] == 1 &&
+                 kinds[DS_CURVE_GLOBAL] == 1 && kinds[DS_CURVE_HOPF_EXACT] >= 1 && worst <= 1.0,
+             "crossings of mu = 2 at sigma = 0.3: pitchfork, global, Hopf on their closed forms",
+             "st %d bad %zu counts %zu %zu %zu worst %.3g of the chord bound", st, bad,
+             kinds[DS_CURVE_PITCHFORK], kinds[DS_CURVE_GLOBAL], kinds[DS_CURVE_HOPF_EXACT], worst);
+    size_t n = 0;
+    ds_curve_point x;
+    tu_check(ds_bifurcation_crossings(b, 9999, 2.0, &x, 1, &n) == DS_ERR_INVALID &&
+                 ds_bifurcation_crossings(b, 0, NAN, &x, 1, &n) == DS_ERR_INVALID &&
+                 ds_bifurcation_crossings(b, 0, 2.0, NULL, 1, &n) == DS_ERR_INVALID &&
+                 ds_bifurcation_crossings(NULL, 0, 2.0, &x, 1, &n) == DS_ERR_INVALID,
+             "crossings: bad arguments refused", "accepted");
+    ds_bifurcation_free(b);
+}
+
 /* A list of cases, each a few lines against its oracle, in the order the header documents them:
  * long as a whole, not split because each case reads alone. */
 int main(void) {
@@ -329,5 +389,6 @@ int main(void) {
     tu_check(ds_bifurcation_create(&bad, &b) == DS_ERR_INVALID && b == NULL, "sigma < 0 rejected",
              "accepted");
     other_laws();
+    crossings();
     return tu_finish();
 }

@@ -950,3 +950,26 @@ ds_status ds_bifurcation_zfh(const ds_bifurcation *b, ds_zfh *out) {
         return ds_zfh_law(&b->p.delay, out);
     return ds_zfh_exact(b->p.sigma, b->p.lower, b->p.upper, out);
 }
+
+/* Linear interpolation between neighbouring samples: the error is that of the curve's sampling
+ * (ds_bifurcation_params.points), an eighth of the squared spacing times the curvature. */
+ds_status ds_bifurcation_crossings(const ds_bifurcation *b, size_t curve, double mu,
+                                   ds_curve_point *out, size_t max, size_t *count) {
+    const ds_curve *c = ds_bifurcation_curve(b, curve);
+    if (!c || !count || !isfinite(mu) || (max && !out))
+        return DS_ERR_INVALID;
+    *count = 0;
+    for (size_t q = 1; q < c->count; q++) {
+        const ds_curve_point *p0 = &c->pts[q - 1], *p1 = &c->pts[q];
+        double d0 = p0->mu - mu, d1 = p1->mu - mu;
+        if (!(d0 <= 0.0 ? d1 > 0.0 : d1 <= 0.0))
+            continue; /* no sign change (or a NaN) */
+        double t = d0 / (d0 - d1);
+        if (*count < max)
+            out[*count] = (ds_curve_point){.omega = p0->omega + t * (p1->omega - p0->omega),
+                                           .a = p0->a + t * (p1->a - p0->a),
+                                           .mu = mu};
+        (*count)++;
+    }
+    return DS_OK;
+}
