@@ -152,7 +152,9 @@ static const cli_option file_opts[] = {
      .kind = CLI_STRING,
      .off = SW(plot_dir),
      .metavar = "DIR",
-     .help = "Fig. 2a and 2b (PNG and PDF) when only sigma varies"},
+     .help = "figures (PNG and PDF): Fig. 2a, 2b (2c with --ics) when only sigma\n"
+             "varies; Fig. 2d (basins over a, sigma) or 2e (over N, sigma) when -a or\n"
+             "-N varies beside it"},
     {.name = "continuation",
      .kind = CLI_INPUT,
      .off = SW(continuation),
@@ -546,9 +548,10 @@ static int write_outputs(ds_sweep *sw, const sweep_opts *o) {
     if (o->ic_csv && (st = ds_sweep_write_ic_csv(sw, o->ic_csv)) != DS_OK)
         return cli_runtime_error("--per-ic-csv: cannot write '%s': %s", o->ic_csv, ds_strerror(st));
     const ds_sweep_spec *s = ds_sweep_get_spec(sw);
-    if (o->plot_dir && s->n_agents * s->n_coupling * s->n_mu > 1) {
-        fprintf(stderr, "delayswarm: --plot-dir: Fig. 2 needs sigma as the only varied "
-                        "parameter; no figures drawn\n");
+    if (o->plot_dir && ds_sweep_figures_of(s) == DS_FIGURES_NONE) {
+        fprintf(stderr, "delayswarm: --plot-dir: the figures need sigma as the only varied "
+                        "parameter (Fig. 2a-c), or beside it one of -a (Fig. 2d) or -N (Fig. 2e), "
+                        "without --axis; no figures drawn\n");
     } else if (o->plot_dir) {
         ds_sweep_curve *curves = NULL;
         size_t nc = 0;

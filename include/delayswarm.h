@@ -701,6 +701,36 @@ typedef struct {
  * 4 marks or a NULL label, or curves refused as by ds_plot_probability_curves. */
 DS_API ds_status ds_plot_basins(const char *path, const ds_basin_plot *bp);
 
+/* A labelled polyline drawn over a figure (its arrays borrowed for the call). */
+typedef struct {
+    const char *label;
+    size_t n;
+    const double *x, *y;
+} ds_plot_line;
+
+/* Fig. 2d, the basin stability of the ring in the (a, sigma) plane (docs/sweeps.md, "Basins").
+ * Left: the grid's cells shaded by P(ring) over every (start, realisation) pair, its level 1/2
+ * in black (linear between grid points), and the mean-field bifurcation curves of the plane's mu
+ * (ds_bifurcation_crossings) labelled at their upper ends; right: P(ring | sigma) curves of some
+ * couplings with their Wilson intervals. */
+typedef struct {
+    size_t na, nsigma;              /* the grid, both >= 2 and at most 4096 */
+    const double *a, *sigma;        /* strictly ascending */
+    const double *p;                /* nsigma * na: P(ring) at (a[k], sigma[i]) in p[i * na + k], in
+                                       [0, 1]; NaN: no finished runs (grey) */
+    const ds_plot_line *mean_field; /* 0 to 4 curves (x = a, y = sigma), their labels */
+    size_t nmean_field;
+    const ds_probability_curve *curves; /* right panel, 1 to 12 */
+    size_t ncurves;
+    const char *title; /* of the right panel; may be NULL */
+    int width, height; /* pixels; 0: 1500 x 650 */
+} ds_basin_plane_plot;
+
+/* Format from the extension (.png, .svg, .pdf); written under a temporary name and renamed.
+ * DS_ERR_INVALID for a grid smaller than 2 x 2 or not ascending, a p outside [0, 1], more than
+ * 4 mean-field curves, or curves refused as by ds_plot_probability_curves. */
+DS_API ds_status ds_plot_basin_plane(const char *path, const ds_basin_plane_plot *bp);
+
 #ifdef __cplusplus
 }
 #endif

@@ -429,10 +429,23 @@ DS_API ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const
  * appearance, at most 1024 points each. DS_ERR_IO, DS_ERR_FORMAT (msg). *curves malloc'ed. */
 DS_API ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t *n,
                                       char *msg, size_t msg_len);
-/* Fig. 2a and 2b (dir/fig2a.png, .pdf, fig2b.png, .pdf) of the finished runs, with the curves,
- * and with several initial conditions (ics > 1) Fig. 2c (dir/fig2c.png, .pdf: ds_plot_basins of
- * the first point's starts, marked at the paper's 0.2 and at seed 1's sigma_1/2 where seed 1 is
- * one of them); DS_ERR_INVALID unless sigma is the only axis with more than one value. */
+/* The figures of the finished runs. When sigma is the only axis with more than one value:
+ * Fig. 2a and 2b (dir/fig2a.png, .pdf, fig2b.png, .pdf) with the curves, and with several
+ * initial conditions (ics > 1) Fig. 2c (dir/fig2c.png, .pdf: ds_plot_basins of the first point's
+ * starts, marked at the paper's 0.2 and at seed 1's sigma_1/2 where seed 1 is one of them). When
+ * sigma (at least 2 values) and one of N or a vary, without extra axes: over a, Fig. 2d
+ * (dir/fig2d.png, .pdf: ds_plot_basin_plane, with the mean-field curves where the model is the
+ * paper's); over N, Fig. 2e (dir/fig2e.png, .pdf: the basin stability P(ring | sigma) per N, at
+ * most 12). DS_ERR_INVALID otherwise, or for an axis with repeated values. */
+typedef enum {
+    DS_FIGURES_NONE = 0, /* nothing to draw for this sweep's axes */
+    DS_FIGURES_SIGMA,    /* Fig. 2a, 2b (and 2c with ics > 1): only sigma varies */
+    DS_FIGURES_PLANE,    /* Fig. 2d: sigma and a */
+    DS_FIGURES_SIZES     /* Fig. 2e: sigma and N */
+} ds_sweep_figures;
+
+/* What ds_sweep_draw_figures draws for a sweep of spec s (the rule above). */
+DS_API ds_sweep_figures ds_sweep_figures_of(const ds_sweep_spec *s);
 DS_API ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir,
                                        const ds_sweep_curve *curves, size_t ncurves);
 

@@ -303,6 +303,26 @@ rc=$?
 [ $rc -eq 0 ] && [ -s "$tmp/icfig/fig2c.png" ] && [ "$(head -c 4 "$tmp/icfig/fig2c.pdf")" = "%PDF" ] &&
   [ -s "$tmp/icfig/fig2b.png" ] && ok "--ics 3 --plot-dir: fig2c.png and .pdf" ||
   bad "fig2c" "rc=$rc $(cat "$tmp/err")"
+
+# Fig. 2d over (a, sigma), Fig. 2e over (N, sigma); two varied besides sigma draw nothing
+rc=0
+"$CLI" sweep -N 10 -a 1.5,2.5 --sigma 0,0.3 -R 1 --ics 2 --t-end 10 --quiet --output "$tmp/pl.h5" \
+  --plot-dir "$tmp/plfig" 2>"$tmp/err" || rc=$?
+[ $rc -eq 0 ] && [ -s "$tmp/plfig/fig2d.png" ] && [ "$(head -c 4 "$tmp/plfig/fig2d.pdf")" = "%PDF" ] &&
+  [ ! -e "$tmp/plfig/fig2a.png" ] && ok "-a and --sigma varied: --plot-dir draws Fig. 2d only" ||
+  bad "fig2d" "rc=$rc $(cat "$tmp/err")"
+rc=0
+"$CLI" sweep -N 10,12 --sigma 0,0.3 -R 1 --ics 2 --t-end 10 --quiet --output "$tmp/sz.h5" \
+  --plot-dir "$tmp/szfig" 2>"$tmp/err" || rc=$?
+[ $rc -eq 0 ] && [ -s "$tmp/szfig/fig2e.png" ] && [ "$(head -c 4 "$tmp/szfig/fig2e.pdf")" = "%PDF" ] &&
+  ok "-N and --sigma varied: --plot-dir draws Fig. 2e" || bad "fig2e" "rc=$rc $(cat "$tmp/err")"
+rc=0
+"$CLI" sweep -N 10,12 -a 1.5,2.5 --sigma 0,0.3 -R 1 --t-end 10 --quiet --output "$tmp/nf.h5" \
+  --plot-dir "$tmp/nffig" 2>"$tmp/err" || rc=$?
+[ $rc -eq 0 ] && [ ! -e "$tmp/nffig" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+  grep -q -- "--plot-dir: the figures need" "$tmp/err" &&
+  ok "-N and -a varied: one line, no figures, the results kept" ||
+  bad "no figures" "rc=$rc $(cat "$tmp/err")"
 "$CLI" sweep -N 8 --sigma 0 -R 2 --ics 2 --initial-mode per-run --output "$tmp/icx.h5" --quiet 2>"$tmp/err"
 [ $? -eq 2 ] && grep -q -- "--ics" "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
   ok "--ics with --initial-mode per-run: refused naming --ics" || bad "ics per-run" "$(cat "$tmp/err")"

@@ -183,11 +183,91 @@ static void basins_case(const char *dir) {
     tu_check(ds_plot_basins(path, &q) == DS_ERR_INVALID, "Fig. 2c: no curves refused", "accepted");
 }
 
+/* Fig. 2d: ring (P = 1) at small a, none at large a: the blue shade of P = 1 fills the left of
+ * the map and not its right, the mean-field line (red) is drawn, the bad grids are refused. */
+static size_t count_in_columns(const unsigned char *px, int w, int x0, int x1, int h, int r, int g,
+                               int b) {
+    size_t n = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = x0; x < x1; x++) {
+            const unsigned char *q = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
+            n += q[0] == r && q[1] == g && q[2] == b;
+        }
+    return n;
+}
+
+static void plane_case(const char *dir) {
+    char path[512], why[200];
+    snprintf(path, sizeof path, "%s/plane.png", dir);
+    ds_probability_curve cv[NC];
+    (void)three(cv);
+    const double a[4] = {1, 2, 3, 4}, sg[3] = {0, 0.1, 0.2};
+    double p[12];
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 4; k++)
+            p[i * 4 + k] = k < 2 ? 1.0 : 0.0;
+    const double mx[2] = {1.2, 1.3}, my[2] = {0.0, 0.2};
+    ds_plot_line mf[1] = {{"pitchfork", 2, mx, my}};
+    ds_basin_plane_plot bp = {.na = 4,
+                              .nsigma = 3,
+                              .a = a,
+                              .sigma = sg,
+                              .p = p,
+                              .mean_field = mf,
+                              .nmean_field = 1,
+                              .curves = cv,
+                              .ncurves = NC,
+                              .width = 1000,
+                              .height = 400};
+    tu_check(ds_plot_basin_plane(path, &bp) == DS_OK, "Fig. 2d rendered", "refused");
+    int w = 0, h = 0;
+    unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
+    tu_check(px && w == 1000 && h == 400, "Fig. 2d: PNG of the stated size", "%s", px ? "" : why);
+    if (px) {
+        /* the map's box spans most of the left half: its left quarter is a < 2.5 */
+        size_t lb = count_in_columns(px, w, 0, w / 4, h, 90, 160, 210),
+               rb = count_in_columns(px, w, w / 4 + 40, w / 2, h, 90, 160, 210),
+               red = count_in_columns(px, w, 0, w / 2, h, 215, 0, 0);
+        tu_check(lb > 5000 && rb < lb / 20 && red > 20,
+                 "Fig. 2d: P = 1 shaded where the ring is, the mean-field line drawn",
+                 "blue %zu left, %zu right, red %zu", lb, rb, red);
+        free(px);
+    }
+    ds_basin_plane_plot q = bp;
+    q.na = 1;
+    tu_check(ds_plot_basin_plane(path, &q) == DS_ERR_INVALID, "Fig. 2d: a 1 x 3 grid refused",
+             "accepted");
+    const double down[4] = {1, 3, 2, 4};
+    q = bp;
+    q.a = down;
+    tu_check(ds_plot_basin_plane(path, &q) == DS_ERR_INVALID, "Fig. 2d: unsorted a refused",
+             "accepted");
+    p[5] = 1.5;
+    tu_check(ds_plot_basin_plane(path, &bp) == DS_ERR_INVALID, "Fig. 2d: P > 1 refused",
+             "accepted");
+    p[5] = NAN;
+    tu_check(ds_plot_basin_plane(path, &bp) == DS_OK, "Fig. 2d: a cell without runs drawn grey",
+             "refused");
+    q = bp;
+    q.nmean_field = 5;
+    tu_check(ds_plot_basin_plane(path, &q) == DS_ERR_INVALID,
+             "Fig. 2d: 5 mean-field curves refused", "accepted");
+    mf[0].label = NULL;
+    tu_check(ds_plot_basin_plane(path, &bp) == DS_ERR_INVALID,
+             "Fig. 2d: a mean-field curve without label refused", "accepted");
+    mf[0].label = "x";
+    q = bp;
+    q.ncurves = 0;
+    tu_check(ds_plot_basin_plane(path, &q) == DS_ERR_INVALID, "Fig. 2d: no curves refused",
+             "accepted");
+}
+
 int main(void) {
     const char *dir = tu_tmpdir();
     png_case(dir);
     vector_case(dir);
     refusals(dir);
     basins_case(dir);
+    plane_case(dir);
     return tu_finish();
 }

@@ -135,6 +135,10 @@ void ds__sweep_diff_message(const ds_sweep_difference *d, const char *where, cha
 void ds__sweep_point_index(const ds_sweep *sw, uint64_t point, uint64_t *idx);
 /* Fig. 2c of a sweep with several initial conditions into dir/fig2c.png and .pdf (basins.c). */
 ds_status ds__sweep_draw_basins(const ds_sweep *sw, const char *dir);
+/* Fig. 2d (a and sigma varied) and Fig. 2e (N and sigma varied) into dir/fig2d.png, .pdf and
+ * dir/fig2e.png, .pdf (basins_figures.c); DS_ERR_INVALID for an axis with repeated values. */
+ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir);
+ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir);
 /* Runs per point: K initial conditions times R realisations. */
 static inline uint64_t ds__sweep_runs_per_point(const ds_sweep *sw) {
     return sw->spec.ics * sw->spec.realizations;

@@ -623,11 +623,27 @@ ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t
     return st;
 }
 
+ds_sweep_figures ds_sweep_figures_of(const ds_sweep_spec *s) {
+    if (s->n_agents * s->n_coupling * s->n_mu <= 1)
+        return DS_FIGURES_SIGMA;
+    if (s->n_mu > 1 || s->n_axes > 0 || s->n_sigma < 2 ||
+        (s->n_agents > 1) + (s->n_coupling > 1) != 1)
+        return DS_FIGURES_NONE;
+    return s->n_coupling > 1 ? DS_FIGURES_PLANE : DS_FIGURES_SIZES;
+}
+
 ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir, const ds_sweep_curve *curves,
                                 size_t ncurves) {
     const ds_sweep_spec *s = &sw->spec;
-    if (s->n_agents * s->n_coupling * s->n_mu > 1)
+    ds_sweep_figures which = ds_sweep_figures_of(s);
+    if (which == DS_FIGURES_NONE)
         return DS_ERR_INVALID;
+    if (which != DS_FIGURES_SIGMA && mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return DS_ERR_IO;
+    if (which == DS_FIGURES_PLANE)
+        return ds__sweep_draw_plane(sw, dir);
+    if (which == DS_FIGURES_SIZES)
+        return ds__sweep_draw_sizes(sw, dir);
     ds_run_record *runs = NULL;
     ds_point_summary *ps = NULL;
     size_t nr = 0, np = 0;

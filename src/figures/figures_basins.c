@@ -2,6 +2,8 @@
  * figures_basins.c - Fig. 2c (ds_plot_basins): how the transition of Fig. 2 depends on the
  * start. Left, the empirical distribution function of the starts' own sigma_1/2 with labelled
  * marks; right, P(ring | sigma) of a few starts beside the basin stability over all of them.
+ * Fig. 2d (ds_plot_basin_plane): the basin stability over the (a, sigma) plane with the
+ * mean-field bifurcation curves of its mu, beside P(ring | sigma) of some couplings.
  */
 #include "plot.h"
 
@@ -76,6 +78,152 @@ ds_status ds_plot_basins(const char *path, const ds_basin_plot *bp) {
     st = ecdf_panel(fig, bp);
     if (st == DS_OK)
         st = ds__fig_probability_panel(fig, bp->curves, bp->ncurves, NULL, bp->title);
+    if (st != DS_OK) {
+        ds__fig_close(fig, 0);
+        return st;
+    }
+    return ds__fig_close(fig, 1);
+}
+
+/* ---------------------------------------------------------------- Fig. 2d: the (a, sigma) plane */
+
+/* Basin stability p in [0, 1] as a light sequential blue (white to the mid blue of ColorBrewer's
+ * "Blues"), readable under black text and lines and the same for every kind of colour vision. */
+static ds__colour shade(double p) {
+    const double lo[3] = {247, 251, 255}, hi[3] = {90, 160, 210};
+    double t = isfinite(p) ? fmin(1.0, fmax(0.0, p)) : 0.0;
+    if (!isfinite(p))
+        return (ds__colour){230, 230, 230}; /* no runs: grey */
+    return (ds__colour){(unsigned char)(lo[0] + t * (hi[0] - lo[0]) + 0.5),
+                        (unsigned char)(lo[1] + t * (hi[1] - lo[1]) + 0.5),
+                        (unsigned char)(lo[2] + t * (hi[2] - lo[2]) + 0.5)};
+}
+
+/* Cell edges of ascending grid values: halfway to each neighbour, half a spacing beyond the
+ * ends. */
+static void edges(size_t n, const double *v, double *e) {
+    for (size_t k = 1; k < n; k++)
+        e[k] = 0.5 * (v[k - 1] + v[k]);
+    e[0] = v[0] - 0.5 * (v[1] - v[0]);
+    e[n] = v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]);
+}
+
+/* The cells, each grown by a pixel (px, py in world units) so that neighbours hide the seams. */
+static ds_status plane_cells(ds__fig *fig, const ds_basin_plane_plot *bp, const double *ea,
+                             const double *es, double px, double py) {
+    ds_status st = DS_OK;
+    for (size_t i = 0; i < bp->nsigma && st == DS_OK; i++)
+        for (size_t k = 0; k < bp->na && st == DS_OK; k++) {
+            double x0 = ea[k] - (k ? px : 0), x1 = ea[k + 1], y0 = es[i] - (i ? py : 0),
+                   y1 = es[i + 1];
+            double x[4] = {x0, x1, x1, x0}, y[4] = {y0, y0, y1, y1};
+            st = ds__fig_fill(fig, 4, x, y, shade(bp->p[i * bp->na + k]));
+        }
+    return st;
+}
+
+/* The level-1/2 line of p between the grid points (marching squares, linear along each edge of
+ * a square of four points; a square with a NaN corner is skipped). */
+static ds_status plane_contour(ds__fig *fig, const ds_basin_plane_plot *bp) {
+    ds_status st = DS_OK;
+    const size_t na = bp->na;
+    for (size_t i = 0; i + 1 < bp->nsigma && st == DS_OK; i++)
+        for (size_t k = 0; k + 1 < na && st == DS_OK; k++) {
+            /* corners counter-clockwise from (k, i) */
+            const size_t ck[4] = {k, k + 1, k + 1, k}, ci[4] = {i, i, i + 1, i + 1};
+            double v[4], x[4], y[4];
+            size_t m = 0;
+            for (int c = 0; c < 4; c++)
+                v[c] = bp->p[ci[c] * na + ck[c]] - 0.5;
+            if (!isfinite(v[0] + v[1] + v[2] + v[3]))
+                continue;
+            for (int e = 0; e < 4; e++) {
+                int f = (e + 1) % 4;
+                if ((v[e] < 0.0) == (v[f] < 0.0))
+                    continue;
+                double t = v[e] / (v[e] - v[f]);
+                x[m] = bp->a[ck[e]] + t * (bp->a[ck[f]] - bp->a[ck[e]]);
+                y[m++] = bp->sigma[ci[e]] + t * (bp->sigma[ci[f]] - bp->sigma[ci[e]]);
+            }
+            for (size_t s = 0; s + 1 < m && st == DS_OK; s += 2)
+                st = ds__fig_line(fig, 2, x + s, y + s, DS__BLACK, 0);
+        }
+    return st;
+}
+
+/* The mean-field curves (at most 4), each labelled at its upper end: the labels stacked so that
+ * curves which end close together keep readable labels. */
+static const ds__colour MF_COLOURS[4] = {{215, 0, 0}, {0, 40, 210}, {0, 130, 0}, {150, 0, 150}};
+
+static ds_status plane_mean_field(ds__fig *fig, const ds_basin_plane_plot *bp, double ytop,
+                                  double dx, double dy) {
+    ds_status st = DS_OK;
+    for (size_t c = 0, row = 1; c < bp->nmean_field && st == DS_OK; c++) {
+        const ds_plot_line *cv = &bp->mean_field[c];
+        if (cv->n == 0)
+            continue; /* a curve outside the plane */
+        st = ds__fig_line(fig, cv->n, cv->x, cv->y, MF_COLOURS[c], (int)(c % 2));
+        if (st == DS_OK)
+            st = ds__fig_text(fig, DS__COORD_WORLD, cv->x[cv->n - 1] + dx,
+                              ytop - dy * (double)row++, 0.0, cv->label, MF_COLOURS[c]);
+    }
+    return st;
+}
+
+static ds_status check_plane(const char *path, const ds_basin_plane_plot *bp) {
+    if (!path || !bp || bp->na < 2 || bp->nsigma < 2 || !bp->a || !bp->sigma || !bp->p ||
+        bp->nmean_field > 4 || (bp->nmean_field && !bp->mean_field) || bp->na > 4096 ||
+        bp->nsigma > 4096)
+        return DS_ERR_INVALID;
+    for (size_t k = 0; k < bp->na; k++)
+        if (!isfinite(bp->a[k]) || (k && !(bp->a[k] > bp->a[k - 1])))
+            return DS_ERR_INVALID;
+    for (size_t i = 0; i < bp->nsigma; i++)
+        if (!isfinite(bp->sigma[i]) || (i && !(bp->sigma[i] > bp->sigma[i - 1])))
+            return DS_ERR_INVALID;
+    for (size_t q = 0; q < bp->na * bp->nsigma; q++)
+        if (!(isnan(bp->p[q]) || (bp->p[q] >= 0.0 && bp->p[q] <= 1.0)))
+            return DS_ERR_INVALID;
+    for (size_t c = 0; c < bp->nmean_field; c++) {
+        const ds_plot_line *l = &bp->mean_field[c];
+        if (!l->label || (l->n && (!l->x || !l->y)))
+            return DS_ERR_INVALID;
+        for (size_t q = 0; q < l->n; q++)
+            if (!isfinite(l->x[q]) || !isfinite(l->y[q]))
+                return DS_ERR_INVALID;
+    }
+    return DS_OK;
+}
+
+ds_status ds_plot_basin_plane(const char *path, const ds_basin_plane_plot *bp) {
+    ds_status st = check_plane(path, bp);
+    if (st != DS_OK)
+        return st;
+    double *ea = malloc((bp->na + 1) * sizeof *ea), *es = malloc((bp->nsigma + 1) * sizeof *es);
+    ds__fig *fig = NULL;
+    int w = bp->width > 0 ? bp->width : 1500, h = bp->height > 0 ? bp->height : 650;
+    double bw, bh, line;
+    st = ea && es ? ds__fig_open(&fig, path, w, h, 2, 1) : DS_ERR_NOMEM;
+    if (st == DS_OK)
+        st = ds__fig_next_panel_size(fig, &bw, &bh, &line);
+    if (st == DS_OK) {
+        edges(bp->na, bp->a, ea);
+        edges(bp->nsigma, bp->sigma, es);
+        double sx = ea[bp->na] - ea[0], sy = es[bp->nsigma] - es[0];
+        st = ds__fig_panel(fig, ea[0], ea[bp->na], es[0], es[bp->nsigma], "coupling a",
+                           "#gs#d#gt#u", "P(ring) over all starts: white 0, blue 1; black 1/2", 0);
+        if (st == DS_OK)
+            st = plane_cells(fig, bp, ea, es, sx / bw, sy / bh);
+        if (st == DS_OK)
+            st = plane_contour(fig, bp);
+        if (st == DS_OK)
+            st = plane_mean_field(fig, bp, es[bp->nsigma], 0.6 * line * sx / bw,
+                                  1.3 * line * sy / bh);
+    }
+    if (st == DS_OK)
+        st = ds__fig_probability_panel(fig, bp->curves, bp->ncurves, NULL, bp->title);
+    free(ea);
+    free(es);
     if (st != DS_OK) {
         ds__fig_close(fig, 0);
         return st;

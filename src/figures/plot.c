@@ -484,6 +484,26 @@ ds_status ds__fig_line(ds__fig *fig, size_t n, const double *x, const double *y,
     return st;
 }
 
+static ds_status fill_body(ds__fig *fig, const void *args) {
+    const struct series_args *a = args;
+
+    (void)fig;
+    set_colour(a->c);
+    plfill((PLINT)a->n, a->x, a->y);
+    return DS_OK;
+}
+
+ds_status ds__fig_fill(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c) {
+    struct series_args a = {n, x, y, NULL, NULL, 0.0, c, 0};
+    ds_status st = check_drawable(fig);
+
+    if (st == DS_OK)
+        st = n >= 3 ? check_points(n, x, y) : DS_ERR_INVALID;
+    if (st == DS_OK)
+        st = guarded(fig, fill_body, &a);
+    return st;
+}
+
 static ds_status points_body(ds__fig *fig, const void *args) {
     const struct series_args *a = args;
     const double pi = 3.14159265358979323846;

@@ -75,6 +75,11 @@ ds_status ds__fig_next_panel_size(ds__fig *fig, double *box_w, double *box_h, do
 ds_status ds__fig_line(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c,
                        int dashed);
 
+/* The polygon through n >= 3 points, filled (PLplot's even-odd rule), without an outline. Two
+ * polygons sharing an edge show a faint antialiased seam there: callers tiling an area let each
+ * tile overlap its neighbours by a pixel. */
+ds_status ds__fig_fill(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c);
+
 /* Filled discs of diameter symbol_size pixels (points), round whatever the panel's aspect. */
 ds_status ds__fig_points(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c,
                          double symbol_size);
