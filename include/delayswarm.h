@@ -145,6 +145,10 @@ DS_API double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, s
  * distinct counters. */
 DS_API double ds_delay_dist_sample_directed(const ds_delay_dist *d, uint64_t seed, size_t i,
                                             size_t j);
+/* The one delay with which receiver i hears every other agent (ds_params.asymmetric_draws = 2):
+ * a pure function of (seed, i), from the counter that ds_delay_dist_sample_directed would use
+ * for (i, i), which no pair and no ordered pair uses. */
+DS_API double ds_delay_dist_sample_receiver(const ds_delay_dist *d, uint64_t seed, size_t i);
 
 /* ---------------------------------------------------------------- communication graphs */
 
@@ -215,10 +219,13 @@ DS_API const char *ds_initial_velocity_name(ds_initial_velocity v);
 typedef enum {
     DS_HISTORY_CONSTANT = 0, /* r_i(t) = r_i(0) for t < 0: the paper's agents start at rest */
     DS_HISTORY_LINEAR,       /* r_i(t) = r_i(0) + t v_i(0) for t < 0 */
-    DS_HISTORY_CALLBACK      /* r_i(t) from ds_params.history_fn */
+    DS_HISTORY_CALLBACK,     /* r_i(t) from ds_params.history_fn */
+    DS_HISTORY_ZERO          /* r_i(t) = 0 for t < 0 (r_i(0) at t = 0): the artefact of an
+                                integrator whose history array starts zeroed, for comparison;
+                                the interpolation on (-dt, 0) blends 0 and r_i(0) */
 } ds_history_kind;
 
-/* "constant", "linear", "callback" ("unknown" otherwise): the name stored in files. */
+/* "constant", "linear", "callback", "zero" ("unknown" otherwise): the name stored in files. */
 DS_API const char *ds_history_kind_name(ds_history_kind kind);
 
 /* Writes r_i(t) for t <= 0 into out[0..1]. Called at create time only. */
@@ -232,9 +239,14 @@ typedef struct {
                                    delay.kind == DS_DELAY_MATRIX. Diagonal ignored. */
     int allow_asymmetric;       /* accept delay_matrix with tau_ij != tau_ji (and graph_matrix
                                    with A_ij != A_ji); default 0 */
-    int asymmetric_draws;       /* 1: tau_ij and tau_ji drawn independently from the law
-                                   (ds_delay_dist_sample_directed); default 0: one draw per
-                                   unordered pair, tau_ij = tau_ji as in the paper */
+    int asymmetric_draws;       /* how the delays are drawn from the law: 0, one draw per
+                                   unordered pair, tau_ij = tau_ji as in the paper (default);
+                                   1, tau_ij and tau_ji drawn independently
+                                   (ds_delay_dist_sample_directed); 2, one draw per receiver,
+                                   tau_ij = tau_i for every j != i, a processing delay of the
+                                   receiver (ds_delay_dist_sample_receiver, a pure function of
+                                   (delay_seed, i)); 2 is static: not with switch_rate > 0 nor
+                                   modulation */
     double alpha, beta;         /* self-propulsion (alpha - beta |v|^2) v, free speed
                                    sqrt(alpha / beta); both finite, alpha >= 0, beta > 0;
                                    default 1, 1 (the paper) */

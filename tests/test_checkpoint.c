@@ -18,13 +18,17 @@ typedef struct {
     double mu, sigma; /* small mu: many delays below dt exercise the predicted-state branch */
     int matrix;
     double t_mid, t_end;
+    ds_history_kind history; /* 0: constant */
+    int draws;               /* ds_params.asymmetric_draws */
 } ccase;
 
 static const ccase cases[] = {
-    {"paper delays mu=2 sigma=0.15", 2.0, 0.15, 0, 4.0, 10.0},
-    {"short delays mu=0.02 sigma=0.05", 0.02, 0.05, 0, 3.0, 8.0},
-    {"explicit delay matrix", 1.0, 0.0, 1, 2.5, 6.0},
-    {"checkpoint inside the window", 1.5, 0.3, 0, 8.0, 10.0},
+    {"paper delays mu=2 sigma=0.15", 2.0, 0.15, 0, 4.0, 10.0, DS_HISTORY_CONSTANT, 0},
+    {"short delays mu=0.02 sigma=0.05", 0.02, 0.05, 0, 3.0, 8.0, DS_HISTORY_CONSTANT, 0},
+    {"explicit delay matrix", 1.0, 0.0, 1, 2.5, 6.0, DS_HISTORY_CONSTANT, 0},
+    {"checkpoint inside the window", 1.5, 0.3, 0, 8.0, 10.0, DS_HISTORY_CONSTANT, 0},
+    {"zero history (r = 0 for t < 0)", 1.0, 0.2, 0, 2.5, 6.0, DS_HISTORY_ZERO, 0},
+    {"one delay per receiver", 1.5, 0.3, 0, 3.0, 7.0, DS_HISTORY_CONSTANT, 2},
 };
 
 static ds_params make_params(const ccase *c, double *matrix) {
@@ -35,6 +39,8 @@ static ds_params make_params(const ccase *c, double *matrix) {
     p.delay_seed = 11;
     p.window_t1 = 0.5 * c->t_end;
     p.window_t2 = c->t_end;
+    p.history = c->history;
+    p.asymmetric_draws = c->draws;
     if (c->matrix) {
         for (size_t i = 0; i < p.n; i++)
             for (size_t j = 0; j < p.n; j++)
@@ -276,10 +282,12 @@ int main(void) {
         state_of(r, b);
         char name[160];
         snprintf(name, sizeof name, "%s: restart is bit-identical", k->name);
+        const ds_params *rp = ds_swarm_params(r);
         tu_check(memcmp(a, b, sizeof a) == 0 && memcmp(&s1, &s2, sizeof s1) == 0 &&
-                     ds_swarm_step_count(r) == (uint64_t)llround(k->t_end / p.dt),
-                 name, "state or summary differ (<dr> %.17g vs %.17g)", s1.mean_distance,
-                 s2.mean_distance);
+                     ds_swarm_step_count(r) == (uint64_t)llround(k->t_end / p.dt) &&
+                     rp->history == k->history && rp->asymmetric_draws == k->draws,
+                 name, "state or summary differ (<dr> %.17g vs %.17g), history %d draws %d",
+                 s1.mean_distance, s2.mean_distance, (int)rp->history, rp->asymmetric_draws);
         ds_swarm_free(r);
     }
     /* Damaged files. */

@@ -481,6 +481,219 @@ static void test_limits(void) {
              "status %s", ds_strerror(st));
 }
 
+/* One Heun step of N = 2 agents with coupling c = a/N, by hand: dr = v, dv = (1 - |v|^2) v
+ * - c (r_i - d_i), with d_i (d1_i) agent i's partner delayed at t_k (t_{k+1}). x: r0, r1, v0,
+ * v1 (8 doubles), replaced by the state at t_{k+1}. */
+static void heun2(double *x, double c, double dt, const double d[4], const double d1[4]) {
+    double a[4], rp[4], vp[4], ap[4];
+    for (int i = 0; i < 2; i++) {
+        const double *r = x + 2 * i, *v = x + 4 + 2 * i;
+        double prop = 1.0 - (v[0] * v[0] + v[1] * v[1]);
+        for (int c2 = 0; c2 < 2; c2++) {
+            a[2 * i + c2] = prop * v[c2] - c * (r[c2] - d[2 * i + c2]);
+            rp[2 * i + c2] = r[c2] + dt * v[c2];
+            vp[2 * i + c2] = v[c2] + dt * a[2 * i + c2];
+        }
+    }
+    for (int i = 0; i < 2; i++) {
+        const double *v = vp + 2 * i;
+        double prop = 1.0 - (v[0] * v[0] + v[1] * v[1]);
+        for (int c2 = 0; c2 < 2; c2++)
+            ap[2 * i + c2] = prop * v[c2] - c * (rp[2 * i + c2] - d1[2 * i + c2]);
+    }
+    for (int q = 0; q < 4; q++) {
+        x[q] += 0.5 * dt * (x[4 + q] + vp[q]);
+        x[4 + q] += 0.5 * dt * (a[q] + ap[q]);
+    }
+}
+
+/* DS_HISTORY_ZERO: r_j(t) = 0 for t < 0. N = 2, a fixed delay tau = 5 dt (dt = 2^-4, so the
+ * delayed times are history nodes): the first step sees its partner at 0 in both Heun stages,
+ * which a hand-computed step reproduces; at t > tau the delayed terms read the trajectory (the
+ * snapshot's past, ds_history_eval, as the hand step's partner positions), not zeros. */
+static void test_history_zero(void) {
+    const double dt = 0.0625, tau = 5.0 * dt, c = 1.0;            /* a = 2, N = 2 */
+    double init[8] = {0.8, -0.3, 0.6, 0.4, -0.2, 0.9, 0.5, -0.7}; /* x, y, vx, vy per agent */
+    ds_params p = ds_params_default();
+    p.n = 2;
+    p.delay.kind = DS_DELAY_FIXED;
+    p.delay.mu = tau;
+    p.dt = dt;
+    p.initial = init;
+    p.history = DS_HISTORY_ZERO;
+    ds_swarm *s = NULL, *k = NULL;
+    ds_status st = ds_swarm_create(&p, &s);
+    p.history = DS_HISTORY_CONSTANT;
+    ds_status st2 = ds_swarm_create(&p, &k);
+    if (!tu_check(st == DS_OK && st2 == DS_OK &&
+                      !strcmp(ds_history_kind_name(DS_HISTORY_ZERO), "zero"),
+                  "zero history: create", "%s %s", ds_strerror(st), ds_strerror(st2)))
+        return;
+    double x[8] = {init[0], init[1], init[4], init[5], init[2], init[3], init[6], init[7]};
+    const double zero[4] = {0.0, 0.0, 0.0, 0.0};
+    heun2(x, c, dt, zero, zero);
+    double got[8], other[8];
+    ds_swarm_step(s);
+    ds_swarm_positions(s, got);
+    ds_swarm_velocities(s, got + 4);
+    ds_swarm_step(k);
+    ds_swarm_positions(k, other);
+    ds_swarm_velocities(k, other + 4);
+    double e = maxdiff(x, got, 8), e_const = maxdiff(other, got, 8);
+    printf("# zero history, first step: |library - hand| = %.3g, |zero - constant| = %.3g\n", e,
+           e_const);
+    tu_check(e < 1e-15 && e_const > 1e-3, "zero history: first Heun step = the hand step",
+             "difference %g (from the constant history %g)", e, e_const);
+    ds_swarm_free(k);
+    /* Steps 1 .. 19 (t = 1.25 > tau + dt), then one more by hand with the stored past. */
+    for (int q = 1; q < 20; q++)
+        ds_swarm_step(s);
+    ds_history *h = NULL;
+    if (!tu_check(ds_history_create(s, &h) == DS_OK, "zero history: snapshot", "%s", "failed")) {
+        ds_swarm_free(s);
+        return;
+    }
+    double d[4], d1[4], xy[2];
+    for (int i = 0; i < 2; i++) {
+        ds_history_eval(h, (size_t)(1 - i), -tau, xy);
+        d[2 * i] = xy[0];
+        d[2 * i + 1] = xy[1];
+        ds_history_eval(h, (size_t)(1 - i), -tau + dt, xy);
+        d1[2 * i] = xy[0];
+        d1[2 * i + 1] = xy[1];
+    }
+    ds_swarm_positions(s, x);
+    ds_swarm_velocities(s, x + 4);
+    double y[8];
+    memcpy(y, x, sizeof y);
+    heun2(x, c, dt, d, d1);
+    heun2(y, c, dt, zero, zero);
+    ds_swarm_step(s);
+    ds_swarm_positions(s, got);
+    ds_swarm_velocities(s, got + 4);
+    double past = fmin(fmin(hypot(d[0], d[1]), hypot(d[2], d[3])),
+                       fmin(hypot(d1[0], d1[1]), hypot(d1[2], d1[3])));
+    e = maxdiff(x, got, 8);
+    double e_zero = maxdiff(y, got, 8);
+    printf("# zero history, step 21 (t = 1.3125): |library - hand| = %.3g, smallest delayed "
+           "|r| %.3g, |library - step with zeros| = %.3g\n",
+           e, past, e_zero);
+    tu_check(e < 1e-14 && past > 0.1 && e_zero > 1e-3,
+             "zero history: at t > tau the delayed terms read the trajectory, not zeros",
+             "difference %g, delayed |r| %g, from a step with zeros %g", e, past, e_zero);
+    ds_history_free(h);
+    ds_swarm_free(s);
+}
+
+/* asymmetric_draws = 2: one delay per receiver, tau_ij = tau_i for every j, the draw
+ * ds_delay_dist_sample_receiver(seed, i) (no pair's nor ordered pair's counter); the run equals
+ * bit for bit the one with those delays given as an asymmetric matrix, for 1 and 2 threads. */
+static void test_receiver_draws(void) {
+    enum { N = 40 };
+    ds_params p = ds_params_default();
+    p.n = N;
+    p.delay.kind = DS_DELAY_UNIFORM; /* 2 to 100 steps: short and long pairs */
+    p.delay.lo = 0.02;
+    p.delay.hi = 1.0;
+    p.delay_seed = 7;
+    p.asymmetric_draws = 2;
+    ds_swarm *s = NULL;
+    if (!tu_check(ds_swarm_create(&p, &s) == DS_OK, "receiver draws: create", "%s", "failed"))
+        return;
+    static double tau[N * N];
+    int same = 1, own = 1, distinct = 1, fresh = 1;
+    double sum = 0.0;
+    for (size_t i = 0; i < N; i++) {
+        double ti = ds_delay_dist_sample_receiver(&p.delay, p.delay_seed, i);
+        sum += ti;
+        own &= ti == ds_swarm_delay(s, i, i == 0 ? 1 : 0) && ti >= 0.02 && ti <= 1.0;
+        for (size_t j = 0; j < N; j++) {
+            tau[i * N + j] = i == j ? 0.0 : ti;
+            if (j == i)
+                continue;
+            same &= ds_swarm_delay(s, i, j) == ti;
+            fresh &= ti != ds_delay_dist_sample_directed(&p.delay, p.delay_seed, i, j) &&
+                     ti != ds_delay_dist_sample_pair(&p.delay, p.delay_seed, i, j);
+            if (j < i)
+                distinct &= ti != ds_delay_dist_sample_receiver(&p.delay, p.delay_seed, j);
+        }
+    }
+    tu_check(same && own, "receiver draws: tau_ij = tau_ik = ds_delay_dist_sample_receiver(i)",
+             "same %d own %d", same, own);
+    tu_check(distinct && fresh, "receiver draws: distinct receivers, counters of no link",
+             "distinct %d fresh %d", distinct, fresh);
+    double mean = ds_swarm_delay_mean(s);
+    tu_check(fabs(mean - sum / N) < 1e-14, "receiver draws: delay mean = mean of the tau_i",
+             "%.17g vs %.17g", mean, sum / N);
+    ds_swarm_free(s);
+    const size_t m = 4 * N;
+    double a[4 * N], b[4 * N], c[4 * N], d[4 * N];
+    final_state(p, 3.0, a);
+    p.threads = 2;
+    final_state(p, 3.0, c);
+    ds_params q = p;
+    q.asymmetric_draws = 0;
+    q.threads = 1;
+    q.delay.kind = DS_DELAY_MATRIX;
+    q.delay_matrix = tau;
+    q.allow_asymmetric = 1;
+    final_state(q, 3.0, b);
+    q.asymmetric_draws = 0;
+    q.delay.kind = DS_DELAY_UNIFORM;
+    q.delay_matrix = NULL;
+    q.allow_asymmetric = 0;
+    final_state(q, 3.0, d);
+    printf("# receiver draws N=40 t=3: |draws - matrix| = %.3g, |1 - 2 threads| = %.3g, "
+           "|receiver - pair draws| = %.3g\n",
+           maxdiff(a, b, m), maxdiff(a, c, m), maxdiff(a, d, m));
+    tu_check(memcmp(a, b, sizeof a) == 0,
+             "receiver draws = the same delays as an asymmetric matrix, bit for bit",
+             "max difference %g", maxdiff(a, b, m));
+    tu_check(memcmp(a, c, sizeof a) == 0, "receiver draws: 1 and 2 threads bit-identical",
+             "max difference %g", maxdiff(a, c, m));
+    tu_check(maxdiff(a, d, m) > 1e-6, "receiver draws differ from one draw per pair",
+             "difference %g", maxdiff(a, d, m));
+}
+
+/* The checks of asymmetric_draws: 0, 1, 2 only; not 2 (nor 1) with a matrix; not 2 with
+ * time-varying delays, blamed on the time-varying option. */
+static void test_draws_check(void) {
+    static const struct {
+        int draws, matrix;
+        double rate, eps;
+        ds_param_id id;
+    } cases[] = {{2, 0, 0.0, 0.0, DS_PARAM_NONE},
+                 {3, 0, 0.0, 0.0, DS_PARAM_ASYMMETRIC_DRAWS},
+                 {-1, 0, 0.0, 0.0, DS_PARAM_ASYMMETRIC_DRAWS},
+                 {2, 1, 0.0, 0.0, DS_PARAM_ASYMMETRIC_DRAWS},
+                 {2, 0, 0.5, 0.0, DS_PARAM_SWITCH_RATE},
+                 {2, 0, 0.0, 0.2, DS_PARAM_MODULATION},
+                 {1, 0, 0.5, 0.0, DS_PARAM_NONE}};
+    double tau[9] = {0, 1, 1, 1, 0, 1, 1, 1, 0};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        ds_params p = ds_params_default();
+        p.n = 3;
+        p.delay.sigma = 0.2;
+        p.asymmetric_draws = cases[k].draws;
+        p.switch_rate = cases[k].rate;
+        p.modulation_eps = cases[k].eps;
+        p.modulation_omega = 1.0;
+        if (cases[k].matrix) {
+            p.delay.kind = DS_DELAY_MATRIX;
+            p.delay_matrix = tau;
+        }
+        ds_param_id id = DS_PARAM_COUNT;
+        char msg[256] = "";
+        ds_status st = ds_params_check_field(&p, &id, msg, sizeof msg);
+        int named = cases[k].draws != 2 || cases[k].matrix || cases[k].id == DS_PARAM_NONE ||
+                    strstr(msg, "receiver") != NULL;
+        tu_check((st == DS_OK) == (cases[k].id == DS_PARAM_NONE) && id == cases[k].id && named,
+                 "asymmetric_draws check",
+                 "draws %d matrix %d rate %g eps %g: id %d (want %d) '%s'", cases[k].draws,
+                 cases[k].matrix, cases[k].rate, cases[k].eps, (int)id, (int)cases[k].id, msg);
+    }
+}
+
 int main(void) {
     /* Heun's global error here is ~1e-5 at dt = 0.01 (measured ratio 4 per halving below);
      * 1e-4 leaves a factor of ten for the phase-independent quantities compared. */
@@ -512,5 +725,8 @@ int main(void) {
     test_param_fields();
     test_run_check();
     test_limits();
+    test_history_zero();
+    test_receiver_draws();
+    test_draws_check();
     return tu_finish();
 }

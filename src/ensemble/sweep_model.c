@@ -232,7 +232,8 @@ ds_status ds__sweep_check_model(const ds_sweep_spec *s, ds_sweep_error *err) {
                       "an initial state belongs to one N; a sweep starts every run in the box", "");
     if (m->history == DS_HISTORY_CALLBACK || m->history_fn)
         return refuse(err, DS_SWEEP_P_MODEL, DS_PARAM_HISTORY, 0, "%s%s",
-                      "a history callback cannot be stored with a sweep (constant or linear)", "");
+                      "a history callback cannot be stored with a sweep (constant, linear or zero)",
+                      "");
     if (m->delay.kind == DS_DELAY_EMPIRICAL && !m->delay.samples)
         return refuse(err, DS_SWEEP_P_MODEL, DS_PARAM_DELAY_LAW, 0, "%s%s",
                       "samples: the empirical law has no samples", "");

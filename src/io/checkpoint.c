@@ -89,7 +89,7 @@ static const field fields[] = {
     FP("delay.sigma2", delay.sigma2, T_F64, 0),
     FP("delay.nsamples", delay.nsamples, T_SIZE, CKPT_MAX_SAMPLES),
     FP("allow_asymmetric", allow_asymmetric, T_INT, 1),
-    FP("asymmetric_draws", asymmetric_draws, T_INT, 1),
+    FP("asymmetric_draws", asymmetric_draws, T_INT, 2),
     FP("alpha", alpha, T_F64, 0),
     FP("beta", beta, T_F64, 0),
     FP("repulsion", repulsion, T_F64, 0),
@@ -115,7 +115,7 @@ static const field fields[] = {
     FP("delay_seed", delay_seed, T_U64, UINT64_MAX),
     FP("box", box, T_F64, 0),
     FP("initial_velocity", initial_velocity, T_INT, DS_VELOCITY_UNIFORM),
-    FP("history", history, T_INT, DS_HISTORY_CALLBACK),
+    FP("history", history, T_INT, DS_HISTORY_ZERO),
     FP("window_t1", window_t1, T_F64, 0), /* negative: automatic window */
     FP("window_t2", window_t2, T_F64, 0),
     FP("threads", threads, T_INT, DS_MAX_THREADS),

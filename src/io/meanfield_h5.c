@@ -75,7 +75,7 @@ static void h5_parameters(hid_t g, const ds_meanfield *m, ds_status *st) {
     ds__h5_put_double(g, "t_end", (double)(m->cap - 1) * p->dt, st);
     h5_put_vec2(g, "r0", p->r0, st);
     h5_put_vec2(g, "v0", p->v0, st);
-    ds__h5_put_string(g, "history", p->history == DS_HISTORY_LINEAR ? "linear" : "constant", st);
+    ds__h5_put_string(g, "history", ds_history_kind_name(p->history), st);
     ds__h5_put_double(g, "swirl", p->swirl, st);
     ds__h5_put_double(g, "tail", p->tail, st);
     ds__h5_put_int(g, "format_version", DS_FORMAT_VERSION, st);

@@ -346,6 +346,21 @@ double ds_delay_dist_sample_directed(const ds_delay_dist *d, uint64_t seed, size
     return ds_delay_dist_quantile(d, u[0]);
 }
 
+double ds_delay_dist_sample_receiver(const ds_delay_dist *d, uint64_t seed, size_t i) {
+    if (d->kind == DS_DELAY_MATRIX)
+        return NAN;
+    if (degenerate(d))
+        return d->mu;
+    /* The directed sampler's counter of (i, i): it never draws a link from an agent to itself,
+     * and the unordered sampler's last word is 0, so no link shares it. */
+    uint64_t a = i;
+    uint32_t ctr[4] = {(uint32_t)a, (uint32_t)a, (uint32_t)(a >> 32),
+                       (uint32_t)(a >> 32) | 0x80000000u};
+    double u[2];
+    ds__uniform2(seed, DS__TAG_DELAY, ctr, u);
+    return ds_delay_dist_quantile(d, u[0]);
+}
+
 double ds__delay_upper_bound(const ds_delay_dist *d, double draws) {
     if (degenerate(d))
         return d->mu;

@@ -99,6 +99,8 @@ const char *ds_history_kind_name(ds_history_kind kind) {
         return "linear";
     case DS_HISTORY_CALLBACK:
         return "callback";
+    case DS_HISTORY_ZERO:
+        return "zero";
     }
     return "unknown";
 }

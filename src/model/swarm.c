@@ -232,6 +232,13 @@ static ds_status fail(ds_param_id *field, char *msg, size_t len, ds_param_id id,
     return DS_ERR_INVALID;
 }
 
+/* fail with a reason that has no number in it. */
+static ds_status fail_text(ds_param_id *field, char *msg, size_t len, ds_param_id id,
+                           const char *text) {
+    *field = id;
+    return ds__say(msg, len, DS_ERR_INVALID, "%s", text);
+}
+
 ds_status ds_params_check(const ds_params *p, char *msg, size_t len) {
     ds_param_id field = DS_PARAM_NONE;
     char reason[400];
@@ -297,15 +304,16 @@ static ds_status check_delays(const ds_params *p, ds_param_id *field, char *msg,
     ds_status st = ds_delay_dist_check_field(d, field, msg, len);
     if (st != DS_OK)
         return st;
-    if (p->asymmetric_draws != 0 && p->asymmetric_draws != 1)
-        return fail(field, msg, len, DS_PARAM_ASYMMETRIC_DRAWS, "must be 0 or 1, got %g",
+    if (p->asymmetric_draws < 0 || p->asymmetric_draws > 2)
+        return fail(field, msg, len, DS_PARAM_ASYMMETRIC_DRAWS,
+                    "must be 0 (one per pair), 1 (per ordered pair) or 2 (per receiver), got %g",
                     (double)p->asymmetric_draws);
     if (p->asymmetric_draws && d->kind == DS_DELAY_MATRIX)
-        return fail(field, msg, len, DS_PARAM_ASYMMETRIC_DRAWS,
-                    "draws from a law, not a matrix (use allow_asymmetric for a matrix)%.0f", 0.0);
+        return fail_text(field, msg, len, DS_PARAM_ASYMMETRIC_DRAWS,
+                         "draws from a law, not a matrix (use allow_asymmetric for a matrix)");
     if (d->kind == DS_DELAY_MATRIX) {
         if (!p->delay_matrix)
-            return fail(field, msg, len, DS_PARAM_DELAY_MATRIX, "no delay matrix given%.0f", 0.0);
+            return fail_text(field, msg, len, DS_PARAM_DELAY_MATRIX, "no delay matrix given");
         for (size_t i = 0; i < p->n; i++)
             for (size_t j = 0; j < p->n; j++) {
                 double t = p->delay_matrix[i * p->n + j];
@@ -348,11 +356,10 @@ static ds_status check_start(const ds_params *p, ds_param_id *field, char *msg, 
         return fail(field, msg, len, DS_PARAM_INITIAL_VELOCITY, "unknown kind %g",
                     (double)p->initial_velocity);
     if (p->history != DS_HISTORY_CONSTANT && p->history != DS_HISTORY_LINEAR &&
-        p->history != DS_HISTORY_CALLBACK)
+        p->history != DS_HISTORY_CALLBACK && p->history != DS_HISTORY_ZERO)
         return fail(field, msg, len, DS_PARAM_HISTORY, "unknown kind %g", (double)p->history);
     if (p->history == DS_HISTORY_CALLBACK && !p->history_fn)
-        return fail(field, msg, len, DS_PARAM_HISTORY, "a callback history needs history_fn%.0f",
-                    0.0);
+        return fail_text(field, msg, len, DS_PARAM_HISTORY, "a callback history needs history_fn");
     int w1 = p->window_t1 >= 0.0, w2 = p->window_t2 >= 0.0;
     if (isnan(p->window_t1) || isnan(p->window_t2) || w1 != w2 ||
         (w1 && (!isfinite(p->window_t2) || p->window_t1 > p->window_t2)))
@@ -397,7 +404,7 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
     if (msg && len)
         msg[0] = '\0';
     if (!p)
-        return fail(field, msg, len, DS_PARAM_NONE, "no parameters given%.0f", 0.0);
+        return fail_text(field, msg, len, DS_PARAM_NONE, "no parameters given");
     ds_status st = check_scalars(p, field, msg, len);
     if (st == DS_OK)
         st = check_forces(p, field, msg, len);
@@ -450,6 +457,8 @@ static double tau_of(const void *vctx, size_t i, size_t j) {
     const tau_ctx *c = vctx;
     if (c->matrix)
         return c->matrix[i * c->p->n + j];
+    if (c->p->asymmetric_draws == 2) /* one delay per receiver */
+        return i == j ? 0.0 : ds_delay_dist_sample_receiver(&c->p->delay, c->p->delay_seed, i);
     if (c->p->asymmetric_draws)
         return ds_delay_dist_sample_directed(&c->p->delay, c->p->delay_seed, i, j);
     return ds_delay_dist_sample_pair(&c->p->delay, c->p->delay_seed, i, j);
@@ -611,6 +620,8 @@ static void fill_history(ds_swarm *s, const ds_params *p) {
             } else if (p->history == DS_HISTORY_LINEAR) {
                 xy[0] = s->r[2 * i] + t * s->v[2 * i];
                 xy[1] = s->r[2 * i + 1] + t * s->v[2 * i + 1];
+            } else if (p->history == DS_HISTORY_ZERO) {
+                xy[0] = xy[1] = 0.0;
             } else {
                 p->history_fn(p->history_ctx, i, t, xy);
             }

@@ -101,6 +101,10 @@ ds_status ds__tv_check(const ds_params *p, ds_param_id *field, char *msg, size_t
     if (p->delay.kind == DS_DELAY_MATRIX)
         return ds__say(msg, len, DS_ERR_INVALID,
                        "an explicit delay matrix is static: time-varying delays need a delay law");
+    if (p->asymmetric_draws == 2)
+        return ds__say(msg, len, DS_ERR_INVALID,
+                       "one delay per receiver (asymmetric_draws = 2, delay draws 'receiver') is "
+                       "static: time-varying delays redraw or modulate every link on its own");
     if (p->graph != DS_GRAPH_ALL)
         return ds__say(msg, len, DS_ERR_INVALID, "time-varying delays need the all-to-all graph");
     if (p->repulsion > 0.0 && p->repulsion_delayed)
