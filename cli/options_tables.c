@@ -23,8 +23,10 @@ void cli_run_opts_default(cli_run_opts *r) {
 
 #define RUN(field) offsetof(cli_run_opts, field)
 
-static const char *const history_names[] = {"constant", "linear", NULL};
-static const int history_values[] = {DS_HISTORY_CONSTANT, DS_HISTORY_LINEAR};
+static const char *const history_names[] = {"constant", "linear", "zero", NULL};
+static const int history_values[] = {DS_HISTORY_CONSTANT, DS_HISTORY_LINEAR, DS_HISTORY_ZERO};
+static const char *const draws_names[] = {"pair", "ordered", "receiver", NULL};
+static const int draws_values[] = {0, 1, 2}; /* ds_params.asymmetric_draws */
 
 static const char *const normalize_names[] = {"n", "degree", NULL};
 static const int normalize_values[] = {DS_NORMALIZE_N, DS_NORMALIZE_DEGREE};
@@ -88,10 +90,20 @@ static const cli_option model_opts[] = {
              "uniform:lo=,hi=  gamma:shape=,scale=,shift=  lognormal:m=,s=,shift=\n"
              "exponential:mean=,shift=  mixture:w=,mu1=,sigma1=,mu2=,sigma2=\n"
              "empirical:file=PATH (measured delays, one per line)"},
+    {.name = "delay-draws",
+     .kind = CLI_CHOICE,
+     .off = RUN(p.asymmetric_draws),
+     .metavar = "HOW",
+     .choices = draws_names,
+     .choice_values = draws_values,
+     .help = "pair: one delay per pair, tau_ij = tau_ji (the paper); ordered:\n"
+             "tau_ij and tau_ji independent; receiver: one per receiver, tau_ij = tau_i\n"
+             "for every j; with --asymmetric-draws the last one given wins"},
     {.name = "asymmetric-draws",
      .kind = CLI_FLAG,
      .off = RUN(p.asymmetric_draws),
-     .help = "draw tau_ij and tau_ji independently (default: one per pair)"},
+     .help = "draw tau_ij and tau_ji independently (default: one per pair);\n"
+             "--asymmetric-draws is --delay-draws ordered"},
     {.name = "graph",
      .kind = CLI_SPEC,
      .spec = &cli_graph_spec,
@@ -147,7 +159,8 @@ static const cli_option model_opts[] = {
      .metavar = "KIND",
      .choices = history_names,
      .choice_values = history_values,
-     .help = "t < 0: constant (r(0)) or linear (r(0) + t v(0))"},
+     .help = "t < 0: constant (r(0)), linear (r(0) + t v(0)) or zero (r = 0, an\n"
+             "artefact of zeroed history arrays)"},
     {.name = "alpha",
      .kind = CLI_DOUBLE,
      .range = CLI_R_ALPHA,
@@ -381,7 +394,7 @@ const char *cli_param_option(ds_param_id id) {
         [DS_PARAM_WINDOW] = "--window",
         [DS_PARAM_T_END] = "--t-end",
         [DS_PARAM_DELAY_LAW] = "--delay-law",
-        [DS_PARAM_ASYMMETRIC_DRAWS] = "--asymmetric-draws",
+        [DS_PARAM_ASYMMETRIC_DRAWS] = "--delay-draws",
         [DS_PARAM_ALPHA] = "--alpha",
         [DS_PARAM_BETA] = "--beta",
         [DS_PARAM_REPULSION] = "--repulsion",

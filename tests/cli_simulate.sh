@@ -224,6 +224,46 @@ assert p["delay_law"] == "uniform:lo=1,hi=3", p["delay_law"]' "$tmp/j" &&
   grep -q '"asymmetric_draws":1' "$tmp/j" && grep -q '"alpha":2' "$tmp/j" && grep -q '"beta":0.5' "$tmp/j" &&
   grep -q '"repulsion":0.20000000000000001' "$tmp/j" &&
   ok "asymmetric draws, alpha, beta, repulsion: run and recorded" || bad "new options" "$(cat "$tmp/err" "$tmp/j")"
+# --delay-draws pair|ordered|receiver (asymmetric_draws 0, 1, 2; --asymmetric-draws is ordered,
+# the last one given wins) and --history zero: run, recorded in the JSON and the H5MD parameters,
+# continued from a checkpoint bit for bit; the refusals name the option.
+"$CLI" simulate -N 10 --t-end 2 --sigma 0.3 --delay-draws receiver --history zero --json -q \
+  --output "$tmp/recv.h5" >"$tmp/j" 2>"$tmp/err" &&
+  grep -q '"asymmetric_draws":2' "$tmp/j" && grep -q '"history":"zero"' "$tmp/j" &&
+  /usr/bin/python3 - "$tmp/recv.h5" <<'PY' && ok "--delay-draws receiver, --history zero: run and recorded (JSON, H5MD)" ||
+import sys, h5py
+f = h5py.File(sys.argv[1], "r")
+a = f["parameters"].attrs
+assert int(a["asymmetric_draws"]) == 2, a["asymmetric_draws"]
+assert a["history"] in (b"zero", "zero"), a["history"]
+d = f["parameters/delays"][:]
+for i in range(10):
+    row = [d[i][j] for j in range(10) if j != i]
+    assert min(row) == max(row) > 0, (i, row)
+assert len({d[i][(i + 1) % 10] for i in range(10)}) == 10
+PY
+  bad "delay-draws receiver" "$(cat "$tmp/err" "$tmp/j")"
+"$CLI" simulate -N 3 --t-end 0.5 --delay-draws receiver --asymmetric-draws --json -q >"$tmp/j1" &&
+  "$CLI" simulate -N 3 --t-end 0.5 --asymmetric-draws --delay-draws receiver --json -q >"$tmp/j2" &&
+  "$CLI" simulate -N 3 --t-end 0.5 --delay-draws pair --json -q >"$tmp/j3" &&
+  grep -q '"asymmetric_draws":1' "$tmp/j1" && grep -q '"asymmetric_draws":2' "$tmp/j2" &&
+  grep -q '"asymmetric_draws":0' "$tmp/j3" &&
+  ok "--delay-draws and --asymmetric-draws: the last one given wins" || bad "draws order" "$(cat "$tmp"/j?)"
+"$CLI" simulate -N 8 --sigma 0.3 --delay-draws receiver --history zero --t-end 3 --final "$tmp/rr1.csv" -q &&
+  "$CLI" simulate -N 8 --sigma 0.3 --delay-draws receiver --history zero --t-end 1.3 \
+    --checkpoint "$tmp/rr.ckpt" -q &&
+  "$CLI" simulate --restart "$tmp/rr.ckpt" --t-end 3 --final "$tmp/rr2.csv" -q &&
+  cmp -s "$tmp/rr1.csv" "$tmp/rr2.csv" &&
+  ok "receiver draws, zero history: checkpoint + restart = one run, bit for bit" ||
+  bad "receiver checkpoint" "differ"
+"$CLI" simulate -N 8 --sigma 0.3 --history zero --t-end 3 --final "$tmp/z.csv" -q &&
+  "$CLI" simulate -N 8 --sigma 0.3 --t-end 3 --final "$tmp/c.csv" -q && ! cmp -s "$tmp/z.csv" "$tmp/c.csv" &&
+  ok "--history zero changes the run" || bad "history zero" "same as constant"
+expect_usage "bad --delay-draws" --delay-draws --delay-draws sideways
+expect_usage "bad --history" --history --history zeros
+expect_usage "receiver draws with switching" "--switch-rate: .*receiver" --delay-draws receiver --switch-rate 0.5
+expect_usage "receiver draws with modulation" "--modulation: .*receiver" --delay-draws receiver --modulation 0.2:1
+expect_usage "receiver draws with a matrix" --delay-draws --delays "$tmp/d3.csv" -N 3 --delay-draws receiver
 "$CLI" simulate -N 12 --t-end 2 --delay-law gamma:shape=3,scale=0.5 --output "$tmp/g.h5" -q 2>"$tmp/err" &&
   h5dump -a /parameters/delay_kind -a /parameters/shape "$tmp/g.h5" 2>/dev/null | grep -q '"gamma"' &&
   h5dump -a /parameters/shape "$tmp/g.h5" 2>/dev/null | grep -q '(0): 3$' &&
