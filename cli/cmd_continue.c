@@ -79,7 +79,7 @@ static const cli_option continue_opts[] = {
 static const cli_group continue_group = {"continuation", continue_opts, CLI_COUNT(continue_opts)};
 static const cli_use continue_uses[] = {
     {&cli_group_model,
-     "agents,coupling,mu,delay-law,delay-min,delay-max,asymmetric-draws,alpha,beta,"
+     "agents,coupling,mu,delay-law,delay-min,delay-max,asymmetric-draws,delay-draws,alpha,beta,"
      "repulsion,repulsion-length,repulsion-delayed,graph,graph-seed,normalize,noise,noise-kind,"
      "noise-seed,signal-speed,signal-explicit,signal-range,"
      "seed,delay-seed"},

@@ -113,7 +113,8 @@ static const cli_group movie_group = {"movie", movie_opts, CLI_COUNT(movie_opts)
 
 /* The model group's options a movie takes (--sigma is the panels' own). */
 #define MOVIE_MODEL_GROUP                                                                          \
-    "agents,coupling,mu,delay-law,delay-min,delay-max,asymmetric-draws,alpha,beta,repulsion,"      \
+    "agents,coupling,mu,delay-law,delay-min,delay-max,asymmetric-draws,delay-draws,alpha,beta,"    \
+    "repulsion,"                                                                                   \
     "repulsion-length,repulsion-delayed,graph,graph-seed,normalize,noise,noise-kind,noise-seed,"   \
     "signal-speed,signal-explicit,signal-range,seed,delay-seed"
 

@@ -192,7 +192,8 @@ static const cli_group run_group = {"running", run_opts, CLI_COUNT(run_opts)};
 /* The model group's options that are not axes; not --delays, --allow-asymmetric, --initial (a
  * matrix or an initial state belongs to one N). */
 #define MODEL_OPTS                                                                                 \
-    "delay-min,delay-max,delay-law,asymmetric-draws,box,initial-velocity,history,alpha,beta,"      \
+    "delay-min,delay-max,delay-law,asymmetric-draws,delay-draws,box,initial-velocity,history,"     \
+    "alpha,beta,"                                                                                  \
     "repulsion,"                                                                                   \
     "repulsion-length,repulsion-delayed,graph,graph-seed,normalize,switch-rate,modulation,noise,"  \
     "noise-kind,noise-seed,signal-speed,signal-explicit,signal-range,seed,"                        \
