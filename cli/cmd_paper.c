@@ -83,7 +83,8 @@ typedef struct {
 typedef struct {
     const char *dir, *self;
     int full, quiet;
-    char *paths[96]; /* every malloc'ed path, freed at the end */
+    char *paths[192];   /* every malloc'ed path, freed at the end */
+    char seed_word[24]; /* the paper-like start's --seed, chosen after the basins step */
     size_t npaths;
     plan_step plan[REPORT_MAX_STEPS];
     report_values v;
@@ -167,6 +168,109 @@ static int plan_basins(paper *pp, size_t k) {
     return 0;
 }
 
+/* Fig. 2 of a paper-like start: its --seed word is filled in after the basins step has run
+ * (run_all). Fewer runs than Fig. 2 itself: 11 sigma x 4 in --quick, 51 x 20 in --full. */
+static int plan_paperlike(paper *pp, size_t k) {
+    char *out = path_in(pp, "paperlike.h5"), *dir = path_in(pp, "paperlike");
+    if (!out || !dir)
+        return cli_runtime_error("out of memory");
+    snprintf(pp->seed_word, sizeof pp->seed_word, "1");
+    plan(pp, k, "paperlike", "Fig. 2a/2b for a paper-like start",
+         "Fig. 2 again (every delay realisation from one start), from the start of Fig. 2c whose "
+         "own &sigma;<sub>1/2</sub> is closest to the paper's 0.2.",
+         (char *[]){"sweep", "--sigma", pp->full ? "0:0.5:51" : "0:0.5:11", "-R",
+                    pp->full ? "20" : "4", "--seed", pp->seed_word, "--output", out, "--plot-dir",
+                    dir, "--force", "--quiet", NULL},
+         NULL);
+    return 0;
+}
+
+/* Fig. 2d over (a, sigma) and Fig. 2e over N: --quick 2 starts x 2 realisations at t = 100,
+ * --full 5 x 3 (plane) and 3 x 2 (sizes, up to N = 500) at t = 200. */
+static int plan_plane_sizes(paper *pp, size_t k) {
+    char *po = path_in(pp, "plane.h5"), *pc = path_in(pp, REPORT_PLANE_CSV),
+         *pd = path_in(pp, "plane"), *so = path_in(pp, "sizes.h5"),
+         *sc = path_in(pp, REPORT_SIZES_CSV), *sd = path_in(pp, "sizes");
+    if (!po || !pc || !pd || !so || !sc || !sd)
+        return cli_runtime_error("out of memory");
+    int f = pp->full;
+    char *t = f ? "200" : "100", *w = f ? "150:200" : "80:100";
+    plan(pp, k, "plane", "Fig. 2d: the basins over the coupling",
+         "The basin stability of the ring (the fraction of (start, realisation) pairs that end "
+         "in the ring) over the (a, &sigma;) plane at &mu; = 2, N = 50, with the mean field's "
+         "bifurcation curves at &mu; = 2; right, P(ring | &sigma;) of some couplings.",
+         (char *[]){"sweep",
+                    "-a",
+                    f ? "0.4:3.2:15" : "0.4:3.2:8",
+                    "--sigma",
+                    f ? "0:0.6:13" : "0:0.6:7",
+                    "--ics",
+                    f ? "5" : "2",
+                    "-R",
+                    f ? "3" : "2",
+                    "--t-end",
+                    t,
+                    "--window",
+                    w,
+                    "--output",
+                    po,
+                    "--points-csv",
+                    pc,
+                    "--plot-dir",
+                    pd,
+                    "--force",
+                    "--quiet",
+                    NULL},
+         NULL);
+    plan(pp, k + 1, "sizes", "Fig. 2e: the basins by swarm size",
+         "The basin stability of the ring against &sigma; for several N (a = 2, &mu; = 2).",
+         (char *[]){"sweep",
+                    "-N",
+                    f ? "20,50,150,500" : "20,50,150",
+                    "--sigma",
+                    f ? "0:0.3:11" : "0:0.3:7",
+                    "--ics",
+                    f ? "3" : "2",
+                    "-R",
+                    "2",
+                    "--t-end",
+                    t,
+                    "--window",
+                    w,
+                    "--output",
+                    so,
+                    "--points-csv",
+                    sc,
+                    "--plot-dir",
+                    sd,
+                    "--force",
+                    "--quiet",
+                    NULL},
+         NULL);
+    return 0;
+}
+
+/* The conventions table's sweeps (report_transition.c) as steps first ..; the next free step. */
+static int plan_conventions(paper *pp, size_t first, size_t *next) {
+    *next = first;
+    for (size_t k = 0; k < report_conventions_count(); k++) {
+        char name[128];
+        if (!report_conventions_planned(k, pp->full))
+            continue;
+        const char *words[MAX_ARGS];
+        report_conventions_file(k, "ics.csv", name, sizeof name);
+        char *ics = path_in(pp, name);
+        report_conventions_file(k, "results.h5", name, sizeof name);
+        char *output = path_in(pp, name);
+        if (!ics || !output || *next >= REPORT_MAX_STEPS ||
+            report_conventions_words(k, pp->full, ics, output, words, MAX_ARGS - 1) >= MAX_ARGS - 1)
+            return cli_runtime_error("out of memory planning the report");
+        plan(pp, (*next)++, "conventions", "Conventions that move the transition", "",
+             (char *const *)words, NULL);
+    }
+    return 0;
+}
+
 /* The five steps of the paper, the basins, then those beyond it; 0, or a runtime exit code when
  * out of memory. */
 static int plan_all(paper *pp) {
@@ -206,7 +310,11 @@ static int plan_all(paper *pp) {
          "&sigma; = 0.1 (left) and 0.3 (right), &mu; = 2, N = 50, t from 0 to 45, the same "
          "initial condition in both.",
          (char *[]){"movie", "--output", mov, "--csv", movc, "--quiet", NULL}, NULL);
-    return plan_basins(pp, 5) ? DS_EXIT_RUNTIME : plan_beyond(pp, 6);
+    size_t next = 0;
+    if (plan_basins(pp, 5) || plan_paperlike(pp, 6) || plan_plane_sizes(pp, 7) ||
+        plan_conventions(pp, 9, &next))
+        return DS_EXIT_RUNTIME;
+    return plan_beyond(pp, next);
 }
 
 /* Runs step k; its stderr goes to an anonymous file whose last line is shown when it fails. */
@@ -272,6 +380,14 @@ static int run_all(paper *pp) {
         char point[64];
         snprintf(point, sizeof point, "paper:%s", pp->v.steps[k].id); /* DS_TEST_SIGNAL_AT */
         cli_test_point(point);
+        if (!strcmp(pp->v.steps[k].id, "paperlike")) { /* the start the basins step found */
+            char *ics = path_in(pp, REPORT_BASINS_CSV);
+            if (ics)
+                report_basins_read(ics, &pp->v);
+            pp->v.paperlike_seed = report_paperlike_choose(&pp->v);
+            snprintf(pp->seed_word, sizeof pp->seed_word, "%llu",
+                     (unsigned long long)pp->v.paperlike_seed);
+        }
         if (!cli_interrupted() && !strcmp(pp->v.steps[k].id, "fig2"))
             run_sweep(pp, k);
         else if (!cli_interrupted())

@@ -47,7 +47,7 @@ const char *json_str(const json *j);
 /* ---------------------------------------------------------------- values (report_read.c) */
 
 #define REPORT_ZFH_SIGMAS 4 /* sigma = 0, 0.2, 0.4, 0.6: the bifurcation step's panels */
-#define REPORT_MAX_STEPS 32
+#define REPORT_MAX_STEPS 64
 #define REPORT_BEYOND_EXPS                                                                         \
     8                          /* laws, graphs, laws on a graph, propulsion, repulsion, switching, \
                                   noise, signal speed */
@@ -100,6 +100,24 @@ typedef struct {
     size_t finite;                        /* starts that cross */
 } report_basins;
 
+/* The transition beyond one start (report_transition.c): per coupling (Fig. 2d) or per N
+ * (Fig. 2e) where the basin stability crosses 1/2, and the rows of the conventions table. */
+#define REPORT_CROSS_MAX 32
+typedef struct {
+    size_t n;                                                  /* groups read; 0: not run */
+    double x[REPORT_CROSS_MAX];                                /* the coupling or N */
+    double sigma_half[REPORT_CROSS_MAX], se[REPORT_CROSS_MAX]; /* NaN: no crossing */
+    double p_min[REPORT_CROSS_MAX], p_max[REPORT_CROSS_MAX], sigma_max[REPORT_CROSS_MAX];
+} report_crossings;
+
+#define REPORT_CONVENTIONS 9
+typedef struct {
+    int read;               /* its per-IC CSV was read */
+    size_t starts;          /* rows read */
+    double seed1, seed1_se; /* seed 1's sigma_1/2 and its se; NaN: no crossing */
+    double median;          /* over the starts (NaN when half of them never cross) */
+} report_convention;
+
 typedef struct {
     int full;
     double wall;
@@ -114,6 +132,9 @@ typedef struct {
     double movie_dr[2];
     report_curve beyond[REPORT_BEYOND_EXPS][REPORT_BEYOND_CURVES]; /* "Beyond the paper" */
     report_basins basins;                                          /* Fig. 2c */
+    report_crossings plane, sizes;                                 /* Fig. 2d, Fig. 2e */
+    uint64_t paperlike_seed;                    /* the start of "Fig. 2 for a paper-like start" */
+    report_convention conv[REPORT_CONVENTIONS]; /* "Conventions that move the transition" */
 } report_values;
 
 /* The file names of the steps' results inside the output directory. */
@@ -151,6 +172,34 @@ void report_basins_read(const char *path, report_values *v);
 void report_basins_html(FILE *f, const report_values *v);
 void report_basins_verdict(const report_values *v, double cross, char *meas, size_t mlen,
                            char *verdict, size_t vlen);
+
+/* ---------------------------------------------------------------- transition (report_transition.c)
+ */
+
+#define REPORT_PLANE_CSV                                                                           \
+    "plane_points.csv" /* the steps' points CSVs; figures in plane/, sizes/                        \
+                        */
+#define REPORT_SIZES_CSV "sizes_points.csv"
+/* The conventions' sweeps, 0 .. n - 1 (0: the paper's); file names conv_ID_WHAT; the argument
+ * vector as report_beyond_words (its per-IC CSV and results file at those paths). */
+size_t report_conventions_count(void);
+/* 0 for a row too costly for --quick (the page says "in --full only"). */
+int report_conventions_planned(size_t k, int full);
+void report_conventions_file(size_t k, const char *what, char *buf, size_t len);
+size_t report_conventions_words(size_t k, int full, const char *ics, const char *output,
+                                const char **words, size_t max);
+void report_conventions_read(const char *dir, report_values *v);
+void report_crossings_read(const char *path, const char *group, report_crossings *c);
+/* The start whose sigma_1/2 in v->basins lies closest to the paper's 0.2 (1 when none
+ * crosses). */
+uint64_t report_paperlike_choose(const report_values *v);
+/* The sections' figures and texts, the conventions' table with its commands. */
+void report_plane_html(FILE *f, const report_values *v);
+void report_sizes_html(FILE *f, const report_values *v);
+void report_paperlike_html(FILE *f, const report_values *v);
+void report_conventions_html(FILE *f, const report_values *v);
+/* Writes s with &, <, > and " escaped. */
+void report_html_escape(FILE *f, const char *s);
 
 /* ---------------------------------------------------------------- beyond (report_beyond.c) */
 

@@ -38,7 +38,7 @@ static const char CHECK_SCRIPT[] =
     "'check';\n    d.textContent = bad.length ? 'REPORT-BROKEN ' + bad.join(' ') : "
     "'REPORT-OK';\n    document.body.appendChild(d);\n  }, 1500);\n});\n</script>\n";
 
-static void html_escape(FILE *f, const char *s) {
+void report_html_escape(FILE *f, const char *s) {
     for (; s && *s; s++) {
         if (*s == '<')
             fputs("&lt;", f);
@@ -227,16 +227,22 @@ static void section(FILE *f, const report_values *v, const report_step *s) {
                 "href=\"basins_points.csv\">basins_points.csv</a> (the basin stability per "
                 "&sigma;).</p>\n",
                 REPORT_BASINS_CSV, REPORT_BASINS_CSV);
-    } else if (!strcmp(s->id, "movie"))
+    } else if (!strcmp(s->id, "plane"))
+        report_plane_html(f, v);
+    else if (!strcmp(s->id, "sizes"))
+        report_sizes_html(f, v);
+    else if (!strcmp(s->id, "paperlike"))
+        report_paperlike_html(f, v);
+    else if (!strcmp(s->id, "movie"))
         fprintf(f, "<video controls muted loop playsinline src=\"movie.mp4\"></video>\n");
     else
         fprintf(f, "<img src=\"%s.png\" alt=\"%s\">\n", s->id, s->title);
     fprintf(f, "<pre>");
-    html_escape(f, s->cmdline);
+    report_html_escape(f, s->cmdline);
     for (size_t q = 0; !strcmp(s->id, "fig2") && q < v->nsteps; q++)
         if (!strcmp(v->steps[q].id, "continuation")) {
             fprintf(f, "\n");
-            html_escape(f, v->steps[q].cmdline);
+            report_html_escape(f, v->steps[q].cmdline);
         }
     fprintf(f, "</pre>\n<p class=\"na\">%.1f s.</p>\n", s->seconds);
 }
@@ -244,14 +250,19 @@ static void section(FILE *f, const report_values *v, const report_step *s) {
 int report_html_write(FILE *f, const report_values *v) {
     head(f, v);
     table(f, v);
+    int conventions = 0; /* its steps make one section, at the place of the first */
     for (size_t q = 0; q < v->nsteps; q++)
-        if (strcmp(v->steps[q].id, "continuation") != 0 && strcmp(v->steps[q].id, "beyond") != 0)
+        if (!strcmp(v->steps[q].id, "conventions")) {
+            if (!conventions++)
+                report_conventions_html(f, v);
+        } else if (strcmp(v->steps[q].id, "continuation") != 0 &&
+                   strcmp(v->steps[q].id, "beyond") != 0)
             section(f, v, &v->steps[q]);
     report_beyond_html(f, v);
     fprintf(f, "<p>The commands of this section:</p>\n<pre>");
     for (size_t q = 0; q < v->nsteps; q++)
         if (!strcmp(v->steps[q].id, "beyond")) {
-            html_escape(f, v->steps[q].cmdline);
+            report_html_escape(f, v->steps[q].cmdline);
             fprintf(f, "%s\n", v->steps[q].rc ? "   (failed)" : "");
         }
     fprintf(f, "</pre>\n");

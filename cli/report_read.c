@@ -195,6 +195,9 @@ void report_read(const char *dir, report_values *v) {
     report_read_sweep(AT(REPORT_SWEEP_H5), v);
     report_read_movie(AT(REPORT_MOVIE_CSV), v);
     report_basins_read(AT(REPORT_BASINS_CSV), v);
+    report_crossings_read(AT(REPORT_PLANE_CSV), "a", &v->plane);
+    report_crossings_read(AT(REPORT_SIZES_CSV), "N", &v->sizes);
+    report_conventions_read(dir, v);
     report_beyond_read(dir, v);
 #undef AT
     free(path);

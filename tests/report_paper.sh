@@ -47,6 +47,30 @@ check_png "$out/basins/fig2c.png" 1500 650
   grep '^<tr><td>transition of Fig. 2b' "$out/index.html" | grep -q 'over 10 starts' &&
   ok "basins: 10 starts, their spread on the page and in the transition row" ||
   bad "basins" "$(grep '^<tr><td>transition of Fig. 2b' "$out/index.html" | head -c 400)"
+# Fig. 2d, Fig. 2e, Fig. 2 of the paper-like start, the conventions table (issue 14)
+check_png "$out/plane/fig2d.png" 1500 650
+check_png "$out/sizes/fig2e.png" 900 650
+check_png "$out/paperlike/fig2a.png" 900 650
+check_png "$out/paperlike/fig2b.png" 900 650
+sec() { sed -n "/<h2>$1/,/<h2>/p" "$out/index.html"; }
+sec "Fig. 2d" | grep -q 'a = 2: [0-9.]*;' && sec "Fig. 2e" | grep -q 'N = 150: ' &&
+  ok "Fig. 2d and 2e: their crossings per coupling and per N on the page" ||
+  bad "fig2d/2e text" "$(sec "Fig. 2d" | head -c 300)"
+# the paper-like start is the one of basins_ics.csv closest to 0.2
+like=$(/usr/bin/python3 -c '
+import csv, math, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if math.isfinite(float(r["sigma_half"]))]
+print(min(rows, key=lambda r: abs(float(r["sigma_half"]) - 0.2))["ic_seed"] if rows else 1)' "$out/basins_ics.csv")
+sec "Fig. 2a\/2b for a paper-like" | grep -q "Seed $like, the start of Fig. 2c" &&
+  grep -q -- "--seed $like --output" "$out/index.html" &&
+  ok "paper-like start: seed $like, the closest to 0.2 of basins_ics.csv" ||
+  bad "paper-like" "want seed $like: $(sec "Fig. 2a\/2b for a paper-like" | head -c 300)"
+crows=$(sec "Conventions that move" | grep -c '^<tr><td>')
+[ "$crows" -eq 9 ] && sec "Conventions that move" | grep -- '--history zero' | grep -q '<b>moves</b>' &&
+  [ "$(sec "Conventions that move" | grep -c 'in --full only')" -eq 2 ] &&
+  [ "$(sec "Conventions that move" | grep -o 'delayswarm sweep' | wc -l)" -eq 7 ] &&
+  ok "conventions: 9 rows, the zero history moves the transition, 7 commands (2 rows --full only)" ||
+  bad "conventions" "rows $crows $(sec "Conventions that move" | grep -- '--history zero' | head -c 300)"
 check_png "$out/bifurcation.png" "$(png_size "$out/bifurcation.png" | cut -d' ' -f1)" "$(png_size "$out/bifurcation.png" | cut -d' ' -f2)"
 # "Beyond the paper": one figure per experiment, its section filled (no "Not run", a table row
 # per swept value).

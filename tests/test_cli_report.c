@@ -114,8 +114,86 @@ static void check_readers(const char *dir) {
     report_values_free(&v);
 }
 
+/* The transition's readers (report_transition.c): the crossings per coupling of a points CSV,
+ * the conventions' per-IC CSVs and their verdicts, the paper-like start. */
+static void check_transition(const char *dir) {
+    char path[600];
+    report_values v;
+    report_values_init(&v);
+    snprintf(path, sizeof path, "%s/plane.csv", dir);
+    /* a = 2 rises antisymmetrically about 0.15: the logistic MLE crosses at 0.15 exactly */
+    write_file(path, "point,N,a,mu,sigma,runs,ring\n"
+                     "0,50,1,2,0,10,10\n1,50,1,2,0.1,10,10\n"
+                     "2,50,2,2,0,10,0\n3,50,2,2,0.1,10,2\n4,50,2,2,0.2,10,8\n5,50,2,2,0.3,10,10\n"
+                     "6,50,3,2,0,10,0\n7,50,3,2,0.3,10,0\n");
+    report_crossings_read(path, "a", &v.plane);
+    const report_crossings *c = &v.plane;
+    tu_check(c->n == 3 && c->x[0] == 1 && c->x[1] == 2 && c->x[2] == 3 &&
+                 fabs(c->sigma_half[1] - 0.15) < 1e-9 && isnan(c->sigma_half[0]) &&
+                 c->p_min[0] == 1.0 && isnan(c->sigma_half[2]) && c->p_max[2] == 0.0 &&
+                 c->sigma_max[2] == 0.3,
+             "plane CSV: one crossing per coupling, the flat ones marked",
+             "n %zu x %g %g %g half %g %g %g", c->n, c->x[0], c->x[1], c->x[2], c->sigma_half[0],
+             c->sigma_half[1], c->sigma_half[2]);
+    const char *rows[3][2] = {{"paper", "1,0.05,0.01\n2,0.1,0.01\n3,nan,nan\n4,0.2,0.01\n"},
+                              {"history", "1,0.65,0.02\n2,0.6,0.02\n"},
+                              {"dt", "1,0.06,0.01\n"}};
+    for (int k = 0; k < 3; k++) {
+        char text[256];
+        snprintf(path, sizeof path, "%s/conv_%s_ics.csv", dir, rows[k][0]);
+        snprintf(text, sizeof text, "point,ic_seed,sigma_half,sigma_half_se\n%s", rows[k][1]);
+        /* the point column first: every data row gets a leading "0," */
+        char body[256] = "", *line = strtok(text, "\n");
+        for (int first = 1; line; line = strtok(NULL, "\n"), first = 0)
+            snprintf(body + strlen(body), sizeof body - strlen(body), "%s%s\n", first ? "" : "0,",
+                     line);
+        write_file(path, body);
+    }
+    report_conventions_read(dir, &v);
+    tu_check(v.conv[0].read && v.conv[0].seed1 == 0.05 && v.conv[0].seed1_se == 0.01 &&
+                 fabs(v.conv[0].median - 0.15) < 1e-15 && v.conv[0].starts == 4 &&
+                 v.conv[2].seed1 == 0.65 && !v.conv[1].read,
+             "conventions: seed 1, its se and the median (a start that never crosses is above)",
+             "read %d seed1 %g se %g median %g starts %zu", v.conv[0].read, v.conv[0].seed1,
+             v.conv[0].seed1_se, v.conv[0].median, v.conv[0].starts);
+    snprintf(path, sizeof path, "%s/conv.html", dir);
+    FILE *f = fopen(path, "w");
+    if (f) {
+        report_conventions_html(f, &v);
+        fclose(f);
+    }
+    f = fopen(path, "r");
+    char line[4096];
+    int moves = 0, within = 0, full_only = 0;
+    while (f && fgets(line, sizeof line, f)) {
+        moves += strstr(line, "--history zero") && strstr(line, "<b>moves</b>");
+        within += strstr(line, "--dt 0.02") && strstr(line, "within the error");
+        full_only += strstr(line, "in --full only") != NULL;
+    }
+    if (f)
+        fclose(f);
+    tu_check(moves == 1 && within == 1 && full_only == 2,
+             "conventions table: 0.65 against 0.05 moves, 0.06 does not, the slow rows --full only",
+             "moves %d within %d full-only %d", moves, within, full_only);
+    v.basins.n = 3;
+    const uint64_t seeds[3] = {1, 9, 12};
+    const double sh[3] = {0.036, 0.16, 0.25};
+    for (int k = 0; k < 3; k++) {
+        v.basins.seed[k] = seeds[k];
+        v.basins.sigma_half[k] = sh[k];
+    }
+    tu_check(report_paperlike_choose(&v) == 9, "the paper-like start: closest to 0.2", "%llu",
+             (unsigned long long)report_paperlike_choose(&v));
+    v.basins.sigma_half[1] = v.basins.sigma_half[2] = NAN;
+    v.basins.sigma_half[0] = NAN;
+    tu_check(report_paperlike_choose(&v) == 1, "no start crosses: seed 1", "%llu",
+             (unsigned long long)report_paperlike_choose(&v));
+    report_values_free(&v);
+}
+
 int main(void) {
     check_json();
     check_readers(tu_tmpdir());
+    check_transition(tu_tmpdir());
     return tu_finish();
 }
