@@ -114,8 +114,10 @@ typedef struct {
 typedef struct {
     int read;               /* its per-IC CSV was read */
     size_t starts;          /* rows read */
-    double seed1, seed1_se; /* seed 1's sigma_1/2 and its se; NaN: no crossing */
-    double median;          /* over the starts (NaN when half of them never cross) */
+    double seed1, seed1_se; /* seed 1's sigma_1/2 (-inf: the ring at every sigma, +inf: no
+                               upward crossing otherwise) and its se */
+    double median;          /* over the starts, ordered so (a start without a crossing is below
+                               every crossing when all its runs end in the ring, else above) */
 } report_convention;
 
 typedef struct {

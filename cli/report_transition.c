@@ -105,25 +105,38 @@ static int cmp_double(const void *a, const void *b) {
     return (d > 0) - (d < 0);
 }
 
-/* One row's per-IC CSV: seed 1's sigma_1/2 and se, the median over the starts (a start that
- * never crosses counts as above every crossing: the median is NaN when half of them never do). */
+/* A start's crossing for ordering: sigma_1/2, or -inf when every run ended in the ring (it is
+ * "below" every crossing), +inf when it never crossed upwards otherwise. */
+static double ordered_crossing(double sh, uint64_t runs, uint64_t ring) {
+    if (isfinite(sh))
+        return sh;
+    return runs > 0 && ring == runs ? -INFINITY : INFINITY;
+}
+
+/* One row's per-IC CSV: seed 1's sigma_1/2 and se, the median over the starts. */
 static void read_convention(const char *path, report_convention *c) {
-    static const char *const names[] = {"ic_seed", "sigma_half", "sigma_half_se"};
+    static const char *const names[] = {"ic_seed", "sigma_half", "sigma_half_se", "runs", "ring"};
     char line[4096], *field[REPORT_MAX_FIELDS];
-    int col[3];
+    int col[5];
     double v[REPORT_BASINS_MAX];
     memset(c, 0, sizeof *c);
     c->seed1 = c->seed1_se = c->median = NAN;
-    FILE *f = report_csv_open(path, names, 3, col);
+    FILE *f = report_csv_open(path, names, 5, col);
     if (!f)
         return;
-    while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && c->starts < REPORT_BASINS_MAX &&
-           fgets(line, sizeof line, f)) {
+    int cols = 1;
+    for (int q = 0; q < 5; q++)
+        cols &= col[q] >= 0;
+    while (cols && c->starts < REPORT_BASINS_MAX && fgets(line, sizeof line, f)) {
         size_t nf = report_csv_split(line, field, REPORT_MAX_FIELDS);
-        if ((size_t)col[0] >= nf || (size_t)col[1] >= nf || (size_t)col[2] >= nf)
+        int fits = 1;
+        for (int q = 0; q < 5; q++)
+            fits &= (size_t)col[q] < nf;
+        if (!fits)
             continue;
-        double sh = strtod(field[col[1]], NULL);
-        v[c->starts++] = isfinite(sh) ? sh : INFINITY;
+        double sh = ordered_crossing(strtod(field[col[1]], NULL), strtoull(field[col[3]], NULL, 10),
+                                     strtoull(field[col[4]], NULL, 10));
+        v[c->starts++] = sh;
         if (!strcmp(field[col[0]], "1")) {
             c->seed1 = sh;
             c->seed1_se = strtod(field[col[2]], NULL);
@@ -135,9 +148,7 @@ static void read_convention(const char *path, report_convention *c) {
         return;
     qsort(v, c->starts, sizeof *v, cmp_double);
     size_t h = c->starts / 2;
-    c->median = c->starts % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
-    if (!isfinite(c->median))
-        c->median = NAN;
+    c->median = c->starts % 2 || v[h - 1] == v[h] ? v[h] : 0.5 * (v[h - 1] + v[h]);
 }
 
 void report_conventions_read(const char *dir, report_values *v) {
@@ -153,9 +164,11 @@ void report_conventions_read(const char *dir, report_values *v) {
     }
 }
 
-/* "0.036 &plusmn; 0.004", or "none in [0, 0.7]" */
+/* "0.036 &plusmn; 0.004", "the ring at every sigma" (-inf) or "none up to 0.7" (+inf, NaN) */
 static void crossing_text(double x, double se, char *buf, size_t len) {
-    if (!isfinite(x))
+    if (x == -INFINITY)
+        snprintf(buf, len, "the ring at every &sigma;");
+    else if (!isfinite(x))
         snprintf(buf, len, "none up to 0.7");
     else if (isfinite(se))
         snprintf(buf, len, "%.3f &plusmn; %.3f", x, se);
@@ -176,7 +189,7 @@ static const char *verdict(size_t k, int full, const report_convention *c,
     if (isfinite(c->seed1) != isfinite(base->seed1))
         return "<b>moves</b> (one of them does not cross)";
     if (!isfinite(c->seed1))
-        return "neither crosses";
+        return c->seed1 == base->seed1 ? "neither crosses" : "<b>moves</b>";
     double se = sqrt(c->seed1_se * c->seed1_se + base->seed1_se * base->seed1_se);
     return fabs(c->seed1 - base->seed1) > 2.0 * se ? "<b>moves</b>" : "within the error";
 }

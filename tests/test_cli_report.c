@@ -135,13 +135,18 @@ static void check_transition(const char *dir) {
              "plane CSV: one crossing per coupling, the flat ones marked",
              "n %zu x %g %g %g half %g %g %g", c->n, c->x[0], c->x[1], c->x[2], c->sigma_half[0],
              c->sigma_half[1], c->sigma_half[2]);
-    const char *rows[3][2] = {{"paper", "1,0.05,0.01\n2,0.1,0.01\n3,nan,nan\n4,0.2,0.01\n"},
-                              {"history", "1,0.65,0.02\n2,0.6,0.02\n"},
-                              {"dt", "1,0.06,0.01\n"}};
-    for (int k = 0; k < 3; k++) {
+    /* ic_seed, sigma_half, se, runs, ring: seed 3 never crosses (rotating: above every
+     * crossing); the velocity row is ring throughout (below every crossing) */
+    const char *rows[4][2] = {
+        {"paper", "1,0.05,0.01,8,4\n2,0.1,0.01,8,4\n3,nan,nan,8,0\n4,0.2,0.01,8,4\n"},
+        {"history", "1,0.65,0.02,8,1\n2,0.6,0.02,8,1\n"},
+        {"dt", "1,0.06,0.01,8,4\n"},
+        {"velocity", "1,nan,nan,8,8\n2,nan,nan,8,8\n3,0.3,0.01,8,6\n"}};
+    for (int k = 0; k < 4; k++) {
         char text[256];
         snprintf(path, sizeof path, "%s/conv_%s_ics.csv", dir, rows[k][0]);
-        snprintf(text, sizeof text, "point,ic_seed,sigma_half,sigma_half_se\n%s", rows[k][1]);
+        snprintf(text, sizeof text, "point,ic_seed,sigma_half,sigma_half_se,runs,ring\n%s",
+                 rows[k][1]);
         /* the point column first: every data row gets a leading "0," */
         char body[256] = "", *line = strtok(text, "\n");
         for (int first = 1; line; line = strtok(NULL, "\n"), first = 0)
@@ -152,7 +157,8 @@ static void check_transition(const char *dir) {
     report_conventions_read(dir, &v);
     tu_check(v.conv[0].read && v.conv[0].seed1 == 0.05 && v.conv[0].seed1_se == 0.01 &&
                  fabs(v.conv[0].median - 0.15) < 1e-15 && v.conv[0].starts == 4 &&
-                 v.conv[2].seed1 == 0.65 && !v.conv[1].read,
+                 v.conv[2].seed1 == 0.65 && !v.conv[1].read && v.conv[6].seed1 == -INFINITY &&
+                 v.conv[6].median == -INFINITY,
              "conventions: seed 1, its se and the median (a start that never crosses is above)",
              "read %d seed1 %g se %g median %g starts %zu", v.conv[0].read, v.conv[0].seed1,
              v.conv[0].seed1_se, v.conv[0].median, v.conv[0].starts);
@@ -164,15 +170,18 @@ static void check_transition(const char *dir) {
     }
     f = fopen(path, "r");
     char line[4096];
-    int moves = 0, within = 0, full_only = 0;
+    int moves = 0, within = 0, full_only = 0, ring_all = 0;
     while (f && fgets(line, sizeof line, f)) {
+        ring_all += strstr(line, "--initial-velocity unit") &&
+                    strstr(line, "the ring at every &sigma;</td><td>the ring at every") &&
+                    strstr(line, "<b>moves</b>");
         moves += strstr(line, "--history zero") && strstr(line, "<b>moves</b>");
         within += strstr(line, "--dt 0.02") && strstr(line, "within the error");
         full_only += strstr(line, "in --full only") != NULL;
     }
     if (f)
         fclose(f);
-    tu_check(moves == 1 && within == 1 && full_only == 2,
+    tu_check(moves == 1 && within == 1 && full_only == 2 && ring_all == 1,
              "conventions table: 0.65 against 0.05 moves, 0.06 does not, the slow rows --full only",
              "moves %d within %d full-only %d", moves, within, full_only);
     v.basins.n = 3;
