@@ -293,10 +293,14 @@ static void crossings_list(FILE *f, const report_crossings *c, const char *name)
         fprintf(f, "%s%s = %g: ", g ? "; " : "", name, c->x[g]);
         if (isfinite(c->sigma_half[g]))
             fprintf(f, "%.3f", c->sigma_half[g]);
-        else if (c->p_min[g] >= 0.5)
+        else if (c->p_min[g] == 1.0)
             fprintf(f, "the ring at every &sigma;");
-        else if (c->p_max[g] < 0.5)
+        else if (c->p_min[g] >= 0.5)
+            fprintf(f, "at least 1/2 at every &sigma;");
+        else if (c->p_max[g] == 0.0)
             fprintf(f, "no ring up to &sigma; = %g", c->sigma_max[g]);
+        else if (c->p_max[g] < 0.5)
+            fprintf(f, "below 1/2 up to &sigma; = %g", c->sigma_max[g]);
         else
             fprintf(f, "no upward crossing");
     }
