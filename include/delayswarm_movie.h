@@ -85,6 +85,17 @@ DS_API ds_status ds_trajectory_read(const ds_trajectory *t, size_t frame, double
 /* A numeric attribute of /parameters ("a", "mu", "sigma", "n", "seed", ...), converted to double.
  * DS_ERR_NOT_FOUND if there is no such scalar numeric attribute. */
 DS_API ds_status ds_trajectory_param(const ds_trajectory *t, const char *name, double *out);
+/* The observable series `name` of the file (/observables/NAME/value: "mean_distance",
+ * "polarization", "center_of_mass_velocity", ..., one row per frame): its width per frame in *dim
+ * (1 or 2), and with out not NULL the frames * dim values in out (max doubles of room).
+ * DS_ERR_NOT_FOUND if the file has no such series, DS_ERR_FORMAT if its rows are not the frames,
+ * DS_ERR_INVALID for a name with '/' or out too small. */
+DS_API ds_status ds_trajectory_series(const ds_trajectory *t, const char *name, double *out,
+                                      size_t max, size_t *dim);
+/* Each agent's mean delay over the others, (1 / (n - 1)) sum_{j != i} tau_ij, from the delay
+ * matrix /parameters/delays (read a row at a time); out has n doubles. DS_ERR_NOT_FOUND when the
+ * file has none, DS_ERR_FORMAT when it is not n x n. */
+DS_API ds_status ds_trajectory_delay_means(const ds_trajectory *t, double *out);
 
 #ifdef __cplusplus
 }

@@ -191,6 +191,9 @@ static void case_trajectory(void) {
     ds_summary sm;
     char path[600], junk[600];
     double want[3][2 * 8], got[2 * 8], vel[2 * 8], wantv[2 * 8], sigma = 0.0, n = 0.0, x;
+    double series[6], dmean[8], dgot[8];
+    ds_observables obs[3];
+    size_t dim = 0;
     ds_status st;
     int ok = 1;
     FILE *f;
@@ -210,6 +213,13 @@ static void case_trajectory(void) {
         if (st == DS_OK)
             st = ds_h5md_write_frame(w, s);
         ds_swarm_positions(s, want[k]);
+        ds_swarm_observe(s, &obs[k]);
+    }
+    for (size_t i = 0; s && i < 8; i++) {
+        double sum = 0.0;
+        for (size_t j = 0; j < 8; j++)
+            sum += j == i ? 0.0 : ds_swarm_delay(s, i, j);
+        dmean[i] = sum / 7.0;
     }
     ds_swarm_velocities(s, wantv);
     if (st == DS_OK)
@@ -244,6 +254,24 @@ static void case_trajectory(void) {
     tu_check(ds_trajectory_param(t, "history", &x) == DS_ERR_NOT_FOUND &&
                  ds_trajectory_param(t, "nonexistent", &x) == DS_ERR_NOT_FOUND,
              "trajectory: string or missing parameter is DS_ERR_NOT_FOUND", "found");
+    ok = ds_trajectory_series(t, "mean_distance", series, 6, &dim) == DS_OK && dim == 1;
+    for (int k = 0; ok && k < 3; k++)
+        ok = series[k] == obs[k].mean_distance;
+    tu_check(ok, "trajectory: the <dr>(t) series read back bit for bit", "dim %zu", dim);
+    ok = ds_trajectory_series(t, "center_of_mass_velocity", series, 6, &dim) == DS_OK && dim == 2;
+    for (int k = 0; ok && k < 3; k++)
+        ok = series[2 * k] == obs[k].com_vel[0] && series[2 * k + 1] == obs[k].com_vel[1];
+    tu_check(ok, "trajectory: the COM velocity series (2 per frame)", "dim %zu", dim);
+    tu_check(ds_trajectory_series(t, "nonexistent", series, 6, &dim) == DS_ERR_NOT_FOUND &&
+                 ds_trajectory_series(t, "center_of_mass", series, 5, &dim) == DS_ERR_INVALID &&
+                 ds_trajectory_series(t, "a/b", series, 6, &dim) == DS_ERR_INVALID &&
+                 ds_trajectory_series(t, "polarization", NULL, 0, &dim) == DS_OK && dim == 1,
+             "trajectory: series refusals (missing, too small, a path) and the width alone",
+             "accepted");
+    ok = ds_trajectory_delay_means(t, dgot) == DS_OK;
+    for (int i = 0; ok && i < 8; i++)
+        ok = fabs(dgot[i] - dmean[i]) <= 1e-15 * dmean[i];
+    tu_check(ok, "trajectory: each agent's mean delay from the stored matrix", "differ");
     ds_trajectory_free(t);
     t = NULL;
     snprintf(junk, sizeof junk, "%s/junk.h5", tu_tmpdir());

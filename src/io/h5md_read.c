@@ -195,3 +195,91 @@ cleanup:
     ds__h5_quiet_end(&g);
     return st;
 }
+
+/* Reads a whole dataset of doubles of rank 1 (frames) or 2 (frames x dim) with frames rows. */
+ds_status ds_trajectory_series(const ds_trajectory *t, const char *name, double *out, size_t max,
+                               size_t *dim) {
+    char path[160];
+    hsize_t dims[2] = {0, 1};
+    hid_t d = -1;
+    ds__h5_quiet g;
+    ds_status st = DS_OK;
+
+    if (t == NULL || name == NULL || dim == NULL || strchr(name, '/') ||
+        snprintf(path, sizeof path, "/observables/%s/value", name) >= (int)sizeof path)
+        return DS_ERR_INVALID;
+    ds__h5_quiet_begin(&g);
+    if (H5Lexists(t->file, "/observables", H5P_DEFAULT) <= 0 ||
+        H5Lexists(t->file, path, H5P_DEFAULT) <= 0) {
+        st = DS_ERR_NOT_FOUND;
+        goto cleanup;
+    }
+    d = open_series(t->file, path, 1, dims);
+    if (d < 0)
+        d = open_series(t->file, path, 2, dims);
+    if (d < 0 || dims[0] != t->frames || dims[1] == 0 || dims[1] > 16) {
+        st = DS_ERR_FORMAT;
+        goto cleanup;
+    }
+    *dim = (size_t)dims[1];
+    if (out && max < t->frames * *dim)
+        st = DS_ERR_INVALID;
+    else if (out && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
+        st = DS_ERR_FORMAT;
+cleanup:
+    if (d >= 0)
+        H5Dclose(d);
+    ds__h5_quiet_end(&g);
+    return st;
+}
+
+/* Row by row, so that memory stays O(n) for any n. */
+ds_status ds_trajectory_delay_means(const ds_trajectory *t, double *out) {
+    hsize_t dims[2];
+    hid_t d = -1, fs = -1, ms = -1;
+    double *row = NULL;
+    ds__h5_quiet g;
+    ds_status st = DS_OK;
+
+    if (t == NULL || out == NULL)
+        return DS_ERR_INVALID;
+    ds__h5_quiet_begin(&g);
+    if (H5Lexists(t->file, "/parameters", H5P_DEFAULT) <= 0 ||
+        H5Lexists(t->file, "/parameters/delays", H5P_DEFAULT) <= 0) {
+        st = DS_ERR_NOT_FOUND;
+        goto cleanup;
+    }
+    d = open_series(t->file, "/parameters/delays", 2, dims);
+    const hsize_t n = t->n, count[2] = {1, n};
+    if (d < 0 || dims[0] != n || dims[1] != n || (fs = H5Dget_space(d)) < 0 ||
+        (ms = H5Screate_simple(2, count, NULL)) < 0) {
+        st = DS_ERR_FORMAT;
+        goto cleanup;
+    }
+    if (!(row = malloc(t->n * sizeof *row))) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    for (size_t i = 0; i < t->n && st == DS_OK; i++) {
+        const hsize_t start[2] = {i, 0};
+        if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+            H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, row) < 0) {
+            st = DS_ERR_FORMAT;
+            break;
+        }
+        double sum = 0.0;
+        for (size_t j = 0; j < t->n; j++)
+            sum += j == i ? 0.0 : row[j];
+        out[i] = t->n > 1 ? sum / (double)(t->n - 1) : 0.0;
+    }
+cleanup:
+    free(row);
+    if (ms >= 0)
+        H5Sclose(ms);
+    if (fs >= 0)
+        H5Sclose(fs);
+    if (d >= 0)
+        H5Dclose(d);
+    ds__h5_quiet_end(&g);
+    return st;
+}
