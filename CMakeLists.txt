@@ -93,6 +93,17 @@ list(REMOVE_ITEM DS_CLI_SOURCES ${CMAKE_SOURCE_DIR}/cli/main.c)
 add_library(ds_cli STATIC ${DS_CLI_SOURCES})
 target_include_directories(ds_cli PUBLIC ${CMAKE_SOURCE_DIR}/cli)
 target_link_libraries(ds_cli PUBLIC delayswarm_static)
+# The viewer's page (cli/view/template.html), embedded as a C array; zlib deflates its data.
+find_package(ZLIB REQUIRED)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/view_template.c
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/cli/view/template.html
+          -DOUT=${CMAKE_BINARY_DIR}/view_template.c -DNAME=cli_view_template
+          -P ${CMAKE_SOURCE_DIR}/scripts/embed.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/cli/view/template.html ${CMAKE_SOURCE_DIR}/scripts/embed.cmake
+  COMMENT "embedding the viewer's page")
+target_sources(ds_cli PRIVATE ${CMAKE_BINARY_DIR}/view_template.c)
+target_link_libraries(ds_cli PUBLIC ZLIB::ZLIB)
 find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)
   target_link_libraries(ds_cli PUBLIC MPI::MPI_C)

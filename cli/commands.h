@@ -18,5 +18,6 @@ int cmd_stability(int argc, char **argv);
 int cmd_stability_map(int argc, char **argv);
 int cmd_movie(int argc, char **argv);
 int cmd_attractors(int argc, char **argv);
+int cmd_view(int argc, char **argv);
 
 #endif /* DS_CLI_COMMANDS_H */

@@ -290,7 +290,7 @@ int cli_foreach_option(cli_option_fn fn, void *ctx);
 /* The command descriptors, each defined in its cmd_*.c. */
 extern const cli_command cli_cmd_simulate, cli_cmd_sweep, cli_cmd_merge, cli_cmd_continue,
     cli_cmd_paper, cli_cmd_meanfield, cli_cmd_bifurcation, cli_cmd_stability, cli_cmd_stability_map,
-    cli_cmd_movie, cli_cmd_attractors;
+    cli_cmd_movie, cli_cmd_attractors, cli_cmd_view;
 
 /* The option that sets a ds_params field (ds_params_check_field's id): "--agents", "--dt", ...;
  * NULL for DS_PARAM_NONE / unknown ids. */

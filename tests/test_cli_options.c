@@ -561,7 +561,7 @@ static int run_help(const cli_command *cmd, char **out) {
 static void test_registry(void) {
     static const char *const expected[] = {"simulate",      "sweep",     "merge",       "continue",
                                            "paper",         "meanfield", "bifurcation", "stability",
-                                           "stability-map", "movie",     "attractors"};
+                                           "stability-map", "movie",     "attractors",  "view"};
     size_t n = 0;
     for (const cli_command *const *c = cli_commands; *c; c++)
         n++;
