@@ -3,6 +3,7 @@
  * them, both from the one registry cli_commands (options.h), where each command's name, summary
  * and entry point are declared once.
  */
+#include "docgen.h"
 #include "options.h"
 #include "runio.h"
 #include "util.h"
@@ -13,11 +14,14 @@
 #include <string.h>
 
 static void usage(FILE *f) {
-    fprintf(f, "usage: delayswarm COMMAND [options]\n"
-               "       delayswarm COMMAND --help\n"
-               "       delayswarm --version\n\n"
-               "Swarms of self-propelled agents with randomly distributed delayed attraction\n"
-               "(Lindley, Mier-y-Teran-Romero, Schwartz).\n\ncommands:\n");
+    fprintf(f,
+            "usage: delayswarm COMMAND [options]\n"
+            "       delayswarm COMMAND --help\n"
+            "       delayswarm --version\n"
+            "       delayswarm --man | --bash-completion   (the man page, the completion "
+            "script)\n\n"
+            "%s\n\ncommands:\n",
+            cli_about);
     for (const cli_command *const *c = cli_commands; *c; c++)
         fprintf(f, "  %-16s %s\n", (*c)->name, (*c)->summary);
     fprintf(
@@ -46,6 +50,11 @@ int main(int argc, char **argv) {
         printf("delayswarm %s (H5MD output format %d)\n", ds_version_string(), DS_FORMAT_VERSION);
         return DS_EXIT_OK;
     }
+    /* The generators of the installed man page and bash completion (docgen.h). */
+    if (!strcmp(argv[1], "--man"))
+        return cli_write_man();
+    if (!strcmp(argv[1], "--bash-completion"))
+        return cli_write_bash_completion(stdout);
     const cli_command *cmd = cli_command_find(argv[1]);
     if (!cmd)
         return cli_usage_error(argv[1], "unknown command (see delayswarm --help)");

@@ -546,6 +546,18 @@ static void default_text(const entry *e, char *buf, size_t cap) {
     }
 }
 
+/* What --help writes after an option's help text, before its default: " (.png .svg .pdf)" when
+ * the metavar does not name the extensions, " (repeatable)". */
+static void suffix_text(const cli_option *o, char *buf, size_t cap) {
+    buf[0] = '\0';
+    if (o->ext && !(o->metavar && strstr(o->metavar, o->ext)))
+        snprintf(buf, cap, " (%s)", o->ext);
+    if (o->kind == CLI_STRINGS) {
+        size_t len = strlen(buf);
+        snprintf(buf + len, cap - len, " (repeatable)");
+    }
+}
+
 static void print_option(FILE *f, const entry *e) {
     const cli_option *o = e->o;
     char left[128], def[128];
@@ -562,17 +574,43 @@ static void print_option(FILE *f, const entry *e) {
         if (*h == '\n')
             fprintf(f, "%*s", HELP_COLUMN, "");
     }
-    if (o->ext && !(o->metavar && strstr(o->metavar, o->ext)))
-        fprintf(f, " (%s)", o->ext);
-    if (o->kind == CLI_STRINGS)
-        fputs(" (repeatable)", f);
+    char suffix[160];
+    suffix_text(o, suffix, sizeof suffix);
+    fputs(suffix, f);
     default_text(e, def, sizeof def);
     if (def[0])
         fprintf(f, " (default %s)", def);
     fputc('\n', f);
 }
 
+static cli_help_renderer help_renderer; /* NULL: the text below */
+
+void cli_set_help_renderer(cli_help_renderer fn) {
+    help_renderer = fn;
+}
+
+int cli_help_foreach(const cli_command *cmd, void *const bases[], cli_help_item_fn fn, void *ctx) {
+    entry e[CLI_MAX_ENTRIES];
+    size_t n = entries_of(cmd, bases, e);
+    for (size_t q = 0; q < n; q++) {
+        cli_help_item it = {e[q].title, e[q].o, "", ""};
+        char def[128], suffix[160];
+        default_text(&e[q], def, sizeof def);
+        suffix_text(e[q].o, suffix, sizeof suffix);
+        it.def = def;
+        it.suffix = suffix;
+        int r = fn(cmd, &it, ctx);
+        if (r)
+            return r;
+    }
+    return 0;
+}
+
 void cli_print_help(const cli_command *cmd, void *const bases[], FILE *f) {
+    if (help_renderer) {
+        help_renderer(cmd, bases, f);
+        return;
+    }
     entry e[CLI_MAX_ENTRIES];
     size_t n = entries_of(cmd, bases, e);
     fprintf(f, "usage: delayswarm %s %s\n\n", cmd->name, cmd->usage ? cmd->usage : "[options]");

@@ -269,6 +269,25 @@ int cli_parse_value(const cli_option *o, const char *text, void *base);
 /* Writes the command's --help text (generated from its tables) to f. */
 void cli_print_help(const cli_command *cmd, void *const bases[], FILE *f);
 
+/* One option as --help shows it: its group's title, the option, the text after its help (the
+ * extensions when the metavar does not name them, " (repeatable)") and its default ("" = none
+ * shown; from .def or the base's value before parsing). */
+typedef struct {
+    const char *title;
+    const cli_option *opt;
+    const char *suffix;
+    const char *def;
+} cli_help_item;
+typedef int (*cli_help_item_fn)(const cli_command *cmd, const cli_help_item *item, void *ctx);
+/* What cli_print_help lists, item by item in help order (bases as for cli_parse; NULL: no
+ * defaults but the .def texts), until fn returns nonzero; returns that value or 0. */
+int cli_help_foreach(const cli_command *cmd, void *const bases[], cli_help_item_fn fn, void *ctx);
+/* While set, cli_print_help calls fn instead of writing the text: the man page generator
+ * (docgen.h) runs each command with --help, so the defaults are those the command sets before
+ * parsing. NULL restores the text. */
+typedef void (*cli_help_renderer)(const cli_command *cmd, void *const bases[], FILE *f);
+void cli_set_help_renderer(cli_help_renderer fn);
+
 /* The options a command takes, in help order, after `only` and replacements: calls fn for each
  * (with its group's title) until fn returns nonzero; returns that value or 0. --help is not in
  * the tables and not visited. */
