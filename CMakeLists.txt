@@ -1,6 +1,7 @@
 # Build of the delayswarm library, command line, tests, examples and benchmarks.
 cmake_minimum_required(VERSION 3.18)
-project(delayswarm VERSION 0.1.0 LANGUAGES C)
+project(delayswarm VERSION 0.1.0 LANGUAGES C
+        DESCRIPTION "Swarms of self-propelled agents with randomly distributed communication delays")
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -77,13 +78,17 @@ endforeach()
 set(DS_ALL_DEPS PkgConfig::HDF5 PkgConfig::PLPLOT PkgConfig::CERF PkgConfig::LAPACKE OpenMP::OpenMP_C m)
 
 # The shared library exports only ds_* (checked by scripts/check-exports.sh); the static one
-# lets tests reach internal functions.
+# lets tests reach internal functions (the source folders on its include path in the build tree
+# only). The public headers include none of the dependencies' headers: the shared library links
+# them privately (its users need only -ldelayswarm -lm); the static one passes them on.
 add_library(delayswarm SHARED ${DS_LAYER_OBJECTS})
-target_include_directories(delayswarm PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(delayswarm PUBLIC ${DS_ALL_DEPS})
+target_include_directories(delayswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>)
+target_link_libraries(delayswarm PRIVATE ${DS_ALL_DEPS} PUBLIC m)
 add_library(delayswarm_static STATIC ${DS_LAYER_OBJECTS})
-target_include_directories(delayswarm_static PUBLIC ${CMAKE_SOURCE_DIR}/include
-                           INTERFACE ${DS_SRC_DIRS} ${RANDOM123_INCLUDE})
+target_include_directories(delayswarm_static PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>)
+foreach(dir ${DS_SRC_DIRS} ${RANDOM123_INCLUDE})
+  target_include_directories(delayswarm_static INTERFACE $<BUILD_INTERFACE:${dir}>)
+endforeach()
 target_link_libraries(delayswarm_static PUBLIC ${DS_ALL_DEPS})
 
 # The command line: everything but main.c in an object library, so that C tests of the CLI
@@ -102,6 +107,11 @@ add_executable(delayswarm_cli ${CMAKE_SOURCE_DIR}/cli/main.c)
 set_target_properties(delayswarm_cli PROPERTIES OUTPUT_NAME delayswarm
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(delayswarm_cli PRIVATE ds_cli)
+
+# Installation (cmake --install), pkg-config and CMake packages, the generated man page and bash
+# completion; the Debian package (cpack -G DEB).
+include(${CMAKE_SOURCE_DIR}/cmake/install.cmake)
+include(${CMAKE_SOURCE_DIR}/cmake/package.cmake)
 
 enable_testing()
 file(GLOB DS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)

@@ -1,0 +1,32 @@
+# package.cmake - the Debian package: `cpack -G DEB` in the build folder (or --config
+# build/CPackConfig.cmake) writes delayswarm_VERSION_ARCH.deb with everything install.cmake
+# installs, under /usr. Its run-time dependencies are computed by dpkg-shlibdeps (dpkg-dev) from
+# the installed library and executable, plus what is used at run time without being linked:
+# PLplot's cairo driver (every PNG/SVG/PDF figure) and ffmpeg (the movie). The -dev packages
+# whose pkg-config files delayswarm.pc requires (Requires.private) and whose targets the CMake
+# package's delayswarm::static uses are recommended: building against the library needs them.
+# scripts/check-deb.sh builds, installs, uses and removes the package.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME delayswarm)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_VENDOR "delayswarm")
+set(CPACK_PACKAGE_CONTACT "${DS_PACKAGE_MAINTAINER}")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGE_DESCRIPTION
+    "A C11 library and command-line tool that integrates the swarm delay differential\n\
+equations of Lindley, Mier-y-Teran-Romero and Schwartz (random delayed attraction\n\
+between self-propelled agents), runs Monte Carlo sweeps over parameters and delay\n\
+realisations, continuation runs and the mean-field analysis (Hopf and pitchfork\n\
+curves, stability), writes H5MD trajectories and draws the paper's figures.\n\
+Shared and static libraries, headers, pkg-config and CMake files, the\n\
+delayswarm command with its man page and bash completion.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT) # delayswarm_0.1.0_amd64.deb
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${DS_PACKAGE_MAINTAINER}")
+set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${DS_PACKAGE_HOMEPAGE}")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "plplot-driver-cairo, ffmpeg")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libhdf5-dev, libplplot-dev, libcerf-dev, liblapacke-dev, pkg-config")
+set(CPACK_STRIP_FILES ON)
+include(CPack)
