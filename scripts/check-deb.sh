@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# check-deb.sh [BUILD] - the Debian package: builds it with `cpack -G DEB` from BUILD (default
+# build/; written to BUILD/package/), checks its control fields (Depends from dpkg-shlibdeps plus
+# the cairo driver and ffmpeg, Maintainer, Homepage, Description) and contents; then, as root
+# (CI), installs it with apt-get (which resolves the dependencies from the archive), runs
+# /usr/bin/delayswarm --version and a small simulation, compiles and runs an example with
+# `pkg-config --cflags --libs delayswarm`, checks the man page and completion are found, and
+# removes it again with apt-get purge (also when a check fails), leaving dpkg as it was. A
+# delayswarm package installed before is left alone: the script refuses to run over it.
+# About 25 s on 2 cores (cpack about 15 s of it).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+src=$PWD
+build=$(cd "${1:-build}" && pwd)
+out=$build/package
+tmp=$(mktemp -d)
+installed=0
+cleanup() {
+  if [ "$installed" = 1 ]; then
+    DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq delayswarm >/dev/null
+    echo "check-deb: removed the package (apt-get purge)"
+  fi
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() {
+  echo "check-deb: FAIL $*" >&2
+  exit 1
+}
+
+start=$(date +%s)
+rm -rf "$out"
+cpack -G DEB --config "$build/CPackConfig.cmake" -B "$out" >"$tmp/cpack.log" 2>&1 || {
+  cat "$tmp/cpack.log" >&2
+  fail "cpack -G DEB"
+}
+deb=$(ls "$out"/delayswarm_*.deb)
+echo "check-deb: built $deb ($(stat -c %s "$deb") bytes, installed size $(dpkg-deb -f "$deb" Installed-Size) KiB)"
+
+# The control fields.
+depends=$(dpkg-deb -f "$deb" Depends)
+for p in libhdf5-103-1 libplplot17 plplot-driver-cairo libcerf1 liblapacke libgomp1 ffmpeg libc6; do
+  [[ ", $depends," == *", $p"[\ ,]* ]] || fail "Depends lacks $p: $depends"
+done
+for field in Maintainer Homepage Description Version Architecture; do
+  [ -n "$(dpkg-deb -f "$deb" "$field")" ] || fail "empty field $field"
+done
+[ "$(dpkg-deb -f "$deb" Version)" = "$(sed -n 's/^CMAKE_PROJECT_VERSION:[A-Z]*=//p' "$build/CMakeCache.txt")" ] ||
+  fail "Version is not the project's"
+dpkg-deb -c "$deb" | awk '{print $6}' >"$tmp/contents"
+for f in ./usr/bin/delayswarm ./usr/include/delayswarm.h ./usr/share/man/man1/delayswarm.1 \
+  ./usr/share/bash-completion/completions/delayswarm; do
+  grep -qx -- "$f" "$tmp/contents" || fail "the package lacks $f"
+done
+for f in libdelayswarm.so.0 libdelayswarm.a pkgconfig/delayswarm.pc cmake/delayswarm/delayswarmConfig.cmake; do
+  grep -q -- "^./usr/lib/.*$f\$" "$tmp/contents" || fail "the package lacks lib/$f"
+done
+echo "check-deb: Depends: $depends"
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "check-deb: not root: the package was built and inspected, not installed ($(($(date +%s) - start)) s)"
+  exit 0
+fi
+if dpkg-query -W -f='${Status}' delayswarm 2>/dev/null | grep -q "install ok installed"; then
+  fail "a delayswarm package is installed already; remove it first (apt-get remove delayswarm)"
+fi
+
+installed=1
+DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$deb" >"$tmp/apt.log" 2>&1 || {
+  cat "$tmp/apt.log" >&2
+  fail "apt-get install $deb"
+}
+echo "check-deb: installed with apt-get"
+[ "$(command -v delayswarm)" = /usr/bin/delayswarm ] || fail "delayswarm on PATH is $(command -v delayswarm)"
+ver=$(/usr/bin/delayswarm --version)
+[[ $ver == "delayswarm $(dpkg-deb -f "$deb" Version) "* ]] || fail "--version: $ver"
+echo "check-deb: $ver"
+run=$(cd "$tmp" && /usr/bin/delayswarm simulate -N 10 --sigma 0.1 --t-end 5 --json --quiet --plot fig.png)
+[[ $run == *'"final_time":5'* ]] && [ -s "$tmp/fig.png" ] || fail "simulate: $run"
+echo "check-deb: simulate -N 10 --t-end 5 --plot fig.png: ok"
+unset PKG_CONFIG_PATH
+# shellcheck disable=SC2046 # pkg-config's output is a list of flags
+cc -std=c11 -Wall -Werror "$src/examples/custom_delays.c" -o "$tmp/custom_delays" \
+  $(pkg-config --cflags --libs delayswarm) || fail "an example with pkg-config"
+(cd "$tmp" && ./custom_delays >/dev/null) || fail "the example runs"
+lib=$(ldd "$tmp/custom_delays" | awk '$1 == "libdelayswarm.so.0" {print $3}')
+[ "$(readlink -f "$lib")" = "$(readlink -f /usr/lib/libdelayswarm.so.0)" ] ||
+  fail "the example uses '$lib', not the package's /usr/lib/libdelayswarm.so.0"
+echo "check-deb: examples/custom_delays.c built with pkg-config ($(pkg-config --libs delayswarm)) and run"
+if command -v man >/dev/null; then
+  [ "$(man -w delayswarm)" = /usr/share/man/man1/delayswarm.1 ] || fail "man -w delayswarm: $(man -w delayswarm)"
+fi
+bash -c 'source /usr/share/bash-completion/completions/delayswarm && complete -p delayswarm' >/dev/null ||
+  fail "the completion script"
+echo "check-deb: man page and completion in place"
+
+# purge, not only remove: dpkg would otherwise keep a "config-files" record of the package.
+DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq delayswarm >/dev/null || fail "apt-get purge delayswarm"
+installed=0
+[ ! -e /usr/bin/delayswarm ] && [ -z "$(dpkg-query -W -f='${Status}' delayswarm 2>/dev/null)" ] ||
+  fail "the package is still known to dpkg after apt-get purge"
+echo "check-deb: removed; passed ($(($(date +%s) - start)) s)"
