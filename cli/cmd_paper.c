@@ -24,6 +24,7 @@
 #include "util.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -85,6 +86,7 @@ typedef struct {
     int full, quiet;
     char *paths[192];   /* every malloc'ed path, freed at the end */
     char seed_word[24]; /* the paper-like start's --seed, chosen after the basins step */
+    char rot_word[24], ring_word[24]; /* Fig. 1's delay seeds, after the attractors step */
     size_t npaths;
     plan_step plan[REPORT_MAX_STEPS];
     report_values v;
@@ -165,6 +167,30 @@ static int plan_basins(paper *pp, size_t k) {
                     dir,       "--force",
                     "--quiet", NULL},
          NULL);
+    return 0;
+}
+
+/* Fig. 1's two runs again with their trajectories (the delay seeds attractors found, filled in
+ * by run_all), and the page that plays them side by side (`view`), linked from Fig. 1's
+ * section: steps k, k + 1 (the runs) and k + 2 (the view). */
+static int plan_fig1_view(paper *pp, size_t k) {
+    char *rot = path_in(pp, "fig1_rotating.h5"), *ring = path_in(pp, "fig1_ring.h5"),
+         *page = path_in(pp, REPORT_FIG1_VIEW);
+    if (!rot || !ring || !page)
+        return cli_runtime_error("out of memory");
+    snprintf(pp->rot_word, sizeof pp->rot_word, "1");
+    snprintf(pp->ring_word, sizeof pp->ring_word, "2");
+    const char *what = "Fig. 1's run with its trajectory";
+    plan(pp, k, "fig1run", what, "",
+         (char *[]){"simulate", "--delay-seed", pp->rot_word, "-N", "150", "--sigma", "0.15",
+                    "--t-end", "300", "--every", "10", "--output", rot, "--quiet", NULL},
+         NULL);
+    plan(pp, k + 1, "fig1run", what, "",
+         (char *[]){"simulate", "--delay-seed", pp->ring_word, "-N", "150", "--sigma", "0.15",
+                    "--t-end", "300", "--every", "10", "--output", ring, "--quiet", NULL},
+         NULL);
+    plan(pp, k + 2, "fig1view", "Fig. 1, interactive", "",
+         (char *[]){"view", rot, ring, "--output", page, NULL}, NULL);
     return 0;
 }
 
@@ -311,8 +337,8 @@ static int plan_all(paper *pp) {
          "initial condition in both.",
          (char *[]){"movie", "--output", mov, "--csv", movc, "--quiet", NULL}, NULL);
     size_t next = 0;
-    if (plan_basins(pp, 5) || plan_paperlike(pp, 6) || plan_plane_sizes(pp, 7) ||
-        plan_conventions(pp, 9, &next))
+    if (plan_fig1_view(pp, 5) || plan_basins(pp, 8) || plan_paperlike(pp, 9) ||
+        plan_plane_sizes(pp, 10) || plan_conventions(pp, 12, &next))
         return DS_EXIT_RUNTIME;
     return plan_beyond(pp, next);
 }
@@ -373,6 +399,18 @@ static void run_sweep(paper *pp, size_t k) {
     }
 }
 
+/* The delay seeds of Fig. 1's rotating and ring runs from the attractors step's JSON (kept as
+ * planned, 1 and 2, when it found none). */
+static void fig1_seeds(paper *pp) {
+    char *found = path_in(pp, REPORT_ATTRACTORS_JSON);
+    if (found)
+        report_read_attractors(found, &pp->v);
+    if (pp->v.rot_seed >= 0 && isfinite(pp->v.rot_seed))
+        snprintf(pp->rot_word, sizeof pp->rot_word, "%.0f", pp->v.rot_seed);
+    if (pp->v.ring_seed >= 0 && isfinite(pp->v.ring_seed))
+        snprintf(pp->ring_word, sizeof pp->ring_word, "%.0f", pp->v.ring_seed);
+}
+
 /* Runs every step; 0, or the exit code after an interruption (message printed). */
 static int run_all(paper *pp) {
     double t0 = cli_wall_time();
@@ -380,6 +418,8 @@ static int run_all(paper *pp) {
         char point[64];
         snprintf(point, sizeof point, "paper:%s", pp->v.steps[k].id); /* DS_TEST_SIGNAL_AT */
         cli_test_point(point);
+        if (!strcmp(pp->v.steps[k].id, "fig1run") && !strcmp(pp->v.steps[k - 1].id, "movie"))
+            fig1_seeds(pp);                            /* the seeds the attractors step found */
         if (!strcmp(pp->v.steps[k].id, "paperlike")) { /* the start the basins step found */
             char *ics = path_in(pp, REPORT_BASINS_CSV);
             if (ics)

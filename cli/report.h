@@ -145,6 +145,7 @@ typedef struct {
 #define REPORT_CONTINUATION_CSV "continuation.csv"
 #define REPORT_SWEEP_H5 "fig2.h5"
 #define REPORT_MOVIE_CSV "movie.csv"
+#define REPORT_FIG1_VIEW "fig1_view.html"  /* `view` of Fig. 1's two runs */
 #define REPORT_BASINS_CSV "basins_ics.csv" /* sweep --per-ic-csv; the figures in basins/ */
 
 /* Sets every measured value to "absent". */

@@ -233,14 +233,26 @@ static void section(FILE *f, const report_values *v, const report_step *s) {
         report_sizes_html(f, v);
     else if (!strcmp(s->id, "paperlike"))
         report_paperlike_html(f, v);
-    else if (!strcmp(s->id, "movie"))
+    else if (!strcmp(s->id, "fig1")) {
+        fprintf(f, "<img src=\"fig1.png\" alt=\"%s\">\n", s->title);
+        for (size_t q = 0; q < v->nsteps; q++)
+            if (!strcmp(v->steps[q].id, "fig1view") && v->steps[q].rc == 0)
+                fprintf(f,
+                        "<p><a href=\"%s\">Both runs, interactive</a>: the trajectories "
+                        "(t = 0 - 300, a frame every 0.1) side by side in the browser, with "
+                        "<code>delayswarm view</code> (play, a time slider, zoom, colour by "
+                        "speed or mean delay, &lt;&delta;r&gt; against time).</p>\n",
+                        REPORT_FIG1_VIEW);
+    } else if (!strcmp(s->id, "movie"))
         fprintf(f, "<video controls muted loop playsinline src=\"movie.mp4\"></video>\n");
     else
         fprintf(f, "<img src=\"%s.png\" alt=\"%s\">\n", s->id, s->title);
     fprintf(f, "<pre>");
     report_html_escape(f, s->cmdline);
-    for (size_t q = 0; !strcmp(s->id, "fig2") && q < v->nsteps; q++)
-        if (!strcmp(v->steps[q].id, "continuation")) {
+    for (size_t q = 0; q < v->nsteps; q++)
+        if ((!strcmp(s->id, "fig2") && !strcmp(v->steps[q].id, "continuation")) ||
+            (!strcmp(s->id, "fig1") &&
+             (!strcmp(v->steps[q].id, "fig1run") || !strcmp(v->steps[q].id, "fig1view")))) {
             fprintf(f, "\n");
             report_html_escape(f, v->steps[q].cmdline);
         }
@@ -256,7 +268,9 @@ int report_html_write(FILE *f, const report_values *v) {
             if (!conventions++)
                 report_conventions_html(f, v);
         } else if (strcmp(v->steps[q].id, "continuation") != 0 &&
-                   strcmp(v->steps[q].id, "beyond") != 0)
+                   strcmp(v->steps[q].id, "beyond") != 0 &&
+                   strcmp(v->steps[q].id, "fig1run") != 0 &&
+                   strcmp(v->steps[q].id, "fig1view") != 0)
             section(f, v, &v->steps[q]);
     report_beyond_html(f, v);
     fprintf(f, "<p>The commands of this section:</p>\n<pre>");
