@@ -372,6 +372,31 @@ typedef enum {
  * unknown id). */
 DS_API const char *ds_param_name(ds_param_id id);
 
+/* The table of the resolved parameters (the one list behind the H5MD "parameters" group and the
+ * JSON summary, in file order), for bindings that set or read ds_params fields by name. */
+typedef enum {
+    DS_PTYPE_DOUBLE = 0, /* double */
+    DS_PTYPE_UINT64,     /* uint64_t (the seeds) */
+    DS_PTYPE_SIZE,       /* size_t */
+    DS_PTYPE_INT,        /* int (flags, asymmetric_draws, threads) */
+    DS_PTYPE_ENUM        /* one of the enums of ds_params, stored as an int-sized C enum; its
+                            values 0, 1, ... are named by ds_param_enum_name */
+} ds_param_type;
+
+typedef struct {
+    const char *name;   /* "n", "a", "delay_kind", "mu", "sigma", "delay_min", ... "max_memory" */
+    ds_param_type type; /* how the field is stored */
+    size_t offset;      /* offsetof(ds_params, field) */
+    unsigned kinds;     /* bit k: a parameter of ds_delay_kind k only; 0: of every run */
+} ds_param_info;
+
+/* Row k (0, 1, ...) of the table into *out: 1, or 0 (out untouched) past the last row. */
+DS_API int ds_param_info_get(size_t k, ds_param_info *out);
+/* The name of value v of the enum of row k ("truncated_gaussian" for delay_kind 1, "linear" for
+ * history 1, ...; the names of ds_delay_kind_name and its siblings), "unknown" for a value out
+ * of range, NULL when row k is not an enum or does not exist. Values are contiguous from 0. */
+DS_API const char *ds_param_enum_name(size_t k, int v);
+
 /* DS_OK, or DS_ERR_INVALID with the offending field in *field (if not NULL) and a one-line
  * reason in msg (if not NULL) that does not repeat the field's name ("at least 2 agents are
  * needed, got 1"). A delay so long that its history would exceed 1e9 steps is blamed on the

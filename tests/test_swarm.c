@@ -694,6 +694,42 @@ static void test_draws_check(void) {
     }
 }
 
+/* ds_param_info_get / ds_param_enum_name: the public view of the parameter table. */
+static void test_param_table(void) {
+    ds_param_info info;
+    size_t k = 0, rows = 0;
+    int seen_sigma = 0, seen_seed = 0, seen_kind = 0, offsets_ok = 1;
+    for (; ds_param_info_get(k, &info); k++) {
+        rows++;
+        offsets_ok &= info.offset < sizeof(ds_params) && info.name && info.name[0];
+        for (size_t j = 0; j < k; j++) {
+            ds_param_info other;
+            ds_param_info_get(j, &other);
+            offsets_ok &= strcmp(other.name, info.name) != 0;
+        }
+        if (!strcmp(info.name, "sigma"))
+            seen_sigma =
+                info.type == DS_PTYPE_DOUBLE && info.offset == offsetof(ds_params, delay.sigma) &&
+                info.kinds == (1u << DS_DELAY_TRUNC_GAUSS) && ds_param_enum_name(k, 0) == NULL;
+        if (!strcmp(info.name, "seed"))
+            seen_seed = info.type == DS_PTYPE_UINT64 && info.offset == offsetof(ds_params, seed);
+        if (!strcmp(info.name, "delay_kind")) {
+            const char *one = ds_param_enum_name(k, DS_DELAY_TRUNC_GAUSS);
+            const char *past = ds_param_enum_name(k, DS_DELAY_KIND_COUNT);
+            seen_kind = info.type == DS_PTYPE_ENUM && one && !strcmp(one, "truncated_gaussian") &&
+                        past && !strcmp(past, "unknown") &&
+                        !strcmp(ds_param_enum_name(k, -1), "unknown");
+        }
+    }
+    tu_check(rows == ds__nparam_fields && offsets_ok, "parameter table: every row, unique names",
+             "%zu rows of %zu", rows, ds__nparam_fields);
+    tu_check(seen_sigma && seen_seed && seen_kind, "parameter table: types, offsets, enum names",
+             "sigma %d seed %d delay_kind %d", seen_sigma, seen_seed, seen_kind);
+    tu_check(!ds_param_info_get(k, &info) && !ds_param_enum_name(k, 0) &&
+                 !ds_param_info_get(0, NULL),
+             "parameter table: past the end", "row %zu", k);
+}
+
 int main(void) {
     /* Heun's global error here is ~1e-5 at dt = 0.01 (measured ratio 4 per halving below);
      * 1e-4 leaves a factor of ten for the phase-independent quantities compared. */
@@ -723,6 +759,7 @@ int main(void) {
     test_convergence("second order with delays < dt (predicted state used)", p, 0.04, 0.25);
     test_reproducible();
     test_param_fields();
+    test_param_table();
     test_run_check();
     test_limits();
     test_history_zero();

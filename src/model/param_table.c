@@ -7,6 +7,7 @@
 #include "internal.h"
 
 #include <stddef.h>
+#include <string.h>
 
 #define ROW(name, json, type, field, kinds)                                                        \
     { name, json, type, offsetof(ds_params, field), kinds }
@@ -145,4 +146,52 @@ const char *ds__param_text(const ds__param_field *f, const ds_params *p) {
     default:
         return NULL;
     }
+}
+
+int ds_param_info_get(size_t k, ds_param_info *out) {
+    if (k >= ds__nparam_fields || !out)
+        return 0;
+    const ds__param_field *f = &ds__param_fields[k];
+    out->name = f->name;
+    out->offset = f->off;
+    out->kinds = f->kinds;
+    switch (f->type) {
+    case DS__PT_F64:
+        out->type = DS_PTYPE_DOUBLE;
+        break;
+    case DS__PT_U64:
+        out->type = DS_PTYPE_UINT64;
+        break;
+    case DS__PT_SIZE:
+        out->type = DS_PTYPE_SIZE;
+        break;
+    case DS__PT_INT:
+        out->type = DS_PTYPE_INT;
+        break;
+    default:
+        out->type = DS_PTYPE_ENUM;
+        break;
+    }
+    return 1;
+}
+
+/* The enum rows are written as ints (ds_param_info's DS_PTYPE_ENUM). */
+_Static_assert(sizeof(ds_delay_kind) == sizeof(int) && sizeof(ds_history_kind) == sizeof(int) &&
+                   sizeof(ds_graph_kind) == sizeof(int) && sizeof(ds_normalize) == sizeof(int) &&
+                   sizeof(ds_noise_kind) == sizeof(int) &&
+                   sizeof(ds_initial_velocity) == sizeof(int),
+               "enums of ds_params are int-sized");
+
+const char *ds_param_enum_name(size_t k, int v) {
+    if (k >= ds__nparam_fields)
+        return NULL;
+    const ds__param_field *f = &ds__param_fields[k];
+    if (!ds__param_text(f, &(ds_params){0}))
+        return NULL;
+    if (v < 0)
+        return "unknown";
+    ds_params p = ds_params_default();
+    unsigned char *at = (unsigned char *)&p + f->off;
+    memcpy(at, &v, sizeof v);
+    return ds__param_text(f, &p);
 }
