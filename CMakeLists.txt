@@ -199,3 +199,8 @@ if(DS_FUZZ)
     endif()
   endforeach()
 endif()
+
+# --- the Python package (python/CMakeLists.txt, docs/python.md): delayswarm._core over the
+# shared library and its pytest suite; -DDS_PYTHON=OFF to skip it.
+add_subdirectory(python)
+# --- end of the Python package

@@ -12,7 +12,8 @@ cd "$(dirname "$0")"
 # Debian 12 packages the build, the tests and the figures need.
 PACKAGES=(build-essential cmake pkg-config libhdf5-dev hdf5-tools librandom123-dev
   libplplot-dev plplot-driver-cairo libcerf-dev liblapacke-dev libopenmpi-dev openmpi-bin
-  ffmpeg libpng-dev python3 python3-numpy python3-h5py python3-matplotlib)
+  ffmpeg libpng-dev python3 python3-numpy python3-h5py python3-matplotlib python3-dev
+  python3-pytest)
 
 install_missing() {
   local missing=()

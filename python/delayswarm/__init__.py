@@ -1,0 +1,390 @@
+"""delayswarm: swarms of self-propelled agents coupled through random delays.
+
+The model of Lindley, Mier-y-Teran-Romero and Schwartz, "Randomly Distributed Delayed
+Communication and Coherent Swarm Patterns":
+
+    r_i' = v_i
+    v_i' = (alpha - beta |v_i|^2) v_i - (a/N) sum_{j != i} (r_i(t) - r_j(t - tau_ij))
+
+with tau_ij = tau_ji drawn once per pair from a delay law (by default the Gaussian of location
+mu = tau_0 and scale sigma = tau_1 truncated to [delay_min, delay_max]), integrated by Heun's
+method with quadratic interpolation of the history, bit for bit as the C library and the
+``delayswarm`` command line do.
+
+    import delayswarm as ds
+    s = ds.Swarm(n=150, sigma=0.15)
+    s.integrate(300)
+    print(s.summary().state, s.summary().mean_distance)
+    x = s.positions            # N x 2 NumPy array
+
+See docs/python.md for the whole API, the errors, threads and the GIL.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _core
+from ._core import MAX_THREADS, ParameterError
+
+__all__ = [
+    "Swarm",
+    "Summary",
+    "Observables",
+    "ParameterError",
+    "sweep",
+    "DelayLaw",
+    "stability",
+    "Stability",
+    "bifurcation",
+    "Curve",
+    "meanfield",
+    "MeanField",
+    "parameters",
+    "STATES",
+    "STOP_REASONS",
+    "version",
+]
+
+version: str = _core.version
+
+#: ds_state values in sweep records (the ``state`` column) by index.
+STATES: Tuple[str, ...] = ("unclassified", "ring", "rotating", "translating", "stationary")
+#: ds_stop_reason values in sweep records (the ``stop_reason`` column) by index.
+STOP_REASONS: Tuple[str, ...] = ("none", "finished", "diverged", "interrupted")
+
+
+@dataclasses.dataclass(frozen=True)
+class Parameter:
+    """One row of the library's parameter table (a keyword of Swarm and sweep)."""
+
+    name: str
+    type: str  # "float", "uint64", "size", "int" or "enum"
+    default: Any
+    kinds: int  # bit k: a parameter of delay kind k only; 0: of every run
+    choices: Tuple[str, ...]  # the names of an enum's values
+    delay_law: bool  # a field of the delay law (a DelayLaw keyword too)
+
+
+def parameters() -> List[Parameter]:
+    """The model's parameters: the keywords of Swarm (and of sweep's model, DelayLaw's law
+    fields), their types and defaults, read from the library's parameter table."""
+    return [
+        Parameter(name, typ, default, kinds, tuple(choices), bool(law))
+        for name, typ, default, kinds, choices, law in _core._param_table()
+    ]
+
+
+@dataclasses.dataclass(frozen=True)
+class Observables:
+    """Instantaneous observables of the swarm (ds_observables)."""
+
+    time: float
+    com: Tuple[float, float]  #: centre of mass R
+    com_vel: Tuple[float, float]  #: its velocity R'
+    mean_distance: float  #: (1/N) sum |r_i - R|
+    polarization: float  #: |sum v_i / |v_i|| / N
+    angular_momentum: float  #: (1/N) sum (r_i - R) x (v_i - V)
+    mean_speed: float  #: (1/N) sum |v_i|
+    n_ccw: int  #: agents turning counter-clockwise about R
+    n_cw: int  #: ... clockwise
+
+
+@dataclasses.dataclass(frozen=True)
+class Summary:
+    """Averages over the window (t1, t2) and the classification (ds_summary).
+
+    mean_distance is the paper's <dr>_(t1,t2); a ring has <dr> ~ sqrt(alpha/beta)/sqrt(a)."""
+
+    t1: float
+    t2: float
+    samples: int
+    mean_distance: float
+    com_speed: float
+    com_vel_mean: Tuple[float, float]
+    polarization: float
+    angular_momentum: float
+    mean_speed: float
+    state: str  #: "ring", "rotating", "translating", "stationary" or "unclassified"
+    ring_time: float
+    compact_time: float
+    ring_exits: int
+    compact_exits: int
+
+
+class Swarm(_core._Swarm):
+    """N agents with random communication delays (ds_swarm).
+
+    Keywords are the names of the library's parameter table (see ``parameters()``), each with
+    the library's default: ``n`` (N, 50), ``a`` (2), ``mu`` (tau_0, 2), ``sigma`` (tau_1, 0),
+    ``delay_min``/``delay_max`` (the truncation, 0 and inf), ``delay_kind`` ("truncated_gaussian",
+    "uniform", "gamma", ...) with the law's own fields (``lo``, ``hi``, ``shape``, ...),
+    ``alpha``, ``beta``, ``repulsion``, ``graph``, ``noise``, ``dt`` (0.01), ``seed``,
+    ``delay_seed``, ``box``, ``history``, ``threads`` (1), ``max_memory``, ...; and the arrays
+    ``delays`` (an N x N matrix tau_ij), ``initial`` (N x 4: x, y, vx, vy), ``graph_matrix``
+    (N x N A_ij) and ``samples`` (an empirical law's delays). A refused value raises
+    ParameterError (a ValueError) naming the keyword; a wrong type TypeError; a run too large
+    for max_memory MemoryError.
+    """
+
+    def summary(
+        self, ring_fraction: float = 0.5, speed_tol: float = 0.05, alignment: float = 0.9
+    ) -> Summary:
+        """The window averages and the state, classified with these thresholds."""
+        d = self._summary(ring_fraction=ring_fraction, speed_tol=speed_tol, alignment=alignment)
+        return Summary(**d)
+
+    def observe(self) -> Observables:  # type: ignore[override]
+        """The observables now."""
+        return Observables(**super().observe())
+
+    def __repr__(self) -> str:
+        try:
+            return f"<delayswarm.Swarm n={self.n} t={self.t:g} {self.stop_reason}>"
+        except RuntimeError:
+            return "<delayswarm.Swarm (not initialised)>"
+
+
+def sweep(
+    n: Union[int, Sequence[int]] = 50,
+    a: Union[float, Sequence[float]] = 2.0,
+    mu: Union[float, Sequence[float], None] = 2.0,
+    sigma: Union[float, Sequence[float], None] = 0.0,
+    realizations: int = 100,
+    t_end: float = 300.0,
+    *,
+    ics: int = 1,
+    seed: int = 1,
+    delay_seed: int = 1,
+    per_run_initial: bool = False,
+    box: float = 1.0,
+    dt: float = 0.01,
+    window: Optional[Tuple[float, float]] = None,
+    delay_min: float = 0.0,
+    delay_max: float = math.inf,
+    ring_fraction: float = 0.5,
+    speed_tol: float = 0.05,
+    alignment: float = 0.9,
+    max_memory: int = 0,
+    threads: int = 0,
+    axes: Optional[Dict[str, Sequence[float]]] = None,
+    as_frame: bool = False,
+    **model: Any,
+):
+    """Every combination of n x a x mu x sigma (x the extra ``axes``) times ``ics`` initial
+    conditions times ``realizations`` delay draws (ds_sweep, in memory, no file), on ``threads``
+    OpenMP threads (0: all); run k is bit for bit the Swarm of the same parameters.
+
+    Returns the run records, a NumPy structured array in run order (fields run, point,
+    realization, ic, n, a, mu, sigma, seed, delay_seed, mean_distance, state (an index into
+    STATES), stop_reason, com_speed, polarization, angular_momentum, mean_speed, final_time,
+    wall_time, ring_time, compact_time, ring_exits, compact_exits), or with as_frame=True a
+    pandas DataFrame with state and stop_reason as names. Other keywords (``delay_kind``,
+    ``alpha``, ``noise``, ...) set every run's model. Ctrl-C stops the sweep
+    (KeyboardInterrupt)."""
+    w1, w2 = (-1.0, -1.0) if window is None else (float(window[0]), float(window[1]))
+    recs = _core._sweep(
+        n=n,
+        a=a,
+        mu=mu,
+        sigma=sigma,
+        realizations=realizations,
+        ics=ics,
+        seed=seed,
+        delay_seed=delay_seed,
+        per_run_initial=per_run_initial,
+        box=box,
+        dt=dt,
+        t_end=t_end,
+        window_t1=w1,
+        window_t2=w2,
+        delay_min=delay_min,
+        delay_max=delay_max,
+        ring_fraction=ring_fraction,
+        speed_tol=speed_tol,
+        alignment=alignment,
+        max_memory=max_memory,
+        threads=threads,
+        model=model,
+        axes=axes,
+    )
+    if not as_frame:
+        return recs
+    import pandas as pd  # optional dependency
+
+    df = pd.DataFrame.from_records(recs)
+    df["state"] = [STATES[i] if 0 <= i < len(STATES) else "unknown" for i in recs["state"]]
+    df["stop_reason"] = [STOP_REASONS[i] for i in recs["stop_reason"]]
+    return df
+
+
+class DelayLaw:
+    """A law of the delays tau (ds_delay_dist).
+
+    ``DelayLaw()`` is the paper's: the Gaussian of location mu = tau_0 = 2 and scale
+    sigma = tau_1 = 0 truncated to [delay_min, delay_max] = [0, inf). ``kind`` is one of
+    "fixed", "truncated_gaussian", "uniform" (lo, hi), "gamma" (shape, scale, shift),
+    "lognormal" (m, s, shift), "exponential" (mean, shift), "mixture" (w, mu1, sigma1, mu2,
+    sigma2, delay_min, delay_max) or "empirical" (samples, sorted). A refused law raises
+    ParameterError naming the field."""
+
+    def __init__(self, kind: str = "truncated_gaussian", **fields: Any) -> None:
+        self._kw: Dict[str, Any] = dict(fields, delay_kind=kind)
+        if "samples" in fields:
+            self._kw["samples"] = np.ascontiguousarray(fields["samples"], dtype=float)
+        resolved, (self.mean, self.variance) = _core._law_check(self._kw)
+        #: The law's resolved fields (its kind's parameters).
+        self.fields: Dict[str, Any] = resolved
+        self.kind: str = resolved["delay_kind"]
+
+    def pdf(self, tau):
+        """The density rho(tau) (elementwise)."""
+        return _scalar(_core._law_eval(self._kw, "pdf", tau), tau)
+
+    def cdf(self, tau):
+        """The distribution function P(tau' <= tau)."""
+        return _scalar(_core._law_eval(self._kw, "cdf", tau), tau)
+
+    def quantile(self, u):
+        """The tau with cdf(tau) = u, u in (0, 1) (NaN outside)."""
+        return _scalar(_core._law_eval(self._kw, "quantile", u), u)
+
+    def laplace(self, lam, exact: bool = True):
+        """L(lambda) = E[exp(-lambda tau)] (complex, elementwise); exact=False: the paper's
+        Gaussian approximation exp(-lambda mu + lambda^2 sigma^2 / 2). NaN where it does not
+        exist."""
+        return _scalar(_core._law_laplace(self._kw, lam, exact), lam)
+
+    @property
+    def sd(self) -> float:
+        return math.sqrt(self.variance)
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self.fields.items() if k != "delay_kind")
+        return f"DelayLaw({self.kind!r}, {args})"
+
+
+def _scalar(out, like):
+    return out[()] if np.ndim(like) == 0 else out
+
+
+def _law(law: Optional[DelayLaw], mu: Optional[float], sigma: Optional[float], **more):
+    if law is None:
+        kw: Dict[str, Any] = {}
+        if mu is not None:
+            kw["mu"] = mu
+        if sigma is not None:
+            kw["sigma"] = sigma
+        kw.update({k: v for k, v in more.items() if v is not None})
+        return kw
+    if not isinstance(law, DelayLaw):
+        raise TypeError("law: expected a DelayLaw")
+    return law._kw
+
+
+@dataclasses.dataclass(frozen=True)
+class Stability:
+    """Rightmost roots lambda of D(lambda) = a (1 - L(lambda)) - lambda + lambda^2 (the
+    stationary state's characteristic equation), rightmost first."""
+
+    roots: np.ndarray  #: complex
+    residual: np.ndarray  #: |D(root)|
+    unstable: int  #: nontrivial roots with Re > 1e-10
+    trivial: complex  #: the removed root lambda = 0 as computed
+    bound: float  #: every root with Re >= 0 has |lambda| <= bound
+    nodes: int  #: Chebyshev nodes used
+
+
+def stability(
+    a: float,
+    mu: Optional[float] = None,
+    sigma: Optional[float] = None,
+    *,
+    law: Optional[DelayLaw] = None,
+    delay_min: Optional[float] = None,
+    delay_max: Optional[float] = None,
+    shift: float = 0.0,
+    nodes: int = 0,
+    tail: float = 1e-13,
+) -> Stability:
+    """The rightmost roots at coupling a for the Gaussian law (mu = tau_0, sigma = tau_1) or
+    any DelayLaw (ds_stability_compute)."""
+    kw = _law(law, mu, sigma, delay_min=delay_min, delay_max=delay_max)
+    return Stability(**_core._stability(a, kw, shift, nodes, tail))
+
+
+@dataclasses.dataclass(frozen=True)
+class Curve:
+    """One curve in the (a, mu) plane: kind "pitchfork", "pitchfork_approx", "hopf" (Eq. (hopf),
+    member n), "hopf_exact", "global" or "global_approx"; omega the Hopf frequency."""
+
+    kind: str
+    n: int
+    omega: np.ndarray
+    a: np.ndarray
+    mu: np.ndarray
+    max_deviation: float
+    part: Tuple[float, float, float]  #: (omega, a, mu) where hopf_exact parts from hopf
+
+
+def bifurcation(
+    sigma: float = 0.0,
+    *,
+    law: Optional[DelayLaw] = None,
+    delay_min: float = 0.0,
+    delay_max: float = math.inf,
+    n_max: int = 3,
+    a_max: float = 0.0,
+    mu_max: float = 8.0,
+    points: int = 600,
+    part_tol: float = 1e-3,
+    exact: bool = True,
+) -> List[Curve]:
+    """The pitchfork, Hopf and global-bifurcation curves of the paper's bifurcation figure at
+    one sigma (ds_bifurcation_create), or of a law's shift family."""
+    kw = None if law is None else _law(law, None, None)
+    curves = _core._bifurcation(
+        sigma, kw, delay_min, delay_max, n_max, a_max, mu_max, points, part_tol, exact
+    )
+    return [Curve(**c) for c in curves]
+
+
+@dataclasses.dataclass(frozen=True)
+class MeanField:
+    """The mean-field DDE R'' = (1 - |R'|^2) R' - a (R - int rho(tau) R(t - tau) dtau):
+    samples t_k = k dt of R (count x 2) and V = R', and the window's asymptotic state."""
+
+    t: np.ndarray
+    R: np.ndarray
+    V: np.ndarray
+    summary: Dict[str, Any]
+    stop_reason: str
+
+
+def meanfield(
+    a: float,
+    mu: Optional[float] = None,
+    sigma: Optional[float] = None,
+    t_end: float = 300.0,
+    *,
+    law: Optional[DelayLaw] = None,
+    dt: float = 0.01,
+    r0: Tuple[float, float] = (0.0, 0.0),
+    v0: Tuple[float, float] = (0.1, 0.0),
+    history: str = "constant",
+    swirl: float = 0.0,
+    tail: float = 1e-13,
+    window: Optional[Tuple[float, float]] = None,
+    max_memory: int = 1 << 30,
+) -> MeanField:
+    """Integrates the mean field to t_end (ds_meanfield_*; Ctrl-C raises KeyboardInterrupt)."""
+    kw = _law(law, mu, sigma)
+    w1, w2 = (-1.0, -1.0) if window is None else (float(window[0]), float(window[1]))
+    d = _core._meanfield(
+        a, t_end, kw, dt, tuple(r0), tuple(v0), history, swirl, tail, w1, w2, max_memory
+    )
+    return MeanField(**d)
