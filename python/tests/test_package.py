@@ -30,3 +30,19 @@ def test_every_table_row_is_a_swarm_keyword():
 
 def test_version():
     assert ds.version.count(".") == 2
+
+
+def _snippet(path):
+    text = pathlib.Path(path).read_text()
+    start = text.index("<!-- readme-snippet: python-package -->")
+    block = text[start:text.index("<!-- /readme-snippet -->", start)]
+    return "\n".join(l for l in block.splitlines()[1:] if not l.startswith("```"))
+
+
+def test_the_five_lines_of_the_readme_and_docs(capsys):
+    root = pathlib.Path(__file__).resolve().parents[2]
+    code = _snippet(root / "README.md")
+    assert code == _snippet(root / "docs" / "python.md")
+    assert len(code.strip().splitlines()) == 5
+    exec(compile(code, "README.md", "exec"), {})
+    assert capsys.readouterr().out.startswith("rotating 0.01184894029193")
