@@ -50,11 +50,12 @@ foreach(f ${DS_PY_FILES})
 endforeach()
 add_custom_target(delayswarm_python ALL DEPENDS ${DS_PY_COPIES} _core)
 
-if(DEFINED Python3_SITEARCH AND NOT DS_PYTHON_INSTALL_DIR)
-  set(DS_PYTHON_INSTALL_DIR ${Python3_SITEARCH})
-endif()
-set(DS_PYTHON_INSTALL_DIR "${DS_PYTHON_INSTALL_DIR}" CACHE PATH
-    "Where the delayswarm package is installed (default: the interpreter's site-packages)")
+# Relative to the install prefix, so that --prefix and DESTDIR work: /usr/local/lib/python3.X/
+# dist-packages (prefix /usr/local) and /usr/lib/python3.X/dist-packages are both on Debian's
+# sys.path. -DDS_PYTHON_INSTALL_DIR=${Python3_SITEARCH} for the interpreter's own directory.
+set(DS_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages" CACHE PATH
+    "Where the delayswarm package is installed (relative: under CMAKE_INSTALL_PREFIX)")
 install(TARGETS _core LIBRARY DESTINATION ${DS_PYTHON_INSTALL_DIR}/delayswarm)
 install(FILES ${DS_PY_FILES} DESTINATION ${DS_PYTHON_INSTALL_DIR}/delayswarm)
 
