@@ -65,11 +65,16 @@ void report_conventions_file(size_t k, const char *what, char *buf, size_t len) 
     snprintf(buf, len, "conv_%s_%s", convs[k].id, what);
 }
 
+/* Fine where the paper's conventions cross (0.01 - 0.25 over the starts), coarse up to 0.7, where
+ * the zeroed history crosses (~0.64). */
+#define SIGMA_QUICK "0,0.025,0.05,0.1,0.2,0.4,0.6,0.7"
+#define SIGMA_FULL "0,0.02,0.04,0.06,0.08,0.1,0.15,0.2,0.3,0.4,0.5,0.6,0.65,0.7"
+
 int report_conventions_planned(size_t k, int full) {
     return full || !convs[k].slow;
 }
 
-/* --quick: 4 starts x 8 sigma x 2 realisations at t = 100; --full: 8 x 15 x 4 at t = 200. The
+/* --quick: 4 starts x 8 sigma x 2 realisations at t = 100; --full: 8 x 14 x 4 at t = 200. The
  * "window" row runs 1.5 times as long (t = 150, window (120, 150); t = 300, window (240, 300)). */
 size_t report_conventions_words(size_t k, int full, const char *ics, const char *output,
                                 const char **words, size_t max) {
@@ -78,7 +83,7 @@ size_t report_conventions_words(size_t k, int full, const char *ics, const char 
     const char *w = longer ? (full ? "240:300" : "120:150") : (full ? "160:200" : "80:100");
     const char *head[] = {"sweep",
                           "--sigma",
-                          full ? "0:0.7:15" : "0:0.7:8",
+                          full ? SIGMA_FULL : SIGMA_QUICK,
                           "-R",
                           full && !slow ? "4" : "2",
                           "--ics",
