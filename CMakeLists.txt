@@ -151,6 +151,10 @@ foreach(sh ${DS_SHELL_TESTS})
   if(name STREQUAL "report_paper")
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
+  # The notebook test skips (exit 77) in a build without the Python package (sanitizer builds).
+  if(name STREQUAL "notebook")
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
 endforeach()
 # The hostile-user attack of issue 16 (tests/attack/cases.sh): every class of bad input keeps its
 # promise (exit code, one line naming the option, nothing partial left).

@@ -10,11 +10,12 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 # Debian 12 packages the build, the tests and the figures need (dpkg-dev: dpkg-shlibdeps, with
-# which `cpack -G DEB` computes the package's dependencies; groff-base: the man page test renders).
+# which `cpack -G DEB` computes the package's dependencies; groff-base: the man page test renders;
+# jupyter-nbconvert python3-ipykernel: tests/notebook.sh executes examples/notebook.ipynb).
 PACKAGES=(build-essential cmake pkg-config dpkg-dev groff-base libhdf5-dev hdf5-tools librandom123-dev
   libplplot-dev plplot-driver-cairo libcerf-dev liblapacke-dev libopenmpi-dev openmpi-bin
   ffmpeg libpng-dev python3 python3-numpy python3-h5py python3-matplotlib python3-dev
-  python3-pytest)
+  python3-pytest jupyter-nbconvert python3-ipykernel)
 
 install_missing() {
   local missing=()
