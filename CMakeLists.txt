@@ -120,9 +120,8 @@ set_target_properties(delayswarm_cli PROPERTIES OUTPUT_NAME delayswarm
 target_link_libraries(delayswarm_cli PRIVATE ds_cli)
 
 # Installation (cmake --install), pkg-config and CMake packages, the generated man page and bash
-# completion; the Debian package (cpack -G DEB).
+# completion (the Debian package, cpack -G DEB, at the end: cmake/package.cmake).
 include(${CMAKE_SOURCE_DIR}/cmake/install.cmake)
-include(${CMAKE_SOURCE_DIR}/cmake/package.cmake)
 
 enable_testing()
 file(GLOB DS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
@@ -229,3 +228,7 @@ endif()
 # shared library and its pytest suite; -DDS_PYTHON=OFF to skip it.
 add_subdirectory(python)
 # --- end of the Python package
+
+# The Debian package (cpack -G DEB), after the Python package: its Depends names the interpreter
+# and NumPy the extension is built for (DS_PYTHON_DEB_DEPENDS).
+include(${CMAKE_SOURCE_DIR}/cmake/package.cmake)

@@ -1,8 +1,10 @@
 # package.cmake - the Debian package: `cpack -G DEB` in the build folder (or --config
 # build/CPackConfig.cmake) writes delayswarm_VERSION_ARCH.deb with everything install.cmake
-# installs, under /usr. Its run-time dependencies are computed by dpkg-shlibdeps (dpkg-dev) from
-# the installed library and executable, plus what is used at run time without being linked:
-# PLplot's cairo driver (every PNG/SVG/PDF figure) and ffmpeg (the movie). The -dev packages
+# installs, under /usr (the Python package in /usr/lib/python3/dist-packages/delayswarm). Its
+# run-time dependencies are computed by dpkg-shlibdeps (dpkg-dev) from the installed library,
+# executable and Python extension, plus what is used at run time without being linked: PLplot's
+# cairo driver (every PNG/SVG/PDF figure), ffmpeg (the movie), and the Python interpreter and
+# NumPy of the extension (python/CMakeLists.txt, DS_PYTHON_DEB_DEPENDS). The -dev packages
 # whose pkg-config files delayswarm.pc requires (Requires.private) and whose targets the CMake
 # package's delayswarm::static uses are recommended: building against the library needs them.
 # scripts/check-deb.sh builds, installs, uses and removes the package.
@@ -27,6 +29,14 @@ set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${DS_PACKAGE_HOMEPAGE}")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "plplot-driver-cairo, ffmpeg")
+# The Python package (python/CMakeLists.txt) in /usr/lib/python3/dist-packages/delayswarm: the
+# interpreter of its ABI and NumPy, which dpkg-shlibdeps cannot see (nothing links them).
+# Its prerm removes the __pycache__ an import as root leaves there (cmake/debian/prerm).
+if(DS_PYTHON_DEB_DEPENDS)
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", ${DS_PYTHON_DEB_DEPENDS}")
+  set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_SOURCE_DIR}/cmake/debian/prerm)
+  set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libhdf5-dev, libplplot-dev, libcerf-dev, liblapacke-dev, pkg-config")
 set(CPACK_STRIP_FILES ON)
 include(CPack)

@@ -34,8 +34,7 @@ set(DS_PY_OUT ${CMAKE_BINARY_DIR}/python/delayswarm)
 Python3_add_library(_core MODULE WITH_SOABI ${CMAKE_CURRENT_SOURCE_DIR}/delayswarm/_core.c)
 target_link_libraries(_core PRIVATE delayswarm Python3::NumPy)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DS_PY_OUT}
-                      C_VISIBILITY_PRESET hidden
-                      INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+                      C_VISIBILITY_PRESET hidden)
 
 # The pure-Python files, copied at build time (so an edit needs no reconfigure).
 file(GLOB DS_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/delayswarm/*.py
@@ -50,14 +49,63 @@ foreach(f ${DS_PY_FILES})
 endforeach()
 add_custom_target(delayswarm_python ALL DEPENDS ${DS_PY_COPIES} _core)
 
-# Relative to the install prefix, so that --prefix and DESTDIR work: /usr/local/lib/python3.X/
-# dist-packages (prefix /usr/local) and /usr/lib/python3.X/dist-packages are both on Debian's
-# sys.path. -DDS_PYTHON_INSTALL_DIR=${Python3_SITEARCH} for the interpreter's own directory.
-set(DS_PYTHON_INSTALL_DIR
-    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages" CACHE PATH
-    "Where the delayswarm package is installed (relative: under CMAKE_INSTALL_PREFIX)")
-install(TARGETS _core LIBRARY DESTINATION ${DS_PYTHON_INSTALL_DIR}/delayswarm)
-install(FILES ${DS_PY_FILES} DESTINATION ${DS_PYTHON_INSTALL_DIR}/delayswarm)
+# Where the package goes. Empty (the default): chosen at install time from the prefix given to
+# `cmake --install` (or CPack's /usr), so that one build serves both:
+#   prefix /usr          lib/python3/dist-packages      Debian's directory for packaged modules
+#                                                       (the .deb's; on sys.path)
+#   any other prefix P   lib/python3.X/dist-packages    on Debian's sys.path for P = /usr/local;
+#                                                       elsewhere PYTHONPATH=P/lib/python3.X/dist-packages
+# A path (relative: under the prefix) overrides it, e.g. -DDS_PYTHON_INSTALL_DIR=${Python3_SITEARCH}.
+set(DS_PYTHON_INSTALL_DIR "" CACHE PATH
+    "Where the delayswarm package is installed (relative: under the prefix; empty: lib/python3/dist-packages under /usr, lib/python3.X/dist-packages under any other prefix)")
+set(DS_PY_VERSIONED "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages")
+if(DS_PYTHON_INSTALL_DIR STREQUAL "")
+  # Evaluated by the install script (cmake_install.cmake), where CMAKE_INSTALL_PREFIX is the
+  # prefix of this installation; the destinations below refer to it as \${DS_PY_SITE}.
+  install(CODE "
+    if(CMAKE_INSTALL_PREFIX STREQUAL \"/usr\")
+      set(DS_PY_SITE lib/python3/dist-packages)
+    else()
+      set(DS_PY_SITE ${DS_PY_VERSIONED})
+    endif()
+  ")
+  set(DS_PY_DEST "\${DS_PY_SITE}/delayswarm")
+  set(DS_PY_RPATH_FROM "lib/python3/dist-packages/delayswarm") # both choices: the same depth
+else()
+  set(DS_PY_DEST "${DS_PYTHON_INSTALL_DIR}/delayswarm")
+  set(DS_PY_RPATH_FROM "${DS_PY_DEST}")
+endif()
+# The extension finds libdelayswarm.so.0 relative to itself ($ORIGIN/../../.. for lib), so the
+# installed tree works at any prefix, moved or under DESTDIR; absolute only where one of the two
+# directories is.
+if(IS_ABSOLUTE "${DS_PY_RPATH_FROM}" OR IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(DS_PY_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+else()
+  file(RELATIVE_PATH DS_PY_REL "/p/${DS_PY_RPATH_FROM}" "/p/${CMAKE_INSTALL_LIBDIR}")
+  string(REGEX REPLACE "/$" "" DS_PY_REL "${DS_PY_REL}")
+  set(DS_PY_RPATH "$ORIGIN/${DS_PY_REL}")
+endif()
+set_target_properties(_core PROPERTIES INSTALL_RPATH "${DS_PY_RPATH}")
+install(TARGETS _core LIBRARY DESTINATION "${DS_PY_DEST}")
+install(FILES ${DS_PY_FILES} DESTINATION "${DS_PY_DEST}")
+# The .deb: the extension's own libraries come from dpkg-shlibdeps; the interpreter it is built
+# for (its ABI tag, cpython-3X) and NumPy it is compiled against (package.cmake adds these to
+# Depends). NumPy as Debian's dh_numpy3 gives it, from /usr/share/numpy3/versions: the first
+# version of the C API used and the ABI's virtual package (python3-numpy-abi9 in Debian 12).
+math(EXPR DS_PY_NEXT_MINOR "${Python3_VERSION_MINOR} + 1")
+set(DS_PY_NUMPY_DEPENDS "python3-numpy")
+if(EXISTS /usr/share/numpy3/versions)
+  file(STRINGS /usr/share/numpy3/versions DS_NUMPY_ABI REGEX "^abi [0-9]+")
+  file(STRINGS /usr/share/numpy3/versions DS_NUMPY_MIN REGEX "^api-min-version ")
+  string(REGEX REPLACE "^abi " "" DS_NUMPY_ABI "${DS_NUMPY_ABI}")
+  string(REGEX REPLACE "^api-min-version " "" DS_NUMPY_MIN "${DS_NUMPY_MIN}")
+  if(DS_NUMPY_ABI AND DS_NUMPY_MIN)
+    set(DS_PY_NUMPY_DEPENDS "python3-numpy (>= ${DS_NUMPY_MIN}), python3-numpy-abi${DS_NUMPY_ABI}")
+  endif()
+endif()
+set(DS_PYTHON_DEB_DEPENDS
+    "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), python3 (<< ${Python3_VERSION_MAJOR}.${DS_PY_NEXT_MINOR}), ${DS_PY_NUMPY_DEPENDS}"
+    PARENT_SCOPE)
 
 # One test: the pytest suite against the build tree (docs/python.md, "Tests").
 add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider

@@ -4,8 +4,11 @@
 # the cairo driver and ffmpeg, Maintainer, Homepage, Description) and contents; then, as root
 # (CI), installs it with apt-get (which resolves the dependencies from the archive), runs
 # /usr/bin/delayswarm --version and a small simulation, compiles and runs an example with
-# `pkg-config --cflags --libs delayswarm`, checks the man page and completion are found, and
-# removes it again with apt-get purge (also when a check fails), leaving dpkg as it was. A
+# `pkg-config --cflags --libs delayswarm`, checks the man page and completion are found, imports
+# the Python package with Debian's /usr/bin/python3 (no PYTHONPATH) from
+# /usr/lib/python3/dist-packages and runs a small Swarm (when the build has the Python package,
+# DS_PYTHON=ON; the package then also depends on python3 and python3-numpy), and removes it
+# again with apt-get purge (also when a check fails), leaving dpkg and /usr as they were. A
 # delayswarm package installed before is left alone: the script refuses to run over it.
 # About 25 s on 2 cores (cpack about 15 s of it).
 set -euo pipefail
@@ -47,6 +50,13 @@ for field in Maintainer Homepage Description Version Architecture; do
 done
 [ "$(dpkg-deb -f "$deb" Version)" = "$(sed -n 's/^CMAKE_PROJECT_VERSION:[A-Z]*=//p' "$build/CMakeCache.txt")" ] ||
   fail "Version is not the project's"
+python=0
+[ "$(sed -n 's/^DS_PYTHON:[A-Z]*=//p' "$build/CMakeCache.txt")" = ON ] && python=1
+if [ "$python" = 1 ]; then
+  for p in python3 python3-numpy; do
+    [[ ", $depends," == *", $p"[\ ,]* ]] || fail "Depends lacks $p (the Python package): $depends"
+  done
+fi
 dpkg-deb -c "$deb" | awk '{print $6}' >"$tmp/contents"
 for f in ./usr/bin/delayswarm ./usr/include/delayswarm.h ./usr/share/man/man1/delayswarm.1 \
   ./usr/share/bash-completion/completions/delayswarm; do
@@ -55,6 +65,13 @@ done
 for f in libdelayswarm.so.0 libdelayswarm.a pkgconfig/delayswarm.pc cmake/delayswarm/delayswarmConfig.cmake; do
   grep -q -- "^./usr/lib/.*$f\$" "$tmp/contents" || fail "the package lacks lib/$f"
 done
+if [ "$python" = 1 ]; then
+  pydir=./usr/lib/python3/dist-packages/delayswarm
+  for f in "$pydir/__init__.py" "$pydir/h5md.py" "$pydir/__init__.pyi" "$pydir/py.typed"; do
+    grep -qx -- "$f" "$tmp/contents" || fail "the package lacks $f"
+  done
+  grep -q -- "^$pydir/_core\.cpython-.*\.so\$" "$tmp/contents" || fail "the package lacks $pydir/_core*.so"
+fi
 echo "check-deb: Depends: $depends"
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -93,10 +110,27 @@ fi
 bash -c 'source /usr/share/bash-completion/completions/delayswarm && complete -p delayswarm' >/dev/null ||
   fail "the completion script"
 echo "check-deb: man page and completion in place"
+if [ "$python" = 1 ]; then
+  # Debian's interpreter (python3 on PATH may be another one), nothing from the environment, from
+  # an empty folder: the package must come from /usr/lib/python3/dist-packages. Byte code is
+  # written (as by any import as root), for the purge check at the end.
+  py=$(cd "$tmp" && env -u PYTHONPATH -u PYTHONHOME -u PYTHONDONTWRITEBYTECODE /usr/bin/python3 -c 'import delayswarm; s = delayswarm.Swarm(n=10); s.integrate(5); print(s.summary().state, delayswarm.__file__, delayswarm._core.__file__)' 2>&1) ||
+    fail "import delayswarm with /usr/bin/python3: $py"
+  read -r state file core <<<"$py"
+  [ "$file" = /usr/lib/python3/dist-packages/delayswarm/__init__.py ] || fail "delayswarm imported from $file"
+  [[ $state =~ ^(ring|rotating|translating|stationary|unclassified)$ ]] || fail "Swarm(n=10).integrate(5): $py"
+  lib=$(ldd "$core" | awk '$1 == "libdelayswarm.so.0" {print $3}')
+  [ "$(readlink -f "$lib")" = "$(readlink -f /usr/lib/libdelayswarm.so.0)" ] ||
+    fail "the extension uses '$lib', not the package's /usr/lib/libdelayswarm.so.0"
+  echo "check-deb: /usr/bin/python3 -c 'import delayswarm; Swarm(n=10).integrate(5)': $state (from $file, $(basename "$core") on $lib)"
+fi
 
 # purge, not only remove: dpkg would otherwise keep a "config-files" record of the package.
 DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq delayswarm >/dev/null || fail "apt-get purge delayswarm"
 installed=0
 [ ! -e /usr/bin/delayswarm ] && [ -z "$(dpkg-query -W -f='${Status}' delayswarm 2>/dev/null)" ] ||
   fail "the package is still known to dpkg after apt-get purge"
+# The import above wrote __pycache__; the package's prerm removes it with the rest.
+[ ! -e /usr/lib/python3/dist-packages/delayswarm ] ||
+  fail "/usr/lib/python3/dist-packages/delayswarm is left after apt-get purge: $(ls -A /usr/lib/python3/dist-packages/delayswarm)"
 echo "check-deb: removed; passed ($(($(date +%s) - start)) s)"

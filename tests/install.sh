@@ -5,7 +5,9 @@
 # delayswarm::static) built and run, the installed `delayswarm --version` and a small
 # simulation, the SONAME, the man page (rendered by man or groff when present; else its header
 # and every command's section) and the bash completion (sourced, `complete -p`, completing
-# `delayswarm sim` gives simulate, `simulate --history ` its choices).
+# `delayswarm sim` gives simulate, `simulate --history ` its choices), and the Python package
+# imported from the prefix (PYTHONPATH), from a moved copy of it and from Debian's directory
+# under the prefix /usr (DESTDIR) when the build has it.
 # The compiler and flags are the build's own (CMakeCache.txt), so that a sanitizer build links
 # its sanitizer runtime into the programs too.
 set -u
@@ -129,6 +131,51 @@ ver=$("$prefix/bin/delayswarm" --version 2>&1)
 out=$("$prefix/bin/delayswarm" simulate -N 10 --t-end 5 --json --quiet 2>&1)
 [ $? -eq 0 ] && [[ $out == *'"final_time":5'* ]] && ok "installed simulate -N 10 --t-end 5" ||
   bad "installed simulate" "$(head -c 300 <<<"$out")"
+
+# The Python package (a build with DS_PYTHON=ON): imported from the prefix alone
+# (PYTHONPATH=PREFIX/lib/python3.X/dist-packages, docs/python.md), its extension on the installed
+# libdelayswarm.so.0 through its $ORIGIN-relative RUNPATH; the same after moving the prefix; and
+# under the prefix /usr (DESTDIR) in Debian's lib/python3/dist-packages, as in the .deb.
+pycheck() { # pycheck NAME SITE LIBDIR
+  local out state file core lib
+  out=$(cd "$tmp" && env -u LD_LIBRARY_PATH PYTHONPATH="$2" PYTHONDONTWRITEBYTECODE=1 "$PY" -c \
+    'import delayswarm; s = delayswarm.Swarm(n=10); s.integrate(5); print(s.summary().state, delayswarm.__file__, delayswarm._core.__file__)' 2>&1)
+  read -r state file core <<<"$out"
+  lib=$(ldd "$core" 2>/dev/null | awk '$1 == "libdelayswarm.so.0" {print $3}')
+  if [[ $state =~ ^(ring|rotating|translating|stationary|unclassified)$ ]] && [ "$file" = "$2/delayswarm/__init__.py" ] &&
+    [ "$(readlink -f "$lib")" = "$(readlink -f "$3/libdelayswarm.so.0")" ]; then
+    ok "$1: import delayswarm from $2, Swarm(n=10).integrate(5): $state, libdelayswarm.so.0 from $3"
+  else
+    bad "$1" "$(head -c 400 <<<"$out") (libdelayswarm.so.0 => '$lib')"
+  fi
+}
+if [ "$(cache DS_PYTHON)" = ON ]; then
+  PY=$(cache Python3_EXECUTABLE)
+  PY=${PY:-/usr/bin/python3}
+  pyver=$("$PY" -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+  pyrel=$(cache DS_PYTHON_INSTALL_DIR)
+  pyrel=${pyrel:-lib/python$pyver/dist-packages}
+  case "$pyrel" in /*) site=$pyrel ;; *) site=$prefix/$pyrel ;; esac
+  if ls "$site"/delayswarm/_core.cpython-*.so >/dev/null 2>&1; then
+    ok "Python package installed in ${site#"$prefix"/}"
+    pycheck "Python package in the prefix" "$site" "$libdir"
+    if [ -z "$(cache DS_PYTHON_INSTALL_DIR)" ]; then
+      cp -a "$prefix" "$tmp/moved"
+      pycheck "Python package in a moved prefix" "$tmp/moved/$pyrel" "$tmp/moved/${libdir#"$prefix"/}"
+      rm -rf "$tmp/moved"
+      if DESTDIR="$tmp/destdir" cmake --install "$BUILD" --prefix /usr >"$tmp/install-usr.log" 2>&1 &&
+        ls "$tmp"/destdir/usr/lib/python3/dist-packages/delayswarm/_core.cpython-*.so >/dev/null 2>&1; then
+        pycheck "prefix /usr (DESTDIR): Debian's lib/python3/dist-packages" "$tmp/destdir/usr/lib/python3/dist-packages" \
+          "$tmp/destdir/usr/${libdir#"$prefix"/}"
+      else
+        bad "prefix /usr (DESTDIR): Debian's lib/python3/dist-packages" "$(grep -i python "$tmp/install-usr.log" | head -3)"
+      fi
+      rm -rf "$tmp/destdir"
+    fi
+  else
+    bad "Python package installed in $site" "$(find "$prefix" -name '_core*.so')"
+  fi
+fi
 
 # The man page: what it must hold, then rendered.
 man1=$prefix/share/man/man1/delayswarm.1
