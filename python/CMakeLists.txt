@@ -1,7 +1,7 @@
 # python/CMakeLists.txt - the Python package delayswarm (docs/python.md): the extension
 # delayswarm._core over the shared library, the pure-Python modules next to it in
-# build/python/delayswarm (importable with PYTHONPATH=build/python), an install rule into the
-# interpreter's site-packages and one ctest test that runs python/tests with pytest.
+# build/python/delayswarm (importable with PYTHONPATH=build/python), install rules into Debian's
+# Python directories (below) and one ctest test that runs python/tests with pytest.
 # -DDS_PYTHON=OFF skips it; by default it is built when Python 3 with NumPy is found.
 
 # Debian's NumPy, h5py and pytest are built for the system interpreter, not for any python3
