@@ -149,7 +149,9 @@ pycheck() { # pycheck NAME SITE LIBDIR
     bad "$1" "$(head -c 400 <<<"$out") (libdelayswarm.so.0 => '$lib')"
   fi
 }
-if [ "$(cache DS_PYTHON)" = ON ]; then
+# Not in a sanitizer build (scripts/clang-sanitize.sh: -fsanitize in the flags): Debian's
+# uninstrumented interpreter cannot load its extension.
+if [ "$(cache DS_PYTHON)" = ON ] && [[ $flags$(cache CMAKE_SHARED_LINKER_FLAGS) != *-fsanitize* ]]; then
   PY=$(cache Python3_EXECUTABLE)
   PY=${PY:-/usr/bin/python3}
   pyver=$("$PY" -c 'import sys; print("%d.%d" % sys.version_info[:2])')

@@ -7,8 +7,8 @@
 # fig2.png exist in DS_NOTEBOOK_OUT, are PNGs of nonzero size, not blank (grey-level variance
 # > 50) and are the images shown inline. About 10 s on 2 cores.
 # DS_NOTEBOOK=FILE checks another notebook (used to see the test fail on a broken one).
-# Exit 77 (ctest: skipped) when the build has no Python package (-DDS_PYTHON=OFF, the sanitizer
-# builds); a missing jupyter is a failure.
+# Exit 77 (ctest: skipped) when the build has no Python package (-DDS_PYTHON=OFF) or is a
+# sanitizer build; a missing jupyter is a failure.
 set -u
 BUILD=${DS_BUILD_DIR:-build}
 BUILD=$(cd "$BUILD" && pwd)
@@ -17,8 +17,15 @@ NB=${DS_NOTEBOOK:-$SRC/examples/notebook.ipynb}
 # Debian's NumPy, matplotlib and ipykernel are built for the system interpreter.
 PY=/usr/bin/python3
 
-if [ "$(sed -n 's/^DS_PYTHON:[A-Z]*=//p' "$BUILD/CMakeCache.txt")" != ON ]; then
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$BUILD/CMakeCache.txt" | head -1; }
+if [ "$(cache DS_PYTHON)" != ON ]; then
   echo "SKIP: $BUILD is configured without the Python package (DS_PYTHON is not ON)"
+  exit 77
+fi
+# An instrumented extension cannot be loaded into Debian's uninstrumented interpreter
+# (scripts/clang-sanitize.sh sets -fsanitize in the flags without DS_SANITIZE).
+if [ "$(cache DS_SANITIZE)" = ON ] || [[ "$(cache CMAKE_C_FLAGS) $(cache CMAKE_SHARED_LINKER_FLAGS)" == *-fsanitize* ]]; then
+  echo "SKIP: $BUILD is a sanitizer build: its Python extension cannot be loaded by $PY"
   exit 77
 fi
 if ! ls "$BUILD"/python/delayswarm/_core*.so >/dev/null 2>&1; then
