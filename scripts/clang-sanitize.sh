@@ -27,7 +27,8 @@ else
   recover="-fno-sanitize-recover=all"
 fi
 flags="-fsanitize=$checks $recover -fno-omit-frame-pointer"
-CC=clang cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DDS_WERROR="${DS_CLANG_WERROR:-ON}" -DCMAKE_C_FLAGS="$flags" \
+# No Python package: an instrumented extension cannot be loaded by an ordinary interpreter.
+CC=clang cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DDS_WERROR="${DS_CLANG_WERROR:-ON}" -DDS_PYTHON=OFF -DCMAKE_C_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$checks" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=$checks" >/dev/null
 cmake --build "$build" -j"$(nproc)"
 build=$(cd "$build" && pwd)
