@@ -4,7 +4,8 @@
 # the cairo driver and ffmpeg, Maintainer, Homepage, Description) and contents; then, as root
 # (CI), installs it with apt-get (which resolves the dependencies from the archive), runs
 # /usr/bin/delayswarm --version and a small simulation, compiles and runs an example with
-# `pkg-config --cflags --libs delayswarm`, checks the man page and completion are found, imports
+# `pkg-config --cflags --libs delayswarm` (and compiles every example so), builds and runs a tiny
+# CMake project with find_package(delayswarm), checks the man page and completion are found, imports
 # the Python package with Debian's /usr/bin/python3 (no PYTHONPATH) from
 # /usr/lib/python3/dist-packages and runs a small Swarm (when the build has the Python package,
 # DS_PYTHON=ON; the package then also depends on python3 and python3-numpy), and removes it
@@ -104,6 +105,42 @@ lib=$(ldd "$tmp/custom_delays" | awk '$1 == "libdelayswarm.so.0" {print $3}')
 [ "$(readlink -f "$lib")" = "$(readlink -f /usr/lib/libdelayswarm.so.0)" ] ||
   fail "the example uses '$lib', not the package's /usr/lib/libdelayswarm.so.0"
 echo "check-deb: examples/custom_delays.c built with pkg-config ($(pkg-config --libs delayswarm)) and run"
+for ex in "$src"/examples/*.c; do # every example compiles against the package
+  # shellcheck disable=SC2046
+  cc -std=c11 -Wall -Werror "$ex" -o "$tmp/ex" $(pkg-config --cflags --libs delayswarm) ||
+    fail "$(basename "$ex") with pkg-config"
+done
+echo "check-deb: every example of examples/ compiles with pkg-config"
+# A tiny CMake project finds the package in /usr (no prefix path given).
+mkdir -p "$tmp/cmk"
+cat >"$tmp/cmk/CMakeLists.txt" <<'CMK'
+cmake_minimum_required(VERSION 3.16)
+project(uses_delayswarm C)
+find_package(delayswarm REQUIRED)
+add_executable(uses main.c)
+target_link_libraries(uses PRIVATE delayswarm::delayswarm)
+CMK
+cat >"$tmp/cmk/main.c" <<'CMK'
+#include <delayswarm.h>
+#include <stdio.h>
+int main(void) {
+    ds_params p = ds_params_default();
+    p.n = 8;
+    ds_swarm *s = NULL;
+    if (ds_swarm_create(&p, &s) != DS_OK || ds_swarm_step(s) != DS_OK)
+        return 1;
+    printf("%s\n", ds_version_string());
+    ds_swarm_free(s);
+    return 0;
+}
+CMK
+(cmake -S "$tmp/cmk" -B "$tmp/cmk/build" >"$tmp/cmk.log" 2>&1 && cmake --build "$tmp/cmk/build" >>"$tmp/cmk.log" 2>&1) ||
+  fail "a CMake project with find_package(delayswarm): $(tail -5 "$tmp/cmk.log")"
+ver=$("$tmp/cmk/build/uses") || fail "the CMake project's program"
+lib=$(ldd "$tmp/cmk/build/uses" | awk '$1 == "libdelayswarm.so.0" {print $3}')
+[ "$(readlink -f "$lib")" = "$(readlink -f /usr/lib/libdelayswarm.so.0)" ] ||
+  fail "the CMake project uses '$lib', not the package's /usr/lib/libdelayswarm.so.0"
+echo "check-deb: find_package(delayswarm) + delayswarm::delayswarm built and ran ($ver)"
 if command -v man >/dev/null; then
   [ "$(man -w delayswarm)" = /usr/share/man/man1/delayswarm.1 ] || fail "man -w delayswarm: $(man -w delayswarm)"
 fi
