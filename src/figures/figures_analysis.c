@@ -329,21 +329,6 @@ static const ds__colour MAP_COLOURS[] = {{255, 255, 255}, {222, 222, 222}, {254,
                                          {165, 125, 190}, {125, 95, 160}};
 #define MAP_NCOL ((int)(sizeof MAP_COLOURS / sizeof MAP_COLOURS[0]))
 
-/* Cell edges of grid values v[0..n-1] (ascending): halfway to each neighbour, and half a spacing
- * beyond the ends (a unit cell around a single value). */
-static void cell_edges(size_t n, const double *v, double *e) {
-    for (size_t k = 1; k < n; k++)
-        e[k] = 0.5 * (v[k - 1] + v[k]);
-    if (n == 1) {
-        double h = fabs(v[0]) > 0.0 ? 0.5 * fabs(v[0]) : 0.5;
-        e[0] = v[0] - h;
-        e[1] = v[0] + h;
-        return;
-    }
-    e[0] = v[0] - 0.5 * (v[1] - v[0]);
-    e[n] = v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]);
-}
-
 static ds_status check_map(const char *path, const ds_stability_map_plot *p) {
     if (!path || !p || p->na == 0 || p->nmu == 0 || !p->a || !p->mu || !p->unstable ||
         p->na > 100000 || p->nmu > 100000 || !size_ok(p->width, p->height) || !isfinite(p->sigma))
@@ -398,8 +383,8 @@ ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *p
         st = DS_ERR_NOMEM;
         goto cleanup;
     }
-    cell_edges(na, plot->a, ea);
-    cell_edges(nm, plot->mu, em);
+    ds__fig_cell_edges(na, plot->a, ea);
+    ds__fig_cell_edges(nm, plot->mu, em);
     for (size_t q = 0; q < na * nm; q++)
         present[plot->unstable[q] < MAP_NCOL ? plot->unstable[q] : MAP_NCOL - 1] = 1;
     if (plot->bif)

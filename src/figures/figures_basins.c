@@ -99,15 +99,6 @@ static ds__colour shade(double p) {
                         (unsigned char)(lo[2] + t * (hi[2] - lo[2]) + 0.5)};
 }
 
-/* Cell edges of ascending grid values: halfway to each neighbour, half a spacing beyond the
- * ends. */
-static void edges(size_t n, const double *v, double *e) {
-    for (size_t k = 1; k < n; k++)
-        e[k] = 0.5 * (v[k - 1] + v[k]);
-    e[0] = v[0] - 0.5 * (v[1] - v[0]);
-    e[n] = v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]);
-}
-
 /* The cells, each grown by a pixel (px, py in world units) so that neighbours hide the seams. */
 static ds_status plane_cells(ds__fig *fig, const ds_basin_plane_plot *bp, const double *ea,
                              const double *es, double px, double py) {
@@ -207,8 +198,8 @@ ds_status ds_plot_basin_plane(const char *path, const ds_basin_plane_plot *bp) {
     if (st == DS_OK)
         st = ds__fig_next_panel_size(fig, &bw, &bh, &line);
     if (st == DS_OK) {
-        edges(bp->na, bp->a, ea);
-        edges(bp->nsigma, bp->sigma, es);
+        ds__fig_cell_edges(bp->na, bp->a, ea);
+        ds__fig_cell_edges(bp->nsigma, bp->sigma, es);
         double sx = ea[bp->na] - ea[0], sy = es[bp->nsigma] - es[0];
         st = ds__fig_panel(fig, ea[0], ea[bp->na], es[0], es[bp->nsigma], "coupling a",
                            "#gs#d#gt#u", "P(ring) over all starts: white 0, blue 1; black 1/2", 0);

@@ -847,3 +847,20 @@ cleanup:
     free(buf);
     return st;
 }
+
+/* ---------------------------------------------------------------- grids */
+
+/* Cell edges of grid values v[0..n-1] (ascending): halfway to each neighbour, and half a spacing
+ * beyond the ends (a unit cell around a single value). */
+void ds__fig_cell_edges(size_t n, const double *v, double *e) {
+    for (size_t k = 1; k < n; k++)
+        e[k] = 0.5 * (v[k - 1] + v[k]);
+    if (n == 1) {
+        double h = fabs(v[0]) > 0.0 ? 0.5 * fabs(v[0]) : 0.5;
+        e[0] = v[0] - h;
+        e[1] = v[0] + h;
+        return;
+    }
+    e[0] = v[0] - 0.5 * (v[1] - v[0]);
+    e[n] = v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]);
+}

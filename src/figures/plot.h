@@ -117,6 +117,10 @@ ds_status ds__fig_text(ds__fig *fig, ds__coord coord, double x, double y, double
  * nothing and do not spoil the figure. */
 ds_status ds__fig_close(ds__fig *fig, int keep);
 
+/* The n + 1 cell edges of ascending grid values v[0..n-1]: halfway to each neighbour, half a
+ * spacing beyond the ends (a unit cell around a single value), for maps drawn as cells. */
+void ds__fig_cell_edges(size_t n, const double *v, double *e);
+
 /* ---------------------------------------------------------------- shared panels of figures */
 
 /* The next panel: P(ring) curves (1 to 12) with their bars and a legend above the probability
