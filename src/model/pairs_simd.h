@@ -7,7 +7,9 @@
  * steps of (x, y) are 32 consecutive doubles of the receiver's block sum, and the three stencil
  * nodes of those steps are 32 consecutive doubles of the source's ring at offsets 0, 2 and 4. So a
  * pair costs plain unaligned loads, three broadcast weights, and no gather, shuffle or horizontal
- * sum (gathers cost about 2 cycles per element on this class of CPU, measured). Every output sees
+ * sum (gathers cost about 2 cycles per element on this class of CPU, measured). Asymmetric delays
+ * run the same loop with a second decoded stencil per pair (s_t, the direction i -> j), exactly as
+ * the portable path reads it, instead of falling back to that path. Every output sees
  * the operations of the portable path (pairs.c) in the same order, so the bits are the same.
  */
 #include <immintrin.h>
@@ -112,25 +114,32 @@ simd_window(const double *p, const ds__vec W0, const ds__vec W1, const ds__vec W
 }
 
 /* Row j's pairs with the receivers [i0, c1): the receivers' block sums in acc, row j's own in rs.
- * Specialised at compile time on prefetch. */
+ * st: the stencils of the direction i -> j when delays are asymmetric (NULL: s serves both
+ * directions). Specialised at compile time on prefetch and on asymmetry (asym = st != NULL). */
 DS__T static inline __attribute__((always_inline)) void
-simd_row(const double *hj, const double *hh, size_t stride, const double *s, size_t i0, size_t c1,
-         int32_t lm2, double *acc, ds__vec *rs, const int prefetch) {
+simd_row(const double *hj, const double *hh, size_t stride, const double *s, const double *st,
+         size_t i0, size_t c1, int32_t lm2, double *acc, ds__vec *rs, const int prefetch,
+         const int asym) {
     enum { BW = 2 * DS__BLOCK };
     double w0[DS__SIMD_DEC], w1[DS__SIMD_DEC], w2[DS__SIMD_DEC];
     int64_t o2[DS__SIMD_DEC];
+    /* The second direction's weights and offsets (asymmetric delays only; unused otherwise). */
+    double v0[DS__SIMD_DEC], v1[DS__SIMD_DEC], v2[DS__SIMD_DEC];
+    int64_t p2[DS__SIMD_DEC];
     for (size_t bb = i0; bb < c1; bb += DS__SIMD_DEC) {
         const size_t cnt = c1 - bb < DS__SIMD_DEC ? c1 - bb : DS__SIMD_DEC;
         simd_decode(s, bb, cnt, lm2, w0, w1, w2, o2);
+        if (asym)
+            simd_decode(st, bb, cnt, lm2, v0, v1, v2, p2);
         const double *hi = hh + bb * stride;
         double *ai = acc + BW * bb;
         for (size_t q = 0; q < cnt; q++, hi += stride, ai += BW) {
             const ds__vec W0 = DS__SET1(w0[q]), W1 = DS__SET1(w1[q]), W2 = DS__SET1(w2[q]);
-            const double *pj = hj + o2[q], *pi = hi + o2[q];
+            const double *pj = hj + o2[q], *pi = hi + (asym ? p2[q] : o2[q]);
             if (prefetch && q + 4 < cnt) {
                 /* The window of the receiver 4 ahead (2B + 4 doubles, up to 6 lines)
                  * comes from L2 at best: ask for it early. Prefetches never fault. */
-                const double *pf = hi + 4 * stride + o2[q + 4];
+                const double *pf = hi + 4 * stride + (asym ? p2[q + 4] : o2[q + 4]);
                 for (int l = 0; l < BW + 4; l += 8)
                     _mm_prefetch((const char *)(pf + l), _MM_HINT_T0);
                 _mm_prefetch((const char *)(pf + BW + 3), _MM_HINT_T0);
@@ -142,7 +151,10 @@ simd_row(const double *hj, const double *hh, size_t stride, const double *s, siz
             simd_window(pj, W0, W1, W2, blk);
             for (int v = 0; v < DS__NV; v++)
                 DS__ST(ai + DS__VW * v, blk[v]);
-            simd_window(pi, W0, W1, W2, rs);
+            if (asym)
+                simd_window(pi, DS__SET1(v0[q]), DS__SET1(v1[q]), DS__SET1(v2[q]), rs);
+            else
+                simd_window(pi, W0, W1, W2, rs);
         }
     }
 }
@@ -150,11 +162,6 @@ simd_row(const double *hj, const double *hh, size_t stride, const double *s, siz
 DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, size_t row0,
                          size_t row1, double *acc) {
     enum { BW = 2 * DS__BLOCK };
-    if (pp->s_t) {
-        /* Asymmetric delays need two weight sets per pair; rare, left to the portable path. */
-        ds__rows_scalar(pp, hist, head0, row0, row1, acc);
-        return;
-    }
     const size_t n = pp->n, stride = 4 * pp->L;
     const int32_t lm2 = (int32_t)pp->L - 2;
     memset(acc, 0, pp->npad * BW * sizeof *acc);
@@ -170,14 +177,22 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
             const double *hj = hh + j * stride;
             /* s[i] is the stencil of pair (j, i), i > j. */
             const double *s = pp->s + pp->row_start[j] - j - 1;
+            const double *st = pp->s_t ? pp->s_t + pp->row_start[j] - j - 1 : NULL;
+            const size_t i0 = j + 1 > c0 ? j + 1 : c0;
             double *rowp = lanes + BW * (j - row0);
             ds__vec rs[DS__NV];
             for (int v = 0; v < DS__NV; v++)
                 rs[v] = DS__LD(rowp + DS__VW * v);
-            if (prefetch)
-                simd_row(hj, hh, stride, s, j + 1 > c0 ? j + 1 : c0, c1, lm2, acc, rs, 1);
+            /* Four specialisations; asymmetric delays decode a second stencil per pair (the
+             * direction i -> j from s_t), which the symmetric loop does not pay for. */
+            if (st && prefetch)
+                simd_row(hj, hh, stride, s, st, i0, c1, lm2, acc, rs, 1, 1);
+            else if (st)
+                simd_row(hj, hh, stride, s, st, i0, c1, lm2, acc, rs, 0, 1);
+            else if (prefetch)
+                simd_row(hj, hh, stride, s, NULL, i0, c1, lm2, acc, rs, 1, 0);
             else
-                simd_row(hj, hh, stride, s, j + 1 > c0 ? j + 1 : c0, c1, lm2, acc, rs, 0);
+                simd_row(hj, hh, stride, s, NULL, i0, c1, lm2, acc, rs, 0, 0);
             for (int v = 0; v < DS__NV; v++)
                 DS__ST(rowp + DS__VW * v, rs[v]);
         }
