@@ -123,6 +123,11 @@ typedef struct {
     size_t nzero;
     uint32_t *zero_recv, *zero_src;
     double *zero_w; /* weight of node 0 */
+    /* Every pair has the same delay, symmetric: s[q] == fixed_s for all q. The sums then take the
+     * O(N) path of pairs_fixed.c (equal up to rounding, not bit for bit). Set by ds__pairs_init;
+     * whoever changes a stencil afterwards (switching, modulation) clears it. */
+    int fixed;
+    double fixed_s;
 } ds__pairs;
 
 /* Quadratic Lagrange weights for nodes -2, -1, 0 at position -f. */
@@ -153,6 +158,12 @@ void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, doubl
 /* out[2i..2i+1] = sum_{j != i} r_j(t_k - tau_ij) at the index in slot head: the long block
  * starting there (its first step) plus the short terms, the same bits as the stepping sum. */
 void ds__pairsum(ds__pairs *pp, const double *hist, size_t head, double *out, int threads);
+
+/* The fixed-delay path (pp->fixed, pairs_fixed.c), called by ds__pairs_long and ds__pairs_short:
+ * the block of the long common delay, or zeros when it is short; the short common delay's terms
+ * added to out at the index in slot head (nothing when it is long). Serial, O(N B) per block. */
+void ds__fixed_long(ds__pairs *pp, const double *hist, size_t head0);
+void ds__fixed_short(const ds__pairs *pp, const double *hist, size_t head, double *out);
 
 /* The plain reference: per pair, stencil from tau and modulo indexing of absolute index k. */
 void ds__pairsum_ref(size_t n, const double *tau, double dt, const double *hist, size_t L,

@@ -201,6 +201,12 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
         goto cleanup;
     }
     pp->L = (size_t)(int32_t)smax + 3 + DS__BLOCK;
+    /* One delay for every pair (sigma = 0): the O(N) path. Compared as doubles, so only a delay
+     * function that returns the very same value for every pair qualifies. */
+    pp->fixed = symmetric;
+    for (size_t q = 1; q < pp->npairs && pp->fixed; q++)
+        pp->fixed = pp->s[q] == pp->s[0];
+    pp->fixed_s = pp->s[0];
     if ((st = build_short(pp)) != DS_OK)
         goto cleanup;
     st = DS_ERR_NOMEM;
@@ -350,6 +356,10 @@ static rows_fn *kernel_for(int isa) {
 
 void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads) {
     const size_t n = pp->n, nc = pp->nchunks, npad = pp->npad;
+    if (pp->fixed) {
+        ds__fixed_long(pp, hist, head0);
+        return;
+    }
     rows_fn *rows = kernel_for(ds__pairs_isa());
     if (nc == 1) {
         rows(pp, hist, head0, 0, n, pp->block);
@@ -398,6 +408,10 @@ static void short_rows(const ds__pairs *pp, const double *hh, size_t r0, size_t 
 
 void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, double *out,
                      int threads) {
+    if (pp->fixed) {
+        ds__fixed_short(pp, hist, head, out);
+        return;
+    }
     if (!pp->nshort)
         return;
     const size_t n = pp->n;

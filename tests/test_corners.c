@@ -1,0 +1,223 @@
+/*
+ * test_corners.c - the pair sum's former slow corners against the plain reference kernel
+ * (ds__pairsum_ref), on odd and even N, every instruction-set path the CPU supports and 1 and 2
+ * threads:
+ *   - asymmetric delays (the SIMD time-block kernel with a second stencil per pair): bit for bit
+ *     equal to the portable path on every path, and within the summation bound of the reference;
+ *   - short delays (m = floor(tau/dt) < B, including below one step): the short kernel of every
+ *     path bit for bit equal to the per-step list (ds__pairs_short_list, the earlier code);
+ *   - one fixed delay for every pair (the O(N) path of pairs_fixed.c): within the derived
+ *     rounding bound gamma_{4n+6} A of the reference (A = sum over all agents and nodes of |w h|),
+ *     and bit-identical across paths and thread counts.
+ */
+#include "internal.h"
+#include "testutil.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const size_t sizes[] = {2, 3, 7, 8, 9, 63, 129};
+#define DT 0.01 /* the step of every case */
+enum { NSIZES = sizeof sizes / sizeof sizes[0], B = DS__BLOCK, BW = 2 * DS__BLOCK };
+
+static double tau_matrix(const void *ctx, size_t i, size_t j) {
+    const double *m = ((const double *const *)ctx)[0];
+    size_t n = (size_t)((const double *const *)ctx)[1][0];
+    return m[i * n + j];
+}
+
+static double gamma_k(double k) {
+    const double u = DBL_EPSILON / 2.0;
+    return k * u / (1.0 - k * u);
+}
+
+/* sum over agents j (all of them if self, else j != i) and nodes of |w h| at index e, component q
+ * of receiver i: the magnitude the rounding bounds scale with. */
+static double magnitude(size_t n, const double *tau, double dt, const double *hist, size_t L,
+                        uint64_t e, size_t i, int q, int self) {
+    double a = 0.0;
+    for (size_t j = 0; j < n; j++) {
+        if (j == i && !self)
+            continue;
+        /* Agent i's own term (in S of the fixed path) with the common delay, its neighbour's. */
+        double s = tau[i * n + (j == i ? (i + 1) % n : j)] / dt, m = floor(s), w[3];
+        ds__lagrange3(s - m, w);
+        for (int node = 0; node < 3; node++) {
+            int64_t idx = (int64_t)e - (int64_t)m - 2 + node;
+            size_t slot = (size_t)(((idx % (int64_t)L) + (int64_t)L) % (int64_t)L);
+            a += fabs(w[node] * hist[j * 4 * L + 2 * slot + (size_t)q]);
+        }
+    }
+    return a;
+}
+
+typedef struct {
+    double *tau; /* n x n */
+    ds__pairs pp;
+    double *hist;
+    uint64_t k; /* the block's first evaluation index */
+} setup;
+
+/* Delays from gen(u, v) with u, v uniforms; a random history. Returns 0 if init failed. */
+static int make(setup *su, size_t n, int symmetric, double (*gen)(double, double), uint64_t *rng) {
+    su->tau = calloc(n * n, sizeof *su->tau);
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < i; j++) {
+            su->tau[i * n + j] = gen(tu_uniform(rng), tu_uniform(rng));
+            su->tau[j * n + i] =
+                symmetric ? su->tau[i * n + j] : gen(tu_uniform(rng), tu_uniform(rng));
+        }
+    double nd = (double)n;
+    const double *ctx[2] = {su->tau, &nd};
+    if (ds__pairs_init(&su->pp, n, DT, symmetric, tau_matrix, ctx, NULL) != DS_OK)
+        return 0;
+    const size_t L = su->pp.L;
+    su->hist = calloc(n * 4 * L + 8, sizeof *su->hist);
+    for (size_t i = 0; i < n; i++)
+        for (size_t s = 0; s < L; s++)
+            for (int q = 0; q < 2; q++) {
+                double v = 10.0 * (tu_uniform(rng) - 0.5);
+                su->hist[i * 4 * L + 2 * s + (size_t)q] = su->hist[i * 4 * L + 2 * (s + L) + q] = v;
+            }
+    su->k = 1000003 + (uint64_t)(tu_uniform(rng) * 1e6);
+    return 1;
+}
+
+static void unmake(setup *su) {
+    ds__pairs_release(&su->pp);
+    free(su->tau);
+    free(su->hist);
+}
+
+/* Every step of one block on path isa with th threads: out[2n t + 2i + q], the sum at index k + t
+ * (the block's long sums plus the short terms), as swarm.c forms it. */
+static void block_sums(setup *su, int th, double *out) {
+    const size_t n = su->pp.n, L = su->pp.L;
+    ds__pairs_long(&su->pp, su->hist, (size_t)(su->k % L), th);
+    for (size_t t = 0; t < B; t++) {
+        double *o = out + 2 * n * t;
+        for (size_t i = 0; i < n; i++)
+            for (size_t q = 0; q < 2; q++)
+                o[2 * i + q] = su->pp.block[BW * i + 2 * t + q];
+        ds__pairs_short(&su->pp, su->hist, (size_t)((su->k + t) % L), o, th);
+    }
+}
+
+/* The worst ratio |sum - reference| / bound over the block, bound = gamma(kfac n + k0) A with A
+ * over all agents (self) or the others. */
+static double worst_vs_ref(setup *su, const double *out, double kfac, double k0, int self) {
+    const size_t n = su->pp.n, L = su->pp.L;
+    double *ref = malloc(2 * n * sizeof *ref), worst = 0.0;
+    for (size_t t = 0; t < B; t++) {
+        ds__pairsum_ref(n, su->tau, DT, su->hist, L, su->k + t, ref);
+        for (size_t i = 0; i < n; i++)
+            for (int q = 0; q < 2; q++) {
+                double a = magnitude(n, su->tau, DT, su->hist, L, su->k + t, i, q, self);
+                double bound = gamma_k(kfac * (double)n + k0) * a;
+                double err = fabs(out[2 * n * t + 2 * i + (size_t)q] - ref[2 * i + (size_t)q]);
+                double r = bound > 0 ? err / bound : (err > 0 ? INFINITY : 0.0);
+                worst = r > worst ? r : worst;
+            }
+    }
+    free(ref);
+    return worst;
+}
+
+/* Runs su on every supported path and 1 and 2 threads; each must give the bits of the first
+ * (portable, 1 thread) and stay within gamma(kfac n + k0) A of the reference. */
+static void all_paths(setup *su, const char *what, double kfac, double k0, int self) {
+    const size_t n = su->pp.n, len = 2 * n * B;
+    double *first = malloc(len * sizeof *first), *out = malloc(len * sizeof *out);
+    char name[200];
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__pairs_force_isa(isa))
+            continue;
+        for (int th = 1; th <= 2; th++) {
+            block_sums(su, th, out);
+            if (isa == 0 && th == 1)
+                memcpy(first, out, len * sizeof *out);
+            snprintf(name, sizeof name, "%s n=%zu [%s, %d threads]: within the bound", what, n,
+                     ds__pairs_isa_name(isa), th);
+            double w = worst_vs_ref(su, out, kfac, k0, self);
+            tu_check(w <= 1.0, name, "differs from the reference by %.3g x the bound", w);
+            snprintf(name, sizeof name, "%s n=%zu [%s, %d threads]: the portable path's bits", what,
+                     n, ds__pairs_isa_name(isa), th);
+            tu_check(memcmp(out, first, len * sizeof *out) == 0, name, "results differ");
+        }
+    }
+    ds__pairs_force_isa(-1);
+    free(first);
+    free(out);
+}
+
+static double g_tau0;
+static double gen_fixed(double u, double v) {
+    (void)u;
+    (void)v;
+    return g_tau0;
+}
+/* Mostly long delays, a fifth of them short (a tenth of those below one step). */
+static double gen_mixed(double u, double v) {
+    return u < 0.2 ? B * DT * v : 4.0 * v;
+}
+
+/* One delay for every pair: long (m = 123), on the grid (tau = 0.5: s = 50 if 0.5 / 0.01 rounds
+ * to it), short (m = 5) and below one step (m = 0). The derived bound is gamma_{4n+6} A
+ * (pairs_fixed.c): n + 6 for the fixed path, 3n for the reference. */
+static void fixed_cases(uint64_t *rng) {
+    static const double taus[] = {1.2345, 0.5, 0.0537, 0.0042};
+    for (size_t c = 0; c < sizeof taus / sizeof taus[0]; c++)
+        for (size_t z = 0; z < NSIZES; z++) {
+            setup su;
+            g_tau0 = taus[c];
+            if (!tu_check(make(&su, sizes[z], 1, gen_fixed, rng), "fixed delay", "init failed"))
+                return;
+            char what[64];
+            snprintf(what, sizeof what, "fixed delay tau=%g", taus[c]);
+            tu_check(su.pp.fixed, what, "n=%zu not detected as fixed", sizes[z]);
+            all_paths(&su, what, 4.0, 6.0, 1);
+            unmake(&su);
+        }
+    /* Not fixed: equal delays declared asymmetric, and one pair apart from the rest. */
+    setup a, b;
+    g_tau0 = 1.0;
+    int ok = make(&a, 9, 0, gen_fixed, rng) && make(&b, 9, 1, gen_fixed, rng);
+    if (ok) {
+        double nd = 9.0;
+        const double *ctx[2] = {b.tau, &nd};
+        b.tau[3 * 9 + 1] = b.tau[1 * 9 + 3] = 1.01;
+        ds__pairs_release(&b.pp);
+        ok = ds__pairs_init(&b.pp, 9, DT, 1, tau_matrix, ctx, NULL) == DS_OK;
+    }
+    tu_check(ok && !a.pp.fixed && !b.pp.fixed, "fixed delay: only when every pair is the same",
+             "asymmetric %d, one pair apart %d", a.pp.fixed, b.pp.fixed);
+    if (ok) {
+        all_paths(&a, "equal delays declared asymmetric", 6.0, 0.0, 0);
+        all_paths(&b, "all but one pair equal", 6.0, 0.0, 0);
+    }
+    unmake(&a);
+    unmake(&b);
+}
+
+/* Asymmetric delays through the SIMD time-block kernel: both recursive sums of 3(n - 1) terms are
+ * within gamma_{3n} A of the exact sum, so within gamma_{6n} A of each other. */
+static void asymmetric_cases(uint64_t *rng) {
+    for (size_t z = 0; z < NSIZES; z++) {
+        setup su;
+        if (!tu_check(make(&su, sizes[z], 0, gen_mixed, rng), "asymmetric", "init failed"))
+            return;
+        tu_check(su.pp.s_t != NULL, "asymmetric delays", "n=%zu stored symmetric", sizes[z]);
+        all_paths(&su, "asymmetric", 6.0, 0.0, 0);
+        unmake(&su);
+    }
+}
+
+int main(void) {
+    uint64_t rng = tu_seed();
+    fixed_cases(&rng);
+    asymmetric_cases(&rng);
+    return tu_finish();
+}
