@@ -61,6 +61,8 @@ typedef struct {
     uint64_t k; /* the block's first evaluation index */
 } setup;
 
+static int make_from(setup *su, size_t n, int symmetric, uint64_t *rng);
+
 /* Delays from gen(u, v) with u, v uniforms; a random history. Returns 0 if init failed. */
 static int make(setup *su, size_t n, int symmetric, double (*gen)(double, double), uint64_t *rng) {
     su->tau = calloc(n * n, sizeof *su->tau);
@@ -70,6 +72,11 @@ static int make(setup *su, size_t n, int symmetric, double (*gen)(double, double
             su->tau[j * n + i] =
                 symmetric ? su->tau[i * n + j] : gen(tu_uniform(rng), tu_uniform(rng));
         }
+    return make_from(su, n, symmetric, rng);
+}
+
+/* The stencils of su->tau (n x n, set) and a random history. */
+static int make_from(setup *su, size_t n, int symmetric, uint64_t *rng) {
     double nd = (double)n;
     const double *ctx[2] = {su->tau, &nd};
     if (ds__pairs_init(&su->pp, n, DT, symmetric, tau_matrix, ctx, NULL) != DS_OK)
@@ -188,9 +195,10 @@ static void fixed_cases(uint64_t *rng) {
     if (ok) {
         double nd = 9.0;
         const double *ctx[2] = {b.tau, &nd};
-        b.tau[3 * 9 + 1] = b.tau[1 * 9 + 3] = 1.01;
+        b.tau[3 * 9 + 1] = b.tau[1 * 9 + 3] = 1.005; /* same m: the same ring length */
+        size_t L = b.pp.L;
         ds__pairs_release(&b.pp);
-        ok = ds__pairs_init(&b.pp, 9, DT, 1, tau_matrix, ctx, NULL) == DS_OK;
+        ok = ds__pairs_init(&b.pp, 9, DT, 1, tau_matrix, ctx, NULL) == DS_OK && b.pp.L == L;
     }
     tu_check(ok && !a.pp.fixed && !b.pp.fixed, "fixed delay: only when every pair is the same",
              "asymmetric %d, one pair apart %d", a.pp.fixed, b.pp.fixed);
@@ -215,9 +223,117 @@ static void asymmetric_cases(uint64_t *rng) {
     }
 }
 
+/* Short delays: 5 steps, 4 to 6 steps, below one step (m = 0), anywhere below B steps. */
+static double gen_five(double u, double v) {
+    (void)v;
+    return DT * (5.0 + u);
+}
+static double gen_near_five(double u, double v) {
+    (void)v;
+    return DT * (4.0 + 3.0 * u);
+}
+static double gen_substep(double u, double v) {
+    (void)v;
+    return DT * u;
+}
+static double gen_short(double u, double v) {
+    (void)v;
+    return B * DT * u;
+}
+
+/* The short kernel of every path (tiles where they were built) against the list, bit for bit,
+ * from a starting sum with signed zeros and mixed values (the long sums a step adds to). */
+static void short_bits(setup *su, const char *what) {
+    const size_t n = su->pp.n, L = su->pp.L;
+    double *base = malloc(2 * n * sizeof *base), *list = malloc(2 * n * sizeof *list);
+    double *fast = malloc(2 * n * sizeof *fast);
+    for (size_t q = 0; q < 2 * n; q++)
+        base[q] = q % 3 == 0 ? -0.0 : q % 3 == 1 ? 0.0 : sin((double)q);
+    char name[200];
+    int same = 1;
+    for (size_t t = 0; t < B; t++) {
+        size_t head = (size_t)((su->k + t) % L);
+        memcpy(list, base, 2 * n * sizeof *base);
+        ds__pairs_short_list(&su->pp, su->hist, head, list, 1);
+        for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+            if (!ds__pairs_force_isa(isa))
+                continue;
+            for (int th = 1; th <= 2; th++) {
+                memcpy(fast, base, 2 * n * sizeof *base);
+                ds__pairs_short(&su->pp, su->hist, head, fast, th);
+                if (memcmp(fast, list, 2 * n * sizeof *fast) != 0) {
+                    snprintf(name, sizeof name, "%s n=%zu [%s, %d threads] step %zu", what, n,
+                             ds__pairs_isa_name(isa), th, t);
+                    same = tu_check(0, name, "short kernel differs from the list");
+                }
+            }
+        }
+        ds__pairs_force_isa(-1);
+    }
+    snprintf(name, sizeof name, "%s n=%zu: short kernel (%s) = the list, bit for bit", what, n,
+             su->pp.tile_start ? "tiles" : "list");
+    tu_check(same, name, "see above");
+    free(base);
+    free(list);
+    free(fast);
+}
+
+static void short_cases(uint64_t *rng) {
+    static const struct {
+        const char *what;
+        double (*gen)(double, double);
+        int tiled; /* tiles expected from n = 8 on */
+    } kinds[] = {{"5-step delays", gen_five, 1},
+                 {"4 to 7-step delays", gen_near_five, 1},
+                 {"delays below one step", gen_substep, 1},
+                 {"delays below B steps", gen_short, 0}};
+    static const size_t more[] = {300}; /* 89,700 short entries: the threaded branch */
+    for (size_t c = 0; c < sizeof kinds / sizeof kinds[0]; c++)
+        for (size_t z = 0; z <= NSIZES; z++) {
+            const size_t n = z < NSIZES ? sizes[z] : more[0];
+            for (int sym = 0; sym < 2; sym++) {
+                setup su;
+                if (!tu_check(make(&su, n, sym, kinds[c].gen, rng), kinds[c].what, "init failed"))
+                    return;
+                char what[96];
+                snprintf(what, sizeof what, "%s, %s", kinds[c].what,
+                         sym ? "symmetric" : "asymmetric");
+                if (kinds[c].tiled && n >= 8)
+                    tu_check(su.pp.tile_start != NULL, what, "n=%zu: no tiles", n);
+                if (!su.pp.fixed) /* n = 2, symmetric: one pair, one delay (fixed_cases) */
+                    short_bits(&su, what);
+                if (n < 200 && su.pp.fixed)
+                    all_paths(&su, what, 4.0, 6.0, 1);
+                else if (n < 200)
+                    all_paths(&su, what, 6.0, 0.0, 0);
+                unmake(&su);
+            }
+        }
+}
+
+/* Short pairs among agents 0 .. 3 only, the rest long: receivers 4 .. 7 share the tiles' block
+ * without a term of their own, and must keep their sums (-0.0 included) bit for bit. */
+static void partial_block(uint64_t *rng) {
+    const size_t n = 11;
+    setup su;
+    su.tau = calloc(n * n, sizeof *su.tau);
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < i; j++)
+            su.tau[i * n + j] = su.tau[j * n + i] =
+                i < 4 ? DT * (5.0 + tu_uniform(rng)) : 0.5 + 0.3 * tu_uniform(rng);
+    if (!tu_check(make_from(&su, n, 1, rng), "partial block", "init failed"))
+        return;
+    tu_check(su.pp.tile_start != NULL, "partial block", "no tiles");
+    short_bits(&su, "short pairs among agents 0-3");
+    all_paths(&su, "short pairs among agents 0-3", 6.0, 0.0, 0);
+    unmake(&su);
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
     fixed_cases(&rng);
     asymmetric_cases(&rng);
+    short_cases(&rng);
+    partial_block(&rng);
     return tu_finish();
 }

@@ -123,6 +123,17 @@ typedef struct {
     size_t nzero;
     uint32_t *zero_recv, *zero_src;
     double *zero_w; /* weight of node 0 */
+    /* The short pairs again, as tiles for the vectorised per-step kernel: per block of 8
+     * receivers (tile_start, npad / 8 + 1), sources ascending, one tile per (source, ring offset)
+     * with the lanes (receivers) that read it; tile_w: 24 per tile, the 8 lanes' weights of nodes
+     * -2, -1, 0 (zero in lanes not in tile_mask). NULL when the list serves (too few receivers per
+     * tile, a graph, or stencils that change). */
+    size_t ntiles;
+    size_t *tile_start;
+    uint32_t *tile_src;
+    int64_t *tile_off; /* doubled ring offset 2 (L - 2 - m), as short_off */
+    uint8_t *tile_mask;
+    double *tile_w;
     /* Every pair has the same delay, symmetric: s[q] == fixed_s for all q. The sums then take the
      * O(N) path of pairs_fixed.c (equal up to rounding, not bit for bit). Set by ds__pairs_init;
      * whoever changes a stencil afterwards (switching, modulation) clears it. */
@@ -146,15 +157,27 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
                          double *rowsum);
 void ds__pairs_release(ds__pairs *pp);
+/* The stencils or the short list will change after init (switching, modulation): drops the paths
+ * that depend on them staying as built (the fixed delay, the short tiles). */
+void ds__pairs_stencils_change(ds__pairs *pp);
 /* The number of chunks of rows ds__pairs_init uses for n agents (for memory estimates). */
 size_t ds__pairs_nchunks(size_t n);
 
 /* Long pairs' sums for the indices e0 .. e0 + B - 1 into pp->block; head0 = e0 mod L. Reads the
  * ring at indices <= e0 - 1 only. */
 void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads);
-/* out[2i..2i+1] += the short pairs' terms at the index in slot head. */
+/* out[2i..2i+1] += the short pairs' terms at the index in slot head: through the tiles on the
+ * dispatched instruction-set path when there are tiles, else the list; the same bits either way
+ * (per receiver sources ascending, each term (w0 h0 + w1 h1) + w2 h2 added to the running sum). */
 void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, double *out,
                      int threads);
+/* The list path alone (tests compare the tiles with it). */
+void ds__pairs_short_list(const ds__pairs *pp, const double *hist, size_t head, double *out,
+                          int threads);
+/* The tile kernels: receiver blocks [q0, q1) (8 receivers each) of out, hh = hist + 2 head. */
+void ds__tiles_scalar(const ds__pairs *pp, const double *hh, size_t q0, size_t q1, double *out);
+void ds__tiles_avx2(const ds__pairs *pp, const double *hh, size_t q0, size_t q1, double *out);
+void ds__tiles_avx512(const ds__pairs *pp, const double *hh, size_t q0, size_t q1, double *out);
 /* out[2i..2i+1] = sum_{j != i} r_j(t_k - tau_ij) at the index in slot head: the long block
  * starting there (its first step) plus the short terms, the same bits as the stepping sum. */
 void ds__pairsum(ds__pairs *pp, const double *hist, size_t head, double *out, int threads);

@@ -68,7 +68,23 @@ void ds__pairs_release(ds__pairs *pp) {
     free(pp->zero_recv);
     free(pp->zero_src);
     free(pp->zero_w);
+    ds__pairs_stencils_change(pp);
     memset(pp, 0, sizeof *pp);
+}
+
+void ds__pairs_stencils_change(ds__pairs *pp) {
+    pp->fixed = 0;
+    free(pp->tile_start);
+    free(pp->tile_src);
+    free(pp->tile_off);
+    free(pp->tile_mask);
+    free(pp->tile_w);
+    pp->tile_start = NULL;
+    pp->tile_src = NULL;
+    pp->tile_off = NULL;
+    pp->tile_mask = NULL;
+    pp->tile_w = NULL;
+    pp->ntiles = 0;
 }
 
 /* The kernels decode stencils in vectors of 8 from any receiver; zeros before and after keep
@@ -149,6 +165,81 @@ cleanup:
     return st;
 }
 
+/* Tiles of the short list (internal.h): pass 0 counts, pass 1 fills. For the block of receivers
+ * 8q .. 8q + 7, a cursor per lane walks its list (sources ascending); the smallest source among
+ * the cursors gets one tile per distinct ring offset among the lanes that hear it. Each receiver
+ * meets its sources in the list's order, so the tiles give the list's bits. */
+static size_t tile_pass(ds__pairs *pp, int fill) {
+    const size_t n = pp->n, nq = pp->npad / 8;
+    size_t g = 0;
+    for (size_t q = 0; q < nq; q++) {
+        size_t cur[8], end[8];
+        for (size_t l = 0; l < 8; l++) {
+            size_t r = 8 * q + l;
+            cur[l] = r < n ? pp->short_start[r] : 0;
+            end[l] = r < n ? pp->short_start[r + 1] : 0;
+        }
+        if (fill)
+            pp->tile_start[q] = g;
+        for (;;) {
+            uint32_t src = UINT32_MAX;
+            for (size_t l = 0; l < 8; l++)
+                if (cur[l] < end[l] && pp->short_src[cur[l]] < src)
+                    src = pp->short_src[cur[l]];
+            if (src == UINT32_MAX)
+                break;
+            unsigned left = 0; /* lanes whose current entry has this source */
+            for (size_t l = 0; l < 8; l++)
+                if (cur[l] < end[l] && pp->short_src[cur[l]] == src)
+                    left |= 1u << l;
+            while (left) {
+                size_t l0 = (size_t)__builtin_ctz(left);
+                int64_t off = pp->short_off[cur[l0]];
+                unsigned mask = 0;
+                for (size_t l = l0; l < 8; l++)
+                    if ((left >> l & 1) && pp->short_off[cur[l]] == off)
+                        mask |= 1u << l;
+                left &= ~mask;
+                if (fill) {
+                    pp->tile_src[g] = src;
+                    pp->tile_off[g] = off;
+                    pp->tile_mask[g] = (uint8_t)mask;
+                    double *w = pp->tile_w + 24 * g;
+                    for (size_t l = 0; l < 8; l++)
+                        for (size_t c = 0; c < 3; c++)
+                            w[8 * c + l] = mask >> l & 1 ? pp->short_w[3 * cur[l] + c] : 0.0;
+                }
+                g++;
+            }
+            for (size_t l = 0; l < 8; l++)
+                if (cur[l] < end[l] && pp->short_src[cur[l]] == src)
+                    cur[l]++;
+        }
+    }
+    if (fill)
+        pp->tile_start[nq] = g;
+    return g;
+}
+
+/* Tiles only where they pay: at least 2 receivers per tile on average (sparse short pairs, a few
+ * per receiver, stay on the list: one lane per tile would cost more than an entry). */
+static ds_status build_tiles(ds__pairs *pp) {
+    if (pp->fixed || !pp->nshort)
+        return DS_OK;
+    size_t nt = tile_pass(pp, 0);
+    if (2 * nt > pp->nshort)
+        return DS_OK;
+    pp->tile_start = malloc((pp->npad / 8 + 1) * sizeof *pp->tile_start);
+    pp->tile_src = malloc(nt * sizeof *pp->tile_src);
+    pp->tile_off = malloc(nt * sizeof *pp->tile_off);
+    pp->tile_mask = malloc(nt * sizeof *pp->tile_mask);
+    pp->tile_w = alloc64(24 * nt * sizeof *pp->tile_w);
+    if (!pp->tile_start || !pp->tile_src || !pp->tile_off || !pp->tile_mask || !pp->tile_w)
+        return DS_ERR_NOMEM;
+    pp->ntiles = tile_pass(pp, 1);
+    return DS_OK;
+}
+
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
                          double *rowsum) {
@@ -207,7 +298,7 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
     for (size_t q = 1; q < pp->npairs && pp->fixed; q++)
         pp->fixed = pp->s[q] == pp->s[0];
     pp->fixed_s = pp->s[0];
-    if ((st = build_short(pp)) != DS_OK)
+    if ((st = build_short(pp)) != DS_OK || (st = build_tiles(pp)) != DS_OK)
         goto cleanup;
     st = DS_ERR_NOMEM;
     pp->nchunks = nchunks_for(pp->npairs, pp->npad);
@@ -406,12 +497,79 @@ static void short_rows(const ds__pairs *pp, const double *hh, size_t r0, size_t 
     }
 }
 
+/* The tiles of receiver blocks [q0, q1): per block, the 8 receivers' sums in lanes, one tile
+ * after another (sources ascending); each lane's term (w0 h0 + w1 h1) + w2 h2 as the list's, with
+ * the source's three slots shared by the lanes. Lanes outside the mask keep their sum. */
+void ds__tiles_scalar(const ds__pairs *pp, const double *hh, size_t q0, size_t q1, double *out) {
+    const size_t n = pp->n, stride = 4 * pp->L;
+    for (size_t q = q0; q < q1; q++) {
+        double ax[8], ay[8];
+        size_t r0 = 8 * q, nl = n - r0 < 8 ? n - r0 : 8;
+        for (size_t l = 0; l < nl; l++) {
+            ax[l] = out[2 * (r0 + l)];
+            ay[l] = out[2 * (r0 + l) + 1];
+        }
+        for (size_t g = pp->tile_start[q]; g < pp->tile_start[q + 1]; g++) {
+            const double *h = hh + pp->tile_src[g] * stride + pp->tile_off[g];
+            const double *w = pp->tile_w + 24 * g;
+            const unsigned mask = pp->tile_mask[g];
+            for (size_t l = 0; l < nl; l++)
+                if (mask >> l & 1) {
+                    ax[l] += (w[l] * h[0] + w[8 + l] * h[2]) + w[16 + l] * h[4];
+                    ay[l] += (w[l] * h[1] + w[8 + l] * h[3]) + w[16 + l] * h[5];
+                }
+        }
+        for (size_t l = 0; l < nl; l++) {
+            out[2 * (r0 + l)] = ax[l];
+            out[2 * (r0 + l) + 1] = ay[l];
+        }
+    }
+}
+
+typedef void tiles_fn(const ds__pairs *, const double *, size_t, size_t, double *);
+
+static tiles_fn *tiles_for(int isa) {
+    switch (isa) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    case DS__ISA_AVX512:
+        return ds__tiles_avx512;
+    case DS__ISA_AVX2:
+        return ds__tiles_avx2;
+#endif
+    default:
+        return ds__tiles_scalar;
+    }
+}
+
 void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, double *out,
                      int threads) {
     if (pp->fixed) {
         ds__fixed_short(pp, hist, head, out);
         return;
     }
+    if (!pp->tile_start) {
+        ds__pairs_short_list(pp, hist, head, out, threads);
+        return;
+    }
+    tiles_fn *tiles = tiles_for(ds__pairs_isa());
+    const double *hh = hist + 2 * head;
+    const size_t nq = pp->npad / 8;
+#ifdef _OPENMP
+    int nt = threads > 0 ? threads : omp_get_max_threads();
+    if (nt > 1 && pp->nshort > 65536) { /* as the list: blocks are independent, bits fixed */
+#pragma omp parallel for schedule(static) num_threads(nt)
+        for (size_t q = 0; q < nq; q++)
+            tiles(pp, hh, q, q + 1, out);
+        return;
+    }
+#else
+    (void)threads;
+#endif
+    tiles(pp, hh, 0, nq, out);
+}
+
+void ds__pairs_short_list(const ds__pairs *pp, const double *hist, size_t head, double *out,
+                          int threads) {
     if (!pp->nshort)
         return;
     const size_t n = pp->n;

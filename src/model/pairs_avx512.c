@@ -8,6 +8,7 @@
 #if defined(__x86_64__) && defined(__GNUC__)
 #define DS__SIMD_TARGET "avx512f,fma"
 #define DS__SIMD_NAME ds__rows_avx512
+#define DS__TILES_NAME ds__tiles_avx512
 #define DS__SIMD_W512 1
 #include "pairs_simd.h"
 #endif

@@ -1,7 +1,8 @@
 /*
  * pairs_simd.h - the body of the SIMD long-pair kernels, included by pairs_avx2.c and
  * pairs_avx512.c with DS__SIMD_TARGET (the target attribute's string), DS__SIMD_NAME (the
- * function) and DS__SIMD_W512 (1: 512-bit vectors).
+ * long-pair function), DS__TILES_NAME (the short pairs' tile function) and DS__SIMD_W512 (1:
+ * 512-bit vectors).
  *
  * The vector lanes are the block's time steps: for one pair and direction the B = DS__BLOCK = 16
  * steps of (x, y) are 32 consecutive doubles of the receiver's block sum, and the three stencil
@@ -203,6 +204,93 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
             DS__ST(acc + BW * j + DS__VW * v,
                    DS__ADD(DS__LD(acc + BW * j + DS__VW * v),
                            DS__LD(lanes + BW * (j - row0) + DS__VW * v)));
+}
+
+/*
+ * The short pairs' tiles (pairs.c, ds__tiles_scalar): one block of 8 receivers at a time, their x
+ * and y sums in lanes (one 8-lane vector each, or two of 4), the tile's source slots broadcast and
+ * its 8 weights loaded as they are. Each lane computes (w0 h0 + w1 h1) + w2 h2 with separate
+ * multiplies and adds (no fusion: the list path's operations) and adds it to its sum only where
+ * the tile's mask is set, so every lane gets the portable path's bits, -0.0 included.
+ */
+DS__T void DS__TILES_NAME(const ds__pairs *pp, const double *hh, size_t q0, size_t q1,
+                          double *out) {
+    const size_t n = pp->n, stride = 4 * pp->L;
+    for (size_t q = q0; q < q1; q++) {
+        size_t g = pp->tile_start[q];
+        const size_t g1 = pp->tile_start[q + 1];
+        if (g == g1)
+            continue;
+        double bx[8] = {0}, by[8] = {0};
+        const size_t r0 = 8 * q, nl = n - r0 < 8 ? n - r0 : 8;
+        for (size_t l = 0; l < nl; l++) {
+            bx[l] = out[2 * (r0 + l)];
+            by[l] = out[2 * (r0 + l) + 1];
+        }
+#if DS__SIMD_W512
+        __m512d ax = _mm512_loadu_pd(bx), ay = _mm512_loadu_pd(by);
+        for (; g < g1; g++) {
+            const double *h = hh + pp->tile_src[g] * stride + pp->tile_off[g];
+            const double *w = pp->tile_w + 24 * g;
+            const __mmask8 k = (__mmask8)pp->tile_mask[g];
+            const __m512d w0 = _mm512_loadu_pd(w), w1 = _mm512_loadu_pd(w + 8);
+            const __m512d w2 = _mm512_loadu_pd(w + 16);
+            __m512d tx = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(w0, _mm512_set1_pd(h[0])),
+                                                     _mm512_mul_pd(w1, _mm512_set1_pd(h[2]))),
+                                       _mm512_mul_pd(w2, _mm512_set1_pd(h[4])));
+            __m512d ty = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(w0, _mm512_set1_pd(h[1])),
+                                                     _mm512_mul_pd(w1, _mm512_set1_pd(h[3]))),
+                                       _mm512_mul_pd(w2, _mm512_set1_pd(h[5])));
+            ax = _mm512_mask_add_pd(ax, k, ax, tx);
+            ay = _mm512_mask_add_pd(ay, k, ay, ty);
+        }
+        _mm512_storeu_pd(bx, ax);
+        _mm512_storeu_pd(by, ay);
+#else
+        /* Lane l's mask bit, as all ones, for the blends. */
+        const __m256i bits = _mm256_setr_epi64x(1, 2, 4, 8);
+        __m256d ax0 = _mm256_loadu_pd(bx), ax1 = _mm256_loadu_pd(bx + 4);
+        __m256d ay0 = _mm256_loadu_pd(by), ay1 = _mm256_loadu_pd(by + 4);
+        for (; g < g1; g++) {
+            const double *h = hh + pp->tile_src[g] * stride + pp->tile_off[g];
+            const double *w = pp->tile_w + 24 * g;
+            const long long mk = pp->tile_mask[g];
+            const __m256d k0 = _mm256_castsi256_pd(
+                _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(mk), bits), bits));
+            const __m256d k1 = _mm256_castsi256_pd(
+                _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(mk >> 4), bits), bits));
+            const __m256d h0 = _mm256_set1_pd(h[0]), h1 = _mm256_set1_pd(h[2]);
+            const __m256d h2 = _mm256_set1_pd(h[4]), g0 = _mm256_set1_pd(h[1]);
+            const __m256d g1v = _mm256_set1_pd(h[3]), g2 = _mm256_set1_pd(h[5]);
+            for (int half = 0; half < 2; half++) {
+                const __m256d w0 = _mm256_loadu_pd(w + 4 * half);
+                const __m256d w1 = _mm256_loadu_pd(w + 8 + 4 * half);
+                const __m256d w2 = _mm256_loadu_pd(w + 16 + 4 * half);
+                __m256d tx =
+                    _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(w0, h0), _mm256_mul_pd(w1, h1)),
+                                  _mm256_mul_pd(w2, h2));
+                __m256d ty =
+                    _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(w0, g0), _mm256_mul_pd(w1, g1v)),
+                                  _mm256_mul_pd(w2, g2));
+                if (half == 0) {
+                    ax0 = _mm256_blendv_pd(ax0, _mm256_add_pd(ax0, tx), k0);
+                    ay0 = _mm256_blendv_pd(ay0, _mm256_add_pd(ay0, ty), k0);
+                } else {
+                    ax1 = _mm256_blendv_pd(ax1, _mm256_add_pd(ax1, tx), k1);
+                    ay1 = _mm256_blendv_pd(ay1, _mm256_add_pd(ay1, ty), k1);
+                }
+            }
+        }
+        _mm256_storeu_pd(bx, ax0);
+        _mm256_storeu_pd(bx + 4, ax1);
+        _mm256_storeu_pd(by, ay0);
+        _mm256_storeu_pd(by + 4, ay1);
+#endif
+        for (size_t l = 0; l < nl; l++) {
+            out[2 * (r0 + l)] = bx[l];
+            out[2 * (r0 + l) + 1] = by[l];
+        }
+    }
 }
 
 #undef DS__ACC3

@@ -321,7 +321,7 @@ ds_status ds__tv_create(const ds_params *p, ds__pairs *pp, ds__tv **out) {
     *out = NULL;
     if (!tv_on(p))
         return DS_OK;
-    pp->fixed = 0; /* the stencils change during the run: the pair sum's own paths */
+    ds__pairs_stencils_change(pp);
     ds__tv *tv = calloc(1, sizeof *tv);
     if (!tv)
         return DS_ERR_NOMEM;
