@@ -284,7 +284,7 @@ static void short_cases(uint64_t *rng) {
         double (*gen)(double, double);
         int tiled; /* tiles expected from n = 8 on */
     } kinds[] = {{"5-step delays", gen_five, 1},
-                 {"4 to 7-step delays", gen_near_five, 1},
+                 {"4 to 7-step delays", gen_near_five, 0},
                  {"delays below one step", gen_substep, 1},
                  {"delays below B steps", gen_short, 0}};
     static const size_t more[] = {300}; /* 89,700 short entries: the threaded branch */
@@ -311,21 +311,24 @@ static void short_cases(uint64_t *rng) {
         }
 }
 
-/* Short pairs among agents 0 .. 3 only, the rest long: receivers 4 .. 7 share the tiles' block
- * without a term of their own, and must keep their sums (-0.0 included) bit for bit. */
+/* Short pairs among agents 0 .. 13 only, the rest long: receivers 14 and 15 share a tiled block
+ * without a term of their own and must keep their sums (-0.0 included) bit for bit; a tenth of
+ * the short delays a step longer, so some (source, block) groups split into two tiles by offset. */
 static void partial_block(uint64_t *rng) {
-    const size_t n = 11;
+    const size_t n = 21;
     setup su;
     su.tau = calloc(n * n, sizeof *su.tau);
     for (size_t i = 0; i < n; i++)
-        for (size_t j = 0; j < i; j++)
+        for (size_t j = 0; j < i; j++) {
+            double u = tu_uniform(rng);
             su.tau[i * n + j] = su.tau[j * n + i] =
-                i < 4 ? DT * (5.0 + tu_uniform(rng)) : 0.5 + 0.3 * tu_uniform(rng);
+                i >= 14 ? 0.5 + 0.3 * u : DT * (u < 0.9 ? 5.0 + u : 6.5);
+        }
     if (!tu_check(make_from(&su, n, 1, rng), "partial block", "init failed"))
         return;
     tu_check(su.pp.tile_start != NULL, "partial block", "no tiles");
-    short_bits(&su, "short pairs among agents 0-3");
-    all_paths(&su, "short pairs among agents 0-3", 6.0, 0.0, 0);
+    short_bits(&su, "short pairs among agents 0-13");
+    all_paths(&su, "short pairs among agents 0-13", 6.0, 0.0, 0);
     unmake(&su);
 }
 

@@ -221,13 +221,16 @@ static size_t tile_pass(ds__pairs *pp, int fill) {
     return g;
 }
 
-/* Tiles only where they pay: at least 2 receivers per tile on average (sparse short pairs, a few
- * per receiver, stay on the list: one lane per tile would cost more than an entry). */
+/* Tiles only where they pay: at least 4 entries per tile on average. A tile costs about as much
+ * as 8 entries' work whatever its occupancy, and the list's cost per entry is near 4 of a full
+ * tile's (bench_corners: 2.6 entries per tile, delays of 4 to 7 steps, ran 0.8 - 1.2x the list's
+ * speed; 7 - 8 per tile, 3 - 4.6x). Sparse short pairs, or receivers of one block with different
+ * delay steps, stay on the list. */
 static ds_status build_tiles(ds__pairs *pp) {
     if (pp->fixed || !pp->nshort)
         return DS_OK;
     size_t nt = tile_pass(pp, 0);
-    if (2 * nt > pp->nshort)
+    if (4 * nt > pp->nshort)
         return DS_OK;
     pp->tile_start = malloc((pp->npad / 8 + 1) * sizeof *pp->tile_start);
     pp->tile_src = malloc(nt * sizeof *pp->tile_src);

@@ -148,7 +148,7 @@ size_t ds_params_memory_estimate(const ds_params *p) {
                    (chunks > 1.0 ? chunks + 2.0 : 2.0) * npad * bw * sizeof(double);
     /* Short directed pairs (tau < B dt), listed with their weights: 52 bytes each at most, and
      * again as tiles for the vectorised kernel (205 bytes per tile of 8 receivers, built only
-     * with at least 2 entries per tile: 103 bytes per entry at most; pairs.c). */
+     * with at least 4 entries per tile: 52 bytes per entry at most; pairs.c). */
     double bdt = DS__BLOCK * p->dt, share = 0.0;
     if (d_kind_fixed(p))
         share = p->delay.mu < bdt ? 1.0 : 0.0;
@@ -160,7 +160,7 @@ size_t ds_params_memory_estimate(const ds_params *p) {
             cnt += p->delay_matrix[q] < bdt;
         share = cnt / (n * n);
     }
-    bytes += 2.0 * np * share * 155.0;
+    bytes += 2.0 * np * share * 104.0;
     bytes += n * 4.0 * L * sizeof(double);   /* history ring */
     bytes += 8.0 * n * 2.0 * sizeof(double); /* state and scratch */
     if (p->delay.kind == DS_DELAY_MATRIX)
@@ -169,7 +169,7 @@ size_t ds_params_memory_estimate(const ds_params *p) {
         bytes += (double)p->delay.nsamples * sizeof(double);
     if (p->repulsion > 0.0) /* the kernel's buffers and the force */
         bytes += ds__repulsion_bytes(p->n) + n * 2.0 * sizeof(double);
-    bytes += graph_bytes(p, np * sizeof(double) * (sym ? 1.0 : 2.0), 2.0 * np * share * 155.0);
+    bytes += graph_bytes(p, np * sizeof(double) * (sym ? 1.0 : 2.0), 2.0 * np * share * 104.0);
     bytes += ds__tv_bytes(p) + ds__signal_bytes(p);
     if (p->noise > 0.0) /* the increments of a step */
         bytes += n * 2.0 * sizeof(double);
