@@ -9,7 +9,8 @@
  *   fixed: ns per step of the fixed-delay O(N) sum against the pair sum of the same delays;
  *   and the bytes of the stencils, the short list and the tiles.
  * A pair-step is one unordered pair in one evaluation of the delayed sum (both directions).
- * A benchmark, not a test: it asserts nothing. Usage: bench_corners [N ...] (default 50 150 1000).
+ * Each figure is the best of 3 timings. A benchmark, not a test: it asserts nothing. Usage:
+ * bench_corners [N ...] (default 50 150 1000).
  */
 #include "internal.h"
 
@@ -69,38 +70,47 @@ static double *make_hist(const ds__pairs *pp) {
 
 static double sink;
 
+/* Each figure is the best of this many timings: the shared machine's other load only slows. */
+enum { TRIES = 3 };
+
 /* ns per pair-step of the long kernel (one block per B steps) on path isa. */
 static double time_long(ds__pairs *pp, const double *hist, int isa) {
     if (!ds__pairs_force_isa(isa))
         return 0.0;
-    double pairs = (double)pp->npairs;
-    size_t reps = (size_t)(2e8 / pairs / DS__BLOCK) + 1;
-    double t0 = now();
-    for (size_t r = 0; r < reps; r++) {
-        ds__pairs_long(pp, hist, (DS__BLOCK * r) % pp->L, 1);
-        sink += pp->block[r % (2 * pp->n)];
+    double pairs = (double)pp->npairs, best = INFINITY;
+    size_t reps = (size_t)(1e8 / pairs / DS__BLOCK) + 1;
+    for (int k = 0; k < TRIES; k++) {
+        double t0 = now();
+        for (size_t r = 0; r < reps; r++) {
+            ds__pairs_long(pp, hist, (DS__BLOCK * r) % pp->L, 1);
+            sink += pp->block[r % (2 * pp->n)];
+        }
+        best = fmin(best, (now() - t0) / (double)(reps * DS__BLOCK) / pairs * 1e9);
     }
     ds__pairs_force_isa(-1);
-    return (now() - t0) / (double)(reps * DS__BLOCK) / pairs * 1e9;
+    return best;
 }
 
 /* ns per pair-step of the short sum: path isa, or the list (isa < 0). */
 static double time_short(ds__pairs *pp, const double *hist, int isa, double *out) {
     if (isa >= 0 && !ds__pairs_force_isa(isa))
         return 0.0;
-    double pairs = (double)pp->npairs;
-    size_t reps = (size_t)(5e7 / pairs) + 1;
+    double pairs = (double)pp->npairs, best = INFINITY;
+    size_t reps = (size_t)(2e7 / pairs) + 1;
     memset(out, 0, 2 * pp->n * sizeof *out);
-    double t0 = now();
-    for (size_t r = 0; r < reps; r++) {
-        if (isa < 0)
-            ds__pairs_short_list(pp, hist, r % pp->L, out, 1);
-        else
-            ds__pairs_short(pp, hist, r % pp->L, out, 1);
+    for (int k = 0; k < TRIES; k++) {
+        double t0 = now();
+        for (size_t r = 0; r < reps; r++) {
+            if (isa < 0)
+                ds__pairs_short_list(pp, hist, r % pp->L, out, 1);
+            else
+                ds__pairs_short(pp, hist, r % pp->L, out, 1);
+        }
+        best = fmin(best, (now() - t0) / (double)reps / pairs * 1e9);
     }
     sink += out[0];
     ds__pairs_force_isa(-1);
-    return (now() - t0) / (double)reps / pairs * 1e9;
+    return best;
 }
 
 static void asym_row(size_t n) {
@@ -151,13 +161,16 @@ static void fixed_row(size_t n) {
     double pairs = (double)pp.npairs, t[2];
     for (int path = 0; path < 2; path++) {
         pp.fixed = path == 0;
-        size_t reps = path == 0 ? (size_t)(2e7 / (double)n) + 1 : (size_t)(1e8 / pairs) + 1;
-        double t0 = now();
-        for (size_t r = 0; r < reps; r++) {
-            ds__pairs_long(&pp, h, (DS__BLOCK * r) % pp.L, 1);
-            sink += pp.block[r % (2 * n)];
+        size_t reps = path == 0 ? (size_t)(1e7 / (double)n) + 1 : (size_t)(5e7 / pairs) + 1;
+        t[path] = INFINITY;
+        for (int k = 0; k < TRIES; k++) {
+            double t0 = now();
+            for (size_t r = 0; r < reps; r++) {
+                ds__pairs_long(&pp, h, (DS__BLOCK * r) % pp.L, 1);
+                sink += pp.block[r % (2 * n)];
+            }
+            t[path] = fmin(t[path], (now() - t0) / (double)(reps * DS__BLOCK) * 1e9);
         }
-        t[path] = (now() - t0) / (double)(reps * DS__BLOCK) * 1e9;
     }
     printf("fixed %6zu  %10.1f  %10.1f  %8.4f  %8.3f  %8.0fx\n", n, t[0], t[1], t[0] / pairs,
            t[1] / pairs, t[1] / t[0]);
