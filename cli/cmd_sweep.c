@@ -201,7 +201,7 @@ static const cli_group run_group = {"running", run_opts, CLI_COUNT(run_opts)};
 
 static const cli_use sweep_uses[] = {
     {&axis_group, NULL},           {&cli_group_model, MODEL_OPTS},
-    {&cli_group_integrator, NULL}, {&cli_group_parallel, "max-memory"},
+    {&cli_group_integrator, NULL}, {&cli_group_parallel, "max-memory,stencils"},
     {&cli_group_window, NULL},     {&file_group, NULL},
     {&cli_group_output, "quiet"},  {&run_group, NULL},
 };

@@ -269,6 +269,9 @@ static const cli_option integrator_opts[] = {
 };
 const cli_group cli_group_integrator = {"numerics", integrator_opts, CLI_COUNT(integrator_opts)};
 
+static const char *const stencils_names[] = {"auto", "stored", "regenerate", NULL};
+static const int stencils_values[] = {DS_STENCILS_AUTO, DS_STENCILS_STORED, DS_STENCILS_REGENERATE};
+
 static const cli_option parallel_opts[] = {
     {.name = "threads",
      .kind = CLI_INT,
@@ -285,6 +288,16 @@ static const cli_option parallel_opts[] = {
      .metavar = "GB",
      .def = "physical memory",
      .help = "refuse runs estimated above this"},
+    {.name = "stencils",
+     .kind = CLI_CHOICE,
+     .off = RUN(p.stencils),
+     .metavar = "MODE",
+     .choices = stencils_names,
+     .choice_values = stencils_values,
+     .def = "auto",
+     .help = "pair stencils stored (8 bytes per pair), regenerate (recomputed\n"
+             "every 16 steps: memory O(N x history), same results) or auto\n"
+             "(regenerate when stored ones exceed --max-memory)"},
 };
 const cli_group cli_group_parallel = {"numerics", parallel_opts, CLI_COUNT(parallel_opts)};
 
@@ -416,6 +429,7 @@ const char *cli_param_option(ds_param_id id) {
         [DS_PARAM_SIGNAL_SPEED] = "--signal-speed",
         [DS_PARAM_SIGNAL_RANGE] = "--signal-range",
         [DS_PARAM_INITIAL_VELOCITY] = "--initial-velocity",
+        [DS_PARAM_STENCILS] = "--stencils",
     };
     return (unsigned)id < DS_PARAM_COUNT ? names[id] : NULL;
 }

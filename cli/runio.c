@@ -270,7 +270,8 @@ static int create_run(run_ctx *c) {
 static int restart_run(run_ctx *c) {
     const run_options *o = c->o;
     char msg[256];
-    ds_status st = ds_swarm_checkpoint_read(o->restart, o->r.p.max_memory, &c->s, msg, sizeof msg);
+    ds_status st = ds_swarm_checkpoint_read_stencils(o->restart, o->r.p.max_memory, o->r.p.stencils,
+                                                     &c->s, msg, sizeof msg);
     if (st == DS_ERR_TOO_BIG)
         return cli_usage_error(o->r.max_memory_given ? "--max-memory" : "--restart", "'%s': %s",
                                o->restart, msg);

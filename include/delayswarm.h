@@ -228,6 +228,21 @@ typedef enum {
 /* "constant", "linear", "callback", "zero" ("unknown" otherwise): the name stored in files. */
 DS_API const char *ds_history_kind_name(ds_history_kind kind);
 
+/* Where the pair sum's stencils (tau_ij / dt, one per pair and direction) come from. Both modes
+ * give the same bits (docs/benchmarks.md, "100,000 agents"). */
+typedef enum {
+    DS_STENCILS_AUTO = 0,  /* stored if the run fits ds_params.max_memory so, else regenerated
+                              (where the run allows it); default */
+    DS_STENCILS_STORED,    /* computed once and kept: 8 bytes per pair and direction */
+    DS_STENCILS_REGENERATE /* no N^2 array: each one recomputed from the delay seed at every
+                              block of 16 steps; only for the all-to-all graph without
+                              time-varying or distance-dependent delays or the delayed
+                              repulsion (which read the stored stencils) */
+} ds_stencils;
+
+/* "auto", "stored", "regenerate" ("unknown" otherwise): the names of files and JSON. */
+DS_API const char *ds_stencils_name(ds_stencils mode);
+
 /* Writes r_i(t) for t <= 0 into out[0..1]. Called at create time only. */
 typedef void (*ds_history_fn)(void *ctx, size_t i, double t, double out[2]);
 
@@ -283,6 +298,8 @@ typedef struct {
     int threads;       /* OpenMP threads inside one run, 0..DS_MAX_THREADS; default 1;
                           0 = OpenMP's default */
     size_t max_memory; /* bytes the run may use; default 0 = the machine's physical memory */
+    ds_stencils stencils; /* the pair stencils stored or regenerated; default auto (the swarm's
+                             resolved copy, ds_swarm_params, holds the mode chosen) */
     /* Time-varying delays (docs/model.md, "Time-varying delays"); both off by default, then the
      * run is the static one bit for bit. Only with delays drawn from a law (not DS_DELAY_MATRIX),
      * the all-to-all graph and repulsion_delayed = 0; the two cannot be combined. */
@@ -362,14 +379,15 @@ typedef enum {
     DS_PARAM_SIGNAL_SPEED,     /* signal_speed, signal_explicit */
     DS_PARAM_SIGNAL_RANGE,     /* signal_range */
     DS_PARAM_INITIAL_VELOCITY, /* initial_velocity */
+    DS_PARAM_STENCILS,         /* stencils */
     DS_PARAM_COUNT
 } ds_param_id;
 
 /* "n", "a", "dt", "box", "threads", "delay", "mu", "sigma", "delay-min", "delay-max", "delays",
  * "initial", "history", "window", "t-end", "delay-law", "asymmetric-draws", "alpha", "beta",
  * "repulsion", "repulsion-length", "graph", "normalize", "switch-rate", "modulation", "noise",
- * "signal-speed", "signal-range" ("parameters" for DS_PARAM_NONE or an
- * unknown id). */
+ * "signal-speed", "signal-range", "initial-velocity", "stencils" ("parameters" for DS_PARAM_NONE or
+ * an unknown id). */
 DS_API const char *ds_param_name(ds_param_id id);
 
 /* The table of the resolved parameters (the one list behind the H5MD "parameters" group and the
@@ -444,7 +462,9 @@ DS_API ds_status ds_params_check_run(const ds_params *p, double t_end, ds_param_
  * (SIZE_MAX where that is unknown). */
 DS_API size_t ds_memory_limit(size_t max_memory);
 
-/* Bytes a run with these parameters will allocate (an estimate within a few percent). */
+/* Bytes a run with these parameters will allocate (an estimate within a few percent), with the
+ * stencils as ds_params.stencils resolves: auto regenerates them when the stored ones would
+ * exceed the memory limit and the regenerated ones would not. */
 DS_API size_t ds_params_memory_estimate(const ds_params *p);
 
 /* ---------------------------------------------------------------- the swarm */
@@ -600,6 +620,12 @@ DS_API ds_status ds_swarm_checkpoint_save(const ds_swarm *s, const char *path);
  * file ("checkpoint format version 2; this build reads version 3"). *out is NULL on failure. */
 DS_API ds_status ds_swarm_checkpoint_read(const char *path, size_t max_memory, ds_swarm **out,
                                           char *msg, size_t msg_len);
+/* ds_swarm_checkpoint_read with the stencils of the restored run chosen as ds_params.stencils
+ * (ds_swarm_checkpoint_read: automatic); the mode is not part of the checkpoint, and the bits of
+ * the continued run do not depend on it. */
+DS_API ds_status ds_swarm_checkpoint_read_stencils(const char *path, size_t max_memory,
+                                                   ds_stencils stencils, ds_swarm **out, char *msg,
+                                                   size_t msg_len);
 /* ds_swarm_checkpoint_read without the message. */
 DS_API ds_status ds_swarm_checkpoint_load_limited(const char *path, size_t max_memory,
                                                   ds_swarm **out);

@@ -20,7 +20,7 @@
 static const size_t spec_set[] = {
     OFF(n),           OFF(a),         OFF(delay.mu), OFF(delay.sigma), OFF(delay.lower),
     OFF(delay.upper), OFF(dt),        OFF(seed),     OFF(delay_seed),  OFF(box),
-    OFF(window_t1),   OFF(window_t2), OFF(threads),  OFF(max_memory),
+    OFF(window_t1),   OFF(window_t2), OFF(threads),  OFF(max_memory),  OFF(stencils),
 };
 /* Of those, the ones an extra axis may still vary (replacing the spec's scalar). */
 static const size_t axis_ok[] = {OFF(delay.lower), OFF(delay.upper), OFF(dt), OFF(box)};
@@ -53,7 +53,7 @@ static const char *axis_refusal(const ds__param_field *f) {
     if (in(own, 4, f->off))
         return "has an axis of its own (N, a, mu, sigma)";
     if (ds__sweep_spec_sets(f) && !in(axis_ok, sizeof axis_ok / sizeof axis_ok[0], f->off))
-        return "is set by the sweep's plan (seeds, window, threads, memory), not an axis";
+        return "is set by the sweep's plan (seeds, window, threads, memory, stencils), not an axis";
     if (f->off == OFF(delay.nsamples))
         return "is the number of the empirical law's samples, not a parameter";
     if (f->type != DS__PT_F64 && !is_integer_row(f))

@@ -469,6 +469,12 @@ cleanup:
 
 ds_status ds_swarm_checkpoint_read(const char *path, size_t max_memory, ds_swarm **out, char *msg,
                                    size_t msg_len) {
+    return ds_swarm_checkpoint_read_stencils(path, max_memory, DS_STENCILS_AUTO, out, msg, msg_len);
+}
+
+ds_status ds_swarm_checkpoint_read_stencils(const char *path, size_t max_memory,
+                                            ds_stencils stencils, ds_swarm **out, char *msg,
+                                            size_t msg_len) {
     if (msg && msg_len)
         msg[0] = '\0';
     if (!path || !out)
@@ -478,6 +484,7 @@ ds_status ds_swarm_checkpoint_read(const char *path, size_t max_memory, ds_swarm
     if (!f)
         return ds__say(msg, msg_len, DS_ERR_IO, "cannot open it");
     ds_params p = ds_params_default();
+    p.stencils = stencils; /* a choice of the loader, like max_memory: not in the file */
     struct ds_swarm tmp;
     memset(&tmp, 0, sizeof tmp);
     ds_status rc = read_header(f, &p, &tmp, msg, msg_len);

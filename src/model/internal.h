@@ -56,7 +56,8 @@ typedef enum {
     DS__PT_GRAPH,      /* ds_graph_kind_name */
     DS__PT_NORMALIZE,  /* ds_normalize_name */
     DS__PT_NOISE_KIND, /* ds_noise_kind_name */
-    DS__PT_VELOCITY    /* ds_initial_velocity_name */
+    DS__PT_VELOCITY,   /* ds_initial_velocity_name */
+    DS__PT_STENCILS    /* ds_stencils_name */
 } ds__ptype;
 
 typedef struct {
@@ -123,6 +124,12 @@ typedef struct {
     size_t nzero;
     uint32_t *zero_recv, *zero_src;
     double *zero_w; /* weight of node 0 */
+    /* Regenerated stencils (pairs_regen.c): s and s_t stay NULL, the kernels read a per-thread
+     * buffer of a few rows at a time; NULL when the stencils are stored. */
+    struct ds__regen *regen;
+    /* Set only on the kernels' view of a later sub-range of a chunk's rows: add to acc as it is
+     * (it holds the chunk's earlier rows) instead of zeroing it first. */
+    unsigned char keep_acc;
 } ds__pairs;
 
 /* Quadratic Lagrange weights for nodes -2, -1, 0 at position -f. */
@@ -172,13 +179,41 @@ int ds__pairs_isa(void);
 int ds__pairs_force_isa(int isa);
 int ds__pairs_isa_supported(int isa);
 const char *ds__pairs_isa_name(int isa);
-/* One chunk of rows [r0, r1) into acc (npad * 2B, receiver-major, zeroed by the kernel). */
+/* One chunk of rows [r0, r1) into acc (npad * 2B, receiver-major, zeroed by the kernel unless
+ * pp->keep_acc). Per receiver i the chunk's additions come in this order: rows j < i of the call
+ * in increasing j, then (for r0 <= i < r1) its own row's sum; so rows [r0, r) followed by rows
+ * [r, r1) with keep_acc set give the bits of one call for [r0, r1). */
+typedef void ds__rows_fn(const ds__pairs *pp, const double *hist, size_t head0, size_t r0,
+                         size_t r1, double *acc);
 void ds__rows_scalar(const ds__pairs *pp, const double *hist, size_t head0, size_t r0, size_t r1,
                      double *acc);
 void ds__rows_avx2(const ds__pairs *pp, const double *hist, size_t head0, size_t r0, size_t r1,
                    double *acc);
 void ds__rows_avx512(const ds__pairs *pp, const double *hist, size_t head0, size_t r0, size_t r1,
                      double *acc);
+
+/* ---------------------------------------------------------------- regenerated stencils */
+
+/* ds__pairs_init without the stencil arrays (pairs_regen.c): one pass over the pairs for the
+ * ring length, rowsum and the short-pair lists (the same lists, bit for bit), then buffers of a
+ * few rows per thread (for up to `threads` threads, 0: OpenMP's default) from which every block
+ * recomputes the stencils with tau, which must stay valid (and pure) while pp lives. */
+ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric,
+                               double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
+                               double *rowsum, int threads);
+/* The block buffers, chunks and partial sums of pp->n agents (pp->npairs, row_start set), as
+ * ds__pairs_init sets them (pairs.c). */
+ds_status ds__pairs_sums_init(ds__pairs *pp);
+/* Chunk rows [r0, r1) through `rows`, regenerating them into buffer b a few rows at a time. */
+void ds__pairs_regen_rows(const ds__pairs *pp, ds__rows_fn *rows, int b, const double *hist,
+                          size_t head0, size_t r0, size_t r1, double *acc);
+/* How many threads' buffers pp's regeneration holds (the pair sum uses at most that many). */
+int ds__pairs_regen_buffers(const ds__pairs *pp);
+void ds__pairs_regen_free(struct ds__regen *g);
+/* Tests: rows per sub-range for the pairs initialised from now on (0: automatic, 8 MB). */
+void ds__pairs_regen_force_rows(size_t rows);
+/* Bytes ds__pairs_init_regen allocates beyond ds__pairs_init's sums, for the estimate. */
+double ds__pairs_regen_bytes(size_t n, int symmetric, int threads);
 
 /* Formats a one-line reason into msg (if msg and len), returns st: `return ds__say(msg, len,
  * DS_ERR_FORMAT, "line %zu: ...", line);` */

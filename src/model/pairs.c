@@ -20,6 +20,9 @@
 
 #ifdef _OPENMP
 #include <omp.h>
+#define THREAD_NUM() omp_get_thread_num() /* of the pair sum's own team */
+#else
+#define THREAD_NUM() 0
 #endif
 
 enum { BW = 2 * DS__BLOCK /* doubles per receiver in a block: B steps of (x, y) */ };
@@ -68,6 +71,7 @@ void ds__pairs_release(ds__pairs *pp) {
     free(pp->zero_recv);
     free(pp->zero_src);
     free(pp->zero_w);
+    ds__pairs_regen_free(pp->regen);
     memset(pp, 0, sizeof *pp);
 }
 
@@ -201,9 +205,16 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
         goto cleanup;
     }
     pp->L = (size_t)(int32_t)smax + 3 + DS__BLOCK;
-    if ((st = build_short(pp)) != DS_OK)
+    if ((st = build_short(pp)) != DS_OK || (st = ds__pairs_sums_init(pp)) != DS_OK)
         goto cleanup;
-    st = DS_ERR_NOMEM;
+    return DS_OK;
+cleanup:
+    ds__pairs_release(pp);
+    return st;
+}
+
+ds_status ds__pairs_sums_init(ds__pairs *pp) {
+    const size_t n = pp->n;
     pp->nchunks = nchunks_for(pp->npairs, pp->npad);
     pp->chunk_row = malloc((pp->nchunks + 1) * sizeof *pp->chunk_row);
     pp->block = alloc64(pp->npad * BW * sizeof *pp->block);
@@ -211,7 +222,7 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
     if (pp->nchunks > 1)
         pp->partial = alloc64(pp->nchunks * pp->npad * BW * sizeof *pp->partial);
     if (!pp->chunk_row || !pp->block || !pp->lanes || (pp->nchunks > 1 && !pp->partial))
-        goto cleanup;
+        return DS_ERR_NOMEM;
     /* Chunk boundaries at equal shares of the pairs (row j holds n - 1 - j of them). */
     pp->chunk_row[0] = 0;
     size_t row = 0;
@@ -223,9 +234,6 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
     }
     pp->chunk_row[pp->nchunks] = n;
     return DS_OK;
-cleanup:
-    ds__pairs_release(pp);
-    return st;
 }
 
 /* ---------------------------------------------------------------- dispatch */
@@ -302,7 +310,8 @@ void ds__rows_scalar(const ds__pairs *pp, const double *hist, size_t head0, size
     const size_t n = pp->n, stride = 4 * pp->L;
     const int32_t lm2 = (int32_t)pp->L - 2;
     const double *hh = hist + 2 * head0;
-    memset(acc, 0, pp->npad * BW * sizeof *acc);
+    if (!pp->keep_acc)
+        memset(acc, 0, pp->npad * BW * sizeof *acc);
     double *lanes = pp->lanes + BW * r0;
     memset(lanes, 0, (r1 - r0) * BW * sizeof *lanes);
     for (size_t c0 = r0 + 1; c0 < n; c0 += TILE) {
@@ -333,7 +342,16 @@ void ds__rows_scalar(const ds__pairs *pp, const double *hist, size_t head0, size
             acc[BW * j + v] += lanes[BW * (j - r0) + v];
 }
 
-typedef void rows_fn(const ds__pairs *, const double *, size_t, size_t, size_t, double *);
+typedef ds__rows_fn rows_fn;
+
+/* Rows [r0, r1) of a chunk: from the stored stencils, or regenerated into buffer b. */
+static inline void chunk_rows(const ds__pairs *pp, rows_fn *rows, int b, const double *hist,
+                              size_t head0, size_t r0, size_t r1, double *acc) {
+    if (pp->regen)
+        ds__pairs_regen_rows(pp, rows, b, hist, head0, r0, r1, acc);
+    else
+        rows(pp, hist, head0, r0, r1, acc);
+}
 
 static rows_fn *kernel_for(int isa) {
     switch (isa) {
@@ -352,13 +370,15 @@ void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads
     const size_t n = pp->n, nc = pp->nchunks, npad = pp->npad;
     rows_fn *rows = kernel_for(ds__pairs_isa());
     if (nc == 1) {
-        rows(pp, hist, head0, 0, n, pp->block);
+        chunk_rows(pp, rows, 0, hist, head0, 0, n, pp->block);
         return;
     }
 #ifdef _OPENMP
     int nt = threads > 0 ? threads : omp_get_max_threads();
     if (nt > (int)nc)
         nt = (int)nc;
+    if (pp->regen && nt > ds__pairs_regen_buffers(pp))
+        nt = ds__pairs_regen_buffers(pp);
 #else
     (void)threads;
 #endif
@@ -366,8 +386,8 @@ void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads
     {
 #pragma omp for schedule(dynamic, 1)
         for (size_t c = 0; c < nc; c++)
-            rows(pp, hist, head0, pp->chunk_row[c], pp->chunk_row[c + 1],
-                 pp->partial + c * npad * BW);
+            chunk_rows(pp, rows, THREAD_NUM(), hist, head0, pp->chunk_row[c], pp->chunk_row[c + 1],
+                       pp->partial + c * npad * BW);
             /* Chunk order per output, whichever thread reduces it. */
 #pragma omp for schedule(static)
         for (size_t i = 0; i < n; i++)

@@ -157,7 +157,8 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
     }
     const size_t n = pp->n, stride = 4 * pp->L;
     const int32_t lm2 = (int32_t)pp->L - 2;
-    memset(acc, 0, pp->npad * BW * sizeof *acc);
+    if (!pp->keep_acc)
+        memset(acc, 0, pp->npad * BW * sizeof *acc);
     const double *hh = hist + 2 * head0;
     double *lanes = pp->lanes + BW * row0;
     memset(lanes, 0, (row1 - row0) * BW * sizeof *lanes);

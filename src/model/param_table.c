@@ -70,6 +70,7 @@ const ds__param_field ds__param_fields[] = {
     ROW("window_t2", NULL, DS__PT_F64, window_t2, 0),
     ROW("threads", NULL, DS__PT_INT, threads, 0),
     ROW("max_memory", NULL, DS__PT_SIZE, max_memory, 0),
+    ROW("stencils", NULL, DS__PT_STENCILS, stencils, 0),
 };
 const size_t ds__nparam_fields = sizeof ds__param_fields / sizeof ds__param_fields[0];
 
@@ -128,6 +129,18 @@ const char *ds_initial_velocity_name(ds_initial_velocity v) {
     return "unknown";
 }
 
+const char *ds_stencils_name(ds_stencils mode) {
+    switch (mode) {
+    case DS_STENCILS_AUTO:
+        return "auto";
+    case DS_STENCILS_STORED:
+        return "stored";
+    case DS_STENCILS_REGENERATE:
+        return "regenerate";
+    }
+    return "unknown";
+}
+
 const char *ds__param_text(const ds__param_field *f, const ds_params *p) {
     const void *at = (const unsigned char *)p + f->off;
     switch (f->type) {
@@ -143,6 +156,8 @@ const char *ds__param_text(const ds__param_field *f, const ds_params *p) {
         return ds_noise_kind_name(*(const ds_noise_kind *)at);
     case DS__PT_VELOCITY:
         return ds_initial_velocity_name(*(const ds_initial_velocity *)at);
+    case DS__PT_STENCILS:
+        return ds_stencils_name(*(const ds_stencils *)at);
     default:
         return NULL;
     }
@@ -179,7 +194,7 @@ int ds_param_info_get(size_t k, ds_param_info *out) {
 _Static_assert(sizeof(ds_delay_kind) == sizeof(int) && sizeof(ds_history_kind) == sizeof(int) &&
                    sizeof(ds_graph_kind) == sizeof(int) && sizeof(ds_normalize) == sizeof(int) &&
                    sizeof(ds_noise_kind) == sizeof(int) &&
-                   sizeof(ds_initial_velocity) == sizeof(int),
+                   sizeof(ds_initial_velocity) == sizeof(int) && sizeof(ds_stencils) == sizeof(int),
                "enums of ds_params are int-sized");
 
 const char *ds_param_enum_name(size_t k, int v) {

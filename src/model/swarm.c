@@ -128,12 +128,15 @@ static double graph_bytes(const ds_params *p, double pairs, double shorts) {
     return bytes;
 }
 
-size_t ds_params_memory_estimate(const ds_params *p) {
-    if (!p || p->n < 2 || !(p->dt > 0.0))
-        return 0;
-    /* More agents than the model allows, or a matrix too big to scan: saturated, not wrapped. */
-    if (p->n > UINT32_MAX)
-        return SIZE_MAX;
+/* Whether the stencils may be regenerated: nothing but the pair sum reads the stored ones. */
+static int regen_allowed(const ds_params *p) {
+    return p->graph == DS_GRAPH_ALL && p->switch_rate == 0.0 && p->modulation_eps == 0.0 &&
+           !(p->repulsion > 0.0 && p->repulsion_delayed) && isinf(p->signal_speed);
+}
+
+/* ds_params_memory_estimate with the stencils stored (regen 0) or regenerated (1), in bytes; n
+ * between 2 and UINT32_MAX. */
+static double estimate_bytes(const ds_params *p, int regen) {
     double n = (double)p->n;
     double L = floor(tau_bound(p) / p->dt) + 3.0 + DS__BLOCK;
     int sym = !asymmetric(p);
@@ -144,8 +147,9 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     double np = n * (n - 1.0) / 2.0;
     double npad = n + 8.0, bw = 2.0 * DS__BLOCK;
     double chunks = p->n <= UINT32_MAX ? (double)ds__pairs_nchunks(p->n) : 32.0;
-    double bytes = np * sizeof(double) * (sym ? 1.0 : 2.0) +
-                   (chunks > 1.0 ? chunks + 2.0 : 2.0) * npad * bw * sizeof(double);
+    double stencils = regen ? ds__pairs_regen_bytes(p->n, sym, p->threads)
+                            : np * sizeof(double) * (sym ? 1.0 : 2.0);
+    double bytes = stencils + (chunks > 1.0 ? chunks + 2.0 : 2.0) * npad * bw * sizeof(double);
     /* Short directed pairs (tau < B dt), listed with their weights: 52 bytes each at most. */
     double bdt = DS__BLOCK * p->dt, share = 0.0;
     if (d_kind_fixed(p))
@@ -172,6 +176,27 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     if (p->noise > 0.0) /* the increments of a step */
         bytes += n * 2.0 * sizeof(double);
     bytes += sizeof(struct ds_swarm) + 4096.0;
+    return bytes;
+}
+
+/* The stencils regenerated: asked for, or automatic with stored ones above the limit and
+ * regenerated ones within it. */
+static int use_regen(const ds_params *p) {
+    if (p->stencils == DS_STENCILS_REGENERATE)
+        return 1;
+    if (p->stencils != DS_STENCILS_AUTO || !regen_allowed(p))
+        return 0;
+    const double limit = (double)ds_memory_limit(p->max_memory);
+    return !(estimate_bytes(p, 0) <= limit) && estimate_bytes(p, 1) <= limit;
+}
+
+size_t ds_params_memory_estimate(const ds_params *p) {
+    if (!p || p->n < 2 || !(p->dt > 0.0))
+        return 0;
+    /* More agents than the model allows, or a matrix too big to scan: saturated, not wrapped. */
+    if (p->n > UINT32_MAX)
+        return SIZE_MAX;
+    double bytes = estimate_bytes(p, use_regen(p));
     /* Saturates (NaN from parameters that fail ds_params_check included), so that the
      * conversion is defined: (double)SIZE_MAX is 2^64, and anything below it converts. */
     return !(bytes < (double)SIZE_MAX) ? SIZE_MAX : (size_t)bytes;
@@ -217,7 +242,8 @@ static const char *const param_names[DS_PARAM_COUNT] = {
     [DS_PARAM_NOISE] = "noise",
     [DS_PARAM_SIGNAL_SPEED] = "signal-speed",
     [DS_PARAM_SIGNAL_RANGE] = "signal-range",
-    [DS_PARAM_INITIAL_VELOCITY] = "initial-velocity"};
+    [DS_PARAM_INITIAL_VELOCITY] = "initial-velocity",
+    [DS_PARAM_STENCILS] = "stencils"};
 
 const char *ds_param_name(ds_param_id id) {
     return id >= 0 && id < DS_PARAM_COUNT ? param_names[id] : "parameters";
@@ -396,6 +422,18 @@ static ds_status check_ring(const ds_params *p, ds_param_id *field, char *msg, s
     return DS_OK;
 }
 
+/* The stencils' mode; regenerated ones only where nothing else reads the stored ones. */
+static ds_status check_stencils(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
+    if (p->stencils != DS_STENCILS_AUTO && p->stencils != DS_STENCILS_STORED &&
+        p->stencils != DS_STENCILS_REGENERATE)
+        return fail(field, msg, len, DS_PARAM_STENCILS, "unknown mode %g", (double)p->stencils);
+    if (p->stencils == DS_STENCILS_REGENERATE && !regen_allowed(p))
+        return fail_text(field, msg, len, DS_PARAM_STENCILS,
+                         "regenerated stencils need the all-to-all graph without time-varying "
+                         "or distance-dependent delays or the delayed repulsion");
+    return DS_OK;
+}
+
 ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     ds_param_id dummy;
     if (!field)
@@ -420,6 +458,8 @@ ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *ms
         st = ds__signal_check(p, field, msg, len);
     if (st == DS_OK)
         st = check_ring(p, field, msg, len);
+    if (st == DS_OK)
+        st = check_stencils(p, field, msg, len);
     return st;
 }
 
@@ -448,10 +488,7 @@ ds_status ds_params_check_run(const ds_params *p, double t_end, ds_param_id *fie
     return DS_OK;
 }
 
-typedef struct {
-    const ds_params *p;
-    const double *matrix;
-} tau_ctx;
+typedef struct ds__tau_ctx tau_ctx;
 
 static double tau_of(const void *vctx, size_t i, size_t j) {
     const tau_ctx *c = vctx;
@@ -850,17 +887,22 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     if (!s || !rowsum || (st = copy_params(s, p)) != DS_OK)
         goto cleanup;
     int symmetric = !asymmetric(p);
-    tau_ctx tc = {.p = &s->p, .matrix = s->delay_matrix};
-    if ((st = p->graph == DS_GRAPH_ALL
-                  ? ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, &tc, rowsum)
-                  : graph_init(s, p, &tc, symmetric)) != DS_OK ||
+    s->tc = (tau_ctx){.p = &s->p, .matrix = s->delay_matrix};
+    const tau_ctx *tc = &s->tc;
+    const int regen = use_regen(p); /* the resolved mode is the swarm's (pairs_regen.c) */
+    s->p.stencils = regen ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED;
+    if ((st = p->graph != DS_GRAPH_ALL ? graph_init(s, p, tc, symmetric)
+              : regen ? ds__pairs_init_regen(&s->pairs, p->n, p->dt, symmetric, tau_of, tc, rowsum,
+                                             p->threads)
+                      : ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, tc, rowsum)) !=
+            DS_OK ||
         (st = coupling_init(s)) != DS_OK ||
         (st = ds__tv_create(&s->p, &s->pairs, &s->tv)) != DS_OK ||
-        (st = ds__signal_create(&s->p, &s->pairs, tau_of, &tc, &s->sig)) != DS_OK ||
+        (st = ds__signal_create(&s->p, &s->pairs, tau_of, tc, &s->sig)) != DS_OK ||
         (st = alloc_state(s)) != DS_OK)
         goto cleanup;
     if (p->graph == DS_GRAPH_ALL)
-        s->delay_mean = delay_mean(&tc, p->n, symmetric, rowsum);
+        s->delay_mean = delay_mean(tc, p->n, symmetric, rowsum);
     initial_state(s, p);
     fill_history(s, p);
     if (s->sig) { /* DS_ERR_RANGE: the start is already wider than the signal range */

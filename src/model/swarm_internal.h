@@ -18,6 +18,13 @@ enum { DS__REGIME_NONE, DS__REGIME_COMPACT, DS__REGIME_RING };
 
 enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
 
+/* The delay function's context (swarm.c's tau_of): the swarm's own, since regenerated stencils
+ * (pairs_regen.c) call it at every block. */
+struct ds__tau_ctx {
+    const ds_params *p;
+    const double *matrix;
+};
+
 struct ds_swarm {
     ds_params p; /* resolved copy; its pointer fields are NULL */
     size_t n;
@@ -28,6 +35,7 @@ struct ds_swarm {
                               points here) */
     double delay_mean;
     ds__pairs pairs;
+    struct ds__tau_ctx tc; /* &p and delay_matrix, for the delay function */
     /* Communication graph (p.graph != DS_GRAPH_ALL): the link kernel's entries (pairs then holds
      * only the block buffers, chunks and short lists, no per-pair stencils: pairs.s is NULL),
      * the owned adjacency of DS_GRAPH_MATRIX (p.graph_matrix points nowhere) and every agent's

@@ -1,0 +1,304 @@
+/*
+ * pairs_regen.c - the pair sum without the N^2 stencil array (ds_params.stencils = regenerate):
+ * memory O(N x history) instead of 8 bytes per pair and direction.
+ *
+ * The stored mode (pairs.c) keeps s = tau/dt of every pair; here every block recomputes them
+ * from the delay function (a pure function of the seeds and the pair), a few rows at a time, into
+ * a buffer per thread, and hands each sub-range of rows to the same kernels (ds__rows_fn) through
+ * a view of the ds__pairs whose stencils and row starts are that buffer's. The chunks are the
+ * stored mode's (fixed by n), and a chunk's rows in several calls add to its sums in the order of
+ * one call (internal.h, ds__rows_fn: the later calls keep acc), so the bits are the stored
+ * mode's, whatever the thread count. The short pairs (m < B) are kept in their lists, built here
+ * in one pass over the pairs, sorted as build_short sorts them: the same arrays.
+ *
+ * Cost: one call of the delay function per pair and direction per block of B = 16 steps on top of
+ * the kernel; for a law whose quantile needs special functions (the truncated Gaussian: erfc,
+ * exp, log) that is far more than the kernel itself (docs/benchmarks.md, "100,000 agents").
+ */
+#include "internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+enum {
+    BW = 2 * DS__BLOCK,
+    /* Stencils per buffer and direction (8 MB): a few rows at N = 100,000, a whole chunk at small
+     * N. The cost of a sub-range is the delay function's, so its size barely matters. */
+    CAP = 1 << 20,
+    PAD = 80 /* zero doubles after the last row: the kernels decode up to 7 past a row's end */
+};
+
+struct ds__regen {
+    double (*tau)(const void *ctx, size_t i, size_t j);
+    const void *ctx;
+    double dt;
+    size_t rows; /* rows per sub-range */
+    size_t len;  /* doubles per buffer */
+    int nbuf;
+    double **s, **s_t;  /* per buffer; s_t only with asymmetric delays */
+    size_t **row_start; /* per buffer: n + 1, the rows of the current sub-range set */
+};
+
+static size_t forced_rows; /* tests: rows per sub-range (0: from CAP) */
+
+void ds__pairs_regen_force_rows(size_t rows) {
+    forced_rows = rows;
+}
+
+/* Rows per sub-range and the buffer's length for n agents. Row j's first stencil sits at j + 1
+ * + (the sub-range's stencils before it), so that the kernels' row pointer s + row_start[j] - j
+ * - 1 stays inside the buffer (n doubles of slack) and rows never overlap. */
+static void sizes(size_t n, size_t *rows, size_t *len) {
+    size_t r = forced_rows ? forced_rows : CAP / (n - 1);
+    *rows = r ? r : 1;
+    size_t most = n * (n - 1) / 2, want = *rows < n ? *rows * (n - 1) : most;
+    *len = n + (want < most ? want : most) + PAD; /* no sub-range holds more than every pair */
+}
+
+void ds__pairs_regen_free(struct ds__regen *g) {
+    if (!g)
+        return;
+    for (int b = 0; b < g->nbuf; b++) {
+        free(g->s ? g->s[b] : NULL);
+        free(g->s_t ? g->s_t[b] : NULL);
+        free(g->row_start ? g->row_start[b] : NULL);
+    }
+    free(g->s);
+    free(g->s_t);
+    free(g->row_start);
+    free(g);
+}
+
+int ds__pairs_regen_buffers(const ds__pairs *pp) {
+    return pp->regen ? pp->regen->nbuf : 0;
+}
+
+static int buffers_for(size_t nchunks, int threads) {
+#ifdef _OPENMP
+    int nt = threads > 0 ? threads : omp_get_max_threads();
+#else
+    int nt = 1;
+    (void)threads;
+#endif
+    if (nt < 1)
+        nt = 1;
+    return (size_t)nt > nchunks ? (int)nchunks : nt;
+}
+
+double ds__pairs_regen_bytes(size_t n, int symmetric, int threads) {
+    if (n < 2)
+        return 0.0;
+    size_t rows, len;
+    sizes(n, &rows, &len);
+    double per =
+        (double)len * sizeof(double) * (symmetric ? 1.0 : 2.0) + (double)(n + 1) * sizeof(size_t);
+    return per * buffers_for(ds__pairs_nchunks(n), threads);
+}
+
+static ds_status regen_alloc(ds__pairs *pp, int symmetric, int threads) {
+    struct ds__regen *g = pp->regen;
+    sizes(pp->n, &g->rows, &g->len);
+    const int nb = buffers_for(pp->nchunks, threads);
+    g->s = calloc((size_t)nb, sizeof *g->s);
+    g->s_t = symmetric ? NULL : calloc((size_t)nb, sizeof *g->s_t);
+    g->row_start = calloc((size_t)nb, sizeof *g->row_start);
+    if (!g->s || (!symmetric && !g->s_t) || !g->row_start)
+        return DS_ERR_NOMEM;
+    g->nbuf = nb;
+    for (int b = 0; b < nb; b++) {
+        g->s[b] = calloc(g->len, sizeof **g->s);
+        g->row_start[b] = calloc(pp->n + 1, sizeof **g->row_start);
+        if (!g->s[b] || !g->row_start[b] || (!symmetric && !(g->s_t[b] = calloc(g->len, 8))))
+            return DS_ERR_NOMEM;
+    }
+    return DS_OK;
+}
+
+/* Rows [a, e) of the stencils into buffer b, as ds__pairs_init computes them (s = tau / dt). */
+static void fill_rows(const ds__pairs *pp, const struct ds__regen *g, int b, size_t a, size_t e) {
+    const size_t n = pp->n;
+    double *s = g->s[b], *st = g->s_t ? g->s_t[b] : NULL;
+    size_t *rs = g->row_start[b], end = 0;
+    for (size_t j = a, q = 0; j < e; j++) {
+        const size_t base = j + 1 + q; /* q: the stencils of rows a .. j - 1 */
+        rs[j] = base;
+        for (size_t i = j + 1; i < n; i++) {
+            s[base + i - j - 1] = g->tau(g->ctx, i, j) / g->dt;
+            if (st)
+                st[base + i - j - 1] = g->tau(g->ctx, j, i) / g->dt;
+        }
+        q += n - 1 - j;
+        end = base + (n - 1 - j);
+    }
+    /* Whatever the kernels decode past the last row is a zero (a short stencil) again. */
+    memset(s + end, 0, 8 * sizeof *s);
+    if (st)
+        memset(st + end, 0, 8 * sizeof *st);
+}
+
+void ds__pairs_regen_rows(const ds__pairs *pp, ds__rows_fn *rows, int b, const double *hist,
+                          size_t head0, size_t r0, size_t r1, double *acc) {
+    const struct ds__regen *g = pp->regen;
+    ds__pairs view = *pp;
+    view.regen = NULL;
+    view.s = g->s[b];
+    view.s_t = g->s_t ? g->s_t[b] : NULL;
+    view.row_start = g->row_start[b];
+    for (size_t a = r0; a < r1; a += g->rows) {
+        const size_t e = r1 - a > g->rows ? a + g->rows : r1;
+        fill_rows(pp, g, b, a, e);
+        view.keep_acc = a > r0;
+        rows(&view, hist, head0, a, e, acc);
+    }
+}
+
+/* ---------------------------------------------------------------- set-up */
+
+typedef struct {
+    uint32_t recv, src;
+    double s;
+} short_rec;
+
+typedef struct {
+    short_rec *v;
+    size_t n, cap;
+} short_vec;
+
+static int push(short_vec *sv, uint32_t recv, uint32_t src, double s) {
+    if (sv->n == sv->cap) {
+        size_t cap = sv->cap ? 2 * sv->cap : 256;
+        short_rec *v = realloc(sv->v, cap * sizeof *v);
+        if (!v)
+            return 0;
+        sv->v = v;
+        sv->cap = cap;
+    }
+    sv->v[sv->n++] = (short_rec){recv, src, s};
+    return 1;
+}
+
+static int by_recv_src(const void *pa, const void *pb) {
+    const short_rec *a = pa, *b = pb;
+    if (a->recv != b->recv)
+        return a->recv < b->recv ? -1 : 1;
+    return a->src < b->src ? -1 : a->src > b->src;
+}
+
+/* The short lists from the collected directed pairs, by receiver with sources ascending: the
+ * arrays of build_short (pairs.c), entry for entry. */
+static ds_status short_lists(ds__pairs *pp, short_vec *all) {
+    const size_t n = pp->n, ns = all->n ? all->n : 1;
+    const int32_t lm2 = (int32_t)pp->L - 2;
+    qsort(all->v, all->n, sizeof *all->v, by_recv_src);
+    pp->nshort = all->n;
+    pp->short_start = calloc(n + 1, sizeof *pp->short_start);
+    pp->short_src = malloc(ns * sizeof *pp->short_src);
+    pp->short_off = malloc(ns * sizeof *pp->short_off);
+    pp->short_w = malloc(3 * ns * sizeof *pp->short_w);
+    if (!pp->short_start || !pp->short_src || !pp->short_off || !pp->short_w)
+        return DS_ERR_NOMEM;
+    for (size_t e = 0; e < all->n; e++) {
+        const short_rec *r = &all->v[e];
+        int32_t m = (int32_t)r->s;
+        double w[3];
+        ds__lagrange3(r->s - (double)m, w);
+        pp->short_start[r->recv + 1]++;
+        pp->short_src[e] = r->src;
+        pp->short_off[e] = 2 * (int64_t)(lm2 - m);
+        memcpy(pp->short_w + 3 * e, w, sizeof w);
+        pp->nzero += m == 0;
+    }
+    for (size_t r = 0; r < n; r++)
+        pp->short_start[r + 1] += pp->short_start[r];
+    const size_t nz = pp->nzero ? pp->nzero : 1;
+    pp->zero_recv = malloc(nz * sizeof *pp->zero_recv);
+    pp->zero_src = malloc(nz * sizeof *pp->zero_src);
+    pp->zero_w = malloc(nz * sizeof *pp->zero_w);
+    if (!pp->zero_recv || !pp->zero_src || !pp->zero_w)
+        return DS_ERR_NOMEM;
+    for (size_t e = 0, z = 0; e < all->n; e++)
+        if (pp->short_off[e] == 2 * (int64_t)lm2) {
+            pp->zero_recv[z] = all->v[e].recv;
+            pp->zero_src[z] = all->v[e].src;
+            pp->zero_w[z] = pp->short_w[3 * e + 2];
+            z++;
+        }
+    return DS_OK;
+}
+
+ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric,
+                               double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
+                               double *rowsum, int threads) {
+    memset(pp, 0, sizeof *pp);
+    if (n < 2 || n > UINT32_MAX || !(dt > 0.0))
+        return DS_ERR_INVALID;
+    pp->n = n;
+    pp->npad = (n + 7) & ~(size_t)7;
+    pp->npairs = n * (n - 1) / 2;
+    pp->row_start = malloc((n + 1) * sizeof *pp->row_start);
+    pp->regen = calloc(1, sizeof *pp->regen);
+    if (!pp->row_start || !pp->regen) {
+        ds__pairs_release(pp);
+        return DS_ERR_NOMEM;
+    }
+    *pp->regen = (struct ds__regen){.tau = tau, .ctx = ctx, .dt = dt};
+    for (size_t j = 0, p = 0; j < n; j++) {
+        pp->row_start[j] = p;
+        p += n - 1 - j;
+    }
+    pp->row_start[n] = pp->npairs;
+    /* One pass over the pairs, as ds__pairs_init's: the largest stencil, the row sums and the
+     * short directed pairs (collected per thread, sorted afterwards). */
+    double smax = 0.0;
+    int bad = 0, nomem = 0;
+    short_vec all = {0};
+#pragma omp parallel reduction(max : smax) reduction(| : bad, nomem)
+    {
+        short_vec mine = {0};
+#pragma omp for schedule(dynamic, 16) nowait
+        for (size_t j = 0; j < n; j++) {
+            double r = 0.0;
+            for (size_t i = j + 1; i < n; i++) {
+                double t = tau(ctx, i, j);
+                r += t;
+                double s = t / dt, s2 = symmetric ? s : tau(ctx, j, i) / dt;
+                smax = s > smax ? s : smax;
+                smax = s2 > smax ? s2 : smax;
+                bad |= !(s >= 0.0) | !(s2 >= 0.0);
+                if (s >= 0.0 && s < DS__BLOCK)
+                    nomem |= !push(&mine, (uint32_t)i, (uint32_t)j, s);
+                if (s2 >= 0.0 && s2 < DS__BLOCK)
+                    nomem |= !push(&mine, (uint32_t)j, (uint32_t)i, s2);
+            }
+            if (rowsum)
+                rowsum[j] = r;
+        }
+#pragma omp critical
+        {
+            for (size_t e = 0; e < mine.n && !nomem; e++)
+                nomem |= !push(&all, mine.v[e].recv, mine.v[e].src, mine.v[e].s);
+        }
+        free(mine.v);
+    }
+    ds_status st = DS_ERR_NOMEM;
+    if (nomem)
+        goto cleanup;
+    /* As ds__pairs_init: every stencil converts to int32 (NaN and negative ones refused). */
+    st = DS_ERR_INVALID;
+    if (bad || !(smax <= (double)(INT32_MAX - 4 - DS__BLOCK)))
+        goto cleanup;
+    pp->L = (size_t)(int32_t)smax + 3 + DS__BLOCK;
+    if ((st = short_lists(pp, &all)) != DS_OK || (st = ds__pairs_sums_init(pp)) != DS_OK ||
+        (st = regen_alloc(pp, symmetric, threads)) != DS_OK)
+        goto cleanup;
+    free(all.v);
+    return DS_OK;
+cleanup:
+    free(all.v);
+    ds__pairs_release(pp);
+    return st;
+}
