@@ -475,6 +475,7 @@ static void test_limits(void) {
     q = ds_params_default();
     q.n = 4000000000u;
     q.max_memory = SIZE_MAX;
+    q.stencils = DS_STENCILS_STORED; /* (auto would regenerate them: O(N) memory, no wrap) */
     s = NULL;
     st = ds_swarm_create(&q, &s);
     tu_check(st == DS_ERR_TOO_BIG && s == NULL, "4e9 agents with no memory limit: DS_ERR_TOO_BIG",
