@@ -32,6 +32,15 @@ static const cli_option simulate_opts[] = {
      .off = SIM(checkpoint),
      .metavar = "FILE",
      .help = "save the whole state at the end (history included)"},
+    {.name = "checkpoint-every",
+     .kind = CLI_DOUBLE,
+     .range = CLI_GT(0),
+     .off = SIM(checkpoint_every),
+     .metavar = "T",
+     .def = "only at the end",
+     .help = "also save --checkpoint every T time units during the run (each\n"
+             "replaces the last, atomically), so that an interrupted run can be\n"
+             "continued with --restart"},
     /* --restart F --checkpoint F is allowed: the checkpoint is read completely before the run and
      * the new one replaces it through F.tmp and a rename, so F is never partly overwritten. */
     {.name = "restart",

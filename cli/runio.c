@@ -47,6 +47,9 @@ typedef struct {
     ds_stop_reason reason;
     ds_summary sm;
     double wall;
+    uint64_t ckpt_every; /* steps between --checkpoint-every saves; 0: none */
+    double ckpt_t;       /* time of the last one saved, negative: none yet */
+    ds_status ckpt_status;
 } run_ctx;
 
 static void run_free(run_ctx *c) {
@@ -74,7 +77,14 @@ static int on_step(void *vctx, const ds_swarm *s) {
                 c->snap_t[q] = ds_swarm_time(s);
                 c->nsnap_taken = q + 1;
             }
-    if (c->k_end > 0 && (k & 63) == 0)
+    if (c->ckpt_every && k % c->ckpt_every == 0 && k < c->k_end) {
+        c->ckpt_status = ds_swarm_checkpoint_save(s, c->o->checkpoint);
+        if (c->ckpt_status != DS_OK)
+            return 1;
+        c->ckpt_t = ds_swarm_time(s);
+    }
+    /* Large swarms take seconds per step: the bar moves at every one (it limits its own rate). */
+    if (c->k_end > 0 && ((k & 63) == 0 || ds_swarm_n(s) >= 2048))
         cli_progress_update(&c->pr, (double)k / (double)c->k_end);
     cli_test_step(k);
     return cli_interrupted();
@@ -340,6 +350,9 @@ static int integrate(run_ctx *c) {
     cli_progress_end(&c->pr);
     if (st != DS_OK)
         return cli_runtime_error("integration failed: %s", cli_strerror(st));
+    if (c->ckpt_status != DS_OK)
+        return cli_runtime_error("--checkpoint-every: cannot write '%s' at t = %g: %s",
+                                 o->checkpoint, ds_swarm_time(c->s), ds_strerror(c->ckpt_status));
     if (c->h5_status != DS_OK)
         return cli_runtime_error("--output: writing '%s' failed: %s", o->r.output,
                                  ds_strerror(c->h5_status));
@@ -360,6 +373,10 @@ static int integrate(run_ctx *c) {
             return cli_runtime_error("--output: cannot finish '%s': %s", o->r.output,
                                      ds_strerror(st));
     }
+    if (c->reason == DS_STOP_INTERRUPTED && c->ckpt_t >= 0.0)
+        return cli_runtime_error("interrupted at t = %g; the checkpoint of t = %g is in '%s' "
+                                 "(continue with --restart), no other output was written",
+                                 ds_swarm_time(c->s), c->ckpt_t, o->checkpoint);
     if (c->reason == DS_STOP_INTERRUPTED)
         return cli_runtime_error("interrupted at t = %g; no output files were written",
                                  ds_swarm_time(c->s));
@@ -433,7 +450,15 @@ int run_simulation(const run_options *o) {
     run_ctx c;
     memset(&c, 0, sizeof c);
     c.o = o;
+    c.ckpt_t = -1.0;
+    if (o->checkpoint_every > 0.0 && !o->checkpoint)
+        return cli_usage_error("--checkpoint-every", "needs --checkpoint FILE to write to");
     int rc = o->restart ? restart_run(&c) : create_run(&c);
+    if (!rc && o->checkpoint_every > 0.0) {
+        /* Compared as doubles before the conversion: a spacing beyond the run saves none. */
+        double every = floor(o->checkpoint_every / c.p.dt + 0.5);
+        c.ckpt_every = every < 1.0 ? 1 : !(every < 1e15) ? 0 : (uint64_t)every;
+    }
     if (!rc) {
         /* Set up, nothing written yet: a signal so far ends the run here (exit 1). */
         cli_test_point("setup");

@@ -15,10 +15,12 @@
 /* simulate's options: the shared groups (options.h) plus its own. */
 typedef struct {
     cli_run_opts r;
-    size_t nsnap;           /* --snapshots; default 3 */
-    double snap_spacing;    /* --snapshot-spacing; default 1.2 */
-    const char *checkpoint; /* --checkpoint: save the run's full state at the end */
-    const char *restart;    /* --restart: continue a saved run (its parameters) to t_end */
+    size_t nsnap;            /* --snapshots; default 3 */
+    double snap_spacing;     /* --snapshot-spacing; default 1.2 */
+    const char *checkpoint;  /* --checkpoint: save the run's full state at the end */
+    double checkpoint_every; /* --checkpoint-every: also every this much model time (0: only at
+                                the end), so that an interrupted long run can be continued */
+    const char *restart;     /* --restart: continue a saved run (its parameters) to t_end */
 } run_options;
 
 void run_options_default(run_options *o);

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# cli_stencils.sh - --stencils stored|regenerate|auto and --checkpoint-every: regenerated
+# stencils give the stored ones' bits (simulate: odd N, symmetric and ordered draws, 1 and 2
+# threads; a sweep's CSV), auto picks regenerate under a small --max-memory (and says so in the
+# JSON parameters), the refusals name their option, and a run interrupted after a periodic
+# checkpoint continues with --restart to the uninterrupted run's bits.
+set -u
+CLI=${DS_CLI:-build/delayswarm}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+
+expect_usage() {
+  local name=$1 opt=$2
+  shift 2
+  "$CLI" simulate --quiet "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$? lines
+  lines=$(wc -l <"$tmp/err")
+  if [ $rc -eq 2 ] && [ "$lines" -eq 1 ] && grep -q -- "$opt" "$tmp/err"; then
+    ok "$name"
+  else
+    bad "$name" "rc=$rc lines=$lines stderr: $(head -c 300 "$tmp/err")"
+  fi
+}
+
+same_final() {
+  local name=$1
+  shift
+  if "$CLI" simulate --quiet --stencils stored --final "$tmp/a.csv" "$@" &&
+    "$CLI" simulate --quiet --stencils regenerate --final "$tmp/b.csv" "$@" &&
+    cmp -s "$tmp/a.csv" "$tmp/b.csv"; then
+    ok "$name"
+  else
+    bad "$name" "final states differ (or a run failed)"
+  fi
+}
+
+same_final "N=301 symmetric, 1 thread" -N 301 --sigma 0.5 --t-end 1
+same_final "N=301 symmetric, 2 threads" -N 301 --sigma 0.5 --t-end 1 --threads 2
+same_final "N=413 ordered draws, 2 threads" -N 413 --sigma 0.5 --asymmetric-draws --t-end 0.7 --threads 2
+same_final "N=7 short delays (mu 0.1)" -N 7 --mu 0.1 --sigma 0.05 --t-end 2
+
+# auto: the run of N = 4000 needs about 98 MB with stored stencils, 53 MB with regenerated ones.
+if "$CLI" simulate --quiet -N 4000 --t-end 0.05 --max-memory 0.07 --json >"$tmp/auto.json" &&
+  python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1]))["parameters"]["stencils"] != "regenerate")' "$tmp/auto.json"; then
+  ok "auto regenerates under --max-memory"
+else
+  bad "auto regenerates under --max-memory" "$(head -c 300 "$tmp/auto.json")"
+fi
+if "$CLI" simulate --quiet -N 30 --t-end 0.05 --json >"$tmp/auto2.json" &&
+  python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1]))["parameters"]["stencils"] != "stored")' "$tmp/auto2.json"; then
+  ok "auto stores when they fit"
+else
+  bad "auto stores when they fit" "$(head -c 300 "$tmp/auto2.json")"
+fi
+
+expect_usage "unknown mode" --stencils --stencils sometimes
+expect_usage "regenerate with a graph" --stencils --stencils regenerate --graph er:p=0.5 -N 20 --t-end 1
+expect_usage "stored beyond --max-memory" --max-memory -N 4000 --t-end 1 --max-memory 0.07 --stencils stored
+expect_usage "--checkpoint-every without --checkpoint" --checkpoint-every --checkpoint-every 0.5 -N 20 --t-end 1
+expect_usage "--checkpoint-every 0" --checkpoint-every --checkpoint-every 0 --checkpoint "$tmp/c0" -N 20 --t-end 1
+
+# Interrupted at step 170 after the checkpoint of t = 1.5, continued: the uninterrupted bits.
+args=(-N 101 --sigma 0.5 --t-end 3 --window 2:3 --stencils regenerate)
+"$CLI" simulate --quiet "${args[@]}" --final "$tmp/full.csv"
+DS_TEST_SIGNAL_AT=step:170 "$CLI" simulate --quiet "${args[@]}" --checkpoint "$tmp/ck" \
+  --checkpoint-every 0.5 --final "$tmp/part.csv" 2>"$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && [ -f "$tmp/ck" ] && [ ! -e "$tmp/part.csv" ] && grep -q "t = 1.5" "$tmp/err"; then
+  ok "interrupted run leaves the periodic checkpoint (and says which)"
+else
+  bad "interrupted run leaves the periodic checkpoint" "rc=$rc $(cat "$tmp/err")"
+fi
+if "$CLI" simulate --quiet --restart "$tmp/ck" --t-end 3 --stencils regenerate --final "$tmp/cont.csv" &&
+  cmp -s "$tmp/full.csv" "$tmp/cont.csv"; then
+  ok "continued from the periodic checkpoint: bit-identical"
+else
+  bad "continued from the periodic checkpoint" "differs from the uninterrupted run"
+fi
+if "$CLI" simulate --quiet --restart "$tmp/ck" --t-end 3 --stencils stored --final "$tmp/cont2.csv" &&
+  cmp -s "$tmp/full.csv" "$tmp/cont2.csv"; then
+  ok "a regenerated run's checkpoint continued with stored stencils: bit-identical"
+else
+  bad "continued with stored stencils" "differs"
+fi
+
+# A sweep: the same records whichever the stencils.
+sw=(-N 31 --sigma 0:0.5:3 -R 2 --t-end 2 --quiet)
+# Every column but the last (wall_time).
+if "$CLI" sweep "${sw[@]}" --stencils stored --output "$tmp/s1.h5" --csv "$tmp/s1.csv" &&
+  "$CLI" sweep "${sw[@]}" --stencils regenerate --output "$tmp/s2.h5" --csv "$tmp/s2.csv" &&
+  cut -d, -f1-22 "$tmp/s1.csv" >"$tmp/s1c" && cut -d, -f1-22 "$tmp/s2.csv" >"$tmp/s2c" &&
+  cmp -s "$tmp/s1c" "$tmp/s2c"; then
+  ok "sweep records identical"
+else
+  bad "sweep records identical" "differ (or a sweep failed)"
+fi
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
