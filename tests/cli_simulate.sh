@@ -61,7 +61,7 @@ expect_usage "option without value" --dt --dt
 expect_usage "unwritable output" --output --output /nonexistent/dir/x.h5 --t-end 1
 expect_usage "unwritable final" --final --final /nonexistent/dir/x.csv --t-end 1
 expect_usage "plot format" --plot --plot "$tmp/x.gif" --t-end 1
-expect_usage "memory beyond the machine" --agents -N 3000000 --t-end 1
+expect_usage "memory beyond the machine" --agents -N 100000000 --t-end 1 # (auto: regenerated stencils, still 700 GB of history)
 expect_usage "memory beyond --max-memory" --max-memory -N 2000 --max-memory 0.001
 
 # A good run: JSON keys, exit 0, files.

@@ -307,3 +307,16 @@ def test_one_swarm_shared_by_two_threads():
     ref = ds.Swarm(n=40, sigma=0.2)
     ref.step(700)
     assert np.array_equal(ref.positions, s.positions)
+
+
+def test_regenerated_stencils_give_the_stored_bits():
+    runs = {}
+    for mode in ("stored", "regenerate"):
+        s = ds.Swarm(n=37, sigma=0.5, asymmetric_draws=1, stencils=mode, threads=2)
+        s.integrate(1.0)
+        assert s.params["stencils"] == mode
+        runs[mode] = (s.positions, s.velocities)
+    assert np.array_equal(runs["stored"][0], runs["regenerate"][0])
+    assert np.array_equal(runs["stored"][1], runs["regenerate"][1])
+    with pytest.raises(ValueError, match="stencils"):
+        ds.Swarm(n=20, graph="er", stencils="regenerate")

@@ -80,8 +80,8 @@ t dataloss 2 '--restart' '' '' simulate --restart c.ckpt --t-end 4 $Q
 pre "$MKCKPT"
 t dataloss 2 '--max-memory' '' '' simulate --restart c.ckpt --t-end 4 --max-memory 0.000001 $Q
 t dataloss 2 '--max-memory' '' '' simulate $SMALL --max-memory 1e-12 $Q
-t dataloss 2 '--max-memory|--agents' '' 's.h5.journal' sweep -N 100000 --sigma 0 -R 1 --t-end 1 --max-memory 1 --output s.h5 $Q
-t dataloss 2 '--max-memory|--agents' '' '' attractors -N 100000 --max-memory 1 --t-end 1 $Q
+t dataloss 2 '--max-memory|--agents' '' 's.h5.journal' sweep -N 100000 --sigma 0 -R 1 --t-end 1 --max-memory 0.5 --output s.h5 $Q
+t dataloss 2 '--max-memory|--agents' '' '' attractors -N 100000 --max-memory 0.5 --t-end 1 $Q
 
 # ---------------------------------------------------------------- signals at fixed points
 envs 'DS_TEST_SIGNAL_AT=setup'
