@@ -588,7 +588,8 @@ DS_API ds_status ds_swarm_set_window(ds_swarm *s, double t1, double t2);
 DS_API ds_state ds_classify(const ds_summary *sm, double a, const ds_classify_params *cp);
 
 /* Threads for the pair sum from now on (0 = OpenMP's default, at most DS_MAX_THREADS, else
- * DS_ERR_INVALID); results do not depend on it. */
+ * DS_ERR_INVALID); results do not depend on it. With regenerated stencils each thread needs its
+ * buffer (DS_ERR_NOMEM, the threads unchanged, if it cannot be had). */
 DS_API ds_status ds_swarm_set_threads(ds_swarm *s, int threads);
 
 /* ---------------------------------------------------------------- checkpoints and continuation */

@@ -76,11 +76,17 @@ static void pairs_case(const pcase *c, uint64_t *rng) {
     const size_t rows_list[] = {0, 1, 2, 3, 7};
     for (size_t r = 0; r < sizeof rows_list / sizeof rows_list[0]; r++) {
         ds__pairs_regen_force_rows(rows_list[r]);
-        ds_status e2 = ds__pairs_init_regen(&rg, n, c->dt, c->symmetric, tau_matrix, ctx, rs_b, 2);
+        /* One thread's buffer at first, the second one reserved as ds_swarm_set_threads does. */
+        ds_status e2 = ds__pairs_init_regen(&rg, n, c->dt, c->symmetric, tau_matrix, ctx, rs_b, 1);
         char sub[200];
         snprintf(sub, sizeof sub, "%s, %zu rows per sub-range", name, rows_list[r]);
         if (!tu_check(e2 == DS_OK, sub, "regenerate init failed"))
             continue;
+        int b1 = ds__pairs_regen_buffers(&rg);
+        ds_status e3 = ds__pairs_regen_reserve(&rg, 2);
+        int nbuf = rg.nchunks > 1 ? 2 : 1;
+        tu_check(b1 == 1 && e3 == DS_OK && ds__pairs_regen_buffers(&rg) == nbuf, sub,
+                 "buffers %d, then %d (want %d)", b1, ds__pairs_regen_buffers(&rg), nbuf);
         tu_check(!rg.s && !rg.s_t && same_shorts(&st, &rg) && !memcmp(rs_a, rs_b, n * 8), sub,
                  "short lists, ring or row sums differ");
         int ok = 1;

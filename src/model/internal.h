@@ -207,6 +207,9 @@ ds_status ds__pairs_sums_init(ds__pairs *pp);
 /* Chunk rows [r0, r1) through `rows`, regenerating them into buffer b a few rows at a time. */
 void ds__pairs_regen_rows(const ds__pairs *pp, ds__rows_fn *rows, int b, const double *hist,
                           size_t head0, size_t r0, size_t r1, double *acc);
+/* Buffers for the pair sum on `threads` threads (0: OpenMP's default) from now on; nothing
+ * with stored stencils. */
+ds_status ds__pairs_regen_reserve(ds__pairs *pp, int threads);
 /* How many threads' buffers pp's regeneration holds (the pair sum uses at most that many). */
 int ds__pairs_regen_buffers(const ds__pairs *pp);
 void ds__pairs_regen_free(struct ds__regen *g);

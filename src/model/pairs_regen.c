@@ -36,6 +36,7 @@ struct ds__regen {
     double (*tau)(const void *ctx, size_t i, size_t j);
     const void *ctx;
     double dt;
+    int symmetric;
     size_t rows; /* rows per sub-range */
     size_t len;  /* doubles per buffer */
     int nbuf;
@@ -99,21 +100,42 @@ double ds__pairs_regen_bytes(size_t n, int symmetric, int threads) {
     return per * buffers_for(ds__pairs_nchunks(n), threads);
 }
 
-static ds_status regen_alloc(ds__pairs *pp, int symmetric, int threads) {
+ds_status ds__pairs_regen_reserve(ds__pairs *pp, int threads) {
     struct ds__regen *g = pp->regen;
-    sizes(pp->n, &g->rows, &g->len);
+    if (!g)
+        return DS_OK;
     const int nb = buffers_for(pp->nchunks, threads);
-    g->s = calloc((size_t)nb, sizeof *g->s);
-    g->s_t = symmetric ? NULL : calloc((size_t)nb, sizeof *g->s_t);
-    g->row_start = calloc((size_t)nb, sizeof *g->row_start);
-    if (!g->s || (!symmetric && !g->s_t) || !g->row_start)
+    if (nb <= g->nbuf)
+        return DS_OK;
+    double **s = realloc(g->s, (size_t)nb * sizeof *s);
+    if (!s)
         return DS_ERR_NOMEM;
-    g->nbuf = nb;
-    for (int b = 0; b < nb; b++) {
+    g->s = s;
+    if (!g->symmetric) {
+        double **st = realloc(g->s_t, (size_t)nb * sizeof *st);
+        if (!st)
+            return DS_ERR_NOMEM;
+        g->s_t = st;
+    }
+    size_t **rs = realloc(g->row_start, (size_t)nb * sizeof *rs);
+    if (!rs)
+        return DS_ERR_NOMEM;
+    g->row_start = rs;
+    /* Buffer b exists once all three of it do (nbuf counts them; ds__pairs_regen_free frees
+     * those below nbuf and the partial one here). */
+    for (int b = g->nbuf; b < nb; b++) {
         g->s[b] = calloc(g->len, sizeof **g->s);
         g->row_start[b] = calloc(pp->n + 1, sizeof **g->row_start);
-        if (!g->s[b] || !g->row_start[b] || (!symmetric && !(g->s_t[b] = calloc(g->len, 8))))
+        if (!g->symmetric)
+            g->s_t[b] = calloc(g->len, sizeof **g->s_t);
+        if (!g->s[b] || !g->row_start[b] || (!g->symmetric && !g->s_t[b])) {
+            free(g->s[b]);
+            free(g->row_start[b]);
+            if (!g->symmetric)
+                free(g->s_t[b]);
             return DS_ERR_NOMEM;
+        }
+        g->nbuf = b + 1;
     }
     return DS_OK;
 }
@@ -245,7 +267,8 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
         ds__pairs_release(pp);
         return DS_ERR_NOMEM;
     }
-    *pp->regen = (struct ds__regen){.tau = tau, .ctx = ctx, .dt = dt};
+    *pp->regen = (struct ds__regen){.tau = tau, .ctx = ctx, .dt = dt, .symmetric = symmetric};
+    sizes(n, &pp->regen->rows, &pp->regen->len);
     for (size_t j = 0, p = 0; j < n; j++) {
         pp->row_start[j] = p;
         p += n - 1 - j;
@@ -293,7 +316,7 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
         goto cleanup;
     pp->L = (size_t)(int32_t)smax + 3 + DS__BLOCK;
     if ((st = short_lists(pp, &all)) != DS_OK || (st = ds__pairs_sums_init(pp)) != DS_OK ||
-        (st = regen_alloc(pp, symmetric, threads)) != DS_OK)
+        (st = ds__pairs_regen_reserve(pp, threads)) != DS_OK)
         goto cleanup;
     free(all.v);
     return DS_OK;

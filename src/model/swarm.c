@@ -1372,6 +1372,8 @@ ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp, ds_s
 ds_status ds_swarm_set_threads(ds_swarm *s, int threads) {
     if (!s || threads < 0 || threads > DS_MAX_THREADS)
         return DS_ERR_INVALID;
-    s->p.threads = threads;
-    return DS_OK;
+    ds_status st = ds__pairs_regen_reserve(&s->pairs, threads); /* regenerated stencils' buffers */
+    if (st == DS_OK)
+        s->p.threads = threads;
+    return st;
 }
