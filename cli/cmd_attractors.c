@@ -77,6 +77,7 @@ static const cli_use attractors_uses[] = {
     {&search_group, NULL},
     {&figure_group, NULL},
     {&cli_group_output, "json,quiet"},
+    {&cli_group_parallel, "stencils"},
 };
 
 const cli_command cli_cmd_attractors = {
@@ -338,7 +339,7 @@ int cmd_attractors(int argc, char **argv) {
     o.start = 1;
     o.max_seeds = 20;
     o.threads = 2;
-    void *bases[] = {&o.r, &o.r, &o, &o, &o.r};
+    void *bases[] = {&o.r, &o.r, &o, &o, &o.r, &o.r};
     int rc = cli_parse(&cli_cmd_attractors, bases, argc, argv, NULL);
     if (rc)
         return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;

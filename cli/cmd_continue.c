@@ -86,6 +86,7 @@ static const cli_use continue_uses[] = {
     {&cli_group_integrator, "dt"},
     {&continue_group, NULL},
     {&cli_group_output, "json,quiet"},
+    {&cli_group_parallel, "stencils"},
 };
 
 const cli_command cli_cmd_continue = {
@@ -260,7 +261,7 @@ int cmd_continue(int argc, char **argv) {
     o.dirs = 1;
     o.t_step = 100.0;
     o.frac = 0.2;
-    void *bases[] = {&o.r, &o.r, &o, &o.r};
+    void *bases[] = {&o.r, &o.r, &o, &o.r, &o.r};
     int rc = cli_parse(&cli_cmd_continue, bases, argc, argv, NULL);
     if (!rc && !o.sig)
         rc = cli_parse_value(&continue_opts[0], "0:0.5:26", &o);

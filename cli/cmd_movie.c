@@ -125,6 +125,7 @@ static const cli_use movie_uses[] = {
     {&input_group, NULL},
     {&movie_group, NULL},
     {&cli_group_output, "quiet"},
+    {&cli_group_parallel, "stencils"},
 };
 
 /* The options that describe the runs: refused with input files (they hold their own). */
@@ -197,7 +198,7 @@ static int parse_options(int argc, char **argv, movie_options *o) {
     r.p.delay.mu = 2.0;
     r.t_end = 45.0;
     movie_own own = {.frame_every = 0.15, .fps = 20, .output = "movie.mp4"};
-    void *bases[] = {&r, &own, &r, &own, &own, &r};
+    void *bases[] = {&r, &own, &r, &own, &own, &r, &r};
     cli_args rest = {0, NULL};
     cli_given given;
     int rc = cli_parse_given(&cli_cmd_movie, bases, argc, argv, &rest, &given);

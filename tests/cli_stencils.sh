@@ -3,7 +3,8 @@
 # stencils give the stored ones' bits (simulate: odd N, symmetric and ordered draws, 1 and 2
 # threads; a sweep's CSV), auto picks regenerate under a small --max-memory (and says so in the
 # JSON parameters), the refusals name their option, and a run interrupted after a periodic
-# checkpoint continues with --restart to the uninterrupted run's bits.
+# checkpoint continues with --restart to the uninterrupted run's bits; attractors and continue
+# give the same outputs either way.
 set -u
 CLI=${DS_CLI:-build/delayswarm}
 tmp=$(mktemp -d)
@@ -97,6 +98,23 @@ if "$CLI" sweep "${sw[@]}" --stencils stored --output "$tmp/s1.h5" --csv "$tmp/s
   ok "sweep records identical"
 else
   bad "sweep records identical" "differ (or a sweep failed)"
+fi
+
+# attractors and continue take --stencils too (their JSON without the wall time, their CSV).
+for m in stored regenerate; do
+  "$CLI" attractors -N 21 --sigma 0.3 --t-end 5 --json --quiet --stencils $m 2>/dev/null |
+    python3 -c 'import json,sys; d=json.load(sys.stdin); d.pop("wall_time",None); print(json.dumps(d,sort_keys=True))' >"$tmp/att_$m.json"
+  "$CLI" continue -N 20 --sigma 0,0.1 --t-step 5 --csv "$tmp/cont_$m.csv" --quiet --stencils $m
+done
+if [ -s "$tmp/att_stored.json" ] && cmp -s "$tmp/att_stored.json" "$tmp/att_regenerate.json"; then
+  ok "attractors identical"
+else
+  bad "attractors identical" "differ (or empty)"
+fi
+if [ -s "$tmp/cont_stored.csv" ] && cmp -s "$tmp/cont_stored.csv" "$tmp/cont_regenerate.csv"; then
+  ok "continue identical"
+else
+  bad "continue identical" "differ (or empty)"
 fi
 
 echo "$pass passed, $fail failed"
