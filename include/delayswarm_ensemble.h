@@ -129,7 +129,8 @@ DS_API ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot
  * DS_SWEEP_FORMAT_VERSION), then the extra axes (name and values), then every row of the
  * parameter table of ds_params (the one list behind the H5MD and JSON parameters) that
  * applies to the law and is not set by steps 2-4, by name, then an empirical law's samples.
- * The shard and max_memory are not in it: shards of one sweep merge. Results files (group
+ * The shard, max_memory and the model's stencils (stored or regenerated: the same bits) are
+ * not in it: shards of one sweep merge. Results files (group
  * /sweep) and journals (header) store the parameters themselves, so that a mismatch is refused
  * naming the first differing parameter, not only a different hash.
  *
@@ -154,7 +155,8 @@ DS_API ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot
  * "alpha", "beta", "repulsion", "repulsion_length", "repulsion_delayed", "asymmetric_draws",
  * a law's own parameter ("lo", "shape", "w", ...: only for that law), "dt", "box", "delay_min",
  * "delay_max", ... (ds_sweep_axis_param lists them). Refused: N, a, mu and sigma (they have
- * their own axes), the plan's own fields (seed, delay_seed, the window, threads, max_memory),
+ * their own axes), the plan's own fields (seed, delay_seed, the window, threads, max_memory,
+ * stencils),
  * nsamples, enumerations (delay_kind, history). Borrowed; copied by ds_sweep_create. */
 typedef struct {
     const char *param;

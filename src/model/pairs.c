@@ -10,7 +10,9 @@
  * no horizontal sum is needed. Rows are grouped in chunks fixed by n alone, each with its own
  * partial sums reduced in chunk order, so the result is bit-identical for any number of threads.
  * Within a chunk the order of operations per output is fixed too (see internal.h): the SIMD
- * paths (pairs_avx2.c, pairs_avx512.c) and the portable path below produce the same bits.
+ * paths (pairs_avx2.c, pairs_avx512.c) and the portable path below produce the same bits. With
+ * regenerated stencils (pairs_regen.c) a chunk's rows reach the kernels a few at a time from a
+ * per-thread buffer (chunk_rows below), in the same order, so with the same bits.
  */
 #include "internal.h"
 
