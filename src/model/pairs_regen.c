@@ -215,7 +215,8 @@ static int by_recv_src(const void *pa, const void *pb) {
 static ds_status short_lists(ds__pairs *pp, short_vec *all) {
     const size_t n = pp->n, ns = all->n ? all->n : 1;
     const int32_t lm2 = (int32_t)pp->L - 2;
-    qsort(all->v, all->n, sizeof *all->v, by_recv_src);
+    if (all->n) /* (qsort of NULL, even of none, is undefined) */
+        qsort(all->v, all->n, sizeof *all->v, by_recv_src);
     pp->nshort = all->n;
     pp->short_start = calloc(n + 1, sizeof *pp->short_start);
     pp->short_src = malloc(ns * sizeof *pp->short_src);
