@@ -77,6 +77,8 @@ ds_classify_params ds_classify_params_default(void) {
     return c;
 }
 
+static int step_path = -1; /* ds__swarm_force_step (DS__STEP_*): -1 automatic */
+
 /* One delay for every pair. */
 static int d_kind_fixed(const ds_params *p) {
     return p->delay.kind == DS_DELAY_FIXED ||
@@ -1046,6 +1048,60 @@ static int correct(ds_swarm *s, size_t head, int paper, const double *F, int nk)
     return corrector(s, head, 0, al, be, F, NOISE_OFF, NULL);
 }
 
+/*
+ * The fused step: predictor and corrector of each agent in one pass, its predicted state in
+ * registers (no acc, rp, vp arrays and no predicted ring write). Valid when the corrector's sum
+ * Dp needs no predicted position: no pair with m = 0 (whose node 0 reads index k + 1), no
+ * time-varying delays, no finite signal speed and no repulsion (which couples the predicted
+ * positions of all agents). Then Dp is the block's long sums plus the short pairs' terms, which
+ * read only committed indices and so are summed before the pass, exactly as sum_next would after
+ * the predictor. heun.c computes every value by the same operations, in the same order, as
+ * predictor and corrector, in vector registers, so the bits are those of the two passes
+ * (test_swarm compares them). A build without a vector path for it keeps the two passes (a
+ * plain C loop of both halves measured slower than they are: the compiler keeps it scalar).
+ */
+
+int ds__swarm_force_step(int path) {
+    if (path < -1 || path > DS__STEP_FUSED_AVX512 ||
+        (path > DS__STEP_TWO_PASS && !ds__heun_available()) ||
+        (path == DS__STEP_FUSED_AVX512 && ds__heun_isa() != DS__ISA_AVX512))
+        return 0;
+    step_path = path;
+    return 1;
+}
+
+/* Whether the step may fuse its two passes (the conditions above). */
+static int can_fuse(const ds_swarm *s) {
+    return step_path != DS__STEP_TWO_PASS && ds__heun_available() && !s->frep && !s->sig &&
+           !s->tv && !s->pairs.nzero;
+}
+
+/* The fused step (heun.c) on the swarm's arrays. */
+static int fused(ds_swarm *s, const double *blk, size_t head, int nk) {
+    ds__heun h = {.n = s->n,
+                  .L = s->pairs.L,
+                  .head = head,
+                  .dt = s->p.dt,
+                  .alpha = s->p.alpha,
+                  .beta = s->p.beta,
+                  .cs0 = s->c_self[0],
+                  .cd0 = s->c_d[0],
+                  .cs = s->uniform ? NULL : s->c_self,
+                  .cd = s->uniform ? NULL : s->c_d,
+                  .D = s->D,
+                  .blk = blk,
+                  .W = nk == NOISE_OFF ? NULL : s->dw,
+                  .r = s->r,
+                  .v = s->v,
+                  .Dp = s->Dp,
+                  .hist = s->hist,
+                  .nk = nk == NOISE_VEL    ? DS__HEUN_NOISE_VEL
+                        : nk == NOISE_HEAD ? DS__HEUN_NOISE_HEAD
+                                           : DS__HEUN_NOISE_OFF};
+    int isa = step_path == DS__STEP_FUSED_SSE2 ? DS__ISA_SCALAR : ds__heun_isa();
+    return ds__heun_fused(&h, isa);
+}
+
 /* The rest of the delayed sum at t_{k+1} (slot head) into Dp after the predictor: the short
  * pairs' terms and the time-varying delays' (the long ones came from the block), or, with a
  * finite signal speed, the whole sum with the receivers at the predicted positions
@@ -1110,14 +1166,27 @@ ds_status ds_swarm_step(ds_swarm *s) {
     if (s->dw)
         ds__noise_fill(s, s->k, s->dw);
     const int paper = s->uniform && !F && !s->dw && s->p.alpha == 1.0 && s->p.beta == 1.0;
-    predict(s, blk, head, paper, F, nk);
-    if ((st = sum_next(s, head)) != DS_OK)
-        return st;
-    if (F)
-        repulsion_at(s, s->rp, s->hist, head);
-    int finite = correct(s, head, paper, F, nk);
-    if (!s->sig)
-        zero_correction(s);
+    int finite;
+    if (can_fuse(s)) {
+        if (s->pairs.nshort) { /* committed indices only (heun_fused) */
+            for (size_t q = 0; q < s->n; q++) {
+                s->Dp[2 * q] = blk[2 * DS__BLOCK * q];
+                s->Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
+            }
+            ds__pairs_short(&s->pairs, s->hist, head, s->Dp, s->p.threads);
+            blk = NULL;
+        }
+        finite = fused(s, blk, head, nk);
+    } else {
+        predict(s, blk, head, paper, F, nk);
+        if ((st = sum_next(s, head)) != DS_OK)
+            return st;
+        if (F)
+            repulsion_at(s, s->rp, s->hist, head);
+        finite = correct(s, head, paper, F, nk);
+        if (!s->sig)
+            zero_correction(s);
+    }
     if (s->tv) /* switches taking effect at index k + 1 (switching.h) */
         ds__tv_after(s->tv, &s->pairs, s->hist, head, s->k, s->Dp);
     double *Dp = s->Dp; /* the two sums swap roles: the corrector's becomes the next predictor's */
@@ -1219,9 +1288,28 @@ size_t ds_swarm_links(const ds_swarm *s) {
     return s->degree ? s->nlinks : s->n * (s->n - 1);
 }
 
+/* Without the counts of ds_observables, the window's sums in vector registers (heun.c). */
+static void observe_fast(const ds_swarm *s, double o[NOBS]) {
+    const double n = (double)s->n;
+    double m[9];
+    ds__heun_observe(s->n, s->r, s->v,
+                     step_path == DS__STEP_FUSED_SSE2 ? DS__ISA_SCALAR : ds__heun_isa(), m);
+    o[OBS_DIST] = m[4] / n;
+    o[OBS_SPEED] = hypot(m[2], m[3]);
+    o[OBS_VX] = m[2];
+    o[OBS_VY] = m[3];
+    o[OBS_POL] = hypot(m[7], m[8]) / n;
+    o[OBS_ANG] = m[6] / n;
+    o[OBS_MSPEED] = m[5] / n;
+}
+
 static void observe_vec(const ds_swarm *s, double o[NOBS], ds_observables *full) {
     const size_t n = s->n;
     const double *r = s->r, *v = s->v;
+    if (!full && step_path != DS__STEP_TWO_PASS && ds__heun_available()) {
+        observe_fast(s, o);
+        return;
+    }
     double cx = 0, cy = 0, vx = 0, vy = 0;
     for (size_t i = 0; i < n; i++) {
         cx += r[2 * i];

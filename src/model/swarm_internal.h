@@ -78,6 +78,41 @@ struct ds_swarm {
     uint64_t regime_exits[2];
 };
 
+/* ---------------------------------------------------------------- the step's paths (swarm.c) */
+
+/* The fused Heun step of the agents (heun.c): the state r, v at t_k and the delayed sums D at
+ * t_k and Dp at t_{k+1} (copied into Dp from the block's column blk first, unless blk is NULL)
+ * give r, v at t_{k+1}, written to the ring's slot head too. cs, cd: every agent's coupling, or
+ * NULL when every agent has cs0, cd0; W: the noise increments of noise kind nk (DS__HEUN_NOISE_*,
+ * NULL without noise). */
+enum { DS__HEUN_NOISE_OFF, DS__HEUN_NOISE_VEL, DS__HEUN_NOISE_HEAD };
+typedef struct {
+    size_t n, L, head;
+    double dt, alpha, beta, cs0, cd0;
+    const double *cs, *cd, *D, *blk, *W;
+    double *r, *v, *Dp, *hist;
+    int nk;
+} ds__heun;
+/* Whether this build has a fused step (x86-64), and the best instruction set of this CPU for it
+ * (DS__ISA_AVX512 or DS__ISA_SCALAR, the latter meaning SSE2). */
+int ds__heun_available(void);
+int ds__heun_isa(void);
+/* One fused step with the given instruction set; returns whether the new state is finite. */
+int ds__heun_fused(const ds__heun *hp, int isa);
+
+/* The sums of the observables (swarm.c's observe_vec, same bits) with the instruction set isa
+ * (DS__ISA_AVX512 or DS__ISA_SCALAR): the centre of mass and mean velocity (x, y each, divided
+ * by n), then the sums over agents of the distance to the centre, speed, angular momentum and
+ * heading (x, y). Only where ds__heun_available. */
+void ds__heun_observe(size_t n, const double *r, const double *v, int isa, double out[9]);
+
+/* The two-pass step (predictor over all agents, the rest of the sum, corrector) or the fused
+ * one (both halves per agent in one pass, where the sum allows it; swarm.c). Same bits. */
+enum { DS__STEP_TWO_PASS = 0, DS__STEP_FUSED_SSE2 = 1, DS__STEP_FUSED_AVX512 = 2 };
+/* Tests: the path of every later step (-1: automatic, the fused one on the best instruction set
+ * where it applies); 0 for a path this build or CPU does not have. */
+int ds__swarm_force_step(int path);
+
 /* ---------------------------------------------------------------- noise (noise.c) */
 
 /* Two standard normals of agent `agent` at step k from the noise seed (Box-Muller of one draw). */

@@ -1,0 +1,152 @@
+/*
+ * bench_step.c - where the time of a Heun step goes: the whole step (ds_swarm_step) against the
+ * pair kernel alone (one long-pair block per DS__BLOCK steps plus the short pairs at every step,
+ * on the swarm's own stencils and ring), the difference being the O(N) part (predictor,
+ * corrector, ring writes, block bookkeeping and, inside the averaging window, the observables).
+ * Then the paper's Monte Carlo run (N = 50, T = 300, sigma = 0.3, window 240 to 300) end to end,
+ * with its set-up (ds_swarm_create and ds_swarm_free) alone. A benchmark, not a test: it asserts
+ * nothing.
+ *
+ * Times are the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), one thread, so that other processes
+ * on a shared machine inflate them less than wall time; each figure is the median of REPS
+ * repeats. A pair-step is one unordered pair in one evaluation of the delayed sum (bench_kernel.c).
+ * The "MC" column weights the steps as a T = 300 run with the window [240, 300] does: 80% outside
+ * the window, 20% inside.
+ * Usage: bench_step [N ...]   (default 50 150 500); delays 2 +- 0.3, dt = 0.01.
+ */
+#include "internal.h"
+#include "swarm_internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+enum { REPS = 7 };
+
+static double cpu_now(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n) {
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return v[n / 2];
+}
+
+static ds_params paper_params(size_t n) {
+    ds_params p = ds_params_default();
+    p.n = n;
+    p.delay.sigma = 0.3;
+    p.threads = 1;
+    return p;
+}
+
+/* CPU seconds per step of `steps` whole steps (a multiple of DS__BLOCK) from the current state. */
+static double time_steps(ds_swarm *s, size_t steps) {
+    double t0 = cpu_now();
+    for (size_t q = 0; q < steps; q++)
+        ds_swarm_step(s);
+    return (cpu_now() - t0) / (double)steps;
+}
+
+/* CPU seconds per step of the pair kernel as a run calls it, on the swarm's stencils and ring. */
+static double time_kernel(ds_swarm *s, size_t steps) {
+    const size_t L = s->pairs.L;
+    double *out = malloc(2 * s->n * sizeof *out), sink = 0.0;
+    memset(out, 0, 2 * s->n * sizeof *out);
+    double t0 = cpu_now();
+    for (size_t k = 0; k < steps; k += DS__BLOCK) {
+        ds__pairs_long(&s->pairs, s->hist, (k + 1) % L, 1);
+        for (size_t t = 0; t < DS__BLOCK; t++)
+            ds__pairs_short(&s->pairs, s->hist, (k + 1 + t) % L, out, 1);
+        sink += s->pairs.block[k % (2 * s->n)];
+    }
+    double dt = (cpu_now() - t0) / (double)steps;
+    if (sink == 12345.678)
+        printf("#\n");
+    free(out);
+    return dt;
+}
+
+static void bench(size_t n) {
+    ds_params p = paper_params(n);
+    ds_swarm *s = NULL;
+    if (ds_swarm_create(&p, &s) != DS_OK) {
+        fprintf(stderr, "bench_step: cannot create a swarm of %zu\n", n);
+        return;
+    }
+    const double pairs = (double)n * (double)(n - 1) / 2.0;
+    /* About 0.05 s per measurement, whole blocks. */
+    size_t steps = ((size_t)(5e7 / pairs / 0.6) / DS__BLOCK + 1) * DS__BLOCK;
+    ds_swarm_set_window(s, 1e6, 1e6 + 1.0); /* the window far ahead: no observables */
+    time_steps(s, steps);                   /* warm-up (and off the start's transient) */
+    double out_w[REPS], in_w[REPS], kern[REPS];
+    for (int r = 0; r < REPS; r++) {
+        ds_swarm_set_window(s, 1e6, 1e6 + 1.0);
+        out_w[r] = time_steps(s, steps);
+        double now = ds_swarm_time(s);
+        ds_swarm_set_window(s, now, now + 1e6);
+        in_w[r] = time_steps(s, steps);
+        kern[r] = time_kernel(s, steps);
+    }
+    double o = median(out_w, REPS), i = median(in_w, REPS), k = median(kern, REPS);
+    double mc = 0.8 * o + 0.2 * i;
+    printf("%6zu  %9.1f  %9.1f  %9.1f  %9.1f  %8.3f  %8.3f  %8.3f  %8.3f  %5.0f%%\n", n, o * 1e9,
+           i * 1e9, k * 1e9, (mc - k) * 1e9, mc / pairs * 1e9, k / pairs * 1e9,
+           (o - k) / pairs * 1e9, (mc - k) / pairs * 1e9, 100.0 * (mc - k) / mc);
+    ds_swarm_free(s);
+}
+
+/* The paper's Monte Carlo run end to end (create, T = 300, summary, free) and its set-up alone. */
+static void paper_run(void) {
+    ds_params p = paper_params(50);
+    double run[REPS], setup[REPS];
+    for (int r = 0; r < REPS; r++) {
+        ds_swarm *s = NULL;
+        ds_summary sm;
+        double t0 = cpu_now();
+        ds_swarm_create(&p, &s);
+        ds_swarm_integrate(s, 300.0, NULL, NULL, NULL);
+        ds_swarm_summary(s, NULL, &sm);
+        ds_swarm_free(s);
+        run[r] = cpu_now() - t0;
+        t0 = cpu_now();
+        for (int q = 0; q < 20; q++) {
+            p.delay_seed = (uint64_t)(q + 2);
+            ds_swarm_create(&p, &s);
+            ds_swarm_free(s);
+        }
+        p.delay_seed = 1;
+        setup[r] = (cpu_now() - t0) / 20.0;
+    }
+    double t = median(run, REPS), su = median(setup, REPS);
+    printf("# paper run N=50 T=300 sigma=0.3: %.4f s CPU per run (set-up %.5f s of it); "
+           "10,000 runs on 2 cores: %.0f s if the cores are not shared\n",
+           t, su, t * 10000.0 / 2.0);
+}
+
+int main(int argc, char **argv) {
+    printf("# kernel path: %s, 1 thread, CPU time per step (median of %d), ns/ps = ns per "
+           "pair-step\n",
+           ds__pairs_isa_name(ds__pairs_isa()), REPS);
+    printf("# MC = 0.8 out + 0.2 in (a T = 300 run, window [240, 300]); O(N) = step - kernel\n");
+    printf("#     N  out ns/st   in ns/st  kern ns/st  O(N) MC ns  MC ns/ps  kern/ps  O(N)out/ps"
+           "  O(N)MC/ps  O(N) share\n");
+    if (argc > 1)
+        for (int q = 1; q < argc; q++)
+            bench((size_t)strtoul(argv[q], NULL, 10));
+    else {
+        bench(50);
+        bench(150);
+        bench(500);
+    }
+    paper_run();
+    return 0;
+}
