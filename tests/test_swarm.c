@@ -13,6 +13,7 @@
  *    interpolation reproduce exactly, so it is held to rounding.
  */
 #include "internal.h"
+#include "swarm_internal.h"
 #include "testutil.h"
 
 #include <math.h>
@@ -730,6 +731,145 @@ static void test_param_table(void) {
              "parameter table: past the end", "row %zu", k);
 }
 
+/* One run on a forced step path (DS__STEP_*): the final state, summary, steps and stop reason. */
+typedef struct {
+    double state[4 * 64];
+    ds_summary sm;
+    uint64_t k;
+    ds_stop_reason why;
+} path_run;
+
+static int run_on_path(ds_params p, int path, double t_end, path_run *out) {
+    ds_swarm *s = NULL;
+    memset(out, 0, sizeof *out);
+    if (!ds__swarm_force_step(path) || ds_swarm_create(&p, &s) != DS_OK)
+        return 0;
+    int ok = ds_swarm_integrate(s, t_end, NULL, NULL, &out->why) == DS_OK &&
+             ds_swarm_summary(s, NULL, &out->sm) == DS_OK;
+    ds_swarm_positions(s, out->state);
+    ds_swarm_velocities(s, out->state + 2 * p.n);
+    out->k = ds_swarm_step_count(s);
+    ds_swarm_free(s);
+    ds__swarm_force_step(-1);
+    return ok;
+}
+
+/* The summary's numbers, bit for bit (the struct's padding is not compared). */
+static int same_summary(const ds_summary *a, const ds_summary *b) {
+    const double x[] = {a->mean_distance,   a->com_speed,    a->com_vel_mean[0],
+                        a->com_vel_mean[1], a->polarization, a->angular_momentum,
+                        a->mean_speed,      a->ring_time,    a->compact_time};
+    const double y[] = {b->mean_distance,   b->com_speed,    b->com_vel_mean[0],
+                        b->com_vel_mean[1], b->polarization, b->angular_momentum,
+                        b->mean_speed,      b->ring_time,    b->compact_time};
+    return memcmp(x, y, sizeof x) == 0 && a->samples == b->samples && a->state == b->state &&
+           a->ring_exits == b->ring_exits && a->compact_exits == b->compact_exits;
+}
+
+/* The fused step (heun.c, SSE2 and AVX-512) against the two passes of swarm.c: the same bits of
+ * the state, the window's averages and the stop, for the cases the fused step takes (the
+ * paper's, other self-propulsion constants, both noises, a graph with per-agent couplings, short
+ * pairs summed before the pass, agents past a multiple of four, divergence) and one it leaves
+ * to the two passes (a pair with a delay below dt). */
+static void test_step_paths(void) {
+    ds_params base = ds_params_default();
+    base.delay.sigma = 0.3;
+    base.threads = 1;
+    base.window_t1 = 1.0;
+    base.window_t2 = 3.0;
+    double tau[7 * 7];
+    for (size_t i = 0; i < 7; i++)
+        for (size_t j = 0; j < 7; j++)
+            tau[i * 7 + j] = i == j ? 0.0 : (i + j) % 4 == 0 ? 0.004 : 0.05 + 0.1 * (double)(i + j);
+    struct {
+        const char *name;
+        ds_params p;
+    } cases[12];
+    int nc = 0;
+    ds_params p = base;
+    cases[nc].name = "paper, N = 50";
+    cases[nc++].p = p;
+    p.n = 23;
+    cases[nc].name = "paper, N = 23 (three past a multiple of four)";
+    cases[nc++].p = p;
+    p.n = 9;
+    p.alpha = 1.3;
+    p.beta = 0.7;
+    p.initial_velocity = DS_VELOCITY_UNIFORM;
+    cases[nc].name = "alpha = 1.3, beta = 0.7, N = 9";
+    cases[nc++].p = p;
+    p = base;
+    p.n = 14;
+    p.noise = 0.05;
+    cases[nc].name = "velocity noise, N = 14";
+    cases[nc++].p = p;
+    p.noise_kind = DS_NOISE_HEADING;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    p.n = 13;
+    cases[nc].name = "heading noise, N = 13";
+    cases[nc++].p = p;
+    p = base;
+    p.n = 21;
+    p.graph = DS_GRAPH_ER;
+    p.graph_p = 0.3;
+    p.normalize = DS_NORMALIZE_DEGREE;
+    cases[nc].name = "Erdos-Renyi graph, a / k_i, N = 21";
+    cases[nc++].p = p;
+    p.noise = 0.03;
+    cases[nc].name = "Erdos-Renyi graph, a / k_i, velocity noise";
+    cases[nc++].p = p;
+    p = base;
+    p.n = 11;
+    p.delay.mu = 0.1;
+    p.delay.sigma = 0.03;
+    p.delay.lower = 0.02;
+    cases[nc].name = "short pairs (2 to 16 steps), N = 11";
+    cases[nc++].p = p;
+    p = base;
+    p.n = 10;
+    p.asymmetric_draws = 1;
+    cases[nc].name = "asymmetric draws, N = 10";
+    cases[nc++].p = p;
+    p = base;
+    p.n = 7;
+    p.delay.kind = DS_DELAY_MATRIX;
+    p.delay_matrix = tau;
+    cases[nc].name = "delays below dt (two passes on every path)";
+    cases[nc++].p = p;
+    p = base;
+    p.n = 6;
+    p.a = 5000.0;
+    p.dt = 0.05;
+    p.delay.sigma = 0.0;
+    cases[nc].name = "diverging run";
+    cases[nc++].p = p;
+    static path_run ref, got;
+    for (int c = 0; c < nc; c++) {
+        const size_t m = 4 * cases[c].p.n;
+        if (!tu_check(run_on_path(cases[c].p, DS__STEP_TWO_PASS, 3.0, &ref), cases[c].name,
+                      "the two-pass run failed"))
+            continue;
+        for (int path = DS__STEP_FUSED_SSE2; path <= DS__STEP_FUSED_AVX512; path++) {
+            if (!ds__swarm_force_step(path))
+                continue; /* not in this build or on this CPU */
+            ds__swarm_force_step(-1);
+            char name[160];
+            snprintf(name, sizeof name, "%s: fused %s = two passes", cases[c].name,
+                     path == DS__STEP_FUSED_SSE2 ? "SSE2" : "AVX-512");
+            int ok = run_on_path(cases[c].p, path, 3.0, &got);
+            tu_check(ok && got.k == ref.k && got.why == ref.why &&
+                         memcmp(got.state, ref.state, m * sizeof *ref.state) == 0 &&
+                         same_summary(&got.sm, &ref.sm),
+                     name, "steps %llu / %llu, stop %d / %d, max difference %g",
+                     (unsigned long long)got.k, (unsigned long long)ref.k, (int)got.why,
+                     (int)ref.why, maxdiff(got.state, ref.state, m));
+        }
+    }
+    tu_check(ref.why == DS_STOP_DIVERGED, "the diverging case diverges", "stop %d", (int)ref.why);
+    tu_check(!ds__swarm_force_step(3) && !ds__swarm_force_step(-2), "unknown step paths refused",
+             "accepted");
+}
+
 int main(void) {
     /* Heun's global error here is ~1e-5 at dt = 0.01 (measured ratio 4 per halving below);
      * 1e-4 leaves a factor of ten for the phase-independent quantities compared. */
@@ -758,6 +898,7 @@ int main(void) {
     p.delay_matrix = tau;
     test_convergence("second order with delays < dt (predicted state used)", p, 0.04, 0.25);
     test_reproducible();
+    test_step_paths();
     test_param_fields();
     test_param_table();
     test_run_check();
