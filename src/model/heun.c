@@ -80,98 +80,134 @@ static inline __attribute__((always_inline)) int agent_sse2(const ds__heun *hp, 
 
 static inline __attribute__((always_inline)) int run_sse2(const ds__heun *hp, size_t q0,
                                                           const int uni, const int nk) {
+    const ds__heun h = *hp; /* a local copy, which no store through its pointers can alias */
     int finite = 1;
-    for (size_t q = q0; q < hp->n; q++)
-        finite &= agent_sse2(hp, q, uni, nk);
+    for (size_t q = q0; q < h.n; q++)
+        finite &= agent_sse2(&h, q, uni, nk);
     return finite;
 }
 
 /* Four agents per register: lanes (x0, y0, x1, y1, x2, y2, x3, y3). Per-agent scalars (the
  * coupling when it differs between agents, the heading noise) are spread to both lanes of
- * their agent. */
-DS__AVX512 static inline __attribute__((always_inline)) int
-run_avx512(const ds__heun *hp, const int uni, const int nk) {
-    const size_t n4 = hp->n & ~(size_t)3, L = hp->L, stride = 4 * L, head = hp->head;
+ * their agent. The last group of fewer than four agents goes through the same loop with masked
+ * loads and stores (an SSE2 loop for those few, whose chain of dependent operations nothing
+ * overlaps, measured 1.7% of a Monte Carlo run for the two agents past 48). */
+/* One group of cnt <= 4 agents from agent q (cnt is the constant 4 in the main loop, where the
+ * masks fold away: masked loads and stores with a run-time mask measured slower on this CPU); the
+ * divergence test's mask is and-ed into *ok. */
+DS__AVX512 static inline __attribute__((always_inline)) void
+group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, const int nk,
+             __mmask8 *ok) {
+    const size_t L = hp->L, stride = 4 * L, head = hp->head;
     const __m512d dt = _mm512_set1_pd(hp->dt), hdt = _mm512_set1_pd(0.5 * hp->dt);
     const __m512d alpha = _mm512_set1_pd(hp->alpha), beta = _mm512_set1_pd(hp->beta);
     const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
     const __m512i spread = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0);
     const __m512i xsign = _mm512_set_epi64(0, INT64_MIN, 0, INT64_MIN, 0, INT64_MIN, 0, INT64_MIN);
     __m512d cs = _mm512_set1_pd(hp->cs0), cd = _mm512_set1_pd(hp->cd0);
-    __mmask8 ok = 0xff;
-    for (size_t q = 0; q < n4; q += 4) {
-        if (!uni) {
-            cs = _mm512_permutexvar_pd(spread, _mm512_castpd256_pd512(_mm256_loadu_pd(hp->cs + q)));
-            cd = _mm512_permutexvar_pd(spread, _mm512_castpd256_pd512(_mm256_loadu_pd(hp->cd + q)));
-        }
-        const __m512d r = _mm512_loadu_pd(hp->r + 2 * q), v = _mm512_loadu_pd(hp->v + 2 * q);
-        __m512d dn;
-        if (hp->blk) {
-            const double *bq = hp->blk + 2 * DS__BLOCK * q;
-            __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(bq)),
-                                              _mm_loadu_pd(bq + 2 * DS__BLOCK), 1);
-            __m256d hi =
-                _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(bq + 4 * DS__BLOCK)),
-                                     _mm_loadu_pd(bq + 6 * DS__BLOCK), 1);
-            dn = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
-            _mm512_storeu_pd(hp->Dp + 2 * q, dn);
-        } else {
-            dn = _mm512_loadu_pd(hp->Dp + 2 * q);
-        }
-        __m512d w = zero;
-        if (nk == DS__HEUN_NOISE_HEAD)
-            w = _mm512_permutexvar_pd(spread, _mm512_castpd256_pd512(_mm256_loadu_pd(hp->W + q)));
-        else if (nk == DS__HEUN_NOISE_VEL)
-            w = _mm512_loadu_pd(hp->W + 2 * q);
-        /* predictor */
-        __m512d vv = _mm512_mul_pd(v, v);
-        __m512d prop = _mm512_sub_pd(
-            alpha, _mm512_mul_pd(beta, _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))));
-        const __m512d a = _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(prop, v), _mm512_mul_pd(cs, r)),
-                                        _mm512_mul_pd(cd, _mm512_loadu_pd(hp->D + 2 * q)));
-        const __m512d p = _mm512_add_pd(r, _mm512_mul_pd(dt, v));
-        __m512d pv = _mm512_add_pd(v, _mm512_mul_pd(dt, a));
-        if (nk == DS__HEUN_NOISE_VEL)
-            pv = _mm512_add_pd(pv, w);
-        else if (nk == DS__HEUN_NOISE_HEAD)
-            pv = _mm512_add_pd(
-                pv, _mm512_mul_pd(w, _mm512_castsi512_pd(_mm512_xor_si512(
-                                         _mm512_castpd_si512(_mm512_permute_pd(v, 0x55)), xsign))));
-        /* corrector */
-        vv = _mm512_mul_pd(pv, pv);
-        prop = _mm512_sub_pd(alpha,
-                             _mm512_mul_pd(beta, _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))));
-        const __m512d b = _mm512_add_pd(
-            _mm512_sub_pd(_mm512_mul_pd(prop, pv), _mm512_mul_pd(cs, p)), _mm512_mul_pd(cd, dn));
-        const __m512d nr = _mm512_add_pd(r, _mm512_mul_pd(hdt, _mm512_add_pd(v, pv)));
-        __m512d nv = _mm512_add_pd(v, _mm512_mul_pd(hdt, _mm512_add_pd(a, b)));
-        if (nk == DS__HEUN_NOISE_VEL) {
-            nv = _mm512_add_pd(nv, w);
-        } else if (nk == DS__HEUN_NOISE_HEAD) {
-            __m512d m = _mm512_mul_pd(half, _mm512_add_pd(v, pv));
-            nv = _mm512_add_pd(
-                nv, _mm512_mul_pd(w, _mm512_castsi512_pd(_mm512_xor_si512(
-                                         _mm512_castpd_si512(_mm512_permute_pd(m, 0x55)), xsign))));
-        }
-        _mm512_storeu_pd(hp->r + 2 * q, nr);
-        _mm512_storeu_pd(hp->v + 2 * q, nv);
-        double *h = hp->hist + q * stride + 2 * head;
-        const __m256d nlo = _mm512_castpd512_pd256(nr), nhi = _mm512_extractf64x4_pd(nr, 1);
-        const __m128d r0 = _mm256_castpd256_pd128(nlo), r1 = _mm256_extractf128_pd(nlo, 1);
-        const __m128d r2 = _mm256_castpd256_pd128(nhi), r3 = _mm256_extractf128_pd(nhi, 1);
-        _mm_storeu_pd(h, r0);
-        _mm_storeu_pd(h + 2 * L, r0);
+    const double *restrict cs_ = hp->cs, *restrict cd_ = hp->cd, *restrict D = hp->D;
+    const double *restrict blk = hp->blk, *restrict W = hp->W;
+    double *restrict rr = hp->r, *restrict vr = hp->v, *restrict Dp = hp->Dp;
+    double *restrict hist = hp->hist;
+    const __mmask8 m1 = (__mmask8)((1u << cnt) - 1);     /* their scalars */
+    const __mmask8 m2 = (__mmask8)((1u << 2 * cnt) - 1); /* their (x, y) */
+    if (!uni) {
+        cs = _mm512_permutexvar_pd(spread, _mm512_maskz_loadu_pd(m1, cs_ + q));
+        cd = _mm512_permutexvar_pd(spread, _mm512_maskz_loadu_pd(m1, cd_ + q));
+    }
+    const __m512d r = _mm512_maskz_loadu_pd(m2, rr + 2 * q);
+    const __m512d v = _mm512_maskz_loadu_pd(m2, vr + 2 * q);
+    __m512d dn;
+    if (blk) { /* agents past the last read agent q's column again */
+        const double *bq = blk + 2 * DS__BLOCK * q;
+        const size_t o1 = cnt > 1 ? 2 * DS__BLOCK : 0, o2 = cnt > 2 ? 4 * DS__BLOCK : 0;
+        const size_t o3 = cnt > 3 ? 6 * DS__BLOCK : 0;
+        __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(bq)),
+                                          _mm_loadu_pd(bq + o1), 1);
+        __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(bq + o2)),
+                                          _mm_loadu_pd(bq + o3), 1);
+        dn = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+        _mm512_mask_storeu_pd(Dp + 2 * q, m2, dn);
+    } else {
+        dn = _mm512_maskz_loadu_pd(m2, Dp + 2 * q);
+    }
+    __m512d w = zero;
+    if (nk == DS__HEUN_NOISE_HEAD)
+        w = _mm512_permutexvar_pd(spread, _mm512_maskz_loadu_pd(m1, W + q));
+    else if (nk == DS__HEUN_NOISE_VEL)
+        w = _mm512_maskz_loadu_pd(m2, W + 2 * q);
+    /* predictor */
+    __m512d vv = _mm512_mul_pd(v, v);
+    __m512d prop =
+        _mm512_sub_pd(alpha, _mm512_mul_pd(beta, _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))));
+    const __m512d a = _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(prop, v), _mm512_mul_pd(cs, r)),
+                                    _mm512_mul_pd(cd, _mm512_maskz_loadu_pd(m2, D + 2 * q)));
+    const __m512d p = _mm512_add_pd(r, _mm512_mul_pd(dt, v));
+    __m512d pv = _mm512_add_pd(v, _mm512_mul_pd(dt, a));
+    if (nk == DS__HEUN_NOISE_VEL)
+        pv = _mm512_add_pd(pv, w);
+    else if (nk == DS__HEUN_NOISE_HEAD)
+        pv = _mm512_add_pd(
+            pv, _mm512_mul_pd(w, _mm512_castsi512_pd(_mm512_xor_si512(
+                                     _mm512_castpd_si512(_mm512_permute_pd(v, 0x55)), xsign))));
+    /* corrector */
+    vv = _mm512_mul_pd(pv, pv);
+    prop =
+        _mm512_sub_pd(alpha, _mm512_mul_pd(beta, _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))));
+    const __m512d b = _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(prop, pv), _mm512_mul_pd(cs, p)),
+                                    _mm512_mul_pd(cd, dn));
+    const __m512d nr = _mm512_add_pd(r, _mm512_mul_pd(hdt, _mm512_add_pd(v, pv)));
+    __m512d nv = _mm512_add_pd(v, _mm512_mul_pd(hdt, _mm512_add_pd(a, b)));
+    if (nk == DS__HEUN_NOISE_VEL) {
+        nv = _mm512_add_pd(nv, w);
+    } else if (nk == DS__HEUN_NOISE_HEAD) {
+        __m512d m = _mm512_mul_pd(half, _mm512_add_pd(v, pv));
+        nv = _mm512_add_pd(
+            nv, _mm512_mul_pd(w, _mm512_castsi512_pd(_mm512_xor_si512(
+                                     _mm512_castpd_si512(_mm512_permute_pd(m, 0x55)), xsign))));
+    }
+    _mm512_mask_storeu_pd(rr + 2 * q, m2, nr);
+    _mm512_mask_storeu_pd(vr + 2 * q, m2, nv);
+    double *h = hist + q * stride + 2 * head;
+    const __m256d nlo = _mm512_castpd512_pd256(nr), nhi = _mm512_extractf64x4_pd(nr, 1);
+    const __m128d r0 = _mm256_castpd256_pd128(nlo), r1 = _mm256_extractf128_pd(nlo, 1);
+    const __m128d r2 = _mm256_castpd256_pd128(nhi), r3 = _mm256_extractf128_pd(nhi, 1);
+    _mm_storeu_pd(h, r0);
+    _mm_storeu_pd(h + 2 * L, r0);
+    if (cnt > 1) {
         _mm_storeu_pd(h + stride, r1);
         _mm_storeu_pd(h + stride + 2 * L, r1);
+    }
+    if (cnt > 2) {
         _mm_storeu_pd(h + 2 * stride, r2);
         _mm_storeu_pd(h + 2 * stride + 2 * L, r2);
+    }
+    if (cnt > 3) {
         _mm_storeu_pd(h + 3 * stride, r3);
         _mm_storeu_pd(h + 3 * stride + 2 * L, r3);
-        /* ((rx + ry) + vx) + vy in the even lanes */
-        __m512d t = _mm512_add_pd(_mm512_add_pd(nr, _mm512_permute_pd(nr, 0x55)), nv);
-        t = _mm512_add_pd(t, _mm512_permute_pd(nv, 0x55));
-        ok &= _mm512_cmp_pd_mask(_mm512_sub_pd(t, t), zero, _CMP_EQ_OQ);
     }
+    /* ((rx + ry) + vx) + vy in the even lanes */
+    __m512d t = _mm512_add_pd(_mm512_add_pd(nr, _mm512_permute_pd(nr, 0x55)), nv);
+    t = _mm512_add_pd(t, _mm512_permute_pd(nv, 0x55));
+    *ok &= (__mmask8)(_mm512_cmp_pd_mask(_mm512_sub_pd(t, t), zero, _CMP_EQ_OQ) | ~m2);
+}
+
+/* Four agents per register: lanes (x0, y0, x1, y1, x2, y2, x3, y3). Per-agent scalars (the
+ * coupling when it differs between agents, the heading noise) are spread to both lanes of
+ * their agent. The last group of fewer than four agents goes through the same code with masked
+ * loads and stores (an SSE2 loop for those few, whose chain of dependent operations nothing
+ * overlaps, measured 1.7% of a Monte Carlo run for the two agents past 48). The parameters are
+ * copied to a local, which no store through its pointers can alias (reloading the fields at every
+ * iteration measured 10% of the pass). */
+DS__AVX512 static inline __attribute__((always_inline)) int
+run_avx512(const ds__heun *hp, const int uni, const int nk) {
+    const ds__heun h = *hp;
+    const size_t n4 = h.n & ~(size_t)3;
+    __mmask8 ok = 0xff;
+    for (size_t q = 0; q < n4; q += 4)
+        group_avx512(&h, q, 4, uni, nk, &ok);
+    if (n4 < h.n)
+        group_avx512(&h, n4, h.n - n4, uni, nk, &ok);
     return (ok & 0x55) == 0x55;
 }
 
@@ -286,10 +322,8 @@ int ds__heun_isa(void) {
 }
 
 int ds__heun_fused(const ds__heun *hp, int isa) {
-    if (isa == DS__ISA_AVX512) {
-        int ok = fused_avx512(hp);
-        return fused_sse2(hp, hp->n & ~(size_t)3) & ok;
-    }
+    if (isa == DS__ISA_AVX512)
+        return fused_avx512(hp);
     return fused_sse2(hp, 0);
 }
 
