@@ -96,11 +96,11 @@ static inline __attribute__((always_inline)) int run_sse2(const ds__heun *hp, si
  * masks fold away: masked loads and stores with a run-time mask measured slower on this CPU); the
  * divergence test's mask is and-ed into *ok. */
 DS__AVX512 static inline __attribute__((always_inline)) void
-group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, const int nk,
-             __mmask8 *ok) {
+group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, const int unit,
+             const int nk, __mmask8 *ok) {
     const size_t L = hp->L, stride = 4 * L, head = hp->head;
     const __m512d dt = _mm512_set1_pd(hp->dt), hdt = _mm512_set1_pd(0.5 * hp->dt);
-    const __m512d alpha = _mm512_set1_pd(hp->alpha), beta = _mm512_set1_pd(hp->beta);
+    const __m512d alpha = _mm512_set1_pd(unit ? 1.0 : hp->alpha), beta = _mm512_set1_pd(hp->beta);
     const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
     const __m512i spread = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0);
     const __m512i xsign = _mm512_set_epi64(0, INT64_MIN, 0, INT64_MIN, 0, INT64_MIN, 0, INT64_MIN);
@@ -138,8 +138,9 @@ group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, cons
         w = _mm512_maskz_loadu_pd(m2, W + 2 * q);
     /* predictor */
     __m512d vv = _mm512_mul_pd(v, v);
-    __m512d prop =
-        _mm512_sub_pd(alpha, _mm512_mul_pd(beta, _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))));
+    __m512d prop = _mm512_sub_pd(
+        alpha, unit ? _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))
+                    : _mm512_mul_pd(beta, _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))));
     const __m512d a = _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(prop, v), _mm512_mul_pd(cs, r)),
                                     _mm512_mul_pd(cd, _mm512_maskz_loadu_pd(m2, D + 2 * q)));
     const __m512d p = _mm512_add_pd(r, _mm512_mul_pd(dt, v));
@@ -152,8 +153,9 @@ group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, cons
                                      _mm512_castpd_si512(_mm512_permute_pd(v, 0x55)), xsign))));
     /* corrector */
     vv = _mm512_mul_pd(pv, pv);
-    prop =
-        _mm512_sub_pd(alpha, _mm512_mul_pd(beta, _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))));
+    prop = _mm512_sub_pd(
+        alpha, unit ? _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))
+                    : _mm512_mul_pd(beta, _mm512_add_pd(vv, _mm512_permute_pd(vv, 0x55))));
     const __m512d b = _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(prop, pv), _mm512_mul_pd(cs, p)),
                                     _mm512_mul_pd(cd, dn));
     const __m512d nr = _mm512_add_pd(r, _mm512_mul_pd(hdt, _mm512_add_pd(v, pv)));
@@ -198,30 +200,32 @@ group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, cons
  * loads and stores (an SSE2 loop for those few, whose chain of dependent operations nothing
  * overlaps, measured 1.7% of a Monte Carlo run for the two agents past 48). The parameters are
  * copied to a local, which no store through its pointers can alias (reloading the fields at every
- * iteration measured 10% of the pass). */
+ * iteration measured 10% of the pass). unit: alpha = beta = 1, the paper's, where beta |v|^2 is
+ * |v|^2 exactly and the multiplication is left out of the chain of dependent operations that
+ * bounds the pass (each group's chain is some 25 operations long, and the reorder buffer holds
+ * only a few groups). */
 DS__AVX512 static inline __attribute__((always_inline)) int
-run_avx512(const ds__heun *hp, const int uni, const int nk) {
+run_avx512(const ds__heun *hp, const int uni, const int unit, const int nk) {
     const ds__heun h = *hp;
     const size_t n4 = h.n & ~(size_t)3;
     __mmask8 ok = 0xff;
     for (size_t q = 0; q < n4; q += 4)
-        group_avx512(&h, q, 4, uni, nk, &ok);
+        group_avx512(&h, q, 4, uni, unit, nk, &ok);
     if (n4 < h.n)
-        group_avx512(&h, n4, h.n - n4, uni, nk, &ok);
+        group_avx512(&h, n4, h.n - n4, uni, unit, nk, &ok);
     return (ok & 0x55) == 0x55;
 }
 
 /* The cases compiled apart, their constants folded (as swarm.c's predict and correct). */
 DS__AVX512 static int fused_avx512(const ds__heun *hp) {
-    int ok;
-    if (hp->nk == DS__HEUN_NOISE_VEL)
-        ok = hp->cs ? run_avx512(hp, 0, DS__HEUN_NOISE_VEL) : run_avx512(hp, 1, DS__HEUN_NOISE_VEL);
-    else if (hp->nk == DS__HEUN_NOISE_HEAD)
-        ok = hp->cs ? run_avx512(hp, 0, DS__HEUN_NOISE_HEAD)
-                    : run_avx512(hp, 1, DS__HEUN_NOISE_HEAD);
-    else
-        ok = hp->cs ? run_avx512(hp, 0, DS__HEUN_NOISE_OFF) : run_avx512(hp, 1, DS__HEUN_NOISE_OFF);
-    return ok;
+    const int V = DS__HEUN_NOISE_VEL, H = DS__HEUN_NOISE_HEAD, O = DS__HEUN_NOISE_OFF;
+    if (hp->nk == V)
+        return hp->cs ? run_avx512(hp, 0, 0, V) : run_avx512(hp, 1, 0, V);
+    if (hp->nk == H)
+        return hp->cs ? run_avx512(hp, 0, 0, H) : run_avx512(hp, 1, 0, H);
+    if (!hp->cs && hp->alpha == 1.0 && hp->beta == 1.0)
+        return run_avx512(hp, 1, 1, O); /* the paper's model */
+    return hp->cs ? run_avx512(hp, 0, 0, O) : run_avx512(hp, 1, 0, O);
 }
 
 static int fused_sse2(const ds__heun *hp, size_t q0) {
