@@ -766,11 +766,11 @@ static int same_summary(const ds_summary *a, const ds_summary *b) {
            a->ring_exits == b->ring_exits && a->compact_exits == b->compact_exits;
 }
 
-/* The fused step (heun.c, SSE2 and AVX-512) against the two passes of swarm.c: the same bits of
- * the state, the window's averages and the stop, for the cases the fused step takes (the
- * paper's, other self-propulsion constants, both noises, a graph with per-agent couplings, short
- * pairs summed before the pass, agents past a multiple of four, divergence) and one it leaves
- * to the two passes (a pair with a delay below dt). */
+/* The fused step (heun.c: SSE2, AVX2 and AVX-512, those this CPU has) against the two passes of
+ * swarm.c: the same bits of the state, the window's averages and the stop, for the cases the fused
+ * step takes (the paper's, other self-propulsion constants, both noises, a graph with per-agent
+ * couplings, short pairs summed before the pass, agents past a multiple of four, divergence) and
+ * one it leaves to the two passes (a pair with a delay below dt). */
 static void test_step_paths(void) {
     ds_params base = ds_params_default();
     base.delay.sigma = 0.3;
@@ -855,7 +855,9 @@ static void test_step_paths(void) {
             ds__swarm_force_step(-1);
             char name[160];
             snprintf(name, sizeof name, "%s: fused %s = two passes", cases[c].name,
-                     path == DS__STEP_FUSED_SSE2 ? "SSE2" : "AVX-512");
+                     path == DS__STEP_FUSED_SSE2   ? "SSE2"
+                     : path == DS__STEP_FUSED_AVX2 ? "AVX2"
+                                                   : "AVX-512");
             int ok = run_on_path(cases[c].p, path, 3.0, &got);
             tu_check(ok && got.k == ref.k && got.why == ref.why &&
                          memcmp(got.state, ref.state, m * sizeof *ref.state) == 0 &&
@@ -866,8 +868,8 @@ static void test_step_paths(void) {
         }
     }
     tu_check(ref.why == DS_STOP_DIVERGED, "the diverging case diverges", "stop %d", (int)ref.why);
-    tu_check(!ds__swarm_force_step(3) && !ds__swarm_force_step(-2), "unknown step paths refused",
-             "accepted");
+    tu_check(!ds__swarm_force_step(DS__STEP_FUSED_AVX512 + 1) && !ds__swarm_force_step(-2),
+             "unknown step paths refused", "accepted");
 }
 
 int main(void) {

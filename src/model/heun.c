@@ -2,8 +2,8 @@
  * heun.c - the fused Heun step of swarm.c in vector registers: predictor and corrector of each
  * agent in one pass (swarm.c, "The fused step", says when it applies), with SSE2 (one agent per
  * 128-bit register, its (x, y)) on every x86-64 CPU, and AVX-512F (four agents per register) where
- * the CPU has it, chosen at run time; the agents past the last multiple of four go through the
- * SSE2 loop.
+ * the CPU has it, AVX2 (two agents per register) where it has that but not AVX-512, chosen at
+ * run time.
  *
  * The bits are those of the scalar predictor and corrector (swarm.c): each component is computed
  * by the same operations in the same order, IEEE addition and multiplication being correctly
@@ -22,6 +22,7 @@
 #include <immintrin.h>
 
 #define DS__AVX512 __attribute__((target("avx512f")))
+#define DS__AVX2 __attribute__((target("avx2")))
 
 /* One agent, q, with SSE2: the body of heun_fused (swarm.c) on (x, y) pairs; returns whether its
  * committed state is finite. */
@@ -216,6 +217,102 @@ run_avx512(const ds__heun *hp, const int uni, const int unit, const int nk) {
     return (ok & 0x55) == 0x55;
 }
 
+/* Two agents per 256-bit register, lanes (x0, y0, x1, y1), for CPUs with AVX2 but not AVX-512 (the
+ * SSE2 loop alone measured no faster than the two passes there: one agent's chain of dependent
+ * operations per iteration leaves too little to overlap). An odd last agent goes through the
+ * SSE2 code, which computes the same bits. */
+DS__AVX2 static inline __attribute__((always_inline)) int
+run_avx2(const ds__heun *hp, const int uni, const int unit, const int nk) {
+    const ds__heun h = *hp;
+    const size_t L = h.L, stride = 4 * L, head = h.head, n2 = h.n & ~(size_t)1;
+    const __m256d dt = _mm256_set1_pd(h.dt), hdt = _mm256_set1_pd(0.5 * h.dt);
+    const __m256d alpha = _mm256_set1_pd(unit ? 1.0 : h.alpha), beta = _mm256_set1_pd(h.beta);
+    const __m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
+    const __m256d xsign = _mm256_set_pd(0.0, -0.0, 0.0, -0.0);
+    __m256d cs = _mm256_set1_pd(h.cs0), cd = _mm256_set1_pd(h.cd0);
+    const double *restrict cs_ = h.cs, *restrict cd_ = h.cd, *restrict D = h.D;
+    const double *restrict blk = h.blk, *restrict W = h.W;
+    double *restrict rr = h.r, *restrict vr = h.v, *restrict Dp = h.Dp;
+    double *restrict hist = h.hist;
+    int ok = 0xf;
+    for (size_t q = 0; q < n2; q += 2) {
+        if (!uni) { /* (c_q, c_q, c_q+1, c_q+1) */
+            cs = _mm256_permute4x64_pd(_mm256_castpd128_pd256(_mm_loadu_pd(cs_ + q)), 0x50);
+            cd = _mm256_permute4x64_pd(_mm256_castpd128_pd256(_mm_loadu_pd(cd_ + q)), 0x50);
+        }
+        const __m256d r = _mm256_loadu_pd(rr + 2 * q), v = _mm256_loadu_pd(vr + 2 * q);
+        __m256d dn;
+        if (blk) {
+            const double *bq = blk + 2 * DS__BLOCK * q;
+            dn = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(bq)),
+                                      _mm_loadu_pd(bq + 2 * DS__BLOCK), 1);
+            _mm256_storeu_pd(Dp + 2 * q, dn);
+        } else {
+            dn = _mm256_loadu_pd(Dp + 2 * q);
+        }
+        __m256d w = zero;
+        if (nk == DS__HEUN_NOISE_HEAD)
+            w = _mm256_permute4x64_pd(_mm256_castpd128_pd256(_mm_loadu_pd(W + q)), 0x50);
+        else if (nk == DS__HEUN_NOISE_VEL)
+            w = _mm256_loadu_pd(W + 2 * q);
+        /* predictor */
+        __m256d vv = _mm256_mul_pd(v, v);
+        __m256d s2 = _mm256_add_pd(vv, _mm256_permute_pd(vv, 0x5));
+        __m256d prop = _mm256_sub_pd(alpha, unit ? s2 : _mm256_mul_pd(beta, s2));
+        const __m256d a = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(prop, v), _mm256_mul_pd(cs, r)),
+                                        _mm256_mul_pd(cd, _mm256_loadu_pd(D + 2 * q)));
+        const __m256d p = _mm256_add_pd(r, _mm256_mul_pd(dt, v));
+        __m256d pv = _mm256_add_pd(v, _mm256_mul_pd(dt, a));
+        if (nk == DS__HEUN_NOISE_VEL)
+            pv = _mm256_add_pd(pv, w);
+        else if (nk == DS__HEUN_NOISE_HEAD)
+            pv = _mm256_add_pd(pv,
+                               _mm256_mul_pd(w, _mm256_xor_pd(_mm256_permute_pd(v, 0x5), xsign)));
+        /* corrector */
+        vv = _mm256_mul_pd(pv, pv);
+        s2 = _mm256_add_pd(vv, _mm256_permute_pd(vv, 0x5));
+        prop = _mm256_sub_pd(alpha, unit ? s2 : _mm256_mul_pd(beta, s2));
+        const __m256d b = _mm256_add_pd(
+            _mm256_sub_pd(_mm256_mul_pd(prop, pv), _mm256_mul_pd(cs, p)), _mm256_mul_pd(cd, dn));
+        const __m256d nr = _mm256_add_pd(r, _mm256_mul_pd(hdt, _mm256_add_pd(v, pv)));
+        __m256d nv = _mm256_add_pd(v, _mm256_mul_pd(hdt, _mm256_add_pd(a, b)));
+        if (nk == DS__HEUN_NOISE_VEL) {
+            nv = _mm256_add_pd(nv, w);
+        } else if (nk == DS__HEUN_NOISE_HEAD) {
+            __m256d m = _mm256_mul_pd(half, _mm256_add_pd(v, pv));
+            nv = _mm256_add_pd(nv,
+                               _mm256_mul_pd(w, _mm256_xor_pd(_mm256_permute_pd(m, 0x5), xsign)));
+        }
+        _mm256_storeu_pd(rr + 2 * q, nr);
+        _mm256_storeu_pd(vr + 2 * q, nv);
+        double *hq = hist + q * stride + 2 * head;
+        const __m128d r0 = _mm256_castpd256_pd128(nr), r1 = _mm256_extractf128_pd(nr, 1);
+        _mm_storeu_pd(hq, r0);
+        _mm_storeu_pd(hq + 2 * L, r0);
+        _mm_storeu_pd(hq + stride, r1);
+        _mm_storeu_pd(hq + stride + 2 * L, r1);
+        /* ((rx + ry) + vx) + vy in the even lanes */
+        __m256d t = _mm256_add_pd(_mm256_add_pd(nr, _mm256_permute_pd(nr, 0x5)), nv);
+        t = _mm256_add_pd(t, _mm256_permute_pd(nv, 0x5));
+        ok &= _mm256_movemask_pd(_mm256_cmp_pd(_mm256_sub_pd(t, t), zero, _CMP_EQ_OQ));
+    }
+    int finite = (ok & 0x5) == 0x5;
+    if (n2 < h.n)
+        finite &= agent_sse2(&h, n2, uni, nk);
+    return finite;
+}
+
+DS__AVX2 static int fused_avx2(const ds__heun *hp) {
+    const int V = DS__HEUN_NOISE_VEL, H = DS__HEUN_NOISE_HEAD, O = DS__HEUN_NOISE_OFF;
+    if (hp->nk == V)
+        return hp->cs ? run_avx2(hp, 0, 0, V) : run_avx2(hp, 1, 0, V);
+    if (hp->nk == H)
+        return hp->cs ? run_avx2(hp, 0, 0, H) : run_avx2(hp, 1, 0, H);
+    if (!hp->cs && hp->alpha == 1.0 && hp->beta == 1.0)
+        return run_avx2(hp, 1, 1, O);
+    return hp->cs ? run_avx2(hp, 0, 0, O) : run_avx2(hp, 1, 0, O);
+}
+
 /* The cases compiled apart, their constants folded (as swarm.c's predict and correct). */
 DS__AVX512 static int fused_avx512(const ds__heun *hp) {
     const int V = DS__HEUN_NOISE_VEL, H = DS__HEUN_NOISE_HEAD, O = DS__HEUN_NOISE_OFF;
@@ -321,13 +418,22 @@ void ds__heun_observe(size_t n, const double *r, const double *v, int isa, doubl
 int ds__heun_isa(void) {
     static int isa = -1;
     if (isa < 0)
-        isa = __builtin_cpu_supports("avx512f") ? DS__ISA_AVX512 : DS__ISA_SCALAR;
+        isa = __builtin_cpu_supports("avx512f") ? DS__ISA_AVX512
+              : __builtin_cpu_supports("avx2")  ? DS__ISA_AVX2
+                                                : DS__ISA_SCALAR;
     return isa;
+}
+
+int ds__heun_isa_supported(int isa) {
+    return isa == DS__ISA_SCALAR || (isa == DS__ISA_AVX2 && __builtin_cpu_supports("avx2")) ||
+           (isa == DS__ISA_AVX512 && __builtin_cpu_supports("avx512f"));
 }
 
 int ds__heun_fused(const ds__heun *hp, int isa) {
     if (isa == DS__ISA_AVX512)
         return fused_avx512(hp);
+    if (isa == DS__ISA_AVX2)
+        return fused_avx2(hp);
     return fused_sse2(hp, 0);
 }
 
@@ -339,6 +445,11 @@ int ds__heun_available(void) {
 
 int ds__heun_isa(void) {
     return DS__ISA_SCALAR;
+}
+
+int ds__heun_isa_supported(int isa) {
+    (void)isa;
+    return 0;
 }
 
 int ds__heun_fused(const ds__heun *hp, int isa) {

@@ -1064,7 +1064,8 @@ static int correct(ds_swarm *s, size_t head, int paper, const double *F, int nk)
 int ds__swarm_force_step(int path) {
     if (path < -1 || path > DS__STEP_FUSED_AVX512 ||
         (path > DS__STEP_TWO_PASS && !ds__heun_available()) ||
-        (path == DS__STEP_FUSED_AVX512 && ds__heun_isa() != DS__ISA_AVX512))
+        (path == DS__STEP_FUSED_AVX2 && !ds__heun_isa_supported(DS__ISA_AVX2)) ||
+        (path == DS__STEP_FUSED_AVX512 && !ds__heun_isa_supported(DS__ISA_AVX512)))
         return 0;
     step_path = path;
     return 1;
@@ -1072,8 +1073,19 @@ int ds__swarm_force_step(int path) {
 
 /* Whether the step may fuse its two passes (the conditions above). */
 static int can_fuse(const ds_swarm *s) {
-    return step_path != DS__STEP_TWO_PASS && ds__heun_available() && !s->frep && !s->sig &&
-           !s->tv && !s->pairs.nzero;
+    /* Automatic: with AVX2 or AVX-512 only; the SSE2 pass (one agent per iteration) measured 7%
+     * slower than the two passes at N = 50, so it runs only when forced (the tests). */
+    int fuse = step_path >= 0 ? step_path != DS__STEP_TWO_PASS
+                              : ds__heun_available() && ds__heun_isa() != DS__ISA_SCALAR;
+    return fuse && !s->frep && !s->sig && !s->tv && !s->pairs.nzero;
+}
+
+/* The instruction set of the fused step and the window's sums: the forced path's, or the best. */
+static int step_isa(void) {
+    return step_path == DS__STEP_FUSED_SSE2     ? DS__ISA_SCALAR
+           : step_path == DS__STEP_FUSED_AVX2   ? DS__ISA_AVX2
+           : step_path == DS__STEP_FUSED_AVX512 ? DS__ISA_AVX512
+                                                : ds__heun_isa();
 }
 
 /* The fused step (heun.c) on the swarm's arrays. */
@@ -1098,8 +1110,7 @@ static int fused(ds_swarm *s, const double *blk, size_t head, int nk) {
                   .nk = nk == NOISE_VEL    ? DS__HEUN_NOISE_VEL
                         : nk == NOISE_HEAD ? DS__HEUN_NOISE_HEAD
                                            : DS__HEUN_NOISE_OFF};
-    int isa = step_path == DS__STEP_FUSED_SSE2 ? DS__ISA_SCALAR : ds__heun_isa();
-    return ds__heun_fused(&h, isa);
+    return ds__heun_fused(&h, step_isa());
 }
 
 /* The rest of the delayed sum at t_{k+1} (slot head) into Dp after the predictor: the short
@@ -1292,8 +1303,7 @@ size_t ds_swarm_links(const ds_swarm *s) {
 static void observe_fast(const ds_swarm *s, double o[NOBS]) {
     const double n = (double)s->n;
     double m[9];
-    ds__heun_observe(s->n, s->r, s->v,
-                     step_path == DS__STEP_FUSED_SSE2 ? DS__ISA_SCALAR : ds__heun_isa(), m);
+    ds__heun_observe(s->n, s->r, s->v, step_isa(), m);
     o[OBS_DIST] = m[4] / n;
     o[OBS_SPEED] = hypot(m[2], m[3]);
     o[OBS_VX] = m[2];

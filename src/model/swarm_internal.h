@@ -93,22 +93,29 @@ typedef struct {
     double *r, *v, *Dp, *hist;
     int nk;
 } ds__heun;
-/* Whether this build has a fused step (x86-64), and the best instruction set of this CPU for it
- * (DS__ISA_AVX512 or DS__ISA_SCALAR, the latter meaning SSE2). */
+/* Whether this build has a fused step (x86-64), the best instruction set of this CPU for it
+ * (DS__ISA_AVX512, DS__ISA_AVX2 or DS__ISA_SCALAR, the last meaning SSE2), and whether the CPU
+ * runs a given one. */
 int ds__heun_available(void);
 int ds__heun_isa(void);
+int ds__heun_isa_supported(int isa);
 /* One fused step with the given instruction set; returns whether the new state is finite. */
 int ds__heun_fused(const ds__heun *hp, int isa);
 
 /* The sums of the observables (swarm.c's observe_vec, same bits) with the instruction set isa
- * (DS__ISA_AVX512 or DS__ISA_SCALAR): the centre of mass and mean velocity (x, y each, divided
- * by n), then the sums over agents of the distance to the centre, speed, angular momentum and
- * heading (x, y). Only where ds__heun_available. */
+ * (DS__ISA_AVX512: four agents per register; any other: SSE2, one agent): the centre of mass and
+ * mean velocity (x, y each, divided by n), then the sums over agents of the distance to the centre,
+ * speed, angular momentum and heading (x, y). Only where ds__heun_available. */
 void ds__heun_observe(size_t n, const double *r, const double *v, int isa, double out[9]);
 
 /* The two-pass step (predictor over all agents, the rest of the sum, corrector) or the fused
  * one (both halves per agent in one pass, where the sum allows it; swarm.c). Same bits. */
-enum { DS__STEP_TWO_PASS = 0, DS__STEP_FUSED_SSE2 = 1, DS__STEP_FUSED_AVX512 = 2 };
+enum {
+    DS__STEP_TWO_PASS = 0,
+    DS__STEP_FUSED_SSE2 = 1,
+    DS__STEP_FUSED_AVX2 = 2,
+    DS__STEP_FUSED_AVX512 = 3
+};
 /* Tests: the path of every later step (-1: automatic, the fused one on the best instruction set
  * where it applies); 0 for a path this build or CPU does not have. */
 int ds__swarm_force_step(int path);
