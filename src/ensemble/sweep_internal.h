@@ -38,6 +38,7 @@ struct ds_sweep {
     unsigned char *done;
     uint64_t ndone;
     FILE *journal; /* open for appending once ds_sweep_open succeeded */
+    double synced; /* ds__sweep_clock() of the journal's last fsync (group commit) */
     char *journal_path;
     int opened;
     char file_shard[64]; /* the shard attribute of the results file it was loaded from */
@@ -45,6 +46,8 @@ struct ds_sweep {
 
 /* FNV-1a 64 over n bytes, continuing from h (start with DS__FNV_START). */
 #define DS__FNV_START 0xcbf29ce484222325ull
+/* Seconds between fsyncs of the journal at most (sweep_journal.c, group commit). */
+#define DS__JOURNAL_SYNC_S 0.5
 uint64_t ds__fnv(const void *data, size_t n, uint64_t h);
 
 /* The fixed signed parameters of spec as named values (DS_SWEEP_P_COUNT entries); scalars point

@@ -13,7 +13,8 @@
  *   RUN-RECORD,HHHHHHHHHHHHHHHH   one per finished run (records.h journal form + its FNV-1a)
  *
  * The header is written to OUTPUT.journal.tmp, fsync'ed and renamed, so a journal is either
- * complete with its header or absent; each run line is appended with fflush + fsync. Loading
+ * complete with its header or absent; each run line is appended with fflush (fsync at most every
+ * DS__JOURNAL_SYNC_S seconds and at ds_sweep_free: group commit). Loading
  * drops a torn last line (no line end: the write in flight when the process died) and truncates
  * the file there; a complete line whose checksum fails is damage, and refused.
  */
@@ -286,7 +287,15 @@ ds_status ds__journal_append(ds_sweep *sw, const ds_run_record *rec) {
     uint64_t h = ds__fnv(line, (size_t)w, DS__FNV_START);
     if (fprintf(sw->journal, "%s,%016" PRIx64 "\n", line, h) < 0 || fflush(sw->journal) != 0)
         return DS_ERR_IO;
-    /* On disk before the next run starts: a kill -9 then loses at most the runs in flight. */
+    /* Flushed, the line is the kernel's: a Ctrl-C or kill -9 of the process loses none of the
+     * finished runs. Against a power cut the journal is fsync'ed at most every
+     * DS__JOURNAL_SYNC_S seconds (group commit) and when the sweep is freed: an fsync costs
+     * about 3 ms here, and one per run held every thread of a 10,000-run sweep for 31 s in
+     * all; a power cut now loses at most the runs of the last half second and those in flight. */
+    double now = ds__sweep_clock();
+    if (now - sw->synced < DS__JOURNAL_SYNC_S)
+        return DS_OK;
+    sw->synced = now;
     return fsync(fileno(sw->journal)) == 0 ? DS_OK : DS_ERR_IO;
 }
 

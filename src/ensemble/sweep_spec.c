@@ -344,8 +344,10 @@ ds_status ds_sweep_create(const ds_sweep_spec *spec, ds_sweep **out, ds_sweep_pa
 void ds_sweep_free(ds_sweep *sw) {
     if (!sw)
         return;
-    if (sw->journal)
+    if (sw->journal) { /* an unfinished sweep: its last lines on disk too (group commit) */
+        fsync(fileno(sw->journal));
         fclose(sw->journal);
+    }
     for (int k = 0; k < DS__AXES; k++)
         free(sw->axes[k]);
     for (size_t k = 0; sw->xvalues && k < sw->spec.n_axes; k++)
