@@ -137,10 +137,10 @@ static int make_bifurcations(void) {
 }
 
 static const colour_need BIF_NEED[] = {
-    {0, 40, 210, 40, MIN_CURVE_PIXELS, "Hopf blue"},
-    {215, 0, 0, 40, MIN_CURVE_PIXELS / 2, "pitchfork red"},
-    {0, 140, 0, 40, MIN_CURVE_PIXELS / 4, "global green"},
-    {255, 140, 0, 30, 20, "exact ZFH orange"},
+    {0, 114, 178, 40, MIN_CURVE_PIXELS, "Hopf blue"},
+    {213, 94, 0, 40, MIN_CURVE_PIXELS / 2, "pitchfork vermillion"},
+    {0, 158, 115, 40, MIN_CURVE_PIXELS / 4, "global green"},
+    {86, 180, 233, 30, 20, "exact Hopf and ZFH sky blue"},
 };
 
 /* ---------------------------------------------------------------- cases */
@@ -212,8 +212,8 @@ static int case_map_png(void) {
     /* The map box is about 580 x 400 pixels: a third of it is ~75000 pixels of each colour. */
     const colour_need need[] = {{222, 222, 222, 3, 50000, "grey cells (1 root)"},
                                 {254, 227, 130, 3, 50000, "yellow cells (2 roots)"},
-                                {0, 40, 210, 40, MIN_CURVE_PIXELS, "Hopf blue"},
-                                {215, 0, 0, 40, MIN_CURVE_PIXELS / 2, "pitchfork red"}};
+                                {0, 114, 178, 40, MIN_CURVE_PIXELS, "Hopf blue"},
+                                {213, 94, 0, 40, MIN_CURVE_PIXELS / 2, "pitchfork vermillion"}};
     int ok = check_png(p, 760, 640, need, sizeof need / sizeof need[0]);
     /* No cell colour of counts that do not occur (4 roots: orange). */
     image im;
@@ -239,8 +239,8 @@ static int case_meanfield_png(void) {
     path_in(p, sizeof p, "mf.png");
     ds_status st = ds_plot_meanfield(p, m, 0, 0);
     int ok = st == DS_OK ? 1 : fail("status %s", ds_strerror(st));
-    const colour_need need[] = {{0, 40, 210, 40, MIN_CURVE_PIXELS, "trajectory blue"},
-                                {215, 0, 0, 40, 100, "closed-form red"}};
+    const colour_need need[] = {{0, 114, 178, 40, MIN_CURVE_PIXELS, "trajectory blue"},
+                                {213, 94, 0, 40, 100, "closed-form vermillion"}};
     if (ok)
         ok = check_png(p, 1100, 520, need, 2);
     remove(p);

@@ -219,14 +219,27 @@ static void plane_case(const char *dir) {
                               .ncurves = NC,
                               .width = 1000,
                               .height = 400};
+    ds__fig_record rec = {0};
+    ds__fig_record_set(&rec);
     tu_check(ds_plot_basin_plane(path, &bp) == DS_OK, "Fig. 2d rendered", "refused");
+    ds__fig_record_set(NULL);
+    /* The map's frame, from the layout record: its window runs over the cells a = 0.5 .. 4.5,
+     * so the cell edge a = 2.5 is halfway across. */
+    int fx0 = 0, fx1 = 0, fmid = 0;
+    for (size_t k = 0; k < rec.nitem; k++)
+        if (rec.item[k].kind == DS__REC_FRAME && rec.item[k].panel == 0) {
+            fx0 = (int)(rec.item[k].box.x0 * 1000.0) + 2;
+            fx1 = (int)(rec.item[k].box.x1 * 1000.0) - 2;
+            fmid = (fx0 + fx1) / 2;
+        }
+    ds__fig_record_free(&rec);
     int w = 0, h = 0;
     unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
     tu_check(px && w == 1000 && h == 400, "Fig. 2d: PNG of the stated size", "%s", px ? "" : why);
     if (px) {
-        /* the map's box spans most of the left half: its left quarter is a < 2.5 */
-        size_t lb = count_in_columns(px, w, 0, w / 4, h, 90, 160, 210),
-               rb = count_in_columns(px, w, w / 4 + 40, w / 2, h, 90, 160, 210),
+        /* the left half of the map's frame is a < 2.5 */
+        size_t lb = count_in_columns(px, w, fx0, fmid - 5, h, 90, 160, 210),
+               rb = count_in_columns(px, w, fmid + 5, fx1, h, 90, 160, 210),
                red = count_in_columns(px, w, 0, w / 2, h, 215, 0, 0);
         tu_check(lb > 5000 && rb < lb / 20 && red > 20,
                  "Fig. 2d: P = 1 shaded where the ring is, the mean-field line drawn",

@@ -141,8 +141,9 @@ static int png_stats(const char *path, int *w, int *h, double *var, size_t *red,
     *red = *blue = 0;
     for (size_t k = 0; k < (size_t)*w * (size_t)*h; k++) {
         const unsigned char *p = px + 3 * k;
-        *red += p[0] > 180 && p[1] < 80 && p[2] < 80;
-        *blue += p[2] > 180 && p[0] < 80 && p[1] < 80;
+        /* Okabe-Ito vermillion and blue (the snapshot series' first and last colours here). */
+        *red += p[0] > 180 && p[1] > 60 && p[1] < 130 && p[2] < 40;
+        *blue += p[2] > 150 && p[0] < 40 && p[1] > 80 && p[1] < 150;
     }
     free(px);
     return 1;

@@ -117,16 +117,17 @@ static double variance(const image *im, int x0, int x1) {
 }
 
 /* Pixels that are clearly red, green and blue (the first three series colours). */
+/* Pixels within 30 per channel of the first three series colours (Okabe-Ito vermillion,
+ * bluish green, blue). */
 static void count_rgb(const image *im, size_t counts[3]) {
     counts[0] = counts[1] = counts[2] = 0;
     for (size_t k = 0; k < (size_t)im->w * (size_t)im->h; k++) {
         const unsigned char *p = im->px + 3 * k;
-        if (p[0] >= 180 && p[1] <= 80 && p[2] <= 80)
-            counts[0]++;
-        if (p[1] >= 120 && p[0] <= 80 && p[2] <= 80)
-            counts[1]++;
-        if (p[2] >= 180 && p[0] <= 80 && p[1] <= 80)
-            counts[2]++;
+        for (size_t s = 0; s < 3; s++) {
+            ds__colour c = ds__colour_series(s);
+            if (abs(p[0] - c.r) <= 30 && abs(p[1] - c.g) <= 30 && abs(p[2] - c.b) <= 30)
+                counts[s]++;
+        }
     }
 }
 
@@ -846,10 +847,11 @@ static int case_colour_series(void) {
     ds__colour c[NC];
     for (size_t i = 0; i < NC; i++)
         c[i] = ds__colour_series(i);
-    if (!(c[0].r > 150 && c[0].g < 60 && c[0].b < 60) ||
-        !(c[1].g > 120 && c[1].r < 60 && c[1].b < 60) ||
-        !(c[2].b > 150 && c[2].r < 60 && c[2].g < 60))
-        return fail("first three colours are not red, green, blue");
+    /* Okabe and Ito's vermillion, bluish green and blue. */
+    if (!(c[0].r == 213 && c[0].g == 94 && c[0].b == 0) ||
+        !(c[1].r == 0 && c[1].g == 158 && c[1].b == 115) ||
+        !(c[2].r == 0 && c[2].g == 114 && c[2].b == 178))
+        return fail("first three colours are not Okabe-Ito vermillion, green, blue");
     for (size_t i = 0; i < NC; i++)
         for (size_t j = 0; j < i; j++) {
             int d = abs(c[i].r - c[j].r) + abs(c[i].g - c[j].g) + abs(c[i].b - c[j].b);
@@ -886,7 +888,7 @@ static const struct {
     {"fig: interleaved figures, caller's stream kept", case_fig_interleaved_streams},
     {"fig: 150 frames reuse PLplot streams", case_fig_many_frames},
     {"fig: out of PLplot streams is DS_ERR_EXTERNAL", case_fig_stream_exhaustion},
-    {"colour series: red, green, blue, 30 distinct", case_colour_series},
+    {"colour series: Okabe-Ito first, 30 distinct", case_colour_series},
 };
 
 int main(void) {

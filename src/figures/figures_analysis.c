@@ -18,15 +18,17 @@
 
 /* Line styles of the curves: the paper's approximation solid and dark, the exact transform
  * dashed and lighter, one hue per kind of bifurcation. */
-#define C_HOPF ((ds__colour){0, 40, 210})
-#define C_HOPF_EXACT ((ds__colour){70, 150, 255})
-#define C_PITCH ((ds__colour){215, 0, 0})
-#define C_PITCH_EXACT ((ds__colour){255, 120, 110})
-#define C_GLOBAL ((ds__colour){0, 140, 0})
-#define C_GLOBAL_EXACT ((ds__colour){100, 200, 100})
+/* Okabe and Ito's colour-blind-safe hues; the exact transform's curves are also dashed (line
+ * style 1), so that the figure reads in grey too. */
+#define C_HOPF ((ds__colour){0, 114, 178})
+#define C_HOPF_EXACT ((ds__colour){86, 180, 233})
+#define C_PITCH ((ds__colour){213, 94, 0})
+#define C_PITCH_EXACT ((ds__colour){230, 159, 0})
+#define C_GLOBAL ((ds__colour){0, 158, 115})
+#define C_GLOBAL_EXACT ((ds__colour){204, 121, 167})
 #define C_ZFH DS__BLACK
-#define C_ZFH_EXACT ((ds__colour){255, 140, 0})
-#define C_LIGHT ((ds__colour){160, 175, 200})
+#define C_ZFH_EXACT ((ds__colour){86, 180, 233})
+#define C_LIGHT ((ds__colour){170, 170, 170})
 
 #define BIF_PANEL_W 680
 #define BIF_PANEL_H 640
@@ -184,36 +186,42 @@ static ds_status zfh_marks(ds__fig *fig, const ds_bifurcation *b, const ds_bifur
     return st;
 }
 
-/* The legend: which 0 lists the paper's approximation (solid), 1 the exact transform (dashed),
- * each in one column of a panel's band; 2 both, side by side with shorter labels (a figure of
- * one panel). */
-static ds_status bif_legend(ds__fig *fig, const panel_geom *g, double dot, int which) {
-    const struct {
-        key_kind kind;
-        ds__colour c;
-        const char *label, *brief;
-    } rows[2][4] = {
-        {{KEY_LINE, C_HOPF, "Hopf, Eq. (hopf)", "Hopf, Eq. (hopf)"},
-         {KEY_LINE, C_PITCH, "pitchfork a#gm = 1", "a#gm = 1"},
-         {KEY_LINE, C_GLOBAL, "global a(#gm#u2#d + #gs#u2#d) = 2", "a(#gm#u2#d + #gs#u2#d) = 2"},
-         {KEY_DISC, C_ZFH, "ZFH points (a#d±#u, 1/a#d±#u)", "ZFH"}},
-        {{KEY_DASHED, C_HOPF_EXACT, "Hopf, exact transform", "Hopf, exact"},
-         {KEY_DASHED, C_PITCH_EXACT, "pitchfork aE[#gt] = 1", "aE[#gt] = 1"},
-         {KEY_DASHED, C_GLOBAL_EXACT, "global aE[#gt#u2#d] = 2", "aE[#gt#u2#d] = 2"},
-         {KEY_DISC, C_ZFH_EXACT, "ZFH points, exact", "ZFH, exact"}}};
-    ds_status st = DS_OK;
-    for (int col = 0; col < 2 && st == DS_OK; col++) {
-        if (which != 2 && which != col)
-            continue;
-        double fx = which == 2 && col == 1 ? 0.55 : 0.03;
-        for (int i = 0; i < 4 && st == DS_OK; i++) {
-            double fy = 1.0 - (0.8 + LEG_ROW * (double)i) * g->line / g->h;
-            st = legend_entry(fig, g, fx, fy, rows[col][i].kind, rows[col][i].c,
-                              col == 1 ? 1.5 * dot : dot,
-                              which == 2 ? rows[col][i].brief : rows[col][i].label);
-        }
+/* The figure's legend, in the band below the panels: the paper's approximation (solid) and the
+ * exact transform (dashed) of each kind of bifurcation, and the ZFH points. */
+static ds_status bif_legend(ds__fig *fig) {
+    const ds__legend_entry e[] = {
+        {DS__KEY_LINE, C_HOPF, "Hopf, Eq. (hopf)"},
+        {DS__KEY_DASHED, C_HOPF_EXACT, "Hopf, exact transform"},
+        {DS__KEY_LINE, C_PITCH, "pitchfork a#gm#d#gt#u = 1"},
+        {DS__KEY_DASHED, C_PITCH_EXACT, "pitchfork aE[#gt] = 1"},
+        {DS__KEY_LINE, C_GLOBAL, "global a(#gm#d#gt#u² + #gs#d#gt#u²) = 2"},
+        {DS__KEY_DASHED, C_GLOBAL_EXACT, "global aE[#gt²] = 2"},
+        {DS__KEY_DISC, C_ZFH, "ZFH points (a#d±#u, 1/a#d±#u)"},
+        {DS__KEY_DISC, C_ZFH_EXACT, "ZFH points, exact"},
+    };
+    return ds__fig_legend(fig, sizeof e / sizeof e[0], e);
+}
+
+/* Where panel b's curves and ZFH points end along a (the paper's "change of scale in the
+ * abscissae"), at most its box. */
+static double bif_xmax(const ds_bifurcation *b) {
+    ds_bifurcation_params bp;
+    double amax, mumax, xmax = 0.0;
+    ds_zfh z;
+    ds_bifurcation_get_params(b, &bp);
+    ds_bifurcation_box(b, &amax, &mumax);
+    for (size_t k = 0; k < ds_bifurcation_curve_count(b); k++) {
+        const ds_curve *c = ds_bifurcation_curve(b, k);
+        for (size_t q = 0; q < c->count; q++)
+            xmax = fmax(xmax, c->pts[q].a);
     }
-    return st;
+    if (ds_zfh_approx(bp.sigma, &z) == DS_OK)
+        for (int k = 0; k < z.count; k++)
+            if (z.a[k] <= amax)
+                xmax = fmax(xmax, z.a[k]);
+    if (!(xmax > 0.0))
+        xmax = amax;
+    return fmin(amax, 1.02 * xmax);
 }
 
 ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *panels, size_t count,
@@ -231,9 +239,8 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
             st = DS_ERR_INVALID;
             goto cleanup;
         }
-    /* Side by side as in the paper. PLplot sizes text by the page, not by the panel, so the
-     * text is scaled down with the number of panels (ds__fig_text_scale) to leave each panel
-     * its plot box; beyond four panels a second row starts. */
+    /* Side by side as in the paper, the legend below them; beyond four panels a second row
+     * starts. */
     int cols = count <= 4 ? (int)count : (int)ceil(sqrt((double)count));
     int rows = ((int)count + cols - 1) / cols;
     if (width == 0)
@@ -243,32 +250,27 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
     st = curve_scratch(panels, count, &buf, &cap);
     if (st == DS_OK)
         st = ds__fig_open(&fig, path, width, height, cols, rows);
-    if (st == DS_OK && cols > rows)
-        st = ds__fig_text_scale(fig, sqrt((double)rows / (double)cols));
+    if (st == DS_OK)
+        st = bif_legend(fig);
+    /* Panels of sigma > 0 share their abscissa, so that the laws can be compared by eye; the
+     * deterministic panel (sigma = 0) keeps its own. */
+    double shared = 0.0;
+    for (size_t i = 0; i < count; i++) {
+        ds_bifurcation_params bp;
+        ds_bifurcation_get_params(panels[i], &bp);
+        if (!(gauss_plane(&bp) && bp.sigma == 0.0))
+            shared = fmax(shared, bif_xmax(panels[i]));
+    }
     double *xs = buf, *ys = buf + cap;
     for (size_t i = 0; i < count && st == DS_OK; i++) {
         const ds_bifurcation *b = panels[i];
         ds_bifurcation_params bp;
-        double amax, mumax, xmax = 0.0;
+        double amax, mumax, xmax;
         panel_geom g;
         char title[96];
         ds_bifurcation_get_params(b, &bp);
         ds_bifurcation_box(b, &amax, &mumax);
-        /* The abscissa ends where this panel's curves and ZFH points end (the paper's "change of
-         * scale in the abscissae"), the ordinate at the box; the band above holds the legend. */
-        for (size_t k = 0; k < ds_bifurcation_curve_count(b); k++) {
-            const ds_curve *c = ds_bifurcation_curve(b, k);
-            for (size_t q = 0; q < c->count; q++)
-                xmax = fmax(xmax, c->pts[q].a);
-        }
-        ds_zfh z;
-        if (ds_zfh_approx(bp.sigma, &z) == DS_OK)
-            for (int k = 0; k < z.count; k++)
-                if (z.a[k] <= amax)
-                    xmax = fmax(xmax, z.a[k]);
-        if (!(xmax > 0.0))
-            xmax = amax;
-        xmax = fmin(amax, 1.02 * xmax);
+        xmax = gauss_plane(&bp) && bp.sigma == 0.0 ? bif_xmax(b) : shared;
         if (!gauss_plane(&bp))
             snprintf(title, sizeof title, "(%c)  %s law, sd #gt = %.3g", (int)('a' + i % 26),
                      ds_delay_kind_name(bp.delay.kind), sqrt(ds_delay_dist_variance(&bp.delay)));
@@ -280,14 +282,10 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
         g.x0 = 0.0;
         g.x1 = xmax;
         g.y0 = 0.0;
-        g.y1 = mumax / (1.0 - fmin(BIF_BAND, (1.0 + 4.0 * LEG_ROW) * g.line / g.h));
+        g.y1 = mumax;
         if (st == DS_OK)
             st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a",
                                gauss_plane(&bp) ? MU_LABEL : MEAN_LABEL, title, 0);
-        /* Faint line under the legend band: the top of the computed box. */
-        double bx[2] = {0.0, xmax}, by[2] = {mumax, mumax};
-        if (st == DS_OK)
-            st = ds__fig_line(fig, 2, bx, by, (ds__colour){215, 215, 215}, 0);
         if (st == DS_OK)
             st = draw_kinds(fig, b, DS_CURVE_GLOBAL_APPROX, C_GLOBAL, 0, xs, ys);
         if (st == DS_OK)
@@ -304,11 +302,8 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
         if (st == DS_OK)
             st = zfh_marks(fig, b, &bp, xmax, mumax, dot);
         if (st == DS_OK && bp.sigma >= 1.0)
-            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5 * mumax / g.y1, 0.5,
+            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5,
                               "Eq. (hopf) has no curves for #gs#d#gt#u ≥ 1", DS__BLACK);
-        /* The two halves of the legend in the first two panels' bands, or both in the one. */
-        if (st == DS_OK && i < 2)
-            st = bif_legend(fig, &g, dot, count == 1 ? 2 : (int)i);
     }
     if (st == DS_OK) {
         st = ds__fig_close(fig, 1);

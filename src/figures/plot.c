@@ -35,6 +35,12 @@ enum { IDX_BG = 0, IDX_AXES = 1, IDX_DRAW = 15, NCOL0 = 16 };
 #define DISC_SEGMENTS 16
 /* Entries plgDevs may return; Debian's build has about 30. */
 #define MAX_DEVICES 256
+/* Resolution of PNG files and frames (pixels per inch), and the height of text on paper. */
+#define PNG_DPI 300.0
+#define TEXT_MM 2.3
+/* Text is smaller where a panel is narrower than this many character heights, or lower. */
+#define TEXT_MIN_COLS 22.0
+#define TEXT_MIN_ROWS 16.0
 #define LINE_WIDTH 1.5
 #define ARROW_WIDTH 1.2
 /* Arrow head: length as a fraction of the drawn arrow, capped at a fraction of the figure size so
@@ -53,11 +59,21 @@ struct ds__fig {
     char *path;       /* final name; NULL for RGB figures */
     char *tmp;        /* path + ".tmp" */
     int tmp_made;     /* tmp was created by us and may be removed */
+    int vector;       /* SVG or PDF: width and height are points */
     unsigned char *rgb;
     /* Current panel: its window and pixels per world unit, for shapes that must look the same
      * whatever the panel's aspect (discs, arrow heads). */
     double wx0, wx1, wy0, wy1;
     double kx, ky;
+    /* Page size in PLplot's millimetres, the frame of the current panel in page NDC, and the
+     * fraction of the page's height below the panels kept for the legend. */
+    double pw_mm, ph_mm;
+    double vx0, vx1, vy0, vy1;
+    double band;
+    size_t nlegend; /* entries of the legend, drawn by ds__fig_close */
+    ds__legend_entry legend[DS__LEGEND_MAX];
+    char *legend_text; /* the labels' copies, one block */
+    int rec_figure;    /* index in the record, -1 when not recording */
 };
 
 /* ---------------------------------------------------------------- PLplot guard */
@@ -113,14 +129,219 @@ static void set_colour(ds__colour c) {
     plcol0(IDX_DRAW);
 }
 
+/* ---------------------------------------------------------------- layout record */
+
+static ds__fig_record *recorder;
+
+void ds__fig_record_set(ds__fig_record *rec) {
+    recorder = rec;
+}
+
+void ds__fig_record_free(ds__fig_record *rec) {
+    if (rec == NULL)
+        return;
+    free(rec->item);
+    free(rec->xy);
+    memset(rec, 0, sizeof *rec);
+}
+
+static ds__rec_item *rec_add(const ds__fig *fig, ds__rec_kind kind, int panel) {
+    ds__fig_record *r = recorder;
+    ds__rec_item *it;
+
+    if (r == NULL || fig->rec_figure < 0 || r->nomem)
+        return NULL;
+    if (r->nitem == r->item_cap) {
+        size_t cap = r->item_cap ? 2 * r->item_cap : 256;
+        ds__rec_item *p = realloc(r->item, cap * sizeof *p);
+        if (p == NULL) {
+            r->nomem = 1;
+            return NULL;
+        }
+        r->item = p;
+        r->item_cap = cap;
+    }
+    it = &r->item[r->nitem++];
+    memset(it, 0, sizeof *it);
+    it->kind = kind;
+    it->figure = fig->rec_figure;
+    it->panel = panel;
+    return it;
+}
+
+static void rec_text(const ds__fig *fig, int panel, ds__box box, const char *text) {
+    ds__rec_item *it = rec_add(fig, DS__REC_TEXT, panel);
+    if (it == NULL)
+        return;
+    it->box = box;
+    snprintf(it->text, sizeof it->text, "%s", text);
+}
+
+static void rec_box(const ds__fig *fig, ds__rec_kind kind, int panel, ds__box box) {
+    ds__rec_item *it = rec_add(fig, kind, panel);
+    if (it != NULL)
+        it->box = box;
+}
+
+static double ndc_x(const ds__fig *fig, double x) {
+    return fig->vx0 + (x - fig->wx0) / (fig->wx1 - fig->wx0) * (fig->vx1 - fig->vx0);
+}
+
+static double ndc_y(const ds__fig *fig, double y) {
+    return fig->vy0 + (y - fig->wy0) / (fig->wy1 - fig->wy0) * (fig->vy1 - fig->vy0);
+}
+
+/* Vertices (world coordinates of the current panel) of a line or of points, in NDC. */
+static void rec_vertices(const ds__fig *fig, ds__rec_kind kind, size_t n, const double *x,
+                         const double *y) {
+    ds__fig_record *r = recorder;
+    ds__rec_item *it = rec_add(fig, kind, fig->used - 1);
+    if (it == NULL)
+        return;
+    if (r->nxy + n > r->xy_cap) {
+        size_t cap = r->xy_cap ? r->xy_cap : 4096;
+        while (cap < r->nxy + n)
+            cap *= 2;
+        double *p = realloc(r->xy, 2 * cap * sizeof *p);
+        if (p == NULL) {
+            r->nomem = 1;
+            r->nitem--;
+            return;
+        }
+        r->xy = p;
+        r->xy_cap = cap;
+    }
+    it->first = r->nxy;
+    it->n = n;
+    it->box = (ds__box){HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    for (size_t i = 0; i < n; i++) {
+        double u = ndc_x(fig, x[i]), v = ndc_y(fig, y[i]);
+        r->xy[2 * (r->nxy + i)] = u;
+        r->xy[2 * (r->nxy + i) + 1] = v;
+        it->box.x0 = fmin(it->box.x0, u);
+        it->box.x1 = fmax(it->box.x1, u);
+        it->box.y0 = fmin(it->box.y0, v);
+        it->box.y1 = fmax(it->box.y1, v);
+    }
+    r->nxy += n;
+}
+
+/* ---------------------------------------------------------------- text extents */
+
+/* Estimated width of a glyph and height of a line, in character heights (PLplot's plgchr
+ * height), for the cairo drivers' sans-serif font; superscripts and subscripts are smaller and
+ * raise the box. Measured once on rendered PNGs (tests/test_figures_layout.c checks the estimate
+ * against the pixels of a rendered string). */
+#define GLYPH_W 0.78
+#define TEXT_ASCENT 0.85
+#define TEXT_DESCENT 0.75
+#define SCRIPT_EXTRA 0.45
+#define SCRIPT_SCALE 0.75
+
+/* The text's width in character heights and whether it has super/subscripts. PLplot escapes:
+ * "##" a '#', "#g?" a Greek letter, "#[0x....]" one glyph, "#u" "#d" script level, "#f?" a font
+ * change (no glyph); other bytes count as a glyph per UTF-8 character. */
+static double text_width(const char *s, int *sup, int *sub) {
+    double w = 0.0;
+    int level = 0;
+
+    *sup = *sub = 0;
+    while (*s) {
+        double g = level != 0 ? SCRIPT_SCALE : 1.0;
+        if (s[0] == '#' && s[1] != '\0') {
+            switch (s[1]) {
+            case '#':
+                w += g;
+                s += 2;
+                continue;
+            case 'g':
+                w += g;
+                s += s[2] ? 3 : 2;
+                continue;
+            case 'u':
+                level++;
+                if (level > 0)
+                    *sup = 1;
+                else if (level < 0)
+                    *sub = 1;
+                s += 2;
+                continue;
+            case 'd':
+                level--;
+                if (level < 0)
+                    *sub = 1;
+                else if (level > 0)
+                    *sup = 1;
+                s += 2;
+                continue;
+            case 'f':
+                s += s[2] ? 3 : 2;
+                continue;
+            case '[': {
+                const char *e = strchr(s, ']');
+                w += g;
+                s = e ? e + 1 : s + 2;
+                continue;
+            }
+            default:
+                break;
+            }
+        }
+        if (((unsigned char)*s & 0xC0) != 0x80)
+            w += g;
+        s++;
+    }
+    return w * GLYPH_W;
+}
+
+/* The current character height in mm (PLplot's). */
+static double char_mm(void) {
+    PLFLT def, ht;
+    plgchr(&def, &ht);
+    return ht;
+}
+
+/* Box of horizontal text whose reference point (NDC) is at fraction just of its length. */
+static ds__box text_box(const ds__fig *fig, double x, double y, double just, const char *text) {
+    int sup, sub;
+    double h = char_mm(), w = text_width(text, &sup, &sub) * h / fig->pw_mm;
+    double up = (TEXT_ASCENT + (sup ? SCRIPT_EXTRA : 0.0)) * h / fig->ph_mm;
+    double dn = (TEXT_DESCENT + (sub ? SCRIPT_EXTRA : 0.0)) * h / fig->ph_mm;
+    return (ds__box){x - just * w, x + (1.0 - just) * w, y - dn, y + up};
+}
+
+/* Writes text horizontally with its reference point at (x, y) in page NDC, outside or inside
+ * the current viewport, and records its box. */
+static void put_text(const ds__fig *fig, int panel, double x, double y, double just,
+                     const char *text) {
+    double h = char_mm();
+    /* plmtex("b") puts the reference point disp character heights below the frame, at fraction
+     * pos along it. */
+    double disp = (fig->vy0 - y) * fig->ph_mm / h, pos = (x - fig->vx0) / (fig->vx1 - fig->vx0);
+    plmtex("b", disp, pos, just, text);
+    rec_text(fig, panel, text_box(fig, x, y, just, text), text);
+}
+
+/* Writes text vertically (reading upwards) centred on (x, y) in page NDC left of the frame. */
+static void put_text_vertical(const ds__fig *fig, int panel, double x, double y, const char *text) {
+    int sup, sub;
+    double h = char_mm(), len = text_width(text, &sup, &sub) * h / fig->ph_mm;
+    double disp = (fig->vx0 - x) * fig->pw_mm / h, pos = (y - fig->vy0) / (fig->vy1 - fig->vy0);
+    double up = (TEXT_ASCENT + (sup ? SCRIPT_EXTRA : 0.0)) * h / fig->pw_mm;
+    double dn = (TEXT_DESCENT + (sub ? SCRIPT_EXTRA : 0.0)) * h / fig->pw_mm;
+    plmtex("l", disp, pos, 0.5, text);
+    /* Rotated: the glyphs' tops point left. */
+    rec_text(fig, panel, (ds__box){x - up, x + dn, y - 0.5 * len, y + 0.5 * len}, text);
+}
+
 /* ---------------------------------------------------------------- colours */
 
 ds__colour ds__colour_series(size_t i) {
-    /* Pure enough red, green and blue that a reader (and the tests) can tell them apart at once,
-     * then a qualitative palette readable on white. */
+    /* Okabe and Ito's palette for colour-blind readers (without its yellow, too light on white),
+     * then further colours readable on white. */
     static const ds__colour fixed[] = {
-        {220, 0, 0},   {0, 160, 0},   {0, 0, 220},     {200, 0, 200}, {255, 140, 0},
-        {0, 170, 200}, {140, 80, 20}, {110, 110, 110}, {150, 150, 0}, {100, 40, 170},
+        {213, 94, 0},   {0, 158, 115}, {0, 114, 178}, {204, 121, 167}, {230, 159, 0},
+        {86, 180, 233}, {0, 0, 0},     {140, 80, 20}, {150, 150, 0},   {100, 40, 170},
     };
     const size_t nfixed = sizeof fixed / sizeof fixed[0];
     const double v = 0.8, s = 0.85;
@@ -184,11 +405,36 @@ static ds_status open_body(ds__fig *fig, const void *args) {
     plscol0(IDX_AXES, 0, 0, 0);
     plssub(fig->nx, fig->ny);
     plinit();
+    /* The page in PLplot's millimetres, from the first subpage. */
+    {
+        PLFLT sx0, sx1, sy0, sy1;
+        pladv(1);
+        plgspa(&sx0, &sx1, &sy0, &sy1);
+        fig->pw_mm = (sx1 - sx0) * fig->nx;
+        fig->ph_mm = (sy1 - sy0) * fig->ny;
+    }
+    if (!(fig->pw_mm > 0.0) || !(fig->ph_mm > 0.0))
+        return DS_ERR_EXTERNAL;
+    /* Text of one physical size whatever the format: PNG and frames are taken at PNG_DPI, SVG
+     * and PDF sizes are points; PLplot's millimetres differ by format, so the height asked for
+     * is scaled by PLplot's page over the physical page. */
+    {
+        double phys_mm = fig->width * 25.4 / (fig->vector ? 72.0 : PNG_DPI);
+        double ht = TEXT_MM * fig->pw_mm / phys_mm;
+        /* A small panel keeps room for its plot box: smaller text rather than none. */
+        ht = fmin(ht,
+                  fmin(fig->pw_mm / fig->nx / TEXT_MIN_COLS, fig->ph_mm / fig->ny / TEXT_MIN_ROWS));
+        plschr(ht, 1.0);
+    }
     return DS_OK;
 }
 
+static void draw_legend(ds__fig *fig);
+
 static ds_status close_body(ds__fig *fig, const void *args) {
     (void)args;
+    if (fig->nlegend > 0 && fig->failed == DS_OK)
+        draw_legend(fig);
     plend1();
     fig->ended = 1;
     return DS_OK;
@@ -233,6 +479,7 @@ static ds_status fig_new(ds__fig **out, int width, int height, int nx, int ny) {
     fig->nx = nx;
     fig->ny = ny;
     fig->failed = DS_OK;
+    fig->rec_figure = -1;
     *out = fig;
     return DS_OK;
 }
@@ -274,7 +521,18 @@ ds_status ds__fig_open(ds__fig **out, const char *path, int width, int height, i
         st = DS_ERR_IO;
         goto cleanup;
     }
+    fig->vector = strcmp(dev, "pngcairo") != 0;
     st = guarded(fig, open_body, dev);
+    if (st == DS_OK) {
+        ds__rec_item *it;
+        fig->rec_figure = recorder ? recorder->figures++ : -1;
+        if ((it = rec_add(fig, DS__REC_FIGURE, -1)) != NULL) {
+            it->box = (ds__box){0.0, 1.0, 0.0, 1.0};
+            it->width = width;
+            it->height = height;
+            snprintf(it->text, sizeof it->text, "%s", path);
+        }
+    }
     if (st != DS_OK)
         goto cleanup;
     *out = fig;
@@ -303,6 +561,16 @@ ds_status ds__fig_open_rgb(ds__fig **out, unsigned char *rgb, int width, int hei
     memset(rgb, 255, (size_t)width * (size_t)height * 3);
     fig->rgb = rgb;
     st = guarded(fig, open_body, "memcairo");
+    if (st == DS_OK) {
+        ds__rec_item *it;
+        fig->rec_figure = recorder ? recorder->figures++ : -1;
+        if ((it = rec_add(fig, DS__REC_FIGURE, -1)) != NULL) {
+            it->box = (ds__box){0.0, 1.0, 0.0, 1.0};
+            it->width = width;
+            it->height = height;
+            snprintf(it->text, sizeof it->text, "rgb");
+        }
+    }
     if (st != DS_OK)
         goto cleanup;
     *out = fig;
@@ -335,8 +603,162 @@ ds_status ds__fig_close(ds__fig *fig, int keep) {
     }
     free(fig->path);
     free(fig->tmp);
+    free(fig->legend_text);
     free(fig);
     return st;
+}
+
+/* ---------------------------------------------------------------- axes */
+
+/* Most tick labels on an axis; labels keep at least this gap between them (character heights). */
+#define TICK_MAX 9
+#define TICK_GAP_X 1.0
+#define TICK_GAP_Y 0.6
+/* Distances from the frame, in character heights: tick labels, axis labels, title. */
+#define TICK_DISP 1.3
+#define XLABEL_DISP 3.0
+#define YLABEL_GAP 1.4
+#define TITLE_DISP 1.6
+#define TICKLABEL_CHARS 8
+
+typedef struct {
+    double step;
+    int decimals, nsub;
+    long k0, k1; /* labels at k step for k0 <= k <= k1 */
+} ticks;
+
+static void tick_label(const ticks *t, long k, char *buf, size_t len) {
+    double v = (double)k * t->step;
+    if (k == 0)
+        v = 0.0; /* no "-0" */
+    if (fabs(v) >= 1e6 || (v != 0.0 && fabs(t->step) < 1e-4))
+        snprintf(buf, len, "%.3g", v);
+    else
+        snprintf(buf, len, "%.*f", t->decimals, v);
+}
+
+/* The step following s in 1, 2, 5, 10, 20, ... */
+static double step_after(double s) {
+    double e = pow(10.0, floor(log10(s) + 1e-9)), m = s / e;
+    return m < 1.5 ? 2.0 * e : m < 3.5 ? 5.0 * e : 10.0 * e;
+}
+
+static void ticks_for(double lo, double hi, double step, ticks *t) {
+    double e = floor(log10(step) + 1e-9), m = step / pow(10.0, e);
+    const double eps = 1e-9 * step;
+    t->step = step;
+    t->decimals = e < 0 ? (int)(-e) : 0;
+    t->nsub = m > 1.5 && m < 3.5 ? 4 : 5;
+    t->k0 = (long)ceil((lo - eps) / step);
+    t->k1 = (long)floor((hi + eps) / step);
+}
+
+/* The finest 1-2-5 ticks of [lo, hi] whose labels, on an axis of length len (NDC) along which a
+ * character height is ch (NDC), keep a gap: horizontal labels side by side (along_w) or stacked. */
+static void choose_ticks(const ds__fig *fig, double lo, double hi, double len, double ch,
+                         int along_w, ticks *t) {
+    double step = pow(10.0, floor(log10((hi - lo) / TICK_MAX)));
+    char buf[48];
+    for (int tries = 0; tries < 40; tries++, step = step_after(step)) {
+        ticks_for(lo, hi, step, t);
+        if (t->k1 - t->k0 + 1 > TICK_MAX)
+            continue;
+        double need = 0.0;
+        if (along_w) {
+            /* The widest label plus the gap must fit the spacing of two labels. */
+            for (long k = t->k0; k <= t->k1; k++) {
+                int sup, sub;
+                tick_label(t, k, buf, sizeof buf);
+                need = fmax(need, text_width(buf, &sup, &sub));
+            }
+            need = (need + TICK_GAP_X) * ch;
+        } else {
+            need = (TEXT_ASCENT + TEXT_DESCENT + TICK_GAP_Y) * ch;
+        }
+        if (step / (hi - lo) * len >= need || t->k1 <= t->k0)
+            break;
+    }
+    (void)fig;
+}
+
+static double widest_label(const ticks *t) {
+    char buf[48];
+    double w = 0.0;
+    for (long k = t->k0; k <= t->k1; k++) {
+        int sup, sub;
+        tick_label(t, k, buf, sizeof buf);
+        w = fmax(w, text_width(buf, &sup, &sub));
+    }
+    return w;
+}
+
+/* Panel i's share of the page (NDC), above the legend band. */
+static ds__box subpage_of(const ds__fig *fig, int i) {
+    int col = i % fig->nx, row = i / fig->nx;
+    double h = (1.0 - fig->band) / fig->ny;
+    ds__box b = {(double)col / fig->nx, (double)(col + 1) / fig->nx, 0.0, 0.0};
+    b.y1 = 1.0 - row * h;
+    b.y0 = b.y1 - h;
+    return b;
+}
+
+/* The frame of panel i in page NDC for a window of the given spans (0: unknown, with room for
+ * TICKLABEL_CHARS-wide y labels), and the ticks chosen for it. */
+static ds__box frame_of(const ds__fig *fig, int i, const double *win, int has_title, int has_ylabel,
+                        int equal_aspect, ticks *tx, ticks *ty) {
+    const ds__box sp = subpage_of(fig, i);
+    const double h = char_mm(), hx = h / fig->pw_mm, hy = h / fig->ph_mm;
+    double bottom = (XLABEL_DISP + TEXT_DESCENT + 0.4) * hy;
+    double top = (has_title ? TITLE_DISP + TEXT_ASCENT + SCRIPT_EXTRA + 0.4 : 1.0) * hy;
+    double ylw = TICKLABEL_CHARS * GLYPH_W, right = 1.5 * hx;
+    ds__box f;
+
+    if (win != NULL) {
+        choose_ticks(fig, win[2], win[3], (sp.y1 - sp.y0) - bottom - top, hy, 0, ty);
+        ylw = widest_label(ty);
+    }
+    double left = (TICK_DISP - 0.3 + ylw + (has_ylabel ? YLABEL_GAP + 1.6 : 0.4)) * hx;
+    f = (ds__box){sp.x0 + left, sp.x1 - right, sp.y0 + bottom, sp.y1 - top};
+    /* Text scaled up by the caller may leave no box: keep the middle of the subpage. */
+    if (!(f.x1 - f.x0 > 0.2 * (sp.x1 - sp.x0))) {
+        f.x0 = sp.x0 + 0.4 * (sp.x1 - sp.x0);
+        f.x1 = sp.x1 - 0.1 * (sp.x1 - sp.x0);
+    }
+    if (!(f.y1 - f.y0 > 0.2 * (sp.y1 - sp.y0))) {
+        f.y0 = sp.y0 + 0.4 * (sp.y1 - sp.y0);
+        f.y1 = sp.y1 - 0.1 * (sp.y1 - sp.y0);
+    }
+    if (win != NULL)
+        choose_ticks(fig, win[0], win[1], f.x1 - f.x0, hx, 1, tx);
+    if (win != NULL && equal_aspect) {
+        /* Same length per unit along x and y, in millimetres. */
+        double wmm = (f.x1 - f.x0) * fig->pw_mm, hmm = (f.y1 - f.y0) * fig->ph_mm;
+        double want = (win[3] - win[2]) / (win[1] - win[0]);
+        if (hmm / wmm > want) {
+            double d = 0.5 * ((f.y1 - f.y0) - want * wmm / fig->ph_mm);
+            f.y0 += d;
+            f.y1 -= d;
+        } else {
+            double d = 0.5 * ((f.x1 - f.x0) - hmm / want / fig->pw_mm);
+            f.x0 += d;
+            f.x1 -= d;
+        }
+        choose_ticks(fig, win[0], win[1], f.x1 - f.x0, hx, 1, tx);
+        choose_ticks(fig, win[2], win[3], f.y1 - f.y0, hy, 0, ty);
+    }
+    return f;
+}
+
+/* Sets the viewport of the current subpage (panel i) to the frame f (page NDC). */
+static void set_frame(ds__fig *fig, int i, ds__box f) {
+    int col = i % fig->nx, row = i / fig->nx;
+    double qx0 = (double)col / fig->nx, qy0 = 1.0 - (double)(row + 1) / fig->ny;
+    plvpor((f.x0 - qx0) * fig->nx, (f.x1 - qx0) * fig->nx, (f.y0 - qy0) * fig->ny,
+           (f.y1 - qy0) * fig->ny);
+    fig->vx0 = f.x0;
+    fig->vx1 = f.x1;
+    fig->vy0 = f.y0;
+    fig->vy1 = f.y1;
 }
 
 /* ---------------------------------------------------------------- panels and primitives */
@@ -367,25 +789,44 @@ struct panel_args {
 
 static ds_status panel_body(ds__fig *fig, const void *args) {
     const struct panel_args *a = args;
-    PLFLT vx0, vx1, vy0, vy1;
+    const double win[4] = {a->xmin, a->xmax, a->ymin, a->ymax};
+    const int i = fig->used;
+    const double h = char_mm(), hx = h / fig->pw_mm, hy = h / fig->ph_mm;
+    ticks tx, ty;
+    char buf[48];
 
     /* An explicit subpage rather than plenv()'s "next one": selecting it twice (after
      * ds__fig_next_panel_size) must not move on, let alone start a new page. */
-    pladv(fig->used + 1);
+    pladv(i + 1);
     plcol0(IDX_AXES);
     pllsty(1);
     plwidth(1.0);
-    if (a->equal_aspect)
-        plvasp((a->ymax - a->ymin) / (a->xmax - a->xmin));
-    else
-        plvsta();
+    ds__box f = frame_of(fig, i, win, a->title && a->title[0], a->ylabel && a->ylabel[0],
+                         a->equal_aspect, &tx, &ty);
+    set_frame(fig, i, f);
     plwind(a->xmin, a->xmax, a->ymin, a->ymax);
-    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    pllab(a->xlabel ? a->xlabel : "", a->ylabel ? a->ylabel : "", a->title ? a->title : "");
-    plgvpd(&vx0, &vx1, &vy0, &vy1);
     plgvpw(&fig->wx0, &fig->wx1, &fig->wy0, &fig->wy1);
-    fig->kx = (vx1 - vx0) * fig->width / (fig->wx1 - fig->wx0);
-    fig->ky = (vy1 - vy0) * fig->height / (fig->wy1 - fig->wy0);
+    /* Ticks from PLplot, their numbers from here: the same steps, and every box known. */
+    plbox("bcst", tx.step, tx.nsub, "bcst", ty.step, ty.nsub);
+    rec_box(fig, DS__REC_FRAME, i, f);
+    for (long k = tx.k0; k <= tx.k1; k++) {
+        tick_label(&tx, k, buf, sizeof buf);
+        put_text(fig, i, ndc_x(fig, (double)k * tx.step), f.y0 - TICK_DISP * hy, 0.5, buf);
+    }
+    double ylw = widest_label(&ty) * hx;
+    for (long k = ty.k0; k <= ty.k1; k++) {
+        tick_label(&ty, k, buf, sizeof buf);
+        put_text(fig, i, f.x0 - (TICK_DISP - 0.3) * hx, ndc_y(fig, (double)k * ty.step), 1.0, buf);
+    }
+    if (a->xlabel && a->xlabel[0])
+        put_text(fig, i, 0.5 * (f.x0 + f.x1), f.y0 - XLABEL_DISP * hy, 0.5, a->xlabel);
+    if (a->ylabel && a->ylabel[0])
+        put_text_vertical(fig, i, f.x0 - (TICK_DISP - 0.3) * hx - ylw - YLABEL_GAP * hx,
+                          0.5 * (f.y0 + f.y1), a->ylabel);
+    if (a->title && a->title[0])
+        put_text(fig, i, 0.5 * (f.x0 + f.x1), f.y1 + TITLE_DISP * hy, 0.5, a->title);
+    fig->kx = (f.x1 - f.x0) * fig->width / (fig->wx1 - fig->wx0);
+    fig->ky = (f.y1 - f.y0) * fig->height / (fig->wy1 - fig->wy0);
     return DS_OK;
 }
 
@@ -426,19 +867,15 @@ struct size_args {
 
 static ds_status size_body(ds__fig *fig, const void *args) {
     const struct size_args *a = args;
-    PLFLT sx0, sx1, sy0, sy1, vx0, vx1, vy0, vy1, def, ht;
+    ticks tx, ty;
 
     pladv(fig->used + 1);
-    plvsta();
-    plgspa(&sx0, &sx1, &sy0, &sy1);
-    plgvpd(&vx0, &vx1, &vy0, &vy1);
-    plgchr(&def, &ht);
-    if (!(sx1 > sx0))
-        return DS_ERR_EXTERNAL;
-    *a->box_w = (vx1 - vx0) * fig->width;
-    *a->box_h = (vy1 - vy0) * fig->height;
-    /* PLplot sizes text in mm; the subpage gives mm per pixel without assuming a device DPI. */
-    *a->line_h = ht * ((double)fig->width / fig->nx) / (sx1 - sx0);
+    /* Room for a title, a y label and tick labels of TICKLABEL_CHARS characters. */
+    ds__box f = frame_of(fig, fig->used, NULL, 1, 1, 0, &tx, &ty);
+    *a->box_w = (f.x1 - f.x0) * fig->width;
+    *a->box_h = (f.y1 - f.y0) * fig->height;
+    /* A line of text in pixels: PLplot's millimetres per page height. */
+    *a->line_h = char_mm() / fig->ph_mm * fig->height;
     return DS_OK;
 }
 
@@ -457,24 +894,45 @@ struct series_args {
     const double *x, *y, *u, *v;
     double size;
     ds__colour c;
-    int dashed;
+    int style;
 };
+
+/* PLplot's line styles for styles 0 (solid), 1 (dashed), 2 (dotted), 3 (dash-dotted). */
+static void set_style(int style) {
+    static const PLINT dash[] = {1500}, dash_sp[] = {1000};
+    static const PLINT dot[] = {300}, dot_sp[] = {700};
+    static const PLINT dd_m[] = {1500, 300}, dd_s[] = {700, 700};
+    switch (style) {
+    case 1:
+        plstyl(1, dash, dash_sp);
+        break;
+    case 2:
+        plstyl(1, dot, dot_sp);
+        break;
+    case 3:
+        plstyl(2, dd_m, dd_s);
+        break;
+    default:
+        plstyl(0, NULL, NULL);
+        break;
+    }
+}
 
 static ds_status line_body(ds__fig *fig, const void *args) {
     const struct series_args *a = args;
 
-    (void)fig;
     set_colour(a->c);
     plwidth(LINE_WIDTH);
-    pllsty(a->dashed ? 2 : 1);
+    set_style(a->style);
     plline((PLINT)a->n, a->x, a->y);
-    pllsty(1);
+    plstyl(0, NULL, NULL);
+    rec_vertices(fig, DS__REC_LINE, a->n, a->x, a->y);
     return DS_OK;
 }
 
 ds_status ds__fig_line(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c,
-                       int dashed) {
-    struct series_args a = {n, x, y, NULL, NULL, 0.0, c, dashed};
+                       int style) {
+    struct series_args a = {n, x, y, NULL, NULL, 0.0, c, style};
     ds_status st = check_drawable(fig);
 
     if (st == DS_OK)
@@ -523,6 +981,7 @@ static ds_status points_body(ds__fig *fig, const void *args) {
         }
         plfill(DISC_SEGMENTS, px, py);
     }
+    rec_vertices(fig, DS__REC_POINTS, a->n, a->x, a->y);
     return DS_OK;
 }
 
@@ -543,10 +1002,13 @@ ds_status ds__fig_points(ds__fig *fig, size_t n, const double *x, const double *
 static ds_status errorbars_body(ds__fig *fig, const void *args) {
     const struct series_args *a = args;
 
-    (void)fig;
     set_colour(a->c);
     plwidth(LINE_WIDTH);
     plerry((PLINT)a->n, a->x, a->u, a->v);
+    for (size_t i = 0; i < a->n; i++) {
+        const double bx[2] = {a->x[i], a->x[i]}, by[2] = {a->u[i], a->v[i]};
+        rec_vertices(fig, DS__REC_LINE, 2, bx, by);
+    }
     return DS_OK;
 }
 
@@ -592,6 +1054,10 @@ static ds_status arrows_body(ds__fig *fig, const void *args) {
         hy[2] = hy[1] - head * (-sa * ex + ca * ey) / fig->ky;
         pljoin(a->x[i], a->y[i], hx[1], hy[1]);
         plline(3, hx, hy);
+        {
+            const double sx[2] = {a->x[i], hx[1]}, sy[2] = {a->y[i], hy[1]};
+            rec_vertices(fig, DS__REC_LINE, 2, sx, sy);
+        }
     }
     return DS_OK;
 }
@@ -624,9 +1090,10 @@ struct text_args {
 static ds_status text_body(ds__fig *fig, const void *args) {
     const struct text_args *a = args;
 
-    (void)fig;
     set_colour(a->c);
     plptex(a->x, a->y, 1.0, 0.0, a->just, a->text);
+    rec_text(fig, fig->used - 1,
+             text_box(fig, ndc_x(fig, a->x), ndc_y(fig, a->y), a->just, a->text), a->text);
     return DS_OK;
 }
 
@@ -645,6 +1112,152 @@ ds_status ds__fig_text(ds__fig *fig, ds__coord coord, double x, double y, double
         a.y = fig->wy0 + y * (fig->wy1 - fig->wy0);
     }
     return guarded(fig, text_body, &a);
+}
+
+/* ---------------------------------------------------------------- legend */
+
+/* In character heights: key length, gap from key to label, gap between entries, row height,
+ * padding of the band. */
+#define KEY_LEN 2.6
+#define KEY_GAP 0.6
+#define ENTRY_GAP 1.8
+#define LEGEND_ROW 1.7
+#define LEGEND_PAD 0.5
+
+/* Width of entry k in NDC. */
+static double entry_width(const ds__fig *fig, size_t k, double ch_mm) {
+    int sup, sub;
+    return (KEY_LEN + KEY_GAP + text_width(fig->legend[k].label, &sup, &sub)) * ch_mm / fig->pw_mm;
+}
+
+/* Assigns entries to rows: row_start[r] is the first entry of row r; returns the number of rows. */
+static size_t legend_rows(const ds__fig *fig, double ch_mm, size_t *row_start) {
+    const double avail = 1.0 - 2.0 * ENTRY_GAP * ch_mm / fig->pw_mm;
+    const double gap = ENTRY_GAP * ch_mm / fig->pw_mm;
+    size_t rows = 0;
+    double used = 0.0;
+    for (size_t k = 0; k < fig->nlegend; k++) {
+        double w = entry_width(fig, k, ch_mm);
+        if (k == 0 || used + gap + w > avail) {
+            row_start[rows++] = k;
+            used = w;
+        } else {
+            used += gap + w;
+        }
+    }
+    row_start[rows] = fig->nlegend;
+    return rows;
+}
+
+ds_status ds__fig_legend(ds__fig *fig, size_t n, const ds__legend_entry *entries) {
+    size_t total = 0, row_start[DS__LEGEND_MAX + 1];
+    if (fig == NULL || n == 0 || n > DS__LEGEND_MAX || entries == NULL)
+        return DS_ERR_INVALID;
+    for (size_t k = 0; k < n; k++) {
+        if (entries[k].label == NULL || entries[k].kind < DS__KEY_LINE ||
+            entries[k].kind > DS__KEY_SWATCH)
+            return DS_ERR_INVALID;
+        total += strlen(entries[k].label) + 1;
+    }
+    if (fig->failed != DS_OK || fig->used > 0 || fig->nlegend > 0)
+        return DS_ERR_STATE;
+    fig->legend_text = malloc(total);
+    if (fig->legend_text == NULL)
+        return DS_ERR_NOMEM;
+    char *p = fig->legend_text;
+    for (size_t k = 0; k < n; k++) {
+        size_t len = strlen(entries[k].label) + 1;
+        memcpy(p, entries[k].label, len);
+        fig->legend[k] = entries[k];
+        fig->legend[k].label = p;
+        p += len;
+    }
+    fig->nlegend = n;
+    /* The character height does not change between here and the panels unless the caller sets
+     * a text scale first; ds__fig_text_scale keeps the band in step. */
+    {
+        PLINT prev = 0;
+        PLFLT def, ht;
+        plgstrm(&prev);
+        plsstrm(fig->strm);
+        plgchr(&def, &ht);
+        plsstrm(prev);
+        size_t rows = legend_rows(fig, ht, row_start);
+        fig->band = (2.0 * LEGEND_PAD + LEGEND_ROW * (double)rows) * ht / fig->ph_mm;
+        if (fig->band > 0.5)
+            fig->band = 0.5;
+    }
+    return DS_OK;
+}
+
+/* Draws the legend into the band at the bottom of the page (from close_body). */
+static void draw_legend(ds__fig *fig) {
+    const double ch = char_mm(), hx = ch / fig->pw_mm, hy = ch / fig->ph_mm;
+    size_t row_start[DS__LEGEND_MAX + 1], rows = legend_rows(fig, ch, row_start);
+    const double gap = ENTRY_GAP * hx;
+    ds__box all = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+
+    if (fig->used == 0)
+        pladv(1);
+    /* The whole page as viewport and window: world coordinates are page NDC here. */
+    {
+        int i = fig->used > 0 ? fig->used - 1 : 0;
+        int col = i % fig->nx, row = i / fig->nx;
+        double qx0 = (double)col / fig->nx, qy0 = 1.0 - (double)(row + 1) / fig->ny;
+        plvpor(-qx0 * fig->nx, (1.0 - qx0) * fig->nx, -qy0 * fig->ny, (1.0 - qy0) * fig->ny);
+        plwind(0.0, 1.0, 0.0, 1.0);
+        fig->vx0 = fig->wx0 = 0.0;
+        fig->vx1 = fig->wx1 = 1.0;
+        fig->vy0 = fig->wy0 = 0.0;
+        fig->vy1 = fig->wy1 = 1.0;
+    }
+    for (size_t r = 0; r < rows; r++) {
+        double w = 0.0;
+        for (size_t k = row_start[r]; k < row_start[r + 1]; k++)
+            w += entry_width(fig, k, ch) + (k > row_start[r] ? gap : 0.0);
+        double x = 0.5 * (1.0 - w);
+        double y = fig->band - (LEGEND_PAD + LEGEND_ROW * (0.5 + (double)r)) * hy;
+        for (size_t k = row_start[r]; k < row_start[r + 1]; k++) {
+            const ds__legend_entry *e = &fig->legend[k];
+            double kx0 = x, kx1 = x + KEY_LEN * hx, cx = 0.5 * (kx0 + kx1);
+            set_colour(e->c);
+            plwidth(LINE_WIDTH);
+            if (e->kind <= DS__KEY_DASHDOT) {
+                PLFLT lx[2] = {kx0, kx1}, ly[2] = {y, y};
+                set_style((int)e->kind);
+                plline(2, lx, ly);
+                plstyl(0, NULL, NULL);
+            } else if (e->kind == DS__KEY_DISC) {
+                PLFLT px[DISC_SEGMENTS], py[DISC_SEGMENTS];
+                double rx = 0.4 * hx, ry = 0.4 * hy;
+                for (int q = 0; q < DISC_SEGMENTS; q++) {
+                    px[q] = cx + rx * cos(2.0 * 3.14159265358979323846 * q / DISC_SEGMENTS);
+                    py[q] = y + ry * sin(2.0 * 3.14159265358979323846 * q / DISC_SEGMENTS);
+                }
+                plfill(DISC_SEGMENTS, px, py);
+            } else {
+                double sx = 0.5 * hx, sy = 0.5 * hy;
+                PLFLT bx[5] = {cx - sx, cx + sx, cx + sx, cx - sx, cx - sx};
+                PLFLT by[5] = {y - sy, y - sy, y + sy, y + sy, y - sy};
+                plfill(4, bx, by);
+                plscol0(IDX_DRAW, 110, 110, 110);
+                plcol0(IDX_DRAW);
+                plwidth(1.0);
+                plline(5, bx, by);
+            }
+            plcol0(IDX_AXES);
+            double tx = kx1 + KEY_GAP * hx;
+            plptex(tx, y, 1.0, 0.0, 0.0, e->label);
+            ds__box tb = text_box(fig, tx, y, 0.0, e->label);
+            rec_text(fig, -1, tb, e->label);
+            all.x0 = fmin(all.x0, kx0);
+            all.x1 = fmax(all.x1, tb.x1);
+            all.y0 = fmin(all.y0, tb.y0);
+            all.y1 = fmax(all.y1, tb.y1);
+            x += entry_width(fig, k, ch) + gap;
+        }
+    }
+    rec_box(fig, DS__REC_LEGEND, -1, all);
 }
 
 /* ---------------------------------------------------------------- ds_plot_snapshots */

@@ -33,8 +33,10 @@ typedef struct {
 #define DS__BLACK ((ds__colour){0, 0, 0})
 #define DS__GREY ((ds__colour){110, 110, 110})
 
-/* Colour of data series i: red, green, blue, then further colours; the first 30 are clearly
- * distinct, later ones only roughly (every i gives a colour). */
+/* Colour of data series i: the first 7 are the Okabe-Ito colour-blind-safe palette (vermillion,
+ * bluish green, blue, reddish purple, orange, sky blue, black), then further colours; the first
+ * 30 are clearly distinct, later ones only roughly (every i gives a colour). Series i should also
+ * get line style i % 4 (ds__fig_line) so that no reader depends on the hue alone. */
 ds__colour ds__colour_series(size_t i);
 
 typedef struct ds__fig ds__fig; /* opaque */
@@ -71,9 +73,10 @@ ds_status ds__fig_panel(ds__fig *fig, double xmin, double xmax, double ymin, dou
  * are used. */
 ds_status ds__fig_next_panel_size(ds__fig *fig, double *box_w, double *box_h, double *line_h);
 
-/* A polyline through n >= 1 points, solid or dashed. */
+/* A polyline through n >= 1 points in line style `style`: 0 solid, 1 dashed, 2 dotted,
+ * 3 dash-dotted (other values: solid). */
 ds_status ds__fig_line(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c,
-                       int dashed);
+                       int style);
 
 /* The polygon through n >= 3 points, filled (PLplot's even-odd rule), without an outline. Two
  * polygons sharing an edge show a faint antialiased seam there: callers tiling an area let each
@@ -109,6 +112,79 @@ ds_status ds__fig_text_scale(ds__fig *fig, double factor);
  * 0.5 = centre, 1 = right end), vertically centred. */
 ds_status ds__fig_text(ds__fig *fig, ds__coord coord, double x, double y, double just,
                        const char *text, ds__colour c);
+
+/* ---------------------------------------------------------------- legends */
+
+/* How a legend entry's key is drawn: a short line in one of the line styles, a disc, or a filled
+ * square with a grey outline. */
+typedef enum {
+    DS__KEY_LINE = 0, /* line style 0 (solid) */
+    DS__KEY_DASHED,   /* style 1 */
+    DS__KEY_DOTTED,   /* style 2 */
+    DS__KEY_DASHDOT,  /* style 3 */
+    DS__KEY_DISC,
+    DS__KEY_SWATCH
+} ds__key_kind;
+
+typedef struct {
+    ds__key_kind kind;
+    ds__colour c;
+    const char *label; /* copied */
+} ds__legend_entry;
+
+/* Most entries of one figure's legend. */
+#define DS__LEGEND_MAX 24
+
+/* The figure's legend, outside every panel: a band across the bottom of the page, below the
+ * panels' axis labels, holding the n entries in rows (as many per row as fit the page width).
+ * Must be called before the first panel, at most once; the band is drawn by ds__fig_close.
+ * DS_ERR_STATE after a panel or a second legend; DS_ERR_INVALID for n = 0, n > DS__LEGEND_MAX or
+ * a NULL label. */
+ds_status ds__fig_legend(ds__fig *fig, size_t n, const ds__legend_entry *entries);
+
+/* ---------------------------------------------------------------- layout record */
+
+/* What a figure gave PLplot, for tests of its layout. Everything is in normalised device
+ * coordinates (NDC) of the page: (0, 0) lower left, (1, 1) upper right. Text boxes are estimates
+ * from PLplot's character height and the string's length in glyphs (escapes counted as the
+ * glyphs they make), not measured from the rendered font. */
+typedef enum {
+    DS__REC_FIGURE = 0, /* a figure opened: box is the page, text its file name or "rgb" */
+    DS__REC_FRAME,      /* a panel's plot box (the frame of its axes) */
+    DS__REC_TEXT,       /* a text box: tick label, axis label, title, legend label, free text */
+    DS__REC_LEGEND,     /* the box holding a legend */
+    DS__REC_LINE,       /* a polyline's vertices (xy[2 first ..]) */
+    DS__REC_POINTS      /* centres of discs */
+} ds__rec_kind;
+
+typedef struct {
+    double x0, x1, y0, y1;
+} ds__box;
+
+typedef struct {
+    ds__rec_kind kind;
+    int figure;      /* index of the figure within the record */
+    int panel;       /* panel within the figure, -1 for page-level items */
+    ds__box box;     /* FIGURE, FRAME, TEXT, LEGEND; the vertices' bounding box for LINE, POINTS */
+    size_t first, n; /* LINE, POINTS: vertices xy[2 first], xy[2 first + 1], ... */
+    int width, height; /* FIGURE: its size */
+    char text[80];     /* TEXT: the string (cut); FIGURE: the path */
+} ds__rec_item;
+
+typedef struct {
+    ds__rec_item *item;
+    size_t nitem, item_cap;
+    double *xy;
+    size_t nxy, xy_cap;
+    int figures;
+    int nomem; /* an allocation failed: the record is incomplete (drawing is not affected) */
+} ds__fig_record;
+
+/* While rec is set (non-NULL), every figure opened appends what it draws to rec (zeroed by the
+ * caller before its first use). NULL stops recording. Not thread-safe, like PLplot. */
+void ds__fig_record_set(ds__fig_record *rec);
+/* Frees rec's arrays and zeroes it. */
+void ds__fig_record_free(ds__fig_record *rec);
 
 /* Finishes and frees the figure (fig NULL: DS_OK). For a file figure with keep != 0 renames
  * path.tmp to path; otherwise removes path.tmp and leaves path as it was. A figure on which PLplot
