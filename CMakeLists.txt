@@ -180,7 +180,7 @@ endforeach()
 # The figure tests decode the PNGs they write; libpng is a test-only dependency, optional so that
 # a machine without it still configures (those tests then fail their decoding cases, saying why).
 pkg_check_modules(PNG IMPORTED_TARGET libpng)
-foreach(t test_plot test_movie test_figures_analysis test_figures_curves)
+foreach(t test_plot test_movie test_figures_analysis test_figures_curves test_figures_layout)
   if(TARGET ${t} AND PNG_FOUND)
     target_link_libraries(${t} PRIVATE PkgConfig::PNG)
     target_compile_definitions(${t} PRIVATE DS_TEST_HAVE_PNG=1)

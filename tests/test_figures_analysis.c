@@ -139,7 +139,7 @@ static int make_bifurcations(void) {
 static const colour_need BIF_NEED[] = {
     {0, 114, 178, 40, MIN_CURVE_PIXELS, "Hopf blue"},
     {213, 94, 0, 40, MIN_CURVE_PIXELS / 2, "pitchfork vermillion"},
-    {0, 158, 115, 40, MIN_CURVE_PIXELS / 4, "global green"},
+    {0, 158, 115, 40, MIN_CURVE_PIXELS / 8, "global green"},
     {86, 180, 233, 30, 20, "exact Hopf and ZFH sky blue"},
 };
 
@@ -209,9 +209,10 @@ static int case_map_png(void) {
     ds_status st = ds_plot_stability_map(p, &mp);
     if (st != DS_OK)
         return fail("status %s", ds_strerror(st));
-    /* The map box is about 580 x 400 pixels: a third of it is ~75000 pixels of each colour. */
-    const colour_need need[] = {{222, 222, 222, 3, 50000, "grey cells (1 root)"},
-                                {254, 227, 130, 3, 50000, "yellow cells (2 roots)"},
+    /* The map box is about 560 x 300 pixels (the legend band below it): a third of it is ~55000
+     * pixels of each colour. */
+    const colour_need need[] = {{222, 222, 222, 3, 40000, "grey cells (1 root)"},
+                                {254, 227, 130, 3, 40000, "yellow cells (2 roots)"},
                                 {0, 114, 178, 40, MIN_CURVE_PIXELS, "Hopf blue"},
                                 {213, 94, 0, 40, MIN_CURVE_PIXELS / 2, "pitchfork vermillion"}};
     int ok = check_png(p, 760, 640, need, sizeof need / sizeof need[0]);

@@ -59,14 +59,6 @@ typedef struct {
     double w, h, line;     /* box in pixels, text line height in pixels */
 } panel_geom;
 
-static double gx(const panel_geom *g, double fx) {
-    return g->x0 + fx * (g->x1 - g->x0);
-}
-
-static double gy(const panel_geom *g, double fy) {
-    return g->y0 + fy * (g->y1 - g->y0);
-}
-
 /* Fills the rectangle [x0, x1] x [y0, y1] (world) with c: a zigzag of horizontal rows half a
  * pixel apart (antialiased rows one pixel apart leave faint stripes). The stroke reaches half a
  * line width (under a pixel) beyond the rectangle; neighbouring cells drawn later cover it. */
@@ -100,44 +92,13 @@ cleanup:
     return st;
 }
 
-/* A legend entry at panel fractions (fx, fy): a short line (or a disc when disc > 0, or a filled
- * square when swatch) and its label to the right. */
-typedef enum { KEY_LINE, KEY_DASHED, KEY_DISC, KEY_SWATCH } key_kind;
-
-static ds_status legend_entry(ds__fig *fig, const panel_geom *g, double fx, double fy,
-                              key_kind kind, ds__colour c, double size, const char *label) {
-    const double len = 2.4 * g->line / g->w; /* key length as a fraction of the box */
-    double x[2] = {gx(g, fx), gx(g, fx + len)}, y[2] = {gy(g, fy), gy(g, fy)};
-    ds_status st = DS_OK;
-    if (kind == KEY_LINE || kind == KEY_DASHED) {
-        st = ds__fig_line(fig, 2, x, y, c, kind == KEY_DASHED);
-    } else if (kind == KEY_DISC) {
-        double cx = 0.5 * (x[0] + x[1]);
-        st = ds__fig_points(fig, 1, &cx, y, c, size);
-    } else {
-        double hx = 0.45 * g->line / g->w, hy = 0.45 * g->line / g->h, cx = fx + 0.5 * len;
-        st = fill_rect(fig, g, gx(g, cx - hx), gx(g, cx + hx), gy(g, fy - hy), gy(g, fy + hy), c);
-        if (st == DS_OK) {
-            double bx[5] = {gx(g, cx - hx), gx(g, cx + hx), gx(g, cx + hx), gx(g, cx - hx),
-                            gx(g, cx - hx)};
-            double by[5] = {gy(g, fy - hy), gy(g, fy - hy), gy(g, fy + hy), gy(g, fy + hy),
-                            gy(g, fy - hy)};
-            st = ds__fig_line(fig, 5, bx, by, DS__GREY, 0);
-        }
-    }
-    if (st == DS_OK)
-        st = ds__fig_text(fig, DS__COORD_PANEL, fx + len + 0.6 * g->line / g->w, fy, 0.0, label,
-                          DS__BLACK);
-    return st;
-}
-
 static ds_status draw_curve(ds__fig *fig, const ds_curve *c, ds__colour col, int dashed, double *xs,
                             double *ys) {
     for (size_t q = 0; q < c->count; q++) {
         xs[q] = c->pts[q].a;
         ys[q] = c->pts[q].mu;
     }
-    return ds__fig_line(fig, c->count, xs, ys, col, dashed);
+    return ds__fig_line_clipped(fig, c->count, xs, ys, col, dashed);
 }
 
 /* Scratch for the largest curve of the given bifurcations. */
@@ -191,13 +152,13 @@ static ds_status zfh_marks(ds__fig *fig, const ds_bifurcation *b, const ds_bifur
 static ds_status bif_legend(ds__fig *fig) {
     const ds__legend_entry e[] = {
         {DS__KEY_LINE, C_HOPF, "Hopf, Eq. (hopf)"},
-        {DS__KEY_DASHED, C_HOPF_EXACT, "Hopf, exact transform"},
+        {DS__KEY_DASHED, C_HOPF_EXACT, "Hopf, exact"},
         {DS__KEY_LINE, C_PITCH, "pitchfork a#gm#d#gt#u = 1"},
         {DS__KEY_DASHED, C_PITCH_EXACT, "pitchfork aE[#gt] = 1"},
-        {DS__KEY_LINE, C_GLOBAL, "global a(#gm#d#gt#u² + #gs#d#gt#u²) = 2"},
+        {DS__KEY_LINE, C_GLOBAL, "global a(#gm#d#gt#u²+#gs#d#gt#u²) = 2"},
         {DS__KEY_DASHED, C_GLOBAL_EXACT, "global aE[#gt²] = 2"},
-        {DS__KEY_DISC, C_ZFH, "ZFH points (a#d±#u, 1/a#d±#u)"},
-        {DS__KEY_DISC, C_ZFH_EXACT, "ZFH points, exact"},
+        {DS__KEY_DISC, C_ZFH, "ZFH (a#d±#u, 1/a#d±#u)"},
+        {DS__KEY_DISC, C_ZFH_EXACT, "ZFH, exact"},
     };
     return ds__fig_legend(fig, sizeof e / sizeof e[0], e);
 }
@@ -340,25 +301,30 @@ static ds_status check_map(const char *path, const ds_stability_map_plot *p) {
     return DS_OK;
 }
 
-static ds_status map_legend(ds__fig *fig, const panel_geom *g, const int *present) {
-    char label[32];
-    double fy = 1.0 - 0.9 * g->line / g->h, fx = 0.02;
-    ds_status st = ds__fig_text(fig, DS__COORD_PANEL, fx, fy, 0.0, "unstable roots:", DS__BLACK);
-    fx += 10.5 * g->line / g->w;
-    for (int c = 0; c < MAP_NCOL && st == DS_OK; c++) {
-        if (!present[c])
-            continue;
-        snprintf(label, sizeof label, c == MAP_NCOL - 1 ? "≥%d" : "%d", c);
-        st = legend_entry(fig, g, fx, fy, KEY_SWATCH, MAP_COLOURS[c], 0.0, label);
-        fx += (c == MAP_NCOL - 1 ? 5.6 : 4.6) * g->line / g->w;
+/* The map's legend, in the band below it: the colours of the counts that occur, the curves. */
+static ds_status map_legend(ds__fig *fig, const int *present, int curves) {
+    static const char *const labels[MAP_NCOL] = {
+        "0 unstable roots", "1", "2", "3", "4", "5", "6", "≥7"};
+    ds__legend_entry e[MAP_NCOL + 2];
+    size_t n = 0;
+    for (int c = 0; c < MAP_NCOL; c++)
+        if (present[c])
+            e[n++] = (ds__legend_entry){DS__KEY_SWATCH, MAP_COLOURS[c], labels[c]};
+    if (n > 0 && !present[0]) /* the first swatch says what the numbers count */
+        for (int c = 0; c < MAP_NCOL; c++)
+            if (present[c]) {
+                static const char *const first[MAP_NCOL] = {
+                    "0 unstable roots", "1 unstable root",  "2 unstable roots",
+                    "3 unstable roots", "4 unstable roots", "5 unstable roots",
+                    "6 unstable roots", "≥7 unstable roots"};
+                e[0].label = first[c];
+                break;
+            }
+    if (curves) {
+        e[n++] = (ds__legend_entry){DS__KEY_LINE, C_HOPF, "Hopf, exact transform"};
+        e[n++] = (ds__legend_entry){DS__KEY_DASHED, C_PITCH, "pitchfork aE[#gt] = 1"};
     }
-    if (st == DS_OK) {
-        double fy2 = fy - LEG_ROW * g->line / g->h;
-        st = legend_entry(fig, g, 0.02, fy2, KEY_LINE, C_HOPF, 0.0, "Hopf, exact transform");
-        if (st == DS_OK)
-            st = legend_entry(fig, g, 0.50, fy2, KEY_LINE, C_PITCH, 0.0, "pitchfork aE[#gt] = 1");
-    }
-    return st;
+    return ds__fig_legend(fig, n, e);
 }
 
 ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *plot) {
@@ -388,15 +354,15 @@ ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *p
         st = ds__fig_open(&fig, path, plot->width ? plot->width : MAP_W,
                           plot->height ? plot->height : MAP_H, 1, 1);
     if (st == DS_OK)
+        st = map_legend(fig, present, plot->bif != NULL);
+    if (st == DS_OK)
         st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
     if (st != DS_OK)
         goto cleanup;
-    /* Two legend rows above the map. */
-    double band = fmin(0.4, (0.9 + 2.2 * LEG_ROW) * g.line / g.h);
     g.x0 = ea[0];
     g.x1 = ea[na];
     g.y0 = em[0];
-    g.y1 = em[0] + (em[nm] - em[0]) / (1.0 - band);
+    g.y1 = em[nm];
     snprintf(title, sizeof title, "Unstable roots of D(#gl),  #gs#d#gt#u = %g", plot->sigma);
     st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a", MU_LABEL, title, 0);
     /* Runs of equal counts along each row of cells, each filled at once. */
@@ -412,19 +378,13 @@ ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *p
             k = e;
         }
     }
-    if (st == DS_OK) {
-        double bx[2] = {g.x0, g.x1}, by[2] = {em[nm], em[nm]};
-        st = ds__fig_line(fig, 2, bx, by, DS__GREY, 0);
-    }
     if (plot->bif) {
         double *xs = buf, *ys = buf + cap;
         if (st == DS_OK)
             st = draw_kinds(fig, plot->bif, DS_CURVE_HOPF_EXACT, C_HOPF, 0, xs, ys);
         if (st == DS_OK)
-            st = draw_kinds(fig, plot->bif, DS_CURVE_PITCHFORK, C_PITCH, 0, xs, ys);
+            st = draw_kinds(fig, plot->bif, DS_CURVE_PITCHFORK, C_PITCH, 1, xs, ys);
     }
-    if (st == DS_OK)
-        st = map_legend(fig, &g, present);
     if (st == DS_OK) {
         st = ds__fig_close(fig, 1);
         fig = NULL;
@@ -529,18 +489,19 @@ static ds_status mf_path_panel(ds__fig *fig, const mf_series *ms, const ds_meanf
     ds_status st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
     if (st != DS_OK)
         return st;
-    double aspect = g.h / g.w, band = fmin(0.3, (0.9 + 2.0 * LEG_ROW) * g.line / g.h);
-    double ht = fmax(2.0 * half / (1.0 - band), 2.0 * half * aspect), wt = ht / aspect;
+    double aspect = g.h / g.w;
+    double ht = fmax(2.0 * half, 2.0 * half * aspect), wt = ht / aspect;
     g.x0 = cx - 0.5 * wt;
     g.x1 = cx + 0.5 * wt;
-    g.y0 = cy - 0.5 * ht * (1.0 - band);
+    g.y0 = cy - 0.5 * ht;
     g.y1 = g.y0 + ht;
     /* The law's mean and standard deviation (the Gaussian's own tau_0 and tau_1). */
     int gauss = p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED;
     double m = gauss ? p->delay.mu : ds_delay_dist_mean(&p->delay);
     double sd = gauss ? p->delay.sigma : sqrt(ds_delay_dist_variance(&p->delay));
-    snprintf(title, sizeof title, "R(t):  a = %g, %s = %g, %s = %g  (%s)", p->a,
-             gauss ? "#gm" : "E[#gt]", m, gauss ? "#gs" : "sd #gt", sd, state_word(sm->state));
+    snprintf(title, sizeof title, "R(t), a = %g, %s = %g, %s = %g: %s", p->a,
+             gauss ? "#gm#d#gt#u" : "E[#gt]", m, gauss ? "#gs#d#gt#u" : "sd #gt", sd,
+             state_word(sm->state));
     size_t cnt = ms->cnt, cw = ms->cw;
     st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "x", "y", title, 1);
     if (st == DS_OK)
@@ -549,18 +510,10 @@ static ds_status mf_path_panel(ds__fig *fig, const mf_series *ms, const ds_meanf
         st = ds__fig_line(fig, cnt - cw, ms->xs + cw, ms->ys + cw, C_HOPF, 0);
     double dot = fmax(6.0, 0.016 * fmin(g.w, g.h));
     if (st == DS_OK)
-        st = ds__fig_points(fig, 1, ms->xs, ms->ys, (ds__colour){0, 160, 0}, dot);
+        st = ds__fig_points(fig, 1, ms->xs, ms->ys, C_GLOBAL, dot);
     if (st == DS_OK)
         st = ds__fig_points(fig, 1, ms->xs + cnt - 1, ms->ys + cnt - 1, C_PITCH, dot);
-    if (st != DS_OK)
-        return st;
-    double fy = 1.0 - 0.9 * g.line / g.h;
-    st = legend_entry(fig, &g, 0.03, fy, KEY_DISC, (ds__colour){0, 160, 0}, dot, "R(0)");
-    if (st == DS_OK)
-        st = legend_entry(fig, &g, 0.36, fy, KEY_DISC, C_PITCH, dot, "R(t#dend#u)");
-    snprintf(label, sizeof label, "t ∈ [%g, %g]", sm->t1, sm->t2);
-    if (st == DS_OK)
-        st = legend_entry(fig, &g, 0.03, fy - LEG_ROW * g.line / g.h, KEY_LINE, C_HOPF, 0.0, label);
+    (void)label;
     return st;
 }
 
@@ -576,7 +529,7 @@ static ds_status mf_speed_panel(ds__fig *fig, const mf_series *ms, const ds_mean
     g2.x0 = 0.0;
     g2.x1 = ms->ts[ms->cnt - 1] > 0.0 ? ms->ts[ms->cnt - 1] : 1.0;
     g2.y0 = 0.0;
-    g2.y1 = 1.12 * top / (1.0 - fmin(0.3, (0.9 + LEG_ROW) * g2.line / g2.h));
+    g2.y1 = 1.08 * top;
     if (st == DS_OK)
         st = ds__fig_panel(fig, g2.x0, g2.x1, g2.y0, g2.y1, "t", "|R'(t)|",
                            "speed of the mean field", 0);
@@ -585,12 +538,8 @@ static ds_status mf_speed_panel(ds__fig *fig, const mf_series *ms, const ds_mean
     if (st == DS_OK && isfinite(vc)) {
         double lx[2] = {g2.x0, g2.x1}, ly[2] = {vc, vc};
         st = ds__fig_line(fig, 2, lx, ly, C_PITCH, 1);
-        snprintf(label, sizeof label, "closed form %s = %.5g",
-                 sm->state == DS_STATE_ROTATING ? "r#gW" : "(1 - aE[#gt])#u1/2#d", vc);
-        if (st == DS_OK)
-            st = legend_entry(fig, &g2, 0.03, 1.0 - 0.9 * g2.line / g2.h, KEY_DASHED, C_PITCH, 0.0,
-                              label);
     }
+    (void)label;
     return st;
 }
 
@@ -607,6 +556,19 @@ ds_status ds_plot_meanfield(const char *path, const ds_meanfield *m, int width, 
         st = mf_series_make(m, &sm, &ms);
     if (st == DS_OK)
         st = ds__fig_open(&fig, path, width ? width : MF_W, height ? height : MF_H, 2, 1);
+    char window[96], closed[96];
+    if (st == DS_OK) {
+        double vc = closed_speed(&p, &sm);
+        snprintf(window, sizeof window, "R(t), t ∈ [%g, %g]; |R'(t)|", sm.t1, sm.t2);
+        snprintf(closed, sizeof closed, "closed form %s = %.5g",
+                 sm.state == DS_STATE_ROTATING ? "r#gW" : "(1 - aE[#gt])#u1/2#d", vc);
+        const ds__legend_entry e[] = {{DS__KEY_LINE, C_LIGHT, "transient"},
+                                      {DS__KEY_LINE, C_HOPF, window},
+                                      {DS__KEY_DISC, C_GLOBAL, "R(0)"},
+                                      {DS__KEY_DISC, C_PITCH, "R(t#dend#u)"},
+                                      {DS__KEY_DASHED, C_PITCH, closed}};
+        st = ds__fig_legend(fig, isfinite(vc) ? 5 : 4, e);
+    }
     if (st == DS_OK)
         st = mf_path_panel(fig, &ms, &p, &sm);
     if (st == DS_OK)

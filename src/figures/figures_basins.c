@@ -75,7 +75,9 @@ ds_status ds_plot_basins(const char *path, const ds_basin_plot *bp) {
     ds_status st = ds__fig_open(&fig, path, w, h, 2, 1);
     if (st != DS_OK)
         return st;
-    st = ecdf_panel(fig, bp);
+    st = ds__fig_probability_legend(fig, bp->curves, bp->ncurves);
+    if (st == DS_OK)
+        st = ecdf_panel(fig, bp);
     if (st == DS_OK)
         st = ds__fig_probability_panel(fig, bp->curves, bp->ncurves, NULL, bp->title);
     if (st != DS_OK) {
@@ -195,6 +197,8 @@ ds_status ds_plot_basin_plane(const char *path, const ds_basin_plane_plot *bp) {
     int w = bp->width > 0 ? bp->width : 1500, h = bp->height > 0 ? bp->height : 650;
     double bw, bh, line;
     st = ea && es ? ds__fig_open(&fig, path, w, h, 2, 1) : DS_ERR_NOMEM;
+    if (st == DS_OK)
+        st = ds__fig_probability_legend(fig, bp->curves, bp->ncurves);
     if (st == DS_OK)
         st = ds__fig_next_panel_size(fig, &bw, &bh, &line);
     if (st == DS_OK) {

@@ -1,7 +1,7 @@
 /*
  * figures_curves.c - P(ring) against a swept parameter for several sweeps in one panel (delay
  * laws of equal mean and variance, graphs, repulsion strengths): one colour and one line style
- * per curve, 95% intervals as bars, a legend in the upper left corner of the frame.
+ * per curve, 95% intervals as bars, the legend in a band below the panel.
  */
 #include "plot.h"
 
@@ -30,23 +30,28 @@ static int curves_range(const ds_probability_plot *pp, double *lo, double *hi) {
     return 1;
 }
 
-/* Curve c of n: its bars, its line (style by index: solid, dashed) and points, its legend entry. */
-static ds_status draw_curve(ds__fig *fig, const ds_probability_curve *curves, size_t n, size_t c,
-                            double x0, double x1) {
+/* Curve c: its bars, its line (colour and line style by index) and points. */
+static ds_status draw_curve(ds__fig *fig, const ds_probability_curve *curves, size_t c) {
     const ds_probability_curve *cv = &curves[c];
     ds__colour col = ds__colour_series(c);
     ds_status st;
     if ((st = ds__fig_errorbars_y(fig, cv->n, cv->x, cv->lo, cv->hi, col)) != DS_OK ||
-        (cv->n > 1 && (st = ds__fig_line(fig, cv->n, cv->x, cv->p, col, (int)(c % 2))) != DS_OK) ||
-        (st = ds__fig_points(fig, cv->n, cv->x, cv->p, col, 6.0)) != DS_OK)
+        (cv->n > 1 && (st = ds__fig_line(fig, cv->n, cv->x, cv->p, col, (int)(c % 4))) != DS_OK))
         return st;
-    /* The legend sits above the data: P(ring) is plotted in [-0.04, 1.04] and the window runs
-     * to 1.04 + 0.09 per entry, so the entries never cover a point. */
-    double y = 1.04 + 0.09 * (double)(n - c) - 0.045;
-    double lx[2] = {x0 + 0.02 * (x1 - x0), x0 + 0.08 * (x1 - x0)}, ly[2] = {y, y};
-    if ((st = ds__fig_line(fig, 2, lx, ly, col, (int)(c % 2))) != DS_OK)
-        return st;
-    return ds__fig_text(fig, DS__COORD_WORLD, x0 + 0.1 * (x1 - x0), y, 0.0, cv->label, col);
+    return ds__fig_points(fig, cv->n, cv->x, cv->p, col, 6.0);
+}
+
+ds_status ds__fig_probability_legend(ds__fig *fig, const ds_probability_curve *curves, size_t n) {
+    ds__legend_entry e[12];
+    if (!curves || n == 0 || n > 12)
+        return DS_ERR_INVALID;
+    for (size_t c = 0; c < n; c++) {
+        if (!curves[c].label)
+            return DS_ERR_INVALID;
+        e[c] = (ds__legend_entry){(ds__key_kind)(DS__KEY_LINE + c % 4), ds__colour_series(c),
+                                  curves[c].label};
+    }
+    return ds__fig_legend(fig, n, e);
 }
 
 ds_status ds__fig_probability_panel(ds__fig *fig, const ds_probability_curve *curves, size_t n,
@@ -55,14 +60,10 @@ ds_status ds__fig_probability_panel(ds__fig *fig, const ds_probability_curve *cu
     ds_probability_plot pp = {.curves = curves, .ncurves = n};
     if (!curves || n == 0 || n > 12 || !curves_range(&pp, &x0, &x1))
         return DS_ERR_INVALID;
-    double ytop = 1.04 + 0.09 * (double)n;
-    ds_status st = ds__fig_panel(fig, x0, x1, -0.04, ytop, xlabel ? xlabel : "#gs#d#gt#u",
+    ds_status st = ds__fig_panel(fig, x0, x1, -0.04, 1.04, xlabel ? xlabel : "#gs#d#gt#u",
                                  "P(ring)", title, 0);
-    double gx[2] = {x0, x1}, gy[2] = {1.0, 1.0};
-    if (st == DS_OK) /* the top of the probability axis, below the legend */
-        st = ds__fig_line(fig, 2, gx, gy, DS__GREY, 1);
     for (size_t c = 0; c < n && st == DS_OK; c++)
-        st = draw_curve(fig, curves, n, c, x0, x1);
+        st = draw_curve(fig, curves, c);
     return st;
 }
 
@@ -76,7 +77,9 @@ ds_status ds_plot_probability_curves(const char *path, const ds_probability_plot
     ds_status st = ds__fig_open(&fig, path, w, h, 1, 1);
     if (st != DS_OK)
         return st;
-    st = ds__fig_probability_panel(fig, pp->curves, pp->ncurves, pp->xlabel, pp->title);
+    st = ds__fig_probability_legend(fig, pp->curves, pp->ncurves);
+    if (st == DS_OK)
+        st = ds__fig_probability_panel(fig, pp->curves, pp->ncurves, pp->xlabel, pp->title);
     if (st != DS_OK) {
         ds__fig_close(fig, 0);
         return st;

@@ -70,7 +70,8 @@ struct ds__fig {
     double pw_mm, ph_mm;
     double vx0, vx1, vy0, vy1;
     double band;
-    size_t nlegend; /* entries of the legend, drawn by ds__fig_close */
+    double text_scale; /* of ds__fig_text_scale, 1 by default */
+    size_t nlegend;    /* entries of the legend, drawn by ds__fig_close */
     ds__legend_entry legend[DS__LEGEND_MAX];
     char *legend_text; /* the labels' copies, one block */
     int rec_figure;    /* index in the record, -1 when not recording */
@@ -232,9 +233,9 @@ static void rec_vertices(const ds__fig *fig, ds__rec_kind kind, size_t n, const 
  * height), for the cairo drivers' sans-serif font; superscripts and subscripts are smaller and
  * raise the box. Measured once on rendered PNGs (tests/test_figures_layout.c checks the estimate
  * against the pixels of a rendered string). */
-#define GLYPH_W 0.78
-#define TEXT_ASCENT 0.85
-#define TEXT_DESCENT 0.75
+#define GLYPH_W 0.72
+#define TEXT_ASCENT 0.62
+#define TEXT_DESCENT 0.7
 #define SCRIPT_EXTRA 0.45
 #define SCRIPT_SCALE 0.75
 
@@ -480,6 +481,7 @@ static ds_status fig_new(ds__fig **out, int width, int height, int nx, int ny) {
     fig->ny = ny;
     fig->failed = DS_OK;
     fig->rec_figure = -1;
+    fig->text_scale = 1.0;
     *out = fig;
     return DS_OK;
 }
@@ -616,7 +618,8 @@ ds_status ds__fig_close(ds__fig *fig, int keep) {
 #define TICK_GAP_Y 0.6
 /* Distances from the frame, in character heights: tick labels, axis labels, title. */
 #define TICK_DISP 1.3
-#define XLABEL_DISP 3.0
+#define TICK_DISP_X 1.6
+#define XLABEL_DISP 3.3
 #define YLABEL_GAP 1.4
 #define TITLE_DISP 1.6
 #define TICKLABEL_CHARS 8
@@ -708,7 +711,7 @@ static ds__box frame_of(const ds__fig *fig, int i, const double *win, int has_ti
                         int equal_aspect, ticks *tx, ticks *ty) {
     const ds__box sp = subpage_of(fig, i);
     const double h = char_mm(), hx = h / fig->pw_mm, hy = h / fig->ph_mm;
-    double bottom = (XLABEL_DISP + TEXT_DESCENT + 0.4) * hy;
+    double bottom = (XLABEL_DISP + TEXT_DESCENT + SCRIPT_EXTRA + 0.3) * hy;
     double top = (has_title ? TITLE_DISP + TEXT_ASCENT + SCRIPT_EXTRA + 0.4 : 1.0) * hy;
     double ylw = TICKLABEL_CHARS * GLYPH_W, right = 1.5 * hx;
     ds__box f;
@@ -811,7 +814,7 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
     rec_box(fig, DS__REC_FRAME, i, f);
     for (long k = tx.k0; k <= tx.k1; k++) {
         tick_label(&tx, k, buf, sizeof buf);
-        put_text(fig, i, ndc_x(fig, (double)k * tx.step), f.y0 - TICK_DISP * hy, 0.5, buf);
+        put_text(fig, i, ndc_x(fig, (double)k * tx.step), f.y0 - TICK_DISP_X * hy, 0.5, buf);
     }
     double ylw = widest_label(&ty) * hx;
     for (long k = ty.k0; k <= ty.k1; k++) {
@@ -823,8 +826,20 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
     if (a->ylabel && a->ylabel[0])
         put_text_vertical(fig, i, f.x0 - (TICK_DISP - 0.3) * hx - ylw - YLABEL_GAP * hx,
                           0.5 * (f.y0 + f.y1), a->ylabel);
-    if (a->title && a->title[0])
-        put_text(fig, i, 0.5 * (f.x0 + f.x1), f.y1 + TITLE_DISP * hy, 0.5, a->title);
+    if (a->title && a->title[0]) {
+        /* A title wider than its subpage is set smaller (down to 0.7) to fit it. */
+        ds__box sp = subpage_of(fig, i);
+        int sup, sub;
+        double w = text_width(a->title, &sup, &sub) * hx, room = (sp.x1 - sp.x0) - 2.0 * hx;
+        double shrink = w > room ? fmax(0.7, room / w) : 1.0;
+        double cx = 0.5 * (f.x0 + f.x1), half = 0.5 * shrink * w;
+        cx = fmax(sp.x0 + hx + half, fmin(cx, sp.x1 - hx - half));
+        if (shrink < 1.0)
+            plschr(0.0, shrink * fig->text_scale);
+        put_text(fig, i, cx, f.y1 + TITLE_DISP * hy, 0.5, a->title);
+        if (shrink < 1.0)
+            plschr(0.0, fig->text_scale);
+    }
     fig->kx = (f.x1 - f.x0) * fig->width / (fig->wx1 - fig->wx0);
     fig->ky = (f.y1 - f.y0) * fig->height / (fig->wy1 - fig->wy0);
     return DS_OK;
@@ -848,8 +863,8 @@ ds_status ds__fig_panel(ds__fig *fig, double xmin, double xmax, double ymin, dou
 }
 
 static ds_status text_scale_body(ds__fig *fig, const void *args) {
-    (void)fig;
-    plschr(0.0, *(const double *)args);
+    fig->text_scale = *(const double *)args;
+    plschr(0.0, fig->text_scale);
     return DS_OK;
 }
 
@@ -939,6 +954,83 @@ ds_status ds__fig_line(ds__fig *fig, size_t n, const double *x, const double *y,
         st = check_points(n, x, y);
     if (st == DS_OK)
         st = guarded(fig, line_body, &a);
+    return st;
+}
+
+/* The parts of the polyline inside the current window, each drawn as its own line: segments are
+ * cut where they leave and enter the window (Liang-Barsky). */
+static ds_status clipped_body(ds__fig *fig, const void *args) {
+    const struct series_args *a = args;
+    PLFLT *bx = malloc(2 * (a->n + 1) * sizeof *bx);
+    if (bx == NULL)
+        return DS_ERR_NOMEM;
+    PLFLT *by = bx + a->n + 1;
+    size_t m = 0;
+    struct series_args part = *a;
+    ds_status st = DS_OK;
+    for (size_t i = 0; i + 1 < a->n && st == DS_OK; i++) {
+        double px = a->x[i], py = a->y[i], dx = a->x[i + 1] - px, dy = a->y[i + 1] - py;
+        double t0 = 0.0, t1 = 1.0;
+        const double p[4] = {-dx, dx, -dy, dy};
+        const double q[4] = {px - fig->wx0, fig->wx1 - px, py - fig->wy0, fig->wy1 - py};
+        int in = 1;
+        for (int k = 0; k < 4 && in; k++) {
+            if (p[k] == 0.0) {
+                in = q[k] >= 0.0;
+            } else {
+                double t = q[k] / p[k];
+                if (p[k] < 0.0)
+                    t0 = fmax(t0, t);
+                else
+                    t1 = fmin(t1, t);
+            }
+        }
+        in = in && t0 <= t1;
+        if (in) {
+            if (m == 0 || t0 > 0.0) {
+                if (m >= 2) {
+                    part.n = m;
+                    part.x = bx;
+                    part.y = by;
+                    st = line_body(fig, &part);
+                }
+                bx[0] = px + t0 * dx;
+                by[0] = py + t0 * dy;
+                m = 1;
+            }
+            bx[m] = px + t1 * dx;
+            by[m] = py + t1 * dy;
+            m++;
+        }
+        if (!in || t1 < 1.0) {
+            if (m >= 2 && st == DS_OK) {
+                part.n = m;
+                part.x = bx;
+                part.y = by;
+                st = line_body(fig, &part);
+            }
+            m = 0;
+        }
+    }
+    if (m >= 2 && st == DS_OK) {
+        part.n = m;
+        part.x = bx;
+        part.y = by;
+        st = line_body(fig, &part);
+    }
+    free(bx);
+    return st;
+}
+
+ds_status ds__fig_line_clipped(ds__fig *fig, size_t n, const double *x, const double *y,
+                               ds__colour c, int style) {
+    struct series_args a = {n, x, y, NULL, NULL, 0.0, c, style};
+    ds_status st = check_drawable(fig);
+
+    if (st == DS_OK)
+        st = check_points(n, x, y);
+    if (st == DS_OK)
+        st = guarded(fig, clipped_body, &a);
     return st;
 }
 
@@ -1121,7 +1213,7 @@ ds_status ds__fig_text(ds__fig *fig, ds__coord coord, double x, double y, double
 #define KEY_LEN 2.6
 #define KEY_GAP 0.6
 #define ENTRY_GAP 1.8
-#define LEGEND_ROW 1.7
+#define LEGEND_ROW 1.9
 #define LEGEND_PAD 0.5
 
 /* Width of entry k in NDC. */
@@ -1184,8 +1276,8 @@ ds_status ds__fig_legend(ds__fig *fig, size_t n, const ds__legend_entry *entries
         plsstrm(prev);
         size_t rows = legend_rows(fig, ht, row_start);
         fig->band = (2.0 * LEGEND_PAD + LEGEND_ROW * (double)rows) * ht / fig->ph_mm;
-        if (fig->band > 0.5)
-            fig->band = 0.5;
+        if (fig->band > 0.6)
+            fig->band = 0.6;
     }
     return DS_OK;
 }

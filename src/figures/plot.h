@@ -78,6 +78,11 @@ ds_status ds__fig_next_panel_size(ds__fig *fig, double *box_w, double *box_h, do
 ds_status ds__fig_line(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c,
                        int style);
 
+/* Like ds__fig_line, but only the parts inside the panel's window are drawn (and recorded):
+ * for curves computed over a larger range than the panel shows. */
+ds_status ds__fig_line_clipped(ds__fig *fig, size_t n, const double *x, const double *y,
+                               ds__colour c, int style);
+
 /* The polygon through n >= 3 points, filled (PLplot's even-odd rule), without an outline. Two
  * polygons sharing an edge show a faint antialiased seam there: callers tiling an area let each
  * tile overlap its neighbours by a pixel. */
@@ -199,8 +204,12 @@ void ds__fig_cell_edges(size_t n, const double *v, double *e);
 
 /* ---------------------------------------------------------------- shared panels of figures */
 
-/* The next panel: P(ring) curves (1 to 12) with their bars and a legend above the probability
- * range (figures_curves.c). DS_ERR_INVALID as ds_plot_probability_curves. */
+/* The legend of the P(ring) curves of ds__fig_probability_panel (ds__fig_legend: before the
+ * first panel). */
+ds_status ds__fig_probability_legend(ds__fig *fig, const ds_probability_curve *curves, size_t n);
+
+/* The next panel: P(ring) curves (1 to 12) with their bars, in colours and line styles matching
+ * ds__fig_probability_legend (figures_curves.c). DS_ERR_INVALID as ds_plot_probability_curves. */
 ds_status ds__fig_probability_panel(ds__fig *fig, const ds_probability_curve *curves, size_t n,
                                     const char *xlabel, const char *title);
 

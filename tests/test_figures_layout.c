@@ -1,0 +1,527 @@
+/*
+ * test_figures_layout.c - every figure at the journal sizes, checked from what the figure gave
+ * PLplot (plot.h's layout record) rather than by guessing from pixels: the data inside the
+ * plotted range of its panel, the legend's box crossed by no curve and no frame, no two text
+ * boxes overlapping, no text box across a frame's edge or off the page; then the files
+ * themselves: the PNG not blank, the PDF's fonts embedded. A deliberately broken layout (a legend
+ * over the data, text over text) must be caught, so that the checks are known to fail.
+ */
+#include "testutil.h"
+
+#include "delayswarm.h"
+#include "delayswarm_analysis.h"
+#include "delayswarm_ensemble.h"
+#include "plot.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Sizes: the journal's single column (3.4 in) and double column (7 in) at 300 dpi, and the same
+ * in points for the vector formats. */
+typedef struct {
+    const char *name, *ext;
+    int w, h;
+} size_case;
+
+static const size_case SIZES[] = {
+    {"single png", "png", 1020, 765},
+    {"double png", "png", 2100, 1050},
+    {"single pdf", "pdf", 245, 184},
+    {"double svg", "svg", 504, 252},
+};
+#define NSIZES (sizeof SIZES / sizeof SIZES[0])
+
+/* Overlaps smaller than this (NDC) are rounding, not collisions. */
+#define EPS 1e-4
+
+static char dir[64];
+static char why[1024];
+
+static int overlap(ds__box a, ds__box b) {
+    return a.x0 < b.x1 - EPS && b.x0 < a.x1 - EPS && a.y0 < b.y1 - EPS && b.y0 < a.y1 - EPS;
+}
+
+static int inside(ds__box in, ds__box out) {
+    return in.x0 >= out.x0 - EPS && in.x1 <= out.x1 + EPS && in.y0 >= out.y0 - EPS &&
+           in.y1 <= out.y1 + EPS;
+}
+
+/* Whether segment p-q meets box b (Liang-Barsky clipping). */
+static int segment_meets(double px, double py, double qx, double qy, ds__box b) {
+    double t0 = 0.0, t1 = 1.0, dx = qx - px, dy = qy - py;
+    const double p[4] = {-dx, dx, -dy, dy};
+    const double q[4] = {px - b.x0, b.x1 - px, py - b.y0, b.y1 - py};
+    for (int i = 0; i < 4; i++) {
+        if (p[i] == 0.0) {
+            if (q[i] < 0.0)
+                return 0;
+        } else {
+            double t = q[i] / p[i];
+            if (p[i] < 0.0)
+                t0 = fmax(t0, t);
+            else
+                t1 = fmin(t1, t);
+        }
+    }
+    return t0 <= t1;
+}
+
+static const ds__rec_item *frame_of_panel(const ds__fig_record *r, int fig, int panel) {
+    for (size_t k = 0; k < r->nitem; k++)
+        if (r->item[k].figure == fig && r->item[k].kind == DS__REC_FRAME &&
+            r->item[k].panel == panel)
+            return &r->item[k];
+    return NULL;
+}
+
+/* The layout checks of every figure in r; 1 if all pass, else 0 with the first problem in why. */
+static int check_layout(const ds__fig_record *r) {
+    if (r->nomem)
+        return snprintf(why, sizeof why, "record incomplete (out of memory)"), 0;
+    if (r->figures == 0)
+        return snprintf(why, sizeof why, "no figure recorded"), 0;
+    for (size_t k = 0; k < r->nitem; k++) {
+        const ds__rec_item *a = &r->item[k];
+        const ds__box page = {0.0, 1.0, 0.0, 1.0};
+        if (a->kind == DS__REC_LINE || a->kind == DS__REC_POINTS) {
+            const ds__rec_item *f = frame_of_panel(r, a->figure, a->panel);
+            if (f == NULL)
+                return snprintf(why, sizeof why, "data outside any panel"), 0;
+            if (!inside(a->box, f->box))
+                return snprintf(why, sizeof why,
+                                "figure %d panel %d: data [%.4f, %.4f] x [%.4f, %.4f] outside its "
+                                "frame [%.4f, %.4f] x [%.4f, %.4f] (clipped)",
+                                a->figure, a->panel, a->box.x0, a->box.x1, a->box.y0, a->box.y1,
+                                f->box.x0, f->box.x1, f->box.y0, f->box.y1),
+                       0;
+        }
+        if (a->kind == DS__REC_TEXT || a->kind == DS__REC_LEGEND) {
+            if (!inside(a->box, page))
+                return snprintf(why, sizeof why, "figure %d: \"%s\" off the page", a->figure,
+                                a->text),
+                       0;
+            /* Across a frame's edge: partly inside, partly outside. */
+            for (size_t j = 0; j < r->nitem; j++) {
+                const ds__rec_item *f = &r->item[j];
+                if (f->kind == DS__REC_FRAME && f->figure == a->figure && overlap(a->box, f->box) &&
+                    !inside(a->box, f->box))
+                    return snprintf(why, sizeof why,
+                                    "figure %d: %s \"%s\" across the frame of panel %d", a->figure,
+                                    a->kind == DS__REC_TEXT ? "text" : "legend", a->text, f->panel),
+                           0;
+            }
+        }
+        if (a->kind == DS__REC_TEXT)
+            for (size_t j = k + 1; j < r->nitem; j++) {
+                const ds__rec_item *b = &r->item[j];
+                if (b->kind == DS__REC_TEXT && b->figure == a->figure && overlap(a->box, b->box))
+                    return snprintf(why, sizeof why, "figure %d: text \"%s\" overlaps \"%s\"",
+                                    a->figure, a->text, b->text),
+                           0;
+            }
+        if (a->kind == DS__REC_LEGEND)
+            for (size_t j = 0; j < r->nitem; j++) {
+                const ds__rec_item *b = &r->item[j];
+                if (b->figure != a->figure ||
+                    (b->kind != DS__REC_LINE && b->kind != DS__REC_POINTS))
+                    continue;
+                for (size_t q = 0; q < b->n; q++) {
+                    const double *p = r->xy + 2 * (b->first + q);
+                    int hit =
+                        b->kind == DS__REC_POINTS || b->n == 1
+                            ? overlap((ds__box){p[0], p[0] + 2 * EPS, p[1], p[1] + 2 * EPS}, a->box)
+                            : q + 1 < b->n && segment_meets(p[0], p[1], p[2], p[3], a->box);
+                    if (hit)
+                        return snprintf(why, sizeof why,
+                                        "figure %d: the legend's box crosses data of panel %d",
+                                        a->figure, b->panel),
+                               0;
+                }
+            }
+    }
+    return 1;
+}
+
+/* ---------------------------------------------------------------- the files */
+
+static int png_not_blank(const char *path) {
+    int w = 0, h = 0;
+    unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
+    if (px == NULL)
+        return 0;
+    size_t dark = 0, n = (size_t)w * (size_t)h;
+    for (size_t k = 0; k < n; k++)
+        dark += px[3 * k] + px[3 * k + 1] + px[3 * k + 2] < 600;
+    free(px);
+    if (dark < n / 200)
+        return snprintf(why, sizeof why, "only %zu of %zu pixels drawn", dark, n), 0;
+    return 1;
+}
+
+/* Every font of a PDF embedded: pdffonts (poppler-utils) lists each with "emb" yes; without it,
+ * as many /FontFile streams as /FontDescriptor entries. */
+static int pdf_fonts_embedded(const char *path) {
+    char cmd[700], line[512];
+    snprintf(cmd, sizeof cmd, "pdffonts '%s' 2>/dev/null", path);
+    FILE *p = popen(cmd, "r");
+    int rows = 0, bad = 0, header = 0;
+    if (p != NULL) {
+        while (fgets(line, sizeof line, p)) {
+            if (strncmp(line, "----", 4) == 0) {
+                header = 1;
+                continue;
+            }
+            if (!header)
+                continue;
+            rows++;
+            /* columns: name type encoding emb sub uni object ID; emb is yes/no */
+            char name[200], t1[64], t2[64], t3[64], emb[8];
+            if (sscanf(line, "%199s %63s %63s %63s %7s", name, t1, t2, t3, emb) == 5 &&
+                strcmp(emb, "yes") != 0 && strcmp(t3, "yes") != 0)
+                bad++;
+        }
+        if (pclose(p) == 0 && header) {
+            if (rows == 0)
+                return snprintf(why, sizeof why, "no fonts in the PDF"), 0;
+            if (bad)
+                return snprintf(why, sizeof why, "%d of %d fonts not embedded", bad, rows), 0;
+            return 1;
+        }
+    }
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL)
+        return snprintf(why, sizeof why, "cannot open %s", path), 0;
+    static char buf[1 << 22];
+    size_t n = fread(buf, 1, sizeof buf - 1, fp), desc = 0, files = 0;
+    fclose(fp);
+    buf[n] = '\0';
+    for (size_t k = 0; k + 12 < n; k++) {
+        desc += memcmp(buf + k, "/FontDescriptor", 15) == 0;
+        files += memcmp(buf + k, "/FontFile", 9) == 0;
+    }
+    if (desc == 0 || files < desc)
+        return snprintf(why, sizeof why, "%zu font descriptors, %zu embedded font files", desc,
+                        files),
+               0;
+    return 1;
+}
+
+/* ---------------------------------------------------------------- figures */
+
+typedef ds_status (*draw_fn)(const char *path, int w, int h, const void *ctx);
+
+/* Draws fig at every size and checks it: the record, then the file. */
+static void check_figure(const char *name, draw_fn draw, const void *ctx) {
+    for (size_t s = 0; s < NSIZES; s++) {
+        char path[300], label[200];
+        ds__fig_record rec = {0};
+        snprintf(path, sizeof path, "%s/%s_%zu.%s", dir, name, s, SIZES[s].ext);
+        snprintf(label, sizeof label, "%s, %s %d x %d", name, SIZES[s].name, SIZES[s].w,
+                 SIZES[s].h);
+        ds__fig_record_set(&rec);
+        ds_status st = draw(path, SIZES[s].w, SIZES[s].h, ctx);
+        ds__fig_record_set(NULL);
+        why[0] = '\0';
+        int ok = st == DS_OK ? 1 : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
+        if (ok)
+            ok = check_layout(&rec);
+        if (ok && strcmp(SIZES[s].ext, "png") == 0)
+            ok = png_not_blank(path);
+        if (ok && strcmp(SIZES[s].ext, "pdf") == 0)
+            ok = pdf_fonts_embedded(path);
+        tu_check(ok, label, "%s", why);
+        ds__fig_record_free(&rec);
+        remove(path);
+    }
+}
+
+static ds_bifurcation *bifs[4];
+
+static ds_status draw_bif(const char *path, int w, int h, const void *ctx) {
+    (void)ctx;
+    return ds_plot_bifurcation(path, (const ds_bifurcation *const *)bifs, 4, w, h);
+}
+
+static ds_status draw_bif1(const char *path, int w, int h, const void *ctx) {
+    (void)ctx;
+    return ds_plot_bifurcation(path, (const ds_bifurcation *const *)bifs + 1, 1, w, h);
+}
+
+static ds_status draw_map(const char *path, int w, int h, const void *ctx) {
+    ds_stability_map_plot mp = *(const ds_stability_map_plot *)ctx;
+    mp.width = w;
+    mp.height = h;
+    return ds_plot_stability_map(path, &mp);
+}
+
+static ds_status draw_mf(const char *path, int w, int h, const void *ctx) {
+    return ds_plot_meanfield(path, ctx, w, h);
+}
+
+static ds_status draw_sweep_a(const char *path, int w, int h, const void *ctx) {
+    (void)w;
+    (void)h;
+    return ds_plot_sweep_distance(path, ctx);
+}
+
+static ds_status draw_sweep_b(const char *path, int w, int h, const void *ctx) {
+    (void)w;
+    (void)h;
+    return ds_plot_sweep_probability(path, ctx);
+}
+
+static ds_status draw_curves(const char *path, int w, int h, const void *ctx) {
+    ds_probability_plot pp = *(const ds_probability_plot *)ctx;
+    pp.width = w;
+    pp.height = h;
+    return ds_plot_probability_curves(path, &pp);
+}
+
+static ds_status draw_snap(const char *path, int w, int h, const void *ctx) {
+    ds_snapshot_plot sp = *(const ds_snapshot_plot *)ctx;
+    sp.width = w;
+    sp.height = h;
+    return ds_plot_snapshots(path, &sp);
+}
+
+/* ---------------------------------------------------------------- the checks can fail */
+
+/* A figure whose legend text sits over the data and over a tick label: each check must object. */
+static void broken_layouts(void) {
+    char path[300];
+    snprintf(path, sizeof path, "%s/broken.png", dir);
+    const double x[3] = {0.0, 0.5, 1.0}, y[3] = {0.0, 0.5, 1.2};
+    const ds__legend_entry e[1] = {{DS__KEY_LINE, DS__BLACK, "a legend"}};
+    struct {
+        const char *name, *expect;
+        int mode;
+    } cases[] = {{"broken: text over text is caught", "overlaps", 0},
+                 {"broken: data outside the frame is caught", "outside its frame", 1},
+                 {"broken: text across the frame is caught", "across the frame", 2}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ds__fig_record rec = {0};
+        ds__fig *fig = NULL;
+        ds__fig_record_set(&rec);
+        ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
+        if (st == DS_OK)
+            st = ds__fig_legend(fig, 1, e);
+        if (st == DS_OK)
+            st = ds__fig_panel(fig, 0.0, 1.0, 0.0, cases[c].mode == 1 ? 1.0 : 1.3, "x", "y",
+                               "title", 0);
+        if (st == DS_OK)
+            st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
+        if (st == DS_OK && cases[c].mode == 0) {
+            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "one label", DS__BLACK);
+            if (st == DS_OK)
+                st = ds__fig_text(fig, DS__COORD_PANEL, 0.52, 0.51, 0.5, "another", DS__BLACK);
+        }
+        if (st == DS_OK && cases[c].mode == 2)
+            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.995, 0.5, "on the frame", DS__BLACK);
+        st = ds__fig_close(fig, st == DS_OK);
+        ds__fig_record_set(NULL);
+        why[0] = '\0';
+        int caught = st == DS_OK && !check_layout(&rec) && strstr(why, cases[c].expect) != NULL;
+        tu_check(caught, cases[c].name, "status %s, check said: %s", ds_strerror(st), why);
+        ds__fig_record_free(&rec);
+        remove(path);
+    }
+    /* The good version of the same figure passes. */
+    ds__fig_record rec = {0};
+    ds__fig *fig = NULL;
+    ds__fig_record_set(&rec);
+    ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_legend(fig, 1, e);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.3, "x", "y", "title", 0);
+    if (st == DS_OK)
+        st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
+    st = ds__fig_close(fig, st == DS_OK);
+    ds__fig_record_set(NULL);
+    why[0] = '\0';
+    tu_check(st == DS_OK && check_layout(&rec), "broken: the good figure passes", "%s", why);
+    ds__fig_record_free(&rec);
+    remove(path);
+}
+
+/* The text box estimate holds the ink of the rendered string and is not much wider. */
+static void text_estimate(void) {
+    char path[300];
+    snprintf(path, sizeof path, "%s/text.png", dir);
+    const char *s = "Hopf, exact transform #gs#d#gt#u = 0.2";
+    ds__fig_record rec = {0};
+    ds__fig *fig = NULL;
+    ds__fig_record_set(&rec);
+    ds_status st = ds__fig_open(&fig, path, 1020, 400, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.0, NULL, NULL, NULL, 0);
+    if (st == DS_OK)
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, s, DS__BLACK);
+    st = ds__fig_close(fig, st == DS_OK);
+    ds__fig_record_set(NULL);
+    ds__box b = {0}, f = {0};
+    for (size_t k = 0; k < rec.nitem; k++) {
+        if (rec.item[k].kind == DS__REC_TEXT && strcmp(rec.item[k].text, s) == 0)
+            b = rec.item[k].box;
+        if (rec.item[k].kind == DS__REC_FRAME)
+            f = rec.item[k].box;
+    }
+    ds__fig_record_free(&rec);
+    int w = 0, h = 0;
+    unsigned char *px = st == DS_OK ? tu_png_read(path, &w, &h, why, sizeof why) : NULL;
+    remove(path);
+    if (px == NULL) {
+        tu_check(0, "text estimate holds the ink", "%s", st == DS_OK ? why : ds_strerror(st));
+        return;
+    }
+    /* Ink inside the frame only (the frame's own lines are a few pixels in from its edges). */
+    int x0 = w, x1 = -1, y0 = h, y1 = -1;
+    int fx0 = (int)(f.x0 * w) + 25, fx1 = (int)(f.x1 * w) - 25;
+    int fy0 = (int)((1.0 - f.y1) * h) + 25, fy1 = (int)((1.0 - f.y0) * h) - 25;
+    for (int y = fy0; y < fy1; y++)
+        for (int x = fx0; x < fx1; x++) {
+            const unsigned char *p = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
+            if (p[0] + p[1] + p[2] < 384) {
+                x0 = x < x0 ? x : x0;
+                x1 = x > x1 ? x : x1;
+                y0 = y < y0 ? y : y0;
+                y1 = y > y1 ? y : y1;
+            }
+        }
+    free(px);
+    double bx0 = b.x0 * w, bx1 = b.x1 * w, by0 = (1.0 - b.y1) * h, by1 = (1.0 - b.y0) * h;
+    int holds = x1 >= 0 && x0 >= bx0 - 1 && x1 <= bx1 + 1 && y0 >= by0 - 1 && y1 <= by1 + 1;
+    int snug = (bx1 - bx0) <= 1.35 * (x1 - x0 + 1) && (by1 - by0) <= 2.2 * (y1 - y0 + 1);
+    tu_check(holds && snug, "text estimate holds the ink, at most 35% wider",
+             "ink x %d..%d y %d..%d, box x %.0f..%.0f y %.0f..%.0f", x0, x1, y0, y1, bx0, bx1, by0,
+             by1);
+}
+
+int main(void) {
+    snprintf(dir, sizeof dir, "test_figures_layout.XXXXXX");
+    if (mkdtemp(dir) == NULL) {
+        tu_check(0, "mkdtemp", "cannot create %s", dir);
+        return tu_finish();
+    }
+    broken_layouts();
+    text_estimate();
+
+    /* The bifurcation figure of the paper (sigma 0, 0.2, 0.4, 0.6) and one panel alone. */
+    const double sig[4] = {0.0, 0.2, 0.4, 0.6};
+    for (int i = 0; i < 4; i++) {
+        ds_bifurcation_params bp = ds_bifurcation_params_default();
+        bp.sigma = sig[i];
+        if (ds_bifurcation_create(&bp, &bifs[i]) != DS_OK) {
+            tu_check(0, "bifurcations computed", "sigma %g refused", sig[i]);
+            return tu_finish();
+        }
+    }
+    check_figure("bifurcation", draw_bif, NULL);
+    check_figure("bifurcation_1", draw_bif1, NULL);
+
+    /* The stability map: counts 0, 1, 2 in bands, the exact curves over it. */
+    enum { NA = 40, NM = 30 };
+    double a[NA], mu[NM];
+    int counts[NA * NM];
+    for (int k = 0; k < NA; k++)
+        a[k] = 0.1 * (k + 1);
+    for (int i = 0; i < NM; i++)
+        mu[i] = 0.1 * (i + 1);
+    for (int i = 0; i < NM; i++)
+        for (int k = 0; k < NA; k++)
+            counts[i * NA + k] = a[k] * mu[i] > 1.0 ? 1 + (a[k] * mu[i] > 3.0) : 0;
+    ds_stability_map_plot mp = {
+        .sigma = 0.0, .na = NA, .nmu = NM, .a = a, .mu = mu, .unstable = counts, .bif = bifs[0]};
+    check_figure("stability_map", draw_map, &mp);
+
+    /* A mean-field run. */
+    ds_meanfield_params mfp = ds_meanfield_params_default();
+    ds_meanfield *m = NULL;
+    ds_stop_reason stop;
+    mfp.delay.sigma = 0.2;
+    mfp.swirl = 0.01;
+    if (ds_meanfield_create(&mfp, 100, &m) == DS_OK && ds_meanfield_integrate(m, &stop) == DS_OK)
+        check_figure("meanfield", draw_mf, m);
+    else
+        tu_check(0, "mean-field run", "failed");
+    ds_meanfield_free(m);
+
+    /* Fig. 2a and 2b: two branches of <dr> and a rising P(ring). */
+    enum { NR = 40, NP = 10 };
+    ds_run_record runs[NR];
+    ds_point_summary pts[NP];
+    memset(runs, 0, sizeof runs);
+    memset(pts, 0, sizeof pts);
+    for (int q = 0; q < NR; q++) {
+        runs[q].sigma = 0.05 * (q % NP);
+        runs[q].mean_distance = q % 2 && q % NP > 2 ? 0.72 + 0.002 * q : 0.01 * (q % NP);
+    }
+    for (int q = 0; q < NP; q++) {
+        double p = q < 3 ? 0.0 : q < 5 ? 0.5 : 1.0;
+        pts[q] = (ds_point_summary){.sigma = 0.05 * q, .runs = 4, .p_ring = p};
+        pts[q].p_ring_lo = fmax(0.0, p - 0.3);
+        pts[q].p_ring_hi = fmin(1.0, p + 0.3);
+    }
+    static ds_sweep_curve cur[1];
+    snprintf(cur[0].label, sizeof cur[0].label, "ring branch");
+    cur[0].n = 50;
+    for (int q = 0; q < 50; q++) {
+        cur[0].x[q] = 0.45 * q / 49.0;
+        cur[0].y[q] = 0.72 + 0.05 * cur[0].x[q];
+    }
+    ds_sweep_plot sp = {.runs = runs,
+                        .nruns = NR,
+                        .points = pts,
+                        .npoints = NP,
+                        .curves = cur,
+                        .ncurves = 1,
+                        .a = 2.0,
+                        .n = 50,
+                        .mu = 2.0};
+    check_figure("fig2a", draw_sweep_a, &sp);
+    check_figure("fig2b", draw_sweep_b, &sp);
+
+    /* P(ring) curves of three laws. */
+    double cx[NP], cp[3][NP], clo[3][NP], chi[3][NP];
+    ds_probability_curve cv[3];
+    const char *labels[3] = {"Gaussian", "uniform", "gamma"};
+    for (int c = 0; c < 3; c++) {
+        for (int q = 0; q < NP; q++) {
+            cx[q] = 0.02 * q;
+            cp[c][q] = 1.0 / (1.0 + exp(-(q - 3.0 - c)));
+            clo[c][q] = fmax(0.0, cp[c][q] - 0.2);
+            chi[c][q] = fmin(1.0, cp[c][q] + 0.2);
+        }
+        cv[c] = (ds_probability_curve){labels[c], NP, cx, cp[c], clo[c], chi[c]};
+    }
+    ds_probability_plot pp = {.curves = cv, .ncurves = 3, .title = "Delay laws of equal variance"};
+    check_figure("probability_curves", draw_curves, &pp);
+
+    /* Fig. 1: three snapshots of a ring. */
+    enum { NAG = 30, NS = 3 };
+    double pos[NS * NAG * 2], vel[NAG * 2], times[NS] = {0.0, 50.0, 100.0};
+    for (int s = 0; s < NS; s++)
+        for (int i = 0; i < NAG; i++) {
+            double t = 6.283185307179586 * i / NAG;
+            pos[(s * NAG + i) * 2] = (1.0 + 0.2 * s) * cos(t) + s;
+            pos[(s * NAG + i) * 2 + 1] = (1.0 + 0.2 * s) * sin(t);
+        }
+    for (int i = 0; i < NAG; i++) {
+        vel[2 * i] = -sin(6.283185307179586 * i / NAG);
+        vel[2 * i + 1] = cos(6.283185307179586 * i / NAG);
+    }
+    ds_snapshot_plot snap = {.n = NAG,
+                             .nsnap = NS,
+                             .pos = pos,
+                             .vel = vel,
+                             .times = times,
+                             .title = "Fig. 1: a = 2, #gm#d#gt#u = 2"};
+    check_figure("fig1", draw_snap, &snap);
+
+    for (int i = 0; i < 4; i++)
+        ds_bifurcation_free(bifs[i]);
+    remove(dir);
+    return tu_finish();
+}
