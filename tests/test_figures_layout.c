@@ -167,20 +167,20 @@ static int pdf_fonts_embedded(const char *path) {
     snprintf(cmd, sizeof cmd, "pdffonts '%s' 2>/dev/null", path);
     FILE *p = popen(cmd, "r");
     int rows = 0, bad = 0, header = 0;
+    long emb = -1; /* column of "emb" in pdffonts' header */
     if (p != NULL) {
         while (fgets(line, sizeof line, p)) {
+            const char *e = strstr(line, " emb ");
+            if (!header && e != NULL)
+                emb = e - line + 1;
             if (strncmp(line, "----", 4) == 0) {
                 header = 1;
                 continue;
             }
-            if (!header)
+            if (!header || emb < 0 || (long)strlen(line) < emb + 3)
                 continue;
             rows++;
-            /* columns: name type encoding emb sub uni object ID; emb is yes/no */
-            char name[200], t1[64], t2[64], t3[64], emb[8];
-            if (sscanf(line, "%199s %63s %63s %63s %7s", name, t1, t2, t3, emb) == 5 &&
-                strcmp(emb, "yes") != 0 && strcmp(t3, "yes") != 0)
-                bad++;
+            bad += strncmp(line + emb, "yes", 3) != 0;
         }
         if (pclose(p) == 0 && header) {
             if (rows == 0)

@@ -285,6 +285,52 @@ static const ds__colour MAP_COLOURS[] = {{255, 255, 255}, {222, 222, 222}, {254,
                                          {165, 125, 190}, {125, 95, 160}};
 #define MAP_NCOL ((int)(sizeof MAP_COLOURS / sizeof MAP_COLOURS[0]))
 
+/* Blurs v (nx * ny, row iy at iy * nx) in place with the binomial kernel [1 2 1] / 4 along both
+ * axes, ends clamped; tmp holds nx * ny values. */
+static void blur121(double *v, double *tmp, size_t nx, size_t ny) {
+    for (size_t iy = 0; iy < ny; iy++)
+        for (size_t ix = 0; ix < nx; ix++) {
+            const double *r = v + iy * nx;
+            tmp[iy * nx + ix] = 0.25 * r[ix > 0 ? ix - 1 : 0] + 0.5 * r[ix] +
+                                0.25 * r[ix + 1 < nx ? ix + 1 : nx - 1];
+        }
+    for (size_t iy = 0; iy < ny; iy++)
+        for (size_t ix = 0; ix < nx; ix++)
+            v[iy * nx + ix] = 0.25 * tmp[(iy > 0 ? iy - 1 : 0) * nx + ix] +
+                              0.5 * tmp[iy * nx + ix] +
+                              0.25 * tmp[(iy + 1 < ny ? iy + 1 : ny - 1) * nx + ix];
+}
+
+/* The map as nested regions: for each count c, the set where at least c roots are unstable is
+ * the half-level of its indicator, smoothed by two binomial passes so that its boundary is a
+ * smooth curve through the cell midpoints instead of the grid's staircase; the regions are
+ * painted in ascending c over the white of 0. A jump of two roots at once (a Hopf pair) moves two
+ * indicators together, so no sliver of the count in between appears. */
+static ds_status map_regions(ds__fig *fig, const ds_stability_map_plot *p) {
+    const size_t na = p->na, nm = p->nmu, n = na * nm;
+    double *z = malloc(2 * n * sizeof *z);
+    /* Two regions, the second never reached: with one, PLplot's colour index is 0 / 0. */
+    const double levels[3] = {0.5, 1.5, 2.5};
+    ds_status st = DS_OK;
+    if (!z)
+        return DS_ERR_NOMEM;
+    for (int c = 1; c < MAP_NCOL && st == DS_OK; c++) {
+        size_t any = 0;
+        for (size_t q = 0; q < n; q++) {
+            z[q] = p->unstable[q] >= c ? 1.0 : 0.0;
+            any += p->unstable[q] >= c;
+        }
+        if (any == 0)
+            break;
+        blur121(z, z + n, na, nm);
+        blur121(z, z + n, na, nm);
+        const ds__colour two[2] = {MAP_COLOURS[c], MAP_COLOURS[c]};
+        st = ds__fig_shades(fig, na, nm, p->a, p->mu, z, 2, levels, two);
+    }
+    free(z);
+    return st;
+}
+
 static ds_status check_map(const char *path, const ds_stability_map_plot *p) {
     if (!path || !p || p->na == 0 || p->nmu == 0 || !p->a || !p->mu || !p->unstable ||
         p->na > 100000 || p->nmu > 100000 || !size_ok(p->width, p->height) || !isfinite(p->sigma))
@@ -359,14 +405,20 @@ ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *p
         st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
     if (st != DS_OK)
         goto cleanup;
-    g.x0 = ea[0];
-    g.x1 = ea[na];
-    g.y0 = em[0];
-    g.y1 = em[nm];
+    /* A grid of at least 2 x 2 values: regions of equal counts bounded by the contours at the
+     * half-integers between them (the grid's resolution shows only in how finely the
+     * boundaries bend), over the grid's own range. A single row or column: cells. */
+    const int smooth = na >= 2 && nm >= 2;
+    g.x0 = smooth ? plot->a[0] : ea[0];
+    g.x1 = smooth ? plot->a[na - 1] : ea[na];
+    g.y0 = smooth ? plot->mu[0] : em[0];
+    g.y1 = smooth ? plot->mu[nm - 1] : em[nm];
     snprintf(title, sizeof title, "Unstable roots of D(#gl),  #gs#d#gt#u = %g", plot->sigma);
     st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a", MU_LABEL, title, 0);
+    if (smooth && st == DS_OK)
+        st = map_regions(fig, plot);
     /* Runs of equal counts along each row of cells, each filled at once. */
-    for (size_t i = 0; i < nm && st == DS_OK; i++) {
+    for (size_t i = 0; !smooth && i < nm && st == DS_OK; i++) {
         size_t k = 0;
         while (k < na && st == DS_OK) {
             int c = plot->unstable[i * na + k];

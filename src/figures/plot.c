@@ -1034,6 +1034,83 @@ ds_status ds__fig_line_clipped(ds__fig *fig, size_t n, const double *x, const do
     return st;
 }
 
+struct shades_args {
+    size_t nx, ny;
+    const double *x, *y, *z;
+    size_t nregion;
+    const double *levels;
+    const ds__colour *colours;
+};
+
+static ds_status shades_body(ds__fig *fig, const void *args) {
+    const struct shades_args *a = args;
+    PLINT r[DS__SHADES_MAX], g[DS__SHADES_MAX], b[DS__SHADES_MAX];
+    PLFLT *cell = malloc(a->nx * a->ny * sizeof *cell);
+    const PLFLT **col = malloc(a->nx * sizeof *col);
+    PLFLT *xg = malloc((a->nx + a->ny) * sizeof *xg);
+    ds_status st = DS_OK;
+
+    (void)fig;
+    if (cell == NULL || col == NULL || xg == NULL) {
+        st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    /* PLplot's matrix is z[ix][iy]. */
+    for (size_t ix = 0; ix < a->nx; ix++) {
+        for (size_t iy = 0; iy < a->ny; iy++)
+            cell[ix * a->ny + iy] = a->z[iy * a->nx + ix];
+        col[ix] = cell + ix * a->ny;
+        xg[ix] = a->x[ix];
+    }
+    for (size_t iy = 0; iy < a->ny; iy++)
+        xg[a->nx + iy] = a->y[iy];
+    for (size_t k = 0; k < a->nregion; k++) {
+        r[k] = a->colours[k].r;
+        g[k] = a->colours[k].g;
+        b[k] = a->colours[k].b;
+    }
+    /* Region k is filled with cmap1 at k / (nregion - 1): a map of exactly those colours. */
+    plscmap1(r, g, b, (PLINT)a->nregion);
+    {
+        PLcGrid grid = {xg, xg + a->nx, NULL, (PLINT)a->nx, (PLINT)a->ny, 0};
+        plshades(col, (PLINT)a->nx, (PLINT)a->ny, NULL, a->x[0], a->x[a->nx - 1], a->y[0],
+                 a->y[a->ny - 1], a->levels, (PLINT)(a->nregion + 1), 1.0, 0, 0.0, plfill, 1, pltr1,
+                 &grid);
+    }
+cleanup:
+    free(cell);
+    free(col);
+    free(xg);
+    return st;
+}
+
+ds_status ds__fig_shades(ds__fig *fig, size_t nx, size_t ny, const double *x, const double *y,
+                         const double *z, size_t nregion, const double *levels,
+                         const ds__colour *colours) {
+    struct shades_args a = {nx, ny, x, y, z, nregion, levels, colours};
+    ds_status st = check_drawable(fig);
+
+    /* One region would make PLplot divide 0 by 0 for its colour (and print about it). */
+    if (st == DS_OK && (nx < 2 || ny < 2 || nx > 100000 || ny > 100000 || !x || !y || !z ||
+                        nregion < 2 || nregion > DS__SHADES_MAX || !levels || !colours))
+        st = DS_ERR_INVALID;
+    for (size_t k = 1; st == DS_OK && k < nx; k++)
+        if (!(x[k] > x[k - 1]))
+            st = DS_ERR_INVALID;
+    for (size_t k = 1; st == DS_OK && k < ny; k++)
+        if (!(y[k] > y[k - 1]))
+            st = DS_ERR_INVALID;
+    for (size_t k = 1; st == DS_OK && k <= nregion; k++)
+        if (!(levels[k] > levels[k - 1]))
+            st = DS_ERR_INVALID;
+    for (size_t k = 0; st == DS_OK && k < nx * ny; k++)
+        if (!isfinite(z[k]))
+            st = DS_ERR_INVALID;
+    if (st == DS_OK)
+        st = guarded(fig, shades_body, &a);
+    return st;
+}
+
 static ds_status fill_body(ds__fig *fig, const void *args) {
     const struct series_args *a = args;
 

@@ -83,6 +83,18 @@ ds_status ds__fig_line(ds__fig *fig, size_t n, const double *x, const double *y,
 ds_status ds__fig_line_clipped(ds__fig *fig, size_t n, const double *x, const double *y,
                                ds__colour c, int style);
 
+/* Most regions of ds__fig_shades. */
+#define DS__SHADES_MAX 16
+
+/* Filled regions of a function on the grid x[0..nx-1] x y[0..ny-1] (both strictly ascending, at
+ * least 2 values each; z[iy * nx + ix] finite), 2 <= nregion <= DS__SHADES_MAX: region k, where
+ * levels[k] <= z < levels[k + 1] (nregion + 1 ascending levels), is filled with colours[k]. The
+ * boundaries are PLplot's contours of z, linear between grid points, so that they are smooth lines
+ * rather than the grid's staircase; the fill covers [x[0], x[nx-1]] x [y[0], y[ny-1]]. */
+ds_status ds__fig_shades(ds__fig *fig, size_t nx, size_t ny, const double *x, const double *y,
+                         const double *z, size_t nregion, const double *levels,
+                         const ds__colour *colours);
+
 /* The polygon through n >= 3 points, filled (PLplot's even-odd rule), without an outline. Two
  * polygons sharing an edge show a faint antialiased seam there: callers tiling an area let each
  * tile overlap its neighbours by a pixel. */
