@@ -28,7 +28,8 @@ typedef struct {
     uint64_t start;
     size_t max_seeds;
     int threads;
-    int width, height;
+    cli_figure_opts fig; /* --size */
+    int width, height;   /* of the figure; 0: 800 per panel x 800 */
 } att_options;
 
 #define ATT(field) offsetof(att_options, field)
@@ -60,14 +61,6 @@ static const cli_option figure_opts[] = {
      .metavar = "FILE",
      .ext = ".png .svg .pdf",
      .help = "the figure"},
-    {.name = "size",
-     .kind = CLI_GEOMETRY,
-     .range = CLI_BETWEEN(64, 16384),
-     .off = ATT(width),
-     .off2 = ATT(height),
-     .metavar = "WxH",
-     .def = "800 per panel x 800",
-     .help = "its size in pixels"},
 };
 static const cli_group search_group = {"search", search_opts, CLI_COUNT(search_opts)};
 static const cli_group figure_group = {"output", figure_opts, CLI_COUNT(figure_opts)};
@@ -77,6 +70,7 @@ static const cli_use attractors_uses[] = {
     {&search_group, NULL},
     {&figure_group, NULL},
     {&cli_group_output, "json,quiet"},
+    {&cli_group_figure, NULL},
 };
 
 const cli_command cli_cmd_attractors = {
@@ -338,11 +332,14 @@ int cmd_attractors(int argc, char **argv) {
     o.start = 1;
     o.max_seeds = 20;
     o.threads = 2;
-    void *bases[] = {&o.r, &o.r, &o, &o, &o.r};
+    void *bases[] = {&o.r, &o.r, &o, &o, &o.r, &o.fig};
     int rc = cli_parse(&cli_cmd_attractors, bases, argc, argv, NULL);
     if (rc)
         return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
     if ((rc = check_options(&o)) != 0)
+        return rc;
+    /* Two panels side by side. */
+    if ((rc = cli_figure_size(&o.fig, o.r.plot, 0.5, &o.width, &o.height)) != 0)
         return rc;
     runs = calloc(o.max_seeds, sizeof *runs);
     if (!runs)

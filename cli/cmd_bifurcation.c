@@ -45,6 +45,8 @@ typedef struct {
     ds_bifurcation_params bp;
     int law;         /* 1: one panel of bp.delay's shift family (a law other than gauss, fixed) */
     double *samples; /* an empirical law's (cli_delay_law_load) */
+    cli_figure_opts fig; /* --size */
+    int width, height;   /* of the figure; 0: its default */
 } bif_own;
 
 #define BIF(field) offsetof(bif_own, field)
@@ -98,10 +100,8 @@ static const cli_option bif_output_opts[] = {
 static const cli_group bif_output_group = {"output", bif_output_opts, CLI_COUNT(bif_output_opts)};
 
 static const cli_use bif_uses[] = {
-    {&bif_curve_group, NULL},
-    {&bif_output_group, NULL},
-    {&cli_group_output, "json"},
-    {&cli_group_model, "delay-law"},
+    {&bif_curve_group, NULL},        {&bif_output_group, NULL}, {&cli_group_output, "json"},
+    {&cli_group_model, "delay-law"}, {&cli_group_figure, NULL},
 };
 
 const cli_command cli_cmd_bifurcation = {
@@ -158,10 +158,13 @@ static int bif_parse(int argc, char **argv, bif_own *own, int *json) {
     cli_run_opts o;
     cli_run_opts_default(&o);
     *own = (bif_own){.bp = ds_bifurcation_params_default()};
-    void *bases[] = {own, own, &o, &o};
+    void *bases[] = {own, own, &o, &o, &own->fig};
     int rc = cli_parse(&cli_cmd_bifurcation, bases, argc, argv, NULL);
     *json = o.json;
     if (rc)
+        return rc;
+    /* A row of panels: 0.45 of the width high. */
+    if ((rc = cli_figure_size(&own->fig, own->plot, 0.45, &own->width, &own->height)))
         return rc;
     if (o.p.delay.kind != DS_DELAY_TRUNC_GAUSS && o.p.delay.kind != DS_DELAY_FIXED)
         return bif_parse_law(own, &o);
@@ -287,8 +290,8 @@ int cmd_bifurcation(int argc, char **argv) {
         rc = bif_csv(&own, bf, &f, &csv_tmp);
     ds_status st;
     if (!rc && own.plot &&
-        (st = ds_plot_bifurcation(own.plot, (const ds_bifurcation *const *)bf, own.ns, 0, 0)) !=
-            DS_OK)
+        (st = ds_plot_bifurcation(own.plot, (const ds_bifurcation *const *)bf, own.ns, own.width,
+                                  own.height)) != DS_OK)
         rc = cli_runtime_error("%s: %s", own.plot, ds_strerror(st));
     if (!rc && (json || (!own.csv && !own.plot)))
         bif_json(&own, bf);

@@ -67,6 +67,7 @@ static const cli_use mf_uses[] = {
     {&mf_group, NULL},
     {&cli_group_output, "output,every,json"},
     {&mf_plot_group, NULL},
+    {&cli_group_figure, NULL},
 };
 
 const cli_command cli_cmd_meanfield = {
@@ -93,6 +94,7 @@ typedef struct {
     const char *csv, *plot, *output;
     size_t every;
     int json;
+    int width, height; /* of the figure (--size); 0: its default */
 } mf_job;
 
 static int parse_vec(const char *opt, const char *text, double v[2]) {
@@ -117,9 +119,14 @@ static int mf_parse(int argc, char **argv, mf_job *job) {
     mf_own own = {.swirl = 0.01}; /* off the line of r0 and v0, so that a rotation can develop */
     cli_run_opts_default(&o);
     o.every = 1;
-    void *bases[] = {&o, &o, &o, &own, &o, &o};
+    cli_figure_opts fig = {0};
+    void *bases[] = {&o, &o, &o, &own, &o, &o, &fig};
     int rc = cli_parse(&cli_cmd_meanfield, bases, argc, argv, NULL);
     if (rc)
+        return rc;
+    /* Two panels side by side. */
+    int width, height;
+    if ((rc = cli_figure_size(&fig, o.plot, 0.45, &width, &height)))
         return rc;
     ds_meanfield_params *p = &job->p;
     *p = ds_meanfield_params_default();
@@ -142,6 +149,8 @@ static int mf_parse(int argc, char **argv, mf_job *job) {
                     .plot = o.plot,
                     .output = o.output,
                     .every = o.every,
+                    .width = width,
+                    .height = height,
                     .json = o.json};
     ds_param_id field;
     char msg[400];
@@ -253,7 +262,8 @@ static int mf_files(const mf_job *job, const ds_meanfield *m) {
     cli_test_point("meanfield:staged");
     if (!rc && cli_interrupted())
         rc = cli_runtime_error("meanfield: interrupted; no output files were written");
-    if (!rc && job->plot && (st = ds_plot_meanfield(job->plot, m, 0, 0)) != DS_OK)
+    if (!rc && job->plot &&
+        (st = ds_plot_meanfield(job->plot, m, job->width, job->height)) != DS_OK)
         rc = cli_runtime_error("%s: %s", job->plot, ds_strerror(st));
     int crc = mf_commit(sf, 2, rc ? NULL : job->plot, rc == 0);
     return rc ? rc : crc;

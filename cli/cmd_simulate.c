@@ -47,6 +47,7 @@ static const cli_group simulate_group = {"output", simulate_opts, CLI_COUNT(simu
 static const cli_use simulate_uses[] = {
     {&cli_group_model, NULL},  {&cli_group_integrator, NULL}, {&cli_group_parallel, NULL},
     {&cli_group_window, NULL}, {&cli_group_output, NULL},     {&simulate_group, NULL},
+    {&cli_group_figure, NULL},
 };
 
 const cli_command cli_cmd_simulate = {
@@ -65,9 +66,12 @@ const cli_command cli_cmd_simulate = {
 int cmd_simulate(int argc, char **argv) {
     run_options o;
     run_options_default(&o);
-    void *bases[] = {&o.r, &o.r, &o.r, &o.r, &o.r, &o};
+    void *bases[] = {&o.r, &o.r, &o.r, &o.r, &o.r, &o, &o.fig};
     int rc = cli_parse(&cli_cmd_simulate, bases, argc, argv, NULL);
     if (rc)
         return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
+    int w, h; /* checked here, used by draw_plot */
+    if ((rc = cli_figure_size(&o.fig, o.r.plot, 1.0, &w, &h)))
+        return rc;
     return run_simulation(&o);
 }

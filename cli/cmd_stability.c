@@ -201,6 +201,8 @@ typedef struct {
     double *a, *mu;
     size_t na, nmu;
     const char *csv;
+    cli_figure_opts fig; /* --size */
+    int width, height;   /* of the figure; 0: its default */
 } map_own;
 
 static const cli_option map_opts[] = {
@@ -245,6 +247,7 @@ static const cli_use map_uses[] = {
     {&map_group, NULL},
     {&map_plot_group, NULL},
     {&cli_group_parallel, "threads"},
+    {&cli_group_figure, NULL},
 };
 
 const cli_command cli_cmd_stability_map = {
@@ -306,7 +309,8 @@ static double map_sigma(const ds_delay_dist *d) {
 }
 
 /* The map figure with the curves over the grid's box, every Hopf member that can reach it. */
-static int map_plot(const char *plot, const ds_stability_map_params *mp, const int *counts) {
+static int map_plot(const char *plot, const ds_stability_map_params *mp, const int *counts,
+                    int width, int height) {
     ds_bifurcation *bif = NULL;
     ds_bifurcation_params bp = ds_bifurcation_params_default();
     bp.sigma = mp->delay.sigma;
@@ -323,14 +327,17 @@ static int map_plot(const char *plot, const ds_stability_map_params *mp, const i
                                 .a = mp->a,
                                 .mu = mp->mu,
                                 .unstable = counts,
-                                .bif = bif};
+                                .bif = bif,
+                                .width = width,
+                                .height = height};
     st = ds_plot_stability_map(plot, &pl);
     ds_bifurcation_free(bif);
     return st == DS_OK ? 0 : cli_runtime_error("%s: %s", plot, ds_strerror(st));
 }
 
 /* The grid (library), then the CSV in grid order and the figure; 0 or an exit code. */
-static int map_run(const ds_stability_map_params *mp, const cli_run_opts *o, FILE *f) {
+static int map_run(const ds_stability_map_params *mp, const cli_run_opts *o, const map_own *g,
+                   FILE *f) {
     size_t n = mp->na * mp->nmu, failed = 0;
     ds_stability_cell *cells = malloc(n * sizeof *cells);
     int *counts = malloc(n * sizeof *counts), rc = 0;
@@ -355,7 +362,7 @@ static int map_run(const ds_stability_map_params *mp, const cli_run_opts *o, FIL
     for (size_t q = 0; q < n; q++)
         counts[q] = cells[q].unstable;
     if (!rc && o->plot)
-        rc = map_plot(o->plot, mp, counts);
+        rc = map_plot(o->plot, mp, counts, g->width, g->height);
     free(cells);
     free(counts);
     return rc;
@@ -366,8 +373,11 @@ int cmd_stability_map(int argc, char **argv) {
     map_own g = {0};
     cli_run_opts_default(&o);
     o.p.threads = 0; /* all cores */
-    void *bases[] = {&o, &g, &o, &o};
+    void *bases[] = {&o, &g, &o, &o, &g.fig};
     int rc = cli_parse(&cli_cmd_stability_map, bases, argc, argv, NULL);
+    /* Nearly square: a map and the legend below it. */
+    if (!rc)
+        rc = cli_figure_size(&g.fig, o.plot, 0.85, &g.width, &g.height);
     ds_stability_map_params mp;
     FILE *f = NULL;
     char *tmp = NULL;
@@ -386,7 +396,7 @@ int cmd_stability_map(int argc, char **argv) {
         goto cleanup;
     }
     cli_test_point("stability-map:grid");
-    rc = map_run(&mp, &o, f);
+    rc = map_run(&mp, &o, &g, f);
 cleanup:
     if (f && f != stdout) {
         int crc = cli_atomic_close(f, "--csv", g.csv, tmp, rc == DS_EXIT_OK);

@@ -227,6 +227,28 @@ extern const cli_group cli_group_output;
 /* Parallelism and limits: --threads, --max-memory. */
 extern const cli_group cli_group_parallel;
 
+/* What the figure group fills: --size single|double|WxH. */
+typedef struct {
+    const char *size; /* NULL: the figure's own default size */
+} cli_figure_opts;
+
+/* Figure: --size. */
+extern const cli_group cli_group_figure;
+
+/* Journal figure sizes: the width of a single and of a double column, in inches; PNGs are drawn
+ * at CLI_FIGURE_DPI, SVG and PDF in points (72 per inch). */
+#define CLI_FIGURE_SINGLE_IN 3.4
+#define CLI_FIGURE_DOUBLE_IN 7.0
+#define CLI_FIGURE_DPI 300
+
+/* The width and height (pixels for .png, points for .svg and .pdf) of a figure written to path
+ * under --size: single or double (a column's width, height = width * aspect), or WxH pixels of
+ * the PNG (64 to 16384 each; SVG and PDF get the same size at CLI_FIGURE_DPI in points). Without
+ * --size, 0 x 0 (the figure's default). DS_EXIT_USAGE after a message naming --size for anything
+ * else. */
+int cli_figure_size(const cli_figure_opts *f, const char *path, double aspect, int *width,
+                    int *height);
+
 /* cli_parse's result besides 0 and DS_EXIT_USAGE: --help was printed; exit 0. */
 #define CLI_HELP_SHOWN (-1)
 

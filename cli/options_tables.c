@@ -10,6 +10,7 @@
 #include "options.h"
 #include "util.h"
 
+#include <stdio.h>
 #include <string.h>
 /* ---------------------------------------------------------------- the shared groups */
 
@@ -354,6 +355,51 @@ static const cli_option output_opts[] = {
      .help = "no progress on stderr"},
 };
 const cli_group cli_group_output = {"output", output_opts, CLI_COUNT(output_opts)};
+
+/* ---------------------------------------------------------------- figures */
+
+static const cli_option figure_opts[] = {
+    {.name = "size",
+     .kind = CLI_STRING,
+     .off = offsetof(cli_figure_opts, size),
+     .metavar = "single|double|WxH",
+     .help = "figure size: a journal's single (3.4 in) or double (7 in) column, or W x H\n"
+             "pixels of the PNG; PNG at 300 dpi, SVG and PDF the same size in points",
+     .def = ""},
+};
+const cli_group cli_group_figure = {"figure", figure_opts, CLI_COUNT(figure_opts)};
+
+int cli_figure_size(const cli_figure_opts *f, const char *path, double aspect, int *width,
+                    int *height) {
+    double w_in, h_in;
+    *width = *height = 0;
+    if (f == NULL || f->size == NULL)
+        return 0;
+    if (!strcmp(f->size, "single") || !strcmp(f->size, "double")) {
+        w_in = !strcmp(f->size, "single") ? CLI_FIGURE_SINGLE_IN : CLI_FIGURE_DOUBLE_IN;
+        h_in = w_in * aspect;
+    } else {
+        unsigned w, h;
+        char tail;
+        if (sscanf(f->size, "%ux%u%c", &w, &h, &tail) != 2 || w < 64 || h < 64 || w > 16384 ||
+            h > 16384 || !(f->size[0] >= '0' && f->size[0] <= '9'))
+            return cli_usage_error("--size",
+                                   "'%s': want single, double or WxH pixels, each 64 "
+                                   "to 16384 (1020x765)",
+                                   f->size);
+        w_in = w / (double)CLI_FIGURE_DPI;
+        h_in = h / (double)CLI_FIGURE_DPI;
+    }
+    const char *dot = path ? strrchr(path, '.') : NULL;
+    int png = dot == NULL || (dot[1] != 's' && dot[1] != 'S' && dot[1] != 'p' && dot[1] != 'P') ||
+              ((dot[1] == 'p' || dot[1] == 'P') && (dot[2] == 'n' || dot[2] == 'N'));
+    double per_in = png ? CLI_FIGURE_DPI : 72.0;
+    *width = (int)(w_in * per_in + 0.5);
+    *height = (int)(h_in * per_in + 0.5);
+    if (*width < 32 || *height < 32)
+        return cli_usage_error("--size", "'%s' is too small for a figure", f->size);
+    return 0;
+}
 
 /* ---------------------------------------------------------------- the registry */
 

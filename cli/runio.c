@@ -377,9 +377,10 @@ static int draw_plot(const run_ctx *c, double *pos_now, const double *vel) {
                            .pos = c->nsnap_taken ? c->snap_pos : pos_now,
                            .vel = vel,
                            .times = c->nsnap_taken ? c->snap_t : &t_now,
-                           .title = title,
-                           .width = 0,
-                           .height = 0};
+                           .title = title};
+    /* Fig. 1 is square; --size was checked when the options were read. */
+    if (cli_figure_size(&o->fig, o->r.plot, 1.0, &pl.width, &pl.height))
+        return DS_EXIT_USAGE;
     ds_status st = ds_plot_snapshots(o->r.plot, &pl);
     if (st != DS_OK)
         return cli_runtime_error("--plot: cannot draw '%s': %s", o->r.plot, ds_strerror(st));

@@ -19,6 +19,7 @@ typedef struct {
     double snap_spacing;    /* --snapshot-spacing; default 1.2 */
     const char *checkpoint; /* --checkpoint: save the run's full state at the end */
     const char *restart;    /* --restart: continue a saved run (its parameters) to t_end */
+    cli_figure_opts fig;    /* --size of --plot */
 } run_options;
 
 void run_options_default(run_options *o);
