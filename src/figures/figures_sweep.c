@@ -52,18 +52,25 @@ ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *sp) {
             ymax = fmax(ymax, sp->curves[c].y[q]);
     if ((st = ds__fig_open(&fig, path, 900, 650, 1, 1)) != DS_OK)
         goto cleanup;
+    /* The radius 1/sqrt(a) of the ring is a reference line in its own colour and style, named in
+     * the legend, so that it cannot be read as a break of the axis. */
+    const ds__colour blue = ds__colour_series(2), ref = ds__colour_series(0), black = DS__BLACK;
+    const ds__legend_entry e[] = {{DS__KEY_DISC, blue, "one run"},
+                                  {DS__KEY_DASHED, black, "continuation"},
+                                  {DS__KEY_DASHDOT, ref, "ring radius 1/#[0x221A]a"}};
+    if ((st = ds__fig_legend(fig, sp->ncurves > 0 ? 3 : 2,
+                             sp->ncurves > 0 ? e : (const ds__legend_entry[]){e[0], e[2]})) !=
+        DS_OK)
+        goto cleanup;
     char title[160];
-    snprintf(title, sizeof title, "(a) N = %zu, a = %g, #gm = %g: %zu runs", sp->n, sp->a, sp->mu,
-             sp->nruns);
-    if ((st = ds__fig_panel(fig, x0, x1, -0.03 * ymax, 1.12 * ymax, "#gs#d#gt#u",
-                            "<#gd#fi#fnr>#d(t#d1#u,t#d2#u)#u", title, 0)) != DS_OK)
+    snprintf(title, sizeof title, "(a) N = %zu, a = %g, #gm#d#gt#u = %g: %zu runs", sp->n, sp->a,
+             sp->mu, sp->nruns);
+    if ((st = ds__fig_panel(fig, x0, x1, -0.03 * ymax, 1.1 * ymax, "#gs#d#gt#u",
+                            "<#gdr>, mean over [t#d1#u, t#d2#u]", title, 0)) != DS_OK)
         goto cleanup;
     double lx[2] = {x0, x1}, ly[2] = {1.0 / sqrt(sp->a), 1.0 / sqrt(sp->a)};
-    ds__colour blue = {30, 70, 200}, black = DS__BLACK;
-    if ((st = ds__fig_line(fig, 2, lx, ly, DS__GREY, 0)) != DS_OK ||
-        (st = ds__fig_text(fig, DS__COORD_WORLD, x1 - 0.01 * (x1 - x0), 0.95 / sqrt(sp->a), 1.0,
-                           "1/#[0x221A]a", DS__GREY)) != DS_OK ||
-        (st = ds__fig_points(fig, m, x, y, blue, 5.0)) != DS_OK)
+    if ((st = ds__fig_line(fig, 2, lx, ly, ref, 3)) != DS_OK ||
+        (st = ds__fig_points(fig, m, x, y, blue, 9.0)) != DS_OK)
         goto cleanup;
     for (size_t c = 0; c < sp->ncurves; c++)
         if (sp->curves[c].n > 0 && (st = ds__fig_line(fig, sp->curves[c].n, sp->curves[c].x,
@@ -106,12 +113,12 @@ ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot *sp) {
     snprintf(title, sizeof title,
              "(b) P(ring | #gs#d#gt#u), 95%% Wilson intervals, %llu runs per point",
              (unsigned long long)sp->points[0].runs);
-    ds__colour red = {200, 40, 40};
+    ds__colour red = ds__colour_series(0);
     if ((st = ds__fig_panel(fig, x0, x1, -0.04, 1.04, "#gs#d#gt#u", "P(ring)", title, 0)) !=
             DS_OK ||
         (st = ds__fig_errorbars_y(fig, m, x, lo, hi, DS__GREY)) != DS_OK ||
         (m > 1 && (st = ds__fig_line(fig, m, x, p, red, 0)) != DS_OK) ||
-        (st = ds__fig_points(fig, m, x, p, red, 6.0)) != DS_OK)
+        (st = ds__fig_points(fig, m, x, p, red, 9.0)) != DS_OK)
         goto cleanup;
     st = ds__fig_close(fig, 1);
     fig = NULL;
