@@ -3,7 +3,7 @@
  * sigma = 0.15, N = 150, t = 300 (one initial condition), runs delay seeds from a start until one
  * run has ended in each of the two attractors, rotating and ring, or the budget of seeds is spent;
  * reports the seeds (text or JSON) and draws the two panels of Fig. 1: (a) the rotating state with
- * snapshots at t = 297.6, 298.8, 300 in red, green and blue, (b) the ring state. Runs go in
+ * snapshots at t = 297.6, 298.8, 300 in vermillion, green and blue, (b) the ring state. Runs go in
  * batches over OpenMP threads; the result is the same for any thread count, because a run only
  * depends on its seeds and the search stops at the first seed (in order) that completes the pair.
  */
@@ -81,7 +81,8 @@ const cli_command cli_cmd_attractors = {
         "Fig. 1 of the paper: runs delay seeds from --delay-seed-start until one run ends in\n"
         "the rotating state and one in the ring state (at most --max-seeds runs), reports the\n"
         "seeds and draws (a) the rotating state with snapshots at t_end - 2.4, t_end - 1.2,\n"
-        "t_end in red, green, blue and (b) the ring state. The initial condition (--seed) is\n"
+        "t_end in vermillion, green, blue and (b) the ring state. The initial condition (--seed) "
+        "is\n"
         "the same in every run.",
     .epilog = "exit codes: 0 success (also when only one state appeared: then said on stderr and "
               "in\nthe JSON), 1 run-time failure, 2 bad usage or input",

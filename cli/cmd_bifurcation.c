@@ -114,10 +114,10 @@ const cli_command cli_cmd_bifurcation = {
         "(D(i omega) = 0, exact transform), global (a E[tau^2] = 2) and global_approx. The JSON\n"
         "(--json, or when neither --csv nor --plot is given) has the ZFH points per sigma.\n"
         "--plot draws the paper's figure, one panel per sigma: Hopf blue (exact dashed),\n"
-        "pitchfork red, global green, ZFH points as discs. --delay-law other than gauss and\n"
-        "fixed: one panel, mu = E[tau] with the law shifted (from its smallest mean with delays\n"
-        ">= 0), the exact curves in closed form, 'approximate' the Gaussian of the law's mean\n"
-        "and variance; --sigma is then refused.",
+        "pitchfork vermillion, global green, ZFH points as discs, the legend below.\n"
+        "--delay-law other than gauss and fixed: one panel, mu = E[tau] with the law shifted\n"
+        "(from its smallest mean with delays >= 0), the exact curves in closed form,\n"
+        "'approximate' the Gaussian of the law's mean and variance; --sigma is then refused.",
     .uses = bif_uses,
     .nuses = CLI_COUNT(bif_uses),
     .run = cmd_bifurcation,

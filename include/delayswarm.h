@@ -686,7 +686,8 @@ typedef struct {
     int width, height;   /* pixels; default 800 x 800 when 0 */
 } ds_snapshot_plot;
 
-/* Draws the snapshots (red, green, blue, ... oldest first) and velocity arrows on the last one,
+/* Draws the snapshots (vermillion, bluish green, blue, ... oldest first: ds__colour_series'
+ * Okabe-Ito colours) and velocity arrows on the last one,
  * like Fig. 1 of the paper. Format from the extension: .png, .svg or .pdf. Writes under a
  * temporary name and renames. */
 DS_API ds_status ds_plot_snapshots(const char *path, const ds_snapshot_plot *plot);
@@ -707,11 +708,11 @@ typedef struct {
 } ds_probability_plot;
 
 /* P(ring) against a swept parameter for several sweeps (delay laws of equal mean and variance,
- * graphs, repulsion strengths) in one panel: a colour and a line style (solid, dashed in turn)
- * per curve, the intervals as bars, the legend above the probability range so it covers no
- * point. Format from the extension (.png, .svg, .pdf); written under a temporary name and
- * renamed. DS_ERR_INVALID for no curves, more than 12, an empty curve, a NULL array or label, a
- * non-finite abscissa. */
+ * graphs, repulsion strengths) in one panel: a colour and a line style (solid, dashed, dotted,
+ * dash-dotted in turn) per curve, the intervals as bars, the legend in a band below the panel so
+ * it covers no point. Format from the extension (.png, .svg, .pdf); written under a temporary
+ * name and renamed. DS_ERR_INVALID for no curves, more than 12, an empty curve, a NULL array or
+ * label, a non-finite abscissa. */
 DS_API ds_status ds_plot_probability_curves(const char *path, const ds_probability_plot *pp);
 
 /* Fig. 2c, the basins of a sweep with many initial conditions (docs/sweeps.md, "Basins"). Left:

@@ -403,12 +403,14 @@ DS_API ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, 
  * if the file cannot be written. */
 
 /* The paper's bifurcation figure: one panel per ds_bifurcation (one sigma each) in the
- * (a, mu = tau_0) plane, each panel's abscissa scaled to its own curves; one or two panels side
- * by side, more in a grid of about as many columns as rows (four: 2 x 2), filled row by row. Hopf
- * curves of the paper's approximation solid blue and of the exact transform dashed light blue,
- * pitchfork red (a mu = 1 solid, a E[tau] = 1 dashed), global bifurcation green (likewise), the ZFH
- * points of the approximation as black discs and the exact ones as orange discs, the legend in
- * the first two panels. Default size 680 x 640 per panel. */
+ * (a, mu = tau_0) plane; the panels of sigma > 0 share one abscissa (to where their curves and ZFH
+ * points end), a panel of sigma = 0 keeps its own; up to four panels side by side, more in a grid
+ * of about as many columns as rows, filled row by row. In Okabe and Ito's colour-blind-safe
+ * colours: Hopf curves of the paper's approximation solid blue and of the exact transform dashed
+ * sky blue, pitchfork vermillion (a mu = 1 solid) and orange (a E[tau] = 1 dashed), global
+ * bifurcation bluish green and reddish purple (likewise), the ZFH points of the approximation as
+ * black discs and the exact ones as sky-blue discs; one legend in a band below the panels.
+ * Default size 680 x 640 per panel (pixels of a PNG at 300 dpi; points for SVG and PDF). */
 DS_API ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *panels,
                                      size_t count, int width, int height);
 
@@ -421,9 +423,10 @@ typedef struct {
     int width, height;         /* 0: 760 x 640 */
 } ds_stability_map_plot;
 
-/* The unstable-root counts as a coloured map (each grid value in a cell reaching halfway to
- * its neighbours) with the exact Hopf (blue) and pitchfork (red) curves of bif over it, and a
- * legend of the colours above the map. */
+/* The unstable-root counts as filled regions over the grid's range, their boundaries smooth
+ * curves between the grid values (a grid of a single row or column: cells reaching halfway to
+ * the neighbours), with the exact Hopf (solid blue) and pitchfork (dashed vermillion) curves of
+ * bif over them, and a legend of the colours in a band below the map. */
 DS_API ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *plot);
 
 /* Two panels: the trajectory R(t) in the plane (equal aspect; start and end marked) and the

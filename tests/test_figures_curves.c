@@ -1,9 +1,9 @@
 /*
  * test_figures_curves.c - ds_plot_probability_curves: every curve is drawn in its own colour
- * (its pixels are found in the PNG), the picture has the stated size, the legend's band above
- * P = 1 holds every label colour while the data band below it holds the points, bad input is
+ * (its pixels are found in the PNG), the picture has the stated size, the legend's band below
+ * the panel holds every curve's key while the panel above it holds the points, bad input is
  * refused with nothing written, and the vector formats are written too. ds_plot_basins (Fig. 2c):
- * the ECDF's colour in the left half, the curves' in the right, the marks' colours; refusals.
+ * the ECDF's colour in the left half, the curves' in the right, the marks in the legend; refusals.
  */
 #include "testutil.h"
 
@@ -50,8 +50,21 @@ static void png_case(const char *dir) {
     snprintf(path, sizeof path, "%s/curves.png", dir);
     ds_probability_curve cv[NC];
     ds_probability_plot pp = three(cv);
+    ds__fig_record rec = {0};
+    ds__fig_record_set(&rec);
     ds_status st = ds_plot_probability_curves(path, &pp);
+    ds__fig_record_set(NULL);
     tu_check(st == DS_OK, "three curves rendered", "status %d", (int)st);
+    /* The legend's box (below the panel), in pixel rows. */
+    int ly0 = 0, ly1 = 0;
+    for (size_t k = 0; k < rec.nitem; k++)
+        if (rec.item[k].kind == DS__REC_LEGEND) {
+            ly0 = (int)((1.0 - rec.item[k].box.y1) * 450.0);
+            ly1 = (int)((1.0 - rec.item[k].box.y0) * 450.0) + 1;
+        }
+    ds__fig_record_free(&rec);
+    tu_check(ly1 > ly0 && ly0 > 450 / 2, "the legend in a band below the panel", "rows %d..%d", ly0,
+             ly1);
     int w = 0, h = 0;
     unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
     tu_check(px && w == 600 && h == 450, "PNG of the stated size", "%s %dx%d", px ? "" : why, w, h);
@@ -59,9 +72,10 @@ static void png_case(const char *dir) {
         return;
     for (int c = 0; c < NC; c++) {
         ds__colour col = ds__colour_series((size_t)c);
-        size_t top = count_colour(px, w, 0, h / 3, col), all = count_colour(px, w, 0, h, col);
+        size_t top = count_colour(px, w, ly0, ly1 < h ? ly1 : h, col),
+               all = count_colour(px, w, 0, h, col);
         char name[80];
-        snprintf(name, sizeof name, "curve %d: its colour in the legend band and below it", c);
+        snprintf(name, sizeof name, "curve %d: its colour in the legend band and above it", c);
         tu_check(top > 0 && all > top + 20, name, "legend band %zu pixels, whole %zu", top, all);
     }
     free(px);
@@ -136,15 +150,29 @@ static void basins_case(const char *dir) {
                         .ncurves = NC,
                         .width = 1000,
                         .height = 400};
+    ds__fig_record rec = {0};
+    ds__fig_record_set(&rec);
     tu_check(ds_plot_basins(path, &bp) == DS_OK, "Fig. 2c rendered", "refused");
+    ds__fig_record_set(NULL);
+    /* The marks: vertical lines of the left panel, named in the legend. */
+    size_t vertical = 0, named = 0;
+    for (size_t k = 0; k < rec.nitem; k++) {
+        const ds__rec_item *it = &rec.item[k];
+        vertical += it->kind == DS__REC_LINE && it->panel == 0 && it->n == 2 &&
+                    it->box.x0 == it->box.x1 && it->box.y1 > it->box.y0;
+        named += it->kind == DS__REC_TEXT && it->panel == -1 &&
+                 (!strcmp(it->text, "paper") || !strcmp(it->text, "seed 1"));
+    }
+    ds__fig_record_free(&rec);
+    tu_check(vertical == 2 && named == 2, "Fig. 2c: both marks drawn and named in the legend",
+             "%zu vertical lines, %zu legend labels", vertical, named);
     int w = 0, h = 0;
     unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
     tu_check(px && w == 1000 && h == 400, "Fig. 2c: PNG of the stated size", "%s", px ? "" : why);
     if (px) {
-        /* the ECDF (series 2, blue) left of the middle, the third curve's blue on the right,
-         * the marks (red, green) on the left too */
+        /* the ECDF (series 2, blue) left of the middle, the third curve's blue on the right */
         size_t left = 0, right = 0;
-        ds__colour blue = ds__colour_series(2), red = ds__colour_series(0);
+        ds__colour blue = ds__colour_series(2);
         for (int y = 0; y < h; y++)
             for (int x = 0; x < w; x++) {
                 const unsigned char *q = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
@@ -154,13 +182,6 @@ static void basins_case(const char *dir) {
             }
         tu_check(left > 50 && right > 50, "Fig. 2c: the ECDF left, the curves right",
                  "blue %zu / %zu", left, right);
-        size_t marks_red = 0;
-        for (int y = 0; y < h; y++)
-            for (int x = 0; x < w / 2; x++) {
-                const unsigned char *q = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
-                marks_red += q[0] == red.r && q[1] == red.g && q[2] == red.b;
-            }
-        tu_check(marks_red > 20, "Fig. 2c: the paper's mark drawn", "%zu red pixels", marks_red);
         free(px);
     }
     ds_basin_plot q = bp;
@@ -184,7 +205,8 @@ static void basins_case(const char *dir) {
 }
 
 /* Fig. 2d: ring (P = 1) at small a, none at large a: the blue shade of P = 1 fills the left of
- * the map and not its right, the mean-field line (red) is drawn, the bad grids are refused. */
+ * the map and not its right, the mean-field line (vermillion) is drawn, the bad grids are refused.
+ */
 static size_t count_in_columns(const unsigned char *px, int w, int x0, int x1, int h, int r, int g,
                                int b) {
     size_t n = 0;
@@ -240,7 +262,7 @@ static void plane_case(const char *dir) {
         /* the left half of the map's frame is a < 2.5 */
         size_t lb = count_in_columns(px, w, fx0, fmid - 5, h, 90, 160, 210),
                rb = count_in_columns(px, w, fmid + 5, fx1, h, 90, 160, 210),
-               red = count_in_columns(px, w, 0, w / 2, h, 215, 0, 0);
+               red = count_in_columns(px, w, 0, w / 2, h, 213, 94, 0);
         tu_check(lb > 5000 && rb < lb / 20 && red > 20,
                  "Fig. 2d: P = 1 shaded where the ring is, the mean-field line drawn",
                  "blue %zu left, %zu right, red %zu", lb, rb, red);

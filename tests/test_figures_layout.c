@@ -11,6 +11,7 @@
 #include "delayswarm.h"
 #include "delayswarm_analysis.h"
 #include "delayswarm_ensemble.h"
+#include "delayswarm_movie.h"
 #include "plot.h"
 
 #include <math.h>
@@ -212,8 +213,10 @@ static int pdf_fonts_embedded(const char *path) {
 
 typedef ds_status (*draw_fn)(const char *path, int w, int h, const void *ctx);
 
-/* Draws fig at every size and checks it: the record, then the file. */
+/* Draws fig at every size and checks it: the record, then the file (a movie frame is drawn into
+ * memory: no file). */
 static void check_figure(const char *name, draw_fn draw, const void *ctx) {
+    const int file = strcmp(name, "movie_frame") != 0;
     for (size_t s = 0; s < NSIZES; s++) {
         char path[300], label[200];
         ds__fig_record rec = {0};
@@ -227,9 +230,9 @@ static void check_figure(const char *name, draw_fn draw, const void *ctx) {
         int ok = st == DS_OK ? 1 : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
         if (ok)
             ok = check_layout(&rec);
-        if (ok && strcmp(SIZES[s].ext, "png") == 0)
+        if (ok && file && strcmp(SIZES[s].ext, "png") == 0)
             ok = png_not_blank(path);
-        if (ok && strcmp(SIZES[s].ext, "pdf") == 0)
+        if (ok && file && strcmp(SIZES[s].ext, "pdf") == 0)
             ok = pdf_fonts_embedded(path);
         tu_check(ok, label, "%s", why);
         ds__fig_record_free(&rec);
@@ -284,6 +287,52 @@ static ds_status draw_snap(const char *path, int w, int h, const void *ctx) {
     sp.width = w;
     sp.height = h;
     return ds_plot_snapshots(path, &sp);
+}
+
+static ds_status draw_attractors(const char *path, int w, int h, const void *ctx) {
+    const ds_snapshot_plot *sp = ctx;
+    ds_snapshot_plot two[2] = {*sp, *sp};
+    two[1].nsnap = 1;
+    two[1].title = "(b) ring";
+    return ds_plot_attractors(path, two, 2, w, h);
+}
+
+/* A movie frame: two panels rendered into memory (the record sees it like a file). */
+static ds_status draw_frame(const char *path, int w, int h, const void *ctx) {
+    const ds_snapshot_plot *sp = ctx;
+    (void)path;
+    if (w > 2000) /* frames are screen-sized: the double-column case at half size */
+        w /= 2, h /= 2;
+    unsigned char *rgb = malloc((size_t)w * (size_t)h * 3);
+    if (rgb == NULL)
+        return DS_ERR_NOMEM;
+    ds_frame_panel fp[2];
+    for (int k = 0; k < 2; k++) {
+        fp[k] = (ds_frame_panel){.n = sp->n,
+                                 .pos = sp->pos + 2 * sp->n * (size_t)k,
+                                 .vel = sp->vel,
+                                 .arrow_scale = 0.2,
+                                 .title = k ? "#gs#d#gt#u = 0.3" : "#gs#d#gt#u = 0.1"};
+        ds_frame_extent_init(fp[k].extent);
+        ds_frame_extent_add(fp[k].extent, fp[k].n, fp[k].pos, fp[k].vel, 0.2);
+    }
+    ds_status st = ds_frame_render(rgb, w, h, fp, 2, 12.5);
+    free(rgb);
+    return st;
+}
+
+static ds_status draw_basins(const char *path, int w, int h, const void *ctx) {
+    ds_basin_plot bp = *(const ds_basin_plot *)ctx;
+    bp.width = w;
+    bp.height = h;
+    return ds_plot_basins(path, &bp);
+}
+
+static ds_status draw_plane(const char *path, int w, int h, const void *ctx) {
+    ds_basin_plane_plot bp = *(const ds_basin_plane_plot *)ctx;
+    bp.width = w;
+    bp.height = h;
+    return ds_plot_basin_plane(path, &bp);
 }
 
 /* ---------------------------------------------------------------- the checks can fail */
@@ -519,6 +568,44 @@ int main(void) {
                              .times = times,
                              .title = "Fig. 1: a = 2, #gm#d#gt#u = 2"};
     check_figure("fig1", draw_snap, &snap);
+    check_figure("attractors", draw_attractors, &snap);
+    check_figure("movie_frame", draw_frame, &snap);
+
+    /* Fig. 2c: the starts' own crossings, two marks, the P(ring) curves. */
+    double half[40];
+    for (int q = 0; q < 40; q++)
+        half[q] = q % 10 == 9 ? NAN : 0.05 + 0.01 * q;
+    const double marks[2] = {0.2, 0.31};
+    const char *mark_labels[2] = {"paper", "default start"};
+    ds_basin_plot bas = {.nics = 40,
+                         .sigma_half = half,
+                         .xmax = 0.5,
+                         .nmarks = 2,
+                         .marks = marks,
+                         .mark_labels = mark_labels,
+                         .curves = cv,
+                         .ncurves = 3,
+                         .title = "P(ring | #gs#d#gt#u) of three starts"};
+    check_figure("fig2c", draw_basins, &bas);
+
+    /* Fig. 2d: the (a, sigma) plane with a mean-field line, and the curves. */
+    const double pa[5] = {0.4, 1.1, 1.8, 2.5, 3.2}, ps[4] = {0.0, 0.2, 0.4, 0.6};
+    double pp2[20];
+    for (int i = 0; i < 4; i++)
+        for (int k = 0; k < 5; k++)
+            pp2[i * 5 + k] = k < 2 ? 1.0 : k == 2 ? 0.5 : 0.0;
+    const double mx[2] = {0.5, 0.9}, my[2] = {0.0, 0.6};
+    ds_plot_line mfl[1] = {{"pitchfork", 2, mx, my}};
+    ds_basin_plane_plot plane = {.na = 5,
+                                 .nsigma = 4,
+                                 .a = pa,
+                                 .sigma = ps,
+                                 .p = pp2,
+                                 .mean_field = mfl,
+                                 .nmean_field = 1,
+                                 .curves = cv,
+                                 .ncurves = 3};
+    check_figure("fig2d", draw_plane, &plane);
 
     for (int i = 0; i < 4; i++)
         ds_bifurcation_free(bifs[i]);

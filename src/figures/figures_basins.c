@@ -17,6 +17,29 @@ static int cmp_double(const void *a, const void *b) {
 
 /* The ECDF of the finite values as a staircase from (0, 0) to (xmax, F(xmax)); F counts every
  * start (NaN ones never cross: they keep the curve below 1). */
+/* The marks of Fig. 2c's left panel: black and grey, dotted and dash-dotted, apart from the
+ * curves' colours. */
+static const ds__colour MARK_COLOURS[4] = {{0, 0, 0}, {110, 110, 110}, {0, 0, 0}, {110, 110, 110}};
+
+/* Fig. 2c's legend: the ECDF, the marks, then the P(ring) curves of the right panel. */
+static ds_status basins_legend(ds__fig *fig, const ds_basin_plot *bp) {
+    ds__legend_entry e[1 + 4 + 12];
+    size_t n = 0;
+    if (!bp->curves || bp->ncurves == 0 || bp->ncurves > 12)
+        return DS_ERR_INVALID;
+    e[n++] = (ds__legend_entry){DS__KEY_LINE, ds__colour_series(2), "fraction of starts"};
+    for (size_t q = 0; q < bp->nmarks; q++)
+        e[n++] = (ds__legend_entry){(ds__key_kind)(DS__KEY_DOTTED + q % 2), MARK_COLOURS[q],
+                                    bp->mark_labels[q]};
+    for (size_t c = 0; c < bp->ncurves; c++) {
+        if (!bp->curves[c].label)
+            return DS_ERR_INVALID;
+        e[n++] = (ds__legend_entry){(ds__key_kind)(DS__KEY_LINE + c % 4), ds__colour_series(c),
+                                    bp->curves[c].label};
+    }
+    return ds__fig_legend(fig, n, e);
+}
+
 static ds_status ecdf_panel(ds__fig *fig, const ds_basin_plot *bp) {
     size_t m = 0;
     double *v = malloc(bp->nics * sizeof *v), *x = malloc((2 * bp->nics + 2) * sizeof *x),
@@ -40,7 +63,7 @@ static ds_status ecdf_panel(ds__fig *fig, const ds_basin_plot *bp) {
         x[k] = m ? fmax(bp->xmax, v[m - 1]) : bp->xmax;
         y[k] = y[k - 1];
         k++;
-        st = ds__fig_panel(fig, 0.0, x[k - 1], -0.02, 1.12, "#gs#d1/2#u of one initial condition",
+        st = ds__fig_panel(fig, 0.0, x[k - 1], -0.02, 1.02, "#gs#d1/2#u of one initial condition",
                            "fraction of initial conditions",
                            "where each start's P(ring) crosses 1/2", 0);
         if (st == DS_OK)
@@ -48,13 +71,10 @@ static ds_status ecdf_panel(ds__fig *fig, const ds_basin_plot *bp) {
         if (st == DS_OK && !m)
             st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "no start crosses 1/2",
                               DS__BLACK);
+        /* The marks are named in the figure's legend (basins_legend), not over the data. */
         for (size_t q = 0; q < bp->nmarks && st == DS_OK; q++) {
             double mx[2] = {bp->marks[q], bp->marks[q]}, my[2] = {0.0, 1.0};
-            ds__colour c = ds__colour_series(q == 0 ? 0 : 1);
-            st = ds__fig_line(fig, 2, mx, my, c, 1);
-            if (st == DS_OK)
-                st = ds__fig_text(fig, DS__COORD_WORLD, bp->marks[q], 1.02 + 0.05 * (double)(q % 2),
-                                  0.5, bp->mark_labels[q], c);
+            st = ds__fig_line_clipped(fig, 2, mx, my, MARK_COLOURS[q], (int)(2 + q % 2));
         }
     }
     free(v);
@@ -75,7 +95,7 @@ ds_status ds_plot_basins(const char *path, const ds_basin_plot *bp) {
     ds_status st = ds__fig_open(&fig, path, w, h, 2, 1);
     if (st != DS_OK)
         return st;
-    st = ds__fig_probability_legend(fig, bp->curves, bp->ncurves);
+    st = basins_legend(fig, bp);
     if (st == DS_OK)
         st = ecdf_panel(fig, bp);
     if (st == DS_OK)
@@ -146,7 +166,8 @@ static ds_status plane_contour(ds__fig *fig, const ds_basin_plane_plot *bp) {
 
 /* The mean-field curves (at most 4), each labelled at its upper end: the labels stacked so that
  * curves which end close together keep readable labels. */
-static const ds__colour MF_COLOURS[4] = {{215, 0, 0}, {0, 40, 210}, {0, 130, 0}, {150, 0, 150}};
+static const ds__colour MF_COLOURS[4] = {
+    {213, 94, 0}, {0, 114, 178}, {0, 158, 115}, {204, 121, 167}}; /* Okabe-Ito */
 
 static ds_status plane_mean_field(ds__fig *fig, const ds_basin_plane_plot *bp, double ytop,
                                   double dx, double dy) {
@@ -206,7 +227,7 @@ ds_status ds_plot_basin_plane(const char *path, const ds_basin_plane_plot *bp) {
         ds__fig_cell_edges(bp->nsigma, bp->sigma, es);
         double sx = ea[bp->na] - ea[0], sy = es[bp->nsigma] - es[0];
         st = ds__fig_panel(fig, ea[0], ea[bp->na], es[0], es[bp->nsigma], "coupling a",
-                           "#gs#d#gt#u", "P(ring) over all starts: white 0, blue 1; black 1/2", 0);
+                           "#gs#d#gt#u", "P(ring) of all starts, 1/2 black", 0);
         if (st == DS_OK)
             st = plane_cells(fig, bp, ea, es, sx / bw, sy / bh);
         if (st == DS_OK)

@@ -41,8 +41,10 @@ enum { IDX_BG = 0, IDX_AXES = 1, IDX_DRAW = 15, NCOL0 = 16 };
 /* Text is smaller where a panel is narrower than this many character heights, or lower. */
 #define TEXT_MIN_COLS 22.0
 #define TEXT_MIN_ROWS 16.0
-#define LINE_WIDTH 1.5
-#define ARROW_WIDTH 1.2
+/* Line widths in points (1/72 in) on paper, in every format. */
+#define LINE_WIDTH 0.9
+#define ARROW_WIDTH 0.6
+#define AXES_WIDTH 0.5
 /* Arrow head: length as a fraction of the drawn arrow, capped at a fraction of the figure size so
  * that long arrows keep a small head; half-angle of the head. */
 #define ARROW_HEAD_FRACTION 0.3
@@ -60,6 +62,8 @@ struct ds__fig {
     char *tmp;        /* path + ".tmp" */
     int tmp_made;     /* tmp was created by us and may be removed */
     int vector;       /* SVG or PDF: width and height are points */
+    double lw;        /* device line width units per point: 1 (vector), PNG_DPI / 72 (PNG) */
+    double mm;        /* PLplot's millimetres per millimetre on paper */
     unsigned char *rgb;
     /* Current panel: its window and pixels per world unit, for shapes that must look the same
      * whatever the panel's aspect (discs, arrow heads). */
@@ -421,6 +425,8 @@ static ds_status open_body(ds__fig *fig, const void *args) {
      * is scaled by PLplot's page over the physical page. */
     {
         double phys_mm = fig->width * 25.4 / (fig->vector ? 72.0 : PNG_DPI);
+        fig->lw = fig->vector ? 1.0 : PNG_DPI / 72.0;
+        fig->mm = fig->pw_mm / phys_mm;
         double ht = TEXT_MM * fig->pw_mm / phys_mm;
         /* A small panel keeps room for its plot box: smaller text rather than none. */
         ht = fmin(ht,
@@ -803,7 +809,7 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
     pladv(i + 1);
     plcol0(IDX_AXES);
     pllsty(1);
-    plwidth(1.0);
+    plwidth(AXES_WIDTH * fig->lw);
     ds__box f = frame_of(fig, i, win, a->title && a->title[0], a->ylabel && a->ylabel[0],
                          a->equal_aspect, &tx, &ty);
     set_frame(fig, i, f);
@@ -912,33 +918,30 @@ struct series_args {
     int style;
 };
 
-/* PLplot's line styles for styles 0 (solid), 1 (dashed), 2 (dotted), 3 (dash-dotted). */
-static void set_style(int style) {
-    static const PLINT dash[] = {1500}, dash_sp[] = {1000};
-    static const PLINT dot[] = {300}, dot_sp[] = {700};
-    static const PLINT dd_m[] = {1500, 300}, dd_s[] = {700, 700};
-    switch (style) {
-    case 1:
-        plstyl(1, dash, dash_sp);
-        break;
-    case 2:
-        plstyl(1, dot, dot_sp);
-        break;
-    case 3:
-        plstyl(2, dd_m, dd_s);
-        break;
-    default:
-        plstyl(0, NULL, NULL);
-        break;
+/* Styles 0 (solid), 1 (dashed), 2 (dotted), 3 (dash-dotted): marks and spaces in micrometres on
+ * paper, scaled to PLplot's micrometres of this page. */
+static void set_style(const ds__fig *fig, int style) {
+    static const double pattern[4][4] = {
+        {0, 0, 0, 0}, {1800, 1000, 0, 0}, {350, 700, 0, 0}, {1800, 700, 350, 700}};
+    PLINT mark[2], space[2];
+    int n = style == 1 || style == 2 ? 1 : style == 3 ? 2 : 0;
+    for (int k = 0; k < n; k++) {
+        mark[k] = (PLINT)lround(pattern[style][2 * k] * fig->mm);
+        space[k] = (PLINT)lround(pattern[style][2 * k + 1] * fig->mm);
+        if (mark[k] < 1)
+            mark[k] = 1;
+        if (space[k] < 1)
+            space[k] = 1;
     }
+    plstyl(n, mark, space);
 }
 
 static ds_status line_body(ds__fig *fig, const void *args) {
     const struct series_args *a = args;
 
     set_colour(a->c);
-    plwidth(LINE_WIDTH);
-    set_style(a->style);
+    plwidth(LINE_WIDTH * fig->lw);
+    set_style(fig, a->style);
     plline((PLINT)a->n, a->x, a->y);
     plstyl(0, NULL, NULL);
     rec_vertices(fig, DS__REC_LINE, a->n, a->x, a->y);
@@ -1134,7 +1137,9 @@ ds_status ds__fig_fill(ds__fig *fig, size_t n, const double *x, const double *y,
 static ds_status points_body(ds__fig *fig, const void *args) {
     const struct series_args *a = args;
     const double pi = 3.14159265358979323846;
-    double rx = 0.5 * a->size / fig->kx, ry = 0.5 * a->size / fig->ky;
+    /* The size is in pixels at PNG_DPI: the same on paper in every format. */
+    const double unit = fig->vector ? 72.0 / PNG_DPI : 1.0;
+    double rx = 0.5 * a->size * unit / fig->kx, ry = 0.5 * a->size * unit / fig->ky;
     double cs[DISC_SEGMENTS], sn[DISC_SEGMENTS];
     PLFLT px[DISC_SEGMENTS], py[DISC_SEGMENTS];
 
@@ -1172,7 +1177,7 @@ static ds_status errorbars_body(ds__fig *fig, const void *args) {
     const struct series_args *a = args;
 
     set_colour(a->c);
-    plwidth(LINE_WIDTH);
+    plwidth(LINE_WIDTH * fig->lw);
     plerry((PLINT)a->n, a->x, a->u, a->v);
     for (size_t i = 0; i < a->n; i++) {
         const double bx[2] = {a->x[i], a->x[i]}, by[2] = {a->u[i], a->v[i]};
@@ -1201,7 +1206,7 @@ static ds_status arrows_body(ds__fig *fig, const void *args) {
     const double head_max = ARROW_HEAD_MAX * (fig->width < fig->height ? fig->width : fig->height);
 
     set_colour(a->c);
-    plwidth(ARROW_WIDTH);
+    plwidth(ARROW_WIDTH * fig->lw);
     for (size_t i = 0; i < a->n; i++) {
         /* The head is built in pixels so that it keeps its shape in a panel of any aspect. */
         double dx = a->size * a->u[i], dy = a->size * a->v[i];
@@ -1390,10 +1395,10 @@ static void draw_legend(ds__fig *fig) {
             const ds__legend_entry *e = &fig->legend[k];
             double kx0 = x, kx1 = x + KEY_LEN * hx, cx = 0.5 * (kx0 + kx1);
             set_colour(e->c);
-            plwidth(LINE_WIDTH);
+            plwidth(LINE_WIDTH * fig->lw);
             if (e->kind <= DS__KEY_DASHDOT) {
                 PLFLT lx[2] = {kx0, kx1}, ly[2] = {y, y};
-                set_style((int)e->kind);
+                set_style(fig, (int)e->kind);
                 plline(2, lx, ly);
                 plstyl(0, NULL, NULL);
             } else if (e->kind == DS__KEY_DISC) {
@@ -1411,7 +1416,7 @@ static void draw_legend(ds__fig *fig) {
                 plfill(4, bx, by);
                 plscol0(IDX_DRAW, 110, 110, 110);
                 plcol0(IDX_DRAW);
-                plwidth(1.0);
+                plwidth(AXES_WIDTH * fig->lw);
                 plline(5, bx, by);
             }
             plcol0(IDX_AXES);

@@ -100,7 +100,8 @@ ds_status ds__fig_shades(ds__fig *fig, size_t nx, size_t ny, const double *x, co
  * tile overlap its neighbours by a pixel. */
 ds_status ds__fig_fill(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c);
 
-/* Filled discs of diameter symbol_size pixels (points), round whatever the panel's aspect. */
+/* Filled discs of diameter symbol_size pixels of a PNG at 300 dpi (the same size on paper in SVG
+ * and PDF), round whatever the panel's aspect. */
 ds_status ds__fig_points(ds__fig *fig, size_t n, const double *x, const double *y, ds__colour c,
                          double symbol_size);
 
