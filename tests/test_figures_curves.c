@@ -205,7 +205,8 @@ static void basins_case(const char *dir) {
 }
 
 /* Fig. 2d: ring (P = 1) at small a, none at large a: the blue shade of P = 1 fills the left of
- * the map and not its right, the mean-field line (vermillion) is drawn, the bad grids are refused.
+ * the map and not its right, the mean-field line is drawn and named in the legend, the bad grids
+ * are refused.
  */
 static size_t count_in_columns(const unsigned char *px, int w, int x0, int x1, int h, int r, int g,
                                int b) {
@@ -246,14 +247,20 @@ static void plane_case(const char *dir) {
     tu_check(ds_plot_basin_plane(path, &bp) == DS_OK, "Fig. 2d rendered", "refused");
     ds__fig_record_set(NULL);
     /* The map's frame, from the layout record: its window runs over the cells a = 0.5 .. 4.5,
-     * so the cell edge a = 2.5 is halfway across. */
-    int fx0 = 0, fx1 = 0, fmid = 0;
-    for (size_t k = 0; k < rec.nitem; k++)
-        if (rec.item[k].kind == DS__REC_FRAME && rec.item[k].panel == 0) {
-            fx0 = (int)(rec.item[k].box.x0 * 1000.0) + 2;
-            fx1 = (int)(rec.item[k].box.x1 * 1000.0) - 2;
+     * so the cell edge a = 2.5 is halfway across. The mean-field line: a line of two vertices
+     * in the map's panel, named in the legend. */
+    int fx0 = 0, fx1 = 0, fmid = 0, mf_line = 0, mf_named = 0;
+    for (size_t k = 0; k < rec.nitem; k++) {
+        const ds__rec_item *it = &rec.item[k];
+        if (it->kind == DS__REC_FRAME && it->panel == 0) {
+            fx0 = (int)(it->box.x0 * 1000.0) + 2;
+            fx1 = (int)(it->box.x1 * 1000.0) - 2;
             fmid = (fx0 + fx1) / 2;
         }
+        mf_line += it->kind == DS__REC_LINE && it->panel == 0 && it->n == 2 &&
+                   it->box.x1 > it->box.x0 && it->box.y1 > it->box.y0;
+        mf_named += it->kind == DS__REC_TEXT && it->panel == -1 && !strcmp(it->text, "pitchfork");
+    }
     ds__fig_record_free(&rec);
     int w = 0, h = 0;
     unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
@@ -261,11 +268,11 @@ static void plane_case(const char *dir) {
     if (px) {
         /* the left half of the map's frame is a < 2.5 */
         size_t lb = count_in_columns(px, w, fx0, fmid - 5, h, 90, 160, 210),
-               rb = count_in_columns(px, w, fmid + 5, fx1, h, 90, 160, 210),
-               red = count_in_columns(px, w, 0, w / 2, h, 213, 94, 0);
-        tu_check(lb > 5000 && rb < lb / 20 && red > 20,
-                 "Fig. 2d: P = 1 shaded where the ring is, the mean-field line drawn",
-                 "blue %zu left, %zu right, red %zu", lb, rb, red);
+               rb = count_in_columns(px, w, fmid + 5, fx1, h, 90, 160, 210);
+        tu_check(lb > 5000 && rb < lb / 20 && mf_line >= 1 && mf_named == 1,
+                 "Fig. 2d: P = 1 shaded where the ring is, the mean-field line drawn and named",
+                 "blue %zu left, %zu right, %d mean-field lines, %d named", lb, rb, mf_line,
+                 mf_named);
         free(px);
     }
     ds_basin_plane_plot q = bp;

@@ -27,10 +27,9 @@ typedef struct {
 } size_case;
 
 static const size_case SIZES[] = {
-    {"single png", "png", 1020, 765},
-    {"double png", "png", 2100, 1050},
-    {"single pdf", "pdf", 245, 184},
-    {"double svg", "svg", 504, 252},
+    {"single png", "png", 1020, 765}, {"double png", "png", 2100, 1050},
+    {"single pdf", "pdf", 245, 184},  {"double svg", "svg", 504, 252},
+    {"default png", "png", 0, 0}, /* each figure's own default size */
 };
 #define NSIZES (sizeof SIZES / sizeof SIZES[0])
 
@@ -223,6 +222,8 @@ static void check_figure(const char *name, draw_fn draw, const void *ctx) {
         snprintf(path, sizeof path, "%s/%s_%zu.%s", dir, name, s, SIZES[s].ext);
         snprintf(label, sizeof label, "%s, %s %d x %d", name, SIZES[s].name, SIZES[s].w,
                  SIZES[s].h);
+        if (!file && SIZES[s].w == 0)
+            continue; /* a frame has no default size */
         ds__fig_record_set(&rec);
         ds_status st = draw(path, SIZES[s].w, SIZES[s].h, ctx);
         ds__fig_record_set(NULL);

@@ -32,6 +32,7 @@
 
 #define BIF_PANEL_W 680
 #define BIF_PANEL_H 640
+#define BIF_LEGEND_H 300
 #define MAP_W 760
 #define MAP_H 640
 #define MF_W 1100
@@ -206,8 +207,10 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
     int rows = ((int)count + cols - 1) / cols;
     if (width == 0)
         width = BIF_PANEL_W * cols;
+    /* One or two panels are too narrow for the legend's eight entries in two rows: room for
+     * four rows below them. */
     if (height == 0)
-        height = BIF_PANEL_H * rows;
+        height = BIF_PANEL_H * rows + (cols <= 2 ? BIF_LEGEND_H : 0);
     st = curve_scratch(panels, count, &buf, &cap);
     if (st == DS_OK)
         st = ds__fig_open(&fig, path, width, height, cols, rows);

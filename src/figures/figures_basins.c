@@ -64,8 +64,7 @@ static ds_status ecdf_panel(ds__fig *fig, const ds_basin_plot *bp) {
         y[k] = y[k - 1];
         k++;
         st = ds__fig_panel(fig, 0.0, x[k - 1], -0.02, 1.02, "#gs#d1/2#u of one initial condition",
-                           "fraction of initial conditions",
-                           "where each start's P(ring) crosses 1/2", 0);
+                           "fraction of starts", "where each start's P(ring) crosses 1/2", 0);
         if (st == DS_OK)
             st = ds__fig_line(fig, k, x, y, ds__colour_series(2), 0);
         if (st == DS_OK && !m)
@@ -164,24 +163,36 @@ static ds_status plane_contour(ds__fig *fig, const ds_basin_plane_plot *bp) {
     return st;
 }
 
-/* The mean-field curves (at most 4), each labelled at its upper end: the labels stacked so that
- * curves which end close together keep readable labels. */
-static const ds__colour MF_COLOURS[4] = {
-    {213, 94, 0}, {0, 114, 178}, {0, 158, 115}, {204, 121, 167}}; /* Okabe-Ito */
+/* The mean-field curves (at most 4), named in the figure's legend (plane_legend). */
+/* Black in the dashed, dotted and dash-dotted styles (the level 1/2 is solid black), then grey
+ * dashed: apart from the colours of the P(ring) curves. */
+static const ds__colour MF_COLOURS[4] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {110, 110, 110}};
+static const int MF_STYLES[4] = {1, 2, 3, 1};
 
-static ds_status plane_mean_field(ds__fig *fig, const ds_basin_plane_plot *bp, double ytop,
-                                  double dx, double dy) {
+static ds_status plane_mean_field(ds__fig *fig, const ds_basin_plane_plot *bp) {
     ds_status st = DS_OK;
-    for (size_t c = 0, row = 1; c < bp->nmean_field && st == DS_OK; c++) {
+    for (size_t c = 0; c < bp->nmean_field && st == DS_OK; c++) {
         const ds_plot_line *cv = &bp->mean_field[c];
-        if (cv->n == 0)
-            continue; /* a curve outside the plane */
-        st = ds__fig_line(fig, cv->n, cv->x, cv->y, MF_COLOURS[c], (int)(c % 2));
-        if (st == DS_OK)
-            st = ds__fig_text(fig, DS__COORD_WORLD, cv->x[cv->n - 1] + dx,
-                              ytop - dy * (double)row++, 0.0, cv->label, MF_COLOURS[c]);
+        if (cv->n > 0) /* else a curve outside the plane */
+            st = ds__fig_line_clipped(fig, cv->n, cv->x, cv->y, MF_COLOURS[c], MF_STYLES[c]);
     }
     return st;
+}
+
+/* Fig. 2d's legend: the mean-field curves of the left panel, then the P(ring) curves. */
+static ds_status plane_legend(ds__fig *fig, const ds_basin_plane_plot *bp) {
+    ds__legend_entry e[4 + 12];
+    size_t n = 0;
+    if (!bp->curves || bp->ncurves == 0 || bp->ncurves > 12)
+        return DS_ERR_INVALID;
+    for (size_t c = 0; c < bp->nmean_field; c++)
+        if (bp->mean_field[c].n > 0)
+            e[n++] = (ds__legend_entry){(ds__key_kind)(DS__KEY_LINE + MF_STYLES[c]), MF_COLOURS[c],
+                                        bp->mean_field[c].label};
+    for (size_t c = 0; c < bp->ncurves; c++)
+        e[n++] = (ds__legend_entry){(ds__key_kind)(DS__KEY_LINE + c % 4), ds__colour_series(c),
+                                    bp->curves[c].label};
+    return ds__fig_legend(fig, n, e);
 }
 
 static ds_status check_plane(const char *path, const ds_basin_plane_plot *bp) {
@@ -219,7 +230,7 @@ ds_status ds_plot_basin_plane(const char *path, const ds_basin_plane_plot *bp) {
     double bw, bh, line;
     st = ea && es ? ds__fig_open(&fig, path, w, h, 2, 1) : DS_ERR_NOMEM;
     if (st == DS_OK)
-        st = ds__fig_probability_legend(fig, bp->curves, bp->ncurves);
+        st = plane_legend(fig, bp);
     if (st == DS_OK)
         st = ds__fig_next_panel_size(fig, &bw, &bh, &line);
     if (st == DS_OK) {
@@ -233,8 +244,7 @@ ds_status ds_plot_basin_plane(const char *path, const ds_basin_plane_plot *bp) {
         if (st == DS_OK)
             st = plane_contour(fig, bp);
         if (st == DS_OK)
-            st = plane_mean_field(fig, bp, es[bp->nsigma], 0.6 * line * sx / bw,
-                                  1.3 * line * sy / bh);
+            st = plane_mean_field(fig, bp);
     }
     if (st == DS_OK)
         st = ds__fig_probability_panel(fig, bp->curves, bp->ncurves, NULL, bp->title);

@@ -27,7 +27,7 @@
 #define ATTR_LEGEND_ROW 1.5
 #define ATTR_DEFAULT_SIZE 800
 
-static const ds__colour DOT_COLOUR = {20, 60, 200};
+static const ds__colour DOT_COLOUR = {0, 114, 178}; /* Okabe-Ito blue */
 static const ds__colour ARROW_COLOUR = {0, 0, 0};
 
 /* ---------------------------------------------------------------- extents and windows */

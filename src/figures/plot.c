@@ -829,9 +829,22 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
     }
     if (a->xlabel && a->xlabel[0])
         put_text(fig, i, 0.5 * (f.x0 + f.x1), f.y0 - XLABEL_DISP * hy, 0.5, a->xlabel);
-    if (a->ylabel && a->ylabel[0])
-        put_text_vertical(fig, i, f.x0 - (TICK_DISP - 0.3) * hx - ylw - YLABEL_GAP * hx,
-                          0.5 * (f.y0 + f.y1), a->ylabel);
+    if (a->ylabel && a->ylabel[0]) {
+        /* A label longer than its subpage is high is set smaller (down to 0.5) to fit it, and
+         * moved along the frame to stay inside the subpage. */
+        ds__box sp = subpage_of(fig, i);
+        int sup, sub;
+        double len = text_width(a->ylabel, &sup, &sub) * hy, room = (sp.y1 - sp.y0) - 2.0 * hy;
+        double shrink = len > room ? fmax(0.5, room / len) : 1.0;
+        double cy = 0.5 * (f.y0 + f.y1), half = 0.5 * shrink * len;
+        cy = fmax(sp.y0 + hy + half, fmin(cy, sp.y1 - hy - half));
+        if (shrink < 1.0)
+            plschr(0.0, shrink * fig->text_scale);
+        put_text_vertical(fig, i, f.x0 - (TICK_DISP - 0.3) * hx - ylw - YLABEL_GAP * hx, cy,
+                          a->ylabel);
+        if (shrink < 1.0)
+            plschr(0.0, fig->text_scale);
+    }
     if (a->title && a->title[0]) {
         /* A title wider than its subpage is set smaller (down to 0.7) to fit it. */
         ds__box sp = subpage_of(fig, i);
