@@ -32,6 +32,10 @@ bad "bifurcation: mu-max not a number" --mu-max bifurcation --mu-max 0x10
 bad "bifurcation: --csv and --plot one file" --csv bifurcation --csv "$tmp/same.png" --plot "$tmp/same.png"
 bad "bifurcation: --csv named like --plot's temporary" --csv bifurcation --plot "$tmp/t.png" --csv "$tmp/t.png.tmp"
 bad "bifurcation: a stray argument" stray bifurcation stray
+bad "bifurcation: --size not single, double or WxH" --size bifurcation --size huge --plot "$tmp/s.png"
+bad "bifurcation: --size in inches refused" --size bifurcation --size 7x3 --plot "$tmp/s.png"
+bad "stability-map: --size too small" --size stability-map --sigma 0 -a 1:2:2 --mu 1 --size 10x10 --plot "$tmp/s.png"
+bad "meanfield: --size trailing text" --size meanfield --size 800x600px --plot "$tmp/s.png"
 bad "stability-map: empty range" --coupling stability-map --sigma 0 -a 2:1:3 --mu 1:2:2
 bad "stability-map: grid too large" --coupling stability-map --sigma 0 -a 0.1:5:10000 --mu 0.1:5:10000
 bad "stability-map: missing --mu" --mu stability-map --sigma 0 -a 1:2:2
@@ -61,9 +65,19 @@ plot() { # name file want_wh args...
     else echo "FAIL $name: rc $?, size '$(png_wh "$file" 2>/dev/null)', stderr: $(head -c 300 "$tmp/err")"; fail=$((fail+1)); fi
 }
 plot "bifurcation --plot (4 panels side by side)" "$tmp/bif.png" "2720 640" bifurcation --n-max 1 --plot "$tmp/bif.png"
-plot "bifurcation --plot (1 panel)" "$tmp/bif1.png" "680 640" bifurcation --sigma 0.3 --n-max 1 --plot "$tmp/bif1.png"
+# One panel: 300 pixels more for the legend below it (ds_plot_bifurcation).
+plot "bifurcation --plot (1 panel)" "$tmp/bif1.png" "680 940" bifurcation --sigma 0.3 --n-max 1 --plot "$tmp/bif1.png"
 plot "stability-map --plot" "$tmp/map.png" "760 640" stability-map --sigma 0.2 -a 0.2:4:6 --mu 0.2:4:5 --plot "$tmp/map.png"
 plot "meanfield --plot" "$tmp/mf.png" "1100 520" meanfield --t-end 50 --plot "$tmp/mf.png"
+# --size: a journal's column at 300 dpi (3.4 in, 7 in wide), or W x H pixels.
+plot "bifurcation --size single" "$tmp/bs.png" "1020 459" bifurcation --n-max 1 --size single --plot "$tmp/bs.png"
+plot "stability-map --size double" "$tmp/ms.png" "2100 1785" stability-map --sigma 0.2 -a 0.2:4:6 --mu 0.2:4:5 --size double --plot "$tmp/ms.png"
+plot "meanfield --size 1200x500" "$tmp/ms2.png" "1200 500" meanfield --t-end 50 --size 1200x500 --plot "$tmp/ms2.png"
+# The PDF of --size single is the same 3.4 in wide: 245 points.
+if "$cli" bifurcation --n-max 1 --size single --plot "$tmp/bs.pdf" 2>"$tmp/err" &&
+    grep -aq "MediaBox \[ *0 0 245 110" "$tmp/bs.pdf"; then
+    echo "ok   bifurcation --size single: PDF 245 x 110 points"; pass=$((pass+1))
+else echo "FAIL bifurcation --size single PDF: $(grep -ao 'MediaBox[^]]*' "$tmp/bs.pdf" | head -1) $(cat "$tmp/err")"; fail=$((fail+1)); fi
 bad "bifurcation: --plot with an unknown format" --plot bifurcation --plot "$tmp/x.gif"
 # The CSV is renamed only once the figure is written: a figure that fails leaves neither.
 mkdir -p "$tmp/bf/f.png.tmp" && touch "$tmp/bf/f.png.tmp/x"
