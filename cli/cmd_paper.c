@@ -315,7 +315,8 @@ static int plan_all(paper *pp) {
          "0.2, "
          "0.4, 0.6: the paper's Gaussian approximation and the exact transform of the truncated "
          "Gaussian.",
-         (char *[]){"bifurcation", "--sigma", "0,0.2,0.4,0.6", "--plot", bif, "--json", NULL},
+         (char *[]){"bifurcation", "--sigma", "0,0.2,0.4,0.6", "--size", "double", "--plot", bif,
+                    "--json", NULL},
          bifj);
     plan(pp, 1, "fig1", "Fig. 1: the two attractors",
          "a = 2, &mu; = 2, &sigma; = 0.15, N = 150, t = 300: delay seeds are searched until one "
