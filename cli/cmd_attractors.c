@@ -81,9 +81,8 @@ const cli_command cli_cmd_attractors = {
         "Fig. 1 of the paper: runs delay seeds from --delay-seed-start until one run ends in\n"
         "the rotating state and one in the ring state (at most --max-seeds runs), reports the\n"
         "seeds and draws (a) the rotating state with snapshots at t_end - 2.4, t_end - 1.2,\n"
-        "t_end in vermillion, green, blue and (b) the ring state. The initial condition (--seed) "
-        "is\n"
-        "the same in every run.",
+        "t_end in vermillion, green, blue and (b) the ring state. The initial condition\n"
+        "(--seed) is the same in every run.",
     .epilog = "exit codes: 0 success (also when only one state appeared: then said on stderr and "
               "in\nthe JSON), 1 run-time failure, 2 bad usage or input",
     .uses = attractors_uses,

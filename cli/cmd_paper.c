@@ -311,18 +311,16 @@ static int plan_all(paper *pp) {
     char *csig = pp->full ? "0:0.5:26" : "0:0.5:11", *ct = pp->full ? "100" : "60";
     char *dir = (char *)pp->dir;
     plan(pp, 0, "bifurcation", "Bifurcations of the mean field (Fig. \"Bifurcations\")",
-         "Hopf (blue) and pitchfork (vermillion) curves in the (a, &mu;) plane for &sigma; = 0, "
-         "0.2, "
-         "0.4, 0.6: the paper's Gaussian approximation and the exact transform of the truncated "
-         "Gaussian.",
+         "Hopf (blue) and pitchfork (vermillion) curves in the (a, &mu;) plane for "
+         "&sigma; = 0, 0.2, 0.4, 0.6: the paper's Gaussian approximation and the exact transform "
+         "of the truncated Gaussian.",
          (char *[]){"bifurcation", "--sigma", "0,0.2,0.4,0.6", "--size", "double", "--plot", bif,
                     "--json", NULL},
          bifj);
     plan(pp, 1, "fig1", "Fig. 1: the two attractors",
          "a = 2, &mu; = 2, &sigma; = 0.15, N = 150, t = 300: delay seeds are searched until one "
-         "run ends rotating (a: snapshots at t = 297.6, 298.8, 300 in vermillion, green, blue) and "
-         "one "
-         "in the ring (b).",
+         "run ends rotating (a: snapshots at t = 297.6, 298.8, 300 in vermillion, green, blue) "
+         "and one in the ring (b).",
          (char *[]){"attractors", "--plot", fig1, "--json", "--quiet", NULL}, fig1j);
     plan(pp, 2, "continuation", "Continuation runs", "",
          (char *[]){"continue", "--sigma", csig, "--t-step", ct, "--csv", cont, "--quiet", NULL},

@@ -259,11 +259,11 @@ const cli_command cli_cmd_stability_map = {
         "Number of unstable roots of the characteristic equation over the grid; mu is tau_0,\n"
         "or for a --delay-law other than gauss and fixed the law's mean: the law is shifted\n"
         "to each mu (a shift to negative delays is refused, naming the cell).\n"
-        "--plot: the counts as a coloured map with the exact Hopf (blue) and pitchfork "
-        "(vermillion)\n"
-        "curves over it; the grid values must ascend. --threads: grid cells in parallel\n"
-        "(0 = all cores); the output does not depend on it. Every cell is checked before any\n"
-        "work; a cell that cannot be computed is an error (exit 1 naming it), never a NaN row.",
+        "--plot: the counts as filled regions with the exact Hopf (blue) and pitchfork\n"
+        "(vermillion) curves over them; the grid values must ascend. --threads: grid cells in\n"
+        "parallel (0 = all cores); the output does not depend on it. Every cell is checked\n"
+        "before any work; a cell that cannot be computed is an error (exit 1 naming it), never\n"
+        "a NaN row.",
     .uses = map_uses,
     .nuses = CLI_COUNT(map_uses),
 };
