@@ -3,7 +3,7 @@
  * sigma = 0.15, N = 150, t = 300 (one initial condition), runs delay seeds from a start until one
  * run has ended in each of the two attractors, rotating and ring, or the budget of seeds is spent;
  * reports the seeds (text or JSON) and draws the two panels of Fig. 1: (a) the rotating state with
- * snapshots at t = 297.6, 298.8, 300 in red, green and blue, (b) the ring state. Runs go in
+ * snapshots at t = 297.6, 298.8, 300 in vermillion, green and blue, (b) the ring state. Runs go in
  * batches over OpenMP threads; the result is the same for any thread count, because a run only
  * depends on its seeds and the search stops at the first seed (in order) that completes the pair.
  */
@@ -28,7 +28,8 @@ typedef struct {
     uint64_t start;
     size_t max_seeds;
     int threads;
-    int width, height;
+    cli_figure_opts fig; /* --size */
+    int width, height;   /* of the figure; 0: 800 per panel x 800 */
 } att_options;
 
 #define ATT(field) offsetof(att_options, field)
@@ -60,14 +61,6 @@ static const cli_option figure_opts[] = {
      .metavar = "FILE",
      .ext = ".png .svg .pdf",
      .help = "the figure"},
-    {.name = "size",
-     .kind = CLI_GEOMETRY,
-     .range = CLI_BETWEEN(64, 16384),
-     .off = ATT(width),
-     .off2 = ATT(height),
-     .metavar = "WxH",
-     .def = "800 per panel x 800",
-     .help = "its size in pixels"},
 };
 static const cli_group search_group = {"search", search_opts, CLI_COUNT(search_opts)};
 static const cli_group figure_group = {"output", figure_opts, CLI_COUNT(figure_opts)};
@@ -78,6 +71,7 @@ static const cli_use attractors_uses[] = {
     {&figure_group, NULL},
     {&cli_group_output, "json,quiet"},
     {&cli_group_parallel, "stencils"},
+    {&cli_group_figure, NULL},
 };
 
 const cli_command cli_cmd_attractors = {
@@ -88,8 +82,8 @@ const cli_command cli_cmd_attractors = {
         "Fig. 1 of the paper: runs delay seeds from --delay-seed-start until one run ends in\n"
         "the rotating state and one in the ring state (at most --max-seeds runs), reports the\n"
         "seeds and draws (a) the rotating state with snapshots at t_end - 2.4, t_end - 1.2,\n"
-        "t_end in red, green, blue and (b) the ring state. The initial condition (--seed) is\n"
-        "the same in every run.",
+        "t_end in vermillion, green, blue and (b) the ring state. The initial condition\n"
+        "(--seed) is the same in every run.",
     .epilog = "exit codes: 0 success (also when only one state appeared: then said on stderr and "
               "in\nthe JSON), 1 run-time failure, 2 bad usage or input",
     .uses = attractors_uses,
@@ -339,11 +333,14 @@ int cmd_attractors(int argc, char **argv) {
     o.start = 1;
     o.max_seeds = 20;
     o.threads = 2;
-    void *bases[] = {&o.r, &o.r, &o, &o, &o.r, &o.r};
+    void *bases[] = {&o.r, &o.r, &o, &o, &o.r, &o.r, &o.fig};
     int rc = cli_parse(&cli_cmd_attractors, bases, argc, argv, NULL);
     if (rc)
         return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
     if ((rc = check_options(&o)) != 0)
+        return rc;
+    /* Two panels side by side. */
+    if ((rc = cli_figure_size(&o.fig, o.r.plot, 0.5, &o.width, &o.height)) != 0)
         return rc;
     runs = calloc(o.max_seeds, sizeof *runs);
     if (!runs)

@@ -21,6 +21,7 @@ typedef struct {
     double checkpoint_every; /* --checkpoint-every: also every this much model time (0: only at
                                 the end), so that an interrupted long run can be continued */
     const char *restart;     /* --restart: continue a saved run (its parameters) to t_end */
+    cli_figure_opts fig;     /* --size of --plot */
 } run_options;
 
 void run_options_default(run_options *o);

@@ -18,18 +18,21 @@
 
 /* Line styles of the curves: the paper's approximation solid and dark, the exact transform
  * dashed and lighter, one hue per kind of bifurcation. */
-#define C_HOPF ((ds__colour){0, 40, 210})
-#define C_HOPF_EXACT ((ds__colour){70, 150, 255})
-#define C_PITCH ((ds__colour){215, 0, 0})
-#define C_PITCH_EXACT ((ds__colour){255, 120, 110})
-#define C_GLOBAL ((ds__colour){0, 140, 0})
-#define C_GLOBAL_EXACT ((ds__colour){100, 200, 100})
+/* Okabe and Ito's colour-blind-safe hues; the exact transform's curves are also dashed (line
+ * style 1), so that the figure reads in grey too. */
+#define C_HOPF ((ds__colour){0, 114, 178})
+#define C_HOPF_EXACT ((ds__colour){86, 180, 233})
+#define C_PITCH ((ds__colour){213, 94, 0})
+#define C_PITCH_EXACT ((ds__colour){230, 159, 0})
+#define C_GLOBAL ((ds__colour){0, 158, 115})
+#define C_GLOBAL_EXACT ((ds__colour){204, 121, 167})
 #define C_ZFH DS__BLACK
-#define C_ZFH_EXACT ((ds__colour){255, 140, 0})
-#define C_LIGHT ((ds__colour){160, 175, 200})
+#define C_ZFH_EXACT ((ds__colour){86, 180, 233})
+#define C_LIGHT ((ds__colour){170, 170, 170})
 
 #define BIF_PANEL_W 680
 #define BIF_PANEL_H 640
+#define BIF_LEGEND_H 300
 #define MAP_W 760
 #define MAP_H 640
 #define MF_W 1100
@@ -56,14 +59,6 @@ typedef struct {
     double x0, x1, y0, y1; /* window */
     double w, h, line;     /* box in pixels, text line height in pixels */
 } panel_geom;
-
-static double gx(const panel_geom *g, double fx) {
-    return g->x0 + fx * (g->x1 - g->x0);
-}
-
-static double gy(const panel_geom *g, double fy) {
-    return g->y0 + fy * (g->y1 - g->y0);
-}
 
 /* Fills the rectangle [x0, x1] x [y0, y1] (world) with c: a zigzag of horizontal rows half a
  * pixel apart (antialiased rows one pixel apart leave faint stripes). The stroke reaches half a
@@ -98,44 +93,13 @@ cleanup:
     return st;
 }
 
-/* A legend entry at panel fractions (fx, fy): a short line (or a disc when disc > 0, or a filled
- * square when swatch) and its label to the right. */
-typedef enum { KEY_LINE, KEY_DASHED, KEY_DISC, KEY_SWATCH } key_kind;
-
-static ds_status legend_entry(ds__fig *fig, const panel_geom *g, double fx, double fy,
-                              key_kind kind, ds__colour c, double size, const char *label) {
-    const double len = 2.4 * g->line / g->w; /* key length as a fraction of the box */
-    double x[2] = {gx(g, fx), gx(g, fx + len)}, y[2] = {gy(g, fy), gy(g, fy)};
-    ds_status st = DS_OK;
-    if (kind == KEY_LINE || kind == KEY_DASHED) {
-        st = ds__fig_line(fig, 2, x, y, c, kind == KEY_DASHED);
-    } else if (kind == KEY_DISC) {
-        double cx = 0.5 * (x[0] + x[1]);
-        st = ds__fig_points(fig, 1, &cx, y, c, size);
-    } else {
-        double hx = 0.45 * g->line / g->w, hy = 0.45 * g->line / g->h, cx = fx + 0.5 * len;
-        st = fill_rect(fig, g, gx(g, cx - hx), gx(g, cx + hx), gy(g, fy - hy), gy(g, fy + hy), c);
-        if (st == DS_OK) {
-            double bx[5] = {gx(g, cx - hx), gx(g, cx + hx), gx(g, cx + hx), gx(g, cx - hx),
-                            gx(g, cx - hx)};
-            double by[5] = {gy(g, fy - hy), gy(g, fy - hy), gy(g, fy + hy), gy(g, fy + hy),
-                            gy(g, fy - hy)};
-            st = ds__fig_line(fig, 5, bx, by, DS__GREY, 0);
-        }
-    }
-    if (st == DS_OK)
-        st = ds__fig_text(fig, DS__COORD_PANEL, fx + len + 0.6 * g->line / g->w, fy, 0.0, label,
-                          DS__BLACK);
-    return st;
-}
-
 static ds_status draw_curve(ds__fig *fig, const ds_curve *c, ds__colour col, int dashed, double *xs,
                             double *ys) {
     for (size_t q = 0; q < c->count; q++) {
         xs[q] = c->pts[q].a;
         ys[q] = c->pts[q].mu;
     }
-    return ds__fig_line(fig, c->count, xs, ys, col, dashed);
+    return ds__fig_line_clipped(fig, c->count, xs, ys, col, dashed);
 }
 
 /* Scratch for the largest curve of the given bifurcations. */
@@ -184,36 +148,42 @@ static ds_status zfh_marks(ds__fig *fig, const ds_bifurcation *b, const ds_bifur
     return st;
 }
 
-/* The legend: which 0 lists the paper's approximation (solid), 1 the exact transform (dashed),
- * each in one column of a panel's band; 2 both, side by side with shorter labels (a figure of
- * one panel). */
-static ds_status bif_legend(ds__fig *fig, const panel_geom *g, double dot, int which) {
-    const struct {
-        key_kind kind;
-        ds__colour c;
-        const char *label, *brief;
-    } rows[2][4] = {
-        {{KEY_LINE, C_HOPF, "Hopf, Eq. (hopf)", "Hopf, Eq. (hopf)"},
-         {KEY_LINE, C_PITCH, "pitchfork a#gm = 1", "a#gm = 1"},
-         {KEY_LINE, C_GLOBAL, "global a(#gm#u2#d + #gs#u2#d) = 2", "a(#gm#u2#d + #gs#u2#d) = 2"},
-         {KEY_DISC, C_ZFH, "ZFH points (a#d±#u, 1/a#d±#u)", "ZFH"}},
-        {{KEY_DASHED, C_HOPF_EXACT, "Hopf, exact transform", "Hopf, exact"},
-         {KEY_DASHED, C_PITCH_EXACT, "pitchfork aE[#gt] = 1", "aE[#gt] = 1"},
-         {KEY_DASHED, C_GLOBAL_EXACT, "global aE[#gt#u2#d] = 2", "aE[#gt#u2#d] = 2"},
-         {KEY_DISC, C_ZFH_EXACT, "ZFH points, exact", "ZFH, exact"}}};
-    ds_status st = DS_OK;
-    for (int col = 0; col < 2 && st == DS_OK; col++) {
-        if (which != 2 && which != col)
-            continue;
-        double fx = which == 2 && col == 1 ? 0.55 : 0.03;
-        for (int i = 0; i < 4 && st == DS_OK; i++) {
-            double fy = 1.0 - (0.8 + LEG_ROW * (double)i) * g->line / g->h;
-            st = legend_entry(fig, g, fx, fy, rows[col][i].kind, rows[col][i].c,
-                              col == 1 ? 1.5 * dot : dot,
-                              which == 2 ? rows[col][i].brief : rows[col][i].label);
-        }
+/* The figure's legend, in the band below the panels: the paper's approximation (solid) and the
+ * exact transform (dashed) of each kind of bifurcation, and the ZFH points. */
+static ds_status bif_legend(ds__fig *fig) {
+    const ds__legend_entry e[] = {
+        {DS__KEY_LINE, C_HOPF, "Hopf, Eq. (hopf)"},
+        {DS__KEY_DASHED, C_HOPF_EXACT, "Hopf, exact"},
+        {DS__KEY_LINE, C_PITCH, "pitchfork a#gm#d#gt#u = 1"},
+        {DS__KEY_DASHED, C_PITCH_EXACT, "pitchfork aE[#gt] = 1"},
+        {DS__KEY_LINE, C_GLOBAL, "global a(#gm#d#gt#u²+#gs#d#gt#u²) = 2"},
+        {DS__KEY_DASHED, C_GLOBAL_EXACT, "global aE[#gt²] = 2"},
+        {DS__KEY_DISC, C_ZFH, "ZFH (a#d±#u, 1/a#d±#u)"},
+        {DS__KEY_DISC, C_ZFH_EXACT, "ZFH, exact"},
+    };
+    return ds__fig_legend(fig, sizeof e / sizeof e[0], e);
+}
+
+/* Where panel b's curves and ZFH points end along a (the paper's "change of scale in the
+ * abscissae"), at most its box. */
+static double bif_xmax(const ds_bifurcation *b) {
+    ds_bifurcation_params bp;
+    double amax, mumax, xmax = 0.0;
+    ds_zfh z;
+    ds_bifurcation_get_params(b, &bp);
+    ds_bifurcation_box(b, &amax, &mumax);
+    for (size_t k = 0; k < ds_bifurcation_curve_count(b); k++) {
+        const ds_curve *c = ds_bifurcation_curve(b, k);
+        for (size_t q = 0; q < c->count; q++)
+            xmax = fmax(xmax, c->pts[q].a);
     }
-    return st;
+    if (ds_zfh_approx(bp.sigma, &z) == DS_OK)
+        for (int k = 0; k < z.count; k++)
+            if (z.a[k] <= amax)
+                xmax = fmax(xmax, z.a[k]);
+    if (!(xmax > 0.0))
+        xmax = amax;
+    return fmin(amax, 1.02 * xmax);
 }
 
 ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *panels, size_t count,
@@ -231,44 +201,40 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
             st = DS_ERR_INVALID;
             goto cleanup;
         }
-    /* Side by side as in the paper. PLplot sizes text by the page, not by the panel, so the
-     * text is scaled down with the number of panels (ds__fig_text_scale) to leave each panel
-     * its plot box; beyond four panels a second row starts. */
+    /* Side by side as in the paper, the legend below them; beyond four panels a second row
+     * starts. */
     int cols = count <= 4 ? (int)count : (int)ceil(sqrt((double)count));
     int rows = ((int)count + cols - 1) / cols;
     if (width == 0)
         width = BIF_PANEL_W * cols;
+    /* One or two panels are too narrow for the legend's eight entries in two rows: room for
+     * four rows below them. */
     if (height == 0)
-        height = BIF_PANEL_H * rows;
+        height = BIF_PANEL_H * rows + (cols <= 2 ? BIF_LEGEND_H : 0);
     st = curve_scratch(panels, count, &buf, &cap);
     if (st == DS_OK)
         st = ds__fig_open(&fig, path, width, height, cols, rows);
-    if (st == DS_OK && cols > rows)
-        st = ds__fig_text_scale(fig, sqrt((double)rows / (double)cols));
+    if (st == DS_OK)
+        st = bif_legend(fig);
+    /* Panels of sigma > 0 share their abscissa, so that the laws can be compared by eye; the
+     * deterministic panel (sigma = 0) keeps its own. */
+    double shared = 0.0;
+    for (size_t i = 0; i < count; i++) {
+        ds_bifurcation_params bp;
+        ds_bifurcation_get_params(panels[i], &bp);
+        if (!(gauss_plane(&bp) && bp.sigma == 0.0))
+            shared = fmax(shared, bif_xmax(panels[i]));
+    }
     double *xs = buf, *ys = buf + cap;
     for (size_t i = 0; i < count && st == DS_OK; i++) {
         const ds_bifurcation *b = panels[i];
         ds_bifurcation_params bp;
-        double amax, mumax, xmax = 0.0;
+        double amax, mumax, xmax;
         panel_geom g;
         char title[96];
         ds_bifurcation_get_params(b, &bp);
         ds_bifurcation_box(b, &amax, &mumax);
-        /* The abscissa ends where this panel's curves and ZFH points end (the paper's "change of
-         * scale in the abscissae"), the ordinate at the box; the band above holds the legend. */
-        for (size_t k = 0; k < ds_bifurcation_curve_count(b); k++) {
-            const ds_curve *c = ds_bifurcation_curve(b, k);
-            for (size_t q = 0; q < c->count; q++)
-                xmax = fmax(xmax, c->pts[q].a);
-        }
-        ds_zfh z;
-        if (ds_zfh_approx(bp.sigma, &z) == DS_OK)
-            for (int k = 0; k < z.count; k++)
-                if (z.a[k] <= amax)
-                    xmax = fmax(xmax, z.a[k]);
-        if (!(xmax > 0.0))
-            xmax = amax;
-        xmax = fmin(amax, 1.02 * xmax);
+        xmax = gauss_plane(&bp) && bp.sigma == 0.0 ? bif_xmax(b) : shared;
         if (!gauss_plane(&bp))
             snprintf(title, sizeof title, "(%c)  %s law, sd #gt = %.3g", (int)('a' + i % 26),
                      ds_delay_kind_name(bp.delay.kind), sqrt(ds_delay_dist_variance(&bp.delay)));
@@ -280,14 +246,10 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
         g.x0 = 0.0;
         g.x1 = xmax;
         g.y0 = 0.0;
-        g.y1 = mumax / (1.0 - fmin(BIF_BAND, (1.0 + 4.0 * LEG_ROW) * g.line / g.h));
+        g.y1 = mumax;
         if (st == DS_OK)
             st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a",
                                gauss_plane(&bp) ? MU_LABEL : MEAN_LABEL, title, 0);
-        /* Faint line under the legend band: the top of the computed box. */
-        double bx[2] = {0.0, xmax}, by[2] = {mumax, mumax};
-        if (st == DS_OK)
-            st = ds__fig_line(fig, 2, bx, by, (ds__colour){215, 215, 215}, 0);
         if (st == DS_OK)
             st = draw_kinds(fig, b, DS_CURVE_GLOBAL_APPROX, C_GLOBAL, 0, xs, ys);
         if (st == DS_OK)
@@ -304,11 +266,8 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
         if (st == DS_OK)
             st = zfh_marks(fig, b, &bp, xmax, mumax, dot);
         if (st == DS_OK && bp.sigma >= 1.0)
-            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5 * mumax / g.y1, 0.5,
+            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5,
                               "Eq. (hopf) has no curves for #gs#d#gt#u ≥ 1", DS__BLACK);
-        /* The two halves of the legend in the first two panels' bands, or both in the one. */
-        if (st == DS_OK && i < 2)
-            st = bif_legend(fig, &g, dot, count == 1 ? 2 : (int)i);
     }
     if (st == DS_OK) {
         st = ds__fig_close(fig, 1);
@@ -329,6 +288,52 @@ static const ds__colour MAP_COLOURS[] = {{255, 255, 255}, {222, 222, 222}, {254,
                                          {165, 125, 190}, {125, 95, 160}};
 #define MAP_NCOL ((int)(sizeof MAP_COLOURS / sizeof MAP_COLOURS[0]))
 
+/* Blurs v (nx * ny, row iy at iy * nx) in place with the binomial kernel [1 2 1] / 4 along both
+ * axes, ends clamped; tmp holds nx * ny values. */
+static void blur121(double *v, double *tmp, size_t nx, size_t ny) {
+    for (size_t iy = 0; iy < ny; iy++)
+        for (size_t ix = 0; ix < nx; ix++) {
+            const double *r = v + iy * nx;
+            tmp[iy * nx + ix] = 0.25 * r[ix > 0 ? ix - 1 : 0] + 0.5 * r[ix] +
+                                0.25 * r[ix + 1 < nx ? ix + 1 : nx - 1];
+        }
+    for (size_t iy = 0; iy < ny; iy++)
+        for (size_t ix = 0; ix < nx; ix++)
+            v[iy * nx + ix] = 0.25 * tmp[(iy > 0 ? iy - 1 : 0) * nx + ix] +
+                              0.5 * tmp[iy * nx + ix] +
+                              0.25 * tmp[(iy + 1 < ny ? iy + 1 : ny - 1) * nx + ix];
+}
+
+/* The map as nested regions: for each count c, the set where at least c roots are unstable is
+ * the half-level of its indicator, smoothed by two binomial passes so that its boundary is a
+ * smooth curve through the cell midpoints instead of the grid's staircase; the regions are
+ * painted in ascending c over the white of 0. A jump of two roots at once (a Hopf pair) moves two
+ * indicators together, so no sliver of the count in between appears. */
+static ds_status map_regions(ds__fig *fig, const ds_stability_map_plot *p) {
+    const size_t na = p->na, nm = p->nmu, n = na * nm;
+    double *z = malloc(2 * n * sizeof *z);
+    /* Two regions, the second never reached: with one, PLplot's colour index is 0 / 0. */
+    const double levels[3] = {0.5, 1.5, 2.5};
+    ds_status st = DS_OK;
+    if (!z)
+        return DS_ERR_NOMEM;
+    for (int c = 1; c < MAP_NCOL && st == DS_OK; c++) {
+        size_t any = 0;
+        for (size_t q = 0; q < n; q++) {
+            z[q] = p->unstable[q] >= c ? 1.0 : 0.0;
+            any += p->unstable[q] >= c;
+        }
+        if (any == 0)
+            break;
+        blur121(z, z + n, na, nm);
+        blur121(z, z + n, na, nm);
+        const ds__colour two[2] = {MAP_COLOURS[c], MAP_COLOURS[c]};
+        st = ds__fig_shades(fig, na, nm, p->a, p->mu, z, 2, levels, two);
+    }
+    free(z);
+    return st;
+}
+
 static ds_status check_map(const char *path, const ds_stability_map_plot *p) {
     if (!path || !p || p->na == 0 || p->nmu == 0 || !p->a || !p->mu || !p->unstable ||
         p->na > 100000 || p->nmu > 100000 || !size_ok(p->width, p->height) || !isfinite(p->sigma))
@@ -345,25 +350,30 @@ static ds_status check_map(const char *path, const ds_stability_map_plot *p) {
     return DS_OK;
 }
 
-static ds_status map_legend(ds__fig *fig, const panel_geom *g, const int *present) {
-    char label[32];
-    double fy = 1.0 - 0.9 * g->line / g->h, fx = 0.02;
-    ds_status st = ds__fig_text(fig, DS__COORD_PANEL, fx, fy, 0.0, "unstable roots:", DS__BLACK);
-    fx += 10.5 * g->line / g->w;
-    for (int c = 0; c < MAP_NCOL && st == DS_OK; c++) {
-        if (!present[c])
-            continue;
-        snprintf(label, sizeof label, c == MAP_NCOL - 1 ? "≥%d" : "%d", c);
-        st = legend_entry(fig, g, fx, fy, KEY_SWATCH, MAP_COLOURS[c], 0.0, label);
-        fx += (c == MAP_NCOL - 1 ? 5.6 : 4.6) * g->line / g->w;
+/* The map's legend, in the band below it: the colours of the counts that occur, the curves. */
+static ds_status map_legend(ds__fig *fig, const int *present, int curves) {
+    static const char *const labels[MAP_NCOL] = {
+        "0 unstable roots", "1", "2", "3", "4", "5", "6", "≥7"};
+    ds__legend_entry e[MAP_NCOL + 2];
+    size_t n = 0;
+    for (int c = 0; c < MAP_NCOL; c++)
+        if (present[c])
+            e[n++] = (ds__legend_entry){DS__KEY_SWATCH, MAP_COLOURS[c], labels[c]};
+    if (n > 0 && !present[0]) /* the first swatch says what the numbers count */
+        for (int c = 0; c < MAP_NCOL; c++)
+            if (present[c]) {
+                static const char *const first[MAP_NCOL] = {
+                    "0 unstable roots", "1 unstable root",  "2 unstable roots",
+                    "3 unstable roots", "4 unstable roots", "5 unstable roots",
+                    "6 unstable roots", "≥7 unstable roots"};
+                e[0].label = first[c];
+                break;
+            }
+    if (curves) {
+        e[n++] = (ds__legend_entry){DS__KEY_LINE, C_HOPF, "Hopf, exact transform"};
+        e[n++] = (ds__legend_entry){DS__KEY_DASHED, C_PITCH, "pitchfork aE[#gt] = 1"};
     }
-    if (st == DS_OK) {
-        double fy2 = fy - LEG_ROW * g->line / g->h;
-        st = legend_entry(fig, g, 0.02, fy2, KEY_LINE, C_HOPF, 0.0, "Hopf, exact transform");
-        if (st == DS_OK)
-            st = legend_entry(fig, g, 0.50, fy2, KEY_LINE, C_PITCH, 0.0, "pitchfork aE[#gt] = 1");
-    }
-    return st;
+    return ds__fig_legend(fig, n, e);
 }
 
 ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *plot) {
@@ -393,19 +403,25 @@ ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *p
         st = ds__fig_open(&fig, path, plot->width ? plot->width : MAP_W,
                           plot->height ? plot->height : MAP_H, 1, 1);
     if (st == DS_OK)
+        st = map_legend(fig, present, plot->bif != NULL);
+    if (st == DS_OK)
         st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
     if (st != DS_OK)
         goto cleanup;
-    /* Two legend rows above the map. */
-    double band = fmin(0.4, (0.9 + 2.2 * LEG_ROW) * g.line / g.h);
-    g.x0 = ea[0];
-    g.x1 = ea[na];
-    g.y0 = em[0];
-    g.y1 = em[0] + (em[nm] - em[0]) / (1.0 - band);
+    /* A grid of at least 2 x 2 values: regions of equal counts bounded by the contours at the
+     * half-integers between them (the grid's resolution shows only in how finely the
+     * boundaries bend), over the grid's own range. A single row or column: cells. */
+    const int smooth = na >= 2 && nm >= 2;
+    g.x0 = smooth ? plot->a[0] : ea[0];
+    g.x1 = smooth ? plot->a[na - 1] : ea[na];
+    g.y0 = smooth ? plot->mu[0] : em[0];
+    g.y1 = smooth ? plot->mu[nm - 1] : em[nm];
     snprintf(title, sizeof title, "Unstable roots of D(#gl),  #gs#d#gt#u = %g", plot->sigma);
     st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a", MU_LABEL, title, 0);
+    if (smooth && st == DS_OK)
+        st = map_regions(fig, plot);
     /* Runs of equal counts along each row of cells, each filled at once. */
-    for (size_t i = 0; i < nm && st == DS_OK; i++) {
+    for (size_t i = 0; !smooth && i < nm && st == DS_OK; i++) {
         size_t k = 0;
         while (k < na && st == DS_OK) {
             int c = plot->unstable[i * na + k];
@@ -417,19 +433,13 @@ ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *p
             k = e;
         }
     }
-    if (st == DS_OK) {
-        double bx[2] = {g.x0, g.x1}, by[2] = {em[nm], em[nm]};
-        st = ds__fig_line(fig, 2, bx, by, DS__GREY, 0);
-    }
     if (plot->bif) {
         double *xs = buf, *ys = buf + cap;
         if (st == DS_OK)
             st = draw_kinds(fig, plot->bif, DS_CURVE_HOPF_EXACT, C_HOPF, 0, xs, ys);
         if (st == DS_OK)
-            st = draw_kinds(fig, plot->bif, DS_CURVE_PITCHFORK, C_PITCH, 0, xs, ys);
+            st = draw_kinds(fig, plot->bif, DS_CURVE_PITCHFORK, C_PITCH, 1, xs, ys);
     }
-    if (st == DS_OK)
-        st = map_legend(fig, &g, present);
     if (st == DS_OK) {
         st = ds__fig_close(fig, 1);
         fig = NULL;
@@ -534,18 +544,19 @@ static ds_status mf_path_panel(ds__fig *fig, const mf_series *ms, const ds_meanf
     ds_status st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
     if (st != DS_OK)
         return st;
-    double aspect = g.h / g.w, band = fmin(0.3, (0.9 + 2.0 * LEG_ROW) * g.line / g.h);
-    double ht = fmax(2.0 * half / (1.0 - band), 2.0 * half * aspect), wt = ht / aspect;
+    double aspect = g.h / g.w;
+    double ht = fmax(2.0 * half, 2.0 * half * aspect), wt = ht / aspect;
     g.x0 = cx - 0.5 * wt;
     g.x1 = cx + 0.5 * wt;
-    g.y0 = cy - 0.5 * ht * (1.0 - band);
+    g.y0 = cy - 0.5 * ht;
     g.y1 = g.y0 + ht;
     /* The law's mean and standard deviation (the Gaussian's own tau_0 and tau_1). */
     int gauss = p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED;
     double m = gauss ? p->delay.mu : ds_delay_dist_mean(&p->delay);
     double sd = gauss ? p->delay.sigma : sqrt(ds_delay_dist_variance(&p->delay));
-    snprintf(title, sizeof title, "R(t):  a = %g, %s = %g, %s = %g  (%s)", p->a,
-             gauss ? "#gm" : "E[#gt]", m, gauss ? "#gs" : "sd #gt", sd, state_word(sm->state));
+    snprintf(title, sizeof title, "R(t), a = %g, %s = %g, %s = %g: %s", p->a,
+             gauss ? "#gm#d#gt#u" : "E[#gt]", m, gauss ? "#gs#d#gt#u" : "sd #gt", sd,
+             state_word(sm->state));
     size_t cnt = ms->cnt, cw = ms->cw;
     st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "x", "y", title, 1);
     if (st == DS_OK)
@@ -554,18 +565,10 @@ static ds_status mf_path_panel(ds__fig *fig, const mf_series *ms, const ds_meanf
         st = ds__fig_line(fig, cnt - cw, ms->xs + cw, ms->ys + cw, C_HOPF, 0);
     double dot = fmax(6.0, 0.016 * fmin(g.w, g.h));
     if (st == DS_OK)
-        st = ds__fig_points(fig, 1, ms->xs, ms->ys, (ds__colour){0, 160, 0}, dot);
+        st = ds__fig_points(fig, 1, ms->xs, ms->ys, C_GLOBAL, dot);
     if (st == DS_OK)
         st = ds__fig_points(fig, 1, ms->xs + cnt - 1, ms->ys + cnt - 1, C_PITCH, dot);
-    if (st != DS_OK)
-        return st;
-    double fy = 1.0 - 0.9 * g.line / g.h;
-    st = legend_entry(fig, &g, 0.03, fy, KEY_DISC, (ds__colour){0, 160, 0}, dot, "R(0)");
-    if (st == DS_OK)
-        st = legend_entry(fig, &g, 0.36, fy, KEY_DISC, C_PITCH, dot, "R(t#dend#u)");
-    snprintf(label, sizeof label, "t ∈ [%g, %g]", sm->t1, sm->t2);
-    if (st == DS_OK)
-        st = legend_entry(fig, &g, 0.03, fy - LEG_ROW * g.line / g.h, KEY_LINE, C_HOPF, 0.0, label);
+    (void)label;
     return st;
 }
 
@@ -581,7 +584,7 @@ static ds_status mf_speed_panel(ds__fig *fig, const mf_series *ms, const ds_mean
     g2.x0 = 0.0;
     g2.x1 = ms->ts[ms->cnt - 1] > 0.0 ? ms->ts[ms->cnt - 1] : 1.0;
     g2.y0 = 0.0;
-    g2.y1 = 1.12 * top / (1.0 - fmin(0.3, (0.9 + LEG_ROW) * g2.line / g2.h));
+    g2.y1 = 1.08 * top;
     if (st == DS_OK)
         st = ds__fig_panel(fig, g2.x0, g2.x1, g2.y0, g2.y1, "t", "|R'(t)|",
                            "speed of the mean field", 0);
@@ -590,12 +593,8 @@ static ds_status mf_speed_panel(ds__fig *fig, const mf_series *ms, const ds_mean
     if (st == DS_OK && isfinite(vc)) {
         double lx[2] = {g2.x0, g2.x1}, ly[2] = {vc, vc};
         st = ds__fig_line(fig, 2, lx, ly, C_PITCH, 1);
-        snprintf(label, sizeof label, "closed form %s = %.5g",
-                 sm->state == DS_STATE_ROTATING ? "r#gW" : "(1 - aE[#gt])#u1/2#d", vc);
-        if (st == DS_OK)
-            st = legend_entry(fig, &g2, 0.03, 1.0 - 0.9 * g2.line / g2.h, KEY_DASHED, C_PITCH, 0.0,
-                              label);
     }
+    (void)label;
     return st;
 }
 
@@ -612,6 +611,19 @@ ds_status ds_plot_meanfield(const char *path, const ds_meanfield *m, int width, 
         st = mf_series_make(m, &sm, &ms);
     if (st == DS_OK)
         st = ds__fig_open(&fig, path, width ? width : MF_W, height ? height : MF_H, 2, 1);
+    char window[96], closed[96];
+    if (st == DS_OK) {
+        double vc = closed_speed(&p, &sm);
+        snprintf(window, sizeof window, "R(t), t ∈ [%g, %g]; |R'(t)|", sm.t1, sm.t2);
+        snprintf(closed, sizeof closed, "closed form %s = %.5g",
+                 sm.state == DS_STATE_ROTATING ? "r#gW" : "(1 - aE[#gt])#u1/2#d", vc);
+        const ds__legend_entry e[] = {{DS__KEY_LINE, C_LIGHT, "transient"},
+                                      {DS__KEY_LINE, C_HOPF, window},
+                                      {DS__KEY_DISC, C_GLOBAL, "R(0)"},
+                                      {DS__KEY_DISC, C_PITCH, "R(t#dend#u)"},
+                                      {DS__KEY_DASHED, C_PITCH, closed}};
+        st = ds__fig_legend(fig, isfinite(vc) ? 5 : 4, e);
+    }
     if (st == DS_OK)
         st = mf_path_panel(fig, &ms, &p, &sm);
     if (st == DS_OK)
