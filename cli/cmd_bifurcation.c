@@ -163,9 +163,14 @@ static int bif_parse(int argc, char **argv, bif_own *own, int *json) {
     *json = o.json;
     if (rc)
         return rc;
-    /* A row of panels: 0.45 of the width high. */
-    if ((rc = cli_figure_size(&own->fig, own->plot, 0.45, &own->width, &own->height)))
+    /* single and double: the width only, the height from the library's layout (a single column
+     * puts four panels in two rows); WxH as given. */
+    double w_in, h_in;
+    if ((rc = cli_figure_size(&own->fig, own->plot, 0.45, &own->width, &own->height)) ||
+        (rc = cli_figure_inches(&own->fig, &w_in, &h_in)))
         return rc;
+    if (h_in == 0.0)
+        own->height = 0;
     if (o.p.delay.kind != DS_DELAY_TRUNC_GAUSS && o.p.delay.kind != DS_DELAY_FIXED)
         return bif_parse_law(own, &o);
     own->bp.delay = o.p.delay; /* the Gaussian plane, or the fixed delay's: sigma 0 */

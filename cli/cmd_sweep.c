@@ -39,6 +39,8 @@ typedef struct {
     size_t naxes;
     double *samples; /* an empirical law's delays (owned) */
     const char *output, *csv, *points_csv, *ic_csv, *plot_dir, *continuation, *shard;
+    cli_figure_opts fig;     /* --size of the --plot-dir figures */
+    ds_figure_size fig_size; /* from fig; width_in 0: the figures' defaults */
     int threads, resume, force;
     uint64_t shard_k, shard_K;
 } sweep_opts;
@@ -204,6 +206,7 @@ static const cli_use sweep_uses[] = {
     {&cli_group_integrator, NULL}, {&cli_group_parallel, "max-memory,stencils"},
     {&cli_group_window, NULL},     {&file_group, NULL},
     {&cli_group_output, "quiet"},  {&run_group, NULL},
+    {&cli_group_figure, NULL},
 };
 #define SWEEP_NUSES CLI_COUNT(sweep_uses)
 
@@ -235,7 +238,7 @@ static void bases_of(sweep_opts *o, void *bases[SWEEP_NUSES]) {
     for (size_t u = 0; u < SWEEP_NUSES; u++) {
         const cli_group *g = sweep_uses[u].group;
         int own = g == &axis_group || g == &file_group || g == &run_group;
-        bases[u] = own ? (void *)o : (void *)&o->r;
+        bases[u] = g == &cli_group_figure ? (void *)&o->fig : own ? (void *)o : (void *)&o->r;
     }
 }
 
@@ -406,6 +409,13 @@ static int parse_sweep(int argc, char **argv, sweep_opts *o) {
     int rc = cli_parse(&cli_cmd_sweep, bases, argc, argv, NULL);
     if (rc || (o->shard && (rc = parse_shard(o->shard, o)) != 0))
         return rc;
+    /* --size: checked before the runs, for the PNG and the PDF of the widest figures (the
+     * library takes each figure's own aspect for single and double). */
+    int w, h;
+    if ((rc = cli_figure_inches(&o->fig, &o->fig_size.width_in, &o->fig_size.height_in)) ||
+        (rc = cli_figure_size(&o->fig, "fig.png", 650.0 / 1500.0, &w, &h)) ||
+        (rc = cli_figure_size(&o->fig, "fig.pdf", 650.0 / 1500.0, &w, &h)))
+        return rc;
     sync_spec(o, 1);
     if ((rc = cli_delay_law_load("--delay-law", &o->spec.model.delay, o->r.delay_law_file,
                                  &o->samples, o->r.quiet)) != 0 ||
@@ -560,7 +570,8 @@ static int write_outputs(ds_sweep *sw, const sweep_opts *o) {
         if (o->continuation &&
             (st = ds_sweep_curves_read(o->continuation, &curves, &nc, msg, sizeof msg)) != DS_OK)
             return cli_usage_error("--continuation", "%s", msg);
-        st = ds_sweep_draw_figures(sw, o->plot_dir, curves, nc);
+        st = ds_sweep_draw_figures_sized(sw, o->plot_dir, curves, nc,
+                                         o->fig_size.width_in > 0.0 ? &o->fig_size : NULL);
         free(curves);
         if (st != DS_OK)
             return cli_runtime_error("--plot-dir: cannot draw in '%s': %s", o->plot_dir,

@@ -248,6 +248,10 @@ extern const cli_group cli_group_figure;
  * else. */
 int cli_figure_size(const cli_figure_opts *f, const char *path, double aspect, int *width,
                     int *height);
+/* --size in inches: single or double give their column's width and *h_in 0 (the figure's own
+ * aspect), WxH pixels W and H over CLI_FIGURE_DPI; without --size, 0 and 0. DS_EXIT_USAGE after
+ * a message naming --size, as cli_figure_size. */
+int cli_figure_inches(const cli_figure_opts *f, double *w_in, double *h_in);
 
 /* cli_parse's result besides 0 and DS_EXIT_USAGE: --help was printed; exit 0. */
 #define CLI_HELP_SHOWN (-1)

@@ -382,27 +382,36 @@ static const cli_option figure_opts[] = {
 };
 const cli_group cli_group_figure = {"figure", figure_opts, CLI_COUNT(figure_opts)};
 
-int cli_figure_size(const cli_figure_opts *f, const char *path, double aspect, int *width,
-                    int *height) {
-    double w_in, h_in;
-    *width = *height = 0;
+int cli_figure_inches(const cli_figure_opts *f, double *w_in, double *h_in) {
+    *w_in = *h_in = 0.0;
     if (f == NULL || f->size == NULL)
         return 0;
     if (!strcmp(f->size, "single") || !strcmp(f->size, "double")) {
-        w_in = !strcmp(f->size, "single") ? CLI_FIGURE_SINGLE_IN : CLI_FIGURE_DOUBLE_IN;
-        h_in = w_in * aspect;
-    } else {
-        unsigned w, h;
-        char tail;
-        if (sscanf(f->size, "%ux%u%c", &w, &h, &tail) != 2 || w < 64 || h < 64 || w > 16384 ||
-            h > 16384 || !(f->size[0] >= '0' && f->size[0] <= '9'))
-            return cli_usage_error("--size",
-                                   "'%s': want single, double or WxH pixels, each 64 "
-                                   "to 16384 (1020x765)",
-                                   f->size);
-        w_in = w / (double)CLI_FIGURE_DPI;
-        h_in = h / (double)CLI_FIGURE_DPI;
+        *w_in = !strcmp(f->size, "single") ? CLI_FIGURE_SINGLE_IN : CLI_FIGURE_DOUBLE_IN;
+        return 0;
     }
+    unsigned w, h;
+    char tail;
+    if (sscanf(f->size, "%ux%u%c", &w, &h, &tail) != 2 || w < 64 || h < 64 || w > 16384 ||
+        h > 16384 || !(f->size[0] >= '0' && f->size[0] <= '9'))
+        return cli_usage_error("--size",
+                               "'%s': want single, double or WxH pixels, each 64 "
+                               "to 16384 (1020x765)",
+                               f->size);
+    *w_in = w / (double)CLI_FIGURE_DPI;
+    *h_in = h / (double)CLI_FIGURE_DPI;
+    return 0;
+}
+
+int cli_figure_size(const cli_figure_opts *f, const char *path, double aspect, int *width,
+                    int *height) {
+    double w_in, h_in;
+    int rc;
+    *width = *height = 0;
+    if ((rc = cli_figure_inches(f, &w_in, &h_in)) != 0 || w_in == 0.0)
+        return rc;
+    if (h_in == 0.0)
+        h_in = w_in * aspect;
     const char *dot = path ? strrchr(path, '.') : NULL;
     int png = dot == NULL || (dot[1] != 's' && dot[1] != 'S' && dot[1] != 'p' && dot[1] != 'P') ||
               ((dot[1] == 'p' || dot[1] == 'P') && (dot[2] == 'n' || dot[2] == 'N'));

@@ -757,8 +757,14 @@ typedef struct {
     const ds_probability_curve *curves; /* right panel, 1 to 12 */
     size_t ncurves;
     const char *title; /* may be NULL */
-    int width, height; /* pixels; 0: 1500 x 650 */
+    int width, height; /* pixels (points for SVG, PDF); 0: 1500 x 650, see DS_PLOT_STACK_BELOW_IN */
 } ds_basin_plot;
+
+/* Fig. 2c and 2d (ds_plot_basins, ds_plot_basin_plane) narrower than this on paper (inches: the
+ * width in pixels at 300 dpi for PNG, in points for SVG and PDF) put their right panel below the
+ * left one, their default height then 1400 / 900 of the width; a width without a height keeps
+ * the layout's aspect (650 / 1500 side by side). */
+#define DS_PLOT_STACK_BELOW_IN 5.0
 
 /* Format from the extension (.png, .svg, .pdf); written under a temporary name and renamed.
  * A sweep where no start crosses (every sigma_1/2 NaN) gets a flat ECDF saying so.
@@ -788,7 +794,7 @@ typedef struct {
     const ds_probability_curve *curves; /* right panel, 1 to 12 */
     size_t ncurves;
     const char *title; /* of the right panel; may be NULL */
-    int width, height; /* pixels; 0: 1500 x 650 */
+    int width, height; /* pixels (points for SVG, PDF); 0: 1500 x 650, see DS_PLOT_STACK_BELOW_IN */
 } ds_basin_plane_plot;
 
 /* Format from the extension (.png, .svg, .pdf); written under a temporary name and renamed.

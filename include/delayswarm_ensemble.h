@@ -87,6 +87,7 @@ typedef struct {
     double a; /* for the 1/sqrt(a) line */
     size_t n; /* N, mu: written in the titles */
     double mu;
+    int width, height; /* pixels (points for SVG and PDF); 0: 900 x 650 */
 } ds_sweep_plot;
 
 /* Fig. 2a: <dr> of every run against sigma, 1/sqrt(a) marked, continuation curves dashed. */
@@ -448,8 +449,28 @@ typedef enum {
 
 /* What ds_sweep_draw_figures draws for a sweep of spec s (the rule above). */
 DS_API ds_sweep_figures ds_sweep_figures_of(const ds_sweep_spec *s);
+/* ds_sweep_draw_figures_sized at each figure's default size. */
 DS_API ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir,
                                        const ds_sweep_curve *curves, size_t ncurves);
+
+/* A printed figure's size, for the figures written both as PNG and as PDF: the PNG gets
+ * DS_FIGURE_DPI pixels per inch, the PDF 72 points per inch (both rounded to the nearest whole
+ * unit), so that both print at the same physical size. */
+#define DS_FIGURE_DPI 300
+typedef struct {
+    double width_in;  /* inches, > 0 */
+    double height_in; /* inches; 0: width_in times the figure's default height over its width */
+} ds_figure_size;
+
+/* ds_sweep_draw_figures with every figure (PNG and PDF) at size (NULL: each figure's default,
+ * 900 x 650 for Fig. 2a, 2b, 2e, 1500 x 650 for Fig. 2c, 2d; the aspect of a height_in 0 from
+ * these, or for Fig. 2c, 2d narrower than DS_PLOT_STACK_BELOW_IN, panels stacked, from 900 x
+ * 1400). DS_ERR_INVALID besides the above
+ * for a size not finite, a width not > 0, a height below 0, or a figure smaller than 32 or
+ * larger than 16384 pixels or points on a side. */
+DS_API ds_status ds_sweep_draw_figures_sized(const ds_sweep *sw, const char *dir,
+                                             const ds_sweep_curve *curves, size_t ncurves,
+                                             const ds_figure_size *size);
 
 #ifdef __cplusplus
 }

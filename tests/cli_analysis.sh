@@ -70,13 +70,14 @@ plot "bifurcation --plot (1 panel)" "$tmp/bif1.png" "680 940" bifurcation --sigm
 plot "stability-map --plot" "$tmp/map.png" "760 640" stability-map --sigma 0.2 -a 0.2:4:6 --mu 0.2:4:5 --plot "$tmp/map.png"
 plot "meanfield --plot" "$tmp/mf.png" "1100 520" meanfield --t-end 50 --plot "$tmp/mf.png"
 # --size: a journal's column at 300 dpi (3.4 in, 7 in wide), or W x H pixels.
-plot "bifurcation --size single" "$tmp/bs.png" "1020 459" bifurcation --n-max 1 --size single --plot "$tmp/bs.png"
+# A single column's four panels in two rows of two, the height from that layout (1020 x 1185).
+plot "bifurcation --size single" "$tmp/bs.png" "1020 1185" bifurcation --n-max 1 --size single --plot "$tmp/bs.png"
 plot "stability-map --size double" "$tmp/ms.png" "2100 1785" stability-map --sigma 0.2 -a 0.2:4:6 --mu 0.2:4:5 --size double --plot "$tmp/ms.png"
 plot "meanfield --size 1200x500" "$tmp/ms2.png" "1200 500" meanfield --t-end 50 --size 1200x500 --plot "$tmp/ms2.png"
 # The PDF of --size single is the same 3.4 in wide: 245 points.
 if "$cli" bifurcation --n-max 1 --size single --plot "$tmp/bs.pdf" 2>"$tmp/err" &&
-    grep -aq "MediaBox \[ *0 0 245 110" "$tmp/bs.pdf"; then
-    echo "ok   bifurcation --size single: PDF 245 x 110 points"; pass=$((pass+1))
+    grep -aq "MediaBox \[ *0 0 245 285" "$tmp/bs.pdf"; then
+    echo "ok   bifurcation --size single: PDF 245 x 285 points"; pass=$((pass+1))
 else echo "FAIL bifurcation --size single PDF: $(grep -ao 'MediaBox[^]]*' "$tmp/bs.pdf" | head -1) $(cat "$tmp/err")"; fail=$((fail+1)); fi
 bad "bifurcation: --plot with an unknown format" --plot bifurcation --plot "$tmp/x.gif"
 # The CSV is renamed only once the figure is written: a figure that fails leaves neither.

@@ -316,6 +316,32 @@ rc=0
   --plot-dir "$tmp/szfig" 2>"$tmp/err" || rc=$?
 [ $rc -eq 0 ] && [ -s "$tmp/szfig/fig2e.png" ] && [ "$(head -c 4 "$tmp/szfig/fig2e.pdf")" = "%PDF" ] &&
   ok "-N and --sigma varied: --plot-dir draws Fig. 2e" || bad "fig2e" "rc=$rc $(cat "$tmp/err")"
+# --size: the figures at a journal's column, the PNG at 300 dpi and the PDF in points for the
+# same 3.4 in or 7 in (Fig. 2a's aspect 650/900; Fig. 2c's 650/1500, below 5 in its panels stacked:
+# 1400/900); a bad --size refused before any run, naming the option.
+png_wh() { od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'; }
+pdf_wh() { grep -ao 'MediaBox \[ *0 0 [0-9]* [0-9]*' "$1" | head -1 | awk '{print $5, $6}'; }
+for want in "single 1020_737 245_177 1020_1587 245_381" "double 2100_1517 504_364 2100_910 504_218"; do
+  set -- $want
+  rc=0
+  "$CLI" sweep -N 8 --sigma 0:0.4:3 -R 1 --ics 2 --t-end 2 --dt 0.05 --quiet --output "$tmp/sz_$1.h5" \
+    --plot-dir "$tmp/szf_$1" --size "$1" 2>"$tmp/err" || rc=$?
+  got="$(png_wh "$tmp/szf_$1/fig2a.png" | tr ' ' _) $(pdf_wh "$tmp/szf_$1/fig2a.pdf" | tr ' ' _)"
+  got="$got $(png_wh "$tmp/szf_$1/fig2c.png" | tr ' ' _) $(pdf_wh "$tmp/szf_$1/fig2c.pdf" | tr ' ' _)"
+  [ $rc -eq 0 ] && [ "$got" = "$2 $3 $4 $5" ] &&
+    [ "$(png_wh "$tmp/szf_$1/fig2b.png")" = "$(png_wh "$tmp/szf_$1/fig2a.png")" ] &&
+    ok "--size $1 --plot-dir: Fig. 2a-c PNG pixels and PDF points ($2 $3 $4 $5)" ||
+    bad "--size $1" "rc=$rc got '$got', want '$2 $3 $4 $5' $(cat "$tmp/err")"
+done
+for size in huge 7x3 100x100; do
+  rc=0
+  "$CLI" sweep -N 8 --sigma 0 -R 1 --quiet --output "$tmp/badsize.h5" --plot-dir "$tmp/bsf" \
+    --size "$size" 2>"$tmp/err" || rc=$?
+  [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "--size" "$tmp/err" &&
+    [ ! -e "$tmp/badsize.h5" ] && [ ! -e "$tmp/badsize.h5.journal" ] && [ ! -e "$tmp/bsf" ] &&
+    ok "--size $size refused: exit 2, one line naming --size, nothing run" ||
+    bad "--size $size" "rc=$rc $(cat "$tmp/err")"
+done
 rc=0
 "$CLI" sweep -N 10,12 -a 1.5,2.5 --sigma 0,0.3 -R 1 --t-end 10 --quiet --output "$tmp/nf.h5" \
   --plot-dir "$tmp/nffig" 2>"$tmp/err" || rc=$?

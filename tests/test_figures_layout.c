@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* Sizes: the journal's single column (3.4 in) and double column (7 in) at 300 dpi, and the same
  * in points for the vector formats. */
@@ -117,8 +118,11 @@ static int check_layout(const ds__fig_record *r) {
             for (size_t j = k + 1; j < r->nitem; j++) {
                 const ds__rec_item *b = &r->item[j];
                 if (b->kind == DS__REC_TEXT && b->figure == a->figure && overlap(a->box, b->box))
-                    return snprintf(why, sizeof why, "figure %d: text \"%s\" overlaps \"%s\"",
-                                    a->figure, a->text, b->text),
+                    return snprintf(why, sizeof why,
+                                    "figure %d: text \"%s\" [%.3f, %.3f] x [%.3f, %.3f] overlaps "
+                                    "\"%s\" [%.3f, %.3f] x [%.3f, %.3f]",
+                                    a->figure, a->text, a->box.x0, a->box.x1, a->box.y0, a->box.y1,
+                                    b->text, b->box.x0, b->box.x1, b->box.y0, b->box.y1),
                            0;
             }
         if (a->kind == DS__REC_LEGEND)
@@ -210,6 +214,121 @@ static int pdf_fonts_embedded(const char *path) {
 
 /* ---------------------------------------------------------------- figures */
 
+/* Fig. 2 as a sweep draws it (ds_sweep_draw_figures_sized) at a journal's single and double
+ * column and at 1200 x 500 pixels: three small sweeps (sigma alone with two starts: Fig. 2a-c;
+ * a and sigma: 2d; N and sigma: 2e). Every figure recorded has the layout checks; each file has
+ * its size (PNG pixels at 300 dpi, PDF points from IHDR and MediaBox: the first figure's aspect
+ * is 650/900, Fig. 2c's and 2d's 650/1500, stacked below 5 in 1400/900), the PNG not blank, the
+ * PDF's fonts embedded. */
+static void sweep_figures_sized(void) {
+    static const double N1[1] = {8}, N2[2] = {8, 10}, a1[1] = {2}, a2[2] = {1.5, 2.5}, mu[1] = {2},
+                        sig[3] = {0.0, 0.2, 0.4};
+    const struct {
+        const char *name, *files[3];
+        const double *N, *a;
+        size_t nN, na;
+        int wide[3]; /* 1500 x 650 by default */
+    } sweeps[3] = {{"sigma", {"fig2a", "fig2b", "fig2c"}, N1, a1, 1, 1, {0, 0, 1}},
+                   {"a x sigma", {"fig2d", NULL, NULL}, N1, a2, 1, 2, {1, 0, 0}},
+                   {"N x sigma", {"fig2e", NULL, NULL}, N2, a1, 2, 1, {0, 0, 0}}};
+    const struct {
+        const char *name;
+        ds_figure_size size;
+    } sizes[3] = {{"single", {3.4, 0.0}}, {"double", {7.0, 0.0}}, {"1200x500", {4.0, 5.0 / 3.0}}};
+    for (int k = 0; k < 3; k++) {
+        ds_sweep_spec s = ds_sweep_spec_default();
+        s.agents = sweeps[k].N;
+        s.n_agents = sweeps[k].nN;
+        s.coupling = sweeps[k].a;
+        s.n_coupling = sweeps[k].na;
+        s.mu = mu;
+        s.n_mu = 1;
+        s.sigma = sig;
+        s.n_sigma = 3;
+        s.realizations = 2;
+        s.ics = 2;
+        s.t_end = 3;
+        s.dt = 0.05;
+        ds_sweep *sw = NULL;
+        ds_status st = ds_sweep_create(&s, &sw, NULL, NULL, 0);
+        if (st == DS_OK)
+            st = ds_sweep_run(sw, NULL);
+        tu_check(st == DS_OK, "sweep for its figures", "%s: %s", sweeps[k].name, ds_strerror(st));
+        if (st != DS_OK) {
+            ds_sweep_free(sw);
+            continue;
+        }
+        for (int z = 0; z < 3; z++) {
+            char sub[128], label[200], path[300];
+            ds__fig_record rec = {0};
+            snprintf(sub, sizeof sub, "%s/sweep_%d_%d", dir, k, z);
+            snprintf(label, sizeof label, "sweep over %s, figures at %s", sweeps[k].name,
+                     sizes[z].name);
+            ds__fig_record_set(&rec);
+            st = ds_sweep_draw_figures_sized(sw, sub, NULL, 0, &sizes[z].size);
+            ds__fig_record_set(NULL);
+            why[0] = '\0';
+            int ok = st == DS_OK ? check_layout(&rec)
+                                 : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
+            for (int f = 0; ok && f < 3 && sweeps[k].files[f]; f++)
+                for (int e = 0; ok && e < 2; e++) {
+                    const ds_figure_size *fz = &sizes[z].size;
+                    double per_in = e == 0 ? 300.0 : 72.0;
+                    double aspect = !sweeps[k].wide[f]   ? 650.0 / 900.0
+                                    : fz->width_in < 5.0 ? 1400.0 / 900.0
+                                                         : 650.0 / 1500.0;
+                    double h_in = fz->height_in > 0.0 ? fz->height_in : fz->width_in * aspect;
+                    int ww = (int)(fz->width_in * per_in + 0.5), wh = (int)(h_in * per_in + 0.5);
+                    snprintf(path, sizeof path, "%s/%s.%s", sub, sweeps[k].files[f],
+                             e == 0 ? "png" : "pdf");
+                    if (e == 0) {
+                        int w = 0, h = 0;
+                        unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
+                        free(px);
+                        ok = px != NULL && w == ww && h == wh;
+                        if (px != NULL && !ok)
+                            snprintf(why, sizeof why, "%s: %d x %d pixels, want %d x %d", path, w,
+                                     h, ww, wh);
+                        ok = ok && png_not_blank(path);
+                    } else {
+                        char want[64], *buf = NULL;
+                        FILE *fp = fopen(path, "rb");
+                        long n = 0;
+                        if (fp && fseek(fp, 0, SEEK_END) == 0 && (n = ftell(fp)) > 0 &&
+                            fseek(fp, 0, SEEK_SET) == 0 && (buf = malloc((size_t)n + 1)) != NULL)
+                            n = (long)fread(buf, 1, (size_t)n, fp);
+                        if (fp)
+                            fclose(fp);
+                        for (long q = 0; buf && q < n; q++) /* a string of the whole file */
+                            buf[q] = buf[q] ? buf[q] : ' ';
+                        if (buf)
+                            buf[n] = '\0';
+                        snprintf(want, sizeof want, "MediaBox [ 0 0 %d %d", ww, wh);
+                        ok = buf != NULL && strstr(buf, want) != NULL;
+                        free(buf);
+                        if (!ok)
+                            snprintf(why, sizeof why, "%s: no '%s'", path, want);
+                        ok = ok && pdf_fonts_embedded(path);
+                    }
+                    remove(path);
+                }
+            tu_check(ok, label, "%s", why);
+            ds__fig_record_free(&rec);
+            remove(sub);
+        }
+        /* A size refused before anything is drawn. */
+        ds_figure_size bad = {-1.0, 0.0};
+        char bad_dir[300];
+        snprintf(bad_dir, sizeof bad_dir, "%s/sweep_bad", dir);
+        st = ds_sweep_draw_figures_sized(sw, bad_dir, NULL, 0, &bad);
+        int made = access(bad_dir, F_OK) == 0;
+        tu_check(st == DS_ERR_INVALID && !made, "a negative figure width refused, nothing drawn",
+                 "%s over %s%s", ds_strerror(st), sweeps[k].name, made ? ", directory made" : "");
+        remove(bad_dir);
+        ds_sweep_free(sw);
+    }
+}
+
 typedef ds_status (*draw_fn)(const char *path, int w, int h, const void *ctx);
 
 /* Draws fig at every size and checks it: the record, then the file (a movie frame is drawn into
@@ -248,6 +367,50 @@ static ds_status draw_bif(const char *path, int w, int h, const void *ctx) {
     return ds_plot_bifurcation(path, (const ds_bifurcation *const *)bifs, 4, w, h);
 }
 
+/* The four panels in a single column's width (3.4 in: 1020 pixels, 245 points), the height
+ * left to the figure: two rows of two, text at the normal size (DS__FIG_TEXT_MM on paper), and
+ * the layout checks; at double (7 in) one row of four. */
+static void bifurcation_single(void) {
+    const struct {
+        const char *ext;
+        int w, rows;
+    } cases[3] = {{"png", 1020, 2}, {"pdf", 245, 2}, {"png", 2100, 1}};
+    for (int c = 0; c < 3; c++) {
+        char path[300], label[160];
+        ds__fig_record rec = {0};
+        snprintf(path, sizeof path, "%s/bif_col_%d.%s", dir, c, cases[c].ext);
+        snprintf(label, sizeof label, "bifurcation, 4 panels %d wide (%s): %d row(s), normal text",
+                 cases[c].w, cases[c].ext, cases[c].rows);
+        ds__fig_record_set(&rec);
+        ds_status st =
+            ds_plot_bifurcation(path, (const ds_bifurcation *const *)bifs, 4, cases[c].w, 0);
+        ds__fig_record_set(NULL);
+        why[0] = '\0';
+        int ok = st == DS_OK ? check_layout(&rec)
+                             : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
+        double tops[4];
+        int nframes = 0, rows = 0;
+        for (size_t k = 0; ok && k < rec.nitem; k++) {
+            const ds__rec_item *it = &rec.item[k];
+            if (it->kind == DS__REC_FIGURE && it->text_mm < DS__FIG_TEXT_MM - 1e-6)
+                ok = 0, snprintf(why, sizeof why, "text %.2f mm high, below the normal %.2f mm",
+                                 it->text_mm, DS__FIG_TEXT_MM);
+            if (it->kind == DS__REC_FRAME && nframes < 4) {
+                int seen = 0;
+                for (int q = 0; q < nframes; q++)
+                    seen |= fabs(tops[q] - it->box.y1) < EPS;
+                rows += !seen;
+                tops[nframes++] = it->box.y1;
+            }
+        }
+        if (ok && (nframes != 4 || rows != cases[c].rows))
+            ok = 0, snprintf(why, sizeof why, "%d frames in %d rows", nframes, rows);
+        tu_check(ok, label, "%s", why);
+        ds__fig_record_free(&rec);
+        remove(path);
+    }
+}
+
 static ds_status draw_bif1(const char *path, int w, int h, const void *ctx) {
     (void)ctx;
     return ds_plot_bifurcation(path, (const ds_bifurcation *const *)bifs + 1, 1, w, h);
@@ -265,15 +428,17 @@ static ds_status draw_mf(const char *path, int w, int h, const void *ctx) {
 }
 
 static ds_status draw_sweep_a(const char *path, int w, int h, const void *ctx) {
-    (void)w;
-    (void)h;
-    return ds_plot_sweep_distance(path, ctx);
+    ds_sweep_plot sp = *(const ds_sweep_plot *)ctx;
+    sp.width = w;
+    sp.height = h;
+    return ds_plot_sweep_distance(path, &sp);
 }
 
 static ds_status draw_sweep_b(const char *path, int w, int h, const void *ctx) {
-    (void)w;
-    (void)h;
-    return ds_plot_sweep_probability(path, ctx);
+    ds_sweep_plot sp = *(const ds_sweep_plot *)ctx;
+    sp.width = w;
+    sp.height = h;
+    return ds_plot_sweep_probability(path, &sp);
 }
 
 static ds_status draw_curves(const char *path, int w, int h, const void *ctx) {
@@ -457,6 +622,7 @@ int main(void) {
     }
     broken_layouts();
     text_estimate();
+    sweep_figures_sized();
 
     /* The bifurcation figure of the paper (sigma 0, 0.2, 0.4, 0.6) and one panel alone. */
     const double sig[4] = {0.0, 0.2, 0.4, 0.6};
@@ -470,6 +636,7 @@ int main(void) {
     }
     check_figure("bifurcation", draw_bif, NULL);
     check_figure("bifurcation_1", draw_bif1, NULL);
+    bifurcation_single();
 
     /* The stability map: counts 0, 1, 2 in bands, the exact curves over it. */
     enum { NA = 40, NM = 30 };

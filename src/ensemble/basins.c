@@ -247,7 +247,7 @@ static size_t basin_curves(const ds_sweep *sw, const ds_ic_fit *f, size_t nf, do
     return nc;
 }
 
-ds_status ds__sweep_draw_basins(const ds_sweep *sw, const char *dir) {
+ds_status ds__sweep_draw_basins(const ds_sweep *sw, const char *dir, const ds_figure_size *size) {
     const uint64_t ls = ds__sweep_axis_len(sw, 3);
     ds_ic_fit *f = NULL;
     size_t nf = 0;
@@ -283,7 +283,9 @@ ds_status ds__sweep_draw_basins(const ds_sweep *sw, const char *dir) {
                             .curves = cv,
                             .ncurves = nc,
                             .title = "P(ring | #gs) of single starts and over all of them"};
-        st = ds_plot_basins(path, &bp);
+        if ((st = ds__figure_dims(size, ext[e], DS__TWO_PANEL_W(size), DS__TWO_PANEL_H(size),
+                                  &bp.width, &bp.height)) == DS_OK)
+            st = ds_plot_basins(path, &bp);
     }
     free(f);
     free(buf);

@@ -161,30 +161,41 @@ static ds_status plane_alloc(plane_mem *m, size_t na, size_t ns) {
     return m->oa && m->os && m->a && m->sigma && m->grid && m->buf ? DS_OK : DS_ERR_NOMEM;
 }
 
-/* Both figures' files: dir/NAME.png and .pdf through draw(path, ctx). */
-static ds_status both_formats(const char *dir, const char *name,
-                              ds_status (*draw)(const char *, const void *), const void *ctx) {
+/* Both figures' files: dir/NAME.png and .pdf through draw(path, width, height, ctx), at size
+ * (NULL: the figure's default def_w x def_h). */
+static ds_status both_formats(const char *dir, const char *name, const ds_figure_size *size,
+                              int def_w, int def_h,
+                              ds_status (*draw)(const char *, int, int, const void *),
+                              const void *ctx) {
     size_t len = strlen(dir) + strlen(name) + 8;
     char *path = malloc(len);
     ds_status st = path ? DS_OK : DS_ERR_NOMEM;
     const char *ext[2] = {"png", "pdf"};
     for (int e = 0; st == DS_OK && e < 2; e++) {
+        int w, h;
         snprintf(path, len, "%s/%s.%s", dir, name, ext[e]);
-        st = draw(path, ctx);
+        if ((st = ds__figure_dims(size, ext[e], def_w, def_h, &w, &h)) == DS_OK)
+            st = draw(path, w, h, ctx);
     }
     free(path);
     return st;
 }
 
-static ds_status draw_plane(const char *path, const void *ctx) {
-    return ds_plot_basin_plane(path, ctx);
+static ds_status draw_plane(const char *path, int w, int h, const void *ctx) {
+    ds_basin_plane_plot bp = *(const ds_basin_plane_plot *)ctx;
+    bp.width = w;
+    bp.height = h;
+    return ds_plot_basin_plane(path, &bp);
 }
 
-static ds_status draw_curves(const char *path, const void *ctx) {
-    return ds_plot_probability_curves(path, ctx);
+static ds_status draw_curves(const char *path, int w, int h, const void *ctx) {
+    ds_probability_plot pp = *(const ds_probability_plot *)ctx;
+    pp.width = w;
+    pp.height = h;
+    return ds_plot_probability_curves(path, &pp);
 }
 
-ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir) {
+ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir, const ds_figure_size *size) {
     const ds_sweep_spec *s = &sw->spec;
     const size_t na = s->n_coupling, ns = s->n_sigma;
     plane_mem m = {0};
@@ -217,13 +228,14 @@ ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir) {
                                   .curves = cv,
                                   .ncurves = nc,
                                   .title = "P(ring | #gs) over all starts, by coupling"};
-        st = both_formats(dir, "fig2d", draw_plane, &bp);
+        st = both_formats(dir, "fig2d", size, DS__TWO_PANEL_W(size), DS__TWO_PANEL_H(size),
+                          draw_plane, &bp);
     }
     plane_free(&m);
     return st;
 }
 
-ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir) {
+ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir, const ds_figure_size *size) {
     const ds_sweep_spec *s = &sw->spec;
     const size_t nn = s->n_agents < MAX_CURVES ? s->n_agents : MAX_CURVES;
     const size_t ns = (size_t)ds__sweep_axis_len(sw, 3);
@@ -239,7 +251,8 @@ ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir) {
     }
     ds_probability_plot pp = {
         .curves = cv, .ncurves = nc, .title = "basin stability of the ring by swarm size N"};
-    ds_status st = nc ? both_formats(dir, "fig2e", draw_curves, &pp) : DS_ERR_INVALID;
+    ds_status st =
+        nc ? both_formats(dir, "fig2e", size, 900, 650, draw_curves, &pp) : DS_ERR_INVALID;
     free(buf);
     return st;
 }

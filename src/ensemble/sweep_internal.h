@@ -136,12 +136,24 @@ void ds__sweep_diff_message(const ds_sweep_difference *d, const char *where, cha
 
 /* The per-point axis indices of a point (N, a, mu, sigma, then the extra axes). */
 void ds__sweep_point_index(const ds_sweep *sw, uint64_t point, uint64_t *idx);
-/* Fig. 2c of a sweep with several initial conditions into dir/fig2c.png and .pdf (basins.c). */
-ds_status ds__sweep_draw_basins(const ds_sweep *sw, const char *dir);
+/* The width and height of a figure of default size def_w x def_h written as a file of extension
+ * ext ("png": pixels at DS_FIGURE_DPI; otherwise points) at size (ds_figure_size's rules; NULL:
+ * 0 x 0, the figure's default). DS_ERR_INVALID as ds_sweep_draw_figures_sized says (sweep_io.c). */
+ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w, int def_h, int *w,
+                          int *h);
+/* The default size of Fig. 2c and 2d at size, for its aspect: 1500 x 650 side by side, 900 x
+ * 1400 stacked (narrower than DS_PLOT_STACK_BELOW_IN). */
+#define DS__TWO_PANEL_STACKED(size) ((size) != NULL && (size)->width_in < DS_PLOT_STACK_BELOW_IN)
+#define DS__TWO_PANEL_W(size) (DS__TWO_PANEL_STACKED(size) ? 900 : 1500)
+#define DS__TWO_PANEL_H(size) (DS__TWO_PANEL_STACKED(size) ? 1400 : 650)
+/* Fig. 2c of a sweep with several initial conditions into dir/fig2c.png and .pdf at size (NULL:
+ * the default) (basins.c). */
+ds_status ds__sweep_draw_basins(const ds_sweep *sw, const char *dir, const ds_figure_size *size);
 /* Fig. 2d (a and sigma varied) and Fig. 2e (N and sigma varied) into dir/fig2d.png, .pdf and
- * dir/fig2e.png, .pdf (basins_figures.c); DS_ERR_INVALID for an axis with repeated values. */
-ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir);
-ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir);
+ * dir/fig2e.png, .pdf at size (NULL: the default) (basins_figures.c); DS_ERR_INVALID for an axis
+ * with repeated values. */
+ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir, const ds_figure_size *size);
+ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir, const ds_figure_size *size);
 /* Runs per point: K initial conditions times R realisations. */
 static inline uint64_t ds__sweep_runs_per_point(const ds_sweep *sw) {
     return sw->spec.ics * sw->spec.realizations;

@@ -632,18 +632,51 @@ ds_sweep_figures ds_sweep_figures_of(const ds_sweep_spec *s) {
     return s->n_coupling > 1 ? DS_FIGURES_PLANE : DS_FIGURES_SIZES;
 }
 
+ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w, int def_h, int *w,
+                          int *h) {
+    *w = *h = 0;
+    if (size == NULL)
+        return DS_OK;
+    double w_in = size->width_in, h_in = size->height_in;
+    if (!isfinite(w_in) || !isfinite(h_in) || !(w_in > 0.0) || h_in < 0.0 || def_w <= 0 ||
+        def_h <= 0)
+        return DS_ERR_INVALID;
+    if (h_in == 0.0)
+        h_in = w_in * (double)def_h / (double)def_w;
+    double per_in = strcmp(ext, "png") == 0 ? DS_FIGURE_DPI : 72.0;
+    double wd = w_in * per_in + 0.5, hd = h_in * per_in + 0.5;
+    if (wd < 32.0 || hd < 32.0 || wd >= 16385.0 || hd >= 16385.0)
+        return DS_ERR_INVALID;
+    *w = (int)wd;
+    *h = (int)hd;
+    return DS_OK;
+}
+
 ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir, const ds_sweep_curve *curves,
                                 size_t ncurves) {
+    return ds_sweep_draw_figures_sized(sw, dir, curves, ncurves, NULL);
+}
+
+ds_status ds_sweep_draw_figures_sized(const ds_sweep *sw, const char *dir,
+                                      const ds_sweep_curve *curves, size_t ncurves,
+                                      const ds_figure_size *size) {
     const ds_sweep_spec *s = &sw->spec;
     ds_sweep_figures which = ds_sweep_figures_of(s);
+    const char *ext[2] = {"png", "pdf"};
+    int w[2], h[2];
     if (which == DS_FIGURES_NONE)
         return DS_ERR_INVALID;
+    for (int e = 0; e < 2; e++) /* refused before anything is drawn: each figure's aspect */
+        if (ds__figure_dims(size, ext[e], 900, 650, &w[e], &h[e]) != DS_OK ||
+            ds__figure_dims(size, ext[e], DS__TWO_PANEL_W(size), DS__TWO_PANEL_H(size), &w[e],
+                            &h[e]) != DS_OK)
+            return DS_ERR_INVALID;
     if (which != DS_FIGURES_SIGMA && mkdir(dir, 0777) != 0 && errno != EEXIST)
         return DS_ERR_IO;
     if (which == DS_FIGURES_PLANE)
-        return ds__sweep_draw_plane(sw, dir);
+        return ds__sweep_draw_plane(sw, dir, size);
     if (which == DS_FIGURES_SIZES)
-        return ds__sweep_draw_sizes(sw, dir);
+        return ds__sweep_draw_sizes(sw, dir, size);
     ds_run_record *runs = NULL;
     ds_point_summary *ps = NULL;
     size_t nr = 0, np = 0;
@@ -652,7 +685,6 @@ ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir, const ds_sw
         st = ds_point_summaries(runs, nr, &ps, &np);
     if (st == DS_OK && mkdir(dir, 0777) != 0 && errno != EEXIST)
         st = DS_ERR_IO;
-    const char *ext[2] = {"png", "pdf"};
     size_t plen = strlen(dir) + 16;
     char *pa = malloc(plen), *pb = malloc(plen);
     if (st == DS_OK && (!pa || !pb))
@@ -669,11 +701,12 @@ ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir, const ds_sw
                             .a = s->coupling[0],
                             .n = (size_t)s->agents[0],
                             .mu = s->mu[0]};
+        (void)ds__figure_dims(size, ext[e], 900, 650, &sp.width, &sp.height);
         if ((st = ds_plot_sweep_distance(pa, &sp)) == DS_OK)
             st = ds_plot_sweep_probability(pb, &sp);
     }
     if (st == DS_OK && s->ics > 1) /* the basins: Fig. 2c */
-        st = ds__sweep_draw_basins(sw, dir);
+        st = ds__sweep_draw_basins(sw, dir, size);
     free(pa);
     free(pb);
     free(runs);

@@ -33,6 +33,8 @@
 #define BIF_PANEL_W 680
 #define BIF_PANEL_H 640
 #define BIF_LEGEND_H 300
+/* The narrowest panel (inches on paper) before the panels wrap to more rows. */
+#define BIF_MIN_PANEL_IN 1.6
 #define MAP_W 760
 #define MAP_H 640
 #define MF_W 1100
@@ -202,15 +204,20 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
             goto cleanup;
         }
     /* Side by side as in the paper, the legend below them; beyond four panels a second row
-     * starts. */
+     * starts. A width given that leaves a panel narrower than BIF_MIN_PANEL_IN halves the
+     * columns (four panels in a single column's width: 2 x 2) so that the text keeps its size. */
     int cols = count <= 4 ? (int)count : (int)ceil(sqrt((double)count));
+    while (width > 0 && cols > 1 && ds__fig_width_in(path, width) / cols < BIF_MIN_PANEL_IN)
+        cols = (cols + 1) / 2;
     int rows = ((int)count + cols - 1) / cols;
-    if (width == 0)
-        width = BIF_PANEL_W * cols;
-    /* One or two panels are too narrow for the legend's eight entries in two rows: room for
-     * four rows below them. */
+    /* One or two columns are too narrow for the legend's eight entries in two rows: room for
+     * four rows below them. A width without a height keeps the default's aspect. */
+    const int def_w = BIF_PANEL_W * cols,
+              def_h = BIF_PANEL_H * rows + (cols <= 2 ? BIF_LEGEND_H : 0);
     if (height == 0)
-        height = BIF_PANEL_H * rows + (cols <= 2 ? BIF_LEGEND_H : 0);
+        height = width == 0 ? def_h : (int)((double)width * def_h / def_w + 0.5);
+    if (width == 0)
+        width = def_w;
     st = curve_scratch(panels, count, &buf, &cap);
     if (st == DS_OK)
         st = ds__fig_open(&fig, path, width, height, cols, rows);

@@ -40,6 +40,16 @@ static ds_status basins_legend(ds__fig *fig, const ds_basin_plot *bp) {
     return ds__fig_legend(fig, n, e);
 }
 
+/* The size of Fig. 2c or 2d asked for as width x height (0: the default's): side by side,
+ * 1500 x 650, or one panel above the other (*stack) when narrower than DS_PLOT_STACK_BELOW_IN
+ * on paper, 900 x 1400; a width without a height keeps the layout's aspect. */
+static void two_panel_size(const char *path, int width, int height, int *w, int *h, int *stack) {
+    *stack = width > 0 && ds__fig_width_in(path, width) < DS_PLOT_STACK_BELOW_IN;
+    const int def_w = *stack ? 900 : 1500, def_h = *stack ? 1400 : 650;
+    *w = width > 0 ? width : def_w;
+    *h = height > 0 ? height : (int)((double)*w * def_h / def_w + 0.5);
+}
+
 static ds_status ecdf_panel(ds__fig *fig, const ds_basin_plot *bp) {
     size_t m = 0;
     double *v = malloc(bp->nics * sizeof *v), *x = malloc((2 * bp->nics + 2) * sizeof *x),
@@ -90,8 +100,9 @@ ds_status ds_plot_basins(const char *path, const ds_basin_plot *bp) {
         if (!isfinite(bp->marks[q]) || !bp->mark_labels[q])
             return DS_ERR_INVALID;
     ds__fig *fig = NULL;
-    int w = bp->width > 0 ? bp->width : 1500, h = bp->height > 0 ? bp->height : 650;
-    ds_status st = ds__fig_open(&fig, path, w, h, 2, 1);
+    int w, h, stack;
+    two_panel_size(path, bp->width, bp->height, &w, &h, &stack);
+    ds_status st = ds__fig_open(&fig, path, w, h, stack ? 1 : 2, stack ? 2 : 1);
     if (st != DS_OK)
         return st;
     st = basins_legend(fig, bp);
@@ -226,9 +237,10 @@ ds_status ds_plot_basin_plane(const char *path, const ds_basin_plane_plot *bp) {
         return st;
     double *ea = malloc((bp->na + 1) * sizeof *ea), *es = malloc((bp->nsigma + 1) * sizeof *es);
     ds__fig *fig = NULL;
-    int w = bp->width > 0 ? bp->width : 1500, h = bp->height > 0 ? bp->height : 650;
+    int w, h, stack;
+    two_panel_size(path, bp->width, bp->height, &w, &h, &stack);
     double bw, bh, line;
-    st = ea && es ? ds__fig_open(&fig, path, w, h, 2, 1) : DS_ERR_NOMEM;
+    st = ea && es ? ds__fig_open(&fig, path, w, h, stack ? 1 : 2, stack ? 2 : 1) : DS_ERR_NOMEM;
     if (st == DS_OK)
         st = plane_legend(fig, bp);
     if (st == DS_OK)

@@ -50,7 +50,8 @@ ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *sp) {
     for (size_t c = 0; c < sp->ncurves; c++)
         for (size_t q = 0; q < sp->curves[c].n; q++)
             ymax = fmax(ymax, sp->curves[c].y[q]);
-    if ((st = ds__fig_open(&fig, path, 900, 650, 1, 1)) != DS_OK)
+    if ((st = ds__fig_open(&fig, path, sp->width > 0 ? sp->width : 900,
+                           sp->height > 0 ? sp->height : 650, 1, 1)) != DS_OK)
         goto cleanup;
     /* The radius 1/sqrt(a) of the ring is a reference line in its own colour and style, named in
      * the legend, so that it cannot be read as a break of the axis. */
@@ -107,7 +108,8 @@ ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot *sp) {
         lo[q] = sp->points[q].p_ring_lo;
         hi[q] = sp->points[q].p_ring_hi;
     }
-    if ((st = ds__fig_open(&fig, path, 900, 650, 1, 1)) != DS_OK)
+    if ((st = ds__fig_open(&fig, path, sp->width > 0 ? sp->width : 900,
+                           sp->height > 0 ? sp->height : 650, 1, 1)) != DS_OK)
         goto cleanup;
     char title[160];
     snprintf(title, sizeof title,

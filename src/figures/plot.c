@@ -37,9 +37,10 @@ enum { IDX_BG = 0, IDX_AXES = 1, IDX_DRAW = 15, NCOL0 = 16 };
 #define MAX_DEVICES 256
 /* Resolution of PNG files and frames (pixels per inch), and the height of text on paper. */
 #define PNG_DPI 300.0
-#define TEXT_MM 2.3
-/* Text is smaller where a panel is narrower than this many character heights, or lower. */
-#define TEXT_MIN_COLS 22.0
+#define TEXT_MM DS__FIG_TEXT_MM
+/* Text is smaller where a panel is narrower than this many character heights, or lower (18: a
+ * panel 2 in wide, two across a single column of 3.4 in, keeps the normal size). */
+#define TEXT_MIN_COLS 18.0
 #define TEXT_MIN_ROWS 16.0
 /* Line widths in points (1/72 in) on paper, in every format. */
 #define LINE_WIDTH 0.9
@@ -64,6 +65,7 @@ struct ds__fig {
     int vector;       /* SVG or PDF: width and height are points */
     double lw;        /* device line width units per point: 1 (vector), PNG_DPI / 72 (PNG) */
     double mm;        /* PLplot's millimetres per millimetre on paper */
+    double text_mm;   /* the text's character height on paper, mm */
     unsigned char *rgb;
     /* Current panel: its window and pixels per world unit, for shapes that must look the same
      * whatever the panel's aspect (discs, arrow heads). */
@@ -431,6 +433,7 @@ static ds_status open_body(ds__fig *fig, const void *args) {
         /* A small panel keeps room for its plot box: smaller text rather than none. */
         ht = fmin(ht,
                   fmin(fig->pw_mm / fig->nx / TEXT_MIN_COLS, fig->ph_mm / fig->ny / TEXT_MIN_ROWS));
+        fig->text_mm = ht / fig->mm;
         plschr(ht, 1.0);
     }
     return DS_OK;
@@ -448,6 +451,13 @@ static ds_status close_body(ds__fig *fig, const void *args) {
 }
 
 /* The device for path's extension, or NULL. */
+static const char *device_for(const char *path);
+
+double ds__fig_width_in(const char *path, int width) {
+    const char *dev = path ? device_for(path) : NULL;
+    return width / (dev != NULL && strcmp(dev, "pngcairo") != 0 ? 72.0 : PNG_DPI);
+}
+
 static const char *device_for(const char *path) {
     static const struct {
         const char *ext, *dev;
@@ -538,6 +548,7 @@ ds_status ds__fig_open(ds__fig **out, const char *path, int width, int height, i
             it->box = (ds__box){0.0, 1.0, 0.0, 1.0};
             it->width = width;
             it->height = height;
+            it->text_mm = fig->text_mm;
             snprintf(it->text, sizeof it->text, "%s", path);
         }
     }
@@ -576,6 +587,7 @@ ds_status ds__fig_open_rgb(ds__fig **out, unsigned char *rgb, int width, int hei
             it->box = (ds__box){0.0, 1.0, 0.0, 1.0};
             it->width = width;
             it->height = height;
+            it->text_mm = fig->text_mm;
             snprintf(it->text, sizeof it->text, "rgb");
         }
     }
@@ -827,17 +839,33 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
         tick_label(&ty, k, buf, sizeof buf);
         put_text(fig, i, f.x0 - (TICK_DISP - 0.3) * hx, ndc_y(fig, (double)k * ty.step), 1.0, buf);
     }
-    if (a->xlabel && a->xlabel[0])
-        put_text(fig, i, 0.5 * (f.x0 + f.x1), f.y0 - XLABEL_DISP * hy, 0.5, a->xlabel);
-    if (a->ylabel && a->ylabel[0]) {
-        /* A label longer than its subpage is high is set smaller (down to 0.5) to fit it, and
-         * moved along the frame to stay inside the subpage. */
+    if (a->xlabel && a->xlabel[0]) {
+        /* A label wider than its frame is set smaller (down to 0.7) to fit it, and what is still
+         * too wide starts at the frame's left edge (clear of the vertical label beside it), moved
+         * back left only as far as the subpage's right edge needs. */
         ds__box sp = subpage_of(fig, i);
         int sup, sub;
-        double len = text_width(a->ylabel, &sup, &sub) * hy, room = (sp.y1 - sp.y0) - 2.0 * hy;
+        double w = text_width(a->xlabel, &sup, &sub) * hx, room = f.x1 - f.x0;
+        double shrink = w > room ? fmax(0.7, room / w) : 1.0;
+        double cx = 0.5 * (f.x0 + f.x1), half = 0.5 * shrink * w;
+        cx = fmin(fmax(cx, f.x0 + half), sp.x1 - hx - half);
+        if (shrink < 1.0)
+            plschr(0.0, shrink * fig->text_scale);
+        put_text(fig, i, cx, f.y0 - XLABEL_DISP * hy, 0.5, a->xlabel);
+        if (shrink < 1.0)
+            plschr(0.0, fig->text_scale);
+    }
+    if (a->ylabel && a->ylabel[0]) {
+        /* A label longer than its subpage is high (below the title's row, if any) is set
+         * smaller (down to 0.5) to fit it, and moved along the frame to stay inside the subpage
+         * and below the title. */
+        ds__box sp = subpage_of(fig, i);
+        int sup, sub;
+        double top = a->title && a->title[0] ? fmin(f.y1, sp.y1 - hy) : sp.y1 - hy;
+        double len = text_width(a->ylabel, &sup, &sub) * hy, room = top - (sp.y0 + hy);
         double shrink = len > room ? fmax(0.5, room / len) : 1.0;
         double cy = 0.5 * (f.y0 + f.y1), half = 0.5 * shrink * len;
-        cy = fmax(sp.y0 + hy + half, fmin(cy, sp.y1 - hy - half));
+        cy = fmax(sp.y0 + hy + half, fmin(cy, top - half));
         if (shrink < 1.0)
             plschr(0.0, shrink * fig->text_scale);
         put_text_vertical(fig, i, f.x0 - (TICK_DISP - 0.3) * hx - ylw - YLABEL_GAP * hx, cy,
@@ -846,11 +874,11 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
             plschr(0.0, fig->text_scale);
     }
     if (a->title && a->title[0]) {
-        /* A title wider than its subpage is set smaller (down to 0.7) to fit it. */
+        /* A title wider than its subpage is set smaller (down to 0.5) to fit it. */
         ds__box sp = subpage_of(fig, i);
         int sup, sub;
         double w = text_width(a->title, &sup, &sub) * hx, room = (sp.x1 - sp.x0) - 2.0 * hx;
-        double shrink = w > room ? fmax(0.7, room / w) : 1.0;
+        double shrink = w > room ? fmax(0.5, room / w) : 1.0;
         double cx = 0.5 * (f.x0 + f.x1), half = 0.5 * shrink * w;
         cx = fmax(sp.x0 + hx + half, fmin(cx, sp.x1 - hx - half));
         if (shrink < 1.0)

@@ -46,6 +46,13 @@ typedef struct ds__fig ds__fig; /* opaque */
 /* Largest number of panels in either direction. */
 #define DS__FIG_MAX_PANELS 32
 
+/* The height of text on paper (mm), where a panel leaves room for it (ds__fig_open). */
+#define DS__FIG_TEXT_MM 2.3
+
+/* The printed width (inches) of a figure width wide written to path: pixels at 300 dpi for .png
+ * (and for a NULL path: a frame in memory), points for .svg and .pdf. */
+double ds__fig_width_in(const char *path, int width);
+
 /* Opens a figure of width x height pixels (points for SVG/PDF) with nx_panels x ny_panels panels,
  * filled row by row by ds__fig_panel. The device follows the extension of path, case-insensitive:
  * .png (pngcairo), .svg (svgcairo), .pdf (pdfcairo); any other -> DS_ERR_INVALID.
@@ -186,6 +193,7 @@ typedef struct {
     ds__box box;     /* FIGURE, FRAME, TEXT, LEGEND; the vertices' bounding box for LINE, POINTS */
     size_t first, n; /* LINE, POINTS: vertices xy[2 first], xy[2 first + 1], ... */
     int width, height; /* FIGURE: its size */
+    double text_mm;    /* FIGURE: its text's character height on paper, mm */
     char text[80];     /* TEXT: the string (cut); FIGURE: the path */
 } ds__rec_item;
 
