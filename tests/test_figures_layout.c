@@ -164,12 +164,13 @@ static int png_not_blank(const char *path) {
     return 1;
 }
 
-/* Every font of a PDF embedded: pdffonts (poppler-utils) lists each with "emb" yes; without it,
- * as many /FontFile streams as /FontDescriptor entries. */
-static int pdf_fonts_embedded(const char *path) {
+/* Every font of a PDF embedded: pdffonts (poppler-utils, when use_tool) lists each with "emb"
+ * yes; without it, as many /FontFile streams as font descriptors (and at least one). A PDF with
+ * compressed object streams would need pdffonts (cairo writes none). */
+static int pdf_fonts_check(const char *path, int use_tool) {
     char cmd[700], line[512];
     snprintf(cmd, sizeof cmd, "pdffonts '%s' 2>/dev/null", path);
-    FILE *p = popen(cmd, "r");
+    FILE *p = use_tool ? popen(cmd, "r") : NULL;
     int rows = 0, bad = 0, header = 0;
     long emb = -1; /* column of "emb" in pdffonts' header */
     if (p != NULL) {
@@ -201,8 +202,15 @@ static int pdf_fonts_embedded(const char *path) {
     size_t n = fread(buf, 1, sizeof buf - 1, fp), desc = 0, files = 0;
     fclose(fp);
     buf[n] = '\0';
-    for (size_t k = 0; k + 12 < n; k++) {
-        desc += memcmp(buf + k, "/FontDescriptor", 15) == 0;
+    /* A descriptor is the dictionary "/Type /FontDescriptor", not the font's "/FontDescriptor
+     * N 0 R" that refers to it. */
+    for (size_t k = 0; k + 15 <= n; k++) {
+        if (memcmp(buf + k, "/FontDescriptor", 15) == 0) {
+            size_t b = k;
+            while (b > 0 && (buf[b - 1] == ' ' || buf[b - 1] == '\n' || buf[b - 1] == '\r'))
+                b--;
+            desc += b >= 5 && memcmp(buf + b - 5, "/Type", 5) == 0;
+        }
         files += memcmp(buf + k, "/FontFile", 9) == 0;
     }
     if (desc == 0 || files < desc)
@@ -210,6 +218,67 @@ static int pdf_fonts_embedded(const char *path) {
                         files),
                0;
     return 1;
+}
+
+static int pdf_fonts_embedded(const char *path) {
+    return pdf_fonts_check(path, 1);
+}
+
+/* The check must be seen failing: a minimal one-page PDF written here whose only font is the
+ * base-14 Helvetica, referenced and not embedded (no /FontDescriptor, no /FontFile), is reported
+ * by pdffonts and by the fallback; a PDF that cairo wrote passes both. */
+static void pdf_fonts_caught(void) {
+    char path[300], good[300];
+    snprintf(path, sizeof path, "%s/helvetica.pdf", dir);
+    const char *obj[5] = {
+        "<< /Type /Catalog /Pages 2 0 R >>", "<< /Type /Pages /Kids [3 0 R] /Count 1 >>",
+        "<< /Type /Page /Parent 2 0 R /MediaBox [0 0 200 100] /Contents 4 0 R "
+        "/Resources << /Font << /F1 5 0 R >> >> >>",
+        "<< /Length 42 >>\nstream\nBT /F1 12 Tf 20 40 Td (not embedded) Tj ET\nendstream",
+        "<< /Type /Font /Subtype /Type1 /BaseFont /Helvetica >>"};
+    FILE *fp = fopen(path, "wb");
+    long off[5];
+    if (fp != NULL) {
+        fputs("%PDF-1.4\n", fp);
+        for (int k = 0; k < 5; k++) {
+            off[k] = ftell(fp);
+            fprintf(fp, "%d 0 obj\n%s\nendobj\n", k + 1, obj[k]);
+        }
+        long xref = ftell(fp);
+        fprintf(fp, "xref\n0 6\n0000000000 65535 f \n");
+        for (int k = 0; k < 5; k++)
+            fprintf(fp, "%010ld 00000 n \n", off[k]);
+        fprintf(fp, "trailer\n<< /Size 6 /Root 1 0 R >>\nstartxref\n%ld\n%%%%EOF\n", xref);
+        fclose(fp);
+    }
+    for (int tool = 1; tool >= 0; tool--) {
+        why[0] = '\0';
+        int ok = pdf_fonts_check(path, tool);
+        tu_check(fp != NULL && !ok &&
+                     (strstr(why, "not embedded") != NULL || strstr(why, "embedded font") != NULL),
+                 tool ? "PDF fonts: Helvetica not embedded is caught (pdffonts)"
+                      : "PDF fonts: Helvetica not embedded is caught (fallback)",
+                 "check returned %d: '%s'", ok, why);
+    }
+    remove(path);
+    snprintf(good, sizeof good, "%s/embedded.pdf", dir);
+    const double x[2] = {0.0, 1.0}, y[2] = {0.0, 1.0};
+    ds__fig *fig = NULL;
+    ds_status st = ds__fig_open(&fig, good, 300, 200, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.0, "x", "y", "a title", 0);
+    if (st == DS_OK)
+        st = ds__fig_line(fig, 2, x, y, DS__BLACK, 0);
+    st = st == DS_OK ? ds__fig_close(fig, 1) : (ds__fig_close(fig, 0), st);
+    for (int tool = 1; tool >= 0; tool--) {
+        why[0] = '\0';
+        int ok = st == DS_OK && pdf_fonts_check(good, tool);
+        tu_check(ok,
+                 tool ? "PDF fonts: cairo's PDF passes (pdffonts)"
+                      : "PDF fonts: cairo's PDF passes (fallback)",
+                 "%s %s", ds_strerror(st), why);
+    }
+    remove(good);
 }
 
 /* ---------------------------------------------------------------- figures */
@@ -622,6 +691,7 @@ int main(void) {
     }
     broken_layouts();
     text_estimate();
+    pdf_fonts_caught();
     sweep_figures_sized();
 
     /* The bifurcation figure of the paper (sigma 0, 0.2, 0.4, 0.6) and one panel alone. */
