@@ -437,8 +437,8 @@ static ds_status draw_bif(const char *path, int w, int h, const void *ctx) {
 }
 
 /* The four panels in a single column's width (3.4 in: 1020 pixels, 245 points), the height
- * left to the figure: two rows of two, text at the normal size (DS__FIG_TEXT_MM on paper), and
- * the layout checks; at double (7 in) one row of four. */
+ * left to the figure: two rows of two, text at the normal size (DS__FIG_TEXT_MM on paper), the
+ * layout checks, and in the PNG every panel's title inked; at double (7 in) one row of four. */
 static void bifurcation_single(void) {
     const struct {
         const char *ext;
@@ -474,6 +474,29 @@ static void bifurcation_single(void) {
         }
         if (ok && (nframes != 4 || rows != cases[c].rows))
             ok = 0, snprintf(why, sizeof why, "%d frames in %d rows", nframes, rows);
+        /* Each panel's title inked where its box is (PLplot cut text at its own subpage's edge
+         * once: the lower row's titles were missing). */
+        if (ok && strcmp(cases[c].ext, "png") == 0) {
+            int w = 0, h = 0;
+            unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
+            ok = px != NULL;
+            for (size_t k = 0; ok && k < rec.nitem; k++) {
+                const ds__rec_item *it = &rec.item[k];
+                if (it->kind != DS__REC_TEXT || it->text[0] != '(')
+                    continue;
+                size_t dark = 0;
+                for (int y = (int)((1.0 - it->box.y1) * h); y < (int)((1.0 - it->box.y0) * h); y++)
+                    for (int x = (int)(it->box.x0 * w); x < (int)(it->box.x1 * w); x++)
+                        if (x >= 0 && y >= 0 && x < w && y < h) {
+                            const unsigned char *q = px + 3 * ((size_t)y * w + x);
+                            dark += q[0] + q[1] + q[2] < 300;
+                        }
+                if (dark < 20)
+                    ok = 0, snprintf(why, sizeof why, "title \"%s\" not drawn (%zu dark pixels)",
+                                     it->text, dark);
+            }
+            free(px);
+        }
         tu_check(ok, label, "%s", why);
         ds__fig_record_free(&rec);
         remove(path);

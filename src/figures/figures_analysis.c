@@ -35,6 +35,8 @@
 #define BIF_LEGEND_H 300
 /* The narrowest panel (inches on paper) before the panels wrap to more rows. */
 #define BIF_MIN_PANEL_IN 1.6
+/* The narrowest panel, in character heights, that keeps the normal text size. */
+#define BIF_TEXT_COLS 18.0
 #define MAP_W 760
 #define MAP_H 640
 #define MF_W 1100
@@ -221,6 +223,10 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
     st = curve_scratch(panels, count, &buf, &cap);
     if (st == DS_OK)
         st = ds__fig_open(&fig, path, width, height, cols, rows);
+    /* Its panels keep the normal text down to 18 character heights across (two panels of 1.7 in
+     * in a single column). */
+    if (st == DS_OK)
+        st = ds__fig_text_room(fig, BIF_TEXT_COLS);
     if (st == DS_OK)
         st = bif_legend(fig);
     /* Panels of sigma > 0 share their abscissa, so that the laws can be compared by eye; the

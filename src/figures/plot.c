@@ -38,9 +38,9 @@ enum { IDX_BG = 0, IDX_AXES = 1, IDX_DRAW = 15, NCOL0 = 16 };
 /* Resolution of PNG files and frames (pixels per inch), and the height of text on paper. */
 #define PNG_DPI 300.0
 #define TEXT_MM DS__FIG_TEXT_MM
-/* Text is smaller where a panel is narrower than this many character heights, or lower (18: a
- * panel 2 in wide, two across a single column of 3.4 in, keeps the normal size). */
-#define TEXT_MIN_COLS 18.0
+/* Text is smaller where a panel is narrower than this many character heights (unless
+ * ds__fig_text_room says otherwise), or lower. */
+#define TEXT_MIN_COLS 22.0
 #define TEXT_MIN_ROWS 16.0
 /* Line widths in points (1/72 in) on paper, in every format. */
 #define LINE_WIDTH 0.9
@@ -387,6 +387,16 @@ static int device_available(const char *dev) {
     return 0;
 }
 
+/* The text's height: TEXT_MM on paper, less where a panel is narrower than min_cols character
+ * heights or lower than TEXT_MIN_ROWS (a small panel keeps room for its plot box: smaller text
+ * rather than none). */
+static void set_text_height(ds__fig *fig, double min_cols) {
+    double ht = TEXT_MM * fig->mm;
+    ht = fmin(ht, fmin(fig->pw_mm / fig->nx / min_cols, fig->ph_mm / fig->ny / TEXT_MIN_ROWS));
+    fig->text_mm = ht / fig->mm;
+    plschr(ht, fig->text_scale);
+}
+
 static ds_status open_body(ds__fig *fig, const void *args) {
     const char *dev = args;
     PLINT s = -1;
@@ -410,15 +420,18 @@ static ds_status open_body(ds__fig *fig, const void *args) {
     plscmap0n(NCOL0);
     plscol0(IDX_BG, 255, 255, 255);
     plscol0(IDX_AXES, 0, 0, 0);
-    plssub(fig->nx, fig->ny);
+    /* One PLplot subpage, the whole page: the panels are viewports placed in page NDC here
+     * (subpage_of), and PLplot clips text to its subpage, which with PLplot's own even split
+     * would cut a lower row's title where the legend band moves the rows up. */
+    plssub(1, 1);
     plinit();
-    /* The page in PLplot's millimetres, from the first subpage. */
+    /* The page in PLplot's millimetres. */
     {
         PLFLT sx0, sx1, sy0, sy1;
         pladv(1);
         plgspa(&sx0, &sx1, &sy0, &sy1);
-        fig->pw_mm = (sx1 - sx0) * fig->nx;
-        fig->ph_mm = (sy1 - sy0) * fig->ny;
+        fig->pw_mm = sx1 - sx0;
+        fig->ph_mm = sy1 - sy0;
     }
     if (!(fig->pw_mm > 0.0) || !(fig->ph_mm > 0.0))
         return DS_ERR_EXTERNAL;
@@ -429,12 +442,7 @@ static ds_status open_body(ds__fig *fig, const void *args) {
         double phys_mm = fig->width * 25.4 / (fig->vector ? 72.0 : PNG_DPI);
         fig->lw = fig->vector ? 1.0 : PNG_DPI / 72.0;
         fig->mm = fig->pw_mm / phys_mm;
-        double ht = TEXT_MM * fig->pw_mm / phys_mm;
-        /* A small panel keeps room for its plot box: smaller text rather than none. */
-        ht = fmin(ht,
-                  fmin(fig->pw_mm / fig->nx / TEXT_MIN_COLS, fig->ph_mm / fig->ny / TEXT_MIN_ROWS));
-        fig->text_mm = ht / fig->mm;
-        plschr(ht, 1.0);
+        set_text_height(fig, TEXT_MIN_COLS);
     }
     return DS_OK;
 }
@@ -772,10 +780,8 @@ static ds__box frame_of(const ds__fig *fig, int i, const double *win, int has_ti
 
 /* Sets the viewport of the current subpage (panel i) to the frame f (page NDC). */
 static void set_frame(ds__fig *fig, int i, ds__box f) {
-    int col = i % fig->nx, row = i / fig->nx;
-    double qx0 = (double)col / fig->nx, qy0 = 1.0 - (double)(row + 1) / fig->ny;
-    plvpor((f.x0 - qx0) * fig->nx, (f.x1 - qx0) * fig->nx, (f.y0 - qy0) * fig->ny,
-           (f.y1 - qy0) * fig->ny);
+    (void)i;
+    plvpor(f.x0, f.x1, f.y0, f.y1);
     fig->vx0 = f.x0;
     fig->vx1 = f.x1;
     fig->vy0 = f.y0;
@@ -816,9 +822,9 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
     ticks tx, ty;
     char buf[48];
 
-    /* An explicit subpage rather than plenv()'s "next one": selecting it twice (after
-     * ds__fig_next_panel_size) must not move on, let alone start a new page. */
-    pladv(i + 1);
+    /* The one subpage selected explicitly rather than plenv()'s "next one": selecting it again
+     * (after ds__fig_next_panel_size, for the next panel) must not start a new page. */
+    pladv(1);
     plcol0(IDX_AXES);
     pllsty(1);
     plwidth(AXES_WIDTH * fig->lw);
@@ -874,11 +880,11 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
             plschr(0.0, fig->text_scale);
     }
     if (a->title && a->title[0]) {
-        /* A title wider than its subpage is set smaller (down to 0.5) to fit it. */
+        /* A title wider than its subpage is set smaller (down to 0.7) to fit it. */
         ds__box sp = subpage_of(fig, i);
         int sup, sub;
         double w = text_width(a->title, &sup, &sub) * hx, room = (sp.x1 - sp.x0) - 2.0 * hx;
-        double shrink = w > room ? fmax(0.5, room / w) : 1.0;
+        double shrink = w > room ? fmax(0.7, room / w) : 1.0;
         double cx = 0.5 * (f.x0 + f.x1), half = 0.5 * shrink * w;
         cx = fmax(sp.x0 + hx + half, fmin(cx, sp.x1 - hx - half));
         if (shrink < 1.0)
@@ -923,6 +929,22 @@ ds_status ds__fig_text_scale(ds__fig *fig, double factor) {
     return guarded(fig, text_scale_body, &factor);
 }
 
+static ds_status text_room_body(ds__fig *fig, const void *args) {
+    set_text_height(fig, *(const double *)args);
+    for (size_t k = 0; recorder != NULL && fig->rec_figure >= 0 && k < recorder->nitem; k++)
+        if (recorder->item[k].kind == DS__REC_FIGURE && recorder->item[k].figure == fig->rec_figure)
+            recorder->item[k].text_mm = fig->text_mm;
+    return DS_OK;
+}
+
+ds_status ds__fig_text_room(ds__fig *fig, double min_cols) {
+    if (fig == NULL || !isfinite(min_cols) || !(min_cols >= 8.0))
+        return DS_ERR_INVALID;
+    if (fig->failed != DS_OK || fig->used > 0)
+        return DS_ERR_STATE;
+    return guarded(fig, text_room_body, &min_cols);
+}
+
 struct size_args {
     double *box_w, *box_h, *line_h;
 };
@@ -931,7 +953,7 @@ static ds_status size_body(ds__fig *fig, const void *args) {
     const struct size_args *a = args;
     ticks tx, ty;
 
-    pladv(fig->used + 1);
+    pladv(1);
     /* Room for a title, a y label and tick labels of TICKLABEL_CHARS characters. */
     ds__box f = frame_of(fig, fig->used, NULL, 1, 1, 0, &tx, &ty);
     *a->box_w = (f.x1 - f.x0) * fig->width;
@@ -1416,10 +1438,7 @@ static void draw_legend(ds__fig *fig) {
         pladv(1);
     /* The whole page as viewport and window: world coordinates are page NDC here. */
     {
-        int i = fig->used > 0 ? fig->used - 1 : 0;
-        int col = i % fig->nx, row = i / fig->nx;
-        double qx0 = (double)col / fig->nx, qy0 = 1.0 - (double)(row + 1) / fig->ny;
-        plvpor(-qx0 * fig->nx, (1.0 - qx0) * fig->nx, -qy0 * fig->ny, (1.0 - qy0) * fig->ny);
+        plvpor(0.0, 1.0, 0.0, 1.0);
         plwind(0.0, 1.0, 0.0, 1.0);
         fig->vx0 = fig->wx0 = 0.0;
         fig->vx1 = fig->wx1 = 1.0;

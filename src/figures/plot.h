@@ -133,6 +133,11 @@ typedef enum {
  * needs a factor below 1 to leave each panel its plot box. */
 ds_status ds__fig_text_scale(ds__fig *fig, double factor);
 
+/* Before the first panel: text at its normal height (DS__FIG_TEXT_MM) down to panels min_cols
+ * (>= 8) character heights wide, instead of ds__fig_open's 22, for a figure whose panels need
+ * less room across (the bifurcation figure in a single column). DS_ERR_STATE after a panel. */
+ds_status ds__fig_text_room(ds__fig *fig, double min_cols);
+
 /* Horizontal text whose reference point (x, y) is at fraction just of its length (0 = left end,
  * 0.5 = centre, 1 = right end), vertically centred. */
 ds_status ds__fig_text(ds__fig *fig, ds__coord coord, double x, double y, double just,
