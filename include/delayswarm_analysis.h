@@ -410,8 +410,11 @@ DS_API ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, 
  * sky blue, pitchfork vermillion (a mu = 1 solid) and orange (a E[tau] = 1 dashed), global
  * bifurcation bluish green and reddish purple (likewise), the ZFH points of the approximation as
  * black discs and the exact ones as sky-blue discs; one legend in a band below the panels.
- * Default size 680 x 640 per panel, 300 more high for one or two panels (pixels of a PNG at
- * 300 dpi; points for SVG and PDF). */
+ * Default size 680 x 640 per panel, 300 more high for one or two columns (pixels of a PNG at
+ * 300 dpi; points for SVG and PDF). A width that leaves a panel narrower than 1.6 in on paper
+ * halves the columns until they fit (four panels in a single column of 3.4 in: 2 x 2), the text
+ * at its normal size; a width with height 0 gets the height of that layout's default aspect,
+ * at least 0.45 of the width. */
 DS_API ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *panels,
                                      size_t count, int width, int height);
 

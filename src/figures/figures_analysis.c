@@ -37,6 +37,8 @@
 #define BIF_MIN_PANEL_IN 1.6
 /* The narrowest panel, in character heights, that keeps the normal text size. */
 #define BIF_TEXT_COLS 18.0
+/* The lowest height over width of a figure given only its width. */
+#define BIF_MIN_ASPECT 0.45
 #define MAP_W 760
 #define MAP_H 640
 #define MF_W 1100
@@ -213,11 +215,14 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
         cols = (cols + 1) / 2;
     int rows = ((int)count + cols - 1) / cols;
     /* One or two columns are too narrow for the legend's eight entries in two rows: room for
-     * four rows below them. A width without a height keeps the default's aspect. */
+     * four rows below them. A width without a height keeps the default's aspect, but at least
+     * BIF_MIN_ASPECT (a row of four panels at a journal's width: room for its legend). */
     const int def_w = BIF_PANEL_W * cols,
               def_h = BIF_PANEL_H * rows + (cols <= 2 ? BIF_LEGEND_H : 0);
     if (height == 0)
-        height = width == 0 ? def_h : (int)((double)width * def_h / def_w + 0.5);
+        height = width == 0
+                     ? def_h
+                     : (int)((double)width * fmax(BIF_MIN_ASPECT, (double)def_h / def_w) + 0.5);
     if (width == 0)
         width = def_w;
     st = curve_scratch(panels, count, &buf, &cap);
