@@ -312,8 +312,11 @@ static void short_cases(uint64_t *rng) {
 }
 
 /* Short pairs among agents 0 .. 13 only, the rest long: receivers 14 and 15 share a tiled block
- * without a term of their own and must keep their sums (-0.0 included) bit for bit; a tenth of
- * the short delays a step longer, so some (source, block) groups split into two tiles by offset. */
+ * without a term of their own and must keep their sums (-0.0 included) bit for bit; the pairs
+ * with i + j a multiple of 10 a step longer, so some (source, block) groups split into two tiles
+ * by offset. Which pairs those are is fixed, not drawn: the tiles are built only at 4 or more
+ * entries per tile (pairs.c), and a random tenth came close enough to that line that some seeds
+ * got no tiles at all (DS_TEST_SEED=28224027449129). */
 static void partial_block(uint64_t *rng) {
     const size_t n = 21;
     setup su;
@@ -322,7 +325,7 @@ static void partial_block(uint64_t *rng) {
         for (size_t j = 0; j < i; j++) {
             double u = tu_uniform(rng);
             su.tau[i * n + j] = su.tau[j * n + i] =
-                i >= 14 ? 0.5 + 0.3 * u : DT * (u < 0.9 ? 5.0 + u : 6.5);
+                i >= 14 ? 0.5 + 0.3 * u : DT * ((i + j) % 10 ? 5.0 + 0.9 * u : 6.5);
         }
     if (!tu_check(make_from(&su, n, 1, rng), "partial block", "init failed"))
         return;
