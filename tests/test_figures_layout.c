@@ -232,8 +232,8 @@ static void pdf_fonts_caught(void) {
     snprintf(path, sizeof path, "%s/helvetica.pdf", dir);
     const char *obj[5] = {
         "<< /Type /Catalog /Pages 2 0 R >>", "<< /Type /Pages /Kids [3 0 R] /Count 1 >>",
-        "<< /Type /Page /Parent 2 0 R /MediaBox [0 0 200 100] /Contents 4 0 R "
-        "/Resources << /Font << /F1 5 0 R >> >> >>",
+        ("<< /Type /Page /Parent 2 0 R /MediaBox [0 0 200 100] /Contents 4 0 R "
+         "/Resources << /Font << /F1 5 0 R >> >> >>"),
         "<< /Length 42 >>\nstream\nBT /F1 12 Tf 20 40 Td (not embedded) Tj ET\nendstream",
         "<< /Type /Font /Subtype /Type1 /BaseFont /Helvetica >>"};
     FILE *fp = fopen(path, "wb");
