@@ -2,9 +2,11 @@
  * cmd_simulate.c - `delayswarm simulate`: one run of the swarm DDE with its diagnostics, HDF5
  * trajectory, final-state CSV, JSON summary and snapshot figure. The options are the shared
  * groups of options.h plus the snapshots of the figure and the checkpoint pair; the run itself
- * is run_simulation (runio.c).
+ * is run_simulation (runio.c). Under mpirun every rank runs it, the pair sums split across the
+ * ranks (mpi_run.h); rank 0 writes the outputs.
  */
 #include "commands.h"
+#include "mpi_run.h"
 #include "options.h"
 #include "runio.h"
 #include "util.h"
@@ -72,15 +74,30 @@ const cli_command cli_cmd_simulate = {
     .nuses = CLI_COUNT(simulate_uses),
 };
 
+/* Ranks other than 0 of a split run write nothing and show nothing. */
+static void rank_outputs_off(run_options *o) {
+    o->r.output = o->r.final_path = o->r.plot = NULL;
+    o->checkpoint = NULL;
+    o->checkpoint_every = 0.0;
+    o->r.json = 0;
+    o->r.quiet = 1;
+}
+
 int cmd_simulate(int argc, char **argv) {
     run_options o;
     run_options_default(&o);
+    int rank, size;
+    cli_mpi_begin(&argc, &argv, &rank, &size);
+    cli_mpi_silence(rank);
     void *bases[] = {&o.r, &o.r, &o.r, &o.r, &o.r, &o, &o.fig};
-    int rc = cli_parse(&cli_cmd_simulate, bases, argc, argv, NULL);
-    if (rc)
-        return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
-    int w, h; /* checked here, used by draw_plot */
-    if ((rc = cli_figure_size(&o.fig, o.r.plot, 1.0, &w, &h)))
-        return rc;
-    return run_simulation(&o);
+    int w, h, rc = cli_parse(&cli_cmd_simulate, bases, argc, argv, NULL);
+    /* The figure's size is checked here, used by draw_plot. */
+    if (!rc && !(rc = cli_figure_size(&o.fig, o.r.plot, 1.0, &w, &h))) {
+        o.split = cli_mpi_split_hooks(rank, size);
+        if (rank != 0)
+            rank_outputs_off(&o);
+        rc = run_simulation(&o);
+    }
+    cli_mpi_end();
+    return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
 }

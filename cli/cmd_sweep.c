@@ -15,16 +15,15 @@
 #include "options.h"
 #include "paths.h"
 #include "runio.h"
+#include "mpi_run.h"
 #include "sweep_mpi.h"
 #include "util.h"
 
-#include <fcntl.h>
 #include <inttypes.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* What the sweep's own groups fill; the shared groups fill r, copied into spec after parsing. */
 typedef struct {
@@ -628,23 +627,12 @@ static int open_output(ds_sweep *sw, const sweep_opts *o) {
     return cli_runtime_error("--output: %s", msg);
 }
 
-/* Ranks other than 0 keep quiet: their stdout (--help) and stderr go to /dev/null. */
-static void silence_rank(int rank) {
-    int nul = rank != 0 ? open("/dev/null", O_WRONLY) : -1;
-    if (nul < 0)
-        return;
-    fflush(stdout);
-    dup2(nul, STDOUT_FILENO);
-    dup2(nul, STDERR_FILENO);
-    close(nul);
-}
-
 int cmd_sweep(int argc, char **argv) {
     sweep_opts o;
     ds_sweep *sw = NULL;
     int rank = 0, size = 1, rc;
-    sweep_mpi_begin(&argc, &argv, &rank, &size);
-    silence_rank(rank);
+    cli_mpi_begin(&argc, &argv, &rank, &size);
+    cli_mpi_silence(rank);
     rc = parse_sweep(argc, argv, &o);
     if (rc || (rc = make_sweep(&o, &sw)) != 0 || (rc = check_sweep_paths(&o)) != 0)
         goto cleanup;
@@ -665,6 +653,6 @@ int cmd_sweep(int argc, char **argv) {
 cleanup:
     ds_sweep_free(sw);
     free_opts(&o);
-    sweep_mpi_end();
+    cli_mpi_end();
     return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
 }

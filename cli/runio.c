@@ -62,8 +62,8 @@ static void run_free(run_ctx *c) {
     free(c->graph);
 }
 
-static int on_step(void *vctx, const ds_swarm *s) {
-    run_ctx *c = vctx;
+/* The outputs of step k; nonzero: stop the run. */
+static int step_outputs(run_ctx *c, const ds_swarm *s) {
     uint64_t k = ds_swarm_step_count(s);
     if (c->h5 && (k % c->o->r.every == 0 || k == c->k_end)) {
         c->h5_status = ds_h5md_write_frame(c->h5, s);
@@ -88,6 +88,13 @@ static int on_step(void *vctx, const ds_swarm *s) {
         cli_progress_update(&c->pr, (double)k / (double)c->k_end);
     cli_test_step(k);
     return cli_interrupted();
+}
+
+/* A split run stops after the same step in every rank: when any rank's outputs or signal say so. */
+static int on_step(void *vctx, const ds_swarm *s) {
+    run_ctx *c = vctx;
+    int stop = step_outputs(c, s);
+    return c->o->split ? c->o->split->any(stop) : stop;
 }
 
 /* Loads and checks the delay matrix, the adjacency and initial state files into p. */
@@ -447,14 +454,47 @@ static int write_results(run_ctx *c) {
     return 0;
 }
 
+/* Under mpirun: each rank computes its chunks of the pair sums (ds_swarm_set_split); the models
+ * whose sums are other kernels run in one process. */
+static int split_run(run_ctx *c) {
+    const cli_mpi_split *sp = c->o->split;
+    const ds_params *p = ds_swarm_params(c->s);
+    const char *opt = p->graph != DS_GRAPH_ALL   ? "--graph"
+                      : !isinf(p->signal_speed)  ? "--signal-speed"
+                      : p->repulsion > 0.0       ? "--repulsion"
+                      : p->switch_rate > 0.0     ? "--switch-rate"
+                      : p->modulation_eps != 0.0 ? "--modulation"
+                                                 : NULL;
+    if (opt)
+        return cli_usage_error(opt, "a run split across MPI ranks needs the all-to-all pair sum "
+                                    "of fixed delays; run this model without mpirun");
+    ds_status st = ds_swarm_set_split(c->s, sp->rank, sp->size, sp->fold, NULL);
+    if (st != DS_OK)
+        return cli_runtime_error("cannot split the run across %d ranks: %s", sp->size,
+                                 ds_strerror(st));
+    return 0;
+}
+
+/* Every rank's set-up result: a rank that failed stops them all before the first step (which
+ * would wait for it); rank 0 says which (the others' messages go to /dev/null). */
+static int agree_setup(const run_options *o, int rc) {
+    int from = 0, worst = o->split->worst(rc, &from);
+    if (worst && !rc && o->split->rank == 0)
+        fprintf(stderr, "delayswarm: MPI rank %d of %d could not set up the run (exit %d)\n", from,
+                o->split->size, worst);
+    return rc ? rc : worst;
+}
+
 int run_simulation(const run_options *o) {
     run_ctx c;
     memset(&c, 0, sizeof c);
     c.o = o;
     c.ckpt_t = -1.0;
-    if (o->checkpoint_every > 0.0 && !o->checkpoint)
-        return cli_usage_error("--checkpoint-every", "needs --checkpoint FILE to write to");
-    int rc = o->restart ? restart_run(&c) : create_run(&c);
+    int rc = o->checkpoint_every > 0.0 && !o->checkpoint
+                 ? cli_usage_error("--checkpoint-every", "needs --checkpoint FILE to write to")
+                 : 0;
+    if (!rc)
+        rc = o->restart ? restart_run(&c) : create_run(&c);
     if (!rc && o->checkpoint_every > 0.0) {
         /* Compared as doubles before the conversion: a spacing beyond the run saves none. */
         double every = floor(o->checkpoint_every / c.p.dt + 0.5);
@@ -467,8 +507,12 @@ int run_simulation(const run_options *o) {
             rc = cli_runtime_error("interrupted before the run started; no output files were "
                                    "written");
     }
+    if (!rc && o->split)
+        rc = split_run(&c);
     if (!rc)
         rc = open_outputs(&c);
+    if (o->split)
+        rc = agree_setup(o, rc);
     if (!rc)
         rc = integrate(&c);
     if (!rc)

@@ -7,6 +7,7 @@
 #define DS_CLI_RUNIO_H
 
 #include "delayswarm.h"
+#include "mpi_run.h"
 #include "options.h"
 #include "progress.h"
 
@@ -22,6 +23,9 @@ typedef struct {
                                 the end), so that an interrupted long run can be continued */
     const char *restart;     /* --restart: continue a saved run (its parameters) to t_end */
     cli_figure_opts fig;     /* --size of --plot */
+    /* Under mpirun: the run split across the ranks (every rank calls run_simulation; only rank
+     * 0's options name outputs). NULL: one process. */
+    const cli_mpi_split *split;
 } run_options;
 
 void run_options_default(run_options *o);

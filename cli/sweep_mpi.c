@@ -17,24 +17,6 @@
 #include <mpi.h>
 
 enum { TAG_REQ = 1, TAG_WORK = 2 };
-static int mpi_started;
-
-void sweep_mpi_begin(int *argc, char ***argv, int *rank, int *size) {
-    *rank = 0;
-    *size = 1;
-    if (!getenv("OMPI_COMM_WORLD_SIZE") && !getenv("PMI_SIZE") && !getenv("PMIX_RANK"))
-        return;
-    MPI_Init(argc, argv);
-    MPI_Comm_rank(MPI_COMM_WORLD, rank);
-    MPI_Comm_size(MPI_COMM_WORLD, size);
-    mpi_started = 1;
-}
-
-void sweep_mpi_end(void) {
-    if (mpi_started)
-        MPI_Finalize();
-    mpi_started = 0;
-}
 
 ds_status sweep_mpi_master(ds_sweep *sw, int size, int (*interrupted)(void *ctx),
                            void (*progress)(void *ctx, uint64_t done, uint64_t total), void *ctx) {
@@ -104,15 +86,6 @@ void sweep_mpi_release(int size) {
 }
 
 #else /* one process */
-
-void sweep_mpi_begin(int *argc, char ***argv, int *rank, int *size) {
-    (void)argc;
-    (void)argv;
-    *rank = 0;
-    *size = 1;
-}
-
-void sweep_mpi_end(void) {}
 
 ds_status sweep_mpi_master(ds_sweep *sw, int size, int (*interrupted)(void *ctx),
                            void (*progress)(void *ctx, uint64_t done, uint64_t total), void *ctx) {

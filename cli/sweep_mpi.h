@@ -2,7 +2,8 @@
  * sweep_mpi.h - the MPI transport of `delayswarm sweep` (kept out of the library, which does not
  * link MPI): rank 0 hands out the indices of the runs still to do one at a time (dynamic load
  * balancing), the other ranks perform them with ds_sweep_run_one and send the records back, and
- * rank 0 records them (journal included) with ds_sweep_record. Built without MPI (DS_HAVE_MPI
+ * rank 0 records them (journal included) with ds_sweep_record. MPI starts and ends through
+ * mpi_run.h. Built without MPI (DS_HAVE_MPI
  * undefined) every function is the one-process case: rank 0 of 1.
  */
 #ifndef DS_CLI_SWEEP_MPI_H
@@ -11,12 +12,6 @@
 #include "delayswarm.h"
 
 #include <stdint.h>
-
-/* MPI_Init when the process was started by mpirun (its environment says so); *rank and *size
- * are 0 and 1 otherwise. */
-void sweep_mpi_begin(int *argc, char ***argv, int *rank, int *size);
-/* MPI_Finalize if sweep_mpi_begin initialised MPI. */
-void sweep_mpi_end(void);
 
 /* Rank 0: distributes the shard's remaining runs of sw to ranks 1 .. size-1 and records what
  * they return; progress(ctx, done, total) after each recorded run; interrupted(ctx) polled

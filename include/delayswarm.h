@@ -592,6 +592,54 @@ DS_API ds_state ds_classify(const ds_summary *sm, double a, const ds_classify_pa
  * buffer (DS_ERR_NOMEM, the threads unchanged, if it cannot be had). */
 DS_API ds_status ds_swarm_set_threads(ds_swarm *s, int threads);
 
+/* ---------------------------------------------------------------- one run split across processes
+ */
+
+/*
+ * The pair sum of the all-to-all graph is computed in chunks of rows of the pair triangle, a
+ * number fixed by N alone (so that the sums are grouped alike for any thread count), each chunk
+ * into partial sums for every receiver and the B = 16 steps of a time block, which are then
+ * added in chunk order. A run can be split across processes the same way, with the same bits:
+ * each process creates the same swarm, computes only its own chunks, and a transport the caller
+ * provides (MPI in the command line; the library links none) combines them. Everything else of a
+ * step (the O(N) agent update, the short pairs, the noise) is done by every process on the whole
+ * state, which therefore stays identical in all of them.
+ */
+typedef struct {
+    int rank, size; /* this process, of how many */
+    size_t nchunks; /* the run's chunks (ds_split_first_chunk splits them) */
+    size_t lo, hi;  /* this process's chunks [lo, hi): empty when rank is past nchunks */
+    size_t count;   /* doubles in one chunk's partial sums, and in the combined sum */
+} ds_split_info;
+
+/* Called at every time block by every process: partial holds this process's hi - lo chunks'
+ * partial sums, count doubles each, chunk lo first. On return sum (count doubles) must hold in
+ * every process, element by element, the chunk-order fold over all nchunks chunks of all the
+ * processes, ((p_0 + p_1) + p_2) + ...: ds_split_fold does a process's part of it, given the fold
+ * of the chunks before lo. Any status other than DS_OK ends the step with that status. */
+typedef ds_status (*ds_split_fn)(void *ctx, const ds_split_info *info, const double *partial,
+                                 double *sum);
+
+/* Splits the swarm's pair sums from now on as process rank of size (0 <= rank < size): the
+ * results stay bit-identical to the unsplit run for any size, when every process makes the same
+ * calls on a swarm created from the same parameters (or the same checkpoint) and fn folds as
+ * stated. size 1 with fn NULL undoes a split. DS_ERR_INVALID for a bad rank or size, a NULL fn
+ * with size > 1, and for a swarm whose sums are not those chunks: a communication graph other
+ * than the complete one, a finite signal speed, repulsion or time-varying delays (their kernels
+ * run whole; use one process); DS_ERR_NOMEM when the chunks' buffers cannot be had. A fixed
+ * delay (sigma = 0) takes the O(N) sum, which is not split: nothing is exchanged then. */
+DS_API ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx);
+
+/* The first chunk of process rank of size: the chunks [first(rank), first(rank + 1)), contiguous
+ * and in rank order, nchunks * rank / size. */
+DS_API size_t ds_split_first_chunk(size_t nchunks, int rank, int size);
+
+/* sum[e] = sum[e] + p_0[e] + p_1[e] + ... + p_{nlocal-1}[e] left to right, for e < len, where
+ * p_c = partial + c stride (stride: the info's count; len <= stride, a segment); with add == 0
+ * the fold starts from p_0[e] instead (the first chunk of all). */
+DS_API void ds_split_fold(double *sum, const double *partial, size_t nlocal, size_t stride,
+                          size_t len, int add);
+
 /* ---------------------------------------------------------------- checkpoints and continuation */
 
 /* Version of the checkpoint layout (ds_swarm_checkpoint_*); files of other versions are refused.

@@ -146,7 +146,23 @@ typedef struct {
     /* Set only on the kernels' view of a later sub-range of a chunk's rows: add to acc as it is
      * (it holds the chunk's earlier rows) instead of zeroing it first. */
     unsigned char keep_acc;
+    /* One run split across processes (ds_swarm_set_split, split.c): ds__pairs_long computes only
+     * this process's chunks and the transport folds them into block; NULL in one process. */
+    struct ds__split *split;
 } ds__pairs;
+
+/* The split of a run (split.c): the transport, this process's chunks, and their partial sums
+ * (split_partial, (hi - lo) * npad * 2B doubles); status: the first failure of fn, reported by
+ * the step. */
+struct ds__split {
+    ds_split_fn fn;
+    void *ctx;
+    ds_split_info info;
+    double *partial;
+    ds_status status;
+};
+/* Drops the split (one process again). */
+void ds__split_release(ds__pairs *pp);
 
 /* Quadratic Lagrange weights for nodes -2, -1, 0 at position -f. */
 static inline void ds__lagrange3(double f, double w[3]) {

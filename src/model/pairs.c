@@ -75,6 +75,7 @@ void ds__pairs_release(ds__pairs *pp) {
     free(pp->zero_w);
     ds__pairs_stencils_change(pp);
     ds__pairs_regen_free(pp->regen);
+    ds__split_release(pp);
     memset(pp, 0, sizeof *pp);
 }
 
@@ -469,6 +470,38 @@ static rows_fn *kernel_for(int isa) {
     }
 }
 
+/* Threads for nc chunks: no more than there are chunks, or regenerated stencils' buffers. */
+static int team_size(const ds__pairs *pp, size_t nc, int threads) {
+#ifdef _OPENMP
+    int nt = threads > 0 ? threads : omp_get_max_threads();
+    if (nt > (int)nc)
+        nt = (int)nc;
+    if (pp->regen && nt > ds__pairs_regen_buffers(pp))
+        nt = ds__pairs_regen_buffers(pp);
+    return nt < 1 ? 1 : nt;
+#else
+    (void)pp, (void)nc, (void)threads;
+    return 1;
+#endif
+}
+
+/* A split run (ds_swarm_set_split): this process's chunks [lo, hi) into its partial sums, the
+ * transport's fold of every process's into block. */
+static void split_long(ds__pairs *pp, rows_fn *rows, const double *hist, size_t head0,
+                       int threads) {
+    struct ds__split *sp = pp->split;
+    const size_t lo = sp->info.lo, nloc = sp->info.hi - sp->info.lo, cnt = sp->info.count;
+    int nt = team_size(pp, nloc, threads);
+    (void)nt;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
+    for (size_t c = 0; c < nloc; c++)
+        chunk_rows(pp, rows, THREAD_NUM(), hist, head0, pp->chunk_row[lo + c],
+                   pp->chunk_row[lo + c + 1], sp->partial + c * cnt);
+    ds_status st = sp->fn(sp->ctx, &sp->info, sp->partial, pp->block);
+    if (sp->status == DS_OK)
+        sp->status = st;
+}
+
 void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads) {
     const size_t n = pp->n, nc = pp->nchunks, npad = pp->npad;
     if (pp->fixed) {
@@ -476,19 +509,16 @@ void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads
         return;
     }
     rows_fn *rows = kernel_for(ds__pairs_isa());
+    if (pp->split) {
+        split_long(pp, rows, hist, head0, threads);
+        return;
+    }
     if (nc == 1) {
         chunk_rows(pp, rows, 0, hist, head0, 0, n, pp->block);
         return;
     }
-#ifdef _OPENMP
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-    if (nt > (int)nc)
-        nt = (int)nc;
-    if (pp->regen && nt > ds__pairs_regen_buffers(pp))
-        nt = ds__pairs_regen_buffers(pp);
-#else
-    (void)threads;
-#endif
+    int nt = team_size(pp, nc, threads);
+    (void)nt;
 #pragma omp parallel num_threads(nt) if (nt > 1)
     {
 #pragma omp for schedule(dynamic, 1)

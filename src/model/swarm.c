@@ -1060,6 +1060,10 @@ static ds_status block_start(ds_swarm *s, uint64_t kb) {
         return st;
     if (!skip)
         long_sums(s, (size_t)((kb + 1) % s->pairs.L));
+    if (s->pairs.split && (st = s->pairs.split->status) != DS_OK) {
+        s->pairs.split->status = DS_OK; /* reported once; the next step computes the block again */
+        return st;
+    }
     s->block_k = kb;
     return DS_OK;
 }

@@ -1,0 +1,104 @@
+/*
+ * split.c - one run split across processes (delayswarm.h, "one run split across processes"):
+ * which chunks of pair rows a process computes, the chunk-order fold of their partial sums, and
+ * the swarm's setter. The kernel side is pairs.c's split_long; the transport is the caller's
+ * (cli/simulate_mpi.c for MPI), since the library links no MPI.
+ *
+ * Why bit-identical: in one process ds__pairs_long computes every chunk's partial sums and adds
+ * them per output in chunk order, p_0 + p_1 + ... (pairs.c). A split process computes the same
+ * chunks with the same kernel into the same values, and the transport folds them in the same
+ * order, so every output is the same sum of the same numbers in the same order. The rest of the
+ * step is computed whole by every process from identical state, so the state stays identical.
+ *
+ * Memory: a split process holds only its own chunks' partial sums (the unsplit buffer of all
+ * nchunks is freed while split), (hi - lo) npad 2B doubles.
+ */
+#include "swarm_internal.h"
+
+#include <stdlib.h>
+
+enum { BW = 2 * DS__BLOCK };
+
+size_t ds_split_first_chunk(size_t nchunks, int rank, int size) {
+    if (size < 1 || rank <= 0)
+        return 0;
+    if (rank >= size)
+        return nchunks;
+    /* nchunks <= 2^32 and size < 2^31 in practice; the product then fits 64 bits. */
+    return (size_t)((uint64_t)nchunks * (uint64_t)rank / (uint64_t)size);
+}
+
+void ds_split_fold(double *sum, const double *partial, size_t nlocal, size_t stride, size_t len,
+                   int add) {
+    if (!nlocal)
+        return;
+    for (size_t e = 0; e < len; e++) {
+        double acc = add ? sum[e] + partial[e] : partial[e];
+        for (size_t c = 1; c < nlocal; c++)
+            acc += partial[c * stride + e];
+        sum[e] = acc;
+    }
+}
+
+static void *alloc64(size_t bytes) {
+    return bytes ? aligned_alloc(64, (bytes + 63) & ~(size_t)63) : NULL;
+}
+
+void ds__split_release(ds__pairs *pp) {
+    if (!pp->split)
+        return;
+    free(pp->split->partial);
+    free(pp->split);
+    pp->split = NULL;
+}
+
+/* Back to one process: the buffer of every chunk's partial sums again. */
+static ds_status unsplit(ds__pairs *pp) {
+    if (!pp->split)
+        return DS_OK;
+    if (pp->nchunks > 1 && !pp->partial) {
+        pp->partial = alloc64(pp->nchunks * pp->npad * BW * sizeof *pp->partial);
+        if (!pp->partial)
+            return DS_ERR_NOMEM;
+    }
+    ds__split_release(pp);
+    return DS_OK;
+}
+
+/* Whether the swarm's long sums are ds__pairs_long's chunks (see the header's refusals). */
+static int splittable(const ds_swarm *s) {
+    return s->p.graph == DS_GRAPH_ALL && !s->sig && !s->frep && !s->tv;
+}
+
+ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx) {
+    if (!s || size < 1 || rank < 0 || rank >= size || (size > 1 && !fn) || !splittable(s))
+        return DS_ERR_INVALID;
+    ds__pairs *pp = &s->pairs;
+    if (size == 1 && !fn)
+        return unsplit(pp);
+    struct ds__split *sp = calloc(1, sizeof *sp);
+    if (!sp)
+        return DS_ERR_NOMEM;
+    sp->fn = fn;
+    sp->ctx = ctx;
+    sp->info.rank = rank;
+    sp->info.size = size;
+    sp->info.nchunks = pp->nchunks;
+    sp->info.lo = ds_split_first_chunk(pp->nchunks, rank, size);
+    sp->info.hi = ds_split_first_chunk(pp->nchunks, rank + 1, size);
+    sp->info.count = pp->npad * BW;
+    size_t nloc = sp->info.hi - sp->info.lo;
+    sp->partial = alloc64(nloc * sp->info.count * sizeof *sp->partial);
+    if (nloc && !sp->partial) {
+        free(sp);
+        return DS_ERR_NOMEM;
+    }
+    ds__split_release(pp); /* a split replaces an earlier one */
+    free(pp->partial);
+    pp->partial = NULL;
+    pp->split = sp;
+    /* The block in hand was computed before the split: the next step recomputes it through the
+     * transport, as every process does at the same step (the same bits either way). */
+    s->block_k = UINT64_MAX;
+    return DS_OK;
+}

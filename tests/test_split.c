@@ -1,0 +1,236 @@
+/*
+ * test_split.c - one run split across processes (ds_swarm_set_split) against the one-process
+ * run, bit for bit. The processes are threads here, each with its own swarm from the same
+ * parameters, and the transport an in-memory one written for the test from the contract alone:
+ * at a barrier every process publishes its chunks' partial sums, then each folds all of them in
+ * rank order with ds_split_fold. The MPI transport (cli/mpi_run.c) is tested the same way
+ * through `mpirun -n K delayswarm simulate` (tests/cli_mpi.sh).
+ *
+ * Cases: 1 to 5 processes at N = 600 (4 chunks, so 5 leaves one without any), stored and
+ * regenerated stencils, symmetric and ordered-pair draws, noise, N = 1000 (12 chunks) with 2
+ * threads in each process, a checkpoint split 3 ways continued split 2 ways; that the transport
+ * is used (and not at a fixed delay, whose O(N) sum is not split); that a fold leaving out a
+ * chunk changes the result (the comparison can fail); the refusals.
+ */
+#include "delayswarm.h"
+#include "testutil.h"
+
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { MAXP = 8 };
+
+typedef struct {
+    int size;
+    pthread_barrier_t bar;
+    const double *part[MAXP];
+    size_t nloc[MAXP];
+    int calls[MAXP];
+    int drop; /* >= 0: a wrong transport that leaves out this process's chunks */
+} xport;
+
+static ds_status fold(void *ctx, const ds_split_info *in, const double *partial, double *sum) {
+    xport *x = ctx;
+    x->part[in->rank] = partial;
+    x->nloc[in->rank] = in->hi - in->lo;
+    x->calls[in->rank]++;
+    pthread_barrier_wait(&x->bar);
+    int started = 0;
+    for (int q = 0; q < x->size; q++) {
+        if (!x->nloc[q] || q == x->drop)
+            continue;
+        ds_split_fold(sum, x->part[q], x->nloc[q], in->count, in->count, started);
+        started = 1;
+    }
+    pthread_barrier_wait(&x->bar); /* nobody overwrites its partial sums before all have read */
+    return DS_OK;
+}
+
+typedef struct {
+    ds_params p;
+    double t_end;
+    xport *x;
+    int rank;
+    const char *ckpt; /* read this checkpoint instead of creating (continued runs) */
+    double *out;      /* 4n: final positions, velocities */
+    ds_status st;
+} job;
+
+static void *process(void *arg) {
+    job *j = arg;
+    ds_swarm *s = NULL;
+    char msg[200];
+    j->st = j->ckpt ? ds_swarm_checkpoint_read(j->ckpt, 0, &s, msg, sizeof msg)
+                    : ds_swarm_create(&j->p, &s);
+    if (j->st == DS_OK && j->x)
+        j->st = ds_swarm_set_split(s, j->rank, j->x->size, fold, j->x);
+    ds_stop_reason why;
+    if (j->st == DS_OK)
+        j->st = ds_swarm_integrate(s, j->t_end, NULL, NULL, &why);
+    if (j->st == DS_OK) {
+        ds_swarm_positions(s, j->out);
+        ds_swarm_velocities(s, j->out + 2 * ds_swarm_n(s));
+    }
+    ds_swarm_free(s);
+    return NULL;
+}
+
+/* The run of p split `size` ways (0: not split) to t_end; every process's final state into
+ * out[rank]; the transport's call count of rank 0 in *calls. Returns whether all succeeded. */
+static int run_split(const ds_params *p, int size, int drop, double t_end, const char *ckpt,
+                     double **out, int *calls) {
+    xport x = {.size = size, .drop = drop};
+    job jobs[MAXP];
+    pthread_t th[MAXP];
+    int nproc = size ? size : 1, ok = 1;
+    if (size)
+        pthread_barrier_init(&x.bar, NULL, (unsigned)size);
+    for (int r = 0; r < nproc; r++) {
+        jobs[r] = (job){*p, t_end, size ? &x : NULL, r, ckpt, out[r], DS_OK};
+        pthread_create(&th[r], NULL, process, &jobs[r]);
+    }
+    for (int r = 0; r < nproc; r++) {
+        pthread_join(th[r], NULL);
+        ok &= jobs[r].st == DS_OK;
+    }
+    if (size)
+        pthread_barrier_destroy(&x.bar);
+    if (calls)
+        *calls = x.calls[0];
+    return ok;
+}
+
+static double **states(size_t n) {
+    double **o = calloc(MAXP, sizeof *o);
+    for (int r = 0; r < MAXP; r++)
+        o[r] = calloc(4 * n, sizeof **o);
+    return o;
+}
+
+static void free_states(double **o) {
+    for (int r = 0; r < MAXP; r++)
+        free(o[r]);
+    free(o);
+}
+
+static ds_params params(size_t n, double sigma, int draws, ds_stencils mode, int threads) {
+    ds_params p = ds_params_default();
+    p.n = n;
+    p.delay.mu = 1.0;
+    p.delay.sigma = sigma;
+    p.asymmetric_draws = draws;
+    p.stencils = mode;
+    p.threads = threads;
+    p.delay_seed = 11;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    return p;
+}
+
+/* Every split 1 .. maxp ways gives the unsplit run's final state in every process. */
+static void split_case(const char *what, const ds_params *p, int maxp, double t_end) {
+    size_t bytes = 4 * p->n * sizeof(double);
+    double **want = states(p->n), **got = states(p->n);
+    int ok = run_split(p, 0, -1, t_end, NULL, want, NULL);
+    for (int size = 1; size <= maxp; size++) {
+        int calls = 0, same = run_split(p, size, -1, t_end, NULL, got, &calls);
+        for (int r = 0; r < size; r++)
+            same = same && !memcmp(want[0], got[r], bytes);
+        char name[200];
+        snprintf(name, sizeof name, "%s: split %d ways, every process bit-identical", what, size);
+        tu_check(ok && same && calls > 0, name, "ok %d same %d transport calls %d", ok, same,
+                 calls);
+    }
+    free_states(want);
+    free_states(got);
+}
+
+/* Saved at 0.73 (inside a time block) split 3 ways, continued split 2 ways to 1.5. */
+static void checkpoint_case(void) {
+    ds_params p = params(600, 0.4, 0, DS_STENCILS_STORED, 1);
+    char path[600];
+    snprintf(path, sizeof path, "%s/split.ckpt", tu_tmpdir());
+    double **want = states(p.n), **got = states(p.n);
+    int ok = run_split(&p, 0, -1, 1.5, NULL, want, NULL);
+    ds_swarm *s = NULL;
+    ds_stop_reason why;
+    xport x = {.size = 1, .drop = -1};
+    pthread_barrier_init(&x.bar, NULL, 1);
+    ok = ok && ds_swarm_create(&p, &s) == DS_OK && ds_swarm_set_split(s, 0, 1, fold, &x) == DS_OK &&
+         ds_swarm_integrate(s, 0.73, NULL, NULL, &why) == DS_OK &&
+         ds_swarm_checkpoint_save(s, path) == DS_OK;
+    ds_swarm_free(s);
+    pthread_barrier_destroy(&x.bar);
+    ok = ok && run_split(&p, 2, -1, 1.5, path, got, NULL);
+    tu_check(ok && !memcmp(want[0], got[0], 4 * p.n * sizeof(double)) &&
+                 !memcmp(want[0], got[1], 4 * p.n * sizeof(double)),
+             "a checkpoint of a split run continued split 2 ways: the unsplit run's bits", "ok %d",
+             ok);
+    free_states(want);
+    free_states(got);
+}
+
+static void sensitivity_and_fixed(void) {
+    ds_params p = params(600, 0.5, 0, DS_STENCILS_STORED, 1);
+    double **want = states(p.n), **got = states(p.n);
+    int calls = -1;
+    int ok =
+        run_split(&p, 0, -1, 1.0, NULL, want, NULL) && run_split(&p, 2, 1, 1.0, NULL, got, NULL);
+    tu_check(ok && memcmp(want[0], got[0], 4 * p.n * sizeof(double)) != 0,
+             "a transport leaving out rank 1's chunks changes the result", "ok %d", ok);
+    p.delay.sigma = 0.0;
+    ok =
+        run_split(&p, 0, -1, 1.0, NULL, want, NULL) && run_split(&p, 3, -1, 1.0, NULL, got, &calls);
+    tu_check(ok && calls == 0 && !memcmp(want[0], got[2], 4 * p.n * sizeof(double)),
+             "fixed delay: the O(N) sum, no transport, same bits", "ok %d calls %d", ok, calls);
+    free_states(want);
+    free_states(got);
+}
+
+static void refusals(void) {
+    ds_params p = params(50, 0.5, 0, DS_STENCILS_STORED, 1);
+    ds_swarm *s = NULL;
+    xport x = {.size = 2, .drop = -1};
+    int ok = ds_swarm_create(&p, &s) == DS_OK;
+    tu_check(ok && ds_swarm_set_split(s, 2, 2, fold, &x) == DS_ERR_INVALID &&
+                 ds_swarm_set_split(s, -1, 2, fold, &x) == DS_ERR_INVALID &&
+                 ds_swarm_set_split(s, 0, 0, fold, &x) == DS_ERR_INVALID &&
+                 ds_swarm_set_split(s, 0, 2, NULL, NULL) == DS_ERR_INVALID &&
+                 ds_swarm_set_split(NULL, 0, 1, NULL, NULL) == DS_ERR_INVALID,
+             "bad rank, size or transport refused", "refused or accepted wrongly");
+    tu_check(ok && ds_swarm_set_split(s, 0, 1, NULL, NULL) == DS_OK,
+             "size 1 without a transport (no split) accepted", "refused or accepted wrongly");
+    ds_swarm_free(s);
+    s = NULL;
+    p.graph = DS_GRAPH_ER;
+    p.graph_p = 0.5;
+    tu_check(ds_swarm_create(&p, &s) == DS_OK &&
+                 ds_swarm_set_split(s, 0, 2, fold, &x) == DS_ERR_INVALID,
+             "a communication graph is not split", "refused or accepted wrongly");
+    ds_swarm_free(s);
+    s = NULL;
+    p.graph = DS_GRAPH_ALL;
+    p.repulsion = 0.5;
+    tu_check(ds_swarm_create(&p, &s) == DS_OK &&
+                 ds_swarm_set_split(s, 0, 2, fold, &x) == DS_ERR_INVALID,
+             "repulsion is not split", "refused or accepted wrongly");
+    ds_swarm_free(s);
+}
+
+int main(void) {
+    tu_tmpdir();
+    ds_params p = params(600, 0.5, 0, DS_STENCILS_STORED, 1);
+    split_case("N=600 symmetric, stored", &p, 5, 1.0);
+    p = params(600, 0.5, 1, DS_STENCILS_REGENERATE, 1);
+    split_case("N=600 ordered-pair draws, regenerated", &p, 4, 1.0);
+    p = params(600, 0.3, 0, DS_STENCILS_STORED, 1);
+    p.noise = 0.05;
+    split_case("N=600 with noise", &p, 3, 1.0);
+    p = params(1000, 0.5, 0, DS_STENCILS_REGENERATE, 2);
+    split_case("N=1000 (12 chunks), 2 threads per process, regenerated", &p, 5, 0.4);
+    checkpoint_case();
+    sensitivity_and_fixed();
+    refusals();
+    return tu_finish();
+}
