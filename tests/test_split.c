@@ -10,9 +10,10 @@
  * regenerated stencils, symmetric and ordered-pair draws, noise, N = 1000 (12 chunks) with 2
  * threads in each process, a checkpoint split 3 ways continued split 2 ways; that the transport
  * is used (and not at a fixed delay, whose O(N) sum is not split); that a fold leaving out a
- * chunk changes the result (the comparison can fail); the refusals.
+ * chunk changes the result (the comparison can fail); the streamed fold of many chunks (forced at
+ * N = 1000) and the chunk rule; the refusals.
  */
-#include "delayswarm.h"
+#include "internal.h"
 #include "testutil.h"
 
 #include <pthread.h>
@@ -188,6 +189,48 @@ static void sensitivity_and_fixed(void) {
     free_states(got);
 }
 
+/* Many chunks (N above about 57,000) stream their fold, a buffer per thread (pairs.c): forced
+ * at N = 1000 (12 chunks), the bits of the fold over every chunk's buffer, for 1, 2 and 3
+ * threads, stored and regenerated, and split 2 ways. */
+static void streamed_fold(void) {
+    for (int mode = 0; mode < 2; mode++) {
+        ds_params p = params(1000, 0.5, 0, mode ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED, 1);
+        double **want = states(p.n), **got = states(p.n);
+        int ok = run_split(&p, 0, -1, 0.4, NULL, want, NULL), same = ok;
+        ds__pairs_force_stream(1);
+        for (int t = 1; t <= 3; t++) {
+            p.threads = t;
+            ok = run_split(&p, t == 3 ? 2 : 0, -1, 0.4, NULL, got, NULL);
+            same = same && ok && !memcmp(want[0], got[0], 4 * p.n * sizeof(double));
+        }
+        ds__pairs_force_stream(0);
+        tu_check(same,
+                 mode ? "streamed fold, regenerated: the bits of the fold of all chunks"
+                      : "streamed fold, stored: the bits of the fold of all chunks",
+                 "differs for some thread count");
+        free_states(want);
+        free_states(got);
+    }
+}
+
+/* The chunk rule: unchanged below about 57,000 agents, a chunk per 2^27 pairs above, at most
+ * 256; the partial sums' memory then a buffer per thread. */
+static void chunk_rule(void) {
+    static const size_t n[] = {50, 1000, 2000, 4096, 20000, 56000, 60000, 100000, 1000000};
+    static const size_t want[] = {1, 12, 16, 8, 8, 8, 12, 36, 256};
+    int ok = 1;
+    for (size_t q = 0; q < sizeof n / sizeof *n; q++)
+        if (ds__pairs_nchunks(n[q]) != want[q]) {
+            ok = tu_check(0, "chunk rule", "N = %zu: %zu chunks, want %zu", n[q],
+                          ds__pairs_nchunks(n[q]), want[q]);
+        }
+    tu_check(ok, "chunks: 1, 12, 16, 8, 8, 8, 12, 36, 256 at N = 50 .. 10^6", "see above");
+    tu_check(ds__pairs_partial_bytes(100000, 2) == 2.0 * 100000 * 32 * 8 &&
+                 ds__pairs_partial_bytes(20000, 2) == 8.0 * 20000 * 32 * 8,
+             "partial sums: 2 buffers on 2 threads at N = 100,000, 8 chunks' at 20,000", "%g %g",
+             ds__pairs_partial_bytes(100000, 2), ds__pairs_partial_bytes(20000, 2));
+}
+
 static void refusals(void) {
     ds_params p = params(50, 0.5, 0, DS_STENCILS_STORED, 1);
     ds_swarm *s = NULL;
@@ -230,6 +273,8 @@ int main(void) {
     p = params(1000, 0.5, 0, DS_STENCILS_REGENERATE, 2);
     split_case("N=1000 (12 chunks), 2 threads per process, regenerated", &p, 5, 0.4);
     checkpoint_case();
+    streamed_fold();
+    chunk_rule();
     sensitivity_and_fixed();
     refusals();
     return tu_finish();

@@ -110,10 +110,14 @@ typedef struct {
     size_t *row_start; /* n + 1: first pair index of row j */
     size_t nchunks;    /* fixed by n alone, so sums are grouped identically for any thread count */
     size_t *chunk_row; /* nchunks + 1: rows [chunk_row[c], chunk_row[c + 1]) */
-    double *partial;   /* nchunks * npad * 2B when nchunks > 1: per chunk block sums */
-    double *block;     /* npad * 2B, 64-byte aligned: block[2B i + 2t + c], the long pairs' sum
-                          for receiver i at index e0 + t, component c */
-    double *lanes;     /* n * 2B, 64-byte aligned: row sums between column tiles */
+    double *partial;   /* npartial * npad * 2B when nchunks > 1: per chunk block sums */
+    /* Buffers in partial: nchunks, or one per thread of the pair sum when the fold is streamed
+     * (stream; ds__pairs_long says how), nchunks > DS__STREAM_FROM (large N: many chunks). */
+    size_t npartial;
+    unsigned char stream;
+    double *block; /* npad * 2B, 64-byte aligned: block[2B i + 2t + c], the long pairs' sum
+                      for receiver i at index e0 + t, component c */
+    double *lanes; /* n * 2B, 64-byte aligned: row sums between column tiles */
     /* Short directed pairs (m < B), by receiver (short_start, n + 1), sources ascending. */
     size_t nshort;
     size_t *short_start;
@@ -185,6 +189,15 @@ void ds__pairs_release(ds__pairs *pp);
 void ds__pairs_stencils_change(ds__pairs *pp);
 /* The number of chunks of rows ds__pairs_init uses for n agents (for memory estimates). */
 size_t ds__pairs_nchunks(size_t n);
+/* More chunks than this: the fold of their partial sums is streamed (pairs.c). */
+#define DS__STREAM_FROM 8
+/* Bytes of the chunks' partial sums of n agents on `threads` threads (0: OpenMP's default). */
+double ds__pairs_partial_bytes(size_t n, int threads);
+/* A streamed fold's buffers for `threads` threads from now on (nothing otherwise). */
+ds_status ds__pairs_partial_reserve(ds__pairs *pp, int threads);
+/* Tests: stream the fold of every pairs initialised from now on with more than one chunk (1), or
+ * only where the rule says (0). */
+void ds__pairs_force_stream(int on);
 
 /* Long pairs' sums for the indices e0 .. e0 + B - 1 into pp->block; head0 = e0 mod L. Reads the
  * ring at indices <= e0 - 1 only. */

@@ -49,7 +49,44 @@ static size_t nchunks_for(size_t npairs, size_t npad) {
         cap = 8;
     if (c > cap)
         c = cap;
+    /* Large N (from about 57,000 agents): a chunk per 2^27 pairs, up to 256, so that a run split
+     * across processes (split.c) has work for up to 256 of them, ranks times threads (8 chunks
+     * would cap it at 8). Their fold is then streamed (ds__pairs_long), so one process holds a
+     * buffer per thread, not per chunk. */
+    size_t big = (npairs >> 27) & ~(size_t)3;
+    if (big > 256)
+        big = 256;
+    if (big > c)
+        c = big;
     return c < 1 ? 1 : c;
+}
+
+/* Threads of the pair sum for `threads` (0: OpenMP's default), at most nc. */
+static size_t team_for(size_t nc, int threads) {
+#ifdef _OPENMP
+    int nt = threads > 0 ? threads : omp_get_max_threads();
+#else
+    int nt = 1;
+    (void)threads;
+#endif
+    return nt < 1 ? 1 : (size_t)nt > nc ? nc : (size_t)nt;
+}
+
+static int force_stream;
+
+void ds__pairs_force_stream(int on) {
+    force_stream = on;
+}
+
+/* Partial-sum buffers: none for one chunk, one per thread when streamed, else one per chunk. */
+static size_t partial_count(size_t nc, int stream, int threads) {
+    return nc < 2 ? 0 : stream ? team_for(nc, threads) : nc;
+}
+
+double ds__pairs_partial_bytes(size_t n, int threads) {
+    size_t nc = ds__pairs_nchunks(n);
+    return (double)partial_count(nc, nc > DS__STREAM_FROM, threads) * (double)pad8(n) * BW *
+           sizeof(double);
 }
 
 size_t ds__pairs_nchunks(size_t n) {
@@ -320,12 +357,14 @@ cleanup:
 ds_status ds__pairs_sums_init(ds__pairs *pp) {
     const size_t n = pp->n;
     pp->nchunks = nchunks_for(pp->npairs, pp->npad);
+    pp->stream = pp->nchunks > 1 && (pp->nchunks > DS__STREAM_FROM || force_stream);
+    pp->npartial = partial_count(pp->nchunks, pp->stream, 0);
     pp->chunk_row = malloc((pp->nchunks + 1) * sizeof *pp->chunk_row);
     pp->block = alloc64(pp->npad * BW * sizeof *pp->block);
     pp->lanes = alloc64(n * BW * sizeof *pp->lanes);
-    if (pp->nchunks > 1)
-        pp->partial = alloc64(pp->nchunks * pp->npad * BW * sizeof *pp->partial);
-    if (!pp->chunk_row || !pp->block || !pp->lanes || (pp->nchunks > 1 && !pp->partial))
+    if (pp->npartial)
+        pp->partial = alloc64(pp->npartial * pp->npad * BW * sizeof *pp->partial);
+    if (!pp->chunk_row || !pp->block || !pp->lanes || (pp->npartial && !pp->partial))
         return DS_ERR_NOMEM;
     /* Chunk boundaries at equal shares of the pairs (row j holds n - 1 - j of them). */
     pp->chunk_row[0] = 0;
@@ -472,17 +511,46 @@ static rows_fn *kernel_for(int isa) {
 
 /* Threads for nc chunks: no more than there are chunks, or regenerated stencils' buffers. */
 static int team_size(const ds__pairs *pp, size_t nc, int threads) {
-#ifdef _OPENMP
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-    if (nt > (int)nc)
-        nt = (int)nc;
+    int nt = (int)team_for(nc ? nc : 1, threads);
     if (pp->regen && nt > ds__pairs_regen_buffers(pp))
         nt = ds__pairs_regen_buffers(pp);
     return nt < 1 ? 1 : nt;
-#else
-    (void)pp, (void)nc, (void)threads;
-    return 1;
-#endif
+}
+
+ds_status ds__pairs_partial_reserve(ds__pairs *pp, int threads) {
+    size_t want = partial_count(pp->nchunks, pp->stream, threads);
+    if (!pp->stream || pp->split || want <= pp->npartial)
+        return DS_OK;
+    double *b = alloc64(want * pp->npad * BW * sizeof *b);
+    if (!b)
+        return DS_ERR_NOMEM;
+    free(pp->partial);
+    pp->partial = b;
+    pp->npartial = want;
+    return DS_OK;
+}
+
+/* Many chunks (pp->stream): each thread computes a chunk into its own buffer and folds it into
+ * block in chunk order (an ordered region), block = p_0, then block += p_c: the same additions
+ * as the fold below, with a buffer per thread instead of per chunk. The fold is serial, but at
+ * the N that has many chunks it is some 0.1% of a chunk's work (N x 256 B read per chunk). */
+static void stream_long(ds__pairs *pp, rows_fn *rows, const double *hist, size_t head0,
+                        int threads) {
+    const size_t nc = pp->nchunks, cnt = pp->npad * BW;
+    int nt = team_size(pp, nc, threads);
+    if ((size_t)nt > pp->npartial)
+        nt = (int)pp->npartial;
+#pragma omp parallel num_threads(nt) if (nt > 1)
+    {
+        double *buf = pp->partial + (size_t)THREAD_NUM() * cnt;
+#pragma omp for ordered schedule(dynamic, 1)
+        for (size_t c = 0; c < nc; c++) {
+            chunk_rows(pp, rows, THREAD_NUM(), hist, head0, pp->chunk_row[c], pp->chunk_row[c + 1],
+                       buf);
+#pragma omp ordered
+            ds_split_fold(pp->block, buf, 1, cnt, cnt, c > 0);
+        }
+    }
 }
 
 /* A split run (ds_swarm_set_split): this process's chunks [lo, hi) into its partial sums, the
@@ -511,6 +579,10 @@ void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads
     rows_fn *rows = kernel_for(ds__pairs_isa());
     if (pp->split) {
         split_long(pp, rows, hist, head0, threads);
+        return;
+    }
+    if (pp->stream) {
+        stream_long(pp, rows, hist, head0, threads);
         return;
     }
     if (nc == 1) {

@@ -56,8 +56,8 @@ void ds__split_release(ds__pairs *pp) {
 static ds_status unsplit(ds__pairs *pp) {
     if (!pp->split)
         return DS_OK;
-    if (pp->nchunks > 1 && !pp->partial) {
-        pp->partial = alloc64(pp->nchunks * pp->npad * BW * sizeof *pp->partial);
+    if (pp->npartial && !pp->partial) {
+        pp->partial = alloc64(pp->npartial * pp->npad * BW * sizeof *pp->partial);
         if (!pp->partial)
             return DS_ERR_NOMEM;
     }

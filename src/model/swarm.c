@@ -148,10 +148,11 @@ static double estimate_bytes(const ds_params *p, int regen) {
      * refused. */
     double np = n * (n - 1.0) / 2.0;
     double npad = n + 8.0, bw = 2.0 * DS__BLOCK;
-    double chunks = p->n <= UINT32_MAX ? (double)ds__pairs_nchunks(p->n) : 32.0;
+    double partial = p->n <= UINT32_MAX ? ds__pairs_partial_bytes(p->n, p->threads)
+                                        : 256.0 * npad * bw * sizeof(double);
     double stencils = regen ? ds__pairs_regen_bytes(p->n, sym, p->threads)
                             : np * sizeof(double) * (sym ? 1.0 : 2.0);
-    double bytes = stencils + (chunks > 1.0 ? chunks + 2.0 : 2.0) * npad * bw * sizeof(double);
+    double bytes = stencils + partial + 2.0 * npad * bw * sizeof(double);
     /* Short directed pairs (tau < B dt), listed with their weights: 52 bytes each at most, and
      * again as tiles for the vectorised kernel (205 bytes per tile of 8 receivers, built only
      * with at least 4 entries per tile: 52 bytes per entry at most; pairs.c). */
@@ -900,6 +901,8 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
                                              p->threads)
                       : ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, tc, rowsum)) !=
             DS_OK ||
+        (p->graph == DS_GRAPH_ALL &&
+         (st = ds__pairs_partial_reserve(&s->pairs, p->threads)) != DS_OK) ||
         (st = coupling_init(s)) != DS_OK ||
         (st = ds__tv_create(&s->p, &s->pairs, &s->tv)) != DS_OK ||
         (st = ds__signal_create(&s->p, &s->pairs, tau_of, tc, &s->sig)) != DS_OK ||
@@ -1476,7 +1479,10 @@ ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp, ds_s
 ds_status ds_swarm_set_threads(ds_swarm *s, int threads) {
     if (!s || threads < 0 || threads > DS_MAX_THREADS)
         return DS_ERR_INVALID;
-    ds_status st = ds__pairs_regen_reserve(&s->pairs, threads); /* regenerated stencils' buffers */
+    /* Regenerated stencils' buffers, a streamed fold's. */
+    ds_status st = ds__pairs_regen_reserve(&s->pairs, threads);
+    if (st == DS_OK)
+        st = ds__pairs_partial_reserve(&s->pairs, threads);
     if (st == DS_OK)
         s->p.threads = threads;
     return st;
