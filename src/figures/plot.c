@@ -190,6 +190,20 @@ static void rec_box(const ds__fig *fig, ds__rec_kind kind, int panel, ds__box bo
         it->box = box;
 }
 
+/* A figure just opened: its number in the record, and the whole-page item with its size, text
+ * height and name (the file's path, or "rgb" for a frame drawn into memory). */
+static void rec_figure(ds__fig *fig, int width, int height, const char *name) {
+    ds__rec_item *it;
+    fig->rec_figure = recorder ? recorder->figures++ : -1;
+    if ((it = rec_add(fig, DS__REC_FIGURE, -1)) != NULL) {
+        it->box = (ds__box){0.0, 1.0, 0.0, 1.0};
+        it->width = width;
+        it->height = height;
+        it->text_mm = fig->text_mm;
+        snprintf(it->text, sizeof it->text, "%s", name);
+    }
+}
+
 static double ndc_x(const ds__fig *fig, double x) {
     return fig->vx0 + (x - fig->wx0) / (fig->wx1 - fig->wx0) * (fig->vx1 - fig->vx0);
 }
@@ -549,17 +563,8 @@ ds_status ds__fig_open(ds__fig **out, const char *path, int width, int height, i
     }
     fig->vector = strcmp(dev, "pngcairo") != 0;
     st = guarded(fig, open_body, dev);
-    if (st == DS_OK) {
-        ds__rec_item *it;
-        fig->rec_figure = recorder ? recorder->figures++ : -1;
-        if ((it = rec_add(fig, DS__REC_FIGURE, -1)) != NULL) {
-            it->box = (ds__box){0.0, 1.0, 0.0, 1.0};
-            it->width = width;
-            it->height = height;
-            it->text_mm = fig->text_mm;
-            snprintf(it->text, sizeof it->text, "%s", path);
-        }
-    }
+    if (st == DS_OK)
+        rec_figure(fig, width, height, path);
     if (st != DS_OK)
         goto cleanup;
     *out = fig;
@@ -588,17 +593,8 @@ ds_status ds__fig_open_rgb(ds__fig **out, unsigned char *rgb, int width, int hei
     memset(rgb, 255, (size_t)width * (size_t)height * 3);
     fig->rgb = rgb;
     st = guarded(fig, open_body, "memcairo");
-    if (st == DS_OK) {
-        ds__rec_item *it;
-        fig->rec_figure = recorder ? recorder->figures++ : -1;
-        if ((it = rec_add(fig, DS__REC_FIGURE, -1)) != NULL) {
-            it->box = (ds__box){0.0, 1.0, 0.0, 1.0};
-            it->width = width;
-            it->height = height;
-            it->text_mm = fig->text_mm;
-            snprintf(it->text, sizeof it->text, "rgb");
-        }
-    }
+    if (st == DS_OK)
+        rec_figure(fig, width, height, "rgb");
     if (st != DS_OK)
         goto cleanup;
     *out = fig;
