@@ -400,6 +400,16 @@ static void sweep_figures_sized(void) {
 
 typedef ds_status (*draw_fn)(const char *path, int w, int h, const void *ctx);
 
+/* A draw_fn for a plotter that takes its figure as a struct with width and height: ctx is that
+ * struct, copied and given the size asked for. */
+#define DRAW_SIZED(name, type, plot)                                                               \
+    static ds_status name(const char *path, int w, int h, const void *ctx) {                       \
+        type p = *(const type *)ctx;                                                               \
+        p.width = w;                                                                               \
+        p.height = h;                                                                              \
+        return plot(path, &p);                                                                     \
+    }
+
 /* Draws fig at every size and checks it: the record, then the file (a movie frame is drawn into
  * memory: no file). */
 static void check_figure(const char *name, draw_fn draw, const void *ctx) {
@@ -508,44 +518,19 @@ static ds_status draw_bif1(const char *path, int w, int h, const void *ctx) {
     return ds_plot_bifurcation(path, (const ds_bifurcation *const *)bifs + 1, 1, w, h);
 }
 
-static ds_status draw_map(const char *path, int w, int h, const void *ctx) {
-    ds_stability_map_plot mp = *(const ds_stability_map_plot *)ctx;
-    mp.width = w;
-    mp.height = h;
-    return ds_plot_stability_map(path, &mp);
-}
+DRAW_SIZED(draw_map, ds_stability_map_plot, ds_plot_stability_map)
 
 static ds_status draw_mf(const char *path, int w, int h, const void *ctx) {
     return ds_plot_meanfield(path, ctx, w, h);
 }
 
-static ds_status draw_sweep_a(const char *path, int w, int h, const void *ctx) {
-    ds_sweep_plot sp = *(const ds_sweep_plot *)ctx;
-    sp.width = w;
-    sp.height = h;
-    return ds_plot_sweep_distance(path, &sp);
-}
+DRAW_SIZED(draw_sweep_a, ds_sweep_plot, ds_plot_sweep_distance)
 
-static ds_status draw_sweep_b(const char *path, int w, int h, const void *ctx) {
-    ds_sweep_plot sp = *(const ds_sweep_plot *)ctx;
-    sp.width = w;
-    sp.height = h;
-    return ds_plot_sweep_probability(path, &sp);
-}
+DRAW_SIZED(draw_sweep_b, ds_sweep_plot, ds_plot_sweep_probability)
 
-static ds_status draw_curves(const char *path, int w, int h, const void *ctx) {
-    ds_probability_plot pp = *(const ds_probability_plot *)ctx;
-    pp.width = w;
-    pp.height = h;
-    return ds_plot_probability_curves(path, &pp);
-}
+DRAW_SIZED(draw_curves, ds_probability_plot, ds_plot_probability_curves)
 
-static ds_status draw_snap(const char *path, int w, int h, const void *ctx) {
-    ds_snapshot_plot sp = *(const ds_snapshot_plot *)ctx;
-    sp.width = w;
-    sp.height = h;
-    return ds_plot_snapshots(path, &sp);
-}
+DRAW_SIZED(draw_snap, ds_snapshot_plot, ds_plot_snapshots)
 
 static ds_status draw_attractors(const char *path, int w, int h, const void *ctx) {
     const ds_snapshot_plot *sp = ctx;
@@ -579,19 +564,9 @@ static ds_status draw_frame(const char *path, int w, int h, const void *ctx) {
     return st;
 }
 
-static ds_status draw_basins(const char *path, int w, int h, const void *ctx) {
-    ds_basin_plot bp = *(const ds_basin_plot *)ctx;
-    bp.width = w;
-    bp.height = h;
-    return ds_plot_basins(path, &bp);
-}
+DRAW_SIZED(draw_basins, ds_basin_plot, ds_plot_basins)
 
-static ds_status draw_plane(const char *path, int w, int h, const void *ctx) {
-    ds_basin_plane_plot bp = *(const ds_basin_plane_plot *)ctx;
-    bp.width = w;
-    bp.height = h;
-    return ds_plot_basin_plane(path, &bp);
-}
+DRAW_SIZED(draw_plane, ds_basin_plane_plot, ds_plot_basin_plane)
 
 /* ---------------------------------------------------------------- the checks can fail */
 
