@@ -148,6 +148,13 @@ static int check_layout(const ds__fig_record *r) {
     return 1;
 }
 
+/* The layout checks of a figure drawn with status st into rec: check_layout's answer, or 0 with
+ * st's message in why when the drawing failed (why cleared first). */
+static int layout_ok(ds_status st, const ds__fig_record *rec) {
+    why[0] = '\0';
+    return st == DS_OK ? check_layout(rec) : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
+}
+
 /* ---------------------------------------------------------------- the files */
 
 static int png_not_blank(const char *path) {
@@ -336,9 +343,7 @@ static void sweep_figures_sized(void) {
             ds__fig_record_set(&rec);
             st = ds_sweep_draw_figures_sized(sw, sub, NULL, 0, &sizes[z].size);
             ds__fig_record_set(NULL);
-            why[0] = '\0';
-            int ok = st == DS_OK ? check_layout(&rec)
-                                 : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
+            int ok = layout_ok(st, &rec);
             for (int f = 0; ok && f < 3 && sweeps[k].files[f]; f++)
                 for (int e = 0; ok && e < 2; e++) {
                     const ds_figure_size *fz = &sizes[z].size;
@@ -425,10 +430,7 @@ static void check_figure(const char *name, draw_fn draw, const void *ctx) {
         ds__fig_record_set(&rec);
         ds_status st = draw(path, SIZES[s].w, SIZES[s].h, ctx);
         ds__fig_record_set(NULL);
-        why[0] = '\0';
-        int ok = st == DS_OK ? 1 : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
-        if (ok)
-            ok = check_layout(&rec);
+        int ok = layout_ok(st, &rec);
         if (ok && file && strcmp(SIZES[s].ext, "png") == 0)
             ok = png_not_blank(path);
         if (ok && file && strcmp(SIZES[s].ext, "pdf") == 0)
@@ -464,9 +466,7 @@ static void bifurcation_single(void) {
         ds_status st =
             ds_plot_bifurcation(path, (const ds_bifurcation *const *)bifs, 4, cases[c].w, 0);
         ds__fig_record_set(NULL);
-        why[0] = '\0';
-        int ok = st == DS_OK ? check_layout(&rec)
-                             : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
+        int ok = layout_ok(st, &rec);
         double tops[4];
         int nframes = 0, rows = 0;
         for (size_t k = 0; ok && k < rec.nitem; k++) {
@@ -570,12 +570,37 @@ DRAW_SIZED(draw_plane, ds_basin_plane_plot, ds_plot_basin_plane)
 
 /* ---------------------------------------------------------------- the checks can fail */
 
+/* The figure of broken_layouts in path, recorded in rec: a legend, a panel and a line, broken
+ * by mode: 0 text over text, 1 data outside the frame (the y range cut to 1), 2 text across the
+ * frame; any other mode draws it unbroken. */
+static ds_status draw_broken(const char *path, int mode, ds__fig_record *rec) {
+    const double x[3] = {0.0, 0.5, 1.0}, y[3] = {0.0, 0.5, 1.2};
+    const ds__legend_entry e[1] = {{DS__KEY_LINE, DS__BLACK, "a legend"}};
+    ds__fig *fig = NULL;
+    ds__fig_record_set(rec);
+    ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_legend(fig, 1, e);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, mode == 1 ? 1.0 : 1.3, "x", "y", "title", 0);
+    if (st == DS_OK)
+        st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
+    if (st == DS_OK && mode == 0) {
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "one label", DS__BLACK);
+        if (st == DS_OK)
+            st = ds__fig_text(fig, DS__COORD_PANEL, 0.52, 0.51, 0.5, "another", DS__BLACK);
+    }
+    if (st == DS_OK && mode == 2)
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.995, 0.5, "on the frame", DS__BLACK);
+    st = ds__fig_close(fig, st == DS_OK);
+    ds__fig_record_set(NULL);
+    return st;
+}
+
 /* A figure whose legend text sits over the data and over a tick label: each check must object. */
 static void broken_layouts(void) {
     char path[300];
     snprintf(path, sizeof path, "%s/broken.png", dir);
-    const double x[3] = {0.0, 0.5, 1.0}, y[3] = {0.0, 0.5, 1.2};
-    const ds__legend_entry e[1] = {{DS__KEY_LINE, DS__BLACK, "a legend"}};
     struct {
         const char *name, *expect;
         int mode;
@@ -584,25 +609,7 @@ static void broken_layouts(void) {
                  {"broken: text across the frame is caught", "across the frame", 2}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         ds__fig_record rec = {0};
-        ds__fig *fig = NULL;
-        ds__fig_record_set(&rec);
-        ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
-        if (st == DS_OK)
-            st = ds__fig_legend(fig, 1, e);
-        if (st == DS_OK)
-            st = ds__fig_panel(fig, 0.0, 1.0, 0.0, cases[c].mode == 1 ? 1.0 : 1.3, "x", "y",
-                               "title", 0);
-        if (st == DS_OK)
-            st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
-        if (st == DS_OK && cases[c].mode == 0) {
-            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "one label", DS__BLACK);
-            if (st == DS_OK)
-                st = ds__fig_text(fig, DS__COORD_PANEL, 0.52, 0.51, 0.5, "another", DS__BLACK);
-        }
-        if (st == DS_OK && cases[c].mode == 2)
-            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.995, 0.5, "on the frame", DS__BLACK);
-        st = ds__fig_close(fig, st == DS_OK);
-        ds__fig_record_set(NULL);
+        ds_status st = draw_broken(path, cases[c].mode, &rec);
         why[0] = '\0';
         int caught = st == DS_OK && !check_layout(&rec) && strstr(why, cases[c].expect) != NULL;
         tu_check(caught, cases[c].name, "status %s, check said: %s", ds_strerror(st), why);
@@ -611,17 +618,7 @@ static void broken_layouts(void) {
     }
     /* The good version of the same figure passes. */
     ds__fig_record rec = {0};
-    ds__fig *fig = NULL;
-    ds__fig_record_set(&rec);
-    ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
-    if (st == DS_OK)
-        st = ds__fig_legend(fig, 1, e);
-    if (st == DS_OK)
-        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.3, "x", "y", "title", 0);
-    if (st == DS_OK)
-        st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
-    st = ds__fig_close(fig, st == DS_OK);
-    ds__fig_record_set(NULL);
+    ds_status st = draw_broken(path, -1, &rec);
     why[0] = '\0';
     tu_check(st == DS_OK && check_layout(&rec), "broken: the good figure passes", "%s", why);
     ds__fig_record_free(&rec);
