@@ -288,6 +288,39 @@ static void pdf_fonts_caught(void) {
     remove(good);
 }
 
+/* The PNG at path ww x wh pixels (its IHDR) and not blank; else 0 with why. */
+static int png_sized(const char *path, int ww, int wh) {
+    int w = 0, h = 0;
+    unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
+    free(px);
+    int ok = px != NULL && w == ww && h == wh;
+    if (px != NULL && !ok)
+        snprintf(why, sizeof why, "%s: %d x %d pixels, want %d x %d", path, w, h, ww, wh);
+    return ok && png_not_blank(path);
+}
+
+/* The PDF at path ww x wh points (its MediaBox) with every font embedded; else 0 with why. */
+static int pdf_sized(const char *path, int ww, int wh) {
+    char want[64], *buf = NULL;
+    FILE *fp = fopen(path, "rb");
+    long n = 0;
+    if (fp && fseek(fp, 0, SEEK_END) == 0 && (n = ftell(fp)) > 0 && fseek(fp, 0, SEEK_SET) == 0 &&
+        (buf = malloc((size_t)n + 1)) != NULL)
+        n = (long)fread(buf, 1, (size_t)n, fp);
+    if (fp)
+        fclose(fp);
+    for (long q = 0; buf && q < n; q++) /* a string of the whole file */
+        buf[q] = buf[q] ? buf[q] : ' ';
+    if (buf)
+        buf[n] = '\0';
+    snprintf(want, sizeof want, "MediaBox [ 0 0 %d %d", ww, wh);
+    int ok = buf != NULL && strstr(buf, want) != NULL;
+    free(buf);
+    if (!ok)
+        snprintf(why, sizeof why, "%s: no '%s'", path, want);
+    return ok && pdf_fonts_embedded(path);
+}
+
 /* ---------------------------------------------------------------- figures */
 
 /* Fig. 2 as a sweep draws it (ds_sweep_draw_figures_sized) at a journal's single and double
@@ -355,35 +388,7 @@ static void sweep_figures_sized(void) {
                     int ww = (int)(fz->width_in * per_in + 0.5), wh = (int)(h_in * per_in + 0.5);
                     snprintf(path, sizeof path, "%s/%s.%s", sub, sweeps[k].files[f],
                              e == 0 ? "png" : "pdf");
-                    if (e == 0) {
-                        int w = 0, h = 0;
-                        unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
-                        free(px);
-                        ok = px != NULL && w == ww && h == wh;
-                        if (px != NULL && !ok)
-                            snprintf(why, sizeof why, "%s: %d x %d pixels, want %d x %d", path, w,
-                                     h, ww, wh);
-                        ok = ok && png_not_blank(path);
-                    } else {
-                        char want[64], *buf = NULL;
-                        FILE *fp = fopen(path, "rb");
-                        long n = 0;
-                        if (fp && fseek(fp, 0, SEEK_END) == 0 && (n = ftell(fp)) > 0 &&
-                            fseek(fp, 0, SEEK_SET) == 0 && (buf = malloc((size_t)n + 1)) != NULL)
-                            n = (long)fread(buf, 1, (size_t)n, fp);
-                        if (fp)
-                            fclose(fp);
-                        for (long q = 0; buf && q < n; q++) /* a string of the whole file */
-                            buf[q] = buf[q] ? buf[q] : ' ';
-                        if (buf)
-                            buf[n] = '\0';
-                        snprintf(want, sizeof want, "MediaBox [ 0 0 %d %d", ww, wh);
-                        ok = buf != NULL && strstr(buf, want) != NULL;
-                        free(buf);
-                        if (!ok)
-                            snprintf(why, sizeof why, "%s: no '%s'", path, want);
-                        ok = ok && pdf_fonts_embedded(path);
-                    }
+                    ok = e == 0 ? png_sized(path, ww, wh) : pdf_sized(path, ww, wh);
                     remove(path);
                 }
             tu_check(ok, label, "%s", why);
