@@ -7,28 +7,13 @@
 # independent of the thread count; the error paths: --from repeated, as arguments and with commas,
 # diverged runs and files, a 3000-character hostile output name, an ffmpeg that dies or exits 0
 # after a truncated write (fakes on PATH), a full disk (1 MB tmpfs, root only).
-set -u
-CLI=${DS_CLI:-build/delayswarm}
+# shellcheck source=SCRIPTDIR/cli_lib.bash
+. "$(dirname "$0")/cli_lib.bash" || exit 1
 CLI=$(cd "$(dirname "$CLI")" && pwd)/$(basename "$CLI")
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
 
 # expect_usage NAME OPTION-NAMED COMMAND ARGS...: exit 2, exactly one stderr line, naming OPTION.
 expect_usage() {
-  local name=$1 opt=$2
-  shift 2
-  "$CLI" "$@" --quiet >"$tmp/out" 2>"$tmp/err"
-  local rc=$? lines
-  lines=$(wc -l <"$tmp/err")
-  if [ $rc -eq 2 ] && [ "$lines" -eq 1 ] && grep -q -- "$opt" "$tmp/err"; then
-    ok "$name"
-  else
-    bad "$name" "rc=$rc lines=$lines stderr: $(head -c 300 "$tmp/err")"
-  fi
+  check_usage "$1" "$2" "$CLI" "${@:3}" --quiet
 }
 
 have_ffmpeg=1
@@ -335,5 +320,4 @@ fi
 [ $? -eq 2 ] && grep -q -- "--sigma" "$tmp/err" && ok "movie: a fixed law with a spread refused, naming --sigma" ||
   bad "movie fixed sigma" "$(cat "$tmp/err")"
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+finish

@@ -1,27 +1,12 @@
 #!/usr/bin/env bash
 # cli_simulate.sh - the `delayswarm simulate` contract: every bad input gets exit 2 and one line
 # on stderr naming the option; results, files and exit codes of good runs; interruption.
-set -u
-CLI=${DS_CLI:-build/delayswarm}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+# shellcheck source=SCRIPTDIR/cli_lib.bash
+. "$(dirname "$0")/cli_lib.bash" || exit 1
 
 # expect_usage NAME OPTION-NAMED ARGS...: exit 2, exactly one stderr line, naming OPTION.
 expect_usage() {
-  local name=$1 opt=$2
-  shift 2
-  "$CLI" simulate --quiet "$@" >"$tmp/out" 2>"$tmp/err"
-  local rc=$? lines
-  lines=$(wc -l <"$tmp/err")
-  if [ $rc -eq 2 ] && [ "$lines" -eq 1 ] && grep -q -- "$opt" "$tmp/err"; then
-    ok "$name"
-  else
-    bad "$name" "rc=$rc lines=$lines stderr: $(head -c 300 "$tmp/err")"
-  fi
+  check_usage "$1" "$2" "$CLI" simulate --quiet "${@:3}"
 }
 
 printf '0,1\n1,0\n' >"$tmp/d2.csv"
@@ -425,5 +410,4 @@ PY
 "$CLI" frobnicate >/dev/null 2>&1
 [ $? -eq 2 ] && ok "unknown command: exit 2" || bad "unknown command" "wrong exit code"
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+finish

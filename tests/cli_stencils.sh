@@ -5,26 +5,12 @@
 # JSON parameters), the refusals name their option, and a run interrupted after a periodic
 # checkpoint continues with --restart to the uninterrupted run's bits; attractors and continue
 # give the same outputs either way.
-set -u
-CLI=${DS_CLI:-build/delayswarm}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+# shellcheck source=SCRIPTDIR/cli_lib.bash
+. "$(dirname "$0")/cli_lib.bash" || exit 1
 
+# expect_usage NAME OPTION-NAMED ARGS...: simulate exits 2, exactly one stderr line, naming OPTION.
 expect_usage() {
-  local name=$1 opt=$2
-  shift 2
-  "$CLI" simulate --quiet "$@" >"$tmp/out" 2>"$tmp/err"
-  local rc=$? lines
-  lines=$(wc -l <"$tmp/err")
-  if [ $rc -eq 2 ] && [ "$lines" -eq 1 ] && grep -q -- "$opt" "$tmp/err"; then
-    ok "$name"
-  else
-    bad "$name" "rc=$rc lines=$lines stderr: $(head -c 300 "$tmp/err")"
-  fi
+  check_usage "$1" "$2" "$CLI" simulate --quiet "${@:3}"
 }
 
 same_final() {
@@ -117,5 +103,4 @@ else
   bad "continue identical" "differ (or empty)"
 fi
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -1,0 +1,36 @@
+# cli_lib.bash - what the command line's shell tests (tests/cli_*.sh) share, sourced by each
+# before its cases: set -u; CLI, the binary (DS_CLI, else build/delayswarm); tmp, a temporary
+# directory removed on exit; the counters pass and fail with ok NAME and bad NAME WHY, one line
+# each; check_usage, the bad-usage contract; finish, the summary line whose status, last in a
+# script, is the script's exit code (0 when nothing failed, else 1).
+# Named .bash, not .sh: CMakeLists.txt makes a test of every tests/*.sh.
+# shellcheck shell=bash disable=SC2034 # CLI is the sourcing script's
+set -u
+CLI=${DS_CLI:-build/delayswarm}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+
+# check_usage NAME OPTION-NAMED COMMAND ARGS...: the command exits 2 with exactly one stderr line,
+# naming OPTION (its stdout and stderr left in $tmp/out and $tmp/err).
+check_usage() {
+  local name=$1 opt=$2
+  shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$? lines
+  lines=$(wc -l <"$tmp/err")
+  if [ $rc -eq 2 ] && [ "$lines" -eq 1 ] && grep -q -- "$opt" "$tmp/err"; then
+    ok "$name"
+  else
+    bad "$name" "rc=$rc lines=$lines stderr: $(head -c 300 "$tmp/err")"
+  fi
+}
+
+# finish: "P passed, F failed"; true when nothing failed.
+finish() {
+  echo "$pass passed, $fail failed"
+  [ "$fail" -eq 0 ]
+}
