@@ -1,14 +1,8 @@
 #!/usr/bin/env bash
 # cli_continue.sh - `delayswarm continue`: the prepared states are the closed-form ones, each
 # step continues the previous one, the CSV feeds Fig. 2a of a sweep, bad input exits 2.
-set -u
-CLI=${DS_CLI:-build/delayswarm}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+# shellcheck source=SCRIPTDIR/cli_lib.bash
+. "$(dirname "$0")/cli_lib.bash" || exit 1
 
 "$CLI" continue --sigma 0,0.2 --t-step 40 --csv "$tmp/c.csv" --direction both --quiet 2>"$tmp/err"
 rc=$?
@@ -55,5 +49,4 @@ PY
 [ $? -eq 2 ] && grep -q -- --delay-law "$tmp/err" && ok "continue: an empirical law is refused, naming --delay-law" ||
   bad "continue empirical" "$(cat "$tmp/err")"
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+finish

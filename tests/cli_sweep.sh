@@ -7,14 +7,8 @@
 # two sweeps shared a signature), another shard's journal and a duplicated run; colliding paths,
 # oversized points and counts are refused before anything is written; a journal without a
 # complete header blocks nothing.
-set -u
-CLI=${DS_CLI:-build/delayswarm}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+# shellcheck source=SCRIPTDIR/cli_lib.bash
+. "$(dirname "$0")/cli_lib.bash" || exit 1
 # The wall time is the last column: the only one allowed to differ.
 strip() { cut -d, -f1-22 "$1"; }
 
@@ -462,5 +456,4 @@ printf '0,1\n1,0\n' >"$tmp/adj.csv"
 [ $? -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "--graph" "$tmp/err" &&
   ok "graphs: an adjacency file refused in a sweep, naming --graph" || bad "graph file sweep" "$(cat "$tmp/err")"
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+finish

@@ -4,15 +4,9 @@
 # or the file, exit 2), and in headless Chromium: the page loads without console errors, plays
 # (frames advance) and seeks (the slider's middle shows the middle frame), screenshots at
 # desktop and phone sizes that are not blank.
-set -u
-CLI=${DS_CLI:-build/delayswarm}
+# shellcheck source=SCRIPTDIR/cli_lib.bash
+. "$(dirname "$0")/cli_lib.bash" || exit 1
 BUILD=${DS_BUILD_DIR:-build}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
 
 # Two runs of Fig. 1 (delay seeds 1: rotating, 3: ring), N = 150 to t = 300, a frame every 0.1.
 "$CLI" simulate -N 150 --sigma 0.15 --t-end 300 --every 10 --output "$tmp/rot.h5" --quiet &&
@@ -81,5 +75,4 @@ else
       bad "screenshot $size" "variance ${var:-none}"
   done
 fi
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+finish
