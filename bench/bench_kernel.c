@@ -8,6 +8,7 @@
  * Usage: bench_kernel [N ...]   (default 50 150 1000); delays 2 +- 0.5, dt = 0.01. The last
  * columns time every instruction-set path this CPU supports (0: not supported).
  */
+#include "bench_util.h"
 #include "internal.h"
 
 #include <math.h>
@@ -15,13 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
-
-static double now(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static double tau_fn(const void *ctx, size_t i, size_t j) {
     const double *m = ((const double *const *)ctx)[0];
@@ -70,24 +64,22 @@ static void bench(size_t n) {
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
         if (!ds__pairs_force_isa(isa))
             continue;
-        t0 = now();
+        t0 = bench_wall_now();
         for (size_t r = 0; r < reps; r++) {
-            ds__pairs_long(&pp, hist, (DS__BLOCK * r) % L, 1);
-            for (size_t t = 0; t < DS__BLOCK; t++)
-                ds__pairs_short(&pp, hist, (DS__BLOCK * r + t) % L, out, 1);
+            bench_pairs_block(&pp, hist, DS__BLOCK * r, out);
             sink += pp.block[r % (2 * n)];
         }
-        path_ns[isa] = (now() - t0) / (double)(reps * DS__BLOCK) / pairs * 1e9;
+        path_ns[isa] = (bench_wall_now() - t0) / (double)(reps * DS__BLOCK) / pairs * 1e9;
     }
     ds__pairs_force_isa(-1);
     fast = path_ns[ds__pairs_isa()];
     size_t rreps = reps + 1;
-    t0 = now();
+    t0 = bench_wall_now();
     for (size_t r = 0; r < rreps; r++) {
         ds__pairsum_ref(n, tau, 0.01, hist, L, 1000 + r, out);
         sink += out[r % (2 * n)];
     }
-    double ref = (now() - t0) / (double)rreps / pairs * 1e9;
+    double ref = (bench_wall_now() - t0) / (double)rreps / pairs * 1e9;
     /* Full Heun steps through the public API, 1 thread and 2 threads. */
     double step_ns[2];
     for (int th = 1; th <= 2; th++) {
@@ -99,10 +91,7 @@ static void bench(size_t n) {
         ds_swarm_create(&p, &s);
         /* About a second per thread count, whole time blocks: short runs are too noisy here. */
         size_t steps = ((size_t)(1e9 / pairs) / DS__BLOCK + 2) * DS__BLOCK;
-        t0 = now();
-        for (size_t q = 0; q < steps; q++)
-            ds_swarm_step(s);
-        step_ns[th - 1] = (now() - t0) / (double)steps / pairs * 1e9;
+        step_ns[th - 1] = bench_time_steps(s, steps, bench_wall_now) / pairs * 1e9;
         ds_swarm_free(s);
     }
     printf("%6zu  %10.3f  %10.3f  %7.1fx  %10.3f  %10.3f  %6.2fx", n, fast, ref, ref / fast,
@@ -126,22 +115,16 @@ int main(int argc, char **argv) {
            cpu, ds__pairs_isa_name(ds__pairs_isa()));
     printf("#     N  fast ns/ps   ref ns/ps    ratio  step 1T ns  step 2T ns  2T/1T  portable"
            "      AVX2   AVX-512\n");
-    if (argc > 1)
-        for (int q = 1; q < argc; q++)
-            bench((size_t)strtoul(argv[q], NULL, 10));
-    else {
-        bench(50);
-        bench(150);
-        bench(1000);
-    }
+    static const size_t defaults[] = {50, 150, 1000};
+    bench_each_n(argc, argv, bench, defaults, sizeof defaults / sizeof defaults[0]);
     /* The paper's Monte Carlo case: N = 50, T = 300, dt = 0.01. */
     ds_params p = ds_params_default();
     p.delay.sigma = 0.3;
     ds_swarm *s = NULL;
     ds_swarm_create(&p, &s);
-    double t0 = now();
+    double t0 = bench_wall_now();
     ds_swarm_integrate(s, 300.0, NULL, NULL, NULL);
-    double wall = now() - t0;
+    double wall = bench_wall_now() - t0;
     ds_swarm_free(s);
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);

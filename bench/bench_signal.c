@@ -18,18 +18,12 @@
  * and says so. "MB" is ds_params_memory_estimate (the history ring grows by R / c).
  * Usage: bench_signal [N ...]   (default 50 150 500).
  */
+#include "bench_util.h"
 #include "signal_speed.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
-
-static double now(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct {
     double ns;     /* per pair-step */
@@ -46,13 +40,13 @@ static timing time_steps(const ds_params *p, double secs) {
     for (uint64_t k = 0; k < warm && r.st == DS_OK; k++)
         r.st = ds_swarm_step(s);
     size_t steps = 0;
-    const double t0 = now();
+    const double t0 = bench_cpu_now();
     double el = 0.0;
     while (el < secs && r.st == DS_OK) {
         for (int k = 0; k < 16 && r.st == DS_OK; k++)
             if ((r.st = ds_swarm_step(s)) == DS_OK)
                 steps++;
-        el = now() - t0;
+        el = bench_cpu_now() - t0;
     }
     if (r.st != DS_OK)
         r.t_stop = ds_swarm_time(s);
@@ -93,13 +87,7 @@ int main(int argc, char **argv) {
            ds__pairs_isa_name(ds__pairs_isa()), ds__pairs_isa_name(ds__signal_isa()));
     printf("#     N  run                 const ns/ps  c ns/ps   ns/link    ratio       MB  "
            "MB ratio\n");
-    if (argc > 1)
-        for (int q = 1; q < argc; q++)
-            bench((size_t)strtoul(argv[q], NULL, 10));
-    else {
-        bench(50);
-        bench(150);
-        bench(500);
-    }
+    static const size_t defaults[] = {50, 150, 500};
+    bench_each_n(argc, argv, bench, defaults, sizeof defaults / sizeof defaults[0]);
     return 0;
 }

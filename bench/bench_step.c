@@ -16,21 +16,15 @@
  * the window, 20% inside.
  * Usage: bench_step [N ...]   (default 50 150 500); delays 2 +- 0.3, dt = 0.01.
  */
+#include "bench_util.h"
 #include "internal.h"
 #include "swarm_internal.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 enum { REPS = 7 };
-
-static double cpu_now(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
@@ -52,25 +46,19 @@ static ds_params paper_params(size_t n) {
 
 /* CPU seconds per step of `steps` whole steps (a multiple of DS__BLOCK) from the current state. */
 static double time_steps(ds_swarm *s, size_t steps) {
-    double t0 = cpu_now();
-    for (size_t q = 0; q < steps; q++)
-        ds_swarm_step(s);
-    return (cpu_now() - t0) / (double)steps;
+    return bench_time_steps(s, steps, bench_cpu_now);
 }
 
 /* CPU seconds per step of the pair kernel as a run calls it, on the swarm's stencils and ring. */
 static double time_kernel(ds_swarm *s, size_t steps) {
-    const size_t L = s->pairs.L;
     double *out = malloc(2 * s->n * sizeof *out), sink = 0.0;
     memset(out, 0, 2 * s->n * sizeof *out);
-    double t0 = cpu_now();
+    double t0 = bench_cpu_now();
     for (size_t k = 0; k < steps; k += DS__BLOCK) {
-        ds__pairs_long(&s->pairs, s->hist, (k + 1) % L, 1);
-        for (size_t t = 0; t < DS__BLOCK; t++)
-            ds__pairs_short(&s->pairs, s->hist, (k + 1 + t) % L, out, 1);
+        bench_pairs_block(&s->pairs, s->hist, k + 1, out);
         sink += s->pairs.block[k % (2 * s->n)];
     }
-    double dt = (cpu_now() - t0) / (double)steps;
+    double dt = (bench_cpu_now() - t0) / (double)steps;
     if (sink == 12345.678)
         printf("#\n");
     free(out);
@@ -132,15 +120,15 @@ static void paper_run(void) {
             ds__swarm_force_step(paths[q]);
             ds_swarm *s = NULL;
             ds_summary sm;
-            double t0 = cpu_now();
+            double t0 = bench_cpu_now();
             ds_swarm_create(&p, &s);
             ds_swarm_integrate(s, 300.0, NULL, NULL, NULL);
             ds_swarm_summary(s, NULL, &sm);
             ds_swarm_free(s);
-            run[q][r] = cpu_now() - t0;
+            run[q][r] = bench_cpu_now() - t0;
         }
         ds__swarm_force_step(-1);
-        double t0 = cpu_now();
+        double t0 = bench_cpu_now();
         for (int q = 0; q < 20; q++) {
             ds_swarm *s = NULL;
             p.delay_seed = (uint64_t)(q + 2);
@@ -148,7 +136,7 @@ static void paper_run(void) {
             ds_swarm_free(s);
         }
         p.delay_seed = 1;
-        setup[r] = (cpu_now() - t0) / 20.0;
+        setup[r] = (bench_cpu_now() - t0) / 20.0;
     }
     double t0 = median(run[0], REPS), t1 = median(run[1], REPS), su = median(setup, REPS);
     printf("# paper run N=50 T=300 sigma=0.3, s CPU per run: two-pass %.4f, fused %.4f (%.2fx); "
@@ -166,14 +154,8 @@ int main(int argc, char **argv) {
            "# two-pass: the step before the fusion (ds__swarm_force_step), fused: the default\n");
     printf("#     N  path        out ns/st   in ns/st  kern ns/st  O(N) MC ns  MC ns/ps  "
            "kern/ps  O(N) MC/ps  share  O(N) and step speed-up\n");
-    if (argc > 1)
-        for (int q = 1; q < argc; q++)
-            bench((size_t)strtoul(argv[q], NULL, 10));
-    else {
-        bench(50);
-        bench(150);
-        bench(500);
-    }
+    static const size_t defaults[] = {50, 150, 500};
+    bench_each_n(argc, argv, bench, defaults, sizeof defaults / sizeof defaults[0]);
     paper_run();
     return 0;
 }
