@@ -148,6 +148,13 @@ static int check_layout(const ds__fig_record *r) {
     return 1;
 }
 
+/* The layout checks of a figure drawn with status st into rec: check_layout's answer, or 0 with
+ * st's message in why when the drawing failed (why cleared first). */
+static int layout_ok(ds_status st, const ds__fig_record *rec) {
+    why[0] = '\0';
+    return st == DS_OK ? check_layout(rec) : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
+}
+
 /* ---------------------------------------------------------------- the files */
 
 static int png_not_blank(const char *path) {
@@ -281,6 +288,39 @@ static void pdf_fonts_caught(void) {
     remove(good);
 }
 
+/* The PNG at path ww x wh pixels (its IHDR) and not blank; else 0 with why. */
+static int png_sized(const char *path, int ww, int wh) {
+    int w = 0, h = 0;
+    unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
+    free(px);
+    int ok = px != NULL && w == ww && h == wh;
+    if (px != NULL && !ok)
+        snprintf(why, sizeof why, "%s: %d x %d pixels, want %d x %d", path, w, h, ww, wh);
+    return ok && png_not_blank(path);
+}
+
+/* The PDF at path ww x wh points (its MediaBox) with every font embedded; else 0 with why. */
+static int pdf_sized(const char *path, int ww, int wh) {
+    char want[64], *buf = NULL;
+    FILE *fp = fopen(path, "rb");
+    long n = 0;
+    if (fp && fseek(fp, 0, SEEK_END) == 0 && (n = ftell(fp)) > 0 && fseek(fp, 0, SEEK_SET) == 0 &&
+        (buf = malloc((size_t)n + 1)) != NULL)
+        n = (long)fread(buf, 1, (size_t)n, fp);
+    if (fp)
+        fclose(fp);
+    for (long q = 0; buf && q < n; q++) /* a string of the whole file */
+        buf[q] = buf[q] ? buf[q] : ' ';
+    if (buf)
+        buf[n] = '\0';
+    snprintf(want, sizeof want, "MediaBox [ 0 0 %d %d", ww, wh);
+    int ok = buf != NULL && strstr(buf, want) != NULL;
+    free(buf);
+    if (!ok)
+        snprintf(why, sizeof why, "%s: no '%s'", path, want);
+    return ok && pdf_fonts_embedded(path);
+}
+
 /* ---------------------------------------------------------------- figures */
 
 /* Fig. 2 as a sweep draws it (ds_sweep_draw_figures_sized) at a journal's single and double
@@ -336,9 +376,7 @@ static void sweep_figures_sized(void) {
             ds__fig_record_set(&rec);
             st = ds_sweep_draw_figures_sized(sw, sub, NULL, 0, &sizes[z].size);
             ds__fig_record_set(NULL);
-            why[0] = '\0';
-            int ok = st == DS_OK ? check_layout(&rec)
-                                 : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
+            int ok = layout_ok(st, &rec);
             for (int f = 0; ok && f < 3 && sweeps[k].files[f]; f++)
                 for (int e = 0; ok && e < 2; e++) {
                     const ds_figure_size *fz = &sizes[z].size;
@@ -350,35 +388,7 @@ static void sweep_figures_sized(void) {
                     int ww = (int)(fz->width_in * per_in + 0.5), wh = (int)(h_in * per_in + 0.5);
                     snprintf(path, sizeof path, "%s/%s.%s", sub, sweeps[k].files[f],
                              e == 0 ? "png" : "pdf");
-                    if (e == 0) {
-                        int w = 0, h = 0;
-                        unsigned char *px = tu_png_read(path, &w, &h, why, sizeof why);
-                        free(px);
-                        ok = px != NULL && w == ww && h == wh;
-                        if (px != NULL && !ok)
-                            snprintf(why, sizeof why, "%s: %d x %d pixels, want %d x %d", path, w,
-                                     h, ww, wh);
-                        ok = ok && png_not_blank(path);
-                    } else {
-                        char want[64], *buf = NULL;
-                        FILE *fp = fopen(path, "rb");
-                        long n = 0;
-                        if (fp && fseek(fp, 0, SEEK_END) == 0 && (n = ftell(fp)) > 0 &&
-                            fseek(fp, 0, SEEK_SET) == 0 && (buf = malloc((size_t)n + 1)) != NULL)
-                            n = (long)fread(buf, 1, (size_t)n, fp);
-                        if (fp)
-                            fclose(fp);
-                        for (long q = 0; buf && q < n; q++) /* a string of the whole file */
-                            buf[q] = buf[q] ? buf[q] : ' ';
-                        if (buf)
-                            buf[n] = '\0';
-                        snprintf(want, sizeof want, "MediaBox [ 0 0 %d %d", ww, wh);
-                        ok = buf != NULL && strstr(buf, want) != NULL;
-                        free(buf);
-                        if (!ok)
-                            snprintf(why, sizeof why, "%s: no '%s'", path, want);
-                        ok = ok && pdf_fonts_embedded(path);
-                    }
+                    ok = e == 0 ? png_sized(path, ww, wh) : pdf_sized(path, ww, wh);
                     remove(path);
                 }
             tu_check(ok, label, "%s", why);
@@ -400,6 +410,16 @@ static void sweep_figures_sized(void) {
 
 typedef ds_status (*draw_fn)(const char *path, int w, int h, const void *ctx);
 
+/* A draw_fn for a plotter that takes its figure as a struct with width and height: ctx is that
+ * struct, copied and given the size asked for. */
+#define DRAW_SIZED(name, type, plot)                                                               \
+    static ds_status name(const char *path, int w, int h, const void *ctx) {                       \
+        type p = *(const type *)ctx;                                                               \
+        p.width = w;                                                                               \
+        p.height = h;                                                                              \
+        return plot(path, &p);                                                                     \
+    }
+
 /* Draws fig at every size and checks it: the record, then the file (a movie frame is drawn into
  * memory: no file). */
 static void check_figure(const char *name, draw_fn draw, const void *ctx) {
@@ -415,10 +435,7 @@ static void check_figure(const char *name, draw_fn draw, const void *ctx) {
         ds__fig_record_set(&rec);
         ds_status st = draw(path, SIZES[s].w, SIZES[s].h, ctx);
         ds__fig_record_set(NULL);
-        why[0] = '\0';
-        int ok = st == DS_OK ? 1 : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
-        if (ok)
-            ok = check_layout(&rec);
+        int ok = layout_ok(st, &rec);
         if (ok && file && strcmp(SIZES[s].ext, "png") == 0)
             ok = png_not_blank(path);
         if (ok && file && strcmp(SIZES[s].ext, "pdf") == 0)
@@ -454,9 +471,7 @@ static void bifurcation_single(void) {
         ds_status st =
             ds_plot_bifurcation(path, (const ds_bifurcation *const *)bifs, 4, cases[c].w, 0);
         ds__fig_record_set(NULL);
-        why[0] = '\0';
-        int ok = st == DS_OK ? check_layout(&rec)
-                             : (snprintf(why, sizeof why, "%s", ds_strerror(st)), 0);
+        int ok = layout_ok(st, &rec);
         double tops[4];
         int nframes = 0, rows = 0;
         for (size_t k = 0; ok && k < rec.nitem; k++) {
@@ -508,44 +523,19 @@ static ds_status draw_bif1(const char *path, int w, int h, const void *ctx) {
     return ds_plot_bifurcation(path, (const ds_bifurcation *const *)bifs + 1, 1, w, h);
 }
 
-static ds_status draw_map(const char *path, int w, int h, const void *ctx) {
-    ds_stability_map_plot mp = *(const ds_stability_map_plot *)ctx;
-    mp.width = w;
-    mp.height = h;
-    return ds_plot_stability_map(path, &mp);
-}
+DRAW_SIZED(draw_map, ds_stability_map_plot, ds_plot_stability_map)
 
 static ds_status draw_mf(const char *path, int w, int h, const void *ctx) {
     return ds_plot_meanfield(path, ctx, w, h);
 }
 
-static ds_status draw_sweep_a(const char *path, int w, int h, const void *ctx) {
-    ds_sweep_plot sp = *(const ds_sweep_plot *)ctx;
-    sp.width = w;
-    sp.height = h;
-    return ds_plot_sweep_distance(path, &sp);
-}
+DRAW_SIZED(draw_sweep_a, ds_sweep_plot, ds_plot_sweep_distance)
 
-static ds_status draw_sweep_b(const char *path, int w, int h, const void *ctx) {
-    ds_sweep_plot sp = *(const ds_sweep_plot *)ctx;
-    sp.width = w;
-    sp.height = h;
-    return ds_plot_sweep_probability(path, &sp);
-}
+DRAW_SIZED(draw_sweep_b, ds_sweep_plot, ds_plot_sweep_probability)
 
-static ds_status draw_curves(const char *path, int w, int h, const void *ctx) {
-    ds_probability_plot pp = *(const ds_probability_plot *)ctx;
-    pp.width = w;
-    pp.height = h;
-    return ds_plot_probability_curves(path, &pp);
-}
+DRAW_SIZED(draw_curves, ds_probability_plot, ds_plot_probability_curves)
 
-static ds_status draw_snap(const char *path, int w, int h, const void *ctx) {
-    ds_snapshot_plot sp = *(const ds_snapshot_plot *)ctx;
-    sp.width = w;
-    sp.height = h;
-    return ds_plot_snapshots(path, &sp);
-}
+DRAW_SIZED(draw_snap, ds_snapshot_plot, ds_plot_snapshots)
 
 static ds_status draw_attractors(const char *path, int w, int h, const void *ctx) {
     const ds_snapshot_plot *sp = ctx;
@@ -579,28 +569,43 @@ static ds_status draw_frame(const char *path, int w, int h, const void *ctx) {
     return st;
 }
 
-static ds_status draw_basins(const char *path, int w, int h, const void *ctx) {
-    ds_basin_plot bp = *(const ds_basin_plot *)ctx;
-    bp.width = w;
-    bp.height = h;
-    return ds_plot_basins(path, &bp);
-}
+DRAW_SIZED(draw_basins, ds_basin_plot, ds_plot_basins)
 
-static ds_status draw_plane(const char *path, int w, int h, const void *ctx) {
-    ds_basin_plane_plot bp = *(const ds_basin_plane_plot *)ctx;
-    bp.width = w;
-    bp.height = h;
-    return ds_plot_basin_plane(path, &bp);
-}
+DRAW_SIZED(draw_plane, ds_basin_plane_plot, ds_plot_basin_plane)
 
 /* ---------------------------------------------------------------- the checks can fail */
+
+/* The figure of broken_layouts in path, recorded in rec: a legend, a panel and a line, broken
+ * by mode: 0 text over text, 1 data outside the frame (the y range cut to 1), 2 text across the
+ * frame; any other mode draws it unbroken. */
+static ds_status draw_broken(const char *path, int mode, ds__fig_record *rec) {
+    const double x[3] = {0.0, 0.5, 1.0}, y[3] = {0.0, 0.5, 1.2};
+    const ds__legend_entry e[1] = {{DS__KEY_LINE, DS__BLACK, "a legend"}};
+    ds__fig *fig = NULL;
+    ds__fig_record_set(rec);
+    ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_legend(fig, 1, e);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, mode == 1 ? 1.0 : 1.3, "x", "y", "title", 0);
+    if (st == DS_OK)
+        st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
+    if (st == DS_OK && mode == 0) {
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "one label", DS__BLACK);
+        if (st == DS_OK)
+            st = ds__fig_text(fig, DS__COORD_PANEL, 0.52, 0.51, 0.5, "another", DS__BLACK);
+    }
+    if (st == DS_OK && mode == 2)
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.995, 0.5, "on the frame", DS__BLACK);
+    st = ds__fig_close(fig, st == DS_OK);
+    ds__fig_record_set(NULL);
+    return st;
+}
 
 /* A figure whose legend text sits over the data and over a tick label: each check must object. */
 static void broken_layouts(void) {
     char path[300];
     snprintf(path, sizeof path, "%s/broken.png", dir);
-    const double x[3] = {0.0, 0.5, 1.0}, y[3] = {0.0, 0.5, 1.2};
-    const ds__legend_entry e[1] = {{DS__KEY_LINE, DS__BLACK, "a legend"}};
     struct {
         const char *name, *expect;
         int mode;
@@ -609,25 +614,7 @@ static void broken_layouts(void) {
                  {"broken: text across the frame is caught", "across the frame", 2}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         ds__fig_record rec = {0};
-        ds__fig *fig = NULL;
-        ds__fig_record_set(&rec);
-        ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
-        if (st == DS_OK)
-            st = ds__fig_legend(fig, 1, e);
-        if (st == DS_OK)
-            st = ds__fig_panel(fig, 0.0, 1.0, 0.0, cases[c].mode == 1 ? 1.0 : 1.3, "x", "y",
-                               "title", 0);
-        if (st == DS_OK)
-            st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
-        if (st == DS_OK && cases[c].mode == 0) {
-            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "one label", DS__BLACK);
-            if (st == DS_OK)
-                st = ds__fig_text(fig, DS__COORD_PANEL, 0.52, 0.51, 0.5, "another", DS__BLACK);
-        }
-        if (st == DS_OK && cases[c].mode == 2)
-            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.995, 0.5, "on the frame", DS__BLACK);
-        st = ds__fig_close(fig, st == DS_OK);
-        ds__fig_record_set(NULL);
+        ds_status st = draw_broken(path, cases[c].mode, &rec);
         why[0] = '\0';
         int caught = st == DS_OK && !check_layout(&rec) && strstr(why, cases[c].expect) != NULL;
         tu_check(caught, cases[c].name, "status %s, check said: %s", ds_strerror(st), why);
@@ -636,17 +623,7 @@ static void broken_layouts(void) {
     }
     /* The good version of the same figure passes. */
     ds__fig_record rec = {0};
-    ds__fig *fig = NULL;
-    ds__fig_record_set(&rec);
-    ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
-    if (st == DS_OK)
-        st = ds__fig_legend(fig, 1, e);
-    if (st == DS_OK)
-        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.3, "x", "y", "title", 0);
-    if (st == DS_OK)
-        st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
-    st = ds__fig_close(fig, st == DS_OK);
-    ds__fig_record_set(NULL);
+    ds_status st = draw_broken(path, -1, &rec);
     why[0] = '\0';
     tu_check(st == DS_OK && check_layout(&rec), "broken: the good figure passes", "%s", why);
     ds__fig_record_free(&rec);
