@@ -7,14 +7,9 @@
 # checkpoint and no other output, and the checkpoint continued on 3 ranks gives the
 # uninterrupted run's bits; the models whose sums are not split are refused, once, naming the
 # option; only rank 0 writes.
-set -u
-CLI=$(readlink -f "${DS_CLI:-build/delayswarm}")
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+# shellcheck source=SCRIPTDIR/cli_lib.bash
+. "$(dirname "$0")/cli_lib.bash" || exit 1
+CLI=$(readlink -f "$CLI") # the last check runs in another directory
 
 if ! command -v mpirun >/dev/null; then
   echo "FAIL mpirun: not installed (openmpi-bin, from setup.sh)"
@@ -108,5 +103,4 @@ else
   bad "rank 0 writes" "rc=$rc files: $(ls "$tmp/w") $(tail -3 "$tmp/err")"
 fi
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish
