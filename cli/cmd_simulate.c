@@ -70,11 +70,12 @@ const cli_command cli_cmd_simulate = {
         "a/N sum_j (r_i(t) - r_j(t - tau_ij)), one symmetric delay per pair, by Heun's method\n"
         "with quadratic Lagrange interpolation of the history. --t-end 0 writes the initial\n"
         "state; any other end time must give at least one step of --dt.",
-    .epilog = "With MPI: mpirun -n K delayswarm simulate ... splits the one run's pair sums across\n"
-              "the K ranks (rank 0 writes the outputs), identical to one process; not with\n"
-              "--graph, --signal-speed, --repulsion, --switch-rate or --modulation.\n\n"
-              "exit codes: 0 success, 1 run-time failure (I/O, interrupted), 2 bad usage or "
-              "input",
+    .epilog =
+        "With MPI: mpirun -n K delayswarm simulate ... splits the one run's pair sums across\n"
+        "the K ranks (rank 0 writes the outputs), identical to one process; not with\n"
+        "--graph, --signal-speed, --repulsion, --switch-rate or --modulation.\n\n"
+        "exit codes: 0 success, 1 run-time failure (I/O, interrupted), 2 bad usage or "
+        "input",
     .uses = simulate_uses,
     .nuses = CLI_COUNT(simulate_uses),
 };

@@ -250,6 +250,23 @@ static int check_memory(const cli_run_opts *r, const ds_params *p) {
                            (double)need / 1073741824.0, (double)limit / 1073741824.0);
 }
 
+/* Under mpirun: each rank computes its chunks of the pair sums (ds_swarm_create_split, or
+ * ds_swarm_set_split after a restart); the models whose sums are other kernels are refused. */
+static int split_model(const run_options *o, const ds_params *p) {
+    if (!o->split)
+        return 0;
+    const char *opt = p->graph != DS_GRAPH_ALL   ? "--graph"
+                      : !isinf(p->signal_speed)  ? "--signal-speed"
+                      : p->repulsion > 0.0       ? "--repulsion"
+                      : p->switch_rate > 0.0     ? "--switch-rate"
+                      : p->modulation_eps != 0.0 ? "--modulation"
+                                                 : NULL;
+    if (opt)
+        return cli_usage_error(opt, "a run split across MPI ranks needs the all-to-all pair sum "
+                                    "of fixed delays; run this model without mpirun");
+    return 0;
+}
+
 /* A new run: inputs loaded, every parameter checked (naming its option), the swarm created. */
 static int create_run(run_ctx *c) {
     const cli_run_opts *r = &c->o->r;
@@ -271,9 +288,11 @@ static int create_run(run_ctx *c) {
     if (r->window_given && c->p.window_t2 > r->t_end)
         return cli_usage_error("--window", "T2 = %g lies beyond --t-end %g", c->p.window_t2,
                                r->t_end);
-    if ((rc = check_memory(r, &c->p)) != 0)
+    if ((rc = check_memory(r, &c->p)) != 0 || (rc = split_model(c->o, &c->p)) != 0)
         return rc;
-    ds_status st = ds_swarm_create(&c->p, &c->s);
+    const cli_mpi_split *sp = c->o->split;
+    ds_status st = sp ? ds_swarm_create_split(&c->p, sp->rank, sp->size, sp->fold, NULL, &c->s)
+                      : ds_swarm_create(&c->p, &c->s);
     if (st != DS_OK) {
         fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", cli_strerror(st));
         return cli_exit_code(st);
@@ -454,25 +473,14 @@ static int write_results(run_ctx *c) {
     return 0;
 }
 
-/* Under mpirun: each rank computes its chunks of the pair sums (ds_swarm_set_split); the models
- * whose sums are other kernels run in one process. */
-static int split_run(run_ctx *c) {
+static int split_restarted(run_ctx *c) {
     const cli_mpi_split *sp = c->o->split;
-    const ds_params *p = ds_swarm_params(c->s);
-    const char *opt = p->graph != DS_GRAPH_ALL   ? "--graph"
-                      : !isinf(p->signal_speed)  ? "--signal-speed"
-                      : p->repulsion > 0.0       ? "--repulsion"
-                      : p->switch_rate > 0.0     ? "--switch-rate"
-                      : p->modulation_eps != 0.0 ? "--modulation"
-                                                 : NULL;
-    if (opt)
-        return cli_usage_error(opt, "a run split across MPI ranks needs the all-to-all pair sum "
-                                    "of fixed delays; run this model without mpirun");
-    ds_status st = ds_swarm_set_split(c->s, sp->rank, sp->size, sp->fold, NULL);
+    int rc = split_model(c->o, ds_swarm_params(c->s));
+    ds_status st = rc ? DS_OK : ds_swarm_set_split(c->s, sp->rank, sp->size, sp->fold, NULL);
     if (st != DS_OK)
         return cli_runtime_error("cannot split the run across %d ranks: %s", sp->size,
                                  ds_strerror(st));
-    return 0;
+    return rc;
 }
 
 /* Every rank's set-up result: a rank that failed stops them all before the first step (which
@@ -507,8 +515,8 @@ int run_simulation(const run_options *o) {
             rc = cli_runtime_error("interrupted before the run started; no output files were "
                                    "written");
     }
-    if (!rc && o->split)
-        rc = split_run(&c);
+    if (!rc && o->split && o->restart)
+        rc = split_restarted(&c);
     if (!rc)
         rc = open_outputs(&c);
     if (o->split)

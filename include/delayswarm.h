@@ -630,6 +630,12 @@ typedef ds_status (*ds_split_fn)(void *ctx, const ds_split_info *info, const dou
  * delay (sigma = 0) takes the O(N) sum, which is not split: nothing is exchanged then. */
 DS_API ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx);
 
+/* ds_swarm_create and ds_swarm_set_split in one, collective: the sum at t = 0, a full pass over
+ * the pairs, is split too (with ds_swarm_set_split after ds_swarm_create every process computes
+ * it whole). The refusals of both; *out is NULL on failure. */
+DS_API ds_status ds_swarm_create_split(const ds_params *p, int rank, int size, ds_split_fn fn,
+                                       void *ctx, ds_swarm **out);
+
 /* The first chunk of process rank of size: the chunks [first(rank), first(rank + 1)), contiguous
  * and in rank order, nchunks * rank / size. */
 DS_API size_t ds_split_first_chunk(size_t nchunks, int rank, int size);

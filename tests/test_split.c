@@ -55,6 +55,7 @@ typedef struct {
     xport *x;
     int rank;
     const char *ckpt; /* read this checkpoint instead of creating (continued runs) */
+    int at_create;    /* ds_swarm_create_split instead of create, then set_split */
     double *out;      /* 4n: final positions, velocities */
     ds_status st;
 } job;
@@ -63,9 +64,12 @@ static void *process(void *arg) {
     job *j = arg;
     ds_swarm *s = NULL;
     char msg[200];
-    j->st = j->ckpt ? ds_swarm_checkpoint_read(j->ckpt, 0, &s, msg, sizeof msg)
-                    : ds_swarm_create(&j->p, &s);
-    if (j->st == DS_OK && j->x)
+    if (j->at_create)
+        j->st = ds_swarm_create_split(&j->p, j->rank, j->x->size, fold, j->x, &s);
+    else
+        j->st = j->ckpt ? ds_swarm_checkpoint_read(j->ckpt, 0, &s, msg, sizeof msg)
+                        : ds_swarm_create(&j->p, &s);
+    if (j->st == DS_OK && j->x && !j->at_create)
         j->st = ds_swarm_set_split(s, j->rank, j->x->size, fold, j->x);
     ds_stop_reason why;
     if (j->st == DS_OK)
@@ -80,6 +84,8 @@ static void *process(void *arg) {
 
 /* The run of p split `size` ways (0: not split) to t_end; every process's final state into
  * out[rank]; the transport's call count of rank 0 in *calls. Returns whether all succeeded. */
+static int at_create; /* run_split's processes call ds_swarm_create_split */
+
 static int run_split(const ds_params *p, int size, int drop, double t_end, const char *ckpt,
                      double **out, int *calls) {
     xport x = {.size = size, .drop = drop};
@@ -89,7 +95,7 @@ static int run_split(const ds_params *p, int size, int drop, double t_end, const
     if (size)
         pthread_barrier_init(&x.bar, NULL, (unsigned)size);
     for (int r = 0; r < nproc; r++) {
-        jobs[r] = (job){*p, t_end, size ? &x : NULL, r, ckpt, out[r], DS_OK};
+        jobs[r] = (job){*p, t_end, size ? &x : NULL, r, ckpt, size && at_create, out[r], DS_OK};
         pthread_create(&th[r], NULL, process, &jobs[r]);
     }
     for (int r = 0; r < nproc; r++) {
@@ -231,6 +237,30 @@ static void chunk_rule(void) {
              ds__pairs_partial_bytes(100000, 2), ds__pairs_partial_bytes(20000, 2));
 }
 
+/* ds_swarm_create_split: the sum at t = 0 through the transport too (one call more), the same
+ * bits; the refusals of a model that is not split. */
+static void create_split(void) {
+    ds_params p = params(600, 0.5, 0, DS_STENCILS_STORED, 1);
+    double **want = states(p.n), **got = states(p.n);
+    int later = 0, first = 0;
+    int ok = run_split(&p, 3, -1, 1.0, NULL, want, &later);
+    at_create = 1;
+    ok = ok && run_split(&p, 3, -1, 1.0, NULL, got, &first);
+    at_create = 0;
+    tu_check(ok && first == later + 1 && !memcmp(want[0], got[0], 4 * p.n * sizeof(double)) &&
+                 !memcmp(want[0], got[2], 4 * p.n * sizeof(double)),
+             "ds_swarm_create_split: the t = 0 sum split too, the same bits",
+             "ok %d transport calls %d, with set_split %d", ok, first, later);
+    ds_swarm *s = (ds_swarm *)&p; /* must come back NULL */
+    xport x = {.size = 2, .drop = -1};
+    p.repulsion = 0.5;
+    tu_check(ds_swarm_create_split(&p, 0, 2, fold, &x, &s) == DS_ERR_INVALID && !s &&
+                 ds_swarm_create_split(&p, 0, 2, NULL, NULL, &s) == DS_ERR_INVALID,
+             "ds_swarm_create_split refuses repulsion and a missing transport", "refused wrongly");
+    free_states(want);
+    free_states(got);
+}
+
 static void refusals(void) {
     ds_params p = params(50, 0.5, 0, DS_STENCILS_STORED, 1);
     ds_swarm *s = NULL;
@@ -275,6 +305,7 @@ int main(void) {
     checkpoint_case();
     streamed_fold();
     chunk_rule();
+    create_split();
     sensitivity_and_fixed();
     refusals();
     return tu_finish();

@@ -874,7 +874,14 @@ static void initial_sum(ds_swarm *s) {
     ds__pairs_short(&s->pairs, s->hist, 0, s->D, s->p.threads);
 }
 
-ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
+/* The arguments of ds_swarm_create_split; NULL: one process. */
+typedef struct {
+    int rank, size;
+    ds_split_fn fn;
+    void *ctx;
+} split_req;
+
+static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out) {
     ds_swarm *s = NULL;
     double *rowsum = NULL;
     if (!out)
@@ -912,6 +919,9 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
         s->delay_mean = delay_mean(tc, p->n, symmetric, rowsum);
     initial_state(s, p);
     fill_history(s, p);
+    /* A split swarm's first sum is split too (ds_swarm_create_split). */
+    if (sr && (st = ds_swarm_set_split(s, sr->rank, sr->size, sr->fn, sr->ctx)) != DS_OK)
+        goto cleanup;
     if (s->sig) { /* DS_ERR_RANGE: the start is already wider than the signal range */
         s->sig_links = ds__signal_links(s->sig);
         const size_t nl = s->sig_links ? s->sig_links : 1;
@@ -925,6 +935,8 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
             goto cleanup;
     } else if (!s->tv || !ds__tv_initial_sum(s->tv, &s->pairs, s->hist, s->D, p->threads)) {
         initial_sum(s);
+        if (s->pairs.split && (st = s->pairs.split->status) != DS_OK)
+            goto cleanup;
     }
     if (p->window_t1 >= 0.0)
         window_resolve(s, p->window_t1, p->window_t2);
@@ -1474,6 +1486,21 @@ ds_status ds_swarm_summary(const ds_swarm *s, const ds_classify_params *cp, ds_s
     out->compact_exits = s->regime_exits[DS__REGIME_COMPACT - 1];
     out->state = s->stop == DS_STOP_DIVERGED ? DS_STATE_UNCLASSIFIED : ds_classify(out, s->p.a, cp);
     return DS_OK;
+}
+
+ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
+    return create(p, NULL, out);
+}
+
+ds_status ds_swarm_create_split(const ds_params *p, int rank, int size, ds_split_fn fn, void *ctx,
+                                ds_swarm **out) {
+    const split_req sr = {rank, size, fn, ctx};
+    if (!out)
+        return DS_ERR_INVALID;
+    *out = NULL;
+    if (size < 1 || rank < 0 || rank >= size || (size > 1 && !fn))
+        return DS_ERR_INVALID;
+    return create(p, &sr, out);
 }
 
 ds_status ds_swarm_set_threads(ds_swarm *s, int threads) {
