@@ -12,6 +12,7 @@
 #include "mpi_run.h"
 
 #include <fcntl.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -89,6 +90,39 @@ static ds_status fold(void *ctx, const ds_split_info *in, const double *partial,
     return DS_OK;
 }
 
+/* MPI_Allgatherv of the bytes (counts are ints: a total above INT_MAX is refused, alike in
+ * every rank since every rank has every count); a failed allocation in any rank fails all. */
+static ds_status gather(void *ctx, const void *mine, size_t bytes, void **all, size_t *total) {
+    (void)ctx;
+    int size, one = bytes <= INT_MAX, ok = 0;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    int *counts = malloc((size_t)size * 2 * sizeof *counts), cnt = one ? (int)bytes : 0;
+    MPI_Allreduce(&one, &ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (!ok || !counts) {
+        free(counts);
+        return !ok ? DS_ERR_TOO_BIG : DS_ERR_NOMEM; /* (a failed malloc of a few ints: abort) */
+    }
+    MPI_Allgather(&cnt, 1, MPI_INT, counts, 1, MPI_INT, MPI_COMM_WORLD);
+    size_t sum = 0;
+    for (int q = 0; q < size; q++) {
+        counts[size + q] = (int)(sum <= INT_MAX ? sum : 0);
+        sum += (size_t)counts[q];
+    }
+    void *buf = sum <= INT_MAX ? malloc(sum ? sum : 1) : NULL;
+    int have = buf != NULL, everyone = 0;
+    MPI_Allreduce(&have, &everyone, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (everyone)
+        MPI_Allgatherv(mine, cnt, MPI_BYTE, buf, counts, counts + size, MPI_BYTE, MPI_COMM_WORLD);
+    free(counts);
+    if (!everyone) {
+        free(buf);
+        return sum > INT_MAX ? DS_ERR_TOO_BIG : DS_ERR_NOMEM;
+    }
+    *all = buf;
+    *total = sum;
+    return DS_OK;
+}
+
 static int any(int flag) {
     int all = 0;
     flag = flag != 0;
@@ -109,7 +143,7 @@ static int worst(int rc, int *from) {
 
 const cli_mpi_split *cli_mpi_split_hooks(int rank, int size) {
     static cli_mpi_split h;
-    h = (cli_mpi_split){rank, size, fold, any, worst};
+    h = (cli_mpi_split){rank, size, fold, gather, any, worst};
     return size > 1 ? &h : NULL;
 }
 

@@ -23,6 +23,7 @@ void cli_mpi_silence(int rank);
 typedef struct {
     int rank, size;
     ds_split_fn fold;
+    ds_split_gather_fn gather; /* the set-up's exchange (ds_swarm_create_split) */
     /* Nonzero on every rank when flag is nonzero on any: the decision to stop after a step. */
     int (*any)(int flag);
     /* The largest exit code of all ranks, and (in *from) the rank that has it. */

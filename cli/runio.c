@@ -291,8 +291,9 @@ static int create_run(run_ctx *c) {
     if ((rc = check_memory(r, &c->p)) != 0 || (rc = split_model(c->o, &c->p)) != 0)
         return rc;
     const cli_mpi_split *sp = c->o->split;
-    ds_status st = sp ? ds_swarm_create_split(&c->p, sp->rank, sp->size, sp->fold, NULL, &c->s)
-                      : ds_swarm_create(&c->p, &c->s);
+    ds_status st =
+        sp ? ds_swarm_create_split(&c->p, sp->rank, sp->size, sp->fold, sp->gather, NULL, &c->s)
+           : ds_swarm_create(&c->p, &c->s);
     if (st != DS_OK) {
         fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", cli_strerror(st));
         return cli_exit_code(st);

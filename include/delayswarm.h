@@ -630,11 +630,21 @@ typedef ds_status (*ds_split_fn)(void *ctx, const ds_split_info *info, const dou
  * delay (sigma = 0) takes the O(N) sum, which is not split: nothing is exchanged then. */
 DS_API ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx);
 
-/* ds_swarm_create and ds_swarm_set_split in one, collective: the sum at t = 0, a full pass over
- * the pairs, is split too (with ds_swarm_set_split after ds_swarm_create every process computes
- * it whole). The refusals of both; *out is NULL on failure. */
+/* The exchange of a split creation, called once by every process (collective): every process
+ * gives `bytes` bytes at mine; on DS_OK *all holds every process's bytes concatenated in rank
+ * order, *total of them, in memory from malloc that the library frees. A status other than
+ * DS_OK must be the same in every process (the creation fails with it everywhere). */
+typedef ds_status (*ds_split_gather_fn)(void *ctx, const void *mine, size_t bytes, void **all,
+                                        size_t *total);
+
+/* ds_swarm_create and ds_swarm_set_split in one, collective: the set-up is split too. The sum at
+ * t = 0, a full pass over the pairs, goes through fn (after ds_swarm_create every process
+ * computes it whole); with regenerated stencils and gather not NULL, the pass over every pair at
+ * creation (one delay draw each: the ring length, the short pairs, the delay mean) is split by
+ * rows and merged through gather. The same swarm, bit for bit, as ds_swarm_create. The refusals
+ * of both; *out is NULL on failure. */
 DS_API ds_status ds_swarm_create_split(const ds_params *p, int rank, int size, ds_split_fn fn,
-                                       void *ctx, ds_swarm **out);
+                                       ds_split_gather_fn gather, void *ctx, ds_swarm **out);
 
 /* The first chunk of process rank of size: the chunks [first(rank), first(rank + 1)), contiguous
  * and in rank order, nchunks * rank / size. */

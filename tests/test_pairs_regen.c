@@ -77,7 +77,8 @@ static void pairs_case(const pcase *c, uint64_t *rng) {
     for (size_t r = 0; r < sizeof rows_list / sizeof rows_list[0]; r++) {
         ds__pairs_regen_force_rows(rows_list[r]);
         /* One thread's buffer at first, the second one reserved as ds_swarm_set_threads does. */
-        ds_status e2 = ds__pairs_init_regen(&rg, n, c->dt, c->symmetric, tau_matrix, ctx, rs_b, 1);
+        ds_status e2 =
+            ds__pairs_init_regen(&rg, n, c->dt, c->symmetric, tau_matrix, ctx, rs_b, 1, NULL);
         char sub[200];
         snprintf(sub, sizeof sub, "%s, %zu rows per sub-range", name, rows_list[r]);
         if (!tu_check(e2 == DS_OK, sub, "regenerate init failed"))

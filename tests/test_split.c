@@ -30,7 +30,35 @@ typedef struct {
     size_t nloc[MAXP];
     int calls[MAXP];
     int drop; /* >= 0: a wrong transport that leaves out this process's chunks */
+    const void *mine[MAXP];
+    size_t bytes[MAXP];
+    int gathers[MAXP];
 } xport;
+
+/* The set-up's exchange: every process publishes its bytes, then each copies all of them in
+ * rank order; its rank is found from its slot, claimed in order of arrival. */
+static pthread_mutex_t slot_lock = PTHREAD_MUTEX_INITIALIZER;
+static _Thread_local int my_rank;
+
+static ds_status gather(void *ctx, const void *mine, size_t bytes, void **all, size_t *total) {
+    xport *x = ctx;
+    pthread_mutex_lock(&slot_lock);
+    x->mine[my_rank] = mine;
+    x->bytes[my_rank] = bytes;
+    x->gathers[my_rank]++;
+    pthread_mutex_unlock(&slot_lock);
+    pthread_barrier_wait(&x->bar);
+    size_t sum = 0;
+    for (int q = 0; q < x->size; q++)
+        sum += x->bytes[q];
+    unsigned char *b = malloc(sum ? sum : 1);
+    for (size_t q = 0, at = 0; b && q < (size_t)x->size; at += x->bytes[q], q++)
+        memcpy(b + at, x->mine[q], x->bytes[q]);
+    pthread_barrier_wait(&x->bar);
+    *all = b;
+    *total = sum;
+    return b ? DS_OK : DS_ERR_NOMEM;
+}
 
 static ds_status fold(void *ctx, const ds_split_info *in, const double *partial, double *sum) {
     xport *x = ctx;
@@ -64,8 +92,9 @@ static void *process(void *arg) {
     job *j = arg;
     ds_swarm *s = NULL;
     char msg[200];
+    my_rank = j->rank;
     if (j->at_create)
-        j->st = ds_swarm_create_split(&j->p, j->rank, j->x->size, fold, j->x, &s);
+        j->st = ds_swarm_create_split(&j->p, j->rank, j->x->size, fold, gather, j->x, &s);
     else
         j->st = j->ckpt ? ds_swarm_checkpoint_read(j->ckpt, 0, &s, msg, sizeof msg)
                         : ds_swarm_create(&j->p, &s);
@@ -85,6 +114,9 @@ static void *process(void *arg) {
 /* The run of p split `size` ways (0: not split) to t_end; every process's final state into
  * out[rank]; the transport's call count of rank 0 in *calls. Returns whether all succeeded. */
 static int at_create; /* run_split's processes call ds_swarm_create_split */
+
+static size_t gathered[MAXP]; /* the last run_split's gather: bytes of each process */
+static int gather_calls;      /* and its call count summed over the processes */
 
 static int run_split(const ds_params *p, int size, int drop, double t_end, const char *ckpt,
                      double **out, int *calls) {
@@ -106,6 +138,11 @@ static int run_split(const ds_params *p, int size, int drop, double t_end, const
         pthread_barrier_destroy(&x.bar);
     if (calls)
         *calls = x.calls[0];
+    gather_calls = 0;
+    for (int r = 0; r < MAXP; r++) {
+        gathered[r] = x.bytes[r];
+        gather_calls += x.gathers[r];
+    }
     return ok;
 }
 
@@ -237,28 +274,44 @@ static void chunk_rule(void) {
              ds__pairs_partial_bytes(100000, 2), ds__pairs_partial_bytes(20000, 2));
 }
 
-/* ds_swarm_create_split: the sum at t = 0 through the transport too (one call more), the same
- * bits; the refusals of a model that is not split. */
+/* ds_swarm_create_split: the sum at t = 0 through the transport too (one call more), and with
+ * regenerated stencils the pass over the pairs split by rows (each process's part a share of the
+ * short pairs), the same bits; the refusals of a model that is not split. */
 static void create_split(void) {
+    for (int mode = 0; mode < 2; mode++) {
+        /* mu 0.4: many short pairs, so that the gathered parts carry them */
+        ds_params p = params(600, 0.3, mode, mode ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED, 1);
+        p.delay.mu = 0.4;
+        double **want = states(p.n), **got = states(p.n);
+        int later = 0, first = 0, same = 1;
+        int ok = run_split(&p, 0, -1, 1.0, NULL, want, NULL);
+        for (int size = 2; size <= 4; size++) {
+            ok = ok && run_split(&p, size, -1, 1.0, NULL, got, &later);
+            at_create = 1;
+            ok = ok && run_split(&p, size, -1, 1.0, NULL, got, &first);
+            at_create = 0;
+            for (int r = 0; r < size; r++)
+                same = same && !memcmp(want[0], got[r], 4 * p.n * sizeof(double));
+            same = same && first == later + 1 && gather_calls == (mode ? size : 0);
+            for (int r = 1; r < size && mode; r++)
+                same = same && gathered[r] > 0 && gathered[r] < 2 * gathered[0];
+        }
+        tu_check(ok && same,
+                 mode ? "ds_swarm_create_split, regenerated: the pass and the t = 0 sum split, "
+                        "2 to 4 processes, the same bits"
+                      : "ds_swarm_create_split, stored: the t = 0 sum split, the same bits",
+                 "ok %d same %d transport calls %d, with set_split %d, gathers %d", ok, same, first,
+                 later, gather_calls);
+        free_states(want);
+        free_states(got);
+    }
     ds_params p = params(600, 0.5, 0, DS_STENCILS_STORED, 1);
-    double **want = states(p.n), **got = states(p.n);
-    int later = 0, first = 0;
-    int ok = run_split(&p, 3, -1, 1.0, NULL, want, &later);
-    at_create = 1;
-    ok = ok && run_split(&p, 3, -1, 1.0, NULL, got, &first);
-    at_create = 0;
-    tu_check(ok && first == later + 1 && !memcmp(want[0], got[0], 4 * p.n * sizeof(double)) &&
-                 !memcmp(want[0], got[2], 4 * p.n * sizeof(double)),
-             "ds_swarm_create_split: the t = 0 sum split too, the same bits",
-             "ok %d transport calls %d, with set_split %d", ok, first, later);
     ds_swarm *s = (ds_swarm *)&p; /* must come back NULL */
     xport x = {.size = 2, .drop = -1};
     p.repulsion = 0.5;
-    tu_check(ds_swarm_create_split(&p, 0, 2, fold, &x, &s) == DS_ERR_INVALID && !s &&
-                 ds_swarm_create_split(&p, 0, 2, NULL, NULL, &s) == DS_ERR_INVALID,
+    tu_check(ds_swarm_create_split(&p, 0, 2, fold, gather, &x, &s) == DS_ERR_INVALID && !s &&
+                 ds_swarm_create_split(&p, 0, 2, NULL, NULL, NULL, &s) == DS_ERR_INVALID,
              "ds_swarm_create_split refuses repulsion and a missing transport", "refused wrongly");
-    free_states(want);
-    free_states(got);
 }
 
 static void refusals(void) {

@@ -261,9 +261,16 @@ void ds__rows_avx512(const ds__pairs *pp, const double *hist, size_t head0, size
  * ring length, rowsum and the short-pair lists (the same lists, bit for bit), then buffers of a
  * few rows per thread (for up to `threads` threads, 0: OpenMP's default) from which every block
  * recomputes the stencils with tau, which must stay valid (and pure) while pp lives. */
+typedef struct {
+    int rank, size;
+    ds_split_gather_fn gather;
+    void *ctx;
+} ds__scan_split;
+/* With sc (size > 1; NULL: one process) the pass is split by rows across the processes and
+ * merged through sc->gather, collective: the same lists, rowsum and ring length. */
 ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric,
                                double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
-                               double *rowsum, int threads);
+                               double *rowsum, int threads, const ds__scan_split *sc);
 /* The block buffers, chunks and partial sums of pp->n agents (pp->npairs, row_start set), as
  * ds__pairs_init sets them (pairs.c). */
 ds_status ds__pairs_sums_init(ds__pairs *pp);

@@ -253,9 +253,139 @@ static ds_status short_lists(ds__pairs *pp, short_vec *all) {
     return DS_OK;
 }
 
+/* What the pass over the pairs finds, of rows [r0, r1) or of all. */
+typedef struct {
+    double smax;
+    uint32_t bad, differ, nomem;
+} scan_res;
+
+/* Rows [r0, r1): the largest stencil, the row sums and the short directed pairs (collected per
+ * thread, appended to all; their order is fixed by the sort of short_lists). */
+static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, double *rowsum,
+                      scan_res *res, short_vec *all) {
+    const struct ds__regen *g = pp->regen;
+    const size_t n = pp->n;
+    const int symmetric = g->symmetric;
+    const double dt = g->dt;
+    double smax = 0.0;
+    int bad = 0, nomem = 0, differ = 0;
+#pragma omp parallel reduction(max : smax) reduction(| : bad, nomem, differ)
+    {
+        short_vec mine = {0};
+#pragma omp for schedule(dynamic, 16) nowait
+        for (size_t j = r0; j < r1; j++) {
+            double r = 0.0;
+            for (size_t i = j + 1; i < n; i++) {
+                double t = g->tau(g->ctx, i, j);
+                r += t;
+                double s = t / dt, s2 = symmetric ? s : g->tau(g->ctx, j, i) / dt;
+                smax = s > smax ? s : smax;
+                smax = s2 > smax ? s2 : smax;
+                bad |= !(s >= 0.0) | !(s2 >= 0.0);
+                differ |= s != first;
+                if (s >= 0.0 && s < DS__BLOCK)
+                    nomem |= !push(&mine, (uint32_t)i, (uint32_t)j, s);
+                if (s2 >= 0.0 && s2 < DS__BLOCK)
+                    nomem |= !push(&mine, (uint32_t)j, (uint32_t)i, s2);
+            }
+            if (rowsum)
+                rowsum[j] = r;
+        }
+#pragma omp critical
+        {
+            for (size_t e = 0; e < mine.n && !nomem; e++)
+                nomem |= !push(all, mine.v[e].recv, mine.v[e].src, mine.v[e].s);
+        }
+        free(mine.v);
+    }
+    *res = (scan_res){smax, (uint32_t)bad, (uint32_t)differ, (uint32_t)nomem};
+}
+
+/* The first row of process q of size in the split pass: equal shares of the pairs. */
+static size_t split_row(const ds__pairs *pp, int q, int size) {
+    if (q >= size)
+        return pp->n;
+    size_t target = (size_t)((uint64_t)pp->npairs * (uint64_t)q / (uint64_t)size), row = 0;
+    while (row < pp->n && pp->row_start[row] < target)
+        row++;
+    return row;
+}
+
+/* One process's part of the pass, as bytes: its results, rows, row sums and short pairs. */
+typedef struct {
+    scan_res res;
+    uint64_t r0, r1, nrowsum, nshort;
+} scan_hdr;
+
+static unsigned char *pack(const scan_res *res, size_t r0, size_t r1, const double *rowsum,
+                           const short_vec *all, size_t *bytes) {
+    scan_hdr h = {*res, r0, r1, rowsum ? r1 - r0 : 0, all->n};
+    size_t rs = (size_t)h.nrowsum * sizeof(double);
+    *bytes = sizeof h + rs + all->n * sizeof *all->v;
+    unsigned char *b = malloc(*bytes);
+    if (!b)
+        return NULL;
+    memcpy(b, &h, sizeof h);
+    if (rs)
+        memcpy(b + sizeof h, rowsum + r0, rs);
+    if (all->n)
+        memcpy(b + sizeof h + rs, all->v, all->n * sizeof *all->v);
+    return b;
+}
+
+/* Every process's part merged, in rank order: the same results as one pass over every row (the
+ * short pairs are sorted afterwards, so their arrival order does not matter). */
+static ds_status unpack(const unsigned char *b, size_t total, double *rowsum, scan_res *res,
+                        short_vec *all) {
+    *res = (scan_res){0};
+    all->n = 0;
+    for (size_t at = 0; at < total;) {
+        scan_hdr h;
+        if (total - at < sizeof h)
+            return DS_ERR_FORMAT;
+        memcpy(&h, b + at, sizeof h);
+        at += sizeof h;
+        size_t rs = (size_t)h.nrowsum * sizeof(double), sh = (size_t)h.nshort * sizeof *all->v;
+        if (h.r1 < h.r0 || h.nrowsum > h.r1 - h.r0 || total - at < rs + sh)
+            return DS_ERR_FORMAT;
+        res->smax = h.res.smax > res->smax ? h.res.smax : res->smax;
+        res->bad |= h.res.bad;
+        res->differ |= h.res.differ;
+        res->nomem |= h.res.nomem;
+        if (rowsum && rs)
+            memcpy(rowsum + h.r0, b + at, rs);
+        at += rs;
+        for (size_t e = 0; e < h.nshort && !res->nomem; e++) {
+            short_rec r;
+            memcpy(&r, b + at + e * sizeof r, sizeof r);
+            res->nomem |= !push(all, r.recv, r.src, r.s);
+        }
+        at += sh;
+    }
+    return DS_OK;
+}
+
+/* The pass split by rows across the processes of sc, merged through its gather. */
+static ds_status split_scan(const ds__pairs *pp, const ds__scan_split *sc, double first,
+                            double *rowsum, scan_res *res, short_vec *all) {
+    size_t r0 = split_row(pp, sc->rank, sc->size), r1 = split_row(pp, sc->rank + 1, sc->size);
+    scan_rows(pp, r0, r1, first, rowsum, res, all);
+    size_t bytes = 0, total = 0;
+    unsigned char *mine = pack(res, r0, r1, rowsum, all, &bytes);
+    scan_hdr failed = {.res = {.nomem = 1}}; /* every process must take part: say it instead */
+    void *every = NULL;
+    ds_status st = mine ? sc->gather(sc->ctx, mine, bytes, &every, &total)
+                        : sc->gather(sc->ctx, &failed, sizeof failed, &every, &total);
+    free(mine);
+    if (st == DS_OK)
+        st = unpack(every, total, rowsum, res, all);
+    free(every);
+    return st;
+}
+
 ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric,
                                double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
-                               double *rowsum, int threads) {
+                               double *rowsum, int threads, const ds__scan_split *sc) {
     memset(pp, 0, sizeof *pp);
     if (n < 2 || n > UINT32_MAX || !(dt > 0.0))
         return DS_ERR_INVALID;
@@ -275,52 +405,28 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
         p += n - 1 - j;
     }
     pp->row_start[n] = pp->npairs;
-    /* One pass over the pairs, as ds__pairs_init's: the largest stencil, the row sums and the
-     * short directed pairs (collected per thread, sorted afterwards). */
-    double smax = 0.0;
-    int bad = 0, nomem = 0, differ = 0;
-    /* As ds__pairs_init: one delay for every pair (compared as doubles) takes the O(N) path of
-     * pairs_fixed.c, so that both modes give the same bits at sigma = 0 as well. */
+    /* One pass over the pairs, as ds__pairs_init's (split by rows across processes when sc says
+     * so): the largest stencil, the row sums and the short directed pairs. As ds__pairs_init,
+     * one delay for every pair (compared as doubles) takes the O(N) path of pairs_fixed.c, so
+     * that both modes give the same bits at sigma = 0 as well. */
     const double first = tau(ctx, 1, 0) / dt;
     short_vec all = {0};
-#pragma omp parallel reduction(max : smax) reduction(| : bad, nomem, differ)
-    {
-        short_vec mine = {0};
-#pragma omp for schedule(dynamic, 16) nowait
-        for (size_t j = 0; j < n; j++) {
-            double r = 0.0;
-            for (size_t i = j + 1; i < n; i++) {
-                double t = tau(ctx, i, j);
-                r += t;
-                double s = t / dt, s2 = symmetric ? s : tau(ctx, j, i) / dt;
-                smax = s > smax ? s : smax;
-                smax = s2 > smax ? s2 : smax;
-                bad |= !(s >= 0.0) | !(s2 >= 0.0);
-                differ |= s != first;
-                if (s >= 0.0 && s < DS__BLOCK)
-                    nomem |= !push(&mine, (uint32_t)i, (uint32_t)j, s);
-                if (s2 >= 0.0 && s2 < DS__BLOCK)
-                    nomem |= !push(&mine, (uint32_t)j, (uint32_t)i, s2);
-            }
-            if (rowsum)
-                rowsum[j] = r;
-        }
-#pragma omp critical
-        {
-            for (size_t e = 0; e < mine.n && !nomem; e++)
-                nomem |= !push(&all, mine.v[e].recv, mine.v[e].src, mine.v[e].s);
-        }
-        free(mine.v);
-    }
-    ds_status st = DS_ERR_NOMEM;
-    if (nomem)
+    scan_res res;
+    ds_status st = DS_OK;
+    if (sc && sc->size > 1)
+        st = split_scan(pp, sc, first, rowsum, &res, &all);
+    else
+        scan_rows(pp, 0, n, first, rowsum, &res, &all);
+    if (st == DS_OK && res.nomem)
+        st = DS_ERR_NOMEM;
+    if (st != DS_OK)
         goto cleanup;
     /* As ds__pairs_init: every stencil converts to int32 (NaN and negative ones refused). */
     st = DS_ERR_INVALID;
-    if (bad || !(smax <= (double)(INT32_MAX - 4 - DS__BLOCK)))
+    if (res.bad || !(res.smax <= (double)(INT32_MAX - 4 - DS__BLOCK)))
         goto cleanup;
-    pp->L = (size_t)(int32_t)smax + 3 + DS__BLOCK;
-    pp->fixed = symmetric && !differ;
+    pp->L = (size_t)(int32_t)res.smax + 3 + DS__BLOCK;
+    pp->fixed = symmetric && !res.differ;
     pp->fixed_s = first;
     if ((st = short_lists(pp, &all)) != DS_OK || (st = ds__pairs_sums_init(pp)) != DS_OK ||
         (st = ds__pairs_regen_reserve(pp, threads)) != DS_OK)

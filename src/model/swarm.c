@@ -878,6 +878,7 @@ static void initial_sum(ds_swarm *s) {
 typedef struct {
     int rank, size;
     ds_split_fn fn;
+    ds_split_gather_fn gather;
     void *ctx;
 } split_req;
 
@@ -902,10 +903,13 @@ static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out)
     s->tc = (tau_ctx){.p = &s->p, .matrix = s->delay_matrix};
     const tau_ctx *tc = &s->tc;
     const int regen = use_regen(p); /* the resolved mode is the swarm's (pairs_regen.c) */
+    /* A split creation's pass over the pairs (ds_swarm_create_split). */
+    const ds__scan_split sc = {sr ? sr->rank : 0, sr ? sr->size : 1, sr ? sr->gather : NULL,
+                               sr ? sr->ctx : NULL};
     s->p.stencils = regen ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED;
     if ((st = p->graph != DS_GRAPH_ALL ? graph_init(s, p, tc, symmetric)
               : regen ? ds__pairs_init_regen(&s->pairs, p->n, p->dt, symmetric, tau_of, tc, rowsum,
-                                             p->threads)
+                                             p->threads, sc.size > 1 && sc.gather ? &sc : NULL)
                       : ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, tc, rowsum)) !=
             DS_OK ||
         (p->graph == DS_GRAPH_ALL &&
@@ -1492,9 +1496,9 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     return create(p, NULL, out);
 }
 
-ds_status ds_swarm_create_split(const ds_params *p, int rank, int size, ds_split_fn fn, void *ctx,
-                                ds_swarm **out) {
-    const split_req sr = {rank, size, fn, ctx};
+ds_status ds_swarm_create_split(const ds_params *p, int rank, int size, ds_split_fn fn,
+                                ds_split_gather_fn gather, void *ctx, ds_swarm **out) {
+    const split_req sr = {rank, size, fn, gather, ctx};
     if (!out)
         return DS_ERR_INVALID;
     *out = NULL;
