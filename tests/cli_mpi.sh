@@ -17,7 +17,12 @@ if ! command -v mpirun >/dev/null; then
   exit 1
 fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-mpi() { timeout 300 mpirun --oversubscribe "$@"; }
+# Under the sanitizers: no leak check in the ranks, whose OpenMPI leaves one-time allocations of
+# its unloaded components (stack-less reports, unsuppressible) that would fail every run; memory
+# errors are still caught, and test_split checks the split's own allocations for leaks.
+mpi() {
+  ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 timeout 300 mpirun --oversubscribe "$@"
+}
 # The JSON without its wall time.
 nowall() { sed 's/"wall_time": *[^,}]*//' "$1"; }
 
