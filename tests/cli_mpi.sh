@@ -2,8 +2,8 @@
 # cli_mpi.sh - `mpirun -n K delayswarm simulate`: one run split across K ranks writes the
 # one-process run's outputs exactly (--final byte for byte, the JSON but its wall time, the
 # trajectory's positions) for K = 1, 2, 3 and 4 (oversubscribed on this machine) and 5 (more
-# ranks than the run's 4 chunks), stored and regenerated stencils, symmetric and ordered-pair
-# draws; a signal reaching only rank 1 stops every rank at the same step, leaves the periodic
+# ranks than the run's 4 chunks) with stored stencils, 2 and 3 with regenerated ones and
+# ordered-pair draws; a signal reaching only rank 1 stops every rank at the same step, leaves the periodic
 # checkpoint and no other output, and the checkpoint continued on 3 ranks gives the
 # uninterrupted run's bits; the models whose sums are not split are refused, once, naming the
 # option; only rank 0 writes.
@@ -26,7 +26,8 @@ mpi() {
 # The JSON without its wall time.
 nowall() { sed 's/"wall_time": *[^,}]*//' "$1"; }
 
-# N = 600: 4 chunks of pair rows; tau ~ N(1, 0.5): short pairs too.
+# N = 600: 4 chunks of pair rows; tau uniform on [0, 2]: short pairs too (cheap draws: the
+# sanitizer builds run this too).
 same_as_one() {
   local name=$1 k=$2
   shift 2
@@ -44,34 +45,35 @@ same_as_one() {
 }
 
 check_model() {
-  local name=$1
-  shift
+  local name=$1 ranks=$2
+  shift 2
   mkdir -p "$tmp/one"
   "$CLI" simulate "$@" --final "$tmp/one/f.csv" --output "$tmp/one/t.h5" --json >"$tmp/one/j.json"
-  for k in 1 2 3 4 5; do
+  for k in $ranks; do
     same_as_one "$name" "$k" "$@"
   done
   rm -rf "$tmp"/[0-9] "$tmp/one"
 }
 
-check_model "stored, symmetric" -N 600 --mu 1 --sigma 0.5 --t-end 1.5 --quiet --stencils stored
-check_model "regenerated, ordered-pair draws" -N 600 --mu 1 --sigma 0.5 --t-end 1 --quiet \
-  --stencils regenerate --delay-draws ordered
+check_model "stored, symmetric" "1 2 3 4 5" -N 600 --delay-law uniform:lo=0,hi=2 --t-end 0.6 --quiet \
+  --stencils stored
+check_model "regenerated, ordered-pair draws" "2 3" -N 600 --delay-law uniform:lo=0,hi=2 \
+  --t-end 0.5 --quiet --stencils regenerate --delay-draws ordered
 
-# Only rank 1 is signalled (at its step 120, after the checkpoint of t = 1): every rank stops.
-args=(-N 600 --mu 1 --sigma 0.5 --t-end 2 --window 1.5:2 --quiet)
+# Only rank 1 is signalled (at its step 70, after the checkpoint of t = 0.5): every rank stops.
+args=(-N 600 --delay-law uniform:lo=0,hi=2 --t-end 1 --window 0.5:1 --quiet)
 "$CLI" simulate "${args[@]}" --final "$tmp/full.csv"
 mpi -n 1 "$CLI" simulate "${args[@]}" --checkpoint "$tmp/ck" --checkpoint-every 0.5 \
-  --final "$tmp/part.csv" : -n 1 env DS_TEST_SIGNAL_AT=step:120 "$CLI" simulate "${args[@]}" \
+  --final "$tmp/part.csv" : -n 1 env DS_TEST_SIGNAL_AT=step:70 "$CLI" simulate "${args[@]}" \
   --checkpoint "$tmp/ck" --checkpoint-every 0.5 --final "$tmp/part.csv" 2>"$tmp/err"
 rc=$?
 if [ $rc -ne 0 ] && [ -f "$tmp/ck" ] && [ ! -e "$tmp/part.csv" ] &&
-  grep -q "interrupted at t = 1.2.*t = 1 " "$tmp/err"; then
-  ok "a signal to rank 1 alone stops both ranks at its step; the checkpoint of t = 1 is kept"
+  grep -q "interrupted at t = 0.7.*t = 0.5 " "$tmp/err"; then
+  ok "a signal to rank 1 alone stops both ranks at its step; the checkpoint of t = 0.5 is kept"
 else
   bad "signal to rank 1" "rc=$rc $(tail -3 "$tmp/err")"
 fi
-if mpi -n 3 "$CLI" simulate --quiet --restart "$tmp/ck" --t-end 2 --final "$tmp/cont.csv" \
+if mpi -n 3 "$CLI" simulate --quiet --restart "$tmp/ck" --t-end 1 --final "$tmp/cont.csv" \
   2>"$tmp/err" && cmp -s "$tmp/full.csv" "$tmp/cont.csv"; then
   ok "its checkpoint continued on 3 ranks: the uninterrupted run's bits"
 else

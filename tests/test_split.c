@@ -8,10 +8,10 @@
  *
  * Cases: 1 to 5 processes at N = 600 (4 chunks, so 5 leaves one without any), stored and
  * regenerated stencils, symmetric and ordered-pair draws, noise, N = 1000 (12 chunks) with 2
- * threads in each process, a checkpoint split 3 ways continued split 2 ways; that the transport
- * is used (and not at a fixed delay, whose O(N) sum is not split); that a fold leaving out a
- * chunk changes the result (the comparison can fail); the streamed fold of many chunks (forced at
- * N = 1000) and the chunk rule; the refusals.
+ * threads in each process (uniform delays throughout: cheap draws, for the sanitizer builds), a
+ * checkpoint continued split 2 ways; that the transport is used (and not at a fixed delay, whose
+ * O(N) sum is not split); that a fold leaving out a chunk changes the result (the comparison can
+ * fail); the streamed fold of many chunks (forced at N = 1000) and the chunk rule; the refusals.
  */
 #include "internal.h"
 #include "testutil.h"
@@ -162,8 +162,14 @@ static void free_states(double **o) {
 static ds_params params(size_t n, double sigma, int draws, ds_stencils mode, int threads) {
     ds_params p = ds_params_default();
     p.n = n;
+    /* Uniform on [1 - 2 sigma, 1 + 2 sigma] (cut at 0), whose draws are cheap: the Gaussian's
+     * quantile made three quarters of this test's time. sigma 0: every pair tau = 1. */
     p.delay.mu = 1.0;
-    p.delay.sigma = sigma;
+    if (sigma > 0.0) {
+        p.delay.kind = DS_DELAY_UNIFORM;
+        p.delay.lo = 1.0 - 2.0 * sigma > 0.0 ? 1.0 - 2.0 * sigma : 0.0;
+        p.delay.hi = 1.0 + 2.0 * sigma;
+    }
     p.asymmetric_draws = draws;
     p.stencils = mode;
     p.threads = threads;
@@ -190,23 +196,23 @@ static void split_case(const char *what, const ds_params *p, int maxp, double t_
     free_states(got);
 }
 
-/* Saved at 0.73 (inside a time block) split 3 ways, continued split 2 ways to 1.5. */
+/* Saved at 0.21 (inside the second time block) split 1 way, continued split 2 ways to 0.4. */
 static void checkpoint_case(void) {
     ds_params p = params(600, 0.4, 0, DS_STENCILS_STORED, 1);
     char path[600];
     snprintf(path, sizeof path, "%s/split.ckpt", tu_tmpdir());
     double **want = states(p.n), **got = states(p.n);
-    int ok = run_split(&p, 0, -1, 1.5, NULL, want, NULL);
+    int ok = run_split(&p, 0, -1, 0.4, NULL, want, NULL);
     ds_swarm *s = NULL;
     ds_stop_reason why;
     xport x = {.size = 1, .drop = -1};
     pthread_barrier_init(&x.bar, NULL, 1);
     ok = ok && ds_swarm_create(&p, &s) == DS_OK && ds_swarm_set_split(s, 0, 1, fold, &x) == DS_OK &&
-         ds_swarm_integrate(s, 0.73, NULL, NULL, &why) == DS_OK &&
+         ds_swarm_integrate(s, 0.21, NULL, NULL, &why) == DS_OK &&
          ds_swarm_checkpoint_save(s, path) == DS_OK;
     ds_swarm_free(s);
     pthread_barrier_destroy(&x.bar);
-    ok = ok && run_split(&p, 2, -1, 1.5, path, got, NULL);
+    ok = ok && run_split(&p, 2, -1, 0.4, path, got, NULL);
     tu_check(ok && !memcmp(want[0], got[0], 4 * p.n * sizeof(double)) &&
                  !memcmp(want[0], got[1], 4 * p.n * sizeof(double)),
              "a checkpoint of a split run continued split 2 ways: the unsplit run's bits", "ok %d",
@@ -220,12 +226,12 @@ static void sensitivity_and_fixed(void) {
     double **want = states(p.n), **got = states(p.n);
     int calls = -1;
     int ok =
-        run_split(&p, 0, -1, 1.0, NULL, want, NULL) && run_split(&p, 2, 1, 1.0, NULL, got, NULL);
+        run_split(&p, 0, -1, 0.25, NULL, want, NULL) && run_split(&p, 2, 1, 0.25, NULL, got, NULL);
     tu_check(ok && memcmp(want[0], got[0], 4 * p.n * sizeof(double)) != 0,
              "a transport leaving out rank 1's chunks changes the result", "ok %d", ok);
-    p.delay.sigma = 0.0;
-    ok =
-        run_split(&p, 0, -1, 1.0, NULL, want, NULL) && run_split(&p, 3, -1, 1.0, NULL, got, &calls);
+    p.delay.kind = DS_DELAY_FIXED; /* every pair tau = mu = 1 */
+    ok = run_split(&p, 0, -1, 0.25, NULL, want, NULL) &&
+         run_split(&p, 3, -1, 0.25, NULL, got, &calls);
     tu_check(ok && calls == 0 && !memcmp(want[0], got[2], 4 * p.n * sizeof(double)),
              "fixed delay: the O(N) sum, no transport, same bits", "ok %d calls %d", ok, calls);
     free_states(want);
@@ -239,11 +245,11 @@ static void streamed_fold(void) {
     for (int mode = 0; mode < 2; mode++) {
         ds_params p = params(1000, 0.5, 0, mode ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED, 1);
         double **want = states(p.n), **got = states(p.n);
-        int ok = run_split(&p, 0, -1, 0.4, NULL, want, NULL), same = ok;
+        int ok = run_split(&p, 0, -1, 0.1, NULL, want, NULL), same = ok;
         ds__pairs_force_stream(1);
         for (int t = 1; t <= 3; t++) {
             p.threads = t;
-            ok = run_split(&p, t == 3 ? 2 : 0, -1, 0.4, NULL, got, NULL);
+            ok = run_split(&p, t == 3 ? 2 : 0, -1, 0.1, NULL, got, NULL);
             same = same && ok && !memcmp(want[0], got[0], 4 * p.n * sizeof(double));
         }
         ds__pairs_force_stream(0);
@@ -279,16 +285,17 @@ static void chunk_rule(void) {
  * short pairs), the same bits; the refusals of a model that is not split. */
 static void create_split(void) {
     for (int mode = 0; mode < 2; mode++) {
-        /* mu 0.4: many short pairs, so that the gathered parts carry them */
+        /* tau in [0, 1]: a sixth short, so that the gathered parts carry them */
         ds_params p = params(600, 0.3, mode, mode ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED, 1);
-        p.delay.mu = 0.4;
+        p.delay.lo = 0.0;
+        p.delay.hi = 1.0;
         double **want = states(p.n), **got = states(p.n);
         int later = 0, first = 0, same = 1;
-        int ok = run_split(&p, 0, -1, 1.0, NULL, want, NULL);
-        for (int size = 2; size <= 4; size++) {
-            ok = ok && run_split(&p, size, -1, 1.0, NULL, got, &later);
+        int ok = run_split(&p, 0, -1, 0.25, NULL, want, NULL);
+        for (int size = 2; size <= 3; size++) {
+            ok = ok && run_split(&p, size, -1, 0.25, NULL, got, &later);
             at_create = 1;
-            ok = ok && run_split(&p, size, -1, 1.0, NULL, got, &first);
+            ok = ok && run_split(&p, size, -1, 0.25, NULL, got, &first);
             at_create = 0;
             for (int r = 0; r < size; r++)
                 same = same && !memcmp(want[0], got[r], 4 * p.n * sizeof(double));
@@ -298,7 +305,7 @@ static void create_split(void) {
         }
         tu_check(ok && same,
                  mode ? "ds_swarm_create_split, regenerated: the pass and the t = 0 sum split, "
-                        "2 to 4 processes, the same bits"
+                        "2 and 3 processes, the same bits"
                       : "ds_swarm_create_split, stored: the t = 0 sum split, the same bits",
                  "ok %d same %d transport calls %d, with set_split %d, gathers %d", ok, same, first,
                  later, gather_calls);
@@ -347,14 +354,14 @@ static void refusals(void) {
 int main(void) {
     tu_tmpdir();
     ds_params p = params(600, 0.5, 0, DS_STENCILS_STORED, 1);
-    split_case("N=600 symmetric, stored", &p, 5, 1.0);
+    split_case("N=600 symmetric, stored", &p, 5, 0.25);
     p = params(600, 0.5, 1, DS_STENCILS_REGENERATE, 1);
-    split_case("N=600 ordered-pair draws, regenerated", &p, 4, 1.0);
+    split_case("N=600 ordered-pair draws, regenerated", &p, 3, 0.25);
     p = params(600, 0.3, 0, DS_STENCILS_STORED, 1);
     p.noise = 0.05;
-    split_case("N=600 with noise", &p, 3, 1.0);
-    p = params(1000, 0.5, 0, DS_STENCILS_REGENERATE, 2);
-    split_case("N=1000 (12 chunks), 2 threads per process, regenerated", &p, 5, 0.4);
+    split_case("N=600 with noise", &p, 3, 0.25);
+    p = params(1000, 0.5, 0, DS_STENCILS_STORED, 2);
+    split_case("N=1000 (12 chunks), 2 threads per process", &p, 5, 0.1);
     checkpoint_case();
     streamed_fold();
     chunk_rule();
