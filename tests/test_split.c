@@ -11,7 +11,8 @@
  * threads in each process (uniform delays throughout: cheap draws, for the sanitizer builds), a
  * checkpoint continued split 2 ways; that the transport is used (and not at a fixed delay, whose
  * O(N) sum is not split); that a fold leaving out a chunk changes the result (the comparison can
- * fail); the streamed fold of many chunks (forced at N = 1000) and the chunk rule; the refusals.
+ * fail); the streamed fold of many chunks (forced at N = 1000) and the chunk rule;
+ * ds_swarm_create_split and its gather; the refusals.
  */
 #include "internal.h"
 #include "testutil.h"
