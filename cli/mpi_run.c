@@ -141,9 +141,13 @@ static int worst(int rc, int *from) {
     return out.rc;
 }
 
+static void abort_all(int code) {
+    MPI_Abort(MPI_COMM_WORLD, code);
+}
+
 const cli_mpi_split *cli_mpi_split_hooks(int rank, int size) {
     static cli_mpi_split h;
-    h = (cli_mpi_split){rank, size, fold, gather, any, worst};
+    h = (cli_mpi_split){rank, size, fold, gather, any, worst, abort_all};
     return size > 1 ? &h : NULL;
 }
 

@@ -28,6 +28,9 @@ typedef struct {
     int (*any)(int flag);
     /* The largest exit code of all ranks, and (in *from) the rank that has it. */
     int (*worst)(int rc, int *from);
+    /* Ends every rank now with exit code `code` (MPI_Abort): for a failure of one rank alone
+     * while the others may wait in a collective call. */
+    void (*abort_all)(int code);
 } cli_mpi_split;
 
 /* The MPI transport, or NULL without MPI. */

@@ -263,12 +263,13 @@ static int split_model(const run_options *o, const ds_params *p) {
                                                  : NULL;
     if (opt)
         return cli_usage_error(opt, "a run split across MPI ranks needs the all-to-all pair sum "
-                                    "of fixed delays; run this model without mpirun");
+                                    "of static delays; run this model without mpirun");
     return 0;
 }
 
-/* A new run: inputs loaded, every parameter checked (naming its option), the swarm created. */
-static int create_run(run_ctx *c) {
+/* A new run: inputs loaded, every parameter checked (naming its option); create_swarm then
+ * creates it. */
+static int check_run(run_ctx *c) {
     const cli_run_opts *r = &c->o->r;
     c->p = r->p;
     if (r->delays_path && r->delay_law_given)
@@ -290,12 +291,22 @@ static int create_run(run_ctx *c) {
                                r->t_end);
     if ((rc = check_memory(r, &c->p)) != 0 || (rc = split_model(c->o, &c->p)) != 0)
         return rc;
+    return 0;
+}
+
+/* The swarm of a checked new run (collective in a split run). */
+static int create_swarm(run_ctx *c) {
     const cli_mpi_split *sp = c->o->split;
     ds_status st =
         sp ? ds_swarm_create_split(&c->p, sp->rank, sp->size, sp->fold, sp->gather, NULL, &c->s)
            : ds_swarm_create(&c->p, &c->s);
     if (st != DS_OK) {
         fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", cli_strerror(st));
+        /* Out of memory is the one failure that may strike one rank alone, possibly while the
+         * others wait in the creation's exchange: end them all (the others fail alike, in every
+         * rank, and meet in agree_setup). */
+        if (sp && st == DS_ERR_NOMEM)
+            sp->abort_all(cli_exit_code(st));
         return cli_exit_code(st);
     }
     return 0;
@@ -474,6 +485,7 @@ static int write_results(run_ctx *c) {
     return 0;
 }
 
+/* A continued run split across the ranks: every rank read the same checkpoint. */
 static int split_restarted(run_ctx *c) {
     const cli_mpi_split *sp = c->o->split;
     int rc = split_model(c->o, ds_swarm_params(c->s));
@@ -484,8 +496,9 @@ static int split_restarted(run_ctx *c) {
     return rc;
 }
 
-/* Every rank's set-up result: a rank that failed stops them all before the first step (which
- * would wait for it); rank 0 says which (the others' messages go to /dev/null). */
+/* Every rank's result so far (collective): a rank that failed stops them all before the next
+ * collective call (which would wait for it); rank 0 says which (the others' messages go to
+ * /dev/null). */
 static int agree_setup(const run_options *o, int rc) {
     int from = 0, worst = o->split->worst(rc, &from);
     if (worst && !rc && o->split->rank == 0)
@@ -503,7 +516,13 @@ int run_simulation(const run_options *o) {
                  ? cli_usage_error("--checkpoint-every", "needs --checkpoint FILE to write to")
                  : 0;
     if (!rc)
-        rc = o->restart ? restart_run(&c) : create_run(&c);
+        rc = o->restart ? restart_run(&c) : check_run(&c);
+    /* A split run's ranks agree twice, each rank at the same two points: here, before the
+     * creation's collective calls, and once set up, before the first step's. */
+    if (o->split)
+        rc = agree_setup(o, rc);
+    if (!rc && !o->restart)
+        rc = create_swarm(&c);
     if (!rc && o->checkpoint_every > 0.0) {
         /* Compared as doubles before the conversion: a spacing beyond the run saves none. */
         double every = floor(o->checkpoint_every / c.p.dt + 0.5);

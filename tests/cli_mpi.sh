@@ -5,8 +5,8 @@
 # ranks than the run's 4 chunks) with stored stencils, 2 and 3 with regenerated ones and
 # ordered-pair draws; a signal reaching only rank 1 stops every rank at the same step, leaves the periodic
 # checkpoint and no other output, and the checkpoint continued on 3 ranks gives the
-# uninterrupted run's bits; the models whose sums are not split are refused, once, naming the
-# option; only rank 0 writes.
+# uninterrupted run's bits; a rank failing its set-up alone stops all; the models whose sums are
+# not split are refused, once, naming the option; only rank 0 writes.
 # shellcheck source=SCRIPTDIR/cli_lib.bash
 . "$(dirname "$0")/cli_lib.bash" || exit 1
 CLI=$(readlink -f "$CLI") # the last check runs in another directory
@@ -98,6 +98,27 @@ refused --repulsion --repulsion 0.5
 refused --graph --graph er:p=0.5
 refused --signal-speed --signal-speed 5
 refused --switch-rate --switch-rate 0.1
+
+# A rank that fails alone (here rank 1's own --max-memory, or a signal to it after the set-up)
+# stops every rank, and rank 0 names it: no rank waits for it.
+one=(simulate --quiet -N 600 --delay-law uniform:lo=0,hi=2 --t-end 0.5 --final "$tmp/lone.csv")
+mpi -n 1 "$CLI" "${one[@]}" : -n 1 "$CLI" "${one[@]}" --max-memory 0.001 >"$tmp/out" 2>"$tmp/err"
+rc=$?
+if [ $rc -eq 2 ] && grep -q "^delayswarm: MPI rank 1 of 2 could not set up the run (exit 2)" \
+  "$tmp/err" && [ ! -e "$tmp/lone.csv" ]; then
+  ok "rank 1 refusing its set-up alone: both stop, exit 2, rank 0 names it"
+else
+  bad "rank 1 refusing alone" "rc=$rc $(head -3 "$tmp/err")"
+fi
+mpi -n 1 "$CLI" "${one[@]}" : -n 1 env DS_TEST_SIGNAL_AT=setup "$CLI" "${one[@]}" >"$tmp/out" \
+  2>"$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "^delayswarm: MPI rank 1 of 2 could not set up the run (exit 1)" \
+  "$tmp/err" && [ ! -e "$tmp/lone.csv" ]; then
+  ok "rank 1 interrupted before the first step: both stop, exit 1"
+else
+  bad "rank 1 interrupted at set-up" "rc=$rc $(head -3 "$tmp/err")"
+fi
 
 # Only rank 0 writes: its directory only (the others would fail on an unwritable one).
 mkdir -p "$tmp/w"

@@ -322,6 +322,16 @@ static void create_split(void) {
              "ds_swarm_create_split refuses repulsion and a missing transport", "refused wrongly");
 }
 
+/* A swarm of p is created but refuses a split. */
+static void not_split(const ds_params *p, const char *name) {
+    ds_swarm *s = NULL;
+    xport x = {.size = 2, .drop = -1};
+    tu_check(ds_swarm_create(p, &s) == DS_OK &&
+                 ds_swarm_set_split(s, 0, 2, fold, &x) == DS_ERR_INVALID,
+             name, "refused or accepted wrongly");
+    ds_swarm_free(s);
+}
+
 static void refusals(void) {
     ds_params p = params(50, 0.5, 0, DS_STENCILS_STORED, 1);
     ds_swarm *s = NULL;
@@ -336,20 +346,12 @@ static void refusals(void) {
     tu_check(ok && ds_swarm_set_split(s, 0, 1, NULL, NULL) == DS_OK,
              "size 1 without a transport (no split) accepted", "refused or accepted wrongly");
     ds_swarm_free(s);
-    s = NULL;
     p.graph = DS_GRAPH_ER;
     p.graph_p = 0.5;
-    tu_check(ds_swarm_create(&p, &s) == DS_OK &&
-                 ds_swarm_set_split(s, 0, 2, fold, &x) == DS_ERR_INVALID,
-             "a communication graph is not split", "refused or accepted wrongly");
-    ds_swarm_free(s);
-    s = NULL;
+    not_split(&p, "a communication graph is not split");
     p.graph = DS_GRAPH_ALL;
     p.repulsion = 0.5;
-    tu_check(ds_swarm_create(&p, &s) == DS_OK &&
-                 ds_swarm_set_split(s, 0, 2, fold, &x) == DS_ERR_INVALID,
-             "repulsion is not split", "refused or accepted wrongly");
-    ds_swarm_free(s);
+    not_split(&p, "repulsion is not split");
 }
 
 int main(void) {

@@ -189,6 +189,8 @@ void ds__pairs_release(ds__pairs *pp);
 void ds__pairs_stencils_change(ds__pairs *pp);
 /* The number of chunks of rows ds__pairs_init uses for n agents (for memory estimates). */
 size_t ds__pairs_nchunks(size_t n);
+/* Threads of the pair sum for `threads` (0: OpenMP's default), at least 1, at most nc. */
+size_t ds__pairs_team(size_t nc, int threads);
 /* More chunks than this: the fold of their partial sums is streamed (pairs.c). */
 #define DS__STREAM_FROM 8
 /* Bytes of the chunks' partial sums of n agents on `threads` threads (0: OpenMP's default). */

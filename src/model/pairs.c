@@ -61,8 +61,7 @@ static size_t nchunks_for(size_t npairs, size_t npad) {
     return c < 1 ? 1 : c;
 }
 
-/* Threads of the pair sum for `threads` (0: OpenMP's default), at most nc. */
-static size_t team_for(size_t nc, int threads) {
+size_t ds__pairs_team(size_t nc, int threads) {
 #ifdef _OPENMP
     int nt = threads > 0 ? threads : omp_get_max_threads();
 #else
@@ -80,7 +79,7 @@ void ds__pairs_force_stream(int on) {
 
 /* Partial-sum buffers: none for one chunk, one per thread when streamed, else one per chunk. */
 static size_t partial_count(size_t nc, int stream, int threads) {
-    return nc < 2 ? 0 : stream ? team_for(nc, threads) : nc;
+    return nc < 2 ? 0 : stream ? ds__pairs_team(nc, threads) : nc;
 }
 
 double ds__pairs_partial_bytes(size_t n, int threads) {
@@ -511,7 +510,7 @@ static rows_fn *kernel_for(int isa) {
 
 /* Threads for nc chunks: no more than there are chunks, or regenerated stencils' buffers. */
 static int team_size(const ds__pairs *pp, size_t nc, int threads) {
-    int nt = (int)team_for(nc ? nc : 1, threads);
+    int nt = (int)ds__pairs_team(nc ? nc : 1, threads);
     if (pp->regen && nt > ds__pairs_regen_buffers(pp))
         nt = ds__pairs_regen_buffers(pp);
     return nt < 1 ? 1 : nt;

@@ -20,10 +20,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 enum {
     BW = 2 * DS__BLOCK,
     /* Stencils per buffer and direction (8 MB): a few rows at N = 100,000, a whole chunk at small
@@ -79,15 +75,7 @@ int ds__pairs_regen_buffers(const ds__pairs *pp) {
 }
 
 static int buffers_for(size_t nchunks, int threads) {
-#ifdef _OPENMP
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-#else
-    int nt = 1;
-    (void)threads;
-#endif
-    if (nt < 1)
-        nt = 1;
-    return (size_t)nt > nchunks ? (int)nchunks : nt;
+    return (int)ds__pairs_team(nchunks, threads);
 }
 
 double ds__pairs_regen_bytes(size_t n, int symmetric, int threads) {
