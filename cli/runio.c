@@ -253,18 +253,12 @@ static int check_memory(const cli_run_opts *r, const ds_params *p) {
 /* Under mpirun: each rank computes its chunks of the pair sums (ds_swarm_create_split, or
  * ds_swarm_set_split after a restart); the models whose sums are other kernels are refused. */
 static int split_model(const run_options *o, const ds_params *p) {
-    if (!o->split)
+    ds_param_id field = o->split ? ds_params_split_field(p) : DS_PARAM_NONE;
+    if (field == DS_PARAM_NONE)
         return 0;
-    const char *opt = p->graph != DS_GRAPH_ALL   ? "--graph"
-                      : !isinf(p->signal_speed)  ? "--signal-speed"
-                      : p->repulsion > 0.0       ? "--repulsion"
-                      : p->switch_rate > 0.0     ? "--switch-rate"
-                      : p->modulation_eps != 0.0 ? "--modulation"
-                                                 : NULL;
-    if (opt)
-        return cli_usage_error(opt, "a run split across MPI ranks needs the all-to-all pair sum "
-                                    "of static delays; run this model without mpirun");
-    return 0;
+    return cli_usage_error(cli_param_option(field), "a run split across MPI ranks needs the "
+                                                    "all-to-all pair sum of static delays; run "
+                                                    "this model without mpirun");
 }
 
 /* A new run: inputs loaded, every parameter checked (naming its option); create_swarm then

@@ -630,6 +630,11 @@ typedef ds_status (*ds_split_fn)(void *ctx, const ds_split_info *info, const dou
  * delay (sigma = 0) takes the O(N) sum, which is not split: nothing is exchanged then. */
 DS_API ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx);
 
+/* Why a run of p cannot be split: the first of DS_PARAM_GRAPH (a graph other than the complete
+ * one), DS_PARAM_SIGNAL_SPEED (finite), DS_PARAM_REPULSION, DS_PARAM_SWITCH_RATE and
+ * DS_PARAM_MODULATION that the run uses; DS_PARAM_NONE when it can be (and for NULL). */
+DS_API ds_param_id ds_params_split_field(const ds_params *p);
+
 /* The exchange of a split creation, called once by every process (collective): every process
  * gives `bytes` bytes at mine; on DS_OK *all holds every process's bytes concatenated in rank
  * order, *total of them, in memory from malloc that the library frees. A status other than

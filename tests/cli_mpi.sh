@@ -102,23 +102,29 @@ refused --switch-rate --switch-rate 0.1
 # A rank that fails alone (here rank 1's own --max-memory, or a signal to it after the set-up)
 # stops every rank, and rank 0 names it: no rank waits for it.
 one=(simulate --quiet -N 600 --delay-law uniform:lo=0,hi=2 --t-end 0.5 --final "$tmp/lone.csv")
-mpi -n 1 "$CLI" "${one[@]}" : -n 1 "$CLI" "${one[@]}" --max-memory 0.001 >"$tmp/out" 2>"$tmp/err"
-rc=$?
-if [ $rc -eq 2 ] && grep -q "^delayswarm: MPI rank 1 of 2 could not set up the run (exit 2)" \
-  "$tmp/err" && [ ! -e "$tmp/lone.csv" ]; then
-  ok "rank 1 refusing its set-up alone: both stop, exit 2, rank 0 names it"
-else
-  bad "rank 1 refusing alone" "rc=$rc $(head -3 "$tmp/err")"
-fi
-mpi -n 1 "$CLI" "${one[@]}" : -n 1 env DS_TEST_SIGNAL_AT=setup "$CLI" "${one[@]}" >"$tmp/out" \
-  2>"$tmp/err"
-rc=$?
-if [ $rc -eq 1 ] && grep -q "^delayswarm: MPI rank 1 of 2 could not set up the run (exit 1)" \
-  "$tmp/err" && [ ! -e "$tmp/lone.csv" ]; then
-  ok "rank 1 interrupted before the first step: both stop, exit 1"
-else
-  bad "rank 1 interrupted at set-up" "rc=$rc $(head -3 "$tmp/err")"
-fi
+# lone NAME RC RANK1-PREFIX... -- RANK1-ARGS...: rank 1 runs "PREFIX $CLI one ARGS"; both stop
+# with exit RC, rank 0 names rank 1, no output.
+lone() {
+  local name=$1 want=$2 pre=() rc
+  shift 2
+  while [ "$1" != -- ]; do
+    pre+=("$1")
+    shift
+  done
+  shift
+  mpi -n 1 "$CLI" "${one[@]}" : -n 1 "${pre[@]}" "$CLI" "${one[@]}" "$@" >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  if [ $rc -eq "$want" ] && [ ! -e "$tmp/lone.csv" ] &&
+    grep -q "^delayswarm: MPI rank 1 of 2 could not set up the run (exit $want)" "$tmp/err"; then
+    ok "$name"
+  else
+    bad "$name" "rc=$rc $(head -3 "$tmp/err")"
+  fi
+}
+lone "rank 1 refusing its set-up alone: both stop, exit 2, rank 0 names it" 2 -- \
+  --max-memory 0.001
+lone "rank 1 interrupted before the first step: both stop, exit 1" 1 env \
+  DS_TEST_SIGNAL_AT=setup --
 
 # Only rank 0 writes: its directory only (the others would fail on an unwritable one).
 mkdir -p "$tmp/w"

@@ -596,15 +596,11 @@ void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads
         for (size_t c = 0; c < nc; c++)
             chunk_rows(pp, rows, THREAD_NUM(), hist, head0, pp->chunk_row[c], pp->chunk_row[c + 1],
                        pp->partial + c * npad * BW);
-            /* Chunk order per output, whichever thread reduces it. */
+            /* Chunk order per output, whichever thread reduces it: the one fold of every path
+             * (stream_long's, a split run's transport). */
 #pragma omp for schedule(static)
         for (size_t i = 0; i < n; i++)
-            for (int v = 0; v < BW; v++) {
-                double sum = pp->partial[BW * i + (size_t)v];
-                for (size_t c = 1; c < nc; c++)
-                    sum += pp->partial[c * npad * BW + BW * i + (size_t)v];
-                pp->block[BW * i + (size_t)v] = sum;
-            }
+            ds_split_fold(pp->block + BW * i, pp->partial + BW * i, nc, npad * BW, BW, 0);
     }
 }
 

@@ -74,10 +74,6 @@ int ds__pairs_regen_buffers(const ds__pairs *pp) {
     return pp->regen ? pp->regen->nbuf : 0;
 }
 
-static int buffers_for(size_t nchunks, int threads) {
-    return (int)ds__pairs_team(nchunks, threads);
-}
-
 double ds__pairs_regen_bytes(size_t n, int symmetric, int threads) {
     if (n < 2)
         return 0.0;
@@ -85,14 +81,14 @@ double ds__pairs_regen_bytes(size_t n, int symmetric, int threads) {
     sizes(n, &rows, &len);
     double per =
         (double)len * sizeof(double) * (symmetric ? 1.0 : 2.0) + (double)(n + 1) * sizeof(size_t);
-    return per * buffers_for(ds__pairs_nchunks(n), threads);
+    return per * (double)ds__pairs_team(ds__pairs_nchunks(n), threads);
 }
 
 ds_status ds__pairs_regen_reserve(ds__pairs *pp, int threads) {
     struct ds__regen *g = pp->regen;
     if (!g)
         return DS_OK;
-    const int nb = buffers_for(pp->nchunks, threads);
+    const int nb = (int)ds__pairs_team(pp->nchunks, threads);
     if (nb <= g->nbuf)
         return DS_OK;
     double **s = realloc(g->s, (size_t)nb * sizeof *s);

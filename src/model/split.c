@@ -15,6 +15,7 @@
  */
 #include "swarm_internal.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 enum { BW = 2 * DS__BLOCK };
@@ -65,13 +66,21 @@ static ds_status unsplit(ds__pairs *pp) {
     return DS_OK;
 }
 
-/* Whether the swarm's long sums are ds__pairs_long's chunks (see the header's refusals). */
-static int splittable(const ds_swarm *s) {
-    return s->p.graph == DS_GRAPH_ALL && !s->sig && !s->frep && !s->tv;
+/* The models whose sums are other kernels than ds__pairs_long's chunks: each runs whole. */
+ds_param_id ds_params_split_field(const ds_params *p) {
+    if (!p)
+        return DS_PARAM_NONE;
+    return p->graph != DS_GRAPH_ALL   ? DS_PARAM_GRAPH
+           : !isinf(p->signal_speed)  ? DS_PARAM_SIGNAL_SPEED
+           : p->repulsion > 0.0       ? DS_PARAM_REPULSION
+           : p->switch_rate > 0.0     ? DS_PARAM_SWITCH_RATE
+           : p->modulation_eps != 0.0 ? DS_PARAM_MODULATION
+                                      : DS_PARAM_NONE;
 }
 
 ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx) {
-    if (!s || size < 1 || rank < 0 || rank >= size || (size > 1 && !fn) || !splittable(s))
+    if (!s || size < 1 || rank < 0 || rank >= size || (size > 1 && !fn) ||
+        ds_params_split_field(&s->p) != DS_PARAM_NONE)
         return DS_ERR_INVALID;
     ds__pairs *pp = &s->pairs;
     if (size == 1 && !fn)
