@@ -40,7 +40,7 @@ if [ "${DS_CLANG_RECOVER:-0}" = 1 ]; then
 fi
 status=0
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=$ubsan LSAN_OPTIONS=suppressions=$src/scripts/lsan.supp:print_suppressions=0 \
-  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E report_paper || status=$?
+  bash "$src/scripts/ctest-sanitized.sh" "$build" -E report_paper || status=$?
 if [ "${DS_CLANG_RECOVER:-0}" = 1 ]; then
   n=$(cat "$build"/ubsan/ubsan.* 2>/dev/null | grep -c 'runtime error' || true)
   echo "clang-sanitize: $n UBSan reports in $build/ubsan/"
