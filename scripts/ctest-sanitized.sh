@@ -3,7 +3,7 @@
 # scripts/clang-sanitize.sh), with one retry for LeakSanitizer's own crash and nothing else.
 #
 # At exit LeakSanitizer stops every thread from a "tracer" thread and scans their stacks and TLS.
-# Rarely (once in about thirty CI runs here, in a run whose OpenMP threads were shutting down)
+# Rarely (once so far in this project's CI, in a run whose OpenMP threads were shutting down)
 # that tracer itself takes a SIGSEGV and prints "Tracer caught signal 11 ... LeakSanitizer has
 # encountered a fatal error": no leak was found and the program under test did nothing wrong,
 # but the process exits non-zero (a known, unfixed race in the sanitizer runtime:
