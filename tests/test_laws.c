@@ -6,7 +6,9 @@
  * per-pair samples at level 0.001 with the critical value of the sample size, sample moments
  * within 5 standard errors, pdf = dF/dx by central differences, the quantile against the cdf in
  * both tails, the regularised incomplete gamma against its closed forms at integer and half-integer
- * shapes, the directed sampler, and every refused parameter with its message.
+ * shapes, the directed sampler, the rows of draws of the regenerated stencils (ds__delay_row,
+ * ds__uniform0_run) bit for bit against the samplers on every instruction-set path, and every
+ * refused parameter with its message.
  */
 #include "analysis.h"
 #include "laws.h"
@@ -712,6 +714,98 @@ static void check_lognormal_domain(void) {
     tu_check(ok, "log-normal: finite at |Im lambda| up to 2700", "not finite");
 }
 
+/* ---------------------------------------------------------------- rows of draws */
+
+/* ds__uniform0_run against ds__uniform2 one counter at a time, every instruction-set path and
+ * step pattern (the varying word in each position, two at once, none), runs of 0 to 37 (the
+ * vector loops' tails), seeds with both key words set. */
+static uint64_t next64(uint64_t *x) { /* splitmix64: test inputs only */
+    uint64_t z = (*x += 0x9e3779b97f4a7c15u);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+    return z ^ (z >> 31);
+}
+
+static void check_uniform_runs(void) {
+    int ok = 1;
+    uint64_t rng = tu_seed();
+    double got[40];
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__pairs_force_isa(isa))
+            continue;
+        for (int pat = 0; pat < 16 && ok; pat++)
+            for (size_t n = 0; n <= 37 && ok; n += (n < 9 ? 1 : 7)) {
+                uint64_t seed = next64(&rng);
+                uint32_t base[4], step[4];
+                for (int w = 0; w < 4; w++) {
+                    base[w] = (uint32_t)next64(&rng);
+                    step[w] = (uint32_t)(pat >> w & 1);
+                }
+                base[1] = 0xfffffffeu; /* the varying word wraps at 2^32 too */
+                ds__uniform0_run(seed, DS__TAG_DELAY, base, step, n, got);
+                for (size_t q = 0; q < n; q++) {
+                    uint32_t c[4];
+                    for (int w = 0; w < 4; w++)
+                        c[w] = base[w] + step[w] * (uint32_t)q;
+                    double u[2];
+                    ds__uniform2(seed, DS__TAG_DELAY, c, u);
+                    ok &= !memcmp(&u[0], &got[q], sizeof u[0]);
+                }
+            }
+    }
+    ds__pairs_force_isa(-1);
+    tu_check(ok, "ds__uniform0_run", "differs from ds__uniform2 (some path, pattern or length)");
+}
+
+/* ds__delay_row against the samplers, bit for bit, for law d: pair and directed draws (both
+ * directions), rows wholly above, wholly below and across the receiver j, every path. */
+static void check_rows(const char *name, const ds_delay_dist *d, uint64_t seed) {
+    enum { M = 300 };
+    double got[M];
+    int ok = 1;
+    const size_t js[] = {0, 1, 150, 299, 4000};
+    const size_t ranges[][2] = {{0, 0}, {0, 1}, {1, 37}, {0, 300}, {151, 149}, {3, 17}};
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__pairs_force_isa(isa))
+            continue;
+        for (size_t a = 0; a < sizeof js / sizeof js[0]; a++)
+            for (size_t b = 0; b < sizeof ranges / sizeof ranges[0]; b++)
+                for (int mode = 0; mode < 3; mode++) {
+                    const size_t j = js[a], i0 = ranges[b][0], n = ranges[b][1];
+                    ds__delay_row(d, seed, mode > 0, mode == 2, j, i0, n, got);
+                    for (size_t k = 0; k < n; k++) {
+                        const size_t i = i0 + k;
+                        double want = mode == 0   ? ds_delay_dist_sample_pair(d, seed, i, j)
+                                      : mode == 1 ? ds_delay_dist_sample_directed(d, seed, i, j)
+                                                  : ds_delay_dist_sample_directed(d, seed, j, i);
+                        ok &= !memcmp(&want, &got[k], sizeof want);
+                    }
+                }
+    }
+    ds__pairs_force_isa(-1);
+    tu_check(ok, name, "ds__delay_row differs from the samplers (some path, row or direction)");
+}
+
+static void check_gauss_rows(void) {
+    ds_delay_dist d = ds_delay_dist_default();
+    d.kind = DS_DELAY_TRUNC_GAUSS;
+    d.mu = 2.0;
+    d.sigma = 0.5;
+    check_rows("rows: truncated Gaussian 2, 0.5 on [0, inf)", &d, 11);
+    d.lower = 2.5; /* wholly in the upper tail */
+    d.upper = 4.0;
+    check_rows("rows: truncated Gaussian on [2.5, 4] (upper tail)", &d, 12);
+    d.lower = 0.2; /* wholly in the lower tail */
+    d.upper = 1.0;
+    check_rows("rows: truncated Gaussian on [0.2, 1] (lower tail)", &d, 13);
+    d.sigma = 0.0;
+    d.mu = 0.5;
+    check_rows("rows: Gaussian with sigma = 0", &d, 14);
+    d = ds_delay_dist_default();
+    d.kind = DS_DELAY_FIXED;
+    check_rows("rows: fixed delay", &d, 15);
+}
+
 int main(void) {
     law_case cases[11];
     size_t n = make_cases(cases);
@@ -734,7 +828,12 @@ int main(void) {
         check_cells(c);
         if (c->atom_w == 0.0)
             check_directed(c, 3000 + k);
+        char row[300];
+        snprintf(row, sizeof row, "rows: %s", c->name);
+        check_rows(row, &c->d, 4000 + k);
     }
+    check_uniform_runs();
+    check_gauss_rows();
     free(draws);
     check_incomplete_gamma();
     check_refusals();

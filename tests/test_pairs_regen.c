@@ -33,6 +33,13 @@ static double tau_matrix(const void *ctx, size_t i, size_t j) {
     return m[i * n + j];
 }
 
+/* tau_matrix along a row (ds__tau_row_fn), the other way the regeneration reads delays. */
+static void tau_matrix_row(const void *ctx, size_t j, size_t i0, size_t n, int transposed,
+                           double *out) {
+    for (size_t k = 0; k < n; k++)
+        out[k] = transposed ? tau_matrix(ctx, j, i0 + k) : tau_matrix(ctx, i0 + k, j);
+}
+
 static int same_shorts(const ds__pairs *a, const ds__pairs *b) {
     const size_t ns = a->nshort, nz = a->nzero;
     return a->nshort == b->nshort && a->nzero == b->nzero && a->L == b->L &&
@@ -77,10 +84,13 @@ static void pairs_case(const pcase *c, uint64_t *rng) {
     for (size_t r = 0; r < sizeof rows_list / sizeof rows_list[0]; r++) {
         ds__pairs_regen_force_rows(rows_list[r]);
         /* One thread's buffer at first, the second one reserved as ds_swarm_set_threads does. */
+        /* The delays pair by pair, and (every other case) along rows. */
+        ds__tau_row_fn *row = r % 2 ? tau_matrix_row : NULL;
         ds_status e2 =
-            ds__pairs_init_regen(&rg, n, c->dt, c->symmetric, tau_matrix, ctx, rs_b, 1, NULL);
+            ds__pairs_init_regen(&rg, n, c->dt, c->symmetric, tau_matrix, row, ctx, rs_b, 1, NULL);
         char sub[200];
-        snprintf(sub, sizeof sub, "%s, %zu rows per sub-range", name, rows_list[r]);
+        snprintf(sub, sizeof sub, "%s, %zu rows per sub-range, %s", name, rows_list[r],
+                 row ? "rows of delays" : "delay by delay");
         if (!tu_check(e2 == DS_OK, sub, "regenerate init failed"))
             continue;
         int b1 = ds__pairs_regen_buffers(&rg);

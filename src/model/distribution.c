@@ -240,24 +240,39 @@ double ds_delay_dist_cdf(const ds_delay_dist *d, double tau) {
     return c < 1.0 ? c : 1.0;
 }
 
-double ds_delay_dist_quantile(const ds_delay_dist *d, double u) {
-    if (d->kind == DS_DELAY_MATRIX || !(u > 0.0 && u < 1.0))
-        return NAN;
-    if (OTHER_LAW(d))
-        return OTHER_LAW(d)->quantile(d, u);
-    if (degenerate(d))
-        return d->mu;
-    double al, be, x;
+/* The truncated Gaussian's quantile split into what depends on the law only (the tail masses at
+ * the bounds, formed once per row of draws by ds__delay_row) and what depends on u. */
+typedef struct {
+    int side; /* 1: the interval in the upper tail, -1: in the lower, 0: around the mean */
+    double qa, qb, pa, z;
+} gauss_prep;
+
+static void gauss_prepare(const ds_delay_dist *d, gauss_prep *g) {
+    double al, be;
     std_bounds(d, &al, &be);
+    *g = (gauss_prep){0};
     if (al >= 0.0) {
-        double qa = ds__norm_sf(al), qb = isinf(be) ? 0.0 : ds__norm_sf(be);
-        x = ds__norm_isf(qa - u * (qa - qb));
+        g->side = 1;
+        g->qa = ds__norm_sf(al);
+        g->qb = isinf(be) ? 0.0 : ds__norm_sf(be);
     } else if (be <= 0.0) {
-        double qa = ds__norm_sf(-al), qb = ds__norm_sf(-be);
-        x = -ds__norm_isf(qa + u * (qb - qa));
+        g->side = -1;
+        g->qa = ds__norm_sf(-al);
+        g->qb = ds__norm_sf(-be);
     } else {
-        double pa = ds__norm_sf(-al), z = 1.0 - ds__norm_sf(be) - pa;
-        double c = pa + u * z;
+        g->pa = ds__norm_sf(-al);
+        g->z = 1.0 - ds__norm_sf(be) - g->pa;
+    }
+}
+
+static double gauss_at(const ds_delay_dist *d, const gauss_prep *g, double u) {
+    double x;
+    if (g->side > 0) {
+        x = ds__norm_isf(g->qa - u * (g->qa - g->qb));
+    } else if (g->side < 0) {
+        x = -ds__norm_isf(g->qa + u * (g->qb - g->qa));
+    } else {
+        double c = g->pa + u * g->z;
         x = c < 0.5 ? -ds__norm_isf(c) : ds__norm_isf(1.0 - c);
     }
     double tau = d->mu + d->sigma * x;
@@ -266,6 +281,18 @@ double ds_delay_dist_quantile(const ds_delay_dist *d, double u) {
     if (tau > d->upper)
         tau = d->upper;
     return tau;
+}
+
+double ds_delay_dist_quantile(const ds_delay_dist *d, double u) {
+    if (d->kind == DS_DELAY_MATRIX || !(u > 0.0 && u < 1.0))
+        return NAN;
+    if (OTHER_LAW(d))
+        return OTHER_LAW(d)->quantile(d, u);
+    if (degenerate(d))
+        return d->mu;
+    gauss_prep g;
+    gauss_prepare(d, &g);
+    return gauss_at(d, &g, u);
 }
 
 double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, size_t i, size_t j) {
@@ -359,6 +386,67 @@ double ds_delay_dist_sample_receiver(const ds_delay_dist *d, uint64_t seed, size
     double u[2];
     ds__uniform2(seed, DS__TAG_DELAY, ctr, u);
     return ds_delay_dist_quantile(d, u[0]);
+}
+
+/* x[k] = the quantile at u = x[k] for k < n, in place (every u in (0, 1), as the draws give). */
+static void quantile_run(const ds_delay_dist *d, double *x, size_t n) {
+    const ds__law *law = OTHER_LAW(d);
+    if (law && law->quantile_run) {
+        law->quantile_run(d, x, n);
+    } else if (law) {
+        for (size_t k = 0; k < n; k++)
+            x[k] = law->quantile(d, x[k]);
+    } else {
+        gauss_prep g;
+        gauss_prepare(d, &g);
+        for (size_t k = 0; k < n; k++)
+            x[k] = gauss_at(d, &g, x[k]);
+    }
+}
+
+/* Links (i, j) for i in [i0, i0 + n) on one side of j, as runs of counters (the samplers'
+ * counters above with the varying index in one word; indices below 2^32, so the high words are
+ * 0 or the directed sampler's top bit). */
+static void draw_side(const ds_delay_dist *d, uint64_t seed, int directed, int transposed,
+                      uint32_t j, uint32_t i0, size_t n, double *tau) {
+    uint32_t base[4] = {0}, step[4] = {0};
+    if (!directed) { /* (min, 0, max, 0) */
+        int above = i0 > j;
+        base[0] = above ? j : i0;
+        base[2] = above ? i0 : j;
+        step[above ? 2 : 0] = 1;
+    } else { /* (receiver, source, 0, top bit) */
+        base[0] = transposed ? j : i0;
+        base[1] = transposed ? i0 : j;
+        base[3] = 0x80000000u;
+        step[transposed ? 1 : 0] = 1;
+    }
+    ds__uniform0_run(seed, DS__TAG_DELAY, base, step, n, tau);
+    quantile_run(d, tau, n);
+}
+
+void ds__delay_row(const ds_delay_dist *d, uint64_t seed, int directed, int transposed, size_t j,
+                   size_t i0, size_t n, double *tau) {
+    if (d->kind == DS_DELAY_MATRIX || degenerate(d) || j > UINT32_MAX || i0 + n > UINT32_MAX) {
+        for (size_t k = 0; k < n; k++) {
+            size_t i = i0 + k;
+            tau[k] = !directed    ? ds_delay_dist_sample_pair(d, seed, i, j)
+                     : transposed ? ds_delay_dist_sample_directed(d, seed, j, i)
+                                  : ds_delay_dist_sample_directed(d, seed, i, j);
+        }
+        return;
+    }
+    size_t below = j > i0 ? (j - i0 < n ? j - i0 : n) : 0; /* the i < j */
+    if (below)
+        draw_side(d, seed, directed, transposed, (uint32_t)j, (uint32_t)i0, below, tau);
+    if (below < n) {
+        size_t at = below;
+        if (i0 + at == j)
+            tau[at++] = 0.0; /* no link from an agent to itself */
+        if (at < n)
+            draw_side(d, seed, directed, transposed, (uint32_t)j, (uint32_t)(i0 + at), n - at,
+                      tau + at);
+    }
 }
 
 double ds__delay_upper_bound(const ds_delay_dist *d, double draws) {

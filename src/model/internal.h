@@ -29,6 +29,10 @@ enum { DS__TAG_SWITCH = 0x53570001u, DS__TAG_MODULATION = 0x4d440001u };
 void ds__philox(uint64_t seed, uint32_t tag, const uint32_t ctr[4], uint32_t out[4]);
 /* Two uniforms in the open interval (0, 1) with 53 random bits each. */
 void ds__uniform2(uint64_t seed, uint32_t tag, const uint32_t ctr[4], double u[2]);
+/* u[q] = ds__uniform2(seed, tag, base + q step)[0] for q < n, bit for bit on every instruction
+ * set (ds__pairs_isa), several counters at a time: the draws of a row of pairs. */
+void ds__uniform0_run(uint64_t seed, uint32_t tag, const uint32_t base[4], const uint32_t step[4],
+                      size_t n, double *u);
 
 /* ---------------------------------------------------------------- normal distribution */
 
@@ -42,6 +46,13 @@ double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
  * near 1 for unbounded laws, the support's end for bounded ones): sizes the memory estimate;
  * the run itself keeps the sample's largest delay. */
 double ds__delay_upper_bound(const ds_delay_dist *d, double draws);
+
+/* A row of links' delays, bit for bit the samplers' (several draws at a time, the law's quantile
+ * formed once per row): tau[k] = ds_delay_dist_sample_pair(d, seed, i0 + k, j), or with directed
+ * ds_delay_dist_sample_directed(d, seed, i0 + k, j), or with directed and transposed
+ * ds_delay_dist_sample_directed(d, seed, j, i0 + k), for k < n. */
+void ds__delay_row(const ds_delay_dist *d, uint64_t seed, int directed, int transposed, size_t j,
+                   size_t i0, size_t n, double *tau);
 
 /* ---------------------------------------------------------------- the parameter table */
 
@@ -270,9 +281,15 @@ typedef struct {
 } ds__scan_split;
 /* With sc (size > 1; NULL: one process) the pass is split by rows across the processes and
  * merged through sc->gather, collective: the same lists, rowsum and ring length. */
+/* tau(ctx, i, j) for i in [i0, i0 + n) (transposed: tau(ctx, j, i)) into out[0 .. n): a row of
+ * delays at once, bit for bit those of tau (ds__delay_row). */
+typedef void ds__tau_row_fn(const void *ctx, size_t j, size_t i0, size_t n, int transposed,
+                            double *out);
+/* tau_row (NULL: tau pair by pair) gives the same delays as tau, faster. */
 ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric,
-                               double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
-                               double *rowsum, int threads, const ds__scan_split *sc);
+                               double (*tau)(const void *ctx, size_t i, size_t j),
+                               ds__tau_row_fn *tau_row, const void *ctx, double *rowsum,
+                               int threads, const ds__scan_split *sc);
 /* The block buffers, chunks and partial sums of pp->n agents (pp->npairs, row_start set), as
  * ds__pairs_init sets them (pairs.c). */
 ds_status ds__pairs_sums_init(ds__pairs *pp);

@@ -80,6 +80,14 @@ static double uni_quantile(const ds_delay_dist *d, double u) {
     return u <= 0.5 ? d->lo + u * w : d->hi - (1.0 - u) * w;
 }
 
+/* uni_quantile on a run: the same operations (no multiply-add is fused, CMake's DS_FP), in a
+ * loop the compiler vectorises. */
+static void uni_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
+    const double lo = d->lo, hi = d->hi, w = hi - lo;
+    for (size_t k = 0; k < n; k++)
+        x[k] = x[k] <= 0.5 ? lo + x[k] * w : hi - (1.0 - x[k]) * w;
+}
+
 static double uni_mean(const ds_delay_dist *d) {
     return 0.5 * (d->lo + d->hi);
 }
@@ -114,8 +122,8 @@ static double uni_bound(const ds_delay_dist *d, double draws) {
     return d->hi;
 }
 
-const ds__law ds__law_uniform = {uni_pdf,      uni_cdf,   uni_quantile, uni_mean,
-                                 uni_variance, uni_check, uni_cell,     uni_bound};
+const ds__law ds__law_uniform = {uni_pdf,   uni_cdf,  uni_quantile, uni_mean,        uni_variance,
+                                 uni_check, uni_cell, uni_bound,    uni_quantile_run};
 
 /* ---------------------------------------------------------------- log-normal */
 
@@ -191,8 +199,8 @@ double ds__law_tail_bound(const ds_delay_dist *d, double draws) {
     return ds_delay_dist_quantile(d, u);
 }
 
-const ds__law ds__law_lognormal = {ln_pdf,      ln_cdf,   ln_quantile, ln_mean,
-                                   ln_variance, ln_check, ln_cell,     ds__law_tail_bound};
+const ds__law ds__law_lognormal = {ln_pdf,   ln_cdf,  ln_quantile,        ln_mean, ln_variance,
+                                   ln_check, ln_cell, ds__law_tail_bound, NULL};
 
 /* ---------------------------------------------------------------- shifted exponential */
 
@@ -256,5 +264,5 @@ static void ex_cell(const ds_delay_dist *d, double c, double e, double *mass, do
     *m1 = d->shift * *mass + mx;
 }
 
-const ds__law ds__law_exponential = {ex_pdf,      ex_cdf,   ex_quantile, ex_mean,
-                                     ex_variance, ex_check, ex_cell,     ds__law_tail_bound};
+const ds__law ds__law_exponential = {ex_pdf,   ex_cdf,  ex_quantile,        ex_mean, ex_variance,
+                                     ex_check, ex_cell, ds__law_tail_bound, NULL};

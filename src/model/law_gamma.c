@@ -209,5 +209,5 @@ static void ga_cell(const ds_delay_dist *d, double c, double e, double *mass, do
     *m1 = d->shift * *mass + d->shape * d->scale * gamma_mass(d->shape + 1.0, a, b);
 }
 
-const ds__law ds__law_gamma = {ga_pdf,      ga_cdf,   ga_quantile, ga_mean,
-                               ga_variance, ga_check, ga_cell,     ds__law_tail_bound};
+const ds__law ds__law_gamma = {ga_pdf,   ga_cdf,  ga_quantile,        ga_mean, ga_variance,
+                               ga_check, ga_cell, ds__law_tail_bound, NULL};

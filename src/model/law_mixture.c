@@ -209,5 +209,5 @@ static double mix_bound(const ds_delay_dist *d, double draws) {
     return hi;
 }
 
-const ds__law ds__law_mixture = {mix_pdf,      mix_cdf,   mix_quantile, mix_mean,
-                                 mix_variance, mix_check, mix_cell,     mix_bound};
+const ds__law ds__law_mixture = {mix_pdf,   mix_cdf,  mix_quantile, mix_mean, mix_variance,
+                                 mix_check, mix_cell, mix_bound,    NULL};

@@ -26,6 +26,9 @@ typedef struct {
     void (*cell)(const ds_delay_dist *d, double c, double e, double *mass, double *m1);
     /* ds__delay_upper_bound's value. */
     double (*upper_bound)(const ds_delay_dist *d, double draws);
+    /* Optional: x[k] = quantile(d, x[k]) for k < n, bit for bit, faster than one call each
+     * (ds__delay_row's rows of draws); NULL: quantile is called per element. */
+    void (*quantile_run)(const ds_delay_dist *d, double *x, size_t n);
 } ds__law;
 
 /* The table of a kind; NULL for DS_DELAY_FIXED, DS_DELAY_TRUNC_GAUSS, DS_DELAY_MATRIX and

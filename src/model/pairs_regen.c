@@ -25,11 +25,13 @@ enum {
     /* Stencils per buffer and direction (8 MB): a few rows at N = 100,000, a whole chunk at small
      * N. The cost of a sub-range is the delay function's, so its size barely matters. */
     CAP = 1 << 20,
-    PAD = 80 /* zero doubles after the last row: the kernels decode up to 7 past a row's end */
+    PAD = 80,  /* zero doubles after the last row: the kernels decode up to 7 past a row's end */
+    SCAN = 512 /* delays per piece of a row in the set-up's pass */
 };
 
 struct ds__regen {
     double (*tau)(const void *ctx, size_t i, size_t j);
+    ds__tau_row_fn *tau_row; /* NULL: tau pair by pair */
     const void *ctx;
     double dt;
     int symmetric;
@@ -124,7 +126,21 @@ ds_status ds__pairs_regen_reserve(ds__pairs *pp, int threads) {
     return DS_OK;
 }
 
-/* Rows [a, e) of the stencils into buffer b, as ds__pairs_init computes them (s = tau / dt). */
+/* Stencils s = tau / dt of links (i, j), i in [i0, i0 + n) (transposed: (j, i)), as
+ * ds__pairs_init computes them. */
+static void stencil_row(const struct ds__regen *g, size_t j, size_t i0, size_t n, int transposed,
+                        double *s) {
+    if (g->tau_row)
+        g->tau_row(g->ctx, j, i0, n, transposed, s);
+    else
+        for (size_t k = 0; k < n; k++)
+            s[k] = transposed ? g->tau(g->ctx, j, i0 + k) : g->tau(g->ctx, i0 + k, j);
+    const double dt = g->dt;
+    for (size_t k = 0; k < n; k++)
+        s[k] /= dt;
+}
+
+/* Rows [a, e) of the stencils into buffer b. */
 static void fill_rows(const ds__pairs *pp, const struct ds__regen *g, int b, size_t a, size_t e) {
     const size_t n = pp->n;
     double *s = g->s[b], *st = g->s_t ? g->s_t[b] : NULL;
@@ -132,11 +148,9 @@ static void fill_rows(const ds__pairs *pp, const struct ds__regen *g, int b, siz
     for (size_t j = a, q = 0; j < e; j++) {
         const size_t base = j + 1 + q; /* q: the stencils of rows a .. j - 1 */
         rs[j] = base;
-        for (size_t i = j + 1; i < n; i++) {
-            s[base + i - j - 1] = g->tau(g->ctx, i, j) / g->dt;
-            if (st)
-                st[base + i - j - 1] = g->tau(g->ctx, j, i) / g->dt;
-        }
+        stencil_row(g, j, j + 1, n - 1 - j, 0, s + base);
+        if (st)
+            stencil_row(g, j, j + 1, n - 1 - j, 1, st + base);
         q += n - 1 - j;
         end = base + (n - 1 - j);
     }
@@ -258,19 +272,30 @@ static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, d
         short_vec mine = {0};
 #pragma omp for schedule(dynamic, 16) nowait
         for (size_t j = r0; j < r1; j++) {
-            double r = 0.0;
-            for (size_t i = j + 1; i < n; i++) {
-                double t = g->tau(g->ctx, i, j);
-                r += t;
-                double s = t / dt, s2 = symmetric ? s : g->tau(g->ctx, j, i) / dt;
-                smax = s > smax ? s : smax;
-                smax = s2 > smax ? s2 : smax;
-                bad |= !(s >= 0.0) | !(s2 >= 0.0);
-                differ |= s != first;
-                if (s >= 0.0 && s < DS__BLOCK)
-                    nomem |= !push(&mine, (uint32_t)i, (uint32_t)j, s);
-                if (s2 >= 0.0 && s2 < DS__BLOCK)
-                    nomem |= !push(&mine, (uint32_t)j, (uint32_t)i, s2);
+            double r = 0.0, tau[SCAN], s2v[SCAN];
+            for (size_t i0 = j + 1; i0 < n; i0 += SCAN) {
+                const size_t m = n - i0 < SCAN ? n - i0 : SCAN;
+                if (g->tau_row)
+                    g->tau_row(g->ctx, j, i0, m, 0, tau);
+                else
+                    for (size_t k = 0; k < m; k++)
+                        tau[k] = g->tau(g->ctx, i0 + k, j);
+                if (!symmetric)
+                    stencil_row(g, j, i0, m, 1, s2v);
+                for (size_t k = 0; k < m; k++) {
+                    const size_t i = i0 + k;
+                    double t = tau[k];
+                    r += t;
+                    double s = t / dt, s2 = symmetric ? s : s2v[k];
+                    smax = s > smax ? s : smax;
+                    smax = s2 > smax ? s2 : smax;
+                    bad |= !(s >= 0.0) | !(s2 >= 0.0);
+                    differ |= s != first;
+                    if (s >= 0.0 && s < DS__BLOCK)
+                        nomem |= !push(&mine, (uint32_t)i, (uint32_t)j, s);
+                    if (s2 >= 0.0 && s2 < DS__BLOCK)
+                        nomem |= !push(&mine, (uint32_t)j, (uint32_t)i, s2);
+                }
             }
             if (rowsum)
                 rowsum[j] = r;
@@ -368,8 +393,9 @@ static ds_status split_scan(const ds__pairs *pp, const ds__scan_split *sc, doubl
 }
 
 ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric,
-                               double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
-                               double *rowsum, int threads, const ds__scan_split *sc) {
+                               double (*tau)(const void *ctx, size_t i, size_t j),
+                               ds__tau_row_fn *tau_row, const void *ctx, double *rowsum,
+                               int threads, const ds__scan_split *sc) {
     memset(pp, 0, sizeof *pp);
     if (n < 2 || n > UINT32_MAX || !(dt > 0.0))
         return DS_ERR_INVALID;
@@ -382,7 +408,8 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
         ds__pairs_release(pp);
         return DS_ERR_NOMEM;
     }
-    *pp->regen = (struct ds__regen){.tau = tau, .ctx = ctx, .dt = dt, .symmetric = symmetric};
+    *pp->regen = (struct ds__regen){
+        .tau = tau, .tau_row = tau_row, .ctx = ctx, .dt = dt, .symmetric = symmetric};
     sizes(n, &pp->regen->rows, &pp->regen->len);
     for (size_t j = 0, p = 0; j < n; j++) {
         pp->row_start[j] = p;

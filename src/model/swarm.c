@@ -506,6 +506,20 @@ static double tau_of(const void *vctx, size_t i, size_t j) {
     return ds_delay_dist_sample_pair(&c->p->delay, c->p->delay_seed, i, j);
 }
 
+/* tau_of along a row of links (ds__tau_row_fn): the drawn laws through ds__delay_row, the matrix
+ * and the per-receiver draws (nothing to share along a row) link by link. */
+static void tau_row_of(const void *vctx, size_t j, size_t i0, size_t n, int transposed,
+                       double *out) {
+    const tau_ctx *c = vctx;
+    if (c->matrix || c->p->asymmetric_draws == 2) {
+        for (size_t k = 0; k < n; k++)
+            out[k] = transposed ? tau_of(c, j, i0 + k) : tau_of(c, i0 + k, j);
+        return;
+    }
+    ds__delay_row(&c->p->delay, c->p->delay_seed, c->p->asymmetric_draws != 0, transposed, j, i0, n,
+                  out);
+}
+
 void ds_swarm_free(ds_swarm *s) {
     if (!s)
         return;
@@ -908,9 +922,10 @@ static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out)
                                sr ? sr->ctx : NULL};
     s->p.stencils = regen ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED;
     if ((st = p->graph != DS_GRAPH_ALL ? graph_init(s, p, tc, symmetric)
-              : regen ? ds__pairs_init_regen(&s->pairs, p->n, p->dt, symmetric, tau_of, tc, rowsum,
-                                             p->threads, sc.size > 1 && sc.gather ? &sc : NULL)
-                      : ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, tc, rowsum)) !=
+              : regen
+                  ? ds__pairs_init_regen(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of, tc,
+                                         rowsum, p->threads, sc.size > 1 && sc.gather ? &sc : NULL)
+                  : ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, tc, rowsum)) !=
             DS_OK ||
         (p->graph == DS_GRAPH_ALL &&
          (st = ds__pairs_partial_reserve(&s->pairs, p->threads)) != DS_OK) ||
