@@ -9,6 +9,9 @@
 #include "laws.h"
 
 #include <math.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <stdarg.h>
 #include <stdio.h>
 
@@ -80,12 +83,25 @@ static double uni_quantile(const ds_delay_dist *d, double u) {
     return u <= 0.5 ? d->lo + u * w : d->hi - (1.0 - u) * w;
 }
 
-/* uni_quantile on a run: the same operations (no multiply-add is fused, CMake's DS_FP), in a
- * loop the compiler vectorises. */
+/* uni_quantile on a run: the same operations (no multiply-add is fused, CMake's DS_FP), both
+ * ends formed and one selected by a mask, two at a time with SSE2 (the compiler will not
+ * if-convert floating-point code under -ftrapping-math, and a branch on a uniform draw is
+ * mispredicted half of the time). */
 static void uni_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
     const double lo = d->lo, hi = d->hi, w = hi - lo;
-    for (size_t k = 0; k < n; k++)
-        x[k] = x[k] <= 0.5 ? lo + x[k] * w : hi - (1.0 - x[k]) * w;
+    size_t k = 0;
+#ifdef __SSE2__
+    const __m128d vlo = _mm_set1_pd(lo), vhi = _mm_set1_pd(hi), vw = _mm_set1_pd(w);
+    const __m128d one = _mm_set1_pd(1.0), half = _mm_set1_pd(0.5);
+    for (; k + 2 <= n; k += 2) {
+        const __m128d u = _mm_loadu_pd(x + k), below = _mm_cmple_pd(u, half);
+        const __m128d from_lo = _mm_add_pd(vlo, _mm_mul_pd(u, vw));
+        const __m128d from_hi = _mm_sub_pd(vhi, _mm_mul_pd(_mm_sub_pd(one, u), vw));
+        _mm_storeu_pd(x + k, _mm_or_pd(_mm_and_pd(below, from_lo), _mm_andnot_pd(below, from_hi)));
+    }
+#endif
+    for (; k < n; k++)
+        x[k] = uni_quantile(d, x[k]);
 }
 
 static double uni_mean(const ds_delay_dist *d) {
