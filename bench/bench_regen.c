@@ -8,9 +8,9 @@
  *   LAW: fixed (tau = 2, the default model), uniform (tau uniform on [1.5, 2.5]) or gauss
  *   (truncated Gaussian mu = 2, sigma = 0.5, the paper's sweep range); dt = 0.01.
  * The first line times one delay draw of the law (what a regenerated stencil costs on top of
- * the kernel, once per block). A pair-step is one unordered pair in one step. The steps start at t
- * = 0 and cover whole blocks of 16 where STEPS is a multiple of 16 (the set-up computes the t = 0
- * block as well).
+ * the kernel, once per block), one at a time and along a row (what the regeneration does). A
+ * pair-step is one unordered pair in one step. The steps start at t = 0 and cover whole blocks of
+ * 16 where STEPS is a multiple of 16 (the set-up computes the t = 0 block as well).
  */
 #include "internal.h"
 
@@ -89,20 +89,30 @@ int main(int argc, char **argv) {
         return 2;
     }
     p.max_memory = SIZE_MAX; /* the benchmark's caller decides */
-    /* What one regenerated stencil costs beyond the kernel: a draw of the law (swarm.c's delay
-     * function calls ds_delay_dist_sample_pair), one thread. */
-    double t0 = now(), sink = 0.0;
+    /* What one regenerated stencil costs beyond the kernel: a draw of the law, one thread, one
+     * at a time (ds_delay_dist_sample_pair) and along rows of 1000 (ds__delay_row, what the
+     * regeneration calls; the same bits). */
+    double t0 = now(), sink = 0.0, row[1000];
     const size_t draws = 1000000;
     for (size_t q = 0; q < draws; q++)
         sink += ds_delay_dist_sample_pair(&p.delay, p.delay_seed, q % 1000 + 1000, q / 1000);
     double draw_ns = (now() - t0) / (double)draws * 1e9;
+    t0 = now();
+    double sink_row = 0.0; /* the same pairs in the same order: the same sum */
+    for (size_t j = 0; j < draws / 1000; j++) {
+        ds__delay_row(&p.delay, p.delay_seed, 0, 0, j, 1000, 1000, row);
+        for (size_t k = 0; k < 1000; k++)
+            sink_row += row[k];
+    }
+    double row_ns = (now() - t0) / (double)draws * 1e9;
     int do_regen = strcmp(which, "stored") != 0, do_stored = strcmp(which, "regenerate") != 0;
     result rg = {0}, sd = {0};
     printf("# N = %zu, %zu steps, %d threads, law %s, dt = %g, kernel %s\n", p.n, steps, p.threads,
            law, p.dt, ds__pairs_isa_name(ds__pairs_isa()));
-    printf("# delay draw: %.1f ns (one thread; sum %.6g), %.2f ns per pair-step at one draw per "
-           "block of %d steps\n",
-           draw_ns, sink, draw_ns / DS__BLOCK, DS__BLOCK);
+    printf("# delay draw (one thread): %.1f ns one at a time, %.1f ns along a row (%.2f ns per "
+           "pair-step at one draw per block of %d steps); sums %s\n",
+           draw_ns, row_ns, row_ns / DS__BLOCK, DS__BLOCK,
+           sink == sink_row ? "identical" : "DIFFER");
     printf("# mode        setup_s  ns/pair-step  rss_MB  estimate_MB\n");
     if (do_regen) {
         p.stencils = DS_STENCILS_REGENERATE;

@@ -194,6 +194,15 @@ static inline void ds__lagrange3(double f, double w[3]) {
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
                          double *rowsum);
+/* tau(ctx, i, j) for i in [i0, i0 + n) (transposed: tau(ctx, j, i)) into out[0 .. n): a row of
+ * delays at once, bit for bit those of tau (ds__delay_row). */
+typedef void ds__tau_row_fn(const void *ctx, size_t j, size_t i0, size_t n, int transposed,
+                            double *out);
+/* ds__pairs_init with the delays read along rows through tau_row (NULL: tau pair by pair): the
+ * same stencils, faster. */
+ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
+                              double (*tau)(const void *ctx, size_t i, size_t j),
+                              ds__tau_row_fn *tau_row, const void *ctx, double *rowsum);
 void ds__pairs_release(ds__pairs *pp);
 /* The stencils or the short list will change after init (switching, modulation): drops the paths
  * that depend on them staying as built (the fixed delay, the short tiles). */
@@ -281,10 +290,6 @@ typedef struct {
 } ds__scan_split;
 /* With sc (size > 1; NULL: one process) the pass is split by rows across the processes and
  * merged through sc->gather, collective: the same lists, rowsum and ring length. */
-/* tau(ctx, i, j) for i in [i0, i0 + n) (transposed: tau(ctx, j, i)) into out[0 .. n): a row of
- * delays at once, bit for bit those of tau (ds__delay_row). */
-typedef void ds__tau_row_fn(const void *ctx, size_t j, size_t i0, size_t n, int transposed,
-                            double *out);
 /* tau_row (NULL: tau pair by pair) gives the same delays as tau, faster. */
 ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric,
                                double (*tau)(const void *ctx, size_t i, size_t j),

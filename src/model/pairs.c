@@ -289,6 +289,12 @@ static ds_status build_tiles(ds__pairs *pp) {
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
                          double *rowsum) {
+    return ds__pairs_init_rows(pp, n, dt, symmetric, tau, NULL, ctx, rowsum);
+}
+
+ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
+                              double (*tau)(const void *ctx, size_t i, size_t j),
+                              ds__tau_row_fn *tau_row, const void *ctx, double *rowsum) {
     ds_status st = DS_ERR_NOMEM;
     double smax = 0.0;
     memset(pp, 0, sizeof *pp);
@@ -309,20 +315,27 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
         p += n - 1 - j;
     }
     pp->row_start[n] = p;
-    /* Sampling a delay costs far more than a pair-step (about 0.3 us), so rows are filled in
-     * parallel; each stencil depends only on its pair. */
+    /* Sampling a delay costs far more than a pair-step (2 ns along a row for the uniform law,
+     * about 0.1 us for the Gaussian), so rows are filled in parallel; each stencil depends only
+     * on its pair. */
     int bad = 0; /* a NaN or negative stencil, which the maximum would not show */
 #pragma omp parallel for schedule(dynamic, 16) reduction(max : smax) reduction(| : bad)
     for (size_t j = 0; j < n; j++) {
         double r = 0.0;
-        for (size_t i = j + 1, q = pp->row_start[j]; i < n; i++, q++) {
-            double t = tau(ctx, i, j);
+        const size_t q0 = pp->row_start[j], len = n - 1 - j;
+        if (tau_row) { /* the row's delays at once, then as below */
+            tau_row(ctx, j, j + 1, len, 0, pp->s + q0);
+            if (!symmetric)
+                tau_row(ctx, j, j + 1, len, 1, pp->s_t + q0);
+        }
+        for (size_t i = j + 1, q = q0; i < n; i++, q++) {
+            double t = tau_row ? pp->s[q] : tau(ctx, i, j);
             r += t;
             pp->s[q] = t / dt;
             smax = pp->s[q] > smax ? pp->s[q] : smax;
             bad |= !(pp->s[q] >= 0.0);
             if (!symmetric) {
-                pp->s_t[q] = tau(ctx, j, i) / dt;
+                pp->s_t[q] = (tau_row ? pp->s_t[q] : tau(ctx, j, i)) / dt;
                 smax = pp->s_t[q] > smax ? pp->s_t[q] : smax;
                 bad |= !(pp->s_t[q] >= 0.0);
             }

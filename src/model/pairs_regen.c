@@ -22,9 +22,15 @@
 
 enum {
     BW = 2 * DS__BLOCK,
-    /* Stencils per buffer and direction (8 MB): a few rows at N = 100,000, a whole chunk at small
-     * N. The cost of a sub-range is the delay function's, so its size barely matters. */
+    /* Stencils per buffer and direction: at least 1 << 20 (8 MB, a whole chunk at small N), and
+     * at least MIN_ROWS rows while that stays within BUDGET (128 MB). The kernel reuses each
+     * receiver's ring window and block sum across a sub-range's rows (pairs_simd.h walks the
+     * receivers in tiles, the rows inside a tile), so the rows per sub-range divide its memory
+     * traffic: at N = 40,000 with uniform delays 26 rows ran at 0.88 ns per pair-step, 64 at
+     * 0.65, 128 at 0.48, 256 at 0.45 (docs/benchmarks.md). */
     CAP = 1 << 20,
+    BUDGET = 1 << 24,
+    MIN_ROWS = 128,
     PAD = 80,  /* zero doubles after the last row: the kernels decode up to 7 past a row's end */
     SCAN = 512 /* delays per piece of a row in the set-up's pass */
 };
@@ -53,6 +59,8 @@ void ds__pairs_regen_force_rows(size_t rows) {
  * - 1 stays inside the buffer (n doubles of slack) and rows never overlap. */
 static void sizes(size_t n, size_t *rows, size_t *len) {
     size_t r = forced_rows ? forced_rows : CAP / (n - 1);
+    if (!forced_rows && r < MIN_ROWS)
+        r = BUDGET / (n - 1) < MIN_ROWS ? BUDGET / (n - 1) : MIN_ROWS;
     *rows = r ? r : 1;
     size_t most = n * (n - 1) / 2, want = *rows < n ? *rows * (n - 1) : most;
     *len = n + (want < most ? want : most) + PAD; /* no sub-range holds more than every pair */

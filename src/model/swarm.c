@@ -925,8 +925,8 @@ static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out)
               : regen
                   ? ds__pairs_init_regen(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of, tc,
                                          rowsum, p->threads, sc.size > 1 && sc.gather ? &sc : NULL)
-                  : ds__pairs_init(&s->pairs, p->n, p->dt, symmetric, tau_of, tc, rowsum)) !=
-            DS_OK ||
+                  : ds__pairs_init_rows(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of, tc,
+                                        rowsum)) != DS_OK ||
         (p->graph == DS_GRAPH_ALL &&
          (st = ds__pairs_partial_reserve(&s->pairs, p->threads)) != DS_OK) ||
         (st = coupling_init(s)) != DS_OK ||
