@@ -268,8 +268,30 @@ static void refusals(void) {
              "names", "wrong names");
 }
 
+/* The buffers per thread (ds__pairs_regen_bytes, which the memory estimate adds): one direction
+ * of n + (rows) (n - 1) + 80 stencils and n + 1 row starts, with 8 MB of stencils where that holds
+ * 128 rows or more, else 128 rows within 2^24 stencils (128 MB). */
+static void sizing_case(void) {
+    const struct {
+        size_t n, rows;
+    } want[] = {{1000, 1049}, {8193, 128}, {100000, 128}, {1000000, 16}};
+    int ok = 1;
+    for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
+        const size_t n = want[k].n, all = n * (n - 1) / 2;
+        size_t st = want[k].rows * (n - 1) < all ? want[k].rows * (n - 1) : all;
+        double per = (double)(n + st + 80) * 8.0 + (double)(n + 1) * 8.0;
+        double got = ds__pairs_regen_bytes(n, 1, 1);
+        if (got != per) {
+            ok = 0;
+            printf("  N = %zu: %.0f bytes per thread, want %.0f\n", n, got, per);
+        }
+    }
+    tu_check(ok, "sub-range sizing: 8 MB, or 128 rows within 128 MB per thread", "see above");
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
+    sizing_case();
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
         pairs_case(&cases[c], &rng);
     /* Small odd N, several chunks (N = 401: 4), short delays (mu 0.5: tau < 16 dt and < dt
