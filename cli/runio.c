@@ -239,9 +239,12 @@ static void write_json(double t_end, const ds_swarm *s, const ds_summary *sm, ds
     cli_json_end(&j);
 }
 
-/* The memory estimate of p against --max-memory (default: the physical memory). */
-static int check_memory(const cli_run_opts *r, const ds_params *p) {
-    size_t need = ds_params_memory_estimate(p), limit = ds_memory_limit(r->p.max_memory);
+/* The memory estimate of p (of this rank's part under mpirun) against --max-memory (default: the
+ * physical memory). */
+static int check_memory(const cli_run_opts *r, const ds_params *p, const cli_mpi_split *sp) {
+    size_t need =
+        sp ? ds_params_memory_estimate_split(p, sp->rank, sp->size) : ds_params_memory_estimate(p);
+    size_t limit = ds_memory_limit(r->p.max_memory);
     if (need <= limit)
         return 0;
     return cli_usage_error(r->max_memory_given ? "--max-memory" : "--agents",
@@ -283,7 +286,7 @@ static int check_run(run_ctx *c) {
     if (r->window_given && c->p.window_t2 > r->t_end)
         return cli_usage_error("--window", "T2 = %g lies beyond --t-end %g", c->p.window_t2,
                                r->t_end);
-    if ((rc = check_memory(r, &c->p)) != 0 || (rc = split_model(c->o, &c->p)) != 0)
+    if ((rc = check_memory(r, &c->p, c->o->split)) != 0 || (rc = split_model(c->o, &c->p)) != 0)
         return rc;
     return 0;
 }

@@ -655,6 +655,13 @@ DS_API ds_status ds_swarm_create_split(const ds_params *p, int rank, int size, d
  * and in rank order, nchunks * rank / size. */
 DS_API size_t ds_split_first_chunk(size_t nchunks, int rank, int size);
 
+/* ds_params_memory_estimate of process rank of size in a split run (ds_swarm_create_split): plus
+ * that process's chunks' partial sums, (its chunk count) x (N rounded up to 8) x 256 bytes
+ * (at N = 100,000 on 2 ranks, 18 of the 36 chunks: 460 MB), which the one-process buffers make
+ * way for once the split is set. size 1: ds_params_memory_estimate. 0 for an invalid p, rank or
+ * size; SIZE_MAX where the estimate saturates. */
+DS_API size_t ds_params_memory_estimate_split(const ds_params *p, int rank, int size);
+
 /* sum[e] = sum[e] + p_0[e] + p_1[e] + ... + p_{nlocal-1}[e] left to right, for e < len, where
  * p_c = partial + c stride (stride: the info's count; len <= stride, a segment); with add == 0
  * the fold starts from p_0[e] instead (the first chunk of all). */

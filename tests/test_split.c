@@ -322,6 +322,36 @@ static void create_split(void) {
              "ds_swarm_create_split refuses repulsion and a missing transport", "refused wrongly");
 }
 
+/* The memory estimate of a split process: its chunks' partial sums on top of the one-process
+ * estimate; the creation refuses a split whose share does not fit max_memory. */
+static void split_estimate(void) {
+    ds_params p = params(100000, 0.5, 0, DS_STENCILS_REGENERATE, 2);
+    const size_t base = ds_params_memory_estimate(&p);
+    const double part = 100000.0 * 32 * 8; /* one chunk: N (a multiple of 8) x 2B doubles */
+    tu_check(base > 0 && ds_params_memory_estimate_split(&p, 0, 1) == base &&
+                 ds_params_memory_estimate_split(&p, 0, 2) == base + (size_t)(18 * part) &&
+                 ds_params_memory_estimate_split(&p, 2, 3) == base + (size_t)(12 * part) &&
+                 ds_params_memory_estimate_split(&p, 0, 256) == base + (size_t)(0 * part) &&
+                 ds_params_memory_estimate_split(&p, 255, 256) == base + (size_t)(1 * part),
+             "split estimate: + 18 of 36 chunks' partial sums at N = 100,000 on 2 ranks (460 MB)",
+             "base %zu, 2 ranks %zu", base, ds_params_memory_estimate_split(&p, 0, 2));
+    tu_check(ds_params_memory_estimate_split(&p, 2, 2) == 0 &&
+                 ds_params_memory_estimate_split(&p, -1, 2) == 0 &&
+                 ds_params_memory_estimate_split(&p, 0, 0) == 0 &&
+                 ds_params_memory_estimate_split(NULL, 0, 2) == 0,
+             "split estimate: 0 for a bad rank, size or p", "accepted");
+    /* N = 600: 4 chunks, 2 per process of 2, 2 x 600 x 256 B above the one-process estimate. */
+    ds_params q = params(600, 0.5, 0, DS_STENCILS_STORED, 1);
+    q.max_memory = ds_params_memory_estimate(&q) + 1000;
+    ds_swarm *s = NULL, *t = (ds_swarm *)&q; /* must come back NULL */
+    xport x = {.size = 2, .drop = -1};
+    int ok = ds_swarm_create(&q, &s) == DS_OK;
+    tu_check(ok && ds_swarm_create_split(&q, 0, 2, fold, gather, &x, &t) == DS_ERR_TOO_BIG && !t,
+             "a split share beyond max_memory refused (DS_ERR_TOO_BIG) where one process fits",
+             "created %d", ok);
+    ds_swarm_free(s);
+}
+
 /* A swarm of p is created but refuses a split. */
 static void not_split(const ds_params *p, const char *name) {
     ds_swarm *s = NULL;
@@ -356,6 +386,7 @@ static void refusals(void) {
 
 int main(void) {
     tu_tmpdir();
+    split_estimate();
     ds_params p = params(600, 0.5, 0, DS_STENCILS_STORED, 1);
     split_case("N=600 symmetric, stored", &p, 5, 0.25);
     p = params(600, 0.5, 1, DS_STENCILS_REGENERATE, 1);

@@ -905,7 +905,8 @@ static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out)
     if (ds_params_check(p, NULL, 0) != DS_OK)
         return DS_ERR_INVALID;
     size_t limit = ds_memory_limit(p->max_memory);
-    size_t need = ds_params_memory_estimate(p);
+    size_t need = sr && sr->size > 1 ? ds_params_memory_estimate_split(p, sr->rank, sr->size)
+                                     : ds_params_memory_estimate(p);
     if (need > limit || need == SIZE_MAX) /* SIZE_MAX: saturated, not a real size */
         return DS_ERR_TOO_BIG;
     ds_status st = DS_ERR_NOMEM;
