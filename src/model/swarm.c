@@ -159,9 +159,13 @@ static double estimate_bytes(const ds_params *p, int regen) {
     double bdt = DS__BLOCK * p->dt, share = 0.0;
     if (d_kind_fixed(p))
         share = p->delay.mu < bdt ? 1.0 : 0.0;
-    else if (p->delay.kind != DS_DELAY_MATRIX)
-        share = fmin(1.0, 1.1 * ds_delay_dist_cdf(&p->delay, bdt) + 1e-3);
-    else if (p->delay_matrix) {
+    else if (p->delay.kind != DS_DELAY_MATRIX) {
+        /* The short pairs' count is a sum of np independent draws with probability F: its mean
+         * plus 10% and six standard deviations, and one pair (no floor of 0.1% any more, which
+         * counted 1 GB of lists at N = 100,000 for a law with no mass below 16 steps). */
+        const double F = ds_delay_dist_cdf(&p->delay, bdt);
+        share = fmin(1.0, 1.1 * F + 6.0 * sqrt(F / np) + 1.0 / np);
+    } else if (p->delay_matrix) {
         double cnt = 0.0;
         for (size_t q = 0; q < p->n * p->n; q++)
             cnt += p->delay_matrix[q] < bdt;
