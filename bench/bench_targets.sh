@@ -1,0 +1,66 @@
+#!/bin/bash
+# bench_targets.sh - the whole-run targets of issue 15 (scale), each measured by the command a
+# user types, with GNU time: the paper's 10,000-run experiment (target: 100 s on 2 cores) and
+# one time unit of N = 100,000 agents at dt = 0.01 with checkpoints every 0.5 (target: 10
+# minutes, 2 GB resident) for the fixed delay (the default model), uniform delays on [1.5, 2.5]
+# and, only when asked (about 45 minutes here), the paper's truncated Gaussian (mu 2, sigma
+# 0.5). Per line: wall time, the integration's wall time (the JSON's wall_time, for the single
+# runs), user + system CPU seconds, the largest resident set, and the target's verdict. The
+# kernels' own benchmarks (ns per pair-step) are bench_kernel, bench_regen, bench_corners,
+# bench_step and bench_mpi.sh; docs/benchmarks.md tabulates them all.
+# Usage: bench/bench_targets.sh [experiment|fixed|uniform|gauss|all] [build-dir]
+#   default: all but gauss.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+what=${1:-default}
+build=${2:-$here/../build}
+case $what in
+experiment | fixed | uniform | gauss | default | all) ;;
+*)
+  echo "usage: bench_targets.sh [experiment|fixed|uniform|gauss|all] [build-dir]" >&2
+  exit 2
+  ;;
+esac
+cli=$(readlink -f "$build/delayswarm")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+echo "# load: $(uptime)"
+echo "# $(nproc) cores, $cli"
+echo "# target                         wall_s  integration_s   cpu_s  max_RSS_MB  verdict"
+
+# One measured command: label, wall limit (s), RSS limit (MB, 0: none), then the command.
+measure() {
+  local label=$1 wall_max=$2 rss_max=$3
+  shift 3
+  /usr/bin/time -f "%e %U %S %M" -o "$tmp/time" "$@" >"$tmp/out.json" 2>"$tmp/err" || {
+    echo "$label: failed: $(tail -2 "$tmp/err")"
+    return
+  }
+  local integ
+  integ=$(sed -n 's/.*"wall_time": *\([0-9.e+-]*\).*/\1/p' "$tmp/out.json" | head -1)
+  awk -v l="$label" -v w="$wall_max" -v r="$rss_max" -v i="${integ:--}" '{
+    rss = $4 / 1024; ok = $1 <= w && (r == 0 || rss <= r)
+    if (i != "-") i = sprintf("%.1f", i)
+    printf "%-30s %8.1f  %13s  %6.1f  %10.0f  %s (<= %d s%s)\n", l, $1, i, $2 + $3, rss,
+           ok ? "met" : "NOT met", w, r ? sprintf(", <= %d MB", r) : ""
+  }' "$tmp/time"
+}
+
+big() { # one time unit of N = 100,000 with the given delay options
+  local label=$1
+  shift
+  rm -f "$tmp/big.ckpt"
+  measure "$label" 600 2048 "$cli" simulate -N 100000 --t-end 1 --threads 2 "$@" \
+    --checkpoint "$tmp/big.ckpt" --checkpoint-every 0.5 --json
+}
+
+case $what in
+experiment | default | all)
+  measure "10,000 runs (sweep, 2 cores)" 100 0 "$cli" sweep --sigma 0:0.5:100 -R 100 \
+    --output "$tmp/fig2.h5" --csv "$tmp/fig2.csv" --force --quiet
+  ;;&
+fixed | default | all) big "N = 100,000, fixed delay" ;;&
+uniform | default | all) big "N = 100,000, uniform delays" --delay-law uniform:lo=1.5,hi=2.5 ;;&
+gauss | all) big "N = 100,000, Gaussian delays" --sigma 0.5 ;;
+*) ;;
+esac
