@@ -198,6 +198,10 @@ ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
  * delays at once, bit for bit those of tau (ds__delay_row). */
 typedef void ds__tau_row_fn(const void *ctx, size_t j, size_t i0, size_t n, int transposed,
                             double *out);
+/* out[k] = tau(ctx, i0 + k, j) (transposed: tau(ctx, j, i0 + k)) for k < n, through tau_row
+ * when it is not NULL (the same values, faster), else pair by pair. */
+void ds__delays_row(double (*tau)(const void *ctx, size_t i, size_t j), ds__tau_row_fn *tau_row,
+                    const void *ctx, size_t j, size_t i0, size_t n, int transposed, double *out);
 /* ds__pairs_init with the delays read along rows through tau_row (NULL: tau pair by pair): the
  * same stencils, faster. */
 ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,

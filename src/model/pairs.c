@@ -286,6 +286,16 @@ static ds_status build_tiles(ds__pairs *pp) {
     return DS_OK;
 }
 
+void ds__delays_row(double (*tau)(const void *ctx, size_t i, size_t j), ds__tau_row_fn *tau_row,
+                    const void *ctx, size_t j, size_t i0, size_t n, int transposed, double *out) {
+    if (tau_row) {
+        tau_row(ctx, j, i0, n, transposed, out);
+        return;
+    }
+    for (size_t k = 0; k < n; k++)
+        out[k] = transposed ? tau(ctx, j, i0 + k) : tau(ctx, i0 + k, j);
+}
+
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
                          double *rowsum) {
@@ -323,19 +333,18 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
     for (size_t j = 0; j < n; j++) {
         double r = 0.0;
         const size_t q0 = pp->row_start[j], len = n - 1 - j;
-        if (tau_row) { /* the row's delays at once, then as below */
-            tau_row(ctx, j, j + 1, len, 0, pp->s + q0);
-            if (!symmetric)
-                tau_row(ctx, j, j + 1, len, 1, pp->s_t + q0);
-        }
-        for (size_t i = j + 1, q = q0; i < n; i++, q++) {
-            double t = tau_row ? pp->s[q] : tau(ctx, i, j);
+        /* The row's delays in place, then their stencils. */
+        ds__delays_row(tau, tau_row, ctx, j, j + 1, len, 0, pp->s + q0);
+        if (!symmetric)
+            ds__delays_row(tau, tau_row, ctx, j, j + 1, len, 1, pp->s_t + q0);
+        for (size_t q = q0; q < q0 + len; q++) {
+            double t = pp->s[q];
             r += t;
             pp->s[q] = t / dt;
             smax = pp->s[q] > smax ? pp->s[q] : smax;
             bad |= !(pp->s[q] >= 0.0);
             if (!symmetric) {
-                pp->s_t[q] = (tau_row ? pp->s_t[q] : tau(ctx, j, i)) / dt;
+                pp->s_t[q] /= dt;
                 smax = pp->s_t[q] > smax ? pp->s_t[q] : smax;
                 bad |= !(pp->s_t[q] >= 0.0);
             }

@@ -138,11 +138,7 @@ ds_status ds__pairs_regen_reserve(ds__pairs *pp, int threads) {
  * ds__pairs_init computes them. */
 static void stencil_row(const struct ds__regen *g, size_t j, size_t i0, size_t n, int transposed,
                         double *s) {
-    if (g->tau_row)
-        g->tau_row(g->ctx, j, i0, n, transposed, s);
-    else
-        for (size_t k = 0; k < n; k++)
-            s[k] = transposed ? g->tau(g->ctx, j, i0 + k) : g->tau(g->ctx, i0 + k, j);
+    ds__delays_row(g->tau, g->tau_row, g->ctx, j, i0, n, transposed, s);
     const double dt = g->dt;
     for (size_t k = 0; k < n; k++)
         s[k] /= dt;
@@ -283,11 +279,7 @@ static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, d
             double r = 0.0, tau[SCAN], s2v[SCAN];
             for (size_t i0 = j + 1; i0 < n; i0 += SCAN) {
                 const size_t m = n - i0 < SCAN ? n - i0 : SCAN;
-                if (g->tau_row)
-                    g->tau_row(g->ctx, j, i0, m, 0, tau);
-                else
-                    for (size_t k = 0; k < m; k++)
-                        tau[k] = g->tau(g->ctx, i0 + k, j);
+                ds__delays_row(g->tau, g->tau_row, g->ctx, j, i0, m, 0, tau);
                 if (!symmetric)
                     stencil_row(g, j, i0, m, 1, s2v);
                 for (size_t k = 0; k < m; k++) {
