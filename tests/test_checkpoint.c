@@ -76,13 +76,31 @@ static void spit(const char *path, const unsigned char *buf, size_t len) {
     fclose(f);
 }
 
-/* Loads path in a child limited to 512 MB of address space: its exit code is the status (or
- * 100 + signal). A damaged header must be refused before anything large is allocated. */
+/* AddressSanitizer reserves terabytes of address space (its shadow) and maps its allocator's
+ * regions as it goes, so under a 512 MB RLIMIT_AS a child's first allocation fails or not
+ * depending on the allocator state it inherits ("ERROR: Failed to mmap", seen once in CI). The
+ * limit is therefore applied only without ASan: the README's build (ctest in CI's first step)
+ * checks it, and the sanitizer builds still check the child's status. */
+#if defined(__SANITIZE_ADDRESS__)
+#define TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TEST_ASAN 1
+#endif
+#endif
+#ifndef TEST_ASAN
+#define TEST_ASAN 0
+#endif
+
+/* Loads path in a child limited to 512 MB of address space (not under ASan, above): its exit
+ * code is the status (or 100 + signal). A damaged header must be refused before anything large
+ * is allocated. */
 static int load_in_small_child(const char *path) {
     pid_t pid = fork();
     if (pid == 0) {
         struct rlimit rl = {512u << 20, 512u << 20};
-        setrlimit(RLIMIT_AS, &rl);
+        if (!TEST_ASAN)
+            setrlimit(RLIMIT_AS, &rl);
         ds_swarm *r = NULL;
         _exit((int)ds_swarm_checkpoint_load(path, &r));
     }
@@ -126,7 +144,9 @@ static void lying_headers(const char *good, const char *bad) {
                  "status %s msg '%s'", ds_strerror(st), msg);
         int child = load_in_small_child(bad);
         char name[160];
-        snprintf(name, sizeof name, "%s: refused under a 512 MB address-space limit", lies[q].name);
+        snprintf(name, sizeof name, "%s: refused %s", lies[q].name,
+                 TEST_ASAN ? "in a child (no address-space limit under ASan)"
+                           : "under a 512 MB address-space limit");
         tu_check(child == DS_ERR_FORMAT, name, "child exit %d (%s)", child,
                  child < 100 ? ds_strerror((ds_status)child) : "signal");
         ds_swarm_free(r);
