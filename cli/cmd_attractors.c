@@ -8,7 +8,7 @@
  * depends on its seeds and the search stops at the first seed (in order) that completes the pair.
  */
 #include "commands.h"
-#include "delayswarm_movie.h"
+#include "delayswarm.h"
 #include "runio.h"
 #include "options.h"
 #include "util.h"

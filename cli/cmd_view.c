@@ -17,7 +17,7 @@
  * its last finite frame. N = 150 and 3000 frames take about 2 MB (docs in README "Viewer").
  */
 #include "commands.h"
-#include "delayswarm_movie.h"
+#include "delayswarm.h"
 #include "options.h"
 #include "progress.h"
 #include "util.h"

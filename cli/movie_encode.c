@@ -12,7 +12,7 @@
  * disk), so its exit status alone is not trusted.
  */
 #include "childproc.h"
-#include "delayswarm_movie.h"
+#include "delayswarm.h"
 #include "movie.h"
 #include "runio.h"
 #include "util.h"

@@ -8,7 +8,7 @@
  * run stopped there, so only the last stored frame can hold NaN or inf). Either way m->diverged
  * says so and the command exits 1 after writing the movie.
  */
-#include "delayswarm_movie.h"
+#include "delayswarm.h"
 #include "delay_law.h"
 #include "movie.h"
 #include "runio.h"

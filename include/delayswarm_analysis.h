@@ -20,7 +20,7 @@
 #ifndef DELAYSWARM_ANALYSIS_H
 #define DELAYSWARM_ANALYSIS_H
 
-#include "delayswarm.h"
+#include "delayswarm_model.h"
 
 #include <complex.h>
 #include <stddef.h>
@@ -257,56 +257,6 @@ DS_API ds_status ds_stability_compute(const ds_stability_params *p, ds_stability
 DS_API ds_status ds_char_eq_count_zeros(const ds_delay_dist *d, double a, double re_min,
                                         double re_max, double im_max, int *count);
 
-/* ---------------------------------------------------------------- stability map (ensemble layer)
- *
- * ds_stability_compute over a grid of cells (a[k], mu[i]) at one delay law; src/ensemble/
- * stability_map.c. */
-
-#define DS_STABILITY_MAP_MAX_CELLS 4000000 /* na * nmu at most */
-
-typedef struct {
-    ds_delay_dist delay;  /* the delay law (default: ds_delay_dist_default()). The Gaussian's
-                             and the fixed delay's mu is replaced by each cell's; any other law
-                             is shifted to the cell's mu as its mean (ds_stability_params.shift
-                             = mu - E[tau]). An empirical law's samples are borrowed. */
-    size_t na, nmu;       /* the grid: na couplings by nmu locations, both >= 1 */
-    const double *a, *mu; /* na and nmu values (borrowed; any order) */
-    int threads;          /* OpenMP threads; 0 = OpenMP's default; the result does not depend
-                             on it */
-    ds_cancel_fn cancel;  /* polled before each cell, possibly from several threads at once;
-                             NULL: never */
-    void *cancel_ctx;
-} ds_stability_map_params;
-
-DS_API ds_stability_map_params ds_stability_map_params_default(void);
-
-typedef struct {
-    ds_status status; /* of ds_stability_compute; DS_ERR_STATE for a cell not computed (after
-                         an interruption) */
-    int unstable;     /* ds_stability_result.unstable */
-    double max_re;    /* real part of the rightmost nontrivial root; NaN unless status is DS_OK */
-    int nodes;        /* ds_stability_result.nodes */
-} ds_stability_cell;
-
-/* The ds_stability_params of cell q = i * na + k (a[k], mu[i]), as ds_stability_map_compute
- * solves it. DS_ERR_INVALID for q >= na * nmu. */
-DS_API ds_status ds_stability_map_cell_params(const ds_stability_map_params *p, size_t q,
-                                              ds_stability_params *out);
-/* Every cell through ds_stability_check before any work: DS_OK, or DS_ERR_INVALID with the first
- * bad cell in grid order in *cell and ds_stability_check's field and message (DS_PARAM_NONE and
- * no message for an empty or oversized grid or threads < 0). Any pointer may be NULL. */
-DS_API ds_status ds_stability_map_check(const ds_stability_map_params *p, size_t *cell,
-                                        ds_param_id *field, char *msg, size_t msg_len);
-/* Fills cells[0 .. nmu * na - 1], row i for mu[i]: cells[i * na + k], the same for every thread
- * count. DS_ERR_INVALID (with *failed) where ds_stability_map_check fails, nothing computed. A
- * cancel that returns nonzero stops the grid: DS_OK with *reason DS_STOP_INTERRUPTED and the
- * cells not reached marked DS_ERR_STATE. Otherwise *reason is DS_STOP_FINISHED and the status
- * is that of the first failed cell in grid order, its index in *failed (a cell that cannot be
- * computed is an error, never a NaN row), or DS_OK. failed and reason may be NULL. */
-DS_API ds_status ds_stability_map_compute(const ds_stability_map_params *p,
-                                          ds_stability_cell *cells, size_t *failed,
-                                          ds_stop_reason *reason);
-
 /* ---------------------------------------------------------------- closed-form mean-field states */
 
 /* sqrt(1 - a E[tau]) of the translating state; NaN when a E[tau] >= 1 (none). */
@@ -382,64 +332,7 @@ DS_API ds_status ds_meanfield_summarize(const ds_meanfield *m, ds_meanfield_summ
 /* The parameters the integrator was created with. */
 DS_API void ds_meanfield_get_params(const ds_meanfield *m, ds_meanfield_params *out);
 
-/* Writes the stored trajectory to an HDF5 file, every `every`-th sample (every >= 1) and always
- * the last one, under path.tmp, renamed to path when complete (on failure nothing new is left
- * under path). Layout:
- *   /meanfield   time double[F], position double[F][2] (R), velocity double[F][2] (R');
- *                attributes dt, every, stop_reason ("finished" or "diverged")
- *   /parameters  attributes a, mu (tau_0), mu_is, sigma, delay_kind, delay_min, delay_max,
- *                mean_delay, dt, t_end, r0[2], v0[2], history, swirl, tail, format_version
- *                (DS_FORMAT_VERSION), code_version
- *   /summary     attributes state, speed, radius, frequency, window_t1, window_t2 (when the
- *                trajectory can be summarised)
- * HDF5's own error printing is silenced for the calling thread during the call. */
-DS_API ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t every);
-
-/* ---------------------------------------------------------------- figures
- *
- * PNG, SVG or PDF after the extension of path, written under path.tmp and renamed when complete.
- * width, height 0 = the default size of the figure. PLplot is not thread-safe: no two figures may
- * be drawn at once. DS_ERR_INVALID for bad arguments, DS_ERR_EXTERNAL if PLplot fails, DS_ERR_IO
- * if the file cannot be written. */
-
-/* The paper's bifurcation figure: one panel per ds_bifurcation (one sigma each) in the
- * (a, mu = tau_0) plane; the panels of sigma > 0 share one abscissa (to where their curves and ZFH
- * points end), a panel of sigma = 0 keeps its own; up to four panels side by side, more in a grid
- * of about as many columns as rows, filled row by row. In Okabe and Ito's colour-blind-safe
- * colours: Hopf curves of the paper's approximation solid blue and of the exact transform dashed
- * sky blue, pitchfork vermillion (a mu = 1 solid) and orange (a E[tau] = 1 dashed), global
- * bifurcation bluish green and reddish purple (likewise), the ZFH points of the approximation as
- * black discs and the exact ones as sky-blue discs; one legend in a band below the panels.
- * Default size 680 x 640 per panel, 300 more high for one or two columns (pixels of a PNG at
- * 300 dpi; points for SVG and PDF). A width that leaves a panel narrower than 1.6 in on paper
- * halves the columns until they fit (four panels in a single column of 3.4 in: 2 x 2), the text
- * at its normal size; a width with height 0 gets the height of that layout's default aspect,
- * at least 0.45 of the width. */
-DS_API ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *panels,
-                                     size_t count, int width, int height);
-
-typedef struct {
-    double sigma;              /* tau_1 of the map */
-    size_t na, nmu;            /* grid: na values of a (ascending), nmu of mu (ascending) */
-    const double *a, *mu;      /* na and nmu values */
-    const int *unstable;       /* nmu * na counts, row i for mu[i]: unstable[i * na + k] */
-    const ds_bifurcation *bif; /* curves drawn over the map (NULL: none); the same sigma */
-    int width, height;         /* 0: 760 x 640 */
-} ds_stability_map_plot;
-
-/* The unstable-root counts as filled regions over the grid's range, their boundaries smooth
- * curves between the grid values (a grid of a single row or column: cells reaching halfway to
- * the neighbours), with the exact Hopf (solid blue) and pitchfork (dashed vermillion) curves of
- * bif over them, and a legend of the colours in a band below the map. */
-DS_API ds_status ds_plot_stability_map(const char *path, const ds_stability_map_plot *plot);
-
-/* Two panels: the trajectory R(t) in the plane (equal aspect; start and end marked) and the
- * speed |R'(t)| against t, with the closed-form translating or rotating speed of the final
- * state as a dashed line where one exists. Default size 1100 x 520. */
-DS_API ds_status ds_plot_meanfield(const char *path, const ds_meanfield *m, int width, int height);
-
 #ifdef __cplusplus
 }
 #endif
-
 #endif /* DELAYSWARM_ANALYSIS_H */

@@ -8,7 +8,9 @@
 #ifndef DELAYSWARM_ENSEMBLE_H
 #define DELAYSWARM_ENSEMBLE_H
 
-#include "delayswarm.h"
+#include "delayswarm_model.h"
+#include "delayswarm_analysis.h"
+#include "delayswarm_io.h"
 
 #include <stddef.h>
 #include <stdint.h>
@@ -16,84 +18,12 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* ---------------------------------------------------------------- records and results */
-
-/* One run of a sweep, as stored in results files. */
-typedef struct {
-    int64_t run;         /* index in the sweep: point * realizations + realization */
-    int64_t point;       /* index of the parameter point */
-    int64_t realization; /* 0 .. realizations - 1 */
-    int64_t ic;          /* the initial condition, 0 .. ics - 1 (its seed is `seed`) */
-    uint64_t n;
-    double a, mu, sigma;
-    uint64_t seed, delay_seed;
-    double mean_distance; /* <dr> over the window */
-    int32_t state;        /* ds_state */
-    int32_t stop_reason;  /* ds_stop_reason */
-    double com_speed, polarization, angular_momentum, mean_speed;
-    double final_time;
-    double wall_time; /* seconds; the only field that differs between identical sweeps */
-    /* Residence in the window (ds_summary): time in and exits from each regime */
-    double ring_time, compact_time;
-    uint64_t ring_exits, compact_exits;
-} ds_run_record;
-
-/* Per-point aggregates over the runs of one parameter point. */
-typedef struct {
-    int64_t point;
-    uint64_t n;
-    double a, mu, sigma;
-    uint64_t runs;
-    uint64_t count[5];                   /* per ds_state */
-    double p_ring, p_ring_lo, p_ring_hi; /* fraction in the ring state, 95% Wilson interval */
-    double p_rot, p_rot_lo, p_rot_hi;    /* ... rotating */
-    double md_mean, md_sd;               /* mean and sample standard deviation of <dr> */
-    /* Mean residence times (docs/model.md, "Residence times"): the point's total time in a
-     * regime over its total exits from it (+inf: time there and no exit; NaN: no time there) */
-    double residence_ring, residence_compact;
-} ds_point_summary;
-
-/* Wilson score interval for k successes in n trials at normal quantile z (1.959964 for 95%). */
-DS_API void ds_wilson_interval(uint64_t k, uint64_t n, double z, double *lo, double *hi);
-/* Aggregates runs (any order) by point; *out malloc'ed, sorted by point. */
-DS_API ds_status ds_point_summaries(const ds_run_record *runs, size_t nruns, ds_point_summary **out,
-                                    size_t *npoints);
-/* Writes runs (sorted by run index here) and their aggregates to path.tmp, renames to path.
- * `signature` identifies the sweep (the same for all its shards); `description` is a
- * human-readable line of its parameters; total_runs is the sweep's size (all shards). */
-DS_API ds_status ds_results_write(const char *path, const ds_run_record *runs, size_t nruns,
-                                  const char *signature, const char *description,
-                                  uint64_t total_runs, const char *shard);
-/* Reads a results file; *runs malloc'ed. signature/description (may be NULL) get copies. */
-DS_API ds_status ds_results_read(const char *path, ds_run_record **runs, size_t *nruns,
-                                 char *signature, size_t sig_len, char *description,
-                                 size_t desc_len, uint64_t *total_runs);
-
 /* A curve drawn dashed over Fig. 2a (continuation runs). */
 typedef struct {
     char label[64];
     size_t n;
     double x[1024], y[1024];
 } ds_sweep_curve;
-
-typedef struct {
-    const ds_run_record *runs; /* every run: one point each in Fig. 2a */
-    size_t nruns;
-    const ds_point_summary *points; /* per sigma: P(ring) with its interval in Fig. 2b */
-    size_t npoints;
-    const ds_sweep_curve *curves; /* may be NULL */
-    size_t ncurves;
-    double a; /* for the 1/sqrt(a) line */
-    size_t n; /* N, mu: written in the titles */
-    double mu;
-    int width, height; /* pixels (points for SVG and PDF); 0: 900 x 650 */
-} ds_sweep_plot;
-
-/* Fig. 2a: <dr> of every run against sigma, 1/sqrt(a) marked, continuation curves dashed. */
-DS_API ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *sp);
-/* Fig. 2b: P(ring | sigma) with 95% Wilson intervals. */
-DS_API ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot *sp);
 
 /* ---------------------------------------------------------------- the sweep engine */
 
@@ -432,6 +362,56 @@ DS_API ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const
  * appearance, at most 1024 points each. DS_ERR_IO, DS_ERR_FORMAT (msg). *curves malloc'ed. */
 DS_API ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t *n,
                                       char *msg, size_t msg_len);
+/* ---------------------------------------------------------------- stability map (ensemble layer)
+ *
+ * ds_stability_compute over a grid of cells (a[k], mu[i]) at one delay law; src/ensemble/
+ * stability_map.c. */
+
+#define DS_STABILITY_MAP_MAX_CELLS 4000000 /* na * nmu at most */
+
+typedef struct {
+    ds_delay_dist delay;  /* the delay law (default: ds_delay_dist_default()). The Gaussian's
+                             and the fixed delay's mu is replaced by each cell's; any other law
+                             is shifted to the cell's mu as its mean (ds_stability_params.shift
+                             = mu - E[tau]). An empirical law's samples are borrowed. */
+    size_t na, nmu;       /* the grid: na couplings by nmu locations, both >= 1 */
+    const double *a, *mu; /* na and nmu values (borrowed; any order) */
+    int threads;          /* OpenMP threads; 0 = OpenMP's default; the result does not depend
+                             on it */
+    ds_cancel_fn cancel;  /* polled before each cell, possibly from several threads at once;
+                             NULL: never */
+    void *cancel_ctx;
+} ds_stability_map_params;
+
+DS_API ds_stability_map_params ds_stability_map_params_default(void);
+
+typedef struct {
+    ds_status status; /* of ds_stability_compute; DS_ERR_STATE for a cell not computed (after
+                         an interruption) */
+    int unstable;     /* ds_stability_result.unstable */
+    double max_re;    /* real part of the rightmost nontrivial root; NaN unless status is DS_OK */
+    int nodes;        /* ds_stability_result.nodes */
+} ds_stability_cell;
+
+/* The ds_stability_params of cell q = i * na + k (a[k], mu[i]), as ds_stability_map_compute
+ * solves it. DS_ERR_INVALID for q >= na * nmu. */
+DS_API ds_status ds_stability_map_cell_params(const ds_stability_map_params *p, size_t q,
+                                              ds_stability_params *out);
+/* Every cell through ds_stability_check before any work: DS_OK, or DS_ERR_INVALID with the first
+ * bad cell in grid order in *cell and ds_stability_check's field and message (DS_PARAM_NONE and
+ * no message for an empty or oversized grid or threads < 0). Any pointer may be NULL. */
+DS_API ds_status ds_stability_map_check(const ds_stability_map_params *p, size_t *cell,
+                                        ds_param_id *field, char *msg, size_t msg_len);
+/* Fills cells[0 .. nmu * na - 1], row i for mu[i]: cells[i * na + k], the same for every thread
+ * count. DS_ERR_INVALID (with *failed) where ds_stability_map_check fails, nothing computed. A
+ * cancel that returns nonzero stops the grid: DS_OK with *reason DS_STOP_INTERRUPTED and the
+ * cells not reached marked DS_ERR_STATE. Otherwise *reason is DS_STOP_FINISHED and the status
+ * is that of the first failed cell in grid order, its index in *failed (a cell that cannot be
+ * computed is an error, never a NaN row), or DS_OK. failed and reason may be NULL. */
+DS_API ds_status ds_stability_map_compute(const ds_stability_map_params *p,
+                                          ds_stability_cell *cells, size_t *failed,
+                                          ds_stop_reason *reason);
+
 /* The figures of the finished runs. When sigma is the only axis with more than one value:
  * Fig. 2a and 2b (dir/fig2a.png, .pdf, fig2b.png, .pdf) with the curves, and with several
  * initial conditions (ics > 1) Fig. 2c (dir/fig2c.png, .pdf: ds_plot_basins of the first point's
@@ -475,5 +455,4 @@ DS_API ds_status ds_sweep_draw_figures_sized(const ds_sweep *sw, const char *dir
 #ifdef __cplusplus
 }
 #endif
-
 #endif /* DELAYSWARM_ENSEMBLE_H */

@@ -38,8 +38,8 @@ fi
 
 # The layout (GNUInstallDirs: lib, or lib/<multiarch> under /usr).
 libdir=$(dirname "$(find "$prefix" -name libdelayswarm.so -print -quit)")
-for f in bin/delayswarm include/delayswarm.h include/delayswarm_analysis.h \
-  include/delayswarm_ensemble.h include/delayswarm_movie.h share/man/man1/delayswarm.1 \
+for f in bin/delayswarm include/delayswarm.h include/delayswarm_model.h include/delayswarm_analysis.h \
+  include/delayswarm_io.h include/delayswarm_ensemble.h include/delayswarm_figures.h share/man/man1/delayswarm.1 \
   share/bash-completion/completions/delayswarm; do
   [ -e "$prefix/$f" ] || bad "installed $f" "missing"
 done

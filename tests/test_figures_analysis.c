@@ -8,7 +8,7 @@
  * it is empty, so a leaked ".tmp" fails the run. PNGs are decoded with libpng (DS_TEST_HAVE_PNG;
  * without it the decoding cases fail, saying why).
  */
-#include "delayswarm_analysis.h"
+#include "delayswarm.h"
 #include "testutil.h"
 
 #include <math.h>

@@ -11,7 +11,7 @@
 #include "delayswarm.h"
 #include "delayswarm_analysis.h"
 #include "delayswarm_ensemble.h"
-#include "delayswarm_movie.h"
+#include "delayswarm.h"
 #include "plot.h"
 
 #include <math.h>

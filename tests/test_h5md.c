@@ -9,7 +9,7 @@
  */
 #include "delayswarm.h"
 #include "delayswarm_analysis.h"
-#include "delayswarm_movie.h"
+#include "delayswarm.h"
 
 #include <hdf5.h>
 

@@ -9,7 +9,7 @@
  * build found it (DS_TEST_HAVE_PNG); otherwise the decoding case fails, saying why.
  */
 #include "delayswarm.h"
-#include "delayswarm_movie.h"
+#include "delayswarm.h"
 #include "testutil.h"
 
 #include <math.h>

@@ -4,7 +4,7 @@
  * bad cell before any work (naming the cell and the field), reports a cell that cannot be
  * computed as an error (never a NaN row), and stops when the cancel callback says so.
  */
-#include "delayswarm_analysis.h"
+#include "delayswarm.h"
 #include "testutil.h"
 
 #include <complex.h>

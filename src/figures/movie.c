@@ -3,7 +3,7 @@
  * (the H5MD trajectory reader is io/h5md_read.c), see delayswarm_movie.h. Drawing goes through
  * the ds__fig layer of plot.h.
  */
-#include "delayswarm_movie.h"
+#include "delayswarm.h"
 #include "plot.h"
 
 #include <math.h>
