@@ -1,6 +1,7 @@
 /*
  * delayswarm_ensemble.h - ensembles of runs (sweeps): the records of one run and of one parameter
- * point, the HDF5 results file, and the figures of the Monte Carlo experiment (Fig. 2).
+ * point, the HDF5 results file, and which figures of the Monte Carlo experiment (Fig. 2) a sweep
+ * calls for (delayswarm_figures.h draws them).
  *
  * Included by delayswarm.h (its conventions hold here: every function returns a ds_status unless
  * it cannot fail; nothing prints, exits or aborts).
@@ -18,12 +19,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-/* A curve drawn dashed over Fig. 2a (continuation runs). */
-typedef struct {
-    char label[64];
-    size_t n;
-    double x[1024], y[1024];
-} ds_sweep_curve;
 
 /* ---------------------------------------------------------------- the sweep engine */
 
@@ -357,11 +352,6 @@ DS_API ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const
                                 const char *csv, uint64_t *present, uint64_t *total, size_t *bad,
                                 char *msg, size_t msg_len);
 
-/* Continuation curves for Fig. 2a from a CSV whose header names the columns sigma, branch and
- * mean_distance (any order, other columns ignored): one curve per branch label, in order of
- * appearance, at most 1024 points each. DS_ERR_IO, DS_ERR_FORMAT (msg). *curves malloc'ed. */
-DS_API ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t *n,
-                                      char *msg, size_t msg_len);
 /* ---------------------------------------------------------------- stability map (ensemble layer)
  *
  * ds_stability_compute over a grid of cells (a[k], mu[i]) at one delay law; src/ensemble/
@@ -412,14 +402,11 @@ DS_API ds_status ds_stability_map_compute(const ds_stability_map_params *p,
                                           ds_stability_cell *cells, size_t *failed,
                                           ds_stop_reason *reason);
 
-/* The figures of the finished runs. When sigma is the only axis with more than one value:
- * Fig. 2a and 2b (dir/fig2a.png, .pdf, fig2b.png, .pdf) with the curves, and with several
- * initial conditions (ics > 1) Fig. 2c (dir/fig2c.png, .pdf: ds_plot_basins of the first point's
- * starts, marked at the paper's 0.2 and at seed 1's sigma_1/2 where seed 1 is one of them). When
- * sigma (at least 2 values) and one of N or a vary, without extra axes: over a, Fig. 2d
- * (dir/fig2d.png, .pdf: ds_plot_basin_plane, with the mean-field curves where the model is the
- * paper's); over N, Fig. 2e (dir/fig2e.png, .pdf: the basin stability P(ring | sigma) per N, at
- * most 12). DS_ERR_INVALID otherwise, or for an axis with repeated values. */
+/* Which figures of the finished runs a sweep's axes call for (ds_sweep_draw_figures_sized,
+ * delayswarm_figures.h, draws them). When sigma is the only axis with more than one value: Fig.
+ * 2a and 2b, and with several initial conditions (ics > 1) Fig. 2c. When sigma (at least 2
+ * values) and one of N or a vary, without extra axes: over a, Fig. 2d; over N, Fig. 2e. None
+ * otherwise. */
 typedef enum {
     DS_FIGURES_NONE = 0, /* nothing to draw for this sweep's axes */
     DS_FIGURES_SIGMA,    /* Fig. 2a, 2b (and 2c with ics > 1): only sigma varies */
@@ -429,28 +416,6 @@ typedef enum {
 
 /* What ds_sweep_draw_figures draws for a sweep of spec s (the rule above). */
 DS_API ds_sweep_figures ds_sweep_figures_of(const ds_sweep_spec *s);
-/* ds_sweep_draw_figures_sized at each figure's default size. */
-DS_API ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir,
-                                       const ds_sweep_curve *curves, size_t ncurves);
-
-/* A printed figure's size, for the figures written both as PNG and as PDF: the PNG gets
- * DS_FIGURE_DPI pixels per inch, the PDF 72 points per inch (both rounded to the nearest whole
- * unit), so that both print at the same physical size. */
-#define DS_FIGURE_DPI 300
-typedef struct {
-    double width_in;  /* inches, > 0 */
-    double height_in; /* inches; 0: width_in times the figure's default height over its width */
-} ds_figure_size;
-
-/* ds_sweep_draw_figures with every figure (PNG and PDF) at size (NULL: each figure's default,
- * 900 x 650 for Fig. 2a, 2b, 2e, 1500 x 650 for Fig. 2c, 2d; the aspect of a height_in 0 from
- * these, or for Fig. 2c, 2d narrower than DS_PLOT_STACK_BELOW_IN, panels stacked, from 900 x
- * 1400). DS_ERR_INVALID besides the above
- * for a size not finite, a width not > 0, a height below 0, or a figure smaller than 32 or
- * larger than 16384 pixels or points on a side. */
-DS_API ds_status ds_sweep_draw_figures_sized(const ds_sweep *sw, const char *dir,
-                                             const ds_sweep_curve *curves, size_t ncurves,
-                                             const ds_figure_size *size);
 
 #ifdef __cplusplus
 }

@@ -211,6 +211,21 @@ DS_API ds_status ds_results_read(const char *path, ds_run_record **runs, size_t 
                                  char *signature, size_t sig_len, char *description,
                                  size_t desc_len, uint64_t *total_runs);
 
+/* ---------------------------------------------------------------- continuation curves */
+
+/* A curve drawn dashed over Fig. 2a (continuation runs). */
+typedef struct {
+    char label[64];
+    size_t n;
+    double x[1024], y[1024];
+} ds_sweep_curve;
+
+/* Continuation curves for Fig. 2a from a CSV whose header names the columns sigma, branch and
+ * mean_distance (any order, other columns ignored): one curve per branch label, in order of
+ * appearance, at most 1024 points each. DS_ERR_IO, DS_ERR_FORMAT (msg). *curves malloc'ed. */
+DS_API ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t *n,
+                                      char *msg, size_t msg_len);
+
 #ifdef __cplusplus
 }
 #endif

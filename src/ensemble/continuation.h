@@ -17,7 +17,7 @@
 #ifndef DS_CONTINUATION_H
 #define DS_CONTINUATION_H
 
-#include "delayswarm.h"
+#include "delayswarm_ensemble.h"
 
 #include <stddef.h>
 #include <stdint.h>

@@ -6,7 +6,7 @@
  * other than the Gaussian and the fixed delay is moved to each cell's mu as its mean (the shift
  * family, docs/analysis.md "Other delay laws").
  */
-#include "delayswarm.h"
+#include "delayswarm_ensemble.h"
 
 #include <complex.h>
 #include <math.h>

@@ -7,12 +7,15 @@
  *                    (src/model/param_table.c) a sweep signs, varies or refuses, their values
  *   sweep_run.c      one run, the runs of a shard on OpenMP threads, recording
  *   sweep_journal.c  the journal: atomic creation, checksummed appends, loading with repair
- *   sweep_io.c       open (fresh / resume), results files, CSVs, figures, load, merge
+ *   sweep_open.c     the shard, open (fresh / resume), loading a results file, finish
+ *   sweep_results.c  records, point summaries, the results file, the CSVs
+ *   sweep_merge.c    merging the results files of shards
+ *   basins.c         the per-start fits and P(ring) curves (ds_sweep_ic_fits, _curve)
  */
 #ifndef DS_SWEEP_INTERNAL_H
 #define DS_SWEEP_INTERNAL_H
 
-#include "delayswarm.h"
+#include "delayswarm_ensemble.h"
 #include "internal.h" /* the model's parameter table (src/model) */
 #include "records.h"
 
@@ -136,24 +139,6 @@ void ds__sweep_diff_message(const ds_sweep_difference *d, const char *where, cha
 
 /* The per-point axis indices of a point (N, a, mu, sigma, then the extra axes). */
 void ds__sweep_point_index(const ds_sweep *sw, uint64_t point, uint64_t *idx);
-/* The width and height of a figure of default size def_w x def_h written as a file of extension
- * ext ("png": pixels at DS_FIGURE_DPI; otherwise points) at size (ds_figure_size's rules; NULL:
- * 0 x 0, the figure's default). DS_ERR_INVALID as ds_sweep_draw_figures_sized says (sweep_io.c). */
-ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w, int def_h, int *w,
-                          int *h);
-/* The default size of Fig. 2c and 2d at size, for its aspect: 1500 x 650 side by side, 900 x
- * 1400 stacked (narrower than DS_PLOT_STACK_BELOW_IN). */
-#define DS__TWO_PANEL_STACKED(size) ((size) != NULL && (size)->width_in < DS_PLOT_STACK_BELOW_IN)
-#define DS__TWO_PANEL_W(size) (DS__TWO_PANEL_STACKED(size) ? 900 : 1500)
-#define DS__TWO_PANEL_H(size) (DS__TWO_PANEL_STACKED(size) ? 1400 : 650)
-/* Fig. 2c of a sweep with several initial conditions into dir/fig2c.png and .pdf at size (NULL:
- * the default) (basins.c). */
-ds_status ds__sweep_draw_basins(const ds_sweep *sw, const char *dir, const ds_figure_size *size);
-/* Fig. 2d (a and sigma varied) and Fig. 2e (N and sigma varied) into dir/fig2d.png, .pdf and
- * dir/fig2e.png, .pdf at size (NULL: the default) (basins_figures.c); DS_ERR_INVALID for an axis
- * with repeated values. */
-ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir, const ds_figure_size *size);
-ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir, const ds_figure_size *size);
 /* Runs per point: K initial conditions times R realisations. */
 static inline uint64_t ds__sweep_runs_per_point(const ds_sweep *sw) {
     return sw->spec.ics * sw->spec.realizations;
@@ -170,6 +155,12 @@ int ds__sweep_matches_plan(const ds_sweep *sw, const ds_run_record *rec);
 void ds__sweep_store(ds_sweep *sw, const ds_run_record *rec);
 /* A short human-readable line of the parameters (the results file's description). */
 void ds__sweep_describe(const ds_sweep *sw, char *buf, size_t len);
+/* Reads the results file at path into a new ds_sweep (ds_sweep_load without its argument
+ * checks; sweep_open.c). */
+ds_status ds__sweep_load_file(const char *path, ds_sweep **out, char *msg, size_t len);
+/* The results file of sw at path with the shard attribute `shard` ("k/K", "merged";
+ * sweep_results.c). */
+ds_status ds__sweep_write_results_as(const ds_sweep *sw, const char *path, const char *shard);
 
 /* The journal (sweep_journal.c). */
 typedef enum {

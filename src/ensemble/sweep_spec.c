@@ -488,3 +488,13 @@ void ds__sweep_describe(const ds_sweep *sw, char *buf, size_t len) {
     for (size_t k = 0; k < s->n_axes; k++)
         describe_list(buf, len, s->axes[k].param, s->axes[k].values, s->axes[k].count);
 }
+
+/* The figures a sweep of spec s calls for (delayswarm_ensemble.h, ds_sweep_figures). */
+ds_sweep_figures ds_sweep_figures_of(const ds_sweep_spec *s) {
+    if (s->n_agents * s->n_coupling * s->n_mu <= 1)
+        return DS_FIGURES_SIGMA;
+    if (s->n_mu > 1 || s->n_axes > 0 || s->n_sigma < 2 ||
+        (s->n_agents > 1) + (s->n_coupling > 1) != 1)
+        return DS_FIGURES_NONE;
+    return s->n_coupling > 1 ? DS_FIGURES_PLANE : DS_FIGURES_SIZES;
+}

@@ -1,8 +1,9 @@
 /*
- * basins_figures.c - the figures of a basin sweep that varies one parameter beside sigma
- * (ds_sweep_draw_figures): over the coupling, Fig. 2d, the basin stability of the ring in the
- * (a, sigma) plane with the mean-field bifurcation curves of the sweep's mu; over N, Fig. 2e, the
- * basin-stability curves P(ring | sigma) of each swarm size.
+ * sweep_basin_figures.c - the figures of a basin sweep that varies one parameter beside sigma
+ * (ds_sweep_draw_figures), from the sweep's point summaries and P(ring) curves: over the coupling,
+ * Fig. 2d, the basin stability of the ring in the (a, sigma) plane with the mean-field bifurcation
+ * curves of the sweep's mu; over N, Fig. 2e, the basin-stability curves P(ring | sigma) of each
+ * swarm size.
  *
  * The mean-field curves are drawn only for the model the mean field describes (the paper's:
  * truncated Gaussian delays, all-to-all, no repulsion, noise or signal speed, alpha = beta = 1);
@@ -10,8 +11,7 @@
  * (ds_bifurcation_crossings), the smallest coupling at which the curve crosses, within the
  * plane's couplings.
  */
-#include "delayswarm_analysis.h"
-#include "sweep_internal.h"
+#include "sweep_figures.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -113,20 +113,27 @@ static size_t basin_curve(const ds_sweep *sw, int64_t point, size_t ls, double *
     return n;
 }
 
-/* The grid of P(ring) over (a, sigma), both ascending, NaN where no run finished. */
-static void plane_grid(const ds_sweep *sw, const size_t *oa, const size_t *os, double *grid) {
-    const size_t na = sw->spec.n_coupling, ns = sw->spec.n_sigma;
-    const uint64_t rpp = ds__sweep_runs_per_point(sw);
-    for (size_t i = 0; i < ns; i++)
-        for (size_t k = 0; k < na; k++) {
-            uint64_t point = (uint64_t)oa[k] * ns + os[i], done = 0, ring = 0;
-            for (uint64_t r = point * rpp; r < (point + 1) * rpp; r++)
-                if (sw->done[r]) {
-                    done++;
-                    ring += sw->recs[r].state == DS_STATE_RING;
-                }
-            grid[i * na + k] = done ? (double)ring / (double)done : NAN;
-        }
+/* The grid of P(ring) over (a, sigma), both ascending, NaN where no run finished: the points'
+ * summaries (one per point with finished runs, in point order). */
+static ds_status plane_grid(const ds_sweep *sw, const size_t *oa, const size_t *os, double *grid) {
+    const ds_sweep_spec *s = ds_sweep_get_spec(sw);
+    const size_t na = s->n_coupling, ns = s->n_sigma;
+    ds_point_summary *ps = NULL;
+    size_t np = 0;
+    ds_status st = ds_sweep_summaries(sw, &ps, &np);
+    for (size_t q = 0; st == DS_OK && q < na * ns; q++)
+        grid[q] = NAN;
+    for (size_t q = 0; st == DS_OK && q < np; q++) {
+        size_t point = (size_t)ps[q].point, k = 0, i = 0;
+        while (k < na && oa[k] != point / ns)
+            k++;
+        while (i < ns && os[i] != point % ns)
+            i++;
+        if (k < na && i < ns)
+            grid[i * na + k] = ps[q].p_ring;
+    }
+    free(ps);
+    return st;
 }
 
 /* Up to 6 of the na couplings (all of them, or evenly spread) for the right panel. */
@@ -161,26 +168,6 @@ static ds_status plane_alloc(plane_mem *m, size_t na, size_t ns) {
     return m->oa && m->os && m->a && m->sigma && m->grid && m->buf ? DS_OK : DS_ERR_NOMEM;
 }
 
-/* Both figures' files: dir/NAME.png and .pdf through draw(path, width, height, ctx), at size
- * (NULL: the figure's default def_w x def_h). */
-static ds_status both_formats(const char *dir, const char *name, const ds_figure_size *size,
-                              int def_w, int def_h,
-                              ds_status (*draw)(const char *, int, int, const void *),
-                              const void *ctx) {
-    size_t len = strlen(dir) + strlen(name) + 8;
-    char *path = malloc(len);
-    ds_status st = path ? DS_OK : DS_ERR_NOMEM;
-    const char *ext[2] = {"png", "pdf"};
-    for (int e = 0; st == DS_OK && e < 2; e++) {
-        int w, h;
-        snprintf(path, len, "%s/%s.%s", dir, name, ext[e]);
-        if ((st = ds__figure_dims(size, ext[e], def_w, def_h, &w, &h)) == DS_OK)
-            st = draw(path, w, h, ctx);
-    }
-    free(path);
-    return st;
-}
-
 static ds_status draw_plane(const char *path, int w, int h, const void *ctx) {
     ds_basin_plane_plot bp = *(const ds_basin_plane_plot *)ctx;
     bp.width = w;
@@ -196,7 +183,7 @@ static ds_status draw_curves(const char *path, int w, int h, const void *ctx) {
 }
 
 ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir, const ds_figure_size *size) {
-    const ds_sweep_spec *s = &sw->spec;
+    const ds_sweep_spec *s = ds_sweep_get_spec(sw);
     const size_t na = s->n_coupling, ns = s->n_sigma;
     plane_mem m = {0};
     ds_status st = plane_alloc(&m, na, ns);
@@ -216,8 +203,9 @@ ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir, const ds_fig
     int with_mf = st == DS_OK && paper_model(s);
     if (with_mf)
         st = mean_field_lines(s, m.a[0], m.a[na - 1], m.sigma[0], m.sigma[ns - 1], xs, ys, mf);
+    if (st == DS_OK)
+        st = plane_grid(sw, m.oa, m.os, m.grid);
     if (st == DS_OK) {
-        plane_grid(sw, m.oa, m.os, m.grid);
         ds_basin_plane_plot bp = {.na = na,
                                   .nsigma = ns,
                                   .a = m.a,
@@ -228,17 +216,17 @@ ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir, const ds_fig
                                   .curves = cv,
                                   .ncurves = nc,
                                   .title = "P(ring | #gs) over all starts, by coupling"};
-        st = both_formats(dir, "fig2d", size, DS__TWO_PANEL_W(size), DS__TWO_PANEL_H(size),
-                          draw_plane, &bp);
+        st = ds__sweep_both_formats(dir, "fig2d", size, DS__TWO_PANEL_W(size),
+                                    DS__TWO_PANEL_H(size), draw_plane, &bp);
     }
     plane_free(&m);
     return st;
 }
 
 ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir, const ds_figure_size *size) {
-    const ds_sweep_spec *s = &sw->spec;
+    const ds_sweep_spec *s = ds_sweep_get_spec(sw);
     const size_t nn = s->n_agents < MAX_CURVES ? s->n_agents : MAX_CURVES;
-    const size_t ns = (size_t)ds__sweep_axis_len(sw, 3);
+    const size_t ns = s->n_sigma ? s->n_sigma : 1;
     double *buf = malloc(4 * ns * nn * sizeof *buf);
     char labels[MAX_CURVES][40];
     ds_probability_curve cv[MAX_CURVES];
@@ -251,8 +239,8 @@ ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir, const ds_fig
     }
     ds_probability_plot pp = {
         .curves = cv, .ncurves = nc, .title = "basin stability of the ring by swarm size N"};
-    ds_status st =
-        nc ? both_formats(dir, "fig2e", size, 900, 650, draw_curves, &pp) : DS_ERR_INVALID;
+    ds_status st = nc ? ds__sweep_both_formats(dir, "fig2e", size, 900, 650, draw_curves, &pp)
+                      : DS_ERR_INVALID;
     free(buf);
     return st;
 }

@@ -1,0 +1,72 @@
+/*
+ * sweep_merge.c - joining the results files of a sweep's shards (ds_sweep_merge): each loaded
+ * and checked against the first, a run present twice refused naming the file it is also in, the
+ * union written as one results file of shard "merged".
+ */
+#include "sweep_internal.h"
+
+#include <inttypes.h>
+#include <stdlib.h>
+
+/* Moves the runs of `from` (file q) into `into`; origin[run] is 1 + the file that gave it. */
+static ds_status merge_into(ds_sweep *into, const ds_sweep *from, size_t q, size_t *origin,
+                            const char *const *inputs, char *msg, size_t len) {
+    for (uint64_t r = 0; r < from->total; r++) {
+        if (!from->done[r])
+            continue;
+        if (into->done[r]) {
+            snprintf(msg, len, "run %" PRIu64 " is also in '%s'", r, inputs[origin[r] - 1]);
+            return DS_ERR_INVALID;
+        }
+        ds__sweep_store(into, &from->recs[r]);
+        origin[r] = q + 1;
+    }
+    return DS_OK;
+}
+
+ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *output,
+                         const char *csv, uint64_t *present, uint64_t *total, size_t *bad,
+                         char *msg, size_t msg_len) {
+    ds_sweep *all = NULL, *one = NULL;
+    size_t *origin = NULL;
+    ds_status st = DS_OK;
+    *bad = 0;
+    if (!inputs || ninputs < 1 || !output)
+        return DS_ERR_INVALID;
+    for (size_t q = 0; q < ninputs && st == DS_OK; q++) {
+        *bad = q;
+        if ((st = ds__sweep_load_file(inputs[q], q ? &one : &all, msg, msg_len)) != DS_OK)
+            break;
+        if (q == 0) {
+            if (!(origin = calloc((size_t)all->total, sizeof *origin)))
+                st = DS_ERR_NOMEM;
+            for (uint64_t r = 0; st == DS_OK && r < all->total; r++)
+                origin[r] = all->done[r] ? 1 : 0;
+            continue;
+        }
+        ds_sweep_difference d;
+        if (ds_sweep_spec_diff(&all->spec, &one->spec, &d)) {
+            char where[4200];
+            snprintf(where, sizeof where, "%s", inputs[0]);
+            ds__sweep_diff_message(&d, where, msg, msg_len);
+            st = DS_ERR_INVALID;
+        } else {
+            st = merge_into(all, one, q, origin, inputs, msg, msg_len);
+        }
+        ds_sweep_free(one);
+        one = NULL;
+    }
+    if (st == DS_OK) {
+        *bad = ninputs;
+        *present = all->ndone;
+        *total = all->total;
+        st = ds__sweep_write_results_as(all, output, "merged");
+        if (st == DS_OK && csv)
+            st = ds_sweep_write_runs_csv(all, csv);
+        if (st != DS_OK)
+            snprintf(msg, msg_len, "cannot write: %s", ds_strerror(st));
+    }
+    ds_sweep_free(all);
+    free(origin);
+    return st;
+}
