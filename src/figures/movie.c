@@ -1,6 +1,6 @@
 /*
- * movie.c - movie frames (ds_frame_render), the two-panel figure of Fig. 1 (ds_plot_attractors)
- * (the H5MD trajectory reader is io/h5md_read.c), see delayswarm_movie.h. Drawing goes through
+ * movie.c - movie frames (ds_frame_render), their extents and windows (also Fig. 1's, fig1.c;
+ * the H5MD trajectory reader is io/h5md_read.c), see delayswarm_figures.h. Drawing goes through
  * the ds__fig layer of plot.h.
  */
 #include "delayswarm.h"
@@ -16,16 +16,9 @@
 #define FRAME_MARGIN 0.06
 /* Band at the top of each box kept free of data for the time / legend, in text lines. */
 #define FRAME_BAND_LINES 2.0
-#define FRAME_BAND_MAX 0.3
 /* Agent dots: diameter as a fraction of the smaller box side, and its floor in pixels. */
 #define FRAME_DOT_FRACTION 0.011
 #define FRAME_DOT_MIN 3.0
-/* Fig. 1: arrows per unit speed as a fraction of the span of the positions (as in
- * ds_plot_snapshots but shorter, so that a ring of 150 arrows stays readable), legend row height in
- * text lines. */
-#define ATTR_ARROW_FRACTION 0.08
-#define ATTR_LEGEND_ROW 1.5
-#define ATTR_DEFAULT_SIZE 800
 
 static const ds__colour DOT_COLOUR = {0, 114, 178}; /* Okabe-Ito blue */
 static const ds__colour ARROW_COLOUR = {0, 0, 0};
@@ -64,8 +57,8 @@ void ds_frame_extent_add(double extent[4], size_t n, const double *pos, const do
 
 /* Pads the extent and gives it the box's shape, leaving a free band of the given fraction of the
  * height at the top: win = xmin, xmax, ymin, ymax for an equal-aspect panel that fills the box. */
-static ds_status fit_window(const double ext[4], double box_w, double box_h, double band,
-                            double win[4]) {
+ds_status ds__frame_fit_window(const double ext[4], double box_w, double box_h, double band,
+                               double win[4]) {
     double x0 = ext[0], x1 = ext[1], y0 = ext[2], y1 = ext[3], span, pad, aspect, xs, ys, cx, cy;
 
     if (!(x0 <= x1) || !(y0 <= y1) || !isfinite(x0) || !isfinite(x1) || !isfinite(y0) ||
@@ -104,15 +97,8 @@ static ds_status fit_window(const double ext[4], double box_w, double box_h, dou
     return win[0] < win[1] && win[2] < win[3] ? DS_OK : DS_ERR_INVALID;
 }
 
-static int finite_array(size_t n, const double *v) {
-    for (size_t i = 0; i < n; i++)
-        if (!isfinite(v[i]))
-            return 0;
-    return 1;
-}
-
 /* Splits interleaved (x, y) pairs into xs, ys. */
-static void split_xy(size_t n, const double *xy, double *xs, double *ys) {
+void ds__frame_split_xy(size_t n, const double *xy, double *xs, double *ys) {
     for (size_t i = 0; i < n; i++) {
         xs[i] = xy[2 * i];
         ys[i] = xy[2 * i + 1];
@@ -123,8 +109,8 @@ static void split_xy(size_t n, const double *xy, double *xs, double *ys) {
 
 static ds_status check_frame_panel(const ds_frame_panel *p) {
     if (p->n == 0 || p->n > INT32_MAX || p->pos == NULL || !(p->arrow_scale >= 0.0) ||
-        !isfinite(p->arrow_scale) || !finite_array(2 * p->n, p->pos) ||
-        (p->vel != NULL && !finite_array(2 * p->n, p->vel)))
+        !isfinite(p->arrow_scale) || !ds__fig_all_finite(2 * p->n, p->pos) ||
+        (p->vel != NULL && !ds__fig_all_finite(2 * p->n, p->vel)))
         return DS_ERR_INVALID;
     return DS_OK;
 }
@@ -143,13 +129,13 @@ static ds_status frame_panel(ds__fig *fig, const ds_frame_panel *p, double time,
     st = ds__fig_next_panel_size(fig, &box_w, &box_h, &line);
     if (st != DS_OK)
         return st;
-    band = fmin(FRAME_BAND_MAX, FRAME_BAND_LINES * line / box_h);
-    st = fit_window(ext, box_w, box_h, band, win);
+    band = fmin(DS__FRAME_BAND_MAX, FRAME_BAND_LINES * line / box_h);
+    st = ds__frame_fit_window(ext, box_w, box_h, band, win);
     if (st == DS_OK)
         st = ds__fig_panel(fig, win[0], win[1], win[2], win[3], "x", "y", p->title, 0);
-    split_xy(p->n, p->pos, xs, ys);
+    ds__frame_split_xy(p->n, p->pos, xs, ys);
     if (st == DS_OK && p->vel != NULL) {
-        split_xy(p->n, p->vel, us, vs);
+        ds__frame_split_xy(p->n, p->vel, us, vs);
         st = ds__fig_arrows(fig, p->n, xs, ys, us, vs, p->arrow_scale, ARROW_COLOUR);
     }
     if (st == DS_OK)
@@ -190,101 +176,6 @@ ds_status ds_frame_render(unsigned char *rgb, int width, int height, const ds_fr
                FRAME_DOT_FRACTION * fmin((double)width / (double)npanels, (double)height));
     for (size_t k = 0; k < npanels && st == DS_OK; k++)
         st = frame_panel(fig, &panels[k], time, dot, buf);
-    if (st != DS_OK)
-        goto cleanup;
-    st = ds__fig_close(fig, 1);
-    fig = NULL;
-cleanup:
-    (void)ds__fig_close(fig, 0);
-    free(buf);
-    return st;
-}
-
-/* ---------------------------------------------------------------- Fig. 1 */
-
-static ds_status check_snapshot_panel(const ds_snapshot_plot *p) {
-    if (p->n == 0 || p->nsnap == 0 || p->nsnap > 64 || p->n > INT32_MAX || p->pos == NULL ||
-        p->vel == NULL || p->times == NULL || p->nsnap > SIZE_MAX / 2 / p->n)
-        return DS_ERR_INVALID;
-    if (!finite_array(p->nsnap * p->n * 2, p->pos) || !finite_array(p->n * 2, p->vel) ||
-        !finite_array(p->nsnap, p->times))
-        return DS_ERR_INVALID;
-    return DS_OK;
-}
-
-/* Snapshot s of nsnap: red, green, blue with the last one always blue when nsnap <= 3 (as in
- * Fig. 1, where t = 300 is blue), then the further series colours. */
-static ds__colour colour_of(size_t nsnap, size_t s) {
-    return ds__colour_series(nsnap <= 3 ? s + 3 - nsnap : s);
-}
-
-static ds_status attractor_panel(ds__fig *fig, const ds_snapshot_plot *p, double dot, double *buf) {
-    const double *last = p->pos + (p->nsnap - 1) * p->n * 2;
-    double ext[4], win[4], box_w, box_h, line, band, row, scale;
-    double *xs = buf, *ys = buf + p->n, *us = buf + 2 * p->n, *vs = buf + 3 * p->n;
-    char label[64];
-    ds_status st;
-
-    ds_frame_extent_init(ext);
-    ds_frame_extent_add(ext, p->n * p->nsnap, p->pos, NULL, 0.0);
-    scale = ATTR_ARROW_FRACTION * fmax(fmax(ext[1] - ext[0], ext[3] - ext[2]), 1e-3);
-    ds_frame_extent_add(ext, p->n, last, p->vel, scale);
-    st = ds__fig_next_panel_size(fig, &box_w, &box_h, &line);
-    if (st != DS_OK)
-        return st;
-    row = ATTR_LEGEND_ROW * line / box_h;
-    band = fmin(FRAME_BAND_MAX + 0.2, 0.6 * row + row * (double)p->nsnap);
-    st = fit_window(ext, box_w, box_h, band, win);
-    if (st == DS_OK)
-        st = ds__fig_panel(fig, win[0], win[1], win[2], win[3], "x", "y", p->title, 0);
-    for (size_t s = 0; s < p->nsnap && st == DS_OK; s++) {
-        split_xy(p->n, p->pos + s * p->n * 2, xs, ys);
-        st = ds__fig_points(fig, p->n, xs, ys, colour_of(p->nsnap, s), dot);
-    }
-    /* xs, ys hold the last snapshot. */
-    split_xy(p->n, p->vel, us, vs);
-    if (st == DS_OK)
-        st = ds__fig_arrows(fig, p->n, xs, ys, us, vs, scale, DS__BLACK);
-    for (size_t s = 0; s < p->nsnap && st == DS_OK; s++) {
-        snprintf(label, sizeof label, "t = %.6g", p->times[s]);
-        st = ds__fig_text(fig, DS__COORD_PANEL, 0.04, 1.0 - row * (0.8 + (double)s), 0.0, label,
-                          colour_of(p->nsnap, s));
-    }
-    return st;
-}
-
-ds_status ds_plot_attractors(const char *path, const ds_snapshot_plot *panels, size_t npanels,
-                             int width, int height) {
-    ds__fig *fig = NULL;
-    double *buf = NULL, dot;
-    size_t nmax = 0;
-    ds_status st = DS_OK;
-
-    if (path == NULL || panels == NULL || npanels == 0 || npanels > DS_FRAME_MAX_PANELS ||
-        width < 0 || height < 0) {
-        st = DS_ERR_INVALID;
-        goto cleanup;
-    }
-    for (size_t k = 0; k < npanels && st == DS_OK; k++) {
-        st = check_snapshot_panel(&panels[k]);
-        if (panels[k].n > nmax)
-            nmax = panels[k].n;
-    }
-    if (st != DS_OK)
-        goto cleanup;
-    if (width == 0)
-        width = ATTR_DEFAULT_SIZE * (int)npanels;
-    if (height == 0)
-        height = ATTR_DEFAULT_SIZE;
-    buf = malloc(4 * nmax * sizeof *buf);
-    if (buf == NULL) {
-        st = DS_ERR_NOMEM;
-        goto cleanup;
-    }
-    st = ds__fig_open(&fig, path, width, height, (int)npanels, 1);
-    dot = fmax(4.0, 0.011 * fmin((double)width / (double)npanels, (double)height));
-    for (size_t k = 0; k < npanels && st == DS_OK; k++)
-        st = attractor_panel(fig, &panels[k], dot, buf);
     if (st != DS_OK)
         goto cleanup;
     st = ds__fig_close(fig, 1);

@@ -227,6 +227,19 @@ ds_status ds__fig_close(ds__fig *fig, int keep);
 /* The n + 1 cell edges of ascending grid values v[0..n-1]: halfway to each neighbour, half a
  * spacing beyond the ends (a unit cell around a single value), for maps drawn as cells. */
 void ds__fig_cell_edges(size_t n, const double *v, double *e);
+/* 1 if the n values are all finite (plot.c). */
+int ds__fig_all_finite(size_t n, const double *v);
+
+/* The windows of movie frames and of Fig. 1's panels (movie.c, used by fig1.c). The band at the
+ * top of a frame's box kept free of data for its time, at most this fraction of its height. */
+#define DS__FRAME_BAND_MAX 0.3
+/* Pads the extent ext (xmin, xmax, ymin, ymax) and gives it the box's shape, leaving a free band
+ * of the given fraction of the height at the top: win for an equal-aspect panel that fills the
+ * box. DS_ERR_INVALID for an empty or non-finite extent, a box not > 0 or a band not in [0, 1). */
+ds_status ds__frame_fit_window(const double ext[4], double box_w, double box_h, double band,
+                               double win[4]);
+/* Splits n interleaved (x, y) pairs into xs, ys. */
+void ds__frame_split_xy(size_t n, const double *xy, double *xs, double *ys);
 
 /* ---------------------------------------------------------------- shared panels of figures */
 

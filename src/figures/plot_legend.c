@@ -1,0 +1,161 @@
+/*
+ * plot_legend.c - the legend of a ds__fig figure (ds__fig_legend): its entries kept until the
+ * figure is closed, then laid out in rows in a band below the panels and drawn with their keys.
+ */
+#include "plot_impl.h"
+#include "atomic.h"
+
+#include <ctype.h>
+#include <limits.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* ---------------------------------------------------------------- legend */
+
+/* In character heights: key length, gap from key to label, gap between entries, row height,
+ * padding of the band. */
+#define KEY_LEN 2.6
+#define KEY_GAP 0.6
+#define ENTRY_GAP 1.8
+#define LEGEND_ROW 1.9
+#define LEGEND_PAD 0.5
+
+/* Width of entry k in NDC. */
+static double entry_width(const ds__fig *fig, size_t k, double ch_mm) {
+    int sup, sub;
+    return (KEY_LEN + KEY_GAP + ds__pl_text_width(fig->legend[k].label, &sup, &sub)) * ch_mm /
+           fig->pw_mm;
+}
+
+/* Assigns entries to rows: row_start[r] is the first entry of row r; returns the number of rows. */
+static size_t legend_rows(const ds__fig *fig, double ch_mm, size_t *row_start) {
+    const double avail = 1.0 - 2.0 * ENTRY_GAP * ch_mm / fig->pw_mm;
+    const double gap = ENTRY_GAP * ch_mm / fig->pw_mm;
+    size_t rows = 0;
+    double used = 0.0;
+    for (size_t k = 0; k < fig->nlegend; k++) {
+        double w = entry_width(fig, k, ch_mm);
+        if (k == 0 || used + gap + w > avail) {
+            row_start[rows++] = k;
+            used = w;
+        } else {
+            used += gap + w;
+        }
+    }
+    row_start[rows] = fig->nlegend;
+    return rows;
+}
+
+ds_status ds__fig_legend(ds__fig *fig, size_t n, const ds__legend_entry *entries) {
+    size_t total = 0, row_start[DS__LEGEND_MAX + 1];
+    if (fig == NULL || n == 0 || n > DS__LEGEND_MAX || entries == NULL)
+        return DS_ERR_INVALID;
+    for (size_t k = 0; k < n; k++) {
+        if (entries[k].label == NULL || entries[k].kind < DS__KEY_LINE ||
+            entries[k].kind > DS__KEY_SWATCH)
+            return DS_ERR_INVALID;
+        total += strlen(entries[k].label) + 1;
+    }
+    if (fig->failed != DS_OK || fig->used > 0 || fig->nlegend > 0)
+        return DS_ERR_STATE;
+    fig->legend_text = malloc(total);
+    if (fig->legend_text == NULL)
+        return DS_ERR_NOMEM;
+    char *p = fig->legend_text;
+    for (size_t k = 0; k < n; k++) {
+        size_t len = strlen(entries[k].label) + 1;
+        memcpy(p, entries[k].label, len);
+        fig->legend[k] = entries[k];
+        fig->legend[k].label = p;
+        p += len;
+    }
+    fig->nlegend = n;
+    /* The character height does not change between here and the panels unless the caller sets
+     * a text scale first; ds__fig_text_scale keeps the band in step. */
+    {
+        PLINT prev = 0;
+        PLFLT def, ht;
+        plgstrm(&prev);
+        plsstrm(fig->strm);
+        plgchr(&def, &ht);
+        plsstrm(prev);
+        size_t rows = legend_rows(fig, ht, row_start);
+        fig->band = (2.0 * LEGEND_PAD + LEGEND_ROW * (double)rows) * ht / fig->ph_mm;
+        if (fig->band > 0.6)
+            fig->band = 0.6;
+    }
+    return DS_OK;
+}
+
+/* Draws the legend into the band at the bottom of the page (from close_body). */
+void ds__pl_draw_legend(ds__fig *fig) {
+    const double ch = ds__pl_char_mm(), hx = ch / fig->pw_mm, hy = ch / fig->ph_mm;
+    size_t row_start[DS__LEGEND_MAX + 1], rows = legend_rows(fig, ch, row_start);
+    const double gap = ENTRY_GAP * hx;
+    ds__box all = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+
+    if (fig->used == 0)
+        pladv(1);
+    /* The whole page as viewport and window: world coordinates are page NDC here. */
+    {
+        plvpor(0.0, 1.0, 0.0, 1.0);
+        plwind(0.0, 1.0, 0.0, 1.0);
+        fig->vx0 = fig->wx0 = 0.0;
+        fig->vx1 = fig->wx1 = 1.0;
+        fig->vy0 = fig->wy0 = 0.0;
+        fig->vy1 = fig->wy1 = 1.0;
+    }
+    for (size_t r = 0; r < rows; r++) {
+        double w = 0.0;
+        for (size_t k = row_start[r]; k < row_start[r + 1]; k++)
+            w += entry_width(fig, k, ch) + (k > row_start[r] ? gap : 0.0);
+        double x = 0.5 * (1.0 - w);
+        double y = fig->band - (LEGEND_PAD + LEGEND_ROW * (0.5 + (double)r)) * hy;
+        for (size_t k = row_start[r]; k < row_start[r + 1]; k++) {
+            const ds__legend_entry *e = &fig->legend[k];
+            double kx0 = x, kx1 = x + KEY_LEN * hx, cx = 0.5 * (kx0 + kx1);
+            ds__pl_set_colour(e->c);
+            plwidth(LINE_WIDTH * fig->lw);
+            if (e->kind <= DS__KEY_DASHDOT) {
+                PLFLT lx[2] = {kx0, kx1}, ly[2] = {y, y};
+                ds__pl_set_style(fig, (int)e->kind);
+                plline(2, lx, ly);
+                plstyl(0, NULL, NULL);
+            } else if (e->kind == DS__KEY_DISC) {
+                PLFLT px[DISC_SEGMENTS], py[DISC_SEGMENTS];
+                double rx = 0.4 * hx, ry = 0.4 * hy;
+                for (int q = 0; q < DISC_SEGMENTS; q++) {
+                    px[q] = cx + rx * cos(2.0 * 3.14159265358979323846 * q / DISC_SEGMENTS);
+                    py[q] = y + ry * sin(2.0 * 3.14159265358979323846 * q / DISC_SEGMENTS);
+                }
+                plfill(DISC_SEGMENTS, px, py);
+            } else {
+                double sx = 0.5 * hx, sy = 0.5 * hy;
+                PLFLT bx[5] = {cx - sx, cx + sx, cx + sx, cx - sx, cx - sx};
+                PLFLT by[5] = {y - sy, y - sy, y + sy, y + sy, y - sy};
+                plfill(4, bx, by);
+                plscol0(IDX_DRAW, 110, 110, 110);
+                plcol0(IDX_DRAW);
+                plwidth(AXES_WIDTH * fig->lw);
+                plline(5, bx, by);
+            }
+            plcol0(IDX_AXES);
+            double tx = kx1 + KEY_GAP * hx;
+            plptex(tx, y, 1.0, 0.0, 0.0, e->label);
+            ds__box tb = ds__pl_text_box(fig, tx, y, 0.0, e->label);
+            ds__pl_rec_text(fig, -1, tb, e->label);
+            all.x0 = fmin(all.x0, kx0);
+            all.x1 = fmax(all.x1, tb.x1);
+            all.y0 = fmin(all.y0, tb.y0);
+            all.y1 = fmax(all.y1, tb.y1);
+            x += entry_width(fig, k, ch) + gap;
+        }
+    }
+    ds__pl_rec_box(fig, DS__REC_LEGEND, -1, all);
+}
