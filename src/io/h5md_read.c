@@ -161,39 +161,20 @@ ds_status ds_trajectory_read(const ds_trajectory *t, size_t frame, double *pos, 
 }
 
 ds_status ds_trajectory_param(const ds_trajectory *t, const char *name, double *out) {
-    hid_t a = -1, sp = -1, ty = -1;
-    H5T_class_t cls;
-    ds__h5_quiet g;
-    ds_status st = DS_OK;
+    hid_t g = -1;
+    ds__h5_quiet q;
+    ds_status st = DS_ERR_NOT_FOUND;
 
     if (t == NULL || name == NULL || out == NULL)
         return DS_ERR_INVALID;
-    ds__h5_quiet_begin(&g);
-    if (H5Lexists(t->file, "/parameters", H5P_DEFAULT) <= 0 ||
-        H5Aexists_by_name(t->file, "/parameters", name, H5P_DEFAULT) <= 0 ||
-        (a = H5Aopen_by_name(t->file, "/parameters", name, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
-        st = DS_ERR_NOT_FOUND;
-        goto cleanup;
-    }
-    sp = H5Aget_space(a);
-    ty = H5Aget_type(a);
-    cls = ty >= 0 ? H5Tget_class(ty) : H5T_NO_CLASS;
-    if (sp < 0 || H5Sget_simple_extent_type(sp) != H5S_SCALAR ||
-        (cls != H5T_INTEGER && cls != H5T_FLOAT)) {
-        st = DS_ERR_NOT_FOUND;
-        goto cleanup;
-    }
-    if (H5Aread(a, H5T_NATIVE_DOUBLE, out) < 0)
-        st = DS_ERR_FORMAT;
-cleanup:
-    if (ty >= 0)
-        H5Tclose(ty);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (a >= 0)
-        H5Aclose(a);
-    ds__h5_quiet_end(&g);
-    return st;
+    ds__h5_quiet_begin(&q);
+    if (H5Lexists(t->file, "/parameters", H5P_DEFAULT) > 0 &&
+        (g = H5Oopen(t->file, "/parameters", H5P_DEFAULT)) >= 0)
+        st = ds__h5_get_number(g, name, H5T_NATIVE_DOUBLE, 1, out);
+    if (g >= 0)
+        H5Oclose(g);
+    ds__h5_quiet_end(&q);
+    return st == DS_ERR_INVALID ? DS_ERR_NOT_FOUND : st; /* not one number: not a parameter */
 }
 
 /* Reads a whole dataset of doubles of rank 1 (frames) or 2 (frames x dim) with frames rows. */

@@ -203,3 +203,66 @@ void ds__h5_put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_
         break;
     }
 }
+
+/* ---------------------------------------------------------------- attribute readers */
+
+ds_status ds__h5_get_number(hid_t loc, const char *name, hid_t mtype, int scalar_only, void *out) {
+    if (H5Aexists(loc, name) <= 0)
+        return DS_ERR_NOT_FOUND;
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    if (a < 0)
+        return DS_ERR_NOT_FOUND;
+    hid_t sp = H5Aget_space(a), ty = H5Aget_type(a);
+    H5T_class_t cls = ty >= 0 ? H5Tget_class(ty) : H5T_NO_CLASS;
+    ds_status st = DS_OK;
+    if (sp < 0 || (cls != H5T_INTEGER && cls != H5T_FLOAT) ||
+        (scalar_only ? H5Sget_simple_extent_type(sp) != H5S_SCALAR
+                     : H5Sget_simple_extent_npoints(sp) != 1))
+        st = DS_ERR_INVALID;
+    else if (H5Aread(a, mtype, out) < 0)
+        st = DS_ERR_FORMAT;
+    if (ty >= 0)
+        H5Tclose(ty);
+    if (sp >= 0)
+        H5Sclose(sp);
+    H5Aclose(a);
+    return st;
+}
+
+ds_status ds__h5_get_string(hid_t loc, const char *name, size_t max, char **out) {
+    *out = NULL;
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    if (a < 0)
+        return DS_ERR_NOT_FOUND;
+    hid_t ft = H5Aget_type(a), mt = H5I_INVALID_HID;
+    ds_status st = DS_ERR_FORMAT;
+    size_t sz = ft >= 0 ? H5Tget_size(ft) : 0;
+    if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) == 0 && sz > 0 &&
+        (max == 0 || sz <= max)) {
+        char *buf = calloc(sz + 1, 1);
+        mt = H5Tcopy(H5T_C_S1);
+        if (!buf)
+            st = DS_ERR_NOMEM;
+        else if (mt >= 0 && H5Tset_size(mt, sz) >= 0 && H5Aread(a, mt, buf) >= 0) {
+            *out = buf;
+            buf = NULL;
+            st = DS_OK;
+        }
+        free(buf);
+    }
+    if (mt >= 0)
+        H5Tclose(mt);
+    if (ft >= 0)
+        H5Tclose(ft);
+    H5Aclose(a);
+    return st;
+}
+
+ds_status ds__h5_get_string_buf(hid_t loc, const char *name, char *out, size_t len) {
+    char *s = NULL;
+    ds_status st = ds__h5_get_string(loc, name, 0, &s);
+    if (st == DS_OK)
+        snprintf(out, len, "%s", s);
+    free(s);
+    return st;
+}

@@ -1,9 +1,9 @@
 /*
- * h5util.h - the HDF5 helpers every writer of the library shares (trajectories, mean-field
- * output, sweep results, trajectory reading): silencing HDF5's error printing around our calls,
- * and attributes written in the H5MD conventions (fixed-length null-terminated strings, little-
- * endian numbers). Each ds__h5_put_* does nothing once *st holds an error, so that a run of them
- * needs one check at the end.
+ * h5util.h - the HDF5 helpers every writer and reader of the library shares (trajectories,
+ * mean-field output, sweep results, trajectory reading): silencing HDF5's error printing around
+ * our calls, attributes written in the H5MD conventions (fixed-length null-terminated strings,
+ * little-endian numbers) and read back. Each ds__h5_put_* does nothing once *st holds an error,
+ * so that a run of them needs one check at the end.
  */
 #ifndef DS_H5UTIL_H
 #define DS_H5UTIL_H
@@ -60,5 +60,17 @@ void ds__h5_put_group(hid_t loc, const char *name, hid_t *out, ds_status *st);
 /* Row f of the parameter table (internal.h) of p as an attribute of g: a number, or an enum by
  * name. */
 void ds__h5_put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_status *st);
+
+/* Attribute `name` of loc as one number of memory type mtype (H5T_NATIVE_DOUBLE,
+ * H5T_NATIVE_UINT64, ...; HDF5 converts) into out: DS_ERR_NOT_FOUND if absent, DS_ERR_INVALID if
+ * it is not one integer or floating-point value (with scalar_only, a scalar; otherwise any
+ * dataspace of one element), DS_ERR_FORMAT if it cannot be read. */
+ds_status ds__h5_get_number(hid_t loc, const char *name, hid_t mtype, int scalar_only, void *out);
+/* A fixed-length string attribute of at most max bytes (0: any) into *out, malloc'ed and
+ * terminated: DS_ERR_NOT_FOUND if it cannot be opened, DS_ERR_FORMAT if it is no fixed-length
+ * string, too long or unreadable, DS_ERR_NOMEM. */
+ds_status ds__h5_get_string(hid_t loc, const char *name, size_t max, char **out);
+/* ds__h5_get_string into out (len bytes, truncated). */
+ds_status ds__h5_get_string_buf(hid_t loc, const char *name, char *out, size_t len);
 
 #endif /* DS_H5UTIL_H */

@@ -326,47 +326,6 @@ ds_status ds_results_write(const char *path, const ds_run_record *runs, size_t n
 
 /* ---------------------------------------------------------------- reading */
 
-static int read_str_attr(hid_t obj, const char *name, char *out, size_t len) {
-    int rc = -1;
-    char *buf = NULL;
-    hid_t a = H5Aopen(obj, name, H5P_DEFAULT), ft = H5I_INVALID_HID, mt = H5I_INVALID_HID;
-    if (a < 0)
-        return -1;
-    ft = H5Aget_type(a);
-    if (ft < 0 || H5Tget_class(ft) != H5T_STRING || H5Tis_variable_str(ft) != 0)
-        goto cleanup;
-    size_t sz = H5Tget_size(ft);
-    buf = calloc(sz + 1, 1);
-    mt = H5Tcopy(H5T_C_S1);
-    if (buf && mt >= 0 && H5Tset_size(mt, sz) >= 0 && H5Aread(a, mt, buf) >= 0) {
-        snprintf(out, len, "%s", buf);
-        rc = 0;
-    }
-cleanup:
-    free(buf);
-    if (mt >= 0)
-        H5Tclose(mt);
-    if (ft >= 0)
-        H5Tclose(ft);
-    H5Aclose(a);
-    return rc;
-}
-
-static int read_u64_attr(hid_t obj, const char *name, uint64_t *out) {
-    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-    if (a < 0)
-        return -1;
-    hid_t sp = H5Aget_space(a);
-    int rc =
-        sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1 && H5Aread(a, H5T_NATIVE_UINT64, out) >= 0
-            ? 0
-            : -1;
-    if (sp >= 0)
-        H5Sclose(sp);
-    H5Aclose(a);
-    return rc;
-}
-
 /* The runs of /runs after checking the dataset's rank and every field's presence and type. */
 static ds_status read_runs(hid_t file, ds_run_record **runs, size_t *nruns, char *msg, size_t len) {
     ds_status st = DS_ERR_FORMAT;
@@ -420,34 +379,15 @@ cleanup:
     return st;
 }
 
-/* A string attribute of /sweep into a malloc'ed, terminated p->values. */
+/* A string attribute of /sweep into a malloc'ed, terminated p->values (below 16 MB). */
 static ds_status read_string_param(hid_t g, ds__pvalue *p) {
-    hid_t a = H5Aopen(g, p->name, H5P_DEFAULT);
-    if (a < 0)
-        return DS_ERR_FORMAT;
-    hid_t ft = H5Aget_type(a), mt = H5I_INVALID_HID;
-    ds_status st = DS_ERR_FORMAT;
-    size_t sz = ft >= 0 ? H5Tget_size(ft) : 0;
-    if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) == 0 && sz > 0 &&
-        sz < ((size_t)1 << 24)) {
-        char *buf = calloc(sz + 1, 1);
-        mt = H5Tcopy(H5T_C_S1);
-        if (!buf)
-            st = DS_ERR_NOMEM;
-        else if (mt >= 0 && H5Tset_size(mt, sz) >= 0 && H5Aread(a, mt, buf) >= 0) {
-            p->values = buf;
-            p->count = strlen(buf);
-            buf = NULL;
-            st = DS_OK;
-        }
-        free(buf);
-    }
-    if (mt >= 0)
-        H5Tclose(mt);
-    if (ft >= 0)
-        H5Tclose(ft);
-    H5Aclose(a);
-    return st;
+    char *buf = NULL;
+    ds_status st = ds__h5_get_string(g, p->name, ((size_t)1 << 24) - 1, &buf);
+    if (st != DS_OK)
+        return st == DS_ERR_NOMEM ? st : DS_ERR_FORMAT;
+    p->values = buf;
+    p->count = strlen(buf);
+    return DS_OK;
 }
 
 /* One parameter of /sweep (g) into p->count and a malloc'ed p->values (a dataset may be empty,
@@ -559,14 +499,16 @@ ds_status ds__results_read_params(const char *path, ds_run_record **runs, size_t
         goto cleanup;
     }
     st = DS_ERR_FORMAT;
-    if (read_str_attr(file, "signature", meta->signature, sizeof meta->signature) < 0 ||
-        read_u64_attr(file, "total_runs", &meta->total_runs) < 0) {
+    if (ds__h5_get_string_buf(file, "signature", meta->signature, sizeof meta->signature) !=
+            DS_OK ||
+        ds__h5_get_number(file, "total_runs", H5T_NATIVE_UINT64, 0, &meta->total_runs) != DS_OK) {
         snprintf(msg, len, "is not a sweep results file (no signature or total_runs)");
         goto cleanup;
     }
-    if (read_str_attr(file, "description", meta->description, sizeof meta->description) < 0)
+    if (ds__h5_get_string_buf(file, "description", meta->description, sizeof meta->description) !=
+        DS_OK)
         meta->description[0] = '\0';
-    if (read_str_attr(file, "shard", meta->shard, sizeof meta->shard) < 0)
+    if (ds__h5_get_string_buf(file, "shard", meta->shard, sizeof meta->shard) != DS_OK)
         meta->shard[0] = '\0';
     if ((st = read_params(file, params, nparams, msg, len)) != DS_OK)
         goto cleanup;
