@@ -151,7 +151,7 @@ void ds__sweep_base_params(const ds_sweep *sw, uint64_t run, ds_params *p);
 
 /* 1 if rec's plan fields (point, realization, n, a, mu, sigma, seeds) are those of its run. */
 int ds__sweep_matches_plan(const ds_sweep *sw, const ds_run_record *rec);
-/* Stores rec as done (no journal). */
+/* Stores rec as done (no journal; sweep_spec.c). */
 void ds__sweep_store(ds_sweep *sw, const ds_run_record *rec);
 /* A short human-readable line of the parameters (the results file's description). */
 void ds__sweep_describe(const ds_sweep *sw, char *buf, size_t len);

@@ -48,15 +48,6 @@ ds_status ds_sweep_run_one(const ds_sweep *sw, uint64_t run, int threads, ds_ste
     return st;
 }
 
-void ds__sweep_store(ds_sweep *sw, const ds_run_record *rec) {
-    uint64_t run = (uint64_t)rec->run;
-    sw->recs[run] = *rec;
-    if (!sw->done[run]) {
-        sw->done[run] = 1;
-        sw->ndone++;
-    }
-}
-
 ds_status ds_sweep_record(ds_sweep *sw, const ds_run_record *rec) {
     if (!sw || !rec || rec->run < 0 || (uint64_t)rec->run >= sw->total ||
         (uint64_t)rec->run % sw->shard_K != sw->shard_k || sw->done[rec->run] ||

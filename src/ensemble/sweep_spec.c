@@ -1,6 +1,7 @@
 /*
  * sweep_spec.c - what a sweep is: the spec and its defaults, the checks made before anything
- * runs, the copy a ds_sweep keeps, and the plan (run index -> parameters). The signed
+ * runs, the copy a ds_sweep keeps, the plan (run index -> parameters) and the finished runs it
+ * holds (ds__sweep_store: the runs read back, merged or recorded). The signed
  * parameters and their comparison are in sweep_sign.c, the model's rows and the extra axes in
  * sweep_model.c.
  */
@@ -454,6 +455,15 @@ int ds__sweep_matches_plan(const ds_sweep *sw, const ds_run_record *rec) {
     return rec->point == want.point && rec->realization == want.realization && rec->n == want.n &&
            rec->a == want.a && same(rec->mu, want.mu) && same(rec->sigma, want.sigma) &&
            rec->seed == want.seed && rec->delay_seed == want.delay_seed;
+}
+
+void ds__sweep_store(ds_sweep *sw, const ds_run_record *rec) {
+    uint64_t run = (uint64_t)rec->run;
+    sw->recs[run] = *rec;
+    if (!sw->done[run]) {
+        sw->done[run] = 1;
+        sw->ndone++;
+    }
 }
 
 /* "N=2 values in [8,10]" for a list. */
