@@ -2,6 +2,8 @@
  * sweep_merge.c - joining the results files of a sweep's shards (ds_sweep_merge): each loaded
  * and checked against the first, a run present twice refused naming the file it is also in, the
  * union written as one results file of shard "merged".
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
 

@@ -2,6 +2,8 @@
  * sweep_open.c - a sweep's output before and after its runs: the shard, opening it fresh or
  * resumed (from its journal or from a finished results file), loading a results file back into a
  * ds_sweep (ds_sweep_load, also the merge's reader), and finishing (the journal removed).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
 

@@ -3,6 +3,8 @@
  * with the resolved parameters (the extra axes as lists and a table of every point's values),
  * and the CSVs of runs, points and per-start fits, each written under a temporary name and
  * renamed when complete.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
 #include "atomic.h"

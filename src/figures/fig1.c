@@ -3,6 +3,8 @@
  * the last one and a legend of their times (ds_plot_snapshots), and several such panels side by
  * side (ds_plot_attractors), through the ds__fig layer of plot.h; the attractors' windows are
  * the movie frames' (movie.c).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "plot.h"
 

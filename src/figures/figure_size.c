@@ -2,6 +2,8 @@
  * figure_size.c - a sweep's figures at a printed size (ds_figure_size): the pixels of the PNG at
  * DS_FIGURE_DPI and the points of the PDF for a figure's default aspect, and the writing of one
  * figure as both files.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_figures.h"
 

@@ -9,6 +9,8 @@
  * stream has an error buffer from plsError(), so every stream we make gets one. Both hooks point at
  * file-level state: PLplot itself is process-global and not thread-safe, so nothing is lost by
  * that.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "plot_impl.h"
 #include "atomic.h"

@@ -2,6 +2,8 @@
  * plot_draw.c - the drawing primitives of the ds__fig layer (plot.h): lines (clipped to the
  * window or not), shaded cells, filled polygons, discs, error bars, arrows and text, each
  * checked, run under the guard of plot_core.c and recorded.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "plot_impl.h"
 #include "atomic.h"

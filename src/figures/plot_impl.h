@@ -3,6 +3,8 @@
  * and the guarded PLplot calls, the layout record and the text extents (plot_core.c), opening,
  * closing, axes and panels (plot.c), the drawing primitives (plot_draw.c) and the legend
  * (plot_legend.c). Only these files include PLplot's header.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_PLOT_IMPL_H
 #define DS_PLOT_IMPL_H

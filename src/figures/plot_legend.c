@@ -1,6 +1,8 @@
 /*
  * plot_legend.c - the legend of a ds__fig figure (ds__fig_legend): its entries kept until the
  * figure is closed, then laid out in rows in a band below the panels and drawn with their keys.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "plot_impl.h"
 #include "atomic.h"

@@ -10,6 +10,8 @@
  * each is the cut tau_0 = mu of the bifurcation curves of 41 sigma values across the sweep's
  * (ds_bifurcation_crossings), the smallest coupling at which the curve crosses, within the
  * plane's couplings.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_figures.h"
 

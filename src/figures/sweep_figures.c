@@ -5,8 +5,9 @@
  * ensemble layer gives (its records, point summaries, per-start fits and P(ring) curves). Fig. 2d
  * and 2e, a plane of a and sigma or sizes N beside sigma: sweep_basin_figures.c; the sizes in
  * inches: figure_size.c.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
-#include "plot.h"
 #include "sweep_figures.h"
 
 #include <errno.h>

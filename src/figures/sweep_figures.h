@@ -1,6 +1,8 @@
 /*
  * sweep_figures.h - what the files that draw a sweep's figures share (sweep_figures.c: which
  * figures, Fig. 2a, 2b, 2c; sweep_basin_figures.c: Fig. 2d and 2e; figure_size.c: the sizes).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_SWEEP_FIGURES_H
 #define DS_SWEEP_FIGURES_H

@@ -2,6 +2,8 @@
  * sweep_curves.c - continuation curves for Fig. 2a read from a CSV (ds_sweep_curves_read): the
  * columns sigma, branch and mean_distance found by name in the header, one curve per branch in
  * order of appearance; rows whose sigma or <dr> is not a finite number are skipped.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm_io.h"
 
