@@ -1,6 +1,7 @@
 /*
  * sweep_spec.c - what a sweep is: the spec and its defaults, the checks made before anything
- * runs, the copy a ds_sweep keeps, and the plan (run index -> parameters). The signed
+ * runs, the copy a ds_sweep keeps, the plan (run index -> parameters) and the finished runs it
+ * holds (ds__sweep_store: the runs read back, merged or recorded). The signed
  * parameters and their comparison are in sweep_sign.c, the model's rows and the extra axes in
  * sweep_model.c.
  */
@@ -456,6 +457,15 @@ int ds__sweep_matches_plan(const ds_sweep *sw, const ds_run_record *rec) {
            rec->seed == want.seed && rec->delay_seed == want.delay_seed;
 }
 
+void ds__sweep_store(ds_sweep *sw, const ds_run_record *rec) {
+    uint64_t run = (uint64_t)rec->run;
+    sw->recs[run] = *rec;
+    if (!sw->done[run]) {
+        sw->done[run] = 1;
+        sw->ndone++;
+    }
+}
+
 /* "N=2 values in [8,10]" for a list. */
 static void describe_list(char *buf, size_t len, const char *name, const double *v, size_t n) {
     size_t used = strlen(buf);
@@ -487,4 +497,14 @@ void ds__sweep_describe(const ds_sweep *sw, char *buf, size_t len) {
              ds_delay_kind_name(s->model.delay.kind));
     for (size_t k = 0; k < s->n_axes; k++)
         describe_list(buf, len, s->axes[k].param, s->axes[k].values, s->axes[k].count);
+}
+
+/* The figures a sweep of spec s calls for (delayswarm_ensemble.h, ds_sweep_figures). */
+ds_sweep_figures ds_sweep_figures_of(const ds_sweep_spec *s) {
+    if (s->n_agents * s->n_coupling * s->n_mu <= 1)
+        return DS_FIGURES_SIGMA;
+    if (s->n_mu > 1 || s->n_axes > 0 || s->n_sigma < 2 ||
+        (s->n_agents > 1) + (s->n_coupling > 1) != 1)
+        return DS_FIGURES_NONE;
+    return s->n_coupling > 1 ? DS_FIGURES_PLANE : DS_FIGURES_SIZES;
 }
