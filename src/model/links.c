@@ -18,6 +18,8 @@
  * driver sums step by step exactly as for the all-to-all graph.
  */
 #include "graph.h"
+#include "coupling.h"
+#include "swarm_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -516,3 +518,87 @@ void ds__links_long(ds__pairs *pp, ds__links *lk, const double *hist, size_t hea
             }
     }
 }
+
+/* ---------------------------------------------------------------- the coupling entry */
+
+/* ds__graph_check, and the delayed repulsion, which reads every pair's stencil that a graph run
+ * does not keep. */
+static ds_status graph_check(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
+    ds_status st = ds__graph_check(p, field, msg, len);
+    if (st == DS_OK && p->graph != DS_GRAPH_ALL && p->repulsion > 0.0 && p->repulsion_delayed) {
+        *field = DS_PARAM_GRAPH;
+        return ds__say(msg, len, DS_ERR_INVALID,
+                       "the delayed repulsion needs the all-to-all graph");
+    }
+    return st;
+}
+
+static double graph_tau_bound(const ds_params *p, double bound) {
+    (void)p;
+    return bound;
+}
+
+/* The per-agent coupling and, with a graph, its links instead of every pair's stencil (`pairs`
+ * bytes) and its share of the short list (`shorts` bytes for all pairs). */
+static double graph_bytes(const ds_params *p, double pairs, double shorts) {
+    double n = (double)p->n, bytes = 3.0 * n * sizeof(double);
+    if (p->graph == DS_GRAPH_ALL)
+        return bytes;
+    double links = ds__graph_expected_links(p), frac = links / (n * (n - 1.0));
+    int sym = !ds__delays_asymmetric(p) && !(p->graph == DS_GRAPH_MATRIX && p->allow_asymmetric);
+    bytes += ds__links_bytes(p->n, links, sym) - pairs - (1.0 - frac) * shorts;
+    if (p->graph == DS_GRAPH_MATRIX)
+        bytes += n * n * sizeof(double);
+    return bytes;
+}
+
+/* A graph run's links in place of every pair's stencil: the owned adjacency, the graph, the
+ * agents' in-degrees and the link kernel, and the delay mean over the links. */
+static ds_status graph_create(ds_swarm *s, const ds_params *p) {
+    const size_t n = p->n;
+    if (p->graph == DS_GRAPH_ALL)
+        return DS_OK;
+    if (p->graph == DS_GRAPH_MATRIX) {
+        if (!(s->graph_matrix = malloc(n * n * sizeof *s->graph_matrix)))
+            return DS_ERR_NOMEM;
+        memcpy(s->graph_matrix, p->graph_matrix, n * n * sizeof *s->graph_matrix);
+        for (size_t i = 0; i < n; i++)
+            s->graph_matrix[i * n + i] = 0.0;
+        s->p.graph_matrix = s->graph_matrix; /* resolved: the swarm's own copy */
+    }
+    ds__graph g;
+    ds_status st = ds__graph_build(p, &g, NULL, 0);
+    if (st != DS_OK)
+        return st;
+    if ((s->degree = malloc(n * sizeof *s->degree))) {
+        for (size_t i = 0; i < n; i++) {
+            double k = 0.0;
+            for (size_t e = g.start[i]; e < g.start[i + 1]; e++)
+                k += g.w[e];
+            s->degree[i] = k;
+        }
+        s->nlinks = g.start[n];
+        st = ds__links_init(&s->pairs, &s->links, &g, p->dt, !ds__delays_asymmetric(p), s->tc.of,
+                            &s->tc, &s->delay_mean);
+    } else {
+        st = DS_ERR_NOMEM;
+    }
+    ds__graph_release(&g);
+    return st;
+}
+
+static void graph_free(ds_swarm *s) {
+    ds__links_release(&s->links);
+    free(s->graph_matrix);
+    free(s->degree);
+    s->graph_matrix = s->degree = NULL;
+}
+
+const ds__coupling_ops ds__coupling_graph = {
+    .name = "graph",
+    .check = graph_check,
+    .tau_bound = graph_tau_bound,
+    .bytes = graph_bytes,
+    .create = graph_create,
+    .free = graph_free,
+};

@@ -10,6 +10,8 @@
  * (tests/test_repulsion.c forces each path and compares).
  */
 #include "repulsion.h"
+#include "coupling.h"
+#include "swarm_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -345,3 +347,60 @@ void ds__repulsion_delayed(ds__repulsion *rp, const ds__pairs *pp, const double 
     kctx k = {.rp = rp, .pp = pp, .hh = hist + 2 * head};
     run_chunks(rp, &k, kernel_for(1), out, threads);
 }
+
+/* ---------------------------------------------------------------- the coupling entry */
+
+/* C_r >= 0 and l_r > 0, both finite, and the delayed form 0 or 1. */
+static ds_status repulsion_check(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
+    *field = DS_PARAM_REPULSION;
+    if (!isfinite(p->repulsion) || p->repulsion < 0.0)
+        return ds__say(msg, len, DS_ERR_INVALID,
+                       "the repulsion strength must be finite and >= 0, got %g", p->repulsion);
+    if (!isfinite(p->repulsion_length) || p->repulsion_length <= 0.0) {
+        *field = DS_PARAM_REPULSION_LENGTH;
+        return ds__say(msg, len, DS_ERR_INVALID,
+                       "the repulsion length must be finite and > 0, got %g", p->repulsion_length);
+    }
+    if (p->repulsion_delayed != 0 && p->repulsion_delayed != 1)
+        return ds__say(msg, len, DS_ERR_INVALID, "repulsion_delayed must be 0 or 1, got %g",
+                       (double)p->repulsion_delayed);
+    *field = DS_PARAM_NONE;
+    return DS_OK;
+}
+
+static double repulsion_tau_bound(const ds_params *p, double bound) {
+    (void)p;
+    return bound;
+}
+
+/* The kernel's buffers and the force F_i, n * 2. */
+static double repulsion_bytes(const ds_params *p, double stencils, double shorts) {
+    (void)stencils;
+    (void)shorts;
+    return p->repulsion > 0.0 ? ds__repulsion_bytes(p->n) + (double)p->n * 2.0 * sizeof(double)
+                              : 0.0;
+}
+
+static ds_status repulsion_create(ds_swarm *s, const ds_params *p) {
+    if (!(p->repulsion > 0.0))
+        return DS_OK;
+    ds_status st = ds__repulsion_init(&s->rep, s->n, p->repulsion, p->repulsion_length);
+    if (st != DS_OK)
+        return st;
+    return (s->frep = malloc(s->n * 2 * sizeof *s->frep)) ? DS_OK : DS_ERR_NOMEM;
+}
+
+static void repulsion_free(ds_swarm *s) {
+    ds__repulsion_release(&s->rep);
+    free(s->frep);
+    s->frep = NULL;
+}
+
+const ds__coupling_ops ds__coupling_repulsion = {
+    .name = "repulsion",
+    .check = repulsion_check,
+    .tau_bound = repulsion_tau_bound,
+    .bytes = repulsion_bytes,
+    .create = repulsion_create,
+    .free = repulsion_free,
+};

@@ -21,6 +21,8 @@
  */
 #include "signal_speed.h"
 #include "graph.h"
+#include "coupling.h"
+#include "swarm_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -272,3 +274,35 @@ double ds__signal_stencil(const ds__signal *g, const double *hist, size_t head, 
     }
     return -1.0;
 }
+
+/* ---------------------------------------------------------------- the coupling entry */
+
+static double signal_bytes(const ds_params *p, double stencils, double shorts) {
+    (void)stencils;
+    (void)shorts;
+    return ds__signal_bytes(p);
+}
+
+/* The links and their solver (nothing at c = inf); the first sum comes after the start. */
+static ds_status signal_create(ds_swarm *s, const ds_params *p) {
+    (void)p;
+    return ds__signal_create(&s->p, &s->pairs, s->tc.of, &s->tc, &s->sig);
+}
+
+static void signal_free(ds_swarm *s) {
+    ds__signal_free(s->sig);
+    free(s->sig_s);
+    free(s->sig_s2);
+    s->sig = NULL;
+    s->sig_s = s->sig_s2 = NULL;
+}
+
+const ds__coupling_ops ds__coupling_signal = {
+    .name = "signal speed",
+    .check = ds__signal_check,
+    .tau_bound = ds__signal_tau_bound,
+    .bytes = signal_bytes,
+    .create = signal_create,
+    .free = signal_free,
+    .travel = 1,
+};

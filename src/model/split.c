@@ -12,7 +12,7 @@
  *
  * Memory: a split process holds only its own chunks' partial sums (the unsplit buffer of all
  * nchunks is freed while split), (hi - lo) npad 2B doubles; ds_params_memory_estimate_split
- * counts them.
+ * (budget.c) counts them.
  */
 #include "swarm_internal.h"
 
@@ -77,21 +77,6 @@ ds_param_id ds_params_split_field(const ds_params *p) {
            : p->switch_rate > 0.0     ? DS_PARAM_SWITCH_RATE
            : p->modulation_eps != 0.0 ? DS_PARAM_MODULATION
                                       : DS_PARAM_NONE;
-}
-
-size_t ds_params_memory_estimate_split(const ds_params *p, int rank, int size) {
-    if (size < 1 || rank < 0 || rank >= size)
-        return 0;
-    size_t base = ds_params_memory_estimate(p);
-    if (size == 1 || base == 0 || base == SIZE_MAX)
-        return base;
-    /* As ds_swarm_set_split allocates (the creation holds both buffers for a moment). */
-    const size_t nch = ds__pairs_nchunks(p->n);
-    const double nloc =
-        (double)(ds_split_first_chunk(nch, rank + 1, size) - ds_split_first_chunk(nch, rank, size));
-    const double bytes =
-        (double)base + nloc * (double)((p->n + 7) & ~(size_t)7) * BW * sizeof(double);
-    return bytes < (double)SIZE_MAX ? (size_t)bytes : SIZE_MAX;
 }
 
 ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx) {

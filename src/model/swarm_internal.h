@@ -1,6 +1,8 @@
 /*
- * swarm_internal.h - the layout of the swarm object, shared by the driver (swarm.c) and the
- * checkpoint and history-snapshot code (checkpoint.c), which must save and restore all of it.
+ * swarm_internal.h - the layout of the swarm object, shared by its creation (swarm.c), the step
+ * (step.c), the observables (observe.c), the couplings' entries (coupling.h) and the checkpoint
+ * and history-snapshot code (checkpoint.c), which must save and restore all of it; and what
+ * those files call of each other.
  */
 #ifndef DS_SWARM_INTERNAL_H
 #define DS_SWARM_INTERNAL_H
@@ -18,12 +20,18 @@ enum { DS__REGIME_NONE, DS__REGIME_COMPACT, DS__REGIME_RING };
 
 enum { OBS_DIST, OBS_SPEED, OBS_VX, OBS_VY, OBS_POL, OBS_ANG, OBS_MSPEED, NOBS };
 
-/* The delay function's context (swarm.c's tau_of): the swarm's own, since regenerated stencils
- * (pairs_regen.c) call it at every block. */
+/* The delay function's context and the function (swarm.c's tau_of): the swarm's own, since
+ * regenerated stencils (pairs_regen.c) call it at every block. */
 struct ds__tau_ctx {
     const ds_params *p;
     const double *matrix;
+    double (*of)(const void *ctx, size_t i, size_t j);
 };
+
+/* The delays drawn independently per direction (two per unordered pair). */
+static inline int ds__delays_asymmetric(const ds_params *p) {
+    return p->delay.kind == DS_DELAY_MATRIX ? p->allow_asymmetric : p->asymmetric_draws;
+}
 
 struct ds_swarm {
     ds_params p; /* resolved copy; its pointer fields are NULL */
@@ -86,7 +94,32 @@ struct ds_swarm {
     uint64_t regime_exits[2];
 };
 
-/* ---------------------------------------------------------------- the step's paths (swarm.c) */
+/* ---------------------------------------------------------------- the budget (budget.c) */
+
+/* The largest delay the run can see (the law's or matrix's bound, then every coupling's);
+ * *travel (if not NULL): the part that is a signal's travel time. */
+double ds__tau_bound(const ds_params *p, double *travel);
+/* Whether the stencils may be regenerated (nothing but the pair sum reads the stored ones), and
+ * whether they are: asked for, or automatic with stored ones above the limit and regenerated ones
+ * within it. */
+int ds__regen_allowed(const ds_params *p);
+int ds__regen_use(const ds_params *p);
+
+/* ---------------------------------------------------------------- step and window */
+
+/* D at t = 0 through the kernel of the run's graph (step.c). */
+void ds__swarm_initial_sum(ds_swarm *s);
+/* The window (observe.c): set to [t1, t2]; the sample of the current step; a new window from now
+ * (DS_ERR_INVALID when t1 is before now). */
+void ds__window_resolve(ds_swarm *s, double t1, double t2);
+void ds__window_update(ds_swarm *s);
+ds_status ds__window_change(ds_swarm *s, double t1, double t2);
+/* The forced step path (DS__STEP_*, -1 automatic) and the instruction set of the fused step and
+ * the window's sums (step_path.c). */
+int ds__step_path(void);
+int ds__step_isa(void);
+
+/* ---------------------------------------------------------------- the step's paths (step.c) */
 
 /* The fused Heun step of the agents (heun.c): the state r, v at t_k and the delayed sums D at
  * t_k and Dp at t_{k+1} (copied into Dp from the block's column blk first, unless blk is NULL)

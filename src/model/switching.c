@@ -65,82 +65,20 @@ struct ds__tv {
     int synced;
 };
 
-/* ---------------------------------------------------------------- checks and bounds */
+/* ---------------------------------------------------------------- bounds */
 
 static int tv_on(const ds_params *p) {
     return p->switch_rate > 0.0 || p->modulation_eps != 0.0;
 }
 
-ds_status ds__tv_check(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
-    if (!isfinite(p->switch_rate) || p->switch_rate < 0.0) {
-        *field = DS_PARAM_SWITCH_RATE;
-        return ds__say(msg, len, DS_ERR_INVALID, "must be finite and >= 0, got %g", p->switch_rate);
-    }
-    if (p->switch_rate * p->dt > 1.0) {
-        *field = DS_PARAM_SWITCH_RATE;
-        return ds__say(msg, len, DS_ERR_INVALID,
-                       "more than one switch per link and step on average (rate x dt = %g > 1): "
-                       "use a smaller dt",
-                       p->switch_rate * p->dt);
-    }
-    if (!isfinite(p->modulation_eps) || !(fabs(p->modulation_eps) < 1.0)) {
-        *field = DS_PARAM_MODULATION;
-        return ds__say(msg, len, DS_ERR_INVALID, "eps must be finite with |eps| < 1, got %g",
-                       p->modulation_eps);
-    }
-    if (p->modulation_eps != 0.0 && !isfinite(p->modulation_omega)) {
-        *field = DS_PARAM_MODULATION;
-        return ds__say(msg, len, DS_ERR_INVALID, "omega must be finite, got %g",
-                       p->modulation_omega);
-    }
-    if (!tv_on(p))
-        return DS_OK;
-    *field = p->switch_rate > 0.0 ? DS_PARAM_SWITCH_RATE : DS_PARAM_MODULATION;
-    if (p->switch_rate > 0.0 && p->modulation_eps != 0.0)
-        return ds__say(msg, len, DS_ERR_INVALID, "switching and modulation cannot be combined");
-    if (p->delay.kind == DS_DELAY_MATRIX)
-        return ds__say(msg, len, DS_ERR_INVALID,
-                       "an explicit delay matrix is static: time-varying delays need a delay law");
-    if (p->asymmetric_draws == 2)
-        return ds__say(msg, len, DS_ERR_INVALID,
-                       "one delay per receiver (asymmetric_draws = 2, delay draws 'receiver') is "
-                       "static: time-varying delays redraw or modulate every link on its own");
-    if (p->graph != DS_GRAPH_ALL)
-        return ds__say(msg, len, DS_ERR_INVALID, "time-varying delays need the all-to-all graph");
-    if (p->repulsion > 0.0 && p->repulsion_delayed)
-        return ds__say(msg, len, DS_ERR_INVALID,
-                       "the delayed repulsion reads the static stencils: not with time-varying "
-                       "delays");
-    *field = DS_PARAM_NONE;
-    return DS_OK;
-}
-
 /* The largest delay a redraw can give: u < 1 is at most 1 - 2^-53 and the quantile is monotone. */
-static double switch_tau_max(const ds_delay_dist *d) {
+double ds__switch_tau_max(const ds_delay_dist *d) {
     return ds_delay_dist_quantile(d, 1.0 - 0x1p-53);
 }
 
-double ds__tv_tau_bound(const ds_params *p, double static_bound) {
-    if (p->delay.kind == DS_DELAY_MATRIX)
-        return static_bound;
-    if (p->switch_rate > 0.0 && isfinite(p->switch_rate)) {
-        double t = switch_tau_max(&p->delay);
-        return t > static_bound ? t : static_bound;
-    }
-    if (p->modulation_eps != 0.0 && fabs(p->modulation_eps) < 1.0)
-        return static_bound * (1.0 + fabs(p->modulation_eps));
-    return static_bound;
-}
-
-double ds__tv_bytes(const ds_params *p) {
-    if (p->delay.kind == DS_DELAY_MATRIX)
-        return 0.0;
+double ds__switch_bytes(const ds_params *p) {
     double n = (double)p->n, links = n * (n - 1.0) * (p->asymmetric_draws ? 1.0 : 0.5);
-    if (p->switch_rate > 0.0) /* per link: cur, next, nexts, bnext, flag; the lists grow with use */
-        return links * 33.0 + sizeof(struct ds__tv);
-    if (p->modulation_eps != 0.0)
-        return ds__mod_bytes(p);
-    return 0.0;
+    return links * 33.0 + sizeof(struct ds__tv);
 }
 
 /* ---------------------------------------------------------------- the event process */
@@ -336,7 +274,7 @@ ds_status ds__tv_create(const ds_params *p, ds__pairs *pp, ds__tv **out) {
     tv->seed = p->delay_seed;
     tv->rate = p->switch_rate;
     tv->dt = p->dt;
-    tv->tau_max = switch_tau_max(&p->delay);
+    tv->tau_max = ds__switch_tau_max(&p->delay);
     tv->sym = !p->asymmetric_draws;
     tv->n = pp->n;
     tv->npairs = pp->npairs;

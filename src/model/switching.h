@@ -29,17 +29,14 @@
 typedef struct ds__tv ds__tv;
 typedef struct ds__mod ds__mod;
 
-/* switch_rate and modulation_eps/omega of p: DS_PARAM_SWITCH_RATE or DS_PARAM_MODULATION with a
- * reason (range, an explicit matrix, a graph, the delayed repulsion, both at once). */
-ds_status ds__tv_check(const ds_params *p, ds_param_id *field, char *msg, size_t len);
-/* The largest delay the run can use, from the static runs' bound: for switching the largest value
- * the law's inversion can return, quantile(1 - 2^-54) (every redraw is clamped to it, which
- * changes nothing but the rounding of a quantile that is not monotone in its last bits); for
- * modulation static_bound (1 + |eps|). */
-double ds__tv_tau_bound(const ds_params *p, double static_bound);
-/* Extra bytes of the run (estimate): 33 per link for switching, 16 per directed pair and the
- * per-chunk sums for modulation. */
-double ds__tv_bytes(const ds_params *p);
+/* The checks, the delay bounds (for switching the largest value the law's inversion can return,
+ * quantile(1 - 2^-53), to which every redraw is clamped; for modulation the static bound times
+ * 1 + |eps|) and the bytes (33 per link for switching, 16 per directed pair and the per-chunk
+ * sums for modulation) are the coupling entries ds__coupling_switching and
+ * ds__coupling_modulation (coupling.h, timevarying.c). Their pieces from here: the largest
+ * delay a redraw can give (the law's quantile at 1 - 2^-53), the switching's bytes. */
+double ds__switch_tau_max(const ds_delay_dist *d);
+double ds__switch_bytes(const ds_params *p);
 
 /* NULL in *out when neither is on. Otherwise widens pp's ring to the bound (pp->L, and the short
  * list's offsets with it) and takes over pp's short and m = 0 lists (their arrays are reallocated
