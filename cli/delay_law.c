@@ -85,26 +85,12 @@ void cli_delay_law_describe(const ds_delay_dist *d, char *buf, size_t cap) {
 }
 
 int cli_delay_law_moments(ds_delay_dist *d, int mu_given, double mean, int sigma_given, double sd) {
-    if (d->kind == DS_DELAY_TRUNC_GAUSS || d->kind == DS_DELAY_MATRIX ||
-        (!mu_given && !sigma_given))
-        return 0;
-    if (d->kind == DS_DELAY_FIXED && !sigma_given) {
-        d->mu = mean; /* --mu of a fixed delay is the delay */
-        return 0;
-    }
     ds_param_id id;
     char msg[300];
-    if (ds_delay_dist_check_field(d, &id, msg, sizeof msg) != DS_OK)
-        return 0; /* the run's own check names the law's parameter */
-    double m = mu_given ? mean : ds_delay_dist_mean(d);
-    double s = sigma_given ? sd : sqrt(ds_delay_dist_variance(d));
-    ds_delay_dist out;
-    if (ds_delay_dist_with_moments(d, m, s, &out, &id, msg, sizeof msg) == DS_OK) {
-        *d = out;
+    if (ds_delay_dist_apply_moments(d, mu_given, mean, sigma_given, sd, &id, msg, sizeof msg) ==
+        DS_OK)
         return 0;
-    }
-    return cli_usage_error(id == DS_PARAM_MU      ? "--mu"
-                           : id == DS_PARAM_SIGMA ? "--sigma"
-                                                  : "--delay-law",
+    return cli_usage_error(id == DS_PARAM_MU || id == DS_PARAM_SIGMA ? cli_param_option(id)
+                                                                     : "--delay-law",
                            "%s", msg);
 }

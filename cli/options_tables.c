@@ -453,41 +453,14 @@ int (*cli_command_run(const cli_command *cmd))(int argc, char **argv) {
 
 /* ---------------------------------------------------------------- parameter ids */
 
+/* The option of each id (DS_PARAM_ID_LIST): its own, or "--" and the id's name where the row
+ * has DS_PARAM_OPT_SAME (the empty string, whose size is 1). */
+#define OPTION_ROW(id, name, option) [DS_PARAM_##id] = sizeof(option) == 1 ? "--" name : (option),
 const char *cli_param_option(ds_param_id id) {
-    static const char *const names[DS_PARAM_COUNT] = {
-        [DS_PARAM_N] = "--agents",
-        [DS_PARAM_A] = "--coupling",
-        [DS_PARAM_DT] = "--dt",
-        [DS_PARAM_BOX] = "--box",
-        [DS_PARAM_THREADS] = "--threads",
-        [DS_PARAM_DELAY_KIND] = "--delay-law",
-        [DS_PARAM_MU] = "--mu",
-        [DS_PARAM_SIGMA] = "--sigma",
-        [DS_PARAM_DELAY_MIN] = "--delay-min",
-        [DS_PARAM_DELAY_MAX] = "--delay-max",
-        [DS_PARAM_DELAY_MATRIX] = "--delays",
-        [DS_PARAM_INITIAL] = "--initial",
-        [DS_PARAM_HISTORY] = "--history",
-        [DS_PARAM_WINDOW] = "--window",
-        [DS_PARAM_T_END] = "--t-end",
-        [DS_PARAM_DELAY_LAW] = "--delay-law",
-        [DS_PARAM_ASYMMETRIC_DRAWS] = "--delay-draws",
-        [DS_PARAM_ALPHA] = "--alpha",
-        [DS_PARAM_BETA] = "--beta",
-        [DS_PARAM_REPULSION] = "--repulsion",
-        [DS_PARAM_REPULSION_LENGTH] = "--repulsion-length",
-        [DS_PARAM_GRAPH] = "--graph",
-        [DS_PARAM_NORMALIZE] = "--normalize",
-        [DS_PARAM_SWITCH_RATE] = "--switch-rate",
-        [DS_PARAM_MODULATION] = "--modulation",
-        [DS_PARAM_NOISE] = "--noise",
-        [DS_PARAM_SIGNAL_SPEED] = "--signal-speed",
-        [DS_PARAM_SIGNAL_RANGE] = "--signal-range",
-        [DS_PARAM_INITIAL_VELOCITY] = "--initial-velocity",
-        [DS_PARAM_STENCILS] = "--stencils",
-    };
-    return (unsigned)id < DS_PARAM_COUNT ? names[id] : NULL;
+    static const char *const options[DS_PARAM_COUNT] = {DS_PARAM_ID_LIST(OPTION_ROW)};
+    return (unsigned)id < DS_PARAM_COUNT ? options[id] : NULL;
 }
+#undef OPTION_ROW
 
 int cli_check_params(const ds_params *p, double t_end, const cli_param_rename *rename) {
     char msg[512];

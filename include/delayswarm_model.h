@@ -23,6 +23,7 @@
 #ifndef DELAYSWARM_MODEL_H
 #define DELAYSWARM_MODEL_H
 
+#include "delayswarm_params.h"
 #include <stddef.h>
 #include <stdint.h>
 
@@ -348,50 +349,14 @@ typedef struct {
 DS_API ds_params ds_params_default(void);
 
 /* The field of ds_params that a failed check is about (so that a caller maps it to its own
- * option name without reading the message). */
-typedef enum {
-    DS_PARAM_NONE = 0,         /* no parameters at all */
-    DS_PARAM_N,                /* n */
-    DS_PARAM_A,                /* a */
-    DS_PARAM_DT,               /* dt */
-    DS_PARAM_BOX,              /* box */
-    DS_PARAM_THREADS,          /* threads */
-    DS_PARAM_DELAY_KIND,       /* delay.kind */
-    DS_PARAM_MU,               /* delay.mu */
-    DS_PARAM_SIGMA,            /* delay.sigma */
-    DS_PARAM_DELAY_MIN,        /* delay.lower */
-    DS_PARAM_DELAY_MAX,        /* delay.upper */
-    DS_PARAM_DELAY_MATRIX,     /* delay_matrix, allow_asymmetric */
-    DS_PARAM_INITIAL,          /* initial */
-    DS_PARAM_HISTORY,          /* history, history_fn */
-    DS_PARAM_WINDOW,           /* window_t1, window_t2 */
-    DS_PARAM_T_END,            /* the final time of a run (ds_params_check_run) */
-    DS_PARAM_DELAY_LAW,        /* a parameter of a delay law other than the Gaussian's (lo, hi,
-                                  shape, scale, m, s, mean, shift, w, mu1, sigma1, mu2, sigma2,
-                                  samples); the message names the parameter */
-    DS_PARAM_ASYMMETRIC_DRAWS, /* asymmetric_draws */
-    DS_PARAM_ALPHA,            /* alpha */
-    DS_PARAM_BETA,             /* beta */
-    DS_PARAM_REPULSION,        /* repulsion */
-    DS_PARAM_REPULSION_LENGTH, /* repulsion_length */
-    DS_PARAM_GRAPH,            /* graph, graph_p, graph_k, graph_beta, graph_matrix (and
-                                  allow_asymmetric for it); the message names the key ("p: ...") */
-    DS_PARAM_NORMALIZE,        /* normalize */
-    DS_PARAM_SWITCH_RATE,      /* switch_rate */
-    DS_PARAM_MODULATION,       /* modulation_eps, modulation_omega */
-    DS_PARAM_NOISE,            /* noise, noise_kind */
-    DS_PARAM_SIGNAL_SPEED,     /* signal_speed, signal_explicit */
-    DS_PARAM_SIGNAL_RANGE,     /* signal_range */
-    DS_PARAM_INITIAL_VELOCITY, /* initial_velocity */
-    DS_PARAM_STENCILS,         /* stencils */
-    DS_PARAM_COUNT
-} ds_param_id;
+ * option name without reading the message): one row each of DS_PARAM_ID_LIST
+ * (delayswarm_params.h), which gives the fields of each. */
+#define DS__PARAM_ENUM(id, name, option) DS_PARAM_##id,
+typedef enum { DS_PARAM_ID_LIST(DS__PARAM_ENUM) DS_PARAM_COUNT } ds_param_id;
+#undef DS__PARAM_ENUM
 
-/* "n", "a", "dt", "box", "threads", "delay", "mu", "sigma", "delay-min", "delay-max", "delays",
- * "initial", "history", "window", "t-end", "delay-law", "asymmetric-draws", "alpha", "beta",
- * "repulsion", "repulsion-length", "graph", "normalize", "switch-rate", "modulation", "noise",
- * "signal-speed", "signal-range", "initial-velocity", "stencils" ("parameters" for DS_PARAM_NONE or
- * an unknown id). */
+/* The id's name in DS_PARAM_ID_LIST ("n", "a", "dt", ..., "delay-min", ..., "stencils";
+ * "parameters" for DS_PARAM_NONE or an unknown id). */
 DS_API const char *ds_param_name(ds_param_id id);
 
 /* The table of the resolved parameters (the one list behind the H5MD "parameters" group and the
@@ -448,6 +413,23 @@ DS_API ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *
 DS_API ds_status ds_delay_dist_with_moments(const ds_delay_dist *d, double mean, double sd,
                                             ds_delay_dist *out, ds_param_id *field, char *msg,
                                             size_t msg_len);
+/* The rule of mu and sigma for every law, as runs, sweeps and the Python package apply it: for
+ * the Gaussian they are its parameters tau_0 and tau_1; with another law they are its mean and
+ * standard deviation (ds_delay_dist_with_moments moves the law to them).
+ *   d:          the law, changed in place (only on success);
+ *   mean_given: whether mean was given (else the law keeps its own mean);
+ *   mean:       the mean delay mu (the Gaussian's tau_0; a fixed law's delay);
+ *   sd_given:   whether sd was given (else the law keeps its own sd);
+ *   sd:         the standard deviation sigma (the Gaussian's tau_1);
+ *   field, msg, msg_len: as ds_delay_dist_with_moments (field may be NULL, msg NULL or 0).
+ * Nothing given, a delay matrix, or a law that fails its own check (which then names its
+ * parameter): d unchanged, DS_OK. A fixed law without sd: its delay set to mean. Otherwise
+ * ds_delay_dist_with_moments with the law's own mean or sd where not given: DS_ERR_INVALID with
+ * DS_PARAM_MU, DS_PARAM_SIGMA, DS_PARAM_DELAY_KIND (a measured law) or DS_PARAM_DELAY_LAW and
+ * a reason where it refuses. Values are not checked here for the Gaussian (its check does). */
+DS_API ds_status ds_delay_dist_apply_moments(ds_delay_dist *d, int mean_given, double mean,
+                                             int sd_given, double sd, ds_param_id *field,
+                                             char *msg, size_t msg_len);
 /* The same check, with the reason prefixed by the field's name ("n: ...", "sigma: ...",
  * "delays: ..."). */
 DS_API ds_status ds_params_check(const ds_params *p, char *msg, size_t msg_len);

@@ -560,10 +560,16 @@ static int Swarm_init(SwarmObject *o, PyObject *args, PyObject *kwargs) {
         goto done;
     ds_param_id id = DS_PARAM_NONE;
     char msg[512] = "";
-    ds_status st;
-    Py_BEGIN_ALLOW_THREADS;
-    st = ds_params_check_field(&p, &id, msg, sizeof msg);
-    Py_END_ALLOW_THREADS;
+    /* mu and sigma: the Gaussian's parameters, another law's mean and sd (as runs and sweeps). */
+    const int mu_given = kwargs && PyDict_GetItemString(kwargs, "mu");
+    const int sigma_given = kwargs && PyDict_GetItemString(kwargs, "sigma");
+    ds_status st = ds_delay_dist_apply_moments(&p.delay, mu_given, p.delay.mu, sigma_given,
+                                               p.delay.sigma, &id, msg, sizeof msg);
+    if (st == DS_OK) {
+        Py_BEGIN_ALLOW_THREADS;
+        st = ds_params_check_field(&p, &id, msg, sizeof msg);
+        Py_END_ALLOW_THREADS;
+    }
     if (st != DS_OK) {
         raise_param_id(st, id, msg);
         goto done;

@@ -259,27 +259,14 @@ static ds_status apply_moments(const ds_sweep *sw, const uint64_t *idx, ds_param
     size_t nm, ns;
     ds__sweep_mu_sigma(&sw->spec, 0, &mv, &nm);
     ds__sweep_mu_sigma(&sw->spec, 1, &sv, &ns);
-    if (p->delay.kind == DS_DELAY_TRUNC_GAUSS) {
-        p->delay.mu = mv[idx[2]];
-        p->delay.sigma = sv[idx[3]];
-        rec->mu = p->delay.mu;
-        rec->sigma = p->delay.sigma;
-        return DS_OK;
-    }
-    /* Another law: its own moments where an axis is empty (a valid law; the run's check names
-     * an invalid one). */
-    int valid = ds_delay_dist_check(&p->delay) == DS_OK;
-    double mean = nm ? mv[idx[2]] : valid ? ds_delay_dist_mean(&p->delay) : NAN;
-    double sd = ns ? sv[idx[3]] : valid ? sqrt(ds_delay_dist_variance(&p->delay)) : NAN;
-    rec->mu = mean;
-    rec->sigma = sd;
-    if (!nm && !ns)
-        return DS_OK;
-    ds_delay_dist out;
-    ds_status st = ds_delay_dist_with_moments(&p->delay, mean, sd, &out, id, msg, len);
-    if (st == DS_OK)
-        p->delay = out;
-    return st;
+    /* The record: the Gaussian's parameters, or another law's moments (its own where an axis is
+     * empty; NaN for an invalid law, which the run's check names). */
+    const int gauss = p->delay.kind == DS_DELAY_TRUNC_GAUSS;
+    const int valid = gauss || ds_delay_dist_check(&p->delay) == DS_OK;
+    rec->mu = nm ? mv[idx[2]] : valid ? ds_delay_dist_mean(&p->delay) : NAN;
+    rec->sigma = ns ? sv[idx[3]] : valid ? sqrt(ds_delay_dist_variance(&p->delay)) : NAN;
+    return ds_delay_dist_apply_moments(&p->delay, nm > 0, rec->mu, ns > 0, rec->sigma, id, msg,
+                                       len);
 }
 
 ds_status ds__sweep_apply(const ds_sweep *sw, const uint64_t *idx, ds_params *p,

@@ -65,39 +65,10 @@ ds_classify_params ds_classify_params_default(void) {
     return c;
 }
 
-/* The names of ds_param_id, the prefixes of ds_params_check's messages. */
-static const char *const param_names[DS_PARAM_COUNT] = {
-    [DS_PARAM_NONE] = "parameters",
-    [DS_PARAM_N] = "n",
-    [DS_PARAM_A] = "a",
-    [DS_PARAM_DT] = "dt",
-    [DS_PARAM_BOX] = "box",
-    [DS_PARAM_THREADS] = "threads",
-    [DS_PARAM_DELAY_KIND] = "delay",
-    [DS_PARAM_MU] = "mu",
-    [DS_PARAM_SIGMA] = "sigma",
-    [DS_PARAM_DELAY_MIN] = "delay-min",
-    [DS_PARAM_DELAY_MAX] = "delay-max",
-    [DS_PARAM_DELAY_MATRIX] = "delays",
-    [DS_PARAM_INITIAL] = "initial",
-    [DS_PARAM_HISTORY] = "history",
-    [DS_PARAM_WINDOW] = "window",
-    [DS_PARAM_T_END] = "t-end",
-    [DS_PARAM_DELAY_LAW] = "delay-law",
-    [DS_PARAM_ASYMMETRIC_DRAWS] = "asymmetric-draws",
-    [DS_PARAM_ALPHA] = "alpha",
-    [DS_PARAM_BETA] = "beta",
-    [DS_PARAM_REPULSION] = "repulsion",
-    [DS_PARAM_REPULSION_LENGTH] = "repulsion-length",
-    [DS_PARAM_GRAPH] = "graph",
-    [DS_PARAM_NORMALIZE] = "normalize",
-    [DS_PARAM_SWITCH_RATE] = "switch-rate",
-    [DS_PARAM_MODULATION] = "modulation",
-    [DS_PARAM_NOISE] = "noise",
-    [DS_PARAM_SIGNAL_SPEED] = "signal-speed",
-    [DS_PARAM_SIGNAL_RANGE] = "signal-range",
-    [DS_PARAM_INITIAL_VELOCITY] = "initial-velocity",
-    [DS_PARAM_STENCILS] = "stencils"};
+/* The names of ds_param_id, the prefixes of ds_params_check's messages (DS_PARAM_ID_LIST). */
+#define NAME_ROW(id, name, option) [DS_PARAM_##id] = name,
+static const char *const param_names[DS_PARAM_COUNT] = {DS_PARAM_ID_LIST(NAME_ROW)};
+#undef NAME_ROW
 
 const char *ds_param_name(ds_param_id id) {
     return id >= 0 && id < DS_PARAM_COUNT ? param_names[id] : "parameters";
@@ -316,4 +287,38 @@ ds_status ds_params_check_run(const ds_params *p, double t_end, ds_param_id *fie
         return fail(field, msg, len, DS_PARAM_WINDOW, "the window ends at %g, after t-end",
                     p->window_t2);
     return DS_OK;
+}
+
+ds_status ds_delay_dist_apply_moments(ds_delay_dist *d, int mean_given, double mean, int sd_given,
+                                      double sd, ds_param_id *field, char *msg, size_t len) {
+    ds_param_id dummy;
+    if (!field)
+        field = &dummy;
+    *field = DS_PARAM_NONE;
+    if (msg && len)
+        msg[0] = '\0';
+    if (!d)
+        return fail_text(field, msg, len, DS_PARAM_NONE, "no delay law given");
+    if (d->kind == DS_DELAY_TRUNC_GAUSS) { /* its parameters tau_0 and tau_1 */
+        d->mu = mean_given ? mean : d->mu;
+        d->sigma = sd_given ? sd : d->sigma;
+        return DS_OK;
+    }
+    if (d->kind == DS_DELAY_MATRIX || (!mean_given && !sd_given))
+        return DS_OK;
+    if (d->kind == DS_DELAY_FIXED && !sd_given) {
+        d->mu = mean; /* the mean of a fixed delay is the delay */
+        return DS_OK;
+    }
+    if (ds_delay_dist_check_field(d, field, NULL, 0) != DS_OK) {
+        *field = DS_PARAM_NONE; /* the run's own check names the law's parameter */
+        return DS_OK;
+    }
+    const double m = mean_given ? mean : ds_delay_dist_mean(d);
+    const double s = sd_given ? sd : sqrt(ds_delay_dist_variance(d));
+    ds_delay_dist out;
+    ds_status st = ds_delay_dist_with_moments(d, m, s, &out, field, msg, len);
+    if (st == DS_OK)
+        *d = out;
+    return st;
 }
