@@ -1,7 +1,7 @@
 /*
  * sweep_spec.c - what a sweep is: the spec and its defaults, the checks made before anything
  * runs, the copy a ds_sweep keeps, and the plan (run index -> parameters). The signed
- * parameters and their comparison are in sweep_sign.c, the model's rows and the extra axes in
+ * parameters and their comparison are in sweep_signature.c, the model's rows and the extra axes in
  * sweep_model.c.
  */
 #include "sweep_internal.h"

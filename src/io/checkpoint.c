@@ -21,6 +21,7 @@
  */
 #include "swarm_internal.h"
 #include "atomic.h"
+#include "params.def"
 
 #include <limits.h>
 #include <math.h>
@@ -65,60 +66,15 @@ typedef struct {
     { name, t, IN_SWARM, 0, c, offsetof(struct ds_swarm, m), mx }
 #define FV(name, m, t, mx)                                                                         \
     { name, t, IN_SWARM, 1, 1, offsetof(struct ds_swarm, m), mx }
+/* A row of params.def: stored when its CKPT is 1, as T_INT for the enums. */
+#define CK_TYPE(pt)                                                                                \
+    ((pt) == DS__PT_F64 ? T_F64 : (pt) == DS__PT_U64 ? T_U64 : (pt) == DS__PT_SIZE ? T_SIZE : T_INT)
+#define PARAM_ROW_1(field, type, ckmax) FP(#field, field, CK_TYPE(DS__PT_##type), ckmax),
+#define PARAM_ROW_0(field, type, ckmax)
+#define PARAM_ROW(field, type, name, json, kinds, ckpt, ckmax) PARAM_ROW_##ckpt(field, type, ckmax)
 
 static const field fields[] = {
-    FP("n", n, T_SIZE, UINT32_MAX),
-    FP("a", a, T_F64, 0),
-    FP("delay.kind", delay.kind, T_INT, DS_DELAY_KIND_COUNT - 1),
-    FP("delay.mu", delay.mu, T_F64, 0),
-    FP("delay.sigma", delay.sigma, T_F64, 0),
-    FP("delay.lower", delay.lower, T_F64, 0),
-    FP("delay.upper", delay.upper, T_F64, 0),
-    FP("delay.lo", delay.lo, T_F64, 0),
-    FP("delay.hi", delay.hi, T_F64, 0),
-    FP("delay.shape", delay.shape, T_F64, 0),
-    FP("delay.scale", delay.scale, T_F64, 0),
-    FP("delay.m", delay.m, T_F64, 0),
-    FP("delay.s", delay.s, T_F64, 0),
-    FP("delay.mean", delay.mean, T_F64, 0),
-    FP("delay.shift", delay.shift, T_F64, 0),
-    FP("delay.w", delay.w, T_F64, 0),
-    FP("delay.mu1", delay.mu1, T_F64, 0),
-    FP("delay.sigma1", delay.sigma1, T_F64, 0),
-    FP("delay.mu2", delay.mu2, T_F64, 0),
-    FP("delay.sigma2", delay.sigma2, T_F64, 0),
-    FP("delay.nsamples", delay.nsamples, T_SIZE, CKPT_MAX_SAMPLES),
-    FP("allow_asymmetric", allow_asymmetric, T_INT, 1),
-    FP("asymmetric_draws", asymmetric_draws, T_INT, 2),
-    FP("alpha", alpha, T_F64, 0),
-    FP("beta", beta, T_F64, 0),
-    FP("repulsion", repulsion, T_F64, 0),
-    FP("repulsion_length", repulsion_length, T_F64, 0),
-    FP("repulsion_delayed", repulsion_delayed, T_INT, 1),
-    FP("graph", graph, T_INT, DS_GRAPH_KIND_COUNT - 1),
-    FP("graph_p", graph_p, T_F64, 0),
-    FP("graph_k", graph_k, T_SIZE, UINT32_MAX),
-    FP("graph_beta", graph_beta, T_F64, 0),
-    FP("graph_seed", graph_seed, T_U64, UINT64_MAX),
-    FP("normalize", normalize, T_INT, DS_NORMALIZE_DEGREE),
-    FP("switch_rate", switch_rate, T_F64, 0),
-    FP("modulation_eps", modulation_eps, T_F64, 0),
-    FP("modulation_omega", modulation_omega, T_F64, 0),
-    FP("noise", noise, T_F64, 0),
-    FP("noise_kind", noise_kind, T_INT, DS_NOISE_HEADING),
-    FP("noise_seed", noise_seed, T_U64, UINT64_MAX),
-    FP("signal_speed", signal_speed, T_F64, 0),
-    FP("signal_explicit", signal_explicit, T_INT, 1),
-    FP("signal_range", signal_range, T_F64, 0),
-    FP("dt", dt, T_F64, 0),
-    FP("seed", seed, T_U64, UINT64_MAX),
-    FP("delay_seed", delay_seed, T_U64, UINT64_MAX),
-    FP("box", box, T_F64, 0),
-    FP("initial_velocity", initial_velocity, T_INT, DS_VELOCITY_UNIFORM),
-    FP("history", history, T_INT, DS_HISTORY_ZERO),
-    FP("window_t1", window_t1, T_F64, 0), /* negative: automatic window */
-    FP("window_t2", window_t2, T_F64, 0),
-    FP("threads", threads, T_INT, DS_MAX_THREADS),
+    DS__PARAM_ROWS(PARAM_ROW) /* every checkpointed row of params.def, named by its field */
     FV("ring_slots", pairs.L, T_SIZE, CKPT_MAX_L),
     FV("signal_links", sig_links, T_SIZE, 1ull << 62),
     FS("k", k, T_U64, 1, 4503599627370496ull /* DS_MAX_STEPS */),

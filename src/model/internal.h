@@ -82,6 +82,8 @@ typedef struct {
 /* Every resolved parameter of a run, in file order (src/model/param_table.c). */
 extern const ds__param_field ds__param_fields[];
 extern const size_t ds__nparam_fields;
+/* The JSON (and sweep signature) name of the row at offset off in ds_params; NULL if none. */
+const char *ds__param_key(size_t off);
 /* Whether row f belongs to the run of p (its law's parameters only). */
 int ds__param_applies(const ds__param_field *f, const ds_params *p);
 /* An enum row's value as its name (ds_delay_kind_name, ...); NULL for a numeric row. */

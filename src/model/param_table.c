@@ -1,78 +1,29 @@
 /*
- * param_table.c - the one list of the resolved parameters of a run (ds_params) as named values:
- * what the H5MD "parameters" group, the mean field's and the JSON summaries store. A new model
- * parameter is one row here (and one in the checkpoint's table, src/io/checkpoint.c, which
- * stores everything needed to continue, not only what is reported).
+ * param_table.c - the resolved parameters of a run (ds_params) as named values, from the rows of
+ * params.def: what the H5MD "parameters" group, the mean field's and the JSON summaries store,
+ * and the public view of that table (ds_param_info_get, ds_param_enum_name). A new model
+ * parameter is one row of params.def (which gives the checkpoint's row too) plus its check.
  */
 #include "internal.h"
+#include "params.def"
 
 #include <stddef.h>
 #include <string.h>
 
-#define ROW(name, json, type, field, kinds)                                                        \
-    { name, json, type, offsetof(ds_params, field), kinds }
-#define K(kind) (1u << (kind))
-#define GAUSS K(DS_DELAY_TRUNC_GAUSS)
+#define ROW(field, type, name, json, kinds, ckpt, ckmax)                                           \
+    {name, json, DS__PT_##type, offsetof(ds_params, field), kinds},
 
-/* Rows in the order of the files; kinds 0: every law. */
-const ds__param_field ds__param_fields[] = {
-    ROW("n", "N", DS__PT_SIZE, n, 0),
-    ROW("a", NULL, DS__PT_F64, a, 0),
-    ROW("delay_kind", "delays", DS__PT_DELAY_KIND, delay.kind, 0),
-    ROW("mu", NULL, DS__PT_F64, delay.mu, GAUSS | K(DS_DELAY_FIXED)),
-    ROW("sigma", NULL, DS__PT_F64, delay.sigma, GAUSS),
-    ROW("delay_min", NULL, DS__PT_F64, delay.lower, GAUSS | K(DS_DELAY_MIXTURE)),
-    ROW("delay_max", NULL, DS__PT_F64, delay.upper, GAUSS | K(DS_DELAY_MIXTURE)),
-    ROW("lo", NULL, DS__PT_F64, delay.lo, K(DS_DELAY_UNIFORM)),
-    ROW("hi", NULL, DS__PT_F64, delay.hi, K(DS_DELAY_UNIFORM)),
-    ROW("shape", NULL, DS__PT_F64, delay.shape, K(DS_DELAY_GAMMA)),
-    ROW("scale", NULL, DS__PT_F64, delay.scale, K(DS_DELAY_GAMMA)),
-    ROW("m", NULL, DS__PT_F64, delay.m, K(DS_DELAY_LOGNORMAL)),
-    ROW("s", NULL, DS__PT_F64, delay.s, K(DS_DELAY_LOGNORMAL)),
-    ROW("mean", NULL, DS__PT_F64, delay.mean, K(DS_DELAY_EXPONENTIAL)),
-    ROW("shift", NULL, DS__PT_F64, delay.shift,
-        K(DS_DELAY_GAMMA) | K(DS_DELAY_LOGNORMAL) | K(DS_DELAY_EXPONENTIAL)),
-    ROW("w", NULL, DS__PT_F64, delay.w, K(DS_DELAY_MIXTURE)),
-    ROW("mu1", NULL, DS__PT_F64, delay.mu1, K(DS_DELAY_MIXTURE)),
-    ROW("sigma1", NULL, DS__PT_F64, delay.sigma1, K(DS_DELAY_MIXTURE)),
-    ROW("mu2", NULL, DS__PT_F64, delay.mu2, K(DS_DELAY_MIXTURE)),
-    ROW("sigma2", NULL, DS__PT_F64, delay.sigma2, K(DS_DELAY_MIXTURE)),
-    ROW("nsamples", NULL, DS__PT_SIZE, delay.nsamples, K(DS_DELAY_EMPIRICAL)),
-    ROW("allow_asymmetric", NULL, DS__PT_INT, allow_asymmetric, 0),
-    ROW("asymmetric_draws", NULL, DS__PT_INT, asymmetric_draws, 0),
-    ROW("alpha", NULL, DS__PT_F64, alpha, 0),
-    ROW("beta", NULL, DS__PT_F64, beta, 0),
-    ROW("repulsion", NULL, DS__PT_F64, repulsion, 0),
-    ROW("repulsion_length", NULL, DS__PT_F64, repulsion_length, 0),
-    ROW("repulsion_delayed", NULL, DS__PT_INT, repulsion_delayed, 0),
-    ROW("graph", NULL, DS__PT_GRAPH, graph, 0),
-    ROW("graph_p", NULL, DS__PT_F64, graph_p, 0),
-    ROW("graph_k", NULL, DS__PT_SIZE, graph_k, 0),
-    ROW("graph_beta", NULL, DS__PT_F64, graph_beta, 0),
-    ROW("graph_seed", NULL, DS__PT_U64, graph_seed, 0),
-    ROW("normalize", NULL, DS__PT_NORMALIZE, normalize, 0),
-    ROW("switch_rate", NULL, DS__PT_F64, switch_rate, 0),
-    ROW("modulation_eps", NULL, DS__PT_F64, modulation_eps, 0),
-    ROW("modulation_omega", NULL, DS__PT_F64, modulation_omega, 0),
-    ROW("noise", NULL, DS__PT_F64, noise, 0),
-    ROW("noise_kind", NULL, DS__PT_NOISE_KIND, noise_kind, 0),
-    ROW("noise_seed", NULL, DS__PT_U64, noise_seed, 0),
-    ROW("signal_speed", NULL, DS__PT_F64, signal_speed, 0),
-    ROW("signal_explicit", NULL, DS__PT_INT, signal_explicit, 0),
-    ROW("signal_range", NULL, DS__PT_F64, signal_range, 0),
-    ROW("dt", NULL, DS__PT_F64, dt, 0),
-    ROW("seed", NULL, DS__PT_U64, seed, 0),
-    ROW("delay_seed", NULL, DS__PT_U64, delay_seed, 0),
-    ROW("box", NULL, DS__PT_F64, box, 0),
-    ROW("initial_velocity", NULL, DS__PT_VELOCITY, initial_velocity, 0),
-    ROW("history", NULL, DS__PT_HISTORY, history, 0),
-    ROW("window_t1", NULL, DS__PT_F64, window_t1, 0),
-    ROW("window_t2", NULL, DS__PT_F64, window_t2, 0),
-    ROW("threads", NULL, DS__PT_INT, threads, 0),
-    ROW("max_memory", NULL, DS__PT_SIZE, max_memory, 0),
-    ROW("stencils", NULL, DS__PT_STENCILS, stencils, 0),
-};
+/* The rows of params.def, in the order of the files. */
+const ds__param_field ds__param_fields[] = {DS__PARAM_ROWS(ROW)};
+#undef ROW
 const size_t ds__nparam_fields = sizeof ds__param_fields / sizeof ds__param_fields[0];
+
+const char *ds__param_key(size_t off) {
+    for (size_t k = 0; k < ds__nparam_fields; k++)
+        if (ds__param_fields[k].off == off)
+            return ds__param_fields[k].json ? ds__param_fields[k].json : ds__param_fields[k].name;
+    return NULL;
+}
 
 int ds__param_applies(const ds__param_field *f, const ds_params *p) {
     return f->kinds == 0 ||

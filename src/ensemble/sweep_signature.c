@@ -1,5 +1,5 @@
 /*
- * sweep_sign.c - what identifies a sweep: the table of its fixed parameters, the one
+ * sweep_signature.c - what identifies a sweep: the table of its fixed parameters, the one
  * serialisation of every signed parameter (fixed ones, extra axes, the model's rows, an
  * empirical law's samples) that the signature hashes, the journal and the results file store
  * and the comparison walks, the readers' collection of stored parameters back into a spec, and
@@ -15,28 +15,31 @@
 /* ---------------------------------------------------------------- the fixed parameters */
 
 typedef struct {
-    const char *name;
+    const char *name; /* NULL: the model parameter's at off (params.def, ds__param_key) */
     ds__pv_kind kind;
     int axis;
+    size_t off; /* in ds_params, where name is NULL */
 } pdesc;
+
+#define MODEL(field) NULL, .off = offsetof(ds_params, field)
 
 /* Indexed by ds_sweep_param: the order of the signature, the files and the comparison. */
 static const pdesc params[DS_SWEEP_P_COUNT] = {
     [DS_SWEEP_P_VERSION] = {"format_version", DS__PV_U64, 0},
-    [DS_SWEEP_P_AGENTS] = {"N", DS__PV_F64, 1},
-    [DS_SWEEP_P_COUPLING] = {"a", DS__PV_F64, 1},
-    [DS_SWEEP_P_MU] = {"mu", DS__PV_F64, 1},
-    [DS_SWEEP_P_SIGMA] = {"sigma", DS__PV_F64, 1},
+    [DS_SWEEP_P_AGENTS] = {.name = MODEL(n), .kind = DS__PV_F64, .axis = 1},
+    [DS_SWEEP_P_COUPLING] = {.name = MODEL(a), .kind = DS__PV_F64, .axis = 1},
+    [DS_SWEEP_P_MU] = {.name = MODEL(delay.mu), .kind = DS__PV_F64, .axis = 1},
+    [DS_SWEEP_P_SIGMA] = {.name = MODEL(delay.sigma), .kind = DS__PV_F64, .axis = 1},
     [DS_SWEEP_P_REALIZATIONS] = {"R", DS__PV_U64, 0},
-    [DS_SWEEP_P_DT] = {"dt", DS__PV_F64, 0},
+    [DS_SWEEP_P_DT] = {.name = MODEL(dt), .kind = DS__PV_F64, .axis = 0},
     [DS_SWEEP_P_T_END] = {"t_end", DS__PV_F64, 0},
-    [DS_SWEEP_P_WINDOW_T1] = {"window_t1", DS__PV_F64, 0},
-    [DS_SWEEP_P_WINDOW_T2] = {"window_t2", DS__PV_F64, 0},
-    [DS_SWEEP_P_BOX] = {"box", DS__PV_F64, 0},
-    [DS_SWEEP_P_DELAY_MIN] = {"delay_min", DS__PV_F64, 0},
-    [DS_SWEEP_P_DELAY_MAX] = {"delay_max", DS__PV_F64, 0},
-    [DS_SWEEP_P_SEED] = {"seed", DS__PV_U64, 0},
-    [DS_SWEEP_P_DELAY_SEED] = {"delay_seed", DS__PV_U64, 0},
+    [DS_SWEEP_P_WINDOW_T1] = {.name = MODEL(window_t1), .kind = DS__PV_F64, .axis = 0},
+    [DS_SWEEP_P_WINDOW_T2] = {.name = MODEL(window_t2), .kind = DS__PV_F64, .axis = 0},
+    [DS_SWEEP_P_BOX] = {.name = MODEL(box), .kind = DS__PV_F64, .axis = 0},
+    [DS_SWEEP_P_DELAY_MIN] = {.name = MODEL(delay.lower), .kind = DS__PV_F64, .axis = 0},
+    [DS_SWEEP_P_DELAY_MAX] = {.name = MODEL(delay.upper), .kind = DS__PV_F64, .axis = 0},
+    [DS_SWEEP_P_SEED] = {.name = MODEL(seed), .kind = DS__PV_U64, .axis = 0},
+    [DS_SWEEP_P_DELAY_SEED] = {.name = MODEL(delay_seed), .kind = DS__PV_U64, .axis = 0},
     [DS_SWEEP_P_INITIAL_MODE] = {"initial_mode", DS__PV_U64, 0},
     [DS_SWEEP_P_RING_FRACTION] = {"ring_fraction", DS__PV_F64, 0},
     [DS_SWEEP_P_SPEED_TOL] = {"speed_tol", DS__PV_F64, 0},
@@ -44,9 +47,14 @@ static const pdesc params[DS_SWEEP_P_COUNT] = {
     [DS_SWEEP_P_ICS] = {"ics", DS__PV_U64, 0},
 };
 
+/* The name of fixed parameter k: its own, or its model parameter's row in params.def. */
+static const char *pname(size_t k) {
+    return params[k].name ? params[k].name : ds__param_key(params[k].off);
+}
+
 const char *ds_sweep_param_name(ds_sweep_param p) {
     if ((int)p >= 0 && p < DS_SWEEP_P_COUNT)
-        return params[p].name;
+        return pname((size_t)p);
     switch (p) {
     case DS_SWEEP_P_MAX_MEMORY:
         return "max_memory";
@@ -62,7 +70,7 @@ const char *ds_sweep_param_name(ds_sweep_param p) {
 void ds__sweep_pvalue_names(ds__pvalue pv[DS_SWEEP_P_COUNT]) {
     for (int k = 0; k < DS_SWEEP_P_COUNT; k++) {
         memset(&pv[k], 0, sizeof pv[k]);
-        pv[k].name = params[k].name;
+        pv[k].name = pname(k);
         pv[k].kind = params[k].kind;
         pv[k].axis = params[k].axis;
     }
@@ -232,7 +240,7 @@ ds__pvalue *ds__sread_slot(ds__sread *r, const char *name, int axis) {
         return &axes[n];
     }
     for (int k = 0; k < DS_SWEEP_P_COUNT; k++)
-        if (!strcmp(params[k].name, name))
+        if (!strcmp(pname(k), name))
             return &r->fixed[k];
     if (!strcmp(name, "samples"))
         return &r->samples;
@@ -246,8 +254,7 @@ ds__pvalue *ds__sread_slot(ds__sread *r, const char *name, int axis) {
 static ds_status fixed_spec(const ds__pvalue *pv, ds_sweep_spec *s, char *msg, size_t len) {
     for (int k = 0; k < DS_SWEEP_P_COUNT; k++)
         if ((pv[k].count && !pv[k].values) || (!params[k].axis && pv[k].count != 1)) {
-            snprintf(msg, len, "the sweep parameter '%s' has %zu values", params[k].name,
-                     pv[k].count);
+            snprintf(msg, len, "the sweep parameter '%s' has %zu values", pname(k), pv[k].count);
             return DS_ERR_FORMAT;
         }
     const uint64_t *u[DS_SWEEP_P_COUNT];
