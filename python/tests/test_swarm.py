@@ -88,6 +88,17 @@ def test_refused_parameters_name_the_field(kw, err, field):
     assert e.value.field == field and str(e.value).startswith(field + ":")
 
 
+def test_mu_sigma_are_another_laws_mean_and_sd():
+    # ds_delay_dist_apply_moments, as the command line and the sweep apply it: the gamma law
+    # moved to mean 3 and sd 0.5 (shape (M/sd)^2 = 36, scale sd^2/M = 1/12, no shift).
+    p = ds.Swarm(n=4, delay_kind="gamma", mu=3.0, sigma=0.5).params
+    assert math.isclose(p["shape"], 36.0, rel_tol=1e-12)
+    assert math.isclose(p["scale"], 1.0 / 12.0, rel_tol=1e-12)
+    with pytest.raises(ds.ParameterError) as e:
+        ds.Swarm(n=4, delay_kind="exponential", mu=1.0, sigma=2.0)
+    assert e.value.field == "sigma"
+
+
 @pytest.mark.parametrize(
     "kw", [dict(n="x"), dict(n=2.5), dict(sigma="0.1"), dict(seed=1.0), dict(delay_kind=3),
            dict(delays="abc"), dict(bogus=1)]
