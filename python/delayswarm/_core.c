@@ -561,8 +561,8 @@ static int Swarm_init(SwarmObject *o, PyObject *args, PyObject *kwargs) {
     ds_param_id id = DS_PARAM_NONE;
     char msg[512] = "";
     /* mu and sigma: the Gaussian's parameters, another law's mean and sd (as runs and sweeps). */
-    const int mu_given = kwargs && PyDict_GetItemString(kwargs, "mu");
-    const int sigma_given = kwargs && PyDict_GetItemString(kwargs, "sigma");
+    const int mu_given = kwargs && PyDict_GetItemString(kwargs, ds_param_name(DS_PARAM_MU));
+    const int sigma_given = kwargs && PyDict_GetItemString(kwargs, ds_param_name(DS_PARAM_SIGMA));
     ds_status st = ds_delay_dist_apply_moments(&p.delay, mu_given, p.delay.mu, sigma_given,
                                                p.delay.sigma, &id, msg, sizeof msg);
     if (st == DS_OK) {
