@@ -7,7 +7,9 @@
 # NumPy of the extension (python/CMakeLists.txt, DS_PYTHON_DEB_DEPENDS). The -dev packages
 # whose pkg-config files delayswarm.pc requires (Requires.private) and whose targets the CMake
 # package's delayswarm::static uses are recommended: building against the library needs them.
-# scripts/check-deb.sh builds, installs, uses and removes the package.
+# Debian Policy's parts: /usr/share/doc/delayswarm/copyright (machine-readable, install.cmake),
+# changelog.gz and the man page gzip-compressed (cmake/deb-prebuild.cmake, on the staged tree).
+# scripts/check-deb.sh builds, inspects, installs, uses and removes the package.
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME delayswarm)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
@@ -25,7 +27,9 @@ delayswarm command with its man page and bash completion.")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT) # delayswarm_0.1.0_amd64.deb
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${DS_PACKAGE_MAINTAINER}")
-set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${DS_PACKAGE_HOMEPAGE}")
+if(DS_PACKAGE_HOMEPAGE) # none until the project has a public home (cmake/install.cmake)
+  set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${DS_PACKAGE_HOMEPAGE}")
+endif()
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "plplot-driver-cairo, ffmpeg")
@@ -39,4 +43,8 @@ if(DS_PYTHON_DEB_DEPENDS)
 endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libhdf5-dev, libplplot-dev, libcerf-dev, liblapacke-dev, pkg-config")
 set(CPACK_STRIP_FILES ON)
+# The man page gzip-compressed and the upstream changelog, in the staged tree (Debian Policy 12.1
+# and 12.7; cmake --install keeps the page plain). The copyright file: cmake/install.cmake.
+set(CPACK_PRE_BUILD_SCRIPTS ${CMAKE_SOURCE_DIR}/cmake/deb-prebuild.cmake)
+set(CPACK_DS_SOURCE_DIR ${CMAKE_SOURCE_DIR})
 include(CPack)

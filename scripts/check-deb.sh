@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # check-deb.sh [BUILD] - the Debian package: builds it with `cpack -G DEB` from BUILD (default
 # build/; written to BUILD/package/), checks its control fields (Depends from dpkg-shlibdeps plus
-# the cairo driver and ffmpeg, Maintainer, Homepage, Description) and contents; then, as root
+# the cairo driver and ffmpeg, Maintainer and Homepage as configured (no Homepage by default),
+# Description) and contents (the copyright file in Debian's machine-readable format, the upstream
+# changelog, the man page gzip-compressed with the build's page inside); then, as root
 # (CI), installs it with apt-get (which resolves the dependencies from the archive), runs
 # /usr/bin/delayswarm --version and a small simulation, compiles and runs an example with
 # `pkg-config --cflags --libs delayswarm` (and compiles every example so), builds and runs a tiny
-# CMake project with find_package(delayswarm), checks the man page and completion are found, imports
+# CMake project with find_package(delayswarm), checks the man page (`man delayswarm` renders the
+# compressed page) and completion are found, imports
 # the Python package with Debian's /usr/bin/python3 (no PYTHONPATH) from
 # /usr/lib/python3/dist-packages and runs a small Swarm (when the build has the Python package,
 # DS_PYTHON=ON; the package then also depends on python3 and python3-numpy), and removes it
@@ -46,9 +49,16 @@ depends=$(dpkg-deb -f "$deb" Depends)
 for p in libhdf5-103-1 libplplot17 plplot-driver-cairo libcerf1 liblapacke libgomp1 ffmpeg libc6; do
   [[ ", $depends," == *", $p"[\ ,]* ]] || fail "Depends lacks $p: $depends"
 done
-for field in Maintainer Homepage Description Version Architecture; do
+for field in Maintainer Description Version Architecture; do
   [ -n "$(dpkg-deb -f "$deb" "$field")" ] || fail "empty field $field"
 done
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
+# Maintainer and Homepage are what the build was configured with: by default the authors without
+# an invented address, and no Homepage at all (cmake/install.cmake says why).
+[ "$(dpkg-deb -f "$deb" Maintainer)" = "$(cache DS_PACKAGE_MAINTAINER)" ] ||
+  fail "Maintainer '$(dpkg-deb -f "$deb" Maintainer)' is not DS_PACKAGE_MAINTAINER '$(cache DS_PACKAGE_MAINTAINER)'"
+[ "$(dpkg-deb -f "$deb" Homepage)" = "$(cache DS_PACKAGE_HOMEPAGE)" ] ||
+  fail "Homepage '$(dpkg-deb -f "$deb" Homepage)' is not DS_PACKAGE_HOMEPAGE '$(cache DS_PACKAGE_HOMEPAGE)'"
 [ "$(dpkg-deb -f "$deb" Version)" = "$(sed -n 's/^CMAKE_PROJECT_VERSION:[A-Z]*=//p' "$build/CMakeCache.txt")" ] ||
   fail "Version is not the project's"
 python=0
@@ -59,8 +69,9 @@ if [ "$python" = 1 ]; then
   done
 fi
 dpkg-deb -c "$deb" | awk '{print $6}' >"$tmp/contents"
-for f in ./usr/bin/delayswarm ./usr/include/delayswarm.h ./usr/share/man/man1/delayswarm.1 \
-  ./usr/share/bash-completion/completions/delayswarm; do
+for f in ./usr/bin/delayswarm ./usr/include/delayswarm.h ./usr/share/man/man1/delayswarm.1.gz \
+  ./usr/share/bash-completion/completions/delayswarm ./usr/share/doc/delayswarm/copyright \
+  ./usr/share/doc/delayswarm/changelog.gz; do
   grep -qx -- "$f" "$tmp/contents" || fail "the package lacks $f"
 done
 for f in libdelayswarm.so.0 libdelayswarm.a pkgconfig/delayswarm.pc cmake/delayswarm/delayswarmConfig.cmake; do
@@ -73,6 +84,19 @@ if [ "$python" = 1 ]; then
   done
   grep -q -- "^$pydir/_core\.cpython-.*\.so\$" "$tmp/contents" || fail "the package lacks $pydir/_core*.so"
 fi
+! grep -qx -- ./usr/share/man/man1/delayswarm.1 "$tmp/contents" || fail "the man page is also uncompressed"
+# The man page: gzip (Debian Policy 12.1) holding the build's page; the copyright file in the
+# machine-readable format with the licence; the changelog is this tree's CHANGELOG.md.
+member() { dpkg-deb --fsys-tarfile "$deb" | tar -xO "$1"; }
+member ./usr/share/man/man1/delayswarm.1.gz | gzip -dc >"$tmp/man1" || fail "the man page is not gzip"
+cmp -s "$tmp/man1" "$build/delayswarm.1" || fail "the packaged man page differs from $build/delayswarm.1"
+member ./usr/share/doc/delayswarm/changelog.gz | gzip -dc | cmp -s - "$src/CHANGELOG.md" ||
+  fail "changelog.gz is not CHANGELOG.md"
+member ./usr/share/doc/delayswarm/copyright >"$tmp/copyright"
+[ "$(head -1 "$tmp/copyright")" = "Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/" ] &&
+  grep -qx "License: BSD-3-Clause" "$tmp/copyright" && grep -q "^Copyright: .*the delayswarm authors" "$tmp/copyright" ||
+  fail "the copyright file: $(head -3 "$tmp/copyright")"
+echo "check-deb: man page gzip-compressed, copyright (BSD-3-Clause) and changelog.gz in place"
 echo "check-deb: Depends: $depends"
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -142,7 +166,9 @@ lib=$(ldd "$tmp/cmk/build/uses" | awk '$1 == "libdelayswarm.so.0" {print $3}')
   fail "the CMake project uses '$lib', not the package's /usr/lib/libdelayswarm.so.0"
 echo "check-deb: find_package(delayswarm) + delayswarm::delayswarm built and ran ($ver)"
 if command -v man >/dev/null; then
-  [ "$(man -w delayswarm)" = /usr/share/man/man1/delayswarm.1 ] || fail "man -w delayswarm: $(man -w delayswarm)"
+  [ "$(man -w delayswarm)" = /usr/share/man/man1/delayswarm.1.gz ] || fail "man -w delayswarm: $(man -w delayswarm)"
+  page=$(MANWIDTH=100 LC_ALL=C.UTF-8 MANPAGER=cat man delayswarm 2>&1 | col -b)
+  [[ $page == *SYNOPSIS* && $page == *"delayswarm simulate"* ]] || fail "man delayswarm: $(head -c 300 <<<"$page")"
 fi
 bash -c 'source /usr/share/bash-completion/completions/delayswarm && complete -p delayswarm' >/dev/null ||
   fail "the completion script"
