@@ -232,3 +232,20 @@ add_subdirectory(python)
 # The Debian package (cpack -G DEB), after the Python package: its Depends names the interpreter
 # and NumPy the extension is built for (DS_PYTHON_DEB_DEPENDS).
 include(${CMAKE_SOURCE_DIR}/cmake/package.cmake)
+
+# --- the documentation site (docs/site.md): `cmake --build build --target docs-site` writes
+# build/docs-site/html with Debian's Sphinx, MyST, Breathe and Doxygen (docs/site/build.py); it
+# documents the built command and Python package, so it exists where the build has the latter.
+if(TARGET delayswarm_python)
+  set(DS_SITE_PYTHON /usr/bin/python3)
+  if(NOT EXISTS ${DS_SITE_PYTHON})
+    find_program(DS_SITE_PYTHON python3 REQUIRED)
+  endif()
+  add_custom_target(docs-site
+    COMMAND ${DS_SITE_PYTHON} ${CMAKE_SOURCE_DIR}/docs/site/build.py --source ${CMAKE_SOURCE_DIR}
+            --build ${CMAKE_BINARY_DIR}
+    DEPENDS delayswarm_cli delayswarm_python
+    COMMENT "Building the documentation site (build/docs-site/html)" VERBATIM)
+endif()
+# tests/pip_install.sh and tests/docs_site.sh skip (77) in sanitizer builds, like the notebook.
+set_tests_properties(pip_install docs_site PROPERTIES SKIP_RETURN_CODE 77)

@@ -8,9 +8,16 @@
 # gives the same bits as the CMake build's package when the build has one), the version and
 # metadata (numpy required, the pandas and h5md extras) are the project's, the stubs and py.typed
 # are installed; `pip uninstall -y delayswarm` then leaves nothing of it in site-packages.
+# Exit 77 (skipped) in a sanitizer build: the pip build does not use the CMake build, so the
+# Release build's run (./setup.sh test) covers it, and the sanitizer runs need not repeat it.
 set -u
 SRC=${DS_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
 BUILD=${DS_BUILD_DIR:-$SRC/build}
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$BUILD/CMakeCache.txt" 2>/dev/null | head -1; }
+if [ "$(cache DS_SANITIZE)" = ON ] || [[ "$(cache CMAKE_C_FLAGS)" == *-fsanitize* ]]; then
+  echo "SKIP: $BUILD is a sanitizer build; the pip install is tested in the Release build"
+  exit 77
+fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 pass=0
