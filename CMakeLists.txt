@@ -244,8 +244,8 @@ if(TARGET delayswarm_python)
   add_custom_target(docs-site
     COMMAND ${DS_SITE_PYTHON} ${CMAKE_SOURCE_DIR}/docs/site/build.py --source ${CMAKE_SOURCE_DIR}
             --build ${CMAKE_BINARY_DIR}
-    DEPENDS delayswarm_cli delayswarm_python
     COMMENT "Building the documentation site (build/docs-site/html)" VERBATIM)
+  add_dependencies(docs-site delayswarm_cli delayswarm_python)
 endif()
 # tests/pip_install.sh and tests/docs_site.sh skip (77) in sanitizer builds, like the notebook.
 set_tests_properties(pip_install docs_site PROPERTIES SKIP_RETURN_CODE 77)

@@ -34,6 +34,7 @@ autodoc_typehints = "signature"
 html_theme = "alabaster"
 highlight_language = "none"  # literal blocks are plain text unless a page names a language
 html_title = f"delayswarm {release}"
+html_theme_options = {"page_width": "1180px", "sidebar_width": "250px"}  # room for 100-column code
 html_static_path = []
 html_show_sourcelink = False
 html_copy_source = False
@@ -69,5 +70,38 @@ def _plain_docstring(app, what, name, obj, options, lines):
     lines[:] = out
 
 
+# In the Markdown pages, <dr> (the paper's mean distance) and placeholders such as <name> are
+# text, but CommonMark passes them to the HTML as unknown tags, which browsers hide. Outside code
+# (fenced and indented blocks, `spans`), a <word> that is not an HTML element becomes &lt;word&gt;.
+_HTML = {"a", "b", "br", "code", "details", "div", "em", "i", "img", "kbd", "p", "pre", "span",
+         "strong", "sub", "summary", "sup", "table", "td", "th", "tr", "u"}
+_PSEUDO = re.compile(r"<(/?)([A-Za-z_][A-Za-z0-9_]*)>")
+
+
+def _text_tags(line):
+    parts = line.split("`")
+    for k in range(0, len(parts), 2):  # outside `code spans`
+        parts[k] = _PSEUDO.sub(lambda m: m.group(0) if m.group(2).lower() in _HTML
+                               else f"&lt;{m.group(1)}{m.group(2)}&gt;", parts[k])
+    return "`".join(parts)
+
+
+def _markdown_tags(app, docname, source):
+    if not app.env.doc2path(docname).endswith(".md"):
+        return
+    out, fence = [], None
+    for line in source[0].split("\n"):
+        stripped = line.lstrip()
+        if fence is None and stripped[:3] in ("```", "~~~"):
+            fence = stripped[:3]
+        elif fence is not None and stripped.startswith(fence):
+            fence = None
+        elif fence is None and not line.startswith(("    ", "\t")):
+            line = _text_tags(line)
+        out.append(line)
+    source[0] = "\n".join(out)
+
+
 def setup(app):
     app.connect("autodoc-process-docstring", _plain_docstring)
+    app.connect("source-read", _markdown_tags)
