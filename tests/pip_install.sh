@@ -18,17 +18,9 @@ if [ "$(cache DS_SANITIZE)" = ON ] || [[ "$(cache CMAKE_C_FLAGS)" == *-fsanitize
   echo "SKIP: $BUILD is a sanitizer build; the pip install is tested in the Release build"
   exit 77
 fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
-finish() {
-  echo "pip_install: $pass passed, $fail failed"
-  [ "$fail" -eq 0 ]
-  exit
-}
+# tmp, ok, bad and finish (the summary, whose status is the script's) as in the CLI tests.
+# shellcheck source=tests/cli_lib.bash
+source "$SRC/tests/cli_lib.bash"
 # Debian's interpreter: its NumPy is built for it, not for a python3 earlier on PATH.
 py=/usr/bin/python3
 [ -x "$py" ] || py=$(command -v python3)
@@ -44,6 +36,7 @@ if "$py" -m venv --system-site-packages "$tmp/venv" >"$tmp/venv.log" 2>&1; then
 else
   bad "venv" "$(tail -3 "$tmp/venv.log")"
   finish
+  exit
 fi
 vpy=$tmp/venv/bin/python
 start=$(date +%s)
@@ -54,6 +47,7 @@ if (cd "$tmp/tree" && PIP_NO_INDEX=1 PIP_CONFIG_FILE=/dev/null PIP_DISABLE_PIP_V
 else
   bad "pip install --no-build-isolation ." "$(tail -20 "$tmp/pip.log")"
   finish
+  exit
 fi
 site=$("$vpy" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
 
