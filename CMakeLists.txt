@@ -92,8 +92,9 @@ endforeach()
 target_link_libraries(delayswarm_static PUBLIC ${DS_ALL_DEPS})
 
 # The command line: everything but main.c in an object library, so that C tests of the CLI
-# layer (tests/test_cli_*.c) link the same code as the executable.
-file(GLOB DS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
+# layer (tests/test_cli_*.c) link the same code as the executable. cli/ and its sub-folders
+# (paper/, movie/); their headers are included as "paper/report.h" from outside the folder.
+file(GLOB_RECURSE DS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 list(REMOVE_ITEM DS_CLI_SOURCES ${CMAKE_SOURCE_DIR}/cli/main.c)
 add_library(ds_cli STATIC ${DS_CLI_SOURCES})
 target_include_directories(ds_cli PUBLIC ${CMAKE_SOURCE_DIR}/cli)

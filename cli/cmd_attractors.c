@@ -11,7 +11,8 @@
 #include "delayswarm.h"
 #include "runio.h"
 #include "options.h"
-#include "util.h"
+#include "errors.h"
+#include "json_writer.h"
 
 #include <math.h>
 #include <stdio.h>

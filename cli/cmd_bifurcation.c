@@ -12,7 +12,9 @@
 #include "delayswarm_analysis.h"
 #include "options.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
+#include "output_file.h"
+#include "json_writer.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -11,7 +11,9 @@
 #include "graph_spec.h"
 #include "options.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
+#include "output_file.h"
+#include "json_writer.h"
 
 #include <stddef.h>
 #include <stdio.h>

@@ -11,7 +11,10 @@
 #include "delayswarm_analysis.h"
 #include "options.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
+#include "numbers.h"
+#include "output_file.h"
+#include "json_writer.h"
 
 #include <errno.h>
 #include <math.h>

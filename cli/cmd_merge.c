@@ -8,7 +8,7 @@
  */
 #include "commands.h"
 #include "options.h"
-#include "util.h"
+#include "errors.h"
 
 #include <inttypes.h>
 #include <stddef.h>

@@ -9,7 +9,7 @@
 #include "mpi_run.h"
 #include "options.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
 
 #include <stddef.h>
 

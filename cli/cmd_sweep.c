@@ -17,7 +17,7 @@
 #include "runio.h"
 #include "mpi_run.h"
 #include "sweep_mpi.h"
-#include "util.h"
+#include "errors.h"
 
 #include <inttypes.h>
 #include <stdint.h>

@@ -20,7 +20,8 @@
 #include "delayswarm.h"
 #include "options.h"
 #include "progress.h"
-#include "util.h"
+#include "errors.h"
+#include "output_file.h"
 
 #include <math.h>
 #include <stdint.h>

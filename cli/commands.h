@@ -1,7 +1,7 @@
 /*
  * commands.h - the entry points of the subcommands of the delayswarm command line. Each takes the
- * arguments after its name (argv[0] is the subcommand) and returns an exit code (util.h). They are
- * registered, with their names and summaries, once: in cli_commands (options.h), from which
+ * arguments after its name (argv[0] is the subcommand) and returns an exit code (errors.h). They
+ * are registered, with their names and summaries, once: in cli_commands (options.h), from which
  * main.c dispatches.
  */
 #ifndef DS_CLI_COMMANDS_H

@@ -7,7 +7,7 @@
 
 #include "options.h"
 #include "spec.h"
-#include "util.h"
+#include "errors.h"
 
 #include <math.h>
 #include <stdlib.h>

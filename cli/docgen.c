@@ -7,7 +7,7 @@
 #include "docgen.h"
 #include "options.h"
 #include "spec.h"
-#include "util.h"
+#include "errors.h"
 
 #include <string.h>
 

@@ -17,7 +17,7 @@ extern const char cli_about[];
  * SYNOPSIS, DESCRIPTION with the commands, the global options, then one subsection per command with
  * its usage, description, every option (metavar, help, default: what its --help prints, defaults
  * included, because each command is run with --help while the roff renderer replaces the text) and
- * its epilog; EXIT STATUS. Returns an exit code (util.h). */
+ * its epilog; EXIT STATUS. Returns an exit code (errors.h). */
 int cli_write_man(void);
 
 /* A bash completion script on f: `complete -F _delayswarm delayswarm`, completing the commands,

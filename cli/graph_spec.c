@@ -6,7 +6,7 @@
 
 #include "options.h"
 #include "spec.h"
-#include "util.h"
+#include "errors.h"
 
 #include <stdlib.h>
 

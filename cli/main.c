@@ -6,7 +6,7 @@
 #include "docgen.h"
 #include "options.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
 
 #include <hdf5.h>
 

@@ -15,7 +15,9 @@
 #include "spec.h"
 #include "options.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
+#include "numbers.h"
+#include "output_file.h"
 
 #include <getopt.h>
 #include <math.h>

@@ -193,7 +193,7 @@ typedef struct cli_command {
     size_t nuses;
     const char *args_role; /* positional arguments are input files of this role ("input file");
                               NULL: no positional arguments */
-    /* The command's entry point: argv[0] is the command's name; returns an exit code (util.h).
+    /* The command's entry point: argv[0] is the command's name; returns an exit code (errors.h).
      * Every registered command sets it. */
     int (*run)(int argc, char **argv);
 } cli_command;

@@ -8,7 +8,7 @@
 #include "delay_law.h"
 #include "graph_spec.h"
 #include "options.h"
-#include "util.h"
+#include "errors.h"
 
 #include <stdio.h>
 #include <string.h>

@@ -5,7 +5,7 @@
 #define _XOPEN_SOURCE 700
 
 #include "paths.h"
-#include "util.h"
+#include "errors.h"
 
 #include <limits.h>
 #include <stdio.h>

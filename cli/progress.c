@@ -3,10 +3,11 @@
  * test hooks, wall time, the progress bar, the writability probe of an output.
  */
 #include "progress.h"
-#include "util.h"
+#include "errors.h"
 
 #include <errno.h>
 #include <signal.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>

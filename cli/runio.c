@@ -5,7 +5,9 @@
 #include "delay_law.h"
 #include "graph_spec.h"
 #include "internal.h"
-#include "util.h"
+#include "errors.h"
+#include "output_file.h"
+#include "json_writer.h"
 
 #include <math.h>
 #include <stdlib.h>

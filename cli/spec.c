@@ -3,7 +3,8 @@
  */
 #include "spec.h"
 
-#include "util.h"
+#include "errors.h"
+#include "numbers.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -20,7 +20,7 @@
 #include "fuzz_input.h"
 
 #include "options.h"
-#include "util.h"
+#include "errors.h"
 
 #include <math.h>
 

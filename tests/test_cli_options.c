@@ -7,7 +7,7 @@
  */
 #include "options.h"
 #include "testutil.h"
-#include "util.h"
+#include "errors.h"
 
 #include <math.h>
 #include <stdio.h>

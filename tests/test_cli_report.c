@@ -1,10 +1,10 @@
 /*
- * test_cli_report.c - the report page's readers and renderer (cli/report_*.c): the JSON parser on
- * valid and invalid documents (escapes, nesting, numbers, trailing text), values found by their
- * path and not by text (a decoy key earlier in the text), CSV columns found by header name in any
- * order, and the rendered table (rows, verdict classes, "not run" for what is missing).
+ * test_cli_report.c - the report page's readers and renderer (cli/paper/report_*.c): the JSON
+ * parser on valid and invalid documents (escapes, nesting, numbers, trailing text), values found by
+ * their path and not by text (a decoy key earlier in the text), CSV columns found by header name in
+ * any order, and the rendered table (rows, verdict classes, "not run" for what is missing).
  */
-#include "report.h"
+#include "paper/report.h"
 #include "testutil.h"
 
 #include <math.h>

@@ -1,13 +1,13 @@
 /*
- * test_cli_childproc.c - the child-process helper (cli/childproc.c). The child is this same program
- * started in a helper mode (argv[1] = "--child"), so every check sees exactly what the child
- * received: the argument vector byte for byte (quotes, dollars, semicolons, an empty word, a
+ * test_cli_childproc.c - the child-process helper (cli/paper/childproc.c). The child is this same
+ * program started in a helper mode (argv[1] = "--child"), so every check sees exactly what the
+ * child received: the argument vector byte for byte (quotes, dollars, semicolons, an empty word, a
  * newline, 3000 characters), exit codes and signals, a missing program as a clear error, stdin
  * as a pipe (more than a pipe buffer), a child that stops reading (EPIPE, not SIGPIPE), stdout and
  * stderr to files, and an interruption forwarded to the child.
  */
 #include "runio.h"
-#include "childproc.h"
+#include "paper/childproc.h"
 #include "testutil.h"
 
 #include <errno.h>

@@ -11,11 +11,12 @@
  * of video packets (one per frame). ffmpeg can exit 0 after its writes failed (a GIF on a full
  * disk), so its exit status alone is not trusted.
  */
-#include "childproc.h"
+#include "paper/childproc.h"
 #include "delayswarm.h"
 #include "movie.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
+#include "output_file.h"
 
 #include <errno.h>
 #include <math.h>

@@ -19,7 +19,8 @@
 #include "movie.h"
 #include "options.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
+#include "output_file.h"
 
 #include <errno.h>
 #include <math.h>

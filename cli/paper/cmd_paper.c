@@ -21,7 +21,8 @@
 #include "options.h"
 #include "report.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
+#include "output_file.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,67 +1,16 @@
 /*
- * util.c - shared helpers of the command line (see util.h).
+ * numbers.c - strict number parsing of the command line (see numbers.h).
+ * SPDX-License-Identifier: BSD-3-Clause
  */
-#include "util.h"
+#include "numbers.h"
 
 #include <ctype.h>
 #include <errno.h>
-#include <getopt.h>
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <unistd.h>
-
-int cli_getopt_error(char *const argv[], int c, const char *command) {
-    if (c == ':')
-        return cli_usage_error(argv[optind - 1], "needs a value");
-    return cli_usage_error(argv[optind - 1], "unknown option (see delayswarm %s --help)", command);
-}
-
-int cli_usage_error(const char *option, const char *fmt, ...) {
-    va_list ap;
-    va_start(ap, fmt);
-    if (option)
-        fprintf(stderr, "delayswarm: %s: ", option);
-    else
-        fprintf(stderr, "delayswarm: ");
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-    return DS_EXIT_USAGE;
-}
-
-int cli_runtime_error(const char *fmt, ...) {
-    va_list ap;
-    va_start(ap, fmt);
-    fprintf(stderr, "delayswarm: ");
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-    return DS_EXIT_RUNTIME;
-}
-
-const char *cli_strerror(ds_status st) {
-    if (st == DS_ERR_RANGE)
-        return "a signal would travel farther than --signal-range, or an agent moves as fast as "
-               "the signal (--signal-speed)";
-    return ds_strerror(st);
-}
-
-int cli_exit_code(ds_status st) {
-    switch (st) {
-    case DS_OK:
-        return DS_EXIT_OK;
-    case DS_ERR_INVALID:
-    case DS_ERR_FORMAT:
-    case DS_ERR_TOO_BIG:
-        return DS_EXIT_USAGE;
-    default:
-        return DS_EXIT_RUNTIME;
-    }
-}
 
 /* The number grammar of every option (options.h, "Number rules"). */
 static int is_inf_or_nan_word(const char *t) {
@@ -292,148 +241,4 @@ int cli_parse_geometry(const char *option, const char *text, int lo, int hi, int
     *w = a;
     *h = b;
     return 0;
-}
-
-FILE *cli_atomic_open(const char *option, const char *path, char **tmp) {
-    size_t len = strlen(path) + 8;
-    *tmp = malloc(len);
-    if (!*tmp) {
-        cli_runtime_error("out of memory");
-        return NULL;
-    }
-    snprintf(*tmp, len, "%s.tmp", path);
-    FILE *f = fopen(*tmp, "w");
-    if (!f) {
-        cli_runtime_error("%s: cannot write '%s': %s", option, path, strerror(errno));
-        free(*tmp);
-        *tmp = NULL;
-    }
-    return f;
-}
-
-int cli_atomic_commit(const char *option, const char *path, const char *tmp, int ok) {
-    int rc = 0;
-    if (ok && rename(tmp, path) != 0) {
-        rc = cli_runtime_error("%s: cannot rename to '%s': %s", option, path, strerror(errno));
-        ok = 0;
-    }
-    if (!ok)
-        unlink(tmp);
-    return rc;
-}
-
-int cli_atomic_close(FILE *f, const char *option, const char *path, char *tmp, int ok) {
-    int rc = 0;
-    if (!f) {
-        free(tmp);
-        return 0;
-    }
-    if (fclose(f) != 0 && ok) {
-        rc = cli_runtime_error("%s: writing '%s' failed", option, path);
-        ok = 0;
-    }
-    int crc = cli_atomic_commit(option, path, tmp, ok);
-    free(tmp);
-    return rc ? rc : crc;
-}
-
-static void json_sep(cli_json *j, const char *key) {
-    if (!j->first[j->depth])
-        fputc(',', j->f);
-    j->first[j->depth] = 0;
-    if (key) {
-        fputc('"', j->f);
-        for (const char *c = key; *c; c++) {
-            if (*c == '"' || *c == '\\')
-                fputc('\\', j->f);
-            fputc(*c, j->f);
-        }
-        fputs("\":", j->f);
-    }
-}
-
-static void json_push(cli_json *j, char c) {
-    fputc(c, j->f);
-    if (j->depth < 15)
-        j->depth++;
-    j->first[j->depth] = 1;
-}
-
-void cli_json_begin(cli_json *j, FILE *f) {
-    j->f = f;
-    j->depth = 0;
-    j->first[0] = 1;
-    json_push(j, '{');
-}
-
-void cli_json_end(cli_json *j) {
-    fputs("}\n", j->f);
-    j->depth = 0;
-    fflush(j->f);
-}
-
-void cli_json_object(cli_json *j, const char *key) {
-    json_sep(j, key);
-    json_push(j, '{');
-}
-
-void cli_json_object_end(cli_json *j) {
-    fputc('}', j->f);
-    if (j->depth > 0)
-        j->depth--;
-}
-
-void cli_json_array(cli_json *j, const char *key) {
-    json_sep(j, key);
-    json_push(j, '[');
-}
-
-void cli_json_array_end(cli_json *j) {
-    fputc(']', j->f);
-    if (j->depth > 0)
-        j->depth--;
-}
-
-void cli_json_num(cli_json *j, const char *key, double v) {
-    json_sep(j, key);
-    if (isfinite(v))
-        fprintf(j->f, "%.17g", v);
-    else
-        fputs("null", j->f);
-}
-
-void cli_json_int(cli_json *j, const char *key, long long v) {
-    json_sep(j, key);
-    fprintf(j->f, "%lld", v);
-}
-
-void cli_json_str(cli_json *j, const char *key, const char *v) {
-    json_sep(j, key);
-    fputc('"', j->f);
-    for (const unsigned char *c = (const unsigned char *)v; *c; c++) {
-        if (*c == '"' || *c == '\\')
-            fprintf(j->f, "\\%c", *c);
-        else if (*c < 0x20)
-            fprintf(j->f, "\\u%04x", *c);
-        else
-            fputc(*c, j->f);
-    }
-    fputc('"', j->f);
-}
-
-void cli_json_bool(cli_json *j, const char *key, int v) {
-    json_sep(j, key);
-    fputs(v ? "true" : "false", j->f);
-}
-
-int cli_check_figure_path(const char *option, const char *path) {
-    if (cli_has_ext(path, ".png") || cli_has_ext(path, ".svg") || cli_has_ext(path, ".pdf"))
-        return 0;
-    return cli_usage_error(
-        option, "'%s': the format is taken from the extension: .png, .svg or .pdf", path);
-}
-
-int cli_has_ext(const char *path, const char *ext) {
-    size_t lp = strlen(path), le = strlen(ext);
-    return lp > le && strcasecmp(path + lp - le, ext) == 0;
 }

@@ -12,7 +12,7 @@
 #include "delay_law.h"
 #include "movie.h"
 #include "runio.h"
-#include "util.h"
+#include "errors.h"
 
 #include <math.h>
 #include <stdint.h>

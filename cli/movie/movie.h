@@ -2,7 +2,7 @@
  * movie.h - the parts of `delayswarm movie`: cmd_movie.c parses the options and runs the command,
  * movie_frames.c computes the frames (one run per panel, or read from H5MD files),
  * movie_encode.c renders them into ffmpeg and checks what it wrote. Each function returns an exit
- * code (util.h) after printing its one-line message.
+ * code (errors.h) after printing its one-line message.
  */
 #ifndef DS_CLI_MOVIE_H
 #define DS_CLI_MOVIE_H
