@@ -9,7 +9,7 @@
  */
 #include "commands.h"
 #include "delayswarm.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "options.h"
 #include "errors.h"
 #include "json_writer.h"

@@ -10,7 +10,7 @@
 #include "delay_law.h"
 #include "graph_spec.h"
 #include "options.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "errors.h"
 #include "output_file.h"
 #include "json_writer.h"

@@ -10,7 +10,7 @@
 #include "delay_law.h"
 #include "delayswarm_analysis.h"
 #include "options.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "errors.h"
 #include "numbers.h"
 #include "output_file.h"

@@ -2,13 +2,13 @@
  * cmd_simulate.c - `delayswarm simulate`: one run of the swarm DDE with its diagnostics, HDF5
  * trajectory, final-state CSV, JSON summary and snapshot figure. The options are the shared
  * groups of options.h plus the snapshots of the figure and the checkpoint pair; the run itself
- * is run_simulation (runio.c). Under mpirun every rank runs it, the pair sums split across the
+ * is run_simulation (run_simulation.c). Under mpirun every rank runs it, the pair sums split across the
  * ranks (mpi_run.h); rank 0 writes the outputs.
  */
 #include "commands.h"
 #include "mpi_run.h"
 #include "options.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "errors.h"
 
 #include <stddef.h>

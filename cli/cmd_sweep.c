@@ -14,7 +14,7 @@
 #include "delay_law.h"
 #include "options.h"
 #include "paths.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "mpi_run.h"
 #include "sweep_mpi.h"
 #include "errors.h"

@@ -4,6 +4,7 @@
  * run with --help while cli_set_help_renderer points cli_print_help at the roff writer below, so
  * the defaults are those each command sets before parsing (no second list of defaults here).
  */
+#include "commands.h"
 #include "docgen.h"
 #include "options.h"
 #include "spec.h"

@@ -1,11 +1,12 @@
 /*
  * main.c - entry point of the delayswarm command line: dispatches to the subcommands and lists
- * them, both from the one registry cli_commands (options.h), where each command's name, summary
+ * them, both from the one registry cli_commands (commands.h), where each command's name, summary
  * and entry point are declared once.
  */
+#include "commands.h"
 #include "docgen.h"
 #include "options.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "errors.h"
 
 #include <hdf5.h>

@@ -14,7 +14,7 @@
  */
 #include "spec.h"
 #include "options.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "errors.h"
 #include "numbers.h"
 #include "output_file.h"
@@ -75,15 +75,6 @@ int cli_command_foreach(const cli_command *cmd, cli_option_fn fn, void *ctx) {
     size_t n = entries_of(cmd, NULL, e);
     for (size_t q = 0; q < n; q++) {
         int r = fn(cmd, e[q].title, e[q].o, ctx);
-        if (r)
-            return r;
-    }
-    return 0;
-}
-
-int cli_foreach_option(cli_option_fn fn, void *ctx) {
-    for (const cli_command *const *c = cli_commands; *c; c++) {
-        int r = cli_command_foreach(*c, fn, ctx);
         if (r)
             return r;
     }

@@ -23,6 +23,7 @@
  *     const cli_command cli_cmd_mine = {.name = "mine", .summary = "...", .description = "...",
  *                                       .uses = my_uses, .nuses = CLI_COUNT(my_uses),
  *                                       .run = cmd_mine};  // and &cli_cmd_mine in cli_commands
+ * (commands.c)
  *     ...
  *     my_opts o = {.max_seeds = 20};
  *     cli_run_opts_default(&o.run);
@@ -320,22 +321,6 @@ void cli_set_help_renderer(cli_help_renderer fn);
 typedef int (*cli_option_fn)(const cli_command *cmd, const char *group_title, const cli_option *opt,
                              void *ctx);
 int cli_command_foreach(const cli_command *cmd, cli_option_fn fn, void *ctx);
-
-/* THE registry of commands, NULL-terminated, in the order of `delayswarm --help`: every command
- * exactly once, with its summary in its descriptor. main.c dispatches and lists from it; the
- * tests, the option fuzzer, a man page or bash completion iterate it. */
-extern const cli_command *const cli_commands[];
-/* The registered command of this name, or NULL. */
-const cli_command *cli_command_find(const char *name);
-/* The entry point of a registered command (cmd->run; every command of cli_commands sets it). */
-int (*cli_command_run(const cli_command *cmd))(int argc, char **argv);
-/* cli_command_foreach over every command of cli_commands. */
-int cli_foreach_option(cli_option_fn fn, void *ctx);
-
-/* The command descriptors, each defined in its cmd_*.c. */
-extern const cli_command cli_cmd_simulate, cli_cmd_sweep, cli_cmd_merge, cli_cmd_continue,
-    cli_cmd_paper, cli_cmd_meanfield, cli_cmd_bifurcation, cli_cmd_stability, cli_cmd_stability_map,
-    cli_cmd_movie, cli_cmd_attractors, cli_cmd_view;
 
 /* The option that sets a ds_params field (ds_params_check_field's id): "--agents", "--dt", ...;
  * NULL for DS_PARAM_NONE / unknown ids. */

@@ -4,7 +4,6 @@
  * registry of commands, and the option of each ds_params field. The parser that reads the
  * tables is options.c.
  */
-#include "commands.h"
 #include "delay_law.h"
 #include "graph_spec.h"
 #include "options.h"
@@ -421,34 +420,6 @@ int cli_figure_size(const cli_figure_opts *f, const char *path, double aspect, i
     if (*width < 32 || *height < 32)
         return cli_usage_error("--size", "'%s' is too small for a figure", f->size);
     return 0;
-}
-
-/* ---------------------------------------------------------------- the registry */
-
-/* Every command once, in the order of `delayswarm --help`; add yours here (and to options.h). */
-const cli_command *const cli_commands[] = {&cli_cmd_simulate,
-                                           &cli_cmd_sweep,
-                                           &cli_cmd_merge,
-                                           &cli_cmd_continue,
-                                           &cli_cmd_paper,
-                                           &cli_cmd_meanfield,
-                                           &cli_cmd_bifurcation,
-                                           &cli_cmd_stability,
-                                           &cli_cmd_stability_map,
-                                           &cli_cmd_movie,
-                                           &cli_cmd_attractors,
-                                           &cli_cmd_view,
-                                           NULL};
-
-const cli_command *cli_command_find(const char *name) {
-    for (const cli_command *const *c = cli_commands; name && *c; c++)
-        if (!strcmp((*c)->name, name))
-            return *c;
-    return NULL;
-}
-
-int (*cli_command_run(const cli_command *cmd))(int argc, char **argv) {
-    return cmd->run;
 }
 
 /* ---------------------------------------------------------------- parameter ids */

@@ -8,7 +8,7 @@
  */
 #include "sweep_mpi.h"
 
-#include "runio.h"
+#include "run_simulation.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -19,6 +19,7 @@
  */
 #include "fuzz_input.h"
 
+#include "commands.h"
 #include "options.h"
 #include "errors.h"
 

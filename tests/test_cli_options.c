@@ -5,6 +5,7 @@
  * temporaries NAME.tmp included), repeatable options, and the registry: every command once, with
  * an entry point whose --help exits 0 and lists every option of its tables.
  */
+#include "commands.h"
 #include "options.h"
 #include "testutil.h"
 #include "errors.h"

@@ -6,7 +6,7 @@
  * as a pipe (more than a pipe buffer), a child that stops reading (EPIPE, not SIGPIPE), stdout and
  * stderr to files, and an interruption forwarded to the child.
  */
-#include "runio.h"
+#include "run_simulation.h"
 #include "paper/childproc.h"
 #include "testutil.h"
 

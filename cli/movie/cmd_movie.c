@@ -18,7 +18,7 @@
 #include "graph_spec.h"
 #include "movie.h"
 #include "options.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "errors.h"
 #include "output_file.h"
 

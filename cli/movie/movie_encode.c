@@ -14,7 +14,7 @@
 #include "paper/childproc.h"
 #include "delayswarm.h"
 #include "movie.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "errors.h"
 #include "output_file.h"
 

@@ -11,7 +11,7 @@
 #include "delayswarm.h"
 #include "delay_law.h"
 #include "movie.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "errors.h"
 
 #include <math.h>

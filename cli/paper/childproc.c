@@ -3,7 +3,7 @@
  */
 #define _GNU_SOURCE /* pipe2 */
 #include "childproc.h"
-#include "runio.h"
+#include "run_simulation.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -20,7 +20,7 @@
 #include "commands.h"
 #include "options.h"
 #include "report.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "errors.h"
 #include "output_file.h"
 

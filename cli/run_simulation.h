@@ -1,10 +1,10 @@
 /*
- * runio.h - one simulation run as the command line performs it: load inputs, validate with
- * messages that name the option, integrate with progress and interruption, and write the
+ * run_simulation.h - one simulation run as the command line performs it: load inputs, validate
+ * with messages that name the option, integrate with progress and interruption, and write the
  * requested outputs (HDF5, final CSV, JSON, figure). Shared by the subcommands that run swarms.
  */
-#ifndef DS_CLI_RUNIO_H
-#define DS_CLI_RUNIO_H
+#ifndef DS_CLI_RUN_SIMULATION_H
+#define DS_CLI_RUN_SIMULATION_H
 
 #include "delayswarm.h"
 #include "mpi_run.h"
@@ -36,4 +36,4 @@ int run_simulation(const run_options *o);
 /* Writes x,y,vx,vy per agent (%.17g) through cli_atomic_open/close; 0 or a runtime exit code. */
 int cli_write_final_csv(const char *path, size_t n, const double *r, const double *v);
 
-#endif /* DS_CLI_RUNIO_H */
+#endif /* DS_CLI_RUN_SIMULATION_H */

@@ -1,7 +1,7 @@
 /*
- * runio.c - one simulation run as the command line performs it (see runio.h).
+ * run_simulation.c - one simulation run as the command line performs it (see run_simulation.h).
  */
-#include "runio.h"
+#include "run_simulation.h"
 #include "delay_law.h"
 #include "graph_spec.h"
 #include "internal.h"
