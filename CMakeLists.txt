@@ -96,9 +96,12 @@ target_link_libraries(delayswarm_static PUBLIC ${DS_ALL_DEPS})
 # (paper/, movie/); their headers are included as "paper/report.h" from outside the folder.
 file(GLOB_RECURSE DS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 list(REMOVE_ITEM DS_CLI_SOURCES ${CMAKE_SOURCE_DIR}/cli/main.c)
+# The command line is a client of the public API only: it links the shared library, whose
+# exported names are the ds_* of include/ (no internal header is on its include path). The
+# executable also links HDF5 for main.c's one call, H5dont_atexit.
 add_library(ds_cli STATIC ${DS_CLI_SOURCES})
 target_include_directories(ds_cli PUBLIC ${CMAKE_SOURCE_DIR}/cli)
-target_link_libraries(ds_cli PUBLIC delayswarm_static)
+target_link_libraries(ds_cli PUBLIC delayswarm)
 # The viewer's page (cli/view/template.html), embedded as a C array; zlib deflates its data.
 find_package(ZLIB REQUIRED)
 add_custom_command(
@@ -118,7 +121,7 @@ endif()
 add_executable(delayswarm_cli ${CMAKE_SOURCE_DIR}/cli/main.c)
 set_target_properties(delayswarm_cli PROPERTIES OUTPUT_NAME delayswarm
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(delayswarm_cli PRIVATE ds_cli)
+target_link_libraries(delayswarm_cli PRIVATE ds_cli PkgConfig::HDF5)
 
 # Installation (cmake --install), pkg-config and CMake packages, the generated man page and bash
 # completion (the Debian package, cpack -G DEB, at the end: cmake/package.cmake).

@@ -6,7 +6,6 @@
  * (naming the option), runs the branches and writes the CSV and JSON.
  */
 #include "commands.h"
-#include "continuation.h"
 #include "delay_law.h"
 #include "graph_spec.h"
 #include "options.h"
@@ -152,9 +151,9 @@ static int on_step(void *ctx, const ds_swarm *s) {
 
 /* One start (rotating or ring), up and/or down; appends its rows. */
 static int run_branch(const cont_opts *o, int ring, cont_row *rows, size_t *nrows) {
-    ds__cont_prep prep;
-    ds_status st = ds__cont_prepare(ring ? DS__BRANCH_RING : DS__BRANCH_ROTATING, &o->r.p,
-                                    o->r.p.delay.mu, o->r.p.seed, &prep);
+    ds_continuation_prep prep;
+    ds_status st = ds_continuation_prepare(ring ? DS_CONTINUATION_RING : DS_CONTINUATION_ROTATING,
+                                           &o->r.p, o->r.p.delay.mu, o->r.p.seed, &prep);
     if (st == DS_ERR_NOT_FOUND)
         return cli_usage_error(o->r.p.a == 0.0 ? "--coupling" : "--mu",
                                "no %s state of the fixed-delay swarm at a = %g, mu = %g",
@@ -178,7 +177,7 @@ static int run_branch(const cont_opts *o, int ring, cont_row *rows, size_t *nrow
             p.noise_seed += (uint64_t)*nrows;
             cont_row *row = &rows[(*nrows)++];
             ds_stop_reason why = DS_STOP_NONE;
-            st = ds__cont_step(&p, &prep, &h, o->t_step, on_step, NULL, &row->sm, &why);
+            st = ds_continuation_step(&p, &prep, &h, o->t_step, on_step, NULL, &row->sm, &why);
             snprintf(row->branch, sizeof row->branch, "%s-%s", ring ? "ring" : "rotating",
                      dir == 0 ? "up" : "down");
             snprintf(row->direction, sizeof row->direction, "%s", dir == 0 ? "up" : "down");
@@ -198,7 +197,7 @@ static int run_branch(const cont_opts *o, int ring, cont_row *rows, size_t *nrow
         }
     }
     ds_history_free(h);
-    ds__cont_prep_free(&prep);
+    ds_continuation_prep_free(&prep);
     return rc;
 }
 

@@ -4,7 +4,6 @@
 #include "run_simulation.h"
 #include "delay_law.h"
 #include "graph_spec.h"
-#include "internal.h"
 #include "errors.h"
 #include "output_file.h"
 #include "json_writer.h"
@@ -168,26 +167,52 @@ static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double 
     return 0;
 }
 
-/* The "parameters" object: every row of the parameter table that applies to the run, then
- * what follows from them (the law as a SPEC, its exact moments, the sample's mean). */
+/* The JSON key of a parameter row whose name in the files differs from the JSON summaries'. */
+static const char *json_key(const char *name) {
+    static const char *const renamed[][2] = {{"n", "N"}, {"delay_kind", "delays"}};
+    for (size_t q = 0; q < sizeof renamed / sizeof renamed[0]; q++)
+        if (!strcmp(name, renamed[q][0]))
+            return renamed[q][1];
+    return name;
+}
+
+/* Row f (number k of the table) of p as a JSON member: an enum by its name, a seed as a whole
+ * number, a size or flag as the whole number its double value gives (exact below 2^53). */
+static void write_json_param(cli_json *j, size_t k, const ds_param_info *f, const ds_params *p) {
+    const void *at = (const unsigned char *)p + f->offset;
+    const char *key = json_key(f->name);
+    int iv = 0;
+    switch (f->type) {
+    case DS_PTYPE_DOUBLE:
+        cli_json_num(j, key, *(const double *)at);
+        break;
+    case DS_PTYPE_UINT64:
+        cli_json_int(j, key, (long long)*(const uint64_t *)at);
+        break;
+    case DS_PTYPE_SIZE:
+        cli_json_int(j, key, (long long)(double)*(const size_t *)at);
+        break;
+    case DS_PTYPE_INT:
+        cli_json_int(j, key, (long long)*(const int *)at);
+        break;
+    default: /* an enum, stored int-sized */
+        memcpy(&iv, at, sizeof iv);
+        cli_json_str(j, key, ds_param_enum_name(k, iv));
+        break;
+    }
+}
+
+/* The "parameters" object: every row of the parameter table that applies to the run (its law's
+ * rows only), then what follows from them (the law as a SPEC, its exact moments, the sample's
+ * mean). */
 static void write_json_parameters(cli_json *j, const ds_swarm *s, double t_end) {
     const ds_params *p = ds_swarm_params(s);
     cli_json_object(j, "parameters");
-    for (size_t q = 0; q < ds__nparam_fields; q++) {
-        const ds__param_field *f = &ds__param_fields[q];
-        const char *key = f->json ? f->json : f->name;
-        const void *at = (const unsigned char *)p + f->off;
-        if (!ds__param_applies(f, p))
-            continue;
-        if (ds__param_text(f, p))
-            cli_json_str(j, key, ds__param_text(f, p));
-        else if (f->type == DS__PT_F64)
-            cli_json_num(j, key, *(const double *)at);
-        else if (f->type == DS__PT_U64)
-            cli_json_int(j, key, (long long)*(const uint64_t *)at);
-        else
-            cli_json_int(j, key, (long long)ds__param_number(f, p));
-    }
+    ds_param_info f;
+    for (size_t k = 0; ds_param_info_get(k, &f); k++)
+        if (f.kinds == 0 ||
+            ((unsigned)p->delay.kind < 32u && (f.kinds >> (unsigned)p->delay.kind) & 1u))
+            write_json_param(j, k, &f, p);
     char law[512];
     cli_delay_law_describe(&p->delay, law, sizeof law);
     cli_json_str(j, "delay_law", law);

@@ -362,6 +362,71 @@ DS_API ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const
  * appearance, at most 1024 points each. DS_ERR_IO, DS_ERR_FORMAT (msg). *curves malloc'ed. */
 DS_API ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t *n,
                                       char *msg, size_t msg_len);
+/* ---------------------------------------------------------------- continuation in sigma
+ *
+ * The set-up and the steps of a continuation in sigma (the dashed lines of Fig. 2a; `delayswarm
+ * continue`); src/ensemble/continuation.c. A swarm is prepared near one of the closed-form states
+ * of the finite swarm with a fixed delay tau = mu (docs/model.md), perturbed by 1% noise from a
+ * seed:
+ *  - near rotating: all agents at the orbit point R(0) = (rho, 0) plus offsets of size 0.01,
+ *    velocity i w R(0) plus 0.01 noise; history: the circular orbit shifted by each agent's
+ *    offset;
+ *  - near ring: N/2 agents equally spaced turning each way on the ring (phases of the second
+ *    half shifted by half a spacing), each phase perturbed by 0.01 rad; history: the exact
+ *    circles.
+ * Each step then runs one sigma value from the previous step's final state and whole stored
+ * past (ds_history).
+ */
+
+/* The closed-form state a continuation starts near. */
+typedef enum {
+    DS_CONTINUATION_ROTATING = 0, /* the collapsed rotating state */
+    DS_CONTINUATION_RING = 1      /* the ring, half the agents turning each way */
+} ds_continuation_branch;
+
+/* A prepared state: the initial state and the history function of the first step. */
+typedef struct {
+    size_t n;       /* agents */
+    double w, rho;  /* the closed-form state's frequency and radius */
+    double *phase;  /* n: phase of each agent at t = 0 */
+    double *offset; /* 2n: constant offset of each agent's circle */
+    int *sense;     /* n: +1 counter-clockwise, -1 clockwise */
+    double *init;   /* 4n: x, y, vx, vy at t = 0 */
+} ds_continuation_prep;
+
+/* Prepares a continuation's first state.
+ *   branch  which closed-form state to start near;
+ *   p       the swarm: its n, a, alpha and beta (the closed forms' model: the all-to-all graph,
+ *           no repulsion);
+ *   tau     the fixed delay of the closed form (the law's mean);
+ *   seed    the seed of the 1% perturbation;
+ *   out     the prepared state; every array allocated here (ds_continuation_prep_free releases
+ *           them, also after a failure).
+ * DS_ERR_INVALID for n < 2 or n > 2^32 - 1 (the library's limit: the sizes cannot wrap),
+ * DS_ERR_NOT_FOUND if the closed-form state does not exist (a = 0, for example), DS_ERR_NOMEM. */
+DS_API ds_status ds_continuation_prepare(ds_continuation_branch branch, const ds_params *p,
+                                         double tau, uint64_t seed, ds_continuation_prep *out);
+/* Releases the arrays of p (p itself is the caller's); safe on a zeroed or failed preparation. */
+DS_API void ds_continuation_prep_free(ds_continuation_prep *p);
+
+/* A ds_history_fn over a ds_continuation_prep (prep): agent i's circle at time t <= 0 into out. */
+DS_API void ds_continuation_history(void *prep, size_t i, double t, double out[2]);
+
+/* One step of a continuation.
+ *   base     the parameters of the step's swarm (n, a, delay, delay_seed, dt, window, threads);
+ *            its initial state and history are replaced;
+ *   prep     the prepared state, used when *h is NULL (the first step);
+ *   h        in: the previous step's final history, or NULL; out: the new final state's
+ *            history (the previous one freed). On an error *h is freed and NULL;
+ *   t_step   the model time each step integrates;
+ *   on_step  called as in ds_swarm_integrate, with ctx (may be NULL);
+ *   sm       the step's summary (ds_swarm_summary);
+ *   why      why the integration stopped.
+ * The statuses of ds_swarm_create, ds_swarm_integrate and ds_history_create. */
+DS_API ds_status ds_continuation_step(const ds_params *base, const ds_continuation_prep *prep,
+                                      ds_history **h, double t_step, ds_step_fn on_step, void *ctx,
+                                      ds_summary *sm, ds_stop_reason *why);
+
 /* ---------------------------------------------------------------- stability map (ensemble layer)
  *
  * ds_stability_compute over a grid of cells (a[k], mu[i]) at one delay law; src/ensemble/

@@ -60,11 +60,11 @@ static ds_params model(size_t n, double a) {
 }
 
 static void test_prepared(void) {
-    ds__cont_prep c;
+    ds_continuation_prep c;
     const size_t n = 50;
     ds_params m50 = model(n, 2.0), m1 = model(1, 2.0), mbig = model((size_t)1 << 63, 2.0);
-    tu_check(ds__cont_prepare(DS__BRANCH_RING, &m50, 2.0, 1, &c) == DS_OK, "ring prepared", "%zu",
-             n);
+    tu_check(ds_continuation_prepare(DS_CONTINUATION_RING, &m50, 2.0, 1, &c) == DS_OK,
+             "ring prepared", "%zu", n);
     double worst_r = 0.0, worst_v = 0.0, worst_h = 0.0, cx = 0.0, cy = 0.0;
     int ccw = 0;
     for (size_t i = 0; i < n; i++) {
@@ -72,7 +72,7 @@ static void test_prepared(void) {
         worst_r = fmax(worst_r, fabs(hypot(s[0], s[1]) - c.rho));
         worst_v = fmax(worst_v, fabs(hypot(s[2], s[3]) - c.rho * c.w));
         double h[2];
-        ds__cont_history(&c, i, 0.0, h);
+        ds_continuation_history(&c, i, 0.0, h);
         worst_h = fmax(worst_h, fabs(h[0] - s[0]) + fabs(h[1] - s[1]));
         cx += s[0] / (double)n;
         cy += s[1] / (double)n;
@@ -85,13 +85,13 @@ static void test_prepared(void) {
              hypot(cx, cy));
     /* half a period back along the circle of agent 0 */
     double h[2], ph = c.phase[0] - c.w * (PI / c.w);
-    ds__cont_history(&c, 0, -PI / c.w, h);
+    ds_continuation_history(&c, 0, -PI / c.w, h);
     tu_check(fabs(h[0] - c.rho * cos(ph)) < 1e-14 && fabs(h[1] - c.rho * sin(ph)) < 1e-14,
              "history: the exact circle in the past", "%g %g", h[0], h[1]);
-    ds__cont_prep_free(&c);
+    ds_continuation_prep_free(&c);
 
-    tu_check(ds__cont_prepare(DS__BRANCH_ROTATING, &m50, 2.0, 1, &c) == DS_OK, "rotating prepared",
-             "%zu", n);
+    tu_check(ds_continuation_prepare(DS_CONTINUATION_ROTATING, &m50, 2.0, 1, &c) == DS_OK,
+             "rotating prepared", "%zu", n);
     double worst = 0.0;
     for (size_t i = 0; i < n; i++) {
         const double *s = c.init + 4 * i;
@@ -102,30 +102,30 @@ static void test_prepared(void) {
              "rotating: at R(0) = (rho, 0), velocity i w R(0), "
              "perturbed by at most 0.005",
              "%g", worst);
-    ds__cont_prep_free(&c);
-    tu_check(ds__cont_prepare(DS__BRANCH_RING, &m1, 2.0, 1, &c) == DS_ERR_INVALID &&
-                 ds__cont_prepare(DS__BRANCH_RING, &mbig, 2.0, 1, &c) == DS_ERR_INVALID,
+    ds_continuation_prep_free(&c);
+    tu_check(ds_continuation_prepare(DS_CONTINUATION_RING, &m1, 2.0, 1, &c) == DS_ERR_INVALID &&
+                 ds_continuation_prepare(DS_CONTINUATION_RING, &mbig, 2.0, 1, &c) == DS_ERR_INVALID,
              "counts that could wrap a size are refused", "%s", "n = 1, 2^63");
-    ds__cont_prep_free(&c);
+    ds_continuation_prep_free(&c);
 }
 
 static void test_step(void) {
-    ds__cont_prep c;
+    ds_continuation_prep c;
     ds_params p = ds_params_default();
     p.n = 20;
     p.window_t1 = 8.0;
     p.window_t2 = 10.0;
-    ds__cont_prepare(DS__BRANCH_RING, &p, p.delay.mu, 3, &c);
+    ds_continuation_prepare(DS_CONTINUATION_RING, &p, p.delay.mu, 3, &c);
     ds_history *h = NULL;
     ds_summary sm;
     ds_stop_reason why;
-    ds_status st = ds__cont_step(&p, &c, &h, 10.0, NULL, NULL, &sm, &why);
+    ds_status st = ds_continuation_step(&p, &c, &h, 10.0, NULL, NULL, &sm, &why);
     tu_check(st == DS_OK && why == DS_STOP_FINISHED && h != NULL, "one step runs", "%d", st);
     tu_check(sm.state == DS_STATE_RING && fabs(sm.mean_distance - c.rho) < 2e-3,
              "from the prepared ring at sigma = 0 the swarm stays on the ring", "%g vs %g",
              sm.mean_distance, c.rho);
     ds_history_free(h);
-    ds__cont_prep_free(&c);
+    ds_continuation_prep_free(&c);
 }
 
 int main(void) {

@@ -64,7 +64,7 @@ static double noise(uint64_t *s) {
     return (double)(z >> 11) * 0x1p-53 - 0.5;
 }
 
-void ds__cont_prep_free(ds__cont_prep *p) {
+void ds_continuation_prep_free(ds_continuation_prep *p) {
     if (!p)
         return;
     free(p->phase);
@@ -74,14 +74,14 @@ void ds__cont_prep_free(ds__cont_prep *p) {
     memset(p, 0, sizeof *p);
 }
 
-ds_status ds__cont_prepare(ds__branch branch, const ds_params *p, double tau, uint64_t seed,
-                           ds__cont_prep *c) {
+ds_status ds_continuation_prepare(ds_continuation_branch branch, const ds_params *p, double tau,
+                                  uint64_t seed, ds_continuation_prep *c) {
     memset(c, 0, sizeof *c);
     const size_t n = p->n;
     const double a = p->a;
     if (n < 2 || n > UINT32_MAX)
         return DS_ERR_INVALID;
-    const int ring = branch == DS__BRANCH_RING;
+    const int ring = branch == DS_CONTINUATION_RING;
     const double A = a * (double)(n - 1) / (double)n;
     ds_status st = ring ? ds__ring_state(n, a, tau, p->alpha, p->beta, &c->w, &c->rho)
                         : ds__rotating_state(A, tau, p->alpha, p->beta, &c->w, &c->rho);
@@ -93,7 +93,7 @@ ds_status ds__cont_prepare(ds__branch branch, const ds_params *p, double tau, ui
     c->sense = malloc(n * sizeof *c->sense);
     c->init = malloc(4 * n * sizeof *c->init);
     if (!c->phase || !c->offset || !c->sense || !c->init) {
-        ds__cont_prep_free(c);
+        ds_continuation_prep_free(c);
         return DS_ERR_NOMEM;
     }
     uint64_t s = seed * 0x2545f4914f6cdd1dull + (ring ? 77 : 13);
@@ -123,16 +123,16 @@ ds_status ds__cont_prepare(ds__branch branch, const ds_params *p, double tau, ui
     return DS_OK;
 }
 
-void ds__cont_history(void *vctx, size_t i, double t, double out[2]) {
-    const ds__cont_prep *c = vctx;
+void ds_continuation_history(void *vctx, size_t i, double t, double out[2]) {
+    const ds_continuation_prep *c = vctx;
     double ph = c->phase[i] + c->sense[i] * c->w * t;
     out[0] = c->rho * cos(ph) + c->offset[2 * i];
     out[1] = c->rho * sin(ph) + c->offset[2 * i + 1];
 }
 
-ds_status ds__cont_step(const ds_params *base, const ds__cont_prep *prep, ds_history **h,
-                        double t_step, ds_step_fn on_step, void *ctx, ds_summary *sm,
-                        ds_stop_reason *why) {
+ds_status ds_continuation_step(const ds_params *base, const ds_continuation_prep *prep,
+                               ds_history **h, double t_step, ds_step_fn on_step, void *ctx,
+                               ds_summary *sm, ds_stop_reason *why) {
     ds_params p = *base;
     p.history = DS_HISTORY_CALLBACK;
     if (*h) {
@@ -141,7 +141,7 @@ ds_status ds__cont_step(const ds_params *base, const ds__cont_prep *prep, ds_his
         p.history_ctx = *h;
     } else {
         p.initial = prep->init;
-        p.history_fn = ds__cont_history;
+        p.history_fn = ds_continuation_history;
         p.history_ctx = (void *)prep;
     }
     ds_swarm *s = NULL;
