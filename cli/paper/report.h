@@ -2,13 +2,17 @@
  * report.h - the report page of `delayswarm paper`, built in three steps:
  *   1. cmd_paper.c plans the child commands (bifurcation, attractors, continue, sweep, movie) and
  *      runs them through childproc.h, each writing its result files into the output directory;
- *   2. report_read.c reads those files with proper readers into a report_values: the sweep's
- *      results file with ds_results_read and ds_point_summaries, the CSVs of continue and movie by
- *      their header's column names, and a real JSON parser (report_json.c) only for the two results
- *      that exist only as JSON (the ZFH points of bifurcation --json, the seeds and <dr> of
+ *   2. report_read reads those files with proper readers (report_read.c, report_basins.c,
+ *      report_transition.c, report_beyond.c) into a report_values: the sweep's results file with
+ *      ds_results_read and ds_point_summaries, the CSVs by their header's column names
+ *      (report_csv.c), and a real JSON parser (report_json.c) only for the two results that
+ *      exist only as JSON (the ZFH points of bifurcation --json, the seeds and <dr> of
  *      attractors --json). Nothing is searched out of text;
- *   3. report_html.c renders report_values as index.html (no computation there beyond formatting
- *      and the verdicts' comparisons).
+ *   3. report_html.c renders report_values as index.html: its head and the table of verdicts,
+ *      then every step's section (no computation beyond formatting and the verdicts'
+ *      comparisons; HTML helpers in report_markup.c).
+ * The steps' sections are one table (report_sections.c), a row per step id {name, read, html}:
+ * report_read and report_sections_html walk it, so no reader or writer calls another.
  *
  * A value that could not be read is NAN (numbers), 0 (counts) or "" (states), and the page says
  * "not run" / "not measured" for it.
@@ -151,15 +155,23 @@ typedef struct {
 /* Sets every measured value to "absent". */
 void report_values_init(report_values *v);
 void report_values_free(report_values *v);
-/* Reads every result file present in dir into v (absent or unreadable files leave their values
- * absent: the page then says so). */
+/* Reads every result file present in dir into v, row by row of the sections' table
+ * (report_sections.c; absent or unreadable files leave their values absent: the page then says
+ * so). */
 void report_read(const char *dir, report_values *v);
+
+/* ---------------------------------------------------------------- CSV (report_csv.c) */
+
 /* CSV helpers of the readers: splits a line (changed in place, line end cut) at commas into at
  * most max fields, returning their number; opens a CSV and finds the named columns in its header
  * line (col[k] = -1 when missing), NULL when it cannot be opened or has no header. */
 #define REPORT_MAX_FIELDS 64
 size_t report_csv_split(char *line, char **field, size_t max);
 FILE *report_csv_open(const char *path, const char *const *names, size_t nnames, int *col);
+
+/* ---------------------------------------------------------------- the steps' readers
+ * (report_read.c) */
+
 /* The parts, for tests: each reads one file. */
 void report_read_zfh(const char *path, report_values *v);
 void report_read_attractors(const char *path, report_values *v);
@@ -201,8 +213,6 @@ void report_plane_html(FILE *f, const report_values *v);
 void report_sizes_html(FILE *f, const report_values *v);
 void report_paperlike_html(FILE *f, const report_values *v);
 void report_conventions_html(FILE *f, const report_values *v);
-/* Writes s with &, <, > and " escaped. */
-void report_html_escape(FILE *f, const char *s);
 
 /* ---------------------------------------------------------------- beyond (report_beyond.c) */
 
@@ -221,6 +231,18 @@ void report_beyond_read(const char *dir, report_values *v);
 int report_beyond_figures(const char *dir, const report_values *v);
 /* The section: per experiment its text, figure, P(ring) = 1/2 crossings and table. */
 void report_beyond_html(FILE *f, const report_values *v);
+
+/* ---------------------------------------------------------------- markup (report_markup.c) */
+
+/* Writes s with &, <, > and " escaped. */
+void report_html_escape(FILE *f, const char *s);
+
+/* ---------------------------------------------------------------- sections (report_sections.c) */
+
+/* The steps' sections of the page, in step order, row by row of the sections' table: a section
+ * per step (a failed step says so), the conventions' table once at its first step, "Beyond the
+ * paper" after every step. */
+void report_sections_html(FILE *f, const report_values *v);
 
 /* ---------------------------------------------------------------- page (report_html.c) */
 

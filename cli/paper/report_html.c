@@ -38,19 +38,6 @@ static const char CHECK_SCRIPT[] =
     "'check';\n    d.textContent = bad.length ? 'REPORT-BROKEN ' + bad.join(' ') : "
     "'REPORT-OK';\n    document.body.appendChild(d);\n  }, 1500);\n});\n</script>\n";
 
-void report_html_escape(FILE *f, const char *s) {
-    for (; s && *s; s++) {
-        if (*s == '<')
-            fputs("&lt;", f);
-        else if (*s == '>')
-            fputs("&gt;", f);
-        else if (*s == '&')
-            fputs("&amp;", f);
-        else
-            fputc(*s, f);
-    }
-}
-
 static void row(FILE *f, const char *item, const char *paper, const char *measured,
                 const char *verdict) {
     int agrees = strstr(verdict, "agrees") != NULL, differs = strstr(verdict, "differs") != NULL;
@@ -204,82 +191,10 @@ static void table(FILE *f, const report_values *v) {
     fprintf(f, "</table></div>\n");
 }
 
-/* The figure (or movie) of one step, its command and time; fig2 also shows the continuation's
- * command (whose curves it draws), which has no section of its own. */
-static void section(FILE *f, const report_values *v, const report_step *s) {
-    fprintf(f, "<h2>%s</h2>\n<p>%s</p>\n", s->title, s->what);
-    if (s->rc != 0)
-        fprintf(f, "<p class=\"bad\">This step failed (exit code %d); see the command.</p>\n",
-                s->rc);
-    else if (!strcmp(s->id, "fig2"))
-        fprintf(f, "<div class=\"fig2\"><a href=\"fig2a.pdf\"><img src=\"fig2a.png\" "
-                   "alt=\"Fig. 2a\"></a><a href=\"fig2b.pdf\"><img src=\"fig2b.png\" "
-                   "alt=\"Fig. 2b\"></a></div>\n<p>Data: <a href=\"fig2.h5\">fig2.h5</a>, "
-                   "<a href=\"fig2_runs.csv\">fig2_runs.csv</a>, <a "
-                   "href=\"fig2_points.csv\">fig2_points.csv</a>, <a "
-                   "href=\"continuation.csv\">continuation.csv</a>.</p>\n");
-    else if (!strcmp(s->id, "basins")) {
-        fprintf(f, "<a href=\"basins/fig2c.pdf\"><img src=\"basins/fig2c.png\" alt=\"Fig. "
-                   "2c\"></a>\n");
-        report_basins_html(f, v);
-        fprintf(f,
-                "<p>Data: <a href=\"%s\">%s</a> (one row per start), <a "
-                "href=\"basins_points.csv\">basins_points.csv</a> (the basin stability per "
-                "&sigma;).</p>\n",
-                REPORT_BASINS_CSV, REPORT_BASINS_CSV);
-    } else if (!strcmp(s->id, "plane"))
-        report_plane_html(f, v);
-    else if (!strcmp(s->id, "sizes"))
-        report_sizes_html(f, v);
-    else if (!strcmp(s->id, "paperlike"))
-        report_paperlike_html(f, v);
-    else if (!strcmp(s->id, "fig1")) {
-        fprintf(f, "<img src=\"fig1.png\" alt=\"%s\">\n", s->title);
-        for (size_t q = 0; q < v->nsteps; q++)
-            if (!strcmp(v->steps[q].id, "fig1view") && v->steps[q].rc == 0)
-                fprintf(f,
-                        "<p><a href=\"%s\">Both runs, interactive</a>: the trajectories "
-                        "(t = 0 - 300, a frame every 0.1) side by side in the browser, with "
-                        "<code>delayswarm view</code> (play, a time slider, zoom, colour by "
-                        "speed or mean delay, &lt;&delta;r&gt; against time).</p>\n",
-                        REPORT_FIG1_VIEW);
-    } else if (!strcmp(s->id, "movie"))
-        fprintf(f, "<video controls muted loop playsinline src=\"movie.mp4\"></video>\n");
-    else
-        fprintf(f, "<img src=\"%s.png\" alt=\"%s\">\n", s->id, s->title);
-    fprintf(f, "<pre>");
-    report_html_escape(f, s->cmdline);
-    for (size_t q = 0; q < v->nsteps; q++)
-        if ((!strcmp(s->id, "fig2") && !strcmp(v->steps[q].id, "continuation")) ||
-            (!strcmp(s->id, "fig1") &&
-             (!strcmp(v->steps[q].id, "fig1run") || !strcmp(v->steps[q].id, "fig1view")))) {
-            fprintf(f, "\n");
-            report_html_escape(f, v->steps[q].cmdline);
-        }
-    fprintf(f, "</pre>\n<p class=\"na\">%.1f s.</p>\n", s->seconds);
-}
-
 int report_html_write(FILE *f, const report_values *v) {
     head(f, v);
     table(f, v);
-    int conventions = 0; /* its steps make one section, at the place of the first */
-    for (size_t q = 0; q < v->nsteps; q++)
-        if (!strcmp(v->steps[q].id, "conventions")) {
-            if (!conventions++)
-                report_conventions_html(f, v);
-        } else if (strcmp(v->steps[q].id, "continuation") != 0 &&
-                   strcmp(v->steps[q].id, "beyond") != 0 &&
-                   strcmp(v->steps[q].id, "fig1run") != 0 &&
-                   strcmp(v->steps[q].id, "fig1view") != 0)
-            section(f, v, &v->steps[q]);
-    report_beyond_html(f, v);
-    fprintf(f, "<p>The commands of this section:</p>\n<pre>");
-    for (size_t q = 0; q < v->nsteps; q++)
-        if (!strcmp(v->steps[q].id, "beyond")) {
-            report_html_escape(f, v->steps[q].cmdline);
-            fprintf(f, "%s\n", v->steps[q].rc ? "   (failed)" : "");
-        }
-    fprintf(f, "</pre>\n");
+    report_sections_html(f, v);
     fprintf(f, "<h2>Parameters and seeds</h2>\n<p>Initial condition: uniform in the unit box at "
                "rest, seed 1 (Fig. 1, Fig. 2 and the movie); history for t &lt; 0: the initial "
                "positions held constant; dt = 0.01; delays: Gaussian (&tau;<sub>0</sub> = &mu;, "

@@ -1,9 +1,10 @@
 /*
- * report_read.c - step 2 of the report page (report.h): the measured values, read from the files
- * the child commands wrote. CSV columns are found by their header names (the column order of a
- * command may change without breaking the page); JSON values by their path in the document.
+ * report_read.c - step 2 of the report page (report.h): the values' set-up and the readers of the
+ * paper's five steps (the bifurcation and attractors JSON, the continuation CSV, the sweep's
+ * results file, the movie CSV), from the files the child commands wrote. CSV columns are found
+ * by their header names (the column order of a command may change without breaking the page);
+ * JSON values by their path in the document.
  */
-#define _GNU_SOURCE /* strsep */
 #include "report.h"
 
 #include "delayswarm.h"
@@ -91,35 +92,6 @@ void report_read_attractors(const char *path, report_values *v) {
     json_free(doc);
 }
 
-/* ---------------------------------------------------------------- CSV results */
-
-size_t report_csv_split(char *line, char **field, size_t max) {
-    size_t n = 0;
-    line[strcspn(line, "\r\n")] = '\0';
-    for (char *tok; n < max && (tok = strsep(&line, ",")) != NULL;)
-        field[n++] = tok;
-    return n;
-}
-
-FILE *report_csv_open(const char *path, const char *const *names, size_t nnames, int *col) {
-    FILE *f = fopen(path, "r");
-    char line[2048], *field[REPORT_MAX_FIELDS];
-    for (size_t k = 0; k < nnames; k++)
-        col[k] = -1;
-    if (!f)
-        return NULL;
-    if (!fgets(line, sizeof line, f)) {
-        fclose(f);
-        return NULL;
-    }
-    size_t n = report_csv_split(line, field, REPORT_MAX_FIELDS);
-    for (size_t k = 0; k < nnames; k++)
-        for (size_t c = 0; c < n; c++)
-            if (!strcmp(field[c], names[k]))
-                col[k] = (int)c;
-    return f;
-}
-
 void report_read_branch(const char *path, const char *branch, report_branch *b) {
     static const char *const names[] = {"branch", "sigma", "state"};
     int col[3];
@@ -180,25 +152,4 @@ void report_read_sweep(const char *path, report_values *v) {
     }
     free(runs);
     free(pts);
-}
-
-void report_read(const char *dir, report_values *v) {
-    size_t len = strlen(dir) + 32;
-    char *path = malloc(len);
-    if (!path)
-        return;
-#define AT(name) (snprintf(path, len, "%s/%s", dir, name), path)
-    report_read_zfh(AT(REPORT_BIFURCATION_JSON), v);
-    report_read_attractors(AT(REPORT_ATTRACTORS_JSON), v);
-    report_read_branch(AT(REPORT_CONTINUATION_CSV), "rotating-up", &v->br_rot);
-    report_read_branch(AT(REPORT_CONTINUATION_CSV), "ring-up", &v->br_ring);
-    report_read_sweep(AT(REPORT_SWEEP_H5), v);
-    report_read_movie(AT(REPORT_MOVIE_CSV), v);
-    report_basins_read(AT(REPORT_BASINS_CSV), v);
-    report_crossings_read(AT(REPORT_PLANE_CSV), "a", &v->plane);
-    report_crossings_read(AT(REPORT_SIZES_CSV), "N", &v->sizes);
-    report_conventions_read(dir, v);
-    report_beyond_read(dir, v);
-#undef AT
-    free(path);
 }
