@@ -2,8 +2,8 @@
  * cmd_simulate.c - `delayswarm simulate`: one run of the swarm DDE with its diagnostics, HDF5
  * trajectory, final-state CSV, JSON summary and snapshot figure. The options are the shared
  * groups of options.h plus the snapshots of the figure and the checkpoint pair; the run itself
- * is run_simulation (run_simulation.c). Under mpirun every rank runs it, the pair sums split across the
- * ranks (mpi_run.h); rank 0 writes the outputs.
+ * is run_simulation (run_simulation.c). Under mpirun every rank runs it, the pair sums split
+ * across the ranks (mpi_run.h); rank 0 writes the outputs.
  */
 #include "commands.h"
 #include "mpi_run.h"
@@ -55,11 +55,22 @@ static const cli_option simulate_opts[] = {
 };
 static const cli_group simulate_group = {"output", simulate_opts, CLI_COUNT(simulate_opts)};
 
-static const cli_use simulate_uses[] = {
-    {&cli_group_model, NULL},  {&cli_group_integrator, NULL}, {&cli_group_parallel, NULL},
-    {&cli_group_window, NULL}, {&cli_group_output, NULL},     {&simulate_group, NULL},
-    {&cli_group_figure, NULL},
-};
+/* The option groups simulate takes, in help order, each with the part of run_options that its
+ * offsets point into (cli_parse's base of that use): the uses and the bases both come from here. */
+#define SIMULATE_USES(X)                                                                           \
+    X(&cli_group_model, SIM(r))                                                                    \
+    X(&cli_group_integrator, SIM(r))                                                               \
+    X(&cli_group_parallel, SIM(r))                                                                 \
+    X(&cli_group_window, SIM(r))                                                                   \
+    X(&cli_group_output, SIM(r))                                                                   \
+    X(&simulate_group, 0)                                                                          \
+    X(&cli_group_figure, SIM(fig))
+#define USE(group, base) {group, NULL},
+#define BASE(group, base) base,
+static const cli_use simulate_uses[] = {SIMULATE_USES(USE)};
+static const size_t simulate_bases[] = {SIMULATE_USES(BASE)};
+#undef USE
+#undef BASE
 
 const cli_command cli_cmd_simulate = {
     .run = cmd_simulate,
@@ -95,7 +106,9 @@ int cmd_simulate(int argc, char **argv) {
     int rank, size;
     cli_mpi_begin(&argc, &argv, &rank, &size);
     cli_mpi_silence(rank);
-    void *bases[] = {&o.r, &o.r, &o.r, &o.r, &o.r, &o, &o.fig};
+    void *bases[CLI_COUNT(simulate_uses)];
+    for (size_t k = 0; k < CLI_COUNT(simulate_uses); k++)
+        bases[k] = (char *)&o + simulate_bases[k];
     int w, h, rc = cli_parse(&cli_cmd_simulate, bases, argc, argv, NULL);
     /* The figure's size is checked here, used by draw_plot. */
     if (!rc && !(rc = cli_figure_size(&o.fig, o.r.plot, 1.0, &w, &h))) {
