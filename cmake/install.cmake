@@ -55,6 +55,15 @@ install(TARGETS delayswarm_static EXPORT delayswarm-static-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${DS_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The command links the shared library: installed, it finds it through a RUNPATH relative to
+# itself (bin/ -> lib/), so a moved prefix still works; absolute directories get the full path.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_BINDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(DS_CLI_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+else()
+  file(RELATIVE_PATH DS_CLI_REL "/p/${CMAKE_INSTALL_BINDIR}" "/p/${CMAKE_INSTALL_LIBDIR}")
+  set(DS_CLI_RPATH "$ORIGIN/${DS_CLI_REL}")
+endif()
+set_target_properties(delayswarm_cli PROPERTIES INSTALL_RPATH "${DS_CLI_RPATH}")
 install(TARGETS delayswarm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # --- pkg-config: written at install time, with the prefix given to cmake --install (or CPack's)
