@@ -18,8 +18,8 @@ void cli_mpi_end(void);
  * message every rank would print (a usage error) is printed once. */
 void cli_mpi_silence(int rank);
 
-/* The split of one run (run_simulation.c's run_simulation, when size > 1): fold is the ds_split_fn of
- * ds_swarm_set_split; the others are collective, called by every rank at the same point. */
+/* The split of one run (run_simulation.c's run_simulation, when size > 1): fold is the ds_split_fn
+ * of ds_swarm_set_split; the others are collective, called by every rank at the same point. */
 typedef struct {
     int rank, size;
     ds_split_fn fold;

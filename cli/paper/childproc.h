@@ -56,8 +56,8 @@ int cli_child_write(cli_child *child, const void *buf, size_t len);
 void cli_child_close_stdin(cli_child *child);
 /* Closes stdin, waits for the child and returns its exit code (0..255), 128 + N when signal N
  * killed it, or -1 when it cannot be waited for. With forward_interrupt, an interruption of this
- * process (cli_interrupted(), run_simulation.h) is passed on to the child as SIGTERM once, and the wait goes
- * on until the child has exited: the caller never leaves a child running. */
+ * process (cli_interrupted(), progress.h) is passed on to the child as SIGTERM once, and the wait
+ * goes on until the child has exited: the caller never leaves a child running. */
 int cli_child_wait(cli_child *child, int forward_interrupt);
 /* cli_spawn then cli_child_wait; returns the exit code, or -1 with msg when it could not start. */
 int cli_run(char *const argv[], const cli_spawn_io *io, int forward_interrupt, char *msg,
