@@ -9,9 +9,10 @@
  */
 #include "commands.h"
 #include "delayswarm.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "options.h"
-#include "util.h"
+#include "errors.h"
+#include "json_writer.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -10,8 +10,11 @@
 #include "delay_law.h"
 #include "delayswarm_analysis.h"
 #include "options.h"
-#include "runio.h"
-#include "util.h"
+#include "run_simulation.h"
+#include "errors.h"
+#include "numbers.h"
+#include "output_file.h"
+#include "json_writer.h"
 
 #include <errno.h>
 #include <math.h>

@@ -18,8 +18,9 @@
 #include "graph_spec.h"
 #include "movie.h"
 #include "options.h"
-#include "runio.h"
-#include "util.h"
+#include "run_simulation.h"
+#include "errors.h"
+#include "output_file.h"
 
 #include <errno.h>
 #include <math.h>

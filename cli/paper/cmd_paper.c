@@ -20,8 +20,9 @@
 #include "commands.h"
 #include "options.h"
 #include "report.h"
-#include "runio.h"
-#include "util.h"
+#include "run_simulation.h"
+#include "errors.h"
+#include "output_file.h"
 
 #include <errno.h>
 #include <math.h>

@@ -11,8 +11,8 @@
 #include "delayswarm.h"
 #include "delay_law.h"
 #include "movie.h"
-#include "runio.h"
-#include "util.h"
+#include "run_simulation.h"
+#include "errors.h"
 
 #include <math.h>
 #include <stdint.h>
