@@ -75,7 +75,7 @@ enum { TRIES = 3 };
 
 /* ns per pair-step of the long kernel (one block per B steps) on path isa. */
 static double time_long(ds__pairs *pp, const double *hist, int isa) {
-    if (!ds__pairs_force_isa(isa))
+    if (!ds__cpu_force_isa(isa))
         return 0.0;
     double pairs = (double)pp->npairs, best = INFINITY;
     size_t reps = (size_t)(1e8 / pairs / DS__BLOCK) + 1;
@@ -87,13 +87,13 @@ static double time_long(ds__pairs *pp, const double *hist, int isa) {
         }
         best = fmin(best, (now() - t0) / (double)(reps * DS__BLOCK) / pairs * 1e9);
     }
-    ds__pairs_force_isa(-1);
+    ds__cpu_force_isa(-1);
     return best;
 }
 
 /* ns per pair-step of the short sum: path isa, or the list (isa < 0). */
 static double time_short(ds__pairs *pp, const double *hist, int isa, double *out) {
-    if (isa >= 0 && !ds__pairs_force_isa(isa))
+    if (isa >= 0 && !ds__cpu_force_isa(isa))
         return 0.0;
     double pairs = (double)pp->npairs, best = INFINITY;
     size_t reps = (size_t)(2e7 / pairs) + 1;
@@ -109,7 +109,7 @@ static double time_short(ds__pairs *pp, const double *hist, int isa, double *out
         best = fmin(best, (now() - t0) / (double)reps / pairs * 1e9);
     }
     sink += out[0];
-    ds__pairs_force_isa(-1);
+    ds__cpu_force_isa(-1);
     return best;
 }
 
@@ -119,8 +119,8 @@ static void asym_row(size_t n) {
     ds__pairs_init(&sym, n, DT, 1, tau_fn, &ls, NULL);
     ds__pairs_init(&asym, n, DT, 0, tau_fn, &ls, NULL);
     double *h = make_hist(&asym); /* the asymmetric ring is at least as long */
-    printf("asym  %6zu  %8.3f", n, time_long(&sym, h, ds__pairs_isa()));
-    double best = time_long(&asym, h, ds__pairs_isa()), old = time_long(&asym, h, DS__ISA_SCALAR);
+    printf("asym  %6zu  %8.3f", n, time_long(&sym, h, ds__cpu_isa()));
+    double best = time_long(&asym, h, ds__cpu_isa()), old = time_long(&asym, h, DS__ISA_SCALAR);
     for (int isa = 0; isa < DS__ISA_COUNT; isa++)
         printf("  %8.3f", time_long(&asym, h, isa));
     printf("  %7.2fx\n", best > 0 ? old / best : 0.0);
@@ -136,8 +136,8 @@ static void short_row(size_t n, int kind) {
     ds__pairs_init(&lp, n, DT, 1, tau_fn, &ll, NULL);
     ds__pairs_init(&sp, n, DT, 1, tau_fn, &lsh, NULL);
     double *hl = make_hist(&lp), *hs = make_hist(&sp), *out = malloc(2 * n * sizeof *out);
-    double lng = time_long(&lp, hl, ds__pairs_isa());
-    double list = time_short(&sp, hs, -1, out), best = time_short(&sp, hs, ds__pairs_isa(), out);
+    double lng = time_long(&lp, hl, ds__cpu_isa());
+    double list = time_short(&sp, hs, -1, out), best = time_short(&sp, hs, ds__cpu_isa(), out);
     printf("short %6zu  %-9s  %8.3f  %8.3f", n, names[kind], lng, list);
     for (int isa = 0; isa < DS__ISA_COUNT; isa++)
         printf("  %8.3f", time_short(&sp, hs, isa, out));
@@ -200,7 +200,7 @@ int main(int argc, char **argv) {
         for (nn = 0; nn < 16 && (int)nn + 1 < argc; nn++)
             ns[nn] = (size_t)strtoul(argv[nn + 1], NULL, 10);
     printf("# dispatched path: %s, 1 thread, dt = %g; ns/ps = ns per pair-step\n",
-           ds__pairs_isa_name(ds__pairs_isa()), DT);
+           ds__cpu_isa_name(ds__cpu_isa()), DT);
     printf("#     N  sym ns/ps  asym: portable      AVX2   AVX-512  portable/best\n");
     for (size_t q = 0; q < nn; q++)
         asym_row(ns[q]);

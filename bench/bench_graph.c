@@ -121,7 +121,7 @@ int main(int argc, char **argv) {
     printf("# kernel path: %s, 1 thread; ns/ps = ns per present pair-step; per all-pair = the "
            "same time spread over all n(n-1)/2 pairs; bytes/pair: the link lists per present "
            "pair (the all-to-all kernel: 8, its stencil)\n",
-           ds__pairs_isa_name(ds__pairs_isa()));
+           ds__cpu_isa_name(ds__cpu_isa()));
     printf("#     N      p    present  link ns/ps  per all-pair  vs all  step ns/ps  bytes/pair\n");
     if (argc > 1)
         for (int q = 1; q < argc; q++)

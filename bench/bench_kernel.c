@@ -62,7 +62,7 @@ static void bench(size_t n) {
     size_t reps = (size_t)(3e8 / pairs / DS__BLOCK / 2.0) + 1;
     double t0, sink = 0.0, fast = 0.0, path_ns[DS__ISA_COUNT] = {0};
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
-        if (!ds__pairs_force_isa(isa))
+        if (!ds__cpu_force_isa(isa))
             continue;
         t0 = bench_wall_now();
         for (size_t r = 0; r < reps; r++) {
@@ -71,8 +71,8 @@ static void bench(size_t n) {
         }
         path_ns[isa] = (bench_wall_now() - t0) / (double)(reps * DS__BLOCK) / pairs * 1e9;
     }
-    ds__pairs_force_isa(-1);
-    fast = path_ns[ds__pairs_isa()];
+    ds__cpu_force_isa(-1);
+    fast = path_ns[ds__cpu_isa()];
     size_t rreps = reps + 1;
     t0 = bench_wall_now();
     for (size_t r = 0; r < rreps; r++) {
@@ -112,7 +112,7 @@ int main(int argc, char **argv) {
     cpu_model(cpu, sizeof cpu);
     printf("# cpu: %s\n# kernel path: %s (CMake Release -O3, -ffp-contract=off), 1 thread unless "
            "stated; ns/ps = ns per pair-step\n",
-           cpu, ds__pairs_isa_name(ds__pairs_isa()));
+           cpu, ds__cpu_isa_name(ds__cpu_isa()));
     printf("#     N  fast ns/ps   ref ns/ps    ratio  step 1T ns  step 2T ns  2T/1T  portable"
            "      AVX2   AVX-512\n");
     static const size_t defaults[] = {50, 150, 1000};

@@ -60,7 +60,7 @@ static void bench(size_t n) {
 int main(int argc, char **argv) {
     printf("# pair-sum path %s; 1 thread; ns per pair-step of full Heun steps (thread CPU "
            "time)\n",
-           ds__pairs_isa_name(ds__pairs_isa()));
+           ds__cpu_isa_name(ds__cpu_isa()));
     printf("#     N  noise      D = 0 ns/ps  D > 0 ns/ps  ratio  extra ns/agent-step\n");
     if (argc > 1)
         for (int q = 1; q < argc; q++)

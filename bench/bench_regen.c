@@ -108,7 +108,7 @@ int main(int argc, char **argv) {
     int do_regen = strcmp(which, "stored") != 0, do_stored = strcmp(which, "regenerate") != 0;
     result rg = {0}, sd = {0};
     printf("# N = %zu, %zu steps, %d threads, law %s, dt = %g, kernel %s\n", p.n, steps, p.threads,
-           law, p.dt, ds__pairs_isa_name(ds__pairs_isa()));
+           law, p.dt, ds__cpu_isa_name(ds__cpu_isa()));
     printf("# delay draw (one thread): %.1f ns one at a time, %.1f ns along a row (%.2f ns per "
            "pair-step at one draw per block of %d steps); sums %s\n",
            draw_ns, row_ns, row_ns / DS__BLOCK, DS__BLOCK,

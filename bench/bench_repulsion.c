@@ -96,13 +96,13 @@ static void bench(size_t n) {
     const double att = attraction_ns(&pp, hist, out, pairs);
     double cur[DS__ISA_COUNT] = {0}, del[DS__ISA_COUNT] = {0};
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
-        if (!ds__pairs_force_isa(isa))
+        if (!ds__cpu_force_isa(isa))
             continue;
         cur[isa] = repulsion_ns(&rp, &pp, hist, r, out, pairs, 0);
         del[isa] = repulsion_ns(&rp, &pp, hist, r, out, pairs, 1);
     }
-    ds__pairs_force_isa(-1);
-    const int best = ds__pairs_isa();
+    ds__cpu_force_isa(-1);
+    const int best = ds__cpu_isa();
     const double s0 = step_ns(n, 0.0, 0), s1 = step_ns(n, 0.5, 0), s2 = step_ns(n, 0.5, 1);
     printf("%6zu  %8.3f  %8.3f %6.1fx  %8.3f %6.1fx", n, att, cur[best], cur[best] / att, del[best],
            del[best] / att);
@@ -119,7 +119,7 @@ int main(int argc, char **argv) {
            "pair-step\n# attraction: the pair sum as a run uses it; cur / del: repulsion current "
            "/ delayed form, ratio to the attraction; per path cur/del (0: not supported); Heun "
            "step ns per pair-step without repulsion, with current, with delayed; kernel buffers\n",
-           ds__pairs_isa_name(ds__pairs_isa()));
+           ds__cpu_isa_name(ds__cpu_isa()));
     printf("#     N  attr ns   cur ns  ratio    del ns  ratio  portable C     AVX2+FMA"
            "       AVX-512F     step 0   step cur  step del  buf KiB\n");
     if (argc > 1)

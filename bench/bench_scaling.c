@@ -139,7 +139,7 @@ int main(int argc, char **argv) {
         memcpy(ns, def, sizeof def);
     }
     printf("# threads %d, kernel path %s, delays 2 +- 0.5, dt = 0.01\n", threads,
-           ds__pairs_isa_name(ds__pairs_isa()));
+           ds__cpu_isa_name(ds__cpu_isa()));
     printf("#    N   create s        step s    steps  s per 100  ns/pair-step  estimate MB"
            "  resident MB\n");
     row r[32];

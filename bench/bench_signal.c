@@ -84,7 +84,7 @@ static void bench(size_t n) {
 int main(int argc, char **argv) {
     printf("# kernel paths: constant delay %s, finite speed %s; 1 thread; ns/ps = ns per "
            "pair-step of full Heun steps (thread CPU time), ns/link = per directed link\n",
-           ds__pairs_isa_name(ds__pairs_isa()), ds__pairs_isa_name(ds__signal_isa()));
+           ds__cpu_isa_name(ds__cpu_isa()), ds__cpu_isa_name(ds__signal_isa()));
     printf("#     N  run                 const ns/ps  c ns/ps   ns/link    ratio       MB  "
            "MB ratio\n");
     static const size_t defaults[] = {50, 150, 500};

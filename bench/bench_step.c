@@ -149,7 +149,7 @@ static void paper_run(void) {
 int main(int argc, char **argv) {
     printf("# kernel path: %s, 1 thread, CPU time per step (median of %d), ns/ps = ns per "
            "pair-step\n",
-           ds__pairs_isa_name(ds__pairs_isa()), REPS);
+           ds__cpu_isa_name(ds__cpu_isa()), REPS);
     printf("# MC = 0.8 out + 0.2 in (a T = 300 run, window [240, 300]); O(N) = step - kernel;\n"
            "# two-pass: the step before the fusion (ds__swarm_force_step), fused: the default\n");
     printf("#     N  path        out ns/st   in ns/st  kern ns/st  O(N) MC ns  MC ns/ps  "

@@ -75,7 +75,7 @@ static void bench(size_t n) {
 int main(int argc, char **argv) {
     printf("# kernel path: %s, 1 thread; ns/ps = ns per pair-step of full Heun steps (thread CPU "
            "time)\n",
-           ds__pairs_isa_name(ds__pairs_isa()));
+           ds__cpu_isa_name(ds__cpu_isa()));
     printf("#     N  run                            static ns  tv ns/ps   ratio   sync ms\n");
     if (argc > 1)
         for (int q = 1; q < argc; q++)

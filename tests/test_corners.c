@@ -140,22 +140,22 @@ static void all_paths(setup *su, const char *what, double kfac, double k0, int s
     double *first = malloc(len * sizeof *first), *out = malloc(len * sizeof *out);
     char name[200];
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
-        if (!ds__pairs_force_isa(isa))
+        if (!ds__cpu_force_isa(isa))
             continue;
         for (int th = 1; th <= 2; th++) {
             block_sums(su, th, out);
             if (isa == 0 && th == 1)
                 memcpy(first, out, len * sizeof *out);
             snprintf(name, sizeof name, "%s n=%zu [%s, %d threads]: within the bound", what, n,
-                     ds__pairs_isa_name(isa), th);
+                     ds__cpu_isa_name(isa), th);
             double w = worst_vs_ref(su, out, kfac, k0, self);
             tu_check(w <= 1.0, name, "differs from the reference by %.3g x the bound", w);
             snprintf(name, sizeof name, "%s n=%zu [%s, %d threads]: the portable path's bits", what,
-                     n, ds__pairs_isa_name(isa), th);
+                     n, ds__cpu_isa_name(isa), th);
             tu_check(memcmp(out, first, len * sizeof *out) == 0, name, "results differ");
         }
     }
-    ds__pairs_force_isa(-1);
+    ds__cpu_force_isa(-1);
     free(first);
     free(out);
 }
@@ -256,19 +256,19 @@ static void short_bits(setup *su, const char *what) {
         memcpy(list, base, 2 * n * sizeof *base);
         ds__pairs_short_list(&su->pp, su->hist, head, list, 1);
         for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
-            if (!ds__pairs_force_isa(isa))
+            if (!ds__cpu_force_isa(isa))
                 continue;
             for (int th = 1; th <= 2; th++) {
                 memcpy(fast, base, 2 * n * sizeof *base);
                 ds__pairs_short(&su->pp, su->hist, head, fast, th);
                 if (memcmp(fast, list, 2 * n * sizeof *fast) != 0) {
                     snprintf(name, sizeof name, "%s n=%zu [%s, %d threads] step %zu", what, n,
-                             ds__pairs_isa_name(isa), th, t);
+                             ds__cpu_isa_name(isa), th, t);
                     same = tu_check(0, name, "short kernel differs from the list");
                 }
             }
         }
-        ds__pairs_force_isa(-1);
+        ds__cpu_force_isa(-1);
     }
     snprintf(name, sizeof name, "%s n=%zu: short kernel (%s) = the list, bit for bit", what, n,
              su->pp.tile_start ? "tiles" : "list");

@@ -336,7 +336,7 @@ static void kernel_case(const char *label, size_t n, double dens, int weighted, 
     double *fast = malloc(2 * n * sizeof *fast), *ref = malloc(2 * n * sizeof *ref);
     double *mag = malloc(2 * n * sizeof *mag);
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
-        if (!ds__pairs_force_isa(isa))
+        if (!ds__cpu_force_isa(isa))
             continue;
         ds__links_long(&pp, &lk, hist, (size_t)(k % L), 1);
         memcpy(blk, pp.block, n * bw * sizeof *blk);
@@ -357,19 +357,19 @@ static void kernel_case(const char *label, size_t n, double dens, int weighted, 
             }
         }
         snprintf(name, sizeof name, "link kernel %s [%s]: every step of a block = reference", label,
-                 ds__pairs_isa_name(isa));
+                 ds__cpu_isa_name(isa));
         tu_check(worst <= 1.0, name, "%.3g x the rounding bound", worst);
         snprintf(name, sizeof name, "link kernel %s [%s]: bits of the portable path", label,
-                 ds__pairs_isa_name(isa));
+                 ds__cpu_isa_name(isa));
         tu_check(!memcmp(blk, blk0, n * bw * sizeof *blk), name, "blocks differ");
         for (int th = 2; th <= 3; th++) {
             ds__links_long(&pp, &lk, hist, (size_t)(k % L), th);
             snprintf(name, sizeof name, "link kernel %s [%s]: %d threads, same bits", label,
-                     ds__pairs_isa_name(isa), th);
+                     ds__cpu_isa_name(isa), th);
             tu_check(!memcmp(pp.block, blk, n * bw * sizeof *blk), name, "blocks differ");
         }
     }
-    ds__pairs_force_isa(-1);
+    ds__cpu_force_isa(-1);
     ds__links_release(&lk);
     ds__pairs_release(&pp);
     ds__graph_release(&g);

@@ -731,7 +731,7 @@ static void check_uniform_runs(void) {
     uint64_t rng = tu_seed();
     double got[40];
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
-        if (!ds__pairs_force_isa(isa))
+        if (!ds__cpu_force_isa(isa))
             continue;
         for (int pat = 0; pat < 16 && ok; pat++)
             for (size_t n = 0; n <= 37 && ok; n += (n < 9 ? 1 : 7)) {
@@ -753,7 +753,7 @@ static void check_uniform_runs(void) {
                 }
             }
     }
-    ds__pairs_force_isa(-1);
+    ds__cpu_force_isa(-1);
     tu_check(ok, "ds__uniform0_run", "differs from ds__uniform2 (some path, pattern or length)");
 }
 
@@ -766,7 +766,7 @@ static void check_rows(const char *name, const ds_delay_dist *d, uint64_t seed) 
     const size_t js[] = {0, 1, 150, 299, 4000};
     const size_t ranges[][2] = {{0, 0}, {0, 1}, {1, 37}, {0, 300}, {151, 149}, {3, 17}};
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
-        if (!ds__pairs_force_isa(isa))
+        if (!ds__cpu_force_isa(isa))
             continue;
         for (size_t a = 0; a < sizeof js / sizeof js[0]; a++)
             for (size_t b = 0; b < sizeof ranges / sizeof ranges[0]; b++)
@@ -782,7 +782,7 @@ static void check_rows(const char *name, const ds_delay_dist *d, uint64_t seed) 
                     }
                 }
     }
-    ds__pairs_force_isa(-1);
+    ds__cpu_force_isa(-1);
     tu_check(ok, name, "ds__delay_row differs from the samplers (some path, row or direction)");
 }
 

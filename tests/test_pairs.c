@@ -92,8 +92,8 @@ static void run_case(const pcase *c, uint64_t *rng) {
     double *blk = malloc(nb * sizeof *blk), *blk_portable = malloc(nb * sizeof *blk);
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
         char name[160];
-        if (!ds__pairs_force_isa(isa)) {
-            printf("skip %s: %s not supported by this CPU\n", c->name, ds__pairs_isa_name(isa));
+        if (!ds__cpu_force_isa(isa)) {
+            printf("skip %s: %s not supported by this CPU\n", c->name, ds__cpu_isa_name(isa));
             continue;
         }
         /* One block starting at index k, then every step t of it: the block's long sums plus the
@@ -139,25 +139,25 @@ static void run_case(const pcase *c, uint64_t *rng) {
                 memcpy(portable, fast, n * 2 * sizeof *fast);
         }
         snprintf(name, sizeof name, "%s [%s]: all %zu steps of a block", c->name,
-                 ds__pairs_isa_name(isa), B);
+                 ds__cpu_isa_name(isa), B);
         tu_check(worst <= 1.0, name, "fast and reference kernels differ by %.3g x the bound",
                  worst);
         snprintf(name, sizeof name, "%s [%s]: block bit-identical to the portable path", c->name,
-                 ds__pairs_isa_name(isa));
+                 ds__cpu_isa_name(isa));
         tu_check(memcmp(blk, blk_portable, n * bw * sizeof *blk) == 0, name, "results differ");
         /* The single-index sum is the block's first step plus the short terms, bit for bit. */
         ds__pairsum(&pp, hist, (size_t)(k % L), fast2, 1);
         snprintf(name, sizeof name, "%s [%s]: pairsum equals the block's first step", c->name,
-                 ds__pairs_isa_name(isa));
+                 ds__cpu_isa_name(isa));
         tu_check(memcmp(fast2, portable, n * 2 * sizeof *fast) == 0, name, "results differ");
         for (int th = 2; th <= 3; th++) {
             ds__pairs_long(&pp, hist, (size_t)(k % L), th);
             snprintf(name, sizeof name, "%s [%s]: %d threads bit-identical", c->name,
-                     ds__pairs_isa_name(isa), th);
+                     ds__cpu_isa_name(isa), th);
             tu_check(memcmp(pp.block, blk, n * bw * sizeof *blk) == 0, name, "results differ");
         }
     }
-    ds__pairs_force_isa(-1);
+    ds__cpu_force_isa(-1);
     free(blk);
     free(blk_portable);
     free(fast);

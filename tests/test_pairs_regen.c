@@ -102,7 +102,7 @@ static void pairs_case(const pcase *c, uint64_t *rng) {
                  "short lists, ring or row sums differ");
         int ok = 1;
         for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
-            if (!ds__pairs_force_isa(isa))
+            if (!ds__cpu_force_isa(isa))
                 continue;
             for (size_t k = 0; k < 3; k++) {
                 const size_t head = (size_t)(7 * k + 1) % L;
@@ -114,7 +114,7 @@ static void pairs_case(const pcase *c, uint64_t *rng) {
                 }
             }
         }
-        ds__pairs_force_isa(-1);
+        ds__cpu_force_isa(-1);
         tu_check(ok, sub,
                  "block sums differ from the stored stencils' (some path or thread count)");
         ds__pairs_release(&rg);

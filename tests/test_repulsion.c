@@ -215,7 +215,7 @@ static void test_paths(void) {
     int same = 1, tried = 0;
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
         F[isa][0] = F[isa][1] = NULL;
-        if (!ds__pairs_force_isa(isa))
+        if (!ds__cpu_force_isa(isa))
             continue;
         tried++;
         for (int form = 0; form < 2; form++) {
@@ -227,7 +227,7 @@ static void test_paths(void) {
             same &= memcmp(F[isa][form], F[0][form], 2 * n * sizeof(double)) == 0;
         }
     }
-    ds__pairs_force_isa(-1);
+    ds__cpu_force_isa(-1);
     printf("# %d instruction-set paths compared, %zu chunks\n", tried, rp.nchunks);
     tu_check(same && rp.nchunks > 1, "repulsion: every instruction-set path the same bits",
              "%d paths, %zu chunks", tried, rp.nchunks);

@@ -929,16 +929,16 @@ static void test_invariance(void) {
     p.n = 100;
     p.delay.sigma = 0.1;
     p.signal_speed = 3.0;
-    if (!ds__pairs_isa_supported(DS__ISA_AVX2)) {
+    if (!ds__cpu_isa_supported(DS__ISA_AVX2)) {
         printf("# no AVX2 on this CPU: the path comparison is skipped\n");
     } else {
         for (int ex = 0; ex < 2; ex++) {
             p.signal_explicit = ex;
             double x[400], y[400];
-            ds__pairs_force_isa(DS__ISA_SCALAR);
+            ds__cpu_force_isa(DS__ISA_SCALAR);
             const int isa0 = ds__signal_isa();
             ds_status s1 = run_steps(&p, 300, x);
-            ds__pairs_force_isa(-1);
+            ds__cpu_force_isa(-1);
             const int isa1 = ds__signal_isa();
             ds_status s2 = run_steps(&p, 300, y);
             tu_check(isa0 == DS__ISA_SCALAR && isa1 == DS__ISA_AVX2 && s1 == DS_OK && s2 == DS_OK &&

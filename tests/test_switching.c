@@ -357,15 +357,15 @@ static void test_invariance(const char *name, ds_params p, uint64_t steps) {
     }
     p.threads = 2;
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
-        if (!ds__pairs_force_isa(isa))
+        if (!ds__cpu_force_isa(isa))
             continue;
         run_steps(&p, steps, b);
         char nm[200];
         snprintf(nm, sizeof nm, "%s: %s path = automatic bit for bit", name,
-                 ds__pairs_isa_name(isa));
+                 ds__cpu_isa_name(isa));
         tu_check(!memcmp(a, b, m * sizeof *a), nm, "max difference %g", maxdiff(a, b, m));
     }
-    ds__pairs_force_isa(-1);
+    ds__cpu_force_isa(-1);
     /* A restart inside a block, as the checkpoint reader makes it: the swarm recreated from the
      * parameters, then k, the ring, the state and D restored; nothing of the switching state. */
     ds_swarm *s = NULL, *r = NULL;

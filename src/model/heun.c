@@ -416,17 +416,11 @@ void ds__heun_observe(size_t n, const double *r, const double *v, int isa, doubl
 }
 
 int ds__heun_isa(void) {
-    static int isa = -1;
-    if (isa < 0)
-        isa = __builtin_cpu_supports("avx512f") ? DS__ISA_AVX512
-              : __builtin_cpu_supports("avx2")  ? DS__ISA_AVX2
-                                                : DS__ISA_SCALAR;
-    return isa;
+    return ds__cpu_step_isa();
 }
 
 int ds__heun_isa_supported(int isa) {
-    return isa == DS__ISA_SCALAR || (isa == DS__ISA_AVX2 && __builtin_cpu_supports("avx2")) ||
-           (isa == DS__ISA_AVX512 && __builtin_cpu_supports("avx512f"));
+    return ds__cpu_step_isa_supported(isa);
 }
 
 int ds__heun_fused(const ds__heun *hp, int isa) {

@@ -30,7 +30,7 @@ void ds__philox(uint64_t seed, uint32_t tag, const uint32_t ctr[4], uint32_t out
 /* Two uniforms in the open interval (0, 1) with 53 random bits each. */
 void ds__uniform2(uint64_t seed, uint32_t tag, const uint32_t ctr[4], double u[2]);
 /* u[q] = ds__uniform2(seed, tag, base + q step)[0] for q < n, bit for bit on every instruction
- * set (ds__pairs_isa), several counters at a time: the draws of a row of pairs. */
+ * set (ds__cpu_isa), several counters at a time: the draws of a row of pairs. */
 void ds__uniform0_run(uint64_t seed, uint32_t tag, const uint32_t base[4], const uint32_t step[4],
                       size_t n, double *u);
 
@@ -262,12 +262,16 @@ void ds__pairsum_ref(size_t n, const double *tau, double dt, const double *hist,
  * bits.
  */
 enum { DS__ISA_SCALAR = 0, DS__ISA_AVX2 = 1, DS__ISA_AVX512 = 2, DS__ISA_COUNT = 3 };
-/* The best path this CPU supports, or the forced one. */
-int ds__pairs_isa(void);
+/* The path of every kernel (cpu.c): the best this CPU supports (AVX2 and AVX-512F with FMA), or
+ * the forced one. */
+int ds__cpu_isa(void);
 /* Tests and benchmarks: force a path (-1: automatic). Returns 0 if the CPU lacks it. */
-int ds__pairs_force_isa(int isa);
-int ds__pairs_isa_supported(int isa);
-const char *ds__pairs_isa_name(int isa);
+int ds__cpu_force_isa(int isa);
+int ds__cpu_isa_supported(int isa);
+const char *ds__cpu_isa_name(int isa);
+/* The fused Heun step's path (heun.c, no FMA needed): the best this CPU has, never forced. */
+int ds__cpu_step_isa(void);
+int ds__cpu_step_isa_supported(int isa);
 /* One chunk of rows [r0, r1) into acc (npad * 2B, receiver-major, zeroed by the kernel unless
  * pp->keep_acc). Per receiver i the chunk's additions come in this order: rows j < i of the call
  * in increasing j, then (for r0 <= i < r1) its own row's sum; so rows [r0, r) followed by rows

@@ -487,7 +487,7 @@ static links_fn *links_kernel(int isa) {
 
 void ds__links_long(ds__pairs *pp, ds__links *lk, const double *hist, size_t head0, int threads) {
     const size_t n = pp->n, nc = pp->nchunks, npad = pp->npad;
-    links_fn *rows = links_kernel(ds__pairs_isa());
+    links_fn *rows = links_kernel(ds__cpu_isa());
     if (nc == 1) {
         rows(pp, lk, hist, head0, 0, n, pp->block);
         return;

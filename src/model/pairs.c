@@ -1,7 +1,7 @@
 /*
  * pairs.c - the delayed pair sum, the hot loop of everything: per-pair stencils computed once,
- * the list of short pairs, the dispatch between the kernel's instruction-set paths, the portable
- * path, and the plain reference kernel that tests and benchmarks compare with.
+ * the list of short pairs, the portable path, and the plain reference kernel that tests and
+ * benchmarks compare with.
  *
  * Production kernel (see internal.h for the time blocks): pairs are visited once each (j < i),
  * row j outermost, so agent j's history window stays in cache while the receivers' sums stream;
@@ -400,46 +400,6 @@ ds_status ds__pairs_sums_init(ds__pairs *pp) {
     return DS_OK;
 }
 
-/* ---------------------------------------------------------------- dispatch */
-
-static int forced_isa = -1;
-
-int ds__pairs_isa_supported(int isa) {
-    switch (isa) {
-    case DS__ISA_SCALAR:
-        return 1;
-#if defined(__x86_64__) && defined(__GNUC__)
-    case DS__ISA_AVX2:
-        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    case DS__ISA_AVX512:
-        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma");
-#endif
-    default:
-        return 0;
-    }
-}
-
-int ds__pairs_force_isa(int isa) {
-    if (isa >= 0 && !ds__pairs_isa_supported(isa))
-        return 0;
-    forced_isa = isa;
-    return 1;
-}
-
-int ds__pairs_isa(void) {
-    if (forced_isa >= 0)
-        return forced_isa;
-    for (int isa = DS__ISA_COUNT - 1; isa > 0; isa--)
-        if (ds__pairs_isa_supported(isa))
-            return isa;
-    return DS__ISA_SCALAR;
-}
-
-const char *ds__pairs_isa_name(int isa) {
-    static const char *const names[] = {"portable C", "AVX2+FMA", "AVX-512F"};
-    return isa >= 0 && isa < DS__ISA_COUNT ? names[isa] : "unknown";
-}
-
 /* ---------------------------------------------------------------- portable path */
 
 /* Weights and doubled ring offset of a long stencil; a short one (m < B) gets zero weights at
@@ -597,7 +557,7 @@ void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads
         ds__fixed_long(pp, hist, head0);
         return;
     }
-    rows_fn *rows = kernel_for(ds__pairs_isa());
+    rows_fn *rows = kernel_for(ds__cpu_isa());
     if (pp->split) {
         split_long(pp, rows, hist, head0, threads);
         return;
@@ -696,7 +656,7 @@ void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, doubl
         ds__pairs_short_list(pp, hist, head, out, threads);
         return;
     }
-    tiles_fn *tiles = tiles_for(ds__pairs_isa());
+    tiles_fn *tiles = tiles_for(ds__cpu_isa());
     const double *hh = hist + 2 * head;
     const size_t nq = pp->npad / 8;
 #ifdef _OPENMP

@@ -4,7 +4,7 @@
  *
  * One body, written in plain C so that the compiler vectorises it over 8 receivers (the lanes),
  * is compiled three times: for the baseline (SSE2) and, through target attributes, for AVX2 and
- * AVX-512F; ds__pairs_isa picks the path as for the attraction. The build forbids contraction
+ * AVX-512F; ds__cpu_isa picks the path as for the attraction. The build forbids contraction
  * (-ffp-contract=off) and the body uses only +, -, *, /, sqrt and integer bit operations, each
  * correctly rounded or exact lane by lane, so every path gives the same bits
  * (tests/test_repulsion.c forces each path and compares).
@@ -278,7 +278,7 @@ DS__REP_PATH(del_avx512, __attribute__((target("avx512f"))), rows_delayed_body)
 #endif
 
 static rows_fn *kernel_for(int delayed) {
-    switch (ds__pairs_isa()) {
+    switch (ds__cpu_isa()) {
 #if defined(__x86_64__) && defined(__GNUC__)
     case DS__ISA_AVX512:
         return delayed ? del_avx512 : cur_avx512;

@@ -80,118 +80,64 @@ static void u0_scalar(uint64_t seed, uint32_t tag, const uint32_t base[4], const
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 
-/* The vector paths keep each 32-bit word of a counter in a 64-bit lane: vpmuludq multiplies the
- * lanes' low halves into whole 64-bit products, whose high half (>> 32) and low half are the
- * round's outputs. Only the low 32 bits of a lane matter until the end (the multiplies read only
- * them; add and xor never carry downward), so nothing is masked inside the rounds. The 53 bits
- * become a double exactly by the exponent trick, (v | the bits of 2^52) - 2^52 = v for v <
- * 2^52, in two parts. The rest of a run (n mod the width) goes through u0_body. */
-__attribute__((target("avx512f"))) static void u0_avx512(uint64_t seed, uint32_t tag,
-                                                         const uint32_t base[4],
-                                                         const uint32_t step[4], size_t n,
-                                                         double *u) {
-    const __m512i m0 = _mm512_set1_epi64(PHILOX_M4x32_0), m1 = _mm512_set1_epi64(PHILOX_M4x32_1);
-    const __m512i w0 = _mm512_set1_epi64(PHILOX_W32_0), w1 = _mm512_set1_epi64(PHILOX_W32_1);
-    const __m512i k0i = _mm512_set1_epi64((uint32_t)seed);
-    const __m512i k1i = _mm512_set1_epi64((uint32_t)(seed >> 32) ^ tag);
-    const __m512i tg = _mm512_set1_epi64(tag), low = _mm512_set1_epi64(0xffffffffu);
-    const __m512i magic = _mm512_set1_epi64(0x4330000000000000), p26 = _mm512_set1_epi64(0x3ffffff);
-    const __m512d two52 = _mm512_castsi512_pd(magic), top = _mm512_set1_pd(0x1.fffffffffffffp-1);
-    __m512i b[4], st[4], lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
-    for (int w = 0; w < 4; w++) {
-        b[w] = _mm512_set1_epi64(base[w]);
-        st[w] = _mm512_set1_epi64(step[w]);
-    }
-    size_t q = 0;
-    for (; q + 8 <= n; q += 8, lane = _mm512_add_epi64(lane, _mm512_set1_epi64(8))) {
-        __m512i x0 = _mm512_add_epi64(b[0], _mm512_mul_epu32(lane, st[0]));
-        __m512i x1 = _mm512_add_epi64(b[1], _mm512_mul_epu32(lane, st[1]));
-        __m512i x2 = _mm512_add_epi64(b[2], _mm512_mul_epu32(lane, st[2]));
-        __m512i x3 = _mm512_xor_si512(_mm512_add_epi64(b[3], _mm512_mul_epu32(lane, st[3])), tg);
-        __m512i k0 = k0i, k1 = k1i;
-        for (int r = 0; r < 10; r++) {
-            const __m512i p0 = _mm512_mul_epu32(m0, x0), p1 = _mm512_mul_epu32(m1, x2);
-            x0 = _mm512_xor_si512(_mm512_xor_si512(_mm512_srli_epi64(p1, 32), x1), k0);
-            x2 = _mm512_xor_si512(_mm512_xor_si512(_mm512_srli_epi64(p0, 32), x3), k1);
-            x1 = p1;
-            x3 = p0;
-            k0 = _mm512_add_epi64(k0, w0);
-            k1 = _mm512_add_epi64(k1, w1);
-        }
-        const __m512i bits = _mm512_srli_epi64(
-            _mm512_or_si512(_mm512_slli_epi64(x0, 32), _mm512_and_si512(x1, low)), 11);
-        const __m512d hi = _mm512_sub_pd(
-            _mm512_castsi512_pd(_mm512_or_si512(_mm512_srli_epi64(bits, 26), magic)), two52);
-        const __m512d lo = _mm512_sub_pd(
-            _mm512_castsi512_pd(_mm512_or_si512(_mm512_and_si512(bits, p26), magic)), two52);
-        __m512d v = _mm512_add_pd(_mm512_mul_pd(hi, _mm512_set1_pd(0x1p26)), lo);
-        v = _mm512_mul_pd(_mm512_add_pd(v, _mm512_set1_pd(0.5)), _mm512_set1_pd(0x1p-53));
-        v = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(v, _mm512_set1_pd(1.0), _CMP_GE_OQ), v, top);
-        _mm512_storeu_pd(u + q, v);
-    }
-    uint32_t rest[4];
-    for (int w = 0; w < 4; w++)
-        rest[w] = base[w] + step[w] * (uint32_t)q;
-    u0_body(seed, tag, rest, step, n - q, u + q);
-}
+/* The vector paths: rng_simd.h's body at 512 and 256 bits. */
+#define DS__R_NAME u0_avx512
+#define DS__R_ROUNDS rounds_avx512
+#define DS__R_UNIFORM uniform_avx512
+#define DS__R_TARGET "avx512f"
+#define DS__R_W 8
+#define DS__R_VI __m512i
+#define DS__R_VD __m512d
+#define DS__R_SET1(x) _mm512_set1_epi64((long long)(x))
+#define DS__R_SET1PD _mm512_set1_pd
+#define DS__R_LANES _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0)
+#define DS__R_ADD _mm512_add_epi64
+#define DS__R_MULU _mm512_mul_epu32
+#define DS__R_XOR _mm512_xor_si512
+#define DS__R_OR _mm512_or_si512
+#define DS__R_AND _mm512_and_si512
+#define DS__R_SRLI _mm512_srli_epi64
+#define DS__R_SLLI _mm512_slli_epi64
+#define DS__R_CASTPD _mm512_castsi512_pd
+#define DS__R_ADDPD _mm512_add_pd
+#define DS__R_SUBPD _mm512_sub_pd
+#define DS__R_MULPD _mm512_mul_pd
+#define DS__R_STOREPD _mm512_storeu_pd
+#define DS__R_CLAMP(v, one, top)                                                                   \
+    _mm512_mask_blend_pd(_mm512_cmp_pd_mask(v, one, _CMP_GE_OQ), v, top)
+#include "rng_simd.h"
 
-/* u0_avx512 four lanes at a time. */
-__attribute__((target("avx2"))) static void u0_avx2(uint64_t seed, uint32_t tag,
-                                                    const uint32_t base[4], const uint32_t step[4],
-                                                    size_t n, double *u) {
-    const __m256i m0 = _mm256_set1_epi64x(PHILOX_M4x32_0);
-    const __m256i m1 = _mm256_set1_epi64x(PHILOX_M4x32_1);
-    const __m256i w0 = _mm256_set1_epi64x(PHILOX_W32_0), w1 = _mm256_set1_epi64x(PHILOX_W32_1);
-    const __m256i k0i = _mm256_set1_epi64x((uint32_t)seed);
-    const __m256i k1i = _mm256_set1_epi64x((uint32_t)(seed >> 32) ^ tag);
-    const __m256i tg = _mm256_set1_epi64x(tag), low = _mm256_set1_epi64x(0xffffffffu);
-    const __m256i magic = _mm256_set1_epi64x(0x4330000000000000);
-    const __m256i p26 = _mm256_set1_epi64x(0x3ffffff);
-    const __m256d two52 = _mm256_castsi256_pd(magic), top = _mm256_set1_pd(0x1.fffffffffffffp-1);
-    __m256i b[4], st[4], lane = _mm256_setr_epi64x(0, 1, 2, 3);
-    for (int w = 0; w < 4; w++) {
-        b[w] = _mm256_set1_epi64x(base[w]);
-        st[w] = _mm256_set1_epi64x(step[w]);
-    }
-    size_t q = 0;
-    for (; q + 4 <= n; q += 4, lane = _mm256_add_epi64(lane, _mm256_set1_epi64x(4))) {
-        __m256i x0 = _mm256_add_epi64(b[0], _mm256_mul_epu32(lane, st[0]));
-        __m256i x1 = _mm256_add_epi64(b[1], _mm256_mul_epu32(lane, st[1]));
-        __m256i x2 = _mm256_add_epi64(b[2], _mm256_mul_epu32(lane, st[2]));
-        __m256i x3 = _mm256_xor_si256(_mm256_add_epi64(b[3], _mm256_mul_epu32(lane, st[3])), tg);
-        __m256i k0 = k0i, k1 = k1i;
-        for (int r = 0; r < 10; r++) {
-            const __m256i p0 = _mm256_mul_epu32(m0, x0), p1 = _mm256_mul_epu32(m1, x2);
-            x0 = _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p1, 32), x1), k0);
-            x2 = _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p0, 32), x3), k1);
-            x1 = p1;
-            x3 = p0;
-            k0 = _mm256_add_epi64(k0, w0);
-            k1 = _mm256_add_epi64(k1, w1);
-        }
-        const __m256i bits = _mm256_srli_epi64(
-            _mm256_or_si256(_mm256_slli_epi64(x0, 32), _mm256_and_si256(x1, low)), 11);
-        const __m256d hi = _mm256_sub_pd(
-            _mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64(bits, 26), magic)), two52);
-        const __m256d lo = _mm256_sub_pd(
-            _mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(bits, p26), magic)), two52);
-        __m256d v = _mm256_add_pd(_mm256_mul_pd(hi, _mm256_set1_pd(0x1p26)), lo);
-        v = _mm256_mul_pd(_mm256_add_pd(v, _mm256_set1_pd(0.5)), _mm256_set1_pd(0x1p-53));
-        v = _mm256_blendv_pd(v, top, _mm256_cmp_pd(v, _mm256_set1_pd(1.0), _CMP_GE_OQ));
-        _mm256_storeu_pd(u + q, v);
-    }
-    uint32_t rest[4];
-    for (int w = 0; w < 4; w++)
-        rest[w] = base[w] + step[w] * (uint32_t)q;
-    u0_body(seed, tag, rest, step, n - q, u + q);
-}
+#define DS__R_NAME u0_avx2
+#define DS__R_ROUNDS rounds_avx2
+#define DS__R_UNIFORM uniform_avx2
+#define DS__R_TARGET "avx2"
+#define DS__R_W 4
+#define DS__R_VI __m256i
+#define DS__R_VD __m256d
+#define DS__R_SET1(x) _mm256_set1_epi64x((long long)(x))
+#define DS__R_SET1PD _mm256_set1_pd
+#define DS__R_LANES _mm256_setr_epi64x(0, 1, 2, 3)
+#define DS__R_ADD _mm256_add_epi64
+#define DS__R_MULU _mm256_mul_epu32
+#define DS__R_XOR _mm256_xor_si256
+#define DS__R_OR _mm256_or_si256
+#define DS__R_AND _mm256_and_si256
+#define DS__R_SRLI _mm256_srli_epi64
+#define DS__R_SLLI _mm256_slli_epi64
+#define DS__R_CASTPD _mm256_castsi256_pd
+#define DS__R_ADDPD _mm256_add_pd
+#define DS__R_SUBPD _mm256_sub_pd
+#define DS__R_MULPD _mm256_mul_pd
+#define DS__R_STOREPD _mm256_storeu_pd
+#define DS__R_CLAMP(v, one, top) _mm256_blendv_pd(v, top, _mm256_cmp_pd(v, one, _CMP_GE_OQ))
+#include "rng_simd.h"
 #endif
 
 void ds__uniform0_run(uint64_t seed, uint32_t tag, const uint32_t base[4], const uint32_t step[4],
                       size_t n, double *u) {
     u0_fn *f = u0_scalar;
 #if defined(__x86_64__) && defined(__GNUC__)
-    int isa = ds__pairs_isa();
+    int isa = ds__cpu_isa();
     f = isa == DS__ISA_AVX512 ? u0_avx512 : isa == DS__ISA_AVX2 ? u0_avx2 : u0_scalar;
 #endif
     f(seed, tag, base, step, n, u);

@@ -69,7 +69,7 @@ typedef int tile_fn(const sig_ctx *, double, double, const uint32_t *, const dou
 
 int ds__signal_isa(void) {
 #ifdef DS__SIG_HAVE_AVX2
-    return ds__pairs_isa() >= DS__ISA_AVX2 ? DS__ISA_AVX2 : DS__ISA_SCALAR;
+    return ds__cpu_isa() >= DS__ISA_AVX2 ? DS__ISA_AVX2 : DS__ISA_SCALAR;
 #else
     return DS__ISA_SCALAR;
 #endif

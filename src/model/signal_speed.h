@@ -57,7 +57,7 @@ size_t ds__signal_links(const ds__signal *g);
  * in slot head with receiver i at (xi, yi); -1 for an absent link. */
 double ds__signal_stencil(const ds__signal *g, const double *hist, size_t head, size_t i, size_t j,
                           double xi, double yi);
-/* The instruction-set path the sum uses (ds__pairs_isa's, AVX-512 running the AVX2 body). */
+/* The instruction-set path the sum uses (ds__cpu_isa's, AVX-512 running the AVX2 body). */
 int ds__signal_isa(void);
 
 #endif /* DS_SIGNAL_SPEED_H */
