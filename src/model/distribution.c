@@ -1,56 +1,17 @@
 /*
- * distribution.c - the delay distributions: fixed, and the paper's Gaussian truncated to
- * [lower, upper]; exact moments, density, distribution function, quantile and per-pair sampling.
+ * distribution.c - the delay laws' public functions (moments, density, distribution function,
+ * quantile, checks) and the per-pair sampling, through the table of every law's functions
+ * (laws.h: law_registry.c, the fixed delay and the paper's truncated Gaussian in law_gauss.c,
+ * the others in law_*.c).
  *
  * Sampling is by inversion (one uniform per pair), so tau_ij is a smooth, monotone function of a
- * single counter-based draw and is exact in the far tails. Tail masses are formed from the upper
- * tail function and the scaled complementary error function (libcerf's erfcx), so a truncation
- * interval far out in one tail keeps full relative precision.
- *
- * Every other law (uniform, gamma, log-normal, exponential, mixture, empirical) has its table of
- * functions in law_*.c (laws.h); the public functions below dispatch to it before touching the
- * Gaussian's code, which stays the paper's bit for bit.
+ * single counter-based draw and is exact in the far tails.
  */
 #include "internal.h"
 #include "laws.h"
 
-#include <cerf.h>
 #include <math.h>
 #include <stdio.h>
-
-#define DS_SQRT1_2 0.70710678118654752440
-#define DS_SQRT_2_PI 0.79788456080286535588 /* sqrt(2/pi) */
-
-double ds__norm_pdf(double x) {
-    return 0.39894228040143267794 * exp(-0.5 * x * x);
-}
-
-double ds__norm_sf(double x) {
-    return 0.5 * erfc(x * DS_SQRT1_2);
-}
-
-double ds__norm_isf(double p) {
-    if (!(p > 0.0 && p < 1.0))
-        return NAN;
-    if (p > 0.5)
-        return -ds__norm_isf(1.0 - p);
-    /* Starting value: the rational approximation of Abramowitz & Stegun 26.2.23 (|error| <
-     * 4.5e-4), then Halley steps on Q(x) - p, which converge cubically to full precision. */
-    double t = sqrt(-2.0 * log(p));
-    double x = t - (2.515517 + t * (0.802853 + t * 0.010328)) /
-                       (1.0 + t * (1.432788 + t * (0.189269 + t * 0.001308)));
-    for (int it = 0; it < 6; it++) {
-        double phi = ds__norm_pdf(x);
-        if (phi == 0.0)
-            break;
-        double e = (ds__norm_sf(x) - p) / phi;
-        double step = e / (1.0 - 0.5 * x * e);
-        x += step;
-        if (fabs(step) <= 1e-16 * (1.0 + fabs(x)))
-            break;
-    }
-    return x;
-}
 
 const char *ds_delay_kind_name(ds_delay_kind kind) {
     static const char *const names[DS_DELAY_KIND_COUNT] = {[DS_DELAY_FIXED] = "fixed",
@@ -90,209 +51,44 @@ ds_delay_dist ds_delay_dist_default(void) {
     return d;
 }
 
+/* A point mass: its samples need no draw. */
 static int degenerate(const ds_delay_dist *d) {
     return d->kind == DS_DELAY_FIXED || (d->kind == DS_DELAY_TRUNC_GAUSS && d->sigma == 0.0);
-}
-
-/* Upper-tail ratios for 0 <= x <= y: q(y)/q(x) with q = Q, formed without underflow. */
-static double sf_ratio(double x, double y) {
-    if (isinf(y))
-        return 0.0;
-    return erfcx(y * DS_SQRT1_2) / erfcx(x * DS_SQRT1_2) * exp(-0.5 * (y - x) * (y + x));
-}
-
-/*
- * For standardised bounds al < be: mass Z = Phi(be) - Phi(al) (returned) and the ratios
- * ra = phi(al)/Z, rb = phi(be)/Z, accurate when both bounds lie far in one tail.
- */
-static double trunc_mass(double al, double be, double *ra, double *rb) {
-    if (al >= 0.0 || be <= 0.0) {
-        int mirror = be <= 0.0;
-        double x = mirror ? -be : al, y = mirror ? -al : be; /* 0 <= x < y */
-        double ex = erfcx(x * DS_SQRT1_2);
-        double r = sf_ratio(x, y);
-        double den = 1.0 - r; /* Z / Q(x) */
-        double phix_over_z = DS_SQRT_2_PI / (ex * den);
-        double phiy_over_z = isinf(y) ? 0.0 : phix_over_z * exp(-0.5 * (y - x) * (y + x));
-        if (mirror) {
-            *ra = phiy_over_z;
-            *rb = phix_over_z;
-        } else {
-            *ra = phix_over_z;
-            *rb = phiy_over_z;
-        }
-        return 0.5 * ex * exp(-0.5 * x * x) * den;
-    }
-    double z = 1.0 - ds__norm_sf(be) - ds__norm_sf(-al);
-    *ra = ds__norm_pdf(al) / z;
-    *rb = isinf(be) ? 0.0 : ds__norm_pdf(be) / z;
-    return z;
-}
-
-static void std_bounds(const ds_delay_dist *d, double *al, double *be) {
-    *al = (d->lower - d->mu) / d->sigma;
-    *be = isinf(d->upper) ? INFINITY : (d->upper - d->mu) / d->sigma;
 }
 
 ds_status ds_delay_dist_check(const ds_delay_dist *d) {
     if (!d)
         return DS_ERR_INVALID;
-    switch (d->kind) {
-    case DS_DELAY_FIXED:
-        return (isfinite(d->mu) && d->mu >= 0.0) ? DS_OK : DS_ERR_INVALID;
-    case DS_DELAY_MATRIX:
+    if (d->kind == DS_DELAY_MATRIX)
         return DS_OK;
-    case DS_DELAY_TRUNC_GAUSS:
-        break;
-    default: {
-        const ds__law *L = ds__law_table(d->kind);
-        ds_param_id field;
-        return L ? L->check(d, &field, NULL, 0) : DS_ERR_INVALID;
-    }
-    }
-    if (!isfinite(d->mu) || !isfinite(d->sigma) || d->sigma < 0.0 || !isfinite(d->lower) ||
-        d->lower < 0.0 || isnan(d->upper) || d->upper < d->lower)
-        return DS_ERR_INVALID;
-    if (d->sigma == 0.0)
-        return (d->mu >= d->lower && d->mu <= d->upper) ? DS_OK : DS_ERR_INVALID;
-    if (!(d->upper > d->lower))
-        return DS_ERR_INVALID;
-    double al, be, ra, rb;
-    std_bounds(d, &al, &be);
-    double z = trunc_mass(al, be, &ra, &rb);
-    return (z > 0.0 && isfinite(ra) && isfinite(rb)) ? DS_OK : DS_ERR_INVALID;
+    const ds__law *L = ds__law_of(d->kind);
+    ds_param_id field;
+    return L ? L->check(d, &field, NULL, 0) : DS_ERR_INVALID;
 }
 
-/* The table of a law other than the fixed delay, the Gaussian and the matrix, else NULL. */
-#define OTHER_LAW(d) ds__law_table((d)->kind)
+/* The table of d's law; NULL for the matrix (whose functions are NaN) and unknown kinds. */
+#define LAW(d) ds__law_of((d)->kind)
 
 double ds_delay_dist_mean(const ds_delay_dist *d) {
-    if (d->kind == DS_DELAY_MATRIX)
-        return NAN;
-    if (OTHER_LAW(d))
-        return OTHER_LAW(d)->mean(d);
-    if (degenerate(d))
-        return d->mu;
-    double al, be, ra, rb;
-    std_bounds(d, &al, &be);
-    trunc_mass(al, be, &ra, &rb);
-    return d->mu + d->sigma * (ra - rb);
+    return LAW(d) ? LAW(d)->mean(d) : NAN;
 }
 
 double ds_delay_dist_variance(const ds_delay_dist *d) {
-    if (d->kind == DS_DELAY_MATRIX)
-        return NAN;
-    if (OTHER_LAW(d))
-        return OTHER_LAW(d)->variance(d);
-    if (degenerate(d))
-        return 0.0;
-    double al, be, ra, rb;
-    std_bounds(d, &al, &be);
-    trunc_mass(al, be, &ra, &rb);
-    double bterm = isinf(be) ? 0.0 : be * rb;
-    double v = 1.0 + al * ra - bterm - (ra - rb) * (ra - rb);
-    return d->sigma * d->sigma * (v > 0.0 ? v : 0.0);
+    return LAW(d) ? LAW(d)->variance(d) : NAN;
 }
 
 double ds_delay_dist_pdf(const ds_delay_dist *d, double tau) {
-    if (d->kind == DS_DELAY_MATRIX)
-        return NAN;
-    if (OTHER_LAW(d))
-        return OTHER_LAW(d)->pdf(d, tau);
-    if (degenerate(d))
-        return tau == d->mu ? INFINITY : 0.0;
-    if (tau < d->lower || tau > d->upper)
-        return 0.0;
-    double al, be, ra, rb;
-    std_bounds(d, &al, &be);
-    trunc_mass(al, be, &ra, &rb);
-    double x = (tau - d->mu) / d->sigma;
-    /* phi(x)/Z = ra * phi(x)/phi(al), formed in the exponent to survive far tails. */
-    double f = ra * exp(-0.5 * (x - al) * (x + al)) / d->sigma;
-    if (isfinite(f))
-        return f;
-    /* 0 * inf: al lies so far out (sigma = 1e-3 at mu = 2, lower = 0) that phi(al)/Z underflows
-     * while phi(x)/phi(al) overflows, though the mass is in the middle; then Z is not small and
-     * the direct form phi(x) / (sigma Z) is accurate. */
-    double z = 0.5 * (erfc(-be * DS_SQRT1_2) - erfc(-al * DS_SQRT1_2));
-    return z > 0.0 ? 0.5 * DS_SQRT_2_PI * exp(-0.5 * x * x) / (d->sigma * z) : f;
+    return LAW(d) ? LAW(d)->pdf(d, tau) : NAN;
 }
 
 double ds_delay_dist_cdf(const ds_delay_dist *d, double tau) {
-    if (d->kind == DS_DELAY_MATRIX)
-        return NAN;
-    if (OTHER_LAW(d))
-        return OTHER_LAW(d)->cdf(d, tau);
-    if (degenerate(d))
-        return tau >= d->mu ? 1.0 : 0.0;
-    if (tau <= d->lower)
-        return 0.0;
-    if (tau >= d->upper)
-        return 1.0;
-    double al, be, ra, rb, sa, sb;
-    std_bounds(d, &al, &be);
-    double x = (tau - d->mu) / d->sigma;
-    double z = trunc_mass(al, be, &ra, &rb);
-    double zx = trunc_mass(al, x, &sa, &sb);
-    (void)sa;
-    (void)sb;
-    double c = zx / z;
-    return c < 1.0 ? c : 1.0;
-}
-
-/* The truncated Gaussian's quantile split into what depends on the law only (the tail masses at
- * the bounds, formed once per row of draws by ds__delay_row) and what depends on u. */
-typedef struct {
-    int side; /* 1: the interval in the upper tail, -1: in the lower, 0: around the mean */
-    double qa, qb, pa, z;
-} gauss_prep;
-
-static void gauss_prepare(const ds_delay_dist *d, gauss_prep *g) {
-    double al, be;
-    std_bounds(d, &al, &be);
-    *g = (gauss_prep){0};
-    if (al >= 0.0) {
-        g->side = 1;
-        g->qa = ds__norm_sf(al);
-        g->qb = isinf(be) ? 0.0 : ds__norm_sf(be);
-    } else if (be <= 0.0) {
-        g->side = -1;
-        g->qa = ds__norm_sf(-al);
-        g->qb = ds__norm_sf(-be);
-    } else {
-        g->pa = ds__norm_sf(-al);
-        g->z = 1.0 - ds__norm_sf(be) - g->pa;
-    }
-}
-
-static double gauss_at(const ds_delay_dist *d, const gauss_prep *g, double u) {
-    double x;
-    if (g->side > 0) {
-        x = ds__norm_isf(g->qa - u * (g->qa - g->qb));
-    } else if (g->side < 0) {
-        x = -ds__norm_isf(g->qa + u * (g->qb - g->qa));
-    } else {
-        double c = g->pa + u * g->z;
-        x = c < 0.5 ? -ds__norm_isf(c) : ds__norm_isf(1.0 - c);
-    }
-    double tau = d->mu + d->sigma * x;
-    if (tau < d->lower)
-        tau = d->lower;
-    if (tau > d->upper)
-        tau = d->upper;
-    return tau;
+    return LAW(d) ? LAW(d)->cdf(d, tau) : NAN;
 }
 
 double ds_delay_dist_quantile(const ds_delay_dist *d, double u) {
-    if (d->kind == DS_DELAY_MATRIX || !(u > 0.0 && u < 1.0))
+    if (!LAW(d) || !(u > 0.0 && u < 1.0))
         return NAN;
-    if (OTHER_LAW(d))
-        return OTHER_LAW(d)->quantile(d, u);
-    if (degenerate(d))
-        return d->mu;
-    gauss_prep g;
-    gauss_prepare(d, &g);
-    return gauss_at(d, &g, u);
+    return LAW(d)->quantile(d, u);
 }
 
 double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, size_t i, size_t j) {
@@ -307,32 +103,6 @@ double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, size_t i
     return ds_delay_dist_quantile(d, u[0]);
 }
 
-/* The Gaussian's (and the fixed delay's) parameters, with the field to blame. */
-static ds_status check_gauss(const ds_delay_dist *d, ds_param_id *field, char *msg, size_t len) {
-    if (d->kind == DS_DELAY_FIXED)
-        return isfinite(d->mu) && d->mu >= 0.0
-                   ? DS_OK
-                   : ds__law_fail(field, msg, len, DS_PARAM_MU,
-                                  "the delay must be finite and >= 0, got %g", d->mu);
-    if (!isfinite(d->mu))
-        return ds__law_fail(field, msg, len, DS_PARAM_MU, "must be finite, got %g", d->mu);
-    if (!isfinite(d->sigma) || d->sigma < 0.0)
-        return ds__law_fail(field, msg, len, DS_PARAM_SIGMA, "must be finite and >= 0, got %g",
-                            d->sigma);
-    if (!isfinite(d->lower) || d->lower < 0.0)
-        return ds__law_fail(field, msg, len, DS_PARAM_DELAY_MIN, "must be finite and >= 0, got %g",
-                            d->lower);
-    if (isnan(d->upper) || d->upper < d->lower || (d->sigma > 0.0 && d->upper == d->lower))
-        return ds__law_fail(field, msg, len, DS_PARAM_DELAY_MAX,
-                            "the truncation interval is empty (delay-max %g)", d->upper);
-    if (ds_delay_dist_check(d) != DS_OK)
-        return ds__law_fail(field, msg, len, DS_PARAM_MU,
-                            "the truncation interval holds no probability for mu = %g (with "
-                            "sigma = 0, mu must lie inside [delay-min, delay-max])",
-                            d->mu);
-    return DS_OK;
-}
-
 ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *field, char *msg,
                                     size_t len) {
     ds_param_id dummy;
@@ -343,18 +113,12 @@ ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *field, 
         msg[0] = '\0';
     if (!d)
         return ds__law_fail(field, msg, len, DS_PARAM_NONE, "no delay law given%.0f", 0.0);
-    switch (d->kind) {
-    case DS_DELAY_FIXED:
-    case DS_DELAY_TRUNC_GAUSS:
-        return check_gauss(d, field, msg, len);
-    case DS_DELAY_MATRIX:
+    if (d->kind == DS_DELAY_MATRIX)
         return DS_OK;
-    default:
-        if (OTHER_LAW(d))
-            return OTHER_LAW(d)->check(d, field, msg, len);
-        return ds__law_fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown delay law kind %g",
-                            (double)d->kind);
-    }
+    if (LAW(d))
+        return LAW(d)->check(d, field, msg, len);
+    return ds__law_fail(field, msg, len, DS_PARAM_DELAY_KIND, "unknown delay law kind %g",
+                        (double)d->kind);
 }
 
 double ds_delay_dist_sample_directed(const ds_delay_dist *d, uint64_t seed, size_t i, size_t j) {
@@ -390,17 +154,12 @@ double ds_delay_dist_sample_receiver(const ds_delay_dist *d, uint64_t seed, size
 
 /* x[k] = the quantile at u = x[k] for k < n, in place (every u in (0, 1), as the draws give). */
 static void quantile_run(const ds_delay_dist *d, double *x, size_t n) {
-    const ds__law *law = OTHER_LAW(d);
-    if (law && law->quantile_run) {
+    const ds__law *law = LAW(d);
+    if (law->quantile_run) {
         law->quantile_run(d, x, n);
-    } else if (law) {
+    } else {
         for (size_t k = 0; k < n; k++)
             x[k] = law->quantile(d, x[k]);
-    } else {
-        gauss_prep g;
-        gauss_prepare(d, &g);
-        for (size_t k = 0; k < n; k++)
-            x[k] = gauss_at(d, &g, x[k]);
     }
 }
 
@@ -427,7 +186,7 @@ static void draw_side(const ds_delay_dist *d, uint64_t seed, int directed, int t
 
 void ds__delay_row(const ds_delay_dist *d, uint64_t seed, int directed, int transposed, size_t j,
                    size_t i0, size_t n, double *tau) {
-    if (d->kind == DS_DELAY_MATRIX || degenerate(d) || j > UINT32_MAX || i0 + n > UINT32_MAX) {
+    if (!LAW(d) || degenerate(d) || j > UINT32_MAX || i0 + n > UINT32_MAX) {
         for (size_t k = 0; k < n; k++) {
             size_t i = i0 + k;
             tau[k] = !directed    ? ds_delay_dist_sample_pair(d, seed, i, j)
@@ -452,11 +211,7 @@ void ds__delay_row(const ds_delay_dist *d, uint64_t seed, int directed, int tran
 double ds__delay_upper_bound(const ds_delay_dist *d, double draws) {
     if (degenerate(d))
         return d->mu;
-    if (OTHER_LAW(d))
-        return OTHER_LAW(d)->upper_bound(d, draws);
-    /* The quantile that all draws stay below with probability about 0.999. */
-    double u = 1.0 - 1e-3 / (draws > 1.0 ? draws : 1.0);
-    return ds_delay_dist_quantile(d, u);
+    return LAW(d) ? LAW(d)->upper_bound(d, draws) : NAN;
 }
 
 /* (Written by the lead for the CLI's print-back; the laws' own code is above.) Two passes: the

@@ -36,7 +36,7 @@ void ds__uniform0_run(uint64_t seed, uint32_t tag, const uint32_t base[4], const
 
 /* ---------------------------------------------------------------- normal distribution */
 
-double ds__norm_sf(double x); /* 1 - Phi(x), accurate in the upper tail */
+double ds__norm_sf(double x); /* 1 - Phi(x), accurate in the upper tail (normal.c) */
 double ds__norm_pdf(double x);
 double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
 

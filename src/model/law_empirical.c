@@ -197,7 +197,7 @@ static ds_status emp_check(const ds_delay_dist *d, ds_param_id *field, char *msg
         return ds__law_fail(field, msg, len, DS_PARAM_DELAY_LAW,
                             "samples: all %zu delays are equal (%g): that is the fixed law", n,
                             x[0]);
-    return ds__law_check_moments(d, field, msg, len, "samples");
+    return ds__law_check_moments(&ds__law_empirical, d, field, msg, len, "samples");
 }
 
 typedef struct {

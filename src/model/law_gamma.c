@@ -187,7 +187,7 @@ static ds_status ga_check(const ds_delay_dist *d, ds_param_id *field, char *msg,
     if (!isfinite(d->shift) || d->shift < 0.0)
         return ds__law_fail(field, msg, len, DS_PARAM_DELAY_LAW,
                             "shift: must be finite and >= 0, got %g", d->shift);
-    return ds__law_check_moments(d, field, msg, len, "scale");
+    return ds__law_check_moments(&ds__law_gamma, d, field, msg, len, "scale");
 }
 
 /* P(k, b) - P(k, a) for a <= b, differenced in the tail where it keeps its digits. */
@@ -209,5 +209,9 @@ static void ga_cell(const ds_delay_dist *d, double c, double e, double *mass, do
     *m1 = d->shift * *mass + d->shape * d->scale * gamma_mass(d->shape + 1.0, a, b);
 }
 
-const ds__law ds__law_gamma = {ga_pdf,   ga_cdf,  ga_quantile,        ga_mean, ga_variance,
-                               ga_check, ga_cell, ds__law_tail_bound, NULL};
+static double ga_bound(const ds_delay_dist *d, double draws) {
+    return ds__law_tail_bound(&ds__law_gamma, d, draws);
+}
+
+const ds__law ds__law_gamma = {ga_pdf,   ga_cdf,  ga_quantile, ga_mean, ga_variance,
+                               ga_check, ga_cell, ga_bound,    NULL};

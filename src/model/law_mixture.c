@@ -1,7 +1,7 @@
 /*
  * law_mixture.c - the two-component mixture w N(mu1, sigma1^2) + (1 - w) N(mu2, sigma2^2), each
  * component a Gaussian truncated to [lower, upper] on its own (the truncated-Gaussian functions of
- * distribution.c), a component of scale 0 being the point mass at its location.
+ * law_gauss.c), a component of scale 0 being the point mass at its location.
  *
  * The quantile: with q_k the components' quantiles of u, F(min q_k^-) <= u <= F(max q_k), so the
  * answer lies between them; a point mass whose jump contains u is the answer itself, and otherwise
@@ -11,6 +11,9 @@
 #include "laws.h"
 
 #include <math.h>
+
+/* The components' functions. */
+#define GAUSS (&ds__law_trunc_gauss)
 
 ds_delay_dist ds__mix_component(const ds_delay_dist *d, int k) {
     ds_delay_dist c = {.kind = DS_DELAY_TRUNC_GAUSS,
@@ -35,7 +38,7 @@ static double mix_pdf(const ds_delay_dist *d, double t) {
     parts(d, c, wt);
     for (int k = 0; k < 2; k++)
         if (wt[k] > 0.0)
-            f += wt[k] * ds_delay_dist_pdf(&c[k], t);
+            f += wt[k] * GAUSS->pdf(&c[k], t);
     return f;
 }
 
@@ -45,7 +48,7 @@ static double mix_cdf(const ds_delay_dist *d, double t) {
     parts(d, c, wt);
     for (int k = 0; k < 2; k++)
         if (wt[k] > 0.0)
-            f += wt[k] * ds_delay_dist_cdf(&c[k], t);
+            f += wt[k] * GAUSS->cdf(&c[k], t);
     return f < 1.0 ? f : 1.0;
 }
 
@@ -77,9 +80,9 @@ static double mix_quantile(const ds_delay_dist *d, double u) {
     double wt[2];
     parts(d, c, wt);
     if (wt[1] == 0.0)
-        return ds_delay_dist_quantile(&c[0], u);
+        return GAUSS->quantile(&c[0], u);
     if (wt[0] == 0.0)
-        return ds_delay_dist_quantile(&c[1], u);
+        return GAUSS->quantile(&c[1], u);
     /* A point mass p is the answer when F(p^-) < u <= F(p). */
     for (int k = 0; k < 2; k++)
         if (c[k].sigma == 0.0) {
@@ -87,7 +90,7 @@ static double mix_quantile(const ds_delay_dist *d, double u) {
             if (u <= Fp && u > Fp - wt[k])
                 return c[k].mu;
         }
-    double q0 = ds_delay_dist_quantile(&c[0], u), q1 = ds_delay_dist_quantile(&c[1], u);
+    double q0 = GAUSS->quantile(&c[0], u), q1 = GAUSS->quantile(&c[1], u);
     double a = fmin(q0, q1), b = fmax(q0, q1);
     return a == b ? a : mix_solve(d, u, a, b);
 }
@@ -99,7 +102,7 @@ static double mix_mean(const ds_delay_dist *d) {
     double m = 0.0;
     for (int k = 0; k < 2; k++)
         if (wt[k] > 0.0)
-            m += wt[k] * ds_delay_dist_mean(&c[k]);
+            m += wt[k] * GAUSS->mean(&c[k]);
     return m;
 }
 
@@ -109,11 +112,11 @@ static double mix_variance(const ds_delay_dist *d) {
     double wt[2];
     parts(d, c, wt);
     if (wt[1] == 0.0)
-        return ds_delay_dist_variance(&c[0]);
+        return GAUSS->variance(&c[0]);
     if (wt[0] == 0.0)
-        return ds_delay_dist_variance(&c[1]);
-    double dm = ds_delay_dist_mean(&c[0]) - ds_delay_dist_mean(&c[1]);
-    return wt[0] * ds_delay_dist_variance(&c[0]) + wt[1] * ds_delay_dist_variance(&c[1]) +
+        return GAUSS->variance(&c[1]);
+    double dm = GAUSS->mean(&c[0]) - GAUSS->mean(&c[1]);
+    return wt[0] * GAUSS->variance(&c[0]) + wt[1] * GAUSS->variance(&c[1]) +
            wt[0] * wt[1] * dm * dm;
 }
 
@@ -133,7 +136,7 @@ static ds_status check_component(const ds_delay_dist *d, int k, ds_param_id *fie
                             "mu%d: with sigma%d = 0 it must lie inside [delay-min, delay-max] = "
                             "[%g, %g], got %g",
                             k, k, c.lower, c.upper, c.mu);
-    if (ds_delay_dist_check(&c) != DS_OK)
+    if (GAUSS->check(&c, &(ds_param_id){0}, NULL, 0) != DS_OK)
         return ds__law_fail(field, msg, len, DS_PARAM_DELAY_LAW,
                             "mu%d: the truncation interval [%g, %g] holds no probability for "
                             "component %d (mu%d = %g, sigma%d = %g)",
@@ -157,25 +160,8 @@ static ds_status mix_check(const ds_delay_dist *d, ds_param_id *field, char *msg
         if (st != DS_OK)
             return st;
     }
-    return ds__law_check_moments(d, field, msg, len, d->sigma1 >= d->sigma2 ? "sigma1" : "sigma2");
-}
-
-/* A component's cell: the point mass counted on [c, e); the Gaussian's mass and first moment
- * int (tau - mu) rho = sigma^2 (rho(c) - rho(e)) on [c, e] clipped to the truncation. */
-static void component_cell(const ds_delay_dist *g, double c, double e, double *mass, double *m1) {
-    if (g->sigma == 0.0) {
-        *mass = c <= g->mu && g->mu < e ? 1.0 : 0.0;
-        *m1 = *mass * g->mu;
-        return;
-    }
-    c = fmax(c, g->lower);
-    e = fmin(e, g->upper);
-    if (!(e > c)) {
-        *mass = *m1 = 0.0;
-        return;
-    }
-    *mass = ds_delay_dist_cdf(g, e) - ds_delay_dist_cdf(g, c);
-    *m1 = g->mu * *mass + g->sigma * g->sigma * (ds_delay_dist_pdf(g, c) - ds_delay_dist_pdf(g, e));
+    return ds__law_check_moments(&ds__law_mixture, d, field, msg, len,
+                                 d->sigma1 >= d->sigma2 ? "sigma1" : "sigma2");
 }
 
 static void mix_cell(const ds_delay_dist *d, double c, double e, double *mass, double *m1) {
@@ -187,7 +173,7 @@ static void mix_cell(const ds_delay_dist *d, double c, double e, double *mass, d
         if (!(wt[k] > 0.0))
             continue;
         double ms, mo;
-        component_cell(&g[k], c, e, &ms, &mo);
+        GAUSS->cell(&g[k], c, e, &ms, &mo);
         *mass += wt[k] * ms;
         *m1 += wt[k] * mo;
     }
@@ -202,8 +188,8 @@ static double mix_bound(const ds_delay_dist *d, double draws) {
     for (int k = 0; k < 2; k++) {
         if (!(wt[k] > 0.0))
             continue;
-        double b =
-            g[k].sigma == 0.0 ? g[k].mu : ds__law_tail_bound(&g[k], fmax(1.0, wt[k] * draws));
+        double b = g[k].sigma == 0.0 ? g[k].mu
+                                     : ds__law_tail_bound(GAUSS, &g[k], fmax(1.0, wt[k] * draws));
         hi = fmax(hi, b);
     }
     return hi;

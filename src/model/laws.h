@@ -1,11 +1,10 @@
 /*
- * laws.h - the delay laws other than the fixed delay and the truncated Gaussian (uniform, gamma,
- * log-normal, exponential, mixture, empirical): one table of functions per kind, and the special
- * functions and helpers that the analysis layer (Laplace transforms, quadrature cells) shares.
- * Hidden like everything in internal.h. docs/model.md, "Delay laws", defines every law.
+ * laws.h - the delay laws (fixed, truncated Gaussian, uniform, gamma, log-normal, exponential,
+ * mixture, empirical): one table of functions per kind, and the special functions and helpers
+ * that the analysis layer (Laplace transforms, quadrature cells) shares. Hidden like everything in
+ * internal.h. docs/model.md, "Delay laws", defines every law.
  *
- * The fixed delay and the truncated Gaussian keep their own code in distribution.c (bit for bit
- * the paper's), which dispatches to these tables for every other kind.
+ * The public functions of distribution.c dispatch to these tables (law_registry.c).
  */
 #ifndef DS_LAWS_H
 #define DS_LAWS_H
@@ -31,23 +30,27 @@ typedef struct {
     void (*quantile_run)(const ds_delay_dist *d, double *x, size_t n);
 } ds__law;
 
-/* The table of a kind; NULL for DS_DELAY_FIXED, DS_DELAY_TRUNC_GAUSS, DS_DELAY_MATRIX and
- * unknown kinds. */
+/* The table of a kind (law_registry.c); NULL for DS_DELAY_MATRIX and unknown kinds. */
+const ds__law *ds__law_of(ds_delay_kind kind);
+/* ds__law_of for the laws other than the fixed delay and the truncated Gaussian, NULL for those
+ * two too (the analysis layer's closed forms treat them apart). */
 const ds__law *ds__law_table(ds_delay_kind kind);
 
-/* The laws' tables (law_basic.c, law_gamma.c, law_mixture.c, law_empirical.c). */
-extern const ds__law ds__law_uniform, ds__law_gamma, ds__law_lognormal, ds__law_exponential,
-    ds__law_mixture, ds__law_empirical;
+/* The laws' tables (law_gauss.c, law_simple.c, law_gamma.c, law_mixture.c, law_empirical.c). */
+extern const ds__law ds__law_fixed, ds__law_trunc_gauss, ds__law_uniform, ds__law_gamma,
+    ds__law_lognormal, ds__law_exponential, ds__law_mixture, ds__law_empirical;
 
-/* Records the failing parameter and formats the reason; returns DS_ERR_INVALID. */
+/* What the laws share (law_common.c). Records the failing parameter and formats the reason;
+ * returns DS_ERR_INVALID. */
 ds_status ds__law_fail(ds_param_id *field, char *msg, size_t len, ds_param_id id, const char *fmt,
                        ...) __attribute__((format(printf, 5, 6)));
-/* The shared tail of every check: mean and variance finite, else blamed on key. */
-ds_status ds__law_check_moments(const ds_delay_dist *d, ds_param_id *field, char *msg, size_t len,
-                                const char *key);
+/* The shared tail of every check: law's mean and variance of d finite, else blamed on key. */
+ds_status ds__law_check_moments(const ds__law *law, const ds_delay_dist *d, ds_param_id *field,
+                                char *msg, size_t len, const char *key);
 
-/* The quantile that `draws` independent draws all stay below with probability about 0.999. */
-double ds__law_tail_bound(const ds_delay_dist *d, double draws);
+/* law's quantile of d that `draws` independent draws all stay below with probability about
+ * 0.999 (NaN where that probability rounds to 1). */
+double ds__law_tail_bound(const ds__law *law, const ds_delay_dist *d, double draws);
 
 /* ---------------------------------------------------------------- regularised incomplete gamma */
 

@@ -1,6 +1,6 @@
 /*
- * law_basic.c - the uniform, log-normal and shifted exponential delay laws (closed forms
- * throughout), the table of every law's functions and the checks' shared helpers.
+ * law_simple.c - the uniform, log-normal and shifted exponential delay laws (closed forms
+ * throughout), entries of the law table (law_registry.c).
  *
  * Quantiles are formed from the nearer tail: the log-normal's through the normal quantile of u or
  * of 1 - u (exact for u > 1/2), the exponential's through log1p, the uniform's from the nearer end,
@@ -12,49 +12,6 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
-#include <stdarg.h>
-#include <stdio.h>
-
-const ds__law *ds__law_table(ds_delay_kind kind) {
-    switch (kind) {
-    case DS_DELAY_UNIFORM:
-        return &ds__law_uniform;
-    case DS_DELAY_GAMMA:
-        return &ds__law_gamma;
-    case DS_DELAY_LOGNORMAL:
-        return &ds__law_lognormal;
-    case DS_DELAY_EXPONENTIAL:
-        return &ds__law_exponential;
-    case DS_DELAY_MIXTURE:
-        return &ds__law_mixture;
-    case DS_DELAY_EMPIRICAL:
-        return &ds__law_empirical;
-    default:
-        return NULL;
-    }
-}
-
-ds_status ds__law_fail(ds_param_id *field, char *msg, size_t len, ds_param_id id, const char *fmt,
-                       ...) {
-    *field = id;
-    if (msg && len) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(msg, len, fmt, ap);
-        va_end(ap);
-    }
-    return DS_ERR_INVALID;
-}
-
-ds_status ds__law_check_moments(const ds_delay_dist *d, ds_param_id *field, char *msg, size_t len,
-                                const char *key) {
-    const ds__law *L = ds__law_table(d->kind);
-    double m = L->mean(d), v = L->variance(d);
-    if (isfinite(m) && isfinite(v))
-        return DS_OK;
-    return ds__law_fail(field, msg, len, DS_PARAM_DELAY_LAW,
-                        "%s: the law's mean (%g) or variance (%g) is not finite", key, m, v);
-}
 
 /* A shift: finite and >= 0. */
 static ds_status check_shift(const ds_delay_dist *d, ds_param_id *field, char *msg, size_t len) {
@@ -120,7 +77,7 @@ static ds_status uni_check(const ds_delay_dist *d, ds_param_id *field, char *msg
     if (!isfinite(d->hi) || !(d->hi > d->lo))
         return ds__law_fail(field, msg, len, DS_PARAM_DELAY_LAW,
                             "hi: must be finite and > lo = %g, got %g", d->lo, d->hi);
-    return ds__law_check_moments(d, field, msg, len, "hi");
+    return ds__law_check_moments(&ds__law_uniform, d, field, msg, len, "hi");
 }
 
 static void uni_cell(const ds_delay_dist *d, double c, double e, double *mass, double *m1) {
@@ -184,7 +141,7 @@ static ds_status ln_check(const ds_delay_dist *d, ds_param_id *field, char *msg,
         return ds__law_fail(field, msg, len, DS_PARAM_DELAY_LAW,
                             "s: must be finite and > 0, got %g", d->s);
     ds_status st = check_shift(d, field, msg, len);
-    return st != DS_OK ? st : ds__law_check_moments(d, field, msg, len, "s");
+    return st != DS_OK ? st : ds__law_check_moments(&ds__law_lognormal, d, field, msg, len, "s");
 }
 
 /* Phi(zb) - Phi(za) for za <= zb, from the tail where the difference is formed without loss. */
@@ -210,13 +167,12 @@ static void ln_cell(const ds_delay_dist *d, double c, double e, double *mass, do
     *m1 = d->shift * *mass + exp(d->m + 0.5 * d->s * d->s) * norm_mass(za - d->s, zb - d->s);
 }
 
-double ds__law_tail_bound(const ds_delay_dist *d, double draws) {
-    double u = 1.0 - 1e-3 / (draws > 1.0 ? draws : 1.0);
-    return ds_delay_dist_quantile(d, u);
+static double ln_bound(const ds_delay_dist *d, double draws) {
+    return ds__law_tail_bound(&ds__law_lognormal, d, draws);
 }
 
-const ds__law ds__law_lognormal = {ln_pdf,   ln_cdf,  ln_quantile,        ln_mean, ln_variance,
-                                   ln_check, ln_cell, ds__law_tail_bound, NULL};
+const ds__law ds__law_lognormal = {ln_pdf,   ln_cdf,  ln_quantile, ln_mean, ln_variance,
+                                   ln_check, ln_cell, ln_bound,    NULL};
 
 /* ---------------------------------------------------------------- shifted exponential */
 
@@ -247,7 +203,8 @@ static ds_status ex_check(const ds_delay_dist *d, ds_param_id *field, char *msg,
         return ds__law_fail(field, msg, len, DS_PARAM_DELAY_LAW,
                             "mean: must be finite and > 0, got %g", d->mean);
     ds_status st = check_shift(d, field, msg, len);
-    return st != DS_OK ? st : ds__law_check_moments(d, field, msg, len, "mean");
+    return st != DS_OK ? st
+                       : ds__law_check_moments(&ds__law_exponential, d, field, msg, len, "mean");
 }
 
 /* 1 - (1 + y) e^-y for y >= 0, by its series sum_{n >= 2} (-1)^n (n - 1) y^n / n! below 1/2
@@ -280,5 +237,9 @@ static void ex_cell(const ds_delay_dist *d, double c, double e, double *mass, do
     *m1 = d->shift * *mass + mx;
 }
 
-const ds__law ds__law_exponential = {ex_pdf,   ex_cdf,  ex_quantile,        ex_mean, ex_variance,
-                                     ex_check, ex_cell, ds__law_tail_bound, NULL};
+static double ex_bound(const ds_delay_dist *d, double draws) {
+    return ds__law_tail_bound(&ds__law_exponential, d, draws);
+}
+
+const ds__law ds__law_exponential = {ex_pdf,   ex_cdf,  ex_quantile, ex_mean, ex_variance,
+                                     ex_check, ex_cell, ex_bound,    NULL};
