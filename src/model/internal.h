@@ -89,6 +89,28 @@ const char *ds__param_text(const ds__param_field *f, const ds_params *p);
 /* A numeric row's value as a double (u64 seeds above 2^53 lose bits: use the type). */
 double ds__param_number(const ds__param_field *f, const ds_params *p);
 
+/* ---------------------------------------------------------------- teams over chunks */
+
+/* Threads of a team over nc chunks for `threads` (0: OpenMP's default), at least 1, at most nc
+ * (chunks.c). */
+size_t ds__chunks_team(size_t nc, int threads);
+/* Chunk c of a sum, run by thread t (0 .. team - 1, for per-thread buffers) of the team. */
+typedef void ds__chunk_fn(void *ctx, size_t c, int t);
+/* Outputs [i0, i1) of a fold of the chunks' partial sums (each output in chunk order). */
+typedef void ds__fold_fn(void *ctx, size_t i0, size_t i1);
+/* fn(ctx, c, t) for every c < nc on a team of ds__chunks_team(nc, threads) threads, the chunks
+ * handed out one at a time in any order; one thread: in order, on the caller's, no OpenMP region.
+ */
+void ds__chunks_run(size_t nc, int threads, ds__chunk_fn *fn, void *ctx);
+/* ds__chunks_run, then in the same team, once every chunk is done, fold over shares of
+ * [0, nfold) (NULL: none). */
+void ds__chunks_run_fold(size_t nc, int threads, ds__chunk_fn *fn, ds__fold_fn *fold, size_t nfold,
+                         void *ctx);
+/* ds__chunks_run with after(ctx, c, t) run for the chunks in increasing c, one at a time, each
+ * once its fn is done (a fold streamed in chunk order). */
+void ds__chunks_run_ordered(size_t nc, int threads, ds__chunk_fn *fn, ds__chunk_fn *after,
+                            void *ctx);
+
 /* ---------------------------------------------------------------- pair stencils and pair sum */
 
 /*
@@ -186,6 +208,21 @@ static inline void ds__lagrange3(double f, double w[3]) {
     w[2] = 0.5 * (1.0 - f) * (2.0 - f);
 }
 
+/* The short directed pairs' lists (short_pairs.c). A pass over a sum's short pairs (m < B)
+ * calls ds__short_add for each, every receiver's sources ascending, the same pairs in the same
+ * order on every pass. */
+typedef struct ds__short_sink ds__short_sink;
+typedef void ds__short_pass_fn(const void *ctx, ds__short_sink *sink);
+/* Receiver recv hears source src through stencil s (s >= 0, (int32)s < B), its weights times a
+ * (1: the Lagrange weights exactly). */
+void ds__short_add(ds__short_sink *sink, size_t recv, size_t src, double s, double a);
+/* pp's short and zero lists (pp->n, pp->L set) from two passes: one counts, one fills. */
+ds_status ds__short_build(ds__pairs *pp, ds__short_pass_fn *pass, const void *ctx);
+/* Entry e's doubled ring offset and weights (times a) from stencil s. */
+void ds__short_stencil(ds__pairs *pp, size_t e, double s, double a);
+/* The zero list from the short list (capacity already held), pp->nzero set. */
+void ds__short_zeros(ds__pairs *pp);
+
 /* Fills pp from a delay function; tau(ctx, i, j) is the delay with which i receives from j.
  * Sets pp->L = (largest delay in steps) + 3 + DS__BLOCK ring slots. Delays must be finite and >= 0.
  * tau is called from several OpenMP threads at once and must be safe for that (a pure function of
@@ -208,13 +245,14 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
                               double (*tau)(const void *ctx, size_t i, size_t j),
                               ds__tau_row_fn *tau_row, const void *ctx, double *rowsum);
 void ds__pairs_release(ds__pairs *pp);
+/* Frees pp's arrays (stencils, rows, chunks, sums, short, zero and tile lists; pairs_layout.c),
+ * not its regeneration or split, and sets them NULL. */
+void ds__pairs_free_arrays(ds__pairs *pp);
 /* The stencils or the short list will change after init (switching, modulation): drops the paths
  * that depend on them staying as built (the fixed delay, the short tiles). */
 void ds__pairs_stencils_change(ds__pairs *pp);
 /* The number of chunks of rows ds__pairs_init uses for n agents (for memory estimates). */
 size_t ds__pairs_nchunks(size_t n);
-/* Threads of the pair sum for `threads` (0: OpenMP's default), at least 1, at most nc. */
-size_t ds__pairs_team(size_t nc, int threads);
 /* More chunks than this: the fold of their partial sums is streamed (pairs.c). */
 #define DS__STREAM_FROM 8
 /* Bytes of the chunks' partial sums of n agents on `threads` threads (0: OpenMP's default). */

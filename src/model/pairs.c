@@ -22,9 +22,6 @@
 
 #ifdef _OPENMP
 #include <omp.h>
-#define THREAD_NUM() omp_get_thread_num() /* of the pair sum's own team */
-#else
-#define THREAD_NUM() 0
 #endif
 
 enum { BW = 2 * DS__BLOCK /* doubles per receiver in a block: B steps of (x, y) */ };
@@ -33,101 +30,13 @@ static size_t pad8(size_t n) {
     return (n + 7) & ~(size_t)7;
 }
 
-static size_t nchunks_for(size_t npairs, size_t npad) {
-    /* Enough pairs per chunk that the reduction (nchunks * npad * 2B per block) stays a few
-     * percent of the block's work, and a multiple of 4 from 4 up, so two or four threads
-     * balance. The partial sums are capped at 8 MB (more chunks than that measured slower at
-     * N = 2000, docs/benchmarks.md), but at least 8 chunks are kept (fewer balanced worse at
-     * N = 5000 and 10,000). */
-    size_t c = npairs / 32768;
-    if (c >= 4)
-        c &= ~(size_t)3;
-    if (c > 32)
-        c = 32;
-    size_t cap = (((size_t)1 << 20) / (npad * BW)) & ~(size_t)3;
-    if (cap < 8)
-        cap = 8;
-    if (c > cap)
-        c = cap;
-    /* Large N (from about 57,000 agents): a chunk per 2^27 pairs, up to 256, so that a run split
-     * across processes (split.c) has work for up to 256 of them, ranks times threads (8 chunks
-     * would cap it at 8). Their fold is then streamed (ds__pairs_long), so one process holds a
-     * buffer per thread, not per chunk. */
-    size_t big = (npairs >> 27) & ~(size_t)3;
-    if (big > 256)
-        big = 256;
-    if (big > c)
-        c = big;
-    return c < 1 ? 1 : c;
-}
-
-size_t ds__pairs_team(size_t nc, int threads) {
-#ifdef _OPENMP
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-#else
-    int nt = 1;
-    (void)threads;
-#endif
-    return nt < 1 ? 1 : (size_t)nt > nc ? nc : (size_t)nt;
-}
-
-static int force_stream;
-
-void ds__pairs_force_stream(int on) {
-    force_stream = on;
-}
-
-/* Partial-sum buffers: none for one chunk, one per thread when streamed, else one per chunk. */
-static size_t partial_count(size_t nc, int stream, int threads) {
-    return nc < 2 ? 0 : stream ? ds__pairs_team(nc, threads) : nc;
-}
-
-double ds__pairs_partial_bytes(size_t n, int threads) {
-    size_t nc = ds__pairs_nchunks(n);
-    return (double)partial_count(nc, nc > DS__STREAM_FROM, threads) * (double)pad8(n) * BW *
-           sizeof(double);
-}
-
-size_t ds__pairs_nchunks(size_t n) {
-    return n < 2 ? 1 : nchunks_for(n * (n - 1) / 2, pad8(n));
-}
-
 void ds__pairs_release(ds__pairs *pp) {
     if (!pp)
         return;
-    free(pp->s ? pp->s - 8 : NULL);
-    free(pp->s_t ? pp->s_t - 8 : NULL);
-    free(pp->row_start);
-    free(pp->chunk_row);
-    free(pp->partial);
-    free(pp->block);
-    free(pp->lanes);
-    free(pp->short_start);
-    free(pp->short_src);
-    free(pp->short_off);
-    free(pp->short_w);
-    free(pp->zero_recv);
-    free(pp->zero_src);
-    free(pp->zero_w);
-    ds__pairs_stencils_change(pp);
+    ds__pairs_free_arrays(pp);
     ds__pairs_regen_free(pp->regen);
     ds__split_release(pp);
     memset(pp, 0, sizeof *pp);
-}
-
-void ds__pairs_stencils_change(ds__pairs *pp) {
-    pp->fixed = 0;
-    free(pp->tile_start);
-    free(pp->tile_src);
-    free(pp->tile_off);
-    free(pp->tile_mask);
-    free(pp->tile_w);
-    pp->tile_start = NULL;
-    pp->tile_src = NULL;
-    pp->tile_off = NULL;
-    pp->tile_mask = NULL;
-    pp->tile_w = NULL;
-    pp->ntiles = 0;
 }
 
 /* The kernels decode stencils in vectors of 8 from any receiver; zeros before and after keep
@@ -137,75 +46,23 @@ static double *alloc_stencils(size_t np) {
     return b ? b + 8 : NULL;
 }
 
-static void *alloc64(size_t bytes) {
-    return aligned_alloc(64, (bytes + 63) & ~(size_t)63);
+/* The short directed pairs in row order (row j, i ascending): receiver r first meets sources
+ * j < r (rows j < r, in row order), then its own row's sources i > r (ascending), so each list
+ * comes out sorted. */
+static void short_pass(const void *ctx, ds__short_sink *sink) {
+    const ds__pairs *pp = ctx;
+    for (size_t j = 0, q = 0; j < pp->n; j++)
+        for (size_t i = j + 1; i < pp->n; i++, q++) {
+            const double s = pp->s[q], s2 = pp->s_t ? pp->s_t[q] : s;
+            if ((int32_t)s < DS__BLOCK)
+                ds__short_add(sink, i, j, s, 1.0);
+            if ((int32_t)s2 < DS__BLOCK)
+                ds__short_add(sink, j, i, s2, 1.0);
+        }
 }
 
-/* Short directed pairs, by receiver, sources ascending: one pass counts, one fills. Pairs are
- * visited in row order (row j, i ascending): receiver r first meets sources j < r (rows j < r, in
- * row order), then its own row's sources i > r (ascending), so each list comes out sorted. */
-static ds_status build_short(ds__pairs *pp) {
-    const size_t n = pp->n;
-    const int32_t lm2 = (int32_t)pp->L - 2;
-    size_t *fill = NULL;
-    ds_status st = DS_ERR_NOMEM;
-    pp->short_start = calloc(n + 1, sizeof *pp->short_start);
-    fill = calloc(n + 1, sizeof *fill);
-    if (!pp->short_start || !fill)
-        goto cleanup;
-    for (int pass = 0; pass < 2; pass++) {
-        for (size_t j = 0, q = 0; j < n; j++)
-            for (size_t i = j + 1; i < n; i++, q++) {
-                double s = pp->s[q], s2 = pp->s_t ? pp->s_t[q] : s;
-                for (int dir = 0; dir < 2; dir++) {
-                    double sv = dir ? s2 : s;
-                    size_t recv = dir ? j : i, src = dir ? i : j;
-                    int32_t m = (int32_t)sv;
-                    if (m >= DS__BLOCK)
-                        continue;
-                    if (pass == 0) {
-                        pp->short_start[recv + 1]++;
-                        pp->nzero += m == 0;
-                        continue;
-                    }
-                    size_t e = fill[recv]++;
-                    double w[3];
-                    ds__lagrange3(sv - (double)m, w);
-                    pp->short_src[e] = (uint32_t)src;
-                    pp->short_off[e] = 2 * (int64_t)(lm2 - m);
-                    memcpy(pp->short_w + 3 * e, w, sizeof w);
-                }
-            }
-        if (pass == 0) {
-            for (size_t r = 0; r < n; r++)
-                pp->short_start[r + 1] += pp->short_start[r];
-            memcpy(fill, pp->short_start, n * sizeof *fill);
-            pp->nshort = pp->short_start[n];
-            size_t ns = pp->nshort ? pp->nshort : 1, nz = pp->nzero ? pp->nzero : 1;
-            pp->short_src = malloc(ns * sizeof *pp->short_src);
-            pp->short_off = malloc(ns * sizeof *pp->short_off);
-            pp->short_w = malloc(3 * ns * sizeof *pp->short_w);
-            pp->zero_recv = malloc(nz * sizeof *pp->zero_recv);
-            pp->zero_src = malloc(nz * sizeof *pp->zero_src);
-            pp->zero_w = malloc(nz * sizeof *pp->zero_w);
-            if (!pp->short_src || !pp->short_off || !pp->short_w || !pp->zero_recv ||
-                !pp->zero_src || !pp->zero_w)
-                goto cleanup;
-        }
-    }
-    /* The m = 0 entries, by receiver: their node-0 weight corrects the predicted positions. */
-    for (size_t r = 0, z = 0; r < n; r++)
-        for (size_t e = pp->short_start[r]; e < pp->short_start[r + 1]; e++)
-            if (pp->short_off[e] == 2 * (int64_t)lm2) {
-                pp->zero_recv[z] = (uint32_t)r;
-                pp->zero_src[z] = pp->short_src[e];
-                pp->zero_w[z] = pp->short_w[3 * e + 2];
-                z++;
-            }
-    st = DS_OK;
-cleanup:
-    free(fill);
-    return st;
+static void *alloc64(size_t bytes) {
+    return aligned_alloc(64, (bytes + 63) & ~(size_t)63);
 }
 
 /* Tiles of the short list (internal.h): pass 0 counts, pass 1 fills. For the block of receivers
@@ -286,16 +143,6 @@ static ds_status build_tiles(ds__pairs *pp) {
     return DS_OK;
 }
 
-void ds__delays_row(double (*tau)(const void *ctx, size_t i, size_t j), ds__tau_row_fn *tau_row,
-                    const void *ctx, size_t j, size_t i0, size_t n, int transposed, double *out) {
-    if (tau_row) {
-        tau_row(ctx, j, i0, n, transposed, out);
-        return;
-    }
-    for (size_t k = 0; k < n; k++)
-        out[k] = transposed ? tau(ctx, j, i0 + k) : tau(ctx, i0 + k, j);
-}
-
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
                          double *rowsum) {
@@ -366,38 +213,13 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
     for (size_t q = 1; q < pp->npairs && pp->fixed; q++)
         pp->fixed = pp->s[q] == pp->s[0];
     pp->fixed_s = pp->s[0];
-    if ((st = build_short(pp)) != DS_OK || (st = build_tiles(pp)) != DS_OK ||
+    if ((st = ds__short_build(pp, short_pass, pp)) != DS_OK || (st = build_tiles(pp)) != DS_OK ||
         (st = ds__pairs_sums_init(pp)) != DS_OK)
         goto cleanup;
     return DS_OK;
 cleanup:
     ds__pairs_release(pp);
     return st;
-}
-
-ds_status ds__pairs_sums_init(ds__pairs *pp) {
-    const size_t n = pp->n;
-    pp->nchunks = nchunks_for(pp->npairs, pp->npad);
-    pp->stream = pp->nchunks > 1 && (pp->nchunks > DS__STREAM_FROM || force_stream);
-    pp->npartial = partial_count(pp->nchunks, pp->stream, 0);
-    pp->chunk_row = malloc((pp->nchunks + 1) * sizeof *pp->chunk_row);
-    pp->block = alloc64(pp->npad * BW * sizeof *pp->block);
-    pp->lanes = alloc64(n * BW * sizeof *pp->lanes);
-    if (pp->npartial)
-        pp->partial = alloc64(pp->npartial * pp->npad * BW * sizeof *pp->partial);
-    if (!pp->chunk_row || !pp->block || !pp->lanes || (pp->npartial && !pp->partial))
-        return DS_ERR_NOMEM;
-    /* Chunk boundaries at equal shares of the pairs (row j holds n - 1 - j of them). */
-    pp->chunk_row[0] = 0;
-    size_t row = 0;
-    for (size_t c = 1; c < pp->nchunks; c++) {
-        size_t target = pp->npairs * c / pp->nchunks;
-        while (row < n && pp->row_start[row] < target)
-            row++;
-        pp->chunk_row[c] = row;
-    }
-    pp->chunk_row[pp->nchunks] = n;
-    return DS_OK;
 }
 
 /* ---------------------------------------------------------------- portable path */
@@ -492,98 +314,93 @@ static rows_fn *kernel_for(int isa) {
 
 /* Threads for nc chunks: no more than there are chunks, or regenerated stencils' buffers. */
 static int team_size(const ds__pairs *pp, size_t nc, int threads) {
-    int nt = (int)ds__pairs_team(nc ? nc : 1, threads);
+    int nt = (int)ds__chunks_team(nc ? nc : 1, threads);
     if (pp->regen && nt > ds__pairs_regen_buffers(pp))
         nt = ds__pairs_regen_buffers(pp);
     return nt < 1 ? 1 : nt;
 }
 
-ds_status ds__pairs_partial_reserve(ds__pairs *pp, int threads) {
-    size_t want = partial_count(pp->nchunks, pp->stream, threads);
-    if (!pp->stream || pp->split || want <= pp->npartial)
-        return DS_OK;
-    double *b = alloc64(want * pp->npad * BW * sizeof *b);
-    if (!b)
-        return DS_ERR_NOMEM;
-    free(pp->partial);
-    pp->partial = b;
-    pp->npartial = want;
-    return DS_OK;
+/* One block's long pairs, chunk by chunk (ds__chunks_run's context): chunk lo + c into out + c
+ * cnt, or (out NULL) into its thread's buffer of pp->partial. */
+typedef struct {
+    ds__pairs *pp;
+    rows_fn *rows;
+    const double *hist;
+    size_t head0, lo, cnt;
+    double *out;
+} long_ctx;
+
+static void long_chunk(void *ctx, size_t c, int t) {
+    const long_ctx *k = ctx;
+    const ds__pairs *pp = k->pp;
+    double *acc = k->out ? k->out + c * k->cnt : pp->partial + (size_t)t * k->cnt;
+    chunk_rows(pp, k->rows, t, k->hist, k->head0, pp->chunk_row[k->lo + c],
+               pp->chunk_row[k->lo + c + 1], acc);
+}
+
+/* The streamed fold: block = p_0, then block += p_c, in chunk order. */
+static void long_stream_fold(void *ctx, size_t c, int t) {
+    const long_ctx *k = ctx;
+    ds_split_fold(k->pp->block, k->pp->partial + (size_t)t * k->cnt, 1, k->cnt, k->cnt, c > 0);
+}
+
+/* Receivers [i0, i1): chunk order per output, whichever thread reduces it (the one fold of every
+ * path: the streamed one's, a split run's transport). */
+static void long_fold(void *ctx, size_t i0, size_t i1) {
+    const long_ctx *k = ctx;
+    ds__pairs *pp = k->pp;
+    for (size_t i = i0; i < i1; i++)
+        ds_split_fold(pp->block + BW * i, pp->partial + BW * i, pp->nchunks, k->cnt, BW, 0);
 }
 
 /* Many chunks (pp->stream): each thread computes a chunk into its own buffer and folds it into
- * block in chunk order (an ordered region), block = p_0, then block += p_c: the same additions
- * as the fold below, with a buffer per thread instead of per chunk. The fold is serial, but at
- * the N that has many chunks it is some 0.1% of a chunk's work (N x 256 B read per chunk). */
-static void stream_long(ds__pairs *pp, rows_fn *rows, const double *hist, size_t head0,
-                        int threads) {
-    const size_t nc = pp->nchunks, cnt = pp->npad * BW;
-    int nt = team_size(pp, nc, threads);
+ * block in chunk order (an ordered region): the same additions as long_fold, with a buffer per
+ * thread instead of per chunk. The fold is serial, but at the N that has many chunks it is some
+ * 0.1% of a chunk's work (N x 256 B read per chunk). */
+static void stream_long(long_ctx *k, int threads) {
+    const ds__pairs *pp = k->pp;
+    int nt = team_size(pp, pp->nchunks, threads);
     if ((size_t)nt > pp->npartial)
         nt = (int)pp->npartial;
-#pragma omp parallel num_threads(nt) if (nt > 1)
-    {
-        double *buf = pp->partial + (size_t)THREAD_NUM() * cnt;
-#pragma omp for ordered schedule(dynamic, 1)
-        for (size_t c = 0; c < nc; c++) {
-            chunk_rows(pp, rows, THREAD_NUM(), hist, head0, pp->chunk_row[c], pp->chunk_row[c + 1],
-                       buf);
-#pragma omp ordered
-            ds_split_fold(pp->block, buf, 1, cnt, cnt, c > 0);
-        }
-    }
+    k->out = NULL;
+    ds__chunks_run_ordered(pp->nchunks, nt, long_chunk, long_stream_fold, k);
 }
 
 /* A split run (ds_swarm_set_split): this process's chunks [lo, hi) into its partial sums, the
  * transport's fold of every process's into block. */
-static void split_long(ds__pairs *pp, rows_fn *rows, const double *hist, size_t head0,
-                       int threads) {
+static void split_long(long_ctx *k, int threads) {
+    ds__pairs *pp = k->pp;
     struct ds__split *sp = pp->split;
-    const size_t lo = sp->info.lo, nloc = sp->info.hi - sp->info.lo, cnt = sp->info.count;
-    int nt = team_size(pp, nloc, threads);
-    (void)nt;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
-    for (size_t c = 0; c < nloc; c++)
-        chunk_rows(pp, rows, THREAD_NUM(), hist, head0, pp->chunk_row[lo + c],
-                   pp->chunk_row[lo + c + 1], sp->partial + c * cnt);
+    const size_t nloc = sp->info.hi - sp->info.lo;
+    k->lo = sp->info.lo;
+    k->cnt = sp->info.count;
+    k->out = sp->partial;
+    ds__chunks_run(nloc, team_size(pp, nloc, threads), long_chunk, k);
     ds_status st = sp->fn(sp->ctx, &sp->info, sp->partial, pp->block);
     if (sp->status == DS_OK)
         sp->status = st;
 }
 
 void ds__pairs_long(ds__pairs *pp, const double *hist, size_t head0, int threads) {
-    const size_t n = pp->n, nc = pp->nchunks, npad = pp->npad;
+    const size_t nc = pp->nchunks;
     if (pp->fixed) {
         ds__fixed_long(pp, hist, head0);
         return;
     }
-    rows_fn *rows = kernel_for(ds__cpu_isa());
+    long_ctx k = {pp, kernel_for(ds__cpu_isa()), hist, head0, 0, pp->npad * BW, pp->partial};
     if (pp->split) {
-        split_long(pp, rows, hist, head0, threads);
+        split_long(&k, threads);
         return;
     }
     if (pp->stream) {
-        stream_long(pp, rows, hist, head0, threads);
+        stream_long(&k, threads);
         return;
     }
     if (nc == 1) {
-        chunk_rows(pp, rows, 0, hist, head0, 0, n, pp->block);
+        chunk_rows(pp, k.rows, 0, hist, head0, 0, pp->n, pp->block);
         return;
     }
-    int nt = team_size(pp, nc, threads);
-    (void)nt;
-#pragma omp parallel num_threads(nt) if (nt > 1)
-    {
-#pragma omp for schedule(dynamic, 1)
-        for (size_t c = 0; c < nc; c++)
-            chunk_rows(pp, rows, THREAD_NUM(), hist, head0, pp->chunk_row[c], pp->chunk_row[c + 1],
-                       pp->partial + c * npad * BW);
-            /* Chunk order per output, whichever thread reduces it: the one fold of every path
-             * (stream_long's, a split run's transport). */
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < n; i++)
-            ds_split_fold(pp->block + BW * i, pp->partial + BW * i, nc, npad * BW, BW, 0);
-    }
+    ds__chunks_run_fold(nc, team_size(pp, nc, threads), long_chunk, long_fold, pp->n, &k);
 }
 
 /* Receivers [r0, r1) of the short list, each receiver's list in order. */

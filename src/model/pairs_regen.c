@@ -91,14 +91,14 @@ double ds__pairs_regen_bytes(size_t n, int symmetric, int threads) {
     sizes(n, &rows, &len);
     double per =
         (double)len * sizeof(double) * (symmetric ? 1.0 : 2.0) + (double)(n + 1) * sizeof(size_t);
-    return per * (double)ds__pairs_team(ds__pairs_nchunks(n), threads);
+    return per * (double)ds__chunks_team(ds__pairs_nchunks(n), threads);
 }
 
 ds_status ds__pairs_regen_reserve(ds__pairs *pp, int threads) {
     struct ds__regen *g = pp->regen;
     if (!g)
         return DS_OK;
-    const int nb = (int)ds__pairs_team(pp->nchunks, threads);
+    const int nb = (int)ds__chunks_team(pp->nchunks, threads);
     if (nb <= g->nbuf)
         return DS_OK;
     double **s = realloc(g->s, (size_t)nb * sizeof *s);
@@ -212,47 +212,26 @@ static int by_recv_src(const void *pa, const void *pb) {
     return a->src < b->src ? -1 : a->src > b->src;
 }
 
-/* The short lists from the collected directed pairs, by receiver with sources ascending: the
- * arrays of build_short (pairs.c), entry for entry. */
+/* The collected directed pairs by receiver with sources ascending: the lists of ds__pairs_init
+ * (pairs.c), entry for entry. */
+static void short_pass(const void *ctx, ds__short_sink *sink) {
+    const short_vec *all = ctx;
+    for (size_t e = 0; e < all->n; e++)
+        ds__short_add(sink, all->v[e].recv, all->v[e].src, all->v[e].s, 1.0);
+}
+
 static ds_status short_lists(ds__pairs *pp, short_vec *all) {
-    const size_t n = pp->n, ns = all->n ? all->n : 1;
-    const int32_t lm2 = (int32_t)pp->L - 2;
     if (all->n) /* (qsort of NULL, even of none, is undefined) */
         qsort(all->v, all->n, sizeof *all->v, by_recv_src);
-    pp->nshort = all->n;
-    pp->short_start = calloc(n + 1, sizeof *pp->short_start);
-    pp->short_src = malloc(ns * sizeof *pp->short_src);
-    pp->short_off = malloc(ns * sizeof *pp->short_off);
-    pp->short_w = malloc(3 * ns * sizeof *pp->short_w);
-    if (!pp->short_start || !pp->short_src || !pp->short_off || !pp->short_w)
-        return DS_ERR_NOMEM;
-    for (size_t e = 0; e < all->n; e++) {
-        const short_rec *r = &all->v[e];
-        int32_t m = (int32_t)r->s;
-        double w[3];
-        ds__lagrange3(r->s - (double)m, w);
-        pp->short_start[r->recv + 1]++;
-        pp->short_src[e] = r->src;
-        pp->short_off[e] = 2 * (int64_t)(lm2 - m);
-        memcpy(pp->short_w + 3 * e, w, sizeof w);
-        pp->nzero += m == 0;
-    }
-    for (size_t r = 0; r < n; r++)
-        pp->short_start[r + 1] += pp->short_start[r];
-    const size_t nz = pp->nzero ? pp->nzero : 1;
-    pp->zero_recv = malloc(nz * sizeof *pp->zero_recv);
-    pp->zero_src = malloc(nz * sizeof *pp->zero_src);
-    pp->zero_w = malloc(nz * sizeof *pp->zero_w);
-    if (!pp->zero_recv || !pp->zero_src || !pp->zero_w)
-        return DS_ERR_NOMEM;
-    for (size_t e = 0, z = 0; e < all->n; e++)
-        if (pp->short_off[e] == 2 * (int64_t)lm2) {
-            pp->zero_recv[z] = all->v[e].recv;
-            pp->zero_src[z] = all->v[e].src;
-            pp->zero_w[z] = pp->short_w[3 * e + 2];
-            z++;
-        }
-    return DS_OK;
+    return ds__short_build(pp, short_pass, all);
+}
+
+/* ds__pairs_release without its call back into pairs.c: the arrays and the regeneration (no
+ * split at set-up). */
+static void release(ds__pairs *pp) {
+    ds__pairs_free_arrays(pp);
+    ds__pairs_regen_free(pp->regen);
+    memset(pp, 0, sizeof *pp);
 }
 
 /* What the pass over the pairs finds, of rows [r0, r1) or of all. */
@@ -405,7 +384,7 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
     pp->row_start = malloc((n + 1) * sizeof *pp->row_start);
     pp->regen = calloc(1, sizeof *pp->regen);
     if (!pp->row_start || !pp->regen) {
-        ds__pairs_release(pp);
+        release(pp);
         return DS_ERR_NOMEM;
     }
     *pp->regen = (struct ds__regen){
@@ -446,6 +425,6 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
     return DS_OK;
 cleanup:
     free(all.v);
-    ds__pairs_release(pp);
+    release(pp);
     return st;
 }
