@@ -23,10 +23,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 enum { BW = 2 * DS__BLOCK, TILE = 128 };
 
 static size_t pad8(size_t n) {
@@ -135,7 +131,7 @@ static size_t merge_row(const ds__graph *in, const ds__graph *out, size_t j, pai
 }
 
 typedef struct {
-    size_t npairs;
+    size_t npairs, n;
     size_t *row_start; /* n + 1 */
     pair_rec *rec;
 } pair_list;
@@ -157,6 +153,7 @@ static ds_status list_pairs(const ds__graph *g, double dt, int symmetric,
         out = &tr;
         st = DS_ERR_NOMEM;
     }
+    pl->n = n;
     pl->row_start = malloc((n + 1) * sizeof *pl->row_start);
     rowsum = malloc(n * sizeof *rowsum);
     if (!pl->row_start || !rowsum)
@@ -254,68 +251,18 @@ static ds_status build_entries(ds__links *lk, const pair_list *pl, size_t n, int
     return DS_OK;
 }
 
-/* The short directed links (m < B) by receiver, sources ascending (pairs.c's build_short, over
- * the pairs with a link, weights times A), and those with m = 0 for the driver's correction. */
-static ds_status build_short(ds__pairs *pp, const pair_list *pl, int32_t lm2) {
-    const size_t n = pp->n;
-    size_t *fill = calloc(n + 1, sizeof *fill);
-    pp->short_start = calloc(n + 1, sizeof *pp->short_start);
-    if (!fill || !pp->short_start) {
-        free(fill);
-        return DS_ERR_NOMEM;
-    }
-    for (int pass = 0; pass < 2; pass++) {
-        for (size_t j = 0; j < n; j++)
-            for (size_t q = pl->row_start[j]; q < pl->row_start[j + 1]; q++)
-                for (int dir = 0; dir < 2; dir++) {
-                    const pair_rec *r = pl->rec + q;
-                    double sv = dir ? r->st : r->s, a = dir ? r->at : r->a;
-                    size_t recv = dir ? j : r->i, src = dir ? r->i : j;
-                    int32_t m = (int32_t)sv;
-                    if (!(a > 0.0) || m >= DS__BLOCK)
-                        continue;
-                    if (pass == 0) {
-                        pp->short_start[recv + 1]++;
-                        pp->nzero += m == 0;
-                        continue;
-                    }
-                    size_t e = fill[recv]++;
-                    double w[3];
-                    ds__lagrange3(sv - (double)m, w);
-                    pp->short_src[e] = (uint32_t)src;
-                    pp->short_off[e] = 2 * (int64_t)(lm2 - m);
-                    for (int c = 0; c < 3; c++)
-                        pp->short_w[3 * e + c] = w[c] * a;
-                }
-        if (pass == 0) {
-            for (size_t r = 0; r < n; r++)
-                pp->short_start[r + 1] += pp->short_start[r];
-            memcpy(fill, pp->short_start, n * sizeof *fill);
-            pp->nshort = pp->short_start[n];
-            size_t ns = pp->nshort ? pp->nshort : 1, nz = pp->nzero ? pp->nzero : 1;
-            pp->short_src = malloc(ns * sizeof *pp->short_src);
-            pp->short_off = malloc(ns * sizeof *pp->short_off);
-            pp->short_w = malloc(3 * ns * sizeof *pp->short_w);
-            pp->zero_recv = malloc(nz * sizeof *pp->zero_recv);
-            pp->zero_src = malloc(nz * sizeof *pp->zero_src);
-            pp->zero_w = malloc(nz * sizeof *pp->zero_w);
-            if (!pp->short_src || !pp->short_off || !pp->short_w || !pp->zero_recv ||
-                !pp->zero_src || !pp->zero_w) {
-                free(fill);
-                return DS_ERR_NOMEM;
-            }
+/* The short directed links (m < B) by receiver, sources ascending (pairs.c's pass over the
+ * pairs with a link, weights times A). */
+static void short_pass(const void *ctx, ds__short_sink *sink) {
+    const pair_list *pl = ctx;
+    for (size_t j = 0; j < pl->n; j++)
+        for (size_t q = pl->row_start[j]; q < pl->row_start[j + 1]; q++) {
+            const pair_rec *r = pl->rec + q;
+            if (r->a > 0.0 && (int32_t)r->s < DS__BLOCK)
+                ds__short_add(sink, r->i, j, r->s, r->a);
+            if (r->at > 0.0 && (int32_t)r->st < DS__BLOCK)
+                ds__short_add(sink, j, r->i, r->st, r->at);
         }
-    }
-    free(fill);
-    for (size_t r = 0, z = 0; r < n; r++)
-        for (size_t e = pp->short_start[r]; e < pp->short_start[r + 1]; e++)
-            if (pp->short_off[e] == 2 * (int64_t)lm2) {
-                pp->zero_recv[z] = (uint32_t)r;
-                pp->zero_src[z] = pp->short_src[e];
-                pp->zero_w[z] = pp->short_w[3 * e + 2];
-                z++;
-            }
-    return DS_OK;
 }
 
 /* The block buffers and the chunks of rows, at equal shares of the pairs with a link. */
@@ -363,7 +310,7 @@ ds_status ds__links_init(ds__pairs *pp, ds__links *lk, const ds__graph *g, doubl
         pp->npairs = pl.npairs;
         const int32_t lm2 = (int32_t)pp->L - 2;
         if ((st = build_entries(lk, &pl, n, lm2, symmetric && g->symmetric)) == DS_OK &&
-            (st = build_short(pp, &pl, lm2)) == DS_OK)
+            (st = ds__short_build(pp, short_pass, &pl)) == DS_OK)
             st = build_chunks(pp, &pl);
     }
     free(pl.row_start);
@@ -485,34 +432,41 @@ static links_fn *links_kernel(int isa) {
     }
 }
 
+/* One block's chunks (ds__chunks_run's context). */
+typedef struct {
+    ds__pairs *pp;
+    const ds__links *lk;
+    links_fn *rows;
+    const double *hist;
+    size_t head0;
+} links_ctx;
+
+static void links_chunk(void *ctx, size_t c, int t) {
+    const links_ctx *k = ctx;
+    ds__pairs *pp = k->pp;
+    (void)t;
+    k->rows(pp, k->lk, k->hist, k->head0, pp->chunk_row[c], pp->chunk_row[c + 1],
+            pp->partial + c * pp->npad * BW);
+}
+
+/* Receivers [i0, i1): chunk order per output, whichever thread reduces it. */
+static void links_fold(void *ctx, size_t i0, size_t i1) {
+    ds__pairs *pp = ((const links_ctx *)ctx)->pp;
+    const size_t nc = pp->nchunks, cnt = pp->npad * BW;
+    for (size_t i = i0; i < i1; i++)
+        for (int v = 0; v < BW; v++) {
+            double sum = pp->partial[BW * i + (size_t)v];
+            for (size_t c = 1; c < nc; c++)
+                sum += pp->partial[c * cnt + BW * i + (size_t)v];
+            pp->block[BW * i + (size_t)v] = sum;
+        }
+}
+
 void ds__links_long(ds__pairs *pp, ds__links *lk, const double *hist, size_t head0, int threads) {
-    const size_t n = pp->n, nc = pp->nchunks, npad = pp->npad;
-    links_fn *rows = links_kernel(ds__cpu_isa());
-    if (nc == 1) {
-        rows(pp, lk, hist, head0, 0, n, pp->block);
+    links_ctx k = {pp, lk, links_kernel(ds__cpu_isa()), hist, head0};
+    if (pp->nchunks == 1) {
+        k.rows(pp, lk, hist, head0, 0, pp->n, pp->block);
         return;
     }
-#ifdef _OPENMP
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-    if (nt > (int)nc)
-        nt = (int)nc;
-#else
-    (void)threads;
-#endif
-#pragma omp parallel num_threads(nt) if (nt > 1)
-    {
-#pragma omp for schedule(dynamic, 1)
-        for (size_t c = 0; c < nc; c++)
-            rows(pp, lk, hist, head0, pp->chunk_row[c], pp->chunk_row[c + 1],
-                 pp->partial + c * npad * BW);
-            /* Chunk order per output, whichever thread reduces it. */
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < n; i++)
-            for (int v = 0; v < BW; v++) {
-                double sum = pp->partial[BW * i + (size_t)v];
-                for (size_t c = 1; c < nc; c++)
-                    sum += pp->partial[c * npad * BW + BW * i + (size_t)v];
-                pp->block[BW * i + (size_t)v] = sum;
-            }
-    }
+    ds__chunks_run_fold(pp->nchunks, threads, links_chunk, links_fold, pp->n, &k);
 }

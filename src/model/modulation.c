@@ -20,10 +20,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 struct ds__mod {
     double omega, dt, sb; /* sb: the largest stencil, smax (1 + |eps|); every stencil is clamped */
     double *c, *d;        /* per pair, direction i <- j (with s = pp->s) */
@@ -229,32 +225,42 @@ static size_t mod_rows(const ds__mod *m, ds__pairs *pp, const double *hh, double
     return z - z0;
 }
 
+/* One step's chunks (ds__chunks_run's context). */
+typedef struct {
+    ds__mod *m;
+    ds__pairs *pp;
+    const double *hh;
+    double S, C, *out;
+} mod_ctx;
+
+static void mod_chunk(void *ctx, size_t c, int t) {
+    const mod_ctx *k = ctx;
+    ds__mod *m = k->m;
+    const ds__pairs *pp = k->pp;
+    (void)t;
+    m->zcnt[c] = mod_rows(m, k->pp, k->hh, k->S, k->C, pp->chunk_row[c], pp->chunk_row[c + 1],
+                          m->acc + c * pp->npad * 2, m->rows, m->zoff[c]);
+}
+
+/* Outputs [i0, i1) of the 2n: chunk order per output. */
+static void mod_fold(void *ctx, size_t i0, size_t i1) {
+    const mod_ctx *k = ctx;
+    const size_t nc = k->pp->nchunks, np2 = k->pp->npad * 2;
+    const double *acc = k->m->acc;
+    for (size_t i = i0; i < i1; i++) {
+        double sum = acc[i];
+        for (size_t c = 1; c < nc; c++)
+            sum += acc[c * np2 + i];
+        k->out[i] += sum;
+    }
+}
+
 void ds__mod_sum(ds__mod *m, ds__pairs *pp, const double *hist, size_t head, uint64_t e,
                  double *out, int threads) {
-    const size_t n = pp->n, nc = pp->nchunks, np2 = pp->npad * 2;
-    const double t = (double)e * m->dt, S = sin(m->omega * t), C = cos(m->omega * t);
-    const double *hh = hist + 2 * head;
-#ifdef _OPENMP
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-    if (nt > (int)nc)
-        nt = (int)nc;
-#else
-    (void)threads;
-#endif
-#pragma omp parallel num_threads(nt) if (nt > 1)
-    {
-#pragma omp for schedule(dynamic, 1)
-        for (size_t c = 0; c < nc; c++)
-            m->zcnt[c] = mod_rows(m, pp, hh, S, C, pp->chunk_row[c], pp->chunk_row[c + 1],
-                                  m->acc + c * np2, m->rows, m->zoff[c]);
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < 2 * n; i++) { /* chunk order per output */
-            double sum = m->acc[i];
-            for (size_t c = 1; c < nc; c++)
-                sum += m->acc[c * np2 + i];
-            out[i] += sum;
-        }
-    }
+    const size_t nc = pp->nchunks;
+    const double t = (double)e * m->dt;
+    mod_ctx k = {m, pp, hist + 2 * head, sin(m->omega * t), cos(m->omega * t), out};
+    ds__chunks_run_fold(nc, threads, mod_chunk, mod_fold, 2 * pp->n, &k);
     size_t z = 0; /* the chunks' m = 0 entries, packed in chunk order */
     for (size_t c = 0; c < nc; c++) {
         memmove(pp->zero_recv + z, pp->zero_recv + m->zoff[c], m->zcnt[c] * sizeof *pp->zero_recv);

@@ -15,10 +15,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 enum { LANES = 8 };
 
 static size_t pad8(size_t n) {
@@ -290,10 +286,41 @@ static rows_fn *kernel_for(int delayed) {
     }
 }
 
+/* One evaluation's chunks (ds__chunks_run's context). */
+typedef struct {
+    ds__repulsion *rp;
+    const kctx *k;
+    rows_fn *rows;
+    double *out;
+} run_ctx;
+
+static void rep_chunk(void *ctx, size_t c, int t) {
+    const run_ctx *x = ctx;
+    const ds__repulsion *rp = x->rp;
+    (void)t;
+    x->rows(x->k, rp->chunk_row[c], rp->chunk_row[c + 1], rp->partial + c * 2 * rp->npad);
+}
+
+/* Receivers [i0, i1): the chunks' sums in chunk order. */
+static void rep_fold(void *ctx, size_t i0, size_t i1) {
+    const run_ctx *x = ctx;
+    const ds__repulsion *rp = x->rp;
+    const size_t nc = rp->nchunks, np = rp->npad;
+    for (size_t i = i0; i < i1; i++) {
+        double sx = rp->partial[i], sy = rp->partial[np + i];
+        for (size_t c = 1; c < nc; c++) {
+            sx += rp->partial[c * 2 * np + i];
+            sy += rp->partial[c * 2 * np + np + i];
+        }
+        x->out[2 * i] = sx;
+        x->out[2 * i + 1] = sy;
+    }
+}
+
 /* The chunks (in parallel, each into its partial sums) and their sum in chunk order. */
 static void run_chunks(ds__repulsion *rp, const kctx *k, rows_fn *rows, double *out, int threads) {
-    const size_t n = rp->n, nc = rp->nchunks, np = rp->npad;
-    if (nc == 1) {
+    const size_t n = rp->n, np = rp->npad;
+    if (rp->nchunks == 1) {
         rows(k, 0, n, rp->partial);
         for (size_t i = 0; i < n; i++) {
             out[2 * i] = rp->partial[i];
@@ -301,29 +328,8 @@ static void run_chunks(ds__repulsion *rp, const kctx *k, rows_fn *rows, double *
         }
         return;
     }
-#ifdef _OPENMP
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-    if (nt > (int)nc)
-        nt = (int)nc;
-#else
-    (void)threads;
-#endif
-#pragma omp parallel num_threads(nt) if (nt > 1)
-    {
-#pragma omp for schedule(dynamic, 1)
-        for (size_t c = 0; c < nc; c++)
-            rows(k, rp->chunk_row[c], rp->chunk_row[c + 1], rp->partial + c * 2 * np);
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < n; i++) {
-            double sx = rp->partial[i], sy = rp->partial[np + i];
-            for (size_t c = 1; c < nc; c++) {
-                sx += rp->partial[c * 2 * np + i];
-                sy += rp->partial[c * 2 * np + np + i];
-            }
-            out[2 * i] = sx;
-            out[2 * i + 1] = sy;
-        }
-    }
+    run_ctx x = {rp, k, rows, out};
+    ds__chunks_run_fold(rp->nchunks, threads, rep_chunk, rep_fold, n, &x);
 }
 
 static void load_positions(ds__repulsion *rp, const double *r) {

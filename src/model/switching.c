@@ -449,20 +449,9 @@ static int cmp_size(const void *a, const void *b) {
 
 /* Weights and offset of short-list entry e from its link's current stencil; the m = 0 list. */
 static void refresh_entries(ds__tv *tv, ds__pairs *pp) {
-    const int32_t lm2 = (int32_t)pp->L - 2;
-    pp->nzero = 0;
-    for (size_t r = 0; r < pp->n; r++)
-        for (size_t e = pp->short_start[r]; e < pp->short_start[r + 1]; e++) {
-            double s = tv->cur[tv->elink[e]], *w = pp->short_w + 3 * e;
-            int32_t m = (int32_t)s;
-            ds__lagrange3(s - (double)m, w);
-            pp->short_off[e] = 2 * (int64_t)(lm2 - m);
-            if (m == 0) {
-                pp->zero_recv[pp->nzero] = (uint32_t)r;
-                pp->zero_src[pp->nzero] = pp->short_src[e];
-                pp->zero_w[pp->nzero++] = w[2];
-            }
-        }
+    for (size_t e = 0; e < pp->nshort; e++)
+        ds__short_stencil(pp, e, tv->cur[tv->elink[e]], 1.0);
+    ds__short_zeros(pp);
 }
 
 /* pp's short list: the listed short links not excluded, and the excluded ones, as directed
