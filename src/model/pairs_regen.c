@@ -240,53 +240,81 @@ typedef struct {
     uint32_t bad, differ, nomem;
 } scan_res;
 
-/* Rows [r0, r1): the largest stencil, the row sums and the short directed pairs (collected per
- * thread, appended to all; their order is fixed by the sort of short_lists). */
-static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, double *rowsum,
-                      scan_res *res, short_vec *all) {
-    const struct ds__regen *g = pp->regen;
-    const size_t n = pp->n;
+/* The pass over rows [r0, r1) in groups of SCAN_ROWS (ds__chunks_run's context): per thread
+ * its findings and short directed pairs. */
+enum { SCAN_ROWS = 16 };
+typedef struct {
+    const ds__pairs *pp;
+    size_t r0, r1;
+    double first, *rowsum;
+    scan_res *res;   /* per thread */
+    short_vec *mine; /* per thread */
+} scan_ctx;
+
+/* Row j into the findings r and the short pairs sv. */
+static void scan_row(const scan_ctx *k, size_t j, scan_res *r, short_vec *sv) {
+    const struct ds__regen *g = k->pp->regen;
+    const size_t n = k->pp->n;
     const int symmetric = g->symmetric;
     const double dt = g->dt;
-    double smax = 0.0;
-    int bad = 0, nomem = 0, differ = 0;
-#pragma omp parallel reduction(max : smax) reduction(| : bad, nomem, differ)
-    {
-        short_vec mine = {0};
-#pragma omp for schedule(dynamic, 16) nowait
-        for (size_t j = r0; j < r1; j++) {
-            double r = 0.0, tau[SCAN], s2v[SCAN];
-            for (size_t i0 = j + 1; i0 < n; i0 += SCAN) {
-                const size_t m = n - i0 < SCAN ? n - i0 : SCAN;
-                ds__delays_row(g->tau, g->tau_row, g->ctx, j, i0, m, 0, tau);
-                if (!symmetric)
-                    stencil_row(g, j, i0, m, 1, s2v);
-                for (size_t k = 0; k < m; k++) {
-                    const size_t i = i0 + k;
-                    double t = tau[k];
-                    r += t;
-                    double s = t / dt, s2 = symmetric ? s : s2v[k];
-                    smax = s > smax ? s : smax;
-                    smax = s2 > smax ? s2 : smax;
-                    bad |= !(s >= 0.0) | !(s2 >= 0.0);
-                    differ |= s != first;
-                    if (s >= 0.0 && s < DS__BLOCK)
-                        nomem |= !push(&mine, (uint32_t)i, (uint32_t)j, s);
-                    if (s2 >= 0.0 && s2 < DS__BLOCK)
-                        nomem |= !push(&mine, (uint32_t)j, (uint32_t)i, s2);
-                }
-            }
-            if (rowsum)
-                rowsum[j] = r;
+    double sum = 0.0, tau[SCAN], s2v[SCAN];
+    for (size_t i0 = j + 1; i0 < n; i0 += SCAN) {
+        const size_t m = n - i0 < SCAN ? n - i0 : SCAN;
+        ds__delays_row(g->tau, g->tau_row, g->ctx, j, i0, m, 0, tau);
+        if (!symmetric)
+            stencil_row(g, j, i0, m, 1, s2v);
+        for (size_t q = 0; q < m; q++) {
+            const size_t i = i0 + q;
+            double t = tau[q];
+            sum += t;
+            double s = t / dt, s2 = symmetric ? s : s2v[q];
+            r->smax = s > r->smax ? s : r->smax;
+            r->smax = s2 > r->smax ? s2 : r->smax;
+            r->bad |= !(s >= 0.0) | !(s2 >= 0.0);
+            r->differ |= s != k->first;
+            if (s >= 0.0 && s < DS__BLOCK)
+                r->nomem |= !push(sv, (uint32_t)i, (uint32_t)j, s);
+            if (s2 >= 0.0 && s2 < DS__BLOCK)
+                r->nomem |= !push(sv, (uint32_t)j, (uint32_t)i, s2);
         }
-#pragma omp critical
-        {
-            for (size_t e = 0; e < mine.n && !nomem; e++)
-                nomem |= !push(all, mine.v[e].recv, mine.v[e].src, mine.v[e].s);
-        }
-        free(mine.v);
     }
-    *res = (scan_res){smax, (uint32_t)bad, (uint32_t)differ, (uint32_t)nomem};
+    if (k->rowsum)
+        k->rowsum[j] = sum;
+}
+
+static void scan_chunk(void *ctx, size_t c, int t) {
+    const scan_ctx *k = ctx;
+    const size_t a = k->r0 + c * SCAN_ROWS, e = k->r1 - a > SCAN_ROWS ? a + SCAN_ROWS : k->r1;
+    for (size_t j = a; j < e; j++)
+        scan_row(k, j, &k->res[t], &k->mine[t]);
+}
+
+/* Rows [r0, r1): the largest stencil, the row sums and the short directed pairs (collected per
+ * thread, appended to all in thread order; their order is fixed by the sort of short_lists). */
+static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, double *rowsum,
+                      scan_res *res, short_vec *all) {
+    const size_t nc = (r1 - r0 + SCAN_ROWS - 1) / SCAN_ROWS, team = ds__chunks_team(nc ? nc : 1, 0);
+    scan_ctx k = {
+        pp, r0, r1, first, rowsum, calloc(team, sizeof *k.res), calloc(team, sizeof *k.mine)};
+    *res = (scan_res){0};
+    if (!k.res || !k.mine) {
+        res->nomem = 1;
+    } else {
+        ds__chunks_run(nc, (int)team, scan_chunk, &k);
+        for (size_t t = 0; t < team; t++) {
+            const scan_res *r = &k.res[t];
+            res->smax = r->smax > res->smax ? r->smax : res->smax;
+            res->bad |= r->bad;
+            res->differ |= r->differ;
+            res->nomem |= r->nomem;
+            for (size_t e = 0; e < k.mine[t].n && !res->nomem; e++)
+                res->nomem |= !push(all, k.mine[t].v[e].recv, k.mine[t].v[e].src, k.mine[t].v[e].s);
+        }
+    }
+    for (size_t t = 0; k.mine && t < team; t++)
+        free(k.mine[t].v);
+    free(k.res);
+    free(k.mine);
 }
 
 /* The first row of process q of size in the split pass: equal shares of the pairs. */
