@@ -251,6 +251,9 @@ void ds__pairs_free_arrays(ds__pairs *pp);
 /* The stencils or the short list will change after init (switching, modulation): drops the paths
  * that depend on them staying as built (the fixed delay, the short tiles). */
 void ds__pairs_stencils_change(ds__pairs *pp);
+/* The chunks of rows for npairs pairs of npad receivers below the large-N rule (pairs_layout.c):
+ * the number a graph's links (links.c) take. */
+size_t ds__pairs_chunks_for(size_t npairs, size_t npad);
 /* The number of chunks of rows ds__pairs_init uses for n agents (for memory estimates). */
 size_t ds__pairs_nchunks(size_t n);
 /* More chunks than this: the fold of their partial sums is streamed (pairs.c). */

@@ -33,22 +33,6 @@ static void *alloc64(size_t bytes) {
     return aligned_alloc(64, (bytes + 63) & ~(size_t)63);
 }
 
-/* pairs.c's rule (nchunks_for) applied to the pairs with a link: the complete graph gets the
- * all-to-all chunks, hence its bits (tests/test_graph.c checks that with several chunks). */
-static size_t nchunks_for(size_t npairs, size_t npad) {
-    size_t c = npairs / 32768;
-    if (c >= 4)
-        c &= ~(size_t)3;
-    if (c > 32)
-        c = 32;
-    size_t cap = (((size_t)1 << 20) / (npad * BW)) & ~(size_t)3;
-    if (cap < 8)
-        cap = 8;
-    if (c > cap)
-        c = cap;
-    return c < 1 ? 1 : c;
-}
-
 void ds__links_release(ds__links *lk) {
     if (!lk)
         return;
@@ -268,7 +252,9 @@ static void short_pass(const void *ctx, ds__short_sink *sink) {
 /* The block buffers and the chunks of rows, at equal shares of the pairs with a link. */
 static ds_status build_chunks(ds__pairs *pp, const pair_list *pl) {
     const size_t n = pp->n;
-    pp->nchunks = nchunks_for(pl->npairs, pp->npad);
+    /* The all-to-all rule applied to the pairs with a link: the complete graph gets the
+     * all-to-all chunks, hence its bits (tests/test_graph.c checks that with several chunks). */
+    pp->nchunks = ds__pairs_chunks_for(pl->npairs, pp->npad);
     pp->chunk_row = malloc((pp->nchunks + 1) * sizeof *pp->chunk_row);
     pp->block = alloc64(pp->npad * BW * sizeof *pp->block);
     pp->lanes = alloc64(n * BW * sizeof *pp->lanes);

@@ -20,7 +20,7 @@ static void *alloc64(size_t bytes) {
     return aligned_alloc(64, (bytes + 63) & ~(size_t)63);
 }
 
-static size_t nchunks_for(size_t npairs, size_t npad) {
+size_t ds__pairs_chunks_for(size_t npairs, size_t npad) {
     /* Enough pairs per chunk that the reduction (nchunks * npad * 2B per block) stays a few
      * percent of the block's work, and a multiple of 4 from 4 up, so two or four threads
      * balance. The partial sums are capped at 8 MB (more chunks than that measured slower at
@@ -36,6 +36,11 @@ static size_t nchunks_for(size_t npairs, size_t npad) {
         cap = 8;
     if (c > cap)
         c = cap;
+    return c < 1 ? 1 : c;
+}
+
+static size_t nchunks_for(size_t npairs, size_t npad) {
+    size_t c = ds__pairs_chunks_for(npairs, npad);
     /* Large N (from about 57,000 agents): a chunk per 2^27 pairs, up to 256, so that a run split
      * across processes (split.c) has work for up to 256 of them, ranks times threads (8 chunks
      * would cap it at 8). Their fold is then streamed (ds__pairs_long), so one process holds a
@@ -43,9 +48,7 @@ static size_t nchunks_for(size_t npairs, size_t npad) {
     size_t big = (npairs >> 27) & ~(size_t)3;
     if (big > 256)
         big = 256;
-    if (big > c)
-        c = big;
-    return c < 1 ? 1 : c;
+    return big > c ? big : c;
 }
 
 static int force_stream;
