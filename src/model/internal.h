@@ -99,8 +99,7 @@ typedef void ds__chunk_fn(void *ctx, size_t c, int t);
 /* Outputs [i0, i1) of a fold of the chunks' partial sums (each output in chunk order). */
 typedef void ds__fold_fn(void *ctx, size_t i0, size_t i1);
 /* fn(ctx, c, t) for every c < nc on a team of ds__chunks_team(nc, threads) threads, the chunks
- * handed out one at a time in any order; one thread: in order, on the caller's, no OpenMP region.
- */
+ * handed out one at a time in any order; one thread: in order, without an OpenMP region. */
 void ds__chunks_run(size_t nc, int threads, ds__chunk_fn *fn, void *ctx);
 /* ds__chunks_run, then in the same team, once every chunk is done, fold over shares of
  * [0, nfold) (NULL: none). */
@@ -345,7 +344,7 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
                                ds__tau_row_fn *tau_row, const void *ctx, double *rowsum,
                                int threads, const ds__scan_split *sc);
 /* The block buffers, chunks and partial sums of pp->n agents (pp->npairs, row_start set), as
- * ds__pairs_init sets them (pairs.c). */
+ * ds__pairs_init sets them (pairs_layout.c). */
 ds_status ds__pairs_sums_init(ds__pairs *pp);
 /* Chunk rows [r0, r1) through `rows`, regenerating them into buffer b a few rows at a time. */
 void ds__pairs_regen_rows(const ds__pairs *pp, ds__rows_fn *rows, int b, const double *hist,

@@ -199,7 +199,7 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
         if (rowsum)
             rowsum[j] = r;
     }
-    /* Every stencil converts its s = tau/dt to int32 (here, in build_short and in the kernels),
+    /* Every stencil converts its s = tau/dt to int32 (here, in the short lists and in the kernels),
      * defined only below 2^31; the callers' checks keep delays under 1e9 steps, and this keeps
      * a delay function that breaks that promise (or returns NaN) from undefined behaviour. */
     if (bad || !(smax <= (double)(INT32_MAX - 4 - DS__BLOCK))) {

@@ -9,7 +9,7 @@
  * stored mode's (fixed by n), and a chunk's rows in several calls add to its sums in the order of
  * one call (internal.h, ds__rows_fn: the later calls keep acc), so the bits are the stored
  * mode's, whatever the thread count. The short pairs (m < B) are kept in their lists, built here
- * in one pass over the pairs, sorted as build_short sorts them: the same arrays.
+ * in one pass over the pairs, sorted as the stored mode sorts them: the same arrays.
  *
  * Cost: one call of the delay function per pair and direction per block of B = 16 steps on top of
  * the kernel; for a law whose quantile needs special functions (the truncated Gaussian: erfc,
