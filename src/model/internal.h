@@ -30,13 +30,13 @@ void ds__philox(uint64_t seed, uint32_t tag, const uint32_t ctr[4], uint32_t out
 /* Two uniforms in the open interval (0, 1) with 53 random bits each. */
 void ds__uniform2(uint64_t seed, uint32_t tag, const uint32_t ctr[4], double u[2]);
 /* u[q] = ds__uniform2(seed, tag, base + q step)[0] for q < n, bit for bit on every instruction
- * set (ds__pairs_isa), several counters at a time: the draws of a row of pairs. */
+ * set (ds__cpu_isa), several counters at a time: the draws of a row of pairs. */
 void ds__uniform0_run(uint64_t seed, uint32_t tag, const uint32_t base[4], const uint32_t step[4],
                       size_t n, double *u);
 
 /* ---------------------------------------------------------------- normal distribution */
 
-double ds__norm_sf(double x); /* 1 - Phi(x), accurate in the upper tail */
+double ds__norm_sf(double x); /* 1 - Phi(x), accurate in the upper tail (normal.c) */
 double ds__norm_pdf(double x);
 double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
 
@@ -90,6 +90,27 @@ int ds__param_applies(const ds__param_field *f, const ds_params *p);
 const char *ds__param_text(const ds__param_field *f, const ds_params *p);
 /* A numeric row's value as a double (u64 seeds above 2^53 lose bits: use the type). */
 double ds__param_number(const ds__param_field *f, const ds_params *p);
+
+/* ---------------------------------------------------------------- teams over chunks */
+
+/* Threads of a team over nc chunks for `threads` (0: OpenMP's default), at least 1, at most nc
+ * (chunks.c). */
+size_t ds__chunks_team(size_t nc, int threads);
+/* Chunk c of a sum, run by thread t (0 .. team - 1, for per-thread buffers) of the team. */
+typedef void ds__chunk_fn(void *ctx, size_t c, int t);
+/* Outputs [i0, i1) of a fold of the chunks' partial sums (each output in chunk order). */
+typedef void ds__fold_fn(void *ctx, size_t i0, size_t i1);
+/* fn(ctx, c, t) for every c < nc on a team of ds__chunks_team(nc, threads) threads, the chunks
+ * handed out one at a time in any order; one thread: in order, without an OpenMP region. */
+void ds__chunks_run(size_t nc, int threads, ds__chunk_fn *fn, void *ctx);
+/* ds__chunks_run, then in the same team, once every chunk is done, fold over shares of
+ * [0, nfold) (NULL: none). */
+void ds__chunks_run_fold(size_t nc, int threads, ds__chunk_fn *fn, ds__fold_fn *fold, size_t nfold,
+                         void *ctx);
+/* ds__chunks_run with after(ctx, c, t) run for the chunks in increasing c, one at a time, each
+ * once its fn is done (a fold streamed in chunk order). */
+void ds__chunks_run_ordered(size_t nc, int threads, ds__chunk_fn *fn, ds__chunk_fn *after,
+                            void *ctx);
 
 /* ---------------------------------------------------------------- pair stencils and pair sum */
 
@@ -188,6 +209,21 @@ static inline void ds__lagrange3(double f, double w[3]) {
     w[2] = 0.5 * (1.0 - f) * (2.0 - f);
 }
 
+/* The short directed pairs' lists (short_pairs.c). A pass over a sum's short pairs (m < B)
+ * calls ds__short_add for each, every receiver's sources ascending, the same pairs in the same
+ * order on every pass. */
+typedef struct ds__short_sink ds__short_sink;
+typedef void ds__short_pass_fn(const void *ctx, ds__short_sink *sink);
+/* Receiver recv hears source src through stencil s (s >= 0, (int32)s < B), its weights times a
+ * (1: the Lagrange weights exactly). */
+void ds__short_add(ds__short_sink *sink, size_t recv, size_t src, double s, double a);
+/* pp's short and zero lists (pp->n, pp->L set) from two passes: one counts, one fills. */
+ds_status ds__short_build(ds__pairs *pp, ds__short_pass_fn *pass, const void *ctx);
+/* Entry e's doubled ring offset and weights (times a) from stencil s. */
+void ds__short_stencil(ds__pairs *pp, size_t e, double s, double a);
+/* The zero list from the short list (capacity already held), pp->nzero set. */
+void ds__short_zeros(ds__pairs *pp);
+
 /* Fills pp from a delay function; tau(ctx, i, j) is the delay with which i receives from j.
  * Sets pp->L = (largest delay in steps) + 3 + DS__BLOCK ring slots. Delays must be finite and >= 0.
  * tau is called from several OpenMP threads at once and must be safe for that (a pure function of
@@ -210,13 +246,17 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
                               double (*tau)(const void *ctx, size_t i, size_t j),
                               ds__tau_row_fn *tau_row, const void *ctx, double *rowsum);
 void ds__pairs_release(ds__pairs *pp);
+/* Frees pp's arrays (stencils, rows, chunks, sums, short, zero and tile lists; pairs_layout.c),
+ * not its regeneration or split, and sets them NULL. */
+void ds__pairs_free_arrays(ds__pairs *pp);
 /* The stencils or the short list will change after init (switching, modulation): drops the paths
  * that depend on them staying as built (the fixed delay, the short tiles). */
 void ds__pairs_stencils_change(ds__pairs *pp);
+/* The chunks of rows for npairs pairs of npad receivers below the large-N rule (pairs_layout.c):
+ * the number a graph's links (links.c) take. */
+size_t ds__pairs_chunks_for(size_t npairs, size_t npad);
 /* The number of chunks of rows ds__pairs_init uses for n agents (for memory estimates). */
 size_t ds__pairs_nchunks(size_t n);
-/* Threads of the pair sum for `threads` (0: OpenMP's default), at least 1, at most nc. */
-size_t ds__pairs_team(size_t nc, int threads);
 /* More chunks than this: the fold of their partial sums is streamed (pairs.c). */
 #define DS__STREAM_FROM 8
 /* Bytes of the chunks' partial sums of n agents on `threads` threads (0: OpenMP's default). */
@@ -264,12 +304,16 @@ void ds__pairsum_ref(size_t n, const double *tau, double dt, const double *hist,
  * bits.
  */
 enum { DS__ISA_SCALAR = 0, DS__ISA_AVX2 = 1, DS__ISA_AVX512 = 2, DS__ISA_COUNT = 3 };
-/* The best path this CPU supports, or the forced one. */
-int ds__pairs_isa(void);
+/* The path of every kernel (cpu.c): the best this CPU supports (AVX2 and AVX-512F with FMA), or
+ * the forced one. */
+int ds__cpu_isa(void);
 /* Tests and benchmarks: force a path (-1: automatic). Returns 0 if the CPU lacks it. */
-int ds__pairs_force_isa(int isa);
-int ds__pairs_isa_supported(int isa);
-const char *ds__pairs_isa_name(int isa);
+int ds__cpu_force_isa(int isa);
+int ds__cpu_isa_supported(int isa);
+const char *ds__cpu_isa_name(int isa);
+/* The fused Heun step's path (heun.c, no FMA needed): the best this CPU has, never forced. */
+int ds__cpu_step_isa(void);
+int ds__cpu_step_isa_supported(int isa);
 /* One chunk of rows [r0, r1) into acc (npad * 2B, receiver-major, zeroed by the kernel unless
  * pp->keep_acc). Per receiver i the chunk's additions come in this order: rows j < i of the call
  * in increasing j, then (for r0 <= i < r1) its own row's sum; so rows [r0, r) followed by rows
@@ -302,7 +346,7 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
                                ds__tau_row_fn *tau_row, const void *ctx, double *rowsum,
                                int threads, const ds__scan_split *sc);
 /* The block buffers, chunks and partial sums of pp->n agents (pp->npairs, row_start set), as
- * ds__pairs_init sets them (pairs.c). */
+ * ds__pairs_init sets them (pairs_layout.c). */
 ds_status ds__pairs_sums_init(ds__pairs *pp);
 /* Chunk rows [r0, r1) through `rows`, regenerating them into buffer b a few rows at a time. */
 void ds__pairs_regen_rows(const ds__pairs *pp, ds__rows_fn *rows, int b, const double *hist,

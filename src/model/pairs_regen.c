@@ -9,7 +9,7 @@
  * stored mode's (fixed by n), and a chunk's rows in several calls add to its sums in the order of
  * one call (internal.h, ds__rows_fn: the later calls keep acc), so the bits are the stored
  * mode's, whatever the thread count. The short pairs (m < B) are kept in their lists, built here
- * in one pass over the pairs, sorted as build_short sorts them: the same arrays.
+ * in one pass over the pairs, sorted as the stored mode sorts them: the same arrays.
  *
  * Cost: one call of the delay function per pair and direction per block of B = 16 steps on top of
  * the kernel; for a law whose quantile needs special functions (the truncated Gaussian: erfc,
@@ -91,14 +91,14 @@ double ds__pairs_regen_bytes(size_t n, int symmetric, int threads) {
     sizes(n, &rows, &len);
     double per =
         (double)len * sizeof(double) * (symmetric ? 1.0 : 2.0) + (double)(n + 1) * sizeof(size_t);
-    return per * (double)ds__pairs_team(ds__pairs_nchunks(n), threads);
+    return per * (double)ds__chunks_team(ds__pairs_nchunks(n), threads);
 }
 
 ds_status ds__pairs_regen_reserve(ds__pairs *pp, int threads) {
     struct ds__regen *g = pp->regen;
     if (!g)
         return DS_OK;
-    const int nb = (int)ds__pairs_team(pp->nchunks, threads);
+    const int nb = (int)ds__chunks_team(pp->nchunks, threads);
     if (nb <= g->nbuf)
         return DS_OK;
     double **s = realloc(g->s, (size_t)nb * sizeof *s);
@@ -212,47 +212,26 @@ static int by_recv_src(const void *pa, const void *pb) {
     return a->src < b->src ? -1 : a->src > b->src;
 }
 
-/* The short lists from the collected directed pairs, by receiver with sources ascending: the
- * arrays of build_short (pairs.c), entry for entry. */
+/* The collected directed pairs by receiver with sources ascending: the lists of ds__pairs_init
+ * (pairs.c), entry for entry. */
+static void short_pass(const void *ctx, ds__short_sink *sink) {
+    const short_vec *all = ctx;
+    for (size_t e = 0; e < all->n; e++)
+        ds__short_add(sink, all->v[e].recv, all->v[e].src, all->v[e].s, 1.0);
+}
+
 static ds_status short_lists(ds__pairs *pp, short_vec *all) {
-    const size_t n = pp->n, ns = all->n ? all->n : 1;
-    const int32_t lm2 = (int32_t)pp->L - 2;
     if (all->n) /* (qsort of NULL, even of none, is undefined) */
         qsort(all->v, all->n, sizeof *all->v, by_recv_src);
-    pp->nshort = all->n;
-    pp->short_start = calloc(n + 1, sizeof *pp->short_start);
-    pp->short_src = malloc(ns * sizeof *pp->short_src);
-    pp->short_off = malloc(ns * sizeof *pp->short_off);
-    pp->short_w = malloc(3 * ns * sizeof *pp->short_w);
-    if (!pp->short_start || !pp->short_src || !pp->short_off || !pp->short_w)
-        return DS_ERR_NOMEM;
-    for (size_t e = 0; e < all->n; e++) {
-        const short_rec *r = &all->v[e];
-        int32_t m = (int32_t)r->s;
-        double w[3];
-        ds__lagrange3(r->s - (double)m, w);
-        pp->short_start[r->recv + 1]++;
-        pp->short_src[e] = r->src;
-        pp->short_off[e] = 2 * (int64_t)(lm2 - m);
-        memcpy(pp->short_w + 3 * e, w, sizeof w);
-        pp->nzero += m == 0;
-    }
-    for (size_t r = 0; r < n; r++)
-        pp->short_start[r + 1] += pp->short_start[r];
-    const size_t nz = pp->nzero ? pp->nzero : 1;
-    pp->zero_recv = malloc(nz * sizeof *pp->zero_recv);
-    pp->zero_src = malloc(nz * sizeof *pp->zero_src);
-    pp->zero_w = malloc(nz * sizeof *pp->zero_w);
-    if (!pp->zero_recv || !pp->zero_src || !pp->zero_w)
-        return DS_ERR_NOMEM;
-    for (size_t e = 0, z = 0; e < all->n; e++)
-        if (pp->short_off[e] == 2 * (int64_t)lm2) {
-            pp->zero_recv[z] = all->v[e].recv;
-            pp->zero_src[z] = all->v[e].src;
-            pp->zero_w[z] = pp->short_w[3 * e + 2];
-            z++;
-        }
-    return DS_OK;
+    return ds__short_build(pp, short_pass, all);
+}
+
+/* ds__pairs_release without its call back into pairs.c: the arrays and the regeneration (no
+ * split at set-up). */
+static void release(ds__pairs *pp) {
+    ds__pairs_free_arrays(pp);
+    ds__pairs_regen_free(pp->regen);
+    memset(pp, 0, sizeof *pp);
 }
 
 /* What the pass over the pairs finds, of rows [r0, r1) or of all. */
@@ -261,53 +240,81 @@ typedef struct {
     uint32_t bad, differ, nomem;
 } scan_res;
 
-/* Rows [r0, r1): the largest stencil, the row sums and the short directed pairs (collected per
- * thread, appended to all; their order is fixed by the sort of short_lists). */
-static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, double *rowsum,
-                      scan_res *res, short_vec *all) {
-    const struct ds__regen *g = pp->regen;
-    const size_t n = pp->n;
+/* The pass over rows [r0, r1) in groups of SCAN_ROWS (ds__chunks_run's context): per thread
+ * its findings and short directed pairs. */
+enum { SCAN_ROWS = 16 };
+typedef struct {
+    const ds__pairs *pp;
+    size_t r0, r1;
+    double first, *rowsum;
+    scan_res *res;   /* per thread */
+    short_vec *mine; /* per thread */
+} scan_ctx;
+
+/* Row j into the findings r and the short pairs sv. */
+static void scan_row(const scan_ctx *k, size_t j, scan_res *r, short_vec *sv) {
+    const struct ds__regen *g = k->pp->regen;
+    const size_t n = k->pp->n;
     const int symmetric = g->symmetric;
     const double dt = g->dt;
-    double smax = 0.0;
-    int bad = 0, nomem = 0, differ = 0;
-#pragma omp parallel reduction(max : smax) reduction(| : bad, nomem, differ)
-    {
-        short_vec mine = {0};
-#pragma omp for schedule(dynamic, 16) nowait
-        for (size_t j = r0; j < r1; j++) {
-            double r = 0.0, tau[SCAN], s2v[SCAN];
-            for (size_t i0 = j + 1; i0 < n; i0 += SCAN) {
-                const size_t m = n - i0 < SCAN ? n - i0 : SCAN;
-                ds__delays_row(g->tau, g->tau_row, g->ctx, j, i0, m, 0, tau);
-                if (!symmetric)
-                    stencil_row(g, j, i0, m, 1, s2v);
-                for (size_t k = 0; k < m; k++) {
-                    const size_t i = i0 + k;
-                    double t = tau[k];
-                    r += t;
-                    double s = t / dt, s2 = symmetric ? s : s2v[k];
-                    smax = s > smax ? s : smax;
-                    smax = s2 > smax ? s2 : smax;
-                    bad |= !(s >= 0.0) | !(s2 >= 0.0);
-                    differ |= s != first;
-                    if (s >= 0.0 && s < DS__BLOCK)
-                        nomem |= !push(&mine, (uint32_t)i, (uint32_t)j, s);
-                    if (s2 >= 0.0 && s2 < DS__BLOCK)
-                        nomem |= !push(&mine, (uint32_t)j, (uint32_t)i, s2);
-                }
-            }
-            if (rowsum)
-                rowsum[j] = r;
+    double sum = 0.0, tau[SCAN], s2v[SCAN];
+    for (size_t i0 = j + 1; i0 < n; i0 += SCAN) {
+        const size_t m = n - i0 < SCAN ? n - i0 : SCAN;
+        ds__delays_row(g->tau, g->tau_row, g->ctx, j, i0, m, 0, tau);
+        if (!symmetric)
+            stencil_row(g, j, i0, m, 1, s2v);
+        for (size_t q = 0; q < m; q++) {
+            const size_t i = i0 + q;
+            double t = tau[q];
+            sum += t;
+            double s = t / dt, s2 = symmetric ? s : s2v[q];
+            r->smax = s > r->smax ? s : r->smax;
+            r->smax = s2 > r->smax ? s2 : r->smax;
+            r->bad |= !(s >= 0.0) | !(s2 >= 0.0);
+            r->differ |= s != k->first;
+            if (s >= 0.0 && s < DS__BLOCK)
+                r->nomem |= !push(sv, (uint32_t)i, (uint32_t)j, s);
+            if (s2 >= 0.0 && s2 < DS__BLOCK)
+                r->nomem |= !push(sv, (uint32_t)j, (uint32_t)i, s2);
         }
-#pragma omp critical
-        {
-            for (size_t e = 0; e < mine.n && !nomem; e++)
-                nomem |= !push(all, mine.v[e].recv, mine.v[e].src, mine.v[e].s);
-        }
-        free(mine.v);
     }
-    *res = (scan_res){smax, (uint32_t)bad, (uint32_t)differ, (uint32_t)nomem};
+    if (k->rowsum)
+        k->rowsum[j] = sum;
+}
+
+static void scan_chunk(void *ctx, size_t c, int t) {
+    const scan_ctx *k = ctx;
+    const size_t a = k->r0 + c * SCAN_ROWS, e = k->r1 - a > SCAN_ROWS ? a + SCAN_ROWS : k->r1;
+    for (size_t j = a; j < e; j++)
+        scan_row(k, j, &k->res[t], &k->mine[t]);
+}
+
+/* Rows [r0, r1): the largest stencil, the row sums and the short directed pairs (collected per
+ * thread, appended to all in thread order; their order is fixed by the sort of short_lists). */
+static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, double *rowsum,
+                      scan_res *res, short_vec *all) {
+    const size_t nc = (r1 - r0 + SCAN_ROWS - 1) / SCAN_ROWS, team = ds__chunks_team(nc ? nc : 1, 0);
+    scan_ctx k = {
+        pp, r0, r1, first, rowsum, calloc(team, sizeof *k.res), calloc(team, sizeof *k.mine)};
+    *res = (scan_res){0};
+    if (!k.res || !k.mine) {
+        res->nomem = 1;
+    } else {
+        ds__chunks_run(nc, (int)team, scan_chunk, &k);
+        for (size_t t = 0; t < team; t++) {
+            const scan_res *r = &k.res[t];
+            res->smax = r->smax > res->smax ? r->smax : res->smax;
+            res->bad |= r->bad;
+            res->differ |= r->differ;
+            res->nomem |= r->nomem;
+            for (size_t e = 0; e < k.mine[t].n && !res->nomem; e++)
+                res->nomem |= !push(all, k.mine[t].v[e].recv, k.mine[t].v[e].src, k.mine[t].v[e].s);
+        }
+    }
+    for (size_t t = 0; k.mine && t < team; t++)
+        free(k.mine[t].v);
+    free(k.res);
+    free(k.mine);
 }
 
 /* The first row of process q of size in the split pass: equal shares of the pairs. */
@@ -405,7 +412,7 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
     pp->row_start = malloc((n + 1) * sizeof *pp->row_start);
     pp->regen = calloc(1, sizeof *pp->regen);
     if (!pp->row_start || !pp->regen) {
-        ds__pairs_release(pp);
+        release(pp);
         return DS_ERR_NOMEM;
     }
     *pp->regen = (struct ds__regen){
@@ -446,6 +453,6 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
     return DS_OK;
 cleanup:
     free(all.v);
-    ds__pairs_release(pp);
+    release(pp);
     return st;
 }
