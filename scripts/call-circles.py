@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """call-circles.py BUILD_DIR [--allow N]: the circles of mutual calls inside each source folder.
 
-Reads the object files of a CMake build (src/<layer>/*.c.o and cli/**/*.c.o), makes the graph
+Reads the object files of a CMake build (src/<layer>/*.c.o and cli/**/*.c.o) whose sources exist
+in this checkout, makes the graph
 "file A uses a symbol that file B defines" (nm: A's undefined symbols against B's defined ones,
 functions and data alike), and prints, per folder, the strongly connected components of more
 than one file: each is a circle of files that call each other. Exits 1 when any folder has one,
@@ -12,6 +13,9 @@ import collections
 import os
 import subprocess
 import sys
+
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def objects(build):
@@ -26,7 +30,9 @@ def objects(build):
                 k = rel.rfind(top)
                 if k >= 0 and ".dir/" in rel[:k + 1]:
                     src = rel[k + 1:-2]  # e.g. src/model/swarm.c
-                    found[os.path.dirname(src)].append((src, path))
+                    # objects of sources since moved or removed stay in a build: skip them
+                    if os.path.exists(os.path.join(REPO, src)):
+                        found[os.path.dirname(src)].append((src, path))
                     break
     return found
 
