@@ -1050,6 +1050,53 @@ static void test_axes_csv(const char *dir) {
     remove(pts);
 }
 
+/* The shape checks' exact messages (each once ended in a stray "0": an int passed to %.0g). */
+static void test_shape_messages(void) {
+    static const double sg[1] = {0.5};
+    static ds_sweep_axis many[65];
+    static const double one[1] = {1};
+    for (size_t k = 0; k < 65; k++)
+        many[k] = (ds_sweep_axis){"alpha", one, 1};
+    const struct {
+        const char *name, *want;
+        ds_sweep_param field;
+    } cases[] = {
+        {"R = 0", "at least 1 realisation is needed", DS_SWEEP_P_REALIZATIONS},
+        {"K = 0", "at least 1 initial condition is needed", DS_SWEEP_P_ICS},
+        {"K > 1 and per-run initial",
+         "several initial conditions per point and a per-run initial condition exclude each "
+         "other",
+         DS_SWEEP_P_ICS},
+        {"no N", "no values", DS_SWEEP_P_AGENTS},
+        {"65 axes", "more than 64 extra axes", DS_SWEEP_P_AXIS},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ds_sweep_spec s = tiny_spec(sg, 1);
+        if (c == 0)
+            s.realizations = 0;
+        else if (c == 1)
+            s.ics = 0;
+        else if (c == 2) {
+            s.ics = 2;
+            s.per_run_initial = 1;
+        } else if (c == 3)
+            s.n_agents = 0;
+        else {
+            s.axes = many;
+            s.n_axes = 65;
+        }
+        ds_sweep *sw = NULL;
+        ds_sweep_error err;
+        ds_status st = ds_sweep_create_ex(&s, &sw, &err);
+        char name[96];
+        snprintf(name, sizeof name, "%s refused with its exact message", cases[c].name);
+        tu_check(st == DS_ERR_INVALID && !sw && err.field == cases[c].field &&
+                     !strcmp(err.msg, cases[c].want),
+                 name, "%s field %d: '%s'", ds_strerror(st), err.field, err.msg);
+        ds_sweep_free(sw);
+    }
+}
+
 int main(void) {
     const char *dir = tu_tmpdir();
     test_plan();
@@ -1067,6 +1114,7 @@ int main(void) {
     test_axes_threads_resume(dir);
     test_axes_merge(dir);
     test_axis_refusals();
+    test_shape_messages();
     test_empirical();
     test_axes_csv(dir);
     remove(dir);

@@ -8,6 +8,8 @@
 
 #include <inttypes.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -75,9 +77,16 @@ static ds_sweep_param of_param_id(ds_param_id id) {
     }
 }
 
-static ds_status refuse(ds_sweep_error *err, ds_sweep_param field, const char *fmt, double v) {
+static ds_status refuse(ds_sweep_error *err, ds_sweep_param field, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* Names the field and formats its message; the format is checked at every call. */
+static ds_status refuse(ds_sweep_error *err, ds_sweep_param field, const char *fmt, ...) {
+    va_list ap;
     err->field = field;
-    snprintf(err->msg, sizeof err->msg, fmt, v);
+    va_start(ap, fmt);
+    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+    va_end(ap);
     return DS_ERR_INVALID;
 }
 
@@ -95,14 +104,13 @@ static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_e
     const double *axes[DS__AXES] = {s->agents, s->coupling, s->mu, s->sigma};
     uint64_t t = s->realizations;
     if (t < 1)
-        return refuse(err, DS_SWEEP_P_REALIZATIONS, "at least 1 realisation is needed%.0g", 0);
+        return refuse(err, DS_SWEEP_P_REALIZATIONS, "at least 1 realisation is needed");
     if (s->ics < 1)
-        return refuse(err, DS_SWEEP_P_ICS, "at least 1 initial condition is needed%.0g", 0);
+        return refuse(err, DS_SWEEP_P_ICS, "at least 1 initial condition is needed");
     if (s->ics > 1 && s->per_run_initial)
         return refuse(err, DS_SWEEP_P_ICS,
                       "several initial conditions per point and a per-run initial condition "
-                      "exclude each other%.0g",
-                      0);
+                      "exclude each other");
     if (grow(&t, s->ics))
         return refuse(
             err, s->realizations > DS_SWEEP_MAX_RUNS ? DS_SWEEP_P_REALIZATIONS : DS_SWEEP_P_ICS,
@@ -112,7 +120,7 @@ static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_e
         ds_sweep_param field = (ds_sweep_param)(DS_SWEEP_P_AGENTS + k);
         /* mu and sigma may be empty: the model's own (delayswarm_ensemble.h) */
         if ((lens[k] < 1 && k < 2) || (lens[k] && !axes[k]))
-            return refuse(err, field, "no values%.0g", 0);
+            return refuse(err, field, "no values");
         for (size_t i = 0; i < lens[k]; i++)
             if (!isfinite(axes[k][i]) ||
                 (k == 0 && (axes[k][i] < 2 || axes[k][i] > 1e9 || axes[k][i] != floor(axes[k][i]))))
@@ -126,7 +134,7 @@ static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_e
                           (double)DS_SWEEP_MAX_RUNS);
     }
     if (s->n_axes > DS__MAX_AXES)
-        return refuse(err, DS_SWEEP_P_AXIS, "more than %.0f extra axes", DS__MAX_AXES);
+        return refuse(err, DS_SWEEP_P_AXIS, "more than %d extra axes", (int)DS__MAX_AXES);
     for (size_t k = 0; k < s->n_axes && s->axes; k++)
         if (grow(&t, s->axes[k].count ? s->axes[k].count : 1))
             return refuse(err, DS_SWEEP_P_REALIZATIONS,
