@@ -127,6 +127,12 @@ static const char *stability_failure(ds_status st) {
 
 static int stability_run(const cli_run_opts *o, const stability_own *own);
 
+/* The library's cancel callback: the SIGINT/SIGTERM flag. */
+static int cancel_on_signal(void *ctx) {
+    (void)ctx;
+    return cli_interrupted();
+}
+
 int cmd_stability(int argc, char **argv) {
     cli_run_opts o;
     stability_own own = {0};
@@ -152,7 +158,10 @@ static int stability_run(const cli_run_opts *o, const stability_own *own) {
     if ((rc = stability_usage(&p, "")))
         return rc;
     ds_stability_result r;
-    ds_status st = ds_stability_compute(&p, &r);
+    ds_stop_reason why;
+    ds_status st = ds_stability_compute_cb(&p, cancel_on_signal, NULL, &r, &why);
+    if (st == DS_OK && why == DS_STOP_INTERRUPTED)
+        return cli_runtime_error("stability: interrupted; nothing was written");
     if (st != DS_OK)
         return cli_runtime_error("stability: %s", stability_failure(st)), cli_exit_code(st);
     int wound = -1, agree = 1;
@@ -268,11 +277,6 @@ const cli_command cli_cmd_stability_map = {
     .nuses = CLI_COUNT(map_uses),
 };
 
-static int map_interrupted(void *ctx) {
-    (void)ctx;
-    return cli_interrupted();
-}
-
 /* Required values, size and (with --plot) ascending order; 0 or the usage exit code. */
 static int map_validate(const map_own *g, const cli_run_opts *o, ds_stability_map_params *mp) {
     if (!g->a || !g->mu)
@@ -293,7 +297,7 @@ static int map_validate(const map_own *g, const cli_run_opts *o, ds_stability_ma
     mp->a = g->a;
     mp->mu = g->mu;
     mp->threads = o->p.threads;
-    mp->cancel = map_interrupted;
+    mp->cancel = cancel_on_signal;
     size_t cell;
     ds_param_id field;
     char msg[400];

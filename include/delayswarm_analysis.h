@@ -241,6 +241,15 @@ typedef struct {
  * DS_ERR_INVALID where ds_stability_check fails (nothing computed), DS_ERR_NOT_FOUND if the
  * roots never agree or no nontrivial root is refined, DS_ERR_EXTERNAL if LAPACK fails. */
 DS_API ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result *out);
+/* The same, calling cancel(ctx) before the computation, before each eigenvalue's Newton
+ * refinement and thus between the rounds (cancel may be NULL; reason may be NULL only then). A
+ * nonzero return stops it: DS_OK with *reason DS_STOP_INTERRUPTED and *out cleared (count 0:
+ * nothing partial); otherwise *reason is DS_STOP_FINISHED and the status and *out are those of
+ * ds_stability_compute. An empirical law of 8192 samples or more evaluates its
+ * transform from binned moments, in work independent of the sample count (docs/analysis.md). */
+DS_API ds_status ds_stability_compute_cb(const ds_stability_params *p, ds_cancel_fn cancel,
+                                         void *ctx, ds_stability_result *out,
+                                         ds_stop_reason *reason);
 
 /* The most evaluations of D along one side of the rectangle of ds_char_eq_count_zeros (about a
  * second of work): a side that needs more is refused rather than sampled without end. */

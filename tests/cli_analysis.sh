@@ -216,5 +216,18 @@ law_emp() {
         [ "$(json_num mean_delay "$tmp/out")" = 2 ]
 }
 ok_case "stability and meanfield with an empirical law: the file read, its statistics printed back" law_emp
+# An empirical law of 10^6 samples (issue 30, item 10): once 2 minutes that ignored signals. A
+# hard case (a = 10000: the largest discretisation) gets SIGTERM after 1 s and must be gone
+# within 2 s: exit 1, "interrupted" on its last line, nothing on stdout.
+awk 'BEGIN { for (k = 0; k < 1000000; k++) { u = (0.5 + k * 0.6180339887498949) % 1; printf "%.17g\n", 0.5 + u * u } }' >"$tmp/million.txt"
+term_emp() {
+    "$cli" stability -a 10000 --delay-law "empirical:file=$tmp/million.txt" --json >"$tmp/out" 2>"$tmp/err" &
+    local pid=$! k=0; sleep 1; kill -TERM $pid 2>/dev/null
+    while kill -0 $pid 2>/dev/null && [ $k -lt 20 ]; do sleep 0.1; k=$((k+1)); done
+    if kill -0 $pid 2>/dev/null; then kill -KILL $pid; wait $pid; return 1; fi
+    wait $pid; local rc=$?
+    [ $rc -eq 1 ] && tail -n 1 "$tmp/err" | grep -q "stability: interrupted" && [ ! -s "$tmp/out" ]
+}
+ok_case "stability, 10^6 empirical samples: SIGTERM after 1 s, gone within 2 s, exit 1, nothing on stdout" term_emp
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -6,6 +6,7 @@
 #include "testutil.h"
 
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -237,6 +238,105 @@ static void other_laws(void) {
 
 /* A list of cases, each a few lines against its oracle, in the order the header documents them:
  * long as a whole, not split because each case reads alone. */
+/* ---------------------------------------------------------------- the empirical law's bins */
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* n sorted delays 0.5 + u^2, u the golden-ratio sequence (a skewed law on [0.5, 1.5]). */
+static double *skewed_samples(size_t n) {
+    double *x = malloc(n * sizeof *x);
+    for (size_t k = 0; x && k < n; k++) {
+        double u = fmod(0.5 + (double)k * 0.6180339887498949, 1.0);
+        x[k] = 0.5 + u * u;
+    }
+    if (x)
+        qsort(x, n, sizeof *x, cmp_double);
+    return x;
+}
+
+/* The binned transform against the exact sum over the pieces: within the stated bound
+ * DS__LT_TOL E (hi E for L') plus the exact sum's own rounding, at most M eps E (M pieces, each
+ * term rounded to a few eps of its size, which is at most its mass times E). */
+static void bins_accuracy(void) {
+    const size_t n = 200000;
+    double *x = skewed_samples(n);
+    ds_delay_dist d = {.kind = DS_DELAY_EMPIRICAL, .samples = x, .nsamples = n};
+    ds__lt_bins *b = NULL;
+    tu_check(x && ds__lt_bins_create(&d, &b) == DS_OK && b, "empirical bins created", "%zu samples",
+             n);
+    const double _Complex lams[] = {
+        0.0,        1.0,          3.0 * I, -0.5 + 2.0 * I, 0.2 + 40.0 * I, -2.0 + 900.0 * I,
+        5000.0 * I, 3e4 + 1e4 * I};
+    double worst = 0.0;
+    for (size_t i = 0; b && i < sizeof lams / sizeof lams[0]; i++) {
+        double _Complex l, dl, le, dle;
+        ds__laplace_binned(&d, b, lams[i], &l, &dl);
+        ds__laplace_unchecked(&d, lams[i], &le, &dle);
+        double E = fmax(exp(-creal(lams[i]) * x[0]), exp(-creal(lams[i]) * x[n - 1]));
+        double tol = (DS__LT_TOL + (double)n * DBL_EPSILON) * E;
+        worst = fmax(worst, fmax(cabs(l - le), cabs(dl - dle) / x[n - 1]) / tol);
+    }
+    tu_check(worst <= 1.0, "binned transform within its bound of the exact sum (8 lambdas)",
+             "worst error / bound %.3g", worst);
+    ds__lt_bins_free(b);
+    free(x);
+}
+
+static int cancel_after(void *ctx) {
+    int *left = ctx;
+    return --*left < 0;
+}
+
+/* 10^6 samples: the work is counted, not timed. Every evaluation of the binned transform sums
+ * DS__LT_BINS bins times at most DS__LT_PMAX + 1 orders, an exact one every piece: the total
+ * must stay below evals DS__LT_BINS (DS__LT_PMAX + 1) plus 16 exact sums (the unchecked
+ * sum costs n terms; before the bins every evaluation was one, a million terms). The roots are
+ * roots of the exact D to its rounding: |D_exact| <= residual + a (DS__LT_TOL + n eps) E, E <= 1
+ * for Re >= 0 and e^{|Re| 1.5} below. */
+static void empirical_million(void) {
+    const size_t n = 1000000;
+    double *x = skewed_samples(n);
+    ds_stability_params p = ds_stability_params_default();
+    p.a = 3.0;
+    p.delay = (ds_delay_dist){.kind = DS_DELAY_EMPIRICAL, .samples = x, .nsamples = n};
+    unsigned long long e0, t0, e1, t1;
+    ds__lt_work(&e0, &t0);
+    ds_stability_result r;
+    ds_status st = x ? ds_stability_compute(&p, &r) : DS_ERR_NOMEM;
+    ds__lt_work(&e1, &t1);
+    unsigned long long evals = e1 - e0, terms = t1 - t0;
+    double cap = (double)evals * DS__LT_BINS * (DS__LT_PMAX + 1) + 16.0 * (double)n;
+    char name[160];
+    snprintf(name, sizeof name,
+             "10^6 samples: stability in %llu evaluations, %llu terms, within the bound %.3g",
+             evals, terms, cap);
+    tu_check(st == DS_OK && r.count > 0 && (double)terms <= cap, name,
+             "st %d: %llu evaluations, %llu terms, bound %.3g", st, evals, terms, cap);
+    double worst = 0.0;
+    for (size_t k = 0; st == DS_OK && k < r.count && k < 6; k++) {
+        double _Complex D;
+        ds_char_eq_eval(&p.delay, DS_LAPLACE_EXACT, p.a, r.root[k], &D, NULL);
+        double E = fmax(1.0, exp(-creal(r.root[k]) * x[n - 1]));
+        double tol = r.residual[k] + p.a * (DS__LT_TOL + (double)n * DBL_EPSILON) * E;
+        worst = fmax(worst, cabs(D) / tol);
+    }
+    tu_check(worst <= 1.0, "10^6 samples: the roots solve the exact D to its rounding",
+             "worst |D| / bound %.3g", worst);
+    /* Interrupted: DS_OK, DS_STOP_INTERRUPTED, nothing in the result. */
+    int left = 3;
+    ds_stop_reason why = DS_STOP_FINISHED;
+    st = ds_stability_compute_cb(&p, cancel_after, &left, &r, &why);
+    tu_check(st == DS_OK && why == DS_STOP_INTERRUPTED && r.count == 0 && r.nodes == 0,
+             "stability cancelled: interrupted, nothing partial", "st %d why %d count %zu", st, why,
+             r.count);
+    st = ds_stability_compute_cb(&p, cancel_after, &left, &r, NULL);
+    tu_check(st == DS_ERR_INVALID, "a cancel callback without a reason refused", "st %d", st);
+    free(x);
+}
+
 int main(void) {
     char name[160];
     const double cases[][3] = {{2, 2, 0},     {1, 0.5, 0},   {0.8, 1, 0}, {2, 2, 0.2},
@@ -391,5 +491,7 @@ int main(void) {
     ds_stability_result r;
     tu_check(ds_stability_compute(&bad, &r) == DS_ERR_INVALID, "non-finite a rejected", "accepted");
     other_laws();
+    bins_accuracy();
+    empirical_million();
     return tu_finish();
 }

@@ -17,6 +17,35 @@ ds_delay_dist ds__gauss(double mu, double sigma, double lower, double upper);
  * scale and truncation (used by Newton on the Hopf equations). */
 double _Complex ds__laplace_dmu(const ds_delay_dist *d, double _Complex lambda);
 
+/* The exact transform and its derivative of a law that passed ds_delay_dist_check (not
+ * checked again: the check walks an empirical law's samples). */
+ds_status ds__laplace_unchecked(const ds_delay_dist *d, double _Complex lambda, double _Complex *L,
+                                double _Complex *dL);
+
+/* ---------------------------------------------------------------- the empirical law's bins
+ *
+ * laplace_bins.c: the binned moments that give an empirical law's transform in work independent
+ * of its sample count (docs/analysis.md, "The empirical law's transform in bounded work"). */
+#define DS__LT_BINS 4096     /* equal bins over [x_0, x_{M-1}] */
+#define DS__LT_BINS_MIN 8192 /* fewer samples: the exact sum over the pieces (as cheap) */
+#define DS__LT_PMAX 28       /* the highest order of a bin's Taylor sum */
+#define DS__LT_TOL 1e-17     /* the truncation allowed, relative to max |e^{-lambda tau}| */
+typedef struct ds__lt_bins ds__lt_bins;
+/* The bins of d, one pass over its pieces; *out NULL (and DS_OK) for any other law or fewer than
+ * DS__LT_BINS_MIN samples. DS_ERR_NOMEM. */
+ds_status ds__lt_bins_create(const ds_delay_dist *d, ds__lt_bins **out);
+void ds__lt_bins_free(ds__lt_bins *b);
+/* L and L' of checked d from its bins b (from ds__lt_bins_create(d)): within DS__LT_TOL
+ * max(|e^{-lambda lo}|, |e^{-lambda hi}|) of the exact sum (hi times that for L'), or the exact
+ * transform (ds__laplace_unchecked) where b is NULL or |lambda| is beyond the bins' reach
+ * (|lambda| > 4 DS__LT_BINS / (hi - lo)). */
+ds_status ds__laplace_binned(const ds_delay_dist *d, const ds__lt_bins *b, double _Complex lambda,
+                             double _Complex *L, double _Complex *dL);
+/* The work of the empirical transforms since the start of the process, over all threads: the
+ * evaluations and the terms summed (pieces of the exact sum, bins times orders of the binned). */
+void ds__lt_work(unsigned long long *evals, unsigned long long *terms);
+void ds__lt_count(unsigned long long terms);
+
 /* Second raw moment E[tau^2] = variance + mean^2. */
 double ds__moment2(const ds_delay_dist *d);
 

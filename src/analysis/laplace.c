@@ -142,6 +142,7 @@ static ds_status empirical_lt(const ds_delay_dist *d, double _Complex lambda, do
         va = vb;
         ra = rb;
     }
+    ds__lt_count(d->nsamples - 1);
     return DS_OK;
 }
 
@@ -306,11 +307,10 @@ static ds_status other_law(const ds_delay_dist *d, ds_laplace_kind kind, double 
     }
 }
 
-ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kind,
-                                     double _Complex lambda, double _Complex *L,
-                                     double _Complex *dL) {
-    if (!d || d->kind == DS_DELAY_MATRIX || ds_delay_dist_check(d) != DS_OK ||
-        !isfinite(creal(lambda)) || !isfinite(cimag(lambda)))
+/* The transform of a law already checked (ds_delay_dist_laplace_eval without the check). */
+static ds_status laplace_kind(const ds_delay_dist *d, ds_laplace_kind kind, double _Complex lambda,
+                              double _Complex *L, double _Complex *dL) {
+    if (!isfinite(creal(lambda)) || !isfinite(cimag(lambda)))
         return DS_ERR_INVALID;
     double _Complex l, dl;
     if (ds__law_table(d->kind)) {
@@ -342,6 +342,19 @@ ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kin
     if (dL)
         *dL = dl;
     return DS_OK;
+}
+
+ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kind,
+                                     double _Complex lambda, double _Complex *L,
+                                     double _Complex *dL) {
+    if (!d || d->kind == DS_DELAY_MATRIX || ds_delay_dist_check(d) != DS_OK)
+        return DS_ERR_INVALID;
+    return laplace_kind(d, kind, lambda, L, dL);
+}
+
+ds_status ds__laplace_unchecked(const ds_delay_dist *d, double _Complex lambda, double _Complex *L,
+                                double _Complex *dL) {
+    return laplace_kind(d, DS_LAPLACE_EXACT, lambda, L, dL);
 }
 
 double _Complex ds_delay_dist_laplace(const ds_delay_dist *d, double _Complex lambda) {

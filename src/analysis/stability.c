@@ -94,15 +94,36 @@ cleanup:
     return st;
 }
 
-/* D and D' of the law shifted by p->shift (ds_char_eq_eval's exact D at shift 0). */
-static ds_status char_eq(const ds_stability_params *p, double _Complex z, double _Complex *D,
+/* One computation: its parameters, the empirical law's bins (NULL for every other law) and the
+ * caller's cancel callback; stopped once it returned nonzero. */
+typedef struct {
+    const ds_stability_params *p;
+    const ds__lt_bins *bins;
+    ds_cancel_fn cancel;
+    void *cancel_ctx;
+    int stopped;
+} stab_ctx;
+
+static int cancelled(stab_ctx *c) {
+    if (!c->stopped && c->cancel && c->cancel(c->cancel_ctx))
+        c->stopped = 1;
+    return c->stopped;
+}
+
+/* D and D' of the law shifted by p->shift (the operations of ds_char_eq_eval at shift 0 and of
+ * ds__plane_laplace otherwise, on the law checked once by ds_stability_check). */
+static ds_status char_eq(const stab_ctx *c, double _Complex z, double _Complex *D,
                          double _Complex *dD) {
-    if (p->shift == 0.0)
-        return ds_char_eq_eval(&p->delay, DS_LAPLACE_EXACT, p->a, z, D, dD);
+    const ds_stability_params *p = c->p;
     double _Complex l, dl;
-    ds_status st = ds__plane_laplace(&p->delay, p->shift, z, &l, &dl);
+    ds_status st = ds__laplace_binned(&p->delay, c->bins, z, &l, &dl);
     if (st != DS_OK)
         return st;
+    if (p->shift != 0.0) {
+        double _Complex e = cexp(-z * p->shift);
+        dl = e * (dl - p->shift * l);
+        l = e * l;
+    }
     if (D)
         *D = p->a * (1.0 - l) - z + z * z;
     if (dD)
@@ -110,7 +131,7 @@ static ds_status char_eq(const ds_stability_params *p, double _Complex z, double
     return DS_OK;
 }
 
-static int newton_root(const ds_stability_params *p, double _Complex *lam, double *res) {
+static int newton_root(const stab_ctx *p, double _Complex *lam, double *res) {
     double _Complex z = *lam;
     for (int it = 0; it < 40; it++) {
         double _Complex D, dD;
@@ -138,9 +159,8 @@ static int by_real_desc(const void *pa, const void *pb) {
 }
 
 /* Eigenvalues at M nodes, refined; writes up to cap roots with Im >= 0 (deduplicated). */
-static ds_status roots_at(const ds_stability_params *p, size_t M, double T, size_t nq,
-                          const double *tq, const double *wq, double _Complex *out, size_t cap,
-                          size_t *count) {
+static ds_status roots_at(stab_ctx *c, size_t M, double T, size_t nq, const double *tq,
+                          const double *wq, double _Complex *out, size_t cap, size_t *count) {
     size_t n = 2 * (M + 1);
     double *A = malloc(n * n * sizeof *A), *wr = malloc(n * sizeof *wr),
            *wi = malloc(n * sizeof *wi);
@@ -151,7 +171,7 @@ static ds_status roots_at(const ds_stability_params *p, size_t M, double T, size
         st = DS_ERR_NOMEM;
         goto cleanup;
     }
-    st = build_generator(p->a, M, T, nq, tq, wq, A);
+    st = build_generator(c->p->a, M, T, nq, tq, wq, A);
     if (st != DS_OK)
         goto cleanup;
     if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', (lapack_int)n, A, (lapack_int)n, wr, wi, NULL, 1,
@@ -167,7 +187,11 @@ static ds_status roots_at(const ds_stability_params *p, size_t M, double T, size
     for (size_t k = 0; k < ne && *count < cap; k++) {
         double _Complex z = ev[k];
         double res;
-        if (newton_root(p, &z, &res))
+        if (cancelled(c)) {
+            st = DS_ERR_STATE;
+            goto cleanup;
+        }
+        if (newton_root(c, &z, &res))
             continue;
         if (cimag(z) < 0.0)
             z = conj(z);
@@ -334,73 +358,10 @@ static ds_status delay_rule(const ds_delay_dist *d, double shift, double lo, dou
     return DS_OK;
 }
 
-ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result *out) {
-    ds_status st = DS_OK;
-    double *tq = NULL, *wq = NULL;
-    if (!out || ds_stability_check(p, NULL, NULL, 0) != DS_OK)
-        return DS_ERR_INVALID;
-    memset(out, 0, sizeof *out);
-    double lo, hi;
-    ds__support(&p->delay, p->tail, &lo, &hi);
-    lo += p->shift;
-    hi += p->shift;
-    double T = history_length(hi);
-    /* For Re lambda >= 0, |L| <= 1, so |lambda^2 - lambda| <= 2|a| bounds every unstable root. */
-    double R = root_bound(p->a);
-    out->bound = R;
-    size_t nq = 1;
-    int point = lo == hi;
-    size_t M0 = (size_t)first_nodes(p, T); /* <= DS_STABILITY_MAX_NODES: checked */
-    /* Every rule has at most DS_STABILITY_MAX_NODES / 2 + 48 nodes (nq below, Mb bounded). */
-    size_t qmax = point ? 1 : (DS_STABILITY_MAX_NODES / 2 + 48) * CELLS_PER_NODE;
-    tq = malloc(qmax * sizeof *tq);
-    wq = malloc(qmax * sizeof *wq);
-    if (!tq || !wq) {
-        st = DS_ERR_NOMEM;
-        goto cleanup;
-    }
-    double _Complex r1[DS_STABILITY_MAX_ROOTS * 2], r2[DS_STABILITY_MAX_ROOTS * 2];
-    size_t c1 = 0, c2 = 0, M = M0;
-    int agreed = 0;
-    /* Up to four rounds, each comparing M with 1.5 M + 8 nodes, as long as the finer one stays
-     * within DS_STABILITY_MAX_NODES (the first always does: ds_stability_check). */
-    for (int round = 0; round < 4 && !agreed && finer(M) <= DS_STABILITY_MAX_NODES; round++) {
-        size_t Mb = finer(M);
-        /* The quadrature must integrate rho times a degree-Mb polynomial: Mb/2 + 32 nodes. */
-        size_t nrule;
-        nq = point ? 1 : Mb / 2 + 48;
-        st = delay_rule(&p->delay, p->shift, lo, hi, nq, tq, wq, &nrule);
-        if (st != DS_OK)
-            goto cleanup;
-        nq = nrule;
-        st = roots_at(p, M, T, nq, tq, wq, r1, DS_STABILITY_MAX_ROOTS * 2, &c1);
-        if (st == DS_OK)
-            st = roots_at(p, Mb, T, nq, tq, wq, r2, DS_STABILITY_MAX_ROOTS * 2, &c2);
-        if (st != DS_OK)
-            goto cleanup;
-        /* Agreement: every refined root in the disc |lambda| <= R with Re >= -1 found at one
-         * resolution is found at the other. */
-        agreed = 1;
-        for (int pass = 0; pass < 2 && agreed; pass++) {
-            const double _Complex *x = pass ? r2 : r1, *y = pass ? r1 : r2;
-            size_t cx = pass ? c2 : c1, cy = pass ? c1 : c2;
-            for (size_t i = 0; i < cx && agreed; i++) {
-                if (cabs(x[i]) > R || creal(x[i]) < -1.0)
-                    continue;
-                int f = 0;
-                for (size_t j = 0; j < cy && !f; j++)
-                    f = cabs(x[i] - y[j]) <= 1e-7 * (1.0 + cabs(x[i]));
-                agreed = f;
-            }
-        }
-        out->nodes = (int)Mb;
-        M = Mb + Mb / 2;
-    }
-    if (!agreed) {
-        st = DS_ERR_NOT_FOUND;
-        goto cleanup;
-    }
-    /* Remove the root nearest 0 (lambda = 0 solves D exactly), then expand conjugates. */
+/* The result from the finer resolution's c2 refined roots r2: the root nearest 0 removed
+ * (lambda = 0 solves D exactly), conjugates expanded, the unstable ones counted. */
+static ds_status collect(const stab_ctx *c, const double _Complex *r2, size_t c2,
+                         ds_stability_result *out) {
     size_t iz = 0;
     for (size_t i = 1; i < c2; i++)
         if (cabs(r2[i]) < cabs(r2[iz]))
@@ -411,7 +372,7 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
             continue;
         double _Complex z = r2[i];
         double _Complex D;
-        char_eq(p, z, &D, NULL);
+        char_eq(c, z, &D, NULL);
         out->root[out->count] = z;
         out->residual[out->count++] = cabs(D);
         if (cimag(z) != 0.0 && out->count < DS_STABILITY_MAX_ROOTS) {
@@ -424,12 +385,94 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
             out->unstable += cimag(r2[i]) != 0.0 ? 2 : 1;
     /* D always has nontrivial roots (a = 0: lambda = 1; a > 0: infinitely many); none refined
      * means the discretisation failed, not that the state is stable. */
-    if (out->count == 0)
-        st = DS_ERR_NOT_FOUND;
-cleanup:
+    return out->count == 0 ? DS_ERR_NOT_FOUND : DS_OK;
+}
+
+/* Agreement: every refined root in the disc |lambda| <= R with Re >= -1 found at one resolution
+ * is found at the other. */
+static int agree(const double _Complex *r1, size_t c1, const double _Complex *r2, size_t c2,
+                 double R) {
+    for (int pass = 0; pass < 2; pass++) {
+        const double _Complex *x = pass ? r2 : r1, *y = pass ? r1 : r2;
+        size_t cx = pass ? c2 : c1, cy = pass ? c1 : c2;
+        for (size_t i = 0; i < cx; i++) {
+            if (cabs(x[i]) > R || creal(x[i]) < -1.0)
+                continue;
+            int f = 0;
+            for (size_t j = 0; j < cy && !f; j++)
+                f = cabs(x[i] - y[j]) <= 1e-7 * (1.0 + cabs(x[i]));
+            if (!f)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* The rounds of ds_stability_compute_cb on c's law, [lo, hi] its shifted support. */
+static ds_status rounds(stab_ctx *c, double lo, double hi, double *tq, double *wq,
+                        ds_stability_result *out) {
+    const ds_stability_params *p = c->p;
+    double T = history_length(hi), R = out->bound;
+    int point = lo == hi;
+    size_t M = (size_t)first_nodes(p, T); /* <= DS_STABILITY_MAX_NODES: checked */
+    double _Complex r1[DS_STABILITY_MAX_ROOTS * 2], r2[DS_STABILITY_MAX_ROOTS * 2];
+    size_t c1 = 0, c2 = 0;
+    int agreed = 0;
+    /* Up to four rounds, each comparing M with 1.5 M + 8 nodes, as long as the finer one stays
+     * within DS_STABILITY_MAX_NODES (the first always does: ds_stability_check). */
+    for (int round = 0; round < 4 && !agreed && finer(M) <= DS_STABILITY_MAX_NODES; round++) {
+        size_t Mb = finer(M);
+        /* The quadrature must integrate rho times a degree-Mb polynomial: Mb/2 + 32 nodes. */
+        size_t nrule, nq = point ? 1 : Mb / 2 + 48;
+        ds_status st = delay_rule(&p->delay, p->shift, lo, hi, nq, tq, wq, &nrule);
+        if (st == DS_OK)
+            st = roots_at(c, M, T, nrule, tq, wq, r1, DS_STABILITY_MAX_ROOTS * 2, &c1);
+        if (st == DS_OK)
+            st = roots_at(c, Mb, T, nrule, tq, wq, r2, DS_STABILITY_MAX_ROOTS * 2, &c2);
+        if (st != DS_OK)
+            return st;
+        agreed = agree(r1, c1, r2, c2, R);
+        out->nodes = (int)Mb;
+        M = Mb + Mb / 2;
+    }
+    return agreed ? collect(c, r2, c2, out) : DS_ERR_NOT_FOUND;
+}
+
+ds_status ds_stability_compute_cb(const ds_stability_params *p, ds_cancel_fn cancel, void *ctx,
+                                  ds_stability_result *out, ds_stop_reason *reason) {
+    if (!out || (cancel && !reason) || ds_stability_check(p, NULL, NULL, 0) != DS_OK)
+        return DS_ERR_INVALID;
+    memset(out, 0, sizeof *out);
+    if (reason)
+        *reason = DS_STOP_FINISHED;
+    double lo, hi;
+    ds__support(&p->delay, p->tail, &lo, &hi);
+    lo += p->shift;
+    hi += p->shift;
+    /* For Re lambda >= 0, |L| <= 1, so |lambda^2 - lambda| <= 2|a| bounds every unstable root. */
+    out->bound = root_bound(p->a);
+    /* Every rule has at most DS_STABILITY_MAX_NODES / 2 + 48 nodes (nq, Mb bounded). */
+    size_t qmax = lo == hi ? 1 : (DS_STABILITY_MAX_NODES / 2 + 48) * CELLS_PER_NODE;
+    double *tq = malloc(qmax * sizeof *tq), *wq = malloc(qmax * sizeof *wq);
+    stab_ctx c = {p, NULL, cancel, ctx, 0};
+    ds__lt_bins *bins = NULL;
+    ds_status st = tq && wq ? ds__lt_bins_create(&p->delay, &bins) : DS_ERR_NOMEM;
+    c.bins = bins;
+    if (st == DS_OK && !cancelled(&c))
+        st = rounds(&c, lo, hi, tq, wq, out);
+    if (c.stopped) { /* nothing partial: the result is cleared */
+        memset(out, 0, sizeof *out);
+        *reason = DS_STOP_INTERRUPTED;
+        st = DS_OK;
+    }
+    ds__lt_bins_free(bins);
     free(tq);
     free(wq);
     return st;
+}
+
+ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result *out) {
+    return ds_stability_compute_cb(p, NULL, NULL, out, NULL);
 }
 
 /* ---------------------------------------------------------------- argument principle */
