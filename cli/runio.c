@@ -103,7 +103,8 @@ static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double 
     char msg[512];
     size_t rows, cols;
     if (o->delays_path) {
-        ds_status st = ds_csv_read(o->delays_path, 0, delays, &rows, &cols, msg, sizeof msg);
+        ds_status st = ds_csv_read_max(o->delays_path, 0, ds_memory_limit(p->max_memory) / 4,
+                                       delays, &rows, &cols, msg, sizeof msg);
         if (st != DS_OK)
             return cli_usage_error("--delays", "%s", msg);
         if (rows != cols)
@@ -138,7 +139,8 @@ static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double 
         return rc;
     if (o->initial_path) {
         double *raw = NULL;
-        ds_status st = ds_csv_read(o->initial_path, 0, &raw, &rows, &cols, msg, sizeof msg);
+        ds_status st = ds_csv_read_max(o->initial_path, 0, ds_memory_limit(p->max_memory) / 4, &raw,
+                                       &rows, &cols, msg, sizeof msg);
         if (st != DS_OK)
             return cli_usage_error("--initial", "%s", msg);
         if (cols != 2 && cols != 4) {

@@ -73,6 +73,18 @@ DS_API ds_status ds_swarm_checkpoint_load(const char *path, ds_swarm **out);
  * DS_ERR_NOMEM if the values do not fit in memory; *out is NULL on every failure. */
 DS_API ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows,
                              size_t *ncols, char *msg, size_t msg_len);
+/* The bounds of every text input: a line of at most DS_CSV_MAX_LINE bytes (1 MiB), and at most
+ * DS_CSV_MAX_BYTES (1 GiB) in all for ds_csv_read. */
+#define DS_CSV_MAX_LINE 1048576
+#define DS_CSV_MAX_BYTES ((size_t)1 << 30)
+/* ds_csv_read with a file of at most max_bytes bytes (0: DS_CSV_MAX_BYTES), the same for a pipe,
+ * a FIFO or a device (counted as read; a regular file's size is checked before reading), so
+ * that its values take at most 4 max_bytes of memory (each takes 8 bytes and at least 2 of the
+ * file). DS_ERR_TOO_BIG ("path: more than .. bytes") beyond it; DS_ERR_FORMAT
+ * ("path:line: a line longer than 1048576 bytes") for a longer line: /dev/zero is refused after
+ * 1 MiB. ds_csv_read(...) is ds_csv_read_max(..., 0, ...). */
+DS_API ds_status ds_csv_read_max(const char *path, size_t cols, size_t max_bytes, double **out,
+                                 size_t *rows, size_t *ncols, char *msg, size_t msg_len);
 
 /* ---------------------------------------------------------------- H5MD output */
 

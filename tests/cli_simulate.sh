@@ -410,4 +410,25 @@ PY
 "$CLI" frobnicate >/dev/null 2>&1
 [ $? -eq 2 ] && ok "unknown command: exit 2" || bad "unknown command" "wrong exit code"
 
+# Endless inputs (issue 30, item 11): /dev/zero once grew memory without end (2 GB after 8 s);
+# now every text input stops at a line of 1 MiB, and a pipe of endless rows at a quarter of
+# --max-memory: exit 2, one line naming the option and the file, within 10 s (timeout's 124
+# otherwise).
+expect_usage "--initial /dev/zero: the line bound" "--initial: /dev/zero:1: a line longer" \
+  -N 3 --t-end 1 --initial /dev/zero
+expect_usage "--delays /dev/zero" "--delays: /dev/zero:1: a line longer" --t-end 1 --delays /dev/zero
+expect_usage "--graph file:/dev/zero" "--graph: /dev/zero:1: a line longer" \
+  -N 4 --t-end 1 --graph file:/dev/zero
+check_usage "empirical:file=/dev/zero" "--delay-law: /dev/zero:1: a line longer" \
+  timeout 10 "$CLI" stability --delay-law empirical:file=/dev/zero
+mkfifo "$tmp/rows.fifo"
+(timeout 20 yes 0.5,0.5 >"$tmp/rows.fifo" 2>/dev/null </dev/null &)
+check_usage "--initial FIFO of endless rows: a quarter of --max-memory" \
+  "--initial: $tmp/rows.fifo: more than 2684354 bytes" \
+  timeout 10 "$CLI" simulate --quiet -N 3 --t-end 1 --max-memory 0.01 --initial "$tmp/rows.fifo"
+truncate -s 3000000 "$tmp/big.csv"
+expect_usage "--initial above a quarter of --max-memory: refused before reading" \
+  "--initial: $tmp/big.csv: 3000000 bytes, more than the 2684354 allowed" \
+  -N 3 --t-end 1 --max-memory 0.01 --initial "$tmp/big.csv"
+
 finish

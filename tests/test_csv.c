@@ -8,6 +8,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 typedef struct {
     const char *name;
@@ -91,6 +95,74 @@ static void odd_files(const char *path) {
     free(v);
 }
 
+/* A child writing "1\n" into the FIFO path without end (until the reader closes it). */
+static pid_t endless_writer(const char *path) {
+    pid_t pid = fork();
+    if (pid == 0) {
+        signal(SIGPIPE, SIG_DFL);
+        FILE *f = fopen(path, "w");
+        while (f && fputs("1\n", f) >= 0)
+            ;
+        _exit(0);
+    }
+    return pid;
+}
+
+/* The bounds (issue 30, item 11): before them getline grew the line of /dev/zero without end
+ * (2 GB after 8 s) and read a pipe of endless rows until memory ran out. A line of
+ * DS_CSV_MAX_LINE bytes is read, one byte more is refused; a regular file above max_bytes is
+ * refused before reading; /dev/zero after its first MiB; a FIFO of endless rows at max_bytes. */
+static void bounds(const char *dir, const char *path) {
+    double *v = NULL;
+    size_t rows = 0, ncols = 0;
+    char msg[256];
+    for (int extra = 0; extra < 2; extra++) {
+        size_t len = DS_CSV_MAX_LINE + (size_t)extra; /* the newline included */
+        char *text = malloc(len + 1);
+        memset(text, ' ', len - 2);
+        text[len - 2] = '7';
+        text[len - 1] = '\n';
+        text[len] = '\0';
+        put_file(path, text, len);
+        free(text);
+        ds_status st = ds_csv_read(path, 0, &v, &rows, &ncols, msg, sizeof msg);
+        if (!extra)
+            tu_check(st == DS_OK && rows == 1 && v[0] == 7.0,
+                     "a line of DS_CSV_MAX_LINE bytes read", "%s %s", ds_strerror(st), msg);
+        else
+            tu_check(st == DS_ERR_FORMAT && !v &&
+                         strstr(msg, ":1: a line longer than 1048576 bytes"),
+                     "a line of DS_CSV_MAX_LINE + 1 bytes refused, naming file and line", "%s '%s'",
+                     ds_strerror(st), msg);
+        free(v);
+        v = NULL;
+    }
+    put_file(path, "1,2\n3,4\n", 0);
+    ds_status st = ds_csv_read_max(path, 0, 7, &v, &rows, &ncols, msg, sizeof msg);
+    tu_check(st == DS_ERR_TOO_BIG && !v && strstr(msg, "8 bytes, more than the 7 allowed"),
+             "a regular file above max_bytes refused up front", "%s '%s'", ds_strerror(st), msg);
+    st = ds_csv_read_max(path, 0, 8, &v, &rows, &ncols, msg, sizeof msg);
+    tu_check(st == DS_OK && rows == 2, "a regular file of max_bytes read", "%s", ds_strerror(st));
+    free(v);
+    v = NULL;
+    st = ds_csv_read("/dev/zero", 0, &v, &rows, &ncols, msg, sizeof msg);
+    tu_check(st == DS_ERR_FORMAT && !v && strstr(msg, "/dev/zero:1: a line longer"),
+             "/dev/zero refused after one line's bound", "%s '%s'", ds_strerror(st), msg);
+    char fifo[700];
+    snprintf(fifo, sizeof fifo, "%s/fifo", dir);
+    if (mkfifo(fifo, 0600) != 0) {
+        tu_check(0, "mkfifo", "%s", fifo);
+        return;
+    }
+    pid_t pid = endless_writer(fifo);
+    st = ds_csv_read_max(fifo, 0, 1 << 20, &v, &rows, &ncols, msg, sizeof msg);
+    tu_check(st == DS_ERR_TOO_BIG && !v && strstr(msg, "more than 1048576 bytes"),
+             "a FIFO of endless rows refused at max_bytes", "%s '%s'", ds_strerror(st), msg);
+    kill(pid, SIGKILL);
+    waitpid(pid, NULL, 0);
+    remove(fifo);
+}
+
 int main(void) {
     const char *dir = tu_tmpdir();
     char path[600];
@@ -113,6 +185,7 @@ int main(void) {
         free(v);
     }
     odd_files(path);
+    bounds(dir, path);
     double *v = NULL;
     size_t rows;
     char msg[256];

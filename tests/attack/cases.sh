@@ -210,3 +210,15 @@ for cmd in simulate sweep continue meanfield bifurcation stability stability-map
     done
   done
 done
+
+# ---------------------------------------------------------------- endless inputs (issue 30, item 11)
+# Every text input stops at a line of 1 MiB and a file of a quarter of --max-memory (1 GiB for an
+# empirical law's file); a pipe is counted as it is read.
+t inputs 2 '--initial.*/dev/zero' '' '' simulate -N 3 --t-end 1 --initial /dev/zero $Q
+t inputs 2 '--delays.*/dev/zero' '' '' simulate --t-end 1 --delays /dev/zero $Q
+t inputs 2 '--graph.*/dev/zero' '' '' simulate -N 4 --t-end 1 --graph file:/dev/zero $Q
+t inputs 2 '--delay-law.*/dev/zero' '' '' stability --delay-law empirical:file=/dev/zero
+pre 'mkfifo z.fifo && (timeout 20 cat /dev/zero >z.fifo 2>/dev/null </dev/null &)'
+t inputs 2 '--delay-law.*z\.fifo' '' '' stability --delay-law empirical:file=z.fifo
+pre 'mkfifo r.fifo && (timeout 20 yes 0.5,0.5 >r.fifo 2>/dev/null </dev/null &)'
+t inputs 2 '--initial.*r\.fifo.*more than' '' '' simulate -N 3 --t-end 1 --max-memory 0.01 --initial r.fifo $Q
