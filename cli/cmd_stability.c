@@ -111,6 +111,8 @@ static void stability_json(const ds_stability_params *sp, const ds_stability_res
     cli_json_object_end(&j);
     cli_json_num(&j, "root_bound", r->bound);
     cli_json_int(&j, "nodes", r->nodes);
+    if (!isinf(r->re_min))
+        cli_json_num(&j, "roots_re_min", r->re_min);
     if (verify) {
         cli_json_object(&j, "verify");
         cli_json_int(&j, "argument_principle_count", wound);
@@ -191,6 +193,9 @@ static int stability_run(const cli_run_opts *o, const stability_own *own) {
                    ds_delay_dist_mean(&p.delay), r.unstable);
         }
         printf("trivial root removed: %.3g%+.3gi\n", creal(r.trivial), cimag(r.trivial));
+        if (!isinf(r.re_min))
+            printf("roots with Re >= %g only (the law's transform diverges to the left)\n",
+                   r.re_min);
         for (size_t k = 0; k < r.count; k++)
             printf("  %.12f %+.12fi\n", creal(r.root[k]), cimag(r.root[k]));
         if (own->verify)

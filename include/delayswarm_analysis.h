@@ -232,6 +232,9 @@ typedef struct {
     double _Complex trivial;                 /* the removed root lambda = 0 as computed */
     double bound;                            /* every root with Re >= 0 has |lambda| <= bound */
     int nodes;                               /* Chebyshev nodes used (<= DS_STABILITY_MAX_NODES) */
+    double re_min; /* the roots are those with Re >= re_min: 0 for the log-normal, whose
+                      transform E[e^{-lambda tau}] diverges for Re lambda < 0 (so D has no root
+                      there; count may then be 0), -INFINITY for every other law */
 } ds_stability_result;
 
 /* Rightmost roots of D(lambda) = 0 (scalar equation; each root is double for the 2D R):

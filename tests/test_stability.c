@@ -337,6 +337,76 @@ static void empirical_million(void) {
     free(x);
 }
 
+/* ---------------------------------------------------------------- the log-normal */
+
+/* The test's own transform of shift + exp(m + s Z): the trapezoid rule in z over [-12, 12] at
+ * step 1e-3 (the integrand is analytic and below 1e-31 beyond: the rule's error is far below
+ * rounding, which is at most NZ eps of the integral of |f| <= 1 for Re lambda >= 0). */
+enum { NZ = 24001 };
+static void ln_transform(double m, double s, double shift, double _Complex lam, double _Complex *L,
+                         double _Complex *dL) {
+    double _Complex l = 0.0, t = 0.0;
+    for (int k = 0; k < NZ; k++) {
+        double z = -12.0 + 1e-3 * k, w = (k == 0 || k == NZ - 1) ? 0.5e-3 : 1e-3;
+        double tau = shift + exp(m + s * z), phi = exp(-0.5 * z * z) / sqrt(2.0 * PI);
+        double _Complex f = w * phi * cexp(-lam * tau);
+        l += f;
+        t += tau * f;
+    }
+    *L = l;
+    *dL = -t;
+}
+
+/* Issue 30, item 13: a = 3 and the log-normal m = -0.5, s = 0.2, shift 0.5 failed ("did not
+ * converge within 600 nodes": lambda = 0 was lost to Newton stepping into Re < 0, where the
+ * transform diverges, and the unstable pair was then removed as the "trivial" root). Its roots
+ * against Newton on the test's own D: they differ by at most a dL / |D'| with dL the two
+ * transforms' errors (1e-14 of int |f| for the library's quadrature, NZ eps for the test's), plus
+ * both Newton stops (1e-14 (1 + |lambda|) each). */
+static void lognormal_roots(void) {
+    const double m = -0.5, s = 0.2, shift = 0.5;
+    ds_stability_params p = ds_stability_params_default();
+    p.delay = (ds_delay_dist){.kind = DS_DELAY_LOGNORMAL, .m = m, .s = s, .shift = shift};
+    for (int c = 0; c < 3; c++) {
+        p.a = c == 0 ? 3.0 : c == 1 ? 4.0 : 1.0;
+        ds_stability_result r;
+        ds_status st = ds_stability_compute(&p, &r);
+        int w = -1;
+        ds_char_eq_count_zeros(&p.delay, p.a, 1e-7, r.bound + 1.0, r.bound + 1.0, &w);
+        char name[200];
+        if (c == 2) { /* every nontrivial root lies left of Re = 0: none to report */
+            tu_check(st == DS_OK && r.count == 0 && r.unstable == 0 && w == 0 && r.re_min == 0.0 &&
+                         r.trivial == 0.0,
+                     "log-normal, a = 1: stable, no root with Re >= 0 but lambda = 0, counted 0",
+                     "st %d count %zu unstable %d winding %d", st, r.count, r.unstable, w);
+            continue;
+        }
+        double _Complex z = c == 0 ? 0.1336 + 2.1885 * I : 0.3175 + 2.5094 * I, L, dL, D = 1.0;
+        for (int it = 0; it < 50 && cabs(D) > 0.0; it++) {
+            ln_transform(m, s, shift, z, &L, &dL);
+            D = p.a * (1.0 - L) - z + z * z;
+            double _Complex step = D / (-p.a * dL - 1.0 + 2.0 * z);
+            z -= step;
+            if (cabs(step) <= 1e-15 * (1.0 + cabs(z)))
+                break;
+        }
+        ln_transform(m, s, shift, z, &L, &dL);
+        double dD = cabs(-p.a * dL - 1.0 + 2.0 * z);
+        double tol = p.a * (1e-14 + NZ * DBL_EPSILON) / dD + 2e-14 * (1.0 + cabs(z));
+        double err = st == DS_OK && r.count ? cabs(r.root[0] - z) : INFINITY;
+        snprintf(name, sizeof name,
+                 "log-normal, a = %g: the unstable pair %.10f +- %.10fi, the test's Newton "
+                 "within %.2g",
+                 p.a, creal(z), cimag(z), tol);
+        tu_check(st == DS_OK && r.unstable == 2 && w == 2 && err <= tol && r.re_min == 0.0, name,
+                 "st %d unstable %d winding %d error %.3g", st, r.unstable, w, err);
+        if (c == 0)
+            tu_check(cabs(z - (0.1336 + 2.1885 * I)) <= 0.5e-4 * sqrt(2.0),
+                     "log-normal, a = 3: the issue's independent root +0.1336 +- 2.1885i",
+                     "%.6f %+.6fi", creal(z), cimag(z));
+    }
+}
+
 int main(void) {
     char name[160];
     const double cases[][3] = {{2, 2, 0},     {1, 0.5, 0},   {0.8, 1, 0}, {2, 2, 0.2},
@@ -491,6 +561,7 @@ int main(void) {
     ds_stability_result r;
     tu_check(ds_stability_compute(&bad, &r) == DS_ERR_INVALID, "non-finite a rejected", "accepted");
     other_laws();
+    lognormal_roots();
     bins_accuracy();
     empirical_million();
     return tu_finish();

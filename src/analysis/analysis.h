@@ -22,6 +22,11 @@ double _Complex ds__laplace_dmu(const ds_delay_dist *d, double _Complex lambda);
 ds_status ds__laplace_unchecked(const ds_delay_dist *d, double _Complex lambda, double _Complex *L,
                                 double _Complex *dL);
 
+/* The abscissa of convergence of d's transform: E[e^{-lambda tau}] exists for Re lambda >= it.
+ * 0 for the log-normal (its tail beats no exponential), -INFINITY for every other law (the
+ * gamma's and exponential's branch point aside, where the principal branch is used). */
+double ds__laplace_re_min(const ds_delay_dist *d);
+
 /* ---------------------------------------------------------------- the empirical law's bins
  *
  * laplace_bins.c: the binned moments that give an empirical law's transform in work independent

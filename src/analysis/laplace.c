@@ -352,6 +352,10 @@ ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kin
     return laplace_kind(d, kind, lambda, L, dL);
 }
 
+double ds__laplace_re_min(const ds_delay_dist *d) {
+    return d->kind == DS_DELAY_LOGNORMAL ? 0.0 : -INFINITY;
+}
+
 ds_status ds__laplace_unchecked(const ds_delay_dist *d, double _Complex lambda, double _Complex *L,
                                 double _Complex *dL) {
     return laplace_kind(d, DS_LAPLACE_EXACT, lambda, L, dL);

@@ -102,6 +102,7 @@ typedef struct {
     ds_cancel_fn cancel;
     void *cancel_ctx;
     int stopped;
+    double re_min; /* the transform exists for Re lambda >= re_min (ds__laplace_re_min) */
 } stab_ctx;
 
 static int cancelled(stab_ctx *c) {
@@ -141,6 +142,8 @@ static int newton_root(const stab_ctx *p, double _Complex *lam, double *res) {
         z -= step;
         if (!isfinite(creal(z)) || !isfinite(cimag(z)))
             return -1;
+        if (creal(z) < p->re_min) /* kept where D exists (docs/analysis.md, the log-normal) */
+            z = p->re_min + I * cimag(z);
         if (cabs(step) <= 1e-14 * (1.0 + cabs(z))) {
             char_eq(p, z, &D, NULL);
             *lam = z;
@@ -157,6 +160,10 @@ static int by_real_desc(const void *pa, const void *pb) {
         return creal(*x) > creal(*y) ? -1 : 1;
     return cimag(*x) > cimag(*y) ? -1 : (cimag(*x) < cimag(*y) ? 1 : 0);
 }
+
+/* How far left of re_min an eigenvalue may lie and still start Newton, relative to 1 + |z|: far
+ * above the eigenvalues' error where the rounds agree (1e-7). */
+#define EDGE_WIDTH 1e-3
 
 /* Eigenvalues at M nodes, refined; writes up to cap roots with Im >= 0 (deduplicated). */
 static ds_status roots_at(stab_ctx *c, size_t M, double T, size_t nq, const double *tq,
@@ -190,6 +197,14 @@ static ds_status roots_at(stab_ctx *c, size_t M, double T, size_t nq, const doub
         if (cancelled(c)) {
             st = DS_ERR_STATE;
             goto cleanup;
+        }
+        /* Where D exists only for Re >= re_min, an eigenvalue just left of it starts Newton on
+         * the line (a root on or near it, lambda = 0 among them); one further left has no root
+         * of D to approximate. */
+        if (creal(z) < c->re_min) {
+            if (creal(z) < c->re_min - EDGE_WIDTH * (1.0 + cabs(z)))
+                continue;
+            z = c->re_min + I * cimag(z);
         }
         if (newton_root(c, &z, &res))
             continue;
@@ -384,8 +399,9 @@ static ds_status collect(const stab_ctx *c, const double _Complex *r2, size_t c2
         if (i != iz && creal(r2[i]) > 1e-10)
             out->unstable += cimag(r2[i]) != 0.0 ? 2 : 1;
     /* D always has nontrivial roots (a = 0: lambda = 1; a > 0: infinitely many); none refined
-     * means the discretisation failed, not that the state is stable. */
-    return out->count == 0 ? DS_ERR_NOT_FOUND : DS_OK;
+     * means the discretisation failed, not that the state is stable, unless D exists only for
+     * Re >= re_min > -inf, where all of them may lie to the left (none is then reported). */
+    return out->count == 0 && isinf(c->re_min) ? DS_ERR_NOT_FOUND : DS_OK;
 }
 
 /* Agreement: every refined root in the disc |lambda| <= R with Re >= -1 found at one resolution
@@ -454,10 +470,11 @@ ds_status ds_stability_compute_cb(const ds_stability_params *p, ds_cancel_fn can
     /* Every rule has at most DS_STABILITY_MAX_NODES / 2 + 48 nodes (nq, Mb bounded). */
     size_t qmax = lo == hi ? 1 : (DS_STABILITY_MAX_NODES / 2 + 48) * CELLS_PER_NODE;
     double *tq = malloc(qmax * sizeof *tq), *wq = malloc(qmax * sizeof *wq);
-    stab_ctx c = {p, NULL, cancel, ctx, 0};
+    stab_ctx c = {p, NULL, cancel, ctx, 0, ds__laplace_re_min(&p->delay)};
     ds__lt_bins *bins = NULL;
     ds_status st = tq && wq ? ds__lt_bins_create(&p->delay, &bins) : DS_ERR_NOMEM;
     c.bins = bins;
+    out->re_min = c.re_min;
     if (st == DS_OK && !cancelled(&c))
         st = rounds(&c, lo, hi, tq, wq, out);
     if (c.stopped) { /* nothing partial: the result is cleared */
