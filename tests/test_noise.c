@@ -21,6 +21,7 @@
 #include "swarm_internal.h"
 #include "testutil.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -241,7 +242,7 @@ static void test_zero_noise(void) {
 }
 
 /* The test's own Heun step of free agents (a = 0) with the generator's increments: sqrt(2 D dt) z,
- * z = ds__noise_normal2(seed, i, k), component 0 on x (or the heading), 1 on y. */
+ * z = ds__noise_normal2(seed, i, k), component 0 on x (or the heading's angle), 1 on y. */
 static void own_free_heun(const ds_params *p, size_t n, uint64_t k, double *r, double *v) {
     const double dt = p->dt, g = sqrt(2.0 * p->noise) * sqrt(dt);
     for (size_t i = 0; i < n; i++) {
@@ -254,18 +255,16 @@ static void own_free_heun(const ds_params *p, size_t n, uint64_t k, double *r, d
         if (p->noise_kind == DS_NOISE_VELOCITY) {
             wx += g * z[0];
             wy += g * z[1];
-        } else {
-            wx -= g * z[0] * vy;
-            wy += g * z[0] * vx;
         }
         double pw = p->alpha - p->beta * (wx * wx + wy * wy);
         double nvx = vx + 0.5 * dt * (ax + pw * wx), nvy = vy + 0.5 * dt * (ay + pw * wy);
         if (p->noise_kind == DS_NOISE_VELOCITY) {
             nvx += g * z[0];
             nvy += g * z[1];
-        } else {
-            nvx -= g * z[0] * 0.5 * (vy + wy);
-            nvy += g * z[0] * 0.5 * (vx + wx);
+        } else { /* the drift's Heun step, then the rotation by g z[0] */
+            double th = g * z[0], ux = nvx, uy = nvy;
+            nvx = cos(th) * ux - sin(th) * uy;
+            nvy = cos(th) * uy + sin(th) * ux;
         }
         r[2 * i] = x + 0.5 * dt * (vx + wx);
         r[2 * i + 1] = y + 0.5 * dt * (vy + wy);
@@ -311,7 +310,8 @@ static void test_increments(void) {
                "%.3g\n",
                kind ? "heading" : "velocity", K, e);
         tu_check(e < 1e-13,
-                 kind ? "heading noise: the step is Heun with sqrt(2 D dt) z(seed, i, k) J v"
+                 kind ? "heading noise: the step is the drift's Heun step rotated by sqrt(2 D dt) "
+                        "z(seed, i, k)"
                       : "velocity noise: the step is Heun with sqrt(2 D dt) z(seed, i, k)",
                  "max difference %g from the test's own step", e);
     }
@@ -636,8 +636,15 @@ static void test_strong_case(const so_case *c) {
                 order_stats(ev + l * M, ev + (l + 1) * M, M, &o[1], &se[1]);
                 printf("; orders to the next %.3f +- %.3f (r), %.3f +- %.3f (v)", o[0], se[0], o[1],
                        se[1]);
+                /* An error at the rounding floor at both levels is exact, not of order 0: the
+                 * heading noise's rotation commutes with a free agent's drift, so its scheme and
+                 * the reference both give v exactly up to rounding, at most 2^14 steps of a few
+                 * eps (< 1e-10). */
+                const double *lev[2] = {er, ev};
                 for (int q = 0; q < 2; q++)
-                    if (!(o[q] + 3.0 * se[q] >= 0.9 && se[q] <= 0.1)) {
+                    if (!(mean_of(lev[q] + l * M, M) < 1e-10 &&
+                          mean_of(lev[q] + (l + 1) * M, M) < 1e-10) &&
+                        !(o[q] + 3.0 * se[q] >= 0.9 && se[q] <= 0.1)) {
                         pass = 0;
                         len += (size_t)snprintf(detail + len,
                                                 len < sizeof detail ? sizeof detail - len : 0,
@@ -797,78 +804,100 @@ static void test_stationary(void) {
 
 /* ---------------------------------------------------------------- 5. heading noise */
 
-/* Free agents with heading noise, alpha = beta = 1, started at unit speed with headings spread
- * over the circle: 4 runs (noise seeds 9 .. 12) of N = 2000, D = 0.25, dt = 0.01.
- *  - Rotational diffusion: theta(t) - theta(0) = sqrt(2 D) W(t), so E cos = exp(-D t), at
- *    t = 1, 2, 4. Standard error from the 8000 samples' own variance. Weak bias: one Heun step
- *    on the circle turns v by phi = atan(x / (1 - x^2 / 2)) + O(dt x^2), x = sqrt(2 D) dW, so
- *    E phi^2 = 2 D dt (1 + 2 D dt) + O(dt^3) and E cos = exp(-D t (1 + 2 D dt)) + O(dt^2): a
- *    bias of exp(-D t) 2 D^2 dt t; twice that is allowed. Tolerance 4 se + 4 D^2 dt t exp(-D t).
- *  - The speed: the noise's exact flow keeps |v|; the step adds per step, at |v|^2 = u* =
- *    alpha / beta, E d|v|^2 = u* dt^2 (3 D^2 - 2 alpha D) (the trapezoid's x^4 / 4, and the
- *    propulsion at the predicted |v~|^2 = u* (1 + x^2)), which the propulsion's relaxation at the
- *    rate 2 alpha balances at E |v|^2 - u* = eps = u* (1.5 D^2 / alpha - D) dt, reached as
- *    1 - exp(-2 alpha t). Tolerance 10% of eps at t = 2 and 4 (the next terms are O(dt)
- *    relative, D dt and alpha dt with O(1) constants: 1.7% measured at dt = 0.01, 0.8% at
- *    dt = 0.005; the standard error of the mean is below 1% of eps). An Ito-like corrector (J v
- *    or J v~ in place of J (v + v~) / 2) would give eps = +-D, O(1). */
-static void test_heading(void) {
-    enum { N = 2000, RUNS = 4 };
-    const size_t ns = (size_t)N * RUNS;
-    const double D = 0.25, dt = 0.01, times[3] = {1.0, 2.0, 4.0};
-    const double eps = (1.5 * D * D - D) * dt; /* alpha = beta = 1 */
-    double *init = malloc(4 * N * sizeof *init), *v = malloc(2 * N * sizeof *v);
-    double sc[3] = {0}, sc2[3] = {0}, su[3] = {0}, su2[3] = {0};
-    int ok = init && v;
-    for (size_t i = 0; ok && i < N; i++) {
-        const double th = TWO_PI * (double)i / N;
+/* Unit-speed free agents (a = 0, alpha = beta = 1: the propulsion (1 - |v|^2) v vanishes at
+ * |v| = 1, so the speed dynamics is trivial), headings spread over the circle. */
+static double *unit_start(size_t n) {
+    double *init = malloc(4 * n * sizeof *init);
+    for (size_t i = 0; init && i < n; i++) {
+        const double th = TWO_PI * (double)i / (double)n;
         init[4 * i] = init[4 * i + 1] = 0.0;
         init[4 * i + 2] = cos(th);
         init[4 * i + 3] = sin(th);
     }
-    for (int run = 0; ok && run < RUNS; run++) {
-        ds_params p = free_params(N, D, DS_NOISE_HEADING, 9 + (uint64_t)run, dt);
+    return init;
+}
+
+/* |v| kept (issue 30, item 5: the trapezoid J (v + v~) / 2 grew |v|^2 by x^4 / 4 per step, mean
+ * speed 1.44 at D = 10 and 2.05 at D = 20 with dt = 0.01, divergence from D ~ 30). Each step is
+ * now the drift's Heun step (here v + 0: prop = 1 - |v|^2 is a few eps) and the rotation
+ * (c x - s y, c y + s x): c and s within an ulp of cos and sin (eps each relative), two products
+ * and a sum rounded (3 u = 1.5 eps): |v| changes by at most 4 eps relative per step, so after K
+ * steps ||v| - 1| <= 4 K eps. */
+static void test_heading_speed(void) {
+    enum { N = 200, K = 1000 };
+    const double Ds[3] = {10.0, 20.0, 50.0}, bound = 4.0 * K * DBL_EPSILON;
+    double *init = unit_start(N), v[2 * N];
+    for (int c = 0; c < 3; c++) {
+        ds_params p = free_params(N, Ds[c], DS_NOISE_HEADING, 3, 0.01);
         p.initial = init;
-        ds_swarm *s = make(&p);
-        ok = s != NULL;
-        uint64_t done = 0;
-        for (int m = 0; ok && m < 3; m++) {
-            const uint64_t k = (uint64_t)llround(times[m] / dt);
-            ok = steps(s, k - done);
-            done = k;
+        ds_swarm *s = init ? make(&p) : NULL;
+        int ok = s && steps(s, K);
+        double worst = ok ? 0.0 : INFINITY;
+        if (ok)
             ds_swarm_velocities(s, v);
-            for (size_t i = 0; ok && i < N; i++) {
-                const double u = v[2 * i] * v[2 * i] + v[2 * i + 1] * v[2 * i + 1];
-                const double c =
-                    (v[2 * i] * init[4 * i + 2] + v[2 * i + 1] * init[4 * i + 3]) / sqrt(u);
-                sc[m] += c;
-                sc2[m] += c * c;
-                su[m] += u - 1.0;
-                su2[m] += (u - 1.0) * (u - 1.0);
+        for (size_t i = 0; ok && i < N; i++)
+            worst = fmax(worst, fabs(hypot(v[2 * i], v[2 * i + 1]) - 1.0));
+        ds_swarm_free(s);
+        char name[160];
+        snprintf(name, sizeof name,
+                 "heading noise D = %g, dt 0.01, 1000 steps: ||v| - 1| = %.2g <= 4 K eps = %.2g",
+                 Ds[c], worst, bound);
+        tu_check(worst <= bound, name, "worst %.3g", worst);
+    }
+    free(init);
+}
+
+/* The heading's diffusion: after time T the angle turned (summed step by step from consecutive
+ * velocities, each step's turn below pi) has variance 2 D T, and E cos = exp(-D T); no weak
+ * bias is left (the rotation is the noise's exact flow, which commutes with this drift). For n
+ * samples the sample variance's standard error is 2 D T sqrt(2 / (n - 1)) (normal angle), the
+ * mean cosine's its own sample sd / sqrt(n): tolerance 4 standard errors each. */
+static void test_heading(void) {
+    enum { N = 4000 };
+    const double Ds[2] = {0.25, 10.0}, dt = 0.01, T = 1.0;
+    const uint64_t K = (uint64_t)llround(T / dt);
+    double *init = unit_start(N), *prev = malloc(2 * N * sizeof *prev);
+    double *v = malloc(2 * N * sizeof *v), *turn = calloc(N, sizeof *turn);
+    for (int c = 0; c < 2; c++) {
+        ds_params p = free_params(N, Ds[c], DS_NOISE_HEADING, 9, dt);
+        p.initial = init;
+        ds_swarm *s = init && prev && v && turn ? make(&p) : NULL;
+        int ok = s != NULL;
+        for (size_t i = 0; ok && i < N; i++) {
+            prev[2 * i] = init[4 * i + 2];
+            prev[2 * i + 1] = init[4 * i + 3];
+            turn[i] = 0.0;
+        }
+        for (uint64_t k = 0; ok && k < K; k++) {
+            ok = steps(s, 1);
+            ds_swarm_velocities(s, v);
+            for (size_t i = 0; i < N; i++) {
+                const double x = prev[2 * i], y = prev[2 * i + 1], u = v[2 * i], w = v[2 * i + 1];
+                turn[i] += atan2(x * w - y * u, x * u + y * w);
+                prev[2 * i] = u;
+                prev[2 * i + 1] = w;
             }
         }
         ds_swarm_free(s);
+        double m = 0.0, m2 = 0.0, sc = 0.0, sc2 = 0.0;
+        for (size_t i = 0; ok && i < N; i++) {
+            m += turn[i];
+            m2 += turn[i] * turn[i];
+            sc += cos(turn[i]);
+            sc2 += cos(turn[i]) * cos(turn[i]);
+        }
+        const double var = (m2 - m * m / N) / (N - 1), want = 2.0 * Ds[c] * T;
+        const double tol_v = 4.0 * want * sqrt(2.0 / (N - 1)), mc = sc / N;
+        const double tol_c = 4.0 * sqrt((sc2 / N - mc * mc) / N), ex = exp(-Ds[c] * T);
+        char name[200];
+        snprintf(name, sizeof name,
+                 "heading noise D = %g: Var(angle at T = 1) %.4f = 2 D T %.4f within %.4f; E cos "
+                 "%.4f = exp(-D T) %.4f within %.4f",
+                 Ds[c], var, want, tol_v, mc, ex, tol_c);
+        tu_check(ok && fabs(var - want) <= tol_v && fabs(mc - ex) <= tol_c, name, "%s",
+                 ok ? "outside" : "a step failed");
     }
-    int pass_c = ok, pass_u = ok;
-    for (int m = 0; ok && m < 3; m++) {
-        const double t = times[m], mc = sc[m] / (double)ns, ex = exp(-D * t);
-        const double se = sqrt((sc2[m] / (double)ns - mc * mc) / (double)ns);
-        const double tol = 4.0 * se + 4.0 * D * D * dt * t * ex;
-        const double du = su[m] / (double)ns, pu = eps * (1.0 - exp(-2.0 * t));
-        const double se_u = sqrt((su2[m] / (double)ns - du * du) / (double)ns);
-        printf("# heading noise D %g, dt %g, %zu agents, t = %g: E cos(theta - theta0) %.5f "
-               "(se %.5f, tolerance %.5f) exp(-D t) %.5f; E |v|^2 - 1 = %.5e (se %.1e) "
-               "predicted %.5e\n",
-               D, dt, ns, t, mc, se, tol, ex, du, se_u, pu);
-        pass_c &= fabs(mc - ex) <= tol;
-        if (m > 0)
-            pass_u &= fabs(du - pu) <= 0.1 * fabs(eps) && se_u < 0.01 * fabs(eps);
-    }
-    tu_check(pass_c, "heading noise: E cos(theta(t) - theta(0)) = exp(-D t) at t = 1, 2, 4",
-             "see the lines above");
-    tu_check(pass_u, "heading noise: E |v|^2 - 1 = (1.5 D^2 - D) dt (1 - exp(-2 t)) within 10%",
-             "see the lines above");
-    free(init), free(v);
+    free(init), free(prev), free(v), free(turn);
 }
 
 /* ---------------------------------------------------------------- 6. threads, checkpoints */
@@ -940,10 +969,11 @@ int main(int argc, char **argv) {
     static const struct {
         const char *name;
         void (*fn)(void);
-    } tests[] = {
-        {"generator", test_generator}, {"zero", test_zero_noise}, {"increments", test_increments},
-        {"n", test_n_independent},     {"strong", test_strong},   {"stationary", test_stationary},
-        {"heading", test_heading},     {"threads", test_threads}, {"checkpoint", test_checkpoint}};
+    } tests[] = {{"generator", test_generator},   {"zero", test_zero_noise},
+                 {"increments", test_increments}, {"n", test_n_independent},
+                 {"strong", test_strong},         {"stationary", test_stationary},
+                 {"heading", test_heading},       {"speed", test_heading_speed},
+                 {"threads", test_threads},       {"checkpoint", test_checkpoint}};
     for (size_t q = 0; q < sizeof tests / sizeof tests[0]; q++) {
         int run = argc < 2;
         for (int a = 1; a < argc; a++)

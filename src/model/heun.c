@@ -10,9 +10,9 @@
  * rounded lane by lane. The two places where the scalar code mixes components are rebuilt from
  * swapped lanes: |v|^2 = vx vx + vy vy is (v v) + swap(v v), the same in both lanes because
  * addition commutes; the divergence test sums ((rx + ry) + vx) + vy in the even lane exactly as
- * the scalar code does. The heading noise's rotation -W vy, +W vx is W times swap(v) with the
- * x lane's sign flipped (x - W y and x + W (-y) are the same number). With -ffp-contract=off
- * (CMake) no multiply-add is fused in either version.
+ * the scalar code does. The heading noise's rotation (c x - s y, c y + s x) is c v plus s times
+ * swap(v) with the x lane's sign flipped (c x - s y and c x + s (-y) are the same number). With
+ * -ffp-contract=off (CMake) no multiply-add is fused in either version.
  */
 #include "swarm_internal.h"
 
@@ -33,7 +33,7 @@ static inline __attribute__((always_inline)) int agent_sse2(const ds__heun *hp, 
     const __m128d alpha = _mm_set1_pd(hp->alpha), beta = _mm_set1_pd(hp->beta);
     const __m128d cs = _mm_set1_pd(uni ? hp->cs0 : hp->cs[q]);
     const __m128d cd = _mm_set1_pd(uni ? hp->cd0 : hp->cd[q]);
-    const __m128d half = _mm_set1_pd(0.5), xsign = _mm_set_pd(0.0, -0.0);
+    const __m128d xsign = _mm_set_pd(0.0, -0.0);
     const __m128d r = _mm_loadu_pd(hp->r + 2 * q), v = _mm_loadu_pd(hp->v + 2 * q);
     __m128d dn;
     if (hp->blk) {
@@ -51,9 +51,6 @@ static inline __attribute__((always_inline)) int agent_sse2(const ds__heun *hp, 
     __m128d pv = _mm_add_pd(v, _mm_mul_pd(dt, a));
     if (nk == DS__HEUN_NOISE_VEL)
         pv = _mm_add_pd(pv, _mm_loadu_pd(hp->W + 2 * q));
-    else if (nk == DS__HEUN_NOISE_HEAD)
-        pv = _mm_add_pd(
-            pv, _mm_mul_pd(_mm_set1_pd(hp->W[q]), _mm_xor_pd(_mm_shuffle_pd(v, v, 1), xsign)));
     /* corrector */
     vv = _mm_mul_pd(pv, pv);
     prop = _mm_sub_pd(alpha, _mm_mul_pd(beta, _mm_add_pd(vv, _mm_shuffle_pd(vv, vv, 1))));
@@ -63,10 +60,11 @@ static inline __attribute__((always_inline)) int agent_sse2(const ds__heun *hp, 
     __m128d nv = _mm_add_pd(v, _mm_mul_pd(hdt, _mm_add_pd(a, b)));
     if (nk == DS__HEUN_NOISE_VEL) {
         nv = _mm_add_pd(nv, _mm_loadu_pd(hp->W + 2 * q));
-    } else if (nk == DS__HEUN_NOISE_HEAD) {
-        __m128d m = _mm_mul_pd(half, _mm_add_pd(v, pv));
+    } else if (nk == DS__HEUN_NOISE_HEAD) { /* (c nvx + s (-nvy), c nvy + s nvx) */
+        const __m128d w = _mm_loadu_pd(hp->W + 2 * q);
         nv = _mm_add_pd(
-            nv, _mm_mul_pd(_mm_set1_pd(hp->W[q]), _mm_xor_pd(_mm_shuffle_pd(m, m, 1), xsign)));
+            _mm_mul_pd(_mm_unpacklo_pd(w, w), nv),
+            _mm_mul_pd(_mm_unpackhi_pd(w, w), _mm_xor_pd(_mm_shuffle_pd(nv, nv, 1), xsign)));
     }
     _mm_storeu_pd(hp->r + 2 * q, nr);
     _mm_storeu_pd(hp->v + 2 * q, nv);
@@ -89,8 +87,8 @@ static inline __attribute__((always_inline)) int run_sse2(const ds__heun *hp, si
 }
 
 /* Four agents per register: lanes (x0, y0, x1, y1, x2, y2, x3, y3). Per-agent scalars (the
- * coupling when it differs between agents, the heading noise) are spread to both lanes of
- * their agent. The last group of fewer than four agents goes through the same loop with masked
+ * coupling when it differs between agents, the heading's cosine and sine) are spread to both lanes
+ * of their agent. The last group of fewer than four agents goes through the same loop with masked
  * loads and stores (an SSE2 loop for those few, whose chain of dependent operations nothing
  * overlaps, measured 1.7% of a Monte Carlo run for the two agents past 48). */
 /* One group of cnt <= 4 agents from agent q (cnt is the constant 4 in the main loop, where the
@@ -102,7 +100,7 @@ group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, cons
     const size_t L = hp->L, stride = 4 * L, head = hp->head;
     const __m512d dt = _mm512_set1_pd(hp->dt), hdt = _mm512_set1_pd(0.5 * hp->dt);
     const __m512d alpha = _mm512_set1_pd(unit ? 1.0 : hp->alpha), beta = _mm512_set1_pd(hp->beta);
-    const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
+    const __m512d zero = _mm512_setzero_pd();
     const __m512i spread = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0);
     const __m512i xsign = _mm512_set_epi64(0, INT64_MIN, 0, INT64_MIN, 0, INT64_MIN, 0, INT64_MIN);
     __m512d cs = _mm512_set1_pd(hp->cs0), cd = _mm512_set1_pd(hp->cd0);
@@ -133,9 +131,7 @@ group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, cons
         dn = _mm512_maskz_loadu_pd(m2, Dp + 2 * q);
     }
     __m512d w = zero;
-    if (nk == DS__HEUN_NOISE_HEAD)
-        w = _mm512_permutexvar_pd(spread, _mm512_maskz_loadu_pd(m1, W + q));
-    else if (nk == DS__HEUN_NOISE_VEL)
+    if (nk != DS__HEUN_NOISE_OFF) /* (dWx, dWy) or the heading's (cos, sin) per agent */
         w = _mm512_maskz_loadu_pd(m2, W + 2 * q);
     /* predictor */
     __m512d vv = _mm512_mul_pd(v, v);
@@ -148,10 +144,6 @@ group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, cons
     __m512d pv = _mm512_add_pd(v, _mm512_mul_pd(dt, a));
     if (nk == DS__HEUN_NOISE_VEL)
         pv = _mm512_add_pd(pv, w);
-    else if (nk == DS__HEUN_NOISE_HEAD)
-        pv = _mm512_add_pd(
-            pv, _mm512_mul_pd(w, _mm512_castsi512_pd(_mm512_xor_si512(
-                                     _mm512_castpd_si512(_mm512_permute_pd(v, 0x55)), xsign))));
     /* corrector */
     vv = _mm512_mul_pd(pv, pv);
     prop = _mm512_sub_pd(
@@ -163,11 +155,11 @@ group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, cons
     __m512d nv = _mm512_add_pd(v, _mm512_mul_pd(hdt, _mm512_add_pd(a, b)));
     if (nk == DS__HEUN_NOISE_VEL) {
         nv = _mm512_add_pd(nv, w);
-    } else if (nk == DS__HEUN_NOISE_HEAD) {
-        __m512d m = _mm512_mul_pd(half, _mm512_add_pd(v, pv));
-        nv = _mm512_add_pd(
-            nv, _mm512_mul_pd(w, _mm512_castsi512_pd(_mm512_xor_si512(
-                                     _mm512_castpd_si512(_mm512_permute_pd(m, 0x55)), xsign))));
+    } else if (nk == DS__HEUN_NOISE_HEAD) { /* (c nvx + s (-nvy), c nvy + s nvx) */
+        const __m512d jv = _mm512_castsi512_pd(
+            _mm512_xor_si512(_mm512_castpd_si512(_mm512_permute_pd(nv, 0x55)), xsign));
+        nv = _mm512_add_pd(_mm512_mul_pd(_mm512_permute_pd(w, 0x00), nv),
+                           _mm512_mul_pd(_mm512_permute_pd(w, 0xFF), jv));
     }
     _mm512_mask_storeu_pd(rr + 2 * q, m2, nr);
     _mm512_mask_storeu_pd(vr + 2 * q, m2, nv);
@@ -196,8 +188,8 @@ group_avx512(const ds__heun *hp, size_t q, const size_t cnt, const int uni, cons
 }
 
 /* Four agents per register: lanes (x0, y0, x1, y1, x2, y2, x3, y3). Per-agent scalars (the
- * coupling when it differs between agents, the heading noise) are spread to both lanes of
- * their agent. The last group of fewer than four agents goes through the same code with masked
+ * coupling when it differs between agents, the heading's cosine and sine) are spread to both lanes
+ * of their agent. The last group of fewer than four agents goes through the same code with masked
  * loads and stores (an SSE2 loop for those few, whose chain of dependent operations nothing
  * overlaps, measured 1.7% of a Monte Carlo run for the two agents past 48). The parameters are
  * copied to a local, which no store through its pointers can alias (reloading the fields at every
@@ -227,7 +219,7 @@ run_avx2(const ds__heun *hp, const int uni, const int unit, const int nk) {
     const size_t L = h.L, stride = 4 * L, head = h.head, n2 = h.n & ~(size_t)1;
     const __m256d dt = _mm256_set1_pd(h.dt), hdt = _mm256_set1_pd(0.5 * h.dt);
     const __m256d alpha = _mm256_set1_pd(unit ? 1.0 : h.alpha), beta = _mm256_set1_pd(h.beta);
-    const __m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
+    const __m256d zero = _mm256_setzero_pd();
     const __m256d xsign = _mm256_set_pd(0.0, -0.0, 0.0, -0.0);
     __m256d cs = _mm256_set1_pd(h.cs0), cd = _mm256_set1_pd(h.cd0);
     const double *restrict cs_ = h.cs, *restrict cd_ = h.cd, *restrict D = h.D;
@@ -251,9 +243,7 @@ run_avx2(const ds__heun *hp, const int uni, const int unit, const int nk) {
             dn = _mm256_loadu_pd(Dp + 2 * q);
         }
         __m256d w = zero;
-        if (nk == DS__HEUN_NOISE_HEAD)
-            w = _mm256_permute4x64_pd(_mm256_castpd128_pd256(_mm_loadu_pd(W + q)), 0x50);
-        else if (nk == DS__HEUN_NOISE_VEL)
+        if (nk != DS__HEUN_NOISE_OFF) /* (dWx, dWy) or the heading's (cos, sin) per agent */
             w = _mm256_loadu_pd(W + 2 * q);
         /* predictor */
         __m256d vv = _mm256_mul_pd(v, v);
@@ -265,9 +255,6 @@ run_avx2(const ds__heun *hp, const int uni, const int unit, const int nk) {
         __m256d pv = _mm256_add_pd(v, _mm256_mul_pd(dt, a));
         if (nk == DS__HEUN_NOISE_VEL)
             pv = _mm256_add_pd(pv, w);
-        else if (nk == DS__HEUN_NOISE_HEAD)
-            pv = _mm256_add_pd(pv,
-                               _mm256_mul_pd(w, _mm256_xor_pd(_mm256_permute_pd(v, 0x5), xsign)));
         /* corrector */
         vv = _mm256_mul_pd(pv, pv);
         s2 = _mm256_add_pd(vv, _mm256_permute_pd(vv, 0x5));
@@ -278,10 +265,10 @@ run_avx2(const ds__heun *hp, const int uni, const int unit, const int nk) {
         __m256d nv = _mm256_add_pd(v, _mm256_mul_pd(hdt, _mm256_add_pd(a, b)));
         if (nk == DS__HEUN_NOISE_VEL) {
             nv = _mm256_add_pd(nv, w);
-        } else if (nk == DS__HEUN_NOISE_HEAD) {
-            __m256d m = _mm256_mul_pd(half, _mm256_add_pd(v, pv));
-            nv = _mm256_add_pd(nv,
-                               _mm256_mul_pd(w, _mm256_xor_pd(_mm256_permute_pd(m, 0x5), xsign)));
+        } else if (nk == DS__HEUN_NOISE_HEAD) { /* (c nvx + s (-nvy), c nvy + s nvx) */
+            const __m256d jv = _mm256_xor_pd(_mm256_permute_pd(nv, 0x5), xsign);
+            nv = _mm256_add_pd(_mm256_mul_pd(_mm256_permute_pd(w, 0x0), nv),
+                               _mm256_mul_pd(_mm256_permute_pd(w, 0xF), jv));
         }
         _mm256_storeu_pd(rr + 2 * q, nr);
         _mm256_storeu_pd(vr + 2 * q, nv);

@@ -6,7 +6,8 @@
  * two uniforms give two normals by Box-Muller, component 0 (x, or the heading's only one) and
  * component 1 (y). So a step's noise is a pure function of (noise seed, agent, step, component):
  * nothing to save in a checkpoint, the same for any thread or rank count, and independent of N
- * (agent i's path does not change when agents are added).
+ * (agent i's path does not change when agents are added). For the heading noise w holds, per
+ * agent, the cosine and sine of the step's rotation angle sqrt(2 D) dW (docs/model.md, "Noise").
  */
 #include "swarm_internal.h"
 
@@ -37,8 +38,14 @@ void ds__noise_fill(const ds_swarm *s, uint64_t k, double *w) {
             dw[0] *= sdt;
             dw[1] *= sdt;
         }
-        for (int c = 0; c < comps; c++)
-            w[comps * i + (size_t)c] = amp * dw[c];
+        if (comps == 2) {
+            w[2 * i] = amp * dw[0];
+            w[2 * i + 1] = amp * dw[1];
+        } else { /* the heading's rotation by the angle sqrt(2 D) dW, as its cosine and sine */
+            const double th = amp * dw[0];
+            w[2 * i] = cos(th);
+            w[2 * i + 1] = sin(th);
+        }
     }
 }
 

@@ -992,7 +992,7 @@ enum { NOISE_OFF, NOISE_VEL, NOISE_HEAD };
  * at t_{k+1} from the block. uni: every agent has the coupling of agent 0 (c_self[0], c_d[0]);
  * F: the repulsion at t_k or NULL; nk, W: the noise and its increments. Inlined into each call
  * with its constants. Stochastic Heun: the predicted velocity gets the increment once,
- * v~ = v + dt a + sqrt(2D) dW (or + sqrt(2D) dW J v for the heading). */
+ * v~ = v + dt a + sqrt(2D) dW (nothing for the heading, whose rotation follows the step). */
 static inline __attribute__((always_inline)) void
 predictor(ds_swarm *s, const double *blk, size_t head, const int uni, const double alpha,
           const double beta, const double *F, const int nk, const double *W) {
@@ -1022,10 +1022,7 @@ predictor(ds_swarm *s, const double *blk, size_t head, const int uni, const doub
         if (nk == NOISE_VEL) {
             nvx += W[2 * q];
             nvy += W[2 * q + 1];
-        } else if (nk == NOISE_HEAD) {
-            nvx -= W[q] * vy;
-            nvy += W[q] * vx;
-        }
+        } /* the heading's rotation comes after the drift's step (corrector) */
         vp[2 * q] = nvx;
         vp[2 * q + 1] = nvy;
         double *h = hist + q * stride;
@@ -1038,8 +1035,8 @@ predictor(ds_swarm *s, const double *blk, size_t head, const int uni, const doub
 
 /* The corrector half: the committed state at t_{k+1} and its history slot; returns whether it
  * is finite. Parameters as predictor's (F: the repulsion at the predicted positions). The noise
- * enters with the same increment: v + dt/2 (a + a~) + sqrt(2D) dW, or for the heading (the
- * Stratonovich trapezoid) + sqrt(2D) dW J (v + v~) / 2. */
+ * enters with the same increment: v + dt/2 (a + a~) + sqrt(2D) dW, or for the heading that
+ * velocity rotated by sqrt(2D) dW (the noise's exact flow after the drift's step: |v| kept). */
 static inline __attribute__((always_inline)) int corrector(ds_swarm *s, size_t head, const int uni,
                                                            const double alpha, const double beta,
                                                            const double *F, const int nk,
@@ -1070,9 +1067,10 @@ static inline __attribute__((always_inline)) int corrector(ds_swarm *s, size_t h
         if (nk == NOISE_VEL) {
             nvx += W[2 * q];
             nvy += W[2 * q + 1];
-        } else if (nk == NOISE_HEAD) {
-            nvx -= W[q] * (0.5 * (v[2 * q + 1] + vy));
-            nvy += W[q] * (0.5 * (v[2 * q] + vx));
+        } else if (nk == NOISE_HEAD) { /* v rotated by the angle whose cosine and sine are W */
+            const double c = W[2 * q], sn = W[2 * q + 1], ux = nvx, uy = nvy;
+            nvx = c * ux - sn * uy;
+            nvy = c * uy + sn * ux;
         }
         r[2 * q] = nrx;
         r[2 * q + 1] = nry;
