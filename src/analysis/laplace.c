@@ -29,6 +29,7 @@
 
 #include <cerf.h>
 #include <math.h>
+#include <stdatomic.h>
 
 #define SQRT1_2 0.70710678118654752440
 #define INV_SQRT_2PI 0.39894228040143267794
@@ -129,6 +130,19 @@ static ds_status gamma_lt(double shape, double scale, double shift, double _Comp
     *l = cexp(-shape * clog(z) - lambda * shift);
     *dl = (-shape * scale / z - shift) * *l;
     return DS_OK;
+}
+
+/* The empirical transforms' work (analysis.h, ds__lt_work). */
+static _Atomic unsigned long long lt_evals, lt_terms;
+
+void ds__lt_work(unsigned long long *evals, unsigned long long *terms) {
+    *evals = atomic_load_explicit(&lt_evals, memory_order_relaxed);
+    *terms = atomic_load_explicit(&lt_terms, memory_order_relaxed);
+}
+
+void ds__lt_count(unsigned long long terms) {
+    atomic_fetch_add_explicit(&lt_evals, 1, memory_order_relaxed);
+    atomic_fetch_add_explicit(&lt_terms, terms, memory_order_relaxed);
 }
 
 static ds_status empirical_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,

@@ -17,7 +17,6 @@
 #include "laws.h"
 
 #include <math.h>
-#include <stdatomic.h>
 #include <stdlib.h>
 
 #define NMOM (DS__LT_PMAX + 2)
@@ -26,18 +25,6 @@ struct ds__lt_bins {
     double lo, r, h;
     double *nu; /* DS__LT_BINS * NMOM */
 };
-
-static _Atomic unsigned long long lt_evals, lt_terms;
-
-void ds__lt_work(unsigned long long *evals, unsigned long long *terms) {
-    *evals = atomic_load_explicit(&lt_evals, memory_order_relaxed);
-    *terms = atomic_load_explicit(&lt_terms, memory_order_relaxed);
-}
-
-void ds__lt_count(unsigned long long terms) {
-    atomic_fetch_add_explicit(&lt_evals, 1, memory_order_relaxed);
-    atomic_fetch_add_explicit(&lt_terms, terms, memory_order_relaxed);
-}
 
 /* Adds the part [u, v] of bin j holding mass part: part times the mean of s^p over [su, sv],
  * (sv^{p+1} - su^{p+1}) / ((p + 1)(sv - su)), as the sum d_{p+1} / (p + 1) of
