@@ -113,6 +113,8 @@ static void stability_json(const ds_stability_params *sp, const ds_stability_res
     cli_json_object_end(&j);
     cli_json_num(&j, "root_bound", r->bound);
     cli_json_int(&j, "nodes", r->nodes);
+    if (!isinf(r->re_min))
+        cli_json_num(&j, "roots_re_min", r->re_min);
     if (verify) {
         cli_json_object(&j, "verify");
         cli_json_int(&j, "argument_principle_count", wound);
@@ -128,6 +130,12 @@ static const char *stability_failure(ds_status st) {
 }
 
 static int stability_run(const cli_run_opts *o, const stability_own *own);
+
+/* The library's cancel callback: the SIGINT/SIGTERM flag. */
+static int cancel_on_signal(void *ctx) {
+    (void)ctx;
+    return cli_interrupted();
+}
 
 int cmd_stability(int argc, char **argv) {
     cli_run_opts o;
@@ -154,7 +162,10 @@ static int stability_run(const cli_run_opts *o, const stability_own *own) {
     if ((rc = stability_usage(&p, "")))
         return rc;
     ds_stability_result r;
-    ds_status st = ds_stability_compute(&p, &r);
+    ds_stop_reason why;
+    ds_status st = ds_stability_compute_cb(&p, cancel_on_signal, NULL, &r, &why);
+    if (st == DS_OK && why == DS_STOP_INTERRUPTED)
+        return cli_runtime_error("stability: interrupted; nothing was written");
     if (st != DS_OK)
         return cli_runtime_error("stability: %s", stability_failure(st)), cli_exit_code(st);
     int wound = -1, agree = 1;
@@ -184,6 +195,9 @@ static int stability_run(const cli_run_opts *o, const stability_own *own) {
                    ds_delay_dist_mean(&p.delay), r.unstable);
         }
         printf("trivial root removed: %.3g%+.3gi\n", creal(r.trivial), cimag(r.trivial));
+        if (!isinf(r.re_min))
+            printf("roots with Re >= %g only (the law's transform diverges to the left)\n",
+                   r.re_min);
         for (size_t k = 0; k < r.count; k++)
             printf("  %.12f %+.12fi\n", creal(r.root[k]), cimag(r.root[k]));
         if (own->verify)
@@ -270,11 +284,6 @@ const cli_command cli_cmd_stability_map = {
     .nuses = CLI_COUNT(map_uses),
 };
 
-static int map_interrupted(void *ctx) {
-    (void)ctx;
-    return cli_interrupted();
-}
-
 /* Required values, size and (with --plot) ascending order; 0 or the usage exit code. */
 static int map_validate(const map_own *g, const cli_run_opts *o, ds_stability_map_params *mp) {
     if (!g->a || !g->mu)
@@ -295,7 +304,7 @@ static int map_validate(const map_own *g, const cli_run_opts *o, ds_stability_ma
     mp->a = g->a;
     mp->mu = g->mu;
     mp->threads = o->p.threads;
-    mp->cancel = map_interrupted;
+    mp->cancel = cancel_on_signal;
     size_t cell;
     ds_param_id field;
     char msg[400];

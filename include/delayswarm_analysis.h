@@ -232,6 +232,9 @@ typedef struct {
     double _Complex trivial;                 /* the removed root lambda = 0 as computed */
     double bound;                            /* every root with Re >= 0 has |lambda| <= bound */
     int nodes;                               /* Chebyshev nodes used (<= DS_STABILITY_MAX_NODES) */
+    double re_min; /* the roots are those with Re >= re_min: 0 for the log-normal, whose
+                      transform E[e^{-lambda tau}] diverges for Re lambda < 0 (so D has no root
+                      there; count may then be 0), -INFINITY for every other law */
 } ds_stability_result;
 
 /* Rightmost roots of D(lambda) = 0 (scalar equation; each root is double for the 2D R):
@@ -241,6 +244,15 @@ typedef struct {
  * DS_ERR_INVALID where ds_stability_check fails (nothing computed), DS_ERR_NOT_FOUND if the
  * roots never agree or no nontrivial root is refined, DS_ERR_EXTERNAL if LAPACK fails. */
 DS_API ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result *out);
+/* The same, calling cancel(ctx) before the computation, before each eigenvalue's Newton
+ * refinement and thus between the rounds (cancel may be NULL; reason may be NULL only then). A
+ * nonzero return stops it: DS_OK with *reason DS_STOP_INTERRUPTED and *out cleared (count 0:
+ * nothing partial); otherwise *reason is DS_STOP_FINISHED and the status and *out are those of
+ * ds_stability_compute. An empirical law of 8192 samples or more evaluates its
+ * transform from binned moments, in work independent of the sample count (docs/analysis.md). */
+DS_API ds_status ds_stability_compute_cb(const ds_stability_params *p, ds_cancel_fn cancel,
+                                         void *ctx, ds_stability_result *out,
+                                         ds_stop_reason *reason);
 
 /* The most evaluations of D along one side of the rectangle of ds_char_eq_count_zeros (about a
  * second of work): a side that needs more is refused rather than sampled without end. */

@@ -6,6 +6,7 @@
 #include "testutil.h"
 
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -237,6 +238,175 @@ static void other_laws(void) {
 
 /* A list of cases, each a few lines against its oracle, in the order the header documents them:
  * long as a whole, not split because each case reads alone. */
+/* ---------------------------------------------------------------- the empirical law's bins */
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* n sorted delays 0.5 + u^2, u the golden-ratio sequence (a skewed law on [0.5, 1.5]). */
+static double *skewed_samples(size_t n) {
+    double *x = malloc(n * sizeof *x);
+    for (size_t k = 0; x && k < n; k++) {
+        double u = fmod(0.5 + (double)k * 0.6180339887498949, 1.0);
+        x[k] = 0.5 + u * u;
+    }
+    if (x)
+        qsort(x, n, sizeof *x, cmp_double);
+    return x;
+}
+
+/* The binned transform against the exact sum over the pieces: within the stated bound
+ * DS__LT_TOL E (hi E for L') plus the exact sum's own rounding, at most M eps E (M pieces, each
+ * term rounded to a few eps of its size, which is at most its mass times E). */
+static void bins_accuracy(void) {
+    const size_t n = 200000;
+    double *x = skewed_samples(n);
+    ds_delay_dist d = {.kind = DS_DELAY_EMPIRICAL, .samples = x, .nsamples = n};
+    ds__lt_bins *b = NULL;
+    tu_check(x && ds__lt_bins_create(&d, &b) == DS_OK && b, "empirical bins created", "%zu samples",
+             n);
+    const double _Complex lams[] = {
+        0.0,        1.0,          3.0 * I, -0.5 + 2.0 * I, 0.2 + 40.0 * I, -2.0 + 900.0 * I,
+        5000.0 * I, 3e4 + 1e4 * I};
+    double worst = 0.0;
+    for (size_t i = 0; b && i < sizeof lams / sizeof lams[0]; i++) {
+        double _Complex l, dl, le, dle;
+        ds__laplace_binned(&d, b, lams[i], &l, &dl);
+        ds__laplace_unchecked(&d, lams[i], &le, &dle);
+        double E = fmax(exp(-creal(lams[i]) * x[0]), exp(-creal(lams[i]) * x[n - 1]));
+        double tol = (DS__LT_TOL + (double)n * DBL_EPSILON) * E;
+        worst = fmax(worst, fmax(cabs(l - le), cabs(dl - dle) / x[n - 1]) / tol);
+    }
+    tu_check(worst <= 1.0, "binned transform within its bound of the exact sum (8 lambdas)",
+             "worst error / bound %.3g", worst);
+    ds__lt_bins_free(b);
+    free(x);
+}
+
+static int cancel_after(void *ctx) {
+    int *left = ctx;
+    return --*left < 0;
+}
+
+/* 10^6 samples: the work is counted, not timed. Every evaluation of the binned transform sums
+ * DS__LT_BINS bins times at most DS__LT_PMAX + 1 orders, an exact one every piece: the total
+ * must stay below evals DS__LT_BINS (DS__LT_PMAX + 1) plus 16 exact sums (the unchecked
+ * sum costs n terms; before the bins every evaluation was one, a million terms). The roots are
+ * roots of the exact D to its rounding: |D_exact| <= residual + a (DS__LT_TOL + n eps) E, E <= 1
+ * for Re >= 0 and e^{|Re| 1.5} below. */
+static void empirical_million(void) {
+    const size_t n = 1000000;
+    double *x = skewed_samples(n);
+    ds_stability_params p = ds_stability_params_default();
+    p.a = 3.0;
+    p.delay = (ds_delay_dist){.kind = DS_DELAY_EMPIRICAL, .samples = x, .nsamples = n};
+    unsigned long long e0, t0, e1, t1;
+    ds__lt_work(&e0, &t0);
+    ds_stability_result r;
+    ds_status st = x ? ds_stability_compute(&p, &r) : DS_ERR_NOMEM;
+    ds__lt_work(&e1, &t1);
+    unsigned long long evals = e1 - e0, terms = t1 - t0;
+    double cap = (double)evals * DS__LT_BINS * (DS__LT_PMAX + 1) + 16.0 * (double)n;
+    char name[160];
+    snprintf(name, sizeof name,
+             "10^6 samples: stability in %llu evaluations, %llu terms, within the bound %.3g",
+             evals, terms, cap);
+    tu_check(st == DS_OK && r.count > 0 && (double)terms <= cap, name,
+             "st %d: %llu evaluations, %llu terms, bound %.3g", st, evals, terms, cap);
+    double worst = 0.0;
+    for (size_t k = 0; st == DS_OK && k < r.count && k < 6; k++) {
+        double _Complex D;
+        ds_char_eq_eval(&p.delay, DS_LAPLACE_EXACT, p.a, r.root[k], &D, NULL);
+        double E = fmax(1.0, exp(-creal(r.root[k]) * x[n - 1]));
+        double tol = r.residual[k] + p.a * (DS__LT_TOL + (double)n * DBL_EPSILON) * E;
+        worst = fmax(worst, cabs(D) / tol);
+    }
+    tu_check(worst <= 1.0, "10^6 samples: the roots solve the exact D to its rounding",
+             "worst |D| / bound %.3g", worst);
+    /* Interrupted: DS_OK, DS_STOP_INTERRUPTED, nothing in the result. */
+    int left = 3;
+    ds_stop_reason why = DS_STOP_FINISHED;
+    st = ds_stability_compute_cb(&p, cancel_after, &left, &r, &why);
+    tu_check(st == DS_OK && why == DS_STOP_INTERRUPTED && r.count == 0 && r.nodes == 0,
+             "stability cancelled: interrupted, nothing partial", "st %d why %d count %zu", st, why,
+             r.count);
+    st = ds_stability_compute_cb(&p, cancel_after, &left, &r, NULL);
+    tu_check(st == DS_ERR_INVALID, "a cancel callback without a reason refused", "st %d", st);
+    free(x);
+}
+
+/* ---------------------------------------------------------------- the log-normal */
+
+/* The test's own transform of shift + exp(m + s Z): the trapezoid rule in z over [-12, 12] at
+ * step 1e-3 (the integrand is analytic and below 1e-31 beyond: the rule's error is far below
+ * rounding, which is at most NZ eps of the integral of |f| <= 1 for Re lambda >= 0). */
+enum { NZ = 24001 };
+static void ln_transform(double m, double s, double shift, double _Complex lam, double _Complex *L,
+                         double _Complex *dL) {
+    double _Complex l = 0.0, t = 0.0;
+    for (int k = 0; k < NZ; k++) {
+        double z = -12.0 + 1e-3 * k, w = (k == 0 || k == NZ - 1) ? 0.5e-3 : 1e-3;
+        double tau = shift + exp(m + s * z), phi = exp(-0.5 * z * z) / sqrt(2.0 * PI);
+        double _Complex f = w * phi * cexp(-lam * tau);
+        l += f;
+        t += tau * f;
+    }
+    *L = l;
+    *dL = -t;
+}
+
+/* Issue 30, item 13: a = 3 and the log-normal m = -0.5, s = 0.2, shift 0.5 failed ("did not
+ * converge within 600 nodes": lambda = 0 was lost to Newton stepping into Re < 0, where the
+ * transform diverges, and the unstable pair was then removed as the "trivial" root). Its roots
+ * against Newton on the test's own D: they differ by at most a dL / |D'| with dL the two
+ * transforms' errors (1e-14 of int |f| for the library's quadrature, NZ eps for the test's), plus
+ * both Newton stops (1e-14 (1 + |lambda|) each). */
+static void lognormal_roots(void) {
+    const double m = -0.5, s = 0.2, shift = 0.5;
+    ds_stability_params p = ds_stability_params_default();
+    p.delay = (ds_delay_dist){.kind = DS_DELAY_LOGNORMAL, .m = m, .s = s, .shift = shift};
+    for (int c = 0; c < 3; c++) {
+        p.a = c == 0 ? 3.0 : c == 1 ? 4.0 : 1.0;
+        ds_stability_result r;
+        ds_status st = ds_stability_compute(&p, &r);
+        int w = -1;
+        ds_char_eq_count_zeros(&p.delay, p.a, 1e-7, r.bound + 1.0, r.bound + 1.0, &w);
+        char name[200];
+        if (c == 2) { /* every nontrivial root lies left of Re = 0: none to report */
+            tu_check(st == DS_OK && r.count == 0 && r.unstable == 0 && w == 0 && r.re_min == 0.0 &&
+                         r.trivial == 0.0,
+                     "log-normal, a = 1: stable, no root with Re >= 0 but lambda = 0, counted 0",
+                     "st %d count %zu unstable %d winding %d", st, r.count, r.unstable, w);
+            continue;
+        }
+        double _Complex z = c == 0 ? 0.1336 + 2.1885 * I : 0.3175 + 2.5094 * I, L, dL, D = 1.0;
+        for (int it = 0; it < 50 && cabs(D) > 0.0; it++) {
+            ln_transform(m, s, shift, z, &L, &dL);
+            D = p.a * (1.0 - L) - z + z * z;
+            double _Complex step = D / (-p.a * dL - 1.0 + 2.0 * z);
+            z -= step;
+            if (cabs(step) <= 1e-15 * (1.0 + cabs(z)))
+                break;
+        }
+        ln_transform(m, s, shift, z, &L, &dL);
+        double dD = cabs(-p.a * dL - 1.0 + 2.0 * z);
+        double tol = p.a * (1e-14 + NZ * DBL_EPSILON) / dD + 2e-14 * (1.0 + cabs(z));
+        double err = st == DS_OK && r.count ? cabs(r.root[0] - z) : INFINITY;
+        snprintf(name, sizeof name,
+                 "log-normal, a = %g: the unstable pair %.10f +- %.10fi, the test's Newton "
+                 "within %.2g",
+                 p.a, creal(z), cimag(z), tol);
+        tu_check(st == DS_OK && r.unstable == 2 && w == 2 && err <= tol && r.re_min == 0.0, name,
+                 "st %d unstable %d winding %d error %.3g", st, r.unstable, w, err);
+        if (c == 0)
+            tu_check(cabs(z - (0.1336 + 2.1885 * I)) <= 0.5e-4 * sqrt(2.0),
+                     "log-normal, a = 3: the issue's independent root +0.1336 +- 2.1885i",
+                     "%.6f %+.6fi", creal(z), cimag(z));
+    }
+}
+
 int main(void) {
     char name[160];
     const double cases[][3] = {{2, 2, 0},     {1, 0.5, 0},   {0.8, 1, 0}, {2, 2, 0.2},
@@ -391,5 +561,8 @@ int main(void) {
     ds_stability_result r;
     tu_check(ds_stability_compute(&bad, &r) == DS_ERR_INVALID, "non-finite a rejected", "accepted");
     other_laws();
+    lognormal_roots();
+    bins_accuracy();
+    empirical_million();
     return tu_finish();
 }

@@ -29,6 +29,7 @@
 
 #include <cerf.h>
 #include <math.h>
+#include <stdatomic.h>
 
 #define SQRT1_2 0.70710678118654752440
 #define INV_SQRT_2PI 0.39894228040143267794
@@ -131,6 +132,19 @@ static ds_status gamma_lt(double shape, double scale, double shift, double _Comp
     return DS_OK;
 }
 
+/* The empirical transforms' work (analysis.h, ds__lt_work). */
+static _Atomic unsigned long long lt_evals, lt_terms;
+
+void ds__lt_work(unsigned long long *evals, unsigned long long *terms) {
+    *evals = atomic_load_explicit(&lt_evals, memory_order_relaxed);
+    *terms = atomic_load_explicit(&lt_terms, memory_order_relaxed);
+}
+
+void ds__lt_count(unsigned long long terms) {
+    atomic_fetch_add_explicit(&lt_evals, 1, memory_order_relaxed);
+    atomic_fetch_add_explicit(&lt_terms, terms, memory_order_relaxed);
+}
+
 static ds_status empirical_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
                               double _Complex *dl) {
     size_t k = 0;
@@ -142,6 +156,7 @@ static ds_status empirical_lt(const ds_delay_dist *d, double _Complex lambda, do
         va = vb;
         ra = rb;
     }
+    ds__lt_count(d->nsamples - 1);
     return DS_OK;
 }
 
@@ -306,11 +321,10 @@ static ds_status other_law(const ds_delay_dist *d, ds_laplace_kind kind, double 
     }
 }
 
-ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kind,
-                                     double _Complex lambda, double _Complex *L,
-                                     double _Complex *dL) {
-    if (!d || d->kind == DS_DELAY_MATRIX || ds_delay_dist_check(d) != DS_OK ||
-        !isfinite(creal(lambda)) || !isfinite(cimag(lambda)))
+/* The transform of a law already checked (ds_delay_dist_laplace_eval without the check). */
+static ds_status laplace_kind(const ds_delay_dist *d, ds_laplace_kind kind, double _Complex lambda,
+                              double _Complex *L, double _Complex *dL) {
+    if (!isfinite(creal(lambda)) || !isfinite(cimag(lambda)))
         return DS_ERR_INVALID;
     double _Complex l, dl;
     if (ds__law_table(d->kind)) {
@@ -342,6 +356,23 @@ ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kin
     if (dL)
         *dL = dl;
     return DS_OK;
+}
+
+ds_status ds_delay_dist_laplace_eval(const ds_delay_dist *d, ds_laplace_kind kind,
+                                     double _Complex lambda, double _Complex *L,
+                                     double _Complex *dL) {
+    if (!d || d->kind == DS_DELAY_MATRIX || ds_delay_dist_check(d) != DS_OK)
+        return DS_ERR_INVALID;
+    return laplace_kind(d, kind, lambda, L, dL);
+}
+
+double ds__laplace_re_min(const ds_delay_dist *d) {
+    return d->kind == DS_DELAY_LOGNORMAL ? 0.0 : -INFINITY;
+}
+
+ds_status ds__laplace_unchecked(const ds_delay_dist *d, double _Complex lambda, double _Complex *L,
+                                double _Complex *dL) {
+    return laplace_kind(d, DS_LAPLACE_EXACT, lambda, L, dL);
 }
 
 double _Complex ds_delay_dist_laplace(const ds_delay_dist *d, double _Complex lambda) {
