@@ -1,8 +1,8 @@
 /*
  * options_tables.c - what the option tables declare (see options.h): the shared option groups
  * (model, integrator, window/classification, output, parallelism) with their defaults, the one
- * registry of commands, and the option of each ds_params field. The parser that reads the
- * tables is options.c.
+ * registry of commands. The parser that reads the tables is options.c; the option of each
+ * ds_params field is param_option.c.
  */
 #include "delay_law.h"
 #include "graph_spec.h"
@@ -420,31 +420,4 @@ int cli_figure_size(const cli_figure_opts *f, const char *path, double aspect, i
     if (*width < 32 || *height < 32)
         return cli_usage_error("--size", "'%s' is too small for a figure", f->size);
     return 0;
-}
-
-/* ---------------------------------------------------------------- parameter ids */
-
-/* The option of each id (DS_PARAM_ID_LIST): its own, or "--" and the id's name where the row
- * has DS_PARAM_OPT_SAME (the empty string, whose size is 1). */
-#define OPTION_ROW(id, name, option) [DS_PARAM_##id] = sizeof(option) == 1 ? "--" name : (option),
-const char *cli_param_option(ds_param_id id) {
-    static const char *const options[DS_PARAM_COUNT] = {DS_PARAM_ID_LIST(OPTION_ROW)};
-    return (unsigned)id < DS_PARAM_COUNT ? options[id] : NULL;
-}
-#undef OPTION_ROW
-
-int cli_check_params(const ds_params *p, double t_end, const cli_param_rename *rename) {
-    char msg[512];
-    ds_param_id id = DS_PARAM_NONE;
-    ds_status st = t_end < 0.0 ? ds_params_check_field(p, &id, msg, sizeof msg)
-                               : ds_params_check_run(p, t_end, &id, msg, sizeof msg);
-    if (st == DS_OK)
-        return 0;
-    const char *opt = cli_param_option(id);
-    for (const cli_param_rename *r = rename; r && r->option; r++)
-        if (r->id == id)
-            opt = r->option;
-    if (!opt)
-        return cli_usage_error(NULL, "%s: %s", ds_param_name(id), msg);
-    return cli_usage_error(opt, "%s", msg);
 }

@@ -380,15 +380,6 @@ ds_status ds__sweep_signature(const ds_sweep_spec *s, char out[17]) {
 
 /* ---------------------------------------------------------------- diff */
 
-void ds__format_double(double v, char *buf, size_t len) {
-    for (int digits = 15; digits < 17; digits++) {
-        snprintf(buf, len, "%.*g", digits, v);
-        if (strtod(buf, NULL) == v)
-            return;
-    }
-    snprintf(buf, len, "%.17g", v);
-}
-
 static void format_value(const ds__sparam *p, size_t i, char *buf, size_t len) {
     if (p->role == DS__PR_MODEL)
         ds__sweep_row_format(p->row, value_bits(&p->pv, i), buf, len);
