@@ -162,6 +162,20 @@ add_test(NAME attack COMMAND bash ${CMAKE_SOURCE_DIR}/tests/attack/run.sh ${CMAK
 set_tests_properties(attack PROPERTIES TIMEOUT 900 ENVIRONMENT
                      "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
+# Fault injection (tests/fault/, docs/testing.md "Failures of the machine"): an LD_PRELOAD shim
+# that fails the k-th allocation, write, fsync, rename or close, and a driver that runs the
+# commands for k = 1, 2, ... (a bounded sample in ctest). Not in sanitizer builds: ASan's runtime
+# must come first in the process and owns malloc itself.
+if(NOT DS_SANITIZE AND NOT DS_FUZZ AND NOT CMAKE_C_FLAGS MATCHES "sanitize")
+  add_library(faultinject SHARED ${CMAKE_SOURCE_DIR}/tests/fault/faultinject.c)
+  target_link_libraries(faultinject PRIVATE dl)
+  add_test(NAME fault_injection COMMAND bash ${CMAKE_SOURCE_DIR}/tests/fault/run.sh
+           ${CMAKE_BINARY_DIR}/delayswarm ${CMAKE_BINARY_DIR}/libfaultinject.so
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(fault_injection PROPERTIES TIMEOUT 900 ENVIRONMENT
+                       "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR};DS_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endif()
+
 file(GLOB DS_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.c)
 foreach(src ${DS_EXAMPLES})
   get_filename_component(name ${src} NAME_WE)

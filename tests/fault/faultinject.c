@@ -1,0 +1,314 @@
+/*
+ * faultinject.c - an LD_PRELOAD shim that makes the k-th call of one class of libc calls fail,
+ * as SQLite tests its error paths (tests/fault/run.sh drives it over the CLI's commands).
+ *
+ *   DS_FAULT_CLASS   alloc  malloc, calloc, realloc, aligned_alloc, posix_memalign (ENOMEM)
+ *                    write  write, pwrite, fwrite, fputs, fputc, putc, puts, putchar, fprintf,
+ *                           vfprintf, printf, fflush (ENOSPC; a stream gets its error flag)
+ *                    fsync  fsync, fdatasync (EIO)
+ *                    rename rename, renameat (EIO)
+ *                    close  close, fclose (EIO, after the real close: the descriptor is gone)
+ *   DS_FAULT_K       the call to fail, counting from 1 (0 or unset: none fails, only counted)
+ *   DS_FAULT_PERSIST 1: every call from the k-th on fails (a disk that stays full)
+ *   DS_FAULT_REPORT  a file that gets "CLASS CALLS HIT" at exit: the calls of the class made,
+ *                    and whether the k-th was reached (the driver stops when it was not)
+ *   DS_FAULT_ARM     main (default): counting starts when main is entered, so the dynamic
+ *                    loader's and libc's start-up calls do not shift k; manual: counting starts
+ *                    when the program calls ds_fault_arm() (Python, through ctypes)
+ *   DS_FAULT_SCOPE   all (default): every call after arming, HDF5's and libgomp's included;
+ *                    own: only calls made from the main executable or from a shared object whose
+ *                    name contains "delayswarm" (the Python extension, libdelayswarm.so)
+ *
+ * The shim removes LD_PRELOAD from the environment when it arms, so programs the CLI starts
+ * (ffmpeg, paper's children) run unhooked, and a forked child stops counting and reports nothing:
+ * only the command under test is counted. glibc only (its __libc_* allocators and FILE flags).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <link.h>
+#include <pthread.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+extern void *__libc_malloc(size_t);
+extern void *__libc_calloc(size_t, size_t);
+extern void *__libc_realloc(void *, size_t);
+extern void *__libc_memalign(size_t, size_t);
+
+enum { FI_NONE, FI_ALLOC, FI_WRITE, FI_FSYNC, FI_RENAME, FI_CLOSE };
+static int fi_class = FI_NONE, fi_armed, fi_persist, fi_scope_own, fi_child;
+static unsigned long fi_k, fi_calls, fi_hit;
+static const char *fi_report, *fi_class_name = "none";
+static uintptr_t fi_own_lo[8], fi_own_hi[8];
+static int fi_own_n;
+
+static int own_object(struct dl_phdr_info *info, size_t size, void *data) {
+    (void)size;
+    (void)data;
+    int main_exe = !info->dlpi_name || !*info->dlpi_name;
+    if (!main_exe && !strstr(info->dlpi_name, "delayswarm"))
+        return 0;
+    for (int i = 0; i < info->dlpi_phnum && fi_own_n < 8; i++) {
+        const ElfW(Phdr) *p = &info->dlpi_phdr[i];
+        if (p->p_type == PT_LOAD && (p->p_flags & PF_X)) {
+            fi_own_lo[fi_own_n] = info->dlpi_addr + p->p_vaddr;
+            fi_own_hi[fi_own_n++] = info->dlpi_addr + p->p_vaddr + p->p_memsz;
+        }
+    }
+    return 0;
+}
+
+static int from_own_code(const void *ret) {
+    uintptr_t a = (uintptr_t)ret;
+    for (int i = 0; i < fi_own_n; i++)
+        if (a >= fi_own_lo[i] && a < fi_own_hi[i])
+            return 1;
+    return 0;
+}
+
+static void fi_child_after_fork(void) {
+    fi_armed = 0;
+    fi_child = 1;
+}
+
+/* Arms the counter (exported: Python calls it through ctypes with DS_FAULT_ARM=manual). */
+void ds_fault_arm(void) {
+    unsetenv("LD_PRELOAD");
+    if (fi_scope_own) {
+        fi_own_n = 0;
+        dl_iterate_phdr(own_object, NULL);
+    }
+    __atomic_store_n(&fi_armed, 1, __ATOMIC_SEQ_CST);
+}
+
+__attribute__((constructor)) static void fi_init(void) {
+    static const char *names[] = {"none", "alloc", "write", "fsync", "rename", "close"};
+    const char *c = getenv("DS_FAULT_CLASS");
+    for (int i = 1; c && i < 6; i++)
+        if (!strcmp(c, names[i]))
+            fi_class = i, fi_class_name = names[i];
+    const char *k = getenv("DS_FAULT_K"), *p = getenv("DS_FAULT_PERSIST");
+    const char *s = getenv("DS_FAULT_SCOPE");
+    fi_k = k ? strtoul(k, NULL, 10) : 0;
+    fi_persist = p && !strcmp(p, "1");
+    fi_scope_own = s && !strcmp(s, "own");
+    fi_report = getenv("DS_FAULT_REPORT");
+    pthread_atfork(NULL, NULL, fi_child_after_fork);
+}
+
+__attribute__((destructor)) static void fi_fini(void) {
+    __atomic_store_n(&fi_armed, 0, __ATOMIC_SEQ_CST);
+    if (!fi_report || fi_child)
+        return;
+    char line[128];
+    int n = snprintf(line, sizeof line, "%s %lu %lu\n", fi_class_name, fi_calls, fi_hit);
+    int fd = open(fi_report, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+        ssize_t (*real_write)(int, const void *, size_t) = dlsym(RTLD_NEXT, "write");
+        if (real_write && real_write(fd, line, (size_t)n) != n)
+            fi_report = NULL;
+        int (*real_close)(int) = dlsym(RTLD_NEXT, "close");
+        if (real_close)
+            real_close(fd);
+    }
+}
+
+/* Counts a call of class cls; 1 when this one is to fail (errno set). */
+static int fi_fail(int cls, int err, const void *ret) {
+    if (cls != fi_class || !__atomic_load_n(&fi_armed, __ATOMIC_RELAXED))
+        return 0;
+    if (fi_scope_own && !from_own_code(ret))
+        return 0;
+    unsigned long n = __atomic_add_fetch(&fi_calls, 1, __ATOMIC_SEQ_CST);
+    if (fi_k == 0 || n < fi_k || (n > fi_k && !fi_persist))
+        return 0;
+    __atomic_store_n(&fi_hit, 1, __ATOMIC_SEQ_CST);
+    errno = err;
+    return 1;
+}
+#define FAIL(cls, err) fi_fail(cls, err, __builtin_return_address(0))
+
+typedef int (*main_fn)(int, char **, char **);
+static main_fn fi_real_main;
+static int fi_main(int argc, char **argv, char **envp) {
+    const char *arm = getenv("DS_FAULT_ARM");
+    if (!arm || strcmp(arm, "manual"))
+        ds_fault_arm();
+    return fi_real_main(argc, argv, envp);
+}
+
+int __libc_start_main(main_fn main, int argc, char **argv, void (*init)(void), void (*fini)(void),
+                      void (*rtld_fini)(void), void *stack_end) {
+    int (*real)(main_fn, int, char **, void (*)(void), void (*)(void), void (*)(void), void *) =
+        dlsym(RTLD_NEXT, "__libc_start_main");
+    fi_real_main = main;
+    return real(fi_main, argc, argv, init, fini, rtld_fini, stack_end);
+}
+
+/* ---------------------------------------------------------------- allocation */
+void *malloc(size_t n) { return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_malloc(n); }
+void *calloc(size_t a, size_t b) { return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_calloc(a, b); }
+void *realloc(void *p, size_t n) { return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_realloc(p, n); }
+void *aligned_alloc(size_t a, size_t n) {
+    return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_memalign(a, n);
+}
+int posix_memalign(void **out, size_t a, size_t n) {
+    if (FAIL(FI_ALLOC, ENOMEM))
+        return ENOMEM;
+    if (a < sizeof(void *) || (a & (a - 1)))
+        return EINVAL;
+    void *p = __libc_memalign(a, n);
+    if (!p)
+        return ENOMEM;
+    *out = p;
+    return 0;
+}
+
+/* ---------------------------------------------------------------- writes */
+#define REAL(name)                                                                                 \
+    static __typeof__(&name) real_##name;                                                          \
+    if (!real_##name)                                                                              \
+    real_##name = (__typeof__(&name))dlsym(RTLD_NEXT, #name)
+
+/* glibc's stream error flag (_IO_ERR_SEEN): what a failed flush of the buffer sets. */
+static void stream_error(FILE *f) {
+    if (f)
+        f->_flags |= 0x20;
+}
+
+ssize_t write(int fd, const void *b, size_t n) {
+    REAL(write);
+    return FAIL(FI_WRITE, ENOSPC) ? -1 : real_write(fd, b, n);
+}
+ssize_t pwrite(int fd, const void *b, size_t n, off_t o) {
+    REAL(pwrite);
+    return FAIL(FI_WRITE, ENOSPC) ? -1 : real_pwrite(fd, b, n, o);
+}
+ssize_t pwrite64(int fd, const void *b, size_t n, off_t o) {
+    REAL(pwrite64);
+    return FAIL(FI_WRITE, ENOSPC) ? -1 : real_pwrite64(fd, b, n, o);
+}
+size_t fwrite(const void *b, size_t s, size_t n, FILE *f) {
+    REAL(fwrite);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return 0;
+    }
+    return real_fwrite(b, s, n, f);
+}
+int fputs(const char *s, FILE *f) {
+    REAL(fputs);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return EOF;
+    }
+    return real_fputs(s, f);
+}
+int fputc(int c, FILE *f) {
+    REAL(fputc);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return EOF;
+    }
+    return real_fputc(c, f);
+}
+int putc(int c, FILE *f) {
+    REAL(putc);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return EOF;
+    }
+    return real_putc(c, f);
+}
+int puts(const char *s) {
+    REAL(puts);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(stdout);
+        return EOF;
+    }
+    return real_puts(s);
+}
+int putchar(int c) {
+    REAL(putchar);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(stdout);
+        return EOF;
+    }
+    return real_putchar(c);
+}
+int vfprintf(FILE *f, const char *fmt, va_list ap) {
+    REAL(vfprintf);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return -1;
+    }
+    return real_vfprintf(f, fmt, ap);
+}
+int fprintf(FILE *f, const char *fmt, ...) {
+    REAL(vfprintf);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return -1;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    int r = real_vfprintf(f, fmt, ap);
+    va_end(ap);
+    return r;
+}
+int printf(const char *fmt, ...) {
+    REAL(vfprintf);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(stdout);
+        return -1;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    int r = real_vfprintf(stdout, fmt, ap);
+    va_end(ap);
+    return r;
+}
+int fflush(FILE *f) {
+    REAL(fflush);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return EOF;
+    }
+    return real_fflush(f);
+}
+
+/* ---------------------------------------------------------------- fsync, rename, close */
+int fsync(int fd) {
+    REAL(fsync);
+    return FAIL(FI_FSYNC, EIO) ? -1 : real_fsync(fd);
+}
+int fdatasync(int fd) {
+    REAL(fdatasync);
+    return FAIL(FI_FSYNC, EIO) ? -1 : real_fdatasync(fd);
+}
+int rename(const char *a, const char *b) {
+    REAL(rename);
+    return FAIL(FI_RENAME, EIO) ? -1 : real_rename(a, b);
+}
+int renameat(int da, const char *a, int db, const char *b) {
+    REAL(renameat);
+    return FAIL(FI_RENAME, EIO) ? -1 : real_renameat(da, a, db, b);
+}
+int close(int fd) {
+    REAL(close);
+    int r = real_close(fd);
+    return FAIL(FI_CLOSE, EIO) ? -1 : r;
+}
+int fclose(FILE *f) {
+    REAL(fclose);
+    int r = real_fclose(f);
+    return FAIL(FI_CLOSE, EIO) ? EOF : r;
+}
