@@ -10,8 +10,11 @@
  *                    close  close, fclose (EIO, after the real close: the descriptor is gone)
  *   DS_FAULT_K       the call to fail, counting from 1 (0 or unset: none fails, only counted)
  *   DS_FAULT_PERSIST 1: every call from the k-th on fails (a disk that stays full)
- *   DS_FAULT_REPORT  a file that gets "CLASS CALLS HIT" at exit: the calls of the class made,
- *                    and whether the k-th was reached (the driver stops when it was not)
+ *   DS_FAULT_REPORT  a file that gets "CLASS CALLS HIT WHERE" at exit: the calls of the class
+ *                    made, whether the k-th was reached (the driver stops when it was not), and
+ *                    "-" or, for a crash or an exit() called by a library, "segv:OBJECT",
+ *                    "abort:OBJECT" or "exit:OBJECT" (the first frame outside the shim and libc)
+ * libgomp's calls are never counted: its allocation failures are fatal by design.
  *   DS_FAULT_ARM     main (default): counting starts when main is entered, so the dynamic
  *                    loader's and libc's start-up calls do not shift k; manual: counting starts
  *                    when the program calls ds_fault_arm() (Python, through ctypes)
@@ -28,9 +31,11 @@
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <errno.h>
+#include <execinfo.h>
 #include <fcntl.h>
 #include <link.h>
 #include <pthread.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -47,31 +52,77 @@ enum { FI_NONE, FI_ALLOC, FI_WRITE, FI_FSYNC, FI_RENAME, FI_CLOSE };
 static int fi_class = FI_NONE, fi_armed, fi_persist, fi_scope_own, fi_child;
 static unsigned long fi_k, fi_calls, fi_hit;
 static const char *fi_report, *fi_class_name = "none";
-static uintptr_t fi_own_lo[8], fi_own_hi[8];
-static int fi_own_n;
+static uintptr_t fi_own_lo[8], fi_own_hi[8], fi_ex_lo[8], fi_ex_hi[8];
+static int fi_own_n, fi_ex_n;
+static char fi_where[160] = "-";
 
-static int own_object(struct dl_phdr_info *info, size_t size, void *data) {
+/* The code ranges of the program's own objects (the main executable, *delayswarm*) and of the
+ * exempt ones: libgomp, whose allocation failures are fatal by design (gomp_malloc prints and
+ * exits), so that failing them tests nothing of the program's. */
+static int code_ranges(struct dl_phdr_info *info, size_t size, void *data) {
     (void)size;
     (void)data;
     int main_exe = !info->dlpi_name || !*info->dlpi_name;
-    if (!main_exe && !strstr(info->dlpi_name, "delayswarm"))
-        return 0;
-    for (int i = 0; i < info->dlpi_phnum && fi_own_n < 8; i++) {
+    int own = main_exe || strstr(info->dlpi_name, "delayswarm");
+    int ex = !main_exe && strstr(info->dlpi_name, "libgomp");
+    for (int i = 0; i < info->dlpi_phnum; i++) {
         const ElfW(Phdr) *p = &info->dlpi_phdr[i];
-        if (p->p_type == PT_LOAD && (p->p_flags & PF_X)) {
-            fi_own_lo[fi_own_n] = info->dlpi_addr + p->p_vaddr;
-            fi_own_hi[fi_own_n++] = info->dlpi_addr + p->p_vaddr + p->p_memsz;
-        }
+        if (p->p_type != PT_LOAD || !(p->p_flags & PF_X))
+            continue;
+        uintptr_t lo = info->dlpi_addr + p->p_vaddr, hi = lo + p->p_memsz;
+        if (own && fi_own_n < 8)
+            fi_own_lo[fi_own_n] = lo, fi_own_hi[fi_own_n++] = hi;
+        if (ex && fi_ex_n < 8)
+            fi_ex_lo[fi_ex_n] = lo, fi_ex_hi[fi_ex_n++] = hi;
     }
     return 0;
 }
 
-static int from_own_code(const void *ret) {
+static int in_ranges(const void *ret, const uintptr_t *lo, const uintptr_t *hi, int n) {
     uintptr_t a = (uintptr_t)ret;
-    for (int i = 0; i < fi_own_n; i++)
-        if (a >= fi_own_lo[i] && a < fi_own_hi[i])
+    for (int i = 0; i < n; i++)
+        if (a >= lo[i] && a < hi[i])
             return 1;
     return 0;
+}
+
+/* Where a crash or a library's exit happened: the object of the first frame outside the shim
+ * and libc, into the report (the driver tells third-party failures from the program's). */
+static void note_where(const char *what, void *const *frames, int n) {
+    Dl_info self, libc, d;
+    dladdr(fi_where, &self);
+    dladdr(dlsym(RTLD_NEXT, "fopen"), &libc);
+    for (int i = 0; i < n; i++)
+        if (dladdr(frames[i], &d) && d.dli_fbase != self.dli_fbase &&
+            d.dli_fbase != libc.dli_fbase) {
+            const char *base = d.dli_fname && strrchr(d.dli_fname, '/')
+                                   ? strrchr(d.dli_fname, '/') + 1
+                                   : (d.dli_fname && *d.dli_fname ? d.dli_fname : "main");
+            snprintf(fi_where, sizeof fi_where, "%s:%s", what, base);
+            return;
+        }
+}
+
+static void fi_write_report(void);
+static void on_crash(int sig) {
+    void *frames[32];
+    int n = backtrace(frames, 32);
+    note_where(sig == SIGSEGV ? "segv" : sig == SIGABRT ? "abort" : "signal", frames, n);
+    fi_write_report();
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+/* exit() called by a library (HDF5 exits on some allocation failures) is noted. */
+void exit(int status) {
+    static void (*real_exit)(int);
+    if (!real_exit)
+        *(void **)&real_exit = dlsym(RTLD_NEXT, "exit");
+    void *caller = __builtin_return_address(0);
+    if (fi_armed && !in_ranges(caller, fi_own_lo, fi_own_hi, fi_own_n))
+        note_where("exit", &caller, 1);
+    real_exit(status);
+    __builtin_unreachable();
 }
 
 static void fi_child_after_fork(void) {
@@ -79,13 +130,27 @@ static void fi_child_after_fork(void) {
     fi_child = 1;
 }
 
+void ds_fault_arm(void);
+typedef int (*main_fn)(int, char **, char **);
+int __libc_start_main(main_fn main, int argc, char **argv, void (*init)(void), void (*fini)(void),
+                      void (*rtld_fini)(void), void *stack_end);
+
 /* Arms the counter (exported: Python calls it through ctypes with DS_FAULT_ARM=manual). */
 void ds_fault_arm(void) {
     unsetenv("LD_PRELOAD");
-    if (fi_scope_own) {
-        fi_own_n = 0;
-        dl_iterate_phdr(own_object, NULL);
-    }
+    fi_own_n = fi_ex_n = 0;
+    dl_iterate_phdr(code_ranges, NULL);
+    /* The crash handler on its own stack (a stack overflow must reach it); backtrace() once now,
+     * so that its loading of libgcc_s is not done in the handler. */
+    static char altstack[1 << 16];
+    stack_t ss = {.ss_sp = altstack, .ss_size = sizeof altstack};
+    sigaltstack(&ss, NULL);
+    struct sigaction sa = {.sa_handler = on_crash, .sa_flags = SA_ONSTACK | SA_RESETHAND};
+    sigaction(SIGSEGV, &sa, NULL);
+    sigaction(SIGBUS, &sa, NULL);
+    sigaction(SIGABRT, &sa, NULL);
+    void *frames[2];
+    backtrace(frames, 2);
     __atomic_store_n(&fi_armed, 1, __ATOMIC_SEQ_CST);
 }
 
@@ -104,18 +169,23 @@ __attribute__((constructor)) static void fi_init(void) {
     pthread_atfork(NULL, NULL, fi_child_after_fork);
 }
 
-__attribute__((destructor)) static void fi_fini(void) {
+__attribute__((destructor)) static void fi_fini(void) { fi_write_report(); }
+
+static void fi_write_report(void) {
     __atomic_store_n(&fi_armed, 0, __ATOMIC_SEQ_CST);
     if (!fi_report || fi_child)
         return;
-    char line[128];
-    int n = snprintf(line, sizeof line, "%s %lu %lu\n", fi_class_name, fi_calls, fi_hit);
+    char line[256];
+    int n = snprintf(line, sizeof line, "%s %lu %lu %s\n", fi_class_name, fi_calls, fi_hit,
+                     fi_where);
     int fd = open(fi_report, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
-        ssize_t (*real_write)(int, const void *, size_t) = dlsym(RTLD_NEXT, "write");
+        ssize_t (*real_write)(int, const void *, size_t);
+        *(void **)&real_write = dlsym(RTLD_NEXT, "write");
         if (real_write && real_write(fd, line, (size_t)n) != n)
             fi_report = NULL;
-        int (*real_close)(int) = dlsym(RTLD_NEXT, "close");
+        int (*real_close)(int);
+        *(void **)&real_close = dlsym(RTLD_NEXT, "close");
         if (real_close)
             real_close(fd);
     }
@@ -125,7 +195,8 @@ __attribute__((destructor)) static void fi_fini(void) {
 static int fi_fail(int cls, int err, const void *ret) {
     if (cls != fi_class || !__atomic_load_n(&fi_armed, __ATOMIC_RELAXED))
         return 0;
-    if (fi_scope_own && !from_own_code(ret))
+    if (fi_scope_own ? !in_ranges(ret, fi_own_lo, fi_own_hi, fi_own_n)
+                     : in_ranges(ret, fi_ex_lo, fi_ex_hi, fi_ex_n))
         return 0;
     unsigned long n = __atomic_add_fetch(&fi_calls, 1, __ATOMIC_SEQ_CST);
     if (fi_k == 0 || n < fi_k || (n > fi_k && !fi_persist))
@@ -136,7 +207,6 @@ static int fi_fail(int cls, int err, const void *ret) {
 }
 #define FAIL(cls, err) fi_fail(cls, err, __builtin_return_address(0))
 
-typedef int (*main_fn)(int, char **, char **);
 static main_fn fi_real_main;
 static int fi_main(int argc, char **argv, char **envp) {
     const char *arm = getenv("DS_FAULT_ARM");
@@ -147,8 +217,8 @@ static int fi_main(int argc, char **argv, char **envp) {
 
 int __libc_start_main(main_fn main, int argc, char **argv, void (*init)(void), void (*fini)(void),
                       void (*rtld_fini)(void), void *stack_end) {
-    int (*real)(main_fn, int, char **, void (*)(void), void (*)(void), void (*)(void), void *) =
-        dlsym(RTLD_NEXT, "__libc_start_main");
+    int (*real)(main_fn, int, char **, void (*)(void), void (*)(void), void (*)(void), void *);
+    *(void **)&real = dlsym(RTLD_NEXT, "__libc_start_main");
     fi_real_main = main;
     return real(fi_main, argc, argv, init, fini, rtld_fini, stack_end);
 }
@@ -176,7 +246,7 @@ int posix_memalign(void **out, size_t a, size_t n) {
 #define REAL(name)                                                                                 \
     static __typeof__(&name) real_##name;                                                          \
     if (!real_##name)                                                                              \
-    real_##name = (__typeof__(&name))dlsym(RTLD_NEXT, #name)
+    *(void **)&real_##name = dlsym(RTLD_NEXT, #name)
 
 /* glibc's stream error flag (_IO_ERR_SEEN): what a failed flush of the buffer sets. */
 static void stream_error(FILE *f) {
