@@ -604,8 +604,32 @@ cleanup:
     return st;
 }
 
+/* 1 when the file ends as its format must (PNG's IEND chunk, PDF's %%EOF, SVG's </svg>): cairo's
+ * write errors do not reach PLplot, and PLplot neither checks its writes nor its fclose, so a
+ * full disk shows only as a file cut short (issue 30). */
+static int fig_file_complete(const char *path) {
+    static const unsigned char iend[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+    unsigned char head[8] = {0}, tail[64] = {0};
+    FILE *f = fopen(path, "rb");
+    long n = -1;
+    int ok = f && fread(head, 1, sizeof head, f) == sizeof head && fseek(f, 0, SEEK_END) == 0 &&
+             (n = ftell(f)) >= (long)sizeof head &&
+             fseek(f, n >= (long)sizeof tail ? n - (long)sizeof tail : 0, SEEK_SET) == 0;
+    size_t got = ok ? fread(tail, 1, sizeof tail, f) : 0;
+    if (f)
+        fclose(f);
+    if (!ok || got < sizeof iend)
+        return 0;
+    if (head[0] == 0x89 && !memcmp(head + 1, "PNG", 3))
+        return !memcmp(tail + got - sizeof iend, iend, sizeof iend);
+    const char *end = !memcmp(head, "%PDF", 4) ? "%%EOF" : "</svg>";
+    for (size_t i = 0; i + strlen(end) <= got; i++)
+        if (!memcmp(tail + i, end, strlen(end)))
+            return 1;
+    return 0;
+}
+
 ds_status ds__fig_close(ds__fig *fig, int keep) {
-    struct stat sb;
     ds_status st = DS_OK;
 
     if (fig == NULL)
@@ -617,8 +641,7 @@ ds_status ds__fig_close(ds__fig *fig, int keep) {
     if (fig->failed != DS_OK)
         st = fig->failed;
     if (fig->tmp_made) {
-        /* cairo reports no write errors through PLplot; an empty file is the sign of one. */
-        if (st == DS_OK && keep && (stat(fig->tmp, &sb) != 0 || sb.st_size == 0))
+        if (st == DS_OK && keep && !fig_file_complete(fig->tmp))
             st = DS_ERR_IO;
         if (keep)
             st = ds__commit(fig->tmp, fig->path, st);

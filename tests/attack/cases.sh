@@ -210,3 +210,12 @@ for cmd in simulate sweep continue meanfield bifurcation stability stability-map
     done
   done
 done
+
+# ---------------------------------------------------------------- failures of the machine (issue 30)
+# A nearly full disk (8 KB left): every output larger than that fails with exit 1 and one line
+# naming it, and nothing is left under its name.
+for ext in png svg pdf; do
+  needs tmpfs
+  pre 'mount_nearly_full'
+  t machine 1 "--plot.*full/p\\.$ext" '' "full/p.$ext full/p.$ext.tmp" simulate -N 6 --t-end 2 --plot full/p.$ext $Q
+done

@@ -50,6 +50,12 @@ mount_full() {
   mkdir -p full && mount -t tmpfs -o size=1m tmpfs full
 }
 
+# A 200 KB tmpfs at ./full with only 8 KB left (issue 30: outputs larger than the stdio buffer).
+mount_nearly_full() {
+  mkdir -p full && mount -t tmpfs -o size=200k tmpfs full &&
+    { dd if=/dev/zero of=full/fill bs=4k 2>/dev/null || true; } && truncate -s -8k full/fill
+}
+
 t() {
   local class=$1 want=$2 re=$3 exist=$4 missing=$5
   shift 5
