@@ -14,7 +14,7 @@
  *                    made, whether the k-th was reached (the driver stops when it was not), and
  *                    "-" or, for a crash or an exit() called by a library, "segv:OBJECT",
  *                    "abort:OBJECT" or "exit:OBJECT" (the first frame outside the shim and libc)
- * libgomp's calls are never counted: its allocation failures are fatal by design.
+ * libgomp's and GLib's calls are never counted: their allocation failures are fatal by design.
  *   DS_FAULT_ARM     main (default): counting starts when main is entered, so the dynamic
  *                    loader's and libc's start-up calls do not shift k; manual: counting starts
  *                    when the program calls ds_fault_arm() (Python, through ctypes)
@@ -57,14 +57,16 @@ static int fi_own_n, fi_ex_n;
 static char fi_where[160] = "-";
 
 /* The code ranges of the program's own objects (the main executable, *delayswarm*) and of the
- * exempt ones: libgomp, whose allocation failures are fatal by design (gomp_malloc prints and
- * exits), so that failing them tests nothing of the program's. */
+ * exempt ones: libgomp and GLib (under Pango's text of the plots), whose allocation failures are
+ * fatal by design (gomp_malloc and g_malloc print and end the process), so that failing them
+ * tests nothing of the program's. */
 static int code_ranges(struct dl_phdr_info *info, size_t size, void *data) {
     (void)size;
     (void)data;
     int main_exe = !info->dlpi_name || !*info->dlpi_name;
     int own = main_exe || strstr(info->dlpi_name, "delayswarm");
-    int ex = !main_exe && strstr(info->dlpi_name, "libgomp");
+    int ex =
+        !main_exe && (strstr(info->dlpi_name, "libgomp") || strstr(info->dlpi_name, "libglib"));
     for (int i = 0; i < info->dlpi_phnum; i++) {
         const ElfW(Phdr) *p = &info->dlpi_phdr[i];
         if (p->p_type != PT_LOAD || !(p->p_flags & PF_X))
@@ -169,15 +171,17 @@ __attribute__((constructor)) static void fi_init(void) {
     pthread_atfork(NULL, NULL, fi_child_after_fork);
 }
 
-__attribute__((destructor)) static void fi_fini(void) { fi_write_report(); }
+__attribute__((destructor)) static void fi_fini(void) {
+    fi_write_report();
+}
 
 static void fi_write_report(void) {
     __atomic_store_n(&fi_armed, 0, __ATOMIC_SEQ_CST);
     if (!fi_report || fi_child)
         return;
     char line[256];
-    int n = snprintf(line, sizeof line, "%s %lu %lu %s\n", fi_class_name, fi_calls, fi_hit,
-                     fi_where);
+    int n =
+        snprintf(line, sizeof line, "%s %lu %lu %s\n", fi_class_name, fi_calls, fi_hit, fi_where);
     int fd = open(fi_report, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
         ssize_t (*real_write)(int, const void *, size_t);
@@ -224,9 +228,15 @@ int __libc_start_main(main_fn main, int argc, char **argv, void (*init)(void), v
 }
 
 /* ---------------------------------------------------------------- allocation */
-void *malloc(size_t n) { return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_malloc(n); }
-void *calloc(size_t a, size_t b) { return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_calloc(a, b); }
-void *realloc(void *p, size_t n) { return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_realloc(p, n); }
+void *malloc(size_t n) {
+    return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_malloc(n);
+}
+void *calloc(size_t a, size_t b) {
+    return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_calloc(a, b);
+}
+void *realloc(void *p, size_t n) {
+    return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_realloc(p, n);
+}
 void *aligned_alloc(size_t a, size_t n) {
     return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_memalign(a, n);
 }
