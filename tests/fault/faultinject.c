@@ -15,6 +15,7 @@
  *                    "-" or, for a crash or an exit() called by a library, "segv:OBJECT",
  *                    "abort:OBJECT" or "exit:OBJECT" (the first frame outside the shim and libc)
  * libgomp's and GLib's calls are never counted: their allocation failures are fatal by design.
+ *   DS_FAULT_TRACE   a file that gets the stack of the failed call (backtrace_symbols_fd)
  *   DS_FAULT_ARM     main (default): counting starts when main is entered, so the dynamic
  *                    loader's and libc's start-up calls do not shift k; manual: counting starts
  *                    when the program calls ds_fault_arm() (Python, through ctypes)
@@ -206,6 +207,17 @@ static int fi_fail(int cls, int err, const void *ret) {
     if (fi_k == 0 || n < fi_k || (n > fi_k && !fi_persist))
         return 0;
     __atomic_store_n(&fi_hit, 1, __ATOMIC_SEQ_CST);
+    const char *trace = getenv("DS_FAULT_TRACE");
+    int fd = trace && n == fi_k ? open(trace, O_WRONLY | O_CREAT | O_TRUNC, 0644) : -1;
+    if (fd >= 0) {
+        void *frames[24];
+        __atomic_store_n(&fi_armed, 0, __ATOMIC_SEQ_CST);
+        backtrace_symbols_fd(frames, backtrace(frames, 24), fd);
+        __atomic_store_n(&fi_armed, 1, __ATOMIC_SEQ_CST);
+        int (*real_close)(int);
+        *(void **)&real_close = dlsym(RTLD_NEXT, "close");
+        real_close(fd);
+    }
     errno = err;
     return 1;
 }
