@@ -21,7 +21,8 @@
  *                    when the program calls ds_fault_arm() (Python, through ctypes)
  *   DS_FAULT_SCOPE   all (default): every call after arming, HDF5's and libgomp's included;
  *                    own: only calls made from the main executable or from a shared object whose
- *                    name contains "delayswarm" (the Python extension, libdelayswarm.so)
+ *                    name contains "delayswarm"; lib: only the latter (the Python extension and
+ *                    libdelayswarm.so, not the interpreter)
  *
  * The shim removes LD_PRELOAD from the environment when it arms, so programs the CLI starts
  * (ffmpeg, paper's children) run unhooked, and a forked child stops counting and reports nothing:
@@ -65,7 +66,8 @@ static int code_ranges(struct dl_phdr_info *info, size_t size, void *data) {
     (void)size;
     (void)data;
     int main_exe = !info->dlpi_name || !*info->dlpi_name;
-    int own = main_exe || strstr(info->dlpi_name, "delayswarm");
+    int own =
+        (main_exe && fi_scope_own == 1) || (!main_exe && strstr(info->dlpi_name, "delayswarm"));
     int ex =
         !main_exe && (strstr(info->dlpi_name, "libgomp") || strstr(info->dlpi_name, "libglib"));
     for (int i = 0; i < info->dlpi_phnum; i++) {
@@ -167,7 +169,7 @@ __attribute__((constructor)) static void fi_init(void) {
     const char *s = getenv("DS_FAULT_SCOPE");
     fi_k = k ? strtoul(k, NULL, 10) : 0;
     fi_persist = p && !strcmp(p, "1");
-    fi_scope_own = s && !strcmp(s, "own");
+    fi_scope_own = !s ? 0 : !strcmp(s, "own") ? 1 : !strcmp(s, "lib") ? 2 : 0;
     fi_report = getenv("DS_FAULT_REPORT");
     pthread_atfork(NULL, NULL, fi_child_after_fork);
 }

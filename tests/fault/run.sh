@@ -66,6 +66,9 @@ c stability '' 'stdout' stability -a 2 --mu 2 --sigma 0.2 --json
 c stability-map '' 'm.csv' stability-map --sigma 0.2 -a 0.5:3:3 --mu 0.5:3:3 --csv m.csv --threads 1
 c movie '' 'm.gif m.csv' movie -N 4 --t-end 1 --sigma 0,0.1 --size 256x96 --output m.gif --csv m.csv -q
 c view "$MKTRAJ" 'v.html' view t.h5 --output v.html
+# The Python Swarm (needs the package built: build/python).
+PYDIR=${DS_BUILD_DIR:-$(dirname "$CLI")}/python
+[ -d "$PYDIR/delayswarm" ] && c python-swarm '' 'c.ckpt stdout' @python swarm.py
 
 # The outputs compared, made comparable: wall times and versions dropped from text; an HDF5 file
 # by every object's attributes and values (h5py), its wall-time fields and attributes dropped.
@@ -103,8 +106,14 @@ run_one() {
   (
     cd "$dir" || exit 99
     # shellcheck disable=SC2086
-    timeout 120 env LD_PRELOAD="$SHIM" DS_FAULT_CLASS="$cls" DS_FAULT_K="$k" \
-      DS_FAULT_REPORT="$dir/report" "$CLI" ${ARGS[$name]} >stdout 2>stderr </dev/null
+    local cmd=("$CLI" ${ARGS[$name]}) how=()
+    # The Python case: armed after the imports, only delayswarm's own calls counted (swarm.py).
+    if [ "${cmd[1]}" = "@python" ]; then
+      cmd=(/usr/bin/python3 "$SRC/tests/fault/${cmd[2]}")
+      how=(PYTHONPATH="$PYDIR" DS_FAULT_ARM=manual DS_FAULT_SCOPE=lib)
+    fi
+    timeout 120 env "${how[@]}" LD_PRELOAD="$SHIM" DS_FAULT_CLASS="$cls" DS_FAULT_K="$k" \
+      DS_FAULT_REPORT="$dir/report" "${cmd[@]}" >stdout 2>stderr </dev/null
     echo $? >rc
   )
 }
