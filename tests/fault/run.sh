@@ -115,7 +115,7 @@ run_one() {
     timeout 120 env "${how[@]}" LD_PRELOAD="$SHIM" DS_FAULT_CLASS="$cls" DS_FAULT_K="$k" \
       DS_FAULT_REPORT="$dir/report" "${cmd[@]}" >stdout 2>stderr </dev/null
     echo $? >rc
-  )
+  ) 2>/dev/null # bash's own "Segmentation fault" line: the exit code tells it
 }
 
 prepare() {
