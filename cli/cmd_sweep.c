@@ -14,10 +14,10 @@
 #include "delay_law.h"
 #include "options.h"
 #include "paths.h"
-#include "runio.h"
+#include "run_simulation.h"
 #include "mpi_run.h"
 #include "sweep_mpi.h"
-#include "util.h"
+#include "errors.h"
 
 #include <inttypes.h>
 #include <stdint.h>

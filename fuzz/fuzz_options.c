@@ -19,8 +19,9 @@
  */
 #include "fuzz_input.h"
 
+#include "commands.h"
 #include "options.h"
-#include "util.h"
+#include "errors.h"
 
 #include <math.h>
 
