@@ -303,7 +303,7 @@ int cmd_bifurcation(int argc, char **argv) {
     if (!rc && (json || (!own.csv && !own.plot)))
         bif_json(&own, bf);
     /* The CSV is renamed last, only when the figure was written too. */
-    int crc = cli_atomic_close(f, "--csv", own.csv, csv_tmp, rc == DS_EXIT_OK && f && !ferror(f));
+    int crc = cli_atomic_close(f, "--csv", own.csv, csv_tmp, rc == DS_EXIT_OK);
     rc = rc ? rc : crc;
     for (size_t i = 0; bf && i < own.ns; i++)
         ds_bifurcation_free(bf[i]);

@@ -211,7 +211,7 @@ static int write_csv(const char *csv, const cont_row *rows, size_t nrows) {
         fprintf(f, "%s,%s,%zu,%.17g,%.17g,%s,%.17g,%.17g\n", rows[q].branch, rows[q].direction,
                 rows[q].step, rows[q].sigma, rows[q].sm.mean_distance,
                 ds_state_name(rows[q].sm.state), rows[q].sm.com_speed, rows[q].sm.polarization);
-    return cli_atomic_close(f, "--csv", csv, tmp, !ferror(f));
+    return cli_atomic_close(f, "--csv", csv, tmp, 1);
 }
 
 static void write_json(const cont_opts *o, const cont_row *rows, size_t nrows) {

@@ -19,11 +19,13 @@
 #include "sweep_mpi.h"
 #include "errors.h"
 
+#include <errno.h>
 #include <inttypes.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* What the sweep's own groups fill; the shared groups fill r, copied into spec after parsing. */
 typedef struct {
@@ -271,10 +273,23 @@ static void sync_spec(sweep_opts *o, int to_spec) {
         s->max_memory = p->max_memory;
 }
 
+/* k/K: two decimal numbers of digits only (no sign, no space: sscanf's %llu took "-1" and " 0"),
+ * each within 64 bits (strtoull saturates silently otherwise). */
 static int parse_shard(const char *text, sweep_opts *o) {
-    unsigned long long k, K;
-    char extra;
-    if (sscanf(text, "%llu/%llu%c", &k, &K, &extra) != 2 || K < 1)
+    unsigned long long v[2] = {0, 0};
+    const char *c = text;
+    for (int i = 0; i < 2; i++) {
+        char *end = NULL;
+        errno = 0;
+        if (*c >= '0' && *c <= '9')
+            v[i] = strtoull(c, &end, 10);
+        if (!end || errno == ERANGE || *end != (i ? '\0' : '/'))
+            return cli_usage_error("--shard", "expected k/K of whole numbers below 2^64, got '%s'",
+                                   text);
+        c = end + 1;
+    }
+    unsigned long long k = v[0], K = v[1];
+    if (K < 1)
         return cli_usage_error("--shard", "expected k/K with K >= 1, got '%s'", text);
     if (k >= K)
         return cli_usage_error("--shard", "k must be below K (0-based), got %llu/%llu", k, K);
@@ -461,18 +476,18 @@ static const char *option_of(ds_sweep_param p, const sweep_opts *o) {
 }
 
 /* cli_parse checked the named files and their temporaries; here every file this sweep reads or
- * writes, the derived ones (the journal and its temporary) and --points-csv included, must be
- * distinct. */
+ * writes, the derived ones (the journal and its temporary), --points-csv and the --plot-dir
+ * directory included, must be distinct (before any run: issue 30). */
 static int check_sweep_paths(const sweep_opts *o) {
-    enum { NP = 11 };
-    const char *opt[NP] = {"--csv",        "--csv",        "--points-csv",  "--points-csv",
-                           "--per-ic-csv", "--per-ic-csv", "--output",      "--output",
-                           "--output",     "--output",     "--continuation"};
-    const char *base[NP] = {o->csv,    o->csv,    o->points_csv,  o->points_csv,
-                            o->ic_csv, o->ic_csv, o->output,      o->output,
-                            o->output, o->output, o->continuation};
+    enum { NP = 12 };
+    const char *opt[NP] = {"--csv",        "--csv",        "--points-csv", "--points-csv",
+                           "--per-ic-csv", "--per-ic-csv", "--output",     "--output",
+                           "--output",     "--output",     "--plot-dir",   "--continuation"};
+    const char *base[NP] = {o->csv,    o->csv,    o->points_csv, o->points_csv,
+                            o->ic_csv, o->ic_csv, o->output,     o->output,
+                            o->output, o->output, o->plot_dir,   o->continuation};
     const char *suffix[NP] = {"", ".tmp", "",         ".tmp",         "", ".tmp",
-                              "", ".tmp", ".journal", ".journal.tmp", ""};
+                              "", ".tmp", ".journal", ".journal.tmp", "", ""};
     cli_path paths[NP];
     char *names[NP] = {NULL};
     int rc = 0;
@@ -545,18 +560,29 @@ static int run_all(ds_sweep *sw, const sweep_opts *o, int size) {
     return run_status(st, sw, o, p.before, todo);
 }
 
-/* The results, the CSVs, the figures; then the journal goes. */
-static int write_outputs(ds_sweep *sw, const sweep_opts *o) {
+/* The results and the CSVs; *nd gets how many of them were written (their names in done). */
+static int write_files(ds_sweep *sw, const sweep_opts *o, const char **done, size_t *nd) {
     ds_status st;
     if ((st = ds_sweep_write_results(sw, o->output)) != DS_OK)
         return cli_runtime_error("--output: cannot write '%s': %s", o->output, ds_strerror(st));
+    done[(*nd)++] = o->output;
     if (o->csv && (st = ds_sweep_write_runs_csv(sw, o->csv)) != DS_OK)
         return cli_runtime_error("--csv: cannot write '%s': %s", o->csv, ds_strerror(st));
+    if (o->csv)
+        done[(*nd)++] = o->csv;
     if (o->points_csv && (st = ds_sweep_write_points_csv(sw, o->points_csv)) != DS_OK)
         return cli_runtime_error("--points-csv: cannot write '%s': %s", o->points_csv,
                                  ds_strerror(st));
+    if (o->points_csv)
+        done[(*nd)++] = o->points_csv;
     if (o->ic_csv && (st = ds_sweep_write_ic_csv(sw, o->ic_csv)) != DS_OK)
         return cli_runtime_error("--per-ic-csv: cannot write '%s': %s", o->ic_csv, ds_strerror(st));
+    if (o->ic_csv)
+        done[(*nd)++] = o->ic_csv;
+    return 0;
+}
+
+static int draw_figures(ds_sweep *sw, const sweep_opts *o) {
     const ds_sweep_spec *s = ds_sweep_get_spec(sw);
     if (o->plot_dir && ds_sweep_figures_of(s) == DS_FIGURES_NONE) {
         fprintf(stderr, "delayswarm: --plot-dir: the figures need sigma as the only varied "
@@ -566,6 +592,7 @@ static int write_outputs(ds_sweep *sw, const sweep_opts *o) {
         ds_sweep_curve *curves = NULL;
         size_t nc = 0;
         char msg[600];
+        ds_status st;
         if (o->continuation &&
             (st = ds_sweep_curves_read(o->continuation, &curves, &nc, msg, sizeof msg)) != DS_OK)
             return cli_usage_error("--continuation", "%s", msg);
@@ -576,10 +603,31 @@ static int write_outputs(ds_sweep *sw, const sweep_opts *o) {
             return cli_runtime_error("--plot-dir: cannot draw in '%s': %s", o->plot_dir,
                                      ds_strerror(st));
     }
-    if ((st = ds_sweep_finish(sw)) != DS_OK)
-        return cli_runtime_error("--output: cannot remove the journal of '%s': %s", o->output,
-                                 ds_strerror(st));
     return 0;
+}
+
+/* The results, the CSVs, the figures; then the journal goes. All or none (issue 30): when a later
+ * step fails, the files already written are removed while the journal stays, so that --resume
+ * writes them all again (it runs nothing more). */
+static int write_outputs(ds_sweep *sw, const sweep_opts *o) {
+    const char *done[4];
+    size_t nd = 0;
+    int rc = write_files(sw, o, done, &nd);
+    if (!rc)
+        rc = draw_figures(sw, o);
+    ds_status st = DS_OK;
+    if (!rc && (st = ds_sweep_finish(sw)) != DS_OK)
+        rc = cli_runtime_error("--output: cannot remove the journal of '%s': %s", o->output,
+                               ds_strerror(st));
+    size_t len = strlen(o->output) + 9;
+    char *journal = rc ? malloc(len) : NULL;
+    if (journal)
+        snprintf(journal, len, "%s.journal", o->output);
+    /* Without the journal (or its name), the written files are all there is: they stay. */
+    for (size_t k = 0; journal && access(journal, F_OK) == 0 && k < nd; k++)
+        (void)unlink(done[k]);
+    free(journal);
+    return rc;
 }
 
 /* The closing line: the runs and, for a dozen points or fewer, P(ring) and <dr> per sigma. */

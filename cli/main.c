@@ -11,8 +11,13 @@
 
 #include <hdf5.h>
 
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 static void usage(FILE *f) {
     fprintf(f,
@@ -29,11 +34,39 @@ static void usage(FILE *f) {
         f, "\nexit codes: 0 success, 1 run-time failure (divergence, I/O), 2 bad usage or input\n");
 }
 
-int main(int argc, char **argv) {
+/* Standard output is an output like any other: a write error flagged while writing (a full disk,
+ * /dev/full) or by the last flush fails the command with one line and exit 1, unless it has
+ * failed already (issue 30). */
+static int close_stdout(int rc) {
+    errno = 0;
+    int bad = fflush(stdout) != 0 || ferror(stdout);
+    bad |= fclose(stdout) != 0;
+    if (bad && rc == DS_EXIT_OK)
+        return cli_runtime_error("cannot write the standard output: %s",
+                                 errno ? strerror(errno) : "write error");
+    return rc;
+}
+
+/* A child of `paper` (DS_DIE_WITH_PARENT holds the parent's pid) gets SIGTERM when the paper
+ * dies, kill -9 included, and stops as on Ctrl-C: exit 1, nothing partial (issue 30). The
+ * variable goes, so that what this child starts does not inherit it. */
+static void die_with_parent(void) {
+    const char *p = getenv("DS_DIE_WITH_PARENT");
+    if (!p)
+        return;
+    long parent = strtol(p, NULL, 10);
+    unsetenv("DS_DIE_WITH_PARENT");
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if ((long)getppid() != parent) /* it died before the prctl */
+        raise(SIGTERM);
+}
+
+static int dispatch(int argc, char **argv) {
     /* First thing, for every command: SIGINT/SIGTERM set a flag that long loops poll
      * (cli_interrupted), so a signal at any moment ends a command with exit 1 and no partial
      * output. */
     cli_catch_signals();
+    die_with_parent();
     /* HDF5 1.10 keeps a few objects of a write that failed (a full disk) that nobody can close;
      * its exit handler then loops over them and prints "HDF5: infinite loop closing library" after
      * our one-line error. The process is ending anyway: let the OS take HDF5's memory instead.
@@ -60,4 +93,8 @@ int main(int argc, char **argv) {
     if (!cmd)
         return cli_usage_error(argv[1], "unknown command (see delayswarm --help)");
     return cli_command_run(cmd)(argc - 1, argv + 1);
+}
+
+int main(int argc, char **argv) {
+    return close_stdout(dispatch(argc, argv));
 }

@@ -156,8 +156,10 @@ int cli_parse_values(const char *option, const char *text, double **out, size_t 
     char *copy = strdup(text);
     double *vals = NULL;
     int rc = DS_EXIT_USAGE;
-    if (!copy)
+    if (!copy) {
+        rc = cli_runtime_error("out of memory");
         goto cleanup;
+    }
     if (strchr(copy, ':')) {
         char *p1 = strchr(copy, ':');
         *p1 = '\0';
@@ -185,8 +187,10 @@ int cli_parse_values(const char *option, const char *text, double **out, size_t 
             goto cleanup;
         }
         vals = malloc(n * sizeof *vals);
-        if (!vals)
+        if (!vals) {
+            rc = cli_runtime_error("out of memory");
             goto cleanup;
+        }
         for (size_t q = 0; q < n; q++)
             vals[q] = n == 1 ? a : a + (b - a) * (double)q / (double)(n - 1);
         if (n > 1)
@@ -197,8 +201,10 @@ int cli_parse_values(const char *option, const char *text, double **out, size_t 
         for (const char *c = copy; *c; c++)
             n += *c == ',';
         vals = malloc(n * sizeof *vals);
-        if (!vals)
+        if (!vals) {
+            rc = cli_runtime_error("out of memory");
             goto cleanup;
+        }
         char *save = NULL, *tok = copy;
         size_t q = 0;
         for (char *c = copy;; c++) {

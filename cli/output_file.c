@@ -45,8 +45,14 @@ int cli_atomic_close(FILE *f, const char *option, const char *path, char *tmp, i
         free(tmp);
         return 0;
     }
-    if (fclose(f) != 0 && ok) {
-        rc = cli_runtime_error("%s: writing '%s' failed", option, path);
+    /* A write error flagged while writing (any output larger than the stdio buffer on a full
+     * disk) or by the final flush of fclose fails the file here, with its message (issue 30). */
+    int werr = ferror(f);
+    errno = 0;
+    int cerr = fclose(f) != 0;
+    if ((werr || cerr) && ok) {
+        rc = cli_runtime_error("%s: cannot write '%s': %s", option, path,
+                               errno ? strerror(errno) : "write error");
         ok = 0;
     }
     int crc = cli_atomic_commit(option, path, tmp, ok);

@@ -12,7 +12,9 @@
 
 /* Output files appear only when complete: cli_atomic_open opens path.tmp (*tmp gets its
  * malloc'ed name; NULL and a one-line error naming option on failure); cli_atomic_close closes it
- * and, with ok, renames it to path, otherwise removes it. Returns 0 or a runtime exit code. */
+ * and, with ok (the caller's content is complete), renames it to path, otherwise removes it. A
+ * write error of the stream (ferror) or of its fclose fails it too, with a one-line error naming
+ * option and path; the caller need not check ferror. Returns 0 or a runtime exit code. */
 FILE *cli_atomic_open(const char *option, const char *path, char **tmp);
 int cli_atomic_close(FILE *f, const char *option, const char *path, char *tmp, int ok);
 /* The last step of both, for a temporary written by someone else (ffmpeg): with ok renames tmp

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -114,6 +115,11 @@ void cli_progress_end(cli_progress *pr) {
 }
 
 int cli_check_writable(const char *option, const char *path) {
+    /* A dangling symbolic link would be replaced by a regular file (the rename of the temporary):
+     * refused, since the link's target was most likely meant (issue 30). */
+    struct stat sb;
+    if (lstat(path, &sb) == 0 && S_ISLNK(sb.st_mode) && stat(path, &sb) != 0)
+        return cli_usage_error(option, "'%s' is a symbolic link to nothing", path);
     size_t len = strlen(path) + 32;
     char *probe = malloc(len);
     if (!probe)
@@ -121,7 +127,12 @@ int cli_check_writable(const char *option, const char *path) {
     snprintf(probe, len, "%s.probe%ld", path, (long)getpid());
     FILE *f = fopen(probe, "w");
     int rc = 0;
-    if (!f)
+    /* The machine failing (memory, descriptors, the disk) is a run-time error, not the user's. */
+    int machine = errno == ENOMEM || errno == EIO || errno == ENOSPC || errno == EMFILE ||
+                  errno == ENFILE || errno == EDQUOT;
+    if (!f && machine)
+        rc = cli_runtime_error("%s: cannot write '%s': %s", option, path, strerror(errno));
+    else if (!f)
         rc = cli_usage_error(option, "cannot write '%s': %s", path, strerror(errno));
     else {
         fclose(f);

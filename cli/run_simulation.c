@@ -20,7 +20,7 @@ int cli_write_final_csv(const char *path, size_t n, const double *r, const doubl
         return DS_EXIT_RUNTIME;
     for (size_t i = 0; i < n; i++)
         fprintf(f, "%.17g,%.17g,%.17g,%.17g\n", r[2 * i], r[2 * i + 1], v[2 * i], v[2 * i + 1]);
-    return cli_atomic_close(f, "--final", path, tmp, !ferror(f));
+    return cli_atomic_close(f, "--final", path, tmp, 1);
 }
 
 void run_options_default(run_options *o) {
@@ -347,6 +347,8 @@ static int restart_run(run_ctx *c) {
     if (st == DS_ERR_TOO_BIG)
         return cli_usage_error(o->r.max_memory_given ? "--max-memory" : "--restart", "'%s': %s",
                                o->restart, msg);
+    if (st == DS_ERR_NOMEM)
+        return cli_runtime_error("--restart: cannot continue from '%s': out of memory", o->restart);
     if (st != DS_OK)
         return cli_usage_error("--restart", "cannot continue from '%s': %s", o->restart,
                                st == DS_ERR_FORMAT || st == DS_ERR_IO ? msg : ds_strerror(st));

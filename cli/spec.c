@@ -61,9 +61,10 @@ static int put_value(const char *opt, const cli_spec_key *k, const char *text, v
     return 0;
 }
 
-/* One "key=value" of row r. */
+/* One "key=value" of row r; *seen has bit k for each key already given (a key given twice is
+ * refused, not the last one winning: issue 30). */
 static int parse_item(const char *opt, const cli_spec_table *t, const cli_spec_row *r,
-                      const char *item, size_t len, void *target) {
+                      const char *item, size_t len, void *target, unsigned *seen) {
     char text[256], keys[128];
     if (len >= sizeof text)
         return cli_usage_error(opt, "'%.40s...' is too long", item);
@@ -73,9 +74,14 @@ static int parse_item(const char *opt, const cli_spec_table *t, const cli_spec_r
     if (!eq)
         return cli_usage_error(opt, "expected key=value after '%s:', got '%s'", r->name, text);
     *eq = '\0';
-    for (size_t k = 0; k < nkeys(r); k++)
-        if (!strcmp(text, r->keys[k].key))
-            return put_value(opt, &r->keys[k], eq + 1, target);
+    for (size_t k = 0; k < nkeys(r); k++) {
+        if (strcmp(text, r->keys[k].key))
+            continue;
+        if (*seen & (1u << k))
+            return cli_usage_error(opt, "%s: the key '%s' is given twice", r->name, text);
+        *seen |= 1u << k;
+        return put_value(opt, &r->keys[k], eq + 1, target);
+    }
     if (!nkeys(r))
         return cli_usage_error(opt, "the %s %s takes no keys", t->what, r->name);
     return cli_usage_error(opt, "%s has no key '%s' (keys: %s)", r->name, text,
@@ -113,9 +119,10 @@ int cli_spec_parse(const char *opt, const cli_spec_table *t, const char *spec, v
     if (!copy)
         return cli_runtime_error("out of memory");
     memcpy(copy, target, t->size);
+    unsigned seen = 0;
     for (const char *item = rest; item;) {
         size_t len = strcspn(item, ",");
-        if (parse_item(opt, t, r, item, len, copy)) {
+        if (parse_item(opt, t, r, item, len, copy, &seen)) {
             free(copy);
             return DS_EXIT_USAGE;
         }

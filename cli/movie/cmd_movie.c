@@ -254,7 +254,7 @@ static int write_csv(const movie_options *o, const movie_frames *m) {
     for (size_t k = 0; k < m->npanels; k++)
         fprintf(f, "%zu,%.17g,%.17g,%.17g,%zu,%s,%.17g,%.17g\n", k + 1, m->sigma[k], m->mu[k],
                 m->a[k], m->n[k], m->state[k], m->mean_distance[k], m->com_speed[k]);
-    return cli_atomic_close(f, "--csv", o->csv, tmp, !ferror(f));
+    return cli_atomic_close(f, "--csv", o->csv, tmp, 1);
 }
 
 static void report(const movie_options *o, const movie_frames *m, int w, int h) {

@@ -508,6 +508,12 @@ int cmd_paper(int argc, char **argv) {
     memset(&pp, 0, sizeof pp);
     report_values_init(&pp.v);
     int rc = setup(&pp, argc, argv, self, sizeof self);
+    /* The children (this program's commands) die with the paper even when it is killed -9
+     * (main.c: die_with_parent): none goes on writing into the output directory. */
+    char pid[32];
+    snprintf(pid, sizeof pid, "%ld", (long)getpid());
+    if (!rc && setenv("DS_DIE_WITH_PARENT", pid, 1) != 0)
+        rc = cli_runtime_error("out of memory");
     if (rc == -1)
         rc = DS_EXIT_OK;
     else if (!rc && !(rc = plan_all(&pp)) && !(rc = run_all(&pp)))

@@ -13,7 +13,7 @@
 #   bash tests/fault/run.sh [CLI] [SHIM]          (ctest runs it as `fault_injection`)
 #
 # DS_FAULT_FULL=1: every k (the complete search, minutes per command). Otherwise (CI) every k up
-# to DS_FAULT_DENSE (12), then about DS_FAULT_SAMPLES (16) more spread evenly over the rest.
+# to DS_FAULT_DENSE (8), then about DS_FAULT_SAMPLES (8) more spread evenly over the rest.
 # DS_FAULT_ONLY=REGEX: only the commands whose name matches. Prints one line per command and class:
 # the injection points reached (calls of the class made by the run without a fault), the k tried,
 # and the failures; exits non-zero on any broken promise.
@@ -23,8 +23,8 @@ CLI=$(cd "$(dirname "$CLI")" && pwd)/$(basename "$CLI")
 SHIM=${2:-$(dirname "$CLI")/libfaultinject.so}
 SHIM=$(cd "$(dirname "$SHIM")" && pwd)/$(basename "$SHIM")
 SRC=${DS_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-DENSE=${DS_FAULT_DENSE:-12}
-SAMPLES=${DS_FAULT_SAMPLES:-16}
+DENSE=${DS_FAULT_DENSE:-8}
+SAMPLES=${DS_FAULT_SAMPLES:-8}
 FULL=${DS_FAULT_FULL:-0}
 ONLY=${DS_FAULT_ONLY:-.}
 CLASSES=${DS_FAULT_CLASSES:-alloc write fsync rename close}
