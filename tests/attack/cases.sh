@@ -219,3 +219,40 @@ for ext in png svg pdf; do
   pre 'mount_nearly_full'
   t machine 1 "--plot.*full/p\\.$ext" '' "full/p.$ext full/p.$ext.tmp" simulate -N 6 --t-end 2 --plot full/p.$ext $Q
 done
+# CSV outputs larger than the stdio buffer: the error flagged while writing (exit 0, no file, before).
+needs tmpfs
+pre 'mount_nearly_full'
+t machine 1 '--final.*full/f\.csv' '' 'full/f.csv full/f.csv.tmp' simulate -N 400 --t-end 0.5 --final full/f.csv $Q
+needs tmpfs
+pre 'mount_nearly_full'
+t machine 1 '--csv.*full/c\.csv' '' 'full/c.csv full/c.csv.tmp' continue -N 5 --sigma 0:0.3:60 --t-step 0.5 --csv full/c.csv $Q
+needs tmpfs
+pre 'mount_nearly_full'
+t machine 1 '--csv.*full/b\.csv' '' 'full/b.csv full/b.csv.tmp' bifurcation --sigma 0,0.3 --csv full/b.csv
+needs tmpfs
+pre 'mount_nearly_full'
+t machine 1 '--csv.*full/m\.csv' '' 'full/m.csv full/m.csv.tmp' stability-map --sigma 0.2 -a 0.5:3:20 --mu 0.5:3:20 --csv full/m.csv
+# Standard output that cannot be written: exit 1, one line (exit 0 before).
+outto /dev/full
+t machine 1 'standard output' '' '' simulate $SMALL --json $Q
+outto /dev/full
+t machine 1 'standard output' '' '' stability -a 2 --mu 2 --sigma 0.2 --json
+# A sweep's CSV on the full disk: exit 1 naming --csv, and no results file either (all or none);
+# the journal stays for --resume.
+needs tmpfs
+pre 'mount_nearly_full'
+t machine 1 '--csv.*full/s\.csv' '' 's.h5 full/s.csv' sweep -N 5 --sigma 0:0.3:40 -R 4 --t-end 1 --output s.h5 --csv full/s.csv $Q
+# Paths that collide with --plot-dir: refused before any run, no journal left.
+t machine 2 '--plot-dir|--output' '' 's.h5.journal' sweep -N 5 --sigma 0,0.1 -R 1 --t-end 1 --output s.h5 --plot-dir s.h5 $Q
+t machine 2 '--plot-dir|--csv' '' 's.h5.journal' sweep -N 5 --sigma 0,0.1 -R 1 --t-end 1 --output s.h5 --csv p --plot-dir p $Q
+t machine 2 '--plot-dir|--output' '' 's.h5.journal' sweep -N 5 --sigma 0,0.1 -R 1 --t-end 1 --output s.h5 --plot-dir s.h5.journal $Q
+# --shard: digits only, within 64 bits.
+t machine 2 '--shard' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --shard 1/99999999999999999999 $Q
+t machine 2 '--shard' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --shard -1/2 $Q
+t machine 2 '--shard' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --shard ' 0/2' $Q
+# Smaller: a key given twice, a t-end that is no whole number of steps, a dangling symlink.
+t machine 2 '--delay-law.*shape' '' '' simulate $SMALL --delay-law gamma:shape=2,shape=3 $Q
+t machine 2 '--t-end' '' 'f.csv' simulate -N 6 --dt 0.6 --t-end 1 --final f.csv $Q
+t machine 0 '' 'f.csv' '' simulate -N 6 --dt 0.1 --t-end 0.3 --final f.csv $Q
+pre 'ln -s nowhere/f.csv f.csv'
+t machine 2 '--final.*f\.csv' '' '' simulate $SMALL --final f.csv $Q

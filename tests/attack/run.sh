@@ -8,7 +8,8 @@
 #
 # A case line (in cases.sh):  t CLASS EXIT 'STDERR-REGEX' 'MUST-EXIST...' 'MUST-NOT-EXIST...' ARGS...
 # `pre 'shell'` before a case runs that shell code in the case's directory first (input files);
-# `needs root` / `needs tmpfs` skip the following case with a message when that is not available.
+# `needs root` / `needs tmpfs` skip the following case with a message when that is not available;
+# `outto PATH` sends the next case's standard output to PATH (/dev/full, a file in full/).
 # At the end, one line per class (tried, promised, failed) and the closing "N passed, M failed".
 set -u
 CLI=${1:-${DS_CLI:-build/delayswarm}}
@@ -35,6 +36,9 @@ pre() { pre_cmd=$1; }
 envs() { env_cmd=$1; }
 env_cmd=""
 needs() { need=$1; }
+# Standard output of the next case into PATH instead of ./stdout: outto /dev/full.
+outto() { out_cmd=$1; }
+out_cmd=""
 
 have() {
   case $1 in
@@ -68,6 +72,7 @@ t() {
     need=""
     pre_cmd=""
     env_cmd=""
+    out_cmd=""
     return
   fi
   need=""
@@ -77,6 +82,7 @@ t() {
   run_case "$dir" "$class" "$want" "$re" "$exist" "$missing" "$pre_cmd" "$env_cmd" "$@" &
   pre_cmd=""
   env_cmd=""
+  out_cmd=""
 }
 
 # run_case DIR CLASS EXIT REGEX EXIST MISSING PRE ENV ARGS...: runs one case, writes
@@ -89,7 +95,7 @@ run_case() {
     cd "$dir" || exit 99
     if [ -n "$pre_c" ]; then eval "$pre_c" >/dev/null 2>&1 || exit 98; fi
     # shellcheck disable=SC2086
-    env $env_c timeout 120 "$CLI" "$@" >stdout 2>stderr </dev/null
+    env $env_c timeout 120 "$CLI" "$@" >"${out_cmd:-stdout}" 2>stderr </dev/null
     echo $? >rc
   )
   local rc nl
