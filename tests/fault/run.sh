@@ -221,6 +221,31 @@ campaign() {
   echo "$name $cls $n $tried $failures $absorbed $third $places" >"$base/summary"
 }
 
+# A parent killed -9: its child (as `paper` starts them, DS_DIE_WITH_PARENT = the parent's pid)
+# gets SIGTERM from the kernel (PR_SET_PDEATHSIG) and stops within a second, leaving nothing.
+die_with_parent() {
+  local d="$root/orphan"
+  mkdir -p "$d"
+  (cd "$d" && exec bash -c 'DS_DIE_WITH_PARENT=$$ "$0" simulate -N 300 --t-end 1e5 --final f.csv -q &
+    echo $! >child; wait' "$CLI") &
+  local parent=$!
+  for _ in $(seq 50); do [ -s "$d/child" ] && break; sleep 0.1; done
+  sleep 0.5
+  kill -9 "$parent"
+  local child
+  child=$(cat "$d/child")
+  for _ in $(seq 30); do kill -0 "$child" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$child" 2>/dev/null; then
+    kill -9 "$child"
+    echo "FAIL die-with-parent: the child outlived its parent killed -9 by 3 s"
+    return 1
+  fi
+  ls "$d" | grep -q '\.tmp$\|f\.csv' && { echo "FAIL die-with-parent: the child left a file"; return 1; }
+  echo "ok   die-with-parent: the child stopped with its parent killed -9"
+}
+orphan_fail=0
+die_with_parent || orphan_fail=1
+
 for name in "${NAMES[@]}"; do
   [[ $name =~ $ONLY ]] || continue
   for cls in $CLASSES; do
@@ -244,5 +269,6 @@ for name in "${NAMES[@]}"; do
     total_fail=$((total_fail + failures))
   done
 done
+total_fail=$((total_fail + orphan_fail))
 echo "fault injection: $total_fail broken promises"
 [ $total_fail -eq 0 ]
