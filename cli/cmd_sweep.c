@@ -562,23 +562,18 @@ static int run_all(ds_sweep *sw, const sweep_opts *o, int size) {
 
 /* The results and the CSVs; *nd gets how many of them were written (their names in done). */
 static int write_files(ds_sweep *sw, const sweep_opts *o, const char **done, size_t *nd) {
-    ds_status st;
-    if ((st = ds_sweep_write_results(sw, o->output)) != DS_OK)
-        return cli_runtime_error("--output: cannot write '%s': %s", o->output, ds_strerror(st));
-    done[(*nd)++] = o->output;
-    if (o->csv && (st = ds_sweep_write_runs_csv(sw, o->csv)) != DS_OK)
-        return cli_runtime_error("--csv: cannot write '%s': %s", o->csv, ds_strerror(st));
-    if (o->csv)
-        done[(*nd)++] = o->csv;
-    if (o->points_csv && (st = ds_sweep_write_points_csv(sw, o->points_csv)) != DS_OK)
-        return cli_runtime_error("--points-csv: cannot write '%s': %s", o->points_csv,
-                                 ds_strerror(st));
-    if (o->points_csv)
-        done[(*nd)++] = o->points_csv;
-    if (o->ic_csv && (st = ds_sweep_write_ic_csv(sw, o->ic_csv)) != DS_OK)
-        return cli_runtime_error("--per-ic-csv: cannot write '%s': %s", o->ic_csv, ds_strerror(st));
-    if (o->ic_csv)
-        done[(*nd)++] = o->ic_csv;
+    ds_status (*const write[4])(const ds_sweep *,
+                                const char *) = {ds_sweep_write_results, ds_sweep_write_runs_csv,
+                                                 ds_sweep_write_points_csv, ds_sweep_write_ic_csv};
+    const char *path[4] = {o->output, o->csv, o->points_csv, o->ic_csv};
+    const char *opt[4] = {"--output", "--csv", "--points-csv", "--per-ic-csv"};
+    for (size_t k = 0; k < 4; k++) {
+        ds_status st = path[k] ? write[k](sw, path[k]) : DS_OK;
+        if (st != DS_OK)
+            return cli_runtime_error("%s: cannot write '%s': %s", opt[k], path[k], ds_strerror(st));
+        if (path[k])
+            done[(*nd)++] = path[k];
+    }
     return 0;
 }
 
@@ -606,9 +601,8 @@ static int draw_figures(ds_sweep *sw, const sweep_opts *o) {
     return 0;
 }
 
-/* The results, the CSVs, the figures; then the journal goes. All or none (issue 30): when a later
- * step fails, the files already written are removed while the journal stays, so that --resume
- * writes them all again (it runs nothing more). */
+/* The results, the CSVs, the figures, then the journal goes; all or none (issue 30): on a failure
+ * the files written go, the journal stays, and --resume writes them all again. */
 static int write_outputs(ds_sweep *sw, const sweep_opts *o) {
     const char *done[4];
     size_t nd = 0;

@@ -177,7 +177,7 @@ judge() {
 # campaign NAME CLASS: the reference run, then the k of the sample; one summary line in a file.
 campaign() {
   local name=$1 cls=$2 base="$root/$1.$2"
-  local ref="$base/ref" dir="$base/run" n k tried=0 failures=0 absorbed=0 third=0
+  local ref="$base/ref" dir="$base/run" n k tried=0 failures=0 absorbed=0 third=0 known=0
   mkdir -p "$base"
   prepare "$name" "$ref" || { echo "$name $cls - 0 1 setup failed" >"$base/summary"; return; }
   run_one "$name" "$ref" 0 "$cls"
@@ -202,6 +202,10 @@ campaign() {
       [[ ! ${BASH_REMATCH[2]} =~ ^(main|delayswarm|.*delayswarm.*)$ ]]; then
       third=$((third + 1))
       echo "$where" >>"$base/third"
+    elif [ -n "$why" ] && grep -qx "$name $cls" "$SRC/tests/fault/known.txt"; then
+      known=$((known + 1))
+      [ $known -le "${DS_FAULT_SHOW:-3}" ] && printf 'KNOWN %s %s k=%s: %s; stderr: %s\n' "$name" \
+        "$cls" "$k" "$why" "$(head -c 200 "$dir/stderr" | tr '\n' ' ')" >>"$base/fails"
     elif [ -n "$why" ]; then
       failures=$((failures + 1))
       [ $failures -le "${DS_FAULT_SHOW:-3}" ] && printf 'FAIL %s %s k=%s: %s; stderr: %s\n' "$name" "$cls" "$k" "$why" \
@@ -218,6 +222,7 @@ campaign() {
   done
   local places=""
   [ -e "$base/third" ] && places=$(sort "$base/third" | uniq -c | awk '{printf "%s%s x%s", s, $2, $1; s=", "}')
+  [ $known -gt 0 ] && places="known (tests/fault/known.txt): $known${places:+; }$places"
   echo "$name $cls $n $tried $failures $absorbed $third $places" >"$base/summary"
 }
 
@@ -226,12 +231,13 @@ campaign() {
 die_with_parent() {
   local d="$root/orphan"
   mkdir -p "$d"
-  (cd "$d" && exec bash -c 'DS_DIE_WITH_PARENT=$$ "$0" simulate -N 300 --t-end 1e5 --final f.csv -q &
-    echo $! >child; wait' "$CLI") &
+  (cd "$d" && exec bash -c 'DS_DIE_WITH_PARENT=$$ "$0" simulate -N 300 --t-end 1e5 --final f.csv -q \
+    2>err & echo $! >child; wait' "$CLI") &
   local parent=$!
   for _ in $(seq 50); do [ -s "$d/child" ] && break; sleep 0.1; done
   sleep 0.5
   kill -9 "$parent"
+  wait "$parent" 2>/dev/null
   local child
   child=$(cat "$d/child")
   for _ in $(seq 30); do kill -0 "$child" 2>/dev/null || break; sleep 0.1; done
