@@ -16,7 +16,6 @@
 #include "switching.h"
 #include "signal_speed.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -492,16 +491,6 @@ ds_status ds_params_check_run(const ds_params *p, double t_end, ds_param_id *fie
     if (steps < 1.0)
         return fail(field, msg, len, DS_PARAM_T_END,
                     "the run is shorter than half a step (t-end = %g is below dt / 2)", t_end);
-    /* A whole number of steps (issue 30: --dt 0.6 --t-end 1 ran to 1.2). t-end and dt as decimals
-     * are each rounded by half an ulp and the quotient by half more: at most 3 eps relative, so a
-     * multiple of dt lies within 3 eps * steps of an integer; 6 eps * steps is allowed. */
-    if (fabs(t_end / p->dt - steps) > 6.0 * DBL_EPSILON * steps) {
-        char text[160];
-        snprintf(text, sizeof text,
-                 "%g is not a whole number of steps of dt = %g (the run would end at %g)", t_end,
-                 p->dt, steps * p->dt);
-        return fail_text(field, msg, len, DS_PARAM_T_END, text);
-    }
     if (p->window_t1 >= 0.0 && p->window_t2 > t_end)
         return fail(field, msg, len, DS_PARAM_WINDOW, "the window ends at %g, after t-end",
                     p->window_t2);

@@ -250,9 +250,7 @@ t machine 2 '--plot-dir|--output' '' 's.h5.journal' sweep -N 5 --sigma 0,0.1 -R 
 t machine 2 '--shard' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --shard 1/99999999999999999999 $Q
 t machine 2 '--shard' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --shard -1/2 $Q
 t machine 2 '--shard' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --shard ' 0/2' $Q
-# Smaller: a key given twice, a t-end that is no whole number of steps, a dangling symlink.
+# Smaller: a key given twice, a dangling symlink.
 t machine 2 '--delay-law.*shape' '' '' simulate $SMALL --delay-law gamma:shape=2,shape=3 $Q
-t machine 2 '--t-end' '' 'f.csv' simulate -N 6 --dt 0.6 --t-end 1 --final f.csv $Q
-t machine 0 '' 'f.csv' '' simulate -N 6 --dt 0.1 --t-end 0.3 --final f.csv $Q
 pre 'ln -s nowhere/f.csv f.csv'
 t machine 2 '--final.*f\.csv' '' '' simulate $SMALL --final f.csv $Q
