@@ -1,0 +1,408 @@
+/*
+ * faultinject.c - an LD_PRELOAD shim that makes the k-th call of one class of libc calls fail,
+ * as SQLite tests its error paths (tests/fault/run.sh drives it over the CLI's commands).
+ *
+ *   DS_FAULT_CLASS   alloc  malloc, calloc, realloc, aligned_alloc, posix_memalign (ENOMEM)
+ *                    write  write, pwrite, fwrite, fputs, fputc, putc, puts, putchar, fprintf,
+ *                           vfprintf, printf, fflush (ENOSPC; a stream gets its error flag)
+ *                    fsync  fsync, fdatasync (EIO)
+ *                    rename rename, renameat (EIO)
+ *                    close  close, fclose (EIO, after the real close: the descriptor is gone)
+ *   DS_FAULT_K       the call to fail, counting from 1 (0 or unset: none fails, only counted)
+ *   DS_FAULT_PERSIST 1: every call from the k-th on fails (a disk that stays full)
+ *   DS_FAULT_REPORT  a file that gets "CLASS CALLS HIT WHERE" at exit: the calls of the class
+ *                    made, whether the k-th was reached (the driver stops when it was not), and
+ *                    "-" or, for a crash or an exit() called by a library, "segv:OBJECT",
+ *                    "abort:OBJECT" or "exit:OBJECT" (the first frame outside the shim and libc)
+ * libgomp's and GLib's calls are never counted: their allocation failures are fatal by design.
+ *   DS_FAULT_TRACE   a file that gets the stack of the failed call (backtrace_symbols_fd)
+ *   DS_FAULT_ARM     main (default): counting starts when main is entered, so the dynamic
+ *                    loader's and libc's start-up calls do not shift k; manual: counting starts
+ *                    when the program calls ds_fault_arm() (Python, through ctypes)
+ *   DS_FAULT_SCOPE   all (default): every call after arming, HDF5's and libgomp's included;
+ *                    own: only calls made from the main executable or from a shared object whose
+ *                    name contains "delayswarm"; lib: only the latter (the Python extension and
+ *                    libdelayswarm.so, not the interpreter)
+ *
+ * The shim removes LD_PRELOAD from the environment when it arms, so programs the CLI starts
+ * (ffmpeg, paper's children) run unhooked, and a forked child stops counting and reports nothing:
+ * only the command under test is counted. glibc only (its __libc_* allocators and FILE flags).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <errno.h>
+#include <execinfo.h>
+#include <fcntl.h>
+#include <link.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+extern void *__libc_malloc(size_t);
+extern void *__libc_calloc(size_t, size_t);
+extern void *__libc_realloc(void *, size_t);
+extern void *__libc_memalign(size_t, size_t);
+
+enum { FI_NONE, FI_ALLOC, FI_WRITE, FI_FSYNC, FI_RENAME, FI_CLOSE };
+static int fi_class = FI_NONE, fi_armed, fi_persist, fi_scope_own, fi_child;
+static unsigned long fi_k, fi_calls, fi_hit;
+static const char *fi_report, *fi_class_name = "none";
+static uintptr_t fi_own_lo[8], fi_own_hi[8], fi_ex_lo[8], fi_ex_hi[8];
+static int fi_own_n, fi_ex_n;
+static char fi_where[160] = "-";
+
+/* The code ranges of the program's own objects (the main executable, *delayswarm*) and of the
+ * exempt ones: libgomp and GLib (under Pango's text of the plots), whose allocation failures are
+ * fatal by design (gomp_malloc and g_malloc print and end the process), so that failing them
+ * tests nothing of the program's. */
+static int code_ranges(struct dl_phdr_info *info, size_t size, void *data) {
+    (void)size;
+    (void)data;
+    int main_exe = !info->dlpi_name || !*info->dlpi_name;
+    int own =
+        (main_exe && fi_scope_own == 1) || (!main_exe && strstr(info->dlpi_name, "delayswarm"));
+    int ex =
+        !main_exe && (strstr(info->dlpi_name, "libgomp") || strstr(info->dlpi_name, "libglib"));
+    for (int i = 0; i < info->dlpi_phnum; i++) {
+        const ElfW(Phdr) *p = &info->dlpi_phdr[i];
+        if (p->p_type != PT_LOAD || !(p->p_flags & PF_X))
+            continue;
+        uintptr_t lo = info->dlpi_addr + p->p_vaddr, hi = lo + p->p_memsz;
+        if (own && fi_own_n < 8)
+            fi_own_lo[fi_own_n] = lo, fi_own_hi[fi_own_n++] = hi;
+        if (ex && fi_ex_n < 8)
+            fi_ex_lo[fi_ex_n] = lo, fi_ex_hi[fi_ex_n++] = hi;
+    }
+    return 0;
+}
+
+static int in_ranges(const void *ret, const uintptr_t *lo, const uintptr_t *hi, int n) {
+    uintptr_t a = (uintptr_t)ret;
+    for (int i = 0; i < n; i++)
+        if (a >= lo[i] && a < hi[i])
+            return 1;
+    return 0;
+}
+
+/* Where a crash or a library's exit happened: the object of the first frame outside the shim
+ * and libc, into the report (the driver tells third-party failures from the program's). */
+static void note_where(const char *what, void *const *frames, int n) {
+    Dl_info self, libc, d;
+    dladdr(fi_where, &self);
+    dladdr(dlsym(RTLD_NEXT, "fopen"), &libc);
+    for (int i = 0; i < n; i++)
+        if (dladdr(frames[i], &d) && d.dli_fbase != self.dli_fbase &&
+            d.dli_fbase != libc.dli_fbase) {
+            const char *base = d.dli_fname && strrchr(d.dli_fname, '/')
+                                   ? strrchr(d.dli_fname, '/') + 1
+                                   : (d.dli_fname && *d.dli_fname ? d.dli_fname : "main");
+            snprintf(fi_where, sizeof fi_where, "%s:%s", what, base);
+            return;
+        }
+}
+
+static void fi_write_report(void);
+static void on_crash(int sig) {
+    void *frames[32];
+    int n = backtrace(frames, 32);
+    note_where(sig == SIGSEGV ? "segv" : sig == SIGABRT ? "abort" : "signal", frames, n);
+    fi_write_report();
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+/* exit() called by a library (HDF5 exits on some allocation failures) is noted. */
+void exit(int status) {
+    static void (*real_exit)(int);
+    if (!real_exit)
+        *(void **)&real_exit = dlsym(RTLD_NEXT, "exit");
+    void *caller = __builtin_return_address(0);
+    if (fi_armed && !in_ranges(caller, fi_own_lo, fi_own_hi, fi_own_n))
+        note_where("exit", &caller, 1);
+    real_exit(status);
+    __builtin_unreachable();
+}
+
+static void fi_child_after_fork(void) {
+    fi_armed = 0;
+    fi_child = 1;
+}
+
+void ds_fault_arm(void);
+typedef int (*main_fn)(int, char **, char **);
+int __libc_start_main(main_fn main, int argc, char **argv, void (*init)(void), void (*fini)(void),
+                      void (*rtld_fini)(void), void *stack_end);
+
+/* Arms the counter (exported: Python calls it through ctypes with DS_FAULT_ARM=manual). */
+void ds_fault_arm(void) {
+    unsetenv("LD_PRELOAD");
+    fi_own_n = fi_ex_n = 0;
+    dl_iterate_phdr(code_ranges, NULL);
+    /* The crash handler on its own stack (a stack overflow must reach it); backtrace() once now,
+     * so that its loading of libgcc_s is not done in the handler. */
+    static char altstack[1 << 16];
+    stack_t ss = {.ss_sp = altstack, .ss_size = sizeof altstack};
+    sigaltstack(&ss, NULL);
+    struct sigaction sa = {.sa_handler = on_crash, .sa_flags = SA_ONSTACK | SA_RESETHAND};
+    sigaction(SIGSEGV, &sa, NULL);
+    sigaction(SIGBUS, &sa, NULL);
+    sigaction(SIGABRT, &sa, NULL);
+    void *frames[2];
+    backtrace(frames, 2);
+    __atomic_store_n(&fi_armed, 1, __ATOMIC_SEQ_CST);
+}
+
+__attribute__((constructor)) static void fi_init(void) {
+    static const char *names[] = {"none", "alloc", "write", "fsync", "rename", "close"};
+    const char *c = getenv("DS_FAULT_CLASS");
+    for (int i = 1; c && i < 6; i++)
+        if (!strcmp(c, names[i]))
+            fi_class = i, fi_class_name = names[i];
+    const char *k = getenv("DS_FAULT_K"), *p = getenv("DS_FAULT_PERSIST");
+    const char *s = getenv("DS_FAULT_SCOPE");
+    fi_k = k ? strtoul(k, NULL, 10) : 0;
+    fi_persist = p && !strcmp(p, "1");
+    fi_scope_own = !s ? 0 : !strcmp(s, "own") ? 1 : !strcmp(s, "lib") ? 2 : 0;
+    fi_report = getenv("DS_FAULT_REPORT");
+    pthread_atfork(NULL, NULL, fi_child_after_fork);
+}
+
+__attribute__((destructor)) static void fi_fini(void) {
+    fi_write_report();
+}
+
+static void fi_write_report(void) {
+    __atomic_store_n(&fi_armed, 0, __ATOMIC_SEQ_CST);
+    if (!fi_report || fi_child)
+        return;
+    char line[256];
+    int n =
+        snprintf(line, sizeof line, "%s %lu %lu %s\n", fi_class_name, fi_calls, fi_hit, fi_where);
+    int fd = open(fi_report, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+        ssize_t (*real_write)(int, const void *, size_t);
+        *(void **)&real_write = dlsym(RTLD_NEXT, "write");
+        if (real_write && real_write(fd, line, (size_t)n) != n)
+            fi_report = NULL;
+        int (*real_close)(int);
+        *(void **)&real_close = dlsym(RTLD_NEXT, "close");
+        if (real_close)
+            real_close(fd);
+    }
+}
+
+/* Counts a call of class cls; 1 when this one is to fail (errno set). */
+static int fi_fail(int cls, int err, const void *ret) {
+    if (cls != fi_class || !__atomic_load_n(&fi_armed, __ATOMIC_RELAXED))
+        return 0;
+    if (fi_scope_own ? !in_ranges(ret, fi_own_lo, fi_own_hi, fi_own_n)
+                     : in_ranges(ret, fi_ex_lo, fi_ex_hi, fi_ex_n))
+        return 0;
+    unsigned long n = __atomic_add_fetch(&fi_calls, 1, __ATOMIC_SEQ_CST);
+    if (fi_k == 0 || n < fi_k || (n > fi_k && !fi_persist))
+        return 0;
+    __atomic_store_n(&fi_hit, 1, __ATOMIC_SEQ_CST);
+    const char *trace = getenv("DS_FAULT_TRACE");
+    int fd = trace && n == fi_k ? open(trace, O_WRONLY | O_CREAT | O_TRUNC, 0644) : -1;
+    if (fd >= 0) {
+        void *frames[24];
+        __atomic_store_n(&fi_armed, 0, __ATOMIC_SEQ_CST);
+        backtrace_symbols_fd(frames, backtrace(frames, 24), fd);
+        __atomic_store_n(&fi_armed, 1, __ATOMIC_SEQ_CST);
+        int (*real_close)(int);
+        *(void **)&real_close = dlsym(RTLD_NEXT, "close");
+        real_close(fd);
+    }
+    errno = err;
+    return 1;
+}
+#define FAIL(cls, err) fi_fail(cls, err, __builtin_return_address(0))
+
+static main_fn fi_real_main;
+static int fi_main(int argc, char **argv, char **envp) {
+    const char *arm = getenv("DS_FAULT_ARM");
+    if (!arm || strcmp(arm, "manual"))
+        ds_fault_arm();
+    return fi_real_main(argc, argv, envp);
+}
+
+int __libc_start_main(main_fn main, int argc, char **argv, void (*init)(void), void (*fini)(void),
+                      void (*rtld_fini)(void), void *stack_end) {
+    int (*real)(main_fn, int, char **, void (*)(void), void (*)(void), void (*)(void), void *);
+    *(void **)&real = dlsym(RTLD_NEXT, "__libc_start_main");
+    fi_real_main = main;
+    return real(fi_main, argc, argv, init, fini, rtld_fini, stack_end);
+}
+
+/* ---------------------------------------------------------------- allocation */
+void *malloc(size_t n) {
+    return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_malloc(n);
+}
+void *calloc(size_t a, size_t b) {
+    return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_calloc(a, b);
+}
+void *realloc(void *p, size_t n) {
+    return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_realloc(p, n);
+}
+void *aligned_alloc(size_t a, size_t n) {
+    return FAIL(FI_ALLOC, ENOMEM) ? NULL : __libc_memalign(a, n);
+}
+int posix_memalign(void **out, size_t a, size_t n) {
+    if (FAIL(FI_ALLOC, ENOMEM))
+        return ENOMEM;
+    if (a < sizeof(void *) || (a & (a - 1)))
+        return EINVAL;
+    void *p = __libc_memalign(a, n);
+    if (!p)
+        return ENOMEM;
+    *out = p;
+    return 0;
+}
+
+/* ---------------------------------------------------------------- writes */
+#define REAL(name)                                                                                 \
+    static __typeof__(&name) real_##name;                                                          \
+    if (!real_##name)                                                                              \
+    *(void **)&real_##name = dlsym(RTLD_NEXT, #name)
+
+/* glibc's stream error flag (_IO_ERR_SEEN): what a failed flush of the buffer sets. */
+static void stream_error(FILE *f) {
+    if (f)
+        f->_flags |= 0x20;
+}
+
+ssize_t write(int fd, const void *b, size_t n) {
+    REAL(write);
+    return FAIL(FI_WRITE, ENOSPC) ? -1 : real_write(fd, b, n);
+}
+ssize_t pwrite(int fd, const void *b, size_t n, off_t o) {
+    REAL(pwrite);
+    return FAIL(FI_WRITE, ENOSPC) ? -1 : real_pwrite(fd, b, n, o);
+}
+ssize_t pwrite64(int fd, const void *b, size_t n, off_t o) {
+    REAL(pwrite64);
+    return FAIL(FI_WRITE, ENOSPC) ? -1 : real_pwrite64(fd, b, n, o);
+}
+size_t fwrite(const void *b, size_t s, size_t n, FILE *f) {
+    REAL(fwrite);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return 0;
+    }
+    return real_fwrite(b, s, n, f);
+}
+int fputs(const char *s, FILE *f) {
+    REAL(fputs);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return EOF;
+    }
+    return real_fputs(s, f);
+}
+int fputc(int c, FILE *f) {
+    REAL(fputc);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return EOF;
+    }
+    return real_fputc(c, f);
+}
+int putc(int c, FILE *f) {
+    REAL(putc);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return EOF;
+    }
+    return real_putc(c, f);
+}
+int puts(const char *s) {
+    REAL(puts);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(stdout);
+        return EOF;
+    }
+    return real_puts(s);
+}
+int putchar(int c) {
+    REAL(putchar);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(stdout);
+        return EOF;
+    }
+    return real_putchar(c);
+}
+int vfprintf(FILE *f, const char *fmt, va_list ap) {
+    REAL(vfprintf);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return -1;
+    }
+    return real_vfprintf(f, fmt, ap);
+}
+int fprintf(FILE *f, const char *fmt, ...) {
+    REAL(vfprintf);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return -1;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    int r = real_vfprintf(f, fmt, ap);
+    va_end(ap);
+    return r;
+}
+int printf(const char *fmt, ...) {
+    REAL(vfprintf);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(stdout);
+        return -1;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    int r = real_vfprintf(stdout, fmt, ap);
+    va_end(ap);
+    return r;
+}
+int fflush(FILE *f) {
+    REAL(fflush);
+    if (FAIL(FI_WRITE, ENOSPC)) {
+        stream_error(f);
+        return EOF;
+    }
+    return real_fflush(f);
+}
+
+/* ---------------------------------------------------------------- fsync, rename, close */
+int fsync(int fd) {
+    REAL(fsync);
+    return FAIL(FI_FSYNC, EIO) ? -1 : real_fsync(fd);
+}
+int fdatasync(int fd) {
+    REAL(fdatasync);
+    return FAIL(FI_FSYNC, EIO) ? -1 : real_fdatasync(fd);
+}
+int rename(const char *a, const char *b) {
+    REAL(rename);
+    return FAIL(FI_RENAME, EIO) ? -1 : real_rename(a, b);
+}
+int renameat(int da, const char *a, int db, const char *b) {
+    REAL(renameat);
+    return FAIL(FI_RENAME, EIO) ? -1 : real_renameat(da, a, db, b);
+}
+int close(int fd) {
+    REAL(close);
+    int r = real_close(fd);
+    return FAIL(FI_CLOSE, EIO) ? -1 : r;
+}
+int fclose(FILE *f) {
+    REAL(fclose);
+    int r = real_fclose(f);
+    return FAIL(FI_CLOSE, EIO) ? EOF : r;
+}
