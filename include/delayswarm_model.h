@@ -428,8 +428,8 @@ DS_API ds_status ds_delay_dist_with_moments(const ds_delay_dist *d, double mean,
  * DS_PARAM_MU, DS_PARAM_SIGMA, DS_PARAM_DELAY_KIND (a measured law) or DS_PARAM_DELAY_LAW and
  * a reason where it refuses. Values are not checked here for the Gaussian (its check does). */
 DS_API ds_status ds_delay_dist_apply_moments(ds_delay_dist *d, int mean_given, double mean,
-                                             int sd_given, double sd, ds_param_id *field,
-                                             char *msg, size_t msg_len);
+                                             int sd_given, double sd, ds_param_id *field, char *msg,
+                                             size_t msg_len);
 /* The same check, with the reason prefixed by the field's name ("n: ...", "sigma: ...",
  * "delays: ..."). */
 DS_API ds_status ds_params_check(const ds_params *p, char *msg, size_t msg_len);

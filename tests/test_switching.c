@@ -361,8 +361,7 @@ static void test_invariance(const char *name, ds_params p, uint64_t steps) {
             continue;
         run_steps(&p, steps, b);
         char nm[200];
-        snprintf(nm, sizeof nm, "%s: %s path = automatic bit for bit", name,
-                 ds__cpu_isa_name(isa));
+        snprintf(nm, sizeof nm, "%s: %s path = automatic bit for bit", name, ds__cpu_isa_name(isa));
         tu_check(!memcmp(a, b, m * sizeof *a), nm, "max difference %g", maxdiff(a, b, m));
     }
     ds__cpu_force_isa(-1);

@@ -12,7 +12,8 @@
 
 /* The width and height of a figure of default size def_w x def_h written as a file of extension
  * ext ("png": pixels at DS_FIGURE_DPI; otherwise points) at size (ds_figure_size's rules; NULL:
- * 0 x 0, the figure's default). DS_ERR_INVALID as ds_sweep_draw_figures_sized says (figure_size.c). */
+ * 0 x 0, the figure's default). DS_ERR_INVALID as ds_sweep_draw_figures_sized says (figure_size.c).
+ */
 ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w, int def_h, int *w,
                           int *h);
 /* The default size of Fig. 2c and 2d at size, for its aspect: 1500 x 650 side by side, 900 x
