@@ -25,14 +25,14 @@ typedef struct {
 
 /* Indexed by ds_sweep_param: the order of the signature, the files and the comparison. */
 static const pdesc params[DS_SWEEP_P_COUNT] = {
-    [DS_SWEEP_P_VERSION] = {"format_version", DS__PV_U64, 0},
+    [DS_SWEEP_P_VERSION] = {"format_version", DS__PV_U64, 0, 0},
     [DS_SWEEP_P_AGENTS] = {.name = MODEL(n), .kind = DS__PV_F64, .axis = 1},
     [DS_SWEEP_P_COUPLING] = {.name = MODEL(a), .kind = DS__PV_F64, .axis = 1},
     [DS_SWEEP_P_MU] = {.name = MODEL(delay.mu), .kind = DS__PV_F64, .axis = 1},
     [DS_SWEEP_P_SIGMA] = {.name = MODEL(delay.sigma), .kind = DS__PV_F64, .axis = 1},
-    [DS_SWEEP_P_REALIZATIONS] = {"R", DS__PV_U64, 0},
+    [DS_SWEEP_P_REALIZATIONS] = {"R", DS__PV_U64, 0, 0},
     [DS_SWEEP_P_DT] = {.name = MODEL(dt), .kind = DS__PV_F64, .axis = 0},
-    [DS_SWEEP_P_T_END] = {"t_end", DS__PV_F64, 0},
+    [DS_SWEEP_P_T_END] = {"t_end", DS__PV_F64, 0, 0},
     [DS_SWEEP_P_WINDOW_T1] = {.name = MODEL(window_t1), .kind = DS__PV_F64, .axis = 0},
     [DS_SWEEP_P_WINDOW_T2] = {.name = MODEL(window_t2), .kind = DS__PV_F64, .axis = 0},
     [DS_SWEEP_P_BOX] = {.name = MODEL(box), .kind = DS__PV_F64, .axis = 0},
@@ -40,11 +40,11 @@ static const pdesc params[DS_SWEEP_P_COUNT] = {
     [DS_SWEEP_P_DELAY_MAX] = {.name = MODEL(delay.upper), .kind = DS__PV_F64, .axis = 0},
     [DS_SWEEP_P_SEED] = {.name = MODEL(seed), .kind = DS__PV_U64, .axis = 0},
     [DS_SWEEP_P_DELAY_SEED] = {.name = MODEL(delay_seed), .kind = DS__PV_U64, .axis = 0},
-    [DS_SWEEP_P_INITIAL_MODE] = {"initial_mode", DS__PV_U64, 0},
-    [DS_SWEEP_P_RING_FRACTION] = {"ring_fraction", DS__PV_F64, 0},
-    [DS_SWEEP_P_SPEED_TOL] = {"speed_tol", DS__PV_F64, 0},
-    [DS_SWEEP_P_ALIGNMENT] = {"alignment", DS__PV_F64, 0},
-    [DS_SWEEP_P_ICS] = {"ics", DS__PV_U64, 0},
+    [DS_SWEEP_P_INITIAL_MODE] = {"initial_mode", DS__PV_U64, 0, 0},
+    [DS_SWEEP_P_RING_FRACTION] = {"ring_fraction", DS__PV_F64, 0, 0},
+    [DS_SWEEP_P_SPEED_TOL] = {"speed_tol", DS__PV_F64, 0, 0},
+    [DS_SWEEP_P_ALIGNMENT] = {"alignment", DS__PV_F64, 0, 0},
+    [DS_SWEEP_P_ICS] = {"ics", DS__PV_U64, 0, 0},
 };
 
 /* The name of fixed parameter k: its own, or its model parameter's row in params.def. */
