@@ -9,7 +9,7 @@
  *   - the CSV writer and reader (the table's row order is the CSV column order; a row's format
  *     says how its value is written: integer, %.17g, a state or stop-reason name, %.6f).
  *
- * Adding a field: add it to the struct in delayswarm_ensemble.h and one row to its table in
+ * Adding a field: add it to the struct in delayswarm_io.h and one row to its table in
  * records.c; the HDF5 type, the journal and the CSV follow. The CSV column names and order and
  * the HDF5 member names are part of the file formats (tests/golden_outputs.sh checks the CSVs).
  *

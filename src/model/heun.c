@@ -1,11 +1,11 @@
 /*
- * heun.c - the fused Heun step of swarm.c in vector registers: predictor and corrector of each
- * agent in one pass (swarm.c, "The fused step", says when it applies), with SSE2 (one agent per
+ * heun.c - the fused Heun step of step.c in vector registers: predictor and corrector of each
+ * agent in one pass (step.c, "The fused step", says when it applies), with SSE2 (one agent per
  * 128-bit register, its (x, y)) on every x86-64 CPU, and AVX-512F (four agents per register) where
  * the CPU has it, AVX2 (two agents per register) where it has that but not AVX-512, chosen at
  * run time.
  *
- * The bits are those of the scalar predictor and corrector (swarm.c): each component is computed
+ * The bits are those of the scalar predictor and corrector (step.c): each component is computed
  * by the same operations in the same order, IEEE addition and multiplication being correctly
  * rounded lane by lane. The two places where the scalar code mixes components are rebuilt from
  * swapped lanes: |v|^2 = vx vx + vy vy is (v v) + swap(v v), the same in both lanes because
@@ -24,7 +24,7 @@
 #define DS__AVX512 __attribute__((target("avx512f")))
 #define DS__AVX2 __attribute__((target("avx2")))
 
-/* One agent, q, with SSE2: the body of heun_fused (swarm.c) on (x, y) pairs; returns whether its
+/* One agent, q, with SSE2: the body of heun_fused (step.c) on (x, y) pairs; returns whether its
  * committed state is finite. */
 static inline __attribute__((always_inline)) int agent_sse2(const ds__heun *hp, size_t q,
                                                             const int uni, const int nk) {
@@ -300,7 +300,7 @@ DS__AVX2 static int fused_avx2(const ds__heun *hp) {
     return hp->cs ? run_avx2(hp, 0, 0, O) : run_avx2(hp, 1, 0, O);
 }
 
-/* The cases compiled apart, their constants folded (as swarm.c's predict and correct). */
+/* The cases compiled apart, their constants folded (as step.c's predict and correct). */
 DS__AVX512 static int fused_avx512(const ds__heun *hp) {
     const int V = DS__HEUN_NOISE_VEL, H = DS__HEUN_NOISE_HEAD, O = DS__HEUN_NOISE_OFF;
     if (hp->nk == V)
@@ -324,7 +324,7 @@ static int fused_sse2(const ds__heun *hp, size_t q0) {
 }
 
 /*
- * The observables' sums (swarm.c, observe_vec) of one agent with SSE2 and of four with AVX-512,
+ * The observables' sums (observe.c, observe_vec) of one agent with SSE2 and of four with AVX-512,
  * into 128-bit accumulators whose lanes are the scalar sums, each added to agent by agent in
  * order, so the bits are observe_vec's: (dist, speed), (ang, -) and (hx, hy). The heading terms
  * of an agent at rest (speed not > 0) are +0 in place of nothing, the same sums: a sum that
@@ -422,7 +422,7 @@ int ds__heun_available(void) {
     return 1;
 }
 
-#else /* no vector path: swarm.c keeps its two passes */
+#else /* no vector path: step.c keeps its two passes */
 
 int ds__heun_isa(void) {
     return DS__ISA_SCALAR;

@@ -1,7 +1,8 @@
 /*
  * signal_speed.h - delays that grow with the distance a signal travels (docs/model.md, "Finite
  * signal speed"): tau_ij(t) = tau0_ij + |r_i(t) - r_j(t - tau_ij(t))| / c, or with signal_explicit
- * tau0_ij + |r_i(t) - r_j(t)| / c. Internal to the model layer (signal.c, signal_speed_kernel.h).
+ * tau0_ij + |r_i(t) - r_j(t)| / c. Internal to the model layer (signal_speed.c,
+ * signal_speed_kernel.h).
  *
  * Every delay changes at every evaluation, and with the receiver's own position, so the
  * time-block kernel does not apply: the sum over every link is evaluated at every step, once, at

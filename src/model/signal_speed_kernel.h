@@ -1,7 +1,7 @@
 /*
  * signal_speed_kernel.h - the body of the finite-signal-speed kernel for one tile of a receiver's
- * links, included by signal.c once per instruction-set path with DS__SIG_NAME (the function) and
- * DS__SIG_ATTR (its target attribute, empty for the portable path).
+ * links, included by signal_speed.c once per instruction-set path with DS__SIG_NAME (the function)
+ * and DS__SIG_ATTR (its target attribute, empty for the portable path).
  *
  * The lanes are the tile's links: per link the ring window is a gather (its source and its
  * stencil differ from lane to lane), the interpolation and the distance are lane-wise, and the

@@ -2,7 +2,7 @@
  * split.c - one run split across processes (delayswarm.h, "one run split across processes"):
  * which chunks of pair rows a process computes, the chunk-order fold of their partial sums, and
  * the swarm's setter. The kernel side is pairs.c's split_long; the transport is the caller's
- * (cli/simulate_mpi.c for MPI), since the library links no MPI.
+ * (cli/mpi_run.c for MPI), since the library links no MPI.
  *
  * Why bit-identical: in one process ds__pairs_long computes every chunk's partial sums and adds
  * them per output in chunk order, p_0 + p_1 + ... (pairs.c). A split process computes the same

@@ -87,7 +87,7 @@ struct ds_swarm {
     double prev_t, prev[NOBS];
     double integral[NOBS], covered;
     size_t samples;
-    /* residence count in the window (swarm.c, regime_update): regime (DS__REGIME_*), time in and
+    /* residence count in the window (observe.c, regime_update): regime (DS__REGIME_*), time in and
      * exits from compact [0] and ring [1] */
     int regime;
     double regime_time[2];
@@ -143,14 +143,14 @@ int ds__heun_isa_supported(int isa);
 /* One fused step with the given instruction set; returns whether the new state is finite. */
 int ds__heun_fused(const ds__heun *hp, int isa);
 
-/* The sums of the observables (swarm.c's observe_vec, same bits) with the instruction set isa
+/* The sums of the observables (observe.c's observe_vec, same bits) with the instruction set isa
  * (DS__ISA_AVX512: four agents per register; any other: SSE2, one agent): the centre of mass and
  * mean velocity (x, y each, divided by n), then the sums over agents of the distance to the centre,
  * speed, angular momentum and heading (x, y). Only where ds__heun_available. */
 void ds__heun_observe(size_t n, const double *r, const double *v, int isa, double out[9]);
 
 /* The two-pass step (predictor over all agents, the rest of the sum, corrector) or the fused
- * one (both halves per agent in one pass, where the sum allows it; swarm.c). Same bits. */
+ * one (both halves per agent in one pass, where the sum allows it; step.c). Same bits. */
 enum {
     DS__STEP_TWO_PASS = 0,
     DS__STEP_FUSED_SSE2 = 1,

@@ -2,7 +2,7 @@
  * switching.h - time-varying delays (docs/model.md, "Time-varying delays"): random switching
  * (switching.c) and deterministic modulation (modulation.c). Internal to the model layer.
  *
- * Both are driven from the Heun step (swarm.c) through four hooks, and both keep the static run's
+ * Both are driven from the Heun step (step.c) through four hooks, and both keep the static run's
  * data structures (ds__pairs) as the kernel sees them:
  *   - ds__tv_block at every time-block start (before the long pairs' block sums), which may ask
  *     the driver to skip those sums (modulation computes every pair at every step);
