@@ -192,6 +192,54 @@ static double bif_xmax(const ds_bifurcation *b) {
     return fmin(amax, 1.02 * xmax);
 }
 
+/* Panel i of the bifurcation figure: its title, curves and ZFH points on [0, xmax] x [0, mu_max],
+ * xmax the end of the abscissa shared by the panels of sigma > 0 (shared) or, for the
+ * deterministic panel, its own; xs, ys scratch. */
+static ds_status bif_panel(ds__fig *fig, const ds_bifurcation *b, size_t i, double shared,
+                           double *xs, double *ys) {
+    ds_bifurcation_params bp;
+    double amax, mumax, xmax;
+    panel_geom g;
+    char title[96];
+    ds_bifurcation_get_params(b, &bp);
+    ds_bifurcation_box(b, &amax, &mumax);
+    xmax = gauss_plane(&bp) && bp.sigma == 0.0 ? bif_xmax(b) : shared;
+    if (!gauss_plane(&bp))
+        snprintf(title, sizeof title, "(%c)  %s law, sd #gt = %.3g", (int)('a' + i % 26),
+                 ds_delay_kind_name(bp.delay.kind), sqrt(ds_delay_dist_variance(&bp.delay)));
+    else if (bp.sigma == 0.0)
+        snprintf(title, sizeof title, "(%c)  #gs#d#gt#u = 0", (int)('a' + i % 26));
+    else
+        snprintf(title, sizeof title, "(%c)  #gs#d#gt#u = %g", (int)('a' + i % 26), bp.sigma);
+    ds_status st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
+    g.x0 = 0.0;
+    g.x1 = xmax;
+    g.y0 = 0.0;
+    g.y1 = mumax;
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a",
+                           gauss_plane(&bp) ? MU_LABEL : MEAN_LABEL, title, 0);
+    if (st == DS_OK)
+        st = draw_kinds(fig, b, DS_CURVE_GLOBAL_APPROX, C_GLOBAL, 0, xs, ys);
+    if (st == DS_OK)
+        st = draw_kinds(fig, b, DS_CURVE_GLOBAL, C_GLOBAL_EXACT, 1, xs, ys);
+    if (st == DS_OK)
+        st = draw_kinds(fig, b, DS_CURVE_PITCHFORK_APPROX, C_PITCH, 0, xs, ys);
+    if (st == DS_OK)
+        st = draw_kinds(fig, b, DS_CURVE_PITCHFORK, C_PITCH_EXACT, 1, xs, ys);
+    if (st == DS_OK)
+        st = draw_kinds(fig, b, DS_CURVE_HOPF, C_HOPF, 0, xs, ys);
+    if (st == DS_OK)
+        st = draw_kinds(fig, b, DS_CURVE_HOPF_EXACT, C_HOPF_EXACT, 1, xs, ys);
+    double dot = fmax(6.0, 0.018 * fmin(g.w, g.h));
+    if (st == DS_OK)
+        st = zfh_marks(fig, b, &bp, xmax, mumax, dot);
+    if (st == DS_OK && bp.sigma >= 1.0)
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5,
+                          "Eq. (hopf) has no curves for #gs#d#gt#u ≥ 1", DS__BLACK);
+    return st;
+}
+
 ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *panels, size_t count,
                               int width, int height) {
     ds__fig *fig = NULL;
@@ -244,49 +292,8 @@ ds_status ds_plot_bifurcation(const char *path, const ds_bifurcation *const *pan
             shared = fmax(shared, bif_xmax(panels[i]));
     }
     double *xs = buf, *ys = buf + cap;
-    for (size_t i = 0; i < count && st == DS_OK; i++) {
-        const ds_bifurcation *b = panels[i];
-        ds_bifurcation_params bp;
-        double amax, mumax, xmax;
-        panel_geom g;
-        char title[96];
-        ds_bifurcation_get_params(b, &bp);
-        ds_bifurcation_box(b, &amax, &mumax);
-        xmax = gauss_plane(&bp) && bp.sigma == 0.0 ? bif_xmax(b) : shared;
-        if (!gauss_plane(&bp))
-            snprintf(title, sizeof title, "(%c)  %s law, sd #gt = %.3g", (int)('a' + i % 26),
-                     ds_delay_kind_name(bp.delay.kind), sqrt(ds_delay_dist_variance(&bp.delay)));
-        else if (bp.sigma == 0.0)
-            snprintf(title, sizeof title, "(%c)  #gs#d#gt#u = 0", (int)('a' + i % 26));
-        else
-            snprintf(title, sizeof title, "(%c)  #gs#d#gt#u = %g", (int)('a' + i % 26), bp.sigma);
-        st = ds__fig_next_panel_size(fig, &g.w, &g.h, &g.line);
-        g.x0 = 0.0;
-        g.x1 = xmax;
-        g.y0 = 0.0;
-        g.y1 = mumax;
-        if (st == DS_OK)
-            st = ds__fig_panel(fig, g.x0, g.x1, g.y0, g.y1, "coupling a",
-                               gauss_plane(&bp) ? MU_LABEL : MEAN_LABEL, title, 0);
-        if (st == DS_OK)
-            st = draw_kinds(fig, b, DS_CURVE_GLOBAL_APPROX, C_GLOBAL, 0, xs, ys);
-        if (st == DS_OK)
-            st = draw_kinds(fig, b, DS_CURVE_GLOBAL, C_GLOBAL_EXACT, 1, xs, ys);
-        if (st == DS_OK)
-            st = draw_kinds(fig, b, DS_CURVE_PITCHFORK_APPROX, C_PITCH, 0, xs, ys);
-        if (st == DS_OK)
-            st = draw_kinds(fig, b, DS_CURVE_PITCHFORK, C_PITCH_EXACT, 1, xs, ys);
-        if (st == DS_OK)
-            st = draw_kinds(fig, b, DS_CURVE_HOPF, C_HOPF, 0, xs, ys);
-        if (st == DS_OK)
-            st = draw_kinds(fig, b, DS_CURVE_HOPF_EXACT, C_HOPF_EXACT, 1, xs, ys);
-        double dot = fmax(6.0, 0.018 * fmin(g.w, g.h));
-        if (st == DS_OK)
-            st = zfh_marks(fig, b, &bp, xmax, mumax, dot);
-        if (st == DS_OK && bp.sigma >= 1.0)
-            st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5,
-                              "Eq. (hopf) has no curves for #gs#d#gt#u ≥ 1", DS__BLACK);
-    }
+    for (size_t i = 0; i < count && st == DS_OK; i++)
+        st = bif_panel(fig, panels[i], i, shared, xs, ys);
     if (st == DS_OK) {
         st = ds__fig_close(fig, 1);
         fig = NULL;
