@@ -110,15 +110,38 @@ static void run_case(const pcase *c, uint64_t *rng) {
                     fast[2 * i + (size_t)q] = blk[bw * i + 2 * t + (size_t)q];
             ds__pairs_short(&pp, hist, (size_t)(e % L), fast, 1);
             ds__pairsum_ref(n, tau, c->dt, hist, L, e, ref);
-            /* Both sums add the same 3(n-1) products in different orders: each differs from the
-             * exact sum by at most 3n eps sum|w h| (standard bound for recursive summation), so
-             * the two differ by at most twice that. */
+            /* The bound on |fast - reference|, per receiver i and component q.
+             *
+             * The weights: both kernels take s = tau/dt (one IEEE division of the same doubles,
+             * pairs.c's stencils and ds__pairsum_ref), m = floor(s) (for s >= 0 the kernels'
+             * truncation to int32 is the same), f = s - m (exact: no rounding) and the inline
+             * ds__lagrange3(f) (the build's -ffp-contract=off: no fused operation), so both
+             * kernels use the very same rounded weights w^ (the SIMD paths must give the portable
+             * path's bits, checked below). Their error w^ - w is therefore common to the two sums
+             * and cancels from the difference: the bound is on the sums of the products w^ h, and
+             * A below is taken with w^ (the same ds__lagrange3 call).
+             *
+             * With u = 2^-53 and gamma_k = k u / (1 - k u): the reference rounds each of the
+             * N = 3(n - 1) products w^ h and adds them in order, within gamma_N A of the exact
+             * sum of those products (A = sum of |w^ h| over j != i and the three nodes); the
+             * pair kernels add the same N products, fused (fma: one rounding) or rounded and then
+             * added (the short list), in another grouping (rows, lanes, short terms), so each
+             * product passes at most N + 1 roundings: within gamma_{N+1} A. The two differ by at
+             * most (gamma_N + gamma_{N+1}) A <= gamma_{6n} A.
+             *
+             * With a single pair (n = 2: every pair has the same delay) the sum takes the O(N)
+             * path of pairs_fixed.c, S - T_i with S the sum over all agents: within
+             * gamma_{n+6} A' of the exact pair sum, A' = sum of |w^ h| over every agent, i
+             * included (the derivation in pairs_fixed.c), so the two differ by at most
+             * gamma_{4n+6} A' (as tests/test_corners.c checks); there every pair's stencil,
+             * agent i's own included, is pp.fixed_s. */
             for (size_t i = 0; i < n; i++) {
                 double mag[2] = {0, 0};
                 for (size_t j = 0; j < n; j++) {
-                    if (j == i)
+                    if (j == i && !pp.fixed)
                         continue;
-                    double s = tau[i * n + j] / c->dt, m = floor(s), w[3];
+                    double s = pp.fixed ? pp.fixed_s : tau[i * n + j] / c->dt;
+                    double m = floor(s), w[3];
                     ds__lagrange3(s - m, w);
                     for (int node = 0; node < 3; node++) {
                         int64_t idx = (int64_t)e - (int64_t)m - 2 + node;
@@ -127,8 +150,10 @@ static void run_case(const pcase *c, uint64_t *rng) {
                             mag[q] += fabs(w[node] * hist[j * 4 * L + 2 * slot + q]);
                     }
                 }
+                const double kg = pp.fixed ? 4.0 * (double)n + 6.0 : 6.0 * (double)n;
+                const double gam = kg * (DBL_EPSILON / 2.0) / (1.0 - kg * (DBL_EPSILON / 2.0));
                 for (int q = 0; q < 2; q++) {
-                    double bound = 6.0 * (double)n * DBL_EPSILON * mag[q];
+                    double bound = gam * mag[q];
                     double err = fabs(fast[2 * i + q] - ref[2 * i + q]);
                     double ratio = bound > 0 ? err / bound : (err > 0 ? INFINITY : 0.0);
                     if (ratio > worst)
