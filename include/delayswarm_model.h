@@ -488,6 +488,11 @@ typedef struct {
 } ds_classify_params;
 
 DS_API ds_classify_params ds_classify_params_default(void);
+/* DS_OK, or DS_ERR_INVALID with the threshold at fault in *field (DS_PARAM_RING_FRACTION: finite
+ * and > 0; DS_PARAM_SPEED_TOL: finite and >= 0; DS_PARAM_ALIGNMENT: in [0, 1]) and a reason in
+ * msg (ds_params_check_field's style). The one check of the CLI, Python and the sweep. */
+DS_API ds_status ds_classify_params_check(const ds_classify_params *cp, ds_param_id *field,
+                                          char *msg, size_t msg_len);
 
 typedef struct {
     double t1, t2;           /* the window actually used */

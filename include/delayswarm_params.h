@@ -1,7 +1,8 @@
 /*
  * delayswarm_params.h - the one list of the model's parameter ids (ds_param_id): for each, its
  * enum name, its name (ds_param_name: the prefix of ds_params_check's messages) and the command
- * line's option where that is not "--" followed by the name (DS_PARAM_OPT_SAME). The enum,
+ * line's option where that is not "--" followed by the name (DS_PARAM_OPT_SAME), the last three
+ * being the classification's thresholds (ds_classify_params_check). The enum,
  * ds_param_name and the command's id -> option map (cli_param_option) all expand this list.
  * The fields of ds_params themselves, with their names in files, are the library's own row list
  * (src/model/params.def). Included by delayswarm_model.h.
@@ -50,6 +51,9 @@
     X(SIGNAL_SPEED, "signal-speed", DS_PARAM_OPT_SAME)         /* signal_speed, signal_explicit */\
     X(SIGNAL_RANGE, "signal-range", DS_PARAM_OPT_SAME)         /* signal_range */                 \
     X(INITIAL_VELOCITY, "initial-velocity", DS_PARAM_OPT_SAME) /* initial_velocity */             \
-    X(STENCILS, "stencils", DS_PARAM_OPT_SAME)                 /* stencils */
+    X(STENCILS, "stencils", DS_PARAM_OPT_SAME)                 /* stencils */                     \
+    X(RING_FRACTION, "ring-fraction", DS_PARAM_OPT_SAME) /* ds_classify_params.ring_fraction */   \
+    X(SPEED_TOL, "speed-tol", DS_PARAM_OPT_SAME)         /* ds_classify_params.speed_tol */       \
+    X(ALIGNMENT, "alignment", DS_PARAM_OPT_SAME)         /* ds_classify_params.alignment */
 
 #endif /* DELAYSWARM_PARAMS_H */

@@ -156,6 +156,18 @@ static int get_uint(const char *name, PyObject *val, unsigned long long max,
     return 0;
 }
 
+/* An optional max_memory keyword (NULL: keep *out): an integer in [0, SIZE_MAX], 0 meaning no
+ * limit; a negative one is refused, not wrapped round to "no limit". */
+static int get_max_memory(PyObject *val, size_t *out) {
+    unsigned long long u;
+    if (!val)
+        return 0;
+    if (get_uint("max_memory", val, SIZE_MAX, &u))
+        return -1;
+    *out = (size_t)u;
+    return 0;
+}
+
 static int get_double(const char *name, PyObject *val, double *out) {
     if (PyUnicode_Check(val) || PyBytes_Check(val) || !PyNumber_Check(val) ||
         PyComplex_Check(val)) {
@@ -877,6 +889,10 @@ static PyObject *Swarm_summary(SwarmObject *o, PyObject *args, PyObject *kwargs)
     if (!PyArg_ParseTupleAndKeywords(args, kwargs, "|ddd:summary", kw, &cp.ring_fraction,
                                      &cp.speed_tol, &cp.alignment))
         return NULL;
+    ds_param_id id = DS_PARAM_NONE;
+    char msg[200];
+    if (ds_classify_params_check(&cp, &id, msg, sizeof msg) != DS_OK)
+        return raise_param_id(DS_ERR_INVALID, id, msg);
     int taken = swarm_enter(o, 0);
     if (taken < 0)
         return NULL;
@@ -954,16 +970,20 @@ static PyObject *Swarm_checkpoint(SwarmObject *o, PyObject *arg) {
 
 static PyObject *Swarm_restart(PyObject *cls, PyObject *args, PyObject *kwargs) {
     static char *kw[] = {"path", "max_memory", NULL};
-    PyObject *path = NULL;
-    unsigned long long maxmem = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "O&|K:restart", kw, PyUnicode_FSConverter, &path,
-                                     &maxmem))
+    PyObject *path = NULL, *maxmem_arg = NULL;
+    size_t maxmem = 0;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "O&|O:restart", kw, PyUnicode_FSConverter, &path,
+                                     &maxmem_arg))
         return NULL;
+    if (get_max_memory(maxmem_arg, &maxmem)) {
+        Py_DECREF(path);
+        return NULL;
+    }
     ds_swarm *s = NULL;
     char msg[512] = "";
     ds_status st;
     Py_BEGIN_ALLOW_THREADS;
-    st = ds_swarm_checkpoint_read(PyBytes_AS_STRING(path), (size_t)maxmem, &s, msg, sizeof msg);
+    st = ds_swarm_checkpoint_read(PyBytes_AS_STRING(path), maxmem, &s, msg, sizeof msg);
     Py_END_ALLOW_THREADS;
     if (st != DS_OK) {
         raise_status(st, PyBytes_AS_STRING(path), msg);
@@ -1037,6 +1057,11 @@ static int values_of(const char *name, PyObject *val, PyArrayObject **hold, cons
     if (PyArray_NDIM(a) > 1) {
         Py_DECREF(a);
         raise_field(DS_ERR_INVALID, name, "expected a number or a list of numbers");
+        return -1;
+    }
+    if (PyArray_SIZE(a) == 0) { /* None, not [], means the model's own value */
+        Py_DECREF(a);
+        raise_field(DS_ERR_INVALID, name, "no values (None: the model's own)");
         return -1;
     }
     *hold = a;
@@ -1170,12 +1195,13 @@ static PyObject *core_sweep(PyObject *self, PyObject *args, PyObject *kwargs) {
                          "axes",
                          NULL};
     ds_sweep_spec spec = ds_sweep_spec_default();
-    PyObject *nv = NULL, *av = NULL, *muv = NULL, *sv = NULL, *model = NULL, *axes = NULL;
+    PyObject *nv = NULL, *av = NULL, *muv = NULL, *sv = NULL, *model = NULL, *axes = NULL,
+             *maxmem = NULL;
     unsigned long long R = spec.realizations, ics = spec.ics, seed = spec.seed,
-                       dseed = spec.delay_seed, maxmem = 0;
+                       dseed = spec.delay_seed;
     int per_run = 0, threads = 0;
     if (!PyArg_ParseTupleAndKeywords(
-            args, kwargs, "|OOOOKKKKpddddddddddKiOO:sweep", kw, &nv, &av, &muv, &sv, &R, &ics,
+            args, kwargs, "|OOOOKKKKpddddddddddOiOO:sweep", kw, &nv, &av, &muv, &sv, &R, &ics,
             &seed, &dseed, &per_run, &spec.box, &spec.dt, &spec.t_end, &spec.window_t1,
             &spec.window_t2, &spec.delay_min, &spec.delay_max, &spec.classify.ring_fraction,
             &spec.classify.speed_tol, &spec.classify.alignment, &maxmem, &threads, &model, &axes))
@@ -1185,7 +1211,9 @@ static PyObject *core_sweep(PyObject *self, PyObject *args, PyObject *kwargs) {
     spec.seed = seed;
     spec.delay_seed = dseed;
     spec.per_run_initial = per_run;
-    spec.max_memory = (size_t)maxmem;
+    spec.max_memory = 0;
+    if (get_max_memory(maxmem, &spec.max_memory))
+        return NULL;
     PyArrayObject *hold[4] = {NULL, NULL, NULL, NULL}, **axis_hold = NULL;
     ds_sweep_axis *ax = NULL;
     size_t nax = 0;
@@ -1512,13 +1540,14 @@ static PyObject *core_meanfield(PyObject *self, PyObject *args, PyObject *kwargs
     double t_end;
     PyObject *law = Py_None;
     const char *history = "constant";
-    unsigned long long maxmem = mp.max_memory;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "dd|Od(dd)(dd)sddddK:meanfield", kw, &mp.a,
+    PyObject *maxmem = NULL;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "dd|Od(dd)(dd)sddddO:meanfield", kw, &mp.a,
                                      &t_end, &law, &mp.dt, &mp.r0[0], &mp.r0[1], &mp.v0[0],
                                      &mp.v0[1], &history, &mp.swirl, &mp.tail, &mp.window_t1,
                                      &mp.window_t2, &maxmem))
         return NULL;
-    mp.max_memory = (size_t)maxmem;
+    if (get_max_memory(maxmem, &mp.max_memory))
+        return NULL;
     if (!strcmp(history, "constant"))
         mp.history = DS_HISTORY_CONSTANT;
     else if (!strcmp(history, "linear"))

@@ -331,3 +331,22 @@ def test_regenerated_stencils_give_the_stored_bits():
     assert np.array_equal(runs["stored"][1], runs["regenerate"][1])
     with pytest.raises(ValueError, match="stencils"):
         ds.Swarm(n=20, graph="er", stencils="regenerate")
+
+
+def test_restart_negative_memory_and_summary_thresholds_refused(tmp_path):
+    # issue 30: the library's checks (ds_classify_params_check), not silent acceptance.
+    s = ds.Swarm(n=6)
+    s.integrate(0.05)
+    for kw, v in (("ring_fraction", -1), ("ring_fraction", math.nan), ("alignment", 2),
+                  ("alignment", -5), ("speed_tol", -1)):
+        with pytest.raises(ds.ParameterError) as e:
+            s.summary(**{kw: v})
+        assert e.value.field == kw
+    path = str(tmp_path / "c.ck")
+    s.checkpoint(path)
+    with pytest.raises(ds.ParameterError) as e:
+        ds.Swarm.restart(path, max_memory=-1)
+    assert e.value.field == "max_memory"
+    with pytest.raises(ds.ParameterError) as e:
+        ds.Swarm(sigma=1e308)
+    assert e.value.field == "sigma"

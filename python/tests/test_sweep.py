@@ -86,3 +86,15 @@ def test_ctrl_c_stops_the_sweep():
     with pytest.raises(KeyboardInterrupt):
         ds.sweep(n=200, sigma=[0.1, 0.2], realizations=20, t_end=300, threads=2)
     timer.join()
+
+
+def test_empty_lists_and_negative_memory_refused():
+    # issue 30: [] is no values (None is the model's own), not sigma = 0 or mu = 2; a negative
+    # max_memory is refused, not wrapped round to "no limit".
+    for kw in ("n", "a", "mu", "sigma"):
+        with pytest.raises(ds.ParameterError) as e:
+            ds.sweep(**{"n": 6, "t_end": 0.05, "realizations": 1, kw: []})
+        assert e.value.field == kw
+    with pytest.raises(ds.ParameterError) as e:
+        ds.sweep(n=6, t_end=0.05, realizations=1, max_memory=-1)
+    assert e.value.field == "max_memory"

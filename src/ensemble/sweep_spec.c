@@ -108,11 +108,15 @@ static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_e
             return refuse(err, DS_SWEEP_P_REALIZATIONS,
                           "more than %.0f runs (the product of the list lengths, K and R)",
                           (double)DS_SWEEP_MAX_RUNS);
-    const double th[3] = {s->classify.ring_fraction, s->classify.speed_tol, s->classify.alignment};
-    for (int k = 0; k < 3; k++)
-        if (!isfinite(th[k]) || th[k] < 0.0)
-            return refuse(err, (ds_sweep_param)(DS_SWEEP_P_RING_FRACTION + k),
-                          "must be finite and >= 0, got %g", th[k]);
+    /* The classification's thresholds: the library's one check (the CLI's and Python's). */
+    ds_param_id bad = DS_PARAM_NONE;
+    char why[200];
+    if (ds_classify_params_check(&s->classify, &bad, why, sizeof why) != DS_OK)
+        return refuse(err,
+                      bad == DS_PARAM_SPEED_TOL   ? DS_SWEEP_P_SPEED_TOL
+                      : bad == DS_PARAM_ALIGNMENT ? DS_SWEEP_P_ALIGNMENT
+                                                  : DS_SWEEP_P_RING_FRACTION,
+                      "%s", why);
     *total = t;
     return DS_OK;
 }

@@ -90,6 +90,28 @@ static ds_status fail_text(ds_param_id *field, char *msg, size_t len, ds_param_i
     return ds__say(msg, len, DS_ERR_INVALID, "%s", text);
 }
 
+ds_status ds_classify_params_check(const ds_classify_params *cp, ds_param_id *field, char *msg,
+                                   size_t len) {
+    ds_param_id dummy;
+    if (!field)
+        field = &dummy;
+    *field = DS_PARAM_NONE;
+    if (msg && len)
+        msg[0] = '\0';
+    if (!cp)
+        return fail_text(field, msg, len, DS_PARAM_NONE, "no thresholds given");
+    if (!isfinite(cp->ring_fraction) || cp->ring_fraction <= 0.0)
+        return fail(field, msg, len, DS_PARAM_RING_FRACTION, "must be finite and > 0, got %g",
+                    cp->ring_fraction);
+    if (!isfinite(cp->speed_tol) || cp->speed_tol < 0.0)
+        return fail(field, msg, len, DS_PARAM_SPEED_TOL, "must be finite and >= 0, got %g",
+                    cp->speed_tol);
+    if (!(cp->alignment >= 0.0 && cp->alignment <= 1.0))
+        return fail(field, msg, len, DS_PARAM_ALIGNMENT, "must be in [0, 1], got %g",
+                    cp->alignment);
+    return DS_OK;
+}
+
 ds_status ds_params_check(const ds_params *p, char *msg, size_t len) {
     ds_param_id field = DS_PARAM_NONE;
     char reason[400];
@@ -220,6 +242,8 @@ static ds_status check_ring(const ds_params *p, ds_param_id *field, char *msg, s
             : isfinite(p->delay.upper) && p->delay.sigma > 0.0 &&
                     p->delay.upper < p->delay.mu + 9.0 * p->delay.sigma
                 ? DS_PARAM_DELAY_MAX
+            : p->delay.kind == DS_DELAY_TRUNC_GAUSS && 9.0 * p->delay.sigma > p->delay.mu
+                ? DS_PARAM_SIGMA /* the spread, not the mean, makes it long (--sigma 1e308) */
                 : DS_PARAM_MU;
         return fail(field, msg, len, culprit,
                     "the largest delay %g would need more than 1e9 history steps", tmax);

@@ -222,3 +222,7 @@ pre 'mkfifo z.fifo && (timeout 20 cat /dev/zero >z.fifo 2>/dev/null </dev/null &
 t inputs 2 '--delay-law.*z\.fifo' '' '' stability --delay-law empirical:file=z.fifo
 pre 'mkfifo r.fifo && (timeout 20 yes 0.5,0.5 >r.fifo 2>/dev/null </dev/null &)'
 t inputs 2 '--initial.*r\.fifo.*more than' '' '' simulate -N 3 --t-end 1 --max-memory 0.01 --initial r.fifo $Q
+
+# ---------------------------------------------------------------- one validation (issue 30, item 9)
+# A delay too long for the history is blamed on what makes it long: the spread, not the mean.
+t params 2 '^delayswarm: --sigma: ' '' '' simulate -N 3 --t-end 1 --sigma 1e308 $Q
