@@ -360,8 +360,13 @@ static int restart_run(run_ctx *c) {
         return cli_usage_error("--window", "%g:%g starts before the checkpoint's time %g",
                                o->r.p.window_t1, o->r.p.window_t2, ds_swarm_time(c->s));
     c->p = *ds_swarm_params(c->s);
-    /* The library's rule (ds_swarm_set_window): the window may not start before now. */
-    if (c->p.window_t1 < 0.0 && 0.8 * o->r.t_end < ds_swarm_time(c->s))
+    /* The library's rule (ds_swarm_set_window): the window may not start before now, unless it
+     * is the checkpoint's own resolved window (a --checkpoint-every run killed in its last 20%,
+     * continued to the same --t-end: ds_swarm_integrate keeps what it accumulated). */
+    ds_summary sm;
+    const int same = ds_swarm_summary(c->s, NULL, &sm) == DS_OK && sm.t1 == 0.8 * o->r.t_end &&
+                     sm.t2 == o->r.t_end;
+    if (c->p.window_t1 < 0.0 && !same && 0.8 * o->r.t_end < ds_swarm_time(c->s))
         return cli_usage_error("--window",
                                "the automatic window (the last 20%% of --t-end %g) "
                                "starts before the checkpoint's time %g; give one",
