@@ -320,12 +320,21 @@ static int check_run(run_ctx *c) {
     return 0;
 }
 
+/* The set-up's cancel callback (ds_swarm_create_cb): a SIGINT or SIGTERM caught so far. */
+static int cancel_on_signal(void *ctx) {
+    (void)ctx;
+    return cli_interrupted();
+}
+
 /* The swarm of a checked new run (collective in a split run). */
 static int create_swarm(run_ctx *c) {
     const cli_mpi_split *sp = c->o->split;
     ds_status st =
         sp ? ds_swarm_create_split(&c->p, sp->rank, sp->size, sp->fold, sp->gather, NULL, &c->s)
-           : ds_swarm_create(&c->p, &c->s);
+           : ds_swarm_create_cb(&c->p, cancel_on_signal, NULL, &c->s);
+    if (st == DS_ERR_INTERRUPTED)
+        return cli_runtime_error("interrupted before the run started; no output files were "
+                                 "written");
     if (st != DS_OK) {
         fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", cli_strerror(st));
         /* Out of memory is the one failure that may strike one rank alone, possibly while the

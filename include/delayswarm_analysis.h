@@ -29,9 +29,7 @@
 extern "C" {
 #endif
 
-/* A caller's request to stop a long computation, polled between units of work (steps, grid
- * cells): nonzero stops it. ctx is the caller's. */
-typedef int (*ds_cancel_fn)(void *ctx);
+/* ds_cancel_fn: delayswarm_model.h. */
 
 /* ---------------------------------------------------------------- Laplace transform */
 

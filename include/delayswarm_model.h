@@ -47,18 +47,23 @@ extern "C" {
 
 typedef enum {
     DS_OK = 0,
-    DS_ERR_INVALID,   /* a parameter is out of range or inconsistent */
-    DS_ERR_NOMEM,     /* an allocation failed */
-    DS_ERR_TOO_BIG,   /* the run would need more memory than allowed (see ds_params.max_memory) */
-    DS_ERR_IO,        /* a file could not be opened, written or renamed */
-    DS_ERR_FORMAT,    /* an input file is malformed */
-    DS_ERR_STATE,     /* the object is not in a state that allows the call */
-    DS_ERR_EXTERNAL,  /* a dependency (HDF5, PLplot, LAPACK) reported a failure */
-    DS_ERR_NOT_FOUND, /* a requested item does not exist (no root, no such dataset) */
-    DS_ERR_RANGE      /* a run left the range it was sized for: a signal travelling farther than
-                         signal_range, or a signal-speed iteration that does not contract (an
-                         agent as fast as the signal); the state is that before the step */
+    DS_ERR_INVALID,    /* a parameter is out of range or inconsistent */
+    DS_ERR_NOMEM,      /* an allocation failed */
+    DS_ERR_TOO_BIG,    /* the run would need more memory than allowed (see ds_params.max_memory) */
+    DS_ERR_IO,         /* a file could not be opened, written or renamed */
+    DS_ERR_FORMAT,     /* an input file is malformed */
+    DS_ERR_STATE,      /* the object is not in a state that allows the call */
+    DS_ERR_EXTERNAL,   /* a dependency (HDF5, PLplot, LAPACK) reported a failure */
+    DS_ERR_NOT_FOUND,  /* a requested item does not exist (no root, no such dataset) */
+    DS_ERR_RANGE,      /* a run left the range it was sized for: a signal travelling farther than
+                          signal_range, or a signal-speed iteration that does not contract (an
+                          agent as fast as the signal); the state is that before the step */
+    DS_ERR_INTERRUPTED /* the caller's cancel callback asked to stop (ds_swarm_create_cb) */
 } ds_status;
+
+/* A caller's request to stop a long computation, polled between units of work (steps, grid
+ * cells, rows of pairs): nonzero stops it. ctx is the caller's. */
+typedef int (*ds_cancel_fn)(void *ctx);
 
 /* A static English sentence for a status code; never NULL. */
 DS_API const char *ds_strerror(ds_status status);
@@ -428,8 +433,8 @@ DS_API ds_status ds_delay_dist_with_moments(const ds_delay_dist *d, double mean,
  * DS_PARAM_MU, DS_PARAM_SIGMA, DS_PARAM_DELAY_KIND (a measured law) or DS_PARAM_DELAY_LAW and
  * a reason where it refuses. Values are not checked here for the Gaussian (its check does). */
 DS_API ds_status ds_delay_dist_apply_moments(ds_delay_dist *d, int mean_given, double mean,
-                                             int sd_given, double sd, ds_param_id *field,
-                                             char *msg, size_t msg_len);
+                                             int sd_given, double sd, ds_param_id *field, char *msg,
+                                             size_t msg_len);
 /* The same check, with the reason prefixed by the field's name ("n: ...", "sigma: ...",
  * "delays: ..."). */
 DS_API ds_status ds_params_check(const ds_params *p, char *msg, size_t msg_len);
@@ -514,6 +519,12 @@ typedef struct {
 } ds_summary;
 
 DS_API ds_status ds_swarm_create(const ds_params *p, ds_swarm **out);
+/* ds_swarm_create polling cancel(ctx) (NULL: never) at least every few milliseconds of its set-up
+ * (the pass over the pairs that draws the delays and their stencils, from every thread):
+ * DS_ERR_INTERRUPTED, with nothing allocated left, once it returns nonzero. The bits of a swarm
+ * it completes are ds_swarm_create's. */
+DS_API ds_status ds_swarm_create_cb(const ds_params *p, ds_cancel_fn cancel, void *ctx,
+                                    ds_swarm **out);
 DS_API void ds_swarm_free(ds_swarm *s);
 
 /* One Heun step. DS_ERR_STATE after divergence. With switching delays (switch_rate > 0) a time

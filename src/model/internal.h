@@ -240,8 +240,19 @@ typedef void ds__tau_row_fn(const void *ctx, size_t j, size_t i0, size_t n, int 
  * when it is not NULL (the same values, faster), else pair by pair. */
 void ds__delays_row(double (*tau)(const void *ctx, size_t i, size_t j), ds__tau_row_fn *tau_row,
                     const void *ctx, size_t j, size_t i0, size_t n, int transposed, double *out);
+/* The cancel callback of the ds_swarm_create_cb running in this thread ({NULL, NULL}: none), for
+ * the set-up's long passes: read once before a parallel loop (its threads do not see it), then
+ * ds__cancel_poll(&c, &stop) in each unit of work: nonzero once stop is set, by this or another
+ * thread, when c.fn returned nonzero. */
+typedef struct {
+    ds_cancel_fn fn;
+    void *ctx;
+} ds__cancel;
+ds__cancel ds__setup_cancel(void);
+ds__cancel ds__setup_cancel_set(ds__cancel c); /* this thread's; returns the previous one */
+int ds__cancel_poll(const ds__cancel *c, int *stop);
 /* ds__pairs_init with the delays read along rows through tau_row (NULL: tau pair by pair): the
- * same stencils, faster. */
+ * same stencils, faster. DS_ERR_INTERRUPTED when ds__setup_cancel's callback asks. */
 ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
                               double (*tau)(const void *ctx, size_t i, size_t j),
                               ds__tau_row_fn *tau_row, const void *ctx, double *rowsum);

@@ -176,8 +176,13 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
      * about 0.1 us for the Gaussian), so rows are filled in parallel; each stencil depends only
      * on its pair. */
     int bad = 0; /* a NaN or negative stencil, which the maximum would not show */
+    /* Polled at every row: a row of N = 1e5 Gaussian delays takes about 10 ms. */
+    const ds__cancel cancel = ds__setup_cancel();
+    int stop = 0;
 #pragma omp parallel for schedule(dynamic, 16) reduction(max : smax) reduction(| : bad)
     for (size_t j = 0; j < n; j++) {
+        if (ds__cancel_poll(&cancel, &stop))
+            continue;
         double r = 0.0;
         const size_t q0 = pp->row_start[j], len = n - 1 - j;
         /* The row's delays in place, then their stencils. */
@@ -202,6 +207,10 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
     /* Every stencil converts its s = tau/dt to int32 (here, in the short lists and in the kernels),
      * defined only below 2^31; the callers' checks keep delays under 1e9 steps, and this keeps
      * a delay function that breaks that promise (or returns NaN) from undefined behaviour. */
+    if (stop) {
+        st = DS_ERR_INTERRUPTED;
+        goto cleanup;
+    }
     if (bad || !(smax <= (double)(INT32_MAX - 4 - DS__BLOCK))) {
         st = DS_ERR_INVALID;
         goto cleanup;

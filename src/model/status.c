@@ -39,6 +39,8 @@ const char *ds_strerror(ds_status status) {
         return "not found";
     case DS_ERR_RANGE:
         return "the run left the range it was sized for";
+    case DS_ERR_INTERRUPTED:
+        return "interrupted";
     }
     return "unknown status";
 }

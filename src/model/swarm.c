@@ -363,6 +363,14 @@ ds_status ds_swarm_create(const ds_params *p, ds_swarm **out) {
     return create(p, NULL, out);
 }
 
+ds_status ds_swarm_create_cb(const ds_params *p, ds_cancel_fn cancel, void *ctx, ds_swarm **out) {
+    /* The previous one restored: a creation inside a callback. */
+    const ds__cancel before = ds__setup_cancel_set((ds__cancel){cancel, ctx});
+    ds_status st = create(p, NULL, out);
+    ds__setup_cancel_set(before);
+    return st;
+}
+
 ds_status ds_swarm_create_split(const ds_params *p, int rank, int size, ds_split_fn fn,
                                 ds_split_gather_fn gather, void *ctx, ds_swarm **out) {
     const split_req sr = {rank, size, fn, gather, ctx};
