@@ -114,6 +114,12 @@ static int on_step(void *ctx, const ds_swarm *s) {
     return cli_interrupted();
 }
 
+/* The set-up's cancel callback (ds_swarm_create_cb): a caught SIGINT or SIGTERM. */
+static int cancel_on_signal(void *ctx) {
+    (void)ctx;
+    return cli_interrupted();
+}
+
 /* One run; fills r (st != DS_OK on failure). Thread-safe: one swarm per call. */
 static void do_run(const att_options *o, att_run *r) {
     ds_params p = o->r.p;
@@ -130,7 +136,7 @@ static void do_run(const att_options *o, att_run *r) {
         r->st = DS_ERR_NOMEM;
         goto cleanup;
     }
-    r->st = ds_swarm_create(&p, &s);
+    r->st = ds_swarm_create_cb(&p, cancel_on_signal, NULL, &s);
     if (r->st != DS_OK)
         goto cleanup;
     for (int q = 0; q < NSNAP; q++) {
@@ -239,6 +245,8 @@ static int search(const att_options *o, att_run *runs, att_run **rot, att_run **
                 run_release(r);
                 continue;
             }
+            if (r->st == DS_ERR_INTERRUPTED)
+                return cli_runtime_error("interrupted; nothing was written");
             if (r->st != DS_OK)
                 return cli_runtime_error("delay seed %llu: %s", (unsigned long long)r->seed,
                                          ds_strerror(r->st));

@@ -1,29 +1,44 @@
 #!/usr/bin/env bash
 # cli_setup_signal.sh - a SIGTERM during the set-up's pass over the pairs (N = 60000: 1.8e9
-# Gaussian delays drawn, many seconds) ends simulate within 2 s with the interrupted exit (1,
+# Gaussian delays drawn, many seconds; stored or regenerated stencils; attractors' runs) ends the
+# command within 2 s with the interrupted exit (1,
 # "interrupted before the run started"), and nothing written under the output names (issue 30,
 # item 14: ds_swarm_create_cb polls the CLI's signal flag at every row of pairs).
 # shellcheck source=SCRIPTDIR/cli_lib.bash
 . "$(dirname "$0")/cli_lib.bash" || exit 1
 
-"$CLI" simulate --quiet -N 60000 --sigma 0.15 --t-end 1 --final "$tmp/f.csv" --json \
-  >"$tmp/out" 2>"$tmp/err" &
-pid=$!
-sleep 1
-kill -TERM "$pid"
-t0=$(date +%s%N)
-# Not ended 3 s after the signal: the set-up ignores it (killed, so the test stays short).
-(sleep 3 && kill -9 "$pid" 2>/dev/null) &
-watchdog=$!
-wait "$pid"
-rc=$?
-ms=$((($(date +%s%N) - t0) / 1000000))
-kill "$watchdog" 2>/dev/null
-wait "$watchdog" 2>/dev/null
-if [ "$rc" -eq 1 ] && [ "$ms" -le 2000 ] && grep -q "interrupted before the run started" "$tmp/err"; then
-  ok "SIGTERM in the set-up: exit 1 after $ms ms"
-else
-  bad "SIGTERM in the set-up" "rc=$rc after $ms ms: $(head -c 300 "$tmp/err")"
-fi
-[ ! -e "$tmp/f.csv" ] && [ ! -s "$tmp/out" ] && ok "nothing written" || bad "nothing written" "$(ls "$tmp")"
+# sigterm_in_setup NAME EXPECTED-MESSAGE ARGS...: SIGTERM 1 s in; exit 1 within 2 s, nothing written.
+sigterm_in_setup() {
+  local name=$1 want=$2
+  shift 2
+  rm -f "$tmp/f.csv" "$tmp/out"
+  "$CLI" "$@" --quiet >"$tmp/out" 2>"$tmp/err" &
+  local pid=$!
+  sleep 1
+  kill -TERM "$pid"
+  local t0
+  t0=$(date +%s%N)
+  # Not ended 3 s after the signal: the set-up ignores it (killed, so the test stays short).
+  (sleep 3 && kill -9 "$pid" 2>/dev/null) &
+  local watchdog=$!
+  wait "$pid"
+  local rc=$?
+  local ms=$((($(date +%s%N) - t0) / 1000000))
+  kill "$watchdog" 2>/dev/null
+  wait "$watchdog" 2>/dev/null
+  if [ "$rc" -eq 1 ] && [ "$ms" -le 2000 ] && grep -q "$want" "$tmp/err"; then
+    ok "$name: exit 1 after $ms ms"
+  else
+    bad "$name" "rc=$rc after $ms ms: $(head -c 300 "$tmp/err")"
+  fi
+  [ ! -e "$tmp/f.csv" ] && [ ! -s "$tmp/out" ] && ok "$name: nothing written" ||
+    bad "$name: nothing written" "$(ls "$tmp")"
+}
+
+sigterm_in_setup "simulate, stored stencils" "interrupted before the run started" \
+  simulate -N 60000 --sigma 0.15 --t-end 1 --stencils stored --final "$tmp/f.csv" --json
+sigterm_in_setup "simulate, regenerated stencils" "interrupted before the run started" \
+  simulate -N 100000 --sigma 0.15 --t-end 1 --stencils regenerate --final "$tmp/f.csv" --json
+sigterm_in_setup "attractors" "interrupted; nothing was written" \
+  attractors -N 100000 --t-end 0.01 --json
 finish

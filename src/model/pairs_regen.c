@@ -237,7 +237,7 @@ static void release(ds__pairs *pp) {
 /* What the pass over the pairs finds, of rows [r0, r1) or of all. */
 typedef struct {
     double smax;
-    uint32_t bad, differ, nomem;
+    uint32_t bad, differ, nomem, interrupted;
 } scan_res;
 
 /* The pass over rows [r0, r1) in groups of SCAN_ROWS (ds__chunks_run's context): per thread
@@ -247,8 +247,10 @@ typedef struct {
     const ds__pairs *pp;
     size_t r0, r1;
     double first, *rowsum;
-    scan_res *res;   /* per thread */
-    short_vec *mine; /* per thread */
+    scan_res *res;     /* per thread */
+    short_vec *mine;   /* per thread */
+    ds__cancel cancel; /* the creation's (ds__setup_cancel), polled at every row */
+    int *stop;
 } scan_ctx;
 
 /* Row j into the findings r and the short pairs sv. */
@@ -285,7 +287,7 @@ static void scan_row(const scan_ctx *k, size_t j, scan_res *r, short_vec *sv) {
 static void scan_chunk(void *ctx, size_t c, int t) {
     const scan_ctx *k = ctx;
     const size_t a = k->r0 + c * SCAN_ROWS, e = k->r1 - a > SCAN_ROWS ? a + SCAN_ROWS : k->r1;
-    for (size_t j = a; j < e; j++)
+    for (size_t j = a; j < e && !ds__cancel_poll(&k->cancel, k->stop); j++)
         scan_row(k, j, &k->res[t], &k->mine[t]);
 }
 
@@ -294,8 +296,16 @@ static void scan_chunk(void *ctx, size_t c, int t) {
 static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, double *rowsum,
                       scan_res *res, short_vec *all) {
     const size_t nc = (r1 - r0 + SCAN_ROWS - 1) / SCAN_ROWS, team = ds__chunks_team(nc ? nc : 1, 0);
-    scan_ctx k = {
-        pp, r0, r1, first, rowsum, calloc(team, sizeof *k.res), calloc(team, sizeof *k.mine)};
+    int stop = 0;
+    scan_ctx k = {pp,
+                  r0,
+                  r1,
+                  first,
+                  rowsum,
+                  calloc(team, sizeof *k.res),
+                  calloc(team, sizeof *k.mine),
+                  ds__setup_cancel(),
+                  &stop};
     *res = (scan_res){0};
     if (!k.res || !k.mine) {
         res->nomem = 1;
@@ -311,6 +321,7 @@ static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, d
                 res->nomem |= !push(all, k.mine[t].v[e].recv, k.mine[t].v[e].src, k.mine[t].v[e].s);
         }
     }
+    res->interrupted = (uint32_t)stop;
     for (size_t t = 0; k.mine && t < team; t++)
         free(k.mine[t].v);
     free(k.res);
@@ -437,6 +448,8 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
         scan_rows(pp, 0, n, first, rowsum, &res, &all);
     if (st == DS_OK && res.nomem)
         st = DS_ERR_NOMEM;
+    if (st == DS_OK && res.interrupted)
+        st = DS_ERR_INTERRUPTED;
     if (st != DS_OK)
         goto cleanup;
     /* As ds__pairs_init: every stencil converts to int32 (NaN and negative ones refused). */
