@@ -335,6 +335,11 @@ static int create_swarm(run_ctx *c) {
     if (st == DS_ERR_INTERRUPTED)
         return cli_runtime_error("interrupted before the run started; no output files were "
                                  "written");
+    if (st == DS_ERR_RANGE && !sp) /* the input's fault: the start is wider than the range */
+        return cli_usage_error("--signal-range",
+                               "%g is shorter than the distances of the starting swarm (at "
+                               "--signal-speed %g): its first signals cannot arrive",
+                               c->p.signal_range, c->p.signal_speed);
     if (st != DS_OK) {
         fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", cli_strerror(st));
         /* Out of memory is the one failure that may strike one rank alone, possibly while the

@@ -321,8 +321,8 @@ expect_usage "signal speed with switching" --signal-speed --signal-speed 3 --swi
   ok "noise and signal speed in the JSON" || bad "noise json" "missing"
 "$CLI" simulate -N 10 --signal-speed 3 --signal-range 0.3 --t-end 1 -q 2>"$tmp/err"
 rc=$?
-[ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "--signal-range" "$tmp/err" &&
-  ok "a signal beyond --signal-range: exit 1, one line naming it" || bad "signal range" "rc=$rc $(cat "$tmp/err")"
+[ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "--signal-range" "$tmp/err" &&
+  ok "a start wider than --signal-range: exit 2 (the input at fault), one line naming it" || bad "signal range" "rc=$rc $(cat "$tmp/err")"
 for m in "--noise 0.05" "--noise 0.05 --noise-kind heading" "--signal-speed 3" "--signal-speed 3 --signal-explicit"; do
   # shellcheck disable=SC2086
   "$CLI" simulate -N 12 --sigma 0.2 $m --t-end 3 --checkpoint "$tmp/nz.ckpt" -q &&

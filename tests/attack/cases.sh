@@ -226,3 +226,6 @@ t inputs 2 '--initial.*r\.fifo.*more than' '' '' simulate -N 3 --t-end 1 --max-m
 # ---------------------------------------------------------------- one validation (issue 30, item 9)
 # A delay too long for the history is blamed on what makes it long: the spread, not the mean.
 t params 2 '^delayswarm: --sigma: ' '' '' simulate -N 3 --t-end 1 --sigma 1e308 $Q
+
+# ---------------------------------------------------------------- the input at fault (issue 30, item 8)
+t params 2 '^delayswarm: --signal-range: ' '' '' simulate -N 5 --t-end 1 --signal-speed 0.01 --signal-range 0.001 $Q
