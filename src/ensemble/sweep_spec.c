@@ -214,6 +214,22 @@ static ds_status check_points(const ds_sweep *sw, ds_sweep_error *err) {
     return check_effect(sw, err);
 }
 
+/* The run records and done flags of every run, checked against the memory limit before they
+ * are allocated (and before any journal is written): the input's fault, not a failure. */
+static ds_status check_records(const ds_sweep *sw, ds_sweep_error *err) {
+    const double limit = (double)ds_memory_limit(sw->spec.max_memory);
+    const double need = (double)sw->total * (double)(sizeof *sw->recs + 1);
+    if (need <= limit && need < (double)SIZE_MAX)
+        return DS_OK;
+    /* The larger of the counts that multiply the lists' product. */
+    err->field = sw->spec.ics > sw->spec.realizations ? DS_SWEEP_P_ICS : DS_SWEEP_P_REALIZATIONS;
+    snprintf(err->msg, sizeof err->msg,
+             "the records of %.0f runs need an estimated %.3g GB, more than the %.3g GB allowed "
+             "(physical memory, or --max-memory)",
+             (double)sw->total, need / 1073741824.0, limit / 1073741824.0);
+    return DS_ERR_TOO_BIG;
+}
+
 static double *copy_doubles(const double *v, size_t n) {
     double *c = malloc((n ? n : 1) * sizeof *c);
     if (c && n)
@@ -296,7 +312,8 @@ ds_status ds_sweep_create_ex(const ds_sweep_spec *spec, ds_sweep **out, ds_sweep
     sw->total = total;
     sw->points = total / (spec->realizations * spec->ics);
     sw->shard_K = 1;
-    if ((st = copy_spec(sw, spec)) != DS_OK || (st = check_points(sw, err)) != DS_OK)
+    if ((st = copy_spec(sw, spec)) != DS_OK || (st = check_points(sw, err)) != DS_OK ||
+        (st = check_records(sw, err)) != DS_OK)
         goto fail;
     st = DS_ERR_NOMEM;
     sw->recs = calloc((size_t)total, sizeof *sw->recs);

@@ -90,14 +90,20 @@ static ds_status fail_text(ds_param_id *field, char *msg, size_t len, ds_param_i
     return ds__say(msg, len, DS_ERR_INVALID, "%s", text);
 }
 
-ds_status ds_classify_params_check(const ds_classify_params *cp, ds_param_id *field, char *msg,
-                                   size_t len) {
-    ds_param_id dummy;
+/* A check's start: its field (dummy where the caller wants none) cleared, its message empty. */
+static ds_param_id *check_begin(ds_param_id *field, ds_param_id *dummy, char *msg, size_t len) {
     if (!field)
-        field = &dummy;
+        field = dummy;
     *field = DS_PARAM_NONE;
     if (msg && len)
         msg[0] = '\0';
+    return field;
+}
+
+ds_status ds_classify_params_check(const ds_classify_params *cp, ds_param_id *field, char *msg,
+                                   size_t len) {
+    ds_param_id dummy;
+    field = check_begin(field, &dummy, msg, len);
     if (!cp)
         return fail_text(field, msg, len, DS_PARAM_NONE, "no thresholds given");
     if (!isfinite(cp->ring_fraction) || cp->ring_fraction <= 0.0)
@@ -265,11 +271,7 @@ static ds_status check_stencils(const ds_params *p, ds_param_id *field, char *ms
 
 ds_status ds_params_check_field(const ds_params *p, ds_param_id *field, char *msg, size_t len) {
     ds_param_id dummy;
-    if (!field)
-        field = &dummy;
-    *field = DS_PARAM_NONE;
-    if (msg && len)
-        msg[0] = '\0';
+    field = check_begin(field, &dummy, msg, len);
     if (!p)
         return fail_text(field, msg, len, DS_PARAM_NONE, "no parameters given");
     ds_status st = check_scalars(p, field, msg, len);
@@ -316,11 +318,7 @@ ds_status ds_params_check_run(const ds_params *p, double t_end, ds_param_id *fie
 ds_status ds_delay_dist_apply_moments(ds_delay_dist *d, int mean_given, double mean, int sd_given,
                                       double sd, ds_param_id *field, char *msg, size_t len) {
     ds_param_id dummy;
-    if (!field)
-        field = &dummy;
-    *field = DS_PARAM_NONE;
-    if (msg && len)
-        msg[0] = '\0';
+    field = check_begin(field, &dummy, msg, len);
     if (!d)
         return fail_text(field, msg, len, DS_PARAM_NONE, "no delay law given");
     if (d->kind == DS_DELAY_TRUNC_GAUSS) { /* its parameters tau_0 and tau_1 */

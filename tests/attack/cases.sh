@@ -229,3 +229,4 @@ t params 2 '^delayswarm: --sigma: ' '' '' simulate -N 3 --t-end 1 --sigma 1e308 
 
 # ---------------------------------------------------------------- the input at fault (issue 30, item 8)
 t params 2 '^delayswarm: --signal-range: ' '' '' simulate -N 5 --t-end 1 --signal-speed 0.01 --signal-range 0.001 $Q
+t params 2 '^delayswarm: --ics: the records' '' '' sweep --sigma 0 --ics 100000000 --realizations 1 --t-end 1 --max-memory 1 --output s.h5 $Q
