@@ -320,12 +320,26 @@ static int check_run(run_ctx *c) {
     return 0;
 }
 
+/* The set-up's cancel callback (ds_swarm_create_cb): a SIGINT or SIGTERM caught so far. */
+static int cancel_on_signal(void *ctx) {
+    (void)ctx;
+    return cli_interrupted();
+}
+
 /* The swarm of a checked new run (collective in a split run). */
 static int create_swarm(run_ctx *c) {
     const cli_mpi_split *sp = c->o->split;
     ds_status st =
         sp ? ds_swarm_create_split(&c->p, sp->rank, sp->size, sp->fold, sp->gather, NULL, &c->s)
-           : ds_swarm_create(&c->p, &c->s);
+           : ds_swarm_create_cb(&c->p, cancel_on_signal, NULL, &c->s);
+    if (st == DS_ERR_INTERRUPTED)
+        return cli_runtime_error("interrupted before the run started; no output files were "
+                                 "written");
+    if (st == DS_ERR_RANGE && !sp) /* the input's fault: the start is wider than the range */
+        return cli_usage_error("--signal-range",
+                               "%g is shorter than the distances of the starting swarm (at "
+                               "--signal-speed %g): its first signals cannot arrive",
+                               c->p.signal_range, c->p.signal_speed);
     if (st != DS_OK) {
         fprintf(stderr, "delayswarm: cannot create the swarm: %s\n", cli_strerror(st));
         /* Out of memory is the one failure that may strike one rank alone, possibly while the
@@ -362,8 +376,13 @@ static int restart_run(run_ctx *c) {
         return cli_usage_error("--window", "%g:%g starts before the checkpoint's time %g",
                                o->r.p.window_t1, o->r.p.window_t2, ds_swarm_time(c->s));
     c->p = *ds_swarm_params(c->s);
-    /* The library's rule (ds_swarm_set_window): the window may not start before now. */
-    if (c->p.window_t1 < 0.0 && 0.8 * o->r.t_end < ds_swarm_time(c->s))
+    /* The library's rule (ds_swarm_set_window): the window may not start before now, unless it
+     * is the checkpoint's own resolved window (a --checkpoint-every run killed in its last 20%,
+     * continued to the same --t-end: ds_swarm_integrate keeps what it accumulated). */
+    ds_summary sm;
+    const int same = ds_swarm_summary(c->s, NULL, &sm) == DS_OK && sm.t1 == 0.8 * o->r.t_end &&
+                     sm.t2 == o->r.t_end;
+    if (c->p.window_t1 < 0.0 && !same && 0.8 * o->r.t_end < ds_swarm_time(c->s))
         return cli_usage_error("--window",
                                "the automatic window (the last 20%% of --t-end %g) "
                                "starts before the checkpoint's time %g; give one",

@@ -108,11 +108,15 @@ static ds_status check_shape(const ds_sweep_spec *s, uint64_t *total, ds_sweep_e
             return refuse(err, DS_SWEEP_P_REALIZATIONS,
                           "more than %.0f runs (the product of the list lengths, K and R)",
                           (double)DS_SWEEP_MAX_RUNS);
-    const double th[3] = {s->classify.ring_fraction, s->classify.speed_tol, s->classify.alignment};
-    for (int k = 0; k < 3; k++)
-        if (!isfinite(th[k]) || th[k] < 0.0)
-            return refuse(err, (ds_sweep_param)(DS_SWEEP_P_RING_FRACTION + k),
-                          "must be finite and >= 0, got %g", th[k]);
+    /* The classification's thresholds: the library's one check (the CLI's and Python's). */
+    ds_param_id bad = DS_PARAM_NONE;
+    char why[200];
+    if (ds_classify_params_check(&s->classify, &bad, why, sizeof why) != DS_OK)
+        return refuse(err,
+                      bad == DS_PARAM_SPEED_TOL   ? DS_SWEEP_P_SPEED_TOL
+                      : bad == DS_PARAM_ALIGNMENT ? DS_SWEEP_P_ALIGNMENT
+                                                  : DS_SWEEP_P_RING_FRACTION,
+                      "%s", why);
     *total = t;
     return DS_OK;
 }
@@ -210,6 +214,22 @@ static ds_status check_points(const ds_sweep *sw, ds_sweep_error *err) {
     return check_effect(sw, err);
 }
 
+/* The run records and done flags of every run, checked against the memory limit before they
+ * are allocated (and before any journal is written): the input's fault, not a failure. */
+static ds_status check_records(const ds_sweep *sw, ds_sweep_error *err) {
+    const double limit = (double)ds_memory_limit(sw->spec.max_memory);
+    const double need = (double)sw->total * (double)(sizeof *sw->recs + 1);
+    if (need <= limit && need < (double)SIZE_MAX)
+        return DS_OK;
+    /* The larger of the counts that multiply the lists' product. */
+    err->field = sw->spec.ics > sw->spec.realizations ? DS_SWEEP_P_ICS : DS_SWEEP_P_REALIZATIONS;
+    snprintf(err->msg, sizeof err->msg,
+             "the records of %.0f runs need an estimated %.3g GB, more than the %.3g GB allowed "
+             "(physical memory, or --max-memory)",
+             (double)sw->total, need / 1073741824.0, limit / 1073741824.0);
+    return DS_ERR_TOO_BIG;
+}
+
 static double *copy_doubles(const double *v, size_t n) {
     double *c = malloc((n ? n : 1) * sizeof *c);
     if (c && n)
@@ -292,7 +312,8 @@ ds_status ds_sweep_create_ex(const ds_sweep_spec *spec, ds_sweep **out, ds_sweep
     sw->total = total;
     sw->points = total / (spec->realizations * spec->ics);
     sw->shard_K = 1;
-    if ((st = copy_spec(sw, spec)) != DS_OK || (st = check_points(sw, err)) != DS_OK)
+    if ((st = copy_spec(sw, spec)) != DS_OK || (st = check_points(sw, err)) != DS_OK ||
+        (st = check_records(sw, err)) != DS_OK)
         goto fail;
     st = DS_ERR_NOMEM;
     sw->recs = calloc((size_t)total, sizeof *sw->recs);

@@ -265,3 +265,11 @@ t machine 2 '--shard' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --ou
 t machine 2 '--delay-law.*shape' '' '' simulate $SMALL --delay-law gamma:shape=2,shape=3 $Q
 pre 'ln -s nowhere/f.csv f.csv'
 t machine 2 '--final.*f\.csv' '' '' simulate $SMALL --final f.csv $Q
+
+# ---------------------------------------------------------------- one validation (issue 30, item 9)
+# A delay too long for the history is blamed on what makes it long: the spread, not the mean.
+t params 2 '^delayswarm: --sigma: ' '' '' simulate -N 3 --t-end 1 --sigma 1e308 $Q
+
+# ---------------------------------------------------------------- the input at fault (issue 30, item 8)
+t params 2 '^delayswarm: --signal-range: ' '' '' simulate -N 5 --t-end 1 --signal-speed 0.01 --signal-range 0.001 $Q
+t params 2 '^delayswarm: --ics: the records' '' '' sweep --sigma 0 --ics 100000000 --realizations 1 --t-end 1 --max-memory 1 --output s.h5 $Q
