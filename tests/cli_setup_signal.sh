@@ -35,8 +35,18 @@ sigterm_in_setup() {
     bad "$name: nothing written" "$(ls "$tmp")"
 }
 
-sigterm_in_setup "simulate, stored stencils" "interrupted before the run started" \
-  simulate -N 60000 --sigma 0.15 --t-end 1 --stencils stored --final "$tmp/f.csv" --json
+# Stored stencils allocate the whole stencil array (about 14 GB at N = 60000) before the pass
+# that polls: with the sanitizers' allocator that allocation alone outlasts the 2 s (seen: killed
+# by the watchdog after 3.1 s under ASan), so that case runs in the Release build only
+# (./setup.sh test); the regenerated and attractors cases run everywhere.
+build=$(dirname "$CLI")
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt" 2>/dev/null | head -1; }
+if [ "$(cache DS_SANITIZE)" = ON ] || [[ "$(cache CMAKE_C_FLAGS)" == *-fsanitize* ]]; then
+  echo "skip simulate, stored stencils: a sanitizer build (tested in the Release build)"
+else
+  sigterm_in_setup "simulate, stored stencils" "interrupted before the run started" \
+    simulate -N 60000 --sigma 0.15 --t-end 1 --stencils stored --final "$tmp/f.csv" --json
+fi
 sigterm_in_setup "simulate, regenerated stencils" "interrupted before the run started" \
   simulate -N 100000 --sigma 0.15 --t-end 1 --stencils regenerate --final "$tmp/f.csv" --json
 sigterm_in_setup "attractors" "interrupted; nothing was written" \
