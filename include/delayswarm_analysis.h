@@ -342,6 +342,33 @@ DS_API ds_status ds_meanfield_summarize(const ds_meanfield *m, ds_meanfield_summ
 /* The parameters the integrator was created with. */
 DS_API void ds_meanfield_get_params(const ds_meanfield *m, ds_meanfield_params *out);
 
+/* ---------------------------------------------------------------- rotating waves of the full system */
+
+/* One delay realisation of the N-agent model as the rotating-wave analysis sees it: the coupling
+ * acceleration of agent i is
+ *
+ *   - sum_{j != i} W_ij ( r_i(t) - r_j(t - tau_ij) )  (+ the Morse repulsion when repulsion > 0)
+ *
+ * and its self-propulsion (alpha - beta |v_i|^2) v_i (docs/model.md). In a rotating wave
+ * r_i(t) = c + R(omega t) rho_i; docs/analysis.md, "Rotating waves", derives the equations.
+ * Fields (all owned by the caller unless made by ds_wave_system_from_swarm):
+ *   n        the number of agents, >= 2;
+ *   alpha, beta  the self-propulsion (alpha >= 0, beta > 0);
+ *   weight   n*n row-major, weight[i*n + j] = W_ij = c_i A_ij >= 0, the coupling of i to j with
+ *            its normalisation (a/N all-to-all: every off-diagonal entry a/N); the diagonal is
+ *            ignored;
+ *   tau      n*n row-major, tau[i*n + j] = tau_ij >= 0, the delay with which i hears j; the
+ *            diagonal is ignored;
+ *   repulsion, repulsion_length, repulsion_delayed  as ds_params (repulsion 0: none). */
+typedef struct ds_wave_system {
+    size_t n;
+    double alpha, beta;
+    const double *weight;
+    const double *tau;
+    double repulsion, repulsion_length;
+    int repulsion_delayed;
+} ds_wave_system;
+
 #ifdef __cplusplus
 }
 #endif
