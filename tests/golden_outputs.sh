@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # golden_outputs.sh - default-model outputs are bit-identical to those recorded before the
 # restructuring (tests/golden/, made by tests/golden/record.sh with the earlier build): simulate
-# --final with 1 and 2 threads, the JSON summary, sweep CSV columns and values, stability roots,
-# bifurcation curves, the mean field and continuation.
+# --final with 1 and 2 threads, the JSON summary, sweep CSV columns and values, bifurcation
+# curves, the mean field and continuation; the stability roots and map, which come from LAPACK,
+# within a derived tolerance on any LAPACK build (tests/golden/compare.py).
 set -u
 CLI=${DS_CLI:-build/delayswarm}
 SRC=${DS_SOURCE_DIR:-.}
@@ -18,47 +19,23 @@ if bash "$SRC/tests/golden/record.sh" "$CLI" "$tmp" 2>"$tmp/err"; then
 else
   bad "record.sh" "$(cat "$tmp/err")"
 fi
-for f in "$SRC"/tests/golden/*.csv; do
+# Bit for bit, but for what comes from LAPACK's eigen-solver (the roots of stability.json, the
+# rightmost real parts of stability_map.csv): those within a derived tolerance, the roots as sets
+# in the region where the rounds agree (tests/golden/compare.py says why and how). JSON: every
+# recorded key holds the identical value (numbers compared as the doubles they denote, which
+# %.17g round-trips); keys added since (new model parameters) are allowed.
+for f in "$SRC"/tests/golden/*.csv "$SRC"/tests/golden/*.json; do
   name=$(basename "$f")
-  cmp -s "$f" "$tmp/$name" && ok "$name identical" || bad "$name" "differs from the recording"
-done
-# JSON: every recorded key holds the identical value (numbers compared as the doubles they
-# denote, which %.17g round-trips); keys added since (new model parameters) are allowed.
-for f in "$SRC"/tests/golden/*.json; do
-  name=$(basename "$f")
-  if why=$(python3 - "$f" "$tmp/$name" <<'PY'
-import json, sys
-def sub(old, new, path):
-    if isinstance(old, dict):
-        if not isinstance(new, dict):
-            return path + " is no longer an object"
-        for k in old:
-            if k not in new:
-                return path + "." + k + " is missing"
-            w = sub(old[k], new[k], path + "." + k)
-            if w:
-                return w
-        return None
-    if isinstance(old, list):
-        if not isinstance(new, list) or len(new) != len(old):
-            return path + " changed length"
-        for i, (a, b) in enumerate(zip(old, new)):
-            w = sub(a, b, "%s[%d]" % (path, i))
-            if w:
-                return w
-        return None
-    return None if type(old) == type(new) and old == new else "%s: %r became %r" % (path, old, new)
-try:
-    old = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
-    new = [json.loads(l) for l in open(sys.argv[2]) if l.strip()]
-except (OSError, ValueError) as e:
-    print(e); sys.exit(1)
-w = "line count changed" if len(old) != len(new) else None
-for a, b in zip(old, new):
-    w = w or sub(a, b, "")
-print(w or ""); sys.exit(1 if w else 0)
-PY
-  ); then ok "$name: every recorded value identical"; else bad "$name" "$why"; fi
+  if [ "$name" != stability_map.csv ] && [ "${name%.csv}" != "$name" ]; then
+    cmp -s "$f" "$tmp/$name" && ok "$name identical" || bad "$name" "differs from the recording"
+  elif why=$(python3 "$SRC/tests/golden/compare.py" "$f" "$tmp/$name"); then
+    case $name in
+    stability*) ok "$name: identical, the eigen-solver's roots within the derived tolerance" ;;
+    *) ok "$name: every recorded value identical" ;;
+    esac
+  else
+    bad "$name" "$why"
+  fi
 done
 "$CLI" simulate -N 40 --sigma 0.15 --t-end 30 --final "$tmp/two.csv" --threads 2 -q &&
   cmp -s "$tmp/two.csv" "$SRC/tests/golden/simulate_final.csv" &&
