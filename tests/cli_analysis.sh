@@ -119,11 +119,21 @@ nofile() { # name file: the named file and its temporary must not exist
 bad "stability-map: a cell outside the domain" --mu stability-map --sigma 0 -a 1,2 --mu 1,1e308 --csv "$tmp/dom.csv"
 nofile "stability-map: a cell outside the domain" "$tmp/dom.csv"
 # A cell that cannot be computed (roots never agree within 600 nodes): exit 1 naming the cell.
-"$cli" stability-map --sigma 13 -a 1 --mu 2 --csv "$tmp/nan.csv" >/dev/null 2>"$tmp/err"; rc=$?
-if [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "cell a = 1, mu = 2" "$tmp/err"; then
-    echo "ok   stability-map: an uncomputable cell is exit 1 naming it, not a NaN row"; pass=$((pass+1))
-else echo "FAIL stability-map uncomputable cell: rc $rc, $(cat "$tmp/err")"; fail=$((fail+1)); fi
-nofile "stability-map: uncomputable cell" "$tmp/nan.csv"
+# a = 2, sigma = 12 fails so with the reference LAPACK and OpenBLAS (tests/test_stability.c says
+# why); where another LAPACK build converges, the map's cell is `stability`'s result instead.
+"$cli" stability-map --sigma 12 -a 2 --mu 2 --csv "$tmp/nan.csv" >/dev/null 2>"$tmp/err"; rc=$?
+if "$cli" stability --sigma 12 -a 2 --mu 2 --json >"$tmp/alone.json" 2>/dev/null; then
+    echo "note: a = 2, sigma = 12 converges with this LAPACK; the uncomputable-cell case is not met"
+    re=$(python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["rightmost"][0]["re"]))' "$tmp/alone.json")
+    if [ $rc -eq 0 ] && python3 -c 'import csv,sys; r = list(csv.DictReader(open(sys.argv[1]))); sys.exit(len(r) != 1 or float(r[0]["max_re"]) != float(sys.argv[2]))' "$tmp/nan.csv" "$re"; then
+        echo "ok   stability-map: the cell is stability's result"; pass=$((pass+1))
+    else echo "FAIL stability-map converged cell: rc $rc, $(cat "$tmp/err")"; fail=$((fail+1)); fi
+else
+    if [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "cell a = 2, mu = 2" "$tmp/err"; then
+        echo "ok   stability-map: an uncomputable cell is exit 1 naming it, not a NaN row"; pass=$((pass+1))
+    else echo "FAIL stability-map uncomputable cell: rc $rc, $(cat "$tmp/err")"; fail=$((fail+1)); fi
+    nofile "stability-map: uncomputable cell" "$tmp/nan.csv"
+fi
 # Signals at fixed points (DS_TEST_SIGNAL_AT raises SIGINT there): exit 1, one line, no output.
 sig() { # name point file args...
     local name=$1 point=$2 file=$3; shift 3

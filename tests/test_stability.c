@@ -504,7 +504,7 @@ int main(void) {
     }
     /* Bounded work for any input (docs/analysis.md): sigma = 20 (once 287 s and a heap overflow)
      * is refused before any work and blamed on sigma, mu = 1e308 on mu, a = 1e308 on a; a case
-     * that is computable but never converges (a = 1, sigma = 13) stops within
+     * that is computable but does not converge (a = 2, sigma = 12) stops within
      * DS_STABILITY_MAX_NODES; tiny delays (history 1e-3) and spreads (NaN density) are exact. */
     {
         const double in[][3] = {{2, 2, 20}, {2, 1e308, 0}, {1e308, 2, 0}, {-1, 2, 0}};
@@ -524,15 +524,34 @@ int main(void) {
             tu_check(sc == DS_ERR_INVALID && st == DS_ERR_INVALID && field == want[i] && msg[0],
                      name, "check %d compute %d field %d '%s'", sc, st, field, msg);
         }
+        /* a = 2, sigma = 12 (mu = 2), near the domain's edge (sigma <= ~12.7 at a = 2): the
+         * history is 91 long (the 1 - 1e-13 quantile), so a root's eigenfunction exp(lambda
+         * theta) at Re lambda = -1, the edge of the region where the rounds must agree, spans
+         * e^91 over it, far beyond the 1e16 that doubles resolve, and only one round fits (374
+         * against 569 nodes). Its rounds disagree with the reference LAPACK 3.11 and with
+         * OpenBLAS 0.3.21 (a = 1, sigma = 13, the case before, converges with OpenBLAS). Whether
+         * eigenvalues that doubles cannot resolve agree is up to the LAPACK build, so another
+         * build may converge: then the result must be right (its unstable count that of the
+         * argument principle) and its work bounded all the same. */
         ds_stability_params p = ds_stability_params_default();
-        p.a = 1;
-        p.delay.sigma = 13;
+        p.a = 2;
+        p.delay.sigma = 12;
         ds_stability_result r;
         ds_status st = ds_stability_compute(&p, &r);
-        tu_check(ds_stability_check(&p, NULL, NULL, 0) == DS_OK && st == DS_ERR_NOT_FOUND &&
-                     r.nodes > 300 && r.nodes <= DS_STABILITY_MAX_NODES,
-                 "a=1 sigma=13: no agreement within DS_STABILITY_MAX_NODES, work bounded",
-                 "status %d nodes %d", st, r.nodes);
+        int n_ap = -1;
+        if (st == DS_OK)
+            ds_char_eq_count_zeros(&p.delay, p.a, 1e-7, r.bound + 1, r.bound + 1, &n_ap);
+        else
+            printf("note a=2 sigma=12: the rounds did not agree (status %d, %d nodes)\n", st,
+                   r.nodes);
+        tu_check(ds_stability_check(&p, NULL, NULL, 0) == DS_OK &&
+                     ((st == DS_ERR_NOT_FOUND && r.nodes > 300) ||
+                      (st == DS_OK && r.unstable == n_ap)) &&
+                     r.nodes <= DS_STABILITY_MAX_NODES,
+                 "a=2 sigma=12: no agreement (or a verified result) within "
+                 "DS_STABILITY_MAX_NODES, work bounded",
+                 "status %d nodes %d unstable %d argument principle %d", st, r.nodes, r.unstable,
+                 n_ap);
         /* mu -> 0: D ~ lambda^2 - (1 - a mu) lambda, one real unstable root 1 - a mu + O(mu^2). */
         const double tiny[] = {1e-50, 1e-15, 1e-7};
         for (int i = 0; i < 3; i++) {

@@ -120,11 +120,14 @@ int main(void) {
              "a cell with mu = 1e308 is refused up front (cell 4, field mu)",
              "check %d cell %zu field %d msg '%s'", sc, cell, field, msg);
 
-    /* A computable-looking cell whose roots never agree within DS_STABILITY_MAX_NODES is an
-     * error naming the cell, its max_re NaN and its work bounded. */
-    const double a1[] = {1.0}, mu1[] = {2.0};
+    /* A computable-looking cell whose roots do not agree within DS_STABILITY_MAX_NODES is an
+     * error naming the cell, its max_re NaN and its work bounded: a = 2, sigma = 12 (mu = 2), whose
+     * rounds disagree with the reference LAPACK and with OpenBLAS (tests/test_stability.c says
+     * why: eigenfunctions beyond what doubles resolve). On a LAPACK build where it converges,
+     * the cell is ds_stability_compute's result (said as a note), never a NaN row. */
+    const double a1[] = {2.0}, mu1[] = {2.0};
     ds_stability_map_params pf = ds_stability_map_params_default();
-    pf.delay.sigma = 13.0;
+    pf.delay.sigma = 12.0;
     pf.na = 1;
     pf.nmu = 1;
     pf.a = a1;
@@ -132,10 +135,19 @@ int main(void) {
     pf.threads = 2;
     ds_stability_cell cf[1];
     ds_status sf = ds_stability_map_compute(&pf, cf, &failed, &why);
-    tu_check(sf == DS_ERR_NOT_FOUND && failed == 0 && cf[0].status == DS_ERR_NOT_FOUND &&
-                 isnan(cf[0].max_re) && cf[0].nodes == 0 && why == DS_STOP_FINISHED,
-             "a cell that cannot be computed (a = 1, sigma = 13) is an error, not a NaN row",
-             "status %d failed %zu cell status %d", sf, failed, cf[0].status);
+    ds_stability_params spa;
+    ds_stability_result ra;
+    ds_stability_map_cell_params(&pf, 0, &spa);
+    ds_status sa = ds_stability_compute(&spa, &ra);
+    if (sa == DS_OK)
+        printf("note a=2 sigma=12 converges with this LAPACK: the failed-cell case is not met\n");
+    tu_check(sa == DS_OK
+                 ? sf == DS_OK && cf[0].status == DS_OK && cf[0].max_re == creal(ra.root[0]) &&
+                       cf[0].nodes == ra.nodes
+                 : sf == DS_ERR_NOT_FOUND && failed == 0 && cf[0].status == DS_ERR_NOT_FOUND &&
+                       isnan(cf[0].max_re) && cf[0].nodes == 0 && why == DS_STOP_FINISHED,
+             "a cell that cannot be computed (a = 2, sigma = 12) is an error, not a NaN row",
+             "status %d failed %zu cell status %d (alone: %d)", sf, failed, cf[0].status, sa);
 
     /* Cancel after 5 cells: DS_OK, interrupted, cells 0..4 computed, the rest not. */
     p.threads = 1;
