@@ -128,6 +128,14 @@ target_link_libraries(delayswarm_cli PRIVATE ds_cli PkgConfig::HDF5)
 include(${CMAKE_SOURCE_DIR}/cmake/install.cmake)
 
 enable_testing()
+# The sanitizer builds (DS_SANITIZE, or clang's -fsanitize flags of scripts/clang-sanitize.sh)
+# run every test with DS_SANITIZED=1: the slow shell tests read it and take smaller sizes (fewer
+# agents, frames, a shorter --t-end) through the same code paths (docs/testing.md, "Sizes under
+# the sanitizers"; scripts/coverage-compare.sh shows the line coverage of src/ does not fall).
+set(DS_TEST_ENV "")
+if(DS_SANITIZE OR CMAKE_C_FLAGS MATCHES "sanitize")
+  set(DS_TEST_ENV ";DS_SANITIZED=1")
+endif()
 file(GLOB DS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
 foreach(src ${DS_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -142,14 +150,14 @@ foreach(src ${DS_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE DS_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
-                       "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+                       "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}${DS_TEST_ENV}")
 endforeach()
 file(GLOB DS_SHELL_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.sh)
 foreach(sh ${DS_SHELL_TESTS})
   get_filename_component(name ${sh} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${sh} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
-                       "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR};DS_BUILD_DIR=${CMAKE_BINARY_DIR}")
+                       "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR};DS_BUILD_DIR=${CMAKE_BINARY_DIR}${DS_TEST_ENV}")
   # The report test measures the paper's time budget: it must not share the cores.
   if(name STREQUAL "report_paper")
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
@@ -164,7 +172,7 @@ endforeach()
 add_test(NAME attack COMMAND bash ${CMAKE_SOURCE_DIR}/tests/attack/run.sh ${CMAKE_BINARY_DIR}/delayswarm
          WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(attack PROPERTIES TIMEOUT 900 ENVIRONMENT
-                     "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+                     "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR}${DS_TEST_ENV}")
 
 # Fault injection (tests/fault/, docs/testing.md "Failures of the machine"): an LD_PRELOAD shim
 # that fails the k-th allocation, write, fsync, rename or close, and a driver that runs the
@@ -177,7 +185,7 @@ if(NOT DS_SANITIZE AND NOT DS_FUZZ AND NOT CMAKE_C_FLAGS MATCHES "sanitize")
            ${CMAKE_BINARY_DIR}/delayswarm ${CMAKE_BINARY_DIR}/libfaultinject.so
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(fault_injection PROPERTIES TIMEOUT 900 ENVIRONMENT
-                       "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR};DS_BUILD_DIR=${CMAKE_BINARY_DIR}")
+                       "DS_CLI=${CMAKE_BINARY_DIR}/delayswarm;DS_SOURCE_DIR=${CMAKE_SOURCE_DIR};DS_BUILD_DIR=${CMAKE_BINARY_DIR}${DS_TEST_ENV}")
 endif()
 
 file(GLOB DS_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.c)

@@ -1,8 +1,9 @@
 # cli_lib.bash - what the command line's shell tests (tests/cli_*.sh) share, sourced by each
 # before its cases: set -u; CLI, the binary (DS_CLI, else build/delayswarm); tmp, a temporary
 # directory removed on exit; the counters pass and fail with ok NAME and bad NAME WHY, one line
-# each; check_usage, the bad-usage contract; finish, the summary line whose status, last in a
-# script, is the script's exit code (0 when nothing failed, else 1).
+# each; check_usage, the bad-usage contract; sized, the sizes under the sanitizers; finish, the
+# summary line whose status, last in a script, is the script's exit code (0 when nothing failed,
+# else 1).
 # Named .bash, not .sh: CMakeLists.txt makes a test of every tests/*.sh.
 # shellcheck shell=bash disable=SC2034 # CLI is the sourcing script's
 set -u
@@ -27,6 +28,14 @@ check_usage() {
   else
     bad "$name" "rc=$rc lines=$lines stderr: $(head -c 300 "$tmp/err")"
   fi
+}
+
+# sized FULL SMALL: FULL, or SMALL in the sanitizer builds (DS_SANITIZED=1, which CMakeLists.txt
+# sets for their tests): a smaller N, fewer frames or a shorter --t-end through the same code
+# paths, so that CI's two sanitizer passes fit its time (docs/testing.md, "Sizes under the
+# sanitizers"; scripts/coverage-compare.sh shows the line coverage of src/ does not fall).
+sized() {
+  if [ "${DS_SANITIZED:-0}" = 1 ]; then echo "$2"; else echo "$1"; fi
 }
 
 # finish: "P passed, F failed"; true when nothing failed.

@@ -259,16 +259,24 @@ gray_variance() {
          END { if (n == 0) print -1; else printf "%.3f\n", s2 / n - (s / n) ^ 2 }'
 }
 
-# Attractors with the defaults (Fig. 1, N = 150, t = 300).
-"$CLI" attractors --json --plot "$tmp/fig1.png" --size 1000x500 >"$tmp/j" 2>"$tmp/err"
+# Attractors with the defaults (Fig. 1, N = 150, t = 300: rotating at delay seed 1, ring at 3,
+# 3 runs). Under the sanitizers (sized, cli_lib.bash) a search 18 times cheaper through the same
+# code: N = 50 to t = 100 at sigma = 0.05 (ring at seed 1, rotating at 6: 6 runs of the 8 allowed).
+if [ "$(sized full small)" = full ]; then
+  aargs=() rot=1 ring=3 first=rotating last=ring nruns=3
+else
+  aargs=(-N 50 --t-end 100 --sigma 0.05 --max-seeds 8) rot=6 ring=1 first=ring last=rotating nruns=6
+fi
+"$CLI" attractors "${aargs[@]}" --json --plot "$tmp/fig1.png" --size 1000x500 >"$tmp/j" 2>"$tmp/err"
 rc=$?
-[ $rc -eq 0 ] && grep -q '"rotating_seed":1' "$tmp/j" && grep -q '"ring_seed":3' "$tmp/j" &&
+[ $rc -eq 0 ] && grep -q "\"rotating_seed\":$rot," "$tmp/j" && grep -q "\"ring_seed\":$ring," "$tmp/j" &&
   grep -q '"found_both":true' "$tmp/j" &&
-  grep -q '"runs":\[{"seed":1,"state":"rotating"' "$tmp/j" &&
-  grep -q '{"seed":3,"state":"ring","mean_distance"' "$tmp/j" &&
-  ok "attractors: both states with the default budget (rotating 1, ring 3)" ||
+  grep -qF "\"runs\":[{\"seed\":1,\"state\":\"$first\"" "$tmp/j" &&
+  grep -qF "{\"seed\":$nruns,\"state\":\"$last\",\"mean_distance\"" "$tmp/j" &&
+  ok "attractors: both states with the budget (rotating $rot, ring $ring)" ||
   bad "attractors: defaults" "rc=$rc $(cat "$tmp/j" "$tmp/err")"
-[ "$(grep -o '"seed":[0-9]*' "$tmp/j" | wc -l)" -eq 4 ] &&
+# "seed": once per run and once in "parameters"
+[ "$(grep -o '"seed":[0-9]*' "$tmp/j" | wc -l)" -eq $((nruns + 1)) ] &&
   ok "attractors: the runs stop at the seed that completes the pair" || bad "attractors: runs" "$(cat "$tmp/j")"
 if [ $have_ffmpeg -eq 1 ]; then
   sz="$(probe "$tmp/fig1.png" stream=width)x$(probe "$tmp/fig1.png" stream=height)"

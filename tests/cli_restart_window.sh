@@ -7,7 +7,10 @@
 # shellcheck source=SCRIPTDIR/cli_lib.bash
 . "$(dirname "$0")/cli_lib.bash" || exit 1
 
-args=(simulate --quiet -N 1000 --sigma 0.3 --t-end 20)
+# N = 1000 makes the last 3 time units outlast the poll for the checkpoint; the sanitizers'
+# ~20x slower steps do the same at N = 300 (sized, cli_lib.bash).
+n=$(sized 1000 300)
+args=(simulate --quiet -N "$n" --sigma 0.3 --t-end 20)
 "$CLI" "${args[@]}" --final "$tmp/ref.csv" --json >"$tmp/ref.json" || bad "reference run" "failed"
 # One periodic checkpoint, at t = 17 (inside the window [16, 20]); killed as soon as it appears.
 "$CLI" "${args[@]}" --checkpoint-every 17 --checkpoint "$tmp/ck" --final "$tmp/x.csv" &
@@ -25,5 +28,5 @@ else
   bad "restart with the same --t-end" "$(head -c 300 "$tmp/err")"
 fi
 check_usage "restart to a --t-end whose automatic window starts before the checkpoint" --window \
-  "$CLI" simulate --quiet -N 1000 --sigma 0.3 --t-end 20.5 --restart "$tmp/ck"
+  "$CLI" simulate --quiet -N "$n" --sigma 0.3 --t-end 20.5 --restart "$tmp/ck"
 finish

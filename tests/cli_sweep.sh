@@ -55,8 +55,12 @@ else
 fi
 
 # Kill -9 part way, resume, compare.
-# Long enough (30 runs of ~0.15 s) that the kill lands part way on a fast machine.
-L=(-N 40 --sigma 0:0.3:6 -R 5 --t-end 150 --quiet --threads 2 --output "$tmp/k.h5" --csv "$tmp/k.csv")
+# Long enough (30 runs of ~0.15 s) that the kill lands part way on a fast machine. Under the
+# sanitizers (sized, cli_lib.bash), whose steps are ~20x slower, N = 20 to t = 60 (a tenth of
+# the work) are as long.
+kn=$(sized 40 20)
+kt=$(sized 150 60)
+L=(-N "$kn" --sigma 0:0.3:6 -R 5 --t-end "$kt" --quiet --threads 2 --output "$tmp/k.h5" --csv "$tmp/k.csv")
 "$CLI" sweep "${L[@]}" &
 pid=$!
 for _ in $(seq 1 100); do
@@ -389,7 +393,7 @@ cmp -s <(cut -d, -f1-22,24- "$tmp/ax1.csv") <(cut -d, -f1-22,24- "$tmp/axm.csv")
   [ ! -e "$tmp/axx.h5" ] && ok "merge names a model parameter, an axis value and the axes' order" ||
   bad "axis differs" "$(cat "$tmp/err1" "$tmp/err2" "$tmp/err3")"
 # Resume after SIGKILL with extra axes.
-K=(-N 40 --sigma 0:0.3:3 -R 3 --t-end 150 --quiet --threads 2 --axis repulsion=0,0.05 --beta 0.9)
+K=(-N "$kn" --sigma 0:0.3:3 -R 3 --t-end "$kt" --quiet --threads 2 --axis repulsion=0,0.05 --beta 0.9)
 "$CLI" sweep "${K[@]}" --output "$tmp/ak.h5" --csv "$tmp/ak.csv" &
 pid=$!
 for _ in $(seq 1 100); do

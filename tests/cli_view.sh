@@ -3,21 +3,25 @@
 # for N = 150 and 3001 frames, thinning with --max-frames, refusals (one line naming the option
 # or the file, exit 2), and in headless Chromium: the page loads without console errors, plays
 # (frames advance) and seeks (the slider's middle shows the middle frame), screenshots at
-# desktop and phone sizes that are not blank.
+# desktop and phone sizes that are not blank. Under the sanitizers, runs to t = 100 (sized).
 # shellcheck source=SCRIPTDIR/cli_lib.bash
 . "$(dirname "$0")/cli_lib.bash" || exit 1
 BUILD=${DS_BUILD_DIR:-build}
 
-# Two runs of Fig. 1 (delay seeds 1: rotating, 3: ring), N = 150 to t = 300, a frame every 0.1.
-"$CLI" simulate -N 150 --sigma 0.15 --t-end 300 --every 10 --output "$tmp/rot.h5" --quiet &&
-  "$CLI" simulate -N 150 --sigma 0.15 --delay-seed 3 --t-end 300 --every 10 --output "$tmp/ring.h5" --quiet ||
+# Two runs of Fig. 1 (delay seeds 1: rotating, 3: ring), N = 150 to t = 300, a frame every 0.1
+# (3001 frames); to t = 100 (1001 frames) under the sanitizers (sized, cli_lib.bash): the same
+# pages, a third of the simulation.
+t_end=$(sized 300 100)
+nf=$((t_end * 10 + 1))
+"$CLI" simulate -N 150 --sigma 0.15 --t-end "$t_end" --every 10 --output "$tmp/rot.h5" --quiet &&
+  "$CLI" simulate -N 150 --sigma 0.15 --delay-seed 3 --t-end "$t_end" --every 10 --output "$tmp/ring.h5" --quiet ||
   bad "simulate" "the runs could not be made"
 "$CLI" view "$tmp/rot.h5" --output "$tmp/one.html" 2>"$tmp/err"
 rc=$?
 size=$(stat -c %s "$tmp/one.html" 2>/dev/null || echo 0)
 frames=$(grep -o '"frames":[0-9]*' "$tmp/one.html" | head -1 | cut -d: -f2)
-[ $rc -eq 0 ] && [ "$size" -gt 100000 ] && [ "$size" -lt 3000000 ] && [ "${frames:-0}" -eq 3001 ] &&
-  ok "one run, N = 150 x 3001 frames: a page of $size bytes" || bad "one run" "rc=$rc size $size frames $frames $(cat "$tmp/err")"
+[ $rc -eq 0 ] && [ "$size" -gt 100000 ] && [ "$size" -lt 3000000 ] && [ "${frames:-0}" -eq "$nf" ] &&
+  ok "one run, N = 150 x $nf frames: a page of $size bytes" || bad "one run" "rc=$rc size $size frames $frames $(cat "$tmp/err")"
 "$CLI" view "$tmp/rot.h5" "$tmp/ring.h5" --output "$tmp/two.html" 2>"$tmp/err"
 rc=$?
 [ $rc -eq 0 ] && [ "$(grep -o '"name":"[a-z]*.h5"' "$tmp/two.html" | tr '\n' ' ')" = '"name":"rot.h5" "name":"ring.h5" ' ] &&
@@ -25,7 +29,10 @@ rc=$?
   bad "two runs" "rc=$rc $(cat "$tmp/err")"
 "$CLI" view "$tmp/rot.h5" --max-frames 100 --output "$tmp/thin.html" 2>"$tmp/err"
 frames=$(grep -o '"frames":[0-9]*' "$tmp/thin.html" | cut -d: -f2)
-[ "${frames:-0}" -eq 97 ] && ok "--max-frames 100: every 31st of 3001 frames, 97 kept" || bad "thin" "frames $frames"
+# every k-th frame, k = ceil(frames / 100): every 31st of 3001 frames, 97 kept (11th of 1001, 91)
+k=$(((nf + 99) / 100))
+[ "${frames:-0}" -eq $(((nf - 1) / k + 1)) ] && ok "--max-frames 100: every ${k}th of $nf frames, $frames kept" ||
+  bad "thin" "frames $frames"
 
 # Refusals: exit 2, one line naming what is wrong; no page left behind.
 refuse() { # name, expected text, args...
