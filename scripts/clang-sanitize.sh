@@ -4,7 +4,7 @@
 # float-cast-overflow (a double too large for the integer it is converted to, e.g. a step count
 # from --t-end 1e308) and implicit-integer-truncation (an implicit conversion to a narrower
 # integer type that changes the value). Runs every test but report_paper (its 3-minute budget
-# cannot be met under the sanitizers).
+# cannot be met under the sanitizers), with DS_SANITIZED=1 (CMakeLists.txt: the smaller sizes).
 #
 #   scripts/clang-sanitize.sh            build, stop each test at its first finding (CI)
 #   DS_CLANG_RECOVER=1 scripts/clang-sanitize.sh
@@ -13,6 +13,9 @@
 #   DS_CLANG_WERROR=OFF                  clang's warnings not as errors (they are, like GCC's, by
 #                                        default: this step is also the project's clang build)
 #   DS_CLANG_BUILD=dir                   another build directory (relative to the source tree)
+#   DS_CLANG_OPT=-O0                     another optimisation level (default -O1, with Debug's -g
+#                                        and assertions: about twice -O0's speed, every check in
+#                                        place; docs/testing.md)
 #
 # Suppressions: scripts/clang-ubsan.supp (reviewed false positives only, each with its reason).
 set -euo pipefail
@@ -28,7 +31,8 @@ else
 fi
 flags="-fsanitize=$checks $recover -fno-omit-frame-pointer"
 # No Python package: an instrumented extension cannot be loaded by an ordinary interpreter.
-CC=clang cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DDS_WERROR="${DS_CLANG_WERROR:-ON}" -DDS_PYTHON=OFF -DCMAKE_C_FLAGS="$flags" \
+CC=clang cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG="-g ${DS_CLANG_OPT:--O1}" \
+  -DDS_WERROR="${DS_CLANG_WERROR:-ON}" -DDS_PYTHON=OFF -DCMAKE_C_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$checks" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=$checks" >/dev/null
 cmake --build "$build" -j"$(nproc)"
 build=$(cd "$build" && pwd)
