@@ -8,8 +8,10 @@
 . "$(dirname "$0")/cli_lib.bash" || exit 1
 
 # N = 1000 makes the last 3 time units outlast the poll for the checkpoint; the sanitizers'
-# ~20x slower steps do the same at N = 300 (sized, cli_lib.bash).
-n=$(sized 1000 300)
+# ~20x slower steps do the same at N = 600 (sized, cli_lib.bash), which keeps the pairs in
+# several chunks as at 1000 (4 against 12: src/model/pairs_layout.c; N = 300 has one, and
+# scripts/coverage-compare.sh showed the chunked paths of src/model then unrun).
+n=$(sized 1000 600)
 args=(simulate --quiet -N "$n" --sigma 0.3 --t-end 20)
 "$CLI" "${args[@]}" --final "$tmp/ref.csv" --json >"$tmp/ref.json" || bad "reference run" "failed"
 # One periodic checkpoint, at t = 17 (inside the window [16, 20]); killed as soon as it appears.
