@@ -27,6 +27,8 @@ multiarch=$(gcc -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)
 libdir=/usr/lib/$multiarch
 
 if [ "${1:-}" = --reference-alternatives ]; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
   for pair in lapack/liblapack.so.3 blas/libblas.so.3; do
     lib=${pair#*/}
     name=$lib-$multiarch
@@ -34,7 +36,7 @@ if [ "${1:-}" = --reference-alternatives ]; then
     if [ -e "$ref" ] && update-alternatives --query "$name" >/dev/null 2>&1; then
       cur=$(readlink -f "$libdir/$lib")
       if [ "$cur" != "$(readlink -f "$ref")" ]; then
-        update-alternatives --set "$name" "$ref" >/dev/null
+        $sudo update-alternatives --set "$name" "$ref" >/dev/null
         echo "openblas-pass: $name set back to the reference $ref (was $cur)"
       fi
     fi
