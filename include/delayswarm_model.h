@@ -670,6 +670,51 @@ DS_API size_t ds_params_memory_estimate_split(const ds_params *p, int rank, int 
 DS_API void ds_split_fold(double *sum, const double *partial, size_t nlocal, size_t stride,
                           size_t len, int add);
 
+/*
+ * Lyapunov exponents of a run (docs/analysis.md, "Lyapunov exponents"). K tangent copies of the
+ * linearised DDE ride along the swarm: every ds_swarm_step then also steps them with the same
+ * Heun scheme and the same pair stencils (the delayed sum of a copy is the pair kernel applied to
+ * its own history ring), and every `interval` they are re-orthonormalised (modified Gram-Schmidt,
+ * Benettin's QR). The inner product of the QR is that of the discretised state: sum over agents
+ * of dr.dr + dv.dv now plus (1/L) times the sum of dr.dr over the L slots of the history ring.
+ * A copy's initial history is constant in the past: dr(t) = dr(t_0) for t <= t_0, (dr, dv)(t_0)
+ * from standard normals of the counter RNG under seed (a pure function of seed, copy and agent),
+ * orthonormalised; so the exponents do not depend on the thread count. Noise: the tangent of the
+ * same realisation (additive velocity noise drops out, the heading's rotation rotates dv).
+ */
+typedef struct {
+    size_t k;        /* exponents, 1 .. 4N; default 1 */
+    double interval; /* time between re-orthonormalisations, > 0, rounded to whole steps (at
+                        least 1); default 1.0 */
+    uint64_t seed;   /* the copies' initial vectors; default 1 */
+    size_t batches;  /* batch means of the standard error, >= 2; default 10 */
+} ds_lyapunov_params;
+
+/* The exponents: over the QR intervals that lie inside the run's averaging window (the whole
+ * run since the start when the swarm has no window yet). */
+typedef struct {
+    size_t k;         /* exponents */
+    size_t intervals; /* QR intervals averaged */
+    size_t batches;   /* batches of the standard error (min(batches, intervals)) */
+    double t1, t2;    /* the time they span */
+    double interval;  /* the QR interval used (a whole number of steps) */
+} ds_lyapunov_info;
+
+DS_API void ds_lyapunov_params_default(ds_lyapunov_params *lp);
+/* Attaches K tangent copies to s from its current step. DS_ERR_INVALID, with *field (if not NULL)
+ * the parameter and a line in msg, for lp out of range (DS_PARAM_NONE) or a model whose
+ * linearisation the tangents do not cover: repulsion (DS_PARAM_REPULSION), switching delays
+ * (DS_PARAM_SWITCH_RATE), modulated delays (DS_PARAM_MODULATION), a finite signal speed
+ * (DS_PARAM_SIGNAL_SPEED); DS_ERR_STATE for a swarm split across processes, a diverged one, or
+ * one that has tangents already; DS_ERR_NOMEM. A checkpoint of s does not hold the tangents. */
+DS_API ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp,
+                                         ds_param_id *field, char *msg, size_t msg_len);
+/* The K exponents (in the order of the QR's columns, largest first once converged) and their
+ * standard errors by batch means (NaN with fewer than 2 intervals), each K doubles (stderrs may
+ * be NULL); info may be NULL. DS_ERR_STATE without tangents or without an interval averaged. */
+DS_API ds_status ds_swarm_lyapunov(const ds_swarm *s, double *exponents, double *stderrs,
+                                   ds_lyapunov_info *info);
+
 /* A snapshot of a swarm's state and stored past, to start a new run (other delays, other
  * parameters, same N) where an old one stopped: set ds_params.initial = ds_history_state(h),
  * history = DS_HISTORY_CALLBACK, history_fn = ds_history_eval, history_ctx = h. Times before the

@@ -24,6 +24,8 @@ enum {
     DS__TAG_GRAPH = 0x47520001u /* the random communication graphs (graph.c) */
 };
 enum { DS__TAG_SWITCH = 0x53570001u, DS__TAG_MODULATION = 0x4d440001u };
+/* LYAPUNOV: the tangent copies' initial vectors (lyapunov.c). */
+enum { DS__TAG_LYAPUNOV = 0x4c590001u };
 
 /* Four 32-bit words of Philox4x32-10 for counter (c0, c1, c2, c3) under (seed, tag). */
 void ds__philox(uint64_t seed, uint32_t tag, const uint32_t ctr[4], uint32_t out[4]);

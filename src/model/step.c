@@ -296,6 +296,8 @@ ds_status ds_swarm_step(ds_swarm *s) {
         return DS_ERR_STATE;
     const size_t L = s->pairs.L;
     const uint64_t kb = s->k - s->k % DS__BLOCK;
+    if (s->lyap) /* the state at t_k for the tangent copies (lyapunov.c) */
+        ds__lyap_before(s);
     ds_status st = block_start(s, kb);
     if (st != DS_OK)
         return st;
@@ -343,7 +345,7 @@ ds_status ds_swarm_step(ds_swarm *s) {
         return DS_OK;
     }
     ds__window_update(s);
-    return DS_OK;
+    return s->lyap ? ds__lyap_after(s) : DS_OK;
 }
 
 ds_status ds_swarm_integrate(ds_swarm *s, double t_end, ds_step_fn on_step, void *ctx,

@@ -45,6 +45,7 @@ static void tau_row_of(const void *vctx, size_t j, size_t i0, size_t n, int tran
 void ds_swarm_free(ds_swarm *s) {
     if (!s)
         return;
+    ds__lyap_free(s->lyap);
     ds__couplings_free(s);
     ds__pairs_release(&s->pairs);
     free(s->c_self);

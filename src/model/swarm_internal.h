@@ -92,6 +92,8 @@ struct ds_swarm {
     int regime;
     double regime_time[2];
     uint64_t regime_exits[2];
+    /* Tangent copies (lyapunov.c, ds_swarm_lyapunov_start): NULL when none; not checkpointed. */
+    struct ds__lyap *lyap;
 };
 
 /* ---------------------------------------------------------------- the budget (budget.c) */
@@ -160,6 +162,15 @@ enum {
 /* Tests: the path of every later step (-1: automatic, the fused one on the best instruction set
  * where it applies); 0 for a path this build or CPU does not have. */
 int ds__swarm_force_step(int path);
+
+/* ---------------------------------------------------------------- tangents (lyapunov.c) */
+
+/* Around a step of a swarm with tangent copies (step.c): before, the state at t_k saved; after
+ * the swarm's step (finite), the copies' step and, every QR interval, their re-orthonormalisation
+ * (DS_ERR_NOMEM when its record cannot grow). */
+void ds__lyap_before(ds_swarm *s);
+ds_status ds__lyap_after(ds_swarm *s);
+void ds__lyap_free(struct ds__lyap *ly);
 
 /* ---------------------------------------------------------------- noise (noise.c) */
 

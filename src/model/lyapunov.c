@@ -1,0 +1,477 @@
+/*
+ * lyapunov.c - K tangent copies of the linearised DDE riding along a swarm, their Benettin QR and
+ * the Lyapunov exponents with batch-means standard errors (ds_swarm_lyapunov_start,
+ * ds_swarm_lyapunov; docs/analysis.md, "Lyapunov exponents").
+ *
+ * Tangent of agent i (no repulsion, static delays):
+ *     d(dr_i)/dt = dv_i,
+ *     d(dv_i)/dt = J(v_i) dv_i - c_self[i] dr_i + c_d[i] sum_j W_ij dr_j(t - tau_ij),
+ *     J(v) = (alpha - beta |v|^2) I - 2 beta v v^T.
+ * The delayed sum is linear in the positions, so a copy's is the swarm's own pair kernel
+ * (ds__pairs_long, ds__pairs_short, ds__links_long) applied to the copy's history ring, through a
+ * view of the swarm's pairs whose block buffer is the copy's. The copy is stepped by the Heun
+ * scheme of step.c after the swarm's step from t_k to t_{k+1}: the predictor with J at v_k, the
+ * corrector with J at the swarm's predicted velocity v~ = v_k + dt a_k (+ the velocity noise's
+ * increment), the same stencils, the same m = 0 correction; so a copy is the derivative of the
+ * swarm's discrete step (the heading noise's rotation applied to dv as to v). The predicted
+ * velocity is recomputed here from v_k, r_k and D_k (saved by ds__lyap_before).
+ *
+ * QR: every `every` steps from the start, modified Gram-Schmidt of the K copies in the inner
+ * product of the discretised state (the header's), applied to every part of a copy (ring, r, v,
+ * delayed sum, block sums: all linear in the copy). The log of each column's norm is recorded per
+ * interval with the interval's end time; ds_swarm_lyapunov averages the intervals inside the
+ * window. Everything is serial over the copies and agents and the pair kernels are
+ * thread-count independent, so the exponents are too.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include "internal.h"
+#include "swarm_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct ds__lyap {
+    size_t K, n, L;
+    size_t hlen; /* doubles of a copy's ring, n 4 L + 8 as the swarm's */
+    size_t blen; /* doubles of a copy's block, npad 2 B */
+    uint64_t k0; /* the swarm's step at the start */
+    uint64_t every;
+    size_t batches;
+    uint64_t block_k; /* as the swarm's: the block in the copies' block buffers, or UINT64_MAX */
+    double *hist, *r, *v, *D, *Dp, *block; /* per copy: hlen, 2n, 2n, 2n, 2n, blen */
+    double *r0, *v0, *D0;                  /* the swarm at t_k before its step */
+    double *acc, *rp, *vp;                 /* one copy's predictor */
+    double *logs, *tend;                   /* per interval: K logs of the norms, its end time */
+    size_t nint, cap;
+};
+
+void ds_lyapunov_params_default(ds_lyapunov_params *lp) {
+    if (!lp)
+        return;
+    lp->k = 1;
+    lp->interval = 1.0;
+    lp->seed = 1;
+    lp->batches = 10;
+}
+
+void ds__lyap_free(struct ds__lyap *ly) {
+    if (!ly)
+        return;
+    free(ly->hist);
+    free(ly->r);
+    free(ly->v);
+    free(ly->D);
+    free(ly->Dp);
+    free(ly->block);
+    free(ly->r0);
+    free(ly->v0);
+    free(ly->D0);
+    free(ly->acc);
+    free(ly->rp);
+    free(ly->vp);
+    free(ly->logs);
+    free(ly->tend);
+    free(ly);
+}
+
+/* The swarm's pairs with copy c's block buffer: the kernels write only block (and scratch). */
+static ds__pairs view_of(const ds_swarm *s, const struct ds__lyap *ly, size_t c) {
+    ds__pairs v = s->pairs;
+    v.block = ly->block + c * ly->blen;
+    return v;
+}
+
+static void long_sums(ds_swarm *s, ds__pairs *vw, const double *hist, size_t head0) {
+    if (s->p.graph != DS_GRAPH_ALL)
+        ds__links_long(vw, &s->links, hist, head0, s->p.threads);
+    else
+        ds__pairs_long(vw, hist, head0, s->p.threads);
+}
+
+/* The inner product of two copies' discretised states (the header's). */
+static double dot(const struct ds__lyap *ly, size_t a, size_t b) {
+    const size_t n = ly->n, n2 = 2 * n, L = ly->L;
+    const double *ra = ly->r + a * n2, *rb = ly->r + b * n2;
+    const double *va = ly->v + a * n2, *vb = ly->v + b * n2;
+    double now = 0.0, past = 0.0;
+    for (size_t e = 0; e < n2; e++)
+        now += ra[e] * rb[e] + va[e] * vb[e];
+    for (size_t q = 0; q < n; q++) {
+        const double *ha = ly->hist + a * ly->hlen + q * 4 * L;
+        const double *hb = ly->hist + b * ly->hlen + q * 4 * L;
+        for (size_t e = 0; e < 2 * L; e++) /* the L distinct slots (each is stored twice) */
+            past += ha[e] * hb[e];
+    }
+    return now + past / (double)L;
+}
+
+/* Copy a += f copy b, every part of it. */
+static void axpy(struct ds__lyap *ly, size_t a, double f, size_t b) {
+    const size_t n2 = 2 * ly->n;
+    double *pa[5] = {ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2, ly->D + a * n2,
+                     ly->block + a * ly->blen};
+    const double *pb[5] = {ly->hist + b * ly->hlen, ly->r + b * n2, ly->v + b * n2, ly->D + b * n2,
+                           ly->block + b * ly->blen};
+    const size_t len[5] = {ly->hlen, n2, n2, n2, ly->blen};
+    for (int p = 0; p < 5; p++)
+        for (size_t e = 0; e < len[p]; e++)
+            pa[p][e] += f * pb[p][e];
+}
+
+static void scale(struct ds__lyap *ly, size_t a, double f) {
+    const size_t n2 = 2 * ly->n;
+    double *pa[5] = {ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2, ly->D + a * n2,
+                     ly->block + a * ly->blen};
+    const size_t len[5] = {ly->hlen, n2, n2, n2, ly->blen};
+    for (int p = 0; p < 5; p++)
+        for (size_t e = 0; e < len[p]; e++)
+            pa[p][e] *= f;
+}
+
+/* Modified Gram-Schmidt of the copies; logn[c] = log of column c's norm before its scaling
+ * (the diagonal of R). A column that vanished (norm 0 or not finite) gives -inf or NaN. */
+static void orthonormalise(struct ds__lyap *ly, double *logn) {
+    for (size_t c = 0; c < ly->K; c++) {
+        for (size_t b = 0; b < c; b++)
+            axpy(ly, c, -dot(ly, c, b), b);
+        const double nrm = sqrt(dot(ly, c, c));
+        logn[c] = log(nrm);
+        if (nrm > 0.0 && isfinite(nrm))
+            scale(ly, c, 1.0 / nrm);
+    }
+}
+
+/* The predictor of copy c from t_k (slot head = k + 1 mod L): acc, rp, vp, the predicted slot,
+ * and Dp from the block column blk (the long pairs' sums at t_{k+1}). */
+static void tangent_predict(const ds_swarm *s, struct ds__lyap *ly, size_t c, const double *blk,
+                            size_t head) {
+    const size_t n = ly->n, n2 = 2 * n, L = ly->L;
+    const double dt = s->p.dt, al = s->p.alpha, be = s->p.beta;
+    const double *r = ly->r + c * n2, *v = ly->v + c * n2, *D = ly->D + c * n2;
+    double *hist = ly->hist + c * ly->hlen, *Dp = ly->Dp + c * n2;
+    for (size_t q = 0; q < n; q++) {
+        const double cs = s->uniform ? s->c_self[0] : s->c_self[q];
+        const double cd = s->uniform ? s->c_d[0] : s->c_d[q];
+        const double bx = ly->v0[2 * q], by = ly->v0[2 * q + 1];
+        const double prop = al - be * (bx * bx + by * by), dvx = v[2 * q], dvy = v[2 * q + 1];
+        const double pr = 2.0 * be * (bx * dvx + by * dvy);
+        const double ax = prop * dvx - pr * bx - cs * r[2 * q] + cd * D[2 * q];
+        const double ay = prop * dvy - pr * by - cs * r[2 * q + 1] + cd * D[2 * q + 1];
+        ly->acc[2 * q] = ax;
+        ly->acc[2 * q + 1] = ay;
+        const double px = r[2 * q] + dt * dvx, py = r[2 * q + 1] + dt * dvy;
+        ly->rp[2 * q] = px;
+        ly->rp[2 * q + 1] = py;
+        ly->vp[2 * q] = dvx + dt * ax;
+        ly->vp[2 * q + 1] = dvy + dt * ay;
+        double *h = hist + q * 4 * L;
+        h[2 * head] = h[2 * (head + L)] = px;
+        h[2 * head + 1] = h[2 * (head + L) + 1] = py;
+        Dp[2 * q] = blk[2 * DS__BLOCK * q];
+        Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
+    }
+}
+
+/* The swarm's predicted velocity of agent q (step.c's predictor, recomputed from t_k). */
+static void base_predicted(const ds_swarm *s, const struct ds__lyap *ly, size_t q, double w[2]) {
+    const double cs = s->uniform ? s->c_self[0] : s->c_self[q];
+    const double cd = s->uniform ? s->c_d[0] : s->c_d[q];
+    const double vx = ly->v0[2 * q], vy = ly->v0[2 * q + 1];
+    const double prop = s->p.alpha - s->p.beta * (vx * vx + vy * vy);
+    const double ax = prop * vx - cs * ly->r0[2 * q] + cd * ly->D0[2 * q];
+    const double ay = prop * vy - cs * ly->r0[2 * q + 1] + cd * ly->D0[2 * q + 1];
+    w[0] = vx + s->p.dt * ax;
+    w[1] = vy + s->p.dt * ay;
+    if (s->dw && s->p.noise_kind != DS_NOISE_HEADING) {
+        w[0] += s->dw[2 * q];
+        w[1] += s->dw[2 * q + 1];
+    }
+}
+
+/* The corrector of copy c: the committed (dr, dv) at t_{k+1} and its ring slot, then the m = 0
+ * pairs' node-0 terms of Dp moved from the predicted to the committed positions. */
+static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, size_t head) {
+    const size_t n = ly->n, n2 = 2 * n, L = ly->L;
+    const double dt = s->p.dt, be = s->p.beta;
+    const int head_noise = s->dw && s->p.noise_kind == DS_NOISE_HEADING;
+    double *r = ly->r + c * n2, *v = ly->v + c * n2, *Dp = ly->Dp + c * n2;
+    double *hist = ly->hist + c * ly->hlen;
+    for (size_t q = 0; q < n; q++) {
+        const double cs = s->uniform ? s->c_self[0] : s->c_self[q];
+        const double cd = s->uniform ? s->c_d[0] : s->c_d[q];
+        double b[2];
+        base_predicted(s, ly, q, b);
+        const double prop = s->p.alpha - be * (b[0] * b[0] + b[1] * b[1]);
+        const double dvx = ly->vp[2 * q], dvy = ly->vp[2 * q + 1];
+        const double pr = 2.0 * be * (b[0] * dvx + b[1] * dvy);
+        const double ax = prop * dvx - pr * b[0] - cs * ly->rp[2 * q] + cd * Dp[2 * q];
+        const double ay = prop * dvy - pr * b[1] - cs * ly->rp[2 * q + 1] + cd * Dp[2 * q + 1];
+        const double nrx = r[2 * q] + 0.5 * dt * (v[2 * q] + dvx);
+        const double nry = r[2 * q + 1] + 0.5 * dt * (v[2 * q + 1] + dvy);
+        double nvx = v[2 * q] + 0.5 * dt * (ly->acc[2 * q] + ax);
+        double nvy = v[2 * q + 1] + 0.5 * dt * (ly->acc[2 * q + 1] + ay);
+        if (head_noise) { /* the same rotation as the swarm's velocity */
+            const double co = s->dw[2 * q], sn = s->dw[2 * q + 1], ux = nvx, uy = nvy;
+            nvx = co * ux - sn * uy;
+            nvy = co * uy + sn * ux;
+        }
+        r[2 * q] = nrx;
+        r[2 * q + 1] = nry;
+        v[2 * q] = nvx;
+        v[2 * q + 1] = nvy;
+        double *h = hist + q * 4 * L;
+        h[2 * head] = h[2 * (head + L)] = nrx;
+        h[2 * head + 1] = h[2 * (head + L) + 1] = nry;
+    }
+    for (size_t e = 0; e < s->pairs.nzero; e++) {
+        const size_t i = s->pairs.zero_recv[e], j = s->pairs.zero_src[e];
+        Dp[2 * i] += s->pairs.zero_w[e] * (r[2 * j] - ly->rp[2 * j]);
+        Dp[2 * i + 1] += s->pairs.zero_w[e] * (r[2 * j + 1] - ly->rp[2 * j + 1]);
+    }
+}
+
+void ds__lyap_before(ds_swarm *s) {
+    struct ds__lyap *ly = s->lyap;
+    const size_t n2 = 2 * s->n;
+    memcpy(ly->r0, s->r, n2 * sizeof *ly->r0);
+    memcpy(ly->v0, s->v, n2 * sizeof *ly->v0);
+    memcpy(ly->D0, s->D, n2 * sizeof *ly->D0);
+}
+
+/* Records the interval ending now: K logs and the time. */
+static ds_status record(struct ds__lyap *ly, const double *logn, double t) {
+    if (ly->nint == ly->cap) {
+        size_t cap = ly->cap ? 2 * ly->cap : 64;
+        double *lg = realloc(ly->logs, cap * ly->K * sizeof *lg);
+        if (!lg)
+            return DS_ERR_NOMEM;
+        ly->logs = lg;
+        double *te = realloc(ly->tend, cap * sizeof *te);
+        if (!te)
+            return DS_ERR_NOMEM;
+        ly->tend = te;
+        ly->cap = cap;
+    }
+    memcpy(ly->logs + ly->nint * ly->K, logn, ly->K * sizeof *logn);
+    ly->tend[ly->nint++] = t;
+    return DS_OK;
+}
+
+ds_status ds__lyap_after(ds_swarm *s) {
+    struct ds__lyap *ly = s->lyap;
+    const uint64_t k = s->k - 1; /* the step just taken: t_k -> t_{k+1} */
+    const uint64_t kb = k - k % DS__BLOCK;
+    const size_t head = (size_t)((k + 1) % ly->L), n2 = 2 * ly->n;
+    for (size_t c = 0; c < ly->K; c++) {
+        ds__pairs vw = view_of(s, ly, c);
+        const double *hist = ly->hist + c * ly->hlen;
+        if (ly->block_k != kb)
+            long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
+        tangent_predict(s, ly, c, vw.block + 2 * (size_t)(k - kb), head);
+        ds__pairs_short(&vw, hist, head, ly->Dp + c * n2, s->p.threads);
+        tangent_correct(s, ly, c, head);
+    }
+    ly->block_k = kb;
+    double *t = ly->D; /* the corrector's sums become the next predictor's */
+    ly->D = ly->Dp;
+    ly->Dp = t;
+    if ((s->k - ly->k0) % ly->every)
+        return DS_OK;
+    double logn[4 * 64], *lg = ly->K <= 4 * 64 ? logn : malloc(ly->K * sizeof *lg);
+    if (!lg)
+        return DS_ERR_NOMEM;
+    orthonormalise(ly, lg);
+    ds_status st = record(ly, lg, (double)s->k * s->p.dt);
+    if (lg != logn)
+        free(lg);
+    return st;
+}
+
+/* The refusals of ds_swarm_lyapunov_start for the model and lp (DS_PARAM_NONE: lp's). */
+static ds_status check_start(const ds_swarm *s, const ds_lyapunov_params *lp, ds_param_id *field,
+                             char *msg, size_t len) {
+    *field = DS_PARAM_NONE;
+    if (s->lyap || s->stop == DS_STOP_DIVERGED || s->pairs.split)
+        return ds__say(msg, len, DS_ERR_STATE,
+                       s->lyap          ? "the swarm has tangent copies already"
+                       : s->pairs.split ? "a run split across processes has no tangent copies"
+                                        : "the run diverged");
+    const char *what = NULL;
+    if (s->p.repulsion > 0.0)
+        *field = DS_PARAM_REPULSION, what = "the repulsion's";
+    else if (s->p.switch_rate > 0.0)
+        *field = DS_PARAM_SWITCH_RATE, what = "switching delays'";
+    else if (s->p.modulation_eps != 0.0)
+        *field = DS_PARAM_MODULATION, what = "modulated delays'";
+    else if (s->sig)
+        *field = DS_PARAM_SIGNAL_SPEED, what = "a finite signal speed's";
+    if (what)
+        return ds__say(msg, len, DS_ERR_INVALID, "Lyapunov exponents do not cover %s linearisation",
+                       what);
+    if (lp->k < 1 || lp->k > 4 * s->n)
+        return ds__say(msg, len, DS_ERR_INVALID, "%zu exponents: between 1 and 4N = %zu", lp->k,
+                       4 * s->n);
+    if (!(lp->interval > 0.0) || !(lp->interval / s->p.dt < 1e15))
+        return ds__say(msg, len, DS_ERR_INVALID, "QR interval %g: must be > 0 and finite",
+                       lp->interval);
+    if (lp->batches < 2)
+        return ds__say(msg, len, DS_ERR_INVALID, "%zu batches: at least 2", lp->batches);
+    return DS_OK;
+}
+
+static ds_status alloc_copies(struct ds__lyap *ly, size_t npad) {
+    const size_t K = ly->K, n2 = 2 * ly->n;
+    ly->hlen = ly->n * 4 * ly->L + 8;
+    ly->blen = npad * 2 * DS__BLOCK;
+    ly->hist = calloc(K * ly->hlen, sizeof *ly->hist);
+    ly->block = aligned_alloc(64, K * ly->blen * sizeof *ly->block); /* a multiple of 64 bytes */
+    double **arr[] = {&ly->r, &ly->v, &ly->D, &ly->Dp, &ly->r0, &ly->v0, &ly->D0};
+    for (size_t q = 0; q < sizeof arr / sizeof arr[0]; q++)
+        *arr[q] = calloc((q < 4 ? K : 1) * n2, sizeof **arr[q]);
+    ly->acc = calloc(n2, sizeof *ly->acc);
+    ly->rp = calloc(n2, sizeof *ly->rp);
+    ly->vp = calloc(n2, sizeof *ly->vp);
+    if (!ly->hist || !ly->block || !ly->r || !ly->v || !ly->D || !ly->Dp || !ly->r0 || !ly->v0 ||
+        !ly->D0 || !ly->acc || !ly->rp || !ly->vp)
+        return DS_ERR_NOMEM;
+    memset(ly->block, 0, K * ly->blen * sizeof *ly->block);
+    return DS_OK;
+}
+
+/* Copy c's start: (dr, dv) of agent q from the normals of counters (c, q, 0 or 1) under seed, dr
+ * constant in the whole ring. */
+static void initial_copy(struct ds__lyap *ly, uint64_t seed, size_t c) {
+    const size_t n = ly->n, L = ly->L;
+    for (size_t q = 0; q < n; q++) {
+        double z[4];
+        for (uint32_t h = 0; h < 2; h++) {
+            const uint32_t ctr[4] = {(uint32_t)c, (uint32_t)q, h, (uint32_t)(q >> 32)};
+            double u[2];
+            ds__uniform2(seed, DS__TAG_LYAPUNOV, ctr, u);
+            const double rad = sqrt(-2.0 * log(u[0])), ph = 6.283185307179586 * u[1];
+            z[2 * h] = rad * cos(ph);
+            z[2 * h + 1] = rad * sin(ph);
+        }
+        double *r = ly->r + 2 * n * c, *v = ly->v + 2 * n * c;
+        r[2 * q] = z[0];
+        r[2 * q + 1] = z[1];
+        v[2 * q] = z[2];
+        v[2 * q + 1] = z[3];
+        double *h = ly->hist + c * ly->hlen + q * 4 * L;
+        for (size_t e = 0; e < 2 * L; e++) {
+            h[2 * e] = z[0];
+            h[2 * e + 1] = z[1];
+        }
+    }
+}
+
+ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp, ds_param_id *field,
+                                  char *msg, size_t msg_len) {
+    ds_param_id f = DS_PARAM_NONE;
+    if (field)
+        *field = DS_PARAM_NONE;
+    if (!s || !lp)
+        return ds__say(msg, msg_len, DS_ERR_INVALID, "no swarm or no parameters");
+    ds_status st = check_start(s, lp, &f, msg, msg_len);
+    if (field)
+        *field = f;
+    if (st != DS_OK)
+        return st;
+    struct ds__lyap *ly = calloc(1, sizeof *ly);
+    if (!ly)
+        return DS_ERR_NOMEM;
+    ly->K = lp->k;
+    ly->n = s->n;
+    ly->L = s->pairs.L;
+    ly->k0 = s->k;
+    const double every = floor(lp->interval / s->p.dt + 0.5);
+    ly->every = every < 1.0 ? 1 : (uint64_t)every;
+    ly->batches = lp->batches;
+    ly->block_k = UINT64_MAX;
+    if ((st = alloc_copies(ly, s->pairs.npad)) != DS_OK) {
+        ds__lyap_free(ly);
+        return st;
+    }
+    double *scratch = malloc(ly->K * sizeof *scratch);
+    if (!scratch) {
+        ds__lyap_free(ly);
+        return DS_ERR_NOMEM;
+    }
+    for (size_t c = 0; c < ly->K; c++)
+        initial_copy(ly, lp->seed, c);
+    orthonormalise(ly, scratch);
+    free(scratch);
+    const size_t head = (size_t)(s->k % ly->L), n2 = 2 * s->n;
+    for (size_t c = 0; c < ly->K; c++) { /* the delayed sum at t_0, as ds__swarm_initial_sum */
+        ds__pairs vw = view_of(s, ly, c);
+        long_sums(s, &vw, ly->hist + c * ly->hlen, head);
+        for (size_t q = 0; q < s->n; q++) {
+            ly->D[c * n2 + 2 * q] = vw.block[2 * DS__BLOCK * q];
+            ly->D[c * n2 + 2 * q + 1] = vw.block[2 * DS__BLOCK * q + 1];
+        }
+        ds__pairs_short(&vw, ly->hist + c * ly->hlen, head, ly->D + c * n2, s->p.threads);
+    }
+    s->lyap = ly;
+    return DS_OK;
+}
+
+/* The batch-means standard error of the K rates of intervals [i0, i1) (length T each) in nb
+ * contiguous batches, the first (i1 - i0) % nb of them one interval longer. */
+static void batch_errors(const struct ds__lyap *ly, size_t i0, size_t i1, size_t nb, double T,
+                         double *se) {
+    const size_t K = ly->K, m = i1 - i0;
+    for (size_t c = 0; c < K; c++) {
+        double sum = 0.0, sum2 = 0.0;
+        for (size_t b = 0, i = i0; b < nb; b++) {
+            const size_t len = m / nb + (b < m % nb);
+            double acc = 0.0;
+            for (size_t e = 0; e < len; e++, i++)
+                acc += ly->logs[i * K + c];
+            const double rate = acc / ((double)len * T);
+            sum += rate;
+            sum2 += rate * rate;
+        }
+        const double mean = sum / (double)nb, var = (sum2 - sum * mean) / (double)(nb - 1);
+        se[c] = nb < 2 ? NAN : sqrt((var > 0.0 ? var : 0.0) / (double)nb);
+    }
+}
+
+ds_status ds_swarm_lyapunov(const ds_swarm *s, double *exponents, double *stderrs,
+                            ds_lyapunov_info *info) {
+    if (!s || !exponents)
+        return DS_ERR_INVALID;
+    const struct ds__lyap *ly = s->lyap;
+    if (!ly)
+        return DS_ERR_STATE;
+    const double T = (double)ly->every * s->p.dt, h = 0.5 * s->p.dt;
+    const int win = s->window_resolved && !s->window_pending;
+    size_t i0 = 0, i1 = 0;
+    for (size_t i = 0; i < ly->nint; i++) { /* the intervals are in time order */
+        const int in = !win || (ly->tend[i] - T >= s->w1 - h && ly->tend[i] <= s->w2 + h);
+        if (in && i1 == i0)
+            i0 = i, i1 = i + 1;
+        else if (in)
+            i1 = i + 1;
+    }
+    if (i1 == i0)
+        return DS_ERR_STATE;
+    const size_t m = i1 - i0, K = ly->K, nb = m < ly->batches ? m : ly->batches;
+    for (size_t c = 0; c < K; c++) {
+        double acc = 0.0;
+        for (size_t i = i0; i < i1; i++)
+            acc += ly->logs[i * K + c];
+        exponents[c] = acc / ((double)m * T);
+    }
+    if (stderrs)
+        batch_errors(ly, i0, i1, nb, T, stderrs);
+    if (info)
+        *info = (ds_lyapunov_info){.k = K,
+                                   .intervals = m,
+                                   .batches = nb,
+                                   .t1 = ly->tend[i0] - T,
+                                   .t2 = ly->tend[i1 - 1],
+                                   .interval = T};
+    return DS_OK;
+}

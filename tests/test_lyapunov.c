@@ -1,0 +1,526 @@
+/*
+ * test_lyapunov.c - the Lyapunov exponents of a run (ds_swarm_lyapunov_start, ds_swarm_lyapunov;
+ * src/model/lyapunov.c, docs/analysis.md "Lyapunov exponents").
+ *
+ *  1. free agents (a = 0), N = 2, alpha = 1.5, beta = 0.7, at the free speed: the spectrum is 3N
+ *     zeros and N copies of the speed's relaxation. Derivation: with a = 0 an agent's tangent is
+ *     dr' = dv, dv' = J(v) dv, J(v) = (alpha - beta |v|^2) I - 2 beta v v^T; at |v|^2 = alpha /
+ *     beta, J = -2 alpha along v and 0 across it: dr (2 directions) and dv across v (dr then
+ *     drifts linearly) are neutral, dv along v decays at -2 alpha. Heun's step multiplies that
+ *     component by g = 1 - 2 alpha dt + 2 alpha^2 dt^2, so the discrete map's exponent is
+ *     log(g) / dt (-2 alpha + O(dt^2)). Checked: the N decaying ones against log(g)/dt, the sum of
+ *     all 4N (the volume rate, N log(g) / dt exactly once the ring holds only the run's own past),
+ *     the zeros within the shear's bound, and the convergence as dt halves (the error against
+ *     -2 alpha falls by 4);
+ *  2. the largest exponent against the two-trajectory method written here (Benettin's original:
+ *     a second swarm eps away, renormalised every interval in the same norm), N = 4, random
+ *     delays, velocity noise and heading noise (the same realisation in both);
+ *  3. the collapsed rotating state at sigma = 0 (fixed delay), N = 3: against the real parts of
+ *     its characteristic roots, computed here from the closed form (permutation symmetry: the
+ *     centre-of-mass block and N - 1 identical relative blocks, in the co-rotating frame) by
+ *     Newton from a grid, completeness checked by the argument principle;
+ *  4. bit-identical exponents for 1 and 2 threads (several chunks of rows), the swarm's own bits
+ *     untouched by its tangents, the refusals.
+ */
+#include "internal.h"
+#include "swarm_internal.h"
+#include "testutil.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static ds_swarm *make(const ds_params *p) {
+    ds_swarm *s = NULL;
+    char msg[256];
+    if (ds_params_check(p, msg, sizeof msg) != DS_OK) {
+        printf("# params refused: %s\n", msg);
+        return NULL;
+    }
+    return ds_swarm_create(p, &s) == DS_OK ? s : NULL;
+}
+
+static int start(ds_swarm *s, size_t k, double interval) {
+    ds_lyapunov_params lp;
+    ds_lyapunov_params_default(&lp);
+    lp.k = k;
+    lp.interval = interval;
+    char msg[256] = "";
+    ds_status st = ds_swarm_lyapunov_start(s, &lp, NULL, msg, sizeof msg);
+    if (st != DS_OK)
+        printf("# lyapunov_start: %s\n", msg);
+    return st == DS_OK;
+}
+
+/* ---------------------------------------------------------------- 1. free agents */
+
+/* Exponents of N = 2 free agents at the free speed, K = 4N, over the window [t1, t2]. */
+static int free_run(double dt, double t1, double t2, double *e, double *se) {
+    const size_t N = 2;
+    const double al = 1.5, be = 0.7, sp = sqrt(al / be);
+    double init[8];
+    for (size_t i = 0; i < N; i++) {
+        const double th = 0.7 + 2.1 * (double)i;
+        init[4 * i] = (double)i;
+        init[4 * i + 1] = -0.5 * (double)i;
+        init[4 * i + 2] = sp * cos(th);
+        init[4 * i + 3] = sp * sin(th);
+    }
+    ds_params p = ds_params_default();
+    p.n = N;
+    p.a = 0.0;
+    p.alpha = al;
+    p.beta = be;
+    p.dt = dt;
+    p.initial = init;
+    p.delay.mu = 0.5;
+    p.delay.sigma = 0.0;
+    p.delay.kind = DS_DELAY_FIXED;
+    ds_swarm *s = make(&p);
+    if (!s || !start(s, 4 * N, 0.5) || ds_swarm_set_window(s, t1, t2) != DS_OK) {
+        ds_swarm_free(s);
+        return 0;
+    }
+    ds_stop_reason why;
+    int ok = ds_swarm_integrate(s, t2, NULL, NULL, &why) == DS_OK && why == DS_STOP_FINISHED &&
+             ds_swarm_lyapunov(s, e, se, NULL) == DS_OK;
+    ds_swarm_free(s);
+    return ok;
+}
+
+static void test_free_agents(void) {
+    const size_t N = 2;
+    const double al = 1.5, t1 = 50.0, t2 = 150.0, dt = 0.01;
+    const double ldg = log(1.0 - 2.0 * al * dt + 2.0 * al * al * dt * dt) / dt;
+    double e[8], se[8], e2[8], se2[8];
+    if (!tu_check(free_run(dt, t1, t2, e, se), "free run", " "))
+        return;
+    /* The decaying directions converge exponentially (gap 2 alpha, e^-150 by t1): each is
+     * log(g)/dt to the rounding of the per-interval logs (1e-15 relative, 200 intervals). */
+    double worst = 0.0, sum = 0.0, zsum = 0.0, zmax = 0.0;
+    for (size_t c = 3 * N; c < 4 * N; c++)
+        worst = fmax(worst, fabs(e[c] - ldg));
+    for (size_t c = 0; c < 4 * N; c++)
+        sum += e[c];
+    for (size_t c = 0; c < 3 * N; c++) {
+        zsum += e[c];
+        zmax = fmax(zmax, fabs(e[c]));
+    }
+    tu_check(worst < 1e-9, "free agents: N exponents log(g)/dt", "worst %.3g (%.12g)", worst, ldg);
+    tu_check(fabs(sum - (double)N * ldg) < 1e-9, "free agents: the volume rate",
+             "sum %.15g, N log(g)/dt %.15g", sum, (double)N * ldg);
+    tu_check(fabs(zsum) < 1e-9, "free agents: the neutral block's volume", "%.3g", zsum);
+    /* The shear dr += t dv: the leading singular value grows like t, so a window's rate is at
+     * most log(t2/t1)/(t2 - t1) above 0 (the last as far below), plus the history weighting,
+     * within a factor (1 + L dt)^2 of the Euclidean norm: log of it over the window. */
+    const double L = floor(0.5 / dt) + 3 + DS__BLOCK;
+    const double zb = (log(t2 / t1) + 2.0 * log(1.0 + L * dt)) / (t2 - t1);
+    tu_check(zmax <= zb, "free agents: 3N zeros", "max |e| %.3g, bound %.3g", zmax, zb);
+    /* Convergence as dt halves: the error against -2 alpha is (4/3) alpha^3 dt^2 + O(dt^3). */
+    if (!tu_check(free_run(dt / 2, t1, t2, e2, se2), "free run dt/2", " "))
+        return;
+    const double r = fabs(e[3 * N] + 2.0 * al) / fabs(e2[3 * N] + 2.0 * al);
+    const double h = dt / 2, ldg2 = log(1.0 - 2.0 * al * h + 2.0 * al * al * h * h) / h;
+    const double rx = (ldg + 2.0 * al) / (ldg2 + 2.0 * al); /* 4 (1 + 1.5 alpha dt / 2) */
+    tu_check(fabs(r - rx) < 1e-3 && fabs(rx - 4.0) < 0.1, "free agents: second order in dt",
+             "error ratio %.4f, expected %.4f (errors %.3g, %.3g)", r, rx,
+             fabs(e[3 * N] + 2.0 * al), fabs(e2[3 * N] + 2.0 * al));
+}
+
+/* ---------------------------------------------------------------- 2. two trajectories */
+
+/* The norm of lyapunov.c's QR between swarms a and b: sum of dr.dr + dv.dv now plus 1/L times
+ * the sum of dr.dr over the ring's L distinct slots. */
+static double distance(const ds_swarm *a, const ds_swarm *b) {
+    const size_t n = a->n, L = a->pairs.L;
+    double now = 0.0, past = 0.0;
+    for (size_t e = 0; e < 2 * n; e++) {
+        const double dr = b->r[e] - a->r[e], dv = b->v[e] - a->v[e];
+        now += dr * dr + dv * dv;
+    }
+    for (size_t q = 0; q < n; q++)
+        for (size_t e = 0; e < 2 * L; e++) {
+            const double d = b->hist[q * 4 * L + e] - a->hist[q * 4 * L + e];
+            past += d * d;
+        }
+    return sqrt(now + past / (double)L);
+}
+
+/* b = a + f (b - a) in every part of the state the next steps read. */
+static void pull(const ds_swarm *a, ds_swarm *b, double f) {
+    const size_t n = a->n, L = a->pairs.L, nb = a->pairs.npad * 2 * DS__BLOCK;
+    for (size_t e = 0; e < 2 * n; e++) {
+        b->r[e] = a->r[e] + f * (b->r[e] - a->r[e]);
+        b->v[e] = a->v[e] + f * (b->v[e] - a->v[e]);
+        b->D[e] = a->D[e] + f * (b->D[e] - a->D[e]);
+    }
+    for (size_t e = 0; e < n * 4 * L; e++)
+        b->hist[e] = a->hist[e] + f * (b->hist[e] - a->hist[e]);
+    for (size_t e = 0; e < nb; e++)
+        b->pairs.block[e] = a->pairs.block[e] + f * (b->pairs.block[e] - a->pairs.block[e]);
+}
+
+/* The tangent's first vector before its normalisation (lyapunov.c's initial_copy, copy 0, seed
+ * 1): (dr, dv) of agent q from two Box-Muller pairs of Philox counters (0, q, h, 0). */
+static void first_vector(size_t n, double *z) {
+    for (size_t q = 0; q < n; q++)
+        for (uint32_t h = 0; h < 2; h++) {
+            const uint32_t ctr[4] = {0, (uint32_t)q, h, 0};
+            double u[2];
+            ds__uniform2(1, DS__TAG_LYAPUNOV, ctr, u);
+            const double rad = sqrt(-2.0 * log(u[0])), ph = 6.283185307179586 * u[1];
+            z[4 * q + 2 * h] = rad * cos(ph);
+            z[4 * q + 2 * h + 1] = rad * sin(ph);
+        }
+}
+
+static void test_two_trajectories(ds_noise_kind kind) {
+    const size_t N = 4;
+    const double dt = 0.01, T = 1.0, t1 = 20.0, t2 = 60.0, eps = 1e-7;
+    ds_params p = ds_params_default();
+    p.n = N;
+    p.a = 1.0;
+    p.dt = dt;
+    p.delay.mu = 1.0;
+    p.delay.sigma = 0.3;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    p.noise = 0.02;
+    p.noise_kind = kind;
+    ds_swarm *a = make(&p), *plain = make(&p);
+    double x[16], z[16], zz = 0.0;
+    if (a) {
+        ds_swarm_positions(a, x + 8); /* x: positions then velocities, reordered below */
+        ds_swarm_velocities(a, z);
+    }
+    double init[16];
+    for (size_t q = 0; a && q < N; q++) {
+        init[4 * q] = x[8 + 2 * q];
+        init[4 * q + 1] = x[8 + 2 * q + 1];
+        init[4 * q + 2] = z[2 * q];
+        init[4 * q + 3] = z[2 * q + 1];
+    }
+    first_vector(N, z);
+    for (size_t q = 0; q < N; q++) /* constant past: the ring adds |dr|^2 once more */
+        zz += 2.0 * (z[4 * q] * z[4 * q] + z[4 * q + 1] * z[4 * q + 1]) +
+              z[4 * q + 2] * z[4 * q + 2] + z[4 * q + 3] * z[4 * q + 3];
+    for (size_t e = 0; e < 4 * N; e++)
+        x[e] = (a ? init[e] : 0.0) + eps * z[e] / sqrt(zz);
+    ds_params pb = p;
+    pb.initial = x;
+    ds_swarm *b = make(&pb);
+    if (!tu_check(a && b && plain && start(a, 1, T) && ds_swarm_set_window(a, t1, t2) == DS_OK,
+                  "two trajectories: set up", " ")) {
+        ds_swarm_free(a);
+        ds_swarm_free(b);
+        ds_swarm_free(plain);
+        return;
+    }
+    double sum = 0.0, sum2 = 0.0, bsum[4] = {0};
+    size_t m = 0, same = 1;
+    const uint64_t every = (uint64_t)(T / dt + 0.5), k2 = (uint64_t)(t2 / dt + 0.5);
+    for (uint64_t k = 1; k <= k2; k++) {
+        if (ds_swarm_step(a) != DS_OK || ds_swarm_step(b) != DS_OK || ds_swarm_step(plain))
+            break;
+        same &= !memcmp(a->r, plain->r, 2 * N * sizeof *a->r);
+        if (k % every)
+            continue;
+        const double d = distance(a, b), lg = log(d / eps);
+        pull(a, b, eps / d);
+        if ((double)k * dt - T >= t1 - 0.5 * dt) { /* inside the window */
+            sum += lg;
+            sum2 += lg * lg;
+            bsum[m * 4 / 40] += lg; /* 40 intervals in 4 batches */
+            m++;
+        }
+    }
+    double e[1], se[1];
+    ds_lyapunov_info info;
+    int ok = ds_swarm_lyapunov(a, e, se, &info) == DS_OK;
+    const double lam = sum / ((double)m * T);
+    double bm = 0.0, bv = 0.0;
+    for (int q = 0; q < 4; q++)
+        bm += bsum[q] / (10.0 * T) / 4.0;
+    for (int q = 0; q < 4; q++)
+        bv += (bsum[q] / (10.0 * T) - bm) * (bsum[q] / (10.0 * T) - bm) / 3.0;
+    const double se2 = sqrt(bv / 4.0);
+    tu_check(same, "two trajectories: the tangents leave the swarm's bits", " ");
+    tu_check(ok && info.intervals == m && m == 40, "two trajectories: the window's intervals",
+             "%zu and %zu", ok ? info.intervals : 0, m);
+    /* The two methods differ by the nonlinear remainder, eps times the second derivative over
+     * the first (O(1) here): 1e-7 per interval, and by the rounding of a difference of states
+     * O(1) apart by eps: 1e-16 / 1e-7 per step, 100 steps an interval: 1e-7. 1e-5 per unit time
+     * leaves a factor 50; both must also lie within each other's standard errors. */
+    tu_check(ok && fabs(e[0] - lam) < 1e-5 && fabs(e[0] - lam) <= fmin(se[0], se2),
+             "two trajectories: the largest exponent",
+             "%s noise: tangent %.10g +- %.3g, two trajectories %.10g +- %.3g",
+             ds_noise_kind_name(kind), e[0], se[0], lam, se2);
+    ds_swarm_free(a);
+    ds_swarm_free(b);
+    ds_swarm_free(plain);
+}
+
+/* ---------------------------------------------------------------- 3. the rotating state */
+
+/* The collapsed rotating state r_i = rho (cos w t, sin w t) of N agents, fixed delay tau: in the
+ * co-rotating frame x = R(w t) xi, the tangent of one block is the autonomous DDE
+ *     xi'' + 2 w J xi' - w^2 xi = P (xi' + w J xi) - A xi + c R(-w tau) xi(t - tau),
+ * P = (alpha - beta w^2 rho^2) I - 2 beta w^2 rho^2 e_y e_y^T (J(v) at v = w rho e_y), A =
+ * a (N - 1) / N; c = A for the centre of mass (sum_j x_j(t - tau) = (N - 1) X), c = -a / N for
+ * each of the N - 1 relative modes (sum_{j != i} x_j = -x_i when sum_j x_j = 0). Its roots solve
+ * det Delta(lambda) = 0 with Delta = (lambda^2 - w^2 + A) I + 2 w lambda J - P (lambda I + w J)
+ * - c e^{-lambda tau} R(-w tau); R(w t) is orthogonal, so the exponents are their real parts. */
+typedef struct {
+    double w, rho, A, c, tau, alpha, beta;
+} block;
+
+static double complex det_delta(const block *b, double complex l, double complex *dd) {
+    const double w = b->w, q = b->beta * w * w * b->rho * b->rho, p = b->alpha - q;
+    const double ct = cos(w * b->tau), st = sin(w * b->tau);
+    const double complex ex = b->c * cexp(-l * b->tau);
+    /* P = diag(p, p - 2q); J = [[0, -1], [1, 0]]; R(-w tau) = [[ct, st], [-st, ct]]. */
+    const double complex d11 = l * l - w * w + b->A - p * l - ex * ct;
+    const double complex d12 = -2.0 * w * l + p * w - ex * st;
+    const double complex d21 = 2.0 * w * l - (p - 2.0 * q) * w + ex * st;
+    const double complex d22 = l * l - w * w + b->A - (p - 2.0 * q) * l - ex * ct;
+    const double complex e1 = 2.0 * l - p + b->tau * ex * ct, e2 = -2.0 * w + b->tau * ex * st;
+    const double complex e3 = 2.0 * w - b->tau * ex * st;
+    const double complex e4 = 2.0 * l - (p - 2.0 * q) + b->tau * ex * ct;
+    *dd = e1 * d22 + d11 * e4 - e2 * d21 - d12 * e3;
+    return d11 * d22 - d12 * d21;
+}
+
+/* Distinct roots with Re > re_min found by Newton from a grid; returns their count (<= cap). */
+static size_t block_roots(const block *b, double re_min, double complex *out, size_t cap) {
+    size_t m = 0;
+    for (int ix = 0; ix <= 24; ix++)
+        for (int iy = -40; iy <= 40; iy++) {
+            double complex z = (-2.0 + 0.125 * ix) + I * (0.2 * iy), d;
+            for (int it = 0; it < 100; it++) {
+                const double complex f = det_delta(b, z, &d), dz = f / d;
+                z -= dz;
+                if (!(cabs(dz) > 1e-14 * (1.0 + cabs(z))))
+                    break;
+            }
+            if (!(creal(z) > re_min) || !(cabs(det_delta(b, z, &d)) < 1e-9 * (1.0 + cabs(d))))
+                continue;
+            size_t k = 0;
+            while (k < m && cabs(out[k] - z) > 1e-7)
+                k++;
+            if (k == m && m < cap)
+                out[m++] = z;
+        }
+    return m;
+}
+
+/* The argument principle: roots of det Delta inside the rectangle [x0, x1] x [-y, y]. */
+static double roots_inside(const block *b, double x0, double x1, double y) {
+    const double complex c[5] = {x0 - I * y, x1 - I * y, x1 + I * y, x0 + I * y, x0 - I * y};
+    double complex acc = 0.0;
+    const int M = 20000; /* per side, Simpson: the integrand is smooth at this distance */
+    for (int s = 0; s < 4; s++)
+        for (int k = 0; k <= M; k++) {
+            const double complex z = c[s] + (c[s + 1] - c[s]) * ((double)k / M);
+            double complex d;
+            const double complex f = det_delta(b, z, &d);
+            const double wgt = (k == 0 || k == M) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+            acc += wgt * d / f * (c[s + 1] - c[s]) / (3.0 * M);
+        }
+    return creal(acc / (2.0 * I * 3.141592653589793));
+}
+
+static double rot_w, rot_rho;
+static void rot_history(void *ctx, size_t i, double t, double out[2]) {
+    (void)ctx;
+    (void)i;
+    out[0] = rot_rho * cos(rot_w * t);
+    out[1] = rot_rho * sin(rot_w * t);
+}
+
+static int cmp_desc(const void *x, const void *y) {
+    const double a = *(const double *)x, b = *(const double *)y;
+    return (a < b) - (a > b);
+}
+
+static void test_rotating_state(void) {
+    const size_t N = 3, K = 11;
+    const double a = 2.0, tau = 2.0, A = a * (double)(N - 1) / (double)N;
+    /* w^2 = A (1 - cos w tau) (docs/model.md), the root near 1.63 by Newton; rho from the
+     * imaginary part, beta w^2 rho^2 = alpha - A sin(w tau) / w. */
+    double w = 1.6;
+    for (int it = 0; it < 50; it++)
+        w -= (w * w - A * (1.0 - cos(w * tau))) / (2.0 * w - A * tau * sin(w * tau));
+    const double rho = sqrt((1.0 - A * sin(w * tau) / w) / (w * w));
+    const block com = {w, rho, A, A, tau, 1.0, 1.0},
+                rel = {w, rho, A, -a / (double)N, tau, 1.0, 1.0};
+    double complex rc[64], rr[64];
+    const size_t nc = block_roots(&com, -0.2, rc, 64), nr = block_roots(&rel, -0.2, rr, 64);
+    /* Complete: the counts inside [-0.2, 0.5] x [-30, 30] (roots of a retarded DDE have real parts
+     * going to -inf as |Im| grows, so none with Re > -0.2 lies beyond). */
+    const double cc = roots_inside(&com, -0.2, 0.5, 30.0), cr = roots_inside(&rel, -0.2, 0.5, 30.0);
+    tu_check(fabs(cc - (double)nc) < 1e-3 && fabs(cr - (double)nr) < 1e-3 && nc == 3,
+             "rotating state: the roots with Re > -0.2 are all found",
+             "COM %zu (count %.4f), relative %zu (count %.4f)", nc, cc, nr, cr);
+    /* The centre of mass's three trivial roots: 0 (rotation) and +-i w (translations). */
+    double triv = 0.0;
+    for (size_t k = 0; k < nc; k++)
+        triv = fmax(triv, fmin(cabs(rc[k]), fmin(cabs(rc[k] - I * w), cabs(rc[k] + I * w))));
+    tu_check(triv < 1e-9, "rotating state: the trivial roots 0, +-i w", "%.3g", triv);
+    /* Expected exponents: 0 three times, then each relative root N - 1 times, largest first. */
+    double want[3 + 2 * 64];
+    size_t nw = 0;
+    for (size_t k = 0; k < 3; k++)
+        want[nw++] = 0.0;
+    for (size_t k = 0; k < nr; k++)
+        for (size_t q = 0; q + 1 < N; q++)
+            want[nw++] = creal(rr[k]);
+    qsort(want, nw, sizeof *want, cmp_desc);
+    /* Every root with Re > -0.2 is among the K (nw == K): the next exponent lies below -0.2, a
+     * gap of 0.07 below the K-th, so the K columns' span converges. The run: on the state since
+     * t = -inf (the history), K tangents. */
+    rot_w = w;
+    rot_rho = rho;
+    double init[12];
+    for (size_t i = 0; i < N; i++) {
+        init[4 * i] = rho;
+        init[4 * i + 1] = 0.0;
+        init[4 * i + 2] = 0.0;
+        init[4 * i + 3] = w * rho;
+    }
+    ds_params p = ds_params_default();
+    p.n = N;
+    p.a = a;
+    p.delay.kind = DS_DELAY_FIXED;
+    p.delay.mu = tau;
+    p.delay.sigma = 0.0;
+    p.initial = init;
+    p.history = DS_HISTORY_CALLBACK;
+    p.history_fn = rot_history;
+    const double t1 = 100.0, t2 = 400.0;
+    ds_swarm *s = make(&p);
+    double e[11], se[11];
+    ds_stop_reason why;
+    int ok = s && nw == K && start(s, K, 1.0) && ds_swarm_set_window(s, t1, t2) == DS_OK &&
+             ds_swarm_integrate(s, t2, NULL, NULL, &why) == DS_OK &&
+             ds_swarm_lyapunov(s, e, se, NULL) == DS_OK;
+    if (tu_check(ok, "rotating state: run", "%zu roots", nw)) {
+        /* Sums over groups of equal real part (within a group the QR columns share a rate only
+         * on average): the first 3, then blocks of 4. The window's average differs from the
+         * rate by the bounded oscillation of the complex pairs over t2 - t1, which the batch
+         * means measure: 4 standard errors of the sum (independent errors add in quadrature),
+         * plus Heun's O(dt^2) error, (w dt)^2 = 3e-4 relative. */
+        size_t g0 = 0;
+        int good = 1;
+        for (size_t g = 0; g0 < K; g++) {
+            const size_t g1 = g0 + (g == 0 ? 3 : 4);
+            double got = 0.0, exp = 0.0, var = 0.0;
+            for (size_t c = g0; c < g1 && c < K; c++) {
+                got += e[c];
+                exp += want[c];
+                var += se[c] * se[c];
+            }
+            const double tol = 4.0 * sqrt(var) + 3e-4 * fabs(exp) + 1e-6;
+            good &= tu_check(fabs(got - exp) <= tol, "rotating state: exponents vs roots",
+                             "columns %zu..%zu: %.6f against %.6f (tol %.3g)", g0, g1 - 1, got, exp,
+                             tol);
+            g0 = g1;
+        }
+    }
+    ds_swarm_free(s);
+}
+
+/* ---------------------------------------------------------------- 4. threads and refusals */
+
+static int threads_run(int threads, double *e) {
+    ds_params p = ds_params_default();
+    p.n = 600; /* several chunks of rows (checked below) */
+    p.a = 1.0;
+    p.delay.mu = 0.3;
+    p.delay.sigma = 0.2;
+    p.threads = threads;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds_swarm *s = make(&p);
+    ds_stop_reason why;
+    int ok = s && s->pairs.nchunks > 1 && s->pairs.nshort > 0 && start(s, 3, 0.1) &&
+             ds_swarm_set_window(s, 0.0, 1.0) == DS_OK &&
+             ds_swarm_integrate(s, 1.0, NULL, NULL, &why) == DS_OK &&
+             ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    ds_swarm_free(s);
+    return ok;
+}
+
+static void test_threads(void) {
+    double e1[3], e2[3];
+    int ok = threads_run(1, e1) && threads_run(2, e2);
+    tu_check(ok && !memcmp(e1, e2, sizeof e1), "1 and 2 threads: the same bits",
+             "%.17g %.17g / %.17g %.17g", e1[0], ok ? e2[0] : 0.0, e1[2], ok ? e2[2] : 0.0);
+}
+
+static void test_refusals(void) {
+    struct {
+        const char *name;
+        ds_param_id field;
+    } cases[] = {{"repulsion", DS_PARAM_REPULSION},
+                 {"switching", DS_PARAM_SWITCH_RATE},
+                 {"modulation", DS_PARAM_MODULATION},
+                 {"signal speed", DS_PARAM_SIGNAL_SPEED}};
+    for (int c = 0; c < 4; c++) {
+        ds_params p = ds_params_default();
+        p.n = 5;
+        if (c == 0)
+            p.repulsion = 0.1;
+        else if (c == 1)
+            p.switch_rate = 0.5;
+        else if (c == 2) {
+            p.modulation_eps = 0.1;
+            p.modulation_omega = 1.0;
+        } else
+            p.signal_speed = 10.0;
+        ds_swarm *s = make(&p);
+        ds_lyapunov_params lp;
+        ds_lyapunov_params_default(&lp);
+        ds_param_id f = DS_PARAM_NONE;
+        char msg[256] = "";
+        ds_status st = s ? ds_swarm_lyapunov_start(s, &lp, &f, msg, sizeof msg) : DS_ERR_NOMEM;
+        tu_check(st == DS_ERR_INVALID && f == cases[c].field && strstr(msg, "linearisation"),
+                 "refused: not covered", "%s: status %d, field %d, '%s'", cases[c].name, st, f,
+                 msg);
+        ds_swarm_free(s);
+    }
+    ds_params p = ds_params_default();
+    p.n = 5;
+    ds_swarm *s = make(&p);
+    ds_lyapunov_params lp;
+    ds_lyapunov_params_default(&lp);
+    char msg[256];
+    double e[1];
+    int ok = s != NULL;
+    lp.k = 0;
+    ok &= s && ds_swarm_lyapunov_start(s, &lp, NULL, msg, sizeof msg) == DS_ERR_INVALID;
+    lp.k = 21;
+    ok &= s && ds_swarm_lyapunov_start(s, &lp, NULL, msg, sizeof msg) == DS_ERR_INVALID;
+    lp.k = 20;
+    lp.interval = 0.0;
+    ok &= s && ds_swarm_lyapunov_start(s, &lp, NULL, msg, sizeof msg) == DS_ERR_INVALID;
+    lp.interval = 1.0;
+    lp.batches = 1;
+    ok &= s && ds_swarm_lyapunov_start(s, &lp, NULL, msg, sizeof msg) == DS_ERR_INVALID;
+    lp.batches = 10;
+    ok &= s && ds_swarm_lyapunov(s, e, NULL, NULL) == DS_ERR_STATE;
+    ok &= s && ds_swarm_lyapunov_start(s, &lp, NULL, msg, sizeof msg) == DS_OK;
+    ok &= s && ds_swarm_lyapunov(s, e, NULL, NULL) == DS_ERR_STATE; /* no interval yet */
+    ok &= s && ds_swarm_lyapunov_start(s, &lp, NULL, msg, sizeof msg) == DS_ERR_STATE;
+    tu_check(ok, "refused: out of range, twice, nothing yet", " ");
+    ds_swarm_free(s);
+}
+
+int main(void) {
+    test_free_agents();
+    test_two_trajectories(DS_NOISE_VELOCITY);
+    test_two_trajectories(DS_NOISE_HEADING);
+    test_rotating_state();
+    test_threads();
+    test_refusals();
+    return tu_finish();
+}
