@@ -52,6 +52,22 @@ static const cli_option simulate_opts[] = {
      .may_rewrite = "checkpoint",
      .help = "continue a checkpoint to --t-end; the model comes from the\n"
              "file (model options are ignored); bit-identical to one run"},
+    {.name = "lyapunov",
+     .kind = CLI_SIZE,
+     .range = CLI_BETWEEN(1, 4e9),
+     .off = SIM(lyap_k),
+     .metavar = "K",
+     .help = "also the K largest Lyapunov exponents (K <= 4N) with their standard\n"
+             "errors, over the --window: K tangent copies of the linearised DDE;\n"
+             "not with --repulsion, --switch-rate, --modulation, --signal-speed,\n"
+             "--checkpoint-every or mpirun"},
+    {.name = "lyapunov-interval",
+     .kind = CLI_DOUBLE,
+     .range = CLI_GT(0),
+     .off = SIM(lyap_interval),
+     .metavar = "T",
+     .def = "1",
+     .help = "time between the tangents' re-orthonormalisations (QR)"},
 };
 static const cli_group simulate_group = {"output", simulate_opts, CLI_COUNT(simulate_opts)};
 

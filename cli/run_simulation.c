@@ -7,6 +7,7 @@
 #include "errors.h"
 #include "output_file.h"
 #include "json_writer.h"
+#include "run_lyapunov.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -28,6 +29,7 @@ void run_options_default(run_options *o) {
     cli_run_opts_default(&o->r);
     o->nsnap = 3;
     o->snap_spacing = 1.2;
+    o->lyap_interval = 1.0;
 }
 
 /* Everything one run holds, released by run_free. */
@@ -226,7 +228,7 @@ static void write_json_parameters(cli_json *j, const ds_swarm *s, double t_end) 
 }
 
 static void write_json(double t_end, const ds_swarm *s, const ds_summary *sm, ds_stop_reason reason,
-                       double wall) {
+                       double wall, int lyap) {
     const ds_params *p = ds_swarm_params(s);
     ds_observables ob;
     ds_swarm_observe(s, &ob);
@@ -262,6 +264,8 @@ static void write_json(double t_end, const ds_swarm *s, const ds_summary *sm, ds
     cli_json_num(&j, NULL, ob.com[1]);
     cli_json_array_end(&j);
     cli_json_object_end(&j);
+    if (lyap)
+        cli_lyapunov_json(&j, s);
     write_json_parameters(&j, s, t_end);
     cli_json_num(&j, "wall_time", wall);
     cli_json_str(&j, "version", ds_version_string());
@@ -449,6 +453,8 @@ static int integrate(run_ctx *c) {
         int keep = c->reason != DS_STOP_INTERRUPTED;
         if (c->reason == DS_STOP_DIVERGED)
             st = ds_h5md_write_frame(c->h5, c->s);
+        if (st == DS_OK && keep)
+            st = cli_lyapunov_h5(c->h5, c->s);
         if (st == DS_OK)
             st = ds_h5md_close(c->h5, &c->sm, c->reason, keep);
         else
@@ -497,7 +503,7 @@ static int write_results(run_ctx *c) {
     const size_t n = c->p.n;
     if (c->reason == DS_STOP_DIVERGED) {
         if (o->r.json)
-            write_json(o->r.t_end, c->s, &c->sm, c->reason, c->wall);
+            write_json(o->r.t_end, c->s, &c->sm, c->reason, c->wall, o->lyap_k > 0);
         return cli_runtime_error("the run diverged at t = %g (a position or velocity became "
                                  "NaN/inf)%s",
                                  ds_swarm_time(c->s),
@@ -524,12 +530,25 @@ static int write_results(run_ctx *c) {
     if (rc)
         return rc;
     if (o->r.json)
-        write_json(o->r.t_end, c->s, &c->sm, c->reason, c->wall);
+        write_json(o->r.t_end, c->s, &c->sm, c->reason, c->wall, o->lyap_k > 0);
     else if (!o->r.quiet)
         fprintf(stderr, "state %s, <dr> = %.6g (1/sqrt(a) = %.6g), COM speed %.6g, t = %g\n",
                 ds_state_name(c->sm.state), c->sm.mean_distance, 1.0 / sqrt(c->p.a),
                 c->sm.com_speed, ds_swarm_time(c->s));
+    if (!o->r.json && !o->r.quiet && o->lyap_k)
+        cli_lyapunov_line(c->s);
     return 0;
+}
+
+/* The start of the run's averaging window: --window's T1, the checkpoint's resolved window, or
+ * the automatic last 20% of --t-end. */
+static double window_from(const run_ctx *c) {
+    ds_summary sm;
+    if (c->p.window_t1 >= 0.0)
+        return c->p.window_t1;
+    if (c->o->restart && ds_swarm_summary(c->s, NULL, &sm) == DS_OK && sm.t2 == c->o->r.t_end)
+        return sm.t1;
+    return 0.8 * c->o->r.t_end;
 }
 
 /* A continued run split across the ranks: every rank read the same checkpoint. */
@@ -584,6 +603,8 @@ int run_simulation(const run_options *o) {
     }
     if (!rc && o->split && o->restart)
         rc = split_restarted(&c);
+    if (!rc && o->lyap_k)
+        rc = cli_lyapunov_start(c.s, o, window_from(&c), o->r.t_end);
     if (!rc)
         rc = open_outputs(&c);
     if (o->split)

@@ -23,6 +23,8 @@ typedef struct {
                                 the end), so that an interrupted long run can be continued */
     const char *restart;     /* --restart: continue a saved run (its parameters) to t_end */
     cli_figure_opts fig;     /* --size of --plot */
+    size_t lyap_k;           /* --lyapunov: exponents (0: none) */
+    double lyap_interval;    /* --lyapunov-interval: time between QRs; default 1 */
     /* Under mpirun: the run split across the ranks (every rank calls run_simulation; only rank
      * 0's options name outputs). NULL: one process. */
     const cli_mpi_split *split;

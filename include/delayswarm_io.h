@@ -109,6 +109,11 @@ DS_API ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **o
  * frame, DS_ERR_EXTERNAL if HDF5 fails (disk full: the writer is then broken, and
  * ds_h5md_close discards the file). */
 DS_API ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s);
+/* The Lyapunov exponents of s (ds_swarm_lyapunov) as the group /lyapunov: datasets exponents
+ * and stderr, double[K], attributes intervals, batches, interval (the QR's time), window_t1,
+ * window_t2 (the span averaged). DS_ERR_STATE without tangents or averaged intervals, or when
+ * the group exists already or the writer is broken; DS_ERR_NOMEM, DS_ERR_EXTERNAL. */
+DS_API ds_status ds_h5md_write_lyapunov(ds_h5md *w, const ds_swarm *s);
 /* Writes the summary and stop reason, closes and renames the file to its final name, and
  * releases w whatever it returns. The summary's final_time and steps are those of the last
  * frame written: a caller writes the final state with ds_h5md_write_frame first (it is skipped

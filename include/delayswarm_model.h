@@ -710,8 +710,8 @@ DS_API void ds_lyapunov_params_default(ds_lyapunov_params *lp);
 DS_API ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp,
                                          ds_param_id *field, char *msg, size_t msg_len);
 /* The K exponents (in the order of the QR's columns, largest first once converged) and their
- * standard errors by batch means (NaN with fewer than 2 intervals), each K doubles (stderrs may
- * be NULL); info may be NULL. DS_ERR_STATE without tangents or without an interval averaged. */
+ * standard errors by batch means (NaN with fewer than 2 intervals), each K doubles (either may
+ * be NULL: info alone gives K); info may be NULL. DS_ERR_STATE without tangents or without an interval averaged. */
 DS_API ds_status ds_swarm_lyapunov(const ds_swarm *s, double *exponents, double *stderrs,
                                    ds_lyapunov_info *info);
 

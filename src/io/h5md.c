@@ -14,6 +14,8 @@
  *   /parameters                    one attribute per field of the resolved ds_params, the format
  *                                  and code versions, delays double[N][N]
  *   /summary                       attributes, written by ds_h5md_close
+ *   /lyapunov                      exponents, stderr double[K], attributes intervals, batches,
+ *                                  interval, window_t1, window_t2 (ds_h5md_write_lyapunov)
  *
  * Every element is sampled at the same instants, so one step and one time dataset serve them all
  * through hard links, as H5MD 1.0 allows ("Time-dependent data"); extending the one dataset
@@ -497,6 +499,45 @@ ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s) {
     w->last_time = t;
 cleanup:
     ds__h5_quiet_end(&g);
+    return st;
+}
+
+static ds_status write_lyapunov(ds_h5md *w, const double *e, const double *se,
+                                const ds_lyapunov_info *in) {
+    ds_status st = DS_OK;
+    hid_t g;
+    const hsize_t k[1] = {in->k};
+    ds__h5_put_group(w->file, "lyapunov", &g, &st);
+    if (st == DS_OK)
+        st = write_array(g, "exponents", e, 1, k);
+    if (st == DS_OK)
+        st = write_array(g, "stderr", se, 1, k);
+    ds__h5_put_u64(g, "intervals", in->intervals, &st);
+    ds__h5_put_u64(g, "batches", in->batches, &st);
+    ds__h5_put_double(g, "interval", in->interval, &st);
+    ds__h5_put_double(g, "window_t1", in->t1, &st);
+    ds__h5_put_double(g, "window_t2", in->t2, &st);
+    close_group(&g, &st);
+    return st;
+}
+
+ds_status ds_h5md_write_lyapunov(ds_h5md *w, const ds_swarm *s) {
+    ds_lyapunov_info in;
+    if (!w || !s)
+        return DS_ERR_INVALID;
+    if (w->broken || ds_swarm_lyapunov(s, NULL, NULL, &in) != DS_OK)
+        return DS_ERR_STATE;
+    double *e = malloc(2 * in.k * sizeof *e);
+    if (!e)
+        return DS_ERR_NOMEM;
+    ds_status st = ds_swarm_lyapunov(s, e, e + in.k, &in);
+    ds__h5_quiet g;
+    ds__h5_quiet_begin(&g);
+    if (st == DS_OK)
+        st = H5Lexists(w->file, "lyapunov", H5P_DEFAULT) != 0 ? DS_ERR_STATE
+                                                              : write_lyapunov(w, e, e + in.k, &in);
+    ds__h5_quiet_end(&g);
+    free(e);
     return st;
 }
 

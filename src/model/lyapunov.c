@@ -440,7 +440,7 @@ static void batch_errors(const struct ds__lyap *ly, size_t i0, size_t i1, size_t
 
 ds_status ds_swarm_lyapunov(const ds_swarm *s, double *exponents, double *stderrs,
                             ds_lyapunov_info *info) {
-    if (!s || !exponents)
+    if (!s)
         return DS_ERR_INVALID;
     const struct ds__lyap *ly = s->lyap;
     if (!ly)
@@ -458,7 +458,7 @@ ds_status ds_swarm_lyapunov(const ds_swarm *s, double *exponents, double *stderr
     if (i1 == i0)
         return DS_ERR_STATE;
     const size_t m = i1 - i0, K = ly->K, nb = m < ly->batches ? m : ly->batches;
-    for (size_t c = 0; c < K; c++) {
+    for (size_t c = 0; exponents && c < K; c++) {
         double acc = 0.0;
         for (size_t i = i0; i < i1; i++)
             acc += ly->logs[i * K + c];
