@@ -36,8 +36,8 @@ want = math.log(1 - 2 * 0.01 + 2 * 0.01 ** 2) / 0.01
 assert len(e) == 8 and len(se) == 8, e
 assert d["intervals"] == 80 and d["interval"] == 0.5 and d["window"] == [20, 60], d
 assert all(abs(x - want) < 1e-9 for x in e[6:]), (e, want)
-# the shear's bound (tests/test_lyapunov.c): (log(t2/t1) + 2 log(1 + L dt)) / (t2 - t1), L dt = 0.69
-assert all(abs(x) < (math.log(3) + 2 * math.log(1.69)) / 40 for x in e[:6]), e
+# the shear's bound (tests/test_lyapunov.c): (log(t2/t1) + 2 log(1 + L dt)) / (t2 - t1), L dt = 2.19 (mu = 2)
+assert all(abs(x) < (math.log(3) + 2 * math.log(3.19)) / 40 for x in e[:6]), e
 with h5py.File(sys.argv[2], "r") as f:
     g = f["lyapunov"]
     assert list(g["exponents"][:]) == e and list(g["stderr"][:]) == se

@@ -34,6 +34,7 @@ from ._core import MAX_THREADS, ParameterError
 __all__ = [
     "Swarm",
     "Summary",
+    "Lyapunov",
     "Observables",
     "ParameterError",
     "sweep",
@@ -116,6 +117,21 @@ class Summary:
     compact_exits: int
 
 
+@dataclasses.dataclass(frozen=True)
+class Lyapunov:
+    """The K largest Lyapunov exponents of a run (ds_swarm_lyapunov): averaged over the QR
+    intervals inside the averaging window, in the order of the QR's columns (largest first once
+    converged), with batch-means standard errors (NaN with fewer than 2 intervals)."""
+
+    exponents: Any  #: numpy array of K
+    stderr: Any  #: numpy array of K
+    intervals: int  #: QR intervals averaged
+    batches: int  #: batches of the standard error
+    interval: float  #: the QR interval (a whole number of steps)
+    t1: float  #: the span averaged
+    t2: float
+
+
 class Swarm(_core._Swarm):
     """N agents with random communication delays (ds_swarm).
 
@@ -137,6 +153,12 @@ class Swarm(_core._Swarm):
         """The window averages and the state, classified with these thresholds."""
         d = self._summary(ring_fraction=ring_fraction, speed_tol=speed_tol, alignment=alignment)
         return Summary(**d)
+
+    def lyapunov(self) -> Lyapunov:
+        """The Lyapunov exponents of the tangent copies started by ``lyapunov_start(k,
+        interval=1.0, seed=1, batches=10)``, over the window (``set_window``, or the last 20%
+        of ``integrate``'s t_end). RuntimeError before any interval averaged."""
+        return Lyapunov(**self._lyapunov())
 
     def observe(self) -> Observables:  # type: ignore[override]
         """The observables now."""

@@ -51,6 +51,15 @@ class Summary:
     ring_exits: int
     compact_exits: int
 
+class Lyapunov:
+    exponents: npt.NDArray[np.float64]
+    stderr: npt.NDArray[np.float64]
+    intervals: int
+    batches: int
+    interval: float
+    t1: float
+    t2: float
+
 StopReason = Literal["none", "finished", "diverged", "interrupted"]
 ArrayLike = npt.ArrayLike
 
@@ -93,6 +102,10 @@ class Swarm:
         self, ring_fraction: float = ..., speed_tol: float = ..., alignment: float = ...
     ) -> Summary: ...
     def set_window(self, t1: float, t2: float) -> None: ...
+    def lyapunov_start(
+        self, k: int, interval: float = ..., seed: int = ..., batches: int = ...
+    ) -> None: ...
+    def lyapunov(self) -> Lyapunov: ...
     def set_threads(self, k: int) -> None: ...
     def checkpoint(self, path: Union[str, "os.PathLike[str]"]) -> None: ...
     @property

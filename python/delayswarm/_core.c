@@ -1003,6 +1003,72 @@ static PyObject *Swarm_restart(PyObject *cls, PyObject *args, PyObject *kwargs) 
     return (PyObject *)o;
 }
 
+/* Attaches K tangent copies (ds_swarm_lyapunov_start): ParameterError naming the keyword of a
+ * model they do not cover, or "k", "interval", "batches" for a value out of range. */
+static PyObject *Swarm_lyapunov_start(SwarmObject *o, PyObject *args, PyObject *kwargs) {
+    static char *kw[] = {"k", "interval", "seed", "batches", NULL};
+    ds_lyapunov_params lp;
+    ds_lyapunov_params_default(&lp);
+    unsigned long long seed = lp.seed;
+    Py_ssize_t k = 0, nb = (Py_ssize_t)lp.batches;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "n|dKn:lyapunov_start", kw, &k, &lp.interval,
+                                     &seed, &nb))
+        return NULL;
+    if (k < 1)
+        return raise_field(DS_ERR_INVALID, "k", "must be between 1 and 4 N");
+    if (nb < 2)
+        return raise_field(DS_ERR_INVALID, "batches", "must be at least 2");
+    lp.k = (size_t)k;
+    lp.seed = seed;
+    lp.batches = (size_t)nb;
+    int taken = swarm_enter(o, 1);
+    if (taken < 0)
+        return NULL;
+    ds_param_id id = DS_PARAM_NONE;
+    char msg[256] = "";
+    ds_status st = ds_swarm_lyapunov_start(o->s, &lp, &id, msg, sizeof msg);
+    swarm_leave(o, taken);
+    if (st == DS_ERR_INVALID && id != DS_PARAM_NONE)
+        return raise_param_id(st, id, msg);
+    if (st == DS_ERR_INVALID)
+        return raise_field(st, strstr(msg, "interval") ? "interval" : "k", msg);
+    if (st != DS_OK)
+        return raise_status(st, "lyapunov_start", msg);
+    Py_RETURN_NONE;
+}
+
+/* The exponents so far (ds_swarm_lyapunov) as a dict of two arrays and the info. */
+static PyObject *Swarm_lyapunov(SwarmObject *o, PyObject *unused) {
+    (void)unused;
+    int taken = swarm_enter(o, 0);
+    if (taken < 0)
+        return NULL;
+    ds_lyapunov_info in;
+    ds_status st = ds_swarm_lyapunov(o->s, NULL, NULL, &in);
+    PyObject *e = NULL, *se = NULL;
+    if (st == DS_OK) {
+        npy_intp dims[1] = {(npy_intp)in.k};
+        e = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+        se = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+        if (e && se)
+            st = ds_swarm_lyapunov(o->s, PyArray_DATA((PyArrayObject *)e),
+                                   PyArray_DATA((PyArrayObject *)se), &in);
+    }
+    swarm_leave(o, taken);
+    if (st != DS_OK || !e || !se) {
+        Py_XDECREF(e);
+        Py_XDECREF(se);
+        if (st == DS_ERR_STATE)
+            return raise_status(st, "lyapunov",
+                                "no tangent copies (lyapunov_start) or no QR interval inside "
+                                "the window yet");
+        return st != DS_OK ? raise_status(st, "lyapunov", NULL) : NULL;
+    }
+    return Py_BuildValue("{s:N,s:N,s:n,s:n,s:d,s:d,s:d}", "exponents", e, "stderr", se, "intervals",
+                         (Py_ssize_t)in.intervals, "batches", (Py_ssize_t)in.batches, "interval",
+                         in.interval, "t1", in.t1, "t2", in.t2);
+}
+
 static PyMethodDef Swarm_methods[] = {
     {"step", (PyCFunction)(void (*)(void))Swarm_step, METH_VARARGS | METH_KEYWORDS,
      "step(k=1): k Heun steps of dt."},
@@ -1012,6 +1078,10 @@ static PyMethodDef Swarm_methods[] = {
     {"_summary", (PyCFunction)(void (*)(void))Swarm_summary, METH_VARARGS | METH_KEYWORDS,
      "Window averages and the state (dict)."},
     {"set_window", (PyCFunction)Swarm_set_window, METH_VARARGS, "set_window(t1, t2)."},
+    {"lyapunov_start", (PyCFunction)(void (*)(void))Swarm_lyapunov_start,
+     METH_VARARGS | METH_KEYWORDS,
+     "lyapunov_start(k, interval=1.0, seed=1, batches=10): K tangent copies from now on."},
+    {"_lyapunov", (PyCFunction)Swarm_lyapunov, METH_NOARGS, "The exponents so far (dict)."},
     {"set_threads", (PyCFunction)Swarm_set_threads, METH_O, "set_threads(k)."},
     {"checkpoint", (PyCFunction)Swarm_checkpoint, METH_O, "checkpoint(path)."},
     {"restart", (PyCFunction)(void (*)(void))Swarm_restart,
