@@ -27,25 +27,11 @@
  */
 #include "internal.h"
 #include "swarm_internal.h"
+#include "lyapunov.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-struct ds__lyap {
-    size_t K, n, L;
-    size_t hlen; /* doubles of a copy's ring, n 4 L + 8 as the swarm's */
-    size_t blen; /* doubles of a copy's block, npad 2 B */
-    uint64_t k0; /* the swarm's step at the start */
-    uint64_t every;
-    size_t batches;
-    uint64_t block_k; /* as the swarm's: the block in the copies' block buffers, or UINT64_MAX */
-    double *hist, *r, *v, *D, *Dp, *block; /* per copy: hlen, 2n, 2n, 2n, 2n, blen */
-    double *r0, *v0, *D0;                  /* the swarm at t_k before its step */
-    double *acc, *rp, *vp;                 /* one copy's predictor */
-    double *logs, *tend;                   /* per interval: K logs of the norms, its end time */
-    size_t nint, cap;
-};
 
 void ds_lyapunov_params_default(ds_lyapunov_params *lp) {
     if (!lp)
@@ -73,6 +59,8 @@ void ds__lyap_free(struct ds__lyap *ly) {
     free(ly->vp);
     free(ly->logs);
     free(ly->tend);
+    free(ly->jac);
+    free(ly->gram);
     free(ly);
 }
 
@@ -90,82 +78,28 @@ static void long_sums(ds_swarm *s, ds__pairs *vw, const double *hist, size_t hea
         ds__pairs_long(vw, hist, head0, s->p.threads);
 }
 
-/* The inner product of two copies' discretised states (the header's). */
-static double dot(const struct ds__lyap *ly, size_t a, size_t b) {
-    const size_t n = ly->n, n2 = 2 * n, L = ly->L;
-    const double *ra = ly->r + a * n2, *rb = ly->r + b * n2;
-    const double *va = ly->v + a * n2, *vb = ly->v + b * n2;
-    double now = 0.0, past = 0.0;
-    for (size_t e = 0; e < n2; e++)
-        now += ra[e] * rb[e] + va[e] * vb[e];
-    for (size_t q = 0; q < n; q++) {
-        const double *ha = ly->hist + a * ly->hlen + q * 4 * L;
-        const double *hb = ly->hist + b * ly->hlen + q * 4 * L;
-        for (size_t e = 0; e < 2 * L; e++) /* the L distinct slots (each is stored twice) */
-            past += ha[e] * hb[e];
-    }
-    return now + past / (double)L;
-}
-
-/* Copy a += f copy b, every part of it. */
-static void axpy(struct ds__lyap *ly, size_t a, double f, size_t b) {
-    const size_t n2 = 2 * ly->n;
-    double *pa[5] = {ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2, ly->D + a * n2,
-                     ly->block + a * ly->blen};
-    const double *pb[5] = {ly->hist + b * ly->hlen, ly->r + b * n2, ly->v + b * n2, ly->D + b * n2,
-                           ly->block + b * ly->blen};
-    const size_t len[5] = {ly->hlen, n2, n2, n2, ly->blen};
-    for (int p = 0; p < 5; p++)
-        for (size_t e = 0; e < len[p]; e++)
-            pa[p][e] += f * pb[p][e];
-}
-
-static void scale(struct ds__lyap *ly, size_t a, double f) {
-    const size_t n2 = 2 * ly->n;
-    double *pa[5] = {ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2, ly->D + a * n2,
-                     ly->block + a * ly->blen};
-    const size_t len[5] = {ly->hlen, n2, n2, n2, ly->blen};
-    for (int p = 0; p < 5; p++)
-        for (size_t e = 0; e < len[p]; e++)
-            pa[p][e] *= f;
-}
-
-/* Modified Gram-Schmidt of the copies; logn[c] = log of column c's norm before its scaling
- * (the diagonal of R). A column that vanished (norm 0 or not finite) gives -inf or NaN. */
-static void orthonormalise(struct ds__lyap *ly, double *logn) {
-    for (size_t c = 0; c < ly->K; c++) {
-        for (size_t b = 0; b < c; b++)
-            axpy(ly, c, -dot(ly, c, b), b);
-        const double nrm = sqrt(dot(ly, c, c));
-        logn[c] = log(nrm);
-        if (nrm > 0.0 && isfinite(nrm))
-            scale(ly, c, 1.0 / nrm);
-    }
-}
-
 /* The predictor of copy c from t_k (slot head = k + 1 mod L): acc, rp, vp, the predicted slot,
  * and Dp from the block column blk (the long pairs' sums at t_{k+1}). */
 static void tangent_predict(const ds_swarm *s, struct ds__lyap *ly, size_t c, const double *blk,
                             size_t head) {
     const size_t n = ly->n, n2 = 2 * n, L = ly->L;
-    const double dt = s->p.dt, al = s->p.alpha, be = s->p.beta;
-    const double *r = ly->r + c * n2, *v = ly->v + c * n2, *D = ly->D + c * n2;
-    double *hist = ly->hist + c * ly->hlen, *Dp = ly->Dp + c * n2;
+    const double dt = s->p.dt, *restrict J = ly->jac;
+    const double *restrict r = ly->r + c * n2, *restrict v = ly->v + c * n2;
+    const double *restrict D = ly->D + c * n2;
+    double *restrict hist = ly->hist + c * ly->hlen, *restrict Dp = ly->Dp + c * n2;
+    double *restrict acc = ly->acc, *restrict rp = ly->rp, *restrict vp = ly->vp;
     for (size_t q = 0; q < n; q++) {
-        const double cs = s->uniform ? s->c_self[0] : s->c_self[q];
-        const double cd = s->uniform ? s->c_d[0] : s->c_d[q];
-        const double bx = ly->v0[2 * q], by = ly->v0[2 * q + 1];
-        const double prop = al - be * (bx * bx + by * by), dvx = v[2 * q], dvy = v[2 * q + 1];
-        const double pr = 2.0 * be * (bx * dvx + by * dvy);
-        const double ax = prop * dvx - pr * bx - cs * r[2 * q] + cd * D[2 * q];
-        const double ay = prop * dvy - pr * by - cs * r[2 * q + 1] + cd * D[2 * q + 1];
-        ly->acc[2 * q] = ax;
-        ly->acc[2 * q + 1] = ay;
+        const double *j = J + 8 * q; /* J(v_k) (3 entries), J(v~) (3), c_self, c_d */
+        const double dvx = v[2 * q], dvy = v[2 * q + 1];
+        const double ax = j[0] * dvx + j[1] * dvy - j[6] * r[2 * q] + j[7] * D[2 * q];
+        const double ay = j[1] * dvx + j[2] * dvy - j[6] * r[2 * q + 1] + j[7] * D[2 * q + 1];
+        acc[2 * q] = ax;
+        acc[2 * q + 1] = ay;
         const double px = r[2 * q] + dt * dvx, py = r[2 * q + 1] + dt * dvy;
-        ly->rp[2 * q] = px;
-        ly->rp[2 * q + 1] = py;
-        ly->vp[2 * q] = dvx + dt * ax;
-        ly->vp[2 * q + 1] = dvy + dt * ay;
+        rp[2 * q] = px;
+        rp[2 * q + 1] = py;
+        vp[2 * q] = dvx + dt * ax;
+        vp[2 * q + 1] = dvy + dt * ay;
         double *h = hist + q * 4 * L;
         h[2 * head] = h[2 * (head + L)] = px;
         h[2 * head + 1] = h[2 * (head + L) + 1] = py;
@@ -190,24 +124,36 @@ static void base_predicted(const ds_swarm *s, const struct ds__lyap *ly, size_t 
     }
 }
 
+/* Agent q's J(v) = (alpha - beta |v|^2) I - 2 beta v v^T (xx, xy, yy) at v_k and at the
+ * swarm's predicted v~, and its coupling (c_self, c_d): jac[8 q ..], shared by the copies. */
+static void jacobians(const ds_swarm *s, struct ds__lyap *ly, size_t q) {
+    double b[2], *j = ly->jac + 8 * q;
+    base_predicted(s, ly, q, b);
+    const double al = s->p.alpha, be = s->p.beta;
+    const double *u[2] = {ly->v0 + 2 * q, b};
+    for (int h = 0; h < 2; h++) {
+        const double x = u[h][0], y = u[h][1], prop = al - be * (x * x + y * y);
+        j[3 * h] = prop - 2.0 * be * x * x;
+        j[3 * h + 1] = -2.0 * be * x * y;
+        j[3 * h + 2] = prop - 2.0 * be * y * y;
+    }
+    j[6] = s->uniform ? s->c_self[0] : s->c_self[q];
+    j[7] = s->uniform ? s->c_d[0] : s->c_d[q];
+}
+
 /* The corrector of copy c: the committed (dr, dv) at t_{k+1} and its ring slot, then the m = 0
  * pairs' node-0 terms of Dp moved from the predicted to the committed positions. */
 static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, size_t head) {
     const size_t n = ly->n, n2 = 2 * n, L = ly->L;
-    const double dt = s->p.dt, be = s->p.beta;
+    const double dt = s->p.dt;
     const int head_noise = s->dw && s->p.noise_kind == DS_NOISE_HEADING;
     double *r = ly->r + c * n2, *v = ly->v + c * n2, *Dp = ly->Dp + c * n2;
     double *hist = ly->hist + c * ly->hlen;
     for (size_t q = 0; q < n; q++) {
-        const double cs = s->uniform ? s->c_self[0] : s->c_self[q];
-        const double cd = s->uniform ? s->c_d[0] : s->c_d[q];
-        double b[2];
-        base_predicted(s, ly, q, b);
-        const double prop = s->p.alpha - be * (b[0] * b[0] + b[1] * b[1]);
+        const double *j = ly->jac + 8 * q + 3;
         const double dvx = ly->vp[2 * q], dvy = ly->vp[2 * q + 1];
-        const double pr = 2.0 * be * (b[0] * dvx + b[1] * dvy);
-        const double ax = prop * dvx - pr * b[0] - cs * ly->rp[2 * q] + cd * Dp[2 * q];
-        const double ay = prop * dvy - pr * b[1] - cs * ly->rp[2 * q + 1] + cd * Dp[2 * q + 1];
+        const double ax = j[0] * dvx + j[1] * dvy - j[3] * ly->rp[2 * q] + j[4] * Dp[2 * q];
+        const double ay = j[1] * dvx + j[2] * dvy - j[3] * ly->rp[2 * q + 1] + j[4] * Dp[2 * q + 1];
         const double nrx = r[2 * q] + 0.5 * dt * (v[2 * q] + dvx);
         const double nry = r[2 * q + 1] + 0.5 * dt * (v[2 * q + 1] + dvy);
         double nvx = v[2 * q] + 0.5 * dt * (ly->acc[2 * q] + ax);
@@ -264,6 +210,8 @@ ds_status ds__lyap_after(ds_swarm *s) {
     const uint64_t k = s->k - 1; /* the step just taken: t_k -> t_{k+1} */
     const uint64_t kb = k - k % DS__BLOCK;
     const size_t head = (size_t)((k + 1) % ly->L), n2 = 2 * ly->n;
+    for (size_t q = 0; q < ly->n; q++)
+        jacobians(s, ly, q);
     for (size_t c = 0; c < ly->K; c++) {
         ds__pairs vw = view_of(s, ly, c);
         const double *hist = ly->hist + c * ly->hlen;
@@ -282,7 +230,7 @@ ds_status ds__lyap_after(ds_swarm *s) {
     double logn[4 * 64], *lg = ly->K <= 4 * 64 ? logn : malloc(ly->K * sizeof *lg);
     if (!lg)
         return DS_ERR_NOMEM;
-    orthonormalise(ly, lg);
+    ds__lyap_qr(ly, lg);
     ds_status st = record(ly, lg, (double)s->k * s->p.dt);
     if (lg != logn)
         free(lg);
@@ -331,10 +279,12 @@ static ds_status alloc_copies(struct ds__lyap *ly, size_t npad) {
     for (size_t q = 0; q < sizeof arr / sizeof arr[0]; q++)
         *arr[q] = calloc((q < 4 ? K : 1) * n2, sizeof **arr[q]);
     ly->acc = calloc(n2, sizeof *ly->acc);
+    ly->jac = calloc(4 * n2, sizeof *ly->jac);
+    ly->gram = calloc(2 * K * K + K, sizeof *ly->gram);
     ly->rp = calloc(n2, sizeof *ly->rp);
     ly->vp = calloc(n2, sizeof *ly->vp);
     if (!ly->hist || !ly->block || !ly->r || !ly->v || !ly->D || !ly->Dp || !ly->r0 || !ly->v0 ||
-        !ly->D0 || !ly->acc || !ly->rp || !ly->vp)
+        !ly->D0 || !ly->acc || !ly->rp || !ly->vp || !ly->jac || !ly->gram)
         return DS_ERR_NOMEM;
     memset(ly->block, 0, K * ly->blen * sizeof *ly->block);
     return DS_OK;
@@ -401,7 +351,7 @@ ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp, ds_
     }
     for (size_t c = 0; c < ly->K; c++)
         initial_copy(ly, lp->seed, c);
-    orthonormalise(ly, scratch);
+    ds__lyap_mgs(ly, scratch);
     free(scratch);
     const size_t head = (size_t)(s->k % ly->L), n2 = 2 * s->n;
     for (size_t c = 0; c < ly->K; c++) { /* the delayed sum at t_0, as ds__swarm_initial_sum */

@@ -1,0 +1,45 @@
+/*
+ * lyapunov.h - the tangent copies' object, shared by their step and results (lyapunov.c) and
+ * their re-orthonormalisation (lyapunov_qr.c).
+ *
+ * Per copy c: its history ring hist + c hlen (the swarm's layout: per agent 4 L doubles, slots s
+ * and s + L equal), its state r, v + 2 n c, its delayed sums D, Dp + 2 n c (at t_k and, in a
+ * step, t_{k+1}), its long pairs' block sums block + c blen (64-byte aligned). Every part is
+ * linear in the copy, so a linear combination of copies is applied to all of them.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#ifndef DS_LYAPUNOV_H
+#define DS_LYAPUNOV_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+struct ds__lyap {
+    size_t K, n, L;
+    size_t hlen; /* doubles of a copy's ring, n 4 L + 8 as the swarm's */
+    size_t blen; /* doubles of a copy's block, npad 2 B */
+    uint64_t k0; /* the swarm's step at the start */
+    uint64_t every;
+    size_t batches;
+    uint64_t block_k; /* as the swarm's: the block in the copies' block buffers, or UINT64_MAX */
+    double *hist, *r, *v, *D, *Dp, *block; /* per copy: hlen, 2n, 2n, 2n, 2n, blen */
+    double *r0, *v0, *D0;                  /* the swarm at t_k before its step */
+    double *jac;           /* per agent: J(v_k), J(v~) (xx, xy, yy each), c_self, c_d (8 n) */
+    double *acc, *rp, *vp; /* one copy's predictor */
+    double *logs, *tend;   /* per interval: K logs of the norms, its end time */
+    size_t nint, cap;
+    double *gram; /* K x K scratch of the QR */
+};
+
+/* Orthonormalises the K copies in the inner product of the discretised state (the public
+ * header's: dr.dr + dv.dv now plus 1/L times dr.dr over the ring's L slots); logn[c] = log of
+ * R's diagonal entry c (the growth of column c since the last QR). ds__lyap_qr: the Gram matrix
+ * in one pass over the copies, its Cholesky factor R and Q = U R^-1 in another (two passes over
+ * memory whatever K); where the Cholesky factorisation loses its accuracy (a pivot below 1e-8
+ * of its column's squared norm: columns nearly dependent), modified Gram-Schmidt instead,
+ * ds__lyap_mgs (K^2 / 2 passes). A column that vanished gives -inf or NaN. */
+void ds__lyap_qr(struct ds__lyap *ly, double *logn);
+void ds__lyap_mgs(struct ds__lyap *ly, double *logn);
+
+#endif /* DS_LYAPUNOV_H */

@@ -1,0 +1,172 @@
+/*
+ * lyapunov_qr.c - the re-orthonormalisation of the tangent copies (lyapunov.h): the Cholesky QR
+ * of their Gram matrix in two passes over memory, modified Gram-Schmidt where that loses
+ * accuracy. Serial and in a fixed order: the same bits for any thread count.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include "lyapunov.h"
+
+#include <math.h>
+#include <string.h>
+
+/* The inner product of two copies' discretised states (the header's). */
+static double dot(const struct ds__lyap *ly, size_t a, size_t b) {
+    const size_t n = ly->n, n2 = 2 * n, L = ly->L;
+    const double *ra = ly->r + a * n2, *rb = ly->r + b * n2;
+    const double *va = ly->v + a * n2, *vb = ly->v + b * n2;
+    double now = 0.0, past = 0.0;
+    for (size_t e = 0; e < n2; e++)
+        now += ra[e] * rb[e] + va[e] * vb[e];
+    for (size_t q = 0; q < n; q++) {
+        const double *ha = ly->hist + a * ly->hlen + q * 4 * L;
+        const double *hb = ly->hist + b * ly->hlen + q * 4 * L;
+        for (size_t e = 0; e < 2 * L; e++) /* the L distinct slots (each is stored twice) */
+            past += ha[e] * hb[e];
+    }
+    return now + past / (double)L;
+}
+
+/* Copy a += f copy b, every part of it. */
+static void axpy(struct ds__lyap *ly, size_t a, double f, size_t b) {
+    const size_t n2 = 2 * ly->n;
+    double *pa[5] = {ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2, ly->D + a * n2,
+                     ly->block + a * ly->blen};
+    const double *pb[5] = {ly->hist + b * ly->hlen, ly->r + b * n2, ly->v + b * n2, ly->D + b * n2,
+                           ly->block + b * ly->blen};
+    const size_t len[5] = {ly->hlen, n2, n2, n2, ly->blen};
+    for (int p = 0; p < 5; p++)
+        for (size_t e = 0; e < len[p]; e++)
+            pa[p][e] += f * pb[p][e];
+}
+
+static void scale(struct ds__lyap *ly, size_t a, double f) {
+    const size_t n2 = 2 * ly->n;
+    double *pa[5] = {ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2, ly->D + a * n2,
+                     ly->block + a * ly->blen};
+    const size_t len[5] = {ly->hlen, n2, n2, n2, ly->blen};
+    for (int p = 0; p < 5; p++)
+        for (size_t e = 0; e < len[p]; e++)
+            pa[p][e] *= f;
+}
+
+/* Modified Gram-Schmidt of the copies; logn[c] = log of column c's norm before its scaling
+ * (the diagonal of R). A column that vanished (norm 0 or not finite) gives -inf or NaN. */
+void ds__lyap_mgs(struct ds__lyap *ly, double *logn) {
+    for (size_t c = 0; c < ly->K; c++) {
+        for (size_t b = 0; b < c; b++)
+            axpy(ly, c, -dot(ly, c, b), b);
+        const double nrm = sqrt(dot(ly, c, c));
+        logn[c] = log(nrm);
+        if (nrm > 0.0 && isfinite(nrm))
+            scale(ly, c, 1.0 / nrm);
+    }
+}
+
+/* ---------------------------------------------------------------- Cholesky QR */
+
+/* Elements of one chunk of a pass: the K columns' chunks (K x 4 KB for the Gram's dot products
+ * and the transform's updates) stay in the first-level cache. Fixed, so the bits are too. */
+enum { CHUNK = 512 };
+
+/* sum x[e] y[e], e < m, in four interleaved partial sums (vectorisable without reassociation). */
+static double dot4(const double *x, const double *y, size_t m) {
+    double s[4] = {0.0, 0.0, 0.0, 0.0};
+    size_t e = 0;
+    for (; e + 4 <= m; e += 4)
+        for (int l = 0; l < 4; l++)
+            s[l] += x[e + l] * y[e + l];
+    for (; e < m; e++)
+        s[0] += x[e] * y[e];
+    return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+/* G[a K + b] += the dot products (b >= a) of the K arrays base + c stride over [0, len). */
+static void gram_part(double *G, size_t K, const double *base, size_t stride, size_t len) {
+    for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
+        const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
+        for (size_t a = 0; a < K; a++)
+            for (size_t b = a; b < K; b++)
+                G[a * K + b] += dot4(base + a * stride + e0, base + b * stride + e0, m);
+    }
+}
+
+/* Q = U R^-1 on the K arrays base + c stride over [0, len): column c minus R[b][c] q_b for
+ * b < c, times 1 / R[c][c] (inv), in place, chunk by chunk. */
+static void transform_part(const double *R, const double *inv, size_t K, double *base,
+                           size_t stride, size_t len) {
+    for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
+        const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
+        for (size_t c = 0; c < K; c++) {
+            double *y = base + c * stride + e0;
+            for (size_t b = 0; b < c; b++) {
+                const double *q = base + b * stride + e0, f = R[b * K + c];
+                for (size_t e = 0; e < m; e++)
+                    y[e] -= f * q[e];
+            }
+            for (size_t e = 0; e < m; e++)
+                y[e] *= inv[c];
+        }
+    }
+}
+
+/* The Gram matrix of the copies (upper triangle) into G, using Gh (K x K) for the ring's part. */
+static void gram(const struct ds__lyap *ly, double *G, double *Gh) {
+    const size_t K = ly->K, n2 = 2 * ly->n, L = ly->L;
+    memset(G, 0, K * K * sizeof *G);
+    memset(Gh, 0, K * K * sizeof *Gh);
+    gram_part(G, K, ly->r, n2, n2);
+    gram_part(G, K, ly->v, n2, n2);
+    for (size_t q = 0; q < ly->n; q++) /* the L distinct slots of agent q */
+        gram_part(Gh, K, ly->hist + q * 4 * L, ly->hlen, 2 * L);
+    for (size_t e = 0; e < K * K; e++)
+        G[e] += Gh[e] / (double)L;
+}
+
+/* G's Cholesky factor R (upper, in place); 0 where a pivot falls below 1e-8 of its column's
+ * squared norm: the pivot's relative rounding error is about 1e-16 times that ratio's inverse,
+ * so R keeps at least 8 digits (1e-8 in a log of R per interval). */
+static int cholesky(double *G, size_t K) {
+    for (size_t c = 0; c < K; c++) {
+        const double norm2 = G[c * K + c];
+        double d = norm2;
+        for (size_t b = 0; b < c; b++)
+            d -= G[b * K + c] * G[b * K + c];
+        if (!(d > 1e-8 * norm2) || !isfinite(d))
+            return 0;
+        const double rc = sqrt(d);
+        G[c * K + c] = rc;
+        for (size_t j = c + 1; j < K; j++) {
+            double x = G[c * K + j];
+            for (size_t b = 0; b < c; b++)
+                x -= G[b * K + c] * G[b * K + j];
+            G[c * K + j] = x / rc;
+        }
+    }
+    return 1;
+}
+
+void ds__lyap_qr(struct ds__lyap *ly, double *logn) {
+    const size_t K = ly->K, n2 = 2 * ly->n, L = ly->L;
+    double *G = ly->gram, *Gh = G + K * K, *inv = Gh + K * K;
+    gram(ly, G, Gh);
+    if (!cholesky(G, K)) {
+        ds__lyap_mgs(ly, logn);
+        return;
+    }
+    for (size_t c = 0; c < K; c++) {
+        logn[c] = log(G[c * K + c]);
+        inv[c] = 1.0 / G[c * K + c];
+    }
+    transform_part(G, inv, K, ly->r, n2, n2);
+    transform_part(G, inv, K, ly->v, n2, n2);
+    transform_part(G, inv, K, ly->D, n2, n2);
+    transform_part(G, inv, K, ly->block, ly->blen, ly->blen);
+    for (size_t q = 0; q < ly->n; q++)
+        transform_part(G, inv, K, ly->hist + q * 4 * L, ly->hlen, 2 * L);
+    for (size_t c = 0; c < K; c++) /* each slot's second copy */
+        for (size_t q = 0; q < ly->n; q++) {
+            double *h = ly->hist + c * ly->hlen + q * 4 * L;
+            memcpy(h + 2 * L, h, 2 * L * sizeof *h);
+        }
+}
