@@ -57,7 +57,7 @@ static int start(ds_swarm *s, size_t k, double interval) {
 /* ---------------------------------------------------------------- 1. free agents */
 
 /* Exponents of N = 2 free agents at the free speed, K = 4N, over the window [t1, t2]. */
-static int free_run(double dt, double t1, double t2, double *e, double *se) {
+static int free_run(double dt, double interval, double t1, double t2, double *e, double *se) {
     const size_t N = 2;
     const double al = 1.5, be = 0.7, sp = sqrt(al / be);
     double init[8];
@@ -79,7 +79,7 @@ static int free_run(double dt, double t1, double t2, double *e, double *se) {
     p.delay.sigma = 0.0;
     p.delay.kind = DS_DELAY_FIXED;
     ds_swarm *s = make(&p);
-    if (!s || !start(s, 4 * N, 0.5) || ds_swarm_set_window(s, t1, t2) != DS_OK) {
+    if (!s || !start(s, 4 * N, interval) || ds_swarm_set_window(s, t1, t2) != DS_OK) {
         ds_swarm_free(s);
         return 0;
     }
@@ -95,7 +95,7 @@ static void test_free_agents(void) {
     const double al = 1.5, t1 = 50.0, t2 = 150.0, dt = 0.01;
     const double ldg = log(1.0 - 2.0 * al * dt + 2.0 * al * al * dt * dt) / dt;
     double e[8], se[8], e2[8], se2[8];
-    if (!tu_check(free_run(dt, t1, t2, e, se), "free run", " "))
+    if (!tu_check(free_run(dt, 0.5, t1, t2, e, se), "free run", " "))
         return;
     /* The decaying directions converge exponentially (gap 2 alpha, e^-150 by t1): each is
      * log(g)/dt to the rounding of the per-interval logs (1e-15 relative, 200 intervals). */
@@ -118,8 +118,17 @@ static void test_free_agents(void) {
     const double L = floor(0.5 / dt) + 3 + DS__BLOCK;
     const double zb = (log(t2 / t1) + 2.0 * log(1.0 + L * dt)) / (t2 - t1);
     tu_check(zmax <= zb, "free agents: 3N zeros", "max |e| %.3g, bound %.3g", zmax, zb);
+    /* QR every 5: the decaying columns shrink by g^500 = e^-15 against the neutral ones, their
+     * Cholesky pivots by e^-30 = 1e-13 of their squared norms, below the 1e-8 of lyapunov_qr.c:
+     * modified Gram-Schmidt instead, whose R is accurate to eps e^15 = 1e-9 relative. */
+    if (tu_check(free_run(dt, 5.0, t1, t2, e2, se2), "free run, QR every 5", " ")) {
+        double w5 = 0.0;
+        for (size_t c = 3 * N; c < 4 * N; c++)
+            w5 = fmax(w5, fabs(e2[c] - ldg));
+        tu_check(w5 < 1e-8, "free agents: Gram-Schmidt's exponents", "worst %.3g", w5);
+    }
     /* Convergence as dt halves: the error against -2 alpha is (4/3) alpha^3 dt^2 + O(dt^3). */
-    if (!tu_check(free_run(dt / 2, t1, t2, e2, se2), "free run dt/2", " "))
+    if (!tu_check(free_run(dt / 2, 0.5, t1, t2, e2, se2), "free run dt/2", " "))
         return;
     const double r = fabs(e[3 * N] + 2.0 * al) / fabs(e2[3 * N] + 2.0 * al);
     const double h = dt / 2, ldg2 = log(1.0 - 2.0 * al * h + 2.0 * al * al * h * h) / h;
