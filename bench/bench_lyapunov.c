@@ -3,10 +3,11 @@
  * "Lyapunov exponents") against the plain run: thread CPU seconds per Heun step (ds_swarm_step,
  * 1 thread) of the paper's model (a = 2, truncated Gaussian 2 +- 0.5, dt = 0.01) without and with
  * K = 1, 4, 8 tangent copies (QR every 1.0 time unit, its cost included), and the ratio against
- * the issue's target K + 1. Each figure is the best of 3 rounds, the four cases timed in turn in
- * each round (a drifting machine then shifts them alike), each over whole blocks of 16 steps for
- * at least 0.3 s after 64 steps of warm-up. A benchmark, not a test: it asserts nothing.
- * Usage: bench_lyapunov [N ...]   (default 50 150 1000).
+ * the issue's target K + 1; last, the ratio without any QR (the copies' steps alone). Each figure
+ * is the best of 3 rounds, the four cases timed in turn in each round (a drifting machine then
+ * shifts them alike), each over whole blocks of 16 steps for at least 0.3 s after 64 steps of
+ * warm-up. A benchmark, not a test: it asserts nothing. Usage: bench_lyapunov [N ...]   (default 50
+ * 150 1000).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -16,7 +17,7 @@
 #include <stdio.h>
 
 /* Seconds per step with k tangent copies (0: none); -1 if the run cannot start. */
-static double per_step(size_t n, size_t k) {
+static double per_step(size_t n, size_t k, double interval) {
     ds_params p = ds_params_default();
     p.n = n;
     p.delay.sigma = 0.5;
@@ -27,6 +28,7 @@ static double per_step(size_t n, size_t k) {
     ds_lyapunov_params lp;
     ds_lyapunov_params_default(&lp);
     lp.k = k;
+    lp.interval = interval;
     if (k && ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0) != DS_OK) {
         ds_swarm_free(s);
         return -1.0;
@@ -45,22 +47,25 @@ static double per_step(size_t n, size_t k) {
 }
 
 static void bench(size_t n) {
-    static const size_t ks[4] = {0, 1, 4, 8};
-    double best[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+    static const size_t ks[7] = {0, 1, 4, 8, 1, 4, 8};
+    double best[7];
+    for (int c = 0; c < 7; c++)
+        best[c] = INFINITY;
     for (int round = 0; round < 3; round++)
-        for (int c = 0; c < 4; c++)
-            best[c] = fmin(best[c], per_step(n, ks[c]));
+        for (int c = 0; c < 7; c++) /* the last three: no QR (its interval beyond the run) */
+            best[c] = fmin(best[c], per_step(n, ks[c], c < 4 ? 1.0 : 1e9));
     for (int c = 1; c < 4; c++)
-        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s\n", n, ks[c], best[0] * 1e6,
+        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f\n", n, ks[c], best[0] * 1e6,
                best[c] * 1e6, best[c] / best[0], (double)(ks[c] + 1),
-               best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE");
+               best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE ",
+               best[c + 3] / best[0]);
     fflush(stdout);
 }
 
 int main(int argc, char **argv) {
     printf("# pair-sum path %s; 1 thread; us per step (thread CPU time), best of 3\n",
            ds__cpu_isa_name(ds__cpu_isa()));
-    printf("#     N   K    plain us   tangent us    ratio   target  verdict\n");
+    printf("#     N   K    plain us   tangent us    ratio   target  verdict  no-QR ratio\n");
     if (argc > 1)
         for (int q = 1; q < argc; q++)
             bench((size_t)strtoul(argv[q], NULL, 10));

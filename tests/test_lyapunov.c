@@ -226,7 +226,7 @@ static void test_two_trajectories(ds_noise_kind kind) {
         ds_swarm_free(plain);
         return;
     }
-    double sum = 0.0, sum2 = 0.0, bsum[4] = {0};
+    double sum = 0.0, bsum[4] = {0};
     size_t m = 0, same = 1;
     const uint64_t every = (uint64_t)(T / dt + 0.5), k2 = (uint64_t)(t2 / dt + 0.5);
     for (uint64_t k = 1; k <= k2; k++) {
@@ -239,7 +239,6 @@ static void test_two_trajectories(ds_noise_kind kind) {
         pull(a, b, eps / d);
         if ((double)k * dt - T >= t1 - 0.5 * dt) { /* inside the window */
             sum += lg;
-            sum2 += lg * lg;
             bsum[m * 4 / 40] += lg; /* 40 intervals in 4 batches */
             m++;
         }
@@ -420,7 +419,6 @@ static void test_rotating_state(void) {
          * means measure: 4 standard errors of the sum (independent errors add in quadrature),
          * plus Heun's O(dt^2) error, (w dt)^2 = 3e-4 relative. */
         size_t g0 = 0;
-        int good = 1;
         for (size_t g = 0; g0 < K; g++) {
             const size_t g1 = g0 + (g == 0 ? 3 : 4);
             double got = 0.0, exp = 0.0, var = 0.0;
@@ -430,9 +428,8 @@ static void test_rotating_state(void) {
                 var += se[c] * se[c];
             }
             const double tol = 4.0 * sqrt(var) + 3e-4 * fabs(exp) + 1e-6;
-            good &= tu_check(fabs(got - exp) <= tol, "rotating state: exponents vs roots",
-                             "columns %zu..%zu: %.6f against %.6f (tol %.3g)", g0, g1 - 1, got, exp,
-                             tol);
+            tu_check(fabs(got - exp) <= tol, "rotating state: exponents vs roots",
+                     "columns %zu..%zu: %.6f against %.6f (tol %.3g)", g0, g1 - 1, got, exp, tol);
             g0 = g1;
         }
     }
