@@ -3,15 +3,18 @@
  * "Lyapunov exponents") against the plain run: thread CPU seconds per Heun step (ds_swarm_step,
  * 1 thread) of the paper's model (a = 2, truncated Gaussian 2 +- 0.5, dt = 0.01) without and with
  * K = 1, 4, 8 tangent copies (QR every 1.0 time unit, its cost included), and the ratio against
- * the issue's target K + 1; last, the ratio without any QR (the copies' steps alone). Each figure
- * is the best of 3 rounds, the four cases timed in turn in each round (a drifting machine then
- * shifts them alike), each over whole blocks of 16 steps for at least 0.3 s after 64 steps of
+ * the issue's target K + 1; last, the ratio without any QR (the copies' steps alone); then the
+ * long-pair kernel alone on the swarm's ring and on a copy's (the same kernel, the same cost). Each
+ * figure is the best of 3 rounds, the four cases timed in turn in each round (a drifting machine
+ * then shifts them alike), each over whole blocks of 16 steps for at least 0.3 s after 64 steps of
  * warm-up. A benchmark, not a test: it asserts nothing. Usage: bench_lyapunov [N ...]   (default 50
  * 150 1000).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "bench_util.h"
+#include "swarm_internal.h"
+#include "lyapunov.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -46,6 +49,35 @@ static double per_step(size_t n, size_t k, double interval) {
     return el / (double)steps;
 }
 
+/* The long-pair kernel alone (ds__pairs_long, 50 blocks, best of 5) on the swarm's ring and on
+ * copy 0's, through the copies' view of the pairs, after 320 steps: seconds per block of each. */
+static void kernel_alone(size_t n, double out[2]) {
+    ds_params p = ds_params_default();
+    p.n = n;
+    p.delay.sigma = 0.5;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds_swarm *s = NULL;
+    ds_lyapunov_params lp;
+    ds_lyapunov_params_default(&lp);
+    out[0] = out[1] = INFINITY;
+    if (ds_swarm_create(&p, &s) != DS_OK || ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0)) {
+        ds_swarm_free(s);
+        return;
+    }
+    bench_time_steps(s, 320, bench_cpu_now);
+    ds__pairs view = s->pairs;
+    view.block = s->lyap->block;
+    for (int r = 0; r < 5; r++)
+        for (int w = 0; w < 2; w++) {
+            const double t0 = bench_cpu_now();
+            for (size_t q = 0; q < 50; q++)
+                ds__pairs_long(w ? &view : &s->pairs, w ? s->lyap->hist : s->hist,
+                               (q * DS__BLOCK + 1) % s->pairs.L, 1);
+            out[w] = fmin(out[w], (bench_cpu_now() - t0) / 50.0);
+        }
+    ds_swarm_free(s);
+}
+
 static void bench(size_t n) {
     static const size_t ks[7] = {0, 1, 4, 8, 1, 4, 8};
     double best[7];
@@ -59,6 +91,11 @@ static void bench(size_t n) {
                best[c] * 1e6, best[c] / best[0], (double)(ks[c] + 1),
                best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE ",
                best[c + 3] / best[0]);
+    double kern[2];
+    kernel_alone(n, kern);
+    printf("%6zu  the long-pair kernel alone: %.1f us per block on the swarm's ring, %.1f on a "
+           "copy's (%.3f)\n",
+           n, kern[0] * 1e6, kern[1] * 1e6, kern[1] / kern[0]);
     fflush(stdout);
 }
 

@@ -628,7 +628,8 @@ typedef ds_status (*ds_split_fn)(void *ctx, const ds_split_info *info, const dou
  * stated. size 1 with fn NULL undoes a split. DS_ERR_INVALID for a bad rank or size, a NULL fn
  * with size > 1, and for a swarm whose sums are not those chunks: a communication graph other
  * than the complete one, a finite signal speed, repulsion or time-varying delays (their kernels
- * run whole; use one process); DS_ERR_NOMEM when the chunks' buffers cannot be had. A fixed
+ * run whole; use one process); DS_ERR_STATE for a swarm with tangent copies
+ * (ds_swarm_lyapunov_start); DS_ERR_NOMEM when the chunks' buffers cannot be had. A fixed
  * delay (sigma = 0) takes the O(N) sum, which is not split: nothing is exchanged then. */
 DS_API ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx);
 

@@ -185,7 +185,7 @@ static void first_vector(size_t n, double *z) {
         }
 }
 
-static void test_two_trajectories(ds_noise_kind kind) {
+static void test_two_trajectories(ds_noise_kind kind, int graph) {
     const size_t N = 4;
     const double dt = 0.01, T = 1.0, t1 = 20.0, t2 = 60.0, eps = 1e-7;
     ds_params p = ds_params_default();
@@ -197,6 +197,11 @@ static void test_two_trajectories(ds_noise_kind kind) {
     p.initial_velocity = DS_VELOCITY_UNIT;
     p.noise = 0.02;
     p.noise_kind = kind;
+    if (graph) { /* the links' kernel: Erdos-Renyi, p = 0.7, without noise */
+        p.graph = DS_GRAPH_ER;
+        p.graph_p = 0.7;
+        p.noise = 0.0;
+    }
     ds_swarm *a = make(&p), *plain = make(&p);
     double x[16], z[16], zz = 0.0;
     if (a) {
@@ -262,8 +267,8 @@ static void test_two_trajectories(ds_noise_kind kind) {
      * leaves a factor 50; both must also lie within each other's standard errors. */
     tu_check(ok && fabs(e[0] - lam) < 1e-5 && fabs(e[0] - lam) <= fmin(se[0], se2),
              "two trajectories: the largest exponent",
-             "%s noise: tangent %.10g +- %.3g, two trajectories %.10g +- %.3g",
-             ds_noise_kind_name(kind), e[0], se[0], lam, se2);
+             "%s noise, graph %d: tangent %.10g +- %.3g, two trajectories %.10g +- %.3g",
+             ds_noise_kind_name(kind), graph, e[0], se[0], lam, se2);
     ds_swarm_free(a);
     ds_swarm_free(b);
     ds_swarm_free(plain);
@@ -438,18 +443,19 @@ static void test_rotating_state(void) {
 
 /* ---------------------------------------------------------------- 4. threads and refusals */
 
-static int threads_run(int threads, double *e) {
+static int threads_run(int threads, ds_stencils st, double *e) {
     ds_params p = ds_params_default();
     p.n = 600; /* several chunks of rows (checked below) */
     p.a = 1.0;
     p.delay.mu = 0.3;
     p.delay.sigma = 0.2;
     p.threads = threads;
+    p.stencils = st;
     p.initial_velocity = DS_VELOCITY_UNIT;
     ds_swarm *s = make(&p);
     ds_stop_reason why;
-    int ok = s && s->pairs.nchunks > 1 && s->pairs.nshort > 0 && start(s, 3, 0.1) &&
-             ds_swarm_set_window(s, 0.0, 1.0) == DS_OK &&
+    int ok = s && s->pairs.nchunks > 1 && (st != DS_STENCILS_REGENERATE || s->pairs.regen) &&
+             s->pairs.nshort > 0 && start(s, 3, 0.1) && ds_swarm_set_window(s, 0.0, 1.0) == DS_OK &&
              ds_swarm_integrate(s, 1.0, NULL, NULL, &why) == DS_OK &&
              ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
     ds_swarm_free(s);
@@ -457,10 +463,13 @@ static int threads_run(int threads, double *e) {
 }
 
 static void test_threads(void) {
-    double e1[3], e2[3];
-    int ok = threads_run(1, e1) && threads_run(2, e2);
+    double e1[3], e2[3], e3[3];
+    int ok = threads_run(1, DS_STENCILS_STORED, e1) && threads_run(2, DS_STENCILS_STORED, e2);
     tu_check(ok && !memcmp(e1, e2, sizeof e1), "1 and 2 threads: the same bits",
              "%.17g %.17g / %.17g %.17g", e1[0], ok ? e2[0] : 0.0, e1[2], ok ? e2[2] : 0.0);
+    ok = threads_run(2, DS_STENCILS_REGENERATE, e3);
+    tu_check(ok && !memcmp(e1, e3, sizeof e1), "regenerated stencils: the same bits",
+             "%.17g / %.17g", e1[0], ok ? e3[0] : 0.0);
 }
 
 static void test_refusals(void) {
@@ -523,8 +532,9 @@ static void test_refusals(void) {
 
 int main(void) {
     test_free_agents();
-    test_two_trajectories(DS_NOISE_VELOCITY);
-    test_two_trajectories(DS_NOISE_HEADING);
+    test_two_trajectories(DS_NOISE_VELOCITY, 0);
+    test_two_trajectories(DS_NOISE_HEADING, 0);
+    test_two_trajectories(DS_NOISE_VELOCITY, 1);
     test_rotating_state();
     test_threads();
     test_refusals();

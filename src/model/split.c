@@ -83,6 +83,8 @@ ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, vo
     if (!s || size < 1 || rank < 0 || rank >= size || (size > 1 && !fn) ||
         ds_params_split_field(&s->p) != DS_PARAM_NONE)
         return DS_ERR_INVALID;
+    if (s->lyap) /* the tangent copies' sums are not split (lyapunov.c) */
+        return DS_ERR_STATE;
     ds__pairs *pp = &s->pairs;
     if (size == 1 && !fn)
         return unsplit(pp);
