@@ -684,7 +684,8 @@ DS_API void ds_split_fold(double *sum, const double *partial, size_t nlocal, siz
  * same realisation (additive velocity noise drops out, the heading's rotation rotates dv).
  */
 typedef struct {
-    size_t k;        /* exponents, 1 .. 4N; default 1 */
+    size_t k;        /* exponents, 1 .. 4N; default 1. Memory: K history rings and block
+                        buffers like the swarm's, K N (4 L + 32) doubles, and 2 K^2 + K more */
     double interval; /* time between re-orthonormalisations, > 0, rounded to whole steps (at
                         least 1); default 1.0 */
     uint64_t seed;   /* the copies' initial vectors; default 1 */
@@ -712,7 +713,8 @@ DS_API ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *
                                          ds_param_id *field, char *msg, size_t msg_len);
 /* The K exponents (in the order of the QR's columns, largest first once converged) and their
  * standard errors by batch means (NaN with fewer than 2 intervals), each K doubles (either may
- * be NULL: info alone gives K); info may be NULL. DS_ERR_STATE without tangents or without an interval averaged. */
+ * be NULL: info alone gives K); info may be NULL. DS_ERR_STATE without tangents or without an
+ * interval averaged. */
 DS_API ds_status ds_swarm_lyapunov(const ds_swarm *s, double *exponents, double *stderrs,
                                    ds_lyapunov_info *info);
 
