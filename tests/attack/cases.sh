@@ -177,7 +177,7 @@ SCALAR_BAD=("0x10" " 1" "1 " "nan" "1e309" "1e-400" "1.5abc" "")
 numeric_options() {
   case $1 in
   simulate) echo agents coupling mu sigma delay-min box seed delay-seed dt t-end threads max-memory \
-    ring-fraction speed-tol alignment every snapshots snapshot-spacing ;;
+    ring-fraction speed-tol alignment every snapshots snapshot-spacing lyapunov lyapunov-interval ;;
   sweep) echo realizations delay-min box seed delay-seed dt t-end max-memory ring-fraction \
     speed-tol alignment threads ;;
   continue) echo agents coupling mu seed delay-seed dt t-step window-fraction ;;
