@@ -2,7 +2,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * param_option.c - a library check's failed field named by its option: the option of each
- * ds_param_id (from the one registry, DS_PARAM_ID_LIST) and the check of a run's parameters
+ * ds_param_id (from the one registry, DS_PARAM_REGISTRY) and the check of a run's parameters
  * that reports through it. Used by every command and by the --delay-law parser, so it sits apart
  * from the option tables (which use that parser): no circle of calls.
  */
@@ -11,11 +11,13 @@
 
 #include <stddef.h>
 
-/* The option of each id (DS_PARAM_ID_LIST): its own, or "--" and the id's name where the row
- * has DS_PARAM_OPT_SAME (the empty string, whose size is 1). */
-#define OPTION_ROW(id, name, option) [DS_PARAM_##id] = sizeof(option) == 1 ? "--" name : (option),
+/* The option of each id (the OPTION of its row of DS_PARAM_REGISTRY): its own, none (NULL), or
+ * "--" and the dashed NAME where the row has "" (the empty string, whose size is 1). */
+#define OPTION_ROW(tag, id, name, option, ...)                                                     \
+    DS__PARAM_ID_##tag([DS_PARAM_##id] =                                                           \
+                           sizeof(option) == 1 ? "--" DS__PARAM_DASHED name : (option), )
 const char *cli_param_option(ds_param_id id) {
-    static const char *const options[DS_PARAM_COUNT] = {DS_PARAM_ID_LIST(OPTION_ROW)};
+    static const char *const options[DS_PARAM_COUNT] = {DS_PARAM_REGISTRY(OPTION_ROW)};
     return (unsigned)id < DS_PARAM_COUNT ? options[id] : NULL;
 }
 #undef OPTION_ROW

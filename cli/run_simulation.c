@@ -169,20 +169,11 @@ static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double 
     return 0;
 }
 
-/* The JSON key of a parameter row whose name in the files differs from the JSON summaries'. */
-static const char *json_key(const char *name) {
-    static const char *const renamed[][2] = {{"n", "N"}, {"delay_kind", "delays"}};
-    for (size_t q = 0; q < sizeof renamed / sizeof renamed[0]; q++)
-        if (!strcmp(name, renamed[q][0]))
-            return renamed[q][1];
-    return name;
-}
-
 /* Row f (number k of the table) of p as a JSON member: an enum by its name, a seed as a whole
  * number, a size or flag as the whole number its double value gives (exact below 2^53). */
 static void write_json_param(cli_json *j, size_t k, const ds_param_info *f, const ds_params *p) {
     const void *at = (const unsigned char *)p + f->offset;
-    const char *key = json_key(f->name);
+    const char *key = f->key;
     int iv = 0;
     switch (f->type) {
     case DS_PTYPE_DOUBLE:

@@ -354,14 +354,14 @@ typedef struct {
 DS_API ds_params ds_params_default(void);
 
 /* The field of ds_params that a failed check is about (so that a caller maps it to its own
- * option name without reading the message): one row each of DS_PARAM_ID_LIST
- * (delayswarm_params.h), which gives the fields of each. */
-#define DS__PARAM_ENUM(id, name, option) DS_PARAM_##id,
-typedef enum { DS_PARAM_ID_LIST(DS__PARAM_ENUM) DS_PARAM_COUNT } ds_param_id;
+ * option name without reading the message): the ID and IDF rows of DS_PARAM_REGISTRY
+ * (delayswarm_params.h), in row order; the rows give the fields of each. */
+#define DS__PARAM_ENUM(tag, id, ...) DS__PARAM_ID_##tag(DS_PARAM_##id, )
+typedef enum { DS_PARAM_REGISTRY(DS__PARAM_ENUM) DS_PARAM_COUNT } ds_param_id;
 #undef DS__PARAM_ENUM
 
-/* The id's name in DS_PARAM_ID_LIST ("n", "a", "dt", ..., "delay-min", ..., "stencils";
- * "parameters" for DS_PARAM_NONE or an unknown id). */
+/* The id's name, the dashed form of its row's NAME ("n", "a", "delay-kind", "mu", ...,
+ * "delay-min", ..., "alignment"; "parameters" for DS_PARAM_NONE or an unknown id). */
 DS_API const char *ds_param_name(ds_param_id id);
 
 /* The table of the resolved parameters (the one list behind the H5MD "parameters" group and the
@@ -380,6 +380,8 @@ typedef struct {
     ds_param_type type; /* how the field is stored */
     size_t offset;      /* offsetof(ds_params, field) */
     unsigned kinds;     /* bit k: a parameter of ds_delay_kind k only; 0: of every run */
+    const char *key;    /* the JSON summary's and the sweep signature's key: name, except "N"
+                           (n) and "delays" (delay_kind), the older keys kept in those files */
 } ds_param_info;
 
 /* Row k (0, 1, ...) of the table into *out: 1, or 0 (out untouched) past the last row. */

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # one_validation.py - one validation for every front end (issue 30, deliverable 3): for each
-# parameter id of the registry (DS_PARAM_ID_LIST, read from include/delayswarm_params.h), the same
+# parameter id of the registry (DS_PARAM_REGISTRY, read from include/delayswarm_params.h), the same
 # bad values are given to the CLI (`delayswarm simulate ... OPTION VALUE`) and to Python
 # (Swarm(**{keyword: value}), or summary() and integrate() for the thresholds and t_end). Both
 # must refuse alike: exit 2 with one line naming the id's option, and a ValueError (TypeError for
@@ -25,40 +25,29 @@ BASE = ["simulate", "--quiet", "-N", "6", "--t-end", "0.05"]
 
 
 def registry():
-    """[(ID, name, option)] of DS_PARAM_ID_LIST, in enum order."""
+    """[(TAG, ID, name words, option)] of DS_PARAM_REGISTRY's rows, in row order."""
     text = open(os.path.join(SRC, "include", "delayswarm_params.h")).read()
-    rows = re.findall(r'X\((\w+), "([\w-]+)", (NULL|DS_PARAM_OPT_SAME|"[\w-]+")\)', text)
+    rows = re.findall(r'X\((ID|IDF|FLD),\s*(\w+),\s*\(([\w, ]+)\),\s*(NULL|""|"[\w-]+"|_),', text)
     out = []
-    for ident, name, opt in rows:
-        option = None if opt == "NULL" else "--" + name if opt == "DS_PARAM_OPT_SAME" else opt[1:-1]
-        out.append((ident, name, option))
+    for tag, ident, words, opt in rows:
+        words = [w.strip() for w in words.split(",")]
+        name = "-".join(words)
+        option = None if opt in ("NULL", "_") else "--" + name if opt == '""' else opt[1:-1]
+        out.append((tag, ident, words, option))
     return out
 
 
-REG = registry()
+ROWS = registry()
+# The ids in enum order (the ID and IDF rows), with their dashed names and options.
+REG = [(ident, "-".join(words), option) for tag, ident, words, option in ROWS if tag != "FLD"]
 OPTION = {ident: opt for ident, _, opt in REG}
 # The CLI's options that set a field of an id with another option (--noise-kind: NOISE's kind).
 OPTION_OF = {opt: opt for opt in OPTION.values() if opt}
 OPTION_OF["--noise-kind"] = "--noise"
-BY_NAME = {name.replace("-", "_"): ident for ident, name, _ in REG}
-# Python keywords of ds_params fields that belong to an id of another name (the registry's
-# comments: DELAY_KIND is delay.kind, WINDOW window_t1/_t2, ...).
-BY_NAME.update(
-    {
-        "delay_kind": "DELAY_KIND",
-        "window_t1": "WINDOW",
-        "window_t2": "WINDOW",
-        "graph_p": "GRAPH",
-        "graph_k": "GRAPH",
-        "graph_beta": "GRAPH",
-        "modulation_eps": "MODULATION",
-        "modulation_omega": "MODULATION",
-        "noise_kind": "NOISE",
-        "shape": "DELAY_LAW",
-        "scale": "DELAY_LAW",
-        "t_end": "T_END",
-    }
-)
+# Every Python keyword (a row's words joined by '_') to the id its checks report under: the
+# field rows name theirs (window_t1: WINDOW, shape: DELAY_LAW, noise_kind: NOISE, ...).
+BY_NAME = {"_".join(words): ident for _, ident, words, _ in ROWS}
+assert len(REG) > 30 and BY_NAME["window_t1"] == "WINDOW" and BY_NAME["delay_min"] == "DELAY_MIN"
 
 tmp = tempfile.mkdtemp()
 

@@ -293,64 +293,101 @@ static ds_status laplace_lognormal(const ds_delay_dist *d, double _Complex lambd
     return DS_OK;
 }
 
-static ds_status other_law(const ds_delay_dist *d, ds_laplace_kind kind, double _Complex lambda,
-                           double _Complex *l, double _Complex *dl) {
-    if (kind == DS_LAPLACE_APPROX) {
-        double m = ds_delay_dist_mean(d), v = ds_delay_dist_variance(d);
-        *l = cexp(-lambda * m + 0.5 * lambda * lambda * v);
-        *dl = (-m + lambda * v) * *l;
-        return DS_OK;
-    }
-    switch (d->kind) {
-    case DS_DELAY_UNIFORM:
-        *l = *dl = 0.0;
-        add_uniform(d->lo, d->hi, 1.0, lambda, l, dl);
-        return DS_OK;
-    case DS_DELAY_GAMMA:
-        return gamma_lt(d->shape, d->scale, d->shift, lambda, l, dl);
-    case DS_DELAY_EXPONENTIAL:
-        return gamma_lt(1.0, d->mean, d->shift, lambda, l, dl);
-    case DS_DELAY_MIXTURE:
-        return mixture_lt(d, lambda, l, dl);
-    case DS_DELAY_EMPIRICAL:
-        return empirical_lt(d, lambda, l, dl);
-    case DS_DELAY_LOGNORMAL:
-        return laplace_lognormal(d, lambda, l, dl);
-    default:
-        return DS_ERR_INVALID;
-    }
+/* One law's transform L and its derivative at lambda (finite), for a law already checked. */
+typedef ds_status lt_fn(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
+                        double _Complex *dl);
+
+/* The fixed delay (and a Gaussian of scale 0): exp(-lambda mu), the same for both kinds. */
+static ds_status point_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
+                          double _Complex *dl) {
+    *l = cexp(-lambda * d->mu);
+    *dl = -d->mu * *l;
+    return DS_OK;
 }
+
+/* The truncated Gaussian's exact transform (the header's completed square). */
+static ds_status gauss_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
+                          double _Complex *dl) {
+    if (d->sigma == 0.0)
+        return point_lt(d, lambda, l, dl);
+    double al, be, g2, s = d->sigma;
+    gauss_bounds(d, &al, &be, &g2);
+    double z = creal(scaled_mass(d, al, be, g2, 0.0));
+    *l = scaled_mass(d, al, be, g2, lambda) / z;
+    /* d/dlambda of exp(E) Phi(gam + lambda s) is E' exp(E) Phi + s exp(E) phi(zeta), and
+     * exp(E) phi(zeta) = exp(-gam^2/2 - lambda t) / sqrt(2 pi): no special functions. */
+    double _Complex edge = 0.0;
+    if (!isinf(be))
+        edge += cexp(-0.5 * (be * be - g2) - lambda * d->upper);
+    edge -= cexp(-0.5 * (al * al - g2) - lambda * d->lower);
+    *dl = (-d->mu + lambda * s * s) * *l + s * INV_SQRT_2PI * edge / z;
+    return DS_OK;
+}
+
+/* The Gaussian's DS_LAPLACE_APPROX: the untruncated Gaussian of location mu and scale sigma. */
+static ds_status gauss_approx_lt(const ds_delay_dist *d, double _Complex lambda,
+                                 double _Complex *l, double _Complex *dl) {
+    if (d->sigma == 0.0)
+        return point_lt(d, lambda, l, dl);
+    double s2 = d->sigma * d->sigma;
+    *l = cexp(-lambda * d->mu + 0.5 * lambda * lambda * s2);
+    *dl = (-d->mu + lambda * s2) * *l;
+    return DS_OK;
+}
+
+/* Another law's DS_LAPLACE_APPROX: the Gaussian of its mean and variance. */
+static ds_status moments_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
+                            double _Complex *dl) {
+    double m = ds_delay_dist_mean(d), v = ds_delay_dist_variance(d);
+    *l = cexp(-lambda * m + 0.5 * lambda * lambda * v);
+    *dl = (-m + lambda * v) * *l;
+    return DS_OK;
+}
+
+static ds_status uniform_law_lt(const ds_delay_dist *d, double _Complex lambda,
+                                double _Complex *l, double _Complex *dl) {
+    *l = *dl = 0.0;
+    add_uniform(d->lo, d->hi, 1.0, lambda, l, dl);
+    return DS_OK;
+}
+
+static ds_status gamma_law_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
+                              double _Complex *dl) {
+    return gamma_lt(d->shape, d->scale, d->shift, lambda, l, dl);
+}
+
+static ds_status exponential_law_lt(const ds_delay_dist *d, double _Complex lambda,
+                                    double _Complex *l, double _Complex *dl) {
+    return gamma_lt(1.0, d->mean, d->shift, lambda, l, dl);
+}
+
+/* Every law's transforms by its kind (DS_LAPLACE_EXACT, DS_LAPLACE_APPROX); none for the
+ * matrix. */
+static const struct {
+    lt_fn *exact, *approx;
+} transforms[DS_DELAY_KIND_COUNT] = {
+    [DS_DELAY_FIXED] = {point_lt, point_lt},
+    [DS_DELAY_TRUNC_GAUSS] = {gauss_lt, gauss_approx_lt},
+    [DS_DELAY_UNIFORM] = {uniform_law_lt, moments_lt},
+    [DS_DELAY_GAMMA] = {gamma_law_lt, moments_lt},
+    [DS_DELAY_LOGNORMAL] = {laplace_lognormal, moments_lt},
+    [DS_DELAY_EXPONENTIAL] = {exponential_law_lt, moments_lt},
+    [DS_DELAY_MIXTURE] = {mixture_lt, moments_lt},
+    [DS_DELAY_EMPIRICAL] = {empirical_lt, moments_lt},
+};
 
 /* The transform of a law already checked (ds_delay_dist_laplace_eval without the check). */
 static ds_status laplace_kind(const ds_delay_dist *d, ds_laplace_kind kind, double _Complex lambda,
                               double _Complex *L, double _Complex *dL) {
     if (!isfinite(creal(lambda)) || !isfinite(cimag(lambda)))
         return DS_ERR_INVALID;
+    if (!((unsigned)d->kind < DS_DELAY_KIND_COUNT) || !transforms[d->kind].exact)
+        return DS_ERR_INVALID;
+    lt_fn *f = kind == DS_LAPLACE_APPROX ? transforms[d->kind].approx : transforms[d->kind].exact;
     double _Complex l, dl;
-    if (ds__law_table(d->kind)) {
-        ds_status st = other_law(d, kind, lambda, &l, &dl);
-        if (st != DS_OK)
-            return st;
-    } else if (is_point(d)) {
-        l = cexp(-lambda * d->mu);
-        dl = -d->mu * l;
-    } else if (kind == DS_LAPLACE_APPROX) {
-        double s2 = d->sigma * d->sigma;
-        l = cexp(-lambda * d->mu + 0.5 * lambda * lambda * s2);
-        dl = (-d->mu + lambda * s2) * l;
-    } else {
-        double al, be, g2, s = d->sigma;
-        gauss_bounds(d, &al, &be, &g2);
-        double z = creal(scaled_mass(d, al, be, g2, 0.0));
-        l = scaled_mass(d, al, be, g2, lambda) / z;
-        /* d/dlambda of exp(E) Phi(gam + lambda s) is E' exp(E) Phi + s exp(E) phi(zeta), and
-         * exp(E) phi(zeta) = exp(-gam^2/2 - lambda t) / sqrt(2 pi): no special functions. */
-        double _Complex edge = 0.0;
-        if (!isinf(be))
-            edge += cexp(-0.5 * (be * be - g2) - lambda * d->upper);
-        edge -= cexp(-0.5 * (al * al - g2) - lambda * d->lower);
-        dl = (-d->mu + lambda * s * s) * l + s * INV_SQRT_2PI * edge / z;
-    }
+    ds_status st = f(d, lambda, &l, &dl);
+    if (st != DS_OK)
+        return st;
     if (L)
         *L = l;
     if (dL)
@@ -482,27 +519,12 @@ void ds__support(const ds_delay_dist *d, double tail, double *lo, double *hi) {
 }
 
 void ds__delay_cell(const ds_delay_dist *d, double c, double e, double *mass, double *m1) {
-    const ds__law *law = ds__law_table(d->kind);
-    if (law) {
-        law->cell(d, c, e, mass, m1);
-        return;
-    }
-    if (is_point(d)) {
-        *mass = c <= d->mu && d->mu < e ? 1.0 : 0.0;
-        *m1 = *mass * d->mu;
-        return;
-    }
-    /* Inside the truncation (always so for cells of ds__support) these are the mean field's
-     * formulas of old, bit for bit: int (tau - mu) rho = s^2 (rho(c) - rho(e)). */
-    c = fmax(c, d->lower);
-    e = fmin(e, d->upper);
-    if (!(e > c)) {
+    const ds__law *law = ds__law_of(d->kind);
+    if (!law) { /* the matrix: no law, no cells */
         *mass = *m1 = 0.0;
         return;
     }
-    double mu = d->mu, s2 = d->sigma * d->sigma;
-    *mass = ds_delay_dist_cdf(d, e) - ds_delay_dist_cdf(d, c);
-    *m1 = mu * *mass + s2 * (ds_delay_dist_pdf(d, c) - ds_delay_dist_pdf(d, e));
+    law->cell(d, c, e, mass, m1);
 }
 
 void ds__gauss_legendre(size_t n, double lo, double hi, double *x, double *w) {

@@ -1,9 +1,9 @@
 /*
  * sweep_internal.h - the state of a ds_sweep shared by the files of the sweep engine:
  *   sweep_spec.c     spec defaults, checks, the plan
- *   sweep_signature.c  the table of the fixed parameters (the model's named by their rows of
- *                    src/model/params.def), the serialisation (signature, files, comparison),
- *                    the readers' collection of parameters, diff
+ *   sweep_signature.c  the table of the fixed parameters (the model's from their rows of the
+ *                    registry, DS_PARAM_REGISTRY), the serialisation (signature, files,
+ *                    comparison), the readers' collection of parameters, diff
  *   sweep_model.c    the model and the extra axes: which rows of the model's parameter table
  *                    (src/model/param_table.c) a sweep signs, varies or refuses, their values
  *   sweep_run.c      one run, the runs of a shard on OpenMP threads, recording

@@ -15,39 +15,40 @@
 /* ---------------------------------------------------------------- the fixed parameters */
 
 typedef struct {
-    const char *name; /* NULL: the model parameter's at off (params.def, ds__param_key) */
+    const char *name; /* NULL: the model parameter's at off (its registry row, ds__param_key) */
     ds__pv_kind kind;
     int axis;
     size_t off; /* in ds_params, where name is NULL */
 } pdesc;
 
-#define MODEL(field) NULL, .off = offsetof(ds_params, field)
+/* The registry's rows with SIG S(P) (DS_PARAM_REGISTRY): a field row is the model parameter at
+ * its offset, signed as a double (its seeds as u64), an axis for N, a, mu and sigma; an id row
+ * (t_end, the classification's thresholds) a double of the spec named by the row's NAME. */
+#define SIG_KIND_SIZE DS__PV_F64
+#define SIG_KIND_F64 DS__PV_F64
+#define SIG_KIND_U64 DS__PV_U64
+#define SIG_AXIS(p) (DS_SWEEP_P_##p >= DS_SWEEP_P_AGENTS && DS_SWEEP_P_##p <= DS_SWEEP_P_SIGMA)
+#define SIG_FIELD(name, field, type, p)                                                            \
+    [DS_SWEEP_P_##p] = {NULL, SIG_KIND_##type, SIG_AXIS(p), offsetof(ds_params, field)},
+#define SIG_ID_ID(name, field, type, p) [DS_SWEEP_P_##p] = {DS__PARAM_UNDER name, DS__PV_F64, 0, 0},
+#define SIG_ID_IDF SIG_FIELD
+#define SIG_ID_FLD SIG_FIELD
+#define SIG_1(tag, name, field, type, p) SIG_ID_##tag(name, field, type, p)
+#define SIG_0(...)
+#define SIG_(tag, name, field, type, on, p) SIG_##on(tag, name, field, type, p)
+#define SIG_FWD(...) SIG_(__VA_ARGS__)
+#define SIG_ROW(tag, id, name, option, field, type, json, kinds, ckpt, sig)                        \
+    SIG_FWD(tag, name, field, type, DS__PARAM_SIG_##sig)
 
 /* Indexed by ds_sweep_param: the order of the signature, the files and the comparison. */
 static const pdesc params[DS_SWEEP_P_COUNT] = {
     [DS_SWEEP_P_VERSION] = {"format_version", DS__PV_U64, 0, 0},
-    [DS_SWEEP_P_AGENTS] = {.name = MODEL(n), .kind = DS__PV_F64, .axis = 1},
-    [DS_SWEEP_P_COUPLING] = {.name = MODEL(a), .kind = DS__PV_F64, .axis = 1},
-    [DS_SWEEP_P_MU] = {.name = MODEL(delay.mu), .kind = DS__PV_F64, .axis = 1},
-    [DS_SWEEP_P_SIGMA] = {.name = MODEL(delay.sigma), .kind = DS__PV_F64, .axis = 1},
     [DS_SWEEP_P_REALIZATIONS] = {"R", DS__PV_U64, 0, 0},
-    [DS_SWEEP_P_DT] = {.name = MODEL(dt), .kind = DS__PV_F64, .axis = 0},
-    [DS_SWEEP_P_T_END] = {"t_end", DS__PV_F64, 0, 0},
-    [DS_SWEEP_P_WINDOW_T1] = {.name = MODEL(window_t1), .kind = DS__PV_F64, .axis = 0},
-    [DS_SWEEP_P_WINDOW_T2] = {.name = MODEL(window_t2), .kind = DS__PV_F64, .axis = 0},
-    [DS_SWEEP_P_BOX] = {.name = MODEL(box), .kind = DS__PV_F64, .axis = 0},
-    [DS_SWEEP_P_DELAY_MIN] = {.name = MODEL(delay.lower), .kind = DS__PV_F64, .axis = 0},
-    [DS_SWEEP_P_DELAY_MAX] = {.name = MODEL(delay.upper), .kind = DS__PV_F64, .axis = 0},
-    [DS_SWEEP_P_SEED] = {.name = MODEL(seed), .kind = DS__PV_U64, .axis = 0},
-    [DS_SWEEP_P_DELAY_SEED] = {.name = MODEL(delay_seed), .kind = DS__PV_U64, .axis = 0},
     [DS_SWEEP_P_INITIAL_MODE] = {"initial_mode", DS__PV_U64, 0, 0},
-    [DS_SWEEP_P_RING_FRACTION] = {"ring_fraction", DS__PV_F64, 0, 0},
-    [DS_SWEEP_P_SPEED_TOL] = {"speed_tol", DS__PV_F64, 0, 0},
-    [DS_SWEEP_P_ALIGNMENT] = {"alignment", DS__PV_F64, 0, 0},
     [DS_SWEEP_P_ICS] = {"ics", DS__PV_U64, 0, 0},
-};
+    DS_PARAM_REGISTRY(SIG_ROW)};
 
-/* The name of fixed parameter k: its own, or its model parameter's row in params.def. */
+/* The name of fixed parameter k: its own, or its model parameter's registry row. */
 static const char *pname(size_t k) {
     return params[k].name ? params[k].name : ds__param_key(params[k].off);
 }

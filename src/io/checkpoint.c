@@ -21,7 +21,6 @@
  */
 #include "swarm_internal.h"
 #include "atomic.h"
-#include "params.def"
 
 #include <limits.h>
 #include <math.h>
@@ -38,8 +37,8 @@
 #define CKPT_HEAD 16 /* magic, version, endianness */
 /* Ring slots: the delay of ds_params_check's bound (1e9 steps) plus the stencil and a block. */
 #define CKPT_MAX_L (1000000000ull + 4 + DS__BLOCK)
-/* Measured delays of an empirical law: far more than anyone measures, far less than wraps. */
-#define CKPT_MAX_SAMPLES 1000000000ull
+/* The registry's CK(MAX) of nsamples, 1e9 measured delays of an empirical law: far more than
+ * anyone measures, far less than wraps. */
 #define FNV_OFFSET 0xcbf29ce484222325ull
 
 _Static_assert(sizeof(ds_delay_kind) == sizeof(int) && sizeof(ds_history_kind) == sizeof(int) &&
@@ -66,15 +65,19 @@ typedef struct {
     { name, t, IN_SWARM, 0, c, offsetof(struct ds_swarm, m), mx }
 #define FV(name, m, t, mx)                                                                         \
     { name, t, IN_SWARM, 1, 1, offsetof(struct ds_swarm, m), mx }
-/* A row of params.def: stored when its CKPT is 1, as T_INT for the enums. */
+/* A field row of the registry (DS_PARAM_REGISTRY) with CKPT CK(MAX): stored, as T_INT for the
+ * enums, named by its field's spelling. */
 #define CK_TYPE(pt)                                                                                \
     ((pt) == DS__PT_F64 ? T_F64 : (pt) == DS__PT_U64 ? T_U64 : (pt) == DS__PT_SIZE ? T_SIZE : T_INT)
 #define PARAM_ROW_1(field, type, ckmax) FP(#field, field, CK_TYPE(DS__PT_##type), ckmax),
 #define PARAM_ROW_0(field, type, ckmax)
-#define PARAM_ROW(field, type, name, json, kinds, ckpt, ckmax) PARAM_ROW_##ckpt(field, type, ckmax)
+#define PARAM_ROW_(field, type, stored, ckmax) PARAM_ROW_##stored(field, type, ckmax)
+#define PARAM_ROW_FWD(...) PARAM_ROW_(__VA_ARGS__)
+#define PARAM_ROW(tag, id, name, option, field, type, json, kinds, ckpt, sig)                      \
+    DS__PARAM_FIELD_##tag(PARAM_ROW_FWD(field, type, DS__PARAM_CK_##ckpt))
 
 static const field fields[] = {
-    DS__PARAM_ROWS(PARAM_ROW) /* every checkpointed row of params.def, named by its field */
+    DS_PARAM_REGISTRY(PARAM_ROW) /* every checkpointed field row of the registry */
     FV("ring_slots", pairs.L, T_SIZE, CKPT_MAX_L),
     FV("signal_links", sig_links, T_SIZE, 1ull << 62),
     FS("k", k, T_U64, 1, 4503599627370496ull /* DS_MAX_STEPS */),

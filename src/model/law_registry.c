@@ -20,7 +20,3 @@ static const ds__law *const laws[DS_DELAY_KIND_COUNT] = {
 const ds__law *ds__law_of(ds_delay_kind kind) {
     return kind >= 0 && kind < DS_DELAY_KIND_COUNT ? laws[kind] : NULL;
 }
-
-const ds__law *ds__law_table(ds_delay_kind kind) {
-    return kind == DS_DELAY_FIXED || kind == DS_DELAY_TRUNC_GAUSS ? NULL : ds__law_of(kind);
-}

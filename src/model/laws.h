@@ -32,9 +32,6 @@ typedef struct {
 
 /* The table of a kind (law_registry.c); NULL for DS_DELAY_MATRIX and unknown kinds. */
 const ds__law *ds__law_of(ds_delay_kind kind);
-/* ds__law_of for the laws other than the fixed delay and the truncated Gaussian, NULL for those
- * two too (the analysis layer's closed forms treat them apart). */
-const ds__law *ds__law_table(ds_delay_kind kind);
 
 /* The laws' tables (law_gauss.c, law_simple.c, law_gamma.c, law_mixture.c, law_empirical.c). */
 extern const ds__law ds__law_fixed, ds__law_trunc_gauss, ds__law_uniform, ds__law_gamma,

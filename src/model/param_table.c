@@ -1,20 +1,21 @@
 /*
- * param_table.c - the resolved parameters of a run (ds_params) as named values, from the rows of
- * params.def: what the H5MD "parameters" group, the mean field's and the JSON summaries store,
- * and the public view of that table (ds_param_info_get, ds_param_enum_name). A new model
- * parameter is one row of params.def (which gives the checkpoint's row too) plus its check.
+ * param_table.c - the resolved parameters of a run (ds_params) as named values, from the field
+ * rows of the registry (DS_PARAM_REGISTRY, delayswarm_params.h): what the H5MD "parameters"
+ * group, the mean field's and the JSON summaries store, and the public view of that table
+ * (ds_param_info_get, ds_param_enum_name). A new model parameter is one registry row (which
+ * gives the checkpoint's and the sweep signature's rows too) plus its check.
  */
 #include "internal.h"
-#include "params.def"
 
 #include <stddef.h>
 #include <string.h>
 
-#define ROW(field, type, name, json, kinds, ckpt, ckmax)                                           \
-    {name, json, DS__PT_##type, offsetof(ds_params, field), kinds},
+#define ROW(tag, id, name, option, field, type, json, kinds, ckpt, sig)                            \
+    DS__PARAM_FIELD_##tag(                                                                         \
+        {DS__PARAM_UNDER name, json, DS__PT_##type, offsetof(ds_params, field), kinds}, )
 
-/* The rows of params.def, in the order of the files. */
-const ds__param_field ds__param_fields[] = {DS__PARAM_ROWS(ROW)};
+/* The field rows of the registry, in the order of the files. */
+const ds__param_field ds__param_fields[] = {DS_PARAM_REGISTRY(ROW)};
 #undef ROW
 const size_t ds__nparam_fields = sizeof ds__param_fields / sizeof ds__param_fields[0];
 
@@ -121,6 +122,7 @@ int ds_param_info_get(size_t k, ds_param_info *out) {
     out->name = f->name;
     out->offset = f->off;
     out->kinds = f->kinds;
+    out->key = f->json ? f->json : f->name;
     switch (f->type) {
     case DS__PT_F64:
         out->type = DS_PTYPE_DOUBLE;

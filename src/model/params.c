@@ -65,9 +65,10 @@ ds_classify_params ds_classify_params_default(void) {
     return c;
 }
 
-/* The names of ds_param_id, the prefixes of ds_params_check's messages (DS_PARAM_ID_LIST). */
-#define NAME_ROW(id, name, option) [DS_PARAM_##id] = name,
-static const char *const param_names[DS_PARAM_COUNT] = {DS_PARAM_ID_LIST(NAME_ROW)};
+/* The names of ds_param_id, the prefixes of ds_params_check's messages: the dashed NAME of each
+ * id's row of DS_PARAM_REGISTRY. */
+#define NAME_ROW(tag, id, name, ...) DS__PARAM_ID_##tag([DS_PARAM_##id] = DS__PARAM_DASHED name, )
+static const char *const param_names[DS_PARAM_COUNT] = {DS_PARAM_REGISTRY(NAME_ROW)};
 #undef NAME_ROW
 
 const char *ds_param_name(ds_param_id id) {
