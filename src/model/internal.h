@@ -219,6 +219,10 @@ typedef void ds__short_pass_fn(const void *ctx, ds__short_sink *sink);
 void ds__short_add(ds__short_sink *sink, size_t recv, size_t src, double s, double a);
 /* pp's short and zero lists (pp->n, pp->L set) from two passes: one counts, one fills. */
 ds_status ds__short_build(ds__pairs *pp, ds__short_pass_fn *pass, const void *ctx);
+/* The same two passes into pp's arrays as they are (short_start of n + 1 entries, the entry and
+ * zero arrays sized by the caller for every entry the passes give), fill (n entries) the
+ * scratch: no allocation, so no failure. */
+void ds__short_rebuild(ds__pairs *pp, size_t *fill, ds__short_pass_fn *pass, const void *ctx);
 /* Entry e's doubled ring offset and weights (times a) from stencil s. */
 void ds__short_stencil(ds__pairs *pp, size_t e, double s, double a);
 /* The zero list from the short list (capacity already held), pp->nzero set. */

@@ -1,7 +1,8 @@
 /*
  * short_pairs.c - the lists of short directed pairs (m < B, internal.h) that every pair sum
  * keeps for its step-by-step part: the all-to-all stencils (pairs.c), the regenerated ones
- * (pairs_regen.c), a graph's links (links.c) and the switching delays (switching.c). Entries by
+ * (pairs_regen.c), a graph's links (links.c) and the switching delays (switching.c, which
+ * rebuilds its list in place at every block start: ds__short_rebuild). Entries by
  * receiver in the order the caller gives them (its sources ascending), each with its doubled
  * ring offset 2 (L - 2 - m) and three Lagrange weights, and the zero list of those with m = 0.
  *
@@ -53,13 +54,18 @@ void ds__short_add(ds__short_sink *sink, size_t recv, size_t src, double s, doub
     ds__short_stencil(pp, e, s, a);
 }
 
-/* After the counting pass: the starts and the arrays. */
-static ds_status allocate(ds__pairs *pp, size_t *fill) {
+/* After the counting pass: the starts, and each receiver's first entry in fill. */
+static void starts(ds__pairs *pp, size_t *fill) {
     const size_t n = pp->n;
     for (size_t r = 0; r < n; r++)
         pp->short_start[r + 1] += pp->short_start[r];
     memcpy(fill, pp->short_start, n * sizeof *fill);
     pp->nshort = pp->short_start[n];
+}
+
+/* After the counting pass: the starts and the arrays. */
+static ds_status allocate(ds__pairs *pp, size_t *fill) {
+    starts(pp, fill);
     const size_t ns = pp->nshort ? pp->nshort : 1, nz = pp->nzero ? pp->nzero : 1;
     pp->short_src = malloc(ns * sizeof *pp->short_src);
     pp->short_off = malloc(ns * sizeof *pp->short_off);
@@ -88,4 +94,15 @@ ds_status ds__short_build(ds__pairs *pp, ds__short_pass_fn *pass, const void *ct
     }
     free(sink.fill);
     return st;
+}
+
+void ds__short_rebuild(ds__pairs *pp, size_t *fill, ds__short_pass_fn *pass, const void *ctx) {
+    ds__short_sink sink = {pp, fill, 0};
+    pp->nshort = pp->nzero = 0;
+    memset(pp->short_start, 0, (pp->n + 1) * sizeof *pp->short_start);
+    pass(ctx, &sink);
+    starts(pp, fill);
+    sink.pass = 1;
+    pass(ctx, &sink);
+    ds__short_zeros(pp);
 }

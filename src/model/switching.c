@@ -16,6 +16,7 @@
  * allocation); those with an event at a step index inside (kb, kb + B - 1] are taken out of the
  * block kernel (stencil 0, which the kernel decodes as zero weights) and summed step by step with
  * the short links from ds__pairs' short list, which this file rebuilds at each block start
+ * through the shared two-pass build (ds__short_rebuild, short_pairs.c)
  * (sorted by receiver then source, a canonical order, so the bits depend on the step index only).
  * After the step that commits index e, every link with an event at e has its term in D(t_e)
  * replaced: D += T_new - T_old, read from the committed ring, so the next predictor uses the new
@@ -61,6 +62,8 @@ struct ds__tv {
     size_t *ev, nev, capev;             /* links with an event in (kb, kb + B], ascending */
     size_t *elink, capent;              /* per short-list entry: its link */
     uint64_t *ekey;                     /* sort keys while building */
+    size_t nkeys;                       /* of ekey, while building */
+    size_t *fill;                       /* n: ds__short_rebuild's scratch */
     uint64_t kb;
     int synced;
 };
@@ -242,6 +245,7 @@ void ds__tv_free(ds__tv *tv) {
     free(tv->ev);
     free(tv->elink);
     free(tv->ekey);
+    free(tv->fill);
     free(tv);
 }
 
@@ -290,7 +294,8 @@ ds_status ds__tv_create(const ds_params *p, ds__pairs *pp, ds__tv **out) {
     tv->nexts = malloc(nl * sizeof *tv->nexts);
     tv->bnext = malloc(nl * sizeof *tv->bnext);
     tv->flag = calloc(nl, 1);
-    if (!tv->cur || !tv->next || !tv->nexts || !tv->bnext || !tv->flag)
+    tv->fill = malloc((tv->n ? tv->n : 1) * sizeof *tv->fill);
+    if (!tv->cur || !tv->next || !tv->nexts || !tv->bnext || !tv->flag || !tv->fill)
         goto fail;
     widen_ring(pp, tv->tau_max, p->dt);
     *out = tv;
@@ -392,6 +397,23 @@ static void refresh_entries(ds__tv *tv, ds__pairs *pp) {
     ds__short_zeros(pp);
 }
 
+/* The sorted keys (receiver, source) of the short list as one pass of ds__short_rebuild: each
+ * entry's link into elink (entry e is key e: the keys are in the list's order). */
+static void short_pass(const void *ctx, ds__short_sink *sink) {
+    const ds__tv *tv = ctx;
+    const uint64_t n = tv->n;
+    for (size_t e = 0; e < tv->nkeys; e++) {
+        uint64_t key = tv->ekey[e];
+        uint32_t recv = (uint32_t)(key / n), src = (uint32_t)(key % n);
+        uint32_t lo = recv < src ? recv : src, hi = recv < src ? src : recv;
+        size_t q = tv->row_start[lo] + (hi - lo - 1);
+        if (!tv->sym && recv < src)
+            q += tv->npairs; /* direction j <- i of pair (j, i): s_t */
+        tv->elink[e] = q;
+        ds__short_add(sink, recv, src, tv->cur[q], 1.0);
+    }
+}
+
 /* pp's short list: the listed short links not excluded, and the excluded ones, as directed
  * entries sorted by (receiver, source). Capacity reserved by the caller. */
 static void build_entries(ds__tv *tv, ds__pairs *pp) {
@@ -418,22 +440,8 @@ static void build_entries(ds__tv *tv, ds__pairs *pp) {
         }
     }
     qsort(tv->ekey, m, sizeof *tv->ekey, cmp_u64);
-    memset(pp->short_start, 0, (n + 1) * sizeof *pp->short_start);
-    for (size_t e = 0; e < m; e++) {
-        uint64_t key = tv->ekey[e];
-        uint32_t recv = (uint32_t)(key / n), src = (uint32_t)(key % n);
-        uint32_t lo = recv < src ? recv : src, hi = recv < src ? src : recv;
-        size_t q = tv->row_start[lo] + (hi - lo - 1);
-        if (!tv->sym && recv < src)
-            q += tv->npairs; /* direction j <- i of pair (j, i): s_t */
-        pp->short_src[e] = src;
-        tv->elink[e] = q;
-        pp->short_start[recv + 1]++;
-    }
-    for (size_t r = 0; r < n; r++)
-        pp->short_start[r + 1] += pp->short_start[r];
-    pp->nshort = m;
-    refresh_entries(tv, pp);
+    tv->nkeys = m;
+    ds__short_rebuild(pp, tv->fill, short_pass, tv);
 }
 
 /* Every link's state for step k from the seed alone (the first block, and after a restart). */
