@@ -54,7 +54,7 @@ typedef struct {
 #define BIF(field) offsetof(bif_own, field)
 
 static const cli_option bif_curve_opts[] = {
-    {.name = "sigma",
+    {.name = CLI_PARAM(sigma),
      .kind = CLI_VALUES,
      .range = CLI_R_SIGMA,
      .off = BIF(sigma),

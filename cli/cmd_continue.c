@@ -36,7 +36,7 @@ static const char *const dir_names[] = {"up", "down", "both", NULL};
 static const int one_two_three[] = {1, 2, 3};
 
 static const cli_option continue_opts[] = {
-    {.name = "sigma",
+    {.name = CLI_PARAM(sigma),
      .kind = CLI_VALUES,
      .range = CLI_R_SIGMA,
      .off = CONT(sig),

@@ -14,20 +14,18 @@
 #include <string.h>
 
 #define LAW(field) offsetof(ds_delay_dist, field)
-#define D(key, field)                                                                              \
-    { key, LAW(field), CLI_KEY_DOUBLE }
+/* A law's key: its field's registry row names it (CLI_PARAM). */
+#define D(field)                                                                                   \
+    { CLI_PARAM(field), LAW(field), CLI_KEY_DOUBLE }
 
 static const cli_spec_row law_rows[] = {
-    {"gauss", DS_DELAY_TRUNC_GAUSS, {D("mu", mu), D("sigma", sigma)}, NULL},
-    {"fixed", DS_DELAY_FIXED, {D("mu", mu)}, NULL},
-    {"uniform", DS_DELAY_UNIFORM, {D("lo", lo), D("hi", hi)}, NULL},
-    {"gamma", DS_DELAY_GAMMA, {D("shape", shape), D("scale", scale), D("shift", shift)}, NULL},
-    {"lognormal", DS_DELAY_LOGNORMAL, {D("m", m), D("s", s), D("shift", shift)}, NULL},
-    {"exponential", DS_DELAY_EXPONENTIAL, {D("mean", mean), D("shift", shift)}, NULL},
-    {"mixture",
-     DS_DELAY_MIXTURE,
-     {D("w", w), D("mu1", mu1), D("sigma1", sigma1), D("mu2", mu2), D("sigma2", sigma2)},
-     NULL},
+    {"gauss", DS_DELAY_TRUNC_GAUSS, {D(mu), D(sigma)}, NULL},
+    {"fixed", DS_DELAY_FIXED, {D(mu)}, NULL},
+    {"uniform", DS_DELAY_UNIFORM, {D(lo), D(hi)}, NULL},
+    {"gamma", DS_DELAY_GAMMA, {D(shape), D(scale), D(shift)}, NULL},
+    {"lognormal", DS_DELAY_LOGNORMAL, {D(m), D(s), D(shift)}, NULL},
+    {"exponential", DS_DELAY_EXPONENTIAL, {D(mean), D(shift)}, NULL},
+    {"mixture", DS_DELAY_MIXTURE, {D(w), D(mu1), D(sigma1), D(mu2), D(sigma2)}, NULL},
     {"empirical", DS_DELAY_EMPIRICAL, {{NULL, 0, CLI_KEY_DOUBLE}}, "file="},
 };
 _Static_assert(sizeof(ds_delay_kind) == sizeof(int), "the kind is read as an int");

@@ -326,6 +326,20 @@ int cli_command_foreach(const cli_command *cmd, cli_option_fn fn, void *ctx);
  * NULL for DS_PARAM_NONE / unknown ids. */
 const char *cli_param_option(ds_param_id id);
 
+/* The dashed NAME of every row of the registry (DS_PARAM_REGISTRY) as a member named by its
+ * underscored form: CLI_PARAM(delay_min) is "delay-min". An address constant, so the option rows
+ * and the --delay-law keys name their parameter through it in static tables (param_option.c):
+ * a parameter's name is spelled once, in its registry row, and a name that is not a row's does
+ * not compile. */
+#define CLI_PARAM_MEMBER(tag, id, name, ...)                                                       \
+    char DS__PARAM_IDENT name[sizeof DS__PARAM_DASHED name];
+typedef struct {
+    DS_PARAM_REGISTRY(CLI_PARAM_MEMBER)
+} cli_param_words_t;
+#undef CLI_PARAM_MEMBER
+extern const cli_param_words_t cli_param_words;
+#define CLI_PARAM(ident) (cli_param_words.ident)
+
 /* A command's own name for a field ({DS_PARAM_T_END, "--t-step"}), in a list ended by
  * {DS_PARAM_NONE, NULL}. */
 typedef struct {

@@ -22,6 +22,10 @@ const char *cli_param_option(ds_param_id id) {
 }
 #undef OPTION_ROW
 
+#define WORDS_ROW(tag, id, name, ...) DS__PARAM_DASHED name,
+const cli_param_words_t cli_param_words = {DS_PARAM_REGISTRY(WORDS_ROW)};
+#undef WORDS_ROW
+
 int cli_check_params(const ds_params *p, double t_end, const cli_param_rename *rename) {
     char msg[512];
     ds_param_id id = DS_PARAM_NONE;

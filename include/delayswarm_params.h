@@ -49,10 +49,17 @@
 #define DS__PARAM_UNDER1(a) #a
 #define DS__PARAM_UNDER2(a, b) #a "_" #b
 #define DS__PARAM_UNDER3(a, b, c) #a "_" #b "_" #c
+#define DS__PARAM_IDENT1(a) a
+#define DS__PARAM_IDENT2(a, b) a##_##b
+#define DS__PARAM_IDENT3(a, b, c) a##_##b##_##c
+/* DS__PARAM_IDENT (delay, min) is the identifier delay_min (a member name, CLI_PARAM). */
+#define DS__PARAM_IDENT(...)                                                                       \
+    DS__PARAM_PICK(__VA_ARGS__, DS__PARAM_IDENT3, DS__PARAM_IDENT2, DS__PARAM_IDENT1, _)           \
+    (__VA_ARGS__)
 #define DS__PARAM_DASHED(...)                                                                      \
     DS__PARAM_PICK(__VA_ARGS__, DS__PARAM_DASH3, DS__PARAM_DASH2, DS__PARAM_DASH1, _)(__VA_ARGS__)
 #define DS__PARAM_UNDER(...)                                                                       \
-    DS__PARAM_PICK(__VA_ARGS__, DS__PARAM_UNDER3, DS__PARAM_UNDER2, DS__PARAM_UNDER1, _)          \
+    DS__PARAM_PICK(__VA_ARGS__, DS__PARAM_UNDER3, DS__PARAM_UNDER2, DS__PARAM_UNDER1, _)           \
     (__VA_ARGS__)
 
 /* The law bits of KINDS (ds_param_info.kinds). */
