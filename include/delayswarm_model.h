@@ -381,7 +381,7 @@ typedef struct {
     size_t offset;      /* offsetof(ds_params, field) */
     unsigned kinds;     /* bit k: a parameter of ds_delay_kind k only; 0: of every run */
     const char *key;    /* the JSON summary's and the sweep signature's key: name, except "N"
-                           (n) and "delays" (delay_kind), the older keys kept in those files */
+                           for n (the key of every sweep file, CSV column and JSON summary) */
 } ds_param_info;
 
 /* Row k (0, 1, ...) of the table into *out: 1, or 0 (out untouched) past the last row. */

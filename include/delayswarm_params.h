@@ -23,9 +23,10 @@
  *          form, NULL for none, or the option itself ("--agents"). Ignored on FLD rows.
  *   FIELD  the ds_params member (IDF and FLD rows; the checkpoint's row name is its spelling,
  *          "delay.mu"); TYPE DS__PT_##TYPE (src/model/internal.h): how it is stored and written.
- *   JSON   0, or the older key that the JSON summary and the sweep signature still write in
- *          place of NAME ("N", "delays": kept so that earlier summaries and sweeps compare and
- *          resume unchanged; readers accept both spellings). ds_param_info.key.
+ *   JSON   0, or the key that the JSON summary and the sweep signature write in place of
+ *          NAME: "N" for n only, the spelling of every sweep's signature (hashed: another key
+ *          would make each earlier sweep a different one), CSV columns and JSON summaries, which
+ *          the paper's report reads. ds_param_info.key.
  *   KINDS  the delay laws a field belongs to (DS__LAW bits of ds_delay_kind; 0: every run).
  *   CKPT   CK(MAX): a row of the checkpoint's field table, MAX the largest integer value a file
  *          may hold (0 for a double); NO: not stored there.
@@ -81,7 +82,7 @@
     X(ID,  NONE,            (parameters),        NULL,            _,                _,          0,        0,               NO,                        NO)  \
     X(IDF, N,               (n),                 "--agents",      n,                SIZE,       "N",      0,               CK(UINT32_MAX),            S(AGENTS)) \
     X(IDF, A,               (a),                 "--coupling",    a,                F64,        0,        0,               CK(0),                     S(COUPLING)) \
-    X(IDF, DELAY_KIND,      (delay, kind),       "--delay-law",   delay.kind,       DELAY_KIND, "delays", 0,               CK(DS_DELAY_KIND_COUNT - 1), NO) \
+    X(IDF, DELAY_KIND,      (delay, kind),       "--delay-law",   delay.kind,       DELAY_KIND, 0,        0,               CK(DS_DELAY_KIND_COUNT - 1), NO) \
     X(IDF, MU,              (mu),                "",              delay.mu,         F64,        0,        DS__LAW_GF,      CK(0),                     S(MU)) \
     X(IDF, SIGMA,           (sigma),             "",              delay.sigma,      F64,        0,        DS__LAW_GAUSS,   CK(0),                     S(SIGMA)) \
     X(IDF, DELAY_MIN,       (delay, min),        "",              delay.lower,      F64,        0,        DS__LAW_GM,      CK(0),                     S(DELAY_MIN)) \

@@ -196,11 +196,11 @@ expect_usage "negative measured delay" "measneg.csv" --delay-law "empirical:file
 grep -q "meas.csv: 5 delays, mean 2, sd 0.38" "$tmp/err" &&
   ok "empirical law: the file's statistics printed back" || bad "empirical stats" "$(cat "$tmp/err")"
 "$CLI" simulate -N 6 --t-end 1 --delay-law "empirical:file=$tmp/meas.csv" --json -q >"$tmp/j" 2>"$tmp/err" &&
-  grep -q '"delays":"empirical"' "$tmp/j" && grep -q '"nsamples":5' "$tmp/j" &&
+  grep -q '"delay_kind":"empirical"' "$tmp/j" && grep -q '"nsamples":5' "$tmp/j" &&
   ok "empirical law: kind and sample count in the JSON" || bad "empirical json" "$(cat "$tmp/err" "$tmp/j")"
 "$CLI" simulate -N 20 --t-end 2 --delay-law uniform:lo=1,hi=3 --json -q >"$tmp/j" 2>"$tmp/err" &&
   python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["parameters"]
-assert p["delays"] == "uniform" and p["lo"] == 1 and p["hi"] == 3, p
+assert p["delay_kind"] == "uniform" and p["lo"] == 1 and p["hi"] == 3, p
 assert 1 <= p["delay_mean_sample"] <= 3 and abs(p["delay_mean_expected"] - 2) < 1e-15, p
 assert p["delay_law"] == "uniform:lo=1,hi=3", p["delay_law"]' "$tmp/j" &&
   ok "uniform law: parameters, exact mean and sample mean in the JSON" || bad "uniform json" "$(cat "$tmp/err" "$tmp/j")"
