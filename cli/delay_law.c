@@ -29,8 +29,15 @@ static const cli_spec_row law_rows[] = {
     {"empirical", DS_DELAY_EMPIRICAL, {{NULL, 0, CLI_KEY_DOUBLE}}, "file="},
 };
 _Static_assert(sizeof(ds_delay_kind) == sizeof(int), "the kind is read as an int");
-const cli_spec_table cli_delay_law_spec = {"delay law", law_rows, CLI_COUNT(law_rows),
-                                           sizeof(ds_delay_dist), offsetof(ds_delay_dist, kind)};
+static const char *kind_name(int kind) {
+    return ds_delay_kind_name((ds_delay_kind)kind);
+}
+const cli_spec_table cli_delay_law_spec = {"delay law",
+                                           law_rows,
+                                           CLI_COUNT(law_rows),
+                                           sizeof(ds_delay_dist),
+                                           offsetof(ds_delay_dist, kind),
+                                           kind_name};
 
 /* Ascending, for the empirical law's contract. */
 static int cmp_double(const void *a, const void *b) {

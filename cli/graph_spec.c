@@ -23,8 +23,9 @@ static const cli_spec_row graph_rows[] = {
     {"file", DS_GRAPH_MATRIX, {{NULL, 0, CLI_KEY_DOUBLE}}, ""},
 };
 _Static_assert(sizeof(ds_graph_kind) == sizeof(int), "the kind is read as an int");
-const cli_spec_table cli_graph_spec = {"graph", graph_rows, CLI_COUNT(graph_rows),
-                                       sizeof(ds_params), offsetof(ds_params, graph)};
+const cli_spec_table cli_graph_spec = {
+    "graph", graph_rows, CLI_COUNT(graph_rows), sizeof(ds_params), offsetof(ds_params, graph),
+    NULL /* file:PATH has no library name */};
 
 int cli_graph_load(ds_params *p, const char *file, int n_fixed, double **owned) {
     *owned = NULL;

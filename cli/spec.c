@@ -18,9 +18,17 @@ static size_t nkeys(const cli_spec_row *r) {
     return k;
 }
 
+static int named(const char *s, const char *name, size_t len) {
+    return s && strlen(s) == len && !strncmp(s, name, len);
+}
+
+/* The row of a name: its own, else the one whose kind the library names so. */
 static const cli_spec_row *row_named(const cli_spec_table *t, const char *name, size_t len) {
     for (size_t q = 0; q < t->nrows; q++)
-        if (strlen(t->rows[q].name) == len && !strncmp(t->rows[q].name, name, len))
+        if (named(t->rows[q].name, name, len))
+            return &t->rows[q];
+    for (size_t q = 0; t->lib_name && q < t->nrows; q++)
+        if (named(t->lib_name(t->rows[q].kind), name, len))
             return &t->rows[q];
     return NULL;
 }

@@ -33,6 +33,9 @@ typedef struct cli_spec_table {
     size_t nrows;
     size_t size;     /* of the target struct */
     size_t kind_off; /* of the int-sized enum in it */
+    /* NULL, or the library's name of a kind, accepted as well as the row's (the delay law's
+     * "truncated_gaussian" for "gauss"); the messages and the printer use the row's name. */
+    const char *(*lib_name)(int kind);
 } cli_spec_table;
 
 /* Parses spec into target (its kind and the keys given; nothing changes on error), and points

@@ -184,6 +184,12 @@ expect_usage "empirical file missing" "--delay-law" --delay-law "empirical:file=
 expect_usage "gamma shape < 0" "--delay-law: shape" --delay-law gamma:shape=-1
 expect_usage "uniform lo > hi" "--delay-law: " --delay-law uniform:lo=3,hi=1
 expect_usage "mixture weight > 1" "--delay-law: w" --delay-law mixture:w=1.5
+# The library's name of the Gaussian (Python's delay_kind) is --delay-law gauss too: same bits.
+"$CLI" simulate -N 8 --t-end 1 --sigma 0.3 --delay-law gauss --final "$tmp/g1.csv" -q &&
+  "$CLI" simulate -N 8 --t-end 1 --sigma 0.3 --delay-law truncated_gaussian --final "$tmp/g2.csv" -q &&
+  cmp -s "$tmp/g1.csv" "$tmp/g2.csv" &&
+  ok "--delay-law truncated_gaussian is gauss" || bad "truncated_gaussian alias" "differs or refused"
+expect_usage "a law's name misspelt" "unknown delay law" --delay-law truncated_gauss
 expect_usage "law and matrix" "exclude each other" --delay-law uniform:lo=1,hi=2 --delays "$tmp/d3.csv"
 expect_usage "negative alpha" --alpha --alpha -1
 expect_usage "beta = 0" --beta --beta 0

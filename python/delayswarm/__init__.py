@@ -122,7 +122,7 @@ class Swarm(_core._Swarm):
     Keywords are the names of the library's parameter table (see ``parameters()``), each with
     the library's default: ``n`` (N, 50), ``a`` (2), ``mu`` (tau_0, 2), ``sigma`` (tau_1, 0),
     ``delay_min``/``delay_max`` (the truncation, 0 and inf), ``delay_kind`` ("truncated_gaussian",
-    "uniform", "gamma", ...) with the law's own fields (``lo``, ``hi``, ``shape``, ...),
+    also "gauss" as on the command line, "uniform", "gamma", ...) with the law's own fields (``lo``, ``hi``, ``shape``, ...),
     ``alpha``, ``beta``, ``repulsion``, ``graph``, ``noise``, ``dt`` (0.01), ``seed``,
     ``delay_seed``, ``box``, ``history``, ``threads`` (1), ``max_memory``, ...; and the arrays
     ``delays`` (an N x N matrix tau_ij), ``initial`` (N x 4: x, y, vx, vy), ``graph_matrix``

@@ -187,6 +187,18 @@ static int get_double(const char *name, PyObject *val, double *out) {
 }
 
 /* Writes val into the field of row k at base + rows[k].offset - shift. */
+/* The command line's names of enum values, accepted too: {row, its name, the library's name}
+ * (--delay-law gauss is delay_kind="truncated_gaussian"; the CLI accepts the library's name in
+ * turn, cli/spec.c). */
+static const char *const enum_aliases[][3] = {{"delay_kind", "gauss", "truncated_gaussian"}};
+
+static const char *enum_alias(const char *row, const char *text) {
+    for (size_t q = 0; q < sizeof enum_aliases / sizeof enum_aliases[0]; q++)
+        if (!strcmp(row, enum_aliases[q][0]) && !strcmp(text, enum_aliases[q][1]))
+            return enum_aliases[q][2];
+    return text;
+}
+
 static int set_row(size_t k, unsigned char *base, size_t shift, PyObject *val) {
     const ds_param_info *r = &rows[k];
     unsigned char *at = base + r->offset - shift;
@@ -231,12 +243,13 @@ static int set_row(size_t k, unsigned char *base, size_t shift, PyObject *val) {
     const char *text = PyUnicode_AsUTF8(val);
     if (!text)
         return -1;
+    const char *want = enum_alias(r->name, text);
     char names[512] = "";
     for (int v = 0; v < 64; v++) {
         const char *nm = ds_param_enum_name(k, v);
         if (!nm || !strcmp(nm, "unknown"))
             break;
-        if (!strcmp(nm, text)) {
+        if (!strcmp(nm, want)) {
             memcpy(at, &v, sizeof v);
             return 0;
         }

@@ -25,6 +25,16 @@ def test_defaults_are_the_librarys():
     assert [q.default for q in ds.parameters() if q.name == "n"] == [50]
 
 
+def test_delay_kind_takes_the_command_lines_name_too():
+    """delay_kind="gauss" (--delay-law gauss) is the truncated Gaussian, the same delays."""
+    a = ds.Swarm(n=6, sigma=0.3, delay_kind="gauss")
+    b = ds.Swarm(n=6, sigma=0.3, delay_kind="truncated_gaussian")
+    assert a.params["delay_kind"] == "truncated_gaussian"
+    assert np.array_equal(a.delays, b.delays)
+    with pytest.raises(ValueError, match="delay_kind"):
+        ds.Swarm(n=6, delay_kind="gaussian")
+
+
 def test_arrays_are_copies_of_the_right_shape():
     s = ds.Swarm(n=7, sigma=0.2)
     r, v, tau = s.positions, s.velocities, s.delays
