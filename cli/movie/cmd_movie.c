@@ -47,7 +47,7 @@ typedef struct {
 #define OWN(field) offsetof(movie_own, field)
 
 static const cli_option panel_opts[] = {
-    {.name = "sigma",
+    {.name = CLI_PARAM(sigma),
      .kind = CLI_VALUES,
      .range = CLI_R_SIGMA,
      .off = OWN(sigma),

@@ -20,7 +20,6 @@ typedef struct {
     int axis;
     size_t off; /* in ds_params, where name is NULL */
 } pdesc;
-
 /* The registry's rows with SIG S(P) (DS_PARAM_REGISTRY): a field row is the model parameter at
  * its offset, signed as a double (its seeds as u64), an axis for N, a, mu and sigma; an id row
  * (t_end, the classification's thresholds) a double of the spec named by the row's NAME. */
@@ -33,7 +32,7 @@ typedef struct {
 #define SIG_ID_ID(name, field, type, p) [DS_SWEEP_P_##p] = {DS__PARAM_UNDER name, DS__PV_F64, 0, 0},
 #define SIG_ID_IDF SIG_FIELD
 #define SIG_ID_FLD SIG_FIELD
-#define SIG_1(tag, name, field, type, p) SIG_ID_##tag(name, field, type, p)
+#define SIG_1(tag, ...) SIG_ID_##tag(__VA_ARGS__)
 #define SIG_0(...)
 #define SIG_(tag, name, field, type, on, p) SIG_##on(tag, name, field, type, p)
 #define SIG_FWD(...) SIG_(__VA_ARGS__)
