@@ -325,8 +325,8 @@ static ds_status gauss_lt(const ds_delay_dist *d, double _Complex lambda, double
 }
 
 /* The Gaussian's DS_LAPLACE_APPROX: the untruncated Gaussian of location mu and scale sigma. */
-static ds_status gauss_approx_lt(const ds_delay_dist *d, double _Complex lambda,
-                                 double _Complex *l, double _Complex *dl) {
+static ds_status gauss_approx_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
+                                 double _Complex *dl) {
     if (d->sigma == 0.0)
         return point_lt(d, lambda, l, dl);
     double s2 = d->sigma * d->sigma;
@@ -344,8 +344,8 @@ static ds_status moments_lt(const ds_delay_dist *d, double _Complex lambda, doub
     return DS_OK;
 }
 
-static ds_status uniform_law_lt(const ds_delay_dist *d, double _Complex lambda,
-                                double _Complex *l, double _Complex *dl) {
+static ds_status uniform_law_lt(const ds_delay_dist *d, double _Complex lambda, double _Complex *l,
+                                double _Complex *dl) {
     *l = *dl = 0.0;
     add_uniform(d->lo, d->hi, 1.0, lambda, l, dl);
     return DS_OK;
