@@ -342,8 +342,7 @@ DS_API ds_status ds_meanfield_summarize(const ds_meanfield *m, ds_meanfield_summ
 /* The parameters the integrator was created with. */
 DS_API void ds_meanfield_get_params(const ds_meanfield *m, ds_meanfield_params *out);
 
-/* ---------------------------------------------------------------- rotating waves of the full
- * system */
+/* ---------------------------------------------------------------- rotating waves of the full system */
 
 /* One delay realisation of the N-agent model as the rotating-wave analysis sees it: the coupling
  * acceleration of agent i is
