@@ -184,6 +184,12 @@ expect_usage "empirical file missing" "--delay-law" --delay-law "empirical:file=
 expect_usage "gamma shape < 0" "--delay-law: shape" --delay-law gamma:shape=-1
 expect_usage "uniform lo > hi" "--delay-law: " --delay-law uniform:lo=3,hi=1
 expect_usage "mixture weight > 1" "--delay-law: w" --delay-law mixture:w=1.5
+# The library's name of the Gaussian (Python's delay_kind) is --delay-law gauss too: same bits.
+"$CLI" simulate -N 8 --t-end 1 --sigma 0.3 --delay-law gauss --final "$tmp/g1.csv" -q &&
+  "$CLI" simulate -N 8 --t-end 1 --sigma 0.3 --delay-law truncated_gaussian --final "$tmp/g2.csv" -q &&
+  cmp -s "$tmp/g1.csv" "$tmp/g2.csv" &&
+  ok "--delay-law truncated_gaussian is gauss" || bad "truncated_gaussian alias" "differs or refused"
+expect_usage "a law's name misspelt" "unknown delay law" --delay-law truncated_gauss
 expect_usage "law and matrix" "exclude each other" --delay-law uniform:lo=1,hi=2 --delays "$tmp/d3.csv"
 expect_usage "negative alpha" --alpha --alpha -1
 expect_usage "beta = 0" --beta --beta 0
@@ -196,11 +202,11 @@ expect_usage "negative measured delay" "measneg.csv" --delay-law "empirical:file
 grep -q "meas.csv: 5 delays, mean 2, sd 0.38" "$tmp/err" &&
   ok "empirical law: the file's statistics printed back" || bad "empirical stats" "$(cat "$tmp/err")"
 "$CLI" simulate -N 6 --t-end 1 --delay-law "empirical:file=$tmp/meas.csv" --json -q >"$tmp/j" 2>"$tmp/err" &&
-  grep -q '"delays":"empirical"' "$tmp/j" && grep -q '"nsamples":5' "$tmp/j" &&
+  grep -q '"delay_kind":"empirical"' "$tmp/j" && grep -q '"nsamples":5' "$tmp/j" &&
   ok "empirical law: kind and sample count in the JSON" || bad "empirical json" "$(cat "$tmp/err" "$tmp/j")"
 "$CLI" simulate -N 20 --t-end 2 --delay-law uniform:lo=1,hi=3 --json -q >"$tmp/j" 2>"$tmp/err" &&
   python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["parameters"]
-assert p["delays"] == "uniform" and p["lo"] == 1 and p["hi"] == 3, p
+assert p["delay_kind"] == "uniform" and p["lo"] == 1 and p["hi"] == 3, p
 assert 1 <= p["delay_mean_sample"] <= 3 and abs(p["delay_mean_expected"] - 2) < 1e-15, p
 assert p["delay_law"] == "uniform:lo=1,hi=3", p["delay_law"]' "$tmp/j" &&
   ok "uniform law: parameters, exact mean and sample mean in the JSON" || bad "uniform json" "$(cat "$tmp/err" "$tmp/j")"
