@@ -105,9 +105,9 @@ static int parse_vec(const char *opt, const char *text, double v[2]) {
     size_t n = 0;
     if (!text)
         return 0;
-    if (cli_parse_values(opt, text, &vals, &n))
-        return DS_EXIT_USAGE;
-    int rc = 0;
+    int rc = cli_parse_values(opt, text, &vals, &n);
+    if (rc)
+        return rc; /* 2 for a bad value, 1 when out of memory */
     if (n != 2 || strchr(text, ':'))
         rc = cli_usage_error(opt, "expected X,Y, got '%s'", text);
     else

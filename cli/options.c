@@ -198,8 +198,9 @@ static int parse_memory(const char *opt, const cli_option *o, const char *text, 
 static int parse_values(const char *opt, const cli_option *o, const char *text, void *base) {
     double *vals = NULL;
     size_t n = 0;
-    if (cli_parse_values(opt, text, &vals, &n))
-        return DS_EXIT_USAGE;
+    int rc = cli_parse_values(opt, text, &vals, &n);
+    if (rc)
+        return rc; /* 2 for a bad value, 1 when out of memory */
     for (size_t q = 0; q < n; q++)
         if (!in_range(&o->range, vals[q])) {
             char got[40];
