@@ -23,6 +23,7 @@
 #include "atomic.h"
 #include "params.def"
 
+#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -437,6 +438,8 @@ ds_status ds_swarm_checkpoint_read_stencils(const char *path, size_t max_memory,
         return ds__say(msg, msg_len, DS_ERR_INVALID, "no file given");
     *out = NULL;
     FILE *f = fopen(path, "rb");
+    if (!f && errno == ENOMEM) /* the machine's failure (stdio's buffer), not the file's */
+        return ds__say(msg, msg_len, DS_ERR_NOMEM, "out of memory");
     if (!f)
         return ds__say(msg, msg_len, DS_ERR_IO, "cannot open it");
     ds_params p = ds_params_default();

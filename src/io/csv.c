@@ -181,6 +181,8 @@ static ds_status line_failure(int e, const reader *r, const char *path, size_t l
 /* Opens path for r; a regular file larger than r->max is refused before anything is read. */
 static ds_status open_input(reader *r, const char *path, char *msg, size_t msg_len) {
     r->f = fopen(path, "r");
+    if (!r->f && errno == ENOMEM) /* the machine's failure (stdio's buffer), not the file's */
+        return ds__say(msg, msg_len, DS_ERR_NOMEM, "out of memory");
     if (!r->f)
         return ds__say(msg, msg_len, DS_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
     struct stat sb;
