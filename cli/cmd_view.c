@@ -137,6 +137,7 @@ typedef struct {
     size_t n, frames, stride; /* kept frames: every stride-th stored one */
     double *pos, *vel, *time, *dmean, *md, *pol, *speed;
     double extent[4], vmax;
+    char params[320]; /* the JSON object of the file's model parameters, read with the frames */
 } view_run;
 
 static void run_free(view_run *r) {
@@ -201,6 +202,21 @@ static void read_series(view_run *r, const ds_trajectory *t, const char *name, d
     free(all);
 }
 
+/* The model parameters the file has (absent or not finite ones left out) into r->params, while
+ * the file is open once: a second open could fail where the first did not. */
+static void read_params(view_run *r, const ds_trajectory *t) {
+    static const char *const names[] = {"n", "a", "mu", "sigma", "dt", "seed", "delay_seed"};
+    size_t at = 0;
+    r->params[at++] = '{';
+    for (size_t q = 0; q < sizeof names / sizeof names[0]; q++) {
+        double x;
+        if (ds_trajectory_param(t, names[q], &x) == DS_OK && isfinite(x))
+            at += (size_t)snprintf(r->params + at, sizeof r->params - at, "%s\"%s\":%.6g",
+                                   at > 1 ? "," : "", names[q], x);
+    }
+    snprintf(r->params + at, sizeof r->params - at, "}"); /* 7 x at most 36 bytes: it fits */
+}
+
 static int run_load(view_run *r, const char *path, size_t max_frames) {
     ds_trajectory *t = NULL;
     ds_status st = ds_trajectory_open(path, &t);
@@ -241,6 +257,7 @@ static int run_load(view_run *r, const char *path, size_t max_frames) {
         read_series(r, t, "center_of_mass_velocity", r->speed);
         if (ds_trajectory_delay_means(t, r->dmean) != DS_OK)
             memset(r->dmean, 0, r->n * sizeof *r->dmean); /* no matrix: one colour */
+        read_params(r, t);
     }
     ds_trajectory_free(t);
     return rc;
@@ -291,24 +308,6 @@ static int put_velocities(FILE *f, const view_run *r) {
     return rc;
 }
 
-static void put_params(FILE *f, const view_run *r) {
-    static const char *const names[] = {"n", "a", "mu", "sigma", "dt", "seed", "delay_seed"};
-    ds_trajectory *t = NULL;
-    fputs("{", f);
-    if (ds_trajectory_open(r->path, &t) == DS_OK) {
-        int first = 1;
-        for (size_t q = 0; q < sizeof names / sizeof names[0]; q++) {
-            double x;
-            if (ds_trajectory_param(t, names[q], &x) == DS_OK && isfinite(x)) {
-                fprintf(f, "%s\"%s\":%.6g", first ? "" : ",", names[q], x);
-                first = 0;
-            }
-        }
-    }
-    ds_trajectory_free(t);
-    fputs("}", f);
-}
-
 /* The file's name without its directories, JSON-escaped. */
 static void put_name(FILE *f, const char *path) {
     const char *s = strrchr(path, '/');
@@ -328,7 +327,7 @@ static int put_run(FILE *f, const view_run *r) {
             r->n, r->frames, r->extent[0], r->extent[1], r->extent[2], r->extent[3],
             r->vmax > 0.0 ? r->vmax : 1.0);
     fputs(",\"params\":", f);
-    put_params(f, r);
+    fputs(r->params, f);
     fputs(",\"times\":", f);
     put_f32(f, r->time, r->frames, 1);
     fputs(",\"delay_means\":", f);

@@ -77,8 +77,8 @@ ds_status ds_trajectory_open(const char *path, ds_trajectory **out) {
         goto cleanup;
     }
     t->file = t->pos = t->vel = -1;
-    if (H5Fis_hdf5(path) <= 0 || (t->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) {
-        st = DS_ERR_IO;
+    if ((st = ds__h5_open_read(path, &t->file)) != DS_OK) {
+        st = st == DS_ERR_NOMEM ? st : DS_ERR_IO; /* "cannot be opened as HDF5", as before */
         goto cleanup;
     }
     t->pos = open_series(t->file, "/particles/swarm/position/value", 3, dp);

@@ -24,6 +24,42 @@ void ds__h5_quiet_end(const ds__h5_quiet *g) {
         H5Eset_auto2(H5E_DEFAULT, g->fn, g->data);
 }
 
+/* ---------------------------------------------------------------- reading */
+
+static herr_t note_alloc(unsigned n, const H5E_error2_t *e, void *data) {
+    (void)n;
+    if (e->maj_num == H5E_RESOURCE || e->min_num == H5E_CANTALLOC || e->min_num == H5E_NOSPACE)
+        *(int *)data = 1;
+    return 0;
+}
+
+/* Whether the calling thread's HDF5 error stack holds an allocation failure. */
+static int failed_for_memory(void) {
+    int alloc = 0;
+    if (H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, note_alloc, &alloc) < 0)
+        return 0;
+    return alloc;
+}
+
+ds_status ds__h5_open_read(const char *path, hid_t *file) {
+    *file = H5I_INVALID_HID;
+    htri_t is = H5Fis_hdf5(path);
+    if (is < 0 && !failed_for_memory())
+        is = H5Fis_hdf5(path); /* a failed close of the probe: once more */
+    if (is < 0 && failed_for_memory())
+        return DS_ERR_NOMEM;
+    if (is <= 0) {
+        FILE *f = fopen(path, "rb");
+        if (f)
+            fclose(f);
+        return f ? DS_ERR_FORMAT : DS_ERR_IO;
+    }
+    *file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (*file >= 0)
+        return DS_OK;
+    return failed_for_memory() ? DS_ERR_NOMEM : DS_ERR_IO;
+}
+
 /* ---------------------------------------------------------------- temporary files */
 
 hid_t ds__h5_create_tmp(const char *tmp, ds_status *st) {

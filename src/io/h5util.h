@@ -26,6 +26,14 @@ typedef struct {
 void ds__h5_quiet_begin(ds__h5_quiet *g);
 void ds__h5_quiet_end(const ds__h5_quiet *g);
 
+/* Opens path read-only (printing off, as the caller's ds__h5_quiet leaves it). *file is the open
+ * file on DS_OK, else H5I_INVALID_HID. Returns DS_ERR_NOMEM when HDF5's error stack says an
+ * allocation failed (the machine's failure, not the file's), DS_ERR_FORMAT when the file opens
+ * but is not HDF5, DS_ERR_IO when it cannot be opened. H5Fis_hdf5 reports an error when the
+ * close of the descriptor it probed with fails (EIO); a read-only close loses nothing, so the
+ * probe is then tried once more. */
+ds_status ds__h5_open_read(const char *path, hid_t *file);
+
 /*
  * Files under a temporary name. HDF5 1.10 leaves a file whose H5Fclose failed (its cached
  * metadata could not be written: disk full) half-closed, and its exit handler then crashes on

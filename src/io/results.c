@@ -485,17 +485,11 @@ ds_status ds__results_read_params(const char *path, ds_run_record **runs, size_t
     *nruns = 0;
     memset(meta, 0, sizeof *meta);
     ds__h5_quiet_begin(&q);
-    if (H5Fis_hdf5(path) <= 0) {
-        FILE *f = fopen(path, "rb");
-        if (f)
-            fclose(f);
-        st = f ? DS_ERR_FORMAT : DS_ERR_IO;
-        snprintf(msg, len, f ? "is not an HDF5 file" : "cannot be opened");
-        goto cleanup;
-    }
-    file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (file < 0) {
-        snprintf(msg, len, "cannot be opened");
+    if ((st = ds__h5_open_read(path, &file)) != DS_OK) {
+        snprintf(msg, len, "%s",
+                 st == DS_ERR_NOMEM    ? "out of memory"
+                 : st == DS_ERR_FORMAT ? "is not an HDF5 file"
+                                       : "cannot be opened");
         goto cleanup;
     }
     st = DS_ERR_FORMAT;
