@@ -184,37 +184,45 @@ static int read_frames(view_run *r, const ds_trajectory *t, size_t stored) {
 }
 
 /* An observable series at the kept frames (NaN where the file has none). */
-static void read_series(view_run *r, const ds_trajectory *t, const char *name, double *out) {
+/* One observable series at the kept frames (NaN where the file has none); 1 (said) when out of
+ * memory, the file's own faults leaving NaN. */
+static int read_series(view_run *r, const ds_trajectory *t, const char *name, double *out) {
     size_t stored = ds_trajectory_frames(t), dim = 0;
     double *all = NULL;
     for (size_t k = 0; k < r->frames; k++)
         out[k] = NAN;
-    if (ds_trajectory_series(t, name, NULL, 0, &dim) != DS_OK ||
-        !(all = malloc(stored * dim * sizeof *all)) ||
-        ds_trajectory_series(t, name, all, stored * dim, &dim) != DS_OK) {
-        free(all);
-        return;
-    }
-    for (size_t k = 0; k < r->frames; k++) {
-        const double *x = all + k * r->stride * dim;
-        out[k] = dim == 2 ? hypot(x[0], x[1]) : x[0];
-    }
+    ds_status st = ds_trajectory_series(t, name, NULL, 0, &dim);
+    if (st == DS_OK && !(all = malloc(stored * dim * sizeof *all)))
+        st = DS_ERR_NOMEM;
+    if (st == DS_OK)
+        st = ds_trajectory_series(t, name, all, stored * dim, &dim);
+    if (st == DS_OK)
+        for (size_t k = 0; k < r->frames; k++) {
+            const double *x = all + k * r->stride * dim;
+            out[k] = dim == 2 ? hypot(x[0], x[1]) : x[0];
+        }
     free(all);
+    return st == DS_ERR_NOMEM ? cli_runtime_error("%s: out of memory", r->path) : 0;
 }
 
 /* The model parameters the file has (absent or not finite ones left out) into r->params, while
- * the file is open once: a second open could fail where the first did not. */
-static void read_params(view_run *r, const ds_trajectory *t) {
+ * the file is open once: a second open could fail where the first did not. DS_ERR_NOMEM when a
+ * read failed for memory. */
+static ds_status read_params(view_run *r, const ds_trajectory *t) {
     static const char *const names[] = {"n", "a", "mu", "sigma", "dt", "seed", "delay_seed"};
     size_t at = 0;
     r->params[at++] = '{';
     for (size_t q = 0; q < sizeof names / sizeof names[0]; q++) {
         double x;
-        if (ds_trajectory_param(t, names[q], &x) == DS_OK && isfinite(x))
+        ds_status st = ds_trajectory_param(t, names[q], &x);
+        if (st == DS_ERR_NOMEM)
+            return st;
+        if (st == DS_OK && isfinite(x))
             at += (size_t)snprintf(r->params + at, sizeof r->params - at, "%s\"%s\":%.6g",
                                    at > 1 ? "," : "", names[q], x);
     }
     snprintf(r->params + at, sizeof r->params - at, "}"); /* 7 x at most 36 bytes: it fits */
+    return DS_OK;
 }
 
 static int run_load(view_run *r, const char *path, size_t max_frames) {
@@ -251,13 +259,16 @@ static int run_load(view_run *r, const char *path, size_t max_frames) {
         rc = cli_runtime_error("%s: out of memory", path);
     else if (read_frames(r, t, stored) != 0)
         rc = cli_usage_error(path, "its first frame is not finite (a diverged run)");
+    if (!rc)
+        rc = read_series(r, t, "mean_distance", r->md) ||
+             read_series(r, t, "polarization", r->pol) ||
+             read_series(r, t, "center_of_mass_velocity", r->speed);
     if (!rc) {
-        read_series(r, t, "mean_distance", r->md);
-        read_series(r, t, "polarization", r->pol);
-        read_series(r, t, "center_of_mass_velocity", r->speed);
-        if (ds_trajectory_delay_means(t, r->dmean) != DS_OK)
+        ds_status dst = ds_trajectory_delay_means(t, r->dmean);
+        if (dst != DS_OK)
             memset(r->dmean, 0, r->n * sizeof *r->dmean); /* no matrix: one colour */
-        read_params(r, t);
+        if (dst == DS_ERR_NOMEM || read_params(r, t) != DS_OK)
+            rc = cli_runtime_error("%s: out of memory", path);
     }
     ds_trajectory_free(t);
     return rc;

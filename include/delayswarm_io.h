@@ -131,7 +131,8 @@ typedef struct ds_trajectory ds_trajectory; /* opaque reader of an H5MD file */
  * than memory can address. Frames are returned as stored: those of a diverged run (summary
  * stop_reason "diverged") end with NaN or infinite positions and velocities, which the caller
  * must skip or stop at (ds_frame_render refuses them). HDF5's error printing is off during
- * every ds_trajectory_* call. */
+ * every ds_trajectory_* call, and each returns DS_ERR_NOMEM (rather than the status of a bad
+ * file) when an allocation failed, HDF5's own included. */
 DS_API ds_status ds_trajectory_open(const char *path, ds_trajectory **out);
 DS_API void ds_trajectory_free(ds_trajectory *t);
 DS_API size_t ds_trajectory_n(const ds_trajectory *t);      /* agents */

@@ -111,6 +111,7 @@ ds_status ds_trajectory_open(const char *path, ds_trajectory **out) {
 cleanup:
     if (time >= 0)
         H5Dclose(time);
+    st = ds__h5_nomem(&g, st);
     ds__h5_quiet_end(&g);
     ds_trajectory_free(t);
     return st;
@@ -156,6 +157,7 @@ ds_status ds_trajectory_read(const ds_trajectory *t, size_t frame, double *pos, 
         st = read_frame(t->pos, frame, t->n, pos);
     if (st == DS_OK && vel != NULL)
         st = read_frame(t->vel, frame, t->n, vel);
+    st = ds__h5_nomem(&g, st);
     ds__h5_quiet_end(&g);
     return st;
 }
@@ -173,8 +175,9 @@ ds_status ds_trajectory_param(const ds_trajectory *t, const char *name, double *
         st = ds__h5_get_number(g, name, H5T_NATIVE_DOUBLE, 1, out);
     if (g >= 0)
         H5Oclose(g);
+    st = ds__h5_nomem(&q, st == DS_ERR_INVALID ? DS_ERR_NOT_FOUND : st); /* not one number */
     ds__h5_quiet_end(&q);
-    return st == DS_ERR_INVALID ? DS_ERR_NOT_FOUND : st; /* not one number: not a parameter */
+    return st;
 }
 
 /* Reads a whole dataset of doubles of rank 1 (frames) or 2 (frames x dim) with frames rows. */
@@ -210,6 +213,7 @@ ds_status ds_trajectory_series(const ds_trajectory *t, const char *name, double 
 cleanup:
     if (d >= 0)
         H5Dclose(d);
+    st = ds__h5_nomem(&g, st);
     ds__h5_quiet_end(&g);
     return st;
 }
@@ -261,6 +265,7 @@ cleanup:
         H5Sclose(fs);
     if (d >= 0)
         H5Dclose(d);
+    st = ds__h5_nomem(&g, st);
     ds__h5_quiet_end(&g);
     return st;
 }

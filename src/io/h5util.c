@@ -11,12 +11,31 @@
 
 /* ---------------------------------------------------------------- error printing */
 
+static herr_t note_alloc(unsigned n, const H5E_error2_t *e, void *data) {
+    (void)n;
+    if (e->maj_num == H5E_RESOURCE || e->min_num == H5E_CANTALLOC || e->min_num == H5E_NOSPACE)
+        *(int *)data = 1;
+    return 0;
+}
+
+/* The automatic handler while quiet: called by HDF5 as a failing API call returns. */
+static herr_t note_stack(hid_t stack, void *data) {
+    ds__h5_quiet *g = data;
+    H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_alloc, &g->nomem);
+    return 0;
+}
+
 void ds__h5_quiet_begin(ds__h5_quiet *g) {
     /* H5Eget_auto2 fails only when the application installed an old-style (H5Eset_auto1)
      * handler, which cannot be put back through this API; that handler is then left alone. */
+    g->nomem = 0;
     g->saved = H5Eget_auto2(H5E_DEFAULT, &g->fn, &g->data) >= 0;
     if (g->saved)
-        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+        H5Eset_auto2(H5E_DEFAULT, note_stack, g);
+}
+
+ds_status ds__h5_nomem(const ds__h5_quiet *g, ds_status st) {
+    return st != DS_OK && g->nomem ? DS_ERR_NOMEM : st;
 }
 
 void ds__h5_quiet_end(const ds__h5_quiet *g) {
@@ -25,13 +44,6 @@ void ds__h5_quiet_end(const ds__h5_quiet *g) {
 }
 
 /* ---------------------------------------------------------------- reading */
-
-static herr_t note_alloc(unsigned n, const H5E_error2_t *e, void *data) {
-    (void)n;
-    if (e->maj_num == H5E_RESOURCE || e->min_num == H5E_CANTALLOC || e->min_num == H5E_NOSPACE)
-        *(int *)data = 1;
-    return 0;
-}
 
 /* Whether the calling thread's HDF5 error stack holds an allocation failure. */
 static int failed_for_memory(void) {

@@ -17,14 +17,19 @@
 
 /* HDF5 prints its error stack by default and the library never prints: every public function
  * that calls HDF5 switches the calling thread's printing off and restores the caller's handler. */
+/* While quiet, a failing HDF5 call's error stack is looked at instead of printed: nomem becomes 1
+ * when it holds an allocation failure, so that a reader can tell the machine's failure
+ * (DS_ERR_NOMEM) from a bad file (ds__h5_nomem). */
 typedef struct {
     H5E_auto2_t fn;
     void *data;
-    int saved;
+    int saved, nomem;
 } ds__h5_quiet;
 
 void ds__h5_quiet_begin(ds__h5_quiet *g);
 void ds__h5_quiet_end(const ds__h5_quiet *g);
+/* st, or DS_ERR_NOMEM when st is an error and an HDF5 call failed for memory since g began. */
+ds_status ds__h5_nomem(const ds__h5_quiet *g, ds_status st);
 
 /* Opens path read-only (printing off, as the caller's ds__h5_quiet leaves it). *file is the open
  * file on DS_OK, else H5I_INVALID_HID. Returns DS_ERR_NOMEM when HDF5's error stack says an

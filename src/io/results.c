@@ -515,6 +515,10 @@ ds_status ds__results_read_params(const char *path, ds_run_record **runs, size_t
 cleanup:
     if (file >= 0)
         H5Fclose(file);
+    if (ds__h5_nomem(&q, st) != st) {
+        st = DS_ERR_NOMEM; /* an HDF5 call failed for memory */
+        snprintf(msg, len, "out of memory");
+    }
     ds__h5_quiet_end(&q);
     return st;
 }
