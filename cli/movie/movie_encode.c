@@ -200,7 +200,7 @@ static int send_frames(const movie_options *o, const movie_frames *m, int w, int
     ds_frame_panel panels[MOVIE_MAX_PANELS];
     size_t bytes = (size_t)w * (size_t)h * 3;
     unsigned char *rgb = malloc(bytes);
-    int rc = 0;
+    int rc = 0, e;
     cli_progress pr;
 
     if (!rgb)
@@ -214,9 +214,13 @@ static int send_frames(const movie_options *o, const movie_frames *m, int w, int
         }
         ds_status st = ds_frame_render(rgb, w, h, panels, m->npanels, m->times[f]);
         if (st != DS_OK)
-            rc = cli_runtime_error("cannot render frame %zu: %s", f, ds_strerror(st));
-        else if (cli_child_write(ff, rgb, bytes) != 0)
+            rc = cli_runtime_error("--output '%s': cannot render frame %zu: %s", o->output, f,
+                                   ds_strerror(st));
+        else if ((e = cli_child_write(ff, rgb, bytes)) == EPIPE)
             rc = EPIPE;
+        else if (e != 0) /* the pipe's write failed otherwise (ENOSPC, EIO, ...) */
+            rc = cli_runtime_error("--output '%s': cannot send frame %zu to ffmpeg: %s", o->output,
+                                   f, strerror(e));
         else if (cli_interrupted())
             rc = cli_runtime_error("interrupted; no movie was written");
         cli_progress_update(&pr, (double)(f + 1) / (double)m->nframes);
@@ -255,10 +259,10 @@ int movie_encode(const movie_options *o, const movie_frames *m, int w, int h) {
     int status = cli_child_wait(&ff, 1);
     last_line(log, why, sizeof why);
     if (sent == EPIPE)
-        cli_runtime_error("ffmpeg stopped reading frames (exit status %d): %s", status,
-                          why[0] ? why : "no message");
+        cli_runtime_error("--output '%s': ffmpeg stopped reading frames (exit status %d): %s",
+                          o->output, status, why[0] ? why : "no message");
     else if (!sent && status != 0)
-        cli_runtime_error("ffmpeg failed (exit status %d): %s", status,
+        cli_runtime_error("--output '%s': ffmpeg failed (exit status %d): %s", o->output, status,
                           why[0] ? why : "no message");
     else if (!sent && check_written(o, tmp, target, m->nframes) == 0)
         rc = cli_atomic_commit("--output", o->output, tmp, 1);
