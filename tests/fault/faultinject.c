@@ -14,7 +14,8 @@
  *                    made, whether the k-th was reached (the driver stops when it was not), and
  *                    "-" or, for a crash or an exit() called by a library, "segv:OBJECT",
  *                    "abort:OBJECT" or "exit:OBJECT" (the first frame outside the shim and libc)
- * libgomp's and GLib's calls are never counted: their allocation failures are fatal by design.
+ * libgomp's and GLib's calls are never counted: their allocation failures are fatal by design
+ * (their code is found at arming and again after each dlopen: GLib comes with PLplot's drivers).
  *   DS_FAULT_TRACE   a file that gets the stack of the failed call (backtrace_symbols_fd)
  *   DS_FAULT_ARM     main (default): counting starts when main is entered, so the dynamic
  *                    loader's and libc's start-up calls do not shift k; manual: counting starts
@@ -55,7 +56,7 @@ static int fi_class = FI_NONE, fi_armed, fi_persist, fi_scope_own, fi_child;
 static unsigned long fi_k, fi_calls, fi_hit;
 static const char *fi_report, *fi_class_name = "none";
 static uintptr_t fi_own_lo[8], fi_own_hi[8], fi_ex_lo[8], fi_ex_hi[8];
-static int fi_own_n, fi_ex_n;
+static int fi_own_n, fi_ex_n, fi_in_dlopen;
 static char fi_where[160] = "-";
 
 /* The code ranges of the program's own objects (the main executable, *delayswarm*) and of the
@@ -130,6 +131,24 @@ void exit(int status) {
     __builtin_unreachable();
 }
 
+/* PLplot loads its drivers (and with them Pango, GLib, fontconfig) with dlopen after main: the
+ * code ranges are found again after every dlopen, so that GLib stays exempt once it is loaded;
+ * during a dlopen (the new objects' constructors allocate) the caller's object is looked up.
+ * (The tests run one thread: a range read while it is being rewritten is not guarded.) */
+void *dlopen(const char *file, int mode) {
+    static void *(*real_dlopen)(const char *, int);
+    if (!real_dlopen)
+        *(void **)&real_dlopen = dlsym(RTLD_NEXT, "dlopen");
+    __atomic_add_fetch(&fi_in_dlopen, 1, __ATOMIC_SEQ_CST);
+    void *h = real_dlopen(file, mode);
+    __atomic_sub_fetch(&fi_in_dlopen, 1, __ATOMIC_SEQ_CST);
+    if (h && __atomic_load_n(&fi_armed, __ATOMIC_SEQ_CST)) {
+        fi_own_n = fi_ex_n = 0;
+        dl_iterate_phdr(code_ranges, NULL);
+    }
+    return h;
+}
+
 static void fi_child_after_fork(void) {
     fi_armed = 0;
     fi_child = 1;
@@ -198,12 +217,21 @@ static void fi_write_report(void) {
     }
 }
 
+/* Whether ret lies in an exempt object loaded by a dlopen still under way (its constructors). */
+static int exempt_by_name(const void *ret) {
+    Dl_info d;
+    return dladdr(ret, &d) && d.dli_fname &&
+           (strstr(d.dli_fname, "libgomp") || strstr(d.dli_fname, "libglib"));
+}
+
 /* Counts a call of class cls; 1 when this one is to fail (errno set). */
 static int fi_fail(int cls, int err, const void *ret) {
     if (cls != fi_class || !__atomic_load_n(&fi_armed, __ATOMIC_RELAXED))
         return 0;
     if (fi_scope_own ? !in_ranges(ret, fi_own_lo, fi_own_hi, fi_own_n)
                      : in_ranges(ret, fi_ex_lo, fi_ex_hi, fi_ex_n))
+        return 0;
+    if (!fi_scope_own && __atomic_load_n(&fi_in_dlopen, __ATOMIC_SEQ_CST) && exempt_by_name(ret))
         return 0;
     unsigned long n = __atomic_add_fetch(&fi_calls, 1, __ATOMIC_SEQ_CST);
     if (fi_k == 0 || n < fi_k || (n > fi_k && !fi_persist))
