@@ -73,7 +73,9 @@ int cmd_merge(int argc, char **argv) {
     if (st != DS_OK) {
         if (bad < n && st != DS_ERR_NOMEM)
             return cli_usage_error(inputs[bad], "%s", msg); /* an input at fault: bad input */
-        return cli_runtime_error("--output: '%s': %s", o.output, msg);
+        if (st == DS_ERR_NOMEM)
+            return cli_runtime_error("out of memory");
+        return cli_runtime_error("%s: %s", bad > n ? "--csv" : "--output", msg);
     }
     if (present < total)
         fprintf(stderr,

@@ -347,7 +347,10 @@ DS_API ds_status ds_sweep_load(const char *path, ds_sweep **out, char *msg, size
  * CSV). Refuses, with DS_ERR_INVALID / DS_ERR_FORMAT / DS_ERR_IO, *bad the index of the file at
  * fault and msg the reason: unreadable, "belongs to another sweep: dt is 0.005 there, 0.01 in
  * FIRST" (FIRST = inputs[0]), a run present twice ("run 3 is also in FIRST_FILE_WITH_IT").
- * *present and *total give the runs merged and the sweep's size (a partial merge is DS_OK). */
+ * *present and *total give the runs merged and the sweep's size (a partial merge is DS_OK).
+ * The outputs are all or none: both are written complete under PATH.tmp and then renamed, and
+ * on any failure neither is left (*bad is then ninputs when output failed, ninputs + 1 when the
+ * CSV did; msg "cannot write 'PATH': ..."). DS_ERR_NOMEM when memory ran out. */
 DS_API ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *output,
                                 const char *csv, uint64_t *present, uint64_t *total, size_t *bad,
                                 char *msg, size_t msg_len);

@@ -1,14 +1,17 @@
 /*
  * sweep_merge.c - joining the results files of a sweep's shards (ds_sweep_merge): each loaded
  * and checked against the first, a run present twice refused naming the file it is also in, the
- * union written as one results file of shard "merged".
+ * union written as one results file of shard "merged". The outputs are all or none: both are
+ * written complete under their PATH.tmp, then renamed; a failure removes what was made.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
+#include "atomic.h"
 
 #include <inttypes.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 /* Moves the runs of `from` (file q) into `into`; origin[run] is 1 + the file that gave it. */
 static ds_status merge_into(ds_sweep *into, const ds_sweep *from, size_t q, size_t *origin,
@@ -24,6 +27,39 @@ static ds_status merge_into(ds_sweep *into, const ds_sweep *from, size_t q, size
         origin[r] = q + 1;
     }
     return DS_OK;
+}
+
+/* output and csv (NULL: none) all or none: the results into output.tmp and the CSV into
+ * csv.tmp (each writer itself going through a temporary of its own), then renamed; when the
+ * CSV's rename fails the results just renamed go too. *bad: ninputs for the results, ninputs + 1
+ * for the CSV, at fault. */
+static ds_status write_outputs(const ds_sweep *all, const char *output, const char *csv,
+                               size_t ninputs, size_t *bad, char *msg, size_t len) {
+    char *otmp = ds__tmp_name(output), *ctmp = csv ? ds__tmp_name(csv) : NULL;
+    ds_status st = !otmp || (csv && !ctmp) ? DS_ERR_NOMEM : DS_OK;
+    *bad = ninputs;
+    if (st == DS_OK)
+        st = ds__sweep_write_results_as(all, otmp, "merged");
+    if (st == DS_OK && csv) {
+        *bad = ninputs + 1;
+        st = ds_sweep_write_runs_csv(all, ctmp);
+    }
+    if (st == DS_OK)
+        *bad = ninputs;
+    st = ds__commit(otmp, output, st);
+    if (csv && st == DS_OK) {
+        *bad = ninputs + 1;
+        if ((st = ds__commit(ctmp, csv, st)) != DS_OK)
+            (void)unlink(output); /* the CSV could not follow: none */
+    } else if (ctmp) {
+        (void)unlink(ctmp);
+    }
+    if (st != DS_OK)
+        snprintf(msg, len, "cannot write '%s': %s", *bad == ninputs ? output : csv,
+                 ds_strerror(st));
+    free(otmp);
+    free(ctmp);
+    return st;
 }
 
 ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *output,
@@ -59,14 +95,9 @@ ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *
         one = NULL;
     }
     if (st == DS_OK) {
-        *bad = ninputs;
         *present = all->ndone;
         *total = all->total;
-        st = ds__sweep_write_results_as(all, output, "merged");
-        if (st == DS_OK && csv)
-            st = ds_sweep_write_runs_csv(all, csv);
-        if (st != DS_OK)
-            snprintf(msg, msg_len, "cannot write: %s", ds_strerror(st));
+        st = write_outputs(all, output, csv, ninputs, bad, msg, msg_len);
     }
     ds_sweep_free(all);
     free(origin);

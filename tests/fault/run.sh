@@ -7,7 +7,7 @@
 #   - exit 1 with exactly one line on stderr that says "out of memory" or names an output file;
 #     or exit 0 when the failure was absorbed (a fallback), with every output complete;
 #   - nothing partial under an output name: an output that exists is identical to the one of the
-#     run without a fault, and no .tmp is left anywhere;
+#     run without a fault, and no .tmp is left anywhere; a command's outputs are all or none;
 #   - a sweep whose run failed resumes (--resume, no fault) to the same results.
 #
 #   bash tests/fault/run.sh [CLI] [SHIM]          (ctest runs it as `fault_injection`)
@@ -156,6 +156,16 @@ judge() {
       why="$o differs from the run without a fault (partial or wrong)"
     fi
   done
+  # Several outputs are all or none: a failed run leaves every one or none of them.
+  if [ -z "$why" ] && [ "$rc" != 0 ]; then
+    local have=0 want=0
+    for o in ${OUTS[$name]}; do
+      [ "$o" = stdout ] && continue
+      want=$((want + 1))
+      [ -e "$dir/$o" ] && have=$((have + 1))
+    done
+    [ "$have" -gt 0 ] && [ "$have" -lt "$want" ] && why="$have of $want outputs left (all or none)"
+  fi
   if [ -z "$why" ] && find "$dir" -name '*.tmp' | grep -q .; then
     why="a .tmp is left: $(find "$dir" -name '*.tmp' | head -1)"
   fi
@@ -198,7 +208,13 @@ campaign() {
     why=$(judge "$name" "$dir" "$ref")
     # A crash or exit inside a third-party library (HDF5 1.10 exits or recurses without end on
     # some of its own allocation failures) is counted apart, with its place, not as a failure.
-    if [ -n "$why" ] && [[ ${where:--} =~ ^(segv|abort|exit|signal):(.*) ]] &&
+    # HDF5 1.10 prints its own error stack when its lazy initialisation (inside the first call
+    # of a process to it, before any handler can be installed) fails for memory: apart too.
+    if [ -n "$why" ] && [ "${where:--}" = - ] && head -1 "$dir/stderr" | grep -q '^HDF5-DIAG' &&
+      grep -q 'Unable to initialize' "$dir/stderr"; then
+      where="diag:libhdf5(initialisation)"
+    fi
+    if [ -n "$why" ] && [[ ${where:--} =~ ^(segv|abort|exit|signal|diag):(.*) ]] &&
       [[ ! ${BASH_REMATCH[2]} =~ ^(main|delayswarm|.*delayswarm.*)$ ]]; then
       third=$((third + 1))
       echo "$where" >>"$base/third"
