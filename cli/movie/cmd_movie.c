@@ -311,8 +311,8 @@ int cmd_movie(int argc, char **argv) {
         rc = o.nfiles ? movie_frames_from_files(&o, &m) : movie_frames_from_runs(&o, &m);
         if (!rc)
             rc = movie_encode(&o, &m, w, h);
-        if (!rc && o.csv)
-            rc = write_csv(&o, &m);
+        if (!rc && o.csv && (rc = write_csv(&o, &m)) != 0)
+            (void)unlink(o.output); /* all or none: the movie goes with its summary (issue 30) */
         if (!rc)
             report(&o, &m, w, h);
         if (!rc && m.diverged)
