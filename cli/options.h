@@ -146,12 +146,8 @@ typedef struct {
 #define CLI_R_SIGNAL_SPEED CLI_GT_INF(0) /* inf: delays independent of distance */
 #define CLI_R_SIGNAL_RANGE CLI_GT(0)
 #define CLI_R_MAX_MEMORY CLI_GT(0) /* GB; and at least one byte (CLI_MEMORY) */
-/* Classification thresholds (docs/model.md, "Classification"): ring if <dr> >= F / sqrt(a), so
- * F > 0 (F = 0 would call every state a ring); a speed tolerance is a speed, >= 0; alignment
- * compares |<V>| / <|V|>, which lies in [0, 1]. */
-#define CLI_R_RING_FRACTION CLI_GT(0)
-#define CLI_R_SPEED_TOL CLI_GE(0)
-#define CLI_R_ALIGNMENT CLI_BETWEEN(0, 1)
+/* The classification thresholds (--ring-fraction, --speed-tol, --alignment) have no range of
+ * their own: the library checks them (ds_classify_params_check, through cli_check_classify). */
 
 typedef struct cli_option {
     const char *name; /* long name without "--" */
@@ -337,5 +333,8 @@ typedef struct {
  * field (renamed by `rename`, may be NULL; otherwise cli_param_option); 0 or DS_EXIT_USAGE.
  * t_end < 0 checks the parameters only (ds_params_check_field). */
 int cli_check_params(const ds_params *p, double t_end, const cli_param_rename *rename);
+/* The classification thresholds checked by the library (ds_classify_params_check, the one check
+ * of the CLI, Python and the sweep): 0, or the usage error naming the threshold's option. */
+int cli_check_classify(const ds_classify_params *cp);
 
 #endif /* DS_CLI_OPTIONS_H */

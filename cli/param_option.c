@@ -3,8 +3,9 @@
  *
  * param_option.c - a library check's failed field named by its option: the option of each
  * ds_param_id (from the one registry, DS_PARAM_ID_LIST) and the check of a run's parameters
- * that reports through it. Used by every command and by the --delay-law parser, so it sits apart
- * from the option tables (which use that parser): no circle of calls.
+ * that reports through it, and the check of the classification thresholds. Used by every command
+ * and by the --delay-law parser, so it sits apart from the option tables (which use that parser):
+ * no circle of calls.
  */
 #include "errors.h"
 #include "options.h"
@@ -34,4 +35,14 @@ int cli_check_params(const ds_params *p, double t_end, const cli_param_rename *r
     if (!opt)
         return cli_usage_error(NULL, "%s: %s", ds_param_name(id), msg);
     return cli_usage_error(opt, "%s", msg);
+}
+
+int cli_check_classify(const ds_classify_params *cp) {
+    char msg[256];
+    ds_param_id id = DS_PARAM_NONE;
+    if (ds_classify_params_check(cp, &id, msg, sizeof msg) == DS_OK)
+        return 0;
+    const char *opt = cli_param_option(id);
+    return opt ? cli_usage_error(opt, "%s", msg)
+               : cli_usage_error(NULL, "%s: %s", ds_param_name(id), msg);
 }

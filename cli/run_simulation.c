@@ -563,6 +563,8 @@ int run_simulation(const run_options *o) {
                  ? cli_usage_error("--checkpoint-every", "needs --checkpoint FILE to write to")
                  : 0;
     if (!rc)
+        rc = cli_check_classify(&o->r.cp); /* the library's check, before any work */
+    if (!rc)
         rc = o->restart ? restart_run(&c) : check_run(&c);
     /* A split run's ranks agree twice, each rank at the same two points: here, before the
      * creation's collective calls, and once set up, before the first step's. */

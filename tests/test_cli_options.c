@@ -306,6 +306,8 @@ static int parse_line(const char *line, cli_run_opts *r, target *t, cli_args *re
     FILE *f = freopen(path, "w", stderr);
     (void)f;
     int rc = cli_parse_given(&test_cmd, bases, argc, argv, rest, &last_given);
+    if (!rc) /* the thresholds have no range in the parser: the library checks them */
+        rc = cli_check_classify(&r->cp);
     fflush(stderr);
     dup2(fd, 2);
     close(fd);
@@ -352,10 +354,10 @@ static void test_command_lines(void) {
     tu_check(rc == 2 && !strcmp(msg, "delayswarm: --alignment: must be in [0, 1], got 1.01"),
              "--alignment in [0, 1]", "%s", msg);
     rc = parse_line("--speed-tol -0.1", &r, &t, &rest, msg, sizeof msg);
-    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --speed-tol: must be >= 0, got -0.1"),
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --speed-tol: must be finite and >= 0, got -0.1"),
              "--speed-tol >= 0", "%s", msg);
     rc = parse_line("--ring-fraction 0", &r, &t, &rest, msg, sizeof msg);
-    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --ring-fraction: must be > 0, got 0"),
+    tu_check(rc == 2 && !strcmp(msg, "delayswarm: --ring-fraction: must be finite and > 0, got 0"),
              "--ring-fraction > 0", "%s", msg);
     /* files: an output over a positional input, an input rewritten by its allowed output */
     snprintf(line, sizeof line, "--output %s/x.h5 %s/x.h5", d, d);
