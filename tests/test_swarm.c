@@ -16,6 +16,7 @@
 #include "swarm_internal.h"
 #include "testutil.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -367,6 +368,42 @@ static void test_run_check(void) {
     ds_param_id id = DS_PARAM_NONE;
     tu_check(ds_params_check_run(&p, 15.0, &id, NULL, 0) == DS_ERR_INVALID && id == DS_PARAM_WINDOW,
              "run check: window after t_end", "id %d", (int)id);
+}
+
+/* The rule for a t_end that is not a multiple of dt (issue 30, item 16; docs/model.md "Step
+ * counts"): the run ends at the step nearest t_end, k_end = round(t_end / dt), so its time lies
+ * within dt / 2 of t_end, before or after it, a tie (1 / 0.4 = 2.5) going up; the CLI and Python
+ * take the same count (python/tests/test_swarm.py, bit-identical with the CLI). The oracle: the
+ * count worked out by hand for each case. The distance's bound adds the rounding of k * dt and
+ * of the difference (one unit in the last place of t each). */
+static void test_t_end_rounding(void) {
+    static const struct {
+        double dt, t_end;
+        uint64_t steps;
+    } cases[] = {{0.6, 1.0, 2}, {0.3, 1.0, 3}, {0.4, 1.0, 3}, {0.25, 1.0, 4}, {0.7, 1.0, 1}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ds_params p = ds_params_default();
+        p.n = 4;
+        p.dt = cases[c].dt;
+        p.delay.mu = 0.2;
+        p.delay.sigma = 0.0;
+        ds_swarm *s = NULL;
+        ds_stop_reason why = DS_STOP_NONE;
+        ds_status st = ds_params_check_run(&p, cases[c].t_end, NULL, NULL, 0);
+        if (st == DS_OK)
+            st = ds_swarm_create(&p, &s);
+        if (st == DS_OK)
+            st = ds_swarm_integrate(s, cases[c].t_end, NULL, NULL, &why);
+        uint64_t k = s ? ds_swarm_step_count(s) : 0;
+        double t = s ? ds_swarm_time(s) : -1.0;
+        tu_check(st == DS_OK && k == cases[c].steps && t == (double)k * p.dt &&
+                     fabs(t - cases[c].t_end) <= 0.5 * p.dt + 2.0 * DBL_EPSILON * t,
+                 "t_end not a multiple of dt: the nearest step",
+                 "dt %g t_end %g: status %d, %llu steps (want %llu), time %.17g", cases[c].dt,
+                 cases[c].t_end, (int)st, (unsigned long long)k, (unsigned long long)cases[c].steps,
+                 t);
+        ds_swarm_free(s);
+    }
 }
 
 static void test_param_fields(void) {
@@ -905,6 +942,7 @@ int main(void) {
     test_param_fields();
     test_param_table();
     test_run_check();
+    test_t_end_rounding();
     test_limits();
     test_history_zero();
     test_receiver_draws();

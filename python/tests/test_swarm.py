@@ -188,6 +188,9 @@ def _cli_final(cli, tmp_path, *args):
          dict(n=12, sigma=0.2, delay_seed=3, seed=7, a=1.5)),
         (["-N", 10, "--delay-law", "gamma:shape=3,scale=0.5", "--noise", 0.01, "--t-end", 2],
          dict(n=10, delay_kind="gamma", shape=3.0, scale=0.5, noise=0.01)),
+        # t_end not a multiple of dt: both end at the step nearest t_end (1.2 and 0.9).
+        (["-N", 8, "--dt", 0.6, "--t-end", 1], dict(n=8, dt=0.6)),
+        (["-N", 8, "--dt", 0.3, "--t-end", 1], dict(n=8, dt=0.3)),
     ],
 )
 def test_bit_identical_with_the_cli(cli, tmp_path, cli_args, kw):
