@@ -89,6 +89,30 @@ static void check_readers(const char *dir) {
     tu_check(!strcmp(v.movie_state[0], "rotating") && !strcmp(v.movie_state[1], "ring") &&
                  v.movie_dr[1] == 0.73,
              "movie CSV: state and <dr> per panel", "%s", "");
+    /* A line longer than the readers' 2048 bytes is skipped whole: its tail, which reads as a
+     * row of panel 2, must not be taken for one (it was, split by fgets, before issue 30). */
+    char longline[2300];
+    memset(longline, 'x', sizeof longline);
+    longline[0] = '9';
+    snprintf(longline + 2047, sizeof longline - 2047, "2,0.3,2,2,50,translating,0.5,0.1\n");
+    char body[3000];
+    snprintf(body, sizeof body,
+             "panel,sigma,mu,a,n,state,mean_distance,com_speed\n"
+             "2,0.3,2,2,50,ring,0.73,0.01\n%s",
+             longline);
+    write_file(path, body);
+    report_read_movie(path, &v);
+    tu_check(!strcmp(v.movie_state[1], "ring") && v.movie_dr[1] == 0.73,
+             "movie CSV: an over-long line skipped whole, not split into rows", "%s %g",
+             v.movie_state[1], v.movie_dr[1]);
+    /* An endless input under the name (/dev/zero): the readers end, with nothing read. */
+    report_values z;
+    report_values_init(&z);
+    report_read_movie("/dev/zero", &z);
+    report_read_attractors("/dev/zero", &z);
+    tu_check(!z.movie_state[0][0] && isnan(z.movie_dr[0]) && isnan(z.rot_dr),
+             "report readers: /dev/zero ends with nothing read", "%s", "");
+    report_values_free(&z);
 
     snprintf(path, sizeof path, "%s/page.html", dir);
     FILE *f = fopen(path, "w");

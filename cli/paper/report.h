@@ -168,6 +168,12 @@ void report_read(const char *dir, report_values *v);
 #define REPORT_MAX_FIELDS 64
 size_t report_csv_split(char *line, char **field, size_t max);
 FILE *report_csv_open(const char *path, const char *const *names, size_t nnames, int *col);
+/* The next whole line of f into line (cap bytes): 1, or 0 at the end of the file. A line that
+ * does not fit (no line end within cap - 1 bytes) is read to its end and skipped, never split
+ * into rows; one longer than REPORT_MAX_FILE bytes (/dev/zero under a child's output name) ends
+ * the reading. slurp() refuses a file beyond REPORT_MAX_FILE bytes. */
+#define REPORT_MAX_FILE ((long)64 << 20)
+int report_csv_line(FILE *f, char *line, size_t cap);
 
 /* ---------------------------------------------------------------- the steps' readers
  * (report_read.c) */

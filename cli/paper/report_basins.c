@@ -45,7 +45,7 @@ void report_basins_read(const char *path, report_values *v) {
     if (!f)
         return;
     while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && b->n < REPORT_BASINS_MAX &&
-           fgets(line, sizeof line, f)) {
+           report_csv_line(f, line, sizeof line)) {
         size_t nf = report_csv_split(line, field, REPORT_MAX_FIELDS);
         if ((size_t)col[0] >= nf || (size_t)col[1] >= nf || (size_t)col[2] >= nf ||
             strcmp(field[col[0]], "0"))

@@ -282,7 +282,7 @@ static void read_curve(const char *path, const exp_def *x, report_curve *cv) {
         return;
     for (int k = 0; k < NCOL; k++)
         all &= col[k] >= 0;
-    while (all && cv->n < REPORT_BEYOND_POINTS && fgets(line, sizeof line, f)) {
+    while (all && cv->n < REPORT_BEYOND_POINTS && report_csv_line(f, line, sizeof line)) {
         double v[NCOL];
         size_t nf = report_csv_split(line, field, REPORT_MAX_FIELDS);
         int okrow = 1;

@@ -31,15 +31,16 @@ void report_values_free(report_values *v) {
     v->npoints = 0;
 }
 
-/* The whole file, NUL-terminated (malloc'ed), or NULL. */
+/* The whole file, NUL-terminated (malloc'ed), or NULL: also for a file beyond REPORT_MAX_FILE
+ * bytes, or one that cannot seek (a pipe or a device under the child's output name). */
 static char *slurp(const char *path) {
     FILE *f = fopen(path, "rb");
     char *buf = NULL;
     long n;
     if (!f)
         return NULL;
-    if (fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0 &&
-        (buf = malloc((size_t)n + 1)) != NULL)
+    if (fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && n <= REPORT_MAX_FILE &&
+        fseek(f, 0, SEEK_SET) == 0 && (buf = malloc((size_t)n + 1)) != NULL)
         buf[fread(buf, 1, (size_t)n, f)] = '\0';
     fclose(f);
     return buf;
@@ -101,7 +102,7 @@ void report_read_branch(const char *path, const char *branch, report_branch *b) 
     b->last_sigma = NAN;
     if (!f)
         return;
-    while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && fgets(line, sizeof line, f)) {
+    while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && report_csv_line(f, line, sizeof line)) {
         size_t n = report_csv_split(line, field, REPORT_MAX_FIELDS);
         if (n <= (size_t)col[0] || n <= (size_t)col[1] || n <= (size_t)col[2] ||
             strcmp(field[col[0]], branch) != 0)
@@ -125,7 +126,7 @@ void report_read_movie(const char *path, report_values *v) {
     FILE *f = report_csv_open(path, names, 3, col);
     if (!f)
         return;
-    while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && fgets(line, sizeof line, f)) {
+    while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && report_csv_line(f, line, sizeof line)) {
         size_t n = report_csv_split(line, field, REPORT_MAX_FIELDS);
         long panel = n > (size_t)col[0] ? strtol(field[col[0]], NULL, 10) : 0;
         if (panel < 1 || panel > 2 || n <= (size_t)col[1] || n <= (size_t)col[2])

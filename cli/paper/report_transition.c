@@ -132,7 +132,7 @@ static void read_convention(const char *path, report_convention *c) {
     int cols = 1;
     for (int q = 0; q < 5; q++)
         cols &= col[q] >= 0;
-    while (cols && c->starts < REPORT_BASINS_MAX && fgets(line, sizeof line, f)) {
+    while (cols && c->starts < REPORT_BASINS_MAX && report_csv_line(f, line, sizeof line)) {
         size_t nf = report_csv_split(line, field, REPORT_MAX_FIELDS);
         int fits = 1;
         for (int q = 0; q < 5; q++)
@@ -258,7 +258,7 @@ void report_crossings_read(const char *path, const char *group, report_crossings
     if (!f)
         return;
     while (col[0] >= 0 && col[1] >= 0 && col[2] >= 0 && col[3] >= 0 &&
-           fgets(line, sizeof line, f)) {
+           report_csv_line(f, line, sizeof line)) {
         size_t nf = report_csv_split(line, field, REPORT_MAX_FIELDS), g = 0;
         if ((size_t)col[0] >= nf || (size_t)col[1] >= nf || (size_t)col[2] >= nf ||
             (size_t)col[3] >= nf)
