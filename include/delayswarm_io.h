@@ -235,7 +235,11 @@ typedef struct {
 
 /* Continuation curves for Fig. 2a from a CSV whose header names the columns sigma, branch and
  * mean_distance (any order, other columns ignored): one curve per branch label, in order of
- * appearance, at most 1024 points each. DS_ERR_IO, DS_ERR_FORMAT (msg). *curves malloc'ed. */
+ * appearance, at most 1024 points each (later ones dropped) and DS_SWEEP_MAX_CURVES branches.
+ * Read within the bounds of every text input (DS_CSV_MAX_LINE, DS_CSV_MAX_BYTES; a pipe or a
+ * device counted as read). DS_ERR_IO, DS_ERR_FORMAT (also a line too long), DS_ERR_TOO_BIG (a
+ * file too large, too many branches), DS_ERR_NOMEM (msg). *curves malloc'ed. */
+#define DS_SWEEP_MAX_CURVES 64
 DS_API ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t *n,
                                       char *msg, size_t msg_len);
 

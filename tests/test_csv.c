@@ -163,6 +163,48 @@ static void bounds(const char *dir, const char *path) {
     remove(fifo);
 }
 
+/* The continuation curves' reader within the same bounds (issue 30): /dev/zero and a line of
+ * DS_CSV_MAX_LINE + 1 bytes refused (getline grew them without end before), and more than
+ * DS_SWEEP_MAX_CURVES branches refused (each takes 16 KiB); a good file still read. */
+static void curve_bounds(const char *path) {
+    ds_sweep_curve *c = NULL;
+    size_t n = 0;
+    char msg[256];
+    ds_status st = ds_sweep_curves_read("/dev/zero", &c, &n, msg, sizeof msg);
+    tu_check(st == DS_ERR_FORMAT && !c && strstr(msg, "/dev/zero:1: a line longer"),
+             "curves: /dev/zero refused after one line's bound", "%s '%s'", ds_strerror(st), msg);
+    size_t len = DS_CSV_MAX_LINE + 1;
+    char *text = malloc(len + 64);
+    int at = snprintf(text, 64, "sigma,branch,mean_distance\n");
+    memset(text + at, ' ', len);
+    text[at + len - 1] = '\n';
+    put_file(path, text, (size_t)at + len);
+    st = ds_sweep_curves_read(path, &c, &n, msg, sizeof msg);
+    tu_check(st == DS_ERR_FORMAT && !c && strstr(msg, ":2: a line longer than 1048576 bytes"),
+             "curves: a line of DS_CSV_MAX_LINE + 1 bytes refused", "%s '%s'", ds_strerror(st),
+             msg);
+    free(text);
+    for (int extra = 0; extra < 2; extra++) {
+        size_t cap = 64 + (DS_SWEEP_MAX_CURVES + 1) * 32, used = 0;
+        char *body = malloc(cap);
+        used += (size_t)snprintf(body, cap, "sigma,branch,mean_distance\n");
+        for (int b = 0; b < DS_SWEEP_MAX_CURVES + extra; b++)
+            used += (size_t)snprintf(body + used, cap - used, "0.1,b%d,0.5\n", b);
+        put_file(path, body, used);
+        free(body);
+        st = ds_sweep_curves_read(path, &c, &n, msg, sizeof msg);
+        if (!extra)
+            tu_check(st == DS_OK && n == DS_SWEEP_MAX_CURVES && c[n - 1].n == 1 &&
+                         c[n - 1].y[0] == 0.5,
+                     "curves: DS_SWEEP_MAX_CURVES branches read", "%s '%s'", ds_strerror(st), msg);
+        else
+            tu_check(st == DS_ERR_TOO_BIG && !c && strstr(msg, "more than 64 branches"),
+                     "curves: one branch more refused", "%s '%s'", ds_strerror(st), msg);
+        free(c);
+        c = NULL;
+    }
+}
+
 int main(void) {
     const char *dir = tu_tmpdir();
     char path[600];
@@ -186,6 +228,7 @@ int main(void) {
     }
     odd_files(path);
     bounds(dir, path);
+    curve_bounds(path);
     double *v = NULL;
     size_t rows;
     char msg[256];

@@ -14,6 +14,7 @@
  *     one that underflows reads as the nearest double (0 or subnormal), as strtod rounds it.
  */
 #include "internal.h"
+#include "textin.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -23,7 +24,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 static int blank(const char *s) {
     for (; *s; s++)
@@ -128,70 +128,6 @@ static ds_status parse_row(const char *path, size_t lineno, const char *c, value
     }
 }
 
-/* The bounded reader: a line of at most DS_CSV_MAX_LINE bytes, a file of at most max bytes
- * (a pipe or a device counted as it is read, a regular file checked up front). */
-typedef struct {
-    FILE *f;
-    char *line;
-    size_t cap, total, max;
-} reader;
-
-enum { LINE_EOF, LINE_OK, LINE_LONG, LINE_BIG, LINE_NOMEM };
-
-/* The next line into r->line (its end kept, NUL-terminated) and its length in *got. */
-static int next_line(reader *r, size_t *got) {
-    size_t n = 0;
-    int c = EOF;
-    while (n < DS_CSV_MAX_LINE && (c = getc_unlocked(r->f)) != EOF) {
-        if (r->total++ >= r->max)
-            return LINE_BIG;
-        if (n + 2 > r->cap) {
-            size_t nc = r->cap ? 2 * r->cap : 256;
-            char *nl = realloc(r->line, nc);
-            if (!nl)
-                return LINE_NOMEM;
-            r->line = nl;
-            r->cap = nc;
-        }
-        r->line[n++] = (char)c;
-        if (c == '\n')
-            break;
-    }
-    if (n == DS_CSV_MAX_LINE && c != '\n')
-        return LINE_LONG;
-    if (n == 0)
-        return LINE_EOF;
-    r->line[n] = '\0';
-    *got = n;
-    return LINE_OK;
-}
-
-/* The refusal of a failed next_line, naming the file and the line. */
-static ds_status line_failure(int e, const reader *r, const char *path, size_t lineno, char *msg,
-                              size_t msg_len) {
-    if (e == LINE_NOMEM)
-        return ds__say(msg, msg_len, DS_ERR_NOMEM, "%s:%zu: out of memory", path, lineno);
-    if (e == LINE_LONG)
-        return ds__say(msg, msg_len, DS_ERR_FORMAT, "%s:%zu: a line longer than %d bytes", path,
-                       lineno, DS_CSV_MAX_LINE);
-    return ds__say(msg, msg_len, DS_ERR_TOO_BIG, "%s: more than %zu bytes, the most allowed", path,
-                   r->max);
-}
-
-/* Opens path for r; a regular file larger than r->max is refused before anything is read. */
-static ds_status open_input(reader *r, const char *path, char *msg, size_t msg_len) {
-    r->f = fopen(path, "r");
-    if (!r->f && errno == ENOMEM) /* the machine's failure (stdio's buffer), not the file's */
-        return ds__say(msg, msg_len, DS_ERR_NOMEM, "out of memory");
-    if (!r->f)
-        return ds__say(msg, msg_len, DS_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
-    struct stat sb;
-    if (fstat(fileno(r->f), &sb) == 0 && S_ISREG(sb.st_mode) && (uintmax_t)sb.st_size > r->max)
-        return ds__say(msg, msg_len, DS_ERR_TOO_BIG, "%s: %jd bytes, more than the %zu allowed",
-                       path, (intmax_t)sb.st_size, r->max);
-    return DS_OK;
-}
-
 ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows, size_t *ncols,
                       char *msg, size_t msg_len) {
     return ds_csv_read_max(path, cols, 0, out, rows, ncols, msg, msg_len);
@@ -200,7 +136,7 @@ ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows,
 ds_status ds_csv_read_max(const char *path, size_t cols, size_t max_bytes, double **out,
                           size_t *rows, size_t *ncols, char *msg, size_t msg_len) {
     ds_status st = DS_ERR_NOMEM;
-    reader r = {NULL, NULL, 0, 0, max_bytes ? max_bytes : DS_CSV_MAX_BYTES};
+    ds__textin r;
     size_t nrow = 0, want = cols, lineno = 0, got = 0;
     values v = {NULL, 0, 0};
     int seen = 0, e; /* seen: a non-blank line was read */
@@ -210,10 +146,11 @@ ds_status ds_csv_read_max(const char *path, size_t cols, size_t max_bytes, doubl
         return ds__say(msg, msg_len, DS_ERR_INVALID, "no file given");
     *out = NULL;
     *rows = 0;
-    if ((st = open_input(&r, path, msg, msg_len)) != DS_OK)
+    if ((st = ds__textin_open(&r, path, max_bytes ? max_bytes : DS_CSV_MAX_BYTES, DS_CSV_MAX_LINE,
+                              msg, msg_len)) != DS_OK)
         goto cleanup;
     char *line = NULL;
-    while ((e = next_line(&r, &got)) == LINE_OK) {
+    while ((e = ds__textin_next(&r, &got)) == DS__TEXT_OK) {
         const char *why = NULL;
         line = r.line;
         lineno++;
@@ -237,8 +174,8 @@ ds_status ds_csv_read_max(const char *path, size_t cols, size_t max_bytes, doubl
         }
         nrow++;
     }
-    if (e != LINE_EOF) {
-        st = line_failure(e, &r, path, lineno + 1, msg, msg_len);
+    if (e != DS__TEXT_EOF) {
+        st = ds__textin_failure(e, &r, path, lineno + 1, msg, msg_len);
         goto cleanup;
     }
     if (ferror(r.f)) {
@@ -256,9 +193,7 @@ ds_status ds_csv_read_max(const char *path, size_t cols, size_t max_bytes, doubl
         *ncols = want;
     st = DS_OK;
 cleanup:
-    if (r.f)
-        fclose(r.f);
-    free(r.line);
+    ds__textin_close(&r);
     free(v.vals);
     return st;
 }
