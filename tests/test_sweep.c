@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <sys/stat.h>
 
 static const double Nv[2] = {8, 10}, av[2] = {1, 2}, muv[1] = {2}, sigv[3] = {0, 0.1, 0.2};
@@ -410,6 +411,20 @@ static void test_resume(const char *dir) {
              "journal of another shard refused", "%s: %s", ds_strerror(st), msg);
     ds_sweep_free(sw);
 
+    /* A run line beyond the journal's bound (64 KiB; a record's line is under 1 KiB): damage,
+     * refused naming its line, and the journal left as it was (issue 30: getline grew it). */
+    before = file_size(jpath);
+    f = fopen(jpath, "a");
+    for (int k = 0; k < 70000; k++)
+        fputc('1', f);
+    fputc('\n', f);
+    fclose(f);
+    sw = opened(&s, out, DS_SWEEP_RESUME, 0, 1, &st, msg, sizeof msg);
+    tu_check(st == DS_ERR_FORMAT && strstr(msg, "is longer than 65536 bytes"),
+             "journal run line beyond 64 KiB refused", "%s: %s", ds_strerror(st), msg);
+    ds_sweep_free(sw);
+    tu_check(truncate(jpath, before) == 0, "journal restored", "%s", jpath);
+
     /* A complete line whose checksum fails: damage, refused. */
     f = fopen(jpath, "r+");
     char *text = calloc(1, 65536);
@@ -461,6 +476,17 @@ static void test_headerless(const char *dir) {
              "a file that is not a journal is refused", "%s: %s", ds_strerror(st), msg);
     ds_sweep_free(sw);
     remove(jpath);
+    /* A FIFO under the journal's name (opening it would wait for a writer; /dev/zero, endless,
+     * likewise): refused before it is opened, fresh or resumed (issue 30). */
+    if (mkfifo(jpath, 0600) == 0) {
+        for (unsigned flags = 0; flags <= DS_SWEEP_RESUME; flags += DS_SWEEP_RESUME) {
+            sw = opened(&s, out, flags, 0, 1, &st, msg, sizeof msg);
+            tu_check(st == DS_ERR_FORMAT && strstr(msg, "is not a regular file"),
+                     "a FIFO as the journal refused", "%s: %s", ds_strerror(st), msg);
+            ds_sweep_free(sw);
+        }
+        remove(jpath);
+    }
 }
 
 /* ---------------------------------------------------------------- results files and merge */

@@ -17,19 +17,39 @@
  * DS__JOURNAL_SYNC_S seconds and at ds_sweep_free: group commit). Loading
  * drops a torn last line (no line end: the write in flight when the process died) and truncates
  * the file there; a complete line whose checksum fails is damage, and refused.
+ *
+ * Bounds (issue 30): a journal must be a regular file (a FIFO or a device under its name is
+ * refused before reading: /dev/zero would be endless), so that no line is longer than the file;
+ * a run line longer than JOURNAL_RUN_LINE bytes is damage (a record's line is under 1 KiB).
  */
 #include "sweep_internal.h"
 #include "atomic.h"
+#include "textin.h"
 
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <unistd.h>
 
 #define MAGIC "# delayswarm sweep journal "
+#define JOURNAL_RUN_LINE 65536
+
+/* 1 if f is a regular file (its lines are then bounded by its size). */
+static int regular(FILE *f) {
+    struct stat sb;
+    return fstat(fileno(f), &sb) == 0 && S_ISREG(sb.st_mode);
+}
+
+/* 1 if path exists and is not a regular file: looked at before it is opened, since opening a
+ * FIFO to read waits for a writer. */
+static int other_than_regular(const char *path) {
+    struct stat sb;
+    return stat(path, &sb) == 0 && !S_ISREG(sb.st_mode);
+}
 
 typedef struct {
     int version;  /* from the first line; 0 if none */
@@ -111,14 +131,15 @@ static int header_line(header *h, const char *s) {
 
 /* Reads the header from the start of f: h->complete if it ends with a valid "# end" line. */
 static void read_header(FILE *f, header *h) {
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t got;
+    ds__textin in;
+    size_t got;
     uint64_t sum = DS__FNV_START;
     memset(h, 0, sizeof *h);
     if (ds__sread_init(&h->r) != DS_OK)
         return;
-    while ((got = getline(&line, &cap, f)) > 0) {
+    ds__textin_attach(&in, f, SIZE_MAX, SIZE_MAX); /* a regular file: bounded by its size */
+    while (ds__textin_next(&in, &got) == DS__TEXT_OK) {
+        char *line = in.line;
         if (line[got - 1] != '\n' || line[0] != '#')
             break;
         h->line++;
@@ -136,9 +157,9 @@ static void read_header(FILE *f, header *h) {
             if (h->version == DS_SWEEP_FORMAT_VERSION && header_line(h, line + 2) != 0)
                 break;
         }
-        sum = ds__fnv(line, (size_t)got, sum);
+        sum = ds__fnv(line, got, sum);
     }
-    free(line);
+    free(in.line);
 }
 
 static int is_prefix_of_magic(const char *s, size_t n) {
@@ -147,13 +168,22 @@ static int is_prefix_of_magic(const char *s, size_t n) {
 }
 
 ds_status ds__journal_probe(const char *path, ds__journal_kind *kind, char *msg, size_t len) {
-    FILE *f = fopen(path, "r");
     *kind = DS__JOURNAL_ABSENT;
+    FILE *f = other_than_regular(path) ? NULL : fopen(path, "r");
+    if (!f && other_than_regular(path)) {
+        snprintf(msg, len, "the journal '%s' is not a regular file", path);
+        return DS_ERR_FORMAT;
+    }
     if (!f) {
         if (errno == ENOENT)
             return DS_OK;
         snprintf(msg, len, "cannot read the journal '%s': %s", path, strerror(errno));
-        return DS_ERR_IO;
+        return errno == ENOMEM ? DS_ERR_NOMEM : DS_ERR_IO;
+    }
+    if (!regular(f)) {
+        fclose(f);
+        snprintf(msg, len, "the journal '%s' is not a regular file", path);
+        return DS_ERR_FORMAT;
     }
     header h;
     read_header(f, &h);
@@ -166,18 +196,18 @@ ds_status ds__journal_probe(const char *path, ds__journal_kind *kind, char *msg,
          * torn), so that a sweep killed while creating it (or an older version's empty journal)
          * blocks nothing. */
         rewind(f);
-        char *line = NULL;
-        size_t cap = 0;
-        ssize_t got;
+        ds__textin in;
+        size_t got;
         int runs = 0, first = 1, ours = 1;
-        while ((got = getline(&line, &cap, f)) > 0) {
+        ds__textin_attach(&in, f, SIZE_MAX, SIZE_MAX);
+        while (ds__textin_next(&in, &got) == DS__TEXT_OK) {
             if (first)
-                ours = is_prefix_of_magic(line, (size_t)got);
-            else if (line[0] != '#')
+                ours = is_prefix_of_magic(in.line, got);
+            else if (in.line[0] != '#')
                 runs = 1;
             first = 0;
         }
-        free(line);
+        free(in.line);
         if (!ours) {
             snprintf(msg, len, "'%s' is not a delayswarm sweep journal", path);
             st = DS_ERR_FORMAT;
@@ -327,11 +357,13 @@ static ds_status check_header(const ds_sweep *sw, header *h, char *msg, size_t l
 /* The run lines after the header; *good_end is the offset after the last good line. */
 static ds_status read_runs(ds_sweep *sw, FILE *f, long line_no, long *good_end, char *msg,
                            size_t len) {
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t got;
+    ds__textin in;
+    size_t got;
     ds_status st = DS_OK;
-    while ((got = getline(&line, &cap, f)) != -1) {
+    int e;
+    ds__textin_attach(&in, f, SIZE_MAX, JOURNAL_RUN_LINE);
+    while ((e = ds__textin_next(&in, &got)) == DS__TEXT_OK) {
+        char *line = in.line;
         line_no++;
         if (line[got - 1] != '\n')
             break; /* torn last line: the append in flight when the sweep died */
@@ -357,16 +389,32 @@ static ds_status read_runs(ds_sweep *sw, FILE *f, long line_no, long *good_end, 
             ds__sweep_store(sw, &r);
         *good_end = ftell(f);
     }
-    free(line);
+    if (st == DS_OK && e == DS__TEXT_NOMEM)
+        st = DS_ERR_NOMEM;
+    else if (st == DS_OK && e == DS__TEXT_LONG) {
+        snprintf(msg, len, "the journal '%s' is damaged: line %ld is longer than %d bytes",
+                 sw->journal_path, line_no + 1, JOURNAL_RUN_LINE);
+        st = DS_ERR_FORMAT;
+    }
+    free(in.line);
     return st;
 }
 
 ds_status ds__journal_resume(ds_sweep *sw, char *msg, size_t len) {
     const char *path = sw->journal_path;
+    if (other_than_regular(path)) {
+        snprintf(msg, len, "the journal '%s' is not a regular file", path);
+        return DS_ERR_FORMAT;
+    }
     FILE *f = fopen(path, "r+");
     if (!f) {
         snprintf(msg, len, "cannot open the journal '%s': %s", path, strerror(errno));
-        return DS_ERR_IO;
+        return errno == ENOMEM ? DS_ERR_NOMEM : DS_ERR_IO;
+    }
+    if (!regular(f)) {
+        fclose(f);
+        snprintf(msg, len, "the journal '%s' is not a regular file", path);
+        return DS_ERR_FORMAT;
     }
     header h;
     read_header(f, &h);
