@@ -155,6 +155,26 @@ else
     --output "$tmp/x.mp4"
   expect_usage "movie: --csv with --from" --csv movie --from "$tmp/a.h5" --csv "$tmp/x.csv" \
     --output "$tmp/x.mp4"
+  # Extreme coordinates (issue 30): +-1e308 overflow the drawing's span: exit 2 naming --from,
+  # nothing written (before: exit 1, "cannot render frame 0"); 1e300 and -1e300 still draw.
+  for far in "1e308 -1e308" "1e300 -1e300"; do
+    cp "$tmp/a.h5" "$tmp/far.h5"
+    /usr/bin/python3 -c 'import h5py, sys
+with h5py.File(sys.argv[1], "r+") as f:
+    d = f["/particles/swarm/position/value"]
+    a = d[()]
+    a[0, 0, 0], a[0, 1, 1] = float(sys.argv[2]), float(sys.argv[3])
+    d[...] = a' "$tmp/far.h5" $far
+    if [ "$far" = "1e308 -1e308" ]; then
+      expect_usage "movie: --from with a coordinate of 1e308" "--from: .*too far out to draw" movie \
+        --from "$tmp/far.h5" --size 200x100 --output "$tmp/far.gif"
+      [ ! -e "$tmp/far.gif" ] || bad "movie: 1e308 left a file" "$tmp/far.gif"
+    else
+      "$CLI" movie --from "$tmp/far.h5" --size 200x100 --output "$tmp/far.gif" --quiet 2>"$tmp/err" &&
+        [ -s "$tmp/far.gif" ] && ok "movie: --from with coordinates of +-1e300 drawn" ||
+        bad "movie: 1e300" "$(cat "$tmp/err")"
+    fi
+  done
 
   # Diverged trajectories. dt = 0.4 and a = 10 diverge at t = 14.4; the divergence frame may or
   # may not be stored (with --every 1 it is not: only the summary knows, see docs/paper.md), so

@@ -242,6 +242,21 @@ static int read_panel(const movie_options *o, movie_frames *m, size_t k, const d
     return 0;
 }
 
+/* The drawing's arithmetic (span, margins, the aspect's scaling: factors below 100) must stay
+ * finite: positions beyond MOVIE_MAX_COORD in magnitude are the file's fault, refused (exit 2)
+ * rather than failing in the renderer (issue 30: 1e308 gave "cannot render frame 0"). */
+#define MOVIE_MAX_COORD 1e300
+static int check_reach(const movie_frames *m, size_t k, const char *file) {
+    const double *p = m->pos[k];
+    for (size_t q = 0; q < 2 * m->n[k] * m->nframes; q++)
+        if (fabs(p[q]) > MOVIE_MAX_COORD)
+            return cli_usage_error("--from",
+                                   "'%s': a position of %g is too far out to draw "
+                                   "(at most %g)",
+                                   file, p[q], MOVIE_MAX_COORD);
+    return 0;
+}
+
 int movie_frames_from_files(const movie_options *o, movie_frames *m) {
     ds_trajectory *tr[MOVIE_MAX_PANELS] = {NULL};
     size_t usable[MOVIE_MAX_PANELS];
@@ -250,6 +265,10 @@ int movie_frames_from_files(const movie_options *o, movie_frames *m) {
 
     for (size_t k = 0; k < o->nfiles; k++) {
         ds_status st = ds_trajectory_open(o->files[k], &tr[k]);
+        if (st == DS_ERR_NOMEM) {
+            rc = cli_runtime_error("--from: '%s': out of memory", o->files[k]);
+            goto cleanup;
+        }
         if (st != DS_OK) {
             cli_usage_error("--from", "'%s': %s", o->files[k],
                             st == DS_ERR_FORMAT ? "not an H5MD trajectory of delayswarm"
@@ -279,7 +298,8 @@ int movie_frames_from_files(const movie_options *o, movie_frames *m) {
         goto cleanup;
     }
     for (size_t k = 0; k < o->nfiles; k++)
-        if ((rc = read_panel(o, m, k, tr[k], usable[k])) != 0)
+        if ((rc = read_panel(o, m, k, tr[k], usable[k])) != 0 ||
+            (rc = check_reach(m, k, o->files[k])) != 0)
             goto cleanup;
     rc = 0;
 cleanup:
