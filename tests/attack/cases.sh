@@ -273,3 +273,30 @@ t params 2 '^delayswarm: --sigma: ' '' '' simulate -N 3 --t-end 1 --sigma 1e308 
 # ---------------------------------------------------------------- the input at fault (issue 30, item 8)
 t params 2 '^delayswarm: --signal-range: ' '' '' simulate -N 5 --t-end 1 --signal-speed 0.01 --signal-range 0.001 $Q
 t params 2 '^delayswarm: --ics: the records' '' '' sweep --sigma 0 --ics 100000000 --realizations 1 --t-end 1 --max-memory 1 --output s.h5 $Q
+
+# ---------------------------------------------------------------- the last of issue 30
+# merge's outputs all or none: the CSV on the full disk takes the results file with it (a
+# complete m.h5 was left before, the message blaming --output).
+needs tmpfs
+pre '"$CLI" sweep -N 5 --sigma 0:0.3:40 -R 4 --t-end 1 --output s.h5 -q && mount_nearly_full'
+t machine 1 '--csv.*full/m\.csv' 's.h5' 'm.h5 m.h5.tmp full/m.csv' merge s.h5 --output m.h5 --csv full/m.csv
+# A sweep's journal that is a FIFO or a device (opening a FIFO waited for a writer; /dev/zero
+# was read without end): refused before it is opened.
+pre 'mkfifo s.h5.journal'
+t inputs 2 '--output.*not a regular file' '' 's.h5' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 $Q
+pre 'ln -s /dev/zero s.h5.journal'
+t inputs 2 '--resume.*not a regular file' '' 's.h5' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --resume $Q
+# The continuation curves of --plot-dir: /dev/zero refused at the line bound (grown before).
+t inputs 2 '--continuation.*a line longer' '' 's.h5' sweep -N 5 --sigma 0,0.1 -R 1 --t-end 1 --output s.h5 --plot-dir p --continuation /dev/zero $Q
+# movie --from with a coordinate of 1e308 (exit 1 "cannot render frame 0" before).
+pre '"$CLI" simulate -N 5 --t-end 1 --every 10 --output t.h5 -q && /usr/bin/python3 -c "
+import h5py
+with h5py.File(\"t.h5\", \"r+\") as f:
+    d = f[\"/particles/swarm/position/value\"]; a = d[()]; a[0, 0, 0] = 1e308; a[0, 1, 1] = -1e308; d[...] = a"'
+t params 2 '^delayswarm: --from: .*too far out' '' 'm.gif' movie --from t.h5 --size 200x100 --output m.gif $Q
+# The classification thresholds through the library's one check (also for NaN and infinity).
+t params 2 '^delayswarm: --ring-fraction: ' '' '' simulate $SMALL --ring-fraction 0 $Q
+t params 2 '^delayswarm: --alignment: must be in \[0, 1\]' '' 'f.csv' simulate $SMALL --alignment 1.5 --final f.csv $Q
+t params 2 '^delayswarm: --speed-tol: ' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --t-end 1 --output s.h5 --speed-tol -1 $Q
+# t_end not a multiple of dt: the run ends at the step nearest t_end (exit 0, a complete file).
+t params 0 '' 'f.csv' '' simulate -N 5 --dt 0.6 --t-end 1 --final f.csv $Q
