@@ -386,11 +386,9 @@ static int parse_axis(const char *arg, ds_sweep_axis *ax, char *name, size_t cap
         if (!strcmp(under, name) && m->kind == CLI_DOUBLE)
             o.range = m->range;
     }
-    int rc = cli_parse_value(&o, eq + 1, &got);
-    if (rc)
-        return rc; /* 2 for a bad value, 1 when out of memory */
-    *ax = (ds_sweep_axis){name, got.v, got.n};
-    return 0;
+    int rc = cli_parse_value(&o, eq + 1, &got); /* 2 for a bad value, 1 when out of memory */
+    *ax = (ds_sweep_axis){name, got.v, got.n};  /* {name, NULL, 0} when refused */
+    return rc;
 }
 
 /* Every --axis into o->axes (spec borrows them). */

@@ -126,13 +126,14 @@ DS_API void ds_h5md_free(ds_h5md *w);
 typedef struct ds_trajectory ds_trajectory; /* opaque reader of an H5MD file */
 
 /* Opens a file written by ds_h5md_* and reads its clock. DS_ERR_IO if it cannot be opened as
- * HDF5, DS_ERR_NOMEM if an allocation failed (HDF5's included), DS_ERR_FORMAT if /particles/swarm/{position,velocity}/value and position/time are missing
- * or disagree in shape, or hold more than 2^32 - 1 agents or more frames * agents * 2 doubles
- * than memory can address. Frames are returned as stored: those of a diverged run (summary
- * stop_reason "diverged") end with NaN or infinite positions and velocities, which the caller
- * must skip or stop at (ds_frame_render refuses them). HDF5's error printing is off during
- * every ds_trajectory_* call, and each returns DS_ERR_NOMEM (rather than the status of a bad
- * file) when an allocation failed, HDF5's own included. */
+ * HDF5, DS_ERR_NOMEM if an allocation failed (HDF5's included), DS_ERR_FORMAT if
+ * /particles/swarm/{position,velocity}/value and position/time are missing or disagree in shape, or
+ * hold more than 2^32 - 1 agents or more frames * agents * 2 doubles than memory can address.
+ * Frames are returned as stored: those of a diverged run (summary stop_reason "diverged") end with
+ * NaN or infinite positions and velocities, which the caller must skip or stop at (ds_frame_render
+ * refuses them). HDF5's error printing is off during every ds_trajectory_* call, and each returns
+ * DS_ERR_NOMEM (rather than the status of a bad file) when an allocation failed, HDF5's own
+ * included. */
 DS_API ds_status ds_trajectory_open(const char *path, ds_trajectory **out);
 DS_API void ds_trajectory_free(ds_trajectory *t);
 DS_API size_t ds_trajectory_n(const ds_trajectory *t);      /* agents */
