@@ -131,12 +131,14 @@ DS_API void ds_h5md_free(ds_h5md *w);
 typedef struct ds_trajectory ds_trajectory; /* opaque reader of an H5MD file */
 
 /* Opens a file written by ds_h5md_* and reads its clock. DS_ERR_IO if it cannot be opened as
- * HDF5, DS_ERR_FORMAT if /particles/swarm/{position,velocity}/value and position/time are missing
- * or disagree in shape, or hold more than 2^32 - 1 agents or more frames * agents * 2 doubles
- * than memory can address. Frames are returned as stored: those of a diverged run (summary
- * stop_reason "diverged") end with NaN or infinite positions and velocities, which the caller
- * must skip or stop at (ds_frame_render refuses them). HDF5's error printing is off during
- * every ds_trajectory_* call. */
+ * HDF5, DS_ERR_NOMEM if an allocation failed (HDF5's included), DS_ERR_FORMAT if
+ * /particles/swarm/{position,velocity}/value and position/time are missing or disagree in shape, or
+ * hold more than 2^32 - 1 agents or more frames * agents * 2 doubles than memory can address.
+ * Frames are returned as stored: those of a diverged run (summary stop_reason "diverged") end with
+ * NaN or infinite positions and velocities, which the caller must skip or stop at (ds_frame_render
+ * refuses them). HDF5's error printing is off during every ds_trajectory_* call, and each returns
+ * DS_ERR_NOMEM (rather than the status of a bad file) when an allocation failed, HDF5's own
+ * included. */
 DS_API ds_status ds_trajectory_open(const char *path, ds_trajectory **out);
 DS_API void ds_trajectory_free(ds_trajectory *t);
 DS_API size_t ds_trajectory_n(const ds_trajectory *t);      /* agents */
@@ -239,7 +241,11 @@ typedef struct {
 
 /* Continuation curves for Fig. 2a from a CSV whose header names the columns sigma, branch and
  * mean_distance (any order, other columns ignored): one curve per branch label, in order of
- * appearance, at most 1024 points each. DS_ERR_IO, DS_ERR_FORMAT (msg). *curves malloc'ed. */
+ * appearance, at most 1024 points each (later ones dropped) and DS_SWEEP_MAX_CURVES branches.
+ * Read within the bounds of every text input (DS_CSV_MAX_LINE, DS_CSV_MAX_BYTES; a pipe or a
+ * device counted as read). DS_ERR_IO, DS_ERR_FORMAT (also a line too long), DS_ERR_TOO_BIG (a
+ * file too large, too many branches), DS_ERR_NOMEM (msg). *curves malloc'ed. */
+#define DS_SWEEP_MAX_CURVES 64
 DS_API ds_status ds_sweep_curves_read(const char *path, ds_sweep_curve **curves, size_t *n,
                                       char *msg, size_t msg_len);
 
