@@ -70,7 +70,7 @@ static const cli_use attractors_uses[] = {
     {&cli_group_integrator, NULL},
     {&search_group, NULL},
     {&figure_group, NULL},
-    {&cli_group_output, "json,quiet"},
+    {&cli_group_output, "json,quiet,force"},
     {&cli_group_parallel, "stencils"},
     {&cli_group_figure, NULL},
 };

@@ -102,7 +102,7 @@ static const cli_option bif_output_opts[] = {
 static const cli_group bif_output_group = {"output", bif_output_opts, CLI_COUNT(bif_output_opts)};
 
 static const cli_use bif_uses[] = {
-    {&bif_curve_group, NULL},        {&bif_output_group, NULL}, {&cli_group_output, "json"},
+    {&bif_curve_group, NULL},        {&bif_output_group, NULL}, {&cli_group_output, "json,force"},
     {&cli_group_model, "delay-law"}, {&cli_group_figure, NULL},
 };
 

@@ -86,7 +86,7 @@ static const cli_use continue_uses[] = {
      "seed,delay-seed"},
     {&cli_group_integrator, "dt"},
     {&continue_group, NULL},
-    {&cli_group_output, "json,quiet"},
+    {&cli_group_output, "json,quiet,force"},
     {&cli_group_parallel, "stencils"},
 };
 

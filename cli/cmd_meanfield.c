@@ -68,7 +68,7 @@ static const cli_use mf_uses[] = {
     {&cli_group_integrator, NULL},
     {&cli_group_window, "window"},
     {&mf_group, NULL},
-    {&cli_group_output, "output,every,json"},
+    {&cli_group_output, "output,every,json,force"},
     {&mf_plot_group, NULL},
     {&cli_group_figure, NULL},
 };

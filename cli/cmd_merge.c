@@ -2,7 +2,8 @@
  * cmd_merge.c - `delayswarm merge`: joins the results files of the shards of one sweep
  * (ds_sweep_merge). Files of another sweep are refused naming the first differing parameter, a
  * run present twice naming both files, and a missing run is reported (the result is partial).
- * The shards are the positional arguments; cli_parse refuses an output that is one of them, the
+ * Shards that miss runs of the sweep are refused (exit 2, nothing written) unless
+ * --allow-partial. The shards are the positional arguments; cli_parse refuses an output that is one of them, the
  * other output, or a temporary of either. The inputs may repeat: that is refused by the library
  * as a duplicated run, naming it.
  */
@@ -16,6 +17,7 @@
 
 typedef struct {
     const char *output, *csv;
+    int allow_partial, force;
 } merge_opts;
 
 static const cli_option merge_opt_table[] = {
@@ -33,6 +35,14 @@ static const cli_option merge_opt_table[] = {
      .off = offsetof(merge_opts, csv),
      .metavar = "FILE",
      .help = "one row per run, as sweep --csv writes it"},
+    {.name = "allow-partial",
+     .kind = CLI_FLAG,
+     .off = offsetof(merge_opts, allow_partial),
+     .help = "merge shards that miss runs of the sweep (without it: exit 2, nothing written)"},
+    {.name = "force",
+     .kind = CLI_FLAG,
+     .off = offsetof(merge_opts, force),
+     .help = "replace output files that exist (without it an existing output is refused)"},
 };
 static const cli_group merge_group = {"output", merge_opt_table, CLI_COUNT(merge_opt_table)};
 static const cli_use merge_uses[] = {{&merge_group, NULL}};
@@ -43,18 +53,20 @@ const cli_command cli_cmd_merge = {
     .usage = "SHARD.h5... --output FILE.h5 [--csv FILE]",
     .description = "Joins the results files of the shards of one sweep (sweep --shard k/K, the "
                    "same\nresolved parameters). A file of another sweep is refused naming the "
-                   "first\ndiffering parameter, a run present twice naming both files; missing "
-                   "runs give a\npartial result (exit 0, one line says how many are present).",
+                   "first\ndiffering parameter, a run present twice naming both files. Shards that "
+                   "miss runs\nare refused (exit 2, nothing written) unless --allow-partial: "
+                   "then a partial result\n(exit 0, one line says how many runs are present).",
     .uses = merge_uses,
     .nuses = CLI_COUNT(merge_uses),
-    .epilog = "exit codes: 0 success (a partial result too), 1 run-time failure (I/O), 2 bad "
-              "usage or input\n(a file of another sweep or not a results file, a duplicated run)",
+    .epilog = "exit codes: 0 success (a partial result with --allow-partial too), 1 run-time "
+              "failure (I/O),\n2 bad usage or input (a file of another sweep or not a results "
+              "file, a duplicated\nrun, missing runs without --allow-partial)",
     .args_role = "input file",
     .run = cmd_merge,
 };
 
 int cmd_merge(int argc, char **argv) {
-    merge_opts o = {NULL, NULL};
+    merge_opts o = {NULL, NULL, 0, 0};
     void *bases[] = {&o};
     cli_args in = {0, NULL};
     int rc = cli_parse(&cli_cmd_merge, bases, argc, argv, &in);
@@ -68,8 +80,14 @@ int cmd_merge(int argc, char **argv) {
     size_t bad = 0, n = (size_t)in.nargs;
     char msg[1200];
     const char *const *inputs = (const char *const *)in.args;
-    ds_status st =
-        ds_sweep_merge(inputs, n, o.output, o.csv, &present, &total, &bad, msg, sizeof msg);
+    unsigned flags = o.allow_partial ? DS_SWEEP_MERGE_PARTIAL : 0u;
+    ds_status st = ds_sweep_merge_flags(inputs, n, o.output, o.csv, flags, &present, &total, &bad,
+                                        msg, sizeof msg);
+    if (st == DS_ERR_INVALID && bad == n && present < total)
+        return cli_usage_error(NULL,
+                               "merge: %s; nothing written (give the missing shards, or "
+                               "--allow-partial)",
+                               msg);
     if (st != DS_OK) {
         if (bad < n && st != DS_ERR_NOMEM)
             return cli_usage_error(inputs[bad], "%s", msg); /* an input at fault: bad input */

@@ -17,8 +17,10 @@
 #include "errors.h"
 #include "output_file.h"
 #include "json_writer.h"
+#include "progress.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -262,6 +264,7 @@ static const cli_use map_uses[] = {
     {&cli_group_model, "sigma,delay-min,delay-max,delay-law"},
     {&map_group, NULL},
     {&map_plot_group, NULL},
+    {&cli_group_output, "quiet,force"},
     {&cli_group_parallel, "threads"},
     {&cli_group_figure, NULL},
 };
@@ -279,10 +282,30 @@ const cli_command cli_cmd_stability_map = {
         "(vermillion) curves over them; the grid values must ascend. --threads: grid cells in\n"
         "parallel (0 = all cores); the output does not depend on it. Every cell is checked\n"
         "before any work; a cell that cannot be computed is an error (exit 1 naming it), never\n"
-        "a NaN row.",
+        "a NaN row. Progress (cells begun of all) goes to stderr unless --quiet.",
     .uses = map_uses,
     .nuses = CLI_COUNT(map_uses),
 };
+
+/* Progress of the grid, reported from the library's cancel callback, which every worker thread
+ * calls before each cell: the count of cells begun is atomic, and whichever thread holds `busy`
+ * prints (the others skip that report), so the reporter is one and lines do not interleave. */
+typedef struct {
+    cli_progress pr;
+    size_t total;
+    atomic_size_t begun;
+    atomic_flag busy;
+} map_progress;
+
+static int map_cancel(void *ctx) {
+    map_progress *mp = ctx;
+    size_t begun = atomic_fetch_add(&mp->begun, 1) + 1;
+    if (!atomic_flag_test_and_set(&mp->busy)) {
+        cli_progress_items(&mp->pr, begun - 1, mp->total, "cells");
+        atomic_flag_clear(&mp->busy);
+    }
+    return cli_interrupted();
+}
 
 /* Required values, size and (with --plot) ascending order; 0 or the usage exit code. */
 static int map_validate(const map_own *g, const cli_run_opts *o, ds_stability_map_params *mp) {
@@ -304,7 +327,7 @@ static int map_validate(const map_own *g, const cli_run_opts *o, ds_stability_ma
     mp->a = g->a;
     mp->mu = g->mu;
     mp->threads = o->p.threads;
-    mp->cancel = cancel_on_signal;
+    mp->cancel = map_cancel; /* cancel_ctx: map_run's progress */
     size_t cell;
     ds_param_id field;
     char msg[400];
@@ -359,7 +382,15 @@ static int map_run(const ds_stability_map_params *mp, const cli_run_opts *o, con
         return cli_runtime_error("out of memory");
     }
     ds_stop_reason reason;
-    ds_status st = ds_stability_map_compute(mp, cells, &failed, &reason);
+    map_progress prog = {.total = n, .busy = ATOMIC_FLAG_INIT};
+    atomic_init(&prog.begun, 0);
+    cli_progress_begin(&prog.pr, "stability-map", o->quiet);
+    ds_stability_map_params run = *mp;
+    run.cancel_ctx = &prog;
+    ds_status st = ds_stability_map_compute(&run, cells, &failed, &reason);
+    if (st == DS_OK && reason == DS_STOP_FINISHED)
+        cli_progress_items(&prog.pr, n, n, "cells");
+    cli_progress_end(&prog.pr);
     if (reason == DS_STOP_INTERRUPTED)
         rc = cli_runtime_error("stability-map: interrupted; no output files were written");
     else if (st != DS_OK)
@@ -385,7 +416,7 @@ int cmd_stability_map(int argc, char **argv) {
     map_own g = {0};
     cli_run_opts_default(&o);
     o.p.threads = 0; /* all cores */
-    void *bases[] = {&o, &g, &o, &o, &g.fig};
+    void *bases[] = {&o, &g, &o, &o, &o, &g.fig};
     int rc = cli_parse(&cli_cmd_stability_map, bases, argc, argv, NULL);
     /* Nearly square: a map and the legend below it. */
     if (!rc)

@@ -25,6 +25,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* What the sweep's own groups fill; the shared groups fill r, copied into spec after parsing. */
@@ -131,10 +132,12 @@ static const cli_option file_opts[] = {
      .off = SW(output),
      .metavar = "FILE.h5",
      .ext = ".h5",
+     .kept_by = "resume",
      .help = "results; the journal is FILE.h5.journal"},
     {.name = "csv",
      .kind = CLI_OUTPUT,
      .off = SW(csv),
+     .kept_by = "resume",
      .metavar = "FILE",
      .help = "one row per run"},
     /* Not a CLI_OUTPUT: its writability is found when it is written, after the runs (exit 1, the
@@ -188,7 +191,7 @@ static const cli_option run_opts[] = {
     {.name = "force",
      .kind = CLI_FLAG,
      .off = SW(force),
-     .help = "overwrite an existing results file"},
+     .help = "replace output files that exist (without it an existing output is refused)"},
 };
 static const cli_group run_group = {"running", run_opts, CLI_COUNT(run_opts)};
 
@@ -501,6 +504,12 @@ static int check_sweep_paths(const sweep_opts *o) {
     }
     if (!rc)
         rc = cli_check_paths(paths, NP);
+    /* The overwrite rule of cli_parse for the two CSVs it does not see (--force; --resume: the
+     * sweep's own outputs). */
+    struct stat sb;
+    for (size_t k = 2; !rc && !o->force && !o->resume && k < 6; k += 2)
+        if (base[k] && stat(base[k], &sb) == 0 && S_ISREG(sb.st_mode))
+            rc = cli_usage_error(opt[k], "'%s' exists; pass --force to overwrite it", base[k]);
     for (size_t k = 0; k < NP; k++)
         free(names[k]);
     return rc;
@@ -510,9 +519,7 @@ static int check_sweep_paths(const sweep_opts *o) {
 
 typedef struct {
     cli_progress pr;
-    int quiet;
     uint64_t before; /* runs done before this call (resumed) */
-    double t0;
 } progress_ctx;
 
 static int on_interrupted(void *ctx) {
@@ -520,18 +527,9 @@ static int on_interrupted(void *ctx) {
     return cli_interrupted();
 }
 
-/* A bar on a terminal; otherwise a line every 100 runs and at the end. */
 static void on_progress(void *ctx, uint64_t done, uint64_t total) {
     progress_ctx *p = ctx;
-    double el = cli_wall_time() - p->t0;
-    if (!p->quiet && !p->pr.tty && (done % 100 == 0 || done == total))
-        fprintf(stderr,
-                "sweep: %" PRIu64 "/%" PRIu64 " runs (%" PRIu64 " resumed), %.1f runs/s, "
-                "%.0fs left\n",
-                done + p->before, total + p->before, p->before, (double)done / el,
-                (double)(total - done) * el / (double)done);
-    else
-        cli_progress_items(&p->pr, (size_t)done, (size_t)total, "runs");
+    cli_progress_runs(&p->pr, done, total, p->before);
 }
 
 static int run_status(ds_status st, const ds_sweep *sw, const sweep_opts *o, uint64_t before,
@@ -550,7 +548,7 @@ static int run_status(ds_status st, const ds_sweep *sw, const sweep_opts *o, uin
 
 /* Rank 0: the shard's remaining runs, on threads (one process) or handed to the other ranks. */
 static int run_all(ds_sweep *sw, const sweep_opts *o, int size) {
-    progress_ctx p = {.quiet = o->r.quiet, .before = ds_sweep_done(sw), .t0 = cli_wall_time()};
+    progress_ctx p = {.before = ds_sweep_done(sw)};
     uint64_t todo = ds_sweep_remaining(sw);
     ds_sweep_exec ex = {o->threads, on_interrupted, on_progress, &p};
     cli_progress_begin(&p.pr, "sweep", o->r.quiet);

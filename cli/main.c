@@ -8,6 +8,7 @@
 #include "options.h"
 #include "run_simulation.h"
 #include "errors.h"
+#include "suggest.h"
 
 #include <hdf5.h>
 
@@ -61,6 +62,22 @@ static void die_with_parent(void) {
         raise(SIGTERM);
 }
 
+/* An unknown first word: the nearest command or top-level option, if one is near (suggest.h). */
+static int unknown_command(const char *word) {
+    static const char *const top[] = {"--help", "--version", "--man", "--bash-completion"};
+    const char *names[64];
+    size_t n = 0;
+    for (size_t q = 0; q < CLI_COUNT(top); q++)
+        names[n++] = top[q];
+    for (const cli_command *const *c = cli_commands; *c && n < CLI_COUNT(names); c++)
+        names[n++] = (*c)->name;
+    const char *near = cli_suggest(word, names, n);
+    const char *what = word[0] == '-' ? "unknown option" : "unknown command";
+    if (near)
+        return cli_usage_error(word, "%s; did you mean %s? (see delayswarm --help)", what, near);
+    return cli_usage_error(word, "%s (see delayswarm --help)", what);
+}
+
 static int dispatch(int argc, char **argv) {
     /* First thing, for every command: SIGINT/SIGTERM set a flag that long loops poll
      * (cli_interrupted), so a signal at any moment ends a command with exit 1 and no partial
@@ -91,7 +108,7 @@ static int dispatch(int argc, char **argv) {
         return cli_write_bash_completion(stdout);
     const cli_command *cmd = cli_command_find(argv[1]);
     if (!cmd)
-        return cli_usage_error(argv[1], "unknown command (see delayswarm --help)");
+        return unknown_command(argv[1]);
     return cli_command_run(cmd)(argc - 1, argv + 1);
 }
 

@@ -18,11 +18,13 @@
 #include "errors.h"
 #include "numbers.h"
 #include "output_file.h"
+#include "suggest.h"
 
 #include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define HELP_COLUMN 25
 
@@ -363,8 +365,41 @@ static size_t add_temporaries(cli_path *paths, size_t np, char (*labels)[96], ch
     return total;
 }
 
+/* The value of the command's --force flag (0 when it has none). */
+static int flag_given(const entry *e, size_t n, const char *name) {
+    for (size_t q = 0; name && q < n; q++)
+        if (e[q].o->kind == CLI_FLAG && !strcmp(e[q].o->name, name))
+            return *AT(e[q].base, e[q].o->off, int);
+    return 0;
+}
+
+/* One overwrite policy for every command (issue 26): an output that exists as a regular file is
+ * refused unless --force, except the output an input may rewrite when both are the same file and
+ * one whose kept_by flag was given. */
+static int refuse_existing(const entry *e, size_t n) {
+    if (flag_given(e, n, "force"))
+        return 0;
+    for (size_t q = 0; q < n; q++) {
+        const char *p = e[q].o->kind == CLI_OUTPUT ? path_of(&e[q]) : NULL;
+        struct stat sb;
+        if (!p || stat(p, &sb) != 0 || !S_ISREG(sb.st_mode) || flag_given(e, n, e[q].o->kept_by))
+            continue;
+        int rewritten = 0;
+        for (size_t k = 0; k < n; k++)
+            if (e[k].o->kind == CLI_INPUT && e[k].o->may_rewrite &&
+                !strcmp(e[k].o->may_rewrite, e[q].o->name) && path_of(&e[k]) &&
+                cli_same_file(path_of(&e[k]), p))
+                rewritten = 1;
+        char name[80];
+        snprintf(name, sizeof name, "--%s", e[q].o->name);
+        if (!rewritten)
+            return cli_usage_error(name, "'%s' exists; pass --force to overwrite it", p);
+    }
+    return 0;
+}
+
 /* Collisions between every named file and the outputs' temporaries, then whether each output
- * can be created. */
+ * can be created and may be replaced. */
 static int check_files(const entry *e, size_t n, const cli_args *rest, const char *role) {
     char names[CLI_MAX_ENTRIES][80], labels[CLI_MAX_ENTRIES][96];
     char *tmps[CLI_MAX_ENTRIES] = {NULL};
@@ -391,6 +426,8 @@ static int check_files(const entry *e, size_t n, const cli_args *rest, const cha
     for (size_t q = 0; !rc && q < np; q++) /* the named files only: not their temporaries */
         if (!paths[q].is_input)
             rc = cli_check_writable(paths[q].option, paths[q].path);
+    if (!rc)
+        rc = refuse_existing(e, n);
     for (size_t q = 0; q < CLI_MAX_ENTRIES && tmps[q]; q++)
         free(tmps[q]);
     free(paths);
@@ -451,6 +488,9 @@ int cli_parse_given(const cli_command *cmd, void *const bases[], int argc, char 
     shorts[ns] = '\0';
     lo[n] = (struct option){"help", no_argument, NULL, 'h'};
     lo[n + 1] = (struct option){NULL, 0, NULL, 0};
+    int bad = cli_check_long_names(argc, argv, lo, shorts, cmd->name);
+    if (bad)
+        return bad;
     optind = 0; /* glibc: a full re-initialisation (cli_parse may run more than once) */
     opterr = 0;
     int c;

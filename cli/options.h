@@ -44,6 +44,12 @@
  *  - A given option sets the int at .given (CLI_GIVEN(type, field)), if any. Repeating an option
  *    keeps the last value (a VALUES list given twice frees the first), except CLI_STRINGS,
  *    which keeps every occurrence in order.
+ *  - Overwriting: an output (CLI_OUTPUT) that exists as a regular file is refused, "--output:
+ *    'x.h5' exists; pass --force to overwrite it", unless the command's CLI_FLAG option named
+ *    "force" was given (the shared one of cli_group_output or a command's own). Every command
+ *    with an output takes --force (tests/test_cli_options.c checks it). An output that an input
+ *    may rewrite (may_rewrite) and that is the same file is not refused, nor one whose .kept_by
+ *    flag was given.
  *  - Collisions: every output's temporary sibling NAME.tmp (cli_atomic_open, the library's
  *    writers) is checked as an output of its own, so no output or input may be named like
  *    another output's temporary.
@@ -169,6 +175,8 @@ typedef struct cli_option {
     const char *may_rewrite;    /* CLI_INPUT: long name of an output that may be the same file
                                    (read completely first, then replaced atomically) */
     const struct cli_spec_table *spec; /* CLI_SPEC: its names and keys */
+    const char *kept_by; /* CLI_OUTPUT: long name of a flag under which an existing file is not
+                            refused without --force (sweep's "resume": the sweep's own) */
 } cli_option;
 
 #define CLI_GIVEN(type, field) (offsetof(type, field) + 1)
@@ -209,7 +217,7 @@ typedef struct {
     const char *graph_file;                 /* --graph file:PATH */
     const char *output, *final_path, *plot; /* --output, --final, --plot */
     size_t every;                           /* --every; default 10 */
-    int json, quiet;
+    int json, quiet, force; /* --json, -q --quiet, --force (replace existing outputs) */
     int n_given, window_given, max_memory_given, threads_given, delay_law_given;
     int mu_given, sigma_given; /* for a law other than the Gaussian: its mean and sd */
 } cli_run_opts;
@@ -223,7 +231,7 @@ extern const cli_group cli_group_model;
 extern const cli_group cli_group_integrator;
 /* Window and classification: --window, --ring-fraction, --speed-tol, --alignment. */
 extern const cli_group cli_group_window;
-/* Output: --output (.h5), --every, --final, --json, --plot, -q --quiet. */
+/* Output: --output (.h5), --every, --final, --json, --plot, -q --quiet, --force. */
 extern const cli_group cli_group_output;
 /* Parallelism and limits: --threads, --max-memory. */
 extern const cli_group cli_group_parallel;

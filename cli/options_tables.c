@@ -365,6 +365,10 @@ static const cli_option output_opts[] = {
      .kind = CLI_FLAG,
      .off = RUN(quiet),
      .help = "no progress on stderr"},
+    {.name = "force",
+     .kind = CLI_FLAG,
+     .off = RUN(force),
+     .help = "replace output files that exist (without it an existing output is refused)"},
 };
 const cli_group cli_group_output = {"output", output_opts, CLI_COUNT(output_opts)};
 

@@ -7,6 +7,7 @@
 
 #include <errno.h>
 #include <signal.h>
+#include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -107,6 +108,22 @@ void cli_progress_update(cli_progress *pr, double fraction) {
             fprintf(stderr, "%s: %3d%% after %.1fs, %.0fs left\n", pr->label, dec * 10, el, left);
         }
     }
+}
+
+void cli_progress_runs(cli_progress *pr, uint64_t done, uint64_t total, uint64_t before) {
+    if (pr->tty) {
+        cli_progress_items(pr, (size_t)done, (size_t)total, "runs");
+        return;
+    }
+    double el = cli_wall_time() - pr->start;
+    int tenth = total ? (int)(10 * done / total) : 10;
+    if (pr->quiet || !(done % 100 == 0 || done == total || (tenth > pr->last_decile && el > 2.0)))
+        return;
+    pr->last_decile = tenth;
+    fprintf(stderr,
+            "%s: %" PRIu64 "/%" PRIu64 " runs (%" PRIu64 " resumed), %.1f runs/s, %.0fs left\n",
+            pr->label, done + before, total + before, before, el > 0.0 ? (double)done / el : 0.0,
+            done ? (double)(total - done) * el / (double)done : 0.0);
 }
 
 void cli_progress_end(cli_progress *pr) {

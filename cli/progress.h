@@ -34,6 +34,11 @@ void cli_progress_update(cli_progress *pr, double fraction);
  * the items per second since the start. */
 void cli_progress_items(cli_progress *pr, size_t done, size_t total, const char *unit);
 void cli_progress_end(cli_progress *pr);
+/* A sweep's runs, one reporter per command: on a terminal the bar of cli_progress_items;
+ * otherwise one line "LABEL: D/T runs (B resumed), R runs/s, Ls left" every 100 runs, at each
+ * tenth of the runs after the first 2 s, and at the end (before: runs done before this call,
+ * added to done and total in the line). */
+void cli_progress_runs(cli_progress *pr, uint64_t done, uint64_t total, uint64_t before);
 double cli_wall_time(void);
 
 /* 0 if a file can be created in path's directory (checked with a probe file, then removed). */

@@ -125,7 +125,7 @@ static const cli_use movie_uses[] = {
     {&cli_group_integrator, NULL},
     {&input_group, NULL},
     {&movie_group, NULL},
-    {&cli_group_output, "quiet"},
+    {&cli_group_output, "quiet,force"},
     {&cli_group_parallel, "stencils"},
 };
 

@@ -29,6 +29,13 @@ static ds_status merge_into(ds_sweep *into, const ds_sweep *from, size_t q, size
 ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *output,
                          const char *csv, uint64_t *present, uint64_t *total, size_t *bad,
                          char *msg, size_t msg_len) {
+    return ds_sweep_merge_flags(inputs, ninputs, output, csv, DS_SWEEP_MERGE_PARTIAL, present,
+                                total, bad, msg, msg_len);
+}
+
+ds_status ds_sweep_merge_flags(const char *const *inputs, size_t ninputs, const char *output,
+                               const char *csv, unsigned flags, uint64_t *present,
+                               uint64_t *total, size_t *bad, char *msg, size_t msg_len) {
     ds_sweep *all = NULL, *one = NULL;
     size_t *origin = NULL;
     ds_status st = DS_OK;
@@ -62,7 +69,13 @@ ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *
         *bad = ninputs;
         *present = all->ndone;
         *total = all->total;
-        st = ds__sweep_write_results_as(all, output, "merged");
+        if (all->ndone < all->total && !(flags & DS_SWEEP_MERGE_PARTIAL)) {
+            snprintf(msg, msg_len, "only %" PRIu64 " of %" PRIu64 " runs are present",
+                     (uint64_t)all->ndone, (uint64_t)all->total);
+            st = DS_ERR_INVALID;
+        }
+        if (st == DS_OK)
+            st = ds__sweep_write_results_as(all, output, "merged");
         if (st == DS_OK && csv)
             st = ds_sweep_write_runs_csv(all, csv);
         if (st != DS_OK)
