@@ -278,9 +278,9 @@ expect_usage "bad normalize" --normalize --normalize k
 for g in "er:p=0.3" "file:$tmp/g3.csv"; do
   n=20
   [ "${g%%:*}" = file ] && n=3
-  "$CLI" simulate -N $n --sigma 0.2 --graph "$g" --t-end 3 --checkpoint "$tmp/gc.ckpt" -q &&
-    "$CLI" simulate --restart "$tmp/gc.ckpt" --t-end 6 --final "$tmp/gc1.csv" -q &&
-    "$CLI" simulate -N $n --sigma 0.2 --graph "$g" --t-end 6 --final "$tmp/gc2.csv" -q &&
+  "$CLI" simulate -N $n --sigma 0.2 --graph "$g" --t-end 3 --checkpoint "$tmp/gc.ckpt" -q --force &&
+    "$CLI" simulate --restart "$tmp/gc.ckpt" --t-end 6 --final "$tmp/gc1.csv" -q --force &&
+    "$CLI" simulate -N $n --sigma 0.2 --graph "$g" --t-end 6 --final "$tmp/gc2.csv" -q --force &&
     cmp -s "$tmp/gc1.csv" "$tmp/gc2.csv" && ok "graph ${g%%:*}: checkpoint and restart equal one run" ||
     bad "graph restart ${g%%:*}" "differs"
 done
@@ -294,9 +294,9 @@ expect_usage "switching and modulation together" --switch-rate --switch-rate 0.1
 expect_usage "switching with a delay matrix" --switch-rate --switch-rate 0.1 --delays "$tmp/d3.csv"
 for tv in "--switch-rate 0.2" "--modulation 0.3:2"; do
   # shellcheck disable=SC2086
-  "$CLI" simulate -N 20 --sigma 0.2 $tv --t-end 4 --checkpoint "$tmp/tv.ckpt" -q &&
-    "$CLI" simulate --restart "$tmp/tv.ckpt" --t-end 8 --final "$tmp/tv1.csv" -q &&
-    "$CLI" simulate -N 20 --sigma 0.2 $tv --t-end 8 --final "$tmp/tv2.csv" -q &&
+  "$CLI" simulate -N 20 --sigma 0.2 $tv --t-end 4 --checkpoint "$tmp/tv.ckpt" -q --force &&
+    "$CLI" simulate --restart "$tmp/tv.ckpt" --t-end 8 --final "$tmp/tv1.csv" -q --force &&
+    "$CLI" simulate -N 20 --sigma 0.2 $tv --t-end 8 --final "$tmp/tv2.csv" -q --force &&
     cmp -s "$tmp/tv1.csv" "$tmp/tv2.csv" && ok "$tv: checkpoint and restart equal one run" ||
     bad "restart $tv" "differs"
 done
@@ -325,9 +325,9 @@ rc=$?
   ok "a start wider than --signal-range: exit 2 (the input at fault), one line naming it" || bad "signal range" "rc=$rc $(cat "$tmp/err")"
 for m in "--noise 0.05" "--noise 0.05 --noise-kind heading" "--signal-speed 3" "--signal-speed 3 --signal-explicit"; do
   # shellcheck disable=SC2086
-  "$CLI" simulate -N 12 --sigma 0.2 $m --t-end 3 --checkpoint "$tmp/nz.ckpt" -q &&
-    "$CLI" simulate --restart "$tmp/nz.ckpt" --t-end 6 --final "$tmp/nz1.csv" -q &&
-    "$CLI" simulate -N 12 --sigma 0.2 $m --t-end 6 --final "$tmp/nz2.csv" -q &&
+  "$CLI" simulate -N 12 --sigma 0.2 $m --t-end 3 --checkpoint "$tmp/nz.ckpt" -q --force &&
+    "$CLI" simulate --restart "$tmp/nz.ckpt" --t-end 6 --final "$tmp/nz1.csv" -q --force &&
+    "$CLI" simulate -N 12 --sigma 0.2 $m --t-end 6 --final "$tmp/nz2.csv" -q --force &&
     cmp -s "$tmp/nz1.csv" "$tmp/nz2.csv" && ok "$m: checkpoint and restart equal one run" ||
     bad "restart $m" "differs"
 done

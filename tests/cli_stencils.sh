@@ -16,8 +16,8 @@ expect_usage() {
 same_final() {
   local name=$1
   shift
-  if "$CLI" simulate --quiet --stencils stored --final "$tmp/a.csv" "$@" &&
-    "$CLI" simulate --quiet --stencils regenerate --final "$tmp/b.csv" "$@" &&
+  if "$CLI" simulate --quiet --force --stencils stored --final "$tmp/a.csv" "$@" &&
+    "$CLI" simulate --quiet --force --stencils regenerate --final "$tmp/b.csv" "$@" &&
     cmp -s "$tmp/a.csv" "$tmp/b.csv"; then
     ok "$name"
   else

@@ -9,6 +9,7 @@
 #include "options.h"
 #include "testutil.h"
 #include "errors.h"
+#include "suggest.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -597,6 +598,55 @@ static void test_registry(void) {
     }
 }
 
+/* Every command that writes a named output takes --force (the overwrite rule of cli_parse). */
+typedef struct {
+    int output, force;
+} force_ctx;
+
+static int note_output(const cli_command *cmd, const char *title, const cli_option *o, void *ctx) {
+    (void)cmd;
+    (void)title;
+    force_ctx *f = ctx;
+    f->output |= o->kind == CLI_OUTPUT;
+    f->force |= o->kind == CLI_FLAG && !strcmp(o->name, "force");
+    return 0;
+}
+
+static void test_force_everywhere(void) {
+    for (const cli_command *const *c = cli_commands; *c; c++) {
+        force_ctx f = {0, 0};
+        cli_command_foreach(*c, note_output, &f);
+        char name[120];
+        snprintf(name, sizeof name, "%s: an output, so --force", (*c)->name);
+        if (f.output)
+            tu_check(f.force, name, "%s", "no --force");
+    }
+}
+
+/* did-you-mean (cli/suggest.c): distances by hand (OSA: a swap of neighbours is 1), then the
+ * suggestions of issue 26 and words too far from every name. */
+static void test_suggest(void) {
+    tu_check(cli_edit_distance("verison", "version") == 1 && cli_edit_distance("", "abc") == 3 &&
+                 cli_edit_distance("tend", "t-end") == 1 && cli_edit_distance("abc", "abc") == 0 &&
+                 cli_edit_distance("kitten", "sitting") == 3 && cli_edit_distance("ca", "abc") == 3,
+             "edit distances as counted by hand", "verison %zu kitten %zu ca %zu",
+             cli_edit_distance("verison", "version"), cli_edit_distance("kitten", "sitting"),
+             cli_edit_distance("ca", "abc"));
+    static const char *const opts[] = {"t-end", "sigma", "seed", "dt", "delay-min", "delay-max"};
+    static const char *const cmds[] = {"simulate", "sweep", "stability", "stability-map"};
+    const char *tend = cli_suggest("tend", opts, CLI_COUNT(opts));
+    const char *sigm = cli_suggest("sigm", opts, CLI_COUNT(opts));
+    const char *sim = cli_suggest("simulat", cmds, CLI_COUNT(cmds));
+    tu_check(tend && !strcmp(tend, "t-end") && sigm && !strcmp(sigm, "sigma") && sim &&
+                 !strcmp(sim, "simulate"),
+             "suggestions: tend -> t-end, sigm -> sigma, simulat -> simulate", "%s %s %s",
+             tend ? tend : "-", sigm ? sigm : "-", sim ? sim : "-");
+    /* "delay-" prefixes two names and is 3 edits from each: nothing is near enough; "s" too. */
+    tu_check(!cli_suggest("delay-", opts, CLI_COUNT(opts)) && !cli_suggest("s", opts, 6) &&
+                 !cli_suggest("banana", opts, CLI_COUNT(opts)),
+             "no suggestion for an ambiguous prefix or a far word", "%s", "");
+}
+
 static void test_param_ids(void) {
     for (int id = DS_PARAM_N; id < DS_PARAM_COUNT; id++) {
         char name[64];
@@ -615,5 +665,7 @@ int main(void) {
     test_help();
     test_registry();
     test_param_ids();
+    test_force_everywhere();
+    test_suggest();
     return tu_finish();
 }

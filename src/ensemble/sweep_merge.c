@@ -73,13 +73,13 @@ ds_status ds_sweep_merge_flags(const char *const *inputs, size_t ninputs, const 
             snprintf(msg, msg_len, "only %" PRIu64 " of %" PRIu64 " runs are present",
                      (uint64_t)all->ndone, (uint64_t)all->total);
             st = DS_ERR_INVALID;
-        }
-        if (st == DS_OK)
+        } else {
             st = ds__sweep_write_results_as(all, output, "merged");
-        if (st == DS_OK && csv)
-            st = ds_sweep_write_runs_csv(all, csv);
-        if (st != DS_OK)
-            snprintf(msg, msg_len, "cannot write: %s", ds_strerror(st));
+            if (st == DS_OK && csv)
+                st = ds_sweep_write_runs_csv(all, csv);
+            if (st != DS_OK)
+                snprintf(msg, msg_len, "cannot write: %s", ds_strerror(st));
+        }
     }
     ds_sweep_free(all);
     free(origin);
