@@ -155,7 +155,7 @@ foreach(sh ${DS_SHELL_TESTS})
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
   # The notebook test skips (exit 77) in a build without the Python package (sanitizer builds).
-  if(name STREQUAL "notebook" OR name STREQUAL "one_validation")
+  if(name STREQUAL "notebook" OR name STREQUAL "one_validation" OR name STREQUAL "readme_runs")
     set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endforeach()
