@@ -36,6 +36,7 @@ extern const size_t cli_view_template_len;
 typedef struct {
     const char *output;
     size_t max_frames;
+    int force;
 } view_opts;
 
 static const cli_option view_opt_table[] = {
@@ -53,6 +54,10 @@ static const cli_option view_opt_table[] = {
      .off = offsetof(view_opts, max_frames),
      .metavar = "K",
      .help = "keep at most K frames of each run, evenly thinned"},
+    {.name = "force",
+     .kind = CLI_FLAG,
+     .off = offsetof(view_opts, force),
+     .help = "replace output files that exist (without it an existing output is refused)"},
 };
 static const cli_group view_group = {"output", view_opt_table, CLI_COUNT(view_opt_table)};
 static const cli_use view_uses[] = {{&view_group, NULL}};
@@ -63,7 +68,7 @@ const cli_command cli_cmd_view = {
     .usage = "RUN.h5 [RUN2.h5] --output FILE.html [--max-frames K]",
     .description =
         "Writes one self-contained HTML page that plays the H5MD trajectories written by\n"
-        "simulate --h5md (two side by side at the same model time): play, pause, a time\n"
+        "simulate --output (two side by side at the same model time): play, pause, a time\n"
         "slider, speed, velocity arrows, colour by agent, speed or mean delay, trails, zoom\n"
         "and pan, the parameters, and <dr>, |V| and the polarization against time.",
     .uses = view_uses,
