@@ -3,9 +3,9 @@
  * (ds_sweep_merge). Files of another sweep are refused naming the first differing parameter, a
  * run present twice naming both files, and a missing run is reported (the result is partial).
  * Shards that miss runs of the sweep are refused (exit 2, nothing written) unless
- * --allow-partial. The shards are the positional arguments; cli_parse refuses an output that is one of them, the
- * other output, or a temporary of either. The inputs may repeat: that is refused by the library
- * as a duplicated run, naming it.
+ * --allow-partial. The shards are the positional arguments; cli_parse refuses an output that is one
+ * of them, the other output, or a temporary of either. The inputs may repeat: that is refused by
+ * the library as a duplicated run, naming it.
  */
 #include "commands.h"
 #include "options.h"

@@ -68,8 +68,7 @@ static const struct option *long_named(const struct option *lo, const char *name
     return NULL;
 }
 
-static int unknown_long(const char *arg, size_t len, const struct option *lo,
-                        const char *command) {
+static int unknown_long(const char *arg, size_t len, const struct option *lo, const char *command) {
     const char *names[256];
     size_t n = 0;
     for (; lo->name && n < 256; lo++)
@@ -82,8 +81,8 @@ static int unknown_long(const char *arg, size_t len, const struct option *lo,
     char shown[MAX_WORD + 2];
     snprintf(shown, sizeof shown, "--%s", word);
     if (near)
-        return cli_usage_error(shown, "unknown option; did you mean --%s? (see delayswarm %s --help)",
-                               near, command);
+        return cli_usage_error(
+            shown, "unknown option; did you mean --%s? (see delayswarm %s --help)", near, command);
     return cli_usage_error(shown, "unknown option (see delayswarm %s --help)", command);
 }
 

@@ -359,10 +359,9 @@ enum {
 /* ds_sweep_merge with flags: without DS_SWEEP_MERGE_PARTIAL, shards that do not hold every run
  * of the sweep write nothing and return DS_ERR_INVALID, *bad = ninputs (no one file at fault),
  * *present and *total set, msg "only P of T runs are present". */
-DS_API ds_status ds_sweep_merge_flags(const char *const *inputs, size_t ninputs,
-                                      const char *output, const char *csv, unsigned flags,
-                                      uint64_t *present, uint64_t *total, size_t *bad, char *msg,
-                                      size_t msg_len);
+DS_API ds_status ds_sweep_merge_flags(const char *const *inputs, size_t ninputs, const char *output,
+                                      const char *csv, unsigned flags, uint64_t *present,
+                                      uint64_t *total, size_t *bad, char *msg, size_t msg_len);
 
 /* ---------------------------------------------------------------- continuation in sigma
  *

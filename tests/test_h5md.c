@@ -164,7 +164,8 @@ static int check_dataset(const char *path, H5T_class_t cls, size_t size, int ran
     return r;
 }
 
-/* Checks that dataset `path` is extendible along frames and chunked as given. */
+/* Checks that dataset `path` is extendible along frames, chunked as given, and filtered by
+ * shuffle then deflate (issue 26: the file's size; readers need nothing but zlib). */
 static int check_series_storage(const char *path, int rank, const hsize_t *chunk) {
     hid_t d = H5Dopen2(fx.file, path, H5P_DEFAULT);
     hid_t sp, dcpl;
@@ -179,8 +180,10 @@ static int check_series_storage(const char *path, int rank, const hsize_t *chunk
         r = fail("%s: first dimension not unlimited", path);
     else if (H5Pget_layout(dcpl) != H5D_CHUNKED || H5Pget_chunk(dcpl, 4, got) != rank)
         r = fail("%s: not chunked with rank %d", path, rank);
-    else if (H5Pget_nfilters(dcpl) != 0)
-        r = fail("%s: has filters", path);
+    else if (H5Pget_nfilters(dcpl) != 2 ||
+             H5Pget_filter2(dcpl, 0, NULL, NULL, NULL, 0, NULL, NULL) != H5Z_FILTER_SHUFFLE ||
+             H5Pget_filter2(dcpl, 1, NULL, NULL, NULL, 0, NULL, NULL) != H5Z_FILTER_DEFLATE)
+        r = fail("%s: not shuffle then deflate", path);
     else
         for (int k = 0; k < rank && !r; k++)
             if (got[k] != chunk[k])
@@ -256,47 +259,36 @@ static int attr_u64(const char *obj, const char *name, uint64_t want) {
     return 0;
 }
 
-/* A fixed-length string attribute, element k of count (count 0: scalar). */
+/* A variable-length UTF-8 string attribute (h5py returns str for it, bytes for a fixed-length
+ * one), element k of count (count 0: scalar). */
 static int attr_string(const char *obj, const char *name, hsize_t count, hsize_t k,
                        const char *want) {
     hid_t a = H5Aopen_by_name(fx.file, obj, name, H5P_DEFAULT, H5P_DEFAULT);
-    hid_t t;
-    size_t size;
-    char *buf;
-    int r = 0;
     if (a < 0)
         return fail("%s@%s: missing", obj, name);
-    t = H5Aget_type(a);
-    size = H5Tget_size(t);
-    if (H5Tget_class(t) != H5T_STRING || H5Tis_variable_str(t)) {
-        H5Tclose(t);
-        H5Aclose(a);
-        return fail("%s@%s: not a fixed-length string", obj, name);
-    }
-    int ascii = 1;
-    for (const unsigned char *c = (const unsigned char *)want; *c; c++)
-        ascii &= *c < 0x80;
-    /* Plain readers ask for ASCII, and HDF5 will not convert UTF-8 to it. */
-    if (ascii && H5Tget_cset(t) != H5T_CSET_ASCII) {
-        H5Tclose(t);
-        H5Aclose(a);
-        return fail("%s@%s: not ASCII", obj, name);
-    }
-    H5Aclose(a);
-    buf = calloc((count ? count : 1) * size + 1, 1);
-    if (!buf) {
-        H5Tclose(t);
-        return fail("out of memory");
-    }
-    /* Read with the stored type itself: HDF5 converts no string between character sets. */
-    if (read_attr(obj, name, H5T_STRING, count, t, buf))
-        r = 1;
-    else if (strncmp(buf + k * size, want, size) != 0 ||
-             (strlen(want) < size && buf[k * size + strlen(want)] != '\0'))
-        r = fail("%s@%s[%llu] = \"%.*s\", expected \"%s\"", obj, name, (unsigned long long)k,
-                 (int)size, buf + k * size, want);
+    hid_t t = H5Aget_type(a);
+    int vlen = H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0 &&
+               H5Tget_cset(t) == H5T_CSET_UTF8;
     H5Tclose(t);
-    free(buf);
+    H5Aclose(a);
+    if (!vlen)
+        return fail("%s@%s: not a variable-length UTF-8 string", obj, name);
+    hid_t mt = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mt, H5T_VARIABLE);
+    H5Tset_cset(mt, H5T_CSET_UTF8);
+    char *got[4] = {NULL, NULL, NULL, NULL};
+    int r = 0;
+    if (count > 4)
+        r = fail("%s@%s: at most 4 strings here", obj, name);
+    else if (read_attr(obj, name, H5T_STRING, count, mt, got))
+        r = 1;
+    else if (!got[k] || strcmp(got[k], want) != 0)
+        r = fail("%s@%s[%llu] = \"%s\", expected \"%s\"", obj, name, (unsigned long long)k,
+                 got[k] ? got[k] : "(null)", want);
+    for (int q = 0; q < 4; q++)
+        if (got[q])
+            H5free_memory(got[q]);
+    H5Tclose(mt);
     return r;
 }
 
@@ -393,8 +385,10 @@ static int check_element(const char *group, int rank, const hsize_t *shape, cons
            check_series_storage(path, rank, chunk);
 }
 
+/* Chunks of position and velocity hold 256 KiB of whole frames (N x 2 doubles each), at most
+ * 1024 frames: for N = 5, 1024 (3276 fit). */
 static int case_trajectory_layout(void) {
-    const hsize_t shape[3] = {NFRAMES, N, 2}, chunk[3] = {1, N, 2};
+    const hsize_t shape[3] = {NFRAMES, N, 2}, chunk[3] = {1024, N, 2};
     return check_element("/particles/swarm/position", 3, shape, chunk) ||
            check_element("/particles/swarm/velocity", 3, shape, chunk);
 }
@@ -523,6 +517,16 @@ static const char *history_name(ds_history_kind k) {
     return k == DS_HISTORY_CONSTANT ? "constant" : k == DS_HISTORY_LINEAR ? "linear" : "callback";
 }
 
+/* The window as the summary used it, not the -1 of "automatic" (issue 26), and the flag that
+ * says the rule chose it. The fixture leaves the window automatic. */
+static int case_window(const char *g, const ds_params *p) {
+    if (!(p->window_t1 < 0.0) || !(fx.sm.t1 >= 0.0) || !(fx.sm.t2 > fx.sm.t1))
+        return fail("the fixture's window is not automatic (t1 %g), or its summary's is empty",
+                    p->window_t1);
+    return attr_double(g, "window_t1", fx.sm.t1) || attr_double(g, "window_t2", fx.sm.t2) ||
+           attr_int(g, "window_automatic", 1);
+}
+
 static int case_parameters(void) {
     const ds_params *p = &fx.params;
     const char *g = "/parameters";
@@ -536,8 +540,7 @@ static int case_parameters(void) {
            attr_int(g, "allow_asymmetric", p->allow_asymmetric) || attr_double(g, "dt", p->dt) ||
            attr_u64(g, "seed", p->seed) || attr_u64(g, "delay_seed", p->delay_seed) ||
            attr_double(g, "box", p->box) ||
-           attr_string(g, "history", 0, 0, history_name(p->history)) ||
-           attr_double(g, "window_t1", p->window_t1) || attr_double(g, "window_t2", p->window_t2) ||
+           attr_string(g, "history", 0, 0, history_name(p->history)) || case_window(g, p) ||
            attr_int(g, "threads", p->threads) || attr_u64(g, "max_memory", p->max_memory) ||
            attr_int(g, "format_version", DS_FORMAT_VERSION) ||
            attr_string(g, "code_version", 0, 0, ds_version_string()) ||

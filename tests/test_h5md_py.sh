@@ -120,6 +120,73 @@ with h5py.File(path, "r") as f:
     check("summary final_time", float(sm["final_time"]) == float(times[-1]))
     check("summary steps", int(sm["steps"]) == int(steps[-1]))
 
+    # Issue 26 item 8: what standard tools need. h5py returns str for every string (it returns
+    # bytes for fixed-length ones); the window as used, not -1; compressed chunks of many frames;
+    # the time axis as a dimension scale of every value (h5py's dims read HDF5's DS attributes).
+    strs = [h5md["creator"].attrs["name"], par.attrs["delay_kind"], par.attrs["code_version"],
+            sm["stop_reason"], sm["state"]] + list(box.attrs["boundary"])
+    check("strings are str", all(isinstance(x, str) for x in strs))
+    check("window in parameters as the summary's",
+          float(par.attrs["window_t1"]) == float(sm["window_t1"]) >= 0 and
+          float(par.attrs["window_t2"]) == float(sm["window_t2"]) > float(sm["window_t1"]))
+    for el in ("particles/swarm/position/value", "particles/swarm/velocity/value",
+               "observables/polarization/value"):
+        ds = f[el]
+        check(el + " shuffle and gzip", ds.compression == "gzip" and ds.shuffle)
+        check(el + " time as its dimension scale",
+              h5py.h5ds.is_scale(pos["time"].id) and len(ds.dims[0]) == 1 and
+              ds.dims[0][0] == pos["time"] and ds.dims[0].label == "frame")
+    check("position chunks of many frames", pos["value"].chunks[0] > 1)
+    check("position dims labelled", [d.label for d in pos["value"].dims] ==
+          ["frame", "particle", "component"])
+
 print("%d failed" % len(failed))
 sys.exit(1 if failed else 0)
 EOF
+
+# Readers of files written before issue 26 keep working: the same file turned back into the old
+# form (no filters, one-frame chunks, h5repack; fixed-length ASCII strings and no scales, h5py)
+# is read by the command line's reader (view) and by delayswarm.h5md, whose strings are str.
+if command -v h5repack >/dev/null; then
+  h5repack -f NONE -l /particles/swarm/position/value,/particles/swarm/velocity/value:CHUNK=1x5x2 \
+    "$file" "$dir/old.h5"
+  "$PY" - "$dir/old.h5" <<'PYOLD'
+import sys
+import h5py
+import numpy as np
+with h5py.File(sys.argv[1], "r+") as f:
+    def fix(name, obj):
+        for k in list(obj.attrs):
+            v = obj.attrs[k]
+            if k in ("DIMENSION_LIST", "REFERENCE_LIST", "DIMENSION_LABELS", "CLASS", "NAME"):
+                del obj.attrs[k]
+            elif isinstance(v, str):
+                obj.attrs.create(k, np.bytes_(v.encode()))
+            elif isinstance(v, np.ndarray) and v.dtype == object:
+                obj.attrs.create(k, np.array([x.encode() for x in v], dtype="S%d" % max(len(x) for x in v)))
+    f.visititems(fix)
+    fix("/", f)
+    assert isinstance(f["parameters"].attrs["delay_kind"], np.bytes_)
+    assert f["particles/swarm/position/value"].chunks[0] == 1
+    assert f["particles/swarm/position/value"].compression is None
+PYOLD
+  cli="${DS_CLI:-$build/delayswarm}"
+  "$cli" view "$dir/old.h5" --output "$dir/old.html" 2>"$dir/err" &&
+    [ -s "$dir/old.html" ] && echo "ok   an old-form file: view reads it" ||
+    { echo "FAIL an old-form file: view: $(cat "$dir/err")"; exit 1; }
+  if PYTHONPATH="$build/python" "$PY" -c 'import delayswarm' 2>/dev/null; then
+    PYTHONPATH="$build/python" "$PY" - "$dir/old.h5" "$file" <<'PYREAD' || exit 1
+import sys
+import numpy as np
+from delayswarm import h5md
+old, new = h5md.open(sys.argv[1]), h5md.open(sys.argv[2])
+ok = (old.parameters["delay_kind"] == new.parameters["delay_kind"] == "truncated_gaussian"
+      and isinstance(old.summary["state"], str) and old.summary["state"] == new.summary["state"]
+      and np.array_equal(old.positions[()], new.positions[()]))
+print(("ok   " if ok else "FAIL ") + "an old-form file: delayswarm.h5md reads the same values and str")
+sys.exit(0 if ok else 1)
+PYREAD
+  fi
+else
+  echo "skip the old-form file: no h5repack (Debian: hdf5-tools)"
+fi

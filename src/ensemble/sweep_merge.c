@@ -34,8 +34,8 @@ ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *
 }
 
 ds_status ds_sweep_merge_flags(const char *const *inputs, size_t ninputs, const char *output,
-                               const char *csv, unsigned flags, uint64_t *present,
-                               uint64_t *total, size_t *bad, char *msg, size_t msg_len) {
+                               const char *csv, unsigned flags, uint64_t *present, uint64_t *total,
+                               size_t *bad, char *msg, size_t msg_len) {
     ds_sweep *all = NULL, *one = NULL;
     size_t *origin = NULL;
     ds_status st = DS_OK;

@@ -40,9 +40,20 @@
 /* Frames per chunk of step, time and the observables: a chunk per frame would make the chunk
  * index outweigh the data of a long run. */
 #define SERIES_CHUNK 64
-/* Agents per chunk of position and velocity, one frame per chunk: a frame is written whole, and
- * the cap (1 MiB chunks) keeps huge swarms inside HDF5's chunk size limit and chunk cache. */
+/* Agents per chunk of position and velocity: the cap (1 MiB chunks of one frame) keeps huge
+ * swarms inside HDF5's chunk size limit and chunk cache. */
 #define AGENT_CHUNK 65536
+/* Bytes of one chunk of position or velocity: as many whole frames as fit (at least one, at
+ * most FRAME_CHUNK_MAX), so that deflate sees many frames at once and a reader's default chunk
+ * cache (1 MiB) holds a chunk while it reads frame by frame. The writer gathers a chunk's frames
+ * in memory and writes the chunk whole. */
+#define FRAME_CHUNK_BYTES ((size_t)256 << 10)
+#define FRAME_CHUNK_MAX 1024
+/* Every dataset but the compact delay matrix is written with the shuffle filter and deflate at
+ * this level (issue 26: N = 150 and 3001 frames, 15,196,062 bytes in one-frame chunks unfiltered,
+ * are 12,179,847 with; level 9 saves under 1% more (h5repack): the mantissas of doubles
+ * are nearly random, shuffle groups their exponent bytes). */
+#define DEFLATE_LEVEL 1
 /* Bytes of the delay matrix held in memory at once while it is written. */
 #define DELAY_BLOCK_BYTES ((size_t)4 << 20)
 /* Up to this size the delay matrix goes into the object header (compact layout), as the H5MD
@@ -61,7 +72,9 @@ struct ds_h5md {
     char *path;
     char *tmp;
     size_t n;
-    double *buf; /* n * 2: one frame of positions or velocities */
+    size_t chunk_frames; /* frames per chunk of position and velocity */
+    size_t pending;      /* frames gathered in pbuf and vbuf, not yet written */
+    double *pbuf, *vbuf; /* chunk_frames * n * 2 each: the positions and velocities gathered */
     hid_t file;
     hid_t step, time; /* shared by every element */
     hid_t pos, vel;
@@ -98,7 +111,8 @@ static hid_t series_create(hid_t loc, const char *name, hid_t ftype, int rank, c
     space = H5Screate_simple(rank, dims, maxdims);
     dcpl = H5Pcreate(H5P_DATASET_CREATE);
     dapl = rank == 3 ? ds__h5_dataset_access() : H5Pcreate(H5P_DATASET_ACCESS);
-    if (space < 0 || dcpl < 0 || dapl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0)
+    if (space < 0 || dcpl < 0 || dapl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0 ||
+        H5Pset_shuffle(dcpl) < 0 || H5Pset_deflate(dcpl, DEFLATE_LEVEL) < 0)
         goto cleanup;
     dset = H5Dcreate2(loc, name, ftype, space, H5P_DEFAULT, dcpl, dapl);
 cleanup:
@@ -111,16 +125,16 @@ cleanup:
     return dset;
 }
 
-/* Writes buf as item number `frame` of dset, growing it to frame + 1 items. */
-static ds_status series_append(hid_t dset, int rank, const hsize_t *shape, hsize_t frame,
-                               hid_t mtype, const void *buf) {
+/* Writes buf as items frame .. frame + nframes - 1 of dset, growing it to frame + nframes. */
+static ds_status series_append_n(hid_t dset, int rank, const hsize_t *shape, hsize_t frame,
+                                 hsize_t nframes, hid_t mtype, const void *buf) {
     ds_status st = DS_ERR_EXTERNAL;
     hsize_t dims[3], start[3] = {0, 0, 0}, count[3];
     hid_t fspace = H5I_INVALID_HID, mspace = H5I_INVALID_HID;
     for (int k = 0; k < rank; k++)
         dims[k] = count[k] = shape[k];
-    dims[0] = frame + 1;
-    count[0] = 1;
+    dims[0] = frame + nframes;
+    count[0] = nframes;
     start[0] = frame;
     if (H5Dset_extent(dset, dims) < 0)
         goto cleanup;
@@ -139,6 +153,26 @@ cleanup:
     return st;
 }
 
+/* Writes buf as item number `frame` of dset, growing it to frame + 1 items. */
+static ds_status series_append(hid_t dset, int rank, const hsize_t *shape, hsize_t frame,
+                               hid_t mtype, const void *buf) {
+    return series_append_n(dset, rank, shape, frame, 1, mtype, buf);
+}
+
+/* Writes the gathered frames of positions and velocities (after frames - pending). */
+static ds_status flush_frames(ds_h5md *w) {
+    const hsize_t shape[3] = {0, w->n, 2};
+    hsize_t first = w->frames - w->pending;
+    ds_status st = DS_OK;
+    if (w->pending == 0)
+        return DS_OK;
+    st = series_append_n(w->pos, 3, shape, first, w->pending, H5T_NATIVE_DOUBLE, w->pbuf);
+    if (st == DS_OK)
+        st = series_append_n(w->vel, 3, shape, first, w->pending, H5T_NATIVE_DOUBLE, w->vbuf);
+    w->pending = 0;
+    return st;
+}
+
 /* Hard links `name`/step and `name`/time of group g to the shared datasets. */
 static void link_clock(const ds_h5md *w, hid_t g, ds_status *st) {
     if (*st != DS_OK)
@@ -146,6 +180,77 @@ static void link_clock(const ds_h5md *w, hid_t g, ds_status *st) {
     if (H5Lcreate_hard(w->step, ".", g, "step", H5P_DEFAULT, H5P_DEFAULT) < 0 ||
         H5Lcreate_hard(w->time, ".", g, "time", H5P_DEFAULT, H5P_DEFAULT) < 0)
         *st = DS_ERR_EXTERNAL;
+}
+
+/* ---------------------------------------------------------------- dimension scales */
+
+/* The shared time dataset as the dimension scale of the frames axis of every value (HDF5's
+ * Dimension Scale specification 1.0, as H5DSset_scale and H5DSattach_scale write it, without
+ * the high-level library): CLASS "DIMENSION_SCALE" and NAME on the scale, REFERENCE_LIST
+ * {dataset, dimension} of the datasets it is attached to, and on each of them DIMENSION_LIST
+ * (per dimension, the scales attached) and DIMENSION_LABELS. xarray-style readers (netCDF4,
+ * h5netcdf) and h5py's dims then find the axis. */
+typedef struct {
+    hobj_ref_t ref;
+    unsigned int dim_idx;
+} scale_ref;
+
+static void put_fixed_string(hid_t loc, const char *name, const char *v, ds_status *st) {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    if (t < 0 || H5Tset_size(t, strlen(v) + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0)
+        *st = DS_ERR_EXTERNAL;
+    ds__h5_put_attr(loc, name, t, t, 0, NULL, v, st);
+    if (t >= 0)
+        H5Tclose(t);
+}
+
+/* DIMENSION_LIST (the scale on dimension 0, none on the others) and the labels of dset. */
+static void attach_one(hid_t dset, int rank, const hobj_ref_t *scale, ds_status *st) {
+    static const char *const labels[3] = {"frame", "particle", "component"};
+    const char *lab[3] = {labels[0], rank == 3 ? labels[1] : labels[2], labels[2]};
+    hvl_t list[3] = {{1, (void *)scale}, {0, NULL}, {0, NULL}};
+    const hsize_t dims[1] = {(hsize_t)rank};
+    hid_t vt = H5Tvlen_create(H5T_STD_REF_OBJ), lt = H5Tcopy(H5T_C_S1);
+    if (vt < 0 || lt < 0 || H5Tset_size(lt, H5T_VARIABLE) < 0)
+        *st = DS_ERR_EXTERNAL;
+    ds__h5_put_attr(dset, "DIMENSION_LIST", vt, vt, 1, dims, list, st);
+    ds__h5_put_attr(dset, "DIMENSION_LABELS", lt, lt, 1, dims, lab, st);
+    if (vt >= 0)
+        H5Tclose(vt);
+    if (lt >= 0)
+        H5Tclose(lt);
+}
+
+/* Makes w->time the scale of dimension 0 of position, velocity and every observable. */
+static ds_status attach_time(ds_h5md *w) {
+    ds_status st = DS_OK;
+    hid_t users[2 + N_OBS] = {w->pos, w->vel};
+    int ranks[2 + N_OBS] = {3, 3};
+    scale_ref refs[2 + N_OBS];
+    hobj_ref_t time_ref;
+    for (int k = 0; k < N_OBS; k++) {
+        users[2 + k] = w->obs[k];
+        ranks[2 + k] = obs_table[k].dim;
+    }
+    put_fixed_string(w->time, "CLASS", "DIMENSION_SCALE", &st);
+    put_fixed_string(w->time, "NAME", "time", &st);
+    if (st == DS_OK && H5Rcreate(&time_ref, w->time, ".", H5R_OBJECT, -1) < 0)
+        st = DS_ERR_EXTERNAL;
+    for (int k = 0; k < 2 + N_OBS && st == DS_OK; k++) {
+        refs[k].dim_idx = 0;
+        if (H5Rcreate(&refs[k].ref, users[k], ".", H5R_OBJECT, -1) < 0)
+            st = DS_ERR_EXTERNAL;
+        attach_one(users[k], ranks[k], &time_ref, &st);
+    }
+    hid_t ct = H5Tcreate(H5T_COMPOUND, sizeof(scale_ref));
+    if (ct < 0 || H5Tinsert(ct, "dataset", HOFFSET(scale_ref, ref), H5T_STD_REF_OBJ) < 0 ||
+        H5Tinsert(ct, "dimension", HOFFSET(scale_ref, dim_idx), H5T_NATIVE_INT) < 0)
+        st = st == DS_OK ? DS_ERR_EXTERNAL : st;
+    const hsize_t nref[1] = {2 + N_OBS};
+    ds__h5_put_attr(w->time, "REFERENCE_LIST", ct, ct, 1, nref, refs, &st);
+    if (ct >= 0)
+        H5Tclose(ct);
+    return st;
 }
 
 /* ---------------------------------------------------------------- the file's sections */
@@ -175,7 +280,7 @@ static ds_status write_particles(ds_h5md *w) {
     const char *const boundary[2] = {"none", "none"};
     const hsize_t clock_shape[1] = {0}, clock_chunk[1] = {SERIES_CHUNK};
     const hsize_t shape[3] = {0, w->n, 2};
-    const hsize_t chunk[3] = {1, w->n < AGENT_CHUNK ? w->n : AGENT_CHUNK, 2};
+    const hsize_t chunk[3] = {w->chunk_frames, w->n < AGENT_CHUNK ? w->n : AGENT_CHUNK, 2};
     ds__h5_put_group(w->file, "particles", &particles, &st);
     ds__h5_put_group(particles, "swarm", &swarm, &st);
     ds__h5_put_group(swarm, "box", &box, &st);
@@ -320,6 +425,29 @@ static ds_status write_parameters(hid_t file, const ds_swarm *s) {
     return st;
 }
 
+/* The averaging window as it was used: /parameters' window_t1 and window_t2 (-1 at create for
+ * the automatic window, which needs the end time) become the summary's t1 and t2, and
+ * window_automatic says whether the rule chose them (1) or the caller (0). */
+static void put_window(hid_t file, const ds_summary *sm, ds_status *st) {
+    double t1 = 0.0;
+    hid_t g = *st == DS_OK ? H5Gopen2(file, "parameters", H5P_DEFAULT) : H5I_INVALID_HID;
+    if (*st != DS_OK)
+        return;
+    if (g < 0) {
+        *st = DS_ERR_EXTERNAL;
+        return;
+    }
+    int automatic = ds__h5_get_number(g, "window_t1", H5T_NATIVE_DOUBLE, 1, &t1) == DS_OK && t1 < 0;
+    const char *const names[2] = {"window_t1", "window_t2"};
+    for (int k = 0; k < 2; k++)
+        if (H5Aexists(g, names[k]) > 0 && H5Adelete(g, names[k]) < 0)
+            *st = DS_ERR_EXTERNAL;
+    ds__h5_put_double(g, "window_t1", sm->t1, st);
+    ds__h5_put_double(g, "window_t2", sm->t2, st);
+    ds__h5_put_int(g, "window_automatic", automatic, st);
+    close_group(&g, st);
+}
+
 static ds_status write_summary(const ds_h5md *w, const ds_summary *sm, ds_stop_reason reason) {
     ds_status st = DS_OK;
     hid_t g;
@@ -330,6 +458,7 @@ static ds_status write_summary(const ds_h5md *w, const ds_summary *sm, ds_stop_r
     ds__h5_put_u64(g, "steps", w->last_step, &st);
     ds__h5_put_u64(g, "frames", (uint64_t)w->frames, &st);
     if (sm) {
+        put_window(w->file, sm, &st);
         ds__h5_put_double(g, "window_t1", sm->t1, &st);
         ds__h5_put_double(g, "window_t2", sm->t2, &st);
         ds__h5_put_u64(g, "samples", sm->samples, &st);
@@ -376,7 +505,8 @@ static ds_status destroy(ds_h5md *w, int keep, ds_status st) {
     st = ds__h5_finish_tmp(&w->file, w->tmp, w->path, keep, st);
     free(w->path);
     free(w->tmp);
-    free(w->buf);
+    free(w->pbuf);
+    free(w->vbuf);
     free(w);
     return st;
 }
@@ -413,8 +543,17 @@ ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out) {
     w->last_time = ds_swarm_time(s);
     w->path = dup_cat(path, "");
     w->tmp = ds__tmp_name(path);
-    w->buf = w->n <= SIZE_MAX / (2 * sizeof(double)) ? malloc(w->n * 2 * sizeof(double)) : NULL;
-    if (!w->path || !w->tmp || !w->buf) {
+    size_t frame_bytes = w->n <= SIZE_MAX / (2 * sizeof(double)) ? w->n * 2 * sizeof(double) : 0;
+    w->chunk_frames = frame_bytes && w->n <= AGENT_CHUNK ? FRAME_CHUNK_BYTES / frame_bytes : 1;
+    if (w->chunk_frames < 1)
+        w->chunk_frames = 1;
+    if (w->chunk_frames > FRAME_CHUNK_MAX)
+        w->chunk_frames = FRAME_CHUNK_MAX;
+    if (frame_bytes) {
+        w->pbuf = malloc(w->chunk_frames * frame_bytes);
+        w->vbuf = malloc(w->chunk_frames * frame_bytes);
+    }
+    if (!w->path || !w->tmp || !w->pbuf || !w->vbuf) {
         st = DS_ERR_NOMEM;
         goto cleanup;
     }
@@ -426,6 +565,8 @@ ds_status ds_h5md_create(const char *path, const ds_swarm *s, ds_h5md **out) {
         st = write_particles(w);
     if (st == DS_OK)
         st = write_observables(w);
+    if (st == DS_OK)
+        st = attach_time(w);
     if (st == DS_OK)
         st = write_parameters(w->file, s);
 cleanup:
@@ -451,7 +592,6 @@ ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s) {
     double t;
     const double *obs_val[N_OBS];
     const hsize_t clock_shape[1] = {0};
-    hsize_t shape[3];
     if (!w || !s || ds_swarm_n(s) != w->n)
         return DS_ERR_INVALID;
     if (w->broken)
@@ -469,20 +609,11 @@ ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s) {
     obs_val[3] = &ob.polarization;
     obs_val[4] = &ob.angular_momentum;
     obs_val[5] = &ob.mean_speed;
-    shape[0] = 0;
-    shape[1] = w->n;
-    shape[2] = 2;
     st = series_append(w->step, 1, clock_shape, w->frames, H5T_NATIVE_INT64, &step64);
     if (st == DS_OK)
         st = series_append(w->time, 1, clock_shape, w->frames, H5T_NATIVE_DOUBLE, &t);
-    if (st == DS_OK) {
-        ds_swarm_positions(s, w->buf);
-        st = series_append(w->pos, 3, shape, w->frames, H5T_NATIVE_DOUBLE, w->buf);
-    }
-    if (st == DS_OK) {
-        ds_swarm_velocities(s, w->buf);
-        st = series_append(w->vel, 3, shape, w->frames, H5T_NATIVE_DOUBLE, w->buf);
-    }
+    ds_swarm_positions(s, w->pbuf + w->pending * w->n * 2);
+    ds_swarm_velocities(s, w->vbuf + w->pending * w->n * 2);
     for (int k = 0; k < N_OBS && st == DS_OK; k++) {
         const hsize_t oshape[2] = {0, 2};
         st = series_append(w->obs[k], obs_table[k].dim, oshape, w->frames, H5T_NATIVE_DOUBLE,
@@ -493,8 +624,11 @@ ds_status ds_h5md_write_frame(ds_h5md *w, const ds_swarm *s) {
         goto cleanup;
     }
     w->frames++;
+    w->pending++;
     w->last_step = step;
     w->last_time = t;
+    if (w->pending == w->chunk_frames && (st = flush_frames(w)) != DS_OK)
+        w->broken = 1;
 cleanup:
     ds__h5_quiet_end(&g);
     return st;
@@ -510,7 +644,9 @@ ds_status ds_h5md_close(ds_h5md *w, const ds_summary *sm, ds_stop_reason reason,
     if (!w)
         return DS_ERR_INVALID;
     ds__h5_quiet_begin(&g);
-    if (keep)
+    if (keep && !w->broken && (st = flush_frames(w)) != DS_OK)
+        w->broken = 1;
+    if (keep && st == DS_OK)
         st = w->broken ? DS_ERR_STATE : write_summary(w, sm, reason);
     st = destroy(w, keep, st);
     ds__h5_quiet_end(&g);

@@ -118,54 +118,34 @@ void ds__h5_put_u64(hid_t loc, const char *name, uint64_t v, ds_status *st) {
     ds__h5_put_attr(loc, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, 0, NULL, &v, st);
 }
 
-/* H5MD asks for fixed-length strings. Each is null-terminated inside its fixed size, so that a C
- * reader can use the stored bytes as they are. HDF5 converts no string between character sets,
- * so ASCII, which plain readers ask for, unless a string (such as $USER) is not ASCII. */
-static hid_t string_type(size_t len, int utf8) {
+/* Strings are variable-length UTF-8 (issue 26): h5py then returns str, not bytes (it reads every
+ * fixed-length string as bytes), and any text fits. The readers here take fixed-length ones of
+ * either character set too (files written before), reading each with its own set, since HDF5
+ * converts no string between sets. */
+static hid_t string_type(void) {
     hid_t t = H5Tcopy(H5T_C_S1);
     if (t < 0)
         return t;
-    if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
-        H5Tset_cset(t, utf8 ? H5T_CSET_UTF8 : H5T_CSET_ASCII) < 0) {
+    if (H5Tset_size(t, H5T_VARIABLE) < 0 || H5Tset_cset(t, H5T_CSET_UTF8) < 0) {
         H5Tclose(t);
         return H5I_INVALID_HID;
     }
     return t;
 }
 
-/* count strings as one fixed-length string array (count == 0: a scalar attribute of v[0]). */
+/* count strings as one string array (count == 0: a scalar attribute of v[0]). */
 void ds__h5_put_strings(hid_t loc, const char *name, const char *const *v, size_t count,
                         ds_status *st) {
-    size_t len = 0, k, nv = count ? count : 1;
-    int utf8 = 0;
-    char *buf = NULL;
-    hid_t t = H5I_INVALID_HID;
     hsize_t dims[1] = {count};
     if (*st != DS_OK)
         return;
-    for (k = 0; k < nv; k++) {
-        if (strlen(v[k]) > len)
-            len = strlen(v[k]);
-        for (const unsigned char *c = (const unsigned char *)v[k]; *c; c++)
-            utf8 |= *c >= 0x80;
-    }
-    buf = calloc(nv, len + 1);
-    if (!buf) {
-        *st = DS_ERR_NOMEM;
-        goto cleanup;
-    }
-    for (k = 0; k < nv; k++)
-        memcpy(buf + k * (len + 1), v[k], strlen(v[k]));
-    t = string_type(len, utf8);
+    hid_t t = string_type();
     if (t < 0) {
         *st = DS_ERR_EXTERNAL;
-        goto cleanup;
+        return;
     }
-    ds__h5_put_attr(loc, name, t, t, count ? 1 : 0, dims, buf, st);
-cleanup:
-    if (t >= 0)
-        H5Tclose(t);
-    free(buf);
+    ds__h5_put_attr(loc, name, t, t, count ? 1 : 0, dims, v, st);
+    H5Tclose(t);
 }
 
 void ds__h5_put_string(hid_t loc, const char *name, const char *v, ds_status *st) {
@@ -229,6 +209,31 @@ ds_status ds__h5_get_number(hid_t loc, const char *name, hid_t mtype, int scalar
     return st;
 }
 
+/* A scalar variable-length string attribute a of file type ft, copied into *out. */
+static ds_status get_vlen_string(hid_t a, hid_t ft, size_t max, char **out) {
+    ds_status st = DS_ERR_FORMAT;
+    hid_t mt = H5Tcopy(H5T_C_S1), sp = H5Aget_space(a);
+    char *text = NULL;
+    if (mt >= 0 && sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1 &&
+        H5Tset_size(mt, H5T_VARIABLE) >= 0 && H5Tset_cset(mt, H5Tget_cset(ft)) >= 0 &&
+        H5Aread(a, mt, &text) >= 0 && text) {
+        size_t len = strlen(text);
+        if (max == 0 || len + 1 <= max) {
+            *out = malloc(len + 1);
+            st = *out ? DS_OK : DS_ERR_NOMEM;
+            if (*out)
+                memcpy(*out, text, len + 1);
+        }
+    }
+    if (text)
+        H5free_memory(text);
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (mt >= 0)
+        H5Tclose(mt);
+    return st;
+}
+
 ds_status ds__h5_get_string(hid_t loc, const char *name, size_t max, char **out) {
     *out = NULL;
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
@@ -237,13 +242,16 @@ ds_status ds__h5_get_string(hid_t loc, const char *name, size_t max, char **out)
     hid_t ft = H5Aget_type(a), mt = H5I_INVALID_HID;
     ds_status st = DS_ERR_FORMAT;
     size_t sz = ft >= 0 ? H5Tget_size(ft) : 0;
-    if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) == 0 && sz > 0 &&
-        (max == 0 || sz <= max)) {
+    if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0) {
+        st = get_vlen_string(a, ft, max, out);
+    } else if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) == 0 && sz > 0 &&
+               (max == 0 || sz <= max)) {
         char *buf = calloc(sz + 1, 1);
         mt = H5Tcopy(H5T_C_S1);
         if (!buf)
             st = DS_ERR_NOMEM;
-        else if (mt >= 0 && H5Tset_size(mt, sz) >= 0 && H5Aread(a, mt, buf) >= 0) {
+        else if (mt >= 0 && H5Tset_size(mt, sz) >= 0 && H5Tset_cset(mt, H5Tget_cset(ft)) >= 0 &&
+                 H5Aread(a, mt, buf) >= 0) {
             *out = buf;
             buf = NULL;
             st = DS_OK;
