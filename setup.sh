@@ -14,13 +14,14 @@ cd "$(dirname "$0")"
 # jupyter-nbconvert python3-ipykernel: tests/notebook.sh executes examples/notebook.ipynb;
 # poppler-utils: pdffonts, with which tests/test_figures_layout.c checks the PDF fonts are embedded;
 # python3-venv python3-pip python3-setuptools python3-wheel: tests/pip_install.sh, pip's build;
-# python3-sphinx python3-breathe doxygen python3-myst-parser: the documentation site, docs/site/).
+# python3-sphinx python3-breathe doxygen python3-myst-parser: the documentation site, docs/site/;
+# mypy: python/tests/test_adopt.py checks the package's stubs with mypy --strict).
 PACKAGES=(build-essential cmake pkg-config dpkg-dev groff-base libhdf5-dev hdf5-tools librandom123-dev
   libplplot-dev plplot-driver-cairo libcerf-dev liblapacke-dev libopenmpi-dev openmpi-bin
   ffmpeg libpng-dev python3 python3-numpy python3-h5py python3-matplotlib python3-dev
   python3-pytest jupyter-nbconvert python3-ipykernel poppler-utils
   python3-venv python3-pip python3-setuptools python3-wheel
-  python3-sphinx python3-breathe doxygen python3-myst-parser)
+  python3-sphinx python3-breathe doxygen python3-myst-parser mypy)
 
 install_missing() {
   local missing=()

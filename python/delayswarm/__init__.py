@@ -24,11 +24,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, NamedTuple, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _core
+from . import h5md
 from ._core import MAX_THREADS, ParameterError
 
 __all__ = [
@@ -47,8 +48,79 @@ __all__ = [
     "parameters",
     "STATES",
     "STOP_REASONS",
+    "Frames",
+    "h5md",
     "version",
 ]
+
+
+def __dir__() -> List[str]:
+    """The package's API only (PEP 562): not the modules it imports (typing, numpy, math)."""
+    return sorted(__all__ + ["Parameter", "MAX_THREADS"])
+
+
+#: Keywords of Swarm besides the parameter table's rows.
+_ARRAYS = ("delays", "initial", "graph_matrix", "samples")
+
+
+def _near(exc: TypeError, names: Sequence[str]) -> TypeError:
+    """exc with "did you mean 'X'?" when it is about an unknown keyword and a name is near."""
+    import difflib
+    import re
+
+    m = re.search(r"unexpected keyword argument '([^']+)'", str(exc))
+    near = difflib.get_close_matches(m.group(1), list(names), n=1, cutoff=0.6) if m else []
+    return TypeError(f"{exc}; did you mean '{near[0]}'?") if near else exc
+
+
+class _Progress:
+    """progress=: None or False (nothing), True (tqdm when it is installed, else a line on
+    stderr at each tenth), or a callable(done, total) called as work completes."""
+
+    def __init__(self, progress: Any, total: float, unit: str) -> None:
+        self.fn: Optional[Callable[[float, float], Any]] = None
+        self.bar: Any = None
+        self.total, self.unit, self.tenth = total, unit, 0
+        if callable(progress):
+            self.fn = progress
+        elif progress:
+            try:
+                import tqdm  # optional
+
+                self.bar = tqdm.tqdm(total=total, unit=unit)
+            except ImportError:
+                self.fn = self._line
+
+    def _line(self, done: float, total: float) -> None:
+        import sys
+
+        tenth = int(10 * done / total) if total else 10
+        if tenth > self.tenth:
+            self.tenth = tenth
+            print(f"delayswarm: {done:g}/{total:g} {self.unit}", file=sys.stderr)
+
+    def __call__(self, done: float, total: Optional[float] = None) -> None:
+        if total is not None:
+            self.total = total
+        if self.bar is not None:
+            if total is not None:
+                self.bar.total = total
+            self.bar.update(done - self.bar.n)
+        elif self.fn is not None:
+            self.fn(done, self.total)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+class Frames(NamedTuple):
+    """What Swarm.run returns: the times reached and the state at each (like solve_ivp's t and
+    y at t_eval, DelayDiffEq.jl's saveat)."""
+
+    t: np.ndarray  #: F times (the step grid's: each t_eval rounded as integrate() rounds it)
+    positions: np.ndarray  #: F x N x 2
+    velocities: np.ndarray  #: F x N x 2
 
 version: str = _core.version
 
@@ -131,6 +203,70 @@ class Swarm(_core._Swarm):
     for max_memory MemoryError.
     """
 
+    def __init__(self, **kwargs: Any) -> None:
+        try:
+            super().__init__(**kwargs)
+        except TypeError as e:
+            raise _near(e, [p.name for p in parameters()] + list(_ARRAYS)) from None
+
+    def integrate(  # type: ignore[override]
+        self,
+        t_end: float,
+        callback: Optional[Callable[["Swarm"], Any]] = None,
+        every: int = 1,
+        progress: Any = None,
+    ) -> str:
+        """Heun steps to t_end (see the extension's integrate: callback(self) every `every`
+        steps); progress (True: tqdm if installed, else lines on stderr; or a callable(t, t_end))
+        reports the time reached, in 100 pieces whose ends are steps of the same run (the bits
+        do not change)."""
+        if not progress:
+            return super().integrate(t_end, callback, every)
+        pr, t0 = _Progress(progress, float(t_end), "time"), self.t
+        reason = "finished"
+        try:
+            for k in range(1, 101):
+                t = t0 + (float(t_end) - t0) * k / 100 if k < 100 else float(t_end)
+                reason = super().integrate(t, callback, every)
+                pr(min(self.t, float(t_end)))
+                if reason != "finished":
+                    break
+        finally:
+            pr.close()
+        return reason
+
+    def run(self, t_eval: Sequence[float], progress: Any = None) -> Frames:
+        """Integrates through the ascending times t_eval (each >= the current time) and returns
+        the times reached with the positions and velocities there (Frames), as solve_ivp's
+        t_eval does; stops early, with the frames so far, if the run diverges."""
+        te = np.asarray(t_eval, dtype=float).ravel()
+        dt = float(self.params["dt"])
+        if te.size and (np.any(np.diff(te) < 0) or not np.all(np.isfinite(te)) or
+                        te[0] < self.t - 0.5 * dt):
+            err = ParameterError(f"t_eval: must be finite, ascending and >= t = {self.t:g}")
+            err.field = "t_eval"
+            raise err
+        ts, rs, vs = [], [], []
+        pr = _Progress(progress, float(te.size), "frames")
+        try:
+            for k, t in enumerate(te):
+                if t > self.t:
+                    reason = super().integrate(float(t))
+                    if reason != "finished":
+                        break
+                ts.append(self.t)
+                rs.append(self.positions)
+                vs.append(self.velocities)
+                pr(k + 1)
+        finally:
+            pr.close()
+        n = self.n
+        return Frames(
+            np.asarray(ts, dtype=float),
+            np.asarray(rs, dtype=float).reshape(len(rs), n, 2),
+            np.asarray(vs, dtype=float).reshape(len(vs), n, 2),
+        )
+
     def summary(
         self, ring_fraction: float = 0.5, speed_tol: float = 0.05, alignment: float = 0.9
     ) -> Summary:
@@ -173,6 +309,7 @@ def sweep(
     threads: int = 0,
     axes: Optional[Dict[str, Sequence[float]]] = None,
     as_frame: bool = False,
+    progress: Any = None,
     **model: Any,
 ):
     """Every combination of n x a x mu x sigma (x the extra ``axes``) times ``ics`` initial
@@ -183,43 +320,85 @@ def sweep(
     realization, ic, n, a, mu, sigma, seed, delay_seed, mean_distance, state (an index into
     STATES), stop_reason, com_speed, polarization, angular_momentum, mean_speed, final_time,
     wall_time, ring_time, compact_time, ring_exits, compact_exits), or with as_frame=True a
-    pandas DataFrame with state and stop_reason as names. Other keywords (``delay_kind``,
-    ``alpha``, ``noise``, ...) set every run's model. Ctrl-C stops the sweep
+    pandas DataFrame with state and stop_reason as names. The array also carries the names, in
+    the fields state_name and stop_reason_name. Other keywords (``delay_kind``, ``alpha``,
+    ``noise``, ...) set every run's model; an unknown one raises TypeError with the nearest
+    name. progress: True (tqdm when installed, else lines on stderr) or a callable(done, total)
+    called with the runs finished, about every 50 ms. Ctrl-C stops the sweep
     (KeyboardInterrupt)."""
     w1, w2 = (-1.0, -1.0) if window is None else (float(window[0]), float(window[1]))
-    recs = _core._sweep(
-        n=n,
-        a=a,
-        mu=mu,
-        sigma=sigma,
-        realizations=realizations,
-        ics=ics,
-        seed=seed,
-        delay_seed=delay_seed,
-        per_run_initial=per_run_initial,
-        box=box,
-        dt=dt,
-        t_end=t_end,
-        window_t1=w1,
-        window_t2=w2,
-        delay_min=delay_min,
-        delay_max=delay_max,
-        ring_fraction=ring_fraction,
-        speed_tol=speed_tol,
-        alignment=alignment,
-        max_memory=max_memory,
-        threads=threads,
-        model=model,
-        axes=axes,
-    )
+    pr = _Progress(progress, 0.0, "runs") if progress else None
+    try:
+        recs = _sweep_core(pr, n, a, mu, sigma, realizations, ics, seed, delay_seed,
+                           per_run_initial, box, dt, t_end, w1, w2, delay_min, delay_max,
+                           ring_fraction, speed_tol, alignment, max_memory, threads, model, axes)
+    finally:
+        if pr is not None:
+            pr.close()
+    recs = _with_names(recs)
     if not as_frame:
         return recs
     import pandas as pd  # optional dependency
 
-    df = pd.DataFrame.from_records(recs)
-    df["state"] = [STATES[i] if 0 <= i < len(STATES) else "unknown" for i in recs["state"]]
-    df["stop_reason"] = [STOP_REASONS[i] for i in recs["stop_reason"]]
+    df = pd.DataFrame.from_records(recs[[f for f in recs.dtype.names if not f.endswith("_name")]])
+    df["state"] = recs["state_name"]
+    df["stop_reason"] = recs["stop_reason_name"]
     return df
+
+
+#: sweep()'s own keywords, for the nearest name to an unknown one.
+_SWEEP_KEYWORDS = ("n", "a", "mu", "sigma", "realizations", "t_end", "ics", "seed", "delay_seed",
+                   "per_run_initial", "box", "dt", "window", "delay_min", "delay_max",
+                   "ring_fraction", "speed_tol", "alignment", "max_memory", "threads", "axes",
+                   "as_frame", "progress")
+
+
+def _with_names(recs: np.ndarray) -> np.ndarray:
+    """recs with the fields state_name and stop_reason_name (STATES and STOP_REASONS)."""
+    names = list(STATES) + ["unknown"]
+    state = np.asarray(recs["state"], dtype=np.int64)
+    state = np.where((state >= 0) & (state < len(STATES)), state, len(STATES))
+    dt = np.dtype(recs.dtype.descr + [("state_name", "U13"), ("stop_reason_name", "U11")])
+    out = np.empty(recs.shape, dtype=dt)
+    for f in recs.dtype.names:
+        out[f] = recs[f]
+    out["state_name"] = np.asarray(names)[state]
+    out["stop_reason_name"] = np.asarray(STOP_REASONS)[np.asarray(recs["stop_reason"])]
+    return out
+
+
+def _sweep_core(pr, n, a, mu, sigma, realizations, ics, seed, delay_seed, per_run_initial, box,
+                dt, t_end, w1, w2, delay_min, delay_max, ring_fraction, speed_tol, alignment,
+                max_memory, threads, model, axes):
+    try:
+        return _core._sweep(
+            n=n,
+            a=a,
+            mu=mu,
+            sigma=sigma,
+            realizations=realizations,
+            ics=ics,
+            seed=seed,
+            delay_seed=delay_seed,
+            per_run_initial=per_run_initial,
+            box=box,
+            dt=dt,
+            t_end=t_end,
+            window_t1=w1,
+            window_t2=w2,
+            delay_min=delay_min,
+            delay_max=delay_max,
+            ring_fraction=ring_fraction,
+            speed_tol=speed_tol,
+            alignment=alignment,
+            max_memory=max_memory,
+            threads=threads,
+            model=model,
+            axes=axes,
+            progress=pr,
+        )
+    except TypeError as e:
+        raise _near(e, [p.name for p in parameters()] + list(_SWEEP_KEYWORDS)) from None
 
 
 class DelayLaw:

@@ -1,10 +1,12 @@
 # Type stubs of the delayswarm package (the extension delayswarm._core and its wrappers).
-from typing import Any, Callable, Dict, List, Literal, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Literal, NamedTuple, Optional, Sequence, Tuple, Union
 
 import os
 
 import numpy as np
 import numpy.typing as npt
+
+from . import h5md as h5md
 
 version: str
 MAX_THREADS: int
@@ -53,6 +55,15 @@ class Summary:
 
 StopReason = Literal["none", "finished", "diverged", "interrupted"]
 ArrayLike = npt.ArrayLike
+#: progress=: None/False, True (tqdm if installed, else lines on stderr) or a callable(done, total)
+Progress = Union[None, bool, Callable[[float, float], Any]]
+
+class Frames(NamedTuple):
+    t: npt.NDArray[np.float64]
+    positions: npt.NDArray[np.float64]
+    velocities: npt.NDArray[np.float64]
+
+def __dir__() -> List[str]: ...
 
 class Swarm:
     def __init__(
@@ -87,7 +98,9 @@ class Swarm:
         t_end: float,
         callback: Optional[Callable[["Swarm"], Any]] = ...,
         every: int = ...,
+        progress: Progress = ...,
     ) -> StopReason: ...
+    def run(self, t_eval: Sequence[float], progress: Progress = ...) -> Frames: ...
     def observe(self) -> Observables: ...
     def summary(
         self, ring_fraction: float = ..., speed_tol: float = ..., alignment: float = ...
@@ -136,6 +149,7 @@ def sweep(
     threads: int = ...,
     axes: Optional[Dict[str, Sequence[float]]] = ...,
     as_frame: bool = ...,
+    progress: Progress = ...,
     **model: Any,
 ) -> Any: ...
 

@@ -434,7 +434,28 @@ typedef struct {
     int done;
     pthread_mutex_t mu;
     pthread_cond_t cv;
+    /* progress(done, total), called by run_job with the GIL when the worker's counts (stored
+     * by job_progress) have moved; NULL: none. An exception from it cancels the job. */
+    PyObject *progress;
+    atomic_ullong pdone, ptotal;
 } job_base;
+
+static void job_progress(void *ctx, uint64_t done, uint64_t total) {
+    job_base *b = ctx;
+    atomic_store(&b->ptotal, (unsigned long long)total);
+    atomic_store(&b->pdone, (unsigned long long)done);
+}
+
+/* Calls b->progress when the count moved since *last; -1 with the exception if it raised. */
+static int report_progress(job_base *b, unsigned long long *last) {
+    unsigned long long done = atomic_load(&b->pdone), total = atomic_load(&b->ptotal);
+    if (!b->progress || done == *last)
+        return 0;
+    *last = done;
+    PyObject *r = PyObject_CallFunction(b->progress, "KK", done, total);
+    Py_XDECREF(r);
+    return r ? 0 : -1;
+}
 
 static int job_cancelled(void *ctx) {
     return atomic_load(&((job_base *)ctx)->cancel);
@@ -454,6 +475,9 @@ static void *job_main(void *arg) {
  * handler raised (the job was cancelled and joined). */
 static int run_job(job_base *b) {
     atomic_init(&b->cancel, 0);
+    atomic_init(&b->pdone, 0);
+    atomic_init(&b->ptotal, 0);
+    unsigned long long last = 0;
     b->done = 0;
     pthread_mutex_init(&b->mu, NULL);
     pthread_cond_init(&b->cv, NULL);
@@ -478,11 +502,13 @@ static int run_job(job_base *b) {
         finished = b->done;
         pthread_mutex_unlock(&b->mu);
         Py_END_ALLOW_THREADS;
-        if (!finished && rc == 0 && PyErr_CheckSignals() < 0) {
+        if (!finished && rc == 0 && (PyErr_CheckSignals() < 0 || report_progress(b, &last) < 0)) {
             atomic_store(&b->cancel, 1);
             rc = -1;
         }
     }
+    if (rc == 0 && report_progress(b, &last) < 0)
+        rc = -1;
     Py_BEGIN_ALLOW_THREADS;
     pthread_join(th, NULL);
     Py_END_ALLOW_THREADS;
@@ -1079,7 +1105,7 @@ typedef struct {
 
 static void sweep_fn(void *arg) {
     sweep_job *j = arg;
-    ds_sweep_exec ex = {j->threads, job_cancelled, NULL, j};
+    ds_sweep_exec ex = {j->threads, job_cancelled, j->base.progress ? job_progress : NULL, j};
     j->st = ds_sweep_run(j->sw, &ex);
 }
 
@@ -1193,19 +1219,27 @@ static PyObject *core_sweep(PyObject *self, PyObject *args, PyObject *kwargs) {
                          "threads",
                          "model",
                          "axes",
+                         "progress",
                          NULL};
     ds_sweep_spec spec = ds_sweep_spec_default();
     PyObject *nv = NULL, *av = NULL, *muv = NULL, *sv = NULL, *model = NULL, *axes = NULL,
-             *maxmem = NULL;
+             *maxmem = NULL, *progress = NULL;
     unsigned long long R = spec.realizations, ics = spec.ics, seed = spec.seed,
                        dseed = spec.delay_seed;
     int per_run = 0, threads = 0;
-    if (!PyArg_ParseTupleAndKeywords(
-            args, kwargs, "|OOOOKKKKpddddddddddOiOO:sweep", kw, &nv, &av, &muv, &sv, &R, &ics,
-            &seed, &dseed, &per_run, &spec.box, &spec.dt, &spec.t_end, &spec.window_t1,
-            &spec.window_t2, &spec.delay_min, &spec.delay_max, &spec.classify.ring_fraction,
-            &spec.classify.speed_tol, &spec.classify.alignment, &maxmem, &threads, &model, &axes))
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "|OOOOKKKKpddddddddddOiOOO:sweep", kw, &nv, &av,
+                                     &muv, &sv, &R, &ics, &seed, &dseed, &per_run, &spec.box,
+                                     &spec.dt, &spec.t_end, &spec.window_t1, &spec.window_t2,
+                                     &spec.delay_min, &spec.delay_max, &spec.classify.ring_fraction,
+                                     &spec.classify.speed_tol, &spec.classify.alignment, &maxmem,
+                                     &threads, &model, &axes, &progress))
         return NULL;
+    if (progress == Py_None)
+        progress = NULL;
+    if (progress && !PyCallable_Check(progress)) {
+        PyErr_SetString(PyExc_TypeError, "progress: expected a callable(done, total) or None");
+        return NULL;
+    }
     spec.realizations = R;
     spec.ics = ics;
     spec.seed = seed;
@@ -1269,7 +1303,8 @@ static PyObject *core_sweep(PyObject *self, PyObject *args, PyObject *kwargs) {
         raise_sweep(st, &err);
         goto done;
     }
-    sweep_job job = {.base.fn = sweep_fn, .sw = sw, .threads = threads, .st = DS_OK};
+    sweep_job job = {
+        .base.fn = sweep_fn, .base.progress = progress, .sw = sw, .threads = threads, .st = DS_OK};
     if (run_job(&job.base) < 0)
         goto done;
     if (job.st != DS_OK) {

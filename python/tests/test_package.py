@@ -14,6 +14,8 @@ def test_stubs_cover_the_public_names():
             names.add(node.name)
         elif isinstance(node, ast.AnnAssign):
             names.add(node.target.id)
+        elif isinstance(node, ast.ImportFrom):  # from . import h5md as h5md: a re-export
+            names.update(a.asname for a in node.names if a.asname == a.name)
     missing = [n for n in ds.__all__ if n not in names]
     assert not missing, missing
 
