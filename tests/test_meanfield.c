@@ -124,7 +124,12 @@ static int read_string(hid_t file, const char *obj, const char *name, char *out,
     if (at >= 0) {
         hid_t t = H5Aget_type(at);
         size_t sz = t >= 0 ? H5Tget_size(t) : 0;
-        if (sz > 0 && sz <= len)
+        char *text = NULL; /* a variable-length string (issue 26: h5py reads it as str) */
+        if (t >= 0 && H5Tis_variable_str(t) > 0 && H5Aread(at, t, &text) >= 0 && text) {
+            ok = strlen(text) < len;
+            snprintf(out, len, "%s", text);
+            H5free_memory(text);
+        } else if (sz > 0 && sz <= len)
             ok = H5Aread(at, t, out) >= 0;
         if (t >= 0)
             H5Tclose(t);
