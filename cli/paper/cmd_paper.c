@@ -14,7 +14,8 @@
  * stays as it was). An interrupted sweep leaves its journal DIR/fig2.h5.journal: the next paper
  * resumes that sweep (--resume instead of --force), and if the journal cannot be resumed (another
  * sweep's, e.g. --full after an interrupted --quick, or unreadable) it removes it and starts the
- * sweep afresh; the page shows the command that produced the results.
+ * sweep afresh; the page shows the command that produced the results. Every child gets --force:
+ * paper regenerates DIR, so a second paper into the same DIR replaces the files of the first.
  */
 #include "childproc.h"
 #include "commands.h"
@@ -184,14 +185,15 @@ static int plan_fig1_view(paper *pp, size_t k) {
     const char *what = "Fig. 1's run with its trajectory";
     plan(pp, k, "fig1run", what, "",
          (char *[]){"simulate", "--delay-seed", pp->rot_word, "-N", "150", "--sigma", "0.15",
-                    "--t-end", "300", "--every", "10", "--output", rot, "--quiet", NULL},
+                    "--t-end", "300", "--every", "10", "--output", rot, "--quiet", "--force", NULL},
          NULL);
     plan(pp, k + 1, "fig1run", what, "",
          (char *[]){"simulate", "--delay-seed", pp->ring_word, "-N", "150", "--sigma", "0.15",
-                    "--t-end", "300", "--every", "10", "--output", ring, "--quiet", NULL},
+                    "--t-end", "300", "--every", "10", "--output", ring, "--quiet", "--force",
+                    NULL},
          NULL);
     plan(pp, k + 2, "fig1view", "Fig. 1, interactive", "",
-         (char *[]){"view", rot, ring, "--output", page, NULL}, NULL);
+         (char *[]){"view", rot, ring, "--output", page, "--force", NULL}, NULL);
     return 0;
 }
 
@@ -316,15 +318,16 @@ static int plan_all(paper *pp) {
          "&sigma; = 0, 0.2, 0.4, 0.6: the paper's Gaussian approximation and the exact transform "
          "of the truncated Gaussian.",
          (char *[]){"bifurcation", "--sigma", "0,0.2,0.4,0.6", "--size", "double", "--plot", bif,
-                    "--json", NULL},
+                    "--json", "--force", NULL},
          bifj);
     plan(pp, 1, "fig1", "Fig. 1: the two attractors",
          "a = 2, &mu; = 2, &sigma; = 0.15, N = 150, t = 300: delay seeds are searched until one "
          "run ends rotating (a: snapshots at t = 297.6, 298.8, 300 in vermillion, green, blue) "
          "and one in the ring (b).",
-         (char *[]){"attractors", "--plot", fig1, "--json", "--quiet", NULL}, fig1j);
+         (char *[]){"attractors", "--plot", fig1, "--json", "--quiet", "--force", NULL}, fig1j);
     plan(pp, 2, "continuation", "Continuation runs", "",
-         (char *[]){"continue", "--sigma", csig, "--t-step", ct, "--csv", cont, "--quiet", NULL},
+         (char *[]){"continue", "--sigma", csig, "--t-step", ct, "--csv", cont, "--quiet",
+                    "--force", NULL},
          NULL);
     plan(pp, 3, "fig2", "Fig. 2: the Monte Carlo experiment",
          "N = 50, a = 2, &mu; = 2, one fixed initial condition: (a) &lt;&delta;r&gt; of every run "
@@ -337,7 +340,7 @@ static int plan_all(paper *pp) {
     plan(pp, 4, "movie", "The movie (appendix)",
          "&sigma; = 0.1 (left) and 0.3 (right), &mu; = 2, N = 50, t from 0 to 45, the same "
          "initial condition in both.",
-         (char *[]){"movie", "--output", mov, "--csv", movc, "--quiet", NULL}, NULL);
+         (char *[]){"movie", "--output", mov, "--csv", movc, "--quiet", "--force", NULL}, NULL);
     size_t next = 0;
     if (plan_fig1_view(pp, 5) || plan_basins(pp, 8) || plan_paperlike(pp, 9) ||
         plan_plane_sizes(pp, 10) || plan_conventions(pp, 12, &next))
