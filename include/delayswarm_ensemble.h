@@ -352,10 +352,8 @@ DS_API ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const
                                 const char *csv, uint64_t *present, uint64_t *total, size_t *bad,
                                 char *msg, size_t msg_len);
 
-/* Flags of ds_sweep_merge_flags. */
-enum {
-    DS_SWEEP_MERGE_PARTIAL = 1 /* an incomplete set of shards is merged too (ds_sweep_merge) */
-};
+/* Flag of ds_sweep_merge_flags: an incomplete set of shards is merged too (ds_sweep_merge). */
+#define DS_SWEEP_MERGE_PARTIAL 1u
 /* ds_sweep_merge with flags: without DS_SWEEP_MERGE_PARTIAL, shards that do not hold every run
  * of the sweep write nothing and return DS_ERR_INVALID, *bad = ninputs (no one file at fault),
  * *present and *total set, msg "only P of T runs are present". */

@@ -242,7 +242,7 @@ pre 'mount_nearly_full'
 t machine 1 '--csv.*full/b\.csv' '' 'full/b.csv full/b.csv.tmp' bifurcation --sigma 0,0.3 --csv full/b.csv
 needs tmpfs
 pre 'mount_nearly_full'
-t machine 1 '--csv.*full/m\.csv' '' 'full/m.csv full/m.csv.tmp' stability-map --sigma 0.2 -a 0.5:3:20 --mu 0.5:3:20 --csv full/m.csv
+t machine 1 '--csv.*full/m\.csv' '' 'full/m.csv full/m.csv.tmp' stability-map --sigma 0.2 -a 0.5:3:20 --mu 0.5:3:20 --csv full/m.csv $Q
 # Standard output that cannot be written: exit 1, one line (exit 0 before).
 outto /dev/full
 t machine 1 'standard output' '' '' simulate $SMALL --json $Q

@@ -63,7 +63,7 @@ c merge "$MKSWEEP" 'm.h5 m.csv' merge s.h5 --output m.h5 --csv m.csv
 c continue '' 'c.csv' continue -N 5 --sigma 0,0.1 --t-step 0.5 --csv c.csv -q
 c bifurcation '' 'b.csv' bifurcation --sigma 0,0.3 --csv b.csv
 c stability '' 'stdout' stability -a 2 --mu 2 --sigma 0.2 --json
-c stability-map '' 'm.csv' stability-map --sigma 0.2 -a 0.5:3:3 --mu 0.5:3:3 --csv m.csv --threads 1
+c stability-map '' 'm.csv' stability-map --sigma 0.2 -a 0.5:3:3 --mu 0.5:3:3 --csv m.csv --threads 1 -q
 c movie '' 'm.gif m.csv' movie -N 4 --t-end 1 --sigma 0,0.1 --size 256x96 --output m.gif --csv m.csv -q
 c view "$MKTRAJ" 'v.html' view t.h5 --output v.html
 # The Python Swarm (needs the package built: build/python).
