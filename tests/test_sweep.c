@@ -857,15 +857,18 @@ static int axis_table_ok(const char *path, const ds_sweep *sw) {
     int ok = sp >= 0 && H5Sget_simple_extent_ndims(sp) == 2 &&
              H5Sget_simple_extent_dims(sp, dims, NULL) == 2 && dims[0] == 8 && dims[1] == 2 &&
              H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0;
-    /* A variable-length UTF-8 string (issue 26: h5py reads it as str). */
+    /* A fixed-length string (results files), or a variable-length one. */
     hid_t a = d >= 0 ? H5Aopen(d, "columns", H5P_DEFAULT) : -1;
     hid_t at = a >= 0 ? H5Aget_type(a) : -1;
     char *text = NULL;
-    ok = ok && at >= 0 && H5Tis_variable_str(at) > 0 && H5Aread(a, at, &text) >= 0 && text &&
-         strlen(text) < sizeof cols;
-    if (text) {
-        snprintf(cols, sizeof cols, "%s", text);
-        H5free_memory(text);
+    if (at >= 0 && H5Tis_variable_str(at) > 0) {
+        ok = ok && H5Aread(a, at, &text) >= 0 && text && strlen(text) < sizeof cols;
+        if (text) {
+            snprintf(cols, sizeof cols, "%s", text);
+            H5free_memory(text);
+        }
+    } else {
+        ok = ok && at >= 0 && H5Tget_size(at) < sizeof cols && H5Aread(a, at, cols) >= 0;
     }
     ok = ok && !strcmp(cols, "repulsion,alpha");
     for (uint64_t q = 0; ok && q < 8; q++)

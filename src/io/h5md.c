@@ -264,11 +264,11 @@ static ds_status write_metadata(hid_t file) {
     ds__h5_put_group(file, "h5md", &h5md, &st);
     ds__h5_put_attr(h5md, "version", H5T_STD_I32LE, H5T_NATIVE_INT, 1, two, version, &st);
     ds__h5_put_group(h5md, "author", &g, &st);
-    ds__h5_put_string(g, "name", user && *user ? user : "delayswarm user", &st);
+    ds__h5_put_utf8(g, "name", user && *user ? user : "delayswarm user", &st);
     close_group(&g, &st);
     ds__h5_put_group(h5md, "creator", &g, &st);
-    ds__h5_put_string(g, "name", "delayswarm", &st);
-    ds__h5_put_string(g, "version", ds_version_string(), &st);
+    ds__h5_put_utf8(g, "name", "delayswarm", &st);
+    ds__h5_put_utf8(g, "version", ds_version_string(), &st);
     close_group(&g, &st);
     close_group(&h5md, &st);
     return st;
@@ -285,7 +285,7 @@ static ds_status write_particles(ds_h5md *w) {
     ds__h5_put_group(particles, "swarm", &swarm, &st);
     ds__h5_put_group(swarm, "box", &box, &st);
     ds__h5_put_int(box, "dimension", 2, &st);
-    ds__h5_put_strings(box, "boundary", boundary, 2, &st);
+    ds__h5_put_utf8_strings(box, "boundary", boundary, 2, &st);
     close_group(&box, &st);
 
     ds__h5_put_group(swarm, "position", &g, &st);
@@ -408,9 +408,9 @@ static ds_status write_parameters(hid_t file, const ds_swarm *s) {
     ds__h5_put_group(file, "parameters", &g, &st);
     for (size_t q = 0; q < ds__nparam_fields; q++)
         if (ds__param_applies(&ds__param_fields[q], p))
-            ds__h5_put_param(g, &ds__param_fields[q], p, &st);
+            ds__h5_put_param_as(g, &ds__param_fields[q], p, 1, &st);
     ds__h5_put_int(g, "format_version", DS_FORMAT_VERSION, &st);
-    ds__h5_put_string(g, "code_version", ds_version_string(), &st);
+    ds__h5_put_utf8(g, "code_version", ds_version_string(), &st);
     ds__h5_put_double(g, "delay_mean_sample", ds_swarm_delay_mean(s), &st);
     if (st == DS_OK)
         st = write_delays(g, s, ds_swarm_n(s));
@@ -453,7 +453,7 @@ static ds_status write_summary(const ds_h5md *w, const ds_summary *sm, ds_stop_r
     hid_t g;
     const hsize_t two[1] = {2};
     ds__h5_put_group(w->file, "summary", &g, &st);
-    ds__h5_put_string(g, "stop_reason", ds_stop_reason_name(reason), &st);
+    ds__h5_put_utf8(g, "stop_reason", ds_stop_reason_name(reason), &st);
     ds__h5_put_double(g, "final_time", w->last_time, &st);
     ds__h5_put_u64(g, "steps", w->last_step, &st);
     ds__h5_put_u64(g, "frames", (uint64_t)w->frames, &st);
@@ -469,7 +469,7 @@ static ds_status write_summary(const ds_h5md *w, const ds_summary *sm, ds_stop_r
         ds__h5_put_double(g, "polarization", sm->polarization, &st);
         ds__h5_put_double(g, "angular_momentum", sm->angular_momentum, &st);
         ds__h5_put_double(g, "mean_speed", sm->mean_speed, &st);
-        ds__h5_put_string(g, "state", ds_state_name(sm->state), &st);
+        ds__h5_put_utf8(g, "state", ds_state_name(sm->state), &st);
         ds__h5_put_double(g, "ring_time", sm->ring_time, &st);
         ds__h5_put_double(g, "compact_time", sm->compact_time, &st);
         ds__h5_put_u64(g, "ring_exits", sm->ring_exits, &st);

@@ -118,11 +118,63 @@ void ds__h5_put_u64(hid_t loc, const char *name, uint64_t v, ds_status *st) {
     ds__h5_put_attr(loc, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, 0, NULL, &v, st);
 }
 
-/* Strings are variable-length UTF-8 (issue 26): h5py then returns str, not bytes (it reads every
- * fixed-length string as bytes), and any text fits. The readers here take fixed-length ones of
- * either character set too (files written before), reading each with its own set, since HDF5
+/* Results and mean-field files keep fixed-length strings (their C readers then need no HDF5
+ * allocation, whose failure could not be told from a malformed file). Each is null-terminated
+ * inside its fixed size, so that a C reader can use the stored bytes as they are. HDF5 converts no
+ * string between character sets, so ASCII, which plain readers ask for, unless a string (such as
+ * $USER) is not ASCII. */
+static hid_t string_type(size_t len, int utf8) {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    if (t < 0)
+        return t;
+    if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
+        H5Tset_cset(t, utf8 ? H5T_CSET_UTF8 : H5T_CSET_ASCII) < 0) {
+        H5Tclose(t);
+        return H5I_INVALID_HID;
+    }
+    return t;
+}
+
+/* count strings as one fixed-length string array (count == 0: a scalar attribute of v[0]). */
+void ds__h5_put_strings(hid_t loc, const char *name, const char *const *v, size_t count,
+                        ds_status *st) {
+    size_t len = 0, k, nv = count ? count : 1;
+    int utf8 = 0;
+    char *buf = NULL;
+    hid_t t = H5I_INVALID_HID;
+    hsize_t dims[1] = {count};
+    if (*st != DS_OK)
+        return;
+    for (k = 0; k < nv; k++) {
+        if (strlen(v[k]) > len)
+            len = strlen(v[k]);
+        for (const unsigned char *c = (const unsigned char *)v[k]; *c; c++)
+            utf8 |= *c >= 0x80;
+    }
+    buf = calloc(nv, len + 1);
+    if (!buf) {
+        *st = DS_ERR_NOMEM;
+        goto cleanup;
+    }
+    for (k = 0; k < nv; k++)
+        memcpy(buf + k * (len + 1), v[k], strlen(v[k]));
+    t = string_type(len, utf8);
+    if (t < 0) {
+        *st = DS_ERR_EXTERNAL;
+        goto cleanup;
+    }
+    ds__h5_put_attr(loc, name, t, t, count ? 1 : 0, dims, buf, st);
+cleanup:
+    if (t >= 0)
+        H5Tclose(t);
+    free(buf);
+}
+
+/* H5MD strings are variable-length UTF-8 (issue 26): h5py then returns str, not bytes (it reads
+ * every fixed-length string as bytes), and any text fits. The readers here take fixed-length ones
+ * of either character set too (files written before), reading each with its own set, since HDF5
  * converts no string between sets. */
-static hid_t string_type(void) {
+static hid_t utf8_type(void) {
     hid_t t = H5Tcopy(H5T_C_S1);
     if (t < 0)
         return t;
@@ -133,13 +185,13 @@ static hid_t string_type(void) {
     return t;
 }
 
-/* count strings as one string array (count == 0: a scalar attribute of v[0]). */
-void ds__h5_put_strings(hid_t loc, const char *name, const char *const *v, size_t count,
-                        ds_status *st) {
+/* count variable-length UTF-8 strings as one array (count == 0: a scalar attribute of v[0]). */
+void ds__h5_put_utf8_strings(hid_t loc, const char *name, const char *const *v, size_t count,
+                             ds_status *st) {
     hsize_t dims[1] = {count};
     if (*st != DS_OK)
         return;
-    hid_t t = string_type();
+    hid_t t = utf8_type();
     if (t < 0) {
         *st = DS_ERR_EXTERNAL;
         return;
@@ -150,6 +202,10 @@ void ds__h5_put_strings(hid_t loc, const char *name, const char *const *v, size_
 
 void ds__h5_put_string(hid_t loc, const char *name, const char *v, ds_status *st) {
     ds__h5_put_strings(loc, name, &v, 0, st);
+}
+
+void ds__h5_put_utf8(hid_t loc, const char *name, const char *v, ds_status *st) {
+    ds__h5_put_utf8_strings(loc, name, &v, 0, st);
 }
 
 /* A group made (and closed) only to hold attributes. */
@@ -164,6 +220,11 @@ void ds__h5_put_group(hid_t loc, const char *name, hid_t *out, ds_status *st) {
 
 /* One row of the parameter table (src/model/param_table.c) as an attribute of g. */
 void ds__h5_put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_status *st) {
+    ds__h5_put_param_as(g, f, p, 0, st);
+}
+
+void ds__h5_put_param_as(hid_t g, const ds__param_field *f, const ds_params *p, int utf8,
+                         ds_status *st) {
     const unsigned char *at = (const unsigned char *)p + f->off;
     switch (f->type) {
     case DS__PT_F64:
@@ -179,7 +240,10 @@ void ds__h5_put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_
         ds__h5_put_int(g, f->name, *(const int *)at, st);
         break;
     default: /* the enums, by name */
-        ds__h5_put_string(g, f->name, ds__param_text(f, p), st);
+        if (utf8)
+            ds__h5_put_utf8(g, f->name, ds__param_text(f, p), st);
+        else
+            ds__h5_put_string(g, f->name, ds__param_text(f, p), st);
         break;
     }
 }

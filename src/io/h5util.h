@@ -60,6 +60,13 @@ void ds__h5_put_group(hid_t loc, const char *name, hid_t *out, ds_status *st);
 /* Row f of the parameter table (internal.h) of p as an attribute of g: a number, or an enum by
  * name. */
 void ds__h5_put_param(hid_t g, const ds__param_field *f, const ds_params *p, ds_status *st);
+/* The same, an enum's name as a variable-length UTF-8 string when utf8 (H5MD files). */
+void ds__h5_put_param_as(hid_t g, const ds__param_field *f, const ds_params *p, int utf8,
+                         ds_status *st);
+/* Variable-length UTF-8 strings (H5MD files, issue 26: h5py returns str), as the two above. */
+void ds__h5_put_utf8_strings(hid_t loc, const char *name, const char *const *v, size_t count,
+                             ds_status *st);
+void ds__h5_put_utf8(hid_t loc, const char *name, const char *v, ds_status *st);
 
 /* Attribute `name` of loc as one number of memory type mtype (H5T_NATIVE_DOUBLE,
  * H5T_NATIVE_UINT64, ...; HDF5 converts) into out: DS_ERR_NOT_FOUND if absent, DS_ERR_INVALID if
