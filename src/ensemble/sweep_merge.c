@@ -65,6 +65,13 @@ static ds_status write_outputs(const ds_sweep *all, const char *output, const ch
 ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *output,
                          const char *csv, uint64_t *present, uint64_t *total, size_t *bad,
                          char *msg, size_t msg_len) {
+    return ds_sweep_merge_flags(inputs, ninputs, output, csv, DS_SWEEP_MERGE_PARTIAL, present,
+                                total, bad, msg, msg_len);
+}
+
+ds_status ds_sweep_merge_flags(const char *const *inputs, size_t ninputs, const char *output,
+                               const char *csv, unsigned flags, uint64_t *present, uint64_t *total,
+                               size_t *bad, char *msg, size_t msg_len) {
     ds_sweep *all = NULL, *one = NULL;
     size_t *origin = NULL;
     ds_status st = DS_OK;
@@ -97,7 +104,14 @@ ds_status ds_sweep_merge(const char *const *inputs, size_t ninputs, const char *
     if (st == DS_OK) {
         *present = all->ndone;
         *total = all->total;
-        st = write_outputs(all, output, csv, ninputs, bad, msg, msg_len);
+        if (all->ndone < all->total && !(flags & DS_SWEEP_MERGE_PARTIAL)) {
+            *bad = ninputs;
+            snprintf(msg, msg_len, "only %" PRIu64 " of %" PRIu64 " runs are present",
+                     (uint64_t)all->ndone, (uint64_t)all->total);
+            st = DS_ERR_INVALID;
+        } else {
+            st = write_outputs(all, output, csv, ninputs, bad, msg, msg_len);
+        }
     }
     ds_sweep_free(all);
     free(origin);
