@@ -369,6 +369,105 @@ typedef struct ds_wave_system {
     int repulsion_delayed;
 } ds_wave_system;
 
+/* The system of one realisation of p, exactly as a swarm of p couples (the same delays, drawn by
+ * ds_delay_dist_sample_pair / _directed / _receiver from delay_seed, or the delay matrix; the
+ * graph of ds_params_adjacency with its normalisation: W_ij = (a/N) A_ij, or (a/k_i) A_ij with
+ * k_i = sum_j A_ij and W_i. = 0 for k_i = 0): weight and tau are allocated here (release with
+ * ds_wave_system_release). Refused with DS_ERR_INVALID, *field (if not NULL) and a reason in msg,
+ * what has no rotating wave: switching delays (DS_PARAM_SWITCH_RATE), delay modulation
+ * (DS_PARAM_MODULATION), noise (DS_PARAM_NOISE); and a finite signal speed (DS_PARAM_SIGNAL_SPEED),
+ * whose delays depend on the wave itself (tau_ij = tau0_ij + |rho_i - R(-omega tau_ij) rho_j| / c)
+ * and are not solved here; parameters that fail ds_params_check_field. DS_ERR_NOMEM. */
+DS_API ds_status ds_wave_system_from_params(const ds_params *p, ds_wave_system *out,
+                                            ds_param_id *field, char *msg, size_t msg_len);
+/* The same for a swarm's resolved parameters, its delays read by ds_swarm_delay. */
+DS_API ds_status ds_wave_system_from_swarm(const ds_swarm *s, ds_wave_system *out, char *msg,
+                                           size_t msg_len);
+/* Frees the arrays of a system made by ds_wave_system_from_params/_swarm and zeroes it; NULL or a
+ * zeroed system: nothing. */
+DS_API void ds_wave_system_release(ds_wave_system *sys);
+
+/* The co-rotating residual of (rho, omega), rho n*2 (x, y) about the centre c:
+ *   g_i = omega^2 rho_i + (alpha - beta omega^2 |rho_i|^2) omega J rho_i
+ *         - sum_j W_ij (rho_i - R(-omega tau_ij) rho_j) + (1/N) sum_j f(|d_ij|) d_ij / |d_ij|,
+ * f(s) = (C_r / l_r) exp(-s / l_r), d_ij = rho_i - rho_j (current repulsion) or
+ * rho_i - R(-omega tau_ij) rho_j (delayed), a pair at d = 0 exerting none; J the rotation by
+ * +pi/2. g (2n doubles) vanishes exactly on a rotating wave r_i(t) = c + R(omega t) rho_i. */
+DS_API ds_status ds_wave_residual(const ds_wave_system *sys, const double *rho, double omega,
+                                  double *g);
+/* Its exact derivative: jac is 2n x (2n + 1) row-major, column 2j + c the derivative by rho_j's
+ * component c, column 2n the derivative by omega (a pair at d = 0 contributes no repulsion
+ * term). */
+DS_API ds_status ds_wave_jacobian(const ds_wave_system *sys, const double *rho, double omega,
+                                  double *jac);
+
+/* Where Newton starts (docs/analysis.md, "Rotating waves"). */
+typedef enum {
+    DS_WAVE_START_STATE = 0, /* a run's state (x, y, vx, vy per agent): omega and the centre c
+                                from the least-squares fit of v_i = omega J (r_i - c); for
+                                agents that all move alike (collapsed to rounding) omega is the
+                                collapsed start's, its sign the one of smaller residual */
+    DS_WAVE_START_COLLAPSED, /* the mean field's rotating solution: every rho_i = (r, 0) with
+                                omega^2 = S (1 - cos omega T), beta omega^2 r^2 = alpha -
+                                S sin(omega T) / omega, S the mean row sum of W and T the
+                                W-weighted mean delay; omega > 0 */
+    DS_WAVE_START_SPLAY      /* the splay ring: rho_k = r (cos 2 pi k/N, sin 2 pi k/N), one
+                                direction (omega > 0), omega^2 = S + w cos(omega T), beta omega^2
+                                r^2 = alpha + w sin(omega T) / omega, w the mean off-diagonal W */
+} ds_wave_start;
+
+/* "state", "collapsed", "splay" ("unknown" otherwise). */
+DS_API const char *ds_wave_start_name(ds_wave_start start);
+
+#define DS_WAVE_MAX_ITER 60 /* the most Newton iterations ds_wave_options.max_iter allows */
+
+typedef struct {
+    double tol;      /* converged when max_i |g_i| <= tol (absolute); default 1e-10, > 0 */
+    size_t max_iter; /* 1 .. DS_WAVE_MAX_ITER; default 40 */
+} ds_wave_options;
+
+DS_API ds_wave_options ds_wave_options_default(void);
+
+/* A rotating wave (or a start, before Newton): rho owned (n*2, freed by ds_wave_release). */
+typedef struct {
+    size_t n;
+    double omega;            /* angular frequency (> 0: counter-clockwise) */
+    double *rho;             /* n*2: the agents about the centre, in the co-rotating frame */
+    double center[2];        /* c, for a start from a state (0, 0 otherwise) */
+    double com_radius;       /* |(1/N) sum rho_i|: the radius of the centre of mass's circle */
+    double mean_distance;    /* (1/N) sum |rho_i - <rho>|: the spread of the agents (the
+                                simulator's <dr>, constant on the wave) */
+    double radius;           /* (1/N) sum |rho_i| */
+    double residual;         /* max_i |g_i| at the last iterate */
+    size_t iterations;       /* Newton iterations taken */
+    double history[DS_WAVE_MAX_ITER + 1]; /* max |g| at iterate 0 (the start) .. iterations */
+} ds_wave;
+
+/* The start of that kind into *out (allocated; ds_wave_release): state is n*4 (x, y, vx, vy) for
+ * DS_WAVE_START_STATE (ignored otherwise). DS_ERR_INVALID for a NULL or non-finite state, a state
+ * at rest (no frequency to fit), DS_ERR_NOT_FOUND where the mean field's equations have no
+ * solution (the collapsed state needs S T^2 > 2 and a positive r^2), DS_ERR_NOMEM; msg says
+ * which. */
+DS_API ds_status ds_wave_start_make(const ds_wave_system *sys, ds_wave_start start,
+                                    const double *state, ds_wave *out, char *msg, size_t msg_len);
+
+/* Newton on the 2n + 1 unknowns (rho, omega) of w (in: the start; out: the wave), the 2n
+ * residuals and the phase condition sum_i (J rho0_i) . rho_i = 0 (rho0 the start: the rotation
+ * angle fixed), with the exact Jacobian, LU (LAPACK dgesv) and a backtracking step (halved up to
+ * 10 times while max |g| does not decrease). DS_OK when max |g| <= tol; DS_ERR_NOT_FOUND with the
+ * last iterate's residual in w->residual (w->rho and omega are then that iterate's, not a wave)
+ * when it does not converge in max_iter, the step fails, the Jacobian is singular, or the
+ * iterate reaches omega = 0 (|omega| < 1e-8: a stationary state, not a rotating wave);
+ * DS_ERR_INVALID for bad options or a mismatched n; msg says which. w->history and iterations
+ * hold the record either way; com_radius, mean_distance and radius the last iterate's. */
+DS_API ds_status ds_wave_newton(const ds_wave_system *sys, const ds_wave_options *opt, ds_wave *w,
+                                char *msg, size_t msg_len);
+/* ds_wave_start_make then ds_wave_newton (opt NULL: defaults). On failure *out still holds the
+ * last iterate (release it). */
+DS_API ds_status ds_wave_find(const ds_wave_system *sys, ds_wave_start start, const double *state,
+                              const ds_wave_options *opt, ds_wave *out, char *msg, size_t msg_len);
+DS_API void ds_wave_release(ds_wave *w);
+
 #ifdef __cplusplus
 }
 #endif

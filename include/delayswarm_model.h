@@ -458,6 +458,14 @@ DS_API size_t ds_memory_limit(size_t max_memory);
  * exceed the memory limit and the regenerated ones would not. */
 DS_API size_t ds_params_memory_estimate(const ds_params *p);
 
+/* The communication graph of p as a dense matrix: A[i*n + j] = A_ij, the weight with which agent
+ * i hears j (1 for every pair of the all-to-all graph, 0 for an absent link and on the
+ * diagonal), the very links and weights a swarm of p couples through (a pure function of
+ * graph_seed, n and the graph's parameters). A holds n*n doubles. DS_ERR_INVALID with a reason
+ * in msg (the graph check's, naming the key) for graph parameters that fail their check,
+ * DS_ERR_NOMEM. */
+DS_API ds_status ds_params_adjacency(const ds_params *p, double *A, char *msg, size_t msg_len);
+
 /* ---------------------------------------------------------------- the swarm */
 
 typedef struct ds_swarm ds_swarm; /* opaque */

@@ -383,6 +383,28 @@ ds_status ds__graph_build(const ds_params *p, ds__graph *g, char *msg, size_t le
     return st;
 }
 
+ds_status ds_params_adjacency(const ds_params *p, double *A, char *msg, size_t len) {
+    if (!p || !A || p->n < 2)
+        return ds__say(msg, len, DS_ERR_INVALID, "at least 2 agents are needed");
+    ds_param_id field = DS_PARAM_NONE;
+    ds_status st = ds__graph_check(p, &field, msg, len);
+    if (st != DS_OK)
+        return st;
+    const size_t n = p->n;
+    for (size_t k = 0; k < n * n; k++)
+        A[k] = (k / n == k % n || p->graph != DS_GRAPH_ALL) ? 0.0 : 1.0;
+    if (p->graph == DS_GRAPH_ALL)
+        return DS_OK;
+    ds__graph g;
+    if ((st = ds__graph_build(p, &g, msg, len)) != DS_OK)
+        return st;
+    for (size_t i = 0; i < n; i++)
+        for (size_t e = g.start[i]; e < g.start[i + 1]; e++)
+            A[i * n + g.src[e]] = g.w[e];
+    ds__graph_release(&g);
+    return DS_OK;
+}
+
 /* ---------------------------------------------------------------- checks */
 
 static ds_status bad(ds_param_id *field, ds_param_id id) {

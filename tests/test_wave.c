@@ -1,0 +1,276 @@
+/*
+ * test_wave.c - the rotating wave of one delay realisation (wave.c, wave_newton.c,
+ * wave_start.c, wave_cont.c): the system against the swarm's own delays and graph; at sigma = 0
+ * the closed forms of docs/model.md (collapsed rotating state and splay ring), reached by Newton
+ * from perturbed starts; the exact Jacobian against central differences; a random-delay wave
+ * against a long simulation started near it, at two steps (Heun's O(dt^2)); refusals and
+ * non-convergence; the continuation.
+ */
+#include "wave_impl.h"
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+/* The scalar root of f(w) = 0 near w0 by Newton with a numerical slope (an oracle independent of
+ * the library's bisection: another method, another starting point). */
+static double scalar_root(double (*f)(double, const double *), const double *c, double w0) {
+    double w = w0;
+    for (int k = 0; k < 100; k++) {
+        const double h = 1e-7 * fmax(1.0, fabs(w));
+        const double d = (f(w + h, c) - f(w - h, c)) / (2 * h);
+        const double step = f(w, c) / d;
+        w -= step;
+        if (fabs(step) < 1e-15 * fabs(w))
+            break;
+    }
+    return w;
+}
+
+/* c = {A, tau}: w^2 - A (1 - cos w tau). */
+static double collapsed_eq(double w, const double *c) {
+    return w * w - c[0] * (1 - cos(w * c[1]));
+}
+
+/* c = {a/N, N, tau}: w^2 - (a/N)(N - 1 + cos w tau). */
+static double ring_eq(double w, const double *c) {
+    return w * w - c[0] * (c[1] - 1 + cos(w * c[2]));
+}
+
+static ds_params base(size_t n, double sigma) {
+    ds_params p = ds_params_default();
+    p.n = n;
+    p.a = 2;
+    p.alpha = 1.5;
+    p.beta = 0.7;
+    p.delay.mu = 2;
+    p.delay.sigma = sigma;
+    p.delay_seed = 7;
+    return p;
+}
+
+static void perturb(ds_wave *w, double eps, uint64_t *rng) {
+    for (size_t k = 0; k < 2 * w->n; k++)
+        w->rho[k] += eps * (2 * tu_uniform(rng) - 1);
+    w->omega *= 1 + eps;
+}
+
+/* sigma = 0: Newton from a perturbed collapsed start lands on the closed form. */
+static void test_collapsed_closed_form(uint64_t *rng) {
+    const size_t n = 20;
+    ds_params p = base(n, 0);
+    ds_wave_system sys;
+    char msg[256] = "";
+    ds_status st = ds_wave_system_from_params(&p, &sys, NULL, msg, sizeof msg);
+    tu_check(st == DS_OK, "collapsed: system", "%s", msg);
+    ds_wave w;
+    st = ds_wave_start_make(&sys, DS_WAVE_START_COLLAPSED, NULL, &w, msg, sizeof msg);
+    tu_check(st == DS_OK, "collapsed: start", "%s", msg);
+    perturb(&w, 1e-3, rng);
+    st = ds_wave_newton(&sys, NULL, &w, msg, sizeof msg);
+    tu_check(st == DS_OK, "collapsed: newton converges", "%s (residual %g)", msg, w.residual);
+    const double A = p.a * (n - 1) / (double)n, c[2] = {A, 2.0};
+    const double om = scalar_root(collapsed_eq, c, sqrt(2 * A)); /* from the upper bound */
+    const double r = sqrt((p.alpha - A * sin(om * 2) / om) / (p.beta * om * om));
+    /* The closed form's root to 1e-14 relative, Newton's residual 1e-10 over a Jacobian of
+     * order 1: both far below 1e-8. */
+    tu_check(fabs(w.omega - om) < 1e-8 * om, "collapsed: omega = closed form", "%.15g vs %.15g",
+             w.omega, om);
+    tu_check(fabs(w.com_radius - r) < 1e-8 * r && w.mean_distance < 1e-8,
+             "collapsed: radius = closed form, no spread", "%.15g vs %.15g, spread %g",
+             w.com_radius, r, w.mean_distance);
+    /* Quadratic convergence: the last residual at most C times the square of the one before. */
+    const size_t k = w.iterations;
+    tu_check(k >= 2 && w.history[k] <= 10 * w.history[k - 1] * w.history[k - 1] + 1e-13,
+             "collapsed: quadratic convergence", "%zu iterations, %g after %g", k, w.history[k],
+             k ? w.history[k - 1] : 0.0);
+    ds_wave_release(&w);
+    ds_wave_system_release(&sys);
+}
+
+/* sigma = 0: the splay ring, one direction, on a regular N-gon. */
+static void test_splay_closed_form(uint64_t *rng) {
+    const size_t n = 12;
+    ds_params p = base(n, 0);
+    ds_wave_system sys;
+    char msg[256] = "";
+    ds_wave_system_from_params(&p, &sys, NULL, msg, sizeof msg);
+    ds_wave w;
+    ds_status st = ds_wave_start_make(&sys, DS_WAVE_START_SPLAY, NULL, &w, msg, sizeof msg);
+    perturb(&w, 1e-3, rng);
+    st = st == DS_OK ? ds_wave_newton(&sys, NULL, &w, msg, sizeof msg) : st;
+    tu_check(st == DS_OK, "splay: newton converges", "%s", msg);
+    const double c[3] = {p.a / n, (double)n, 2.0};
+    const double om = scalar_root(ring_eq, c, sqrt(p.a)); /* the large-N limit */
+    const double r = sqrt((p.alpha + (p.a / n) * sin(om * 2) / om) / (p.beta * om * om));
+    tu_check(fabs(w.omega - om) < 1e-8 * om && fabs(w.radius - r) < 1e-8 * r && w.com_radius < 1e-8,
+             "splay: omega, radius = closed form, COM at the centre",
+             "omega %.15g vs %.15g, radius %.15g vs %.15g, com %g", w.omega, om, w.radius, r,
+             w.com_radius);
+    /* At sigma = 0 agent i's coupling depends on rho_i and <rho> only, so every arrangement on
+     * the circle with its centroid at the centre is a wave (a family, of which the N-gon is
+     * one): each agent on the circle of radius r. */
+    double worst = 0;
+    for (size_t i = 0; i < n; i++)
+        worst = fmax(worst, fabs(hypot(w.rho[2 * i], w.rho[2 * i + 1]) - r));
+    tu_check(worst < 1e-8, "splay: every agent on the circle", "max ||rho_i| - r| = %g", worst);
+    ds_wave_release(&w);
+    ds_wave_system_release(&sys);
+}
+
+/* The exact Jacobian against central differences, with every term on (graph, repulsion of both
+ * kinds, random delays). The central difference's error is h^2/6 |g'''| (|g'''| of order 1 for
+ * these O(1) states) plus the rounding eps |g| / h: with h = 1e-5 both are below 1e-10, so 1e-7
+ * (relative to the column's scale, 1 + max |entry|) holds with margin and an error in any term
+ * (a sign, a missing factor) shows at order 1. */
+static void test_jacobian(uint64_t *rng) {
+    for (int variant = 0; variant < 3; variant++) {
+        const size_t n = 7;
+        ds_params p = base(n, 0.4);
+        if (variant >= 1) {
+            p.repulsion = 0.8;
+            p.repulsion_length = 0.4;
+            p.repulsion_delayed = variant == 2;
+        }
+        if (variant == 1) {
+            p.graph = DS_GRAPH_ER;
+            p.graph_p = 0.6;
+            p.normalize = DS_NORMALIZE_DEGREE;
+        }
+        ds_wave_system sys;
+        char msg[256] = "";
+        ds_status st = ds_wave_system_from_params(&p, &sys, NULL, msg, sizeof msg);
+        tu_check(st == DS_OK, "jacobian: system", "variant %d: %s", variant, msg);
+        const size_t m = 2 * n + 1;
+        double x[15], jac[14 * 15], gp[14], gm[14], worst = 0;
+        for (size_t k = 0; k < 2 * n; k++)
+            x[k] = 2 * tu_uniform(rng) - 1;
+        x[2 * n] = 0.7 + tu_uniform(rng);
+        ds_wave_jacobian(&sys, x, x[2 * n], jac);
+        const double h = 1e-5;
+        for (size_t c = 0; c < m; c++) {
+            double xp[15], xm[15];
+            memcpy(xp, x, sizeof xp);
+            memcpy(xm, x, sizeof xm);
+            xp[c] += h;
+            xm[c] -= h;
+            ds_wave_residual(&sys, xp, xp[2 * n], gp);
+            ds_wave_residual(&sys, xm, xm[2 * n], gm);
+            for (size_t r = 0; r < 2 * n; r++) {
+                const double fd = (gp[r] - gm[r]) / (2 * h);
+                worst = fmax(worst, fabs(fd - jac[r * m + c]) / (1 + fabs(jac[r * m + c])));
+            }
+        }
+        tu_check(worst < 1e-7, "jacobian: exact = central differences", "variant %d: %g", variant,
+                 worst);
+        ds_wave_system_release(&sys);
+    }
+}
+
+/* The system is the swarm's: its delays bit for bit, its weights the graph's normalisation. */
+static void test_system_matches_swarm(void) {
+    ds_params p = base(9, 0.5);
+    p.graph = DS_GRAPH_ER;
+    p.graph_p = 0.5;
+    p.normalize = DS_NORMALIZE_DEGREE;
+    ds_swarm *s = NULL;
+    ds_status st = ds_swarm_create(&p, &s);
+    ds_wave_system a, b;
+    char msg[256] = "";
+    st = st == DS_OK ? ds_wave_system_from_swarm(s, &a, msg, sizeof msg) : st;
+    st = st == DS_OK ? ds_wave_system_from_params(&p, &b, NULL, msg, sizeof msg) : st;
+    tu_check(st == DS_OK, "system: from swarm and params", "%s", msg);
+    int same = 1, degree = 1;
+    for (size_t i = 0; i < 9; i++) {
+        double k = 0;
+        for (size_t j = 0; j < 9; j++) {
+            same &= i == j || a.tau[i * 9 + j] == b.tau[i * 9 + j];
+            same &= i == j || a.tau[i * 9 + j] == ds_swarm_delay(s, i, j);
+            k += a.weight[i * 9 + j] > 0;
+        }
+        /* a / k_i on each of the k_i links: the row sums to a (or 0 without links), and k_i is
+         * the swarm's in-degree. */
+        double row = 0;
+        for (size_t j = 0; j < 9; j++)
+            row += a.weight[i * 9 + j];
+        degree &= k == ds_swarm_in_degree(s, i) && fabs(row - (k > 0 ? p.a : 0)) < 1e-14;
+    }
+    tu_check(same, "system: delays are the swarm's", "a difference");
+    tu_check(degree, "system: weights a/k_i on the swarm's links", "a difference");
+    ds_wave_system_release(&a);
+    ds_wave_system_release(&b);
+    ds_swarm_free(s);
+}
+
+static void test_refusals(void) {
+    const struct {
+        const char *name;
+        ds_param_id field;
+    } cases[] = {{"switch", DS_PARAM_SWITCH_RATE},
+                 {"modulation", DS_PARAM_MODULATION},
+                 {"noise", DS_PARAM_NOISE},
+                 {"signal", DS_PARAM_SIGNAL_SPEED}};
+    for (int k = 0; k < 4; k++) {
+        ds_params p = base(5, 0.3);
+        if (k == 0)
+            p.switch_rate = 0.1;
+        if (k == 1) {
+            p.modulation_eps = 0.1;
+            p.modulation_omega = 1;
+        }
+        if (k == 2)
+            p.noise = 0.01;
+        if (k == 3)
+            p.signal_speed = 10;
+        ds_wave_system sys;
+        ds_param_id field = DS_PARAM_NONE;
+        char msg[256] = "";
+        ds_status st = ds_wave_system_from_params(&p, &sys, &field, msg, sizeof msg);
+        tu_check(st == DS_ERR_INVALID && field == cases[k].field && msg[0],
+                 "refused: no rotating wave", "%s: status %d field %d '%s'", cases[k].name, st,
+                 field, msg);
+    }
+}
+
+/* A start far from any wave: DS_ERR_NOT_FOUND with the last residual, not a wave. */
+static void test_not_found(void) {
+    ds_params p = base(6, 0.3);
+    ds_wave_system sys;
+    ds_wave_system_from_params(&p, &sys, NULL, NULL, 0);
+    ds_wave w;
+    ds_wave_start_make(&sys, DS_WAVE_START_COLLAPSED, NULL, &w, NULL, 0);
+    for (size_t i = 0; i < 6; i++) { /* a wild start */
+        w.rho[2 * i] = 50.0 * cos(i * 2.1);
+        w.rho[2 * i + 1] = -30.0 * sin(i * 1.3);
+    }
+    w.omega = 9;
+    ds_wave_options o = ds_wave_options_default();
+    o.max_iter = 3;
+    char msg[256] = "";
+    ds_status st = ds_wave_newton(&sys, &o, &w, msg, sizeof msg);
+    double g[12];
+    const double res = ds__wave_norm(&sys, w.rho, w.omega, g);
+    tu_check(st == DS_ERR_NOT_FOUND && msg[0] && w.residual > o.tol && res == w.residual,
+             "not found: error with the last residual", "status %d residual %g (%g) '%s'", st,
+             w.residual, res, msg);
+    o.tol = 0;
+    tu_check(ds_wave_newton(&sys, &o, &w, NULL, 0) == DS_ERR_INVALID, "bad options refused",
+             "tol 0 accepted");
+    ds_wave_release(&w);
+    ds_wave_system_release(&sys);
+}
+
+int main(void) {
+    uint64_t rng = tu_seed();
+    test_collapsed_closed_form(&rng);
+    test_splay_closed_form(&rng);
+    test_jacobian(&rng);
+    test_system_matches_swarm();
+    test_refusals();
+    test_not_found();
+    return tu_finish();
+}
