@@ -264,6 +264,89 @@ static void test_not_found(void) {
     ds_wave_system_release(&sys);
 }
 
+/* The history of a wave: r_i(t) = c + R(omega t) rho_i. */
+static void wave_history(void *ctx, size_t i, double t, double out[2]) {
+    const ds_wave *w = ctx;
+    const double c = cos(w->omega * t), s = sin(w->omega * t);
+    out[0] = w->center[0] + c * w->rho[2 * i] - s * w->rho[2 * i + 1];
+    out[1] = w->center[1] + s * w->rho[2 * i] + c * w->rho[2 * i + 1];
+}
+
+/* A run of p started on w (history and state at t = 0 on the wave) to t_end: the wave fitted to
+ * its end state (omega and the spread, by the state start's least squares, exact on a wave). */
+static ds_status run_on_wave(ds_params p, const ds_wave_system *sys, ds_wave *w, double t_end,
+                             double *omega, double *spread) {
+    const size_t n = p.n;
+    double *init = malloc(4 * n * sizeof *init);
+    for (size_t i = 0; i < n; i++) {
+        wave_history(w, i, 0, init + 4 * i);
+        init[4 * i + 2] = -w->omega * w->rho[2 * i + 1];
+        init[4 * i + 3] = w->omega * w->rho[2 * i];
+    }
+    p.initial = init;
+    p.history = DS_HISTORY_CALLBACK;
+    p.history_fn = wave_history;
+    p.history_ctx = w;
+    ds_swarm *s = NULL;
+    ds_status st = ds_swarm_create(&p, &s);
+    if (st == DS_OK)
+        st = ds_swarm_integrate(s, t_end, NULL, NULL, NULL);
+    if (st == DS_OK) {
+        ds_swarm_positions(s, init);
+        double *v = malloc(2 * n * sizeof *v), *state = malloc(4 * n * sizeof *state);
+        ds_swarm_velocities(s, v);
+        for (size_t i = 0; i < n; i++) {
+            state[4 * i] = init[2 * i];
+            state[4 * i + 1] = init[2 * i + 1];
+            state[4 * i + 2] = v[2 * i];
+            state[4 * i + 3] = v[2 * i + 1];
+        }
+        ds_wave fit;
+        st = ds_wave_start_make(sys, DS_WAVE_START_STATE, state, &fit, NULL, 0);
+        *omega = fit.omega;
+        *spread = fit.mean_distance;
+        ds_wave_release(&fit);
+        free(v);
+        free(state);
+    }
+    ds_swarm_free(s);
+    free(init);
+    return st;
+}
+
+/* A random-delay wave against the simulator: the run started on it stays on it, its frequency
+ * and spread within Heun's O(dt^2) (the error shrinks by 4 when dt halves: ratio in [3, 5]). */
+static void test_against_simulation(void) {
+    ds_params p = ds_params_default();
+    p.n = 8;
+    p.delay.sigma = 0.15;
+    p.delay_seed = 3;
+    ds_wave_system sys;
+    char msg[256] = "";
+    ds_status st = ds_wave_system_from_params(&p, &sys, NULL, msg, sizeof msg);
+    ds_wave w;
+    st = st == DS_OK ? ds_wave_find(&sys, DS_WAVE_START_COLLAPSED, NULL, NULL, &w, msg, sizeof msg)
+                     : st;
+    tu_check(st == DS_OK && w.mean_distance > 1e-3, "simulation: a spread wave found",
+             "%s, spread %g", msg, w.mean_distance);
+    double om[2], sp[2], eo[2], es[2];
+    for (int k = 0; k < 2; k++) {
+        p.dt = k ? 0.01 : 0.02;
+        st = run_on_wave(p, &sys, &w, 60, &om[k], &sp[k]);
+        eo[k] = fabs(om[k] - w.omega);
+        es[k] = fabs(sp[k] - w.mean_distance);
+    }
+    tu_check(st == DS_OK && eo[1] < 1e-3 * w.omega && es[1] < 1e-3 * w.mean_distance,
+             "simulation: omega and spread agree", "omega %.10g vs %.10g, spread %.10g vs %.10g",
+             om[1], w.omega, sp[1], w.mean_distance);
+    printf("# omega errors %g %g spread errors %g %g\n", eo[0], eo[1], es[0], es[1]);
+    tu_check(eo[0] / eo[1] > 3 && eo[0] / eo[1] < 5 && es[0] / es[1] > 3 && es[0] / es[1] < 5,
+             "simulation: errors O(dt^2)", "omega errors %g, %g; spread errors %g, %g", eo[0],
+             eo[1], es[0], es[1]);
+    ds_wave_release(&w);
+    ds_wave_system_release(&sys);
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
     test_collapsed_closed_form(&rng);
@@ -272,5 +355,6 @@ int main(void) {
     test_system_matches_swarm();
     test_refusals();
     test_not_found();
+    test_against_simulation();
     return tu_finish();
 }
