@@ -468,6 +468,115 @@ DS_API ds_status ds_wave_find(const ds_wave_system *sys, ds_wave_start start, co
                               const ds_wave_options *opt, ds_wave *out, char *msg, size_t msg_len);
 DS_API void ds_wave_release(ds_wave *w);
 
+/* ---------------------------------------------------------------- continuation of a wave */
+
+/* The parameter a wave is continued in: sigma and mu by ds_delay_dist_apply_moments (for the
+ * Gaussian its tau_1 and tau_0), so each pair keeps its uniform draw and tau_ij(sigma) is the
+ * simulator's realisation at every sigma; a the coupling; N the number of agents (natural steps
+ * of one agent, the new agent started at the centroid; agents 0 .. N-1 keep their delays). */
+typedef enum {
+    DS_WAVE_CONT_SIGMA = 0,
+    DS_WAVE_CONT_A,
+    DS_WAVE_CONT_MU,
+    DS_WAVE_CONT_N
+} ds_wave_cont_param;
+
+/* "sigma", "a", "mu", "N" ("unknown" otherwise). */
+DS_API const char *ds_wave_cont_param_name(ds_wave_cont_param param);
+
+/* The stability of one wave, from a spectrum (docs/analysis.md): the count of roots of the
+ * linearisation in Re lambda > 0 other than the trivial 0 and +-i omega, and the rightmost
+ * non-trivial root re + i im (im >= 0). */
+typedef struct {
+    int unstable;
+    double re, im;
+} ds_wave_stability;
+
+/* Called at every point of a continuation (and while a Hopf point is refined): DS_OK with *out
+ * filled, or a status that ends the continuation with it. */
+typedef ds_status (*ds_wave_stability_fn)(void *ctx, const ds_wave_system *sys, const ds_wave *w,
+                                          ds_wave_stability *out);
+
+typedef struct {
+    ds_wave_cont_param param; /* default DS_WAVE_CONT_SIGMA */
+    double from, to;          /* the range, from != to, both valid values of the parameter (N:
+                                 integers >= 2); default 0, 0.5 */
+    size_t points;            /* the points over the range at the default step, >= 2 (the
+                                 continuation takes at most 4 points + 200; N: every integer);
+                                 default 100 */
+    double step_min;          /* the smallest step (relative to |to - from|) before the wave is
+                                 declared to cease; default 1e-6 */
+    ds_wave_options newton;   /* tolerance and iterations of the corrector (max_iter capped at 12
+                                 per step); default ds_wave_options_default */
+    ds_wave_stability_fn stability; /* NULL: no stability (no Hopf points, no loss) */
+    void *stability_ctx;
+} ds_wave_cont_options;
+
+DS_API ds_wave_cont_options ds_wave_cont_options_default(void);
+
+typedef struct {
+    double param;                /* the parameter's value */
+    double omega, com_radius, mean_distance, radius, residual; /* as ds_wave */
+    int has_stability;           /* whether unstable, re, im hold the callback's answer */
+    int unstable;
+    double re, im;
+    int fold;                    /* 1: a fold lies between the previous point and this one (the
+                                    refined fold is then the point itself) */
+} ds_wave_cont_point;
+
+/* How a continuation ended. */
+typedef enum {
+    DS_WAVE_END_RANGE = 0, /* reached the range's other end (or left the range after a fold) */
+    DS_WAVE_END_CEASES,    /* the wave ceases to exist: no corrector step converges down to the
+                              smallest step, omega tends to 0, or the delay law refuses the value */
+    DS_WAVE_END_POINTS     /* the point budget was spent */
+} ds_wave_cont_end;
+
+/* How the wave first stops being stable along the branch. */
+typedef enum {
+    DS_WAVE_LOSS_NONE = 0, /* stable at every point (or no stability callback) */
+    DS_WAVE_LOSS_FOLD,     /* at a fold (a real root through 0) */
+    DS_WAVE_LOSS_HOPF,     /* a complex pair crosses (refined by bisection in the parameter) */
+    DS_WAVE_LOSS_REAL,     /* a real root crosses away from a fold (a branch point) */
+    DS_WAVE_LOSS_CEASES,   /* stable up to where the wave ceases to exist */
+    DS_WAVE_LOSS_START     /* already unstable at the start */
+} ds_wave_loss;
+
+/* "range", "ceases", "points"; "none", "fold", "hopf", "real", "ceases", "start". */
+DS_API const char *ds_wave_cont_end_name(ds_wave_cont_end end);
+DS_API const char *ds_wave_loss_name(ds_wave_loss loss);
+
+#define DS_WAVE_MAX_EVENTS 32 /* folds and Hopf points kept */
+
+typedef struct {
+    size_t npoints;
+    ds_wave_cont_point *points; /* owned: ds_wave_cont_result_release */
+    size_t nfolds, nhopf;
+    double folds[DS_WAVE_MAX_EVENTS]; /* refined parameter values (relative 1e-8) */
+    double hopf[DS_WAVE_MAX_EVENTS];
+    ds_wave_cont_end end;
+    ds_wave_loss loss;
+    double param_c; /* where the wave stops being stable (loss != NONE), else NaN */
+    ds_wave last;   /* the wave at the last point (owned) */
+} ds_wave_cont_result;
+
+/* Continues the wave of p in o->param from o->from to o->to (p's own value of the parameter is
+ * replaced by from): start is a guess at from (any ds_wave of p.n agents, converged or a start;
+ * Newton polishes it first, and its failure is the call's DS_ERR_NOT_FOUND). Pseudo-arclength
+ * steps in (rho, omega, param) with the state's part weighted by 1/(2N + 1) (so that a step is
+ * about its change of the parameter), a predictor along the tangent, the corrector with the
+ * exact Jacobian in (rho, omega) and the parameter's column by central differences of the
+ * residual (step 1e-6 (1 + |param|), one-sided at the range's lower bound of the parameter;
+ * the corrector converges to G = 0 whatever that column's O(h^2) error). Step control: x1.5
+ * after a step of <= 3 iterations, halved after a failed one. A fold is a sign change of the
+ * tangent's parameter component, refined by secant steps on it. DS_ERR_INVALID (msg) for bad
+ * options or parameters (ds_wave_system_from_params's refusals), DS_ERR_NOMEM; a continuation
+ * that stops early is DS_OK with its end. */
+DS_API ds_status ds_wave_continue(const ds_params *p, const ds_wave *start,
+                                  const ds_wave_cont_options *o, ds_wave_cont_result *out,
+                                  char *msg, size_t msg_len);
+DS_API void ds_wave_cont_result_release(ds_wave_cont_result *r);
+
 #ifdef __cplusplus
 }
 #endif

@@ -347,6 +347,95 @@ static void test_against_simulation(void) {
     ds_wave_system_release(&sys);
 }
 
+/* The a-continuation at sigma = 0 follows the collapsed state's known curve: omega(a) solves
+ * w^2 = A (1 - cos w tau), A = a (N - 1) / N, at every point (to Newton's 1e-10 residual over an
+ * O(1) Jacobian: 1e-8). */
+static void test_continue_a(void) {
+    const size_t n = 10;
+    ds_params p = base(n, 0);
+    p.a = 1;
+    ds_wave_system sys;
+    ds_wave_system_from_params(&p, &sys, NULL, NULL, 0);
+    ds_wave w;
+    char msg[256] = "";
+    ds_status st = ds_wave_find(&sys, DS_WAVE_START_COLLAPSED, NULL, NULL, &w, msg, sizeof msg);
+    ds_wave_cont_options o = ds_wave_cont_options_default();
+    o.param = DS_WAVE_CONT_A;
+    o.from = 1;
+    o.to = 3;
+    o.points = 20;
+    ds_wave_cont_result r;
+    st = st == DS_OK ? ds_wave_continue(&p, &w, &o, &r, msg, sizeof msg) : st;
+    tu_check(st == DS_OK && r.end == DS_WAVE_END_RANGE && r.npoints >= 10,
+             "continue a: reaches the end", "%s: end %s, %zu points", msg,
+             st == DS_OK ? ds_wave_cont_end_name(r.end) : "-", st == DS_OK ? r.npoints : 0);
+    double worst = 0;
+    for (size_t k = 0; st == DS_OK && k < r.npoints; k++) {
+        const double A = r.points[k].param * (n - 1) / (double)n, c[2] = {A, 2.0};
+        const double om = scalar_root(collapsed_eq, c, r.points[k].omega);
+        worst = fmax(worst, fabs(om - r.points[k].omega) + fabs(collapsed_eq(om, c)));
+    }
+    tu_check(st == DS_OK && worst < 1e-8 && fabs(r.points[r.npoints - 1].param - 3) < 1e-12,
+             "continue a: the closed-form curve", "worst %g", worst);
+    if (st == DS_OK)
+        ds_wave_cont_result_release(&r);
+    ds_wave_release(&w);
+    ds_wave_system_release(&sys);
+}
+
+/* The second branch of collapsed states (omega tau = theta in (2 pi, 4 pi)) exists for
+ * tau >= tau_min = 2x / (sqrt(2A) |sin x|), tan x = x, x in (pi, 3 pi / 2): a fold in mu. The
+ * continuation from mu = 6 downwards passes it, refines it, and comes back up. */
+static double tanx_eq(double x, const double *c) {
+    (void)c;
+    return sin(x) - x * cos(x);
+}
+
+static void test_continue_fold(void) {
+    const size_t n = 6;
+    ds_params p = base(n, 0);
+    p.delay.mu = 6;
+    const double A = p.a * (n - 1) / (double)n;
+    /* the wave at mu = 6 on the branch's upper half: theta with tau(theta) = 6 */
+    const double x = scalar_root(tanx_eq, NULL, 4.49);
+    const double tau_min = 2 * x / (sqrt(2 * A) * fabs(sin(x)));
+    double th = 2 * x + 1.0; /* theta above the fold's, solved for tau = 6 by Newton */
+    for (int k = 0; k < 100; k++) {
+        const double h = 1e-7, f = th / (sqrt(2 * A) * fabs(sin(th / 2))) - 6;
+        const double fp =
+            ((th + h) / fabs(sin((th + h) / 2)) - (th - h) / fabs(sin((th - h) / 2))) /
+            (2 * h * sqrt(2 * A));
+        th -= f / fp;
+    }
+    ds_wave w;
+    ds__wave_alloc(&w, n);
+    w.omega = th / 6;
+    const double r0 = sqrt((p.alpha - A * sin(th) / w.omega) / (p.beta * w.omega * w.omega));
+    for (size_t i = 0; i < n; i++)
+        w.rho[2 * i] = r0;
+    ds_wave_cont_options o = ds_wave_cont_options_default();
+    o.param = DS_WAVE_CONT_MU;
+    o.from = 6;
+    o.to = 3;
+    o.points = 30;
+    ds_wave_cont_result r;
+    char msg[256] = "";
+    ds_status st = ds_wave_continue(&p, &w, &o, &r, msg, sizeof msg);
+    tu_check(st == DS_OK && r.nfolds == 1, "continue mu: one fold", "%s: %zu folds, end %s", msg,
+             st == DS_OK ? r.nfolds : 0, st == DS_OK ? ds_wave_cont_end_name(r.end) : "-");
+    /* The fold refined to where the tangent's mu component vanishes: to 1e-6 (the secant's
+     * stopping test, with the tangent's mu part quadratic in the distance to the fold). */
+    tu_check(st == DS_OK && r.nfolds >= 1 && fabs(r.folds[0] - tau_min) < 1e-6,
+             "continue mu: the fold at the closed form", "%.10g vs %.10g",
+             r.nfolds ? r.folds[0] : NAN, tau_min);
+    tu_check(st == DS_OK && r.end == DS_WAVE_END_RANGE && r.points[r.npoints - 1].param > 5.5,
+             "continue mu: back up the other half", "last mu %g",
+             r.npoints ? r.points[r.npoints - 1].param : NAN);
+    if (st == DS_OK)
+        ds_wave_cont_result_release(&r);
+    ds_wave_release(&w);
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
     test_collapsed_closed_form(&rng);
@@ -356,5 +445,7 @@ int main(void) {
     test_refusals();
     test_not_found();
     test_against_simulation();
+    test_continue_a();
+    test_continue_fold();
     return tu_finish();
 }

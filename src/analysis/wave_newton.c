@@ -18,6 +18,7 @@
 
 enum { HALVINGS = 10 };
 #define OMEGA_MIN 1e-8 /* |omega| below: a stationary state */
+#define RHO_MIN 1e-6   /* every |rho_i| below: all agents at the centre, stationary */
 
 ds_wave_options ds_wave_options_default(void) {
     return (ds_wave_options){.tol = 1e-10, .max_iter = 40};
@@ -166,6 +167,16 @@ static ds_status iterate(const ds_wave_system *sys, const ds_wave_options *o, ds
                            res, w->iterations);
         res = r;
         w->iterations++;
+        double rmax = 0.0;
+        for (size_t i = 0; i < n; i++)
+            rmax = fmax(rmax, hypot(w->rho[2 * i], w->rho[2 * i + 1]));
+        if (rmax < RHO_MIN) {
+            w->history[w->iterations] = w->residual = res;
+            return ds__say(msg, len, DS_ERR_NOT_FOUND,
+                           "Newton reached every agent at the centre (|rho| < %g): a stationary "
+                           "state, not a rotating wave",
+                           RHO_MIN);
+        }
         if (fabs(w->omega) < OMEGA_MIN) {
             w->history[w->iterations] = w->residual = res;
             return ds__say(msg, len, DS_ERR_NOT_FOUND,
