@@ -501,9 +501,9 @@ typedef struct {
     ds_wave_cont_param param; /* default DS_WAVE_CONT_SIGMA */
     double from, to;          /* the range, from != to, both valid values of the parameter (N:
                                  integers >= 2); default 0, 0.5 */
-    size_t points;            /* the points over the range at the default step, >= 2 (the
-                                 continuation takes at most 4 points + 200; N: every integer);
-                                 default 100 */
+    size_t points;            /* the points over the range, >= 2: the step never exceeds
+                                 |to - from| / (points - 1) (the continuation takes at most
+                                 4 points + 200; N: every integer); default 100 */
     double step_min;          /* the smallest step (relative to |to - from|) before the wave is
                                  declared to cease; default 1e-6 */
     ds_wave_options newton;   /* tolerance and iterations of the corrector (max_iter capped at 12

@@ -411,7 +411,7 @@ static int accept(cont *c, ds_wave_cont_result *r, const double *tp, double ds, 
 static ds_status arclength(cont *c, ds_wave_cont_result *r, double *tp) {
     const size_t M = c->M;
     const double range = fabs(c->o->to - c->o->from), ds0 = range / (double)(c->o->points - 1);
-    const double ds_min = c->o->step_min * range, ds_max = 2.0 * ds0;
+    const double ds_min = c->o->step_min * range, ds_max = ds0;
     const size_t budget = 4 * c->o->points + 200;
     double ds = ds0, tsign = c->o->to > c->o->from ? 1.0 : -1.0;
     memset(tp, 0, M * sizeof *tp);
