@@ -20,6 +20,7 @@ const cli_command *const cli_commands[] = {&cli_cmd_simulate,
                                            &cli_cmd_stability_map,
                                            &cli_cmd_movie,
                                            &cli_cmd_attractors,
+                                           &cli_cmd_wave,
                                            &cli_cmd_view,
                                            NULL};
 

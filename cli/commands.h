@@ -23,11 +23,12 @@ int cmd_stability_map(int argc, char **argv);
 int cmd_movie(int argc, char **argv);
 int cmd_attractors(int argc, char **argv);
 int cmd_view(int argc, char **argv);
+int cmd_wave(int argc, char **argv);
 
 /* The command descriptors, each defined in its cmd_*.c. */
 extern const cli_command cli_cmd_simulate, cli_cmd_sweep, cli_cmd_merge, cli_cmd_continue,
     cli_cmd_paper, cli_cmd_meanfield, cli_cmd_bifurcation, cli_cmd_stability, cli_cmd_stability_map,
-    cli_cmd_movie, cli_cmd_attractors, cli_cmd_view;
+    cli_cmd_movie, cli_cmd_attractors, cli_cmd_view, cli_cmd_wave;
 
 /* THE registry of commands, NULL-terminated, in the order of `delayswarm --help`: every command
  * exactly once, with its summary in its descriptor. main.c dispatches and lists from it; the

@@ -206,6 +206,7 @@ typedef struct {
     double t_end;          /* --t-end; default 300 */
     const char *delays_path, *initial_path; /* --delays, --initial */
     const char *delay_law_file;             /* --delay-law empirical:file=PATH */
+    const char *history_wave_file;          /* --history wave:FILE */
     const char *graph_file;                 /* --graph file:PATH */
     const char *output, *final_path, *plot; /* --output, --final, --plot */
     size_t every;                           /* --every; default 10 */

@@ -8,6 +8,7 @@
 #include "graph_spec.h"
 #include "options.h"
 #include "errors.h"
+#include "spec.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -23,8 +24,15 @@ void cli_run_opts_default(cli_run_opts *r) {
 
 #define RUN(field) offsetof(cli_run_opts, field)
 
-static const char *const history_names[] = {"constant", "linear", "zero", NULL};
-static const int history_values[] = {DS_HISTORY_CONSTANT, DS_HISTORY_LINEAR, DS_HISTORY_ZERO};
+/* --history KIND: the kinds of ds_history_kind, and wave:FILE (cli/wave_history.h). */
+static const cli_spec_row history_rows[] = {
+    {"constant", DS_HISTORY_CONSTANT, {{NULL, 0, CLI_KEY_DOUBLE}}, NULL},
+    {"linear", DS_HISTORY_LINEAR, {{NULL, 0, CLI_KEY_DOUBLE}}, NULL},
+    {"zero", DS_HISTORY_ZERO, {{NULL, 0, CLI_KEY_DOUBLE}}, NULL},
+    {"wave", DS_HISTORY_CALLBACK, {{NULL, 0, CLI_KEY_DOUBLE}}, ""},
+};
+static const cli_spec_table history_spec = {"history", history_rows, CLI_COUNT(history_rows),
+                                            sizeof(ds_history_kind), 0};
 static const char *const draws_names[] = {"pair", "ordered", "receiver", NULL};
 static const int draws_values[] = {0, 1, 2}; /* ds_params.asymmetric_draws */
 
@@ -154,13 +162,15 @@ static const cli_option model_opts[] = {
      .help = "their velocities: rest (the paper), unit (speed 1, random\n"
              "heading) or uniform (components in [-1, 1])"},
     {.name = "history",
-     .kind = CLI_CHOICE,
+     .kind = CLI_SPEC,
+     .spec = &history_spec,
      .off = RUN(p.history),
+     .off2 = RUN(history_wave_file),
      .metavar = "KIND",
-     .choices = history_names,
-     .choice_values = history_values,
-     .help = "t < 0: constant (r(0)), linear (r(0) + t v(0)) or zero (r = 0, an\n"
-             "artefact of zeroed history arrays)"},
+     .def = "constant",
+     .help = "t < 0: constant (r(0)), linear (r(0) + t v(0)), zero (r = 0, an\n"
+             "artefact of zeroed history arrays) or wave:FILE (a rotating wave\n"
+             "of delayswarm wave --output, its state at t = 0 and its past)"},
     {.name = "alpha",
      .kind = CLI_DOUBLE,
      .range = CLI_R_ALPHA,

@@ -2,6 +2,7 @@
  * run_simulation.c - one simulation run as the command line performs it (see run_simulation.h).
  */
 #include "run_simulation.h"
+#include "wave_history.h"
 #include "delay_law.h"
 #include "graph_spec.h"
 #include "errors.h"
@@ -36,6 +37,7 @@ typedef struct {
     ds_params p;                      /* resolved: inputs loaded, or the checkpoint's */
     double *delays, *graph, *initial; /* --delays, --graph file:PATH, --initial */
     double *samples;                  /* --delay-law empirical's file */
+    cli_wave_history wave;            /* --history wave:FILE */
     ds_swarm *s;
     ds_h5md *h5;
     ds_status h5_status;
@@ -54,6 +56,7 @@ typedef struct {
 } run_ctx;
 
 static void run_free(run_ctx *c) {
+    cli_wave_history_free(&c->wave);
     ds_h5md_free(c->h5);
     ds_swarm_free(c->s);
     free(c->snap_pos);
@@ -301,6 +304,10 @@ static int check_run(run_ctx *c) {
     if (r->delays_path && r->delay_law_given)
         return cli_usage_error("--delay-law", "a law and a --delays matrix exclude each other");
     int rc = load_inputs(r, &c->p, r->n_given, &c->delays, &c->graph, &c->initial);
+    if (!rc && r->history_wave_file)
+        rc = cli_wave_history_load(r->history_wave_file, &c->p,
+                                   r->n_given || r->delays_path || c->graph || c->initial,
+                                   r->initial_path != NULL, &c->wave);
     if (!rc)
         rc = cli_delay_law_load("--delay-law", &c->p.delay, r->delay_law_file, &c->samples,
                                 r->quiet || r->json);

@@ -403,10 +403,12 @@ DS_API ds_status ds_wave_jacobian(const ds_wave_system *sys, const double *rho, 
 
 /* Where Newton starts (docs/analysis.md, "Rotating waves"). */
 typedef enum {
-    DS_WAVE_START_STATE = 0, /* a run's state (x, y, vx, vy per agent): omega and the centre c
-                                from the least-squares fit of v_i = omega J (r_i - c); for
-                                agents that all move alike (collapsed to rounding) omega is the
-                                collapsed start's, its sign the one of smaller residual */
+    DS_WAVE_START_STATE = 0, /* a run's state (x, y, vx, vy per agent): the centre
+                                c = <r_i + J v_i / omega> and rho_i = r_i - c for the candidates
+                                omega = +-omega_fit (the least-squares fit of v_i = omega J (r_i
+                                - c)) and +-omega of the collapsed start, the one of smallest
+                                residual kept (a snapshot of agents that move nearly alike does
+                                not tell a wave from its mirror image by itself) */
     DS_WAVE_START_COLLAPSED, /* the mean field's rotating solution: every rho_i = (r, 0) with
                                 omega^2 = S (1 - cos omega T), beta omega^2 r^2 = alpha -
                                 S sin(omega T) / omega, S the mean row sum of W and T the

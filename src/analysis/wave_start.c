@@ -90,43 +90,35 @@ static ds_status splay(const ds_wave_system *sys, const means *m, double *om, do
     return DS_OK;
 }
 
-/* rho_i = -J v_i / omega for agents that all move alike; the sign of the smaller residual. */
-static ds_status from_collapsed_state(const ds_wave_system *sys, const means *m,
-                                      const double *state, ds_wave *w, char *msg, size_t len) {
+/* The candidate omega: c = <r_i + J v_i / omega>, rho_i = r_i - c; kept in w when its residual
+ * is below *best. */
+static void candidate(const ds_wave_system *sys, const double *state, double om, double *rho,
+                      double *g, double *best, ds_wave *w) {
     const size_t n = sys->n;
-    double om, r, best = INFINITY, *g = malloc(2 * n * sizeof *g);
-    ds_status st = g ? collapsed(sys, m, &om, &r, msg, len) : DS_ERR_NOMEM;
-    for (int sign = 1; st == DS_OK && sign >= -1; sign -= 2) {
-        double *rho = malloc(2 * n * sizeof *rho);
-        if (!rho) {
-            st = DS_ERR_NOMEM;
-            break;
-        }
-        for (size_t i = 0; i < n; i++) {
-            rho[2 * i] = state[4 * i + 3] / (sign * om);
-            rho[2 * i + 1] = -state[4 * i + 2] / (sign * om);
-        }
-        const double res = ds__wave_norm(sys, rho, sign * om, g);
-        if (res < best) {
-            best = res;
-            memcpy(w->rho, rho, 2 * n * sizeof *rho);
-            w->omega = sign * om;
-        }
-        free(rho);
+    double c[2] = {0.0, 0.0};
+    for (size_t i = 0; i < n; i++) { /* J v / omega = (-vy, vx) / omega */
+        c[0] += (state[4 * i] - state[4 * i + 3] / om) / (double)n;
+        c[1] += (state[4 * i + 1] + state[4 * i + 2] / om) / (double)n;
     }
-    free(g);
-    return st;
+    for (size_t i = 0; i < n; i++) {
+        rho[2 * i] = state[4 * i] - c[0];
+        rho[2 * i + 1] = state[4 * i + 1] - c[1];
+    }
+    const double res = ds__wave_norm(sys, rho, om, g);
+    if (res < *best) {
+        *best = res;
+        memcpy(w->rho, rho, 2 * n * sizeof *rho);
+        w->omega = om;
+        w->center[0] = c[0];
+        w->center[1] = c[1];
+    }
 }
 
-/* The least-squares fit of r_i = c - k J v_i (k = 1 / omega). */
-static ds_status from_state(const ds_wave_system *sys, const double *state, ds_wave *w, char *msg,
-                            size_t len) {
-    const size_t n = sys->n;
-    double rb[2] = {0, 0}, ub[2] = {0, 0}, uu = 0.0;
+/* omega from the least-squares fit of r_i = c - k J v_i (k = 1 / omega; 0 when the velocities
+ * are alike to rounding), or 0. */
+static double fit_omega(size_t n, const double *state, double *uu_out) {
+    double rb[2] = {0, 0}, ub[2] = {0, 0}, uu = 0.0, num = 0.0, den = 0.0;
     for (size_t i = 0; i < n; i++) {
-        for (int c = 0; c < 4; c++)
-            if (!isfinite(state[4 * i + c]))
-                return ds__say(msg, len, DS_ERR_INVALID, "the state of agent %zu is not finite", i);
         const double u[2] = {-state[4 * i + 3], state[4 * i + 2]}; /* J v_i */
         rb[0] += state[4 * i] / (double)n;
         rb[1] += state[4 * i + 1] / (double)n;
@@ -134,32 +126,47 @@ static ds_status from_state(const ds_wave_system *sys, const double *state, ds_w
         ub[1] += u[1] / (double)n;
         uu += u[0] * u[0] + u[1] * u[1];
     }
-    if (!(uu > 0.0))
-        return ds__say(msg, len, DS_ERR_INVALID, "the state is at rest: no frequency to fit");
-    double num = 0.0, den = 0.0;
     for (size_t i = 0; i < n; i++) {
         const double u[2] = {-state[4 * i + 3] - ub[0], state[4 * i + 2] - ub[1]};
         num += (state[4 * i] - rb[0]) * u[0] + (state[4 * i + 1] - rb[1]) * u[1];
         den += u[0] * u[0] + u[1] * u[1];
     }
+    *uu_out = uu;
+    return den <= 1e-20 * uu || num == 0.0 ? 0.0 : -den / num;
+}
+
+/* A run's state: the candidates +-omega of the fit and +-omega of the collapsed start (a
+ * snapshot of agents that move nearly alike cannot tell a wave from its mirror image, nor its
+ * frequency, by itself), each with c and rho from the positions; the smallest residual wins. */
+static ds_status from_state(const ds_wave_system *sys, const double *state, ds_wave *w,
+                            char *msg, size_t len) {
+    const size_t n = sys->n;
+    for (size_t k = 0; k < 4 * n; k++)
+        if (!isfinite(state[k]))
+            return ds__say(msg, len, DS_ERR_INVALID, "the state of agent %zu is not finite",
+                           k / 4);
+    double uu = 0.0, om_mf = 0.0, r = 0.0, best = INFINITY;
+    const double om_fit = fit_omega(n, state, &uu);
+    if (!(uu > 0.0))
+        return ds__say(msg, len, DS_ERR_INVALID, "the state is at rest: no frequency to fit");
     const means m = mean_coupling(sys);
-    ds_status st = DS_OK;
-    if (den <= 1e-20 * uu || num == 0.0) { /* velocities alike to rounding: no fit */
-        st = from_collapsed_state(sys, &m, state, w, msg, len);
-    } else {
-        const double k = -num / den;
-        w->omega = 1.0 / k;
-        for (size_t i = 0; i < n; i++) { /* rho_i = -k J v_i */
-            w->rho[2 * i] = k * state[4 * i + 3];
-            w->rho[2 * i + 1] = -k * state[4 * i + 2];
-        }
+    if (collapsed(sys, &m, &om_mf, &r, NULL, 0) != DS_OK)
+        om_mf = 0.0;
+    double *rho = malloc(2 * n * sizeof *rho), *g = malloc(2 * n * sizeof *g);
+    if (!rho || !g) {
+        free(rho);
+        free(g);
+        return ds__say(msg, len, DS_ERR_NOMEM, "no memory for a wave of %zu agents", n);
     }
-    if (st != DS_OK)
-        return st;
-    for (size_t i = 0; i < n; i++) { /* c = <r_i - rho_i> */
-        w->center[0] += (state[4 * i] - w->rho[2 * i]) / (double)n;
-        w->center[1] += (state[4 * i + 1] - w->rho[2 * i + 1]) / (double)n;
-    }
+    const double oms[4] = {om_fit, -om_fit, om_mf, -om_mf};
+    for (int k = 0; k < 4; k++)
+        if (oms[k] != 0.0 && isfinite(oms[k]))
+            candidate(sys, state, oms[k], rho, g, &best, w);
+    free(rho);
+    free(g);
+    if (!isfinite(best))
+        return ds__say(msg, len, DS_ERR_NOT_FOUND,
+                       "no frequency fits the state (no fit and no collapsed state)");
     return DS_OK;
 }
 

@@ -1,0 +1,396 @@
+/*
+ * cmd_wave.c - `delayswarm wave`: the rotating wave of one delay realisation by Newton (the
+ * library's ds_wave_find, docs/analysis.md "Rotating waves"), from the collapsed mean-field
+ * start, the splay ring, a run's end state (--state FILE, the CSV of `simulate --final`) or a run
+ * made here (--start run: the model from its initial condition to --t-end); and with
+ * --continue PARAM its continuation from the model's value of PARAM to --to. Output: a summary
+ * on stderr (or --json on stdout), the wave as a CSV (--output: x,y,vx,vy,omega of every agent
+ * at t = 0 on the wave, c + rho_i, omega J rho_i and omega, for `simulate --history wave:FILE`), the
+ * continuation's points as a CSV (--csv). A start that does not converge exits 1 with the last
+ * residual; bad input exits 2 naming the option.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include "commands.h"
+#include "delay_law.h"
+#include "delayswarm_analysis.h"
+#include "graph_spec.h"
+#include "options.h"
+#include "run_simulation.h"
+#include "errors.h"
+#include "output_file.h"
+#include "json_writer.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    int start;           /* ds_wave_start, or START_RUN */
+    const char *state;   /* --state FILE */
+    int cont;            /* -1: none, else ds_wave_cont_param */
+    double to;           /* --to */
+    size_t points;       /* --points */
+    double tol;          /* --tol */
+    size_t max_iter;     /* --max-iter */
+    const char *out_csv; /* --output */
+    const char *cont_csv;
+} wave_own;
+
+enum { START_RUN = 100 };
+
+#define OWN(field) offsetof(wave_own, field)
+
+static const char *const start_names[] = {"collapsed", "splay", "state", "run", NULL};
+static const int start_values[] = {DS_WAVE_START_COLLAPSED, DS_WAVE_START_SPLAY,
+                                   DS_WAVE_START_STATE, START_RUN};
+static const char *const cont_names[] = {"none", "sigma", "a", "mu", "N", NULL};
+static const int cont_values[] = {-1, DS_WAVE_CONT_SIGMA, DS_WAVE_CONT_A, DS_WAVE_CONT_MU,
+                                  DS_WAVE_CONT_N};
+
+static const cli_option wave_opts[] = {
+    {.name = "start",
+     .kind = CLI_CHOICE,
+     .off = OWN(start),
+     .metavar = "S",
+     .choices = start_names,
+     .choice_values = start_values,
+     .help = "collapsed (the mean field's rotating solution), splay (one\n"
+             "ring, one direction), state (--state FILE) or run (the model\n"
+             "run to --t-end here, its end state)"},
+    {.name = "state",
+     .kind = CLI_INPUT,
+     .off = OWN(state),
+     .metavar = "FILE",
+     .help = "a run's end state, x,y,vx,vy per agent (simulate --final);\n"
+             "implies --start state"},
+    {.name = "continue",
+     .kind = CLI_CHOICE,
+     .off = OWN(cont),
+     .metavar = "P",
+     .choices = cont_names,
+     .choice_values = cont_values,
+     .help = "continue the wave in sigma, a, mu or N from the model's value\n"
+             "(--sigma, --coupling, --mu, --agents) to --to"},
+    {.name = "to",
+     .kind = CLI_DOUBLE,
+     .range = CLI_GE(0),
+     .off = OWN(to),
+     .metavar = "X",
+     .help = "the continuation's end"},
+    {.name = "points",
+     .kind = CLI_SIZE,
+     .range = CLI_BETWEEN(2, 1000000),
+     .off = OWN(points),
+     .metavar = "K",
+     .help = "points over the range (the step is at most the range / (K - 1))"},
+    {.name = "tol",
+     .kind = CLI_DOUBLE,
+     .range = CLI_GT(0),
+     .off = OWN(tol),
+     .metavar = "T",
+     .help = "Newton's tolerance on max |residual|"},
+    {.name = "max-iter",
+     .kind = CLI_SIZE,
+     .range = CLI_BETWEEN(1, DS_WAVE_MAX_ITER),
+     .off = OWN(max_iter),
+     .metavar = "K",
+     .help = "Newton's iterations at most"},
+    {.name = "output",
+     .kind = CLI_OUTPUT,
+     .off = OWN(out_csv),
+     .metavar = "FILE.csv",
+     .ext = ".csv",
+     .help = "the wave: x,y,vx,vy,omega of each agent at t = 0, for\n"
+             "simulate --history wave:FILE"},
+    {.name = "csv",
+     .kind = CLI_OUTPUT,
+     .off = OWN(cont_csv),
+     .metavar = "FILE.csv",
+     .ext = ".csv",
+     .help = "the continuation, one row per point: param,omega,com_radius,\n"
+             "mean_distance,radius,residual,fold"},
+};
+static const cli_group wave_group = {"wave", wave_opts, CLI_COUNT(wave_opts)};
+static const cli_use wave_uses[] = {
+    {&cli_group_model,
+     "agents,coupling,mu,sigma,delay-law,delay-min,delay-max,asymmetric-draws,delay-draws,alpha,"
+     "beta,repulsion,repulsion-length,repulsion-delayed,graph,graph-seed,normalize,switch-rate,"
+     "modulation,noise,signal-speed,box,initial-velocity,seed,delay-seed"},
+    {&cli_group_integrator, "dt,t-end"},
+    {&wave_group, NULL},
+    {&cli_group_output, "json,quiet"},
+};
+
+const cli_command cli_cmd_wave = {
+    .run = cmd_wave,
+    .name = "wave",
+    .summary = "the rotating wave of one delay realisation, and its continuation",
+    .description =
+        "Newton on the co-rotating equations of a rotating wave r_i(t) = c + R(omega t) rho_i\n"
+        "for the model's delay realisation (the simulator's delays and graph), with the exact\n"
+        "Jacobian and a phase condition (docs/analysis.md, \"Rotating waves\"). Reports omega,\n"
+        "the COM radius, the spread <dr>, the residual and the Newton history; with --continue\n"
+        "the branch by pseudo-arclength, its folds and where it ceases. Switching delays,\n"
+        "modulation, noise and a finite signal speed have no rotating wave here: refused.",
+    .uses = wave_uses,
+    .nuses = CLI_COUNT(wave_uses),
+};
+
+/* The start: a run of the model to t_end, or the --state file; into state (n*4, malloc'ed). */
+static int start_state(const cli_run_opts *r, const wave_own *w, double **state) {
+    if (w->start == START_RUN) {
+        if (cli_check_params(&r->p, r->t_end, NULL))
+            return DS_EXIT_USAGE;
+        ds_swarm *s = NULL;
+        ds_status st = ds_swarm_create(&r->p, &s);
+        if (st == DS_OK)
+            st = ds_swarm_integrate(s, r->t_end, NULL, NULL, NULL);
+        double *x = malloc(4 * r->p.n * sizeof *x), *rv = malloc(4 * r->p.n * sizeof *rv);
+        if (st == DS_OK && x && rv) {
+            ds_swarm_positions(s, rv);
+            ds_swarm_velocities(s, rv + 2 * r->p.n);
+            for (size_t i = 0; i < r->p.n; i++)
+                for (int c = 0; c < 2; c++) {
+                    x[4 * i + c] = rv[2 * i + c];
+                    x[4 * i + 2 + c] = rv[2 * r->p.n + 2 * i + c];
+                }
+        }
+        ds_swarm_free(s);
+        free(rv);
+        if (st != DS_OK || !x) {
+            free(x);
+            return cli_runtime_error("--start run: the run failed: %s", ds_strerror(st));
+        }
+        *state = x;
+        return 0;
+    }
+    size_t rows = 0;
+    char msg[512];
+    ds_status st = ds_csv_read(w->state, 4, state, &rows, NULL, msg, sizeof msg);
+    if (st != DS_OK)
+        return cli_usage_error("--state", "%s", msg);
+    if (rows != r->p.n) {
+        free(*state);
+        *state = NULL;
+        return cli_usage_error("--state", "%s has %zu agents, the model %zu (--agents)", w->state,
+                               rows, r->p.n);
+    }
+    return 0;
+}
+
+static int write_wave_csv(const char *path, const ds_wave *w) {
+    char *tmp = NULL;
+    FILE *f = cli_atomic_open("--output", path, &tmp);
+    if (!f)
+        return DS_EXIT_RUNTIME;
+    fprintf(f, "x,y,vx,vy,omega\n");
+    for (size_t i = 0; i < w->n; i++) {
+        const double x = w->rho[2 * i], y = w->rho[2 * i + 1];
+        fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g\n", w->center[0] + x, w->center[1] + y,
+                -w->omega * y, w->omega * x, w->omega);
+    }
+    return cli_atomic_close(f, "--output", path, tmp, 1);
+}
+
+static void wave_json_body(cli_json *j, const ds_wave *w) {
+    cli_json_num(j, "omega", w->omega);
+    cli_json_num(j, "com_radius", w->com_radius);
+    cli_json_num(j, "mean_distance", w->mean_distance);
+    cli_json_num(j, "radius", w->radius);
+    cli_json_num(j, "speed", fabs(w->omega) * w->radius);
+    cli_json_num(j, "residual", w->residual);
+    cli_json_int(j, "iterations", (long long)w->iterations);
+    cli_json_array(j, "history");
+    for (size_t k = 0; k <= w->iterations; k++)
+        cli_json_num(j, NULL, w->history[k]);
+    cli_json_array_end(j);
+    cli_json_array(j, "center");
+    cli_json_num(j, NULL, w->center[0]);
+    cli_json_num(j, NULL, w->center[1]);
+    cli_json_array_end(j);
+}
+
+static int write_cont_csv(const char *path, const ds_wave_cont_result *r) {
+    char *tmp = NULL;
+    FILE *f = cli_atomic_open("--csv", path, &tmp);
+    if (!f)
+        return DS_EXIT_RUNTIME;
+    fprintf(f, "param,omega,com_radius,mean_distance,radius,residual,fold,unstable,re,im\n");
+    for (size_t k = 0; k < r->npoints; k++) {
+        const ds_wave_cont_point *p = &r->points[k];
+        fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.3g,%d,%d,%.17g,%.17g\n", p->param, p->omega,
+                p->com_radius, p->mean_distance, p->radius, p->residual, p->fold,
+                p->has_stability ? p->unstable : -1, p->has_stability ? p->re : NAN,
+                p->has_stability ? p->im : NAN);
+    }
+    return cli_atomic_close(f, "--csv", path, tmp, 1);
+}
+
+static void print_summary(const ds_wave *w, const char *start) {
+    fprintf(stderr,
+            "wave from the %s start: omega = %.10g, COM radius %.6g, <dr> = %.6g, radius %.6g, "
+            "residual %.2g after %zu Newton iterations\n",
+            start, w->omega, w->com_radius, w->mean_distance, w->radius, w->residual,
+            w->iterations);
+}
+
+static void print_cont(const ds_wave_cont_result *r, const char *name) {
+    fprintf(stderr, "continuation in %s: %zu points, %s at %s = %.6g", name, r->npoints,
+            ds_wave_cont_end_name(r->end), name, r->points[r->npoints - 1].param);
+    for (size_t k = 0; k < r->nfolds; k++)
+        fprintf(stderr, "%s%.8g", k ? ", " : "; folds at ", r->folds[k]);
+    fprintf(stderr, "\n");
+}
+
+static void cont_json(cli_json *j, const ds_wave_cont_result *r, const char *name) {
+    cli_json_object(j, "continuation");
+    cli_json_str(j, "param", name);
+    cli_json_str(j, "end", ds_wave_cont_end_name(r->end));
+    cli_json_str(j, "loss", ds_wave_loss_name(r->loss));
+    cli_json_num(j, "param_c", r->param_c);
+    cli_json_array(j, "folds");
+    for (size_t k = 0; k < r->nfolds; k++)
+        cli_json_num(j, NULL, r->folds[k]);
+    cli_json_array_end(j);
+    cli_json_array(j, "points");
+    for (size_t k = 0; k < r->npoints; k++) {
+        cli_json_object(j, NULL);
+        cli_json_num(j, "param", r->points[k].param);
+        cli_json_num(j, "omega", r->points[k].omega);
+        cli_json_num(j, "com_radius", r->points[k].com_radius);
+        cli_json_num(j, "mean_distance", r->points[k].mean_distance);
+        cli_json_bool(j, "fold", r->points[k].fold);
+        cli_json_object_end(j);
+    }
+    cli_json_array_end(j);
+    cli_json_object_end(j);
+}
+
+/* The model's value of the continued parameter. */
+static double cont_from(const ds_params *p, int which) {
+    switch (which) {
+    case DS_WAVE_CONT_SIGMA:
+        return p->delay.kind == DS_DELAY_TRUNC_GAUSS ? p->delay.sigma
+                                                     : sqrt(ds_delay_dist_variance(&p->delay));
+    case DS_WAVE_CONT_MU:
+        return p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED
+                   ? p->delay.mu
+                   : ds_delay_dist_mean(&p->delay);
+    case DS_WAVE_CONT_A:
+        return p->a;
+    default:
+        return (double)p->n;
+    }
+}
+
+static int run_continuation(const cli_run_opts *r, const wave_own *o, const ds_wave *w,
+                            ds_wave_cont_result *res) {
+    ds_wave_cont_options co = ds_wave_cont_options_default();
+    co.param = (ds_wave_cont_param)o->cont;
+    co.from = cont_from(&r->p, o->cont);
+    co.to = o->to;
+    co.points = o->points;
+    co.newton.tol = o->tol;
+    co.newton.max_iter = o->max_iter;
+    char msg[512] = "";
+    ds_status st = ds_wave_continue(&r->p, w, &co, res, msg, sizeof msg);
+    if (st == DS_ERR_INVALID)
+        return cli_usage_error("--continue", "%s", msg);
+    if (st != DS_OK)
+        return cli_runtime_error("--continue %s: %s", cont_names[o->cont + 1], msg);
+    return 0;
+}
+
+/* Everything after parsing: the system, the start, Newton, the continuation, the outputs. */
+static int wave_run(const cli_run_opts *r, const wave_own *o) {
+    ds_wave_system sys;
+    ds_param_id field = DS_PARAM_NONE;
+    char msg[512] = "";
+    ds_status st = ds_wave_system_from_params(&r->p, &sys, &field, msg, sizeof msg);
+    if (st == DS_ERR_INVALID) {
+        const char *opt = cli_param_option(field);
+        return cli_usage_error(opt ? opt : "--agents", "%s", msg);
+    }
+    if (st != DS_OK)
+        return cli_runtime_error("wave: %s", msg[0] ? msg : ds_strerror(st));
+    double *state = NULL;
+    int rc = 0;
+    if (o->start == START_RUN || o->start == DS_WAVE_START_STATE)
+        rc = start_state(r, o, &state);
+    ds_wave w = {0};
+    ds_wave_cont_result cr = {0};
+    const ds_wave_options opt = {.tol = o->tol, .max_iter = o->max_iter};
+    const ds_wave_start kind =
+        o->start == START_RUN ? DS_WAVE_START_STATE : (ds_wave_start)o->start;
+    const char *start_name = o->start == START_RUN ? "run" : ds_wave_start_name(kind);
+    if (!rc && (st = ds_wave_find(&sys, kind, state, &opt, &w, msg, sizeof msg)) != DS_OK)
+        rc = st == DS_ERR_INVALID ? cli_usage_error("--start", "%s", msg)
+                                  : cli_runtime_error("wave from the %s start: %s", start_name,
+                                                      msg);
+    if (!rc && o->cont >= 0)
+        rc = run_continuation(r, o, &w, &cr);
+    if (!rc && o->out_csv)
+        rc = write_wave_csv(o->out_csv, &w);
+    if (!rc && o->cont_csv && o->cont >= 0)
+        rc = write_cont_csv(o->cont_csv, &cr);
+    if (!rc && r->json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_int(&j, "N", (long long)r->p.n);
+        cli_json_str(&j, "start", start_name);
+        wave_json_body(&j, &w);
+        if (o->cont >= 0)
+            cont_json(&j, &cr, cont_names[o->cont + 1]);
+        cli_json_end(&j);
+    } else if (!rc && !r->quiet) {
+        print_summary(&w, start_name);
+        if (o->cont >= 0)
+            print_cont(&cr, cont_names[o->cont + 1]);
+    }
+    ds_wave_cont_result_release(&cr);
+    ds_wave_release(&w);
+    ds_wave_system_release(&sys);
+    free(state);
+    return rc;
+}
+
+int cmd_wave(int argc, char **argv) {
+    cli_run_opts r;
+    cli_run_opts_default(&r);
+    r.t_end = 300.0;
+    wave_own o = {.start = DS_WAVE_START_COLLAPSED, .cont = -1, .to = NAN, .points = 100};
+    const ds_wave_options def = ds_wave_options_default();
+    o.tol = def.tol;
+    o.max_iter = def.max_iter;
+    void *bases[] = {&r, &r, &o, &r};
+    double *samples = NULL, *graph = NULL;
+    int rc = cli_parse(&cli_cmd_wave, bases, argc, argv, NULL);
+    if (rc)
+        return rc == CLI_HELP_SHOWN ? DS_EXIT_OK : rc;
+    if (o.state && o.start == DS_WAVE_START_COLLAPSED)
+        o.start = DS_WAVE_START_STATE;
+    if (o.start == DS_WAVE_START_STATE && !o.state)
+        rc = cli_usage_error("--start", "state needs --state FILE");
+    else if (o.state && o.start != DS_WAVE_START_STATE)
+        rc = cli_usage_error("--state", "only with --start state");
+    else if (o.cont >= 0 && isnan(o.to))
+        rc = cli_usage_error("--continue", "needs --to, the continuation's end");
+    else if (o.cont < 0 && !isnan(o.to))
+        rc = cli_usage_error("--to", "only with --continue");
+    if (!rc)
+        rc = cli_delay_law_load("--delay-law", &r.p.delay, r.delay_law_file, &samples,
+                                r.quiet || r.json);
+    if (!rc)
+        rc = cli_delay_law_moments(&r.p.delay, r.mu_given, r.p.delay.mu, r.sigma_given,
+                                   r.p.delay.sigma);
+    if (!rc)
+        rc = cli_graph_load(&r.p, r.graph_file, r.n_given, &graph);
+    if (!rc)
+        rc = wave_run(&r, &o);
+    free(samples);
+    free(graph);
+    cli_release(&cli_cmd_wave, bases);
+    return rc;
+}
