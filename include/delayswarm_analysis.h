@@ -393,7 +393,7 @@ DS_API void ds_wave_system_release(ds_wave_system *sys);
  * f(s) = (C_r / l_r) exp(-s / l_r), d_ij = rho_i - rho_j (current repulsion) or
  * rho_i - R(-omega tau_ij) rho_j (delayed), a pair at d = 0 exerting none; J the rotation by
  * +pi/2. g (2n doubles) vanishes exactly on a rotating wave r_i(t) = c + R(omega t) rho_i. */
-DS_API ds_status ds_wave_residual(const ds_wave_system *sys, const double *rho, double omega,
+DS_API ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double omega,
                                   double *g);
 /* Its exact derivative: jac is 2n x (2n + 1) row-major, column 2j + c the derivative by rho_j's
  * component c, column 2n the derivative by omega (a pair at d = 0 contributes no repulsion

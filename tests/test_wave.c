@@ -6,7 +6,7 @@
  * against a long simulation started near it, at two steps (Heun's O(dt^2)); refusals and
  * non-convergence; the continuation.
  */
-#include "wave_impl.h"
+#include "wave_find.h"
 #include "testutil.h"
 
 #include <math.h>
@@ -158,8 +158,8 @@ static void test_jacobian(uint64_t *rng) {
             memcpy(xm, x, sizeof xm);
             xp[c] += h;
             xm[c] -= h;
-            ds_wave_residual(&sys, xp, xp[2 * n], gp);
-            ds_wave_residual(&sys, xm, xm[2 * n], gm);
+            ds_wave_equations(&sys, xp, xp[2 * n], gp);
+            ds_wave_equations(&sys, xm, xm[2 * n], gm);
             for (size_t r = 0; r < 2 * n; r++) {
                 const double fd = (gp[r] - gm[r]) / (2 * h);
                 worst = fmax(worst, fabs(fd - jac[r * m + c]) / (1 + fabs(jac[r * m + c])));

@@ -18,7 +18,7 @@
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
-#include "wave_impl.h"
+#include "wave_find.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -160,7 +160,7 @@ static void morse(const ds_wave_system *s, const double d[2], double h[2], doubl
     D[3] = a + (b - a) * u[1] * u[1];
 }
 
-ds_status ds_wave_residual(const ds_wave_system *sys, const double *rho, double omega, double *g) {
+ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double omega, double *g) {
     if (!sys || !rho || !g || sys->n < 1 || !sys->weight || !sys->tau)
         return DS_ERR_INVALID;
     const size_t n = sys->n;

@@ -9,7 +9,7 @@
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
-#include "wave_impl.h"
+#include "wave_find.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -100,8 +100,8 @@ static ds_status g_param(cont *c, const double *x, double v) {
         ds_wave_system_release(&a);
         return st;
     }
-    ds_wave_residual(&a, x, x[c->m - 1], c->gm);
-    ds_wave_residual(&b, x, x[c->m - 1], c->gp);
+    ds_wave_equations(&a, x, x[c->m - 1], c->gm);
+    ds_wave_equations(&b, x, x[c->m - 1], c->gp);
     for (size_t k = 0; k < 2 * c->n; k++)
         c->gp[k] = (c->gp[k] - c->gm[k]) / (hi - lo);
     ds_wave_system_release(&a);
@@ -191,7 +191,7 @@ static int corrector(cont *c, double ds, const double *t0) {
         ds_wave_system_release(&c->sys);
         if (!(c->X[M - 1] >= c->lower) || system_at(c, c->X[M - 1], &c->sys) != DS_OK)
             return -1;
-        ds_wave_residual(&c->sys, c->X, c->X[m - 1], c->g);
+        ds_wave_equations(&c->sys, c->X, c->X[m - 1], c->g);
         const double r = gnorm(c);
         if (!isfinite(r) || fabs(c->X[m - 1]) < 1e-8)
             return -1;

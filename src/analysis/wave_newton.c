@@ -9,7 +9,7 @@
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
-#include "wave_impl.h"
+#include "wave_find.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -70,7 +70,7 @@ void ds__wave_stats(ds_wave *w) {
 }
 
 double ds__wave_norm(const ds_wave_system *sys, const double *rho, double omega, double *g) {
-    if (ds_wave_residual(sys, rho, omega, g) != DS_OK)
+    if (ds_wave_equations(sys, rho, omega, g) != DS_OK)
         return INFINITY;
     double m = 0.0;
     for (size_t k = 0; k < 2 * sys->n; k++) {

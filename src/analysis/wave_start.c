@@ -7,7 +7,7 @@
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
-#include "wave_impl.h"
+#include "wave_find.h"
 
 #include <math.h>
 #include <stdlib.h>

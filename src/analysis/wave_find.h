@@ -1,12 +1,12 @@
 /*
- * wave_impl.h - internal declarations shared by the rotating-wave files (wave.c: the system, the
- * residual and its Jacobian; wave_newton.c: Newton; wave_start.c: the starts; wave_cont.c: the
- * continuation). Hidden like everything in internal.h.
+ * wave_find.h - internal declarations shared by the files that find and continue a rotating wave
+ * (wave.c: the system, the residual and its Jacobian; wave_newton.c: Newton; wave_start.c: the
+ * starts; wave_cont.c: the continuation). Hidden like everything in internal.h.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
-#ifndef DS_WAVE_IMPL_H
-#define DS_WAVE_IMPL_H
+#ifndef DS_WAVE_FIND_H
+#define DS_WAVE_FIND_H
 
 #include "delayswarm_analysis.h"
 #include "internal.h"
@@ -24,4 +24,4 @@ double ds__wave_norm(const ds_wave_system *sys, const double *rho, double omega,
 /* Allocates w->rho for n agents, the rest zeroed: DS_ERR_NOMEM. */
 ds_status ds__wave_alloc(ds_wave *w, size_t n);
 
-#endif /* DS_WAVE_IMPL_H */
+#endif /* DS_WAVE_FIND_H */
