@@ -369,6 +369,102 @@ typedef struct ds_wave_system {
     int repulsion_delayed;
 } ds_wave_system;
 
+/* ---------------------------------------------------------------- the spectrum of a rotating wave
+ *
+ * The linearisation about a rotating wave r_i(t) = c + R(omega t) rho_i, written in the co-rotating
+ * frame r_i = c + R(omega t)(rho_i + x_i), is the autonomous linear DDE (docs/analysis.md,
+ * "Rotating waves: the linearisation and its spectrum")
+ *
+ *   x_i'' + 2 omega J x_i' - omega^2 x_i = S_i (x_i' + omega J x_i)
+ *                                        - sum_j W_ij (x_i - R(-omega tau_ij) x_j(t - tau_ij)),
+ *   S_i = (alpha - beta omega^2 |rho_i|^2) I - 2 beta omega^2 (J rho_i)(J rho_i)^T,
+ *
+ * whose characteristic matrix Delta(lambda) (2n x 2n, x = e^{lambda t} v) is
+ *
+ *   Delta_ii = lambda^2 I + lambda (2 omega J - S_i) - omega^2 I - omega S_i J + d_i I,
+ *   Delta_ij = -W_ij e^{-lambda tau_ij} R(-omega tau_ij)  (j != i),   d_i = sum_{j != i} W_ij.
+ *
+ * Its trivial roots are 0 (rotation: v_i = J rho_i) and +-i omega (translation: v_i = (1, -+i)).
+ * Vectors v are 2n complex numbers, v[2i], v[2i + 1] the x and y components of agent i's
+ * displacement in the co-rotating frame; the perturbed wave is
+ * r_i(t) = c + R(omega t)(rho_i + eps Re(e^{lambda t} v_i)). rho is n*2 doubles (x, y). */
+
+/* Delta(lambda) and dDelta/dlambda (either may be NULL), 2n x 2n row-major, entry
+ * (2i + a, 2j + b). DS_ERR_INVALID for a NULL sys, rho or n < 2 (nothing checked beyond; see
+ * ds_wave_spectrum for the full checks). Cost O(n^2). */
+DS_API ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, double omega,
+                                     double _Complex lambda, double _Complex *delta,
+                                     double _Complex *ddelta);
+
+/* The relative residual of the wave equations
+ *   -omega^2 rho_i - (alpha - beta omega^2 |rho_i|^2) omega J rho_i
+ *     + sum_j W_ij (rho_i - R(-omega tau_ij) rho_j) = 0:
+ * max_i |res_i| / (1 + max_i (omega^2 |rho_i| + |alpha - beta omega^2 |rho_i|^2| |omega| |rho_i|
+ * + sum_j W_ij (|rho_i| + |rho_j|))). Returns NaN for invalid input (NULL, n < 2). */
+DS_API double ds_wave_residual(const ds_wave_system *sys, const double *rho, double omega);
+
+#define DS_WAVE_SPECTRUM_MAX_ROOTS 200
+
+typedef struct {
+    size_t roots;      /* K, the non-trivial roots listed (distinct; a conjugate pair is two),
+                          1 .. DS_WAVE_SPECTRUM_MAX_ROOTS; default 20 */
+    double wave_tol;   /* the largest accepted ds_wave_residual of the wave; default 1e-8 */
+    double spacing;    /* the distance between the expansion points of the starting values, in
+                          units of 1 / tau_max; 0 = default 1 (docs/analysis.md) */
+} ds_wave_spectrum_params;
+
+DS_API ds_wave_spectrum_params ds_wave_spectrum_params_default(void);
+
+typedef enum {
+    DS_WAVE_ROOT_NONTRIVIAL = 0,
+    DS_WAVE_ROOT_ROTATION,   /* lambda = 0 */
+    DS_WAVE_ROOT_TRANSLATION /* lambda = +-i omega */
+} ds_wave_root_kind;
+
+typedef struct {
+    double _Complex lambda;
+    int multiplicity;       /* the dimension of the kernel of Delta(lambda) (singular values
+                               <= 1e-9 of the largest); a trivial root with multiplicity m > 1
+                               coincides with m - 1 non-trivial roots */
+    ds_wave_root_kind kind; /* trivial roots identified within 1e-7 (1 + |omega|) */
+    double residual;        /* smallest over largest singular value of Delta(lambda) */
+} ds_wave_root;
+
+typedef struct {
+    size_t count;        /* roots stored: the trivial ones found, then the K rightmost
+                            non-trivial, all sorted by Re descending (then Im descending) */
+    ds_wave_root root[DS_WAVE_SPECTRUM_MAX_ROOTS + 3];
+    int unstable;        /* GUARANTEED: the non-trivial roots with Re lambda > 0, counted with
+                            multiplicity, by the argument principle on the right half-disc of
+                            radius 1.05 bound + 0.01 (trivial factors divided out) */
+    int listed_unstable; /* the same count from the listed roots (equal to unstable: checked) */
+    double bound;        /* every root with Re lambda >= 0 has |lambda| <= bound */
+    double wave_residual;  /* ds_wave_residual of the input wave */
+    long evaluations;      /* LU factorisations of Delta on the contour */
+    int expansions;        /* expansion points used for the starting values */
+} ds_wave_spectrum_result;
+
+/* The rightmost p->roots non-trivial roots of det Delta(lambda) = 0 with multiplicities, the
+ * trivial roots flagged, and the guaranteed count of unstable roots. Starting values: the
+ * eigenvalues of local quadratic eigenproblems (e^{-lambda tau} linearised about expansion points
+ * on a grid along the imaginary axis and, as far as needed for K roots, to its left), each refined
+ * by nonlinear inverse iteration on Delta(lambda) v = 0 to full precision.
+ * vectors: NULL, or room for (DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * 2n complex numbers; row k (2n
+ * entries, unit 2-norm) is an eigenvector of root k. p NULL: the defaults. msg (may be NULL)
+ * gets a one-line reason on failure.
+ * DS_ERR_INVALID: NULL sys, rho or out, n < 2, alpha < 0, beta <= 0, repulsion > 0 (not
+ * linearised), a non-finite or negative weight or delay, omega zero or non-finite, a residual of
+ * the wave above wave_tol, or p out of range. DS_ERR_NOT_FOUND: a root on or next to the
+ * imaginary axis (the count cannot be certified), or the listed roots in Re > 0 disagree with the
+ * argument principle's count (never wrong roots). DS_ERR_NOMEM, DS_ERR_EXTERNAL (LAPACK).
+ * cancel (may be NULL; reason may be NULL only then) is polled before each expansion, each
+ * refinement and every 64 evaluations of the contour: a nonzero return gives DS_OK with *reason
+ * DS_STOP_INTERRUPTED and *out cleared. */
+DS_API ds_status ds_wave_spectrum(const ds_wave_system *sys, const double *rho, double omega,
+                                  const ds_wave_spectrum_params *p, ds_wave_spectrum_result *out,
+                                  double _Complex *vectors, ds_cancel_fn cancel, void *ctx,
+                                  ds_stop_reason *reason, char *msg, size_t msg_len);
+
 #ifdef __cplusplus
 }
 #endif
