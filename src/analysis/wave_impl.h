@@ -21,4 +21,58 @@ double ds__wave_bound(const ds_wave_system *sys, const double *rho, double omega
 /* The largest delay of a linked pair (W_ij > 0), 0 if none. */
 double ds__wave_tau_max(const ds_wave_system *sys);
 
+/* ---------------------------------------------------------------- one computation (wave_search.c,
+ * wave_spectrum.c) */
+
+#include <lapacke.h>
+
+/* Nonlinear inverse iteration: converged when the step is below DS__WAVE_NEWTON_TOL
+ * (1 + |lambda|). */
+#define DS__WAVE_NEWTON_TOL 1e-13
+/* Two refined roots are the same root within DS__WAVE_SAME_TOL (1 + |lambda|): far above the
+ * refined roots' error (~1e-13) and far below the spacing of the distinct roots resolved. */
+#define DS__WAVE_SAME_TOL 1e-8
+/* A singular value <= DS__WAVE_KERNEL_TOL times the largest counts in the kernel of Delta. */
+#define DS__WAVE_KERNEL_TOL 1e-9
+/* The most roots kept (distinct, Im >= 0). */
+#define DS__WAVE_MAX_FOUND 4096
+
+typedef struct {
+    double _Complex z;
+    int mult; /* kernel dimension (1 until ds__wave_kernel is asked) */
+    double residual;
+} ds__wave_found;
+
+typedef struct {
+    const ds_wave_system *sys;
+    const double *rho;
+    double omega;
+    size_t m;                                /* 2n */
+    double _Complex *D, *dD, *x, *v, *u, *w; /* m*m, m*m, then m each */
+    double *sv;                              /* 2m */
+    lapack_int *ipiv;                        /* m */
+    ds__wave_found *found;                   /* DS__WAVE_MAX_FOUND */
+    size_t nfound;
+    ds_cancel_fn cancel;
+    void *cancel_ctx;
+    int stopped;
+    long evals;
+} ds__wave_ctx;
+
+int ds__wave_cancelled(ds__wave_ctx *c);
+/* LU of Delta(z) in c->D (and Delta'(z) in c->dD if asked): 0, 1 if exactly singular, -1 on a
+ * LAPACK failure. */
+int ds__wave_factor(ds__wave_ctx *c, double _Complex z, int with_derivative);
+/* Nonlinear inverse iteration from *z and the vector v0 (m entries; NULL: one inverse step from
+ * a fixed generic vector); the unit eigenvector in c->v. 0 on convergence within |z| <= limit,
+ * 1 otherwise, -1 on a LAPACK failure. */
+int ds__wave_refine(ds__wave_ctx *c, double _Complex *z, double limit, const double _Complex *v0);
+/* Residual (smallest / largest singular value of Delta(z)) and kernel dimension; -1 on a LAPACK
+ * failure. */
+int ds__wave_kernel(ds__wave_ctx *c, double _Complex z, double *residual, int *mult);
+/* DS_WAVE_ROOT_* of z (within 1e-7 (1 + |omega|)). */
+int ds__wave_trivial_kind(const ds__wave_ctx *c, double _Complex z);
+/* The starting values and their refinement until K roots are found (wave_search.c). */
+ds_status ds__wave_search(ds__wave_ctx *c, const ds_wave_spectrum_params *p, int *expansions);
+
 #endif /* DS_WAVE_IMPL_H */
