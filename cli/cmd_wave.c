@@ -5,8 +5,8 @@
  * made here (--start run: the model from its initial condition to --t-end); and with
  * --continue PARAM its continuation from the model's value of PARAM to --to. Output: a summary
  * on stderr (or --json on stdout), the wave as a CSV (--output: x,y,vx,vy,omega of every agent
- * at t = 0 on the wave, c + rho_i, omega J rho_i and omega, for `simulate --history wave:FILE`), the
- * continuation's points as a CSV (--csv). A start that does not converge exits 1 with the last
+ * at t = 0 on the wave, c + rho_i, omega J rho_i and omega, for `simulate --history wave:FILE`),
+ * the continuation's points as a CSV (--csv). A start that does not converge exits 1 with the last
  * residual; bad input exits 2 naming the option.
  *
  * SPDX-License-Identifier: BSD-3-Clause
@@ -21,6 +21,7 @@
 #include "output_file.h"
 #include "json_writer.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,6 +37,8 @@ typedef struct {
     size_t max_iter;     /* --max-iter */
     const char *out_csv; /* --output */
     const char *cont_csv;
+    size_t roots; /* --roots: 0 no spectrum */
+    size_t every; /* --stability-every */
 } wave_own;
 
 enum { START_RUN = 100 };
@@ -97,6 +100,22 @@ static const cli_option wave_opts[] = {
      .off = OWN(max_iter),
      .metavar = "K",
      .help = "Newton's iterations at most"},
+    {.name = "roots",
+     .kind = CLI_SIZE,
+     .range = CLI_BETWEEN(0, DS_WAVE_SPECTRUM_MAX_ROOTS),
+     .off = OWN(roots),
+     .metavar = "K",
+     .help = "the rightmost K roots of the linearisation and the certified\n"
+             "count of unstable ones (ds_wave_spectrum), at the wave and at\n"
+             "every point of a continuation (then its Hopf points and where\n"
+             "the wave stops being stable); 0: none (needed with --repulsion)"},
+    {.name = "stability-every",
+     .kind = CLI_SIZE,
+     .range = CLI_BETWEEN(1, 1000000),
+     .off = OWN(every),
+     .metavar = "K",
+     .help = "the spectrum at every K-th point of a continuation only (and at\n"
+             "folds; a Hopf point is still refined by bisection)"},
     {.name = "output",
      .kind = CLI_OUTPUT,
      .off = OWN(out_csv),
@@ -212,6 +231,66 @@ static void wave_json_body(cli_json *j, const ds_wave *w) {
     cli_json_array_end(j);
 }
 
+/* The spectrum of a wave: res (heap) filled; DS_OK or the library's status. */
+static ds_status spectrum_of(const ds_wave_system *sys, const ds_wave *w, size_t roots,
+                             ds_wave_spectrum_result *res, char *msg, size_t len) {
+    ds_wave_spectrum_params sp = ds_wave_spectrum_params_default();
+    sp.roots = roots;
+    return ds_wave_spectrum(sys, w->rho, w->omega, &sp, res, NULL, NULL, NULL, NULL, msg, len);
+}
+
+typedef struct {
+    size_t roots;
+    ds_wave_spectrum_result *res;
+} stab_ctx;
+
+/* The continuation's stability callback: the certified count and the rightmost non-trivial
+ * root. */
+static ds_status stability_cb(void *ctx, const ds_wave_system *sys, const ds_wave *w,
+                              ds_wave_stability *out) {
+    const stab_ctx *sc = ctx;
+    ds_status st = spectrum_of(sys, w, sc->roots, sc->res, NULL, 0);
+    if (st != DS_OK)
+        return st;
+    out->unstable = sc->res->unstable;
+    out->re = out->im = NAN;
+    for (size_t k = 0; k < sc->res->count; k++)
+        if (sc->res->root[k].kind == DS_WAVE_ROOT_NONTRIVIAL) {
+            out->re = creal(sc->res->root[k].lambda);
+            out->im = fabs(cimag(sc->res->root[k].lambda));
+            break;
+        }
+    return DS_OK;
+}
+
+static void spectrum_json(cli_json *j, const ds_wave_spectrum_result *res) {
+    cli_json_object(j, "spectrum");
+    cli_json_int(j, "unstable", res->unstable);
+    cli_json_array(j, "roots");
+    for (size_t k = 0; k < res->count; k++) {
+        cli_json_object(j, NULL);
+        cli_json_num(j, "re", creal(res->root[k].lambda));
+        cli_json_num(j, "im", cimag(res->root[k].lambda));
+        cli_json_int(j, "multiplicity", res->root[k].multiplicity);
+        cli_json_str(j, "kind",
+                     res->root[k].kind == DS_WAVE_ROOT_NONTRIVIAL ? "nontrivial"
+                     : res->root[k].kind == DS_WAVE_ROOT_ROTATION ? "rotation"
+                                                                  : "translation");
+        cli_json_object_end(j);
+    }
+    cli_json_array_end(j);
+    cli_json_object_end(j);
+}
+
+static void print_spectrum(const ds_wave_spectrum_result *res) {
+    fprintf(stderr, "spectrum: %d unstable non-trivial roots (certified)", res->unstable);
+    for (size_t k = 0, shown = 0; k < res->count && shown < 4; k++)
+        if (res->root[k].kind == DS_WAVE_ROOT_NONTRIVIAL)
+            fprintf(stderr, "%s%.6g%+.6gi", shown++ ? ", " : "; rightmost ",
+                    creal(res->root[k].lambda), cimag(res->root[k].lambda));
+    fprintf(stderr, "\n");
+}
+
 static int write_cont_csv(const char *path, const ds_wave_cont_result *r) {
     char *tmp = NULL;
     FILE *f = cli_atomic_open("--csv", path, &tmp);
@@ -241,6 +320,15 @@ static void print_cont(const ds_wave_cont_result *r, const char *name) {
             ds_wave_cont_end_name(r->end), name, r->points[r->npoints - 1].param);
     for (size_t k = 0; k < r->nfolds; k++)
         fprintf(stderr, "%s%.8g", k ? ", " : "; folds at ", r->folds[k]);
+    for (size_t k = 0; k < r->nhopf; k++)
+        fprintf(stderr, "%s%.8g", k ? ", " : "; Hopf points at ", r->hopf[k]);
+    if (r->npoints && r->points[0].has_stability) {
+        if (r->loss == DS_WAVE_LOSS_NONE)
+            fprintf(stderr, "; stable at every point with a spectrum");
+        else
+            fprintf(stderr, "; stability lost (%s) at %s = %.8g", ds_wave_loss_name(r->loss), name,
+                    r->param_c);
+    }
     fprintf(stderr, "\n");
 }
 
@@ -254,6 +342,10 @@ static void cont_json(cli_json *j, const ds_wave_cont_result *r, const char *nam
     for (size_t k = 0; k < r->nfolds; k++)
         cli_json_num(j, NULL, r->folds[k]);
     cli_json_array_end(j);
+    cli_json_array(j, "hopf");
+    for (size_t k = 0; k < r->nhopf; k++)
+        cli_json_num(j, NULL, r->hopf[k]);
+    cli_json_array_end(j);
     cli_json_array(j, "points");
     for (size_t k = 0; k < r->npoints; k++) {
         cli_json_object(j, NULL);
@@ -262,6 +354,11 @@ static void cont_json(cli_json *j, const ds_wave_cont_result *r, const char *nam
         cli_json_num(j, "com_radius", r->points[k].com_radius);
         cli_json_num(j, "mean_distance", r->points[k].mean_distance);
         cli_json_bool(j, "fold", r->points[k].fold);
+        if (r->points[k].has_stability) {
+            cli_json_int(j, "unstable", r->points[k].unstable);
+            cli_json_num(j, "re", r->points[k].re);
+            cli_json_num(j, "im", r->points[k].im);
+        }
         cli_json_object_end(j);
     }
     cli_json_array_end(j);
@@ -286,8 +383,14 @@ static double cont_from(const ds_params *p, int which) {
 }
 
 static int run_continuation(const cli_run_opts *r, const wave_own *o, const ds_wave *w,
-                            ds_wave_cont_result *res) {
+                            ds_wave_spectrum_result *spec, ds_wave_cont_result *res) {
     ds_wave_cont_options co = ds_wave_cont_options_default();
+    stab_ctx sc = {o->roots, spec};
+    co.stability_every = o->every;
+    if (o->roots > 0) {
+        co.stability = stability_cb;
+        co.stability_ctx = &sc;
+    }
     co.param = (ds_wave_cont_param)o->cont;
     co.from = cont_from(&r->p, o->cont);
     co.to = o->to;
@@ -326,11 +429,27 @@ static int wave_run(const cli_run_opts *r, const wave_own *o) {
         o->start == START_RUN ? DS_WAVE_START_STATE : (ds_wave_start)o->start;
     const char *start_name = o->start == START_RUN ? "run" : ds_wave_start_name(kind);
     if (!rc && (st = ds_wave_find(&sys, kind, state, &opt, &w, msg, sizeof msg)) != DS_OK)
-        rc = st == DS_ERR_INVALID ? cli_usage_error("--start", "%s", msg)
-                                  : cli_runtime_error("wave from the %s start: %s", start_name,
-                                                      msg);
+        rc = st == DS_ERR_INVALID
+                 ? cli_usage_error("--start", "%s", msg)
+                 : cli_runtime_error("wave from the %s start: %s", start_name, msg);
+    ds_wave_spectrum_result *spec = o->roots ? malloc(sizeof *spec) : NULL;
+    int have_spec = 0;
+    if (!rc && o->roots && !spec)
+        rc = cli_runtime_error("out of memory");
+    if (!rc && spec) {
+        st = spectrum_of(&sys, &w, o->roots, spec, msg, sizeof msg);
+        if (st == DS_ERR_INVALID)
+            rc = cli_usage_error(r->p.repulsion > 0 ? "--repulsion" : "--roots", "%s", msg);
+        else if (st != DS_OK && !r->quiet && !r->json)
+            fprintf(stderr, "spectrum: not certified: %s\n", msg);
+        have_spec = st == DS_OK;
+    }
+    ds_wave_spectrum_result *cspec = o->roots && o->cont >= 0 ? malloc(sizeof *cspec) : NULL;
+    if (!rc && o->roots && o->cont >= 0 && !cspec)
+        rc = cli_runtime_error("out of memory");
     if (!rc && o->cont >= 0)
-        rc = run_continuation(r, o, &w, &cr);
+        rc = run_continuation(r, o, &w, cspec, &cr);
+    free(cspec);
     if (!rc && o->out_csv)
         rc = write_wave_csv(o->out_csv, &w);
     if (!rc && o->cont_csv && o->cont >= 0)
@@ -341,14 +460,19 @@ static int wave_run(const cli_run_opts *r, const wave_own *o) {
         cli_json_int(&j, "N", (long long)r->p.n);
         cli_json_str(&j, "start", start_name);
         wave_json_body(&j, &w);
+        if (have_spec)
+            spectrum_json(&j, spec);
         if (o->cont >= 0)
             cont_json(&j, &cr, cont_names[o->cont + 1]);
         cli_json_end(&j);
     } else if (!rc && !r->quiet) {
         print_summary(&w, start_name);
+        if (have_spec)
+            print_spectrum(spec);
         if (o->cont >= 0)
             print_cont(&cr, cont_names[o->cont + 1]);
     }
+    free(spec);
     ds_wave_cont_result_release(&cr);
     ds_wave_release(&w);
     ds_wave_system_release(&sys);
@@ -360,7 +484,12 @@ int cmd_wave(int argc, char **argv) {
     cli_run_opts r;
     cli_run_opts_default(&r);
     r.t_end = 300.0;
-    wave_own o = {.start = DS_WAVE_START_COLLAPSED, .cont = -1, .to = NAN, .points = 100};
+    wave_own o = {.start = DS_WAVE_START_COLLAPSED,
+                  .cont = -1,
+                  .to = NAN,
+                  .points = 100,
+                  .roots = 20,
+                  .every = 1};
     const ds_wave_options def = ds_wave_options_default();
     o.tol = def.tol;
     o.max_iter = def.max_iter;

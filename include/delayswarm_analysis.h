@@ -495,7 +495,8 @@ typedef struct {
 } ds_wave_stability;
 
 /* Called at every point of a continuation (and while a Hopf point is refined): DS_OK with *out
- * filled, or a status that ends the continuation with it. */
+ * filled; DS_ERR_NOT_FOUND: no certified answer at this point (it is kept without stability);
+ * any other status ends the continuation with it. */
 typedef ds_status (*ds_wave_stability_fn)(void *ctx, const ds_wave_system *sys, const ds_wave *w,
                                           ds_wave_stability *out);
 
@@ -512,6 +513,10 @@ typedef struct {
                                  per step); default ds_wave_options_default */
     ds_wave_stability_fn stability; /* NULL: no stability (no Hopf points, no loss) */
     void *stability_ctx;
+    size_t stability_every; /* the callback at every K-th point (and at folds; a change of
+                               stability is then located between the points that have one, a
+                               Hopf point refined by bisection to 1e-7 (1 + |param|)); 0 or 1:
+                               every point (default) */
 } ds_wave_cont_options;
 
 DS_API ds_wave_cont_options ds_wave_cont_options_default(void);

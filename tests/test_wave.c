@@ -436,6 +436,61 @@ static void test_continue_fold(void) {
     ds_wave_release(&w);
 }
 
+/* A synthetic stability (an oracle for the bookkeeping): a complex pair unstable beyond
+ * a = 2.2, read from the system's weights (a/N off the diagonal). */
+static ds_status synthetic(void *ctx, const ds_wave_system *sys, const ds_wave *w,
+                           ds_wave_stability *out) {
+    (void)w;
+    int *calls = ctx;
+    ++*calls;
+    const double a = sys->weight[1] * (double)sys->n;
+    out->unstable = a > 2.2 ? 2 : 0;
+    out->re = a - 2.2;
+    out->im = 1.0;
+    return DS_OK;
+}
+
+/* The loss of stability found and refined (bisection to 1e-7 (1 + a)), with the callback at
+ * every point or every third. */
+static void test_continue_hopf(void) {
+    for (int every = 1; every <= 3; every += 2) {
+        const size_t n = 8;
+        ds_params p = base(n, 0);
+        p.a = 1.5;
+        ds_wave_system sys;
+        ds_wave_system_from_params(&p, &sys, NULL, NULL, 0);
+        ds_wave w;
+        ds_status st = ds_wave_find(&sys, DS_WAVE_START_COLLAPSED, NULL, NULL, &w, NULL, 0);
+        ds_wave_cont_options o = ds_wave_cont_options_default();
+        int calls = 0;
+        o.param = DS_WAVE_CONT_A;
+        o.from = 1.5;
+        o.to = 3;
+        o.points = 16;
+        o.stability = synthetic;
+        o.stability_ctx = &calls;
+        o.stability_every = (size_t)every;
+        ds_wave_cont_result r;
+        char msg[256] = "";
+        st = st == DS_OK ? ds_wave_continue(&p, &w, &o, &r, msg, sizeof msg) : st;
+        tu_check(st == DS_OK && r.loss == DS_WAVE_LOSS_HOPF && r.nhopf == 1 &&
+                     fabs(r.param_c - 2.2) < 1e-6 && fabs(r.hopf[0] - 2.2) < 1e-6,
+                 "continue: a Hopf loss refined", "every %d: %s loss %s at %.10g, %zu Hopf points",
+                 every, msg, st == DS_OK ? ds_wave_loss_name(r.loss) : "-",
+                 st == DS_OK ? r.param_c : NAN, st == DS_OK ? r.nhopf : 0);
+        size_t with = 0;
+        for (size_t k = 0; st == DS_OK && k < r.npoints; k++)
+            with += (size_t)r.points[k].has_stability;
+        tu_check(st == DS_OK && with == (r.npoints + every - 1) / every,
+                 "continue: the callback at every K-th point", "every %d: %zu of %zu", every, with,
+                 st == DS_OK ? r.npoints : 0);
+        if (st == DS_OK)
+            ds_wave_cont_result_release(&r);
+        ds_wave_release(&w);
+        ds_wave_system_release(&sys);
+    }
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
     test_collapsed_closed_form(&rng);
@@ -447,5 +502,6 @@ int main(void) {
     test_against_simulation();
     test_continue_a();
     test_continue_fold();
+    test_continue_hopf();
     return tu_finish();
 }

@@ -245,9 +245,12 @@ static ds_status push_point(cont *c, ds_wave_cont_result *r, const ds_wave_syste
                                .radius = w->radius,
                                .residual = w->residual,
                                .fold = fold};
-    if (c->o->stability) {
+    const size_t every = c->o->stability_every ? c->o->stability_every : 1;
+    if (c->o->stability && ((r->npoints - 1) % every == 0 || fold)) {
         ds_wave_stability st_out;
         ds_status st = c->o->stability(c->o->stability_ctx, sys, w, &st_out);
+        if (st == DS_ERR_NOT_FOUND) /* no certified answer here (a root on the axis) */
+            return DS_OK;
         if (st != DS_OK)
             return ds__say(c->msg, c->len, st, "the stability callback failed at %s = %.6g",
                            ds_wave_cont_param_name(c->o->param), param);
@@ -291,7 +294,7 @@ static double refine_hopf(cont *c, double pa, double pb, const double *rho, doub
         return pb;
     memcpy(w.rho, rho, 2 * c->n * sizeof *w.rho);
     w.omega = omega;
-    for (int k = 0; k < HOPF_ITER && fabs(pb - pa) > 1e-9 * (1.0 + fabs(pb)); k++) {
+    for (int k = 0; k < HOPF_ITER && fabs(pb - pa) > 1e-7 * (1.0 + fabs(pb)); k++) {
         const double pm = 0.5 * (pa + pb);
         ds_wave_system sys;
         ds_wave_stability s;
@@ -326,8 +329,11 @@ static void stability_events(cont *c, ds_wave_cont_result *r) {
         }
         return;
     }
-    const ds_wave_cont_point *a = &r->points[k - 1];
-    if (a->unstable == b->unstable)
+    size_t ka = k - 1; /* the last point before with a stability */
+    while (ka > 0 && !r->points[ka].has_stability)
+        ka--;
+    const ds_wave_cont_point *a = &r->points[ka];
+    if (!a->has_stability || a->unstable == b->unstable)
         return;
     const int fold = a->fold || b->fold;
     const int complex_pair = (b->unstable > a->unstable ? b->im : a->im) > 1e-8;
@@ -610,7 +616,7 @@ ds_status ds_wave_continue(const ds_params *p, const ds_wave *start, const ds_wa
     else
         ds__say(msg, msg_len, st, "no memory for the continuation");
     if (st == DS_OK && out->loss == DS_WAVE_LOSS_NONE && out->end == DS_WAVE_END_CEASES &&
-        out->npoints && out->points[0].has_stability) {
+        out->npoints && o->stability) {
         out->loss = DS_WAVE_LOSS_CEASES;
         out->param_c = out->points[out->npoints - 1].param;
     }
