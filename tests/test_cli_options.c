@@ -560,9 +560,9 @@ static int run_help(const cli_command *cmd, char **out) {
  * `delayswarm NAME --help` through that entry point exits 0 and lists every option of the
  * command's tables under its group, with the -h line of the generated help. */
 static void test_registry(void) {
-    static const char *const expected[] = {"simulate",      "sweep",     "merge",       "continue",
-                                           "paper",         "meanfield", "bifurcation", "stability",
-                                           "stability-map", "movie",     "attractors",  "view"};
+    static const char *const expected[] = {
+        "simulate",  "sweep",         "merge", "continue",   "paper", "meanfield", "bifurcation",
+        "stability", "stability-map", "movie", "attractors", "wave",  "view"};
     size_t n = 0;
     for (const cli_command *const *c = cli_commands; *c; c++)
         n++;

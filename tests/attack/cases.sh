@@ -113,6 +113,10 @@ t messages 2 '--t-step' '' '' continue --t-step 0 $Q
 t messages 2 '--coupling' '' '' continue --coupling -1 $Q
 t messages 2 '--coupling' '' '' sweep -a -1 --sigma 0 -R 1 --output s.h5 $Q
 t messages 2 '--coupling' '' '' stability -a -1 --mu 2 --sigma 0.2
+t messages 2 '--noise' '' '' wave -N 6 --noise 0.1 $Q
+t messages 2 '--continue' '' '' wave -N 6 --continue sigma $Q
+t messages 2 '--state' '' '' wave -N 6 --state /nonexistent.csv $Q
+t messages 2 '--history' '' '' simulate $SMALL --history wave:/nonexistent.csv $Q
 t messages 2 'bogus' '' '' simulate --bogus
 t messages 2 '--output' '' '' simulate $SMALL --output
 needs ffmpeg
@@ -187,6 +191,7 @@ numeric_options() {
   stability-map) echo sigma delay-min threads ;;
   movie) echo agents coupling mu seed delay-seed dt t-end frame-every fps ;;
   attractors) echo agents coupling mu sigma seed dt t-end delay-seed-start max-seeds threads ;;
+  wave) echo agents coupling mu sigma seed delay-seed to points tol max-iter roots ;;
   esac
 }
 LIST_BAD=("1,,2" "0x1,2" "1:2" "1:2:0" "nan,1" "2:1:3" "1e309")
@@ -198,7 +203,7 @@ list_options() {
   stability-map) echo coupling mu ;;
   esac
 }
-for cmd in simulate sweep continue meanfield bifurcation stability stability-map movie attractors; do
+for cmd in simulate sweep continue meanfield bifurcation stability stability-map movie attractors wave; do
   for opt in $(numeric_options $cmd); do
     for v in "${SCALAR_BAD[@]}"; do
       t numbers 2 "--$opt" '' '' $cmd "--$opt" "$v"
