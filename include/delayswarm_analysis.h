@@ -394,7 +394,7 @@ DS_API void ds_wave_system_release(ds_wave_system *sys);
  * rho_i - R(-omega tau_ij) rho_j (delayed), a pair at d = 0 exerting none; J the rotation by
  * +pi/2. g (2n doubles) vanishes exactly on a rotating wave r_i(t) = c + R(omega t) rho_i. */
 DS_API ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double omega,
-                                  double *g);
+                                   double *g);
 /* Its exact derivative: jac is 2n x (2n + 1) row-major, column 2j + c the derivative by rho_j's
  * component c, column 2n the derivative by omega (a pair at d = 0 contributes no repulsion
  * term). */
@@ -433,15 +433,15 @@ DS_API ds_wave_options ds_wave_options_default(void);
 /* A rotating wave (or a start, before Newton): rho owned (n*2, freed by ds_wave_release). */
 typedef struct {
     size_t n;
-    double omega;            /* angular frequency (> 0: counter-clockwise) */
-    double *rho;             /* n*2: the agents about the centre, in the co-rotating frame */
-    double center[2];        /* c, for a start from a state (0, 0 otherwise) */
-    double com_radius;       /* |(1/N) sum rho_i|: the radius of the centre of mass's circle */
-    double mean_distance;    /* (1/N) sum |rho_i - <rho>|: the spread of the agents (the
-                                simulator's <dr>, constant on the wave) */
-    double radius;           /* (1/N) sum |rho_i| */
-    double residual;         /* max_i |g_i| at the last iterate */
-    size_t iterations;       /* Newton iterations taken */
+    double omega;         /* angular frequency (> 0: counter-clockwise) */
+    double *rho;          /* n*2: the agents about the centre, in the co-rotating frame */
+    double center[2];     /* c, for a start from a state (0, 0 otherwise) */
+    double com_radius;    /* |(1/N) sum rho_i|: the radius of the centre of mass's circle */
+    double mean_distance; /* (1/N) sum |rho_i - <rho>|: the spread of the agents (the
+                             simulator's <dr>, constant on the wave) */
+    double radius;        /* (1/N) sum |rho_i| */
+    double residual;      /* max_i |g_i| at the last iterate */
+    size_t iterations;    /* Newton iterations taken */
     double history[DS_WAVE_MAX_ITER + 1]; /* max |g| at iterate 0 (the start) .. iterations */
 } ds_wave;
 
@@ -522,13 +522,13 @@ typedef struct {
 DS_API ds_wave_cont_options ds_wave_cont_options_default(void);
 
 typedef struct {
-    double param;                /* the parameter's value */
+    double param;                                              /* the parameter's value */
     double omega, com_radius, mean_distance, radius, residual; /* as ds_wave */
-    int has_stability;           /* whether unstable, re, im hold the callback's answer */
+    int has_stability; /* whether unstable, re, im hold the callback's answer */
     int unstable;
     double re, im;
-    int fold;                    /* 1: a fold lies between the previous point and this one (the
-                                    refined fold is then the point itself) */
+    int fold; /* 1: a fold lies between the previous point and this one (the
+                 refined fold is then the point itself) */
 } ds_wave_cont_point;
 
 /* How a continuation ended. */

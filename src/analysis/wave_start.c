@@ -138,13 +138,12 @@ static double fit_omega(size_t n, const double *state, double *uu_out) {
 /* A run's state: the candidates +-omega of the fit and +-omega of the collapsed start (a
  * snapshot of agents that move nearly alike cannot tell a wave from its mirror image, nor its
  * frequency, by itself), each with c and rho from the positions; the smallest residual wins. */
-static ds_status from_state(const ds_wave_system *sys, const double *state, ds_wave *w,
-                            char *msg, size_t len) {
+static ds_status from_state(const ds_wave_system *sys, const double *state, ds_wave *w, char *msg,
+                            size_t len) {
     const size_t n = sys->n;
     for (size_t k = 0; k < 4 * n; k++)
         if (!isfinite(state[k]))
-            return ds__say(msg, len, DS_ERR_INVALID, "the state of agent %zu is not finite",
-                           k / 4);
+            return ds__say(msg, len, DS_ERR_INVALID, "the state of agent %zu is not finite", k / 4);
     double uu = 0.0, om_mf = 0.0, r = 0.0, best = INFINITY;
     const double om_fit = fit_omega(n, state, &uu);
     if (!(uu > 0.0))
