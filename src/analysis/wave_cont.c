@@ -267,12 +267,25 @@ static ds_status push_point(cont *c, ds_wave_cont_result *r, const ds_wave_syste
 static void refine_fold(cont *c, double ds, const double *tp) {
     const size_t M = c->M;
     double s0 = 0.0, f0 = tp[M - 1], s1 = ds, f1 = c->t[M - 1];
+    double *keep = malloc(2 * M * sizeof *keep); /* the last good point and its tangent */
+    if (!keep)
+        return; /* the point at ds stands for the fold */
+    memcpy(keep, c->X, M * sizeof *keep);
+    memcpy(keep + M, c->t, M * sizeof *keep);
     for (int k = 0; k < FOLD_ITER && fabs(s1 - s0) > 1e-12 * fabs(ds); k++) {
         double s = s0 - f0 * (s1 - s0) / (f1 - f0);
         if (!(s > fmin(s0, s1) && s < fmax(s0, s1)))
             s = 0.5 * (s0 + s1);
-        if (corrector(c, s, tp) < 0 || tangent(c, tp) != DS_OK)
+        if (corrector(c, s, tp) < 0 || tangent(c, tp) != DS_OK) { /* back to the last good one */
+            memcpy(c->X, keep, M * sizeof *keep);
+            memcpy(c->t, keep + M, M * sizeof *keep);
+            ds_wave_system_release(&c->sys);
+            if (system_at(c, c->X[M - 1], &c->sys) != DS_OK)
+                memset(&c->sys, 0, sizeof c->sys);
             break;
+        }
+        memcpy(keep, c->X, M * sizeof *keep);
+        memcpy(keep + M, c->t, M * sizeof *keep);
         const double f = c->t[M - 1];
         if ((f > 0) == (f0 > 0)) {
             s0 = s;
@@ -284,6 +297,7 @@ static void refine_fold(cont *c, double ds, const double *tp) {
         if (fabs(f) < 1e-12)
             break;
     }
+    free(keep);
 }
 
 /* Bisection of a stability change between the parameters pa (stable) and pb (not), from the
