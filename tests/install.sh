@@ -223,7 +223,7 @@ res=$(bash -c '
 expect="complete -F _delayswarm delayswarm
 1:simulate
 2:--history
-3:constant linear zero
+3:constant linear zero wave
 4:
 5:run.h5"
 [ "$res" = "$expect" ] && ok "bash completion: sourced, complete -p, commands, options, choices, files" ||
