@@ -360,7 +360,7 @@ DS_API void ds_meanfield_get_params(const ds_meanfield *m, ds_meanfield_params *
  *   tau      n*n row-major, tau[i*n + j] = tau_ij >= 0, the delay with which i hears j; the
  *            diagonal is ignored;
  *   repulsion, repulsion_length, repulsion_delayed  as ds_params (repulsion 0: none). */
-typedef struct ds_wave_system {
+typedef struct {
     size_t n;
     double alpha, beta;
     const double *weight;
@@ -368,6 +368,317 @@ typedef struct ds_wave_system {
     double repulsion, repulsion_length;
     int repulsion_delayed;
 } ds_wave_system;
+
+/* The system of one realisation of p, exactly as a swarm of p couples (the same delays, drawn by
+ * ds_delay_dist_sample_pair / _directed / _receiver from delay_seed, or the delay matrix; the
+ * graph of ds_params_adjacency with its normalisation: W_ij = (a/N) A_ij, or (a/k_i) A_ij with
+ * k_i = sum_j A_ij and W_i. = 0 for k_i = 0): weight and tau are allocated here (release with
+ * ds_wave_system_release). Refused with DS_ERR_INVALID, *field (if not NULL) and a reason in msg,
+ * what has no rotating wave: switching delays (DS_PARAM_SWITCH_RATE), delay modulation
+ * (DS_PARAM_MODULATION), noise (DS_PARAM_NOISE); and a finite signal speed (DS_PARAM_SIGNAL_SPEED),
+ * whose delays depend on the wave itself (tau_ij = tau0_ij + |rho_i - R(-omega tau_ij) rho_j| / c)
+ * and are not solved here; parameters that fail ds_params_check_field. DS_ERR_NOMEM. */
+DS_API ds_status ds_wave_system_from_params(const ds_params *p, ds_wave_system *out,
+                                            ds_param_id *field, char *msg, size_t msg_len);
+/* The same for a swarm's resolved parameters, its delays read by ds_swarm_delay. */
+DS_API ds_status ds_wave_system_from_swarm(const ds_swarm *s, ds_wave_system *out, char *msg,
+                                           size_t msg_len);
+/* Frees the arrays of a system made by ds_wave_system_from_params/_swarm and zeroes it; NULL or a
+ * zeroed system: nothing. */
+DS_API void ds_wave_system_release(ds_wave_system *sys);
+
+/* The co-rotating residual of (rho, omega), rho n*2 (x, y) about the centre c:
+ *   g_i = omega^2 rho_i + (alpha - beta omega^2 |rho_i|^2) omega J rho_i
+ *         - sum_j W_ij (rho_i - R(-omega tau_ij) rho_j) + (1/N) sum_j f(|d_ij|) d_ij / |d_ij|,
+ * f(s) = (C_r / l_r) exp(-s / l_r), d_ij = rho_i - rho_j (current repulsion) or
+ * rho_i - R(-omega tau_ij) rho_j (delayed), a pair at d = 0 exerting none; J the rotation by
+ * +pi/2. g (2n doubles) vanishes exactly on a rotating wave r_i(t) = c + R(omega t) rho_i. */
+DS_API ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double omega,
+                                   double *g);
+/* Its exact derivative: jac is 2n x (2n + 1) row-major, column 2j + c the derivative by rho_j's
+ * component c, column 2n the derivative by omega (a pair at d = 0 contributes no repulsion
+ * term). */
+DS_API ds_status ds_wave_jacobian(const ds_wave_system *sys, const double *rho, double omega,
+                                  double *jac);
+
+/* Where Newton starts (docs/analysis.md, "Rotating waves"). */
+typedef enum {
+    DS_WAVE_START_STATE = 0, /* a run's state (x, y, vx, vy per agent): the centre
+                                c = <r_i + J v_i / omega> and rho_i = r_i - c for the candidates
+                                omega = +-omega_fit (the least-squares fit of v_i = omega J (r_i
+                                - c)) and +-omega of the collapsed start, the one of smallest
+                                residual kept (a snapshot of agents that move nearly alike does
+                                not tell a wave from its mirror image by itself) */
+    DS_WAVE_START_COLLAPSED, /* the mean field's rotating solution: every rho_i = (r, 0) with
+                                omega^2 = S (1 - cos omega T), beta omega^2 r^2 = alpha -
+                                S sin(omega T) / omega, S the mean row sum of W and T the
+                                W-weighted mean delay; omega > 0 */
+    DS_WAVE_START_SPLAY      /* the splay ring: rho_k = r (cos 2 pi k/N, sin 2 pi k/N), one
+                                direction (omega > 0), omega^2 = S + w cos(omega T), beta omega^2
+                                r^2 = alpha + w sin(omega T) / omega, w the mean off-diagonal W */
+} ds_wave_start;
+
+/* "state", "collapsed", "splay" ("unknown" otherwise). */
+DS_API const char *ds_wave_start_name(ds_wave_start start);
+
+#define DS_WAVE_MAX_ITER 60 /* the most Newton iterations ds_wave_options.max_iter allows */
+
+typedef struct {
+    double tol;      /* converged when max_i |g_i| <= tol (absolute); default 1e-10, > 0 */
+    size_t max_iter; /* 1 .. DS_WAVE_MAX_ITER; default 40 */
+} ds_wave_options;
+
+DS_API ds_wave_options ds_wave_options_default(void);
+
+/* A rotating wave (or a start, before Newton): rho owned (n*2, freed by ds_wave_release). */
+typedef struct {
+    size_t n;
+    double omega;         /* angular frequency (> 0: counter-clockwise) */
+    double *rho;          /* n*2: the agents about the centre, in the co-rotating frame */
+    double center[2];     /* c, for a start from a state (0, 0 otherwise) */
+    double com_radius;    /* |(1/N) sum rho_i|: the radius of the centre of mass's circle */
+    double mean_distance; /* (1/N) sum |rho_i - <rho>|: the spread of the agents (the
+                             simulator's <dr>, constant on the wave) */
+    double radius;        /* (1/N) sum |rho_i| */
+    double residual;      /* max_i |g_i| at the last iterate */
+    size_t iterations;    /* Newton iterations taken */
+    double history[DS_WAVE_MAX_ITER + 1]; /* max |g| at iterate 0 (the start) .. iterations */
+} ds_wave;
+
+/* The start of that kind into *out (allocated; ds_wave_release): state is n*4 (x, y, vx, vy) for
+ * DS_WAVE_START_STATE (ignored otherwise). DS_ERR_INVALID for a NULL or non-finite state, a state
+ * at rest (no frequency to fit), DS_ERR_NOT_FOUND where the mean field's equations have no
+ * solution (the collapsed state needs S T^2 > 2 and a positive r^2), DS_ERR_NOMEM; msg says
+ * which. */
+DS_API ds_status ds_wave_start_make(const ds_wave_system *sys, ds_wave_start start,
+                                    const double *state, ds_wave *out, char *msg, size_t msg_len);
+
+/* Newton on the 2n + 1 unknowns (rho, omega) of w (in: the start; out: the wave), the 2n
+ * residuals and the phase condition sum_i (J rho0_i) . rho_i = 0 (rho0 the start: the rotation
+ * angle fixed), with the exact Jacobian, LU (LAPACK dgesv) and a backtracking step (halved up to
+ * 10 times while max |g| does not decrease). DS_OK when max |g| <= tol; DS_ERR_NOT_FOUND with the
+ * last iterate's residual in w->residual (w->rho and omega are then that iterate's, not a wave)
+ * when it does not converge in max_iter, the step fails, the Jacobian is singular, or the
+ * iterate reaches omega = 0 (|omega| < 1e-8: a stationary state, not a rotating wave);
+ * DS_ERR_INVALID for bad options or a mismatched n; msg says which. w->history and iterations
+ * hold the record either way; com_radius, mean_distance and radius the last iterate's. */
+DS_API ds_status ds_wave_newton(const ds_wave_system *sys, const ds_wave_options *opt, ds_wave *w,
+                                char *msg, size_t msg_len);
+/* ds_wave_start_make then ds_wave_newton (opt NULL: defaults). On failure *out still holds the
+ * last iterate (release it). */
+DS_API ds_status ds_wave_find(const ds_wave_system *sys, ds_wave_start start, const double *state,
+                              const ds_wave_options *opt, ds_wave *out, char *msg, size_t msg_len);
+DS_API void ds_wave_release(ds_wave *w);
+
+/* ---------------------------------------------------------------- continuation of a wave */
+
+/* The parameter a wave is continued in: sigma and mu by ds_delay_dist_apply_moments (for the
+ * Gaussian its tau_1 and tau_0), so each pair keeps its uniform draw and tau_ij(sigma) is the
+ * simulator's realisation at every sigma; a the coupling; N the number of agents (natural steps
+ * of one agent, the new agent started at the centroid; agents 0 .. N-1 keep their delays). */
+typedef enum {
+    DS_WAVE_CONT_SIGMA = 0,
+    DS_WAVE_CONT_A,
+    DS_WAVE_CONT_MU,
+    DS_WAVE_CONT_N
+} ds_wave_cont_param;
+
+/* "sigma", "a", "mu", "N" ("unknown" otherwise). */
+DS_API const char *ds_wave_cont_param_name(ds_wave_cont_param param);
+
+/* The stability of one wave, from a spectrum (docs/analysis.md): the count of roots of the
+ * linearisation in Re lambda > 0 other than the trivial 0 and +-i omega, and the rightmost
+ * non-trivial root re + i im (im >= 0). */
+typedef struct {
+    int unstable;
+    double re, im;
+} ds_wave_stability;
+
+/* Called at every point of a continuation (and while a Hopf point is refined): DS_OK with *out
+ * filled; DS_ERR_NOT_FOUND: no certified answer at this point (it is kept without stability);
+ * any other status ends the continuation with it. */
+typedef ds_status (*ds_wave_stability_fn)(void *ctx, const ds_wave_system *sys, const ds_wave *w,
+                                          ds_wave_stability *out);
+
+typedef struct {
+    ds_wave_cont_param param; /* default DS_WAVE_CONT_SIGMA */
+    double from, to;          /* the range, from != to, both valid values of the parameter (N:
+                                 integers >= 2); default 0, 0.5 */
+    size_t points;            /* the points over the range, >= 2: the step never exceeds
+                                 |to - from| / (points - 1) (the continuation takes at most
+                                 4 points + 200; N: every integer); default 100 */
+    double step_min;          /* the smallest step (relative to |to - from|) before the wave is
+                                 declared to cease; default 1e-6 */
+    ds_wave_options newton;   /* tolerance and iterations of the corrector (max_iter capped at 12
+                                 per step); default ds_wave_options_default */
+    ds_wave_stability_fn stability; /* NULL: no stability (no Hopf points, no loss) */
+    void *stability_ctx;
+    size_t stability_every; /* the callback at every K-th point (and at folds; a change of
+                               stability is then located between the points that have one, a
+                               Hopf point refined by bisection to 1e-7 (1 + |param|)); 0 or 1:
+                               every point (default) */
+} ds_wave_cont_options;
+
+DS_API ds_wave_cont_options ds_wave_cont_options_default(void);
+
+typedef struct {
+    double param;                                              /* the parameter's value */
+    double omega, com_radius, mean_distance, radius, residual; /* as ds_wave */
+    int has_stability; /* whether unstable, re, im hold the callback's answer */
+    int unstable;
+    double re, im;
+    int fold; /* 1: a fold lies between the previous point and this one (the
+                 refined fold is then the point itself) */
+} ds_wave_cont_point;
+
+/* How a continuation ended. */
+typedef enum {
+    DS_WAVE_END_RANGE = 0, /* reached the range's other end (or left the range after a fold) */
+    DS_WAVE_END_CEASES,    /* the wave ceases to exist: no corrector step converges down to the
+                              smallest step, omega tends to 0, or the delay law refuses the value */
+    DS_WAVE_END_POINTS     /* the point budget was spent */
+} ds_wave_cont_end;
+
+/* How the wave first stops being stable along the branch. */
+typedef enum {
+    DS_WAVE_LOSS_NONE = 0, /* stable at every point (or no stability callback) */
+    DS_WAVE_LOSS_FOLD,     /* at a fold (a real root through 0) */
+    DS_WAVE_LOSS_HOPF,     /* a complex pair crosses (refined by bisection in the parameter) */
+    DS_WAVE_LOSS_REAL,     /* a real root crosses away from a fold (a branch point) */
+    DS_WAVE_LOSS_CEASES,   /* stable up to where the wave ceases to exist */
+    DS_WAVE_LOSS_START     /* already unstable at the start */
+} ds_wave_loss;
+
+/* "range", "ceases", "points"; "none", "fold", "hopf", "real", "ceases", "start". */
+DS_API const char *ds_wave_cont_end_name(ds_wave_cont_end end);
+DS_API const char *ds_wave_loss_name(ds_wave_loss loss);
+
+#define DS_WAVE_MAX_EVENTS 32 /* folds and Hopf points kept */
+
+typedef struct {
+    size_t npoints;
+    ds_wave_cont_point *points; /* owned: ds_wave_cont_result_release */
+    size_t nfolds, nhopf;
+    double folds[DS_WAVE_MAX_EVENTS]; /* refined parameter values (relative 1e-8) */
+    double hopf[DS_WAVE_MAX_EVENTS];
+    ds_wave_cont_end end;
+    ds_wave_loss loss;
+    double param_c; /* where the wave stops being stable (loss != NONE), else NaN */
+    ds_wave last;   /* the wave at the last point (owned) */
+} ds_wave_cont_result;
+
+/* Continues the wave of p in o->param from o->from to o->to (p's own value of the parameter is
+ * replaced by from): start is a guess at from (any ds_wave of p.n agents, converged or a start;
+ * Newton polishes it first, and its failure is the call's DS_ERR_NOT_FOUND). Pseudo-arclength
+ * steps in (rho, omega, param) with the state's part weighted by 1/(2N + 1) (so that a step is
+ * about its change of the parameter), a predictor along the tangent, the corrector with the
+ * exact Jacobian in (rho, omega) and the parameter's column by central differences of the
+ * residual (step 1e-6 (1 + |param|), one-sided at the range's lower bound of the parameter;
+ * the corrector converges to G = 0 whatever that column's O(h^2) error). Step control: x1.5
+ * after a step of <= 3 iterations, halved after a failed one. A fold is a sign change of the
+ * tangent's parameter component, refined by secant steps on it. DS_ERR_INVALID (msg) for bad
+ * options or parameters (ds_wave_system_from_params's refusals), DS_ERR_NOMEM; a continuation
+ * that stops early is DS_OK with its end. */
+DS_API ds_status ds_wave_continue(const ds_params *p, const ds_wave *start,
+                                  const ds_wave_cont_options *o, ds_wave_cont_result *out,
+                                  char *msg, size_t msg_len);
+DS_API void ds_wave_cont_result_release(ds_wave_cont_result *r);
+
+/* ---------------------------------------------------------------- the spectrum of a rotating wave
+ *
+ * The linearisation about a rotating wave r_i(t) = c + R(omega t) rho_i, written in the co-rotating
+ * frame r_i = c + R(omega t)(rho_i + x_i), is the autonomous linear DDE (docs/analysis.md,
+ * "Rotating waves: the linearisation and its spectrum")
+ *
+ *   x_i'' + 2 omega J x_i' - omega^2 x_i = S_i (x_i' + omega J x_i)
+ *                                        - sum_j W_ij (x_i - R(-omega tau_ij) x_j(t - tau_ij)),
+ *   S_i = (alpha - beta omega^2 |rho_i|^2) I - 2 beta omega^2 (J rho_i)(J rho_i)^T,
+ *
+ * whose characteristic matrix Delta(lambda) (2n x 2n, x = e^{lambda t} v) is
+ *
+ *   Delta_ii = lambda^2 I + lambda (2 omega J - S_i) - omega^2 I - omega S_i J + d_i I,
+ *   Delta_ij = -W_ij e^{-lambda tau_ij} R(-omega tau_ij)  (j != i),   d_i = sum_{j != i} W_ij.
+ *
+ * Its trivial roots are 0 (rotation: v_i = J rho_i) and +-i omega (translation: v_i = (1, -+i)).
+ * Vectors v are 2n complex numbers, v[2i], v[2i + 1] the x and y components of agent i's
+ * displacement in the co-rotating frame; the perturbed wave is
+ * r_i(t) = c + R(omega t)(rho_i + eps Re(e^{lambda t} v_i)). rho is n*2 doubles (x, y). */
+
+/* Delta(lambda) and dDelta/dlambda (either may be NULL), 2n x 2n row-major, entry
+ * (2i + a, 2j + b). DS_ERR_INVALID for a NULL sys, rho or n < 2 (nothing checked beyond; see
+ * ds_wave_spectrum for the full checks). Cost O(n^2). */
+DS_API ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, double omega,
+                                     double _Complex lambda, double _Complex *delta,
+                                     double _Complex *ddelta);
+
+/* The relative residual of the wave equations
+ *   -omega^2 rho_i - (alpha - beta omega^2 |rho_i|^2) omega J rho_i
+ *     + sum_j W_ij (rho_i - R(-omega tau_ij) rho_j) = 0:
+ * max_i |res_i| / (1 + max_i (omega^2 |rho_i| + |alpha - beta omega^2 |rho_i|^2| |omega| |rho_i|
+ * + sum_j W_ij (|rho_i| + |rho_j|))). Returns NaN for invalid input (NULL, n < 2). */
+DS_API double ds_wave_residual(const ds_wave_system *sys, const double *rho, double omega);
+
+#define DS_WAVE_SPECTRUM_MAX_ROOTS 200
+
+typedef struct {
+    size_t roots;      /* K, the non-trivial roots listed (distinct; a conjugate pair is two),
+                          1 .. DS_WAVE_SPECTRUM_MAX_ROOTS; default 20 */
+    double wave_tol;   /* the largest accepted ds_wave_residual of the wave; default 1e-8 */
+    double spacing;    /* the distance between the expansion points of the starting values, in
+                          units of 1 / tau_max; 0 = default 1 (docs/analysis.md) */
+} ds_wave_spectrum_params;
+
+DS_API ds_wave_spectrum_params ds_wave_spectrum_params_default(void);
+
+typedef enum {
+    DS_WAVE_ROOT_NONTRIVIAL = 0,
+    DS_WAVE_ROOT_ROTATION,   /* lambda = 0 */
+    DS_WAVE_ROOT_TRANSLATION /* lambda = +-i omega */
+} ds_wave_root_kind;
+
+typedef struct {
+    double _Complex lambda;
+    int multiplicity;       /* the dimension of the kernel of Delta(lambda) (singular values
+                               <= 1e-9 of the largest); a trivial root with multiplicity m > 1
+                               coincides with m - 1 non-trivial roots */
+    ds_wave_root_kind kind; /* trivial roots identified within 1e-7 (1 + |omega|) */
+    double residual;        /* smallest over largest singular value of Delta(lambda) */
+} ds_wave_root;
+
+typedef struct {
+    size_t count;        /* roots stored: the trivial ones found, then the K rightmost
+                            non-trivial, all sorted by Re descending (then Im descending) */
+    ds_wave_root root[DS_WAVE_SPECTRUM_MAX_ROOTS + 3];
+    int unstable;        /* GUARANTEED: the non-trivial roots with Re lambda > 0, counted with
+                            multiplicity, by the argument principle on the right half-disc of
+                            radius 1.05 bound + 0.01 (trivial factors divided out) */
+    int listed_unstable; /* the same count from the listed roots (equal to unstable: checked) */
+    double bound;        /* every root with Re lambda >= 0 has |lambda| <= bound */
+    double wave_residual;  /* ds_wave_residual of the input wave */
+    long evaluations;      /* LU factorisations of Delta on the contour */
+    int expansions;        /* expansion points used for the starting values */
+} ds_wave_spectrum_result;
+
+/* The rightmost p->roots non-trivial roots of det Delta(lambda) = 0 with multiplicities, the
+ * trivial roots flagged, and the guaranteed count of unstable roots. Starting values: the
+ * eigenvalues of local quadratic eigenproblems (e^{-lambda tau} linearised about expansion points
+ * on a grid along the imaginary axis and, as far as needed for K roots, to its left), each refined
+ * by nonlinear inverse iteration on Delta(lambda) v = 0 to full precision.
+ * vectors: NULL, or room for (DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * 2n complex numbers; row k (2n
+ * entries, unit 2-norm) is an eigenvector of root k. p NULL: the defaults. msg (may be NULL)
+ * gets a one-line reason on failure.
+ * DS_ERR_INVALID: NULL sys, rho or out, n < 2, alpha < 0, beta <= 0, repulsion > 0 (not
+ * linearised), a non-finite or negative weight or delay, omega zero or non-finite, a residual of
+ * the wave above wave_tol, or p out of range. DS_ERR_NOT_FOUND: a root on or next to the
+ * imaginary axis (the count cannot be certified), or the listed roots in Re > 0 disagree with the
+ * argument principle's count (never wrong roots). DS_ERR_NOMEM, DS_ERR_EXTERNAL (LAPACK).
+ * cancel (may be NULL; reason may be NULL only then) is polled before each expansion, each
+ * refinement and every 64 evaluations of the contour: a nonzero return gives DS_OK with *reason
+ * DS_STOP_INTERRUPTED and *out cleared. */
+DS_API ds_status ds_wave_spectrum(const ds_wave_system *sys, const double *rho, double omega,
+                                  const ds_wave_spectrum_params *p, ds_wave_spectrum_result *out,
+                                  double _Complex *vectors, ds_cancel_fn cancel, void *ctx,
+                                  ds_stop_reason *reason, char *msg, size_t msg_len);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,360 @@
+/*
+ * wave_spectrum.c - the rightmost roots of det Delta(lambda) = 0 of a rotating wave, their
+ * multiplicities and the guaranteed count of its unstable roots (docs/analysis.md, "Rotating
+ * waves: the linearisation and its spectrum"). The roots come from wave_search.c.
+ *
+ * The count: the zeros of g(lambda) = det Delta(lambda) / (lambda (lambda^2 + omega^2)) in the
+ * right half-disc of radius 1.05 bound + 0.01 (bound: ds__wave_bound at Re >= 0; the trivial
+ * factors divided out analytically) are the winding number along its boundary of
+ *   g(lambda) (lambda + c)^{d + 3 - 4n} / prod_k (lambda - lambda_k)^{m_k}
+ * plus the roots lambda_k found inside (with the multiplicities m_k used, d their total over
+ * all roots found): dividing by the roots found leaves the count exact whatever was found, and
+ * makes the function turn slowly next to them; (lambda + c) has its zero at -c < 0, outside,
+ * and makes the function tend to a constant far away. det Delta comes from the LU factorisation
+ * (zgetrf), its argument summed from the pivots; the boundary is sampled with a step halved
+ * until the argument turns by less than 0.3 rad between samples (as ds_char_eq_count_zeros).
+ * A root on or within 1e-10 of the imaginary axis, or a contour that does not close on an
+ * integer, fails with DS_ERR_NOT_FOUND: never a wrong count.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include "wave_impl.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DS_PI 3.14159265358979323846
+
+/* The most evaluations of det Delta along the contour. */
+#define MAX_EVALS 400000L
+/* A non-trivial root within AXIS_TOL (1 + |lambda|) of the imaginary axis cannot be counted as
+ * stable or unstable: far above the refined roots' error, far below any growth rate measured. */
+#define AXIS_TOL 1e-10
+
+ds_wave_spectrum_params ds_wave_spectrum_params_default(void) {
+    ds_wave_spectrum_params p = {.roots = 20, .wave_tol = 1e-8, .spacing = 1.0};
+    return p;
+}
+
+/* ---------------------------------------------------------------- the count */
+
+/* The contour's function: g(z) / prod_k (z - f_k)^{m_k} over the non-trivial roots found (both
+ * members of a pair) times (z + cshift)^{deg} with deg = deflated + 3 - 4n (file comment). */
+typedef struct {
+    double cshift;
+    double deg;
+} contour_fn;
+
+/* log of the contour's function at z, up to multiples of 2 pi i; z within 1e-7 (1 + |omega|) of
+ * a trivial root is moved to that distance along the imaginary axis (the function is analytic
+ * there, so its argument is continuous). 1 where Delta(z) is exactly singular, -1 on a LAPACK
+ * failure. */
+static int log_g(ds__wave_ctx *c, const contour_fn *g, double _Complex z, double _Complex *lg) {
+    double w = fabs(c->omega), d = 1e-7 * (1.0 + w);
+    const double _Complex t[3] = {0.0, I * w, -I * w};
+    for (int k = 0; k < 3; k++)
+        if (cabs(z - t[k]) < d)
+            z = t[k] + (cimag(z) >= cimag(t[k]) ? I * d : -I * d);
+    c->evals++;
+    int f = ds__wave_factor(c, z, 0);
+    if (f)
+        return f;
+    double _Complex s = 0.0;
+    size_t m = c->m;
+    for (size_t k = 0; k < m; k++) {
+        s += clog(c->D[k * m + k]);
+        if (c->ipiv[k] != (lapack_int)(k + 1))
+            s += I * DS_PI;
+    }
+    s -= clog(z) + clog(z - I * w) + clog(z + I * w);
+    for (size_t k = 0; k < c->nfound; k++) {
+        const ds__wave_found *r = &c->found[k];
+        if (ds__wave_trivial_kind(c, r->z))
+            continue;
+        s -= r->mult * clog(z - r->z);
+        if (cimag(r->z) > 0.0)
+            s -= r->mult * clog(z - conj(r->z));
+    }
+    *lg = s + g->deg * clog(z + g->cshift);
+    return 0;
+}
+
+static double wrap(double a) {
+    return a - 2.0 * DS_PI * floor((a + DS_PI) / (2.0 * DS_PI));
+}
+
+/* The point at t in [0, 1] of segment seg: 0, the imaginary axis from i R down to -i R; 1, the
+ * arc R e^{i(-pi/2 + pi t)}. */
+static double _Complex contour_at(int seg, double R, double t) {
+    return seg == 0 ? I * R * (1.0 - 2.0 * t) : R * cexp(I * (-0.5 * DS_PI + DS_PI * t));
+}
+
+/* The change of the argument along segment seg, in steps halved until it turns by less than
+ * 0.3 rad between samples. */
+static ds_status winding(ds__wave_ctx *c, const contour_fn *g, int seg, double R, double *turn) {
+    double t = 0.0, h = 1e-3, total = 0.0;
+    double _Complex lp, ln;
+    int f = log_g(c, g, contour_at(seg, R, 0.0), &lp);
+    while (f == 0 && t < 1.0) {
+        if (c->evals >= MAX_EVALS)
+            return DS_ERR_NOT_FOUND;
+        if (c->evals % 64 == 0 && ds__wave_cancelled(c))
+            return DS_OK;
+        double tn = fmin(1.0, t + h);
+        f = log_g(c, g, contour_at(seg, R, tn), &ln);
+        if (f)
+            break;
+        double da = wrap(cimag(ln - lp));
+        if (fabs(da) > 0.3) {
+            h *= 0.5;
+            if (h < 1e-12)
+                return DS_ERR_NOT_FOUND;
+            continue;
+        }
+        total += da;
+        lp = ln;
+        t = tn;
+        h = fmin(1.5 * h, 0.02);
+    }
+    *turn = total;
+    return f < 0 ? DS_ERR_EXTERNAL : f > 0 ? DS_ERR_NOT_FOUND : DS_OK;
+}
+
+/* The zeros of det Delta / (lambda (lambda^2 + omega^2)) in the right half-disc of radius R:
+ * the winding number of the deflated function plus the deflated roots inside. */
+static ds_status count_unstable(ds__wave_ctx *c, double R, int *count) {
+    /* cshift: minus the mean of the 4n roots of det(lambda^2 I + lambda B + C) (their sum is
+     * -tr B), at least 0.1 (it only has to be > 0). */
+    double trB = 0.0;
+    for (size_t i = 0; i < c->sys->n; i++) {
+        double B[4], C[4];
+        ds__wave_diag_parts(c->sys, c->rho, c->omega, i, B, C);
+        trB += B[0] + B[3];
+    }
+    int deflated = 0, inside = 0;
+    for (size_t k = 0; k < c->nfound; k++) {
+        const ds__wave_found *r = &c->found[k];
+        if (ds__wave_trivial_kind(c, r->z))
+            continue;
+        int d = r->mult * (cimag(r->z) > 0.0 ? 2 : 1);
+        deflated += d;
+        if (creal(r->z) > 0.0 && cabs(r->z) < R)
+            inside += d;
+    }
+    contour_fn g = {fmax(0.1, trB / (double)(2 * c->m)), (double)deflated + 3.0 - 2.0 * c->m};
+    double t0 = 0.0, t1 = 0.0;
+    ds_status st = winding(c, &g, 0, R, &t0);
+    if (st == DS_OK && !c->stopped)
+        st = winding(c, &g, 1, R, &t1);
+    if (st != DS_OK || c->stopped)
+        return st;
+    double k = (t0 + t1) / (2.0 * DS_PI);
+    if (fabs(k - round(k)) > 0.05)
+        return DS_ERR_NOT_FOUND;
+    *count = (int)lround(k) + inside;
+    return DS_OK;
+}
+
+/* ---------------------------------------------------------------- the result */
+
+static int found_desc(const void *pa, const void *pb) {
+    const ds__wave_found *x = pa, *y = pb;
+    if (creal(x->z) != creal(y->z))
+        return creal(x->z) > creal(y->z) ? -1 : 1;
+    return cimag(x->z) > cimag(y->z) ? -1 : (cimag(x->z) < cimag(y->z) ? 1 : 0);
+}
+
+/* Sorts the found roots and computes the multiplicity of those listed and of those in Re > 0;
+ * DS_ERR_NOT_FOUND for a non-trivial root on the imaginary axis (or a multiple trivial one). */
+static ds_status multiplicities(ds__wave_ctx *c, size_t K, char *msg, size_t len) {
+    qsort(c->found, c->nfound, sizeof *c->found, found_desc);
+    size_t listed = 0;
+    for (size_t i = 0; i < c->nfound; i++) {
+        ds__wave_found *f = &c->found[i];
+        int kind = ds__wave_trivial_kind(c, f->z);
+        if (!kind && listed >= K && creal(f->z) <= 0.0)
+            continue;
+        if (ds__wave_kernel(c, f->z, &f->residual, &f->mult))
+            return DS_ERR_EXTERNAL;
+        if (!kind)
+            listed += cimag(f->z) > 0.0 ? 2 : 1;
+        if ((!kind && fabs(creal(f->z)) <= AXIS_TOL * (1.0 + cabs(f->z))) ||
+            (kind && f->mult > 1)) {
+            if (msg && len)
+                snprintf(msg, len,
+                         "a root lies on the imaginary axis at %.6g%+.6gi: the count of unstable "
+                         "roots cannot be certified",
+                         creal(f->z), cimag(f->z));
+            return DS_ERR_NOT_FOUND;
+        }
+    }
+    return DS_OK;
+}
+
+static void push(ds_wave_spectrum_result *out, double _Complex z, const ds__wave_found *f,
+                 int kind) {
+    ds_wave_root r = {z, f->mult, (ds_wave_root_kind)kind, f->residual};
+    out->root[out->count++] = r;
+}
+
+static int root_desc(const void *pa, const void *pb) {
+    const ds_wave_root *x = pa, *y = pb;
+    if (creal(x->lambda) != creal(y->lambda))
+        return creal(x->lambda) > creal(y->lambda) ? -1 : 1;
+    return cimag(x->lambda) > cimag(y->lambda) ? -1 : (cimag(x->lambda) < cimag(y->lambda));
+}
+
+/* The listing (sorted found roots): the trivial roots, then the K rightmost non-trivial
+ * (conjugates expanded), by Re descending; the count of the roots found in Re > 0. */
+static void assemble(ds__wave_ctx *c, size_t K, ds_wave_spectrum_result *out) {
+    size_t listed = 0;
+    out->listed_unstable = 0;
+    for (size_t i = 0; i < c->nfound; i++) {
+        const ds__wave_found *f = &c->found[i];
+        int kind = ds__wave_trivial_kind(c, f->z), pair = cimag(f->z) > 0.0;
+        if (!kind && creal(f->z) > 0.0)
+            out->listed_unstable += f->mult * (pair ? 2 : 1);
+        if (kind) {
+            push(out, f->z, f, kind);
+            if (pair)
+                push(out, conj(f->z), f, kind);
+            continue;
+        }
+        for (int s = 0; s <= pair && listed < K; s++, listed++)
+            push(out, s ? conj(f->z) : f->z, f, kind);
+    }
+    qsort(out->root, out->count, sizeof *out->root, root_desc);
+}
+
+/* Eigenvectors of the listed roots (inverse iteration at the root itself). */
+static ds_status vectors_of(ds__wave_ctx *c, const ds_wave_spectrum_result *out,
+                            double _Complex *vec) {
+    size_t m = c->m;
+    for (size_t k = 0; k < out->count; k++) {
+        int cj = cimag(out->root[k].lambda) < 0.0;
+        double _Complex z = cj ? conj(out->root[k].lambda) : out->root[k].lambda;
+        if (ds__wave_refine(c, &z, INFINITY, NULL) < 0)
+            return DS_ERR_EXTERNAL;
+        for (size_t r = 0; r < m; r++)
+            vec[k * m + r] = cj ? conj(c->v[r]) : c->v[r];
+    }
+    return DS_OK;
+}
+
+static ds_status check_all(const ds_wave_system *sys, const double *rho, double omega,
+                           const ds_wave_spectrum_params *p, ds_wave_spectrum_result *out,
+                           ds_cancel_fn cancel, ds_stop_reason *reason, char *msg, size_t len) {
+    if (!out || (cancel && !reason)) {
+        if (msg && len)
+            snprintf(msg, len, "no result, or a cancel callback without a reason");
+        return DS_ERR_INVALID;
+    }
+    ds_status st = ds__wave_check(sys, rho, omega, msg, len);
+    if (st != DS_OK)
+        return st;
+    if (p->roots < 1 || p->roots > DS_WAVE_SPECTRUM_MAX_ROOTS || !isfinite(p->wave_tol) ||
+        !(p->wave_tol > 0.0) || !isfinite(p->spacing) || p->spacing < 0.0) {
+        if (msg && len)
+            snprintf(msg, len, "roots must be in 1..%d, wave_tol > 0 and spacing >= 0",
+                     DS_WAVE_SPECTRUM_MAX_ROOTS);
+        return DS_ERR_INVALID;
+    }
+    double res = ds_wave_residual(sys, rho, omega);
+    if (!(res <= p->wave_tol)) {
+        if (msg && len)
+            snprintf(msg, len, "the wave's residual %.3g exceeds wave_tol %.3g: not a wave", res,
+                     p->wave_tol);
+        return DS_ERR_INVALID;
+    }
+    return DS_OK;
+}
+
+static ds_status wave_ctx_alloc(ds__wave_ctx *c, size_t n) {
+    size_t m = 2 * n;
+    c->m = m;
+    c->D = malloc(m * m * sizeof *c->D);
+    c->dD = malloc(m * m * sizeof *c->dD);
+    c->x = malloc(4 * m * sizeof *c->x);
+    c->v = c->x ? c->x + m : NULL;
+    c->u = c->x ? c->x + 2 * m : NULL;
+    c->w = c->x ? c->x + 3 * m : NULL;
+    c->sv = malloc(2 * m * sizeof *c->sv);
+    c->ipiv = malloc(m * sizeof *c->ipiv);
+    c->found = malloc(DS__WAVE_MAX_FOUND * sizeof *c->found);
+    return c->D && c->dD && c->x && c->sv && c->ipiv && c->found ? DS_OK : DS_ERR_NOMEM;
+}
+
+static void wave_ctx_free(ds__wave_ctx *c) {
+    free(c->D);
+    free(c->dD);
+    free(c->x);
+    free(c->sv);
+    free(c->ipiv);
+    free(c->found);
+}
+
+/* Search, multiplicities, count and listing; the status and message of ds_wave_spectrum. */
+static ds_status compute(ds__wave_ctx *c, const ds_wave_spectrum_params *p,
+                         ds_wave_spectrum_result *out, char *msg, size_t len) {
+    ds_status st = ds__wave_search(c, p, &out->expansions);
+    if (st == DS_OK && !c->stopped)
+        st = multiplicities(c, p->roots, msg, len);
+    if (st == DS_OK && !c->stopped) {
+        st = count_unstable(c, 1.05 * out->bound + 0.01, &out->unstable);
+        if (st == DS_ERR_NOT_FOUND && msg && len)
+            snprintf(msg, len,
+                     "the argument principle did not close (a root next to the "
+                     "imaginary axis): the count cannot be certified");
+    }
+    out->evaluations = c->evals;
+    if (st != DS_OK || c->stopped)
+        return st;
+    assemble(c, p->roots, out);
+    if (out->listed_unstable != out->unstable) {
+        if (msg && len)
+            snprintf(msg, len,
+                     "the roots found in Re > 0 (%d) disagree with the argument principle's "
+                     "count (%d)",
+                     out->listed_unstable, out->unstable);
+        return DS_ERR_NOT_FOUND;
+    }
+    return DS_OK;
+}
+
+ds_status ds_wave_spectrum(const ds_wave_system *sys, const double *rho, double omega,
+                           const ds_wave_spectrum_params *pp, ds_wave_spectrum_result *out,
+                           double _Complex *vectors, ds_cancel_fn cancel, void *ctx,
+                           ds_stop_reason *reason, char *msg, size_t msg_len) {
+    ds_wave_spectrum_params p = pp ? *pp : ds_wave_spectrum_params_default();
+    if (p.spacing == 0.0)
+        p.spacing = 1.0;
+    if (msg && msg_len)
+        msg[0] = '\0';
+    ds_status st = check_all(sys, rho, omega, &p, out, cancel, reason, msg, msg_len);
+    if (st != DS_OK)
+        return st;
+    memset(out, 0, sizeof *out);
+    if (reason)
+        *reason = DS_STOP_FINISHED;
+    out->wave_residual = ds_wave_residual(sys, rho, omega);
+    out->bound = ds__wave_bound(sys, rho, omega, 0.0);
+    ds__wave_ctx c = {.sys = sys, .rho = rho, .omega = omega, .cancel = cancel, .cancel_ctx = ctx};
+    st = wave_ctx_alloc(&c, sys->n);
+    if (st == DS_OK && !ds__wave_cancelled(&c))
+        st = compute(&c, &p, out, msg, msg_len);
+    if (st == DS_OK && !c.stopped && vectors)
+        st = vectors_of(&c, out, vectors);
+    if (c.stopped) {
+        memset(out, 0, sizeof *out);
+        *reason = DS_STOP_INTERRUPTED;
+        st = DS_OK;
+    } else if (st == DS_ERR_EXTERNAL && msg && msg_len)
+        snprintf(msg, msg_len, "LAPACK failed");
+    else if (st == DS_ERR_NOMEM && msg && msg_len)
+        snprintf(msg, msg_len, "out of memory");
+    wave_ctx_free(&c);
+    return st;
+}
