@@ -139,7 +139,7 @@ static const cli_use wave_uses[] = {
      "modulation,noise,signal-speed,box,initial-velocity,seed,delay-seed"},
     {&cli_group_integrator, "dt,t-end"},
     {&wave_group, NULL},
-    {&cli_group_output, "json,quiet"},
+    {&cli_group_output, "json,quiet,force"},
 };
 
 const cli_command cli_cmd_wave = {

@@ -31,8 +31,8 @@ static const cli_spec_row history_rows[] = {
     {"zero", DS_HISTORY_ZERO, {{NULL, 0, CLI_KEY_DOUBLE}}, NULL},
     {"wave", DS_HISTORY_CALLBACK, {{NULL, 0, CLI_KEY_DOUBLE}}, ""},
 };
-static const cli_spec_table history_spec = {"history", history_rows, CLI_COUNT(history_rows),
-                                            sizeof(ds_history_kind), 0};
+static const cli_spec_table history_spec = {
+    "history", history_rows, CLI_COUNT(history_rows), sizeof(ds_history_kind), 0, NULL};
 static const char *const draws_names[] = {"pair", "ordered", "receiver", NULL};
 static const int draws_values[] = {0, 1, 2}; /* ds_params.asymmetric_draws */
 
