@@ -72,7 +72,10 @@ int ds__wave_refine(ds__wave_ctx *c, double _Complex *z, double limit, const dou
 int ds__wave_kernel(ds__wave_ctx *c, double _Complex z, double *residual, int *mult);
 /* DS_WAVE_ROOT_* of z (within 1e-7 (1 + |omega|)). */
 int ds__wave_trivial_kind(const ds__wave_ctx *c, double _Complex z);
-/* The starting values and their refinement until K roots are found (wave_search.c). */
-ds_status ds__wave_search(ds__wave_ctx *c, const ds_wave_spectrum_params *p, int *expansions);
+/* The starting values and their refinement (wave_search.c): right = 0, the columns Re <= 0 until
+ * K roots are found; right = 1, the columns Re > 0 within the bound. Adds the expansion points
+ * used to *expansions. */
+ds_status ds__wave_search(ds__wave_ctx *c, const ds_wave_spectrum_params *p, int right,
+                          int *expansions);
 
 #endif /* DS_WAVE_IMPL_H */

@@ -372,18 +372,47 @@ static ds_status columns(ds__wave_ctx *c, arnoldi_ws *a, const ds_wave_spectrum_
     return DS_OK;
 }
 
-ds_status ds__wave_search(ds__wave_ctx *c, const ds_wave_spectrum_params *p, int *expansions) {
+/* The columns Re = h, 2h, ... right of the axis, up to the bound on |lambda| for Re >= 0 (every
+ * candidate refined): asked for only when the count finds more unstable roots than the left
+ * columns did. */
+static ds_status right_columns(ds__wave_ctx *c, arnoldi_ws *a, const ds_wave_spectrum_params *p,
+                               int *expansions) {
+    double tmax = ds__wave_tau_max(c->sys);
+    if (tmax == 0.0)
+        return DS_OK; /* the companion was exact: nothing more to find */
+    double h = p->spacing / tmax, trust = 0.75 * h;
+    double R = ds__wave_bound(c->sys, c->rho, c->omega, 0.0), limit = 4.0 * R + 10.0;
+    for (int col = 1; h * col - trust <= R; col++) {
+        double x = h * col, e = fmax(0.0, x - trust), Y = sqrt(fmax(0.0, R * R - e * e));
+        a->ncand = 0;
+        for (int row = -1; row * h <= Y + trust; row++) {
+            if (ds__wave_cancelled(c))
+                return DS_OK;
+            (*expansions)++;
+            ds_status st = expansion(c, a, x + I * (h * (row + ROW_OFFSET)), trust);
+            if (st != DS_OK)
+                return st;
+        }
+        ds_status st = refine_column(c, a, (size_t)-1, h, limit);
+        if (st != DS_OK || c->stopped)
+            return st;
+    }
+    return DS_OK;
+}
+
+ds_status ds__wave_search(ds__wave_ctx *c, const ds_wave_spectrum_params *p, int right,
+                          int *expansions) {
     arnoldi_ws a = {0};
     a.q = 2 * c->m;
     a.kmax = a.q;
-    *expansions = 0;
     a.V = malloc((a.kmax + 1) * a.q * sizeof *a.V);
     a.H = malloc((a.kmax + 1) * a.kmax * sizeof *a.H);
     a.Hs = malloc(a.kmax * a.kmax * sizeof *a.Hs);
     a.ritz = malloc(a.kmax * sizeof *a.ritz);
     a.S = malloc(a.kmax * a.kmax * sizeof *a.S);
-    ds_status st =
-        a.V && a.H && a.Hs && a.ritz && a.S ? columns(c, &a, p, expansions) : DS_ERR_NOMEM;
+    ds_status st = !(a.V && a.H && a.Hs && a.ritz && a.S) ? DS_ERR_NOMEM
+                   : right                                ? right_columns(c, &a, p, expansions)
+                                                          : columns(c, &a, p, expansions);
     free(a.S);
     free(a.cvec);
     free(a.V);

@@ -296,10 +296,11 @@ static void wave_ctx_free(ds__wave_ctx *c) {
     free(c->found);
 }
 
-/* Search, multiplicities, count and listing; the status and message of ds_wave_spectrum. */
+/* Search, multiplicities, count and listing; the status and message of ds_wave_spectrum. The
+ * columns right of the axis are searched only when the count holds more roots than were found. */
 static ds_status compute(ds__wave_ctx *c, const ds_wave_spectrum_params *p,
                          ds_wave_spectrum_result *out, char *msg, size_t len) {
-    ds_status st = ds__wave_search(c, p, &out->expansions);
+    ds_status st = ds__wave_search(c, p, 0, &out->expansions);
     if (st == DS_OK && !c->stopped)
         st = multiplicities(c, p->roots, msg, len);
     if (st == DS_OK && !c->stopped) {
@@ -309,10 +310,20 @@ static ds_status compute(ds__wave_ctx *c, const ds_wave_spectrum_params *p,
                      "the argument principle did not close (a root next to the "
                      "imaginary axis): the count cannot be certified");
     }
+    if (st == DS_OK && !c->stopped) {
+        assemble(c, p->roots, out);
+        if (out->listed_unstable != out->unstable) {
+            st = ds__wave_search(c, p, 1, &out->expansions);
+            if (st == DS_OK && !c->stopped)
+                st = multiplicities(c, p->roots, msg, len);
+            out->count = 0;
+            if (st == DS_OK && !c->stopped)
+                assemble(c, p->roots, out);
+        }
+    }
     out->evaluations = c->evals;
     if (st != DS_OK || c->stopped)
         return st;
-    assemble(c, p->roots, out);
     if (out->listed_unstable != out->unstable) {
         if (msg && len)
             snprintf(msg, len,
