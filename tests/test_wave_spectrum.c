@@ -263,10 +263,13 @@ static void check_blocks(size_t n, double a, double tau, int expect_unstable) {
                  res->listed_unstable == unstable,
              name, "count %d, listed %d, blocks %d, expected %d", res->unstable,
              res->listed_unstable, unstable, expect_unstable);
+    size_t first = 0;
+    while (first + 1 < res->count && res->root[first].kind != DS_WAVE_ROOT_NONTRIVIAL)
+        first++;
     printf("  N %zu a %g tau %g: omega %.10f, %zu roots, rightmost non-trivial %.10f%+.10fi, "
            "unstable %d, %ld contour evaluations\n",
-           n, a, tau, w.omega, res->count, creal(res->root[3].lambda), cimag(res->root[3].lambda),
-           res->unstable, res->evaluations);
+           n, a, tau, w.omega, res->count, creal(res->root[first].lambda),
+           cimag(res->root[first].lambda), res->unstable, res->evaluations);
     free(res);
     wave_free(&w);
 }

@@ -8,8 +8,9 @@
  * factors divided out analytically) are the winding number along its boundary of
  *   g(lambda) (lambda + c)^{d + 3 - 4n} / prod_k (lambda - lambda_k)^{m_k}
  * plus the roots lambda_k found inside (with the multiplicities m_k used, d their total over
- * all roots found): dividing by the roots found leaves the count exact whatever was found, and
- * makes the function turn slowly next to them; (lambda + c) has its zero at -c < 0, outside,
+ * all roots found; the function is real on the real axis, so the upper half of the boundary,
+ * twice, gives the winding): dividing by the roots found leaves the count exact whatever was found,
+ * and makes the function turn slowly next to them; (lambda + c) has its zero at -c < 0, outside,
  * and makes the function tend to a constant far away. det Delta comes from the LU factorisation
  * (zgetrf), its argument summed from the pivots; the boundary is sampled with a step halved
  * until the argument turns by less than 0.3 rad between samples (as ds_char_eq_count_zeros).
@@ -86,10 +87,10 @@ static double wrap(double a) {
     return a - 2.0 * DS_PI * floor((a + DS_PI) / (2.0 * DS_PI));
 }
 
-/* The point at t in [0, 1] of segment seg: 0, the imaginary axis from i R down to -i R; 1, the
- * arc R e^{i(-pi/2 + pi t)}. */
+/* The point at t in [0, 1] of segment seg: 0, the imaginary axis from i R down to 0; 1, the
+ * quarter arc R e^{i pi t / 2} from R to i R. */
 static double _Complex contour_at(int seg, double R, double t) {
-    return seg == 0 ? I * R * (1.0 - 2.0 * t) : R * cexp(I * (-0.5 * DS_PI + DS_PI * t));
+    return seg == 0 ? I * R * (1.0 - t) : R * cexp(I * (0.5 * DS_PI * t));
 }
 
 /* The change of the argument along segment seg, in steps halved until it turns by less than
@@ -145,13 +146,16 @@ static ds_status count_unstable(ds__wave_ctx *c, double R, int *count) {
             inside += d;
     }
     contour_fn g = {fmax(0.1, trB / (double)(2 * c->m)), (double)deflated + 3.0 - 2.0 * c->m};
+    /* Delta(conj z) = conj Delta(z), and the deflation and (z + c) are symmetric too: the
+     * function is real on the real axis and its turning along the lower half of the boundary
+     * equals that along the upper half, from R over the arc to i R and down the axis to 0. */
     double t0 = 0.0, t1 = 0.0;
-    ds_status st = winding(c, &g, 0, R, &t0);
+    ds_status st = winding(c, &g, 1, R, &t1);
     if (st == DS_OK && !c->stopped)
-        st = winding(c, &g, 1, R, &t1);
+        st = winding(c, &g, 0, R, &t0);
     if (st != DS_OK || c->stopped)
         return st;
-    double k = (t0 + t1) / (2.0 * DS_PI);
+    double k = 2.0 * (t0 + t1) / (2.0 * DS_PI);
     if (fabs(k - round(k)) > 0.05)
         return DS_ERR_NOT_FOUND;
     *count = (int)lround(k) + inside;
