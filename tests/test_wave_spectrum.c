@@ -547,6 +547,26 @@ static void check_simulation(uint64_t *seed) {
             cabs(v[0] - v[2]) + cabs(v[1] - v[3]) > 0.1)
             pick = k;
     }
+    /* Every vector is a unit kernel vector: |Delta(lambda) v| below 1e-10 of the largest entry
+     * of Delta (the root's error 1e-13 (1 + |lambda|) times |Delta'| leaves that margin). */
+    double worst = 0.0;
+    for (size_t k = 0; k < res->count && st == DS_OK; k++) {
+        double _Complex Dm[36], *v = vec + k * 2 * n;
+        double top = 0.0, nv = 0.0;
+        ds_wave_char_matrix(&w.sys, w.rho, w.omega, res->root[k].lambda, Dm, NULL);
+        for (size_t q = 0; q < 36; q++)
+            top = fmax(top, cabs(Dm[q]));
+        for (size_t r = 0; r < 6; r++) {
+            double _Complex acc = 0.0;
+            for (size_t q = 0; q < 6; q++)
+                acc += Dm[r * 6 + q] * v[q];
+            worst = fmax(worst, cabs(acc) / top);
+            nv += creal(conj(v[r]) * v[r]);
+        }
+        worst = fmax(worst, fabs(nv - 1.0) * 1e-6);
+    }
+    tu_check(st == DS_OK && worst < 1e-10, "eigenvectors_are_kernel_vectors",
+             "worst |Delta v| / max |Delta_ij| %.3g", worst);
     if (!tu_check(pick < res->count, "simulation_mode", "no separating complex mode")) {
         free(vec);
         free(res);

@@ -67,6 +67,9 @@ int ds__wave_factor(ds__wave_ctx *c, double _Complex z, int with_derivative);
  * a fixed generic vector); the unit eigenvector in c->v. 0 on convergence within |z| <= limit,
  * 1 otherwise, -1 on a LAPACK failure. */
 int ds__wave_refine(ds__wave_ctx *c, double _Complex *z, double limit, const double _Complex *v0);
+/* A unit vector of the kernel of Delta(z) at a root z in c->v (three steps of inverse iteration at
+ * the fixed z); -1 on a LAPACK failure. */
+int ds__wave_null_vector(ds__wave_ctx *c, double _Complex z);
 /* Residual (smallest / largest singular value of Delta(z)) and kernel dimension; -1 on a LAPACK
  * failure. */
 int ds__wave_kernel(ds__wave_ctx *c, double _Complex z, double *residual, int *mult);

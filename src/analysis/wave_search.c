@@ -137,6 +137,21 @@ int ds__wave_refine(ds__wave_ctx *c, double _Complex *zp, double limit, const do
     return 1;
 }
 
+int ds__wave_null_vector(ds__wave_ctx *c, double _Complex z) {
+    int f = ds__wave_factor(c, z, 0);
+    if (f > 0) /* an exactly zero pivot: one rounding unit off the root */
+        f = ds__wave_factor(c, z + 2e-16 * (1.0 + cabs(z)), 0);
+    if (f)
+        return -1;
+    for (size_t k = 0; k < c->m; k++)
+        c->v[k] = 1.0 + 0.37 * sin(1.7 * (double)k + 0.3) + I * cos(2.3 * (double)k);
+    for (int it = 0; it < 3; it++) {
+        solve(c, c->v);
+        normalise(c->v, c->m);
+    }
+    return isfinite(creal(c->v[0])) && isfinite(cimag(c->v[0])) ? 0 : -1;
+}
+
 int ds__wave_trivial_kind(const ds__wave_ctx *c, double _Complex z) {
     double tol = 1e-7 * (1.0 + fabs(c->omega));
     if (cabs(z) <= tol)

@@ -233,14 +233,14 @@ static void assemble(ds__wave_ctx *c, size_t K, ds_wave_spectrum_result *out) {
     qsort(out->root, out->count, sizeof *out->root, root_desc);
 }
 
-/* Eigenvectors of the listed roots (inverse iteration at the root itself). */
+/* Eigenvectors of the listed roots (inverse iteration at the root itself, which stays put). */
 static ds_status vectors_of(ds__wave_ctx *c, const ds_wave_spectrum_result *out,
                             double _Complex *vec) {
     size_t m = c->m;
     for (size_t k = 0; k < out->count; k++) {
         int cj = cimag(out->root[k].lambda) < 0.0;
         double _Complex z = cj ? conj(out->root[k].lambda) : out->root[k].lambda;
-        if (ds__wave_refine(c, &z, INFINITY, NULL) < 0)
+        if (ds__wave_null_vector(c, z))
             return DS_ERR_EXTERNAL;
         for (size_t r = 0; r < m; r++)
             vec[k * m + r] = cj ? conj(c->v[r]) : c->v[r];
