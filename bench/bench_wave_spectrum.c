@@ -79,7 +79,7 @@ static void one(size_t n) {
     int reps = 0;
     do {
         ds_wave_char_matrix(&sys, rho, om, -0.3 + 1.7 * I, D, NULL);
-        LAPACKE_zgetrf(LAPACK_ROW_MAJOR, (lapack_int)m, (lapack_int)m, D, (lapack_int)m, piv);
+        LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, (lapack_int)m, (lapack_int)m, D, (lapack_int)m, piv);
         reps++;
     } while (bench_cpu_now() - l0 < 0.2);
     double lu = (bench_cpu_now() - l0) / reps;

@@ -13,6 +13,13 @@
  * (2 x 2 row-major). */
 void ds__wave_diag_parts(const ds_wave_system *sys, const double *rho, double omega, size_t i,
                          double B[4], double C[4]);
+/* rot[2k], rot[2k + 1] = cos, sin(omega tau_k) for the n*n delays (2 n^2 doubles). */
+void ds__wave_rotations(const ds_wave_system *sys, double omega, double *rot);
+/* ds_wave_char_matrix without its checks, with the rotations from ds__wave_rotations (rot may
+ * be NULL: computed), the layout row-major or, transposed, column-major: both the same numbers. */
+void ds__wave_char_matrix_rot(const ds_wave_system *sys, const double *rho, double omega,
+                              const double *rot, double _Complex lambda, double _Complex *delta,
+                              double _Complex *ddelta);
 /* DS_OK or DS_ERR_INVALID with a one-line reason (everything but the wave's residual). */
 ds_status ds__wave_check(const ds_wave_system *sys, const double *rho, double omega, char *msg,
                          size_t len);
@@ -50,6 +57,7 @@ typedef struct {
     size_t m;                                /* 2n */
     double _Complex *D, *dD, *x, *v, *u, *w; /* m*m, m*m, then m each */
     double *sv;                              /* 2m */
+    double *rot;                             /* ds__wave_rotations, 2 n^2 */
     lapack_int *ipiv;                        /* m */
     ds__wave_found *found;                   /* DS__WAVE_MAX_FOUND */
     size_t nfound;

@@ -45,11 +45,17 @@ void ds__wave_diag_parts(const ds_wave_system *sys, const double *rho, double om
         }
 }
 
-ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, double omega,
-                              double _Complex lambda, double _Complex *delta,
+void ds__wave_rotations(const ds_wave_system *sys, double omega, double *rot) {
+    size_t n = sys->n;
+    for (size_t k = 0; k < n * n; k++) {
+        rot[2 * k] = cos(omega * sys->tau[k]);
+        rot[2 * k + 1] = sin(omega * sys->tau[k]);
+    }
+}
+
+void ds__wave_char_matrix_rot(const ds_wave_system *sys, const double *rho, double omega,
+                              const double *rot, double _Complex lambda, double _Complex *delta,
                               double _Complex *ddelta) {
-    if (!sys || !rho || sys->n < 2 || !sys->weight || !sys->tau)
-        return DS_ERR_INVALID;
     size_t n = sys->n, m = 2 * n;
     for (size_t i = 0; i < n; i++) {
         double B[4], C[4];
@@ -61,8 +67,8 @@ ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, doub
                 double w = sys->weight[i * n + j], tau = sys->tau[i * n + j];
                 e = -w * cexp(-lambda * tau);
                 t = -tau * e;
-                cs = cos(omega * tau);
-                sn = sin(omega * tau);
+                cs = rot ? rot[2 * (i * n + j)] : cos(omega * tau);
+                sn = rot ? rot[2 * (i * n + j) + 1] : sin(omega * tau);
             }
             /* R(-omega tau) = [[cos, sin], [-sin, cos]] */
             const double Rm[4] = {cs, sn, -sn, cs};
@@ -85,6 +91,14 @@ ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, doub
                 }
         }
     }
+}
+
+ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, double omega,
+                              double _Complex lambda, double _Complex *delta,
+                              double _Complex *ddelta) {
+    if (!sys || !rho || sys->n < 2 || !sys->weight || !sys->tau)
+        return DS_ERR_INVALID;
+    ds__wave_char_matrix_rot(sys, rho, omega, NULL, lambda, delta, ddelta);
     return DS_OK;
 }
 

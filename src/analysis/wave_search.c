@@ -42,22 +42,38 @@ int ds__wave_cancelled(ds__wave_ctx *c) {
 }
 
 int ds__wave_factor(ds__wave_ctx *c, double _Complex z, int with_derivative) {
-    ds_wave_char_matrix(c->sys, c->rho, c->omega, z, c->D, with_derivative ? c->dD : NULL);
-    lapack_int info = LAPACKE_zgetrf(LAPACK_ROW_MAJOR, (lapack_int)c->m, (lapack_int)c->m, c->D,
-                                     (lapack_int)c->m, c->ipiv);
+    ds__wave_char_matrix_rot(c->sys, c->rho, c->omega, c->rot, z, c->D,
+                             with_derivative ? c->dD : NULL);
+    /* The row-major Delta read column-major is Delta^T: same determinant, and Delta x = b is
+     * solved as (Delta^T)^T x = b; the _work routines neither transpose nor scan for NaN. */
+    lapack_int info = LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, (lapack_int)c->m, (lapack_int)c->m,
+                                          c->D, (lapack_int)c->m, c->ipiv);
     return info < 0 ? -1 : info > 0 ? 1 : 0;
 }
 
 static void solve(ds__wave_ctx *c, double _Complex *b) {
-    LAPACKE_zgetrs(LAPACK_ROW_MAJOR, 'N', (lapack_int)c->m, 1, c->D, (lapack_int)c->m, c->ipiv, b,
-                   1);
+    LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'T', (lapack_int)c->m, 1, c->D, (lapack_int)c->m, c->ipiv,
+                        b, (lapack_int)c->m);
 }
 
+/* a^H b, in real arithmetic (C's complex product checks for infinities at every step). */
 static double _Complex dot(const double _Complex *a, const double _Complex *b, size_t m) {
-    double _Complex s = 0.0;
-    for (size_t k = 0; k < m; k++)
-        s += conj(a[k]) * b[k];
-    return s;
+    double re = 0.0, im = 0.0;
+    for (size_t k = 0; k < m; k++) {
+        double ar = creal(a[k]), ai = cimag(a[k]), br = creal(b[k]), bi = cimag(b[k]);
+        re += ar * br + ai * bi;
+        im += ar * bi - ai * br;
+    }
+    return re + I * im;
+}
+
+/* w -= h v, in real arithmetic. */
+static void axpy_minus(double _Complex h, const double _Complex *v, double _Complex *w, size_t m) {
+    double hr = creal(h), hi = cimag(h);
+    for (size_t k = 0; k < m; k++) {
+        double vr = creal(v[k]), vi = cimag(v[k]);
+        w[k] -= (hr * vr - hi * vi) + I * (hr * vi + hi * vr);
+    }
 }
 
 static void normalise(double _Complex *v, size_t m) {
@@ -66,19 +82,23 @@ static void normalise(double _Complex *v, size_t m) {
         v[k] /= s;
 }
 
-/* y = M x for the m x m row-major M. */
+/* y = M x for the m x m row-major M, in real arithmetic. */
 static void matvec(const double _Complex *M, const double _Complex *x, double _Complex *y,
                    size_t m) {
     for (size_t r = 0; r < m; r++) {
-        double _Complex s = 0.0;
-        for (size_t k = 0; k < m; k++)
-            s += M[r * m + k] * x[k];
-        y[r] = s;
+        double re = 0.0, im = 0.0;
+        const double _Complex *row = M + r * m;
+        for (size_t k = 0; k < m; k++) {
+            double ar = creal(row[k]), ai = cimag(row[k]), br = creal(x[k]), bi = cimag(x[k]);
+            re += ar * br - ai * bi;
+            im += ar * bi + ai * br;
+        }
+        y[r] = re + I * im;
     }
 }
 
 int ds__wave_kernel(ds__wave_ctx *c, double _Complex z, double *residual, int *mult) {
-    ds_wave_char_matrix(c->sys, c->rho, c->omega, z, c->D, NULL);
+    ds__wave_char_matrix_rot(c->sys, c->rho, c->omega, c->rot, z, c->D, NULL);
     lapack_int info = LAPACKE_zgesvd(LAPACK_ROW_MAJOR, 'N', 'N', (lapack_int)c->m, (lapack_int)c->m,
                                      c->D, (lapack_int)c->m, c->sv, NULL, 1, NULL, 1, c->sv + c->m);
     if (info != 0)
@@ -232,8 +252,7 @@ static ds_status arnoldi(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z0, siz
             for (size_t i = 0; i <= j; i++) {
                 double _Complex h = dot(V + i * q, w, q);
                 H[i * k + j] += h;
-                for (size_t r = 0; r < q; r++)
-                    w[r] -= h * V[i * q + r];
+                axpy_minus(h, V + i * q, w, q);
             }
         double nw = sqrt(creal(dot(w, w, q))), col = nw;
         for (size_t i = 0; i <= j; i++)

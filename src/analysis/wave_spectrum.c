@@ -288,7 +288,10 @@ static ds_status wave_ctx_alloc(ds__wave_ctx *c, size_t n) {
     c->sv = malloc(2 * m * sizeof *c->sv);
     c->ipiv = malloc(m * sizeof *c->ipiv);
     c->found = malloc(DS__WAVE_MAX_FOUND * sizeof *c->found);
-    return c->D && c->dD && c->x && c->sv && c->ipiv && c->found ? DS_OK : DS_ERR_NOMEM;
+    c->rot = malloc(2 * n * n * sizeof *c->rot);
+    if (c->rot)
+        ds__wave_rotations(c->sys, c->omega, c->rot);
+    return c->D && c->dD && c->x && c->sv && c->ipiv && c->found && c->rot ? DS_OK : DS_ERR_NOMEM;
 }
 
 static void wave_ctx_free(ds__wave_ctx *c) {
@@ -298,6 +301,7 @@ static void wave_ctx_free(ds__wave_ctx *c) {
     free(c->sv);
     free(c->ipiv);
     free(c->found);
+    free(c->rot);
 }
 
 /* Search, multiplicities, count and listing; the status and message of ds_wave_spectrum. The
