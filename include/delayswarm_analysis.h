@@ -446,9 +446,13 @@ typedef struct {
 
 /* The rightmost p->roots non-trivial roots of det Delta(lambda) = 0 with multiplicities, the
  * trivial roots flagged, and the guaranteed count of unstable roots. Starting values: the
- * eigenvalues of local quadratic eigenproblems (e^{-lambda tau} linearised about expansion points
- * on a grid along the imaginary axis and, as far as needed for K roots, to its left), each refined
- * by nonlinear inverse iteration on Delta(lambda) v = 0 to full precision.
+ * eigenvalues nearest each expansion point of the local quadratic eigenproblem (e^{-lambda tau}
+ * linearised about the point; shift-invert Arnoldi, one LU of Delta per point), the points on a
+ * grid along the imaginary axis and, as far as needed for K roots, to its left (to its right too
+ * when the count holds more unstable roots than were found), each refined by nonlinear inverse
+ * iteration on Delta(lambda) v = 0 to full precision. The listing right of the axis is complete
+ * (checked against the count); further left it rests on the grid (docs/analysis.md). Cost:
+ * O(N^3) per LU of the 2N x 2N Delta, a few thousand LUs (docs/benchmarks.md).
  * vectors: NULL, or room for (DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * 2n complex numbers; row k (2n
  * entries, unit 2-norm) is an eigenvector of root k. p NULL: the defaults. msg (may be NULL)
  * gets a one-line reason on failure.
