@@ -12,12 +12,15 @@
  * Delta(z0) a = -(x2 + (Delta'(z0) - z0 I) x1). Its Ritz values within the trust radius 0.75 h of
  * z0 start nonlinear inverse iteration on Delta(lambda) v = 0,
  *   Delta(z) x = Delta'(z) v,  z <- z - (u^H v) / (u^H x),  v <- x / (u^H x),
- * quadratic at a simple root and at a semisimple multiple one. The expansion points form a grid
- * of spacing h = spacing / tau_max: the column Re = 0 first, then Re = -h, -2h, ... until K
- * roots lie in the part already covered; in each column Im = 0, h, 2h, ... up to the bound on
- * |lambda| for Re >= the column's left edge (roots come in conjugate pairs: Delta is real on the
- * real axis). Within a column the candidates are refined rightmost first, and no further once K
- * roots lie to the right of the next one by more than h / 2 and it lies left of -h / 2.
+ * quadratic at a simple root and at a semisimple multiple one, started from the Ritz vector.
+ * The expansion points form a grid of spacing h = spacing / tau_max: the columns Re = 0 and -h
+ * first, then Re = -2h, -3h, ... until K roots lie in the part already covered; in each column
+ * Im = h (row + ROW_OFFSET), row = -1, 0, 1, ... up to the bound on |lambda| for Re >= the
+ * column's left edge (roots come in conjugate pairs: Delta is real on the real axis, so a
+ * candidate with Im < 0 is conjugated). Within a column the candidates are refined rightmost
+ * first, and no further once K roots lie to the right of the next one by more than h / 2 and it
+ * lies left of -1.5 h. The columns Re = h, 2h, ... are searched (every candidate refined) only
+ * when the count holds more unstable roots than were found.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
