@@ -360,7 +360,7 @@ DS_API void ds_meanfield_get_params(const ds_meanfield *m, ds_meanfield_params *
  *   tau      n*n row-major, tau[i*n + j] = tau_ij >= 0, the delay with which i hears j; the
  *            diagonal is ignored;
  *   repulsion, repulsion_length, repulsion_delayed  as ds_params (repulsion 0: none). */
-typedef struct ds_wave_system {
+typedef struct {
     size_t n;
     double alpha, beta;
     const double *weight;
