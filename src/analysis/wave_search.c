@@ -12,12 +12,15 @@
  * Delta(z0) a = -(x2 + (Delta'(z0) - z0 I) x1). Its Ritz values within the trust radius 0.75 h of
  * z0 start nonlinear inverse iteration on Delta(lambda) v = 0,
  *   Delta(z) x = Delta'(z) v,  z <- z - (u^H v) / (u^H x),  v <- x / (u^H x),
- * quadratic at a simple root and at a semisimple multiple one. The expansion points form a grid
- * of spacing h = spacing / tau_max: the column Re = 0 first, then Re = -h, -2h, ... until K
- * roots lie in the part already covered; in each column Im = 0, h, 2h, ... up to the bound on
- * |lambda| for Re >= the column's left edge (roots come in conjugate pairs: Delta is real on the
- * real axis). Within a column the candidates are refined rightmost first, and no further once K
- * roots lie to the right of the next one by more than h / 2 and it lies left of -h / 2.
+ * quadratic at a simple root and at a semisimple multiple one, started from the Ritz vector.
+ * The expansion points form a grid of spacing h = spacing / tau_max: the columns Re = 0 and -h
+ * first, then Re = -2h, -3h, ... until K roots lie in the part already covered; in each column
+ * Im = h (row + ROW_OFFSET), row = -1, 0, 1, ... up to the bound on |lambda| for Re >= the
+ * column's left edge (roots come in conjugate pairs: Delta is real on the real axis, so a
+ * candidate with Im < 0 is conjugated). Within a column the candidates are refined rightmost
+ * first, and no further once K roots lie to the right of the next one by more than h / 2 and it
+ * lies left of -1.5 h. The columns Re = h, 2h, ... are searched (every candidate refined) only
+ * when the count holds more unstable roots than were found.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -42,22 +45,38 @@ int ds__wave_cancelled(ds__wave_ctx *c) {
 }
 
 int ds__wave_factor(ds__wave_ctx *c, double _Complex z, int with_derivative) {
-    ds_wave_char_matrix(c->sys, c->rho, c->omega, z, c->D, with_derivative ? c->dD : NULL);
-    lapack_int info = LAPACKE_zgetrf(LAPACK_ROW_MAJOR, (lapack_int)c->m, (lapack_int)c->m, c->D,
-                                     (lapack_int)c->m, c->ipiv);
+    ds__wave_char_matrix_rot(c->sys, c->rho, c->omega, c->rot, z, c->D,
+                             with_derivative ? c->dD : NULL);
+    /* The row-major Delta read column-major is Delta^T: same determinant, and Delta x = b is
+     * solved as (Delta^T)^T x = b; the _work routines neither transpose nor scan for NaN. */
+    lapack_int info = LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, (lapack_int)c->m, (lapack_int)c->m,
+                                          c->D, (lapack_int)c->m, c->ipiv);
     return info < 0 ? -1 : info > 0 ? 1 : 0;
 }
 
 static void solve(ds__wave_ctx *c, double _Complex *b) {
-    LAPACKE_zgetrs(LAPACK_ROW_MAJOR, 'N', (lapack_int)c->m, 1, c->D, (lapack_int)c->m, c->ipiv, b,
-                   1);
+    LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'T', (lapack_int)c->m, 1, c->D, (lapack_int)c->m, c->ipiv,
+                        b, (lapack_int)c->m);
 }
 
+/* a^H b, in real arithmetic (C's complex product checks for infinities at every step). */
 static double _Complex dot(const double _Complex *a, const double _Complex *b, size_t m) {
-    double _Complex s = 0.0;
-    for (size_t k = 0; k < m; k++)
-        s += conj(a[k]) * b[k];
-    return s;
+    double re = 0.0, im = 0.0;
+    for (size_t k = 0; k < m; k++) {
+        double ar = creal(a[k]), ai = cimag(a[k]), br = creal(b[k]), bi = cimag(b[k]);
+        re += ar * br + ai * bi;
+        im += ar * bi - ai * br;
+    }
+    return re + I * im;
+}
+
+/* w -= h v, in real arithmetic. */
+static void axpy_minus(double _Complex h, const double _Complex *v, double _Complex *w, size_t m) {
+    double hr = creal(h), hi = cimag(h);
+    for (size_t k = 0; k < m; k++) {
+        double vr = creal(v[k]), vi = cimag(v[k]);
+        w[k] -= (hr * vr - hi * vi) + I * (hr * vi + hi * vr);
+    }
 }
 
 static void normalise(double _Complex *v, size_t m) {
@@ -66,19 +85,23 @@ static void normalise(double _Complex *v, size_t m) {
         v[k] /= s;
 }
 
-/* y = M x for the m x m row-major M. */
+/* y = M x for the m x m row-major M, in real arithmetic. */
 static void matvec(const double _Complex *M, const double _Complex *x, double _Complex *y,
                    size_t m) {
     for (size_t r = 0; r < m; r++) {
-        double _Complex s = 0.0;
-        for (size_t k = 0; k < m; k++)
-            s += M[r * m + k] * x[k];
-        y[r] = s;
+        double re = 0.0, im = 0.0;
+        const double _Complex *row = M + r * m;
+        for (size_t k = 0; k < m; k++) {
+            double ar = creal(row[k]), ai = cimag(row[k]), br = creal(x[k]), bi = cimag(x[k]);
+            re += ar * br - ai * bi;
+            im += ar * bi + ai * br;
+        }
+        y[r] = re + I * im;
     }
 }
 
 int ds__wave_kernel(ds__wave_ctx *c, double _Complex z, double *residual, int *mult) {
-    ds_wave_char_matrix(c->sys, c->rho, c->omega, z, c->D, NULL);
+    ds__wave_char_matrix_rot(c->sys, c->rho, c->omega, c->rot, z, c->D, NULL);
     lapack_int info = LAPACKE_zgesvd(LAPACK_ROW_MAJOR, 'N', 'N', (lapack_int)c->m, (lapack_int)c->m,
                                      c->D, (lapack_int)c->m, c->sv, NULL, 1, NULL, 1, c->sv + c->m);
     if (info != 0)
@@ -135,6 +158,21 @@ int ds__wave_refine(ds__wave_ctx *c, double _Complex *zp, double limit, const do
             return -1;
     }
     return 1;
+}
+
+int ds__wave_null_vector(ds__wave_ctx *c, double _Complex z) {
+    int f = ds__wave_factor(c, z, 0);
+    if (f > 0) /* an exactly zero pivot: one rounding unit off the root */
+        f = ds__wave_factor(c, z + 2e-16 * (1.0 + cabs(z)), 0);
+    if (f)
+        return -1;
+    for (size_t k = 0; k < c->m; k++)
+        c->v[k] = 1.0 + 0.37 * sin(1.7 * (double)k + 0.3) + I * cos(2.3 * (double)k);
+    for (int it = 0; it < 3; it++) {
+        solve(c, c->v);
+        normalise(c->v, c->m);
+    }
+    return isfinite(creal(c->v[0])) && isfinite(cimag(c->v[0])) ? 0 : -1;
 }
 
 int ds__wave_trivial_kind(const ds__wave_ctx *c, double _Complex z) {
@@ -217,8 +255,7 @@ static ds_status arnoldi(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z0, siz
             for (size_t i = 0; i <= j; i++) {
                 double _Complex h = dot(V + i * q, w, q);
                 H[i * k + j] += h;
-                for (size_t r = 0; r < q; r++)
-                    w[r] -= h * V[i * q + r];
+                axpy_minus(h, V + i * q, w, q);
             }
         double nw = sqrt(creal(dot(w, w, q))), col = nw;
         for (size_t i = 0; i <= j; i++)
@@ -372,18 +409,47 @@ static ds_status columns(ds__wave_ctx *c, arnoldi_ws *a, const ds_wave_spectrum_
     return DS_OK;
 }
 
-ds_status ds__wave_search(ds__wave_ctx *c, const ds_wave_spectrum_params *p, int *expansions) {
+/* The columns Re = h, 2h, ... right of the axis, up to the bound on |lambda| for Re >= 0 (every
+ * candidate refined): asked for only when the count finds more unstable roots than the left
+ * columns did. */
+static ds_status right_columns(ds__wave_ctx *c, arnoldi_ws *a, const ds_wave_spectrum_params *p,
+                               int *expansions) {
+    double tmax = ds__wave_tau_max(c->sys);
+    if (tmax == 0.0)
+        return DS_OK; /* the companion was exact: nothing more to find */
+    double h = p->spacing / tmax, trust = 0.75 * h;
+    double R = ds__wave_bound(c->sys, c->rho, c->omega, 0.0), limit = 4.0 * R + 10.0;
+    for (int col = 1; h * col - trust <= R; col++) {
+        double x = h * col, e = fmax(0.0, x - trust), Y = sqrt(fmax(0.0, R * R - e * e));
+        a->ncand = 0;
+        for (int row = -1; row * h <= Y + trust; row++) {
+            if (ds__wave_cancelled(c))
+                return DS_OK;
+            (*expansions)++;
+            ds_status st = expansion(c, a, x + I * (h * (row + ROW_OFFSET)), trust);
+            if (st != DS_OK)
+                return st;
+        }
+        ds_status st = refine_column(c, a, (size_t)-1, h, limit);
+        if (st != DS_OK || c->stopped)
+            return st;
+    }
+    return DS_OK;
+}
+
+ds_status ds__wave_search(ds__wave_ctx *c, const ds_wave_spectrum_params *p, int right,
+                          int *expansions) {
     arnoldi_ws a = {0};
     a.q = 2 * c->m;
     a.kmax = a.q;
-    *expansions = 0;
     a.V = malloc((a.kmax + 1) * a.q * sizeof *a.V);
     a.H = malloc((a.kmax + 1) * a.kmax * sizeof *a.H);
     a.Hs = malloc(a.kmax * a.kmax * sizeof *a.Hs);
     a.ritz = malloc(a.kmax * sizeof *a.ritz);
     a.S = malloc(a.kmax * a.kmax * sizeof *a.S);
-    ds_status st =
-        a.V && a.H && a.Hs && a.ritz && a.S ? columns(c, &a, p, expansions) : DS_ERR_NOMEM;
+    ds_status st = !(a.V && a.H && a.Hs && a.ritz && a.S) ? DS_ERR_NOMEM
+                   : right                                ? right_columns(c, &a, p, expansions)
+                                                          : columns(c, &a, p, expansions);
     free(a.S);
     free(a.cvec);
     free(a.V);
