@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Build of the delayswarm library, command line, tests, examples and benchmarks.
 cmake_minimum_required(VERSION 3.18)
 project(delayswarm VERSION 0.1.0 LANGUAGES C

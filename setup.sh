@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # setup.sh - the two commands of the README: install what is missing (Debian packages), build,
 # then run the main job (`./setup.sh run`) or every test (`./setup.sh test`).
 #

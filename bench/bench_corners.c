@@ -11,6 +11,8 @@
  * A pair-step is one unordered pair in one evaluation of the delayed sum (both directions).
  * Each figure is the best of 3 timings. A benchmark, not a test: it asserts nothing. Usage:
  * bench_corners [N ...] (default 50 150 1000).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

@@ -8,6 +8,8 @@
  * sum (serving both directions), timed as a run uses the kernel: one block per 16 steps plus the
  * short links at every step. Usage: bench_graph [N ...] (default 150 1000); delays 2 +- 0.5,
  * dt = 0.01, p = 0.05 0.2 0.5 1, graph seed 1, 1 thread, the automatically chosen path.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "graph.h"
 

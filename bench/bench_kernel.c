@@ -7,6 +7,8 @@
  * sum; each pair-step serves both directions i <- j and j <- i.
  * Usage: bench_kernel [N ...]   (default 50 150 1000); delays 2 +- 0.5, dt = 0.01. The last
  * columns time every instruction-set path this CPU supports (0: not supported).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "bench_util.h"
 #include "internal.h"

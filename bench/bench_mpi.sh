@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause
 # bench_mpi.sh - strong scaling of one run split across MPI ranks (`mpirun -n K delayswarm
 # simulate`, issue 15): the same run in one process with 1 and 2 threads and under mpirun with
 # 1 and 2 ranks of one thread; per line the integration's wall time (the JSON's wall_time, set-up

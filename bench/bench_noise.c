@@ -9,6 +9,8 @@
  * Delays: the truncated Gaussian 2 +- 0.5, dt = 0.01; D = 0.01. Timed over whole blocks of 16
  * steps for at least 0.5 s of the thread's CPU time (CLOCK_THREAD_CPUTIME_ID).
  * Usage: bench_noise [N ...]   (default 50 150 1000).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """bench_numpy.py - the delayed pair sum in vectorised NumPy, for comparison with bench_kernel.
 
 The same algorithm as the C kernel (src/model/pairs.c): per agent a ring of L slots of (x, y) written

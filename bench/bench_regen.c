@@ -11,6 +11,8 @@
  * the kernel, once per block), one at a time and along a row (what the regeneration does). A
  * pair-step is one unordered pair in one step. The steps start at t = 0 and cover whole blocks of
  * 16 where STEPS is a multiple of 16 (the set-up computes the t = 0 block as well).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

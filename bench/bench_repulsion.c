@@ -10,6 +10,8 @@
  * repulsion evaluates it twice (at t_n and at the predicted positions), the attraction once.
  * Usage: bench_repulsion [N ...]   (default 150 1000); delays 2 +- 0.5, dt = 0.01, C_r = 0.5,
  * l_r = 0.5, positions spread over a box of side 3.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "repulsion.h"

@@ -9,6 +9,8 @@
  *   least 100 for N <= 10000 so that one time unit is covered, rounded up to whole time blocks
  *   of DS__BLOCK steps, at least two). Delays 2 +- 0.5, dt = 0.01.
  * For the peak memory of one size run it alone under /usr/bin/time -v.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "plot.h"

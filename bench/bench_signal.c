@@ -17,6 +17,8 @@
  * pressure does). A run that stops with an error (DS_ERR_RANGE) is timed over the steps it made
  * and says so. "MB" is ds_params_memory_estimate (the history ring grows by R / c).
  * Usage: bench_signal [N ...]   (default 50 150 500).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "bench_util.h"
 #include "signal_speed.h"

@@ -15,6 +15,8 @@
  * The "MC" column weights the steps as a T = 300 run with the window [240, 300] does: 80% outside
  * the window, 20% inside.
  * Usage: bench_step [N ...]   (default 50 150 500); delays 2 +- 0.3, dt = 0.01.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "bench_util.h"
 #include "internal.h"

@@ -11,6 +11,8 @@
  * Times are the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), not wall time, so that a shared
  * machine's other load does not count (its cache pressure still does).
  * Usage: bench_switching [N ...]   (default 150 1000).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

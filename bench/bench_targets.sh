@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause
 # bench_targets.sh - the whole-run targets of issue 15 (scale), each measured by the command a
 # user types, with GNU time: the paper's 10,000-run experiment (target: 100 s on 2 cores) and
 # one time unit of N = 100,000 agents at dt = 0.01 with checkpoints every 0.5 (target: 10

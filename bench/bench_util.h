@@ -4,6 +4,8 @@
  * time (CLOCK_THREAD_CPUTIME_ID: another process's load does not count, its cache pressure does);
  * whole Heun steps timed on either; one time block of the pair kernel as a run calls it; and the
  * loop of main over the agent counts N of the command line, or the benchmark's defaults.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_BENCH_UTIL_H
 #define DS_BENCH_UTIL_H

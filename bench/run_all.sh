@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause
 # run_all.sh - the C benchmark and the NumPy benchmark in one run, and their ratio at N = 150;
 # then where a Heun step's time goes (bench_step: pair kernel against the O(N) part).
 # Usage: bench/run_all.sh [build-dir]   (default: build)

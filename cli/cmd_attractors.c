@@ -6,6 +6,8 @@
  * snapshots at t = 297.6, 298.8, 300 in vermillion, green and blue, (b) the ring state. Runs go in
  * batches over OpenMP threads; the result is the same for any thread count, because a run only
  * depends on its seeds and the search stops at the first seed (in order) that completes the pair.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "delayswarm.h"

@@ -6,6 +6,8 @@
  * the curves of each sigma (interruptible between them), write the CSV and the figure, print the
  * JSON. With --delay-law other than gauss and fixed, one panel: the law's shift family, mu its
  * mean (docs/analysis.md, "Other delay laws").
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "delay_law.h"

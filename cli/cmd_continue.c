@@ -4,6 +4,8 @@
  * carried through a sequence of sigma values, each step starting from the previous step's final
  * state and its whole stored history. This file parses, checks every step's parameters up front
  * (naming the option), runs the branches and writes the CSV and JSON.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "delay_law.h"

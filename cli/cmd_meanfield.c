@@ -5,6 +5,8 @@
  * (--plot). In three steps: parse (the option tables and ds_meanfield_check, every refusal one
  * line naming the option), run (interruptible), report (the outputs all or nothing, mf_files,
  * then the JSON or the line on stdout).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "delay_law.h"

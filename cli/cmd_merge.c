@@ -6,6 +6,8 @@
  * --allow-partial. The shards are the positional arguments; cli_parse refuses an output that is one
  * of them, the other output, or a temporary of either. The inputs may repeat: that is refused by
  * the library as a duplicated run, naming it.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "options.h"

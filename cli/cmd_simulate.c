@@ -4,6 +4,8 @@
  * groups of options.h plus the snapshots of the figure and the checkpoint pair; the run itself
  * is run_simulation (run_simulation.c). Under mpirun every rank runs it, the pair sums split
  * across the ranks (mpi_run.h); rank 0 writes the outputs.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "mpi_run.h"

@@ -8,6 +8,8 @@
  * "Other delay laws"). Options come from the shared tables (cli/options.h): the model group's -a,
  * --mu, --sigma, --delay-min, --delay-max, --delay-law with the same ranges as simulate, and the
  * library's domain (ds_stability_check) on top.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "delay_law.h"

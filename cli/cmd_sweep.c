@@ -9,6 +9,8 @@
  *
  * The parse runs on every MPI rank (each needs the spec); only rank 0 speaks: the others' stdout
  * and stderr go to /dev/null before it.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "delay_law.h"

@@ -15,6 +15,8 @@
  *   - times, each agent's mean delay and the three observables: float32.
  * At most --max-frames frames (default 4000) are kept, evenly thinned; a diverged run stops at
  * its last finite frame. N = 150 and 3000 frames take about 2 MB (docs in README "Viewer").
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "delayswarm.h"

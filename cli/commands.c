@@ -9,20 +9,13 @@
 #include <string.h>
 
 /* Every command once, in the order of `delayswarm --help`; add yours here (and to commands.h). */
-const cli_command *const cli_commands[] = {&cli_cmd_simulate,
-                                           &cli_cmd_sweep,
-                                           &cli_cmd_merge,
-                                           &cli_cmd_continue,
-                                           &cli_cmd_paper,
-                                           &cli_cmd_meanfield,
-                                           &cli_cmd_bifurcation,
-                                           &cli_cmd_stability,
-                                           &cli_cmd_stability_map,
-                                           &cli_cmd_movie,
-                                           &cli_cmd_attractors,
-                                           &cli_cmd_wave,
-                                           &cli_cmd_view,
-                                           NULL};
+const cli_command *const cli_commands[] = {&cli_cmd_simulate,      &cli_cmd_sweep,
+                                           &cli_cmd_merge,         &cli_cmd_continue,
+                                           &cli_cmd_paper,         &cli_cmd_meanfield,
+                                           &cli_cmd_bifurcation,   &cli_cmd_stability,
+                                           &cli_cmd_stability_map, &cli_cmd_movie,
+                                           &cli_cmd_attractors,    &cli_cmd_wave,
+                                           &cli_cmd_view,          NULL};
 
 const cli_command *cli_command_find(const char *name) {
     for (const cli_command *const *c = cli_commands; name && *c; c++)

@@ -5,6 +5,8 @@
  * sums it up and lists its option groups. The registry cli_commands (commands.c) holds every
  * descriptor once; main.c dispatches from it, and docgen.c, the tests and the option fuzzer walk
  * it. The commands themselves never refer to the registry.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_COMMANDS_H
 #define DS_CLI_COMMANDS_H

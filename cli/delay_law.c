@@ -2,6 +2,8 @@
  * delay_law.c - the --delay-law SPEC of every command that takes a delay law (see delay_law.h):
  * one table of the laws, their names on the command line and their keys, which parses the
  * specification, names a law's keys in messages and prints the resolved law back.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delay_law.h"
 

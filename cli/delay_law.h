@@ -15,6 +15,8 @@
  * Keys not given keep their defaults (include/delayswarm.h, ds_delay_dist). The parser checks
  * the syntax (a known law, known keys, decimal numbers); the library checks the values
  * (ds_delay_dist_check_field), and its DS_PARAM_DELAY_LAW maps back to --delay-law.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_DELAY_LAW_H
 #define DS_CLI_DELAY_LAW_H

@@ -3,6 +3,8 @@
  * option tables (docgen.h). The man page's option lists are what --help prints: each command is
  * run with --help while cli_set_help_renderer points cli_print_help at the roff writer below, so
  * the defaults are those each command sets before parsing (no second list of defaults here).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "docgen.h"

@@ -4,6 +4,8 @@
  * --help: `delayswarm --man` and `delayswarm --bash-completion` (main.c) print them; the build
  * writes them into build/delayswarm.1 and build/delayswarm.bash and installs them
  * (CMakeLists.txt).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_DOCGEN_H
 #define DS_CLI_DOCGEN_H

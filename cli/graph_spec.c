@@ -1,6 +1,8 @@
 /*
  * graph_spec.c - the --graph SPEC table and the adjacency file (see graph_spec.h). The values of
  * a graph are checked by the library (ds_params_check_field, DS_PARAM_GRAPH -> --graph).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "graph_spec.h"
 

@@ -3,6 +3,8 @@
  * (default) | er:p=P | ws:k=K,beta=B | regular:k=K | file:PATH (an N x N adjacency, 0/1 or
  * weighted, one row per line; symmetric unless --allow-asymmetric), with --graph-seed and
  * --normalize n|degree (docs/model.md, "Communication graphs").
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_GRAPH_SPEC_H
 #define DS_CLI_GRAPH_SPEC_H

@@ -2,6 +2,8 @@
  * main.c - entry point of the delayswarm command line: dispatches to the subcommands and lists
  * them, both from the one registry cli_commands (commands.h), where each command's name, summary
  * and entry point are declared once.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "docgen.h"

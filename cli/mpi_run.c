@@ -8,6 +8,8 @@
  * The block travels in segments of SEG doubles, so that the ranks of the chain work at once on
  * consecutive segments (a pipeline) rather than one after the other on the whole; its volume per
  * time block is 2B doubles per agent, the same as exchanging every position at every step.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "mpi_run.h"
 

@@ -3,6 +3,8 @@
  * ending MPI under mpirun, quiet ranks, and the transport of one run split across the ranks
  * (`mpirun -n K delayswarm simulate`). Built without MPI (DS_HAVE_MPI undefined) every
  * function is the one-process case: rank 0 of 1, and no split.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_MPI_RUN_H
 #define DS_CLI_MPI_RUN_H

@@ -11,6 +11,8 @@
  * Longer than 500 lines because the value rules of every kind, the file checks, getopt and the
  * help generator all work on the private `entry` list and share its helpers (AT, in_list); the
  * tables themselves are in options_tables.c.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "spec.h"
 #include "options.h"

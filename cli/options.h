@@ -63,6 +63,8 @@
  *  - a real value too large for a double (1e309) or too small for a normal double (1e-400, also
  *    denormals such as 1e-310) is refused, never rounded to inf, 0 or a denormal;
  *  - a whole number beyond its C type (size_t, uint64_t, int) is refused before the range check.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_OPTIONS_H
 #define DS_CLI_OPTIONS_H

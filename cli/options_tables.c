@@ -3,6 +3,8 @@
  * (model, integrator, window/classification, output, parallelism) with their defaults, the one
  * registry of commands. The parser that reads the tables is options.c; the option of each
  * ds_params field is param_option.c.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delay_law.h"
 #include "graph_spec.h"

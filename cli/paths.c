@@ -1,5 +1,7 @@
 /*
  * paths.c - collisions between the files of one command line (see paths.h).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 /* realpath() is XSI. */
 #define _XOPEN_SOURCE 700

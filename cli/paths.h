@@ -2,6 +2,8 @@
  * paths.h - the files named on one command line must not collide: two outputs that are the same
  * file (after resolving links), or an output that is one of the inputs, are refused up front,
  * before anything is computed or written, with exit 2 and one line naming both options.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_PATHS_H
 #define DS_CLI_PATHS_H

@@ -1,6 +1,8 @@
 /*
  * progress.c - what every long command shares (see progress.h): the SIGINT/SIGTERM flag and its
  * test hooks, wall time, the progress bar, the writability probe of an output.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "progress.h"
 #include "errors.h"

@@ -2,6 +2,8 @@
  * progress.h - what every long command shares: interruption by SIGINT/SIGTERM (a flag that loops
  * poll) with test hooks that raise the signal at fixed points, wall time, progress on stderr,
  * and the probe that an output can be created.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_PROGRESS_H
 #define DS_CLI_PROGRESS_H

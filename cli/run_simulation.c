@@ -1,5 +1,7 @@
 /*
  * run_simulation.c - one simulation run as the command line performs it (see run_simulation.h).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "run_simulation.h"
 #include "wave_history.h"

@@ -2,6 +2,8 @@
  * run_simulation.h - one simulation run as the command line performs it: load inputs, validate
  * with messages that name the option, integrate with progress and interruption, and write the
  * requested outputs (HDF5, final CSV, JSON, figure). Shared by the subcommands that run swarms.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_RUN_SIMULATION_H
 #define DS_CLI_RUN_SIMULATION_H

@@ -1,5 +1,7 @@
 /*
  * spec.c - the parser and printer of NAME[:key=value,...] specifications (see spec.h).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "spec.h"
 

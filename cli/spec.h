@@ -4,6 +4,8 @@
  * key's number goes and whether the name takes a file instead of keys. One parser (cli_spec_parse)
  * reads them all with the number rules of every option (options.h) and names the option and the
  * key in its messages; one printer (cli_spec_describe) writes a resolved value back as a SPEC.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_SPEC_H
 #define DS_CLI_SPEC_H

@@ -5,6 +5,8 @@
  * for a finished run, run == -1 for "ready" (first message, or a run interrupted by a signal),
  * run == -2 for a run that could not be set up (its status in `state`); rank 0 answers each with
  * the next run index, or -1 for "stop".
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_mpi.h"
 

@@ -5,6 +5,8 @@
  * rank 0 records them (journal included) with ds_sweep_record. MPI starts and ends through
  * mpi_run.h. Built without MPI (DS_HAVE_MPI
  * undefined) every function is the one-process case: rank 0 of 1.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_SWEEP_MPI_H
 #define DS_CLI_SWEEP_MPI_H

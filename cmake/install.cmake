@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # install.cmake - what `cmake --install build --prefix P` installs (included by CMakeLists.txt):
 #   lib/libdelayswarm.so.X.Y.Z (SONAME libdelayswarm.so.X), libdelayswarm.a
 #   include/delayswarm*.h                        the public headers (every file of include/)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # package.cmake - the Debian package: `cpack -G DEB` in the build folder (or --config
 # build/CPackConfig.cmake) writes delayswarm_VERSION_ARCH.deb with everything install.cmake
 # installs, under /usr (the Python package in /usr/lib/python3/dist-packages/delayswarm). Its

@@ -1,6 +1,8 @@
 /*
  * classify_run.c - the library's basic scenario: the paper's Fig. 1 parameters, integrate to
  * t = 300, print <dr> and the state. Build tree: build/example_classify_run.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 

@@ -2,6 +2,8 @@
  * custom_delays.c - delays from the caller (here: growing with the initial distance between
  * agents, a first look at distance-dependent delays) and an H5MD trajectory written while
  * stepping by hand.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 

@@ -12,6 +12,8 @@
  * A refusal is one of the documented statuses with a one-line reason that does not name the
  * file. A loaded swarm must be usable: it is summarised, snapshotted (ds_history), saved, loaded
  * again (a saved checkpoint always loads), and both copies take the same steps bit for bit.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "fuzz_input.h"
 

@@ -9,6 +9,8 @@
  * row has the same length; at least one row. Reader and oracle must agree on accepting, and on
  * the rows, columns and values bit for bit. A refusal must say why on one line; cols = 0 and
  * cols = the count found read the same table, and one column more is refused.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "fuzz_input.h"
 

@@ -8,6 +8,8 @@
  *
  * A harness reports a broken contract (something a reader returned that its header says it
  * cannot) with fuzz_fail, which aborts: libFuzzer then saves the input as a crash.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_FUZZ_INPUT_H
 #define DS_FUZZ_INPUT_H

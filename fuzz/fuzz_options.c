@@ -16,6 +16,8 @@
  * the harness works in a scratch directory of its own and skips inputs with an absolute path
  * or "..", which would reach outside it. stderr is captured by pointing the stdio stream at a
  * memory stream for the call (sanitizer reports write to fd 2 directly and still show).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "fuzz_input.h"
 

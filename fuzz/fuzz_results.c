@@ -10,6 +10,8 @@
  * buffers (deliberately short here, to exercise the truncation), and its records aggregate
  * (ds_point_summaries) into points whose run counts add up to the records. On every path, no
  * HDF5 object (file, dataset, attribute, type, space) is left open afterwards.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "fuzz_input.h"
 

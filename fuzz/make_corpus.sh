@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # make_corpus.sh - rebuilds the seed corpus in fuzz/corpus/ with the project's own writers
 # (the CLI given as DS_CLI, default build/delayswarm; an ASan build needs ASAN_OPTIONS=detect_leaks=0), plus a few broken files made from them.
 # The corpus is committed; rerun this when a file format changes (docs/testing.md).

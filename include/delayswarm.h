@@ -10,6 +10,8 @@
  *
  * Conventions (delayswarm_model.h): every function returns a ds_status (DS_OK on success) unless
  * it cannot fail; nothing exits, aborts or prints.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DELAYSWARM_H
 #define DELAYSWARM_H

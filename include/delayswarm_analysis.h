@@ -16,6 +16,8 @@
  * moved in the (a, mu) plane along its shift family tau -> tau + (mu - E[tau]): there mu is the
  * law's mean, and a shift that would make delays negative is refused (docs/analysis.md, "Other
  * delay laws"). Every function returns a ds_status unless it cannot fail; nothing exits or prints.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DELAYSWARM_ANALYSIS_H
 #define DELAYSWARM_ANALYSIS_H
@@ -342,7 +344,8 @@ DS_API ds_status ds_meanfield_summarize(const ds_meanfield *m, ds_meanfield_summ
 /* The parameters the integrator was created with. */
 DS_API void ds_meanfield_get_params(const ds_meanfield *m, ds_meanfield_params *out);
 
-/* ---------------------------------------------------------------- rotating waves of the full system */
+/* ---------------------------------------------------------------- rotating waves of the full
+ * system */
 
 /* One delay realisation of the N-agent model as the rotating-wave analysis sees it: the coupling
  * acceleration of agent i is
@@ -621,11 +624,11 @@ DS_API double ds_wave_residual(const ds_wave_system *sys, const double *rho, dou
 #define DS_WAVE_SPECTRUM_MAX_ROOTS 200
 
 typedef struct {
-    size_t roots;      /* K, the non-trivial roots listed (distinct; a conjugate pair is two),
-                          1 .. DS_WAVE_SPECTRUM_MAX_ROOTS; default 20 */
-    double wave_tol;   /* the largest accepted ds_wave_residual of the wave; default 1e-8 */
-    double spacing;    /* the distance between the expansion points of the starting values, in
-                          units of 1 / tau_max; 0 = default 1 (docs/analysis.md) */
+    size_t roots;    /* K, the non-trivial roots listed (distinct; a conjugate pair is two),
+                        1 .. DS_WAVE_SPECTRUM_MAX_ROOTS; default 20 */
+    double wave_tol; /* the largest accepted ds_wave_residual of the wave; default 1e-8 */
+    double spacing;  /* the distance between the expansion points of the starting values, in
+                        units of 1 / tau_max; 0 = default 1 (docs/analysis.md) */
 } ds_wave_spectrum_params;
 
 DS_API ds_wave_spectrum_params ds_wave_spectrum_params_default(void);
@@ -646,17 +649,17 @@ typedef struct {
 } ds_wave_root;
 
 typedef struct {
-    size_t count;        /* roots stored: the trivial ones found, then the K rightmost
-                            non-trivial, all sorted by Re descending (then Im descending) */
+    size_t count; /* roots stored: the trivial ones found, then the K rightmost
+                     non-trivial, all sorted by Re descending (then Im descending) */
     ds_wave_root root[DS_WAVE_SPECTRUM_MAX_ROOTS + 3];
-    int unstable;        /* GUARANTEED: the non-trivial roots with Re lambda > 0, counted with
-                            multiplicity, by the argument principle on the right half-disc of
-                            radius 1.05 bound + 0.01 (trivial factors divided out) */
-    int listed_unstable; /* the same count from the listed roots (equal to unstable: checked) */
-    double bound;        /* every root with Re lambda >= 0 has |lambda| <= bound */
-    double wave_residual;  /* ds_wave_residual of the input wave */
-    long evaluations;      /* LU factorisations of Delta on the contour */
-    int expansions;        /* expansion points used for the starting values */
+    int unstable;         /* GUARANTEED: the non-trivial roots with Re lambda > 0, counted with
+                             multiplicity, by the argument principle on the right half-disc of
+                             radius 1.05 bound + 0.01 (trivial factors divided out) */
+    int listed_unstable;  /* the same count from the listed roots (equal to unstable: checked) */
+    double bound;         /* every root with Re lambda >= 0 has |lambda| <= bound */
+    double wave_residual; /* ds_wave_residual of the input wave */
+    long evaluations;     /* LU factorisations of Delta on the contour */
+    int expansions;       /* expansion points used for the starting values */
 } ds_wave_spectrum_result;
 
 /* The rightmost p->roots non-trivial roots of det Delta(lambda) = 0 with multiplicities, the

@@ -5,6 +5,8 @@
  *
  * Included by delayswarm.h (its conventions hold here: every function returns a ds_status unless
  * it cannot fail; nothing prints, exits or aborts).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DELAYSWARM_ENSEMBLE_H
 #define DELAYSWARM_ENSEMBLE_H

@@ -5,6 +5,8 @@
  * Same conventions as delayswarm_model.h. PNG, SVG or PDF after the extension of a path, written
  * under path.tmp and renamed when complete. The drawing functions use PLplot, which is not
  * thread-safe: no two figures may be drawn at once.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DELAYSWARM_FIGURES_H
 #define DELAYSWARM_FIGURES_H

@@ -3,6 +3,8 @@
  * and its reader, the mean field to HDF5, sweep records and results files.
  *
  * Same conventions as delayswarm_model.h: status codes, nothing printed, exits or aborts.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DELAYSWARM_IO_H
 #define DELAYSWARM_IO_H

@@ -19,6 +19,8 @@
  * says otherwise; the library copies what it keeps. No function keeps global mutable state, so
  * distinct objects may be used from distinct threads at once (the plotting functions excepted:
  * PLplot itself is not thread-safe).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DELAYSWARM_MODEL_H
 #define DELAYSWARM_MODEL_H

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # python/CMakeLists.txt - the Python package delayswarm (docs/python.md): the extension
 # delayswarm._core over the shared library, the pure-Python modules next to it in
 # build/python/delayswarm (importable with PYTHONPATH=build/python), install rules into Debian's

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # check-deb.sh [BUILD] - the Debian package: builds it with `cpack -G DEB` from BUILD (default
 # build/; written to BUILD/package/), checks its control fields (Depends from dpkg-shlibdeps plus
 # the cairo driver and ffmpeg, Maintainer and Homepage as configured (no Homepage by default),

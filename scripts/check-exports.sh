@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # check-exports.sh - fails if the shared library exports any symbol outside the public ds_ prefix:
 # a name not starting with ds_, or an internal ds__ name (ds_ followed by a second underscore).
 set -euo pipefail

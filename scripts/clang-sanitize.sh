@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # clang-sanitize.sh - the clang sanitizer build of the library and the tests (build-clang), next
 # to the GCC one of .ci/run: ASan + UBSan plus the two checks GCC does not have,
 # float-cast-overflow (a double too large for the integer it is converted to, e.g. a step count

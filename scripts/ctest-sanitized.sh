@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # ctest-sanitized.sh BUILD [CTEST ARGS...] - ctest under the sanitizers (.ci/run's GCC step,
 # scripts/clang-sanitize.sh), with one retry for LeakSanitizer's own crash and nothing else.
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # embed.cmake - writes the file IN as a C array NAME (unsigned char, with NAME_len) into OUT:
 # cmake -DIN=... -DOUT=... -DNAME=... -P embed.cmake (the viewer's page template, cli/view/).
 file(READ "${IN}" hex HEX)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # fuzz.sh - builds the libFuzzer harnesses of fuzz/ with clang (build-fuzz, -DDS_FUZZ=ON: the
 # library under ASan + UBSan with coverage) and runs each for a fixed number of inputs, from a
 # fixed seed, on a scratch copy of its committed corpus (fuzz/corpus/HARNESS). Fails on any

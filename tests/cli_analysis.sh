@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_analysis.sh - the analysis subcommands: bad input exits 2 with one line naming the option;
 # the JSON keys the issue names are present; outputs appear all together or not at all. Prints one line per case and "N passed, M failed".
 cli=${DS_CLI:?DS_CLI must name the delayswarm binary}

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_continue.sh - `delayswarm continue`: the prepared states are the closed-form ones, each
 # step continues the previous one, the CSV feeds Fig. 2a of a sweep, bad input exits 2.
 # shellcheck source=SCRIPTDIR/cli_lib.bash

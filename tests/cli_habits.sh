@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_habits.sh - everyday habits of the command line (issue 26 item 7): did-you-mean for unknown
 # commands and options, long options only in full (no silent prefix: `--sigm 0.1` used to run as
 # --sigma), one overwrite rule for every output (refused unless --force), merge of an incomplete

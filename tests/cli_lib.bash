@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_lib.bash - what the command line's shell tests (tests/cli_*.sh) share, sourced by each
 # before its cases: set -u; CLI, the binary (DS_CLI, else build/delayswarm); tmp, a temporary
 # directory removed on exit; the counters pass and fail with ok NAME and bad NAME WHY, one line

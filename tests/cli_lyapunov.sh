@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_lyapunov.sh - `delayswarm simulate --lyapunov K`: the refusals (exit 2, one line naming the
 # option) and the exponents of free agents at the free speed in --json, the H5MD file's
 # /lyapunov group and the line on stderr (tests/test_lyapunov.c checks the numbers in depth).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_movie.sh - `delayswarm movie` and `delayswarm attractors`: bad options exit 2 with one line
 # naming the option; a missing ffmpeg exits 1 with one clear line; the MP4 has the stated frame
 # count, duration, frame rate and size (ffprobe) and its first and last frames differ; the GIF is

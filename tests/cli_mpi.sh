@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_mpi.sh - `mpirun -n K delayswarm simulate`: one run split across K ranks writes the
 # one-process run's outputs exactly (--final byte for byte, the JSON but its wall time, the
 # trajectory's positions) for K = 1, 2, 3 and 4 (oversubscribed on this machine) and 5 (more

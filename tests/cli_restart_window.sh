@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_restart_window.sh - a --checkpoint-every run killed (kill -9) in the last 20% of its run,
 # inside its automatic averaging window, continues with --restart and the same --t-end to the
 # uninterrupted run's bits (issue 30, item 12): the checkpoint holds the resolved window and the

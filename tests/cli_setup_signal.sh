@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_setup_signal.sh - a SIGTERM during the set-up's pass over the pairs (N = 60000: 1.8e9
 # Gaussian delays drawn, many seconds; stored or regenerated stencils; attractors' runs) ends the
 # command within 2 s with the interrupted exit (1,

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_simulate.sh - the `delayswarm simulate` contract: every bad input gets exit 2 and one line
 # on stderr naming the option; results, files and exit codes of good runs; interruption.
 # shellcheck source=SCRIPTDIR/cli_lib.bash

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_stencils.sh - --stencils stored|regenerate|auto and --checkpoint-every: regenerated
 # stencils give the stored ones' bits (simulate: odd N, symmetric and ordered draws, 1 and 2
 # threads; a sweep's CSV), auto picks regenerate under a small --max-memory (and says so in the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_sweep.sh - `delayswarm sweep` and `merge`: runs equal the same runs made one by one with
 # simulate; 1 thread, 2 threads, 2 MPI ranks and two merged shards give the same results; a sweep
 # killed with SIGKILL resumes to the same results; bad input exits 2 with one line and

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_view.sh - `delayswarm view`: one self-contained page per call (one or two runs), its size
 # for N = 150 and 3001 frames, thinning with --max-frames, refusals (one line naming the option
 # or the file, exit 2), and in headless Chromium: the page loads without console errors, plays

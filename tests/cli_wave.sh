@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # cli_wave.sh - `delayswarm wave` and `simulate --history wave:FILE`: at sigma = 0 the collapsed
 # wave of the closed form; a random-delay wave written, a run started on it with its past, and
 # the wave found again from the run's end state; a continuation in sigma; the spectrum's keys;

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # install.sh - `cmake --install` into a temporary prefix, then use only the installed tree: every
 # program of examples/ compiled with `pkg-config --cflags --libs delayswarm` (one of them run),
 # a small CMake project with find_package(delayswarm) and delayswarm::delayswarm (and

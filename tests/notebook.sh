@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # notebook.sh - executes examples/notebook.ipynb (a copy, in a temporary folder) with
 # `jupyter nbconvert --to notebook --execute` against the build tree's Python package
 # (PYTHONPATH=BUILD/python), then checks the executed notebook and what it wrote: every code cell

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """readme_runs.py - the README runs as written (issue 26 item 5).
 
 Extracts every command block of README.md in order: fenced ```sh (or bash, shell) blocks run with

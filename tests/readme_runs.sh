@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # readme_runs.sh - every command block of README.md runs as written, in order, in a scratch
 # directory on the built tree (tests/readme_runs.py has the rules; issue 26 item 5). Exit 77
 # (skipped) in a build without the Python package or a sanitizer build, whose extension Debian's

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # report_paper.sh - `delayswarm paper --quick`: finishes within its 3-minute budget, writes every
 # figure (valid PNG/PDF of the stated size, not blank), a movie, and an index.html whose table has
 # every row filled; headless Chromium loads the page with every image and the video, no console

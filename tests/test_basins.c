@@ -2,6 +2,8 @@
  * test_basins.c - where a probability curve crosses 1/2 (ds_crossing_fit, src/ensemble/basins.c)
  * on synthetic data with a known crossing, and its standard error against the spread of the
  * estimate over independent replicates; the separated, the falling and the flat curves; bad input.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm_ensemble.h"
 #include "testutil.h"

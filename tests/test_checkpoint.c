@@ -1,6 +1,8 @@
 /*
  * test_checkpoint.c - checkpoints continue bit for bit; damaged checkpoints are refused; a
  * history snapshot continues a run exactly (same delays) and starts runs with other delays.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "testutil.h"

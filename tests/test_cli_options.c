@@ -4,6 +4,8 @@
  * generated with every option, unknown options, missing values, file collisions (outputs'
  * temporaries NAME.tmp included), repeatable options, and the registry: every command once, with
  * an entry point whose --help exits 0 and lists every option of its tables.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "options.h"

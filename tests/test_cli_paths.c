@@ -2,6 +2,8 @@
  * test_cli_paths.c - collisions between the files of one command line (cli/paths.c): the same
  * name, a name through a symbolic link, a hard link, a relative and an absolute spelling, and
  * a file that does not exist yet; two inputs may coincide, an output may never.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "paths.h"
 #include "testutil.h"

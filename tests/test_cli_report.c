@@ -3,6 +3,8 @@
  * parser on valid and invalid documents (escapes, nesting, numbers, trailing text), values found by
  * their path and not by text (a decoy key earlier in the text), CSV columns found by header name in
  * any order, and the rendered table (rows, verdict classes, "not run" for what is missing).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "paper/report.h"
 #include "testutil.h"

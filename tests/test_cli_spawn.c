@@ -5,6 +5,8 @@
  * newline, 3000 characters), exit codes and signals, a missing program as a clear error, stdin
  * as a pipe (more than a pipe buffer), a child that stops reading (EPIPE, not SIGPIPE), stdout and
  * stderr to files, and an interruption forwarded to the child.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "run_simulation.h"
 #include "paper/childproc.h"

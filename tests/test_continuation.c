@@ -4,6 +4,8 @@
  * tests/cli_continue.sh measures (0.72492 at a = 2, tau = 2, N = 50), the prepared states lie
  * on those orbits with the documented perturbation, the history continues them, and one step
  * from the prepared ring at sigma = 0 stays on the ring.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "continuation.h"
 #include "testutil.h"

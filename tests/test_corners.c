@@ -9,6 +9,8 @@
  *   - one fixed delay for every pair (the O(N) path of pairs_fixed.c): within the derived
  *     rounding bound gamma_{4n+6} A of the reference (A = sum over all agents and nodes of |w h|),
  *     and bit-identical across paths and thread counts.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "testutil.h"

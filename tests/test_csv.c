@@ -1,6 +1,8 @@
 /*
  * test_csv.c - the strict CSV reader: well-formed files in several spellings, and every kind of
  * malformed file rejected with the line named.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "testutil.h"

@@ -2,6 +2,8 @@
  * test_distribution.c - the delay distributions against independent oracles: moments against
  * composite Simpson quadrature of the density, cdf(quantile(u)) = u, the normal quantile against
  * its defining equation, sampling statistics, symmetry and the pure-function property of seeds.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "testutil.h"

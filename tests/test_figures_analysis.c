@@ -7,6 +7,8 @@
  * Each case works in a mkdtemp directory under the working directory; the last case checks that
  * it is empty, so a leaked ".tmp" fails the run. PNGs are decoded with libpng (DS_TEST_HAVE_PNG;
  * without it the decoding cases fail, saying why).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "testutil.h"

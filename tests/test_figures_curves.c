@@ -4,6 +4,8 @@
  * the panel holds every curve's key while the panel above it holds the points, bad input is
  * refused with nothing written, and the vector formats are written too. ds_plot_basins (Fig. 2c):
  * the ECDF's colour in the left half, the curves' in the right, the marks in the legend; refusals.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "testutil.h"
 

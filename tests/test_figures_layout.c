@@ -5,6 +5,8 @@
  * boxes overlapping, no text box across a frame's edge or off the page; then the files
  * themselves: the PNG not blank, the PDF's fonts embedded. A deliberately broken layout (a legend
  * over the data, text over text) must be caught, so that the checks are known to fail.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "testutil.h"
 

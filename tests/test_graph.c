@@ -5,6 +5,8 @@
  * instruction-set path and thread count; whole runs: a graph with every link present equals the
  * all-to-all run bit for bit, two disconnected components each equal their own run bit for bit,
  * an agent without links feels nothing, and a graph run is bit-identical for 1, 2 and 3 threads.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "graph.h"
 #include "testutil.h"

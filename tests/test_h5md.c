@@ -6,6 +6,8 @@
  * Prints one line per case and finally "N passed, M failed"; exits nonzero on any failure.
  * With DS_H5MD_KEEP set, the main file is written to that path and left there, so that
  * test_h5md_py.sh can read it with h5py.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "delayswarm_analysis.h"

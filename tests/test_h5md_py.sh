@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # test_h5md_py.sh - reads a file of the H5MD writer with h5py, an independent reader, and checks
 # its layout, shapes and a few values. The file comes from test_h5md (DS_H5MD_KEEP), so that the
 # check does not depend on the command line. Skips (exit 0) only when h5py cannot be imported.

@@ -1,6 +1,8 @@
 /*
  * test_hopf.c - ZFH points, the Hopf family of Eq. (hopf) against its sigma = 0 closed form, and
  * D(i omega) = 0 on every point of every computed Hopf curve, approximate and exact (hopf.c).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 #include "testutil.h"

@@ -2,6 +2,8 @@
  * test_laplace.c - the exact Laplace transform of the delay densities (laplace.c) against an
  * adaptive Gauss-Kronrod quadrature of the density written here, L(0) = 1, L'(0) = -E[tau], the
  * derivative against finite differences, and the paper's approximation against a derived bound.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 #include "testutil.h"

@@ -3,6 +3,8 @@
  * the requested mean and standard deviation (its exact moments from ds_delay_dist_mean and
  * ds_delay_dist_variance, an independent code path), keeps what the header says it keeps, and
  * refuses what it cannot match with the parameter named.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "testutil.h"
 

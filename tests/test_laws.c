@@ -9,6 +9,8 @@
  * shapes, the directed sampler, the rows of draws of the regenerated stencils (ds__delay_row,
  * ds__uniform0_run) bit for bit against the samplers on every instruction-set path, and every
  * refused parameter with its message.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 #include "laws.h"

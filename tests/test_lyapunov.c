@@ -21,6 +21,8 @@
  *     Newton from a grid, completeness checked by the argument principle;
  *  4. bit-identical exponents for 1 and 2 threads (several chunks of rows), the swarm's own bits
  *     untouched by its tangents, the refusals.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "swarm_internal.h"

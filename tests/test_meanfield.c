@@ -1,6 +1,8 @@
 /*
  * test_meanfield.c - the mean-field integrator (meanfield.c) against the closed-form translating
  * and rotating states, and the growth rate of small perturbations against the rightmost root.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 #include "testutil.h"

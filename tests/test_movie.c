@@ -7,6 +7,8 @@
  *
  * Files go to a fresh temporary directory (tu_tmpdir). PNGs are decoded with libpng when the
  * build found it (DS_TEST_HAVE_PNG); otherwise the decoding case fails, saying why.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "delayswarm.h"

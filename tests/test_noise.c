@@ -17,6 +17,8 @@
  *  5. heading noise: E cos(theta(t) - theta(0)) = exp(-D t), and the speed's O(dt) bias;
  *  6. the same bits for 1 and 2 threads, and across a checkpoint and restart.
  * Every statistical tolerance is derived from the sample size in a comment; seeds are fixed.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "swarm_internal.h"
 #include "testutil.h"

@@ -4,6 +4,8 @@
  * tau < dt) and delays on the grid, at every step of a time block, and bit-identity across thread
  * counts; every instruction-set path the CPU supports is forced in turn and must give the
  * portable path's bits.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "testutil.h"

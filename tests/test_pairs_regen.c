@@ -6,6 +6,8 @@
  * runs through the public API (final state compared with memcmp) for symmetric, asymmetric and
  * per-receiver draws at small odd N and several chunks, a checkpoint written and continued in
  * regenerate mode, the automatic choice under --max-memory and the refusals.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "testutil.h"

@@ -7,6 +7,8 @@
  * Every case works in a fresh mkdtemp directory under the working directory and removes what it
  * wrote; the last case checks that the directory is empty, so a leaked ".tmp" fails the run.
  * PNGs are decoded with libpng; without it (DS_TEST_HAVE_PNG unset) the decoding cases fail.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "plot.h"

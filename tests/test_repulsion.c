@@ -12,6 +12,8 @@
  *    self-propulsion settling where a d = (C_r / l_r) exp(-d / l_r);
  *  - the delayed form with zero delays equals the current form; second order of convergence
  *    with repulsion (both forms); a checkpoint and restart equals the uninterrupted run.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "repulsion.h"

@@ -1,6 +1,8 @@
 /*
  * test_results.c - sweep results: Wilson intervals against published values, per-point
  * aggregates against hand-computed ones, and the HDF5 results file round trip.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "testutil.h"

@@ -13,6 +13,8 @@
  *     before the step), sources faster than the signal, and the parameter checks;
  *  6. bits independent of the thread count, of the instruction-set path and of a checkpoint and
  *     restart.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "signal_speed.h"
 #include "swarm_internal.h"

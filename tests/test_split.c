@@ -13,6 +13,8 @@
  * O(N) sum is not split); that a fold leaving out a chunk changes the result (the comparison can
  * fail); the streamed fold of many chunks (forced at N = 1000) and the chunk rule;
  * ds_swarm_create_split and its gather; the refusals.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "testutil.h"

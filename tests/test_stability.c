@@ -1,6 +1,8 @@
 /*
  * test_stability.c - rightmost roots of D (stability.c) against an argument-principle count of
  * the zeros of D in a rectangle, and the unstable-root count across exact Hopf curves.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 #include "testutil.h"

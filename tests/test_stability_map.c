@@ -3,6 +3,8 @@
  * one ds_stability_compute per cell in grid order, does not depend on the thread count, refuses a
  * bad cell before any work (naming the cell and the field), reports a cell that cannot be
  * computed as an error (never a NaN row), and stops when the cancel callback says so.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "testutil.h"

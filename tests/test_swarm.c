@@ -11,6 +11,8 @@
  *    (tbar the sample mean over pairs), offsets r_i - V t = V [(1-|V|^2)/a - T_i/N],
  *    T_i = sum_{j != i} tau_ij. It is linear in t, which Heun's method and quadratic
  *    interpolation reproduce exactly, so it is held to rounding.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "swarm_internal.h"

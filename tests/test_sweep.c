@@ -6,6 +6,8 @@
  * last line is repaired, a failed checksum, another shard or another sweep are refused, a
  * headerless journal counts as absent), the results file checked field by field, merge
  * refusals, the record tables' text forms, and the size checks.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "records.h"

@@ -14,6 +14,8 @@
  *    step inside a block (the swarm recreated, k, ring, state and D restored as the checkpoint
  *    reader does) equal to the uninterrupted run;
  *  - the parameter checks, their fields and messages.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "swarm_internal.h"
 #include "testutil.h"

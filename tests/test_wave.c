@@ -5,6 +5,8 @@
  * from perturbed starts; the exact Jacobian against central differences; a random-delay wave
  * against a long simulation started near it, at two steps (Heun's O(dt^2)); refusals and
  * non-convergence; the continuation.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "wave_find.h"
 #include "testutil.h"

@@ -1,5 +1,7 @@
 /*
  * testutil.c - the shared test harness (see testutil.h).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "testutil.h"
 

@@ -2,6 +2,8 @@
  * testutil.h - the tiny harness every test program shares: checks that count, a closing line
  * "N passed, M failed" that CI reads, and helpers for fresh random inputs, temp directories and
  * decoding the PNGs the figure tests write.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_TESTUTIL_H
 #define DS_TESTUTIL_H

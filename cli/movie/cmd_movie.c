@@ -13,6 +13,8 @@
  * A run (or a file) that diverged gives the frames up to the last finite one: the movie is
  * written, one line on stderr says where it stops, and the exit code is 1, as for simulate's
  * divergence (whose output file is kept too).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "commands.h"
 #include "graph_spec.h"

@@ -3,6 +3,8 @@
  * movie_frames.c computes the frames (one run per panel, or read from H5MD files),
  * movie_encode.c renders them into ffmpeg and checks what it wrote. Each function returns an exit
  * code (errors.h) after printing its one-line message.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_MOVIE_H
 #define DS_CLI_MOVIE_H

@@ -10,6 +10,8 @@
  * that tile the file exactly, moov among them) and, when ffprobe is on PATH, the expected number
  * of video packets (one per frame). ffmpeg can exit 0 after its writes failed (a GIF on a full
  * disk), so its exit status alone is not trusted.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "paper/childproc.h"
 #include "delayswarm.h"

@@ -7,6 +7,8 @@
  * panel (they share the clock). A diverged H5MD file is used up to its last finite frame (the
  * run stopped there, so only the last stored frame can hold NaN or inf). Either way m->diverged
  * says so and the command exits 1 after writing the movie.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "delay_law.h"

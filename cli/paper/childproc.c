@@ -1,5 +1,7 @@
 /*
  * childproc.c - running child programs with an argument vector (childproc.h).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #define _GNU_SOURCE /* pipe2 */
 #include "childproc.h"

@@ -19,6 +19,8 @@
  *
  * (Not named spawn.h: cli/ is on the include path, and the name would hide the system's
  * <spawn.h>.)
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_CHILDPROC_H
 #define DS_CLI_CHILDPROC_H

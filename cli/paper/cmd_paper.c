@@ -16,6 +16,8 @@
  * sweep's, e.g. --full after an interrupted --quick, or unreadable) it removes it and starts the
  * sweep afresh; the page shows the command that produced the results. Every child gets --force:
  * paper regenerates DIR, so a second paper into the same DIR replaces the files of the first.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "childproc.h"
 #include "commands.h"

@@ -16,6 +16,8 @@
  *
  * A value that could not be read is NAN (numbers), 0 (counts) or "" (states), and the page says
  * "not run" / "not measured" for it.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CLI_REPORT_H
 #define DS_CLI_REPORT_H

@@ -3,6 +3,8 @@
  * paper's parameters (`sweep --ics`, planned by cmd_paper.c), each start's own sigma_1/2 read back
  * from its --per-ic-csv by column name, the paragraph under Fig. 2c, and the verdict of the
  * table's transition row, which says for which starts the paper's ~0.2 is what the model gives.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "report.h"
 

@@ -13,6 +13,8 @@
  * One table below lists the experiments and their curves; each curve is one `sweep` child run by
  * cmd_paper.c, whose points CSV this file reads back by column name, draws (one figure per
  * experiment, ds_plot_probability_curves) and tabulates.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "report.h"
 

@@ -3,6 +3,8 @@
  * page is self-contained (relative links only, inline style, no external script) and readable on
  * a phone; each stated result of the paper gets one table row with what this run measured and a
  * plain verdict. The verdict's class (ok, bad, mix, na) colours it.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "report.h"
 

@@ -2,6 +2,8 @@
  * report_json.c - a small, strict JSON reader (report.h) for the two results of `paper` that
  * exist only as JSON. Recursive descent over the whole grammar, so a value is found by its path
  * in the document (panels[i].zfh.exact.points[0].a), never by searching the text.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "report.h"
 

@@ -4,6 +4,8 @@
  * results file, the movie CSV), from the files the child commands wrote. CSV columns are found
  * by their header names (the column order of a command may change without breaking the page);
  * JSON values by their path in the document.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "report.h"
 

@@ -5,6 +5,8 @@
  * Fig. 2a/2b of a paper-like start; and the table "Conventions that move the transition": one
  * sweep of a few starts per convention, each row's sigma_1/2 of seed 1 (with its standard error)
  * and the median over the starts against the paper's conventions in the first row.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "report.h"
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The Python overhead per call (docs/python.md, "Overhead"): Swarm.step() at N = 2 against
 ds_swarm_step called in a C loop on the same swarm (delayswarm._core._time_c_steps), and a few
 other calls. Run: PYTHONPATH=build/python python3 python/bench/overhead.py"""

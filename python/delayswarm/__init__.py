@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """delayswarm: swarms of self-propelled agents coupled through random delays.
 
 The model of Lindley, Mier-y-Teran-Romero and Schwartz, "Randomly Distributed Delayed

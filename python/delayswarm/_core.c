@@ -10,6 +10,8 @@
  * swarm are serialised. Errors: a refused parameter raises ParameterError (a ValueError) whose
  * message starts with the keyword's name and whose .field is that name; DS_ERR_NOMEM and
  * DS_ERR_TOO_BIG raise MemoryError, DS_ERR_IO OSError, DS_ERR_STATE RuntimeError.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Reading and writing trajectories in the layout of ``delayswarm simulate --output FILE.h5``
 (H5MD 1.0) through h5py: ``open`` reads one (of the command line, the C library or ``write``),
 ``write`` writes frames from Python (``Swarm.run``'s) that the command line reads back

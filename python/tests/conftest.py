@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Shared fixtures: the command line of the same build (DS_CLI, set by ctest) and a temp dir."""
 import os
 import pathlib

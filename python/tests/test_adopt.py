@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The package as a researcher adopts it (issue 26 item 3): Swarm.run(t_eval), progress in
 integrate() and sweep(), did-you-mean for keywords, state names in sweep results, delayswarm.h5md
 imported with the package (and its writer), dir() without the imported modules, and the stubs

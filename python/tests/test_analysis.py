@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Delay laws, stability, bifurcation curves and the mean field."""
 import math
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """delayswarm.h5md.open on a trajectory of the command line, against Swarm and --final."""
 import numpy as np
 import pytest

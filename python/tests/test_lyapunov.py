@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """delayswarm.Swarm.lyapunov_start / lyapunov: the exponents of free agents at the free speed
 (3N zeros, N copies of the speed's relaxation log(1 - 2 alpha dt + 2 alpha^2 dt^2) / dt, the
 discrete -2 alpha; tests/test_lyapunov.c derives it), the refusals naming the keyword, bit

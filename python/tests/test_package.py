@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The package's surface: the stubs name what the package exports, the parameter table."""
 import ast
 import pathlib

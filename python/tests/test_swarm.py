@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """delayswarm.Swarm: parameters, errors, stepping, observables, bit identity with the CLI,
 checkpoints, Ctrl-C, threads."""
 import json

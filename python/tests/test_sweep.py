@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """delayswarm.sweep: records, bit identity with Swarm, thread invariance, errors, Ctrl-C."""
 import os
 import signal

@@ -1,6 +1,8 @@
 /*
  * analysis.h - internal declarations shared by the mean-field analysis files (laplace.c, hopf.c,
  * stability.c, meanfield.c). Hidden like everything in internal.h.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_ANALYSIS_H
 #define DS_ANALYSIS_H

@@ -23,6 +23,8 @@
  * uniform pieces); the log-normal by adaptive Gauss-Kronrod quadrature in z = (log(tau - shift) -
  * m) / s (laplace_lognormal). DS_LAPLACE_APPROX of a non-Gaussian law is
  * exp(-lambda E[tau] + lambda^2 Var[tau] / 2), the Gaussian with the law's two moments.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 #include "laws.h"

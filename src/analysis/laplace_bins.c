@@ -12,6 +12,8 @@
  * E = max(|e^{-lambda lo}|, |e^{-lambda hi}|). P is the smallest order that makes this bound at
  * most DS__LT_TOL E; where even DS__LT_PMAX does not (rho > 2: |lambda| > 4 DS__LT_BINS /
  * (hi - lo)), the exact sum over the pieces is used.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 #include "laws.h"

@@ -2,6 +2,8 @@
  * law_plane.c - the (a, mu) plane of a delay law other than the truncated Gaussian: the law's
  * shift family tau -> tau + shift, mu its mean (analysis.h). Used by the stability map, the
  * bifurcation curves and the stability of a shifted law.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 

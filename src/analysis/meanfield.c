@@ -16,6 +16,8 @@
  * unwritten history.
  *
  * The stored trajectory is written to HDF5 by io/meanfield_h5.c.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "meanfield_impl.h"
 

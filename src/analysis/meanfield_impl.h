@@ -1,6 +1,8 @@
 /*
  * meanfield_impl.h - the mean-field integrator's object, private to the library: shared by the
  * integrator (analysis/meanfield.c) and its HDF5 writer (io/meanfield_h5.c).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_MEANFIELD_IMPL_H
 #define DS_MEANFIELD_IMPL_H

@@ -16,6 +16,8 @@
  * rule is not); weights renormalised to 1 so that lambda = 0 stays an exact eigenvalue
  * (translation invariance). The whole computation is repeated with more nodes; the refined roots
  * must agree.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 

@@ -14,6 +14,8 @@
  * curve's first upward crossing of 1/2, linearly interpolated, with the standard error of a
  * crossing uniform in its bracketing interval, width / sqrt(12). A curve that never crosses
  * upwards within the range: NaN, DS_CROSSING_NONE.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
 

@@ -2,6 +2,8 @@
  * continuation.c - the prepared states and the steps of a continuation in sigma (see
  * continuation.h). The numbers are those of the earlier cli/cmd_continue.c, operation for
  * operation (tests/golden/continue.csv).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "continuation.h"
 

@@ -1,6 +1,8 @@
 /*
  * continuation.h - the closed-form states a continuation in sigma starts near (internal: the
  * public ds_continuation_* functions of delayswarm_ensemble.h use them; tests call them).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_CONTINUATION_H
 #define DS_CONTINUATION_H

@@ -5,6 +5,8 @@
  * not depend on the thread count; a caller's cancel callback is polled before every cell. A law
  * other than the Gaussian and the fixed delay is moved to each cell's mu as its mean (the shift
  * family, docs/analysis.md "Other delay laws").
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm_ensemble.h"
 

@@ -12,6 +12,8 @@
  *   sweep_results.c  records, point summaries, the results file, the CSVs
  *   sweep_merge.c    merging the results files of shards
  *   basins.c         the per-start fits and P(ring) curves (ds_sweep_ic_fits, _curve)
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_SWEEP_INTERNAL_H
 #define DS_SWEEP_INTERNAL_H

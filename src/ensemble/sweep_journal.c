@@ -21,6 +21,8 @@
  * Bounds (issue 30): a journal must be a regular file (a FIFO or a device under its name is
  * refused before reading: /dev/zero would be endless), so that no line is longer than the file;
  * a run line longer than JOURNAL_RUN_LINE bytes is damage (a record's line is under 1 KiB).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
 #include "atomic.h"

@@ -5,6 +5,8 @@
  * stores them (exact u64: integers as integers, doubles by their bits), and steps 3 and 4 of
  * the plan (the extra axes, then mu and sigma; delayswarm_ensemble.h). A row added to the table
  * is signed, stored, compared and (if numeric) accepted as an axis without a change here.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
 

@@ -1,6 +1,8 @@
 /*
  * sweep_run.c - performing a sweep's runs: one run (the ds_swarm run of the plan's parameters),
  * recording a finished run, and the runs of a shard scheduled on OpenMP threads.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
 

@@ -4,6 +4,8 @@
  * empirical law's samples) that the signature hashes, the journal and the results file store
  * and the comparison walks, the readers' collection of stored parameters back into a spec, and
  * the first difference between two specs.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
 

@@ -4,6 +4,8 @@
  * holds (ds__sweep_store: the runs read back, merged or recorded). The signed
  * parameters and their comparison are in sweep_signature.c, the model's rows and the extra axes in
  * sweep_model.c.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "sweep_internal.h"
 

@@ -7,6 +7,8 @@
  * plot.h has no filled rectangle, so the cells of the map (and the swatches of its legend) are
  * filled by a zigzag polyline whose rows are one pixel apart, narrower than the line width; the
  * rows overlap into a solid area in PNG, SVG and PDF alike.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "analysis.h"
 #include "plot.h"

@@ -4,6 +4,8 @@
  * marks; right, P(ring | sigma) of a few starts beside the basin stability over all of them.
  * Fig. 2d (ds_plot_basin_plane): the basin stability over the (a, sigma) plane with the
  * mean-field bifurcation curves of its mu, beside P(ring | sigma) of some couplings.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "plot.h"
 

@@ -2,6 +2,8 @@
  * figures_curves.c - P(ring) against a swept parameter for several sweeps in one panel (delay
  * laws of equal mean and variance, graphs, repulsion strengths): one colour and one line style
  * per curve, 95% intervals as bars, the legend in a band below the panel.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "plot.h"
 

@@ -2,6 +2,8 @@
  * figures_sweep.c - the figures of the Monte Carlo experiment: Fig. 2a (<dr> of every run against
  * sigma, with 1/sqrt(a) and the continuation curves) and Fig. 2b (P(ring | sigma) with Wilson
  * intervals), drawn with the figure layer of plot.h.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "plot.h"
 

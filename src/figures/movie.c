@@ -2,6 +2,8 @@
  * movie.c - movie frames (ds_frame_render), their extents and windows (also Fig. 1's, fig1.c;
  * the H5MD trajectory reader is io/h5md_read.c), see delayswarm_figures.h. Drawing goes through
  * the ds__fig layer of plot.h.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "plot.h"

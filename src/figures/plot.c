@@ -3,6 +3,8 @@
  * an RGB buffer) and closing it (the legend drawn, the file renamed), the axes' ticks and the
  * panels' frames, the text's size. The guard and the record: plot_core.c; the primitives:
  * plot_draw.c; the legend: plot_legend.c.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "plot_impl.h"
 #include "atomic.h"

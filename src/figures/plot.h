@@ -17,6 +17,8 @@
  * Coordinates are world coordinates of the current panel unless a function says otherwise.
  * Labels and text may use PLplot's escapes (#gm = mu, #gs = sigma, #gt = tau, #u/#d super- and
  * subscripts); a literal '#' is written "##".
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_PLOT_H
 #define DS_PLOT_H

@@ -1,5 +1,7 @@
 /*
  * atomic.c - write-to-temporary-then-rename for every output of the library (see atomic.h).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "atomic.h"
 

@@ -3,6 +3,8 @@
  * trajectories, checkpoints, results, mean-field files, figures) is written under PATH.tmp and
  * renamed to PATH by ds__commit once everything was written and closed without error; on any
  * failure the temporary is removed, so nothing partial is ever left under either name.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_ATOMIC_H
 #define DS_ATOMIC_H

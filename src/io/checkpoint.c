@@ -18,6 +18,8 @@
  * length, which must be the actual length, and the checksum is verified in a streaming pass,
  * before the matrix, the pair stencils or the ring are allocated; so a damaged header cannot
  * drive an allocation of its choosing.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "swarm_internal.h"
 #include "atomic.h"

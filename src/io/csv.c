@@ -12,6 +12,8 @@
  *     and then refused as non-finite, not dropped as a header);
  *   - a value that is NaN, infinite or overflows to infinity is refused ("non-finite value");
  *     one that underflows reads as the nearest double (0 or subnormal), as strtod rounds it.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "textin.h"

@@ -26,6 +26,8 @@
  * calls, so each public function here saves the handler of the calling thread's default error
  * stack, clears it, and puts it back before returning. Debian's libhdf5 is built thread-safe,
  * where that stack and its handler belong to the calling thread only.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "h5util.h"
@@ -642,10 +644,8 @@ static ds_status write_lyapunov(ds_h5md *w, const double *e, const double *se,
     hid_t g;
     const hsize_t k[1] = {in->k};
     ds__h5_put_group(w->file, "lyapunov", &g, &st);
-    if (st == DS_OK)
-        st = write_array(g, "exponents", e, 1, k);
-    if (st == DS_OK)
-        st = write_array(g, "stderr", se, 1, k);
+    for (int q = 0; q < 2 && st == DS_OK; q++)
+        st = write_array(g, q ? "stderr" : "exponents", q ? se : e, 1, k);
     ds__h5_put_u64(g, "intervals", in->intervals, &st);
     ds__h5_put_u64(g, "batches", in->batches, &st);
     ds__h5_put_double(g, "interval", in->interval, &st);
@@ -662,9 +662,7 @@ ds_status ds_h5md_write_lyapunov(ds_h5md *w, const ds_swarm *s) {
     if (w->broken || ds_swarm_lyapunov(s, NULL, NULL, &in) != DS_OK)
         return DS_ERR_STATE;
     double *e = malloc(2 * in.k * sizeof *e);
-    if (!e)
-        return DS_ERR_NOMEM;
-    ds_status st = ds_swarm_lyapunov(s, e, e + in.k, &in);
+    ds_status st = e ? ds_swarm_lyapunov(s, e, e + in.k, &in) : DS_ERR_NOMEM;
     ds__h5_quiet g;
     ds__h5_quiet_begin(&g);
     if (st == DS_OK)
@@ -675,10 +673,8 @@ ds_status ds_h5md_write_lyapunov(ds_h5md *w, const ds_swarm *s) {
     return st;
 }
 
-/*
- * Always releases w, whatever it returns. On any failure the temporary file is removed, so that
- * the caller finds either a complete file under `path` or nothing new.
- */
+/* Always releases w, whatever it returns. On any failure the temporary file is removed, so that
+ * the caller finds either a complete file under `path` or nothing new. */
 ds_status ds_h5md_close(ds_h5md *w, const ds_summary *sm, ds_stop_reason reason, int keep) {
     ds_status st = DS_OK;
     ds__h5_quiet g;

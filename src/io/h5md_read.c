@@ -1,6 +1,8 @@
 /*
  * h5md_read.c - the reader of the H5MD trajectories that h5md.c writes (ds_trajectory_*, see
  * delayswarm_io.h), through the HDF5 C API with HDF5's error printing off.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 #include "h5util.h"

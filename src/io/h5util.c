@@ -1,5 +1,7 @@
 /*
  * h5util.c - the HDF5 helpers shared by the library's writers and readers (see h5util.h).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "h5util.h"
 #include "atomic.h"

@@ -4,6 +4,8 @@
  * our calls, attributes written in the H5MD conventions (fixed-length null-terminated strings,
  * little-endian numbers) and read back. Each ds__h5_put_* does nothing once *st holds an error,
  * so that a run of them needs one check at the end.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_H5UTIL_H
 #define DS_H5UTIL_H

@@ -3,6 +3,8 @@
  * delayswarm_analysis.h): /meanfield/{time,position,velocity}, /parameters, /summary; written to
  * path.tmp and renamed when complete, HDF5's error printing silenced for the calling thread
  * during the call, as in h5md.c.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "meanfield_impl.h"
 #include "h5util.h"

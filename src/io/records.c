@@ -1,6 +1,8 @@
 /*
  * records.c - the field tables of ds_run_record and ds_point_summary and the HDF5, journal and
  * CSV forms they drive (see records.h).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "records.h"
 

@@ -15,6 +15,8 @@
  *
  * Also here: the resolved parameters of a sweep as a list of named values (ds__pvalue), which the
  * results file stores (group /sweep) without the I/O layer knowing what a sweep is.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_IO_RECORDS_H
 #define DS_IO_RECORDS_H

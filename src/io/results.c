@@ -6,6 +6,8 @@
  * Every HDF5 object opened here is closed on every path (a failed write, a full disk), and HDF5's
  * own error printing is off for the duration of each call (h5util.h), so that a failure is one
  * status and nothing on stderr.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "delayswarm.h"
 

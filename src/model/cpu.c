@@ -4,6 +4,8 @@
  * best supported one, or the one tests and benchmarks force) and the fused Heun step's own path,
  * which needs no FMA. Every kernel asks here: the pair sums (pairs.c, links.c), the repulsion,
  * the signal-speed sum, the draws of a row of pairs (rng.c) and the fused step (heun.c).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

@@ -6,6 +6,8 @@
  *
  * Sampling is by inversion (one uniform per pair), so tau_ij is a smooth, monotone function of a
  * single counter-based draw and is exact in the far tails.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "laws.h"

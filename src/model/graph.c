@@ -7,6 +7,8 @@
  * edge (i, i + d): the rewiring decision (i, d, 0, 2), the targets (i, d, try, 3), two per
  * counter; the regular pairing's shuffle (position, round, try, 4). A uniform integer in [0, m)
  * is floor(u m) for a uniform u with 53 bits (bias below m / 2^53).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "graph.h"
 

@@ -8,6 +8,8 @@
  * entry per unordered pair {j < i} with a link in at least one direction, in row j, receivers
  * ascending, each direction's Lagrange weights multiplied by its link weight A_ij once at create
  * time, so an absent pair costs nothing and a present one exactly what an all-to-all pair costs.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_GRAPH_H
 #define DS_GRAPH_H

@@ -13,6 +13,8 @@
  * the scalar code does. The heading noise's rotation (c x - s y, c y + s x) is c v plus s times
  * swap(v) with the x lane's sign flipped (c x - s y and c x + s (-y) are the same number). With
  * -ffp-contract=off (CMake) no multiply-add is fused in either version.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "swarm_internal.h"
 

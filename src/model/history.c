@@ -3,6 +3,8 @@
  * stopped (ds_history_*, see delayswarm.h): the continuation runs of the paper's Fig. 2a. The
  * past is read out of the swarm's history ring; times before the stored past get the oldest
  * stored positions.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "swarm_internal.h"
 

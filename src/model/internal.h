@@ -4,6 +4,8 @@
  * Everything here has hidden visibility (the library is built with -fvisibility=hidden and only
  * DS_API symbols are exported); internal names carry the ds__ prefix so that a symbol's origin is
  * clear in a debugger. Tests link the static library and may call these directly.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_INTERNAL_H
 #define DS_INTERNAL_H

@@ -8,6 +8,8 @@
  *
  * pdf, cdf and quantile cost O(log M) (binary searches for a tie group's ends); mean, variance
  * and cells walk the knots.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "laws.h"
 

@@ -9,6 +9,8 @@
  * density, so log P is concave and -log Q convex in y: Newton's iterates approach the root
  * monotonically after at most one step from any start, and each side keeps the relative precision
  * of its own tail (u = 1e-300 or 1 - u = 1e-16 alike).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "laws.h"
 

@@ -3,6 +3,8 @@
  * that laws can be compared at equal first two moments (P(ring) against sigma for several laws,
  * a sweep's mu and sigma axes for any law). Closed forms only; see ds_delay_dist_with_moments in
  * delayswarm.h for what each kind keeps and what it changes.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

@@ -7,6 +7,8 @@
  * answer lies between them; a point mass whose jump contains u is the answer itself, and otherwise
  * a Newton iteration safeguarded by bisection inside that bracket finds it (F is evaluated from
  * the components' accurate tails, so both tails keep their relative precision).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "laws.h"
 

@@ -5,6 +5,8 @@
  * Quantiles are formed from the nearer tail: the log-normal's through the normal quantile of u or
  * of 1 - u (exact for u > 1/2), the exponential's through log1p, the uniform's from the nearer end,
  * so inversion sampling stays exact in both tails.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "laws.h"
 

@@ -5,6 +5,8 @@
  * internal.h. docs/model.md, "Delay laws", defines every law.
  *
  * The public functions of distribution.c dispatch to these tables (law_registry.c).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_LAWS_H
 #define DS_LAWS_H

@@ -16,6 +16,8 @@
  *   rounded everywhere) over the block's lanes; any thread count gives the same bits.
  * Links with short delays (m < B) go to the short and zero lists of the ds__pairs, which the
  * driver sums step by step exactly as for the all-to-all graph.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "graph.h"
 #include "coupling.h"

@@ -13,6 +13,8 @@
  * Pairs whose modulated delay falls below dt (m = 0) are written to pp's m = 0 list for the
  * driver's correction, chunk by chunk in chunk order, into room counted at create (the pairs
  * with s0 (1 - |eps|) < 2 can get there).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "switching.h"
 

@@ -8,6 +8,8 @@
  * nothing to save in a checkpoint, the same for any thread or rank count, and independent of N
  * (agent i's path does not change when agents are added). For the heading noise w holds, per
  * agent, the cosine and sine of the step's rotation angle sqrt(2 D) dW (docs/model.md, "Noise").
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "swarm_internal.h"
 

@@ -13,6 +13,8 @@
  * paths (pairs_avx2.c, pairs_avx512.c) and the portable path below produce the same bits. With
  * regenerated stencils (pairs_regen.c) a chunk's rows reach the kernels a few at a time from a
  * per-thread buffer (chunk_rows below), in the same order, so with the same bits.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

@@ -25,6 +25,8 @@
  * at every step, reading the index in slot head for m = 0 as the short list does (swarm.c's m = 0
  * correction then applies unchanged). Serial and in fixed order: the bits depend on neither the
  * thread count nor the instruction set.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

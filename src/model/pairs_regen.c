@@ -14,6 +14,8 @@
  * Cost: one call of the delay function per pair and direction per block of B = 16 steps on top of
  * the kernel; for a law whose quantile needs special functions (the truncated Gaussian: erfc,
  * exp, log) that is far more than the kernel itself (docs/benchmarks.md, "100,000 agents").
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

@@ -12,6 +12,8 @@
  * run the same loop with a second decoded stencil per pair (s_t, the direction i -> j), exactly as
  * the portable path reads it, instead of falling back to that path. Every output sees
  * the operations of the portable path (pairs.c) in the same order, so the bits are the same.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <immintrin.h>
 #include <string.h>

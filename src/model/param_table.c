@@ -4,6 +4,8 @@
  * group, the mean field's and the JSON summaries store, and the public view of that table
  * (ds_param_info_get, ds_param_enum_name). A new model parameter is one registry row (which
  * gives the checkpoint's and the sweep signature's rows too) plus its check.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

@@ -8,6 +8,8 @@
  * (-ffp-contract=off) and the body uses only +, -, *, /, sqrt and integer bit operations, each
  * correctly rounded or exact lane by lane, so every path gives the same bits
  * (tests/test_repulsion.c forces each path and compares).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "repulsion.h"
 #include "coupling.h"

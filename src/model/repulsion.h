@@ -21,6 +21,8 @@
  * (l6 + l7)) and then to receiver j; the chunks' sums are added in chunk order. In the current
  * form the row's term is exactly the negated receiver's (F_ji = -F_ij bit for bit), so each pair
  * costs one exponential; the delayed form computes both directions.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_REPULSION_H
 #define DS_REPULSION_H

@@ -4,6 +4,8 @@
  * A draw is a pure function of (seed, tag, counter): agent i's start depends on (seed, i) only and
  * pair (i, j)'s delay on (delay seed, i, j) only, so results cannot depend on thread count, order
  * of evaluation or N.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

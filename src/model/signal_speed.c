@@ -18,6 +18,8 @@
  * graph as its own lists with weights A_ij), each with its tau0 / dt. Receivers are independent
  * (one per OpenMP iteration), each summing its tiles' terms in list order, so the bits do not
  * depend on the thread count; tiles are fixed by the lists alone.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "signal_speed.h"
 #include "graph.h"

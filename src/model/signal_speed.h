@@ -16,6 +16,8 @@
  * where the explicit start needs about five), kept per link in the swarm and saved in the
  * checkpoint, so that a restart iterates from the same starts and gives the same bits; the sum
  * is kept in D.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_SIGNAL_SPEED_H
 #define DS_SIGNAL_SPEED_H

@@ -9,6 +9,8 @@
  * tile iterates together. Every lane's operations are the same on every path, in the same order
  * (no fused multiply-add: the library is built with -ffp-contract=off; sqrt is correctly
  * rounded), so the results do not depend on the path.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 
 DS__SIG_ATTR static int DS__SIG_NAME(const sig_ctx *c, double xi, double yi, const uint32_t *src,

@@ -13,6 +13,8 @@
  * Memory: a split process holds only its own chunks' partial sums (the unsplit buffer of all
  * nchunks is freed while split), (hi - lo) npad 2B doubles; ds_params_memory_estimate_split
  * (budget.c) counts them.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "swarm_internal.h"
 

@@ -1,6 +1,8 @@
 /*
  * status.c - names of status codes, stop reasons and states, the version string, and the
  * one-line reasons that go with a failed status (ds__say).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 

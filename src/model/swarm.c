@@ -4,6 +4,8 @@
  * delayed sum), its release, its getters and its thread count. The step is step.c's, the
  * observables and the window observe.c's, the parameters params.c's, the memory estimate
  * budget.c's.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "swarm_internal.h"

@@ -3,6 +3,8 @@
  * (step.c), the observables (observe.c), the couplings' entries (coupling.h) and the checkpoint
  * and history-snapshot code (checkpoint.c), which must save and restore all of it; and what
  * those files call of each other.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_SWARM_INTERNAL_H
 #define DS_SWARM_INTERNAL_H

@@ -23,6 +23,8 @@
  * delays (the step rule: step k uses the delays in effect at t_k in both stages). A block without
  * events costs one bucket visit; a block with events costs, per switching link, two quantiles'
  * worth of work at most and its per-step terms (a scalar loop, about 3 ns per directed link-step).
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "switching.h"
 

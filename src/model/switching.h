@@ -20,6 +20,8 @@
  * restart from a checkpoint (which recreates the swarm and restores k, the ring and D) needs no
  * extra state: the first block after it rebuilds the switching state for its k from scratch,
  * with the same bits as the uninterrupted run.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef DS_SWITCHING_H
 #define DS_SWITCHING_H

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # cases.sh - the cases of the attack (tests/attack/run.sh), by class. Each promise: exit 2 with one
 # line naming the option or file for bad input; exit 1 with one line for run-time failures;
 # nothing partial under an output name; no input overwritten.

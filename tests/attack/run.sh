@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # run.sh - the hostile-user attack of issue 16, kept: every case of tests/attack/cases.sh runs the
 # CLI in a fresh directory and checks the promise for its class: the exit code, exactly one line
 # on stderr matching a pattern, the files that must exist afterwards and those that must not

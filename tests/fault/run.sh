@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # run.sh - fault injection over the CLI's commands, as SQLite tests its error paths: each command
 # of the table below runs under tests/fault/faultinject.c (LD_PRELOAD) with the k-th call of one
 # class failing (alloc, write, fsync, rename, close), for k = 1, 2, ... until a run completes
