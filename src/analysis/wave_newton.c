@@ -210,11 +210,3 @@ ds_status ds_wave_newton(const ds_wave_system *sys, const ds_wave_options *opt, 
     free(k.ipiv);
     return st;
 }
-
-ds_status ds_wave_find(const ds_wave_system *sys, ds_wave_start start, const double *state,
-                       const ds_wave_options *opt, ds_wave *out, char *msg, size_t msg_len) {
-    ds_status st = ds_wave_start_make(sys, start, state, out, msg, msg_len);
-    if (st != DS_OK)
-        return st;
-    return ds_wave_newton(sys, opt, out, msg, msg_len);
-}

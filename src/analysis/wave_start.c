@@ -215,3 +215,13 @@ ds_status ds_wave_start_make(const ds_wave_system *sys, ds_wave_start start, con
     ds__wave_stats(out);
     return DS_OK;
 }
+
+/* A start, then Newton from it (the start is in this file so that wave_newton.c, which the
+ * starts use, never calls back here). */
+ds_status ds_wave_find(const ds_wave_system *sys, ds_wave_start start, const double *state,
+                       const ds_wave_options *opt, ds_wave *out, char *msg, size_t msg_len) {
+    ds_status st = ds_wave_start_make(sys, start, state, out, msg, msg_len);
+    if (st != DS_OK)
+        return st;
+    return ds_wave_newton(sys, opt, out, msg, msg_len);
+}
