@@ -11,6 +11,7 @@
 #include "wave_find.h"
 #include "testutil.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -104,7 +105,14 @@ static void test_splay_closed_form(uint64_t *rng) {
     ds_wave w;
     ds_status st = ds_wave_start_make(&sys, DS_WAVE_START_SPLAY, NULL, &w, msg, sizeof msg);
     perturb(&w, 1e-3, rng);
-    st = st == DS_OK ? ds_wave_newton(&sys, NULL, &w, msg, sizeof msg) : st;
+    /* At sigma = 0 the splay ring is one member of a family of waves (below), so its Jacobian has
+     * a kernel beyond the rotation's, and Newton's steps along it are fixed only by rounding:
+     * the residual stalls near 1e-10 for some starts (DS_TEST_SEED=6: 1.4e-10), at the default
+     * tolerance. 1e-9 still puts omega and the radius within the 1e-8 checked below (the
+     * residual is an O(1)-scaled force, the family's directions leave omega and |rho_i| alone). */
+    ds_wave_options o = ds_wave_options_default();
+    o.tol = 1e-9;
+    st = st == DS_OK ? ds_wave_newton(&sys, &o, &w, msg, sizeof msg) : st;
     tu_check(st == DS_OK, "splay: newton converges", "%s", msg);
     const double c[3] = {p.a / n, (double)n, 2.0};
     const double om = scalar_root(ring_eq, c, sqrt(p.a)); /* the large-N limit */
@@ -153,22 +161,36 @@ static void test_jacobian(uint64_t *rng) {
             x[k] = 2 * tu_uniform(rng) - 1;
         x[2 * n] = 0.7 + tu_uniform(rng);
         ds_wave_jacobian(&sys, x, x[2 * n], jac);
-        const double h = 1e-5;
+        /* Central differences at h and h/2: d(h) = J + c h^2 + O(h^4), so the error of d(h/2) is
+         * about |d(h) - d(h/2)| / 3 (Richardson); the rounding error of a difference is at most
+         * about 2 eps |g| / (2 h') per evaluation pair. The exact entry must lie within twice that
+         * estimate plus the rounding bound; agents drawn close together (the Morse term's third
+         * derivative grows as 1/d^3) widen the estimate, not the check. A wrong entry is off by
+         * O(|J|), far outside. */
+        const double h = 1e-4;
         for (size_t c = 0; c < m; c++) {
-            double xp[15], xm[15];
-            memcpy(xp, x, sizeof xp);
-            memcpy(xm, x, sizeof xm);
-            xp[c] += h;
-            xm[c] -= h;
-            ds_wave_equations(&sys, xp, xp[2 * n], gp);
-            ds_wave_equations(&sys, xm, xm[2 * n], gm);
+            double d[2][14], gmax = 0;
+            for (int q = 0; q < 2; q++) {
+                double xp[15], xm[15], hq = q ? h / 2 : h;
+                memcpy(xp, x, sizeof xp);
+                memcpy(xm, x, sizeof xm);
+                xp[c] += hq;
+                xm[c] -= hq;
+                ds_wave_equations(&sys, xp, xp[2 * n], gp);
+                ds_wave_equations(&sys, xm, xm[2 * n], gm);
+                for (size_t r = 0; r < 2 * n; r++) {
+                    d[q][r] = (gp[r] - gm[r]) / (2 * hq);
+                    gmax = fmax(gmax, fmax(fabs(gp[r]), fabs(gm[r])));
+                }
+            }
+            const double rounding = 4 * DBL_EPSILON * (1 + gmax) / h;
             for (size_t r = 0; r < 2 * n; r++) {
-                const double fd = (gp[r] - gm[r]) / (2 * h);
-                worst = fmax(worst, fabs(fd - jac[r * m + c]) / (1 + fabs(jac[r * m + c])));
+                const double bound = 2 * fabs(d[0][r] - d[1][r]) / 3 + rounding;
+                worst = fmax(worst, fabs(d[1][r] - jac[r * m + c]) / bound);
             }
         }
-        tu_check(worst < 1e-7, "jacobian: exact = central differences", "variant %d: %g", variant,
-                 worst);
+        tu_check(worst <= 1, "jacobian: exact = central differences", "variant %d: %g of the bound",
+                 variant, worst);
         ds_wave_system_release(&sys);
     }
 }
