@@ -30,7 +30,11 @@ if [ "${DS_CLANG_RECOVER:-0}" = 1 ]; then
 else
   recover="-fno-sanitize-recover=all"
 fi
-flags="-fsanitize=$checks $recover -fno-omit-frame-pointer"
+# -Wno-pass-failed: with the sanitizers' instrumentation above -O0, clang cannot vectorise the
+# loops marked `#pragma omp simd` (signal_speed_kernel.h) and says so as a warning, which -Werror
+# would make an error; it reports an optimisation hint not taken, not a fault of the code (the
+# Release build, GCC, vectorises them; at -O0 clang does not try).
+flags="-fsanitize=$checks $recover -fno-omit-frame-pointer -Wno-pass-failed"
 # No Python package: an instrumented extension cannot be loaded by an ordinary interpreter.
 CC=clang cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG="-g ${DS_CLANG_OPT:--O1}" \
   -DDS_WERROR="${DS_CLANG_WERROR:-ON}" -DDS_PYTHON=OFF -DCMAKE_C_FLAGS="$flags" \
