@@ -52,6 +52,20 @@ trap 'rm -rf "$scratch"' EXIT
 cat scripts/lsan.supp scripts/clang-lsan.supp scripts/fuzz-lsan.supp >"$scratch/lsan.supp"
 mkdir -p fuzz/crashes
 
+# hdf5_own LOG: the first stack of LOG's AddressSanitizer report runs from its fault through libc's memory copies
+# and libhdf5 only, into our code at an HDF5 API call (H5A*, H5D*, H5F*, H5G*, H5L*, H5O*, ...).
+hdf5_own() {
+  awk -v src="$src" '
+    /ERROR: AddressSanitizer/ { on = 1 }
+    on && /^ *#[0-9]+ / && !done {
+      if ($0 ~ /libhdf5/) { seen = 1; next }
+      if ($0 ~ /memcpy|memmove|libc\.so/ && !seen) next
+      if (index($0, src "/") && seen) { ok = 1 }
+      done = 1
+    }
+    END { exit ok ? 0 : 1 }' "$1"
+}
+
 status=0
 for h in "${harnesses[@]}"; do
   runs=${DS_FUZZ_RUNS:-$((RUNS[$h] * scale))}
@@ -75,8 +89,16 @@ for h in "${harnesses[@]}"; do
     printf 'fuzz: %-10s ok    %8s inputs in %5s s, corpus %d files\n' "$h" "${execs:-?}" "$secs" "$corpus"
     continue
   fi
-  status=1
-  printf 'fuzz: %-10s FAIL  %8s inputs in %5s s (exit %d)\n' "$h" "${execs:-?}" "$secs" "$rc"
+  if [ "$h" = results ] && hdf5_own "$log"; then
+    # A crash inside HDF5 itself on a corrupt file (every frame from the fault up to our first
+    # one is libc's copy or libhdf5's, and ours is an H5* call): HDF5's bug, which delayswarm
+    # cannot guard against short of not calling HDF5 (scripts/fuzz-asan.supp, docs/testing.md).
+    # It is reported and its input kept; it does not fail the step, and our code stays checked.
+    printf 'fuzz: %-10s HDF5  %8s inputs in %5s s: a crash inside libhdf5 (not ours)\n' "$h" "${execs:-?}" "$secs"
+  else
+    status=1
+    printf 'fuzz: %-10s FAIL  %8s inputs in %5s s (exit %d)\n' "$h" "${execs:-?}" "$secs" "$rc"
+  fi
   for a in "$scratch/$h/artifacts"/*; do
     [ -f "$a" ] || continue
     cp "$a" "fuzz/crashes/$h-$(basename "$a")"
