@@ -20,6 +20,7 @@
 #include "errors.h"
 #include "output_file.h"
 #include "json_writer.h"
+#include "progress.h"
 
 #include <complex.h>
 #include <math.h>
@@ -157,15 +158,30 @@ const cli_command cli_cmd_wave = {
     .nuses = CLI_COUNT(wave_uses),
 };
 
+/* The library's cancel callback (Newton, the spectrum, the continuation, the run's set-up): a
+ * caught SIGINT or SIGTERM. */
+static int wave_cancel(void *ctx) {
+    (void)ctx;
+    return cli_interrupted();
+}
+
+static int wave_step_cancel(void *ctx, const ds_swarm *s) {
+    (void)s;
+    return wave_cancel(ctx);
+}
+
 /* The start: a run of the model to t_end, or the --state file; into state (n*4, malloc'ed). */
 static int start_state(const cli_run_opts *r, const wave_own *w, double **state) {
     if (w->start == START_RUN) {
         if (cli_check_params(&r->p, r->t_end, NULL))
             return DS_EXIT_USAGE;
         ds_swarm *s = NULL;
-        ds_status st = ds_swarm_create(&r->p, &s);
+        ds_stop_reason why = DS_STOP_FINISHED;
+        ds_status st = ds_swarm_create_cb(&r->p, wave_cancel, NULL, &s);
         if (st == DS_OK)
-            st = ds_swarm_integrate(s, r->t_end, NULL, NULL, NULL);
+            st = ds_swarm_integrate(s, r->t_end, wave_step_cancel, NULL, &why);
+        if (st == DS_OK && why == DS_STOP_INTERRUPTED)
+            st = DS_ERR_INTERRUPTED;
         double *x = malloc(4 * r->p.n * sizeof *x), *rv = malloc(4 * r->p.n * sizeof *rv);
         if (st == DS_OK && x && rv) {
             ds_swarm_positions(s, rv);
@@ -180,6 +196,9 @@ static int start_state(const cli_run_opts *r, const wave_own *w, double **state)
         free(rv);
         if (st != DS_OK || !x) {
             free(x);
+            if (st == DS_ERR_INTERRUPTED)
+                return cli_runtime_error("wave: interrupted during --start run; nothing was "
+                                         "written");
             return cli_runtime_error("--start run: the run failed: %s", ds_strerror(st));
         }
         *state = x;
@@ -231,12 +250,16 @@ static void wave_json_body(cli_json *j, const ds_wave *w) {
     cli_json_array_end(j);
 }
 
-/* The spectrum of a wave: res (heap) filled; DS_OK or the library's status. */
+/* The spectrum of a wave: res (heap) filled; DS_OK, DS_ERR_INTERRUPTED (a signal) or the
+ * library's status. */
 static ds_status spectrum_of(const ds_wave_system *sys, const ds_wave *w, size_t roots,
                              ds_wave_spectrum_result *res, char *msg, size_t len) {
     ds_wave_spectrum_params sp = ds_wave_spectrum_params_default();
     sp.roots = roots;
-    return ds_wave_spectrum(sys, w->rho, w->omega, &sp, res, NULL, NULL, NULL, NULL, msg, len);
+    ds_stop_reason why = DS_STOP_FINISHED;
+    ds_status st =
+        ds_wave_spectrum(sys, w->rho, w->omega, &sp, res, NULL, wave_cancel, NULL, &why, msg, len);
+    return st == DS_OK && why == DS_STOP_INTERRUPTED ? DS_ERR_INTERRUPTED : st;
 }
 
 typedef struct {
@@ -397,10 +420,15 @@ static int run_continuation(const cli_run_opts *r, const wave_own *o, const ds_w
     co.points = o->points;
     co.newton.tol = o->tol;
     co.newton.max_iter = o->max_iter;
+    co.cancel = wave_cancel;
     char msg[512] = "";
     ds_status st = ds_wave_continue(&r->p, w, &co, res, msg, sizeof msg);
     if (st == DS_ERR_INVALID)
         return cli_usage_error("--continue", "%s", msg);
+    if (st == DS_OK && res->end == DS_WAVE_END_INTERRUPTED)
+        return cli_runtime_error("wave: interrupted after %zu points of the continuation; "
+                                 "nothing was written",
+                                 res->npoints);
     if (st != DS_OK)
         return cli_runtime_error("--continue %s: %s", cont_names[o->cont + 1], msg);
     return 0;
@@ -424,13 +452,14 @@ static int wave_run(const cli_run_opts *r, const wave_own *o) {
         rc = start_state(r, o, &state);
     ds_wave w = {0};
     ds_wave_cont_result cr = {0};
-    const ds_wave_options opt = {.tol = o->tol, .max_iter = o->max_iter};
+    const ds_wave_options opt = {.tol = o->tol, .max_iter = o->max_iter, .cancel = wave_cancel};
     const ds_wave_start kind =
         o->start == START_RUN ? DS_WAVE_START_STATE : (ds_wave_start)o->start;
     const char *start_name = o->start == START_RUN ? "run" : ds_wave_start_name(kind);
     if (!rc && (st = ds_wave_find(&sys, kind, state, &opt, &w, msg, sizeof msg)) != DS_OK)
-        rc = st == DS_ERR_INVALID
-                 ? cli_usage_error("--start", "%s", msg)
+        rc = st == DS_ERR_INVALID ? cli_usage_error("--start", "%s", msg)
+             : st == DS_ERR_INTERRUPTED
+                 ? cli_runtime_error("wave: %s; nothing was written", msg)
                  : cli_runtime_error("wave from the %s start: %s", start_name, msg);
     ds_wave_spectrum_result *spec = o->roots ? malloc(sizeof *spec) : NULL;
     int have_spec = 0;
@@ -440,6 +469,8 @@ static int wave_run(const cli_run_opts *r, const wave_own *o) {
         st = spectrum_of(&sys, &w, o->roots, spec, msg, sizeof msg);
         if (st == DS_ERR_INVALID)
             rc = cli_usage_error(r->p.repulsion > 0 ? "--repulsion" : "--roots", "%s", msg);
+        else if (st == DS_ERR_INTERRUPTED)
+            rc = cli_runtime_error("wave: interrupted in the spectrum; nothing was written");
         else if (st != DS_OK && !r->quiet && !r->json)
             fprintf(stderr, "spectrum: not certified: %s\n", msg);
         have_spec = st == DS_OK;
@@ -450,6 +481,8 @@ static int wave_run(const cli_run_opts *r, const wave_own *o) {
     if (!rc && o->cont >= 0)
         rc = run_continuation(r, o, &w, cspec, &cr);
     free(cspec);
+    if (!rc && cli_interrupted()) /* a signal after the last poll: still nothing written */
+        rc = cli_runtime_error("wave: interrupted; nothing was written");
     if (!rc && o->out_csv)
         rc = write_wave_csv(o->out_csv, &w);
     if (!rc && o->cont_csv && o->cont >= 0)

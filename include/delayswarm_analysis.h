@@ -427,8 +427,11 @@ DS_API const char *ds_wave_start_name(ds_wave_start start);
 #define DS_WAVE_MAX_ITER 60 /* the most Newton iterations ds_wave_options.max_iter allows */
 
 typedef struct {
-    double tol;      /* converged when max_i |g_i| <= tol (absolute); default 1e-10, > 0 */
-    size_t max_iter; /* 1 .. DS_WAVE_MAX_ITER; default 40 */
+    double tol;          /* converged when max_i |g_i| <= tol (absolute); default 1e-10, > 0 */
+    size_t max_iter;     /* 1 .. DS_WAVE_MAX_ITER; default 40 */
+    ds_cancel_fn cancel; /* polled before each iteration (NULL, the default: never); nonzero
+                            stops Newton with DS_ERR_INTERRUPTED */
+    void *cancel_ctx;
 } ds_wave_options;
 
 DS_API ds_wave_options ds_wave_options_default(void);
@@ -463,7 +466,8 @@ DS_API ds_status ds_wave_start_make(const ds_wave_system *sys, ds_wave_start sta
  * last iterate's residual in w->residual (w->rho and omega are then that iterate's, not a wave)
  * when it does not converge in max_iter, the step fails, the Jacobian is singular, or the
  * iterate reaches omega = 0 (|omega| < 1e-8: a stationary state, not a rotating wave);
- * DS_ERR_INVALID for bad options or a mismatched n; msg says which. w->history and iterations
+ * DS_ERR_INVALID for bad options or a mismatched n; DS_ERR_INTERRUPTED when opt->cancel asked to
+ * stop (w holds the last iterate); msg says which. w->history and iterations
  * hold the record either way; com_radius, mean_distance and radius the last iterate's. */
 DS_API ds_status ds_wave_newton(const ds_wave_system *sys, const ds_wave_options *opt, ds_wave *w,
                                 char *msg, size_t msg_len);
@@ -520,6 +524,12 @@ typedef struct {
                                stability is then located between the points that have one, a
                                Hopf point refined by bisection to 1e-7 (1 + |param|)); 0 or 1:
                                every point (default) */
+    ds_cancel_fn cancel;    /* polled before every step, every fold or Hopf refinement step and
+                               every Newton iteration (NULL, the default: never); nonzero ends
+                               the continuation with DS_WAVE_END_INTERRUPTED, the points finished
+                               so far kept; a stability callback returning DS_ERR_INTERRUPTED
+                               does the same (its point kept without stability) */
+    void *cancel_ctx;
 } ds_wave_cont_options;
 
 DS_API ds_wave_cont_options ds_wave_cont_options_default(void);
@@ -536,10 +546,13 @@ typedef struct {
 
 /* How a continuation ended. */
 typedef enum {
-    DS_WAVE_END_RANGE = 0, /* reached the range's other end (or left the range after a fold) */
-    DS_WAVE_END_CEASES,    /* the wave ceases to exist: no corrector step converges down to the
-                              smallest step, omega tends to 0, or the delay law refuses the value */
-    DS_WAVE_END_POINTS     /* the point budget was spent */
+    DS_WAVE_END_RANGE = 0,  /* reached the range's other end (or left the range after a fold) */
+    DS_WAVE_END_CEASES,     /* the wave ceases to exist: no corrector step converges down to the
+                               smallest step, omega tends to 0, or the delay law refuses the value */
+    DS_WAVE_END_POINTS,     /* the point budget was spent */
+    DS_WAVE_END_INTERRUPTED /* o->cancel (or the stability callback) asked to stop: the points
+                               are those finished before; an event being refined then is its
+                               bracket's midpoint */
 } ds_wave_cont_end;
 
 /* How the wave first stops being stable along the branch. */
@@ -552,7 +565,7 @@ typedef enum {
     DS_WAVE_LOSS_START     /* already unstable at the start */
 } ds_wave_loss;
 
-/* "range", "ceases", "points"; "none", "fold", "hopf", "real", "ceases", "start". */
+/* "range", "ceases", "points", "interrupted"; "none", "fold", "hopf", "real", "ceases", "start". */
 DS_API const char *ds_wave_cont_end_name(ds_wave_cont_end end);
 DS_API const char *ds_wave_loss_name(ds_wave_loss loss);
 

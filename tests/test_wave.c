@@ -515,6 +515,85 @@ static void test_continue_hopf(void) {
     }
 }
 
+/* The cancel callbacks: Newton stops with DS_ERR_INTERRUPTED; a continuation stopped after k
+ * polls ends DS_WAVE_END_INTERRUPTED with its finished points bit for bit the prefix of the
+ * uninterrupted branch's (the callback changes no number); a stability callback returning
+ * DS_ERR_INTERRUPTED stops it the same way. */
+static int stop_after(void *ctx) {
+    int *left = ctx;
+    return --*left < 0;
+}
+
+static ds_status stab_stop(void *ctx, const ds_wave_system *sys, const ds_wave *w,
+                           ds_wave_stability *out) {
+    (void)sys;
+    (void)w;
+    int *left = ctx;
+    out->unstable = 0;
+    out->re = -1;
+    out->im = 0;
+    return --*left < 0 ? DS_ERR_INTERRUPTED : DS_OK;
+}
+
+static void test_cancel(void) {
+    const size_t n = 8;
+    ds_params p = base(n, 0);
+    ds_wave_system sys;
+    ds_wave_system_from_params(&p, &sys, NULL, NULL, 0);
+    ds_wave w;
+    char msg[256] = "";
+    int left = 0;
+    ds_wave_options no = ds_wave_options_default();
+    no.cancel = stop_after;
+    no.cancel_ctx = &left;
+    ds_params q = base(n, 0.2); /* random delays: the collapsed start is not yet the wave */
+    ds_wave_system rsys;
+    ds_wave_system_from_params(&q, &rsys, NULL, NULL, 0);
+    left = 1;
+    ds_status st = ds_wave_find(&rsys, DS_WAVE_START_COLLAPSED, NULL, &no, &w, msg, sizeof msg);
+    tu_check(st == DS_ERR_INTERRUPTED && w.iterations == 1, "cancel: Newton interrupted",
+             "status %d after %zu iterations: %s", (int)st, w.iterations, msg);
+    ds_wave_release(&w);
+    ds_wave_system_release(&rsys);
+    st = ds_wave_find(&sys, DS_WAVE_START_COLLAPSED, NULL, NULL, &w, msg, sizeof msg);
+    ds_wave_cont_options o = ds_wave_cont_options_default();
+    o.param = DS_WAVE_CONT_A;
+    o.from = 2;
+    o.to = 3;
+    o.points = 20;
+    ds_wave_cont_result full, cut, cut2;
+    st = st == DS_OK ? ds_wave_continue(&p, &w, &o, &full, msg, sizeof msg) : st;
+    left = 6;
+    o.cancel = stop_after;
+    o.cancel_ctx = &left;
+    ds_status st2 = st == DS_OK ? ds_wave_continue(&p, &w, &o, &cut, msg, sizeof msg) : st;
+    int same = st2 == DS_OK && cut.npoints >= 1 && cut.npoints < full.npoints;
+    for (size_t k = 0; same && k < cut.npoints; k++)
+        same = !memcmp(&cut.points[k], &full.points[k], sizeof cut.points[k]);
+    tu_check(st2 == DS_OK && cut.end == DS_WAVE_END_INTERRUPTED && same,
+             "cancel: the continuation keeps its finished points", "%s: end %s, %zu of %zu", msg,
+             st2 == DS_OK ? ds_wave_cont_end_name(cut.end) : "-", st2 == DS_OK ? cut.npoints : 0,
+             st == DS_OK ? full.npoints : 0);
+    o.cancel = NULL;
+    left = 3;
+    o.stability = stab_stop;
+    o.stability_ctx = &left;
+    ds_status st3 = st == DS_OK ? ds_wave_continue(&p, &w, &o, &cut2, msg, sizeof msg) : st;
+    tu_check(st3 == DS_OK && cut2.end == DS_WAVE_END_INTERRUPTED && cut2.npoints == 4 &&
+                 cut2.points[2].has_stability && !cut2.points[3].has_stability,
+             "cancel: a stability callback's DS_ERR_INTERRUPTED stops the continuation",
+             "%s: end %s, %zu points", msg, st3 == DS_OK ? ds_wave_cont_end_name(cut2.end) : "-",
+             st3 == DS_OK ? cut2.npoints : 0);
+    if (st == DS_OK)
+        ds_wave_cont_result_release(&full);
+    if (st2 == DS_OK)
+        ds_wave_cont_result_release(&cut);
+    if (st3 == DS_OK)
+        ds_wave_cont_result_release(&cut2);
+    ds_wave_release(&w);
+    ds_wave_system_release(&sys);
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
     test_collapsed_closed_form(&rng);
@@ -527,5 +606,6 @@ int main(void) {
     test_continue_a();
     test_continue_fold();
     test_continue_hopf();
+    test_cancel();
     return tu_finish();
 }

@@ -24,8 +24,8 @@ const char *ds_wave_cont_param_name(ds_wave_cont_param param) {
 }
 
 const char *ds_wave_cont_end_name(ds_wave_cont_end end) {
-    static const char *names[] = {"range", "ceases", "points"};
-    return (unsigned)end < 3 ? names[end] : "unknown";
+    static const char *names[] = {"range", "ceases", "points", "interrupted"};
+    return (unsigned)end < 4 ? names[end] : "unknown";
 }
 
 const char *ds_wave_loss_name(ds_wave_loss loss) {
@@ -65,7 +65,16 @@ typedef struct {
     ds_wave_system sys; /* at the current parameter */
     char *msg;
     size_t len;
+    ds_wave_options newton; /* o->newton, polling o->cancel unless it has its own */
+    int stopped;            /* the cancel callback asked to stop */
 } cont;
+
+/* Polls the caller's cancel callback (once it said stop, it stays stopped). */
+static int cancelled(cont *c) {
+    if (!c->stopped && c->o->cancel && c->o->cancel(c->o->cancel_ctx))
+        c->stopped = 1;
+    return c->stopped;
+}
 
 /* p with the parameter at v, into *q: DS_OK or DS_ERR_INVALID (the law refuses v). */
 static ds_status param_set(const cont *c, double v, ds_params *q) {
@@ -249,7 +258,9 @@ static ds_status push_point(cont *c, ds_wave_cont_result *r, const ds_wave_syste
     if (c->o->stability && ((r->npoints - 1) % every == 0 || fold)) {
         ds_wave_stability st_out;
         ds_status st = c->o->stability(c->o->stability_ctx, sys, w, &st_out);
-        if (st == DS_ERR_NOT_FOUND) /* no certified answer here (a root on the axis) */
+        if (st == DS_ERR_INTERRUPTED)
+            c->stopped = 1;
+        if (st == DS_ERR_NOT_FOUND || st == DS_ERR_INTERRUPTED) /* no certified answer here */
             return DS_OK;
         if (st != DS_OK)
             return ds__say(c->msg, c->len, st, "the stability callback failed at %s = %.6g",
@@ -272,7 +283,7 @@ static void refine_fold(cont *c, double ds, const double *tp) {
         return; /* the point at ds stands for the fold */
     memcpy(keep, c->X, M * sizeof *keep);
     memcpy(keep + M, c->t, M * sizeof *keep);
-    for (int k = 0; k < FOLD_ITER && fabs(s1 - s0) > 1e-12 * fabs(ds); k++) {
+    for (int k = 0; k < FOLD_ITER && fabs(s1 - s0) > 1e-12 * fabs(ds) && !cancelled(c); k++) {
         double s = s0 - f0 * (s1 - s0) / (f1 - f0);
         if (!(s > fmin(s0, s1) && s < fmax(s0, s1)))
             s = 0.5 * (s0 + s1);
@@ -308,13 +319,16 @@ static double refine_hopf(cont *c, double pa, double pb, const double *rho, doub
         return pb;
     memcpy(w.rho, rho, 2 * c->n * sizeof *w.rho);
     w.omega = omega;
-    for (int k = 0; k < HOPF_ITER && fabs(pb - pa) > 1e-7 * (1.0 + fabs(pb)); k++) {
+    for (int k = 0; k < HOPF_ITER && fabs(pb - pa) > 1e-7 * (1.0 + fabs(pb)) && !cancelled(c);
+         k++) {
         const double pm = 0.5 * (pa + pb);
         ds_wave_system sys;
         ds_wave_stability s;
         if (system_at(c, pm, &sys) != DS_OK)
             break;
-        ds_status st = ds_wave_newton(&sys, &c->o->newton, &w, NULL, 0);
+        ds_status st = ds_wave_newton(&sys, &c->newton, &w, NULL, 0);
+        if (st == DS_ERR_INTERRUPTED)
+            c->stopped = 1;
         if (st == DS_OK)
             st = c->o->stability(c->o->stability_ctx, &sys, &w, &s);
         ds_wave_system_release(&sys);
@@ -378,7 +392,7 @@ static ds_status close_at_end(cont *c, ds_wave_cont_result *r) {
         w.rho[k] = c->Xp[k] + f * (c->X[k] - c->Xp[k]);
     w.omega = c->Xp[m - 1] + f * (c->X[m - 1] - c->Xp[m - 1]);
     ds_status st = system_at(c, to, &sys);
-    if (st == DS_OK && ds_wave_newton(&sys, &c->o->newton, &w, NULL, 0) == DS_OK)
+    if (st == DS_OK && ds_wave_newton(&sys, &c->newton, &w, NULL, 0) == DS_OK)
         st = push_point(c, r, &sys, w.rho, w.omega, to, 0);
     else if (st == DS_OK) /* the end not reached: the last point stands */
         st = push_point(c, r, &c->sys, c->X, c->X[m - 1], c->X[M - 1], 0);
@@ -443,6 +457,8 @@ static ds_status arclength(cont *c, ds_wave_cont_result *r, double *tp) {
         return DS_OK;
     }
     for (;;) {
+        if (cancelled(c))
+            return DS_OK; /* the end: ds_wave_continue */
         if (r->npoints >= budget) {
             r->end = DS_WAVE_END_POINTS;
             return DS_OK;
@@ -471,6 +487,8 @@ static ds_status arclength(cont *c, ds_wave_cont_result *r, double *tp) {
 static ds_status natural_n(cont *c, ds_wave_cont_result *r, ds_wave *w) {
     const long from = (long)c->o->from, to = (long)c->o->to, dir = to > from ? 1 : -1;
     for (long N = from + dir; N != to + dir; N += dir) {
+        if (cancelled(c))
+            return DS_OK;
         ds_params q = *c->base;
         q.n = (size_t)N;
         ds_wave_system sys;
@@ -494,7 +512,13 @@ static ds_status natural_n(cont *c, ds_wave_cont_result *r, ds_wave *w) {
             }
         }
         next.omega = w->omega;
-        st = ds_wave_newton(&sys, &c->o->newton, &next, NULL, 0);
+        st = ds_wave_newton(&sys, &c->newton, &next, NULL, 0);
+        if (st == DS_ERR_INTERRUPTED) {
+            c->stopped = 1;
+            ds_wave_release(&next);
+            ds_wave_system_release(&sys);
+            return DS_OK;
+        }
         if (st == DS_OK)
             st = push_point(c, r, &sys, next.rho, next.omega, (double)N, 0);
         ds_wave_system_release(&sys);
@@ -593,7 +617,12 @@ static ds_status run(cont *c, const ds_wave *start, ds_wave_cont_result *r, doub
         return st;
     memcpy(w.rho, start->rho, 2 * start->n * sizeof *w.rho);
     w.omega = start->omega;
-    st = ds_wave_newton(&c->sys, &c->o->newton, &w, c->msg, c->len);
+    st = ds_wave_newton(&c->sys, &c->newton, &w, c->msg, c->len);
+    if (st == DS_ERR_INTERRUPTED) {
+        c->stopped = 1;
+        ds_wave_release(&w);
+        return DS_OK;
+    }
     if (st == DS_OK)
         st = push_point(c, r, &c->sys, w.rho, w.omega, c->o->from, 0);
     if (st == DS_OK)
@@ -621,7 +650,11 @@ ds_status ds_wave_continue(const ds_params *p, const ds_wave *start, const ds_wa
     ds_status st = check_options(p, start, o, msg, msg_len);
     if (st != DS_OK)
         return st;
-    cont c = {.base = p, .o = o, .lower = 0.0, .msg = msg, .len = msg_len};
+    cont c = {.base = p, .o = o, .lower = 0.0, .msg = msg, .len = msg_len, .newton = o->newton};
+    if (!c.newton.cancel) {
+        c.newton.cancel = o->cancel;
+        c.newton.cancel_ctx = o->cancel_ctx;
+    }
     const size_t nmax = o->param == DS_WAVE_CONT_N ? (size_t)fmax(o->from, o->to) : p->n;
     double *tp = malloc((2 * nmax + 2) * sizeof *tp);
     st = tp ? cont_alloc(&c, o->param == DS_WAVE_CONT_N ? nmax : p->n) : DS_ERR_NOMEM;
@@ -629,6 +662,8 @@ ds_status ds_wave_continue(const ds_params *p, const ds_wave *start, const ds_wa
         st = run(&c, start, out, tp);
     else
         ds__say(msg, msg_len, st, "no memory for the continuation");
+    if (st == DS_OK && c.stopped)
+        out->end = DS_WAVE_END_INTERRUPTED;
     if (st == DS_OK && out->loss == DS_WAVE_LOSS_NONE && out->end == DS_WAVE_END_CEASES &&
         out->npoints && o->stability) {
         out->loss = DS_WAVE_LOSS_CEASES;

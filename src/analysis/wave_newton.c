@@ -149,6 +149,9 @@ static ds_status iterate(const ds_wave_system *sys, const ds_wave_options *o, ds
             return ds__say(msg, len, DS_ERR_NOT_FOUND, "the residual is not finite");
         if (res <= o->tol)
             break;
+        if (o->cancel && o->cancel(o->cancel_ctx))
+            return ds__say(msg, len, DS_ERR_INTERRUPTED, "interrupted after %zu Newton iterations",
+                           w->iterations);
         if (w->iterations == o->max_iter)
             return ds__say(msg, len, DS_ERR_NOT_FOUND,
                            "no convergence in %zu Newton iterations (residual %.3g)", o->max_iter,
