@@ -47,6 +47,10 @@ __all__ = [
     "Curve",
     "meanfield",
     "MeanField",
+    "wave",
+    "Wave",
+    "WaveSpectrum",
+    "WaveBranch",
     "parameters",
     "STATES",
     "STOP_REASONS",
@@ -590,3 +594,137 @@ def meanfield(
         a, t_end, kw, dt, tuple(r0), tuple(v0), history, swirl, tail, w1, w2, max_memory
     )
     return MeanField(**d)
+
+
+@dataclasses.dataclass(frozen=True)
+class WaveSpectrum:
+    """The rightmost roots of the linearisation about a rotating wave (ds_wave_spectrum): the
+    trivial roots (0: rotation, +-i omega: translation) flagged in ``kind``, then the K rightmost
+    non-trivial ones, by Re descending; ``unstable`` is the certified count of non-trivial roots
+    in Re > 0 (argument principle), with multiplicity."""
+
+    roots: np.ndarray  #: complex
+    multiplicity: np.ndarray  #: int, the kernel dimension of Delta(root)
+    kind: List[str]  #: "nontrivial", "rotation" or "translation"
+    residual: np.ndarray  #: smallest over largest singular value of Delta(root)
+    vectors: Optional[np.ndarray]  #: count x 2N complex eigenvectors (vectors=True), else None
+    unstable: int
+    listed_unstable: int
+    bound: float  #: every root with Re >= 0 has |lambda| <= bound
+    wave_residual: float
+    evaluations: int
+    expansions: int
+
+    @property
+    def nontrivial(self) -> np.ndarray:
+        """The non-trivial roots only (complex, rightmost first)."""
+        return self.roots[np.asarray(self.kind) == "nontrivial"]
+
+
+@dataclasses.dataclass(frozen=True)
+class WaveBranch:
+    """A continuation of the wave in ``name`` (ds_wave_continue): one entry per point; unstable is
+    -1 and re, im NaN where the point has no certified spectrum."""
+
+    name: str  #: "sigma", "a", "mu" or "N"
+    param: np.ndarray
+    omega: np.ndarray
+    com_radius: np.ndarray
+    mean_distance: np.ndarray
+    radius: np.ndarray
+    residual: np.ndarray
+    fold: np.ndarray  #: bool: a fold lies between the previous point and this one
+    unstable: np.ndarray  #: int
+    re: np.ndarray  #: the rightmost non-trivial root's real part
+    im: np.ndarray  #: and its |imaginary part|
+    folds: np.ndarray  #: refined parameter values of the folds
+    hopf: np.ndarray  #: and of the Hopf points
+    end: str  #: "range", "ceases" or "points"
+    loss: str  #: how stability is first lost: "none", "fold", "hopf", "real", "ceases", "start"
+    param_c: float  #: where (NaN for loss "none")
+
+    @property
+    def sigma_c(self) -> float:
+        """param_c: where the wave stops being stable (the issue's sigma_c for name "sigma")."""
+        return self.param_c
+
+
+@dataclasses.dataclass(frozen=True)
+class Wave:
+    """A rotating wave r_i(t) = c + R(omega t) rho_i of one delay realisation (ds_wave_find), with
+    its spectrum and its continuation when asked (``delayswarm.wave``)."""
+
+    start: str  #: "collapsed", "splay" or "state"
+    omega: float
+    rho: np.ndarray  #: N x 2, the agents about the centre in the co-rotating frame
+    center: Tuple[float, float]
+    com_radius: float
+    mean_distance: float
+    radius: float
+    residual: float  #: max |g| of the co-rotating equations
+    iterations: int
+    history: np.ndarray  #: max |g| at each Newton iterate, the start first
+    spectrum: Optional[WaveSpectrum]  #: None with roots=0 or when not certified
+    spectrum_error: str  #: why the spectrum is None although asked ("" otherwise)
+    branch: Optional[WaveBranch]  #: the continuation (cont=...), else None
+
+    @property
+    def unstable(self) -> Optional[int]:
+        """The certified count of unstable non-trivial roots (None without a spectrum)."""
+        return None if self.spectrum is None else self.spectrum.unstable
+
+
+_WAVE_OWN = ("start", "state", "tol", "max_iter", "roots", "vectors", "cont", "to", "points",
+             "stability_every")
+
+
+def wave(
+    swarm: Optional[Swarm] = None,
+    *,
+    start: Optional[str] = None,
+    state: Any = None,
+    tol: float = 1e-10,
+    max_iter: int = 40,
+    roots: int = 20,
+    vectors: bool = False,
+    cont: Optional[str] = None,
+    to: Optional[float] = None,
+    points: int = 100,
+    stability_every: int = 1,
+    **params: Any,
+) -> Wave:
+    """The rotating wave of one delay realisation by Newton (the library's ds_wave_find, as
+    ``delayswarm wave`` computes it, bit for bit), its spectrum and its continuation.
+
+    The realisation is a Swarm's (``swarm``: its delays, graph and parameters; the start is then
+    its current state, start "state") or the model of the Swarm keywords in ``params`` (``n``,
+    ``a``, ``mu``, ``sigma``, ``delay_seed``, ...), the start "collapsed" (the mean field's
+    rotating solution, the default), "splay" (one ring, one direction) or "state" with
+    ``state`` an N x 4 array (x, y, vx, vy). tol and max_iter: Newton's. roots: the rightmost
+    K roots of the linearisation and the certified count of unstable ones (0: no spectrum;
+    vectors=True adds the eigenvectors). cont ("sigma", "a", "mu" or "N") with ``to``: the
+    continuation from the model's value of that parameter to ``to`` over ``points`` points,
+    the spectrum at every ``stability_every``-th point (with roots > 0), its folds, Hopf points
+    and where the wave stops being stable (WaveBranch.sigma_c).
+
+    Refused values raise ParameterError naming the keyword (the library's own checks, as on the
+    command line); a start that does not converge LookupError with the last residual; Ctrl-C
+    KeyboardInterrupt (the computation polls it).
+    """
+    if swarm is not None and params:
+        raise TypeError(
+            "wave(): a Swarm brings its own parameters; got also " + ", ".join(sorted(params))
+        )
+    try:
+        d = _core._wave(
+            swarm, params or None, start, state, float(tol), int(max_iter), int(roots),
+            bool(vectors), cont, math.nan if to is None else float(to), int(points),
+            int(stability_every),
+        )
+    except TypeError as e:
+        raise _near(e, [p.name for p in parameters()] + list(_ARRAYS) + list(_WAVE_OWN)) from None
+    spec = None if d["spectrum"] is None else WaveSpectrum(**d["spectrum"])
+    branch = None if d["branch"] is None else WaveBranch(**d["branch"])
+    w = d["wave"]
+    return Wave(start=d["start"], spectrum=spec, spectrum_error=d["spectrum_error"],
+                branch=branch, **w)

@@ -247,3 +247,71 @@ def meanfield(
     window: Optional[Tuple[float, float]] = ...,
     max_memory: int = ...,
 ) -> MeanField: ...
+
+class WaveSpectrum:
+    roots: npt.NDArray[np.complex128]
+    multiplicity: npt.NDArray[np.intc]
+    kind: List[str]
+    residual: npt.NDArray[np.float64]
+    vectors: Optional[npt.NDArray[np.complex128]]
+    unstable: int
+    listed_unstable: int
+    bound: float
+    wave_residual: float
+    evaluations: int
+    expansions: int
+    @property
+    def nontrivial(self) -> npt.NDArray[np.complex128]: ...
+
+class WaveBranch:
+    name: str
+    param: npt.NDArray[np.float64]
+    omega: npt.NDArray[np.float64]
+    com_radius: npt.NDArray[np.float64]
+    mean_distance: npt.NDArray[np.float64]
+    radius: npt.NDArray[np.float64]
+    residual: npt.NDArray[np.float64]
+    fold: npt.NDArray[np.bool_]
+    unstable: npt.NDArray[np.intc]
+    re: npt.NDArray[np.float64]
+    im: npt.NDArray[np.float64]
+    folds: npt.NDArray[np.float64]
+    hopf: npt.NDArray[np.float64]
+    end: str
+    loss: str
+    param_c: float
+    @property
+    def sigma_c(self) -> float: ...
+
+class Wave:
+    start: str
+    omega: float
+    rho: npt.NDArray[np.float64]
+    center: Tuple[float, float]
+    com_radius: float
+    mean_distance: float
+    radius: float
+    residual: float
+    iterations: int
+    history: npt.NDArray[np.float64]
+    spectrum: Optional[WaveSpectrum]
+    spectrum_error: str
+    branch: Optional[WaveBranch]
+    @property
+    def unstable(self) -> Optional[int]: ...
+
+def wave(
+    swarm: Optional[Swarm] = ...,
+    *,
+    start: Optional[Literal["collapsed", "splay", "state"]] = ...,
+    state: Optional[npt.ArrayLike] = ...,
+    tol: float = ...,
+    max_iter: int = ...,
+    roots: int = ...,
+    vectors: bool = ...,
+    cont: Optional[Literal["sigma", "a", "mu", "N"]] = ...,
+    to: Optional[float] = ...,
+    points: int = ...,
+    stability_every: int = ...,
+    **params: Any,
+) -> Wave: ...

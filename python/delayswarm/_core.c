@@ -601,32 +601,43 @@ static void Swarm_dealloc(SwarmObject *o) {
     Py_TYPE(o)->tp_free((PyObject *)o);
 }
 
-static int Swarm_init(SwarmObject *o, PyObject *args, PyObject *kwargs) {
-    if (PyTuple_GET_SIZE(args) > 0) {
-        PyErr_SetString(PyExc_TypeError, "Swarm() takes keyword arguments only");
+/* The model's parameters from the Swarm keywords (the arrays kept in *h), checked by the
+ * library: 0, or -1 with ParameterError naming the keyword (who: the caller, for TypeError). */
+static int params_from(PyObject *kwargs, const char *who, ds_params *p, held_arrays *h) {
+    *p = ds_params_default();
+    if (apply_kwargs(kwargs, p, &p->delay, h, who))
         return -1;
-    }
-    ds_params p = ds_params_default();
-    held_arrays h = {0};
-    int rc = -1;
-    if (apply_kwargs(kwargs, &p, &p.delay, &h, "Swarm"))
-        goto done;
     ds_param_id id = DS_PARAM_NONE;
     char msg[512] = "";
     /* mu and sigma: the Gaussian's parameters, another law's mean and sd (as runs and sweeps). */
     const int mu_given = kwargs && PyDict_GetItemString(kwargs, ds_param_name(DS_PARAM_MU));
     const int sigma_given = kwargs && PyDict_GetItemString(kwargs, ds_param_name(DS_PARAM_SIGMA));
-    ds_status st = ds_delay_dist_apply_moments(&p.delay, mu_given, p.delay.mu, sigma_given,
-                                               p.delay.sigma, &id, msg, sizeof msg);
+    ds_status st = ds_delay_dist_apply_moments(&p->delay, mu_given, p->delay.mu, sigma_given,
+                                               p->delay.sigma, &id, msg, sizeof msg);
     if (st == DS_OK) {
         Py_BEGIN_ALLOW_THREADS;
-        st = ds_params_check_field(&p, &id, msg, sizeof msg);
+        st = ds_params_check_field(p, &id, msg, sizeof msg);
         Py_END_ALLOW_THREADS;
     }
     if (st != DS_OK) {
         raise_param_id(st, id, msg);
-        goto done;
+        return -1;
     }
+    return 0;
+}
+
+static int Swarm_init(SwarmObject *o, PyObject *args, PyObject *kwargs) {
+    if (PyTuple_GET_SIZE(args) > 0) {
+        PyErr_SetString(PyExc_TypeError, "Swarm() takes keyword arguments only");
+        return -1;
+    }
+    ds_params p;
+    held_arrays h = {0};
+    int rc = -1;
+    char msg[512] = "";
+    if (params_from(kwargs, "Swarm", &p, &h))
+        goto done;
+    ds_status st;
     ds_swarm *s = NULL;
     Py_BEGIN_ALLOW_THREADS;
     st = ds_swarm_create(&p, &s);
@@ -1736,6 +1747,430 @@ done:
     return out;
 }
 
+/* ---------------------------------------------------------------- rotating waves */
+
+/* One wave computation on the worker thread: Newton from the start, the spectrum at the wave
+ * (roots > 0), the continuation (cont >= 0) with the spectrum as its stability; each call polls
+ * the job's cancel (a pending signal), exactly as the CLI's `wave` makes them. */
+typedef struct {
+    job_base base;
+    const ds_params *p;
+    const ds_wave_system *sys;
+    ds_wave_start start;
+    const double *state;
+    ds_wave_options opt;
+    size_t roots, points, every;
+    int cont, want_vectors;
+    double from, to;
+    ds_wave w;
+    ds_wave_spectrum_result *spec, *cspec;
+    double _Complex *vectors;
+    ds_wave_cont_result cr;
+    ds_status st, spec_st; /* Newton's or the continuation's; the spectrum's */
+    int stage;             /* where st failed: 0 Newton, 1 spectrum, 2 continuation */
+    char msg[512], spec_msg[512];
+} wave_job;
+
+/* The continuation's stability: the certified count and the rightmost non-trivial root (the
+ * CLI's stability_cb); DS_ERR_INTERRUPTED when the job was cancelled. */
+static ds_status wave_stability(void *ctx, const ds_wave_system *sys, const ds_wave *w,
+                                ds_wave_stability *out) {
+    wave_job *j = ctx;
+    ds_wave_spectrum_params sp = ds_wave_spectrum_params_default();
+    sp.roots = j->roots;
+    ds_stop_reason why = DS_STOP_FINISHED;
+    ds_status st = ds_wave_spectrum(sys, w->rho, w->omega, &sp, j->cspec, NULL, job_cancelled, j,
+                                    &why, NULL, 0);
+    if (st == DS_OK && why == DS_STOP_INTERRUPTED)
+        return DS_ERR_INTERRUPTED;
+    if (st != DS_OK)
+        return st;
+    out->unstable = j->cspec->unstable;
+    out->re = out->im = NAN;
+    for (size_t k = 0; k < j->cspec->count; k++)
+        if (j->cspec->root[k].kind == DS_WAVE_ROOT_NONTRIVIAL) {
+            out->re = creal(j->cspec->root[k].lambda);
+            out->im = fabs(cimag(j->cspec->root[k].lambda));
+            break;
+        }
+    return DS_OK;
+}
+
+static void wave_fn(void *arg) {
+    wave_job *j = arg;
+    j->st = ds_wave_find(j->sys, j->start, j->state, &j->opt, &j->w, j->msg, sizeof j->msg);
+    if (j->st != DS_OK)
+        return;
+    j->spec_st = DS_OK;
+    if (j->roots) {
+        ds_wave_spectrum_params sp = ds_wave_spectrum_params_default();
+        sp.roots = j->roots;
+        ds_stop_reason why = DS_STOP_FINISHED;
+        j->spec_st = ds_wave_spectrum(j->sys, j->w.rho, j->w.omega, &sp, j->spec, j->vectors,
+                                      job_cancelled, j, &why, j->spec_msg, sizeof j->spec_msg);
+        if (j->spec_st == DS_OK && why == DS_STOP_INTERRUPTED)
+            j->spec_st = DS_ERR_INTERRUPTED;
+        if (j->spec_st == DS_ERR_INVALID || j->spec_st == DS_ERR_INTERRUPTED) {
+            j->st = j->spec_st;
+            j->stage = 1;
+            snprintf(j->msg, sizeof j->msg, "%s", j->spec_msg);
+            return;
+        }
+    }
+    if (j->cont < 0)
+        return;
+    ds_wave_cont_options co = ds_wave_cont_options_default();
+    co.param = (ds_wave_cont_param)j->cont;
+    co.from = j->from;
+    co.to = j->to;
+    co.points = j->points;
+    co.stability_every = j->every;
+    co.newton.tol = j->opt.tol;
+    co.newton.max_iter = j->opt.max_iter;
+    co.cancel = job_cancelled;
+    co.cancel_ctx = j;
+    if (j->roots) {
+        co.stability = wave_stability;
+        co.stability_ctx = j;
+    }
+    j->stage = 2;
+    j->st = ds_wave_continue(j->p, &j->w, &co, &j->cr, j->msg, sizeof j->msg);
+}
+
+/* The model's value of the continued parameter (the CLI's cont_from). */
+static double wave_cont_from(const ds_params *p, int which) {
+    switch (which) {
+    case DS_WAVE_CONT_SIGMA:
+        return p->delay.kind == DS_DELAY_TRUNC_GAUSS ? p->delay.sigma
+                                                     : sqrt(ds_delay_dist_variance(&p->delay));
+    case DS_WAVE_CONT_MU:
+        return p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED
+                   ? p->delay.mu
+                   : ds_delay_dist_mean(&p->delay);
+    case DS_WAVE_CONT_A:
+        return p->a;
+    default:
+        return (double)p->n;
+    }
+}
+
+static PyObject *array_of(int nd, npy_intp *dims, int type, const void *data, size_t bytes) {
+    PyObject *a = PyArray_SimpleNew(nd, dims, type);
+    if (a && bytes)
+        memcpy(PyArray_DATA((PyArrayObject *)a), data, bytes);
+    return a;
+}
+
+static PyObject *wave_dict(const ds_wave *w) {
+    npy_intp d2[2] = {(npy_intp)w->n, 2}, dh[1] = {(npy_intp)w->iterations + 1};
+    PyObject *rho = array_of(2, d2, NPY_DOUBLE, w->rho, 2 * w->n * sizeof *w->rho);
+    PyObject *hist = array_of(1, dh, NPY_DOUBLE, w->history, (w->iterations + 1) * sizeof(double));
+    PyObject *d =
+        rho && hist
+            ? Py_BuildValue("{s:d,s:O,s:(dd),s:d,s:d,s:d,s:d,s:n,s:O}", "omega", w->omega, "rho",
+                            rho, "center", w->center[0], w->center[1], "com_radius", w->com_radius,
+                            "mean_distance", w->mean_distance, "radius", w->radius, "residual",
+                            w->residual, "iterations", (Py_ssize_t)w->iterations, "history", hist)
+            : NULL;
+    Py_XDECREF(rho);
+    Py_XDECREF(hist);
+    return d;
+}
+
+static PyObject *spectrum_dict(const ds_wave_spectrum_result *r, const double _Complex *vec,
+                               size_t n) {
+    static const char *kinds[] = {"nontrivial", "rotation", "translation"};
+    npy_intp d1[1] = {(npy_intp)r->count}, dv[2] = {(npy_intp)r->count, (npy_intp)(2 * n)};
+    PyObject *roots = PyArray_SimpleNew(1, d1, NPY_CDOUBLE),
+             *mult = PyArray_SimpleNew(1, d1, NPY_INT), *res = PyArray_SimpleNew(1, d1, NPY_DOUBLE),
+             *kind = PyList_New((Py_ssize_t)r->count);
+    PyObject *vectors = vec ? array_of(2, dv, NPY_CDOUBLE, vec, r->count * 2 * n * sizeof *vec)
+                            : Py_NewRef(Py_None);
+    PyObject *d = NULL;
+    if (roots && mult && res && kind && vectors) {
+        for (size_t k = 0; k < r->count; k++) {
+            ((double _Complex *)PyArray_DATA((PyArrayObject *)roots))[k] = r->root[k].lambda;
+            ((int *)PyArray_DATA((PyArrayObject *)mult))[k] = r->root[k].multiplicity;
+            ((double *)PyArray_DATA((PyArrayObject *)res))[k] = r->root[k].residual;
+            PyList_SET_ITEM(kind, (Py_ssize_t)k, PyUnicode_FromString(kinds[r->root[k].kind]));
+        }
+        d = Py_BuildValue("{s:O,s:O,s:O,s:O,s:O,s:i,s:i,s:d,s:d,s:l,s:i}", "roots", roots,
+                          "multiplicity", mult, "kind", kind, "residual", res, "vectors", vectors,
+                          "unstable", r->unstable, "listed_unstable", r->listed_unstable, "bound",
+                          r->bound, "wave_residual", r->wave_residual, "evaluations",
+                          r->evaluations, "expansions", r->expansions);
+    }
+    Py_XDECREF(roots);
+    Py_XDECREF(mult);
+    Py_XDECREF(res);
+    Py_XDECREF(kind);
+    Py_XDECREF(vectors);
+    return d;
+}
+
+static PyObject *branch_dict(const ds_wave_cont_result *r, const char *param) {
+    npy_intp d1[1] = {(npy_intp)r->npoints}, df[1] = {(npy_intp)r->nfolds},
+             dh[1] = {(npy_intp)r->nhopf};
+    enum { NCOL = 10 };
+    static const char *names[NCOL] = {"param",  "omega",    "com_radius", "mean_distance",
+                                      "radius", "residual", "fold",       "unstable",
+                                      "re",     "im"};
+    PyObject *col[NCOL] = {NULL}, *d = PyDict_New();
+    int ok = d != NULL;
+    for (int c = 0; ok && c < NCOL; c++) {
+        const int type = c == 6 ? NPY_BOOL : c == 7 ? NPY_INT : NPY_DOUBLE;
+        ok = (col[c] = PyArray_SimpleNew(1, d1, type)) != NULL;
+    }
+    for (size_t k = 0; ok && k < r->npoints; k++) {
+        const ds_wave_cont_point *p = &r->points[k];
+        const double v[6] = {p->param,         p->omega,  p->com_radius,
+                             p->mean_distance, p->radius, p->residual};
+        for (int c = 0; c < 6; c++)
+            ((double *)PyArray_DATA((PyArrayObject *)col[c]))[k] = v[c];
+        ((npy_bool *)PyArray_DATA((PyArrayObject *)col[6]))[k] = p->fold != 0;
+        ((int *)PyArray_DATA((PyArrayObject *)col[7]))[k] = p->has_stability ? p->unstable : -1;
+        ((double *)PyArray_DATA((PyArrayObject *)col[8]))[k] = p->has_stability ? p->re : NAN;
+        ((double *)PyArray_DATA((PyArrayObject *)col[9]))[k] = p->has_stability ? p->im : NAN;
+    }
+    for (int c = 0; ok && c < NCOL; c++)
+        ok = PyDict_SetItemString(d, names[c], col[c]) == 0;
+    PyObject *folds = ok ? array_of(1, df, NPY_DOUBLE, r->folds, r->nfolds * sizeof(double)) : NULL;
+    PyObject *hopf = ok ? array_of(1, dh, NPY_DOUBLE, r->hopf, r->nhopf * sizeof(double)) : NULL;
+    PyObject *more = folds && hopf
+                         ? Py_BuildValue("{s:s,s:O,s:O,s:s,s:s,s:d}", "name", param, "folds", folds,
+                                         "hopf", hopf, "end", ds_wave_cont_end_name(r->end), "loss",
+                                         ds_wave_loss_name(r->loss), "param_c", r->param_c)
+                         : NULL;
+    ok = more && PyDict_Update(d, more) == 0;
+    for (int c = 0; c < NCOL; c++)
+        Py_XDECREF(col[c]);
+    Py_XDECREF(folds);
+    Py_XDECREF(hopf);
+    Py_XDECREF(more);
+    if (!ok)
+        Py_CLEAR(d);
+    return d;
+}
+
+/* The keyword a library refusal of the wave's options is about: the message's "name:" prefix
+ * (the library names its options so), else the stage's. */
+static const char *wave_field(const wave_job *j) {
+    static const char *const map[][2] = {{"tol", "tol"},       {"max-iter", "max_iter"},
+                                         {"points", "points"}, {"sigma", "to"},
+                                         {"a", "to"},          {"mu", "to"},
+                                         {"N", "to"}};
+    const char *colon = strchr(j->msg, ':');
+    const size_t len = colon ? (size_t)(colon - j->msg) : 0;
+    for (size_t k = 0; k < sizeof map / sizeof map[0]; k++)
+        if (len == strlen(map[k][0]) && !strncmp(j->msg, map[k][0], len))
+            return map[k][1];
+    if (j->stage == 1)
+        return j->p->repulsion > 0 ? "repulsion" : "roots";
+    return j->stage == 2 ? "cont" : "state";
+}
+
+/* The job's outcome as a dict, or NULL with the exception of its failure. */
+static PyObject *wave_result(const wave_job *j, const char *start_name, const char *cont_name) {
+    if (j->st == DS_ERR_INVALID)
+        return raise_field(j->st, wave_field(j), j->msg);
+    if (j->st != DS_OK) {
+        char what[96];
+        snprintf(what, sizeof what,
+                 j->stage == 2 ? "wave, continuation in %s" : "wave from the %s start",
+                 j->stage == 2 ? cont_name : start_name);
+        return raise_status(j->st, what, j->msg);
+    }
+    PyObject *w = wave_dict(&j->w), *spec = NULL, *branch = NULL, *out = NULL;
+    if (j->roots && j->spec_st == DS_OK)
+        spec = spectrum_dict(j->spec, j->vectors, j->w.n);
+    else
+        spec = Py_NewRef(Py_None);
+    branch = j->cont >= 0 ? branch_dict(&j->cr, cont_name) : Py_NewRef(Py_None);
+    if (w && spec && branch)
+        out = Py_BuildValue("{s:s,s:O,s:O,s:s,s:O}", "start", start_name, "wave", w, "spectrum",
+                            spec, "spectrum_error",
+                            j->roots && j->spec_st != DS_OK ? j->spec_msg : "", "branch", branch);
+    Py_XDECREF(w);
+    Py_XDECREF(spec);
+    Py_XDECREF(branch);
+    return out;
+}
+
+/* The start's name into *start (state given: "state"), or -1 with ParameterError. */
+static int wave_start_of(const char *name, int have_state, ds_wave_start *start) {
+    static const ds_wave_start all[] = {DS_WAVE_START_COLLAPSED, DS_WAVE_START_SPLAY,
+                                        DS_WAVE_START_STATE};
+    if (!name) {
+        *start = have_state ? DS_WAVE_START_STATE : DS_WAVE_START_COLLAPSED;
+        return 0;
+    }
+    for (size_t k = 0; k < 3; k++)
+        if (!strcmp(name, ds_wave_start_name(all[k]))) {
+            *start = all[k];
+            if ((*start == DS_WAVE_START_STATE) != (have_state != 0)) {
+                raise_field(DS_ERR_INVALID, have_state ? "state" : "start",
+                            have_state ? "only with start='state'" : "'state' needs state=");
+                return -1;
+            }
+            return 0;
+        }
+    raise_field(DS_ERR_INVALID, "start", "must be 'collapsed', 'splay' or 'state'");
+    return -1;
+}
+
+/* _wave(swarm, params, start, state, tol, max_iter, roots, vectors, cont, to, points,
+ * stability_every): see delayswarm.wave. */
+static PyObject *core_wave(PyObject *self, PyObject *args, PyObject *kwargs) {
+    (void)self;
+    static char *kw[] = {"swarm",    "params",          "start",   "state", "tol",
+                         "max_iter", "roots",           "vectors", "cont",  "to",
+                         "points",   "stability_every", NULL};
+    PyObject *swarm = Py_None, *params = Py_None, *state_obj = Py_None;
+    const char *start_name = NULL, *cont_name = NULL;
+    ds_wave_options opt = ds_wave_options_default();
+    Py_ssize_t max_iter = (Py_ssize_t)opt.max_iter, roots = 20, points = 100, every = 1;
+    int want_vectors = 0;
+    double to = NAN;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "|OOzOdnnpzdnn:wave", kw, &swarm, &params,
+                                     &start_name, &state_obj, &opt.tol, &max_iter, &roots,
+                                     &want_vectors, &cont_name, &to, &points, &every))
+        return NULL;
+    if (max_iter < 0 || roots < 0 || points < 0 || every < 0)
+        return raise_field(DS_ERR_INVALID,
+                           max_iter < 0 ? "max_iter"
+                           : roots < 0  ? "roots"
+                           : points < 0 ? "points"
+                                        : "stability_every",
+                           "must be >= 0");
+    opt.max_iter = (size_t)max_iter;
+    int cont = -1;
+    if (cont_name) {
+        for (int k = 0; k <= DS_WAVE_CONT_N; k++)
+            if (!strcmp(cont_name, ds_wave_cont_param_name((ds_wave_cont_param)k)))
+                cont = k;
+        if (cont < 0)
+            return raise_field(DS_ERR_INVALID, "cont", "must be 'sigma', 'a', 'mu' or 'N'");
+        if (isnan(to))
+            return raise_field(DS_ERR_INVALID, "to", "cont needs to=, the continuation's end");
+    } else if (!isnan(to)) {
+        return raise_field(DS_ERR_INVALID, "to", "only with cont=");
+    }
+    ds_params p;
+    held_arrays h = {0};
+    ds_wave_system sys = {0};
+    PyArrayObject *state_arr = NULL;
+    double *state = NULL;
+    PyObject *out = NULL;
+    wave_job j = {.base.fn = wave_fn, .cont = cont, .to = to};
+    const int from_swarm = swarm != Py_None;
+    char msg[512] = "";
+    if (from_swarm) {
+        if (!PyObject_TypeCheck(swarm, &SwarmType) || !((SwarmObject *)swarm)->s) {
+            PyErr_SetString(PyExc_TypeError, "wave: swarm must be a delayswarm.Swarm");
+            goto done;
+        }
+        SwarmObject *so = (SwarmObject *)swarm;
+        int taken = swarm_enter(so, 0);
+        if (taken < 0)
+            goto done;
+        const size_t n = ds_swarm_n(so->s);
+        p = *ds_swarm_params(so->s);
+        state = malloc(4 * n * sizeof *state);
+        double *rv = malloc(4 * n * sizeof *rv);
+        ds_status st =
+            state && rv ? ds_wave_system_from_swarm(so->s, &sys, msg, sizeof msg) : DS_ERR_NOMEM;
+        if (st == DS_OK) {
+            ds_swarm_positions(so->s, rv);
+            ds_swarm_velocities(so->s, rv + 2 * n);
+            for (size_t i = 0; i < n; i++)
+                for (int c = 0; c < 2; c++) {
+                    state[4 * i + c] = rv[2 * i + c];
+                    state[4 * i + 2 + c] = rv[2 * n + 2 * i + c];
+                }
+        }
+        free(rv);
+        swarm_leave(so, taken);
+        if (st != DS_OK) {
+            raise_field(st, "swarm", msg);
+            goto done;
+        }
+        /* The swarm's arrays (delays, graph_matrix, samples, initial) were the caller's, gone. */
+        if (cont >= 0 && (p.delay_matrix || p.graph_matrix || p.delay.samples)) {
+            raise_field(DS_ERR_INVALID, "cont",
+                        "a Swarm made with arrays cannot be continued (pass its keywords)");
+            goto done;
+        }
+        p.initial = NULL;
+        if (!start_name)
+            start_name = "state";
+    } else {
+        if (params != Py_None && !PyDict_Check(params)) {
+            PyErr_SetString(PyExc_TypeError, "wave: params must be a dict");
+            goto done;
+        }
+        if (params_from(params == Py_None ? NULL : params, "wave", &p, &h))
+            goto done;
+        ds_param_id field = DS_PARAM_NONE;
+        ds_status st = ds_wave_system_from_params(&p, &sys, &field, msg, sizeof msg);
+        if (st != DS_OK) {
+            if (field != DS_PARAM_NONE)
+                raise_param_id(st, field, msg);
+            else
+                raise_status(st, "wave", msg);
+            goto done;
+        }
+        if (state_obj != Py_None) {
+            if (!(state_arr = as_array("state", state_obj, 2)) ||
+                check_square("state", state_arr, p.n, 4))
+                goto done;
+            state = malloc(4 * p.n * sizeof *state);
+            if (!state) {
+                PyErr_NoMemory();
+                goto done;
+            }
+            memcpy(state, PyArray_DATA(state_arr), 4 * p.n * sizeof *state);
+        }
+    }
+    if (wave_start_of(start_name, from_swarm || state_arr, &j.start))
+        goto done;
+    j.p = &p;
+    j.sys = &sys;
+    j.state = state;
+    j.opt = opt;
+    j.roots = (size_t)roots;
+    j.points = (size_t)points;
+    j.every = (size_t)every;
+    j.from = cont >= 0 ? wave_cont_from(&p, cont) : 0.0;
+    if (roots) {
+        j.spec = malloc(sizeof *j.spec);
+        j.cspec = cont >= 0 ? malloc(sizeof *j.cspec) : NULL;
+        j.vectors = want_vectors
+                        ? malloc((DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * 2 * sys.n * sizeof *j.vectors)
+                        : NULL;
+        if (!j.spec || (cont >= 0 && !j.cspec) || (want_vectors && !j.vectors)) {
+            PyErr_NoMemory();
+            goto done;
+        }
+    }
+    j.opt.cancel = job_cancelled;
+    j.opt.cancel_ctx = &j;
+    if (run_job(&j.base) < 0)
+        goto done;
+    out = wave_result(&j, ds_wave_start_name(j.start),
+                      cont >= 0 ? ds_wave_cont_param_name((ds_wave_cont_param)cont) : "");
+done:
+    ds_wave_release(&j.w);
+    ds_wave_cont_result_release(&j.cr);
+    free(j.spec);
+    free(j.cspec);
+    free(j.vectors);
+    free(state);
+    Py_XDECREF(state_arr);
+    ds_wave_system_release(&sys);
+    release_held(&h);
+    return out;
+}
+
 /* ---------------------------------------------------------------- the module */
 
 static PyObject *core_param_table(PyObject *self, PyObject *unused) {
@@ -1801,6 +2236,8 @@ static PyMethodDef core_methods[] = {
      "The bifurcation curves of one sigma."},
     {"_meanfield", (PyCFunction)(void (*)(void))core_meanfield, METH_VARARGS | METH_KEYWORDS,
      "The mean-field DDE integrated to t_end."},
+    {"_wave", (PyCFunction)(void (*)(void))core_wave, METH_VARARGS | METH_KEYWORDS,
+     "A rotating wave, its spectrum and its continuation (dict)."},
     {"_time_c_steps", core_time_c_steps, METH_VARARGS,
      "Mean seconds of one ds_swarm_step over k steps."},
     {NULL, NULL, 0, NULL}};
