@@ -5,9 +5,13 @@
  * made here (--start run: the model from its initial condition to --t-end); and with
  * --continue PARAM its continuation from the model's value of PARAM to --to. Output: a summary
  * on stderr (or --json on stdout), the wave as a CSV (--output: x,y,vx,vy,omega of every agent
- * at t = 0 on the wave, c + rho_i, omega J rho_i and omega, for `simulate --history wave:FILE`),
- * the continuation's points as a CSV (--csv). A start that does not converge exits 1 with the last
- * residual; bad input exits 2 naming the option.
+ * at t = 0 on the wave, c + rho_i, omega J rho_i and omega, for `simulate --history wave:FILE`;
+ * or --output FILE.h5: the wave, its spectrum and its continuation, ds_wave_write_h5, an existing
+ * file replaced only if it is a wave file of delayswarm), the continuation's points as a CSV
+ * (--csv). A start that does not converge exits 1 with the last residual; bad input exits 2
+ * naming the option. SIGINT/SIGTERM: exit 1 with one line within a poll of the library (Newton,
+ * the spectrum, the continuation, the run of --start run), nothing written: the outputs are
+ * all-or-none (docs/analysis.md).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -120,10 +124,12 @@ static const cli_option wave_opts[] = {
     {.name = "output",
      .kind = CLI_OUTPUT,
      .off = OWN(out_csv),
-     .metavar = "FILE.csv",
-     .ext = ".csv",
-     .help = "the wave: x,y,vx,vy,omega of each agent at t = 0, for\n"
-             "simulate --history wave:FILE"},
+     .metavar = "FILE",
+     .ext = ".csv .h5",
+     .help = "the wave: FILE.csv, x,y,vx,vy,omega of each agent at t = 0,\n"
+             "for simulate --history wave:FILE; or FILE.h5, the wave, its\n"
+             "spectrum and its continuation (an existing .h5 is replaced only\n"
+             "if it is a wave file of delayswarm)"},
     {.name = "csv",
      .kind = CLI_OUTPUT,
      .off = OWN(cont_csv),
@@ -230,6 +236,17 @@ static int write_wave_csv(const char *path, const ds_wave *w) {
                 -w->omega * y, w->omega * x, w->omega);
     }
     return cli_atomic_close(f, "--output", path, tmp, 1);
+}
+
+/* --output FILE.h5: the wave, the spectrum (NULL: none) and the continuation (NULL: none). */
+static int write_wave_h5(const char *path, const ds_params *p, const ds_wave *w, const char *start,
+                         const ds_wave_spectrum_result *spec, const ds_wave_cont_result *cr,
+                         const char *param) {
+    char msg[512] = "";
+    ds_status st = ds_wave_write_h5(path, p, w, start, spec, cr, param, msg, sizeof msg);
+    if (st == DS_ERR_FORMAT)
+        return cli_usage_error("--output", "%s", msg);
+    return st == DS_OK ? 0 : cli_runtime_error("--output: %s", msg);
 }
 
 static void wave_json_body(cli_json *j, const ds_wave *w) {
@@ -448,7 +465,11 @@ static int wave_run(const cli_run_opts *r, const wave_own *o) {
         return cli_runtime_error("wave: %s", msg[0] ? msg : ds_strerror(st));
     double *state = NULL;
     int rc = 0;
-    if (o->start == START_RUN || o->start == DS_WAVE_START_STATE)
+    /* Another program's file under --output FILE.h5 is refused before any work (exit 2). */
+    if (o->out_csv && cli_has_ext(o->out_csv, ".h5") &&
+        ds_wave_h5_replaceable(o->out_csv, msg, sizeof msg) != DS_OK)
+        rc = cli_usage_error("--output", "%s", msg);
+    if (!rc && (o->start == START_RUN || o->start == DS_WAVE_START_STATE))
         rc = start_state(r, o, &state);
     ds_wave w = {0};
     ds_wave_cont_result cr = {0};
@@ -483,8 +504,13 @@ static int wave_run(const cli_run_opts *r, const wave_own *o) {
     free(cspec);
     if (!rc && cli_interrupted()) /* a signal after the last poll: still nothing written */
         rc = cli_runtime_error("wave: interrupted; nothing was written");
-    if (!rc && o->out_csv)
+    const int h5 = o->out_csv && cli_has_ext(o->out_csv, ".h5");
+    if (!rc && o->out_csv && !h5)
         rc = write_wave_csv(o->out_csv, &w);
+    else if (!rc && h5)
+        rc =
+            write_wave_h5(o->out_csv, &r->p, &w, start_name, have_spec ? spec : NULL,
+                          o->cont >= 0 ? &cr : NULL, o->cont >= 0 ? cont_names[o->cont + 1] : NULL);
     if (!rc && o->cont_csv && o->cont >= 0)
         rc = write_cont_csv(o->cont_csv, &cr);
     if (!rc && r->json) {

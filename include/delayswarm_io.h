@@ -179,6 +179,22 @@ DS_API ds_status ds_trajectory_delay_means(const ds_trajectory *t, double *out);
  * HDF5's own error printing is silenced for the calling thread during the call. */
 DS_API ds_status ds_meanfield_write_h5(const ds_meanfield *m, const char *path, size_t every);
 
+/* A rotating wave w (ds_wave_find) of the model p, found from the start named `start`, with its
+ * spectrum (NULL: none) and its continuation in the parameter named `param` (branch NULL: none)
+ * to HDF5 under path (src/io/wave_h5.c gives the layout: /h5md, /wave, /wave/spectrum,
+ * /wave/branch, /parameters), written to path.tmp and renamed when complete. An existing file at
+ * path is replaced only if it is a wave file of delayswarm: DS_ERR_FORMAT, nothing touched, for
+ * any other (ds_wave_h5_replaceable). DS_ERR_INVALID (no path, p or wave), DS_ERR_NOMEM,
+ * DS_ERR_IO or DS_ERR_EXTERNAL (the write; nothing new left under path); msg says which. */
+DS_API ds_status ds_wave_write_h5(const char *path, const ds_params *p, const ds_wave *w,
+                                  const char *start, const ds_wave_spectrum_result *spec,
+                                  const ds_wave_cont_result *branch, const char *param, char *msg,
+                                  size_t msg_len);
+/* DS_OK if nothing is at path or it is a wave file of delayswarm (an HDF5 file whose
+ * /h5md/creator name is "delayswarm", with a /wave group); DS_ERR_FORMAT with a reason in msg
+ * otherwise (another program's file, or not HDF5); DS_ERR_INVALID for no path. */
+DS_API ds_status ds_wave_h5_replaceable(const char *path, char *msg, size_t msg_len);
+
 /* ---------------------------------------------------------------- records and results */
 
 /* One run of a sweep, as stored in results files. */

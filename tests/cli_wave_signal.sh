@@ -40,9 +40,9 @@ signal_in() {
 }
 
 long=(wave -N 40 --sigma 0 --continue sigma --to 0.5 --points 1000 --roots 20
-  --csv "$tmp/c.csv" --output "$tmp/w.csv" --json)
-signal_in "wave --continue, SIGTERM" TERM "${long[@]}"
-signal_in "wave --continue, SIGINT" INT "${long[@]}"
+  --csv "$tmp/c.csv" --json)
+signal_in "wave --continue, SIGTERM" TERM "${long[@]}" --output "$tmp/w.csv"
+signal_in "wave --continue --output .h5, SIGINT" INT "${long[@]}" --output "$tmp/w.h5"
 # --start run: the run of 1e6 steps (N = 40, random delays: O(N^2) a step) is interrupted before any wave is found.
 signal_in "wave --start run, SIGTERM" TERM wave -N 40 --sigma 0.1 --start run --t-end 10000 --roots 0 \
   --output "$tmp/w.csv" --json
