@@ -113,7 +113,7 @@ static const cli_option wave_opts[] = {
      .help = "the rightmost K roots of the linearisation and the certified\n"
              "count of unstable ones (ds_wave_spectrum), at the wave and at\n"
              "every point of a continuation (then its Hopf points and where\n"
-             "the wave stops being stable); 0: none (needed with --repulsion)"},
+             "the wave stops being stable); 0: none"},
     {.name = "stability-every",
      .kind = CLI_SIZE,
      .range = CLI_BETWEEN(1, 1000000),

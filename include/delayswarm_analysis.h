@@ -610,10 +610,16 @@ DS_API void ds_wave_cont_result_release(ds_wave_cont_result *r);
  *                                        - sum_j W_ij (x_i - R(-omega tau_ij) x_j(t - tau_ij)),
  *   S_i = (alpha - beta omega^2 |rho_i|^2) I - 2 beta omega^2 (J rho_i)(J rho_i)^T,
  *
+ * (with repulsion also + sum_j Dh_ij (x_i - x_j), or (x_i - R(-omega tau_ij) x_j(t - tau_ij))
+ * delayed, Dh_ij the derivative of ds_wave_equations' Morse term at d_ij)
+ *
  * whose characteristic matrix Delta(lambda) (2n x 2n, x = e^{lambda t} v) is
  *
  *   Delta_ii = lambda^2 I + lambda (2 omega J - S_i) - omega^2 I - omega S_i J + d_i I,
- *   Delta_ij = -W_ij e^{-lambda tau_ij} R(-omega tau_ij)  (j != i),   d_i = sum_{j != i} W_ij.
+ *   Delta_ij = -W_ij e^{-lambda tau_ij} R(-omega tau_ij)  (j != i),   d_i = sum_{j != i} W_ij,
+ *
+ * with repulsion Delta_ii - sum_j Dh_ij and Delta_ij + Dh_ij (current) or
+ * + Dh_ij R(-omega tau_ij) e^{-lambda tau_ij} (delayed).
  *
  * Its trivial roots are 0 (rotation: v_i = J rho_i) and +-i omega (translation: v_i = (1, -+i)).
  * Vectors v are 2n complex numbers, v[2i], v[2i + 1] the x and y components of agent i's
@@ -687,9 +693,10 @@ typedef struct {
  * vectors: NULL, or room for (DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * 2n complex numbers; row k (2n
  * entries, unit 2-norm) is an eigenvector of root k. p NULL: the defaults. msg (may be NULL)
  * gets a one-line reason on failure.
- * DS_ERR_INVALID: NULL sys, rho or out, n < 2, alpha < 0, beta <= 0, repulsion > 0 (not
- * linearised), a non-finite or negative weight or delay, omega zero or non-finite, a residual of
- * the wave above wave_tol, or p out of range. DS_ERR_NOT_FOUND: a root on or next to the
+ * DS_ERR_INVALID: NULL sys, rho or out, n < 2, alpha < 0, beta <= 0, a negative or non-finite
+ * repulsion, a pair at distance 0 under repulsion (the Morse force has no derivative there: the
+ * collapsed state), a non-finite or negative weight or delay, omega zero or non-finite, a residual
+ * of the wave above wave_tol, or p out of range. DS_ERR_NOT_FOUND: a root on or next to the
  * imaginary axis (the count cannot be certified), or the listed roots in Re > 0 disagree with the
  * argument principle's count (never wrong roots). DS_ERR_NOMEM, DS_ERR_EXTERNAL (LAPACK).
  * cancel (may be NULL; reason may be NULL only then) is polled before each expansion, each

@@ -19,6 +19,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "wave_find.h"
+#include "wave_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -138,28 +139,6 @@ void ds_wave_system_release(ds_wave_system *sys) {
 
 /* ---------------------------------------------------------------- residual and Jacobian */
 
-/* The Morse force h(d) and, if D is not NULL, its derivative Dh (2x2 row-major). */
-static void morse(const ds_wave_system *s, const double d[2], double h[2], double *D) {
-    const double r = hypot(d[0], d[1]), l = s->repulsion_length;
-    const double scale = 1.0 / (double)s->n;
-    if (r == 0.0) { /* no force at distance 0 (docs/model.md) */
-        h[0] = h[1] = 0.0;
-        if (D)
-            D[0] = D[1] = D[2] = D[3] = 0.0;
-        return;
-    }
-    const double f = scale * (s->repulsion / l) * exp(-r / l), u[2] = {d[0] / r, d[1] / r};
-    h[0] = f * u[0];
-    h[1] = f * u[1];
-    if (!D)
-        return;
-    const double a = f / r, b = -f / l; /* f / s across, f'(s) along */
-    D[0] = a + (b - a) * u[0] * u[0];
-    D[1] = (b - a) * u[0] * u[1];
-    D[2] = D[1];
-    D[3] = a + (b - a) * u[1] * u[1];
-}
-
 ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double omega, double *g) {
     if (!sys || !rho || !g || sys->n < 1 || !sys->weight || !sys->tau)
         return DS_ERR_INVALID;
@@ -182,7 +161,7 @@ ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double
                 const double d[2] = {x - (sys->repulsion_delayed ? qx : xj),
                                      y - (sys->repulsion_delayed ? qy : yj)};
                 double h[2];
-                morse(sys, d, h, NULL);
+                ds__wave_morse(sys, d, h, NULL);
                 gx += h[0];
                 gy += h[1];
             }
@@ -221,7 +200,7 @@ static void jac_rows(const ds_wave_system *sys, const double *rho, double omega,
             const int del = sys->repulsion_delayed;
             const double d[2] = {x - (del ? qx : xj), y - (del ? qy : yj)};
             double h[2], D[4];
-            morse(sys, d, h, D);
+            ds__wave_morse(sys, d, h, D);
             a00 += D[0];
             a01 += D[1];
             a10 += D[2];

@@ -1,6 +1,7 @@
 /*
  * wave_impl.h - internal declarations shared by the rotating-wave spectrum files
- * (wave_linear.c, wave_spectrum.c). Hidden like everything in internal.h.
+ * (wave_linear.c, wave_search.c, wave_spectrum.c, wave_repulsion.c; wave.c for the Morse force).
+ * Hidden like everything in internal.h.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -27,6 +28,25 @@ ds_status ds__wave_check(const ds_wave_system *sys, const double *rho, double om
 double ds__wave_bound(const ds_wave_system *sys, const double *rho, double omega, double s);
 /* The largest delay of a linked pair (W_ij > 0), 0 if none. */
 double ds__wave_tau_max(const ds_wave_system *sys);
+
+/* The Morse repulsion (wave_repulsion.c): the force h(d) on a pair at d = rho_i - (rho_j or
+ * Q_ij rho_j), (1/N) (C_r / l_r) e^{-|d| / l_r} d / |d| (0 at d = 0), and, if D is not NULL, its
+ * derivative (2 x 2 row-major). */
+void ds__wave_morse(const ds_wave_system *sys, const double d[2], double h[2], double *D);
+/* Adds the linearised repulsion to Delta(lambda) and dDelta/dlambda (either may be NULL), as
+ * ds__wave_char_matrix_rot lays them out (rot may be NULL). */
+void ds__wave_repulsion_add(const ds_wave_system *sys, const double *rho, double omega,
+                            const double *rot, double _Complex lambda, double _Complex *delta,
+                            double _Complex *ddelta);
+/* 1 (with the pair in *i, *j) when a pair's d_ij is within 1e-9 l_r of 0, where the Morse force
+ * jumps (|h| -> C_r / (N l_r) in the direction of approach) and has no derivative: no
+ * linearisation exists there (the simulator's h(0) = 0 only keeps a collapsed state in place). */
+int ds__wave_repulsion_singular(const ds_wave_system *sys, const double *rho, double omega,
+                                size_t *i, size_t *j);
+/* Row i's repulsion in the bound for Re lambda >= s: *diag = |sum_j Dh_ij|_F (the diagonal
+ * block's constant part) and *off = sum_j |Dh_ij|_F (times e^{-s tau_ij} when delayed). */
+void ds__wave_repulsion_norms(const ds_wave_system *sys, const double *rho, double omega, size_t i,
+                              double s, double *diag, double *off);
 
 /* ---------------------------------------------------------------- one computation (wave_search.c,
  * wave_spectrum.c) */

@@ -91,6 +91,8 @@ void ds__wave_char_matrix_rot(const ds_wave_system *sys, const double *rho, doub
                 }
         }
     }
+    if (sys->repulsion > 0.0) /* wave_repulsion.c */
+        ds__wave_repulsion_add(sys, rho, omega, rot, lambda, delta, ddelta);
 }
 
 ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, double omega,
@@ -123,6 +125,16 @@ double ds_wave_residual(const ds_wave_system *sys, const double *rho, double ome
             x += w * (r[0] - (cs * q[0] + sn * q[1]));
             y += w * (r[1] - (-sn * q[0] + cs * q[1]));
             sc += w * (nr + sqrt(q[0] * q[0] + q[1] * q[1]));
+            if (sys->repulsion > 0.0) { /* - (1/N) h(d_ij), as g (wave.c) */
+                const int del = sys->repulsion_delayed;
+                const double d[2] = {r[0] - (del ? cs * q[0] + sn * q[1] : q[0]),
+                                     r[1] - (del ? -sn * q[0] + cs * q[1] : q[1])};
+                double h[2];
+                ds__wave_morse(sys, d, h, NULL);
+                x -= h[0];
+                y -= h[1];
+                sc += hypot(h[0], h[1]);
+            }
         }
         worst = fmax(worst, hypot(x, y));
         scale = fmax(scale, sc);
@@ -146,9 +158,9 @@ ds_status ds__wave_check(const ds_wave_system *sys, const double *rho, double om
         return fail(msg, len, "alpha must be finite and >= 0, got %g", sys->alpha);
     if (!isfinite(sys->beta) || !(sys->beta > 0.0))
         return fail(msg, len, "beta must be finite and > 0, got %g", sys->beta);
-    if (sys->repulsion != 0.0)
-        return fail(msg, len,
-                    "repulsion %g: the spectrum of a wave with repulsion is not linearised",
+    if (!isfinite(sys->repulsion) || sys->repulsion < 0.0 ||
+        (sys->repulsion > 0.0 && !(sys->repulsion_length > 0.0 && isfinite(sys->repulsion_length))))
+        return fail(msg, len, "repulsion must be finite and >= 0 with a length > 0, got %g",
                     sys->repulsion);
     if (!isfinite(omega) || omega == 0.0)
         return fail(msg, len, "omega must be finite and nonzero, got %g", omega);
@@ -164,6 +176,15 @@ ds_status ds__wave_check(const ds_wave_system *sys, const double *rho, double om
             if (i != j && (!isfinite(t) || t < 0.0))
                 return fail(msg, len, "delay of row %g is negative or not finite", (double)i);
         }
+    size_t pi, pj;
+    if (sys->repulsion > 0.0 && ds__wave_repulsion_singular(sys, rho, omega, &pi, &pj)) {
+        if (msg && len)
+            snprintf(msg, len,
+                     "repulsion: agents %zu and %zu at distance 0, where the Morse force has no "
+                     "derivative: no linearisation",
+                     pi, pj);
+        return DS_ERR_INVALID;
+    }
     return DS_OK;
 }
 
@@ -183,6 +204,12 @@ double ds__wave_bound(const ds_wave_system *sys, const double *rho, double omega
         }
         nb = sqrt(nb);
         nc = sqrt(nc);
+        if (sys->repulsion > 0.0) { /* |C_i - sum Dh_ij| <= |C_i| + rd; the pairs' ro */
+            double rd, ro;
+            ds__wave_repulsion_norms(sys, rho, omega, i, s, &rd, &ro);
+            nc += rd;
+            e += ro;
+        }
         for (size_t j = 0; j < n; j++)
             if (j != i)
                 e += sys->weight[i * n + j] * exp(-s * sys->tau[i * n + j]);
