@@ -18,6 +18,7 @@
  */
 #include "delayswarm.h"
 #include "testutil.h"
+#include "wave_impl.h"
 
 #include <complex.h>
 #include <lapacke.h>
@@ -197,6 +198,34 @@ static size_t block_roots(const block *b, double kappa, double re_lo, double im_
 
 /* Every computed root is a root of one block, with multiplicity 1 (centre of mass) or N - 1;
  * every block root right of the last one listed is listed; the count is the blocks'. */
+
+/* The certified count does not depend on what the contour's function is divided by
+ * (wave_spectrum.c): recounted from scratch with no roots divided out, with and without the
+ * reference poles (without them the argument turns by ~pi per root along the imaginary axis:
+ * the old scheme), and with the listed non-trivial roots divided out and the reference. A
+ * reference pole left inside the contour (one of prod_i det P_i's zeros in Re > 0 kept: the N = 5
+ * unstable case and the collocation wave have such zeros) shifts the count by an integer. The
+ * power of (z + c) only sets the cost: its zero -c lies outside. */
+static void check_recount(const wave *w, const ds_wave_spectrum_result *res, const char *tag) {
+    double _Complex z[DS_WAVE_SPECTRUM_MAX_ROOTS];
+    int mult[DS_WAVE_SPECTRUM_MAX_ROOTS], c[3] = {-1, -1, -1};
+    size_t nz = 0;
+    for (size_t k = 0; k < res->count; k++)
+        if (res->root[k].kind == DS_WAVE_ROOT_NONTRIVIAL && cimag(res->root[k].lambda) >= 0.0) {
+            z[nz] = res->root[k].lambda;
+            mult[nz++] = res->root[k].multiplicity;
+        }
+    ds_status s0 = ds__wave_count_from(&w->sys, w->rho, w->omega, NULL, NULL, 0, 1, &c[0]);
+    ds_status s1 = ds__wave_count_from(&w->sys, w->rho, w->omega, NULL, NULL, 0, 0, &c[1]);
+    ds_status s2 = ds__wave_count_from(&w->sys, w->rho, w->omega, z, mult, nz, 1, &c[2]);
+    char name[160];
+    snprintf(name, sizeof name, "recount_independent_of_deflation_%s", tag);
+    tu_check(s0 == DS_OK && s1 == DS_OK && s2 == DS_OK && c[0] == res->unstable &&
+                 c[1] == res->unstable && c[2] == res->unstable,
+             name, "status %d %d %d, counts %d %d %d, certified %d", s0, s1, s2, c[0], c[1], c[2],
+             res->unstable);
+}
+
 static void check_blocks(size_t n, double a, double tau, int expect_unstable) {
     char name[160];
     double *t = malloc(n * sizeof *t);
@@ -263,6 +292,8 @@ static void check_blocks(size_t n, double a, double tau, int expect_unstable) {
                  res->listed_unstable == unstable,
              name, "count %d, listed %d, blocks %d, expected %d", res->unstable,
              res->listed_unstable, unstable, expect_unstable);
+    snprintf(name, sizeof name, "N%zu_a%g_tau%g", n, a, tau);
+    check_recount(&w, res, name);
     size_t first = 0;
     while (first + 1 < res->count && res->root[first].kind != DS_WAVE_ROOT_NONTRIVIAL)
         first++;
@@ -415,6 +446,8 @@ static void check_collocation(uint64_t *seed) {
     tu_check(ok && missing == 0, "collocation_complete", "%d eigenvalues right of %g unlisted",
              missing, edge);
     printf("  collocation M = %zu: worst distance to the listed roots %.3g\n", M2, worst);
+    if (ok)
+        check_recount(&w, res, "collocation");
     free(e1);
     free(e2);
     free(res);

@@ -89,4 +89,12 @@ int ds__wave_trivial_kind(const ds__wave_ctx *c, double _Complex z);
 ds_status ds__wave_search(ds__wave_ctx *c, const ds_wave_spectrum_params *p, int right,
                           int *expansions);
 
+/* The certified count of ds_wave_spectrum (wave_spectrum.c) with the roots given (Im >= 0, each
+ * with its multiplicity) divided out, with or without the reference poles: the count does not
+ * depend on either (tests/test_wave_spectrum.c checks that). DS_ERR_NOT_FOUND where the contour
+ * does not close, DS_ERR_NOMEM, DS_ERR_EXTERNAL. */
+ds_status ds__wave_count_from(const ds_wave_system *sys, const double *rho, double omega,
+                              const double _Complex *roots, const int *mult, size_t nroots,
+                              int with_reference, int *count);
+
 #endif /* DS_WAVE_IMPL_H */

@@ -6,12 +6,18 @@
  * The count: the zeros of g(lambda) = det Delta(lambda) / (lambda (lambda^2 + omega^2)) in the
  * right half-disc of radius 1.05 bound + 0.01 (bound: ds__wave_bound at Re >= 0; the trivial
  * factors divided out analytically) are the winding number along its boundary of
- *   g(lambda) (lambda + c)^{d + 3 - 4n} / prod_k (lambda - lambda_k)^{m_k}
- * plus the roots lambda_k found inside (with the multiplicities m_k used, d their total over
- * all roots found; the function is real on the real axis, so the upper half of the boundary,
- * twice, gives the winding): dividing by the roots found leaves the count exact whatever was found,
- * and makes the function turn slowly next to them; (lambda + c) has its zero at -c < 0, outside,
- * and makes the function tend to a constant far away. det Delta comes from the LU factorisation
+ *   g(lambda) (lambda + c)^e / (prod_k (lambda - lambda_k)^{m_k} prod_p (lambda - p))
+ * plus the roots lambda_k found inside (with the multiplicities m_k used; the function is real on
+ * the real axis, so the upper half of the boundary, twice, gives the winding): dividing by the
+ * roots found leaves the count exact whatever was found, and makes the function turn slowly next
+ * to them. The reference poles p are the zeros of prod_i det P_i(lambda), P_i the polynomial
+ * part of the diagonal block i (the roots not found cluster about them: the coupling of one pair
+ * is W = a/N), less the one nearest each root found and each trivial root, and less any with
+ * Re p >= 0, so none lies on the contour or inside; (lambda + c), its zero at -c < 0, outside,
+ * to the power e that makes the function tend to a constant far away. Without the poles (the
+ * power e = d + 3 - 4n, d the roots deflated) the argument turned by ~pi per root not found
+ * along the imaginary axis: 546 / 1451 / 2865 evaluations at N = 50 / 100 / 150 in
+ * bench_wave_spectrum, 151 / 152 / 155 with them. det Delta comes from the LU factorisation
  * (zgetrf), its argument summed from the pivots; the boundary is sampled with a step halved
  * until the argument turns by less than 0.3 rad between samples (as ds_char_eq_count_zeros).
  * A root on or within 1e-10 of the imaginary axis, or a contour that does not close on an
@@ -34,6 +40,8 @@
 /* A non-trivial root within AXIS_TOL (1 + |lambda|) of the imaginary axis cannot be counted as
  * stable or unstable: far above the refined roots' error, far below any growth rate measured. */
 #define AXIS_TOL 1e-10
+/* The reference keeps only poles with Re <= -POLE_TOL (1 + |z|): none on the contour or inside. */
+#define POLE_TOL 1e-6
 
 ds_wave_spectrum_params ds_wave_spectrum_params_default(void) {
     ds_wave_spectrum_params p = {.roots = 20, .wave_tol = 1e-8, .spacing = 1.0};
@@ -42,11 +50,16 @@ ds_wave_spectrum_params ds_wave_spectrum_params_default(void) {
 
 /* ---------------------------------------------------------------- the count */
 
+static ds_status wave_ctx_alloc(ds__wave_ctx *c, size_t n);
+static void wave_ctx_free(ds__wave_ctx *c);
+
 /* The contour's function: g(z) / prod_k (z - f_k)^{m_k} over the non-trivial roots found (both
  * members of a pair) times (z + cshift)^{deg} with deg = deflated + 3 - 4n (file comment). */
 typedef struct {
     double cshift;
     double deg;
+    const double _Complex *pole; /* the reference's poles (file comment), npole of them */
+    size_t npole;
 } contour_fn;
 
 /* log of the contour's function at z, up to multiples of 2 pi i; z within 1e-7 (1 + |omega|) of
@@ -79,6 +92,8 @@ static int log_g(ds__wave_ctx *c, const contour_fn *g, double _Complex z, double
         if (cimag(r->z) > 0.0)
             s -= r->mult * clog(z - conj(r->z));
     }
+    for (size_t k = 0; k < g->npole; k++)
+        s -= clog(z - g->pole[k]);
     *lg = s + g->deg * clog(z + g->cshift);
     return 0;
 }
@@ -124,9 +139,79 @@ static ds_status winding(ds__wave_ctx *c, const contour_fn *g, int seg, double R
     return f < 0 ? DS_ERR_EXTERNAL : f > 0 ? DS_ERR_NOT_FOUND : DS_OK;
 }
 
+/* The 4n zeros of prod_i det P_i into pole, from the eigenvalues of the 4 x 4 companions
+ * [[0, I], [-C_i, -B_i]] of P_i(z) = z^2 I + z B_i + C_i; -1 if LAPACK fails. */
+static int diag_zeros(const ds__wave_ctx *c, double _Complex *pole) {
+    for (size_t i = 0; i < c->sys->n; i++) {
+        double B[4], C[4], A[16] = {0}, wr[4], wi[4], work[16];
+        ds__wave_diag_parts(c->sys, c->rho, c->omega, i, B, C);
+        A[2] = A[7] = 1.0;
+        for (int a = 0; a < 2; a++)
+            for (int b = 0; b < 2; b++) {
+                A[(2 + a) * 4 + b] = -C[a * 2 + b];
+                A[(2 + a) * 4 + 2 + b] = -B[a * 2 + b];
+            }
+        if (LAPACKE_dgeev_work(LAPACK_ROW_MAJOR, 'N', 'N', 4, A, 4, wr, wi, NULL, 1, NULL, 1, work,
+                               16) != 0)
+            return -1;
+        for (int k = 0; k < 4; k++)
+            pole[4 * i + (size_t)k] = wr[k] + I * wi[k];
+    }
+    return 0;
+}
+
+/* Removes from pole[0 .. *np) the one nearest z (swapped to the end); 0 if none is left. */
+static int match(double _Complex *pole, size_t *np, double _Complex z) {
+    if (*np == 0)
+        return 0;
+    size_t best = 0;
+    for (size_t k = 1; k < *np; k++)
+        if (cabs(pole[k] - z) < cabs(pole[best] - z))
+            best = k;
+    double _Complex t = pole[best];
+    pole[best] = pole[*np - 1];
+    pole[--*np] = t;
+    return 1;
+}
+
+/* The reference's poles: the zeros of prod_i det P_i less, for each trivial root and each root
+ * found (conjugates and multiplicities expanded), the nearest one left, and less those with
+ * Re >= -POLE_TOL (1 + |z|) (none inside the contour or on it); the roots that find no zero
+ * (as zeros) and the zeros dropped (as poles) go to the power of (z + c). 0, or -1 where LAPACK
+ * fails (then no poles and the power 3 + deflated - 4n, as without a reference). */
+static int reference(ds__wave_ctx *c, double _Complex *pole, contour_fn *g) {
+    size_t np = 4 * c->sys->n, unmatched = 0;
+    if (diag_zeros(c, pole))
+        return -1;
+    const double _Complex triv[3] = {0.0, I * fabs(c->omega), -I * fabs(c->omega)};
+    for (int k = 0; k < 3; k++)
+        unmatched += !match(pole, &np, triv[k]);
+    for (size_t k = 0; k < c->nfound; k++) {
+        const ds__wave_found *r = &c->found[k];
+        if (ds__wave_trivial_kind(c, r->z))
+            continue;
+        for (int q = 0; q < r->mult; q++) {
+            unmatched += !match(pole, &np, r->z);
+            if (cimag(r->z) > 0.0)
+                unmatched += !match(pole, &np, conj(r->z));
+        }
+    }
+    size_t kept = 0;
+    for (size_t k = 0; k < np; k++)
+        if (creal(pole[k]) < -POLE_TOL * (1.0 + cabs(pole[k])))
+            pole[kept++] = pole[k];
+    g->pole = pole;
+    g->npole = kept;
+    /* det Delta / (z (z^2 + w^2)) grows as z^{4n - 3}; divided by the deflated roots and the
+     * poles kept, as z^{(np - kept) - unmatched} (np = 4n - 3 - deflated + unmatched): (z + c)
+     * to the opposite power makes the function tend to a constant */
+    g->deg = (double)unmatched - (double)(np - kept);
+    return 0;
+}
+
 /* The zeros of det Delta / (lambda (lambda^2 + omega^2)) in the right half-disc of radius R:
  * the winding number of the deflated function plus the deflated roots inside. */
-static ds_status count_unstable(ds__wave_ctx *c, double R, int *count) {
+static ds_status count_unstable(ds__wave_ctx *c, double R, int with_reference, int *count) {
     /* cshift: minus the mean of the 4n roots of det(lambda^2 I + lambda B + C) (their sum is
      * -tr B), at least 0.1 (it only has to be > 0). */
     double trB = 0.0;
@@ -145,14 +230,22 @@ static ds_status count_unstable(ds__wave_ctx *c, double R, int *count) {
         if (creal(r->z) > 0.0 && cabs(r->z) < R)
             inside += d;
     }
-    contour_fn g = {fmax(0.1, trB / (double)(2 * c->m)), (double)deflated + 3.0 - 2.0 * c->m};
-    /* Delta(conj z) = conj Delta(z), and the deflation and (z + c) are symmetric too: the
-     * function is real on the real axis and its turning along the lower half of the boundary
-     * equals that along the upper half, from R over the arc to i R and down the axis to 0. */
+    double _Complex *pole = malloc(4 * c->sys->n * sizeof *pole);
+    if (!pole)
+        return DS_ERR_NOMEM;
+    contour_fn g = {fmax(0.1, trB / (double)(2 * c->m)), (double)deflated + 3.0 - 2.0 * c->m, NULL,
+                    0};
+    if (with_reference)
+        reference(c, pole, &g);
+    /* Delta(conj z) = conj Delta(z), and the deflation, the reference's poles and (z + c) are
+     * symmetric too: the function is real on the real axis and its turning along the lower
+     * half of the boundary equals that along the upper half, from R over the arc to i R and down
+     * the axis to 0. */
     double t0 = 0.0, t1 = 0.0;
     ds_status st = winding(c, &g, 1, R, &t1);
     if (st == DS_OK && !c->stopped)
         st = winding(c, &g, 0, R, &t0);
+    free(pole);
     if (st != DS_OK || c->stopped)
         return st;
     double k = 2.0 * (t0 + t1) / (2.0 * DS_PI);
@@ -160,6 +253,20 @@ static ds_status count_unstable(ds__wave_ctx *c, double R, int *count) {
         return DS_ERR_NOT_FOUND;
     *count = (int)lround(k) + inside;
     return DS_OK;
+}
+
+ds_status ds__wave_count_from(const ds_wave_system *sys, const double *rho, double omega,
+                              const double _Complex *roots, const int *mult, size_t nroots,
+                              int with_reference, int *count) {
+    ds__wave_ctx c = {.sys = sys, .rho = rho, .omega = omega};
+    ds_status st = wave_ctx_alloc(&c, sys->n);
+    for (size_t k = 0; st == DS_OK && k < nroots && k < DS__WAVE_MAX_FOUND; k++)
+        c.found[c.nfound++] = (ds__wave_found){roots[k], mult[k], 0.0};
+    if (st == DS_OK)
+        st = count_unstable(&c, 1.05 * ds__wave_bound(sys, rho, omega, 0.0) + 0.01, with_reference,
+                            count);
+    wave_ctx_free(&c);
+    return st;
 }
 
 /* ---------------------------------------------------------------- the result */
@@ -312,7 +419,7 @@ static ds_status compute(ds__wave_ctx *c, const ds_wave_spectrum_params *p,
     if (st == DS_OK && !c->stopped)
         st = multiplicities(c, p->roots, msg, len);
     if (st == DS_OK && !c->stopped) {
-        st = count_unstable(c, 1.05 * out->bound + 0.01, &out->unstable);
+        st = count_unstable(c, 1.05 * out->bound + 0.01, 1, &out->unstable);
         if (st == DS_ERR_NOT_FOUND && msg && len)
             snprintf(msg, len,
                      "the argument principle did not close (a root next to the "
