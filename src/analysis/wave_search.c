@@ -217,9 +217,12 @@ typedef struct {
     size_t kmax, q;             /* Arnoldi steps at most, 4n */
     double _Complex *V, *H;     /* (kmax + 1) x q basis, (kmax + 1) x kmax Hessenberg (row-major) */
     double _Complex *Hs, *ritz; /* kmax x kmax copy, kmax values */
-    double _Complex *S;         /* kmax x kmax eigenvectors of Hs */
-    candidate *cand;            /* the column's candidates */
-    double _Complex *cvec;      /* their starting vectors, m each */
+    double _Complex *theta; /* kmax eigenvalues of the Hessenberg matrix (ritz = z0 + 1/theta) */
+    double _Complex *S;     /* kmax x kmax: the selected eigenvectors of H (columns) */
+    lapack_logical *sel;    /* kmax: which are selected */
+    lapack_int *ifail;      /* kmax: zhsein's failures per selected vector */
+    candidate *cand;        /* the column's candidates */
+    double _Complex *cvec;  /* their starting vectors, m each */
     size_t ncand, capcand;
 } arnoldi_ws;
 
@@ -239,7 +242,10 @@ static void apply(ds__wave_ctx *c, double _Complex z0, const double _Complex *x,
 }
 
 /* k Arnoldi steps (classical Gram-Schmidt, twice); the Ritz values of the k' <= k steps done
- * (fewer at an invariant subspace) mapped back to lambda = z0 + 1/theta, written to a->ritz. */
+ * (fewer at an invariant subspace) mapped back to lambda = z0 + 1/theta, written to a->ritz
+ * (the eigenvalues theta of the Hessenberg matrix by zhseqr, no vectors: expansion asks zhsein
+ * for those of the few selected; a dense zgeev with all vectors was ~30% of a spectrum at N = 50).
+ */
 static ds_status arnoldi(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z0, size_t k,
                          size_t *nritz) {
     size_t q = a->q, done = k;
@@ -271,19 +277,19 @@ static ds_status arnoldi(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z0, siz
     for (size_t i = 0; i < done; i++)
         for (size_t j = 0; j < done; j++)
             a->Hs[i * done + j] = H[i * k + j];
-    if (LAPACKE_zgeev(LAPACK_ROW_MAJOR, 'N', 'V', (lapack_int)done, a->Hs, (lapack_int)done,
-                      a->ritz, NULL, 1, a->S, (lapack_int)done) != 0)
+    if (LAPACKE_zhseqr(LAPACK_ROW_MAJOR, 'E', 'N', (lapack_int)done, 1, (lapack_int)done, a->Hs,
+                       (lapack_int)done, a->theta, NULL, (lapack_int)done) != 0)
         return DS_ERR_EXTERNAL;
     for (size_t i = 0; i < done; i++)
-        a->ritz[i] = a->ritz[i] != 0.0 ? z0 + 1.0 / a->ritz[i] : INFINITY;
+        a->ritz[i] = a->theta[i] != 0.0 ? z0 + 1.0 / a->theta[i] : INFINITY;
     *nritz = done;
     return DS_OK;
 }
 
-/* Adds z with the position part of Ritz vector j (of the `done` Arnoldi steps; j = done: a
- * generic start), conjugated with z when Im z < 0. */
+/* Adds z with the position part of the Ritz vector of column j of a->S (ncol columns, over the
+ * `done` Arnoldi vectors; j >= ncol: a generic start), conjugated with z when Im z < 0. */
 static ds_status add_candidate(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z, size_t j,
-                               size_t done) {
+                               size_t ncol, size_t done) {
     size_t m = c->m;
     if (a->ncand == a->capcand) {
         size_t cap = a->capcand ? 2 * a->capcand : 256;
@@ -300,9 +306,9 @@ static ds_status add_candidate(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z
     int cj = cimag(z) < 0.0;
     double _Complex *v = a->cvec + a->ncand * m;
     for (size_t r = 0; r < m; r++) {
-        double _Complex s = j < done ? 0.0 : 1.0;
-        for (size_t i = 0; i < done && j < done; i++)
-            s += a->V[i * a->q + r] * a->S[i * done + j];
+        double _Complex s = j < ncol ? 0.0 : 1.0;
+        for (size_t i = 0; i < done && j < ncol; i++)
+            s += a->V[i * a->q + r] * a->S[i * ncol + j];
         v[r] = cj ? conj(s) : s;
     }
     a->cand[a->ncand] = (candidate){cj ? conj(z) : z, a->ncand};
@@ -316,7 +322,7 @@ static ds_status expansion(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z0, d
     if (f < 0)
         return DS_ERR_EXTERNAL;
     if (f > 0) /* z0 itself is a root */
-        return add_candidate(c, a, z0, 0, 0);
+        return add_candidate(c, a, z0, 0, 0, 0);
     size_t k = a->q < ARNOLDI_FIRST || isinf(trust) ? a->q : ARNOLDI_FIRST, nr = 0, inside;
     for (;;) {
         ds_status st = arnoldi(c, a, z0, k, &nr);
@@ -329,11 +335,23 @@ static ds_status expansion(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z0, d
             break;
         k = 3 * k < a->q ? 3 * k : a->q;
     }
+    lapack_int nsel = 0, got = 0;
     for (size_t i = 0; i < nr; i++) {
-        double _Complex z = a->ritz[i];
-        if (!(cabs(z - z0) <= trust))
+        a->sel[i] = cabs(a->ritz[i] - z0) <= trust;
+        nsel += a->sel[i] != 0;
+    }
+    /* The selected eigenvectors of the Hessenberg matrix (rows 0 .. nr of a->H, row stride k) by
+     * inverse iteration; one that does not converge (ifail) starts from a generic vector. */
+    if (nsel &&
+        LAPACKE_zhsein(LAPACK_ROW_MAJOR, 'R', 'N', 'N', a->sel, (lapack_int)nr, a->H, (lapack_int)k,
+                       a->theta, NULL, nsel, a->S, nsel, nsel, &got, NULL, a->ifail) < 0)
+        return DS_ERR_EXTERNAL;
+    for (size_t i = 0, col = 0; i < nr; i++) {
+        if (!a->sel[i])
             continue;
-        ds_status st = add_candidate(c, a, z, i, nr);
+        size_t j = col < (size_t)got && a->ifail[col] == 0 ? col : (size_t)nsel;
+        ds_status st = add_candidate(c, a, a->ritz[i], j, (size_t)nsel, nr);
+        col++;
         if (st != DS_OK)
             return st;
     }
@@ -447,10 +465,17 @@ ds_status ds__wave_search(ds__wave_ctx *c, const ds_wave_spectrum_params *p, int
     a.Hs = malloc(a.kmax * a.kmax * sizeof *a.Hs);
     a.ritz = malloc(a.kmax * sizeof *a.ritz);
     a.S = malloc(a.kmax * a.kmax * sizeof *a.S);
-    ds_status st = !(a.V && a.H && a.Hs && a.ritz && a.S) ? DS_ERR_NOMEM
-                   : right                                ? right_columns(c, &a, p, expansions)
-                                                          : columns(c, &a, p, expansions);
+    a.theta = malloc(a.kmax * sizeof *a.theta);
+    a.sel = malloc(a.kmax * sizeof *a.sel);
+    a.ifail = malloc(a.kmax * sizeof *a.ifail);
+    ds_status st = !(a.V && a.H && a.Hs && a.ritz && a.S && a.theta && a.sel && a.ifail)
+                       ? DS_ERR_NOMEM
+                   : right ? right_columns(c, &a, p, expansions)
+                           : columns(c, &a, p, expansions);
     free(a.S);
+    free(a.theta);
+    free(a.sel);
+    free(a.ifail);
     free(a.cvec);
     free(a.V);
     free(a.H);
