@@ -238,7 +238,9 @@ static void check_blocks(size_t n, double a, double tau, int expect_unstable) {
     if (!tu_check(made == 0, name, "no collapsed state"))
         return;
     ds_status st;
-    ds_wave_spectrum_result *res = spectrum(&w, 20, NULL, &st);
+    size_t m = 2 * n;
+    double _Complex *vec = malloc((DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * m * sizeof *vec);
+    ds_wave_spectrum_result *res = spectrum(&w, 20, vec, &st);
     block b = block_of(&w, tau);
     /* Root error ~1e-13 (1 + |lambda|) (Newton's stopping step), so |det M| / scale ~ |det'|
      * 1e-13 / scale: 1e-9 leaves four orders for the blocks' conditioning. */
@@ -259,6 +261,29 @@ static void check_blocks(size_t n, double a, double tau, int expect_unstable) {
         kinds_ok &= (int)res->root[k].kind == triv && (!triv || r1 < 1e-9);
         re_edge = fmin(re_edge, creal(z));
     }
+    /* The eigenvectors, the exactly singular trivial root 0 of the collapsed wave included:
+     * |Delta(lambda) v| / |Delta(lambda)|_F against the roots' error ~1e-13 (1 + |lambda|) times
+     * |Delta'| / |Delta| = O(1) here: 1e-9 leaves the conditioning four orders. */
+    double worst_v = 0.0;
+    double _Complex *D = malloc(m * m * sizeof *D);
+    for (size_t k = 0; k < res->count && st == DS_OK; k++) {
+        ds_wave_char_matrix(&w.sys, w.rho, w.omega, res->root[k].lambda, D, NULL);
+        double nd = 0.0, nr = 0.0;
+        for (size_t r = 0; r < m; r++) {
+            double _Complex y = 0.0;
+            for (size_t q = 0; q < m; q++) {
+                y += D[r * m + q] * vec[k * m + q];
+                nd += creal(D[r * m + q] * conj(D[r * m + q]));
+            }
+            nr += creal(y * conj(y));
+        }
+        worst_v = fmax(worst_v, sqrt(nr / nd));
+    }
+    free(D);
+    free(vec);
+    snprintf(name, sizeof name, "sigma0_eigenvectors_N%zu_a%g_tau%g", n, a, tau);
+    tu_check(st == DS_OK && worst_v < 1e-9, name, "status %d, worst |Delta v| / |Delta| %.3g", st,
+             worst_v);
     snprintf(name, sizeof name, "sigma0_roots_are_block_roots_N%zu_a%g_tau%g", n, a, tau);
     tu_check(ok && res->count >= 20, name, "status %d, %zu roots", st, res->count);
     snprintf(name, sizeof name, "sigma0_multiplicity_N%zu_a%g_tau%g", n, a, tau);
@@ -750,6 +775,37 @@ static void check_derivative(void) {
     wave_free(&w);
 }
 
+/* The eigenvectors at the paper's collapsed wave at sigma = 0 from ds_params (N = 12, 50): there
+ * Delta(0) is exactly singular in floating point at the trivial root, and stayed so one rounding
+ * unit off it (ds_wave_spectrum failed with DS_ERR_EXTERNAL when vectors were asked). */
+static void check_vectors_collapsed(void) {
+    const size_t ns[2] = {12, 50};
+    for (int q = 0; q < 2; q++) {
+        ds_params p = ds_params_default();
+        p.n = ns[q];
+        p.delay.sigma = 0.0;
+        ds_wave_system sys;
+        ds_wave w = {0};
+        char msg[256] = "";
+        ds_status st = ds_wave_system_from_params(&p, &sys, NULL, msg, sizeof msg);
+        st = st == DS_OK
+                 ? ds_wave_find(&sys, DS_WAVE_START_COLLAPSED, NULL, NULL, &w, msg, sizeof msg)
+                 : st;
+        ds_wave_spectrum_result *res = malloc(sizeof *res);
+        double _Complex *vec = malloc((DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * 2 * p.n * sizeof *vec);
+        st = st == DS_OK ? ds_wave_spectrum(&sys, w.rho, w.omega, NULL, res, vec, NULL, NULL, NULL,
+                                            msg, sizeof msg)
+                         : st;
+        char name[64];
+        snprintf(name, sizeof name, "vectors_at_collapsed_sigma0_N%zu", ns[q]);
+        tu_check(st == DS_OK, name, "status %d: %s", st, msg);
+        free(vec);
+        free(res);
+        ds_wave_release(&w);
+        ds_wave_system_release(&sys);
+    }
+}
+
 int main(void) {
     uint64_t seed = tu_seed();
     check_derivative();
@@ -759,5 +815,6 @@ int main(void) {
     check_collocation(&seed);
     check_simulation(&seed);
     check_large_n();
+    check_vectors_collapsed();
     return tu_finish();
 }

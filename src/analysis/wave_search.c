@@ -162,8 +162,11 @@ int ds__wave_refine(ds__wave_ctx *c, double _Complex *zp, double limit, const do
 
 int ds__wave_null_vector(ds__wave_ctx *c, double _Complex z) {
     int f = ds__wave_factor(c, z, 0);
-    if (f > 0) /* an exactly zero pivot: one rounding unit off the root */
-        f = ds__wave_factor(c, z + 2e-16 * (1.0 + cabs(z)), 0);
+    /* an exactly zero pivot: a few rounding units off the root, then more (the exact trivial
+     * root 0 of a collapsed wave stays exactly singular one unit off); inverse iteration
+     * converges the faster the nearer the root */
+    for (double off = 2e-16; f > 0 && off < 1e-9; off *= 100.0)
+        f = ds__wave_factor(c, z + off * (1.0 + cabs(z)), 0);
     if (f)
         return -1;
     for (size_t k = 0; k < c->m; k++)
