@@ -37,6 +37,10 @@
 /* The rows of expansion points lie at Im = h (row + ROW_OFFSET), row = -1, 0, 1, ...: off the
  * real axis, so that no expansion point is the trivial root 0 (where Delta is singular). */
 #define ROW_OFFSET 0.137
+/* A Ritz value is kept only within its expansion point's grid cell, |Re|, |Im| <= CELL trust
+ * (0.6 h, the cell's half-width 0.5 h plus a band of 0.1 h shared with the neighbours): the discs
+ * of radius trust overlap, and a root seen from up to four points was refined up to four times. */
+#define CELL 0.8
 
 int ds__wave_cancelled(ds__wave_ctx *c) {
     if (!c->stopped && c->cancel && c->cancel(c->cancel_ctx))
@@ -340,7 +344,10 @@ static ds_status expansion(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z0, d
     }
     lapack_int nsel = 0, got = 0;
     for (size_t i = 0; i < nr; i++) {
-        a->sel[i] = cabs(a->ritz[i] - z0) <= trust;
+        double _Complex d = a->ritz[i] - z0;
+        a->sel[i] =
+            cabs(d) <= trust &&
+            (isinf(trust) || (fabs(creal(d)) <= CELL * trust && fabs(cimag(d)) <= CELL * trust));
         nsel += a->sel[i] != 0;
     }
     /* The selected eigenvectors of the Hessenberg matrix (rows 0 .. nr of a->H, row stride k) by
