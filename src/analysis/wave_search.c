@@ -32,8 +32,10 @@
 
 #define NEWTON_ITERS 60
 /* Arnoldi steps of a first try; tripled (up to 4n) while more than a third of the Ritz values
- * fall within the trust radius (then the disc may hold more eigenvalues than were resolved). */
-#define ARNOLDI_FIRST 60
+ * fall within the trust radius (then the disc may hold more eigenvalues than were resolved).
+ * 30, not 60: the Gram-Schmidt of 60 steps cost ~10 LUs per expansion point at N = 50, and the
+ * roots came out the same (bench_wave_spectrum N = 50 0.44 -> 0.36 s CPU). */
+#define ARNOLDI_FIRST 30
 /* The rows of expansion points lie at Im = h (row + ROW_OFFSET), row = -1, 0, 1, ...: off the
  * real axis, so that no expansion point is the trivial root 0 (where Delta is singular). */
 #define ROW_OFFSET 0.137
