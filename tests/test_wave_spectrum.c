@@ -18,6 +18,7 @@
  */
 #include "delayswarm.h"
 #include "testutil.h"
+#include "wave_impl.h"
 
 #include <complex.h>
 #include <lapacke.h>
@@ -197,6 +198,34 @@ static size_t block_roots(const block *b, double kappa, double re_lo, double im_
 
 /* Every computed root is a root of one block, with multiplicity 1 (centre of mass) or N - 1;
  * every block root right of the last one listed is listed; the count is the blocks'. */
+
+/* The certified count does not depend on what the contour's function is divided by
+ * (wave_spectrum.c): recounted from scratch with no roots divided out, with and without the
+ * reference poles (without them the argument turns by ~pi per root along the imaginary axis:
+ * the old scheme), and with the listed non-trivial roots divided out and the reference. A
+ * reference pole left inside the contour (one of prod_i det P_i's zeros in Re > 0 kept: the N = 5
+ * unstable case and the collocation wave have such zeros) shifts the count by an integer. The
+ * power of (z + c) only sets the cost: its zero -c lies outside. */
+static void check_recount(const wave *w, const ds_wave_spectrum_result *res, const char *tag) {
+    double _Complex z[DS_WAVE_SPECTRUM_MAX_ROOTS];
+    int mult[DS_WAVE_SPECTRUM_MAX_ROOTS], c[3] = {-1, -1, -1};
+    size_t nz = 0;
+    for (size_t k = 0; k < res->count; k++)
+        if (res->root[k].kind == DS_WAVE_ROOT_NONTRIVIAL && cimag(res->root[k].lambda) >= 0.0) {
+            z[nz] = res->root[k].lambda;
+            mult[nz++] = res->root[k].multiplicity;
+        }
+    ds_status s0 = ds__wave_count_from(&w->sys, w->rho, w->omega, NULL, NULL, 0, 1, &c[0]);
+    ds_status s1 = ds__wave_count_from(&w->sys, w->rho, w->omega, NULL, NULL, 0, 0, &c[1]);
+    ds_status s2 = ds__wave_count_from(&w->sys, w->rho, w->omega, z, mult, nz, 1, &c[2]);
+    char name[160];
+    snprintf(name, sizeof name, "recount_independent_of_deflation_%s", tag);
+    tu_check(s0 == DS_OK && s1 == DS_OK && s2 == DS_OK && c[0] == res->unstable &&
+                 c[1] == res->unstable && c[2] == res->unstable,
+             name, "status %d %d %d, counts %d %d %d, certified %d", s0, s1, s2, c[0], c[1], c[2],
+             res->unstable);
+}
+
 static void check_blocks(size_t n, double a, double tau, int expect_unstable) {
     char name[160];
     double *t = malloc(n * sizeof *t);
@@ -209,7 +238,9 @@ static void check_blocks(size_t n, double a, double tau, int expect_unstable) {
     if (!tu_check(made == 0, name, "no collapsed state"))
         return;
     ds_status st;
-    ds_wave_spectrum_result *res = spectrum(&w, 20, NULL, &st);
+    size_t m = 2 * n;
+    double _Complex *vec = malloc((DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * m * sizeof *vec);
+    ds_wave_spectrum_result *res = spectrum(&w, 20, vec, &st);
     block b = block_of(&w, tau);
     /* Root error ~1e-13 (1 + |lambda|) (Newton's stopping step), so |det M| / scale ~ |det'|
      * 1e-13 / scale: 1e-9 leaves four orders for the blocks' conditioning. */
@@ -230,6 +261,29 @@ static void check_blocks(size_t n, double a, double tau, int expect_unstable) {
         kinds_ok &= (int)res->root[k].kind == triv && (!triv || r1 < 1e-9);
         re_edge = fmin(re_edge, creal(z));
     }
+    /* The eigenvectors, the exactly singular trivial root 0 of the collapsed wave included:
+     * |Delta(lambda) v| / |Delta(lambda)|_F against the roots' error ~1e-13 (1 + |lambda|) times
+     * |Delta'| / |Delta| = O(1) here: 1e-9 leaves the conditioning four orders. */
+    double worst_v = 0.0;
+    double _Complex *D = malloc(m * m * sizeof *D);
+    for (size_t k = 0; k < res->count && st == DS_OK; k++) {
+        ds_wave_char_matrix(&w.sys, w.rho, w.omega, res->root[k].lambda, D, NULL);
+        double nd = 0.0, nr = 0.0;
+        for (size_t r = 0; r < m; r++) {
+            double _Complex y = 0.0;
+            for (size_t q = 0; q < m; q++) {
+                y += D[r * m + q] * vec[k * m + q];
+                nd += creal(D[r * m + q] * conj(D[r * m + q]));
+            }
+            nr += creal(y * conj(y));
+        }
+        worst_v = fmax(worst_v, sqrt(nr / nd));
+    }
+    free(D);
+    free(vec);
+    snprintf(name, sizeof name, "sigma0_eigenvectors_N%zu_a%g_tau%g", n, a, tau);
+    tu_check(st == DS_OK && worst_v < 1e-9, name, "status %d, worst |Delta v| / |Delta| %.3g", st,
+             worst_v);
     snprintf(name, sizeof name, "sigma0_roots_are_block_roots_N%zu_a%g_tau%g", n, a, tau);
     tu_check(ok && res->count >= 20, name, "status %d, %zu roots", st, res->count);
     snprintf(name, sizeof name, "sigma0_multiplicity_N%zu_a%g_tau%g", n, a, tau);
@@ -263,6 +317,8 @@ static void check_blocks(size_t n, double a, double tau, int expect_unstable) {
                  res->listed_unstable == unstable,
              name, "count %d, listed %d, blocks %d, expected %d", res->unstable,
              res->listed_unstable, unstable, expect_unstable);
+    snprintf(name, sizeof name, "N%zu_a%g_tau%g", n, a, tau);
+    check_recount(&w, res, name);
     size_t first = 0;
     while (first + 1 < res->count && res->root[first].kind != DS_WAVE_ROOT_NONTRIVIAL)
         first++;
@@ -415,6 +471,8 @@ static void check_collocation(uint64_t *seed) {
     tu_check(ok && missing == 0, "collocation_complete", "%d eigenvalues right of %g unlisted",
              missing, edge);
     printf("  collocation M = %zu: worst distance to the listed roots %.3g\n", M2, worst);
+    if (ok)
+        check_recount(&w, res, "collocation");
     free(e1);
     free(e2);
     free(res);
@@ -717,6 +775,37 @@ static void check_derivative(void) {
     wave_free(&w);
 }
 
+/* The eigenvectors at the paper's collapsed wave at sigma = 0 from ds_params (N = 12, 50): there
+ * Delta(0) is exactly singular in floating point at the trivial root, and stayed so one rounding
+ * unit off it (ds_wave_spectrum failed with DS_ERR_EXTERNAL when vectors were asked). */
+static void check_vectors_collapsed(void) {
+    const size_t ns[2] = {12, 50};
+    for (int q = 0; q < 2; q++) {
+        ds_params p = ds_params_default();
+        p.n = ns[q];
+        p.delay.sigma = 0.0;
+        ds_wave_system sys;
+        ds_wave w = {0};
+        char msg[256] = "";
+        ds_status st = ds_wave_system_from_params(&p, &sys, NULL, msg, sizeof msg);
+        st = st == DS_OK
+                 ? ds_wave_find(&sys, DS_WAVE_START_COLLAPSED, NULL, NULL, &w, msg, sizeof msg)
+                 : st;
+        ds_wave_spectrum_result *res = malloc(sizeof *res);
+        double _Complex *vec = malloc((DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * 2 * p.n * sizeof *vec);
+        st = st == DS_OK ? ds_wave_spectrum(&sys, w.rho, w.omega, NULL, res, vec, NULL, NULL, NULL,
+                                            msg, sizeof msg)
+                         : st;
+        char name[64];
+        snprintf(name, sizeof name, "vectors_at_collapsed_sigma0_N%zu", ns[q]);
+        tu_check(st == DS_OK, name, "status %d: %s", st, msg);
+        free(vec);
+        free(res);
+        ds_wave_release(&w);
+        ds_wave_system_release(&sys);
+    }
+}
+
 int main(void) {
     uint64_t seed = tu_seed();
     check_derivative();
@@ -726,5 +815,6 @@ int main(void) {
     check_collocation(&seed);
     check_simulation(&seed);
     check_large_n();
+    check_vectors_collapsed();
     return tu_finish();
 }
