@@ -435,8 +435,8 @@ static int parse_sweep(int argc, char **argv, sweep_opts *o) {
         (rc = cli_figure_size(&o->fig, "fig.pdf", 650.0 / 1500.0, &w, &h)))
         return rc;
     sync_spec(o, 1);
-    if ((rc = cli_delay_law_load("--delay-law", &o->spec.model.delay, o->r.delay_law_file,
-                                 &o->samples, o->r.quiet)) != 0 ||
+    if ((rc = cli_delay_law_load_max("--delay-law", &o->spec.model.delay, o->r.delay_law_file,
+                                     &o->samples, o->r.quiet, o->spec.max_memory)) != 0 ||
         (rc = parse_axes(o)) != 0)
         return rc;
     return default_axes(o);
@@ -663,7 +663,7 @@ static int open_output(ds_sweep *sw, const sweep_opts *o) {
     ds_status st = ds_sweep_open(sw, o->output, flags, msg, sizeof msg);
     if (st == DS_OK)
         return 0;
-    if (st == DS_ERR_INVALID || st == DS_ERR_FORMAT)
+    if (st == DS_ERR_INVALID || st == DS_ERR_FORMAT || st == DS_ERR_TOO_BIG) /* TOO_BIG: journal */
         return cli_usage_error(o->resume ? "--resume" : "--output", "%s", msg);
     return cli_runtime_error("--output: %s", msg);
 }

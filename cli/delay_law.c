@@ -49,6 +49,11 @@ static int cmp_double(const void *a, const void *b) {
 
 int cli_delay_law_load(const char *opt, ds_delay_dist *d, const char *file, double **owned,
                        int quiet) {
+    return cli_delay_law_load_max(opt, d, file, owned, quiet, 0);
+}
+
+int cli_delay_law_load_max(const char *opt, ds_delay_dist *d, const char *file, double **owned,
+                           int quiet, size_t max_memory) {
     *owned = NULL;
     if (d->kind != DS_DELAY_EMPIRICAL)
         return 0;
@@ -57,10 +62,10 @@ int cli_delay_law_load(const char *opt, ds_delay_dist *d, const char *file, doub
     char msg[512];
     size_t rows, cols;
     double *x = NULL;
-    ds_status st = ds_csv_read(file, 1, &x, &rows, &cols, msg, sizeof msg);
+    ds_status st =
+        ds_csv_read_max(file, 1, ds_text_input_max(max_memory), &x, &rows, &cols, msg, sizeof msg);
     if (st != DS_OK) /* an unreadable input is bad input, like --delays' */
-        return st == DS_ERR_NOMEM ? cli_runtime_error("%s: out of memory", file)
-                                  : cli_usage_error(opt, "%s", msg);
+        return cli_input_error(opt, st, msg, max_memory);
     qsort(x, rows, sizeof *x, cmp_double);
     d->samples = x;
     d->nsamples = rows;

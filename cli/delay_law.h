@@ -35,6 +35,11 @@ extern const struct cli_spec_table cli_delay_law_spec;
  * laws: nothing (0). Errors: exit code after one line naming opt or the file. */
 int cli_delay_law_load(const char *opt, ds_delay_dist *d, const char *file, double **owned,
                        int quiet);
+/* The same with the file read within ds_text_input_max(max_memory) (the run's --max-memory; 0:
+ * the physical memory, which cli_delay_law_load uses): a larger file is exit 2 naming opt and the
+ * limit (cli_input_error). */
+int cli_delay_law_load_max(const char *opt, ds_delay_dist *d, const char *file, double **owned,
+                           int quiet, size_t max_memory);
 
 /* --mu and --sigma with a law other than the Gaussian: the law moved to that mean and standard
  * deviation (ds_delay_dist_with_moments; the one not given keeps the law's own). Nothing for

@@ -37,6 +37,17 @@ int cli_runtime_error(const char *fmt, ...) {
     return DS_EXIT_RUNTIME;
 }
 
+int cli_input_error(const char *option, ds_status st, const char *msg, size_t max_memory) {
+    if (st == DS_ERR_NOMEM)
+        return cli_runtime_error("%s: out of memory", option);
+    if (st == DS_ERR_TOO_BIG)
+        return cli_usage_error(option,
+                               "%s (a text input may hold a quarter of the memory limit, %.4g GB: "
+                               "--max-memory, by default the physical memory)",
+                               msg, (double)ds_memory_limit(max_memory) / 1073741824.0);
+    return cli_usage_error(option, "%s", msg);
+}
+
 const char *cli_strerror(ds_status st) {
     if (st == DS_ERR_RANGE)
         return "a signal would travel farther than --signal-range, or an agent moves as fast as "

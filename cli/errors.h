@@ -21,6 +21,11 @@ int cli_runtime_error(const char *fmt, ...) __attribute__((format(printf, 1, 2))
 /* ds_strerror, with the options named where a status is about them (DS_ERR_RANGE: --signal-range,
  * --signal-speed). */
 const char *cli_strerror(ds_status st);
+/* The failure st (msg: the library's line) of reading the text input of option, read within
+ * ds_text_input_max(max_memory): "OPTION: MSG" and DS_EXIT_USAGE, DS_ERR_TOO_BIG with the limit
+ * named ("(a text input may hold a quarter of the memory limit, G GB: --max-memory)");
+ * DS_ERR_NOMEM is "OPTION: out of memory" and DS_EXIT_RUNTIME. */
+int cli_input_error(const char *option, ds_status st, const char *msg, size_t max_memory);
 /* Exit code for a library status: bad input -> 2, anything else -> 1. */
 int cli_exit_code(ds_status st);
 

@@ -35,11 +35,10 @@ int cli_graph_load(ds_params *p, const char *file, int n_fixed, double **owned) 
         return 0;
     char msg[512];
     size_t rows, cols;
-    ds_status st = ds_csv_read_max(file, 0, ds_memory_limit(p->max_memory) / 4, owned, &rows, &cols,
+    ds_status st = ds_csv_read_max(file, 0, ds_text_input_max(p->max_memory), owned, &rows, &cols,
                                    msg, sizeof msg);
     if (st != DS_OK)
-        return st == DS_ERR_NOMEM ? cli_runtime_error("%s: out of memory", file)
-                                  : cli_usage_error("--graph", "%s", msg);
+        return cli_input_error("--graph", st, msg, p->max_memory);
     if (rows != cols)
         return cli_usage_error("--graph", "%s: the adjacency is %zu x %zu, not square", file, rows,
                                cols);

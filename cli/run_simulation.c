@@ -111,10 +111,10 @@ static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double 
     char msg[512];
     size_t rows, cols;
     if (o->delays_path) {
-        ds_status st = ds_csv_read_max(o->delays_path, 0, ds_memory_limit(p->max_memory) / 4,
-                                       delays, &rows, &cols, msg, sizeof msg);
+        ds_status st = ds_csv_read_max(o->delays_path, 0, ds_text_input_max(p->max_memory), delays,
+                                       &rows, &cols, msg, sizeof msg);
         if (st != DS_OK)
-            return cli_usage_error("--delays", "%s", msg);
+            return cli_input_error("--delays", st, msg, p->max_memory);
         if (rows != cols)
             return cli_usage_error("--delays", "%s: the matrix is %zu x %zu, not square",
                                    o->delays_path, rows, cols);
@@ -147,10 +147,10 @@ static int load_inputs(const cli_run_opts *o, ds_params *p, int n_given, double 
         return rc;
     if (o->initial_path) {
         double *raw = NULL;
-        ds_status st = ds_csv_read_max(o->initial_path, 0, ds_memory_limit(p->max_memory) / 4, &raw,
+        ds_status st = ds_csv_read_max(o->initial_path, 0, ds_text_input_max(p->max_memory), &raw,
                                        &rows, &cols, msg, sizeof msg);
         if (st != DS_OK)
-            return cli_usage_error("--initial", "%s", msg);
+            return cli_input_error("--initial", st, msg, p->max_memory);
         if (cols != 2 && cols != 4) {
             free(raw);
             return cli_usage_error("--initial", "%s: %zu columns; expected x,y or x,y,vx,vy",
@@ -306,8 +306,8 @@ static int check_run(run_ctx *c) {
                                    r->n_given || r->delays_path || c->graph || c->initial,
                                    r->initial_path != NULL, &c->wave);
     if (!rc)
-        rc = cli_delay_law_load("--delay-law", &c->p.delay, r->delay_law_file, &c->samples,
-                                r->quiet || r->json);
+        rc = cli_delay_law_load_max("--delay-law", &c->p.delay, r->delay_law_file, &c->samples,
+                                    r->quiet || r->json, c->p.max_memory);
     if (!rc)
         rc = cli_delay_law_moments(&c->p.delay, r->mu_given, r->p.delay.mu, r->sigma_given,
                                    r->p.delay.sigma);

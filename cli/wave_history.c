@@ -31,8 +31,10 @@ int cli_wave_history_load(const char *path, ds_params *p, int n_fixed, int keep_
     double *raw = NULL;
     size_t rows = 0;
     char msg[512];
-    if (ds_csv_read(path, 5, &raw, &rows, NULL, msg, sizeof msg) != DS_OK)
-        return cli_usage_error("--history", "wave: %s", msg);
+    ds_status st = ds_csv_read_max(path, 5, ds_text_input_max(p->max_memory), &raw, &rows, NULL,
+                                   msg, sizeof msg);
+    if (st != DS_OK)
+        return cli_input_error("--history", st, msg, p->max_memory);
     if (n_fixed && rows != p->n) {
         free(raw);
         return cli_usage_error("--history", "wave: %s has %zu agents, the run %zu", path, rows,

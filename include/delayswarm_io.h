@@ -87,6 +87,12 @@ DS_API ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t
  * 1 MiB. ds_csv_read(...) is ds_csv_read_max(..., 0, ...). */
 DS_API ds_status ds_csv_read_max(const char *path, size_t cols, size_t max_bytes, double **out,
                                  size_t *rows, size_t *ncols, char *msg, size_t msg_len);
+/* The most bytes that a text input may hold under a run's memory limit (max_memory as in
+ * ds_params, 0: the physical memory): a quarter of ds_memory_limit(max_memory), since each value
+ * read takes 8 bytes of memory and at least 2 of the file; at least 1. Every text input of the
+ * CLI (--initial, --delays, --graph file:, empirical:file=, --history wave:) and every sweep
+ * journal is read within it: the one check of the file-size cap. */
+DS_API size_t ds_text_input_max(size_t max_memory);
 
 /* ---------------------------------------------------------------- H5MD output */
 

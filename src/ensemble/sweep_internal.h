@@ -171,8 +171,10 @@ typedef enum {
     DS__JOURNAL_VALID
 } ds__journal_kind;
 /* Looks at the journal at path without changing it: its kind, or DS_ERR_FORMAT (not a journal,
- * or one of an older version that holds runs) with the reason in msg. */
-ds_status ds__journal_probe(const char *path, ds__journal_kind *kind, char *msg, size_t len);
+ * or one of an older version that holds runs) or DS_ERR_TOO_BIG (a line beyond
+ * ds_text_input_max(max_memory), the sweep's memory limit) with the reason in msg. */
+ds_status ds__journal_probe(const char *path, size_t max_memory, ds__journal_kind *kind, char *msg,
+                            size_t len);
 /* Creates the journal of sw at sw->journal_path atomically and leaves it open for appending. */
 ds_status ds__journal_create(ds_sweep *sw, char *msg, size_t len);
 /* Loads a valid journal into sw (refusing another sweep or shard, a failed checksum, a run off

@@ -58,9 +58,10 @@ typedef struct {
     int complete; /* the "# end" line was found and its checksum holds */
     char signature[64];
     uint64_t shard_k, shard_K, total;
-    ds__sread r; /* the parameters */
-    long end;    /* file offset after the header */
-    long line;   /* lines read */
+    ds__sread r;  /* the parameters */
+    long end;     /* file offset after the header */
+    long line;    /* lines read */
+    int too_long; /* a header line beyond the bound: ds_text_input_max(the sweep's max_memory) */
 } header;
 
 /* Parses "V1,V2,..." into a malloc'ed array of p->kind. */
@@ -131,16 +132,19 @@ static int header_line(header *h, const char *s) {
     return -1;
 }
 
-/* Reads the header from the start of f: h->complete if it ends with a valid "# end" line. */
-static void read_header(FILE *f, header *h) {
+/* Reads the header from the start of f: h->complete if it ends with a valid "# end" line; a line
+ * of line_max bytes or more stops it with h->too_long (a regular file's size bounds its lines,
+ * but not within the run's memory). */
+static void read_header(FILE *f, header *h, size_t line_max) {
     ds__textin in;
     size_t got;
     uint64_t sum = DS__FNV_START;
+    int e;
     memset(h, 0, sizeof *h);
     if (ds__sread_init(&h->r) != DS_OK)
         return;
-    ds__textin_attach(&in, f, SIZE_MAX, SIZE_MAX); /* a regular file: bounded by its size */
-    while (ds__textin_next(&in, &got) == DS__TEXT_OK) {
+    ds__textin_attach(&in, f, SIZE_MAX, line_max);
+    while ((e = ds__textin_next(&in, &got)) == DS__TEXT_OK) {
         char *line = in.line;
         if (line[got - 1] != '\n' || line[0] != '#')
             break;
@@ -161,7 +165,16 @@ static void read_header(FILE *f, header *h) {
         }
         sum = ds__fnv(line, got, sum);
     }
+    h->too_long = e == DS__TEXT_LONG;
     free(in.line);
+}
+
+/* The refusal of a journal with a line beyond line_max. */
+static ds_status too_long(const char *path, size_t line_max, char *msg, size_t len) {
+    snprintf(msg, len,
+             "the journal '%s' has a line of more than %zu bytes, a quarter of the memory limit",
+             path, line_max);
+    return DS_ERR_TOO_BIG;
 }
 
 static int is_prefix_of_magic(const char *s, size_t n) {
@@ -169,7 +182,9 @@ static int is_prefix_of_magic(const char *s, size_t n) {
     return !strncmp(s, MAGIC, n < m ? n : m);
 }
 
-ds_status ds__journal_probe(const char *path, ds__journal_kind *kind, char *msg, size_t len) {
+ds_status ds__journal_probe(const char *path, size_t max_memory, ds__journal_kind *kind, char *msg,
+                            size_t len) {
+    const size_t line_max = ds_text_input_max(max_memory);
     *kind = DS__JOURNAL_ABSENT;
     FILE *f = other_than_regular(path) ? NULL : fopen(path, "r");
     if (!f && other_than_regular(path)) {
@@ -188,10 +203,12 @@ ds_status ds__journal_probe(const char *path, ds__journal_kind *kind, char *msg,
         return DS_ERR_FORMAT;
     }
     header h;
-    read_header(f, &h);
+    read_header(f, &h, line_max);
     ds__sread_free(&h.r);
     ds_status st = DS_OK;
-    if (h.complete && h.version == DS_SWEEP_FORMAT_VERSION) {
+    if (h.too_long) {
+        st = too_long(path, line_max, msg, len);
+    } else if (h.complete && h.version == DS_SWEEP_FORMAT_VERSION) {
         *kind = DS__JOURNAL_VALID;
     } else {
         /* No complete header: absent if it holds no run (only header lines, the last perhaps
@@ -200,9 +217,9 @@ ds_status ds__journal_probe(const char *path, ds__journal_kind *kind, char *msg,
         rewind(f);
         ds__textin in;
         size_t got;
-        int runs = 0, first = 1, ours = 1;
-        ds__textin_attach(&in, f, SIZE_MAX, SIZE_MAX);
-        while (ds__textin_next(&in, &got) == DS__TEXT_OK) {
+        int runs = 0, first = 1, ours = 1, e;
+        ds__textin_attach(&in, f, SIZE_MAX, line_max);
+        while ((e = ds__textin_next(&in, &got)) == DS__TEXT_OK) {
             if (first)
                 ours = is_prefix_of_magic(in.line, got);
             else if (in.line[0] != '#')
@@ -210,7 +227,9 @@ ds_status ds__journal_probe(const char *path, ds__journal_kind *kind, char *msg,
             first = 0;
         }
         free(in.line);
-        if (!ours) {
+        if (e == DS__TEXT_LONG) {
+            st = too_long(path, line_max, msg, len);
+        } else if (!ours) {
             snprintf(msg, len, "'%s' is not a delayswarm sweep journal", path);
             st = DS_ERR_FORMAT;
         } else if (runs) {
@@ -419,9 +438,12 @@ ds_status ds__journal_resume(ds_sweep *sw, char *msg, size_t len) {
         return DS_ERR_FORMAT;
     }
     header h;
-    read_header(f, &h);
+    const size_t line_max = ds_text_input_max(sw->spec.max_memory);
+    read_header(f, &h, line_max);
     ds_status st = DS_ERR_FORMAT;
-    if (!h.complete || h.version != DS_SWEEP_FORMAT_VERSION) {
+    if (h.too_long) {
+        st = too_long(path, line_max, msg, len);
+    } else if (!h.complete || h.version != DS_SWEEP_FORMAT_VERSION) {
         snprintf(msg, len, "'%s' is not a delayswarm sweep journal", path);
     } else if ((st = check_header(sw, &h, msg, len)) != DS_OK) {
         /* the first differing parameter, or the shard, is named */

@@ -212,7 +212,7 @@ ds_status ds_sweep_open(ds_sweep *sw, const char *output, unsigned flags, char *
         return DS_ERR_NOMEM;
     sprintf(sw->journal_path, "%s.journal", output);
     ds__journal_kind kind;
-    ds_status st = ds__journal_probe(sw->journal_path, &kind, msg, msg_len);
+    ds_status st = ds__journal_probe(sw->journal_path, sw->spec.max_memory, &kind, msg, msg_len);
     if (st != DS_OK)
         return st;
     int resume = (flags & DS_SWEEP_RESUME) != 0, have_out = file_exists(output);

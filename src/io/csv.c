@@ -130,6 +130,11 @@ static ds_status parse_row(const char *path, size_t lineno, const char *c, value
     }
 }
 
+size_t ds_text_input_max(size_t max_memory) {
+    size_t m = ds_memory_limit(max_memory) / 4;
+    return m ? m : 1;
+}
+
 ds_status ds_csv_read(const char *path, size_t cols, double **out, size_t *rows, size_t *ncols,
                       char *msg, size_t msg_len) {
     return ds_csv_read_max(path, cols, 0, out, rows, ncols, msg, msg_len);
