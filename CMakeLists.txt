@@ -182,6 +182,8 @@ set_tests_properties(attack PROPERTIES TIMEOUT 900 ENVIRONMENT
 if(NOT DS_SANITIZE AND NOT DS_FUZZ AND NOT CMAKE_C_FLAGS MATCHES "sanitize")
   add_library(faultinject SHARED ${CMAKE_SOURCE_DIR}/tests/fault/faultinject.c)
   target_link_libraries(faultinject PRIVATE dl)
+  # HDF5's headers only (class h5: its prototypes), never its library: dlsym(RTLD_NEXT) finds it.
+  target_include_directories(faultinject PRIVATE ${HDF5_INCLUDE_DIRS})
   add_test(NAME fault_injection COMMAND bash ${CMAKE_SOURCE_DIR}/tests/fault/run.sh
            ${CMAKE_BINARY_DIR}/delayswarm ${CMAKE_BINARY_DIR}/libfaultinject.so
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})

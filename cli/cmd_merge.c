@@ -91,6 +91,8 @@ int cmd_merge(int argc, char **argv) {
                                "--allow-partial)",
                                msg);
     if (st != DS_OK) {
+        if (bad < n && st == DS_ERR_EXTERNAL) /* the machine failed while reading it */
+            return cli_runtime_error("%s: %s", inputs[bad], msg);
         if (bad < n && st != DS_ERR_NOMEM)
             return cli_usage_error(inputs[bad], "%s", msg); /* an input at fault: bad input */
         if (st == DS_ERR_NOMEM)

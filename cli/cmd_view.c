@@ -157,7 +157,8 @@ static void run_free(view_run *r) {
     free(r->speed);
 }
 
-/* The kept frames up to the first one that is not finite, with their extent and largest speed. */
+/* The kept frames up to the first one that is not finite, with their extent and largest speed;
+ * -1 when the first is not finite, an exit code (said) when a frame cannot be read. */
 static int read_frames(view_run *r, const ds_trajectory *t, size_t stored) {
     const size_t m = 2 * r->n;
     r->extent[0] = r->extent[2] = INFINITY;
@@ -167,7 +168,14 @@ static int read_frames(view_run *r, const ds_trajectory *t, size_t stored) {
     for (; k < r->frames; k++) {
         size_t s = k * r->stride < stored ? k * r->stride : stored - 1;
         double *p = r->pos + k * m, *v = r->vel + k * m;
-        int finite = ds_trajectory_read(t, s, p, v) == DS_OK;
+        ds_status st = ds_trajectory_read(t, s, p, v);
+        if (st == DS_ERR_NOMEM)
+            return cli_runtime_error("%s: out of memory", r->path);
+        if (st != DS_OK) /* not a frame to stop at: the read failed (issue 30, the h5 class) */
+            return cli_exit_code(st) == DS_EXIT_USAGE
+                       ? cli_usage_error(r->path, "frame %zu cannot be read", s)
+                       : cli_runtime_error("%s: frame %zu cannot be read", r->path, s);
+        int finite = 1;
         for (size_t i = 0; finite && i < m; i++)
             finite = isfinite(p[i]) && isfinite(v[i]);
         if (!finite)
@@ -191,8 +199,9 @@ static int read_frames(view_run *r, const ds_trajectory *t, size_t stored) {
 }
 
 /* An observable series at the kept frames (NaN where the file has none). */
-/* One observable series at the kept frames (NaN where the file has none); 1 (said) when out of
- * memory, the file's own faults leaving NaN. */
+/* One observable series at the kept frames (NaN where the file has none); an exit code (said)
+ * when it cannot be read: out of memory, or a series that is there but cannot be read (before:
+ * NaN with exit 0, a page quietly without it when an HDF5 call failed). */
 static int read_series(view_run *r, const ds_trajectory *t, const char *name, double *out) {
     size_t stored = ds_trajectory_frames(t), dim = 0;
     double *all = NULL;
@@ -209,7 +218,12 @@ static int read_series(view_run *r, const ds_trajectory *t, const char *name, do
             out[k] = dim == 2 ? hypot(x[0], x[1]) : x[0];
         }
     free(all);
-    return st == DS_ERR_NOMEM ? cli_runtime_error("%s: out of memory", r->path) : 0;
+    if (st == DS_ERR_NOMEM)
+        return cli_runtime_error("%s: out of memory", r->path);
+    if (st != DS_OK && st != DS_ERR_NOT_FOUND)
+        return cli_usage_error(r->path, "its series '%s' cannot be read: %s", name,
+                               ds_strerror(st));
+    return 0;
 }
 
 /* The model parameters the file has (absent or not finite ones left out) into r->params, while
@@ -235,6 +249,8 @@ static ds_status read_params(view_run *r, const ds_trajectory *t) {
 static int run_load(view_run *r, const char *path, size_t max_frames) {
     ds_trajectory *t = NULL;
     ds_status st = ds_trajectory_open(path, &t);
+    if (st == DS_ERR_EXTERNAL) /* an HDF5 call failed for an I/O error: the machine's failure */
+        return cli_runtime_error("%s: cannot be read (an HDF5 call failed for an I/O error)", path);
     if (st != DS_OK)
         return st == DS_ERR_NOMEM ? cli_runtime_error("%s: out of memory", path)
                                   : cli_usage_error(path, "%s",
@@ -264,17 +280,21 @@ static int run_load(view_run *r, const char *path, size_t max_frames) {
     int rc = 0;
     if (!r->pos || !r->vel || !r->time || !r->md || !r->pol || !r->speed || !r->dmean)
         rc = cli_runtime_error("%s: out of memory", path);
-    else if (read_frames(r, t, stored) != 0)
+    else if ((rc = read_frames(r, t, stored)) == -1)
         rc = cli_usage_error(path, "its first frame is not finite (a diverged run)");
-    if (!rc)
-        rc = read_series(r, t, "mean_distance", r->md) ||
-             read_series(r, t, "polarization", r->pol) ||
-             read_series(r, t, "center_of_mass_velocity", r->speed);
+    if (!rc && !(rc = read_series(r, t, "mean_distance", r->md)) &&
+        !(rc = read_series(r, t, "polarization", r->pol)))
+        rc = read_series(r, t, "center_of_mass_velocity", r->speed);
     if (!rc) {
         ds_status dst = ds_trajectory_delay_means(t, r->dmean);
-        if (dst != DS_OK)
+        if (dst == DS_ERR_NOT_FOUND)
             memset(r->dmean, 0, r->n * sizeof *r->dmean); /* no matrix: one colour */
-        if (dst == DS_ERR_NOMEM || read_params(r, t) != DS_OK)
+        if (dst != DS_OK && dst != DS_ERR_NOT_FOUND && dst != DS_ERR_NOMEM)
+            rc =
+                cli_exit_code(dst) == DS_EXIT_USAGE
+                    ? cli_usage_error(path, "its delay matrix cannot be read: %s", ds_strerror(dst))
+                    : cli_runtime_error("%s: its delay matrix cannot be read", path);
+        else if (dst == DS_ERR_NOMEM || read_params(r, t) != DS_OK)
             rc = cli_runtime_error("%s: out of memory", path);
     }
     ds_trajectory_free(t);

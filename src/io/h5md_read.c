@@ -195,9 +195,11 @@ ds_status ds_trajectory_series(const ds_trajectory *t, const char *name, double 
         snprintf(path, sizeof path, "/observables/%s/value", name) >= (int)sizeof path)
         return DS_ERR_INVALID;
     ds__h5_quiet_begin(&g);
-    if (H5Lexists(t->file, "/observables", H5P_DEFAULT) <= 0 ||
-        H5Lexists(t->file, path, H5P_DEFAULT) <= 0) {
-        st = DS_ERR_NOT_FOUND;
+    htri_t have = H5Lexists(t->file, "/observables", H5P_DEFAULT);
+    if (have > 0)
+        have = H5Lexists(t->file, path, H5P_DEFAULT);
+    if (have <= 0) { /* a failed look-up is not an absent series */
+        st = have == 0 ? DS_ERR_NOT_FOUND : DS_ERR_FORMAT;
         goto cleanup;
     }
     d = open_series(t->file, path, 1, dims);

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* ---------------------------------------------------------------- error printing */
@@ -16,6 +17,14 @@
 static herr_t note_alloc(unsigned n, const H5E_error2_t *e, void *data) {
     (void)n;
     if (e->maj_num == H5E_RESOURCE || e->min_num == H5E_CANTALLOC || e->min_num == H5E_NOSPACE)
+        *(int *)data |= 1;
+    return 0;
+}
+
+/* An I/O failure of the system below HDF5 (a read, write, seek or close that failed). */
+static herr_t note_io(unsigned n, const H5E_error2_t *e, void *data) {
+    (void)n;
+    if (e->maj_num == H5E_IO)
         *(int *)data = 1;
     return 0;
 }
@@ -24,20 +33,21 @@ static herr_t note_alloc(unsigned n, const H5E_error2_t *e, void *data) {
 static herr_t note_stack(hid_t stack, void *data) {
     ds__h5_quiet *g = data;
     H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_alloc, &g->nomem);
+    H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_io, &g->io);
     return 0;
 }
 
 void ds__h5_quiet_begin(ds__h5_quiet *g) {
     /* H5Eget_auto2 fails only when the application installed an old-style (H5Eset_auto1)
      * handler, which cannot be put back through this API; that handler is then left alone. */
-    g->nomem = 0;
+    g->nomem = g->io = 0;
     g->saved = H5Eget_auto2(H5E_DEFAULT, &g->fn, &g->data) >= 0;
     if (g->saved)
         H5Eset_auto2(H5E_DEFAULT, note_stack, g);
 }
 
 ds_status ds__h5_nomem(const ds__h5_quiet *g, ds_status st) {
-    return st != DS_OK && g->nomem ? DS_ERR_NOMEM : st;
+    return st == DS_OK ? st : g->nomem ? DS_ERR_NOMEM : g->io ? DS_ERR_EXTERNAL : st;
 }
 
 void ds__h5_quiet_end(const ds__h5_quiet *g) {
@@ -57,6 +67,11 @@ static int failed_for_memory(void) {
 
 ds_status ds__h5_open_read(const char *path, hid_t *file) {
     *file = H5I_INVALID_HID;
+    /* A directory is the caller's path at fault: refused before HDF5 fails reading it for an I/O
+     * error (EISDIR), which would read as the machine's failure (ds__h5_nomem). */
+    struct stat sb;
+    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode))
+        return DS_ERR_IO;
     htri_t is = H5Fis_hdf5(path);
     if (is < 0 && !failed_for_memory())
         is = H5Fis_hdf5(path); /* a failed close of the probe: once more */

@@ -20,17 +20,20 @@
 /* HDF5 prints its error stack by default and the library never prints: every public function
  * that calls HDF5 switches the calling thread's printing off and restores the caller's handler. */
 /* While quiet, a failing HDF5 call's error stack is looked at instead of printed: nomem becomes 1
- * when it holds an allocation failure, so that a reader can tell the machine's failure
- * (DS_ERR_NOMEM) from a bad file (ds__h5_nomem). */
+ * when it holds an allocation failure, io when it holds an I/O error, so that a reader can tell
+ * the machine's failure (DS_ERR_NOMEM, DS_ERR_IO) from a bad file (ds__h5_nomem). */
 typedef struct {
     H5E_auto2_t fn;
     void *data;
-    int saved, nomem;
+    int saved, nomem, io;
 } ds__h5_quiet;
 
 void ds__h5_quiet_begin(ds__h5_quiet *g);
 void ds__h5_quiet_end(const ds__h5_quiet *g);
-/* st, or DS_ERR_NOMEM when st is an error and an HDF5 call failed for memory since g began. */
+/* st, or DS_ERR_NOMEM when st is an error and an HDF5 call failed for memory since g began, or
+ * DS_ERR_EXTERNAL when one failed for an I/O error of the system (HDF5's major class H5E_IO: a
+ * read, write, seek or close that failed), the machine's failure too, not the file's (DS_ERR_IO
+ * stays "cannot be opened", the caller's path at fault). */
 ds_status ds__h5_nomem(const ds__h5_quiet *g, ds_status st);
 
 /* Opens path read-only (printing off, as the caller's ds__h5_quiet leaves it). *file is the open

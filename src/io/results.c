@@ -517,9 +517,12 @@ ds_status ds__results_read_params(const char *path, ds_run_record **runs, size_t
 cleanup:
     if (file >= 0)
         H5Fclose(file);
-    if (ds__h5_nomem(&q, st) != st) {
-        st = DS_ERR_NOMEM; /* an HDF5 call failed for memory */
-        snprintf(msg, len, "out of memory");
+    ds_status why = ds__h5_nomem(&q, st);
+    if (why != st) { /* an HDF5 call failed for memory or an I/O error: the machine's failure */
+        st = why;
+        snprintf(msg, len, "%s",
+                 st == DS_ERR_NOMEM ? "out of memory"
+                                    : "cannot be read (an HDF5 call failed for an I/O error)");
     }
     ds__h5_quiet_end(&q);
     return st;

@@ -28,7 +28,7 @@ DENSE=${DS_FAULT_DENSE:-8}
 SAMPLES=${DS_FAULT_SAMPLES:-8}
 FULL=${DS_FAULT_FULL:-0}
 ONLY=${DS_FAULT_ONLY:-.}
-CLASSES=${DS_FAULT_CLASSES:-alloc write fsync rename close}
+CLASSES=${DS_FAULT_CLASSES:-alloc write fsync rename close h5}
 root=$(mktemp -d)
 trap 'rm -rf "$root"' EXIT
 jobs_max=$(nproc 2>/dev/null || echo 2)
