@@ -221,8 +221,10 @@ static int read_series(view_run *r, const ds_trajectory *t, const char *name, do
     if (st == DS_ERR_NOMEM)
         return cli_runtime_error("%s: out of memory", r->path);
     if (st != DS_OK && st != DS_ERR_NOT_FOUND)
-        return cli_usage_error(r->path, "its series '%s' cannot be read: %s", name,
-                               ds_strerror(st));
+        return cli_exit_code(st) == DS_EXIT_USAGE
+                   ? cli_usage_error(r->path, "its series '%s' cannot be read: %s", name,
+                                     ds_strerror(st))
+                   : cli_runtime_error("%s: its series '%s' cannot be read", r->path, name);
     return 0;
 }
 
