@@ -22,8 +22,9 @@
  *                           HDF5's calls of its own API, whatever DS_FAULT_SCOPE says.
  *   DS_FAULT_K       the call to fail, counting from 1 (0 or unset: none fails, only counted)
  *   DS_FAULT_PERSIST 1: every call from the k-th on fails (a disk that stays full); writes to
- *                    standard error (descriptor 2, stderr) are then neither counted nor failed,
- *                    as a full disk leaves the terminal or pipe of the messages alone
+ *                    standard error (descriptor 2, stderr) and flushes of a stream with nothing
+ *                    buffered are then neither counted nor failed, as a full disk leaves the
+ *                    terminal or pipe of the messages alone and an empty flush writes nothing
  *   DS_FAULT_REPORT  a file that gets "CLASS CALLS HIT WHERE" at exit: the calls of the class
  *                    made, whether the k-th was reached (the driver stops when it was not), and
  *                    "-" or, for a crash or an exit() called by a library, "segv:OBJECT",
@@ -420,6 +421,10 @@ int printf(const char *fmt, ...) {
 }
 int fflush(FILE *f) {
     REAL(fflush);
+    /* A disk that stays full fails what is written: a flush of a stream with nothing buffered
+     * writes nothing, so under DS_FAULT_PERSIST it is not counted. */
+    if (fi_persist && f && f->_IO_write_ptr == f->_IO_write_base)
+        return real_fflush(f);
     if (FAIL_W(f, -1)) {
         stream_error(f);
         return EOF;
