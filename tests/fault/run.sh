@@ -93,7 +93,7 @@ canon() {
   local f=$1
   case $f in
   *.h5) /usr/bin/python3 -c "$H5CANON" "$f" 2>&1 ;;
-  *.csv | stdout | *.json | *.html | *.svg)
+  *.csv | */stdout | stdout | *.json | *.html | *.svg)
     sed -e 's/"wall_time":[^,}]*//g' -e 's/"version":"[^"]*"//g' "$f" |
       awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /wall/) w[i] = 1 }
                { for (i in w) $i = ""; print }' ;;
