@@ -55,7 +55,7 @@ at() {
 
 file_of $((cap + 1)) "$tmp/big.csv"
 file_of "$cap" "$tmp/cap.csv"
-run=(simulate -N 5 --t-end 1 --max-memory $GB -q)
+run=(simulate -N 5 --t-end 1 --max-memory "$GB" -q)
 for o in --initial --delays; do
   over "simulate $o, a file of cap + 1 bytes" "$o" "$CLI" "${run[@]}" "$o" "$tmp/big.csv"
   at "simulate $o, a file of exactly the cap" "$CLI" "${run[@]}" "$o" "$tmp/cap.csv"
@@ -82,8 +82,11 @@ for how in "" --resume; do
   check_usage "sweep $how: a journal line beyond the cap" "j.h5.journal' has a line of more than $cap" \
     "$CLI" sweep -N 5 --sigma 0 -R 1 --t-end 1 --max-memory $GB -q --output "$tmp/j.h5" $how
 done
-cmp -s "$tmp/j.h5.journal" "$tmp/j.keep" && ok "the refused journal is kept" ||
+if cmp -s "$tmp/j.h5.journal" "$tmp/j.keep"; then
+  ok "the refused journal is kept"
+else
   bad "the refused journal is kept" "changed or removed"
+fi
 
 # /dev/zero as every text input: exit 2, one line naming the option.
 zero() {
