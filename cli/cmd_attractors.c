@@ -188,6 +188,17 @@ static void panel_title(char *buf, size_t cap, const char *tag, const att_option
              (unsigned long long)r->seed, r->sm.mean_distance);
 }
 
+/* The figure of --plot, for its other formats (--all-formats). */
+typedef struct {
+    const ds_snapshot_plot *panels;
+    size_t np;
+} att_figure;
+
+static ds_status att_draw(const char *path, int width, int height, const void *ctx) {
+    const att_figure *a = ctx;
+    return ds_plot_attractors(path, a->panels, a->np, width, height);
+}
+
 static int draw(const att_options *o, const att_run *rot, const att_run *ring,
                 const att_run *fallback) {
     ds_snapshot_plot panels[2];
@@ -223,7 +234,8 @@ static int draw(const att_options *o, const att_run *rot, const att_run *ring,
     st = ds_plot_attractors(o->r.plot, panels, np, o->width, o->height);
     if (st != DS_OK)
         return cli_runtime_error("--plot: cannot draw '%s': %s", o->r.plot, ds_strerror(st));
-    return 0;
+    att_figure af = {panels, np};
+    return cli_figure_siblings(&o->fig, o->r.plot, 0.5, o->r.force, att_draw, &af);
 }
 
 /* The search: batches of o->threads runs in seed order until both states appeared; *nruns

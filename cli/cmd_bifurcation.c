@@ -51,7 +51,19 @@ typedef struct {
     double *samples; /* an empirical law's (cli_delay_law_load) */
     cli_figure_opts fig; /* --size */
     int width, height;   /* of the figure; 0: its default */
+    int force;           /* --force, for --all-formats' siblings */
 } bif_own;
+
+/* The figure of --plot, for its other formats (--all-formats). */
+typedef struct {
+    const ds_bifurcation *const *bf;
+    size_t ns;
+} bif_figure;
+
+static ds_status bif_draw(const char *path, int width, int height, const void *ctx) {
+    const bif_figure *b = ctx;
+    return ds_plot_bifurcation(path, b->bf, b->ns, width, height);
+}
 
 #define BIF(field) offsetof(bif_own, field)
 
@@ -165,6 +177,7 @@ static int bif_parse(int argc, char **argv, bif_own *own, int *json) {
     void *bases[] = {own, own, &o, &o, &own->fig};
     int rc = cli_parse(&cli_cmd_bifurcation, bases, argc, argv, NULL);
     *json = o.json;
+    own->force = o.force;
     if (rc)
         return rc;
     /* single and double: the width only, the height from the library's layout (a single column
@@ -302,6 +315,9 @@ int cmd_bifurcation(int argc, char **argv) {
         (st = ds_plot_bifurcation(own.plot, (const ds_bifurcation *const *)bf, own.ns, own.width,
                                   own.height)) != DS_OK)
         rc = cli_runtime_error("%s: %s", own.plot, ds_strerror(st));
+    bif_figure bfig = {(const ds_bifurcation *const *)bf, own.ns};
+    if (!rc)
+        rc = cli_figure_siblings(&own.fig, own.plot, -1.0, own.force, bif_draw, &bfig);
     if (!rc && (json || (!own.csv && !own.plot)))
         bif_json(&own, bf);
     /* The CSV is renamed last, only when the figure was written too. */

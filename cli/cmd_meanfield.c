@@ -72,7 +72,7 @@ static const cli_use mf_uses[] = {
     {&mf_group, NULL},
     {&cli_group_output, "output,every,json,force"},
     {&mf_plot_group, NULL},
-    {&cli_group_figure, NULL},
+    {&cli_group_figure, "size"},
 };
 
 const cli_command cli_cmd_meanfield = {

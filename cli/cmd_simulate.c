@@ -83,7 +83,7 @@ static const cli_group simulate_group = {"output", simulate_opts, CLI_COUNT(simu
     X(&cli_group_output, SIM(r))                                                                   \
     X(&simulate_group, 0)                                                                          \
     X(&cli_group_figure, SIM(fig))
-#define USE(group, base) {group, NULL},
+#define USE(group, base) {group, (group) == &cli_group_figure ? "size" : NULL},
 #define BASE(group, base) base,
 static const cli_use simulate_uses[] = {SIMULATE_USES(USE)};
 static const size_t simulate_bases[] = {SIMULATE_USES(BASE)};

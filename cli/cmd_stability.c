@@ -268,7 +268,7 @@ static const cli_use map_uses[] = {
     {&map_plot_group, NULL},
     {&cli_group_output, "quiet,force"},
     {&cli_group_parallel, "threads"},
-    {&cli_group_figure, NULL},
+    {&cli_group_figure, "size"},
 };
 
 const cli_command cli_cmd_stability_map = {

@@ -160,7 +160,7 @@ static const cli_option file_opts[] = {
      .kind = CLI_STRING,
      .off = SW(plot_dir),
      .metavar = "DIR",
-     .help = "figures (PNG and PDF): Fig. 2a, 2b (2c with --ics) when only sigma\n"
+     .help = "figures (PNG, SVG, PDF): Fig. 2a, 2b (2c with --ics) when only sigma\n"
              "varies; Fig. 2d (basins over a, sigma) or 2e (over N, sigma) when -a or\n"
              "-N varies beside it"},
     {.name = "continuation",
@@ -212,7 +212,7 @@ static const cli_use sweep_uses[] = {
     {&cli_group_integrator, NULL}, {&cli_group_parallel, "max-memory,stencils"},
     {&cli_group_window, NULL},     {&file_group, NULL},
     {&cli_group_output, "quiet"},  {&run_group, NULL},
-    {&cli_group_figure, NULL},
+    {&cli_group_figure, "size"},
 };
 #define SWEEP_NUSES CLI_COUNT(sweep_uses)
 

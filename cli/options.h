@@ -235,12 +235,13 @@ extern const cli_group cli_group_output;
 /* Parallelism and limits: --threads, --max-memory. */
 extern const cli_group cli_group_parallel;
 
-/* What the figure group fills: --size single|double|WxH. */
+/* What the figure group fills: --size single|double|WxH, --all-formats. */
 typedef struct {
     const char *size; /* NULL: the figure's own default size */
+    int all_formats;  /* 1: --plot FILE also writes FILE's other two formats beside it */
 } cli_figure_opts;
 
-/* Figure: --size. */
+/* Figure: --size, --all-formats. */
 extern const cli_group cli_group_figure;
 
 /* Journal figure sizes: the width of a single and of a double column, in inches; PNGs are drawn
@@ -260,6 +261,20 @@ int cli_figure_size(const cli_figure_opts *f, const char *path, double aspect, i
  * aspect), WxH pixels W and H over CLI_FIGURE_DPI; without --size, 0 and 0. DS_EXIT_USAGE after
  * a message naming --size, as cli_figure_size. */
 int cli_figure_inches(const cli_figure_opts *f, double *w_in, double *h_in);
+
+/* Draws a figure to path at width x height (pixels for .png, points for .svg and .pdf; 0: the
+ * figure's default). */
+typedef ds_status (*cli_figure_draw)(const char *path, int width, int height, const void *ctx);
+
+/* With --all-formats, the figure drawn to plot (.png, .svg or .pdf) again in the two other formats
+ * beside it (the same name, its extension replaced: plot.png -> plot.svg, plot.pdf), each at the
+ * size cli_figure_size gives for its format and aspect, so that all three have the same size on
+ * paper; a negative aspect leaves the height to the figure (0) under single and double. Without
+ * --all-formats, or plot NULL, 0 and nothing drawn. A sibling that exists without force:
+ * DS_EXIT_USAGE naming --all-formats; a figure that cannot be drawn: DS_EXIT_RUNTIME naming its
+ * file. */
+int cli_figure_siblings(const cli_figure_opts *f, const char *plot, double aspect, int force,
+                        cli_figure_draw draw, const void *ctx);
 
 /* cli_parse's result besides 0 and DS_EXIT_USAGE: --help was printed; exit 0. */
 #define CLI_HELP_SHOWN (-1)

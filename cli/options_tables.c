@@ -9,11 +9,14 @@
 #include "delay_law.h"
 #include "graph_spec.h"
 #include "options.h"
+#include "output_file.h"
 #include "errors.h"
 #include "spec.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 /* ---------------------------------------------------------------- the shared groups */
 
 void cli_run_opts_default(cli_run_opts *r) {
@@ -393,6 +396,11 @@ static const cli_option figure_opts[] = {
      .help = "figure size: a journal's single (3.4 in) or double (7 in) column, or W x H\n"
              "pixels of the PNG; PNG at 300 dpi, SVG and PDF the same size in points",
      .def = ""},
+    {.name = "all-formats",
+     .kind = CLI_FLAG,
+     .off = offsetof(cli_figure_opts, all_formats),
+     .help = "with --plot FILE.png (.svg, .pdf): the other two formats too,\n"
+             "beside it, the same size on paper"},
 };
 const cli_group cli_group_figure = {"figure", figure_opts, CLI_COUNT(figure_opts)};
 
@@ -435,4 +443,42 @@ int cli_figure_size(const cli_figure_opts *f, const char *path, double aspect, i
     if (*width < 32 || *height < 32)
         return cli_usage_error("--size", "'%s' is too small for a figure", f->size);
     return 0;
+}
+
+int cli_figure_siblings(const cli_figure_opts *f, const char *plot, double aspect, int force,
+                        cli_figure_draw draw, const void *ctx) {
+    static const char *const ext[3] = {".png", ".svg", ".pdf"};
+    if (f == NULL || !f->all_formats || plot == NULL)
+        return 0;
+    const char *dot = strrchr(plot, '.');
+    size_t stem = dot ? (size_t)(dot - plot) : strlen(plot);
+    char *path = malloc(stem + 5);
+    if (path == NULL)
+        return cli_runtime_error("out of memory");
+    int rc = 0;
+    for (int pass = 0; pass < 2 && rc == 0; pass++) /* 0: every sibling checked, 1: drawn */
+        for (int e = 0; e < 3 && rc == 0; e++) {
+            if (cli_has_ext(plot, ext[e]))
+                continue;
+            snprintf(path, stem + 5, "%.*s%s", (int)stem, plot, ext[e]);
+            if (pass == 0) {
+                if (!force && access(path, F_OK) == 0)
+                    rc = cli_usage_error("--all-formats",
+                                         "'%s' exists; pass --force to overwrite it", path);
+                continue;
+            }
+            int w, h;
+            double w_in, h_in;
+            if ((rc = cli_figure_size(f, path, aspect < 0.0 ? 1.0 : aspect, &w, &h)) ||
+                (rc = cli_figure_inches(f, &w_in, &h_in)))
+                break;
+            if (aspect < 0.0 && h_in == 0.0)
+                h = 0;
+            ds_status st = draw(path, w, h, ctx);
+            if (st != DS_OK)
+                rc =
+                    cli_runtime_error("--all-formats: cannot draw '%s': %s", path, ds_strerror(st));
+        }
+    free(path);
+    return rc;
 }

@@ -186,27 +186,28 @@ DS_API ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *s
 DS_API ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot *sp);
 
 /* The figures of a sweep's finished runs (src/figures/sweep_figures.c), those its axes call for
- * (ds_sweep_figures_of): Fig. 2a and 2b (dir/fig2a.png, .pdf, fig2b.png, .pdf) with the curves,
- * and with several initial conditions (ics > 1) Fig. 2c (dir/fig2c.png, .pdf: ds_plot_basins of
- * the first point's starts, marked at the paper's 0.2 and at seed 1's sigma_1/2 where seed 1 is
- * one of them); over a, Fig. 2d (dir/fig2d.png, .pdf: ds_plot_basin_plane, with the mean-field
- * curves where the model is the paper's); over N, Fig. 2e (dir/fig2e.png, .pdf: the basin
+ * (ds_sweep_figures_of), each as NAME.png, NAME.svg and NAME.pdf in dir: Fig. 2a and 2b (fig2a,
+ * fig2b) with the curves, and with several initial conditions (ics > 1) Fig. 2c (fig2c:
+ * ds_plot_basins of the first point's starts, marked at the paper's 0.2 and at seed 1's
+ * sigma_1/2 where seed 1 is one of them); over a, Fig. 2d (fig2d: ds_plot_basin_plane, with the
+ * mean-field curves where the model is the paper's); over N, Fig. 2e (fig2e: the basin
  * stability P(ring | sigma) per N, at most 12). DS_ERR_INVALID for DS_FIGURES_NONE, or for an
  * axis with repeated values. ds_sweep_draw_figures_sized at each figure's default size: */
 DS_API ds_status ds_sweep_draw_figures(const ds_sweep *sw, const char *dir,
                                        const ds_sweep_curve *curves, size_t ncurves);
 
-/* A printed figure's size, for the figures written both as PNG and as PDF: the PNG gets
- * DS_FIGURE_DPI pixels per inch, the PDF 72 points per inch (both rounded to the nearest whole
- * unit), so that both print at the same physical size. */
+/* A printed figure's size, for the figures written as PNG, SVG and PDF: the PNG gets
+ * DS_FIGURE_DPI pixels per inch, the SVG and PDF 72 points per inch (all rounded to the nearest
+ * whole unit), so that all three print at the same physical size. */
 #define DS_FIGURE_DPI 300
 typedef struct {
     double width_in;  /* inches, > 0 */
     double height_in; /* inches; 0: width_in times the figure's default height over its width */
 } ds_figure_size;
 
-/* ds_sweep_draw_figures with every figure (PNG and PDF) at size (NULL: each figure's default,
- * 900 x 650 for Fig. 2a, 2b, 2e, 1500 x 650 for Fig. 2c, 2d; the aspect of a height_in 0 from
+/* ds_sweep_draw_figures with every figure (PNG, SVG, PDF) at size (NULL: each figure's default,
+ * 900 x 650 pixels for Fig. 2a, 2b, 2e, 1500 x 650 for Fig. 2c, 2d, the SVG and PDF the same
+ * inches in points; the aspect of a height_in 0 from
  * these, or for Fig. 2c, 2d narrower than DS_PLOT_STACK_BELOW_IN, panels stacked, from 900 x
  * 1400). DS_ERR_INVALID besides the above for a size not finite, a width not > 0, a height below
  * 0, or a figure smaller than 32 or larger than 16384 pixels or points on a side. */

@@ -79,6 +79,112 @@ static const ds__rec_item *frame_of_panel(const ds__fig_record *r, int fig, int 
     return NULL;
 }
 
+/* The font size in points of text whose PLplot character height is text_mm on paper: cairo
+ * sets the font's em to FONT_EM_PER_CHAR character heights (measured by font_size_measured below
+ * from the rendered cap height of DejaVu Sans, 0.729 em). */
+#define FONT_EM_PER_CHAR 1.34
+static double text_points(double text_mm) {
+    return text_mm * FONT_EM_PER_CHAR * 72.0 / 25.4;
+}
+
+/* The journal's range of font sizes at the printed size. */
+#define FONT_PT_MIN 7.0
+#define FONT_PT_MAX 9.0
+/* Text sizes within this fraction are the same size (plschr's double arithmetic). */
+#define FONT_SAME 1e-3
+/* A spatial panel's unit lengths along x and y agree within this fraction: PLplot's viewport is
+ * set in exact NDC, so only the pixel grid (1 in 200 for the smallest frames here) spoils it. */
+#define ASPECT_TOL 0.01
+
+static const ds__rec_item *figure_item(const ds__fig_record *r, int fig) {
+    for (size_t k = 0; k < r->nitem; k++)
+        if (r->item[k].figure == fig && r->item[k].kind == DS__REC_FIGURE)
+            return &r->item[k];
+    return NULL;
+}
+
+/* The checks that the issue of figures a journal prints asked for (issue 27): every text of a
+ * file figure at the page's one size DS__FIG_TEXT_MM, 7 to 9 pt; equal aspect of the panels
+ * drawn so, measured from the frame and the window; legend entries with different labels never
+ * sharing key and colour; a map explained by a key of swatches. */
+/* The figures whose text is checked: those drawn at the column the paper's page prints them at,
+ * by their file's name: "*" every one, else a list of names (fig2a fig2c ...), NULL none. */
+static const char *print_names;
+/* Every panel must be drawn with equal aspect (the spatial figures: Fig. 1, frames). */
+static int spatial;
+
+static int printed(const char *path) {
+    if (print_names == NULL || strcmp(path, "rgb") == 0)
+        return 0;
+    if (strcmp(print_names, "*") == 0)
+        return 1;
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    size_t n = strcspn(base, ".");
+    for (const char *p = print_names; *p;) {
+        size_t m = strcspn(p, " ");
+        if (m == n && strncmp(p, base, n) == 0)
+            return 1;
+        p += m + (p[m] == ' ');
+    }
+    return 0;
+}
+
+static int check_print(const ds__fig_record *r) {
+    for (size_t k = 0; k < r->nitem; k++) {
+        const ds__rec_item *a = &r->item[k], *fig = figure_item(r, a->figure);
+        if (fig == NULL)
+            return snprintf(why, sizeof why, "item of no figure"), 0;
+        if (a->kind == DS__REC_FRAME && spatial && !a->equal_aspect)
+            return snprintf(why, sizeof why,
+                            "figure %d panel %d: a spatial panel without equal "
+                            "aspect",
+                            a->figure, a->panel),
+                   0;
+        if (a->kind == DS__REC_TEXT && printed(fig->text)) {
+            double pt = text_points(a->text_mm);
+            if (fabs(a->text_mm / DS__FIG_TEXT_MM - 1.0) > FONT_SAME || pt < FONT_PT_MIN ||
+                pt > FONT_PT_MAX)
+                return snprintf(why, sizeof why,
+                                "figure %d: text \"%s\" at %.2f pt, not the page's %.2f pt",
+                                a->figure, a->text, pt, text_points(DS__FIG_TEXT_MM)),
+                       0;
+        }
+        if (a->kind == DS__REC_FRAME && a->equal_aspect) {
+            double ux = (a->box.x1 - a->box.x0) * fig->width / (a->win.x1 - a->win.x0);
+            double uy = (a->box.y1 - a->box.y0) * fig->height / (a->win.y1 - a->win.y0);
+            if (fabs(ux / uy - 1.0) > ASPECT_TOL)
+                return snprintf(why, sizeof why,
+                                "figure %d panel %d: aspect %.4f, x drawn %.1f%% longer than y",
+                                a->figure, a->panel, ux / uy, 100.0 * (ux / uy - 1.0)),
+                       0;
+        }
+        if (a->kind == DS__REC_KEY)
+            for (size_t j = k + 1; j < r->nitem; j++) {
+                const ds__rec_item *b = &r->item[j];
+                if (b->kind == DS__REC_KEY && b->figure == a->figure && b->key == a->key &&
+                    b->colour.r == a->colour.r && b->colour.g == a->colour.g &&
+                    b->colour.b == a->colour.b && strcmp(a->text, b->text) != 0)
+                    return snprintf(why, sizeof why,
+                                    "figure %d: legend entries \"%s\" and \"%s\" share key "
+                                    "and colour",
+                                    a->figure, a->text, b->text),
+                           0;
+            }
+        if (a->kind == DS__REC_MAP) {
+            int swatch = 0;
+            for (size_t j = 0; j < r->nitem; j++)
+                swatch |= r->item[j].kind == DS__REC_KEY && r->item[j].figure == a->figure &&
+                          r->item[j].key == DS__KEY_SWATCH;
+            if (!swatch)
+                return snprintf(why, sizeof why, "figure %d panel %d: a map with no colour key",
+                                a->figure, a->panel),
+                       0;
+        }
+    }
+    return 1;
+}
+
 /* The layout checks of every figure in r; 1 if all pass, else 0 with the first problem in why. */
 static int check_layout(const ds__fig_record *r) {
     if (r->nomem)
@@ -147,7 +253,7 @@ static int check_layout(const ds__fig_record *r) {
                 }
             }
     }
-    return 1;
+    return check_print(r);
 }
 
 /* The layout checks of a figure drawn with status st into rec: check_layout's answer, or 0 with
@@ -378,7 +484,10 @@ static void sweep_figures_sized(void) {
             ds__fig_record_set(&rec);
             st = ds_sweep_draw_figures_sized(sw, sub, NULL, 0, &sizes[z].size);
             ds__fig_record_set(NULL);
+            /* The page prints Fig. 2a, 2b, 2e at a single column, 2c and 2d at a double. */
+            print_names = z == 0 ? "fig2a fig2b fig2e" : z == 1 ? "fig2c fig2d" : NULL;
             int ok = layout_ok(st, &rec);
+            print_names = NULL;
             for (int f = 0; ok && f < 3 && sweeps[k].files[f]; f++)
                 for (int e = 0; ok && e < 2; e++) {
                     const ds_figure_size *fz = &sizes[z].size;
@@ -425,6 +534,16 @@ typedef ds_status (*draw_fn)(const char *path, int w, int h, const void *ctx);
 /* Draws fig at every size and checks it: the record, then the file (a movie frame is drawn into
  * memory: no file). */
 static void check_figure(const char *name, draw_fn draw, const void *ctx) {
+    /* The column the page prints each at (README's tour: the stability map and the mean field at
+     * a double column), and the figures whose every panel is a plane of positions. */
+    static const char *const doubles[] = {"bifurcation", "stability_map", "meanfield",
+                                          "attractors",  "fig2c",         "fig2d"};
+    const char *column = "single";
+    for (size_t k = 0; k < sizeof doubles / sizeof doubles[0]; k++)
+        if (strcmp(name, doubles[k]) == 0)
+            column = "double";
+    const int is_spatial =
+        !strcmp(name, "fig1") || !strcmp(name, "attractors") || !strcmp(name, "movie_frame");
     const int file = strcmp(name, "movie_frame") != 0;
     for (size_t s = 0; s < NSIZES; s++) {
         char path[300], label[200];
@@ -437,7 +556,11 @@ static void check_figure(const char *name, draw_fn draw, const void *ctx) {
         ds__fig_record_set(&rec);
         ds_status st = draw(path, SIZES[s].w, SIZES[s].h, ctx);
         ds__fig_record_set(NULL);
+        print_names = SIZES[s].w && !strncmp(SIZES[s].name, column, 6) ? "*" : NULL;
+        spatial = is_spatial;
         int ok = layout_ok(st, &rec);
+        print_names = NULL;
+        spatial = 0;
         if (ok && file && strcmp(SIZES[s].ext, "png") == 0)
             ok = png_not_blank(path);
         if (ok && file && strcmp(SIZES[s].ext, "pdf") == 0)
@@ -582,14 +705,23 @@ DRAW_SIZED(draw_plane, ds_basin_plane_plot, ds_plot_basin_plane)
  * frame; any other mode draws it unbroken. */
 static ds_status draw_broken(const char *path, int mode, ds__fig_record *rec) {
     const double x[3] = {0.0, 0.5, 1.0}, y[3] = {0.0, 0.5, 1.2};
-    const ds__legend_entry e[1] = {{DS__KEY_LINE, DS__BLACK, "a legend"}};
+    /* mode 5: two entries alike; a swatch keys the map of mode 6 unless broken */
+    const ds__legend_entry e[2] = {{DS__KEY_LINE, DS__BLACK, "a legend"},
+                                   {mode == 5   ? DS__KEY_LINE
+                                    : mode == 6 ? DS__KEY_DASHED
+                                                : DS__KEY_SWATCH,
+                                    DS__BLACK, "another entry"}};
     ds__fig *fig = NULL;
     ds__fig_record_set(rec);
     ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
     if (st == DS_OK)
-        st = ds__fig_legend(fig, 1, e);
+        st = ds__fig_legend(fig, 2, e);
+    if (st == DS_OK && mode == 4) /* every text a tenth smaller than the page's */
+        st = ds__fig_text_scale(fig, 0.9);
     if (st == DS_OK)
-        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, mode == 1 ? 1.0 : 1.3, "x", "y", "title", 0);
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, mode == 1 ? 1.0 : 1.3, "x", "y", "title", mode != 3);
+    if (st == DS_OK && mode != 5) /* a map under the data, explained by the swatch */
+        st = ds__fig_note_map(fig, 0.0, 1.0, 0.0, 1.3);
     if (st == DS_OK)
         st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
     if (st == DS_OK && mode == 0) {
@@ -604,7 +736,11 @@ static ds_status draw_broken(const char *path, int mode, ds__fig_record *rec) {
     return st;
 }
 
-/* A figure whose legend text sits over the data and over a tick label: each check must object. */
+/* A figure broken in each way the checks look for: each check must object. Modes 3 to 6 are
+ * the print checks (issue 27): a spatial panel drawn without equal aspect, text a tenth smaller
+ * than the page's, two legend entries alike, a map without a colour key; mode 7 is the good
+ * figure with its frame's record widened by 7% (what Fig. 1 showed), for the measurement of the
+ * aspect itself. */
 static void broken_layouts(void) {
     char path[300];
     snprintf(path, sizeof path, "%s/broken.png", dir);
@@ -613,12 +749,25 @@ static void broken_layouts(void) {
         int mode;
     } cases[] = {{"broken: text over text is caught", "overlaps", 0},
                  {"broken: data outside the frame is caught", "outside its frame", 1},
-                 {"broken: text across the frame is caught", "across the frame", 2}};
+                 {"broken: text across the frame is caught", "across the frame", 2},
+                 {"broken: a spatial panel without equal aspect is caught", "without equal", 3},
+                 {"broken: text smaller than the page's is caught", "not the page's", 4},
+                 {"broken: two legend entries alike are caught", "share key and colour", 5},
+                 {"broken: a map without a colour key is caught", "no colour key", 6},
+                 {"broken: a spatial panel 7% wider than tall is caught", "aspect 1.07", 7}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         ds__fig_record rec = {0};
         ds_status st = draw_broken(path, cases[c].mode, &rec);
+        for (size_t k = 0; cases[c].mode == 7 && k < rec.nitem; k++)
+            if (rec.item[k].kind == DS__REC_FRAME) /* 7% wider about its centre */
+                rec.item[k].box.x0 -= 0.035 * (rec.item[k].box.x1 - rec.item[k].box.x0),
+                    rec.item[k].box.x1 += 0.035 / 1.035 * (rec.item[k].box.x1 - rec.item[k].box.x0);
         why[0] = '\0';
+        print_names = "*";
+        spatial = 1;
         int caught = st == DS_OK && !check_layout(&rec) && strstr(why, cases[c].expect) != NULL;
+        print_names = NULL;
+        spatial = 0;
         tu_check(caught, cases[c].name, "status %s, check said: %s", ds_strerror(st), why);
         ds__fig_record_free(&rec);
         remove(path);
@@ -627,7 +776,11 @@ static void broken_layouts(void) {
     ds__fig_record rec = {0};
     ds_status st = draw_broken(path, -1, &rec);
     why[0] = '\0';
+    print_names = "*";
+    spatial = 1;
     tu_check(st == DS_OK && check_layout(&rec), "broken: the good figure passes", "%s", why);
+    print_names = NULL;
+    spatial = 0;
     ds__fig_record_free(&rec);
     remove(path);
 }

@@ -249,7 +249,7 @@ static ds_status attractor_panel(ds__fig *fig, const ds_snapshot_plot *p, double
     band = fmin(DS__FRAME_BAND_MAX + 0.2, 0.6 * row + row * (double)p->nsnap);
     st = ds__frame_fit_window(ext, box_w, box_h, band, win);
     if (st == DS_OK)
-        st = ds__fig_panel(fig, win[0], win[1], win[2], win[3], "x", "y", p->title, 0);
+        st = ds__fig_panel(fig, win[0], win[1], win[2], win[3], "x", "y", p->title, 1);
     for (size_t s = 0; s < p->nsnap && st == DS_OK; s++) {
         ds__frame_split_xy(p->n, p->pos + s * p->n * 2, xs, ys);
         st = ds__fig_points(fig, p->n, xs, ys, colour_of(p->nsnap, s), dot);

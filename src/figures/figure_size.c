@@ -1,7 +1,7 @@
 /*
  * figure_size.c - a sweep's figures at a printed size (ds_figure_size): the pixels of the PNG at
- * DS_FIGURE_DPI and the points of the PDF for a figure's default aspect, and the writing of one
- * figure as both files.
+ * DS_FIGURE_DPI and the points of the SVG and PDF for a figure's default aspect, and the writing
+ * of one figure as its three files (PNG, SVG, PDF).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -15,8 +15,12 @@
 ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w, int def_h, int *w,
                           int *h) {
     *w = *h = 0;
-    if (size == NULL)
+    if (size == NULL && strcmp(ext, "png") == 0)
         return DS_OK;
+    /* No size: the PNG's default pixels, and SVG and PDF the same size on paper. */
+    const ds_figure_size own = {def_w / (double)DS_FIGURE_DPI, def_h / (double)DS_FIGURE_DPI};
+    if (size == NULL)
+        size = &own;
     double w_in = size->width_in, h_in = size->height_in;
     if (!isfinite(w_in) || !isfinite(h_in) || !(w_in > 0.0) || h_in < 0.0 || def_w <= 0 ||
         def_h <= 0)
@@ -39,8 +43,8 @@ ds_status ds__sweep_both_formats(const char *dir, const char *name, const ds_fig
     size_t len = strlen(dir) + strlen(name) + 8;
     char *path = malloc(len);
     ds_status st = path ? DS_OK : DS_ERR_NOMEM;
-    const char *ext[2] = {"png", "pdf"};
-    for (int e = 0; st == DS_OK && e < 2; e++) {
+    const char *ext[3] = {"png", "svg", "pdf"};
+    for (int e = 0; st == DS_OK && e < 3; e++) {
         int w, h;
         snprintf(path, len, "%s/%s.%s", dir, name, ext[e]);
         if ((st = ds__figure_dims(size, ext[e], def_w, def_h, &w, &h)) == DS_OK)

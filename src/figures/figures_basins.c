@@ -192,12 +192,21 @@ static ds_status plane_mean_field(ds__fig *fig, const ds_basin_plane_plot *bp) {
     return st;
 }
 
-/* Fig. 2d's legend: the mean-field curves of the left panel, then the P(ring) curves. */
+/* Fig. 2d's legend: the map's colour key (swatches of P(ring) = 0, 1/2, 1 and of a cell without
+ * runs), the mean-field curves of the left panel, then the P(ring) curves. */
 static ds_status plane_legend(ds__fig *fig, const ds_basin_plane_plot *bp) {
-    ds__legend_entry e[4 + 12];
+    ds__legend_entry e[4 + 4 + 12];
     size_t n = 0;
     if (!bp->curves || bp->ncurves == 0 || bp->ncurves > 12)
         return DS_ERR_INVALID;
+    e[n++] = (ds__legend_entry){DS__KEY_SWATCH, shade(0.0), "P(ring) = 0"};
+    e[n++] = (ds__legend_entry){DS__KEY_SWATCH, shade(0.5), "1/2"};
+    e[n++] = (ds__legend_entry){DS__KEY_SWATCH, shade(1.0), "1"};
+    for (size_t q = 0; q < bp->na * bp->nsigma; q++)
+        if (isnan(bp->p[q])) {
+            e[n++] = (ds__legend_entry){DS__KEY_SWATCH, shade(NAN), "no runs"};
+            break;
+        }
     for (size_t c = 0; c < bp->nmean_field; c++)
         if (bp->mean_field[c].n > 0)
             e[n++] = (ds__legend_entry){(ds__key_kind)(DS__KEY_LINE + MF_STYLES[c]), MF_COLOURS[c],
@@ -255,6 +264,8 @@ ds_status ds_plot_basin_plane(const char *path, const ds_basin_plane_plot *bp) {
                            "#gs#d#gt#u", "P(ring) of all starts, 1/2 black", 0);
         if (st == DS_OK)
             st = plane_cells(fig, bp, ea, es, sx / bw, sy / bh);
+        if (st == DS_OK)
+            st = ds__fig_note_map(fig, ea[0], ea[bp->na], es[0], es[bp->nsigma]);
         if (st == DS_OK)
             st = plane_contour(fig, bp);
         if (st == DS_OK)

@@ -114,8 +114,7 @@ ds_status ds_plot_sweep_probability(const char *path, const ds_sweep_plot *sp) {
                            sp->height > 0 ? sp->height : 650, 1, 1)) != DS_OK)
         goto cleanup;
     char title[160];
-    snprintf(title, sizeof title,
-             "(b) P(ring | #gs#d#gt#u), 95%% Wilson intervals, %llu runs per point",
+    snprintf(title, sizeof title, "(b) P(ring), 95%% Wilson, %llu runs/point",
              (unsigned long long)sp->points[0].runs);
     ds__colour red = ds__colour_series(0);
     if ((st = ds__fig_panel(fig, x0, x1, -0.04, 1.04, "#gs#d#gt#u", "P(ring)", title, 0)) !=

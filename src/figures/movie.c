@@ -134,7 +134,7 @@ static ds_status frame_panel(ds__fig *fig, const ds_frame_panel *p, double time,
     band = fmin(DS__FRAME_BAND_MAX, FRAME_BAND_LINES * line / box_h);
     st = ds__frame_fit_window(ext, box_w, box_h, band, win);
     if (st == DS_OK)
-        st = ds__fig_panel(fig, win[0], win[1], win[2], win[3], "x", "y", p->title, 0);
+        st = ds__fig_panel(fig, win[0], win[1], win[2], win[3], "x", "y", p->title, 1);
     ds__frame_split_xy(p->n, p->pos, xs, ys);
     if (st == DS_OK && p->vel != NULL) {
         ds__frame_split_xy(p->n, p->vel, us, vs);

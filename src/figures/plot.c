@@ -465,7 +465,12 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
     plgvpw(&fig->wx0, &fig->wx1, &fig->wy0, &fig->wy1);
     /* Ticks from PLplot, their numbers from here: the same steps, and every box known. */
     plbox("bcst", tx.step, tx.nsub, "bcst", ty.step, ty.nsub);
-    ds__pl_rec_box(fig, DS__REC_FRAME, i, f);
+    ds__rec_item *fr = ds__pl_rec_add(fig, DS__REC_FRAME, i);
+    if (fr != NULL) {
+        fr->box = f;
+        fr->win = (ds__box){a->xmin, a->xmax, a->ymin, a->ymax};
+        fr->equal_aspect = a->equal_aspect;
+    }
     for (long k = tx.k0; k <= tx.k1; k++) {
         tick_label(&tx, k, buf, sizeof buf);
         ds__pl_put_text(fig, i, ds__pl_ndc_x(fig, (double)k * tx.step), f.y0 - TICK_DISP_X * hy,

@@ -104,6 +104,12 @@ ds_status ds__fig_shades(ds__fig *fig, size_t nx, size_t ny, const double *x, co
                          const double *z, size_t nregion, const double *levels,
                          const ds__colour *colours);
 
+/* For the layout record (plot.h): the current panel shows a map over [x0, x1] x [y0, y1] (world
+ * coordinates) drawn with ds__fig_fill, whose colours the figure must explain by a key of
+ * swatches (DS__KEY_SWATCH); ds__fig_shades notes its own. Draws nothing. DS_ERR_INVALID for a
+ * box not finite, DS_ERR_STATE before a panel. */
+ds_status ds__fig_note_map(ds__fig *fig, double x0, double x1, double y0, double y1);
+
 /* The polygon through n >= 3 points, filled (PLplot's even-odd rule), without an outline. Two
  * polygons sharing an edge show a faint antialiased seam there: callers tiling an area let each
  * tile overlap its neighbours by a pixel. */
@@ -186,7 +192,9 @@ typedef enum {
     DS__REC_TEXT,       /* a text box: tick label, axis label, title, legend label, free text */
     DS__REC_LEGEND,     /* the box holding a legend */
     DS__REC_LINE,       /* a polyline's vertices (xy[2 first ..]) */
-    DS__REC_POINTS      /* centres of discs */
+    DS__REC_POINTS,     /* centres of discs */
+    DS__REC_KEY,        /* a legend entry: its key (key, colour) and label (text) */
+    DS__REC_MAP         /* a panel's filled map (ds__fig_shades): box is its extent */
 } ds__rec_kind;
 
 typedef struct {
@@ -200,8 +208,12 @@ typedef struct {
     ds__box box;     /* FIGURE, FRAME, TEXT, LEGEND; the vertices' bounding box for LINE, POINTS */
     size_t first, n; /* LINE, POINTS: vertices xy[2 first], xy[2 first + 1], ... */
     int width, height; /* FIGURE: its size */
-    double text_mm;    /* FIGURE: its text's character height on paper, mm */
-    char text[80];     /* TEXT: the string (cut); FIGURE: the path */
+    double text_mm;    /* FIGURE: its text's character height on paper, mm; TEXT: this text's */
+    char text[80];     /* TEXT, KEY: the string (cut); FIGURE: the path */
+    ds__box win;       /* FRAME: the panel's window in world coordinates */
+    int equal_aspect;  /* FRAME: drawn with one unit the same length along x and y */
+    ds__key_kind key;  /* KEY: how its key is drawn */
+    ds__colour colour; /* KEY: its colour */
 } ds__rec_item;
 
 typedef struct {

@@ -127,6 +127,7 @@ void ds__pl_rec_text(const ds__fig *fig, int panel, ds__box box, const char *tex
     if (it == NULL)
         return;
     it->box = box;
+    it->text_mm = ds__pl_char_mm() / fig->mm;
     snprintf(it->text, sizeof it->text, "%s", text);
 }
 

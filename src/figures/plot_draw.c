@@ -136,6 +136,14 @@ struct shades_args {
     const ds__colour *colours;
 };
 
+/* The record's MAP item of the current panel over the world box. */
+static void rec_map(const ds__fig *fig, double x0, double x1, double y0, double y1) {
+    ds__rec_item *it = ds__pl_rec_add(fig, DS__REC_MAP, fig->used - 1);
+    if (it != NULL)
+        it->box = (ds__box){ds__pl_ndc_x(fig, x0), ds__pl_ndc_x(fig, x1), ds__pl_ndc_y(fig, y0),
+                            ds__pl_ndc_y(fig, y1)};
+}
+
 static ds_status shades_body(ds__fig *fig, const void *args) {
     const struct shades_args *a = args;
     PLINT r[DS__SHADES_MAX], g[DS__SHADES_MAX], b[DS__SHADES_MAX];
@@ -202,6 +210,17 @@ ds_status ds__fig_shades(ds__fig *fig, size_t nx, size_t ny, const double *x, co
             st = DS_ERR_INVALID;
     if (st == DS_OK)
         st = ds__pl_guarded(fig, shades_body, &a);
+    if (st == DS_OK)
+        rec_map(fig, x[0], x[nx - 1], y[0], y[ny - 1]);
+    return st;
+}
+
+ds_status ds__fig_note_map(ds__fig *fig, double x0, double x1, double y0, double y1) {
+    if (fig == NULL || !isfinite(x0) || !isfinite(x1) || !isfinite(y0) || !isfinite(y1))
+        return DS_ERR_INVALID;
+    ds_status st = ds__pl_check_drawable(fig);
+    if (st == DS_OK)
+        rec_map(fig, x0, x1, y0, y1);
     return st;
 }
 

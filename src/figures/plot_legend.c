@@ -152,6 +152,13 @@ void ds__pl_draw_legend(ds__fig *fig) {
             plptex(tx, y, 1.0, 0.0, 0.0, e->label);
             ds__box tb = ds__pl_text_box(fig, tx, y, 0.0, e->label);
             ds__pl_rec_text(fig, -1, tb, e->label);
+            ds__rec_item *key = ds__pl_rec_add(fig, DS__REC_KEY, -1);
+            if (key != NULL) {
+                key->box = (ds__box){kx0, kx1, y - 0.5 * hy, y + 0.5 * hy};
+                key->key = e->kind;
+                key->colour = e->c;
+                snprintf(key->text, sizeof key->text, "%s", e->label);
+            }
             all.x0 = fmin(all.x0, kx0);
             all.x1 = fmax(all.x1, tb.x1);
             all.y0 = fmin(all.y0, tb.y0);

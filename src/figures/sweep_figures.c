@@ -86,7 +86,7 @@ static ds_status draw_basins(const char *path, int w, int h, const void *ctx) {
     return ds_plot_basins(path, &bp);
 }
 
-/* Fig. 2c of a sweep with several initial conditions into dir/fig2c.png and .pdf at size. */
+/* Fig. 2c of a sweep with several initial conditions into dir/fig2c.png, .svg and .pdf at size. */
 static ds_status sweep_basins(const ds_sweep *sw, const char *dir, const ds_figure_size *size) {
     const ds_sweep_spec *s = ds_sweep_get_spec(sw);
     const uint64_t ls = s->n_sigma ? s->n_sigma : 1;
@@ -144,8 +144,8 @@ static ds_status draw_sweep(const char *path, int w, int h, const void *ctx) {
     return c->which ? ds_plot_sweep_probability(path, &sp) : ds_plot_sweep_distance(path, &sp);
 }
 
-/* Fig. 2a and 2b into dir/fig2a.png, .pdf, fig2b.png, .pdf at size, in the order png a, png b,
- * pdf a, pdf b. */
+/* Fig. 2a and 2b into dir/fig2a.png, .svg, .pdf, fig2b.png, .svg, .pdf at size, in the order
+ * png a, png b, svg a, svg b, pdf a, pdf b. */
 static ds_status sweep_sigma(const ds_sweep *sw, const char *dir, const ds_sweep_curve *curves,
                              size_t ncurves, const ds_figure_size *size) {
     const ds_sweep_spec *s = ds_sweep_get_spec(sw);
@@ -166,12 +166,12 @@ static ds_status sweep_sigma(const ds_sweep *sw, const char *dir, const ds_sweep
                           .a = s->coupling[0],
                           .n = (size_t)s->agents[0],
                           .mu = s->mu[0]}};
-    const char *ext[2] = {"png", "pdf"};
+    const char *ext[3] = {"png", "svg", "pdf"};
     size_t plen = strlen(dir) + 16;
     char *path = malloc(plen);
     if (st == DS_OK && !path)
         st = DS_ERR_NOMEM;
-    for (int e = 0; st == DS_OK && e < 4; e++) {
+    for (int e = 0; st == DS_OK && e < 6; e++) {
         int w, h;
         c.which = e % 2;
         snprintf(path, plen, "%s/fig2%c.%s", dir, c.which ? 'b' : 'a', ext[e / 2]);

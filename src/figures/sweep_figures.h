@@ -12,7 +12,8 @@
 
 /* The width and height of a figure of default size def_w x def_h written as a file of extension
  * ext ("png": pixels at DS_FIGURE_DPI; otherwise points) at size (ds_figure_size's rules; NULL:
- * 0 x 0, the figure's default). DS_ERR_INVALID as ds_sweep_draw_figures_sized says (figure_size.c).
+ * the figure's default: 0 x 0 for the PNG, the same inches at 72 points for SVG and PDF).
+ * DS_ERR_INVALID as ds_sweep_draw_figures_sized says (figure_size.c).
  */
 ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w, int def_h, int *w,
                           int *h);
@@ -21,15 +22,15 @@ ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w
 #define DS__TWO_PANEL_STACKED(size) ((size) != NULL && (size)->width_in < DS_PLOT_STACK_BELOW_IN)
 #define DS__TWO_PANEL_W(size) (DS__TWO_PANEL_STACKED(size) ? 900 : 1500)
 #define DS__TWO_PANEL_H(size) (DS__TWO_PANEL_STACKED(size) ? 1400 : 650)
-/* A figure's two files, dir/NAME.png then dir/NAME.pdf, through draw(path, width, height, ctx)
- * at size (NULL: the figure's default def_w x def_h). */
+/* A figure's three files, dir/NAME.png, dir/NAME.svg then dir/NAME.pdf, through draw(path, width,
+ * height, ctx) at size (NULL: the figure's default def_w x def_h). */
 ds_status ds__sweep_both_formats(const char *dir, const char *name, const ds_figure_size *size,
                                  int def_w, int def_h,
                                  ds_status (*draw)(const char *, int, int, const void *),
                                  const void *ctx);
-/* Fig. 2d (a and sigma varied) and Fig. 2e (N and sigma varied) into dir/fig2d.png, .pdf and
- * dir/fig2e.png, .pdf at size (NULL: the default) (sweep_basin_figures.c); DS_ERR_INVALID for an
- * axis with repeated values. */
+/* Fig. 2d (a and sigma varied) and Fig. 2e (N and sigma varied) into dir/fig2d.png, .svg, .pdf
+ * and dir/fig2e.png, .svg, .pdf at size (NULL: the default) (sweep_basin_figures.c); DS_ERR_INVALID
+ * for an axis with repeated values. */
 ds_status ds__sweep_draw_plane(const ds_sweep *sw, const char *dir, const ds_figure_size *size);
 ds_status ds__sweep_draw_sizes(const ds_sweep *sw, const char *dir, const ds_figure_size *size);
 
