@@ -99,8 +99,11 @@ typedef struct {
 static char *path_in(paper *pp, const char *name) {
     size_t len = strlen(pp->dir) + strlen(name) + 2;
     char *p = pp->npaths < CLI_COUNT(pp->paths) ? malloc(len) : NULL;
-    if (p) {
-        snprintf(p, len, "%s/%s", pp->dir, name);
+    if (p) { /* one slash between them: --out out/ gives out/name, not out//name */
+        size_t d = strlen(pp->dir);
+        while (d > 1 && pp->dir[d - 1] == '/')
+            d--;
+        snprintf(p, len, "%.*s/%s", (int)d, pp->dir, name);
         pp->paths[pp->npaths++] = p;
     }
     return p;
@@ -152,24 +155,17 @@ static int plan_basins(paper *pp, size_t k) {
     char *sig = pp->full ? "0:0.3:16" : "0:0.3:7", *reals = pp->full ? "10" : "4";
     char *nics = pp->full ? "20" : "10", *t = pp->full ? "200" : "100";
     char *win = pp->full ? "150:200" : "80:100";
-    plan(pp, k, "basins", "Fig. 2c: the basins of the transition",
+    plan(pp, k, "basins", "Extension A (ours, not in the paper): the basins of the transition",
          "Fig. 2 over many initial conditions (uniform in the unit box at rest, seeds 1, 2, ...), "
          "each paired with every delay realisation (<code>sweep --ics</code>): left, the "
          "distribution of each start's own crossing &sigma;<sub>1/2</sub> (a logistic fit of its "
          "P(ring | &sigma;), or the interpolated crossing where its runs separate; docs/sweeps.md "
          "\"Basins\"); right, P(ring | &sigma;) of the lowest, median and highest start and the "
          "basin stability of the ring over all of them.",
-         (char *[]){"sweep",   "--sigma",
-                    sig,       "-R",
-                    reals,     "--ics",
-                    nics,      "--t-end",
-                    t,         "--window",
-                    win,       "--output",
-                    out,       "--per-ic-csv",
-                    ics,       "--points-csv",
-                    pts,       "--plot-dir",
-                    dir,       "--force",
-                    "--quiet", NULL},
+         (char *[]){"sweep", "--sigma",      sig,      "-R",           reals,     "--ics",
+                    nics,    "--t-end",      t,        "--window",     win,       "--output",
+                    out,     "--per-ic-csv", ics,      "--points-csv", pts,       "--plot-dir",
+                    dir,     "--size",       "double", "--force",      "--quiet", NULL},
          NULL);
     return 0;
 }
@@ -207,11 +203,12 @@ static int plan_paperlike(paper *pp, size_t k) {
         return cli_runtime_error("out of memory");
     snprintf(pp->seed_word, sizeof pp->seed_word, "1");
     plan(pp, k, "paperlike", "Fig. 2a/2b for a paper-like start",
-         "Fig. 2 again (every delay realisation from one start), from the start of Fig. 2c whose "
+         "Fig. 2 again (every delay realisation from one start), from the start of extension A "
+         "whose "
          "own &sigma;<sub>1/2</sub> is closest to the paper's 0.2.",
          (char *[]){"sweep", "--sigma", pp->full ? "0:0.5:51" : "0:0.5:11", "-R",
                     pp->full ? "20" : "4", "--seed", pp->seed_word, "--output", out, "--plot-dir",
-                    dir, "--force", "--quiet", NULL},
+                    dir, "--size", "single", "--force", "--quiet", NULL},
          NULL);
     return 0;
 }
@@ -226,7 +223,7 @@ static int plan_plane_sizes(paper *pp, size_t k) {
         return cli_runtime_error("out of memory");
     int f = pp->full;
     char *t = f ? "200" : "100", *w = f ? "150:200" : "80:100";
-    plan(pp, k, "plane", "Fig. 2d: the basins over the coupling",
+    plan(pp, k, "plane", "Extension B (ours): the basins over the coupling",
          "The basin stability of the ring (the fraction of (start, realisation) pairs that end "
          "in the ring) over the (a, &sigma;) plane at &mu; = 2, N = 50, with the mean field's "
          "bifurcation curves at &mu; = 2; right, P(ring | &sigma;) of some couplings.",
@@ -249,11 +246,13 @@ static int plan_plane_sizes(paper *pp, size_t k) {
                     pc,
                     "--plot-dir",
                     pd,
+                    "--size",
+                    "double",
                     "--force",
                     "--quiet",
                     NULL},
          NULL);
-    plan(pp, k + 1, "sizes", "Fig. 2e: the basins by swarm size",
+    plan(pp, k + 1, "sizes", "Extension C (ours): the basins by swarm size",
          "The basin stability of the ring against &sigma; for several N (a = 2, &mu; = 2).",
          (char *[]){"sweep",
                     "-N",
@@ -274,6 +273,8 @@ static int plan_plane_sizes(paper *pp, size_t k) {
                     sc,
                     "--plot-dir",
                     sd,
+                    "--size",
+                    "single",
                     "--force",
                     "--quiet",
                     NULL},
@@ -320,13 +321,15 @@ static int plan_all(paper *pp) {
          "&sigma; = 0, 0.2, 0.4, 0.6: the paper's Gaussian approximation and the exact transform "
          "of the truncated Gaussian.",
          (char *[]){"bifurcation", "--sigma", "0,0.2,0.4,0.6", "--size", "double", "--plot", bif,
-                    "--json", "--force", NULL},
+                    "--all-formats", "--json", "--force", NULL},
          bifj);
     plan(pp, 1, "fig1", "Fig. 1: the two attractors",
          "a = 2, &mu; = 2, &sigma; = 0.15, N = 150, t = 300: delay seeds are searched until one "
          "run ends rotating (a: snapshots at t = 297.6, 298.8, 300 in vermillion, green, blue) "
          "and one in the ring (b).",
-         (char *[]){"attractors", "--plot", fig1, "--json", "--quiet", "--force", NULL}, fig1j);
+         (char *[]){"attractors", "--plot", fig1, "--size", "double", "--all-formats", "--json",
+                    "--quiet", "--force", NULL},
+         fig1j);
     plan(pp, 2, "continuation", "Continuation runs", "",
          (char *[]){"continue", "--sigma", csig, "--t-step", ct, "--csv", cont, "--quiet",
                     "--force", NULL},
@@ -335,9 +338,11 @@ static int plan_all(paper *pp) {
          "N = 50, a = 2, &mu; = 2, one fixed initial condition: (a) &lt;&delta;r&gt; of every run "
          "against &sigma; with the continuation runs dashed (lower: started near the rotating "
          "state, upper: near the ring), (b) P(ring | &sigma;) with 95% Wilson intervals.",
-         (char *[]){"sweep", "--sigma", sig, "-R", reals, "--output", sw, "--csv", swc,
-                    "--points-csv", swp, "--plot-dir", dir, "--continuation", cont, "--force",
-                    "--quiet", NULL},
+         (char *[]){"sweep", "--sigma",      sig,       "-R",
+                    reals,   "--output",     sw,        "--csv",
+                    swc,     "--points-csv", swp,       "--plot-dir",
+                    dir,     "--size",       "single",  "--continuation",
+                    cont,    "--force",      "--quiet", NULL},
          NULL);
     plan(pp, 4, "movie", "The movie (appendix)",
          "&sigma; = 0.1 (left) and 0.3 (right), &mu; = 2, N = 50, t from 0 to 45, the same "

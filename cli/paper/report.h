@@ -235,7 +235,8 @@ size_t report_beyond_words(size_t k, int full, const char *points, const char *o
                            const char **words, size_t max);
 /* Reads every sweep's points CSV present in dir into v->beyond (absent: the curve is empty). */
 void report_beyond_read(const char *dir, report_values *v);
-/* One figure per experiment, dir/beyond_ID.png and .pdf; 0, or -1 if one could not be drawn. */
+/* One figure per experiment, dir/beyond_ID.png, .svg and .pdf at a single column; 0, or -1 if one
+ * could not be drawn. */
 int report_beyond_figures(const char *dir, const report_values *v);
 /* The section: per experiment its text, figure, P(ring) = 1/2 crossings and table. */
 void report_beyond_html(FILE *f, const report_values *v);
@@ -244,6 +245,13 @@ void report_beyond_html(FILE *f, const report_values *v);
 
 /* Writes s with &, <, > and " escaped. */
 void report_html_escape(FILE *f, const char *s);
+/* The page's figures are drawn at a journal's column width (inches) and shown at that size
+ * (CSS inches, 96 px each; narrower screens scale every figure down alike). */
+#define REPORT_SINGLE_IN 3.4
+#define REPORT_DOUBLE_IN 7.0
+/* A figure STEM.png (STEM relative to the page) shown width_in CSS inches wide, alt escaped, a
+ * click opening STEM.pdf. */
+void report_figure(FILE *f, const char *stem, const char *alt, double width_in);
 
 /* ---------------------------------------------------------------- sections (report_sections.c) */
 

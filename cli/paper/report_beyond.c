@@ -335,9 +335,14 @@ int report_beyond_figures(const char *dir, const report_values *v) {
         char title[200];
         snprintf(title, sizeof title, "%s: N = 50, a = 2, #gm = 2", exps[e].title);
         pp.title = title;
-        const char *ext[] = {"png", "pdf"};
-        for (int q = 0; q < 2 && m; q++) {
+        /* A journal's single column, as the page's other single-panel figures: 3.4 in at the
+         * library's default aspect 650 / 900; PNG pixels at 300 dpi, SVG and PDF points. */
+        const char *ext[] = {"png", "svg", "pdf"};
+        for (int q = 0; q < 3 && m; q++) {
             char path[4096];
+            double per_in = q == 0 ? DS_FIGURE_DPI : 72.0;
+            pp.width = (int)(REPORT_SINGLE_IN * per_in + 0.5);
+            pp.height = (int)(REPORT_SINGLE_IN * 650.0 / 900.0 * per_in + 0.5);
             snprintf(path, sizeof path, "%s/beyond_%s.%s", dir, exps[e].id, ext[q]);
             failed |= ds_plot_probability_curves(path, &pp) != DS_OK;
         }
@@ -437,10 +442,11 @@ void report_beyond_html(FILE *f, const report_values *v) {
                 fprintf(f, ", <code>%s %s</code>", m[0], m[1] ? m[1] : "");
             fprintf(f, ".</p>\n");
         }
-        if (v->beyond[e][0].n)
-            fprintf(f, "<a href=\"beyond_%s.pdf\"><img src=\"beyond_%s.png\" alt=\"%s\"></a>\n",
-                    x->id, x->id, x->title);
-        else
+        if (v->beyond[e][0].n) {
+            char stem[64];
+            snprintf(stem, sizeof stem, "beyond_%s", x->id);
+            report_figure(f, stem, x->title, REPORT_SINGLE_IN);
+        } else
             fprintf(f, "<p class=\"bad\">Not run (a sweep of this section failed).</p>\n");
         exp_summary(f, x, v->beyond[e]);
         exp_table(f, x, v->beyond[e]);

@@ -12,6 +12,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char STYLE[] =
@@ -23,10 +24,14 @@ static const char STYLE[] =
     "#ccc;padding:.35em .5em;vertical-align:top}\nth{background:#f0f0f0}\n"
     ".ok{color:#176117;font-weight:600}.bad{color:#a01818;font-weight:600}.na{color:#555}\n"
     ".mix{color:#8a5a00;font-weight:600}\n"
-    ".tw{overflow-x:auto}td{overflow-wrap:anywhere}\n"
+    /* Tables scroll sideways rather than break a number: cells wrap at spaces only. */
+    ".tw,.scroll{overflow-x:auto}td{overflow-wrap:normal;word-break:normal;hyphens:none}\n"
     "@media (max-width:640px){h1{font-size:1.35em}table{font-size:.8em}"
     "td,th{padding:.25em}}\n"
-    ".fig2{display:flex;flex-wrap:wrap;gap:1em}.fig2 img{flex:1 1 400px;min-width:0}\n";
+    /* Figures at their size on paper (report_figure), side by side where they fit. */
+    ".fig2{display:flex;flex-wrap:wrap;gap:1em}.fig2 a{flex:0 1 auto;min-width:0}\n"
+    "nav.toc{background:#f7f7f7;border:1px solid #ddd;padding:.4em 1em;margin:1em 0}"
+    "nav.toc ol{margin:.3em 0}\n";
 
 /* With ?check the page reports whether every image and the video loaded (used by the test). */
 static const char CHECK_SCRIPT[] =
@@ -193,16 +198,61 @@ static void table(FILE *f, const report_values *v) {
     fprintf(f, "</table></div>\n");
 }
 
+/* The page's sections as a numbered list of links, then body with each <h2> given its id
+ * (s1, s2, ...): the contents are read from the headings written, so that a section added by any
+ * writer is listed. The links' text is the heading's without its tags. */
+static void contents_and_body(FILE *f, const char *body) {
+    fprintf(f, "<nav class=\"toc\"><b>Contents</b><ol>\n");
+    int k = 0;
+    for (const char *p = body; (p = strstr(p, "<h2>")) != NULL; p += 4) {
+        const char *e = strstr(p, "</h2>");
+        if (e == NULL)
+            break;
+        fprintf(f, "<li><a href=\"#s%d\">", ++k);
+        for (const char *q = p + 4, *t = NULL; q < e; q++) {
+            if (*q == '<')
+                t = q;
+            else if (t == NULL)
+                fputc(*q, f);
+            else if (*q == '>')
+                t = NULL;
+        }
+        fprintf(f, "</a></li>\n");
+    }
+    fprintf(f, "</ol></nav>\n");
+    k = 0;
+    for (const char *p = body, *h; *p; p = h + 4) {
+        if ((h = strstr(p, "<h2>")) == NULL) {
+            fputs(p, f);
+            break;
+        }
+        fwrite(p, 1, (size_t)(h - p), f);
+        fprintf(f, "<h2 id=\"s%d\">", ++k);
+    }
+}
+
 int report_html_write(FILE *f, const report_values *v) {
-    head(f, v);
-    table(f, v);
-    report_sections_html(f, v);
-    fprintf(f, "<h2>Parameters and seeds</h2>\n<p>Initial condition: uniform in the unit box at "
+    char *body = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&body, &len);
+    if (m == NULL)
+        return -1;
+    table(m, v);
+    report_sections_html(m, v);
+    fprintf(m, "<h2>Parameters and seeds</h2>\n<p>Initial condition: uniform in the unit box at "
                "rest, seed 1 (Fig. 1, Fig. 2 and the movie); history for t &lt; 0: the initial "
                "positions held constant; dt = 0.01; delays: Gaussian (&tau;<sub>0</sub> = &mu;, "
                "&tau;<sub>1</sub> = &sigma;) truncated to &tau; &ge; 0; realisation r of Fig. 2 "
                "uses delay seed 1 + r; window of &lt;&delta;r&gt;: the last 20%% of each run. "
                "Definitions: README.md and docs/ of the repository.</p>\n");
+    int bad = ferror(m);
+    if (fclose(m) != 0 || bad || body == NULL) {
+        free(body);
+        return -1;
+    }
+    head(f, v);
+    contents_and_body(f, body);
+    free(body);
     fputs(CHECK_SCRIPT, f);
     fprintf(f, "</body></html>\n");
     return ferror(f) ? -1 : 0;

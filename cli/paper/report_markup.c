@@ -1,5 +1,6 @@
 /*
- * report_markup.c - the HTML helpers of the report page's writers (see report.h).
+ * report_markup.c - the HTML helpers of the report page's writers (see report.h): escaped text,
+ * and a figure shown at its size on paper that links to its PDF.
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "report.h"
@@ -14,7 +15,15 @@ void report_html_escape(FILE *f, const char *s) {
             fputs("&gt;", f);
         else if (*s == '&')
             fputs("&amp;", f);
+        else if (*s == '"')
+            fputs("&quot;", f);
         else
             fputc(*s, f);
     }
+}
+
+void report_figure(FILE *f, const char *stem, const char *alt, double width_in) {
+    fprintf(f, "<a class=\"fig\" href=\"%s.pdf\"><img src=\"%s.png\" alt=\"", stem, stem);
+    report_html_escape(f, alt);
+    fprintf(f, "\" style=\"width:%.2fin\"></a>\n", width_in);
 }

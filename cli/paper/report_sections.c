@@ -91,11 +91,11 @@ static void read_sizes(const char *dir, report_values *v) {
 /* The default part: the step's figure, DIR/ID.png. */
 static void html_image(FILE *f, const report_values *v, const report_step *s) {
     (void)v;
-    fprintf(f, "<img src=\"%s.png\" alt=\"%s\">\n", s->id, s->title);
+    report_figure(f, s->id, s->title, REPORT_DOUBLE_IN);
 }
 
 static void html_fig1(FILE *f, const report_values *v, const report_step *s) {
-    fprintf(f, "<img src=\"fig1.png\" alt=\"%s\">\n", s->title);
+    report_figure(f, "fig1", s->title, REPORT_DOUBLE_IN);
     for (size_t q = 0; q < v->nsteps; q++)
         if (!strcmp(v->steps[q].id, "fig1view") && v->steps[q].rc == 0)
             fprintf(f,
@@ -109,9 +109,10 @@ static void html_fig1(FILE *f, const report_values *v, const report_step *s) {
 static void html_fig2(FILE *f, const report_values *v, const report_step *s) {
     (void)v;
     (void)s;
-    fprintf(f, "<div class=\"fig2\"><a href=\"fig2a.pdf\"><img src=\"fig2a.png\" "
-               "alt=\"Fig. 2a\"></a><a href=\"fig2b.pdf\"><img src=\"fig2b.png\" "
-               "alt=\"Fig. 2b\"></a></div>\n<p>Data: <a href=\"fig2.h5\">fig2.h5</a>, "
+    fprintf(f, "<div class=\"fig2\">\n");
+    report_figure(f, "fig2a", "Fig. 2a", REPORT_SINGLE_IN);
+    report_figure(f, "fig2b", "Fig. 2b", REPORT_SINGLE_IN);
+    fprintf(f, "</div>\n<p>Data: <a href=\"fig2.h5\">fig2.h5</a>, "
                "<a href=\"fig2_runs.csv\">fig2_runs.csv</a>, <a "
                "href=\"fig2_points.csv\">fig2_points.csv</a>, <a "
                "href=\"continuation.csv\">continuation.csv</a>.</p>\n");
@@ -125,8 +126,7 @@ static void html_movie(FILE *f, const report_values *v, const report_step *s) {
 
 static void html_basins(FILE *f, const report_values *v, const report_step *s) {
     (void)s;
-    fprintf(f, "<a href=\"basins/fig2c.pdf\"><img src=\"basins/fig2c.png\" alt=\"Fig. "
-               "2c\"></a>\n");
+    report_figure(f, "basins/fig2c", "Extension A: the basins", REPORT_DOUBLE_IN);
     report_basins_html(f, v);
     fprintf(f,
             "<p>Data: <a href=\"%s\">%s</a> (one row per start), <a "

@@ -335,7 +335,7 @@ static double pitchfork_at(double sigma) {
 }
 
 void report_plane_html(FILE *f, const report_values *v) {
-    fprintf(f, "<a href=\"plane/fig2d.pdf\"><img src=\"plane/fig2d.png\" alt=\"Fig. 2d\"></a>\n");
+    report_figure(f, "plane/fig2d", "Extension B: the basins over the coupling", REPORT_DOUBLE_IN);
     if (!v->plane.n) {
         fprintf(f, "<p class=\"bad\">The plane's points could not be read.</p>\n");
         return;
@@ -353,7 +353,7 @@ void report_plane_html(FILE *f, const report_values *v) {
 }
 
 void report_sizes_html(FILE *f, const report_values *v) {
-    fprintf(f, "<a href=\"sizes/fig2e.pdf\"><img src=\"sizes/fig2e.png\" alt=\"Fig. 2e\"></a>\n");
+    report_figure(f, "sizes/fig2e", "Extension C: the basins by swarm size", REPORT_SINGLE_IN);
     if (!v->sizes.n) {
         fprintf(f, "<p class=\"bad\">The sizes' points could not be read.</p>\n");
         return;
@@ -369,14 +369,14 @@ void report_paperlike_html(FILE *f, const report_values *v) {
     for (size_t q = 0; q < b->n; q++)
         if (b->seed[q] == v->paperlike_seed)
             sh = b->sigma_half[q];
+    fprintf(f, "<div class=\"fig2\">\n");
+    report_figure(f, "paperlike/fig2a", "Fig. 2a, a paper-like start", REPORT_SINGLE_IN);
+    report_figure(f, "paperlike/fig2b", "Fig. 2b, a paper-like start", REPORT_SINGLE_IN);
     fprintf(f,
-            "<div class=\"fig2\"><a href=\"paperlike/fig2a.pdf\"><img src=\"paperlike/fig2a.png\" "
-            "alt=\"Fig. 2a, a paper-like start\"></a><a href=\"paperlike/fig2b.pdf\"><img "
-            "src=\"paperlike/fig2b.png\" alt=\"Fig. 2b, a paper-like start\"></a></div>\n<p>Seed "
-            "%llu, the start of Fig. 2c whose own crossing (%.3f there) lies closest to the "
-            "paper's 0.2; beside it, seed 1 as in Fig. 2b:</p>\n<a href=\"fig2b.pdf\"><img "
-            "src=\"fig2b.png\" alt=\"Fig. 2b, seed 1\"></a>\n",
+            "</div>\n<p>Seed %llu, the start of extension A whose own crossing (%.3f there) lies "
+            "closest to the paper's 0.2; beside it, seed 1 as in Fig. 2b:</p>\n",
             (unsigned long long)v->paperlike_seed, sh);
+    report_figure(f, "fig2b", "Fig. 2b, seed 1", REPORT_SINGLE_IN);
 }
 
 uint64_t report_paperlike_choose(const report_values *v) {
