@@ -126,8 +126,9 @@ const cli_command cli_cmd_bifurcation = {
     .description =
         "Curves in the (a, mu) plane, mu = tau_0 (the location of the truncated Gaussian; the\n"
         "paper's mu_tau ~ tau_0). CSV columns sigma,curve,n,omega,a,mu with curve in pitchfork\n"
-        "(a E[tau] = 1), pitchfork_approx (a mu = 1), hopf (Eq. (hopf)), hopf_exact\n"
-        "(D(i omega) = 0, exact transform), global (a E[tau^2] = 2) and global_approx. The JSON\n"
+        "(a E[tau] = 1), pitchfork_approx (a mu = 1), hopf (the paper's Gaussian\n"
+        "approximation), hopf_exact (D(i omega) = 0, exact transform), global\n"
+        "(a E[tau^2] = 2) and global_approx. The JSON\n"
         "(--json, or when neither --csv nor --plot is given) has the ZFH points per sigma.\n"
         "--plot draws the paper's figure, one panel per sigma: Hopf blue (exact dashed),\n"
         "pitchfork vermillion, global green, ZFH points as discs, the legend below.\n"

@@ -38,31 +38,39 @@ check_png() {
   if [ "$size" = "$w $h" ] && [ "${var:-0}" -gt 50 ]; then ok "$(basename "$f"): PNG ${w}x${h}, variance $var"; else
     bad "$(basename "$f")" "size $size (want $w $h), variance $var"; fi
 }
-check_png "$out/fig1.png" 1600 800
-check_png "$out/fig2a.png" 900 650
-check_png "$out/fig2b.png" 900 650
+# Every figure at a journal's column (issue 27): single 3.4 in (1020 px at 300 dpi, 245 pt),
+# double 7 in (2100 px, 504 pt), each also as SVG and PDF of the same size on paper.
+check_png "$out/fig1.png" 2100 1050
+check_png "$out/fig2a.png" 1020 737
+check_png "$out/fig2b.png" 1020 737
 # Fig. 2c, the basins (issue 14): the figure, a sigma_1/2 per start read back, and the transition
 # row's verdict about the starts
-check_png "$out/basins/fig2c.png" 1500 650
+check_png "$out/basins/fig2c.png" 2100 910
 [ "$(wc -l <"$out/basins_ics.csv")" -eq 11 ] && grep -q 'Over 10 starts (seeds 1 - 10) the crossing' "$out/index.html" &&
-  grep '^<tr><td>transition of Fig. 2b' "$out/index.html" | grep -q 'over 10 starts' &&
-  ok "basins: 10 starts, their spread on the page and in the transition row" ||
-  bad "basins" "$(grep '^<tr><td>transition of Fig. 2b' "$out/index.html" | head -c 400)"
+  grep '^<tr><td>the transition over many starts' "$out/index.html" | grep -q 'over 10 starts.*finding: ' &&
+  ok "basins: 10 starts, their spread on the page and as a finding in its own row" ||
+  bad "basins" "$(grep '^<tr><td>the transition over many starts' "$out/index.html" | head -c 400)"
+# The transition row: seed 1's crossing with its bracket and the size of the difference; green
+# only if the paper's 0.2 is within them (issue 27).
+trow=$(grep '^<tr><td>transition of Fig. 2b' "$out/index.html")
+echo "$trow" | grep -q 'within \[[0-9.]*, [0-9.]*\]' && { echo "$trow" | grep -q 'class="bad">differs by [-+][0-9.]*' ||
+  echo "$trow" | grep -q 'class="ok">agrees: [-+][0-9.]*'; } &&
+  ok "transition row: bracket and size of the difference" || bad "transition row" "$(echo "$trow" | head -c 400)"
 # Fig. 2d, Fig. 2e, Fig. 2 of the paper-like start, the conventions table (issue 14)
-check_png "$out/plane/fig2d.png" 1500 650
-check_png "$out/sizes/fig2e.png" 900 650
-check_png "$out/paperlike/fig2a.png" 900 650
-check_png "$out/paperlike/fig2b.png" 900 650
-sec() { sed -n "/<h2>$1/,/<h2>/p" "$out/index.html"; }
-sec "Fig. 2d" | grep -q 'a = 2: [0-9.]*;' && sec "Fig. 2e" | grep -q 'N = 150: ' &&
+check_png "$out/plane/fig2d.png" 2100 910
+check_png "$out/sizes/fig2e.png" 1020 737
+check_png "$out/paperlike/fig2a.png" 1020 737
+check_png "$out/paperlike/fig2b.png" 1020 737
+sec() { sed -n "/<h2[^>]*>$1/,/<h2/p" "$out/index.html"; }
+sec "Extension B" | grep -q 'a = 2: [0-9.]*;' && sec "Extension C" | grep -q 'N = 150: ' &&
   ok "Fig. 2d and 2e: their crossings per coupling and per N on the page" ||
-  bad "fig2d/2e text" "$(sec "Fig. 2d" | head -c 300)"
+  bad "fig2d/2e text" "$(sec "Extension B" | head -c 300)"
 # the paper-like start is the one of basins_ics.csv closest to 0.2
 like=$(/usr/bin/python3 -c '
 import csv, math, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1])) if math.isfinite(float(r["sigma_half"]))]
 print(min(rows, key=lambda r: abs(float(r["sigma_half"]) - 0.2))["ic_seed"] if rows else 1)' "$out/basins_ics.csv")
-sec "Fig. 2a\/2b for a paper-like" | grep -q "Seed $like, the start of Fig. 2c" &&
+sec "Fig. 2a\/2b for a paper-like" | grep -q "Seed $like, the start of extension A" &&
   grep -q -- "--seed $like --output" "$out/index.html" &&
   ok "paper-like start: seed $like, the closest to 0.2 of basins_ics.csv" ||
   bad "paper-like" "want seed $like: $(sec "Fig. 2a\/2b for a paper-like" | head -c 300)"
@@ -76,19 +84,61 @@ check_png "$out/bifurcation.png" "$(png_size "$out/bifurcation.png" | cut -d' ' 
 # "Beyond the paper": one figure per experiment, its section filled (no "Not run", a table row
 # per swept value).
 for e in laws graphs laws_sparse propulsion repulsion switching noise signal; do
-  check_png "$out/beyond_$e.png" 900 650
+  check_png "$out/beyond_$e.png" 1020 737
 done
-nbeyond=$(sed -n '/<h2>Beyond the paper<\/h2>/,/<h2>Parameters/p' "$out/index.html" | grep -c '^<h3>')
-notrun=$(sed -n '/<h2>Beyond the paper<\/h2>/,/<h2>Parameters/p' "$out/index.html" | grep -c 'Not run\|not run')
-brows=$(sed -n '/<h2>Beyond the paper<\/h2>/,/<h2>Parameters/p' "$out/index.html" | grep -c '^<tr><td>')
-# 62 rows of issue 11's six sections, 7 noise strengths, 3 sigmas of the signal speed (--quick)
-[ "$nbeyond" -eq 8 ] && [ "$notrun" -eq 0 ] && [ "$brows" -eq 72 ] &&
+# The SVG and PDF beside each PNG shown, the PDF's MediaBox the PNG's inches in points.
+for png in $(grep -o 'src="[^"]*\.png"' "$out/index.html" | sed 's/src="\(.*\)"/\1/'); do
+  stem=${png%.png}
+  read -r w h <<<"$(png_size "$out/$png")"
+  pw=$(awk -v p="$w" 'BEGIN { printf "%d", p * 72 / 300 + 0.5 }')
+  ph=$(awk -v p="$h" 'BEGIN { printf "%d", p * 72 / 300 + 0.5 }')
+  grep -q '<svg' "$out/$stem.svg" 2>/dev/null && grep -aq "MediaBox \[ 0 0 $pw $ph \]" "$out/$stem.pdf" 2>/dev/null &&
+    grep -q "href=\"$stem.pdf\"" "$out/index.html" || echo "$stem: svg/pdf of ${pw}x${ph} pt missing or not linked"
+done >"$tmp/formats"
+[ ! -s "$tmp/formats" ] && ok "every figure shown has its SVG and PDF at the PNG's size, linked" ||
+  bad "formats" "$(head -5 "$tmp/formats")"
+# Shown at their size on paper: a figure's CSS width is its PNG's width over 300 dpi.
+grep -o '<img src="[^"]*" alt="[^"]*" style="width:[0-9.]*in">' "$out/index.html" |
+  sed 's/<img src="\([^"]*\)".*width:\([0-9.]*\)in">/\1 \2/' | while read -r png win; do
+  w=$(png_size "$out/$png" | cut -d' ' -f1)
+  awk -v w="$w" -v i="$win" 'BEGIN { exit !(w / 300 - i < 0.01 && i - w / 300 < 0.01) }' || echo "$png $win in, $w px"
+done >"$tmp/widths"
+nimg=$(grep -c '<img ' "$out/index.html")
+nsized=$(grep -c '<img [^>]*style="width:[0-9.]*in"' "$out/index.html")
+[ ! -s "$tmp/widths" ] && [ "$nimg" -eq "$nsized" ] && ok "every figure ($nimg) shown at its size on paper" ||
+  bad "figure widths" "$nsized of $nimg sized; $(head -3 "$tmp/widths")"
+# The page's HTML is valid (tests/html_check.py; its self-test catches a broken page of each kind).
+/usr/bin/python3 "$(dirname "$0")/html_check.py" --self-test >"$tmp/hself" 2>&1 &&
+  /usr/bin/python3 "$(dirname "$0")/html_check.py" "$out/index.html" >"$tmp/html" 2>&1 &&
+  ok "index.html: valid (html_check.py, and its broken pages caught)" ||
+  bad "html" "$(cat "$tmp/hself" "$tmp/html" | head -5)"
+# A table of contents with a link to every section; no doubled slash in the commands.
+nh2=$(grep -c '<h2 id="s[0-9]*">' "$out/index.html")
+ntoc=$(sed -n '/<nav class="toc">/,/<\/nav>/p' "$out/index.html" | grep -c '<li><a href="#s[0-9]*">')
+[ "$nh2" -ge 10 ] && [ "$nh2" -eq "$ntoc" ] && ! grep -q '[^:]//' "$out/index.html" &&
+  ok "contents: $ntoc sections linked; no // in paths" || bad "contents" "h2 $nh2 toc $ntoc $(grep -o '[^ ]*//[^ ]*' "$out/index.html" | head -3)"
+# The extensions are named as ours, not as figures of the paper.
+! grep -q '<h2[^>]*>Fig\. 2[cde]' "$out/index.html" && grep -q '<h2[^>]*>Extension A (ours' "$out/index.html" &&
+  ok "extensions named as ours" || bad "extensions" "$(grep -o '<h2[^>]*>Fig. 2[cde][^<]*' "$out/index.html")"
+nbeyond=$(sed -n '/<h2[^>]*>Beyond the paper<\/h2>/,/<h2[^>]*>Parameters/p' "$out/index.html" | grep -c '^<h3>')
+notrun=$(sed -n '/<h2[^>]*>Beyond the paper<\/h2>/,/<h2[^>]*>Parameters/p' "$out/index.html" | grep -c 'Not run\|not run')
+brows=$(sed -n '/<h2[^>]*>Beyond the paper<\/h2>/,/<h2[^>]*>Parameters/p' "$out/index.html" | grep -c '^<tr><td>')
+# 63 rows of issue 11's six sections (repulsion from C_r = 0), 7 noise strengths, 3 sigmas of
+# the signal speed (--quick)
+[ "$nbeyond" -eq 8 ] && [ "$notrun" -eq 0 ] && [ "$brows" -eq 73 ] &&
   ok "Beyond the paper: 8 experiments, $brows table rows, all run" ||
   bad "beyond" "sections $nbeyond, not run $notrun, rows $brows"
 # the noise section's table gives the residence times (a number or infinity in every cell)
 nres=$(sed -n '/<h3>Noise: P(ring)/,/<h3>A finite signal speed/p' "$out/index.html" |
   grep '^<tr><td>' | grep -c '; [0-9.e+-]*\(&infin;\)\{0,1\} / ')
 [ "$nres" -eq 7 ] && ok "noise: 7 rows with the mean residence times" || bad "residence" "$nres rows"
+# Each experiment states its power, and in --quick which conclusions need --full; the repulsion
+# starts from the rotating state (sigma = 0, 0.02) with a C_r = 0 row.
+npow=$(grep -c '<p><b>Power:</b> 4 realisations per point.*needs <code>--full</code>' "$out/index.html")
+sed -n '/<h3>Short-range repulsion/,/<h3>Delays that switch/p' "$out/index.html" >"$tmp/rep"
+[ "$npow" -eq 7 ] && grep -q '<tr><td>0</td>' "$tmp/rep" && grep -q 'delay sd 0: P(ring)' "$tmp/rep" &&
+  ok "Beyond the paper: power stated in 7 sections; repulsion from C_r = 0 at the rotating sigmas" ||
+  bad "power/repulsion" "power $npow; $(grep -c '<tr><td>0</td>' "$tmp/rep") C_r = 0 rows"
 for f in fig2a.pdf fig2b.pdf; do
   [ "$(head -c 4 "$out/$f")" = "%PDF" ] && ok "$f is a PDF" || bad "$f" "not a PDF"
 done

@@ -171,6 +171,29 @@ static int check_print(const ds__fig_record *r) {
                                     a->figure, a->text, b->text),
                            0;
             }
+        /* A curve hidden under a later one: the same vertices, and the later one solid (a
+         * dashed or dotted one lets the earlier show in its gaps); discs at the same centres of
+         * the same size (a smaller later one leaves a ring of the earlier). Else a note. */
+        if ((a->kind == DS__REC_LINE && a->n > 2) || a->kind == DS__REC_POINTS)
+            for (size_t j = k + 1; j < r->nitem; j++) {
+                const ds__rec_item *b = &r->item[j];
+                if (b->kind != a->kind || b->figure != a->figure || b->panel != a->panel ||
+                    b->n != a->n ||
+                    memcmp(r->xy + 2 * a->first, r->xy + 2 * b->first, 2 * a->n * sizeof *r->xy))
+                    continue;
+                if (a->kind == DS__REC_LINE ? b->style != 0 : b->size < 0.8 * a->size)
+                    continue;
+                int noted = 0;
+                for (size_t q = 0; q < r->nitem; q++)
+                    noted |= r->item[q].kind == DS__REC_TEXT && r->item[q].figure == a->figure &&
+                             strstr(r->item[q].text, "identical") != NULL;
+                if (!noted)
+                    return snprintf(why, sizeof why,
+                                    "figure %d panel %d: two curves coincide, with no note "
+                                    "\"identical\"",
+                                    a->figure, a->panel),
+                           0;
+            }
         if (a->kind == DS__REC_MAP) {
             int swatch = 0;
             for (size_t j = 0; j < r->nitem; j++)
@@ -724,6 +747,8 @@ static ds_status draw_broken(const char *path, int mode, ds__fig_record *rec) {
         st = ds__fig_note_map(fig, 0.0, 1.0, 0.0, 1.3);
     if (st == DS_OK)
         st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
+    if (st == DS_OK && mode == 8) /* a second solid curve on the first, in another colour */
+        st = ds__fig_line(fig, 3, x, y, ds__colour_series(1), 0);
     if (st == DS_OK && mode == 0) {
         st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "one label", DS__BLACK);
         if (st == DS_OK)
@@ -754,7 +779,8 @@ static void broken_layouts(void) {
                  {"broken: text smaller than the page's is caught", "not the page's", 4},
                  {"broken: two legend entries alike are caught", "share key and colour", 5},
                  {"broken: a map without a colour key is caught", "no colour key", 6},
-                 {"broken: a spatial panel 7% wider than tall is caught", "aspect 1.07", 7}};
+                 {"broken: a spatial panel 7% wider than tall is caught", "aspect 1.07", 7},
+                 {"broken: two coinciding curves without a note are caught", "coincide", 8}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         ds__fig_record rec = {0};
         ds_status st = draw_broken(path, cases[c].mode, &rec);
@@ -838,6 +864,54 @@ static void text_estimate(void) {
              by1);
 }
 
+/* FONT_EM_PER_CHAR measured: a capital H drawn at 4 times the page's text, its ink height over
+ * DejaVu Sans' cap height (0.729 em, fontconfig's "sans" on Debian) is the font's em, which over
+ * the character height in pixels gives the ratio. The ink is about 105 pixels high, so a pixel of
+ * antialiasing at either edge is 2%: 3% allowed. */
+static void font_size_measured(void) {
+    char path[300];
+    snprintf(path, sizeof path, "%s/font.png", dir);
+    ds__fig *fig = NULL;
+    ds__fig_record rec = {0};
+    ds__fig_record_set(&rec);
+    ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.0, NULL, NULL, NULL, 0);
+    if (st == DS_OK)
+        st = ds__fig_text_scale(fig, 4.0);
+    if (st == DS_OK)
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "H", DS__BLACK);
+    st = ds__fig_close(fig, st == DS_OK);
+    ds__fig_record_set(NULL);
+    double char_mm = 0.0;
+    ds__box hb = {0.4, 0.6, 0.4, 0.6};
+    for (size_t k = 0; k < rec.nitem; k++)
+        if (rec.item[k].kind == DS__REC_TEXT && strcmp(rec.item[k].text, "H") == 0)
+            char_mm = rec.item[k].text_mm, hb = rec.item[k].box;
+    ds__fig_record_free(&rec);
+    int w = 0, h = 0, y0 = -1, y1 = -1;
+    unsigned char *px = st == DS_OK ? tu_png_read(path, &w, &h, why, sizeof why) : NULL;
+    remove(path);
+    /* Only around the letter's estimated box (the frame's lines are outside it). */
+    int ya = (int)((1.0 - hb.y1) * h) - 10, yb = (int)((1.0 - hb.y0) * h) + 10;
+    int xa = (int)(hb.x0 * w) - 10, xb = (int)(hb.x1 * w) + 10;
+    for (int y = ya > 0 ? ya : 0; px && y < h && y < yb; y++)
+        for (int x = xa > 0 ? xa : 0; x < w && x < xb; x++) {
+            const unsigned char *q = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
+            if (q[0] + q[1] + q[2] < 384) {
+                y0 = y0 < 0 ? y : y0;
+                y1 = y;
+            }
+        }
+    free(px);
+    double em_px = (y1 - y0 + 1) / 0.729, char_px = char_mm / 25.4 * 300.0;
+    double ratio = char_px > 0.0 ? em_px / char_px : 0.0;
+    tu_check(y0 >= 0 && fabs(ratio / FONT_EM_PER_CHAR - 1.0) < 0.03,
+             "font size: the em is FONT_EM_PER_CHAR character heights (measured)",
+             "cap height %d px, character %.1f px: em / character %.3f, want %.2f", y1 - y0 + 1,
+             char_px, ratio, FONT_EM_PER_CHAR);
+}
+
 int main(void) {
     snprintf(dir, sizeof dir, "test_figures_layout.XXXXXX");
     if (mkdtemp(dir) == NULL) {
@@ -846,6 +920,7 @@ int main(void) {
     }
     broken_layouts();
     text_estimate();
+    font_size_measured();
     pdf_fonts_caught();
     sweep_figures_sized();
 
@@ -940,6 +1015,12 @@ int main(void) {
     }
     ds_probability_plot pp = {.curves = cv, .ncurves = 3, .title = "Delay laws of equal variance"};
     check_figure("probability_curves", draw_curves, &pp);
+    /* Three identical curves (the laws at sigma = 0 are one fixed delay): noted in the legend. */
+    ds_probability_curve same[3] = {cv[0], cv[0], cv[0]};
+    same[1].label = "uniform";
+    same[2].label = "gamma";
+    ds_probability_plot pps = {.curves = same, .ncurves = 3, .title = "Identical curves"};
+    check_figure("probability_curves_identical", draw_curves, &pps);
 
     /* Fig. 1: three snapshots of a ring. */
     enum { NAG = 30, NS = 3 };

@@ -318,8 +318,14 @@ static int plan_all(paper *pp) {
     char *dir = (char *)pp->dir;
     plan(pp, 0, "bifurcation", "Bifurcations of the mean field (Fig. \"Bifurcations\")",
          "Hopf (blue) and pitchfork (vermillion) curves in the (a, &mu;) plane for "
-         "&sigma; = 0, 0.2, 0.4, 0.6: the paper's Gaussian approximation and the exact transform "
-         "of the truncated Gaussian.",
+         "&sigma; = 0, 0.2, 0.4, 0.6: the paper's Gaussian approximation (solid) and the exact "
+         "transform of the truncated Gaussian (dashed). Each panel's curves are computed for a up "
+         "to 1.15 a<sub>+</sub> of the paper's ZFH formula (a &le; 5 at &sigma; = 0): a curve "
+         "that stops inside a panel ends there, at the edge of its computation, not at a "
+         "bifurcation. Panels (b)-(d) share one abscissa so that the &sigma; can be compared; "
+         "(a), &sigma; = 0, keeps its own (0 - 5), since on theirs its curves would fill a "
+         "tenth of the panel. Where the exact ZFH point coincides with the formula's it is the "
+         "blue centre of the black disc.",
          (char *[]){"bifurcation", "--sigma", "0,0.2,0.4,0.6", "--size", "double", "--plot", bif,
                     "--all-formats", "--json", "--force", NULL},
          bifj);

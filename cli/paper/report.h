@@ -191,10 +191,14 @@ void report_read_movie(const char *path, report_values *v);
 
 /* The starts' sigma_1/2 from the --per-ic-csv file (columns by name) into v->basins. */
 void report_basins_read(const char *path, report_values *v);
-/* Its paragraph under Fig. 2c, and the measured text and verdict of the transition row. */
+/* Its paragraph under extension A's figure; the measured text and verdict of the transition row
+ * for seed 1's crossing cross of Fig. 2b, bracketed by [lo, hi] (where the points' Wilson
+ * intervals cross 1/2; hi NaN: none above); the basins' own row, a finding. */
 void report_basins_html(FILE *f, const report_values *v);
-void report_basins_verdict(const report_values *v, double cross, char *meas, size_t mlen,
-                           char *verdict, size_t vlen);
+void report_basins_verdict(const report_values *v, double cross, double lo, double hi, char *meas,
+                           size_t mlen, char *verdict, size_t vlen);
+void report_basins_finding(const report_values *v, char *meas, size_t mlen, char *finding,
+                           size_t flen);
 
 /* ---------------------------------------------------------------- transition (report_transition.c)
  */

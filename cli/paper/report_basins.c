@@ -75,33 +75,61 @@ static size_t paper_like(const report_basins *b, char *buf, size_t len) {
     return k;
 }
 
-void report_basins_verdict(const report_values *v, double cross, char *meas, size_t mlen,
-                           char *verdict, size_t vlen) {
+void report_basins_verdict(const report_values *v, double cross, double lo, double hi, char *meas,
+                           size_t mlen, char *verdict, size_t vlen) {
+    (void)v;
+    if (!isfinite(cross)) {
+        snprintf(meas, mlen, "seed 1: P(ring) stays below 1/2");
+        snprintf(verdict, vlen, "differs: no crossing where the paper has one at about 0.2");
+        return;
+    }
+    snprintf(meas, mlen,
+             "seed 1 (the paper's conditions, our start): P(ring) crosses 1/2 at &sigma; "
+             "&asymp; %.3f, within [%.3f, %.3f] (where the 95%% Wilson intervals of the points "
+             "cross 1/2)",
+             cross, lo, isfinite(hi) ? hi : cross);
+    /* Agreement: the paper's 0.2 inside the bracket widened by the paper's own reading
+     * accuracy (PAPER_TOL, a grid step of its Fig. 2b and the width of its rise). */
+    double top = isfinite(hi) ? hi : cross, d = cross - PAPER_SIGMA;
+    if (PAPER_SIGMA >= lo - PAPER_TOL && PAPER_SIGMA <= top + PAPER_TOL)
+        snprintf(verdict, vlen,
+                 "agrees: %+.3f from the paper's 0.2, within the bracket and the "
+                 "paper's reading accuracy %.2f",
+                 d, PAPER_TOL);
+    else
+        snprintf(verdict, vlen,
+                 "differs by %+.3f (the paper's 0.2 lies outside [%.3f, %.3f] &plusmn; %.2f, "
+                 "its reading accuracy): the transition depends on the start, which the paper "
+                 "does not give (ours: uniform in the unit box, seed 1); see the basins row",
+                 d, lo, top, PAPER_TOL);
+}
+
+void report_basins_finding(const report_values *v, char *meas, size_t mlen, char *finding,
+                           size_t flen) {
     const report_basins *b = &v->basins;
     char seeds[512];
     size_t k = b->n ? paper_like(b, seeds, sizeof seeds) : 0;
-    int used =
-        isfinite(cross)
-            ? snprintf(meas, mlen, "seed 1: P(ring) crosses 1/2 at &sigma; &asymp; %.3f", cross)
-            : snprintf(meas, mlen, "seed 1: P(ring) stays below 1/2");
-    if (b->finite && used > 0 && (size_t)used < mlen)
-        snprintf(meas + used, mlen - (size_t)used,
-                 "; over %zu starts &sigma;<sub>1/2</sub> runs from %.3f to %.3f (median "
-                 "%.3f)%s",
-                 b->n, b->min, b->max, b->median, b->finite < b->n ? ", some never cross" : "");
+    if (!b->finite) {
+        snprintf(meas, mlen, "no start's crossing could be read");
+        snprintf(finding, flen, "not measured");
+        return;
+    }
+    snprintf(meas, mlen,
+             "over %zu starts (seeds 1 - %zu) &sigma;<sub>1/2</sub> runs from %.3f to %.3f "
+             "(median %.3f)%s; within %.2f of 0.2: %zu start%s%s%s%s",
+             b->n, b->n, b->min, b->max, b->median, b->finite < b->n ? ", some never cross" : "",
+             PAPER_TOL, k, k == 1 ? "" : "s", k ? (k == 1 ? " (seed " : " (seeds ") : "",
+             k ? seeds : "", k ? ")" : "");
     if (k)
-        snprintf(verdict, vlen,
-                 "agrees for %zu of %zu initial conditions (seed%s %s: &sigma;<sub>1/2</sub> "
-                 "within %.2f of 0.2); the transition depends on the start, which the paper "
-                 "does not give",
-                 k, b->n, k == 1 ? "" : "s", seeds, PAPER_TOL);
-    else if (isfinite(cross) && fabs(cross - PAPER_SIGMA) <= PAPER_TOL)
-        snprintf(verdict, vlen, "agrees");
+        snprintf(finding, flen,
+                 "finding: the paper's &asymp; 0.2 is the crossing of %zu start%s in %zu; the "
+                 "median start crosses at %.3f",
+                 k, k == 1 ? "" : "s", b->n, b->median);
     else
-        snprintf(verdict, vlen,
-                 "differs: the transition depends on the initial condition, which the paper "
-                 "does not give (ours: uniform in the unit box, seed 1)%s",
-                 b->n ? "; none of the starts tried crosses near 0.2" : "");
+        snprintf(finding, flen,
+                 "finding: none of %zu starts crosses within %.2f of the paper's 0.2; the median "
+                 "start crosses at %.3f",
+                 b->n, PAPER_TOL, b->median);
 }
 
 void report_basins_html(FILE *f, const report_values *v) {
@@ -119,7 +147,8 @@ void report_basins_html(FILE *f, const report_values *v) {
     fprintf(f,
             "<p>Over %zu starts (seeds 1 - %zu) the crossing &sigma;<sub>1/2</sub> of a "
             "single start's P(ring | &sigma;) runs from %.3f to %.3f, median %.3f (%zu cross "
-            "within the range); seed 1, the start of Fig. 2: %.3f. Within %.2f of the paper's "
+            "within the range); seed 1, the start of Fig. 2, at %.3f in this coarser sweep "
+            "(the table gives its crossing from Fig. 2's finer one). Within %.2f of the paper's "
             "0.2: %zu start%s%s%s%s. The model reproduces the paper's picture for those starts; "
             "which start the paper used is not stated.</p>\n",
             b->n, b->n, b->min, b->max, b->median, b->finite, s1, PAPER_TOL, k, k == 1 ? "" : "s",

@@ -6,7 +6,7 @@
  *   - three communication graphs (each agent's coupling a / k_i) against sigma,
  *   - the three laws on the sparse graph,
  *   - three stiffnesses of the self-propulsion at the free speed 1,
- *   - Morse repulsion of growing strength at two sigmas,
+ *   - Morse repulsion of growing strength from 0 at the two sigmas where the start rotates,
  *   - delays redrawn at Poisson events of three rates against sigma,
  *   - noise of growing strength at fixed sigma, with the mean residence times of the regimes,
  *   - a finite signal speed (distance-dependent delays) against sigma.
@@ -132,15 +132,18 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      "Short-range repulsion",
      "Morse repulsion (C<sub>r</sub>/l<sub>r</sub>) exp(-|r<sub>ij</sub>|/l<sub>r</sub>) "
      "between every pair, l<sub>r</sub> = 0.5, scaled by 1/N like the attraction, added to the "
-     "paper's model at two delay spreads (<code>--axis repulsion=...</code>). The paper "
-     "conjectures that its patterns persist while the repulsion is weak against the attraction.",
+     "paper's model (<code>--axis repulsion=...</code>) where the paper's start ends rotating "
+     "without it: &sigma; = 0 and 0.02, so that the test can show whether the rotating state "
+     "persists (the ring persists anyway at larger &sigma;). C<sub>r</sub> = 0, the paper's "
+     "model, is the table's first row (a log axis has no place for it). The paper conjectures "
+     "that its patterns persist while the repulsion is weak against the attraction.",
      "repulsion",
      "log#d10#u C#dr#u (repulsion strength)",
      "C<sub>r</sub>",
      1,
      0,
-     {"--axis", "repulsion=0.001,0.003,0.01,0.03,0.1,0.3,1", NULL},
-     {{"delay sd 0.05", {"--sigma", "0.05", NULL}}, {"delay sd 0.15", {"--sigma", "0.15", NULL}}},
+     {"--axis", "repulsion=0,0.001,0.003,0.01,0.03,0.1,0.3,1", NULL},
+     {{"delay sd 0", {"--sigma", "0", NULL}}, {"delay sd 0.02", {"--sigma", "0.02", NULL}}},
      2,
      0,
      {NULL, NULL},
@@ -293,9 +296,9 @@ static void read_curve(const char *path, const exp_def *x, report_curve *cv) {
             okrow =
                 (size_t)col[k] < nf && (v[k] = strtod(field[col[k]], &end), end != field[col[k]]);
         }
-        if (!okrow || (x->logx && !(v[0] > 0.0)))
+        if (!okrow || (x->logx && !(v[0] >= 0.0)))
             continue;
-        cv->x[cv->n] = x->logx ? log10(v[0]) : v[0];
+        cv->x[cv->n] = x->logx ? log10(v[0]) : v[0]; /* 0 on a log axis: -inf, table only */
         cv->p[cv->n] = v[1];
         cv->lo[cv->n] = v[2];
         cv->hi[cv->n] = v[3];
@@ -327,9 +330,12 @@ int report_beyond_figures(const char *dir, const report_values *v) {
         size_t m = 0;
         for (size_t c = 0; c < exps[e].ncurves; c++) {
             const report_curve *r = &v->beyond[e][c];
-            if (r->n)
-                cv[m++] =
-                    (ds_probability_curve){exps[e].curves[c].label, r->n, r->x, r->p, r->lo, r->hi};
+            size_t z = 0; /* leading points at x = 0 of a log axis: in the table only */
+            while (z < r->n && !isfinite(r->x[z]))
+                z++;
+            if (r->n > z)
+                cv[m++] = (ds_probability_curve){
+                    exps[e].curves[c].label, r->n - z, r->x + z, r->p + z, r->lo + z, r->hi + z};
         }
         ds_probability_plot pp = {.curves = cv, .ncurves = m, .xlabel = exps[e].xlabel};
         char title[200];
@@ -359,6 +365,8 @@ static double crossing(const report_curve *c, int *up) {
     *up = c->n && c->p[0] < 0.5;
     for (size_t q = 1; q < c->n; q++)
         if (*up ? c->p[q] >= 0.5 : c->p[q] < 0.5) {
+            if (!isfinite(c->x[q - 1])) /* from x = 0 of a log axis: by the first point */
+                return c->x[q];
             double t = (0.5 - c->p[q - 1]) / (c->p[q] - c->p[q - 1]);
             return c->x[q - 1] + t * (c->x[q] - c->x[q - 1]);
         }
@@ -405,6 +413,66 @@ static void exp_table(FILE *f, const exp_def *x, const report_curve *cv) {
     fprintf(f, "</table></div>\n");
 }
 
+/* The 95% Wilson interval of k successes in n (z = 1.96), as the sweeps give it. */
+static void wilson(int k, int n, double *lo, double *hi) {
+    const double z2 = 1.96 * 1.96, p = (double)k / n, d = 1.0 + z2 / n;
+    double c = (p + z2 / (2.0 * n)) / d,
+           h = 1.96 * sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n)) / d;
+    *lo = fmax(0.0, c - h);
+    *hi = fmin(1.0, c + h);
+}
+
+/* The power of a comparison of two points of n runs each: the smallest difference of P(ring)
+ * that always shows as disjoint 95% Wilson intervals, whatever the level (the worst over the
+ * first point's k of n); above 1 (returned as 2) where some level admits no such difference. */
+static double resolvable(int n) {
+    double worst = 0.0;
+    for (int k1 = 0; k1 <= n; k1++) {
+        double lo1, hi1, best = 2.0;
+        wilson(k1, n, &lo1, &hi1);
+        for (int k2 = 0; k2 <= n; k2++) {
+            double lo2, hi2;
+            wilson(k2, n, &lo2, &hi2);
+            if (hi2 < lo1 || lo2 > hi1)
+                best = fmin(best, fabs((double)(k2 - k1)) / n);
+        }
+        worst = fmax(worst, best);
+    }
+    return worst;
+}
+
+/* What the section's conclusions can show: the power at its realisations per point, and in
+ * --quick what --full's would resolve. */
+static void exp_power(FILE *f, const exp_def *x, int full) {
+    int n = atoi(x->reps[full] ? x->reps[full] : full ? "40" : "4");
+    int nf = atoi(x->reps[1] ? x->reps[1] : "40");
+    double d = resolvable(n), df = resolvable(nf);
+    fprintf(f, "<p><b>Power:</b> %d realisations per point. ", n);
+    if (d > 1.0)
+        fprintf(f, "At some levels of P(ring) no difference at all between two points shows as "
+                   "disjoint 95%% Wilson intervals (4 of 4 runs gives [0.51, 1.00]): a curve "
+                   "\"staying\" on one side of 1/2, or two curves that look alike, is no evidence "
+                   "here. ");
+    else
+        fprintf(f,
+                "Two points are told apart (disjoint 95%% intervals) when their P(ring) differ "
+                "by %.2f or more at any level; smaller differences can go unseen. ",
+                d);
+    double lo0, hi0, lon, hin;
+    wilson(0, n, &lo0, &hi0);
+    wilson(n, n, &lon, &hin);
+    if (!full)
+        fprintf(f,
+                "Every conclusion of this section%s needs <code>--full</code> (%d "
+                "realisations: differences of %.2f resolved).",
+                d <= 1.0    ? " about a difference below that"
+                : hi0 < lon ? " except a jump of "
+                              "P(ring) from 0 to 1"
+                            : "",
+                nf, df);
+    fprintf(f, "</p>\n");
+}
+
 static void exp_summary(FILE *f, const exp_def *x, const report_curve *cv) {
     fprintf(f, "<p>");
     for (size_t c = 0; c < x->ncurves; c++) {
@@ -449,6 +517,7 @@ void report_beyond_html(FILE *f, const report_values *v) {
         } else
             fprintf(f, "<p class=\"bad\">Not run (a sweep of this section failed).</p>\n");
         exp_summary(f, x, v->beyond[e]);
+        exp_power(f, x, v->full);
         exp_table(f, x, v->beyond[e]);
     }
 }

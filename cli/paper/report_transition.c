@@ -334,6 +334,31 @@ static double pitchfork_at(double sigma) {
     return a;
 }
 
+/* The smallest coupling at which a Hopf curve (the Gaussian approximation, branches n = 0..
+ * the default) crosses tau_0 = 2 at sigma, the box widened to a <= 30 so that the sigma = 0
+ * panel's crossings are inside it; NaN if none. */
+static double hopf_first_at(double sigma) {
+    ds_bifurcation_params bp = ds_bifurcation_params_default();
+    bp.sigma = sigma;
+    bp.exact = 0;
+    bp.a_max = 30.0;
+    bp.mu_max = 4.0;
+    ds_bifurcation *b = NULL;
+    double a = NAN;
+    if (ds_bifurcation_create(&bp, &b) != DS_OK)
+        return NAN;
+    for (size_t i = 0; i < ds_bifurcation_curve_count(b); i++) {
+        ds_curve_point x[8];
+        size_t n = 0;
+        if (ds_bifurcation_curve(b, i)->kind == DS_CURVE_HOPF &&
+            ds_bifurcation_crossings(b, i, 2.0, x, 8, &n) == DS_OK)
+            for (size_t q = 0; q < n && q < 8; q++)
+                a = isnan(a) || x[q].a < a ? x[q].a : a;
+    }
+    ds_bifurcation_free(b);
+    return a;
+}
+
 void report_plane_html(FILE *f, const report_values *v) {
     report_figure(f, "plane/fig2d", "Extension B: the basins over the coupling", REPORT_DOUBLE_IN);
     if (!v->plane.n) {
@@ -344,12 +369,18 @@ void report_plane_html(FILE *f, const report_values *v) {
                "realisation): ");
     crossings_list(f, &v->plane, "a");
     fprintf(f,
-            ". The mean field's bifurcations at &mu; = 2 lie far to the left: the pitchfork "
-            "a E[&tau;] = 1 at a = %.3f for &sigma; = 0 and %.3f for &sigma; = 0.6, the global "
-            "bifurcation beside it, and no Hopf curve of Eq. (hopf) reaches &mu; = 2 there. "
-            "The swarm's transition between the rotating and the ring state is not a "
-            "bifurcation of the mean field.</p>\n",
-            pitchfork_at(0.0), pitchfork_at(0.6));
+            ". The mean field's bifurcations at &mu; = 2 (computed here from the curves of the "
+            "bifurcation figure): the pitchfork a E[&tau;] = 1 at a = %.3f for &sigma; = 0 and "
+            "%.3f for &sigma; = 0.6, the global bifurcation beside it and, at &sigma; = 0, the "
+            "ZFH point (1/2, 2) on &mu; = 2; the first Hopf curve (the paper's Gaussian "
+            "approximation) crosses &mu; = 2 only at a = %.1f, %.1f and %.1f for &sigma; = 0, "
+            "0.15 and 0.3. Between a &asymp; 0.5 and the first Hopf crossing no root of the "
+            "characteristic equation crosses the imaginary axis, so the count of unstable roots "
+            "is the same all along the swarm's transition (a = 0.4 - 3.2 here): that transition "
+            "between the rotating and the ring state is not a bifurcation of the mean "
+            "field.</p>\n",
+            pitchfork_at(0.0), pitchfork_at(0.6), hopf_first_at(0.0), hopf_first_at(0.15),
+            hopf_first_at(0.3));
 }
 
 void report_sizes_html(FILE *f, const report_values *v) {

@@ -145,14 +145,17 @@ static ds_status zfh_marks(ds__fig *fig, const ds_bifurcation *b, const ds_bifur
                            double xmax, double ymax, double dot) {
     ds_zfh za, ze;
     ds_status st = DS_OK;
-    if (ds_bifurcation_zfh(b, &ze) == DS_OK) /* the Gaussian's, or the panel law's */
-        for (int k = 0; k < ze.count && st == DS_OK; k++)
-            if (ze.a[k] <= xmax && ze.mu[k] <= ymax)
-                st = ds__fig_points(fig, 1, &ze.a[k], &ze.mu[k], C_ZFH_EXACT, dot * 1.5);
-    if (st == DS_OK && ds_zfh_approx(bp->sigma, &za) == DS_OK)
+    /* The approximation's points large and black, the exact ones smaller on top of them: where
+     * both coincide (sigma = 0, and within a dot at small sigma) each stays visible, a blue centre
+     * in a black ring. */
+    if (ds_zfh_approx(bp->sigma, &za) == DS_OK)
         for (int k = 0; k < za.count && st == DS_OK; k++)
             if (za.a[k] <= xmax && za.mu[k] <= ymax)
-                st = ds__fig_points(fig, 1, &za.a[k], &za.mu[k], C_ZFH, dot);
+                st = ds__fig_points(fig, 1, &za.a[k], &za.mu[k], C_ZFH, dot * 1.5);
+    if (st == DS_OK && ds_bifurcation_zfh(b, &ze) == DS_OK) /* the Gaussian's, or the law's */
+        for (int k = 0; k < ze.count && st == DS_OK; k++)
+            if (ze.a[k] <= xmax && ze.mu[k] <= ymax)
+                st = ds__fig_points(fig, 1, &ze.a[k], &ze.mu[k], C_ZFH_EXACT, dot * 0.75);
     return st;
 }
 
@@ -160,7 +163,7 @@ static ds_status zfh_marks(ds__fig *fig, const ds_bifurcation *b, const ds_bifur
  * exact transform (dashed) of each kind of bifurcation, and the ZFH points. */
 static ds_status bif_legend(ds__fig *fig) {
     const ds__legend_entry e[] = {
-        {DS__KEY_LINE, C_HOPF, "Hopf, Eq. (hopf)"},
+        {DS__KEY_LINE, C_HOPF, "Hopf, Gaussian approx."},
         {DS__KEY_DASHED, C_HOPF_EXACT, "Hopf, exact"},
         {DS__KEY_LINE, C_PITCH, "pitchfork a#gm#d#gt#u = 1"},
         {DS__KEY_DASHED, C_PITCH_EXACT, "pitchfork aE[#gt] = 1"},
@@ -238,7 +241,7 @@ static ds_status bif_panel(ds__fig *fig, const ds_bifurcation *b, size_t i, doub
         st = zfh_marks(fig, b, &bp, xmax, mumax, dot);
     if (st == DS_OK && bp.sigma >= 1.0)
         st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5,
-                          "Eq. (hopf) has no curves for #gs#d#gt#u ≥ 1", DS__BLACK);
+                          "no Hopf curves (Gaussian approx.) for #gs#d#gt#u ≥ 1", DS__BLACK);
     return st;
 }
 

@@ -43,15 +43,37 @@ static ds_status draw_curve(ds__fig *fig, const ds_probability_curve *curves, si
     return ds__fig_points(fig, cv->n, cv->x, cv->p, col, 6.0);
 }
 
+/* Whether curves a and b are the same points (then one hides the other in the panel). */
+static int same_curve(const ds_probability_curve *a, const ds_probability_curve *b) {
+    if (a->n != b->n || !a->x || !b->x || !a->p || !b->p)
+        return 0;
+    for (size_t q = 0; q < a->n; q++)
+        if (a->x[q] != b->x[q] || a->p[q] != b->p[q])
+            return 0;
+    return 1;
+}
+
+/* The legend; a curve identical to an earlier one says so in its label ("= Gaussian"), since
+ * the earlier one's line is drawn under it. */
 ds_status ds__fig_probability_legend(ds__fig *fig, const ds_probability_curve *curves, size_t n) {
     ds__legend_entry e[12];
+    char labels[12][96];
     if (!curves || n == 0 || n > 12)
         return DS_ERR_INVALID;
     for (size_t c = 0; c < n; c++) {
         if (!curves[c].label)
             return DS_ERR_INVALID;
+        size_t same = c;
+        for (size_t d = 0; d < c && same == c; d++)
+            if (same_curve(&curves[c], &curves[d]))
+                same = d;
+        if (same < c && curves[same].label)
+            snprintf(labels[c], sizeof labels[c], "%s (identical to %s)", curves[c].label,
+                     curves[same].label);
+        else
+            snprintf(labels[c], sizeof labels[c], "%s", curves[c].label);
         e[c] = (ds__legend_entry){(ds__key_kind)(DS__KEY_LINE + c % 4), ds__colour_series(c),
-                                  curves[c].label};
+                                  labels[c]};
     }
     return ds__fig_legend(fig, n, e);
 }

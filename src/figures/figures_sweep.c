@@ -1,7 +1,7 @@
 /*
  * figures_sweep.c - the figures of the Monte Carlo experiment: Fig. 2a (<dr> of every run against
- * sigma, with 1/sqrt(a) and the continuation curves) and Fig. 2b (P(ring | sigma) with Wilson
- * intervals), drawn with the figure layer of plot.h.
+ * sigma as a strip per sigma with its mean, with 1/sqrt(a) and the continuation curves) and Fig. 2b
+ * (P(ring | sigma) with Wilson intervals), drawn with the figure layer of plot.h.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -10,6 +10,23 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+
+/* Fig. 2a as a strip plot: the runs of one sigma spread evenly across STRIP_WIDTH of the
+ * smallest spacing of the runs' sigmas (in the order of the runs, so the same for any thread
+ * count), each sigma's mean a short black bar across them. */
+#define STRIP_WIDTH 0.6
+
+/* The smallest gap between distinct sigmas of the runs; 0 for a single sigma. */
+static double strip_spacing(const ds_sweep_plot *sp) {
+    double gap = INFINITY;
+    for (size_t q = 0; q < sp->nruns; q++)
+        for (size_t r = 0; r < sp->nruns; r++) {
+            double d = sp->runs[r].sigma - sp->runs[q].sigma;
+            if (d > 0.0 && d < gap)
+                gap = d;
+        }
+    return isfinite(gap) ? gap : 0.0;
+}
 
 static void sigma_range(const ds_sweep_plot *sp, double *lo, double *hi) {
     *lo = INFINITY;
@@ -24,8 +41,40 @@ static void sigma_range(const ds_sweep_plot *sp, double *lo, double *hi) {
             *hi = fmax(*hi, sp->curves[c].x[q]);
         }
     double pad = *hi > *lo ? 0.03 * (*hi - *lo) : 0.05;
+    pad = fmax(pad, 0.6 * STRIP_WIDTH * strip_spacing(sp)); /* room for the strips */
     *lo -= pad;
     *hi += pad;
+}
+
+/* The runs' finite <dr> at their strip positions (x, y: m of them) and each sigma's mean bar
+ * (bx, by: two points per sigma, nb sigmas). */
+static void strip_points(const ds_sweep_plot *sp, double *x, double *y, size_t *m, double *bx,
+                         double *by, size_t *nb) {
+    const double half = 0.5 * STRIP_WIDTH * strip_spacing(sp);
+    *m = *nb = 0;
+    for (size_t q = 0; q < sp->nruns; q++) {
+        double s = sp->runs[q].sigma;
+        size_t first = q, count = 0, rank = 0;
+        double sum = 0.0;
+        for (size_t r = 0; r < sp->nruns; r++) {
+            if (sp->runs[r].sigma != s || !isfinite(sp->runs[r].mean_distance))
+                continue;
+            first = r < first ? r : first;
+            rank += r < q;
+            sum += sp->runs[r].mean_distance;
+            count++;
+        }
+        if (!isfinite(sp->runs[q].mean_distance))
+            continue;
+        x[*m] = count > 1 ? s - half + 2.0 * half * (double)rank / (double)(count - 1) : s;
+        y[(*m)++] = sp->runs[q].mean_distance;
+        if (first == q) { /* the first run of its sigma: the mean bar */
+            bx[2 * *nb] = s - half;
+            bx[2 * *nb + 1] = s + half;
+            by[2 * *nb] = by[2 * *nb + 1] = sum / (double)count;
+            (*nb)++;
+        }
+    }
 }
 
 ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *sp) {
@@ -37,18 +86,15 @@ ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *sp) {
     double x0, x1, ymax = 1.0 / sqrt(sp->a);
     sigma_range(sp, &x0, &x1);
     st = DS_ERR_NOMEM;
-    x = malloc(sp->nruns * sizeof *x);
-    y = malloc(sp->nruns * sizeof *y);
+    x = malloc(3 * sp->nruns * sizeof *x); /* the runs, then the bars' two ends */
+    y = malloc(3 * sp->nruns * sizeof *y);
     if (!x || !y)
         goto cleanup;
-    size_t m = 0;
-    for (size_t q = 0; q < sp->nruns; q++)
-        if (isfinite(sp->runs[q].mean_distance)) {
-            x[m] = sp->runs[q].sigma;
-            y[m] = sp->runs[q].mean_distance;
-            ymax = fmax(ymax, y[m]);
-            m++;
-        }
+    size_t m = 0, nb = 0;
+    double *bx = x + sp->nruns, *by = y + sp->nruns;
+    strip_points(sp, x, y, &m, bx, by, &nb);
+    for (size_t q = 0; q < m; q++)
+        ymax = fmax(ymax, y[q]);
     for (size_t c = 0; c < sp->ncurves; c++)
         for (size_t q = 0; q < sp->curves[c].n; q++)
             ymax = fmax(ymax, sp->curves[c].y[q]);
@@ -59,11 +105,10 @@ ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *sp) {
      * the legend, so that it cannot be read as a break of the axis. */
     const ds__colour blue = ds__colour_series(2), ref = ds__colour_series(0), black = DS__BLACK;
     const ds__legend_entry e[] = {{DS__KEY_DISC, blue, "one run"},
-                                  {DS__KEY_DASHED, black, "continuation"},
-                                  {DS__KEY_DASHDOT, ref, "ring radius 1/#[0x221A]a"}};
-    if ((st = ds__fig_legend(fig, sp->ncurves > 0 ? 3 : 2,
-                             sp->ncurves > 0 ? e : (const ds__legend_entry[]){e[0], e[2]})) !=
-        DS_OK)
+                                  {DS__KEY_LINE, black, "mean of a #gs#d#gt#u"},
+                                  {DS__KEY_DASHDOT, ref, "ring radius 1/#[0x221A]a"},
+                                  {DS__KEY_DASHED, black, "continuation"}};
+    if ((st = ds__fig_legend(fig, sp->ncurves > 0 ? 4 : 3, e)) != DS_OK)
         goto cleanup;
     char title[160];
     snprintf(title, sizeof title, "(a) N = %zu, a = %g, #gm#d#gt#u = %g: %zu runs", sp->n, sp->a,
@@ -73,8 +118,11 @@ ds_status ds_plot_sweep_distance(const char *path, const ds_sweep_plot *sp) {
         goto cleanup;
     double lx[2] = {x0, x1}, ly[2] = {1.0 / sqrt(sp->a), 1.0 / sqrt(sp->a)};
     if ((st = ds__fig_line(fig, 2, lx, ly, ref, 3)) != DS_OK ||
-        (st = ds__fig_points(fig, m, x, y, blue, 9.0)) != DS_OK)
+        (m && (st = ds__fig_points(fig, m, x, y, blue, 7.0)) != DS_OK))
         goto cleanup;
+    for (size_t b = 0; b < nb; b++)
+        if ((st = ds__fig_line(fig, 2, bx + 2 * b, by + 2 * b, black, 0)) != DS_OK)
+            goto cleanup;
     for (size_t c = 0; c < sp->ncurves; c++)
         if (sp->curves[c].n > 0 && (st = ds__fig_line(fig, sp->curves[c].n, sp->curves[c].x,
                                                       sp->curves[c].y, black, 1)) != DS_OK)

@@ -214,6 +214,8 @@ typedef struct {
     int equal_aspect;  /* FRAME: drawn with one unit the same length along x and y */
     ds__key_kind key;  /* KEY: how its key is drawn */
     ds__colour colour; /* KEY: its colour */
+    int style;         /* LINE: its line style (ds__fig_line), 0 for bars and arrows */
+    double size;       /* POINTS: the discs' diameter (ds__fig_points) */
 } ds__rec_item;
 
 typedef struct {

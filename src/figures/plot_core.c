@@ -98,6 +98,17 @@ void ds__fig_record_free(ds__fig_record *rec) {
     memset(rec, 0, sizeof *rec);
 }
 
+void ds__pl_rec_look(int style, double size) {
+    ds__fig_record *r = recorder;
+    if (r == NULL || r->nitem == 0)
+        return;
+    ds__rec_item *it = &r->item[r->nitem - 1];
+    if (it->kind == DS__REC_LINE || it->kind == DS__REC_POINTS) {
+        it->style = style;
+        it->size = size;
+    }
+}
+
 ds__rec_item *ds__pl_rec_add(const ds__fig *fig, ds__rec_kind kind, int panel) {
     ds__fig_record *r = recorder;
     ds__rec_item *it;

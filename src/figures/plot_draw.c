@@ -36,6 +36,7 @@ static ds_status line_body(ds__fig *fig, const void *args) {
     plline((PLINT)a->n, a->x, a->y);
     plstyl(0, NULL, NULL);
     ds__pl_rec_vertices(fig, DS__REC_LINE, a->n, a->x, a->y);
+    ds__pl_rec_look(a->style, 0.0);
     return DS_OK;
 }
 
@@ -266,6 +267,7 @@ static ds_status points_body(ds__fig *fig, const void *args) {
         plfill(DISC_SEGMENTS, px, py);
     }
     ds__pl_rec_vertices(fig, DS__REC_POINTS, a->n, a->x, a->y);
+    ds__pl_rec_look(0, a->size);
     return DS_OK;
 }
 

@@ -103,6 +103,8 @@ void ds__pl_rec_figure_open(ds__fig *fig, int width, int height, const char *nam
 void ds__pl_rec_vertices(const ds__fig *fig, ds__rec_kind kind, size_t n, const double *x,
                          const double *y);
 void ds__pl_rec_text_mm(const ds__fig *fig);
+/* The line style and disc size of the primitive ds__pl_rec_vertices recorded last, if any. */
+void ds__pl_rec_look(int style, double size);
 /* World x, y of the current panel in page NDC. */
 double ds__pl_ndc_x(const ds__fig *fig, double x);
 double ds__pl_ndc_y(const ds__fig *fig, double y);
