@@ -524,6 +524,12 @@ static void sweep_figures_sized(void) {
                              e == 0 ? "png" : "pdf");
                     ok = e == 0 ? png_sized(path, ww, wh) : pdf_sized(path, ww, wh);
                     remove(path);
+                    /* The SVG beside them (its size is the PDF's: the same cairo surface). */
+                    snprintf(path, sizeof path, "%s/%s.svg", sub, sweeps[k].files[f]);
+                    if (e == 1 && ok && access(path, F_OK) != 0)
+                        ok = 0, snprintf(why, sizeof why, "%s missing", path);
+                    if (e == 1)
+                        remove(path);
                 }
             tu_check(ok, label, "%s", why);
             ds__fig_record_free(&rec);
