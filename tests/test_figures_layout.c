@@ -1019,7 +1019,12 @@ int main(void) {
         }
         cv[c] = (ds_probability_curve){labels[c], NP, cx, cp[c], clo[c], chi[c]};
     }
-    ds_probability_plot pp = {.curves = cv, .ncurves = 3, .title = "Delay laws of equal variance"};
+    /* The longest title and abscissa label of the report's "Beyond the paper" figures
+     * (report_beyond.c). */
+    ds_probability_plot pp = {.curves = cv,
+                              .ncurves = 3,
+                              .xlabel = "#gs#d#gt#u (standard deviation of the delays)",
+                              .title = "Delay laws of equal mean and variance"};
     check_figure("probability_curves", draw_curves, &pp);
     /* Three identical curves (the laws at sigma = 0 are one fixed delay): noted in the legend. */
     ds_probability_curve same[3] = {cv[0], cv[0], cv[0]};

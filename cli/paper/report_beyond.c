@@ -338,8 +338,11 @@ int report_beyond_figures(const char *dir, const report_values *v) {
                     exps[e].curves[c].label, r->n - z, r->x + z, r->p + z, r->lo + z, r->hi + z};
         }
         ds_probability_plot pp = {.curves = cv, .ncurves = m, .xlabel = exps[e].xlabel};
+        /* The figure's title: the section's up to a colon (its parameters are in the section's
+         * text), short enough for a single column at the page's text size (the longest, 37
+         * glyphs, is the one test_figures_layout checks). */
         char title[200];
-        snprintf(title, sizeof title, "%s: N = 50, a = 2, #gm = 2", exps[e].title);
+        snprintf(title, sizeof title, "%.*s", (int)strcspn(exps[e].title, ":"), exps[e].title);
         pp.title = title;
         /* A journal's single column, as the page's other single-panel figures: 3.4 in at the
          * library's default aspect 650 / 900; PNG pixels at 300 dpi, SVG and PDF points. */
