@@ -140,18 +140,16 @@ void report_basins_html(FILE *f, const report_values *v) {
     }
     char seeds[512];
     size_t k = paper_like(b, seeds, sizeof seeds);
-    double s1 = NAN;
-    for (size_t q = 0; q < b->n; q++)
-        if (b->seed[q] == 1)
-            s1 = b->sigma_half[q];
     fprintf(f,
             "<p>Over %zu starts (seeds 1 - %zu) the crossing &sigma;<sub>1/2</sub> of a "
             "single start's P(ring | &sigma;) runs from %.3f to %.3f, median %.3f (%zu cross "
-            "within the range); seed 1, the start of Fig. 2, at %.3f in this coarser sweep "
-            "(the table gives its crossing from Fig. 2's finer one). Within %.2f of the paper's "
+            "within the range); seed 1, the start of Fig. 2, is one of them (its crossing is "
+            "given once, from Fig. 2's finer sweep, in the table's transition row; the grey "
+            "mark of the left panel is this coarser sweep's estimate of it). Within %.2f of the "
+            "paper's "
             "0.2: %zu start%s%s%s%s. The model reproduces the paper's picture for those starts; "
             "which start the paper used is not stated.</p>\n",
-            b->n, b->n, b->min, b->max, b->median, b->finite, s1, PAPER_TOL, k, k == 1 ? "" : "s",
+            b->n, b->n, b->min, b->max, b->median, b->finite, PAPER_TOL, k, k == 1 ? "" : "s",
             k ? (k == 1 ? " (seed " : " (seeds ") : "", k ? seeds : "", k ? ")" : "");
     if (k)
         fprintf(f,
