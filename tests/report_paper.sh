@@ -152,7 +152,8 @@ unmeasured=$(grep '^<tr><td>' "$out/index.html" | grep -c 'not measured\|not run
 [ "$rows" -ge 11 ] && [ "$empty" -eq 0 ] && [ "$unmeasured" -eq 0 ] &&
   ok "table: $rows rows, all filled" || bad "table" "rows $rows empty $empty unmeasured $unmeasured"
 grep -o 'src="[^"]*"\|href="[^"]*"' "$out/index.html" | sed 's/.*="\(.*\)"/\1/' | while read -r link; do
-  case "$link" in http*|/*) echo "absolute $link" ;; *) [ -e "$out/$link" ] || echo "missing $link" ;; esac
+  case "$link" in \#*) grep -q "id=\"${link#\#}\"" "$out/index.html" || echo "no anchor $link" ;;
+  http*|/*) echo "absolute $link" ;; *) [ -e "$out/$link" ] || echo "missing $link" ;; esac
 done >"$tmp/links"
 [ ! -s "$tmp/links" ] && ok "every link is relative and exists" || bad "links" "$(cat "$tmp/links")"
 
