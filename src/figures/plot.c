@@ -511,7 +511,9 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
         cy = fmax(sp.y0 + hy + half, fmin(cy, top - half));
         if (shrink < 1.0)
             plschr(0.0, shrink * fig->text_scale);
-        ds__pl_put_text_vertical(fig, i, f.x0 - (TICK_DISP - 0.3) * hx - ylw - YLABEL_GAP * hx, cy,
+        /* A subscript reaches towards the tick numbers: the label keeps its gap from them. */
+        double gap = YLABEL_GAP + (sub ? SCRIPT_EXTRA : 0.0);
+        ds__pl_put_text_vertical(fig, i, f.x0 - (TICK_DISP - 0.3) * hx - ylw - gap * hx, cy,
                                  a->ylabel);
         if (shrink < 1.0)
             plschr(0.0, fig->text_scale);
