@@ -565,8 +565,9 @@ typedef ds_status (*draw_fn)(const char *path, int w, int h, const void *ctx);
 static void check_figure(const char *name, draw_fn draw, const void *ctx) {
     /* The column the page prints each at (README's tour: the stability map and the mean field at
      * a double column), and the figures whose every panel is a plane of positions. */
-    static const char *const doubles[] = {"bifurcation", "stability_map", "meanfield",
-                                          "attractors",  "fig2c",         "fig2d"};
+    static const char *const doubles[] = {"bifurcation",    "stability_map", "meanfield",
+                                          "attractors",     "fig2c",         "fig2d",
+                                          "fig2d_identical"};
     const char *column = "single";
     for (size_t k = 0; k < sizeof doubles / sizeof doubles[0]; k++)
         if (strcmp(name, doubles[k]) == 0)
@@ -1091,6 +1092,10 @@ int main(void) {
                                  .curves = cv,
                                  .ncurves = 3};
     check_figure("fig2d", draw_plane, &plane);
+    /* Couplings whose curves are the same points (every run a ring): noted in the legend. */
+    ds_basin_plane_plot plane_same = plane;
+    plane_same.curves = same;
+    check_figure("fig2d_identical", draw_plane, &plane_same);
 
     for (int i = 0; i < 4; i++)
         ds_bifurcation_free(bifs[i]);

@@ -211,9 +211,14 @@ static ds_status plane_legend(ds__fig *fig, const ds_basin_plane_plot *bp) {
         if (bp->mean_field[c].n > 0)
             e[n++] = (ds__legend_entry){(ds__key_kind)(DS__KEY_LINE + MF_STYLES[c]), MF_COLOURS[c],
                                         bp->mean_field[c].label};
+    char labels[12][DS__PROB_LABEL]; /* copied by ds__fig_legend */
+    for (size_t c = 0; c < bp->ncurves; c++)
+        if (!bp->curves[c].label)
+            return DS_ERR_INVALID;
+    ds__fig_probability_labels(bp->curves, bp->ncurves, labels);
     for (size_t c = 0; c < bp->ncurves; c++)
         e[n++] = (ds__legend_entry){(ds__key_kind)(DS__KEY_LINE + c % 4), ds__colour_series(c),
-                                    bp->curves[c].label};
+                                    labels[c]};
     return ds__fig_legend(fig, n, e);
 }
 

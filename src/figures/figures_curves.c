@@ -53,28 +53,34 @@ static int same_curve(const ds_probability_curve *a, const ds_probability_curve 
     return 1;
 }
 
-/* The legend; a curve identical to an earlier one says so in its label ("= Gaussian"), since
- * the earlier one's line is drawn under it. */
-ds_status ds__fig_probability_legend(ds__fig *fig, const ds_probability_curve *curves, size_t n) {
-    ds__legend_entry e[12];
-    char labels[12][96];
-    if (!curves || n == 0 || n > 12)
-        return DS_ERR_INVALID;
+void ds__fig_probability_labels(const ds_probability_curve *curves, size_t n,
+                                char labels[][DS__PROB_LABEL]) {
     for (size_t c = 0; c < n; c++) {
-        if (!curves[c].label)
-            return DS_ERR_INVALID;
         size_t same = c;
         for (size_t d = 0; d < c && same == c; d++)
             if (same_curve(&curves[c], &curves[d]))
                 same = d;
         if (same < c && curves[same].label)
-            snprintf(labels[c], sizeof labels[c], "%s (identical to %s)", curves[c].label,
+            snprintf(labels[c], DS__PROB_LABEL, "%s (identical to %s)", curves[c].label,
                      curves[same].label);
         else
-            snprintf(labels[c], sizeof labels[c], "%s", curves[c].label);
+            snprintf(labels[c], DS__PROB_LABEL, "%s", curves[c].label ? curves[c].label : "");
+    }
+}
+
+/* The legend, its labels from ds__fig_probability_labels. */
+ds_status ds__fig_probability_legend(ds__fig *fig, const ds_probability_curve *curves, size_t n) {
+    ds__legend_entry e[12];
+    char labels[12][DS__PROB_LABEL];
+    if (!curves || n == 0 || n > 12)
+        return DS_ERR_INVALID;
+    for (size_t c = 0; c < n; c++)
+        if (!curves[c].label)
+            return DS_ERR_INVALID;
+    ds__fig_probability_labels(curves, n, labels);
+    for (size_t c = 0; c < n; c++)
         e[c] = (ds__legend_entry){(ds__key_kind)(DS__KEY_LINE + c % 4), ds__colour_series(c),
                                   labels[c]};
-    }
     return ds__fig_legend(fig, n, e);
 }
 

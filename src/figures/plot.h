@@ -259,6 +259,12 @@ void ds__frame_split_xy(size_t n, const double *xy, double *xs, double *ys);
 
 /* ---------------------------------------------------------------- shared panels of figures */
 
+/* The legend labels of n <= 12 P(ring) curves: each curve's own, or, for a curve identical to
+ * an earlier one (the same points, so drawn over it), "LABEL (identical to EARLIER)". */
+#define DS__PROB_LABEL 96
+void ds__fig_probability_labels(const ds_probability_curve *curves, size_t n,
+                                char labels[][DS__PROB_LABEL]);
+
 /* The legend of the P(ring) curves of ds__fig_probability_panel (ds__fig_legend: before the
  * first panel). */
 ds_status ds__fig_probability_legend(ds__fig *fig, const ds_probability_curve *curves, size_t n);
