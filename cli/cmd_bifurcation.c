@@ -51,7 +51,19 @@ typedef struct {
     double *samples; /* an empirical law's (cli_delay_law_load) */
     cli_figure_opts fig; /* --size */
     int width, height;   /* of the figure; 0: its default */
+    int force;           /* --force, for --all-formats' siblings */
 } bif_own;
+
+/* The figure of --plot, for its other formats (--all-formats). */
+typedef struct {
+    const ds_bifurcation *const *bf;
+    size_t ns;
+} bif_figure;
+
+static ds_status bif_draw(const char *path, int width, int height, const void *ctx) {
+    const bif_figure *b = ctx;
+    return ds_plot_bifurcation(path, b->bf, b->ns, width, height);
+}
 
 #define BIF(field) offsetof(bif_own, field)
 
@@ -114,8 +126,9 @@ const cli_command cli_cmd_bifurcation = {
     .description =
         "Curves in the (a, mu) plane, mu = tau_0 (the location of the truncated Gaussian; the\n"
         "paper's mu_tau ~ tau_0). CSV columns sigma,curve,n,omega,a,mu with curve in pitchfork\n"
-        "(a E[tau] = 1), pitchfork_approx (a mu = 1), hopf (Eq. (hopf)), hopf_exact\n"
-        "(D(i omega) = 0, exact transform), global (a E[tau^2] = 2) and global_approx. The JSON\n"
+        "(a E[tau] = 1), pitchfork_approx (a mu = 1), hopf (the paper's Gaussian\n"
+        "approximation), hopf_exact (D(i omega) = 0, exact transform), global\n"
+        "(a E[tau^2] = 2) and global_approx. The JSON\n"
         "(--json, or when neither --csv nor --plot is given) has the ZFH points per sigma.\n"
         "--plot draws the paper's figure, one panel per sigma: Hopf blue (exact dashed),\n"
         "pitchfork vermillion, global green, ZFH points as discs, the legend below.\n"
@@ -165,6 +178,7 @@ static int bif_parse(int argc, char **argv, bif_own *own, int *json) {
     void *bases[] = {own, own, &o, &o, &own->fig};
     int rc = cli_parse(&cli_cmd_bifurcation, bases, argc, argv, NULL);
     *json = o.json;
+    own->force = o.force;
     if (rc)
         return rc;
     /* single and double: the width only, the height from the library's layout (a single column
@@ -302,6 +316,9 @@ int cmd_bifurcation(int argc, char **argv) {
         (st = ds_plot_bifurcation(own.plot, (const ds_bifurcation *const *)bf, own.ns, own.width,
                                   own.height)) != DS_OK)
         rc = cli_runtime_error("%s: %s", own.plot, ds_strerror(st));
+    bif_figure bfig = {(const ds_bifurcation *const *)bf, own.ns};
+    if (!rc)
+        rc = cli_figure_siblings(&own.fig, own.plot, -1.0, own.force, bif_draw, &bfig);
     if (!rc && (json || (!own.csv && !own.plot)))
         bif_json(&own, bf);
     /* The CSV is renamed last, only when the figure was written too. */

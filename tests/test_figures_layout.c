@@ -79,6 +79,135 @@ static const ds__rec_item *frame_of_panel(const ds__fig_record *r, int fig, int 
     return NULL;
 }
 
+/* The font size in points of text whose PLplot character height is text_mm on paper: cairo
+ * sets the font's em to FONT_EM_PER_CHAR character heights (measured by font_size_measured below
+ * from the rendered cap height of DejaVu Sans, 0.729 em). */
+#define FONT_EM_PER_CHAR 1.34
+static double text_points(double text_mm) {
+    return text_mm * FONT_EM_PER_CHAR * 72.0 / 25.4;
+}
+
+/* The journal's range of font sizes at the printed size. */
+#define FONT_PT_MIN 7.0
+#define FONT_PT_MAX 9.0
+/* Text sizes within this fraction are the same size (plschr's double arithmetic). */
+#define FONT_SAME 1e-3
+/* A spatial panel's unit lengths along x and y agree within this fraction: PLplot's viewport is
+ * set in exact NDC, so only the pixel grid (1 in 200 for the smallest frames here) spoils it. */
+#define ASPECT_TOL 0.01
+
+static const ds__rec_item *figure_item(const ds__fig_record *r, int fig) {
+    for (size_t k = 0; k < r->nitem; k++)
+        if (r->item[k].figure == fig && r->item[k].kind == DS__REC_FIGURE)
+            return &r->item[k];
+    return NULL;
+}
+
+/* The checks that the issue of figures a journal prints asked for (issue 27): every text of a
+ * file figure at the page's one size DS__FIG_TEXT_MM, 7 to 9 pt; equal aspect of the panels
+ * drawn so, measured from the frame and the window; legend entries with different labels never
+ * sharing key and colour; a map explained by a key of swatches. */
+/* The figures whose text is checked: those drawn at the column the paper's page prints them at,
+ * by their file's name: "*" every one, else a list of names (fig2a fig2c ...), NULL none. */
+static const char *print_names;
+/* Every panel must be drawn with equal aspect (the spatial figures: Fig. 1, frames). */
+static int spatial;
+
+static int printed(const char *path) {
+    if (print_names == NULL || strcmp(path, "rgb") == 0)
+        return 0;
+    if (strcmp(print_names, "*") == 0)
+        return 1;
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    size_t n = strcspn(base, ".");
+    for (const char *p = print_names; *p;) {
+        size_t m = strcspn(p, " ");
+        if (m == n && strncmp(p, base, n) == 0)
+            return 1;
+        p += m + (p[m] == ' ');
+    }
+    return 0;
+}
+
+static int check_print(const ds__fig_record *r) {
+    for (size_t k = 0; k < r->nitem; k++) {
+        const ds__rec_item *a = &r->item[k], *fig = figure_item(r, a->figure);
+        if (fig == NULL)
+            return snprintf(why, sizeof why, "item of no figure"), 0;
+        if (a->kind == DS__REC_FRAME && spatial && !a->equal_aspect)
+            return snprintf(why, sizeof why,
+                            "figure %d panel %d: a spatial panel without equal "
+                            "aspect",
+                            a->figure, a->panel),
+                   0;
+        if (a->kind == DS__REC_TEXT && printed(fig->text)) {
+            double pt = text_points(a->text_mm);
+            if (fabs(a->text_mm / DS__FIG_TEXT_MM - 1.0) > FONT_SAME || pt < FONT_PT_MIN ||
+                pt > FONT_PT_MAX)
+                return snprintf(why, sizeof why,
+                                "figure %d: text \"%s\" at %.2f pt, not the page's %.2f pt",
+                                a->figure, a->text, pt, text_points(DS__FIG_TEXT_MM)),
+                       0;
+        }
+        if (a->kind == DS__REC_FRAME && a->equal_aspect) {
+            double ux = (a->box.x1 - a->box.x0) * fig->width / (a->win.x1 - a->win.x0);
+            double uy = (a->box.y1 - a->box.y0) * fig->height / (a->win.y1 - a->win.y0);
+            if (fabs(ux / uy - 1.0) > ASPECT_TOL)
+                return snprintf(why, sizeof why,
+                                "figure %d panel %d: aspect %.4f, x drawn %.1f%% longer than y",
+                                a->figure, a->panel, ux / uy, 100.0 * (ux / uy - 1.0)),
+                       0;
+        }
+        if (a->kind == DS__REC_KEY)
+            for (size_t j = k + 1; j < r->nitem; j++) {
+                const ds__rec_item *b = &r->item[j];
+                if (b->kind == DS__REC_KEY && b->figure == a->figure && b->key == a->key &&
+                    b->colour.r == a->colour.r && b->colour.g == a->colour.g &&
+                    b->colour.b == a->colour.b && strcmp(a->text, b->text) != 0)
+                    return snprintf(why, sizeof why,
+                                    "figure %d: legend entries \"%s\" and \"%s\" share key "
+                                    "and colour",
+                                    a->figure, a->text, b->text),
+                           0;
+            }
+        /* A curve hidden under a later one: the same vertices, and the later one solid (a
+         * dashed or dotted one lets the earlier show in its gaps); discs at the same centres of
+         * the same size (a smaller later one leaves a ring of the earlier). Else a note. */
+        if ((a->kind == DS__REC_LINE && a->n > 2) || a->kind == DS__REC_POINTS)
+            for (size_t j = k + 1; j < r->nitem; j++) {
+                const ds__rec_item *b = &r->item[j];
+                if (b->kind != a->kind || b->figure != a->figure || b->panel != a->panel ||
+                    b->n != a->n ||
+                    memcmp(r->xy + 2 * a->first, r->xy + 2 * b->first, 2 * a->n * sizeof *r->xy))
+                    continue;
+                if (a->kind == DS__REC_LINE ? b->style != 0 : b->size < 0.8 * a->size)
+                    continue;
+                int noted = 0;
+                for (size_t q = 0; q < r->nitem; q++)
+                    noted |= r->item[q].kind == DS__REC_TEXT && r->item[q].figure == a->figure &&
+                             strstr(r->item[q].text, "identical") != NULL;
+                if (!noted)
+                    return snprintf(why, sizeof why,
+                                    "figure %d panel %d: two curves coincide, with no note "
+                                    "\"identical\"",
+                                    a->figure, a->panel),
+                           0;
+            }
+        if (a->kind == DS__REC_MAP) {
+            int swatch = 0;
+            for (size_t j = 0; j < r->nitem; j++)
+                swatch |= r->item[j].kind == DS__REC_KEY && r->item[j].figure == a->figure &&
+                          r->item[j].key == DS__KEY_SWATCH;
+            if (!swatch)
+                return snprintf(why, sizeof why, "figure %d panel %d: a map with no colour key",
+                                a->figure, a->panel),
+                       0;
+        }
+    }
+    return 1;
+}
+
 /* The layout checks of every figure in r; 1 if all pass, else 0 with the first problem in why. */
 static int check_layout(const ds__fig_record *r) {
     if (r->nomem)
@@ -147,7 +276,7 @@ static int check_layout(const ds__fig_record *r) {
                 }
             }
     }
-    return 1;
+    return check_print(r);
 }
 
 /* The layout checks of a figure drawn with status st into rec: check_layout's answer, or 0 with
@@ -378,7 +507,10 @@ static void sweep_figures_sized(void) {
             ds__fig_record_set(&rec);
             st = ds_sweep_draw_figures_sized(sw, sub, NULL, 0, &sizes[z].size);
             ds__fig_record_set(NULL);
+            /* The page prints Fig. 2a, 2b, 2e at a single column, 2c and 2d at a double. */
+            print_names = z == 0 ? "fig2a fig2b fig2e" : z == 1 ? "fig2c fig2d" : NULL;
             int ok = layout_ok(st, &rec);
+            print_names = NULL;
             for (int f = 0; ok && f < 3 && sweeps[k].files[f]; f++)
                 for (int e = 0; ok && e < 2; e++) {
                     const ds_figure_size *fz = &sizes[z].size;
@@ -392,6 +524,12 @@ static void sweep_figures_sized(void) {
                              e == 0 ? "png" : "pdf");
                     ok = e == 0 ? png_sized(path, ww, wh) : pdf_sized(path, ww, wh);
                     remove(path);
+                    /* The SVG beside them (its size is the PDF's: the same cairo surface). */
+                    snprintf(path, sizeof path, "%s/%s.svg", sub, sweeps[k].files[f]);
+                    if (e == 1 && ok && access(path, F_OK) != 0)
+                        ok = 0, snprintf(why, sizeof why, "%s missing", path);
+                    if (e == 1)
+                        remove(path);
                 }
             tu_check(ok, label, "%s", why);
             ds__fig_record_free(&rec);
@@ -425,6 +563,17 @@ typedef ds_status (*draw_fn)(const char *path, int w, int h, const void *ctx);
 /* Draws fig at every size and checks it: the record, then the file (a movie frame is drawn into
  * memory: no file). */
 static void check_figure(const char *name, draw_fn draw, const void *ctx) {
+    /* The column the page prints each at (README's tour: the stability map and the mean field at
+     * a double column), and the figures whose every panel is a plane of positions. */
+    static const char *const doubles[] = {"bifurcation",    "stability_map", "meanfield",
+                                          "attractors",     "fig2c",         "fig2d",
+                                          "fig2d_identical"};
+    const char *column = "single";
+    for (size_t k = 0; k < sizeof doubles / sizeof doubles[0]; k++)
+        if (strcmp(name, doubles[k]) == 0)
+            column = "double";
+    const int is_spatial =
+        !strcmp(name, "fig1") || !strcmp(name, "attractors") || !strcmp(name, "movie_frame");
     const int file = strcmp(name, "movie_frame") != 0;
     for (size_t s = 0; s < NSIZES; s++) {
         char path[300], label[200];
@@ -437,7 +586,11 @@ static void check_figure(const char *name, draw_fn draw, const void *ctx) {
         ds__fig_record_set(&rec);
         ds_status st = draw(path, SIZES[s].w, SIZES[s].h, ctx);
         ds__fig_record_set(NULL);
+        print_names = SIZES[s].w && !strncmp(SIZES[s].name, column, 6) ? "*" : NULL;
+        spatial = is_spatial;
         int ok = layout_ok(st, &rec);
+        print_names = NULL;
+        spatial = 0;
         if (ok && file && strcmp(SIZES[s].ext, "png") == 0)
             ok = png_not_blank(path);
         if (ok && file && strcmp(SIZES[s].ext, "pdf") == 0)
@@ -582,16 +735,27 @@ DRAW_SIZED(draw_plane, ds_basin_plane_plot, ds_plot_basin_plane)
  * frame; any other mode draws it unbroken. */
 static ds_status draw_broken(const char *path, int mode, ds__fig_record *rec) {
     const double x[3] = {0.0, 0.5, 1.0}, y[3] = {0.0, 0.5, 1.2};
-    const ds__legend_entry e[1] = {{DS__KEY_LINE, DS__BLACK, "a legend"}};
+    /* mode 5: two entries alike; a swatch keys the map of mode 6 unless broken */
+    const ds__legend_entry e[2] = {{DS__KEY_LINE, DS__BLACK, "a legend"},
+                                   {mode == 5   ? DS__KEY_LINE
+                                    : mode == 6 ? DS__KEY_DASHED
+                                                : DS__KEY_SWATCH,
+                                    DS__BLACK, "another entry"}};
     ds__fig *fig = NULL;
     ds__fig_record_set(rec);
     ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
     if (st == DS_OK)
-        st = ds__fig_legend(fig, 1, e);
+        st = ds__fig_legend(fig, 2, e);
+    if (st == DS_OK && mode == 4) /* every text a tenth smaller than the page's */
+        st = ds__fig_text_scale(fig, 0.9);
     if (st == DS_OK)
-        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, mode == 1 ? 1.0 : 1.3, "x", "y", "title", 0);
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, mode == 1 ? 1.0 : 1.3, "x", "y", "title", mode != 3);
+    if (st == DS_OK && mode != 5) /* a map under the data, explained by the swatch */
+        st = ds__fig_note_map(fig, 0.0, 1.0, 0.0, 1.3);
     if (st == DS_OK)
         st = ds__fig_line(fig, 3, x, y, DS__BLACK, 0);
+    if (st == DS_OK && mode == 8) /* a second solid curve on the first, in another colour */
+        st = ds__fig_line(fig, 3, x, y, ds__colour_series(1), 0);
     if (st == DS_OK && mode == 0) {
         st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "one label", DS__BLACK);
         if (st == DS_OK)
@@ -604,7 +768,11 @@ static ds_status draw_broken(const char *path, int mode, ds__fig_record *rec) {
     return st;
 }
 
-/* A figure whose legend text sits over the data and over a tick label: each check must object. */
+/* A figure broken in each way the checks look for: each check must object. Modes 3 to 6 are
+ * the print checks (issue 27): a spatial panel drawn without equal aspect, text a tenth smaller
+ * than the page's, two legend entries alike, a map without a colour key; mode 7 is the good
+ * figure with its frame's record widened by 7% (what Fig. 1 showed), for the measurement of the
+ * aspect itself. */
 static void broken_layouts(void) {
     char path[300];
     snprintf(path, sizeof path, "%s/broken.png", dir);
@@ -613,12 +781,26 @@ static void broken_layouts(void) {
         int mode;
     } cases[] = {{"broken: text over text is caught", "overlaps", 0},
                  {"broken: data outside the frame is caught", "outside its frame", 1},
-                 {"broken: text across the frame is caught", "across the frame", 2}};
+                 {"broken: text across the frame is caught", "across the frame", 2},
+                 {"broken: a spatial panel without equal aspect is caught", "without equal", 3},
+                 {"broken: text smaller than the page's is caught", "not the page's", 4},
+                 {"broken: two legend entries alike are caught", "share key and colour", 5},
+                 {"broken: a map without a colour key is caught", "no colour key", 6},
+                 {"broken: a spatial panel 7% wider than tall is caught", "aspect 1.07", 7},
+                 {"broken: two coinciding curves without a note are caught", "coincide", 8}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         ds__fig_record rec = {0};
         ds_status st = draw_broken(path, cases[c].mode, &rec);
+        for (size_t k = 0; cases[c].mode == 7 && k < rec.nitem; k++)
+            if (rec.item[k].kind == DS__REC_FRAME) /* 7% wider about its centre */
+                rec.item[k].box.x0 -= 0.035 * (rec.item[k].box.x1 - rec.item[k].box.x0),
+                    rec.item[k].box.x1 += 0.035 / 1.035 * (rec.item[k].box.x1 - rec.item[k].box.x0);
         why[0] = '\0';
+        print_names = "*";
+        spatial = 1;
         int caught = st == DS_OK && !check_layout(&rec) && strstr(why, cases[c].expect) != NULL;
+        print_names = NULL;
+        spatial = 0;
         tu_check(caught, cases[c].name, "status %s, check said: %s", ds_strerror(st), why);
         ds__fig_record_free(&rec);
         remove(path);
@@ -627,7 +809,11 @@ static void broken_layouts(void) {
     ds__fig_record rec = {0};
     ds_status st = draw_broken(path, -1, &rec);
     why[0] = '\0';
+    print_names = "*";
+    spatial = 1;
     tu_check(st == DS_OK && check_layout(&rec), "broken: the good figure passes", "%s", why);
+    print_names = NULL;
+    spatial = 0;
     ds__fig_record_free(&rec);
     remove(path);
 }
@@ -685,6 +871,54 @@ static void text_estimate(void) {
              by1);
 }
 
+/* FONT_EM_PER_CHAR measured: a capital H drawn at 4 times the page's text, its ink height over
+ * DejaVu Sans' cap height (0.729 em, fontconfig's "sans" on Debian) is the font's em, which over
+ * the character height in pixels gives the ratio. The ink is about 105 pixels high, so a pixel of
+ * antialiasing at either edge is 2%: 3% allowed. */
+static void font_size_measured(void) {
+    char path[300];
+    snprintf(path, sizeof path, "%s/font.png", dir);
+    ds__fig *fig = NULL;
+    ds__fig_record rec = {0};
+    ds__fig_record_set(&rec);
+    ds_status st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.0, NULL, NULL, NULL, 0);
+    if (st == DS_OK)
+        st = ds__fig_text_scale(fig, 4.0);
+    if (st == DS_OK)
+        st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "H", DS__BLACK);
+    st = ds__fig_close(fig, st == DS_OK);
+    ds__fig_record_set(NULL);
+    double char_mm = 0.0;
+    ds__box hb = {0.4, 0.6, 0.4, 0.6};
+    for (size_t k = 0; k < rec.nitem; k++)
+        if (rec.item[k].kind == DS__REC_TEXT && strcmp(rec.item[k].text, "H") == 0)
+            char_mm = rec.item[k].text_mm, hb = rec.item[k].box;
+    ds__fig_record_free(&rec);
+    int w = 0, h = 0, y0 = -1, y1 = -1;
+    unsigned char *px = st == DS_OK ? tu_png_read(path, &w, &h, why, sizeof why) : NULL;
+    remove(path);
+    /* Only around the letter's estimated box (the frame's lines are outside it). */
+    int ya = (int)((1.0 - hb.y1) * h) - 10, yb = (int)((1.0 - hb.y0) * h) + 10;
+    int xa = (int)(hb.x0 * w) - 10, xb = (int)(hb.x1 * w) + 10;
+    for (int y = ya > 0 ? ya : 0; px && y < h && y < yb; y++)
+        for (int x = xa > 0 ? xa : 0; x < w && x < xb; x++) {
+            const unsigned char *q = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
+            if (q[0] + q[1] + q[2] < 384) {
+                y0 = y0 < 0 ? y : y0;
+                y1 = y;
+            }
+        }
+    free(px);
+    double em_px = (y1 - y0 + 1) / 0.729, char_px = char_mm / 25.4 * 300.0;
+    double ratio = char_px > 0.0 ? em_px / char_px : 0.0;
+    tu_check(y0 >= 0 && fabs(ratio / FONT_EM_PER_CHAR - 1.0) < 0.03,
+             "font size: the em is FONT_EM_PER_CHAR character heights (measured)",
+             "cap height %d px, character %.1f px: em / character %.3f, want %.2f", y1 - y0 + 1,
+             char_px, ratio, FONT_EM_PER_CHAR);
+}
+
 int main(void) {
     snprintf(dir, sizeof dir, "test_figures_layout.XXXXXX");
     if (mkdtemp(dir) == NULL) {
@@ -693,6 +927,7 @@ int main(void) {
     }
     broken_layouts();
     text_estimate();
+    font_size_measured();
     pdf_fonts_caught();
     sweep_figures_sized();
 
@@ -785,8 +1020,19 @@ int main(void) {
         }
         cv[c] = (ds_probability_curve){labels[c], NP, cx, cp[c], clo[c], chi[c]};
     }
-    ds_probability_plot pp = {.curves = cv, .ncurves = 3, .title = "Delay laws of equal variance"};
+    /* The longest title and abscissa label of the report's "Beyond the paper" figures
+     * (report_beyond.c). */
+    ds_probability_plot pp = {.curves = cv,
+                              .ncurves = 3,
+                              .xlabel = "#gs#d#gt#u (standard deviation of the delays)",
+                              .title = "Delay laws of equal mean and variance"};
     check_figure("probability_curves", draw_curves, &pp);
+    /* Three identical curves (the laws at sigma = 0 are one fixed delay): noted in the legend. */
+    ds_probability_curve same[3] = {cv[0], cv[0], cv[0]};
+    same[1].label = "uniform";
+    same[2].label = "gamma";
+    ds_probability_plot pps = {.curves = same, .ncurves = 3, .title = "Identical curves"};
+    check_figure("probability_curves_identical", draw_curves, &pps);
 
     /* Fig. 1: three snapshots of a ring. */
     enum { NAG = 30, NS = 3 };
@@ -846,6 +1092,10 @@ int main(void) {
                                  .curves = cv,
                                  .ncurves = 3};
     check_figure("fig2d", draw_plane, &plane);
+    /* Couplings whose curves are the same points (every run a ring): noted in the legend. */
+    ds_basin_plane_plot plane_same = plane;
+    plane_same.curves = same;
+    check_figure("fig2d_identical", draw_plane, &plane_same);
 
     for (int i = 0; i < 4; i++)
         ds_bifurcation_free(bifs[i]);

@@ -334,8 +334,33 @@ static double pitchfork_at(double sigma) {
     return a;
 }
 
+/* The smallest coupling at which a Hopf curve (the Gaussian approximation, branches n = 0..
+ * the default) crosses tau_0 = 2 at sigma, the box widened to a <= 30 so that the sigma = 0
+ * panel's crossings are inside it; NaN if none. */
+static double hopf_first_at(double sigma) {
+    ds_bifurcation_params bp = ds_bifurcation_params_default();
+    bp.sigma = sigma;
+    bp.exact = 0;
+    bp.a_max = 30.0;
+    bp.mu_max = 4.0;
+    ds_bifurcation *b = NULL;
+    double a = NAN;
+    if (ds_bifurcation_create(&bp, &b) != DS_OK)
+        return NAN;
+    for (size_t i = 0; i < ds_bifurcation_curve_count(b); i++) {
+        ds_curve_point x[8];
+        size_t n = 0;
+        if (ds_bifurcation_curve(b, i)->kind == DS_CURVE_HOPF &&
+            ds_bifurcation_crossings(b, i, 2.0, x, 8, &n) == DS_OK)
+            for (size_t q = 0; q < n && q < 8; q++)
+                a = isnan(a) || x[q].a < a ? x[q].a : a;
+    }
+    ds_bifurcation_free(b);
+    return a;
+}
+
 void report_plane_html(FILE *f, const report_values *v) {
-    fprintf(f, "<a href=\"plane/fig2d.pdf\"><img src=\"plane/fig2d.png\" alt=\"Fig. 2d\"></a>\n");
+    report_figure(f, "plane/fig2d", "Extension B: the basins over the coupling", REPORT_DOUBLE_IN);
     if (!v->plane.n) {
         fprintf(f, "<p class=\"bad\">The plane's points could not be read.</p>\n");
         return;
@@ -344,16 +369,22 @@ void report_plane_html(FILE *f, const report_values *v) {
                "realisation): ");
     crossings_list(f, &v->plane, "a");
     fprintf(f,
-            ". The mean field's bifurcations at &mu; = 2 lie far to the left: the pitchfork "
-            "a E[&tau;] = 1 at a = %.3f for &sigma; = 0 and %.3f for &sigma; = 0.6, the global "
-            "bifurcation beside it, and no Hopf curve of Eq. (hopf) reaches &mu; = 2 there. "
-            "The swarm's transition between the rotating and the ring state is not a "
-            "bifurcation of the mean field.</p>\n",
-            pitchfork_at(0.0), pitchfork_at(0.6));
+            ". The mean field's bifurcations at &mu; = 2 (computed here from the curves of the "
+            "bifurcation figure): the pitchfork a E[&tau;] = 1 at a = %.3f for &sigma; = 0 and "
+            "%.3f for &sigma; = 0.6, the global bifurcation beside it and, at &sigma; = 0, the "
+            "ZFH point (1/2, 2) on &mu; = 2; the first Hopf curve (the paper's Gaussian "
+            "approximation) crosses &mu; = 2 only at a = %.1f, %.1f and %.1f for &sigma; = 0, "
+            "0.15 and 0.3. Between a &asymp; 0.5 and the first Hopf crossing no root of the "
+            "characteristic equation crosses the imaginary axis, so the count of unstable roots "
+            "is the same all along the swarm's transition (a = 0.4 - 3.2 here): that transition "
+            "between the rotating and the ring state is not a bifurcation of the mean "
+            "field.</p>\n",
+            pitchfork_at(0.0), pitchfork_at(0.6), hopf_first_at(0.0), hopf_first_at(0.15),
+            hopf_first_at(0.3));
 }
 
 void report_sizes_html(FILE *f, const report_values *v) {
-    fprintf(f, "<a href=\"sizes/fig2e.pdf\"><img src=\"sizes/fig2e.png\" alt=\"Fig. 2e\"></a>\n");
+    report_figure(f, "sizes/fig2e", "Extension C: the basins by swarm size", REPORT_SINGLE_IN);
     if (!v->sizes.n) {
         fprintf(f, "<p class=\"bad\">The sizes' points could not be read.</p>\n");
         return;
@@ -369,14 +400,14 @@ void report_paperlike_html(FILE *f, const report_values *v) {
     for (size_t q = 0; q < b->n; q++)
         if (b->seed[q] == v->paperlike_seed)
             sh = b->sigma_half[q];
+    fprintf(f, "<div class=\"fig2\">\n");
+    report_figure(f, "paperlike/fig2a", "Fig. 2a, a paper-like start", REPORT_SINGLE_IN);
+    report_figure(f, "paperlike/fig2b", "Fig. 2b, a paper-like start", REPORT_SINGLE_IN);
     fprintf(f,
-            "<div class=\"fig2\"><a href=\"paperlike/fig2a.pdf\"><img src=\"paperlike/fig2a.png\" "
-            "alt=\"Fig. 2a, a paper-like start\"></a><a href=\"paperlike/fig2b.pdf\"><img "
-            "src=\"paperlike/fig2b.png\" alt=\"Fig. 2b, a paper-like start\"></a></div>\n<p>Seed "
-            "%llu, the start of Fig. 2c whose own crossing (%.3f there) lies closest to the "
-            "paper's 0.2; beside it, seed 1 as in Fig. 2b:</p>\n<a href=\"fig2b.pdf\"><img "
-            "src=\"fig2b.png\" alt=\"Fig. 2b, seed 1\"></a>\n",
+            "</div>\n<p>Seed %llu, the start of extension A whose own crossing (%.3f there) lies "
+            "closest to the paper's 0.2; beside it, seed 1 as in Fig. 2b:</p>\n",
             (unsigned long long)v->paperlike_seed, sh);
+    report_figure(f, "fig2b", "Fig. 2b, seed 1", REPORT_SINGLE_IN);
 }
 
 uint64_t report_paperlike_choose(const report_values *v) {

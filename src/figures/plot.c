@@ -465,7 +465,12 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
     plgvpw(&fig->wx0, &fig->wx1, &fig->wy0, &fig->wy1);
     /* Ticks from PLplot, their numbers from here: the same steps, and every box known. */
     plbox("bcst", tx.step, tx.nsub, "bcst", ty.step, ty.nsub);
-    ds__pl_rec_box(fig, DS__REC_FRAME, i, f);
+    ds__rec_item *fr = ds__pl_rec_add(fig, DS__REC_FRAME, i);
+    if (fr != NULL) {
+        fr->box = f;
+        fr->win = (ds__box){a->xmin, a->xmax, a->ymin, a->ymax};
+        fr->equal_aspect = a->equal_aspect;
+    }
     for (long k = tx.k0; k <= tx.k1; k++) {
         tick_label(&tx, k, buf, sizeof buf);
         ds__pl_put_text(fig, i, ds__pl_ndc_x(fig, (double)k * tx.step), f.y0 - TICK_DISP_X * hy,
@@ -506,7 +511,9 @@ static ds_status panel_body(ds__fig *fig, const void *args) {
         cy = fmax(sp.y0 + hy + half, fmin(cy, top - half));
         if (shrink < 1.0)
             plschr(0.0, shrink * fig->text_scale);
-        ds__pl_put_text_vertical(fig, i, f.x0 - (TICK_DISP - 0.3) * hx - ylw - YLABEL_GAP * hx, cy,
+        /* A subscript reaches towards the tick numbers: the label keeps its gap from them. */
+        double gap = YLABEL_GAP + (sub ? SCRIPT_EXTRA : 0.0);
+        ds__pl_put_text_vertical(fig, i, f.x0 - (TICK_DISP - 0.3) * hx - ylw - gap * hx, cy,
                                  a->ylabel);
         if (shrink < 1.0)
             plschr(0.0, fig->text_scale);
