@@ -254,6 +254,43 @@ DS_API ds_status ds_frame_render(unsigned char *rgb, int width, int height,
 DS_API ds_status ds_plot_attractors(const char *path, const ds_snapshot_plot *panels,
                                     size_t npanels, int width, int height);
 
+/* ---------------------------------------------------------------- the stable solutions
+ * The figure of the report's "What the stable solutions are" (src/figures/figures_waves.c),
+ * three panels over sigma in [0, xmax], one above the other:
+ *   - top: P(ring | sigma) of Fig. 2 with its intervals (p_ring, may be NULL), and a strip of
+ *     the rotating wave's realisations: row k (evenly spaced in (0, 1)) is a line from 0 to
+ *     stable_to[k], where realisation k is certified stable, and a disc at sigma_c[k] where it
+ *     stops being stable (NaN: not lost, no disc);
+ *   - middle: the ring's leading Lyapunov exponent against sigma with its error bars (2 se), the
+ *     zero line and the neutral bound +-neutral dotted (neutral <= 0: none);
+ *   - bottom: <dr> of Fig. 2a's continuation curves (cont, dashed) and of each realisation's wave
+ *     (waves), discs where its spectrum was computed: filled green where certified stable,
+ *     vermillion where unstable.
+ * Format from the extension (.png, .svg, .pdf), written under a temporary name and renamed.
+ * DS_ERR_INVALID for xmax <= 0, NULL arrays with a non-zero count, more than 64 realisations,
+ * 4 continuation curves or 256 exponents. */
+typedef struct {
+    size_t n;
+    const double *x, *y; /* sigma, <dr> */
+    const int *unstable; /* per point: the certified count of unstable roots, -1: no spectrum */
+} ds_wave_branch_curve;
+
+typedef struct {
+    double xmax;
+    const ds_probability_curve *p_ring; /* NULL: none */
+    size_t nwaves;                      /* rows of the strip and curves of the bottom panel */
+    const double *stable_to, *sigma_c;  /* nwaves each */
+    const ds_wave_branch_curve *waves;  /* nwaves */
+    size_t nexp;
+    const double *exp_x, *exp_y, *exp_se; /* nexp each: sigma, lambda_1, its standard error */
+    double neutral;
+    const ds_plot_line *cont; /* 0 to 4 */
+    size_t ncont;
+    int width, height; /* pixels (points for SVG, PDF); 0: 900 x 1200 */
+} ds_wave_plot;
+
+DS_API ds_status ds_plot_waves(const char *path, const ds_wave_plot *wp);
+
 #ifdef __cplusplus
 }
 #endif

@@ -88,7 +88,7 @@ typedef struct {
 typedef struct {
     const char *dir, *self;
     int full, quiet;
-    char *paths[192];   /* every malloc'ed path, freed at the end */
+    char *paths[320];   /* every malloc'ed path, freed at the end */
     char seed_word[24]; /* the paper-like start's --seed, chosen after the basins step */
     char rot_word[24], ring_word[24]; /* Fig. 1's delay seeds, after the attractors step */
     size_t npaths;
@@ -302,6 +302,24 @@ static int plan_conventions(paper *pp, size_t first, size_t *next) {
     return 0;
 }
 
+/* The steps of "What the stable solutions are" (report_waves.c) as first ..; the next free
+ * step. Each writes its JSON on stdout into DIR. */
+static int plan_waves(paper *pp, size_t first, size_t *next) {
+    *next = first;
+    for (size_t k = 0; k < report_waves_nsteps(pp->full); k++) {
+        char name[64];
+        const char *words[MAX_ARGS];
+        report_waves_file(k, pp->full, name, sizeof name);
+        char *out = path_in(pp, name);
+        if (!out || *next >= REPORT_MAX_STEPS ||
+            report_waves_words(k, pp->full, "50", words, MAX_ARGS - 1) >= MAX_ARGS - 1)
+            return cli_runtime_error("out of memory planning the report");
+        plan(pp, (*next)++, k < report_waves_nwaves(pp->full) ? "waves" : "lyap",
+             "What the stable solutions are", "", (char *const *)words, out);
+    }
+    return 0;
+}
+
 /* The five steps of the paper, the basins, then those beyond it; 0, or a runtime exit code when
  * out of memory. */
 static int plan_all(paper *pp) {
@@ -345,7 +363,7 @@ static int plan_all(paper *pp) {
          (char *[]){"movie", "--output", mov, "--csv", movc, "--quiet", "--force", NULL}, NULL);
     size_t next = 0;
     if (plan_fig1_view(pp, 5) || plan_basins(pp, 8) || plan_paperlike(pp, 9) ||
-        plan_plane_sizes(pp, 10) || plan_conventions(pp, 12, &next))
+        plan_plane_sizes(pp, 10) || plan_conventions(pp, 12, &next) || plan_waves(pp, next, &next))
         return DS_EXIT_RUNTIME;
     return plan_beyond(pp, next);
 }
@@ -459,6 +477,9 @@ static int write_page(paper *pp) {
     if (report_beyond_figures(pp->dir, &pp->v) != 0 && !pp->quiet)
         fprintf(stderr, "paper: a figure of \"Beyond the paper\" could not be drawn (marked on "
                         "the page)\n");
+    if (report_waves_figure(pp->dir, &pp->v) != 0 && !pp->quiet)
+        fprintf(stderr, "paper: the figure of \"What the stable solutions are\" could not be "
+                        "drawn\n");
     FILE *f = cli_atomic_open("--out", final, &tmp);
     if (!f)
         return DS_EXIT_RUNTIME;

@@ -168,6 +168,11 @@ static void html_beyond(FILE *f, const report_values *v, const report_step *s) {
     fprintf(f, "</pre>\n");
 }
 
+static void html_waves(FILE *f, const report_values *v, const report_step *s) {
+    (void)s;
+    report_waves_html(f, v);
+}
+
 /* ---------------------------------------------------------------- the table */
 
 /* One row per step id, in the order the files are read. */
@@ -184,6 +189,8 @@ static const report_section sections[] = {
     {"plane", read_plane, html_plane, AT_STEP, {NULL, NULL}},
     {"sizes", read_sizes, html_sizes, AT_STEP, {NULL, NULL}},
     {"conventions", report_conventions_read, html_conventions, AT_FIRST, {NULL, NULL}},
+    {"waves", report_waves_read, html_waves, AT_FIRST, {NULL, NULL}},
+    {"lyap", NULL, NULL, NOWHERE, {NULL, NULL}},
     {"beyond", report_beyond_read, html_beyond, AT_END, {NULL, NULL}},
 };
 #define NSECTIONS (sizeof sections / sizeof sections[0])
