@@ -142,7 +142,8 @@ static void write_file(const char *path, const char *text) {
     }
 }
 
-/* waves_S.json for the quick plan's 3 realisations, loss[k] at sigma_c[k]. */
+/* waves_S.json for the quick plan's 3 realisations, loss[k] at sigma_c[k]; lyap_1_SIGMA.json of
+ * three ring runs with leading exponent l1 (l1 < 0: 0.001, and each run left the ring once). */
 static void fabricate(const char *dir, const char *const loss[3], const double sc[3], double l1) {
     char path[512], text[2048];
     for (int k = 0; k < 3; k++) {
@@ -167,10 +168,16 @@ static void fabricate(const char *dir, const char *const loss[3], const double s
     for (int k = 0; k < 3; k++) {
         snprintf(path, sizeof path, "%s/lyap_1_%s.json", dir, sig[k]);
         snprintf(text, sizeof text,
-                 "{\"state\":\"ring\",\"lyapunov\":{\"exponents\":[%.17g,-0.001,-0.3],"
+                 "{\"state\":\"ring\",\"ring_exits\":0,\"compact_exits\":0,\"lyapunov\":{"
+                 "\"exponents\":[%.17g,-0.001,-0.3],"
                  "\"stderr\":[0.0005,0.0005,0.001],\"window\":[100,300]},\"parameters\":"
                  "{\"sigma\":%s,\"delay_seed\":1}}",
-                 l1, sig[k]);
+                 l1 < 0 ? 0.001 : l1, sig[k]);
+        if (l1 < 0) { /* the run left the ring once */
+            char *e = strstr(text, "\"ring_exits\":0");
+            if (e)
+                e[strlen("\"ring_exits\":")] = '1';
+        }
         write_file(path, text);
     }
 }
@@ -210,7 +217,7 @@ static void check_verdict(const char *dir) {
     tu_check(s.waves == 3 && s.stable == 3 && s.ring_runs == 3 && s.ring_positive == 0 &&
                  strstr(text, "a change of basins between two stable states") &&
                  !strstr(text, "losing stability") && strstr(text, "3 of 3") &&
-                 strstr(text, "attracting"),
+                 strstr(text, "attracting: a stable state"),
              "verdict: stable waves and an attracting ring are a change of basins", "%s", text);
     verdict_of(dir, hopf, early, 0.001, text, sizeof text, &s);
     tu_check(s.lost == 3 && s.hopf == 2 && s.fold == 1 && fabs(s.sc_median - 0.025) < 1e-15 &&
@@ -226,9 +233,16 @@ static void check_verdict(const char *dir) {
     /* lambda_1 = 0.05 +- 0.0005: far above the neutral bound ln(3)/200 = 0.0055 of (100, 300) */
     verdict_of(dir, none, late, 0.05, text, sizeof text, &s);
     tu_check(s.ring_positive == 3 && fabs(s.neutral - log(3.0) / 200.0) < 1e-15 &&
-                 strstr(text, "the ring is unstable") && !strstr(text, "is attracting") &&
-                 !strstr(text, "between two stable states"),
-             "verdict: a positive exponent makes the ring unstable", "%s", text);
+                 strstr(text, "weakly chaotic") && !strstr(text, "a stable state") &&
+                 !strstr(text, "between two stable states") &&
+                 strstr(text, "a change of basins between two attractors"),
+             "verdict: a positive exponent makes the ring a chaotic attractor", "%s", text);
+    /* runs that left the ring: it is not shown to attract, whatever its exponents */
+    verdict_of(dir, none, late, -1.0, text, sizeof text, &s);
+    tu_check(s.ring_runs == 3 && s.ring_stayed == 0 && strstr(text, "not shown to be attracting") &&
+                 strstr(text, "<b>a change of basins</b>") &&
+                 strstr(text, "the ring's own stability is not established"),
+             "verdict: a ring that is left is not called an attractor", "%s", text);
 }
 
 int main(void) {

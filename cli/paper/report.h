@@ -151,6 +151,8 @@ typedef struct {
     uint64_t seed;  /* delay seed */
     double sigma;
     char state[16]; /* simulate's classification over the exponents' window */
+    int stayed;     /* the run never left the ring or compact regime it was in over the
+                       window (ring_exits and compact_exits 0); -1: not in the JSON */
     size_t k;       /* exponents read (<= REPORT_LYAP_K) */
     double exp[REPORT_LYAP_K], se[REPORT_LYAP_K];
     double t1, t2;  /* the window */
@@ -302,6 +304,7 @@ typedef struct {
     double checked_to;     /* the smallest checked_to over the stable ones */
     size_t ring_runs;      /* Lyapunov runs that ended in the ring */
     size_t ring_positive;  /* of them, lambda_1 - 2 se above the neutral bound */
+    size_t ring_stayed;    /* of them, runs that stayed in the ring over the whole window */
     double l1_max, l1_max_se, neutral; /* the largest lambda_1 of a ring run, its se, and the
                                           neutral bound ln(t2/t1)/(t2 - t1) of its window */
     double ring_sigma_lo, ring_sigma_hi; /* sigma range of the ring runs */

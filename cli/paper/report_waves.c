@@ -181,6 +181,8 @@ void report_lyap_read(const char *path, report_lyap *l) {
         return;
     }
     copy_str(l->state, sizeof l->state, json_get(root, "state"));
+    const json *re = json_get(root, "ring_exits"), *ce = json_get(root, "compact_exits");
+    l->stayed = re && ce ? json_num(re) == 0 && json_num(ce) == 0 : -1;
     l->sigma = json_num(json_get(par, "sigma"));
     double seed = json_num(json_get(par, "delay_seed"));
     l->seed = seed >= 0 ? (uint64_t)seed : 0;

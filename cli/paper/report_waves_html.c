@@ -89,6 +89,7 @@ static void summarise_ring(const report_waves *ws, report_waves_summary *s) {
         if (!l->read || strcmp(l->state, "ring") != 0 || !isfinite(l1))
             continue;
         s->ring_runs++;
+        s->ring_stayed += l->stayed == 1;
         s->ring_positive += l1 - 2 * (isfinite(se) ? se : 0) > nb;
         if (!(s->l1_max >= l1)) {
             s->l1_max = l1;
@@ -190,17 +191,30 @@ static void verdict_ring(text *t, const report_waves_summary *s) {
     if (!s->ring_positive)
         add(t, "No run has an exponent above that bound by two standard errors: apart from its "
                "neutral directions (the symmetries and the family of rings) every exponent is "
-               "negative or zero within its error, and the ring is attracting.</p>\n");
+               "negative or zero within its error");
     else
         add(t,
             "%zu of them have an exponent above the bound by more than two standard errors: the "
-            "ring is unstable (or chaotic) there.</p>\n",
+            "motion on the ring is weakly chaotic there",
             s->ring_positive);
+    add(t, "; %zu of the %zu runs stayed in the ring over the whole window", s->ring_stayed,
+        s->ring_runs);
+    if (s->ring_stayed == s->ring_runs)
+        add(t, ", so the ring is %s.</p>\n",
+            s->ring_positive ? "an attractor (a chaotic one), not a state losing stability"
+                             : "attracting: a stable state");
+    else
+        add(t, ": the ring is not shown to be attracting.</p>\n");
+}
+
+/* The ring counts as an attractor when every run that ended in it stayed in it. */
+static int ring_attracts(const report_waves_summary *s) {
+    return s->ring_runs && s->ring_stayed == s->ring_runs;
 }
 
 /* The sigma ranges: which states are stable where. */
 static void verdict_ranges(text *t, const report_waves_summary *s) {
-    int ring_ok = s->ring_runs && !s->ring_positive;
+    int ring_ok = ring_attracts(s);
     double lost_at = s->lost ? s->sc_min : INFINITY;
     double from = isfinite(s->first_ring) ? s->first_ring : 0;
     add(t, "<p><b>By &sigma;.</b> ");
@@ -216,8 +230,8 @@ static void verdict_ranges(text *t, const report_waves_summary *s) {
             s->waves);
         if (ring_ok)
             add(t,
-                " and the ring is attracting (measured at &sigma; = %.2f - %.2f): two stable "
-                "states (bistability)",
+                " and the ring is an attractor (measured at &sigma; = %.2f - %.2f): two "
+                "coexisting attractors (bistability)",
                 s->ring_sigma_lo, s->ring_sigma_hi);
         add(t, ". ");
     }
@@ -226,7 +240,7 @@ static void verdict_ranges(text *t, const report_waves_summary *s) {
             "From &sigma; = %.3f on the wave has lost stability in %zu of %zu realisations (the "
             "last of them at %.3f); there the ring%s.",
             lost_at, s->lost, s->waves, s->sc_max,
-            ring_ok ? " is the stable state left" : "'s stability is not established");
+            ring_ok ? " is the attractor left" : "'s stability is not established");
     add(t, "</p>\n");
 }
 
@@ -239,15 +253,19 @@ static void verdict_transition(text *t, const report_waves_summary *s) {
     double at = s->sigma_half + (isfinite(s->grid) ? s->grid : 0);
     add(t, "<p><b>Fig. 2's transition</b> (P(ring) crosses 1/2 at &sigma; &asymp; %.3f) is ",
         s->sigma_half);
-    int ring_ok = s->ring_runs && !s->ring_positive;
+    int ring_ok = ring_attracts(s);
+    const char *two = !ring_ok           ? ""
+                      : s->ring_positive ? " between two attractors (the stable wave and the "
+                                           "weakly chaotic ring)"
+                                         : " between two stable states";
     if (s->stable_at_half == s->waves)
         add(t,
             "<b>a change of basins%s</b>: one grid step above it (&sigma; = %.3f) the rotating "
             "wave is still certified stable in all %zu realisations continued%s, so the runs "
             "that end in the ring leave a stable wave's basin, not a wave that has lost "
             "stability.</p>\n",
-            ring_ok ? " between two stable states" : "", at, s->waves,
-            ring_ok ? ", and the ring is attracting"
+            two, at, s->waves,
+            ring_ok ? ", and the ring is an attractor"
                     : " (the ring's own stability is not established)");
     else if (s->stable_at_half == 0)
         add(t,
@@ -258,8 +276,8 @@ static void verdict_transition(text *t, const report_waves_summary *s) {
     else
         add(t,
             "<b>in part the rotating wave losing stability</b>: by &sigma; = %.3f it has "
-            "lost stability in %zu of %zu realisations, and the others change basins between "
-            "two stable states.</p>\n",
+            "lost stability in %zu of %zu realisations, and in the others the runs change "
+            "basins while the wave is stable.</p>\n",
             at, s->waves - s->stable_at_half, s->waves);
 }
 
