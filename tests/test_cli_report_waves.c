@@ -96,9 +96,8 @@ static void check_recomputation(const char *dir) {
         if (w.unstable[k] >= 0 && w.sigma[k] < 0.5 * w.checked_to + 0.25 && !q)
             q = k;
     double dr = NAN;
-    int un = -1;
-    tu_check(q > 0 && fresh(w.sigma[q], &dr, &un) == 0 && fabs(dr - w.dr[q]) <= 1e-6 &&
-                 un == w.unstable[q],
+    int un = -1, found = q > 0 && fresh(w.sigma[q], &dr, &un) == 0;
+    tu_check(found && fabs(dr - w.dr[q]) <= 1e-6 && un == w.unstable[q],
              "a point of the branch is the fresh wave at its sigma",
              "sigma %.4f: <dr> %.10g against %.10g, unstable %d against %d", q ? w.sigma[q] : NAN,
              dr, q ? w.dr[q] : NAN, un, q ? w.unstable[q] : -9);
@@ -112,7 +111,8 @@ static void check_recomputation(const char *dir) {
         tu_check(ok && ub == 0 && ua > 0, "sigma_c: stable just below, unstable just above",
                  "loss %s at %.4f: %d unstable below, %d above", w.loss, w.sigma_c, ub, ua);
     } else {
-        tu_check(fresh(w.checked_to, &dr, &un) == 0 && un == 0,
+        found = fresh(w.checked_to, &dr, &un) == 0;
+        tu_check(found && un == 0,
                  "stable throughout: the fresh wave at the last spectrum is stable",
                  "sigma %.4f: %d unstable", w.checked_to, un);
     }
