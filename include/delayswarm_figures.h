@@ -286,7 +286,7 @@ typedef struct {
     double neutral;
     const ds_plot_line *cont; /* 0 to 4 */
     size_t ncont;
-    int width, height; /* pixels (points for SVG, PDF); 0: 900 x 1200 */
+    int width, height; /* pixels (points for SVG, PDF); 0: 1800 x 2000 */
 } ds_wave_plot;
 
 DS_API ds_status ds_plot_waves(const char *path, const ds_wave_plot *wp);

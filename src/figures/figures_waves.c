@@ -56,7 +56,7 @@ static ds_status legend(ds__fig *fig) {
 
 /* Top: P(ring) and the strip. */
 static ds_status panel_top(ds__fig *fig, const ds_wave_plot *wp, double x0, double x1) {
-    ds_status st = ds__fig_panel(fig, x0, x1, -0.04, 1.04, NULL, "P(ring), realisations",
+    ds_status st = ds__fig_panel(fig, x0, x1, -0.04, 1.04, NULL, "P(ring)",
                                  "The rotating wave's stable range and P(ring)", 0);
     for (size_t k = 0; k < wp->nwaves && st == DS_OK; k++) {
         double y = (k + 0.5) / (double)wp->nwaves, to = wp->stable_to[k];
@@ -160,7 +160,7 @@ static ds_status panel_dr(ds__fig *fig, const ds_wave_plot *wp, double x0, doubl
 ds_status ds_plot_waves(const char *path, const ds_wave_plot *wp) {
     if (!path || !valid(wp))
         return DS_ERR_INVALID;
-    int w = wp->width > 0 ? wp->width : 900, h = wp->height > 0 ? wp->height : 1200;
+    int w = wp->width > 0 ? wp->width : 1800, h = wp->height > 0 ? wp->height : 2000;
     double pad = 0.03 * wp->xmax, x0 = -pad, x1 = wp->xmax + pad;
     ds__fig *fig = NULL;
     ds_status st = ds__fig_open(&fig, path, w, h, 1, 3);
