@@ -166,7 +166,7 @@ static void verdict_wave(text *t, const report_waves_summary *s) {
         s->waves);
     fraction(t, s->stable, s->waves);
     if (s->stable && isfinite(s->checked_to))
-        add(t, " (the last spectrum at &sigma; &ge; %.3f)", s->checked_to);
+        add(t, " (the last spectrum of each at &sigma; &ge; %.3f)", s->checked_to);
     if (s->lost)
         add(t,
             "; it stops being stable in %zu (%zu at a fold, %zu at a Hopf point, %zu where a real "
@@ -194,9 +194,9 @@ static void verdict_ring(text *t, const report_waves_summary *s) {
                "negative or zero within its error");
     else
         add(t,
-            "%zu of them have an exponent above the bound by more than two standard errors: the "
+            "%zu of them %s an exponent above the bound by more than two standard errors: the "
             "motion on the ring is weakly chaotic there",
-            s->ring_positive);
+            s->ring_positive, s->ring_positive == 1 ? "has" : "have");
     add(t, "; %zu of the %zu runs stayed in the ring over the whole window", s->ring_stayed,
         s->ring_runs);
     if (s->ring_stayed == s->ring_runs)
