@@ -422,7 +422,7 @@ void report_waves_html(FILE *f, const report_values *v) {
     report_waves_summarise(v, &s);
     report_waves_verdict(&s, verdict, sizeof verdict);
     fprintf(f,
-            "<h2 id=\"stable-solutions\">What the stable solutions are</h2>\n<p>The paper ends on "
+            "<h2>What the stable solutions are</h2>\n<p>The paper ends on "
             "\"it is unclear what the stable solutions are\". For %zu of Fig. 2's delay "
             "realisations (delay seeds 1 - %zu, N = 50, a = 2, &mu; = 2) the rotating state is "
             "continued as a rotating wave in &sigma; from 0 to 0.5 with the pairs' uniform draws "
