@@ -52,7 +52,7 @@ const char *json_str(const json *j);
 
 /* ---------------------------------------------------------------- values (report_read.c) */
 
-#define REPORT_ZFH_SIGMAS 4 /* sigma = 0, 0.2, 0.4, 0.6: the bifurcation step's panels */
+#define REPORT_ZFH_SIGMAS 4  /* sigma = 0, 0.2, 0.4, 0.6: the bifurcation step's panels */
 #define REPORT_MAX_STEPS 128 /* with --full's 50 steps of "What the stable solutions are" */
 #define REPORT_BEYOND_EXPS                                                                         \
     8                          /* laws, graphs, laws on a graph, propulsion, repulsion, switching, \
@@ -129,33 +129,33 @@ typedef struct {
 /* "What the stable solutions are" (report_waves.c, report_waves_html.c): the rotating wave of
  * Fig. 2's delay realisations continued in sigma (one `wave --continue sigma --json` per
  * realisation) and the Lyapunov exponents of Fig. 2's runs (`simulate --lyapunov --json`). */
-#define REPORT_WAVES_MAX 32      /* realisations continued */
-#define REPORT_WAVE_POINTS 128   /* points kept per branch */
-#define REPORT_LYAP_MAX 48       /* simulate --lyapunov runs */
-#define REPORT_LYAP_K 8          /* exponents kept per run */
-#define REPORT_CONT_POINTS 64    /* points of each of Fig. 2a's continuation curves */
+#define REPORT_WAVES_MAX 32    /* realisations continued */
+#define REPORT_WAVE_POINTS 128 /* points kept per branch */
+#define REPORT_LYAP_MAX 48     /* simulate --lyapunov runs */
+#define REPORT_LYAP_K 8        /* exponents kept per run */
+#define REPORT_CONT_POINTS 64  /* points of each of Fig. 2a's continuation curves */
 typedef struct {
-    int read;                  /* its JSON was parsed */
-    uint64_t seed;             /* the delay seed (realisation seed - 1 of Fig. 2) */
-    char end[16], loss[16];    /* ds_wave_cont_end_name, ds_wave_loss_name ("none": stable at
-                                  every point with a spectrum) */
-    double sigma_c;            /* where it stops being stable; NaN when loss is "none" */
-    double checked_to;         /* the largest sigma with a spectrum (NaN: none) */
+    int read;               /* its JSON was parsed */
+    uint64_t seed;          /* the delay seed: Fig. 2's realisation seed - 1 */
+    char end[16], loss[16]; /* ds_wave_cont_end_name, ds_wave_loss_name ("none": stable at
+                               every point with a spectrum) */
+    double sigma_c;         /* where it stops being stable; NaN when loss is "none" */
+    double checked_to;      /* the largest sigma with a spectrum (NaN: none) */
     size_t nfolds, nhopf;
-    size_t n;                  /* points kept */
+    size_t n; /* points kept */
     double sigma[REPORT_WAVE_POINTS], dr[REPORT_WAVE_POINTS];
     int unstable[REPORT_WAVE_POINTS]; /* certified count, -1 where no spectrum */
 } report_wave;
 typedef struct {
     int read;
-    uint64_t seed;  /* delay seed */
+    uint64_t seed; /* delay seed */
     double sigma;
     char state[16]; /* simulate's classification over the exponents' window */
     int stayed;     /* the run never left the ring or compact regime it was in over the
                        window (ring_exits and compact_exits 0); -1: not in the JSON */
     size_t k;       /* exponents read (<= REPORT_LYAP_K) */
     double exp[REPORT_LYAP_K], se[REPORT_LYAP_K];
-    double t1, t2;  /* the window */
+    double t1, t2; /* the window */
 } report_lyap;
 typedef struct {
     size_t nwaves, nlyap; /* planned (files looked for) */
@@ -182,7 +182,7 @@ typedef struct {
     report_crossings plane, sizes;                                 /* Fig. 2d, Fig. 2e */
     uint64_t paperlike_seed;                    /* the start of "Fig. 2 for a paper-like start" */
     report_convention conv[REPORT_CONVENTIONS]; /* "Conventions that move the transition" */
-    report_waves waves; /* "What the stable solutions are" */
+    report_waves waves;                         /* "What the stable solutions are" */
 } report_values;
 
 /* The file names of the steps' results inside the output directory. */
@@ -297,16 +297,16 @@ void report_lyap_read(const char *path, report_lyap *l);
 
 /* The verdict's numbers, computed from v->waves and Fig. 2's points (report_waves_html.c). */
 typedef struct {
-    size_t waves;          /* realisations whose continuation was read */
-    size_t stable;         /* certified stable at every point with a spectrum */
+    size_t waves;  /* realisations whose continuation was read */
+    size_t stable; /* certified stable at every point with a spectrum */
     size_t lost, fold, hopf, real, ceases, start; /* lost stability, and how */
     double sc_min, sc_median, sc_max;             /* sigma_c over the lost ones (NaN: none) */
-    double checked_to;     /* the smallest checked_to over the stable ones */
-    size_t ring_runs;      /* Lyapunov runs that ended in the ring */
-    size_t ring_positive;  /* of them, lambda_1 - 2 se above the neutral bound */
-    size_t ring_stayed;    /* of them, runs that stayed in the ring over the whole window */
-    double l1_max, l1_max_se, neutral; /* the largest lambda_1 of a ring run, its se, and the
-                                          neutral bound ln(t2/t1)/(t2 - t1) of its window */
+    double checked_to;                            /* the smallest checked_to over the stable ones */
+    size_t ring_runs;                             /* Lyapunov runs that ended in the ring */
+    size_t ring_positive; /* of them, lambda_1 - 2 se above the neutral bound */
+    size_t ring_stayed;   /* of them, runs that stayed in the ring over the whole window */
+    double l1_max, l1_max_se, neutral;   /* the largest lambda_1 of a ring run, its se, and the
+                                            neutral bound ln(t2/t1)/(t2 - t1) of its window */
     double ring_sigma_lo, ring_sigma_hi; /* sigma range of the ring runs */
     double sigma_half;     /* Fig. 2's P(ring) crossing of 1/2 (linear between points; NaN) */
     double first_ring;     /* smallest sigma with P(ring) > 0 (NaN: none) */
