@@ -136,7 +136,7 @@ typedef struct {
 #define REPORT_CONT_POINTS 64  /* points of each of Fig. 2a's continuation curves */
 typedef struct {
     int read;               /* its JSON was parsed */
-    uint64_t seed;          /* the delay seed: Fig. 2's realisation seed - 1 */
+    uint64_t seed;          /* the delay seed: Fig. 2's realisation r is r + 1 */
     char end[16], loss[16]; /* ds_wave_cont_end_name, ds_wave_loss_name ("none": stable at
                                every point with a spectrum) */
     double sigma_c;         /* where it stops being stable; NaN when loss is "none" */
