@@ -343,13 +343,20 @@ int report_waves_figure(const char *dir, const report_values *v) {
                        .neutral = isfinite(s.neutral) ? s.neutral : 0,
                        .cont = cont,
                        .ncont = 2};
+    /* At the page's double column (REPORT_DOUBLE_IN, the aspect of ds_plot_waves's default
+     * 1800 x 2000) in the three formats: the PNG at DS_FIGURE_DPI, the SVG and PDF in points, so
+     * that its text has the page's size on paper as the other figures' (report_figure). */
+    const double w_in = REPORT_DOUBLE_IN, h_in = REPORT_DOUBLE_IN * 2000.0 / 1800.0;
+    const char *ext[] = {"png", "svg", "pdf"};
     int failed = 0;
-    const char *ext[] = {"png", "pdf"};
-    for (int e = 0; e < 2; e++) {
+    for (int e = 0; e < 3; e++) {
         size_t len = strlen(dir) + 16;
         char *path = malloc(len);
         if (!path)
             return -1;
+        double per_in = e == 0 ? DS_FIGURE_DPI : 72.0;
+        wp.width = (int)(w_in * per_in + 0.5);
+        wp.height = (int)(h_in * per_in + 0.5);
         snprintf(path, len, "%s/waves.%s", dir, ext[e]);
         failed |= ds_plot_waves(path, &wp) != DS_OK;
         free(path);
@@ -439,7 +446,7 @@ void report_waves_html(FILE *f, const report_values *v) {
         commands(f, v);
         return;
     }
-    fprintf(f, "<a href=\"waves.pdf\"><img src=\"waves.png\" alt=\"The stable solutions\"></a>\n");
+    report_figure(f, "waves", "The stable solutions", REPORT_DOUBLE_IN);
     fputs(verdict, f);
     wave_table(f, ws);
     lyap_table(f, ws);
