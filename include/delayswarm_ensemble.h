@@ -72,9 +72,12 @@ extern "C" {
  * writers) are for one thread at a time.
  */
 
-/* Bumped on any change of the plan, the signature's serialisation or the journal's format.
- * 3: the model's parameters (spec.model), extra axes, empty mu/sigma axes. */
-#define DS_SWEEP_FORMAT_VERSION 4
+/* Bumped on any change of the plan, the signature's serialisation or the journal's format, or of
+ * the runs' results for the same signature.
+ * 3: the model's parameters (spec.model), extra axes, empty mu/sigma axes.
+ * 5: the delay draws' normal quantile (AS 241, issue 29): the Gaussian and log-normal delays of
+ *    a version-4 journal or shard differ in their last bits, so they are not resumed or merged. */
+#define DS_SWEEP_FORMAT_VERSION 5
 /* Largest number of runs of one sweep (the plan keeps one record per run in memory). */
 #define DS_SWEEP_MAX_RUNS 1000000000ull
 

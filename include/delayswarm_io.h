@@ -25,8 +25,10 @@ extern "C" {
  * 3: one table of fields, the window's kind (given or automatic) through window_t1/t2.
  * 4: the delay laws' parameters and samples, asymmetric draws, self-propulsion, repulsion.
  * 5: communication graphs (and an adjacency file's matrix), time-varying delays.
- * 6: noise (strength, kind, seed) and the finite signal speed (speed, explicit, range). */
-#define DS_CHECKPOINT_VERSION 6
+ * 6: noise (strength, kind, seed) and the finite signal speed (speed, explicit, range).
+ * 7: the delay draws' normal quantile (AS 241, issue 29): drawn delays are not stored, and a
+ *    version-6 run's Gaussian and log-normal delays would be redrawn with other last bits. */
+#define DS_CHECKPOINT_VERSION 7
 
 /* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit
  * matrices), state, the whole history ring, the delayed sums, the window (given, or automatic)

@@ -6,11 +6,14 @@
  * Tail masses are formed from the upper tail function and the scaled complementary error function
  * (libcerf's erfcx), so a truncation interval far out in one tail keeps full relative precision.
  * The quantile is split into what depends on the law only (the tail masses at the bounds, formed
- * once per row of draws by quantile_run) and what depends on u.
+ * once per row of draws by quantile_run) and what depends on u: Wichura's AS 241 (ppnd.h, the
+ * library's own, no libm) at the law's cdf value of u, measured from the nearer tail, so the
+ * scalar quantile and the vectorised rows (ppnd_row.c) give the same bits on every path.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "laws.h"
+#include "ppnd.h"
 
 #include <cerf.h>
 #include <math.h>
@@ -183,46 +186,31 @@ static double tg_cdf(const ds_delay_dist *d, double tau) {
     return c < 1.0 ? c : 1.0;
 }
 
-/* The quantile's part that depends on the law only. */
+/* The quantile's part that depends on the law only: the standard normal quantile of u is
+ * sgn Phi^-1(a + u b), a + u b the law's cdf value of u measured from the nearer tail. */
 typedef struct {
-    int side; /* 1: the interval in the upper tail, -1: in the lower, 0: around the mean */
-    double qa, qb, pa, z;
+    double a, b, sgn;
 } gauss_prep;
 
 static void gauss_prepare(const ds_delay_dist *d, gauss_prep *g) {
     double al, be;
     std_bounds(d, &al, &be);
-    *g = (gauss_prep){0};
-    if (al >= 0.0) {
-        g->side = 1;
-        g->qa = ds__norm_sf(al);
-        g->qb = isinf(be) ? 0.0 : ds__norm_sf(be);
-    } else if (be <= 0.0) {
-        g->side = -1;
-        g->qa = ds__norm_sf(-al);
-        g->qb = ds__norm_sf(-be);
-    } else {
-        g->pa = ds__norm_sf(-al);
-        g->z = 1.0 - ds__norm_sf(be) - g->pa;
+    if (al >= 0.0) { /* the interval in the upper tail: masses above the bounds */
+        double qa = ds__norm_sf(al), qb = isinf(be) ? 0.0 : ds__norm_sf(be);
+        *g = (gauss_prep){qa, qb - qa, -1.0};
+    } else if (be <= 0.0) { /* in the lower tail: masses below them */
+        double qa = ds__norm_sf(-al), qb = ds__norm_sf(-be);
+        *g = (gauss_prep){qa, qb - qa, 1.0};
+    } else { /* around the mean */
+        double pa = ds__norm_sf(-al);
+        *g = (gauss_prep){pa, 1.0 - ds__norm_sf(be) - pa, 1.0};
     }
 }
 
-static double gauss_at(const ds_delay_dist *d, const gauss_prep *g, double u) {
-    double x;
-    if (g->side > 0) {
-        x = ds__norm_isf(g->qa - u * (g->qa - g->qb));
-    } else if (g->side < 0) {
-        x = -ds__norm_isf(g->qa + u * (g->qb - g->qa));
-    } else {
-        double c = g->pa + u * g->z;
-        x = c < 0.5 ? -ds__norm_isf(c) : ds__norm_isf(1.0 - c);
-    }
+static double gauss_clamp(const ds_delay_dist *d, double x) {
     double tau = d->mu + d->sigma * x;
-    if (tau < d->lower)
-        tau = d->lower;
-    if (tau > d->upper)
-        tau = d->upper;
-    return tau;
+    tau = tau < d->lower ? d->lower : tau;
+    return tau > d->upper ? d->upper : tau;
 }
 
 static double tg_quantile(const ds_delay_dist *d, double u) {
@@ -230,9 +218,10 @@ static double tg_quantile(const ds_delay_dist *d, double u) {
         return d->mu;
     gauss_prep g;
     gauss_prepare(d, &g);
-    return gauss_at(d, &g, u);
+    return gauss_clamp(d, g.sgn * ds__ppnd(g.a + u * g.b));
 }
 
+/* tg_quantile along a run: the same operations per element (ppnd_row.c), so the same bits. */
 static void tg_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
     if (d->sigma == 0.0) {
         fx_quantile_run(d, x, n);
@@ -240,8 +229,9 @@ static void tg_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
     }
     gauss_prep g;
     gauss_prepare(d, &g);
+    ds__ppnd_row(x, n, g.a, g.b, g.sgn);
     for (size_t k = 0; k < n; k++)
-        x[k] = gauss_at(d, &g, x[k]);
+        x[k] = gauss_clamp(d, x[k]);
 }
 
 /* The parameters, with the field to blame. */

@@ -3,14 +3,17 @@
  * throughout), entries of the law table (law_registry.c).
  *
  * Quantiles are formed from the nearer tail: the log-normal's through the normal quantile of u or
- * of 1 - u (exact for u > 1/2), the exponential's through log1p, the uniform's from the nearer end,
- * so inversion sampling stays exact in both tails.
+ * of 1 - u (exact for u > 1/2), the exponential's through log(1 - u) formed as Kahan's log1p with
+ * the library's own logarithm (ppnd.h: no libm, so the rows vectorise), the uniform's from the
+ * nearer end, so inversion sampling stays exact in both tails.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "laws.h"
+#include "ppnd.h"
 
 #include <math.h>
+#include <string.h>
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
@@ -118,13 +121,15 @@ static double ln_cdf(const ds_delay_dist *d, double t) {
     return z <= 0.0 ? ds__norm_sf(-z) : 1.0 - ds__norm_sf(z);
 }
 
-/* The standard normal quantile of u from the nearer tail. */
-static double norm_quantile(double u) {
-    return u < 0.5 ? -ds__norm_isf(u) : ds__norm_isf(1.0 - u);
+static double ln_quantile(const ds_delay_dist *d, double u) {
+    return d->shift + exp(d->m + d->s * ds__ppnd(u));
 }
 
-static double ln_quantile(const ds_delay_dist *d, double u) {
-    return d->shift + exp(d->m + d->s * norm_quantile(u));
+/* ln_quantile along a run: the same operations per element (ppnd_row.c: a + u b = 0 + u 1 = u). */
+static void ln_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
+    ds__ppnd_row(x, n, 0.0, 1.0, 1.0);
+    for (size_t k = 0; k < n; k++)
+        x[k] = d->shift + exp(d->m + d->s * x[k]);
 }
 
 static double ln_mean(const ds_delay_dist *d) {
@@ -173,8 +178,8 @@ static double ln_bound(const ds_delay_dist *d, double draws) {
     return ds__law_tail_bound(&ds__law_lognormal, d, draws);
 }
 
-const ds__law ds__law_lognormal = {ln_pdf,   ln_cdf,  ln_quantile, ln_mean, ln_variance,
-                                   ln_check, ln_cell, ln_bound,    NULL};
+const ds__law ds__law_lognormal = {ln_pdf,   ln_cdf,  ln_quantile, ln_mean,        ln_variance,
+                                   ln_check, ln_cell, ln_bound,    ln_quantile_run};
 
 /* ---------------------------------------------------------------- shifted exponential */
 
@@ -188,8 +193,26 @@ static double ex_cdf(const ds_delay_dist *d, double t) {
     return x > 0.0 ? -expm1(-x / d->mean) : 0.0;
 }
 
+/* log(1 - u) from the library's own logarithm (ppnd.h), the same bits on every path. */
 static double ex_quantile(const ds_delay_dist *d, double u) {
-    return d->shift - d->mean * log1p(-u);
+    return d->shift - d->mean * ds__log1m(u);
+}
+
+/* ex_quantile along a run, in chunks: ds__log1m's main branch for every element (no branch: it
+ * vectorises), then the u <= 2^-54 (1 - u rounds to 1) again; the same operations per element. */
+static void ex_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
+    const double shift = d->shift, mean = d->mean;
+    double u[256];
+    for (size_t k0 = 0; k0 < n; k0 += 256) {
+        size_t m = n - k0 < 256 ? n - k0 : 256;
+        double *y = x + k0;
+        memcpy(u, y, m * sizeof *u);
+        for (size_t k = 0; k < m; k++)
+            y[k] = shift - mean * ds__log1m_main(u[k]);
+        for (size_t k = 0; k < m; k++)
+            if (1.0 - u[k] == 1.0)
+                y[k] = shift - mean * ds__log1m(u[k]);
+    }
 }
 
 static double ex_mean(const ds_delay_dist *d) {
@@ -243,5 +266,5 @@ static double ex_bound(const ds_delay_dist *d, double draws) {
     return ds__law_tail_bound(&ds__law_exponential, d, draws);
 }
 
-const ds__law ds__law_exponential = {ex_pdf,   ex_cdf,  ex_quantile, ex_mean, ex_variance,
-                                     ex_check, ex_cell, ex_bound,    NULL};
+const ds__law ds__law_exponential = {ex_pdf,   ex_cdf,  ex_quantile, ex_mean,        ex_variance,
+                                     ex_check, ex_cell, ex_bound,    ex_quantile_run};

@@ -1,0 +1,209 @@
+/*
+ * test_draws.c - the delay sampler (issue 29): AS 241's normal quantile (src/model/ppnd.h) against
+ * an independent oracle, the erfc-based Halley inversion ds__norm_isf (libm's erfc, a different
+ * algorithm), over the whole of (0, 1) from 1e-300 to 1 - 2^-53, and at subnormal p against
+ * mpmath's values (where erfc loses its digits); the library's own logarithm
+ * against libm's; and 10^6 draws of every law along rows (ds__delay_row, what the set-up and the
+ * regenerated stencils call) against the law's cdf (Kolmogorov-Smirnov at level 0.001) and its
+ * exact moments (within 5 standard errors), with the rows bit for bit the one-at-a-time sampler on
+ * every instruction-set path.
+ *
+ * Tolerances. ppnd: 48 u |x| (ppnd.h derives 40 u for the evaluation and the approximation) plus
+ * the oracle's error: Halley stops on a step <= 1e-16 (1 + |x|), after which the error is the
+ * residual's, |dQ| / phi(x) with |dQ| <= 2 u Q(x) (erfc's and p's roundings), and Q / phi <=
+ * min(1.26, 1/|x|): 2.6 u absolute; so |ppnd - oracle| <= 48 u |x| + 1e-16 (1 + |x|) + 3 u. log:
+ * 4 u (ppnd.h) + libm's 1 u: 5 u relative.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include "laws.h"
+#include "ppnd.h"
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define U 0x1p-53
+
+/* The oracle's quantile of p from the nearer tail (1 - p exact for p >= 1/2). */
+static double oracle(double p) {
+    return p < 0.5 ? -ds__norm_isf(p) : ds__norm_isf(1.0 - p);
+}
+
+static void check_ppnd(uint64_t *rs) {
+    double worst = 0.0, at = 0.0;
+    size_t n = 0;
+    for (int k = 0; k <= 60000; k++) { /* log-spaced over [1e-300, 1/2], then mirrored */
+        double p = pow(10.0, -300.0 + 300.0 * k / 60000.0 - log10(2.0) * (k == 60000));
+        double ps[3] = {p, 1.0 - p, tu_uniform(rs)};
+        for (int s = 0; s < 3; s++) {
+            double q = ps[s];
+            if (!(q > 0.0 && q < 1.0))
+                continue;
+            double x = ds__ppnd(q), r = oracle(q);
+            double tol = 48.0 * U * fabs(r) + 1e-16 * (1.0 + fabs(r)) + 3.0 * U;
+            double e = fabs(x - r) / tol;
+            n++;
+            if (e > worst) {
+                worst = e;
+                at = q;
+            }
+        }
+    }
+    double ends[2] = {0x1p-1022, 1.0 - 0x1p-53};
+    for (int s = 0; s < 2; s++) {
+        double x = ds__ppnd(ends[s]), r = oracle(ends[s]);
+        double e = fabs(x - r) / (48.0 * U * fabs(r) + 1e-16 * (1.0 + fabs(r)) + 3.0 * U);
+        if (e > worst) {
+            worst = e;
+            at = ends[s];
+        }
+    }
+    /* Subnormal p, where erfc (and so the oracle) loses digits: the quantiles of 2^-e to 25
+     * digits from mpmath (50 digits, findroot on log(erfc(-x / sqrt 2) / 2) = log p). */
+    const double sub_e[4] = {1074, 1060, 1040, 1023};
+    const double sub_x[4] = {-38.46740561714434625078436, -38.21447827207490965541691,
+                             -37.85022577227168299851528, -37.5378360955760527312435};
+    for (int s = 0; s < 4; s++) {
+        double p = ldexp(1.0, -(int)sub_e[s]), x = ds__ppnd(p);
+        double e = fabs(x - sub_x[s]) / (48.0 * U * fabs(sub_x[s]));
+        if (e > worst) {
+            worst = e;
+            at = p;
+        }
+    }
+    tu_check(worst <= 1.0, "AS 241 quantile within its bound of the erfc oracle over (0, 1)",
+             "worst %.3g of the bound at p = %.17g", worst, at);
+    printf("# ppnd: %zu points, worst error %.3f of the bound (at p = %.3g)\n", n, worst, at);
+    tu_check(isnan(ds__ppnd(0.0)) && isnan(ds__ppnd(1.0)) && isnan(ds__ppnd(NAN)),
+             "AS 241 quantile: NaN outside (0, 1)", "not NaN");
+}
+
+static void check_log(uint64_t *rs) {
+    double worst = 0.0, at = 0.0;
+    for (int k = 0; k < 200000; k++) {
+        /* every binade from the subnormals up, and [1/2, 2] densely (near 1: m close to 1) */
+        double x = k % 2 ? ldexp(0.5 + tu_uniform(rs), (int)(tu_uniform(rs) * 2100.0) - 1075)
+                         : 0.5 + 1.5 * tu_uniform(rs);
+        if (!(x > 0.0))
+            continue;
+        double l = log(x), e = fabs(ds__log_pos(x) - l) / (5.0 * U * fabs(l));
+        if (l != 0.0 && e > worst) {
+            worst = e;
+            at = x;
+        }
+    }
+    tu_check(worst <= 1.0 && ds__log_pos(1.0) == 0.0, "own log within 5 ulp of libm's",
+             "worst %.3g of the bound at x = %.17g", worst, at);
+}
+
+/* The draws are by inversion, so the KS statistic against an exact cdf is the uniforms' own (the
+ * same for every law, up to the quantile's and the cdf's rounding): the test checks that the
+ * uniforms are uniform and that cdf(quantile(u)) = u over the whole sample, law by law. */
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* 10^6 draws per law; 10^5 for gamma and the mixture, whose exact quantiles are Newton iterations
+ * (0.6 and 7 us a draw, bench_draws), unless DS_DRAWS_FULL is set (then 10^6 for them too). */
+#define ND 1000000
+
+/* KS statistic of sorted x against d's cdf (continuous laws). */
+static double ks_stat(const ds_delay_dist *d, const double *x, size_t n) {
+    double dmax = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double F = ds_delay_dist_cdf(d, x[i]);
+        dmax = fmax(dmax, fmax(fabs((double)(i + 1) / (double)n - F), fabs(F - (double)i / n)));
+    }
+    return dmax;
+}
+
+/* 10^6 draws of d along one row (links (i, 0), i = 1 ... 10^6): moments within 5 standard errors,
+ * KS at level 0.001 (Stephens' critical value, as test_laws.c), the row against the one-at-a-time
+ * sampler (the first 3000 links) on every instruction-set path. */
+static void check_law(const char *name, const ds_delay_dist *d, double *x, size_t nd) {
+    char what[200];
+    int same = 1;
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__cpu_force_isa(isa))
+            continue;
+        ds__delay_row(d, 77, 0, 0, 0, 1, 3000, x);
+        for (size_t k = 0; k < 3000; k++)
+            same &= x[k] == ds_delay_dist_sample_pair(d, 77, k + 1, 0);
+    }
+    ds__cpu_force_isa(-1);
+    snprintf(what, sizeof what, "%s: rows bit for bit the sampler on every path", name);
+    tu_check(same, what, "differ");
+    ds__delay_row(d, 77, 0, 0, 0, 1, nd, x);
+    double s = 0.0;
+    for (size_t k = 0; k < nd; k++)
+        s += x[k];
+    double mean = s / nd, m2 = 0.0, m4 = 0.0;
+    for (size_t k = 0; k < nd; k++) {
+        double e = x[k] - mean;
+        m2 += e * e;
+        m4 += e * e * e * e;
+    }
+    m2 /= nd - 1;
+    m4 /= nd;
+    double em = ds_delay_dist_mean(d), ev = ds_delay_dist_variance(d);
+    snprintf(what, sizeof what, "%s: %zu draws, mean and variance within 5 standard errors", name,
+             nd);
+    tu_check(fabs(mean - em) <= 5.0 * sqrt(ev / nd) &&
+                 fabs(m2 - ev) <= 5.0 * sqrt((m4 - m2 * m2) / nd),
+             what, "mean %.8g vs %.8g, variance %.8g vs %.8g", mean, em, m2, ev);
+    qsort(x, nd, sizeof *x, cmp_double);
+    double D = ks_stat(d, x, nd), r = sqrt((double)nd);
+    double crit = sqrt(-0.5 * log(0.0005)) / (r + 0.12 + 0.11 / r);
+    snprintf(what, sizeof what, "%s: %zu draws, Kolmogorov-Smirnov at level 0.001", name, nd);
+    tu_check(D <= crit, what, "D = %.6f > %.6f", D, crit);
+    printf("# %s: mean %.8f (exact %.8f), variance %.8f (exact %.8f), KS D = %.6f (critical "
+           "%.6f)\n",
+           name, mean, em, m2, ev, D, crit);
+}
+
+static const double emp_x[] = {1.0, 1.12, 1.3,  1.31, 1.45, 1.6, 1.7,  1.7, 1.82, 1.9, 2.0, 2.05,
+                               2.1, 2.2,  2.25, 2.3,  2.4,  2.5, 2.55, 2.6, 2.7,  2.8, 3.0, 3.4};
+
+int main(void) {
+    uint64_t rs = tu_seed();
+    check_ppnd(&rs);
+    check_log(&rs);
+    double *x = malloc(ND * sizeof *x);
+    if (!tu_check(x != NULL, "allocation", "no memory"))
+        return tu_finish();
+    size_t slow = getenv("DS_DRAWS_FULL") ? ND : ND / 10;
+    ds_delay_dist d = ds_delay_dist_default();
+    d.sigma = 0.15; /* the paper's: mu 2, truncated to [0, inf) */
+    check_law("Gaussian mu 2, sigma 0.15 on [0, inf)", &d, x, ND);
+    d.sigma = 0.5;
+    d.lower = 1.0;
+    d.upper = 2.2;
+    check_law("Gaussian mu 2, sigma 0.5 on [1, 2.2]", &d, x, ND);
+    d.lower = 3.0; /* the interval in the upper tail */
+    d.upper = INFINITY;
+    check_law("Gaussian mu 2, sigma 0.5 on [3, inf)", &d, x, ND);
+    d.lower = 0.0; /* in the lower tail */
+    d.upper = 0.8;
+    check_law("Gaussian mu 2, sigma 0.5 on [0, 0.8]", &d, x, ND);
+    d = ds_delay_dist_default();
+    d.kind = DS_DELAY_UNIFORM;
+    check_law("uniform [1, 3]", &d, x, ND);
+    d.kind = DS_DELAY_GAMMA;
+    check_law("gamma shape 4, scale 0.5", &d, x, slow);
+    d.kind = DS_DELAY_LOGNORMAL;
+    check_law("lognormal log 2, 0.25", &d, x, ND);
+    d.kind = DS_DELAY_EXPONENTIAL;
+    check_law("exponential mean 2", &d, x, ND);
+    d.kind = DS_DELAY_MIXTURE;
+    check_law("mixture 0.5 N(1, 0.1) + 0.5 N(3, 0.1)", &d, x, slow);
+    d.kind = DS_DELAY_EMPIRICAL;
+    d.samples = emp_x;
+    d.nsamples = sizeof emp_x / sizeof emp_x[0];
+    check_law("empirical (24 samples, a tie)", &d, x, ND);
+    free(x);
+    return tu_finish();
+}
