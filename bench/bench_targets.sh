@@ -9,16 +9,21 @@
 # runs), user + system CPU seconds, the largest resident set, and the target's verdict. The
 # kernels' own benchmarks (ns per pair-step) are bench_kernel, bench_regen, bench_corners,
 # bench_step and bench_mpi.sh; docs/benchmarks.md tabulates them all.
-# Usage: bench/bench_targets.sh [experiment|fixed|uniform|gauss|all] [build-dir]
+# Issue 29 adds two: `draws`, ns per delay draw along a row for every law (bench_draws, one
+# thread's CPU time; target <= 5 ns), and `setup`, the set-up of N = 10,000 with the truncated
+# Gaussian (mu 2, sigma 0.15) on 1 and 2 threads and on 1 and 2 MPI ranks of one thread (wall
+# time of `simulate --t-end 0.16` less the integration's wall_time; target <= 1.5 s on 2 cores
+# and >= 1.8x from 1 to 2).
+# Usage: bench/bench_targets.sh [experiment|fixed|uniform|gauss|draws|setup|all] [build-dir]
 #   default: all but gauss.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 what=${1:-default}
 build=${2:-$here/../build}
 case $what in
-experiment | fixed | uniform | gauss | default | all) ;;
+experiment | fixed | uniform | gauss | draws | setup | default | all) ;;
 *)
-  echo "usage: bench_targets.sh [experiment|fixed|uniform|gauss|all] [build-dir]" >&2
+  echo "usage: bench_targets.sh [experiment|fixed|uniform|gauss|draws|setup|all] [build-dir]" >&2
   exit 2
   ;;
 esac
@@ -55,7 +60,34 @@ big() { # one time unit of N = 100,000 with the given delay options
     --checkpoint "$tmp/big.ckpt" --checkpoint-every 0.5 --json
 }
 
+# The set-up of N = 10,000 with the paper's Gaussian: label, then the launcher (empty or mpirun).
+setup() {
+  local label=$1 threads=$2
+  shift 2
+  /usr/bin/time -f "%e" -o "$tmp/stime" "$@" "$cli" simulate -N 10000 --sigma 0.15 --t-end 0.16 \
+    --threads "$threads" --json --quiet >"$tmp/s.json" 2>"$tmp/err" || {
+    echo "$label: failed: $(tail -2 "$tmp/err")"
+    return
+  }
+  local integ
+  integ=$(sed -n 's/.*"wall_time": *\([0-9.e+-]*\).*/\1/p' "$tmp/s.json" | head -1)
+  awk -v l="$label" -v i="$integ" '{ printf "%-30s %8.2f  %13.2f  set-up %.2f s (total less integration)\n", l, $1, i, $1 - i }' "$tmp/stime"
+}
+
 case $what in
+draws | all)
+  echo "# ns per delay draw along a row, one thread (target <= 5 ns):"
+  "$build/bench_draws" 1000000 3
+  ;;&
+setup | default | all)
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  setup "set-up N = 10^4 Gaussian, 1 thread" 1
+  setup "set-up N = 10^4 Gaussian, 2 threads" 2
+  if command -v mpirun >/dev/null; then
+    setup "set-up N = 10^4 Gaussian, mpirun -n 1" 1 mpirun -n 1
+    setup "set-up N = 10^4 Gaussian, mpirun -n 2" 1 mpirun -n 2
+  fi
+  ;;&
 experiment | default | all)
   measure "10,000 runs (sweep, 2 cores)" 100 0 "$cli" sweep --sigma 0:0.5:100 -R 100 \
     --output "$tmp/fig2.h5" --csv "$tmp/fig2.csv" --force --quiet

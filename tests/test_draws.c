@@ -165,6 +165,59 @@ static void check_law(const char *name, const ds_delay_dist *d, double *x, size_
            name, mean, em, m2, ev, D, crit);
 }
 
+/* The set-up (issue 29 item 2) on 1, 2 and 3 threads, stored and regenerated stencils, symmetric
+ * and directed Gaussian draws, a linear history: the same mean delay (against the sum of the
+ * one-at-a-time sampler in the set-up's order: rows j, links i != j in increasing i) and the same
+ * state after 32 steps, bit for bit. */
+static void check_setup_threads(void) {
+    for (int asym = 0; asym < 2; asym++)
+        for (int regen = 0; regen < 2; regen++) {
+            ds_params p = ds_params_default();
+            p.n = 300;
+            p.delay.sigma = 0.3;
+            p.asymmetric_draws = asym;
+            p.history = DS_HISTORY_LINEAR;
+            p.stencils = regen ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED;
+            double ref[1200], got[1200], mean0 = 0.0;
+            int same = 1;
+            for (int th = 1; th <= 3; th++) {
+                p.threads = th;
+                ds_swarm *s = NULL;
+                ds_stop_reason why;
+                if (ds_swarm_create(&p, &s) != DS_OK ||
+                    ds_swarm_integrate(s, 32 * p.dt, NULL, NULL, &why) != DS_OK) {
+                    same = 0;
+                    ds_swarm_free(s);
+                    break;
+                }
+                ds_swarm_positions(s, th == 1 ? ref : got);
+                ds_swarm_velocities(s, (th == 1 ? ref : got) + 600);
+                double m = ds_swarm_delay_mean(s);
+                if (th == 1)
+                    mean0 = m;
+                else
+                    same &= !memcmp(ref, got, sizeof ref) && m == mean0;
+                ds_swarm_free(s);
+            }
+            double sum = 0.0;
+            for (size_t j = 0; j < p.n; j++) {
+                double r = 0.0;
+                for (size_t i = asym ? 0 : j + 1; i < p.n; i++)
+                    if (i != j)
+                        r += asym ? ds_delay_dist_sample_directed(&p.delay, p.delay_seed, i, j)
+                                  : ds_delay_dist_sample_pair(&p.delay, p.delay_seed, i, j);
+                sum += r;
+            }
+            double links = asym ? 300.0 * 299.0 : 0.5 * 300.0 * 299.0;
+            char what[160];
+            snprintf(what, sizeof what,
+                     "set-up on 1, 2, 3 threads (%s draws, %s stencils): same bits, mean delay",
+                     asym ? "directed" : "symmetric", regen ? "regenerated" : "stored");
+            tu_check(same && mean0 == sum / links, what, "same %d, mean %.17g vs %.17g", same,
+                     mean0, sum / links);
+        }
+}
+
 static const double emp_x[] = {1.0, 1.12, 1.3,  1.31, 1.45, 1.6, 1.7,  1.7, 1.82, 1.9, 2.0, 2.05,
                                2.1, 2.2,  2.25, 2.3,  2.4,  2.5, 2.55, 2.6, 2.7,  2.8, 3.0, 3.4};
 
@@ -172,6 +225,7 @@ int main(void) {
     uint64_t rs = tu_seed();
     check_ppnd(&rs);
     check_log(&rs);
+    check_setup_threads();
     double *x = malloc(ND * sizeof *x);
     if (!tu_check(x != NULL, "allocation", "no memory"))
         return tu_finish();

@@ -260,10 +260,12 @@ ds__cancel ds__setup_cancel(void);
 ds__cancel ds__setup_cancel_set(ds__cancel c); /* this thread's; returns the previous one */
 int ds__cancel_poll(const ds__cancel *c, int *stop);
 /* ds__pairs_init with the delays read along rows through tau_row (NULL: tau pair by pair): the
- * same stencils, faster. DS_ERR_INTERRUPTED when ds__setup_cancel's callback asks. */
+ * same stencils, faster, on `threads` OpenMP threads (<= 0: OpenMP's default; the stencils do not
+ * depend on it). DS_ERR_INTERRUPTED when ds__setup_cancel's callback asks. */
 ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
                               double (*tau)(const void *ctx, size_t i, size_t j),
-                              ds__tau_row_fn *tau_row, const void *ctx, double *rowsum);
+                              ds__tau_row_fn *tau_row, const void *ctx, double *rowsum,
+                              int threads);
 void ds__pairs_release(ds__pairs *pp);
 /* Frees pp's arrays (stencils, rows, chunks, sums, short, zero and tile lists; pairs_layout.c),
  * not its regeneration or split, and sets them NULL. */

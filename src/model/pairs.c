@@ -148,12 +148,13 @@ static ds_status build_tiles(ds__pairs *pp) {
 ds_status ds__pairs_init(ds__pairs *pp, size_t n, double dt, int symmetric,
                          double (*tau)(const void *ctx, size_t i, size_t j), const void *ctx,
                          double *rowsum) {
-    return ds__pairs_init_rows(pp, n, dt, symmetric, tau, NULL, ctx, rowsum);
+    return ds__pairs_init_rows(pp, n, dt, symmetric, tau, NULL, ctx, rowsum, 0);
 }
 
 ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
                               double (*tau)(const void *ctx, size_t i, size_t j),
-                              ds__tau_row_fn *tau_row, const void *ctx, double *rowsum) {
+                              ds__tau_row_fn *tau_row, const void *ctx, double *rowsum,
+                              int threads) {
     ds_status st = DS_ERR_NOMEM;
     double smax = 0.0;
     memset(pp, 0, sizeof *pp);
@@ -174,14 +175,17 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
         p += n - 1 - j;
     }
     pp->row_start[n] = p;
-    /* Sampling a delay costs far more than a pair-step (2 ns along a row for the uniform law,
-     * about 0.1 us for the Gaussian), so rows are filled in parallel; each stencil depends only
-     * on its pair. */
+    /* Sampling a delay costs more than a pair-step (2 ns along a row for the uniform law, about
+     * 5 ns for the Gaussian, bench_draws), so rows are filled in parallel; each stencil depends
+     * only on its pair. */
     int bad = 0; /* a NaN or negative stencil, which the maximum would not show */
     /* Polled at every row: a row of N = 1e5 Gaussian delays takes about 10 ms. */
     const ds__cancel cancel = ds__setup_cancel();
     int stop = 0;
-#pragma omp parallel for schedule(dynamic, 16) reduction(max : smax) reduction(| : bad)
+    const int nt = (int)ds__chunks_team(n, threads); /* the run's threads, not OpenMP's default */
+    /* clang-format off */
+#pragma omp parallel for schedule(dynamic, 16) num_threads(nt) reduction(max: smax) reduction(|: bad)
+    /* clang-format on */
     for (size_t j = 0; j < n; j++) {
         if (ds__cancel_poll(&cancel, &stop))
             continue;

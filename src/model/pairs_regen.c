@@ -296,8 +296,9 @@ static void scan_chunk(void *ctx, size_t c, int t) {
 /* Rows [r0, r1): the largest stencil, the row sums and the short directed pairs (collected per
  * thread, appended to all in thread order; their order is fixed by the sort of short_lists). */
 static void scan_rows(const ds__pairs *pp, size_t r0, size_t r1, double first, double *rowsum,
-                      scan_res *res, short_vec *all) {
-    const size_t nc = (r1 - r0 + SCAN_ROWS - 1) / SCAN_ROWS, team = ds__chunks_team(nc ? nc : 1, 0);
+                      scan_res *res, short_vec *all, int threads) {
+    const size_t nc = (r1 - r0 + SCAN_ROWS - 1) / SCAN_ROWS;
+    const size_t team = ds__chunks_team(nc ? nc : 1, threads);
     int stop = 0;
     scan_ctx k = {pp,
                   r0,
@@ -396,9 +397,9 @@ static ds_status unpack(const unsigned char *b, size_t total, double *rowsum, sc
 
 /* The pass split by rows across the processes of sc, merged through its gather. */
 static ds_status split_scan(const ds__pairs *pp, const ds__scan_split *sc, double first,
-                            double *rowsum, scan_res *res, short_vec *all) {
+                            double *rowsum, scan_res *res, short_vec *all, int threads) {
     size_t r0 = split_row(pp, sc->rank, sc->size), r1 = split_row(pp, sc->rank + 1, sc->size);
-    scan_rows(pp, r0, r1, first, rowsum, res, all);
+    scan_rows(pp, r0, r1, first, rowsum, res, all, threads);
     size_t bytes = 0, total = 0;
     unsigned char *mine = pack(res, r0, r1, rowsum, all, &bytes);
     scan_hdr failed = {.res = {.nomem = 1}}; /* every process must take part: say it instead */
@@ -445,9 +446,9 @@ ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric
     scan_res res;
     ds_status st = DS_OK;
     if (sc && sc->size > 1)
-        st = split_scan(pp, sc, first, rowsum, &res, &all);
+        st = split_scan(pp, sc, first, rowsum, &res, &all, threads);
     else
-        scan_rows(pp, 0, n, first, rowsum, &res, &all);
+        scan_rows(pp, 0, n, first, rowsum, &res, &all, threads);
     if (st == DS_OK && res.nomem)
         st = DS_ERR_NOMEM;
     if (st == DS_OK && res.interrupted)

@@ -66,29 +66,38 @@ void ds_swarm_free(ds_swarm *s) {
     free(s);
 }
 
-static void fill_history(ds_swarm *s, const ds_params *p) {
-    const size_t n = s->n, L = s->pairs.L, stride = 4 * L;
-    for (size_t i = 0; i < n; i++) {
-        double *h = s->hist + i * stride;
-        for (size_t back = 0; back < L; back++) {
-            /* Index -back lives in slot (-back) mod L. */
-            size_t slot = (L - back % L) % L;
-            double t = -(double)back * p->dt, xy[2];
-            if (back == 0 || p->history == DS_HISTORY_CONSTANT) {
-                xy[0] = s->r[2 * i];
-                xy[1] = s->r[2 * i + 1];
-            } else if (p->history == DS_HISTORY_LINEAR) {
-                xy[0] = s->r[2 * i] + t * s->v[2 * i];
-                xy[1] = s->r[2 * i + 1] + t * s->v[2 * i + 1];
-            } else if (p->history == DS_HISTORY_ZERO) {
-                xy[0] = xy[1] = 0.0;
-            } else {
-                p->history_fn(p->history_ctx, i, t, xy);
-            }
-            h[2 * slot] = h[2 * (slot + L)] = xy[0];
-            h[2 * slot + 1] = h[2 * (slot + L) + 1] = xy[1];
+/* One agent's past (every slot of its ring). */
+static void fill_agent(ds_swarm *s, const ds_params *p, size_t i) {
+    const size_t L = s->pairs.L, stride = 4 * L;
+    double *h = s->hist + i * stride;
+    for (size_t back = 0; back < L; back++) {
+        /* Index -back lives in slot (-back) mod L. */
+        size_t slot = (L - back % L) % L;
+        double t = -(double)back * p->dt, xy[2];
+        if (back == 0 || p->history == DS_HISTORY_CONSTANT) {
+            xy[0] = s->r[2 * i];
+            xy[1] = s->r[2 * i + 1];
+        } else if (p->history == DS_HISTORY_LINEAR) {
+            xy[0] = s->r[2 * i] + t * s->v[2 * i];
+            xy[1] = s->r[2 * i + 1] + t * s->v[2 * i + 1];
+        } else if (p->history == DS_HISTORY_ZERO) {
+            xy[0] = xy[1] = 0.0;
+        } else {
+            p->history_fn(p->history_ctx, i, t, xy);
         }
+        h[2 * slot] = h[2 * (slot + L)] = xy[0];
+        h[2 * slot + 1] = h[2 * (slot + L) + 1] = xy[1];
     }
+}
+
+/* Every agent's past, on the run's threads (a ring of N x 4L doubles: 100 MB at N = 10^4, a
+ * share of the set-up); a user's history function is called from one thread, in agent order. */
+static void fill_history(ds_swarm *s, const ds_params *p) {
+    const size_t n = s->n;
+    const int nt = p->history == DS_HISTORY_CALLBACK ? 1 : (int)ds__chunks_team(n, p->threads);
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
+    for (size_t i = 0; i < n; i++)
+        fill_agent(s, p, i);
 }
 
 /* The ring of n * 4L doubles (8 of slack: the AVX-512 kernel's masked loads span past the last
@@ -118,15 +127,33 @@ static ds_status alloc_state(ds_swarm *s) {
 /* Sample mean of the delays: one partial sum per row, then the rows added in order, so the bits
  * do not depend on threads. Symmetric delays need each unordered pair once, and ds__pairs_init
  * summed those rows while sampling; asymmetric ones come from the matrix. */
-static double delay_mean(const tau_ctx *tc, size_t n, int symmetric, double *rowsum) {
-    if (!symmetric)
-        for (size_t j = 0; j < n; j++) {
-            double r = 0.0;
-            for (size_t i = 0; i < n; i++)
-                if (i != j)
-                    r += tau_of(tc, i, j);
-            rowsum[j] = r;
+/* The mean delay over the links. Directed links: every row's sum from its row of delays
+ * (tau_row_of, the same values as tau_of; the link from j to itself is 0, and r + 0 = r), on the
+ * run's threads, each row summed in agent order as before (the diagonal adds +0, which changes no
+ * sum of delays >= 0); the rows in order after. */
+static double delay_mean(const tau_ctx *tc, size_t n, int symmetric, double *rowsum, int threads) {
+    if (!symmetric) {
+        const int nt = (int)ds__chunks_team(n, threads);
+#pragma omp parallel num_threads(nt) if (nt > 1)
+        {
+            double *row = malloc(n * sizeof *row); /* NULL: the links one at a time */
+#pragma omp for schedule(dynamic, 16)
+            for (size_t j = 0; j < n; j++) {
+                double r = 0.0;
+                if (row) {
+                    tau_row_of(tc, j, 0, n, 0, row);
+                    for (size_t i = 0; i < n; i++)
+                        r += i != j ? row[i] : 0.0;
+                } else {
+                    for (size_t i = 0; i < n; i++)
+                        if (i != j)
+                            r += tau_of(tc, i, j);
+                }
+                rowsum[j] = r;
+            }
+            free(row);
         }
+    }
     double sum = 0.0;
     for (size_t j = 0; j < n; j++)
         sum += rowsum[j];
@@ -272,13 +299,13 @@ static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out)
                                              tc, rowsum, p->threads,
                                              sc.size > 1 && sc.gather ? &sc : NULL)
                       : ds__pairs_init_rows(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of,
-                                            tc, rowsum)) != DS_OK ||
+                                            tc, rowsum, p->threads)) != DS_OK ||
           (st = ds__pairs_partial_reserve(&s->pairs, p->threads)) != DS_OK)) ||
         (st = ds__couplings_create(s, p)) != DS_OK || (st = coupling_init(s)) != DS_OK ||
         (st = alloc_state(s)) != DS_OK)
         goto cleanup;
     if (p->graph == DS_GRAPH_ALL)
-        s->delay_mean = delay_mean(tc, p->n, symmetric, rowsum);
+        s->delay_mean = delay_mean(tc, p->n, symmetric, rowsum, p->threads);
     initial_state(s, p);
     fill_history(s, p);
     /* A split swarm's first sum is split too (ds_swarm_create_split). */
