@@ -377,10 +377,15 @@ static void lognormal_roots(void) {
         ds_char_eq_count_zeros(&p.delay, p.a, 1e-7, r.bound + 1.0, r.bound + 1.0, &w);
         char name[200];
         if (c == 2) { /* every nontrivial root lies left of Re = 0: none to report */
+            /* The trivial root lambda = 0 within the transform's error: D(0) = a (1 - L(0)) with
+             * |1 - L(0)| <= 1e-14 of int |f| = 1, so |lambda| <= a 1e-14 / |D'(0)| (D'(0) = a
+             * E[tau] - 1 = 0.119 here) plus Newton's stop 1e-14: 1e-13 (it was 0 exactly with
+             * libm's log-normal quantile, 5.6e-16 with AS 241's: rounding). */
             tu_check(st == DS_OK && r.count == 0 && r.unstable == 0 && w == 0 && r.re_min == 0.0 &&
-                         r.trivial == 0.0,
+                         cabs(r.trivial) <= 1e-13,
                      "log-normal, a = 1: stable, no root with Re >= 0 but lambda = 0, counted 0",
-                     "st %d count %zu unstable %d winding %d", st, r.count, r.unstable, w);
+                     "st %d count %zu unstable %d winding %d trivial %g", st, r.count, r.unstable,
+                     w, cabs(r.trivial));
             continue;
         }
         double _Complex z = c == 0 ? 0.1336 + 2.1885 * I : 0.3175 + 2.5094 * I, L, dL, D = 1.0;
