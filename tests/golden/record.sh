@@ -3,6 +3,10 @@
 # the build before the restructuring of issue 10 (2026-12-15) and never re-recorded for a change
 # that must not alter results: `bash tests/golden/record.sh build/delayswarm tests/golden`.
 # Each command is a default-model output whose bits must not change; wall times are dropped.
+# Re-recorded once on 2026-12-24 for a change that alters results on purpose: the delay draws'
+# AS 241 quantile (issue 29), which moves the Gaussian delays by a few ulps; only the outputs with
+# drawn delays were replaced (simulate_final.csv, simulate.json, sweep_runs.csv,
+# sweep_points.csv, continue.csv, attractors.json), in one commit that gives the largest change.
 set -euo pipefail
 CLI=${1:-build/delayswarm}
 OUT=${2:-tests/golden}
