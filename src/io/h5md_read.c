@@ -185,7 +185,7 @@ ds_status ds_trajectory_param(const ds_trajectory *t, const char *name, double *
 /* Reads a whole dataset of doubles of rank 1 (frames) or 2 (frames x dim) with frames rows. */
 ds_status ds_trajectory_series(const ds_trajectory *t, const char *name, double *out, size_t max,
                                size_t *dim) {
-    char path[160];
+    char path[160], group[160];
     hsize_t dims[2] = {0, 1};
     hid_t d = -1;
     ds__h5_quiet g;
@@ -194,8 +194,13 @@ ds_status ds_trajectory_series(const ds_trajectory *t, const char *name, double 
     if (t == NULL || name == NULL || dim == NULL || strchr(name, '/') ||
         snprintf(path, sizeof path, "/observables/%s/value", name) >= (int)sizeof path)
         return DS_ERR_INVALID;
+    snprintf(group, sizeof group, "/observables/%s", name);
     ds__h5_quiet_begin(&g);
+    /* Each link of the path in turn: H5Lexists fails (< 0) on a path whose intermediate group is
+     * absent, which is an absent series, not a failed read. */
     htri_t have = H5Lexists(t->file, "/observables", H5P_DEFAULT);
+    if (have > 0)
+        have = H5Lexists(t->file, group, H5P_DEFAULT);
     if (have > 0)
         have = H5Lexists(t->file, path, H5P_DEFAULT);
     if (have <= 0) { /* a failed look-up is not an absent series */
