@@ -369,13 +369,14 @@ int cmd_attractors(int argc, char **argv) {
     if (!runs)
         return cli_runtime_error("out of memory");
     rc = search(&o, runs, &rot, &ring, &nruns);
-    if (!rc) {
-        report(&o, rot, ring, nruns);
-        if (o.r.plot)
-            rc = draw(&o, rot, ring, &runs[0]);
-    }
+    if (!rc && o.r.plot)
+        rc = draw(&o, rot, ring, &runs[0]);
     if (!rc && o.r.json)
         write_json(&o, runs, nruns, rot, ring, cli_wall_time() - t0);
+    /* The outcome note after the outputs, and only when they were written: a standard output
+     * that failed (/dev/full) is then the command's one line (main's close_stdout, issue 30). */
+    if (!rc && fflush(stdout) == 0 && !ferror(stdout))
+        report(&o, rot, ring, nruns);
     for (size_t i = 0; i < o.max_seeds; i++)
         run_release(&runs[i]);
     free(runs);

@@ -316,6 +316,16 @@ rc=$?
   ok "attractors: one state within the budget is said on stderr and in JSON" ||
   bad "attractors: budget" "rc=$rc $(cat "$tmp/j" "$tmp/err")"
 
+# The same with standard output unwritable: exit 1 and one line, the error (the outcome note is
+# said only once the outputs are written; issue 30's machine attack found both lines).
+if [ -w /dev/full ]; then
+  "$CLI" attractors -N 20 --t-end 20 --max-seeds 2 --json --quiet >/dev/full 2>"$tmp/err"
+  rc=$?
+  [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "standard output" "$tmp/err" &&
+    ok "attractors: --json to /dev/full is exit 1 with one line" ||
+    bad "attractors: /dev/full" "rc=$rc $(cat "$tmp/err")"
+fi
+
 # The thread count does not change the result.
 "$CLI" attractors -N 20 --t-end 20 --max-seeds 5 --threads 1 --json --quiet 2>/dev/null |
   sed 's/"wall_time":[^,]*,//' >"$tmp/t1"
