@@ -41,7 +41,9 @@ typedef struct {
     ds_sweep_axis axes[64]; /* parsed from axis_args; values owned */
     char axis_names[64][64];
     size_t naxes;
-    double *samples; /* an empirical law's delays (owned) */
+    double *samples;        /* an empirical law's delays (owned) */
+    ds_sweep_curve *curves; /* --continuation's, read before any run (owned), ncurves of them */
+    size_t ncurves;
     const char *output, *csv, *points_csv, *ic_csv, *plot_dir, *continuation, *shard;
     cli_figure_opts fig;     /* --size of the --plot-dir figures */
     ds_figure_size fig_size; /* from fig; width_in 0: the figures' defaults */
@@ -449,6 +451,7 @@ static void free_opts(sweep_opts *o) {
     for (size_t k = 0; k < o->naxes; k++)
         free((void *)o->axes[k].values);
     free(o->samples);
+    free(o->curves);
 }
 
 /* The option that sets a sweep parameter: THE map of ds_sweep_param ids to options. */
@@ -481,8 +484,8 @@ static const char *option_of(ds_sweep_param p, const sweep_opts *o) {
 
 /* cli_parse checked the named files and their temporaries; here every file this sweep reads or
  * writes, the derived ones (the journal and its temporary), --points-csv and the --plot-dir
- * directory included, must be distinct (before any run: issue 30). */
-static int check_sweep_paths(const sweep_opts *o) {
+ * directory included, must be distinct, and --continuation is read (before any run: issue 30). */
+static int check_sweep_paths(sweep_opts *o) {
     enum { NP = 12 };
     const char *opt[NP] = {"--csv",        "--csv",        "--points-csv", "--points-csv",
                            "--per-ic-csv", "--per-ic-csv", "--output",     "--output",
@@ -513,6 +516,10 @@ static int check_sweep_paths(const sweep_opts *o) {
             rc = cli_usage_error(opt[k], "'%s' exists; pass --force to overwrite it", base[k]);
     for (size_t k = 0; k < NP; k++)
         free(names[k]);
+    char msg[600];
+    if (!rc && o->continuation &&
+        ds_sweep_curves_read(o->continuation, &o->curves, &o->ncurves, msg, sizeof msg) != DS_OK)
+        rc = cli_usage_error("--continuation", "%s", msg);
     return rc;
 }
 
@@ -583,16 +590,9 @@ static int draw_figures(ds_sweep *sw, const sweep_opts *o) {
                         "parameter (Fig. 2a-c), or beside it one of -a (Fig. 2d) or -N (Fig. 2e), "
                         "without --axis; no figures drawn\n");
     } else if (o->plot_dir) {
-        ds_sweep_curve *curves = NULL;
-        size_t nc = 0;
-        char msg[600];
-        ds_status st;
-        if (o->continuation &&
-            (st = ds_sweep_curves_read(o->continuation, &curves, &nc, msg, sizeof msg)) != DS_OK)
-            return cli_usage_error("--continuation", "%s", msg);
-        st = ds_sweep_draw_figures_sized(sw, o->plot_dir, curves, nc,
-                                         o->fig_size.width_in > 0.0 ? &o->fig_size : NULL);
-        free(curves);
+        ds_status st =
+            ds_sweep_draw_figures_sized(sw, o->plot_dir, o->curves, o->ncurves,
+                                        o->fig_size.width_in > 0.0 ? &o->fig_size : NULL);
         if (st != DS_OK)
             return cli_runtime_error("--plot-dir: cannot draw in '%s': %s", o->plot_dir,
                                      ds_strerror(st));

@@ -178,6 +178,13 @@ expect_usage "--continuation C --csv C" --csv "${T[@]}" --output "$tmp/pc.h5" --
 [ ! -e "$tmp/pc.h5" ] && [ ! -e "$tmp/pc.h5.journal" ] && cmp -s "$tmp/cont.csv" "$tmp/cont.keep" &&
   ok "colliding paths: nothing written, the input kept" || bad "collisions" "$(ls "$tmp")"
 
+# A bad --continuation file is refused before any run (it was read only after the runs, for the
+# figures: exit 2 after the whole sweep; issue 30's last round): nothing written.
+printf 'sigma,branch\n0,ring\n' >"$tmp/badcont.csv"
+expect_usage "--continuation: a bad file before any run" --continuation "${T[@]}" --output "$tmp/bc.h5" --plot-dir "$tmp/bcfig" --continuation "$tmp/badcont.csv"
+[ ! -e "$tmp/bc.h5" ] && [ ! -e "$tmp/bc.h5.journal" ] &&
+  ok "--continuation: a bad file leaves nothing" || bad "bad continuation" "$(ls "$tmp")"
+
 # Oversized runs and counts that size allocations: refused before the journal exists.
 expect_usage "--max-memory below a point's estimate" --max-memory -N 2000 --sigma 0 -R 1 --t-end 1 --max-memory 0.001 --output "$tmp/big.h5"
 expect_usage "--max-memory below one byte" --max-memory -N 8 --sigma 0 -R 1 --t-end 1 --max-memory 1e-12 --output "$tmp/big.h5"
