@@ -76,15 +76,15 @@ static const cli_group simulate_group = {"output", simulate_opts, CLI_COUNT(simu
 /* The option groups simulate takes, in help order, each with the part of run_options that its
  * offsets point into (cli_parse's base of that use): the uses and the bases both come from here. */
 #define SIMULATE_USES(X)                                                                           \
-    X(&cli_group_model, SIM(r))                                                                    \
-    X(&cli_group_integrator, SIM(r))                                                               \
-    X(&cli_group_parallel, SIM(r))                                                                 \
-    X(&cli_group_window, SIM(r))                                                                   \
-    X(&cli_group_output, SIM(r))                                                                   \
-    X(&simulate_group, 0)                                                                          \
-    X(&cli_group_figure, SIM(fig))
-#define USE(group, base) {group, (group) == &cli_group_figure ? "size" : NULL},
-#define BASE(group, base) base,
+    X(&cli_group_model, SIM(r), NULL)                                                              \
+    X(&cli_group_integrator, SIM(r), NULL)                                                         \
+    X(&cli_group_parallel, SIM(r), NULL)                                                           \
+    X(&cli_group_window, SIM(r), NULL)                                                             \
+    X(&cli_group_output, SIM(r), NULL)                                                             \
+    X(&simulate_group, 0, NULL)                                                                    \
+    X(&cli_group_figure, SIM(fig), "size")
+#define USE(group, base, only) {group, only},
+#define BASE(group, base, only) base,
 static const cli_use simulate_uses[] = {SIMULATE_USES(USE)};
 static const size_t simulate_bases[] = {SIMULATE_USES(BASE)};
 #undef USE
