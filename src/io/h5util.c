@@ -21,10 +21,14 @@ static herr_t note_alloc(unsigned n, const H5E_error2_t *e, void *data) {
     return 0;
 }
 
-/* An I/O failure of the system below HDF5 (a read, write, seek or close that failed). */
+/* An I/O failure of the system below HDF5 (a read, write, seek or close that failed: what the
+ * sec2 driver reports with these minors). Other low-level I/O errors, "Out of range" above all
+ * (an address of a corrupt file beyond its end: fuzz_results), are the file's fault, not the
+ * machine's. */
 static herr_t note_io(unsigned n, const H5E_error2_t *e, void *data) {
     (void)n;
-    if (e->maj_num == H5E_IO)
+    if (e->maj_num == H5E_IO && (e->min_num == H5E_READERROR || e->min_num == H5E_WRITEERROR ||
+                                 e->min_num == H5E_SEEKERROR || e->min_num == H5E_CLOSEERROR))
         *(int *)data = 1;
     return 0;
 }
