@@ -405,23 +405,6 @@ static void cont_json(cli_json *j, const ds_wave_cont_result *r, const char *nam
     cli_json_object_end(j);
 }
 
-/* The model's value of the continued parameter. */
-static double cont_from(const ds_params *p, int which) {
-    switch (which) {
-    case DS_WAVE_CONT_SIGMA:
-        return p->delay.kind == DS_DELAY_TRUNC_GAUSS ? p->delay.sigma
-                                                     : sqrt(ds_delay_dist_variance(&p->delay));
-    case DS_WAVE_CONT_MU:
-        return p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED
-                   ? p->delay.mu
-                   : ds_delay_dist_mean(&p->delay);
-    case DS_WAVE_CONT_A:
-        return p->a;
-    default:
-        return (double)p->n;
-    }
-}
-
 static int run_continuation(const cli_run_opts *r, const wave_own *o, const ds_wave *w,
                             ds_wave_spectrum_result *spec, ds_wave_cont_result *res) {
     ds_wave_cont_options co = ds_wave_cont_options_default();
@@ -432,7 +415,7 @@ static int run_continuation(const cli_run_opts *r, const wave_own *o, const ds_w
         co.stability_ctx = &sc;
     }
     co.param = (ds_wave_cont_param)o->cont;
-    co.from = cont_from(&r->p, o->cont);
+    co.from = ds_wave_cont_value(&r->p, (ds_wave_cont_param)o->cont);
     co.to = o->to;
     co.points = o->points;
     co.newton.tol = o->tol;

@@ -493,6 +493,11 @@ typedef enum {
 /* "sigma", "a", "mu", "N" ("unknown" otherwise). */
 DS_API const char *ds_wave_cont_param_name(ds_wave_cont_param param);
 
+/* The model's value of param, where a continuation in it starts (ds_wave_cont_options.from):
+ * sigma is the truncated Gaussian's sigma, for another law its standard deviation; mu the
+ * Gaussian's or the fixed delay's mu, for another law its mean; a; N (as a double). */
+DS_API double ds_wave_cont_value(const ds_params *p, ds_wave_cont_param param);
+
 /* The stability of one wave, from a spectrum (docs/analysis.md): the count of roots of the
  * linearisation in Re lambda > 0 other than the trivial 0 and +-i omega, and the rightmost
  * non-trivial root re + i im (im >= 0). */

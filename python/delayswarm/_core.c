@@ -1837,23 +1837,6 @@ static void wave_fn(void *arg) {
     j->st = ds_wave_continue(j->p, &j->w, &co, &j->cr, j->msg, sizeof j->msg);
 }
 
-/* The model's value of the continued parameter (the CLI's cont_from). */
-static double wave_cont_from(const ds_params *p, int which) {
-    switch (which) {
-    case DS_WAVE_CONT_SIGMA:
-        return p->delay.kind == DS_DELAY_TRUNC_GAUSS ? p->delay.sigma
-                                                     : sqrt(ds_delay_dist_variance(&p->delay));
-    case DS_WAVE_CONT_MU:
-        return p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED
-                   ? p->delay.mu
-                   : ds_delay_dist_mean(&p->delay);
-    case DS_WAVE_CONT_A:
-        return p->a;
-    default:
-        return (double)p->n;
-    }
-}
-
 static PyObject *array_of(int nd, npy_intp *dims, int type, const void *data, size_t bytes) {
     PyObject *a = PyArray_SimpleNew(nd, dims, type);
     if (a && bytes)
@@ -2140,7 +2123,7 @@ static PyObject *core_wave(PyObject *self, PyObject *args, PyObject *kwargs) {
     j.roots = (size_t)roots;
     j.points = (size_t)points;
     j.every = (size_t)every;
-    j.from = cont >= 0 ? wave_cont_from(&p, cont) : 0.0;
+    j.from = cont >= 0 ? ds_wave_cont_value(&p, (ds_wave_cont_param)cont) : 0.0;
     if (roots) {
         j.spec = malloc(sizeof *j.spec);
         j.cspec = cont >= 0 ? malloc(sizeof *j.cspec) : NULL;

@@ -23,6 +23,22 @@ const char *ds_wave_cont_param_name(ds_wave_cont_param param) {
     return (unsigned)param < 4 ? names[param] : "unknown";
 }
 
+double ds_wave_cont_value(const ds_params *p, ds_wave_cont_param param) {
+    switch (param) {
+    case DS_WAVE_CONT_SIGMA:
+        return p->delay.kind == DS_DELAY_TRUNC_GAUSS ? p->delay.sigma
+                                                     : sqrt(ds_delay_dist_variance(&p->delay));
+    case DS_WAVE_CONT_MU:
+        return p->delay.kind == DS_DELAY_TRUNC_GAUSS || p->delay.kind == DS_DELAY_FIXED
+                   ? p->delay.mu
+                   : ds_delay_dist_mean(&p->delay);
+    case DS_WAVE_CONT_A:
+        return p->a;
+    default:
+        return (double)p->n;
+    }
+}
+
 const char *ds_wave_cont_end_name(ds_wave_cont_end end) {
     static const char *names[] = {"range", "ceases", "points", "interrupted"};
     return (unsigned)end < 4 ? names[end] : "unknown";
