@@ -43,7 +43,9 @@ long=(wave -N 40 --sigma 0 --continue sigma --to 0.5 --points 1000 --roots 20
   --csv "$tmp/c.csv" --json)
 signal_in "wave --continue, SIGTERM" TERM "${long[@]}" --output "$tmp/w.csv"
 signal_in "wave --continue --output .h5, SIGINT" INT "${long[@]}" --output "$tmp/w.h5"
-# --start run: the run of 1e6 steps (N = 40, random delays: O(N^2) a step) is interrupted before any wave is found.
-signal_in "wave --start run, SIGTERM" TERM wave -N 40 --sigma 0.1 --start run --t-end 10000 --roots 0 \
+# --start run: the run of 1e8 steps (N = 40, random delays: O(N^2) a step, about 45 s on a quiet
+# core; 1e6 steps took only 0.45 s, so the signal came after the run) is interrupted before any
+# wave is found.
+signal_in "wave --start run, SIGTERM" TERM wave -N 40 --sigma 0.1 --start run --t-end 1000000 --roots 0 \
   --output "$tmp/w.csv" --json
 finish
