@@ -13,20 +13,8 @@ sigterm_in_setup() {
   local name=$1 want=$2
   shift 2
   rm -f "$tmp/f.csv" "$tmp/out"
-  "$CLI" "$@" --quiet >"$tmp/out" 2>"$tmp/err" &
-  local pid=$!
-  sleep 1
-  kill -TERM "$pid"
-  local t0
-  t0=$(date +%s%N)
-  # Not ended 3 s after the signal: the set-up ignores it (killed, so the test stays short).
-  (sleep 3 && kill -9 "$pid" 2>/dev/null) &
-  local watchdog=$!
-  wait "$pid"
-  local rc=$?
-  local ms=$((($(date +%s%N) - t0) / 1000000))
-  kill "$watchdog" 2>/dev/null
-  wait "$watchdog" 2>/dev/null
+  # Not ended 3 s after the signal: the set-up ignores it.
+  signal_run TERM 1 3 "$@" --quiet
   if [ "$rc" -eq 1 ] && [ "$ms" -le 2000 ] && grep -q "$want" "$tmp/err"; then
     ok "$name: exit 1 after $ms ms"
   else

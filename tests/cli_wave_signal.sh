@@ -14,20 +14,8 @@ signal_in() {
   local name=$1 sig=$2
   shift 2
   rm -f "$tmp/c.csv" "$tmp/w.csv" "$tmp/out"
-  "$CLI" "$@" >"$tmp/out" 2>"$tmp/err" &
-  local pid=$!
-  sleep 0.5
-  kill "-$sig" "$pid"
-  local t0
-  t0=$(date +%s%N)
-  # Not ended 4 s after the signal: the signal is ignored (killed, so the test stays short).
-  (sleep 4 && kill -9 "$pid" 2>/dev/null) &
-  local watchdog=$!
-  wait "$pid"
-  local rc=$?
-  local ms=$((($(date +%s%N) - t0) / 1000000))
-  kill "$watchdog" 2>/dev/null
-  wait "$watchdog" 2>/dev/null
+  # Not ended 4 s after the signal: the signal is ignored.
+  signal_run "$sig" 0.5 4 "$@"
   if [ "$rc" -eq 1 ] && [ "$ms" -le 2000 ] && grep -q "interrupted.*nothing was written" "$tmp/err" &&
     [ "$(wc -l <"$tmp/err")" -eq 1 ]; then
     ok "$name: exit 1 with one line after $ms ms"
