@@ -418,6 +418,19 @@ static size_t collocation(const wave *w, size_t M, double _Complex *ev) {
     return info == 0 ? sz : 0;
 }
 
+/* A collapsed wave of n agents (a = alpha = beta = 1) with circulant delays t[1..n-1] drawn
+ * uniformly from [1, 3]: up to 20 draws until one has a collapsed state; 0 (a failed check
+ * NAME) if none has. */
+static int drawn_collapsed(wave *w, size_t n, double *t, uint64_t *seed, const char *name) {
+    int made = -1;
+    for (int tries = 0; tries < 20 && made; tries++) {
+        for (size_t k = 1; k < n; k++)
+            t[k] = 1.0 + 2.0 * tu_uniform(seed);
+        made = collapsed(w, n, 1.0, 1.0, 1.0, t);
+    }
+    return tu_check(made == 0, name, "no collapsed state in 20 draws");
+}
+
 static double nearest(const double _Complex *ev, size_t n, double _Complex z) {
     double best = INFINITY;
     for (size_t k = 0; k < n; k++)
@@ -433,13 +446,7 @@ static void check_collocation(uint64_t *seed) {
     const size_t n = 4;
     double t[4];
     wave w;
-    int made = -1;
-    for (int tries = 0; tries < 20 && made; tries++) {
-        for (size_t k = 1; k < n; k++)
-            t[k] = 1.0 + 2.0 * tu_uniform(seed);
-        made = collapsed(&w, n, 1.0, 1.0, 1.0, t);
-    }
-    if (!tu_check(made == 0, "collocation_wave", "no collapsed state in 20 draws"))
+    if (!drawn_collapsed(&w, n, t, seed, "collocation_wave"))
         return;
     printf("  delays t_1..3 = %.6f %.6f %.6f, omega %.10f\n", t[1], t[2], t[3], w.omega);
     ds_status st;
@@ -587,13 +594,7 @@ static void check_simulation(uint64_t *seed) {
     const size_t n = 3;
     double t[3];
     wave w;
-    int made = -1;
-    for (int tries = 0; tries < 20 && made; tries++) {
-        for (size_t k = 1; k < n; k++)
-            t[k] = 1.0 + 2.0 * tu_uniform(seed);
-        made = collapsed(&w, n, 1.0, 1.0, 1.0, t);
-    }
-    if (!tu_check(made == 0, "simulation_wave", "no collapsed state in 20 draws"))
+    if (!drawn_collapsed(&w, n, t, seed, "simulation_wave"))
         return;
     ds_status st;
     double _Complex *vec = malloc((DS_WAVE_SPECTRUM_MAX_ROOTS + 3) * 2 * n * sizeof *vec);
