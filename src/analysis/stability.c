@@ -497,7 +497,9 @@ ds_status ds_stability_compute(const ds_stability_params *p, ds_stability_result
 /* ---------------------------------------------------------------- argument principle */
 
 /* The change of arg D along the segment from z0 to z1, in steps that keep each change below
- * 0.3 rad (halved until they do). DS_ERR_NOT_FOUND when |D| vanishes on the segment or the
+ * 0.3 rad and each change of |D| below a factor e^0.3 (halved until they do: with the argument
+ * alone, a zero passing the contour between two samples can turn it by nearly 2 pi, read as a
+ * small turn). DS_ERR_NOT_FOUND when |D| vanishes on the segment or the
  * step has to shrink below 1e-12 of the segment: a zero on or next to the contour;
  * DS_ERR_TOO_BIG after DS_COUNT_ZEROS_MAX_EVALS evaluations of D. */
 static ds_status winding_segment(const ds_delay_dist *d, double a, double _Complex z0,
@@ -519,7 +521,7 @@ static ds_status winding_segment(const ds_delay_dist *d, double a, double _Compl
             break;
         }
         double da = carg(Dn / Dp);
-        if (fabs(da) > 0.3) {
+        if (fabs(da) > 0.3 || fabs(log(cabs(Dn) / cabs(Dp))) > 0.3) {
             h *= 0.5;
             if (h < 1e-12)
                 st = DS_ERR_NOT_FOUND;

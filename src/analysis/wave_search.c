@@ -39,10 +39,13 @@
 /* The rows of expansion points lie at Im = h (row + ROW_OFFSET), row = -1, 0, 1, ...: off the
  * real axis, so that no expansion point is the trivial root 0 (where Delta is singular). */
 #define ROW_OFFSET 0.137
-/* A Ritz value is kept only within its expansion point's grid cell, |Re|, |Im| <= CELL trust
- * (0.6 h, the cell's half-width 0.5 h plus a band of 0.1 h shared with the neighbours): the discs
- * of radius trust overlap, and a root seen from up to four points was refined up to four times. */
-#define CELL 0.8
+/* A Ritz value is kept only within its expansion point's square |Re|, |Im| <= CELL trust, and
+ * within the disc of radius trust (0.75 h): with CELL = 1 the disc alone decides. A tighter
+ * square (0.6 h: each root refined from fewer points) lost roots whose Ritz value, a tangent
+ * expansion's eigenvalue 0.3 h - 0.4 h from the point, fell just outside the square of the
+ * nearest point and outside the disc of the next (test_wave_spectrum's collocation_complete:
+ * a pair right of the 20th root missing, about 1 draw in 20). */
+#define CELL 1.0
 
 int ds__wave_cancelled(ds__wave_ctx *c) {
     if (!c->stopped && c->cancel && c->cancel(c->cancel_ctx))

@@ -19,7 +19,11 @@
  * along the imaginary axis: 546 / 1451 / 2865 evaluations at N = 50 / 100 / 150 in
  * bench_wave_spectrum, 151 / 152 / 155 with them. det Delta comes from the LU factorisation
  * (zgetrf), its argument summed from the pivots; the boundary is sampled with a step halved
- * until the argument turns by less than 0.3 rad between samples (as ds_char_eq_count_zeros).
+ * until, between samples, the argument turns by less than 0.3 rad and the modulus changes by less
+ * than a factor e^0.3 (as ds_char_eq_count_zeros): with the argument alone, a zero passing the
+ * contour between two samples turned it by nearly 2 pi, read as a small turn (a count 2 short,
+ * seen in test_wave_spectrum's recount). A count of the zeros not found that comes out negative
+ * is such a missed turn and fails too.
  * A root on or within 1e-10 of the imaginary axis, or a contour that does not close on an
  * integer, fails with DS_ERR_NOT_FOUND: never a wrong count.
  *
@@ -108,8 +112,8 @@ static double _Complex contour_at(int seg, double R, double t) {
     return seg == 0 ? I * R * (1.0 - t) : R * cexp(I * (0.5 * DS_PI * t));
 }
 
-/* The change of the argument along segment seg, in steps halved until it turns by less than
- * 0.3 rad between samples. */
+/* The change of the argument along segment seg, in steps halved until, between samples, it
+ * turns by less than 0.3 rad and the modulus changes by less than a factor e^0.3. */
 static ds_status winding(ds__wave_ctx *c, const contour_fn *g, int seg, double R, double *turn) {
     double t = 0.0, h = 1e-3, total = 0.0;
     double _Complex lp, ln;
@@ -124,7 +128,7 @@ static ds_status winding(ds__wave_ctx *c, const contour_fn *g, int seg, double R
         if (f)
             break;
         double da = wrap(cimag(ln - lp));
-        if (fabs(da) > 0.3) {
+        if (fabs(da) > 0.3 || fabs(creal(ln - lp)) > 0.3) {
             h *= 0.5;
             if (h < 1e-12)
                 return DS_ERR_NOT_FOUND;
@@ -249,7 +253,9 @@ static ds_status count_unstable(ds__wave_ctx *c, double R, int with_reference, i
     if (st != DS_OK || c->stopped)
         return st;
     double k = 2.0 * (t0 + t1) / (2.0 * DS_PI);
-    if (fabs(k - round(k)) > 0.05)
+    /* k counts the zeros inside less the deflated roots inside: the zeros not found, never
+     * negative. A negative k is a turn the sampling missed: no count rather than a wrong one. */
+    if (fabs(k - round(k)) > 0.05 || k < -0.5)
         return DS_ERR_NOT_FOUND;
     *count = (int)lround(k) + inside;
     return DS_OK;
