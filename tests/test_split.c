@@ -17,8 +17,10 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
+#include "swarm_internal.h"
 #include "testutil.h"
 
+#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -91,6 +93,10 @@ typedef struct {
     ds_status st;
 } job;
 
+/* The last run_split's processes: the stored stencils each holds (pairs, one direction), from
+ * row held_lo on. */
+static size_t held[MAXP], held_lo[MAXP];
+
 static void *process(void *arg) {
     job *j = arg;
     ds_swarm *s = NULL;
@@ -103,6 +109,11 @@ static void *process(void *arg) {
                         : ds_swarm_create(&j->p, &s);
     if (j->st == DS_OK && j->x && !j->at_create)
         j->st = ds_swarm_set_split(s, j->rank, j->x->size, fold, j->x);
+    if (j->st == DS_OK && s->pairs.s) {
+        const ds__pairs *pp = &s->pairs;
+        held[j->rank] = pp->row_start[pp->rows_hi] - pp->row_start[pp->rows_lo];
+        held_lo[j->rank] = pp->rows_lo;
+    }
     ds_stop_reason why;
     if (j->st == DS_OK)
         j->st = ds_swarm_integrate(s, j->t_end, NULL, NULL, &why);
@@ -283,6 +294,28 @@ static void chunk_rule(void) {
              ds__pairs_partial_bytes(100000, 2), ds__pairs_partial_bytes(20000, 2));
 }
 
+/* The stored stencils of a split creation of p over size processes (held, held_lo from the
+ * last run_split): every pair held once, each process's share that of its chunks (nloc of
+ * nchunks, every chunk npairs / nchunks pairs to within the n - 1 of one row at either end),
+ * and ds_params_memory_estimate_split counting exactly those (plus the row offset's held_lo
+ * doubles) instead of all the pairs, on top of its partial sums. */
+static int held_shares(const ds_params *p, int size) {
+    const size_t n = p->n, np = n * (n - 1) / 2, nc = ds__pairs_nchunks(n);
+    const size_t base = ds_params_memory_estimate(p), part = ((n + 7) & ~(size_t)7) * 32 * 8;
+    size_t sum = 0;
+    int ok = 1;
+    for (int r = 0; r < size; r++) {
+        const size_t nloc =
+            ds_split_first_chunk(nc, r + 1, size) - ds_split_first_chunk(nc, r, size);
+        const double want = (double)np * (double)nloc / (double)nc;
+        sum += held[r];
+        ok = ok && fabs((double)held[r] - want) <= 2.0 * (double)(n - 1);
+        ok = ok && ds_params_memory_estimate_split(p, r, size) ==
+                       base + nloc * part - (np - held[r] - held_lo[r]) * sizeof(double);
+    }
+    return ok && sum == np;
+}
+
 /* ds_swarm_create_split: the sum at t = 0 through the transport too (one call more), and with
  * regenerated stencils the pass over the pairs split by rows (each process's part a share of the
  * short pairs), the same bits; the refusals of a model that is not split. */
@@ -293,7 +326,7 @@ static void create_split(void) {
         p.delay.lo = 0.0;
         p.delay.hi = 1.0;
         double **want = states(p.n), **got = states(p.n);
-        int later = 0, first = 0, same = 1;
+        int later = 0, first = 0, same = 1, shares = 1;
         int ok = run_split(&p, 0, -1, 0.25, NULL, want, NULL);
         for (int size = 2; size <= 3; size++) {
             ok = ok && run_split(&p, size, -1, 0.25, NULL, got, &later);
@@ -302,16 +335,25 @@ static void create_split(void) {
             at_create = 0;
             for (int r = 0; r < size; r++)
                 same = same && !memcmp(want[0], got[r], 4 * p.n * sizeof(double));
-            same = same && first == later + 1 && gather_calls == (mode ? size : 0);
+            same = same && first == later + 1 && gather_calls == size;
             for (int r = 1; r < size && mode; r++)
                 same = same && gathered[r] > 0 && gathered[r] < 2 * gathered[0];
+            if (!mode)
+                shares = shares && held_shares(&p, size);
         }
         tu_check(ok && same,
-                 mode ? "ds_swarm_create_split, regenerated: the pass and the t = 0 sum split, "
-                        "2 and 3 processes, the same bits"
-                      : "ds_swarm_create_split, stored: the t = 0 sum split, the same bits",
+                 mode
+                     ? "ds_swarm_create_split, regenerated: the pass and the t = 0 sum split, "
+                       "2 and 3 processes, the same bits"
+                     : "ds_swarm_create_split, stored: the pass (draws and stencils) and the t = 0 "
+                       "sum split, 2 and 3 processes, the same bits",
                  "ok %d same %d transport calls %d, with set_split %d, gathers %d", ok, same, first,
                  later, gather_calls);
+        if (!mode)
+            tu_check(shares,
+                     "ds_swarm_create_split, stored: each process holds the stencils of its "
+                     "chunks' rows alone (1/size of the pairs, to a row), as its estimate counts",
+                     "held %zu %zu %zu of %zu", held[0], held[1], held[2], p.n * (p.n - 1) / 2);
         free_states(want);
         free_states(got);
     }
@@ -342,8 +384,11 @@ static void split_estimate(void) {
                  ds_params_memory_estimate_split(&p, 0, 0) == 0 &&
                  ds_params_memory_estimate_split(NULL, 0, 2) == 0,
              "split estimate: 0 for a bad rank, size or p", "accepted");
-    /* N = 600: 4 chunks, 2 per process of 2, 2 x 600 x 256 B above the one-process estimate. */
-    ds_params q = params(600, 0.5, 0, DS_STENCILS_STORED, 1);
+    /* N = 600 regenerated: 4 chunks, 2 per process of 2, 2 x 600 x 256 B above the one-process
+     * estimate. Stored: half the stencils fewer (89,850 of 179,700 pairs, 8 bytes each: 0.72 MB)
+     * less those 0.31 MB, 0.41 MB below it (the exact count: held_shares); a limit 1 byte short
+     * of the share refuses it all the same. */
+    ds_params q = params(600, 0.5, 0, DS_STENCILS_REGENERATE, 1);
     q.max_memory = ds_params_memory_estimate(&q) + 1000;
     ds_swarm *s = NULL, *t = (ds_swarm *)&q; /* must come back NULL */
     xport x = {.size = 2, .drop = -1};
@@ -352,6 +397,16 @@ static void split_estimate(void) {
              "a split share beyond max_memory refused (DS_ERR_TOO_BIG) where one process fits",
              "created %d", ok);
     ds_swarm_free(s);
+    q = params(600, 0.5, 0, DS_STENCILS_STORED, 1);
+    const size_t one = ds_params_memory_estimate(&q),
+                 share = ds_params_memory_estimate_split(&q, 0, 2);
+    q.max_memory = share - 1;
+    t = (ds_swarm *)&q;
+    tu_check(share + 400000 < one && share + 420000 > one &&
+                 ds_swarm_create_split(&q, 0, 2, fold, gather, &x, &t) == DS_ERR_TOO_BIG && !t,
+             "stored stencils: a split process's estimate is below one process's by half the "
+             "stencils less its partial sums, and a limit below it refused",
+             "one %zu share %zu", one, share);
 }
 
 /* A swarm of p is created but refuses a split. */

@@ -123,7 +123,14 @@ size_t ds_params_memory_estimate(const ds_params *p) {
     return !(bytes < (double)SIZE_MAX) ? SIZE_MAX : (size_t)bytes;
 }
 
-/* As ds_swarm_set_split allocates: a split process adds its own chunks' partial sums (split.c). */
+/* The first pair of row j of n agents (row j holds n - 1 - j pairs). */
+static double first_pair(double n, size_t j) {
+    const double x = (double)j;
+    return x * (n - 1.0) - x * (x - 1.0) / 2.0;
+}
+
+/* As ds_swarm_set_split allocates: a split process adds its own chunks' partial sums (split.c),
+ * and with stored stencils holds only its chunks' rows of them. */
 size_t ds_params_memory_estimate_split(const ds_params *p, int rank, int size) {
     if (size < 1 || rank < 0 || rank >= size)
         return 0;
@@ -131,10 +138,19 @@ size_t ds_params_memory_estimate_split(const ds_params *p, int rank, int size) {
     if (size == 1 || base == 0 || base == SIZE_MAX)
         return base;
     /* As ds_swarm_set_split allocates (the creation holds both buffers for a moment). */
-    const size_t nch = ds__pairs_nchunks(p->n);
-    const double nloc =
-        (double)(ds_split_first_chunk(nch, rank + 1, size) - ds_split_first_chunk(nch, rank, size));
-    const double bytes =
-        (double)base + nloc * (double)((p->n + 7) & ~(size_t)7) * 2.0 * DS__BLOCK * sizeof(double);
+    const size_t nch = ds__pairs_nchunks(p->n), lo = ds_split_first_chunk(nch, rank, size),
+                 hi = ds_split_first_chunk(nch, rank + 1, size);
+    double bytes = (double)base + (double)(hi - lo) * (double)((p->n + 7) & ~(size_t)7) * 2.0 *
+                                      DS__BLOCK * sizeof(double);
+    /* Stored stencils: a split creation holds only its chunks' rows (pairs.c,
+     * ds__pairs_init_split), their pairs plus r0 doubles of offset, of the n (n - 1) / 2. */
+    if (p->graph == DS_GRAPH_ALL && ds_params_split_field(p) == DS_PARAM_NONE &&
+        !ds__regen_use(p)) {
+        size_t r0, r1;
+        ds__pairs_chunk_rows(p->n, lo, hi, &r0, &r1);
+        const double n = (double)p->n, held = first_pair(n, r1) - first_pair(n, r0) + (double)r0;
+        const double dirs = ds__delays_asymmetric(p) ? 2.0 : 1.0;
+        bytes -= (n * (n - 1.0) / 2.0 - held) * dirs * sizeof(double);
+    }
     return bytes < (double)SIZE_MAX ? (size_t)bytes : SIZE_MAX;
 }

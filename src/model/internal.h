@@ -191,6 +191,10 @@ typedef struct {
     /* One run split across processes (ds_swarm_set_split, split.c): ds__pairs_long computes only
      * this process's chunks and the transport folds them into block; NULL in one process. */
     struct ds__split *split;
+    /* Stored stencils held: rows [rows_lo, rows_hi), 0 and n but in a split creation
+     * (ds__pairs_init_split), whose row_start then gives the held rows' places in s (the others'
+     * entries are not used). */
+    size_t rows_lo, rows_hi;
 } ds__pairs;
 
 /* The split of a run (split.c): the transport, this process's chunks, and their partial sums
@@ -361,6 +365,39 @@ typedef struct {
 } ds__scan_split;
 /* With sc (size > 1; NULL: one process) the pass is split by rows across the processes and
  * merged through sc->gather, collective: the same lists, rowsum and ring length. */
+/* Where the set-up's pass (ds__pairs_scan) draws the delays: tau (and tau_row, NULL: tau pair by
+ * pair, the same values) with ctx, dt, symmetric; with stored stencils s (and s_t when not
+ * symmetric) not NULL, the stencils of row j (i = j + 1 .. n - 1) go to s + at[j] onwards. */
+typedef struct {
+    double (*tau)(const void *ctx, size_t i, size_t j);
+    ds__tau_row_fn *tau_row;
+    const void *ctx;
+    double dt;
+    int symmetric;
+    double *s, *s_t;
+    const size_t *at;
+} ds__scan_src;
+/* The pass over the pairs of pp (pp->n set; pairs_scan.c): one draw per pair and direction on
+ * `threads` threads; sets pp->L (largest stencil + 3 + B), pp->fixed and fixed_s (one delay for
+ * every symmetric pair) and the short lists (those of a serial pass in row order), rowsum[j]
+ * (NULL: none) the row's delays added in order, and stores the stencils where src says. With sc
+ * (size > 1) only rows [r0, r1) are drawn here, the rest comes from the other processes through
+ * sc->gather (collective; the processes' rows contiguous in rank order): the same results. Errors:
+ * DS_ERR_INVALID (a NaN, negative or too long delay), DS_ERR_NOMEM, DS_ERR_INTERRUPTED (the
+ * set-up's cancel callback, in any process), the gather's status. */
+ds_status ds__pairs_scan(ds__pairs *pp, const ds__scan_src *src, size_t r0, size_t r1,
+                         const ds__scan_split *sc, double *rowsum, int threads);
+/* ds__pairs_init_rows as process sc->rank of sc->size (sc NULL or size 1: one process, the
+ * same), collective: the stencils drawn and stored only for the rows of this process's chunks
+ * (ds_split_first_chunk), pp->rows_lo .. rows_hi, the rest of the pass (ring length, short
+ * lists, row sums) merged from every process through sc->gather. The same pp otherwise. */
+ds_status ds__pairs_init_split(ds__pairs *pp, size_t n, double dt, int symmetric,
+                               double (*tau)(const void *ctx, size_t i, size_t j),
+                               ds__tau_row_fn *tau_row, const void *ctx, double *rowsum,
+                               int threads, const ds__scan_split *sc);
+/* The rows [*r0, *r1) of chunks [lo, hi) of n agents (ds__pairs_nchunks(n) chunks; pairs_layout.c),
+ * as ds__pairs_init's chunk_row: for the memory estimate of a split process. */
+void ds__pairs_chunk_rows(size_t n, size_t lo, size_t hi, size_t *r0, size_t *r1);
 /* tau_row (NULL: tau pair by pair) gives the same delays as tau, faster. */
 ds_status ds__pairs_init_regen(ds__pairs *pp, size_t n, double dt, int symmetric,
                                double (*tau)(const void *ctx, size_t i, size_t j),

@@ -48,21 +48,6 @@ static double *alloc_stencils(size_t np) {
     return b ? b + 8 : NULL;
 }
 
-/* The short directed pairs in row order (row j, i ascending): receiver r first meets sources
- * j < r (rows j < r, in row order), then its own row's sources i > r (ascending), so each list
- * comes out sorted. */
-static void short_pass(const void *ctx, ds__short_sink *sink) {
-    const ds__pairs *pp = ctx;
-    for (size_t j = 0, q = 0; j < pp->n; j++)
-        for (size_t i = j + 1; i < pp->n; i++, q++) {
-            const double s = pp->s[q], s2 = pp->s_t ? pp->s_t[q] : s;
-            if ((int32_t)s < DS__BLOCK)
-                ds__short_add(sink, i, j, s, 1.0);
-            if ((int32_t)s2 < DS__BLOCK)
-                ds__short_add(sink, j, i, s2, 1.0);
-        }
-}
-
 static void *alloc64(size_t bytes) {
     return aligned_alloc(64, (bytes + 63) & ~(size_t)63);
 }
@@ -155,19 +140,44 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
                               double (*tau)(const void *ctx, size_t i, size_t j),
                               ds__tau_row_fn *tau_row, const void *ctx, double *rowsum,
                               int threads) {
+    return ds__pairs_init_split(pp, n, dt, symmetric, tau, tau_row, ctx, rowsum, threads, NULL);
+}
+
+/* The rows this process holds (all in one process) and their places: row j's stencils from
+ * s + row_start[j], the held rows packed from R0 = rows_lo, shifted by R0 so that the kernels'
+ * row pointer s + row_start[j] - j - 1 stays inside the allocation (row_start[j] - j - 1 >= -1
+ * for every held row; 8 zeros precede s). */
+static ds_status hold_rows(ds__pairs *pp, int symmetric, const ds__scan_split *sc) {
+    const size_t n = pp->n;
+    pp->rows_lo = 0;
+    pp->rows_hi = n;
+    if (sc && sc->size > 1) {
+        pp->rows_lo = pp->chunk_row[ds_split_first_chunk(pp->nchunks, sc->rank, sc->size)];
+        pp->rows_hi = pp->chunk_row[ds_split_first_chunk(pp->nchunks, sc->rank + 1, sc->size)];
+    }
+    const size_t r0 = pp->rows_lo, shift = pp->row_start[r0] - r0;
+    const size_t held = pp->row_start[pp->rows_hi] - pp->row_start[r0];
+    for (size_t j = 0; j <= n; j++) /* rows outside [r0, rows_hi): not used */
+        pp->row_start[j] = j >= r0 && j <= pp->rows_hi ? pp->row_start[j] - shift : r0;
+    pp->s = alloc_stencils(held + r0);
+    if (!symmetric)
+        pp->s_t = alloc_stencils(held + r0);
+    return pp->s && (symmetric || pp->s_t) ? DS_OK : DS_ERR_NOMEM;
+}
+
+ds_status ds__pairs_init_split(ds__pairs *pp, size_t n, double dt, int symmetric,
+                               double (*tau)(const void *ctx, size_t i, size_t j),
+                               ds__tau_row_fn *tau_row, const void *ctx, double *rowsum,
+                               int threads, const ds__scan_split *sc) {
     ds_status st = DS_ERR_NOMEM;
-    double smax = 0.0;
     memset(pp, 0, sizeof *pp);
     if (n < 2 || n > UINT32_MAX || !(dt > 0.0)) /* agents are uint32 in the short-pair lists */
         return DS_ERR_INVALID;
     pp->n = n;
     pp->npad = pad8(n);
     pp->npairs = n * (n - 1) / 2;
-    pp->s = alloc_stencils(pp->npairs);
     pp->row_start = malloc((n + 1) * sizeof *pp->row_start);
-    if (!pp->s || !pp->row_start)
-        goto cleanup;
-    if (!symmetric && !(pp->s_t = alloc_stencils(pp->npairs)))
+    if (!pp->row_start)
         goto cleanup;
     size_t p = 0;
     for (size_t j = 0; j < n; j++) {
@@ -175,61 +185,18 @@ ds_status ds__pairs_init_rows(ds__pairs *pp, size_t n, double dt, int symmetric,
         p += n - 1 - j;
     }
     pp->row_start[n] = p;
+    /* The chunks first (from the pairs' row starts): a split process stores its chunks' rows. */
+    if ((st = ds__pairs_sums_init(pp)) != DS_OK || (st = hold_rows(pp, symmetric, sc)) != DS_OK)
+        goto cleanup;
     /* Sampling a delay costs more than a pair-step (2 ns along a row for the uniform law, about
-     * 5 ns for the Gaussian, bench_draws), so rows are filled in parallel; each stencil depends
-     * only on its pair. */
-    int bad = 0; /* a NaN or negative stencil, which the maximum would not show */
-    /* Polled at every row: a row of N = 1e5 Gaussian delays takes about 10 ms. */
-    const ds__cancel cancel = ds__setup_cancel();
-    int stop = 0;
-    const int nt = (int)ds__chunks_team(n, threads); /* the run's threads, not OpenMP's default */
-    /* clang-format off */
-#pragma omp parallel for schedule(dynamic, 16) num_threads(nt) reduction(max: smax) reduction(|: bad)
-    /* clang-format on */
-    for (size_t j = 0; j < n; j++) {
-        if (ds__cancel_poll(&cancel, &stop))
-            continue;
-        double r = 0.0;
-        const size_t q0 = pp->row_start[j], len = n - 1 - j;
-        /* The row's delays in place, then their stencils. */
-        ds__delays_row(tau, tau_row, ctx, j, j + 1, len, 0, pp->s + q0);
-        if (!symmetric)
-            ds__delays_row(tau, tau_row, ctx, j, j + 1, len, 1, pp->s_t + q0);
-        for (size_t q = q0; q < q0 + len; q++) {
-            double t = pp->s[q];
-            r += t;
-            pp->s[q] = t / dt;
-            smax = pp->s[q] > smax ? pp->s[q] : smax;
-            bad |= !(pp->s[q] >= 0.0);
-            if (!symmetric) {
-                pp->s_t[q] /= dt;
-                smax = pp->s_t[q] > smax ? pp->s_t[q] : smax;
-                bad |= !(pp->s_t[q] >= 0.0);
-            }
-        }
-        if (rowsum)
-            rowsum[j] = r;
-    }
-    /* Every stencil converts its s = tau/dt to int32 (here, in the short lists and in the kernels),
-     * defined only below 2^31; the callers' checks keep delays under 1e9 steps, and this keeps
-     * a delay function that breaks that promise (or returns NaN) from undefined behaviour. */
-    if (stop) {
-        st = DS_ERR_INTERRUPTED;
-        goto cleanup;
-    }
-    if (bad || !(smax <= (double)(INT32_MAX - 4 - DS__BLOCK))) {
-        st = DS_ERR_INVALID;
-        goto cleanup;
-    }
-    pp->L = (size_t)(int32_t)smax + 3 + DS__BLOCK;
-    /* One delay for every pair (sigma = 0): the O(N) path. Compared as doubles, so only a delay
-     * function that returns the very same value for every pair qualifies. */
-    pp->fixed = symmetric;
-    for (size_t q = 1; q < pp->npairs && pp->fixed; q++)
-        pp->fixed = pp->s[q] == pp->s[0];
-    pp->fixed_s = pp->s[0];
-    if ((st = ds__short_build(pp, short_pass, pp)) != DS_OK || (st = build_tiles(pp)) != DS_OK ||
-        (st = ds__pairs_sums_init(pp)) != DS_OK)
+     * 5 ns for the Gaussian, bench_draws), so rows are drawn on the run's threads, each stencil
+     * first touched by the thread that draws it; the short lists, the row sums and the ring
+     * length come out of the same pass (pairs_scan.c). Every stencil converts its s = tau/dt to
+     * int32 (here, in the short lists and in the kernels), defined only below 2^31: the pass
+     * refuses a delay function that breaks the callers' promise of delays under 1e9 steps. */
+    const ds__scan_src src = {tau, tau_row, ctx, dt, symmetric, pp->s, pp->s_t, pp->row_start};
+    if ((st = ds__pairs_scan(pp, &src, pp->rows_lo, pp->rows_hi, sc, rowsum, threads)) != DS_OK ||
+        (st = build_tiles(pp)) != DS_OK)
         goto cleanup;
     return DS_OK;
 cleanup:

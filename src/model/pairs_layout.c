@@ -72,6 +72,28 @@ size_t ds__pairs_nchunks(size_t n) {
     return n < 2 ? 1 : nchunks_for(n * (n - 1) / 2, pad8(n));
 }
 
+/* First pair of row j of n agents (row j holds n - 1 - j pairs). */
+static size_t row_first(size_t n, size_t j) {
+    return j * (n - 1) - j * (j - 1) / 2;
+}
+
+/* The first row of chunk c as ds__pairs_sums_init finds it: the first row whose first pair is
+ * at or past the chunk's equal share of the pairs, c npairs / nchunks. */
+static size_t chunk_first_row(size_t n, size_t npairs, size_t nchunks, size_t c) {
+    if (c >= nchunks)
+        return n;
+    size_t target = npairs * c / nchunks, row = 0;
+    while (row < n && row_first(n, row) < target)
+        row++;
+    return row;
+}
+
+void ds__pairs_chunk_rows(size_t n, size_t lo, size_t hi, size_t *r0, size_t *r1) {
+    const size_t nc = ds__pairs_nchunks(n), np = n < 2 ? 0 : n * (n - 1) / 2;
+    *r0 = chunk_first_row(n, np, nc, lo);
+    *r1 = chunk_first_row(n, np, nc, hi);
+}
+
 void ds__pairs_stencils_change(ds__pairs *pp) {
     pp->fixed = 0;
     free(pp->tile_start);

@@ -11,8 +11,11 @@
  * step is computed whole by every process from identical state, so the state stays identical.
  *
  * Memory: a split process holds only its own chunks' partial sums (the unsplit buffer of all
- * nchunks is freed while split), (hi - lo) npad 2B doubles; ds_params_memory_estimate_split
- * (budget.c) counts them.
+ * nchunks is freed while split), (hi - lo) npad 2B doubles, and when it was created split
+ * (ds_swarm_create_split) with stored stencils only its chunks' rows of stencils (pairs.c,
+ * ds__pairs_init_split): its share of the pairs; ds_params_memory_estimate_split (budget.c)
+ * counts both. Such a swarm keeps the split it was created with: another split whose chunks'
+ * rows it does not hold, or one process again, is DS_ERR_STATE.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -88,6 +91,14 @@ ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, vo
     if (s->lyap) /* the tangent copies' sums are not split (lyapunov.c) */
         return DS_ERR_STATE;
     ds__pairs *pp = &s->pairs;
+    /* A split creation stored only its chunks' stencils: the chunks of the new split must be
+     * among them (one process again needs them all). */
+    const size_t lo = ds_split_first_chunk(pp->nchunks, rank, size),
+                 hi = ds_split_first_chunk(pp->nchunks, rank + 1, size);
+    if (pp->s && (pp->rows_lo > 0 || pp->rows_hi < pp->n) &&
+        ((size == 1 && !fn) ||
+         (lo < hi && (pp->chunk_row[lo] < pp->rows_lo || pp->chunk_row[hi] > pp->rows_hi))))
+        return DS_ERR_STATE;
     if (size == 1 && !fn)
         return unsplit(pp);
     struct ds__split *sp = calloc(1, sizeof *sp);
@@ -98,8 +109,8 @@ ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, vo
     sp->info.rank = rank;
     sp->info.size = size;
     sp->info.nchunks = pp->nchunks;
-    sp->info.lo = ds_split_first_chunk(pp->nchunks, rank, size);
-    sp->info.hi = ds_split_first_chunk(pp->nchunks, rank + 1, size);
+    sp->info.lo = lo;
+    sp->info.hi = hi;
     sp->info.count = pp->npad * BW;
     size_t nloc = sp->info.hi - sp->info.lo;
     sp->partial = alloc64(nloc * sp->info.count * sizeof *sp->partial);

@@ -274,6 +274,10 @@ static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out)
     *out = NULL;
     if (ds_params_check(p, NULL, 0) != DS_OK)
         return DS_ERR_INVALID;
+    /* A model that is not split is refused before its set-up, which would hold only a share of
+     * the stencils that its other sums read whole. */
+    if (sr && sr->size > 1 && ds_params_split_field(p) != DS_PARAM_NONE)
+        return DS_ERR_INVALID;
     size_t limit = ds_memory_limit(p->max_memory);
     size_t need = sr && sr->size > 1 ? ds_params_memory_estimate_split(p, sr->rank, sr->size)
                                      : ds_params_memory_estimate(p);
@@ -298,8 +302,9 @@ static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out)
          ((st = regen ? ds__pairs_init_regen(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of,
                                              tc, rowsum, p->threads,
                                              sc.size > 1 && sc.gather ? &sc : NULL)
-                      : ds__pairs_init_rows(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of,
-                                            tc, rowsum, p->threads)) != DS_OK ||
+                      : ds__pairs_init_split(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of,
+                                             tc, rowsum, p->threads,
+                                             sc.size > 1 && sc.gather ? &sc : NULL)) != DS_OK ||
           (st = ds__pairs_partial_reserve(&s->pairs, p->threads)) != DS_OK)) ||
         (st = ds__couplings_create(s, p)) != DS_OK || (st = coupling_init(s)) != DS_OK ||
         (st = alloc_state(s)) != DS_OK)
