@@ -12,8 +12,8 @@
 # Issue 29 adds two: `draws`, ns per delay draw along a row for every law (bench_draws, one
 # thread's CPU time; target <= 5 ns), and `setup`, the set-up of N = 10,000 with the truncated
 # Gaussian (mu 2, sigma 0.15) on 1 and 2 threads and on 1 and 2 MPI ranks of one thread (wall
-# time of `simulate --t-end 0.16` less the integration's wall_time; target <= 1.5 s on 2 cores
-# and >= 1.8x from 1 to 2).
+# time of `simulate --t-end 0.16` less the integration's wall_time, and every process's CPU
+# seconds; target <= 1.5 s on 2 cores and >= 1.8x from 1 to 2).
 # Usage: bench/bench_targets.sh [experiment|fixed|uniform|gauss|draws|setup|all] [build-dir]
 #   default: all but gauss.
 set -euo pipefail
@@ -60,18 +60,24 @@ big() { # one time unit of N = 100,000 with the given delay options
     --checkpoint "$tmp/big.ckpt" --checkpoint-every 0.5 --json
 }
 
-# The set-up of N = 10,000 with the paper's Gaussian: label, then the launcher (empty or mpirun).
+# The set-up of N = 10,000 with the paper's Gaussian: label, threads, then the launcher (none or
+# mpirun -n K). Every process is timed on its own (GNU time inside the launcher, appending a line
+# each): the slowest one's wall time, less the integration's wall_time (the JSON's), is the
+# set-up; each process's user + system CPU seconds follow (on a loaded machine a process that
+# waits for the CPU shows a wall time above its CPU time: the ratio of walls is then weak).
 setup() {
   local label=$1 threads=$2
   shift 2
-  /usr/bin/time -f "%e" -o "$tmp/stime" "$@" "$cli" simulate -N 10000 --sigma 0.15 --t-end 0.16 \
-    --threads "$threads" --json --quiet >"$tmp/s.json" 2>"$tmp/err" || {
+  rm -f "$tmp/stime"
+  "$@" /usr/bin/time -a -f "%e %U %S" -o "$tmp/stime" "$cli" simulate -N 10000 --sigma 0.15 \
+    --t-end 0.16 --threads "$threads" --json --quiet >"$tmp/s.json" 2>"$tmp/err" || {
     echo "$label: failed: $(tail -2 "$tmp/err")"
     return
   }
   local integ
   integ=$(sed -n 's/.*"wall_time": *\([0-9.e+-]*\).*/\1/p' "$tmp/s.json" | head -1)
-  awk -v l="$label" -v i="$integ" '{ printf "%-30s %8.2f  %13.2f  set-up %.2f s (total less integration)\n", l, $1, i, $1 - i }' "$tmp/stime"
+  awk -v l="$label" -v i="$integ" '{ if ($1 > w) w = $1; c = c sep sprintf("%.2f", $2 + $3); sep = " / " }
+    END { printf "%-30s %8.2f  %13.2f  set-up %.2f s (total less integration), cpu_s per process %s\n", l, w, i, w - i, c }' "$tmp/stime"
 }
 
 case $what in

@@ -641,7 +641,8 @@ typedef ds_status (*ds_split_fn)(void *ctx, const ds_split_info *info, const dou
  * with size > 1, and for a swarm whose sums are not those chunks: a communication graph other
  * than the complete one, a finite signal speed, repulsion or time-varying delays (their kernels
  * run whole; use one process); DS_ERR_STATE for a swarm with tangent copies
- * (ds_swarm_lyapunov_start); DS_ERR_NOMEM when the chunks' buffers cannot be had. A fixed
+ * (ds_swarm_lyapunov_start), and for one created split with stored stencils
+ * (ds_swarm_create_split) asked for chunks whose stencils it does not hold; DS_ERR_NOMEM when the chunks' buffers cannot be had. A fixed
  * delay (sigma = 0) takes the O(N) sum, which is not split: nothing is exchanged then. */
 DS_API ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx);
 
@@ -659,10 +660,13 @@ typedef ds_status (*ds_split_gather_fn)(void *ctx, const void *mine, size_t byte
 
 /* ds_swarm_create and ds_swarm_set_split in one, collective: the set-up is split too. The sum at
  * t = 0, a full pass over the pairs, goes through fn (after ds_swarm_create every process
- * computes it whole); with regenerated stencils and gather not NULL, the pass over every pair at
- * creation (one delay draw each: the ring length, the short pairs, the delay mean) is split by
- * rows and merged through gather. The same swarm, bit for bit, as ds_swarm_create. The refusals
- * of both; *out is NULL on failure. */
+ * computes it whole); with gather not NULL, the pass over every pair at creation (one delay draw
+ * each: the ring length, the short pairs, the delay mean) is split by rows and merged through
+ * gather, and with stored stencils each process draws and stores only the stencils of its own
+ * chunks' rows (its share of the memory, ds_params_memory_estimate_split): such a swarm keeps
+ * that split (ds_swarm_set_split to another split, or back to one process, is DS_ERR_STATE). The
+ * same results, bit for bit, as ds_swarm_create. The refusals of both (a model that is not
+ * split, ds_params_split_field, before any set-up); *out is NULL on failure. */
 DS_API ds_status ds_swarm_create_split(const ds_params *p, int rank, int size, ds_split_fn fn,
                                        ds_split_gather_fn gather, void *ctx, ds_swarm **out);
 
@@ -673,7 +677,8 @@ DS_API size_t ds_split_first_chunk(size_t nchunks, int rank, int size);
 /* ds_params_memory_estimate of process rank of size in a split run (ds_swarm_create_split): plus
  * that process's chunks' partial sums, (its chunk count) x (N rounded up to 8) x 256 bytes
  * (at N = 100,000 on 2 ranks, 18 of the 36 chunks: 460 MB), which the one-process buffers make
- * way for once the split is set. size 1: ds_params_memory_estimate. 0 for an invalid p, rank or
+ * way for once the split is set; with stored stencils less those of the other processes' rows
+ * (8 bytes per pair and direction: at N = 10,000 on 2 ranks 200 of the 400 MB). size 1: ds_params_memory_estimate. 0 for an invalid p, rank or
  * size; SIZE_MAX where the estimate saturates. */
 DS_API size_t ds_params_memory_estimate_split(const ds_params *p, int rank, int size);
 

@@ -277,6 +277,12 @@ void ds__pairs_free_arrays(ds__pairs *pp);
 /* The stencils or the short list will change after init (switching, modulation): drops the paths
  * that depend on them staying as built (the fixed delay, the short tiles). */
 void ds__pairs_stencils_change(ds__pairs *pp);
+/* malloc for the set-up's large arrays (the stencils, the history ring; pairs_layout.c), freed
+ * with free, not zeroed: from 8 MB on 2 MB aligned and advised to be backed by transparent huge
+ * pages (Linux, MADV_HUGEPAGE: 512 times fewer page faults at first touch, which cost a fifth
+ * and more of the set-up's CPU time in 4 KB pages, docs/benchmarks.md), 64-byte aligned below.
+ * NULL when out of memory. */
+void *ds__alloc_huge(size_t bytes);
 /* The chunks of rows for npairs pairs of npad receivers below the large-N rule (pairs_layout.c):
  * the number a graph's links (links.c) take. */
 size_t ds__pairs_chunks_for(size_t npairs, size_t npad);

@@ -41,11 +41,18 @@ void ds__pairs_release(ds__pairs *pp) {
     memset(pp, 0, sizeof *pp);
 }
 
-/* The kernels decode stencils in vectors of 8 from any receiver; zeros before and after keep
- * those reads inside the allocation. */
-static double *alloc_stencils(size_t np) {
-    double *b = calloc(np + 80, sizeof *b);
-    return b ? b + 8 : NULL;
+/* The stencils of np pairs after r0 unused doubles (a split process's offset, hold_rows): 8
+ * zeros before and 80 after (the kernels decode stencils in vectors of 8 from any receiver;
+ * those zeros keep such reads inside the allocation), the np themselves left for the set-up's
+ * pass to write, each first touched by the thread that draws it (in huge pages where the
+ * system gives them, ds__alloc_huge). */
+static double *alloc_stencils(size_t r0, size_t np) {
+    double *b = ds__alloc_huge((np + r0 + 88) * sizeof(double));
+    if (!b)
+        return NULL;
+    memset(b, 0, (8 + r0) * sizeof *b);
+    memset(b + 8 + r0 + np, 0, 80 * sizeof *b);
+    return b + 8;
 }
 
 static void *alloc64(size_t bytes) {
@@ -159,9 +166,9 @@ static ds_status hold_rows(ds__pairs *pp, int symmetric, const ds__scan_split *s
     const size_t held = pp->row_start[pp->rows_hi] - pp->row_start[r0];
     for (size_t j = 0; j <= n; j++) /* rows outside [r0, rows_hi): not used */
         pp->row_start[j] = j >= r0 && j <= pp->rows_hi ? pp->row_start[j] - shift : r0;
-    pp->s = alloc_stencils(held + r0);
+    pp->s = alloc_stencils(r0, held);
     if (!symmetric)
-        pp->s_t = alloc_stencils(held + r0);
+        pp->s_t = alloc_stencils(r0, held);
     return pp->s && (symmetric || pp->s_t) ? DS_OK : DS_ERR_NOMEM;
 }
 

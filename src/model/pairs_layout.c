@@ -1,14 +1,19 @@
 /*
  * pairs_layout.c - what the set-up of every all-to-all pair sum shares (stored stencils,
  * pairs.c; regenerated ones, pairs_regen.c): the chunks of rows fixed by n alone, the block and
- * partial-sum buffers, a row of delays, and freeing the arrays.
+ * partial-sum buffers, a row of delays, freeing the arrays, and the set-up's large allocations
+ * (ds__alloc_huge).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
+#define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (glibc; the build is _POSIX_C_SOURCE) */
 #include "internal.h"
 
 #include <stdlib.h>
 #include <string.h>
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 enum { BW = 2 * DS__BLOCK /* doubles per receiver in a block: B steps of (x, y) */ };
 
@@ -18,6 +23,18 @@ static size_t pad8(size_t n) {
 
 static void *alloc64(size_t bytes) {
     return aligned_alloc(64, (bytes + 63) & ~(size_t)63);
+}
+
+void *ds__alloc_huge(size_t bytes) {
+    enum { HUGE = 1 << 21 };
+    const int big = bytes >= 4 * (size_t)HUGE;
+    const size_t align = big ? HUGE : 64, len = (bytes + align - 1) / align * align;
+    void *b = len >= bytes ? aligned_alloc(align, len) : NULL;
+#ifdef MADV_HUGEPAGE
+    if (b && big)
+        (void)madvise(b, len, MADV_HUGEPAGE); /* advice: without it, 4 KB pages */
+#endif
+    return b;
 }
 
 size_t ds__pairs_chunks_for(size_t npairs, size_t npad) {

@@ -109,7 +109,11 @@ static ds_status alloc_state(ds_swarm *s) {
     size_t ring;
     if (__builtin_mul_overflow(n, 4 * L, &ring) || ring > (SIZE_MAX - 64) / sizeof(double))
         return DS_ERR_TOO_BIG;
-    s->hist = calloc(n * 4 * L + 8, sizeof *s->hist);
+    /* Every slot is written (first touched) by fill_history on the run's threads, in huge pages
+     * where the system gives them; the slack is zeroed here. */
+    s->hist = ds__alloc_huge((n * 4 * L + 8) * sizeof *s->hist);
+    if (s->hist)
+        memset(s->hist + n * 4 * L, 0, 8 * sizeof *s->hist);
     s->r = malloc(n * 2 * sizeof *s->r);
     s->v = malloc(n * 2 * sizeof *s->v);
     s->D = malloc(n * 2 * sizeof *s->D);
