@@ -13,7 +13,8 @@
 # thread's CPU time; target <= 5 ns), and `setup`, the set-up of N = 10,000 with the truncated
 # Gaussian (mu 2, sigma 0.15) on 1 and 2 threads and on 1 and 2 MPI ranks of one thread (wall
 # time of `simulate --t-end 0.16` less the integration's wall_time, and every process's CPU
-# seconds; target <= 1.5 s on 2 cores and >= 1.8x from 1 to 2).
+# seconds; target <= 1.5 s on 2 cores and >= 1.8x from 1 to 2). bench_setup gives the split
+# set-up's share of each process in thread CPU time, which a shared machine distorts less.
 # Usage: bench/bench_targets.sh [experiment|fixed|uniform|gauss|draws|setup|all] [build-dir]
 #   default: all but gauss.
 set -euo pipefail
