@@ -28,6 +28,7 @@ base=""
 run() {
   local label=$1
   shift
+  rm -f "$tmp/final.csv" # every command refuses an output file that exists (no --force here)
   /usr/bin/env "$@" >"$tmp/j.json" 2>"$tmp/err" || {
     echo "$label: failed: $(tail -2 "$tmp/err")"
     return
