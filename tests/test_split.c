@@ -12,7 +12,9 @@
  * checkpoint continued split 2 ways; that the transport is used (and not at a fixed delay, whose
  * O(N) sum is not split); that a fold leaving out a chunk changes the result (the comparison can
  * fail); the streamed fold of many chunks (forced at N = 1000) and the chunk rule;
- * ds_swarm_create_split and its gather; the refusals.
+ * ds_swarm_create_split and its gather (stored stencils: each process holds only its chunks'
+ * rows of them, the pairs counted against an equal share of the chunks, and the split estimate
+ * counts exactly those); the refusals.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
