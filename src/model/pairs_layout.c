@@ -1,14 +1,19 @@
 /*
  * pairs_layout.c - what the set-up of every all-to-all pair sum shares (stored stencils,
  * pairs.c; regenerated ones, pairs_regen.c): the chunks of rows fixed by n alone, the block and
- * partial-sum buffers, a row of delays, and freeing the arrays.
+ * partial-sum buffers, a row of delays, freeing the arrays, and the set-up's large allocations
+ * (ds__alloc_huge).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
+#define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (glibc; the build is _POSIX_C_SOURCE) */
 #include "internal.h"
 
 #include <stdlib.h>
 #include <string.h>
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 enum { BW = 2 * DS__BLOCK /* doubles per receiver in a block: B steps of (x, y) */ };
 
@@ -18,6 +23,18 @@ static size_t pad8(size_t n) {
 
 static void *alloc64(size_t bytes) {
     return aligned_alloc(64, (bytes + 63) & ~(size_t)63);
+}
+
+void *ds__alloc_huge(size_t bytes) {
+    enum { HUGE = 1 << 21 };
+    const int big = bytes >= 4 * (size_t)HUGE;
+    const size_t align = big ? HUGE : 64, len = (bytes + align - 1) / align * align;
+    void *b = len >= bytes ? aligned_alloc(align, len) : NULL;
+#ifdef MADV_HUGEPAGE
+    if (b && big)
+        (void)madvise(b, len, MADV_HUGEPAGE); /* advice: without it, 4 KB pages */
+#endif
+    return b;
 }
 
 size_t ds__pairs_chunks_for(size_t npairs, size_t npad) {
@@ -70,6 +87,28 @@ double ds__pairs_partial_bytes(size_t n, int threads) {
 
 size_t ds__pairs_nchunks(size_t n) {
     return n < 2 ? 1 : nchunks_for(n * (n - 1) / 2, pad8(n));
+}
+
+/* First pair of row j of n agents (row j holds n - 1 - j pairs). */
+static size_t row_first(size_t n, size_t j) {
+    return j * (n - 1) - j * (j - 1) / 2;
+}
+
+/* The first row of chunk c as ds__pairs_sums_init finds it: the first row whose first pair is
+ * at or past the chunk's equal share of the pairs, c npairs / nchunks. */
+static size_t chunk_first_row(size_t n, size_t npairs, size_t nchunks, size_t c) {
+    if (c >= nchunks)
+        return n;
+    size_t target = npairs * c / nchunks, row = 0;
+    while (row < n && row_first(n, row) < target)
+        row++;
+    return row;
+}
+
+void ds__pairs_chunk_rows(size_t n, size_t lo, size_t hi, size_t *r0, size_t *r1) {
+    const size_t nc = ds__pairs_nchunks(n), np = n < 2 ? 0 : n * (n - 1) / 2;
+    *r0 = chunk_first_row(n, np, nc, lo);
+    *r1 = chunk_first_row(n, np, nc, hi);
 }
 
 void ds__pairs_stencils_change(ds__pairs *pp) {

@@ -109,7 +109,11 @@ static ds_status alloc_state(ds_swarm *s) {
     size_t ring;
     if (__builtin_mul_overflow(n, 4 * L, &ring) || ring > (SIZE_MAX - 64) / sizeof(double))
         return DS_ERR_TOO_BIG;
-    s->hist = calloc(n * 4 * L + 8, sizeof *s->hist);
+    /* Every slot is written (first touched) by fill_history on the run's threads, in huge pages
+     * where the system gives them; the slack is zeroed here. */
+    s->hist = ds__alloc_huge((n * 4 * L + 8) * sizeof *s->hist);
+    if (s->hist)
+        memset(s->hist + n * 4 * L, 0, 8 * sizeof *s->hist);
     s->r = malloc(n * 2 * sizeof *s->r);
     s->v = malloc(n * 2 * sizeof *s->v);
     s->D = malloc(n * 2 * sizeof *s->D);
@@ -274,6 +278,10 @@ static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out)
     *out = NULL;
     if (ds_params_check(p, NULL, 0) != DS_OK)
         return DS_ERR_INVALID;
+    /* A model that is not split is refused before its set-up, which would hold only a share of
+     * the stencils that its other sums read whole. */
+    if (sr && sr->size > 1 && ds_params_split_field(p) != DS_PARAM_NONE)
+        return DS_ERR_INVALID;
     size_t limit = ds_memory_limit(p->max_memory);
     size_t need = sr && sr->size > 1 ? ds_params_memory_estimate_split(p, sr->rank, sr->size)
                                      : ds_params_memory_estimate(p);
@@ -298,8 +306,9 @@ static ds_status create(const ds_params *p, const split_req *sr, ds_swarm **out)
          ((st = regen ? ds__pairs_init_regen(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of,
                                              tc, rowsum, p->threads,
                                              sc.size > 1 && sc.gather ? &sc : NULL)
-                      : ds__pairs_init_rows(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of,
-                                            tc, rowsum, p->threads)) != DS_OK ||
+                      : ds__pairs_init_split(&s->pairs, p->n, p->dt, symmetric, tau_of, tau_row_of,
+                                             tc, rowsum, p->threads,
+                                             sc.size > 1 && sc.gather ? &sc : NULL)) != DS_OK ||
           (st = ds__pairs_partial_reserve(&s->pairs, p->threads)) != DS_OK)) ||
         (st = ds__couplings_create(s, p)) != DS_OK || (st = coupling_init(s)) != DS_OK ||
         (st = alloc_state(s)) != DS_OK)
