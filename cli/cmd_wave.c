@@ -143,7 +143,8 @@ static const cli_use wave_uses[] = {
     {&cli_group_model,
      "agents,coupling,mu,sigma,delay-law,delay-min,delay-max,asymmetric-draws,delay-draws,alpha,"
      "beta,repulsion,repulsion-length,repulsion-delayed,graph,graph-seed,normalize,switch-rate,"
-     "modulation,noise,signal-speed,box,initial-velocity,seed,delay-seed"},
+     "modulation,noise,signal-speed,signal-explicit,signal-range,box,initial-velocity,seed,"
+     "delay-seed"},
     {&cli_group_integrator, "dt,t-end"},
     {&wave_group, NULL},
     {&cli_group_output, "json,quiet,force"},
@@ -158,8 +159,10 @@ const cli_command cli_cmd_wave = {
         "for the model's delay realisation (the simulator's delays and graph), with the exact\n"
         "Jacobian and a phase condition (docs/analysis.md, \"Rotating waves\"). Reports omega,\n"
         "the COM radius, the spread <dr>, the residual and the Newton history; with --continue\n"
-        "the branch by pseudo-arclength, its folds and where it ceases. Switching delays,\n"
-        "modulation, noise and a finite signal speed have no rotating wave here: refused.",
+        "the branch by pseudo-arclength, its folds and where it ceases. With --signal-speed the\n"
+        "wave's delays tau0 + |rho_i - R(-omega tau) rho_j| / c are solved with it (refused\n"
+        "where an agent moves as fast as the signal, or a signal travels farther than\n"
+        "--signal-range). Switching delays, modulation and noise have no rotating wave: refused.",
     .uses = wave_uses,
     .nuses = CLI_COUNT(wave_uses),
 };
@@ -472,7 +475,10 @@ static int wave_run(const cli_run_opts *r, const wave_own *o) {
     if (!rc && spec) {
         st = spectrum_of(&sys, &w, o->roots, spec, msg, sizeof msg);
         if (st == DS_ERR_INVALID)
-            rc = cli_usage_error(r->p.repulsion > 0 ? "--repulsion" : "--roots", "%s", msg);
+            rc = cli_usage_error(strncmp(msg, "signal speed", 12) == 0 ? "--signal-speed"
+                                 : r->p.repulsion > 0                  ? "--repulsion"
+                                                                       : "--roots",
+                                 "%s", msg);
         else if (st == DS_ERR_INTERRUPTED)
             rc = cli_runtime_error("wave: interrupted in the spectrum; nothing was written");
         else if (st != DS_OK && !r->quiet && !r->json)

@@ -362,7 +362,16 @@ DS_API void ds_meanfield_get_params(const ds_meanfield *m, ds_meanfield_params *
  *            ignored;
  *   tau      n*n row-major, tau[i*n + j] = tau_ij >= 0, the delay with which i hears j; the
  *            diagonal is ignored;
- *   repulsion, repulsion_length, repulsion_delayed  as ds_params (repulsion 0: none). */
+ *   repulsion, repulsion_length, repulsion_delayed  as ds_params (repulsion 0: none);
+ *   signal_speed, signal_explicit, signal_range  as ds_params (docs/model.md, "Finite signal
+ *            speed"): signal_speed c > 0 finite makes tau the base delays tau0_ij, and the wave's
+ *            delays tau_ij = tau0_ij + |rho_i - R(-omega tau_ij) rho_j| / c (explicit:
+ *            tau0_ij + |rho_i - rho_j| / c), solved per pair wherever a function reads tau;
+ *            0 (a zeroed field) or inf: the delays are tau as given. signal_range R (0: no
+ *            limit) is the longest travel ds_wave_newton accepts, as the simulator's. The
+ *            reception-time model needs |omega rho_j| < c for every heard j (the delay's fixed
+ *            point contracts): otherwise the functions below return DS_ERR_RANGE. Not with
+ *            repulsion_delayed (DS_ERR_INVALID), as the simulator. */
 typedef struct {
     size_t n;
     double alpha, beta;
@@ -370,6 +379,9 @@ typedef struct {
     const double *tau;
     double repulsion, repulsion_length;
     int repulsion_delayed;
+    double signal_speed;
+    int signal_explicit;
+    double signal_range;
 } ds_wave_system;
 
 /* The system of one realisation of p, exactly as a swarm of p couples (the same delays, drawn by
@@ -378,9 +390,9 @@ typedef struct {
  * k_i = sum_j A_ij and W_i. = 0 for k_i = 0): weight and tau are allocated here (release with
  * ds_wave_system_release). Refused with DS_ERR_INVALID, *field (if not NULL) and a reason in msg,
  * what has no rotating wave: switching delays (DS_PARAM_SWITCH_RATE), delay modulation
- * (DS_PARAM_MODULATION), noise (DS_PARAM_NOISE); and a finite signal speed (DS_PARAM_SIGNAL_SPEED),
- * whose delays depend on the wave itself (tau_ij = tau0_ij + |rho_i - R(-omega tau_ij) rho_j| / c)
- * and are not solved here; parameters that fail ds_params_check_field. DS_ERR_NOMEM. */
+ * (DS_PARAM_MODULATION), noise (DS_PARAM_NOISE); parameters that fail ds_params_check_field.
+ * A finite signal speed is taken into the system (tau holds the base delays tau0_ij, the
+ * signal fields those of p). DS_ERR_NOMEM. */
 DS_API ds_status ds_wave_system_from_params(const ds_params *p, ds_wave_system *out,
                                             ds_param_id *field, char *msg, size_t msg_len);
 /* The same for a swarm's resolved parameters, its delays read by ds_swarm_delay. */

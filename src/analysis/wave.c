@@ -40,10 +40,6 @@ static ds_status refuse(const ds_params *p, ds_param_id *field, char *msg, size_
     } else if (p->noise > 0.0) {
         id = DS_PARAM_NOISE;
         why = "a noisy run has no rotating wave";
-    } else if (isfinite(p->signal_speed)) {
-        id = DS_PARAM_SIGNAL_SPEED;
-        why = "a finite signal speed is not supported by the wave (its delays would depend on "
-              "the wave itself)";
     }
     if (!why)
         return DS_OK;
@@ -111,7 +107,10 @@ static ds_status build(const ds_params *p, const ds_swarm *s, ds_wave_system *ou
                             .tau = T,
                             .repulsion = p->repulsion,
                             .repulsion_length = p->repulsion_length,
-                            .repulsion_delayed = p->repulsion_delayed};
+                            .repulsion_delayed = p->repulsion_delayed,
+                            .signal_speed = p->signal_speed,
+                            .signal_explicit = p->signal_explicit,
+                            .signal_range = p->signal_range};
     return DS_OK;
 }
 
@@ -142,6 +141,9 @@ void ds_wave_system_release(ds_wave_system *sys) {
 ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double omega, double *g) {
     if (!sys || !rho || !g || sys->n < 1 || !sys->weight || !sys->tau)
         return DS_ERR_INVALID;
+    ds_status st = ds__wave_signal_check(sys, rho, omega, NULL, 0);
+    if (st != DS_OK)
+        return st;
     const size_t n = sys->n;
     const double w2 = omega * omega;
     for (size_t i = 0; i < n; i++) {
@@ -151,7 +153,7 @@ ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double
         for (size_t j = 0; j < n; j++) {
             if (j == i)
                 continue;
-            const double Wij = sys->weight[i * n + j], t = sys->tau[i * n + j];
+            const double Wij = sys->weight[i * n + j], t = ds__wave_delay(sys, rho, omega, i, j);
             const double c = cos(omega * t), sn = sin(omega * t);
             const double xj = rho[2 * j], yj = rho[2 * j + 1];
             const double qx = c * xj + sn * yj, qy = -sn * xj + c * yj; /* R(-omega t) rho_j */
@@ -172,6 +174,31 @@ ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double
     return DS_OK;
 }
 
+/* The signal's terms of link i <- j at its delay t (wave_signal.c): g_i holds W_ij Q rho_j with
+ * d(Q rho_j)/d tau = -omega e, e = J Q rho_j, and d tau = kappa (u . d rho_i - u^T Q d rho_j +
+ * tau (u . e) d omega) (explicit: kappa u . (d rho_i - d rho_j)); so, with E = W_ij omega kappa
+ * e u^T, d g_i / d rho_i -= E, d g_i / d rho_j += E Q (explicit: E), d g_i / d omega -=
+ * W_ij omega kappa tau (u . e) e. Added to the row block after the rest. */
+static void signal_rows(const ds_wave_system *sys, const double *rho, double omega, size_t i,
+                        size_t j, double t, double *r0, double *r1) {
+    const size_t n = sys->n, m = 2 * n + 1;
+    ds__wave_link l;
+    ds__wave_link_at(sys, rho, omega, i, j, t, &l);
+    const double k = sys->weight[i * n + j] * omega * l.kappa;
+    const int ex = sys->signal_explicit;
+    const double uq[2] = {ex ? l.u[0] : l.u[0] * l.cs - l.u[1] * l.sn,
+                          ex ? l.u[1] : l.u[0] * l.sn + l.u[1] * l.cs}; /* u^T Q */
+    double *row[2] = {r0, r1};
+    for (int a = 0; a < 2; a++) {
+        row[a][2 * i] -= k * l.e[a] * l.u[0];
+        row[a][2 * i + 1] -= k * l.e[a] * l.u[1];
+        row[a][2 * j] += k * l.e[a] * uq[0];
+        row[a][2 * j + 1] += k * l.e[a] * uq[1];
+        if (!ex)
+            row[a][m - 1] -= k * t * (l.u[0] * l.e[0] + l.u[1] * l.e[1]) * l.e[a];
+    }
+}
+
 /* Row block of agent i (rows 2i, 2i + 1 of the 2n x (2n + 1) matrix, zeroed by the caller). */
 static void jac_rows(const ds_wave_system *sys, const double *rho, double omega, size_t i,
                      double *r0, double *r1) {
@@ -188,7 +215,7 @@ static void jac_rows(const ds_wave_system *sys, const double *rho, double omega,
     for (size_t j = 0; j < n; j++) {
         if (j == i)
             continue;
-        const double Wij = sys->weight[i * n + j], t = sys->tau[i * n + j];
+        const double Wij = sys->weight[i * n + j], t = ds__wave_delay(sys, rho, omega, i, j);
         const double c = cos(omega * t), sn = sin(omega * t), xj = rho[2 * j], yj = rho[2 * j + 1];
         const double qx = c * xj + sn * yj, qy = -sn * xj + c * yj;
         S += Wij;
@@ -223,13 +250,15 @@ static void jac_rows(const ds_wave_system *sys, const double *rho, double omega,
         r0[2 * j + 1] = b01;
         r1[2 * j] = b10;
         r1[2 * j + 1] = b11;
+        if (ds__wave_signal_on(sys) && Wij != 0.0)
+            signal_rows(sys, rho, omega, i, j, t, r0, r1);
     }
-    r0[2 * i] = a00 - S;
-    r0[2 * i + 1] = a01;
-    r1[2 * i] = a10;
-    r1[2 * i + 1] = a11 - S;
-    r0[m - 1] = dwx;
-    r1[m - 1] = dwy;
+    r0[2 * i] += a00 - S; /* += the signal's terms */
+    r0[2 * i + 1] += a01;
+    r1[2 * i] += a10;
+    r1[2 * i + 1] += a11 - S;
+    r0[m - 1] += dwx;
+    r1[m - 1] += dwy;
 }
 
 ds_status ds_wave_jacobian(const ds_wave_system *sys, const double *rho, double omega,
@@ -237,6 +266,9 @@ ds_status ds_wave_jacobian(const ds_wave_system *sys, const double *rho, double 
     if (!sys || !rho || !jac || sys->n < 1 || !sys->weight || !sys->tau)
         return DS_ERR_INVALID;
     const size_t n = sys->n, m = 2 * n + 1;
+    ds_status st = ds__wave_signal_check(sys, rho, omega, NULL, 0);
+    if (st != DS_OK)
+        return st;
     memset(jac, 0, 2 * n * m * sizeof *jac);
     for (size_t i = 0; i < n; i++)
         jac_rows(sys, rho, omega, i, jac + 2 * i * m, jac + (2 * i + 1) * m);

@@ -48,6 +48,53 @@ int ds__wave_repulsion_singular(const ds_wave_system *sys, const double *rho, do
 void ds__wave_repulsion_norms(const ds_wave_system *sys, const double *rho, double omega, size_t i,
                               double s, double *diag, double *off);
 
+/* The finite signal speed (wave_signal.c). The public functions take a system whose tau holds
+ * the base delays tau0_ij; the spectrum's internal functions above and below (the rotations, the
+ * characteristic matrix, the bound, the search, the count) take the resolved system of
+ * ds__wave_signal_resolve, whose tau holds the wave's delays tau_ij, and add the signal's terms
+ * wherever ds__wave_signal_on. */
+typedef struct {
+    double tau;       /* the link's delay */
+    double cs, sn;    /* cos, sin (omega tau) */
+    double q[2], e[2]; /* Q rho_j = R(-omega tau) rho_j and J Q rho_j */
+    double u[2];      /* d / |d|, d = rho_i - Q rho_j (explicit: rho_i - rho_j); 0 at d = 0 */
+    double dist;      /* |d| */
+    double kappa;     /* 1 / (c - omega u . e) (explicit: 1 / c) */
+} ds__wave_link;
+
+/* 1 when the system has a finite signal speed c > 0. */
+int ds__wave_signal_on(const ds_wave_system *sys);
+/* The wave's delay of the link i <- j (i != j) solved from tau0 = sys->tau (signal on). */
+double ds__wave_signal_solve(const ds_wave_system *sys, const double *rho, double omega, size_t i,
+                             size_t j);
+/* ds__wave_signal_solve with the signal on, sys->tau[i n + j] without. */
+double ds__wave_delay(const ds_wave_system *sys, const double *rho, double omega, size_t i,
+                      size_t j);
+/* The link i <- j at the delay tau. */
+void ds__wave_link_at(const ds_wave_system *sys, const double *rho, double omega, size_t i,
+                      size_t j, double tau, ds__wave_link *l);
+/* DS_OK (also without a signal), DS_ERR_INVALID with the delayed repulsion, DS_ERR_RANGE where a
+ * heard agent moves at |omega rho_j| >= c (reception-time model), with a one-line reason. */
+ds_status ds__wave_signal_check(const ds_wave_system *sys, const double *rho, double omega,
+                                char *msg, size_t len);
+/* *eff = *sys with tau the wave's delays (*tau allocated, free it; NULL and eff = sys without a
+ * signal): ds__wave_signal_check's errors, DS_ERR_NOMEM. */
+ds_status ds__wave_signal_resolve(const ds_wave_system *sys, const double *rho, double omega,
+                                  ds_wave_system *eff, double **tau, char *msg, size_t len);
+/* 1 (with the link in *i, *j) when a linked pair of the resolved system lies at |d| <= 1e-12
+ * (|rho_i| + |rho_j|), where |d| / c has no derivative: no linearisation. */
+int ds__wave_signal_singular(const ds_wave_system *eff, const double *rho, double omega,
+                             size_t *i, size_t *j);
+/* Adds the signal's terms to Delta(lambda) and dDelta/dlambda (either may be NULL) of the
+ * resolved system, laid out as ds__wave_char_matrix_rot (rot may be NULL). */
+void ds__wave_signal_add(const ds_wave_system *eff, const double *rho, double omega,
+                         const double *rot, double _Complex lambda, double _Complex *delta,
+                         double _Complex *ddelta);
+/* Row i's signal terms in the bound for Re lambda >= s: *diag = |sum_j E_ij|_F and
+ * *off = sum_j |E_ij|_F (times e^{-s tau_ij} in the reception-time model). */
+void ds__wave_signal_norms(const ds_wave_system *eff, const double *rho, double omega, size_t i,
+                           double s, double *diag, double *off);
+
 /* ---------------------------------------------------------------- one computation (wave_search.c,
  * wave_spectrum.c) */
 

@@ -14,6 +14,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* S_i = g I - 2 beta omega^2 (J rho)(J rho)^T, g = alpha - beta omega^2 |rho|^2, row-major. */
@@ -93,6 +94,8 @@ void ds__wave_char_matrix_rot(const ds_wave_system *sys, const double *rho, doub
     }
     if (sys->repulsion > 0.0) /* wave_repulsion.c */
         ds__wave_repulsion_add(sys, rho, omega, rot, lambda, delta, ddelta);
+    if (ds__wave_signal_on(sys)) /* wave_signal.c: sys is the resolved system */
+        ds__wave_signal_add(sys, rho, omega, rot, lambda, delta, ddelta);
 }
 
 ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, double omega,
@@ -100,12 +103,18 @@ ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, doub
                               double _Complex *ddelta) {
     if (!sys || !rho || sys->n < 2 || !sys->weight || !sys->tau)
         return DS_ERR_INVALID;
-    ds__wave_char_matrix_rot(sys, rho, omega, NULL, lambda, delta, ddelta);
-    return DS_OK;
+    ds_wave_system eff;
+    double *tau;
+    ds_status st = ds__wave_signal_resolve(sys, rho, omega, &eff, &tau, NULL, 0);
+    if (st == DS_OK)
+        ds__wave_char_matrix_rot(&eff, rho, omega, NULL, lambda, delta, ddelta);
+    free(tau);
+    return st;
 }
 
 double ds_wave_residual(const ds_wave_system *sys, const double *rho, double omega) {
-    if (!sys || !rho || sys->n < 2 || !sys->weight || !sys->tau)
+    if (!sys || !rho || sys->n < 2 || !sys->weight || !sys->tau ||
+        ds__wave_signal_check(sys, rho, omega, NULL, 0) != DS_OK)
         return NAN;
     size_t n = sys->n;
     double worst = 0.0, scale = 0.0, w2 = omega * omega;
@@ -119,7 +128,7 @@ double ds_wave_residual(const ds_wave_system *sys, const double *rho, double ome
         for (size_t j = 0; j < n; j++) {
             if (j == i)
                 continue;
-            double w = sys->weight[i * n + j], th = omega * sys->tau[i * n + j];
+            double w = sys->weight[i * n + j], th = omega * ds__wave_delay(sys, rho, omega, i, j);
             const double *q = rho + 2 * j;
             double cs = cos(th), sn = sin(th);
             x += w * (r[0] - (cs * q[0] + sn * q[1]));
@@ -185,7 +194,7 @@ ds_status ds__wave_check(const ds_wave_system *sys, const double *rho, double om
                      pi, pj);
         return DS_ERR_INVALID;
     }
-    return DS_OK;
+    return ds__wave_signal_check(sys, rho, omega, msg, len);
 }
 
 /* For Re lambda >= s and Delta(lambda) v = 0, take i with |v_i| largest: the row gives
@@ -209,6 +218,12 @@ double ds__wave_bound(const ds_wave_system *sys, const double *rho, double omega
             ds__wave_repulsion_norms(sys, rho, omega, i, s, &rd, &ro);
             nc += rd;
             e += ro;
+        }
+        if (ds__wave_signal_on(sys)) { /* the same for the signal's terms */
+            double sd, so;
+            ds__wave_signal_norms(sys, rho, omega, i, s, &sd, &so);
+            nc += sd;
+            e += so;
         }
         for (size_t j = 0; j < n; j++)
             if (j != i)

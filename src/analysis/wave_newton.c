@@ -10,6 +10,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "wave_find.h"
+#include "wave_impl.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -190,10 +191,34 @@ static ds_status iterate(const ds_wave_system *sys, const ds_wave_options *o, ds
     return DS_OK;
 }
 
+/* A converged wave whose signals travel farther than signal_range (> 0): DS_ERR_RANGE, as the
+ * simulator would stop on it. */
+static ds_status signal_range(const ds_wave_system *sys, const ds_wave *w, char *msg, size_t len) {
+    if (!ds__wave_signal_on(sys) || !(sys->signal_range > 0.0))
+        return DS_OK;
+    const size_t n = sys->n;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++) {
+            if (j == i || !(sys->weight[i * n + j] > 0.0))
+                continue;
+            ds__wave_link l;
+            const double t = ds__wave_signal_solve(sys, w->rho, w->omega, i, j);
+            ds__wave_link_at(sys, w->rho, w->omega, i, j, t, &l);
+            if (l.dist > sys->signal_range)
+                return ds__say(msg, len, DS_ERR_RANGE,
+                               "signal range: the wave's signal %zu <- %zu travels %.6g, farther "
+                               "than the signal range %.6g (raise --signal-range)",
+                               i, j, l.dist, sys->signal_range);
+        }
+    return DS_OK;
+}
+
 ds_status ds_wave_newton(const ds_wave_system *sys, const ds_wave_options *opt, ds_wave *w,
                          char *msg, size_t msg_len) {
     const ds_wave_options o = opt ? *opt : ds_wave_options_default();
     ds_status st = check_args(sys, &o, w, msg, msg_len);
+    if (st == DS_OK)
+        st = ds__wave_signal_check(sys, w->rho, w->omega, msg, msg_len);
     if (st != DS_OK)
         return st;
     const size_t n = sys->n, m = 2 * n + 1;
@@ -204,6 +229,8 @@ ds_status ds_wave_newton(const ds_wave_system *sys, const ds_wave_options *opt, 
         st = ds__say(msg, msg_len, DS_ERR_NOMEM, "no memory for Newton at n = %zu", n);
     else
         st = iterate(sys, &o, w, &k, msg, msg_len);
+    if (st == DS_OK)
+        st = signal_range(sys, w, msg, msg_len);
     ds__wave_stats(w);
     free(k.rho0);
     free(k.A);

@@ -450,6 +450,25 @@ static ds_status compute(ds__wave_ctx *c, const ds_wave_spectrum_params *p,
     return DS_OK;
 }
 
+/* The resolved system of a finite signal speed (or sys itself), refused where a link lies at
+ * distance 0. */
+static ds_status resolved(const ds_wave_system *sys, const double *rho, double omega,
+                          ds_wave_system *eff, double **tau, char *msg, size_t len) {
+    ds_status st = ds__wave_signal_resolve(sys, rho, omega, eff, tau, msg, len);
+    size_t i, j;
+    if (st == DS_OK && ds__wave_signal_on(sys) && ds__wave_signal_singular(eff, rho, omega, &i, &j)) {
+        if (msg && len)
+            snprintf(msg, len,
+                     "signal speed: agents %zu and %zu at distance 0, where the delay has no "
+                     "derivative: no linearisation",
+                     i, j);
+        free(*tau);
+        *tau = NULL;
+        st = DS_ERR_INVALID;
+    }
+    return st;
+}
+
 ds_status ds_wave_spectrum(const ds_wave_system *sys, const double *rho, double omega,
                            const ds_wave_spectrum_params *pp, ds_wave_spectrum_result *out,
                            double _Complex *vectors, ds_cancel_fn cancel, void *ctx,
@@ -462,12 +481,16 @@ ds_status ds_wave_spectrum(const ds_wave_system *sys, const double *rho, double 
     ds_status st = check_all(sys, rho, omega, &p, out, cancel, reason, msg, msg_len);
     if (st != DS_OK)
         return st;
+    ds_wave_system eff; /* the delays solved with a finite signal speed (wave_signal.c) */
+    double *tau;
+    if ((st = resolved(sys, rho, omega, &eff, &tau, msg, msg_len)) != DS_OK)
+        return st;
     memset(out, 0, sizeof *out);
     if (reason)
         *reason = DS_STOP_FINISHED;
     out->wave_residual = ds_wave_residual(sys, rho, omega);
-    out->bound = ds__wave_bound(sys, rho, omega, 0.0);
-    ds__wave_ctx c = {.sys = sys, .rho = rho, .omega = omega, .cancel = cancel, .cancel_ctx = ctx};
+    out->bound = ds__wave_bound(&eff, rho, omega, 0.0);
+    ds__wave_ctx c = {.sys = &eff, .rho = rho, .omega = omega, .cancel = cancel, .cancel_ctx = ctx};
     st = wave_ctx_alloc(&c, sys->n);
     if (st == DS_OK && !ds__wave_cancelled(&c))
         st = compute(&c, &p, out, msg, msg_len);
@@ -482,5 +505,6 @@ ds_status ds_wave_spectrum(const ds_wave_system *sys, const double *rho, double 
     else if (st == DS_ERR_NOMEM && msg && msg_len)
         snprintf(msg, msg_len, "out of memory");
     wave_ctx_free(&c);
+    free(tau);
     return st;
 }
