@@ -53,7 +53,20 @@ r=$?
 [ $r -eq 1 ] && grep -q "residual" "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
   ok "wave: no convergence exits 1 with the residual" || bad "no convergence" "rc=$r $(cat "$tmp/err")"
 
-for args in "--noise 0.1" "--switch-rate 0.1" "--modulation 0.1:1" "--signal-speed 5" \
+# A finite signal speed: the wave and its certified spectrum; an agent as fast as the signal and a
+# wave wider than --signal-range exit 1 with one line naming the cause.
+"$CLI" wave -N 6 --sigma 0.2 --signal-speed 3 --roots 4 --json >"$tmp/sig.json" 2>"$tmp/err" &&
+  python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['spectrum']['unstable'] == 0 and d['omega'] > 0" "$tmp/sig.json" &&
+  ok "wave --signal-speed: the wave and its spectrum" || bad "signal speed" "$(cat "$tmp/err" "$tmp/sig.json")"
+for args in "--signal-speed 0.3" "--signal-speed 3 --signal-range 0.05"; do
+  # shellcheck disable=SC2086
+  "$CLI" wave -N 6 --sigma 0.2 $args >/dev/null 2>"$tmp/err"
+  r=$?
+  [ $r -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "signal" "$tmp/err" &&
+    ok "wave $args: exit 1" || bad "wave $args" "rc=$r $(cat "$tmp/err")"
+done
+
+for args in "--noise 0.1" "--switch-rate 0.1" "--modulation 0.1:1" \
   "--continue sigma" "--to 1" "--start state" "--state /nonexistent.csv" "--start bogus" \
   "--points 1" "--max-iter 0" "--tol 0" "--repulsion 0.5" "--roots 999" "--agents 1"; do
   "$CLI" wave $args >/dev/null 2>"$tmp/err"

@@ -236,9 +236,8 @@ static void test_refusals(void) {
         ds_param_id field;
     } cases[] = {{"switch", DS_PARAM_SWITCH_RATE},
                  {"modulation", DS_PARAM_MODULATION},
-                 {"noise", DS_PARAM_NOISE},
-                 {"signal", DS_PARAM_SIGNAL_SPEED}};
-    for (int k = 0; k < 4; k++) {
+                 {"noise", DS_PARAM_NOISE}};
+    for (int k = 0; k < 3; k++) {
         ds_params p = base(5, 0.3);
         if (k == 0)
             p.switch_rate = 0.1;
@@ -248,8 +247,6 @@ static void test_refusals(void) {
         }
         if (k == 2)
             p.noise = 0.01;
-        if (k == 3)
-            p.signal_speed = 10;
         ds_wave_system sys;
         ds_param_id field = DS_PARAM_NONE;
         char msg[256] = "";

@@ -124,8 +124,8 @@ ds_status ds__wave_signal_check(const ds_wave_system *sys, const double *rho, do
         if (heard && !(v < sys->signal_speed)) {
             if (msg && len)
                 snprintf(msg, len,
-                         "signal speed: agent %zu moves at |omega rho| = %.6g >= c = %.6g on the "
-                         "wave: its delays have no unique solution",
+                         "signal speed: agent %zu moves at |omega rho| = %.6g >= c = %.6g: the "
+                         "delays it is heard with have no unique solution",
                          j, v, sys->signal_speed);
             return DS_ERR_RANGE;
         }
