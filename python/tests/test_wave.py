@@ -142,6 +142,19 @@ def test_refusals(kw, field):
     assert str(e.value).startswith(field + ":")
 
 
+def test_signal_speed_matches_cli(cli):
+    # A finite signal speed: the wave and its spectrum bit for bit the CLI's, apart from the
+    # constant-delay wave; an agent as fast as the signal is refused (DS_ERR_RANGE).
+    args = ["-N", 6, "--sigma", 0.2, "--roots", 4, "--signal-speed", 3]
+    d = json.loads(cli("wave", *args, "--json").stdout)
+    w = ds.wave(n=6, sigma=0.2, roots=4, signal_speed=3.0)
+    check_wave_json(w, d)
+    check_spectrum_json(w.spectrum, d["spectrum"])
+    assert w.omega != ds.wave(n=6, sigma=0.2, roots=0).omega
+    with pytest.raises(RuntimeError, match="signal speed"):
+        ds.wave(n=6, sigma=0.2, roots=0, signal_speed=0.3)
+
+
 def test_not_converged_and_typos():
     with pytest.raises(LookupError, match="residual"):
         ds.wave(n=20, sigma=0.4, roots=0, max_iter=1)
