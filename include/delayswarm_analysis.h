@@ -407,12 +407,17 @@ DS_API void ds_wave_system_release(ds_wave_system *sys);
  *         - sum_j W_ij (rho_i - R(-omega tau_ij) rho_j) + (1/N) sum_j f(|d_ij|) d_ij / |d_ij|,
  * f(s) = (C_r / l_r) exp(-s / l_r), d_ij = rho_i - rho_j (current repulsion) or
  * rho_i - R(-omega tau_ij) rho_j (delayed), a pair at d = 0 exerting none; J the rotation by
- * +pi/2. g (2n doubles) vanishes exactly on a rotating wave r_i(t) = c + R(omega t) rho_i. */
+ * +pi/2. g (2n doubles) vanishes exactly on a rotating wave r_i(t) = c + R(omega t) rho_i. With a
+ * finite signal speed tau_ij is the wave's delay solved from tau0_ij (ds_wave_system):
+ * DS_ERR_RANGE where a heard agent moves at |omega rho_j| >= c, DS_ERR_INVALID with the delayed
+ * repulsion. */
 DS_API ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double omega,
                                    double *g);
 /* Its exact derivative: jac is 2n x (2n + 1) row-major, column 2j + c the derivative by rho_j's
  * component c, column 2n the derivative by omega (a pair at d = 0 contributes no repulsion
- * term). */
+ * term); with a finite signal speed the delays' own derivatives too (implicit differentiation,
+ * docs/analysis.md "With a finite signal speed"; a link at d = 0 none), the errors of
+ * ds_wave_equations. */
 DS_API ds_status ds_wave_jacobian(const ds_wave_system *sys, const double *rho, double omega,
                                   double *jac);
 
@@ -645,7 +650,11 @@ DS_API void ds_wave_cont_result_release(ds_wave_cont_result *r);
 
 /* Delta(lambda) and dDelta/dlambda (either may be NULL), 2n x 2n row-major, entry
  * (2i + a, 2j + b). DS_ERR_INVALID for a NULL sys, rho or n < 2 (nothing checked beyond; see
- * ds_wave_spectrum for the full checks). Cost O(n^2). */
+ * ds_wave_spectrum for the full checks). With a finite signal speed the delays are solved first
+ * (n^2 doubles allocated: DS_ERR_NOMEM; DS_ERR_RANGE as ds_wave_equations) and Delta takes the
+ * signal's terms: Delta_ii += sum_j E_ij, Delta_ij -= E_ij R(-omega tau_ij) e^{-lambda tau_ij}
+ * (explicit: -= E_ij), E_ij = W_ij omega kappa_ij (J R(-omega tau_ij) rho_j) u_ij^T
+ * (docs/analysis.md "With a finite signal speed"). Cost O(n^2). */
 DS_API ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, double omega,
                                      double _Complex lambda, double _Complex *delta,
                                      double _Complex *ddelta);
@@ -654,7 +663,9 @@ DS_API ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rh
  *   -omega^2 rho_i - (alpha - beta omega^2 |rho_i|^2) omega J rho_i
  *     + sum_j W_ij (rho_i - R(-omega tau_ij) rho_j) = 0:
  * max_i |res_i| / (1 + max_i (omega^2 |rho_i| + |alpha - beta omega^2 |rho_i|^2| |omega| |rho_i|
- * + sum_j W_ij (|rho_i| + |rho_j|))). Returns NaN for invalid input (NULL, n < 2). */
+ * + sum_j W_ij (|rho_i| + |rho_j|))), tau_ij solved with a finite signal speed. Returns NaN for
+ * invalid input (NULL, n < 2, an agent as fast as the signal, the signal with the delayed
+ * repulsion). */
 DS_API double ds_wave_residual(const ds_wave_system *sys, const double *rho, double omega);
 
 #define DS_WAVE_SPECTRUM_MAX_ROOTS 200
@@ -716,6 +727,10 @@ typedef struct {
  * of the wave above wave_tol, or p out of range. DS_ERR_NOT_FOUND: a root on or next to the
  * imaginary axis (the count cannot be certified), or the listed roots in Re > 0 disagree with the
  * argument principle's count (never wrong roots). DS_ERR_NOMEM, DS_ERR_EXTERNAL (LAPACK).
+ * With a finite signal speed the delays are solved once, the roots are those of the
+ * state-dependent delay's linearisation (ds_wave_char_matrix); DS_ERR_RANGE where an agent moves
+ * as fast as the signal, DS_ERR_INVALID for a linked pair at distance 0 ("signal speed: ...",
+ * no derivative: a collapsed wave of the explicit model) or with the delayed repulsion.
  * cancel (may be NULL; reason may be NULL only then) is polled before each expansion, each
  * refinement and every 64 evaluations of the contour: a nonzero return gives DS_OK with *reason
  * DS_STOP_INTERRUPTED and *out cleared. */

@@ -65,8 +65,7 @@ static int wave_of(const ds_params *p, ds_wave_system *sys, ds_wave *w, const ch
 
 /* The reception-time delay by plain fixed-point iteration t <- tau0 + |r_i - R(-omega t) r_j| / c:
  * a contraction of factor <= |omega r_j| / c, so 400 steps reach rounding for factors <= 0.9. */
-static double fixed_point(double tau0, const double *ri, const double *rj, double omega,
-                          double c) {
+static double fixed_point(double tau0, const double *ri, const double *rj, double omega, double c) {
     double t = tau0;
     for (int k = 0; k < 400; k++) {
         const double cs = cos(omega * t), sn = sin(omega * t);
@@ -169,8 +168,8 @@ static void test_large_c(void) {
         ds_wave_release(&w);
         ds_wave_system_release(&sys);
     }
-    printf("# large c: omega differences %.3g %.3g, spread differences %.3g %.3g\n", dom[0],
-           dom[1], dsp[0], dsp[1]);
+    printf("# large c: omega differences %.3g %.3g, spread differences %.3g %.3g\n", dom[0], dom[1],
+           dsp[0], dsp[1]);
     tu_check(st == DS_OK && dom[0] / dom[1] > 1.8 && dom[0] / dom[1] < 2.2 && dom[0] < 1e-2 &&
                  dsp[0] / dsp[1] > 1.8 && dsp[0] / dsp[1] < 2.2,
              "large c: the constant-delay wave to O(1/c)", "status %d, ratios %g %g", st,
@@ -336,7 +335,8 @@ static double oracle_column(const ds_wave_system *sys, const ds_wave *w, double 
                             size_t k, double _Complex *col) {
     const size_t m = 2 * sys->n;
     double _Complex *v = calloc(m, sizeof *v);
-    double *rp = malloc(m * sizeof *rp), *rm = malloc(m * sizeof *rm), *d = malloc(2 * m * sizeof *d);
+    double *rp = malloc(m * sizeof *rp), *rm = malloc(m * sizeof *rm),
+           *d = malloc(2 * m * sizeof *d);
     double err = 0, h = 1e-4;
     for (int part = 0; part < 2; part++) {
         v[k] = part ? -I : 1;
@@ -385,8 +385,9 @@ static void test_linearisation(int explicit_) {
                 worst = fmax(worst, cabs(D[r * m + k] - col[r]) / err);
         }
     }
-    tu_check(worst <= 1, explicit_ ? "linearisation: explicit Delta = the model's"
-                                   : "linearisation: Delta = the model's",
+    tu_check(worst <= 1,
+             explicit_ ? "linearisation: explicit Delta = the model's"
+                       : "linearisation: Delta = the model's",
              "%g of the bound", worst);
     ds_wave_spectrum_params sp = ds_wave_spectrum_params_default();
     sp.roots = 6;
@@ -586,8 +587,8 @@ static void test_simulation_wave(void) {
     if (wave_of(&p, &sys, &w, "simulation: the wave of N = 6"))
         return;
     ds_wave_spectrum_result *res = malloc(sizeof *res);
-    ds_status st = ds_wave_spectrum(&sys, w.rho, w.omega, NULL, res, NULL, NULL, NULL, NULL, NULL,
-                                    0);
+    ds_status st =
+        ds_wave_spectrum(&sys, w.rho, w.omega, NULL, res, NULL, NULL, NULL, NULL, NULL, 0);
     tu_check(st == DS_OK && res->unstable == 0, "simulation: the wave is stable",
              "status %d, %d unstable", st, st == DS_OK ? res->unstable : -1);
     free(res);
@@ -629,8 +630,7 @@ static void test_simulation_wave(void) {
         printf("# run on the wave: omega errors %.3g %.3g, spread errors %.3g %.3g\n", eo[0], eo[1],
                es[0], es[1]);
     tu_check(st == DS_OK && eo[1] < 1e-3 * w.omega && es[1] < 1e-3 * w.mean_distance &&
-                 eo[0] / eo[1] > 3 && eo[0] / eo[1] < 5 && es[0] / es[1] > 3 &&
-                 es[0] / es[1] < 5,
+                 eo[0] / eo[1] > 3 && eo[0] / eo[1] < 5 && es[0] / es[1] > 3 && es[0] / es[1] < 5,
              "simulation: a run keeps the wave's omega and spread to O(dt^2)", "status %d", st);
     free(init);
     ds_wave_release(&w);

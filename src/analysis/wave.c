@@ -13,6 +13,8 @@
  * d g_i / d rho_j = W_ij Q_ij - Dh_ij P_ij (P = I or Q), d g_i / d omega = 2 omega rho_i +
  * (alpha - 3 beta omega^2 |rho_i|^2) J rho_i - sum_j W_ij tau_ij J Q_ij rho_j (+ the delayed
  * repulsion's Dh_ij tau_ij J Q_ij rho_j), with Dh = f/s (I - u u^T) + f'(s) u u^T, u = d / s.
+ * With a finite signal speed tau_ij is solved per link from tau0_ij = sys->tau (wave_signal.c)
+ * and signal_rows adds its derivatives.
  * Errors: DS_ERR_INVALID for NULL arguments or a system without agents; the library never
  * prints.
  *

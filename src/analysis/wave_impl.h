@@ -54,12 +54,12 @@ void ds__wave_repulsion_norms(const ds_wave_system *sys, const double *rho, doub
  * ds__wave_signal_resolve, whose tau holds the wave's delays tau_ij, and add the signal's terms
  * wherever ds__wave_signal_on. */
 typedef struct {
-    double tau;       /* the link's delay */
-    double cs, sn;    /* cos, sin (omega tau) */
+    double tau;        /* the link's delay */
+    double cs, sn;     /* cos, sin (omega tau) */
     double q[2], e[2]; /* Q rho_j = R(-omega tau) rho_j and J Q rho_j */
-    double u[2];      /* d / |d|, d = rho_i - Q rho_j (explicit: rho_i - rho_j); 0 at d = 0 */
-    double dist;      /* |d| */
-    double kappa;     /* 1 / (c - omega u . e) (explicit: 1 / c) */
+    double u[2];       /* d / |d|, d = rho_i - Q rho_j (explicit: rho_i - rho_j); 0 at d = 0 */
+    double dist;       /* |d| */
+    double kappa;      /* 1 / (c - omega u . e) (explicit: 1 / c) */
 } ds__wave_link;
 
 /* 1 when the system has a finite signal speed c > 0. */
@@ -83,8 +83,8 @@ ds_status ds__wave_signal_resolve(const ds_wave_system *sys, const double *rho, 
                                   ds_wave_system *eff, double **tau, char *msg, size_t len);
 /* 1 (with the link in *i, *j) when a linked pair of the resolved system lies at |d| <= 1e-12
  * (|rho_i| + |rho_j|), where |d| / c has no derivative: no linearisation. */
-int ds__wave_signal_singular(const ds_wave_system *eff, const double *rho, double omega,
-                             size_t *i, size_t *j);
+int ds__wave_signal_singular(const ds_wave_system *eff, const double *rho, double omega, size_t *i,
+                             size_t *j);
 /* Adds the signal's terms to Delta(lambda) and dDelta/dlambda (either may be NULL) of the
  * resolved system, laid out as ds__wave_char_matrix_rot (rot may be NULL). */
 void ds__wave_signal_add(const ds_wave_system *eff, const double *rho, double omega,

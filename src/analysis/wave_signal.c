@@ -109,8 +109,9 @@ ds_status ds__wave_signal_check(const ds_wave_system *sys, const double *rho, do
         return DS_OK;
     if (sys->repulsion > 0.0 && sys->repulsion_delayed) {
         if (msg && len)
-            snprintf(msg, len, "a finite signal speed cannot be combined with the delayed "
-                               "repulsion");
+            snprintf(msg, len,
+                     "a finite signal speed cannot be combined with the delayed "
+                     "repulsion");
         return DS_ERR_INVALID;
     }
     if (sys->signal_explicit)
@@ -157,8 +158,8 @@ ds_status ds__wave_signal_resolve(const ds_wave_system *sys, const double *rho, 
     return DS_OK;
 }
 
-int ds__wave_signal_singular(const ds_wave_system *eff, const double *rho, double omega,
-                             size_t *pi, size_t *pj) {
+int ds__wave_signal_singular(const ds_wave_system *eff, const double *rho, double omega, size_t *pi,
+                             size_t *pj) {
     const size_t n = eff->n;
     for (size_t i = 0; i < n; i++)
         for (size_t j = 0; j < n; j++) {
@@ -166,7 +167,8 @@ int ds__wave_signal_singular(const ds_wave_system *eff, const double *rho, doubl
                 continue;
             ds__wave_link l;
             ds__wave_link_at(eff, rho, omega, i, j, eff->tau[i * n + j], &l);
-            const double scale = hypot(rho[2 * i], rho[2 * i + 1]) + hypot(rho[2 * j], rho[2 * j + 1]);
+            const double scale =
+                hypot(rho[2 * i], rho[2 * i + 1]) + hypot(rho[2 * j], rho[2 * j + 1]);
             if (l.dist <= 1e-12 * scale) {
                 *pi = i;
                 *pj = j;

@@ -456,7 +456,8 @@ static ds_status resolved(const ds_wave_system *sys, const double *rho, double o
                           ds_wave_system *eff, double **tau, char *msg, size_t len) {
     ds_status st = ds__wave_signal_resolve(sys, rho, omega, eff, tau, msg, len);
     size_t i, j;
-    if (st == DS_OK && ds__wave_signal_on(sys) && ds__wave_signal_singular(eff, rho, omega, &i, &j)) {
+    if (st == DS_OK && ds__wave_signal_on(sys) &&
+        ds__wave_signal_singular(eff, rho, omega, &i, &j)) {
         if (msg && len)
             snprintf(msg, len,
                      "signal speed: agents %zu and %zu at distance 0, where the delay has no "
