@@ -58,6 +58,17 @@ r=$?
 "$CLI" wave -N 6 --sigma 0.2 --signal-speed 3 --roots 4 --json >"$tmp/sig.json" 2>"$tmp/err" &&
   python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['spectrum']['unstable'] == 0 and d['omega'] > 0" "$tmp/sig.json" &&
   ok "wave --signal-speed: the wave and its spectrum" || bad "signal speed" "$(cat "$tmp/err" "$tmp/sig.json")"
+# A run of `simulate --signal-speed` started on the wave (--history wave:FILE) stays on it: the
+# wave found again from its end state is the same (both Newton solutions of the same equations to
+# a residual of 1e-10 over an O(1) Jacobian: omega within 1e-8; the run's O(dt^2) distance from
+# the wave only moves Newton's start).
+sig=(-N 6 --sigma 0.2 --signal-speed 3)
+"$CLI" wave "${sig[@]}" --roots 0 --output "$tmp/sw.csv" -q 2>"$tmp/err" &&
+  "$CLI" simulate "${sig[@]}" --history "wave:$tmp/sw.csv" --t-end 40 --final "$tmp/sf.csv" -q 2>>"$tmp/err" &&
+  "$CLI" wave "${sig[@]}" --roots 0 --state "$tmp/sf.csv" --json >"$tmp/sf.json" 2>>"$tmp/err" &&
+  "$CLI" wave "${sig[@]}" --roots 0 --json >"$tmp/s0.json" 2>>"$tmp/err" &&
+  python3 -c "import json,sys; a,b=(json.load(open(f))['omega'] for f in sys.argv[1:]); assert abs(a-b) < 1e-8, (a, b)" "$tmp/sf.json" "$tmp/s0.json" &&
+  ok "simulate --signal-speed on the wave: the same wave again" || bad "signal run" "$(cat "$tmp/err")"
 for args in "--signal-speed 0.3" "--signal-speed 3 --signal-range 0.05"; do
   # shellcheck disable=SC2086
   "$CLI" wave -N 6 --sigma 0.2 $args >/dev/null 2>"$tmp/err"
