@@ -362,7 +362,16 @@ DS_API void ds_meanfield_get_params(const ds_meanfield *m, ds_meanfield_params *
  *            ignored;
  *   tau      n*n row-major, tau[i*n + j] = tau_ij >= 0, the delay with which i hears j; the
  *            diagonal is ignored;
- *   repulsion, repulsion_length, repulsion_delayed  as ds_params (repulsion 0: none). */
+ *   repulsion, repulsion_length, repulsion_delayed  as ds_params (repulsion 0: none);
+ *   signal_speed, signal_explicit, signal_range  as ds_params (docs/model.md, "Finite signal
+ *            speed"): signal_speed c > 0 finite makes tau the base delays tau0_ij, and the wave's
+ *            delays tau_ij = tau0_ij + |rho_i - R(-omega tau_ij) rho_j| / c (explicit:
+ *            tau0_ij + |rho_i - rho_j| / c), solved per pair wherever a function reads tau;
+ *            0 (a zeroed field) or inf: the delays are tau as given. signal_range R (0: no
+ *            limit) is the longest travel ds_wave_newton accepts, as the simulator's. The
+ *            reception-time model needs |omega rho_j| < c for every heard j (the delay's fixed
+ *            point contracts): otherwise the functions below return DS_ERR_RANGE. Not with
+ *            repulsion_delayed (DS_ERR_INVALID), as the simulator. */
 typedef struct {
     size_t n;
     double alpha, beta;
@@ -370,6 +379,9 @@ typedef struct {
     const double *tau;
     double repulsion, repulsion_length;
     int repulsion_delayed;
+    double signal_speed;
+    int signal_explicit;
+    double signal_range;
 } ds_wave_system;
 
 /* The system of one realisation of p, exactly as a swarm of p couples (the same delays, drawn by
@@ -378,9 +390,9 @@ typedef struct {
  * k_i = sum_j A_ij and W_i. = 0 for k_i = 0): weight and tau are allocated here (release with
  * ds_wave_system_release). Refused with DS_ERR_INVALID, *field (if not NULL) and a reason in msg,
  * what has no rotating wave: switching delays (DS_PARAM_SWITCH_RATE), delay modulation
- * (DS_PARAM_MODULATION), noise (DS_PARAM_NOISE); and a finite signal speed (DS_PARAM_SIGNAL_SPEED),
- * whose delays depend on the wave itself (tau_ij = tau0_ij + |rho_i - R(-omega tau_ij) rho_j| / c)
- * and are not solved here; parameters that fail ds_params_check_field. DS_ERR_NOMEM. */
+ * (DS_PARAM_MODULATION), noise (DS_PARAM_NOISE); parameters that fail ds_params_check_field.
+ * A finite signal speed is taken into the system (tau holds the base delays tau0_ij, the
+ * signal fields those of p). DS_ERR_NOMEM. */
 DS_API ds_status ds_wave_system_from_params(const ds_params *p, ds_wave_system *out,
                                             ds_param_id *field, char *msg, size_t msg_len);
 /* The same for a swarm's resolved parameters, its delays read by ds_swarm_delay. */
@@ -395,12 +407,17 @@ DS_API void ds_wave_system_release(ds_wave_system *sys);
  *         - sum_j W_ij (rho_i - R(-omega tau_ij) rho_j) + (1/N) sum_j f(|d_ij|) d_ij / |d_ij|,
  * f(s) = (C_r / l_r) exp(-s / l_r), d_ij = rho_i - rho_j (current repulsion) or
  * rho_i - R(-omega tau_ij) rho_j (delayed), a pair at d = 0 exerting none; J the rotation by
- * +pi/2. g (2n doubles) vanishes exactly on a rotating wave r_i(t) = c + R(omega t) rho_i. */
+ * +pi/2. g (2n doubles) vanishes exactly on a rotating wave r_i(t) = c + R(omega t) rho_i. With a
+ * finite signal speed tau_ij is the wave's delay solved from tau0_ij (ds_wave_system):
+ * DS_ERR_RANGE where a heard agent moves at |omega rho_j| >= c, DS_ERR_INVALID with the delayed
+ * repulsion. */
 DS_API ds_status ds_wave_equations(const ds_wave_system *sys, const double *rho, double omega,
                                    double *g);
 /* Its exact derivative: jac is 2n x (2n + 1) row-major, column 2j + c the derivative by rho_j's
  * component c, column 2n the derivative by omega (a pair at d = 0 contributes no repulsion
- * term). */
+ * term); with a finite signal speed the delays' own derivatives too (implicit differentiation,
+ * docs/analysis.md "With a finite signal speed"; a link at d = 0 none), the errors of
+ * ds_wave_equations. */
 DS_API ds_status ds_wave_jacobian(const ds_wave_system *sys, const double *rho, double omega,
                                   double *jac);
 
@@ -633,7 +650,11 @@ DS_API void ds_wave_cont_result_release(ds_wave_cont_result *r);
 
 /* Delta(lambda) and dDelta/dlambda (either may be NULL), 2n x 2n row-major, entry
  * (2i + a, 2j + b). DS_ERR_INVALID for a NULL sys, rho or n < 2 (nothing checked beyond; see
- * ds_wave_spectrum for the full checks). Cost O(n^2). */
+ * ds_wave_spectrum for the full checks). With a finite signal speed the delays are solved first
+ * (n^2 doubles allocated: DS_ERR_NOMEM; DS_ERR_RANGE as ds_wave_equations) and Delta takes the
+ * signal's terms: Delta_ii += sum_j E_ij, Delta_ij -= E_ij R(-omega tau_ij) e^{-lambda tau_ij}
+ * (explicit: -= E_ij), E_ij = W_ij omega kappa_ij (J R(-omega tau_ij) rho_j) u_ij^T
+ * (docs/analysis.md "With a finite signal speed"). Cost O(n^2). */
 DS_API ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rho, double omega,
                                      double _Complex lambda, double _Complex *delta,
                                      double _Complex *ddelta);
@@ -642,7 +663,9 @@ DS_API ds_status ds_wave_char_matrix(const ds_wave_system *sys, const double *rh
  *   -omega^2 rho_i - (alpha - beta omega^2 |rho_i|^2) omega J rho_i
  *     + sum_j W_ij (rho_i - R(-omega tau_ij) rho_j) = 0:
  * max_i |res_i| / (1 + max_i (omega^2 |rho_i| + |alpha - beta omega^2 |rho_i|^2| |omega| |rho_i|
- * + sum_j W_ij (|rho_i| + |rho_j|))). Returns NaN for invalid input (NULL, n < 2). */
+ * + sum_j W_ij (|rho_i| + |rho_j|))), tau_ij solved with a finite signal speed. Returns NaN for
+ * invalid input (NULL, n < 2, an agent as fast as the signal, the signal with the delayed
+ * repulsion). */
 DS_API double ds_wave_residual(const ds_wave_system *sys, const double *rho, double omega);
 
 #define DS_WAVE_SPECTRUM_MAX_ROOTS 200
@@ -704,6 +727,10 @@ typedef struct {
  * of the wave above wave_tol, or p out of range. DS_ERR_NOT_FOUND: a root on or next to the
  * imaginary axis (the count cannot be certified), or the listed roots in Re > 0 disagree with the
  * argument principle's count (never wrong roots). DS_ERR_NOMEM, DS_ERR_EXTERNAL (LAPACK).
+ * With a finite signal speed the delays are solved once, the roots are those of the
+ * state-dependent delay's linearisation (ds_wave_char_matrix); DS_ERR_RANGE where an agent moves
+ * as fast as the signal, DS_ERR_INVALID for a linked pair at distance 0 ("signal speed: ...",
+ * no derivative: a collapsed wave of the explicit model) or with the delayed repulsion.
  * cancel (may be NULL; reason may be NULL only then) is polled before each expansion, each
  * refinement and every 64 evaluations of the contour: a nonzero return gives DS_OK with *reason
  * DS_STOP_INTERRUPTED and *out cleared. */
