@@ -204,6 +204,22 @@ foreach(src ${DS_BENCH})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE delayswarm_static)
 endforeach()
+# bench_kvariants: the AVX-512F pair kernel's variants, bench/kvariants/variant.c compiled once per
+# variant (kvariants.h lists them: id, DS__SIMD_NODES, DS__SIMD_ROW2, 512-bit vectors).
+if(TARGET bench_kvariants)
+  foreach(kv "0;0;0;1" "1;1;0;1" "2;2;0;1" "3;3;0;1" "4;4;0;1" "5;1;1;1" "6;2;1;1" "7;3;1;1"
+             "8;4;1;1" "9;0;1;0")
+    list(GET kv 0 kid)
+    list(GET kv 1 knodes)
+    list(GET kv 2 krow2)
+    list(GET kv 3 kw512)
+    add_library(kvariant_${kid} OBJECT ${CMAKE_SOURCE_DIR}/bench/kvariants/variant.c)
+    target_compile_definitions(kvariant_${kid} PRIVATE DS__KVAR=${kid} DS__SIMD_NODES=${knodes}
+                                                       DS__SIMD_ROW2=${krow2} DS__KVAR_W512=${kw512})
+    target_link_libraries(kvariant_${kid} PRIVATE delayswarm_static)
+    target_sources(bench_kvariants PRIVATE $<TARGET_OBJECTS:kvariant_${kid}>)
+  endforeach()
+endif()
 
 # --- the figure tests' extras
 # The figure tests decode the PNGs they write; libpng is a test-only dependency, optional so that

@@ -12,5 +12,8 @@
 #define DS__SIMD_NAME ds__rows_avx2
 #define DS__TILES_NAME ds__tiles_avx2
 #define DS__SIMD_W512 0
+/* One row per pass: two rows' sums are 16 of the 16 ymm registers (measured 4% slower,
+ * bench_kvariants, docs/benchmarks.md). */
+#define DS__SIMD_ROW2 0
 #include "pairs_simd.h"
 #endif

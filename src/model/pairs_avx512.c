@@ -1,6 +1,7 @@
 /*
  * pairs_avx512.c - the pair-sum kernel for CPUs with AVX-512F (body in pairs_simd.h): stencils
- * are decoded eight at a time in zmm registers. Enabled per function with a target attribute, so
+ * are decoded eight at a time in zmm registers, and symmetric rows are taken two at a time
+ * (DS__SIMD_ROW2, the default). Enabled per function with a target attribute, so
  * the library's baseline stays generic x86-64; chosen at run time by ds__cpu_isa (cpu.c).
  *
  * SPDX-License-Identifier: BSD-3-Clause

@@ -10,13 +10,25 @@
  * pair costs plain unaligned loads, three broadcast weights, and no gather, shuffle or horizontal
  * sum (gathers cost about 2 cycles per element on this class of CPU, measured). Asymmetric delays
  * run the same loop with a second decoded stencil per pair (s_t, the direction i -> j), exactly as
- * the portable path reads it, instead of falling back to that path. Every output sees
- * the operations of the portable path (pairs.c) in the same order, so the bits are the same.
+ * the portable path reads it, instead of falling back to that path. With DS__SIMD_ROW2 (default 1;
+ * the AVX2 kernel sets 0) symmetric rows go two at a time over their common receivers: each
+ * receiver's block sum is loaded and stored once for the two pairs, which add to it in row order,
+ * and the two rows' sums are independent chains (11 - 14% less time on AVX-512F, measured). Every
+ * output sees the operations of the portable path (pairs.c) in the same order, so the bits are the
+ * same.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <immintrin.h>
 #include <string.h>
+
+/* Variants measured by bench_kvariants (docs/benchmarks.md); 0 is the production kernel. */
+#ifndef DS__SIMD_NODES
+#define DS__SIMD_NODES 0
+#endif
+#ifndef DS__SIMD_ROW2
+#define DS__SIMD_ROW2 1
+#endif
 
 /* Stencils decoded at once; receivers per column tile (as in the portable path). */
 enum { DS__SIMD_DEC = 64, DS__SIMD_TILE = 128 };
@@ -97,7 +109,45 @@ typedef __m256d ds__vec;
 /* One direction of one pair: s[v] += the block's steps of the window at p (2B + 4 doubles). */
 DS__T static inline __attribute__((always_inline)) void
 simd_window(const double *p, const ds__vec W0, const ds__vec W1, const ds__vec W2, ds__vec *s) {
-#if DS__SIMD_W512
+#if DS__SIMD_W512 && DS__SIMD_NODES == 1
+    /* Every node loaded at its own unaligned address: 3 B/4 loads, no shift. */
+    for (int v = 0; v < DS__NV; v++)
+        s[v] = DS__ACC3(s[v], _mm512_loadu_pd(p + 8 * v), _mm512_loadu_pd(p + 8 * v + 2),
+                        _mm512_loadu_pd(p + 8 * v + 4));
+#elif DS__SIMD_W512 && DS__SIMD_NODES == 2
+    /* Nodes 0 and 2 loaded, node 1 shifted from node 0's neighbours. */
+    __m512d a[DS__NV + 1];
+    for (int v = 0; v < DS__NV; v++)
+        a[v] = _mm512_loadu_pd(p + 8 * v);
+    a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, p + 8 * DS__NV);
+    for (int v = 0; v < DS__NV; v++)
+        s[v] = DS__ACC3(s[v], a[v], DS__SHIFT(a[v + 1], a[v], 2), _mm512_loadu_pd(p + 8 * v + 4));
+#elif DS__SIMD_W512 && DS__SIMD_NODES == 3
+    /* Nodes 0 and 1 loaded, node 2 shifted. */
+    __m512d a[DS__NV + 1];
+    for (int v = 0; v < DS__NV; v++)
+        a[v] = _mm512_loadu_pd(p + 8 * v);
+    a[DS__NV] = _mm512_maskz_loadu_pd(0x0F, p + 8 * DS__NV);
+    for (int v = 0; v < DS__NV; v++)
+        s[v] = DS__ACC3(s[v], a[v], _mm512_loadu_pd(p + 8 * v + 2), DS__SHIFT(a[v + 1], a[v], 4));
+#elif DS__SIMD_W512 && DS__SIMD_NODES == 4
+    /* Aligned loads (no line split; the ends masked to the window), node 0 put together by a
+     * two-source permute at the window's misalignment r, nodes 1 and 2 shifted. */
+    const unsigned r = (unsigned)((uintptr_t)p >> 3) & 7u;
+    const double *pa = p - r;
+    const __m512i idx = _mm512_add_epi64(_mm512_set1_epi64((long long)r),
+                                         _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7));
+    __m512d A[DS__NV + 2], a[DS__NV + 1];
+    for (int v = 0; v < DS__NV; v++)
+        A[v] = _mm512_load_pd(pa + 8 * v);
+    const unsigned tail = (1u << (r + 4)) - 1u; /* the last two lines' doubles of the window */
+    A[DS__NV] = _mm512_maskz_load_pd((__mmask8)tail, pa + 8 * DS__NV);
+    A[DS__NV + 1] = _mm512_maskz_load_pd((__mmask8)(tail >> 8), pa + 8 * DS__NV + 8);
+    for (int v = 0; v <= DS__NV; v++)
+        a[v] = _mm512_permutex2var_pd(A[v], idx, A[v + 1]);
+    for (int v = 0; v < DS__NV; v++)
+        s[v] = DS__ACC3(s[v], a[v], DS__SHIFT(a[v + 1], a[v], 2), DS__SHIFT(a[v + 1], a[v], 4));
+#elif DS__SIMD_W512
     /* B/4 + 1 loads (the last masked to the 4 doubles needed) and shifts between neighbours. */
     __m512d a[DS__NV + 1];
     for (int v = 0; v < DS__NV; v++)
@@ -162,6 +212,48 @@ simd_row(const double *hj, const double *hh, size_t stride, const double *s, con
     }
 }
 
+/* Rows j and k = j + 1 with the receivers [i0, c1), i0 > k, symmetric delays: each receiver's block
+ * sum is loaded and stored once for both pairs and gets row j's terms, then row k's (the order of
+ * the one-row loop); the two rows' sums are two independent chains. */
+DS__T static inline __attribute__((always_inline)) void
+simd_row2(const double *hj, const double *hk, const double *hh, size_t stride, const double *sj,
+          const double *sk, size_t i0, size_t c1, int32_t lm2, double *acc, ds__vec *rj,
+          ds__vec *rk, const int prefetch) {
+    enum { BW = 2 * DS__BLOCK };
+    double w0[DS__SIMD_DEC], w1[DS__SIMD_DEC], w2[DS__SIMD_DEC];
+    double v0[DS__SIMD_DEC], v1[DS__SIMD_DEC], v2[DS__SIMD_DEC];
+    int64_t o2[DS__SIMD_DEC], p2[DS__SIMD_DEC];
+    for (size_t bb = i0; bb < c1; bb += DS__SIMD_DEC) {
+        const size_t cnt = c1 - bb < DS__SIMD_DEC ? c1 - bb : DS__SIMD_DEC;
+        simd_decode(sj, bb, cnt, lm2, w0, w1, w2, o2);
+        simd_decode(sk, bb, cnt, lm2, v0, v1, v2, p2);
+        const double *hi = hh + bb * stride;
+        double *ai = acc + BW * bb;
+        for (size_t q = 0; q < cnt; q++, hi += stride, ai += BW) {
+            const ds__vec W0 = DS__SET1(w0[q]), W1 = DS__SET1(w1[q]), W2 = DS__SET1(w2[q]);
+            const ds__vec V0 = DS__SET1(v0[q]), V1 = DS__SET1(v1[q]), V2 = DS__SET1(v2[q]);
+            if (prefetch && q + 4 < cnt) {
+                /* Both rows' windows of the receiver 4 ahead, as in simd_row. */
+                for (int r = 0; r < 2; r++) {
+                    const double *pf = hi + 4 * stride + (r ? p2[q + 4] : o2[q + 4]);
+                    for (int l = 0; l < BW + 4; l += 8)
+                        _mm_prefetch((const char *)(pf + l), _MM_HINT_T0);
+                    _mm_prefetch((const char *)(pf + BW + 3), _MM_HINT_T0);
+                }
+            }
+            ds__vec blk[DS__NV];
+            for (int v = 0; v < DS__NV; v++)
+                blk[v] = DS__LD(ai + DS__VW * v);
+            simd_window(hj + o2[q], W0, W1, W2, blk);
+            simd_window(hk + p2[q], V0, V1, V2, blk);
+            for (int v = 0; v < DS__NV; v++)
+                DS__ST(ai + DS__VW * v, blk[v]);
+            simd_window(hi + o2[q], W0, W1, W2, rj);
+            simd_window(hi + p2[q], V0, V1, V2, rk);
+        }
+    }
+}
+
 DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, size_t row0,
                          size_t row1, double *acc) {
     enum { BW = 2 * DS__BLOCK };
@@ -187,6 +279,28 @@ DS__T void DS__SIMD_NAME(const ds__pairs *pp, const double *hist, size_t head0, 
             ds__vec rs[DS__NV];
             for (int v = 0; v < DS__NV; v++)
                 rs[v] = DS__LD(rowp + DS__VW * v);
+            if (DS__SIMD_ROW2 && !st && j + 1 < row1 && j + 2 < c1) {
+                /* Rows j and j + 1 together (symmetric delays): pair (j, j + 1) first, row j's
+                 * alone, then simd_row2 from receiver j + 2 (or the tile's first) on. */
+                const size_t k = j + 1, ik = k + 1 > c0 ? k + 1 : c0;
+                if (i0 < ik)
+                    simd_row(hj, hh, stride, s, NULL, i0, ik, lm2, acc, rs, 0, 0);
+                const double *sk = pp->s + pp->row_start[k] - k - 1;
+                double *rowk = lanes + BW * (k - row0);
+                ds__vec rk[DS__NV];
+                for (int v = 0; v < DS__NV; v++)
+                    rk[v] = DS__LD(rowk + DS__VW * v);
+                if (prefetch)
+                    simd_row2(hj, hj + stride, hh, stride, s, sk, ik, c1, lm2, acc, rs, rk, 1);
+                else
+                    simd_row2(hj, hj + stride, hh, stride, s, sk, ik, c1, lm2, acc, rs, rk, 0);
+                for (int v = 0; v < DS__NV; v++) {
+                    DS__ST(rowp + DS__VW * v, rs[v]);
+                    DS__ST(rowk + DS__VW * v, rk[v]);
+                }
+                j++;
+                continue;
+            }
             /* Four specialisations; asymmetric delays decode a second stencil per pair (the
              * direction i -> j from s_t), which the symmetric loop does not pay for. */
             if (st && prefetch)
