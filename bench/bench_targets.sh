@@ -89,7 +89,9 @@ setup | default | all)
   fi
   ;;&
 experiment | default | all)
-  measure "10,000 runs (sweep, 2 cores)" 100 0 "$cli" sweep --sigma 0:0.5:100 -R 100 \
+  # Issue 29's target is 60 s (issue 15's, in the header, 100 s). Under load read cpu_s: half of
+  # it is what 2 unshared cores would take at best.
+  measure "10,000 runs (sweep, 2 cores)" 60 0 "$cli" sweep --sigma 0:0.5:100 -R 100 \
     --output "$tmp/fig2.h5" --csv "$tmp/fig2.csv" --force --quiet
   ;;&
 fixed | default | all) big "N = 100,000, fixed delay" ;;&
