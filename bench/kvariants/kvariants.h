@@ -21,8 +21,8 @@
     X(0, 0, 0, 1)                                                                                  \
     X(1, 1, 0, 1)                                                                                  \
     X(2, 2, 0, 1)                                                                                  \
-    X(3, 3, 0, 1) X(4, 4, 0, 1) X(5, 1, 1, 1) X(6, 2, 1, 1) X(7, 3, 1, 1) X(8, 4, 1, 1)            \
-        X(9, 0, 1, 0)
+    X(3, 3, 0, 1)                                                                                  \
+    X(4, 4, 0, 1) X(5, 1, 1, 1) X(6, 2, 1, 1) X(7, 3, 1, 1) X(8, 4, 1, 1) X(9, 0, 1, 0)
 
 #define DS__KVAR_DECL(id, nodes, row2, w512)                                                       \
     void kvar_rows_##id(const ds__pairs *pp, const double *hist, size_t head0, size_t r0,          \
