@@ -64,6 +64,25 @@ static void die_with_parent(void) {
         raise(SIGTERM);
 }
 
+/* DS_CHECK_LAYOUT=FILE: every figure file this command (and, inherited, every child of
+ * `paper`) writes gets the library's layout checks (ds_figure_check_set), one line appended to
+ * FILE per figure: "ok PATH" or "FAIL PATH: the first problem". The command's output and exit
+ * status are unchanged; tests/report_paper.sh reads FILE. A FILE that cannot be opened drops its
+ * line, which that test sees as a figure unchecked. */
+static void layout_check_line(void *ctx, const char *path, int passed, const char *why) {
+    FILE *f = fopen((const char *)ctx, "a");
+    if (f == NULL)
+        return;
+    fprintf(f, passed ? "ok %s\n" : "FAIL %s: %s\n", path, why);
+    fclose(f);
+}
+
+static void layout_check_env(void) {
+    const char *p = getenv("DS_CHECK_LAYOUT");
+    if (p != NULL && *p)
+        ds_figure_check_set(layout_check_line, (void *)p);
+}
+
 /* An unknown first word: the nearest command or top-level option, if one is near (suggest.h). */
 static int unknown_command(const char *word) {
     static const char *const top[] = {"--help", "--version", "--man", "--bash-completion"};
@@ -86,6 +105,7 @@ static int dispatch(int argc, char **argv) {
      * output. */
     cli_catch_signals();
     die_with_parent();
+    layout_check_env();
     /* HDF5 1.10 keeps a few objects of a write that failed (a full disk) that nobody can close;
      * its exit handler then loops over them and prints "HDF5: infinite loop closing library" after
      * our one-line error. The process is ending anyway: let the OS take HDF5's memory instead.

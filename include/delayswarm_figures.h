@@ -292,6 +292,18 @@ typedef struct {
 
 DS_API ds_status ds_plot_waves(const char *path, const ds_wave_plot *wp);
 
+/* ---------------------------------------------------------------- layout checks
+ * While fn is set (non-NULL), every figure file the library writes (not a movie's frames) has
+ * the layout checks of issue 27 when it is closed (src/figures/plot_check.c: data inside its
+ * frame, no text over text or across a frame or off the page, no curve through the legend, text
+ * at the page's one size of 7 to 9 pt, equal aspect of the spatial panels, distinct legend
+ * entries never sharing key and colour, a colour key for every map, coinciding curves noted
+ * "identical"), and fn(ctx, path, passed, why) is called once it is written: passed 1 with why
+ * "", or 0 with the first problem in why. Checking changes nothing drawn. A figure not written
+ * (an error) is not reported. NULL stops it. Not thread-safe, like the figures themselves. */
+typedef void (*ds_figure_check_fn)(void *ctx, const char *path, int passed, const char *why);
+DS_API void ds_figure_check_set(ds_figure_check_fn fn, void *ctx);
+
 #ifdef __cplusplus
 }
 #endif

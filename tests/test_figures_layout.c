@@ -36,77 +36,16 @@ static const size_case SIZES[] = {
 };
 #define NSIZES (sizeof SIZES / sizeof SIZES[0])
 
-/* Overlaps smaller than this (NDC) are rounding, not collisions. */
+/* Overlaps smaller than this (NDC) are rounding, not collisions (plot_check.c's). */
 #define EPS 1e-4
 
 static char dir[64];
 static char why[1024];
 
-static int overlap(ds__box a, ds__box b) {
-    return a.x0 < b.x1 - EPS && b.x0 < a.x1 - EPS && a.y0 < b.y1 - EPS && b.y0 < a.y1 - EPS;
-}
+/* The font's em in character heights that ds__fig_text_points assumes (font_size_measured
+ * measures it). */
+#define FONT_EM_PER_CHAR (ds__fig_text_points(25.4 / 72.0))
 
-static int inside(ds__box in, ds__box out) {
-    return in.x0 >= out.x0 - EPS && in.x1 <= out.x1 + EPS && in.y0 >= out.y0 - EPS &&
-           in.y1 <= out.y1 + EPS;
-}
-
-/* Whether segment p-q meets box b (Liang-Barsky clipping). */
-static int segment_meets(double px, double py, double qx, double qy, ds__box b) {
-    double t0 = 0.0, t1 = 1.0, dx = qx - px, dy = qy - py;
-    const double p[4] = {-dx, dx, -dy, dy};
-    const double q[4] = {px - b.x0, b.x1 - px, py - b.y0, b.y1 - py};
-    for (int i = 0; i < 4; i++) {
-        if (p[i] == 0.0) {
-            if (q[i] < 0.0)
-                return 0;
-        } else {
-            double t = q[i] / p[i];
-            if (p[i] < 0.0)
-                t0 = fmax(t0, t);
-            else
-                t1 = fmin(t1, t);
-        }
-    }
-    return t0 <= t1;
-}
-
-static const ds__rec_item *frame_of_panel(const ds__fig_record *r, int fig, int panel) {
-    for (size_t k = 0; k < r->nitem; k++)
-        if (r->item[k].figure == fig && r->item[k].kind == DS__REC_FRAME &&
-            r->item[k].panel == panel)
-            return &r->item[k];
-    return NULL;
-}
-
-/* The font size in points of text whose PLplot character height is text_mm on paper: cairo
- * sets the font's em to FONT_EM_PER_CHAR character heights (measured by font_size_measured below
- * from the rendered cap height of DejaVu Sans, 0.729 em). */
-#define FONT_EM_PER_CHAR 1.34
-static double text_points(double text_mm) {
-    return text_mm * FONT_EM_PER_CHAR * 72.0 / 25.4;
-}
-
-/* The journal's range of font sizes at the printed size. */
-#define FONT_PT_MIN 7.0
-#define FONT_PT_MAX 9.0
-/* Text sizes within this fraction are the same size (plschr's double arithmetic). */
-#define FONT_SAME 1e-3
-/* A spatial panel's unit lengths along x and y agree within this fraction: PLplot's viewport is
- * set in exact NDC, so only the pixel grid (1 in 200 for the smallest frames here) spoils it. */
-#define ASPECT_TOL 0.01
-
-static const ds__rec_item *figure_item(const ds__fig_record *r, int fig) {
-    for (size_t k = 0; k < r->nitem; k++)
-        if (r->item[k].figure == fig && r->item[k].kind == DS__REC_FIGURE)
-            return &r->item[k];
-    return NULL;
-}
-
-/* The checks that the issue of figures a journal prints asked for (issue 27): every text of a
- * file figure at the page's one size DS__FIG_TEXT_MM, 7 to 9 pt; equal aspect of the panels
- * drawn so, measured from the frame and the window; legend entries with different labels never
- * sharing key and colour; a map explained by a key of swatches. */
 /* The figures whose text is checked: those drawn at the column the paper's page prints them at,
  * by their file's name: "*" every one, else a list of names (fig2a fig2c ...), NULL none. */
 static const char *print_names;
@@ -130,153 +69,23 @@ static int printed(const char *path) {
     return 0;
 }
 
-static int check_print(const ds__fig_record *r) {
-    for (size_t k = 0; k < r->nitem; k++) {
-        const ds__rec_item *a = &r->item[k], *fig = figure_item(r, a->figure);
-        if (fig == NULL)
-            return snprintf(why, sizeof why, "item of no figure"), 0;
-        if (a->kind == DS__REC_FRAME && spatial && !a->equal_aspect)
-            return snprintf(why, sizeof why,
-                            "figure %d panel %d: a spatial panel without equal "
-                            "aspect",
-                            a->figure, a->panel),
-                   0;
-        if (a->kind == DS__REC_TEXT && printed(fig->text)) {
-            double pt = text_points(a->text_mm);
-            if (fabs(a->text_mm / DS__FIG_TEXT_MM - 1.0) > FONT_SAME || pt < FONT_PT_MIN ||
-                pt > FONT_PT_MAX)
-                return snprintf(why, sizeof why,
-                                "figure %d: text \"%s\" at %.2f pt, not the page's %.2f pt",
-                                a->figure, a->text, pt, text_points(DS__FIG_TEXT_MM)),
-                       0;
-        }
-        if (a->kind == DS__REC_FRAME && a->equal_aspect) {
-            double ux = (a->box.x1 - a->box.x0) * fig->width / (a->win.x1 - a->win.x0);
-            double uy = (a->box.y1 - a->box.y0) * fig->height / (a->win.y1 - a->win.y0);
-            if (fabs(ux / uy - 1.0) > ASPECT_TOL)
-                return snprintf(why, sizeof why,
-                                "figure %d panel %d: aspect %.4f, x drawn %.1f%% longer than y",
-                                a->figure, a->panel, ux / uy, 100.0 * (ux / uy - 1.0)),
-                       0;
-        }
-        if (a->kind == DS__REC_KEY)
-            for (size_t j = k + 1; j < r->nitem; j++) {
-                const ds__rec_item *b = &r->item[j];
-                if (b->kind == DS__REC_KEY && b->figure == a->figure && b->key == a->key &&
-                    b->colour.r == a->colour.r && b->colour.g == a->colour.g &&
-                    b->colour.b == a->colour.b && strcmp(a->text, b->text) != 0)
-                    return snprintf(why, sizeof why,
-                                    "figure %d: legend entries \"%s\" and \"%s\" share key "
-                                    "and colour",
-                                    a->figure, a->text, b->text),
-                           0;
-            }
-        /* A curve hidden under a later one: the same vertices, and the later one solid (a
-         * dashed or dotted one lets the earlier show in its gaps); discs at the same centres of
-         * the same size (a smaller later one leaves a ring of the earlier). Else a note. */
-        if ((a->kind == DS__REC_LINE && a->n > 2) || a->kind == DS__REC_POINTS)
-            for (size_t j = k + 1; j < r->nitem; j++) {
-                const ds__rec_item *b = &r->item[j];
-                if (b->kind != a->kind || b->figure != a->figure || b->panel != a->panel ||
-                    b->n != a->n ||
-                    memcmp(r->xy + 2 * a->first, r->xy + 2 * b->first, 2 * a->n * sizeof *r->xy))
-                    continue;
-                if (a->kind == DS__REC_LINE ? b->style != 0 : b->size < 0.8 * a->size)
-                    continue;
-                int noted = 0;
-                for (size_t q = 0; q < r->nitem; q++)
-                    noted |= r->item[q].kind == DS__REC_TEXT && r->item[q].figure == a->figure &&
-                             strstr(r->item[q].text, "identical") != NULL;
-                if (!noted)
-                    return snprintf(why, sizeof why,
-                                    "figure %d panel %d: two curves coincide, with no note "
-                                    "\"identical\"",
-                                    a->figure, a->panel),
-                           0;
-            }
-        if (a->kind == DS__REC_MAP) {
-            int swatch = 0;
-            for (size_t j = 0; j < r->nitem; j++)
-                swatch |= r->item[j].kind == DS__REC_KEY && r->item[j].figure == a->figure &&
-                          r->item[j].key == DS__KEY_SWATCH;
-            if (!swatch)
-                return snprintf(why, sizeof why, "figure %d panel %d: a map with no colour key",
-                                a->figure, a->panel),
-                       0;
-        }
+/* The library's layout checks (ds__fig_check) of every figure in r, each printed one
+ * (print_names) with its text sizes, all spatial ones (spatial) with equal aspect; 1 if all
+ * pass, else 0 with the first problem in why. */
+static int check_layout(const ds__fig_record *r) {
+    if (r->figures == 0 || r->nomem)
+        return ds__fig_check(r, -1, 0, why, sizeof why);
+    for (int f = 0; f < r->figures; f++) {
+        const char *path = "";
+        for (size_t k = 0; k < r->nitem; k++)
+            if (r->item[k].figure == f && r->item[k].kind == DS__REC_FIGURE)
+                path = r->item[k].text;
+        unsigned flags =
+            (printed(path) ? DS__CHECK_PRINT : 0u) | (spatial ? DS__CHECK_SPATIAL : 0u);
+        if (!ds__fig_check(r, f, flags, why, sizeof why))
+            return 0;
     }
     return 1;
-}
-
-/* The layout checks of every figure in r; 1 if all pass, else 0 with the first problem in why. */
-static int check_layout(const ds__fig_record *r) {
-    if (r->nomem)
-        return snprintf(why, sizeof why, "record incomplete (out of memory)"), 0;
-    if (r->figures == 0)
-        return snprintf(why, sizeof why, "no figure recorded"), 0;
-    for (size_t k = 0; k < r->nitem; k++) {
-        const ds__rec_item *a = &r->item[k];
-        const ds__box page = {0.0, 1.0, 0.0, 1.0};
-        if (a->kind == DS__REC_LINE || a->kind == DS__REC_POINTS) {
-            const ds__rec_item *f = frame_of_panel(r, a->figure, a->panel);
-            if (f == NULL)
-                return snprintf(why, sizeof why, "data outside any panel"), 0;
-            if (!inside(a->box, f->box))
-                return snprintf(why, sizeof why,
-                                "figure %d panel %d: data [%.4f, %.4f] x [%.4f, %.4f] outside its "
-                                "frame [%.4f, %.4f] x [%.4f, %.4f] (clipped)",
-                                a->figure, a->panel, a->box.x0, a->box.x1, a->box.y0, a->box.y1,
-                                f->box.x0, f->box.x1, f->box.y0, f->box.y1),
-                       0;
-        }
-        if (a->kind == DS__REC_TEXT || a->kind == DS__REC_LEGEND) {
-            if (!inside(a->box, page))
-                return snprintf(why, sizeof why, "figure %d: \"%s\" off the page", a->figure,
-                                a->text),
-                       0;
-            /* Across a frame's edge: partly inside, partly outside. */
-            for (size_t j = 0; j < r->nitem; j++) {
-                const ds__rec_item *f = &r->item[j];
-                if (f->kind == DS__REC_FRAME && f->figure == a->figure && overlap(a->box, f->box) &&
-                    !inside(a->box, f->box))
-                    return snprintf(why, sizeof why,
-                                    "figure %d: %s \"%s\" across the frame of panel %d", a->figure,
-                                    a->kind == DS__REC_TEXT ? "text" : "legend", a->text, f->panel),
-                           0;
-            }
-        }
-        if (a->kind == DS__REC_TEXT)
-            for (size_t j = k + 1; j < r->nitem; j++) {
-                const ds__rec_item *b = &r->item[j];
-                if (b->kind == DS__REC_TEXT && b->figure == a->figure && overlap(a->box, b->box))
-                    return snprintf(why, sizeof why,
-                                    "figure %d: text \"%s\" [%.3f, %.3f] x [%.3f, %.3f] overlaps "
-                                    "\"%s\" [%.3f, %.3f] x [%.3f, %.3f]",
-                                    a->figure, a->text, a->box.x0, a->box.x1, a->box.y0, a->box.y1,
-                                    b->text, b->box.x0, b->box.x1, b->box.y0, b->box.y1),
-                           0;
-            }
-        if (a->kind == DS__REC_LEGEND)
-            for (size_t j = 0; j < r->nitem; j++) {
-                const ds__rec_item *b = &r->item[j];
-                if (b->figure != a->figure ||
-                    (b->kind != DS__REC_LINE && b->kind != DS__REC_POINTS))
-                    continue;
-                for (size_t q = 0; q < b->n; q++) {
-                    const double *p = r->xy + 2 * (b->first + q);
-                    int hit =
-                        b->kind == DS__REC_POINTS || b->n == 1
-                            ? overlap((ds__box){p[0], p[0] + 2 * EPS, p[1], p[1] + 2 * EPS}, a->box)
-                            : q + 1 < b->n && segment_meets(p[0], p[1], p[2], p[3], a->box);
-                    if (hit)
-                        return snprintf(why, sizeof why,
-                                        "figure %d: the legend's box crosses data of panel %d",
-                                        a->figure, b->panel),
-                               0;
-                }
-            }
-    }
-    return check_print(r);
 }
 
 /* The layout checks of a figure drawn with status st into rec: check_layout's answer, or 0 with

@@ -172,6 +172,7 @@ ds_status ds_plot_snapshots(const char *path, const ds_snapshot_plot *plot) {
     us = buf + 2 * n;
     vs = buf + 3 * n;
     st = ds__fig_open(&fig, path, width, height, 1, 1);
+    ds__fig_spatial(fig);
     if (st == DS_OK)
         st = ds__fig_next_panel_size(fig, &box_w, &box_h, &line);
     if (st != DS_OK)
@@ -295,6 +296,7 @@ ds_status ds_plot_attractors(const char *path, const ds_snapshot_plot *panels, s
         goto cleanup;
     }
     st = ds__fig_open(&fig, path, width, height, (int)npanels, 1);
+    ds__fig_spatial(fig);
     dot = fmax(4.0, 0.011 * fmin((double)width / (double)npanels, (double)height));
     for (size_t k = 0; k < npanels && st == DS_OK; k++)
         st = attractor_panel(fig, &panels[k], dot, buf);

@@ -174,6 +174,7 @@ ds_status ds_frame_render(unsigned char *rgb, int width, int height, const ds_fr
         goto cleanup;
     }
     st = ds__fig_open_rgb(&fig, rgb, width, height, (int)npanels, 1);
+    ds__fig_spatial(fig);
     dot = fmax(FRAME_DOT_MIN,
                FRAME_DOT_FRACTION * fmin((double)width / (double)npanels, (double)height));
     for (size_t k = 0; k < npanels && st == DS_OK; k++)

@@ -279,6 +279,7 @@ ds_status ds__fig_close(ds__fig *fig, int keep) {
         else
             (void)unlink(fig->tmp);
     }
+    ds__pl_rec_figure_close(fig, st, keep);
     free(fig->path);
     free(fig->tmp);
     free(fig->legend_text);

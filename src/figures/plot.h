@@ -211,7 +211,8 @@ typedef struct {
     double text_mm;    /* FIGURE: its text's character height on paper, mm; TEXT: this text's */
     char text[80];     /* TEXT, KEY: the string (cut); FIGURE: the path */
     ds__box win;       /* FRAME: the panel's window in world coordinates */
-    int equal_aspect;  /* FRAME: drawn with one unit the same length along x and y */
+    int equal_aspect;  /* FRAME: drawn with one unit the same length along x and y; FIGURE:
+                          spatial (ds__fig_spatial), every panel must be */
     ds__key_kind key;  /* KEY: how its key is drawn */
     ds__colour colour; /* KEY: its colour */
     int style;         /* LINE: its line style (ds__fig_line), 0 for bars and arrows */
@@ -232,6 +233,23 @@ typedef struct {
 void ds__fig_record_set(ds__fig_record *rec);
 /* Frees rec's arrays and zeroes it. */
 void ds__fig_record_free(ds__fig_record *rec);
+
+/* The layout checks (plot_check.c) of figure `figure` of r (-1: every figure of r): 1 if all
+ * pass, else 0 with the first problem in why (why_len may be 0). flags: DS__CHECK_PRINT for a
+ * figure drawn at the column it is printed at (its text at DS__FIG_TEXT_MM, between the
+ * journal's 7 and 9 pt), DS__CHECK_SPATIAL for one whose every panel must be drawn with equal
+ * aspect (a figure marked by ds__fig_spatial is checked so without the flag). */
+#define DS__CHECK_PRINT 1u
+#define DS__CHECK_SPATIAL 2u
+#define DS__FIG_FONT_PT_MIN 7.0
+#define DS__FIG_FONT_PT_MAX 9.0
+int ds__fig_check(const ds__fig_record *r, int figure, unsigned flags, char *why, size_t why_len);
+/* The font size in points of text whose character height on paper is text_mm. */
+double ds__fig_text_points(double text_mm);
+
+/* Marks fig as spatial: every panel a plane of positions, to be drawn with equal aspect (the
+ * layout record's FIGURE item gets equal_aspect = 1, which ds__fig_check holds it to). */
+void ds__fig_spatial(ds__fig *fig);
 
 /* Finishes and frees the figure (fig NULL: DS_OK). For a file figure with keep != 0 renames
  * path.tmp to path; otherwise removes path.tmp and leaves path as it was. A figure on which PLplot

@@ -84,10 +84,52 @@ void ds__pl_error_buffers(void) {
 
 /* ---------------------------------------------------------------- layout record */
 
-static ds__fig_record *recorder;
+/* The caller's record (ds__fig_record_set), or while a check callback is set
+ * (ds_figure_check_set) and the caller records nothing, check_rec: each file figure recorded,
+ * checked when closed, and the record emptied once no figure is open. recorder is the one in
+ * use. */
+static ds__fig_record *user_rec, *recorder;
+static ds__fig_record check_rec;
+static ds_figure_check_fn check_fn;
+static void *check_ctx;
+static int check_open; /* figures open that write to check_rec */
+
+static void recorder_update(void) {
+    recorder = user_rec ? user_rec : check_fn ? &check_rec : NULL;
+}
 
 void ds__fig_record_set(ds__fig_record *rec) {
-    recorder = rec;
+    user_rec = rec;
+    recorder_update();
+}
+
+void ds_figure_check_set(ds_figure_check_fn fn, void *ctx) {
+    check_fn = fn;
+    check_ctx = ctx;
+    if (fn == NULL && check_open == 0)
+        ds__fig_record_free(&check_rec);
+    recorder_update();
+}
+
+void ds__fig_spatial(ds__fig *fig) {
+    for (size_t k = recorder && fig && fig->rec_figure >= 0 ? recorder->nitem : 0; k-- > 0;)
+        if (recorder->item[k].kind == DS__REC_FIGURE &&
+            recorder->item[k].figure == fig->rec_figure) {
+            recorder->item[k].equal_aspect = 1;
+            break;
+        }
+}
+
+void ds__pl_rec_figure_close(const ds__fig *fig, ds_status st, int keep) {
+    if (fig->rec_figure < 0 || recorder != &check_rec || !fig->check)
+        return;
+    if (check_fn != NULL && st == DS_OK && keep && fig->path != NULL) {
+        char why[512];
+        int ok = ds__fig_check(&check_rec, fig->rec_figure, DS__CHECK_PRINT, why, sizeof why);
+        check_fn(check_ctx, fig->path, ok, ok ? "" : why);
+    }
+    if (--check_open == 0)
+        ds__fig_record_free(&check_rec);
 }
 
 void ds__fig_record_free(ds__fig_record *rec) {
@@ -152,7 +194,11 @@ void ds__pl_rec_box(const ds__fig *fig, ds__rec_kind kind, int panel, ds__box bo
  * height and name (the file's path, or "rgb" for a frame drawn into memory). */
 void ds__pl_rec_figure_open(ds__fig *fig, int width, int height, const char *name) {
     ds__rec_item *it;
-    fig->rec_figure = recorder ? recorder->figures++ : -1;
+    /* The checks' own record takes file figures only (a movie's frames are never printed). */
+    int take = recorder != NULL && (recorder != &check_rec || strcmp(name, "rgb") != 0);
+    fig->rec_figure = take ? recorder->figures++ : -1;
+    fig->check = take && recorder == &check_rec;
+    check_open += fig->check;
     if ((it = ds__pl_rec_add(fig, DS__REC_FIGURE, -1)) != NULL) {
         it->box = (ds__box){0.0, 1.0, 0.0, 1.0};
         it->width = width;

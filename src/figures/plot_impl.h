@@ -79,6 +79,7 @@ struct ds__fig {
     ds__legend_entry legend[DS__LEGEND_MAX];
     char *legend_text; /* the labels' copies, one block */
     int rec_figure;    /* index in the record, -1 when not recording */
+    int check;         /* recorded for ds_figure_check_set's callback, checked when closed */
 };
 
 /* ---------------------------------------------------------------- plot_core.c */
@@ -103,6 +104,9 @@ void ds__pl_rec_figure_open(ds__fig *fig, int width, int height, const char *nam
 void ds__pl_rec_vertices(const ds__fig *fig, ds__rec_kind kind, size_t n, const double *x,
                          const double *y);
 void ds__pl_rec_text_mm(const ds__fig *fig);
+/* The figure closing with status st (kept or not): checked and its callback called, for a
+ * figure recorded for ds_figure_check_set. */
+void ds__pl_rec_figure_close(const ds__fig *fig, ds_status st, int keep);
 /* The line style and disc size of the primitive ds__pl_rec_vertices recorded last, if any. */
 void ds__pl_rec_look(int style, double size);
 /* World x, y of the current panel in page NDC. */
