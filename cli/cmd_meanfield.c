@@ -72,7 +72,7 @@ static const cli_use mf_uses[] = {
     {&mf_group, NULL},
     {&cli_group_output, "output,every,json,force"},
     {&mf_plot_group, NULL},
-    {&cli_group_figure, "size"},
+    {&cli_group_figure, "size,all-formats"},
 };
 
 const cli_command cli_cmd_meanfield = {
@@ -99,7 +99,9 @@ typedef struct {
     const char *csv, *plot, *output;
     size_t every;
     int json;
-    int width, height; /* of the figure (--size); 0: its default */
+    int width, height;   /* of the figure (--size); 0: its default */
+    cli_figure_opts fig; /* --size, --all-formats (its strings point into argv) */
+    int force;           /* --force, for --all-formats' siblings */
 } mf_job;
 
 static int parse_vec(const char *opt, const char *text, double v[2]) {
@@ -156,6 +158,8 @@ static int mf_parse(int argc, char **argv, mf_job *job) {
                     .every = o.every,
                     .width = width,
                     .height = height,
+                    .fig = fig,
+                    .force = o.force,
                     .json = o.json};
     ds_param_id field;
     char msg[400];
@@ -256,6 +260,11 @@ static int mf_commit(mf_staged *sf, size_t n, const char *plot, int ok) {
     return rc;
 }
 
+/* The figure of --plot, for its other formats (--all-formats). */
+static ds_status mf_draw(const char *path, int width, int height, const void *ctx) {
+    return ds_plot_meanfield(path, ctx, width, height);
+}
+
 static int mf_files(const mf_job *job, const ds_meanfield *m) {
     mf_staged sf[2] = {{"--csv", job->csv, NULL}, {"--output", job->output, NULL}};
     int rc = 0;
@@ -270,6 +279,8 @@ static int mf_files(const mf_job *job, const ds_meanfield *m) {
     if (!rc && job->plot &&
         (st = ds_plot_meanfield(job->plot, m, job->width, job->height)) != DS_OK)
         rc = cli_runtime_error("%s: %s", job->plot, ds_strerror(st));
+    if (!rc)
+        rc = cli_figure_siblings(&job->fig, job->plot, 0.45, job->force, mf_draw, m);
     int crc = mf_commit(sf, 2, rc ? NULL : job->plot, rc == 0);
     return rc ? rc : crc;
 }

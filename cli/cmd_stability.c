@@ -268,7 +268,7 @@ static const cli_use map_uses[] = {
     {&map_plot_group, NULL},
     {&cli_group_output, "quiet,force"},
     {&cli_group_parallel, "threads"},
-    {&cli_group_figure, "size"},
+    {&cli_group_figure, "size,all-formats"},
 };
 
 const cli_command cli_cmd_stability_map = {
@@ -345,9 +345,18 @@ static double map_sigma(const ds_delay_dist *d) {
     return location_law(d) ? d->sigma : sqrt(ds_delay_dist_variance(d));
 }
 
-/* The map figure with the curves over the grid's box, every Hopf member that can reach it. */
+/* The figure of --plot, for its other formats (--all-formats). */
+static ds_status map_draw(const char *path, int width, int height, const void *ctx) {
+    ds_stability_map_plot pl = *(const ds_stability_map_plot *)ctx;
+    pl.width = width;
+    pl.height = height;
+    return ds_plot_stability_map(path, &pl);
+}
+
+/* The map figure with the curves over the grid's box, every Hopf member that can reach it; with
+ * --all-formats its two other formats beside it. */
 static int map_plot(const char *plot, const ds_stability_map_params *mp, const int *counts,
-                    int width, int height) {
+                    const map_own *g, int force) {
     ds_bifurcation *bif = NULL;
     ds_bifurcation_params bp = ds_bifurcation_params_default();
     bp.sigma = mp->delay.sigma;
@@ -365,11 +374,13 @@ static int map_plot(const char *plot, const ds_stability_map_params *mp, const i
                                 .mu = mp->mu,
                                 .unstable = counts,
                                 .bif = bif,
-                                .width = width,
-                                .height = height};
+                                .width = g->width,
+                                .height = g->height};
     st = ds_plot_stability_map(plot, &pl);
+    int rc = st == DS_OK ? cli_figure_siblings(&g->fig, plot, 0.85, force, map_draw, &pl)
+                         : cli_runtime_error("%s: %s", plot, ds_strerror(st));
     ds_bifurcation_free(bif);
-    return st == DS_OK ? 0 : cli_runtime_error("%s: %s", plot, ds_strerror(st));
+    return rc;
 }
 
 /* The grid (library), then the CSV in grid order and the figure; 0 or an exit code. */
@@ -407,7 +418,7 @@ static int map_run(const ds_stability_map_params *mp, const cli_run_opts *o, con
     for (size_t q = 0; q < n; q++)
         counts[q] = cells[q].unstable;
     if (!rc && o->plot)
-        rc = map_plot(o->plot, mp, counts, g->width, g->height);
+        rc = map_plot(o->plot, mp, counts, g, o->force);
     free(cells);
     free(counts);
     return rc;

@@ -164,7 +164,8 @@ static const cli_option file_opts[] = {
      .metavar = "DIR",
      .help = "figures (PNG, SVG, PDF): Fig. 2a, 2b (2c with --ics) when only sigma\n"
              "varies; Fig. 2d (basins over a, sigma) or 2e (over N, sigma) when -a or\n"
-             "-N varies beside it"},
+             "-N varies beside it; without --size each at its journal column\n"
+             "(2a, 2b, 2e single, 2c, 2d double)"},
     {.name = "continuation",
      .kind = CLI_INPUT,
      .off = SW(continuation),

@@ -205,12 +205,13 @@ typedef struct {
     double height_in; /* inches; 0: width_in times the figure's default height over its width */
 } ds_figure_size;
 
-/* ds_sweep_draw_figures with every figure (PNG, SVG, PDF) at size (NULL: each figure's default,
- * 900 x 650 pixels for Fig. 2a, 2b, 2e, 1500 x 650 for Fig. 2c, 2d, the SVG and PDF the same
- * inches in points; the aspect of a height_in 0 from
- * these, or for Fig. 2c, 2d narrower than DS_PLOT_STACK_BELOW_IN, panels stacked, from 900 x
- * 1400). DS_ERR_INVALID besides the above for a size not finite, a width not > 0, a height below
- * 0, or a figure smaller than 32 or larger than 16384 pixels or points on a side. */
+/* ds_sweep_draw_figures with every figure (PNG, SVG, PDF) at size (NULL: each at the journal
+ * column a page prints it at, Fig. 2a, 2b, 2e a single column of 3.4 in (1020 x 737 pixels,
+ * 245 x 177 points), Fig. 2c, 2d a double one of 7 in (2100 x 910, 504 x 218)). The aspect of a
+ * height_in 0 is the figure's default's: 900 x 650 for Fig. 2a, 2b, 2e, 1500 x 650 for Fig. 2c,
+ * 2d, or for Fig. 2c, 2d narrower than DS_PLOT_STACK_BELOW_IN, panels stacked, 900 x 1400.
+ * DS_ERR_INVALID besides the above for a size not finite, a width not > 0, a height below 0, or a
+ * figure smaller than 32 or larger than 16384 pixels or points on a side. */
 DS_API ds_status ds_sweep_draw_figures_sized(const ds_sweep *sw, const char *dir,
                                              const ds_sweep_curve *curves, size_t ncurves,
                                              const ds_figure_size *size);

@@ -327,11 +327,15 @@ rc=0
 # 1400/900); a bad --size refused before any run, naming the option.
 png_wh() { od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'; }
 pdf_wh() { grep -ao 'MediaBox \[ *0 0 [0-9]* [0-9]*' "$1" | head -1 | awk '{print $5, $6}'; }
-for want in "single 1020_737 245_177 1020_1587 245_381" "double 2100_1517 504_364 2100_910 504_218"; do
+# Without --size each at the column the page prints it at: Fig. 2a single, Fig. 2c double.
+for want in "single 1020_737 245_177 1020_1587 245_381" "double 2100_1517 504_364 2100_910 504_218" \
+  "none 1020_737 245_177 2100_910 504_218"; do
   set -- $want
   rc=0
+  sz=(--size "$1")
+  [ "$1" = none ] && sz=()
   "$CLI" sweep -N 8 --sigma 0:0.4:3 -R 1 --ics 2 --t-end 2 --dt 0.05 --quiet --output "$tmp/sz_$1.h5" \
-    --plot-dir "$tmp/szf_$1" --size "$1" 2>"$tmp/err" || rc=$?
+    --plot-dir "$tmp/szf_$1" "${sz[@]}" 2>"$tmp/err" || rc=$?
   got="$(png_wh "$tmp/szf_$1/fig2a.png" | tr ' ' _) $(pdf_wh "$tmp/szf_$1/fig2a.pdf" | tr ' ' _)"
   got="$got $(png_wh "$tmp/szf_$1/fig2c.png" | tr ' ' _) $(pdf_wh "$tmp/szf_$1/fig2c.pdf" | tr ' ' _)"
   [ $rc -eq 0 ] && [ "$got" = "$2 $3 $4 $5" ] &&

@@ -627,6 +627,64 @@ static void broken_layouts(void) {
     remove(path);
 }
 
+/* A figure of two panels under one legend: "a curve" solid in panel 0 and "another" dashed in
+ * panel 1, both blue when share, else the second vermillion (what Fig. 2c's ECDF and its right
+ * panel's third curve did); with long, a label longer than the page is wide. */
+static ds_status draw_two_panels(const char *path, int share, int long_label, ds__fig_record *rec) {
+    const double x[3] = {0.0, 0.5, 1.0}, y[3] = {0.1, 0.5, 0.9};
+    const char *second = long_label ? "another curve whose label is longer than a single column "
+                                      "is wide (identical to a curve)"
+                                    : "another";
+    const ds__colour c2 = share ? ds__colour_series(2) : ds__colour_series(0);
+    const ds__legend_entry e[2] = {{DS__KEY_LINE, ds__colour_series(2), "a curve"},
+                                   {DS__KEY_DASHED, c2, second}};
+    ds__fig *fig = NULL;
+    ds__fig_record_set(rec);
+    ds_status st = ds__fig_open(&fig, path, 1020, 765, 2, 1);
+    if (st == DS_OK)
+        st = ds__fig_legend(fig, 2, e);
+    for (int p = 0; p < 2 && st == DS_OK; p++) {
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.0, "x", "y", NULL, 0);
+        if (st == DS_OK)
+            st = ds__fig_line(fig, 3, x, y, p ? c2 : ds__colour_series(2), p);
+    }
+    st = ds__fig_close(fig, st == DS_OK);
+    ds__fig_record_set(NULL);
+    return st;
+}
+
+/* One colour naming one curve in a panel and another in the next is caught, the same figure in
+ * two colours passes; a legend label longer than the page breaks onto a second line and stays
+ * on the page (before the break it ran off both sides: caught as "off the page"). */
+static void shared_legend(void) {
+    char path[300];
+    snprintf(path, sizeof path, "%s/shared.png", dir);
+    for (int share = 1; share >= 0; share--) {
+        ds__fig_record rec = {0};
+        ds_status st = draw_two_panels(path, share, 0, &rec);
+        int ok = st == DS_OK && check_layout(&rec);
+        if (share)
+            tu_check(!ok && strstr(why, "two meanings") != NULL,
+                     "broken: one colour for two curves in different panels is caught",
+                     "status %s, check said: %s", ds_strerror(st), why);
+        else
+            tu_check(ok, "shared legend: two colours for two curves pass", "%s", why);
+        ds__fig_record_free(&rec);
+        remove(path);
+    }
+    ds__fig_record rec = {0};
+    ds_status st = draw_two_panels(path, 0, 1, &rec);
+    int ok = st == DS_OK && check_layout(&rec);
+    int lines = 0;
+    for (size_t k = 0; k < rec.nitem; k++)
+        lines += rec.item[k].kind == DS__REC_TEXT && rec.item[k].panel == -1 &&
+                 (strstr(rec.item[k].text, "another") || strstr(rec.item[k].text, "(identical"));
+    tu_check(ok && lines == 2, "legend: a label longer than the page wraps onto two lines",
+             "%d lines; %s", lines, why);
+    ds__fig_record_free(&rec);
+    remove(path);
+}
+
 /* The text box estimate holds the ink of the rendered string and is not much wider. */
 static void text_estimate(void) {
     char path[300];
@@ -735,6 +793,7 @@ int main(void) {
         return tu_finish();
     }
     broken_layouts();
+    shared_legend();
     text_estimate();
     font_size_measured();
     pdf_fonts_caught();

@@ -1,7 +1,8 @@
 /*
- * figure_size.c - a sweep's figures at a printed size (ds_figure_size): the pixels of the PNG at
- * DS_FIGURE_DPI and the points of the SVG and PDF for a figure's default aspect, and the writing
- * of one figure as its three files (PNG, SVG, PDF).
+ * figure_size.c - a sweep's figures at a printed size (ds_figure_size; without one, the journal
+ * column the page prints each at): the pixels of the PNG at DS_FIGURE_DPI and the points of the
+ * SVG and PDF for a figure's default aspect, and the writing of one figure as its three files
+ * (PNG, SVG, PDF).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -15,10 +16,11 @@
 ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w, int def_h, int *w,
                           int *h) {
     *w = *h = 0;
-    if (size == NULL && strcmp(ext, "png") == 0)
-        return DS_OK;
-    /* No size: the PNG's default pixels, and SVG and PDF the same size on paper. */
-    const ds_figure_size own = {def_w / (double)DS_FIGURE_DPI, def_h / (double)DS_FIGURE_DPI};
+    /* No size: the journal's column the page prints the figure at, a double column for the
+     * figures of two panels side by side (Fig. 2c, 2d), a single one for the others, at the
+     * figure's default aspect. */
+    const ds_figure_size own = {
+        def_w >= DS__TWO_PANEL_SIDE_W ? DS__DOUBLE_COLUMN_IN : DS__SINGLE_COLUMN_IN, 0.0};
     if (size == NULL)
         size = &own;
     double w_in = size->width_in, h_in = size->height_in;

@@ -622,7 +622,8 @@ static ds_status mf_speed_panel(ds__fig *fig, const mf_series *ms, const ds_mean
         st = ds__fig_line(fig, ms->cnt, ms->ts, ms->vs, C_HOPF, 0);
     if (st == DS_OK && isfinite(vc)) {
         double lx[2] = {g2.x0, g2.x1}, ly[2] = {vc, vc};
-        st = ds__fig_line(fig, 2, lx, ly, C_PITCH, 1);
+        /* Black: vermillion is R(t_end)'s on the left (no colour with two meanings). */
+        st = ds__fig_line(fig, 2, lx, ly, DS__BLACK, 1);
     }
     (void)label;
     return st;
@@ -651,7 +652,7 @@ ds_status ds_plot_meanfield(const char *path, const ds_meanfield *m, int width, 
                                       {DS__KEY_LINE, C_HOPF, window},
                                       {DS__KEY_DISC, C_GLOBAL, "R(0)"},
                                       {DS__KEY_DISC, C_PITCH, "R(t#dend#u)"},
-                                      {DS__KEY_DASHED, C_PITCH, closed}};
+                                      {DS__KEY_DASHED, DS__BLACK, closed}};
         st = ds__fig_legend(fig, isfinite(vc) ? 5 : 4, e);
     }
     if (st == DS_OK)

@@ -19,9 +19,12 @@ static int cmp_double(const void *a, const void *b) {
 
 /* The ECDF of the finite values as a staircase from (0, 0) to (xmax, F(xmax)); F counts every
  * start (NaN ones never cross: they keep the curve below 1). */
-/* The marks of Fig. 2c's left panel: black and grey, dotted and dash-dotted, apart from the
- * curves' colours. */
-static const ds__colour MARK_COLOURS[4] = {{0, 0, 0}, {110, 110, 110}, {0, 0, 0}, {110, 110, 110}};
+/* The marks of Fig. 2c's left panel: black and grey, dotted and dash-dotted (mark q in style
+ * 2 + q % 2), the four all different, apart from the curves' colours. The ECDF is black and
+ * solid: a colour of the right panel's curves would give that colour a second meaning across the
+ * panels (issue 27: "one blue means two different things"). */
+static const ds__colour MARK_COLOURS[4] = {{0, 0, 0}, {110, 110, 110}, {110, 110, 110}, {0, 0, 0}};
+#define ECDF_COLOUR DS__BLACK
 
 /* Fig. 2c's legend: the ECDF, the marks, then the P(ring) curves of the right panel. */
 static ds_status basins_legend(ds__fig *fig, const ds_basin_plot *bp) {
@@ -29,7 +32,7 @@ static ds_status basins_legend(ds__fig *fig, const ds_basin_plot *bp) {
     size_t n = 0;
     if (!bp->curves || bp->ncurves == 0 || bp->ncurves > 12)
         return DS_ERR_INVALID;
-    e[n++] = (ds__legend_entry){DS__KEY_LINE, ds__colour_series(2), "fraction of starts"};
+    e[n++] = (ds__legend_entry){DS__KEY_LINE, ECDF_COLOUR, "fraction of starts"};
     for (size_t q = 0; q < bp->nmarks; q++)
         e[n++] = (ds__legend_entry){(ds__key_kind)(DS__KEY_DOTTED + q % 2), MARK_COLOURS[q],
                                     bp->mark_labels[q]};
@@ -78,7 +81,7 @@ static ds_status ecdf_panel(ds__fig *fig, const ds_basin_plot *bp) {
         st = ds__fig_panel(fig, 0.0, x[k - 1], -0.02, 1.02, "#gs#d1/2#u of one initial condition",
                            "fraction of starts", "where each start's P(ring) crosses 1/2", 0);
         if (st == DS_OK)
-            st = ds__fig_line(fig, k, x, y, ds__colour_series(2), 0);
+            st = ds__fig_line(fig, k, x, y, ECDF_COLOUR, 0);
         if (st == DS_OK && !m)
             st = ds__fig_text(fig, DS__COORD_PANEL, 0.5, 0.5, 0.5, "no start crosses 1/2",
                               DS__BLACK);

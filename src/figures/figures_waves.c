@@ -4,8 +4,9 @@
  * certified-stable range of the rotating wave and its sigma_c; the ring's leading Lyapunov
  * exponent with its neutral bound; <dr> of Fig. 2a's continuation curves and of the waves.
  * Conventions: sigma on every x axis over [0, xmax] (padded by 3%); colours from
- * ds__colour_series (0 vermillion: a loss of stability or an unstable point, 1 bluish green: a
- * certified-stable range or point, 2 blue: P(ring), the exponents); the legend in a band below.
+ * ds__colour_series (0 vermillion: an unstable point, 1 bluish green: a certified-stable range
+ * or point, 2 blue: P(ring), 3 reddish purple: the exponents), black discs where a wave stops
+ * being stable; no colour with two meanings (issue 27); the legend in a band below.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -44,8 +45,8 @@ static ds_status legend(ds__fig *fig) {
     const ds__legend_entry e[] = {
         {DS__KEY_LINE, ds__colour_series(2), "P(ring | #gs) of Fig. 2b"},
         {DS__KEY_LINE, ds__colour_series(1), "wave certified stable"},
-        {DS__KEY_DISC, ds__colour_series(0), "#gs#dc#u: the wave stops being stable"},
-        {DS__KEY_DISC, ds__colour_series(2), "ring: leading Lyapunov exponent"},
+        {DS__KEY_DISC, DS__BLACK, "#gs#dc#u: the wave stops being stable"},
+        {DS__KEY_DISC, ds__colour_series(3), "ring: leading Lyapunov exponent"},
         {DS__KEY_DOTTED, DS__GREY, "neutral bound"},
         {DS__KEY_DASHED, DS__BLACK, "continuation runs of Fig. 2a"},
         {DS__KEY_DISC, ds__colour_series(1), "wave: stable point"},
@@ -64,7 +65,7 @@ static ds_status panel_top(ds__fig *fig, const ds_wave_plot *wp, double x0, doub
         if (isfinite(to) && to > 0)
             st = ds__fig_line(fig, 2, xs, ys, ds__colour_series(1), 0);
         if (st == DS_OK && isfinite(wp->sigma_c[k]))
-            st = ds__fig_points(fig, 1, &wp->sigma_c[k], &y, ds__colour_series(0), 7.0);
+            st = ds__fig_points(fig, 1, &wp->sigma_c[k], &y, DS__BLACK, 7.0);
     }
     const ds_probability_curve *c = wp->p_ring;
     if (c && c->n && st == DS_OK) {
@@ -102,9 +103,9 @@ static ds_status panel_exponents(ds__fig *fig, const ds_wave_plot *wp, double x0
         st = ds__fig_line(fig, 2, xs, b, DS__GREY, 2);
     }
     if (st == DS_OK && wp->nexp)
-        st = ds__fig_errorbars_y(fig, wp->nexp, wp->exp_x, ylo, yhi, ds__colour_series(2));
+        st = ds__fig_errorbars_y(fig, wp->nexp, wp->exp_x, ylo, yhi, ds__colour_series(3));
     if (st == DS_OK && wp->nexp)
-        st = ds__fig_points(fig, wp->nexp, wp->exp_x, wp->exp_y, ds__colour_series(2), 6.0);
+        st = ds__fig_points(fig, wp->nexp, wp->exp_x, wp->exp_y, ds__colour_series(3), 6.0);
     return st;
 }
 

@@ -214,8 +214,9 @@ typedef struct {
     int equal_aspect;  /* FRAME: drawn with one unit the same length along x and y; FIGURE:
                           spatial (ds__fig_spatial), every panel must be */
     ds__key_kind key;  /* KEY: how its key is drawn */
-    ds__colour colour; /* KEY: its colour */
+    ds__colour colour; /* KEY, LINE, POINTS: its colour */
     int style;         /* LINE: its line style (ds__fig_line), 0 for bars and arrows */
+    int decor;         /* LINE: an error bar or an arrow (not a curve a key names) */
     double size;       /* POINTS: the discs' diameter (ds__fig_points) */
 } ds__rec_item;
 

@@ -9,8 +9,9 @@
  *   - every panel drawn with equal aspect where the figure is spatial (DS__CHECK_SPATIAL, or
  *     ds__fig_spatial), and the unit lengths along x and y equal in every such panel, measured
  *     from the frame and the window;
- *   - legend entries with different labels never sharing key and colour, whether a legend of
- *     the page or of a panel; a map explained by a key of swatches;
+ *   - legend entries with different labels never sharing key and colour, nor a colour other
+ *     than black or grey between curves drawn in different panels (a legend shared by panels);
+ *     a map explained by a key of swatches;
  *   - a curve (or discs) hidden under a later identical one only with a text saying "identical".
  * Conventions: boxes in page NDC (plot.h); EPS below, the tolerance of "overlap", is rounding.
  * Errors: none; a failed check is the return value 0 with the first problem in why (cut to
@@ -22,6 +23,7 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -185,7 +187,27 @@ static int check_print(const check_ctx *c, const ds__rec_item *a, const ds__rec_
     return 1;
 }
 
-/* Distinct legend entries never share key and colour. */
+/* The panels (a bit each, panel % 64) where the curves or discs that key e names are drawn: its
+ * colour, and a line key's style or a disc key's discs; error bars and arrows are not counted. */
+static uint64_t key_panels(const ds__fig_record *r, const ds__rec_item *e) {
+    uint64_t m = 0;
+    for (size_t j = 0; j < r->nitem; j++) {
+        const ds__rec_item *d = &r->item[j];
+        if (d->figure != e->figure || d->panel < 0 || d->decor ||
+            !same_colour(d->colour, e->colour))
+            continue;
+        if ((e->key <= DS__KEY_DASHDOT && d->kind == DS__REC_LINE && d->style == (int)e->key) ||
+            (e->key == DS__KEY_DISC && d->kind == DS__REC_POINTS))
+            m |= (uint64_t)1 << (d->panel % 64);
+    }
+    return m;
+}
+
+/* Distinct legend entries never share key and colour; nor a colour (other than black and greys,
+ * which are for marks and references) between different panels: entries of one colour in
+ * different styles are one family of curves (Hopf approximated and exact) seen side by side, a
+ * colour that names one thing in one panel and another in the next is one colour of two
+ * meanings (Fig. 2c's blue, issue 27). */
 static int check_keys(const check_ctx *c, size_t k) {
     const ds__fig_record *r = c->r;
     const ds__rec_item *a = &r->item[k];
@@ -193,9 +215,18 @@ static int check_keys(const check_ctx *c, size_t k) {
         return 1;
     for (size_t j = k + 1; j < r->nitem; j++) {
         const ds__rec_item *b = &r->item[j];
-        if (b->kind == DS__REC_KEY && b->figure == a->figure && b->key == a->key &&
-            same_colour(b->colour, a->colour) && strcmp(a->text, b->text) != 0)
+        if (b->kind != DS__REC_KEY || b->figure != a->figure ||
+            !same_colour(b->colour, a->colour) || strcmp(a->text, b->text) == 0)
+            continue;
+        if (b->key == a->key)
             return fail(c, "figure %d: legend entries \"%s\" and \"%s\" share key and colour",
+                        a->figure, a->text, b->text);
+        int neutral = a->colour.r == a->colour.g && a->colour.g == a->colour.b;
+        uint64_t pa = neutral ? 0 : key_panels(r, a), pb = neutral ? 0 : key_panels(r, b);
+        if (pa && pb && !(pa & pb))
+            return fail(c,
+                        "figure %d: legend entries \"%s\" and \"%s\" share a colour in different "
+                        "panels (one colour, two meanings)",
                         a->figure, a->text, b->text);
     }
     return 1;

@@ -140,7 +140,7 @@ void ds__fig_record_free(ds__fig_record *rec) {
     memset(rec, 0, sizeof *rec);
 }
 
-void ds__pl_rec_look(int style, double size) {
+void ds__pl_rec_look(int style, double size, ds__colour c, int decor) {
     ds__fig_record *r = recorder;
     if (r == NULL || r->nitem == 0)
         return;
@@ -148,6 +148,8 @@ void ds__pl_rec_look(int style, double size) {
     if (it->kind == DS__REC_LINE || it->kind == DS__REC_POINTS) {
         it->style = style;
         it->size = size;
+        it->colour = c;
+        it->decor = decor;
     }
 }
 

@@ -36,7 +36,7 @@ static ds_status line_body(ds__fig *fig, const void *args) {
     plline((PLINT)a->n, a->x, a->y);
     plstyl(0, NULL, NULL);
     ds__pl_rec_vertices(fig, DS__REC_LINE, a->n, a->x, a->y);
-    ds__pl_rec_look(a->style, 0.0);
+    ds__pl_rec_look(a->style, 0.0, a->c, 0);
     return DS_OK;
 }
 
@@ -267,7 +267,7 @@ static ds_status points_body(ds__fig *fig, const void *args) {
         plfill(DISC_SEGMENTS, px, py);
     }
     ds__pl_rec_vertices(fig, DS__REC_POINTS, a->n, a->x, a->y);
-    ds__pl_rec_look(0, a->size);
+    ds__pl_rec_look(0, a->size, a->c, 0);
     return DS_OK;
 }
 
@@ -294,6 +294,7 @@ static ds_status errorbars_body(ds__fig *fig, const void *args) {
     for (size_t i = 0; i < a->n; i++) {
         const double bx[2] = {a->x[i], a->x[i]}, by[2] = {a->u[i], a->v[i]};
         ds__pl_rec_vertices(fig, DS__REC_LINE, 2, bx, by);
+        ds__pl_rec_look(0, 0.0, a->c, 1);
     }
     return DS_OK;
 }
@@ -343,6 +344,7 @@ static ds_status arrows_body(ds__fig *fig, const void *args) {
         {
             const double sx[2] = {a->x[i], hx[1]}, sy[2] = {a->y[i], hy[1]};
             ds__pl_rec_vertices(fig, DS__REC_LINE, 2, sx, sy);
+            ds__pl_rec_look(0, 0.0, a->c, 1);
         }
     }
     return DS_OK;

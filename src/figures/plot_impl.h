@@ -107,8 +107,9 @@ void ds__pl_rec_text_mm(const ds__fig *fig);
 /* The figure closing with status st (kept or not): checked and its callback called, for a
  * figure recorded for ds_figure_check_set. */
 void ds__pl_rec_figure_close(const ds__fig *fig, ds_status st, int keep);
-/* The line style and disc size of the primitive ds__pl_rec_vertices recorded last, if any. */
-void ds__pl_rec_look(int style, double size);
+/* The line style, disc size and colour of the primitive ds__pl_rec_vertices recorded last, if
+ * any, and whether it is an error bar or an arrow (decor) rather than a curve. */
+void ds__pl_rec_look(int style, double size, ds__colour c, int decor);
 /* World x, y of the current panel in page NDC. */
 double ds__pl_ndc_x(const ds__fig *fig, double x);
 double ds__pl_ndc_y(const ds__fig *fig, double y);

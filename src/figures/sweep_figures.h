@@ -10,9 +10,14 @@
 #include "delayswarm_ensemble.h"
 #include "delayswarm_figures.h"
 
+/* A journal's single and double column (inches), the widths of a sweep's figures drawn without
+ * a size. */
+#define DS__SINGLE_COLUMN_IN 3.4
+#define DS__DOUBLE_COLUMN_IN 7.0
 /* The width and height of a figure of default size def_w x def_h written as a file of extension
  * ext ("png": pixels at DS_FIGURE_DPI; otherwise points) at size (ds_figure_size's rules; NULL:
- * the figure's default: 0 x 0 for the PNG, the same inches at 72 points for SVG and PDF).
+ * at the journal's column, DS__DOUBLE_COLUMN_IN for a default as wide as DS__TWO_PANEL_SIDE_W,
+ * else DS__SINGLE_COLUMN_IN, with the default's aspect).
  * DS_ERR_INVALID as ds_sweep_draw_figures_sized says (figure_size.c).
  */
 ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w, int def_h, int *w,
@@ -20,10 +25,11 @@ ds_status ds__figure_dims(const ds_figure_size *size, const char *ext, int def_w
 /* The default size of Fig. 2c and 2d at size, for its aspect: 1500 x 650 side by side, 900 x
  * 1400 stacked (narrower than DS_PLOT_STACK_BELOW_IN). */
 #define DS__TWO_PANEL_STACKED(size) ((size) != NULL && (size)->width_in < DS_PLOT_STACK_BELOW_IN)
-#define DS__TWO_PANEL_W(size) (DS__TWO_PANEL_STACKED(size) ? 900 : 1500)
+#define DS__TWO_PANEL_SIDE_W 1500
+#define DS__TWO_PANEL_W(size) (DS__TWO_PANEL_STACKED(size) ? 900 : DS__TWO_PANEL_SIDE_W)
 #define DS__TWO_PANEL_H(size) (DS__TWO_PANEL_STACKED(size) ? 1400 : 650)
 /* A figure's three files, dir/NAME.png, dir/NAME.svg then dir/NAME.pdf, through draw(path, width,
- * height, ctx) at size (NULL: the figure's default def_w x def_h). */
+ * height, ctx) at size (NULL: its journal column, ds__figure_dims). */
 ds_status ds__sweep_both_formats(const char *dir, const char *name, const ds_figure_size *size,
                                  int def_w, int def_h,
                                  ds_status (*draw)(const char *, int, int, const void *),
