@@ -279,8 +279,11 @@ static int mf_files(const mf_job *job, const ds_meanfield *m) {
     if (!rc && job->plot &&
         (st = ds_plot_meanfield(job->plot, m, job->width, job->height)) != DS_OK)
         rc = cli_runtime_error("%s: %s", job->plot, ds_strerror(st));
-    if (!rc)
+    int plotted = !rc && job->plot;
+    if (!rc) /* a refused sibling takes the figure with the other outputs */
         rc = cli_figure_siblings(&job->fig, job->plot, 0.45, job->force, mf_draw, m);
+    if (rc && plotted)
+        unlink(job->plot);
     int crc = mf_commit(sf, 2, rc ? NULL : job->plot, rc == 0);
     return rc ? rc : crc;
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # report_paper.sh - `delayswarm paper --quick`: finishes within its 3-minute budget, writes every
-# figure (valid PNG/PDF of the stated size, not blank), a movie, and an index.html whose table has
+# figure (valid PNG/PDF of the stated size, not blank, each file through the library's layout
+# checks), a movie, and an index.html whose table has
 # every row filled; headless Chromium loads the page with every image and the video, no console
 # errors, and saves screenshots (desktop and phone) next to the build; SIGTERM during the sweep
 # (exit 1, one line, no index.html, the journal kept), the next paper resuming it with the same
@@ -18,12 +19,23 @@ bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
 out="$tmp/out"
 
 start=$(date +%s)
-"$CLI" paper --quick --out "$out" 2>"$tmp/err"
+# Every figure file paper and its children write gets the library's layout checks (issue 27:
+# DS_CHECK_LAYOUT, ds_figure_check_set), one line each in layout.txt.
+DS_CHECK_LAYOUT="$tmp/layout.txt" "$CLI" paper --quick --out "$out" 2>"$tmp/err"
 rc=$?
 secs=$(($(date +%s) - start))
 [ $rc -eq 0 ] && ok "paper --quick exits 0 ($secs s)" || bad "paper --quick" "rc=$rc $(tail -5 "$tmp/err")"
 [ $secs -le 180 ] && ok "paper --quick within 3 minutes ($secs s)" || bad "budget" "$secs s"
 
+# The layout checks: every PNG, SVG and PDF under the output passed them (a figure unchecked or
+# failed is named; tests/test_figures_layout.c shows each check failing on a broken figure).
+find "$out" -name '*.png' -o -name '*.svg' -o -name '*.pdf' | sort >"$tmp/figs"
+grep '^ok ' "$tmp/layout.txt" 2>/dev/null | cut -c4- | sort -u >"$tmp/passed"
+nfig=$(wc -l <"$tmp/figs")
+unchecked=$(comm -23 "$tmp/figs" "$tmp/passed")
+[ "$nfig" -ge 60 ] && [ -z "$unchecked" ] && ! grep -q '^FAIL' "$tmp/layout.txt" &&
+  ok "layout checks: all $nfig figure files passed" ||
+  bad "layout checks" "$nfig files; $(grep '^FAIL' "$tmp/layout.txt" | head -3) not passed: $(echo "$unchecked" | head -3)"
 # PNG: signature and IHDR size; not blank: grey-level variance through ffmpeg and numpy.
 png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'; }
 check_png() {

@@ -334,11 +334,13 @@ void report_waves_html(FILE *f, const report_values *v);
 /* Writes s with &, <, > and " escaped. */
 void report_html_escape(FILE *f, const char *s);
 /* The page's figures are drawn at a journal's column width (inches) and shown at that size
- * (CSS inches, 96 px each; narrower screens scale every figure down alike). */
+ * (CSS inches, 96 px each; a screen narrower than a figure scales it down, except a phone's,
+ * up to 640 px, where a figure wider than a single column keeps its size and scrolls). */
 #define REPORT_SINGLE_IN 3.4
 #define REPORT_DOUBLE_IN 7.0
 /* A figure STEM.png (STEM relative to the page) shown width_in CSS inches wide, alt escaped, a
- * click opening STEM.pdf. */
+ * click opening STEM.pdf; class "fig", and "wide" beside it for one wider than a single
+ * column. */
 void report_figure(FILE *f, const char *stem, const char *alt, double width_in);
 
 /* ---------------------------------------------------------------- sections (report_sections.c) */

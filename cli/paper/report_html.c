@@ -28,6 +28,11 @@ static const char STYLE[] =
     ".tw,.scroll{overflow-x:auto}td{overflow-wrap:normal;word-break:normal;hyphens:none}\n"
     "@media (max-width:640px){h1{font-size:1.35em}table{font-size:.8em}"
     "td,th{padding:.25em}}\n"
+    /* A double-column figure on a phone: its size on paper (7 in, 672 CSS pixels, its text the
+     * print's 8.7 pt) in a box that scrolls sideways, rather than shrunk to the screen's width
+     * with its text at about half that; a tap opens the PDF. */
+    "@media (max-width:640px){a.wide{display:block;overflow-x:auto;max-width:100%}"
+    "a.wide img{max-width:none}}\n"
     /* Figures at their size on paper (report_figure), side by side where they fit. */
     ".fig2{display:flex;flex-wrap:wrap;gap:1em}.fig2 a{flex:0 1 auto;min-width:0}\n"
     "nav.toc{background:#f7f7f7;border:1px solid #ddd;padding:.4em 1em;margin:1em 0}"

@@ -23,7 +23,10 @@ void report_html_escape(FILE *f, const char *s) {
 }
 
 void report_figure(FILE *f, const char *stem, const char *alt, double width_in) {
-    fprintf(f, "<a class=\"fig\" href=\"%s.pdf\"><img src=\"%s.png\" alt=\"", stem, stem);
+    /* Wider than a single column: on a phone it keeps its size on paper and scrolls sideways
+     * (report_html.c's style for a.wide) instead of shrinking its text to half. */
+    const char *cls = width_in > REPORT_SINGLE_IN + 0.5 ? "fig wide" : "fig";
+    fprintf(f, "<a class=\"%s\" href=\"%s.pdf\"><img src=\"%s.png\" alt=\"", cls, stem, stem);
     report_html_escape(f, alt);
     fprintf(f, "\" style=\"width:%.2fin\"></a>\n", width_in);
 }

@@ -9,8 +9,8 @@
  *   - every panel drawn with equal aspect where the figure is spatial (DS__CHECK_SPATIAL, or
  *     ds__fig_spatial), and the unit lengths along x and y equal in every such panel, measured
  *     from the frame and the window;
- *   - legend entries with different labels never sharing key and colour, nor a colour other
- *     than black or grey between curves drawn in different panels (a legend shared by panels);
+ *   - legend entries with different labels never sharing key and colour, nor two line keys a
+ *     colour other than black or grey for lines drawn in different panels (a shared legend);
  *     a map explained by a key of swatches;
  *   - a curve (or discs) hidden under a later identical one only with a text saying "identical".
  * Conventions: boxes in page NDC (plot.h); EPS below, the tolerance of "overlap", is rounding.
@@ -203,11 +203,12 @@ static uint64_t key_panels(const ds__fig_record *r, const ds__rec_item *e) {
     return m;
 }
 
-/* Distinct legend entries never share key and colour; nor a colour (other than black and greys,
- * which are for marks and references) between different panels: entries of one colour in
- * different styles are one family of curves (Hopf approximated and exact) seen side by side, a
- * colour that names one thing in one panel and another in the next is one colour of two
- * meanings (Fig. 2c's blue, issue 27). */
+/* Distinct legend entries never share key and colour; nor two line keys a colour (other than
+ * black and greys, which are for marks and references) between different panels: lines of one
+ * colour in different styles are one family of curves (Hopf approximated and exact) seen side
+ * by side, but one colour's line naming one thing in a panel and another in the next is one
+ * colour of two meanings (Fig. 2c's blue, issue 27). A line and a disc of one colour differ in
+ * shape and may share it (the waves figure's green: a stable range, a stable point). */
 static int check_keys(const check_ctx *c, size_t k) {
     const ds__fig_record *r = c->r;
     const ds__rec_item *a = &r->item[k];
@@ -221,8 +222,9 @@ static int check_keys(const check_ctx *c, size_t k) {
         if (b->key == a->key)
             return fail(c, "figure %d: legend entries \"%s\" and \"%s\" share key and colour",
                         a->figure, a->text, b->text);
-        int neutral = a->colour.r == a->colour.g && a->colour.g == a->colour.b;
-        uint64_t pa = neutral ? 0 : key_panels(r, a), pb = neutral ? 0 : key_panels(r, b);
+        int lines = a->key <= DS__KEY_DASHDOT && b->key <= DS__KEY_DASHDOT;
+        int skip = !lines || (a->colour.r == a->colour.g && a->colour.g == a->colour.b);
+        uint64_t pa = skip ? 0 : key_panels(r, a), pb = skip ? 0 : key_panels(r, b);
         if (pa && pb && !(pa & pb))
             return fail(c,
                         "figure %d: legend entries \"%s\" and \"%s\" share a colour in different "
