@@ -32,7 +32,8 @@ static const char STYLE[] =
      * print's 8.7 pt) in a box that scrolls sideways, rather than shrunk to the screen's width
      * with its text at about half that; a tap opens the PDF. */
     "@media (max-width:640px){a.wide{display:block;overflow-x:auto;max-width:100%}"
-    "a.wide img{max-width:none}}\n"
+    "a.wide img{max-width:none}a.wide::after{content:'\\2194  scroll sideways for the rest, "
+    "or tap for the PDF';display:block;font-size:.8em;color:#555}}\n"
     /* Figures at their size on paper (report_figure), side by side where they fit. */
     ".fig2{display:flex;flex-wrap:wrap;gap:1em}.fig2 a{flex:0 1 auto;min-width:0}\n"
     "nav.toc{background:#f7f7f7;border:1px solid #ddd;padding:.4em 1em;margin:1em 0}"
