@@ -685,6 +685,57 @@ static void shared_legend(void) {
     remove(path);
 }
 
+/* What ds_figure_check_set's callback was told. */
+typedef struct {
+    int calls, passed;
+    char path[300], why[512];
+} verdicts;
+
+static void on_verdict(void *ctx, const char *path, int passed, const char *reason) {
+    verdicts *v = ctx;
+    v->calls++;
+    v->passed = passed;
+    snprintf(v->path, sizeof v->path, "%s", path);
+    snprintf(v->why, sizeof v->why, "%s", reason);
+}
+
+/* The checks on every figure a program writes (ds_figure_check_set, DS_CHECK_LAYOUT in the CLI):
+ * the good figure of broken_layouts is reported passed, the one with text over text failed with
+ * that reason, each once with its path; a figure not kept (an error) and a movie frame are not
+ * reported; after NULL nothing is. */
+static void check_callback(void) {
+    char path[300];
+    snprintf(path, sizeof path, "%s/checked.png", dir);
+    verdicts v = {0};
+    ds_figure_check_set(on_verdict, &v);
+    ds_status st = draw_broken(path, -1, NULL);
+    tu_check(st == DS_OK && v.calls == 1 && v.passed && !strcmp(v.path, path) && !v.why[0],
+             "ds_figure_check_set: a good figure reported passed", "%s: %d calls, passed %d: %s",
+             ds_strerror(st), v.calls, v.passed, v.why);
+    v = (verdicts){0};
+    st = draw_broken(path, 0, NULL);
+    tu_check(st == DS_OK && v.calls == 1 && !v.passed && strstr(v.why, "overlaps") != NULL,
+             "ds_figure_check_set: text over text reported failed", "%s: %d calls, passed %d: %s",
+             ds_strerror(st), v.calls, v.passed, v.why);
+    v = (verdicts){0};
+    ds__fig *fig = NULL;
+    st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.0, "x", "y", NULL, 0);
+    ds_status cst = ds__fig_close(fig, 0);
+    unsigned char rgb[64 * 64 * 3];
+    const double pos[2] = {0.5, 0.5};
+    ds_frame_panel fp = {.n = 1, .pos = pos, .extent = {0.0, 1.0, 0.0, 1.0}};
+    ds_status fst = ds_frame_render(rgb, 64, 64, &fp, 1, 0.0);
+    ds_figure_check_set(NULL, NULL);
+    st = st == DS_OK ? draw_broken(path, 0, NULL) : st;
+    tu_check(st == DS_OK && cst == DS_OK && fst == DS_OK && v.calls == 0,
+             "ds_figure_check_set: a figure not kept, a frame, and after NULL: not reported",
+             "%s %s %s: %d calls (%s)", ds_strerror(st), ds_strerror(cst), ds_strerror(fst),
+             v.calls, v.path);
+    remove(path);
+}
+
 /* The text box estimate holds the ink of the rendered string and is not much wider. */
 static void text_estimate(void) {
     char path[300];
@@ -794,6 +845,7 @@ int main(void) {
     }
     broken_layouts();
     shared_legend();
+    check_callback();
     text_estimate();
     font_size_measured();
     pdf_fonts_caught();

@@ -121,7 +121,7 @@ void ds__fig_spatial(ds__fig *fig) {
 }
 
 void ds__pl_rec_figure_close(const ds__fig *fig, ds_status st, int keep) {
-    if (fig->rec_figure < 0 || recorder != &check_rec || !fig->check)
+    if (fig->rec_figure < 0 || !fig->check)
         return;
     if (check_fn != NULL && st == DS_OK && keep && fig->path != NULL) {
         char why[512];
