@@ -36,77 +36,16 @@ static const size_case SIZES[] = {
 };
 #define NSIZES (sizeof SIZES / sizeof SIZES[0])
 
-/* Overlaps smaller than this (NDC) are rounding, not collisions. */
+/* Overlaps smaller than this (NDC) are rounding, not collisions (plot_check.c's). */
 #define EPS 1e-4
 
 static char dir[64];
 static char why[1024];
 
-static int overlap(ds__box a, ds__box b) {
-    return a.x0 < b.x1 - EPS && b.x0 < a.x1 - EPS && a.y0 < b.y1 - EPS && b.y0 < a.y1 - EPS;
-}
+/* The font's em in character heights that ds__fig_text_points assumes (font_size_measured
+ * measures it). */
+#define FONT_EM_PER_CHAR (ds__fig_text_points(25.4 / 72.0))
 
-static int inside(ds__box in, ds__box out) {
-    return in.x0 >= out.x0 - EPS && in.x1 <= out.x1 + EPS && in.y0 >= out.y0 - EPS &&
-           in.y1 <= out.y1 + EPS;
-}
-
-/* Whether segment p-q meets box b (Liang-Barsky clipping). */
-static int segment_meets(double px, double py, double qx, double qy, ds__box b) {
-    double t0 = 0.0, t1 = 1.0, dx = qx - px, dy = qy - py;
-    const double p[4] = {-dx, dx, -dy, dy};
-    const double q[4] = {px - b.x0, b.x1 - px, py - b.y0, b.y1 - py};
-    for (int i = 0; i < 4; i++) {
-        if (p[i] == 0.0) {
-            if (q[i] < 0.0)
-                return 0;
-        } else {
-            double t = q[i] / p[i];
-            if (p[i] < 0.0)
-                t0 = fmax(t0, t);
-            else
-                t1 = fmin(t1, t);
-        }
-    }
-    return t0 <= t1;
-}
-
-static const ds__rec_item *frame_of_panel(const ds__fig_record *r, int fig, int panel) {
-    for (size_t k = 0; k < r->nitem; k++)
-        if (r->item[k].figure == fig && r->item[k].kind == DS__REC_FRAME &&
-            r->item[k].panel == panel)
-            return &r->item[k];
-    return NULL;
-}
-
-/* The font size in points of text whose PLplot character height is text_mm on paper: cairo
- * sets the font's em to FONT_EM_PER_CHAR character heights (measured by font_size_measured below
- * from the rendered cap height of DejaVu Sans, 0.729 em). */
-#define FONT_EM_PER_CHAR 1.34
-static double text_points(double text_mm) {
-    return text_mm * FONT_EM_PER_CHAR * 72.0 / 25.4;
-}
-
-/* The journal's range of font sizes at the printed size. */
-#define FONT_PT_MIN 7.0
-#define FONT_PT_MAX 9.0
-/* Text sizes within this fraction are the same size (plschr's double arithmetic). */
-#define FONT_SAME 1e-3
-/* A spatial panel's unit lengths along x and y agree within this fraction: PLplot's viewport is
- * set in exact NDC, so only the pixel grid (1 in 200 for the smallest frames here) spoils it. */
-#define ASPECT_TOL 0.01
-
-static const ds__rec_item *figure_item(const ds__fig_record *r, int fig) {
-    for (size_t k = 0; k < r->nitem; k++)
-        if (r->item[k].figure == fig && r->item[k].kind == DS__REC_FIGURE)
-            return &r->item[k];
-    return NULL;
-}
-
-/* The checks that the issue of figures a journal prints asked for (issue 27): every text of a
- * file figure at the page's one size DS__FIG_TEXT_MM, 7 to 9 pt; equal aspect of the panels
- * drawn so, measured from the frame and the window; legend entries with different labels never
- * sharing key and colour; a map explained by a key of swatches. */
 /* The figures whose text is checked: those drawn at the column the paper's page prints them at,
  * by their file's name: "*" every one, else a list of names (fig2a fig2c ...), NULL none. */
 static const char *print_names;
@@ -130,153 +69,23 @@ static int printed(const char *path) {
     return 0;
 }
 
-static int check_print(const ds__fig_record *r) {
-    for (size_t k = 0; k < r->nitem; k++) {
-        const ds__rec_item *a = &r->item[k], *fig = figure_item(r, a->figure);
-        if (fig == NULL)
-            return snprintf(why, sizeof why, "item of no figure"), 0;
-        if (a->kind == DS__REC_FRAME && spatial && !a->equal_aspect)
-            return snprintf(why, sizeof why,
-                            "figure %d panel %d: a spatial panel without equal "
-                            "aspect",
-                            a->figure, a->panel),
-                   0;
-        if (a->kind == DS__REC_TEXT && printed(fig->text)) {
-            double pt = text_points(a->text_mm);
-            if (fabs(a->text_mm / DS__FIG_TEXT_MM - 1.0) > FONT_SAME || pt < FONT_PT_MIN ||
-                pt > FONT_PT_MAX)
-                return snprintf(why, sizeof why,
-                                "figure %d: text \"%s\" at %.2f pt, not the page's %.2f pt",
-                                a->figure, a->text, pt, text_points(DS__FIG_TEXT_MM)),
-                       0;
-        }
-        if (a->kind == DS__REC_FRAME && a->equal_aspect) {
-            double ux = (a->box.x1 - a->box.x0) * fig->width / (a->win.x1 - a->win.x0);
-            double uy = (a->box.y1 - a->box.y0) * fig->height / (a->win.y1 - a->win.y0);
-            if (fabs(ux / uy - 1.0) > ASPECT_TOL)
-                return snprintf(why, sizeof why,
-                                "figure %d panel %d: aspect %.4f, x drawn %.1f%% longer than y",
-                                a->figure, a->panel, ux / uy, 100.0 * (ux / uy - 1.0)),
-                       0;
-        }
-        if (a->kind == DS__REC_KEY)
-            for (size_t j = k + 1; j < r->nitem; j++) {
-                const ds__rec_item *b = &r->item[j];
-                if (b->kind == DS__REC_KEY && b->figure == a->figure && b->key == a->key &&
-                    b->colour.r == a->colour.r && b->colour.g == a->colour.g &&
-                    b->colour.b == a->colour.b && strcmp(a->text, b->text) != 0)
-                    return snprintf(why, sizeof why,
-                                    "figure %d: legend entries \"%s\" and \"%s\" share key "
-                                    "and colour",
-                                    a->figure, a->text, b->text),
-                           0;
-            }
-        /* A curve hidden under a later one: the same vertices, and the later one solid (a
-         * dashed or dotted one lets the earlier show in its gaps); discs at the same centres of
-         * the same size (a smaller later one leaves a ring of the earlier). Else a note. */
-        if ((a->kind == DS__REC_LINE && a->n > 2) || a->kind == DS__REC_POINTS)
-            for (size_t j = k + 1; j < r->nitem; j++) {
-                const ds__rec_item *b = &r->item[j];
-                if (b->kind != a->kind || b->figure != a->figure || b->panel != a->panel ||
-                    b->n != a->n ||
-                    memcmp(r->xy + 2 * a->first, r->xy + 2 * b->first, 2 * a->n * sizeof *r->xy))
-                    continue;
-                if (a->kind == DS__REC_LINE ? b->style != 0 : b->size < 0.8 * a->size)
-                    continue;
-                int noted = 0;
-                for (size_t q = 0; q < r->nitem; q++)
-                    noted |= r->item[q].kind == DS__REC_TEXT && r->item[q].figure == a->figure &&
-                             strstr(r->item[q].text, "identical") != NULL;
-                if (!noted)
-                    return snprintf(why, sizeof why,
-                                    "figure %d panel %d: two curves coincide, with no note "
-                                    "\"identical\"",
-                                    a->figure, a->panel),
-                           0;
-            }
-        if (a->kind == DS__REC_MAP) {
-            int swatch = 0;
-            for (size_t j = 0; j < r->nitem; j++)
-                swatch |= r->item[j].kind == DS__REC_KEY && r->item[j].figure == a->figure &&
-                          r->item[j].key == DS__KEY_SWATCH;
-            if (!swatch)
-                return snprintf(why, sizeof why, "figure %d panel %d: a map with no colour key",
-                                a->figure, a->panel),
-                       0;
-        }
+/* The library's layout checks (ds__fig_check) of every figure in r, each printed one
+ * (print_names) with its text sizes, all spatial ones (spatial) with equal aspect; 1 if all
+ * pass, else 0 with the first problem in why. */
+static int check_layout(const ds__fig_record *r) {
+    if (r->figures == 0 || r->nomem)
+        return ds__fig_check(r, -1, 0, why, sizeof why);
+    for (int f = 0; f < r->figures; f++) {
+        const char *path = "";
+        for (size_t k = 0; k < r->nitem; k++)
+            if (r->item[k].figure == f && r->item[k].kind == DS__REC_FIGURE)
+                path = r->item[k].text;
+        unsigned flags =
+            (printed(path) ? DS__CHECK_PRINT : 0u) | (spatial ? DS__CHECK_SPATIAL : 0u);
+        if (!ds__fig_check(r, f, flags, why, sizeof why))
+            return 0;
     }
     return 1;
-}
-
-/* The layout checks of every figure in r; 1 if all pass, else 0 with the first problem in why. */
-static int check_layout(const ds__fig_record *r) {
-    if (r->nomem)
-        return snprintf(why, sizeof why, "record incomplete (out of memory)"), 0;
-    if (r->figures == 0)
-        return snprintf(why, sizeof why, "no figure recorded"), 0;
-    for (size_t k = 0; k < r->nitem; k++) {
-        const ds__rec_item *a = &r->item[k];
-        const ds__box page = {0.0, 1.0, 0.0, 1.0};
-        if (a->kind == DS__REC_LINE || a->kind == DS__REC_POINTS) {
-            const ds__rec_item *f = frame_of_panel(r, a->figure, a->panel);
-            if (f == NULL)
-                return snprintf(why, sizeof why, "data outside any panel"), 0;
-            if (!inside(a->box, f->box))
-                return snprintf(why, sizeof why,
-                                "figure %d panel %d: data [%.4f, %.4f] x [%.4f, %.4f] outside its "
-                                "frame [%.4f, %.4f] x [%.4f, %.4f] (clipped)",
-                                a->figure, a->panel, a->box.x0, a->box.x1, a->box.y0, a->box.y1,
-                                f->box.x0, f->box.x1, f->box.y0, f->box.y1),
-                       0;
-        }
-        if (a->kind == DS__REC_TEXT || a->kind == DS__REC_LEGEND) {
-            if (!inside(a->box, page))
-                return snprintf(why, sizeof why, "figure %d: \"%s\" off the page", a->figure,
-                                a->text),
-                       0;
-            /* Across a frame's edge: partly inside, partly outside. */
-            for (size_t j = 0; j < r->nitem; j++) {
-                const ds__rec_item *f = &r->item[j];
-                if (f->kind == DS__REC_FRAME && f->figure == a->figure && overlap(a->box, f->box) &&
-                    !inside(a->box, f->box))
-                    return snprintf(why, sizeof why,
-                                    "figure %d: %s \"%s\" across the frame of panel %d", a->figure,
-                                    a->kind == DS__REC_TEXT ? "text" : "legend", a->text, f->panel),
-                           0;
-            }
-        }
-        if (a->kind == DS__REC_TEXT)
-            for (size_t j = k + 1; j < r->nitem; j++) {
-                const ds__rec_item *b = &r->item[j];
-                if (b->kind == DS__REC_TEXT && b->figure == a->figure && overlap(a->box, b->box))
-                    return snprintf(why, sizeof why,
-                                    "figure %d: text \"%s\" [%.3f, %.3f] x [%.3f, %.3f] overlaps "
-                                    "\"%s\" [%.3f, %.3f] x [%.3f, %.3f]",
-                                    a->figure, a->text, a->box.x0, a->box.x1, a->box.y0, a->box.y1,
-                                    b->text, b->box.x0, b->box.x1, b->box.y0, b->box.y1),
-                           0;
-            }
-        if (a->kind == DS__REC_LEGEND)
-            for (size_t j = 0; j < r->nitem; j++) {
-                const ds__rec_item *b = &r->item[j];
-                if (b->figure != a->figure ||
-                    (b->kind != DS__REC_LINE && b->kind != DS__REC_POINTS))
-                    continue;
-                for (size_t q = 0; q < b->n; q++) {
-                    const double *p = r->xy + 2 * (b->first + q);
-                    int hit =
-                        b->kind == DS__REC_POINTS || b->n == 1
-                            ? overlap((ds__box){p[0], p[0] + 2 * EPS, p[1], p[1] + 2 * EPS}, a->box)
-                            : q + 1 < b->n && segment_meets(p[0], p[1], p[2], p[3], a->box);
-                    if (hit)
-                        return snprintf(why, sizeof why,
-                                        "figure %d: the legend's box crosses data of panel %d",
-                                        a->figure, b->panel),
-                               0;
-                }
-            }
-    }
-    return check_print(r);
 }
 
 /* The layout checks of a figure drawn with status st into rec: check_layout's answer, or 0 with
@@ -818,6 +627,115 @@ static void broken_layouts(void) {
     remove(path);
 }
 
+/* A figure of two panels under one legend: "a curve" solid in panel 0 and "another" dashed in
+ * panel 1, both blue when share, else the second vermillion (what Fig. 2c's ECDF and its right
+ * panel's third curve did); with long, a label longer than the page is wide. */
+static ds_status draw_two_panels(const char *path, int share, int long_label, ds__fig_record *rec) {
+    const double x[3] = {0.0, 0.5, 1.0}, y[3] = {0.1, 0.5, 0.9};
+    const char *second = long_label ? "another curve whose label is longer than a single column "
+                                      "is wide (identical to a curve)"
+                                    : "another";
+    const ds__colour c2 = share ? ds__colour_series(2) : ds__colour_series(0);
+    const ds__legend_entry e[2] = {{DS__KEY_LINE, ds__colour_series(2), "a curve"},
+                                   {DS__KEY_DASHED, c2, second}};
+    ds__fig *fig = NULL;
+    ds__fig_record_set(rec);
+    ds_status st = ds__fig_open(&fig, path, 1020, 765, 2, 1);
+    if (st == DS_OK)
+        st = ds__fig_legend(fig, 2, e);
+    for (int p = 0; p < 2 && st == DS_OK; p++) {
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.0, "x", "y", NULL, 0);
+        if (st == DS_OK)
+            st = ds__fig_line(fig, 3, x, y, p ? c2 : ds__colour_series(2), p);
+    }
+    st = ds__fig_close(fig, st == DS_OK);
+    ds__fig_record_set(NULL);
+    return st;
+}
+
+/* One colour naming one curve in a panel and another in the next is caught, the same figure in
+ * two colours passes; a legend label longer than the page breaks onto a second line and stays
+ * on the page (before the break it ran off both sides: caught as "off the page"). */
+static void shared_legend(void) {
+    char path[300];
+    snprintf(path, sizeof path, "%s/shared.png", dir);
+    for (int share = 1; share >= 0; share--) {
+        ds__fig_record rec = {0};
+        ds_status st = draw_two_panels(path, share, 0, &rec);
+        int ok = st == DS_OK && check_layout(&rec);
+        if (share)
+            tu_check(!ok && strstr(why, "two meanings") != NULL,
+                     "broken: one colour for two curves in different panels is caught",
+                     "status %s, check said: %s", ds_strerror(st), why);
+        else
+            tu_check(ok, "shared legend: two colours for two curves pass", "%s", why);
+        ds__fig_record_free(&rec);
+        remove(path);
+    }
+    ds__fig_record rec = {0};
+    ds_status st = draw_two_panels(path, 0, 1, &rec);
+    int ok = st == DS_OK && check_layout(&rec);
+    int lines = 0;
+    for (size_t k = 0; k < rec.nitem; k++)
+        lines += rec.item[k].kind == DS__REC_TEXT && rec.item[k].panel == -1 &&
+                 (strstr(rec.item[k].text, "another") || strstr(rec.item[k].text, "(identical"));
+    tu_check(ok && lines == 2, "legend: a label longer than the page wraps onto two lines",
+             "%d lines; %s", lines, why);
+    ds__fig_record_free(&rec);
+    remove(path);
+}
+
+/* What ds_figure_check_set's callback was told. */
+typedef struct {
+    int calls, passed;
+    char path[300], why[512];
+} verdicts;
+
+static void on_verdict(void *ctx, const char *path, int passed, const char *reason) {
+    verdicts *v = ctx;
+    v->calls++;
+    v->passed = passed;
+    snprintf(v->path, sizeof v->path, "%s", path);
+    snprintf(v->why, sizeof v->why, "%s", reason);
+}
+
+/* The checks on every figure a program writes (ds_figure_check_set, DS_CHECK_LAYOUT in the CLI):
+ * the good figure of broken_layouts is reported passed, the one with text over text failed with
+ * that reason, each once with its path; a figure not kept (an error) and a movie frame are not
+ * reported; after NULL nothing is. */
+static void check_callback(void) {
+    char path[300];
+    snprintf(path, sizeof path, "%s/checked.png", dir);
+    verdicts v = {0};
+    ds_figure_check_set(on_verdict, &v);
+    ds_status st = draw_broken(path, -1, NULL);
+    tu_check(st == DS_OK && v.calls == 1 && v.passed && !strcmp(v.path, path) && !v.why[0],
+             "ds_figure_check_set: a good figure reported passed", "%s: %d calls, passed %d: %s",
+             ds_strerror(st), v.calls, v.passed, v.why);
+    v = (verdicts){0};
+    st = draw_broken(path, 0, NULL);
+    tu_check(st == DS_OK && v.calls == 1 && !v.passed && strstr(v.why, "overlaps") != NULL,
+             "ds_figure_check_set: text over text reported failed", "%s: %d calls, passed %d: %s",
+             ds_strerror(st), v.calls, v.passed, v.why);
+    v = (verdicts){0};
+    ds__fig *fig = NULL;
+    st = ds__fig_open(&fig, path, 1020, 765, 1, 1);
+    if (st == DS_OK)
+        st = ds__fig_panel(fig, 0.0, 1.0, 0.0, 1.0, "x", "y", NULL, 0);
+    ds_status cst = ds__fig_close(fig, 0);
+    unsigned char rgb[64 * 64 * 3];
+    const double pos[2] = {0.5, 0.5};
+    ds_frame_panel fp = {.n = 1, .pos = pos, .extent = {0.0, 1.0, 0.0, 1.0}};
+    ds_status fst = ds_frame_render(rgb, 64, 64, &fp, 1, 0.0);
+    ds_figure_check_set(NULL, NULL);
+    st = st == DS_OK ? draw_broken(path, 0, NULL) : st;
+    tu_check(st == DS_OK && cst == DS_OK && fst == DS_OK && v.calls == 0,
+             "ds_figure_check_set: a figure not kept, a frame, and after NULL: not reported",
+             "%s %s %s: %d calls (%s)", ds_strerror(st), ds_strerror(cst), ds_strerror(fst),
+             v.calls, v.path);
+    remove(path);
+}
+
 /* The text box estimate holds the ink of the rendered string and is not much wider. */
 static void text_estimate(void) {
     char path[300];
@@ -926,6 +844,8 @@ int main(void) {
         return tu_finish();
     }
     broken_layouts();
+    shared_legend();
+    check_callback();
     text_estimate();
     font_size_measured();
     pdf_fonts_caught();
