@@ -76,8 +76,11 @@ extern "C" {
  * the runs' results for the same signature.
  * 3: the model's parameters (spec.model), extra axes, empty mu/sigma axes.
  * 5: the delay draws' normal quantile (AS 241, issue 29): the Gaussian and log-normal delays of
- *    a version-4 journal or shard differ in their last bits, so they are not resumed or merged. */
-#define DS_SWEEP_FORMAT_VERSION 5
+ *    a version-4 journal or shard differ in their last bits, so they are not resumed or merged.
+ * 6: the log-normal's draws through the library's own exp (up to 1 ulp from libm's), the gamma's
+ *    and the mixture's through their interpolated quantiles (issue 29): a version-5 journal or
+ *    shard with those laws would continue with other delays. */
+#define DS_SWEEP_FORMAT_VERSION 6
 /* Largest number of runs of one sweep (the plan keeps one record per run in memory). */
 #define DS_SWEEP_MAX_RUNS 1000000000ull
 

@@ -27,8 +27,10 @@ extern "C" {
  * 5: communication graphs (and an adjacency file's matrix), time-varying delays.
  * 6: noise (strength, kind, seed) and the finite signal speed (speed, explicit, range).
  * 7: the delay draws' normal quantile (AS 241, issue 29): drawn delays are not stored, and a
- *    version-6 run's Gaussian and log-normal delays would be redrawn with other last bits. */
-#define DS_CHECKPOINT_VERSION 7
+ *    version-6 run's Gaussian and log-normal delays would be redrawn with other last bits.
+ * 8: the log-normal's own exp, the gamma's and the mixture's interpolated quantiles (issue 29):
+ *    a version-7 run with those laws would be redrawn with other delays. */
+#define DS_CHECKPOINT_VERSION 8
 
 /* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit
  * matrices), state, the whole history ring, the delayed sums, the window (given, or automatic)

@@ -99,6 +99,84 @@ static void check_log(uint64_t *rs) {
              "worst %.3g of the bound at x = %.17g", worst, at);
 }
 
+/* The own exp against libm's: ppnd.h derives 3 u relative for ds__exp, libm's is within 1 ulp
+ * (2 u relative): 5 u; below 2^-1022 the result is rounded to a subnormal once, so within the
+ * same relative bound plus 2^-1073 (our rounding's half ulp of 2^-1074, libm's one ulp). Exact:
+ * exp(0) = 1, the ends (inf, 0, NaN). */
+static void check_exp(uint64_t *rs) {
+    double worst = 0.0, at = 0.0;
+    for (int k = 0; k < 400000; k++) {
+        /* [-746, 710] uniformly, and [-1, 1] densely */
+        double y = k % 2 ? -746.0 + 1456.0 * tu_uniform(rs) : 2.0 * tu_uniform(rs) - 1.0;
+        double e = exp(y), tol = 5.0 * U * e + 0x1p-1073;
+        double err = isinf(e) ? (isinf(ds__exp(y)) ? 0.0 : 2.0) : fabs(ds__exp(y) - e) / tol;
+        if (err > worst) {
+            worst = err;
+            at = y;
+        }
+    }
+    tu_check(worst <= 1.0, "own exp within 5 u of libm's over [-746, 710]",
+             "worst %.3g of the bound at y = %.17g", worst, at);
+    printf("# exp: worst error %.3f of the bound (at y = %.17g)\n", worst, at);
+    tu_check(ds__exp(0.0) == 1.0 && ds__exp(710.0) == INFINITY && ds__exp(-746.0) == 0.0 &&
+                 isnan(ds__exp(NAN)) && ds__exp(-INFINITY) == 0.0,
+             "own exp: 1 at 0, inf, 0 and NaN at the ends", "not so");
+}
+
+/* The rows of the own exp, of c - b log(1 - u) and of the empirical law's table against their
+ * scalar functions, bit for bit, on every instruction-set path, including the rows' second
+ * passes (|y| > 708: overflow, subnormal results; u below 2^-54, where 1 - u rounds to 1). */
+static void check_rows(uint64_t *rs) {
+    enum { N = 4099 };
+    static double y[N], x[N], u[N];
+    for (size_t k = 0; k < N; k++) {
+        y[k] = k % 7 == 0 ? -760.0 + 1480.0 * tu_uniform(rs) : 6.0 * tu_uniform(rs) - 3.0;
+        u[k] = k % 5 == 0 ? ldexp(tu_uniform(rs), -(int)(k % 70)) : tu_uniform(rs);
+        u[k] = u[k] > 0.0 ? u[k] : 0x1p-60;
+    }
+    int same_exp = 1, same_log = 1;
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__cpu_force_isa(isa))
+            continue;
+        memcpy(x, y, sizeof x);
+        ds__exp_row(x, N, 0.25, 1.5, 0.5);
+        for (size_t k = 0; k < N; k++)
+            same_exp &= !memcmp(&x[k], &(double){0.5 + ds__exp(0.25 + 1.5 * y[k])}, sizeof *x);
+        memcpy(x, u, sizeof x);
+        ds__log1m_row(x, N, 2.0, 0.5);
+        for (size_t k = 0; k < N; k++)
+            same_log &= x[k] == 0.5 - 2.0 * ds__log1m(u[k]);
+    }
+    ds__cpu_force_isa(-1);
+    tu_check(same_exp, "own exp's rows bit for bit the scalar exp on every path", "differ");
+    tu_check(same_log, "log(1 - u)'s rows bit for bit the scalar function on every path", "differ");
+    /* The empirical law's table: ties at the smallest and the largest value, inside, and none. */
+    static const double s1[] = {1.0, 1.0, 1.0, 1.5, 2.0, 2.0, 2.5, 3.0, 3.0};
+    static const double s2[] = {0.5, 0.7, 0.7, 0.7, 0.9, 1.3, 1.3, 2.0};
+    static const double s3[] = {0.0, 4.0};
+    static const double s4[] = {0.2, 0.3, 0.3, 0.3, 0.3};
+    const double *sets[4] = {s1, s2, s3, s4};
+    const size_t lens[4] = {9, 8, 2, 5};
+    int same_emp = 1;
+    ds_delay_dist d = ds_delay_dist_default();
+    d.kind = DS_DELAY_EMPIRICAL;
+    for (int q = 0; q < 4; q++) {
+        d.samples = sets[q];
+        d.nsamples = lens[q];
+        for (size_t k = 0; k < N; k++) /* also exactly at the knots' ranks t = j / 2 */
+            u[k] = k % 3 == 0 ? (double)(k % (2 * lens[q] - 1)) / (2.0 * (double)(lens[q] - 1))
+                              : tu_uniform(rs);
+        for (size_t k = 0; k < N; k++)
+            u[k] = u[k] > 0.0 && u[k] < 1.0 ? u[k] : 0.5;
+        memcpy(x, u, sizeof x);
+        ds__law_empirical.quantile_run(&d, x, N);
+        for (size_t k = 0; k < N; k++)
+            same_emp &= x[k] == ds__law_empirical.quantile(&d, u[k]);
+    }
+    tu_check(same_emp, "empirical law: the run's table bit for bit the per-draw quantile",
+             "differ");
+}
+
 /* The draws are by inversion, so the KS statistic against an exact cdf is the uniforms' own (the
  * same for every law, up to the quantile's and the cdf's rounding): the test checks that the
  * uniforms are uniform and that cdf(quantile(u)) = u over the whole sample, law by law. */
@@ -225,6 +303,8 @@ int main(void) {
     uint64_t rs = tu_seed();
     check_ppnd(&rs);
     check_log(&rs);
+    check_exp(&rs);
+    check_rows(&rs);
     check_setup_threads();
     double *x = malloc(ND * sizeof *x);
     if (!tu_check(x != NULL, "allocation", "no memory"))

@@ -6,8 +6,9 @@
  * a group of equal samples is one knot at the mean of its indices (0 for the smallest value,
  * M - 1 for the largest), so no zero-width piece carries mass and the law has no atoms.
  *
- * pdf, cdf and quantile cost O(log M) (binary searches for a tie group's ends); mean, variance
- * and cells walk the knots.
+ * pdf, cdf and quantile cost O(log M) (binary searches for a tie group's ends); along a run of
+ * draws (ds__delay_row) the quantile is O(1) a draw through a table built in O(M) per run, the
+ * same bits; mean, variance and cells walk the knots.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -15,6 +16,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 /* First index of the tie group of index k. */
 static size_t group_first(const double *x, size_t k) {
@@ -132,6 +134,80 @@ static double emp_quantile(const ds_delay_dist *d, double u) {
     return x[ia] + s * (x[ib] - x[ia]);
 }
 
+/* emp_quantile along a run through a table built once per run in O(M) (first and last index of
+ * every tie group by two linear passes, no binary search): for each k0 in [0, M - 2] the knot's
+ * rank r and the two pieces emp_quantile may pick, the one before the knot (entry 2 k0) and the
+ * one after it (2 k0 + 1), each as its ends' ranks ra, rb - ra and values x[ia], x[ib] - x[ia];
+ * a side that emp_quantile never picks (f = 0: always after; l = M - 1: always before) repeats
+ * the other, and r is then -inf or +inf. A draw is then one comparison t >= r and the same
+ * operations as emp_quantile on the same operands (rb - ra and x[ib] - x[ia] are formed once
+ * instead of per draw, the same correctly rounded differences), so the same bits. Runs shorter
+ * than M / 4 (the table would cost more than the searches) and a failed allocation take the
+ * per-draw path. */
+typedef struct {
+    double ra, dr, xa, dx;
+} emp_piece;
+
+static void emp_side(const double *x, const size_t *first, const size_t *last, size_t n, size_t ia,
+                     size_t ib, emp_piece *e) {
+    double ra = rank_of(first[ia], last[ia], n), rb = rank_of(first[ib], last[ib], n);
+    *e = (emp_piece){ra, rb - ra, x[ia], x[ib] - x[ia]};
+}
+
+static void emp_table(const ds_delay_dist *d, size_t *first, double *thr, emp_piece *pc) {
+    const double *x = d->samples;
+    size_t n = d->nsamples, *last = first + n;
+    for (size_t k = 0; k < n; k++)
+        first[k] = k > 0 && x[k] == x[k - 1] ? first[k - 1] : k;
+    for (size_t k = n; k-- > 0;)
+        last[k] = k + 1 < n && x[k] == x[k + 1] ? last[k + 1] : k;
+    for (size_t k0 = 0; k0 + 1 < n; k0++) {
+        size_t f = first[k0], l = last[k0];
+        emp_piece *before = &pc[2 * k0], *after = &pc[2 * k0 + 1];
+        if (f == 0) { /* emp_quantile's test is true whatever t */
+            thr[k0] = -INFINITY;
+            emp_side(x, first, last, n, k0, l + 1, after);
+            *before = *after;
+        } else if (l == n - 1) { /* false whatever t */
+            thr[k0] = INFINITY;
+            emp_side(x, first, last, n, f - 1, k0, before);
+            *after = *before;
+        } else {
+            thr[k0] = rank_of(f, l, n);
+            emp_side(x, first, last, n, f - 1, k0, before);
+            emp_side(x, first, last, n, k0, l + 1, after);
+        }
+    }
+}
+
+static void emp_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
+    size_t m = d->nsamples;
+    void *mem =
+        n >= m / 4 ? malloc(2 * m * sizeof(size_t) + m * sizeof(double) + 2 * m * sizeof(emp_piece))
+                   : NULL;
+    if (!mem) {
+        for (size_t k = 0; k < n; k++)
+            x[k] = emp_quantile(d, x[k]);
+        return;
+    }
+    size_t *first = mem;
+    double *thr = (double *)(first + 2 * m);
+    emp_piece *pc = (emp_piece *)(thr + m);
+    emp_table(d, first, thr, pc);
+    const double top = (double)(m - 1);
+    for (size_t k = 0; k < n; k++) {
+        double t = x[k] * top;
+        size_t k0 = (size_t)t;
+        if (k0 > m - 2)
+            k0 = m - 2;
+        const emp_piece *e = &pc[2 * k0 + (t >= thr[k0])];
+        double s = (t - e->ra) / e->dr;
+        s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
+        x[k] = e->xa + s * e->dx;
+    }
+    free(mem);
+}
+
 /* Walks the pieces from the tie group of index start: fn(ctx, a, b, mass) for each [a, b] with
  * its mass, until fn returns nonzero. */
 static void each_piece(const ds_delay_dist *d, size_t start,
@@ -236,5 +312,5 @@ static double emp_bound(const ds_delay_dist *d, double draws) {
     return d->samples[d->nsamples - 1];
 }
 
-const ds__law ds__law_empirical = {emp_pdf,   emp_cdf,  emp_quantile, emp_mean, emp_variance,
-                                   emp_check, emp_cell, emp_bound,    NULL};
+const ds__law ds__law_empirical = {emp_pdf,   emp_cdf,  emp_quantile, emp_mean,        emp_variance,
+                                   emp_check, emp_cell, emp_bound,    emp_quantile_run};

@@ -3,9 +3,9 @@
  * throughout), entries of the law table (law_registry.c).
  *
  * Quantiles are formed from the nearer tail: the log-normal's through the normal quantile of u or
- * of 1 - u (exact for u > 1/2), the exponential's through log(1 - u) formed as Kahan's log1p with
- * the library's own logarithm (ppnd.h: no libm, so the rows vectorise), the uniform's from the
- * nearer end, so inversion sampling stays exact in both tails.
+ * of 1 - u (exact for u > 1/2) and the library's own exp (ppnd.h), the exponential's through log(1
+ * - u) formed as Kahan's log1p with the library's own logarithm (ppnd.h: no libm, so the rows
+ * vectorise), the uniform's from the nearer end, so inversion sampling stays exact in both tails.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -13,7 +13,6 @@
 #include "ppnd.h"
 
 #include <math.h>
-#include <string.h>
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
@@ -122,14 +121,14 @@ static double ln_cdf(const ds_delay_dist *d, double t) {
 }
 
 static double ln_quantile(const ds_delay_dist *d, double u) {
-    return d->shift + exp(d->m + d->s * ds__ppnd(u));
+    return d->shift + ds__exp(d->m + d->s * ds__ppnd(u));
 }
 
-/* ln_quantile along a run: the same operations per element (ppnd_row.c: a + u b = 0 + u 1 = u). */
+/* ln_quantile along a run: the same operations per element (ppnd_row.c: a + u b = 0 + u 1 = u,
+ * then the own exp's row). */
 static void ln_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
     ds__ppnd_row(x, n, 0.0, 1.0, 1.0);
-    for (size_t k = 0; k < n; k++)
-        x[k] = d->shift + exp(d->m + d->s * x[k]);
+    ds__exp_row(x, n, d->m, d->s, d->shift);
 }
 
 static double ln_mean(const ds_delay_dist *d) {
@@ -198,21 +197,10 @@ static double ex_quantile(const ds_delay_dist *d, double u) {
     return d->shift - d->mean * ds__log1m(u);
 }
 
-/* ex_quantile along a run, in chunks: ds__log1m's main branch for every element (no branch: it
- * vectorises), then the u <= 2^-54 (1 - u rounds to 1) again; the same operations per element. */
+/* ex_quantile along a run: the same operations per element (ppnd_row.c, vectorised on every
+ * instruction-set path). */
 static void ex_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
-    const double shift = d->shift, mean = d->mean;
-    double u[256];
-    for (size_t k0 = 0; k0 < n; k0 += 256) {
-        size_t m = n - k0 < 256 ? n - k0 : 256;
-        double *y = x + k0;
-        memcpy(u, y, m * sizeof *u);
-        for (size_t k = 0; k < m; k++)
-            y[k] = shift - mean * ds__log1m_main(u[k]);
-        for (size_t k = 0; k < m; k++)
-            if (1.0 - u[k] == 1.0)
-                y[k] = shift - mean * ds__log1m(u[k]);
-    }
+    ds__log1m_row(x, n, d->mean, d->shift);
 }
 
 static double ex_mean(const ds_delay_dist *d) {

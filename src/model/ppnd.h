@@ -18,6 +18,8 @@
  * logarithm (ds__log_pos: 4 u, below) halved by the square root: 40 u in all; tests/test_draws.c
  * checks 48 u (plus the oracle's own error) over (0, 1) from 2^-1074 to 1 - 2^-53.
  *
+ * ds__exp(y) = exp y (the log-normal's draws), below at its definition with its error bound.
+ *
  * ds__log_pos(x) = log x for finite x > 0 (subnormal included, scaled by 2^54 first): x = 2^e m,
  * m in [sqrt(1/2), sqrt 2) from the bits (what frexp gives, without the call or a branch),
  * s = (m - 1) / (m + 1) (m - 1 exact), |s| <= 3 - 2 sqrt 2, log m = 2 atanh s = 2 (s + s^3/3 + ...
@@ -80,6 +82,71 @@ static inline double ds__log1m_main(double u) {
 
 static inline double ds__log1m(double u) {
     return 1.0 - u == 1.0 ? -u : ds__log1m_main(u);
+}
+
+/* exp y, the library's own (the log-normal's draws): k = round(y / log 2) by the 1.5 2^52 shift
+ * (k's bits in the low bits of the sum), r = (y - k LN2_HI) - k LN2_LO (the first product exact,
+ * |k| < 2^21; |r| <= log(2)/2 + 1e-16), e^r = 1 + (r + r^2 q(r)) with q the Taylor series of
+ * (e^r - 1 - r) / r^2 to the term r^11 / 13! (the first term left out, r^14 / 14!, is below 6e-18
+ * of e^r: 0.05 u), and 2^k from the bits. Error: q's Horner sum at |r| <= 0.35 is dominated by
+ * its first term (each next term at most 0.07 of the one before it: within 2 u), r^2 q at most
+ * 0.21 |r|, so r + r^2 q within 4 u of itself, that is 4 u 0.414 of e^r at most, plus the last
+ * addition's 0.5 u and r's rounding (u |r| <= 0.35 u of e^r): within 3 u relative of e^y for the
+ * double y (tests/test_draws.c checks 4 u against libm's exp, itself within 1 u). The core takes
+ * |y| <= 708 (k in [-1021, 1021]: 2^k and the result normal, no branch: it vectorises);
+ * ds__exp everything (overflow to inf above 709.78, 0 below -745.14, a subnormal result rounded
+ * once from p 2^k1 by 2^k2, k = k1 + k2, NaN through). */
+static inline double ds__exp_poly(double y, uint64_t *kb) {
+    double t = y * 1.44269504088896338700e+00 + 0x1.8p52;
+    double kd = t - 0x1.8p52;
+    uint64_t tb;
+    memcpy(&tb, &t, sizeof tb);
+    *kb = tb - 0x4338000000000000ull; /* k, two's complement (0x4338... = bits of 1.5 2^52) */
+    double r = (y - kd * 6.93147180369123816490e-01) - kd * 1.90821492927058770002e-10;
+    double q = 1.0 / 6227020800.0; /* 1 / 13! */
+    q = q * r + 1.0 / 479001600.0;
+    q = q * r + 1.0 / 39916800.0;
+    q = q * r + 1.0 / 3628800.0;
+    q = q * r + 1.0 / 362880.0;
+    q = q * r + 1.0 / 40320.0;
+    q = q * r + 1.0 / 5040.0;
+    q = q * r + 1.0 / 720.0;
+    q = q * r + 1.0 / 120.0;
+    q = q * r + 1.0 / 24.0;
+    q = q * r + 1.0 / 6.0;
+    q = q * r + 0.5;
+    return 1.0 + (r + (r * r) * q);
+}
+
+/* 2^k for k (two's complement bits) in [-1022, 1023]. */
+static inline double ds__exp2i(uint64_t kb) {
+    uint64_t b = (kb + 1023u) << 52;
+    double x;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+
+static inline double ds__exp_core(double y) {
+    uint64_t kb;
+    double p = ds__exp_poly(y, &kb);
+    return p * ds__exp2i(kb);
+}
+
+static inline double ds__exp(double y) {
+    if (fabs(y) <= 708.0)
+        return ds__exp_core(y);
+    if (y != y)
+        return y;
+    if (y > 7.09782712893383973096e+02)
+        return INFINITY;
+    if (y < -7.45133219101941108420e+02)
+        return 0.0;
+    uint64_t kb;
+    double p = ds__exp_poly(y, &kb);
+    int64_t k;
+    memcpy(&k, &kb, sizeof k);
+    int64_t k1 = k / 2, k2 = k - k1;
+    return p * ds__exp2i((uint64_t)k1) * ds__exp2i((uint64_t)k2);
 }
 
 /* AS 241's central branch: q = p - 1/2, |q| <= 0.425. */
@@ -166,5 +233,10 @@ static inline double ds__ppnd(double p) {
 /* x[k] = sgn * ds__ppnd(a + x[k] b) for k < n, bit for bit, vectorised (ppnd_row.c); every
  * a + x[k] b in (0, 1), sgn = 1 or -1. */
 void ds__ppnd_row(double *x, size_t n, double a, double b, double sgn);
+/* x[k] = c + ds__exp(a + b x[k]) for k < n, bit for bit, vectorised (ppnd_row.c). */
+void ds__exp_row(double *x, size_t n, double a, double b, double c);
+/* x[k] = c - b ds__log1m(x[k]) for k < n, bit for bit, vectorised (ppnd_row.c); every x[k] in
+ * (0, 1). */
+void ds__log1m_row(double *x, size_t n, double b, double c);
 
 #endif /* DS_PPND_H */

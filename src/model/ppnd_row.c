@@ -11,6 +11,10 @@
  * exp(-25), or subnormal) through ds__ppnd_tail, and all scattered back. Contract: every a + x[k] b
  * must lie in (0, 1) (a draw's cdf value); sgn is 1 or -1.
  *
+ * The same way, the own exp along a row (ds__exp_row, the log-normal's draws: the branch-free core
+ * for every element, |y| > 708 again through ds__exp) and c - b log(1 - u) (ds__log1m_row, the
+ * exponential's: Kahan's log1p's main branch for every element, 1 - u = 1 again).
+ *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
@@ -49,6 +53,81 @@ __attribute__((always_inline)) static inline void row_body(double *x, size_t n, 
             y[idx[t]] = sgn * (ck - 0.5 < 0.0 ? -v[t] : v[t]);
         }
     }
+}
+
+/* ds__exp_row's loop: the core for every element (no branch), then |y| > 708 again. */
+__attribute__((always_inline)) static inline void exp_body(double *x, size_t n, double a, double b,
+                                                           double c) {
+    double y[CHUNK];
+    for (size_t k0 = 0; k0 < n; k0 += CHUNK) {
+        size_t m = n - k0 < CHUNK ? n - k0 : CHUNK;
+        double *z = x + k0;
+        for (size_t k = 0; k < m; k++) {
+            y[k] = a + b * z[k];
+            z[k] = c + ds__exp_core(y[k]);
+        }
+        for (size_t k = 0; k < m; k++)
+            if (!(fabs(y[k]) <= 708.0))
+                z[k] = c + ds__exp(y[k]);
+    }
+}
+
+/* ds__log1m_row's loop: ds__log1m's main branch for every element, then the u with 1 - u = 1. */
+__attribute__((always_inline)) static inline void log1m_body(double *x, size_t n, double b,
+                                                             double c) {
+    double u[CHUNK];
+    for (size_t k0 = 0; k0 < n; k0 += CHUNK) {
+        size_t m = n - k0 < CHUNK ? n - k0 : CHUNK;
+        double *z = x + k0;
+        for (size_t k = 0; k < m; k++) {
+            u[k] = z[k];
+            z[k] = c - b * ds__log1m_main(u[k]);
+        }
+        for (size_t k = 0; k < m; k++)
+            if (1.0 - u[k] == 1.0)
+                z[k] = c - b * ds__log1m(u[k]);
+    }
+}
+
+/* One row function per instruction set: NAME_scalar, NAME_avx2, NAME_avx512 around BODY. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define ROW_PATHS(name, body, params, args)                                                        \
+    static void name##_scalar params {                                                             \
+        body args;                                                                                 \
+    }                                                                                              \
+    __attribute__((target("avx2"))) static void name##_avx2 params {                               \
+        body args;                                                                                 \
+    }                                                                                              \
+    __attribute__((target("avx512f"))) static void name##_avx512 params {                          \
+        body args;                                                                                 \
+    }
+#define ROW_DISPATCH(name, args)                                                                   \
+    do {                                                                                           \
+        int isa_ = ds__cpu_isa();                                                                  \
+        if (isa_ == DS__ISA_AVX512)                                                                \
+            name##_avx512 args;                                                                    \
+        else if (isa_ == DS__ISA_AVX2)                                                             \
+            name##_avx2 args;                                                                      \
+        else                                                                                       \
+            name##_scalar args;                                                                    \
+    } while (0)
+#else
+#define ROW_PATHS(name, body, params, args)                                                        \
+    static void name##_scalar params {                                                             \
+        body args;                                                                                 \
+    }
+#define ROW_DISPATCH(name, args) name##_scalar args
+#endif
+
+ROW_PATHS(exp_row, exp_body, (double *x, size_t n, double a, double b, double c), (x, n, a, b, c))
+ROW_PATHS(log1m_row, log1m_body, (double *x, size_t n, double b, double c), (x, n, b, c))
+
+void ds__exp_row(double *x, size_t n, double a, double b, double c) {
+    ROW_DISPATCH(exp_row, (x, n, a, b, c));
+}
+
+void ds__log1m_row(double *x, size_t n, double b, double c) {
+    ROW_DISPATCH(log1m_row, (x, n, b, c));
 }
 
 static void row_scalar(double *x, size_t n, double a, double b, double sgn) {
