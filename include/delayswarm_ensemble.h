@@ -78,7 +78,7 @@ extern "C" {
  * 5: the delay draws' normal quantile (AS 241, issue 29): the Gaussian and log-normal delays of
  *    a version-4 journal or shard differ in their last bits, so they are not resumed or merged.
  * 6: the log-normal's draws through the library's own exp (up to 1 ulp from libm's), the gamma's
- *    and the mixture's through their interpolated quantiles (issue 29): a version-5 journal or
+ *    through its interpolated quantile (within 1e-13 relative; issue 29): a version-5 journal or
  *    shard with those laws would continue with other delays. */
 #define DS_SWEEP_FORMAT_VERSION 6
 /* Largest number of runs of one sweep (the plan keeps one record per run in memory). */

@@ -28,8 +28,8 @@ extern "C" {
  * 6: noise (strength, kind, seed) and the finite signal speed (speed, explicit, range).
  * 7: the delay draws' normal quantile (AS 241, issue 29): drawn delays are not stored, and a
  *    version-6 run's Gaussian and log-normal delays would be redrawn with other last bits.
- * 8: the log-normal's own exp, the gamma's and the mixture's interpolated quantiles (issue 29):
- *    a version-7 run with those laws would be redrawn with other delays. */
+ * 8: the log-normal's own exp, the gamma's interpolated quantile (issue 29): a version-7 run
+ *    with those laws would be redrawn with other delays. */
 #define DS_CHECKPOINT_VERSION 8
 
 /* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit

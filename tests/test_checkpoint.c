@@ -130,7 +130,7 @@ static void lying_headers(const char *good, const char *bad) {
         {"format version 2", 8, 2, "format version 2; this build reads version 8"},
         /* 6: before the delay draws' AS 241 quantile (issue 29), whose delays would differ */
         {"format version 6", 8, 6, "format version 6; this build reads version 8"},
-        /* 7: before the log-normal's own exp and the interpolated gamma and mixture quantiles */
+        /* 7: before the log-normal's own exp and the gamma's interpolated quantile */
         {"format version 7", 8, 7, "format version 7; this build reads version 8"},
     };
     for (size_t q = 0; q < sizeof lies / sizeof lies[0]; q++) {

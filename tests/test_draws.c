@@ -177,6 +177,41 @@ static void check_rows(uint64_t *rs) {
              "differ");
 }
 
+/* A law's interpolated draws (law_qtab.c) against its exact quantile at 10^5 points: a third
+ * log-spaced in u over [2^-54, 1/2], a third the same in 1 - u (the draws' range: u in [2^-54,
+ * 1 - 2^-53]), a third uniform; within QT_TOL (laws.h: the build checks QT_TOL / 4 at the
+ * extrema of every piece, where a Chebyshev interpolant's error peaks) relative to the quantile
+ * less the law's shift, plus one ulp of the quantile (the rounding of shift + scale Q in the draw
+ * and in the exact quantile). Also: the law has a table (it was built and met the bound). */
+static void check_table(const char *name, const ds_delay_dist *d, const double *key, int nkey,
+                        uint64_t *rs) {
+    const ds__law *law = ds__law_of(d->kind);
+    law->draw(d, 0.3); /* builds the table */
+    size_t pieces = ds__qtab_cached_pieces(d->kind, key, nkey);
+    double worst = 0.0, at = 0.0, shift = d->kind == DS_DELAY_GAMMA ? d->shift : 0.0;
+    for (int k = 0; k < 100000; k++) {
+        double v = -54.0 * tu_uniform(rs),
+               u = k % 3 == 0   ? ldexp(1.0, (int)floor(v)) * (1.0 + tu_uniform(rs)) / 2.0
+                   : k % 3 == 1 ? 1.0 - ldexp(1.0, (int)floor(v) - 1) * (1.0 + tu_uniform(rs))
+                                : tu_uniform(rs);
+        if (!(u >= 0x1p-54 && u < 1.0))
+            continue;
+        /* plus one ulp of q: the two roundings of shift + scale Q, the draw's and the exact's */
+        double q = law->quantile(d, u), ulp = nextafter(fabs(q), INFINITY) - fabs(q);
+        double e = fabs(law->draw(d, u) - q) / (QT_TOL * fabs(q - shift) + ulp);
+        if (e > worst) {
+            worst = e;
+            at = u;
+        }
+    }
+    char what[200];
+    snprintf(what, sizeof what, "%s: interpolated draws within 1e-13 of the exact quantile", name);
+    tu_check(worst <= 1.0 && pieces > 0, what, "worst %.3g of the bound at u = %.17g, %zu pieces",
+             worst, at, pieces);
+    printf("# %s: table of %zu pieces, worst error %.3f of the bound (at u = %.3g)\n", name, pieces,
+           worst, at);
+}
+
 /* The draws are by inversion, so the KS statistic against an exact cdf is the uniforms' own (the
  * same for every law, up to the quantile's and the cdf's rounding): the test checks that the
  * uniforms are uniform and that cdf(quantile(u)) = u over the whole sample, law by law. */
@@ -305,6 +340,16 @@ int main(void) {
     check_log(&rs);
     check_exp(&rs);
     check_rows(&rs);
+    const double shapes[4] = {0.5, 1.0, 4.0, 30.0};
+    for (int q = 0; q < 4; q++) {
+        ds_delay_dist g = ds_delay_dist_default();
+        g.kind = DS_DELAY_GAMMA;
+        g.shape = shapes[q];
+        g.shift = q == 2 ? 0.0 : 0.25;
+        char name[64];
+        snprintf(name, sizeof name, "gamma shape %g", shapes[q]);
+        check_table(name, &g, &g.shape, 1, &rs);
+    }
     check_setup_threads();
     double *x = malloc(ND * sizeof *x);
     if (!tu_check(x != NULL, "allocation", "no memory"))

@@ -312,5 +312,6 @@ static double emp_bound(const ds_delay_dist *d, double draws) {
     return d->samples[d->nsamples - 1];
 }
 
-const ds__law ds__law_empirical = {emp_pdf,   emp_cdf,  emp_quantile, emp_mean,        emp_variance,
-                                   emp_check, emp_cell, emp_bound,    emp_quantile_run};
+const ds__law ds__law_empirical = {emp_pdf,          emp_cdf,   emp_quantile, emp_mean,
+                                   emp_variance,     emp_check, emp_cell,     emp_bound,
+                                   emp_quantile_run, NULL};

@@ -128,11 +128,10 @@ static double ga_cdf(const ds_delay_dist *d, double t) {
 
 /* Newton in y = log x on the concave log P(e^y) - log u (lower) or on the convex
  * log(1 - u) - log Q(e^y) (upper); both derivatives are k D(k, x) / P or / Q. */
-static double gamma_std_quantile(double k, double u) {
-    int upper = u > 0.5;
-    double target = upper ? log1p(-u) : log(u);
+static double gamma_std_side(double k, double s, int upper) {
+    double target = log(s); /* log u or log(1 - u) */
     /* Start: Wilson-Hilferty where its cube is positive, else the leading terms of the tails. */
-    double z = upper ? ds__norm_isf(1.0 - u) : -ds__norm_isf(u);
+    double z = upper ? ds__norm_isf(s) : -ds__norm_isf(s);
     double c = 1.0 - 1.0 / (9.0 * k) + z / (3.0 * sqrt(k)), x;
     if (c > 0.05)
         x = k * c * c * c;
@@ -163,8 +162,37 @@ static double gamma_std_quantile(double k, double u) {
     return exp(y);
 }
 
+/* The standard quantile of u from the nearer tail (1 - u exact for u > 1/2). */
+static double gamma_std_quantile(double k, double u) {
+    int upper = u > 0.5;
+    return gamma_std_side(k, upper ? 1.0 - u : u, upper);
+}
+
 static double ga_quantile(const ds_delay_dist *d, double u) {
     return d->shift + d->scale * gamma_std_quantile(d->shape, u);
+}
+
+/* The draws: the interpolated standard quantile (law_qtab.c), keyed by the shape alone. */
+static double ga_table_fn(const ds_delay_dist *d, double s, int upper) {
+    return gamma_std_side(d->shape, s, upper);
+}
+
+static double ga_draw(const ds_delay_dist *d, double u) {
+    const ds__qtab *t = ds__qtab_acquire(ga_table_fn, d, &d->shape, 1);
+    double v = t ? ds__qtab_draw(t, u, d->shift, d->scale, ga_quantile, d) : ga_quantile(d, u);
+    ds__qtab_release(t);
+    return v;
+}
+
+static void ga_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
+    const ds__qtab *t = ds__qtab_acquire(ga_table_fn, d, &d->shape, 1);
+    if (t) {
+        ds__qtab_row(t, x, n, d->shift, d->scale, ga_quantile, d);
+    } else {
+        for (size_t k = 0; k < n; k++)
+            x[k] = ga_quantile(d, x[k]);
+    }
+    ds__qtab_release(t);
 }
 
 static double ga_mean(const ds_delay_dist *d) {
@@ -215,5 +243,5 @@ static double ga_bound(const ds_delay_dist *d, double draws) {
     return ds__law_tail_bound(&ds__law_gamma, d, draws);
 }
 
-const ds__law ds__law_gamma = {ga_pdf,   ga_cdf,  ga_quantile, ga_mean, ga_variance,
-                               ga_check, ga_cell, ga_bound,    NULL};
+const ds__law ds__law_gamma = {ga_pdf,   ga_cdf,  ga_quantile, ga_mean,         ga_variance,
+                               ga_check, ga_cell, ga_bound,    ga_quantile_run, ga_draw};

@@ -198,4 +198,4 @@ static double mix_bound(const ds_delay_dist *d, double draws) {
 }
 
 const ds__law ds__law_mixture = {mix_pdf,   mix_cdf,  mix_quantile, mix_mean, mix_variance,
-                                 mix_check, mix_cell, mix_bound,    NULL};
+                                 mix_check, mix_cell, mix_bound,    NULL,     NULL};

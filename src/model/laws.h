@@ -30,6 +30,10 @@ typedef struct {
     /* Optional: x[k] = quantile(d, x[k]) for k < n, bit for bit, faster than one call each
      * (ds__delay_row's rows of draws); NULL: quantile is called per element. */
     void (*quantile_run)(const ds_delay_dist *d, double *x, size_t n);
+    /* Optional: the delay draw at u (the sampler's, which quantile_run's rows match bit for
+     * bit) where it is not the exact quantile (gamma, mixture: their interpolated tables);
+     * NULL: quantile. */
+    double (*draw)(const ds_delay_dist *d, double u);
 } ds__law;
 
 /* The table of a kind (law_registry.c); NULL for DS_DELAY_MATRIX and unknown kinds. */
@@ -76,5 +80,38 @@ ds_delay_dist ds__mix_component(const ds_delay_dist *d, int k);
  * half to each neighbouring piece. Iterate with k = 0, then while (ds__emp_next(d, &k, &v, &r)).
  */
 int ds__emp_next(const ds_delay_dist *d, size_t *k, double *v, double *rank);
+
+/* ---------------------------------------------------------------- interpolated quantiles */
+
+/* The quantile tables of law_qtab.c (its header comment: the pieces, the check, the cache).
+ * QT_DEG: the polynomials' degree; QT_BINADES: the binades of s = min(u, 1 - u) in the table,
+ * s in [2^-(QT_BINADES + 1), 1/2] (every draw: u in [2^-54, 1 - 2^-53]); QT_KEYS: the most
+ * parameters of a cache key; QT_TOL: the relative error bound of a table's value against the
+ * exact quantile that tests/test_draws.c checks. */
+#define QT_DEG 11
+#define QT_BINADES 53
+#define QT_KEYS 8
+#define QT_TOL 1e-13
+
+typedef struct ds__qtab ds__qtab;
+/* The exact quantile at u = s (upper = 0) or u = 1 - s (upper = 1), s in (0, 1/2]. */
+typedef double (*ds__qtab_fn)(const ds_delay_dist *d, double s, int upper);
+/* The table of fn for d, found in the cache by (d->kind, key[0 .. nkey - 1]) or built; NULL: no
+ * table (its build did not meet the bound, or no memory): the law's draws are fn itself. A
+ * non-NULL table is held until ds__qtab_release. */
+const ds__qtab *ds__qtab_acquire(ds__qtab_fn fn, const ds_delay_dist *d, const double *key,
+                                 int nkey);
+void ds__qtab_release(const ds__qtab *t);
+/* The law's exact quantile at u (a + b Q included). */
+typedef double (*ds__qtab_exact)(const ds_delay_dist *d, double u);
+/* a + b Q(u) with Q the table's value at u for u in (0, 1); exact(d, u) where s = min(u, 1 - u)
+ * lies below the table (u < 2^-54: no draw). */
+double ds__qtab_draw(const ds__qtab *t, double u, double a, double b, ds__qtab_exact exact,
+                     const ds_delay_dist *d);
+/* x[k] = ds__qtab_draw(t, x[k], a, b, exact, d) for k < n, bit for bit, vectorised. */
+void ds__qtab_row(const ds__qtab *t, double *x, size_t n, double a, double b, ds__qtab_exact exact,
+                  const ds_delay_dist *d);
+/* The number of pieces of the cached table of (kind, key); 0 if none is cached (tests). */
+size_t ds__qtab_cached_pieces(int kind, const double *key, int nkey);
 
 #endif /* DS_LAWS_H */
