@@ -204,7 +204,27 @@ static void check_table(const char *name, const ds_delay_dist *d, const double *
             at = u;
         }
     }
+    /* The rows on every path against the one-at-a-time draw, bit for bit, at u of every binade
+     * and below the table (u < 2^-54, the exact quantile's). */
+    enum { NR = 2000 };
+    double ur[NR], xr[NR];
+    int same = 1;
+    for (int k = 0; k < NR; k++)
+        ur[k] = k % 4 == 0   ? ldexp(0.5 + 0.5 * tu_uniform(rs), -(k % 80) - 1)
+                : k % 4 == 1 ? 1.0 - ldexp(0.5 + 0.5 * tu_uniform(rs), -(k % 52) - 1)
+                             : tu_uniform(rs);
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__cpu_force_isa(isa))
+            continue;
+        memcpy(xr, ur, sizeof xr);
+        law->quantile_run(d, xr, NR);
+        for (int k = 0; k < NR; k++)
+            same &= !memcmp(&xr[k], &(double){law->draw(d, ur[k])}, sizeof *xr);
+    }
+    ds__cpu_force_isa(-1);
     char what[200];
+    snprintf(what, sizeof what, "%s: table rows bit for bit the draws on every path", name);
+    tu_check(same, what, "differ");
     snprintf(what, sizeof what, "%s: interpolated draws within 1e-13 of the exact quantile", name);
     tu_check(worst <= 1.0 && pieces > 0, what, "worst %.3g of the bound at u = %.17g, %zu pieces",
              worst, at, pieces);
@@ -220,8 +240,8 @@ static int cmp_double(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-/* 10^6 draws per law; 10^5 for gamma and the mixture, whose exact quantiles are Newton iterations
- * (0.6 and 7 us a draw, bench_draws), unless DS_DRAWS_FULL is set (then 10^6 for them too). */
+/* 10^6 draws per law; 10^5 for the mixture, whose draw is a Newton iteration (7 us, bench_draws),
+ * unless DS_DRAWS_FULL is set (then 10^6 for it too). */
 #define ND 1000000
 
 /* KS statistic of sorted x against d's cdf (continuous laws). */
@@ -372,7 +392,7 @@ int main(void) {
     d.kind = DS_DELAY_UNIFORM;
     check_law("uniform [1, 3]", &d, x, ND);
     d.kind = DS_DELAY_GAMMA;
-    check_law("gamma shape 4, scale 0.5", &d, x, slow);
+    check_law("gamma shape 4, scale 0.5", &d, x, ND);
     d.kind = DS_DELAY_LOGNORMAL;
     check_law("lognormal log 2, 0.25", &d, x, ND);
     d.kind = DS_DELAY_EXPONENTIAL;

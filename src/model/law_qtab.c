@@ -73,29 +73,34 @@ static inline double qt_pow2(int e) { /* 2^e for e in [-1022, 1023], from the bi
     return x;
 }
 
-/* The polynomial at s of the side (0 lower, 1 upper), s in [2^-(QT_BINADES + 1), 1/2]; integer
- * selections only (no branch on a double: the rows vectorise, with gathers of the coefficients). */
-__attribute__((always_inline)) static inline double qt_eval(const ds__qtab *t, double s,
-                                                            int upper) {
+/* The polynomial at s of the side (0 lower, 1 upper), s in [2^-(QT_BINADES + 1), 1/2], from the
+ * table's arrays (passed apart, so a row's loop holds them in registers); integer selections only
+ * and the coefficients indexed from one base (no branch on a double, gathers the vectoriser
+ * takes: the rows vectorise). */
+__attribute__((always_inline)) static inline double
+qt_eval(const int32_t *bits, const int32_t *base, const double *coef, double s, int upper) {
     uint64_t b;
     memcpy(&b, &s, sizeof b);
     int e = (int)(b >> 52) - 1023; /* s > 0 */
     e = e > -2 ? -2 : e;           /* s = 1/2: t = 1 below */
     int slot = upper * QT_BINADES + (-2 - e);
-    int m = t->bits[slot];
+    int m = bits[slot];
     double tm = (s * qt_pow2(-e) - 1.0) * qt_pow2(m);
     int top = (1 << m) - 1, piece = (int)tm;
     piece = piece > top ? top : piece;
     double x = 2.0 * (tm - (double)piece) - 1.0;
-    const double *c = t->coef + (ptrdiff_t)(t->base[slot] + piece) * QT_NC;
+    int c = (base[slot] + piece) * QT_NC;
     /* Estrin's scheme (QT_DEG = 11): a depth of four products and sums instead of Horner's
      * eleven, so the independent draws of a row overlap; a fixed order all the same. */
     double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-    double p01 = c[0] + c[1] * x, p23 = c[2] + c[3] * x, p45 = c[4] + c[5] * x;
-    double p67 = c[6] + c[7] * x, p89 = c[8] + c[9] * x, pab = c[10] + c[11] * x;
+    double p01 = coef[c] + coef[c + 1] * x, p23 = coef[c + 2] + coef[c + 3] * x;
+    double p45 = coef[c + 4] + coef[c + 5] * x, p67 = coef[c + 6] + coef[c + 7] * x;
+    double p89 = coef[c + 8] + coef[c + 9] * x, pab = coef[c + 10] + coef[c + 11] * x;
     double p03 = p01 + p23 * x2, p47 = p45 + p67 * x2, p8b = p89 + pab * x2;
     return (p03 + p47 * x4) + p8b * x8;
 }
+
+#define QT_EVAL(t, s, upper) qt_eval((t)->bits, (t)->base, (t)->coef, s, upper)
 
 static int qt_in_range(double s) {
     return s >= 0x1p-54 && s <= 0.5; /* 2^-(QT_BINADES + 1) */
@@ -105,7 +110,7 @@ double ds__qtab_draw(const ds__qtab *t, double u, double a, double b, ds__qtab_e
                      const ds_delay_dist *d) {
     int upper = u >= 0.5;
     double s = upper ? 1.0 - u : u;
-    return qt_in_range(s) ? a + b * qt_eval(t, s, upper) : exact(d, u);
+    return qt_in_range(s) ? a + b * QT_EVAL(t, s, upper) : exact(d, u);
 }
 
 /* The row in chunks: every element through the table, then the rare s out of its range (no
@@ -115,15 +120,16 @@ __attribute__((always_inline)) static inline void qt_row_body(const ds__qtab *t,
                                                               size_t n, double a, double b,
                                                               ds__qtab_exact exact,
                                                               const ds_delay_dist *d) {
-    double u[QT_CHUNK];
-    unsigned out[QT_CHUNK];
+    const int32_t *bits = t->bits, *base = t->base;
+    const double *coef = t->coef;
+    double r[QT_CHUNK];
     int bad[QT_CHUNK];
     for (size_t k0 = 0; k0 < n; k0 += QT_CHUNK) {
-        size_t m = n - k0 < QT_CHUNK ? n - k0 : QT_CHUNK, nout = 0;
+        size_t m = n - k0 < QT_CHUNK ? n - k0 : QT_CHUNK;
         double *y = x + k0;
-        memcpy(u, y, m * sizeof *u);
+        int any = 0;
         for (size_t k = 0; k < m; k++) { /* s = u or 1 - u, 1/2 out of range: by bit masks */
-            double uk = u[k], w = 1.0 - uk;
+            double uk = y[k], w = 1.0 - uk;
             uint64_t ub, wb, sb;
             memcpy(&ub, &uk, sizeof ub);
             memcpy(&wb, &w, sizeof wb);
@@ -135,15 +141,15 @@ __attribute__((always_inline)) static inline void qt_row_body(const ds__qtab *t,
             sb = (sb & in) | (0x3fe0000000000000ull & ~in); /* bits of 2^-54 and of 1/2 */
             double s;
             memcpy(&s, &sb, sizeof s);
-            y[k] = a + b * qt_eval(t, s, upper);
+            r[k] = a + b * qt_eval(bits, base, coef, s, upper);
             bad[k] = (int)(~in & 1);
+            any |= bad[k];
         }
-        for (size_t k = 0; k < m; k++) { /* the list of the s out of range, without a branch */
-            out[nout] = (unsigned)k;
-            nout += (size_t)bad[k];
-        }
-        for (size_t q = 0; q < nout; q++)
-            y[out[q]] = exact(d, u[out[q]]);
+        if (any) /* (the results stay local until here: no store may alias the table) */
+            for (size_t k = 0; k < m; k++)
+                if (bad[k])
+                    r[k] = exact(d, y[k]);
+        memcpy(y, r, m * sizeof *r);
     }
 }
 
@@ -225,7 +231,7 @@ static int qt_binade(ds__qtab_fn fn, const ds_delay_dist *d, int upper, int j, i
             double s = qt_s(e, m, p, cos(QT_PI * k / QT_NC)), q = fn(d, s, upper);
             if (!(s >= ldexp(1.0, e) && (s < ldexp(1.0, e + 1) || j == 0)))
                 continue; /* the right end belongs to the next binade (but for s = 1/2) */
-            double v = qt_eval(&one, s, upper);
+            double v = QT_EVAL(&one, s, upper);
             if (!(fabs(v - q) <= QT_BUILD_TOL * fabs(q)))
                 return 0;
         }
