@@ -303,11 +303,16 @@ static void check_law(const char *name, const ds_delay_dist *d, double *x, size_
  * one-at-a-time sampler in the set-up's order: rows j, links i != j in increasing i) and the same
  * state after 32 steps, bit for bit. */
 static void check_setup_threads(void) {
-    for (int asym = 0; asym < 2; asym++)
+    for (int c = 0; c < 3; c++) /* 2: symmetric gamma draws (a table the threads share) */
         for (int regen = 0; regen < 2; regen++) {
+            int asym = c == 1;
             ds_params p = ds_params_default();
             p.n = 300;
             p.delay.sigma = 0.3;
+            if (c == 2) {
+                p.delay.kind = DS_DELAY_GAMMA;
+                p.delay.shape = 4.5 + regen; /* a table the first thread to draw builds */
+            }
             p.asymmetric_draws = asym;
             p.history = DS_HISTORY_LINEAR;
             p.stencils = regen ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED;
@@ -344,8 +349,9 @@ static void check_setup_threads(void) {
             double links = asym ? 300.0 * 299.0 : 0.5 * 300.0 * 299.0;
             char what[160];
             snprintf(what, sizeof what,
-                     "set-up on 1, 2, 3 threads (%s draws, %s stencils): same bits, mean delay",
-                     asym ? "directed" : "symmetric", regen ? "regenerated" : "stored");
+                     "set-up on 1, 2, 3 threads (%s %s draws, %s stencils): same bits, mean delay",
+                     asym ? "directed" : "symmetric", c == 2 ? "gamma" : "Gaussian",
+                     regen ? "regenerated" : "stored");
             tu_check(same && mean0 == sum / links, what, "same %d, mean %.17g vs %.17g", same,
                      mean0, sum / links);
         }

@@ -28,7 +28,7 @@
  *
  * The cache. The law struct carries no state, so the tables live in a process-wide cache of
  * QT_SLOTS entries keyed by the law's kind and the parameters the exact quantile reads (the bits
- * of up to QT_KEYS doubles), guarded by an OpenMP critical section: ds__qtab_acquire finds or
+ * of up to QT_KEYS doubles), guarded by a POSIX mutex: ds__qtab_acquire finds or
  * builds (inside the section: a second thread waits for the first's table instead of building its
  * own) and counts a reference, ds__qtab_release drops it; an entry is replaced (least recently
  * used) only without references, and when every slot is in use the table is built for the caller
@@ -40,6 +40,7 @@
 #include "laws.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -289,6 +290,10 @@ typedef struct {
 
 static qt_slot qt_cache[QT_SLOTS];
 static unsigned long qt_clock;
+/* A POSIX mutex, statically initialised: a named OpenMP critical section would be a global
+ * symbol of the shared library, and an unnamed one is shared with every unnamed one of the
+ * program (a caller inside one that draws would deadlock). */
+static pthread_mutex_t qt_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static int qt_match(const qt_slot *e, int kind, const double *key, int nkey) {
     return e->used && e->kind == kind && e->nkey == nkey &&
@@ -311,7 +316,7 @@ static qt_slot *qt_victim(void) {
 const ds__qtab *ds__qtab_acquire(ds__qtab_fn fn, const ds_delay_dist *d, const double *key,
                                  int nkey) {
     const ds__qtab *got = NULL;
-#pragma omp critical(ds__qtab_cache)
+    pthread_mutex_lock(&qt_lock);
     {
         qt_slot *hit = NULL;
         for (int k = 0; k < QT_SLOTS && !hit; k++)
@@ -330,13 +335,14 @@ const ds__qtab *ds__qtab_acquire(ds__qtab_fn fn, const ds_delay_dist *d, const d
             got = qt_build(fn, d); /* every slot in use: the caller's own, freed on release */
         }
     }
+    pthread_mutex_unlock(&qt_lock);
     return got;
 }
 
 void ds__qtab_release(const ds__qtab *t) {
     if (!t)
         return;
-#pragma omp critical(ds__qtab_cache)
+    pthread_mutex_lock(&qt_lock);
     {
         int cached = 0;
         for (int k = 0; k < QT_SLOTS && !cached; k++)
@@ -347,13 +353,15 @@ void ds__qtab_release(const ds__qtab *t) {
         if (!cached)
             qt_free((ds__qtab *)t);
     }
+    pthread_mutex_unlock(&qt_lock);
 }
 
 size_t ds__qtab_cached_pieces(int kind, const double *key, int nkey) {
     size_t n = 0;
-#pragma omp critical(ds__qtab_cache)
+    pthread_mutex_lock(&qt_lock);
     for (int k = 0; k < QT_SLOTS; k++)
         if (qt_match(&qt_cache[k], kind, key, nkey) && qt_cache[k].tab)
             n = qt_cache[k].tab->npieces;
+    pthread_mutex_unlock(&qt_lock);
     return n;
 }
