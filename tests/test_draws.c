@@ -2,8 +2,12 @@
  * test_draws.c - the delay sampler (issue 29): AS 241's normal quantile (src/model/ppnd.h) against
  * an independent oracle, the erfc-based Halley inversion ds__norm_isf (libm's erfc, a different
  * algorithm), over the whole of (0, 1) from 1e-300 to 1 - 2^-53, and at subnormal p against
- * mpmath's values (where erfc loses its digits); the library's own logarithm
- * against libm's; and 10^6 draws of every law along rows (ds__delay_row, what the set-up and the
+ * mpmath's values (where erfc loses its digits); the library's own logarithm and exp
+ * against libm's; the rows of the own exp, of log(1 - u) and of the empirical law's per-row table
+ * bit for bit their scalar functions on every path; the gamma law's interpolated draws
+ * (law_qtab.c) against its exact quantile at 10^5 points per shape (0.5, 1, 4, 30), their rows
+ * bit for bit the one-at-a-time draws; the set-up on 1, 2, 3 threads (Gaussian and gamma); and
+ * 10^6 draws of every law along rows (ds__delay_row, what the set-up and the
  * regenerated stencils call) against the law's cdf (Kolmogorov-Smirnov at level 0.001) and its
  * exact moments (within 5 standard errors), with the rows bit for bit the one-at-a-time sampler on
  * every instruction-set path.
@@ -12,7 +16,8 @@
  * the oracle's error: Halley stops on a step <= 1e-16 (1 + |x|), after which the error is the
  * residual's, |dQ| / phi(x) with |dQ| <= 2 u Q(x) (erfc's and p's roundings), and Q / phi <=
  * min(1.26, 1/|x|): 2.6 u absolute; so |ppnd - oracle| <= 48 u |x| + 1e-16 (1 + |x|) + 3 u. log:
- * 4 u (ppnd.h) + libm's 1 u: 5 u relative.
+ * 4 u (ppnd.h) + libm's 1 u: 5 u relative. exp: 3 u (ppnd.h) + libm's 1 ulp (2 u): 5 u. The
+ * table: QT_TOL (laws.h, 1e-13 relative) plus one ulp, at check_table.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */

@@ -47,15 +47,17 @@
 #include <string.h>
 
 #define QT_NC (QT_DEG + 1)
-#if QT_DEG != 11
-#error "qt_eval's Horner sum is written out for QT_DEG = 11"
+#if QT_DEG != 7
+#error "qt_eval's Estrin sum is written out for QT_DEG = 7"
 #endif
 #define QT_PI 3.14159265358979323846
-#define QT_MAXBITS 7
+#define QT_MAXBITS 9
 #define QT_SLOTS 4
 /* The build's bound, a quarter of the one test_draws checks between the check points
  * (QT_TOL = 1e-13 relative, ~450 u): Chebyshev interpolation's error at the extrema bounds it
- * within a small factor elsewhere on the piece. */
+ * within a small factor elsewhere on the piece. QT_DEG = 7 and up to 2^9 pieces a binade: 600 -
+ * 900 pieces (40 - 60 KB) for gamma shapes 0.5 - 1000, built in 9 - 26 ms; degree 11 needed a
+ * third of the pieces but its 12 gathers a draw cost 0.7 ns more. */
 #define QT_BUILD_TOL 2.5e-14
 
 struct ds__qtab {
@@ -91,14 +93,12 @@ qt_eval(const int32_t *bits, const int32_t *base, const double *coef, double s, 
     piece = piece > top ? top : piece;
     double x = 2.0 * (tm - (double)piece) - 1.0;
     int c = (base[slot] + piece) * QT_NC;
-    /* Estrin's scheme (QT_DEG = 11): a depth of four products and sums instead of Horner's
-     * eleven, so the independent draws of a row overlap; a fixed order all the same. */
-    double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+    /* Estrin's scheme (QT_DEG = 7): a depth of three products and sums instead of Horner's
+     * seven, so the independent draws of a row overlap; a fixed order all the same. */
+    double x2 = x * x, x4 = x2 * x2;
     double p01 = coef[c] + coef[c + 1] * x, p23 = coef[c + 2] + coef[c + 3] * x;
     double p45 = coef[c + 4] + coef[c + 5] * x, p67 = coef[c + 6] + coef[c + 7] * x;
-    double p89 = coef[c + 8] + coef[c + 9] * x, pab = coef[c + 10] + coef[c + 11] * x;
-    double p03 = p01 + p23 * x2, p47 = p45 + p67 * x2, p8b = p89 + pab * x2;
-    return (p03 + p47 * x4) + p8b * x8;
+    return (p01 + p23 * x2) + (p45 + p67 * x2) * x4;
 }
 
 #define QT_EVAL(t, s, upper) qt_eval((t)->bits, (t)->base, (t)->coef, s, upper)

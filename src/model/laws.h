@@ -88,7 +88,7 @@ int ds__emp_next(const ds_delay_dist *d, size_t *k, double *v, double *rank);
  * s in [2^-(QT_BINADES + 1), 1/2] (every draw: u in [2^-54, 1 - 2^-53]); QT_KEYS: the most
  * parameters of a cache key; QT_TOL: the relative error bound of a table's value against the
  * exact quantile that tests/test_draws.c checks. */
-#define QT_DEG 11
+#define QT_DEG 7
 #define QT_BINADES 53
 #define QT_KEYS 8
 #define QT_TOL 1e-13
