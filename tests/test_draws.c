@@ -2,8 +2,12 @@
  * test_draws.c - the delay sampler (issue 29): AS 241's normal quantile (src/model/ppnd.h) against
  * an independent oracle, the erfc-based Halley inversion ds__norm_isf (libm's erfc, a different
  * algorithm), over the whole of (0, 1) from 1e-300 to 1 - 2^-53, and at subnormal p against
- * mpmath's values (where erfc loses its digits); the library's own logarithm
- * against libm's; and 10^6 draws of every law along rows (ds__delay_row, what the set-up and the
+ * mpmath's values (where erfc loses its digits); the library's own logarithm and exp
+ * against libm's; the rows of the own exp, of log(1 - u) and of the empirical law's per-row table
+ * bit for bit their scalar functions on every path; the gamma law's interpolated draws
+ * (law_qtab.c) against its exact quantile at 10^5 points per shape (0.5, 1, 4, 30), their rows
+ * bit for bit the one-at-a-time draws; the set-up on 1, 2, 3 threads (Gaussian and gamma); and
+ * 10^6 draws of every law along rows (ds__delay_row, what the set-up and the
  * regenerated stencils call) against the law's cdf (Kolmogorov-Smirnov at level 0.001) and its
  * exact moments (within 5 standard errors), with the rows bit for bit the one-at-a-time sampler on
  * every instruction-set path.
@@ -12,7 +16,8 @@
  * the oracle's error: Halley stops on a step <= 1e-16 (1 + |x|), after which the error is the
  * residual's, |dQ| / phi(x) with |dQ| <= 2 u Q(x) (erfc's and p's roundings), and Q / phi <=
  * min(1.26, 1/|x|): 2.6 u absolute; so |ppnd - oracle| <= 48 u |x| + 1e-16 (1 + |x|) + 3 u. log:
- * 4 u (ppnd.h) + libm's 1 u: 5 u relative.
+ * 4 u (ppnd.h) + libm's 1 u: 5 u relative. exp: 3 u (ppnd.h) + libm's 1 ulp (2 u): 5 u. The
+ * table: QT_TOL (laws.h, 1e-13 relative) plus one ulp, at check_table.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -99,6 +104,139 @@ static void check_log(uint64_t *rs) {
              "worst %.3g of the bound at x = %.17g", worst, at);
 }
 
+/* The own exp against libm's: ppnd.h derives 3 u relative for ds__exp, libm's is within 1 ulp
+ * (2 u relative): 5 u; below 2^-1022 the result is rounded to a subnormal once, so within the
+ * same relative bound plus 2^-1073 (our rounding's half ulp of 2^-1074, libm's one ulp). Exact:
+ * exp(0) = 1, the ends (inf, 0, NaN). */
+static void check_exp(uint64_t *rs) {
+    double worst = 0.0, at = 0.0;
+    for (int k = 0; k < 400000; k++) {
+        /* [-746, 710] uniformly, and [-1, 1] densely */
+        double y = k % 2 ? -746.0 + 1456.0 * tu_uniform(rs) : 2.0 * tu_uniform(rs) - 1.0;
+        double e = exp(y), tol = 5.0 * U * e + 0x1p-1073;
+        double err = isinf(e) ? (isinf(ds__exp(y)) ? 0.0 : 2.0) : fabs(ds__exp(y) - e) / tol;
+        if (err > worst) {
+            worst = err;
+            at = y;
+        }
+    }
+    tu_check(worst <= 1.0, "own exp within 5 u of libm's over [-746, 710]",
+             "worst %.3g of the bound at y = %.17g", worst, at);
+    printf("# exp: worst error %.3f of the bound (at y = %.17g)\n", worst, at);
+    tu_check(ds__exp(0.0) == 1.0 && ds__exp(710.0) == INFINITY && ds__exp(-746.0) == 0.0 &&
+                 isnan(ds__exp(NAN)) && ds__exp(-INFINITY) == 0.0,
+             "own exp: 1 at 0, inf, 0 and NaN at the ends", "not so");
+}
+
+/* The rows of the own exp, of c - b log(1 - u) and of the empirical law's table against their
+ * scalar functions, bit for bit, on every instruction-set path, including the rows' second
+ * passes (|y| > 708: overflow, subnormal results; u below 2^-54, where 1 - u rounds to 1). */
+static void check_rows(uint64_t *rs) {
+    enum { N = 4099 };
+    static double y[N], x[N], u[N];
+    for (size_t k = 0; k < N; k++) {
+        y[k] = k % 7 == 0 ? -760.0 + 1480.0 * tu_uniform(rs) : 6.0 * tu_uniform(rs) - 3.0;
+        u[k] = k % 5 == 0 ? ldexp(tu_uniform(rs), -(int)(k % 70)) : tu_uniform(rs);
+        u[k] = u[k] > 0.0 ? u[k] : 0x1p-60;
+    }
+    int same_exp = 1, same_log = 1;
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__cpu_force_isa(isa))
+            continue;
+        memcpy(x, y, sizeof x);
+        ds__exp_row(x, N, 0.25, 1.5, 0.5);
+        for (size_t k = 0; k < N; k++)
+            same_exp &= !memcmp(&x[k], &(double){0.5 + ds__exp(0.25 + 1.5 * y[k])}, sizeof *x);
+        memcpy(x, u, sizeof x);
+        ds__log1m_row(x, N, 2.0, 0.5);
+        for (size_t k = 0; k < N; k++)
+            same_log &= x[k] == 0.5 - 2.0 * ds__log1m(u[k]);
+    }
+    ds__cpu_force_isa(-1);
+    tu_check(same_exp, "own exp's rows bit for bit the scalar exp on every path", "differ");
+    tu_check(same_log, "log(1 - u)'s rows bit for bit the scalar function on every path", "differ");
+    /* The empirical law's table: ties at the smallest and the largest value, inside, and none. */
+    static const double s1[] = {1.0, 1.0, 1.0, 1.5, 2.0, 2.0, 2.5, 3.0, 3.0};
+    static const double s2[] = {0.5, 0.7, 0.7, 0.7, 0.9, 1.3, 1.3, 2.0};
+    static const double s3[] = {0.0, 4.0};
+    static const double s4[] = {0.2, 0.3, 0.3, 0.3, 0.3};
+    const double *sets[4] = {s1, s2, s3, s4};
+    const size_t lens[4] = {9, 8, 2, 5};
+    int same_emp = 1;
+    ds_delay_dist d = ds_delay_dist_default();
+    d.kind = DS_DELAY_EMPIRICAL;
+    for (int q = 0; q < 4; q++) {
+        d.samples = sets[q];
+        d.nsamples = lens[q];
+        for (size_t k = 0; k < N; k++) /* also exactly at the knots' ranks t = j / 2 */
+            u[k] = k % 3 == 0 ? (double)(k % (2 * lens[q] - 1)) / (2.0 * (double)(lens[q] - 1))
+                              : tu_uniform(rs);
+        for (size_t k = 0; k < N; k++)
+            u[k] = u[k] > 0.0 && u[k] < 1.0 ? u[k] : 0.5;
+        memcpy(x, u, sizeof x);
+        ds__law_empirical.quantile_run(&d, x, N);
+        for (size_t k = 0; k < N; k++)
+            same_emp &= x[k] == ds__law_empirical.quantile(&d, u[k]);
+    }
+    tu_check(same_emp, "empirical law: the run's table bit for bit the per-draw quantile",
+             "differ");
+}
+
+/* A law's interpolated draws (law_qtab.c) against its exact quantile at 10^5 points: a third
+ * log-spaced in u over [2^-54, 1/2], a third the same in 1 - u (the draws' range: u in [2^-54,
+ * 1 - 2^-53]), a third uniform; within QT_TOL (laws.h: the build checks QT_TOL / 4 at the
+ * extrema of every piece, where a Chebyshev interpolant's error peaks) relative to the quantile
+ * less the law's shift, plus one ulp of the quantile (the rounding of shift + scale Q in the draw
+ * and in the exact quantile). Also: the law has a table (it was built and met the bound). */
+static void check_table(const char *name, const ds_delay_dist *d, const double *key, int nkey,
+                        uint64_t *rs) {
+    const ds__law *law = ds__law_of(d->kind);
+    law->draw(d, 0.3); /* builds the table */
+    size_t pieces = ds__qtab_cached_pieces(d->kind, key, nkey);
+    double worst = 0.0, at = 0.0, shift = d->kind == DS_DELAY_GAMMA ? d->shift : 0.0;
+    for (int k = 0; k < 100000; k++) {
+        double v = -54.0 * tu_uniform(rs),
+               u = k % 3 == 0   ? ldexp(1.0, (int)floor(v)) * (1.0 + tu_uniform(rs)) / 2.0
+                   : k % 3 == 1 ? 1.0 - ldexp(1.0, (int)floor(v) - 1) * (1.0 + tu_uniform(rs))
+                                : tu_uniform(rs);
+        if (!(u >= 0x1p-54 && u < 1.0))
+            continue;
+        /* plus one ulp of q: the two roundings of shift + scale Q, the draw's and the exact's */
+        double q = law->quantile(d, u), ulp = nextafter(fabs(q), INFINITY) - fabs(q);
+        double e = fabs(law->draw(d, u) - q) / (QT_TOL * fabs(q - shift) + ulp);
+        if (e > worst) {
+            worst = e;
+            at = u;
+        }
+    }
+    /* The rows on every path against the one-at-a-time draw, bit for bit, at u of every binade
+     * and below the table (u < 2^-54, the exact quantile's). */
+    enum { NR = 2000 };
+    double ur[NR], xr[NR];
+    int same = 1;
+    for (int k = 0; k < NR; k++)
+        ur[k] = k % 4 == 0   ? ldexp(0.5 + 0.5 * tu_uniform(rs), -(k % 80) - 1)
+                : k % 4 == 1 ? 1.0 - ldexp(0.5 + 0.5 * tu_uniform(rs), -(k % 52) - 1)
+                             : tu_uniform(rs);
+    for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+        if (!ds__cpu_force_isa(isa))
+            continue;
+        memcpy(xr, ur, sizeof xr);
+        law->quantile_run(d, xr, NR);
+        for (int k = 0; k < NR; k++)
+            same &= !memcmp(&xr[k], &(double){law->draw(d, ur[k])}, sizeof *xr);
+    }
+    ds__cpu_force_isa(-1);
+    char what[200];
+    snprintf(what, sizeof what, "%s: table rows bit for bit the draws on every path", name);
+    tu_check(same, what, "differ");
+    snprintf(what, sizeof what, "%s: interpolated draws within 1e-13 of the exact quantile", name);
+    tu_check(worst <= 1.0 && pieces > 0, what, "worst %.3g of the bound at u = %.17g, %zu pieces",
+             worst, at, pieces);
+    printf("# %s: table of %zu pieces, worst error %.3f of the bound (at u = %.3g)\n", name, pieces,
+           worst, at);
+}
+
 /* The draws are by inversion, so the KS statistic against an exact cdf is the uniforms' own (the
  * same for every law, up to the quantile's and the cdf's rounding): the test checks that the
  * uniforms are uniform and that cdf(quantile(u)) = u over the whole sample, law by law. */
@@ -107,8 +245,8 @@ static int cmp_double(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-/* 10^6 draws per law; 10^5 for gamma and the mixture, whose exact quantiles are Newton iterations
- * (0.6 and 7 us a draw, bench_draws), unless DS_DRAWS_FULL is set (then 10^6 for them too). */
+/* 10^6 draws per law; 10^5 for the mixture, whose draw is a Newton iteration (7 us, bench_draws),
+ * unless DS_DRAWS_FULL is set (then 10^6 for it too). */
 #define ND 1000000
 
 /* KS statistic of sorted x against d's cdf (continuous laws). */
@@ -170,11 +308,16 @@ static void check_law(const char *name, const ds_delay_dist *d, double *x, size_
  * one-at-a-time sampler in the set-up's order: rows j, links i != j in increasing i) and the same
  * state after 32 steps, bit for bit. */
 static void check_setup_threads(void) {
-    for (int asym = 0; asym < 2; asym++)
+    for (int c = 0; c < 3; c++) /* 2: symmetric gamma draws (a table the threads share) */
         for (int regen = 0; regen < 2; regen++) {
+            int asym = c == 1;
             ds_params p = ds_params_default();
             p.n = 300;
             p.delay.sigma = 0.3;
+            if (c == 2) {
+                p.delay.kind = DS_DELAY_GAMMA;
+                p.delay.shape = 4.5 + regen; /* a table the first thread to draw builds */
+            }
             p.asymmetric_draws = asym;
             p.history = DS_HISTORY_LINEAR;
             p.stencils = regen ? DS_STENCILS_REGENERATE : DS_STENCILS_STORED;
@@ -211,8 +354,9 @@ static void check_setup_threads(void) {
             double links = asym ? 300.0 * 299.0 : 0.5 * 300.0 * 299.0;
             char what[160];
             snprintf(what, sizeof what,
-                     "set-up on 1, 2, 3 threads (%s draws, %s stencils): same bits, mean delay",
-                     asym ? "directed" : "symmetric", regen ? "regenerated" : "stored");
+                     "set-up on 1, 2, 3 threads (%s %s draws, %s stencils): same bits, mean delay",
+                     asym ? "directed" : "symmetric", c == 2 ? "gamma" : "Gaussian",
+                     regen ? "regenerated" : "stored");
             tu_check(same && mean0 == sum / links, what, "same %d, mean %.17g vs %.17g", same,
                      mean0, sum / links);
         }
@@ -225,6 +369,18 @@ int main(void) {
     uint64_t rs = tu_seed();
     check_ppnd(&rs);
     check_log(&rs);
+    check_exp(&rs);
+    check_rows(&rs);
+    const double shapes[4] = {0.5, 1.0, 4.0, 30.0};
+    for (int q = 0; q < 4; q++) {
+        ds_delay_dist g = ds_delay_dist_default();
+        g.kind = DS_DELAY_GAMMA;
+        g.shape = shapes[q];
+        g.shift = q == 2 ? 0.0 : 0.25;
+        char name[64];
+        snprintf(name, sizeof name, "gamma shape %g", shapes[q]);
+        check_table(name, &g, &g.shape, 1, &rs);
+    }
     check_setup_threads();
     double *x = malloc(ND * sizeof *x);
     if (!tu_check(x != NULL, "allocation", "no memory"))
@@ -247,7 +403,7 @@ int main(void) {
     d.kind = DS_DELAY_UNIFORM;
     check_law("uniform [1, 3]", &d, x, ND);
     d.kind = DS_DELAY_GAMMA;
-    check_law("gamma shape 4, scale 0.5", &d, x, slow);
+    check_law("gamma shape 4, scale 0.5", &d, x, ND);
     d.kind = DS_DELAY_LOGNORMAL;
     check_law("lognormal log 2, 0.25", &d, x, ND);
     d.kind = DS_DELAY_EXPONENTIAL;

@@ -3,9 +3,9 @@
  * throughout), entries of the law table (law_registry.c).
  *
  * Quantiles are formed from the nearer tail: the log-normal's through the normal quantile of u or
- * of 1 - u (exact for u > 1/2), the exponential's through log(1 - u) formed as Kahan's log1p with
- * the library's own logarithm (ppnd.h: no libm, so the rows vectorise), the uniform's from the
- * nearer end, so inversion sampling stays exact in both tails.
+ * of 1 - u (exact for u > 1/2) and the library's own exp (ppnd.h), the exponential's through log(1
+ * - u) formed as Kahan's log1p with the library's own logarithm (ppnd.h: no libm, so the rows
+ * vectorise), the uniform's from the nearer end, so inversion sampling stays exact in both tails.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -13,7 +13,6 @@
 #include "ppnd.h"
 
 #include <math.h>
-#include <string.h>
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
@@ -100,8 +99,8 @@ static double uni_bound(const ds_delay_dist *d, double draws) {
     return d->hi;
 }
 
-const ds__law ds__law_uniform = {uni_pdf,   uni_cdf,  uni_quantile, uni_mean,        uni_variance,
-                                 uni_check, uni_cell, uni_bound,    uni_quantile_run};
+const ds__law ds__law_uniform = {uni_pdf,   uni_cdf,  uni_quantile, uni_mean,         uni_variance,
+                                 uni_check, uni_cell, uni_bound,    uni_quantile_run, NULL};
 
 /* ---------------------------------------------------------------- log-normal */
 
@@ -122,14 +121,14 @@ static double ln_cdf(const ds_delay_dist *d, double t) {
 }
 
 static double ln_quantile(const ds_delay_dist *d, double u) {
-    return d->shift + exp(d->m + d->s * ds__ppnd(u));
+    return d->shift + ds__exp(d->m + d->s * ds__ppnd(u));
 }
 
-/* ln_quantile along a run: the same operations per element (ppnd_row.c: a + u b = 0 + u 1 = u). */
+/* ln_quantile along a run: the same operations per element (ppnd_row.c: a + u b = 0 + u 1 = u,
+ * then the own exp's row). */
 static void ln_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
     ds__ppnd_row(x, n, 0.0, 1.0, 1.0);
-    for (size_t k = 0; k < n; k++)
-        x[k] = d->shift + exp(d->m + d->s * x[k]);
+    ds__exp_row(x, n, d->m, d->s, d->shift);
 }
 
 static double ln_mean(const ds_delay_dist *d) {
@@ -178,8 +177,8 @@ static double ln_bound(const ds_delay_dist *d, double draws) {
     return ds__law_tail_bound(&ds__law_lognormal, d, draws);
 }
 
-const ds__law ds__law_lognormal = {ln_pdf,   ln_cdf,  ln_quantile, ln_mean,        ln_variance,
-                                   ln_check, ln_cell, ln_bound,    ln_quantile_run};
+const ds__law ds__law_lognormal = {ln_pdf,   ln_cdf,  ln_quantile, ln_mean,         ln_variance,
+                                   ln_check, ln_cell, ln_bound,    ln_quantile_run, NULL};
 
 /* ---------------------------------------------------------------- shifted exponential */
 
@@ -198,21 +197,10 @@ static double ex_quantile(const ds_delay_dist *d, double u) {
     return d->shift - d->mean * ds__log1m(u);
 }
 
-/* ex_quantile along a run, in chunks: ds__log1m's main branch for every element (no branch: it
- * vectorises), then the u <= 2^-54 (1 - u rounds to 1) again; the same operations per element. */
+/* ex_quantile along a run: the same operations per element (ppnd_row.c, vectorised on every
+ * instruction-set path). */
 static void ex_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
-    const double shift = d->shift, mean = d->mean;
-    double u[256];
-    for (size_t k0 = 0; k0 < n; k0 += 256) {
-        size_t m = n - k0 < 256 ? n - k0 : 256;
-        double *y = x + k0;
-        memcpy(u, y, m * sizeof *u);
-        for (size_t k = 0; k < m; k++)
-            y[k] = shift - mean * ds__log1m_main(u[k]);
-        for (size_t k = 0; k < m; k++)
-            if (1.0 - u[k] == 1.0)
-                y[k] = shift - mean * ds__log1m(u[k]);
-    }
+    ds__log1m_row(x, n, d->mean, d->shift);
 }
 
 static double ex_mean(const ds_delay_dist *d) {
@@ -266,5 +254,5 @@ static double ex_bound(const ds_delay_dist *d, double draws) {
     return ds__law_tail_bound(&ds__law_exponential, d, draws);
 }
 
-const ds__law ds__law_exponential = {ex_pdf,   ex_cdf,  ex_quantile, ex_mean,        ex_variance,
-                                     ex_check, ex_cell, ex_bound,    ex_quantile_run};
+const ds__law ds__law_exponential = {ex_pdf,   ex_cdf,  ex_quantile, ex_mean,         ex_variance,
+                                     ex_check, ex_cell, ex_bound,    ex_quantile_run, NULL};
