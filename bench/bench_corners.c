@@ -3,14 +3,17 @@
  *   asym:  ns per pair-step of the long-pair kernel with asymmetric delays (two stencils per
  *          pair) on every instruction-set path, against symmetric delays; the portable path is
  *          what asymmetric delays ran on before;
- *   short: ns per pair-step of the short pairs' per-step sum (tiles on each path, and the list it
- *          replaced) for delays of 5 steps, 4 to 7 steps and below one step, against the long
- *          kernel (delays 2 +- 0.5);
+ *   short: ns per pair-step of the short pairs' per-step sum (tiles on each path: pairs.c's, or
+ *          the window tiles of short_tiles.c where delay steps differ within a block of receivers;
+ *          and the list they replaced) for delays of 5 steps, 4 to 7 steps and below one step,
+ *          against the long kernel (delays 2 +- 0.5); a path without window tiles (the portable
+ *          one) runs the list;
  *   fixed: ns per step of the fixed-delay O(N) sum against the pair sum of the same delays;
  *   and the bytes of the stencils, the short list and the tiles.
  * A pair-step is one unordered pair in one evaluation of the delayed sum (both directions).
- * Each figure is the best of 3 timings. A benchmark, not a test: it asserts nothing. Usage:
- * bench_corners [N ...] (default 50 150 1000).
+ * Each figure is the best of 3 timings (the kernels': of 24 shorter ones). A benchmark, not a test:
+ * it asserts nothing. Usage: bench_corners [--short] [N ...] (default 50 150 1000; --short: the
+ * short rows alone).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -72,16 +75,18 @@ static double *make_hist(const ds__pairs *pp) {
 
 static double sink;
 
-/* Each figure is the best of this many timings: the shared machine's other load only slows. */
-enum { TRIES = 3 };
+/* Each figure is the best of this many timings: the shared machine's other load only slows.
+ * The long and short kernels' are the best of TRIES * SLICES timings of 1 / SLICES the work each
+ * (a few ms: more of them run between two preemptions on a loaded machine). */
+enum { TRIES = 3, SLICES = 8 };
 
 /* ns per pair-step of the long kernel (one block per B steps) on path isa. */
 static double time_long(ds__pairs *pp, const double *hist, int isa) {
     if (!ds__cpu_force_isa(isa))
         return 0.0;
     double pairs = (double)pp->npairs, best = INFINITY;
-    size_t reps = (size_t)(1e8 / pairs / DS__BLOCK) + 1;
-    for (int k = 0; k < TRIES; k++) {
+    size_t reps = (size_t)(1e8 / SLICES / pairs / DS__BLOCK) + 1;
+    for (int k = 0; k < TRIES * SLICES; k++) {
         double t0 = now();
         for (size_t r = 0; r < reps; r++) {
             ds__pairs_long(pp, hist, (DS__BLOCK * r) % pp->L, 1);
@@ -98,9 +103,9 @@ static double time_short(ds__pairs *pp, const double *hist, int isa, double *out
     if (isa >= 0 && !ds__cpu_force_isa(isa))
         return 0.0;
     double pairs = (double)pp->npairs, best = INFINITY;
-    size_t reps = (size_t)(2e7 / pairs) + 1;
+    size_t reps = (size_t)(2e7 / SLICES / pairs) + 1;
     memset(out, 0, 2 * pp->n * sizeof *out);
-    for (int k = 0; k < TRIES; k++) {
+    for (int k = 0; k < TRIES * SLICES; k++) {
         double t0 = now();
         for (size_t r = 0; r < reps; r++) {
             if (isa < 0)
@@ -131,6 +136,12 @@ static void asym_row(size_t n) {
     ds__pairs_release(&asym);
 }
 
+static const char *kind_of(const ds__pairs *pp) {
+    return pp->tile_start ? "tiles" : ds__wtiles_count(pp) ? "window" : "list";
+}
+
+/* The short sum on every path (tiles, window tiles where the delay steps differ within blocks,
+ * or the list: as built for the dispatched path) against the list and the long kernel. */
 static void short_row(size_t n, int kind) {
     static const char *names[] = {"", "5 steps", "4-7 steps", "< 1 step"};
     law ll = {0, n}, lsh = {kind, n};
@@ -143,9 +154,9 @@ static void short_row(size_t n, int kind) {
     printf("short %6zu  %-9s  %8.3f  %8.3f", n, names[kind], lng, list);
     for (int isa = 0; isa < DS__ISA_COUNT; isa++)
         printf("  %8.3f", time_short(&sp, hs, isa, out));
+    const size_t nt = sp.ntiles ? sp.ntiles : ds__wtiles_count(&sp);
     printf("  %7.2fx  %6.2fx  %5.2f  %s\n", best > 0 ? list / best : 0.0,
-           lng > 0 ? best / lng : 0.0, sp.ntiles ? (double)sp.nshort / (double)sp.ntiles : 0.0,
-           sp.tile_start ? "tiles" : "list");
+           lng > 0 ? best / lng : 0.0, nt ? (double)sp.nshort / (double)nt : 0.0, kind_of(&sp));
     free(hl);
     free(hs);
     free(out);
@@ -181,6 +192,11 @@ static void fixed_row(size_t n) {
     ds__pairs_release(&pp);
 }
 
+/* The tiles' bytes: 205 per tile of pairs.c, 85 per window tile (short_tiles.c). */
+static double tile_bytes(const ds__pairs *pp) {
+    return (double)pp->ntiles * 205.0 + (double)ds__wtiles_count(pp) * 85.0;
+}
+
 static void memory_row(size_t n) {
     law ll = {0, n}, ls = {1, n}, lz = {3, n};
     ds__pairs a, b, c;
@@ -189,8 +205,8 @@ static void memory_row(size_t n) {
     ds__pairs_init(&c, n, DT, 1, tau_fn, &lz, NULL);
     double mb = 1.0 / (1024.0 * 1024.0);
     printf("mem   %6zu  %10.2f  %10.2f  %10.2f  %10.2f  %10.2f\n", n, (double)a.npairs * 16.0 * mb,
-           (double)b.nshort * 36.0 * mb, (double)b.ntiles * 205.0 * mb,
-           (double)c.nshort * 36.0 * mb, (double)c.ntiles * 205.0 * mb);
+           (double)b.nshort * 36.0 * mb, tile_bytes(&b) * mb, (double)c.nshort * 36.0 * mb,
+           tile_bytes(&c) * mb);
     ds__pairs_release(&a);
     ds__pairs_release(&b);
     ds__pairs_release(&c);
@@ -198,19 +214,22 @@ static void memory_row(size_t n) {
 
 int main(int argc, char **argv) {
     size_t ns[16] = {50, 150, 1000}, nn = 3;
-    if (argc > 1)
-        for (nn = 0; nn < 16 && (int)nn + 1 < argc; nn++)
-            ns[nn] = (size_t)strtoul(argv[nn + 1], NULL, 10);
+    const int only_short = argc > 1 && strcmp(argv[1], "--short") == 0, a0 = 1 + only_short;
+    if (argc > a0)
+        for (nn = 0; nn < 16 && (int)nn + a0 < argc; nn++)
+            ns[nn] = (size_t)strtoul(argv[nn + a0], NULL, 10);
     printf("# dispatched path: %s, 1 thread, dt = %g; ns/ps = ns per pair-step\n",
            ds__cpu_isa_name(ds__cpu_isa()), DT);
     printf("#     N  sym ns/ps  asym: portable      AVX2   AVX-512  portable/best\n");
-    for (size_t q = 0; q < nn; q++)
+    for (size_t q = 0; q < nn && !only_short; q++)
         asym_row(ns[q]);
     printf("#     N  delays     long ns/ps  list ns/ps  tiles: portable      AVX2   AVX-512"
-           "  list/best  best/long  entries/tile\n");
+           "  list/best  best/long  entries/tile  kind\n");
     for (size_t q = 0; q < nn; q++)
         for (int kind = 1; kind <= 3; kind++)
             short_row(ns[q], kind);
+    if (only_short)
+        return 0;
     printf("#     N  fixed ns/step  pairsum ns/step  fixed ns/ps  pairsum ns/ps  pairsum/fixed\n");
     for (size_t q = 0; q < nn; q++)
         fixed_row(ns[q]);

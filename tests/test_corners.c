@@ -5,7 +5,8 @@
  *   - asymmetric delays (the SIMD time-block kernel with a second stencil per pair): bit for bit
  *     equal to the portable path on every path, and within the summation bound of the reference;
  *   - short delays (m = floor(tau/dt) < B, including below one step): the short kernel of every
- *     path bit for bit equal to the per-step list (ds__pairs_short_list, the earlier code);
+ *     path bit for bit equal to the per-step list (ds__pairs_short_list, the earlier code), the
+ *     tiles' and the window tiles' (delay steps that differ within a block: every ring head);
  *   - one fixed delay for every pair (the O(N) path of pairs_fixed.c): within the derived
  *     rounding bound gamma_{4n+6} A of the reference (A = sum over all agents and nodes of |w h|),
  *     and bit-identical across paths and thread counts.
@@ -245,7 +246,7 @@ static double gen_short(double u, double v) {
 
 /* The short kernel of every path (tiles where they were built) against the list, bit for bit,
  * from a starting sum with signed zeros and mixed values (the long sums a step adds to). */
-static void short_bits(setup *su, const char *what) {
+static void short_bits_at(setup *su, const char *what, uint64_t k0, size_t steps) {
     const size_t n = su->pp.n, L = su->pp.L;
     double *base = malloc(2 * n * sizeof *base), *list = malloc(2 * n * sizeof *list);
     double *fast = malloc(2 * n * sizeof *fast);
@@ -253,8 +254,8 @@ static void short_bits(setup *su, const char *what) {
         base[q] = q % 3 == 0 ? -0.0 : q % 3 == 1 ? 0.0 : sin((double)q);
     char name[200];
     int same = 1;
-    for (size_t t = 0; t < B; t++) {
-        size_t head = (size_t)((su->k + t) % L);
+    for (size_t t = 0; t < steps; t++) {
+        size_t head = (size_t)((k0 + t) % L);
         memcpy(list, base, 2 * n * sizeof *base);
         ds__pairs_short_list(&su->pp, su->hist, head, list, 1);
         for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
@@ -273,20 +274,27 @@ static void short_bits(setup *su, const char *what) {
         ds__cpu_force_isa(-1);
     }
     snprintf(name, sizeof name, "%s n=%zu: short kernel (%s) = the list, bit for bit", what, n,
-             su->pp.tile_start ? "tiles" : "list");
+             su->pp.tile_start           ? "tiles"
+             : ds__wtiles_count(&su->pp) ? "window tiles"
+                                         : "list");
     tu_check(same, name, "see above");
     free(base);
     free(list);
     free(fast);
 }
 
+/* Every step of su's block (B steps from su->k). */
+static void short_bits(setup *su, const char *what) {
+    short_bits_at(su, what, su->k, B);
+}
+
 static void short_cases(uint64_t *rng) {
     static const struct {
         const char *what;
         double (*gen)(double, double);
-        int tiled; /* tiles expected from n = 8 on */
+        int tiled; /* from n = 8 on: 1 tiles expected, 2 window tiles (on a SIMD path) */
     } kinds[] = {{"5-step delays", gen_five, 1},
-                 {"4 to 7-step delays", gen_near_five, 0},
+                 {"4 to 7-step delays", gen_near_five, 2},
                  {"delays below one step", gen_substep, 1},
                  {"delays below B steps", gen_short, 0}};
     static const size_t more[] = {300}; /* 89,700 short entries: the threaded branch */
@@ -300,8 +308,10 @@ static void short_cases(uint64_t *rng) {
                 char what[96];
                 snprintf(what, sizeof what, "%s, %s", kinds[c].what,
                          sym ? "symmetric" : "asymmetric");
-                if (kinds[c].tiled && n >= 8)
+                if (kinds[c].tiled == 1 && n >= 8)
                     tu_check(su.pp.tile_start != NULL, what, "n=%zu: no tiles", n);
+                if (kinds[c].tiled == 2 && n >= 8 && ds__cpu_isa() != DS__ISA_SCALAR)
+                    tu_check(ds__wtiles_count(&su.pp) > 0, what, "n=%zu: no window tiles", n);
                 if (!su.pp.fixed) /* n = 2, symmetric: one pair, one delay (fixed_cases) */
                     short_bits(&su, what);
                 if (n < 200 && su.pp.fixed)
@@ -337,11 +347,74 @@ static void partial_block(uint64_t *rng) {
     unmake(&su);
 }
 
+/* Window tiles (short_tiles.c) whose lanes read the source's ring at different offsets: the
+ * pair (i, j) has m = m0 + (i + j) % 6 (every lane of a block a different step but for repeats),
+ * and where (i + j) % 27 == 4 a lane far from the window of the others (m = 12 for m0 = 0, 0 for
+ * m0 = 10), so that some (block, source) groups split into two tiles (their count exceeds the
+ * groups'). m0 = 0 puts the window at the end of the ring (m = 0 reads the last slot at head
+ * L - 1), m0 = 10 reaches m = 15 (the window's first double at 2 (L - 17)).
+ * Every head of the ring, every path, bit for bit against the list; then against the reference
+ * within the bound. A lane given another lane's offset, or a window one slot off, changes bits. */
+static double g_m0;
+static double tau_window(const void *ctx, size_t i, size_t j) {
+    (void)ctx;
+    double m = (i + j) % 27 == 4 ? (g_m0 == 0 ? 12.0 : 0.0) : g_m0 + (double)((i + j) % 6);
+    return DT * (m + 0.05 + 0.9 * (double)(((i + j) * 7 + i * j * 13) % 17) / 17.0);
+}
+
+/* (block of 8 receivers, source) groups with at least one short entry, from the list. */
+static size_t groups(const ds__pairs *pp) {
+    size_t g = 0;
+    unsigned char *seen = calloc(pp->n, 1);
+    for (size_t q = 0; q < pp->npad / 8; q++) {
+        memset(seen, 0, pp->n);
+        for (size_t r = 8 * q; r < 8 * q + 8 && r < pp->n; r++)
+            for (size_t e = pp->short_start[r]; e < pp->short_start[r + 1]; e++)
+                g += !seen[pp->short_src[e]]++;
+    }
+    free(seen);
+    return g;
+}
+
+static void window_cases(uint64_t *rng) {
+    static const size_t ns[] = {8, 29, 300};
+    for (int m0 = 0; m0 <= 10; m0 += 10)
+        for (size_t z = 0; z < sizeof ns / sizeof ns[0]; z++)
+            for (int sym = 0; sym < 2; sym++) {
+                const size_t n = ns[z];
+                setup su;
+                g_m0 = m0;
+                su.tau = calloc(n * n, sizeof *su.tau);
+                for (size_t i = 0; i < n; i++)
+                    for (size_t j = 0; j < n; j++)
+                        if (i != j)
+                            su.tau[i * n + j] =
+                                sym ? tau_window(NULL, i, j)
+                                    : DT * 0.5 * (double)(i < j) + tau_window(NULL, i, j);
+                char what[96];
+                snprintf(what, sizeof what, "window tiles, m0 = %d, %s", m0,
+                         sym ? "symmetric" : "asymmetric");
+                if (!tu_check(make_from(&su, n, sym, rng), what, "init failed"))
+                    return;
+                if (ds__cpu_isa() != DS__ISA_SCALAR) {
+                    tu_check(su.pp.tile_start == NULL && ds__wtiles_count(&su.pp) > 0, what,
+                             "n=%zu: not window tiles", n);
+                    tu_check(ds__wtiles_count(&su.pp) > groups(&su.pp), what,
+                             "n=%zu: no group split into two tiles", n);
+                }
+                short_bits_at(&su, what, 0, su.pp.L);
+                if (n < 200)
+                    all_paths(&su, what, 6.0, 0.0, 0);
+                unmake(&su);
+            }
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
     fixed_cases(&rng);
     asymmetric_cases(&rng);
     short_cases(&rng);
     partial_block(&rng);
+    window_cases(&rng);
     return tu_finish();
 }

@@ -177,6 +177,9 @@ typedef struct {
     int64_t *tile_off; /* doubled ring offset 2 (L - 2 - m), as short_off */
     uint8_t *tile_mask;
     double *tile_w;
+    /* Window tiles (short_tiles.c): the short pairs again when the receivers of a block differ in
+     * delay step and the tiles above would not pay; NULL otherwise. */
+    struct ds__wtiles *wtiles;
     /* Every pair has the same delay, symmetric: s[q] == fixed_s for all q. The sums then take the
      * O(N) path of pairs_fixed.c (equal up to rounding, not bit for bit). Set by ds__pairs_init;
      * whoever changes a stencil afterwards (switching, modulation) clears it. */
@@ -307,6 +310,15 @@ void ds__tiles_avx512(const ds__pairs *pp, const double *hh, size_t q0, size_t q
  * starting there (its first step) plus the short terms, the same bits as the stepping sum. */
 void ds__pairsum(ds__pairs *pp, const double *hist, size_t head, double *out, int threads);
 
+/* Window tiles (short_tiles.c): built by ds__pairs_init when the tiles above are not (stored
+ * stencils, at least 4 entries per tile; DS_ERR_NOMEM, else DS_OK with or without tiles); freed
+ * (pp->wtiles NULL) by ds__wtiles_free; ds__wtiles_count gives their number (0: none). The per-step
+ * sum through them, hh = hist + 2 head: 1 when done (the list's bits), 0 when the list must serve
+ * (no window tiles, or the portable path). */
+ds_status ds__wtiles_build(ds__pairs *pp);
+void ds__wtiles_free(ds__pairs *pp);
+size_t ds__wtiles_count(const ds__pairs *pp);
+int ds__wtiles_short(const ds__pairs *pp, const double *hh, double *out, int threads);
 /* The fixed-delay path (pp->fixed, pairs_fixed.c), called by ds__pairs_long and ds__pairs_short:
  * the block of the long common delay, or zeros when it is short; the short common delay's terms
  * added to out at the index in slot head (nothing when it is long). Serial, O(N B) per block. */

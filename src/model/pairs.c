@@ -126,14 +126,14 @@ static size_t tile_pass(ds__pairs *pp, int fill) {
 /* Tiles only where they pay: at least 4 entries per tile on average. A tile costs about as much
  * as 8 entries' work whatever its occupancy, and the list's cost per entry is near 4 of a full
  * tile's (bench_corners: 2.6 entries per tile, delays of 4 to 7 steps, ran 0.8 - 1.2x the list's
- * speed; 7 - 8 per tile, 3 - 4.6x). Sparse short pairs, or receivers of one block with different
- * delay steps, stay on the list. */
+ * speed; 7 - 8 per tile, 3 - 4.6x). Sparse short pairs stay on the list; receivers of one block
+ * with different delay steps go to the window tiles where those pay. */
 static ds_status build_tiles(ds__pairs *pp) {
     if (pp->fixed || !pp->nshort)
         return DS_OK;
     size_t nt = tile_pass(pp, 0);
-    if (4 * nt > pp->nshort)
-        return DS_OK;
+    if (4 * nt > pp->nshort) /* delay steps that differ within blocks: short_tiles.c */
+        return ds__cpu_isa() == DS__ISA_SCALAR ? DS_OK : ds__wtiles_build(pp);
     pp->tile_start = malloc((pp->npad / 8 + 1) * sizeof *pp->tile_start);
     pp->tile_src = malloc(nt * sizeof *pp->tile_src);
     pp->tile_off = malloc(nt * sizeof *pp->tile_off);
@@ -485,7 +485,8 @@ void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, doubl
         return;
     }
     if (!pp->tile_start) {
-        ds__pairs_short_list(pp, hist, head, out, threads);
+        if (!ds__wtiles_short(pp, hist + 2 * head, out, threads))
+            ds__pairs_short_list(pp, hist, head, out, threads);
         return;
     }
     tiles_fn *tiles = tiles_for(ds__cpu_isa());

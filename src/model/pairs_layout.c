@@ -85,6 +85,7 @@ void ds__pairs_stencils_change(ds__pairs *pp) {
     pp->tile_mask = NULL;
     pp->tile_w = NULL;
     pp->ntiles = 0;
+    ds__wtiles_free(pp);
 }
 
 void ds__pairs_free_arrays(ds__pairs *pp) {
