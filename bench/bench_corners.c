@@ -11,9 +11,9 @@
  *   fixed: ns per step of the fixed-delay O(N) sum against the pair sum of the same delays;
  *   and the bytes of the stencils, the short list and the tiles.
  * A pair-step is one unordered pair in one evaluation of the delayed sum (both directions).
- * Each figure is the best of 3 timings (the kernels': of 24 shorter ones). A benchmark, not a test:
- * it asserts nothing. Usage: bench_corners [--short] [N ...] (default 50 150 1000; --short: the
- * short rows alone).
+ * Each figure is the best of 3 timings (the kernels': of 24 or 96 shorter ones). A benchmark, not a
+ * test: it asserts nothing. Usage: bench_corners [--short] [N ...] (default 50 150 1000; --short:
+ * the short rows alone).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -76,8 +76,9 @@ static double *make_hist(const ds__pairs *pp) {
 static double sink;
 
 /* Each figure is the best of this many timings: the shared machine's other load only slows.
- * The long and short kernels' are the best of TRIES * SLICES timings of 1 / SLICES the work each
- * (a few ms: more of them run between two preemptions on a loaded machine). */
+ * The short kernel's are the best of TRIES * SLICES timings of 1 / SLICES the work each, the long
+ * kernel's of 4 TRIES SLICES timings of a quarter of that (each about 2 ms at N = 50: more of them
+ * run between two preemptions on a loaded machine, and both kernels' slices last about as long). */
 enum { TRIES = 3, SLICES = 8 };
 
 /* ns per pair-step of the long kernel (one block per B steps) on path isa. */
@@ -85,8 +86,9 @@ static double time_long(ds__pairs *pp, const double *hist, int isa) {
     if (!ds__cpu_force_isa(isa))
         return 0.0;
     double pairs = (double)pp->npairs, best = INFINITY;
-    size_t reps = (size_t)(1e8 / SLICES / pairs / DS__BLOCK) + 1;
-    for (int k = 0; k < TRIES * SLICES; k++) {
+    size_t reps =
+        (size_t)(1e8 / (4 * SLICES) / pairs / DS__BLOCK) + 1; /* as short as the short's */
+    for (int k = 0; k < 4 * TRIES * SLICES; k++) {
         double t0 = now();
         for (size_t r = 0; r < reps; r++) {
             ds__pairs_long(pp, hist, (DS__BLOCK * r) % pp->L, 1);
