@@ -292,7 +292,7 @@ static void short_cases(uint64_t *rng) {
     static const struct {
         const char *what;
         double (*gen)(double, double);
-        int tiled; /* from n = 8 on: 1 tiles expected, 2 window tiles (on a SIMD path) */
+        int tiled; /* from n = 8 on: 1 tiles of either kind expected, 2 window tiles (SIMD) */
     } kinds[] = {{"5-step delays", gen_five, 1},
                  {"4 to 7-step delays", gen_near_five, 2},
                  {"delays below one step", gen_substep, 1},
@@ -308,8 +308,9 @@ static void short_cases(uint64_t *rng) {
                 char what[96];
                 snprintf(what, sizeof what, "%s, %s", kinds[c].what,
                          sym ? "symmetric" : "asymmetric");
-                if (kinds[c].tiled == 1 && n >= 8)
-                    tu_check(su.pp.tile_start != NULL, what, "n=%zu: no tiles", n);
+                if (kinds[c].tiled == 1 && n >= 8) /* window tiles on AVX-512F from 1 MiB */
+                    tu_check(su.pp.tile_start != NULL || ds__wtiles_count(&su.pp) > 0, what,
+                             "n=%zu: no tiles", n);
                 if (kinds[c].tiled == 2 && n >= 8 && ds__cpu_isa() != DS__ISA_SCALAR)
                     tu_check(ds__wtiles_count(&su.pp) > 0, what, "n=%zu: no window tiles", n);
                 if (!su.pp.fixed) /* n = 2, symmetric: one pair, one delay (fixed_cases) */

@@ -132,8 +132,20 @@ static ds_status build_tiles(ds__pairs *pp) {
     if (pp->fixed || !pp->nshort)
         return DS_OK;
     size_t nt = tile_pass(pp, 0);
-    if (4 * nt > pp->nshort) /* delay steps that differ within blocks: short_tiles.c */
-        return ds__cpu_isa() == DS__ISA_SCALAR ? DS_OK : ds__wtiles_build(pp);
+    /* Window tiles (short_tiles.c) where these do not pay (delay steps that differ within
+     * blocks), and on AVX-512F also where these would not fit a cache of 1 MiB: at 85 bytes per
+     * tile against 205 they ran faster out of cache (bench_corners, N = 1000: 0.75 against 1.0 -
+     * 1.2 ns per pair-step), a little slower in it (N = 50, 150: 0.66 - 0.76 against 0.62 - 0.71).
+     */
+    const int isa = ds__cpu_isa();
+    if (isa != DS__ISA_SCALAR &&
+        (4 * nt > pp->nshort || (isa == DS__ISA_AVX512 && 205 * nt > ((size_t)1 << 20)))) {
+        ds_status st = ds__wtiles_build(pp);
+        if (st != DS_OK || pp->wtiles)
+            return st;
+    }
+    if (4 * nt > pp->nshort)
+        return DS_OK;
     pp->tile_start = malloc((pp->npad / 8 + 1) * sizeof *pp->tile_start);
     pp->tile_src = malloc(nt * sizeof *pp->tile_src);
     pp->tile_off = malloc(nt * sizeof *pp->tile_off);
