@@ -134,9 +134,9 @@ static ds_status build_tiles(ds__pairs *pp) {
     size_t nt = tile_pass(pp, 0);
     /* Window tiles (short_tiles.c) where these do not pay (delay steps that differ within
      * blocks), and on AVX-512F also where these would not fit a cache of 1 MiB: at 85 bytes per
-     * tile against 205 they ran faster out of cache (bench_corners, N = 1000: 0.75 against 1.0 -
-     * 1.2 ns per pair-step), a little slower in it (N = 50, 150: 0.66 - 0.76 against 0.62 - 0.71).
-     */
+     * tile against 205 they ran faster out of cache (bench_corners, N = 1000: 0.70 - 0.75 against
+     * 1.0 - 1.9 ns per pair-step), a little slower in it (N = 50, 150: 0.68 - 0.76 against 0.61 -
+     * 0.70; docs/benchmarks.md "Slow corners"). */
     const int isa = ds__cpu_isa();
     if (isa != DS__ISA_SCALAR &&
         (4 * nt > pp->nshort || (isa == DS__ISA_AVX512 && 205 * nt > ((size_t)1 << 20)))) {
