@@ -5,7 +5,8 @@
  * The tiles of pairs.c hold the lanes of one (source, ring offset); when the receivers of a block
  * hear a source through different delay steps m (delays of 4 to 7 steps: about 2.6 lanes per
  * such tile), those tiles are too sparse to pay and the list served. A window tile holds the
- * lanes of one source whose m lie within 5 of each other: the source's ring is read as one
+ * lanes of one source whose m lie within 5 of each other (pairs.c builds them there, and on
+ * AVX-512F also where its one-step tiles would exceed 1 MiB): the source's ring is read as one
  * window of 16 doubles (8 slots of x, y) at the tile's doubled offset `base`, and lane l takes
  * its six values (x, y at nodes -2, -1, 0) at window positions idx_l + 0 .. 5, idx_l = 2 (L - 2 -
  * m_l) - base (even, 0 .. 10). AVX-512F picks them with `permutex2var` from two zmm registers;
