@@ -118,12 +118,24 @@ static size_t tile_pass(ds__pairs *pp, int fill) {
 /* Tiles only where they pay: at least 4 entries per tile on average. A tile costs about as much
  * as 8 entries' work whatever its occupancy, and the list's cost per entry is near 4 of a full
  * tile's (bench_corners: 2.6 entries per tile, delays of 4 to 7 steps, ran 0.8 - 1.2x the list's
- * speed; 7 - 8 per tile, 3 - 4.6x). Sparse short pairs, or receivers of one block with different
- * delay steps, stay on the list. */
+ * speed; 7 - 8 per tile, 3 - 4.6x). Sparse short pairs stay on the list; receivers of one block
+ * with different delay steps go to the window tiles where those pay. */
 static ds_status build_tiles(ds__pairs *pp) {
     if (pp->fixed || !pp->nshort)
         return DS_OK;
     size_t nt = tile_pass(pp, 0);
+    /* Window tiles (short_tiles.c) where these do not pay (delay steps that differ within
+     * blocks), and on AVX-512F also where these would not fit a cache of 1 MiB: at 85 bytes per
+     * tile against 205 they ran faster out of cache (bench_corners, N = 1000: 0.70 - 0.75 against
+     * 1.0 - 1.9 ns per pair-step), a little slower in it (N = 50, 150: 0.68 - 0.76 against 0.61 -
+     * 0.70; docs/benchmarks.md "Slow corners"). */
+    const int isa = ds__cpu_isa();
+    if (isa != DS__ISA_SCALAR &&
+        (4 * nt > pp->nshort || (isa == DS__ISA_AVX512 && 205 * nt > ((size_t)1 << 20)))) {
+        ds_status st = ds__wtiles_build(pp);
+        if (st != DS_OK || pp->wtiles)
+            return st;
+    }
     if (4 * nt > pp->nshort)
         return DS_OK;
     pp->tile_start = malloc((pp->npad / 8 + 1) * sizeof *pp->tile_start);
@@ -459,7 +471,8 @@ void ds__pairs_short(const ds__pairs *pp, const double *hist, size_t head, doubl
         return;
     }
     if (!pp->tile_start) {
-        ds__pairs_short_list(pp, hist, head, out, threads);
+        if (!ds__wtiles_short(pp, hist + 2 * head, out, threads))
+            ds__pairs_short_list(pp, hist, head, out, threads);
         return;
     }
     tiles_fn *tiles = tiles_for(ds__cpu_isa());
