@@ -90,10 +90,10 @@ static void tangent_predict(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
     double *restrict hist = ly->hist + c * ly->hlen, *restrict Dp = ly->Dp + c * n2;
     double *restrict acc = ly->acc, *restrict rp = ly->rp, *restrict vp = ly->vp;
     for (size_t q = 0; q < n; q++) {
-        const double *j = J + 8 * q; /* J(v_k) (3 entries), J(v~) (3), c_self, c_d */
+        const double *j = J + DS__LYAP_JAC * q; /* the header's layout of jac */
         const double dvx = v[2 * q], dvy = v[2 * q + 1];
-        const double ax = j[0] * dvx + j[1] * dvy - j[6] * r[2 * q] + j[7] * D[2 * q];
-        const double ay = j[1] * dvx + j[2] * dvy - j[6] * r[2 * q + 1] + j[7] * D[2 * q + 1];
+        const double ax = j[0] * dvx + j[2] * dvy - j[8] * r[2 * q] + j[10] * D[2 * q];
+        const double ay = j[2] * dvx + j[1] * dvy - j[8] * r[2 * q + 1] + j[10] * D[2 * q + 1];
         acc[2 * q] = ax;
         acc[2 * q + 1] = ay;
         const double px = r[2 * q] + dt * dvx, py = r[2 * q + 1] + dt * dvy;
@@ -125,21 +125,21 @@ static void base_predicted(const ds_swarm *s, const struct ds__lyap *ly, size_t 
     }
 }
 
-/* Agent q's J(v) = (alpha - beta |v|^2) I - 2 beta v v^T (xx, xy, yy) at v_k and at the
- * swarm's predicted v~, and its coupling (c_self, c_d): jac[8 q ..], shared by the copies. */
+/* Agent q's J(v) = (alpha - beta |v|^2) I - 2 beta v v^T at v_k and at the swarm's predicted
+ * v~, and its coupling: jac[DS__LYAP_JAC q ..] in the header's layout, shared by the copies. */
 static void jacobians(const ds_swarm *s, struct ds__lyap *ly, size_t q) {
-    double b[2], *j = ly->jac + 8 * q;
+    double b[2], *j = ly->jac + DS__LYAP_JAC * q;
     base_predicted(s, ly, q, b);
     const double al = s->p.alpha, be = s->p.beta;
     const double *u[2] = {ly->v0 + 2 * q, b};
     for (int h = 0; h < 2; h++) {
         const double x = u[h][0], y = u[h][1], prop = al - be * (x * x + y * y);
-        j[3 * h] = prop - 2.0 * be * x * x;
-        j[3 * h + 1] = -2.0 * be * x * y;
-        j[3 * h + 2] = prop - 2.0 * be * y * y;
+        j[4 * h] = prop - 2.0 * be * x * x;
+        j[4 * h + 1] = prop - 2.0 * be * y * y;
+        j[4 * h + 2] = j[4 * h + 3] = -2.0 * be * x * y;
     }
-    j[6] = s->uniform ? s->c_self[0] : s->c_self[q];
-    j[7] = s->uniform ? s->c_d[0] : s->c_d[q];
+    j[8] = j[9] = s->uniform ? s->c_self[0] : s->c_self[q];
+    j[10] = j[11] = s->uniform ? s->c_d[0] : s->c_d[q];
 }
 
 /* The corrector of copy c: the committed (dr, dv) at t_{k+1} and its ring slot, then the m = 0
@@ -151,10 +151,11 @@ static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, si
     double *r = ly->r + c * n2, *v = ly->v + c * n2, *Dp = ly->Dp + c * n2;
     double *hist = ly->hist + c * ly->hlen;
     for (size_t q = 0; q < n; q++) {
-        const double *j = ly->jac + 8 * q + 3;
+        const double *j = ly->jac + DS__LYAP_JAC * q;
         const double dvx = ly->vp[2 * q], dvy = ly->vp[2 * q + 1];
-        const double ax = j[0] * dvx + j[1] * dvy - j[3] * ly->rp[2 * q] + j[4] * Dp[2 * q];
-        const double ay = j[1] * dvx + j[2] * dvy - j[3] * ly->rp[2 * q + 1] + j[4] * Dp[2 * q + 1];
+        const double ax = j[4] * dvx + j[6] * dvy - j[8] * ly->rp[2 * q] + j[10] * Dp[2 * q];
+        const double ay =
+            j[6] * dvx + j[5] * dvy - j[8] * ly->rp[2 * q + 1] + j[10] * Dp[2 * q + 1];
         const double nrx = r[2 * q] + 0.5 * dt * (v[2 * q] + dvx);
         const double nry = r[2 * q + 1] + 0.5 * dt * (v[2 * q + 1] + dvy);
         double nvx = v[2 * q] + 0.5 * dt * (ly->acc[2 * q] + ax);
@@ -177,6 +178,142 @@ static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, si
         Dp[2 * i] += s->pairs.zero_w[e] * (r[2 * j] - ly->rp[2 * j]);
         Dp[2 * i + 1] += s->pairs.zero_w[e] * (r[2 * j + 1] - ly->rp[2 * j + 1]);
     }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <emmintrin.h>
+#define LYAP_FUSED 1
+
+static inline __m128d swap2(__m128d a) {
+    return _mm_shuffle_pd(a, a, 1);
+}
+
+/* Copy c's whole step, predictor and corrector of each agent in one pass with SSE2 (one agent's
+ * (x, y) per register), where no pair has m = 0 (so nothing reads the predicted slot, which is not
+ * written): Dp from the block column blk, or, blk NULL, as Dp holds it already. The operations of
+ * tangent_predict and tangent_correct in their order, lane by lane, so the same bits: the y lane's
+ * xy dx + yy dy is summed as yy dy + xy dx (addition commutes), and the heading noise's rotation
+ * c x - s y is c x + s (-y), as in heun.c. */
+static void tangent_fused(const ds_swarm *s, struct ds__lyap *ly, size_t c, const double *blk,
+                          size_t head) {
+    const size_t n = ly->n, n2 = 2 * n, L = ly->L;
+    const __m128d dt = _mm_set1_pd(s->p.dt), hdt = _mm_set1_pd(0.5 * s->p.dt);
+    const __m128d xsign = _mm_set_pd(0.0, -0.0);
+    const double *W = s->dw && s->p.noise_kind == DS_NOISE_HEADING ? s->dw : NULL;
+    const double *restrict D = ly->D + c * n2, *restrict J = ly->jac;
+    double *restrict r = ly->r + c * n2, *restrict v = ly->v + c * n2;
+    double *restrict Dp = ly->Dp + c * n2, *restrict hist = ly->hist + c * ly->hlen;
+    for (size_t q = 0; q < n; q++) {
+        const double *j = J + DS__LYAP_JAC * q;
+        const __m128d rq = _mm_loadu_pd(r + 2 * q), vq = _mm_loadu_pd(v + 2 * q);
+        const __m128d cs = _mm_loadu_pd(j + 8), cd = _mm_loadu_pd(j + 10);
+        __m128d dn;
+        if (blk) {
+            dn = _mm_loadu_pd(blk + 2 * DS__BLOCK * q);
+            _mm_storeu_pd(Dp + 2 * q, dn);
+        } else {
+            dn = _mm_loadu_pd(Dp + 2 * q);
+        }
+        const __m128d a =
+            _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j), vq),
+                                             _mm_mul_pd(_mm_loadu_pd(j + 2), swap2(vq))),
+                                  _mm_mul_pd(cs, rq)),
+                       _mm_mul_pd(cd, _mm_loadu_pd(D + 2 * q)));
+        const __m128d p = _mm_add_pd(rq, _mm_mul_pd(dt, vq));
+        const __m128d pv = _mm_add_pd(vq, _mm_mul_pd(dt, a));
+        const __m128d b =
+            _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j + 4), pv),
+                                             _mm_mul_pd(_mm_loadu_pd(j + 6), swap2(pv))),
+                                  _mm_mul_pd(cs, p)),
+                       _mm_mul_pd(cd, dn));
+        const __m128d nr = _mm_add_pd(rq, _mm_mul_pd(hdt, _mm_add_pd(vq, pv)));
+        __m128d nv = _mm_add_pd(vq, _mm_mul_pd(hdt, _mm_add_pd(a, b)));
+        if (W) /* the same rotation as the swarm's velocity */
+            nv = _mm_add_pd(_mm_mul_pd(_mm_set1_pd(W[2 * q]), nv),
+                            _mm_mul_pd(_mm_set1_pd(W[2 * q + 1]), _mm_xor_pd(swap2(nv), xsign)));
+        _mm_storeu_pd(r + 2 * q, nr);
+        _mm_storeu_pd(v + 2 * q, nv);
+        double *h = hist + q * 4 * L;
+        _mm_storeu_pd(h + 2 * head, nr);
+        _mm_storeu_pd(h + 2 * (head + L), nr);
+    }
+}
+
+/* jacobians (below) of every agent with SSE2, the same operations lane by lane: |u|^2 as (u u) +
+ * swap(u u) (the same sum in both lanes), 2 beta x x and 2 beta y y as (2 beta u) u, and the
+ * off-diagonal -2 beta x y from the x lane of (-2 beta u) swap(u), broadcast. */
+static void jacobians_sse2(const ds_swarm *s, struct ds__lyap *ly) {
+    const __m128d al = _mm_set1_pd(s->p.alpha), be = _mm_set1_pd(s->p.beta);
+    const __m128d tb = _mm_set1_pd(2.0 * s->p.beta), ntb = _mm_set1_pd(-2.0 * s->p.beta);
+    const __m128d dt = _mm_set1_pd(s->p.dt);
+    const double *W = s->dw && s->p.noise_kind != DS_NOISE_HEADING ? s->dw : NULL;
+    for (size_t q = 0; q < ly->n; q++) {
+        double *j = ly->jac + DS__LYAP_JAC * q;
+        const __m128d cs = _mm_set1_pd(s->uniform ? s->c_self[0] : s->c_self[q]);
+        const __m128d cd = _mm_set1_pd(s->uniform ? s->c_d[0] : s->c_d[q]);
+        __m128d u = _mm_loadu_pd(ly->v0 + 2 * q);
+        for (int h = 0; h < 2; h++) {
+            const __m128d uu = _mm_mul_pd(u, u);
+            const __m128d prop = _mm_sub_pd(al, _mm_mul_pd(be, _mm_add_pd(uu, swap2(uu))));
+            const __m128d off = _mm_mul_pd(_mm_mul_pd(ntb, u), swap2(u));
+            _mm_storeu_pd(j + 4 * h, _mm_sub_pd(prop, _mm_mul_pd(_mm_mul_pd(tb, u), u)));
+            _mm_storeu_pd(j + 4 * h + 2, _mm_unpacklo_pd(off, off));
+            if (h == 0) { /* the swarm's predicted velocity, as base_predicted */
+                const __m128d a = _mm_add_pd(
+                    _mm_sub_pd(_mm_mul_pd(prop, u), _mm_mul_pd(cs, _mm_loadu_pd(ly->r0 + 2 * q))),
+                    _mm_mul_pd(cd, _mm_loadu_pd(ly->D0 + 2 * q)));
+                u = _mm_add_pd(u, _mm_mul_pd(dt, a));
+                if (W)
+                    u = _mm_add_pd(u, _mm_loadu_pd(W + 2 * q));
+            }
+        }
+        _mm_storeu_pd(j + 8, cs);
+        _mm_storeu_pd(j + 10, cd);
+    }
+}
+
+/* Whether the copies take the fused step: as the swarm's (step.c's can_fuse) where no pair has
+ * m = 0; never when the tests force the two-pass step. */
+static int can_fuse(const ds_swarm *s) {
+    return ds__heun_available() && ds__step_path() != DS__STEP_TWO_PASS && !s->pairs.nzero;
+}
+#else
+static int can_fuse(const ds_swarm *s) { /* no fused step in this build: the two passes */
+    (void)s;
+    return 0;
+}
+#endif
+
+/* Copy c's step from t_k: its long pairs' block at a block start, then the fused step or the
+ * predictor, the short pairs' sums and the corrector. */
+static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, uint64_t k, int fuse) {
+    const uint64_t kb = k - k % DS__BLOCK;
+    const size_t head = (size_t)((k + 1) % ly->L), n2 = 2 * ly->n;
+    ds__pairs vw = view_of(s, ly, c);
+    const double *hist = ly->hist + c * ly->hlen;
+    double *Dp = ly->Dp + c * n2;
+    if (ly->block_k != kb)
+        long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
+    const double *blk = vw.block + 2 * (size_t)(k - kb);
+#ifdef LYAP_FUSED
+    if (fuse) {
+        if (s->pairs.nshort) { /* committed slots only, without m = 0 */
+            for (size_t q = 0; q < ly->n; q++) {
+                Dp[2 * q] = blk[2 * DS__BLOCK * q];
+                Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
+            }
+            ds__pairs_short(&vw, hist, head, Dp, s->p.threads);
+            blk = NULL;
+        }
+        tangent_fused(s, ly, c, blk, head);
+        return;
+    }
+#else
+    (void)fuse;
+#endif
+    tangent_predict(s, ly, c, blk, head);
+    ds__pairs_short(&vw, hist, head, Dp, s->p.threads);
+    tangent_correct(s, ly, c, head);
 }
 
 void ds__lyap_before(ds_swarm *s) {
@@ -210,18 +347,16 @@ ds_status ds__lyap_after(ds_swarm *s) {
     struct ds__lyap *ly = s->lyap;
     const uint64_t k = s->k - 1; /* the step just taken: t_k -> t_{k+1} */
     const uint64_t kb = k - k % DS__BLOCK;
-    const size_t head = (size_t)((k + 1) % ly->L), n2 = 2 * ly->n;
-    for (size_t q = 0; q < ly->n; q++)
-        jacobians(s, ly, q);
-    for (size_t c = 0; c < ly->K; c++) {
-        ds__pairs vw = view_of(s, ly, c);
-        const double *hist = ly->hist + c * ly->hlen;
-        if (ly->block_k != kb)
-            long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
-        tangent_predict(s, ly, c, vw.block + 2 * (size_t)(k - kb), head);
-        ds__pairs_short(&vw, hist, head, ly->Dp + c * n2, s->p.threads);
-        tangent_correct(s, ly, c, head);
-    }
+    const int fuse = can_fuse(s);
+#ifdef LYAP_FUSED
+    if (fuse)
+        jacobians_sse2(s, ly);
+    else
+#endif
+        for (size_t q = 0; q < ly->n; q++)
+            jacobians(s, ly, q);
+    for (size_t c = 0; c < ly->K; c++)
+        tangent_step(s, ly, c, k, fuse);
     ly->block_k = kb;
     double *t = ly->D; /* the corrector's sums become the next predictor's */
     ly->D = ly->Dp;
@@ -280,7 +415,7 @@ static ds_status alloc_copies(struct ds__lyap *ly, size_t npad) {
     for (size_t q = 0; q < sizeof arr / sizeof arr[0]; q++)
         *arr[q] = calloc((q < 4 ? K : 1) * n2, sizeof **arr[q]);
     ly->acc = calloc(n2, sizeof *ly->acc);
-    ly->jac = calloc(4 * n2, sizeof *ly->jac);
+    ly->jac = calloc(DS__LYAP_JAC * ly->n, sizeof *ly->jac);
     ly->gram = calloc(2 * K * K + K, sizeof *ly->gram);
     ly->rp = calloc(n2, sizeof *ly->rp);
     ly->vp = calloc(n2, sizeof *ly->vp);
