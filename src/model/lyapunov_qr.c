@@ -5,6 +5,7 @@
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
+#include "internal.h"
 #include "lyapunov.h"
 
 #include <math.h>
@@ -81,8 +82,126 @@ static double dot4(const double *x, const double *y, size_t m) {
     return (s[0] + s[1]) + (s[2] + s[3]);
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define QR_AVX2_BUILD 1
+#define QR_AVX2 __attribute__((target("avx2")))
+
+/* dot4 of x with up to four arrays y[j], j < nb, at once: array j's four partial sums are the lanes
+ * of s[j] (lane l: the elements e = l mod 4, in order), its tail in lane 0, then (s0 + s1) + (s2 +
+ * s3): dot4's operations, so its bits. The four independent sums hide the addition's latency that
+ * bounds one dot product (one chain per lane). */
+QR_AVX2 static void dot4_x4(const double *x, const double *const *y, size_t nb, size_t m,
+                            double *out) {
+    __m256d s[4];
+    const double *yy[4];
+    for (size_t j = 0; j < 4; j++) {
+        s[j] = _mm256_setzero_pd();
+        yy[j] = y[j < nb ? j : 0];
+    }
+    size_t e = 0;
+    for (; e + 4 <= m; e += 4) {
+        const __m256d xv = _mm256_loadu_pd(x + e);
+        for (int j = 0; j < 4; j++)
+            s[j] = _mm256_add_pd(s[j], _mm256_mul_pd(xv, _mm256_loadu_pd(yy[j] + e)));
+    }
+    for (size_t j = 0; j < nb; j++) {
+        double t[4];
+        _mm256_storeu_pd(t, s[j]);
+        for (size_t f = e; f < m; f++)
+            t[0] += x[f] * yy[j][f];
+        out[j] = (t[0] + t[1]) + (t[2] + t[3]);
+    }
+}
+
+/* gram_part (below) with dot4_x4: each column a against the columns b >= a four at a time. */
+QR_AVX2 static void gram_part_avx2(double *G, size_t K, const double *base, size_t stride,
+                                   size_t len) {
+    for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
+        const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
+        for (size_t a = 0; a < K; a++)
+            for (size_t b0 = a; b0 < K; b0 += 4) {
+                const size_t nb = K - b0 < 4 ? K - b0 : 4;
+                const double *y[4];
+                double out[4];
+                for (size_t j = 0; j < nb; j++)
+                    y[j] = base + (b0 + j) * stride + e0;
+                dot4_x4(base + a * stride + e0, y, nb, m, out);
+                for (size_t j = 0; j < nb; j++)
+                    G[a * K + b0 + j] += out[j];
+            }
+    }
+}
+
+/* Column c of one chunk (m elements at y) of transform_part: each element minus f_b q_b for b < c
+ * in increasing b, then times inv, kept in registers between the b (the same operations in the
+ * same order per element, so the same bits), 16 elements (four independent chains) at a time;
+ * stored at y and, dup > 0, at y + dup too. */
+QR_AVX2 static void column_avx2(const double *R, size_t K, size_t c, double inv, double *y,
+                                const double *const *q, size_t m, size_t dup) {
+    const __m256d iv = _mm256_set1_pd(inv);
+    size_t e = 0;
+    for (; e + 16 <= m; e += 16) {
+        __m256d t[4];
+        for (int l = 0; l < 4; l++)
+            t[l] = _mm256_loadu_pd(y + e + 4 * l);
+        for (size_t b = 0; b < c; b++) {
+            const __m256d f = _mm256_set1_pd(R[b * K + c]);
+            for (int l = 0; l < 4; l++)
+                t[l] = _mm256_sub_pd(t[l], _mm256_mul_pd(f, _mm256_loadu_pd(q[b] + e + 4 * l)));
+        }
+        for (int l = 0; l < 4; l++) {
+            t[l] = _mm256_mul_pd(t[l], iv);
+            _mm256_storeu_pd(y + e + 4 * l, t[l]);
+            if (dup)
+                _mm256_storeu_pd(y + dup + e + 4 * l, t[l]);
+        }
+    }
+    for (; e < m; e++) {
+        double t = y[e];
+        for (size_t b = 0; b < c; b++)
+            t -= R[b * K + c] * q[b][e];
+        y[e] = t * inv;
+        if (dup)
+            y[dup + e] = y[e];
+    }
+}
+
+/* transform_part (below) with column_avx2. */
+QR_AVX2 static void transform_part_avx2(const double *R, const double *inv, size_t K, double *base,
+                                        size_t stride, size_t len, size_t dup) {
+    enum { KMAX = 64 };
+    const double *q[KMAX];
+    for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
+        const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
+        for (size_t c = 0; c < K; c++) {
+            if (c < KMAX)
+                q[c] = base + c * stride + e0;
+            column_avx2(R, K, c, inv[c], base + c * stride + e0, q, m, dup);
+        }
+    }
+}
+#endif
+
+/* Whether the passes take their AVX2 versions (same bits): where the CPU has AVX2 and the
+ * kernels' path is not forced to the portable one. */
+static int use_avx2(size_t K) {
+#ifdef QR_AVX2_BUILD
+    return K <= 64 && ds__cpu_step_isa_supported(DS__ISA_AVX2) && ds__cpu_isa() != DS__ISA_SCALAR;
+#else
+    (void)K;
+    return 0;
+#endif
+}
+
 /* G[a K + b] += the dot products (b >= a) of the K arrays base + c stride over [0, len). */
 static void gram_part(double *G, size_t K, const double *base, size_t stride, size_t len) {
+#ifdef QR_AVX2_BUILD
+    if (use_avx2(K)) {
+        gram_part_avx2(G, K, base, stride, len);
+        return;
+    }
+#endif
     for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
         const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
         for (size_t a = 0; a < K; a++)
@@ -92,9 +211,16 @@ static void gram_part(double *G, size_t K, const double *base, size_t stride, si
 }
 
 /* Q = U R^-1 on the K arrays base + c stride over [0, len): column c minus R[b][c] q_b for
- * b < c, times 1 / R[c][c] (inv), in place, chunk by chunk. */
+ * b < c, times 1 / R[c][c] (inv), in place, chunk by chunk; dup > 0: each result stored at
+ * dup past it too (the ring's second copy of a slot). */
 static void transform_part(const double *R, const double *inv, size_t K, double *base,
-                           size_t stride, size_t len) {
+                           size_t stride, size_t len, size_t dup) {
+#ifdef QR_AVX2_BUILD
+    if (use_avx2(K)) {
+        transform_part_avx2(R, inv, K, base, stride, len, dup);
+        return;
+    }
+#endif
     for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
         const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
         for (size_t c = 0; c < K; c++) {
@@ -106,6 +232,8 @@ static void transform_part(const double *R, const double *inv, size_t K, double 
             }
             for (size_t e = 0; e < m; e++)
                 y[e] *= inv[c];
+            if (dup)
+                memcpy(y + dup, y, m * sizeof *y);
         }
     }
 }
@@ -158,15 +286,10 @@ void ds__lyap_qr(struct ds__lyap *ly, double *logn) {
         logn[c] = log(G[c * K + c]);
         inv[c] = 1.0 / G[c * K + c];
     }
-    transform_part(G, inv, K, ly->r, n2, n2);
-    transform_part(G, inv, K, ly->v, n2, n2);
-    transform_part(G, inv, K, ly->D, n2, n2);
-    transform_part(G, inv, K, ly->block, ly->blen, ly->blen);
-    for (size_t q = 0; q < ly->n; q++)
-        transform_part(G, inv, K, ly->hist + q * 4 * L, ly->hlen, 2 * L);
-    for (size_t c = 0; c < K; c++) /* each slot's second copy */
-        for (size_t q = 0; q < ly->n; q++) {
-            double *h = ly->hist + c * ly->hlen + q * 4 * L;
-            memcpy(h + 2 * L, h, 2 * L * sizeof *h);
-        }
+    transform_part(G, inv, K, ly->r, n2, n2, 0);
+    transform_part(G, inv, K, ly->v, n2, n2, 0);
+    transform_part(G, inv, K, ly->D, n2, n2, 0);
+    transform_part(G, inv, K, ly->block, ly->blen, ly->blen, 0);
+    for (size_t q = 0; q < ly->n; q++) /* each slot's second copy 2 L doubles on */
+        transform_part(G, inv, K, ly->hist + q * 4 * L, ly->hlen, 2 * L, 2 * L);
 }
