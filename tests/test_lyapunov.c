@@ -20,7 +20,12 @@
  *     centre-of-mass block and N - 1 identical relative blocks, in the co-rotating frame) by
  *     Newton from a grid, completeness checked by the argument principle;
  *  4. bit-identical exponents for 1 and 2 threads (several chunks of rows), the swarm's own bits
- *     untouched by its tangents, the refusals.
+ *     untouched by its tangents, the refusals;
+ *  5. the fast paths against the portable ones, bit for bit (their contract: the same operations
+ *     in the same order): the copies' fused SSE2 step and Jacobians and the QR's AVX2 passes
+ *     against the two-pass step and the portable QR (ds__swarm_force_step, ds__cpu_force_isa),
+ *     with and without short pairs, with pairs of m = 0 (where the fused step does not apply),
+ *     velocity and heading noise, K = 5 (a group of four dot products and a remainder).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -532,6 +537,59 @@ static void test_refusals(void) {
     ds_swarm_free(s);
 }
 
+/* ---------------------------------------------------------------- 5. fast paths */
+
+/* K = 5 exponents of N = 9 agents, delays mu +- 0.05, noise kind nk, QR every 0.1, over [0, 1];
+ * the pair counts of the run in nshort, nzero. */
+static int paths_run(double mu, ds_noise_kind nk, double *e, size_t *nshort, size_t *nzero) {
+    ds_params p = ds_params_default();
+    p.n = 9;
+    p.a = 1.0;
+    p.delay.mu = mu;
+    p.delay.sigma = 0.05;
+    p.noise = 0.05;
+    p.noise_kind = nk;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds_swarm *s = make(&p);
+    ds_stop_reason why;
+    int ok = s && start(s, 5, 0.1) && ds_swarm_set_window(s, 0.0, 1.0) == DS_OK &&
+             ds_swarm_integrate(s, 1.0, NULL, NULL, &why) == DS_OK &&
+             ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    *nshort = s ? s->pairs.nshort : 0;
+    *nzero = s ? s->pairs.nzero : 0;
+    ds_swarm_free(s);
+    return ok;
+}
+
+static void test_paths(void) {
+    if (!ds__heun_available() || !ds__cpu_step_isa_supported(DS__ISA_AVX2)) {
+        printf("# fast paths: not on this CPU, skipped\n");
+        return;
+    }
+    const struct {
+        double mu;
+        ds_noise_kind nk;
+        int zeros; /* whether the run has pairs of m = 0 */
+    } cases[] = {{0.2, DS_NOISE_VELOCITY, 0},
+                 {0.2, DS_NOISE_HEADING, 0},
+                 {0.6, DS_NOISE_VELOCITY, 0},
+                 {0.04, DS_NOISE_HEADING, 1}};
+    for (int c = 0; c < 4; c++) {
+        double ef[5], ep[5];
+        size_t ns, nz, ns2, nz2;
+        int ok = paths_run(cases[c].mu, cases[c].nk, ef, &ns, &nz);
+        ok &= ds__swarm_force_step(DS__STEP_TWO_PASS) && ds__cpu_force_isa(DS__ISA_SCALAR);
+        ok &= paths_run(cases[c].mu, cases[c].nk, ep, &ns2, &nz2);
+        ds__swarm_force_step(-1);
+        ds__cpu_force_isa(-1);
+        /* mu = 0.2: short pairs (m < 16) but none of m = 0; 0.6: (almost) only long pairs */
+        const int counts = cases[c].zeros ? nz > 0 : nz == 0 && (cases[c].mu > 0.5 || ns > 0);
+        tu_check(ok && counts && !memcmp(ef, ep, sizeof ef), "fast paths: the portable paths' bits",
+                 "mu %g: %zu short, %zu of m = 0; %.17g / %.17g", cases[c].mu, ns, nz, ef[0],
+                 ok ? ep[0] : 0.0);
+    }
+}
+
 int main(void) {
     test_free_agents();
     test_two_trajectories(DS_NOISE_VELOCITY, 0);
@@ -540,5 +598,6 @@ int main(void) {
     test_rotating_state();
     test_threads();
     test_refusals();
+    test_paths();
     return tu_finish();
 }
