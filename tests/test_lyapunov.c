@@ -22,7 +22,8 @@
  *  4. bit-identical exponents for 1 and 2 threads (several chunks of rows), the swarm's own bits
  *     untouched by its tangents, the refusals;
  *  5. the fast paths against the portable ones, bit for bit (their contract: the same operations
- *     in the same order): the copies' fused SSE2 step and Jacobians and the QR's AVX2 passes
+ *     in the same order): the copies' fused step (AVX2, and SSE2 forced), the SSE2 Jacobians and
+ *     the QR's AVX2 passes
  *     against the two-pass step and the portable QR (ds__swarm_force_step, ds__cpu_force_isa),
  *     with and without short pairs, with pairs of m = 0 (where the fused step does not apply),
  *     velocity and heading noise, K = 5 (a group of four dot products and a remainder).
@@ -575,13 +576,16 @@ static void test_paths(void) {
                  {0.6, DS_NOISE_VELOCITY, 0},
                  {0.04, DS_NOISE_HEADING, 1}};
     for (int c = 0; c < 4; c++) {
-        double ef[5], ep[5];
+        double ef[5], es[5], ep[5];
         size_t ns, nz, ns2, nz2;
-        int ok = paths_run(cases[c].mu, cases[c].nk, ef, &ns, &nz);
+        int ok = paths_run(cases[c].mu, cases[c].nk, ef, &ns, &nz); /* AVX2, two agents */
+        ok &= ds__swarm_force_step(DS__STEP_FUSED_SSE2);            /* one agent per register */
+        ok &= paths_run(cases[c].mu, cases[c].nk, es, &ns2, &nz2);
         ok &= ds__swarm_force_step(DS__STEP_TWO_PASS) && ds__cpu_force_isa(DS__ISA_SCALAR);
         ok &= paths_run(cases[c].mu, cases[c].nk, ep, &ns2, &nz2);
         ds__swarm_force_step(-1);
         ds__cpu_force_isa(-1);
+        ok &= !memcmp(es, ep, sizeof es);
         /* mu = 0.2: short pairs (m < 16) but none of m = 0; 0.6: (almost) only long pairs */
         const int counts = cases[c].zeros ? nz > 0 : nz == 0 && (cases[c].mu > 0.5 || ns > 0);
         tu_check(ok && counts && !memcmp(ef, ep, sizeof ef), "fast paths: the portable paths' bits",

@@ -90,10 +90,11 @@ static void tangent_predict(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
     double *restrict hist = ly->hist + c * ly->hlen, *restrict Dp = ly->Dp + c * n2;
     double *restrict acc = ly->acc, *restrict rp = ly->rp, *restrict vp = ly->vp;
     for (size_t q = 0; q < n; q++) {
-        const double *j = J + DS__LYAP_JAC * q; /* the header's layout of jac */
+        const double *j = J + 2 * q; /* field f of agent q at j + f 2n (the header's) */
         const double dvx = v[2 * q], dvy = v[2 * q + 1];
-        const double ax = j[0] * dvx + j[2] * dvy - j[8] * r[2 * q] + j[10] * D[2 * q];
-        const double ay = j[2] * dvx + j[1] * dvy - j[8] * r[2 * q + 1] + j[10] * D[2 * q + 1];
+        const double ax = j[0] * dvx + j[n2] * dvy - j[4 * n2] * r[2 * q] + j[5 * n2] * D[2 * q];
+        const double ay =
+            j[n2] * dvx + j[1] * dvy - j[4 * n2] * r[2 * q + 1] + j[5 * n2] * D[2 * q + 1];
         acc[2 * q] = ax;
         acc[2 * q + 1] = ay;
         const double px = r[2 * q] + dt * dvx, py = r[2 * q + 1] + dt * dvy;
@@ -126,20 +127,21 @@ static void base_predicted(const ds_swarm *s, const struct ds__lyap *ly, size_t 
 }
 
 /* Agent q's J(v) = (alpha - beta |v|^2) I - 2 beta v v^T at v_k and at the swarm's predicted
- * v~, and its coupling: jac[DS__LYAP_JAC q ..] in the header's layout, shared by the copies. */
+ * v~, and its coupling: in jac, the header's layout, shared by the copies. */
 static void jacobians(const ds_swarm *s, struct ds__lyap *ly, size_t q) {
-    double b[2], *j = ly->jac + DS__LYAP_JAC * q;
+    const size_t f = 2 * ly->n;
+    double b[2], *j = ly->jac + 2 * q;
     base_predicted(s, ly, q, b);
     const double al = s->p.alpha, be = s->p.beta;
     const double *u[2] = {ly->v0 + 2 * q, b};
     for (int h = 0; h < 2; h++) {
         const double x = u[h][0], y = u[h][1], prop = al - be * (x * x + y * y);
-        j[4 * h] = prop - 2.0 * be * x * x;
-        j[4 * h + 1] = prop - 2.0 * be * y * y;
-        j[4 * h + 2] = j[4 * h + 3] = -2.0 * be * x * y;
+        j[2 * h * f] = prop - 2.0 * be * x * x;
+        j[2 * h * f + 1] = prop - 2.0 * be * y * y;
+        j[(2 * h + 1) * f] = j[(2 * h + 1) * f + 1] = -2.0 * be * x * y;
     }
-    j[8] = j[9] = s->uniform ? s->c_self[0] : s->c_self[q];
-    j[10] = j[11] = s->uniform ? s->c_d[0] : s->c_d[q];
+    j[4 * f] = j[4 * f + 1] = s->uniform ? s->c_self[0] : s->c_self[q];
+    j[5 * f] = j[5 * f + 1] = s->uniform ? s->c_d[0] : s->c_d[q];
 }
 
 /* The corrector of copy c: the committed (dr, dv) at t_{k+1} and its ring slot, then the m = 0
@@ -151,11 +153,12 @@ static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, si
     double *r = ly->r + c * n2, *v = ly->v + c * n2, *Dp = ly->Dp + c * n2;
     double *hist = ly->hist + c * ly->hlen;
     for (size_t q = 0; q < n; q++) {
-        const double *j = ly->jac + DS__LYAP_JAC * q;
+        const double *j = ly->jac + 2 * q; /* the header's layout */
         const double dvx = ly->vp[2 * q], dvy = ly->vp[2 * q + 1];
-        const double ax = j[4] * dvx + j[6] * dvy - j[8] * ly->rp[2 * q] + j[10] * Dp[2 * q];
-        const double ay =
-            j[6] * dvx + j[5] * dvy - j[8] * ly->rp[2 * q + 1] + j[10] * Dp[2 * q + 1];
+        const double ax =
+            j[2 * n2] * dvx + j[3 * n2] * dvy - j[4 * n2] * ly->rp[2 * q] + j[5 * n2] * Dp[2 * q];
+        const double ay = j[3 * n2] * dvx + j[2 * n2 + 1] * dvy - j[4 * n2] * ly->rp[2 * q + 1] +
+                          j[5 * n2] * Dp[2 * q + 1];
         const double nrx = r[2 * q] + 0.5 * dt * (v[2 * q] + dvx);
         const double nry = r[2 * q + 1] + 0.5 * dt * (v[2 * q + 1] + dvy);
         double nvx = v[2 * q] + 0.5 * dt * (ly->acc[2 * q] + ax);
@@ -181,62 +184,138 @@ static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, si
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-#include <emmintrin.h>
+#include <immintrin.h>
 #define LYAP_FUSED 1
 
 static inline __m128d swap2(__m128d a) {
     return _mm_shuffle_pd(a, a, 1);
 }
 
-/* Copy c's whole step, predictor and corrector of each agent in one pass with SSE2 (one agent's
- * (x, y) per register), where no pair has m = 0 (so nothing reads the predicted slot, which is not
- * written): Dp from the block column blk, or, blk NULL, as Dp holds it already. The operations of
- * tangent_predict and tangent_correct in their order, lane by lane, so the same bits: the y lane's
- * xy dx + yy dy is summed as yy dy + xy dx (addition commutes), and the heading noise's rotation
- * c x - s y is c x + s (-y), as in heun.c. */
+/* Copy c's arrays for its fused step (tangent_fused). */
+typedef struct {
+    const double *J, *D, *blk, *W; /* W: the heading noise's (cos, sin) per agent, or NULL */
+    double *r, *v, *Dp, *hist;
+    size_t n2, L, head;
+    double dt;
+} fused_arg;
+
+/* Agent q of tangent_fused with SSE2 (its (x, y) in one register). */
+static inline void agent_sse2(const fused_arg *f, size_t q) {
+    const size_t n2 = f->n2, e = 2 * q;
+    const double *j = f->J + e;
+    const __m128d dt = _mm_set1_pd(f->dt), hdt = _mm_set1_pd(0.5 * f->dt);
+    const __m128d rq = _mm_loadu_pd(f->r + e), vq = _mm_loadu_pd(f->v + e);
+    const __m128d cs = _mm_loadu_pd(j + 4 * n2), cd = _mm_loadu_pd(j + 5 * n2);
+    __m128d dn;
+    if (f->blk) {
+        dn = _mm_loadu_pd(f->blk + 2 * DS__BLOCK * q);
+        _mm_storeu_pd(f->Dp + e, dn);
+    } else {
+        dn = _mm_loadu_pd(f->Dp + e);
+    }
+    const __m128d a = _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j), vq),
+                                                       _mm_mul_pd(_mm_loadu_pd(j + n2), swap2(vq))),
+                                            _mm_mul_pd(cs, rq)),
+                                 _mm_mul_pd(cd, _mm_loadu_pd(f->D + e)));
+    const __m128d p = _mm_add_pd(rq, _mm_mul_pd(dt, vq));
+    const __m128d pv = _mm_add_pd(vq, _mm_mul_pd(dt, a));
+    const __m128d b =
+        _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j + 2 * n2), pv),
+                                         _mm_mul_pd(_mm_loadu_pd(j + 3 * n2), swap2(pv))),
+                              _mm_mul_pd(cs, p)),
+                   _mm_mul_pd(cd, dn));
+    const __m128d nr = _mm_add_pd(rq, _mm_mul_pd(hdt, _mm_add_pd(vq, pv)));
+    __m128d nv = _mm_add_pd(vq, _mm_mul_pd(hdt, _mm_add_pd(a, b)));
+    if (f->W) /* the same rotation as the swarm's velocity */
+        nv = _mm_add_pd(
+            _mm_mul_pd(_mm_set1_pd(f->W[e]), nv),
+            _mm_mul_pd(_mm_set1_pd(f->W[e + 1]), _mm_xor_pd(swap2(nv), _mm_set_pd(0.0, -0.0))));
+    _mm_storeu_pd(f->r + e, nr);
+    _mm_storeu_pd(f->v + e, nv);
+    double *h = f->hist + q * 4 * f->L;
+    _mm_storeu_pd(h + 2 * f->head, nr);
+    _mm_storeu_pd(h + 2 * (f->head + f->L), nr);
+}
+
+#define LYAP_AVX2 __attribute__((target("avx2")))
+
+/* agent_sse2 on agents q, q + 1 at once with AVX2 (lanes as two SSE2 registers side by side: the
+ * swap is within each 128-bit half, so each lane sees agent_sse2's operations). */
+LYAP_AVX2 static void agents_avx2(const fused_arg *f, size_t q) {
+    const size_t n2 = f->n2, e = 2 * q;
+    const double *j = f->J + e;
+    const __m256d dt = _mm256_set1_pd(f->dt), hdt = _mm256_set1_pd(0.5 * f->dt);
+    const __m256d rq = _mm256_loadu_pd(f->r + e), vq = _mm256_loadu_pd(f->v + e);
+    const __m256d cs = _mm256_loadu_pd(j + 4 * n2), cd = _mm256_loadu_pd(j + 5 * n2);
+    __m256d dn;
+    if (f->blk) {
+        const double *bk = f->blk + 2 * DS__BLOCK * q;
+        dn = _mm256_set_m128d(_mm_loadu_pd(bk + 2 * DS__BLOCK), _mm_loadu_pd(bk));
+        _mm256_storeu_pd(f->Dp + e, dn);
+    } else {
+        dn = _mm256_loadu_pd(f->Dp + e);
+    }
+    const __m256d a =
+        _mm256_add_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_loadu_pd(j), vq),
+                                                  _mm256_mul_pd(_mm256_loadu_pd(j + n2),
+                                                                _mm256_permute_pd(vq, 5))),
+                                    _mm256_mul_pd(cs, rq)),
+                      _mm256_mul_pd(cd, _mm256_loadu_pd(f->D + e)));
+    const __m256d p = _mm256_add_pd(rq, _mm256_mul_pd(dt, vq));
+    const __m256d pv = _mm256_add_pd(vq, _mm256_mul_pd(dt, a));
+    const __m256d b =
+        _mm256_add_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_loadu_pd(j + 2 * n2), pv),
+                                                  _mm256_mul_pd(_mm256_loadu_pd(j + 3 * n2),
+                                                                _mm256_permute_pd(pv, 5))),
+                                    _mm256_mul_pd(cs, p)),
+                      _mm256_mul_pd(cd, dn));
+    const __m256d nr = _mm256_add_pd(rq, _mm256_mul_pd(hdt, _mm256_add_pd(vq, pv)));
+    __m256d nv = _mm256_add_pd(vq, _mm256_mul_pd(hdt, _mm256_add_pd(a, b)));
+    if (f->W) {
+        const __m256d w = _mm256_loadu_pd(f->W + e);
+        const __m256d xs = _mm256_set_pd(0.0, -0.0, 0.0, -0.0);
+        nv = _mm256_add_pd(
+            _mm256_mul_pd(_mm256_movedup_pd(w), nv),
+            _mm256_mul_pd(_mm256_permute_pd(w, 15), _mm256_xor_pd(_mm256_permute_pd(nv, 5), xs)));
+    }
+    _mm256_storeu_pd(f->r + e, nr);
+    _mm256_storeu_pd(f->v + e, nv);
+    const size_t L = f->L, hd = f->head;
+    double *h = f->hist + q * 4 * L;
+    const __m128d lo = _mm256_castpd256_pd128(nr), hi = _mm256_extractf128_pd(nr, 1);
+    _mm_storeu_pd(h + 2 * hd, lo);
+    _mm_storeu_pd(h + 2 * (hd + L), lo);
+    _mm_storeu_pd(h + 4 * L + 2 * hd, hi);
+    _mm_storeu_pd(h + 4 * L + 2 * (hd + L), hi);
+}
+
+/* Copy c's whole step, predictor and corrector of each agent in one pass (two agents at a time
+ * with AVX2, else one with SSE2), where no pair has m = 0 (so nothing reads the predicted slot,
+ * which is not written): Dp from the block column blk, or, blk NULL, as Dp holds it already. The
+ * operations of tangent_predict and tangent_correct in their order, lane by lane, so the same
+ * bits: the y lane's xy dx + yy dy is summed as yy dy + xy dx (addition commutes), and the
+ * heading noise's rotation c x - s y is c x + s (-y), as in heun.c. */
 static void tangent_fused(const ds_swarm *s, struct ds__lyap *ly, size_t c, const double *blk,
                           size_t head) {
-    const size_t n = ly->n, n2 = 2 * n, L = ly->L;
-    const __m128d dt = _mm_set1_pd(s->p.dt), hdt = _mm_set1_pd(0.5 * s->p.dt);
-    const __m128d xsign = _mm_set_pd(0.0, -0.0);
-    const double *W = s->dw && s->p.noise_kind == DS_NOISE_HEADING ? s->dw : NULL;
-    const double *restrict D = ly->D + c * n2, *restrict J = ly->jac;
-    double *restrict r = ly->r + c * n2, *restrict v = ly->v + c * n2;
-    double *restrict Dp = ly->Dp + c * n2, *restrict hist = ly->hist + c * ly->hlen;
-    for (size_t q = 0; q < n; q++) {
-        const double *j = J + DS__LYAP_JAC * q;
-        const __m128d rq = _mm_loadu_pd(r + 2 * q), vq = _mm_loadu_pd(v + 2 * q);
-        const __m128d cs = _mm_loadu_pd(j + 8), cd = _mm_loadu_pd(j + 10);
-        __m128d dn;
-        if (blk) {
-            dn = _mm_loadu_pd(blk + 2 * DS__BLOCK * q);
-            _mm_storeu_pd(Dp + 2 * q, dn);
-        } else {
-            dn = _mm_loadu_pd(Dp + 2 * q);
-        }
-        const __m128d a =
-            _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j), vq),
-                                             _mm_mul_pd(_mm_loadu_pd(j + 2), swap2(vq))),
-                                  _mm_mul_pd(cs, rq)),
-                       _mm_mul_pd(cd, _mm_loadu_pd(D + 2 * q)));
-        const __m128d p = _mm_add_pd(rq, _mm_mul_pd(dt, vq));
-        const __m128d pv = _mm_add_pd(vq, _mm_mul_pd(dt, a));
-        const __m128d b =
-            _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j + 4), pv),
-                                             _mm_mul_pd(_mm_loadu_pd(j + 6), swap2(pv))),
-                                  _mm_mul_pd(cs, p)),
-                       _mm_mul_pd(cd, dn));
-        const __m128d nr = _mm_add_pd(rq, _mm_mul_pd(hdt, _mm_add_pd(vq, pv)));
-        __m128d nv = _mm_add_pd(vq, _mm_mul_pd(hdt, _mm_add_pd(a, b)));
-        if (W) /* the same rotation as the swarm's velocity */
-            nv = _mm_add_pd(_mm_mul_pd(_mm_set1_pd(W[2 * q]), nv),
-                            _mm_mul_pd(_mm_set1_pd(W[2 * q + 1]), _mm_xor_pd(swap2(nv), xsign)));
-        _mm_storeu_pd(r + 2 * q, nr);
-        _mm_storeu_pd(v + 2 * q, nv);
-        double *h = hist + q * 4 * L;
-        _mm_storeu_pd(h + 2 * head, nr);
-        _mm_storeu_pd(h + 2 * (head + L), nr);
-    }
+    const size_t n = ly->n, n2 = 2 * n;
+    const fused_arg f = {.J = ly->jac,
+                         .D = ly->D + c * n2,
+                         .blk = blk,
+                         .W = s->dw && s->p.noise_kind == DS_NOISE_HEADING ? s->dw : NULL,
+                         .r = ly->r + c * n2,
+                         .v = ly->v + c * n2,
+                         .Dp = ly->Dp + c * n2,
+                         .hist = ly->hist + c * ly->hlen,
+                         .n2 = n2,
+                         .L = ly->L,
+                         .head = head,
+                         .dt = s->p.dt};
+    size_t q = 0;
+    if (ds__step_isa() != DS__ISA_SCALAR && ds__cpu_step_isa_supported(DS__ISA_AVX2))
+        for (; q + 2 <= n; q += 2)
+            agents_avx2(&f, q);
+    for (; q < n; q++)
+        agent_sse2(&f, q);
 }
 
 /* jacobians (below) of every agent with SSE2, the same operations lane by lane: |u|^2 as (u u) +
@@ -247,8 +326,9 @@ static void jacobians_sse2(const ds_swarm *s, struct ds__lyap *ly) {
     const __m128d tb = _mm_set1_pd(2.0 * s->p.beta), ntb = _mm_set1_pd(-2.0 * s->p.beta);
     const __m128d dt = _mm_set1_pd(s->p.dt);
     const double *W = s->dw && s->p.noise_kind != DS_NOISE_HEADING ? s->dw : NULL;
+    const size_t n2 = 2 * ly->n;
     for (size_t q = 0; q < ly->n; q++) {
-        double *j = ly->jac + DS__LYAP_JAC * q;
+        double *j = ly->jac + 2 * q; /* field h at j + h 2n */
         const __m128d cs = _mm_set1_pd(s->uniform ? s->c_self[0] : s->c_self[q]);
         const __m128d cd = _mm_set1_pd(s->uniform ? s->c_d[0] : s->c_d[q]);
         __m128d u = _mm_loadu_pd(ly->v0 + 2 * q);
@@ -256,8 +336,8 @@ static void jacobians_sse2(const ds_swarm *s, struct ds__lyap *ly) {
             const __m128d uu = _mm_mul_pd(u, u);
             const __m128d prop = _mm_sub_pd(al, _mm_mul_pd(be, _mm_add_pd(uu, swap2(uu))));
             const __m128d off = _mm_mul_pd(_mm_mul_pd(ntb, u), swap2(u));
-            _mm_storeu_pd(j + 4 * h, _mm_sub_pd(prop, _mm_mul_pd(_mm_mul_pd(tb, u), u)));
-            _mm_storeu_pd(j + 4 * h + 2, _mm_unpacklo_pd(off, off));
+            _mm_storeu_pd(j + 2 * h * n2, _mm_sub_pd(prop, _mm_mul_pd(_mm_mul_pd(tb, u), u)));
+            _mm_storeu_pd(j + (2 * h + 1) * n2, _mm_unpacklo_pd(off, off));
             if (h == 0) { /* the swarm's predicted velocity, as base_predicted */
                 const __m128d a = _mm_add_pd(
                     _mm_sub_pd(_mm_mul_pd(prop, u), _mm_mul_pd(cs, _mm_loadu_pd(ly->r0 + 2 * q))),
@@ -267,8 +347,8 @@ static void jacobians_sse2(const ds_swarm *s, struct ds__lyap *ly) {
                     u = _mm_add_pd(u, _mm_loadu_pd(W + 2 * q));
             }
         }
-        _mm_storeu_pd(j + 8, cs);
-        _mm_storeu_pd(j + 10, cd);
+        _mm_storeu_pd(j + 4 * n2, cs);
+        _mm_storeu_pd(j + 5 * n2, cd);
     }
 }
 
@@ -415,7 +495,7 @@ static ds_status alloc_copies(struct ds__lyap *ly, size_t npad) {
     for (size_t q = 0; q < sizeof arr / sizeof arr[0]; q++)
         *arr[q] = calloc((q < 4 ? K : 1) * n2, sizeof **arr[q]);
     ly->acc = calloc(n2, sizeof *ly->acc);
-    ly->jac = calloc(DS__LYAP_JAC * ly->n, sizeof *ly->jac);
+    ly->jac = calloc(DS__LYAP_JAC * n2, sizeof *ly->jac);
     ly->gram = calloc(2 * K * K + K, sizeof *ly->gram);
     ly->rp = calloc(n2, sizeof *ly->rp);
     ly->vp = calloc(n2, sizeof *ly->vp);

@@ -15,9 +15,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Doubles per agent of jac, in (x, y) lane pairs: J(v_k)'s diagonal (xx, yy) and off-diagonal
- * (xy, xy), the same of J(v~), then (c_self, c_self) and (c_d, c_d). */
-enum { DS__LYAP_JAC = 12 };
+/* Fields of jac, each 2 n doubles, agent q's (x, y) lanes at 2 q (so a vector of any width loads
+ * consecutive agents): J(v_k)'s diagonal (xx, yy) and off-diagonal (xy, xy), the same of J(v~),
+ * then (c_self, c_self) and (c_d, c_d). */
+enum { DS__LYAP_JAC = 6 };
 
 struct ds__lyap {
     size_t K, n, L;
@@ -29,9 +30,9 @@ struct ds__lyap {
     uint64_t block_k; /* as the swarm's: the block in the copies' block buffers, or UINT64_MAX */
     double *hist, *r, *v, *D, *Dp, *block; /* per copy: hlen, 2n, 2n, 2n, 2n, blen */
     double *r0, *v0, *D0;                  /* the swarm at t_k before its step */
-    double *jac;           /* per agent DS__LYAP_JAC doubles: lyapunov.c's layout (12 n) */
-    double *acc, *rp, *vp; /* one copy's predictor */
-    double *logs, *tend;   /* per interval: K logs of the norms, its end time */
+    double *jac;                           /* DS__LYAP_JAC fields of 2 n (above) */
+    double *acc, *rp, *vp;                 /* one copy's predictor */
+    double *logs, *tend;                   /* per interval: K logs of the norms, its end time */
     size_t nint, cap;
     double *gram; /* K x K scratch of the QR */
 };
