@@ -62,6 +62,7 @@ void ds__lyap_free(struct ds__lyap *ly) {
     free(ly->tend);
     free(ly->jac);
     free(ly->gram);
+    free(ly->rlog);
     free(ly);
 }
 
@@ -497,10 +498,11 @@ static ds_status alloc_copies(struct ds__lyap *ly, size_t npad) {
     ly->acc = calloc(n2, sizeof *ly->acc);
     ly->jac = calloc(DS__LYAP_JAC * n2, sizeof *ly->jac);
     ly->gram = calloc(2 * K * K + K, sizeof *ly->gram);
+    ly->rlog = calloc(K, sizeof *ly->rlog);
     ly->rp = calloc(n2, sizeof *ly->rp);
     ly->vp = calloc(n2, sizeof *ly->vp);
     if (!ly->hist || !ly->block || !ly->r || !ly->v || !ly->D || !ly->Dp || !ly->r0 || !ly->v0 ||
-        !ly->D0 || !ly->acc || !ly->rp || !ly->vp || !ly->jac || !ly->gram)
+        !ly->D0 || !ly->acc || !ly->rp || !ly->vp || !ly->jac || !ly->gram || !ly->rlog)
         return DS_ERR_NOMEM;
     memset(ly->block, 0, K * ly->blen * sizeof *ly->block);
     return DS_OK;

@@ -35,6 +35,7 @@ struct ds__lyap {
     double *logs, *tend;                   /* per interval: K logs of the norms, its end time */
     size_t nint, cap;
     double *gram; /* K x K scratch of the QR */
+    double *rlog; /* K: log of R_cum's diagonal since the copies were last orthonormalised */
 };
 
 /* Orthonormalises the K copies in the inner product of the discretised state (the public

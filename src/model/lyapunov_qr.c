@@ -253,8 +253,9 @@ static void gram(const struct ds__lyap *ly, double *G, double *Gh) {
 
 /* G's Cholesky factor R (upper, in place); 0 where a pivot falls below 1e-8 of its column's
  * squared norm: the pivot's relative rounding error is about 1e-16 times that ratio's inverse,
- * so R keeps at least 8 digits (1e-8 in a log of R per interval). */
-static int cholesky(double *G, size_t K) {
+ * so R keeps at least 8 digits (1e-8 in a log of R per interval). *worst: the smallest ratio. */
+static int cholesky(double *G, size_t K, double *worst) {
+    *worst = 1.0;
     for (size_t c = 0; c < K; c++) {
         const double norm2 = G[c * K + c];
         double d = norm2;
@@ -262,6 +263,7 @@ static int cholesky(double *G, size_t K) {
             d -= G[b * K + c] * G[b * K + c];
         if (!(d > 1e-8 * norm2) || !isfinite(d))
             return 0;
+        *worst = fmin(*worst, d / norm2);
         const double rc = sqrt(d);
         G[c * K + c] = rc;
         for (size_t j = c + 1; j < K; j++) {
@@ -274,18 +276,38 @@ static int cholesky(double *G, size_t K) {
     return 1;
 }
 
+/* The smallest pivot ratio that leaves the copies as they are: R's relative rounding error is then
+ * at most about 1e-16 / 1e-2 = 1e-14 (cholesky's), and a log of R at most 200 from 0 (the Gram's
+ * entries, about R^2, stay far inside the doubles' range). */
+#define KEEP_RATIO 1e-2
+#define KEEP_LOG 200.0
+
 void ds__lyap_qr(struct ds__lyap *ly, double *logn) {
     const size_t K = ly->K, n2 = 2 * ly->n, L = ly->L;
-    double *G = ly->gram, *Gh = G + K * K, *inv = Gh + K * K;
+    double *G = ly->gram, *Gh = G + K * K, *inv = Gh + K * K, worst;
     gram(ly, G, Gh);
-    if (!cholesky(G, K)) {
-        ds__lyap_mgs(ly, logn);
+    if (!cholesky(G, K, &worst)) {
+        ds__lyap_mgs(ly, logn); /* the logs of R since the last orthonormalisation */
+        for (size_t c = 0; c < K; c++) {
+            logn[c] -= ly->rlog[c];
+            ly->rlog[c] = 0.0;
+        }
         return;
     }
+    int keep = worst >= KEEP_RATIO;
     for (size_t c = 0; c < K; c++) {
-        logn[c] = log(G[c * K + c]);
+        const double lr = log(G[c * K + c]);
+        logn[c] = lr - ly->rlog[c]; /* R_i's diagonal: R_cum(i)'s over R_cum(i - 1)'s */
+        keep &= fabs(lr) <= KEEP_LOG;
         inv[c] = 1.0 / G[c * K + c];
     }
+    if (keep) { /* still well conditioned: the copies as they are, R_cum(i) remembered */
+        for (size_t c = 0; c < K; c++)
+            ly->rlog[c] = log(G[c * K + c]);
+        return;
+    }
+    for (size_t c = 0; c < K; c++)
+        ly->rlog[c] = 0.0;
     transform_part(G, inv, K, ly->r, n2, n2, 0);
     transform_part(G, inv, K, ly->v, n2, n2, 0);
     transform_part(G, inv, K, ly->D, n2, n2, 0);
