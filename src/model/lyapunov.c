@@ -242,7 +242,7 @@ static inline void agent_sse2(const fused_arg *f, size_t q) {
 
 /* agent_sse2 on agents q, q + 1 at once with AVX2 (lanes as two SSE2 registers side by side: the
  * swap is within each 128-bit half, so each lane sees agent_sse2's operations). */
-LYAP_AVX2 static void agents_avx2(const fused_arg *f, size_t q) {
+LYAP_AVX2 static inline void agents_avx2(const fused_arg *f, size_t q) {
     const size_t n2 = f->n2, e = 2 * q;
     const double *j = f->J + e;
     const __m256d dt = _mm256_set1_pd(f->dt), hdt = _mm256_set1_pd(0.5 * f->dt);
@@ -290,6 +290,12 @@ LYAP_AVX2 static void agents_avx2(const fused_arg *f, size_t q) {
     _mm_storeu_pd(h + 4 * L + 2 * (hd + L), hi);
 }
 
+/* agents_avx2 on the agents [0, n - n % 2), in one function (inlined, no call per pair). */
+LYAP_AVX2 static void all_avx2(const fused_arg *f, size_t n) {
+    for (size_t q = 0; q + 2 <= n; q += 2)
+        agents_avx2(f, q);
+}
+
 /* Copy c's whole step, predictor and corrector of each agent in one pass (two agents at a time
  * with AVX2, else one with SSE2), where no pair has m = 0 (so nothing reads the predicted slot,
  * which is not written): Dp from the block column blk, or, blk NULL, as Dp holds it already. The
@@ -312,9 +318,10 @@ static void tangent_fused(const ds_swarm *s, struct ds__lyap *ly, size_t c, cons
                          .head = head,
                          .dt = s->p.dt};
     size_t q = 0;
-    if (ds__step_isa() != DS__ISA_SCALAR && ds__cpu_step_isa_supported(DS__ISA_AVX2))
-        for (; q + 2 <= n; q += 2)
-            agents_avx2(&f, q);
+    if (ds__step_isa() != DS__ISA_SCALAR && ds__cpu_step_isa_supported(DS__ISA_AVX2)) {
+        all_avx2(&f, n);
+        q = n - n % 2;
+    }
     for (; q < n; q++)
         agent_sse2(&f, q);
 }
