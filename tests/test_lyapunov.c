@@ -26,12 +26,15 @@
  *     the QR's AVX2 passes
  *     against the two-pass step and the portable QR (ds__swarm_force_step, ds__cpu_force_isa),
  *     with and without short pairs, with pairs of m = 0 (where the fused step does not apply),
- *     velocity and heading noise, K = 5 (a group of four dot products and a remainder).
+ *     velocity and heading noise, K = 5 (a group of four dot products and a remainder); the
+ *     copies orthonormalised only where needed against at every QR, within the Cholesky
+ *     factor's rounding.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "swarm_internal.h"
+#include "lyapunov.h"
 #include "testutil.h"
 
 #include <complex.h>
@@ -562,6 +565,46 @@ static int paths_run(double mu, ds_noise_kind nk, double *e, size_t *nshort, siz
     return ok;
 }
 
+/* The copies orthonormalised only where needed against at every QR (lyapunov_qr.c): N = 9, K = 5,
+ * QR every 0.1 over [0, 5]. Tolerance: each interval's log R_cc carries the Cholesky factor's
+ * relative error, at most about 1e-16 / 1e-2 (the smallest pivot ratio kept) = 1e-14, and the
+ * logs of an unorthonormalised stretch telescope, so an exponent (their sum over the window's
+ * time, 5) moves by at most about 1e-14 per stretch; 2e-12 leaves a margin of 10 for up to 20
+ * stretches. A wrong R_cum (each interval's log taken from R_cum without dividing by the last)
+ * would move the rates by their own size, 1e-1. */
+static int deferred_run(int always, double *e, size_t *transforms, size_t *intervals) {
+    ds_params p = ds_params_default();
+    p.n = 9;
+    p.a = 1.0;
+    p.delay.mu = 0.6;
+    p.delay.sigma = 0.05;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds_swarm *s = make(&p);
+    ds_stop_reason why;
+    ds_lyapunov_info info;
+    int ok = s && start(s, 5, 0.1);
+    if (ok)
+        s->lyap->always = always;
+    ok = ok && ds_swarm_set_window(s, 0.0, 5.0) == DS_OK &&
+         ds_swarm_integrate(s, 5.0, NULL, NULL, &why) == DS_OK &&
+         ds_swarm_lyapunov(s, e, NULL, &info) == DS_OK;
+    *transforms = ok ? s->lyap->transforms : 0;
+    *intervals = ok ? info.intervals : 0;
+    ds_swarm_free(s);
+    return ok;
+}
+
+static void test_deferred(void) {
+    double ed[5], ea[5], worst = 0.0;
+    size_t td = 0, ta = 0, md = 0, ma = 0;
+    int ok = deferred_run(0, ed, &td, &md) && deferred_run(1, ea, &ta, &ma);
+    for (int c = 0; ok && c < 5; c++)
+        worst = fmax(worst, fabs(ed[c] - ea[c]));
+    tu_check(ok && worst < 2e-12 && md == 50 && ma == 50 && ta == 50 && td < ta,
+             "QR only where needed: the exponents of a QR every interval",
+             "worst %.3g, %zu / %zu orthonormalisations in %zu intervals", worst, td, ta, md);
+}
+
 static void test_paths(void) {
     if (!ds__heun_available() || !ds__cpu_step_isa_supported(DS__ISA_AVX2)) {
         printf("# fast paths: not on this CPU, skipped\n");
@@ -603,5 +646,6 @@ int main(void) {
     test_threads();
     test_refusals();
     test_paths();
+    test_deferred();
     return tu_finish();
 }

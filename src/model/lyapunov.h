@@ -34,8 +34,10 @@ struct ds__lyap {
     double *acc, *rp, *vp;                 /* one copy's predictor */
     double *logs, *tend;                   /* per interval: K logs of the norms, its end time */
     size_t nint, cap;
-    double *gram; /* K x K scratch of the QR */
-    double *rlog; /* K: log of R_cum's diagonal since the copies were last orthonormalised */
+    double *gram;      /* K x K scratch of the QR */
+    double *rlog;      /* K: log of R_cum's diagonal since the copies were last orthonormalised */
+    size_t transforms; /* QRs that orthonormalised the copies (Q = U R^-1 or Gram-Schmidt) */
+    int always;        /* tests: orthonormalise at every QR (0: only where needed) */
 };
 
 /* Orthonormalises the K copies in the inner product of the discretised state (the public

@@ -288,13 +288,14 @@ void ds__lyap_qr(struct ds__lyap *ly, double *logn) {
     gram(ly, G, Gh);
     if (!cholesky(G, K, &worst)) {
         ds__lyap_mgs(ly, logn); /* the logs of R since the last orthonormalisation */
+        ly->transforms++;
         for (size_t c = 0; c < K; c++) {
             logn[c] -= ly->rlog[c];
             ly->rlog[c] = 0.0;
         }
         return;
     }
-    int keep = worst >= KEEP_RATIO;
+    int keep = !ly->always && worst >= KEEP_RATIO;
     for (size_t c = 0; c < K; c++) {
         const double lr = log(G[c * K + c]);
         logn[c] = lr - ly->rlog[c]; /* R_i's diagonal: R_cum(i)'s over R_cum(i - 1)'s */
@@ -308,6 +309,7 @@ void ds__lyap_qr(struct ds__lyap *ly, double *logn) {
     }
     for (size_t c = 0; c < K; c++)
         ly->rlog[c] = 0.0;
+    ly->transforms++;
     transform_part(G, inv, K, ly->r, n2, n2, 0);
     transform_part(G, inv, K, ly->v, n2, n2, 0);
     transform_part(G, inv, K, ly->D, n2, n2, 0);
