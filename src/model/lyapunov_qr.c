@@ -87,49 +87,60 @@ static double dot4(const double *x, const double *y, size_t m) {
 #define QR_AVX2_BUILD 1
 #define QR_AVX2 __attribute__((target("avx2")))
 
-/* dot4 of x with up to four arrays y[j], j < nb, at once: array j's four partial sums are the lanes
- * of s[j] (lane l: the elements e = l mod 4, in order), its tail in lane 0, then (s0 + s1) + (s2 +
- * s3): dot4's operations, so its bits. The four independent sums hide the addition's latency that
- * bounds one dot product (one chain per lane). */
-QR_AVX2 static void dot4_x4(const double *x, const double *const *y, size_t nb, size_t m,
-                            double *out) {
-    __m256d s[4];
-    const double *yy[4];
+/* dot4 of each of nx <= 2 arrays x[i] with each of up to four arrays y[j], j < nb, at once: pair
+ * (i, j)'s four partial sums are the lanes of s[i][j] (lane l: the elements e = l mod 4, in
+ * order), its tail in lane 0, then (s0 + s1) + (s2 + s3) into out[4 i + j]: dot4's operations, so
+ * its bits. The eight independent sums hide the addition's latency that bounds one dot product
+ * (one chain per lane), and each load serves up to four products. */
+QR_AVX2 static void dot4_x8(const double *const *x, size_t nx, const double *const *y, size_t nb,
+                            size_t m, double *out) {
+    __m256d s[2][4];
+    const double *yy[4], *xx[2] = {x[0], x[nx > 1 ? 1 : 0]};
     for (size_t j = 0; j < 4; j++) {
-        s[j] = _mm256_setzero_pd();
+        s[0][j] = s[1][j] = _mm256_setzero_pd();
         yy[j] = y[j < nb ? j : 0];
     }
     size_t e = 0;
     for (; e + 4 <= m; e += 4) {
-        const __m256d xv = _mm256_loadu_pd(x + e);
-        for (int j = 0; j < 4; j++)
-            s[j] = _mm256_add_pd(s[j], _mm256_mul_pd(xv, _mm256_loadu_pd(yy[j] + e)));
+        const __m256d x0 = _mm256_loadu_pd(xx[0] + e), x1 = _mm256_loadu_pd(xx[1] + e);
+        for (int j = 0; j < 4; j++) {
+            const __m256d yv = _mm256_loadu_pd(yy[j] + e);
+            s[0][j] = _mm256_add_pd(s[0][j], _mm256_mul_pd(x0, yv));
+            s[1][j] = _mm256_add_pd(s[1][j], _mm256_mul_pd(x1, yv));
+        }
     }
-    for (size_t j = 0; j < nb; j++) {
-        double t[4];
-        _mm256_storeu_pd(t, s[j]);
-        for (size_t f = e; f < m; f++)
-            t[0] += x[f] * yy[j][f];
-        out[j] = (t[0] + t[1]) + (t[2] + t[3]);
-    }
+    for (size_t i = 0; i < nx; i++)
+        for (size_t j = 0; j < nb; j++) {
+            double t[4];
+            _mm256_storeu_pd(t, s[i][j]);
+            for (size_t f = e; f < m; f++)
+                t[0] += xx[i][f] * yy[j][f];
+            out[4 * i + j] = (t[0] + t[1]) + (t[2] + t[3]);
+        }
 }
 
-/* gram_part (below) with dot4_x4: each column a against the columns b >= a four at a time. */
+/* gram_part (below) with dot4_x8: columns a, a + 1 against the columns b >= a four at a time (the
+ * pair (a + 1, a) computed and dropped). */
 QR_AVX2 static void gram_part_avx2(double *G, size_t K, const double *base, size_t stride,
                                    size_t len) {
     for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
         const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
-        for (size_t a = 0; a < K; a++)
+        for (size_t a = 0; a < K; a += 2) {
+            const size_t nx = K - a < 2 ? K - a : 2;
+            const double *x[2] = {base + a * stride + e0, base + (a + nx - 1) * stride + e0};
             for (size_t b0 = a; b0 < K; b0 += 4) {
                 const size_t nb = K - b0 < 4 ? K - b0 : 4;
                 const double *y[4];
-                double out[4];
+                double out[8];
                 for (size_t j = 0; j < nb; j++)
                     y[j] = base + (b0 + j) * stride + e0;
-                dot4_x4(base + a * stride + e0, y, nb, m, out);
-                for (size_t j = 0; j < nb; j++)
-                    G[a * K + b0 + j] += out[j];
+                dot4_x8(x, nx, y, nb, m, out);
+                for (size_t i = 0; i < nx; i++)
+                    for (size_t j = 0; j < nb; j++)
+                        if (b0 + j >= a + i)
+                            G[(a + i) * K + b0 + j] += out[4 * i + j];
             }
+        }
     }
 }
 
