@@ -3,8 +3,10 @@
  * "Lyapunov exponents") against the plain run: thread CPU seconds per Heun step (ds_swarm_step,
  * 1 thread) of the paper's model (a = 2, truncated Gaussian 2 +- 0.5, dt = 0.01) without and with
  * K = 1, 4, 8 tangent copies (QR every 1.0 time unit, its cost included), and the ratio against
- * the issue's target K + 1; last, the ratio without any QR (the copies' steps alone); then the
- * long-pair kernel alone on the swarm's ring and on a copy's (the same kernel, the same cost). Each
+ * the issue's target K + 1; then the ratio without any QR (the copies' steps alone) and the floor
+ * 1 + K x (the copy's long-pair kernel alone per step / the plain step), what K kernels cost
+ * (FMA-bound: a copy's is the run's own, which the copies cannot share); last, that kernel alone on
+ * the swarm's ring and on a copy's (the same kernel, the same cost). Each
  * figure is the best of 3 rounds, the four cases timed in turn in each round (a drifting machine
  * then shifts them alike), each over whole blocks of 16 steps for at least 0.3 s after 64 steps of
  * warm-up. A benchmark, not a test: it asserts nothing. Usage: bench_lyapunov [N ...]   (default 50
@@ -86,13 +88,16 @@ static void bench(size_t n) {
     for (int round = 0; round < 3; round++)
         for (int c = 0; c < 7; c++) /* the last three: no QR (its interval beyond the run) */
             best[c] = fmin(best[c], per_step(n, ks[c], c < 4 ? 1.0 : 1e9));
-    for (int c = 1; c < 4; c++)
-        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f\n", n, ks[c], best[0] * 1e6,
-               best[c] * 1e6, best[c] / best[0], (double)(ks[c] + 1),
-               best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE ",
-               best[c + 3] / best[0]);
     double kern[2];
     kernel_alone(n, kern);
+    /* The floor: the plain run plus K times the copy's long-pair kernel alone (per step: a block's
+     * over B), which the copies cannot share (each applies the pairs' stencils to its own ring). */
+    const double share = kern[1] / (double)DS__BLOCK / best[0];
+    for (int c = 1; c < 4; c++)
+        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f  %6.2f\n", n, ks[c],
+               best[0] * 1e6, best[c] * 1e6, best[c] / best[0], (double)(ks[c] + 1),
+               best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE ",
+               best[c + 3] / best[0], 1.0 + (double)ks[c] * share);
     printf("%6zu  the long-pair kernel alone: %.1f us per block on the swarm's ring, %.1f on a "
            "copy's (%.3f)\n",
            n, kern[0] * 1e6, kern[1] * 1e6, kern[1] / kern[0]);
@@ -102,7 +107,8 @@ static void bench(size_t n) {
 int main(int argc, char **argv) {
     printf("# pair-sum path %s; 1 thread; us per step (thread CPU time), best of 3\n",
            ds__cpu_isa_name(ds__cpu_isa()));
-    printf("#     N   K    plain us   tangent us    ratio   target  verdict  no-QR ratio\n");
+    printf("#     N   K    plain us   tangent us    ratio   target  verdict  no-QR ratio  "
+           "floor\n");
     if (argc > 1)
         for (int q = 1; q < argc; q++)
             bench((size_t)strtoul(argv[q], NULL, 10));

@@ -16,10 +16,15 @@
  * swarm's discrete step (the heading noise's rotation applied to dv as to v). The predicted
  * velocity is recomputed here from v_k, r_k and D_k (saved by ds__lyap_before).
  *
- * QR: every `every` steps from the start, the K copies orthonormalised in the inner product of
- * the discretised state (the header's; lyapunov_qr.c: Cholesky QR, Gram-Schmidt where that loses
- * accuracy), applied to every part of a copy (ring, r, v, delayed sum, block sums: all linear in
- * the copy). The log of each column's norm is recorded per
+ * The step's fast path (where no pair has m = 0): the Jacobians once per step for all copies
+ * (SSE2), then each copy's predictor and corrector in one pass (tangent_fused, two agents per AVX2
+ * register), the same operations as the two passes, so the same bits (tests/test_lyapunov.c, 5).
+ *
+ * QR: every `every` steps from the start, the K copies' R in the inner product of the discretised
+ * state (the header's; lyapunov_qr.c: Cholesky QR, Gram-Schmidt where that loses accuracy), the
+ * copies orthonormalised where their conditioning asks for it, applied to every part of a copy
+ * (ring, r, v, delayed sum, block sums: all linear in the copy). The log of each column's norm
+ * is recorded per
  * interval with the interval's end time; ds_swarm_lyapunov averages the intervals inside the
  * window. Everything is serial over the copies and agents and the pair kernels are
  * thread-count independent, so the exponents are too.

@@ -40,13 +40,16 @@ struct ds__lyap {
     int always;        /* tests: orthonormalise at every QR (0: only where needed) */
 };
 
-/* Orthonormalises the K copies in the inner product of the discretised state (the public
- * header's: dr.dr + dv.dv now plus 1/L times dr.dr over the ring's L slots); logn[c] = log of
- * R's diagonal entry c (the growth of column c since the last QR). ds__lyap_qr: the Gram matrix
- * in one pass over the copies, its Cholesky factor R and Q = U R^-1 in another (two passes over
- * memory whatever K); where the Cholesky factorisation loses its accuracy (a pivot below 1e-8
- * of its column's squared norm: columns nearly dependent), modified Gram-Schmidt instead,
- * ds__lyap_mgs (K^2 / 2 passes). A column that vanished gives -inf or NaN. */
+/* The QR of the K copies in the inner product of the discretised state (the public header's:
+ * dr.dr + dv.dv now plus 1/L times dr.dr over the ring's L slots); logn[c] = log of R's diagonal
+ * entry c (the growth of column c since the last QR). ds__lyap_qr: the Gram matrix in one pass
+ * over the copies and its Cholesky factor R_cum (the copies' growth since they were last
+ * orthonormalised: logn is its log diagonal minus the last QR's, rlog); the copies are
+ * orthonormalised, Q = U R_cum^-1 in a second pass, only where a pivot ratio falls below 1e-2 or
+ * a log of R_cum leaves [-200, 200] (or always, ly->always); where the Cholesky factorisation
+ * loses its accuracy (a pivot below 1e-8 of its column's squared norm: columns nearly dependent),
+ * modified Gram-Schmidt instead, ds__lyap_mgs (K^2 / 2 passes), which always orthonormalises. A
+ * column that vanished gives -inf or NaN. */
 void ds__lyap_qr(struct ds__lyap *ly, double *logn);
 void ds__lyap_mgs(struct ds__lyap *ly, double *logn);
 

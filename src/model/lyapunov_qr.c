@@ -1,7 +1,11 @@
 /*
- * lyapunov_qr.c - the re-orthonormalisation of the tangent copies (lyapunov.h): the Cholesky QR
- * of their Gram matrix in two passes over memory, modified Gram-Schmidt where that loses
- * accuracy. Serial and in a fixed order: the same bits for any thread count.
+ * lyapunov_qr.c - the QR of the tangent copies (lyapunov.h): the Cholesky factor of their Gram
+ * matrix in one pass over memory, Q = U R^-1 in a second only where the copies' conditioning asks
+ * for it (ds__lyap_qr), modified Gram-Schmidt where Cholesky loses accuracy. Serial and in a fixed
+ * order: the same bits for any thread count. The Gram matrix's and the transform's passes have
+ * AVX2 versions (several dot products or columns' elements in registers at once) that perform the
+ * portable loops' operations in their order per output, so the same bits (tests/test_lyapunov.c,
+ * 5); taken where the CPU has AVX2 and the kernels' path is not forced to the portable one.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
