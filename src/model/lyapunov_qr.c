@@ -196,18 +196,13 @@ QR_AVX2 static void transform_part_avx2(const double *R, const double *inv, size
         }
     }
 }
-#endif
 
 /* Whether the passes take their AVX2 versions (same bits): where the CPU has AVX2 and the
- * kernels' path is not forced to the portable one. */
+ * kernels' path is not forced to the portable one (K <= 64: transform_part_avx2's table). */
 static int use_avx2(size_t K) {
-#ifdef QR_AVX2_BUILD
     return K <= 64 && ds__cpu_step_isa_supported(DS__ISA_AVX2) && ds__cpu_isa() != DS__ISA_SCALAR;
-#else
-    (void)K;
-    return 0;
-#endif
 }
+#endif
 
 /* G[a K + b] += the dot products (b >= a) of the K arrays base + c stride over [0, len). */
 static void gram_part(double *G, size_t K, const double *base, size_t stride, size_t len) {
