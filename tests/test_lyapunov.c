@@ -28,7 +28,7 @@
  *     with and without short pairs, with pairs of m = 0 (where the fused step does not apply),
  *     velocity and heading noise, K = 5 (a group of four dot products and a remainder); the
  *     copies orthonormalised only where needed against at every QR, within the Cholesky
- *     factor's rounding.
+ *     factor's rounding, and a growing copy rescaled by the bound on log R.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -605,6 +605,45 @@ static void test_deferred(void) {
              "worst %.3g, %zu / %zu orthonormalisations in %zu intervals", worst, td, ta, md);
 }
 
+/* K = 1 along N = 2 free agents (a = 0) at rest: dv' = alpha dv, so the copy grows at
+ * log(g) / dt, g = 1 + alpha dt + (alpha dt)^2 / 2 (Heun's step), 1.5 per time unit; with one
+ * column the pivot ratio is 1, so only the bound on log R (50) orthonormalises: about every 33 time
+ * units. The exponent over [20, 100] against log(g) / dt to 1e-9 (as in 1.), and against a QR at
+ * every interval to 2e-12 (test_deferred's bound). */
+static int growing_run(int always, double *e, size_t *transforms) {
+    double init[8] = {0.0, 0.0, 0.0, 0.0, 1.0, -0.5, 0.0, 0.0};
+    ds_params p = ds_params_default();
+    p.n = 2;
+    p.a = 0.0;
+    p.alpha = 1.5;
+    p.beta = 0.7;
+    p.initial = init;
+    p.delay.mu = 0.5;
+    ds_swarm *s = make(&p);
+    ds_stop_reason why;
+    int ok = s && start(s, 1, 0.5);
+    if (ok)
+        s->lyap->always = always;
+    ok = ok && ds_swarm_set_window(s, 20.0, 100.0) == DS_OK &&
+         ds_swarm_integrate(s, 100.0, NULL, NULL, &why) == DS_OK &&
+         ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    *transforms = ok ? s->lyap->transforms : 0;
+    ds_swarm_free(s);
+    return ok;
+}
+
+static void test_growing(void) {
+    const double dt = 0.01, al = 1.5, g = 1.0 + al * dt + 0.5 * (al * dt) * (al * dt);
+    double ed = 0.0, ea = 0.0;
+    size_t td = 0, ta = 0;
+    int ok = growing_run(0, &ed, &td) && growing_run(1, &ea, &ta);
+    tu_check(ok && fabs(ed - log(g) / dt) < 1e-9 && fabs(ed - ea) < 2e-12 && td >= 2 && td <= 4 &&
+                 ta == 200,
+             "QR only where needed: a growing copy rescaled by the bound on log R",
+             "%.17g / %.17g (log(g)/dt %.17g), %zu / %zu orthonormalisations", ed, ea, log(g) / dt,
+             td, ta);
+}
+
 static void test_paths(void) {
     if (!ds__heun_available() || !ds__cpu_step_isa_supported(DS__ISA_AVX2)) {
         printf("# fast paths: not on this CPU, skipped\n");
@@ -647,5 +686,6 @@ int main(void) {
     test_refusals();
     test_paths();
     test_deferred();
+    test_growing();
     return tu_finish();
 }

@@ -46,7 +46,7 @@ struct ds__lyap {
  * over the copies and its Cholesky factor R_cum (the copies' growth since they were last
  * orthonormalised: logn is its log diagonal minus the last QR's, rlog); the copies are
  * orthonormalised, Q = U R_cum^-1 in a second pass, only where a pivot ratio falls below 1e-2 or
- * a log of R_cum leaves [-200, 200] (or always, ly->always); where the Cholesky factorisation
+ * a log of R_cum leaves [-50, 50] (or always, ly->always); where the Cholesky factorisation
  * loses its accuracy (a pivot below 1e-8 of its column's squared norm: columns nearly dependent),
  * modified Gram-Schmidt instead, ds__lyap_mgs (K^2 / 2 passes), which always orthonormalises. A
  * column that vanished gives -inf or NaN. */

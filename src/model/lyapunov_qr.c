@@ -287,10 +287,11 @@ static int cholesky(double *G, size_t K, double *worst) {
 }
 
 /* The smallest pivot ratio that leaves the copies as they are: R's relative rounding error is then
- * at most about 1e-16 / 1e-2 = 1e-14 (cholesky's), and a log of R at most 200 from 0 (the Gram's
- * entries, about R^2, stay far inside the doubles' range). */
+ * at most about 1e-16 / 1e-2 = 1e-14 (cholesky's); and the largest |log R_cc|: 50, so the copies'
+ * norms stay within e^+-50 (about 1e+-22) of 1 and the Gram's entries, their products, within
+ * 1e+-44, far from overflow and from the subnormals (1e-308). */
 #define KEEP_RATIO 1e-2
-#define KEEP_LOG 200.0
+#define KEEP_LOG 50.0
 
 void ds__lyap_qr(struct ds__lyap *ly, double *logn) {
     const size_t K = ly->K, n2 = 2 * ly->n, L = ly->L;
