@@ -331,7 +331,7 @@ static void tangent_fused(const ds_swarm *s, struct ds__lyap *ly, size_t c, cons
         agent_sse2(&f, q);
 }
 
-/* jacobians (below) of every agent with SSE2, the same operations lane by lane: |u|^2 as (u u) +
+/* jacobians (above) of every agent with SSE2, the same operations lane by lane: |u|^2 as (u u) +
  * swap(u u) (the same sum in both lanes), 2 beta x x and 2 beta y y as (2 beta u) u, and the
  * off-diagonal -2 beta x y from the x lane of (-2 beta u) swap(u), broadcast. */
 static void jacobians_sse2(const ds_swarm *s, struct ds__lyap *ly) {
