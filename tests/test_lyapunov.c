@@ -565,8 +565,10 @@ static int paths_run(double mu, ds_noise_kind nk, double *e, size_t *nshort, siz
     return ok;
 }
 
-/* The copies orthonormalised only where needed against at every QR (lyapunov_qr.c): N = 9, K = 5,
- * QR every 0.1 over [0, 5]. Tolerance: each interval's log R_cc carries the Cholesky factor's
+/* The copies orthonormalised only where needed and the ring's Gram matrix by blocks against a QR
+ * at every interval with the Gram matrix in one pass (lyapunov_qr.c): N = 9, K = 5, QR every 0.1
+ * (10 steps, the ring's L about 80) over [0, 5]. The blocks' sums reorder the Gram matrix's, well
+ * inside the bound below. Tolerance: each interval's log R_cc carries the Cholesky factor's
  * relative error, at most about 1e-16 / 1e-2 (the smallest pivot ratio kept) = 1e-14, and the
  * logs of an unorthonormalised stretch telescope, so an exponent (their sum over the window's
  * time, 5) moves by at most about 1e-14 per stretch; 2e-12 leaves a margin of 10 for up to 20
@@ -583,8 +585,8 @@ static int deferred_run(int always, double *e, size_t *transforms, size_t *inter
     ds_stop_reason why;
     ds_lyapunov_info info;
     int ok = s && start(s, 5, 0.1);
-    if (ok)
-        s->lyap->always = always;
+    if (ok) /* the reference: a QR at every interval, the ring's Gram in one pass */
+        s->lyap->always = s->lyap->full_gram = always;
     ok = ok && ds_swarm_set_window(s, 0.0, 5.0) == DS_OK &&
          ds_swarm_integrate(s, 5.0, NULL, NULL, &why) == DS_OK &&
          ds_swarm_lyapunov(s, e, NULL, &info) == DS_OK;

@@ -68,6 +68,7 @@ void ds__lyap_free(struct ds__lyap *ly) {
     free(ly->jac);
     free(ly->gram);
     free(ly->rlog);
+    free(ly->gblk);
     free(ly);
 }
 
@@ -511,10 +512,14 @@ static ds_status alloc_copies(struct ds__lyap *ly, size_t npad) {
     ly->jac = calloc(DS__LYAP_JAC * n2, sizeof *ly->jac);
     ly->gram = calloc(2 * K * K + K, sizeof *ly->gram);
     ly->rlog = calloc(K, sizeof *ly->rlog);
+    ly->nbk = ly->every < ly->L ? ly->L / (size_t)ly->every + 2 : 0;
+    ly->valid = 1;
+    ly->gblk = calloc(ly->nbk ? ly->nbk * K * K : 1, sizeof *ly->gblk);
     ly->rp = calloc(n2, sizeof *ly->rp);
     ly->vp = calloc(n2, sizeof *ly->vp);
     if (!ly->hist || !ly->block || !ly->r || !ly->v || !ly->D || !ly->Dp || !ly->r0 || !ly->v0 ||
-        !ly->D0 || !ly->acc || !ly->rp || !ly->vp || !ly->jac || !ly->gram || !ly->rlog)
+        !ly->D0 || !ly->acc || !ly->rp || !ly->vp || !ly->jac || !ly->gram || !ly->rlog ||
+        !ly->gblk)
         return DS_ERR_NOMEM;
     memset(ly->block, 0, K * ly->blen * sizeof *ly->block);
     return DS_OK;

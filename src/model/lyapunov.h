@@ -38,6 +38,11 @@ struct ds__lyap {
     double *rlog;      /* K: log of R_cum's diagonal since the copies were last orthonormalised */
     size_t transforms; /* QRs that orthonormalised the copies (Q = U R^-1 or Gram-Schmidt) */
     int always;        /* tests: orthonormalise at every QR (0: only where needed) */
+    int full_gram;     /* tests: the ring's Gram matrix in one pass at every QR (0: by blocks) */
+    uint64_t nqr;      /* QRs done */
+    uint64_t valid;    /* the first QR whose block Gram (below) holds the ring as it is now */
+    size_t nbk;        /* block Grams kept: L / every + 2, or 0 where every >= L */
+    double *gblk; /* nbk x K x K: QR j's the ring's slots written in its interval, at j % nbk */
 };
 
 /* The QR of the K copies in the inner product of the discretised state (the public header's:

@@ -248,15 +248,59 @@ static void transform_part(const double *R, const double *inv, size_t K, double 
     }
 }
 
-/* The Gram matrix of the copies (upper triangle) into G, using Gh (K x K) for the ring's part. */
-static void gram(const struct ds__lyap *ly, double *G, double *Gh) {
+/* Gh += the Gram matrix (upper triangle) of the ring's slots of the step indices (a, b], b - a <= L
+ * (index i in slot i mod L; indices before the start are the ring's constant past). */
+static void ring_part(const struct ds__lyap *ly, double *Gh, int64_t a, int64_t b) {
+    const size_t L = ly->L, K = ly->K;
+    if (b <= a)
+        return;
+    const size_t s0 = (size_t)(((a + 1) % (int64_t)L + (int64_t)L) % (int64_t)L);
+    const size_t len = (size_t)(b - a), n1 = len < L - s0 ? len : L - s0;
+    for (size_t q = 0; q < ly->n; q++) {
+        const double *h = ly->hist + q * 4 * L;
+        gram_part(Gh, K, h + 2 * s0, ly->hlen, 2 * n1);
+        if (len > n1)
+            gram_part(Gh, K, h, ly->hlen, 2 * (len - n1));
+    }
+}
+
+/* The ring's Gram matrix at QR j (step k = k0 + j every; the ring holds the indices (k - L, k])
+ * into Gh: where every < L, the block Gram of the slots written in QR j's interval is computed
+ * and kept, and the ring's is the sum of the kept blocks that lie wholly in the ring and were
+ * computed since the copies were last changed by a QR (ly->valid), plus the rest of the ring
+ * directly: of the L slots about every to 2 every are read, not L. Else (or ly->full_gram) one
+ * pass over the L slots. */
+static void ring_gram(struct ds__lyap *ly, double *Gh, uint64_t j) {
+    const size_t K = ly->K, L = ly->L, e = (size_t)ly->every;
+    const int64_t k = (int64_t)(ly->k0 + j * ly->every);
+    memset(Gh, 0, K * K * sizeof *Gh);
+    if (!ly->nbk || ly->full_gram) {
+        ring_part(ly, Gh, k - (int64_t)L, k);
+        return;
+    }
+    double *B = ly->gblk + (size_t)(j % ly->nbk) * K * K;
+    memset(B, 0, K * K * sizeof *B);
+    ring_part(ly, B, k - (int64_t)e, k);
+    const uint64_t fit = L / e; /* blocks wholly in the ring: j + 1 - fit .. j */
+    uint64_t lo = j + 1 > fit ? j + 1 - fit : 1;
+    if (lo < ly->valid)
+        lo = ly->valid;
+    ring_part(ly, Gh, k - (int64_t)L, (int64_t)(ly->k0 + (lo - 1) * ly->every));
+    for (uint64_t b = lo; b <= j; b++) {
+        const double *Bb = ly->gblk + (size_t)(b % ly->nbk) * K * K;
+        for (size_t x = 0; x < K * K; x++)
+            Gh[x] += Bb[x];
+    }
+}
+
+/* The Gram matrix of the copies (upper triangle) at QR j into G, using Gh (K x K) for the ring's
+ * part. */
+static void gram(struct ds__lyap *ly, double *G, double *Gh, uint64_t j) {
     const size_t K = ly->K, n2 = 2 * ly->n, L = ly->L;
     memset(G, 0, K * K * sizeof *G);
-    memset(Gh, 0, K * K * sizeof *Gh);
     gram_part(G, K, ly->r, n2, n2);
     gram_part(G, K, ly->v, n2, n2);
-    for (size_t q = 0; q < ly->n; q++) /* the L distinct slots of agent q */
-        gram_part(Gh, K, ly->hist + q * 4 * L, ly->hlen, 2 * L);
+    ring_gram(ly, Gh, j);
     for (size_t e = 0; e < K * K; e++)
         G[e] += Gh[e] / (double)L;
 }
@@ -296,10 +340,12 @@ static int cholesky(double *G, size_t K, double *worst) {
 void ds__lyap_qr(struct ds__lyap *ly, double *logn) {
     const size_t K = ly->K, n2 = 2 * ly->n, L = ly->L;
     double *G = ly->gram, *Gh = G + K * K, *inv = Gh + K * K, worst;
-    gram(ly, G, Gh);
+    const uint64_t j = ++ly->nqr;
+    gram(ly, G, Gh, j);
     if (!cholesky(G, K, &worst)) {
         ds__lyap_mgs(ly, logn); /* the logs of R since the last orthonormalisation */
         ly->transforms++;
+        ly->valid = j + 1; /* every slot changed: no block Gram holds */
         for (size_t c = 0; c < K; c++) {
             logn[c] -= ly->rlog[c];
             ly->rlog[c] = 0.0;
@@ -321,6 +367,7 @@ void ds__lyap_qr(struct ds__lyap *ly, double *logn) {
     for (size_t c = 0; c < K; c++)
         ly->rlog[c] = 0.0;
     ly->transforms++;
+    ly->valid = j + 1;
     transform_part(G, inv, K, ly->r, n2, n2, 0);
     transform_part(G, inv, K, ly->v, n2, n2, 0);
     transform_part(G, inv, K, ly->D, n2, n2, 0);
