@@ -20,12 +20,21 @@
  *     centre-of-mass block and N - 1 identical relative blocks, in the co-rotating frame) by
  *     Newton from a grid, completeness checked by the argument principle;
  *  4. bit-identical exponents for 1 and 2 threads (several chunks of rows), the swarm's own bits
- *     untouched by its tangents, the refusals.
+ *     untouched by its tangents, the refusals;
+ *  5. the fast paths against the portable ones, bit for bit (their contract: the same operations
+ *     in the same order): the copies' fused step (AVX2, and SSE2 forced), the SSE2 Jacobians and
+ *     the QR's AVX2 passes
+ *     against the two-pass step and the portable QR (ds__swarm_force_step, ds__cpu_force_isa),
+ *     with and without short pairs, with pairs of m = 0 (where the fused step does not apply),
+ *     velocity and heading noise, K = 5 (a group of four dot products and a remainder); the
+ *     copies orthonormalised only where needed against at every QR, within the Cholesky
+ *     factor's rounding, and a growing copy rescaled by the bound on log R.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "swarm_internal.h"
+#include "lyapunov.h"
 #include "testutil.h"
 
 #include <complex.h>
@@ -532,6 +541,143 @@ static void test_refusals(void) {
     ds_swarm_free(s);
 }
 
+/* ---------------------------------------------------------------- 5. fast paths */
+
+/* K = 5 exponents of N = 9 agents, delays mu +- 0.05, noise kind nk, QR every 0.1, over [0, 1];
+ * the pair counts of the run in nshort, nzero. */
+static int paths_run(double mu, ds_noise_kind nk, double *e, size_t *nshort, size_t *nzero) {
+    ds_params p = ds_params_default();
+    p.n = 9;
+    p.a = 1.0;
+    p.delay.mu = mu;
+    p.delay.sigma = 0.05;
+    p.noise = 0.05;
+    p.noise_kind = nk;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds_swarm *s = make(&p);
+    ds_stop_reason why;
+    int ok = s && start(s, 5, 0.1) && ds_swarm_set_window(s, 0.0, 1.0) == DS_OK &&
+             ds_swarm_integrate(s, 1.0, NULL, NULL, &why) == DS_OK &&
+             ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    *nshort = s ? s->pairs.nshort : 0;
+    *nzero = s ? s->pairs.nzero : 0;
+    ds_swarm_free(s);
+    return ok;
+}
+
+/* The copies orthonormalised only where needed and the ring's Gram matrix by blocks against a QR
+ * at every interval with the Gram matrix in one pass (lyapunov_qr.c): N = 9, K = 5, QR every 0.1
+ * (10 steps, the ring's L about 80) over [0, 5]. The blocks' sums reorder the Gram matrix's, well
+ * inside the bound below. Tolerance: each interval's log R_cc carries the Cholesky factor's
+ * relative error, at most about 1e-16 / 1e-2 (the smallest pivot ratio kept) = 1e-14, and the
+ * logs of an unorthonormalised stretch telescope, so an exponent (their sum over the window's
+ * time, 5) moves by at most about 1e-14 per stretch; 2e-12 leaves a margin of 10 for up to 20
+ * stretches. A wrong R_cum (each interval's log taken from R_cum without dividing by the last)
+ * would move the rates by their own size, 1e-1. */
+static int deferred_run(int always, double *e, size_t *transforms, size_t *intervals) {
+    ds_params p = ds_params_default();
+    p.n = 9;
+    p.a = 1.0;
+    p.delay.mu = 0.6;
+    p.delay.sigma = 0.05;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds_swarm *s = make(&p);
+    ds_stop_reason why;
+    ds_lyapunov_info info;
+    int ok = s && start(s, 5, 0.1);
+    if (ok) /* the reference: a QR at every interval, the ring's Gram in one pass */
+        s->lyap->always = s->lyap->full_gram = always;
+    ok = ok && ds_swarm_set_window(s, 0.0, 5.0) == DS_OK &&
+         ds_swarm_integrate(s, 5.0, NULL, NULL, &why) == DS_OK &&
+         ds_swarm_lyapunov(s, e, NULL, &info) == DS_OK;
+    *transforms = ok ? s->lyap->transforms : 0;
+    *intervals = ok ? info.intervals : 0;
+    ds_swarm_free(s);
+    return ok;
+}
+
+static void test_deferred(void) {
+    double ed[5], ea[5], worst = 0.0;
+    size_t td = 0, ta = 0, md = 0, ma = 0;
+    int ok = deferred_run(0, ed, &td, &md) && deferred_run(1, ea, &ta, &ma);
+    for (int c = 0; ok && c < 5; c++)
+        worst = fmax(worst, fabs(ed[c] - ea[c]));
+    tu_check(ok && worst < 2e-12 && md == 50 && ma == 50 && ta == 50 && td < ta,
+             "QR only where needed: the exponents of a QR every interval",
+             "worst %.3g, %zu / %zu orthonormalisations in %zu intervals", worst, td, ta, md);
+}
+
+/* K = 1 along N = 2 free agents (a = 0) at rest: dv' = alpha dv, so the copy grows at
+ * log(g) / dt, g = 1 + alpha dt + (alpha dt)^2 / 2 (Heun's step), 1.5 per time unit; with one
+ * column the pivot ratio is 1, so only the bound on log R (50) orthonormalises: about every 33 time
+ * units. The exponent over [20, 100] against log(g) / dt to 1e-9 (as in 1.), and against a QR at
+ * every interval to 2e-12 (test_deferred's bound). */
+static int growing_run(int always, double *e, size_t *transforms) {
+    double init[8] = {0.0, 0.0, 0.0, 0.0, 1.0, -0.5, 0.0, 0.0};
+    ds_params p = ds_params_default();
+    p.n = 2;
+    p.a = 0.0;
+    p.alpha = 1.5;
+    p.beta = 0.7;
+    p.initial = init;
+    p.delay.mu = 0.5;
+    ds_swarm *s = make(&p);
+    ds_stop_reason why;
+    int ok = s && start(s, 1, 0.5);
+    if (ok)
+        s->lyap->always = always;
+    ok = ok && ds_swarm_set_window(s, 20.0, 100.0) == DS_OK &&
+         ds_swarm_integrate(s, 100.0, NULL, NULL, &why) == DS_OK &&
+         ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    *transforms = ok ? s->lyap->transforms : 0;
+    ds_swarm_free(s);
+    return ok;
+}
+
+static void test_growing(void) {
+    const double dt = 0.01, al = 1.5, g = 1.0 + al * dt + 0.5 * (al * dt) * (al * dt);
+    double ed = 0.0, ea = 0.0;
+    size_t td = 0, ta = 0;
+    int ok = growing_run(0, &ed, &td) && growing_run(1, &ea, &ta);
+    tu_check(ok && fabs(ed - log(g) / dt) < 1e-9 && fabs(ed - ea) < 2e-12 && td >= 2 && td <= 4 &&
+                 ta == 200,
+             "QR only where needed: a growing copy rescaled by the bound on log R",
+             "%.17g / %.17g (log(g)/dt %.17g), %zu / %zu orthonormalisations", ed, ea, log(g) / dt,
+             td, ta);
+}
+
+static void test_paths(void) {
+    if (!ds__heun_available() || !ds__cpu_step_isa_supported(DS__ISA_AVX2)) {
+        printf("# fast paths: not on this CPU, skipped\n");
+        return;
+    }
+    const struct {
+        double mu;
+        ds_noise_kind nk;
+        int zeros; /* whether the run has pairs of m = 0 */
+    } cases[] = {{0.2, DS_NOISE_VELOCITY, 0},
+                 {0.2, DS_NOISE_HEADING, 0},
+                 {0.6, DS_NOISE_VELOCITY, 0},
+                 {0.04, DS_NOISE_HEADING, 1}};
+    for (int c = 0; c < 4; c++) {
+        double ef[5], es[5], ep[5];
+        size_t ns, nz, ns2, nz2;
+        int ok = paths_run(cases[c].mu, cases[c].nk, ef, &ns, &nz); /* AVX2, two agents */
+        ok &= ds__swarm_force_step(DS__STEP_FUSED_SSE2);            /* one agent per register */
+        ok &= paths_run(cases[c].mu, cases[c].nk, es, &ns2, &nz2);
+        ok &= ds__swarm_force_step(DS__STEP_TWO_PASS) && ds__cpu_force_isa(DS__ISA_SCALAR);
+        ok &= paths_run(cases[c].mu, cases[c].nk, ep, &ns2, &nz2);
+        ds__swarm_force_step(-1);
+        ds__cpu_force_isa(-1);
+        ok &= !memcmp(es, ep, sizeof es);
+        /* mu = 0.2: short pairs (m < 16) but none of m = 0; 0.6: (almost) only long pairs */
+        const int counts = cases[c].zeros ? nz > 0 : nz == 0 && (cases[c].mu > 0.5 || ns > 0);
+        tu_check(ok && counts && !memcmp(ef, ep, sizeof ef), "fast paths: the portable paths' bits",
+                 "mu %g: %zu short, %zu of m = 0; %.17g / %.17g", cases[c].mu, ns, nz, ef[0],
+                 ok ? ep[0] : 0.0);
+    }
+}
+
 int main(void) {
     test_free_agents();
     test_two_trajectories(DS_NOISE_VELOCITY, 0);
@@ -540,5 +686,8 @@ int main(void) {
     test_rotating_state();
     test_threads();
     test_refusals();
+    test_paths();
+    test_deferred();
+    test_growing();
     return tu_finish();
 }

@@ -15,6 +15,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* Fields of jac, each 2 n doubles, agent q's (x, y) lanes at 2 q (so a vector of any width loads
+ * consecutive agents): J(v_k)'s diagonal (xx, yy) and off-diagonal (xy, xy), the same of J(v~),
+ * then (c_self, c_self) and (c_d, c_d). */
+enum { DS__LYAP_JAC = 6 };
+
 struct ds__lyap {
     size_t K, n, L;
     size_t hlen; /* doubles of a copy's ring, n 4 L + 8 as the swarm's */
@@ -25,20 +30,31 @@ struct ds__lyap {
     uint64_t block_k; /* as the swarm's: the block in the copies' block buffers, or UINT64_MAX */
     double *hist, *r, *v, *D, *Dp, *block; /* per copy: hlen, 2n, 2n, 2n, 2n, blen */
     double *r0, *v0, *D0;                  /* the swarm at t_k before its step */
-    double *jac;           /* per agent: J(v_k), J(v~) (xx, xy, yy each), c_self, c_d (8 n) */
-    double *acc, *rp, *vp; /* one copy's predictor */
-    double *logs, *tend;   /* per interval: K logs of the norms, its end time */
+    double *jac;                           /* DS__LYAP_JAC fields of 2 n (above) */
+    double *acc, *rp, *vp;                 /* one copy's predictor */
+    double *logs, *tend;                   /* per interval: K logs of the norms, its end time */
     size_t nint, cap;
-    double *gram; /* K x K scratch of the QR */
+    double *gram;      /* K x K scratch of the QR */
+    double *rlog;      /* K: log of R_cum's diagonal since the copies were last orthonormalised */
+    size_t transforms; /* QRs that orthonormalised the copies (Q = U R^-1 or Gram-Schmidt) */
+    int always;        /* tests: orthonormalise at every QR (0: only where needed) */
+    int full_gram;     /* tests: the ring's Gram matrix in one pass at every QR (0: by blocks) */
+    uint64_t nqr;      /* QRs done */
+    uint64_t valid;    /* the first QR whose block Gram (below) holds the ring as it is now */
+    size_t nbk;        /* block Grams kept: L / every + 2, or 0 where every >= L */
+    double *gblk; /* nbk x K x K: QR j's the ring's slots written in its interval, at j % nbk */
 };
 
-/* Orthonormalises the K copies in the inner product of the discretised state (the public
- * header's: dr.dr + dv.dv now plus 1/L times dr.dr over the ring's L slots); logn[c] = log of
- * R's diagonal entry c (the growth of column c since the last QR). ds__lyap_qr: the Gram matrix
- * in one pass over the copies, its Cholesky factor R and Q = U R^-1 in another (two passes over
- * memory whatever K); where the Cholesky factorisation loses its accuracy (a pivot below 1e-8
- * of its column's squared norm: columns nearly dependent), modified Gram-Schmidt instead,
- * ds__lyap_mgs (K^2 / 2 passes). A column that vanished gives -inf or NaN. */
+/* The QR of the K copies in the inner product of the discretised state (the public header's:
+ * dr.dr + dv.dv now plus 1/L times dr.dr over the ring's L slots); logn[c] = log of R's diagonal
+ * entry c (the growth of column c since the last QR). ds__lyap_qr: the Gram matrix in one pass
+ * over the copies and its Cholesky factor R_cum (the copies' growth since they were last
+ * orthonormalised: logn is its log diagonal minus the last QR's, rlog); the copies are
+ * orthonormalised, Q = U R_cum^-1 in a second pass, only where a pivot ratio falls below 1e-2 or
+ * a log of R_cum leaves [-50, 50] (or always, ly->always); where the Cholesky factorisation
+ * loses its accuracy (a pivot below 1e-8 of its column's squared norm: columns nearly dependent),
+ * modified Gram-Schmidt instead, ds__lyap_mgs (K^2 / 2 passes), which always orthonormalises. A
+ * column that vanished gives -inf or NaN. */
 void ds__lyap_qr(struct ds__lyap *ly, double *logn);
 void ds__lyap_mgs(struct ds__lyap *ly, double *logn);
 
