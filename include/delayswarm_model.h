@@ -642,8 +642,9 @@ typedef ds_status (*ds_split_fn)(void *ctx, const ds_split_info *info, const dou
  * than the complete one, a finite signal speed, repulsion or time-varying delays (their kernels
  * run whole; use one process); DS_ERR_STATE for a swarm with tangent copies
  * (ds_swarm_lyapunov_start), and for one created split with stored stencils
- * (ds_swarm_create_split) asked for chunks whose stencils it does not hold; DS_ERR_NOMEM when the chunks' buffers cannot be had. A fixed
- * delay (sigma = 0) takes the O(N) sum, which is not split: nothing is exchanged then. */
+ * (ds_swarm_create_split) asked for chunks whose stencils it does not hold; DS_ERR_NOMEM when the
+ * chunks' buffers cannot be had. A fixed delay (sigma = 0) takes the O(N) sum, which is not split:
+ * nothing is exchanged then. */
 DS_API ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, void *ctx);
 
 /* Why a run of p cannot be split: the first of DS_PARAM_GRAPH (a graph other than the complete
@@ -678,8 +679,9 @@ DS_API size_t ds_split_first_chunk(size_t nchunks, int rank, int size);
  * that process's chunks' partial sums, (its chunk count) x (N rounded up to 8) x 256 bytes
  * (at N = 100,000 on 2 ranks, 18 of the 36 chunks: 460 MB), which the one-process buffers make
  * way for once the split is set; with stored stencils less those of the other processes' rows
- * (8 bytes per pair and direction: at N = 10,000 on 2 ranks 200 of the 400 MB). size 1: ds_params_memory_estimate. 0 for an invalid p, rank or
- * size; SIZE_MAX where the estimate saturates. */
+ * (8 bytes per pair and direction: at N = 10,000 on 2 ranks 200 of the 400 MB). size 1:
+ * ds_params_memory_estimate. 0 for an invalid p, rank or size; SIZE_MAX where the estimate
+ * saturates. */
 DS_API size_t ds_params_memory_estimate_split(const ds_params *p, int rank, int size);
 
 /* sum[e] = sum[e] + p_0[e] + p_1[e] + ... + p_{nlocal-1}[e] left to right, for e < len, where
