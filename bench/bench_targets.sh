@@ -4,8 +4,8 @@
 # user types, with GNU time: the paper's 10,000-run experiment (target: 100 s on 2 cores) and
 # one time unit of N = 100,000 agents at dt = 0.01 with checkpoints every 0.5 (target: 10
 # minutes, 2 GB resident) for the fixed delay (the default model), uniform delays on [1.5, 2.5]
-# and, only when asked (about 45 minutes here), the paper's truncated Gaussian (mu 2, sigma
-# 0.5). Per line: wall time, the integration's wall time (the JSON's wall_time, for the single
+# and, only when asked (`gauss`: about 45 minutes before the own sampler, estimated 7 now), the
+# paper's truncated Gaussian with issue 29's parameters (mu 2, sigma 0.15). Per line: wall time, the integration's wall time (the JSON's wall_time, for the single
 # runs), user + system CPU seconds, the largest resident set, and the target's verdict. The
 # kernels' own benchmarks (ns per pair-step) are bench_kernel, bench_regen, bench_corners,
 # bench_step and bench_mpi.sh; docs/benchmarks.md tabulates them all.
@@ -103,6 +103,6 @@ experiment | default | all)
   ;;&
 fixed | default | all) big "N = 100,000, fixed delay" ;;&
 uniform | default | all) big "N = 100,000, uniform delays" --delay-law uniform:lo=1.5,hi=2.5 ;;&
-gauss | all) big "N = 100,000, Gaussian delays" --sigma 0.5 ;;
+gauss | all) big "N = 100,000, Gaussian mu 2 sigma 0.15" --sigma 0.15 ;;
 *) ;;
 esac
