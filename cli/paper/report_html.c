@@ -104,13 +104,19 @@ static void zfh_rows(FILE *f, const report_values *v) {
         /* The paper's formula is the untruncated Gaussian's: the truncation at tau = 0 moves the
          * exact point by the order of the mass cut off, Phi(-mu / sigma) = 1.3e-3 at the lower
          * point for sigma = 0.6 (docs/analysis.md measures 2e-3 there); the point itself is
-         * solved to 1e-6. Agreement within 1%, which bounds that effect, the difference given. */
+         * solved to 1e-6. Agreement within 1%, which bounds that effect, the difference given; one
+         * below the solve's 1e-6 (relative 1e-5 at a ~ 0.5) is stated as such ("-0.00%" before). */
         double rel = (z->a - am) / am;
         int agree_lo = fabs(rel) < ZFH_AGREE;
+        char diff[64];
+        if (fabs(rel) < 1e-5)
+            snprintf(diff, sizeof diff, "the formula's to the solve's 1e-6");
+        else
+            snprintf(diff, sizeof diff, "%+.2f%% from the formula", 100.0 * rel);
         snprintf(verdict, sizeof verdict,
-                 "%s (lower point: a %+.2f%% from the formula, within the %.0f%% the truncation "
+                 "%s (lower point: a %s, within the %.0f%% the truncation "
                  "at &tau; = 0 may move it)%s",
-                 agree_lo ? "agrees" : "differs", 100.0 * rel, 100.0 * ZFH_AGREE,
+                 agree_lo ? "agrees" : "differs", diff, 100.0 * ZFH_AGREE,
                  z->count < 2 ? "; the upper point does not exist once the Gaussian is "
                                 "truncated at &tau; = 0 (not a disagreement: the paper's formula "
                                 "neglects the truncation)"
