@@ -81,7 +81,7 @@ static void head(FILE *f, const report_values *v) {
 /* The ZFH rows: sigma = 0 against (1/2, 2), the others against the paper's formula. */
 #define ZFH_AGREE 0.01
 static void zfh_rows(FILE *f, const report_values *v) {
-    char paper[256], meas[512], item[64], verdict[256];
+    char paper[256], meas[512], item[64], verdict[512];
     const report_zfh *z0 = &v->zfh[0];
     if (z0->found && z0->count >= 1 && z0->sigma == 0.0) {
         snprintf(meas, sizeof meas, "(%.6f, %.6f)", z0->a, z0->mu);
