@@ -28,6 +28,14 @@ static const char STYLE[] =
     ".tw,.scroll{overflow-x:auto}td{overflow-wrap:normal;word-break:normal;hyphens:none}\n"
     "@media (max-width:640px){h1{font-size:1.35em}table{font-size:.8em}"
     "td,th{padding:.25em}}\n"
+    /* The verdict table on a phone: each row a card of its four cells, one under the other, each
+     * named by its column (the header row hidden), so that it reflows instead of scrolling. */
+    "@media (max-width:640px){table.v,table.v tbody,table.v tr,table.v td{display:block}"
+    "table.v tr:first-child{display:none}table.v tr{border:1px solid #ccc;margin:.5em 0}"
+    "table.v td{border:none}table.v td:first-child{font-weight:600}"
+    "table.v td:nth-child(2)::before{content:'the paper: ';color:#555;font-weight:400}"
+    "table.v td:nth-child(3)::before{content:'measured here: ';color:#555;font-weight:400}"
+    "table.v td:nth-child(4)::before{content:'verdict: ';color:#555;font-weight:400}}\n"
     /* A double-column figure on a phone: its size on paper (7 in, 672 CSS pixels, its text the
      * print's 8.7 pt) in a box that scrolls sideways, rather than shrunk to the screen's width
      * with its text at about half that; a tap opens the PDF. */
@@ -110,7 +118,7 @@ static void zfh_rows(FILE *f, const report_values *v) {
         int agree_lo = fabs(rel) < ZFH_AGREE;
         char diff[64];
         if (fabs(rel) < 1e-5)
-            snprintf(diff, sizeof diff, "the formula's to the solve's 1e-6");
+            snprintf(diff, sizeof diff, "equal to the formula's within the solve's 1e-6");
         else
             snprintf(diff, sizeof diff, "%+.2f%% from the formula", 100.0 * rel);
         snprintf(verdict, sizeof verdict,
@@ -219,7 +227,7 @@ static void movie_row(FILE *f, const report_values *v) {
 
 static void table(FILE *f, const report_values *v) {
     fprintf(f, "<h2>The paper's results next to this run's</h2>\n<div "
-               "class=\"tw\"><table>\n<tr><th>item</th><th>"
+               "class=\"tw\"><table class=\"v\">\n<tr><th>item</th><th>"
                "the paper</th><th>measured here</th><th>verdict</th></tr>\n");
     zfh_rows(f, v);
     fig1_rows(f, v);
