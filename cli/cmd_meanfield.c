@@ -279,11 +279,8 @@ static int mf_files(const mf_job *job, const ds_meanfield *m) {
     if (!rc && job->plot &&
         (st = ds_plot_meanfield(job->plot, m, job->width, job->height)) != DS_OK)
         rc = cli_runtime_error("%s: %s", job->plot, ds_strerror(st));
-    int plotted = !rc && job->plot;
-    if (!rc) /* a refused sibling takes the figure with the other outputs */
+    if (!rc) /* a refused sibling takes the figure (cli_figure_siblings) and the other outputs */
         rc = cli_figure_siblings(&job->fig, job->plot, 0.45, job->force, mf_draw, m);
-    if (rc && plotted)
-        unlink(job->plot);
     int crc = mf_commit(sf, 2, rc ? NULL : job->plot, rc == 0);
     return rc ? rc : crc;
 }

@@ -272,7 +272,8 @@ typedef ds_status (*cli_figure_draw)(const char *path, int width, int height, co
  * paper; a negative aspect leaves the height to the figure (0) under single and double. Without
  * --all-formats, or plot NULL, 0 and nothing drawn. A sibling that exists without force:
  * DS_EXIT_USAGE naming --all-formats; a figure that cannot be drawn: DS_EXIT_RUNTIME naming its
- * file. */
+ * file. On either, plot and the siblings this call drew are removed (all three or none; a sibling
+ * that was there before is left). */
 int cli_figure_siblings(const cli_figure_opts *f, const char *plot, double aspect, int force,
                         cli_figure_draw draw, const void *ctx);
 

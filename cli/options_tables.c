@@ -455,7 +455,7 @@ int cli_figure_siblings(const cli_figure_opts *f, const char *plot, double aspec
     char *path = malloc(stem + 5);
     if (path == NULL)
         return cli_runtime_error("out of memory");
-    int rc = 0;
+    int rc = 0, drawn[3] = {0, 0, 0};
     for (int pass = 0; pass < 2 && rc == 0; pass++) /* 0: every sibling checked, 1: drawn */
         for (int e = 0; e < 3 && rc == 0; e++) {
             if (cli_has_ext(plot, ext[e]))
@@ -475,10 +475,19 @@ int cli_figure_siblings(const cli_figure_opts *f, const char *plot, double aspec
             if (aspect < 0.0 && h_in == 0.0)
                 h = 0;
             ds_status st = draw(path, w, h, ctx);
+            drawn[e] = 1; /* a failed draw may leave a partial file: removed below */
             if (st != DS_OK)
                 rc =
                     cli_runtime_error("--all-formats: cannot draw '%s': %s", path, ds_strerror(st));
         }
+    /* All three or none: a refused or failed sibling takes the figure and the siblings drawn. */
+    for (int e = 0; rc != 0 && e < 3; e++)
+        if (drawn[e]) {
+            snprintf(path, stem + 5, "%.*s%s", (int)stem, plot, ext[e]);
+            unlink(path);
+        }
+    if (rc != 0)
+        unlink(plot);
     free(path);
     return rc;
 }

@@ -242,7 +242,7 @@ term_emp() {
 ok_case "stability, 10^6 empirical samples: SIGTERM after 1 s, gone within 2 s, exit 1, nothing on stdout" term_emp
 # --all-formats (stability-map, meanfield): the PNG of --plot and its SVG and PDF beside it, all
 # of one size on paper (--size single: 1020 pixels at 300 dpi, 245 points); a sibling that exists
-# is refused without --force, naming --all-formats.
+# is refused without --force, naming --all-formats, and takes the PNG this run drew with it.
 png_w() { od -An -tu1 -j16 -N4 "$1" | awk '{print $1*16777216+$2*65536+$3*256+$4}'; }
 all_formats() { # stem command args...
     local stem=$1; shift
@@ -252,7 +252,8 @@ all_formats() { # stem command args...
         grep -aq 'MediaBox \[ 0 0 245 ' "$tmp/$stem.pdf" || return 1
     rm -f "$tmp/$stem.png"
     "$cli" "$@" --size single --plot "$tmp/$stem.png" --all-formats >"$tmp/out" 2>"$tmp/err"
-    [ $? -eq 2 ] && grep -q -- "--all-formats" "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ]
+    [ $? -eq 2 ] && grep -q -- "--all-formats" "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+        [ ! -e "$tmp/$stem.png" ] && [ -e "$tmp/$stem.svg" ] # all or none; the old siblings kept
 }
 ok_case "stability-map --all-formats: PNG, SVG, PDF at one size; an existing sibling refused" \
     all_formats map stability-map --sigma 0.2 -a 0.2:4:5 --mu 0.2:3:4 -q
