@@ -10,6 +10,7 @@
  */
 #include "wave_find.h"
 #include "testutil.h"
+#include "wave_fd.h"
 
 #include <float.h>
 #include <math.h>
@@ -155,8 +156,7 @@ static void test_jacobian(uint64_t *rng) {
         char msg[256] = "";
         ds_status st = ds_wave_system_from_params(&p, &sys, NULL, msg, sizeof msg);
         tu_check(st == DS_OK, "jacobian: system", "variant %d: %s", variant, msg);
-        const size_t m = 2 * n + 1;
-        double x[15], jac[14 * 15], gp[14], gm[14], worst = 0;
+        double x[15], jac[14 * 15], worst = 0;
         for (size_t k = 0; k < 2 * n; k++)
             x[k] = 2 * tu_uniform(rng) - 1;
         x[2 * n] = 0.7 + tu_uniform(rng);
@@ -167,28 +167,7 @@ static void test_jacobian(uint64_t *rng) {
          * estimate plus the rounding bound; agents drawn close together (the Morse term's third
          * derivative grows as 1/d^3) widen the estimate, not the check. A wrong entry is off by
          * O(|J|), far outside. */
-        const double h = 1e-4;
-        for (size_t c = 0; c < m; c++) {
-            double d[2][14], gmax = 0;
-            for (int q = 0; q < 2; q++) {
-                double xp[15], xm[15], hq = q ? h / 2 : h;
-                memcpy(xp, x, sizeof xp);
-                memcpy(xm, x, sizeof xm);
-                xp[c] += hq;
-                xm[c] -= hq;
-                ds_wave_equations(&sys, xp, xp[2 * n], gp);
-                ds_wave_equations(&sys, xm, xm[2 * n], gm);
-                for (size_t r = 0; r < 2 * n; r++) {
-                    d[q][r] = (gp[r] - gm[r]) / (2 * hq);
-                    gmax = fmax(gmax, fmax(fabs(gp[r]), fabs(gm[r])));
-                }
-            }
-            const double rounding = 4 * DBL_EPSILON * (1 + gmax) / h;
-            for (size_t r = 0; r < 2 * n; r++) {
-                const double bound = 2 * fabs(d[0][r] - d[1][r]) / 3 + rounding;
-                worst = fmax(worst, fabs(d[1][r] - jac[r * m + c]) / bound);
-            }
-        }
+        worst = wave_fd_worst(&sys, x, n, jac);
         tu_check(worst <= 1, "jacobian: exact = central differences", "variant %d: %g of the bound",
                  variant, worst);
         ds_wave_system_release(&sys);

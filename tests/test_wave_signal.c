@@ -23,6 +23,7 @@
  */
 #include "delayswarm.h"
 #include "testutil.h"
+#include "wave_fd.h"
 #include "wave_find.h"
 #include "wave_impl.h"
 
@@ -95,7 +96,7 @@ static void test_delay(uint64_t *rng) {
  * the Richardson estimate of the h / 2 difference's error plus the rounding bound. */
 static void test_jacobian(uint64_t *rng) {
     for (int variant = 0; variant < 3; variant++) {
-        const size_t n = 6, m = 2 * n + 1;
+        const size_t n = 6;
         ds_params p = base(n, 0.4, 3.0, variant == 1);
         if (variant == 2) {
             p.graph = DS_GRAPH_ER;
@@ -108,33 +109,13 @@ static void test_jacobian(uint64_t *rng) {
         char msg[256] = "";
         ds_status st = ds_wave_system_from_params(&p, &sys, NULL, msg, sizeof msg);
         tu_check(st == DS_OK, "jacobian: system", "variant %d: %s", variant, msg);
-        double x[13], jac[12 * 13], gp[12], gm[12], worst = 0;
+        double x[13], jac[12 * 13], worst = 0;
         for (size_t k = 0; k < 2 * n; k++)
             x[k] = 2 * tu_uniform(rng) - 1;
         x[2 * n] = 0.7 + tu_uniform(rng); /* |omega rho| <= 1.7 sqrt 2 < c = 3 */
         st = ds_wave_jacobian(&sys, x, x[2 * n], jac);
-        const double h = 1e-4;
-        for (size_t c = 0; c < m && st == DS_OK; c++) {
-            double d[2][12], gmax = 0;
-            for (int q = 0; q < 2; q++) {
-                double xp[13], xm[13], hq = q ? h / 2 : h;
-                memcpy(xp, x, sizeof xp);
-                memcpy(xm, x, sizeof xm);
-                xp[c] += hq;
-                xm[c] -= hq;
-                ds_wave_equations(&sys, xp, xp[2 * n], gp);
-                ds_wave_equations(&sys, xm, xm[2 * n], gm);
-                for (size_t r = 0; r < 2 * n; r++) {
-                    d[q][r] = (gp[r] - gm[r]) / (2 * hq);
-                    gmax = fmax(gmax, fmax(fabs(gp[r]), fabs(gm[r])));
-                }
-            }
-            const double rounding = 4 * DBL_EPSILON * (1 + gmax) / h;
-            for (size_t r = 0; r < 2 * n; r++) {
-                const double bound = 2 * fabs(d[0][r] - d[1][r]) / 3 + rounding;
-                worst = fmax(worst, fabs(d[1][r] - jac[r * m + c]) / bound);
-            }
-        }
+        if (st == DS_OK)
+            worst = wave_fd_worst(&sys, x, n, jac);
         tu_check(st == DS_OK && worst <= 1, "jacobian: exact = central differences",
                  "variant %d: status %d, %g of the bound", variant, st, worst);
         ds_wave_system_release(&sys);
