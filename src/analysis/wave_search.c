@@ -357,6 +357,10 @@ static ds_status expansion(ds__wave_ctx *c, arnoldi_ws *a, double _Complex z0, d
     }
     /* The selected eigenvectors of the Hessenberg matrix (rows 0 .. nr of a->H, row stride k) by
      * inverse iteration; one that does not converge (ifail) starts from a generic vector. */
+    /* LAPACKE's NaN check reads the output vectors too (even with initv 'N'): zeroed, so that
+     * leftovers cannot fail the call (valgrind: an uninitialised read in zge_nancheck). */
+    if (nsel)
+        memset(a->S, 0, nr * (size_t)nsel * sizeof *a->S);
     if (nsel &&
         LAPACKE_zhsein(LAPACK_ROW_MAJOR, 'R', 'N', 'N', a->sel, (lapack_int)nr, a->H, (lapack_int)k,
                        a->theta, NULL, nsel, a->S, nsel, nsel, &got, NULL, a->ifail) < 0)
