@@ -221,6 +221,13 @@ if(TARGET bench_kvariants)
   endforeach()
 endif()
 
+# bench_kfloat: the float variant of the long-pair kernel (bench/kfloat/kfloat.c, issue 29 item 2);
+# kfloat_check runs its sums' check only (small N, under a second).
+if(TARGET bench_kfloat)
+  target_sources(bench_kfloat PRIVATE ${CMAKE_SOURCE_DIR}/bench/kfloat/kfloat.c)
+  add_test(NAME kfloat_check COMMAND bench_kfloat --check 2 3 17 50 129 150)
+endif()
+
 # --- the figure tests' extras
 # The figure tests decode the PNGs they write; libpng is a test-only dependency, optional so that
 # a machine without it still configures (those tests then fail their decoding cases, saying why).
