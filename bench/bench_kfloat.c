@@ -32,11 +32,11 @@
 
 #if defined(__x86_64__) && defined(__GNUC__)
 
-enum { ROUNDS = 9, BW = 2 * DS__BLOCK, NK = 3, HEADS = 5 };
+enum { ROUNDS = 9, BW = 2 * DS__BLOCK, NK = 5, HEADS = 5 };
 
-static const char *const names[NK] = {"production (double)", "float, flush 16",
-                                      "float, no flush"};
-static const int groups[NK] = {-1, 16, 0};
+static const char *const names[NK] = {"production (double)", "float, flush 16", "float, no flush",
+                                      "float aligned, fl 16", "float aligned, no fl"};
+static const int groups[NK] = {-1, 16, 0, 16, 0}, aligned[NK] = {0, 0, 0, 1, 1};
 
 typedef struct {
     ds__pairs pp;
@@ -72,7 +72,8 @@ static int make(setup *u, size_t n, double sigma) {
         return -1;
     const size_t len = n * 4 * u->pp.L, na = u->pp.npad * BW;
     u->hist = calloc(len + 8, sizeof *u->hist);
-    u->histf = calloc(len + 16, sizeof *u->histf);
+    /* 64-byte aligned, and 32 floats more: the aligned kernels read whole lines */
+    u->histf = aligned_alloc(64, ((len + 32) * sizeof *u->histf + 63) / 64 * 64);
     u->ref = malloc(na * sizeof *u->ref);
     u->acc = malloc(na * sizeof *u->acc);
     if (!u->hist || !u->histf || !u->ref || !u->acc || kfloat_buf_init(&u->fb, &u->pp)) {
@@ -83,6 +84,7 @@ static int make(setup *u, size_t n, double sigma) {
         u->hist[q] = sin((double)q);
         u->histf[q] = (float)u->hist[q];
     }
+    memset(u->histf + len, 0, 32 * sizeof *u->histf);
     return 0;
 }
 
@@ -91,7 +93,7 @@ static void run_kernel(setup *u, int k, size_t head) {
     if (k == 0)
         ds__rows_avx512(&u->pp, u->hist, head, 0, u->pp.n, u->acc);
     else
-        kfloat_rows(&u->pp, u->histf, head, 0, u->pp.n, u->acc, &u->fb, groups[k]);
+        kfloat_rows(&u->pp, u->histf, head, 0, u->pp.n, u->acc, &u->fb, groups[k], aligned[k]);
 }
 
 /* The oracle: S and A (npad * 2B each, zeroed here) of the long pairs at ring slot head. */

@@ -70,13 +70,34 @@ KF_T static inline void kf_decode(const double *s, size_t ib, size_t cnt, int32_
 #define KF_SHIFT(hi, lo, k)                                                                        \
     _mm512_castsi512_ps(_mm512_alignr_epi32(_mm512_castps_si512(hi), _mm512_castps_si512(lo), k))
 
-/* One direction of one pair: s[0..1] += the block's 16 steps of the window at p (36 floats):
- * 3 loads (the last masked to the 4 floats needed), nodes 1 and 2 shifted, 6 float FMAs in the
- * portable path's order (w0 x, then w1 y, then w2 z). */
+/* One direction of one pair: s[0..1] += the block's 16 steps of the window at p (36 floats),
+ * 6 float FMAs in the portable path's order (w0 x, then w1 y, then w2 z), nodes 1 and 2 shifted
+ * (valignd) from node 0's vectors. al = 0: node 0 from 3 unaligned loads (the last masked to the
+ * 4 floats needed; most split a cache line); al = 1: from the window's 64-byte aligned lines (3
+ * loads and a fourth masked to what the window needs of it) put together by two-source permutes
+ * (vpermt2ps) at the window's misalignment r, production's variant 4 ("nodes 4") in float. */
 KF_T static inline KF_AI void kf_window(const float *p, const __m512 W0, const __m512 W1,
-                                        const __m512 W2, __m512 *s) {
-    const __m512 a0 = _mm512_loadu_ps(p), a1 = _mm512_loadu_ps(p + 16);
-    const __m512 a2 = _mm512_maskz_loadu_ps(0x000F, p + 32);
+                                        const __m512 W2, __m512 *s, const int al) {
+    __m512 a0, a1, a2;
+    if (al) {
+        const unsigned r = (unsigned)((uintptr_t)p >> 2) & 15u; /* even: windows start at (x, y) */
+        const float *pa = p - r;
+        const __m512i idx = _mm512_add_epi32(
+            _mm512_set1_epi32((int)r),
+            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+        const __m512 A0 = _mm512_load_ps(pa), A1 = _mm512_load_ps(pa + 16);
+        const __m512 A2 = _mm512_load_ps(pa + 32);
+        /* the window's floats past pa + 47: r - 12 of them when r > 12 */
+        const __mmask16 k3 = (__mmask16)(r > 12 ? (1u << (r - 12)) - 1u : 0u);
+        const __m512 A3 = _mm512_maskz_load_ps(k3, pa + 48);
+        a0 = _mm512_permutex2var_ps(A0, idx, A1);
+        a1 = _mm512_permutex2var_ps(A1, idx, A2);
+        a2 = _mm512_permutex2var_ps(A2, idx, A3); /* lanes 0 - 3 used */
+    } else {
+        a0 = _mm512_loadu_ps(p);
+        a1 = _mm512_loadu_ps(p + 16);
+        a2 = _mm512_maskz_loadu_ps(0x000F, p + 32);
+    }
     s[0] = _mm512_fmadd_ps(W2, KF_SHIFT(a1, a0, 4),
                            _mm512_fmadd_ps(W1, KF_SHIFT(a1, a0, 2), _mm512_fmadd_ps(W0, a0, s[0])));
     s[1] = _mm512_fmadd_ps(W2, KF_SHIFT(a2, a1, 4),
@@ -117,7 +138,7 @@ KF_T static inline KF_AI void kf_prefetch(const float *pf) {
 KF_T static inline KF_AI void kf_row(const float *hj, const float *hh, size_t stride,
                                      const double *s, size_t i0, size_t c1, int32_t lm2,
                                      float *facc, __m512 *rs, double *rowd, const int prefetch,
-                                     const int group) {
+                                     const int group, const int al) {
     float w0[DEC], w1[DEC], w2[DEC];
     int64_t o2[DEC];
     for (size_t bb = i0; bb < c1; bb += DEC) {
@@ -134,10 +155,10 @@ KF_T static inline KF_AI void kf_row(const float *hj, const float *hh, size_t st
                 if (prefetch && q + 4 < cnt)
                     kf_prefetch(hi + 4 * stride + o2[q + 4]);
                 __m512 blk[2] = {_mm512_load_ps(ai), _mm512_load_ps(ai + 16)};
-                kf_window(hj + o2[q], W0, W1, W2, blk);
+                kf_window(hj + o2[q], W0, W1, W2, blk, al);
                 _mm512_store_ps(ai, blk[0]);
                 _mm512_store_ps(ai + 16, blk[1]);
-                kf_window(hi + o2[q], W0, W1, W2, rs);
+                kf_window(hi + o2[q], W0, W1, W2, rs, al);
             }
             if (group)
                 kf_flush(rs, rowd);
@@ -152,7 +173,7 @@ KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const fl
                                       size_t stride, const double *sj, const double *sk, size_t i0,
                                       size_t c1, int32_t lm2, float *facc, __m512 *rj, __m512 *rk,
                                       double *rowj, double *rowk, const int prefetch,
-                                      const int group) {
+                                      const int group, const int al) {
     float w0[DEC], w1[DEC], w2[DEC], v0[DEC], v1[DEC], v2[DEC];
     int64_t o2[DEC], p2[DEC];
     for (size_t bb = i0; bb < c1; bb += DEC) {
@@ -173,12 +194,12 @@ KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const fl
                     kf_prefetch(hi + 4 * stride + p2[q + 4]);
                 }
                 __m512 blk[2] = {_mm512_load_ps(ai), _mm512_load_ps(ai + 16)};
-                kf_window(hj + o2[q], W0, W1, W2, blk);
-                kf_window(hk + p2[q], V0, V1, V2, blk);
+                kf_window(hj + o2[q], W0, W1, W2, blk, al);
+                kf_window(hk + p2[q], V0, V1, V2, blk, al);
                 _mm512_store_ps(ai, blk[0]);
                 _mm512_store_ps(ai + 16, blk[1]);
-                kf_window(hi + o2[q], W0, W1, W2, rj);
-                kf_window(hi + p2[q], V0, V1, V2, rk);
+                kf_window(hi + o2[q], W0, W1, W2, rj, al);
+                kf_window(hi + p2[q], V0, V1, V2, rk, al);
             }
             if (group) {
                 kf_flush(rj, rowj);
@@ -193,7 +214,8 @@ KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const fl
  * tile's end. */
 KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size_t row0,
                                       size_t row1, size_t c0, size_t c1, double *acc,
-                                      kfloat_buf *b, const int prefetch, const int group) {
+                                      kfloat_buf *b, const int prefetch, const int group,
+                                      const int al) {
     const size_t stride = 4 * pp->L;
     const int32_t lm2 = (int32_t)pp->L - 2;
     size_t nrows = 0, jg = row0; /* rows since the last flush, the first of them */
@@ -206,17 +228,17 @@ KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size
         if (j + 1 < row1 && j + 2 < c1) {
             const size_t k = j + 1, ik = k + 1 > c0 ? k + 1 : c0;
             if (i0 < ik)
-                kf_row(hj, hh, stride, s, i0, ik, lm2, b->facc, rs, rowj, 0, group);
+                kf_row(hj, hh, stride, s, i0, ik, lm2, b->facc, rs, rowj, 0, group, al);
             const double *sk = pp->s + pp->row_start[k] - k - 1;
             __m512 rk[2] = {_mm512_setzero_ps(), _mm512_setzero_ps()};
             double *rowk = b->rows + BW * k;
             kf_row2(hj, hj + stride, hh, stride, s, sk, ik, c1, lm2, b->facc, rs, rk, rowj, rowk,
-                    prefetch, group);
+                    prefetch, group, al);
             kf_flush(rk, rowk);
             nrows += 2;
             j += 2;
         } else {
-            kf_row(hj, hh, stride, s, i0, c1, lm2, b->facc, rs, rowj, prefetch, group);
+            kf_row(hj, hh, stride, s, i0, c1, lm2, b->facc, rs, rowj, prefetch, group, al);
             nrows++;
             j++;
         }
@@ -232,7 +254,7 @@ KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size
 
 KF_T static inline KF_AI void kf_rows(const ds__pairs *pp, const float *histf, size_t head0,
                                       size_t row0, size_t row1, double *acc, kfloat_buf *b,
-                                      const int group) {
+                                      const int group, const int al) {
     const size_t n = pp->n;
     memset(acc, 0, pp->npad * BW * sizeof *acc);
     memset(b->rows + BW * row0, 0, (row1 - row0) * BW * sizeof *b->rows);
@@ -242,9 +264,9 @@ KF_T static inline KF_AI void kf_rows(const ds__pairs *pp, const float *histf, s
     for (size_t c0 = row0 + 1; c0 < n; c0 += TILE) {
         const size_t c1 = c0 + TILE < n ? c0 + TILE : n;
         if (prefetch)
-            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 1, group);
+            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 1, group, al);
         else
-            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 0, group);
+            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 0, group, al);
     }
     /* Row j's own double sum goes in after the receivers' part, as production. */
     for (size_t j = row0; j < row1; j++)
@@ -254,11 +276,15 @@ KF_T static inline KF_AI void kf_rows(const ds__pairs *pp, const float *histf, s
 }
 
 KF_T void kfloat_rows(const ds__pairs *pp, const float *histf, size_t head0, size_t row0,
-                      size_t row1, double *acc, kfloat_buf *b, int group) {
-    if (group == 0)
-        kf_rows(pp, histf, head0, row0, row1, acc, b, 0);
+                      size_t row1, double *acc, kfloat_buf *b, int group, int aligned) {
+    if (group == 0 && !aligned)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, 0, 0);
+    else if (group == 0)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, 0, 1);
+    else if (!aligned)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 0);
     else
-        kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH);
+        kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 1);
 }
 
 KF_T void kfloat_ring_write(const double *r, size_t n, size_t L, size_t head, float *histf) {

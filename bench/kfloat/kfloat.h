@@ -52,9 +52,11 @@ void kfloat_buf_release(kfloat_buf *b);
 
 /* The float kernel, rows [row0, row1) of pp (all receivers i > j), on the float ring histf, into
  * acc (npad * 2B doubles, overwritten), head0 as ds__rows_fn; group: 16 or 0 (see above; any
- * other value is taken as 16). */
+ * other value is taken as 16); aligned: 0, the windows' nodes from unaligned loads (as
+ * production), 1, from aligned loads and permutes, which read whole 64-byte lines around each
+ * window (histf must then be 64-byte aligned with 16 floats after its end inside the buffer). */
 void kfloat_rows(const ds__pairs *pp, const float *histf, size_t head0, size_t row0, size_t row1,
-                 double *acc, kfloat_buf *b, int group);
+                 double *acc, kfloat_buf *b, int group, int aligned);
 
 /* The coefficient c of the bound |acc - exact| <= c u A of a float kernel with this group for n
  * agents (see "Error contract"): chains of g = group pairs at most, or n - 1 for group 0. */
