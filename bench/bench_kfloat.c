@@ -32,11 +32,12 @@
 
 #if defined(__x86_64__) && defined(__GNUC__)
 
-enum { ROUNDS = 9, BW = 2 * DS__BLOCK, NK = 5, HEADS = 5 };
+enum { ROUNDS = 9, BW = 2 * DS__BLOCK, NK = 7, HEADS = 5 };
 
 static const char *const names[NK] = {"production (double)", "float, flush 16", "float, no flush",
-                                      "float aligned, fl 16", "float aligned, no fl"};
-static const int groups[NK] = {-1, 16, 0, 16, 0}, aligned[NK] = {0, 0, 0, 1, 1};
+                                      "float aligned, fl 16", "float aligned, no fl",
+                                      "float split, fl 16",   "float split, no fl"};
+static const int groups[NK] = {-1, 16, 0, 16, 0, 16, 0}, variant[NK] = {0, 0, 0, 1, 1, 2, 2};
 
 typedef struct {
     ds__pairs pp;
@@ -93,7 +94,7 @@ static void run_kernel(setup *u, int k, size_t head) {
     if (k == 0)
         ds__rows_avx512(&u->pp, u->hist, head, 0, u->pp.n, u->acc);
     else
-        kfloat_rows(&u->pp, u->histf, head, 0, u->pp.n, u->acc, &u->fb, groups[k], aligned[k]);
+        kfloat_rows(&u->pp, u->histf, head, 0, u->pp.n, u->acc, &u->fb, groups[k], variant[k]);
 }
 
 /* The oracle: S and A (npad * 2B each, zeroed here) of the long pairs at ring slot head. */

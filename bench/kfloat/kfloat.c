@@ -169,13 +169,39 @@ KF_T static inline KF_AI void kf_row(const float *hj, const float *hh, size_t st
 /* Rows j and k = j + 1 with receivers [i0, c1), i0 > k: each receiver's float block sum loaded
  * and stored once for both pairs; the rows' float sums rj, rk flushed into rowj, rowk after
  * every `group` receivers when group > 0. */
+/* Receiver i = bb + q of rows j and k: its float block sum gets row j's term, then row k's; the
+ * rows' float sums rj, rk the terms of the other direction. */
+KF_T static inline KF_AI void kf_recv2(const float *hj, const float *hk, const float *hi,
+                                       float *ai, size_t q, const float *w0, const float *w1,
+                                       const float *w2, const float *v0, const float *v1,
+                                       const float *v2, const int64_t *o2, const int64_t *p2,
+                                       __m512 *rj, __m512 *rk, const int al) {
+    const __m512 W0 = _mm512_set1_ps(w0[q]), W1 = _mm512_set1_ps(w1[q]);
+    const __m512 W2 = _mm512_set1_ps(w2[q]), V0 = _mm512_set1_ps(v0[q]);
+    const __m512 V1 = _mm512_set1_ps(v1[q]), V2 = _mm512_set1_ps(v2[q]);
+    __m512 blk[2] = {_mm512_load_ps(ai), _mm512_load_ps(ai + 16)};
+    kf_window(hj + o2[q], W0, W1, W2, blk, al);
+    kf_window(hk + p2[q], V0, V1, V2, blk, al);
+    _mm512_store_ps(ai, blk[0]);
+    _mm512_store_ps(ai + 16, blk[1]);
+    kf_window(hi + o2[q], W0, W1, W2, rj, al);
+    kf_window(hi + p2[q], V0, V1, V2, rk, al);
+}
+
+/* Rows j and k = j + 1 with receivers [i0, c1), i0 > k: each receiver's float block sum loaded
+ * and stored once for both pairs; the rows' float sums rj, rk flushed into rowj, rowk after
+ * every `group` receivers when group > 0. split = 1: the rows' sums in two chains each (even
+ * and odd receivers, added together before a flush or the end), so that the 3 dependent FMAs a
+ * receiver adds to a row's chain overlap with the next receiver's. */
 KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const float *hh,
                                       size_t stride, const double *sj, const double *sk, size_t i0,
                                       size_t c1, int32_t lm2, float *facc, __m512 *rj, __m512 *rk,
                                       double *rowj, double *rowk, const int prefetch,
-                                      const int group, const int al) {
+                                      const int group, const int al, const int split) {
     float w0[DEC], w1[DEC], w2[DEC], v0[DEC], v1[DEC], v2[DEC];
     int64_t o2[DEC], p2[DEC];
+    __m512 rj2[2] = {_mm512_setzero_ps(), _mm512_setzero_ps()};
+    __m512 rk2[2] = {_mm512_setzero_ps(), _mm512_setzero_ps()};
     for (size_t bb = i0; bb < c1; bb += DEC) {
         const size_t cnt = c1 - bb < DEC ? c1 - bb : DEC;
         kf_decode(sj, bb, cnt, lm2, w0, w1, w2, o2);
@@ -183,29 +209,37 @@ KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const fl
         const size_t step = group ? (size_t)group : cnt;
         for (size_t g0 = 0; g0 < cnt; g0 += step) {
             const size_t g1 = g0 + step < cnt ? g0 + step : cnt;
-            for (size_t q = g0; q < g1; q++) {
+            for (size_t q = g0; q < g1; q += 1 + (size_t)split) {
                 const float *hi = hh + (bb + q) * stride;
                 float *ai = facc + BW * (bb + q);
-                const __m512 W0 = _mm512_set1_ps(w0[q]), W1 = _mm512_set1_ps(w1[q]);
-                const __m512 W2 = _mm512_set1_ps(w2[q]), V0 = _mm512_set1_ps(v0[q]);
-                const __m512 V1 = _mm512_set1_ps(v1[q]), V2 = _mm512_set1_ps(v2[q]);
                 if (prefetch && q + 4 < cnt) {
                     kf_prefetch(hi + 4 * stride + o2[q + 4]);
                     kf_prefetch(hi + 4 * stride + p2[q + 4]);
                 }
-                __m512 blk[2] = {_mm512_load_ps(ai), _mm512_load_ps(ai + 16)};
-                kf_window(hj + o2[q], W0, W1, W2, blk, al);
-                kf_window(hk + p2[q], V0, V1, V2, blk, al);
-                _mm512_store_ps(ai, blk[0]);
-                _mm512_store_ps(ai + 16, blk[1]);
-                kf_window(hi + o2[q], W0, W1, W2, rj, al);
-                kf_window(hi + p2[q], V0, V1, V2, rk, al);
+                kf_recv2(hj, hk, hi, ai, q, w0, w1, w2, v0, v1, v2, o2, p2, rj, rk, al);
+                if (split && q + 1 < g1) {
+                    if (prefetch && q + 5 < cnt) {
+                        kf_prefetch(hi + 5 * stride + o2[q + 5]);
+                        kf_prefetch(hi + 5 * stride + p2[q + 5]);
+                    }
+                    kf_recv2(hj, hk, hi + stride, ai + BW, q + 1, w0, w1, w2, v0, v1, v2, o2, p2,
+                             rj2, rk2, al);
+                }
             }
             if (group) {
+                for (int v = 0; split && v < 2; v++) {
+                    rj[v] = _mm512_add_ps(rj[v], rj2[v]);
+                    rk[v] = _mm512_add_ps(rk[v], rk2[v]);
+                    rj2[v] = rk2[v] = _mm512_setzero_ps();
+                }
                 kf_flush(rj, rowj);
                 kf_flush(rk, rowk);
             }
         }
+    }
+    for (int v = 0; split && v < 2; v++) {
+        rj[v] = _mm512_add_ps(rj[v], rj2[v]);
+        rk[v] = _mm512_add_ps(rk[v], rk2[v]);
     }
 }
 
@@ -215,7 +249,7 @@ KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const fl
 KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size_t row0,
                                       size_t row1, size_t c0, size_t c1, double *acc,
                                       kfloat_buf *b, const int prefetch, const int group,
-                                      const int al) {
+                                      const int al, const int split) {
     const size_t stride = 4 * pp->L;
     const int32_t lm2 = (int32_t)pp->L - 2;
     size_t nrows = 0, jg = row0; /* rows since the last flush, the first of them */
@@ -233,7 +267,7 @@ KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size
             __m512 rk[2] = {_mm512_setzero_ps(), _mm512_setzero_ps()};
             double *rowk = b->rows + BW * k;
             kf_row2(hj, hj + stride, hh, stride, s, sk, ik, c1, lm2, b->facc, rs, rk, rowj, rowk,
-                    prefetch, group, al);
+                    prefetch, group, al, split);
             kf_flush(rk, rowk);
             nrows += 2;
             j += 2;
@@ -254,7 +288,7 @@ KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size
 
 KF_T static inline KF_AI void kf_rows(const ds__pairs *pp, const float *histf, size_t head0,
                                       size_t row0, size_t row1, double *acc, kfloat_buf *b,
-                                      const int group, const int al) {
+                                      const int group, const int al, const int split) {
     const size_t n = pp->n;
     memset(acc, 0, pp->npad * BW * sizeof *acc);
     memset(b->rows + BW * row0, 0, (row1 - row0) * BW * sizeof *b->rows);
@@ -264,9 +298,9 @@ KF_T static inline KF_AI void kf_rows(const ds__pairs *pp, const float *histf, s
     for (size_t c0 = row0 + 1; c0 < n; c0 += TILE) {
         const size_t c1 = c0 + TILE < n ? c0 + TILE : n;
         if (prefetch)
-            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 1, group, al);
+            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 1, group, al, split);
         else
-            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 0, group, al);
+            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 0, group, al, split);
     }
     /* Row j's own double sum goes in after the receivers' part, as production. */
     for (size_t j = row0; j < row1; j++)
@@ -276,15 +310,20 @@ KF_T static inline KF_AI void kf_rows(const ds__pairs *pp, const float *histf, s
 }
 
 KF_T void kfloat_rows(const ds__pairs *pp, const float *histf, size_t head0, size_t row0,
-                      size_t row1, double *acc, kfloat_buf *b, int group, int aligned) {
-    if (group == 0 && !aligned)
-        kf_rows(pp, histf, head0, row0, row1, acc, b, 0, 0);
-    else if (group == 0)
-        kf_rows(pp, histf, head0, row0, row1, acc, b, 0, 1);
-    else if (!aligned)
-        kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 0);
+                      size_t row1, double *acc, kfloat_buf *b, int group, int variant) {
+    const int g = group ? FLUSH : 0;
+    if (variant == 1 && g)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 1, 0);
+    else if (variant == 1)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, 0, 1, 0);
+    else if (variant == 2 && g)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 0, 1);
+    else if (variant == 2)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, 0, 0, 1);
+    else if (g)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 0, 0);
     else
-        kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 1);
+        kf_rows(pp, histf, head0, row0, row1, acc, b, 0, 0, 0);
 }
 
 KF_T void kfloat_ring_write(const double *r, size_t n, size_t L, size_t head, float *histf) {
