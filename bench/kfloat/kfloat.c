@@ -75,7 +75,7 @@ KF_T static inline void kf_decode(const double *s, size_t ib, size_t cnt, int32_
  * (valignd) from node 0's vectors. al = 0: node 0 from 3 unaligned loads (the last masked to the
  * 4 floats needed; most split a cache line); al = 1: from the window's 64-byte aligned lines (3
  * loads and a fourth masked to what the window needs of it) put together by two-source permutes
- * (vpermt2ps) at the window's misalignment r, production's variant 4 ("nodes 4") in float. */
+ * (vpermt2ps) at the window's misalignment r: bench_kvariants' "nodes 4" in float. */
 KF_T static inline KF_AI void kf_window(const float *p, const __m512 W0, const __m512 W1,
                                         const __m512 W2, __m512 *s, const int al) {
     __m512 a0, a1, a2;
@@ -171,11 +171,11 @@ KF_T static inline KF_AI void kf_row(const float *hj, const float *hh, size_t st
  * every `group` receivers when group > 0. */
 /* Receiver i = bb + q of rows j and k: its float block sum gets row j's term, then row k's; the
  * rows' float sums rj, rk the terms of the other direction. */
-KF_T static inline KF_AI void kf_recv2(const float *hj, const float *hk, const float *hi,
-                                       float *ai, size_t q, const float *w0, const float *w1,
-                                       const float *w2, const float *v0, const float *v1,
-                                       const float *v2, const int64_t *o2, const int64_t *p2,
-                                       __m512 *rj, __m512 *rk, const int al) {
+KF_T static inline KF_AI void kf_recv2(const float *hj, const float *hk, const float *hi, float *ai,
+                                       size_t q, const float *w0, const float *w1, const float *w2,
+                                       const float *v0, const float *v1, const float *v2,
+                                       const int64_t *o2, const int64_t *p2, __m512 *rj, __m512 *rk,
+                                       const int al) {
     const __m512 W0 = _mm512_set1_ps(w0[q]), W1 = _mm512_set1_ps(w1[q]);
     const __m512 W2 = _mm512_set1_ps(w2[q]), V0 = _mm512_set1_ps(v0[q]);
     const __m512 V1 = _mm512_set1_ps(v1[q]), V2 = _mm512_set1_ps(v2[q]);
@@ -247,9 +247,9 @@ KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const fl
  * production; the receivers' float sums flushed after every `group` rows (group > 0) and at the
  * tile's end. */
 KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size_t row0,
-                                      size_t row1, size_t c0, size_t c1, double *acc,
-                                      kfloat_buf *b, const int prefetch, const int group,
-                                      const int al, const int split) {
+                                      size_t row1, size_t c0, size_t c1, double *acc, kfloat_buf *b,
+                                      const int prefetch, const int group, const int al,
+                                      const int split) {
     const size_t stride = 4 * pp->L;
     const int32_t lm2 = (int32_t)pp->L - 2;
     size_t nrows = 0, jg = row0; /* rows since the last flush, the first of them */
@@ -305,8 +305,9 @@ KF_T static inline KF_AI void kf_rows(const ds__pairs *pp, const float *histf, s
     /* Row j's own double sum goes in after the receivers' part, as production. */
     for (size_t j = row0; j < row1; j++)
         for (int v = 0; v < BW; v += 8)
-            _mm512_storeu_pd(acc + BW * j + v, _mm512_add_pd(_mm512_loadu_pd(acc + BW * j + v),
-                                                             _mm512_loadu_pd(b->rows + BW * j + v)));
+            _mm512_storeu_pd(acc + BW * j + v,
+                             _mm512_add_pd(_mm512_loadu_pd(acc + BW * j + v),
+                                           _mm512_loadu_pd(b->rows + BW * j + v)));
 }
 
 KF_T void kfloat_rows(const ds__pairs *pp, const float *histf, size_t head0, size_t row0,

@@ -40,7 +40,8 @@
 #include "internal.h"
 
 /* The buffers of the float kernel for pp: facc, npad * 2B floats (receivers' float block sums,
- * kept zero between flushes), rows, n * 2B doubles (the rows' double sums), both 64-byte aligned. */
+ * kept zero between flushes), rows, n * 2B doubles (the rows' double sums), both 64-byte aligned.
+ */
 typedef struct {
     float *facc;
     double *rows;
@@ -52,11 +53,13 @@ void kfloat_buf_release(kfloat_buf *b);
 
 /* The float kernel, rows [row0, row1) of pp (all receivers i > j), on the float ring histf, into
  * acc (npad * 2B doubles, overwritten), head0 as ds__rows_fn; group: 16 or 0 (see above; any
- * other value is taken as 16); aligned: 0, the windows' nodes from unaligned loads (as
- * production), 1, from aligned loads and permutes, which read whole 64-byte lines around each
- * window (histf must then be 64-byte aligned with 16 floats after its end inside the buffer). */
+ * other nonzero value is taken as 16). variant: 0, the windows' nodes from unaligned loads, as
+ * production; 1, from aligned loads and two-source permutes, which read whole 64-byte lines
+ * around each window (histf must then be 64-byte aligned with 16 floats after its end inside the
+ * buffer); 2, as 0 with each row's float sum in two chains (even and odd receivers, added
+ * together before each flush: each half chain is shorter, so the bound below holds). */
 void kfloat_rows(const ds__pairs *pp, const float *histf, size_t head0, size_t row0, size_t row1,
-                 double *acc, kfloat_buf *b, int group, int aligned);
+                 double *acc, kfloat_buf *b, int group, int variant);
 
 /* The coefficient c of the bound |acc - exact| <= c u A of a float kernel with this group for n
  * agents (see "Error contract"): chains of g = group pairs at most, or n - 1 for group 0. */
