@@ -7,11 +7,12 @@
  *
  * 1. Sums. For 5 ring positions, an independent scalar oracle (the pair loop written out from the
  *    ring layout of internal.h, in double) gives each output's sum S and A = sum over its terms of
- *    |w| |x|. The production kernel must be within 2 (3 n) 2^-53 A of S (the oracle follows the
- *    same sum: both are double chains of at most 3 (n - 1) roundings), and each float kernel within
- *    c 2^-24 A of the production kernel, c = kfloat_bound (kfloat.h: the float chains' 3 g + 2
- *    roundings and one more for the double parts). Printed: the largest |float - double| / (u A)
- *    seen against c, and "ok" or "SUMS DIFFER".
+ *    |w| |x|. The production kernel must be within 2 (3 n) 2^-53 A of S (the same weights; both
+ *    are double inner products of at most 3 (n - 1) terms, each within gamma_{3 (n - 1)} A of the
+ *    exact sum, Higham eq. 3.5), and each float kernel within c 2^-24 A + 2 (3 n) 2^-53 A of the
+ *    production kernel, c = kfloat_bound (kfloat.h: the float chains' 3 g + 2 roundings and one
+ *    more for the double parts). Printed: the largest |float - double| / (u A) seen against c,
+ *    and "ok" or "SUMS DIFFER".
  * 2. Speed, as bench_kvariants: 9 rounds, each kernel the same blocks (about 0.05 s each, one
  *    thread's CPU time), the order rotated; the fastest round's and the median round's ns per
  *    pair-step, and the median over rounds of the time / the production kernel's of that round.
