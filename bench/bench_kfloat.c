@@ -33,12 +33,14 @@
 
 #if defined(__x86_64__) && defined(__GNUC__)
 
-enum { ROUNDS = 9, BW = 2 * DS__BLOCK, NK = 7, HEADS = 5 };
+enum { ROUNDS = 9, BW = 2 * DS__BLOCK, NK = 9, HEADS = 5 };
 
 static const char *const names[NK] = {
-    "production (double)",  "float, flush 16",    "float, no flush",   "float aligned, fl 16",
-    "float aligned, no fl", "float split, fl 16", "float split, no fl"};
-static const int groups[NK] = {-1, 16, 0, 16, 0, 16, 0}, variant[NK] = {0, 0, 0, 1, 1, 2, 2};
+    "production (double)",  "float, flush 16",       "float, no flush",
+    "float aligned, fl 16", "float aligned, no fl",  "float split, fl 16",
+    "float split, no fl",   "float stored w, fl 16", "float stored w, no fl"};
+static const int groups[NK] = {-1, 16, 0, 16, 0, 16, 0, 16, 0};
+static const int variant[NK] = {0, 0, 0, 1, 1, 2, 2, 3, 3};
 
 typedef struct {
     ds__pairs pp;

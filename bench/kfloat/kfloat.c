@@ -20,21 +20,43 @@
 enum { BW = 2 * DS__BLOCK, DEC = 64, TILE = 128, FLUSH = 16 };
 
 int kfloat_buf_init(kfloat_buf *b, const ds__pairs *pp) {
+    memset(b, 0, sizeof *b);
+    const size_t np = pp->npairs + 8; /* a decode batch's tail reads past the last pair */
     b->facc = aligned_alloc(64, pp->npad * BW * sizeof *b->facc); /* npad * 128 bytes */
     b->rows = aligned_alloc(64, pp->n * BW * sizeof *b->rows);    /* n * 256 bytes */
-    if (!b->facc || !b->rows) {
+    b->pw0 = calloc(np, sizeof *b->pw0);
+    b->pw1 = calloc(np, sizeof *b->pw1);
+    b->pw2 = calloc(np, sizeof *b->pw2);
+    b->po2 = calloc(np, sizeof *b->po2);
+    if (!b->facc || !b->rows || !b->pw0 || !b->pw1 || !b->pw2 || !b->po2) {
         kfloat_buf_release(b);
         return -1;
     }
     memset(b->facc, 0, pp->npad * BW * sizeof *b->facc);
+    /* every pair's float weights and offset, as kf_decode gives them */
+    const int32_t lm2 = (int32_t)pp->L - 2;
+    for (size_t q = 0; q < pp->npairs; q++) {
+        const int32_t m = (int32_t)pp->s[q];
+        if (m < DS__BLOCK)
+            continue; /* a short pair: zero weights at offset 0 */
+        double w[3];
+        ds__lagrange3(pp->s[q] - (double)m, w);
+        b->pw0[q] = (float)w[0];
+        b->pw1[q] = (float)w[1];
+        b->pw2[q] = (float)w[2];
+        b->po2[q] = 2 * (int64_t)(lm2 - m);
+    }
     return 0;
 }
 
 void kfloat_buf_release(kfloat_buf *b) {
     free(b->facc);
     free(b->rows);
-    b->facc = NULL;
-    b->rows = NULL;
+    free(b->pw0);
+    free(b->pw1);
+    free(b->pw2);
+    free(b->po2);
+    memset(b, 0, sizeof *b);
 }
 
 double kfloat_bound(size_t n, int group) {
@@ -197,15 +219,30 @@ KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const fl
                                       size_t stride, const double *sj, const double *sk, size_t i0,
                                       size_t c1, int32_t lm2, float *facc, __m512 *rj, __m512 *rk,
                                       double *rowj, double *rowk, const int prefetch,
-                                      const int group, const int al, const int split) {
-    float w0[DEC], w1[DEC], w2[DEC], v0[DEC], v1[DEC], v2[DEC];
-    int64_t o2[DEC], p2[DEC];
+                                      const int group, const int al, const int mode,
+                                      const kfloat_buf *pb, size_t bj, size_t bk) {
+    const int split = mode == 1, pre = mode == 2;
+    float w0s[DEC], w1s[DEC], w2s[DEC], v0s[DEC], v1s[DEC], v2s[DEC];
+    int64_t o2s[DEC], p2s[DEC];
     __m512 rj2[2] = {_mm512_setzero_ps(), _mm512_setzero_ps()};
     __m512 rk2[2] = {_mm512_setzero_ps(), _mm512_setzero_ps()};
     for (size_t bb = i0; bb < c1; bb += DEC) {
         const size_t cnt = c1 - bb < DEC ? c1 - bb : DEC;
-        kf_decode(sj, bb, cnt, lm2, w0, w1, w2, o2);
-        kf_decode(sk, bb, cnt, lm2, v0, v1, v2, p2);
+        const float *w0 = w0s, *w1 = w1s, *w2 = w2s, *v0 = v0s, *v1 = v1s, *v2 = v2s;
+        const int64_t *o2 = o2s, *p2 = p2s;
+        if (pre) { /* the stored weights and offsets of pairs (j, bb ..) and (k, bb ..) */
+            w0 = pb->pw0 + bj + bb;
+            w1 = pb->pw1 + bj + bb;
+            w2 = pb->pw2 + bj + bb;
+            v0 = pb->pw0 + bk + bb;
+            v1 = pb->pw1 + bk + bb;
+            v2 = pb->pw2 + bk + bb;
+            o2 = pb->po2 + bj + bb;
+            p2 = pb->po2 + bk + bb;
+        } else {
+            kf_decode(sj, bb, cnt, lm2, w0s, w1s, w2s, o2s);
+            kf_decode(sk, bb, cnt, lm2, v0s, v1s, v2s, p2s);
+        }
         const size_t step = group ? (size_t)group : cnt;
         for (size_t g0 = 0; g0 < cnt; g0 += step) {
             const size_t g1 = g0 + step < cnt ? g0 + step : cnt;
@@ -249,7 +286,7 @@ KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const fl
 KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size_t row0,
                                       size_t row1, size_t c0, size_t c1, double *acc, kfloat_buf *b,
                                       const int prefetch, const int group, const int al,
-                                      const int split) {
+                                      const int mode) {
     const size_t stride = 4 * pp->L;
     const int32_t lm2 = (int32_t)pp->L - 2;
     size_t nrows = 0, jg = row0; /* rows since the last flush, the first of them */
@@ -267,7 +304,8 @@ KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size
             __m512 rk[2] = {_mm512_setzero_ps(), _mm512_setzero_ps()};
             double *rowk = b->rows + BW * k;
             kf_row2(hj, hj + stride, hh, stride, s, sk, ik, c1, lm2, b->facc, rs, rk, rowj, rowk,
-                    prefetch, group, al, split);
+                    prefetch, group, al, mode, b, pp->row_start[j] - j - 1,
+                    pp->row_start[k] - k - 1);
             kf_flush(rk, rowk);
             nrows += 2;
             j += 2;
@@ -288,7 +326,7 @@ KF_T static inline KF_AI void kf_tile(const ds__pairs *pp, const float *hh, size
 
 KF_T static inline KF_AI void kf_rows(const ds__pairs *pp, const float *histf, size_t head0,
                                       size_t row0, size_t row1, double *acc, kfloat_buf *b,
-                                      const int group, const int al, const int split) {
+                                      const int group, const int al, const int mode) {
     const size_t n = pp->n;
     memset(acc, 0, pp->npad * BW * sizeof *acc);
     memset(b->rows + BW * row0, 0, (row1 - row0) * BW * sizeof *b->rows);
@@ -298,9 +336,9 @@ KF_T static inline KF_AI void kf_rows(const ds__pairs *pp, const float *histf, s
     for (size_t c0 = row0 + 1; c0 < n; c0 += TILE) {
         const size_t c1 = c0 + TILE < n ? c0 + TILE : n;
         if (prefetch)
-            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 1, group, al, split);
+            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 1, group, al, mode);
         else
-            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 0, group, al, split);
+            kf_tile(pp, hh, row0, row1, c0, c1, acc, b, 0, group, al, mode);
     }
     /* Row j's own double sum goes in after the receivers' part, as production. */
     for (size_t j = row0; j < row1; j++)
@@ -321,6 +359,10 @@ KF_T void kfloat_rows(const ds__pairs *pp, const float *histf, size_t head0, siz
         kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 0, 1);
     else if (variant == 2)
         kf_rows(pp, histf, head0, row0, row1, acc, b, 0, 0, 1);
+    else if (variant == 3 && g)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 0, 2);
+    else if (variant == 3)
+        kf_rows(pp, histf, head0, row0, row1, acc, b, 0, 0, 2);
     else if (g)
         kf_rows(pp, histf, head0, row0, row1, acc, b, FLUSH, 0, 0);
     else

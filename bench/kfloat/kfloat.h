@@ -40,11 +40,14 @@
 #include "internal.h"
 
 /* The buffers of the float kernel for pp: facc, npad * 2B floats (receivers' float block sums,
- * kept zero between flushes), rows, n * 2B doubles (the rows' double sums), both 64-byte aligned.
- */
+ * kept zero between flushes), rows, n * 2B doubles (the rows' double sums), both 64-byte aligned;
+ * pw0, pw1, pw2, po2: every pair's float weights and doubled ring offset (zero for a short pair),
+ * indexed as pp->s, for variant 3 (20 bytes a pair, built once by kfloat_buf_init). */
 typedef struct {
     float *facc;
     double *rows;
+    float *pw0, *pw1, *pw2;
+    int64_t *po2;
 } kfloat_buf;
 
 /* 0 on success, -1 when out of memory (nothing then held). */
@@ -57,7 +60,9 @@ void kfloat_buf_release(kfloat_buf *b);
  * production; 1, from aligned loads and two-source permutes, which read whole 64-byte lines
  * around each window (histf must then be 64-byte aligned with 16 floats after its end inside the
  * buffer); 2, as 0 with each row's float sum in two chains (even and odd receivers, added
- * together before each flush: each half chain is shorter, so the bound below holds). */
+ * together before each flush: each half chain is shorter, so the bound below holds); 3, as 0
+ * with the two-row passes reading the pairs' weights and offsets stored in b (pw0 ..) instead of
+ * decoding them from pp->s each block (the same floats). */
 void kfloat_rows(const ds__pairs *pp, const float *histf, size_t head0, size_t row0, size_t row1,
                  double *acc, kfloat_buf *b, int group, int variant);
 
