@@ -212,9 +212,11 @@ KF_T static inline KF_AI void kf_recv2(const float *hj, const float *hk, const f
 
 /* Rows j and k = j + 1 with receivers [i0, c1), i0 > k: each receiver's float block sum loaded
  * and stored once for both pairs; the rows' float sums rj, rk flushed into rowj, rowk after
- * every `group` receivers when group > 0. split = 1: the rows' sums in two chains each (even
- * and odd receivers, added together before a flush or the end), so that the 3 dependent FMAs a
- * receiver adds to a row's chain overlap with the next receiver's. */
+ * every `group` receivers when group > 0. mode 1 (split): the rows' sums in two chains each
+ * (even and odd receivers, added together before a flush or the end), so that the 3 dependent
+ * FMAs a receiver adds to a row's chain overlap with the next receiver's; mode 2: the weights and
+ * offsets read from pb's stored ones (rows j and k start at bj and bk, indexed by receiver), not
+ * decoded; mode 0: neither. */
 KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const float *hh,
                                       size_t stride, const double *sj, const double *sk, size_t i0,
                                       size_t c1, int32_t lm2, float *facc, __m512 *rj, __m512 *rk,
