@@ -226,6 +226,7 @@ endif()
 if(TARGET bench_kfloat)
   target_sources(bench_kfloat PRIVATE ${CMAKE_SOURCE_DIR}/bench/kfloat/kfloat.c)
   add_test(NAME kfloat_check COMMAND bench_kfloat --check 2 3 17 50 129 150)
+  set_tests_properties(kfloat_check PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # --- the figure tests' extras

@@ -230,7 +230,7 @@ static void ring_writes(setup *u, double sigma) {
 int main(int argc, char **argv) {
     if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("fma")) {
         printf("# this CPU has no AVX-512F: nothing to compare\n");
-        return 0;
+        return 77; /* ctest's SKIP_RETURN_CODE for kfloat_check: skipped, not passed */
     }
     int only_check = 0, fail = 0, nn = 0;
     double sigma = 0.3;
