@@ -17,12 +17,15 @@
 #include "bench_util.h"
 #include "swarm_internal.h"
 #include "lyapunov.h"
+#include "pairs_multi.h"
 
 #include <math.h>
 #include <stdio.h>
 
-/* Seconds per step with k tangent copies (0: none); -1 if the run cannot start. */
-static double per_step(size_t n, size_t k, double interval) {
+/* Seconds per step with k tangent copies (0: none), the four-copy kernel allowed or not
+ * (ds__lyap_allow_multi); -1 if the run cannot start. */
+static double per_step(size_t n, size_t k, double interval, int multi) {
+    ds__lyap_allow_multi(multi);
     ds_params p = ds_params_default();
     p.n = n;
     p.delay.sigma = 0.5;
@@ -38,6 +41,7 @@ static double per_step(size_t n, size_t k, double interval) {
         ds_swarm_free(s);
         return -1.0;
     }
+    ds__lyap_allow_multi(1);
     bench_time_steps(s, 64, bench_cpu_now);
     size_t steps = 0;
     const double t0 = bench_cpu_now();
@@ -51,9 +55,11 @@ static double per_step(size_t n, size_t k, double interval) {
     return el / (double)steps;
 }
 
-/* The long-pair kernel alone (ds__pairs_long, 50 blocks, best of 5) on the swarm's ring and on
- * copy 0's, through the copies' view of the pairs, after 320 steps: seconds per block of each. */
-static void kernel_alone(size_t n, double out[2]) {
+/* The long-pair kernel alone (50 blocks, best of 5) after 320 steps with 4 copies: ds__pairs_long
+ * on the swarm's ring and on copy 0's (through the copies' view of the pairs), and
+ * ds__pairs_long_multi on the group ring of copies 0 - 3: seconds per block of each (the last
+ * for four copies). */
+static void kernel_alone(size_t n, double out[3]) {
     ds_params p = ds_params_default();
     p.n = n;
     p.delay.sigma = 0.5;
@@ -61,54 +67,77 @@ static void kernel_alone(size_t n, double out[2]) {
     ds_swarm *s = NULL;
     ds_lyapunov_params lp;
     ds_lyapunov_params_default(&lp);
-    out[0] = out[1] = INFINITY;
+    lp.k = DS__MULTI_COPIES;
+    out[0] = out[1] = out[2] = INFINITY;
     if (ds_swarm_create(&p, &s) != DS_OK || ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0)) {
         ds_swarm_free(s);
         return;
     }
     bench_time_steps(s, 320, bench_cpu_now);
+    const struct ds__lyap *ly = s->lyap;
+    const size_t L = s->pairs.L;
+    double *ring = aligned_alloc(64, n * ds__multi_stride(L) * sizeof *ring);
+    double *mout = aligned_alloc(64, s->pairs.npad * DS__MULTI_BLEN * sizeof *mout);
+    double *scr = aligned_alloc(64, ds__pairs_multi_scratch(&s->pairs) * sizeof *scr);
+    for (size_t c = 0; ring && c < DS__MULTI_COPIES; c++)
+        ds__multi_ring_put(ring, ly->hist + c * ly->hlen, n, L, c, 0, 2 * L);
     ds__pairs view = s->pairs;
-    view.block = s->lyap->block;
+    view.block = ly->block;
     for (int r = 0; r < 5; r++)
-        for (int w = 0; w < 2; w++) {
+        for (int w = 0; w < 3 && ring && mout && scr; w++) {
             const double t0 = bench_cpu_now();
-            for (size_t q = 0; q < 50; q++)
-                ds__pairs_long(w ? &view : &s->pairs, w ? s->lyap->hist : s->hist,
-                               (q * DS__BLOCK + 1) % s->pairs.L, 1);
+            for (size_t q = 0; q < 50; q++) {
+                const size_t h = (q * DS__BLOCK + 1) % L;
+                if (w == 2)
+                    ds__pairs_long_multi(&s->pairs, ring, h, mout, scr, 1);
+                else
+                    ds__pairs_long(w ? &view : &s->pairs, w ? ly->hist : s->hist, h, 1);
+            }
             out[w] = fmin(out[w], (bench_cpu_now() - t0) / 50.0);
         }
+    free(ring);
+    free(mout);
+    free(scr);
     ds_swarm_free(s);
 }
 
 static void bench(size_t n) {
-    static const size_t ks[7] = {0, 1, 4, 8, 1, 4, 8};
-    double best[7];
-    for (int c = 0; c < 7; c++)
+    /* K, QR (1) or not, the four-copy kernel allowed (1) or not; case 0 the plain run. */
+    static const size_t ks[9] = {0, 1, 4, 8, 4, 8, 1, 4, 8};
+    static const int qr[9] = {1, 1, 1, 1, 1, 1, 0, 0, 0}, multi[9] = {1, 1, 1, 1, 0, 0, 1, 1, 1};
+    double best[9];
+    for (int c = 0; c < 9; c++)
         best[c] = INFINITY;
     for (int round = 0; round < 3; round++)
-        for (int c = 0; c < 7; c++) /* the last three: no QR (its interval beyond the run) */
-            best[c] = fmin(best[c], per_step(n, ks[c], c < 4 ? 1.0 : 1e9));
-    double kern[2];
+        for (int c = 0; c < 9; c++) /* no QR: its interval beyond the run */
+            best[c] = fmin(best[c], per_step(n, ks[c], qr[c] ? 1.0 : 1e9, multi[c]));
+    double kern[3];
     kernel_alone(n, kern);
     /* The floor: the plain run plus K times the copy's long-pair kernel alone (per step: a block's
-     * over B), which the copies cannot share (each applies the pairs' stencils to its own ring). */
+     * over B), the single-copy kernel's; each copy applies the stencils to its own ring. */
     const double share = kern[1] / (double)DS__BLOCK / best[0];
-    for (int c = 1; c < 4; c++)
-        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f  %6.2f\n", n, ks[c],
+    for (int c = 1; c < 4; c++) {
+        const double single = c > 1 ? best[c + 2] / best[0] : best[c] / best[0];
+        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f  %8.2f  %6.2f\n", n, ks[c],
                best[0] * 1e6, best[c] * 1e6, best[c] / best[0], (double)(ks[c] + 1),
-               best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE ",
-               best[c + 3] / best[0], 1.0 + (double)ks[c] * share);
+               best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE ", single,
+               best[c + 5] / best[0], 1.0 + (double)ks[c] * share);
+    }
+    const double pairs = (double)n * (double)(n - 1) / 2.0 * DS__BLOCK;
     printf("%6zu  the long-pair kernel alone: %.1f us per block on the swarm's ring, %.1f on a "
-           "copy's (%.3f)\n",
-           n, kern[0] * 1e6, kern[1] * 1e6, kern[1] / kern[0]);
+           "copy's (%.3f); four copies in one pass %.1f us, %.3f ns per pair-step and copy against "
+           "%.3f (%.3f)\n",
+           n, kern[0] * 1e6, kern[1] * 1e6, kern[1] / kern[0], kern[2] * 1e6,
+           kern[2] / pairs / DS__MULTI_COPIES * 1e9, kern[1] / pairs * 1e9,
+           kern[2] / DS__MULTI_COPIES / kern[1]);
     fflush(stdout);
 }
 
 int main(int argc, char **argv) {
     printf("# pair-sum path %s; 1 thread; us per step (thread CPU time), best of 3\n",
            ds__cpu_isa_name(ds__cpu_isa()));
-    printf("#     N   K    plain us   tangent us    ratio   target  verdict  no-QR ratio  "
-           "floor\n");
+    printf("#     N   K    plain us   tangent us    ratio   target  verdict  single-copy  no-QR "
+           "ratio  floor\n");
     if (argc > 1)
         for (int q = 1; q < argc; q++)
             bench((size_t)strtoul(argv[q], NULL, 10));

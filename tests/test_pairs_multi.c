@@ -10,6 +10,8 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
+#include "swarm_internal.h"
+#include "lyapunov.h"
 #include "pairs_multi.h"
 #include "testutil.h"
 
@@ -141,6 +143,83 @@ static void run_case(const cfg *cf, uint64_t *rng) {
     unmake(&su);
 }
 
+/* A run with k tangent copies over [0, 3] (QR every `every`; always: orthonormalised at every QR,
+ * so that the groups' rings are rebuilt then), the four-copy kernel everywhere it serves (multi 2)
+ * or nowhere (0): the exponents, and each copy's state and ring at the end. */
+static int lyap_run(const ds_params *p, size_t k, double every, int always, int multi, double *e,
+                    double **state, size_t *len, size_t *groups) {
+    ds__lyap_allow_multi(multi);
+    ds_swarm *s = NULL;
+    ds_lyapunov_params lp;
+    ds_lyapunov_params_default(&lp);
+    lp.k = k;
+    lp.interval = every;
+    ds_stop_reason why;
+    int ok = ds_swarm_create(p, &s) == DS_OK && ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0) == 0;
+    ds__lyap_allow_multi(1);
+    if (ok)
+        s->lyap->always = always;
+    ok = ok && ds_swarm_set_window(s, 0.0, 3.0) == DS_OK &&
+         ds_swarm_integrate(s, 3.0, NULL, NULL, &why) == DS_OK &&
+         ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    *groups = ok ? s->lyap->groups : 0;
+    if (ok) {
+        const struct ds__lyap *ly = s->lyap;
+        const size_t n2 = 2 * ly->n;
+        *len = k * (2 * n2 + ly->hlen);
+        *state = malloc(*len * sizeof **state);
+        memcpy(*state, ly->r, k * n2 * sizeof **state);
+        memcpy(*state + k * n2, ly->v, k * n2 * sizeof **state);
+        memcpy(*state + 2 * k * n2, ly->hist, k * ly->hlen * sizeof **state);
+    }
+    ds_swarm_free(s);
+    return ok;
+}
+
+/* The exponents and copies of runs with the four-copy kernel are those without, bit for bit, on
+ * every path: K = 8 (two groups), the paper's delays (150 - 250 steps: a slot committed in the
+ * first 150 steps is read by the kernel before the run ends), QR every 1.0 where needed (so the
+ * group rings live on their per-step slots); and K = 6 (a group and two single copies),
+ * asymmetric delays of 0.15 +- 0.1 (short pairs too), orthonormalised at every QR (every 0.1: the
+ * group rings rebuilt 30 times). */
+static void lyapunov_cases(void) {
+    const struct {
+        size_t n, k;
+        double mu, sigma;
+        int asym, always;
+        double every;
+    } cases[] = {{12, 8, 2.0, 0.5, 0, 0, 1.0}, {11, 6, 0.15, 0.1, 1, 1, 0.1}};
+    for (size_t q = 0; q < sizeof cases / sizeof cases[0]; q++) {
+        ds_params p = ds_params_default();
+        p.n = cases[q].n;
+        p.delay.mu = cases[q].mu;
+        p.delay.sigma = cases[q].sigma;
+        p.asymmetric_draws = cases[q].asym;
+        p.initial_velocity = DS_VELOCITY_UNIT;
+        const size_t k = cases[q].k;
+        for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+            if (!ds__cpu_force_isa(isa))
+                continue;
+            double e0[8], e1[8], *s0 = NULL, *s1 = NULL;
+            size_t g0 = 9, g1 = 0, l0 = 0, l1 = 1;
+            char name[200];
+            snprintf(name, sizeof name, "lyapunov n=%zu K=%zu delays %g +- %g%s [%s]", p.n, k,
+                     p.delay.mu, p.delay.sigma, cases[q].asym ? " asymmetric" : "",
+                     ds__cpu_isa_name(isa));
+            const double ev = cases[q].every;
+            const int al = cases[q].always;
+            int ok = lyap_run(&p, k, ev, al, 0, e0, &s0, &l0, &g0) &&
+                     lyap_run(&p, k, ev, al, 2, e1, &s1, &l1, &g1);
+            ok = ok && g0 == 0 && g1 == k / DS__MULTI_COPIES && l0 == l1;
+            ok = ok && memcmp(e0, e1, k * sizeof *e0) == 0 && memcmp(s0, s1, l0 * sizeof *s0) == 0;
+            tu_check(ok, name, "groups %zu and %zu; exponents or copies differ", g0, g1);
+            free(s0);
+            free(s1);
+        }
+        ds__cpu_force_isa(-1);
+    }
+}
+
 int main(void) {
     uint64_t rng = tu_seed();
     /* The paper's delays (2 +- 0.5 at dt = 0.01: all long); short and long mixed (m from 5 to
@@ -153,5 +232,6 @@ int main(void) {
                          {370, 0, 0.1, 0.4, 2}};
     for (size_t q = 0; q < sizeof cases / sizeof cases[0]; q++)
         run_case(&cases[q], &rng);
+    lyapunov_cases();
     return tu_finish();
 }

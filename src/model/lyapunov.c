@@ -34,6 +34,7 @@
 #include "internal.h"
 #include "swarm_internal.h"
 #include "lyapunov.h"
+#include "pairs_multi.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -69,6 +70,9 @@ void ds__lyap_free(struct ds__lyap *ly) {
     free(ly->gram);
     free(ly->rlog);
     free(ly->gblk);
+    free(ly->mring);
+    free(ly->mblock);
+    free(ly->mscratch);
     free(ly);
 }
 
@@ -386,7 +390,7 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, uint64_t k,
     ds__pairs vw = view_of(s, ly, c);
     const double *hist = ly->hist + c * ly->hlen;
     double *Dp = ly->Dp + c * n2;
-    if (ly->block_k != kb)
+    if (ly->block_k != kb && c >= DS__MULTI_COPIES * ly->groups) /* else ds__lyap_multi_blocks */
         long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
     const double *blk = vw.block + 2 * (size_t)(k - kb);
 #ifdef LYAP_FUSED
@@ -449,8 +453,12 @@ ds_status ds__lyap_after(ds_swarm *s) {
 #endif
         for (size_t q = 0; q < ly->n; q++)
             jacobians(s, ly, q);
+    if (ly->groups && ly->block_k != kb) /* the groups' long sums, four copies at a time */
+        ds__lyap_multi_blocks(s, ly, (size_t)((kb + 1) % ly->L));
     for (size_t c = 0; c < ly->K; c++)
         tangent_step(s, ly, c, k, fuse);
+    if (ly->groups)
+        ds__lyap_multi_slot(ly, (size_t)((k + 1) % ly->L));
     ly->block_k = kb;
     double *t = ly->D; /* the corrector's sums become the next predictor's */
     ly->D = ly->Dp;
@@ -460,7 +468,10 @@ ds_status ds__lyap_after(ds_swarm *s) {
     double logn[4 * 64], *lg = ly->K <= 4 * 64 ? logn : malloc(ly->K * sizeof *lg);
     if (!lg)
         return DS_ERR_NOMEM;
+    const size_t transforms = ly->transforms;
     ds__lyap_qr(ly, lg);
+    if (ly->groups && ly->transforms != transforms) /* the copies changed: their groups' rings */
+        ds__lyap_multi_sync(ly);
     ds_status st = record(ly, lg, (double)s->k * s->p.dt);
     if (lg != logn)
         free(lg);
@@ -597,6 +608,10 @@ ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp, ds_
             ly->D[c * n2 + 2 * q + 1] = vw.block[2 * DS__BLOCK * q + 1];
         }
         ds__pairs_short(&vw, ly->hist + c * ly->hlen, head, ly->D + c * n2, s->p.threads);
+    }
+    if ((st = ds__lyap_multi_start(s, ly)) != DS_OK) {
+        ds__lyap_free(ly);
+        return st;
     }
     s->lyap = ly;
     return DS_OK;

@@ -12,6 +12,8 @@
 #ifndef DS_LYAPUNOV_H
 #define DS_LYAPUNOV_H
 
+#include "internal.h"
+
 #include <stddef.h>
 #include <stdint.h>
 
@@ -43,7 +45,28 @@ struct ds__lyap {
     uint64_t valid;    /* the first QR whose block Gram (below) holds the ring as it is now */
     size_t nbk;        /* block Grams kept: L / every + 2, or 0 where every >= L */
     double *gblk; /* nbk x K x K: QR j's the ring's slots written in its interval, at j % nbk */
+    /* The four-copy long-pair kernel (pairs_multi.c): copies 0 .. 4 groups - 1 by groups of 4
+     * (0: every copy through ds__pairs_long). mring: per group n ds__multi_stride(L) doubles, the
+     * group's ring, kept equal to its copies' rings (every committed slot, and all of it after a
+     * QR that changed the copies); mblock: one group's block sums (npad DS__MULTI_BLEN); mscratch:
+     * the kernel's scratch. */
+    size_t groups;
+    double *mring, *mblock, *mscratch;
 };
+
+/* Tests: whether ds_swarm_lyapunov_start gives copies to the four-copy kernel: 1 (the default)
+ * where it serves on AVX-512F (lyapunov_multi.c), 2 where it serves on any path, 0 never. */
+void ds__lyap_allow_multi(int on);
+
+/* lyapunov_multi.c: at the start (after the copies' rings are set), the groups, their rings and
+ * buffers (DS_ERR_NOMEM; groups 0 where the kernel does not serve); the group rings again from the
+ * copies' (after a QR changed them); the committed slot head of every copy of a group into its
+ * group's ring; at a block start (ring slot head0), each group's long sums into its copies'
+ * block buffers. */
+ds_status ds__lyap_multi_start(const ds_swarm *s, struct ds__lyap *ly);
+void ds__lyap_multi_sync(struct ds__lyap *ly);
+void ds__lyap_multi_slot(struct ds__lyap *ly, size_t head);
+void ds__lyap_multi_blocks(ds_swarm *s, struct ds__lyap *ly, size_t head0);
 
 /* The QR of the K copies in the inner product of the discretised state (the public header's:
  * dr.dr + dv.dv now plus 1/L times dr.dr over the ring's L slots); logn[c] = log of R's diagonal

@@ -158,13 +158,23 @@ T_512 static inline __attribute__((always_inline)) void win512_reg(const double 
 /* One row j's pairs with the receivers [i0, c1): its own sums rs in registers. */
 T_512 static inline __attribute__((always_inline)) void
 row512(const ds__pairs *pp, const double *hh, size_t ms, int32_t lm2, size_t j, size_t i0,
-       size_t c1, double *acc, __m512d *rs) {
+       size_t c1, double *acc, __m512d *rs, int pf) {
     const double *hj = hh + j * ms;
     const double *s = pp->s + pp->row_start[j] - j - 1;
     const double *st = pp->s_t ? pp->s_t + pp->row_start[j] - j - 1 : NULL;
     for (size_t i = i0; i < c1; i++) {
         double w[3], wt[3];
         const size_t o = decode(s[i], lm2, w);
+        if (pf && i + 4 < c1) {
+            /* The window of the receiver 4 ahead (B + 2 lines) from L2 at best: asked for early,
+             * as in pairs_simd.h (from 128 agents on; prefetches never fault). */
+            const double sp = st ? st[i + 4] : s[i + 4];
+            if ((int32_t)sp >= B) {
+                const double *p = hh + (i + 4) * ms + NL * (size_t)(lm2 - (int32_t)sp);
+                for (int l = 0; l < B + 2; l++)
+                    _mm_prefetch((const char *)(p + NL * l), _MM_HINT_T0);
+            }
+        }
         win512_mem(hj + NL * o, w, acc + BLEN * i);
         if (st) {
             const size_t ot = decode(st[i], lm2, wt);
@@ -189,7 +199,7 @@ T_512 static void rows_avx512(const ds__pairs *pp, const double *ring, size_t he
             __m512d rs[B];
             for (int t = 0; t < B; t++)
                 rs[t] = _mm512_load_pd(row + NL * t);
-            row512(pp, hh, ms, lm2, j, j + 1 > c0 ? j + 1 : c0, c1, acc, rs);
+            row512(pp, hh, ms, lm2, j, j + 1 > c0 ? j + 1 : c0, c1, acc, rs, n >= 128);
             for (int t = 0; t < B; t++)
                 _mm512_store_pd(row + NL * t, rs[t]);
         }
