@@ -3,14 +3,16 @@
  * "Lyapunov exponents") against the plain run: thread CPU seconds per Heun step (ds_swarm_step,
  * 1 thread) of the paper's model (a = 2, truncated Gaussian 2 +- 0.5, dt = 0.01) without and with
  * K = 1, 4, 8 tangent copies (QR every 1.0 time unit, its cost included), and the ratio against
- * the issue's target K + 1; then the ratio without any QR (the copies' steps alone) and the floor
- * 1 + K x (the copy's long-pair kernel alone per step / the plain step), what K kernels cost
- * (FMA-bound: a copy's is the run's own, which the copies cannot share); last, that kernel alone on
- * the swarm's ring and on a copy's (the same kernel, the same cost). Each
- * figure is the best of 3 rounds, the four cases timed in turn in each round (a drifting machine
- * then shifts them alike), each over whole blocks of 16 steps for at least 0.3 s after 64 steps of
- * warm-up. A benchmark, not a test: it asserts nothing. Usage: bench_lyapunov [N ...]   (default 50
- * 150 1000).
+ * the issue's target K + 1; for K = 4 and 8 the same with every copy on the single-copy kernel
+ * (ds__lyap_allow_multi(0)) and with the four-copy kernel wherever it serves (2; by default it
+ * serves only where a group's window fits half of L2, lyapunov_multi.c); then the ratio without
+ * any QR (the copies' steps alone) and the floor 1 + K x (the copy's long-pair kernel alone per
+ * step / the plain step); last, the long-pair kernel alone on the swarm's ring, on a copy's, and
+ * the four-copy kernel (pairs_multi.c) on the group ring of copies 0 - 3: ns per pair-step and
+ * copy, and its ratio to the single-copy kernel. Each figure is the best of 3 rounds, the cases
+ * timed in turn in each round (a drifting machine then shifts them alike), each over whole blocks
+ * of 16 steps for at least 0.3 s after 64 steps of warm-up. A benchmark, not a test: it asserts
+ * nothing. Usage: bench_lyapunov [N ...]   (default 50 150 1000).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -102,14 +104,17 @@ static void kernel_alone(size_t n, double out[3]) {
 }
 
 static void bench(size_t n) {
-    /* K, QR (1) or not, the four-copy kernel allowed (1) or not; case 0 the plain run. */
-    static const size_t ks[9] = {0, 1, 4, 8, 4, 8, 1, 4, 8};
-    static const int qr[9] = {1, 1, 1, 1, 1, 1, 0, 0, 0}, multi[9] = {1, 1, 1, 1, 0, 0, 1, 1, 1};
-    double best[9];
-    for (int c = 0; c < 9; c++)
+    /* K, QR (1) or not, the four-copy kernel where it serves by default (1), nowhere (0) or
+     * wherever it can (2); case 0 the plain run. */
+    enum { NCASE = 11 };
+    static const size_t ks[NCASE] = {0, 1, 4, 8, 4, 8, 1, 4, 8, 4, 8};
+    static const int qr[NCASE] = {1, 1, 1, 1, 1, 1, 0, 0, 0, 1, 1};
+    static const int multi[NCASE] = {1, 1, 1, 1, 0, 0, 1, 1, 1, 2, 2};
+    double best[NCASE];
+    for (int c = 0; c < NCASE; c++)
         best[c] = INFINITY;
     for (int round = 0; round < 3; round++)
-        for (int c = 0; c < 9; c++) /* no QR: its interval beyond the run */
+        for (int c = 0; c < NCASE; c++) /* no QR: its interval beyond the run */
             best[c] = fmin(best[c], per_step(n, ks[c], qr[c] ? 1.0 : 1e9, multi[c]));
     double kern[3];
     kernel_alone(n, kern);
@@ -117,10 +122,11 @@ static void bench(size_t n) {
      * over B), the single-copy kernel's; each copy applies the stencils to its own ring. */
     const double share = kern[1] / (double)DS__BLOCK / best[0];
     for (int c = 1; c < 4; c++) {
-        const double single = c > 1 ? best[c + 2] / best[0] : best[c] / best[0];
-        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f  %8.2f  %6.2f\n", n, ks[c],
-               best[0] * 1e6, best[c] * 1e6, best[c] / best[0], (double)(ks[c] + 1),
-               best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE ", single,
+        const double single = (c > 1 ? best[c + 2] : best[c]) / best[0];
+        const double forced = (c > 1 ? best[c + 7] : best[c]) / best[0];
+        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f  %8.2f  %8.2f  %6.2f\n", n,
+               ks[c], best[0] * 1e6, best[c] * 1e6, best[c] / best[0], (double)(ks[c] + 1),
+               best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE ", single, forced,
                best[c + 5] / best[0], 1.0 + (double)ks[c] * share);
     }
     const double pairs = (double)n * (double)(n - 1) / 2.0 * DS__BLOCK;
@@ -136,8 +142,8 @@ static void bench(size_t n) {
 int main(int argc, char **argv) {
     printf("# pair-sum path %s; 1 thread; us per step (thread CPU time), best of 3\n",
            ds__cpu_isa_name(ds__cpu_isa()));
-    printf("#     N   K    plain us   tangent us    ratio   target  verdict  single-copy  no-QR "
-           "ratio  floor\n");
+    printf("#     N   K    plain us   tangent us    ratio   target  verdict  single-copy  4-copy "
+           "forced  no-QR ratio  floor\n");
     if (argc > 1)
         for (int q = 1; q < argc; q++)
             bench((size_t)strtoul(argv[q], NULL, 10));
