@@ -104,7 +104,9 @@ static void run_case(const cfg *cf, uint64_t *rng) {
     if (!tu_check(make(&su, cf, rng), name, "set-up failed"))
         return;
     ds__pairs *pp = &su.pp;
-    tu_check(pp->nchunks >= cf->min_chunks && ds__pairs_multi_ok(pp), name,
+    char what0[260];
+    snprintf(what0, sizeof what0, "%s: %zu chunks, the kernel serves", name, pp->nchunks);
+    tu_check(pp->nchunks >= cf->min_chunks && ds__pairs_multi_ok(pp), what0,
              "%zu chunks, expected at least %zu", pp->nchunks, cf->min_chunks);
     const size_t blen = pp->npad * BW, olen = pp->npad * DS__MULTI_BLEN;
     double *blk[C], *out = aligned_alloc(64, olen * sizeof *out);
