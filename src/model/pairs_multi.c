@@ -12,6 +12,9 @@
  * block_terms in pairs.c, the loops visit the pairs in ds__rows_scalar's order (column tiles of
  * 128 receivers, rows ascending, a row's own sum added after the chunk's rows), and the chunks
  * are folded in chunk order; so each lane holds the bits of ds__pairs_long for its copy.
+ * Measured (docs/benchmarks.md, "The four-copy kernel"): 0.76 - 0.87 of four single-copy calls at
+ * N = 50, 0.89 - 0.99 at N = 150; neither kernel is FMA-bound there: the receivers' windows and
+ * sums come from L2, the same bytes in either layout, and a group's window is four copies' worth.
  *
  * Paths: AVX-512F (one zmm per slot, a row's 16 step sums in 16 registers), and the portable
  * loops compiled twice, plainly and for AVX2 + FMA (the compiler's vectors; C's fma rounds once
