@@ -13,7 +13,7 @@
  * lyapunov_multi.c gives them groups of four (AVX-512F, a group's window within half of L2), the
  * four-copy kernel of pairs_multi.c on a ring interleaving the four, kept equal to theirs: the same
  * bits per copy, one pass over the stencils and no shifts (docs/benchmarks.md, "The four-copy
- * kernel": 4 - 7% less time at N = 50, none beyond L2). The copy is stepped by the Heun
+ * kernel": up to 7% less time at N = 50, a loss beyond L2). The copy is stepped by the Heun
  * scheme of step.c after the swarm's step from t_k to t_{k+1}: the predictor with J at v_k, the
  * corrector with J at the swarm's predicted velocity v~ = v_k + dt a_k (+ the velocity noise's
  * increment), the same stencils, the same m = 0 correction; so a copy is the derivative of the
