@@ -30,9 +30,10 @@
 enum { NC = DS__MULTI_COPIES, NL = DS__MULTI_LANES, BW = 2 * DS__BLOCK };
 
 /* The largest group window (window_bytes) that takes the four-copy kernel: half of a 1 MiB L2.
- * Measured (bench_lyapunov, docs/benchmarks.md): at N = 50 (0.38 MB) the kernel took 0.84 of four
- * single-copy calls and the run with 8 copies 0.98 of the single-copy run's time; at N = 150
- * (1.1 MB, out of L2) 0.99 and 1.03. A group reads four copies' windows: four times a copy's. */
+ * Measured (docs/benchmarks.md, "The four-copy kernel"): at N = 50 (0.38 MB) the kernel took
+ * 0.76 - 0.87 of four single-copy calls and the run with 8 copies 0.96 - 0.98 of the single-copy
+ * run's time; at N = 150 (1.1 MB, out of L2) 0.89 - 0.99 and 1.03 - 1.05. A group reads four
+ * copies' windows: four times a copy's. */
 #define MULTI_MAX ((size_t)512 << 10)
 
 static int allow_multi = 1;
