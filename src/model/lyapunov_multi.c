@@ -7,8 +7,8 @@
  * four-copy kernel serves the swarm's pairs (all pairs coupled, stored stencils, one process, the
  * fold not streamed: ds__pairs_multi_ok), the pair path is AVX-512F and a group's window (the
  * ring a block's kernel reads, four copies' worth) fits half of a 1 MiB L2: only there was it
- * measured faster than four single-copy calls (docs/benchmarks.md, "Lyapunov exponents"; out of
- * L2 it was not). Its portable and AVX2 paths give the same bits and serve the tests. A group's
+ * measured faster than four single-copy calls (docs/benchmarks.md, "The four-copy kernel"; out
+ * of L2 it was not). Its portable and AVX2 paths give the same bits and serve the tests. A group's
  * ring mirrors its copies' rings: built whole at the start and after every QR that changed the
  * copies (ds__lyap_multi_sync), and slot by slot after each step (ds__lyap_multi_slot: the
  * committed slot and its second copy L on). The kernel reads only slots committed before a block
@@ -71,8 +71,8 @@ static inline void slot_line(const struct ds__lyap *ly, size_t g, size_t q, doub
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 
-/* The same with AVX-512F: one line per agent and slot, stored without reading it first (a
- * streaming store: the kernel reads it a delay later, some 150 steps at the paper's). */
+/* The same with AVX-512F: one 64-byte store per agent and slot (streaming stores, which skip
+ * reading the line, measured slower at N = 50, where the group ring stays in the caches). */
 __attribute__((target("avx512f"))) static void slot_avx512(struct ds__lyap *ly, size_t head) {
     const size_t n = ly->n, L = ly->L, ms = ds__multi_stride(L), n2 = 2 * n;
     for (size_t g = 0; g < ly->groups; g++) {
@@ -88,7 +88,6 @@ __attribute__((target("avx512f"))) static void slot_avx512(struct ds__lyap *ly, 
             _mm512_store_pd(m + NL * (head + L), v);
         }
     }
-    _mm_sfence();
 }
 #endif
 
