@@ -9,7 +9,11 @@
  *     J(v) = (alpha - beta |v|^2) I - 2 beta v v^T.
  * The delayed sum is linear in the positions, so a copy's is the swarm's own pair kernel
  * (ds__pairs_long, ds__pairs_short, ds__links_long) applied to the copy's history ring, through a
- * view of the swarm's pairs whose block buffer is the copy's. The copy is stepped by the Heun
+ * view of the swarm's pairs whose block buffer is the copy's; or, for copies 0 .. 4 G - 1 where
+ * lyapunov_multi.c gives them groups of four (AVX-512F, a group's window within half of L2), the
+ * four-copy kernel of pairs_multi.c on a ring interleaving the four, kept equal to theirs: the same
+ * bits per copy, one pass over the stencils and no shifts (docs/benchmarks.md, "The four-copy
+ * kernel": up to 7% less time at N = 50, a loss beyond L2). The copy is stepped by the Heun
  * scheme of step.c after the swarm's step from t_k to t_{k+1}: the predictor with J at v_k, the
  * corrector with J at the swarm's predicted velocity v~ = v_k + dt a_k (+ the velocity noise's
  * increment), the same stencils, the same m = 0 correction; so a copy is the derivative of the
@@ -34,6 +38,7 @@
 #include "internal.h"
 #include "swarm_internal.h"
 #include "lyapunov.h"
+#include "pairs_multi.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -69,6 +74,9 @@ void ds__lyap_free(struct ds__lyap *ly) {
     free(ly->gram);
     free(ly->rlog);
     free(ly->gblk);
+    free(ly->mring);
+    free(ly->mblock);
+    free(ly->mscratch);
     free(ly);
 }
 
@@ -386,7 +394,7 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, uint64_t k,
     ds__pairs vw = view_of(s, ly, c);
     const double *hist = ly->hist + c * ly->hlen;
     double *Dp = ly->Dp + c * n2;
-    if (ly->block_k != kb)
+    if (ly->block_k != kb && c >= DS__MULTI_COPIES * ly->groups) /* else ds__lyap_multi_blocks */
         long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
     const double *blk = vw.block + 2 * (size_t)(k - kb);
 #ifdef LYAP_FUSED
@@ -449,8 +457,12 @@ ds_status ds__lyap_after(ds_swarm *s) {
 #endif
         for (size_t q = 0; q < ly->n; q++)
             jacobians(s, ly, q);
+    if (ly->groups && ly->block_k != kb) /* the groups' long sums, four copies at a time */
+        ds__lyap_multi_blocks(s, ly, (size_t)((kb + 1) % ly->L));
     for (size_t c = 0; c < ly->K; c++)
         tangent_step(s, ly, c, k, fuse);
+    if (ly->groups)
+        ds__lyap_multi_slot(ly, (size_t)((k + 1) % ly->L));
     ly->block_k = kb;
     double *t = ly->D; /* the corrector's sums become the next predictor's */
     ly->D = ly->Dp;
@@ -460,7 +472,10 @@ ds_status ds__lyap_after(ds_swarm *s) {
     double logn[4 * 64], *lg = ly->K <= 4 * 64 ? logn : malloc(ly->K * sizeof *lg);
     if (!lg)
         return DS_ERR_NOMEM;
+    const size_t transforms = ly->transforms;
     ds__lyap_qr(ly, lg);
+    if (ly->groups && ly->transforms != transforms) /* the copies changed: their groups' rings */
+        ds__lyap_multi_sync(ly);
     ds_status st = record(ly, lg, (double)s->k * s->p.dt);
     if (lg != logn)
         free(lg);
@@ -597,6 +612,10 @@ ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp, ds_
             ly->D[c * n2 + 2 * q + 1] = vw.block[2 * DS__BLOCK * q + 1];
         }
         ds__pairs_short(&vw, ly->hist + c * ly->hlen, head, ly->D + c * n2, s->p.threads);
+    }
+    if ((st = ds__lyap_multi_start(s, ly)) != DS_OK) {
+        ds__lyap_free(ly);
+        return st;
     }
     s->lyap = ly;
     return DS_OK;
