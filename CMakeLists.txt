@@ -204,6 +204,13 @@ foreach(src ${DS_BENCH})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE delayswarm_static)
 endforeach()
+# bench_setup --mpi: the set-up inside each rank with the command line's own transport.
+if(MPI_C_FOUND AND TARGET bench_setup)
+  target_sources(bench_setup PRIVATE ${CMAKE_SOURCE_DIR}/cli/mpi_run.c)
+  target_include_directories(bench_setup PRIVATE ${CMAKE_SOURCE_DIR}/cli)
+  target_link_libraries(bench_setup PRIVATE MPI::MPI_C)
+  target_compile_definitions(bench_setup PRIVATE DS_HAVE_MPI=1)
+endif()
 # bench_kvariants: the AVX-512F pair kernel's variants, bench/kvariants/variant.c compiled once per
 # variant (kvariants.h lists them: id, DS__SIMD_NODES, DS__SIMD_ROW2, 512-bit vectors).
 if(TARGET bench_kvariants)

@@ -11,10 +11,12 @@
 # bench_step and bench_mpi.sh; docs/benchmarks.md tabulates them all.
 # Issue 29 adds two: `draws`, ns per delay draw along a row for every law (bench_draws, one
 # thread's CPU time; target <= 5 ns), and `setup`, the set-up of N = 10,000 with the truncated
-# Gaussian (mu 2, sigma 0.15) on 1 and 2 threads and on 1 and 2 MPI ranks of one thread (wall
-# time of `simulate --t-end 0.16` less the integration's wall_time, and every process's CPU
-# seconds; target <= 1.5 s on 2 cores and >= 1.8x from 1 to 2). bench_setup gives the split
-# set-up's share of each process in thread CPU time, which a shared machine distorts less.
+# Gaussian (mu 2, sigma 0.15) on 1 and 2 threads and on 1 and 2 MPI ranks of one thread
+# (target <= 1.5 s on 2 cores and >= 1.8x from 1 to 2): first the set-up alone, in one process
+# (bench_setup: medians of 5 rounds, wall and busiest thread's CPU, the machine's ceiling from
+# reference loops) and inside the ranks (bench_setup --mpi, MPI's start-up apart), then the whole
+# command's wall time (`simulate --t-end 0.16`, process start and exit included) less the
+# integration's wall_time, with every process's CPU seconds.
 # Usage: bench/bench_targets.sh [experiment|fixed|uniform|gauss|draws|setup|all] [build-dir]
 #   default: all but gauss.
 set -euo pipefail
@@ -81,6 +83,28 @@ setup() {
     END { printf "%-30s %8.2f  %13.2f  set-up %.2f s (total less integration), cpu_s per process %s\n", l, w, i, w - i, c }' "$tmp/stime"
 }
 
+# The set-up inside the ranks (bench_setup --mpi: from MPI_Init done to the set-up done, the
+# largest over the ranks, then the median of 4 more rounds from a barrier), -n 1 vs -n 2, apart
+# from MPI's start-up (mpirun's launch to the last rank's main, and MPI_Init) and from the whole
+# mpirun's wall time (GNU time).
+setup_ranks() {
+  local k line
+  for k in 1 2; do
+    line=$(BENCH_T0=$(date +%s.%N) /usr/bin/time -f "%e" -o "$tmp/mtime" \
+      mpirun -n $k "$build/bench_setup" --mpi 10000 5 2>"$tmp/err") || {
+      echo "mpirun -n $k bench_setup --mpi: failed: $(tail -2 "$tmp/err")"
+      return
+    }
+    echo "$line; whole mpirun $(cat "$tmp/mtime") s"
+    echo "$line $(cat "$tmp/mtime")" >>"$tmp/ranks"
+  done
+  awk '{ match($0, /from MPI_Init done [0-9.]+/); f[NR] = substr($0, RSTART + 19, RLENGTH - 19)
+         match($0, /from a barrier [0-9.]+/); b[NR] = substr($0, RSTART + 15, RLENGTH - 15)
+         w[NR] = $NF }
+    END { if (NR == 2 && f[2] > 0 && b[2] > 0)
+      printf "ranks 1 -> 2: set-up inside the ranks %.2fx (first, from MPI_Init done), %.2fx (median, from a barrier); whole mpirun %.2fx (target: >= 1.8x)\n", f[1] / f[2], b[1] / b[2], w[1] / w[2] }' "$tmp/ranks"
+}
+
 case $what in
 draws | all)
   echo "# ns per delay draw along a row, one thread (target <= 5 ns):"
@@ -88,6 +112,14 @@ draws | all)
   ;;&
 setup | default | all)
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  echo "# the set-up alone (ds_swarm_create) in one process, 1 vs 2 threads, 5 rounds alternating:"
+  echo "# medians of the wall time (the issue's figure on a quiet machine) and of the busiest"
+  echo "# thread's CPU (what 2 idle cores would give), and the machine's own ceiling (bench_setup)"
+  "$build/bench_setup" 10000 2 5 || echo "bench_setup: failed"
+  if command -v mpirun >/dev/null && "$build/bench_setup" --mpi 2 1 >/dev/null 2>&1; then
+    setup_ranks
+  fi
+  echo "# the whole command (process start and exit included) less the integration:"
   setup "set-up N = 10^4 Gaussian, 1 thread" 1
   setup "set-up N = 10^4 Gaussian, 2 threads" 2
   if command -v mpirun >/dev/null; then
