@@ -168,8 +168,11 @@ ds_status ds__pairs_sums_init(ds__pairs *pp) {
     pp->chunk_row = malloc((pp->nchunks + 1) * sizeof *pp->chunk_row);
     pp->block = alloc64(pp->npad * BW * sizeof *pp->block);
     pp->lanes = alloc64(n * BW * sizeof *pp->lanes);
+    /* The partial sums (20 MB at N = 10^4) in huge pages where the system gives them: their first
+     * touch, by the thread that computes each chunk, then costs some ten faults, not 5,000
+     * (each a few microseconds in a virtual machine). */
     if (pp->npartial)
-        pp->partial = alloc64(pp->npartial * pp->npad * BW * sizeof *pp->partial);
+        pp->partial = ds__alloc_huge(pp->npartial * pp->npad * BW * sizeof *pp->partial);
     if (!pp->chunk_row || !pp->block || !pp->lanes || (pp->npartial && !pp->partial))
         return DS_ERR_NOMEM;
     /* Chunk boundaries at equal shares of the pairs (row j holds n - 1 - j of them). */
@@ -189,7 +192,7 @@ ds_status ds__pairs_partial_reserve(ds__pairs *pp, int threads) {
     size_t want = partial_count(pp->nchunks, pp->stream, threads);
     if (!pp->stream || pp->split || want <= pp->npartial)
         return DS_OK;
-    double *b = alloc64(want * pp->npad * BW * sizeof *b);
+    double *b = ds__alloc_huge(want * pp->npad * BW * sizeof *b);
     if (!b)
         return DS_ERR_NOMEM;
     free(pp->partial);

@@ -47,10 +47,6 @@ void ds_split_fold(double *sum, const double *partial, size_t nlocal, size_t str
     }
 }
 
-static void *alloc64(size_t bytes) {
-    return bytes ? aligned_alloc(64, (bytes + 63) & ~(size_t)63) : NULL;
-}
-
 void ds__split_release(ds__pairs *pp) {
     if (!pp->split)
         return;
@@ -64,7 +60,7 @@ static ds_status unsplit(ds__pairs *pp) {
     if (!pp->split)
         return DS_OK;
     if (pp->npartial && !pp->partial) {
-        pp->partial = alloc64(pp->npartial * pp->npad * BW * sizeof *pp->partial);
+        pp->partial = ds__alloc_huge(pp->npartial * pp->npad * BW * sizeof *pp->partial);
         if (!pp->partial)
             return DS_ERR_NOMEM;
     }
@@ -113,7 +109,8 @@ ds_status ds_swarm_set_split(ds_swarm *s, int rank, int size, ds_split_fn fn, vo
     sp->info.hi = hi;
     sp->info.count = pp->npad * BW;
     size_t nloc = sp->info.hi - sp->info.lo;
-    sp->partial = alloc64(nloc * sp->info.count * sizeof *sp->partial);
+    /* In huge pages where the system gives them, as the unsplit buffer (pairs_layout.c). */
+    sp->partial = ds__alloc_huge(nloc * sp->info.count * sizeof *sp->partial);
     if (nloc && !sp->partial) {
         free(sp);
         return DS_ERR_NOMEM;
