@@ -412,19 +412,21 @@ static int bench_mpi(int *argc, char ***argv, size_t n, int rounds) {
     const double init = bench_wall_now() - w0;
     const cli_mpi_split *sp = cli_mpi_split_hooks(rank, size);
     const ds_params p = setup_params(n, 1);
-    double most[MAXR], worst_init = 0.0, first_main = 0.0;
+    double most[MAXR], cpu[MAXR], worst_init = 0.0, first_main = 0.0;
     int ok = 1;
     for (int r = 0; r < rounds; r++) {
         if (r)
             MPI_Barrier(MPI_COMM_WORLD);
         const double t0 = r ? bench_wall_now() : w0 + init;
         ds_swarm *s = NULL;
+        const double c0 = bench_cpu_now();
         ds_status st = sp ? ds_swarm_create_split(&p, rank, size, sp->fold, sp->gather, NULL, &s)
                           : ds_swarm_create(&p, &s);
-        double w = bench_wall_now() - t0;
+        double w = bench_wall_now() - t0, c = bench_cpu_now() - c0;
         ok = ok && st == DS_OK;
         ds_swarm_free(s);
         MPI_Reduce(&w, &most[r], 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+        MPI_Reduce(&c, &cpu[r], 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
     }
     MPI_Reduce(&init, &worst_init, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
     MPI_Reduce(&start, &first_main, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
@@ -432,10 +434,11 @@ static int bench_mpi(int *argc, char ***argv, size_t n, int rounds) {
     MPI_Reduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, 0, MPI_COMM_WORLD);
     if (rank == 0) {
         const char *t0 = getenv("BENCH_T0");
+        const int o = rounds > 1, m = rounds > 1 ? rounds - 1 : 1; /* the later rounds */
         printf("mpi -n %d: set-up inside the ranks (largest), from MPI_Init done %.3f s; median "
-               "of %d rounds from a barrier %.3f s; MPI_Init %.3f s",
-               size, most[0], rounds > 1 ? rounds - 1 : 1,
-               rounds > 1 ? median(most + 1, rounds - 1) : most[0], worst_init);
+               "of %d rounds from a barrier %.3f s, busiest rank's cpu %.3f s (MPI's waits spin: "
+               "counted); MPI_Init %.3f s",
+               size, most[0], m, median(most + o, m), median(cpu + o, m), worst_init);
         if (t0)
             printf("; launch (mpirun to the last rank's main) %.3f s", first_main - atof(t0));
         printf("%s\n", all_ok ? "" : "; a creation FAILED");

@@ -100,9 +100,10 @@ setup_ranks() {
   done
   awk '{ match($0, /from MPI_Init done [0-9.]+/); f[NR] = substr($0, RSTART + 19, RLENGTH - 19)
          match($0, /from a barrier [0-9.]+/); b[NR] = substr($0, RSTART + 15, RLENGTH - 15)
+         match($0, /busiest rank.s cpu [0-9.]+/); c[NR] = substr($0, RSTART + 19, RLENGTH - 19)
          w[NR] = $NF }
-    END { if (NR == 2 && f[2] > 0 && b[2] > 0)
-      printf "ranks 1 -> 2: set-up inside the ranks %.2fx (first, from MPI_Init done), %.2fx (median, from a barrier); whole mpirun %.2fx (target: >= 1.8x)\n", f[1] / f[2], b[1] / b[2], w[1] / w[2] }' "$tmp/ranks"
+    END { if (NR == 2 && f[2] > 0 && b[2] > 0 && c[2] > 0)
+      printf "ranks 1 -> 2: set-up inside the ranks %.2fx (first, from MPI_Init done), %.2fx (median, from a barrier), busiest rank cpu %.2fx; whole mpirun %.2fx (target: >= 1.8x)\n", f[1] / f[2], b[1] / b[2], c[1] / c[2], w[1] / w[2] }' "$tmp/ranks"
 }
 
 case $what in
