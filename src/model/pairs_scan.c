@@ -78,13 +78,17 @@ typedef struct {
     int *stop;
 } scan_ctx;
 
-/* Row j into the findings r and the short pairs sv; with stored stencils the row's own stencils
- * are drawn in place (one piece), else in pieces of SCAN on the stack. */
-static void scan_row(const scan_ctx *k, size_t j, scan_res *r, short_vec *sv) {
+/* Row j into the findings *out and the short pairs sv; with stored stencils the row's own
+ * stencils are drawn in place (one piece), else in pieces of SCAN on the stack. The findings
+ * gather in a local copy r, stored once per row: in *out itself (the row's doubles may alias it)
+ * every pair loaded and stored them, a chain through memory from pair to pair (the pass took
+ * 12 - 15% less CPU time without it, 1 thread or 2, N = 10^4). */
+static void scan_row(const scan_ctx *k, size_t j, scan_res *out, short_vec *sv) {
     const ds__scan_src *g = k->src;
     const size_t n = k->n, piece = g->s ? n : SCAN;
     const int symmetric = g->symmetric;
     const double dt = g->dt;
+    scan_res mine = *out, *r = &mine;
     double sum = 0.0, buf[SCAN], buf2[SCAN];
     double *row = g->s ? g->s + g->at[j] : NULL, *row2 = g->s_t ? g->s_t + g->at[j] : NULL;
     for (size_t i0 = j + 1; i0 < n; i0 += piece) {
@@ -113,6 +117,7 @@ static void scan_row(const scan_ctx *k, size_t j, scan_res *r, short_vec *sv) {
     }
     if (k->rowsum)
         k->rowsum[j] = sum;
+    *out = mine;
 }
 
 static void scan_chunk(void *ctx, size_t c, int t) {
