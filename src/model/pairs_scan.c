@@ -80,9 +80,10 @@ typedef struct {
 
 /* Row j into the findings *out and the short pairs sv; with stored stencils the row's own
  * stencils are drawn in place (one piece), else in pieces of SCAN on the stack. The findings
- * gather in a local copy r, stored once per row: in *out itself (the row's doubles may alias it)
- * every pair loaded and stored them, a chain through memory from pair to pair (the pass took
- * 12 - 15% less CPU time without it, 1 thread or 2, N = 10^4). */
+ * gather in a local copy r, stored once per row: in *out itself (the row's doubles may alias
+ * it) every pair loaded and stored them, a chain through memory from pair to pair, in a cache
+ * line that the other threads' entries share (on 2 threads the set-up took 22 - 45% more CPU
+ * time than on 1, N = 10^4 Gaussian; now the same, and the pass 12 - 15% less on 1 thread). */
 static void scan_row(const scan_ctx *k, size_t j, scan_res *out, short_vec *sv) {
     const ds__scan_src *g = k->src;
     const size_t n = k->n, piece = g->s ? n : SCAN;
