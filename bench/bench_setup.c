@@ -4,27 +4,32 @@
  * (issue 29, item 3: >= 1.8x from 1 to 2 threads and from 1 to 2 ranks):
  *
  * threads: the wall time (CLOCK_MONOTONIC) of ds_swarm_create on 1 thread and on K threads in
- *   this one process, R rounds alternating the two, the medians and their ratio; the process's
- *   user + system CPU seconds of each creation (the total work: if it grows with the threads,
- *   they contend for something, memory or the kernel's page faults). The first round is shown
- *   apart: the first creation of a process may pay for the hypervisor's first touch of the pages
- *   it is given (a virtual machine's freed memory goes back to the host, and its next first
- *   touch costs the system time of a host fault: 0.1 - 0.7 s at N = 10^4 here).
+ *   this one process, R rounds alternating the two, the medians of the rounds after the first
+ *   and their ratio; the process's user + system CPU seconds of each creation (the total work:
+ *   if it grows with the threads, they contend for something: a shared cache line, memory, the
+ *   kernel's page faults); and the busiest thread's CPU seconds (/proc/self/task/<tid>/schedstat,
+ *   waiting threads asleep: OMP_WAIT_POLICY=passive, which main sets and re-executes for), whose
+ *   ratio is the wall ratio K idle cores would give. The first round is shown apart: the first
+ *   creation of a process may pay for the hypervisor's first touch of the pages it is given (a
+ *   virtual machine's freed memory goes back to the host, and its next first touch costs the
+ *   system time of a host fault: 0.4 - 0.7 s at N = 10^4 here).
  * processes: K processes (threads of this program, each with its own swarm and one thread, the
  *   transport and the gather an in-memory one through barriers that block rather than spin, as
  *   tests/test_split.c's); each one's own thread CPU time (CLOCK_THREAD_CPUTIME_ID) is its share
  *   of the work whatever else runs on the machine; the median over R rounds of the one-process
- *   time over the largest share is the speed-up K quiet cores would give, less the transport.
+ *   time over the largest share is the speed-up K quiet cores would give, less the transport
+ *   (and less the page faults' contention: these processes share one address space).
  * ceiling: two reference loops without dependences, timed as the set-up (medians of R rounds
- *   of 1 and K threads, static halves): "memory", the set-up's two large arrays (the stencils
- *   and the history ring, in huge pages as the set-up has them, ds__alloc_huge) first touched by
- *   a write and then read once; "compute", a register-only chain of the same number of FMAs per
- *   thread share. Their ratios are the machine's own ceiling for 1 -> K threads; the set-up's
- *   ratio over the memory loop's says how much of the ceiling it reaches.
+ *   of 1 and K threads, static shares, wall and busiest thread's CPU): "memory", the set-up's two
+ *   large arrays (the stencils and the history ring, in huge pages as the set-up has them,
+ *   ds__alloc_huge) first touched by a write and then read once; "compute", a register-only
+ *   chain of MADDS dependent multiply-adds per element. Their ratios are the machine's own
+ *   ceiling for 1 -> K threads; the set-up's ratio over theirs says how much of it it reaches.
  * mpi (built with MPI only; run as mpirun -n K bench_setup --mpi [N] [R]): the set-up inside
  *   each rank with the command line's transport (cli/mpi_run.c), one thread per rank: from
  *   MPI_Init done to the set-up done in the first round, from a barrier in the later ones, the
- *   largest over the ranks; and MPI_Init's own time. With BENCH_T0 (date +%s.%N before mpirun)
+ *   largest over the ranks (wall, and the busiest rank's thread CPU time, in which MPI's
+ *   spinning waits count); and MPI_Init's own time. With BENCH_T0 (date +%s.%N before mpirun)
  *   in the environment, also the launch: from then to the last rank's main.
  *
  * A benchmark, not a test: it asserts only that every way's final positions after one step equal
@@ -320,6 +325,7 @@ typedef struct {
 } ref_part;
 
 enum { MADDS = 6 }; /* dependent multiply-adds per element of the compute loop */
+_Static_assert(MADDS == 6, "bench_ceiling's label names 6 multiply-adds");
 
 /* Elements [lo, hi): written (first touch), then read; or the compute loop's chain. */
 static void *ref_run(void *arg) {
