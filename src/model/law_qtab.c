@@ -61,9 +61,10 @@
 #define QT_BUILD_TOL 2.5e-14
 
 struct ds__qtab {
-    int32_t bits[2 * QT_BINADES]; /* m of each side's binade (lower side first) */
-    int32_t base[2 * QT_BINADES]; /* index of its first piece */
-    double *coef;                 /* QT_NC per piece */
+    /* Each side's binade (lower side first): base << 4 | m, m its bits (2^m pieces) and base
+     * the index of its first piece (one word: one lookup a draw). */
+    int32_t pk[2 * QT_BINADES];
+    double *coef; /* QT_NC per piece, 64-byte aligned: a piece's row is one cache line */
     size_t npieces;
 };
 
@@ -76,32 +77,44 @@ static inline double qt_pow2(int e) { /* 2^e for e in [-1022, 1023], from the bi
     return x;
 }
 
-/* The polynomial at s of the side (0 lower, 1 upper), s in [2^-(QT_BINADES + 1), 1/2], from the
- * table's arrays (passed apart, so a row's loop holds them in registers); integer selections only
- * and the coefficients indexed from one base (no branch on a double, gathers the vectoriser
- * takes: the rows vectorise). */
-__attribute__((always_inline)) static inline double
-qt_eval(const int32_t *bits, const int32_t *base, const double *coef, double s, int upper) {
+/* The piece of s of the side (0 lower, 1 upper), s in [2^-(QT_BINADES + 1), 1/2]: the index of
+ * its first coefficient, and its variable x in [-1, 1] in *x (exact); from the table's arrays
+ * (passed apart, so a row's loop holds them in registers), integer selections only (no branch on
+ * a double: the rows vectorise). */
+__attribute__((always_inline)) static inline int32_t qt_piece(const int32_t *pk, double s,
+                                                              int upper, double *x) {
     uint64_t b;
     memcpy(&b, &s, sizeof b);
     int e = (int)(b >> 52) - 1023; /* s > 0 */
     e = e > -2 ? -2 : e;           /* s = 1/2: t = 1 below */
     int slot = upper * QT_BINADES + (-2 - e);
-    int m = bits[slot];
+    int m = pk[slot] & 15;
     double tm = (s * qt_pow2(-e) - 1.0) * qt_pow2(m);
     int top = (1 << m) - 1, piece = (int)tm;
     piece = piece > top ? top : piece;
-    double x = 2.0 * (tm - (double)piece) - 1.0;
-    int c = (base[slot] + piece) * QT_NC;
-    /* Estrin's scheme (QT_DEG = 7): a depth of three products and sums instead of Horner's
-     * seven, so the independent draws of a row overlap; a fixed order all the same. */
+    *x = 2.0 * (tm - (double)piece) - 1.0;
+    return ((pk[slot] >> 4) + piece) * QT_NC;
+}
+
+/* The piece's polynomial with coefficients c[0 .. 7] at x: Estrin's scheme (QT_DEG = 7), a depth
+ * of three products and sums instead of Horner's seven, so the independent draws of a row
+ * overlap; a fixed order all the same. */
+__attribute__((always_inline)) static inline double qt_sum(const double *c, double x) {
     double x2 = x * x, x4 = x2 * x2;
-    double p01 = coef[c] + coef[c + 1] * x, p23 = coef[c + 2] + coef[c + 3] * x;
-    double p45 = coef[c + 4] + coef[c + 5] * x, p67 = coef[c + 6] + coef[c + 7] * x;
+    double p01 = c[0] + c[1] * x, p23 = c[2] + c[3] * x;
+    double p45 = c[4] + c[5] * x, p67 = c[6] + c[7] * x;
     return (p01 + p23 * x2) + (p45 + p67 * x2) * x4;
 }
 
-#define QT_EVAL(t, s, upper) qt_eval((t)->bits, (t)->base, (t)->coef, s, upper)
+/* The polynomial at s of the side. */
+__attribute__((always_inline)) static inline double qt_eval(const int32_t *pk, const double *coef,
+                                                            double s, int upper) {
+    double x;
+    int32_t c = qt_piece(pk, s, upper, &x);
+    return qt_sum(coef + c, x);
+}
+
+#define QT_EVAL(t, s, upper) qt_eval((t)->pk, (t)->coef, s, upper)
 
 static int qt_in_range(double s) {
     return s >= 0x1p-54 && s <= 0.5; /* 2^-(QT_BINADES + 1) */
@@ -114,16 +127,23 @@ double ds__qtab_draw(const ds__qtab *t, double u, double a, double b, ds__qtab_e
     return qt_in_range(s) ? a + b * QT_EVAL(t, s, upper) : exact(d, u);
 }
 
-/* The row in chunks: every element through the table, then the rare s out of its range (no
- * draw) again through the exact quantile. */
-#define QT_CHUNK 256
+/* The row in chunks of QT_CHUNK, in three passes: (1) every element's s, x and the index of its
+ * piece (the rare s out of the table's range, no draw, takes the bits of 1/2 and is marked); (2)
+ * each element's QT_NC coefficients, one piece's contiguous row (a cache line: the table is 64-byte
+ * aligned), copied into rows[k] (one wide load and store, where a gather of each coefficient across
+ * the lanes cost 8 scalar loads and inserts per coefficient and vector); (3) Estrin's sum over the
+ * rows, whose stride-QT_NC accesses the vectoriser turns into loads and an in-register transpose.
+ * The same operations on the same values as qt_eval: the same bits. Then the marked elements again
+ * through the exact quantile. */
+#define QT_CHUNK 128
 __attribute__((always_inline)) static inline void qt_row_body(const ds__qtab *t, double *x,
                                                               size_t n, double a, double b,
                                                               ds__qtab_exact exact,
                                                               const ds_delay_dist *d) {
-    const int32_t *bits = t->bits, *base = t->base;
+    const int32_t *pk = t->pk;
     const double *coef = t->coef;
-    double r[QT_CHUNK];
+    double r[QT_CHUNK], xs[QT_CHUNK], rows[QT_CHUNK * QT_NC];
+    int32_t ci[QT_CHUNK];
     int bad[QT_CHUNK];
     for (size_t k0 = 0; k0 < n; k0 += QT_CHUNK) {
         size_t m = n - k0 < QT_CHUNK ? n - k0 : QT_CHUNK;
@@ -142,10 +162,14 @@ __attribute__((always_inline)) static inline void qt_row_body(const ds__qtab *t,
             sb = (sb & in) | (0x3fe0000000000000ull & ~in); /* bits of 2^-54 and of 1/2 */
             double s;
             memcpy(&s, &sb, sizeof s);
-            r[k] = a + b * qt_eval(bits, base, coef, s, upper);
+            ci[k] = qt_piece(pk, s, upper, &xs[k]);
             bad[k] = (int)(~in & 1);
             any |= bad[k];
         }
+        for (size_t k = 0; k < m; k++)
+            memcpy(rows + k * QT_NC, coef + ci[k], QT_NC * sizeof *coef);
+        for (size_t k = 0; k < m; k++)
+            r[k] = a + b * qt_sum(rows + k * QT_NC, xs[k]);
         if (any) /* (the results stay local until here: no store may alias the table) */
             for (size_t k = 0; k < m; k++)
                 if (bad[k])
@@ -220,7 +244,7 @@ static void qt_fit(const double f[QT_NC], double *c) {
 static int qt_binade(ds__qtab_fn fn, const ds_delay_dist *d, int upper, int j, int m, double *c) {
     int e = -2 - j;
     ds__qtab one = {.coef = c};
-    one.bits[upper * QT_BINADES + j] = m;
+    one.pk[upper * QT_BINADES + j] = m;
     for (int p = 0; p < (1 << m); p++) {
         double f[QT_NC];
         for (int k = 0; k < QT_NC; k++)
@@ -252,7 +276,7 @@ static ds__qtab *qt_build(ds__qtab_fn fn, const ds_delay_dist *d) {
     double *work = malloc(((size_t)1 << QT_MAXBITS) * QT_NC * sizeof *work);
     ds__qtab *t = calloc(1, sizeof *t);
     if (t)
-        t->coef = malloc(cap * sizeof *t->coef);
+        t->coef = aligned_alloc(64, cap * sizeof *t->coef); /* QT_NC doubles: 64 bytes */
     int ok = work && t && t->coef;
     for (int side = 0; ok && side < 2; side++)
         for (int j = 0; ok && j < QT_BINADES; j++) {
@@ -262,9 +286,8 @@ static ds__qtab *qt_build(ds__qtab_fn fn, const ds_delay_dist *d) {
             ok = m <= QT_MAXBITS;
             if (ok) {
                 int slot = side * QT_BINADES + j;
-                t->bits[slot] = m;
-                t->base[slot] = (int32_t)t->npieces;
                 memcpy(t->coef + t->npieces * QT_NC, work, ((size_t)1 << m) * QT_NC * sizeof *work);
+                t->pk[slot] = (int32_t)(t->npieces << 4) | m;
                 t->npieces += (size_t)1 << m;
             }
         }
@@ -273,8 +296,12 @@ static ds__qtab *qt_build(ds__qtab_fn fn, const ds_delay_dist *d) {
         qt_free(t);
         return NULL;
     }
-    double *fit = realloc(t->coef, t->npieces * QT_NC * sizeof *fit);
-    t->coef = fit ? fit : t->coef;
+    double *fit = aligned_alloc(64, t->npieces * QT_NC * sizeof *fit); /* the size it needs */
+    if (fit) {
+        memcpy(fit, t->coef, t->npieces * QT_NC * sizeof *fit);
+        free(t->coef);
+        t->coef = fit;
+    }
     return t;
 }
 
