@@ -237,6 +237,119 @@ static void check_table(const char *name, const ds_delay_dist *d, const double *
            worst, at);
 }
 
+/* The truncated Gaussian (mu, sigma) on [lo, hi] at v by libm (erfc and the erfc-based Halley
+ * inversion ds__norm_isf: not AS 241), in *tol the bound of its distance to the library's draw:
+ * the two probabilities p whose normal quantile is taken (each from erfc within 1 ulp, combined
+ * with v in 2 - 3 roundings: 4 u each; and the draw's v, a product with the rounded 1 / w, within
+ * 3 u of the v = u / w here) differ by at most 12 u relative to the side's mass (p itself, from
+ * the upper tail when the interval lies above mu, else p below 1/2 and 1 above), which moves the
+ * quantile by |dp| / phi(z); then check_ppnd's bound between AS 241 and the oracle at one p, and
+ * the roundings of mu + sigma z (2 u |tau|); the clamp to [lo, hi] shrinks distances. */
+static double tg_oracle(double mu, double sigma, double lo, double hi, double v, double *tol) {
+    *tol = 0.0;
+    if (sigma == 0.0)
+        return mu;
+    const double r2 = 0.70710678118654752440;
+    double al = (lo - mu) / sigma, be = isinf(hi) ? INFINITY : (hi - mu) / sigma, z, dp;
+    if (al >= 0.0) { /* the interval in the upper tail: masses above the bounds */
+        double qa = 0.5 * erfc(al * r2), qb = isinf(be) ? 0.0 : 0.5 * erfc(be * r2);
+        double p = qa - v * (qa - qb);
+        z = ds__norm_isf(p);
+        dp = 12.0 * U * p;
+    } else {
+        double pa = 0.5 * erfc(-al * r2), pb = isinf(be) ? 1.0 : 0.5 * erfc(-be * r2);
+        double p = pa + v * (pb - pa);
+        z = oracle(p);
+        dp = 12.0 * U * (p < 0.5 ? p : 1.0);
+    }
+    double tau = mu + sigma * z, phi = 0.39894228040143267794 * exp(-0.5 * z * z);
+    *tol = sigma * (48.0 * U * fabs(z) + 1e-16 * (1.0 + fabs(z)) + 3.0 * U + dp / phi) +
+           2.0 * U * fabs(tau);
+    tau = tau < lo ? lo : tau;
+    return tau > hi ? hi : tau;
+}
+
+/* The mixture's draws by composition (law_mixture.c): at u < w component 1's quantile at u / w,
+ * else component 2's at (u - w) / (1 - w), u' clamped to the uniforms' range [2^-54, 1 - 2^-53],
+ * against tg_oracle at the u' computed here; u at every scale, both tails, and at and next to w
+ * (u = w itself: component 2 at u' = 0, clamped); w = 0 and 1, a point mass (drawn exactly), a
+ * component whose interval lies in its upper tail. The rows on every path bit for bit the
+ * one-at-a-time draws at the same u. */
+static void check_mixture(uint64_t *rs) {
+    struct {
+        double w, mu1, s1, mu2, s2, lo, hi;
+    } cs[5] = {{0.3, 1.0, 0.1, 3.0, 0.1, 0.0, INFINITY},
+               {0.3, 1.0, 0.1, 2.5, 0.0, 0.0, INFINITY},
+               {0.6, 0.5, 0.1, 3.0, 0.4, 1.0, 3.2},
+               {0.0, 1.0, 0.1, 3.0, 0.1, 0.0, INFINITY},
+               {1.0, 1.0, 0.1, 3.0, 0.1, 0.0, INFINITY}};
+    enum { NU = 6000 };
+    static double us[NU], xr[NU];
+    double worst = 0.0, at = 0.0;
+    int same = 1, point = 1;
+    for (int c = 0; c < 5; c++) {
+        ds_delay_dist d = ds_delay_dist_default();
+        d.kind = DS_DELAY_MIXTURE;
+        d.w = cs[c].w;
+        d.mu1 = cs[c].mu1;
+        d.sigma1 = cs[c].s1;
+        d.mu2 = cs[c].mu2;
+        d.sigma2 = cs[c].s2;
+        d.lower = cs[c].lo;
+        d.upper = cs[c].hi;
+        tu_check(ds_delay_dist_check(&d) == DS_OK, "mixture case valid", "case %d", c);
+        for (int k = 0; k < NU; k++) {
+            double g = tu_uniform(rs), u;
+            switch (k % 4) {
+            case 0:
+                u = g;
+                break;
+            case 1:
+                u = ldexp(0.5 + 0.5 * g, -(k % 54) - 1);
+                break;
+            case 2:
+                u = 1.0 - ldexp(0.5 + 0.5 * g, -(k % 52) - 1);
+                break;
+            default: /* w and its neighbours, up to 40 ulps away */
+                u = d.w;
+                for (int q = 0; q < k % 41; q++)
+                    u = nextafter(u, k % 2 ? 0.0 : 1.0);
+            }
+            us[k] = fmin(fmax(u, 0x1p-54), 0x1.fffffffffffffp-1);
+        }
+        for (int k = 0; k < NU; k++) {
+            double u = us[k], v;
+            int second = !(u < d.w);
+            v = second ? (u - d.w) / (1.0 - d.w) : u / d.w;
+            v = fmin(fmax(v, 0x1p-54), 0x1.fffffffffffffp-1);
+            double tol, o = second ? tg_oracle(d.mu2, d.sigma2, d.lower, d.upper, v, &tol)
+                                   : tg_oracle(d.mu1, d.sigma1, d.lower, d.upper, v, &tol);
+            double x = ds__law_mixture.draw(&d, u);
+            double e = fabs(x - o) / (tol > 0.0 ? tol : 0x1p-1074);
+            if (!(e <= worst)) {
+                worst = e;
+                at = u;
+            }
+            if (c == 1 && second)
+                point &= x == d.mu2;
+        }
+        for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+            if (!ds__cpu_force_isa(isa))
+                continue;
+            memcpy(xr, us, sizeof xr);
+            ds__law_mixture.quantile_run(&d, xr, NU);
+            for (int k = 0; k < NU; k++)
+                same &= !memcmp(&xr[k], &(double){ds__law_mixture.draw(&d, us[k])}, sizeof *xr);
+        }
+        ds__cpu_force_isa(-1);
+    }
+    tu_check(worst <= 1.0, "mixture: draws the component quantiles at u / w and (u - w) / (1 - w)",
+             "worst %.3g of the bound at u = %.17g", worst, at);
+    printf("# mixture composition: worst error %.3f of the bound (at u = %.17g)\n", worst, at);
+    tu_check(point, "mixture: a point-mass component drawn exactly", "not its location");
+    tu_check(same, "mixture: rows bit for bit the draws on every path", "differ");
+}
+
 /* The draws are by inversion, so the KS statistic against an exact cdf is the uniforms' own (the
  * same for every law, up to the quantile's and the cdf's rounding): the test checks that the
  * uniforms are uniform and that cdf(quantile(u)) = u over the whole sample, law by law. */
@@ -245,8 +358,7 @@ static int cmp_double(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-/* 10^6 draws per law; 10^5 for the mixture, whose draw is a Newton iteration (7 us, bench_draws),
- * unless DS_DRAWS_FULL is set (then 10^6 for it too). */
+/* 10^6 draws per law. */
 #define ND 1000000
 
 /* KS statistic of sorted x against d's cdf (continuous laws). */
@@ -371,6 +483,7 @@ int main(void) {
     check_log(&rs);
     check_exp(&rs);
     check_rows(&rs);
+    check_mixture(&rs);
     const double shapes[4] = {0.5, 1.0, 4.0, 30.0};
     for (int q = 0; q < 4; q++) {
         ds_delay_dist g = ds_delay_dist_default();
@@ -385,7 +498,6 @@ int main(void) {
     double *x = malloc(ND * sizeof *x);
     if (!tu_check(x != NULL, "allocation", "no memory"))
         return tu_finish();
-    size_t slow = getenv("DS_DRAWS_FULL") ? ND : ND / 10;
     ds_delay_dist d = ds_delay_dist_default();
     d.sigma = 0.15; /* the paper's: mu 2, truncated to [0, inf) */
     check_law("Gaussian mu 2, sigma 0.15 on [0, inf)", &d, x, ND);
@@ -409,7 +521,15 @@ int main(void) {
     d.kind = DS_DELAY_EXPONENTIAL;
     check_law("exponential mean 2", &d, x, ND);
     d.kind = DS_DELAY_MIXTURE;
-    check_law("mixture 0.5 N(1, 0.1) + 0.5 N(3, 0.1)", &d, x, slow);
+    check_law("mixture 0.5 N(1, 0.1) + 0.5 N(3, 0.1)", &d, x, ND);
+    d.w = 0.4; /* overlapping components (the draw not monotone in u), both cut */
+    d.mu1 = 2.0;
+    d.sigma1 = 0.5;
+    d.mu2 = 2.5;
+    d.sigma2 = 0.2;
+    d.lower = 1.0;
+    d.upper = 2.8;
+    check_law("mixture 0.4 N(2, 0.5) + 0.6 N(2.5, 0.2) on [1, 2.8]", &d, x, ND);
     d.kind = DS_DELAY_EMPIRICAL;
     d.samples = emp_x;
     d.nsamples = sizeof emp_x / sizeof emp_x[0];

@@ -5,7 +5,8 @@
  * the others in law_*.c).
  *
  * Sampling is by inversion (one uniform per pair), so tau_ij is a smooth, monotone function of a
- * single counter-based draw and is exact in the far tails.
+ * single counter-based draw and is exact in the far tails; the mixture's is by composition with
+ * that one uniform (law_mixture.c: a component's inversion at a rescaled u, not monotone in u).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */

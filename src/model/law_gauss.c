@@ -207,6 +207,14 @@ static void gauss_prepare(const ds_delay_dist *d, gauss_prep *g) {
     }
 }
 
+void ds__gauss_prep(const ds_delay_dist *d, double g[3]) {
+    gauss_prep q;
+    gauss_prepare(d, &q);
+    g[0] = q.a;
+    g[1] = q.b;
+    g[2] = q.sgn;
+}
+
 static double gauss_clamp(const ds_delay_dist *d, double x) {
     double tau = d->mu + d->sigma * x;
     tau = tau < d->lower ? d->lower : tau;

@@ -6,7 +6,15 @@
  * The quantile: with q_k the components' quantiles of u, F(min q_k^-) <= u <= F(max q_k), so the
  * answer lies between them; a point mass whose jump contains u is the answer itself, and otherwise
  * a Newton iteration safeguarded by bisection inside that bracket finds it (F is evaluated from
- * the components' accurate tails, so both tails keep their relative precision).
+ * the components' accurate tails, so both tails keep their relative precision). That is
+ * ds_delay_dist_quantile's answer (and the analysis', the wave's, the switching redraws').
+ *
+ * The draws (.draw, .quantile_run: the set-up, the regenerated stencils, ds_delay_dist_sample_*)
+ * are by composition with the pair's one uniform (laws.h, ds__mix_u): u < w is component 1 at
+ * u / w, else component 2 at (u - w) / (1 - w), each the truncated Gaussian's own quantile,
+ * vectorised along a row by ds__mix_row (ppnd_row.c) with the same bits as the one-at-a-time draw.
+ * The same law, at the cost of a Gaussian draw (the exact quantile's Newton iteration cost 7 us),
+ * continuous in each component's parameters for a fixed u, but not monotone in u.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -95,6 +103,39 @@ static double mix_quantile(const ds_delay_dist *d, double u) {
     double q0 = GAUSS->quantile(&c[0], u), q1 = GAUSS->quantile(&c[1], u);
     double a = fmin(q0, q1), b = fmax(q0, q1);
     return a == b ? a : mix_solve(d, u, a, b);
+}
+
+/* The draws (laws.h, ds__mix_rows): by composition, each component's own quantile. */
+static double mix_draw(const ds_delay_dist *d, double u) {
+    int k;
+    double v = ds__mix_u(u, d->w, 1.0 / d->w, 1.0 / (1.0 - d->w), &k);
+    ds_delay_dist c = ds__mix_component(d, k + 1);
+    return GAUSS->quantile(&c, v);
+}
+
+static void mix_rows_prep(const ds_delay_dist *d, ds__mix_rows *m) {
+    m->w = d->w;
+    m->rw = 1.0 / d->w;
+    m->rom = 1.0 / (1.0 - d->w);
+    m->lower = d->lower;
+    m->upper = d->upper;
+    for (int k = 0; k < 2; k++) {
+        ds_delay_dist c = ds__mix_component(d, k + 1);
+        double g[3] = {0.5, 0.0, 1.0}; /* a point mass: Phi^-1(1/2) = 0 */
+        if (c.sigma > 0.0)
+            ds__gauss_prep(&c, g);
+        m->a[k] = g[0];
+        m->b[k] = g[1];
+        m->sgn[k] = g[2];
+        m->mu[k] = c.mu;
+        m->sigma[k] = c.sigma;
+    }
+}
+
+static void mix_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
+    ds__mix_rows m;
+    mix_rows_prep(d, &m);
+    ds__mix_row(x, n, &m);
 }
 
 static double mix_mean(const ds_delay_dist *d) {
@@ -197,5 +238,5 @@ static double mix_bound(const ds_delay_dist *d, double draws) {
     return hi;
 }
 
-const ds__law ds__law_mixture = {mix_pdf,   mix_cdf,  mix_quantile, mix_mean, mix_variance,
-                                 mix_check, mix_cell, mix_bound,    NULL,     NULL};
+const ds__law ds__law_mixture = {mix_pdf,   mix_cdf,  mix_quantile, mix_mean,         mix_variance,
+                                 mix_check, mix_cell, mix_bound,    mix_quantile_run, mix_draw};

@@ -2,11 +2,11 @@
  * law_qtab.c - interpolated quantile tables for the laws whose exact quantile is an iteration
  * (now the gamma law: Newton on the incomplete gamma, 0.6 us a draw), so that a delay draw costs a
  * piece lookup and one polynomial, the same bits on every instruction-set path (laws.h,
- * ds__qtab_*; issue 29). The mixture has none yet: between two separated modes its quantile
+ * ds__qtab_*; issue 29). The mixture has none: between two separated modes its quantile
  * climbs through the gap like a Gaussian tail at an interior u (e.g. near u = 1/2 for
  * 0.5 N(1, 0.1) + 0.5 N(3, 0.1)), which equal pieces of a binade of min(u, 1 - u) cannot follow
- * (tried: 128 pieces of binade [1/4, 1/2] miss the bound by 70x); it needs pieces in a
- * transformed variable around such points.
+ * (tried: 128 pieces of binade [1/4, 1/2] miss the bound by 70x); its draws are by composition
+ * instead (law_mixture.c).
  *
  * The table. A draw's u is measured from the nearer end, s = u (u < 1/2, the lower side) or
  * s = 1 - u (exact; the upper side), and s in [2^-(j+2), 2^-(j+1)] is binade j of its side

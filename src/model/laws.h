@@ -27,12 +27,13 @@ typedef struct {
     void (*cell)(const ds_delay_dist *d, double c, double e, double *mass, double *m1);
     /* ds__delay_upper_bound's value. */
     double (*upper_bound)(const ds_delay_dist *d, double draws);
-    /* Optional: x[k] = quantile(d, x[k]) for k < n, bit for bit, faster than one call each
-     * (ds__delay_row's rows of draws); NULL: quantile is called per element. */
+    /* Optional: x[k] = the draw at u = x[k] (draw's where set, else quantile's) for k < n, bit
+     * for bit, faster than one call each (ds__delay_row's rows of draws); NULL: quantile is
+     * called per element (a law with a draw has a quantile_run). */
     void (*quantile_run)(const ds_delay_dist *d, double *x, size_t n);
     /* Optional: the delay draw at u (the sampler's, which quantile_run's rows match bit for
-     * bit) where it is not the exact quantile (gamma, mixture: their interpolated tables);
-     * NULL: quantile. */
+     * bit) where it is not the exact quantile (gamma: its interpolated table; mixture: by
+     * composition); NULL: quantile. */
     double (*draw)(const ds_delay_dist *d, double u);
 } ds__law;
 
@@ -70,6 +71,42 @@ void ds__gamma_pq(double a, double x, double *p, double *q);
 /* Component k (1 or 2) of a mixture as a truncated Gaussian on [lower, upper] (sigma = 0: the
  * point mass at its location). */
 ds_delay_dist ds__mix_component(const ds_delay_dist *d, int k);
+
+/* The truncated Gaussian's quantile is clamp(mu + sigma sgn Phi^-1(a + u b), lower, upper) with
+ * Phi^-1 AS 241 (ppnd.h); its part that depends on the law only (law_gauss.c; sigma > 0):
+ * g = {a, b, sgn}. */
+void ds__gauss_prep(const ds_delay_dist *d, double g[3]);
+
+/*
+ * The mixture's draws, by composition with the pair's one uniform u (law_mixture.c): u < w draws
+ * component 1 at u' = u / w, u >= w component 2 at u' = (u - w) / (1 - w), each the truncated
+ * Gaussian's quantile at u' (ds__mix_u: the divisions as products with the reciprocals 1 / w and
+ * 1 / (1 - w), rounded once per law, 2.5 u relative in u' instead of 0.5 u and one division
+ * less a draw; u' clamped to the uniforms' own range [2^-54, 1 - 2^-53], so the rounding near
+ * u = w, and u = w itself, stay in the quantile's domain; w = 0 or 1 draws the one component at
+ * u itself, the other's infinite reciprocal never used). ds__mix_rows holds what a row needs:
+ * per component the ds__gauss_prep values (a point mass: a = 1/2, b = 0, sgn = 1, so its
+ * normal value is 0 and the draw mu + 0 = mu, as its quantile), mu and sigma.
+ */
+typedef struct {
+    double w, rw, rom;         /* w, 1 / w and 1 / (1 - w) */
+    double a[2], b[2], sgn[2]; /* component 1 first */
+    double mu[2], sigma[2];
+    double lower, upper; /* the truncation, both components' */
+} ds__mix_rows;
+
+/* u' of the composition at u, and the component (0: the first, 1: the second) in *k. */
+static inline double ds__mix_u(double u, double w, double rw, double rom, int *k) {
+    int second = !(u < w);
+    double v = (u - (second ? w : 0.0)) * (second ? rom : rw);
+    v = v < 0x1p-54 ? 0x1p-54 : v;
+    *k = second;
+    return v > 0x1.fffffffffffffp-1 ? 0x1.fffffffffffffp-1 : v;
+}
+
+/* x[k] = the mixture's draw at u = x[k] for k < n, bit for bit the one-at-a-time draw (the
+ * component's quantile at ds__mix_u), vectorised (ppnd_row.c). */
+void ds__mix_row(double *x, size_t n, const ds__mix_rows *m);
 
 /*
  * The empirical law's knots: the distinct sample values v_0 < ... < v_K with cdf F(v_g) = R_g /

@@ -18,14 +18,50 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
+#include "laws.h"
 #include "ppnd.h"
 
 #define CHUNK 256
+
+/* Whether every p = a + u b with u in [0, 1] takes AS 241's tail branches on one side: p, and
+ * p - 1/2, are monotone in u (each a correctly rounded operation), so the ends u = 0 and 1 bound
+ * them. (The interval of the law in one tail: [3, inf) at mu 2 sigma 0.5.) */
+static int row_all_tail(double a, double b) {
+    double q0 = a - 0.5, q1 = (a + b) - 0.5;
+    return (q0 < -0.425 && q1 < -0.425) || (q0 > 0.425 && q1 > 0.425);
+}
+
+/* row_body's loop when every element takes the tail branches: no central branch and no list,
+ * the same operations per element. */
+__attribute__((always_inline)) static inline void tail_body(double *x, size_t n, double a, double b,
+                                                            double sgn) {
+    double c[CHUNK], pt[CHUNK], r[CHUNK];
+    for (size_t k0 = 0; k0 < n; k0 += CHUNK) {
+        size_t m = n - k0 < CHUNK ? n - k0 : CHUNK;
+        double *y = x + k0;
+        for (size_t k = 0; k < m; k++) {
+            c[k] = a + y[k] * b;
+            pt[k] = c[k] - 0.5 < 0.0 ? c[k] : 1.0 - c[k];
+            r[k] = sqrt(-ds__log_core(pt[k], 2048.0));
+            double v = ds__ppnd_near(r[k]);
+            y[k] = sgn * (c[k] - 0.5 < 0.0 ? -v : v);
+        }
+        for (size_t k = 0; k < m; k++)
+            if (!(pt[k] >= 0x1p-1022 && r[k] <= 5.0)) {
+                double v = ds__ppnd_tail(pt[k]);
+                y[k] = sgn * (c[k] - 0.5 < 0.0 ? -v : v);
+            }
+    }
+}
 
 __attribute__((always_inline)) static inline void row_body(double *x, size_t n, double a, double b,
                                                            double sgn) {
     double c[CHUNK], pt[CHUNK], r[CHUNK], v[CHUNK];
     unsigned idx[CHUNK];
+    if (row_all_tail(a, b)) {
+        tail_body(x, n, a, b, sgn);
+        return;
+    }
     for (size_t k0 = 0; k0 < n; k0 += CHUNK) {
         size_t m = n - k0 < CHUNK ? n - k0 : CHUNK, nt = 0;
         double *y = x + k0;
@@ -51,6 +87,55 @@ __attribute__((always_inline)) static inline void row_body(double *x, size_t n, 
         for (size_t t = 0; t < nt; t++) {
             double ck = c[idx[t]];
             y[idx[t]] = sgn * (ck - 0.5 < 0.0 ? -v[t] : v[t]);
+        }
+    }
+}
+
+/* ds__mix_row's loop: row_body's with each element's constants those of its component (selected
+ * per element, no branch), u' first and the component's location, scale and the clamp last. */
+__attribute__((always_inline)) static inline void mix_body(double *x, size_t n,
+                                                           const ds__mix_rows *mr) {
+    double c[CHUNK], pt[CHUNK], r[CHUNK], v[CHUNK], sg[CHUNK];
+    int sel[CHUNK];
+    unsigned idx[CHUNK];
+    const double w = mr->w, rw = mr->rw, rom = mr->rom, lo = mr->lower, hi = mr->upper;
+    const double a0 = mr->a[0], a1 = mr->a[1], b0 = mr->b[0], b1 = mr->b[1];
+    const double g0 = mr->sgn[0], g1 = mr->sgn[1], m0 = mr->mu[0], m1 = mr->mu[1];
+    const double s0 = mr->sigma[0], s1 = mr->sigma[1];
+    for (size_t k0 = 0; k0 < n; k0 += CHUNK) {
+        size_t m = n - k0 < CHUNK ? n - k0 : CHUNK, nt = 0;
+        double *y = x + k0;
+        for (size_t k = 0; k < m; k++) {
+            int q;
+            double u = ds__mix_u(y[k], w, rw, rom, &q);
+            sel[k] = q;
+            sg[k] = q ? g1 : g0;
+            c[k] = (q ? a1 : a0) + u * (q ? b1 : b0);
+            y[k] = sg[k] * ds__ppnd_central(c[k] - 0.5);
+        }
+        for (size_t k = 0; k < m; k++) {
+            idx[nt] = (unsigned)k;
+            nt += !(fabs(c[k] - 0.5) <= 0.425);
+        }
+        for (size_t t = 0; t < nt; t++) {
+            double ck = c[idx[t]];
+            pt[t] = ck - 0.5 < 0.0 ? ck : 1.0 - ck;
+        }
+        for (size_t t = 0; t < nt; t++) {
+            r[t] = sqrt(-ds__log_core(pt[t], 2048.0));
+            v[t] = ds__ppnd_near(r[t]);
+        }
+        for (size_t t = 0; t < nt; t++)
+            if (!(pt[t] >= 0x1p-1022 && r[t] <= 5.0))
+                v[t] = ds__ppnd_tail(pt[t]);
+        for (size_t t = 0; t < nt; t++) {
+            double ck = c[idx[t]];
+            y[idx[t]] = sg[idx[t]] * (ck - 0.5 < 0.0 ? -v[t] : v[t]);
+        }
+        for (size_t k = 0; k < m; k++) { /* law_gauss.c's clamp of mu + sigma x */
+            double tau = (sel[k] ? m1 : m0) + (sel[k] ? s1 : s0) * y[k];
+            tau = tau < lo ? lo : tau;
+            y[k] = tau > hi ? hi : tau;
         }
     }
 }
@@ -121,6 +206,11 @@ __attribute__((always_inline)) static inline void log1m_body(double *x, size_t n
 
 ROW_PATHS(exp_row, exp_body, (double *x, size_t n, double a, double b, double c), (x, n, a, b, c))
 ROW_PATHS(log1m_row, log1m_body, (double *x, size_t n, double b, double c), (x, n, b, c))
+ROW_PATHS(mix_row, mix_body, (double *x, size_t n, const ds__mix_rows *m), (x, n, m))
+
+void ds__mix_row(double *x, size_t n, const ds__mix_rows *m) {
+    ROW_DISPATCH(mix_row, (x, n, m));
+}
 
 void ds__exp_row(double *x, size_t n, double a, double b, double c) {
     ROW_DISPATCH(exp_row, (x, n, a, b, c));
