@@ -5,7 +5,9 @@
  * constants per call). The uniforms alone (ds__uniform0_run) are timed too, as the floor. A
  * benchmark, not a test: it asserts nothing (test_draws.c checks the draws).
  *
- * Usage: bench_draws [DRAWS] [REPEATS]   (default 10^6 draws per law in rows of 1000, best of 3)
+ * Usage: bench_draws [DRAWS] [REPEATS] [PATH]   (default 10^6 draws per law in rows of 1000, best
+ * of 3, on the best instruction-set path; PATH scalar, avx2 or avx512 forces one, which the rows
+ * give the same bits on)
  * Target (issue 29): <= 5 ns per draw along a row for every law.
  *
  * SPDX-License-Identifier: BSD-3-Clause
@@ -15,6 +17,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 static double now(void) {
@@ -65,8 +68,16 @@ typedef struct {
 int main(int argc, char **argv) {
     size_t draws = argc > 1 ? (size_t)atol(argv[1]) : 1000000;
     int rep = argc > 2 ? atoi(argv[2]) : 3;
-    if (draws < ROW || rep < 1) {
-        fprintf(stderr, "usage: bench_draws [DRAWS >= %d] [REPEATS >= 1]\n", ROW);
+    int isa = -1;
+    if (argc > 3)
+        for (int k = 0; k < DS__ISA_COUNT; k++)
+            if (!strcmp(argv[3], (const char *[]){"scalar", "avx2", "avx512"}[k]))
+                isa = k;
+    if (draws < ROW || rep < 1 || (argc > 3 && (isa < 0 || !ds__cpu_force_isa(isa)))) {
+        fprintf(stderr,
+                "usage: bench_draws [DRAWS >= %d] [REPEATS >= 1] [scalar|avx2|avx512 (this CPU "
+                "has)]\n",
+                ROW);
         return 2;
     }
     law_row law[10];
