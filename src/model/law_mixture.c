@@ -105,18 +105,26 @@ static double mix_quantile(const ds_delay_dist *d, double u) {
     return a == b ? a : mix_solve(d, u, a, b);
 }
 
+/* ds__mix_u's reciprocals 1 / w and 1 / (1 - w); 0 for a weight 0 (never used, no division by
+ * zero). */
+static void mix_recips(double w, double *rw, double *rom) {
+    *rw = w > 0.0 ? 1.0 / w : 0.0;
+    *rom = w < 1.0 ? 1.0 / (1.0 - w) : 0.0;
+}
+
 /* The draws (laws.h, ds__mix_rows): by composition, each component's own quantile. */
 static double mix_draw(const ds_delay_dist *d, double u) {
     int k;
-    double v = ds__mix_u(u, d->w, 1.0 / d->w, 1.0 / (1.0 - d->w), &k);
+    double rw, rom;
+    mix_recips(d->w, &rw, &rom);
+    double v = ds__mix_u(u, d->w, rw, rom, &k);
     ds_delay_dist c = ds__mix_component(d, k + 1);
     return GAUSS->quantile(&c, v);
 }
 
 static void mix_rows_prep(const ds_delay_dist *d, ds__mix_rows *m) {
     m->w = d->w;
-    m->rw = 1.0 / d->w;
-    m->rom = 1.0 / (1.0 - d->w);
+    mix_recips(d->w, &m->rw, &m->rom);
     m->lower = d->lower;
     m->upper = d->upper;
     for (int k = 0; k < 2; k++) {

@@ -84,7 +84,7 @@ void ds__gauss_prep(const ds_delay_dist *d, double g[3]);
  * 1 / (1 - w), rounded once per law, 2.5 u relative in u' instead of 0.5 u and one division
  * less a draw; u' clamped to the uniforms' own range [2^-54, 1 - 2^-53], so the rounding near
  * u = w, and u = w itself, stay in the quantile's domain; w = 0 or 1 draws the one component at
- * u itself, the other's infinite reciprocal never used). ds__mix_rows holds what a row needs:
+ * u itself, the other's reciprocal, stored as 0, never used). ds__mix_rows holds what a row needs:
  * per component the ds__gauss_prep values (a point mass: a = 1/2, b = 0, sgn = 1, so its
  * normal value is 0 and the draw mu + 0 = mu, as its quantile), mu and sigma.
  */
