@@ -80,8 +80,8 @@ extern "C" {
  * 6: the log-normal's draws through the library's own exp (up to 1 ulp from libm's), the gamma's
  *    through its interpolated quantile (within 1e-13 relative; issue 29): a version-5 journal or
  *    shard with those laws would continue with other delays.
- * 7: the mixture's draws by composition (issue 29): a version-6 journal or shard with a mixture
- *    would continue with other delays. */
+ * 7: the mixture's draws by composition, the log-normal's exp summed in Estrin's order (issue 29):
+ *    a version-6 journal or shard with those laws would continue with other delays. */
 #define DS_SWEEP_FORMAT_VERSION 7
 /* Largest number of runs of one sweep (the plan keeps one record per run in memory). */
 #define DS_SWEEP_MAX_RUNS 1000000000ull

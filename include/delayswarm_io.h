@@ -30,8 +30,8 @@ extern "C" {
  *    version-6 run's Gaussian and log-normal delays would be redrawn with other last bits.
  * 8: the log-normal's own exp, the gamma's interpolated quantile (issue 29): a version-7 run
  *    with those laws would be redrawn with other delays.
- * 9: the mixture's draws by composition (issue 29): a version-8 run with a mixture would be
- *    redrawn with other delays. */
+ * 9: the mixture's draws by composition, the log-normal's exp in Estrin's order (issue 29): a
+ *    version-8 run with those laws would be redrawn with other delays. */
 #define DS_CHECKPOINT_VERSION 9
 
 /* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit

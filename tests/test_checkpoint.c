@@ -132,7 +132,7 @@ static void lying_headers(const char *good, const char *bad) {
         {"format version 6", 8, 6, "format version 6; this build reads version 9"},
         /* 7: before the log-normal's own exp and the gamma's interpolated quantile */
         {"format version 7", 8, 7, "format version 7; this build reads version 9"},
-        /* 8: before the mixture's draws by composition */
+        /* 8: before the mixture's draws by composition and the log-normal's Estrin exp */
         {"format version 8", 8, 8, "format version 8; this build reads version 9"},
     };
     for (size_t q = 0; q < sizeof lies / sizeof lies[0]; q++) {

@@ -88,14 +88,18 @@ static inline double ds__log1m(double u) {
  * (k's bits in the low bits of the sum), r = (y - k LN2_HI) - k LN2_LO (the first product exact,
  * |k| < 2^21; |r| <= log(2)/2 + 1e-16), e^r = 1 + (r + r^2 q(r)) with q the Taylor series of
  * (e^r - 1 - r) / r^2 to the term r^11 / 13! (the first term left out, r^14 / 14!, is below 6e-18
- * of e^r: 0.05 u), and 2^k from the bits. Error: q's Horner sum at |r| <= 0.35 is dominated by
- * its first term (each next term at most 0.07 of the one before it: within 2 u), r^2 q at most
- * 0.21 |r|, so r + r^2 q within 4 u of itself, that is 4 u 0.414 of e^r at most, plus the last
- * addition's 0.5 u and r's rounding (u |r| <= 0.35 u of e^r): within 3 u relative of e^y for the
- * double y (tests/test_draws.c checks 4 u against libm's exp, itself within 1 u). The core takes
- * |y| <= 708 (k in [-1021, 1021]: 2^k and the result normal, no branch: it vectorises);
- * ds__exp everything (overflow to inf above 709.78, 0 below -745.14, a subnormal result rounded
- * once from p 2^k1 by 2^k2, k = k1 + k2, NaN through). */
+ * of e^r: 0.05 u), and 2^k from the bits. q is summed in Estrin's order (pairs c_2i + c_2i+1 r,
+ * then combined with r^2, r^4, r^8: a depth of 4 products and sums instead of Horner's 12, so the
+ * independent draws of a row overlap; Horner's chain kept every vector's 24 dependent operations
+ * in the scheduler, 1.14 -> 0.89 ns a draw). Error: q at |r| <= 0.35 is dominated by its first
+ * term (in each pair the second term is at most 0.12 of the first, each higher group at most
+ * 0.12^2 of the one it joins: within 2 u at each of its 3 levels, 6 u), r^2 q at most 0.21 |r|
+ * and within 8 u of itself (1.7 u |r|), so r + r^2 q within 4 u of itself, that is 4 u 0.414 of e^r
+ * at most, plus the last addition's 0.5 u and r's rounding (u |r| <= 0.35 u of e^r): within 3 u
+ * relative of e^y for the double y (tests/test_draws.c checks 4 u against libm's exp, itself within
+ * 1 u). The core takes |y| <= 708 (k in [-1021, 1021]: 2^k and the result normal, no branch: it
+ * vectorises); ds__exp everything (overflow to inf above 709.78, 0 below -745.14, a subnormal
+ * result rounded once from p 2^k1 by 2^k2, k = k1 + k2, NaN through). */
 static inline double ds__exp_poly(double y, uint64_t *kb) {
     double t = y * 1.44269504088896338700e+00 + 0x1.8p52;
     double kd = t - 0x1.8p52;
@@ -103,19 +107,14 @@ static inline double ds__exp_poly(double y, uint64_t *kb) {
     memcpy(&tb, &t, sizeof tb);
     *kb = tb - 0x4338000000000000ull; /* k, two's complement (0x4338... = bits of 1.5 2^52) */
     double r = (y - kd * 6.93147180369123816490e-01) - kd * 1.90821492927058770002e-10;
-    double q = 1.0 / 6227020800.0; /* 1 / 13! */
-    q = q * r + 1.0 / 479001600.0;
-    q = q * r + 1.0 / 39916800.0;
-    q = q * r + 1.0 / 3628800.0;
-    q = q * r + 1.0 / 362880.0;
-    q = q * r + 1.0 / 40320.0;
-    q = q * r + 1.0 / 5040.0;
-    q = q * r + 1.0 / 720.0;
-    q = q * r + 1.0 / 120.0;
-    q = q * r + 1.0 / 24.0;
-    q = q * r + 1.0 / 6.0;
-    q = q * r + 0.5;
-    return 1.0 + (r + (r * r) * q);
+    double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4; /* 1 / (j + 2)! for r^j, to 1 / 13! */
+    double q01 = 0.5 + r * (1.0 / 6.0), q23 = 1.0 / 24.0 + r * (1.0 / 120.0);
+    double q45 = 1.0 / 720.0 + r * (1.0 / 5040.0), q67 = 1.0 / 40320.0 + r * (1.0 / 362880.0);
+    double q89 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0);
+    double qab = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0);
+    double q03 = q01 + r2 * q23, q47 = q45 + r2 * q67, q8b = q89 + r2 * qab;
+    double q = (q03 + r4 * q47) + r8 * q8b;
+    return 1.0 + (r + r2 * q);
 }
 
 /* 2^k for k (two's complement bits) in [-1022, 1023]. */
