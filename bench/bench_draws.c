@@ -80,7 +80,7 @@ int main(int argc, char **argv) {
                 ROW);
         return 2;
     }
-    law_row law[10];
+    law_row law[12];
     int n = 0;
     ds_delay_dist d = ds_delay_dist_default();
     d.sigma = 0.15;
@@ -89,6 +89,8 @@ int main(int argc, char **argv) {
     law[n++] = (law_row){"gauss mu 2 sigma 0.5 [0,inf)", d};
     d.lower = 3.0;
     law[n++] = (law_row){"gauss mu 2 sigma 0.5 [3,inf)", d};
+    d.sigma = 0.15; /* 6.7 sigma out: AS 241's far branch (r > 5) for every draw */
+    law[n++] = (law_row){"gauss mu 2 sigma 0.15 [3,inf)", d};
     const ds_delay_kind kinds[] = {DS_DELAY_UNIFORM,     DS_DELAY_GAMMA,   DS_DELAY_LOGNORMAL,
                                    DS_DELAY_EXPONENTIAL, DS_DELAY_MIXTURE, DS_DELAY_EMPIRICAL};
     for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; k++) {

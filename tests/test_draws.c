@@ -415,6 +415,40 @@ static void check_law(const char *name, const ds_delay_dist *d, double *x, size_
            name, mean, em, m2, ev, D, crit);
 }
 
+/* Gaussian rows whose interval lies in one tail (ppnd_row.c's tail-only loop): bit for bit the
+ * one-at-a-time sampler on every path, with every r = sqrt(-log p) below AS 241's switch at 5,
+ * every r above (6.7 sigma out), both in one chunk (6.5 sigma), and p subnormal (37.5 sigma out);
+ * intervals in the upper and in the lower tail. */
+static void check_tail_rows(void) {
+    const double out[5] = {2.0, 6.5, 6.7, 20.0, 37.5};
+    enum { NL = 4000 };
+    static double xr[NL];
+    int same = 1;
+    for (int q = 0; q < 10; q++) {
+        ds_delay_dist d = ds_delay_dist_default();
+        d.mu = 40.0;
+        d.sigma = 1.0;
+        if (q < 5) {
+            d.lower = d.mu + out[q];
+        } else {
+            d.upper = d.mu - out[q - 5];
+        }
+        same &= ds_delay_dist_check(&d) == DS_OK;
+        for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
+            if (!ds__cpu_force_isa(isa))
+                continue;
+            ds__delay_row(&d, 5, 0, 0, 0, 1, NL, xr);
+            for (size_t k = 0; k < NL; k++)
+                same &= !memcmp(&xr[k], &(double){ds_delay_dist_sample_pair(&d, 5, k + 1, 0)},
+                                sizeof *xr) &&
+                        xr[k] >= d.lower && xr[k] <= d.upper;
+        }
+        ds__cpu_force_isa(-1);
+    }
+    tu_check(same, "Gaussian rows with the interval in one tail: bit for bit the sampler",
+             "differ");
+}
+
 /* The set-up (issue 29 item 2) on 1, 2 and 3 threads, stored and regenerated stencils, symmetric
  * and directed Gaussian draws, a linear history: the same mean delay (against the sum of the
  * one-at-a-time sampler in the set-up's order: rows j, links i != j in increasing i) and the same
@@ -484,6 +518,7 @@ int main(void) {
     check_exp(&rs);
     check_rows(&rs);
     check_mixture(&rs);
+    check_tail_rows();
     const double shapes[4] = {0.5, 1.0, 4.0, 30.0};
     for (int q = 0; q < 4; q++) {
         ds_delay_dist g = ds_delay_dist_default();

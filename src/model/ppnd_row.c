@@ -32,25 +32,38 @@ static int row_all_tail(double a, double b) {
 }
 
 /* row_body's loop when every element takes the tail branches: no central branch and no list,
- * the same operations per element. */
+ * the same operations per element. AS 241's two tail branches by the chunk's r: the near one
+ * (r <= 5) or the far one for all when every r is on one side (an interval 6.7 sigma out has
+ * every r > 5), both and a selection otherwise (ds__ppnd_tail's choice per element); a subnormal
+ * pt (its log taken here as if normal) again through ds__ppnd_tail. */
 __attribute__((always_inline)) static inline void tail_body(double *x, size_t n, double a, double b,
                                                             double sgn) {
-    double c[CHUNK], pt[CHUNK], r[CHUNK];
+    double c[CHUNK], pt[CHUNK], r[CHUNK], v[CHUNK];
     for (size_t k0 = 0; k0 < n; k0 += CHUNK) {
-        size_t m = n - k0 < CHUNK ? n - k0 : CHUNK;
+        size_t m = n - k0 < CHUNK ? n - k0 : CHUNK, nfar = 0;
         double *y = x + k0;
         for (size_t k = 0; k < m; k++) {
             c[k] = a + y[k] * b;
             pt[k] = c[k] - 0.5 < 0.0 ? c[k] : 1.0 - c[k];
             r[k] = sqrt(-ds__log_core(pt[k], 2048.0));
-            double v = ds__ppnd_near(r[k]);
-            y[k] = sgn * (c[k] - 0.5 < 0.0 ? -v : v);
+            nfar += !(r[k] <= 5.0);
         }
-        for (size_t k = 0; k < m; k++)
-            if (!(pt[k] >= 0x1p-1022 && r[k] <= 5.0)) {
-                double v = ds__ppnd_tail(pt[k]);
-                y[k] = sgn * (c[k] - 0.5 < 0.0 ? -v : v);
+        if (nfar == 0)
+            for (size_t k = 0; k < m; k++)
+                v[k] = ds__ppnd_near(r[k]);
+        else if (nfar == m)
+            for (size_t k = 0; k < m; k++)
+                v[k] = ds__ppnd_far(r[k]);
+        else
+            for (size_t k = 0; k < m; k++) {
+                double vn = ds__ppnd_near(r[k]), vf = ds__ppnd_far(r[k]);
+                v[k] = r[k] <= 5.0 ? vn : vf;
             }
+        for (size_t k = 0; k < m; k++)
+            if (!(pt[k] >= 0x1p-1022))
+                v[k] = ds__ppnd_tail(pt[k]);
+        for (size_t k = 0; k < m; k++)
+            y[k] = sgn * (c[k] - 0.5 < 0.0 ? -v[k] : v[k]);
     }
 }
 
