@@ -21,7 +21,53 @@
 #include "laws.h"
 #include "ppnd.h"
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 #define CHUNK 256
+
+/* The list of a chunk's elements for the tail branches: the indices k < m with
+ * !(|c[k] - 1/2| <= 0.425), in order, into idx; their count. Only data movement (the same
+ * elements on every path): a scalar loop here, AVX-512F's compress below (the loop cost 0.4 ns a
+ * draw, a store and a count per element). */
+typedef size_t compact_fn(const double *c, size_t m, unsigned *idx);
+
+static size_t compact_scalar(const double *c, size_t m, unsigned *idx) {
+    size_t nt = 0;
+    for (size_t k = 0; k < m; k++) {
+        idx[nt] = (unsigned)k;
+        nt += !(fabs(c[k] - 0.5) <= 0.425);
+    }
+    return nt;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+/* 16 elements a step: |c - 1/2| of each half against 0.425 (not-less-or-equal, unordered: true
+ * for NaN, as the scalar test), the 16-bit mask compresses the indices k .. k + 15. */
+__attribute__((target("avx512f"))) static size_t compact_avx512(const double *c, size_t m,
+                                                                unsigned *idx) {
+    const __m512d half = _mm512_set1_pd(0.5), lim = _mm512_set1_pd(0.425);
+    const __m512i step = _mm512_set1_epi32(16);
+    __m512i ks = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    size_t nt = 0, k = 0;
+    for (; k + 16 <= m; k += 16) {
+        __m512d q0 = _mm512_abs_pd(_mm512_sub_pd(_mm512_loadu_pd(c + k), half));
+        __m512d q1 = _mm512_abs_pd(_mm512_sub_pd(_mm512_loadu_pd(c + k + 8), half));
+        unsigned m0 = _mm512_cmp_pd_mask(q0, lim, _CMP_NLE_UQ);
+        unsigned m1 = _mm512_cmp_pd_mask(q1, lim, _CMP_NLE_UQ);
+        __mmask16 mk = (__mmask16)(m0 | m1 << 8);
+        _mm512_mask_compressstoreu_epi32(idx + nt, mk, ks);
+        nt += (size_t)__builtin_popcount(mk);
+        ks = _mm512_add_epi32(ks, step);
+    }
+    for (; k < m; k++) {
+        idx[nt] = (unsigned)k;
+        nt += !(fabs(c[k] - 0.5) <= 0.425);
+    }
+    return nt;
+}
+#endif
 
 /* Whether every p = a + u b with u in [0, 1] takes AS 241's tail branches on one side: p, and
  * p - 1/2, are monotone in u (each a correctly rounded operation), so the ends u = 0 and 1 bound
@@ -68,7 +114,7 @@ __attribute__((always_inline)) static inline void tail_body(double *x, size_t n,
 }
 
 __attribute__((always_inline)) static inline void row_body(double *x, size_t n, double a, double b,
-                                                           double sgn) {
+                                                           double sgn, compact_fn *compact) {
     double c[CHUNK], pt[CHUNK], r[CHUNK], v[CHUNK];
     unsigned idx[CHUNK];
     if (row_all_tail(a, b)) {
@@ -82,10 +128,7 @@ __attribute__((always_inline)) static inline void row_body(double *x, size_t n, 
             c[k] = a + y[k] * b;
             y[k] = sgn * ds__ppnd_central(c[k] - 0.5);
         }
-        for (size_t k = 0; k < m; k++) {
-            idx[nt] = (unsigned)k;
-            nt += !(fabs(c[k] - 0.5) <= 0.425);
-        }
+        nt = compact(c, m, idx);
         for (size_t t = 0; t < nt; t++) {
             double ck = c[idx[t]];
             pt[t] = ck - 0.5 < 0.0 ? ck : 1.0 - ck;
@@ -106,8 +149,8 @@ __attribute__((always_inline)) static inline void row_body(double *x, size_t n, 
 
 /* ds__mix_row's loop: row_body's with each element's constants those of its component (selected
  * per element, no branch), u' first and the component's location, scale and the clamp last. */
-__attribute__((always_inline)) static inline void mix_body(double *x, size_t n,
-                                                           const ds__mix_rows *mr) {
+__attribute__((always_inline)) static inline void
+mix_body(double *x, size_t n, const ds__mix_rows *mr, compact_fn *compact) {
     double c[CHUNK], pt[CHUNK], r[CHUNK], v[CHUNK], sg[CHUNK];
     int sel[CHUNK];
     unsigned idx[CHUNK];
@@ -126,10 +169,7 @@ __attribute__((always_inline)) static inline void mix_body(double *x, size_t n,
             c[k] = (q ? a1 : a0) + u * (q ? b1 : b0);
             y[k] = sg[k] * ds__ppnd_central(c[k] - 0.5);
         }
-        for (size_t k = 0; k < m; k++) {
-            idx[nt] = (unsigned)k;
-            nt += !(fabs(c[k] - 0.5) <= 0.425);
-        }
+        nt = compact(c, m, idx);
         for (size_t t = 0; t < nt; t++) {
             double ck = c[idx[t]];
             pt[t] = ck - 0.5 < 0.0 ? ck : 1.0 - ck;
@@ -219,10 +259,21 @@ __attribute__((always_inline)) static inline void log1m_body(double *x, size_t n
 
 ROW_PATHS(exp_row, exp_body, (double *x, size_t n, double a, double b, double c), (x, n, a, b, c))
 ROW_PATHS(log1m_row, log1m_body, (double *x, size_t n, double b, double c), (x, n, b, c))
-ROW_PATHS(mix_row, mix_body, (double *x, size_t n, const ds__mix_rows *m), (x, n, m))
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define COMPACT_AVX2 compact_scalar
+#define COMPACT_AVX512 compact_avx512
+#else
+#define COMPACT_AVX2 compact_scalar
+#define COMPACT_AVX512 compact_scalar
+#endif
+ROW_PATHS(mix_row, mix_body, (double *x, size_t n, const ds__mix_rows *m, compact_fn *f),
+          (x, n, m, f))
 
 void ds__mix_row(double *x, size_t n, const ds__mix_rows *m) {
-    ROW_DISPATCH(mix_row, (x, n, m));
+    int isa = ds__cpu_isa();
+    (void)isa;
+    ROW_DISPATCH(mix_row, (x, n, m, isa == DS__ISA_AVX512 ? COMPACT_AVX512 : compact_scalar));
 }
 
 void ds__exp_row(double *x, size_t n, double a, double b, double c) {
@@ -234,18 +285,18 @@ void ds__log1m_row(double *x, size_t n, double b, double c) {
 }
 
 static void row_scalar(double *x, size_t n, double a, double b, double sgn) {
-    row_body(x, n, a, b, sgn);
+    row_body(x, n, a, b, sgn, compact_scalar);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
 __attribute__((target("avx2"))) static void row_avx2(double *x, size_t n, double a, double b,
                                                      double sgn) {
-    row_body(x, n, a, b, sgn);
+    row_body(x, n, a, b, sgn, compact_scalar);
 }
 
 __attribute__((target("avx512f"))) static void row_avx512(double *x, size_t n, double a, double b,
                                                           double sgn) {
-    row_body(x, n, a, b, sgn);
+    row_body(x, n, a, b, sgn, compact_avx512);
 }
 #endif
 
