@@ -6,14 +6,18 @@
  * every path performs the same correctly rounded operations per element and gives the same bits).
  *
  * In chunks: AS 241's central branch for every element (no branch), then the elements whose
- * |p - 1/2| > 0.425 (about 15% for a Gaussian around its mean) gathered into a list, their tail
- * branch for r <= 5 computed over the list (no branch either), the rare rest (p or 1 - p below
- * exp(-25), or subnormal) through ds__ppnd_tail, and all scattered back. Contract: every a + x[k] b
- * must lie in (0, 1) (a draw's cdf value); sgn is 1 or -1.
+ * |p - 1/2| > 0.425 (about 15% for a Gaussian around its mean) gathered into a list (on AVX-512F
+ * by compress; the list is only data movement), their tail branch for r <= 5 computed over the
+ * list (no branch either), the rare rest (p or 1 - p below exp(-25), or subnormal) through
+ * ds__ppnd_tail, and all scattered back. When every p of the row lies in one tail (the law's
+ * interval in a tail: the ends a and a + b tell), the tail branches alone, without the central one
+ * or the list. Contract: every a + x[k] b must lie in (0, 1) (a draw's cdf value); sgn is 1 or -1.
  *
  * The same way, the own exp along a row (ds__exp_row, the log-normal's draws: the branch-free core
- * for every element, |y| > 708 again through ds__exp) and c - b log(1 - u) (ds__log1m_row, the
- * exponential's: Kahan's log1p's main branch for every element, 1 - u = 1 again).
+ * for every element, |y| > 708 again through ds__exp), c - b log(1 - u) (ds__log1m_row, the
+ * exponential's: Kahan's log1p's main branch for every element, 1 - u = 1 again) and the
+ * mixture's draws by composition (ds__mix_row: the Gaussian's loop with each element's constants
+ * those of its component).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
