@@ -90,14 +90,17 @@ __attribute__((always_inline)) static inline void tail_body(double *x, size_t n,
                                                             double sgn) {
     double c[CHUNK], pt[CHUNK], r[CHUNK], v[CHUNK];
     for (size_t k0 = 0; k0 < n; k0 += CHUNK) {
-        size_t m = n - k0 < CHUNK ? n - k0 : CHUNK, nfar = 0;
+        size_t m = n - k0 < CHUNK ? n - k0 : CHUNK;
+        uint64_t nfar = 0;
         double *y = x + k0;
         for (size_t k = 0; k < m; k++) {
             c[k] = a + y[k] * b;
             pt[k] = c[k] - 0.5 < 0.0 ? c[k] : 1.0 - c[k];
-            r[k] = sqrt(-ds__log_core(pt[k], 2048.0));
-            nfar += !(r[k] <= 5.0);
         }
+        for (size_t k = 0; k < m; k++) /* (apart from the above: then it vectorises on AVX2) */
+            r[k] = sqrt(-ds__log_core(pt[k], 2048.0));
+        for (size_t k = 0; k < m; k++)
+            nfar += !(r[k] <= 5.0);
         if (nfar == 0)
             for (size_t k = 0; k < m; k++)
                 v[k] = ds__ppnd_near(r[k]);
