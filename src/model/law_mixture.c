@@ -7,7 +7,7 @@
  * answer lies between them; a point mass whose jump contains u is the answer itself, and otherwise
  * a Newton iteration safeguarded by bisection inside that bracket finds it (F is evaluated from
  * the components' accurate tails, so both tails keep their relative precision). That is
- * ds_delay_dist_quantile's answer (and the analysis', the wave's, the switching redraws').
+ * ds_delay_dist_quantile's answer (the analysis' quadrature ranges, the switching redraws).
  *
  * The draws (.draw, .quantile_run: the set-up, the regenerated stencils, ds_delay_dist_sample_*)
  * are by composition with the pair's one uniform (laws.h, ds__mix_u): u < w is component 1 at
