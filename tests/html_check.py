@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """html_check.py - a strict check of the report page's HTML with Python's html.parser (Debian's
 tidy is not needed): every element one the page may use, every attribute one its element allows
-(an unescaped quote inside a value shows up as a stray attribute), ids unique, every element
+(an unescaped quote inside a value shows up as a stray attribute; data-* is allowed on every
+element, its name per HTML: at least one character after "data-", no ASCII capital), ids unique, every element
 closed in order, an alt on every image, and no raw '<' or '&' in text. Prints the first problems
 and exits 1, or exits 0 silently.
 
@@ -16,6 +17,9 @@ import sys
 
 VOID = {"meta", "img", "br", "hr", "link", "source", "input", "col", "wbr"}
 GLOBAL = {"id", "class", "style", "title", "lang"}
+# A custom data attribute: "data-" and at least one character, none of them a capital or ':'
+# (html.parser lowercases names, so a capital shows in the raw tag: checked there).
+DATA = re.compile(r"data-[a-z0-9_.\-]+$")
 ALLOWED = {
     "html": {"lang"}, "head": set(), "body": set(), "title": set(), "style": set(),
     "script": set(), "meta": {"charset", "name", "content"}, "h1": set(), "h2": set(),
@@ -47,7 +51,9 @@ class Checker(html.parser.HTMLParser):
             self.bad("unknown element <%s>" % tag)
         names = [a for a, _ in attrs]
         for a, v in attrs:
-            if a not in GLOBAL and a not in ALLOWED.get(tag, set()):
+            if a.startswith("data-") and DATA.match(a) and a in self.get_starttag_text():
+                pass
+            elif a not in GLOBAL and a not in ALLOWED.get(tag, set()):
                 self.bad("<%s> has no attribute %r (an unescaped quote?)" % (tag, a))
             if a == "id":
                 if v in self.ids:
@@ -103,13 +109,17 @@ def check(text):
 
 GOOD = ('<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8"><title>t</title></head>'
         '<body><h2 id="s1">A</h2><p>x &amp; y</p><a href="f.pdf"><img src="f.png" '
-        'alt="Fig. &quot;B&quot;" style="width:3.40in"></a></body></html>\n')
+        'alt="Fig. &quot;B&quot;" style="width:3.40in"></a><table class="cards"><tr><th>x</th>'
+        '</tr><tr><td data-label="x">1</td></tr></table></body></html>\n')
 BROKEN = {
     "an unescaped quote in alt": GOOD.replace("Fig. &quot;B&quot;", 'Fig. "B"'),
     "an invalid attribute": GOOD.replace("<p>", '<p colour="red">'),
     "an element left open": GOOD.replace("</p>", ""),
     "an id twice": GOOD.replace("<p>", '<p id="s1">'),
     "an image without alt": GOOD.replace(' alt="Fig. &quot;B&quot;"', ""),
+    "a data attribute without a name": GOOD.replace("data-label=", "data-="),
+    "a data attribute with a capital": GOOD.replace("data-label=", "data-Label="),
+    "a label with an unescaped quote": GOOD.replace('data-label="x"', 'data-label="x"y"'),
 }
 
 if __name__ == "__main__":

@@ -4,8 +4,10 @@
 # assertion; the under-a-minute target is measured in docs/benchmarks.md), writes every
 # figure (valid PNG/PDF of the stated size, not blank, each file through the library's layout
 # checks), a movie, and an index.html whose table has
-# every row filled; headless Chromium loads the page with every image and the video, no console
-# errors, and saves screenshots (desktop and phone) next to the build; SIGTERM during the sweep
+# every row filled, every table reflowing on a phone (cards, labelled cells); headless Chromium
+# loads the page with every image and the video, no console errors, nothing wider than its box
+# at 390 and 1280 px, and saves full-page screenshots (desktop and phone) next to the build;
+# SIGTERM during the sweep
 # (exit 1, one line, no index.html, the journal kept), the next paper resuming it with the same
 # Fig. 2 numbers, an unresumable journal removed; bad usage.
 set -u
@@ -60,12 +62,12 @@ check_png "$out/fig2b.png" 1020 737
 # row's verdict about the starts
 check_png "$out/basins/fig2c.png" 2100 910
 [ "$(wc -l <"$out/basins_ics.csv")" -eq 11 ] && grep -q 'Over 10 starts (seeds 1 - 10) the crossing' "$out/index.html" &&
-  grep '^<tr><td>the transition over many starts' "$out/index.html" | grep -q 'over 10 starts.*finding: ' &&
+  grep '^<tr><td[^>]*>the transition over many starts' "$out/index.html" | grep -q 'over 10 starts.*finding: ' &&
   ok "basins: 10 starts, their spread on the page and as a finding in its own row" ||
-  bad "basins" "$(grep '^<tr><td>the transition over many starts' "$out/index.html" | head -c 400)"
+  bad "basins" "$(grep '^<tr><td[^>]*>the transition over many starts' "$out/index.html" | head -c 400)"
 # The transition row: seed 1's crossing with its bracket and the size of the difference; green
 # only if the paper's 0.2 is within them (issue 27).
-trow=$(grep '^<tr><td>transition of Fig. 2b' "$out/index.html")
+trow=$(grep '^<tr><td[^>]*>transition of Fig. 2b' "$out/index.html")
 echo "$trow" | grep -q 'within \[[0-9.]*, [0-9.]*\]' && { echo "$trow" | grep -q 'class="bad">differs by [-+][0-9.]*' ||
   echo "$trow" | grep -q 'class="ok">agrees: [-+][0-9.]*'; } &&
   ok "transition row: bracket and size of the difference" || bad "transition row" "$(echo "$trow" | head -c 400)"
@@ -87,7 +89,7 @@ sec "Fig. 2a\/2b for a paper-like" | grep -q "Seed $like, the start of extension
   grep -q -- "--seed $like --output" "$out/index.html" &&
   ok "paper-like start: seed $like, the closest to 0.2 of basins_ics.csv" ||
   bad "paper-like" "want seed $like: $(sec "Fig. 2a\/2b for a paper-like" | head -c 300)"
-crows=$(sec "Conventions that move" | grep -c '^<tr><td>')
+crows=$(sec "Conventions that move" | grep -c '^<tr><td[ >]')
 [ "$crows" -eq 9 ] && sec "Conventions that move" | grep -- '--history zero' | grep -q '<b>moves</b>' &&
   [ "$(sec "Conventions that move" | grep -c 'in --full only')" -eq 2 ] &&
   [ "$(sec "Conventions that move" | grep -o 'delayswarm sweep' | wc -l)" -eq 7 ] &&
@@ -125,6 +127,18 @@ nsized=$(grep -c '<img [^>]*style="width:[0-9.]*in"' "$out/index.html")
   /usr/bin/python3 "$(dirname "$0")/html_check.py" "$out/index.html" >"$tmp/html" 2>&1 &&
   ok "index.html: valid (html_check.py, and its broken pages caught)" ||
   bad "html" "$(cat "$tmp/hself" "$tmp/html" | head -5)"
+# On a phone every table reflows as cards (issue 27): each <table> of class "cards", each cell
+# of one column named by its column (data-label, from report_html_reflow), no style that breaks
+# a word anywhere (the commands' "word-break:break-all" broke "0:0.5:21" as "0:0.\n5:21"), and no
+# inline code left to break at a hyphen ("--\nics").
+ntab=$(grep -o '<table[^>]*>' "$out/index.html" | wc -l)
+ncards=$(grep -o '<table class="\([a-z]* \)*cards">' "$out/index.html" | wc -l)
+nunlabelled=$(grep -o '<td[^>]*>' "$out/index.html" | grep -v 'colspan=' | grep -vc ' data-label="[^"]')
+ncode=$(grep -o '<code>[^<]*-[^<]*</code>' "$out/index.html" | wc -l)
+[ "$ntab" -ge 12 ] && [ "$ntab" -eq "$ncards" ] && [ "$nunlabelled" -eq 0 ] && [ "$ncode" -eq 0 ] &&
+  ! grep -q 'break-all' "$out/index.html" &&
+  ok "phone: all $ntab tables reflow as cards, every cell labelled, no word broken anywhere" ||
+  bad "phone layout" "$ncards of $ntab tables cards, $nunlabelled cells unlabelled, $ncode code to break, $(grep -o 'word-break:break-all' "$out/index.html" | head -1)"
 # A table of contents with a link to every section; no doubled slash in the commands.
 nh2=$(grep -c '<h2 id="s[0-9]*">' "$out/index.html")
 ntoc=$(sed -n '/<nav class="toc">/,/<\/nav>/p' "$out/index.html" | grep -c '<li><a href="#s[0-9]*">')
@@ -135,7 +149,7 @@ ntoc=$(sed -n '/<nav class="toc">/,/<\/nav>/p' "$out/index.html" | grep -c '<li>
   ok "extensions named as ours" || bad "extensions" "$(grep -o '<h2[^>]*>Fig. 2[cde][^<]*' "$out/index.html")"
 nbeyond=$(sed -n '/<h2[^>]*>Beyond the paper<\/h2>/,/<h2[^>]*>Parameters/p' "$out/index.html" | grep -c '^<h3>')
 notrun=$(sed -n '/<h2[^>]*>Beyond the paper<\/h2>/,/<h2[^>]*>Parameters/p' "$out/index.html" | grep -c 'Not run\|not run')
-brows=$(sed -n '/<h2[^>]*>Beyond the paper<\/h2>/,/<h2[^>]*>Parameters/p' "$out/index.html" | grep -c '^<tr><td>')
+brows=$(sed -n '/<h2[^>]*>Beyond the paper<\/h2>/,/<h2[^>]*>Parameters/p' "$out/index.html" | grep -c '^<tr><td[ >]')
 # 63 rows of issue 11's six sections (repulsion from C_r = 0), 7 noise strengths, 3 sigmas of
 # the signal speed (--quick)
 [ "$nbeyond" -eq 8 ] && [ "$notrun" -eq 0 ] && [ "$brows" -eq 73 ] &&
@@ -143,15 +157,15 @@ brows=$(sed -n '/<h2[^>]*>Beyond the paper<\/h2>/,/<h2[^>]*>Parameters/p' "$out/
   bad "beyond" "sections $nbeyond, not run $notrun, rows $brows"
 # the noise section's table gives the residence times (a number or infinity in every cell)
 nres=$(sed -n '/<h3>Noise: P(ring)/,/<h3>A finite signal speed/p' "$out/index.html" |
-  grep '^<tr><td>' | grep -c '; [0-9.e+-]*\(&infin;\)\{0,1\} / ')
+  grep '^<tr><td[ >]' | grep -c '; [0-9.e+-]*\(&infin;\)\{0,1\} / ')
 [ "$nres" -eq 7 ] && ok "noise: 7 rows with the mean residence times" || bad "residence" "$nres rows"
 # Each experiment states its power, and in --quick which conclusions need --full; the repulsion
 # starts from the rotating state (sigma = 0, 0.02) with a C_r = 0 row.
-npow=$(grep -c '<p><b>Power:</b> 4 realisations per point.*needs <code>--full</code>' "$out/index.html")
+npow=$(grep -c '<p><b>Power:</b> 4 realisations per point.*needs <code[^>]*>--full</code>' "$out/index.html")
 sed -n '/<h3>Short-range repulsion/,/<h3>Delays that switch/p' "$out/index.html" >"$tmp/rep"
-[ "$npow" -eq 7 ] && grep -q '<tr><td>0</td>' "$tmp/rep" && grep -q 'delay sd 0: P(ring)' "$tmp/rep" &&
+[ "$npow" -eq 7 ] && grep -q '<tr><td[^>]*>0</td>' "$tmp/rep" && grep -q 'delay sd 0: P(ring)' "$tmp/rep" &&
   ok "Beyond the paper: power stated in 7 sections; repulsion from C_r = 0 at the rotating sigmas" ||
-  bad "power/repulsion" "power $npow; $(grep -c '<tr><td>0</td>' "$tmp/rep") C_r = 0 rows"
+  bad "power/repulsion" "power $npow; $(grep -c '<tr><td[^>]*>0</td>' "$tmp/rep") C_r = 0 rows"
 for f in fig2a.pdf fig2b.pdf; do
   [ "$(head -c 4 "$out/$f")" = "%PDF" ] && ok "$f is a PDF" || bad "$f" "not a PDF"
 done
@@ -159,9 +173,9 @@ dur=$(ffprobe -v error -show_entries format=duration -of csv=p=0 "$out/movie.mp4
 awk -v d="${dur:-0}" 'BEGIN { exit !(d > 14 && d < 16) }' && ok "movie.mp4: $dur s" || bad "movie" "duration '$dur'"
 
 # The table: one row per stated result, every cell filled.
-rows=$(grep -c '^<tr><td>' "$out/index.html")
-empty=$(grep '^<tr><td>' "$out/index.html" | grep -c '<td></td>\|<td class="[a-z]*"></td>')
-unmeasured=$(grep '^<tr><td>' "$out/index.html" | grep -c 'not measured\|not run')
+rows=$(grep -c '^<tr><td[ >]' "$out/index.html")
+empty=$(grep '^<tr><td[ >]' "$out/index.html" | grep -c '<td[^>]*></td>')
+unmeasured=$(grep '^<tr><td[ >]' "$out/index.html" | grep -c 'not measured\|not run')
 [ "$rows" -ge 11 ] && [ "$empty" -eq 0 ] && [ "$unmeasured" -eq 0 ] &&
   ok "table: $rows rows, all filled" || bad "table" "rows $rows empty $empty unmeasured $unmeasured"
 grep -o 'src="[^"]*"\|href="[^"]*"' "$out/index.html" | sed 's/.*="\(.*\)"/\1/' | while read -r link; do
@@ -170,7 +184,8 @@ grep -o 'src="[^"]*"\|href="[^"]*"' "$out/index.html" | sed 's/.*="\(.*\)"/\1/' 
 done >"$tmp/links"
 [ ! -s "$tmp/links" ] && ok "every link is relative and exists" || bad "links" "$(cat "$tmp/links")"
 
-# Headless Chromium: every image and the video load, no console errors, screenshots.
+# Headless Chromium: every image and the video load, no console errors, the layout at 390 and
+# 1280 px, full-page screenshots.
 CHROME=$(command -v chromium || command -v chromium-browser || true)
 if [ -z "$CHROME" ]; then
   bad "chromium" "not installed (./setup.sh test installs Debian's chromium)"
@@ -178,7 +193,7 @@ else
   flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run
     --disable-background-networking --disable-component-update --disable-sync
     --user-data-dir="$tmp/profile" --enable-logging=stderr --v=0)
-  timeout 120 "$CHROME" "${flags[@]}" --virtual-time-budget=10000 --dump-dom \
+  timeout 120 "$CHROME" "${flags[@]}" --window-size=1280,900 --virtual-time-budget=10000 --dump-dom \
     "file://$out/index.html?check" >"$tmp/dom" 2>"$tmp/chrome.err"
   grep -q '<p id="check">REPORT-OK</p>' "$tmp/dom" && ok "Chromium: every image and the video load" ||
     bad "chromium load" "$(grep -o 'REPORT-[^<]*' "$tmp/dom" | head -3) $(tail -3 "$tmp/chrome.err")"
@@ -187,12 +202,34 @@ else
   else
     ok "Chromium: no console errors"
   fi
-  timeout 120 "$CHROME" "${flags[@]}" --window-size=1280,2400 --screenshot="$BUILD/report_desktop.png" \
-    "file://$out/index.html" >/dev/null 2>&1
-  timeout 120 "$CHROME" "${flags[@]}" --window-size=390,1600 --screenshot="$BUILD/report_phone.png" \
-    "file://$out/index.html" >/dev/null 2>&1
+  # The layout at a phone's 390 CSS pixels (a frame that wide: headless Chromium's window is
+  # at least 500) and at 1280 (the page's own ?check, report_html.c): the page no wider than the
+  # window (it would scroll sideways), no table or command wider than its box, the movie within
+  # the screen and at most its 7 in (672 CSS pixels and the border) on a desktop.
+  printf '%s\n' '<!DOCTYPE html><html><body style="margin:0"><iframe src="index.html?check"' \
+    'width="390" height="900" style="border:0"></iframe><p id="framed">none</p><script>' \
+    "window.addEventListener('message', function (e) {" \
+    "document.getElementById('framed').textContent = e.data; });</script></body></html>" >"$out/frame390.html"
+  timeout 120 "$CHROME" "${flags[@]}" --window-size=800,900 --virtual-time-budget=15000 --dump-dom \
+    "file://$out/frame390.html" 2>/dev/null | grep -o '<p id="framed">[^<]*' | sed 's/.*LAYOUT //' >"$tmp/l390"
+  sed -n 's/.*<p id="layout">LAYOUT \([^<]*\)<.*/\1/p' "$tmp/dom" >"$tmp/l1280"
+  rm -f "$out/frame390.html"
+  layout_ok() { # "page W window V tables-wider T pre-wider P video X height H" and the video's limit
+    awk -v lim="$2" '{ exit !($2 <= $4 && $6 == 0 && $8 == 0 && $10 > 0 && $10 <= $4 && $10 <= lim && $12 > 1000) }' "$1"
+  }
+  layout_ok "$tmp/l390" 390 && layout_ok "$tmp/l1280" 674 &&
+    ok "layout at 390 px ($(cat "$tmp/l390")) and 1280 px ($(cat "$tmp/l1280")): nothing wider than its box" ||
+    bad "layout" "390: '$(cat "$tmp/l390")'; 1280: '$(cat "$tmp/l1280")'"
+  # Full-page screenshots, the height from the layout (to be looked at: docs/testing.md).
+  h390=$(awk '{ print $12 + 20 }' "$tmp/l390")
+  h1280=$(awk '{ print $12 + 20 }' "$tmp/l1280")
+  timeout 120 "$CHROME" "${flags[@]}" --hide-scrollbars --window-size="1280,${h1280:-2400}" \
+    --screenshot="$BUILD/report_desktop.png" "file://$out/index.html" >/dev/null 2>&1
+  timeout 120 "$CHROME" "${flags[@]}" --hide-scrollbars --window-size="390,${h390:-1600}" \
+    --screenshot="$BUILD/report_phone.png" "file://$out/index.html" >/dev/null 2>&1
   [ -s "$BUILD/report_desktop.png" ] && [ -s "$BUILD/report_phone.png" ] &&
-    ok "screenshots saved: $BUILD/report_desktop.png, report_phone.png" || bad "screenshots" "missing"
+    ok "full-page screenshots saved: $BUILD/report_desktop.png (1280 x $h1280), report_phone.png (390 x $h390)" ||
+    bad "screenshots" "missing"
 fi
 
 # Interrupted during the sweep (the fixed point: the sweep's journal exists, so its set-up is

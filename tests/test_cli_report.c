@@ -2,7 +2,8 @@
  * test_cli_report.c - the report page's readers and renderer (cli/paper/report_*.c): the JSON
  * parser on valid and invalid documents (escapes, nesting, numbers, trailing text), values found by
  * their path and not by text (a decoy key earlier in the text), CSV columns found by header name in
- * any order, and the rendered table (rows, verdict classes, "not run" for what is missing).
+ * any order, the rendered table (rows, verdict classes, "not run" for what is missing, its cells
+ * named for a phone's cards) and the phone's reflow of tables and inline code.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -51,6 +52,8 @@ static void write_file(const char *path, const char *text) {
         fclose(f);
     }
 }
+
+#define MOVIE_ROW "<tr><td data-label=\"item\">movie</td>"
 
 static void check_readers(const char *dir) {
     char path[512];
@@ -123,11 +126,15 @@ static void check_readers(const char *dir) {
         fclose(f);
     f = fopen(path, "r");
     char line[4096];
-    int rows = 0, not_run = 0, movie_ok = 0;
+    int rows = 0, not_run = 0, movie_ok = 0, cards = 0, unlabelled = 0;
     while (f && fgets(line, sizeof line, f)) {
-        rows += !strncmp(line, "<tr><td>", 8);
-        not_run += strstr(line, "<tr><td>") && strstr(line, "not run") != NULL;
-        movie_ok += !strncmp(line, "<tr><td>movie</td>", 18) && strstr(line, "class=\"ok\"");
+        int is_row = !strncmp(line, "<tr><td", 7);
+        rows += is_row;
+        not_run += is_row && strstr(line, "not run") != NULL;
+        movie_ok += !strncmp(line, MOVIE_ROW, strlen(MOVIE_ROW)) && strstr(line, "class=\"ok\"");
+        cards += strstr(line, "<table class=\"v cards\">") != NULL;
+        for (const char *c = line; is_row && (c = strstr(c, "<td")) != NULL; c++)
+            unlabelled += strncmp(c, "<td data-label=\"", 16) != 0;
     }
     if (f)
         fclose(f);
@@ -137,6 +144,9 @@ static void check_readers(const char *dir) {
              "rc %d rows %d not_run %d "
              "movie_ok %d",
              rc, rows, not_run, movie_ok);
+    tu_check(cards == 1 && unlabelled == 0,
+             "page: the verdict table reflows as cards, every cell named", "cards %d unlabelled %d",
+             cards, unlabelled);
     report_values_free(&v);
 }
 
@@ -226,7 +236,42 @@ static void check_transition(const char *dir) {
     report_values_free(&v);
 }
 
+/* The phone's reflow (report_html_reflow) against the exact markup it must give: the header's
+ * tags dropped and a quote escaped in the labels, a header cell spanning two columns naming
+ * both, a cell spanning columns left unnamed, the class added beside one there, a table without
+ * a header row and everything outside tables copied as they are; inline code kept on one line
+ * (short: the code, long: each word), code with markup inside and <pre> untouched. */
+static void check_reflow(void) {
+    const char *body =
+        "<p>a <code>--normalize degree</code> b</p>\n<table class=\"v\"><tr><th>&sigma;<sub>c"
+        "</sub></th><th colspan=\"2\">say \"x\"</th></tr>\n<tr><td>1</td><td class=\"ok\">2"
+        "</td><td>3</td></tr>\n<tr><td colspan=\"3\">none</td></tr></table>\n<table><tr><td>"
+        "no header</td></tr></table>\n<pre>-R 2 --ics 4</pre><code>x<sub>1</sub></code>"
+        "<code>sweep --sigma 0:0.3:16 -R 10 --seed 9 --t-end 200</code>";
+    const char *want =
+        "<p>a <code class=\"nw\">--normalize degree</code> b</p>\n<table class=\"v cards\"><tr>"
+        "<th>&sigma;<sub>c</sub></th><th colspan=\"2\">say \"x\"</th></tr>\n<tr><td "
+        "data-label=\"&sigma;c\">1</td><td data-label=\"say &quot;x&quot;\" class=\"ok\">2</td>"
+        "<td data-label=\"say &quot;x&quot;\">3</td></tr>\n<tr><td colspan=\"3\">none</td></tr>"
+        "</table>\n<table><tr><td>no header</td></tr></table>\n<pre>-R 2 --ics 4</pre><code>x"
+        "<sub>1</sub></code><code><span class=\"nw\">sweep</span> <span class=\"nw\">--sigma"
+        "</span> <span class=\"nw\">0:0.3:16</span> <span class=\"nw\">-R</span> <span "
+        "class=\"nw\">10</span> <span class=\"nw\">--seed</span> <span class=\"nw\">9</span> "
+        "<span class=\"nw\">--t-end</span> <span class=\"nw\">200</span></code>";
+    char *got = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&got, &len);
+    if (m) {
+        report_html_reflow(m, body);
+        fclose(m);
+    }
+    tu_check(got && !strcmp(got, want), "reflow: cards with labelled cells, code kept whole",
+             "got\n%s\nwant\n%s", got ? got : "(null)", want);
+    free(got);
+}
+
 int main(void) {
+    check_reflow();
     check_json();
     check_readers(tu_tmpdir());
     check_transition(tu_tmpdir());

@@ -71,7 +71,7 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
      {{NULL}, {NULL}}},
     {"graphs",
      "Communication graphs",
-     "Who hears whom: every agent hears every other (the paper's graph), a sparse Erd&odot;s-"
+     "Who hears whom: every agent hears every other (the paper's graph), a sparse Erd&#337;s-"
      "R&eacute;nyi graph (p = 0.2, mean degree 9.8) and a small-world Watts-Strogatz graph (ring "
      "lattice of 10 neighbours, 10% rewired). Each agent's coupling is normalised by its own "
      "degree (<code>--normalize degree</code>), so every agent is coupled with strength a; the "
@@ -93,7 +93,7 @@ static const exp_def exps[REPORT_BEYOND_EXPS] = {
     {"laws_sparse",
      "The same three laws on a sparse graph",
      "The three laws of equal mean and standard deviation of the first experiment, on the "
-     "Erd&odot;s-R&eacute;nyi graph p = 0.2 of the second (each agent's coupling a / k<sub>i</sub>"
+     "Erd&#337;s-R&eacute;nyi graph p = 0.2 of the second (each agent's coupling a / k<sub>i</sub>"
      ").",
      "sigma",
      "#gs#d#gt#u (standard deviation of the delays)",
@@ -400,7 +400,9 @@ static void exp_table(FILE *f, const exp_def *x, const report_curve *cv) {
                 fprintf(f, "<td class=\"na\">not run</td>");
                 continue;
             }
-            fprintf(f, "<td>%.2f [%.2f, %.2f]", cv[c].p[q], cv[c].lo[q], cv[c].hi[q]);
+            /* A value and its interval on one line (non-breaking spaces): a phone's card
+             * breaks the line between the cell's parts, not inside "0.75 [0.30, 0.95]". */
+            fprintf(f, "<td>%.2f&nbsp;[%.2f,&nbsp;%.2f]", cv[c].p[q], cv[c].lo[q], cv[c].hi[q]);
             if (x->logx)
                 fprintf(f, ", %.4f", cv[c].dr[q]);
             if (x->residence) {
@@ -450,20 +452,23 @@ static void exp_power(FILE *f, const exp_def *x, int full) {
     int n = atoi(x->reps[full] ? x->reps[full] : full ? "40" : "4");
     int nf = atoi(x->reps[1] ? x->reps[1] : "40");
     double d = resolvable(n), df = resolvable(nf);
+    double lo0, hi0, lon, hin;
+    wilson(0, n, &lo0, &hi0);
+    wilson(n, n, &lon, &hin);
     fprintf(f, "<p><b>Power:</b> %d realisations per point. ", n);
+    /* The example is this section's own n (it said "4 of 4" for the 2 of the signal speed). */
     if (d > 1.0)
-        fprintf(f, "At some levels of P(ring) no difference at all between two points shows as "
-                   "disjoint 95%% Wilson intervals (4 of 4 runs gives [0.51, 1.00]): a curve "
-                   "\"staying\" on one side of 1/2, or two curves that look alike, is no evidence "
-                   "here. ");
+        fprintf(f,
+                "At some levels of P(ring) no difference at all between two points shows as "
+                "disjoint 95%% Wilson intervals (%d of %d runs gives [%.2f, %.2f]): a curve "
+                "\"staying\" on one side of 1/2, or two curves that look alike, is no evidence "
+                "here. ",
+                n, n, lon, hin);
     else
         fprintf(f,
                 "Two points are told apart (disjoint 95%% intervals) when their P(ring) differ "
                 "by %.2f or more at any level; smaller differences can go unseen. ",
                 d);
-    double lo0, hi0, lon, hin;
-    wilson(0, n, &lo0, &hi0);
-    wilson(n, n, &lon, &hin);
     if (!full)
         fprintf(f,
                 "Every conclusion of this section%s needs <code>--full</code> (%d "

@@ -18,24 +18,27 @@
 static const char STYLE[] =
     "body{font-family:system-ui,sans-serif;max-width:1100px;margin:auto;padding:1em;"
     "line-height:1.45;color:#222}\nimg,video{max-width:100%;height:auto;border:1px "
-    "solid #ddd}\ncode,pre{background:#f4f4f4;padding:.15em .3em;border-radius:3px;"
-    "overflow-x:auto}\npre{padding:.6em;white-space:pre-wrap;word-break:break-all}\n"
-    "table{border-collapse:collapse;width:100%;font-size:.95em}\ntd,th{border:1px solid "
-    "#ccc;padding:.35em .5em;vertical-align:top}\nth{background:#f0f0f0}\n"
+    "solid #ddd}\nvideo{width:7in}\ncode,pre{background:#f4f4f4;padding:.15em .3em;"
+    "border-radius:3px;overflow-x:auto}\n"
+    /* Commands wrap at spaces; only a word longer than the line (a long path) is broken. */
+    "pre{padding:.6em;white-space:pre-wrap;word-break:normal;overflow-wrap:anywhere}\n"
+    ".nw{white-space:nowrap}\n"
+    "table{border-collapse:collapse;width:100%;font-size:.95em;margin:.6em 0}\ntd,th{border:1px "
+    "solid #ccc;padding:.35em .5em;vertical-align:top}\nth{background:#f0f0f0}\n"
     ".ok{color:#176117;font-weight:600}.bad{color:#a01818;font-weight:600}.na{color:#555}\n"
     ".mix{color:#8a5a00;font-weight:600}\n"
-    /* Tables scroll sideways rather than break a number: cells wrap at spaces only. */
+    /* Cells wrap at spaces only, never inside a number. */
     ".tw,.scroll{overflow-x:auto}td{overflow-wrap:normal;word-break:normal;hyphens:none}\n"
-    "@media (max-width:640px){h1{font-size:1.35em}table{font-size:.8em}"
-    "td,th{padding:.25em}}\n"
-    /* The verdict table on a phone: each row a card of its four cells, one under the other, each
-     * named by its column (the header row hidden), so that it reflows instead of scrolling. */
-    "@media (max-width:640px){table.v,table.v tbody,table.v tr,table.v td{display:block}"
-    "table.v tr:first-child{display:none}table.v tr{border:1px solid #ccc;margin:.5em 0}"
-    "table.v td{border:none}table.v td:first-child{font-weight:600}"
-    "table.v td:nth-child(2)::before{content:'the paper: ';color:#555;font-weight:400}"
-    "table.v td:nth-child(3)::before{content:'measured here: ';color:#555;font-weight:400}"
-    "table.v td:nth-child(4)::before{content:'verdict: ';color:#555;font-weight:400}}\n"
+    "@media (max-width:640px){h1{font-size:1.35em}table{font-size:.9em}}\n"
+    /* Every table on a phone (report_html_reflow gives each its class "cards" and its cells
+     * data-label): each row a card of its cells, one under the other, each named by its column
+     * (the header row hidden), so that it reflows instead of scrolling; a card is named by its
+     * first cell, in bold (the verdict table's without its column's name, "item"). */
+    "@media (max-width:640px){table.cards,table.cards tbody,table.cards tr,table.cards td"
+    "{display:block}table.cards tr:first-child{display:none}table.cards tr{border:1px solid "
+    "#ccc;margin:.5em 0}table.cards td{border:none;padding:.2em .5em}table.cards "
+    "td:first-child{font-weight:600}table.cards td[data-label]::before{content:attr(data-label) "
+    "': ';color:#555;font-weight:400}table.v td:first-child::before{content:none}}\n"
     /* A double-column figure on a phone: its size on paper (7 in, 672 CSS pixels, its text the
      * print's 8.7 pt) in a box that scrolls sideways, rather than shrunk to the screen's width
      * with its text at about half that; a tap opens the PDF. */
@@ -47,17 +50,34 @@ static const char STYLE[] =
     "nav.toc{background:#f7f7f7;border:1px solid #ddd;padding:.4em 1em;margin:1em 0}"
     "nav.toc ol{margin:.3em 0}\n";
 
-/* With ?check the page reports whether every image and the video loaded (used by the test). */
+/* With ?check the page reports whether every image and the video loaded, and its layout at the
+ * window's width (used by the test): the page's width against the window's (wider: the page
+ * scrolls sideways), the tables wider than their box and the commands (pre) wider than theirs
+ * (then they scroll or are cut), the widest video in CSS pixels and the page's height (for a
+ * full-page screenshot); in a frame, to its parent too (headless Chromium's window is at least
+ * 500 pixels wide: the test sets a phone's 390 as a frame's width). */
 static const char CHECK_SCRIPT[] =
     "<script>\n/* With ?check the page reports whether every image and the video "
-    "loaded (used by the test). */\nif (location.search.indexOf('check') >= 0) "
+    "loaded, and its layout (used by the test). */\nif (location.search.indexOf('check') >= 0) "
     "window.addEventListener('load', function () {\n  setTimeout(function () {\n    "
     "var bad = [];\n    document.querySelectorAll('img').forEach(function (i) { if "
     "(!i.complete || i.naturalWidth === 0) bad.push(i.src); });\n    "
     "document.querySelectorAll('video').forEach(function (v) { if (v.readyState < 1) "
     "bad.push(v.src); });\n    var d = document.createElement('p'); d.id = "
     "'check';\n    d.textContent = bad.length ? 'REPORT-BROKEN ' + bad.join(' ') : "
-    "'REPORT-OK';\n    document.body.appendChild(d);\n  }, 1500);\n});\n</script>\n";
+    "'REPORT-OK';\n    var wt = 0, wp = 0, vw = 0, e = document.documentElement;\n    "
+    "document.querySelectorAll('table').forEach(function (t) { if "
+    "(t.getBoundingClientRect().width > t.parentElement.clientWidth + 1) wt++; });\n    "
+    "document.querySelectorAll('pre').forEach(function (p) { if (p.scrollWidth > "
+    "p.clientWidth + 1) wp++; });\n    document.querySelectorAll('video').forEach(function "
+    "(v) { vw = Math.max(vw, v.getBoundingClientRect().width); });\n    var l = "
+    "document.createElement('p'); l.id = 'layout';\n    l.textContent = 'LAYOUT page ' + "
+    "e.scrollWidth + ' window ' + window.innerWidth + ' tables-wider ' + wt + ' pre-wider ' + "
+    "wp + ' video ' + Math.round(vw) + ' height ' + e.scrollHeight;\n    "
+    "document.body.appendChild(d);\n    document.body.appendChild(l);\n    if (window.parent "
+    "!== window) window.parent.postMessage(d.textContent + ' ' + l.textContent, '*');\n  }, "
+    "1500);\n});\n"
+    "</script>\n";
 
 static void row(FILE *f, const char *item, const char *paper, const char *measured,
                 const char *verdict) {
@@ -83,7 +103,7 @@ static void head(FILE *f, const report_values *v) {
             v->full ? ""
                     : " <b>Quick mode:</b> Fig. 2 uses 21 values of &sigma; &times; 10 delay "
                       "realisations (the paper: 100 &times; 100) and shorter continuation steps; "
-                      "run <code>delayswarm paper --full</code> for the paper's scale.");
+                      "run <code class=\"nw\">delayswarm paper --full</code> for the paper's scale.");
 }
 
 /* The ZFH rows: sigma = 0 against (1/2, 2), the others against the paper's formula. */
@@ -292,9 +312,19 @@ int report_html_write(FILE *f, const report_values *v) {
         free(body);
         return -1;
     }
-    head(f, v);
-    contents_and_body(f, body);
+    char *cards = NULL;
+    size_t clen = 0;
+    m = open_memstream(&cards, &clen);
+    if (m != NULL)
+        report_html_reflow(m, body);
     free(body);
+    if (m == NULL || fclose(m) != 0 || cards == NULL) {
+        free(cards);
+        return -1;
+    }
+    head(f, v);
+    contents_and_body(f, cards);
+    free(cards);
     fputs(CHECK_SCRIPT, f);
     fprintf(f, "</body></html>\n");
     return ferror(f) ? -1 : 0;

@@ -225,10 +225,12 @@ void report_conventions_html(FILE *f, const report_values *v) {
                      convs[k].args[q]);
         if (!strcmp(convs[k].id, "window"))
             snprintf(opts, sizeof opts, "--t-end, --window (below)");
+        /* The first row's options are the defaults (an empty <code> box before). */
         fprintf(f,
-                "<tr><td>%s</td><td><code>%s</code></td><td>%s</td><td>%s</td>"
+                "<tr><td>%s</td><td>%s%s%s</td><td>%s</td><td>%s</td>"
                 "<td>%s</td></tr>\n",
-                convs[k].what, opts,
+                convs[k].what, opts[0] ? "<code>" : "", opts[0] ? opts : "none (the defaults)",
+                opts[0] ? "</code>" : "",
                 c->read                                  ? s1
                 : report_conventions_planned(k, v->full) ? "not run"
                                                          : "in --full only",
