@@ -126,24 +126,29 @@ static void check_readers(const char *dir) {
         fclose(f);
     f = fopen(path, "r");
     char line[4096];
-    int rows = 0, not_run = 0, movie_ok = 0, cards = 0, unlabelled = 0;
+    int rows = 0, not_run = 0, movie_ok = 0, cards = 0, unlabelled = 0, radius = 0;
+    /* The ring radius's verdict gives the size of its difference: 0.717 against 1/sqrt(2). */
+    char want_radius[64];
+    snprintf(want_radius, sizeof want_radius, "agrees: %+.1f%% from",
+             100.0 * (0.717 / (1.0 / sqrt(2.0)) - 1.0));
     while (f && fgets(line, sizeof line, f)) {
         int is_row = !strncmp(line, "<tr><td", 7);
         rows += is_row;
         not_run += is_row && strstr(line, "not run") != NULL;
         movie_ok += !strncmp(line, MOVIE_ROW, strlen(MOVIE_ROW)) && strstr(line, "class=\"ok\"");
         cards += strstr(line, "<table class=\"v cards\">") != NULL;
+        radius += is_row && strstr(line, ">ring radius</td>") && strstr(line, want_radius);
         for (const char *c = line; is_row && (c = strstr(c, "<td")) != NULL; c++)
             unlabelled += strncmp(c, "<td data-label=\"", 16) != 0;
     }
     if (f)
         fclose(f);
     /* ZFH at 0, ring radius, bistability, two branches, movie: 6 rows (no sweep points given). */
-    tu_check(rc == 0 && rows == 6 && not_run == 0 && movie_ok == 1,
+    tu_check(rc == 0 && rows == 6 && not_run == 0 && movie_ok == 1 && radius == 1,
              "page: one row per measured result, verdict classes",
              "rc %d rows %d not_run %d "
-             "movie_ok %d",
-             rc, rows, not_run, movie_ok);
+             "movie_ok %d radius %d (want '%s')",
+             rc, rows, not_run, movie_ok, radius, want_radius);
     tu_check(cards == 1 && unlabelled == 0,
              "page: the verdict table reflows as cards, every cell named", "cards %d unlabelled %d",
              cards, unlabelled);

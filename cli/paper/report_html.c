@@ -100,10 +100,11 @@ static void head(FILE *f, const report_values *v) {
             "command shown under it, by <code>delayswarm %s</code>, in this run: <b>%s</b> "
             "(%.0f s on this machine).%s</p>\n",
             ds_version_string(), v->full ? "--full, the paper's scale" : "--quick", v->wall,
-            v->full ? ""
-                    : " <b>Quick mode:</b> Fig. 2 uses 21 values of &sigma; &times; 10 delay "
-                      "realisations (the paper: 100 &times; 100) and shorter continuation steps; "
-                      "run <code class=\"nw\">delayswarm paper --full</code> for the paper's scale.");
+            v->full
+                ? ""
+                : " <b>Quick mode:</b> Fig. 2 uses 21 values of &sigma; &times; 10 delay "
+                  "realisations (the paper: 100 &times; 100) and shorter continuation steps; "
+                  "run <code class=\"nw\">delayswarm paper --full</code> for the paper's scale.");
 }
 
 /* The ZFH rows: sigma = 0 against (1/2, 2), the others against the paper's formula. */
@@ -113,9 +114,15 @@ static void zfh_rows(FILE *f, const report_values *v) {
     const report_zfh *z0 = &v->zfh[0];
     if (z0->found && z0->count >= 1 && z0->sigma == 0.0) {
         snprintf(meas, sizeof meas, "(%.6f, %.6f)", z0->a, z0->mu);
-        int agree = fabs(z0->a - 0.5) < 1e-6 && fabs(z0->mu - 2.0) < 1e-6;
-        row(f, "ZFH point at &sigma; = 0", "(a, &mu;) = (1/2, 2)", meas,
-            agree ? "agrees" : "differs");
+        /* The size of the difference, against the solve's tolerance (1e-6, as below). */
+        double da = z0->a - 0.5, dm = z0->mu - 2.0;
+        if (fabs(da) < 1e-6 && fabs(dm) < 1e-6)
+            snprintf(verdict, sizeof verdict,
+                     "agrees: a and &mu; equal to 1/2 and 2 within the solve's 1e-6");
+        else
+            snprintf(verdict, sizeof verdict, "differs by (%+.1e, %+.1e), beyond the solve's 1e-6",
+                     da, dm);
+        row(f, "ZFH point at &sigma; = 0", "(a, &mu;) = (1/2, 2)", meas, verdict);
     } else {
         row(f, "ZFH point at &sigma; = 0", "(1/2, 2)", "not computed", "not measured");
     }
@@ -164,8 +171,13 @@ static void fig1_rows(FILE *f, const report_values *v) {
                  "&lt;&delta;r&gt; = %.4f in the ring of Fig. 1b (1/&radic;a = "
                  "%.4f; finite-N ring of fixed delay: 0.7249 at N = 50)",
                  v->ring_dr, 1.0 / sqrt(2.0));
-        row(f, "ring radius", "&sim; 1/&radic;a", meas,
-            fabs(v->ring_dr * sqrt(2.0) - 1.0) < 0.05 ? "agrees (within 5%)" : "differs");
+        /* The difference's size given (the verdict said only "within 5%"). */
+        double rel = v->ring_dr * sqrt(2.0) - 1.0;
+        char verdict[96];
+        snprintf(verdict, sizeof verdict, "%s: %+.1f%% from 1/&radic;a (%s 5%%)",
+                 fabs(rel) < 0.05 ? "agrees" : "differs", 100.0 * rel,
+                 fabs(rel) < 0.05 ? "within" : "beyond");
+        row(f, "ring radius", "&sim; 1/&radic;a", meas, verdict);
     }
     if (isfinite(v->rot_dr) && isfinite(v->ring_dr)) {
         snprintf(meas, sizeof meas,
