@@ -163,8 +163,11 @@ nres=$(sed -n '/<h3>Noise: P(ring)/,/<h3>A finite signal speed/p' "$out/index.ht
 # starts from the rotating state (sigma = 0, 0.02) with a C_r = 0 row.
 npow=$(grep -c '<p><b>Power:</b> 4 realisations per point.*needs <code[^>]*>--full</code>' "$out/index.html")
 sed -n '/<h3>Short-range repulsion/,/<h3>Delays that switch/p' "$out/index.html" >"$tmp/rep"
+# The repulsion's conclusion (issue 27; an independent sweep finds the rotating state in every
+# run at C_r <= 0.003 and the ring in every run from 0.03 on): the rotating state does not persist.
 [ "$npow" -eq 7 ] && grep -q '<tr><td[^>]*>0</td>' "$tmp/rep" && grep -q 'delay sd 0: P(ring)' "$tmp/rep" &&
-  ok "Beyond the paper: power stated in 7 sections; repulsion from C_r = 0 at the rotating sigmas" ||
+  grep -q 'So the rotating state does not persist under repulsion: .* C<sub>r</sub> &asymp; 0\.\(00[3-9]\|0[12]\|03\)[0-9]* on they end in the ring' "$tmp/rep" &&
+  ok "Beyond the paper: power stated in 7 sections; repulsion from C_r = 0 at the rotating sigmas, its conclusion" ||
   bad "power/repulsion" "power $npow; $(grep -c '<tr><td[^>]*>0</td>' "$tmp/rep") C_r = 0 rows"
 for f in fig2a.pdf fig2b.pdf; do
   [ "$(head -c 4 "$out/$f")" = "%PDF" ] && ok "$f is a PDF" || bad "$f" "not a PDF"

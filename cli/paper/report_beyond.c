@@ -481,6 +481,33 @@ static void exp_power(FILE *f, const exp_def *x, int full) {
     fprintf(f, "</p>\n");
 }
 
+/* The repulsion's conclusion, from its curves (issue 27: the page said only where P(ring)
+ * crosses): when every curve starts rotating at C_r = 0 and crosses into the ring, the rotating
+ * state does not persist under repulsion from the largest crossing on; whether the ring then
+ * holds at every larger C_r measured is said as measured. Nothing is said otherwise. */
+static void repulsion_note(FILE *f, const exp_def *x, const report_curve *cv) {
+    double last = -INFINITY, p0 = 0.0;
+    int holds = 1;
+    for (size_t c = 0; c < x->ncurves; c++) {
+        int up;
+        double s = crossing(&cv[c], &up);
+        if (!cv[c].n || !up || isnan(s))
+            return;
+        last = fmax(last, s);
+        p0 = fmax(p0, cv[c].p[0]);
+    }
+    for (size_t c = 0; c < x->ncurves; c++)
+        for (size_t q = 0; q < cv[c].n; q++)
+            holds &= cv[c].x[q] <= last || cv[c].p[q] >= 0.5;
+    fprintf(f,
+            " So the rotating state does not persist under repulsion: without it (C<sub>r</sub> "
+            "= 0) the runs end rotating (P(ring) at most %.2f), and from C<sub>r</sub> &asymp; "
+            "%.2g on they end in the ring%s.",
+            p0, pow(10.0, last),
+            holds ? ", which then holds at every larger C<sub>r</sub> measured"
+                  : " (not at every larger C<sub>r</sub> measured)");
+}
+
 static void exp_summary(FILE *f, const exp_def *x, const report_curve *cv) {
     fprintf(f, "<p>");
     for (size_t c = 0; c < x->ncurves; c++) {
@@ -495,7 +522,10 @@ static void exp_summary(FILE *f, const exp_def *x, const report_curve *cv) {
             fprintf(f, "P(ring) %s 1/2 at %s = %.3g", up ? "reaches" : "falls below", x->xhtml,
                     x->logx ? pow(10.0, s) : s);
     }
-    fprintf(f, ".</p>\n");
+    fprintf(f, ".");
+    if (!strcmp(x->id, "repulsion") && x->logx)
+        repulsion_note(f, x, cv);
+    fprintf(f, "</p>\n");
 }
 
 void report_beyond_html(FILE *f, const report_values *v) {
