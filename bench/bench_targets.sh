@@ -17,16 +17,21 @@
 # reference loops) and inside the ranks (bench_setup --mpi, MPI's start-up apart), then the whole
 # command's wall time (`simulate --t-end 0.16`, process start and exit included) less the
 # integration's wall_time, with every process's CPU seconds.
-# Usage: bench/bench_targets.sh [experiment|fixed|uniform|gauss|draws|setup|all] [build-dir]
+# `laws` (issue 29 item 6, only when asked: about 9 minutes): N = 100,000 for every other law of
+# the draws (exponential, log-normal, gamma, the mixture, empirical), each with mean about 2 and
+# standard deviation about 0.15 like the Gaussian's, run for a quarter of a time unit; the line
+# gives the set-up (wall less the integration) plus 4 times the quarter's integration as the time
+# of one unit, against the same 10-minute and 2 GB target.
+# Usage: bench/bench_targets.sh [experiment|fixed|uniform|gauss|laws|draws|setup|all] [build-dir]
 #   default: all but gauss.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 what=${1:-default}
 build=${2:-$here/../build}
 case $what in
-experiment | fixed | uniform | gauss | draws | setup | default | all) ;;
+experiment | fixed | uniform | gauss | laws | draws | setup | default | all) ;;
 *)
-  echo "usage: bench_targets.sh [experiment|fixed|uniform|gauss|draws|setup|all] [build-dir]" >&2
+  echo "usage: bench_targets.sh [experiment|fixed|uniform|gauss|laws|draws|setup|all] [build-dir]" >&2
   exit 2
   ;;
 esac
@@ -136,6 +141,18 @@ experiment | default | all)
   ;;&
 fixed | default | all) big "N = 100,000, fixed delay" ;;&
 uniform | default | all) big "N = 100,000, uniform delays" --delay-law uniform:lo=1.5,hi=2.5 ;;&
-gauss | all) big "N = 100,000, Gaussian mu 2 sigma 0.15" --sigma 0.15 ;;
+gauss | all) big "N = 100,000, Gaussian mu 2 sigma 0.15" --sigma 0.15 ;;&
+laws | all)
+  printf '%s\n' 1.70 1.82 1.88 1.93 1.97 2.00 2.00 2.03 2.07 2.12 2.18 2.30 \
+    1.75 1.85 1.90 1.95 1.99 2.01 2.02 2.05 2.10 2.15 2.25 2.05 >"$tmp/emp.txt"
+  for law in exponential:mean=0.15,shift=1.85 lognormal:m=0.69034,s=0.074896 \
+    gamma:shape=177.78,scale=0.01125 mixture:w=0.5,mu1=1.9,sigma1=0.1,mu2=2.1,sigma2=0.1 \
+    "empirical:file=$tmp/emp.txt"; do
+    measure "N = 100,000, ${law%%:*}, T 0.25" 600 2048 "$cli" simulate -N 100000 --t-end 0.25 \
+      --threads 2 --delay-law "$law" --json
+    integ=$(sed -n 's/.*"wall_time": *\([0-9.e+-]*\).*/\1/p' "$tmp/out.json" | head -1)
+    [ -n "$integ" ] && awk -v i="$integ" '{ printf "  one time unit: set-up %.1f s + 4 x %.1f s = %.1f s (target 600 s)\n", $1 - i, i, $1 - i + 4 * i }' "$tmp/time"
+  done
+  ;;
 *) ;;
 esac

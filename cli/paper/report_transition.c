@@ -209,9 +209,12 @@ void report_conventions_html(FILE *f, const report_values *v) {
                "crosses 1/2 (logistic fit, &plusmn; its standard error) and the median crossing "
                "over the starts. A row <b>moves</b> the transition when seed 1's crossing differs "
                "from the first row's by more than twice the standard error of the "
-               "difference.</p>\n<div class=\"scroll\"><table><tr><th>convention</th><th>options"
-               "</th><th>seed 1: &sigma;<sub>1/2</sub></th><th>median over starts</th><th>against "
-               "the first row</th></tr>\n");
+               "difference. These sweeps are shorter and coarser than Fig. 2b's (their commands "
+               "below), so the first row is this table's own baseline: its seed-1 crossing is "
+               "not Fig. 2b's, which is given once, in the verdict table's transition row, and "
+               "no row is compared with that one.</p>\n<div class=\"scroll\"><table><tr><th>"
+               "convention</th><th>options</th><th>seed 1: &sigma;<sub>1/2</sub> in this sweep"
+               "</th><th>median over starts</th><th>against the first row</th></tr>\n");
     for (size_t k = 0; k < REPORT_CONVENTIONS; k++) {
         const report_convention *c = &v->conv[k];
         char s1[64], med[96] = "&mdash;", opts[128] = "";
