@@ -348,9 +348,9 @@ void report_figure(FILE *f, const char *stem, const char *alt, double width_in);
  * tags dropped, a quote as &quot;; a cell spanning columns gets none), so that on a phone each
  * row is a card of its cells named by their columns; an inline <code> is kept on one line
  * (class "nw"; one longer than a phone's line each word in a span of that class), so that an
- * option or a number is never broken at a hyphen. Tables are not nested, and a table without a header row, or code with
- * markup inside, is copied as it is (tests/report_paper.sh fails on a table that is not
- * "cards"). */
+ * option or a number is never broken at a hyphen. Tables are not nested, and a table without a
+ * header row, or code with markup inside, is copied as it is (tests/report_paper.sh fails on a
+ * table that is not "cards"). */
 void report_html_reflow(FILE *f, const char *body);
 
 /* ---------------------------------------------------------------- sections (report_sections.c) */
