@@ -127,6 +127,22 @@ nsized=$(grep -c '<img [^>]*style="width:[0-9.]*in"' "$out/index.html")
   /usr/bin/python3 "$(dirname "$0")/html_check.py" "$out/index.html" >"$tmp/html" 2>&1 &&
   ok "index.html: valid (html_check.py, and its broken pages caught)" ||
   bad "html" "$(cat "$tmp/hself" "$tmp/html" | head -5)"
+# The ring radius's verdict gives its uncertainty: the batch-means standard error of Fig. 1b's
+# ring run over its window (the last fifth), recomputed here from fig1_ring.h5 with h5py and
+# numpy (10 batches of consecutive frames, the first n mod 10 frames dropped), relative to
+# 1/sqrt(2) (a = 2), as the page prints it (two decimals of a percent).
+want_se=$(/usr/bin/python3 -c '
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+t = f["particles/swarm/position/time"][:]
+x = f["observables/mean_distance/value"][:]
+w = x[t >= 0.8 * t[-1]]
+b = len(w) // 10
+m = w[len(w) - 10 * b:].reshape(10, b).mean(axis=1)
+print("%.2f" % (100 * np.sqrt(2) * m.std(ddof=1) / np.sqrt(10)))' "$out/fig1_ring.h5" 2>&1)
+grep '>ring radius</td>' "$out/index.html" | grep -q -- "&plusmn; $want_se% (the standard error" &&
+  ok "ring radius: its uncertainty, $want_se%, the window's batch means (h5py)" ||
+  bad "ring radius uncertainty" "want $want_se: $(grep '>ring radius</td>' "$out/index.html" | head -c 400)"
 # On a phone every table reflows as cards (issue 27): each <table> of class "cards", each cell
 # of one column named by its column (data-label, from report_html_reflow), no style that breaks
 # a word anywhere (the commands' "word-break:break-all" broke "0:0.5:21" as "0:0.\n5:21"), and no

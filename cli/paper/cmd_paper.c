@@ -174,7 +174,7 @@ static int plan_basins(paper *pp, size_t k) {
  * by run_all), and the page that plays them side by side (`view`), linked from Fig. 1's
  * section: steps k, k + 1 (the runs) and k + 2 (the view). */
 static int plan_fig1_view(paper *pp, size_t k) {
-    char *rot = path_in(pp, "fig1_rotating.h5"), *ring = path_in(pp, "fig1_ring.h5"),
+    char *rot = path_in(pp, "fig1_rotating.h5"), *ring = path_in(pp, REPORT_RING_H5),
          *page = path_in(pp, REPORT_FIG1_VIEW);
     if (!rot || !ring || !page)
         return cli_runtime_error("out of memory");

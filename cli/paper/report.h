@@ -172,7 +172,8 @@ typedef struct {
     size_t nsteps;
     report_zfh zfh[REPORT_ZFH_SIGMAS];
     double rot_seed, ring_seed, rot_dr, ring_dr; /* Fig. 1 */
-    report_point *points;                        /* Fig. 2 per sigma, malloc'ed */
+    double ring_dr_se;    /* ring_dr's batch-means standard error from fig1_ring.h5 (NaN: none) */
+    report_point *points; /* Fig. 2 per sigma, malloc'ed */
     size_t npoints;
     report_branch br_rot, br_ring; /* continuation branches rotating-up, ring-up */
     char movie_state[2][32];       /* the movie's panels (sigma = 0.1, 0.3) */
@@ -188,6 +189,7 @@ typedef struct {
 /* The file names of the steps' results inside the output directory. */
 #define REPORT_BIFURCATION_JSON "bifurcation.json"
 #define REPORT_ATTRACTORS_JSON "fig1.json"
+#define REPORT_RING_H5 "fig1_ring.h5" /* the ring run of Fig. 1b, frames every 10 steps */
 #define REPORT_CONTINUATION_CSV "continuation.csv"
 #define REPORT_SWEEP_H5 "fig2.h5"
 #define REPORT_MOVIE_CSV "movie.csv"
@@ -223,6 +225,12 @@ int report_csv_line(FILE *f, char *line, size_t cap);
 /* The parts, for tests: each reads one file. */
 void report_read_zfh(const char *path, report_values *v);
 void report_read_attractors(const char *path, report_values *v);
+/* ring_dr_se from the ring run's <dr>(t) series (REPORT_RING_H5): the frames in the run's window
+ * (its last fifth, the attractors' window) cut into REPORT_BATCHES consecutive batches, the
+ * standard deviation of the batch means over sqrt(REPORT_BATCHES); left NaN when the file, its
+ * series or enough frames (2 a batch) are missing. */
+void report_read_ring_series(const char *path, report_values *v);
+#define REPORT_BATCHES 10
 void report_read_branch(const char *path, const char *branch, report_branch *b);
 void report_read_sweep(const char *path, report_values *v);
 void report_read_movie(const char *path, report_values *v);

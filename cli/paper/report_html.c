@@ -171,11 +171,16 @@ static void fig1_rows(FILE *f, const report_values *v) {
                  "&lt;&delta;r&gt; = %.4f in the ring of Fig. 1b (1/&radic;a = "
                  "%.4f; finite-N ring of fixed delay: 0.7249 at N = 50)",
                  v->ring_dr, 1.0 / sqrt(2.0));
-        /* The difference's size given (the verdict said only "within 5%"). */
-        double rel = v->ring_dr * sqrt(2.0) - 1.0;
-        char verdict[96];
-        snprintf(verdict, sizeof verdict, "%s: %+.1f%% from 1/&radic;a (%s 5%%)",
-                 fabs(rel) < 0.05 ? "agrees" : "differs", 100.0 * rel,
+        /* The difference's size and its uncertainty: the batch-means standard error of the
+         * run's window (report_read_ring_series), relative to 1/sqrt(a). */
+        double rel = v->ring_dr * sqrt(2.0) - 1.0, se = v->ring_dr_se * sqrt(2.0);
+        char verdict[200], unc[120] = "";
+        if (isfinite(se))
+            snprintf(unc, sizeof unc,
+                     " &plusmn; %.2f%% (the standard error of the run's window, %d batch means)",
+                     100.0 * se, REPORT_BATCHES);
+        snprintf(verdict, sizeof verdict, "%s: %+.1f%%%s from 1/&radic;a (%s 5%%)",
+                 fabs(rel) < 0.05 ? "agrees" : "differs", 100.0 * rel, unc,
                  fabs(rel) < 0.05 ? "within" : "beyond");
         row(f, "ring radius", "&sim; 1/&radic;a", meas, verdict);
     }

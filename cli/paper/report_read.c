@@ -18,7 +18,7 @@
 
 void report_values_init(report_values *v) {
     memset(v, 0, sizeof *v);
-    v->rot_seed = v->ring_seed = v->rot_dr = v->ring_dr = NAN;
+    v->rot_seed = v->ring_seed = v->rot_dr = v->ring_dr = v->ring_dr_se = NAN;
     v->movie_dr[0] = v->movie_dr[1] = NAN;
     v->br_rot.last_sigma = v->br_ring.last_sigma = NAN;
     for (int k = 0; k < REPORT_ZFH_SIGMAS; k++)
@@ -93,6 +93,39 @@ void report_read_attractors(const char *path, report_values *v) {
     v->rot_dr = run_distance(runs, v->rot_seed);
     v->ring_dr = run_distance(runs, v->ring_seed);
     json_free(doc);
+}
+
+/* The batch-means standard error of the mean of x[0 .. n) (n >= 2 REPORT_BATCHES). */
+static double batch_se(const double *x, size_t n) {
+    double m[REPORT_BATCHES], mean = 0.0, ss = 0.0;
+    size_t b = n / REPORT_BATCHES;
+    for (size_t k = 0; k < REPORT_BATCHES; k++) {
+        m[k] = 0.0;
+        for (size_t q = 0; q < b; q++)
+            m[k] += x[n - (REPORT_BATCHES - k) * b + q];
+        m[k] /= (double)b;
+        mean += m[k] / REPORT_BATCHES;
+    }
+    for (size_t k = 0; k < REPORT_BATCHES; k++)
+        ss += (m[k] - mean) * (m[k] - mean);
+    return sqrt(ss / (REPORT_BATCHES - 1) / REPORT_BATCHES);
+}
+
+void report_read_ring_series(const char *path, report_values *v) {
+    ds_trajectory *t = NULL;
+    if (ds_trajectory_open(path, &t) != DS_OK)
+        return;
+    size_t nf = ds_trajectory_frames(t), dim = 0, first = nf;
+    double *x = nf ? malloc(nf * sizeof *x) : NULL;
+    if (x && ds_trajectory_series(t, "mean_distance", x, nf, &dim) == DS_OK && dim == 1) {
+        double t1 = ds_trajectory_time(t, nf - 1), t0 = 0.8 * t1;
+        while (first > 0 && ds_trajectory_time(t, first - 1) >= t0)
+            first--;
+        if (nf - first >= 2 * REPORT_BATCHES)
+            v->ring_dr_se = batch_se(x + first, nf - first);
+    }
+    free(x);
+    ds_trajectory_free(t);
 }
 
 void report_read_branch(const char *path, const char *branch, report_branch *b) {

@@ -47,6 +47,7 @@ static void read_bifurcation(const char *dir, report_values *v) {
 
 static void read_fig1(const char *dir, report_values *v) {
     read_at(dir, REPORT_ATTRACTORS_JSON, report_read_attractors, v);
+    read_at(dir, REPORT_RING_H5, report_read_ring_series, v);
 }
 
 static void read_branches(const char *path, report_values *v) {
