@@ -233,14 +233,14 @@ KF_T static inline KF_AI void kf_row2(const float *hj, const float *hk, const fl
         const float *w0 = w0s, *w1 = w1s, *w2 = w2s, *v0 = v0s, *v1 = v1s, *v2 = v2s;
         const int64_t *o2 = o2s, *p2 = p2s;
         if (pre) { /* the stored weights and offsets of pairs (j, bb ..) and (k, bb ..) */
-            w0 = pb->pw0 + bj + bb;
-            w1 = pb->pw1 + bj + bb;
-            w2 = pb->pw2 + bj + bb;
-            v0 = pb->pw0 + bk + bb;
-            v1 = pb->pw1 + bk + bb;
-            v2 = pb->pw2 + bk + bb;
-            o2 = pb->po2 + bj + bb;
-            p2 = pb->po2 + bk + bb;
+            w0 = pb->pw0 + (bj + bb);
+            w1 = pb->pw1 + (bj + bb);
+            w2 = pb->pw2 + (bj + bb);
+            v0 = pb->pw0 + (bk + bb);
+            v1 = pb->pw1 + (bk + bb);
+            v2 = pb->pw2 + (bk + bb);
+            o2 = pb->po2 + (bj + bb);
+            p2 = pb->po2 + (bk + bb);
         } else {
             kf_decode(sj, bb, cnt, lm2, w0s, w1s, w2s, o2s);
             kf_decode(sk, bb, cnt, lm2, v0s, v1s, v2s, p2s);
