@@ -49,16 +49,6 @@ typedef struct {
     kfloat_buf fb;
 } setup;
 
-static double tau_fn(const void *ctx, size_t i, size_t j) {
-    const ds_delay_dist *d = ctx;
-    return ds_delay_dist_sample_pair(d, 1, i < j ? i : j, i < j ? j : i);
-}
-
-static int cmp_d(const void *a, const void *b) {
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static void release(setup *u) {
     ds__pairs_release(&u->pp);
     free(u->hist);
@@ -72,7 +62,7 @@ static int make(setup *u, size_t n, double sigma) {
     memset(u, 0, sizeof *u);
     ds_delay_dist d = ds_delay_dist_default();
     d.sigma = sigma;
-    if (ds__pairs_init(&u->pp, n, 0.01, 1, tau_fn, &d, NULL) != DS_OK)
+    if (ds__pairs_init(&u->pp, n, 0.01, 1, bench_tau_pair, &d, NULL) != DS_OK)
         return -1;
     const size_t len = n * 4 * u->pp.L, na = u->pp.npad * BW;
     u->hist = calloc(len + 8, sizeof *u->hist);
@@ -189,8 +179,8 @@ static void speed(setup *u, double sigma) {
             ratio[k][r] = t[k][r] / t[0][r];
     }
     for (int k = 0; k < NK; k++) {
-        qsort(t[k], ROUNDS, sizeof t[k][0], cmp_d);
-        qsort(ratio[k], ROUNDS, sizeof ratio[k][0], cmp_d);
+        qsort(t[k], ROUNDS, sizeof t[k][0], bench_cmp_double);
+        qsort(ratio[k], ROUNDS, sizeof ratio[k][0], bench_cmp_double);
         printf("%6zu  %4.2f  %-20s  min %7.4f  median %7.4f ns/ps  ratio %6.3f\n", n, sigma,
                names[k], t[k][0], t[k][ROUNDS / 2], ratio[k][ROUNDS / 2]);
     }
@@ -219,8 +209,8 @@ static void ring_writes(setup *u, double sigma) {
             }
             t[which][k] = (bench_cpu_now() - t0) / (double)steps * 1e9;
         }
-    qsort(t[0], ROUNDS, sizeof t[0][0], cmp_d);
-    qsort(t[1], ROUNDS, sizeof t[1][0], cmp_d);
+    qsort(t[0], ROUNDS, sizeof t[0][0], bench_cmp_double);
+    qsort(t[1], ROUNDS, sizeof t[1][0], bench_cmp_double);
     printf("%6zu  %4.2f  ring writes per step: float copy %.1f ns (min %.1f), double ring %.1f ns "
            "(min %.1f)\n",
            n, sigma, t[0][ROUNDS / 2], t[0][0], t[1][ROUNDS / 2], t[1][0]);

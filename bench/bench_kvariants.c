@@ -34,21 +34,11 @@ static const struct {
                DS__KVAR_LIST(DS__KVAR_ROW)};
 enum { NK = sizeof kernels / sizeof kernels[0] };
 
-static double tau_fn(const void *ctx, size_t i, size_t j) {
-    const ds_delay_dist *d = ctx;
-    return ds_delay_dist_sample_pair(d, 1, i < j ? i : j, i < j ? j : i);
-}
-
-static int cmp_d(const void *a, const void *b) {
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static void bench(size_t n) {
     ds_delay_dist d = ds_delay_dist_default();
     d.sigma = 0.5;
     ds__pairs pp;
-    if (ds__pairs_init(&pp, n, 0.01, 1, tau_fn, &d, NULL) != DS_OK) {
+    if (ds__pairs_init(&pp, n, 0.01, 1, bench_tau_pair, &d, NULL) != DS_OK) {
         printf("# N = %zu: set-up failed\n", n);
         return;
     }
@@ -84,8 +74,8 @@ static void bench(size_t n) {
             ratio[k][r] = t[k][r] / t[0][r];
     }
     for (int k = 0; k < NK; k++) {
-        qsort(t[k], ROUNDS, sizeof t[k][0], cmp_d);
-        qsort(ratio[k], ROUNDS, sizeof ratio[k][0], cmp_d);
+        qsort(t[k], ROUNDS, sizeof t[k][0], bench_cmp_double);
+        qsort(ratio[k], ROUNDS, sizeof ratio[k][0], bench_cmp_double);
         printf("%6zu  %-18s  %8.3f  %8.3f  %6.3f  %s\n", n, kernels[k].name, t[k][0],
                t[k][ROUNDS / 2], ratio[k][ROUNDS / 2], same[k] ? "same bits" : "BITS DIFFER");
     }

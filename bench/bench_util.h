@@ -60,4 +60,17 @@ static inline void bench_each_n(int argc, char **argv, void (*bench)(size_t),
             bench(defaults[q]);
 }
 
+/* The delay of pair (i, j) for ds__pairs_init: law ctx (a ds_delay_dist), delay seed 1, one draw
+ * per unordered pair. */
+static inline double bench_tau_pair(const void *ctx, size_t i, size_t j) {
+    const ds_delay_dist *d = ctx;
+    return ds_delay_dist_sample_pair(d, 1, i < j ? i : j, i < j ? j : i);
+}
+
+/* qsort's comparison of doubles, ascending. */
+static inline int bench_cmp_double(const void *a, const void *b) {
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 #endif
