@@ -22,13 +22,17 @@
  *  4. bit-identical exponents for 1 and 2 threads (several chunks of rows), the swarm's own bits
  *     untouched by its tangents, the refusals;
  *  5. the fast paths against the portable ones, bit for bit (their contract: the same operations
- *     in the same order): the copies' fused step (AVX2, and SSE2 forced), the SSE2 Jacobians and
+ *     in the same order): the copies' fused step (AVX-512F, AVX2 and SSE2 forced), the
+ *     Jacobians (AVX-512F, SSE2) and
  *     the QR's AVX2 passes
  *     against the two-pass step and the portable QR (ds__swarm_force_step, ds__cpu_force_isa),
  *     with and without short pairs, with pairs of m = 0 (where the fused step does not apply),
  *     velocity and heading noise, K = 5 (a group of four dot products and a remainder); the
  *     copies orthonormalised only where needed against at every QR, within the Cholesky
- *     factor's rounding, and a growing copy rescaled by the bound on log R.
+ *     factor's rounding, and a growing copy rescaled by the bound on log R;
+ *  6. the copies' lag (lyapunov.h, DS__LYAP_LAG): lags 3, 7, 64 and the default, with and
+ *     without extra syncs, against the step-by-step run (lag 1), bit for bit: exponents, and
+ *     every copy's state and ring.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -659,23 +663,93 @@ static void test_paths(void) {
                  {0.2, DS_NOISE_HEADING, 0},
                  {0.6, DS_NOISE_VELOCITY, 0},
                  {0.04, DS_NOISE_HEADING, 1}};
+    const int w512 = ds__cpu_step_isa_supported(DS__ISA_AVX512);
     for (int c = 0; c < 4; c++) {
-        double ef[5], es[5], ep[5];
+        double ef[5], ea[5], es[5], ep[5];
         size_t ns, nz, ns2, nz2;
-        int ok = paths_run(cases[c].mu, cases[c].nk, ef, &ns, &nz); /* AVX2, two agents */
-        ok &= ds__swarm_force_step(DS__STEP_FUSED_SSE2);            /* one agent per register */
+        int ok = paths_run(cases[c].mu, cases[c].nk, ef, &ns, &nz); /* AVX-512F (or AVX2) */
+        ok &= ds__swarm_force_step(DS__STEP_FUSED_AVX2);            /* two agents per register */
+        ok &= paths_run(cases[c].mu, cases[c].nk, ea, &ns2, &nz2);
+        ok &= ds__swarm_force_step(DS__STEP_FUSED_SSE2); /* one agent per register */
         ok &= paths_run(cases[c].mu, cases[c].nk, es, &ns2, &nz2);
         ok &= ds__swarm_force_step(DS__STEP_TWO_PASS) && ds__cpu_force_isa(DS__ISA_SCALAR);
         ok &= paths_run(cases[c].mu, cases[c].nk, ep, &ns2, &nz2);
         ds__swarm_force_step(-1);
         ds__cpu_force_isa(-1);
-        ok &= !memcmp(es, ep, sizeof es);
+        ok &= !memcmp(es, ep, sizeof es) && !memcmp(ea, ep, sizeof ea);
         /* mu = 0.2: short pairs (m < 16) but none of m = 0; 0.6: (almost) only long pairs */
         const int counts = cases[c].zeros ? nz > 0 : nz == 0 && (cases[c].mu > 0.5 || ns > 0);
         tu_check(ok && counts && !memcmp(ef, ep, sizeof ef), "fast paths: the portable paths' bits",
-                 "mu %g: %zu short, %zu of m = 0; %.17g / %.17g", cases[c].mu, ns, nz, ef[0],
-                 ok ? ep[0] : 0.0);
+                 "mu %g (%s): %zu short, %zu of m = 0; %.17g / %.17g", cases[c].mu,
+                 w512 ? "AVX-512F, AVX2, SSE2" : "AVX2, SSE2", ns, nz, ef[0], ok ? ep[0] : 0.0);
     }
+}
+
+/* ---------------------------------------------------------------- 6. the copies' lag */
+
+/* K = 5 copies (a group of four on the four-copy kernel, on any path, and one alone) of N = 13
+ * agents with heading noise and short pairs, QR every 0.37 (37 steps: neither a multiple of a
+ * block nor of the lags) over [0, 2], the copies lagging by at most lag steps (0: the default);
+ * sync_every > 0: ds__lyap_sync after every sync_every steps as well. The exponents and, after a
+ * last sync, every copy's r, v and ring into state (len doubles, malloc'd). */
+static int lag_run(size_t lag, size_t sync_every, double *e, double **state, size_t *len) {
+    ds_params p = ds_params_default();
+    p.n = 13;
+    p.a = 1.0;
+    p.delay.mu = 0.2;
+    p.delay.sigma = 0.1;
+    p.noise = 0.05;
+    p.noise_kind = DS_NOISE_HEADING;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds_swarm *s = make(&p);
+    ds__lyap_set_lag(lag);
+    ds__lyap_allow_multi(2);
+    int ok = s && start(s, 5, 0.37) && ds_swarm_set_window(s, 0.0, 2.0) == DS_OK;
+    ds__lyap_set_lag(0);
+    ds__lyap_allow_multi(1);
+    ok = ok && s->lyap->groups == 1 && s->lyap->lag == (lag ? lag : DS__LYAP_LAG);
+    for (size_t q = 0; ok && q < 200; q++) {
+        ok = ds_swarm_step(s) == DS_OK;
+        if (sync_every && (q + 1) % sync_every == 0)
+            ds__lyap_sync(s);
+    }
+    ok = ok && ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    *state = NULL;
+    if (ok) {
+        ds__lyap_sync(s);
+        const struct ds__lyap *ly = s->lyap;
+        const size_t n2 = 2 * ly->n;
+        *len = 5 * (2 * n2 + ly->hlen);
+        ok = (*state = malloc(*len * sizeof **state)) != NULL && ly->pend == 0;
+        if (ok) {
+            memcpy(*state, ly->r, 5 * n2 * sizeof **state);
+            memcpy(*state + 5 * n2, ly->v, 5 * n2 * sizeof **state);
+            memcpy(*state + 10 * n2, ly->hist, 5 * ly->hlen * sizeof **state);
+        }
+    }
+    ds_swarm_free(s);
+    return ok;
+}
+
+/* The lag only reorders independent work (each copy's operations keep their order), so every lag
+ * and any extra syncs give the step-by-step run's bits (lag 1). A copy stepped twice, or not at
+ * all, for a pending step would change them. */
+static void test_lag(void) {
+    const size_t lags[][2] = {{7, 0}, {0, 0}, {64, 5}, {3, 11}};
+    double e1[5], *s1 = NULL;
+    size_t len1 = 0;
+    int ok = lag_run(1, 0, e1, &s1, &len1);
+    for (int c = 0; c < 4; c++) {
+        double e[5], *st = NULL;
+        size_t len = 0;
+        int same = ok && lag_run(lags[c][0], lags[c][1], e, &st, &len) && len == len1 &&
+                   !memcmp(e, e1, sizeof e) && !memcmp(st, s1, len * sizeof *st);
+        tu_check(same, "the copies' lag: the step-by-step run's bits",
+                 "lag %zu, a sync every %zu steps: %.17g against %.17g", lags[c][0], lags[c][1],
+                 same ? e[0] : 0.0, ok ? e1[0] : 0.0);
+        free(st);
+    }
+    free(s1);
 }
 
 int main(void) {
@@ -689,5 +763,6 @@ int main(void) {
     test_paths();
     test_deferred();
     test_growing();
+    test_lag();
     return tu_finish();
 }

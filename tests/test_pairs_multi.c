@@ -166,6 +166,7 @@ static int lyap_run(const ds_params *p, size_t k, double every, int always, int 
          ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
     *groups = ok ? s->lyap->groups : 0;
     if (ok) {
+        ds__lyap_sync(s); /* the copies' pending steps (lyapunov.h) */
         const struct ds__lyap *ly = s->lyap;
         const size_t n2 = 2 * ly->n;
         *len = k * (2 * n2 + ly->hlen);

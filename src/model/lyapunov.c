@@ -17,12 +17,16 @@
  * scheme of step.c after the swarm's step from t_k to t_{k+1}: the predictor with J at v_k, the
  * corrector with J at the swarm's predicted velocity v~ = v_k + dt a_k (+ the velocity noise's
  * increment), the same stencils, the same m = 0 correction; so a copy is the derivative of the
- * swarm's discrete step (the heading noise's rotation applied to dv as to v). The predicted
- * velocity is recomputed here from v_k, r_k and D_k (saved by ds__lyap_before).
+ * swarm's discrete step (the heading noise's rotation applied to dv as to v). The Jacobians of a
+ * step are computed from the swarm's state before it (ds__lyap_before) and kept, with the heading
+ * noise, while the copies lag: they take their pending steps (up to DS__LYAP_LAG) copy by copy,
+ * so each copy's ring stays in the caches across its blocks, when the lag is full or a QR is due
+ * (lyapunov.h); the order of each copy's operations is that of a step-by-step run.
  *
  * The step's fast path (where no pair has m = 0): the Jacobians once per step for all copies
- * (SSE2), then each copy's predictor and corrector in one pass (tangent_fused, two agents per AVX2
- * register), the same operations as the two passes, so the same bits (tests/test_lyapunov.c, 5).
+ * and each copy's predictor and corrector in one pass (lyapunov_step.c, up to four agents per
+ * AVX-512F register), the same operations as the two passes, so the same bits
+ * (tests/test_lyapunov.c, 5).
  *
  * QR: every `every` steps from the start, the K copies' R in the inner product of the discretised
  * state (the header's; lyapunov_qr.c: Cholesky QR, Gram-Schmidt where that loses accuracy), the
@@ -62,9 +66,8 @@ void ds__lyap_free(struct ds__lyap *ly) {
     free(ly->D);
     free(ly->Dp);
     free(ly->block);
-    free(ly->r0);
-    free(ly->v0);
-    free(ly->D0);
+    free(ly->jc);
+    free(ly->wbuf);
     free(ly->acc);
     free(ly->rp);
     free(ly->vp);
@@ -94,22 +97,47 @@ static void long_sums(ds_swarm *s, ds__pairs *vw, const double *hist, size_t hea
         ds__pairs_long(vw, hist, head0, s->p.threads);
 }
 
-/* The predictor of copy c from t_k (slot head = k + 1 mod L): acc, rp, vp, the predicted slot,
- * and Dp from the block column blk (the long pairs' sums at t_{k+1}). */
+/* Copy c's pending step p (the swarm's step kfirst + p): its Jacobians, the heading noise, the
+ * copy's sums at t_k and t_{k+1} (D and Dp swap roles at every step) and the ring slot of
+ * t_{k+1}. */
+typedef struct {
+    const double *J, *W;
+    double *D, *Dp;
+    size_t head;
+} tstep;
+
+static tstep step_of(const struct ds__lyap *ly, size_t c, size_t p) {
+    const size_t n2 = 2 * ly->n;
+    double *a = ly->D, *b = ly->Dp;
+    return (tstep){.J = ly->jac + p * DS__LYAP_JAC * n2,
+                   .W = ly->wbuf ? ly->wbuf + p * n2 : NULL,
+                   .D = (p % 2 ? b : a) + c * n2,
+                   .Dp = (p % 2 ? a : b) + c * n2,
+                   .head = (size_t)((ly->kfirst + p + 1) % ly->L)};
+}
+
+/* Whether pending step p starts a block for the copies (a new one since the step before). */
+static int new_block(const struct ds__lyap *ly, size_t p) {
+    const uint64_t k = ly->kfirst + p, kb = k - k % DS__BLOCK;
+    return kb != (p ? (k - 1) - (k - 1) % DS__BLOCK : ly->block_k);
+}
+
+/* The predictor of copy c from t_k: acc, rp, vp, the predicted slot, and Dp from the block
+ * column blk (the long pairs' sums at t_{k+1}). */
 static void tangent_predict(const ds_swarm *s, struct ds__lyap *ly, size_t c, const double *blk,
-                            size_t head) {
-    const size_t n = ly->n, n2 = 2 * n, L = ly->L;
-    const double dt = s->p.dt, *restrict J = ly->jac;
+                            const tstep *t) {
+    const size_t n = ly->n, n2 = 2 * n, L = ly->L, head = t->head;
+    const double dt = s->p.dt, *restrict J = t->J, *restrict C = ly->jc;
     const double *restrict r = ly->r + c * n2, *restrict v = ly->v + c * n2;
-    const double *restrict D = ly->D + c * n2;
-    double *restrict hist = ly->hist + c * ly->hlen, *restrict Dp = ly->Dp + c * n2;
+    const double *restrict D = t->D;
+    double *restrict hist = ly->hist + c * ly->hlen, *restrict Dp = t->Dp;
     double *restrict acc = ly->acc, *restrict rp = ly->rp, *restrict vp = ly->vp;
     for (size_t q = 0; q < n; q++) {
         const double *j = J + 2 * q; /* field f of agent q at j + f 2n (the header's) */
+        const double cs = C[2 * q], cd = C[n2 + 2 * q];
         const double dvx = v[2 * q], dvy = v[2 * q + 1];
-        const double ax = j[0] * dvx + j[n2] * dvy - j[4 * n2] * r[2 * q] + j[5 * n2] * D[2 * q];
-        const double ay =
-            j[n2] * dvx + j[1] * dvy - j[4 * n2] * r[2 * q + 1] + j[5 * n2] * D[2 * q + 1];
+        const double ax = j[0] * dvx + j[n2] * dvy - cs * r[2 * q] + cd * D[2 * q];
+        const double ay = j[n2] * dvx + j[1] * dvy - cs * r[2 * q + 1] + cd * D[2 * q + 1];
         acc[2 * q] = ax;
         acc[2 * q + 1] = ay;
         const double px = r[2 * q] + dt * dvx, py = r[2 * q + 1] + dt * dvy;
@@ -125,14 +153,14 @@ static void tangent_predict(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
     }
 }
 
-/* The swarm's predicted velocity of agent q (step.c's predictor, recomputed from t_k). */
-static void base_predicted(const ds_swarm *s, const struct ds__lyap *ly, size_t q, double w[2]) {
+/* The swarm's predicted velocity of agent q (step.c's predictor, from its state at t_k). */
+static void base_predicted(const ds_swarm *s, size_t q, double w[2]) {
     const double cs = s->uniform ? s->c_self[0] : s->c_self[q];
     const double cd = s->uniform ? s->c_d[0] : s->c_d[q];
-    const double vx = ly->v0[2 * q], vy = ly->v0[2 * q + 1];
+    const double vx = s->v[2 * q], vy = s->v[2 * q + 1];
     const double prop = s->p.alpha - s->p.beta * (vx * vx + vy * vy);
-    const double ax = prop * vx - cs * ly->r0[2 * q] + cd * ly->D0[2 * q];
-    const double ay = prop * vy - cs * ly->r0[2 * q + 1] + cd * ly->D0[2 * q + 1];
+    const double ax = prop * vx - cs * s->r[2 * q] + cd * s->D[2 * q];
+    const double ay = prop * vy - cs * s->r[2 * q + 1] + cd * s->D[2 * q + 1];
     w[0] = vx + s->p.dt * ax;
     w[1] = vy + s->p.dt * ay;
     if (s->dw && s->p.noise_kind != DS_NOISE_HEADING) {
@@ -142,44 +170,41 @@ static void base_predicted(const ds_swarm *s, const struct ds__lyap *ly, size_t 
 }
 
 /* Agent q's J(v) = (alpha - beta |v|^2) I - 2 beta v v^T at v_k and at the swarm's predicted
- * v~, and its coupling: in jac, the header's layout, shared by the copies. */
-static void jacobians(const ds_swarm *s, struct ds__lyap *ly, size_t q) {
-    const size_t f = 2 * ly->n;
-    double b[2], *j = ly->jac + 2 * q;
-    base_predicted(s, ly, q, b);
+ * v~: fields 0 - 3 of J (the header's layout), shared by the copies. */
+static void jacobians(const ds_swarm *s, size_t n, size_t q, double *J) {
+    const size_t f = 2 * n;
+    double b[2], *j = J + 2 * q;
+    base_predicted(s, q, b);
     const double al = s->p.alpha, be = s->p.beta;
-    const double *u[2] = {ly->v0 + 2 * q, b};
+    const double *u[2] = {s->v + 2 * q, b};
     for (int h = 0; h < 2; h++) {
         const double x = u[h][0], y = u[h][1], prop = al - be * (x * x + y * y);
         j[2 * h * f] = prop - 2.0 * be * x * x;
         j[2 * h * f + 1] = prop - 2.0 * be * y * y;
         j[(2 * h + 1) * f] = j[(2 * h + 1) * f + 1] = -2.0 * be * x * y;
     }
-    j[4 * f] = j[4 * f + 1] = s->uniform ? s->c_self[0] : s->c_self[q];
-    j[5 * f] = j[5 * f + 1] = s->uniform ? s->c_d[0] : s->c_d[q];
 }
 
 /* The corrector of copy c: the committed (dr, dv) at t_{k+1} and its ring slot, then the m = 0
  * pairs' node-0 terms of Dp moved from the predicted to the committed positions. */
-static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, size_t head) {
-    const size_t n = ly->n, n2 = 2 * n, L = ly->L;
-    const double dt = s->p.dt;
-    const int head_noise = s->dw && s->p.noise_kind == DS_NOISE_HEADING;
-    double *r = ly->r + c * n2, *v = ly->v + c * n2, *Dp = ly->Dp + c * n2;
+static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, const tstep *t) {
+    const size_t n = ly->n, n2 = 2 * n, L = ly->L, head = t->head;
+    const double dt = s->p.dt, *C = ly->jc, *W = t->W;
+    double *r = ly->r + c * n2, *v = ly->v + c * n2, *Dp = t->Dp;
     double *hist = ly->hist + c * ly->hlen;
     for (size_t q = 0; q < n; q++) {
-        const double *j = ly->jac + 2 * q; /* the header's layout */
+        const double *j = t->J + 2 * q; /* the header's layout */
+        const double cs = C[2 * q], cd = C[n2 + 2 * q];
         const double dvx = ly->vp[2 * q], dvy = ly->vp[2 * q + 1];
-        const double ax =
-            j[2 * n2] * dvx + j[3 * n2] * dvy - j[4 * n2] * ly->rp[2 * q] + j[5 * n2] * Dp[2 * q];
-        const double ay = j[3 * n2] * dvx + j[2 * n2 + 1] * dvy - j[4 * n2] * ly->rp[2 * q + 1] +
-                          j[5 * n2] * Dp[2 * q + 1];
+        const double ax = j[2 * n2] * dvx + j[3 * n2] * dvy - cs * ly->rp[2 * q] + cd * Dp[2 * q];
+        const double ay =
+            j[3 * n2] * dvx + j[2 * n2 + 1] * dvy - cs * ly->rp[2 * q + 1] + cd * Dp[2 * q + 1];
         const double nrx = r[2 * q] + 0.5 * dt * (v[2 * q] + dvx);
         const double nry = r[2 * q + 1] + 0.5 * dt * (v[2 * q + 1] + dvy);
         double nvx = v[2 * q] + 0.5 * dt * (ly->acc[2 * q] + ax);
         double nvy = v[2 * q + 1] + 0.5 * dt * (ly->acc[2 * q + 1] + ay);
-        if (head_noise) { /* the same rotation as the swarm's velocity */
-            const double co = s->dw[2 * q], sn = s->dw[2 * q + 1], ux = nvx, uy = nvy;
+        if (W) { /* the same rotation as the swarm's velocity */
+            const double co = W[2 * q], sn = W[2 * q + 1], ux = nvx, uy = nvy;
             nvx = co * ux - sn * uy;
             nvy = co * uy + sn * ux;
         }
@@ -198,232 +223,113 @@ static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, si
     }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define LYAP_FUSED 1
-
-static inline __m128d swap2(__m128d a) {
-    return _mm_shuffle_pd(a, a, 1);
-}
-
-/* Copy c's arrays for its fused step (tangent_fused). */
-typedef struct {
-    const double *J, *D, *blk, *W; /* W: the heading noise's (cos, sin) per agent, or NULL */
-    double *r, *v, *Dp, *hist;
-    size_t n2, L, head;
-    double dt;
-} fused_arg;
-
-/* Agent q of tangent_fused with SSE2 (its (x, y) in one register). */
-static inline void agent_sse2(const fused_arg *f, size_t q) {
-    const size_t n2 = f->n2, e = 2 * q;
-    const double *j = f->J + e;
-    const __m128d dt = _mm_set1_pd(f->dt), hdt = _mm_set1_pd(0.5 * f->dt);
-    const __m128d rq = _mm_loadu_pd(f->r + e), vq = _mm_loadu_pd(f->v + e);
-    const __m128d cs = _mm_loadu_pd(j + 4 * n2), cd = _mm_loadu_pd(j + 5 * n2);
-    __m128d dn;
-    if (f->blk) {
-        dn = _mm_loadu_pd(f->blk + 2 * DS__BLOCK * q);
-        _mm_storeu_pd(f->Dp + e, dn);
-    } else {
-        dn = _mm_loadu_pd(f->Dp + e);
-    }
-    const __m128d a = _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j), vq),
-                                                       _mm_mul_pd(_mm_loadu_pd(j + n2), swap2(vq))),
-                                            _mm_mul_pd(cs, rq)),
-                                 _mm_mul_pd(cd, _mm_loadu_pd(f->D + e)));
-    const __m128d p = _mm_add_pd(rq, _mm_mul_pd(dt, vq));
-    const __m128d pv = _mm_add_pd(vq, _mm_mul_pd(dt, a));
-    const __m128d b =
-        _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j + 2 * n2), pv),
-                                         _mm_mul_pd(_mm_loadu_pd(j + 3 * n2), swap2(pv))),
-                              _mm_mul_pd(cs, p)),
-                   _mm_mul_pd(cd, dn));
-    const __m128d nr = _mm_add_pd(rq, _mm_mul_pd(hdt, _mm_add_pd(vq, pv)));
-    __m128d nv = _mm_add_pd(vq, _mm_mul_pd(hdt, _mm_add_pd(a, b)));
-    if (f->W) /* the same rotation as the swarm's velocity */
-        nv = _mm_add_pd(
-            _mm_mul_pd(_mm_set1_pd(f->W[e]), nv),
-            _mm_mul_pd(_mm_set1_pd(f->W[e + 1]), _mm_xor_pd(swap2(nv), _mm_set_pd(0.0, -0.0))));
-    _mm_storeu_pd(f->r + e, nr);
-    _mm_storeu_pd(f->v + e, nv);
-    double *h = f->hist + q * 4 * f->L;
-    _mm_storeu_pd(h + 2 * f->head, nr);
-    _mm_storeu_pd(h + 2 * (f->head + f->L), nr);
-}
-
-#define LYAP_AVX2 __attribute__((target("avx2")))
-
-/* agent_sse2 on agents q, q + 1 at once with AVX2 (lanes as two SSE2 registers side by side: the
- * swap is within each 128-bit half, so each lane sees agent_sse2's operations). */
-LYAP_AVX2 static inline void agents_avx2(const fused_arg *f, size_t q) {
-    const size_t n2 = f->n2, e = 2 * q;
-    const double *j = f->J + e;
-    const __m256d dt = _mm256_set1_pd(f->dt), hdt = _mm256_set1_pd(0.5 * f->dt);
-    const __m256d rq = _mm256_loadu_pd(f->r + e), vq = _mm256_loadu_pd(f->v + e);
-    const __m256d cs = _mm256_loadu_pd(j + 4 * n2), cd = _mm256_loadu_pd(j + 5 * n2);
-    __m256d dn;
-    if (f->blk) {
-        const double *bk = f->blk + 2 * DS__BLOCK * q;
-        dn = _mm256_set_m128d(_mm_loadu_pd(bk + 2 * DS__BLOCK), _mm_loadu_pd(bk));
-        _mm256_storeu_pd(f->Dp + e, dn);
-    } else {
-        dn = _mm256_loadu_pd(f->Dp + e);
-    }
-    const __m256d a =
-        _mm256_add_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_loadu_pd(j), vq),
-                                                  _mm256_mul_pd(_mm256_loadu_pd(j + n2),
-                                                                _mm256_permute_pd(vq, 5))),
-                                    _mm256_mul_pd(cs, rq)),
-                      _mm256_mul_pd(cd, _mm256_loadu_pd(f->D + e)));
-    const __m256d p = _mm256_add_pd(rq, _mm256_mul_pd(dt, vq));
-    const __m256d pv = _mm256_add_pd(vq, _mm256_mul_pd(dt, a));
-    const __m256d b =
-        _mm256_add_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_loadu_pd(j + 2 * n2), pv),
-                                                  _mm256_mul_pd(_mm256_loadu_pd(j + 3 * n2),
-                                                                _mm256_permute_pd(pv, 5))),
-                                    _mm256_mul_pd(cs, p)),
-                      _mm256_mul_pd(cd, dn));
-    const __m256d nr = _mm256_add_pd(rq, _mm256_mul_pd(hdt, _mm256_add_pd(vq, pv)));
-    __m256d nv = _mm256_add_pd(vq, _mm256_mul_pd(hdt, _mm256_add_pd(a, b)));
-    if (f->W) {
-        const __m256d w = _mm256_loadu_pd(f->W + e);
-        const __m256d xs = _mm256_set_pd(0.0, -0.0, 0.0, -0.0);
-        nv = _mm256_add_pd(
-            _mm256_mul_pd(_mm256_movedup_pd(w), nv),
-            _mm256_mul_pd(_mm256_permute_pd(w, 15), _mm256_xor_pd(_mm256_permute_pd(nv, 5), xs)));
-    }
-    _mm256_storeu_pd(f->r + e, nr);
-    _mm256_storeu_pd(f->v + e, nv);
-    const size_t L = f->L, hd = f->head;
-    double *h = f->hist + q * 4 * L;
-    const __m128d lo = _mm256_castpd256_pd128(nr), hi = _mm256_extractf128_pd(nr, 1);
-    _mm_storeu_pd(h + 2 * hd, lo);
-    _mm_storeu_pd(h + 2 * (hd + L), lo);
-    _mm_storeu_pd(h + 4 * L + 2 * hd, hi);
-    _mm_storeu_pd(h + 4 * L + 2 * (hd + L), hi);
-}
-
-/* agents_avx2 on the agents [0, n - n % 2), in one function (inlined, no call per pair). */
-LYAP_AVX2 static void all_avx2(const fused_arg *f, size_t n) {
-    for (size_t q = 0; q + 2 <= n; q += 2)
-        agents_avx2(f, q);
-}
-
-/* Copy c's whole step, predictor and corrector of each agent in one pass (two agents at a time
- * with AVX2, else one with SSE2), where no pair has m = 0 (so nothing reads the predicted slot,
- * which is not written): Dp from the block column blk, or, blk NULL, as Dp holds it already. The
- * operations of tangent_predict and tangent_correct in their order, lane by lane, so the same
- * bits: the y lane's xy dx + yy dy is summed as yy dy + xy dx (addition commutes), and the
- * heading noise's rotation c x - s y is c x + s (-y), as in heun.c. */
-static void tangent_fused(const ds_swarm *s, struct ds__lyap *ly, size_t c, const double *blk,
-                          size_t head) {
-    const size_t n = ly->n, n2 = 2 * n;
-    const fused_arg f = {.J = ly->jac,
-                         .D = ly->D + c * n2,
-                         .blk = blk,
-                         .W = s->dw && s->p.noise_kind == DS_NOISE_HEADING ? s->dw : NULL,
-                         .r = ly->r + c * n2,
-                         .v = ly->v + c * n2,
-                         .Dp = ly->Dp + c * n2,
-                         .hist = ly->hist + c * ly->hlen,
-                         .n2 = n2,
-                         .L = ly->L,
-                         .head = head,
-                         .dt = s->p.dt};
-    size_t q = 0;
-    if (ds__step_isa() != DS__ISA_SCALAR && ds__cpu_step_isa_supported(DS__ISA_AVX2)) {
-        all_avx2(&f, n);
-        q = n - n % 2;
-    }
-    for (; q < n; q++)
-        agent_sse2(&f, q);
-}
-
-/* jacobians (above) of every agent with SSE2, the same operations lane by lane: |u|^2 as (u u) +
- * swap(u u) (the same sum in both lanes), 2 beta x x and 2 beta y y as (2 beta u) u, and the
- * off-diagonal -2 beta x y from the x lane of (-2 beta u) swap(u), broadcast. */
-static void jacobians_sse2(const ds_swarm *s, struct ds__lyap *ly) {
-    const __m128d al = _mm_set1_pd(s->p.alpha), be = _mm_set1_pd(s->p.beta);
-    const __m128d tb = _mm_set1_pd(2.0 * s->p.beta), ntb = _mm_set1_pd(-2.0 * s->p.beta);
-    const __m128d dt = _mm_set1_pd(s->p.dt);
-    const double *W = s->dw && s->p.noise_kind != DS_NOISE_HEADING ? s->dw : NULL;
-    const size_t n2 = 2 * ly->n;
-    for (size_t q = 0; q < ly->n; q++) {
-        double *j = ly->jac + 2 * q; /* field h at j + h 2n */
-        const __m128d cs = _mm_set1_pd(s->uniform ? s->c_self[0] : s->c_self[q]);
-        const __m128d cd = _mm_set1_pd(s->uniform ? s->c_d[0] : s->c_d[q]);
-        __m128d u = _mm_loadu_pd(ly->v0 + 2 * q);
-        for (int h = 0; h < 2; h++) {
-            const __m128d uu = _mm_mul_pd(u, u);
-            const __m128d prop = _mm_sub_pd(al, _mm_mul_pd(be, _mm_add_pd(uu, swap2(uu))));
-            const __m128d off = _mm_mul_pd(_mm_mul_pd(ntb, u), swap2(u));
-            _mm_storeu_pd(j + 2 * h * n2, _mm_sub_pd(prop, _mm_mul_pd(_mm_mul_pd(tb, u), u)));
-            _mm_storeu_pd(j + (2 * h + 1) * n2, _mm_unpacklo_pd(off, off));
-            if (h == 0) { /* the swarm's predicted velocity, as base_predicted */
-                const __m128d a = _mm_add_pd(
-                    _mm_sub_pd(_mm_mul_pd(prop, u), _mm_mul_pd(cs, _mm_loadu_pd(ly->r0 + 2 * q))),
-                    _mm_mul_pd(cd, _mm_loadu_pd(ly->D0 + 2 * q)));
-                u = _mm_add_pd(u, _mm_mul_pd(dt, a));
-                if (W)
-                    u = _mm_add_pd(u, _mm_loadu_pd(W + 2 * q));
-            }
-        }
-        _mm_storeu_pd(j + 4 * n2, cs);
-        _mm_storeu_pd(j + 5 * n2, cd);
-    }
-}
-
-/* Whether the copies take the fused step: as the swarm's (step.c's can_fuse) where no pair has
- * m = 0; never when the tests force the two-pass step. */
+/* Whether the copies take the fused step (lyapunov_step.c): as the swarm's (step.c's can_fuse)
+ * where no pair has m = 0; never when the tests force the two-pass step. */
 static int can_fuse(const ds_swarm *s) {
+#ifdef DS__LYAP_FAST
     return ds__heun_available() && ds__step_path() != DS__STEP_TWO_PASS && !s->pairs.nzero;
-}
 #else
-static int can_fuse(const ds_swarm *s) { /* no fused step in this build: the two passes */
     (void)s;
     return 0;
-}
 #endif
+}
 
-/* Copy c's step from t_k: its long pairs' block at a block start, then the fused step or the
- * predictor, the short pairs' sums and the corrector. */
-static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, uint64_t k, int fuse) {
-    const uint64_t kb = k - k % DS__BLOCK;
-    const size_t head = (size_t)((k + 1) % ly->L), n2 = 2 * ly->n;
+/* Copy c's pending step p: its long pairs' block at a block start (the groups' come from
+ * ds__lyap_multi_block), then the fused step or the predictor, the short pairs' sums and the
+ * corrector. */
+static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
+    const uint64_t k = ly->kfirst + p, kb = k - k % DS__BLOCK;
+    const tstep t = step_of(ly, c, p);
     ds__pairs vw = view_of(s, ly, c);
     const double *hist = ly->hist + c * ly->hlen;
-    double *Dp = ly->Dp + c * n2;
-    if (ly->block_k != kb && c >= DS__MULTI_COPIES * ly->groups) /* else ds__lyap_multi_blocks */
+    if (c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p))
         long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
     const double *blk = vw.block + 2 * (size_t)(k - kb);
-#ifdef LYAP_FUSED
+#ifdef DS__LYAP_FAST
     if (fuse) {
         if (s->pairs.nshort) { /* committed slots only, without m = 0 */
             for (size_t q = 0; q < ly->n; q++) {
-                Dp[2 * q] = blk[2 * DS__BLOCK * q];
-                Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
+                t.Dp[2 * q] = blk[2 * DS__BLOCK * q];
+                t.Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
             }
-            ds__pairs_short(&vw, hist, head, Dp, s->p.threads);
+            ds__pairs_short(&vw, hist, t.head, t.Dp, s->p.threads);
             blk = NULL;
         }
-        tangent_fused(s, ly, c, blk, head);
+        const ds__lyap_fused f = {.J = t.J,
+                                  .C = ly->jc,
+                                  .D = t.D,
+                                  .blk = blk,
+                                  .W = t.W,
+                                  .r = ly->r + c * 2 * ly->n,
+                                  .v = ly->v + c * 2 * ly->n,
+                                  .Dp = t.Dp,
+                                  .hist = (double *)hist,
+                                  .n2 = 2 * ly->n,
+                                  .L = ly->L,
+                                  .head = t.head,
+                                  .dt = s->p.dt};
+        ds__lyap_fused_step(&f, ly->n, ds__step_isa());
         return;
     }
 #else
     (void)fuse;
 #endif
-    tangent_predict(s, ly, c, blk, head);
-    ds__pairs_short(&vw, hist, head, Dp, s->p.threads);
-    tangent_correct(s, ly, c, head);
+    tangent_predict(s, ly, c, blk, &t);
+    ds__pairs_short(&vw, hist, t.head, t.Dp, s->p.threads);
+    tangent_correct(s, ly, c, &t);
 }
 
+/* The swarm's step kfirst + pend about to be taken (step.c, after the noise is drawn): its
+ * Jacobians and heading noise into the pending step's buffers. */
 void ds__lyap_before(ds_swarm *s) {
     struct ds__lyap *ly = s->lyap;
-    const size_t n2 = 2 * s->n;
-    memcpy(ly->r0, s->r, n2 * sizeof *ly->r0);
-    memcpy(ly->v0, s->v, n2 * sizeof *ly->v0);
-    memcpy(ly->D0, s->D, n2 * sizeof *ly->D0);
+    const size_t n2 = 2 * ly->n;
+    if (!ly->pend)
+        ly->kfirst = s->k;
+    double *J = ly->jac + ly->pend * DS__LYAP_JAC * n2;
+    if (ly->wbuf)
+        memcpy(ly->wbuf + ly->pend * n2, s->dw, n2 * sizeof *s->dw);
+#ifdef DS__LYAP_FAST
+    if (can_fuse(s)) {
+        ds__lyap_jacobians_fast(s, ly, J, ds__step_isa());
+        return;
+    }
+#endif
+    for (size_t q = 0; q < ly->n; q++)
+        jacobians(s, ly->n, q, J);
+}
+
+/* The pending steps, copy by copy (group by group), each through all of them. */
+static void take_pending(ds_swarm *s, struct ds__lyap *ly) {
+    const int fuse = can_fuse(s);
+    for (size_t g = 0; g < ly->groups; g++)
+        for (size_t p = 0; p < ly->pend; p++) {
+            const uint64_t k = ly->kfirst + p;
+            if (new_block(ly, p)) /* the group's long sums, four copies at a time */
+                ds__lyap_multi_block(s, ly, g, (size_t)((k - k % DS__BLOCK + 1) % ly->L));
+            for (size_t c = DS__MULTI_COPIES * g; c < DS__MULTI_COPIES * (g + 1); c++)
+                tangent_step(s, ly, c, p, fuse);
+            ds__lyap_multi_slot(ly, g, (size_t)((k + 1) % ly->L));
+        }
+    for (size_t c = DS__MULTI_COPIES * ly->groups; c < ly->K; c++)
+        for (size_t p = 0; p < ly->pend; p++)
+            tangent_step(s, ly, c, p, fuse);
+    if (!ly->pend)
+        return;
+    const uint64_t last = ly->kfirst + ly->pend - 1;
+    ly->block_k = last - last % DS__BLOCK;
+    if (ly->pend % 2) { /* the corrector's sums become the next predictor's */
+        double *t = ly->D;
+        ly->D = ly->Dp;
+        ly->Dp = t;
+    }
+    ly->kfirst += ly->pend;
+    ly->pend = 0;
+}
+
+void ds__lyap_sync(ds_swarm *s) {
+    if (s && s->lyap)
+        take_pending(s, s->lyap);
 }
 
 /* Records the interval ending now: K logs and the time. */
@@ -447,27 +353,12 @@ static ds_status record(struct ds__lyap *ly, const double *logn, double t) {
 
 ds_status ds__lyap_after(ds_swarm *s) {
     struct ds__lyap *ly = s->lyap;
-    const uint64_t k = s->k - 1; /* the step just taken: t_k -> t_{k+1} */
-    const uint64_t kb = k - k % DS__BLOCK;
-    const int fuse = can_fuse(s);
-#ifdef LYAP_FUSED
-    if (fuse)
-        jacobians_sse2(s, ly);
-    else
-#endif
-        for (size_t q = 0; q < ly->n; q++)
-            jacobians(s, ly, q);
-    if (ly->groups && ly->block_k != kb) /* the groups' long sums, four copies at a time */
-        ds__lyap_multi_blocks(s, ly, (size_t)((kb + 1) % ly->L));
-    for (size_t c = 0; c < ly->K; c++)
-        tangent_step(s, ly, c, k, fuse);
-    if (ly->groups)
-        ds__lyap_multi_slot(ly, (size_t)((k + 1) % ly->L));
-    ly->block_k = kb;
-    double *t = ly->D; /* the corrector's sums become the next predictor's */
-    ly->D = ly->Dp;
-    ly->Dp = t;
-    if ((s->k - ly->k0) % ly->every)
+    ly->pend++;
+    const int due = (s->k - ly->k0) % ly->every == 0;
+    if (ly->pend < ly->lag && !due)
+        return DS_OK;
+    take_pending(s, ly);
+    if (!due)
         return DS_OK;
     double logn[4 * 64], *lg = ly->K <= 4 * 64 ? logn : malloc(ly->K * sizeof *lg);
     if (!lg)
@@ -514,17 +405,35 @@ static ds_status check_start(const ds_swarm *s, const ds_lyapunov_params *lp, ds
     return DS_OK;
 }
 
-static ds_status alloc_copies(struct ds__lyap *ly, size_t npad) {
+static size_t lag_req; /* ds__lyap_set_lag: 0, the default */
+
+void ds__lyap_set_lag(size_t lag) {
+    lag_req = lag;
+}
+
+/* The lag (lyapunov.h): the tests' or DS__LYAP_LAG, halved while the pending Jacobians would
+ * pass DS__LYAP_BUF (at N = 150: 64 steps, 0.6 MB). */
+static size_t lag_for(size_t n) {
+    size_t lag = lag_req ? lag_req : DS__LYAP_LAG;
+    while (!lag_req && lag > 1 && lag * DS__LYAP_JAC * 2 * n * sizeof(double) > DS__LYAP_BUF)
+        lag /= 2;
+    return lag;
+}
+
+static ds_status alloc_copies(struct ds__lyap *ly, size_t npad, int heading) {
     const size_t K = ly->K, n2 = 2 * ly->n;
     ly->hlen = ly->n * 4 * ly->L + 8;
     ly->blen = npad * 2 * DS__BLOCK;
+    ly->lag = lag_for(ly->n);
     ly->hist = calloc(K * ly->hlen, sizeof *ly->hist);
     ly->block = aligned_alloc(64, K * ly->blen * sizeof *ly->block); /* a multiple of 64 bytes */
-    double **arr[] = {&ly->r, &ly->v, &ly->D, &ly->Dp, &ly->r0, &ly->v0, &ly->D0};
+    double **arr[] = {&ly->r, &ly->v, &ly->D, &ly->Dp};
     for (size_t q = 0; q < sizeof arr / sizeof arr[0]; q++)
-        *arr[q] = calloc((q < 4 ? K : 1) * n2, sizeof **arr[q]);
+        *arr[q] = calloc(K * n2, sizeof **arr[q]);
     ly->acc = calloc(n2, sizeof *ly->acc);
-    ly->jac = calloc(DS__LYAP_JAC * n2, sizeof *ly->jac);
+    ly->jc = calloc(2 * n2, sizeof *ly->jc);
+    ly->jac = calloc(ly->lag * DS__LYAP_JAC * n2, sizeof *ly->jac);
+    ly->wbuf = heading ? calloc(ly->lag * n2, sizeof *ly->wbuf) : NULL;
     ly->gram = calloc(2 * K * K + K, sizeof *ly->gram);
     ly->rlog = calloc(K, sizeof *ly->rlog);
     ly->nbk = ly->every < ly->L ? ly->L / (size_t)ly->every + 2 : 0;
@@ -532,12 +441,23 @@ static ds_status alloc_copies(struct ds__lyap *ly, size_t npad) {
     ly->gblk = calloc(ly->nbk ? ly->nbk * K * K : 1, sizeof *ly->gblk);
     ly->rp = calloc(n2, sizeof *ly->rp);
     ly->vp = calloc(n2, sizeof *ly->vp);
-    if (!ly->hist || !ly->block || !ly->r || !ly->v || !ly->D || !ly->Dp || !ly->r0 || !ly->v0 ||
-        !ly->D0 || !ly->acc || !ly->rp || !ly->vp || !ly->jac || !ly->gram || !ly->rlog ||
+    if (!ly->hist || !ly->block || !ly->r || !ly->v || !ly->D || !ly->Dp || !ly->acc || !ly->rp ||
+        !ly->vp || !ly->jc || !ly->jac || (heading && !ly->wbuf) || !ly->gram || !ly->rlog ||
         !ly->gblk)
         return DS_ERR_NOMEM;
     memset(ly->block, 0, K * ly->blen * sizeof *ly->block);
     return DS_OK;
+}
+
+/* The constant fields of the Jacobians (lyapunov.h): each agent's c_self and c_d, twice. */
+static void constant_fields(const ds_swarm *s, struct ds__lyap *ly) {
+    const size_t n2 = 2 * ly->n;
+    for (size_t q = 0; q < ly->n; q++) {
+        const double cs = s->uniform ? s->c_self[0] : s->c_self[q];
+        const double cd = s->uniform ? s->c_d[0] : s->c_d[q];
+        ly->jc[2 * q] = ly->jc[2 * q + 1] = cs;
+        ly->jc[n2 + 2 * q] = ly->jc[n2 + 2 * q + 1] = cd;
+    }
 }
 
 /* Copy c's start: (dr, dv) of agent q from the normals of counters (c, q, 0 or 1) under seed, dr
@@ -590,10 +510,13 @@ ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp, ds_
     ly->every = every < 1.0 ? 1 : (uint64_t)every;
     ly->batches = lp->batches;
     ly->block_k = UINT64_MAX;
-    if ((st = alloc_copies(ly, s->pairs.npad)) != DS_OK) {
+    ly->kfirst = s->k;
+    const int heading = s->dw && s->p.noise_kind == DS_NOISE_HEADING;
+    if ((st = alloc_copies(ly, s->pairs.npad, heading)) != DS_OK) {
         ds__lyap_free(ly);
         return st;
     }
+    constant_fields(s, ly);
     double *scratch = malloc(ly->K * sizeof *scratch);
     if (!scratch) {
         ds__lyap_free(ly);

@@ -17,10 +17,19 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Fields of jac, each 2 n doubles, agent q's (x, y) lanes at 2 q (so a vector of any width loads
- * consecutive agents): J(v_k)'s diagonal (xx, yy) and off-diagonal (xy, xy), the same of J(v~),
- * then (c_self, c_self) and (c_d, c_d). */
-enum { DS__LYAP_JAC = 6 };
+/* Fields of one step's Jacobians in jac, each 2 n doubles, agent q's (x, y) lanes at 2 q (so a
+ * vector of any width loads consecutive agents): J(v_k)'s diagonal (xx, yy) and off-diagonal
+ * (xy, xy), the same of J(v~). The constant fields jc: (c_self, c_self), then (c_d, c_d). */
+enum { DS__LYAP_JAC = 4 };
+
+/* The most steps the copies lag the swarm (ds__lyap_after): their steps wait, with each swarm
+ * step's Jacobians (and heading noise), until this many are pending, a QR is due or something
+ * reads them (ds__lyap_sync); then each copy (each group of four) takes all of them in turn, so
+ * its ring stays in the caches from one of its blocks to the next (docs/benchmarks.md, "The
+ * copies' steps deferred"). The same operations in the same order per copy: the same bits for
+ * any lag (tests/test_lyapunov.c). Fewer where the buffered Jacobians would pass DS__LYAP_BUF. */
+enum { DS__LYAP_LAG = 64 };
+#define DS__LYAP_BUF ((size_t)1 << 20)
 
 struct ds__lyap {
     size_t K, n, L;
@@ -31,10 +40,14 @@ struct ds__lyap {
     size_t batches;
     uint64_t block_k; /* as the swarm's: the block in the copies' block buffers, or UINT64_MAX */
     double *hist, *r, *v, *D, *Dp, *block; /* per copy: hlen, 2n, 2n, 2n, 2n, blen */
-    double *r0, *v0, *D0;                  /* the swarm at t_k before its step */
-    double *jac;                           /* DS__LYAP_JAC fields of 2 n (above) */
-    double *acc, *rp, *vp;                 /* one copy's predictor */
-    double *logs, *tend;                   /* per interval: K logs of the norms, its end time */
+    double *jc;                            /* the constant fields (above), 2 x 2 n */
+    double *jac;                           /* per pending step DS__LYAP_JAC fields of 2 n (above) */
+    double *wbuf; /* per pending step the heading noise's (cos, sin) per agent; NULL without */
+    size_t lag;   /* the most pending steps (DS__LYAP_LAG or fewer) */
+    size_t pend;  /* steps the swarm took that the copies have not: swarm steps kfirst .. */
+    uint64_t kfirst;
+    double *acc, *rp, *vp; /* one copy's predictor */
+    double *logs, *tend;   /* per interval: K logs of the norms, its end time */
     size_t nint, cap;
     double *gram;      /* K x K scratch of the QR */
     double *rlog;      /* K: log of R_cum's diagonal since the copies were last orthonormalised */
@@ -54,19 +67,43 @@ struct ds__lyap {
     double *mring, *mblock, *mscratch;
 };
 
+/* The copies' pending steps taken now (lyapunov.c): before anything reads their state. */
+void ds__lyap_sync(ds_swarm *s);
+/* Tests: the lag of the next ds_swarm_lyapunov_start (0: the default, DS__LYAP_LAG). */
+void ds__lyap_set_lag(size_t lag);
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define DS__LYAP_FAST 1
+/* One copy's arrays for its fused step from t_k (lyapunov_step.c): the step's Jacobians J, the
+ * constant fields C, the sums D at t_k, the long pairs' block column blk (or NULL: Dp holds the
+ * sums at t_{k+1} already), the heading noise W (or NULL); r, v, Dp, hist are updated: the
+ * committed slot head of the ring (head and head + L). */
+typedef struct {
+    const double *J, *C, *D, *blk, *W;
+    double *r, *v, *Dp, *hist;
+    size_t n2, L, head;
+    double dt;
+} ds__lyap_fused;
+/* The fused step of every agent, with the widest of SSE2, AVX2 (isa >= DS__ISA_AVX2) and AVX-512F
+ * (isa DS__ISA_AVX512) that the CPU has; the same bits for every width. */
+void ds__lyap_fused_step(const ds__lyap_fused *f, size_t n, int isa);
+/* Every agent's Jacobians of the swarm's next step (from its state at t_k, before the step) into
+ * J, with SSE2 or (isa DS__ISA_AVX512) AVX-512F: the same bits as lyapunov.c's portable loop. */
+void ds__lyap_jacobians_fast(const ds_swarm *s, const struct ds__lyap *ly, double *J, int isa);
+#endif
+
 /* Tests: whether ds_swarm_lyapunov_start gives copies to the four-copy kernel: 1 (the default)
  * where it serves on AVX-512F (lyapunov_multi.c), 2 where it serves on any path, 0 never. */
 void ds__lyap_allow_multi(int on);
 
 /* lyapunov_multi.c: at the start (after the copies' rings are set), the groups, their rings and
  * buffers (DS_ERR_NOMEM; groups 0 where the kernel does not serve); the group rings again from the
- * copies' (after a QR changed them); the committed slot head of every copy of a group into its
- * group's ring; at a block start (ring slot head0), each group's long sums into its copies'
- * block buffers. */
+ * copies' (after a QR changed them); the committed slot head of group g's four copies into its
+ * ring; at a block start (ring slot head0), group g's long sums into its copies' block buffers. */
 ds_status ds__lyap_multi_start(const ds_swarm *s, struct ds__lyap *ly);
 void ds__lyap_multi_sync(struct ds__lyap *ly);
-void ds__lyap_multi_slot(struct ds__lyap *ly, size_t head);
-void ds__lyap_multi_blocks(ds_swarm *s, struct ds__lyap *ly, size_t head0);
+void ds__lyap_multi_slot(struct ds__lyap *ly, size_t g, size_t head);
+void ds__lyap_multi_block(ds_swarm *s, struct ds__lyap *ly, size_t g, size_t head0);
 
 /* The QR of the K copies in the inner product of the discretised state (the public header's:
  * dr.dr + dv.dv now plus 1/L times dr.dr over the ring's L slots); logn[c] = log of R's diagonal

@@ -73,55 +73,50 @@ static inline void slot_line(const struct ds__lyap *ly, size_t g, size_t q, doub
 
 /* The same with AVX-512F: one 64-byte store per agent and slot (streaming stores, which skip
  * reading the line, measured slower at N = 50, where the group ring stays in the caches). */
-__attribute__((target("avx512f"))) static void slot_avx512(struct ds__lyap *ly, size_t head) {
+__attribute__((target("avx512f"))) static void slot_avx512(struct ds__lyap *ly, size_t g,
+                                                           size_t head) {
     const size_t n = ly->n, L = ly->L, ms = ds__multi_stride(L), n2 = 2 * n;
-    for (size_t g = 0; g < ly->groups; g++) {
-        const double *r = ly->r + NC * g * n2;
-        for (size_t q = 0; q < n; q++) {
-            const __m256d lo =
-                _mm256_set_m128d(_mm_loadu_pd(r + n2 + 2 * q), _mm_loadu_pd(r + 2 * q));
-            const __m256d hi = _mm256_set_m128d(_mm_loadu_pd(r + 3 * n2 + 2 * q),
-                                                _mm_loadu_pd(r + 2 * n2 + 2 * q));
-            const __m512d v = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
-            double *m = ly->mring + (g * n + q) * ms;
-            _mm512_store_pd(m + NL * head, v);
-            _mm512_store_pd(m + NL * (head + L), v);
-        }
+    const double *r = ly->r + NC * g * n2;
+    for (size_t q = 0; q < n; q++) {
+        const __m256d lo = _mm256_set_m128d(_mm_loadu_pd(r + n2 + 2 * q), _mm_loadu_pd(r + 2 * q));
+        const __m256d hi =
+            _mm256_set_m128d(_mm_loadu_pd(r + 3 * n2 + 2 * q), _mm_loadu_pd(r + 2 * n2 + 2 * q));
+        const __m512d v = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+        double *m = ly->mring + (g * n + q) * ms;
+        _mm512_store_pd(m + NL * head, v);
+        _mm512_store_pd(m + NL * (head + L), v);
     }
 }
 #endif
 
-void ds__lyap_multi_slot(struct ds__lyap *ly, size_t head) {
+void ds__lyap_multi_slot(struct ds__lyap *ly, size_t g, size_t head) {
     const size_t n = ly->n, L = ly->L, ms = ds__multi_stride(L);
 #if defined(__x86_64__) && defined(__GNUC__)
     if (ds__cpu_isa_supported(DS__ISA_AVX512)) {
-        slot_avx512(ly, head);
+        slot_avx512(ly, g, head);
         return;
     }
 #endif
-    for (size_t g = 0; g < ly->groups; g++)
-        for (size_t q = 0; q < n; q++) {
-            double *m = ly->mring + (g * n + q) * ms, line[NL];
-            slot_line(ly, g, q, line);
-            memcpy(m + NL * head, line, sizeof line);
-            memcpy(m + NL * (head + L), line, sizeof line);
-        }
+    for (size_t q = 0; q < n; q++) {
+        double *m = ly->mring + (g * n + q) * ms, line[NL];
+        slot_line(ly, g, q, line);
+        memcpy(m + NL * head, line, sizeof line);
+        memcpy(m + NL * (head + L), line, sizeof line);
+    }
 }
 
-void ds__lyap_multi_blocks(ds_swarm *s, struct ds__lyap *ly, size_t head0) {
+void ds__lyap_multi_block(ds_swarm *s, struct ds__lyap *ly, size_t g, size_t head0) {
     const size_t n = ly->n, ms = n * ds__multi_stride(ly->L);
-    for (size_t g = 0; g < ly->groups; g++) {
-        ds__pairs_long_multi(&s->pairs, ly->mring + g * ms, head0, ly->mblock, ly->mscratch,
-                             s->p.threads);
-        for (size_t c = 0; c < NC; c++) { /* lanes 2 c, 2 c + 1 into copy 4 g + c's block */
-            double *blk = ly->block + (NC * g + c) * ly->blen;
-            for (size_t i = 0; i < n; i++)
-                for (size_t t = 0; t < DS__BLOCK; t++) {
-                    const double *src = ly->mblock + i * DS__MULTI_BLEN + NL * t + 2 * c;
-                    blk[BW * i + 2 * t] = src[0];
-                    blk[BW * i + 2 * t + 1] = src[1];
-                }
-        }
+    ds__pairs_long_multi(&s->pairs, ly->mring + g * ms, head0, ly->mblock, ly->mscratch,
+                         s->p.threads);
+    for (size_t c = 0; c < NC; c++) { /* lanes 2 c, 2 c + 1 into copy 4 g + c's block */
+        double *blk = ly->block + (NC * g + c) * ly->blen;
+        for (size_t i = 0; i < n; i++)
+            for (size_t t = 0; t < DS__BLOCK; t++) {
+                const double *src = ly->mblock + i * DS__MULTI_BLEN + NL * t + 2 * c;
+                blk[BW * i + 2 * t] = src[0];
+                blk[BW * i + 2 * t + 1] = src[1];
+            }
     }
 }
 

@@ -296,8 +296,6 @@ ds_status ds_swarm_step(ds_swarm *s) {
         return DS_ERR_STATE;
     const size_t L = s->pairs.L;
     const uint64_t kb = s->k - s->k % DS__BLOCK;
-    if (s->lyap) /* the state at t_k for the tangent copies (lyapunov.c) */
-        ds__lyap_before(s);
     ds_status st = block_start(s, kb);
     if (st != DS_OK)
         return st;
@@ -312,6 +310,8 @@ ds_status ds_swarm_step(ds_swarm *s) {
                                                          : NOISE_VEL;
     if (s->dw)
         ds__noise_fill(s, s->k, s->dw);
+    if (s->lyap) /* the step's Jacobians for the tangent copies, from t_k (lyapunov.c) */
+        ds__lyap_before(s);
     const int paper = s->uniform && !F && !s->dw && s->p.alpha == 1.0 && s->p.beta == 1.0;
     int finite;
     if (can_fuse(s)) {

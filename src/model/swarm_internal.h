@@ -167,9 +167,11 @@ int ds__swarm_force_step(int path);
 
 /* ---------------------------------------------------------------- tangents (lyapunov.c) */
 
-/* Around a step of a swarm with tangent copies (step.c): before, the state at t_k saved; after
- * the swarm's step (finite), the copies' step and, every QR interval, their re-orthonormalisation
- * (DS_ERR_NOMEM when its record cannot grow). */
+/* Around a step of a swarm with tangent copies (step.c): before (once the step's noise is drawn),
+ * the step's Jacobians from the state at t_k; after the swarm's step (finite), the step counted as
+ * pending for the copies, which take their pending steps when DS__LYAP_LAG are pending or a QR is
+ * due, and then, every QR interval, their re-orthonormalisation (DS_ERR_NOMEM when its record
+ * cannot grow). */
 void ds__lyap_before(ds_swarm *s);
 ds_status ds__lyap_after(ds_swarm *s);
 void ds__lyap_free(struct ds__lyap *ly);
