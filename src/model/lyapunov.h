@@ -29,7 +29,7 @@ enum { DS__LYAP_JAC = 4 };
  * copies' steps deferred"). The same operations in the same order per copy: the same bits for
  * any lag (tests/test_lyapunov.c). Fewer where the buffered Jacobians would pass DS__LYAP_BUF. */
 enum { DS__LYAP_LAG = 64 };
-#define DS__LYAP_BUF ((size_t)1 << 20)
+#define DS__LYAP_BUF ((size_t)4 << 20)
 
 struct ds__lyap {
     size_t K, n, L;
