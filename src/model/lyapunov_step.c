@@ -18,12 +18,20 @@
 #include <immintrin.h>
 
 #define AVX2 __attribute__((target("avx2")))
-enum { PF = 4 };
 #define AVX512 __attribute__((target("avx512f")))
+#define INLINE static inline __attribute__((always_inline))
 
-static inline __m128d swap2(__m128d a) {
-    return _mm_shuffle_pd(a, a, 1);
-}
+/* The three widths: the intrinsics' prefix, the swap of each agent's (x, y) and the broadcast of
+ * its x lane. */
+#define P128(op) _mm_##op
+#define P256(op) _mm256_##op
+#define P512(op) _mm512_##op
+#define SWAP128(a) _mm_shuffle_pd(a, a, 1)
+#define SWAP256(a) _mm256_permute_pd(a, 5)
+#define SWAP512(a) _mm512_permute_pd(a, 0x55)
+#define DUPX128(a) _mm_unpacklo_pd(a, a)
+#define DUPX256(a) _mm256_movedup_pd(a)
+#define DUPX512(a) _mm512_movedup_pd(a)
 
 /* ------------------------------------------------------------------ the Jacobians */
 
@@ -36,58 +44,35 @@ typedef struct {
     double al, be, dt;
 } jac_arg;
 
-/* Agent q with SSE2: |u|^2 as (u u) + swap(u u) (the same sum in both lanes), 2 beta x x and
- * 2 beta y y as (2 beta u) u, the off-diagonal -2 beta x y from the x lane of (-2 beta u)
- * swap(u), broadcast; then u becomes the swarm's predicted velocity (step.c's predictor). */
-static inline void jac_sse2(const jac_arg *a, size_t q) {
-    const size_t n2 = a->n2, e = 2 * q;
-    const __m128d al = _mm_set1_pd(a->al), be = _mm_set1_pd(a->be);
-    const __m128d tb = _mm_set1_pd(2.0 * a->be), ntb = _mm_set1_pd(-2.0 * a->be);
-    const __m128d cs = _mm_loadu_pd(a->C + e), cd = _mm_loadu_pd(a->C + n2 + e);
-    __m128d u = _mm_loadu_pd(a->v + e);
-    for (int h = 0; h < 2; h++) {
-        const __m128d uu = _mm_mul_pd(u, u);
-        const __m128d prop = _mm_sub_pd(al, _mm_mul_pd(be, _mm_add_pd(uu, swap2(uu))));
-        const __m128d off = _mm_mul_pd(_mm_mul_pd(ntb, u), swap2(u));
-        _mm_storeu_pd(a->J + 2 * h * n2 + e, _mm_sub_pd(prop, _mm_mul_pd(_mm_mul_pd(tb, u), u)));
-        _mm_storeu_pd(a->J + (2 * h + 1) * n2 + e, _mm_unpacklo_pd(off, off));
-        if (h == 0) {
-            const __m128d acc =
-                _mm_add_pd(_mm_sub_pd(_mm_mul_pd(prop, u), _mm_mul_pd(cs, _mm_loadu_pd(a->r + e))),
-                           _mm_mul_pd(cd, _mm_loadu_pd(a->D + e)));
-            u = _mm_add_pd(u, _mm_mul_pd(_mm_set1_pd(a->dt), acc));
-            if (a->W)
-                u = _mm_add_pd(u, _mm_loadu_pd(a->W + e));
-        }
+/* The agents of one register from q on (VT, P, SWAP, DUPX: the width's): |u|^2 as (u u) +
+ * swap(u u) (the same sum in both lanes), 2 beta x x and 2 beta y y as (2 beta u) u, the
+ * off-diagonal -2 beta x y from the x lane of (-2 beta u) swap(u), broadcast; then u becomes the
+ * swarm's predicted velocity (step.c's predictor). */
+#define JAC_BODY(VT, P, SWAP, DUPX)                                                                \
+    const size_t n2 = a->n2, e = 2 * q;                                                            \
+    const VT al = P(set1_pd)(a->al), be = P(set1_pd)(a->be);                                       \
+    const VT tb = P(set1_pd)(2.0 * a->be), ntb = P(set1_pd)(-2.0 * a->be);                         \
+    const VT cs = P(loadu_pd)(a->C + e), cd = P(loadu_pd)(a->C + n2 + e);                          \
+    VT u = P(loadu_pd)(a->v + e);                                                                  \
+    for (int h = 0; h < 2; h++) {                                                                  \
+        const VT uu = P(mul_pd)(u, u);                                                             \
+        const VT prop = P(sub_pd)(al, P(mul_pd)(be, P(add_pd)(uu, SWAP(uu))));                     \
+        const VT off = P(mul_pd)(P(mul_pd)(ntb, u), SWAP(u));                                      \
+        P(storeu_pd)(a->J + 2 * h * n2 + e, P(sub_pd)(prop, P(mul_pd)(P(mul_pd)(tb, u), u)));      \
+        P(storeu_pd)(a->J + (2 * h + 1) * n2 + e, DUPX(off));                                      \
+        if (h == 0) {                                                                              \
+            const VT acc =                                                                         \
+                P(add_pd)(P(sub_pd)(P(mul_pd)(prop, u), P(mul_pd)(cs, P(loadu_pd)(a->r + e))),     \
+                          P(mul_pd)(cd, P(loadu_pd)(a->D + e)));                                   \
+            u = P(add_pd)(u, P(mul_pd)(P(set1_pd)(a->dt), acc));                                   \
+            if (a->W)                                                                              \
+                u = P(add_pd)(u, P(loadu_pd)(a->W + e));                                           \
+        }                                                                                          \
     }
-}
 
-/* Agents q .. q + 3 with AVX-512F, jac_sse2's operations lane by lane (swap: permute 0x55;
- * the broadcast of the x lane: movedup). */
-AVX512 static inline __attribute__((always_inline)) void jac_avx512(const jac_arg *a, size_t q) {
-    const size_t n2 = a->n2, e = 2 * q;
-    const __m512d al = _mm512_set1_pd(a->al), be = _mm512_set1_pd(a->be);
-    const __m512d tb = _mm512_set1_pd(2.0 * a->be), ntb = _mm512_set1_pd(-2.0 * a->be);
-    const __m512d cs = _mm512_loadu_pd(a->C + e), cd = _mm512_loadu_pd(a->C + n2 + e);
-    __m512d u = _mm512_loadu_pd(a->v + e);
-    for (int h = 0; h < 2; h++) {
-        const __m512d uu = _mm512_mul_pd(u, u);
-        const __m512d prop =
-            _mm512_sub_pd(al, _mm512_mul_pd(be, _mm512_add_pd(uu, _mm512_permute_pd(uu, 0x55))));
-        const __m512d off = _mm512_mul_pd(_mm512_mul_pd(ntb, u), _mm512_permute_pd(u, 0x55));
-        _mm512_storeu_pd(a->J + 2 * h * n2 + e,
-                         _mm512_sub_pd(prop, _mm512_mul_pd(_mm512_mul_pd(tb, u), u)));
-        _mm512_storeu_pd(a->J + (2 * h + 1) * n2 + e, _mm512_movedup_pd(off));
-        if (h == 0) {
-            const __m512d acc = _mm512_add_pd(
-                _mm512_sub_pd(_mm512_mul_pd(prop, u), _mm512_mul_pd(cs, _mm512_loadu_pd(a->r + e))),
-                _mm512_mul_pd(cd, _mm512_loadu_pd(a->D + e)));
-            u = _mm512_add_pd(u, _mm512_mul_pd(_mm512_set1_pd(a->dt), acc));
-            if (a->W)
-                u = _mm512_add_pd(u, _mm512_loadu_pd(a->W + e));
-        }
-    }
-}
+INLINE void jac_sse2(const jac_arg *a, size_t q){JAC_BODY(__m128d, P128, SWAP128, DUPX128)}
+
+AVX512 INLINE void jac_avx512(const jac_arg *a, size_t q){JAC_BODY(__m512d, P512, SWAP512, DUPX512)}
 
 /* The arguments copied to a local, which no store through their pointers can alias (as heun.c's
  * run_avx512: else every iteration reloads them). */
@@ -119,158 +104,99 @@ void ds__lyap_jacobians_fast(const ds_swarm *s, const struct ds__lyap *ly, doubl
 
 /* ------------------------------------------------------------------ the copy's step */
 
-/* Agent q with SSE2 (its (x, y) in one register). */
-static inline void agent_sse2(const ds__lyap_fused *f, size_t q) {
-    const size_t n2 = f->n2, e = 2 * q;
-    const double *j = f->J + e;
-    const __m128d dt = _mm_set1_pd(f->dt), hdt = _mm_set1_pd(0.5 * f->dt);
-    const __m128d rq = _mm_loadu_pd(f->r + e), vq = _mm_loadu_pd(f->v + e);
-    const __m128d cs = _mm_loadu_pd(f->C + e), cd = _mm_loadu_pd(f->C + n2 + e);
-    __m128d dn;
-    if (f->blk) {
-        dn = _mm_loadu_pd(f->blk + 2 * DS__BLOCK * q);
-        _mm_storeu_pd(f->Dp + e, dn);
-    } else {
-        dn = _mm_loadu_pd(f->Dp + e);
-    }
-    const __m128d a = _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j), vq),
-                                                       _mm_mul_pd(_mm_loadu_pd(j + n2), swap2(vq))),
-                                            _mm_mul_pd(cs, rq)),
-                                 _mm_mul_pd(cd, _mm_loadu_pd(f->D + e)));
-    const __m128d p = _mm_add_pd(rq, _mm_mul_pd(dt, vq));
-    const __m128d pv = _mm_add_pd(vq, _mm_mul_pd(dt, a));
-    const __m128d b =
-        _mm_add_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(j + 2 * n2), pv),
-                                         _mm_mul_pd(_mm_loadu_pd(j + 3 * n2), swap2(pv))),
-                              _mm_mul_pd(cs, p)),
-                   _mm_mul_pd(cd, dn));
-    const __m128d nr = _mm_add_pd(rq, _mm_mul_pd(hdt, _mm_add_pd(vq, pv)));
-    __m128d nv = _mm_add_pd(vq, _mm_mul_pd(hdt, _mm_add_pd(a, b)));
-    if (f->W) /* the same rotation as the swarm's velocity */
-        nv = _mm_add_pd(
-            _mm_mul_pd(_mm_set1_pd(f->W[e]), nv),
-            _mm_mul_pd(_mm_set1_pd(f->W[e + 1]), _mm_xor_pd(swap2(nv), _mm_set_pd(0.0, -0.0))));
-    _mm_storeu_pd(f->r + e, nr);
-    _mm_storeu_pd(f->v + e, nv);
+/* Per width: the block column of the register's agents (each agent's row 2 B doubles apart), the
+ * heading noise's rotation of nv by w = (cos, sin) per agent (c x + s (-y), c y + s x), and the
+ * committed positions into each agent's ring slots head and head + L. */
+INLINE __m128d blk_sse2(const double *bk) {
+    return _mm_loadu_pd(bk);
+}
+
+INLINE __m128d rot_sse2(__m128d w, __m128d nv) {
+    return _mm_add_pd(
+        _mm_mul_pd(DUPX128(w), nv),
+        _mm_mul_pd(_mm_unpackhi_pd(w, w), _mm_xor_pd(SWAP128(nv), _mm_set_pd(0.0, -0.0))));
+}
+
+INLINE void ring_sse2(const ds__lyap_fused *f, size_t q, __m128d nr) {
     double *h = f->hist + q * 4 * f->L;
     _mm_storeu_pd(h + 2 * f->head, nr);
     _mm_storeu_pd(h + 2 * (f->head + f->L), nr);
 }
 
-/* agent_sse2 on agents q, q + 1 at once with AVX2 (lanes as two SSE2 registers side by side: the
- * swap is within each 128-bit half, so each lane sees agent_sse2's operations). */
-AVX2 static inline __attribute__((always_inline)) void agents_avx2(const ds__lyap_fused *f,
-                                                                   size_t q) {
-    const size_t n2 = f->n2, e = 2 * q;
-    const double *j = f->J + e;
-    const __m256d dt = _mm256_set1_pd(f->dt), hdt = _mm256_set1_pd(0.5 * f->dt);
-    const __m256d rq = _mm256_loadu_pd(f->r + e), vq = _mm256_loadu_pd(f->v + e);
-    const __m256d cs = _mm256_loadu_pd(f->C + e), cd = _mm256_loadu_pd(f->C + n2 + e);
-    __m256d dn;
-    if (f->blk) {
-        const double *bk = f->blk + 2 * DS__BLOCK * q;
-        dn = _mm256_set_m128d(_mm_loadu_pd(bk + 2 * DS__BLOCK), _mm_loadu_pd(bk));
-        _mm256_storeu_pd(f->Dp + e, dn);
-    } else {
-        dn = _mm256_loadu_pd(f->Dp + e);
-    }
-    const __m256d a =
-        _mm256_add_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_loadu_pd(j), vq),
-                                                  _mm256_mul_pd(_mm256_loadu_pd(j + n2),
-                                                                _mm256_permute_pd(vq, 5))),
-                                    _mm256_mul_pd(cs, rq)),
-                      _mm256_mul_pd(cd, _mm256_loadu_pd(f->D + e)));
-    const __m256d p = _mm256_add_pd(rq, _mm256_mul_pd(dt, vq));
-    const __m256d pv = _mm256_add_pd(vq, _mm256_mul_pd(dt, a));
-    const __m256d b =
-        _mm256_add_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_loadu_pd(j + 2 * n2), pv),
-                                                  _mm256_mul_pd(_mm256_loadu_pd(j + 3 * n2),
-                                                                _mm256_permute_pd(pv, 5))),
-                                    _mm256_mul_pd(cs, p)),
-                      _mm256_mul_pd(cd, dn));
-    const __m256d nr = _mm256_add_pd(rq, _mm256_mul_pd(hdt, _mm256_add_pd(vq, pv)));
-    __m256d nv = _mm256_add_pd(vq, _mm256_mul_pd(hdt, _mm256_add_pd(a, b)));
-    if (f->W) {
-        const __m256d w = _mm256_loadu_pd(f->W + e);
-        const __m256d xs = _mm256_set_pd(0.0, -0.0, 0.0, -0.0);
-        nv = _mm256_add_pd(
-            _mm256_mul_pd(_mm256_movedup_pd(w), nv),
-            _mm256_mul_pd(_mm256_permute_pd(w, 15), _mm256_xor_pd(_mm256_permute_pd(nv, 5), xs)));
-    }
-    _mm256_storeu_pd(f->r + e, nr);
-    _mm256_storeu_pd(f->v + e, nv);
-    const size_t L = f->L, hd = f->head;
-    double *h = f->hist + q * 4 * L;
-    const __m128d lo = _mm256_castpd256_pd128(nr), hi = _mm256_extractf128_pd(nr, 1);
-    _mm_storeu_pd(h + 2 * hd, lo);
-    _mm_storeu_pd(h + 2 * (hd + L), lo);
-    _mm_storeu_pd(h + 4 * L + 2 * hd, hi);
-    _mm_storeu_pd(h + 4 * L + 2 * (hd + L), hi);
+AVX2 INLINE __m256d blk_avx2(const double *bk) {
+    return _mm256_set_m128d(_mm_loadu_pd(bk + 2 * DS__BLOCK), _mm_loadu_pd(bk));
 }
 
-/* Agent q + i's committed position (lane pair i of nr) into its ring's slot head and head + L. */
-AVX512 static inline __attribute__((always_inline)) void ring_avx512(const ds__lyap_fused *f,
-                                                                     size_t q, __m512d nr) {
-    const size_t L = f->L, hd = f->head;
-    const __m256d lo = _mm512_castpd512_pd256(nr), hi = _mm512_extractf64x4_pd(nr, 1);
-    const __m128d x[4] = {_mm256_castpd256_pd128(lo), _mm256_extractf128_pd(lo, 1),
-                          _mm256_castpd256_pd128(hi), _mm256_extractf128_pd(hi, 1)};
-    for (size_t i = 0; i < 4; i++) {
-        double *h = f->hist + (q + i) * 4 * L;
-        _mm_storeu_pd(h + 2 * hd, x[i]);
-        _mm_storeu_pd(h + 2 * (hd + L), x[i]);
-    }
+AVX2 INLINE __m256d rot_avx2(__m256d w, __m256d nv) {
+    const __m256d xs = _mm256_set_pd(0.0, -0.0, 0.0, -0.0);
+    return _mm256_add_pd(_mm256_mul_pd(DUPX256(w), nv),
+                         _mm256_mul_pd(_mm256_permute_pd(w, 15), _mm256_xor_pd(SWAP256(nv), xs)));
 }
 
-/* agent_sse2 on agents q .. q + 3 with AVX-512F (the swap is within each 128-bit quarter:
- * permute 0x55; the rotation's lanes: movedup and permute 0xff of (cos, sin)). */
-AVX512 static inline __attribute__((always_inline)) void agents_avx512(const ds__lyap_fused *f,
-                                                                       size_t q) {
-    const size_t n2 = f->n2, e = 2 * q;
-    const double *j = f->J + e;
-    const __m512d dt = _mm512_set1_pd(f->dt), hdt = _mm512_set1_pd(0.5 * f->dt);
-    const __m512d rq = _mm512_loadu_pd(f->r + e), vq = _mm512_loadu_pd(f->v + e);
-    const __m512d cs = _mm512_loadu_pd(f->C + e), cd = _mm512_loadu_pd(f->C + n2 + e);
-    __m512d dn;
-    if (f->blk) {
-        const double *bk = f->blk + 2 * DS__BLOCK * q;
-        const __m256d lo = _mm256_set_m128d(_mm_loadu_pd(bk + 2 * DS__BLOCK), _mm_loadu_pd(bk));
-        const __m256d hi =
-            _mm256_set_m128d(_mm_loadu_pd(bk + 6 * DS__BLOCK), _mm_loadu_pd(bk + 4 * DS__BLOCK));
-        dn = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
-        _mm512_storeu_pd(f->Dp + e, dn);
-    } else {
-        dn = _mm512_loadu_pd(f->Dp + e);
-    }
-    const __m512d a =
-        _mm512_add_pd(_mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_loadu_pd(j), vq),
-                                                  _mm512_mul_pd(_mm512_loadu_pd(j + n2),
-                                                                _mm512_permute_pd(vq, 0x55))),
-                                    _mm512_mul_pd(cs, rq)),
-                      _mm512_mul_pd(cd, _mm512_loadu_pd(f->D + e)));
-    const __m512d p = _mm512_add_pd(rq, _mm512_mul_pd(dt, vq));
-    const __m512d pv = _mm512_add_pd(vq, _mm512_mul_pd(dt, a));
-    const __m512d b =
-        _mm512_add_pd(_mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_loadu_pd(j + 2 * n2), pv),
-                                                  _mm512_mul_pd(_mm512_loadu_pd(j + 3 * n2),
-                                                                _mm512_permute_pd(pv, 0x55))),
-                                    _mm512_mul_pd(cs, p)),
-                      _mm512_mul_pd(cd, dn));
-    const __m512d nr = _mm512_add_pd(rq, _mm512_mul_pd(hdt, _mm512_add_pd(vq, pv)));
-    __m512d nv = _mm512_add_pd(vq, _mm512_mul_pd(hdt, _mm512_add_pd(a, b)));
-    if (f->W) {
-        const __m512d w = _mm512_loadu_pd(f->W + e);
-        const __m512i xs =
-            _mm512_castpd_si512(_mm512_set_pd(0.0, -0.0, 0.0, -0.0, 0.0, -0.0, 0.0, -0.0));
-        const __m512d sw = _mm512_castsi512_pd(
-            _mm512_xor_si512(_mm512_castpd_si512(_mm512_permute_pd(nv, 0x55)), xs));
-        nv = _mm512_add_pd(_mm512_mul_pd(_mm512_movedup_pd(w), nv),
-                           _mm512_mul_pd(_mm512_permute_pd(w, 0xff), sw));
-    }
-    _mm512_storeu_pd(f->r + e, nr);
-    _mm512_storeu_pd(f->v + e, nv);
-    ring_avx512(f, q, nr);
+AVX2 INLINE void ring_avx2(const ds__lyap_fused *f, size_t q, __m256d nr) {
+    ring_sse2(f, q, _mm256_castpd256_pd128(nr));
+    ring_sse2(f, q + 1, _mm256_extractf128_pd(nr, 1));
 }
+
+AVX512 INLINE __m512d blk_avx512(const double *bk) {
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(blk_avx2(bk)), blk_avx2(bk + 4 * DS__BLOCK),
+                              1);
+}
+
+AVX512 INLINE __m512d rot_avx512(__m512d w, __m512d nv) {
+    const __m512i xs =
+        _mm512_castpd_si512(_mm512_set_pd(0.0, -0.0, 0.0, -0.0, 0.0, -0.0, 0.0, -0.0));
+    const __m512d sw = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(SWAP512(nv)), xs));
+    return _mm512_add_pd(_mm512_mul_pd(DUPX512(w), nv),
+                         _mm512_mul_pd(_mm512_permute_pd(w, 0xff), sw));
+}
+
+AVX512 INLINE void ring_avx512(const ds__lyap_fused *f, size_t q, __m512d nr) {
+    ring_avx2(f, q, _mm512_castpd512_pd256(nr));
+    ring_avx2(f, q + 2, _mm512_extractf64x4_pd(nr, 1));
+}
+
+/* The agents of one register from q on (the width's VT, P, SWAP and its blk_, rot_ and ring_
+ * functions as BLK, ROT, RING): predictor and corrector in lyapunov.c's order, lane by lane. */
+#define STEP_BODY(VT, P, SWAP, BLK, ROT, RING)                                                     \
+    const size_t n2 = f->n2, e = 2 * q;                                                            \
+    const double *j = f->J + e;                                                                    \
+    const VT dt = P(set1_pd)(f->dt), hdt = P(set1_pd)(0.5 * f->dt);                                \
+    const VT rq = P(loadu_pd)(f->r + e), vq = P(loadu_pd)(f->v + e);                               \
+    const VT cs = P(loadu_pd)(f->C + e), cd = P(loadu_pd)(f->C + n2 + e);                          \
+    VT dn;                                                                                         \
+    if (f->blk) {                                                                                  \
+        dn = BLK(f->blk + 2 * DS__BLOCK * q);                                                      \
+        P(storeu_pd)(f->Dp + e, dn);                                                               \
+    } else {                                                                                       \
+        dn = P(loadu_pd)(f->Dp + e);                                                               \
+    }                                                                                              \
+    const VT a = P(add_pd)(P(sub_pd)(P(add_pd)(P(mul_pd)(P(loadu_pd)(j), vq),                      \
+                                               P(mul_pd)(P(loadu_pd)(j + n2), SWAP(vq))),          \
+                                     P(mul_pd)(cs, rq)),                                           \
+                           P(mul_pd)(cd, P(loadu_pd)(f->D + e)));                                  \
+    const VT p = P(add_pd)(rq, P(mul_pd)(dt, vq));                                                 \
+    const VT pv = P(add_pd)(vq, P(mul_pd)(dt, a));                                                 \
+    const VT b = P(add_pd)(P(sub_pd)(P(add_pd)(P(mul_pd)(P(loadu_pd)(j + 2 * n2), pv),             \
+                                               P(mul_pd)(P(loadu_pd)(j + 3 * n2), SWAP(pv))),      \
+                                     P(mul_pd)(cs, p)),                                            \
+                           P(mul_pd)(cd, dn));                                                     \
+    const VT nr = P(add_pd)(rq, P(mul_pd)(hdt, P(add_pd)(vq, pv)));                                \
+    VT nv = P(add_pd)(vq, P(mul_pd)(hdt, P(add_pd)(a, b)));                                        \
+    if (f->W) /* the same rotation as the swarm's velocity */                                      \
+        nv = ROT(P(loadu_pd)(f->W + e), nv);                                                       \
+    P(storeu_pd)(f->r + e, nr);                                                                    \
+    P(storeu_pd)(f->v + e, nv);                                                                    \
+    RING(f, q, nr);
+
+INLINE void agent_sse2(const ds__lyap_fused *f,
+                       size_t q){STEP_BODY(__m128d, P128, SWAP128, blk_sse2, rot_sse2, ring_sse2)}
+
+AVX2 INLINE void agents_avx2(const ds__lyap_fused *f, size_t q){
+    STEP_BODY(__m256d, P256, SWAP256, blk_avx2, rot_avx2, ring_avx2)}
+
+AVX512 INLINE void agents_avx512(const ds__lyap_fused *f, size_t q){
+    STEP_BODY(__m512d, P512, SWAP512, blk_avx512, rot_avx512, ring_avx512)}
 
 /* The arguments copied to a local, as jac_all_avx512. */
 AVX2 static void all_avx2(const ds__lyap_fused *fp, size_t q0, size_t n) {
@@ -281,12 +207,8 @@ AVX2 static void all_avx2(const ds__lyap_fused *fp, size_t q0, size_t n) {
 
 AVX512 static void all_avx512(const ds__lyap_fused *fp, size_t n) {
     const ds__lyap_fused f = *fp;
-    for (size_t q = 0; q + 4 <= n; q += 4) {
-        if (q + 4 * PF < n) /* the Jacobians of PF groups ahead, from L3 at the lag's end */
-            for (size_t h = 0; h < DS__LYAP_JAC; h++)
-                _mm_prefetch((const char *)(f.J + h * f.n2 + 2 * (q + 4 * PF)), _MM_HINT_T0);
+    for (size_t q = 0; q + 4 <= n; q += 4)
         agents_avx512(&f, q);
-    }
 }
 
 void ds__lyap_fused_step(const ds__lyap_fused *f, size_t n, int isa) {
