@@ -9,10 +9,12 @@
  * any QR (the copies' steps alone) and the floor 1 + K x (the copy's long-pair kernel alone per
  * step / the plain step); last, the long-pair kernel alone on the swarm's ring, on a copy's, and
  * the four-copy kernel (pairs_multi.c) on the group ring of copies 0 - 3: ns per pair-step and
- * copy, and its ratio to the single-copy kernel. Each figure is the best of 3 rounds, the cases
- * timed in turn in each round (a drifting machine then shifts them alike), each over whole blocks
- * of 16 steps for at least 0.3 s after 64 steps of warm-up. A benchmark, not a test: it asserts
- * nothing. Usage: bench_lyapunov [N ...]   (default 50 150 1000).
+ * copy, and its ratio to the single-copy kernel. The runs are timed as paired bursts (ratios,
+ * below): every case's swarm alive at once, 64 steps of warm-up, then 7 rounds in which each
+ * case takes a burst (a multiple of 400 steps, about 10 ms of the plain run or more); a ratio is
+ * the median over the rounds of the case's burst against the plain run's burst of the same
+ * round, so the machine's drift over seconds (5 - 10% on this VM) cancels. A benchmark, not a test:
+ * it asserts nothing. Usage: bench_lyapunov [N ...]   (default 50 150 1000).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -24,37 +26,28 @@
 #include <math.h>
 #include <stdio.h>
 
-/* Seconds per step with k tangent copies (0: none), the four-copy kernel allowed or not
- * (ds__lyap_allow_multi); -1 if the run cannot start. */
-static double per_step(size_t n, size_t k, double interval, int multi) {
+/* A swarm with k tangent copies (0: none), the four-copy kernel allowed or not
+ * (ds__lyap_allow_multi), after 64 steps of warm-up; NULL if it cannot start. */
+static ds_swarm *make_case(size_t n, size_t k, double interval, int multi) {
     ds__lyap_allow_multi(multi);
     ds_params p = ds_params_default();
     p.n = n;
     p.delay.sigma = 0.5;
     p.initial_velocity = DS_VELOCITY_UNIT;
     ds_swarm *s = NULL;
-    if (ds_swarm_create(&p, &s) != DS_OK)
-        return -1.0;
     ds_lyapunov_params lp;
     ds_lyapunov_params_default(&lp);
     lp.k = k;
     lp.interval = interval;
-    if (k && ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0) != DS_OK) {
+    if (ds_swarm_create(&p, &s) != DS_OK ||
+        (k && ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0) != DS_OK)) {
         ds_swarm_free(s);
-        return -1.0;
+        s = NULL;
     }
     ds__lyap_allow_multi(1);
-    bench_time_steps(s, 64, bench_cpu_now);
-    size_t steps = 0;
-    const double t0 = bench_cpu_now();
-    double el = 0.0;
-    while (el < 0.3) {
-        bench_time_steps(s, DS__BLOCK, bench_cpu_now);
-        steps += DS__BLOCK;
-        el = bench_cpu_now() - t0;
-    }
-    ds_swarm_free(s);
-    return el / (double)steps;
+    if (s)
+        bench_time_steps(s, 64, bench_cpu_now);
+    return s;
 }
 
 /* The long-pair kernel alone (50 blocks, best of 5) after 320 steps with 4 copies: ds__pairs_long
@@ -103,31 +96,59 @@ static void kernel_alone(size_t n, double out[3]) {
     ds_swarm_free(s);
 }
 
-static void bench(size_t n) {
+/* Every case alive at once, timed in turn in bursts of `burst` steps, ROUNDS rounds: each case's
+ * ratio is the median over the rounds of its burst against the plain run's burst of the same
+ * round, so a machine drifting over seconds moves both alike. A burst is a multiple of 400 steps
+ * (from the warm-up's end: 25 blocks, 4 QR intervals, 8 catch-ups of the copies' pending steps,
+ * the same work in every burst) and lasts about 10 ms of the plain run or more, so its first
+ * block, whose data the other cases evicted, weighs little. Timing every block instead (as this
+ * benchmark did before) adds two clock calls per 16 steps, 1.2 us each on this VM (a CPU-time
+ * clock is a system call): 0.15 us a step, a quarter of the plain run at N = 50. */
+enum { NCASE = 11, ROUNDS = 7, PERIOD = 400 };
+
+static void ratios(size_t n, double *best, double *ratio) {
     /* K, QR (1) or not, the four-copy kernel where it serves by default (1), nowhere (0) or
      * wherever it can (2); case 0 the plain run. */
-    enum { NCASE = 11 };
     static const size_t ks[NCASE] = {0, 1, 4, 8, 4, 8, 1, 4, 8, 4, 8};
     static const int qr[NCASE] = {1, 1, 1, 1, 1, 1, 0, 0, 0, 1, 1};
     static const int multi[NCASE] = {1, 1, 1, 1, 0, 0, 1, 1, 1, 2, 2};
-    double best[NCASE];
+    ds_swarm *sw[NCASE];
+    for (int c = 0; c < NCASE; c++) /* no QR: its interval beyond the run */
+        sw[c] = make_case(n, ks[c], qr[c] ? 1.0 : 1e9, multi[c]);
+    const double t1 = sw[0] ? bench_time_steps(sw[0], PERIOD, bench_cpu_now) : 1.0;
+    const size_t burst = PERIOD * (size_t)ceil(0.01 / t1 / PERIOD);
+    double r[NCASE][ROUNDS], t[NCASE][ROUNDS];
+    for (int round = 0; round < ROUNDS; round++)
+        for (int c = 0; c < NCASE; c++)
+            t[c][round] = sw[c] ? bench_time_steps(sw[c], burst, bench_cpu_now) : NAN;
     for (int c = 0; c < NCASE; c++)
-        best[c] = INFINITY;
-    for (int round = 0; round < 3; round++)
-        for (int c = 0; c < NCASE; c++) /* no QR: its interval beyond the run */
-            best[c] = fmin(best[c], per_step(n, ks[c], qr[c] ? 1.0 : 1e9, multi[c]));
+        for (int round = 0; round < ROUNDS; round++)
+            r[c][round] = t[c][round] / t[0][round];
+    for (int c = 0; c < NCASE; c++) {
+        qsort(r[c], ROUNDS, sizeof r[c][0], bench_cmp_double);
+        qsort(t[c], ROUNDS, sizeof t[c][0], bench_cmp_double);
+        ratio[c] = r[c][ROUNDS / 2];
+        best[c] = t[c][0];
+        ds_swarm_free(sw[c]);
+    }
+}
+
+static void bench(size_t n) {
+    static const size_t ks[4] = {0, 1, 4, 8};
+    double best[NCASE], ratio[NCASE];
+    ratios(n, best, ratio);
     double kern[3];
     kernel_alone(n, kern);
     /* The floor: the plain run plus K times the copy's long-pair kernel alone (per step: a block's
      * over B), the single-copy kernel's; each copy applies the stencils to its own ring. */
     const double share = kern[1] / (double)DS__BLOCK / best[0];
     for (int c = 1; c < 4; c++) {
-        const double single = (c > 1 ? best[c + 2] : best[c]) / best[0];
-        const double forced = (c > 1 ? best[c + 7] : best[c]) / best[0];
+        const double single = c > 1 ? ratio[c + 2] : ratio[c];
+        const double forced = c > 1 ? ratio[c + 7] : ratio[c];
         printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f  %8.2f  %8.2f  %6.2f\n", n,
-               ks[c], best[0] * 1e6, best[c] * 1e6, best[c] / best[0], (double)(ks[c] + 1),
-               best[c] / best[0] <= (double)(ks[c] + 1) ? "within" : "ABOVE ", single, forced,
-               best[c + 5] / best[0], 1.0 + (double)ks[c] * share);
+               ks[c], best[0] * 1e6, best[c] * 1e6, ratio[c], (double)(ks[c] + 1),
+               ratio[c] <= (double)(ks[c] + 1) ? "within" : "ABOVE ", single, forced, ratio[c + 5],
+               1.0 + (double)ks[c] * share);
     }
     const double pairs = (double)n * (double)(n - 1) / 2.0 * DS__BLOCK;
     printf("%6zu  the long-pair kernel alone: %.1f us per block on the swarm's ring, %.1f on a "
@@ -140,8 +161,9 @@ static void bench(size_t n) {
 }
 
 int main(int argc, char **argv) {
-    printf("# pair-sum path %s; 1 thread; us per step (thread CPU time), best of 3\n",
-           ds__cpu_isa_name(ds__cpu_isa()));
+    printf("# pair-sum path %s; 1 thread; us per step (thread CPU time, the fastest of %d bursts); "
+           "ratios: medians over the rounds of each burst against the plain run's\n",
+           ds__cpu_isa_name(ds__cpu_isa()), ROUNDS);
     printf("#     N   K    plain us   tangent us    ratio   target  verdict  single-copy  4-copy "
            "forced  no-QR ratio  floor\n");
     if (argc > 1)
