@@ -81,8 +81,11 @@ extern "C" {
  *    through its interpolated quantile (within 1e-13 relative; issue 29): a version-5 journal or
  *    shard with those laws would continue with other delays.
  * 7: the mixture's draws by composition, the log-normal's exp summed in Estrin's order (issue 29):
- *    a version-6 journal or shard with those laws would continue with other delays. */
-#define DS_SWEEP_FORMAT_VERSION 7
+ *    a version-6 journal or shard with those laws would continue with other delays.
+ * 8: the switching delays' redraws through the static draws' mapping (the mixture's by
+ *    composition, the gamma's by its interpolated quantile) instead of the exact quantile: a
+ *    version-7 journal or shard with switching and those laws would continue with other delays. */
+#define DS_SWEEP_FORMAT_VERSION 8
 /* Largest number of runs of one sweep (the plan keeps one record per run in memory). */
 #define DS_SWEEP_MAX_RUNS 1000000000ull
 

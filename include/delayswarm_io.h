@@ -31,8 +31,11 @@ extern "C" {
  * 8: the log-normal's own exp, the gamma's interpolated quantile (issue 29): a version-7 run
  *    with those laws would be redrawn with other delays.
  * 9: the mixture's draws by composition, the log-normal's exp in Estrin's order (issue 29): a
- *    version-8 run with those laws would be redrawn with other delays. */
-#define DS_CHECKPOINT_VERSION 9
+ *    version-8 run with those laws would be redrawn with other delays.
+ * 10: the switching delays' redraws through the static draws' mapping (the mixture's by
+ *    composition, the gamma's by its interpolated quantile): a version-9 run with switching and
+ *    those laws would continue with other delays. */
+#define DS_CHECKPOINT_VERSION 10
 
 /* Saves everything the run needs to continue: parameters, seeds, delay matrix (for explicit
  * matrices), state, the whole history ring, the delayed sums, the window (given, or automatic)

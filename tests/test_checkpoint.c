@@ -127,13 +127,15 @@ static void lying_headers(const char *good, const char *bad) {
         {"header claims n = 2^40 agents", 16, (uint64_t)1 << 40, "out of range"},
         /* ring_slots is the 53rd scalar of the table (src/io/checkpoint.c) */
         {"header claims 2^29 ring slots", 16 + 8 * 52, (uint64_t)1 << 29, "header implies"},
-        {"format version 2", 8, 2, "format version 2; this build reads version 9"},
+        {"format version 2", 8, 2, "format version 2; this build reads version 10"},
         /* 6: before the delay draws' AS 241 quantile (issue 29), whose delays would differ */
-        {"format version 6", 8, 6, "format version 6; this build reads version 9"},
+        {"format version 6", 8, 6, "format version 6; this build reads version 10"},
         /* 7: before the log-normal's own exp and the gamma's interpolated quantile */
-        {"format version 7", 8, 7, "format version 7; this build reads version 9"},
+        {"format version 7", 8, 7, "format version 7; this build reads version 10"},
         /* 8: before the mixture's draws by composition and the log-normal's Estrin exp */
-        {"format version 8", 8, 8, "format version 8; this build reads version 9"},
+        {"format version 8", 8, 8, "format version 8; this build reads version 10"},
+        /* 9: before the switching delays' redraws through the static draws' mapping */
+        {"format version 9", 8, 9, "format version 9; this build reads version 10"},
     };
     for (size_t q = 0; q < sizeof lies / sizeof lies[0]; q++) {
         unsigned char *c = malloc(len);

@@ -248,8 +248,14 @@ static void test_piecewise(void) {
 
 /* ---------------------------------------------------------------- the event process */
 
-static void test_poisson(void) {
+/* The event process and the redraws of law (kind DS_DELAY_TRUNC_GAUSS: base's): Poisson counts,
+ * the new delays' law (KS against its cdf: the redraws take the static draws' mapping, the
+ * mixture's by composition, the gamma's by its table) and the ring's bound. */
+static void test_poisson(const char *name, const ds_delay_dist *law) {
     ds_params p = base(200);
+    if (law)
+        p.delay = *law;
+    printf("   %s\n", name);
     p.switch_rate = 0.5;
     p.delay_seed = 11;
     ds_swarm *s = NULL;
@@ -304,11 +310,23 @@ static void test_poisson(void) {
     printf("     KS distance of %zu new delays: %.5f\n", nd, dks);
     tu_check(dks < 1.95 / sqrt((double)nd), "new delays follow the law (Kolmogorov-Smirnov)",
              "D = %.5f, bound %.5f for %zu draws", dks, 1.95 / sqrt((double)nd), nd);
-    /* The ring holds the largest delay any redraw can give: quantile(1 - 2^-53). */
-    double bound = ds_delay_dist_quantile(&p.delay, 1.0 - 0x1p-53);
-    tu_check(tmax <= bound && s->pairs.L == (size_t)(bound / p.dt) + 3 + DS__BLOCK,
-             "every redraw within the ring's bound", "largest %g, bound %g, L %zu", tmax, bound,
-             s->pairs.L);
+    /* The ring holds the largest delay any redraw can give: the draws' largest at u = 1 - 2^-53
+     * (ds__delay_draw_max), at least the quantile there; for a mixture, at least each weighted
+     * component's quantile there, which the composition reaches (just below u = w for the first).
+     */
+    const double u1 = 1.0 - 0x1p-53, bound = ds__delay_draw_max(&p.delay);
+    double need = ds_delay_dist_quantile(&p.delay, u1);
+    for (int k = 1; p.delay.kind == DS_DELAY_MIXTURE && k <= 2; k++) {
+        ds_delay_dist c = ds_delay_dist_default();
+        c.mu = k == 1 ? p.delay.mu1 : p.delay.mu2;
+        c.sigma = k == 1 ? p.delay.sigma1 : p.delay.sigma2;
+        c.lower = p.delay.lower;
+        c.upper = p.delay.upper;
+        need = fmax(need, ds_delay_dist_quantile(&c, u1));
+    }
+    tu_check(tmax <= bound && bound >= need && s->pairs.L == (size_t)(bound / p.dt) + 3 + DS__BLOCK,
+             "every redraw within the ring's bound", "largest %g, bound %g (at least %.17g), L %zu",
+             tmax, bound, need, s->pairs.L);
     free(newd);
     ds_swarm_free(s);
 }
@@ -481,7 +499,18 @@ int main(void) {
     p.asymmetric_draws = 1;
     test_sums("modulation, asymmetric draws: every step's sum = reference", p, 600);
     test_piecewise();
-    test_poisson();
+    test_poisson("the truncated Gaussian", NULL);
+    ds_delay_dist mix = ds_delay_dist_default(); /* the first component the longer tail */
+    mix.kind = DS_DELAY_MIXTURE;
+    mix.w = 0.3;
+    mix.mu1 = 2.5;
+    mix.sigma1 = 0.4;
+    mix.mu2 = 1.5;
+    mix.sigma2 = 0.1;
+    test_poisson("a mixture (by composition)", &mix);
+    ds_delay_dist ga = ds_delay_dist_default();
+    ga.kind = DS_DELAY_GAMMA;
+    test_poisson("gamma (its interpolated quantile)", &ga);
     test_order();
     ds_params q = base(400); /* several chunks of rows */
     q.switch_rate = 1.0;

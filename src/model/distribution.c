@@ -81,6 +81,18 @@ static double draw_at(const ds_delay_dist *d, double u) {
     return law->draw ? law->draw(d, u) : law->quantile(d, u);
 }
 
+double ds__delay_draw(const ds_delay_dist *d, double u) {
+    return draw_at(d, u);
+}
+
+double ds__delay_draw_max(const ds_delay_dist *d) {
+    const ds__law *law = LAW(d);
+    if (!law)
+        return NAN;
+    const double u = 1.0 - 0x1p-53, q = law->quantile(d, u);
+    return law->draw_max ? fmax(q, law->draw_max(d)) : law->draw ? fmax(q, law->draw(d, u)) : q;
+}
+
 double ds_delay_dist_mean(const ds_delay_dist *d) {
     return LAW(d) ? LAW(d)->mean(d) : NAN;
 }

@@ -51,6 +51,15 @@ double ds__norm_isf(double p); /* x with 1 - Phi(x) = p, p in (0, 1) */
  * the run itself keeps the sample's largest delay. */
 double ds__delay_upper_bound(const ds_delay_dist *d, double draws);
 
+/* The samplers' delay at the uniform u in (0, 1), bit for bit the static draws' mapping (the law's
+ * draw where it has one: the mixture by composition, the gamma by its interpolated quantile; else
+ * its quantile): what the switching delays redraw at an event's uniform (NaN outside (0, 1)).
+ * ds__delay_draw_max: the largest value it takes for u <= 1 - 2^-53 (the uniforms' largest),
+ * at least the quantile there (the mixture: its components' largest, which the composition
+ * reaches just below u = w or at u -> 1). */
+double ds__delay_draw(const ds_delay_dist *d, double u);
+double ds__delay_draw_max(const ds_delay_dist *d);
+
 /* A row of links' delays, bit for bit the samplers' (several draws at a time, the law's quantile
  * formed once per row): tau[k] = ds_delay_dist_sample_pair(d, seed, i0 + k, j), or with directed
  * ds_delay_dist_sample_directed(d, seed, i0 + k, j), or with directed and transposed

@@ -314,4 +314,4 @@ static double emp_bound(const ds_delay_dist *d, double draws) {
 
 const ds__law ds__law_empirical = {emp_pdf,          emp_cdf,   emp_quantile, emp_mean,
                                    emp_variance,     emp_check, emp_cell,     emp_bound,
-                                   emp_quantile_run, NULL};
+                                   emp_quantile_run, NULL,      NULL};

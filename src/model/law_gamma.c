@@ -243,5 +243,5 @@ static double ga_bound(const ds_delay_dist *d, double draws) {
     return ds__law_tail_bound(&ds__law_gamma, d, draws);
 }
 
-const ds__law ds__law_gamma = {ga_pdf,   ga_cdf,  ga_quantile, ga_mean,         ga_variance,
-                               ga_check, ga_cell, ga_bound,    ga_quantile_run, ga_draw};
+const ds__law ds__law_gamma = {ga_pdf,  ga_cdf,   ga_quantile,     ga_mean, ga_variance, ga_check,
+                               ga_cell, ga_bound, ga_quantile_run, ga_draw, NULL};

@@ -68,8 +68,8 @@ static void fx_quantile_run(const ds_delay_dist *d, double *x, size_t n) {
         x[k] = d->mu;
 }
 
-const ds__law ds__law_fixed = {fx_pdf,   fx_cdf,  fx_quantile, fx_mean,         fx_variance,
-                               fx_check, fx_cell, fx_bound,    fx_quantile_run, NULL};
+const ds__law ds__law_fixed = {fx_pdf,  fx_cdf,   fx_quantile,     fx_mean, fx_variance, fx_check,
+                               fx_cell, fx_bound, fx_quantile_run, NULL,    NULL};
 
 /* ---------------------------------------------------------------- the truncated Gaussian */
 
@@ -284,5 +284,6 @@ static double tg_bound(const ds_delay_dist *d, double draws) {
     return d->sigma == 0.0 ? d->mu : ds__law_tail_bound(&ds__law_trunc_gauss, d, draws);
 }
 
-const ds__law ds__law_trunc_gauss = {tg_pdf,   tg_cdf,  tg_quantile, tg_mean,         tg_variance,
-                                     tg_check, tg_cell, tg_bound,    tg_quantile_run, NULL};
+const ds__law ds__law_trunc_gauss = {tg_pdf,          tg_cdf,   tg_quantile, tg_mean,
+                                     tg_variance,     tg_check, tg_cell,     tg_bound,
+                                     tg_quantile_run, NULL,     NULL};

@@ -246,5 +246,18 @@ static double mix_bound(const ds_delay_dist *d, double draws) {
     return hi;
 }
 
-const ds__law ds__law_mixture = {mix_pdf,   mix_cdf,  mix_quantile, mix_mean,         mix_variance,
-                                 mix_check, mix_cell, mix_bound,    mix_quantile_run, mix_draw};
+/* The composition's largest draw: each component's quantile at ds__mix_u's largest u' (1 - 2^-53),
+ * the one of weight 0 left out. */
+static double mix_draw_max(const ds_delay_dist *d) {
+    double hi = -INFINITY;
+    for (int k = 0; k < 2; k++)
+        if (k ? d->w < 1.0 : d->w > 0.0) {
+            ds_delay_dist c = ds__mix_component(d, k + 1);
+            hi = fmax(hi, GAUSS->quantile(&c, 1.0 - 0x1p-53));
+        }
+    return hi;
+}
+
+const ds__law ds__law_mixture = {mix_pdf,          mix_cdf,   mix_quantile, mix_mean,
+                                 mix_variance,     mix_check, mix_cell,     mix_bound,
+                                 mix_quantile_run, mix_draw,  mix_draw_max};

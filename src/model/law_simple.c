@@ -99,8 +99,9 @@ static double uni_bound(const ds_delay_dist *d, double draws) {
     return d->hi;
 }
 
-const ds__law ds__law_uniform = {uni_pdf,   uni_cdf,  uni_quantile, uni_mean,         uni_variance,
-                                 uni_check, uni_cell, uni_bound,    uni_quantile_run, NULL};
+const ds__law ds__law_uniform = {uni_pdf,          uni_cdf,   uni_quantile, uni_mean,
+                                 uni_variance,     uni_check, uni_cell,     uni_bound,
+                                 uni_quantile_run, NULL,      NULL};
 
 /* ---------------------------------------------------------------- log-normal */
 
@@ -177,8 +178,9 @@ static double ln_bound(const ds_delay_dist *d, double draws) {
     return ds__law_tail_bound(&ds__law_lognormal, d, draws);
 }
 
-const ds__law ds__law_lognormal = {ln_pdf,   ln_cdf,  ln_quantile, ln_mean,         ln_variance,
-                                   ln_check, ln_cell, ln_bound,    ln_quantile_run, NULL};
+const ds__law ds__law_lognormal = {ln_pdf,          ln_cdf,   ln_quantile, ln_mean,
+                                   ln_variance,     ln_check, ln_cell,     ln_bound,
+                                   ln_quantile_run, NULL,     NULL};
 
 /* ---------------------------------------------------------------- shifted exponential */
 
@@ -254,5 +256,6 @@ static double ex_bound(const ds_delay_dist *d, double draws) {
     return ds__law_tail_bound(&ds__law_exponential, d, draws);
 }
 
-const ds__law ds__law_exponential = {ex_pdf,   ex_cdf,  ex_quantile, ex_mean,         ex_variance,
-                                     ex_check, ex_cell, ex_bound,    ex_quantile_run, NULL};
+const ds__law ds__law_exponential = {ex_pdf,          ex_cdf,   ex_quantile, ex_mean,
+                                     ex_variance,     ex_check, ex_cell,     ex_bound,
+                                     ex_quantile_run, NULL,     NULL};

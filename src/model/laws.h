@@ -35,6 +35,9 @@ typedef struct {
      * bit) where it is not the exact quantile (gamma: its interpolated table; mixture: by
      * composition); NULL: quantile. */
     double (*draw)(const ds_delay_dist *d, double u);
+    /* Optional: the largest draw for u <= 1 - 2^-53 where draw is not monotone in u (mixture: at
+     * each component's end); NULL: draw's (or quantile's) at 1 - 2^-53 (ds__delay_draw_max). */
+    double (*draw_max)(const ds_delay_dist *d);
 } ds__law;
 
 /* The table of a kind (law_registry.c); NULL for DS_DELAY_MATRIX and unknown kinds. */

@@ -76,9 +76,9 @@ static int tv_on(const ds_params *p) {
     return p->switch_rate > 0.0 || p->modulation_eps != 0.0;
 }
 
-/* The largest delay a redraw can give: u < 1 is at most 1 - 2^-53 and the quantile is monotone. */
+/* The largest delay a redraw can give (a uniform is at most 1 - 2^-53): ds__delay_draw_max. */
 double ds__switch_tau_max(const ds_delay_dist *d) {
-    return ds_delay_dist_quantile(d, 1.0 - 0x1p-53);
+    return ds__delay_draw_max(d);
 }
 
 double ds__switch_bytes(const ds_params *p) {
@@ -154,8 +154,9 @@ static uint64_t event_index(const ds__tv *tv, double t) {
     return (uint64_t)ceil(t / tv->dt);
 }
 
+/* An event's new stencil: the static draws' mapping at its uniform (ds__delay_draw). */
 static double event_stencil(const ds__tv *tv, double u) {
-    double t = ds_delay_dist_quantile(&tv->law, u);
+    double t = ds__delay_draw(&tv->law, u);
     return (t < tv->tau_max ? t : tv->tau_max) / tv->dt;
 }
 
