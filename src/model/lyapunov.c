@@ -240,11 +240,15 @@ static int can_fuse(const ds_swarm *s) {
 static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
     const uint64_t k = ly->kfirst + p, kb = k - k % DS__BLOCK;
     const tstep t = step_of(ly, c, p);
-    ds__pairs vw = view_of(s, ly, c);
     const double *hist = ly->hist + c * ly->hlen;
-    if (c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p))
+    ds__pairs vw; /* the copy's view of the pairs (296 bytes), made where a kernel needs it */
+    if (c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p)) {
+        vw = view_of(s, ly, c);
         long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
-    const double *blk = vw.block + 2 * (size_t)(k - kb);
+    }
+    const double *blk = ly->block + c * ly->blen + 2 * (size_t)(k - kb);
+    if (s->pairs.nshort || !fuse)
+        vw = view_of(s, ly, c);
 #ifdef DS__LYAP_FAST
     if (fuse) {
         if (s->pairs.nshort) { /* committed slots only, without m = 0 */
