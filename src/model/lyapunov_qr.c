@@ -98,6 +98,10 @@ static double dot4(const double *x, const double *y, size_t m) {
  * (one chain per lane), and each load serves up to four products. */
 QR_AVX2 static void dot4_x8(const double *const *x, size_t nx, const double *const *y, size_t nb,
                             size_t m, double *out) {
+    if (nx == 1 && nb == 1) { /* one product (K = 1, the last of an odd K): dot4 itself */
+        out[0] = dot4(x[0], y[0], m);
+        return;
+    }
     __m256d s[2][4];
     const double *yy[4], *xx[2] = {x[0], x[nx > 1 ? 1 : 0]};
     for (size_t j = 0; j < 4; j++) {
