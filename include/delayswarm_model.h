@@ -727,7 +727,9 @@ DS_API void ds_lyapunov_params_default(ds_lyapunov_params *lp);
  * linearisation the tangents do not cover: repulsion (DS_PARAM_REPULSION), switching delays
  * (DS_PARAM_SWITCH_RATE), modulated delays (DS_PARAM_MODULATION), a finite signal speed
  * (DS_PARAM_SIGNAL_SPEED); DS_ERR_STATE for a swarm split across processes, a diverged one, or
- * one that has tangents already; DS_ERR_NOMEM. A checkpoint of s does not hold the tangents. */
+ * one that has tangents already; DS_ERR_TOO_BIG (a line in msg) where the copies (each about two
+ * of the run's history rings) and the run's own estimate pass s's memory limit (max_memory);
+ * DS_ERR_NOMEM. A checkpoint of s does not hold the tangents. */
 DS_API ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp,
                                          ds_param_id *field, char *msg, size_t msg_len);
 /* The K exponents (in the order of the QR's columns, largest first once converged) and their

@@ -21,6 +21,9 @@ expect_usage "modulation" --modulation --lyapunov 2 --modulation 0.1:1
 expect_usage "signal speed" --signal-speed --lyapunov 2 --signal-speed 10
 expect_usage "checkpoint-every" --checkpoint-every --lyapunov 2 --checkpoint "$tmp/c.ckpt" \
   --checkpoint-every 5
+# 40 copies of N = 200 (two rings of 200 x 4 L doubles each: about 0.2 GB) beyond 10 MB
+check_usage "copies beyond --max-memory" --lyapunov "$CLI" simulate --quiet -N 200 --t-end 20 \
+  --sigma 0.5 --max-memory 0.01 --lyapunov 40
 
 # Two free agents (a = 0) at the free speed 1: 3N = 6 zeros and N = 2 exponents
 # log(1 - 2 dt + 2 dt^2) / dt = -1.999865 at dt = 0.01 (the speed's relaxation, -2 alpha).

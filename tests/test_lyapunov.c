@@ -545,6 +545,32 @@ static void test_refusals(void) {
     ds_swarm_free(s);
 }
 
+/* The copies' memory against the limit: N = 200, the limit just above the run's own estimate
+ * (the copies, two rings of 200 x 4 L doubles each, about 5 MB, do not fit), then with room for
+ * them (estimate + 64 MB: K = 4 fits). */
+static void test_memory(void) {
+    ds_params p = ds_params_default();
+    p.n = 200;
+    p.delay.sigma = 0.5;
+    const size_t run = ds_params_memory_estimate(&p);
+    p.max_memory = run + ((size_t)1 << 20);
+    ds_swarm *s = make(&p);
+    ds_lyapunov_params lp;
+    ds_lyapunov_params_default(&lp);
+    lp.k = 4;
+    char msg[256] = "";
+    ds_param_id f = DS_PARAM_SIGMA;
+    const ds_status st = s ? ds_swarm_lyapunov_start(s, &lp, &f, msg, sizeof msg) : DS_ERR_NOMEM;
+    ds_swarm_free(s);
+    p.max_memory = run + ((size_t)64 << 20);
+    s = make(&p);
+    const ds_status ok = s ? ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0) : DS_ERR_NOMEM;
+    ds_swarm_free(s);
+    tu_check(st == DS_ERR_TOO_BIG && f == DS_PARAM_NONE && strstr(msg, "4 tangent copies need") &&
+                 ok == DS_OK,
+             "refused: copies beyond the memory limit", "%s; with room: %s", msg, ds_strerror(ok));
+}
+
 /* ---------------------------------------------------------------- 5. fast paths */
 
 /* K = 5 exponents of N = 9 agents, delays mu +- 0.05, noise kind nk, QR every 0.1, over [0, 1];
@@ -760,6 +786,7 @@ int main(void) {
     test_rotating_state();
     test_threads();
     test_refusals();
+    test_memory();
     test_paths();
     test_deferred();
     test_growing();

@@ -425,6 +425,28 @@ static size_t lag_for(size_t n) {
     return lag;
 }
 
+/* A bound on the bytes of k copies (alloc_copies' buffers, the four-copy groups' rings, which
+ * hold as much as their copies' own, and the lag's Jacobians) of s with a QR every `every` steps;
+ * DS_ERR_TOO_BIG where they and the run's estimate pass the memory limit (max_memory), which a
+ * kernel's overcommitted memory would otherwise meet only as the copies are written. */
+static ds_status check_memory(const ds_swarm *s, size_t k, uint64_t every, char *msg, size_t len) {
+    const double n = (double)s->n, L = (double)s->pairs.L, K = (double)k;
+    const double nbk = every < s->pairs.L ? L / (double)every + 2.0 : 1.0;
+    const double per =
+        2.0 * (n * 4.0 * L + 8.0) + (double)s->pairs.npad * 2.0 * DS__BLOCK + 8.0 * n;
+    const double lag = (double)lag_for(s->n);
+    const double bytes =
+        8.0 * (K * per + lag * (DS__LYAP_JAC + 2.0) * 2.0 * n + 10.0 * n + (3.0 + nbk) * K * K);
+    const double run = (double)ds_params_memory_estimate(&s->p);
+    const double limit = (double)ds_memory_limit(s->p.max_memory), gb = 1073741824.0;
+    if (run + bytes <= limit)
+        return DS_OK;
+    return ds__say(msg, len, DS_ERR_TOO_BIG,
+                   "%zu tangent copies need %.3g GB besides the run's %.3g GB: above the memory "
+                   "limit of %.3g GB (max_memory, by default the physical memory)",
+                   k, bytes / gb, run / gb, limit / gb);
+}
+
 static ds_status alloc_copies(struct ds__lyap *ly, size_t npad, int heading) {
     const size_t K = ly->K, n2 = 2 * ly->n;
     ly->hlen = ly->n * 4 * ly->L + 8;
@@ -502,6 +524,9 @@ ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp, ds_
     ds_status st = check_start(s, lp, &f, msg, msg_len);
     if (field)
         *field = f;
+    const double every = floor(lp->interval / s->p.dt + 0.5);
+    if (st == DS_OK)
+        st = check_memory(s, lp->k, every < 1.0 ? 1 : (uint64_t)every, msg, msg_len);
     if (st != DS_OK)
         return st;
     struct ds__lyap *ly = calloc(1, sizeof *ly);
@@ -511,7 +536,6 @@ ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp, ds_
     ly->n = s->n;
     ly->L = s->pairs.L;
     ly->k0 = s->k;
-    const double every = floor(lp->interval / s->p.dt + 0.5);
     ly->every = every < 1.0 ? 1 : (uint64_t)every;
     ly->batches = lp->batches;
     ly->block_k = UINT64_MAX;
