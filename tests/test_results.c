@@ -26,20 +26,27 @@ static const wcase wcases[] = {
 };
 
 /* Files the fuzzer found (fuzz/corpus/results, tests/attack/data): a compound member whose
- * offset lies past the end of the record made HDF5 1.10's conversion read out of bounds. */
+ * offset lies past the end of the record made HDF5 1.10's conversion read out of bounds; a
+ * symbol table whose B-tree node lies past the end of the file, which HDF5 reports as a failed
+ * read caused by "Address overflowed" and which was taken for the machine's I/O error
+ * (DS_ERR_EXTERNAL) instead of the file's fault (h5util.c, note_overflow). */
 static void test_malformed(void) {
     const char *src = getenv("DS_SOURCE_DIR"); /* ctest sets it; else the configured tree */
     if (!src)
         src = DS_TEST_SOURCE_DIR;
-    char path[4096];
-    snprintf(path, sizeof path, "%s/tests/attack/data/member_offset_past_end.h5res", src);
-    ds_run_record *runs = NULL;
-    size_t n = 0;
-    char sig[64];
-    ds_status st = ds_results_read(path, &runs, &n, sig, sizeof sig, NULL, 0, NULL);
-    tu_check(st == DS_ERR_FORMAT && runs == NULL, "member offset past the record refused",
-             "status %d (%s)", (int)st, path);
-    free(runs);
+    static const char *const files[][2] = {
+        {"member_offset_past_end.h5res", "member offset past the record refused"},
+        {"address_past_end.h5res", "a B-tree node past the file's end refused as malformed"}};
+    for (size_t f = 0; f < 2; f++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/tests/attack/data/%s", src, files[f][0]);
+        ds_run_record *runs = NULL;
+        size_t n = 0;
+        char sig[64];
+        ds_status st = ds_results_read(path, &runs, &n, sig, sizeof sig, NULL, 0, NULL);
+        tu_check(st == DS_ERR_FORMAT && runs == NULL, files[f][1], "status %d (%s)", (int)st, path);
+        free(runs);
+    }
 }
 
 int main(void) {

@@ -33,11 +33,24 @@ static herr_t note_io(unsigned n, const H5E_error2_t *e, void *data) {
     return 0;
 }
 
+/* A read of a corrupt file that claims an address beyond its end: HDF5 reports it as a failed
+ * read ("Read failed", which note_io takes for the machine's) caused by "Address overflowed"
+ * (addr + size > eoa), the file's fault (fuzz_results). */
+static herr_t note_overflow(unsigned n, const H5E_error2_t *e, void *data) {
+    (void)n;
+    if (e->min_num == H5E_OVERFLOW)
+        *(int *)data = 1;
+    return 0;
+}
+
 /* The automatic handler while quiet: called by HDF5 as a failing API call returns. */
 static herr_t note_stack(hid_t stack, void *data) {
     ds__h5_quiet *g = data;
+    int io = 0, overflow = 0;
     H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_alloc, &g->nomem);
-    H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_io, &g->io);
+    H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_io, &io);
+    H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_overflow, &overflow);
+    g->io |= io && !overflow;
     return 0;
 }
 

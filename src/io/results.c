@@ -446,8 +446,11 @@ static ds_status read_params(hid_t file, ds__pvalue *params, size_t nparams, cha
                              size_t len) {
     if (nparams == 0)
         return DS_OK;
-    if (H5Lexists(file, "sweep", H5P_DEFAULT) <= 0) {
-        snprintf(msg, len, "holds no sweep parameters (/sweep): written by an older version");
+    const htri_t has = H5Lexists(file, "sweep", H5P_DEFAULT);
+    if (has <= 0) { /* < 0: the root group's table cannot be read (a corrupt file) */
+        snprintf(msg, len, "%s",
+                 has < 0 ? "is malformed: its root group cannot be read"
+                         : "holds no sweep parameters (/sweep): written by an older version");
         return DS_ERR_FORMAT;
     }
     hid_t g = H5Gopen2(file, "sweep", H5P_DEFAULT);

@@ -171,6 +171,10 @@ t messages 2 '--axis' '' 's.h5.journal' sweep -N 5 --sigma 0 -R 1 --axis alpha=-
 # bounds); a checkpoint asking for 100,000 OpenMP threads (1.6 GB, then out of memory).
 pre 'cp "$SRC/tests/attack/data/member_offset_past_end.h5res" r.h5'
 t memory 2 'r\.h5' '' 'x.h5' merge r.h5 --output x.h5
+# A results file whose symbol table's node lies past its end: malformed (exit 2), not the
+# machine's I/O error (exit 1).
+pre 'cp "$SRC/tests/attack/data/address_past_end.h5res" r.h5'
+t memory 2 'r\.h5' '' 'x.h5' merge r.h5 --output x.h5
 pre 'cp "$SRC/tests/attack/data/threads_100000.ckpt" c.ckpt'
 t memory 2 '--restart' '' '' simulate --restart c.ckpt --t-end 4 $Q
 
