@@ -241,14 +241,13 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, i
     const uint64_t k = ly->kfirst + p, kb = k - k % DS__BLOCK;
     const tstep t = step_of(ly, c, p);
     const double *hist = ly->hist + c * ly->hlen;
-    ds__pairs vw; /* the copy's view of the pairs (296 bytes), made where a kernel needs it */
-    if (c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p)) {
+    const int block = c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p);
+    ds__pairs vw; /* the copy's view of the pairs (296 bytes), made only where a kernel reads it */
+    if (block || s->pairs.nshort || !fuse)
         vw = view_of(s, ly, c);
+    if (block)
         long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
-    }
     const double *blk = ly->block + c * ly->blen + 2 * (size_t)(k - kb);
-    if (s->pairs.nshort || !fuse)
-        vw = view_of(s, ly, c);
 #ifdef DS__LYAP_FAST
     if (fuse) {
         if (s->pairs.nshort) { /* committed slots only, without m = 0 */
