@@ -25,6 +25,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 /* A swarm with k tangent copies (0: none), the four-copy kernel allowed or not
  * (ds__lyap_allow_multi), after 64 steps of warm-up; NULL if it cannot start. */
@@ -161,13 +162,19 @@ static void bench(size_t n) {
 }
 
 int main(int argc, char **argv) {
+    int a = 1;
+    if (argc > 2 && !strcmp(argv[1], "--lag")) {
+        ds__lyap_set_lag((size_t)strtoul(argv[2], NULL, 10));
+        a = 3;
+    }
     printf("# pair-sum path %s; 1 thread; us per step (thread CPU time, the fastest of %d bursts); "
-           "ratios: medians over the rounds of each burst against the plain run's\n",
-           ds__cpu_isa_name(ds__cpu_isa()), ROUNDS);
+           "ratios: medians over the rounds of each burst against the plain run's%s%s\n",
+           ds__cpu_isa_name(ds__cpu_isa()), ROUNDS, a > 1 ? "; the lag forced to " : "",
+           a > 1 ? argv[2] : "");
     printf("#     N   K    plain us   tangent us    ratio   target  verdict  single-copy  4-copy "
            "forced  no-QR ratio  floor\n");
-    if (argc > 1)
-        for (int q = 1; q < argc; q++)
+    if (argc > a)
+        for (int q = a; q < argc; q++)
             bench((size_t)strtoul(argv[q], NULL, 10));
     else {
         bench(50);

@@ -6,11 +6,12 @@
  * test: it asserts nothing.
  *
  * A pair-step is one unordered pair {i, j} in one step. Delays: the truncated Gaussian 2 +- 0.5,
- * dt = 0.01 (bench_kernel.c's). The first block of a run (where switching builds its state for
- * the step from the seed) is timed apart as "sync ms", the cost of a create or a restart.
- * Times are the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), not wall time, so that a shared
- * machine's other load does not count (its cache pressure still does).
- * Usage: bench_switching [N ...]   (default 150 1000).
+ * dt = 0.01 (bench_kernel.c's); then, switching at lambda = 1, a mixture 0.5 N(1.5, 0.2^2) +
+ * 0.5 N(2.5, 0.2^2) and the gamma law (shape 4, scale 0.5), each beside its own static run. The
+ * first block of a run (where switching builds its state for the step from the seed) is timed apart
+ * as "sync ms", the cost of a create or a restart. Times are the thread's CPU time
+ * (CLOCK_THREAD_CPUTIME_ID), not wall time, so that a shared machine's other load does not count
+ * (its cache pressure still does). Usage: bench_switching [N ...]   (default 150 1000).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -70,6 +71,31 @@ static void bench(size_t n) {
         double base = time_steps(&p, 0.6, &sync0); /* the static run, just before */
         double tv = time_steps(&q, 0.6, &sync1);
         printf("%6zu  %-28s  %9.3f  %9.3f  %6.2fx  %8.2f\n", n, what, base, tv, tv / base, sync1);
+        fflush(stdout);
+    }
+    /* The laws whose draw is not their exact quantile, switching at lambda = 1: the mixture by
+     * composition, the gamma by its table (a redraw takes the static draws' mapping). */
+    for (int law = 0; law < 2; law++) {
+        ds_params q = p;
+        q.delay = ds_delay_dist_default();
+        if (law == 0) {
+            q.delay.kind = DS_DELAY_MIXTURE;
+            q.delay.w = 0.5;
+            q.delay.mu1 = 1.5;
+            q.delay.sigma1 = 0.2;
+            q.delay.mu2 = 2.5;
+            q.delay.sigma2 = 0.2;
+        } else {
+            q.delay.kind = DS_DELAY_GAMMA;
+        }
+        ds_params st = q;
+        q.switch_rate = 1.0;
+        double sync0, sync1;
+        double base = time_steps(&st, 0.6, &sync0);
+        double tv = time_steps(&q, 0.6, &sync1);
+        printf("%6zu  %-28s  %9.3f  %9.3f  %6.2fx  %8.2f\n", n,
+               law ? "gamma 4 x 0.5, lambda=1" : "mixture 1.5/2.5, lambda=1", base, tv, tv / base,
+               sync1);
         fflush(stdout);
     }
 }

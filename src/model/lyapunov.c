@@ -415,8 +415,9 @@ void ds__lyap_set_lag(size_t lag) {
 }
 
 /* The lag (lyapunov.h): the tests' or DS__LYAP_LAG, halved while the pending Jacobians would
- * pass DS__LYAP_BUF (64 steps up to N = 1024: 4 MiB there; measured at N = 1000, 64 steps took
- * 0.87 - 0.88 of the time of 16 with K = 4 and 8, 128 steps 1.03 - 1.16: docs/benchmarks.md). */
+ * pass DS__LYAP_BUF (64 steps up to N = 1024: 4 MiB there; measured at N = 1000 with
+ * `bench_lyapunov --lag`, 64 steps took 0.88 - 0.90 of the time of 16 with K = 4 and 8, 128 steps
+ * 0.84 - 0.86: docs/benchmarks.md, "The copies lag the swarm"). */
 static size_t lag_for(size_t n) {
     size_t lag = lag_req ? lag_req : DS__LYAP_LAG;
     while (!lag_req && lag > 1 && lag * DS__LYAP_JAC * 2 * n * sizeof(double) > DS__LYAP_BUF)
