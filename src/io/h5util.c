@@ -22,32 +22,35 @@ static herr_t note_alloc(unsigned n, const H5E_error2_t *e, void *data) {
 }
 
 /* An I/O failure of the system below HDF5 (a read, write, seek or close that failed: what the
- * sec2 driver reports with these minors), unless the stack also holds "Address overflowed"
- * (addr + size > eoa: a corrupt file claiming an address beyond its end, which HDF5 reports as a
- * failed read too: fuzz_results). Other low-level I/O errors, "Out of range" above all (an
- * address of a corrupt file beyond its end), are the file's fault, not the machine's. */
-typedef struct {
-    int io, overflow;
-} io_cause;
-
+ * sec2 driver reports with these minors). Other low-level I/O errors, "Out of range" above all
+ * (an address of a corrupt file beyond its end: fuzz_results), are the file's fault, not the
+ * machine's. */
 static herr_t note_io(unsigned n, const H5E_error2_t *e, void *data) {
-    io_cause *c = data;
     (void)n;
     if (e->maj_num == H5E_IO && (e->min_num == H5E_READERROR || e->min_num == H5E_WRITEERROR ||
                                  e->min_num == H5E_SEEKERROR || e->min_num == H5E_CLOSEERROR))
-        c->io = 1;
+        *(int *)data = 1;
+    return 0;
+}
+
+/* A read of a corrupt file that claims an address beyond its end: HDF5 reports it as a failed
+ * read ("Read failed", which note_io takes for the machine's) caused by "Address overflowed"
+ * (addr + size > eoa), the file's fault (fuzz_results). */
+static herr_t note_overflow(unsigned n, const H5E_error2_t *e, void *data) {
+    (void)n;
     if (e->min_num == H5E_OVERFLOW)
-        c->overflow = 1;
+        *(int *)data = 1;
     return 0;
 }
 
 /* The automatic handler while quiet: called by HDF5 as a failing API call returns. */
 static herr_t note_stack(hid_t stack, void *data) {
     ds__h5_quiet *g = data;
-    io_cause c = {0, 0};
+    int io = 0, overflow = 0;
     H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_alloc, &g->nomem);
-    H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_io, &c);
-    g->io |= c.io && !c.overflow;
+    H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_io, &io);
+    H5Ewalk2(stack, H5E_WALK_DOWNWARD, note_overflow, &overflow);
+    g->io |= io && !overflow;
     return 0;
 }
 

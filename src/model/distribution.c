@@ -74,11 +74,15 @@ ds_status ds_delay_dist_check(const ds_delay_dist *d) {
 
 /* A delay draw at the pair's uniform u: the law's draw (its interpolated quantile) where it has
  * one, else its quantile; the rows (quantile_run) give the same bits. */
-double ds__delay_draw(const ds_delay_dist *d, double u) {
+static double draw_at(const ds_delay_dist *d, double u) {
     const ds__law *law = LAW(d);
     if (!law || !(u > 0.0 && u < 1.0))
         return NAN;
     return law->draw ? law->draw(d, u) : law->quantile(d, u);
+}
+
+double ds__delay_draw(const ds_delay_dist *d, double u) {
+    return draw_at(d, u);
 }
 
 double ds__delay_draw_max(const ds_delay_dist *d) {
@@ -120,7 +124,7 @@ double ds_delay_dist_sample_pair(const ds_delay_dist *d, uint64_t seed, size_t i
     uint32_t ctr[4] = {(uint32_t)lo, (uint32_t)(lo >> 32), (uint32_t)hi, (uint32_t)(hi >> 32)};
     double u[2];
     ds__uniform2(seed, DS__TAG_DELAY, ctr, u);
-    return ds__delay_draw(d, u[0]);
+    return draw_at(d, u[0]);
 }
 
 ds_status ds_delay_dist_check_field(const ds_delay_dist *d, ds_param_id *field, char *msg,
@@ -154,7 +158,7 @@ double ds_delay_dist_sample_directed(const ds_delay_dist *d, uint64_t seed, size
                        (uint32_t)(b >> 32) | 0x80000000u};
     double u[2];
     ds__uniform2(seed, DS__TAG_DELAY, ctr, u);
-    return ds__delay_draw(d, u[0]);
+    return draw_at(d, u[0]);
 }
 
 double ds_delay_dist_sample_receiver(const ds_delay_dist *d, uint64_t seed, size_t i) {
@@ -169,7 +173,7 @@ double ds_delay_dist_sample_receiver(const ds_delay_dist *d, uint64_t seed, size
                        (uint32_t)(a >> 32) | 0x80000000u};
     double u[2];
     ds__uniform2(seed, DS__TAG_DELAY, ctr, u);
-    return ds__delay_draw(d, u[0]);
+    return draw_at(d, u[0]);
 }
 
 /* x[k] = the quantile at u = x[k] for k < n, in place (every u in (0, 1), as the draws give). */

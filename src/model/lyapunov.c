@@ -241,13 +241,14 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, i
     const uint64_t k = ly->kfirst + p, kb = k - k % DS__BLOCK;
     const tstep t = step_of(ly, c, p);
     const double *hist = ly->hist + c * ly->hlen;
-    const int block = c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p);
-    ds__pairs vw; /* the copy's view of the pairs (296 bytes), made only where a kernel reads it */
-    if (block || s->pairs.nshort || !fuse)
+    ds__pairs vw; /* the copy's view of the pairs (296 bytes), made where a kernel needs it */
+    if (c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p)) {
         vw = view_of(s, ly, c);
-    if (block)
         long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
+    }
     const double *blk = ly->block + c * ly->blen + 2 * (size_t)(k - kb);
+    if (s->pairs.nshort || !fuse)
+        vw = view_of(s, ly, c);
 #ifdef DS__LYAP_FAST
     if (fuse) {
         if (s->pairs.nshort) { /* committed slots only, without m = 0 */
@@ -415,9 +416,8 @@ void ds__lyap_set_lag(size_t lag) {
 }
 
 /* The lag (lyapunov.h): the tests' or DS__LYAP_LAG, halved while the pending Jacobians would
- * pass DS__LYAP_BUF (64 steps up to N = 1024: 4 MiB there; measured at N = 1000 with
- * `bench_lyapunov --lag`, 64 steps took 0.88 - 0.90 of the time of 16 with K = 4 and 8, 128 steps
- * 0.84 - 0.86: docs/benchmarks.md, "The copies lag the swarm"). */
+ * pass DS__LYAP_BUF (64 steps up to N = 1024: 4 MiB; at N = 1000, bench_lyapunov --lag: 64 steps
+ * 0.88 - 0.90 of the time of 16 with K = 4 and 8, 128 steps 0.84 - 0.86: docs/benchmarks.md). */
 static size_t lag_for(size_t n) {
     size_t lag = lag_req ? lag_req : DS__LYAP_LAG;
     while (!lag_req && lag > 1 && lag * DS__LYAP_JAC * 2 * n * sizeof(double) > DS__LYAP_BUF)
