@@ -3,34 +3,34 @@
  * "Lyapunov exponents") against the plain run: thread CPU seconds per Heun step (ds_swarm_step,
  * 1 thread) of the paper's model (a = 2, truncated Gaussian 2 +- 0.5, dt = 0.01) without and with
  * K = 1, 4, 8 tangent copies (QR every 1.0 time unit, its cost included), and the ratio against
- * the issue's target K + 1; for K = 4 and 8 the same with every copy on the single-copy kernel
- * (ds__lyap_allow_multi(0)) and with the four-copy kernel wherever it serves (2; by default it
- * serves only where a group's window fits half of L2, lyapunov_multi.c); then the ratio without
- * any QR (the copies' steps alone) and the floor 1 + K x (the copy's long-pair kernel alone per
- * step / the plain step); last, the long-pair kernel alone on the swarm's ring, on a copy's, and
- * the four-copy kernel (pairs_multi.c) on the group ring of copies 0 - 3: ns per pair-step and
- * copy, and its ratio to the single-copy kernel. The runs are timed as paired bursts (ratios,
- * below): every case's swarm alive at once, 64 steps of warm-up, then 7 rounds in which each
- * case takes a burst (a multiple of 400 steps, about 10 ms of the plain run or more); a ratio is
- * the median over the rounds of the case's burst against the plain run's burst of the same
- * round, so the machine's drift over seconds (5 - 10% on this VM) cancels. A benchmark, not a test:
- * it asserts nothing. Usage: bench_lyapunov [N ...]   (default 50 150 1000).
+ * the issue's target K + 1 (the copies' long pairs in float where that kernel serves,
+ * pairs_float.c: the default); the same with every copy in double (ds__lyap_allow_float(0): the
+ * double kernels, the four-copy one where it serves); then the ratio without any QR (the copies'
+ * steps alone) and the floor 1 + K x (a copy's long-pair kernel alone per step / the plain
+ * step); last, the long-pair kernel alone on the swarm's ring, on a copy's, and the float kernel
+ * on the copy's float ring: us per block, ns per pair-step, and the ratios. The runs are timed as
+ * paired bursts (ratios, below): every case's swarm alive at once, 64 steps of warm-up, then 7
+ * rounds in which each case takes a burst (a multiple of 400 steps, about 10 ms of the plain run or
+ * more); a ratio is the median over the rounds of the case's burst against the plain run's burst of
+ * the same round, so the machine's drift over seconds (5 - 10% on this VM) cancels. A benchmark,
+ * not a test: it asserts nothing. Usage: bench_lyapunov [N ...]   (default 50 150 1000).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "bench_util.h"
 #include "swarm_internal.h"
 #include "lyapunov.h"
-#include "pairs_multi.h"
+#include "pairs_float.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-/* A swarm with k tangent copies (0: none), the four-copy kernel allowed or not
- * (ds__lyap_allow_multi), after 64 steps of warm-up; NULL if it cannot start. */
-static ds_swarm *make_case(size_t n, size_t k, double interval, int multi) {
-    ds__lyap_allow_multi(multi);
+/* A swarm with k tangent copies (0: none), the float kernel where it serves (flt 1, the
+ * default) or every copy in double (0: ds__lyap_allow_float), after 64 steps of warm-up; NULL if
+ * it cannot start. */
+static ds_swarm *make_case(size_t n, size_t k, double interval, int flt) {
+    ds__lyap_allow_float(flt);
     ds_params p = ds_params_default();
     p.n = n;
     p.delay.sigma = 0.5;
@@ -45,16 +45,16 @@ static ds_swarm *make_case(size_t n, size_t k, double interval, int multi) {
         ds_swarm_free(s);
         s = NULL;
     }
-    ds__lyap_allow_multi(1);
+    ds__lyap_allow_float(1);
     if (s)
         bench_time_steps(s, 64, bench_cpu_now);
     return s;
 }
 
-/* The long-pair kernel alone (50 blocks, best of 5) after 320 steps with 4 copies: ds__pairs_long
- * on the swarm's ring and on copy 0's (through the copies' view of the pairs), and
- * ds__pairs_long_multi on the group ring of copies 0 - 3: seconds per block of each (the last
- * for four copies). */
+/* The long-pair kernel alone (50 blocks, best of 5) after 320 steps with one copy: ds__pairs_long
+ * on the swarm's ring and on the copy's (through the copies' view of the pairs), and
+ * ds__pairs_long_float on the copy's float ring: seconds per block of each (INFINITY where the
+ * float kernel does not serve). */
 static void kernel_alone(size_t n, double out[3]) {
     ds_params p = ds_params_default();
     p.n = n;
@@ -63,37 +63,30 @@ static void kernel_alone(size_t n, double out[3]) {
     ds_swarm *s = NULL;
     ds_lyapunov_params lp;
     ds_lyapunov_params_default(&lp);
-    lp.k = DS__MULTI_COPIES;
     out[0] = out[1] = out[2] = INFINITY;
     if (ds_swarm_create(&p, &s) != DS_OK || ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0)) {
         ds_swarm_free(s);
         return;
     }
     bench_time_steps(s, 320, bench_cpu_now);
-    const struct ds__lyap *ly = s->lyap;
-    const size_t L = s->pairs.L;
-    double *ring = aligned_alloc(64, n * ds__multi_stride(L) * sizeof *ring);
-    double *mout = aligned_alloc(64, s->pairs.npad * DS__MULTI_BLEN * sizeof *mout);
-    double *scr = aligned_alloc(64, ds__pairs_multi_scratch(&s->pairs) * sizeof *scr);
-    for (size_t c = 0; ring && c < DS__MULTI_COPIES; c++)
-        ds__multi_ring_put(ring, ly->hist + c * ly->hlen, n, L, c, 0, 2 * L);
+    ds__lyap_sync(s);
+    struct ds__lyap *ly = s->lyap;
     ds__pairs view = s->pairs;
     view.block = ly->block;
     for (int r = 0; r < 5; r++)
-        for (int w = 0; w < 3 && ring && mout && scr; w++) {
+        for (int w = 0; w < 3; w++) {
+            if (w == 2 && !ly->fring)
+                continue;
             const double t0 = bench_cpu_now();
             for (size_t q = 0; q < 50; q++) {
-                const size_t h = (q * DS__BLOCK + 1) % L;
+                const size_t h = (q * DS__BLOCK + 1) % s->pairs.L;
                 if (w == 2)
-                    ds__pairs_long_multi(&s->pairs, ring, h, mout, scr, 1);
+                    ds__pairs_long_float(&s->pairs, ly->fring, h, ly->block, ly->fscratch, 1);
                 else
                     ds__pairs_long(w ? &view : &s->pairs, w ? ly->hist : s->hist, h, 1);
             }
             out[w] = fmin(out[w], (bench_cpu_now() - t0) / 50.0);
         }
-    free(ring);
-    free(mout);
-    free(scr);
     ds_swarm_free(s);
 }
 
@@ -105,17 +98,17 @@ static void kernel_alone(size_t n, double out[3]) {
  * block, whose data the other cases evicted, weighs little. Timing every block instead (as this
  * benchmark did before) adds two clock calls per 16 steps, 1.2 us each on this VM (a CPU-time
  * clock is a system call): 0.15 us a step, a quarter of the plain run at N = 50. */
-enum { NCASE = 11, ROUNDS = 7, PERIOD = 400 };
+enum { NCASE = 10, ROUNDS = 7, PERIOD = 400 };
 
 static void ratios(size_t n, double *best, double *ratio) {
-    /* K, QR (1) or not, the four-copy kernel where it serves by default (1), nowhere (0) or
-     * wherever it can (2); case 0 the plain run. */
-    static const size_t ks[NCASE] = {0, 1, 4, 8, 4, 8, 1, 4, 8, 4, 8};
-    static const int qr[NCASE] = {1, 1, 1, 1, 1, 1, 0, 0, 0, 1, 1};
-    static const int multi[NCASE] = {1, 1, 1, 1, 0, 0, 1, 1, 1, 2, 2};
+    /* K, QR (1) or not, the float kernel where it serves (1) or every copy in double (0, the
+     * four-copy kernel where it serves); case 0 the plain run. */
+    static const size_t ks[NCASE] = {0, 1, 4, 8, 1, 4, 8, 1, 4, 8};
+    static const int qr[NCASE] = {1, 1, 1, 1, 1, 1, 1, 0, 0, 0};
+    static const int flt[NCASE] = {1, 1, 1, 1, 0, 0, 0, 1, 1, 1};
     ds_swarm *sw[NCASE];
     for (int c = 0; c < NCASE; c++) /* no QR: its interval beyond the run */
-        sw[c] = make_case(n, ks[c], qr[c] ? 1.0 : 1e9, multi[c]);
+        sw[c] = make_case(n, ks[c], qr[c] ? 1.0 : 1e9, flt[c]);
     const double t1 = sw[0] ? bench_time_steps(sw[0], PERIOD, bench_cpu_now) : 1.0;
     const size_t burst = PERIOD * (size_t)ceil(0.01 / t1 / PERIOD);
     double r[NCASE][ROUNDS], t[NCASE][ROUNDS];
@@ -140,24 +133,21 @@ static void bench(size_t n) {
     ratios(n, best, ratio);
     double kern[3];
     kernel_alone(n, kern);
-    /* The floor: the plain run plus K times the copy's long-pair kernel alone (per step: a block's
-     * over B), the single-copy kernel's; each copy applies the stencils to its own ring. */
-    const double share = kern[1] / (double)DS__BLOCK / best[0];
-    for (int c = 1; c < 4; c++) {
-        const double single = c > 1 ? ratio[c + 2] : ratio[c];
-        const double forced = c > 1 ? ratio[c + 7] : ratio[c];
-        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f  %8.2f  %8.2f  %6.2f\n", n,
-               ks[c], best[0] * 1e6, best[c] * 1e6, ratio[c], (double)(ks[c] + 1),
-               ratio[c] <= (double)(ks[c] + 1) ? "within" : "ABOVE ", single, forced, ratio[c + 5],
+    /* The floor: the plain run plus K times a copy's long-pair kernel alone (per step: a block's
+     * over B), the float one's where it serves; each copy applies the stencils to its own ring. */
+    const double kc = isfinite(kern[2]) ? kern[2] : kern[1];
+    const double share = kc / (double)DS__BLOCK / best[0];
+    for (int c = 1; c < 4; c++)
+        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f  %8.2f  %6.2f\n", n, ks[c],
+               best[0] * 1e6, best[c] * 1e6, ratio[c], (double)(ks[c] + 1),
+               ratio[c] <= (double)(ks[c] + 1) ? "within" : "ABOVE ", ratio[c + 3], ratio[c + 6],
                1.0 + (double)ks[c] * share);
-    }
     const double pairs = (double)n * (double)(n - 1) / 2.0 * DS__BLOCK;
     printf("%6zu  the long-pair kernel alone: %.1f us per block on the swarm's ring, %.1f on a "
-           "copy's (%.3f); four copies in one pass %.1f us, %.3f ns per pair-step and copy against "
-           "%.3f (%.3f)\n",
-           n, kern[0] * 1e6, kern[1] * 1e6, kern[1] / kern[0], kern[2] * 1e6,
-           kern[2] / pairs / DS__MULTI_COPIES * 1e9, kern[1] / pairs * 1e9,
-           kern[2] / DS__MULTI_COPIES / kern[1]);
+           "copy's (%.3f), %.3f ns per pair-step; the float kernel on the copy's float ring %.1f "
+           "us, %.3f ns per pair-step (%.3f of the double one)\n",
+           n, kern[0] * 1e6, kern[1] * 1e6, kern[1] / kern[0], kern[1] / pairs * 1e9, kern[2] * 1e6,
+           kern[2] / pairs * 1e9, kern[2] / kern[1]);
     fflush(stdout);
 }
 
@@ -171,8 +161,8 @@ int main(int argc, char **argv) {
            "ratios: medians over the rounds of each burst against the plain run's%s%s\n",
            ds__cpu_isa_name(ds__cpu_isa()), ROUNDS, a > 1 ? "; the lag forced to " : "",
            a > 1 ? argv[2] : "");
-    printf("#     N   K    plain us   tangent us    ratio   target  verdict  single-copy  4-copy "
-           "forced  no-QR ratio  floor\n");
+    printf("#     N   K    plain us   tangent us    ratio   target  verdict  in double  "
+           "no-QR ratio  floor\n");
     if (argc > a)
         for (int q = a; q < argc; q++)
             bench((size_t)strtoul(argv[q], NULL, 10));

@@ -32,13 +32,16 @@
  *     factor's rounding, and a growing copy rescaled by the bound on log R;
  *  6. the copies' lag (lyapunov.h, DS__LYAP_LAG): lags 3, 7, 64 and the default, with and
  *     without extra syncs, against the step-by-step run (lag 1), bit for bit: exponents, and
- *     every copy's state and ring.
+ *     every copy's state and ring; with the float kernel and with the double ones;
+ *  7. the float kernel (pairs_float.c) against the double kernel on the same runs, within the
+ *     first-order bound derived at test_float.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "internal.h"
 #include "swarm_internal.h"
 #include "lyapunov.h"
+#include "pairs_float.h"
 #include "testutil.h"
 
 #include <complex.h>
@@ -482,7 +485,11 @@ static void test_threads(void) {
     int ok = threads_run(1, DS_STENCILS_STORED, e1) && threads_run(2, DS_STENCILS_STORED, e2);
     tu_check(ok && !memcmp(e1, e2, sizeof e1), "1 and 2 threads: the same bits",
              "%.17g %.17g / %.17g %.17g", e1[0], ok ? e2[0] : 0.0, e1[2], ok ? e2[2] : 0.0);
-    ok = threads_run(2, DS_STENCILS_REGENERATE, e3);
+    /* Regenerated stencils keep the copies in double (pairs_float.h): the stored run's bits with
+     * the double kernel; the float kernel's against them in test_float. */
+    ds__lyap_allow_float(0);
+    ok = threads_run(1, DS_STENCILS_STORED, e1) && threads_run(2, DS_STENCILS_REGENERATE, e3);
+    ds__lyap_allow_float(1);
     tu_check(ok && !memcmp(e1, e3, sizeof e1), "regenerated stencils: the same bits",
              "%.17g / %.17g", e1[0], ok ? e3[0] : 0.0);
 }
@@ -629,7 +636,9 @@ static int deferred_run(int always, double *e, size_t *transforms, size_t *inter
 static void test_deferred(void) {
     double ed[5], ea[5], worst = 0.0;
     size_t td = 0, ta = 0, md = 0, ma = 0;
+    ds__lyap_allow_float(0); /* the bound below is the double kernel's (test_float: float's) */
     int ok = deferred_run(0, ed, &td, &md) && deferred_run(1, ea, &ta, &ma);
+    ds__lyap_allow_float(1);
     for (int c = 0; ok && c < 5; c++)
         worst = fmax(worst, fabs(ed[c] - ea[c]));
     tu_check(ok && worst < 2e-12 && md == 50 && ma == 50 && ta == 50 && td < ta,
@@ -718,7 +727,7 @@ static void test_paths(void) {
  * block nor of the lags) over [0, 2], the copies lagging by at most lag steps (0: the default);
  * sync_every > 0: ds__lyap_sync after every sync_every steps as well. The exponents and, after a
  * last sync, every copy's r, v and ring into state (len doubles, malloc'd). */
-static int lag_run(size_t lag, size_t sync_every, double *e, double **state, size_t *len) {
+static int lag_run(size_t lag, size_t sync_every, int flt, double *e, double **state, size_t *len) {
     ds_params p = ds_params_default();
     p.n = 13;
     p.a = 1.0;
@@ -730,10 +739,13 @@ static int lag_run(size_t lag, size_t sync_every, double *e, double **state, siz
     ds_swarm *s = make(&p);
     ds__lyap_set_lag(lag);
     ds__lyap_allow_multi(2);
+    ds__lyap_allow_float(flt);
     int ok = s && start(s, 5, 0.37) && ds_swarm_set_window(s, 0.0, 2.0) == DS_OK;
     ds__lyap_set_lag(0);
     ds__lyap_allow_multi(1);
-    ok = ok && s->lyap->groups == 1 && s->lyap->lag == (lag ? lag : DS__LYAP_LAG);
+    ds__lyap_allow_float(1);
+    ok = ok && s->lyap->groups == (flt ? 0u : 1u) && !s->lyap->fring == !flt &&
+         s->lyap->lag == (lag ? lag : DS__LYAP_LAG);
     for (size_t q = 0; ok && q < 200; q++) {
         ok = ds_swarm_step(s) == DS_OK;
         if (sync_every && (q + 1) % sync_every == 0)
@@ -760,22 +772,88 @@ static int lag_run(size_t lag, size_t sync_every, double *e, double **state, siz
 /* The lag only reorders independent work (each copy's operations keep their order), so every lag
  * and any extra syncs give the step-by-step run's bits (lag 1). A copy stepped twice, or not at
  * all, for a pending step would change them. */
-static void test_lag(void) {
+static void test_lag(int flt) {
     const size_t lags[][2] = {{7, 0}, {0, 0}, {64, 5}, {3, 11}};
     double e1[5], *s1 = NULL;
     size_t len1 = 0;
-    int ok = lag_run(1, 0, e1, &s1, &len1);
+    int ok = lag_run(1, 0, flt, e1, &s1, &len1);
+    char what[120];
+    snprintf(what, sizeof what, "the copies' lag (%s): the step-by-step run's bits",
+             flt ? "float kernel" : "four-copy and double kernels");
     for (int c = 0; c < 4; c++) {
         double e[5], *st = NULL;
         size_t len = 0;
-        int same = ok && lag_run(lags[c][0], lags[c][1], e, &st, &len) && len == len1 &&
+        int same = ok && lag_run(lags[c][0], lags[c][1], flt, e, &st, &len) && len == len1 &&
                    !memcmp(e, e1, sizeof e) && !memcmp(st, s1, len * sizeof *st);
-        tu_check(same, "the copies' lag: the step-by-step run's bits",
-                 "lag %zu, a sync every %zu steps: %.17g against %.17g", lags[c][0], lags[c][1],
-                 same ? e[0] : 0.0, ok ? e1[0] : 0.0);
+        tu_check(same, what, "lag %zu, a sync every %zu steps: %.17g against %.17g", lags[c][0],
+                 lags[c][1], same ? e[0] : 0.0, ok ? e1[0] : 0.0);
         free(st);
     }
     free(s1);
+}
+
+/* ---------------------------------------------------------------- 7. the float kernel */
+
+/* A run's K exponents with the copies' long pairs in float (flt 1: pairs_float.c, checked to
+ * serve) or double (0), and the first-order bound eps on the perturbation of the tangent field
+ * (below). */
+static int float_run(const ds_params *p, size_t k, int flt, double *e, double *eps) {
+    ds__lyap_allow_float(flt);
+    ds_swarm *s = make(p);
+    ds_stop_reason why;
+    int ok = s && start(s, k, 1.0);
+    ds__lyap_allow_float(1);
+    ok = ok && !s->lyap->fring == !flt && ds_swarm_set_window(s, 5.0, 30.0) == DS_OK &&
+         ds_swarm_integrate(s, 30.0, NULL, NULL, &why) == DS_OK &&
+         ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    double cd = 0.0;
+    for (size_t q = 0; ok && q < (s->uniform ? 1 : s->n); q++)
+        cd = fmax(cd, fabs(s->c_d[q]));
+    if (ok)
+        *eps = sqrt(2.0) * 1.25 * ds__pairs_float_bound() * 0x1p-24 * cd * (double)(s->n - 1) *
+               sqrt((double)s->pairs.L);
+    ds_swarm_free(s);
+    return ok;
+}
+
+/* The float kernel's exponents against the double kernel's, on the same run (the swarm's own
+ * steps are the same; only the copies' long sums differ). Tolerance, derived to first order: the
+ * float sums are exact sums of the terms each perturbed by at most gamma = c u relative
+ * (pairs_float.h), so a copy's acceleration moves by at most |c_d| gamma A, A <= 1.25 (N - 1)
+ * max |dr_j| over the windows (1.25: the largest sum of the three weights' magnitudes), and a
+ * ring slot's |dr_j| <= sqrt(L) |delta| in the copies' norm (a slot has weight 1 / L in it): a
+ * perturbation of the tangent field of norm at most eps = sqrt(2) 1.25 gamma |c_d| (N - 1)
+ * sqrt(L). The sum of the k largest exponents is the k-volume's rate, the time average of the
+ * field's trace on the copies' frame, which eps moves by at most k eps: so |d lambda_i| <=
+ * (2 i - 1) eps (i from 1). A window node dropped or a wrong weight moves the exponents by their
+ * own size (1e-2 - 1), far outside (test_pairs_float has the kernel's negative control). */
+static void test_float(void) {
+    ds_params p = ds_params_default();
+    p.n = 20;
+    p.delay.sigma = 0.5;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds_params q = ds_params_default(); /* short pairs, heading noise */
+    q.n = 12;
+    q.a = 1.0;
+    q.delay.mu = 0.2;
+    q.delay.sigma = 0.1;
+    q.noise = 0.05;
+    q.noise_kind = DS_NOISE_HEADING;
+    q.initial_velocity = DS_VELOCITY_UNIT;
+    const ds_params *cases[2] = {&p, &q};
+    for (int c = 0; c < 2; c++) {
+        double ef[4], ed[4], eps = 0.0, worst = 0.0;
+        int ok = float_run(cases[c], 4, 1, ef, &eps) && float_run(cases[c], 4, 0, ed, &eps);
+        for (int i = 0; ok && i < 4; i++)
+            worst = fmax(worst, fabs(ef[i] - ed[i]) / ((2.0 * i + 1.0) * eps));
+        tu_check(ok && worst <= 1.0 && memcmp(ef, ed, sizeof ef) != 0,
+                 c ? "float kernel, short pairs and heading noise: the double kernel's exponents"
+                   : "float kernel, N = 20, the paper's delays: the double kernel's exponents",
+                 "worst %.3g of the bound (eps %.3g), lambda_1 %.17g / %.17g", worst, eps, ef[0],
+                 ed[0]);
+        printf("# float against double: worst |d lambda| %.3g of the bound, eps = %.3g\n", worst,
+               eps);
+    }
 }
 
 int main(void) {
@@ -790,6 +868,8 @@ int main(void) {
     test_paths();
     test_deferred();
     test_growing();
-    test_lag();
+    test_lag(0);
+    test_lag(1);
+    test_float();
     return tu_finish();
 }

@@ -151,6 +151,7 @@ static void run_case(const cfg *cf, uint64_t *rng) {
 static int lyap_run(const ds_params *p, size_t k, double every, int always, int multi, double *e,
                     double **state, size_t *len, size_t *groups) {
     ds__lyap_allow_multi(multi);
+    ds__lyap_allow_float(0); /* the four-copy kernel serves only copies in double */
     ds_swarm *s = NULL;
     ds_lyapunov_params lp;
     ds_lyapunov_params_default(&lp);
@@ -159,6 +160,7 @@ static int lyap_run(const ds_params *p, size_t k, double every, int always, int 
     ds_stop_reason why;
     int ok = ds_swarm_create(p, &s) == DS_OK && ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0) == 0;
     ds__lyap_allow_multi(1);
+    ds__lyap_allow_float(1);
     if (ok)
         s->lyap->always = always;
     ok = ok && ds_swarm_set_window(s, 0.0, 3.0) == DS_OK &&

@@ -80,6 +80,8 @@ void ds__lyap_free(struct ds__lyap *ly) {
     free(ly->mring);
     free(ly->mblock);
     free(ly->mscratch);
+    free(ly->fring);
+    free(ly->fscratch);
     free(ly);
 }
 
@@ -243,8 +245,12 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, i
     const double *hist = ly->hist + c * ly->hlen;
     ds__pairs vw; /* the copy's view of the pairs (296 bytes), made where a kernel needs it */
     if (c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p)) {
-        vw = view_of(s, ly, c);
-        long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
+        if (ly->fring) {
+            ds__lyap_float_block(s, ly, c, (size_t)((kb + 1) % ly->L));
+        } else {
+            vw = view_of(s, ly, c);
+            long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
+        }
     }
     const double *blk = ly->block + c * ly->blen + 2 * (size_t)(k - kb);
     if (s->pairs.nshort || !fuse)
@@ -316,8 +322,11 @@ static void take_pending(ds_swarm *s, struct ds__lyap *ly) {
             ds__lyap_multi_slot(ly, g, (size_t)((k + 1) % ly->L));
         }
     for (size_t c = DS__MULTI_COPIES * ly->groups; c < ly->K; c++)
-        for (size_t p = 0; p < ly->pend; p++)
+        for (size_t p = 0; p < ly->pend; p++) {
             tangent_step(s, ly, c, p, fuse);
+            if (ly->fring)
+                ds__lyap_float_slot(ly, c, (size_t)((ly->kfirst + p + 1) % ly->L));
+        }
     if (!ly->pend)
         return;
     const uint64_t last = ly->kfirst + ly->pend - 1;
@@ -371,6 +380,8 @@ ds_status ds__lyap_after(ds_swarm *s) {
     ds__lyap_qr(ly, lg);
     if (ly->groups && ly->transforms != transforms) /* the copies changed: their groups' rings */
         ds__lyap_multi_sync(ly);
+    if (ly->fring && ly->transforms != transforms) /* and their float rings */
+        ds__lyap_float_sync(ly);
     ds_status st = record(ly, lg, (double)s->k * s->p.dt);
     if (lg != logn)
         free(lg);
@@ -565,7 +576,8 @@ ds_status ds_swarm_lyapunov_start(ds_swarm *s, const ds_lyapunov_params *lp, ds_
         }
         ds__pairs_short(&vw, ly->hist + c * ly->hlen, head, ly->D + c * n2, s->p.threads);
     }
-    if ((st = ds__lyap_multi_start(s, ly)) != DS_OK) {
+    if ((st = ds__lyap_float_start(s, ly)) != DS_OK ||
+        (st = ds__lyap_multi_start(s, ly)) != DS_OK) {
         ds__lyap_free(ly);
         return st;
     }

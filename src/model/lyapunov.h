@@ -65,6 +65,12 @@ struct ds__lyap {
      * the kernel's scratch. */
     size_t groups;
     double *mring, *mblock, *mscratch;
+    /* The float kernel (pairs_float.c) for the copies outside the groups, where it serves:
+     * fring, per copy fhlen floats, the copy's ring rounded to float, kept equal to it as mring
+     * is; fscratch, the kernel's scratch. NULL: every copy's long pairs in double. */
+    size_t fhlen;
+    float *fring;
+    double *fscratch;
 };
 
 /* The copies' pending steps taken now (lyapunov.c): before anything reads their state. */
@@ -95,6 +101,20 @@ void ds__lyap_jacobians_fast(const ds_swarm *s, const struct ds__lyap *ly, doubl
 /* Tests: whether ds_swarm_lyapunov_start gives copies to the four-copy kernel: 1 (the default)
  * where it serves on AVX-512F (lyapunov_multi.c), 2 where it serves on any path, 0 never. */
 void ds__lyap_allow_multi(int on);
+
+/* Tests: whether ds_swarm_lyapunov_start gives the copies the float kernel where it serves
+ * (1, the default) or keeps them in double (0). */
+void ds__lyap_allow_float(int on);
+
+/* lyapunov_multi.c, the float kernel: at the start (after the copies' rings are set; before
+ * ds__lyap_multi_start, which then forms no groups), the float rings and scratch where the
+ * kernel serves (DS_ERR_NOMEM); all float rings again from the copies' (after a QR changed
+ * them); copy c's committed slot head into its float ring; copy c's long sums at a block start
+ * (ring slot head0) into its block buffer. */
+ds_status ds__lyap_float_start(const ds_swarm *s, struct ds__lyap *ly);
+void ds__lyap_float_sync(struct ds__lyap *ly);
+void ds__lyap_float_slot(struct ds__lyap *ly, size_t c, size_t head);
+void ds__lyap_float_block(const ds_swarm *s, struct ds__lyap *ly, size_t c, size_t head0);
 
 /* lyapunov_multi.c: at the start (after the copies' rings are set), the groups, their rings and
  * buffers (DS_ERR_NOMEM; groups 0 where the kernel does not serve); the group rings again from the

@@ -22,6 +22,7 @@
 #include "internal.h"
 #include "swarm_internal.h"
 #include "lyapunov.h"
+#include "pairs_float.h"
 #include "pairs_multi.h"
 
 #include <stdlib.h>
@@ -143,7 +144,8 @@ static void *alloc64(size_t doubles) {
 
 ds_status ds__lyap_multi_start(const ds_swarm *s, struct ds__lyap *ly) {
     ly->groups = 0;
-    if (!allow_multi || ly->K < NC || s->p.graph != DS_GRAPH_ALL || !ds__pairs_multi_ok(&s->pairs))
+    if (ly->fring || !allow_multi || ly->K < NC || s->p.graph != DS_GRAPH_ALL ||
+        !ds__pairs_multi_ok(&s->pairs))
         return DS_OK;
     if (allow_multi < 2 && (ds__cpu_isa() != DS__ISA_AVX512 || window_bytes(&s->pairs) > MULTI_MAX))
         return DS_OK;
@@ -156,4 +158,38 @@ ds_status ds__lyap_multi_start(const ds_swarm *s, struct ds__lyap *ly) {
     ly->groups = groups;
     ds__lyap_multi_sync(ly);
     return DS_OK;
+}
+
+/* ---------------------------------------------------------------- the float kernel */
+
+static int allow_float = 1;
+
+void ds__lyap_allow_float(int on) {
+    allow_float = on;
+}
+
+void ds__lyap_float_sync(struct ds__lyap *ly) {
+    for (size_t c = 0; c < ly->K; c++)
+        ds__float_ring_put(ly->fring + c * ly->fhlen, ly->hist + c * ly->hlen, ly->n * 4 * ly->L);
+}
+
+ds_status ds__lyap_float_start(const ds_swarm *s, struct ds__lyap *ly) {
+    if (!allow_float || s->p.graph != DS_GRAPH_ALL || !ds__pairs_float_ok(&s->pairs))
+        return DS_OK;
+    ly->fhlen = ly->n * 4 * ly->L + 16; /* a window's masked tail stays inside */
+    ly->fring = calloc(ly->K * ly->fhlen, sizeof *ly->fring);
+    ly->fscratch = alloc64(ds__pairs_float_scratch(&s->pairs));
+    if (!ly->fring || !ly->fscratch)
+        return DS_ERR_NOMEM;
+    ds__lyap_float_sync(ly);
+    return DS_OK;
+}
+
+void ds__lyap_float_slot(struct ds__lyap *ly, size_t c, size_t head) {
+    ds__float_ring_slot(ly->fring + c * ly->fhlen, ly->r + c * 2 * ly->n, ly->n, ly->L, head);
+}
+
+void ds__lyap_float_block(const ds_swarm *s, struct ds__lyap *ly, size_t c, size_t head0) {
+    ds__pairs_long_float(&s->pairs, ly->fring + c * ly->fhlen, head0, ly->block + c * ly->blen,
+                         ly->fscratch, s->p.threads);
 }
