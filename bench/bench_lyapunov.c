@@ -8,12 +8,13 @@
  * double kernels, the four-copy one where it serves); then the ratio without any QR (the copies'
  * steps alone) and the floor 1 + K x (a copy's long-pair kernel alone per step / the plain
  * step); last, the long-pair kernel alone on the swarm's ring, on a copy's, and the float kernel
- * on the copy's float ring: us per block, ns per pair-step, and the ratios. The runs are timed as
- * paired bursts (ratios, below): every case's swarm alive at once, 64 steps of warm-up, then 7
- * rounds in which each case takes a burst (a multiple of 400 steps, about 10 ms of the plain run or
- * more); a ratio is the median over the rounds of the case's burst against the plain run's burst of
- * the same round, so the machine's drift over seconds (5 - 10% on this VM) cancels. A benchmark,
- * not a test: it asserts nothing. Usage: bench_lyapunov [N ...]   (default 50 150 1000).
+ * on the copy's float ring: us per block, ns per pair-step, the ratios, and a copy's memory. The
+ * runs are timed as paired bursts (ratios, below): every case's swarm alive at once, 64 steps of
+ * warm-up, then 7 rounds in which each case takes a burst (a multiple of 400 steps, about 10 ms of
+ * the plain run or more); a ratio is the median over the rounds of the case's burst against the
+ * plain run's burst of the same round, so the machine's drift over seconds (5 - 10% on this VM)
+ * cancels. A benchmark, not a test: it asserts nothing. Usage: bench_lyapunov [N ...]   (default 50
+ * 150 1000).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -54,8 +55,8 @@ static ds_swarm *make_case(size_t n, size_t k, double interval, int flt) {
 /* The long-pair kernel alone (50 blocks, best of 5) after 320 steps with one copy: ds__pairs_long
  * on the swarm's ring and on the copy's (through the copies' view of the pairs), and
  * ds__pairs_long_float on the copy's float ring: seconds per block of each (INFINITY where the
- * float kernel does not serve). */
-static void kernel_alone(size_t n, double out[3]) {
+ * float kernel does not serve); out[3]: the values of a ring (N 4 L). */
+static void kernel_alone(size_t n, double out[4]) {
     ds_params p = ds_params_default();
     p.n = n;
     p.delay.sigma = 0.5;
@@ -64,10 +65,12 @@ static void kernel_alone(size_t n, double out[3]) {
     ds_lyapunov_params lp;
     ds_lyapunov_params_default(&lp);
     out[0] = out[1] = out[2] = INFINITY;
+    out[3] = NAN;
     if (ds_swarm_create(&p, &s) != DS_OK || ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0)) {
         ds_swarm_free(s);
         return;
     }
+    out[3] = (double)(n * 4 * s->pairs.L); /* a ring's values */
     bench_time_steps(s, 320, bench_cpu_now);
     ds__lyap_sync(s);
     struct ds__lyap *ly = s->lyap;
@@ -131,7 +134,7 @@ static void bench(size_t n) {
     static const size_t ks[4] = {0, 1, 4, 8};
     double best[NCASE], ratio[NCASE];
     ratios(n, best, ratio);
-    double kern[3];
+    double kern[4];
     kernel_alone(n, kern);
     /* The floor: the plain run plus K times a copy's long-pair kernel alone (per step: a block's
      * over B), the float one's where it serves; each copy applies the stencils to its own ring. */
@@ -145,9 +148,10 @@ static void bench(size_t n) {
     const double pairs = (double)n * (double)(n - 1) / 2.0 * DS__BLOCK;
     printf("%6zu  the long-pair kernel alone: %.1f us per block on the swarm's ring, %.1f on a "
            "copy's (%.3f), %.3f ns per pair-step; the float kernel on the copy's float ring %.1f "
-           "us, %.3f ns per pair-step (%.3f of the double one)\n",
+           "us, %.3f ns per pair-step (%.3f of the double one); memory per copy: its ring "
+           "%.2f MB, the float ring %.2f MB more\n",
            n, kern[0] * 1e6, kern[1] * 1e6, kern[1] / kern[0], kern[1] / pairs * 1e9, kern[2] * 1e6,
-           kern[2] / pairs * 1e9, kern[2] / kern[1]);
+           kern[2] / pairs * 1e9, kern[2] / kern[1], kern[3] * 8e-6, kern[3] * 4e-6);
     fflush(stdout);
 }
 

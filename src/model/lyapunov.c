@@ -42,6 +42,7 @@
 #include "internal.h"
 #include "swarm_internal.h"
 #include "lyapunov.h"
+#include "pairs_float.h"
 #include "pairs_multi.h"
 
 #include <math.h>
@@ -238,8 +239,8 @@ static int can_fuse(const ds_swarm *s) {
 
 /* Copy c's pending step p: its long pairs' block at a block start (the groups' come from
  * ds__lyap_multi_block), then the fused step or the predictor, the short pairs' sums and the
- * corrector. */
-static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
+ * corrector. 1 where the fused step took it (and wrote the float ring's slot). */
+static int tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
     const uint64_t k = ly->kfirst + p, kb = k - k % DS__BLOCK;
     const tstep t = step_of(ly, c, p);
     const double *hist = ly->hist + c * ly->hlen;
@@ -274,12 +275,13 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, i
                                   .v = ly->v + c * 2 * ly->n,
                                   .Dp = t.Dp,
                                   .hist = (double *)hist,
+                                  .fhist = ly->fring ? ly->fring + c * ly->fhlen : NULL,
                                   .n2 = 2 * ly->n,
                                   .L = ly->L,
                                   .head = t.head,
                                   .dt = s->p.dt};
         ds__lyap_fused_step(&f, ly->n, ds__step_isa());
-        return;
+        return 1;
     }
 #else
     (void)fuse;
@@ -287,6 +289,7 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, i
     tangent_predict(s, ly, c, blk, &t);
     ds__pairs_short(&vw, hist, t.head, t.Dp, s->p.threads);
     tangent_correct(s, ly, c, &t);
+    return 0;
 }
 
 /* The swarm's step kfirst + pend about to be taken (step.c, after the noise is drawn): its
@@ -322,11 +325,9 @@ static void take_pending(ds_swarm *s, struct ds__lyap *ly) {
             ds__lyap_multi_slot(ly, g, (size_t)((k + 1) % ly->L));
         }
     for (size_t c = DS__MULTI_COPIES * ly->groups; c < ly->K; c++)
-        for (size_t p = 0; p < ly->pend; p++) {
-            tangent_step(s, ly, c, p, fuse);
-            if (ly->fring)
+        for (size_t p = 0; p < ly->pend; p++)
+            if (!tangent_step(s, ly, c, p, fuse) && ly->fring)
                 ds__lyap_float_slot(ly, c, (size_t)((ly->kfirst + p + 1) % ly->L));
-        }
     if (!ly->pend)
         return;
     const uint64_t last = ly->kfirst + ly->pend - 1;
@@ -437,17 +438,20 @@ static size_t lag_for(size_t n) {
 }
 
 /* A bound on the bytes of k copies (alloc_copies' buffers, the four-copy groups' rings, which
- * hold as much as their copies' own, and the lag's Jacobians) of s with a QR every `every` steps;
+ * hold as much as their copies' own, or the float rings and their kernel's scratch, and the
+ * lag's Jacobians) of s with a QR every `every` steps;
  * DS_ERR_TOO_BIG where they and the run's estimate pass the memory limit (max_memory), which a
  * kernel's overcommitted memory would otherwise meet only as the copies are written. */
 static ds_status check_memory(const ds_swarm *s, size_t k, uint64_t every, char *msg, size_t len) {
     const double n = (double)s->n, L = (double)s->pairs.L, K = (double)k;
     const double nbk = every < s->pairs.L ? L / (double)every + 2.0 : 1.0;
-    const double per =
-        2.0 * (n * 4.0 * L + 8.0) + (double)s->pairs.npad * 2.0 * DS__BLOCK + 8.0 * n;
+    const int flt = ds__lyap_float_serves(s); /* a float ring a copy (half), and no groups */
+    const double per = (flt ? 1.5 : 2.0) * (n * 4.0 * L + 16.0) +
+                       (double)s->pairs.npad * 2.0 * DS__BLOCK + 8.0 * n;
     const double lag = (double)lag_for(s->n);
-    const double bytes =
-        8.0 * (K * per + lag * (DS__LYAP_JAC + 2.0) * 2.0 * n + 10.0 * n + (3.0 + nbk) * K * K);
+    const double fscr = flt ? (double)ds__pairs_float_scratch(&s->pairs) : 0.0;
+    const double bytes = 8.0 * (K * per + lag * (DS__LYAP_JAC + 2.0) * 2.0 * n + 10.0 * n +
+                                (3.0 + nbk) * K * K + fscr);
     const double run = (double)ds_params_memory_estimate(&s->p);
     const double limit = (double)ds_memory_limit(s->p.max_memory), gb = 1073741824.0;
     if (run + bytes <= limit)

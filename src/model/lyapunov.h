@@ -83,10 +83,11 @@ void ds__lyap_set_lag(size_t lag);
 /* One copy's arrays for its fused step from t_k (lyapunov_step.c): the step's Jacobians J, the
  * constant fields C, the sums D at t_k, the long pairs' block column blk (or NULL: Dp holds the
  * sums at t_{k+1} already), the heading noise W (or NULL); r, v, Dp, hist are updated: the
- * committed slot head of the ring (head and head + L). */
+ * committed slot head of the ring (head and head + L), and of the float ring fhist unless NULL. */
 typedef struct {
     const double *J, *C, *D, *blk, *W;
     double *r, *v, *Dp, *hist;
+    float *fhist;
     size_t n2, L, head;
     double dt;
 } ds__lyap_fused;
@@ -108,9 +109,10 @@ void ds__lyap_allow_float(int on);
 
 /* lyapunov_multi.c, the float kernel: at the start (after the copies' rings are set; before
  * ds__lyap_multi_start, which then forms no groups), the float rings and scratch where the
- * kernel serves (DS_ERR_NOMEM); all float rings again from the copies' (after a QR changed
- * them); copy c's committed slot head into its float ring; copy c's long sums at a block start
- * (ring slot head0) into its block buffer. */
+ * kernel serves (ds__lyap_float_serves; DS_ERR_NOMEM); all float rings again from the copies'
+ * (after a QR changed them); copy c's committed slot head into its float ring; copy c's long sums
+ * at a block start (ring slot head0) into its block buffer. */
+int ds__lyap_float_serves(const ds_swarm *s);
 ds_status ds__lyap_float_start(const ds_swarm *s, struct ds__lyap *ly);
 void ds__lyap_float_sync(struct ds__lyap *ly);
 void ds__lyap_float_slot(struct ds__lyap *ly, size_t c, size_t head);

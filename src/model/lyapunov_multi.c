@@ -173,8 +173,12 @@ void ds__lyap_float_sync(struct ds__lyap *ly) {
         ds__float_ring_put(ly->fring + c * ly->fhlen, ly->hist + c * ly->hlen, ly->n * 4 * ly->L);
 }
 
+int ds__lyap_float_serves(const ds_swarm *s) {
+    return allow_float && s->p.graph == DS_GRAPH_ALL && ds__pairs_float_ok(&s->pairs);
+}
+
 ds_status ds__lyap_float_start(const ds_swarm *s, struct ds__lyap *ly) {
-    if (!allow_float || s->p.graph != DS_GRAPH_ALL || !ds__pairs_float_ok(&s->pairs))
+    if (!ds__lyap_float_serves(s))
         return DS_OK;
     ly->fhlen = ly->n * 4 * ly->L + 16; /* a window's masked tail stays inside */
     ly->fring = calloc(ly->K * ly->fhlen, sizeof *ly->fring);

@@ -106,7 +106,7 @@ void ds__lyap_jacobians_fast(const ds_swarm *s, const struct ds__lyap *ly, doubl
 
 /* Per width: the block column of the register's agents (each agent's row 2 B doubles apart), the
  * heading noise's rotation of nv by w = (cos, sin) per agent (c x + s (-y), c y + s x), and the
- * committed positions into each agent's ring slots head and head + L. */
+ * committed positions into each agent's ring slots head and head + L (and its float ring's). */
 INLINE __m128d blk_sse2(const double *bk) {
     return _mm_loadu_pd(bk);
 }
@@ -121,6 +121,12 @@ INLINE void ring_sse2(const ds__lyap_fused *f, size_t q, __m128d nr) {
     double *h = f->hist + q * 4 * f->L;
     _mm_storeu_pd(h + 2 * f->head, nr);
     _mm_storeu_pd(h + 2 * (f->head + f->L), nr);
+    if (f->fhist) { /* the float ring's slots: each value rounded, as ds__float_ring_slot */
+        float *g = f->fhist + q * 4 * f->L;
+        const __m128 x = _mm_cvtpd_ps(nr);
+        _mm_storel_pi((__m64 *)(void *)(g + 2 * f->head), x);
+        _mm_storel_pi((__m64 *)(void *)(g + 2 * (f->head + f->L)), x);
+    }
 }
 
 AVX2 INLINE __m256d blk_avx2(const double *bk) {
