@@ -58,7 +58,7 @@ static int make(setup *su, const cfg *cf, uint64_t *rng) {
         return 0;
     const size_t L = su->pp.L, nf = n * 4 * L;
     su->hist = calloc(nf + 8, sizeof *su->hist);
-    su->fring = calloc(nf + 8, sizeof *su->fring);
+    su->fring = calloc(nf + 16, sizeof *su->fring); /* as lyapunov.c: a masked load's span */
     for (size_t q = 0; q < n; q++)
         for (size_t e = 0; e < L; e++)
             for (size_t d = 0; d < 2; d++)
