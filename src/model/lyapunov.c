@@ -13,7 +13,10 @@
  * lyapunov_multi.c gives them groups of four (AVX-512F, a group's window within half of L2), the
  * four-copy kernel of pairs_multi.c on a ring interleaving the four, kept equal to theirs: the same
  * bits per copy, one pass over the stencils and no shifts (docs/benchmarks.md, "The four-copy
- * kernel": up to 7% less time at N = 50, a loss beyond L2). The copy is stepped by the Heun
+ * kernel": up to 7% less time at N = 50, a loss beyond L2); or, where the stencils are stored and
+ * symmetric, the float kernel of pairs_float.c on a float copy of the copy's ring (lyapunov_multi.c
+ * keeps it; docs/analysis.md, "The copies' long pairs in float"), which then serves every copy
+ * and the groups are not formed. The copy is stepped by the Heun
  * scheme of step.c after the swarm's step from t_k to t_{k+1}: the predictor with J at v_k, the
  * corrector with J at the swarm's predicted velocity v~ = v_k + dt a_k (+ the velocity noise's
  * increment), the same stencils, the same m = 0 correction; so a copy is the derivative of the
@@ -429,7 +432,8 @@ void ds__lyap_set_lag(size_t lag) {
 
 /* The lag (lyapunov.h): the tests' or DS__LYAP_LAG, halved while the pending Jacobians would
  * pass DS__LYAP_BUF (64 steps up to N = 1024: 4 MiB; at N = 1000, bench_lyapunov --lag: 64 steps
- * 0.88 - 0.90 of the time of 16 with K = 4 and 8, 128 steps 0.84 - 0.86: docs/benchmarks.md). */
+ * 0.88 - 0.90 of the time of 16 with K = 4 and 8 in double; with the float kernel 128 steps were
+ * not faster than 64 at N = 50, 150 or 1000: docs/benchmarks.md). */
 static size_t lag_for(size_t n) {
     size_t lag = lag_req ? lag_req : DS__LYAP_LAG;
     while (!lag_req && lag > 1 && lag * DS__LYAP_JAC * 2 * n * sizeof(double) > DS__LYAP_BUF)
