@@ -8,7 +8,8 @@
  * double kernels, the four-copy one where it serves); then the ratio without any QR (the copies'
  * steps alone) and the floor 1 + K x (a copy's long-pair kernel alone per step / the plain
  * step); last, the long-pair kernel alone on the swarm's ring, on a copy's, and the float kernel
- * on the copy's float ring: us per block, ns per pair-step, the ratios, and a copy's memory. The
+ * on the copy's float ring: us per block, ns per pair-step, the ratios, and a copy's memory; and
+ * the copy's two kernels again with the AVX2 path forced (what a CPU without AVX-512F runs). The
  * runs are timed as paired bursts (ratios, below): every case's swarm alive at once, 64 steps of
  * warm-up, then 7 rounds in which each case takes a burst (a multiple of 400 steps, about 10 ms of
  * the plain run or more); a ratio is the median over the rounds of the case's burst against the
@@ -55,8 +56,9 @@ static ds_swarm *make_case(size_t n, size_t k, double interval, int flt) {
 /* The long-pair kernel alone (50 blocks, best of 5) after 320 steps with one copy: ds__pairs_long
  * on the swarm's ring and on the copy's (through the copies' view of the pairs), and
  * ds__pairs_long_float on the copy's float ring: seconds per block of each (INFINITY where the
- * float kernel does not serve); out[3]: the values of a ring (N 4 L). */
-static void kernel_alone(size_t n, double out[4]) {
+ * float kernel does not serve); out[3]: the values of a ring (N 4 L); out[4], out[5]: the copy's
+ * double and float kernels with the AVX2 path forced (INFINITY without AVX2). */
+static void kernel_alone(size_t n, double out[6]) {
     ds_params p = ds_params_default();
     p.n = n;
     p.delay.sigma = 0.5;
@@ -64,7 +66,7 @@ static void kernel_alone(size_t n, double out[4]) {
     ds_swarm *s = NULL;
     ds_lyapunov_params lp;
     ds_lyapunov_params_default(&lp);
-    out[0] = out[1] = out[2] = INFINITY;
+    out[0] = out[1] = out[2] = out[4] = out[5] = INFINITY;
     out[3] = NAN;
     if (ds_swarm_create(&p, &s) != DS_OK || ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0)) {
         ds_swarm_free(s);
@@ -77,18 +79,22 @@ static void kernel_alone(size_t n, double out[4]) {
     ds__pairs view = s->pairs;
     view.block = ly->block;
     for (int r = 0; r < 5; r++)
-        for (int w = 0; w < 3; w++) {
-            if (w == 2 && !ly->fring)
+        for (int w = 0; w < 5; w++) {
+            if ((w == 2 || w == 4) && !ly->fring)
+                continue;
+            /* w = 3, 4: the copy's double and float kernels on the AVX2 path */
+            if (w >= 3 && !ds__cpu_force_isa(DS__ISA_AVX2))
                 continue;
             const double t0 = bench_cpu_now();
             for (size_t q = 0; q < 50; q++) {
                 const size_t h = (q * DS__BLOCK + 1) % s->pairs.L;
-                if (w == 2)
+                if (w == 2 || w == 4)
                     ds__pairs_long_float(&s->pairs, ly->fring, h, ly->block, ly->fscratch, 1);
                 else
                     ds__pairs_long(w ? &view : &s->pairs, w ? ly->hist : s->hist, h, 1);
             }
-            out[w] = fmin(out[w], (bench_cpu_now() - t0) / 50.0);
+            out[w < 3 ? w : w + 1] = fmin(out[w < 3 ? w : w + 1], (bench_cpu_now() - t0) / 50.0);
+            ds__cpu_force_isa(-1);
         }
     ds_swarm_free(s);
 }
@@ -134,7 +140,7 @@ static void bench(size_t n) {
     static const size_t ks[4] = {0, 1, 4, 8};
     double best[NCASE], ratio[NCASE];
     ratios(n, best, ratio);
-    double kern[4];
+    double kern[6];
     kernel_alone(n, kern);
     /* The floor: the plain run plus K times a copy's long-pair kernel alone (per step: a block's
      * over B), the float one's where it serves; each copy applies the stencils to its own ring. */
@@ -152,6 +158,9 @@ static void bench(size_t n) {
            "%.2f MB, the float ring %.2f MB more\n",
            n, kern[0] * 1e6, kern[1] * 1e6, kern[1] / kern[0], kern[1] / pairs * 1e9, kern[2] * 1e6,
            kern[2] / pairs * 1e9, kern[2] / kern[1], kern[3] * 8e-6, kern[3] * 4e-6);
+    printf("%6zu  the AVX2 path forced: the double kernel on a copy's ring %.1f us per block, the "
+           "float kernel %.1f us (%.3f)\n",
+           n, kern[4] * 1e6, kern[5] * 1e6, kern[5] / kern[4]);
     fflush(stdout);
 }
 

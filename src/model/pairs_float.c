@@ -11,10 +11,10 @@
  * half the fused multiply-adds, shifts and window loads of the double kernel; the loops are the
  * double kernel's (tiles of 128 receivers, two rows a pass, decode batches of 64 pairs).
  *
- * Paths: AVX-512F (intrinsics: node 0 by unaligned loads, nodes 1 and 2 shifted from it by
- * valignd), and the portable loops compiled twice, plainly and for AVX2 + FMA. C's fmaf rounds
- * once like the instructions, float-to-double conversions are exact and the double additions
- * come in one order, so the three agree bit for bit. Nothing here can fail.
+ * Paths: AVX-512F (pairs_float_avx512.h: node 0 by unaligned loads, nodes 1 and 2 shifted from it
+ * by valignd), AVX2 + FMA (pairs_float_avx2.h: every node by unaligned loads), and portable C.
+ * C's fmaf rounds once like the instructions, float-to-double conversions are exact and the double
+ * additions come in one order, so the three agree bit for bit. Nothing here can fail.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -64,10 +64,11 @@ void ds__float_ring_slot(float *fring, const double *r, size_t n, size_t L, size
     }
 }
 
-/* The portable primitives, defined once per attribute set (plain, AVX2 + FMA). A long stencil's
- * weights as ds__lagrange3 in double, rounded to float, and its doubled ring offset; a short one
- * (m < B) zero weights at offset 0. */
-#define PF_PORTABLE_OPS(SUF, ATTR)                                                                 \
+/* The portable primitives: the decode (defined for the portable and the AVX2 paths) gives a long
+ * stencil's weights as ds__lagrange3 in double, rounded to float, and its doubled ring offset, a
+ * short one (m < B) zero weights at offset 0; the window and the flush as pairs_float_body.h
+ * states them. */
+#define PF_DECODE_OP(SUF, ATTR)                                                                    \
     ATTR static inline void pf_decode##SUF(const double *s, size_t ib, size_t cnt, int32_t lm2,    \
                                            float *w0, float *w1, float *w2, int64_t *o2) {         \
         for (size_t q = 0; q < cnt; q++) {                                                         \
@@ -84,7 +85,9 @@ void ds__float_ring_slot(float *fring, const double *r, size_t n, size_t L, size
             w2[q] = (float)(0.5 * a * b);                                                          \
             o2[q] = 2 * (int64_t)(lm2 - m);                                                        \
         }                                                                                          \
-    }                                                                                              \
+    }
+#define PF_PORTABLE_OPS(SUF, ATTR)                                                                 \
+    PF_DECODE_OP(SUF, ATTR)                                                                        \
     ATTR static inline void pf_win##SUF(const float *restrict p, float w0, float w1, float w2,     \
                                         float *restrict a) {                                       \
         for (int l = 0; l < PF_BW; l++)                                                            \
@@ -126,22 +129,11 @@ typedef void rows_fn(const ds__pairs *, const float *, size_t, size_t, size_t, d
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 
-/* The portable loops compiled for AVX2 + FMA. */
+/* The AVX2 + FMA path: the portable decode compiled for it, the rest on ymm registers
+ * (pairs_float_avx2.h; the portable loops compiled for AVX2 kept their sums in memory and ran at
+ * 1.7 times the double AVX2 kernel's time). */
 #define T_AVX2 __attribute__((target("avx2,fma")))
-PF_PORTABLE_OPS(_a2, T_AVX2)
-#define PF_FN(name) pf_##name##_a2
-#define PF_T T_AVX2
-#define PF_TI T_AVX2 static inline
-#define PF_WIN(p, w0, w1, w2, a) pf_win_a2(p, w0, w1, w2, a)
-#define PF_FLUSH(a, d) pf_flush_a2(a, d)
-#define PF_DECODE(s, ib, cnt, lm2, w0, w1, w2, o2) pf_decode_a2(s, ib, cnt, lm2, w0, w1, w2, o2)
-#include "pairs_float_body.h"
-#undef PF_FN
-#undef PF_T
-#undef PF_TI
-#undef PF_WIN
-#undef PF_FLUSH
-#undef PF_DECODE
+PF_DECODE_OP(_a2, T_AVX2)
 #undef PF_DECL
 #undef PF_P
 #undef PF_ZERO
@@ -149,6 +141,7 @@ PF_PORTABLE_OPS(_a2, T_AVX2)
 #undef PF_ST
 #undef PF_PREFETCH
 
+#include "pairs_float_avx2.h"
 #include "pairs_float_avx512.h"
 #endif
 
@@ -158,7 +151,7 @@ static rows_fn *rows_for(int isa) {
     case DS__ISA_AVX512:
         return pf_rows_512;
     case DS__ISA_AVX2:
-        return pf_rows_a2;
+        return pf_rows_y2;
 #endif
     default:
         return pf_rows_c;

@@ -15,7 +15,7 @@
  * chain's float sum then added in double: a receiver's chain runs over at most 16 rows, a row's
  * over at most 16 receivers. The order of every chain and of the double additions is fixed by
  * the pairs alone (column tiles of 128 receivers, rows ascending two at a time, chunks folded in
- * chunk order), and the paths (portable C, the same compiled for AVX2 + FMA, AVX-512F) do the
+ * chunk order), and the paths (portable C, AVX2 + FMA, AVX-512F) do the
  * same roundings in it: the same bits on every path and for any thread count
  * (tests/test_pairs_float.c).
  *
