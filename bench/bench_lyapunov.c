@@ -89,7 +89,8 @@ static void kernel_alone(size_t n, double out[6]) {
             for (size_t q = 0; q < 50; q++) {
                 const size_t h = (q * DS__BLOCK + 1) % s->pairs.L;
                 if (w == 2 || w == 4)
-                    ds__pairs_long_float(&s->pairs, ly->fring, h, ly->block, ly->fscratch, 1);
+                    ds__pairs_long_float(&s->pairs, ly->fring, h, ly->block, ly->fscratch, ly->fbuf,
+                                         1);
                 else
                     ds__pairs_long(w ? &view : &s->pairs, w ? ly->hist : s->hist, h, 1);
             }

@@ -704,10 +704,13 @@ DS_API void ds_split_fold(double *sum, const double *partial, size_t nlocal, siz
  * Precision: where the stencils are stored and symmetric (all-to-all, symmetric delays, one
  * process) a copy's long pairs are summed from its history rounded to float, by float fused
  * multiply-adds in chains of at most 16 pairs added in double; its state, step and QR stay in
- * double. The exponents are then the same bits on every instruction-set path and thread count,
- * but not those of the double sums (regenerated stencils, directed delays, graphs): they differ
- * from them within a first-order bound of (2 i - 1) eps for exponent i, eps about 2e-4 at N = 20
- * with the paper's delays (docs/analysis.md, "The copies' long pairs in float").
+ * double, and so is each copy's first delayed sum at the start. The exponents are then the same
+ * bits on every instruction-set path and thread count, but not those of the double sums
+ * (regenerated stencils, directed delays, graphs, a fixed delay): they differ from them within a
+ * first-order bound of (2 i - 1) eps for exponent i, eps about 2e-4 at N = 20 with the paper's
+ * delays (docs/analysis.md, "The copies' long pairs in float"). ds_params.stencils auto picks
+ * stored or regenerated stencils by the memory limit: name one where exponents must agree bit
+ * for bit across machines.
  */
 typedef struct {
     size_t k;        /* exponents, 1 .. 4N; default 1. Memory: K history rings and block

@@ -34,7 +34,8 @@
  *     without extra syncs, against the step-by-step run (lag 1), bit for bit: exponents, and
  *     every copy's state and ring; with the float kernel and with the double ones;
  *  7. the float kernel (pairs_float.c) against the double kernel on the same runs, within the
- *     first-order bound derived at test_float.
+ *     first-order bound derived at test_float; with a streamed fold, threads raised after the
+ *     copies started.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -810,8 +811,8 @@ static int float_run(const ds_params *p, size_t k, int flt, double *e, double *e
     for (size_t q = 0; ok && q < (s->uniform ? 1 : s->n); q++)
         cd = fmax(cd, fabs(s->c_d[q]));
     if (ok)
-        *eps = sqrt(2.0) * 1.25 * ds__pairs_float_bound() * 0x1p-24 * cd * (double)(s->n - 1) *
-               sqrt((double)s->pairs.L);
+        *eps = sqrt(2.0 * (double)s->n * (double)(s->n - 1)) * 1.25 * ds__pairs_float_bound() *
+               0x1p-24 * cd * sqrt((double)s->pairs.L);
     ds_swarm_free(s);
     return ok;
 }
@@ -819,14 +820,16 @@ static int float_run(const ds_params *p, size_t k, int flt, double *e, double *e
 /* The float kernel's exponents against the double kernel's, on the same run (the swarm's own
  * steps are the same; only the copies' long sums differ). Tolerance, derived to first order: the
  * float sums are exact sums of the terms each perturbed by at most gamma = c u relative
- * (pairs_float.h), so a copy's acceleration moves by at most |c_d| gamma A, A <= 1.25 (N - 1)
- * max |dr_j| over the windows (1.25: the largest sum of the three weights' magnitudes), and a
- * ring slot's |dr_j| <= sqrt(L) |delta| in the copies' norm (a slot has weight 1 / L in it): a
- * perturbation of the tangent field of norm at most eps = sqrt(2) 1.25 gamma |c_d| (N - 1)
- * sqrt(L). The sum of the k largest exponents is the k-volume's rate, the time average of the
- * field's trace on the copies' frame, which eps moves by at most k eps: so |d lambda_i| <=
- * (2 i - 1) eps (i from 1). A window node dropped or a wrong weight moves the exponents by their
- * own size (1e-2 - 1), far outside (test_pairs_float has the kernel's negative control). */
+ * (pairs_float.h), so agent i's acceleration moves by at most |c_d| gamma A_i per coordinate,
+ * A_i <= 1.25 sum_j |dr_j| at its window's nodes (1.25: the largest sum of the three weights'
+ * magnitudes) <= 1.25 sqrt(N - 1) sqrt(sum_j |dr_j|^2) <= 1.25 sqrt(N - 1) sqrt(L) |delta|
+ * (Cauchy-Schwarz; the slots weigh 1 / L in the copies' norm, so the squares of any one slot per
+ * agent sum to at most L |delta|^2); over the 2 N coordinates, a perturbation of the tangent
+ * field of norm at most eps = sqrt(2 N (N - 1)) 1.25 gamma |c_d| sqrt(L). The sum of the k largest
+ * exponents is the k-volume's rate, the time average of the field's trace on the copies' frame,
+ * which eps moves by at most k eps: so |d lambda_i| <= (2 i - 1) eps (i from 1). A window node
+ * dropped or a wrong weight moves the exponents by their own size (1e-2 - 1), far outside
+ * (test_pairs_float has the kernel's negative control). */
 static void test_float(void) {
     ds_params p = ds_params_default();
     p.n = 20;
@@ -856,6 +859,37 @@ static void test_float(void) {
     }
 }
 
+/* A streamed fold (ds__pairs_force_stream, N = 400: two chunks) whose copies started on one
+ * thread, then run on two (ds_swarm_set_threads): the float kernel's scratch holds the buffers of
+ * the start, so the threads are capped to them, and the exponents are those of a run on two
+ * threads from the start, bit for bit (under the sanitizers, no write past the scratch). */
+static int stream_run(int t0, double *e) {
+    ds_params p = ds_params_default();
+    p.n = 400;
+    p.delay.mu = 0.5;
+    p.delay.sigma = 0.2;
+    p.threads = t0;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds__pairs_force_stream(1);
+    ds_swarm *s = make(&p);
+    ds__pairs_force_stream(0);
+    ds_stop_reason why;
+    int ok = s && s->pairs.stream && start(s, 2, 0.1) && s->lyap->fring &&
+             ds_swarm_set_threads(s, 2) == DS_OK && ds_swarm_set_window(s, 0.0, 0.3) == DS_OK &&
+             ds_swarm_integrate(s, 0.3, NULL, NULL, &why) == DS_OK &&
+             ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    ds_swarm_free(s);
+    return ok;
+}
+
+static void test_stream_threads(void) {
+    double e1[2], e2[2];
+    int ok = stream_run(1, e1) && stream_run(2, e2);
+    tu_check(ok && !memcmp(e1, e2, sizeof e1),
+             "float kernel, streamed fold: threads raised after the start, the same bits",
+             "%.17g / %.17g", e1[0], ok ? e2[0] : 0.0);
+}
+
 int main(void) {
     test_free_agents();
     test_two_trajectories(DS_NOISE_VELOCITY, 0);
@@ -871,5 +905,6 @@ int main(void) {
     test_lag(0);
     test_lag(1);
     test_float();
+    test_stream_threads();
     return tu_finish();
 }

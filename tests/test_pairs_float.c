@@ -6,7 +6,7 @@
  *     several, the chunks' fold streamed (ds__pairs_force_stream) and not;
  *  2. every output within its error contract of an independent oracle: the pair loop written out
  *     here from the ring layout of internal.h in double (the Lagrange weights of ds__lagrange3 at
- *     nodes 0, 1, 2 of the window), |out - S| <= c u A + 3 n 2^-150, c = ds__pairs_float_bound,
+ *     nodes 0, 1, 2 of the window), |out - S| <= c u A + 4.25 n 2^-150, c = ds__pairs_float_bound,
  *     u = 2^-24, A = the sum of |w| |x| over the output's terms (pairs_float.h derives c);
  *  3. a negative control: one float value of the ring changed by 1 makes the outputs that read it
  *     leave the bound (so 2 can fail).
@@ -58,7 +58,7 @@ static int make(setup *su, const cfg *cf, uint64_t *rng) {
         return 0;
     const size_t L = su->pp.L, nf = n * 4 * L;
     su->hist = calloc(nf + 8, sizeof *su->hist);
-    su->fring = calloc(nf + 16, sizeof *su->fring); /* as lyapunov.c: a masked load's span */
+    su->fring = calloc(nf + 16, sizeof *su->fring); /* as lyapunov.c pads it */
     for (size_t q = 0; q < n; q++)
         for (size_t e = 0; e < L; e++)
             for (size_t d = 0; d < 2; d++)
@@ -98,7 +98,7 @@ static void oracle(const setup *su, size_t i, size_t t, size_t d, double *S, dou
 /* Outputs outside the contract (at most, the worst ratio |out - S| / bound in *worst). */
 static size_t outside(const setup *su, const double *out, double *worst) {
     const size_t n = su->pp.n;
-    const double c = ds__pairs_float_bound() * 0x1p-24, tiny = 3.0 * (double)n * 0x1p-150;
+    const double c = ds__pairs_float_bound() * 0x1p-24, tiny = 4.25 * (double)n * 0x1p-150;
     size_t bad = 0;
     *worst = 0.0;
     for (size_t i = 0; i < n; i++)
@@ -113,25 +113,34 @@ static size_t outside(const setup *su, const double *out, double *worst) {
     return bad;
 }
 
+/* Every path with 1 and 2 threads against the portable path on one thread: the scratch holds
+ * nbuf buffers (2 when the fold is streamed, so two threads run whatever OpenMP's default); and,
+ * streamed, 2 threads on a scratch of one buffer (the threads capped to it). */
 static void paths_and_threads(const setup *su, const char *name, double *ref, double *out,
-                              double *scratch) {
+                              double *scratch, size_t nbuf) {
     const ds__pairs *pp = &su->pp;
     const size_t blen = pp->npad * BW;
     ds__cpu_force_isa(DS__ISA_SCALAR);
-    ds__pairs_long_float(pp, su->fring, su->head0, ref, scratch, 1);
+    ds__pairs_long_float(pp, su->fring, su->head0, ref, scratch, nbuf, 1);
+    char what[300];
     for (int isa = 0; isa < DS__ISA_COUNT; isa++) {
         if (!ds__cpu_force_isa(isa))
             continue;
         for (int th = 1; th <= 2; th++) {
             memset(out, 0x5A, blen * sizeof *out);
-            ds__pairs_long_float(pp, su->fring, su->head0, out, scratch, th);
-            char what[300];
+            ds__pairs_long_float(pp, su->fring, su->head0, out, scratch, nbuf, th);
             snprintf(what, sizeof what, "%s [%s, %d threads]: the portable path's bits", name,
                      ds__cpu_isa_name(isa), th);
             tu_check(memcmp(out, ref, pp->n * BW * sizeof *out) == 0, what, "sums differ");
         }
     }
     ds__cpu_force_isa(-1);
+    if (pp->stream) {
+        memset(out, 0x5A, blen * sizeof *out);
+        ds__pairs_long_float(pp, su->fring, su->head0, out, scratch, 1, 2);
+        snprintf(what, sizeof what, "%s: 2 threads on one buffer, the bits", name);
+        tu_check(memcmp(out, ref, pp->n * BW * sizeof *out) == 0, what, "sums differ");
+    }
 }
 
 static void run_case(const cfg *cf, uint64_t *rng) {
@@ -149,8 +158,9 @@ static void run_case(const cfg *cf, uint64_t *rng) {
              (int)pp->stream);
     const size_t blen = pp->npad * BW;
     double *ref = aligned_alloc(64, blen * sizeof *ref), *out = aligned_alloc(64, blen * 8);
-    double *scratch = aligned_alloc(64, ds__pairs_float_scratch(pp) * sizeof *scratch);
-    paths_and_threads(&su, name, ref, out, scratch);
+    const size_t nbuf = pp->stream ? 2 : ds__pairs_float_buffers(pp, 1);
+    double *scratch = aligned_alloc(64, ds__pairs_float_scratch(pp, nbuf) * sizeof *scratch);
+    paths_and_threads(&su, name, ref, out, scratch, nbuf);
     double worst;
     size_t bad = outside(&su, ref, &worst);
     snprintf(what, sizeof what, "%s: within c u A of the double oracle", name);
@@ -158,7 +168,7 @@ static void run_case(const cfg *cf, uint64_t *rng) {
     /* One value of agent 1's float ring (each slot of its window region) off by 1. */
     for (size_t e = 0; e < 2 * pp->L; e++)
         su.fring[1 * 4 * pp->L + 2 * e] += 1.0f;
-    ds__pairs_long_float(pp, su.fring, su.head0, out, scratch, 1);
+    ds__pairs_long_float(pp, su.fring, su.head0, out, scratch, nbuf, 1);
     bad = outside(&su, out, &worst);
     snprintf(what, sizeof what, "%s: a changed ring value is seen", name);
     tu_check(bad > 0, what, "every output within the bound (worst %.3g)", worst);

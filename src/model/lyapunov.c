@@ -453,7 +453,9 @@ static ds_status check_memory(const ds_swarm *s, size_t k, uint64_t every, char 
     const double per = (flt ? 1.5 : 2.0) * (n * 4.0 * L + 16.0) +
                        (double)s->pairs.npad * 2.0 * DS__BLOCK + 8.0 * n;
     const double lag = (double)lag_for(s->n);
-    const double fscr = flt ? (double)ds__pairs_float_scratch(&s->pairs) : 0.0;
+    const double fscr = flt ? (double)ds__pairs_float_scratch(
+                                  &s->pairs, ds__pairs_float_buffers(&s->pairs, s->p.threads))
+                            : 0.0;
     const double bytes = 8.0 * (K * per + lag * (DS__LYAP_JAC + 2.0) * 2.0 * n + 10.0 * n +
                                 (3.0 + nbk) * K * K + fscr);
     const double run = (double)ds_params_memory_estimate(&s->p);

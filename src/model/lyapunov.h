@@ -68,7 +68,7 @@ struct ds__lyap {
     /* The float kernel (pairs_float.c) for the copies outside the groups, where it serves:
      * fring, per copy fhlen floats, the copy's ring rounded to float, kept equal to it as mring
      * is; fscratch, the kernel's scratch. NULL: every copy's long pairs in double. */
-    size_t fhlen;
+    size_t fhlen, fbuf; /* fbuf: the scratch's buffers (ds__pairs_float_buffers at the start) */
     float *fring;
     double *fscratch;
 };

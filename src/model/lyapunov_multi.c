@@ -180,9 +180,10 @@ int ds__lyap_float_serves(const ds_swarm *s) {
 ds_status ds__lyap_float_start(const ds_swarm *s, struct ds__lyap *ly) {
     if (!ds__lyap_float_serves(s))
         return DS_OK;
-    ly->fhlen = ly->n * 4 * ly->L + 16; /* a window's masked tail stays inside */
+    ly->fhlen = ly->n * 4 * ly->L + 16; /* slack: every window lies inside its agent's 4 L */
+    ly->fbuf = ds__pairs_float_buffers(&s->pairs, s->p.threads);
     ly->fring = calloc(ly->K * ly->fhlen, sizeof *ly->fring);
-    ly->fscratch = alloc64(ds__pairs_float_scratch(&s->pairs));
+    ly->fscratch = alloc64(ds__pairs_float_scratch(&s->pairs, ly->fbuf));
     if (!ly->fring || !ly->fscratch)
         return DS_ERR_NOMEM;
     ds__lyap_float_sync(ly);
@@ -195,5 +196,5 @@ void ds__lyap_float_slot(struct ds__lyap *ly, size_t c, size_t head) {
 
 void ds__lyap_float_block(const ds_swarm *s, struct ds__lyap *ly, size_t c, size_t head0) {
     ds__pairs_long_float(&s->pairs, ly->fring + c * ly->fhlen, head0, ly->block + c * ly->blen,
-                         ly->fscratch, s->p.threads);
+                         ly->fscratch, ly->fbuf, s->p.threads);
 }

@@ -34,15 +34,13 @@ static size_t facc_doubles(const ds__pairs *pp) {
     return pp->npad * PF_BW / 2;
 }
 
-/* Buffers of float and partial sums: one per chunk, or (the fold streamed, as ds__pairs_long
- * streams it) one per thread of the pair sum, pp->npartial. */
-static size_t buffers(const ds__pairs *pp) {
-    return pp->nchunks == 1 ? 1 : pp->stream ? pp->npartial : pp->nchunks;
+size_t ds__pairs_float_buffers(const ds__pairs *pp, int threads) {
+    return pp->nchunks == 1 ? 1 : pp->stream ? ds__chunks_team(pp->nchunks, threads) : pp->nchunks;
 }
 
-size_t ds__pairs_float_scratch(const ds__pairs *pp) {
-    const size_t nb = buffers(pp);
-    return pp->n * PF_BW + nb * facc_doubles(pp) + (pp->nchunks > 1 ? nb * pp->npad * PF_BW : 0);
+size_t ds__pairs_float_scratch(const ds__pairs *pp, size_t nbuf) {
+    return pp->n * PF_BW + nbuf * facc_doubles(pp) +
+           (pp->nchunks > 1 ? nbuf * pp->npad * PF_BW : 0);
 }
 
 double ds__pairs_float_bound(void) {
@@ -191,13 +189,11 @@ static void float_stream_fold(void *ctx, size_t c, int t) {
 }
 
 void ds__pairs_long_float(const ds__pairs *pp, const float *fring, size_t head0, double *out,
-                          double *scratch, int threads) {
+                          double *scratch, size_t nbuf, int threads) {
     const size_t nc = pp->nchunks;
     double *facc = scratch + pp->n * PF_BW;
-    float_ctx k = {pp,    rows_for(ds__cpu_isa()),
-                   fring, head0,
-                   out,   scratch,
-                   facc,  facc + buffers(pp) * facc_doubles(pp)};
+    float_ctx k = {pp,   rows_for(ds__cpu_isa()),       fring, head0, out, scratch,
+                   facc, facc + nbuf * facc_doubles(pp)};
     if (nc == 1) {
         k.rows(pp, fring, head0, 0, pp->n, out, (float *)facc, scratch);
         return;
@@ -207,7 +203,7 @@ void ds__pairs_long_float(const ds__pairs *pp, const float *fring, size_t head0,
         ds__chunks_run_fold(nc, nt, float_chunk, float_fold, pp->n, &k);
         return;
     }
-    if ((size_t)nt > pp->npartial)
-        nt = (int)pp->npartial;
+    if ((size_t)nt > nbuf) /* a buffer per thread: no more threads than the scratch holds */
+        nt = (int)nbuf;
     ds__chunks_run_ordered(nc, nt, float_chunk, float_stream_fold, &k);
 }

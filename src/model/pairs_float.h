@@ -20,10 +20,12 @@
  * (tests/test_pairs_float.c).
  *
  * Error contract: with u = 2^-24 and A the sum of |w| |x| over an output's terms (the double
- * weights and ring values), |out - exact sum| <= ds__pairs_float_bound(n) u A + 2^-150 (3 n)
- * (the last for float underflow): Higham's bound for a chain of 3 g fused multiply-adds (eq. 3.4
- * of "Accuracy and Stability of Numerical Algorithms", 2nd ed.), 2 u for the inputs rounded to
- * float, and u more for the chains' double additions.
+ * weights and ring values), |out - exact sum| <= ds__pairs_float_bound() u A + 4.25 n 2^-150:
+ * Higham's bound for a chain of 3 g fused multiply-adds (eq. 3.4 of "Accuracy and Stability of
+ * Numerical Algorithms", 2nd ed.), 2 u for the inputs rounded to float, and u more for the
+ * chains' double additions; the last term for float underflow (2^-150 for each of a pair's 3
+ * fused multiply-adds, and 1.25 2^-150 for its ring values rounded below float's normal range;
+ * the weights cannot underflow).
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -38,10 +40,15 @@ enum { DS__FLOAT_FLUSH = 16 };
  * links, no regenerated, fixed or directed stencils), one process, n >= 2. */
 int ds__pairs_float_ok(const ds__pairs *pp);
 
-/* Doubles of the scratch for pp: the rows' double sums (n 2B), and per chunk (per thread of the
- * pair sum, pp->npartial, where the fold is streamed) the receivers' float sums (npad 2B
- * floats) and, with more than one chunk, the partial sums (npad 2B). */
-size_t ds__pairs_float_scratch(const ds__pairs *pp);
+/* Buffers of float and partial sums for pp on `threads` threads (0: OpenMP's default): one per
+ * chunk, or, where the chunks' fold is streamed (pp->stream, as ds__pairs_long streams it), one
+ * per thread of the pair sum. */
+size_t ds__pairs_float_buffers(const ds__pairs *pp, int threads);
+
+/* Doubles of the scratch for pp with nbuf buffers: the rows' double sums (n 2B), and per buffer
+ * the receivers' float sums (npad 2B floats) and, with more than one chunk, the partial sums
+ * (npad 2B). */
+size_t ds__pairs_float_scratch(const ds__pairs *pp, size_t nbuf);
 
 /* The coefficient c of the error contract: (3 g + 2) / (1 - (3 g + 2) u) + 1, g = 16. */
 double ds__pairs_float_bound(void);
@@ -52,9 +59,12 @@ void ds__float_ring_put(float *fring, const double *hist, size_t nf);
 /* Slot head (and head + L) of every agent's float ring from the committed positions r (2 n). */
 void ds__float_ring_slot(float *fring, const double *r, size_t n, size_t L, size_t head);
 
-/* The long pairs' block sums for evaluation indices from the ring's slot head0 on into out.
- * pp must pass ds__pairs_float_ok. Path: ds__cpu_isa(). Nothing here can fail. */
+/* The long pairs' block sums for evaluation indices from the ring's slot head0 on into out, with
+ * the scratch of nbuf buffers (ds__pairs_float_buffers at most when the fold is not streamed,
+ * any nbuf >= 1 when it is: the threads are then at most nbuf, whatever `threads` says, and
+ * the bits are the same). pp must pass ds__pairs_float_ok. Path: ds__cpu_isa(). Nothing here
+ * can fail. */
 void ds__pairs_long_float(const ds__pairs *pp, const float *fring, size_t head0, double *out,
-                          double *scratch, int threads);
+                          double *scratch, size_t nbuf, int threads);
 
 #endif /* DS_PAIRS_FLOAT_H */
