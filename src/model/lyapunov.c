@@ -191,13 +191,15 @@ static void jacobians(const ds_swarm *s, size_t n, size_t q, double *J) {
     }
 }
 
-/* The corrector of copy c: the committed (dr, dv) at t_{k+1} and its ring slot, then the m = 0
+/* The corrector of copy c: the committed (dr, dv) at t_{k+1} and its ring slot (and its float
+ * ring's), then the m = 0
  * pairs' node-0 terms of Dp moved from the predicted to the committed positions. */
 static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, const tstep *t) {
     const size_t n = ly->n, n2 = 2 * n, L = ly->L, head = t->head;
     const double dt = s->p.dt, *C = ly->jc, *W = t->W;
     double *r = ly->r + c * n2, *v = ly->v + c * n2, *Dp = t->Dp;
     double *hist = ly->hist + c * ly->hlen;
+    float *fhist = ly->fring ? ly->fring + c * ly->fhlen : NULL;
     for (size_t q = 0; q < n; q++) {
         const double *j = t->J + 2 * q; /* the header's layout */
         const double cs = C[2 * q], cd = C[n2 + 2 * q];
@@ -221,6 +223,11 @@ static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
         double *h = hist + q * 4 * L;
         h[2 * head] = h[2 * (head + L)] = nrx;
         h[2 * head + 1] = h[2 * (head + L) + 1] = nry;
+        if (fhist) { /* the float ring's slot, as the fused step writes it */
+            float *g = fhist + q * 4 * L;
+            g[2 * head] = g[2 * (head + L)] = (float)nrx;
+            g[2 * head + 1] = g[2 * (head + L) + 1] = (float)nry;
+        }
     }
     for (size_t e = 0; e < s->pairs.nzero; e++) {
         const size_t i = s->pairs.zero_recv[e], j = s->pairs.zero_src[e];
@@ -242,8 +249,8 @@ static int can_fuse(const ds_swarm *s) {
 
 /* Copy c's pending step p: its long pairs' block at a block start (the groups' come from
  * ds__lyap_multi_block), then the fused step or the predictor, the short pairs' sums and the
- * corrector. 1 where the fused step took it (and wrote the float ring's slot). */
-static int tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
+ * corrector. */
+static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
     const uint64_t k = ly->kfirst + p, kb = k - k % DS__BLOCK;
     const tstep t = step_of(ly, c, p);
     const double *hist = ly->hist + c * ly->hlen;
@@ -284,7 +291,7 @@ static int tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, in
                                   .head = t.head,
                                   .dt = s->p.dt};
         ds__lyap_fused_step(&f, ly->n, ds__step_isa());
-        return 1;
+        return;
     }
 #else
     (void)fuse;
@@ -292,7 +299,6 @@ static int tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, in
     tangent_predict(s, ly, c, blk, &t);
     ds__pairs_short(&vw, hist, t.head, t.Dp, s->p.threads);
     tangent_correct(s, ly, c, &t);
-    return 0;
 }
 
 /* The swarm's step kfirst + pend about to be taken (step.c, after the noise is drawn): its
@@ -329,8 +335,7 @@ static void take_pending(ds_swarm *s, struct ds__lyap *ly) {
         }
     for (size_t c = DS__MULTI_COPIES * ly->groups; c < ly->K; c++)
         for (size_t p = 0; p < ly->pend; p++)
-            if (!tangent_step(s, ly, c, p, fuse) && ly->fring)
-                ds__lyap_float_slot(ly, c, (size_t)((ly->kfirst + p + 1) % ly->L));
+            tangent_step(s, ly, c, p, fuse);
     if (!ly->pend)
         return;
     const uint64_t last = ly->kfirst + ly->pend - 1;

@@ -110,12 +110,12 @@ void ds__lyap_allow_float(int on);
 /* lyapunov_multi.c, the float kernel: at the start (after the copies' rings are set; before
  * ds__lyap_multi_start, which then forms no groups), the float rings and scratch where the
  * kernel serves (ds__lyap_float_serves; DS_ERR_NOMEM); all float rings again from the copies'
- * (after a QR changed them); copy c's committed slot head into its float ring; copy c's long sums
- * at a block start (ring slot head0) into its block buffer. */
+ * (after a QR changed them; each step's slot is written with the double ring's, by the fused
+ * step or the corrector); copy c's long sums at a block start (ring slot head0) into its block
+ * buffer. */
 int ds__lyap_float_serves(const ds_swarm *s);
 ds_status ds__lyap_float_start(const ds_swarm *s, struct ds__lyap *ly);
 void ds__lyap_float_sync(struct ds__lyap *ly);
-void ds__lyap_float_slot(struct ds__lyap *ly, size_t c, size_t head);
 void ds__lyap_float_block(const ds_swarm *s, struct ds__lyap *ly, size_t c, size_t head0);
 
 /* lyapunov_multi.c: at the start (after the copies' rings are set), the groups, their rings and

@@ -190,10 +190,6 @@ ds_status ds__lyap_float_start(const ds_swarm *s, struct ds__lyap *ly) {
     return DS_OK;
 }
 
-void ds__lyap_float_slot(struct ds__lyap *ly, size_t c, size_t head) {
-    ds__float_ring_slot(ly->fring + c * ly->fhlen, ly->r + c * 2 * ly->n, ly->n, ly->L, head);
-}
-
 void ds__lyap_float_block(const ds_swarm *s, struct ds__lyap *ly, size_t c, size_t head0) {
     ds__pairs_long_float(&s->pairs, ly->fring + c * ly->fhlen, head0, ly->block + c * ly->blen,
                          ly->fscratch, ly->fbuf, s->p.threads);

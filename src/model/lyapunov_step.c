@@ -121,7 +121,7 @@ INLINE void ring_sse2(const ds__lyap_fused *f, size_t q, __m128d nr) {
     double *h = f->hist + q * 4 * f->L;
     _mm_storeu_pd(h + 2 * f->head, nr);
     _mm_storeu_pd(h + 2 * (f->head + f->L), nr);
-    if (f->fhist) { /* the float ring's slots: each value rounded, as ds__float_ring_slot */
+    if (f->fhist) { /* the float ring's slots: each value rounded, as the corrector's */
         float *g = f->fhist + q * 4 * f->L;
         const __m128 x = _mm_cvtpd_ps(nr);
         _mm_storel_pi((__m64 *)(void *)(g + 2 * f->head), x);

@@ -53,15 +53,6 @@ void ds__float_ring_put(float *fring, const double *hist, size_t nf) {
         fring[e] = (float)hist[e];
 }
 
-void ds__float_ring_slot(float *fring, const double *r, size_t n, size_t L, size_t head) {
-    for (size_t q = 0; q < n; q++) {
-        float *h = fring + q * 4 * L;
-        const float x = (float)r[2 * q], y = (float)r[2 * q + 1];
-        h[2 * head] = h[2 * (head + L)] = x;
-        h[2 * head + 1] = h[2 * (head + L) + 1] = y;
-    }
-}
-
 /* The portable primitives: the decode (defined for the portable and the AVX2 paths) gives a long
  * stencil's weights as ds__lagrange3 in double, rounded to float, and its doubled ring offset, a
  * short one (m < B) zero weights at offset 0; the window and the flush as pairs_float_body.h

@@ -56,9 +56,6 @@ double ds__pairs_float_bound(void);
 /* The float ring of n agents (nf = n 4 L values) from the double ring hist: every value rounded. */
 void ds__float_ring_put(float *fring, const double *hist, size_t nf);
 
-/* Slot head (and head + L) of every agent's float ring from the committed positions r (2 n). */
-void ds__float_ring_slot(float *fring, const double *r, size_t n, size_t L, size_t head);
-
 /* The long pairs' block sums for evaluation indices from the ring's slot head0 on into out, with
  * the scratch of nbuf buffers (ds__pairs_float_buffers at most when the fold is not streamed,
  * any nbuf >= 1 when it is: the threads are then at most nbuf, whatever `threads` says, and
