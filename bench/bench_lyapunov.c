@@ -4,8 +4,10 @@
  * 1 thread) of the paper's model (a = 2, truncated Gaussian 2 +- 0.5, dt = 0.01) without and with
  * K = 1, 4, 8 tangent copies (QR every 1.0 time unit, its cost included), and the ratio against
  * the issue's target K + 1 (the copies' long pairs in float where that kernel serves,
- * pairs_float.c: the default); the same with every copy in double (ds__lyap_allow_float(0): the
- * double kernels, the four-copy one where it serves); then the ratio without any QR (the copies'
+ * pairs_float.c: the default, with a copy's history only in float where no pair is short); the
+ * same with the float kernel but each copy's double ring kept (ds__lyap_allow_float(2): the
+ * previous design) and with every copy in double (ds__lyap_allow_float(0): the double kernels,
+ * the four-copy one where it serves); then the ratio without any QR (the copies'
  * steps alone) and the floor 1 + K x (a copy's long-pair kernel alone per step / the plain
  * step); last, the long-pair kernel alone on the swarm's ring, on a copy's, and the float kernel
  * on the copy's float ring: us per block, ns per pair-step, the ratios, and a copy's memory; and
@@ -29,8 +31,8 @@
 #include <string.h>
 
 /* A swarm with k tangent copies (0: none), the float kernel where it serves (flt 1, the
- * default) or every copy in double (0: ds__lyap_allow_float), after 64 steps of warm-up; NULL if
- * it cannot start. */
+ * default; 2: with the double rings kept) or every copy in double (0: ds__lyap_allow_float), after
+ * 64 steps of warm-up; NULL if it cannot start. */
 static ds_swarm *make_case(size_t n, size_t k, double interval, int flt) {
     ds__lyap_allow_float(flt);
     ds_params p = ds_params_default();
@@ -68,7 +70,11 @@ static void kernel_alone(size_t n, double out[6]) {
     ds_lyapunov_params_default(&lp);
     out[0] = out[1] = out[2] = out[4] = out[5] = INFINITY;
     out[3] = NAN;
-    if (ds_swarm_create(&p, &s) != DS_OK || ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0)) {
+    ds__lyap_allow_float(2); /* both of the copy's rings, for both kernels */
+    const int bad =
+        ds_swarm_create(&p, &s) != DS_OK || ds_swarm_lyapunov_start(s, &lp, NULL, NULL, 0);
+    ds__lyap_allow_float(1);
+    if (bad) {
         ds_swarm_free(s);
         return;
     }
@@ -108,14 +114,14 @@ static void kernel_alone(size_t n, double out[6]) {
  * block, whose data the other cases evicted, weighs little. Timing every block instead (as this
  * benchmark did before) adds two clock calls per 16 steps, 1.2 us each on this VM (a CPU-time
  * clock is a system call): 0.15 us a step, a quarter of the plain run at N = 50. */
-enum { NCASE = 10, ROUNDS = 7, PERIOD = 400 };
+enum { NCASE = 13, ROUNDS = 7, PERIOD = 400 };
 
 static void ratios(size_t n, double *best, double *ratio) {
-    /* K, QR (1) or not, the float kernel where it serves (1) or every copy in double (0, the
-     * four-copy kernel where it serves); case 0 the plain run. */
-    static const size_t ks[NCASE] = {0, 1, 4, 8, 1, 4, 8, 1, 4, 8};
-    static const int qr[NCASE] = {1, 1, 1, 1, 1, 1, 1, 0, 0, 0};
-    static const int flt[NCASE] = {1, 1, 1, 1, 0, 0, 0, 1, 1, 1};
+    /* K, QR (1) or not, the float kernel where it serves (1; 2: the double rings kept) or every
+     * copy in double (0, the four-copy kernel where it serves); case 0 the plain run. */
+    static const size_t ks[NCASE] = {0, 1, 4, 8, 1, 4, 8, 1, 4, 8, 1, 4, 8};
+    static const int qr[NCASE] = {1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 1, 1, 1};
+    static const int flt[NCASE] = {1, 1, 1, 1, 0, 0, 0, 1, 1, 1, 2, 2, 2};
     ds_swarm *sw[NCASE];
     for (int c = 0; c < NCASE; c++) /* no QR: its interval beyond the run */
         sw[c] = make_case(n, ks[c], qr[c] ? 1.0 : 1e9, flt[c]);
@@ -148,10 +154,10 @@ static void bench(size_t n) {
     const double kc = isfinite(kern[2]) ? kern[2] : kern[1];
     const double share = kc / (double)DS__BLOCK / best[0];
     for (int c = 1; c < 4; c++)
-        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %8.2f  %8.2f  %6.2f\n", n, ks[c],
-               best[0] * 1e6, best[c] * 1e6, ratio[c], (double)(ks[c] + 1),
-               ratio[c] <= (double)(ks[c] + 1) ? "within" : "ABOVE ", ratio[c + 3], ratio[c + 6],
-               1.0 + (double)ks[c] * share);
+        printf("%6zu  %2zu  %10.1f  %10.1f  %7.2f  %7.2f  %s  %10.2f  %9.2f  %11.2f  %6.2f\n", n,
+               ks[c], best[0] * 1e6, best[c] * 1e6, ratio[c], (double)(ks[c] + 1),
+               ratio[c] <= (double)(ks[c] + 1) ? "within" : "ABOVE ", ratio[c + 9], ratio[c + 3],
+               ratio[c + 6], 1.0 + (double)ks[c] * share);
     const double pairs = (double)n * (double)(n - 1) / 2.0 * DS__BLOCK;
     printf("%6zu  the long-pair kernel alone: %.1f us per block on the swarm's ring, %.1f on a "
            "copy's (%.3f), %.3f ns per pair-step; the float kernel on the copy's float ring %.1f "
@@ -175,8 +181,9 @@ int main(int argc, char **argv) {
            "ratios: medians over the rounds of each burst against the plain run's%s%s\n",
            ds__cpu_isa_name(ds__cpu_isa()), ROUNDS, a > 1 ? "; the lag forced to " : "",
            a > 1 ? argv[2] : "");
-    printf("#     N   K    plain us   tangent us    ratio   target  verdict  in double  "
-           "no-QR ratio  floor\n");
+    printf(
+        "#     N   K    plain us   tangent us    ratio   target  verdict  both rings  in double  "
+        "no-QR ratio  floor\n");
     if (argc > a)
         for (int q = a; q < argc; q++)
             bench((size_t)strtoul(argv[q], NULL, 10));

@@ -582,7 +582,11 @@ static void test_memory(void) {
 /* ---------------------------------------------------------------- 5. fast paths */
 
 /* K = 5 exponents of N = 9 agents, delays mu +- 0.05, noise kind nk, QR every 0.1, over [0, 1];
- * the pair counts of the run in nshort, nzero. */
+ * the pair counts of the run in nshort, nzero; paths_fonly: whether the copies' history was only
+ * in float, paths_transforms: their orthonormalisations. */
+static int paths_fonly;
+static size_t paths_transforms;
+
 static int paths_run(double mu, ds_noise_kind nk, double *e, size_t *nshort, size_t *nzero) {
     ds_params p = ds_params_default();
     p.n = 9;
@@ -594,11 +598,16 @@ static int paths_run(double mu, ds_noise_kind nk, double *e, size_t *nshort, siz
     p.initial_velocity = DS_VELOCITY_UNIT;
     ds_swarm *s = make(&p);
     ds_stop_reason why;
-    int ok = s && start(s, 5, 0.1) && ds_swarm_set_window(s, 0.0, 1.0) == DS_OK &&
-             ds_swarm_integrate(s, 1.0, NULL, NULL, &why) == DS_OK &&
-             ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
+    int ok = s && start(s, 5, 0.1);
+    if (ok) /* mu > 0.5: a transform at every QR, so the float rings' transforms on every path */
+        s->lyap->always = mu > 0.5;
+    ok = ok && ds_swarm_set_window(s, 0.0, 1.0) == DS_OK &&
+         ds_swarm_integrate(s, 1.0, NULL, NULL, &why) == DS_OK &&
+         ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
     *nshort = s ? s->pairs.nshort : 0;
     *nzero = s ? s->pairs.nzero : 0;
+    paths_fonly = ok && s->lyap->fonly;
+    paths_transforms = ok ? s->lyap->transforms : 0;
     ds_swarm_free(s);
     return ok;
 }
@@ -612,6 +621,8 @@ static int paths_run(double mu, ds_noise_kind nk, double *e, size_t *nshort, siz
  * time, 5) moves by at most about 1e-14 per stretch; 2e-12 leaves a margin of 10 for up to 20
  * stretches. A wrong R_cum (each interval's log taken from R_cum without dividing by the last)
  * would move the rates by their own size, 1e-1. */
+static int deferred_fonly; /* whether deferred_run's copies kept their history only in float */
+
 static int deferred_run(int always, double *e, size_t *transforms, size_t *intervals) {
     ds_params p = ds_params_default();
     p.n = 9;
@@ -625,6 +636,7 @@ static int deferred_run(int always, double *e, size_t *transforms, size_t *inter
     int ok = s && start(s, 5, 0.1);
     if (ok) /* the reference: a QR at every interval, the ring's Gram in one pass */
         s->lyap->always = s->lyap->full_gram = always;
+    deferred_fonly = ok && s->lyap->fonly;
     ok = ok && ds_swarm_set_window(s, 0.0, 5.0) == DS_OK &&
          ds_swarm_integrate(s, 5.0, NULL, NULL, &why) == DS_OK &&
          ds_swarm_lyapunov(s, e, NULL, &info) == DS_OK;
@@ -645,6 +657,30 @@ static void test_deferred(void) {
     tu_check(ok && worst < 2e-12 && md == 50 && ma == 50 && ta == 50 && td < ta,
              "QR only where needed: the exponents of a QR every interval",
              "worst %.3g, %zu / %zu orthonormalisations in %zu intervals", worst, td, ta, md);
+}
+
+/* The same with the copies' history only in float (no pair is short at mu = 0.6): both runs take
+ * the float kernel's sums (the same ones: the steps are the same), so they differ only where
+ * deferring changes the float rings, at an orthonormalisation: its results are rounded to float,
+ * a perturbation of the just-orthonormalised frame by at most u = 2^-24 relative (the history is
+ * part of the norm). To first order that moves the log-volume of the first i columns by at most
+ * i u, so exponent i (the volumes' differences) by at most (2 i - 1) u per orthonormalisation of
+ * either run over the window T = 5, plus the double bound above: (2 i - 1) u (t_d + t_a) / T +
+ * 2e-12. A frame rounded wrongly (a value truncated to half precision, 1e-3) would leave it by a
+ * factor of 1e4. */
+static void test_deferred_float(void) {
+    double ed[5], ea[5], worst = 0.0;
+    size_t td = 0, ta = 0, md = 0, ma = 0;
+    int ok = deferred_run(0, ed, &td, &md) && deferred_fonly && deferred_run(1, ea, &ta, &ma);
+    for (int c = 0; ok && c < 5; c++)
+        worst = fmax(worst, fabs(ed[c] - ea[c]) /
+                                ((2.0 * c + 1.0) * 0x1p-24 * (double)(td + ta) / 5.0 + 2e-12));
+    tu_check(ok && worst <= 1.0 && md == 50 && ma == 50 && ta == 50 && td < ta,
+             "QR only where needed, the history only in float: the exponents of a QR every "
+             "interval",
+             "worst %.3g of the bound, %zu / %zu orthonormalisations in %zu intervals", worst, td,
+             ta, md);
+    printf("# deferred QR, the history only in float: worst %.3g of the bound\n", worst);
 }
 
 /* K = 1 along N = 2 free agents (a = 0) at rest: dv' = alpha dv, so the copy grows at
@@ -704,7 +740,9 @@ static void test_paths(void) {
         double ef[5], ea[5], es[5], ep[5];
         size_t ns, nz, ns2, nz2;
         int ok = paths_run(cases[c].mu, cases[c].nk, ef, &ns, &nz); /* AVX-512F (or AVX2) */
-        ok &= ds__swarm_force_step(DS__STEP_FUSED_AVX2);            /* two agents per register */
+        const int fonly = paths_fonly; /* mu = 0.6: the history only in float, transformed */
+        ok &= fonly == (cases[c].mu > 0.5) && (!fonly || paths_transforms > 0);
+        ok &= ds__swarm_force_step(DS__STEP_FUSED_AVX2); /* two agents per register */
         ok &= paths_run(cases[c].mu, cases[c].nk, ea, &ns2, &nz2);
         ok &= ds__swarm_force_step(DS__STEP_FUSED_SSE2); /* one agent per register */
         ok &= paths_run(cases[c].mu, cases[c].nk, es, &ns2, &nz2);
@@ -721,6 +759,57 @@ static void test_paths(void) {
     }
 }
 
+/* Modified Gram-Schmidt (Cholesky's fallback) on copies whose history is only in float: N = 9,
+ * K = 5, no pair short, 150 steps without a QR, then ds__lyap_mgs twice. Each axpy and scaling
+ * rounds the history part (at most the whole norm) to float: at most 2 u (u = 2^-24) on a
+ * column's squared norm or inner product per rounding, of which a column meets K + 1 in a pass
+ * (K - 1 projections, its scaling, the next columns' products), so after the second pass (the
+ * first left the frame orthonormal to that order, so its conditioning is 1) the test's own Gram
+ * matrix (products of the float ring's values, exact in double) is within (2 K + 2) u of I and
+ * the second pass's logs of R are within it of 0. A float ring left untouched by the projections
+ * would leave the Gram O(1) from I. */
+static void test_mgs_float(void) {
+    ds_params p = ds_params_default();
+    p.n = 9;
+    p.a = 1.0;
+    p.delay.mu = 0.6;
+    p.delay.sigma = 0.05;
+    p.initial_velocity = DS_VELOCITY_UNIT;
+    ds_swarm *s = make(&p);
+    int ok = s && start(s, 5, 100.0) && s->lyap->fonly && !s->lyap->hist;
+    for (size_t q = 0; ok && q < 150; q++)
+        ok = ds_swarm_step(s) == DS_OK;
+    double l1[5], l2[5], worst = 0.0, lw = 0.0;
+    if (ok) {
+        struct ds__lyap *ly = s->lyap;
+        ds__lyap_sync(s);
+        ds__lyap_mgs(ly, l1);
+        ds__lyap_mgs(ly, l2);
+        const size_t n2 = 2 * ly->n, L = ly->L;
+        for (size_t a = 0; a < 5; a++)
+            for (size_t b = 0; b < 5; b++) {
+                double now = 0.0, past = 0.0;
+                for (size_t e = 0; e < n2; e++)
+                    now += ly->r[a * n2 + e] * ly->r[b * n2 + e] +
+                           ly->v[a * n2 + e] * ly->v[b * n2 + e];
+                for (size_t q = 0; q < ly->n; q++)
+                    for (size_t e = 0; e < 2 * L; e++)
+                        past += (double)ly->fring[a * ly->fhlen + q * 4 * L + e] *
+                                ly->fring[b * ly->fhlen + q * 4 * L + e];
+                worst = fmax(worst, fabs(now + past / (double)L - (a == b ? 1.0 : 0.0)));
+            }
+        for (int c = 0; c < 5; c++)
+            lw = fmax(lw, fabs(l2[c]));
+    }
+    const double bound = (2.0 * 5 + 2.0) * 0x1p-24;
+    printf("# Gram-Schmidt in float: |G - I| %.3g, |log R| %.3g, bound %.3g\n", worst, lw, bound);
+    tu_check(ok && worst <= bound && lw <= bound && fabs(l1[0]) > 1e-3,
+             "Gram-Schmidt, the history only in float: an orthonormal frame",
+             "|G - I| %.3g, |log R| of the second pass %.3g, bound %.3g; first pass log %.3g",
+             worst, lw, bound, ok ? l1[0] : 0.0);
+    ds_swarm_free(s);
+}
+
 /* ---------------------------------------------------------------- 6. the copies' lag */
 
 /* K = 5 copies (a group of four on the four-copy kernel, on any path, and one alone) of N = 13
@@ -732,7 +821,7 @@ static int lag_run(size_t lag, size_t sync_every, int flt, double *e, double **s
     ds_params p = ds_params_default();
     p.n = 13;
     p.a = 1.0;
-    p.delay.mu = 0.2;
+    p.delay.mu = flt == 2 ? 0.6 : 0.2; /* 2: no short pair, so the history only in float */
     p.delay.sigma = 0.1;
     p.noise = 0.05;
     p.noise_kind = DS_NOISE_HEADING;
@@ -740,12 +829,13 @@ static int lag_run(size_t lag, size_t sync_every, int flt, double *e, double **s
     ds_swarm *s = make(&p);
     ds__lyap_set_lag(lag);
     ds__lyap_allow_multi(2);
-    ds__lyap_allow_float(flt);
+    ds__lyap_allow_float(flt > 0);
     int ok = s && start(s, 5, 0.37) && ds_swarm_set_window(s, 0.0, 2.0) == DS_OK;
     ds__lyap_set_lag(0);
     ds__lyap_allow_multi(1);
     ds__lyap_allow_float(1);
     ok = ok && s->lyap->groups == (flt ? 0u : 1u) && !s->lyap->fring == !flt &&
+         s->lyap->fonly == (flt == 2) && !s->lyap->hist == (flt == 2) &&
          s->lyap->lag == (lag ? lag : DS__LYAP_LAG);
     for (size_t q = 0; ok && q < 200; q++) {
         ok = ds_swarm_step(s) == DS_OK;
@@ -763,7 +853,9 @@ static int lag_run(size_t lag, size_t sync_every, int flt, double *e, double **s
         if (ok) {
             memcpy(*state, ly->r, 5 * n2 * sizeof **state);
             memcpy(*state + 5 * n2, ly->v, 5 * n2 * sizeof **state);
-            memcpy(*state + 10 * n2, ly->hist, 5 * ly->hlen * sizeof **state);
+            for (size_t x = 0; x < 5 * ly->hlen; x++) /* the float ring where it is the history */
+                (*state)[10 * n2 + x] =
+                    ly->hist ? ly->hist[x] : ly->fring[x / ly->hlen * ly->fhlen + x % ly->hlen];
         }
     }
     ds_swarm_free(s);
@@ -780,7 +872,9 @@ static void test_lag(int flt) {
     int ok = lag_run(1, 0, flt, e1, &s1, &len1);
     char what[120];
     snprintf(what, sizeof what, "the copies' lag (%s): the step-by-step run's bits",
-             flt ? "float kernel" : "four-copy and double kernels");
+             flt == 2 ? "history only in float"
+             : flt    ? "float kernel"
+                      : "four-copy and double kernels");
     for (int c = 0; c < 4; c++) {
         double e[5], *st = NULL;
         size_t len = 0;
@@ -796,14 +890,15 @@ static void test_lag(int flt) {
 /* ---------------------------------------------------------------- 7. the float kernel */
 
 /* A run's K exponents with the copies' long pairs in float (flt 1: pairs_float.c, checked to
- * serve) or double (0), and the first-order bound eps on the perturbation of the tangent field
- * (below). */
-static int float_run(const ds_params *p, size_t k, int flt, double *e, double *eps) {
+ * serve, the history only in float where no pair is short, *fonly; 2: the double rings kept) or
+ * double (0), and the first-order bound eps on the perturbation of the tangent field (below). */
+static int float_run(const ds_params *p, size_t k, int flt, double *e, double *eps, int *fonly) {
     ds__lyap_allow_float(flt);
     ds_swarm *s = make(p);
     ds_stop_reason why;
     int ok = s && start(s, k, 1.0);
     ds__lyap_allow_float(1);
+    *fonly = ok && s->lyap->fonly && !s->lyap->hist;
     ok = ok && !s->lyap->fring == !flt && ds_swarm_set_window(s, 5.0, 30.0) == DS_OK &&
          ds_swarm_integrate(s, 30.0, NULL, NULL, &why) == DS_OK &&
          ds_swarm_lyapunov(s, e, NULL, NULL) == DS_OK;
@@ -845,10 +940,23 @@ static void test_float(void) {
     q.initial_velocity = DS_VELOCITY_UNIT;
     const ds_params *cases[2] = {&p, &q};
     for (int c = 0; c < 2; c++) {
-        double ef[4], ed[4], eps = 0.0, worst = 0.0;
-        int ok = float_run(cases[c], 4, 1, ef, &eps) && float_run(cases[c], 4, 0, ed, &eps);
-        for (int i = 0; ok && i < 4; i++)
+        double ef[4], ed[4], eb[4], eps = 0.0, worst = 0.0, wb = 0.0;
+        int fo = 0, fb = 0, fd = 0;
+        int ok = float_run(cases[c], 4, 1, ef, &eps, &fo) &&
+                 float_run(cases[c], 4, 2, eb, &eps, &fb) &&
+                 float_run(cases[c], 4, 0, ed, &eps, &fd);
+        for (int i = 0; ok && i < 4; i++) {
             worst = fmax(worst, fabs(ef[i] - ed[i]) / ((2.0 * i + 1.0) * eps));
+            wb = fmax(wb, fabs(eb[i] - ed[i]) / ((2.0 * i + 1.0) * eps));
+        }
+        /* case 0 has no short pair: its history only in float (1), both rings kept (2) */
+        ok = ok && fo == !c && !fb && !fd && wb <= 1.0 && (c || memcmp(ef, eb, sizeof ef));
+        double dfb = 0.0;
+        for (int i = 0; ok && i < 4; i++)
+            dfb = fmax(dfb, fabs(ef[i] - eb[i]));
+        printf("# float kernel, both rings kept: worst |d lambda| %.3g of the bound; history only "
+               "in float against both rings: %.3g\n",
+               wb, dfb);
         tu_check(ok && worst <= 1.0 && memcmp(ef, ed, sizeof ef) != 0,
                  c ? "float kernel, short pairs and heading noise: the double kernel's exponents"
                    : "float kernel, N = 20, the paper's delays: the double kernel's exponents",
@@ -901,9 +1009,12 @@ int main(void) {
     test_memory();
     test_paths();
     test_deferred();
+    test_deferred_float();
+    test_mgs_float();
     test_growing();
     test_lag(0);
     test_lag(1);
+    test_lag(2);
     test_float();
     test_stream_threads();
     return tu_finish();

@@ -81,6 +81,8 @@ void ds__lyap_free(struct ds__lyap *ly) {
     free(ly->gram);
     free(ly->rlog);
     free(ly->gblk);
+    free(ly->gscr);
+    free(ly->slog);
     free(ly->mring);
     free(ly->mblock);
     free(ly->mscratch);
@@ -103,19 +105,25 @@ static void long_sums(ds_swarm *s, ds__pairs *vw, const double *hist, size_t hea
         ds__pairs_long(vw, hist, head0, s->p.threads);
 }
 
+/* Copy c's double ring, or NULL where the copies keep only their float rings (ly->fonly). */
+static double *ring_of(const struct ds__lyap *ly, size_t c) {
+    return ly->hist ? ly->hist + c * ly->hlen : NULL;
+}
+
 /* Copy c's pending step p (the swarm's step kfirst + p): its Jacobians, the heading noise, the
- * copy's sums at t_k and t_{k+1} (D and Dp swap roles at every step) and the ring slot of
- * t_{k+1}. */
+ * copy's sums at t_k and t_{k+1} (D and Dp swap roles at every step), the ring slot of t_{k+1}
+ * and the step's row of the copy's slot log (lyapunov.h; or NULL). */
 typedef struct {
     const double *J, *W;
-    double *D, *Dp;
+    double *D, *Dp, *slog;
     size_t head;
 } tstep;
 
 static tstep step_of(const struct ds__lyap *ly, size_t c, size_t p) {
-    const size_t n2 = 2 * ly->n;
+    const size_t n2 = 2 * ly->n, row = (size_t)((ly->kfirst + p - ly->k0) % ly->every);
     double *a = ly->D, *b = ly->Dp;
     return (tstep){.J = ly->jac + p * DS__LYAP_JAC * n2,
+                   .slog = ly->slog ? ly->slog + c * ly->slen + n2 * row : NULL,
                    .W = ly->wbuf ? ly->wbuf + p * n2 : NULL,
                    .D = (p % 2 ? b : a) + c * n2,
                    .Dp = (p % 2 ? a : b) + c * n2,
@@ -136,7 +144,7 @@ static void tangent_predict(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
     const double dt = s->p.dt, *restrict J = t->J, *restrict C = ly->jc;
     const double *restrict r = ly->r + c * n2, *restrict v = ly->v + c * n2;
     const double *restrict D = t->D;
-    double *restrict hist = ly->hist + c * ly->hlen, *restrict Dp = t->Dp;
+    double *restrict hist = ring_of(ly, c), *restrict Dp = t->Dp;
     double *restrict acc = ly->acc, *restrict rp = ly->rp, *restrict vp = ly->vp;
     for (size_t q = 0; q < n; q++) {
         const double *j = J + 2 * q; /* field f of agent q at j + f 2n (the header's) */
@@ -151,9 +159,11 @@ static void tangent_predict(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
         rp[2 * q + 1] = py;
         vp[2 * q] = dvx + dt * ax;
         vp[2 * q + 1] = dvy + dt * ay;
-        double *h = hist + q * 4 * L;
-        h[2 * head] = h[2 * (head + L)] = px;
-        h[2 * head + 1] = h[2 * (head + L) + 1] = py;
+        if (hist) { /* the predicted slot, for the short pairs */
+            double *h = hist + q * 4 * L;
+            h[2 * head] = h[2 * (head + L)] = px;
+            h[2 * head + 1] = h[2 * (head + L) + 1] = py;
+        }
         Dp[2 * q] = blk[2 * DS__BLOCK * q];
         Dp[2 * q + 1] = blk[2 * DS__BLOCK * q + 1];
     }
@@ -198,7 +208,7 @@ static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
     const size_t n = ly->n, n2 = 2 * n, L = ly->L, head = t->head;
     const double dt = s->p.dt, *C = ly->jc, *W = t->W;
     double *r = ly->r + c * n2, *v = ly->v + c * n2, *Dp = t->Dp;
-    double *hist = ly->hist + c * ly->hlen;
+    double *hist = ring_of(ly, c);
     float *fhist = ly->fring ? ly->fring + c * ly->fhlen : NULL;
     for (size_t q = 0; q < n; q++) {
         const double *j = t->J + 2 * q; /* the header's layout */
@@ -220,13 +230,19 @@ static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
         r[2 * q + 1] = nry;
         v[2 * q] = nvx;
         v[2 * q + 1] = nvy;
-        double *h = hist + q * 4 * L;
-        h[2 * head] = h[2 * (head + L)] = nrx;
-        h[2 * head + 1] = h[2 * (head + L) + 1] = nry;
+        if (hist) {
+            double *h = hist + q * 4 * L;
+            h[2 * head] = h[2 * (head + L)] = nrx;
+            h[2 * head + 1] = h[2 * (head + L) + 1] = nry;
+        }
         if (fhist) { /* the float ring's slot, as the fused step writes it */
             float *g = fhist + q * 4 * L;
             g[2 * head] = g[2 * (head + L)] = (float)nrx;
             g[2 * head + 1] = g[2 * (head + L) + 1] = (float)nry;
+        }
+        if (t->slog) { /* the slot log's row, as the ring holds the position */
+            t->slog[2 * q] = hist ? nrx : (double)(float)nrx;
+            t->slog[2 * q + 1] = hist ? nry : (double)(float)nry;
         }
     }
     for (size_t e = 0; e < s->pairs.nzero; e++) {
@@ -253,7 +269,7 @@ static int can_fuse(const ds_swarm *s) {
 static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
     const uint64_t k = ly->kfirst + p, kb = k - k % DS__BLOCK;
     const tstep t = step_of(ly, c, p);
-    const double *hist = ly->hist + c * ly->hlen;
+    const double *hist = ring_of(ly, c);
     ds__pairs vw; /* the copy's view of the pairs (296 bytes), made where a kernel needs it */
     if (c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p)) {
         if (ly->fring) {
@@ -286,6 +302,7 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, i
                                   .Dp = t.Dp,
                                   .hist = (double *)hist,
                                   .fhist = ly->fring ? ly->fring + c * ly->fhlen : NULL,
+                                  .slog = t.slog,
                                   .n2 = 2 * ly->n,
                                   .L = ly->L,
                                   .head = t.head,
@@ -297,7 +314,8 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, i
     (void)fuse;
 #endif
     tangent_predict(s, ly, c, blk, &t);
-    ds__pairs_short(&vw, hist, t.head, t.Dp, s->p.threads);
+    if (hist) /* else no pair is short (ly->fonly) */
+        ds__pairs_short(&vw, hist, t.head, t.Dp, s->p.threads);
     tangent_correct(s, ly, c, &t);
 }
 
@@ -461,8 +479,10 @@ static ds_status check_memory(const ds_swarm *s, size_t k, uint64_t every, char 
     const double fscr = flt ? (double)ds__pairs_float_scratch(
                                   &s->pairs, ds__pairs_float_buffers(&s->pairs, s->p.threads))
                             : 0.0;
+    const double gscr = (double)ds__lyap_gram_scratch(k, s->pairs.L) +
+                        (every < s->pairs.L ? K * 2.0 * n * (double)every : 0.0); /* slot logs */
     const double bytes = 8.0 * (K * per + lag * (DS__LYAP_JAC + 2.0) * 2.0 * n + 10.0 * n +
-                                (3.0 + nbk) * K * K + fscr);
+                                (3.0 + DS__LYAP_SUBS * nbk) * K * K + fscr + gscr);
     const double run = (double)ds_params_memory_estimate(&s->p);
     const double limit = (double)ds_memory_limit(s->p.max_memory), gb = 1073741824.0;
     if (run + bytes <= limit)
@@ -491,12 +511,15 @@ static ds_status alloc_copies(struct ds__lyap *ly, size_t npad, int heading) {
     ly->rlog = calloc(K, sizeof *ly->rlog);
     ly->nbk = ly->every < ly->L ? ly->L / (size_t)ly->every + 2 : 0;
     ly->valid = 1;
-    ly->gblk = calloc(ly->nbk ? ly->nbk * K * K : 1, sizeof *ly->gblk);
+    ly->gblk = calloc(ly->nbk ? ly->nbk * DS__LYAP_SUBS * K * K : 1, sizeof *ly->gblk);
+    ly->gscr = calloc(ds__lyap_gram_scratch(K, ly->L), sizeof *ly->gscr);
+    ly->slen = ly->nbk ? n2 * (size_t)ly->every : 0;
+    ly->slog = ly->nbk ? calloc(K * ly->slen, sizeof *ly->slog) : NULL;
     ly->rp = calloc(n2, sizeof *ly->rp);
     ly->vp = calloc(n2, sizeof *ly->vp);
     if (!ly->hist || !ly->block || !ly->r || !ly->v || !ly->D || !ly->Dp || !ly->acc || !ly->rp ||
         !ly->vp || !ly->jc || !ly->jac || (heading && !ly->wbuf) || !ly->gram || !ly->rlog ||
-        !ly->gblk)
+        !ly->gblk || !ly->gscr || (ly->nbk && !ly->slog))
         return DS_ERR_NOMEM;
     memset(ly->block, 0, K * ly->blen * sizeof *ly->block);
     return DS_OK;

@@ -4,7 +4,8 @@
  *
  * Per copy c: its history ring hist + c hlen (the swarm's layout: per agent 4 L doubles, slots s
  * and s + L equal), its state r, v + 2 n c, its delayed sums D, Dp + 2 n c (at t_k and, in a
- * step, t_{k+1}), its long pairs' block sums block + c blen (64-byte aligned). Every part is
+ * step, t_{k+1}), its long pairs' block sums block + c blen (64-byte aligned); where the float
+ * kernel serves, its float ring fring + c fhlen too, or (fonly) instead of hist. Every part is
  * linear in the copy, so a linear combination of copies is applied to all of them.
  *
  * SPDX-License-Identifier: BSD-3-Clause
@@ -56,8 +57,16 @@ struct ds__lyap {
     int full_gram;     /* tests: the ring's Gram matrix in one pass at every QR (0: by blocks) */
     uint64_t nqr;      /* QRs done */
     uint64_t valid;    /* the first QR whose block Gram (below) holds the ring as it is now */
-    size_t nbk;        /* block Grams kept: L / every + 2, or 0 where every >= L */
-    double *gblk; /* nbk x K x K: QR j's the ring's slots written in its interval, at j % nbk */
+    size_t nbk;        /* intervals' block Grams kept: L / every + 2, or 0 where every >= L */
+    double *gblk;      /* nbk x SUBS x K x K: the Gram of the ring's slots written in sub-block s of
+                        * QR j's interval, at (j % nbk) SUBS + s */
+    double *gscr;      /* the Gram's scratch: ds__lyap_gram_scratch(K, L) doubles */
+    /* Where every < L: per copy (slen = 2 n every doubles), the positions its steps committed in
+     * the current QR interval, slot-major (the interval's step p from 0 at slog + c slen + 2 n p)
+     * and as its ring holds them (float-rounded where fonly): the Gram of the interval's slots
+     * reads them contiguously instead of each agent's few slots in the ring. NULL otherwise. */
+    double *slog;
+    size_t slen;
     /* The four-copy long-pair kernel (pairs_multi.c): copies 0 .. 4 groups - 1 by groups of 4
      * (0: every copy through ds__pairs_long). mring: per group n ds__multi_stride(L) doubles, the
      * group's ring, kept equal to its copies' rings (every committed slot, and all of it after a
@@ -71,6 +80,11 @@ struct ds__lyap {
     size_t fhlen, fbuf; /* fbuf: the scratch's buffers (ds__pairs_float_buffers at the start) */
     float *fring;
     double *fscratch;
+    /* 1 where no pair is short (no kernel reads a copy's double ring): the float ring is the
+     * copy's whole history, hist is NULL after the start, the steps write only the float slots,
+     * and the QR's Gram matrix and transforms read and write the float rings (each transformed
+     * value computed in double, then rounded). */
+    int fonly;
 };
 
 /* The copies' pending steps taken now (lyapunov.c): before anything reads their state. */
@@ -82,11 +96,13 @@ void ds__lyap_set_lag(size_t lag);
 #define DS__LYAP_FAST 1
 /* One copy's arrays for its fused step from t_k (lyapunov_step.c): the step's Jacobians J, the
  * constant fields C, the sums D at t_k, the long pairs' block column blk (or NULL: Dp holds the
- * sums at t_{k+1} already), the heading noise W (or NULL); r, v, Dp, hist are updated: the
- * committed slot head of the ring (head and head + L), and of the float ring fhist unless NULL. */
+ * sums at t_{k+1} already), the heading noise W (or NULL); r, v, Dp are updated, and the
+ * committed slot head (head and head + L) of the ring hist and of the float ring fhist, each
+ * unless NULL, and the step's row slog of the copy's slot log (unless NULL: as hist holds the
+ * positions, or as fhist where hist is NULL). */
 typedef struct {
     const double *J, *C, *D, *blk, *W;
-    double *r, *v, *Dp, *hist;
+    double *r, *v, *Dp, *hist, *slog;
     float *fhist;
     size_t n2, L, head;
     double dt;
@@ -104,7 +120,8 @@ void ds__lyap_jacobians_fast(const ds_swarm *s, const struct ds__lyap *ly, doubl
 void ds__lyap_allow_multi(int on);
 
 /* Tests: whether ds_swarm_lyapunov_start gives the copies the float kernel where it serves
- * (1, the default) or keeps them in double (0). */
+ * (1, the default: their history only in float where no pair is short, ly->fonly; 2: the float
+ * kernel with the double rings kept) or keeps them in double (0). */
 void ds__lyap_allow_float(int on);
 
 /* lyapunov_multi.c, the float kernel: at the start (after the copies' rings are set; before
@@ -138,6 +155,10 @@ void ds__lyap_multi_block(ds_swarm *s, struct ds__lyap *ly, size_t g, size_t hea
  * modified Gram-Schmidt instead, ds__lyap_mgs (K^2 / 2 passes), which always orthonormalises. A
  * column that vanished gives -inf or NaN. */
 void ds__lyap_qr(struct ds__lyap *ly, double *logn);
+/* The sub-blocks of a QR interval whose Gram matrices are kept (every / SUBS steps each, the
+ * last ones empty where every < SUBS), and the doubles of the Gram's scratch (gscr). */
+enum { DS__LYAP_SUBS = 4 };
+size_t ds__lyap_gram_scratch(size_t K, size_t L);
 void ds__lyap_mgs(struct ds__lyap *ly, double *logn);
 
 #endif /* DS_LYAPUNOV_H */

@@ -169,6 +169,8 @@ void ds__lyap_allow_float(int on) {
 }
 
 void ds__lyap_float_sync(struct ds__lyap *ly) {
+    if (ly->fonly) /* the float rings are the copies' history */
+        return;
     for (size_t c = 0; c < ly->K; c++)
         ds__float_ring_put(ly->fring + c * ly->fhlen, ly->hist + c * ly->hlen, ly->n * 4 * ly->L);
 }
@@ -187,6 +189,11 @@ ds_status ds__lyap_float_start(const ds_swarm *s, struct ds__lyap *ly) {
     if (!ly->fring || !ly->fscratch)
         return DS_ERR_NOMEM;
     ds__lyap_float_sync(ly);
+    if (allow_float == 1 && !s->pairs.nshort && !s->pairs.nzero) { /* no kernel reads hist */
+        free(ly->hist);
+        ly->hist = NULL;
+        ly->fonly = 1;
+    }
     return DS_OK;
 }
 

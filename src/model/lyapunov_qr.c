@@ -23,7 +23,13 @@ static double dot(const struct ds__lyap *ly, size_t a, size_t b) {
     double now = 0.0, past = 0.0;
     for (size_t e = 0; e < n2; e++)
         now += ra[e] * rb[e] + va[e] * vb[e];
-    for (size_t q = 0; q < n; q++) {
+    for (size_t q = 0; q < n && ly->fonly; q++) { /* products of floats: exact in double */
+        const float *ha = ly->fring + a * ly->fhlen + q * 4 * L;
+        const float *hb = ly->fring + b * ly->fhlen + q * 4 * L;
+        for (size_t e = 0; e < 2 * L; e++)
+            past += (double)ha[e] * hb[e];
+    }
+    for (size_t q = 0; q < n && !ly->fonly; q++) {
         const double *ha = ly->hist + a * ly->hlen + q * 4 * L;
         const double *hb = ly->hist + b * ly->hlen + q * 4 * L;
         for (size_t e = 0; e < 2 * L; e++) /* the L distinct slots (each is stored twice) */
@@ -32,14 +38,26 @@ static double dot(const struct ds__lyap *ly, size_t a, size_t b) {
     return now + past / (double)L;
 }
 
+/* The float rings' part of axpy (f b, or nothing: b = K) and scale (times g): each value in
+ * double, then rounded. */
+static void ring_update(struct ds__lyap *ly, size_t a, double g, double f, size_t b) {
+    float *pa = ly->fring + a * ly->fhlen;
+    const float *pb = ly->fring + (b < ly->K ? b : a) * ly->fhlen;
+    const size_t len = ly->n * 4 * ly->L;
+    for (size_t e = 0; e < len; e++)
+        pa[e] = (float)(b < ly->K ? pa[e] + f * pb[e] : pa[e] * g);
+}
+
 /* Copy a += f copy b, every part of it. */
 static void axpy(struct ds__lyap *ly, size_t a, double f, size_t b) {
     const size_t n2 = 2 * ly->n;
-    double *pa[5] = {ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2, ly->D + a * n2,
-                     ly->block + a * ly->blen};
-    const double *pb[5] = {ly->hist + b * ly->hlen, ly->r + b * n2, ly->v + b * n2, ly->D + b * n2,
-                           ly->block + b * ly->blen};
-    const size_t len[5] = {ly->hlen, n2, n2, n2, ly->blen};
+    if (ly->fonly)
+        ring_update(ly, a, 1.0, f, b);
+    double *pa[5] = {ly->fonly ? NULL : ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2,
+                     ly->D + a * n2, ly->block + a * ly->blen};
+    const double *pb[5] = {ly->fonly ? NULL : ly->hist + b * ly->hlen, ly->r + b * n2,
+                           ly->v + b * n2, ly->D + b * n2, ly->block + b * ly->blen};
+    const size_t len[5] = {ly->fonly ? 0 : ly->hlen, n2, n2, n2, ly->blen};
     for (int p = 0; p < 5; p++)
         for (size_t e = 0; e < len[p]; e++)
             pa[p][e] += f * pb[p][e];
@@ -47,9 +65,11 @@ static void axpy(struct ds__lyap *ly, size_t a, double f, size_t b) {
 
 static void scale(struct ds__lyap *ly, size_t a, double f) {
     const size_t n2 = 2 * ly->n;
-    double *pa[5] = {ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2, ly->D + a * n2,
-                     ly->block + a * ly->blen};
-    const size_t len[5] = {ly->hlen, n2, n2, n2, ly->blen};
+    if (ly->fonly)
+        ring_update(ly, a, f, 0.0, ly->K);
+    double *pa[5] = {ly->fonly ? NULL : ly->hist + a * ly->hlen, ly->r + a * n2, ly->v + a * n2,
+                     ly->D + a * n2, ly->block + a * ly->blen};
+    const size_t len[5] = {ly->fonly ? 0 : ly->hlen, n2, n2, n2, ly->blen};
     for (int p = 0; p < 5; p++)
         for (size_t e = 0; e < len[p]; e++)
             pa[p][e] *= f;
@@ -74,8 +94,13 @@ void ds__lyap_mgs(struct ds__lyap *ly, double *logn) {
  * and the transform's updates) stay in the first-level cache. Fixed, so the bits are too. */
 enum { CHUNK = 512 };
 
+/* The passes below are written once over the type T of the arrays they read, with SUF naming
+ * its functions: _d for double, _f for float (the copies' float rings where they are the whole
+ * history, ly->fonly). A float is converted to double exactly, so the product of two is exact
+ * and every other operation is the double one; a transformed value is rounded to float once. */
+
 /* sum x[e] y[e], e < m, in four interleaved partial sums (vectorisable without reassociation). */
-static double dot4(const double *x, const double *y, size_t m) {
+static double dot4_d(const double *x, const double *y, size_t m) {
     double s[4] = {0.0, 0.0, 0.0, 0.0};
     size_t e = 0;
     for (; e + 4 <= m; e += 4)
@@ -90,28 +115,37 @@ static double dot4(const double *x, const double *y, size_t m) {
 #include <immintrin.h>
 #define QR_AVX2_BUILD 1
 #define QR_AVX2 __attribute__((target("avx2")))
+#define QR_AI QR_AVX2 static inline __attribute__((always_inline))
 
-/* dot4 of each of nx <= 2 arrays x[i] with each of up to four arrays y[j], j < nb, at once: pair
- * (i, j)'s four partial sums are the lanes of s[i][j] (lane l: the elements e = l mod 4, in
- * order), its tail in lane 0, then (s0 + s1) + (s2 + s3) into out[4 i + j]: dot4's operations, so
- * its bits. The eight independent sums hide the addition's latency that bounds one dot product
- * (one chain per lane), and each load serves up to four products. */
-QR_AVX2 static void dot4_x8(const double *const *x, size_t nx, const double *const *y, size_t nb,
-                            size_t m, double *out) {
-    if (nx == 1 && nb == 1) { /* one product (K = 1, the last of an odd K): dot4 itself */
-        out[0] = dot4(x[0], y[0], m);
-        return;
-    }
+/* Four elements at p as doubles; four doubles into p (rounded to float: as C's conversion). */
+QR_AI __m256d ld4_d(const double *p) {
+    return _mm256_loadu_pd(p);
+}
+QR_AI __m256d ld4_f(const float *p) {
+    return _mm256_cvtps_pd(_mm_loadu_ps(p));
+}
+QR_AI void st4_d(double *p, __m256d v) {
+    _mm256_storeu_pd(p, v);
+}
+QR_AI void st4_f(float *p, __m256d v) {
+    _mm_storeu_ps(p, _mm256_cvtpd_ps(v));
+}
+
+/* dot4 of each of nx <= 2 arrays xx[i] (xx[1] = xx[0] where nx = 1) with each of nb <= 4 arrays
+ * yy[j] at once: pair (i, j)'s four partial sums are the lanes of s[i][j] (lane l: the elements
+ * e = l mod 4, in order), its tail in lane 0, then (s0 + s1) + (s2 + s3) into out[4 i + j]:
+ * dot4's operations, so its bits. The independent sums hide the addition's latency that bounds
+ * one dot product (one chain per lane), and each load serves up to four products. Inlined with a
+ * constant nb (x8's switch), so that the sums stay in registers and no product is padding. */
+QR_AI void x8_body(const double *const *xx, const double *const *yy, size_t nx, size_t nb, size_t m,
+                   double *out) {
     __m256d s[2][4];
-    const double *yy[4], *xx[2] = {x[0], x[nx > 1 ? 1 : 0]};
-    for (size_t j = 0; j < 4; j++) {
+    for (size_t j = 0; j < nb; j++)
         s[0][j] = s[1][j] = _mm256_setzero_pd();
-        yy[j] = y[j < nb ? j : 0];
-    }
     size_t e = 0;
     for (; e + 4 <= m; e += 4) {
         const __m256d x0 = _mm256_loadu_pd(xx[0] + e), x1 = _mm256_loadu_pd(xx[1] + e);
-        for (int j = 0; j < 4; j++) {
+        for (size_t j = 0; j < nb; j++) {
             const __m256d yv = _mm256_loadu_pd(yy[j] + e);
             s[0][j] = _mm256_add_pd(s[0][j], _mm256_mul_pd(x0, yv));
             s[1][j] = _mm256_add_pd(s[1][j], _mm256_mul_pd(x1, yv));
@@ -127,10 +161,24 @@ QR_AVX2 static void dot4_x8(const double *const *x, size_t nx, const double *con
         }
 }
 
-/* gram_part (below) with dot4_x8: columns a, a + 1 against the columns b >= a four at a time (the
+QR_AVX2 static void x8(const double *const *x, size_t nx, const double *const *y, size_t nb,
+                       size_t m, double *out) {
+    const double *xx[2] = {x[0], x[nx > 1 ? 1 : 0]};
+    if (nx == 1 && nb == 1) /* one product (the last of an odd K): dot4 itself */
+        out[0] = dot4_d(x[0], y[0], m);
+    else if (nb == 1)
+        x8_body(xx, y, nx, 1, m, out);
+    else if (nb == 2)
+        x8_body(xx, y, nx, 2, m, out);
+    else if (nb == 3)
+        x8_body(xx, y, nx, 3, m, out);
+    else
+        x8_body(xx, y, nx, 4, m, out);
+}
+
+/* gram_part (below) with x8: columns a, a + 1 against the columns b >= a four at a time (the
  * pair (a + 1, a) computed and dropped). */
-QR_AVX2 static void gram_part_avx2(double *G, size_t K, const double *base, size_t stride,
-                                   size_t len) {
+QR_AVX2 static void gram_avx2(double *G, size_t K, const double *base, size_t stride, size_t len) {
     for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
         const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
         for (size_t a = 0; a < K; a += 2) {
@@ -142,7 +190,7 @@ QR_AVX2 static void gram_part_avx2(double *G, size_t K, const double *base, size
                 double out[8];
                 for (size_t j = 0; j < nb; j++)
                     y[j] = base + (b0 + j) * stride + e0;
-                dot4_x8(x, nx, y, nb, m, out);
+                x8(x, nx, y, nb, m, out);
                 for (size_t i = 0; i < nx; i++)
                     for (size_t j = 0; j < nb; j++)
                         if (b0 + j >= a + i)
@@ -152,149 +200,363 @@ QR_AVX2 static void gram_part_avx2(double *G, size_t K, const double *base, size
     }
 }
 
+/* The mask of the first r < 4 lanes (the tail's loads: the other lanes read as 0, and 0 x 0
+ * added to a lane leaves it, which is never -0: a sum from +0 is -0 only if both terms are). */
+QR_AI __m256i first_lanes(size_t r) {
+    return _mm256_setr_epi64x(r > 0 ? -1 : 0, r > 1 ? -1 : 0, r > 2 ? -1 : 0, 0);
+}
+
+/* The ring's Gram (ring_part, below) on AVX2: one tile (columns xx[0], xx[1] against yy[j],
+ * j < nb) over m elements of one agent's segment, element e into lane e mod 4 of its sum, the
+ * eight sums' lanes kept in acc (acc[4 (4 i + j) + l]) from agent to agent. Inlined with a
+ * constant nb (tile's switch), so that the sums stay in registers within the segment. */
+QR_AI void tile_step(const double *const *xx, const double *const *yy, size_t nb, size_t e,
+                     __m256i k, int masked, __m256d s[2][4]) {
+    const __m256d x0 = masked ? _mm256_maskload_pd(xx[0] + e, k) : _mm256_loadu_pd(xx[0] + e);
+    const __m256d x1 = masked ? _mm256_maskload_pd(xx[1] + e, k) : _mm256_loadu_pd(xx[1] + e);
+    for (size_t j = 0; j < nb; j++) {
+        const __m256d yv = masked ? _mm256_maskload_pd(yy[j] + e, k) : _mm256_loadu_pd(yy[j] + e);
+        s[0][j] = _mm256_add_pd(s[0][j], _mm256_mul_pd(x0, yv));
+        s[1][j] = _mm256_add_pd(s[1][j], _mm256_mul_pd(x1, yv));
+    }
+}
+
+QR_AI void tile_body(const double *const *xx, const double *const *yy, size_t nb, size_t m,
+                     double *acc) {
+    __m256d s[2][4];
+    for (size_t i = 0; i < 2; i++)
+        for (size_t j = 0; j < nb; j++)
+            s[i][j] = _mm256_loadu_pd(acc + 4 * (4 * i + j));
+    size_t e = 0;
+    for (; e + 4 <= m; e += 4)
+        tile_step(xx, yy, nb, e, _mm256_setzero_si256(), 0, s);
+    if (e < m)
+        tile_step(xx, yy, nb, e, first_lanes(m - e), 1, s);
+    for (size_t i = 0; i < 2; i++)
+        for (size_t j = 0; j < nb; j++)
+            _mm256_storeu_pd(acc + 4 * (4 * i + j), s[i][j]);
+}
+
+QR_AVX2 static void tile(const double *const *xx, const double *const *yy, size_t nb, size_t m,
+                         double *acc) {
+    if (nb == 1)
+        tile_body(xx, yy, 1, m, acc);
+    else if (nb == 2)
+        tile_body(xx, yy, 2, m, acc);
+    else if (nb == 3)
+        tile_body(xx, yy, 3, m, acc);
+    else
+        tile_body(xx, yy, 4, m, acc);
+}
+
+/* K = 1: the copy's square over m elements, element e into lane e mod 16 (four independent
+ * chains), the lanes kept in acc. */
+QR_AVX2 static void lanes16(const double *x, size_t m, double *acc) {
+    __m256d s[4];
+    for (int v = 0; v < 4; v++)
+        s[v] = _mm256_loadu_pd(acc + 4 * v);
+    size_t e = 0;
+    for (; e + 16 <= m; e += 16)
+        for (int v = 0; v < 4; v++) {
+            const __m256d xv = _mm256_loadu_pd(x + e + 4 * v);
+            s[v] = _mm256_add_pd(s[v], _mm256_mul_pd(xv, xv));
+        }
+    for (size_t v = 0; e + 4 * v < m; v++) { /* the tail, by masked vectors */
+        const size_t r = m - e - 4 * v;
+        const __m256d xv = r >= 4 ? _mm256_loadu_pd(x + e + 4 * v)
+                                  : _mm256_maskload_pd(x + e + 4 * v, first_lanes(r));
+        s[v] = _mm256_add_pd(s[v], _mm256_mul_pd(xv, xv));
+    }
+    for (int v = 0; v < 4; v++)
+        _mm256_storeu_pd(acc + 4 * v, s[v]);
+}
+
 /* Column c of one chunk (m elements at y) of transform_part: each element minus f_b q_b for b < c
  * in increasing b, then times inv, kept in registers between the b (the same operations in the
  * same order per element, so the same bits), 16 elements (four independent chains) at a time;
  * stored at y and, dup > 0, at y + dup too. */
-QR_AVX2 static void column_avx2(const double *R, size_t K, size_t c, double inv, double *y,
-                                const double *const *q, size_t m, size_t dup) {
-    const __m256d iv = _mm256_set1_pd(inv);
-    size_t e = 0;
-    for (; e + 16 <= m; e += 16) {
-        __m256d t[4];
-        for (int l = 0; l < 4; l++)
-            t[l] = _mm256_loadu_pd(y + e + 4 * l);
-        for (size_t b = 0; b < c; b++) {
-            const __m256d f = _mm256_set1_pd(R[b * K + c]);
-            for (int l = 0; l < 4; l++)
-                t[l] = _mm256_sub_pd(t[l], _mm256_mul_pd(f, _mm256_loadu_pd(q[b] + e + 4 * l)));
-        }
-        for (int l = 0; l < 4; l++) {
-            t[l] = _mm256_mul_pd(t[l], iv);
-            _mm256_storeu_pd(y + e + 4 * l, t[l]);
-            if (dup)
-                _mm256_storeu_pd(y + dup + e + 4 * l, t[l]);
-        }
+#define COLUMN_AVX2_OP(SUF, T)                                                                     \
+    QR_AVX2 static void column_avx2##SUF(const double *R, size_t K, size_t c, double inv, T *y,    \
+                                         const T *const *q, size_t m, size_t dup) {                \
+        const __m256d iv = _mm256_set1_pd(inv);                                                    \
+        size_t e = 0;                                                                              \
+        for (; e + 16 <= m; e += 16) {                                                             \
+            __m256d t[4];                                                                          \
+            for (int l = 0; l < 4; l++)                                                            \
+                t[l] = ld4##SUF(y + e + 4 * l);                                                    \
+            for (size_t b = 0; b < c; b++) {                                                       \
+                const __m256d f = _mm256_set1_pd(R[b * K + c]);                                    \
+                for (int l = 0; l < 4; l++)                                                        \
+                    t[l] = _mm256_sub_pd(t[l], _mm256_mul_pd(f, ld4##SUF(q[b] + e + 4 * l)));      \
+            }                                                                                      \
+            for (int l = 0; l < 4; l++) {                                                          \
+                t[l] = _mm256_mul_pd(t[l], iv);                                                    \
+                st4##SUF(y + e + 4 * l, t[l]);                                                     \
+                if (dup)                                                                           \
+                    st4##SUF(y + dup + e + 4 * l, t[l]);                                           \
+            }                                                                                      \
+        }                                                                                          \
+        for (; e < m; e++) {                                                                       \
+            double t = y[e];                                                                       \
+            for (size_t b = 0; b < c; b++)                                                         \
+                t -= R[b * K + c] * q[b][e];                                                       \
+            y[e] = (T)(t * inv);                                                                   \
+            if (dup)                                                                               \
+                y[dup + e] = y[e];                                                                 \
+        }                                                                                          \
     }
-    for (; e < m; e++) {
-        double t = y[e];
-        for (size_t b = 0; b < c; b++)
-            t -= R[b * K + c] * q[b][e];
-        y[e] = t * inv;
-        if (dup)
-            y[dup + e] = y[e];
-    }
-}
+COLUMN_AVX2_OP(_d, double)
+COLUMN_AVX2_OP(_f, float)
 
 /* transform_part (below) with column_avx2. */
-QR_AVX2 static void transform_part_avx2(const double *R, const double *inv, size_t K, double *base,
-                                        size_t stride, size_t len, size_t dup) {
-    enum { KMAX = 64 };
-    const double *q[KMAX];
-    for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
-        const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
-        for (size_t c = 0; c < K; c++) {
-            if (c < KMAX)
-                q[c] = base + c * stride + e0;
-            column_avx2(R, K, c, inv[c], base + c * stride + e0, q, m, dup);
-        }
+#define TRANSFORM_AVX2_OP(SUF, T)                                                                  \
+    QR_AVX2 static void transform_avx2##SUF(const double *R, const double *inv, size_t K, T *base, \
+                                            size_t stride, size_t len, size_t dup) {               \
+        enum { KMAX = 64 };                                                                        \
+        const T *q[KMAX];                                                                          \
+        for (size_t e0 = 0; e0 < len; e0 += CHUNK) {                                               \
+            const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;                                  \
+            for (size_t c = 0; c < K; c++) {                                                       \
+                if (c < KMAX)                                                                      \
+                    q[c] = base + c * stride + e0;                                                 \
+                column_avx2##SUF(R, K, c, inv[c], base + c * stride + e0, q, m, dup);              \
+            }                                                                                      \
+        }                                                                                          \
     }
-}
+TRANSFORM_AVX2_OP(_d, double)
+TRANSFORM_AVX2_OP(_f, float)
 
 /* Whether the passes take their AVX2 versions (same bits): where the CPU has AVX2 and the
- * kernels' path is not forced to the portable one (K <= 64: transform_part_avx2's table). */
+ * kernels' path is not forced to the portable one (K <= 64: transform_avx2's table). */
 static int use_avx2(size_t K) {
     return K <= 64 && ds__cpu_step_isa_supported(DS__ISA_AVX2) && ds__cpu_isa() != DS__ISA_SCALAR;
 }
+#define QR_TRY_AVX2(K, call)                                                                       \
+    if (use_avx2(K)) {                                                                             \
+        call;                                                                                      \
+        return;                                                                                    \
+    }
+#else
+#define QR_TRY_AVX2(K, call)
 #endif
 
 /* G[a K + b] += the dot products (b >= a) of the K arrays base + c stride over [0, len). */
-static void gram_part(double *G, size_t K, const double *base, size_t stride, size_t len) {
-#ifdef QR_AVX2_BUILD
-    if (use_avx2(K)) {
-        gram_part_avx2(G, K, base, stride, len);
-        return;
-    }
-#endif
+static void gram_part_d(double *G, size_t K, const double *base, size_t stride, size_t len) {
+    QR_TRY_AVX2(K, gram_avx2(G, K, base, stride, len))
     for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
         const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
         for (size_t a = 0; a < K; a++)
             for (size_t b = a; b < K; b++)
-                G[a * K + b] += dot4(base + a * stride + e0, base + b * stride + e0, m);
+                G[a * K + b] += dot4_d(base + a * stride + e0, base + b * stride + e0, m);
     }
 }
 
 /* Q = U R^-1 on the K arrays base + c stride over [0, len): column c minus R[b][c] q_b for
- * b < c, times 1 / R[c][c] (inv), in place, chunk by chunk; dup > 0: each result stored at
- * dup past it too (the ring's second copy of a slot). */
-static void transform_part(const double *R, const double *inv, size_t K, double *base,
-                           size_t stride, size_t len, size_t dup) {
-#ifdef QR_AVX2_BUILD
-    if (use_avx2(K)) {
-        transform_part_avx2(R, inv, K, base, stride, len, dup);
-        return;
+ * b < c, times 1 / R[c][c] (inv), in place, chunk by chunk, each element in double until it is
+ * stored; dup > 0: each result stored at dup past it too (the ring's second copy of a slot). */
+#define TRANSFORM_OP(SUF, T)                                                                       \
+    static void transform_part##SUF(const double *R, const double *inv, size_t K, T *base,         \
+                                    size_t stride, size_t len, size_t dup) {                       \
+        QR_TRY_AVX2(K, transform_avx2##SUF(R, inv, K, base, stride, len, dup))                     \
+        for (size_t e0 = 0; e0 < len; e0 += CHUNK) {                                               \
+            const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;                                  \
+            for (size_t c = 0; c < K; c++) {                                                       \
+                T *y = base + c * stride + e0;                                                     \
+                for (size_t e = 0; e < m; e++) {                                                   \
+                    double t = y[e];                                                               \
+                    for (size_t b = 0; b < c; b++)                                                 \
+                        t -= R[b * K + c] * base[b * stride + e0 + e];                             \
+                    y[e] = (T)(t * inv[c]);                                                        \
+                    if (dup)                                                                       \
+                        y[dup + e] = y[e];                                                         \
+                }                                                                                  \
+            }                                                                                      \
+        }                                                                                          \
     }
-#endif
-    for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
-        const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
-        for (size_t c = 0; c < K; c++) {
-            double *y = base + c * stride + e0;
-            for (size_t b = 0; b < c; b++) {
-                const double *q = base + b * stride + e0, f = R[b * K + c];
-                for (size_t e = 0; e < m; e++)
-                    y[e] -= f * q[e];
-            }
-            for (size_t e = 0; e < m; e++)
-                y[e] *= inv[c];
-            if (dup)
-                memcpy(y + dup, y, m * sizeof *y);
-        }
-    }
-}
+TRANSFORM_OP(_d, double)
+TRANSFORM_OP(_f, float)
 
-/* Gh += the Gram matrix (upper triangle) of the ring's slots of the step indices (a, b], b - a <= L
- * (index i in slot i mod L; indices before the start are the ring's constant past). */
-static void ring_part(const struct ds__lyap *ly, double *Gh, int64_t a, int64_t b) {
-    const size_t L = ly->L, K = ly->K;
-    if (b <= a)
-        return;
+/* The elements of the ring's slots (a, b], b - a <= L, in each agent's 4 L (index i in slot
+ * i mod L; indices before the start are the ring's constant past): m1 from o1, then (past the
+ * ring's end) m2 from 0. */
+typedef struct {
+    size_t o1, m1, m2;
+} ring_span;
+
+static ring_span span_of(size_t L, int64_t a, int64_t b) {
     const size_t s0 = (size_t)(((a + 1) % (int64_t)L + (int64_t)L) % (int64_t)L);
     const size_t len = (size_t)(b - a), n1 = len < L - s0 ? len : L - s0;
-    for (size_t q = 0; q < ly->n; q++) {
-        const double *h = ly->hist + q * 4 * L;
-        gram_part(Gh, K, h + 2 * s0, ly->hlen, 2 * n1);
-        if (len > n1)
-            gram_part(Gh, K, h, ly->hlen, 2 * (len - n1));
+    return (ring_span){2 * s0, 2 * n1, 2 * (len - n1)};
+}
+
+/* The tiles of the AVX2 path: column pairs a = 0, 2, .. against columns b0 = a, a + 4, .. */
+static size_t tiles_of(size_t K) {
+    size_t t = 0;
+    for (size_t a = 0; a < K; a += 2)
+        t += (K - a + 3) / 4;
+    return t;
+}
+
+size_t ds__lyap_gram_scratch(size_t K, size_t L) {
+    (void)L;
+    return K * CHUNK + 32 * tiles_of(K) + 16 * K * K;
+}
+
+/* Portable: x[e] y[e] over m elements into w lanes (lane e mod w). */
+static void lanes_acc(const double *x, const double *y, size_t m, size_t w, double *acc) {
+    for (size_t e = 0; e < m; e++)
+        acc[e % w] += x[e] * y[e];
+}
+
+/* A product's w lanes folded: 16 to 4 as (s_l + s_(l+4)) + (s_(l+8) + s_(l+12)), then
+ * (s0 + s1) + (s2 + s3). */
+static double fold(const double *s, size_t w) {
+    double t[4];
+    for (size_t l = 0; l < 4; l++)
+        t[l] = w == 16 ? (s[l] + s[4 + l]) + (s[8 + l] + s[12 + l]) : s[l];
+    return (t[0] + t[1]) + (t[2] + t[3]);
+}
+
+/* One chunk (m elements of the K columns base + c stride) into the lanes acc: by tiles (AVX2,
+ * K > 1: acc + 32 t per tile), lanes16 (AVX2, K = 1) or lanes_acc per pair (acc + w (a K + b)). */
+static void chunk_acc(size_t K, size_t w, const double *base, size_t stride, size_t m, double *acc,
+                      int avx2) {
+#ifdef QR_AVX2_BUILD
+    if (avx2 && K == 1) {
+        lanes16(base, m, acc);
+        return;
     }
+    for (size_t a = 0, t = 0; avx2 && a < K; a += 2) {
+        const double *x[2] = {base + a * stride, base + (a + (K - a > 1)) * stride};
+        for (size_t b0 = a; b0 < K; b0 += 4, t++) {
+            const double *y[4];
+            const size_t nb = K - b0 < 4 ? K - b0 : 4;
+            for (size_t j = 0; j < nb; j++)
+                y[j] = base + (b0 + j) * stride;
+            tile(x, y, nb, m, acc + 32 * t);
+        }
+    }
+    if (avx2)
+        return;
+#else
+    (void)avx2;
+#endif
+    for (size_t a = 0; a < K; a++)
+        for (size_t b = a; b < K; b++)
+            lanes_acc(base + a * stride, base + b * stride, m, w, acc + w * (a * K + b));
+}
+
+/* The lanes folded into Gh, in chunk_acc's layouts. */
+static void lanes_fold(size_t K, size_t w, const double *acc, double *Gh, int avx2) {
+    if (!avx2 || K == 1) {
+        for (size_t a = 0; a < K; a++)
+            for (size_t b = a; b < K; b++)
+                Gh[a * K + b] += fold(acc + w * (a * K + b), w);
+        return;
+    }
+    for (size_t a = 0, t = 0; a < K; a += 2)
+        for (size_t b0 = a; b0 < K; b0 += 4, t++)
+            for (size_t i = 0; i < 2 && a + i < K; i++)
+                for (size_t j = 0; j < 4 && b0 + j < K; j++)
+                    if (b0 + j >= a + i)
+                        Gh[(a + i) * K + b0 + j] += fold(acc + 32 * t + 4 * (4 * i + j), 4);
+}
+
+/* Gh += the Gram matrix (upper triangle) of the ring's slots of the step indices (a, b] (span_of):
+ * per pair of copies, w partial sums (lanes: w = 16 for K = 1, four independent chains; else 4)
+ * across the agents in order and each agent's segments in order (an element's lane: its position
+ * in the segment mod w), then folded and added: the same bits on every path and for any chunking
+ * (CHUNK is a multiple of 16). A float ring is converted (exactly) chunk by chunk into the
+ * scratch, each element once. */
+static int avx2_for(size_t K) {
+#ifdef QR_AVX2_BUILD
+    return use_avx2(K);
+#else
+    (void)K;
+    return 0;
+#endif
+}
+
+static void ring_part(const struct ds__lyap *ly, double *Gh, int64_t a, int64_t b) {
+    if (b <= a)
+        return;
+    const ring_span sp = span_of(ly->L, a, b);
+    const size_t K = ly->K, w = K == 1 ? 16 : 4;
+    const int avx2 = avx2_for(K);
+    double *conv = ly->gscr, *acc = conv + K * CHUNK;
+    memset(acc, 0, (32 * tiles_of(K) + 16 * K * K) * sizeof *acc);
+    for (size_t q = 0; q < ly->n; q++)
+        for (int g = 0; g < 2; g++)
+            for (size_t e0 = 0, o = g ? 0 : sp.o1, len = g ? sp.m2 : sp.m1; e0 < len; e0 += CHUNK) {
+                const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK, at = q * 4 * ly->L + o + e0;
+                for (size_t c = 0; ly->fonly && c < K; c++)
+                    for (size_t e = 0; e < m; e++)
+                        conv[c * CHUNK + e] = ly->fring[c * ly->fhlen + at + e];
+                if (ly->fonly)
+                    chunk_acc(K, w, conv, CHUNK, m, acc, avx2);
+                else
+                    chunk_acc(K, w, ly->hist + at, ly->hlen, m, acc, avx2);
+            }
+    lanes_fold(K, w, acc, Gh, avx2);
+}
+
+/* Gh += the Gram matrix of the slot log's rows [p0, p1) (the current interval's steps p0 + 1 ..
+ * p1 from its start): as ring_part's, the rows' 2 n (p1 - p0) elements one segment. */
+static void log_part(const struct ds__lyap *ly, double *Gh, size_t p0, size_t p1) {
+    const size_t K = ly->K, w = K == 1 ? 16 : 4, n2 = 2 * ly->n, len = n2 * (p1 - p0);
+    const int avx2 = avx2_for(K);
+    double *acc = ly->gscr + K * CHUNK;
+    if (p1 <= p0)
+        return;
+    memset(acc, 0, (32 * tiles_of(K) + 16 * K * K) * sizeof *acc);
+    for (size_t e0 = 0; e0 < len; e0 += CHUNK)
+        chunk_acc(K, w, ly->slog + n2 * p0 + e0, ly->slen, len - e0 < CHUNK ? len - e0 : CHUNK, acc,
+                  avx2);
+    lanes_fold(K, w, acc, Gh, avx2);
+}
+
+/* Where sub-block s (0 .. DS__LYAP_SUBS) of QR interval b (from 1) starts: a step index. */
+static int64_t sub_start(const struct ds__lyap *ly, uint64_t b, size_t s) {
+    return (int64_t)(ly->k0 + (b - 1) * ly->every + s * ly->every / DS__LYAP_SUBS);
 }
 
 /* The ring's Gram matrix at QR j (step k = k0 + j every; the ring holds the indices (k - L, k])
- * into Gh: where every < L, the block Gram of the slots written in QR j's interval is computed
- * and kept, and the ring's is the sum of the kept blocks that lie wholly in the ring and were
- * computed since the copies were last changed by a QR (ly->valid), plus the rest of the ring
- * directly: of the L slots about every to 2 every are read, not L. Else (or ly->full_gram) one
- * pass over the L slots. */
+ * into Gh: where every < L, the Gram matrices of QR j's interval's DS__LYAP_SUBS sub-blocks are
+ * computed (from the slot log) and kept, and the ring's is the sum of the kept sub-blocks that lie
+ * wholly in the ring and were computed since the copies were last changed by a QR (ly->valid),
+ * after the rest of the ring computed directly: of the L slots about every (plus less than every /
+ * SUBS) are read, not L. Else (or ly->full_gram) one pass over the L slots. */
 static void ring_gram(struct ds__lyap *ly, double *Gh, uint64_t j) {
-    const size_t K = ly->K, L = ly->L, e = (size_t)ly->every;
-    const int64_t k = (int64_t)(ly->k0 + j * ly->every);
-    memset(Gh, 0, K * K * sizeof *Gh);
+    const size_t KK = ly->K * ly->K, S = DS__LYAP_SUBS;
+    const int64_t k = (int64_t)(ly->k0 + j * ly->every), start = k - (int64_t)ly->L;
+    memset(Gh, 0, KK * sizeof *Gh);
     if (!ly->nbk || ly->full_gram) {
-        ring_part(ly, Gh, k - (int64_t)L, k);
+        ring_part(ly, Gh, start, k);
         return;
     }
-    double *B = ly->gblk + (size_t)(j % ly->nbk) * K * K;
-    memset(B, 0, K * K * sizeof *B);
-    ring_part(ly, B, k - (int64_t)e, k);
-    const uint64_t fit = L / e; /* blocks wholly in the ring: j + 1 - fit .. j */
-    uint64_t lo = j + 1 > fit ? j + 1 - fit : 1;
-    if (lo < ly->valid)
-        lo = ly->valid;
-    ring_part(ly, Gh, k - (int64_t)L, (int64_t)(ly->k0 + (lo - 1) * ly->every));
-    for (uint64_t b = lo; b <= j; b++) {
-        const double *Bb = ly->gblk + (size_t)(b % ly->nbk) * K * K;
-        for (size_t x = 0; x < K * K; x++)
-            Gh[x] += Bb[x];
+    for (size_t s = 0; s < S; s++) { /* from the slot log: the interval's steps */
+        double *B = ly->gblk + ((size_t)(j % ly->nbk) * S + s) * KK;
+        memset(B, 0, KK * sizeof *B);
+        log_part(ly, B, (size_t)(sub_start(ly, j, s) - sub_start(ly, j, 0)),
+                 (size_t)(sub_start(ly, j, s + 1) - sub_start(ly, j, 0)));
     }
+    const uint64_t fit = ly->L / ly->every; /* intervals wholly in the ring: j + 1 - fit .. j */
+    uint64_t b = j > fit ? j - fit : 1;     /* and the later sub-blocks of j - fit */
+    size_t s = 0;
+    if (b < ly->valid)
+        b = ly->valid;
+    while (b <= j && sub_start(ly, b, s) < start)
+        if (++s == S) {
+            s = 0;
+            b++;
+        }
+    ring_part(ly, Gh, start, b <= j ? sub_start(ly, b, s) : k);
+    for (; b <= j; b++, s = 0)
+        for (; s < S; s++) {
+            const double *Bb = ly->gblk + ((size_t)(b % ly->nbk) * S + s) * KK;
+            for (size_t x = 0; x < KK; x++)
+                Gh[x] += Bb[x];
+        }
 }
 
 /* The Gram matrix of the copies (upper triangle) at QR j into G, using Gh (K x K) for the ring's
@@ -302,8 +564,8 @@ static void ring_gram(struct ds__lyap *ly, double *Gh, uint64_t j) {
 static void gram(struct ds__lyap *ly, double *G, double *Gh, uint64_t j) {
     const size_t K = ly->K, n2 = 2 * ly->n, L = ly->L;
     memset(G, 0, K * K * sizeof *G);
-    gram_part(G, K, ly->r, n2, n2);
-    gram_part(G, K, ly->v, n2, n2);
+    gram_part_d(G, K, ly->r, n2, n2);
+    gram_part_d(G, K, ly->v, n2, n2);
     ring_gram(ly, Gh, j);
     for (size_t e = 0; e < K * K; e++)
         G[e] += Gh[e] / (double)L;
@@ -372,10 +634,12 @@ void ds__lyap_qr(struct ds__lyap *ly, double *logn) {
         ly->rlog[c] = 0.0;
     ly->transforms++;
     ly->valid = j + 1;
-    transform_part(G, inv, K, ly->r, n2, n2, 0);
-    transform_part(G, inv, K, ly->v, n2, n2, 0);
-    transform_part(G, inv, K, ly->D, n2, n2, 0);
-    transform_part(G, inv, K, ly->block, ly->blen, ly->blen, 0);
-    for (size_t q = 0; q < ly->n; q++) /* each slot's second copy 2 L doubles on */
-        transform_part(G, inv, K, ly->hist + q * 4 * L, ly->hlen, 2 * L, 2 * L);
+    transform_part_d(G, inv, K, ly->r, n2, n2, 0);
+    transform_part_d(G, inv, K, ly->v, n2, n2, 0);
+    transform_part_d(G, inv, K, ly->D, n2, n2, 0);
+    transform_part_d(G, inv, K, ly->block, ly->blen, ly->blen, 0);
+    for (size_t q = 0; q < ly->n && ly->fonly; q++) /* each slot's second copy 2 L on */
+        transform_part_f(G, inv, K, ly->fring + q * 4 * L, ly->fhlen, 2 * L, 2 * L);
+    for (size_t q = 0; q < ly->n && !ly->fonly; q++)
+        transform_part_d(G, inv, K, ly->hist + q * 4 * L, ly->hlen, 2 * L, 2 * L);
 }

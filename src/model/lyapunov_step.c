@@ -118,15 +118,21 @@ INLINE __m128d rot_sse2(__m128d w, __m128d nv) {
 }
 
 INLINE void ring_sse2(const ds__lyap_fused *f, size_t q, __m128d nr) {
-    double *h = f->hist + q * 4 * f->L;
-    _mm_storeu_pd(h + 2 * f->head, nr);
-    _mm_storeu_pd(h + 2 * (f->head + f->L), nr);
+    if (f->hist) { /* NULL where the copies keep only their float rings */
+        double *h = f->hist + q * 4 * f->L;
+        _mm_storeu_pd(h + 2 * f->head, nr);
+        _mm_storeu_pd(h + 2 * (f->head + f->L), nr);
+    }
     if (f->fhist) { /* the float ring's slots: each value rounded, as the corrector's */
         float *g = f->fhist + q * 4 * f->L;
         const __m128 x = _mm_cvtpd_ps(nr);
         _mm_storel_pi((__m64 *)(void *)(g + 2 * f->head), x);
         _mm_storel_pi((__m64 *)(void *)(g + 2 * (f->head + f->L)), x);
+        if (f->slog && !f->hist) /* the slot log as the ring holds the position */
+            _mm_storeu_pd(f->slog + 2 * q, _mm_cvtps_pd(x));
     }
+    if (f->slog && f->hist)
+        _mm_storeu_pd(f->slog + 2 * q, nr);
 }
 
 AVX2 INLINE __m256d blk_avx2(const double *bk) {
