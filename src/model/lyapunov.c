@@ -263,23 +263,56 @@ static int can_fuse(const ds_swarm *s) {
 #endif
 }
 
-/* Copy c's pending step p: its long pairs' block at a block start (the groups' come from
- * ds__lyap_multi_block), then the fused step or the predictor, the short pairs' sums and the
- * corrector. */
-static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
+/* Copy c's long pairs' block sums where pending step p starts a block (the groups' come from
+ * ds__lyap_multi_block): the float kernel's where it serves, else the double one's. */
+static void copy_block(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p) {
     const uint64_t k = ly->kfirst + p, kb = k - k % DS__BLOCK;
-    const tstep t = step_of(ly, c, p);
-    const double *hist = ring_of(ly, c);
-    ds__pairs vw; /* the copy's view of the pairs (296 bytes), made where a kernel needs it */
-    if (c >= DS__MULTI_COPIES * ly->groups && new_block(ly, p)) {
-        if (ly->fring) {
-            ds__lyap_float_block(s, ly, c, (size_t)((kb + 1) % ly->L));
-        } else {
-            vw = view_of(s, ly, c);
-            long_sums(s, &vw, hist, (size_t)((kb + 1) % ly->L));
-        }
+    if (c < DS__MULTI_COPIES * ly->groups || !new_block(ly, p))
+        return;
+    if (ly->fring) {
+        ds__lyap_float_block(s, ly, c, (size_t)((kb + 1) % ly->L));
+        return;
     }
-    const double *blk = ly->block + c * ly->blen + 2 * (size_t)(k - kb);
+    ds__pairs vw = view_of(s, ly, c);
+    long_sums(s, &vw, ring_of(ly, c), (size_t)((kb + 1) % ly->L));
+}
+
+/* Copy c's block column of pending step p (its long sums at t_{k+1}). */
+static const double *column_of(const struct ds__lyap *ly, size_t c, size_t p) {
+    const uint64_t k = ly->kfirst + p;
+    return ly->block + c * ly->blen + 2 * (size_t)(k % DS__BLOCK);
+}
+
+#ifdef DS__LYAP_FAST
+/* Copy c's fused step's arguments for its step t from the block column blk (or NULL). */
+static ds__lyap_fused fused_of(const ds_swarm *s, struct ds__lyap *ly, size_t c, const tstep *t,
+                               const double *blk) {
+    return (ds__lyap_fused){.J = t->J,
+                            .C = ly->jc,
+                            .D = t->D,
+                            .blk = blk,
+                            .W = t->W,
+                            .r = ly->r + c * 2 * ly->n,
+                            .v = ly->v + c * 2 * ly->n,
+                            .Dp = t->Dp,
+                            .hist = ring_of(ly, c),
+                            .fhist = ly->fring ? ly->fring + c * ly->fhlen : NULL,
+                            .slog = t->slog,
+                            .n2 = 2 * ly->n,
+                            .L = ly->L,
+                            .head = t->head,
+                            .dt = s->p.dt};
+}
+
+#endif
+
+/* Copy c's pending step p: its long pairs' block at a block start, then the fused step or the
+ * predictor, the short pairs' sums and the corrector. */
+static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
+    const tstep t = step_of(ly, c, p);
+    const double *hist = ring_of(ly, c), *blk = column_of(ly, c, p);
+    copy_block(s, ly, c, p);
+    ds__pairs vw; /* the copy's view of the pairs (296 bytes), made where a kernel needs it */
     if (s->pairs.nshort || !fuse)
         vw = view_of(s, ly, c);
 #ifdef DS__LYAP_FAST
@@ -292,21 +325,7 @@ static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, i
             ds__pairs_short(&vw, hist, t.head, t.Dp, s->p.threads);
             blk = NULL;
         }
-        const ds__lyap_fused f = {.J = t.J,
-                                  .C = ly->jc,
-                                  .D = t.D,
-                                  .blk = blk,
-                                  .W = t.W,
-                                  .r = ly->r + c * 2 * ly->n,
-                                  .v = ly->v + c * 2 * ly->n,
-                                  .Dp = t.Dp,
-                                  .hist = (double *)hist,
-                                  .fhist = ly->fring ? ly->fring + c * ly->fhlen : NULL,
-                                  .slog = t.slog,
-                                  .n2 = 2 * ly->n,
-                                  .L = ly->L,
-                                  .head = t.head,
-                                  .dt = s->p.dt};
+        const ds__lyap_fused f = fused_of(s, ly, c, &t, blk);
         ds__lyap_fused_step(&f, ly->n, ds__step_isa());
         return;
     }
