@@ -161,10 +161,11 @@ static void bench(size_t n) {
     const double pairs = (double)n * (double)(n - 1) / 2.0 * DS__BLOCK;
     printf("%6zu  the long-pair kernel alone: %.1f us per block on the swarm's ring, %.1f on a "
            "copy's (%.3f), %.3f ns per pair-step; the float kernel on the copy's float ring %.1f "
-           "us, %.3f ns per pair-step (%.3f of the double one); memory per copy: its ring "
-           "%.2f MB, the float ring %.2f MB more\n",
+           "us, %.3f ns per pair-step (%.3f of the double one); memory per copy: a double ring "
+           "%.2f MB, the float ring %.2f MB, the slot log (QR every 100 steps) %.2f MB\n",
            n, kern[0] * 1e6, kern[1] * 1e6, kern[1] / kern[0], kern[1] / pairs * 1e9, kern[2] * 1e6,
-           kern[2] / pairs * 1e9, kern[2] / kern[1], kern[3] * 8e-6, kern[3] * 4e-6);
+           kern[2] / pairs * 1e9, kern[2] / kern[1], kern[3] * 8e-6, kern[3] * 4e-6,
+           (double)n * 2.0 * 100.0 * 8e-6);
     printf("%6zu  the AVX2 path forced: the double kernel on a copy's ring %.1f us per block, the "
            "float kernel %.1f us (%.3f)\n",
            n, kern[4] * 1e6, kern[5] * 1e6, kern[5] / kern[4]);

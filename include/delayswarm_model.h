@@ -703,9 +703,11 @@ DS_API void ds_split_fold(double *sum, const double *partial, size_t nlocal, siz
  * same realisation (additive velocity noise drops out, the heading's rotation rotates dv).
  * Precision: where the stencils are stored and symmetric (all-to-all, symmetric delays, one
  * process) a copy's long pairs are summed from its history rounded to float, by float fused
- * multiply-adds in chains of at most 16 pairs added in double; its state, step and QR stay in
- * double, and so is each copy's first delayed sum at the start. The exponents are then the same
- * bits on every instruction-set path and thread count, but not those of the double sums
+ * multiply-adds in chains of at most 16 pairs added in double; its state, step and QR arithmetic
+ * stay in double, and so is each copy's first delayed sum at the start. Where moreover no pair is
+ * short (every delay at least 16 steps), the float ring is the copy's whole history after the
+ * start (its values read and written by the QR too, each rounded once). The exponents are then
+ * the same bits on every instruction-set path and thread count, but not those of the double sums
  * (regenerated stencils, directed delays, graphs, a fixed delay): they differ from them within a
  * first-order bound of (2 i - 1) eps for exponent i, eps about 2e-4 at N = 20 with the paper's
  * delays (docs/analysis.md, "The copies' long pairs in float"). ds_params.stencils auto picks
@@ -715,7 +717,10 @@ DS_API void ds_split_fold(double *sum, const double *partial, size_t nlocal, siz
 typedef struct {
     size_t k;        /* exponents, 1 .. 4N; default 1. Memory: K history rings and block
                         buffers like the swarm's, K N (4 L + 32) doubles, K float rings of
-                        N 4 L floats where the float sums serve, and 2 K^2 + K more */
+                        N 4 L floats where the float sums serve (the double rings freed after
+                        the start where no pair is short), K slot logs of 2 N doubles per step
+                        of the interval where it is shorter than the ring, and
+                        (3 + 4 (L / interval + 2)) K^2 more */
     double interval; /* time between re-orthonormalisations, > 0, rounded to whole steps (at
                         least 1); default 1.0 */
     uint64_t seed;   /* the copies' initial vectors; default 1 */
