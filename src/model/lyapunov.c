@@ -105,11 +105,6 @@ static void long_sums(ds_swarm *s, ds__pairs *vw, const double *hist, size_t hea
         ds__pairs_long(vw, hist, head0, s->p.threads);
 }
 
-/* Copy c's double ring, or NULL where the copies keep only their float rings (ly->fonly). */
-static double *ring_of(const struct ds__lyap *ly, size_t c) {
-    return ly->hist ? ly->hist + c * ly->hlen : NULL;
-}
-
 /* Copy c's pending step p (the swarm's step kfirst + p): its Jacobians, the heading noise, the
  * copy's sums at t_k and t_{k+1} (D and Dp swap roles at every step), the ring slot of t_{k+1}
  * and the step's row of the copy's slot log (lyapunov.h; or NULL). */
@@ -144,7 +139,7 @@ static void tangent_predict(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
     const double dt = s->p.dt, *restrict J = t->J, *restrict C = ly->jc;
     const double *restrict r = ly->r + c * n2, *restrict v = ly->v + c * n2;
     const double *restrict D = t->D;
-    double *restrict hist = ring_of(ly, c), *restrict Dp = t->Dp;
+    double *restrict hist = ds__lyap_ring(ly, c), *restrict Dp = t->Dp;
     double *restrict acc = ly->acc, *restrict rp = ly->rp, *restrict vp = ly->vp;
     for (size_t q = 0; q < n; q++) {
         const double *j = J + 2 * q; /* field f of agent q at j + f 2n (the header's) */
@@ -208,7 +203,7 @@ static void tangent_correct(const ds_swarm *s, struct ds__lyap *ly, size_t c, co
     const size_t n = ly->n, n2 = 2 * n, L = ly->L, head = t->head;
     const double dt = s->p.dt, *C = ly->jc, *W = t->W;
     double *r = ly->r + c * n2, *v = ly->v + c * n2, *Dp = t->Dp;
-    double *hist = ring_of(ly, c);
+    double *hist = ds__lyap_ring(ly, c);
     float *fhist = ly->fring ? ly->fring + c * ly->fhlen : NULL;
     for (size_t q = 0; q < n; q++) {
         const double *j = t->J + 2 * q; /* the header's layout */
@@ -274,7 +269,7 @@ static void copy_block(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p) {
         return;
     }
     ds__pairs vw = view_of(s, ly, c);
-    long_sums(s, &vw, ring_of(ly, c), (size_t)((kb + 1) % ly->L));
+    long_sums(s, &vw, ds__lyap_ring(ly, c), (size_t)((kb + 1) % ly->L));
 }
 
 /* Copy c's block column of pending step p (its long sums at t_{k+1}). */
@@ -295,7 +290,7 @@ static ds__lyap_fused fused_of(const ds_swarm *s, struct ds__lyap *ly, size_t c,
                             .r = ly->r + c * 2 * ly->n,
                             .v = ly->v + c * 2 * ly->n,
                             .Dp = t->Dp,
-                            .hist = ring_of(ly, c),
+                            .hist = ds__lyap_ring(ly, c),
                             .fhist = ly->fring ? ly->fring + c * ly->fhlen : NULL,
                             .slog = t->slog,
                             .n2 = 2 * ly->n,
@@ -310,7 +305,7 @@ static ds__lyap_fused fused_of(const ds_swarm *s, struct ds__lyap *ly, size_t c,
  * predictor, the short pairs' sums and the corrector. */
 static void tangent_step(ds_swarm *s, struct ds__lyap *ly, size_t c, size_t p, int fuse) {
     const tstep t = step_of(ly, c, p);
-    const double *hist = ring_of(ly, c), *blk = column_of(ly, c, p);
+    const double *hist = ds__lyap_ring(ly, c), *blk = column_of(ly, c, p);
     copy_block(s, ly, c, p);
     ds__pairs vw; /* the copy's view of the pairs (296 bytes), made where a kernel needs it */
     if (s->pairs.nshort || !fuse)

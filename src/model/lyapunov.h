@@ -87,6 +87,11 @@ struct ds__lyap {
     int fonly;
 };
 
+/* Copy c's double ring, or NULL where the copies keep only their float rings (ly->fonly). */
+static inline double *ds__lyap_ring(const struct ds__lyap *ly, size_t c) {
+    return ly->hist ? ly->hist + c * ly->hlen : NULL;
+}
+
 /* The copies' pending steps taken now (lyapunov.c): before anything reads their state. */
 void ds__lyap_sync(ds_swarm *s);
 /* Tests: the lag of the next ds_swarm_lyapunov_start (0: the default, DS__LYAP_LAG). */
