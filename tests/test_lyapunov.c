@@ -623,13 +623,19 @@ static int paths_run(double mu, ds_noise_kind nk, double *e, size_t *nshort, siz
  * would move the rates by their own size, 1e-1. */
 static int deferred_fonly; /* whether deferred_run's copies kept their history only in float */
 
-static int deferred_run(int always, double *e, size_t *transforms, size_t *intervals) {
+/* N = 9 agents, a = 1, delays 0.6 +- 0.05: every pair long (m >= 16), unit initial speeds. */
+static ds_params nine_long(void) {
     ds_params p = ds_params_default();
     p.n = 9;
     p.a = 1.0;
     p.delay.mu = 0.6;
     p.delay.sigma = 0.05;
     p.initial_velocity = DS_VELOCITY_UNIT;
+    return p;
+}
+
+static int deferred_run(int always, double *e, size_t *transforms, size_t *intervals) {
+    const ds_params p = nine_long();
     ds_swarm *s = make(&p);
     ds_stop_reason why;
     ds_lyapunov_info info;
@@ -769,12 +775,7 @@ static void test_paths(void) {
  * the second pass's logs of R are within it of 0. A float ring left untouched by the projections
  * would leave the Gram O(1) from I. */
 static void test_mgs_float(void) {
-    ds_params p = ds_params_default();
-    p.n = 9;
-    p.a = 1.0;
-    p.delay.mu = 0.6;
-    p.delay.sigma = 0.05;
-    p.initial_velocity = DS_VELOCITY_UNIT;
+    const ds_params p = nine_long();
     ds_swarm *s = make(&p);
     int ok = s && start(s, 5, 100.0) && s->lyap->fonly && !s->lyap->hist;
     for (size_t q = 0; ok && q < 150; q++)
