@@ -94,23 +94,6 @@ void ds__lyap_mgs(struct ds__lyap *ly, double *logn) {
  * and the transform's updates) stay in the first-level cache. Fixed, so the bits are too. */
 enum { CHUNK = 512 };
 
-/* The passes below are written once over the type T of the arrays they read, with SUF naming
- * its functions: _d for double, _f for float (the copies' float rings where they are the whole
- * history, ly->fonly). A float is converted to double exactly, so the product of two is exact
- * and every other operation is the double one; a transformed value is rounded to float once. */
-
-/* sum x[e] y[e], e < m, in four interleaved partial sums (vectorisable without reassociation). */
-static double dot4_d(const double *x, const double *y, size_t m) {
-    double s[4] = {0.0, 0.0, 0.0, 0.0};
-    size_t e = 0;
-    for (; e + 4 <= m; e += 4)
-        for (int l = 0; l < 4; l++)
-            s[l] += x[e + l] * y[e + l];
-    for (; e < m; e++)
-        s[0] += x[e] * y[e];
-    return (s[0] + s[1]) + (s[2] + s[3]);
-}
-
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define QR_AVX2_BUILD 1
@@ -129,75 +112,6 @@ QR_AI void st4_d(double *p, __m256d v) {
 }
 QR_AI void st4_f(float *p, __m256d v) {
     _mm_storeu_ps(p, _mm256_cvtpd_ps(v));
-}
-
-/* dot4 of each of nx <= 2 arrays xx[i] (xx[1] = xx[0] where nx = 1) with each of nb <= 4 arrays
- * yy[j] at once: pair (i, j)'s four partial sums are the lanes of s[i][j] (lane l: the elements
- * e = l mod 4, in order), its tail in lane 0, then (s0 + s1) + (s2 + s3) into out[4 i + j]:
- * dot4's operations, so its bits. The independent sums hide the addition's latency that bounds
- * one dot product (one chain per lane), and each load serves up to four products. Inlined with a
- * constant nb (x8's switch), so that the sums stay in registers and no product is padding. */
-QR_AI void x8_body(const double *const *xx, const double *const *yy, size_t nx, size_t nb, size_t m,
-                   double *out) {
-    __m256d s[2][4];
-    for (size_t j = 0; j < nb; j++)
-        s[0][j] = s[1][j] = _mm256_setzero_pd();
-    size_t e = 0;
-    for (; e + 4 <= m; e += 4) {
-        const __m256d x0 = _mm256_loadu_pd(xx[0] + e), x1 = _mm256_loadu_pd(xx[1] + e);
-        for (size_t j = 0; j < nb; j++) {
-            const __m256d yv = _mm256_loadu_pd(yy[j] + e);
-            s[0][j] = _mm256_add_pd(s[0][j], _mm256_mul_pd(x0, yv));
-            s[1][j] = _mm256_add_pd(s[1][j], _mm256_mul_pd(x1, yv));
-        }
-    }
-    for (size_t i = 0; i < nx; i++)
-        for (size_t j = 0; j < nb; j++) {
-            double t[4];
-            _mm256_storeu_pd(t, s[i][j]);
-            for (size_t f = e; f < m; f++)
-                t[0] += xx[i][f] * yy[j][f];
-            out[4 * i + j] = (t[0] + t[1]) + (t[2] + t[3]);
-        }
-}
-
-QR_AVX2 static void x8(const double *const *x, size_t nx, const double *const *y, size_t nb,
-                       size_t m, double *out) {
-    const double *xx[2] = {x[0], x[nx > 1 ? 1 : 0]};
-    if (nx == 1 && nb == 1) /* one product (the last of an odd K): dot4 itself */
-        out[0] = dot4_d(x[0], y[0], m);
-    else if (nb == 1)
-        x8_body(xx, y, nx, 1, m, out);
-    else if (nb == 2)
-        x8_body(xx, y, nx, 2, m, out);
-    else if (nb == 3)
-        x8_body(xx, y, nx, 3, m, out);
-    else
-        x8_body(xx, y, nx, 4, m, out);
-}
-
-/* gram_part (below) with x8: columns a, a + 1 against the columns b >= a four at a time (the
- * pair (a + 1, a) computed and dropped). */
-QR_AVX2 static void gram_avx2(double *G, size_t K, const double *base, size_t stride, size_t len) {
-    for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
-        const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
-        for (size_t a = 0; a < K; a += 2) {
-            const size_t nx = K - a < 2 ? K - a : 2;
-            const double *x[2] = {base + a * stride + e0, base + (a + nx - 1) * stride + e0};
-            for (size_t b0 = a; b0 < K; b0 += 4) {
-                const size_t nb = K - b0 < 4 ? K - b0 : 4;
-                const double *y[4];
-                double out[8];
-                for (size_t j = 0; j < nb; j++)
-                    y[j] = base + (b0 + j) * stride + e0;
-                x8(x, nx, y, nb, m, out);
-                for (size_t i = 0; i < nx; i++)
-                    for (size_t j = 0; j < nb; j++)
-                        if (b0 + j >= a + i)
-                            G[(a + i) * K + b0 + j] += out[4 * i + j];
-            }
-        }
-    }
 }
 
 /* The mask of the first r < 4 lanes (the tail's loads: the other lanes read as 0, and 0 x 0
@@ -271,6 +185,10 @@ QR_AVX2 static void lanes16(const double *x, size_t m, double *acc) {
         _mm256_storeu_pd(acc + 4 * v, s[v]);
 }
 
+/* The transforms are written once over the type T of the arrays they change, SUF naming its
+ * functions: _d for double, _f for float (the float rings where they are the whole history,
+ * ly->fonly: each value converted to double exactly, computed in double, rounded once). */
+
 /* Column c of one chunk (m elements at y) of transform_part: each element minus f_b q_b for b < c
  * in increasing b, then times inv, kept in registers between the b (the same operations in the
  * same order per element, so the same bits), 16 elements (four independent chains) at a time;
@@ -339,17 +257,6 @@ static int use_avx2(size_t K) {
 #else
 #define QR_TRY_AVX2(K, call)
 #endif
-
-/* G[a K + b] += the dot products (b >= a) of the K arrays base + c stride over [0, len). */
-static void gram_part_d(double *G, size_t K, const double *base, size_t stride, size_t len) {
-    QR_TRY_AVX2(K, gram_avx2(G, K, base, stride, len))
-    for (size_t e0 = 0; e0 < len; e0 += CHUNK) {
-        const size_t m = len - e0 < CHUNK ? len - e0 : CHUNK;
-        for (size_t a = 0; a < K; a++)
-            for (size_t b = a; b < K; b++)
-                G[a * K + b] += dot4_d(base + a * stride + e0, base + b * stride + e0, m);
-    }
-}
 
 /* Q = U R^-1 on the K arrays base + c stride over [0, len): column c minus R[b][c] q_b for
  * b < c, times 1 / R[c][c] (inv), in place, chunk by chunk, each element in double until it is
@@ -468,6 +375,13 @@ static void lanes_fold(size_t K, size_t w, const double *acc, double *Gh, int av
  * in the segment mod w), then folded and added: the same bits on every path and for any chunking
  * (CHUNK is a multiple of 16). A float ring is converted (exactly) chunk by chunk into the
  * scratch, each element once. */
+/* The lanes of ring_part and array_part, zeroed (in the scratch, after the conversions'). */
+static double *lanes_start(const struct ds__lyap *ly) {
+    double *acc = ly->gscr + ly->K * CHUNK;
+    memset(acc, 0, (32 * tiles_of(ly->K) + 16 * ly->K * ly->K) * sizeof *acc);
+    return acc;
+}
+
 static int avx2_for(size_t K) {
 #ifdef QR_AVX2_BUILD
     return use_avx2(K);
@@ -483,8 +397,7 @@ static void ring_part(const struct ds__lyap *ly, double *Gh, int64_t a, int64_t 
     const ring_span sp = span_of(ly->L, a, b);
     const size_t K = ly->K, w = K == 1 ? 16 : 4;
     const int avx2 = avx2_for(K);
-    double *conv = ly->gscr, *acc = conv + K * CHUNK;
-    memset(acc, 0, (32 * tiles_of(K) + 16 * K * K) * sizeof *acc);
+    double *conv = ly->gscr, *acc = lanes_start(ly);
     for (size_t q = 0; q < ly->n; q++)
         for (int g = 0; g < 2; g++)
             for (size_t e0 = 0, o = g ? 0 : sp.o1, len = g ? sp.m2 : sp.m1; e0 < len; e0 += CHUNK) {
@@ -500,19 +413,24 @@ static void ring_part(const struct ds__lyap *ly, double *Gh, int64_t a, int64_t 
     lanes_fold(K, w, acc, Gh, avx2);
 }
 
-/* Gh += the Gram matrix of the slot log's rows [p0, p1) (the current interval's steps p0 + 1 ..
- * p1 from its start): as ring_part's, the rows' 2 n (p1 - p0) elements one segment. */
-static void log_part(const struct ds__lyap *ly, double *Gh, size_t p0, size_t p1) {
-    const size_t K = ly->K, w = K == 1 ? 16 : 4, n2 = 2 * ly->n, len = n2 * (p1 - p0);
+/* G += the Gram matrix of the K arrays base + c stride over [0, len), one segment in ring_part's
+ * lanes: the slot log's rows of a sub-block, and the copies' current r and v. */
+static void array_part(const struct ds__lyap *ly, double *G, const double *base, size_t stride,
+                       size_t len) {
+    const size_t K = ly->K, w = K == 1 ? 16 : 4;
     const int avx2 = avx2_for(K);
-    double *acc = ly->gscr + K * CHUNK;
-    if (p1 <= p0)
-        return;
-    memset(acc, 0, (32 * tiles_of(K) + 16 * K * K) * sizeof *acc);
+    double *acc = lanes_start(ly);
     for (size_t e0 = 0; e0 < len; e0 += CHUNK)
-        chunk_acc(K, w, ly->slog + n2 * p0 + e0, ly->slen, len - e0 < CHUNK ? len - e0 : CHUNK, acc,
-                  avx2);
-    lanes_fold(K, w, acc, Gh, avx2);
+        chunk_acc(K, w, base + e0, stride, len - e0 < CHUNK ? len - e0 : CHUNK, acc, avx2);
+    lanes_fold(K, w, acc, G, avx2);
+}
+
+/* Gh += the Gram matrix of the slot log's rows [p0, p1) (the current interval's steps p0 + 1 ..
+ * p1 from its start). */
+static void log_part(const struct ds__lyap *ly, double *Gh, size_t p0, size_t p1) {
+    const size_t n2 = 2 * ly->n;
+    if (p1 > p0)
+        array_part(ly, Gh, ly->slog + n2 * p0, ly->slen, n2 * (p1 - p0));
 }
 
 /* Where sub-block s (0 .. DS__LYAP_SUBS) of QR interval b (from 1) starts: a step index. */
@@ -564,8 +482,8 @@ static void ring_gram(struct ds__lyap *ly, double *Gh, uint64_t j) {
 static void gram(struct ds__lyap *ly, double *G, double *Gh, uint64_t j) {
     const size_t K = ly->K, n2 = 2 * ly->n, L = ly->L;
     memset(G, 0, K * K * sizeof *G);
-    gram_part_d(G, K, ly->r, n2, n2);
-    gram_part_d(G, K, ly->v, n2, n2);
+    array_part(ly, G, ly->r, n2, n2);
+    array_part(ly, G, ly->v, n2, n2);
     ring_gram(ly, Gh, j);
     for (size_t e = 0; e < K * K; e++)
         G[e] += Gh[e] / (double)L;

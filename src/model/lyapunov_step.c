@@ -223,12 +223,11 @@ AVX2 static void all_avx2(const ds__lyap_fused *fp, size_t q0, size_t n) {
 AVX512 static void all_avx512(const ds__lyap_fused *fp, size_t n) {
     const ds__lyap_fused f = *fp;
     if (f.blk && !f.W && !f.hist && f.fhist && f.slog) {
-        for (size_t q = 0; q + 4 <= n; q += 4) {
-            ds__lyap_fused g = f;
-            g.W = NULL;
-            g.hist = NULL;
+        ds__lyap_fused g = f;
+        g.W = NULL; /* constants the compiler sees */
+        g.hist = NULL;
+        for (size_t q = 0; q + 4 <= n; q += 4)
             agents_avx512(&g, q);
-        }
         return;
     }
     for (size_t q = 0; q + 4 <= n; q += 4)
